@@ -1,0 +1,129 @@
+// std430 structs that the GLSL passes and the C++ engine both see. Each struct is
+// checked on the C++ side by static_asserts (worker/gl/gpu_types.h) and on the GPU
+// by tests/gpu/gl/shared_layout_test.cpp, which reads back a shader-written instance.
+#ifndef PF_SHARED_TYPES_H
+#define PF_SHARED_TYPES_H
+
+#include "shared/prelude.h"
+
+// Material lobes; a material is a stochastic mix of them (see GpuMaterial).
+#define MATERIAL_FLAG_THIN_WALLED 1u   // transmission without refraction (glTF thin wall)
+#define MATERIAL_FLAG_DOUBLE_SIDED 2u  // emits from both faces
+
+#define LIGHT_TRIANGLE 0u
+#define LIGHT_POINT 1u
+#define LIGHT_SPOT 2u
+#define LIGHT_DIRECTIONAL 3u
+
+PF_SHARED_BEGIN
+
+// Triangle positions in world space, in BVH leaf order. w is unused (0).
+PF_STRUCT(GpuTriangle) {
+    vec4 v0;
+    vec4 v1;
+    vec4 v2;
+};
+
+// Per-triangle shading data, same order as GpuTriangle.
+PF_STRUCT(GpuTriangleShading) {
+    vec4 n0;    // xyz: vertex normals (world space, unit); w unused
+    vec4 n1;
+    vec4 n2;
+    vec4 uv01;  // xy: uv of v0, zw: uv of v1
+    vec4 uv2;   // xy: uv of v2, zw unused
+    uvec4 meta; // x: material index; y: 1 when the mesh had normals; zw unused
+};
+
+// A BVH node, 32 bytes. Interior nodes (count == 0) have their two children at
+// `offset` and `offset + 1`; leaves hold triangles [offset, offset + count).
+// The w components carry offset and count as float bits (uintBitsToFloat).
+PF_STRUCT(GpuBvhNode) {
+    vec4 boundsMin;  // xyz, w = uintBitsToFloat(offset)
+    vec4 boundsMax;  // xyz, w = uintBitsToFloat(count)
+};
+
+// A material is a mix of lobes chosen per scattering event: metal with probability
+// `metallic` (reflectance = baseColor), else transmission with probability
+// `transmission` (tinted by baseColor), else Lambertian diffuse (albedo = baseColor).
+PF_STRUCT(GpuMaterial) {
+    vec4 baseColor;  // rgb linear; a unused
+    vec4 emission;   // rgb radiance in W/(m^2 sr) (emissiveFactor x strength)
+    vec4 lobes;      // x metallic, y transmission, z ior, w unused
+    uvec4 meta;      // x baseColor texture (NO_TEXTURE for none), y MATERIAL_FLAG_*, zw unused
+};
+
+// One light of any kind, all in one table so that one cdf selects by power.
+PF_STRUCT(GpuLight) {
+    vec4 position;   // point/spot: world position
+    vec4 direction;  // spot/directional: unit direction in which light travels
+    vec4 radiance;   // triangle: radiance W/(m^2 sr); point/spot: intensity W/sr;
+                     // directional: irradiance W/m^2
+    vec4 params;     // x selection probability, y cdf (inclusive), z spot cos(outer),
+                     // w spot cos(inner)
+    uvec4 meta;      // x LIGHT_*, y triangle index (LIGHT_TRIANGLE), z two-sided, w unused
+};
+
+// A texture in the texel pool; texels are linear RGBA as two packHalf2x16 words.
+PF_STRUCT(GpuTexture) {
+    uvec4 info;  // x first texel, y width, z height, w wrap: (wrapS | wrapT << 8)
+};
+
+#define WRAP_REPEAT 0u
+#define WRAP_CLAMP 1u
+#define WRAP_MIRROR 2u
+
+// Per-pass constants (uniform block BINDING_FRAME).
+PF_STRUCT(GpuFrame) {
+    mat4 worldFromCamera;  // camera looks down -z, y up (glTF convention)
+    vec4 camera;           // x tan(yfov/2), y aspect (w/h), z scene scale, w unused
+    uvec4 image;           // x width, y height, z pass index, w seed
+    uvec4 counts;          // x triangles, y lights, z max depth, w BVH nodes
+    vec4 sceneBoundsMin;   // xyz, w unused
+    vec4 sceneBoundsMax;   // xyz, w = bounding radius
+};
+
+// An eye ray in the wavefront queue.
+PF_STRUCT(GpuRay) {
+    vec4 origin;      // xyz, w unused
+    vec4 direction;   // xyz unit, w unused
+    vec4 throughput;  // rgb path weight, w unused
+    uvec4 meta;       // x pixel, y depth, z rng stream, w unused
+};
+
+// The closest hit of GpuRay i; triangle == NO_HIT when the ray escaped.
+PF_STRUCT(GpuHit) {
+    float t;
+    uint triangle;
+    float b1;  // barycentric weight of v1
+    float b2;  // barycentric weight of v2
+};
+
+// A shadow ray carrying the contribution it adds to `pixel` when unoccluded.
+PF_STRUCT(GpuShadowRay) {
+    vec4 origin;        // xyz, w = tmax
+    vec4 direction;     // xyz unit, w unused
+    vec4 contribution;  // rgb
+    uvec4 meta;         // x pixel
+};
+
+// Queue lengths and the indirect dispatch arguments derived from them.
+PF_STRUCT(GpuQueue) {
+    uint rayCount;       // rays in RAYS_IN this bounce
+    uint nextRayCount;   // rays appended to RAYS_OUT
+    uint shadowCount;    // shadow rays appended this bounce
+    uint pad0;
+    uvec4 rayDispatch;     // xyz work groups for the ray passes
+    uvec4 shadowDispatch;  // xyz work groups for the shadow pass
+};
+
+// Counters a pass raises for the host to report.
+PF_STRUCT(GpuStats) {
+    uint nonFiniteSamples;  // samples dropped by accumulate for NaN/Inf
+    uint raysTraced;        // eye rays intersected (all bounces)
+    uint shadowRaysTraced;
+    uint pad0;
+};
+
+PF_SHARED_END
+
+#endif

@@ -1,0 +1,40 @@
+# Test suites. Each folder mirrors a source folder and says what it needs by label:
+#   unit        no GL context
+#   gpu         needs an EGL/OpenGL 4.5 context (llvmpipe in CI)
+#   integration whole executables (CLI) on real files
+# photonfarm_add_test(NAME LABEL label SOURCES ...) makes one GoogleTest binary and
+# registers each TEST with CTest under that label.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(photonfarm_add_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE photonfarm_engine photonfarm_test_support
+                        GTest::gtest GTest::gtest_main photonfarm_warnings)
+  target_compile_definitions(${name} PRIVATE
+    PHOTONFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PHOTONFARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT 600
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_library(photonfarm_test_support STATIC support/test_paths.cpp support/gpu_context.cpp)
+target_include_directories(photonfarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(photonfarm_test_support PUBLIC photonfarm_engine GTest::gtest)
+target_compile_definitions(photonfarm_test_support PRIVATE
+  PHOTONFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PHOTONFARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+file(GLOB suite_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*
+     ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+foreach(dir IN LISTS suite_dirs)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+if(PHOTONFARM_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,78 @@
+// The GPU side of the shared-struct layout check (the C++ side is static_asserts in
+// worker/gl/gpu_types.h): a shader writes every member of every struct with a running
+// number and the C++ struct read back must see the same numbers in each member.
+#include <gtest/gtest.h>
+
+#include "gl/buffer.h"
+#include "gl/dispatch.h"
+#include "gl/gpu_types.h"
+#include "support/gpu_context.h"
+
+namespace pf {
+namespace {
+
+using namespace gpu;
+
+void expectSeq(const vec4& v, float k) {
+    EXPECT_EQ(v, vec4(k, k + 1, k + 2, k + 3));
+}
+void expectSeq(const uvec4& v, uint k) {
+    EXPECT_EQ(v, uvec4(k, k + 1, k + 2, k + 3));
+}
+
+template <typename T>
+T readBack(const gl::Buffer& b) {
+    return b.downloadOne<T>();
+}
+
+}  // namespace
+
+TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
+    test::gpuContext();
+    std::vector<gl::Buffer> out;
+    const size_t sizes[] = {sizeof(GpuTriangle), sizeof(GpuTriangleShading), sizeof(GpuBvhNode),
+                            sizeof(GpuMaterial), sizeof(GpuLight), sizeof(GpuTexture),
+                            sizeof(GpuFrame), sizeof(GpuRay), sizeof(GpuHit),
+                            sizeof(GpuShadowRay), sizeof(GpuQueue), sizeof(GpuStats)};
+    for (size_t i = 0; i < std::size(sizes); ++i) {
+        out.emplace_back(sizes[i]);
+        out.back().bindStorage(static_cast<GLuint>(24 + i));
+    }
+    gl::ComputeProgram program("tests/shared_layout.comp");
+    gl::dispatch("test: shared layout", program, 1);
+
+    auto tri = readBack<GpuTriangle>(out[0]);
+    expectSeq(tri.v0, 0); expectSeq(tri.v1, 4); expectSeq(tri.v2, 8);
+    auto sh = readBack<GpuTriangleShading>(out[1]);
+    expectSeq(sh.n0, 0); expectSeq(sh.n1, 4); expectSeq(sh.n2, 8);
+    expectSeq(sh.uv01, 12); expectSeq(sh.uv2, 16); expectSeq(sh.meta, 20u);
+    auto node = readBack<GpuBvhNode>(out[2]);
+    expectSeq(node.boundsMin, 0); expectSeq(node.boundsMax, 4);
+    auto mat = readBack<GpuMaterial>(out[3]);
+    expectSeq(mat.baseColor, 0); expectSeq(mat.emission, 4); expectSeq(mat.lobes, 8);
+    expectSeq(mat.meta, 12u);
+    auto light = readBack<GpuLight>(out[4]);
+    expectSeq(light.position, 0); expectSeq(light.direction, 4); expectSeq(light.radiance, 8);
+    expectSeq(light.params, 12); expectSeq(light.meta, 16u);
+    expectSeq(readBack<GpuTexture>(out[5]).info, 0u);
+    auto frame = readBack<GpuFrame>(out[6]);
+    for (int c = 0; c < 4; ++c) expectSeq(frame.worldFromCamera[c], 4.0f * c);
+    expectSeq(frame.camera, 16); expectSeq(frame.image, 20u); expectSeq(frame.counts, 24u);
+    expectSeq(frame.sceneBoundsMin, 28); expectSeq(frame.sceneBoundsMax, 32);
+    auto ray = readBack<GpuRay>(out[7]);
+    expectSeq(ray.origin, 0); expectSeq(ray.direction, 4); expectSeq(ray.throughput, 8);
+    expectSeq(ray.meta, 12u);
+    auto hit = readBack<GpuHit>(out[8]);
+    EXPECT_EQ(hit.t, 0.0f); EXPECT_EQ(hit.triangle, 1u); EXPECT_EQ(hit.b1, 2.0f); EXPECT_EQ(hit.b2, 3.0f);
+    auto shadow = readBack<GpuShadowRay>(out[9]);
+    expectSeq(shadow.origin, 0); expectSeq(shadow.direction, 4); expectSeq(shadow.contribution, 8);
+    expectSeq(shadow.meta, 12u);
+    auto queue = readBack<GpuQueue>(out[10]);
+    EXPECT_EQ(queue.rayCount, 0u); EXPECT_EQ(queue.nextRayCount, 1u); EXPECT_EQ(queue.shadowCount, 2u);
+    expectSeq(queue.rayDispatch, 4u); expectSeq(queue.shadowDispatch, 8u);
+    auto stats = readBack<GpuStats>(out[11]);
+    EXPECT_EQ(stats.nonFiniteSamples, 0u); EXPECT_EQ(stats.raysTraced, 1u);
+    EXPECT_EQ(stats.shadowRaysTraced, 2u);
+}
+
+}  // namespace pf

@@ -1,0 +1,2 @@
+target_sources(photonfarm_engine PRIVATE
+  egl_context.cpp gl_debug.cpp buffer.cpp shader_library.cpp compute_program.cpp dispatch.cpp)

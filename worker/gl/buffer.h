@@ -1,0 +1,64 @@
+// A GL buffer object (immutable storage, DSA), move-only. Storage buffers, uniform
+// blocks and indirect-dispatch arguments all use it.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "gl/gl.h"
+
+namespace pf::gl {
+
+class Buffer {
+public:
+    Buffer() = default;
+    // `bytes` may be 0: a 16-byte buffer is made so that it can still be bound.
+    explicit Buffer(size_t bytes, const void* data = nullptr);
+    template <typename T>
+    static Buffer of(std::span<const T> items) {
+        return Buffer(items.size_bytes(), items.data());
+    }
+    template <typename T>
+    static Buffer of(const std::vector<T>& items) {
+        return of(std::span<const T>(items));
+    }
+    ~Buffer();
+    Buffer(Buffer&& other) noexcept;
+    Buffer& operator=(Buffer&& other) noexcept;
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
+
+    GLuint id() const { return m_id; }
+    size_t size() const { return m_size; }
+    explicit operator bool() const { return m_id != 0; }
+
+    void upload(const void* data, size_t bytes, size_t offset = 0);
+    template <typename T>
+    void upload(const T& value, size_t offset = 0) {
+        upload(&value, sizeof(T), offset);
+    }
+    void download(void* out, size_t bytes, size_t offset = 0) const;
+    template <typename T>
+    std::vector<T> download(size_t count, size_t offset = 0) const {
+        std::vector<T> out(count);
+        download(out.data(), count * sizeof(T), offset);
+        return out;
+    }
+    template <typename T>
+    T downloadOne(size_t offset = 0) const {
+        T value;
+        download(&value, sizeof(T), offset);
+        return value;
+    }
+    void clear();  // every byte to zero
+
+    void bindStorage(GLuint binding) const;
+    void bindUniform(GLuint binding) const;
+
+private:
+    GLuint m_id = 0;
+    size_t m_size = 0;
+};
+
+}  // namespace pf::gl

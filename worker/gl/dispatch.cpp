@@ -1,0 +1,92 @@
+#include "gl/dispatch.h"
+
+#include <string>
+
+#include "core/check.h"
+#include "gl/gl_debug.h"
+#include "shared/bindings.h"
+
+namespace pf::gl {
+namespace {
+
+thread_local GpuProfiler* t_profiler = nullptr;
+
+void launch(std::string_view name, const ComputeProgram& program, auto&& issue) {
+    PF_CHECK(program);
+    const std::string pass(name);
+    glPushDebugGroup(GL_DEBUG_SOURCE_APPLICATION, 0, static_cast<GLsizei>(pass.size()), pass.data());
+    if (t_profiler) t_profiler->begin(pass);
+    glUseProgram(program.id());
+    issue();
+    if (t_profiler) t_profiler->end();
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT |
+                    GL_UNIFORM_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glPopDebugGroup();
+    throwPendingError(pass);
+}
+
+}  // namespace
+
+GpuProfiler::~GpuProfiler() {
+    for (const auto& p : m_pending) m_free.push_back(p.query);
+    if (!m_free.empty()) glDeleteQueries(static_cast<GLsizei>(m_free.size()), m_free.data());
+    if (t_profiler == this) t_profiler = nullptr;
+}
+
+void GpuProfiler::begin(std::string_view stage) {
+    GLuint q;
+    if (m_free.empty()) {
+        glGenQueries(1, &q);
+    } else {
+        q = m_free.back();
+        m_free.pop_back();
+    }
+    glBeginQuery(GL_TIME_ELAPSED, q);
+    m_pending.push_back({q, std::string(stage)});
+}
+
+void GpuProfiler::end() { glEndQuery(GL_TIME_ELAPSED); }
+
+void GpuProfiler::collect() {
+    for (const auto& p : m_pending) {
+        GLuint64 ns = 0;
+        glGetQueryObjectui64v(p.query, GL_QUERY_RESULT, &ns);
+        StageTime& s = m_stages[p.stage];
+        s.gpuMs += static_cast<double>(ns) * 1e-6;
+        s.launches += 1;
+        m_free.push_back(p.query);
+    }
+    m_pending.clear();
+}
+
+void setProfiler(GpuProfiler* profiler) { t_profiler = profiler; }
+GpuProfiler* profiler() { return t_profiler; }
+
+Groups groupsFor(uint64_t threads) {
+    const uint64_t groups = (threads + WORKGROUP_SIZE - 1) / WORKGROUP_SIZE;
+    if (groups == 0) return {0, 1, 1};
+    Groups g;
+    g.x = static_cast<GLuint>(groups < MAX_GROUPS_X ? groups : MAX_GROUPS_X);
+    g.y = static_cast<GLuint>((groups + g.x - 1) / g.x);
+    PF_CHECK_LE(g.y, 65535u);
+    return g;
+}
+
+void dispatch(std::string_view name, const ComputeProgram& program, uint64_t threads) {
+    const Groups g = groupsFor(threads);
+    launch(name, program, [&] {
+        if (g.x) glDispatchCompute(g.x, g.y, g.z);
+    });
+}
+
+void dispatchIndirect(std::string_view name, const ComputeProgram& program, const Buffer& args,
+                      size_t offset) {
+    launch(name, program, [&] {
+        glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, args.id());
+        glDispatchComputeIndirect(static_cast<GLintptr>(offset));
+    });
+}
+
+void finish() { glFinish(); }
+
+}  // namespace pf::gl

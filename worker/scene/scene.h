@@ -1,0 +1,106 @@
+// The scene as the engine sees it after loading: world-space triangles with their
+// shading data, materials reduced to what the photon mapper models exactly, lights in
+// radiometric units, cameras, and the warnings for everything that was not modelled.
+// Produced by loadScene() (gltf_loader.h); consumed by the BVH build and GPU upload.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace pf {
+
+// Material: a stochastic mix of lobes (see GpuMaterial in shaders/shared/types.h).
+// metal with probability `metallic`, else glass with probability `transmission`,
+// else Lambertian diffuse with albedo baseColor (times the texture, when present).
+struct Material {
+    std::string name;
+    glm::vec3 baseColor{0.8f};   // linear
+    int baseColorTexture = -1;   // index into Scene::textures, -1 for none
+    float metallic = 0.0f;       // probability of the mirror/metal lobe, 0 or 1 in practice
+    float transmission = 0.0f;   // probability of the glass lobe among non-metal events
+    float ior = 1.5f;
+    bool thinWalled = true;      // glTF: transmission without KHR_materials_volume is thin
+    bool doubleSided = false;
+    glm::vec3 emission{0.0f};    // radiance W/(m^2 sr): emissiveFactor x emissive_strength
+
+    bool isEmissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
+    bool hasSpecular() const { return metallic > 0 || transmission > 0; }
+};
+
+// A decoded texture in linear RGBA float (baseColor textures are sRGB-decoded on load).
+struct Texture {
+    std::string name;
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgba;  // width * height * 4, row 0 at the top (glTF uv origin)
+    enum class Wrap { kRepeat, kClamp, kMirror };
+    Wrap wrapS = Wrap::kRepeat;
+    Wrap wrapT = Wrap::kRepeat;
+};
+
+struct PunctualLight {
+    enum class Type { kPoint, kSpot, kDirectional };
+    Type type = Type::kPoint;
+    std::string name;
+    glm::vec3 position{0.0f};
+    glm::vec3 direction{0.0f, 0.0f, -1.0f};  // unit, the way the light travels
+    // Radiometric: W/sr for point and spot, W/m^2 for directional. glTF's candela and
+    // lux are divided by 683 lm/W on load, as Blender's importer does.
+    glm::vec3 intensity{0.0f};
+    float innerConeAngle = 0.0f;       // radians, spot only
+    float outerConeAngle = 0.785398f;  // radians, spot only (glTF default pi/4)
+};
+
+struct Camera {
+    std::string name;
+    glm::mat4 worldFromCamera{1.0f};  // camera looks down -z with +y up
+    float yfov = 0.8f;                // radians
+    float aspectRatio = 0.0f;         // 0: not given, use the image's
+    bool isDefault = false;           // framing camera made because the file has none
+};
+
+struct Bounds {
+    glm::vec3 min{std::numeric_limits<float>::infinity()};
+    glm::vec3 max{-std::numeric_limits<float>::infinity()};
+    void extend(const glm::vec3& p) {
+        min = glm::min(min, p);
+        max = glm::max(max, p);
+    }
+    bool empty() const { return min.x > max.x; }
+    glm::vec3 center() const { return 0.5f * (min + max); }
+    glm::vec3 extent() const { return max - min; }
+};
+
+struct Scene {
+    std::string sourcePath;
+    std::string contentHash;  // hex SHA-256 of the main file's bytes
+
+    // Triangles, flattened to world space. Triangle i has positions[3i..3i+2] and the
+    // same indices into normals and uvs; materialIndex[i] indexes materials.
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  // unit; geometric normal when the mesh had none
+    std::vector<glm::vec2> uvs;      // the set the material's baseColor texture uses
+    std::vector<uint32_t> materialIndex;
+    std::vector<uint8_t> hasVertexNormals;  // per triangle
+
+    std::vector<Material> materials;  // never empty after load: a default is appended
+    std::vector<Texture> textures;
+    std::vector<PunctualLight> lights;
+    std::vector<Camera> cameras;  // as in the file, in glTF node traversal order
+
+    std::vector<std::string> warnings;  // everything not modelled or repaired
+    Bounds bounds;
+
+    size_t triangleCount() const { return materialIndex.size(); }
+    size_t emissiveTriangleCount() const;
+    bool hasGlass() const;
+    bool hasMirror() const;
+    bool hasTextures() const { return !textures.empty(); }
+};
+
+}  // namespace pf
