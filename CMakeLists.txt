@@ -35,6 +35,7 @@ add_library(photonfarm_warnings INTERFACE)
 target_compile_options(photonfarm_warnings INTERFACE -Wall -Wextra -Wno-missing-field-initializers)
 
 add_subdirectory(shaders)
+add_subdirectory(api)
 add_subdirectory(worker)
 
 if(PHOTONFARM_BUILD_TESTS)

@@ -2,7 +2,7 @@
 add_library(photonfarm_engine STATIC)
 target_include_directories(photonfarm_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_engine
-  PUBLIC photonfarm_shaders glm::glm nlohmann_json::nlohmann_json
+  PUBLIC photonfarm_api photonfarm_shaders glm::glm nlohmann_json::nlohmann_json
          OpenGL::OpenGL OpenGL::EGL photonfarm_oiio Threads::Threads
   PRIVATE photonfarm_warnings)
 target_compile_definitions(photonfarm_engine PUBLIC GLM_FORCE_XYZW_ONLY)
@@ -12,8 +12,10 @@ add_subdirectory(core)
 add_subdirectory(gl)
 add_subdirectory(scene)
 add_subdirectory(bvh)
+add_subdirectory(photons)
 add_subdirectory(render)
 add_subdirectory(image)
+add_subdirectory(cli)
 
 add_executable(photonfarm main.cpp)
 target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_warnings)

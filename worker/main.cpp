@@ -1,7 +1,63 @@
-// photonfarm: the command-line front end (render, info). See README.md "CLI".
+// photonfarm: the command-line front end. See README.md "CLI" for every option.
 #include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
 
-int main() {
-    std::fprintf(stderr, "photonfarm: the CLI is being assembled\n");
-    return 2;
+#include "cli/commands.h"
+#include "core/error.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: photonfarm <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  render SCENE -o OUT.exr|OUT.png   progressive render to files\n"
+    "      --width N --height N          image size (640 x 480)\n"
+    "      --passes N                    samples per pixel (16)\n"
+    "      --time-limit SECONDS          stop early after this long (0: none)\n"
+    "      --seed N                      random seed (1): same seed, same image\n"
+    "      --camera N                    glTF camera index (first, or a framing camera)\n"
+    "      --max-depth N                 specular bounces per eye path (8)\n"
+    "      --exposure STOPS --tone-curve clamp|aces   PNG tone mapping\n"
+    "      --settings FILE.json          settings as JSON (api/render_settings.schema.json)\n"
+    "      --half                        EXR as half floats\n"
+    "      --json                        print a JSON summary with per-stage GPU times\n"
+    "      --quiet                       no progress line\n"
+    "      --egl-device N --require-gpu --gpu-validation\n"
+    "  info SCENE [--json]               what the scene contains and what is not modelled\n"
+    "\n"
+    "exit codes: 0 ok, 1 render failure, 2 bad usage or settings, 3 bad scene, 4 no GPU\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace pf;
+    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+        std::fputs(kUsage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? cli::kExitUsage : cli::kExitOk;
+    }
+    const std::string command = argv[1];
+    try {
+        if (command == "render") return cli::renderCommand(argc, argv);
+        if (command == "info") return cli::infoCommand(argc, argv);
+        std::fprintf(stderr, "photonfarm: unknown command '%s'\n\n%s", command.c_str(), kUsage);
+        return cli::kExitUsage;
+    } catch (const SettingsError& e) {
+        std::fprintf(stderr, "photonfarm: %s\n", e.what());
+        return cli::kExitUsage;
+    } catch (const SceneError& e) {
+        std::fprintf(stderr, "photonfarm: %s\n", e.what());
+        return cli::kExitScene;
+    } catch (const ContextError& e) {
+        std::fprintf(stderr, "photonfarm: %s\n", e.what());
+        return cli::kExitNoDevice;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "photonfarm: %s\n", e.what());
+        return cli::kExitFailure;
+    } catch (...) {
+        std::fprintf(stderr, "photonfarm: unknown failure\n");
+        return cli::kExitFailure;
+    }
 }

@@ -22,10 +22,29 @@
 #define BINDING_SHADOW_RAYS 11
 #define BINDING_QUEUE 12
 #define BINDING_PASS_RADIANCE 13
-#define BINDING_ACCUMULATION 14
+#define BINDING_ACCUMULATION 14       // the sum this pass adds to (even or odd)
+#define BINDING_ACCUMULATION_ODD 18   // resolve reads both sums
 #define BINDING_RESOLVED 15
 #define BINDING_DISPLAY 16
 #define BINDING_STATS 17
+
+// Photon map (shared/photon_types.h).
+#define BINDING_PHOTONS 40          // photons as traced (input of a builder)
+#define BINDING_PHOTON_GRID 41      // GpuPhotonGrid
+#define BINDING_CELL_START 42       // uint per cell
+#define BINDING_CELL_COUNT 43       // uint per cell
+#define BINDING_GRID_PHOTONS 44     // photons in cell order (output of a builder)
+#define BINDING_BUILD_SCRATCH0 45   // builder-private
+#define BINDING_BUILD_SCRATCH1 46
+#define BINDING_BUILD_SCRATCH2 47
+
+// Photon tracing (worker/photons/photon_tracer.cpp).
+#define BINDING_PHOTON_COUNTERS 48
+#define BINDING_CAUSTIC_PHOTONS 49
+#define BINDING_GLOBAL_PHOTONS 50
+
+// Largest k of a k-nearest-neighbour query (its arrays live in registers).
+#define KNN_MAX_K 64
 
 // Buffers private to test shaders.
 #define BINDING_TEST_IN 24

@@ -87,7 +87,7 @@ PF_STRUCT(GpuRay) {
     vec4 origin;      // xyz, w unused
     vec4 direction;   // xyz unit, w unused
     vec4 throughput;  // rgb path weight, w unused
-    uvec4 meta;       // x pixel, y depth, z rng stream, w unused
+    uvec4 meta;       // x path (index in the wave), y depth, z pixel, w unused
 };
 
 // The closest hit of GpuRay i; triangle == NO_HIT when the ray escaped.
@@ -103,7 +103,7 @@ PF_STRUCT(GpuShadowRay) {
     vec4 origin;        // xyz, w = tmax
     vec4 direction;     // xyz unit, w unused
     vec4 contribution;  // rgb
-    uvec4 meta;         // x pixel
+    uvec4 meta;         // x path
 };
 
 // Queue lengths and the indirect dispatch arguments derived from them.

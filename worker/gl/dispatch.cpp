@@ -1,5 +1,7 @@
 #include "gl/dispatch.h"
 
+#include <chrono>
+#include <cstdlib>
 #include <string>
 
 #include "core/check.h"
@@ -27,6 +29,26 @@ void launch(std::string_view name, const ComputeProgram& program, auto&& issue) 
 
 }  // namespace
 
+namespace {
+
+double nowMs() {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
+
+bool softwareRenderer() {
+    const GLubyte* r = glGetString(GL_RENDERER);
+    const std::string name = r ? reinterpret_cast<const char*>(r) : "";
+    return name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos;
+}
+
+}  // namespace
+
+GpuProfiler::GpuProfiler() {
+    const char* env = std::getenv("PHOTONFARM_STAGE_CLOCK");
+    m_wallClock = env ? std::string(env) == "wall" : softwareRenderer();
+}
+
 GpuProfiler::~GpuProfiler() {
     for (const auto& p : m_pending) m_free.push_back(p.query);
     if (!m_free.empty()) glDeleteQueries(static_cast<GLsizei>(m_free.size()), m_free.data());
@@ -34,6 +56,12 @@ GpuProfiler::~GpuProfiler() {
 }
 
 void GpuProfiler::begin(std::string_view stage) {
+    if (m_wallClock) {
+        glFinish();
+        m_wallStage = stage;
+        m_wallStart = nowMs();
+        return;
+    }
     GLuint q;
     if (m_free.empty()) {
         glGenQueries(1, &q);
@@ -45,7 +73,16 @@ void GpuProfiler::begin(std::string_view stage) {
     m_pending.push_back({q, std::string(stage)});
 }
 
-void GpuProfiler::end() { glEndQuery(GL_TIME_ELAPSED); }
+void GpuProfiler::end() {
+    if (m_wallClock) {
+        glFinish();
+        StageTime& s = m_stages[m_wallStage];
+        s.gpuMs += nowMs() - m_wallStart;
+        s.launches += 1;
+        return;
+    }
+    glEndQuery(GL_TIME_ELAPSED);
+}
 
 void GpuProfiler::collect() {
     for (const auto& p : m_pending) {

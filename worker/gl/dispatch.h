@@ -23,9 +23,14 @@ struct StageTime {
 
 // Collects per-stage GPU times. Queries are read back in collect(), which waits for
 // the GPU, so call it once per pass, never per dispatch.
+//
+// On a software renderer (llvmpipe) GL_TIME_ELAPSED does not measure the work, which
+// runs on CPU threads; there each stage is timed by the wall clock between two
+// glFinish calls instead (`clock()` says which). PHOTONFARM_STAGE_CLOCK=gpu|wall
+// overrides the choice.
 class GpuProfiler {
 public:
-    GpuProfiler() = default;
+    GpuProfiler();
     ~GpuProfiler();
     GpuProfiler(const GpuProfiler&) = delete;
     GpuProfiler& operator=(const GpuProfiler&) = delete;
@@ -35,8 +40,12 @@ public:
     void collect();
     const std::map<std::string, StageTime>& stages() const { return m_stages; }
     void reset() { m_stages.clear(); }
+    const char* clock() const { return m_wallClock ? "wall (glFinish around each stage)" : "GL_TIME_ELAPSED"; }
 
 private:
+    bool m_wallClock = false;
+    double m_wallStart = 0;
+    std::string m_wallStage;
     struct Pending {
         GLuint query;
         std::string stage;

@@ -137,7 +137,7 @@ std::string DeviceInfo::describe() const {
     std::ostringstream s;
     s << renderer << " (" << vendor << ", OpenGL " << version << ", "
       << (software ? "software" : "hardware") << ", EGL " << platform;
-    if (index >= 0) s << " device " << index;
+    if (index >= 0) s << " " << index;
     s << ")";
     return s.str();
 }

@@ -1,1 +1,1 @@
-target_sources(photonfarm_engine PRIVATE)
+target_sources(photonfarm_engine PRIVATE image_io.cpp)

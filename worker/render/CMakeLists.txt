@@ -1,1 +1,2 @@
-target_sources(photonfarm_engine PRIVATE)
+target_sources(photonfarm_engine PRIVATE
+  light_table.cpp frame_constants.cpp scene_packing.cpp gpu_scene.cpp eye_passes.cpp renderer.cpp)

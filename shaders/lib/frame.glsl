@@ -1,0 +1,19 @@
+// The per-pass constants block (GpuFrame, worker/render/renderer.cpp fills it).
+#ifndef PF_LIB_FRAME_GLSL
+#define PF_LIB_FRAME_GLSL
+
+#include "shared/types.h"
+#include "shared/bindings.h"
+
+layout(std140, binding = BINDING_FRAME) uniform FrameBlock {
+    GpuFrame frame;
+};
+
+float sceneScale() { return frame.camera.z; }
+uint imageWidth() { return frame.image.x; }
+uint imageHeight() { return frame.image.y; }
+uint passIndex() { return frame.image.z; }
+uint jobSeed() { return frame.image.w; }
+uint maxDepth() { return frame.counts.z; }
+
+#endif

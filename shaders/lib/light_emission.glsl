@@ -1,0 +1,75 @@
+// Photon emission (Purcell et al. 2003, §2.1; Jensen 2001, §5.1): a light chosen in
+// proportion to its power from the light table, a point and direction on it, and the
+// photon's flux so that N photons carry the lights' total power on average.
+#ifndef PF_LIB_LIGHT_EMISSION_GLSL
+#define PF_LIB_LIGHT_EMISSION_GLSL
+
+#include "lib/lights.glsl"
+#include "lib/sampling.glsl"
+
+struct EmittedPhoton {
+    vec3 origin;
+    vec3 direction;
+    vec3 power;  // W carried by this photon
+    bool valid;
+};
+
+// `u` selects the light; u2, u3 place the photon. `photons` is the number emitted
+// this pass; `sceneCenter` and `sceneRadius` bound the scene for directional lights.
+EmittedPhoton emitPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photons, vec3 sceneCenter,
+                         float sceneRadius, float scale) {
+    EmittedPhoton e;
+    e.valid = false;
+    GpuLight l = lights[selectLight(u, lightCount)];
+    float pSelect = l.params.x;
+    if (pSelect <= 0.0) return e;
+    float share = 1.0 / (pSelect * photons);
+    uint type = l.meta.x;
+    if (type == LIGHT_TRIANGLE) {
+        GpuTriangle tri = triangles[l.meta.y];
+        vec2 b = sampleTriangleBarycentrics(u2);
+        vec3 q = (1.0 - b.x - b.y) * tri.v0.xyz + b.x * tri.v1.xyz + b.y * tri.v2.xyz;
+        vec3 c = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
+        float area = 0.5 * length(c);
+        if (!(area > 0.0)) return e;
+        vec3 n = c / (2.0 * area);
+        float sides = 1.0;
+        if (l.meta.z != 0u) {  // two-sided: pick a side, each carries half the power
+            sides = 2.0;
+            if (u3.x < 0.5) n = -n;
+            u3.x = fract(u3.x * 2.0);
+        }
+        e.direction = sampleCosineHemisphere(n, u3);
+        e.origin = offsetRayOrigin(q, n, scale);
+        // Flux of a Lambertian emitter: pi * area * radiance per side.
+        e.power = l.radiance.rgb * (PI * area * sides * share);
+        e.valid = true;
+        return e;
+    }
+    if (type == LIGHT_DIRECTIONAL) {
+        // A disk of the scene's bounding radius, upstream of the scene.
+        vec3 d = l.direction.xyz, t, bt;
+        orthonormalBasis(d, t, bt);
+        float r = sceneRadius * sqrt(u2.x), phi = 2.0 * PI * u2.y;
+        e.origin = sceneCenter - d * (2.0 * sceneRadius) +
+                   r * (cos(phi) * t + sin(phi) * bt);
+        e.direction = d;
+        e.power = l.radiance.rgb * (PI * sceneRadius * sceneRadius * share);
+        e.valid = true;
+        return e;
+    }
+    e.origin = l.position.xyz;
+    if (type == LIGHT_SPOT) {
+        float cosOuter = l.params.z;
+        e.direction = sampleUniformCone(l.direction.xyz, cosOuter, u2);
+        float solidAngle = 2.0 * PI * (1.0 - cosOuter);
+        e.power = l.radiance.rgb * (spotAttenuation(l, e.direction) * solidAngle * share);
+    } else {
+        e.direction = sampleUniformSphere(u2);
+        e.power = l.radiance.rgb * (4.0 * PI * share);
+    }
+    e.valid = true;
+    return e;
+}
+
+#endif

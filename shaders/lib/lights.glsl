@@ -1,0 +1,94 @@
+// Next-event estimation: pick one light by power from the light table (cdf in
+// params.y) and sample a point or direction on it, as seen from a shading point.
+#ifndef PF_LIB_LIGHTS_GLSL
+#define PF_LIB_LIGHTS_GLSL
+
+#include "shared/types.h"
+#include "shared/bindings.h"
+#include "lib/sampling.glsl"
+#include "lib/ray_offset.glsl"
+#include "lib/bvh_traverse.glsl"
+
+layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { GpuLight lights[]; };
+
+struct LightSample {
+    vec3 direction;      // unit, from the shading point to the light
+    vec3 target;         // end of the shadow ray
+    float maxDistance;   // shadow-ray tmax
+    vec3 weight;         // incident radiance * cos(light) / pdf (solid-angle measure), no BSDF
+    bool valid;
+};
+
+// The first light whose inclusive cdf exceeds u (binary search).
+uint selectLight(float u, uint lightCount) {
+    uint lo = 0u, hi = lightCount - 1u;
+    while (lo < hi) {
+        uint mid = (lo + hi) >> 1u;
+        if (u < lights[mid].params.y) hi = mid;
+        else lo = mid + 1u;
+    }
+    return lo;
+}
+
+// glTF's spot cone: linear in cos between outer and inner, squared (KHR_lights_punctual).
+float spotAttenuation(GpuLight l, vec3 travel) {
+    float cd = dot(l.direction.xyz, travel);
+    float scale = 1.0 / max(1e-3, l.params.w - l.params.z);
+    float a = clamp((cd - l.params.z) * scale, 0.0, 1.0);
+    return a * a;
+}
+
+LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightCount, float scale) {
+    LightSample ls;
+    ls.valid = false;
+    uint index = selectLight(u, lightCount);
+    GpuLight l = lights[index];
+    float pSelect = l.params.x;
+    if (pSelect <= 0.0) return ls;
+    uint type = l.meta.x;
+    if (type == LIGHT_TRIANGLE) {
+        GpuTriangle tri = triangles[l.meta.y];
+        vec2 b = sampleTriangleBarycentrics(u2);
+        vec3 q = (1.0 - b.x - b.y) * tri.v0.xyz + b.x * tri.v1.xyz + b.y * tri.v2.xyz;
+        vec3 c = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
+        float area = 0.5 * length(c);
+        vec3 nl = c / (2.0 * area);
+        vec3 d = q - p;
+        float dist2 = dot(d, d);
+        if (!(dist2 > 0.0) || !(area > 0.0)) return ls;
+        float dist = sqrt(dist2);
+        vec3 wi = d / dist;
+        float cosSigned = -dot(wi, nl);
+        if (l.meta.z == 0u && cosSigned <= 0.0) return ls;  // one-sided: back face is dark
+        float cosLight = abs(cosSigned);
+        // The shadow ray ends just off the light on p's side, so the light never
+        // occludes itself.
+        ls.target = offsetRayOrigin(q, cosSigned > 0.0 ? nl : -nl, scale);
+        ls.direction = wi;
+        ls.maxDistance = length(ls.target - offsetOrigin);
+        ls.weight = l.radiance.rgb * (cosLight * area / (dist2 * pSelect));
+        ls.valid = cosLight > 0.0;
+        return ls;
+    }
+    if (type == LIGHT_DIRECTIONAL) {
+        ls.direction = -l.direction.xyz;
+        ls.maxDistance = 1e30;
+        ls.target = p + ls.direction * 1e30;
+        ls.weight = l.radiance.rgb / pSelect;
+        ls.valid = true;
+        return ls;
+    }
+    vec3 d = l.position.xyz - p;
+    float dist2 = dot(d, d);
+    if (!(dist2 > 0.0)) return ls;
+    float dist = sqrt(dist2);
+    ls.direction = d / dist;
+    ls.target = l.position.xyz;
+    ls.maxDistance = length(l.position.xyz - offsetOrigin);
+    float falloff = type == LIGHT_SPOT ? spotAttenuation(l, -ls.direction) : 1.0;
+    ls.weight = l.radiance.rgb * (falloff / (dist2 * pSelect));
+    ls.valid = falloff > 0.0;
+    return ls;
+}
+
+#endif

@@ -1,0 +1,40 @@
+// Photon emission for one wave (Purcell et al. 2003, §2.1): photon u_firstPhoton + i
+// leaves a light chosen by power, as a ray in the wavefront queue whose throughput
+// is the photon's flux.
+//   in:  LIGHTS, TRIANGLES, FrameBlock (seed, pass)
+//   out: RAYS_IN[i]; meta = (photon index, bounces 0, PATH_SPECULAR_ONLY, 0)
+#include "lib/dispatch.glsl"
+#include "lib/frame.glsl"
+#include "lib/rng.glsl"
+#include "lib/wavefront.glsl"
+#include "lib/light_emission.glsl"
+
+layout(local_size_x = WORKGROUP_SIZE) in;
+
+uniform uint u_firstPhoton;
+uniform uint u_waveCount;
+uniform float u_photonsThisPass;  // all waves together: each photon's share of the power
+
+// Random streams of photons are kept apart from the eye paths' (rngCreate's last
+// argument) by this offset on the bounce number.
+const uint PHOTON_STREAM = 0x10000u;
+const uint PATH_SPECULAR_ONLY = 1u;
+
+void main() {
+    uint i = globalIndex();
+    if (i >= u_waveCount) return;
+    uint photon = u_firstPhoton + i;
+    Rng rng = rngCreate(jobSeed(), passIndex(), photon, PHOTON_STREAM);
+    float u = rngNext(rng);
+    vec2 u2 = rngNext2(rng), u3 = rngNext2(rng);
+    vec3 center = 0.5 * (frame.sceneBoundsMin.xyz + frame.sceneBoundsMax.xyz);
+    EmittedPhoton e = emitPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, center,
+                                 frame.sceneBoundsMax.w, sceneScale());
+    GpuRay ray;
+    ray.origin = vec4(e.origin, 0.0);
+    ray.direction = vec4(e.direction, 0.0);
+    // An invalid sample (degenerate light) carries no power and is dropped by scatter.
+    ray.throughput = vec4(e.valid ? e.power : vec3(0.0), 0.0);
+    ray.meta = uvec4(photon, 0u, PATH_SPECULAR_ONLY, 0u);
+    raysIn[i] = ray;
+}

@@ -1,0 +1,29 @@
+// Adds this pass's radiance of each path to the image sum. Even and odd passes go to
+// separate sums (the host binds the one for this pass's parity), so that their
+// difference estimates the error without a reference (DESIGN.md "Progress").
+// A sample with NaN, Inf or negative radiance is dropped and counted, never summed.
+//   in:  PASS_RADIANCE[path]
+//   out: ACCUMULATION[3 * pixel + c] (rgb float sums), STATS.nonFiniteSamples
+#include "lib/dispatch.glsl"
+#include "lib/wavefront.glsl"
+
+layout(local_size_x = WORKGROUP_SIZE) in;
+layout(std430, binding = BINDING_ACCUMULATION) restrict buffer Sum { float sum[]; };
+
+uniform uint u_firstPixel;
+uniform uint u_pathCount;
+
+void main() {
+    uint path = globalIndex();
+    if (path >= u_pathCount) return;
+    vec3 L = passRadiance[path].rgb;
+    bool finite = !any(isnan(L)) && !any(isinf(L)) && all(greaterThanEqual(L, vec3(0.0)));
+    if (!finite) {
+        atomicAdd(stats.nonFiniteSamples, 1u);
+        return;
+    }
+    uint base = 3u * (u_firstPixel + path);
+    sum[base] += L.r;
+    sum[base + 1u] += L.g;
+    sum[base + 2u] += L.b;
+}

@@ -1,0 +1,130 @@
+// Shading of every queued eye-ray hit (Purcell et al. 2003, §2.4, before photons):
+//  - emission seen directly or through mirrors and glass is added to the path,
+//  - a diffuse hit ends the path with next-event estimation: one light is picked by
+//    power and a shadow ray queued toward a sampled point on it (soft shadows),
+//  - a mirror or glass hit continues the path: the next ray is appended to RAYS_OUT,
+//    glass choosing reflection or refraction by its Fresnel reflectance.
+// A material is a stochastic mix of lobes (GpuMaterial): one is chosen per hit.
+//   in:  RAYS_IN, HITS, scene buffers, FrameBlock
+//   out: PASS_RADIANCE (emission), SHADOW_RAYS + queue.shadowCount,
+//        RAYS_OUT + queue.nextRayCount
+// Variant defines (only the lobes a scene uses are compiled): HAS_MIRROR, HAS_GLASS,
+// HAS_TEXTURES, HAS_LIGHTS.
+#include "lib/dispatch.glsl"
+#include "lib/frame.glsl"
+#include "lib/rng.glsl"
+#include "lib/wavefront.glsl"
+#include "lib/surface.glsl"
+#include "lib/lights.glsl"
+#include "lib/bsdf.glsl"
+#include "lib/ray_offset.glsl"
+
+#ifndef HAS_MIRROR
+#define HAS_MIRROR 1
+#endif
+#ifndef HAS_GLASS
+#define HAS_GLASS 1
+#endif
+#ifndef HAS_LIGHTS
+#define HAS_LIGHTS 1
+#endif
+
+layout(local_size_x = WORKGROUP_SIZE) in;
+
+void continuePath(GpuRay ray, vec3 origin, vec3 direction, vec3 weight) {
+    uint depth = ray.meta.y + 1u;
+    if (depth >= maxDepth()) return;
+    vec3 throughput = ray.throughput.rgb * weight;
+    if (!(max(throughput.r, max(throughput.g, throughput.b)) > 0.0)) return;
+    uint slot = atomicAdd(queue.nextRayCount, 1u);
+    GpuRay next;
+    next.origin = vec4(origin, 0.0);
+    next.direction = vec4(direction, 0.0);
+    next.throughput = vec4(throughput, 0.0);
+    next.meta = uvec4(ray.meta.x, depth, ray.meta.z, 0u);
+    raysOut[slot] = next;
+}
+
+void queueDirectLight(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
+#if HAS_LIGHTS
+    uint lightCount = frame.counts.y;
+    if (lightCount == 0u) return;
+    vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, sceneScale());
+    float u = rngNext(rng);
+    vec2 u2 = rngNext2(rng);
+    LightSample ls = sampleLight(s.position, origin, u, u2, lightCount, sceneScale());
+    if (!ls.valid) return;
+    // The light must be above both the geometric and the shading surface.
+    float cosGeometric = dot(ls.direction, s.geometricNormal);
+    float cosShading = dot(ls.direction, s.shadingNormal);
+    if (cosGeometric <= 0.0 || cosShading <= 0.0) return;
+    vec3 contribution = ray.throughput.rgb * albedo * INV_PI * cosShading * ls.weight;
+    if (!(max(contribution.r, max(contribution.g, contribution.b)) > 0.0)) return;
+    uint slot = atomicAdd(queue.shadowCount, 1u);
+    GpuShadowRay sr;
+    vec3 d = ls.target - origin;
+    float len = length(d);
+    sr.origin = vec4(origin, ls.maxDistance >= 1e29 ? 1e30 : len);
+    sr.direction = vec4(ls.maxDistance >= 1e29 ? ls.direction : d / len, 0.0);
+    sr.contribution = vec4(contribution, 0.0);
+    sr.meta = uvec4(ray.meta.x, 0u, 0u, 0u);
+    shadowRays[slot] = sr;
+#endif
+}
+
+void main() {
+    uint i = globalIndex();
+    if (i >= queue.rayCount) return;
+    GpuRay ray = raysIn[i];
+    GpuHit hit = hits[i];
+    if (hit.triangle == NO_HIT) return;  // no environment light: the path ends
+
+    vec3 d = ray.direction.xyz;
+    Surface s = surfaceAt(hit, d);
+    GpuMaterial m = materials[s.material];
+    uint path = ray.meta.x;
+
+    // Rays in this queue come from the camera or a specular bounce, which next-event
+    // estimation cannot reach, so emission they hit is always counted.
+    bool emitsHere = s.frontFace || (m.meta.y & MATERIAL_FLAG_DOUBLE_SIDED) != 0u;
+    if (emitsHere) passRadiance[path].rgb += ray.throughput.rgb * m.emission.rgb;
+
+    Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.z, ray.meta.y);
+    vec3 baseColor = baseColorAt(s);
+    float lobe = rngNext(rng);
+
+#if HAS_MIRROR
+    if (lobe < m.lobes.x) {
+        vec3 r = reflectDirection(d, s.shadingNormal, s.geometricNormal);
+        continuePath(ray, offsetRayOrigin(s.position, s.geometricNormal, sceneScale()), r, baseColor);
+        return;
+    }
+#endif
+#if HAS_GLASS
+    float glassLobe = (lobe - m.lobes.x) / max(1e-8, 1.0 - m.lobes.x);
+    if (glassLobe < m.lobes.y) {
+        bool thin = (m.meta.y & MATERIAL_FLAG_THIN_WALLED) != 0u;
+        // Entering the solid when the ray hits the front (outward) face.
+        float eta = thin ? 1.0 / m.lobes.z : (s.frontFace ? 1.0 / m.lobes.z : m.lobes.z);
+        vec3 n = s.shadingNormal;
+        float cosI = -dot(d, n);
+        if (cosI <= 0.0) {
+            n = s.geometricNormal;
+            cosI = -dot(d, n);
+        }
+        float cosT;
+        float reflectance = fresnelDielectric(cosI, eta, cosT);
+        if (rngNext(rng) < reflectance) {
+            vec3 r = reflectDirection(d, n, s.geometricNormal);
+            continuePath(ray, offsetRayOrigin(s.position, s.geometricNormal, sceneScale()), r, vec3(1.0));
+        } else {
+            vec3 t = thin ? d : refractDirection(d, n, eta, cosI, cosT);
+            if (dot(t, s.geometricNormal) >= 0.0) t = d;  // shading normal tilted too far
+            continuePath(ray, offsetRayOrigin(s.position, -s.geometricNormal, sceneScale()), t,
+                         baseColor);
+        }
+        return;
+    }
+#endif
+    queueDirectLight(ray, s, baseColor, rng);
+}

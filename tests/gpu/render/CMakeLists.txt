@@ -1,0 +1,1 @@
+photonfarm_add_test(render_gpu_tests LABEL gpu SOURCES renderer_test.cpp)

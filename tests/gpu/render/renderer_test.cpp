@@ -1,0 +1,181 @@
+// The eye-path renderer against analytic answers, and its invariants: determinism,
+// scale invariance, no non-finite pixels.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include "render/renderer.h"
+#include "scene/gltf_loader.h"
+#include "support/gpu_context.h"
+#include "support/scene_builder.h"
+#include "support/test_paths.h"
+
+namespace pf {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+Image render(const Scene& scene, int w, int h, int passes, uint32_t seed = 1, int maxDepth = 8) {
+    test::gpuContext();
+    RenderSettings s;
+    s.width = w;
+    s.height = h;
+    s.passes = passes;
+    s.seed = seed;
+    s.maxDepth = maxDepth;
+    Renderer r(scene, s);
+    for (int i = 0; i < passes; ++i) r.renderPass();
+    EXPECT_EQ(r.stats().nonFiniteSamples, 0u);
+    return r.image();
+}
+
+struct Stats {
+    double mean = 0, stdError = 0;
+};
+
+// Mean and standard error of channel c over all pixels.
+Stats channelStats(const Image& img, int c) {
+    const size_t n = size_t(img.width) * img.height;
+    double sum = 0, sum2 = 0;
+    for (size_t i = 0; i < n; ++i) {
+        double v = img.rgb[3 * i + c];
+        sum += v;
+        sum2 += v * v;
+    }
+    Stats s;
+    s.mean = sum / n;
+    s.stdError = std::sqrt(std::max(0.0, sum2 / n - s.mean * s.mean) / n);
+    return s;
+}
+
+size_t nonFinitePixels(const Image& img) {
+    size_t bad = 0;
+    for (float v : img.rgb) bad += !std::isfinite(v);
+    return bad;
+}
+
+Material diffuse(float albedo) {
+    Material m;
+    m.baseColor = glm::vec3(albedo);
+    return m;
+}
+
+Material emitter(float radiance) {
+    Material m;
+    m.baseColor = glm::vec3(0);
+    m.emission = glm::vec3(radiance);
+    return m;
+}
+
+}  // namespace
+
+// A camera looking at an emitter sees its radiance, exactly.
+TEST(Renderer, EmitterSeenDirectlyHasItsRadiance) {
+    test::SceneBuilder b;
+    uint32_t e = b.material(emitter(2.5f));
+    b.quad({-10, -10, -1}, {10, -10, -1}, {10, 10, -1}, {-10, 10, -1}, e);
+    b.camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 0.5f);
+    Image img = render(b.build(), 8, 8, 1);
+    for (float v : img.rgb) EXPECT_FLOAT_EQ(v, 2.5f);
+}
+
+// Point light of intensity I at height d over a Lambertian plane of albedo rho:
+// L = rho I / (pi d^2) below it. A narrow camera sees only the spot under the light.
+TEST(Renderer, PointLightOverPlaneMatchesAnalyticRadiance) {
+    const float I = 3.0f, d = 1.5f, rho = 0.8f;
+    test::SceneBuilder b;
+    uint32_t white = b.material(diffuse(rho));
+    b.quad({-50, -50, 0}, {50, -50, 0}, {50, 50, 0}, {-50, 50, 0}, white);
+    PunctualLight l;
+    l.position = {0, 0, d};
+    l.intensity = glm::vec3(I);
+    b.light(l);
+    b.camera({0, 0, 2 * d}, {0, 0, 0}, {0, 1, 0}, 0.002f);
+    Image img = render(b.build(), 9, 9, 2);
+    const double expected = rho * I / (kPi * d * d);
+    EXPECT_NEAR(channelStats(img, 0).mean, expected, 0.01 * expected);
+}
+
+// Same for the glTF scene the generator writes (units: candela / 683).
+TEST(Renderer, PointOverPlaneSceneMatchesItsExtras) {
+    Scene scene = loadScene(test::scenePath("point_over_plane.gltf"));
+    std::ifstream in(test::scenePath("point_over_plane.gltf"));
+    auto gltf = nlohmann::json::parse(in);
+    const auto& extras = gltf["scenes"][0]["extras"];
+    const double candela = extras["intensity"], d = extras["height"], rho = extras["albedo"];
+    const double expected = rho * (candela / 683.0) / (kPi * d * d);
+    Camera& c = scene.cameras.at(0);
+    c.yfov = 0.002f;  // just the spot under the light
+    Image img = render(scene, 9, 9, 2);
+    EXPECT_NEAR(channelStats(img, 0).mean, expected, 0.01 * expected);
+}
+
+// A square emitter of half-side a at height h over a diffuse point: the reflected
+// radiance is rho L F, with F the view factor of the square,
+// F = (4/pi) X/sqrt(1+X^2) atan(X/sqrt(1+X^2)), X = a/h. Tests area-light sampling.
+TEST(Renderer, SquareEmitterAboveDiffusePointMatchesViewFactor) {
+    const float L = 1.0f, rho = 0.5f, a = 1.0f, h = 1.0f;
+    test::SceneBuilder b;
+    uint32_t white = b.material(diffuse(rho));
+    uint32_t light = b.material(emitter(L));
+    b.quad({-20, -20, 0}, {20, -20, 0}, {20, 20, 0}, {-20, 20, 0}, white);
+    // Facing down (-z): counter-clockwise seen from below.
+    b.quad({-a, -a, h}, {-a, a, h}, {a, a, h}, {a, -a, h}, light);
+    b.camera({0, 0, 0.5f * h}, {0, 0, 0}, {0, 1, 0}, 0.002f);
+    Image img = render(b.build(), 16, 16, 32);
+    const double X = a / h, s = X / std::sqrt(1 + X * X);
+    const double expected = rho * L * (4 / kPi) * s * std::atan(s);
+    Stats st = channelStats(img, 0);
+    // Pixels are independent estimates: 4 standard errors, plus 0.5% for the tiny
+    // spread of the view factor over the visible spot.
+    EXPECT_NEAR(st.mean, expected, 4 * st.stdError + 0.005 * expected) << "stderr " << st.stdError;
+}
+
+TEST(Renderer, SameSeedSameImageOtherSeedOtherImage) {
+    Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    Image a = render(scene, 24, 18, 2, 7);
+    Image b = render(scene, 24, 18, 2, 7);
+    Image c = render(scene, 24, 18, 2, 8);
+    EXPECT_EQ(a.rgb, b.rgb);
+    EXPECT_NE(a.rgb, c.rgb);
+}
+
+// Scaling the whole scene (camera too) by 1e-3 or 1e4 leaves an area-lit image the
+// same: radiance does not depend on scale, and ray offsets follow the scene's size.
+TEST(Renderer, ScaledScenesGiveTheSameImage) {
+    Scene base = loadScene(test::scenePath("cornell_box.gltf"));
+    Image reference = render(base, 32, 24, 4);
+    const double refMean = channelStats(reference, 0).mean;
+    ASSERT_GT(refMean, 0.0);
+    for (float scale : {1e-3f, 1e4f}) {
+        SCOPED_TRACE(scale);
+        Scene s = base;
+        for (auto& p : s.positions) p *= scale;
+        s.bounds.min *= scale;
+        s.bounds.max *= scale;
+        for (auto& c : s.cameras) c.worldFromCamera[3] = glm::vec4(glm::vec3(c.worldFromCamera[3]) * scale, 1);
+        Image img = render(s, 32, 24, 4);
+        EXPECT_EQ(nonFinitePixels(img), 0u);
+        double diff = 0;
+        for (size_t i = 0; i < img.rgb.size(); ++i) diff += std::abs(img.rgb[i] - reference.rgb[i]);
+        diff /= img.rgb.size();
+        // Same seed, same paths: only rays that graze an edge may differ.
+        EXPECT_LT(diff, 0.01 * refMean) << "mean abs difference " << diff;
+    }
+}
+
+TEST(Renderer, EverySceneRendersWithoutNonFinitePixels) {
+    for (const auto& entry : std::filesystem::directory_iterator(test::sourceDir() / "scenes")) {
+        const auto ext = entry.path().extension();
+        if (ext != ".gltf" && ext != ".glb") continue;
+        SCOPED_TRACE(entry.path().string());
+        Scene scene = loadScene(entry.path());
+        Image img = render(scene, 20, 15, 2);
+        EXPECT_EQ(nonFinitePixels(img), 0u);
+        for (float v : img.rgb) ASSERT_GE(v, 0.0f);
+    }
+}
+
+}  // namespace pf

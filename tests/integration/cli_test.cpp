@@ -1,0 +1,104 @@
+// The photonfarm executable as a user runs it: exit codes, messages, output files.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include "image/image_io.h"
+#include "support/test_paths.h"
+
+namespace pf {
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    std::string out;  // stdout and stderr together
+};
+
+Run photonfarm(const std::string& args) {
+    const std::string cmd = std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm " + args + " 2>&1";
+    Run r;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+    int status = pclose(p);
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+std::string scene(const std::string& name) { return test::scenePath(name).string(); }
+
+}  // namespace
+
+TEST(Cli, RendersExrAndPngWithJsonSummary) {
+    auto dir = test::scratchDir("out");
+    Run r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "a.exr").string() + " -o " +
+                       (dir / "a.png").string() + " --width 32 --height 24 --passes 2 --json --quiet");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    auto json = nlohmann::json::parse(r.out.substr(r.out.find("{\n")));
+    EXPECT_EQ(json["passes"], 2);
+    EXPECT_TRUE(json["gpuMs"]["stages"].contains("render: intersect"));
+    EXPECT_TRUE(json["gpuMs"]["stages"].contains("render: shade"));
+    EXPECT_GT(json["rays"]["eye"].get<double>(), 32 * 24 * 2 - 1);
+    ImageMetadata meta;
+    Image img = readImage(dir / "a.exr", &meta);
+    EXPECT_EQ(img.width, 32);
+    EXPECT_EQ(meta["passes"], "2");
+    EXPECT_EQ(meta["sceneHash"], json["sceneHash"]);
+    EXPECT_TRUE(std::filesystem::exists(dir / "a.png"));
+}
+
+TEST(Cli, InfoDescribesTheScene) {
+    Run r = photonfarm("info " + scene("glass_mirror_box.gltf") + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_NE(r.out.find("solid"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadUsageExitsTwoWithAMessage) {
+    Run r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --widht 3");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.out.find("unknown option --widht"), std::string::npos) << r.out;
+    r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --width -5");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.out.find("/width must be in [1, 16384]"), std::string::npos) << r.out;
+    r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --passes nan");
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.tiff");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.out.find(".exr or .png"), std::string::npos) << r.out;
+    r = photonfarm("frobnicate");
+    EXPECT_EQ(r.exitCode, 2);
+}
+
+TEST(Cli, BadSceneExitsThreeWithAMessage) {
+    auto dir = test::scratchDir("bad");
+    std::ofstream(dir / "garbage.glb") << "glTF this is not a real file";
+    Run r = photonfarm("render " + (dir / "garbage.glb").string() + " -o " + (dir / "x.exr").string());
+    EXPECT_EQ(r.exitCode, 3) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.exr"));
+    r = photonfarm("info " + (dir / "missing.gltf").string());
+    EXPECT_EQ(r.exitCode, 3) << r.out;
+}
+
+TEST(Cli, MissingDeviceExitsFourWithOneLine) {
+    Run r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --egl-device 99 --quiet");
+    EXPECT_EQ(r.exitCode, 4) << r.out;
+    EXPECT_NE(r.out.find("EGL device 99 requested"), std::string::npos) << r.out;
+}
+
+TEST(Cli, TimeLimitStopsEarly) {
+    auto dir = test::scratchDir("time");
+    Run r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "t.exr").string() +
+                       " --width 16 --height 16 --passes 100000 --time-limit 1 --json --quiet");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    auto json = nlohmann::json::parse(r.out.substr(r.out.find("{\n")));
+    EXPECT_LT(json["passes"].get<int>(), 100000);
+    EXPECT_GE(json["passes"].get<int>(), 1);
+}
+
+}  // namespace pf

@@ -1,0 +1,1 @@
+photonfarm_add_test(render_unit_tests LABEL unit SOURCES light_table_test.cpp)

@@ -1,0 +1,45 @@
+// The eye-path wavefront of one progressive pass (Purcell et al. 2003, §2.4),
+// breadth first: camera rays for a wave of pixels, then per bounce intersect → shade
+// → shadow rays, with the queues compacted on the GPU between bounces, and finally
+// the wave's radiance added to the image sums. The host issues a fixed sequence of
+// dispatches per bounce and never reads a count back; empty bounces cost an empty
+// indirect dispatch.
+//
+// Each method binds what its shader (shaders/render/<name>.comp) reads and writes and
+// dispatches it; the scene buffers and frame block are bound by the Renderer.
+#pragma once
+
+#include "gl/buffer.h"
+#include "gl/compute_program.h"
+#include "gl/shader_library.h"
+
+namespace pf {
+
+class EyePasses {
+public:
+    // `waveSize`: paths traced at once; buffers are sized for it.
+    EyePasses(uint32_t waveSize, const gl::Defines& variant);
+
+    uint32_t waveSize() const { return m_waveSize; }
+    gl::Buffer& stats() { return m_stats; }
+
+    // Traces one wave: pixels [firstPixel, firstPixel + count) of one pass, adding
+    // into `sum` (the even or odd image sum).
+    void traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth, const gl::Buffer& sum);
+
+    void resolve(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& resolved,
+                 uint32_t pixels, uint32_t passes);
+    void tonemap(const gl::Buffer& resolved, const gl::Buffer& display, uint32_t pixels,
+                 float exposure, uint32_t curve);
+    size_t bytes() const;
+
+private:
+    void bindQueues(bool swapped) const;
+
+    uint32_t m_waveSize;
+    gl::Buffer m_rays[2], m_hits, m_shadowRays, m_queue, m_radiance, m_stats;
+    gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueShadow, m_shadow, m_queueBounce,
+        m_accumulate, m_resolve, m_tonemap;
+};
+
+}  // namespace pf

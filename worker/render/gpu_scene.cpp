@@ -1,0 +1,32 @@
+#include "render/gpu_scene.h"
+
+namespace pf {
+
+GpuScene::GpuScene(const PackedScene& packed)
+    : m_triangles(gl::Buffer::of(packed.triangles)),
+      m_shading(gl::Buffer::of(packed.shading)),
+      m_nodes(gl::Buffer::of(packed.nodes)),
+      m_materials(gl::Buffer::of(packed.materials)),
+      m_lights(gl::Buffer::of(packed.lights.lights)),
+      m_textures(gl::Buffer::of(packed.textures)),
+      m_texels(gl::Buffer::of(packed.texels)),
+      m_triangleCount(static_cast<uint32_t>(packed.triangles.size())),
+      m_lightCount(static_cast<uint32_t>(packed.lights.lights.size())),
+      m_nodeCount(static_cast<uint32_t>(packed.nodes.size())) {}
+
+void GpuScene::bind() const {
+    m_triangles.bindStorage(BINDING_TRIANGLES);
+    m_shading.bindStorage(BINDING_SHADING);
+    m_nodes.bindStorage(BINDING_BVH_NODES);
+    m_materials.bindStorage(BINDING_MATERIALS);
+    m_lights.bindStorage(BINDING_LIGHTS);
+    m_textures.bindStorage(BINDING_TEXTURES);
+    m_texels.bindStorage(BINDING_TEXELS);
+}
+
+size_t GpuScene::bytes() const {
+    return m_triangles.size() + m_shading.size() + m_nodes.size() + m_materials.size() +
+           m_lights.size() + m_textures.size() + m_texels.size();
+}
+
+}  // namespace pf

@@ -1,0 +1,25 @@
+// The scene resident on the GPU: PackedScene's arrays in storage buffers, bound to
+// the binding points of shaders/shared/bindings.h before every pass that reads them.
+#pragma once
+
+#include "gl/buffer.h"
+#include "render/scene_packing.h"
+
+namespace pf {
+
+class GpuScene {
+public:
+    explicit GpuScene(const PackedScene& packed);
+
+    void bind() const;
+    uint32_t triangleCount() const { return m_triangleCount; }
+    uint32_t lightCount() const { return m_lightCount; }
+    uint32_t nodeCount() const { return m_nodeCount; }
+    size_t bytes() const;
+
+private:
+    gl::Buffer m_triangles, m_shading, m_nodes, m_materials, m_lights, m_textures, m_texels;
+    uint32_t m_triangleCount = 0, m_lightCount = 0, m_nodeCount = 0;
+};
+
+}  // namespace pf

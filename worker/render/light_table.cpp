@@ -1,0 +1,78 @@
+#include "render/light_table.h"
+
+#include <glm/gtc/constants.hpp>
+
+namespace pf {
+namespace {
+
+double luminance(const glm::vec3& c) {
+    return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
+}
+
+}  // namespace
+
+double emittedPower(const Material& material, float area) {
+    const double sides = material.doubleSided ? 2.0 : 1.0;
+    return sides * glm::pi<double>() * area * luminance(material.emission);
+}
+
+LightTable buildLightTable(const Scene& scene, const std::vector<uint32_t>& triangleOrder) {
+    LightTable table;
+    std::vector<double> power;
+    const float radius = scene.bounds.empty() ? 1.0f : 0.5f * glm::length(scene.bounds.extent());
+
+    for (uint32_t slot = 0; slot < triangleOrder.size(); ++slot) {
+        const uint32_t t = triangleOrder[slot];
+        const Material& m = scene.materials[scene.materialIndex[t]];
+        if (!m.isEmissive()) continue;
+        const glm::vec3* p = &scene.positions[3 * size_t(t)];
+        const float area = 0.5f * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+        const double w = emittedPower(m, area);
+        if (!(w > 0)) continue;
+        gpu::GpuLight l{};
+        l.radiance = glm::vec4(m.emission, 0.0f);
+        l.meta = glm::uvec4(LIGHT_TRIANGLE, slot, m.doubleSided ? 1u : 0u, 0u);
+        table.lights.push_back(l);
+        power.push_back(w);
+    }
+    for (const PunctualLight& pl : scene.lights) {
+        gpu::GpuLight l{};
+        l.position = glm::vec4(pl.position, 1.0f);
+        l.direction = glm::vec4(glm::normalize(pl.direction), 0.0f);
+        l.radiance = glm::vec4(pl.intensity, 0.0f);
+        double w = luminance(pl.intensity);
+        switch (pl.type) {
+            case PunctualLight::Type::kPoint:
+                l.meta.x = LIGHT_POINT;
+                w *= 4.0 * glm::pi<double>();
+                break;
+            case PunctualLight::Type::kSpot: {
+                l.meta.x = LIGHT_SPOT;
+                l.params.z = std::cos(pl.outerConeAngle);
+                l.params.w = std::cos(std::min(pl.innerConeAngle, pl.outerConeAngle));
+                // Selection only needs a positive weight near the true power.
+                const double half = 0.5 * (pl.innerConeAngle + pl.outerConeAngle);
+                w *= 2.0 * glm::pi<double>() * (1.0 - std::cos(half));
+                break;
+            }
+            case PunctualLight::Type::kDirectional:
+                l.meta.x = LIGHT_DIRECTIONAL;
+                w *= glm::pi<double>() * radius * radius;  // power through the scene
+                break;
+        }
+        if (!(w > 0)) continue;
+        table.lights.push_back(l);
+        power.push_back(w);
+    }
+    for (double w : power) table.totalPower += w;
+    double cdf = 0;
+    for (size_t i = 0; i < table.lights.size(); ++i) {
+        cdf += power[i];
+        table.lights[i].params.x = static_cast<float>(power[i] / table.totalPower);
+        table.lights[i].params.y = static_cast<float>(cdf / table.totalPower);
+    }
+    if (!table.lights.empty()) table.lights.back().params.y = 1.0f;  // no gap at the top
+    return table;
+}
+
+}  // namespace pf

@@ -1,0 +1,25 @@
+// The light table for next-event estimation and (later) photon emission: every
+// emissive triangle and punctual light as a GpuLight, with a selection probability
+// proportional to its emitted power and the inclusive cdf the GPU searches.
+#pragma once
+
+#include <vector>
+
+#include "gl/gpu_types.h"
+#include "scene/scene.h"
+
+namespace pf {
+
+struct LightTable {
+    std::vector<gpu::GpuLight> lights;
+    double totalPower = 0;  // W (luminance-weighted), the normaliser of the cdf
+};
+
+// Emitted power used for selection (luminance-weighted watts).
+double emittedPower(const Material& material, float area);
+
+// `triangleOrder` maps GPU triangle slots to scene triangles (Bvh::triangleOrder), so
+// that light entries name GPU slots.
+LightTable buildLightTable(const Scene& scene, const std::vector<uint32_t>& triangleOrder);
+
+}  // namespace pf

@@ -1,0 +1,124 @@
+#include "render/renderer.h"
+
+#include <chrono>
+
+#include "bvh/bvh_builder.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "gl/gpu_types.h"
+#include "render/frame_constants.h"
+#include "scene/camera_selection.h"
+
+namespace pf {
+namespace {
+
+// Paths per wave: enough to fill a large GPU, small enough that the wavefront
+// buffers stay far below every implementation's storage-block limit.
+constexpr uint32_t kMaxWave = 1u << 20;
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void checkBufferLimit(size_t bytes, const char* what) {
+    GLint64 limit = 0;
+    glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &limit);
+    if (limit > 0 && bytes > static_cast<size_t>(limit))
+        throw SettingsError(std::string("Renderer: ") + what + " needs " + std::to_string(bytes >> 20) +
+                            " MiB in one storage buffer, this GPU allows " +
+                            std::to_string(limit >> 20) + " MiB; lower the resolution");
+}
+
+}  // namespace
+
+Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_settings(settings) {
+    m_settings.validate();
+    const uint32_t pixels = uint32_t(settings.width) * uint32_t(settings.height);
+    m_camera = selectCamera(scene, settings.camera, float(settings.width) / float(settings.height));
+
+    auto t0 = std::chrono::steady_clock::now();
+    m_bvh = buildBvh(scene.positions);
+    m_stats.bvhBuildSeconds = secondsSince(t0);
+    m_packed = packScene(scene, m_bvh);
+    log::debug("Renderer: BVH of " + std::to_string(m_bvh.nodes.size()) + " nodes, depth " +
+               std::to_string(m_bvh.depth) + " in " + std::to_string(m_stats.bvhBuildSeconds) + " s");
+
+    checkBufferLimit(size_t(pixels) * 3 * sizeof(float), "the image sum");
+    checkBufferLimit(m_packed.shading.size() * sizeof(gpu::GpuTriangleShading), "the triangle data");
+    t0 = std::chrono::steady_clock::now();
+    m_gpuScene = std::make_unique<GpuScene>(m_packed);
+    m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave), m_packed.features.defines());
+    m_frame = gl::Buffer(sizeof(gpu::GpuFrame));
+    m_evenSum = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
+    m_oddSum = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
+    m_resolved = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
+    m_display = gl::Buffer(size_t(pixels) * sizeof(uint32_t));
+    gl::finish();
+    m_stats.uploadSeconds = secondsSince(t0);
+    m_stats.gpuBytes = m_gpuScene->bytes() + m_eye->bytes() + m_evenSum.size() * 3 + m_display.size();
+}
+
+Renderer::~Renderer() {
+    if (gl::profiler() == &m_profiler) gl::setProfiler(nullptr);
+}
+
+void Renderer::uploadFrame() {
+    m_frame.upload(makeFrame(m_camera, m_settings, m_packed, uint32_t(m_passes)));
+}
+
+void Renderer::renderPass() {
+    gl::setProfiler(&m_profiler);
+    uploadFrame();
+    m_frame.bindUniform(BINDING_FRAME);
+    m_gpuScene->bind();
+    const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
+    const gl::Buffer& sum = m_passes % 2 == 0 ? m_evenSum : m_oddSum;
+    for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
+        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_settings.maxDepth, sum);
+    ++m_passes;
+    m_profiler.collect();  // one wait per pass: the progress report needs it anyway
+    gl::setProfiler(nullptr);
+    // Counters are 32-bit on the GPU; fold them into 64-bit totals every pass.
+    const auto counters = m_eye->stats().downloadOne<gpu::GpuStats>();
+    m_stats.eyeRays += counters.raysTraced;
+    m_stats.shadowRays += counters.shadowRaysTraced;
+    m_stats.nonFiniteSamples += counters.nonFiniteSamples;
+    m_eye->stats().clear();
+}
+
+Image Renderer::image() {
+    const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
+    gl::setProfiler(&m_profiler);
+    m_eye->resolve(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
+    gl::setProfiler(nullptr);
+    Image out;
+    out.width = m_settings.width;
+    out.height = m_settings.height;
+    out.rgb = m_resolved.download<float>(size_t(pixels) * 3);
+    return out;
+}
+
+DisplayImage Renderer::displayImage() {
+    const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
+    gl::setProfiler(&m_profiler);
+    m_eye->resolve(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
+    m_eye->tonemap(m_resolved, m_display, pixels, m_settings.exposure,
+                   m_settings.toneCurve == "aces" ? 1u : 0u);
+    gl::setProfiler(nullptr);
+    DisplayImage out;
+    out.width = m_settings.width;
+    out.height = m_settings.height;
+    out.rgba8 = m_display.download<uint32_t>(pixels);
+    return out;
+}
+
+RenderStats Renderer::stats() {
+    m_profiler.collect();
+    RenderStats s = m_stats;
+    s.passes = m_passes;
+    s.stages = m_profiler.stages();
+    s.stageClock = m_profiler.clock();
+    return s;
+}
+
+}  // namespace pf

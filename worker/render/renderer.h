@@ -1,0 +1,63 @@
+// Progressive rendering of one scene on the current GL context: loads the scene onto
+// the GPU once, then each renderPass() adds one sample per pixel to the image sums.
+// The image can be resolved (linear EXR) or tone-mapped (PNG) at any pass.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "bvh/bvh.h"
+#include "gl/buffer.h"
+#include "gl/dispatch.h"
+#include "image/image.h"
+#include "render/eye_passes.h"
+#include "render/gpu_scene.h"
+#include "render/scene_packing.h"
+#include "render_settings.h"
+#include "scene/scene.h"
+
+namespace pf {
+
+struct RenderStats {
+    int passes = 0;
+    std::map<std::string, gl::StageTime> stages;  // GPU time per named stage
+    std::string stageClock;                       // how stages were timed
+    uint64_t eyeRays = 0;
+    uint64_t shadowRays = 0;
+    uint64_t nonFiniteSamples = 0;
+    double bvhBuildSeconds = 0;
+    double uploadSeconds = 0;
+    size_t gpuBytes = 0;
+};
+
+class Renderer {
+public:
+    Renderer(const Scene& scene, const RenderSettings& settings);
+    ~Renderer();
+
+    void renderPass();
+    int passes() const { return m_passes; }
+
+    Image image();                // mean of the passes so far, linear radiance
+    DisplayImage displayImage();  // tone-mapped sRGB with the settings' exposure
+    RenderStats stats();          // waits for the GPU
+    const SceneFeatures& features() const { return m_packed.features; }
+    const Camera& camera() const { return m_camera; }
+
+private:
+    void uploadFrame();
+
+    RenderSettings m_settings;
+    Camera m_camera;
+    Bvh m_bvh;
+    PackedScene m_packed;
+    std::unique_ptr<GpuScene> m_gpuScene;
+    std::unique_ptr<EyePasses> m_eye;
+    gl::Buffer m_frame, m_evenSum, m_oddSum, m_resolved, m_display;
+    gl::GpuProfiler m_profiler;
+    RenderStats m_stats;
+    int m_passes = 0;
+};
+
+}  // namespace pf

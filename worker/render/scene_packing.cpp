@@ -1,0 +1,87 @@
+#include "render/scene_packing.h"
+
+#include <glm/gtc/packing.hpp>
+
+namespace pf {
+namespace {
+
+uint32_t wrapCode(Texture::Wrap w) {
+    switch (w) {
+        case Texture::Wrap::kClamp: return WRAP_CLAMP;
+        case Texture::Wrap::kMirror: return WRAP_MIRROR;
+        case Texture::Wrap::kRepeat: return WRAP_REPEAT;
+    }
+    return WRAP_REPEAT;
+}
+
+void packTextures(const Scene& scene, PackedScene& out) {
+    for (const Texture& t : scene.textures) {
+        gpu::GpuTexture g{};
+        g.info = glm::uvec4(static_cast<uint32_t>(out.texels.size()), t.width, t.height,
+                            wrapCode(t.wrapS) | (wrapCode(t.wrapT) << 8));
+        const size_t n = size_t(t.width) * t.height;
+        for (size_t i = 0; i < n; ++i) {
+            const float* c = &t.rgba[4 * i];
+            out.texels.emplace_back(glm::packHalf2x16({c[0], c[1]}), glm::packHalf2x16({c[2], c[3]}));
+        }
+        out.textures.push_back(g);
+    }
+}
+
+}  // namespace
+
+gl::Defines SceneFeatures::defines() const {
+    return {{"HAS_MIRROR", mirror ? "1" : "0"},
+            {"HAS_GLASS", glass ? "1" : "0"},
+            {"HAS_TEXTURES", textures ? "1" : "0"},
+            {"HAS_LIGHTS", lights ? "1" : "0"}};
+}
+
+PackedScene packScene(const Scene& scene, const Bvh& bvh) {
+    PackedScene out;
+    out.nodes = bvh.nodes;
+    const size_t n = bvh.triangleOrder.size();
+    out.triangles.resize(n);
+    out.shading.resize(n);
+    for (size_t slot = 0; slot < n; ++slot) {
+        const size_t t = bvh.triangleOrder[slot];
+        const glm::vec3* p = &scene.positions[3 * t];
+        const glm::vec3* nrm = &scene.normals[3 * t];
+        const glm::vec2* uv = &scene.uvs[3 * t];
+        out.triangles[slot] = {glm::vec4(p[0], 0), glm::vec4(p[1], 0), glm::vec4(p[2], 0)};
+        out.surfaceArea += 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+        gpu::GpuTriangleShading& s = out.shading[slot];
+        s.n0 = glm::vec4(nrm[0], 0);
+        s.n1 = glm::vec4(nrm[1], 0);
+        s.n2 = glm::vec4(nrm[2], 0);
+        s.uv01 = glm::vec4(uv[0], uv[1]);
+        s.uv2 = glm::vec4(uv[2], 0, 0);
+        s.meta = glm::uvec4(scene.materialIndex[t], scene.hasVertexNormals[t], 0, 0);
+    }
+    std::vector<bool> used(scene.materials.size(), false);
+    for (uint32_t m : scene.materialIndex) used[m] = true;
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        const Material& m = scene.materials[i];
+        gpu::GpuMaterial g{};
+        g.baseColor = glm::vec4(m.baseColor, 1);
+        g.emission = glm::vec4(m.emission, 0);
+        g.lobes = glm::vec4(m.metallic, m.transmission, m.ior, 0);
+        g.meta = glm::uvec4(m.baseColorTexture < 0 ? NO_TEXTURE : uint32_t(m.baseColorTexture),
+                            (m.thinWalled ? MATERIAL_FLAG_THIN_WALLED : 0u) |
+                                (m.doubleSided ? MATERIAL_FLAG_DOUBLE_SIDED : 0u),
+                            0, 0);
+        out.materials.push_back(g);
+        if (!used[i]) continue;
+        out.features.mirror |= m.metallic > 0;
+        out.features.glass |= m.metallic < 1 && m.transmission > 0;
+        out.features.textures |= m.baseColorTexture >= 0;
+    }
+    packTextures(scene, out);
+    out.lights = buildLightTable(scene, bvh.triangleOrder);
+    out.features.lights = !out.lights.lights.empty();
+    out.bounds = scene.bounds;
+    if (!scene.bounds.empty()) out.sceneScale = std::max(1e-30f, 0.5f * glm::length(scene.bounds.extent()));
+    return out;
+}
+
+}  // namespace pf

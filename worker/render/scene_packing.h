@@ -1,0 +1,40 @@
+// The scene laid out in the GPU structs, in BVH leaf order: what GpuScene uploads.
+// Pure CPU, so tests can check it without a context.
+#pragma once
+
+#include <vector>
+
+#include "bvh/bvh.h"
+#include "gl/gpu_types.h"
+#include "gl/shader_library.h"
+#include "render/light_table.h"
+#include "scene/scene.h"
+
+namespace pf {
+
+// What the scene uses; shader variants are compiled with only these features.
+struct SceneFeatures {
+    bool mirror = false;
+    bool glass = false;
+    bool textures = false;
+    bool lights = false;
+    gl::Defines defines() const;
+};
+
+struct PackedScene {
+    std::vector<gpu::GpuTriangle> triangles;
+    std::vector<gpu::GpuTriangleShading> shading;
+    std::vector<gpu::GpuBvhNode> nodes;
+    std::vector<gpu::GpuMaterial> materials;
+    LightTable lights;
+    std::vector<gpu::GpuTexture> textures;
+    std::vector<glm::uvec2> texels;  // linear RGBA as two packHalf2x16 words
+    SceneFeatures features;
+    float sceneScale = 1.0f;  // bounding radius, the unit of ray offsets
+    Bounds bounds;
+    double surfaceArea = 0;   // of all triangles; sets photon density and grid cells
+};
+
+PackedScene packScene(const Scene& scene, const Bvh& bvh);
+
+}  // namespace pf
