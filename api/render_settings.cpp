@@ -42,6 +42,13 @@ public:
         out = static_cast<T>(d);
     }
 
+    void boolean(const char* key, bool& out) {
+        const nlohmann::json* v = find(key);
+        if (!v) return;
+        if (!v->is_boolean()) refuse(key, "must be true or false, got " + v->dump());
+        out = v->get<bool>();
+    }
+
     void string(const char* key, std::string& out) {
         const nlohmann::json* v = find(key);
         if (!v) return;
@@ -72,6 +79,15 @@ void limit(const char* key, T value, T lo, T hi) {
                         std::to_string(value));
 }
 
+void oneOf(const char* key, const std::string& value, std::initializer_list<const char*> allowed) {
+    std::string list;
+    for (const char* a : allowed) {
+        if (value == a) return;
+        list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
+    }
+    refuse(key, "must be one of " + list + ", got \"" + value + "\"");
+}
+
 }  // namespace
 
 RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
@@ -86,6 +102,18 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.integer("maxDepth", s.maxDepth);
     r.number("exposure", s.exposure);
     r.string("toneCurve", s.toneCurve);
+    r.integer("photons", s.photons);
+    r.string("photonMap", s.photonMap);
+    r.string("estimator", s.estimator);
+    r.integer("k", s.k);
+    r.number("radius", s.radius);
+    r.number("alpha", s.alpha);
+    r.integer("finalGather", s.finalGather);
+    r.boolean("coneFilter", s.coneFilter);
+    r.string("causticMap", s.causticMap);
+    r.number("targetError", s.targetError);
+    r.integer("photonBounces", s.photonBounces);
+    r.number("gridCell", s.gridCell);
     r.rejectUnread();
     s.validate();
     return s;
@@ -94,7 +122,11 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
 nlohmann::json RenderSettings::toJson() const {
     return {{"width", width},         {"height", height},     {"passes", passes},
             {"timeLimit", timeLimit}, {"seed", seed},         {"camera", camera},
-            {"maxDepth", maxDepth},   {"exposure", exposure}, {"toneCurve", toneCurve}};
+            {"maxDepth", maxDepth},   {"exposure", exposure}, {"toneCurve", toneCurve},
+            {"photons", photons},     {"photonMap", photonMap}, {"estimator", estimator},
+            {"k", k},                 {"radius", radius},     {"alpha", alpha},
+            {"finalGather", finalGather}, {"coneFilter", coneFilter}, {"causticMap", causticMap},
+            {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell}};
 }
 
 void RenderSettings::validate() const {
@@ -105,8 +137,18 @@ void RenderSettings::validate() const {
     limit("camera", camera, -1, 65535);
     limit("maxDepth", maxDepth, 1, 64);
     limit("exposure", exposure, -20.0f, 20.0f);
-    if (toneCurve != "clamp" && toneCurve != "aces")
-        refuse("toneCurve", "must be \"clamp\" or \"aces\", got \"" + toneCurve + "\"");
+    oneOf("toneCurve", toneCurve, {"clamp", "aces"});
+    limit("photons", photons, 0, 1 << 26);
+    oneOf("photonMap", photonMap, {"bitonic", "stencil", "counting"});
+    oneOf("estimator", estimator, {"knn", "radius", "progressive"});
+    limit("k", k, 1, 64);
+    limit("radius", radius, 0.0, 1e30);
+    limit("alpha", alpha, 0.05, 1.0);
+    limit("finalGather", finalGather, 0, 64);
+    oneOf("causticMap", causticMap, {"auto", "on", "off"});
+    limit("targetError", targetError, 0.0, 1.0);
+    limit("photonBounces", photonBounces, 1, 64);
+    limit("gridCell", gridCell, 0.0, 1e30);
 }
 
 }  // namespace pf

@@ -14,6 +14,18 @@
 // | maxDepth   | integer | 8       | specular bounces an eye path may take     | 1 .. 64      |
 // | exposure   | number  | 0       | PNG exposure in stops                     | -20 .. 20    |
 // | toneCurve  | string  | "clamp" | PNG tone curve: "clamp" or "aces"         |              |
+// | photons    | integer | 200000  | photons emitted per pass; 0: direct only  | 0 .. 2^26    |
+// | photonMap  | string  | "counting" | grid builder: bitonic|stencil|counting |              |
+// | estimator  | string  | "progressive" | knn | radius | progressive (PPPM)   |              |
+// | k          | integer | 32      | photons per kNN estimate                  | 1 .. 64      |
+// | radius     | number  | 0       | initial/fixed gather radius; 0: from k    | 0 .. 1e30    |
+// | alpha      | number  | 0.7     | PPPM radius shrink (Knaus & Zwicker 2011) | 0.05 .. 1    |
+// | finalGather| integer | 0       | gather rays per eye hit; 0: map directly  | 0 .. 64      |
+// | coneFilter | boolean | false   | cone-filter the density estimate          |              |
+// | causticMap | string  | "auto"  | auto | on | off: separate caustic map     |              |
+// | targetError| number  | 0       | stop at this estimated relMSE; 0: never   | 0 .. 1       |
+// | photonBounces | integer | 16   | bounces a photon may take                 | 1 .. 64      |
+// | gridCell   | number  | 0       | photon grid cell size; 0: chosen          | 0 .. 1e30    |
 #pragma once
 
 #include <cstdint>
@@ -33,6 +45,18 @@ struct RenderSettings {
     int maxDepth = 8;
     float exposure = 0.0f;
     std::string toneCurve = "clamp";
+    int photons = 200000;
+    std::string photonMap = "counting";
+    std::string estimator = "progressive";
+    int k = 32;
+    double radius = 0.0;
+    double alpha = 0.7;
+    int finalGather = 0;
+    bool coneFilter = false;
+    std::string causticMap = "auto";
+    double targetError = 0.0;
+    int photonBounces = 16;
+    double gridCell = 0.0;
 
     // Reads the keys present over the defaults. Unknown keys, wrong types and values
     // outside the limits raise SettingsError naming the key (as a JSON pointer).

@@ -2,7 +2,7 @@
 // separate sums (the host binds the one for this pass's parity), so that their
 // difference estimates the error without a reference (DESIGN.md "Progress").
 // A sample with NaN, Inf or negative radiance is dropped and counted, never summed.
-//   in:  PASS_RADIANCE[path]
+//   in:  PASS_RADIANCE[path + layer * wave] for each slot layer
 //   out: ACCUMULATION[3 * pixel + c] (rgb float sums), STATS.nonFiniteSamples
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
@@ -12,11 +12,14 @@ layout(std430, binding = BINDING_ACCUMULATION) restrict buffer Sum { float sum[]
 
 uniform uint u_firstPixel;
 uniform uint u_pathCount;
+uniform uint u_slotLayers;  // 1 + final-gather rays: slots of one pixel, u_waveSize apart
+uniform uint u_waveSize;
 
 void main() {
     uint path = globalIndex();
     if (path >= u_pathCount) return;
-    vec3 L = passRadiance[path].rgb;
+    vec3 L = vec3(0.0);
+    for (uint layer = 0u; layer < u_slotLayers; ++layer) L += passRadiance[path + layer * u_waveSize].rgb;
     bool finite = !any(isnan(L)) && !any(isinf(L)) && all(greaterThanEqual(L, vec3(0.0)));
     if (!finite) {
         atomicAdd(stats.nonFiniteSamples, 1u);

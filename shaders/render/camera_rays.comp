@@ -12,6 +12,8 @@ layout(local_size_x = WORKGROUP_SIZE) in;
 
 uniform uint u_firstPixel;
 uniform uint u_pathCount;
+uniform uint u_slotLayers;
+uniform uint u_waveSize;
 
 void main() {
     uint path = globalIndex();
@@ -32,5 +34,5 @@ void main() {
     ray.throughput = vec4(1.0, 1.0, 1.0, 0.0);
     ray.meta = uvec4(path, 0u, pixel, 0u);
     raysIn[path] = ray;
-    passRadiance[path] = vec4(0.0);
+    for (uint layer = 0u; layer < u_slotLayers; ++layer) passRadiance[path + layer * u_waveSize] = vec4(0.0);
 }

@@ -12,6 +12,8 @@ void main() {
     queue.rayCount = queue.nextRayCount;
     queue.nextRayCount = 0u;
     queue.shadowCount = 0u;
+    queue.estimateCount = 0u;
     queue.rayDispatch = groupsFor(queue.rayCount);
     queue.shadowDispatch = uvec4(0u, 1u, 1u, 0u);
+    queue.estimateDispatch = uvec4(0u, 1u, 1u, 0u);
 }

@@ -8,8 +8,11 @@
 //   in:  RAYS_IN, HITS, scene buffers, FrameBlock
 //   out: PASS_RADIANCE (emission), SHADOW_RAYS + queue.shadowCount,
 //        RAYS_OUT + queue.nextRayCount
-// Variant defines (only the lobes a scene uses are compiled): HAS_MIRROR, HAS_GLASS,
-// HAS_TEXTURES, HAS_LIGHTS.
+// With photon maps (HAS_PHOTONS), a diffuse hit also queues a photon-map estimate
+// (caustic map when HAS_CAUSTIC_MAP, global map), or with FINAL_GATHER = N > 0 spawns
+// N gather rays whose diffuse hits read the global map (Purcell et al. 2003, §2.4).
+// Variant defines (only what a scene uses is compiled): HAS_MIRROR, HAS_GLASS,
+// HAS_TEXTURES, HAS_LIGHTS, HAS_PHOTONS, HAS_CAUSTIC_MAP, FINAL_GATHER.
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
 #include "lib/rng.glsl"
@@ -28,22 +31,63 @@
 #ifndef HAS_LIGHTS
 #define HAS_LIGHTS 1
 #endif
+#ifndef HAS_PHOTONS
+#define HAS_PHOTONS 1
+#endif
+#ifndef HAS_CAUSTIC_MAP
+#define HAS_CAUSTIC_MAP 1
+#endif
+#ifndef FINAL_GATHER
+#define FINAL_GATHER 0
+#endif
+
+uniform uint u_waveSize;  // radiance slots per gather layer
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
-void continuePath(GpuRay ray, vec3 origin, vec3 direction, vec3 weight) {
+void appendRay(GpuRay ray, vec3 origin, vec3 direction, vec3 throughput, uint radianceSlot, uint flags) {
     uint depth = ray.meta.y + 1u;
     if (depth >= maxDepth()) return;
-    vec3 throughput = ray.throughput.rgb * weight;
     if (!(max(throughput.r, max(throughput.g, throughput.b)) > 0.0)) return;
     uint slot = atomicAdd(queue.nextRayCount, 1u);
     GpuRay next;
     next.origin = vec4(origin, 0.0);
     next.direction = vec4(direction, 0.0);
     next.throughput = vec4(throughput, 0.0);
-    next.meta = uvec4(ray.meta.x, depth, ray.meta.z, 0u);
+    next.meta = uvec4(radianceSlot, depth, ray.meta.z, flags);
     raysOut[slot] = next;
 }
+
+void continuePath(GpuRay ray, vec3 origin, vec3 direction, vec3 weight) {
+    appendRay(ray, origin, direction, ray.throughput.rgb * weight, ray.meta.x, ray.meta.w);
+}
+
+#if HAS_PHOTONS
+void queueEstimate(GpuRay ray, Surface s, vec3 albedo, uint maps) {
+    if (maps == 0u) return;
+    uint slot = atomicAdd(queue.estimateCount, 1u);
+    GpuEstimateQuery q;
+    q.position = vec4(s.position, 0.0);
+    q.normal = vec4(s.shadingNormal, 0.0);
+    q.weight = vec4(ray.throughput.rgb * albedo, 0.0);
+    q.meta = uvec4(ray.meta.x, maps, 0u, 0u);
+    estimateQueries[slot] = q;
+}
+
+#if FINAL_GATHER > 0
+// N cosine-distributed rays: each carries albedo / N (the cosine and 1/pi of the BRDF
+// cancel against the pdf) into its own radiance slot of the pixel.
+void spawnGatherRays(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
+    vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, sceneScale());
+    vec3 weight = ray.throughput.rgb * albedo / float(FINAL_GATHER);
+    for (uint j = 0u; j < uint(FINAL_GATHER); ++j) {
+        vec3 w = sampleCosineHemisphere(s.shadingNormal, rngNext2(rng));
+        if (dot(w, s.geometricNormal) <= 0.0) continue;
+        appendRay(ray, origin, w, weight, ray.meta.x + (j + 1u) * u_waveSize, RAY_FLAG_GATHER);
+    }
+}
+#endif
+#endif
 
 void queueDirectLight(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
 #if HAS_LIGHTS
@@ -86,8 +130,11 @@ void main() {
 
     // Rays in this queue come from the camera or a specular bounce, which next-event
     // estimation cannot reach, so emission they hit is always counted.
+    // Gather rays ignore emitters: what they would see, next-event estimation and the
+    // caustic map already count.
+    bool gather = (ray.meta.w & RAY_FLAG_GATHER) != 0u;
     bool emitsHere = s.frontFace || (m.meta.y & MATERIAL_FLAG_DOUBLE_SIDED) != 0u;
-    if (emitsHere) passRadiance[path].rgb += ray.throughput.rgb * m.emission.rgb;
+    if (emitsHere && !gather) passRadiance[path].rgb += ray.throughput.rgb * m.emission.rgb;
 
     Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.z, ray.meta.y);
     vec3 baseColor = baseColorAt(s);
@@ -126,5 +173,16 @@ void main() {
         return;
     }
 #endif
-    queueDirectLight(ray, s, baseColor, rng);
+    // Diffuse: the path ends here, with direct light, caustics and indirect light.
+    if (!gather) queueDirectLight(ray, s, baseColor, rng);
+#if HAS_PHOTONS
+    uint maps = HAS_CAUSTIC_MAP != 0 ? ESTIMATE_CAUSTIC : 0u;
+#if FINAL_GATHER > 0
+    if (gather) maps |= ESTIMATE_GLOBAL;
+    else spawnGatherRays(ray, s, baseColor, rng);
+#else
+    maps |= ESTIMATE_GLOBAL;
+#endif
+    queueEstimate(ray, s, baseColor, maps);
+#endif
 }

@@ -42,6 +42,7 @@
 #define BINDING_PHOTON_COUNTERS 48
 #define BINDING_CAUSTIC_PHOTONS 49
 #define BINDING_GLOBAL_PHOTONS 50
+#define BINDING_ESTIMATE_QUERIES 51
 
 // Largest k of a k-nearest-neighbour query (its arrays live in registers).
 #define KNN_MAX_K 64

@@ -30,6 +30,17 @@ PF_STRUCT(GpuPhotonGrid) {
                    // w slots per cell (stencil routing; 0 for exact builders)
 };
 
+// A diffuse eye-path hit waiting for its photon-map estimates (shade appends it; the
+// estimate pass of each map adds weight * L_map to the radiance slot).
+#define ESTIMATE_CAUSTIC 1u  // query the caustic map
+#define ESTIMATE_GLOBAL 2u   // query the global map
+PF_STRUCT(GpuEstimateQuery) {
+    vec4 position;  // xyz, w unused
+    vec4 normal;    // xyz shading normal on the side the ray came from, w unused
+    vec4 weight;    // rgb path throughput x albedo (the estimate adds 1/pi and flux/area)
+    uvec4 meta;     // x radiance slot, y ESTIMATE_* bits, zw unused
+};
+
 // Counters of the photon tracer (one instance, BINDING_PHOTON_COUNTERS).
 PF_STRUCT(GpuPhotonCounters) {
     uint caustic;         // photons stored in the caustic buffer

@@ -87,8 +87,10 @@ PF_STRUCT(GpuRay) {
     vec4 origin;      // xyz, w unused
     vec4 direction;   // xyz unit, w unused
     vec4 throughput;  // rgb path weight, w unused
-    uvec4 meta;       // x path (index in the wave), y depth, z pixel, w unused
+    uvec4 meta;       // x radiance slot, y depth, z pixel, w RAY_FLAG_* bits
 };
+
+#define RAY_FLAG_GATHER 1u  // a final-gather ray: ends at the first diffuse hit
 
 // The closest hit of GpuRay i; triangle == NO_HIT when the ray escaped.
 PF_STRUCT(GpuHit) {
@@ -111,9 +113,10 @@ PF_STRUCT(GpuQueue) {
     uint rayCount;       // rays in RAYS_IN this bounce
     uint nextRayCount;   // rays appended to RAYS_OUT
     uint shadowCount;    // shadow rays appended this bounce
-    uint pad0;
-    uvec4 rayDispatch;     // xyz work groups for the ray passes
-    uvec4 shadowDispatch;  // xyz work groups for the shadow pass
+    uint estimateCount;  // photon-map estimate queries appended this bounce
+    uvec4 rayDispatch;       // xyz work groups for the ray passes
+    uvec4 shadowDispatch;    // xyz work groups for the shadow pass
+    uvec4 estimateDispatch;  // xyz work groups for the estimate passes
 };
 
 // Counters a pass raises for the host to report.

@@ -3,6 +3,7 @@
 // its offsets are the ones GLSL's std430 gives. Used by
 // tests/gpu/gl/shared_layout_test.cpp.
 #include "shared/types.h"
+#include "shared/photon_types.h"
 #include "shared/bindings.h"
 
 layout(local_size_x = 1) in;
@@ -19,6 +20,9 @@ layout(std430, binding = 32) writeonly buffer O8 { GpuHit hit; };
 layout(std430, binding = 33) writeonly buffer O9 { GpuShadowRay shadowRay; };
 layout(std430, binding = 34) writeonly buffer O10 { GpuQueue queue; };
 layout(std430, binding = 35) writeonly buffer O11 { GpuStats stats; };
+layout(std430, binding = 36) writeonly buffer O12 { GpuPhoton photon; };
+layout(std430, binding = 37) writeonly buffer O13 { GpuPhotonGrid grid; };
+layout(std430, binding = 38) writeonly buffer O14 { GpuEstimateQuery query; };
 
 vec4 f4(uint k) { return vec4(k, k + 1u, k + 2u, k + 3u); }
 uvec4 u4(uint k) { return uvec4(k, k + 1u, k + 2u, k + 3u); }
@@ -40,7 +44,10 @@ void main() {
     hit.t = 0.0; hit.triangle = 1u; hit.b1 = 2.0; hit.b2 = 3.0;
     shadowRay.origin = f4(0u); shadowRay.direction = f4(4u); shadowRay.contribution = f4(8u);
     shadowRay.meta = u4(12u);
-    queue.rayCount = 0u; queue.nextRayCount = 1u; queue.shadowCount = 2u; queue.pad0 = 3u;
-    queue.rayDispatch = u4(4u); queue.shadowDispatch = u4(8u);
+    queue.rayCount = 0u; queue.nextRayCount = 1u; queue.shadowCount = 2u; queue.estimateCount = 3u;
+    queue.rayDispatch = u4(4u); queue.shadowDispatch = u4(8u); queue.estimateDispatch = u4(12u);
+    photon.position = f4(0u); photon.power = f4(4u); photon.direction = f4(8u);
+    grid.origin = f4(0u); grid.dims = u4(4u); grid.counts = u4(8u);
+    query.position = f4(0u); query.normal = f4(4u); query.weight = f4(8u); query.meta = u4(12u);
     stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.pad0 = 3u;
 }

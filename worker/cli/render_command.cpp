@@ -23,7 +23,16 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
     {"--width", "width"},         {"--height", "height"},     {"--passes", "passes"},
     {"--time-limit", "timeLimit"}, {"--seed", "seed"},        {"--camera", "camera"},
     {"--max-depth", "maxDepth"},   {"--exposure", "exposure"}, {"--tone-curve", "toneCurve"},
+    {"--photons", "photons"},      {"--photon-map", "photonMap"}, {"--estimator", "estimator"},
+    {"--k", "k"},                  {"--radius", "radius"},     {"--alpha", "alpha"},
+    {"--final-gather", "finalGather"}, {"--caustic-map", "causticMap"},
+    {"--target-error", "targetError"}, {"--photon-bounces", "photonBounces"},
+    {"--grid-cell", "gridCell"},
 };
+
+bool isStringSetting(const std::string& key) {
+    return key == "toneCurve" || key == "photonMap" || key == "estimator" || key == "causticMap";
+}
 
 RenderSettings settingsFrom(const Args& args) {
     nlohmann::json j = nlohmann::json::object();
@@ -39,7 +48,7 @@ RenderSettings settingsFrom(const Args& args) {
     for (const auto& [flag, key] : kSettingFlags) {
         auto v = args.value(flag);
         if (!v) continue;
-        if (std::string(key) == "toneCurve") {
+        if (isStringSetting(key)) {
             j[key] = *v;
             continue;
         }
@@ -48,6 +57,7 @@ RenderSettings settingsFrom(const Args& args) {
             throw SettingsError("option " + std::string(flag) + " needs a number, got '" + *v + "'");
         j[key] = parsed;
     }
+    if (args.flag("--cone-filter")) j["coneFilter"] = true;
     return RenderSettings::fromJson(j);
 }
 
@@ -87,7 +97,7 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
 int renderCommand(int argc, char** argv) {
     std::set<std::string> valued = {"-o", "--output", "--settings", "--egl-device"};
     for (const auto& [flag, key] : kSettingFlags) valued.insert(flag);
-    Args args(argc, argv, 2, valued, {"--json", "--quiet", "--half", "--gpu-validation", "--require-gpu"});
+    Args args(argc, argv, 2, valued, {"--json", "--quiet", "--half", "--gpu-validation", "--require-gpu", "--cone-filter"});
     if (args.positionals().size() != 1) throw SettingsError("usage: photonfarm render SCENE -o OUT.exr|OUT.png [options]");
     std::vector<std::string> outputs = args.values("-o");
     for (auto& o : args.values("--output")) outputs.push_back(o);

@@ -7,6 +7,7 @@
 
 #include "shared/bindings.h"
 #include "shared/types.h"
+#include "shared/photon_types.h"
 
 namespace pf::gpu {
 
@@ -26,9 +27,14 @@ static_assert(sizeof(GpuRay) == 64);
 static_assert(sizeof(GpuHit) == 16);
 static_assert(offsetof(GpuHit, b2) == 12);
 static_assert(sizeof(GpuShadowRay) == 64);
-static_assert(sizeof(GpuQueue) == 48);
+static_assert(sizeof(GpuQueue) == 64);
+static_assert(offsetof(GpuQueue, estimateDispatch) == 48);
 static_assert(offsetof(GpuQueue, rayDispatch) == 16);
 static_assert(sizeof(GpuStats) == 16);
+static_assert(sizeof(GpuPhoton) == 48);
+static_assert(sizeof(GpuPhotonGrid) == 48);
+static_assert(sizeof(GpuEstimateQuery) == 64);
+static_assert(sizeof(GpuPhotonCounters) == 16);
 
 inline float bitsToFloat(uint u) {
     float f;

@@ -7,20 +7,24 @@
 
 namespace pf {
 
-EyePasses::EyePasses(uint32_t waveSize, const gl::Defines& variant)
+EyePasses::EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& variant)
     : m_waveSize(waveSize),
-      m_rays{gl::Buffer(size_t(waveSize) * sizeof(gpu::GpuRay)),
-             gl::Buffer(size_t(waveSize) * sizeof(gpu::GpuRay))},
-      m_hits(size_t(waveSize) * sizeof(gpu::GpuHit)),
-      m_shadowRays(size_t(waveSize) * sizeof(gpu::GpuShadowRay)),
+      m_slotLayers(1 + gatherRays),
+      // A bounce holds at most one continuing ray per pixel, or its gather rays.
+      m_rays{gl::Buffer(size_t(waveSize) * m_slotLayers * sizeof(gpu::GpuRay)),
+             gl::Buffer(size_t(waveSize) * m_slotLayers * sizeof(gpu::GpuRay))},
+      m_hits(size_t(waveSize) * m_slotLayers * sizeof(gpu::GpuHit)),
+      m_shadowRays(size_t(waveSize) * m_slotLayers * sizeof(gpu::GpuShadowRay)),
+      m_estimates(size_t(waveSize) * m_slotLayers * sizeof(gpu::GpuEstimateQuery)),
       m_queue(sizeof(gpu::GpuQueue)),
-      m_radiance(size_t(waveSize) * sizeof(glm::vec4)),
+      m_radiance(size_t(waveSize) * m_slotLayers * sizeof(glm::vec4)),
       m_stats(sizeof(gpu::GpuStats)),
       m_cameraRays("render/camera_rays.comp", variant),
       m_intersect("render/intersect.comp", variant),
       m_shade("render/shade.comp", variant),
-      m_queueShadow("render/queue_shadow.comp", variant),
+      m_queueDeferred("render/queue_deferred.comp", variant),
       m_shadow("render/shadow.comp", variant),
+      m_estimate("render/estimate.comp", variant),
       m_queueBounce("render/queue_bounce.comp", variant),
       m_accumulate("render/accumulate.comp", variant),
       m_resolve("render/resolve.comp", variant),
@@ -31,38 +35,57 @@ void EyePasses::bindQueues(bool swapped) const {
     m_rays[swapped ? 0 : 1].bindStorage(BINDING_RAYS_OUT);
     m_hits.bindStorage(BINDING_HITS);
     m_shadowRays.bindStorage(BINDING_SHADOW_RAYS);
+    m_estimates.bindStorage(BINDING_ESTIMATE_QUERIES);
     m_queue.bindStorage(BINDING_QUEUE);
     m_radiance.bindStorage(BINDING_PASS_RADIANCE);
     m_stats.bindStorage(BINDING_STATS);
 }
 
-void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth,
-                          const gl::Buffer& sum) {
+void EyePasses::estimate(const MapEstimate& e) {
+    e.map->bind();
+    m_estimate.set("u_mapBit", e.bit);
+    m_estimate.set("u_estimator", e.estimator);
+    m_estimate.set("u_k", e.k);
+    m_estimate.set("u_radius", e.radius);
+    m_estimate.set("u_coneFilter", e.coneFilter ? 1u : 0u);
+    gl::dispatchIndirect(e.bit == ESTIMATE_CAUSTIC ? "render: estimate caustic" : "render: estimate global",
+                         m_estimate, m_queue, offsetof(gpu::GpuQueue, estimateDispatch));
+}
+
+void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth, const gl::Buffer& sum,
+                          const std::vector<MapEstimate>& maps) {
     bindQueues(false);
     gpu::GpuQueue queue{};
     queue.rayCount = count;
     const gl::Groups g = gl::groupsFor(count);
     queue.rayDispatch = glm::uvec4(g.x, g.y, g.z, 0);
     queue.shadowDispatch = glm::uvec4(0, 1, 1, 0);
+    queue.estimateDispatch = glm::uvec4(0, 1, 1, 0);
     m_queue.upload(queue);
 
     m_cameraRays.set("u_firstPixel", firstPixel);
     m_cameraRays.set("u_pathCount", count);
+    m_cameraRays.set("u_slotLayers", m_slotLayers);
+    m_cameraRays.set("u_waveSize", m_waveSize);
+    m_shade.set("u_waveSize", m_waveSize);
     gl::dispatch("render: camera rays", m_cameraRays, count);
 
     for (uint32_t depth = 0; depth < maxDepth; ++depth) {
         bindQueues(depth % 2 == 1);
         gl::dispatchIndirect("render: intersect", m_intersect, m_queue, offsetof(gpu::GpuQueue, rayDispatch));
         gl::dispatchIndirect("render: shade", m_shade, m_queue, offsetof(gpu::GpuQueue, rayDispatch));
-        gl::dispatch("render: queue", m_queueShadow, 1);
+        gl::dispatch("render: queue", m_queueDeferred, 1);
         gl::dispatchIndirect("render: shadow rays", m_shadow, m_queue,
                              offsetof(gpu::GpuQueue, shadowDispatch));
+        for (const MapEstimate& e : maps) estimate(e);
         gl::dispatch("render: queue", m_queueBounce, 1);
     }
 
     sum.bindStorage(BINDING_ACCUMULATION);
     m_accumulate.set("u_firstPixel", firstPixel);
     m_accumulate.set("u_pathCount", count);
+    m_accumulate.set("u_slotLayers", m_slotLayers);
+    m_accumulate.set("u_waveSize", m_waveSize);
     gl::dispatch("render: accumulate", m_accumulate, count);
 }
 
@@ -87,7 +110,8 @@ void EyePasses::tonemap(const gl::Buffer& resolved, const gl::Buffer& display, u
 }
 
 size_t EyePasses::bytes() const {
-    return m_rays[0].size() * 2 + m_hits.size() + m_shadowRays.size() + m_radiance.size();
+    return m_rays[0].size() * 2 + m_hits.size() + m_shadowRays.size() + m_estimates.size() +
+           m_radiance.size();
 }
 
 }  // namespace pf

@@ -9,23 +9,29 @@
 // dispatches it; the scene buffers and frame block are bound by the Renderer.
 #pragma once
 
+#include <vector>
+
 #include "gl/buffer.h"
 #include "gl/compute_program.h"
 #include "gl/shader_library.h"
+#include "render/photon_maps.h"
 
 namespace pf {
 
 class EyePasses {
 public:
-    // `waveSize`: paths traced at once; buffers are sized for it.
-    EyePasses(uint32_t waveSize, const gl::Defines& variant);
+    // `waveSize`: pixels traced at once; buffers are sized for it and for
+    // `gatherRays` final-gather rays per pixel.
+    EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& variant);
 
     uint32_t waveSize() const { return m_waveSize; }
     gl::Buffer& stats() { return m_stats; }
 
     // Traces one wave: pixels [firstPixel, firstPixel + count) of one pass, adding
     // into `sum` (the even or odd image sum).
-    void traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth, const gl::Buffer& sum);
+    // `maps` are the photon-map estimates of this pass (none without photons).
+    void traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth, const gl::Buffer& sum,
+                   const std::vector<MapEstimate>& maps);
 
     void resolve(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& resolved,
                  uint32_t pixels, uint32_t passes);
@@ -36,10 +42,13 @@ public:
 private:
     void bindQueues(bool swapped) const;
 
+    void estimate(const MapEstimate& e);
+
     uint32_t m_waveSize;
-    gl::Buffer m_rays[2], m_hits, m_shadowRays, m_queue, m_radiance, m_stats;
-    gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueShadow, m_shadow, m_queueBounce,
-        m_accumulate, m_resolve, m_tonemap;
+    uint32_t m_slotLayers;  // 1 + gather rays: radiance slots per pixel
+    gl::Buffer m_rays[2], m_hits, m_shadowRays, m_estimates, m_queue, m_radiance, m_stats;
+    gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueDeferred, m_shadow, m_estimate,
+        m_queueBounce, m_accumulate, m_resolve, m_tonemap;
 };
 
 }  // namespace pf

@@ -47,7 +47,15 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     checkBufferLimit(m_packed.shading.size() * sizeof(gpu::GpuTriangleShading), "the triangle data");
     t0 = std::chrono::steady_clock::now();
     m_gpuScene = std::make_unique<GpuScene>(m_packed);
-    m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave), m_packed.features.defines());
+    const bool photons = settings.photons > 0 && m_packed.features.lights;
+    const uint32_t gather = photons ? uint32_t(settings.finalGather) : 0u;
+    m_variant = m_packed.features.defines();
+    m_variant.emplace_back("HAS_PHOTONS", photons ? "1" : "0");
+    m_variant.emplace_back("HAS_CAUSTIC_MAP",
+                           photons && wantsCausticMap(m_packed.features, settings) ? "1" : "0");
+    m_variant.emplace_back("FINAL_GATHER", std::to_string(gather));
+    if (photons) m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_variant);
+    m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave / (1 + gather)), gather, m_variant);
     m_frame = gl::Buffer(sizeof(gpu::GpuFrame));
     m_evenSum = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
     m_oddSum = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
@@ -73,8 +81,22 @@ void Renderer::renderPass() {
     m_gpuScene->bind();
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     const gl::Buffer& sum = m_passes % 2 == 0 ? m_evenSum : m_oddSum;
+    std::vector<MapEstimate> estimates;
+    if (m_photons) {
+        // Each pass traces fresh photons with its own seed (progressive, consistent).
+        m_photons->build(uint32_t(m_passes));
+        estimates = m_photons->estimates();
+        const PhotonPassStats& p = m_photons->lastPass();
+        m_stats.photonsEmitted += p.trace.emitted;
+        m_stats.photonsStored += p.trace.caustic + p.trace.global;
+        m_stats.photonsDropped += p.trace.causticDropped + p.trace.globalDropped + p.stencilDropped;
+        m_stats.lastPhotonPass = p;
+        m_gpuScene->bind();
+        m_frame.bindUniform(BINDING_FRAME);
+    }
     for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
-        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_settings.maxDepth, sum);
+        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_settings.maxDepth, sum,
+                         estimates);
     ++m_passes;
     m_profiler.collect();  // one wait per pass: the progress report needs it anyway
     gl::setProfiler(nullptr);

@@ -13,6 +13,7 @@
 #include "image/image.h"
 #include "render/eye_passes.h"
 #include "render/gpu_scene.h"
+#include "render/photon_maps.h"
 #include "render/scene_packing.h"
 #include "render_settings.h"
 #include "scene/scene.h"
@@ -29,6 +30,11 @@ struct RenderStats {
     double bvhBuildSeconds = 0;
     double uploadSeconds = 0;
     size_t gpuBytes = 0;
+    // Photon mapping (zero when the render uses no photons).
+    uint64_t photonsEmitted = 0;
+    uint64_t photonsStored = 0;     // caustic + global, all passes
+    uint64_t photonsDropped = 0;    // full buffers and stencil overflow, all passes
+    PhotonPassStats lastPhotonPass;
 };
 
 class Renderer {
@@ -44,6 +50,9 @@ public:
     RenderStats stats();          // waits for the GPU
     const SceneFeatures& features() const { return m_packed.features; }
     const Camera& camera() const { return m_camera; }
+    bool usesPhotons() const { return m_photons != nullptr; }
+    // The shader variant: only what this scene and these settings need.
+    const gl::Defines& variant() const { return m_variant; }
 
 private:
     void uploadFrame();
@@ -53,6 +62,8 @@ private:
     Bvh m_bvh;
     PackedScene m_packed;
     std::unique_ptr<GpuScene> m_gpuScene;
+    gl::Defines m_variant;
+    std::unique_ptr<PhotonMaps> m_photons;
     std::unique_ptr<EyePasses> m_eye;
     gl::Buffer m_frame, m_evenSum, m_oddSum, m_resolved, m_display;
     gl::GpuProfiler m_profiler;

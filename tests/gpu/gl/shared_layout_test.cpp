@@ -33,7 +33,8 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     const size_t sizes[] = {sizeof(GpuTriangle), sizeof(GpuTriangleShading), sizeof(GpuBvhNode),
                             sizeof(GpuMaterial), sizeof(GpuLight), sizeof(GpuTexture),
                             sizeof(GpuFrame), sizeof(GpuRay), sizeof(GpuHit),
-                            sizeof(GpuShadowRay), sizeof(GpuQueue), sizeof(GpuStats)};
+                            sizeof(GpuShadowRay), sizeof(GpuQueue), sizeof(GpuStats),
+                            sizeof(GpuPhoton), sizeof(GpuPhotonGrid), sizeof(GpuEstimateQuery)};
     for (size_t i = 0; i < std::size(sizes); ++i) {
         out.emplace_back(sizes[i]);
         out.back().bindStorage(static_cast<GLuint>(24 + i));
@@ -69,10 +70,19 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     expectSeq(shadow.meta, 12u);
     auto queue = readBack<GpuQueue>(out[10]);
     EXPECT_EQ(queue.rayCount, 0u); EXPECT_EQ(queue.nextRayCount, 1u); EXPECT_EQ(queue.shadowCount, 2u);
+    EXPECT_EQ(queue.estimateCount, 3u);
     expectSeq(queue.rayDispatch, 4u); expectSeq(queue.shadowDispatch, 8u);
+    expectSeq(queue.estimateDispatch, 12u);
     auto stats = readBack<GpuStats>(out[11]);
     EXPECT_EQ(stats.nonFiniteSamples, 0u); EXPECT_EQ(stats.raysTraced, 1u);
     EXPECT_EQ(stats.shadowRaysTraced, 2u);
+    auto photon = readBack<GpuPhoton>(out[12]);
+    expectSeq(photon.position, 0); expectSeq(photon.power, 4); expectSeq(photon.direction, 8);
+    auto grid = readBack<GpuPhotonGrid>(out[13]);
+    expectSeq(grid.origin, 0); expectSeq(grid.dims, 4u); expectSeq(grid.counts, 8u);
+    auto query = readBack<GpuEstimateQuery>(out[14]);
+    expectSeq(query.position, 0); expectSeq(query.normal, 4); expectSeq(query.weight, 8);
+    expectSeq(query.meta, 12u);
 }
 
 }  // namespace pf

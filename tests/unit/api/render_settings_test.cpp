@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "core/error.h"
@@ -43,7 +44,8 @@ TEST(RenderSettings, SchemaLimitsAreEnforced) {
             EXPECT_EQ(errorOf({{key, p["minimum"]}}), "") << key;
         }
         if (p.contains("maximum")) {
-            const double above = p["maximum"].get<double>() + 1;
+            const double max = p["maximum"].get<double>();
+            const double above = max + std::max(1.0, std::abs(max) * 1e-6);
             EXPECT_NE(errorOf({{key, above}}), "") << key << " accepted " << above;
             EXPECT_EQ(errorOf({{key, p["maximum"]}}), "") << key;
         }
