@@ -3,6 +3,7 @@
 // is the photon's flux.
 //   in:  LIGHTS, TRIANGLES, FrameBlock (seed, pass)
 //   out: RAYS_IN[i]; meta = (photon index, bounces 0, PATH_SPECULAR_ONLY, 0)
+#define WAVEFRONT_RAYS
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
 #include "lib/rng.glsl"

@@ -8,6 +8,7 @@
 //   in:  RAYS_IN, HITS, scene buffers, FrameBlock
 //   out: CAUSTIC_PHOTONS / GLOBAL_PHOTONS + PHOTON_COUNTERS, RAYS_OUT + queue.nextRayCount
 // Variant defines: HAS_MIRROR, HAS_GLASS, HAS_TEXTURES (as for the eye passes).
+#define WAVEFRONT_RAYS
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
 #include "lib/rng.glsl"

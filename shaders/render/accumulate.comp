@@ -4,6 +4,8 @@
 // A sample with NaN, Inf or negative radiance is dropped and counted, never summed.
 //   in:  PASS_RADIANCE[path + layer * wave] for each slot layer
 //   out: ACCUMULATION[3 * pixel + c] (rgb float sums), STATS.nonFiniteSamples
+#define WAVEFRONT_RADIANCE
+#define WAVEFRONT_STATS
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
 

@@ -3,6 +3,8 @@
 // top of the image. Also clears this pass's radiance of each path.
 //   in:  FrameBlock (camera, image size, pass, seed)
 //   out: RAYS_IN[path], PASS_RADIANCE[path] = 0
+#define WAVEFRONT_RAYS
+#define WAVEFRONT_RADIANCE
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
 #include "lib/rng.glsl"

@@ -5,6 +5,8 @@
 //   out: PASS_RADIANCE[slot] += weight * L_map
 // u_estimator: 0 = k nearest within u_radius (kNN-grid), 1 = every photon within
 // u_radius (fixed radius; progressive mode shrinks u_radius every pass).
+#define WAVEFRONT_ESTIMATES
+#define WAVEFRONT_RADIANCE
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/radiance_estimate.glsl"

@@ -1,6 +1,7 @@
 // Closest hit of every queued eye ray against the scene BVH.
 //   in:  RAYS_IN[0 .. queue.rayCount), TRIANGLES, BVH_NODES
 //   out: HITS[i] (triangle = NO_HIT when the ray leaves the scene)
+#define WAVEFRONT_RAYS
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/bvh_traverse.glsl"

@@ -2,6 +2,7 @@
 // queue (the host swaps RAYS_IN and RAYS_OUT), counters reset, and the ray passes'
 // indirect-dispatch size follows. Live rays are thereby compacted every bounce.
 //   in/out: QUEUE
+#define WAVEFRONT_STATS
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
 

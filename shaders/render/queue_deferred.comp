@@ -2,6 +2,7 @@
 // (shadow rays and photon-map estimate queries) from the counts it appended, so the
 // host never reads a count back.
 //   in/out: QUEUE
+#define WAVEFRONT_STATS
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
 

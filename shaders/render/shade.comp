@@ -13,6 +13,10 @@
 // N gather rays whose diffuse hits read the global map (Purcell et al. 2003, §2.4).
 // Variant defines (only what a scene uses is compiled): HAS_MIRROR, HAS_GLASS,
 // HAS_TEXTURES, HAS_LIGHTS, HAS_PHOTONS, HAS_CAUSTIC_MAP, FINAL_GATHER.
+#define WAVEFRONT_RAYS
+#define WAVEFRONT_SHADOW
+#define WAVEFRONT_RADIANCE
+#define WAVEFRONT_ESTIMATES
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
 #include "lib/rng.glsl"

@@ -3,6 +3,8 @@
 // needs no atomics.
 //   in:  SHADOW_RAYS[0 .. queue.shadowCount), TRIANGLES, BVH_NODES
 //   out: PASS_RADIANCE[path] += contribution
+#define WAVEFRONT_SHADOW
+#define WAVEFRONT_RADIANCE
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/bvh_traverse.glsl"

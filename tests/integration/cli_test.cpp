@@ -7,20 +7,22 @@
 #include <cstdio>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "image/image_io.h"
 #include "support/test_paths.h"
 
 namespace pf {
 namespace {
 
-struct Run {
+struct CliRun {
     int exitCode = -1;
     std::string out;  // stdout and stderr together
 };
 
-Run photonfarm(const std::string& args) {
+CliRun photonfarm(const std::string& args) {
     const std::string cmd = std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm " + args + " 2>&1";
-    Run r;
+    CliRun r;
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return r;
     std::array<char, 4096> buf;
@@ -37,7 +39,7 @@ std::string scene(const std::string& name) { return test::scenePath(name).string
 
 TEST(Cli, RendersExrAndPngWithJsonSummary) {
     auto dir = test::scratchDir("out");
-    Run r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "a.exr").string() + " -o " +
+    CliRun r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "a.exr").string() + " -o " +
                        (dir / "a.png").string() + " --width 32 --height 24 --passes 2 --json --quiet");
     ASSERT_EQ(r.exitCode, 0) << r.out;
     auto json = nlohmann::json::parse(r.out.substr(r.out.find("{\n")));
@@ -54,13 +56,13 @@ TEST(Cli, RendersExrAndPngWithJsonSummary) {
 }
 
 TEST(Cli, InfoDescribesTheScene) {
-    Run r = photonfarm("info " + scene("glass_mirror_box.gltf") + " --json");
+    CliRun r = photonfarm("info " + scene("glass_mirror_box.gltf") + " --json");
     ASSERT_EQ(r.exitCode, 0) << r.out;
     EXPECT_NE(r.out.find("solid"), std::string::npos) << r.out;
 }
 
 TEST(Cli, BadUsageExitsTwoWithAMessage) {
-    Run r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --widht 3");
+    CliRun r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --widht 3");
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.out.find("unknown option --widht"), std::string::npos) << r.out;
     r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --width -5");
@@ -78,7 +80,7 @@ TEST(Cli, BadUsageExitsTwoWithAMessage) {
 TEST(Cli, BadSceneExitsThreeWithAMessage) {
     auto dir = test::scratchDir("bad");
     std::ofstream(dir / "garbage.glb") << "glTF this is not a real file";
-    Run r = photonfarm("render " + (dir / "garbage.glb").string() + " -o " + (dir / "x.exr").string());
+    CliRun r = photonfarm("render " + (dir / "garbage.glb").string() + " -o " + (dir / "x.exr").string());
     EXPECT_EQ(r.exitCode, 3) << r.out;
     EXPECT_FALSE(std::filesystem::exists(dir / "x.exr"));
     r = photonfarm("info " + (dir / "missing.gltf").string());
@@ -86,14 +88,14 @@ TEST(Cli, BadSceneExitsThreeWithAMessage) {
 }
 
 TEST(Cli, MissingDeviceExitsFourWithOneLine) {
-    Run r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --egl-device 99 --quiet");
+    CliRun r = photonfarm("render " + scene("cornell_box.gltf") + " -o x.exr --egl-device 99 --quiet");
     EXPECT_EQ(r.exitCode, 4) << r.out;
     EXPECT_NE(r.out.find("EGL device 99 requested"), std::string::npos) << r.out;
 }
 
 TEST(Cli, TimeLimitStopsEarly) {
     auto dir = test::scratchDir("time");
-    Run r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "t.exr").string() +
+    CliRun r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "t.exr").string() +
                        " --width 16 --height 16 --passes 100000 --time-limit 1 --json --quiet");
     ASSERT_EQ(r.exitCode, 0) << r.out;
     auto json = nlohmann::json::parse(r.out.substr(r.out.find("{\n")));

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "gl/gl_debug.h"
 
 namespace pf::gl {
 namespace {
@@ -36,6 +37,7 @@ ComputeProgram::ComputeProgram(std::string_view mainPath, const Defines& defines
     const std::string log = source.rewriteLog(infoLog(shader, false));
     if (!ok) {
         glDeleteShader(shader);
+        discardPendingErrors();  // the driver's own report of this failure
         throw GlError(pass, "compilation failed:\n" + log);
     }
     if (!log.empty() && log != "\n") log::debug(pass + ": compiler says:\n" + log);
@@ -48,6 +50,7 @@ ComputeProgram::ComputeProgram(std::string_view mainPath, const Defines& defines
         const std::string linkLog = source.rewriteLog(infoLog(m_id, true));
         glDeleteProgram(m_id);
         m_id = 0;
+        discardPendingErrors();
         throw GlError(pass, "link failed:\n" + linkLog);
     }
 }

@@ -54,4 +54,10 @@ void throwPendingError(const std::string& pass) {
     if (!message.empty()) throw GlError(pass, message);
 }
 
+void discardPendingErrors() {
+    t_pendingError.clear();
+    while (glGetError() != GL_NO_ERROR) {
+    }
+}
+
 }  // namespace pf::gl

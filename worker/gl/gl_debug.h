@@ -14,5 +14,7 @@ namespace pf::gl {
 void installDebugOutput(bool synchronous);
 // Raises GlError(pass, message) when the driver reported an error since the last call.
 void throwPendingError(const std::string& pass);
+// Forgets errors the driver reported, for callers that raise their own (a failed compile).
+void discardPendingErrors();
 
 }  // namespace pf::gl

@@ -95,6 +95,9 @@ struct Scene {
 
     std::vector<std::string> warnings;  // everything not modelled or repaired
     Bounds bounds;
+    // The rendered glTF scene object's "extras" as JSON text ("{}" when none); test
+    // scenes keep their analytic parameters there (scenes/README.md).
+    std::string extrasJson = "{}";
 
     size_t triangleCount() const { return materialIndex.size(); }
     size_t emissiveTriangleCount() const;

@@ -25,6 +25,7 @@ Image render(const Scene& scene, int w, int h, int passes, uint32_t seed = 1, in
     s.passes = passes;
     s.seed = seed;
     s.maxDepth = maxDepth;
+    s.photons = 0;  // eye paths alone: direct light and specular chains (photon_render_test)
     Renderer r(scene, s);
     for (int i = 0; i < passes; ++i) r.renderPass();
     EXPECT_EQ(r.stats().nonFiniteSamples, 0u);
@@ -104,7 +105,7 @@ TEST(Renderer, PointOverPlaneSceneMatchesItsExtras) {
     std::ifstream in(test::scenePath("point_over_plane.gltf"));
     auto gltf = nlohmann::json::parse(in);
     const auto& extras = gltf["scenes"][0]["extras"];
-    const double candela = extras["intensity"], d = extras["height"], rho = extras["albedo"];
+    const double candela = extras["intensityCandela"], d = extras["height"], rho = extras["albedo"];
     const double expected = rho * (candela / 683.0) / (kPi * d * d);
     Camera& c = scene.cameras.at(0);
     c.yfov = 0.002f;  // just the spot under the light
@@ -174,6 +175,16 @@ TEST(Renderer, EverySceneRendersWithoutNonFinitePixels) {
         Scene scene = loadScene(entry.path());
         Image img = render(scene, 20, 15, 2);
         EXPECT_EQ(nonFinitePixels(img), 0u);
+        test::gpuContext();
+        RenderSettings s;
+        s.width = 20;
+        s.height = 15;
+        s.photons = 5000;
+        s.finalGather = 2;
+        Renderer withPhotons(scene, s);
+        withPhotons.renderPass();
+        EXPECT_EQ(withPhotons.stats().nonFiniteSamples, 0u);
+        EXPECT_EQ(nonFinitePixels(withPhotons.image()), 0u);
         for (float v : img.rgb) ASSERT_GE(v, 0.0f);
     }
 }

@@ -28,7 +28,8 @@ std::string errorOf(const nlohmann::json& j) {
 
 TEST(RenderSettings, DefaultsMatchTheSchema) {
     const nlohmann::json defaults = RenderSettings{}.toJson();
-    const nlohmann::json& properties = schema()["properties"];
+    const nlohmann::json all = schema();
+    const nlohmann::json& properties = all["properties"];
     ASSERT_EQ(properties.size(), defaults.size());
     for (const auto& [key, value] : defaults.items()) {
         ASSERT_TRUE(properties.contains(key)) << key << " is not in the schema";
@@ -37,7 +38,8 @@ TEST(RenderSettings, DefaultsMatchTheSchema) {
 }
 
 TEST(RenderSettings, SchemaLimitsAreEnforced) {
-    for (const auto& [key, p] : schema()["properties"].items()) {
+    const nlohmann::json all = schema();
+    for (const auto& [key, p] : all["properties"].items()) {
         if (p.contains("minimum") && p["type"] != "string" && p["minimum"].get<double>() > -1e9) {
             const double below = p["minimum"].get<double>() - 1;
             EXPECT_NE(errorOf({{key, below}}), "") << key << " accepted " << below;

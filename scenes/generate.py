@@ -1,0 +1,233 @@
+#!/usr/bin/env python3
+"""Writes photonfarm's test scenes (glTF 2.0) into scenes/, and the fuzzer's seed
+corpus into tests/fuzz/corpus/.
+
+Python 3 standard library only. Deterministic: rerunning it rewrites every file byte
+for byte (no timestamps, no dict-order or float-printing surprises, PNGs stored with
+uncompressed deflate blocks so zlib's version does not matter).
+
+Usage: python3 scenes/generate.py        (from anywhere)
+
+Conventions: metres, +Y up, cameras look down their local -Z. Materials always state
+metallicFactor (glTF's default is 1, a metal) and roughnessFactor. Analytic
+parameters of a scene are in its glTF scene object's "extras".
+"""
+
+import math
+import os
+import sys
+
+sys.dont_write_bytecode = True  # keep scenes/ free of __pycache__
+from gltf_writer import Gltf, png_rgb, write
+from shapes import Geometry, axis_quaternion, look_at_quaternion, ring_band, unit_cube, uv_sphere
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CORPUS = os.path.join(HERE, "..", "tests", "fuzz", "corpus")
+
+# ---- the scenes -----------------------------------------------------------------------
+
+WHITE = (0.73, 0.73, 0.73)
+RED = (0.63, 0.065, 0.05)
+GREEN = (0.14, 0.45, 0.091)
+CEILING_LIGHT_Y = 1.98  # 2 cm below the ceiling, so the two never touch
+
+
+def cornell_room(g, light_strength=15.0):
+    """Walls of a 2 m box (x, z in [-1, 1], y in [0, 2]) open towards +z, a 0.5 m
+    square light facing down under the ceiling, and a camera looking in from +z.
+    Returns the room node (walls and light are its children)."""
+    white = g.material("white", WHITE, lambertian=True)
+    red = g.material("red", RED, lambertian=True)
+    green = g.material("green", GREEN, lambertian=True)
+    light = g.material("light", (0.78, 0.78, 0.78), emission=(1.0, 1.0, 1.0),
+                       strength=light_strength)
+    shell = Geometry()
+    shell.quad((-1, 0, 1), (2, 0, 0), (0, 0, -2))   # floor, facing +y
+    shell.quad((-1, 2, -1), (2, 0, 0), (0, 0, 2))   # ceiling, facing -y
+    shell.quad((-1, 0, -1), (2, 0, 0), (0, 2, 0))   # back wall, facing +z
+    left = Geometry().quad((-1, 0, 1), (0, 0, -2), (0, 2, 0))   # facing +x
+    right = Geometry().quad((1, 0, -1), (0, 0, 2), (0, 2, 0))   # facing -x
+    lamp = Geometry().quad((-0.25, CEILING_LIGHT_Y, -0.25), (0.5, 0, 0), (0, 0, 0.5))
+    walls = g.mesh("walls", [g.primitive(shell, white), g.primitive(left, red),
+                             g.primitive(right, green)])
+    lamp_mesh = g.mesh("ceiling_light", [g.primitive(lamp, light)])
+    children = [g.node("walls", root=False, mesh=walls),
+                g.node("ceiling_light", root=False, mesh=lamp_mesh)]
+    g.node("camera", camera=g.camera("front", 0.6911), translation=(0.0, 1.0, 3.9))
+    return children
+
+
+def cornell_box():
+    g = Gltf("Cornell box: red left wall, green right wall, two white boxes, area light")
+    children = cornell_room(g)
+    white = 0  # the room's first material
+    box = g.mesh("box", [g.primitive(unit_cube(), white)])
+    children.append(g.node("tall_box", root=False, mesh=box, translation=(-0.35, 0.6, -0.3),
+                           rotation=axis_quaternion((0, 1, 0), 17.0), scale=(0.6, 1.2, 0.6)))
+    children.append(g.node("short_box", root=False, mesh=box, translation=(0.35, 0.3, 0.35),
+                           rotation=axis_quaternion((0, 1, 0), -17.0), scale=(0.6, 0.6, 0.6)))
+    g.node("cornell_box", children=children)
+    return g
+
+
+def glass_mirror_box():
+    g = Gltf("Cornell box with a solid glass sphere and a mirror sphere")
+    children = cornell_room(g)
+    glass = g.material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5,
+                       thickness=1.0)
+    mirror = g.material("mirror", (0.95, 0.95, 0.95), metallic=1.0, roughness=0.0)
+    sphere = uv_sphere()
+    glass_mesh = g.mesh("glass_sphere", [g.primitive(sphere, glass)])
+    mirror_mesh = g.mesh("mirror_sphere", [g.primitive(sphere, mirror)])
+    children.append(g.node("glass_sphere", root=False, mesh=glass_mesh,
+                           translation=(-0.45, 0.401, -0.25), scale=(0.4, 0.4, 0.4)))
+    children.append(g.node("mirror_sphere", root=False, mesh=mirror_mesh,
+                           translation=(0.45, 0.401, 0.3), scale=(0.4, 0.4, 0.4)))
+    g.node("glass_mirror_box", children=children)
+    return g
+
+
+def caustic_ring():
+    g = Gltf("Point light, white plane, glass sphere and a mirror ring (cardioid caustic)")
+    white = g.material("white_plane", (0.8, 0.8, 0.8))
+    glass = g.material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5,
+                       thickness=1.0)
+    metal = g.material("ring_metal", (0.95, 0.93, 0.88), metallic=1.0, roughness=0.0)
+    plane = Geometry().quad((-2, 0, 2), (4, 0, 0), (0, 0, -4))
+    g.node("plane", mesh=g.mesh("plane", [g.primitive(plane, white)]))
+    g.node("ring", mesh=g.mesh("ring", [g.primitive(ring_band(), metal)]),
+           translation=(0.0, 0.001, 0.0))
+    g.node("glass_sphere", mesh=g.mesh("glass_sphere", [g.primitive(uv_sphere(), glass)]),
+           translation=(-1.1, 0.301, 0.3), scale=(0.3, 0.3, 0.3))
+    # 13660 cd / 683 lm/W = 20 W/sr, low over the +z side so light grazes into the ring.
+    g.node("point_light", light=g.point_light("point", 13660.0), translation=(0.0, 1.2, 3.0))
+    eye = (0.0, 2.6, 2.6)
+    g.node("camera", camera=g.camera("above", 0.8), translation=eye,
+           rotation=look_at_quaternion(eye, (0.0, 0.0, 0.0)))
+    return g
+
+
+def furnace():
+    albedo, emission_factor, strength = 0.5, 0.5, 2.0
+    e = emission_factor * strength
+    g = Gltf("Furnace: closed diffuse emitting sphere seen from inside; L = e / (1 - a)")
+    m = g.material("furnace_wall", (albedo,) * 3, emission=(emission_factor,) * 3,
+                   strength=strength, double_sided=True)
+    g.node("sphere", mesh=g.mesh("sphere", [g.primitive(uv_sphere(inward=True), m)]))
+    g.node("camera", camera=g.camera("centre", 1.2))
+    g.extras({"albedo": albedo, "emission": e, "expectedRadiance": e / (1.0 - albedo)})
+    return g
+
+
+def point_over_plane():
+    albedo, height = 0.8, 1.0
+    watts_per_sr = math.pi * height * height / albedo   # makes the expected radiance 1
+    candela = watts_per_sr * 683.0
+    g = Gltf("Point light of I cd at height d over a Lambertian plane of albedo rho")
+    m = g.material("plane", (albedo,) * 3)
+    plane = Geometry().quad((-10, 0, 10), (20, 0, 0), (0, 0, -20))
+    g.node("plane", mesh=g.mesh("plane", [g.primitive(plane, m)]))
+    g.node("point_light", light=g.point_light("point", candela), translation=(0.0, height, 0.0))
+    g.node("camera", camera=g.camera("down", 0.3), translation=(0.0, 3.0, 0.0),
+           rotation=axis_quaternion((1, 0, 0), -90.0))
+    g.extras({"intensityCandela": candela, "intensityWattsPerSr": candela / 683.0,
+              "height": height, "albedo": albedo,
+              "expectedRadiance": albedo * (candela / 683.0) / (math.pi * height * height)})
+    return g
+
+
+CHECKER_DARK = (128, 64, 32)     # texel (0, 0): sRGB, decodes to about (0.216, 0.051, 0.014)
+CHECKER_LIGHT = (230, 230, 230)
+
+
+def checker_png():
+    return png_rgb(64, 64, lambda x, y: CHECKER_DARK if (x // 8 + y // 8) % 2 == 0 else CHECKER_LIGHT)
+
+
+def textured_plane(embed=False):
+    g = Gltf("A checker-textured quad under an area light")
+    texture = g.texture_png("checker", "textured_plane_checker.png", checker_png(), embed)
+    m = g.material("checker", (1.0, 1.0, 1.0), texture=texture)
+    light = g.material("light", (0.78, 0.78, 0.78), emission=(1.0, 1.0, 1.0), strength=10.0)
+    plane = Geometry().quad((-1, 0, 1), (2, 0, 0), (0, 0, -2), uv_scale=2.0)
+    lamp = Geometry().quad((-0.3, 1.5, -0.3), (0.6, 0, 0), (0, 0, 0.6))
+    g.node("plane", mesh=g.mesh("plane", [g.primitive(plane, m, uvs=True)]))
+    g.node("light", mesh=g.mesh("light", [g.primitive(lamp, light)]))
+    eye = (0.0, 2.2, 2.2)
+    g.node("camera", camera=g.camera("above", 0.8), translation=eye,
+           rotation=look_at_quaternion(eye, (0.0, 0.0, 0.0)))
+    return g
+
+
+def thin_glass():
+    g = Gltf("A thin-walled glass pane in front of a blue wall")
+    white = g.material("floor", (0.73, 0.73, 0.73))
+    blue = g.material("blue_wall", (0.15, 0.25, 0.7))
+    pane = g.material("thin_glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5,
+                      double_sided=True)
+    light = g.material("light", (0.78, 0.78, 0.78), emission=(1.0, 1.0, 1.0), strength=8.0)
+    floor = Geometry().quad((-2, 0, 2), (4, 0, 0), (0, 0, -4))
+    wall = Geometry().quad((-2, 0, -1), (4, 0, 0), (0, 2.5, 0))
+    glass = Geometry().quad((-0.5, 0.1, 0.0), (1.0, 0, 0), (0, 1.2, 0))
+    lamp = Geometry().quad((-0.5, 2.5, -0.5), (1.0, 0, 0), (0, 0, 1.0))
+    g.node("room", mesh=g.mesh("room", [g.primitive(floor, white), g.primitive(wall, blue)]))
+    g.node("pane", mesh=g.mesh("pane", [g.primitive(glass, pane)]))
+    g.node("light", mesh=g.mesh("light", [g.primitive(lamp, light)]))
+    eye = (0.0, 0.8, 3.5)
+    g.node("camera", camera=g.camera("front", 0.7), translation=eye,
+           rotation=look_at_quaternion(eye, (0.0, 0.6, 0.0)))
+    return g
+
+
+def feature_mix():
+    """A fuzzer seed touching most of what the loader reads: an image in a bufferView,
+    a strip and a fan, spot and directional lights, a matrix node, glass, metal."""
+    g = Gltf("Fuzzer seed: one of everything")
+    texture = g.texture_png("tiny", "", png_rgb(4, 4, lambda x, y: (x * 60, y * 60, 90)),
+                            in_buffer=True)
+    textured = g.material("textured", (1.0, 1.0, 1.0), texture=texture)
+    glass = g.material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.4,
+                       thickness=0.5)
+    metal = g.material("metal", (0.9, 0.9, 0.9), metallic=1.0, roughness=0.1)
+    glow = g.material("glow", (0.5, 0.5, 0.5), emission=(1.0, 0.5, 0.25), strength=3.0)
+    quad = Geometry().quad((-1, 0, 1), (2, 0, 0), (0, 0, -2))
+    square = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)]
+    g.node("floor", mesh=g.mesh("floor", [g.primitive(quad, textured, uvs=True)]))
+    g.node("cube", mesh=g.mesh("cube", [g.primitive(unit_cube(), glass)]),
+           translation=(0.0, 0.5, 0.0), scale=(-1.0, 1.0, 1.0))
+    g.node("strips", mesh=g.mesh("strips", [g.raw_primitive(square, [0, 1, 2, 3], metal, 5),
+                                            g.raw_primitive(square, [0, 1, 3, 2], glow, 6)]))
+    g.doc["nodes"][-1]["matrix"] = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.5, 1.0, -0.5, 1]
+    spot = g.light({"name": "spot", "type": "spot", "intensity": 500.0, "range": 10.0,
+                    "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.6}})
+    sun = g.light({"name": "sun", "type": "directional", "intensity": 2.0,
+                   "color": [1.0, 0.9, 0.8]})
+    g.node("spot", light=spot, translation=(0.0, 2.0, 0.0), rotation=axis_quaternion((1, 0, 0), -90))
+    g.node("sun", light=sun, rotation=axis_quaternion((1, 1, 0), -45))
+    eye = (1.0, 2.0, 3.0)
+    g.node("camera", camera=g.camera("view", 0.9, 1.5), translation=eye,
+           rotation=look_at_quaternion(eye, (0.0, 0.0, 0.0)))
+    return g
+
+
+def main():
+    cornell_box().write_gltf(HERE, "cornell_box")
+    cornell_box().write_glb(os.path.join(HERE, "cornell_box.glb"))
+    glass_mirror_box().write_gltf(HERE, "glass_mirror_box")
+    caustic_ring().write_gltf(HERE, "caustic_ring")
+    furnace().write_gltf(HERE, "furnace")
+    point_over_plane().write_gltf(HERE, "point_over_plane")
+    write(os.path.join(HERE, "textured_plane_checker.png"), checker_png())
+    textured_plane().write_gltf(HERE, "textured_plane")
+    thin_glass().write_gltf(HERE, "thin_glass")
+
+    # Seeds for tests/fuzz: small, self-contained (the fuzzer loads without a folder).
+    cornell_box().write_glb(os.path.join(CORPUS, "cornell_box.glb"))
+    point_over_plane().write_embedded_gltf(os.path.join(CORPUS, "point_over_plane_embedded.gltf"))
+    textured_plane(embed=True).write_embedded_gltf(os.path.join(CORPUS, "textured_plane_embedded.gltf"))
+    thin_glass().write_embedded_gltf(os.path.join(CORPUS, "thin_glass_embedded.gltf"))
+    feature_mix().write_glb(os.path.join(CORPUS, "feature_mix.glb"))
+
+
+if __name__ == "__main__":
+    main()

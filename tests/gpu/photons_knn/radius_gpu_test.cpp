@@ -1,0 +1,81 @@
+// The GPU fixed-radius gather and estimate (shaders/lib/radiance_estimate.glsl)
+// against the brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "knn_harness.h"
+#include "shared/bindings.h"
+
+namespace pf::test {
+
+TEST(KnnRadiusGpu, UniformPhotonsMatchBruteForce) {
+    const auto photons = uniformPhotons(20000, glm::vec3(0), glm::vec3(1), 41);
+    KnnPhotonMap map(photons, gridOver(photons, 0.075f));
+    const auto queries =
+        uniformQueries(256, glm::vec3(-0.05f), glm::vec3(1.05f), 0.08f, 42);
+    for (bool cone : {false, true}) {
+        KnnOptions o;
+        o.coneFilter = cone;
+        const auto r = expectRadiusMatches(map, queries, o);
+        EXPECT_GT(r[0].count, 10u);
+    }
+}
+
+TEST(KnnRadiusGpu, ClusteredPhotonsAndRadiiOfManyCells) {
+    const auto photons = clusteredPhotons(3, 4000, 0.03f, 3000, 43);
+    KnnPhotonMap map(photons, gridOver(photons, 0.04f));
+    auto queries = uniformQueries(128, glm::vec3(0), glm::vec3(1), 0.03f, 44);
+    const auto wide = uniformQueries(32, glm::vec3(0), glm::vec3(1), 0.15f, 45);
+    queries.insert(queries.end(), wide.begin(), wide.end());
+    KnnOptions o;
+    o.coneFilter = true;
+    expectRadiusMatches(map, queries, o);
+}
+
+TEST(KnnRadiusGpu, PlaneWithSurfaceAndCausticFilters) {
+    const auto photons = planePhotons(20000, 0.2f, 46);
+    Bounds b;
+    for (const auto& p : photons) b.extend(glm::vec3(p.position));
+    KnnPhotonMap map(photons, choosePhotonGrid(b, 1.0, uint32_t(photons.size())));
+    const auto queries = uniformQueries(256, glm::vec3(0, 0, 0.5f), glm::vec3(1, 1, 0.5f),
+                                        0.05f, 47, glm::vec3(0, 0, 1));
+    KnnOptions o;
+    expectRadiusMatches(map, queries, o);
+    o.flagMask = PHOTON_FLAG_CAUSTIC;
+    o.flagValue = PHOTON_FLAG_CAUSTIC;
+    expectRadiusMatches(map, queries, o);
+}
+
+TEST(KnnRadiusGpu, EmptyMapsAndQueriesOutsideFindNothing) {
+    KnnPhotonMap empty({}, gridOver({}, 0.1f));
+    auto queries = uniformQueries(32, glm::vec3(-2), glm::vec3(2), 0.5f, 48);
+    for (const auto& r : expectRadiusMatches(empty, queries, {})) EXPECT_EQ(r.count, 0u);
+    const auto photons = uniformPhotons(5000, glm::vec3(0), glm::vec3(1), 49);
+    KnnPhotonMap map(photons, gridOver(photons, 0.1f));
+    queries = {{glm::vec4(3, 3, 3, 0.5f), glm::vec4(0)},
+               {glm::vec4(1.1f, 0.5f, 0.5f, 0.3f), glm::vec4(0)},
+               {glm::vec4(std::nanf(""), 0, 0, 0.3f), glm::vec4(0)},
+               {glm::vec4(0.5f, 0.5f, 0.5f, 0.0f), glm::vec4(0)}};
+    const auto r = expectRadiusMatches(map, queries, {});
+    EXPECT_EQ(r[0].count, 0u);
+    EXPECT_GT(r[1].count, 0u);
+    EXPECT_EQ(r[2].count, 0u);
+    EXPECT_EQ(r[3].count, 0u);
+}
+
+TEST(KnnRadiusGpu, DenseCellTruncatesWithinTheBudget) {
+    const auto photons = uniformPhotons(100000, glm::vec3(0.3f), glm::vec3(0.45f), 50);
+    gpu::GpuPhotonGrid g{};
+    g.origin = glm::vec4(0, 0, 0, 0.25f);
+    g.dims = glm::uvec4(4, 4, 4, 64);
+    KnnPhotonMap map(photons, g);
+    const auto queries = uniformQueries(16, glm::vec3(0.3f), glm::vec3(0.45f), 0.1f, 51);
+    const auto r = runRadiusQueries(map, queries, {});
+    for (const auto& q : r) {
+        EXPECT_TRUE(q.truncated);
+        EXPECT_LE(q.count, 16384u);  // KNN_MAX_EXAMINED
+    }
+}
+
+}  // namespace pf::test

@@ -1,0 +1,194 @@
+// Photon mapping end to end on the analytic and caustic scenes: energy of the stored
+// photons, the furnace's radiance e / (1 - a), the glass sphere's caustic where a light
+// tracer puts it, colour bleeding, and error that keeps falling in progressive mode.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "bvh/bvh_builder.h"
+#include "gl/dispatch.h"
+#include "photons/photon_tracer.h"
+#include "render/frame_constants.h"
+#include "render/gpu_scene.h"
+#include "render/renderer.h"
+#include "scene/camera_selection.h"
+#include "scene/gltf_loader.h"
+#include "support/gpu_context.h"
+#include "support/test_paths.h"
+
+namespace pf {
+namespace {
+
+RenderSettings small(int w, int h, int passes, int photons) {
+    RenderSettings s;
+    s.width = w;
+    s.height = h;
+    s.passes = passes;
+    s.photons = photons;
+    return s;
+}
+
+Image render(const Scene& scene, const RenderSettings& s, RenderStats* stats = nullptr) {
+    test::gpuContext();
+    Renderer r(scene, s);
+    for (int i = 0; i < s.passes; ++i) r.renderPass();
+    if (stats) *stats = r.stats();
+    EXPECT_EQ(r.stats().nonFiniteSamples, 0u);
+    return r.image();
+}
+
+double mean(const Image& img, int c) {
+    double sum = 0;
+    for (size_t i = 0; i < img.rgb.size() / 3; ++i) sum += img.rgb[3 * i + c];
+    return sum / (img.rgb.size() / 3);
+}
+
+nlohmann::json extras(const std::string& scene) {
+    std::ifstream in(test::scenePath(scene));
+    return nlohmann::json::parse(in)["scenes"][0]["extras"];
+}
+
+}  // namespace
+
+// A closed diffuse sphere of albedo a emitting e inward: every photon is stored at each
+// diffuse hit, so the stored flux is pi A e (1 + a + a^2 + ...) = pi A e / (1 - a).
+// (The sphere is double-sided; photons leaving its outer face find nothing to hit.)
+TEST(PhotonTracer, FurnaceStoresTheAnalyticFlux) {
+    test::gpuContext();
+    Scene scene = loadScene(test::scenePath("furnace.gltf"));
+    const auto x = extras("furnace.gltf");
+    const double a = x["albedo"], e = x["emission"];
+    Bvh bvh = buildBvh(scene.positions);
+    PackedScene packed = packScene(scene, bvh);
+    GpuScene gpuScene(packed);
+    RenderSettings settings = small(8, 8, 1, 200000);
+    gl::Buffer frame = gl::Buffer(sizeof(gpu::GpuFrame));
+    frame.upload(makeFrame(selectCamera(scene, -1, 1.0f), settings, packed, 0));
+    frame.bindUniform(BINDING_FRAME);
+    gpuScene.bind();
+
+    PhotonTracer tracer(1 << 16, 1024, 2'000'000, packed.features.defines());
+    PhotonTraceOptions options;
+    options.photons = 200000;
+    options.maxBounces = 64;
+    options.storeDirect = true;
+    PhotonTraceResult r = tracer.trace(options);
+    EXPECT_EQ(r.globalDropped, 0u);
+    EXPECT_EQ(r.caustic, 0u);
+    auto photons = tracer.globalPhotons().download<gpu::GpuPhoton>(r.global);
+    double stored = 0;
+    for (const auto& p : photons) stored += p.power.x;
+    const double expected = 3.14159265358979 * packed.surfaceArea * e / (1 - a);
+    EXPECT_NEAR(stored, expected, 0.01 * expected) << r.global << " photons";
+}
+
+// Inside the furnace every pixel sees e / (1 - a): emission, direct light by shadow
+// rays, and all further bounces from the global photon map.
+TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
+    Scene scene = loadScene(test::scenePath("furnace.gltf"));
+    const double expected = extras("furnace.gltf")["expectedRadiance"];
+    for (const char* estimator : {"radius", "knn"}) {
+        SCOPED_TRACE(estimator);
+        RenderSettings s = small(12, 12, 4, 40000);
+        s.estimator = estimator;
+        s.photonBounces = 64;
+        Image img = render(scene, s);
+        EXPECT_NEAR(mean(img, 0), expected, 0.03 * expected);
+    }
+}
+
+// The glass sphere of caustic_ring focuses the point light behind it: a light
+// tracer's answer is the line from the light through the sphere's centre meeting the
+// floor. The caustic map's contribution there is far above its contribution at the
+// mirror point on the lit side of the sphere, where no caustic can be.
+TEST(PhotonRender, GlassSphereCausticLiesOnTheLightAxis) {
+    Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
+    const int W = 64, H = 48;
+    RenderSettings on = small(W, H, 3, 150000);
+    RenderSettings off = on;
+    off.causticMap = "off";
+    RenderStats stats;
+    Image withCaustics = render(scene, on, &stats);
+    EXPECT_GT(stats.lastPhotonPass.trace.caustic, 300u);
+    Image without = render(scene, off);
+
+    const glm::vec3 light(0.0f, 1.2f, 3.0f), centre(-1.1f, 0.301f, 0.3f);
+    const glm::vec3 d = centre - light;
+    const glm::vec3 focus = light + d * (light.y / -d.y);  // on the floor y = 0
+    const glm::vec3 contact(centre.x, 0.0f, centre.z);
+    const glm::vec3 litSide = 2.0f * contact - focus;
+    const Camera cam = selectCamera(scene, -1, float(W) / H);
+    auto pixelOf = [&](glm::vec3 p) {
+        const glm::vec4 pc = glm::inverse(cam.worldFromCamera) * glm::vec4(p, 1.0f);
+        const float t = std::tan(0.5f * cam.yfov);
+        const float nx = pc.x / (-pc.z * t * (float(W) / H)), ny = pc.y / (-pc.z * t);
+        return glm::ivec2(int((nx + 1) / 2 * W), int((1 - ny) / 2 * H));
+    };
+    auto windowDiff = [&](glm::ivec2 c) {
+        double sum = 0;
+        int n = 0;
+        for (int y = c.y - 2; y <= c.y + 2; ++y)
+            for (int x = c.x - 2; x <= c.x + 2; ++x) {
+                if (x < 0 || y < 0 || x >= W || y >= H) continue;
+                sum += withCaustics.at(x, y, 1) - without.at(x, y, 1);
+                ++n;
+            }
+        return n ? sum / n : 0.0;
+    };
+    const glm::ivec2 pf = pixelOf(focus), pl = pixelOf(litSide);
+    ASSERT_TRUE(pf.x >= 0 && pf.x < W && pf.y >= 0 && pf.y < H) << pf.x << "," << pf.y;
+    ASSERT_TRUE(pl.x >= 0 && pl.x < W && pl.y >= 0 && pl.y < H) << pl.x << "," << pl.y;
+    const double atFocus = windowDiff(pf), atLitSide = windowDiff(pl);
+    EXPECT_GT(atFocus, 0.02);
+    EXPECT_GT(atFocus, 5 * std::max(atLitSide, 0.0)) << "focus " << pf.x << "," << pf.y << " lit side "
+                                                    << pl.x << "," << pl.y;
+}
+
+// Colour bleeding: the white floor next to the red wall is redder than next to the
+// green one — only indirect light (the global map) can do that.
+TEST(PhotonRender, CornellBoxShowsColourBleeding) {
+    Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    Image gi = render(scene, small(48, 36, 3, 60000));
+    auto redness = [&](int x0, int x1) {
+        double r = 0, g = 0;
+        for (int y = 30; y < 35; ++y)
+            for (int x = x0; x < x1; ++x) {
+                r += gi.at(x, y, 0);
+                g += gi.at(x, y, 1);
+            }
+        return r / std::max(g, 1e-9);
+    };
+    EXPECT_GT(redness(8, 14), 1.05 * redness(34, 40));
+}
+
+// Progressive photon mapping is consistent: the error against a long render keeps
+// falling with passes instead of stopping at the bias of one photon map.
+TEST(PhotonRender, ProgressiveErrorFallsWithPasses) {
+    Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
+    test::gpuContext();
+    RenderSettings s = small(24, 18, 64, 20000);
+    RenderSettings refSettings = s;
+    refSettings.seed = 99;
+    refSettings.passes = 256;
+    Image reference = render(scene, refSettings);
+    Renderer r(scene, s);
+    auto relMse = [&](const Image& img) {
+        double sum = 0;
+        for (size_t i = 0; i < img.rgb.size(); ++i) {
+            const double ref = reference.rgb[i], d = img.rgb[i] - ref;
+            sum += d * d / (ref * ref + 0.01);
+        }
+        return sum / img.rgb.size();
+    };
+    std::vector<double> errors;
+    for (int pass = 1; pass <= 64; ++pass) {
+        r.renderPass();
+        if (pass == 4 || pass == 16 || pass == 64) errors.push_back(relMse(r.image()));
+    }
+    EXPECT_LT(errors[1], errors[0]);
+    EXPECT_LT(errors[2], errors[1]);
+    EXPECT_LT(errors[2], 0.5 * errors[0]);
+}
+
+}  // namespace pf

@@ -1,0 +1,155 @@
+#include "bvh/bvh_validate.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace pf {
+namespace {
+
+constexpr size_t kMaxErrors = 20;
+
+bool isFinite(glm::vec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool inside(glm::vec3 lo, glm::vec3 hi, glm::vec3 p) {
+    return glm::all(glm::lessThanEqual(lo, p)) && glm::all(glm::lessThanEqual(p, hi));
+}
+
+class Validator {
+public:
+    Validator(const Bvh& bvh, std::span<const glm::vec3> positions, int maxDepth)
+        : m_bvh(bvh), m_positions(positions), m_maxDepth(maxDepth) {}
+
+    std::vector<std::string> run() {
+        const size_t count = m_positions.size() / 3;
+        if (m_positions.size() % 3 != 0) error("positions not a multiple of 3");
+        checkOrder(count);
+        if (count == 0) {
+            if (!m_bvh.nodes.empty())
+                error("empty input but ", m_bvh.nodes.size(), " nodes");
+            return m_errors;
+        }
+        if (m_bvh.nodes.empty()) {
+            error("no nodes for ", count, " triangles");
+            return m_errors;
+        }
+        checkTree(count);
+        return m_errors;
+    }
+
+private:
+    template <typename... Parts>
+    void error(const Parts&... parts) {
+        if (m_errors.size() >= kMaxErrors) return;
+        std::ostringstream s;
+        (s << ... << parts);
+        m_errors.push_back(s.str());
+    }
+
+    void checkOrder(size_t count) {
+        if (m_bvh.triangleOrder.size() != count) {
+            error("triangleOrder has ", m_bvh.triangleOrder.size(), " entries for ",
+                  count, " triangles");
+            return;
+        }
+        std::vector<bool> seen(count, false);
+        for (size_t slot = 0; slot < count; ++slot) {
+            const uint32_t t = m_bvh.triangleOrder[slot];
+            if (t >= count || seen[t]) {
+                error("triangleOrder[", slot, "] = ", t, " is out of range or repeated");
+                continue;
+            }
+            seen[t] = true;
+        }
+    }
+
+    struct Visit {
+        uint32_t node;
+        int depth;
+    };
+
+    void checkTree(size_t count) {
+        const auto& nodes = m_bvh.nodes;
+        std::vector<bool> visited(nodes.size(), false);
+        std::vector<int> slotUses(count, 0);
+        std::vector<Visit> stack{{0, 1}};
+        int depth = 0, leaves = 0, maxLeaf = 0;
+        while (!stack.empty() && m_errors.size() < kMaxErrors) {
+            const Visit v = stack.back();
+            stack.pop_back();
+            if (visited[v.node]) {
+                error("node ", v.node, " reached twice");
+                continue;
+            }
+            visited[v.node] = true;
+            const gpu::GpuBvhNode& n = nodes[v.node];
+            const glm::vec3 lo(n.boundsMin), hi(n.boundsMax);
+            const uint32_t offset = gpu::floatToBits(n.boundsMin.w);
+            const uint32_t leafCount = gpu::floatToBits(n.boundsMax.w);
+            if (!isFinite(lo) || !isFinite(hi) || !glm::all(glm::lessThanEqual(lo, hi)))
+                error("node ", v.node, " has a non-finite or inverted box");
+            if (v.depth > m_maxDepth) error("node ", v.node, " at depth ", v.depth);
+            if (leafCount == 0) {
+                if (size_t(offset) + 1 >= nodes.size() || offset == 0) {
+                    error("node ", v.node, " has children ", offset, " out of range");
+                    continue;
+                }
+                for (uint32_t child = offset; child <= offset + 1; ++child) {
+                    const glm::vec3 clo(nodes[child].boundsMin),
+                        chi(nodes[child].boundsMax);
+                    if (!inside(lo, hi, clo) || !inside(lo, hi, chi))
+                        error("child ", child, " pokes out of node ", v.node);
+                    stack.push_back({child, v.depth + 1});
+                }
+                continue;
+            }
+            leaves += 1;
+            maxLeaf = std::max(maxLeaf, static_cast<int>(leafCount));
+            depth = std::max(depth, v.depth);
+            if (size_t(offset) + leafCount > count) {
+                error("leaf ", v.node, " range [", offset, ", ", offset + leafCount,
+                      ") beyond ", count, " triangles");
+                continue;
+            }
+            for (uint32_t slot = offset; slot < offset + leafCount; ++slot) {
+                slotUses[slot] += 1;
+                if (slot >= m_bvh.triangleOrder.size()) continue;
+                const size_t t = m_bvh.triangleOrder[slot];
+                if (3 * t + 2 >= m_positions.size()) continue;
+                const glm::vec3* tri = &m_positions[3 * t];
+                // A triangle with a non-finite vertex has a placeholder box instead.
+                if (!isFinite(tri[0]) || !isFinite(tri[1]) || !isFinite(tri[2])) continue;
+                if (!inside(lo, hi, tri[0]) || !inside(lo, hi, tri[1]) ||
+                    !inside(lo, hi, tri[2]))
+                    error("leaf ", v.node, " does not contain triangle ", t);
+            }
+        }
+        for (size_t slot = 0; slot < count; ++slot)
+            if (slotUses[slot] != 1)
+                error("slot ", slot, " is in ", slotUses[slot], " leaves");
+        for (size_t i = 0; i < nodes.size(); ++i)
+            if (!visited[i]) {
+                error("node ", i, " is unreachable");
+            }
+        if (depth != m_bvh.depth) error("depth is ", depth, ", Bvh says ", m_bvh.depth);
+        if (leaves != m_bvh.leafCount)
+            error("leafCount is ", leaves, ", Bvh says ", m_bvh.leafCount);
+        if (maxLeaf != m_bvh.maxLeafSize)
+            error("maxLeafSize is ", maxLeaf, ", Bvh says ", m_bvh.maxLeafSize);
+    }
+
+    const Bvh& m_bvh;
+    std::span<const glm::vec3> m_positions;
+    int m_maxDepth;
+    std::vector<std::string> m_errors;
+};
+
+}  // namespace
+
+std::vector<std::string> validateBvh(const Bvh& bvh, std::span<const glm::vec3> positions,
+                                     int maxDepth) {
+    return Validator(bvh, positions, maxDepth).run();
+}
+
+}  // namespace pf

@@ -1,0 +1,32 @@
+// Reading accessors with every index and byte range checked first: accessor, bufferView
+// and buffer indices; element size and stride; count * stride within the view; the
+// view within its buffer; index values below the vertex count. A violation is a
+// SceneError naming the accessor and what it was read for. Sparse accessors and
+// accessors without a bufferView are refused (no exporter we target writes them for
+// geometry).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scene/gltf_context.h"
+
+namespace pf::gltf {
+
+// Float VEC3 (POSITION, NORMAL).
+std::vector<glm::vec3> readVec3(const Context& ctx, int accessor, const std::string& role);
+
+// TEXCOORD_n: float VEC2, or normalized unsigned byte/short VEC2.
+std::vector<glm::vec2> readTexCoords(const Context& ctx, int accessor, const std::string& role);
+
+// Indices: unsigned byte/short/int SCALAR, each < vertexCount.
+std::vector<uint32_t> readIndices(const Context& ctx, int accessor, const std::string& role,
+                                  size_t vertexCount);
+
+// The element count of an accessor (checked index), without reading it.
+size_t accessorCount(const Context& ctx, int accessor, const std::string& role);
+
+}  // namespace pf::gltf

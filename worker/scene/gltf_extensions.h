@@ -1,0 +1,16 @@
+// Warnings for what a file uses that the loader does not model: extensions it lists
+// in extensionsUsed / extensionsRequired (one warning each, never silent), animations,
+// skins, and the repairs counted while flattening meshes.
+#pragma once
+
+#include "scene/gltf_context.h"
+
+namespace pf::gltf {
+
+// True for the extensions the loader reads (KHR_materials_*, KHR_lights_punctual).
+bool isSupportedExtension(const std::string& name);
+
+void warnAboutExtensions(Context& ctx);
+void warnAboutRepairs(Context& ctx);
+
+}  // namespace pf::gltf

@@ -1,0 +1,176 @@
+#include "scene/gltf_loader.h"
+
+#include <fstream>
+#include <limits>
+#include <new>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/sha256.h"
+#include "scene/file_access_policy.h"
+#include "scene/glb_container.h"
+#include "scene/gltf_context.h"
+#include "scene/gltf_extensions.h"
+#include "scene/gltf_images.h"
+#include "scene/gltf_lights_cameras.h"
+#include "scene/gltf_materials.h"
+#include "scene/gltf_meshes.h"
+#include "scene/gltf_nodes.h"
+#include "scene/gltf_preflight.h"
+#include "scene/gltf_values.h"
+
+namespace pf {
+namespace {
+
+std::vector<uint8_t> readMainFile(const std::filesystem::path& file, size_t maxBytes) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec))
+        throw SceneError("GltfLoader::loadScene(): '" + file.string() + "' is not a readable file");
+    const auto size = std::filesystem::file_size(file, ec);
+    if (ec) throw SceneError("GltfLoader::loadScene(): cannot stat '" + file.string() + "'");
+    if (size > maxBytes) {
+        throw SceneError("GltfLoader::loadScene(): '" + file.string() + "' has " +
+                         std::to_string(size) + " bytes, over the limit of " +
+                         std::to_string(maxBytes) + " (LoadOptions::maxFileBytes)");
+    }
+    std::vector<uint8_t> bytes(size);
+    std::ifstream in(file, std::ios::binary);
+    if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
+        throw SceneError("GltfLoader::loadScene(): cannot read '" + file.string() + "'");
+    return bytes;
+}
+
+// tinygltf's messages are newline-separated lists.
+std::vector<std::string> lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        if (!line.empty()) out.push_back(line);
+    }
+    return out;
+}
+
+tinygltf::Model parseModel(std::span<const uint8_t> bytes, const FileAccessPolicy& policy,
+                           const LoadOptions& options, std::vector<std::string>* warnings) {
+    const bool binary = hasGlbMagic(bytes);
+    std::span<const uint8_t> container = bytes, json = bytes;
+    if (binary) {
+        const GlbChunks chunks = parseGlbContainer(bytes);
+        container = chunks.container;
+        json = chunks.json;
+    }
+    if (container.size() > std::numeric_limits<unsigned int>::max())
+        throw SceneError("GltfLoader::parseModel(): files of 4 GiB or more are not supported");
+    preflightGltfJson(json, policy);
+
+    tinygltf::TinyGLTF gltf;
+    policy.install(gltf);
+    ImageDecoder decoder(options.maxTexturePixels);
+    decoder.install(gltf);
+    tinygltf::Model model;
+    std::string err, warn;
+    const std::string base = policy.baseDirForTinygltf();
+    const bool ok =
+        binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, container.data(),
+                                           static_cast<unsigned int>(container.size()), base)
+               : gltf.LoadASCIIFromString(&model, &err, &warn,
+                                          reinterpret_cast<const char*>(json.data()),
+                                          static_cast<unsigned int>(json.size()), base);
+    if (!ok) {
+        std::string message = err.empty() ? "unknown error" : err;
+        while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
+        throw SceneError("GltfLoader::parseModel(): tinygltf refused the file: " + message);
+    }
+    for (const std::string& line : lines(err + "\n" + warn)) warnings->push_back("tinygltf: " + line);
+    return model;
+}
+
+void placeNodes(gltf::Context& ctx) {
+    const gltf::FlattenedNodes nodes = gltf::flattenNodes(ctx);
+    if (nodes.sceneIndex >= 0) {
+        const tinygltf::Value& extras = ctx.model.scenes[size_t(nodes.sceneIndex)].extras;
+        ctx.scene.extrasJson = gltf::toJson(extras).dump();
+    }
+    gltf::MeshFlattener meshes(ctx);
+    for (const gltf::NodeInstance& instance : nodes.instances) {
+        const tinygltf::Node& node = ctx.model.nodes[size_t(instance.node)];
+        if (node.mesh >= 0) meshes.appendInstance(node.mesh, instance.worldFromNode);
+        gltf::appendNodeLight(ctx, instance.node, instance.worldFromNode);
+        gltf::appendNodeCamera(ctx, instance.node, instance.worldFromNode);
+    }
+}
+
+bool hasLight(const Scene& scene) {
+    for (const PunctualLight& light : scene.lights) {
+        if (light.intensity.x > 0 || light.intensity.y > 0 || light.intensity.z > 0) return true;
+    }
+    return scene.emissiveTriangleCount() > 0;
+}
+
+Scene convertModel(const tinygltf::Model& model, const LoadOptions& options,
+                   std::vector<std::string> parseWarnings) {
+    if (model.asset.version.rfind("2.", 0) != 0) {
+        throw SceneError("GltfLoader::convertModel(): glTF version '" + model.asset.version +
+                         "' is not supported (only 2.x)");
+    }
+    Scene scene;
+    scene.warnings = std::move(parseWarnings);
+    gltf::Context ctx{model, options, scene};
+    gltf::warnAboutExtensions(ctx);
+    gltf::convertMaterials(ctx);
+    placeNodes(ctx);
+    gltf::warnAboutRepairs(ctx);
+    if (scene.triangleCount() == 0) {
+        throw SceneError("GltfLoader::convertModel(): scene has no triangles" +
+                         std::string(ctx.trianglesBeforeDrops ? " left after dropping invalid ones"
+                                                              : ""));
+    }
+    if (!hasLight(scene)) ctx.warn("scene has no lights: the image will be black");
+    return scene;
+}
+
+Scene load(std::span<const uint8_t> bytes, const std::filesystem::path& baseDir,
+           const LoadOptions& options) {
+    try {
+        if (bytes.size() > options.maxFileBytes) {
+            throw SceneError("GltfLoader::load(): " + std::to_string(bytes.size()) +
+                             " bytes, over the limit of " + std::to_string(options.maxFileBytes) +
+                             " (LoadOptions::maxFileBytes)");
+        }
+        const FileAccessPolicy policy(baseDir, options.maxFileBytes);
+        std::vector<std::string> warnings;
+        const tinygltf::Model model = parseModel(bytes, policy, options, &warnings);
+        Scene scene = convertModel(model, options, std::move(warnings));
+        scene.contentHash = sha256Hex(bytes);
+        for (const std::string& w : scene.warnings) log::debug("GltfLoader: " + w);
+        return scene;
+    } catch (const SceneError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw SceneError("GltfLoader::load(): out of memory while loading the scene");
+    } catch (const std::exception& e) {
+        // tinygltf and nlohmann may throw on input we did not foresee: still bad input.
+        throw SceneError(std::string("GltfLoader::load(): ") + e.what());
+    }
+}
+
+}  // namespace
+
+Scene loadScene(const std::filesystem::path& file, const LoadOptions& options) {
+    const std::vector<uint8_t> bytes = readMainFile(file, options.maxFileBytes);
+    std::error_code ec;
+    const std::filesystem::path folder = std::filesystem::absolute(file, ec).parent_path();
+    Scene scene = load(bytes, folder, options);
+    scene.sourcePath = file.string();
+    log::info("GltfLoader: loaded " + file.string() + ": " + std::to_string(scene.triangleCount()) +
+              " triangles, " + std::to_string(scene.warnings.size()) + " warnings");
+    return scene;
+}
+
+Scene loadSceneFromMemory(std::span<const uint8_t> bytes, const std::filesystem::path& baseDir,
+                          const LoadOptions& options) {
+    return load(bytes, baseDir, options);
+}
+
+}  // namespace pf

@@ -1,0 +1,35 @@
+// glTF textures to Scene::textures: the image decoded to linear RGBA float (sRGB
+// decoded for colour, alpha kept linear), row 0 at the top, with the sampler's wrap
+// modes. Filters are not modelled (the renderer samples bilinearly). A texture used
+// with two samplers becomes two Scene textures; each (image, sampler) pair is
+// converted once.
+//
+// A missing or undecodable image file is an error, not a dropped texture: a scene
+// that silently renders untextured is the "silently wrong" DESIGN.md rules out, and a
+// server upload that lacks a file should be refused with the file's name.
+#pragma once
+
+#include <map>
+#include <string>
+#include <utility>
+
+#include "scene/gltf_context.h"
+
+namespace pf::gltf {
+
+class TextureConverter {
+public:
+    explicit TextureConverter(Context& ctx) : m_ctx(ctx) {}
+    // Scene texture index for glTF texture `texture` used as baseColor by `user`
+    // (a material's name, for messages); -1 when the texture has no image we decode.
+    int baseColorTexture(int texture, const std::string& user);
+
+private:
+    Context& m_ctx;
+    std::map<std::pair<int, int>, int> m_converted;  // (image, sampler) -> Scene index
+};
+
+// sRGB transfer function to linear (IEC 61966-2-1).
+float srgbToLinear(float encoded);
+
+}  // namespace pf::gltf

@@ -1,0 +1,43 @@
+#include "scene/scene.h"
+
+namespace pf {
+namespace {
+
+// Which materials some kept triangle uses: only those decide what the renderer builds.
+std::vector<bool> usedMaterials(const Scene& scene) {
+    std::vector<bool> used(scene.materials.size(), false);
+    for (uint32_t m : scene.materialIndex) {
+        if (m < used.size()) used[m] = true;
+    }
+    return used;
+}
+
+template <typename Predicate>
+bool anyUsed(const Scene& scene, Predicate predicate) {
+    const std::vector<bool> used = usedMaterials(scene);
+    for (size_t i = 0; i < used.size(); ++i) {
+        if (used[i] && predicate(scene.materials[i])) return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+size_t Scene::emissiveTriangleCount() const {
+    size_t count = 0;
+    for (uint32_t m : materialIndex) {
+        if (m < materials.size() && materials[m].isEmissive()) ++count;
+    }
+    return count;
+}
+
+// Glass is the lobe taken when the metal lobe is not: a full metal hides its transmission.
+bool Scene::hasGlass() const {
+    return anyUsed(*this, [](const Material& m) { return m.transmission > 0 && m.metallic < 1; });
+}
+
+bool Scene::hasMirror() const {
+    return anyUsed(*this, [](const Material& m) { return m.metallic > 0; });
+}
+
+}  // namespace pf

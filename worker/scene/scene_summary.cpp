@@ -1,0 +1,98 @@
+#include "scene/scene_summary.h"
+
+namespace pf {
+namespace {
+
+using nlohmann::json;
+
+json vec(const glm::vec3& v) { return json::array({v.x, v.y, v.z}); }
+
+const char* kindOf(const Material& m) {
+    if (m.metallic > 0) return "mirror";
+    if (m.transmission > 0) return "glass";
+    return "diffuse";
+}
+
+json describeMaterials(const Scene& scene, json* kinds) {
+    std::vector<size_t> triangles(scene.materials.size(), 0);
+    for (uint32_t m : scene.materialIndex) {
+        if (m < triangles.size()) ++triangles[m];
+    }
+    *kinds = {{"diffuse", json::array()},    {"mirror", json::array()},
+              {"glassSolid", json::array()}, {"glassThinWalled", json::array()},
+              {"emissive", json::array()}};
+    json list = json::array();
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        if (triangles[i] == 0) continue;
+        const Material& m = scene.materials[i];
+        json entry = {{"name", m.name}, {"kind", kindOf(m)}, {"triangles", triangles[i]},
+                      {"baseColor", vec(m.baseColor)}, {"doubleSided", m.doubleSided}};
+        const std::string kind = kindOf(m);
+        if (kind == "glass") {
+            entry["glass"] = m.thinWalled ? kGlassThinText : kGlassSolidText;
+            entry["ior"] = m.ior;
+            entry["transmission"] = m.transmission;
+            (*kinds)[m.thinWalled ? "glassThinWalled" : "glassSolid"].push_back(m.name);
+        } else {
+            (*kinds)[kind].push_back(m.name);
+        }
+        if (m.baseColorTexture >= 0 && size_t(m.baseColorTexture) < scene.textures.size())
+            entry["baseColorTexture"] = scene.textures[size_t(m.baseColorTexture)].name;
+        if (m.isEmissive()) {
+            entry["emission"] = vec(m.emission);
+            (*kinds)["emissive"].push_back(m.name);
+        }
+        list.push_back(entry);
+    }
+    return list;
+}
+
+json describeLights(const Scene& scene) {
+    json lights = {{"point", 0}, {"spot", 0}, {"directional", 0}, {"list", json::array()}};
+    for (const PunctualLight& l : scene.lights) {
+        const char* type = l.type == PunctualLight::Type::kPoint  ? "point"
+                           : l.type == PunctualLight::Type::kSpot ? "spot"
+                                                                  : "directional";
+        lights[type] = lights[type].get<int>() + 1;
+        json entry = {{"name", l.name}, {"type", type}, {"position", vec(l.position)},
+                      {"direction", vec(l.direction)}, {"intensity", vec(l.intensity)},
+                      {"units", l.type == PunctualLight::Type::kDirectional ? "W/m^2" : "W/sr"}};
+        if (l.type == PunctualLight::Type::kSpot) {
+            entry["innerConeAngle"] = l.innerConeAngle;
+            entry["outerConeAngle"] = l.outerConeAngle;
+        }
+        lights["list"].push_back(entry);
+    }
+    return lights;
+}
+
+}  // namespace
+
+json describeScene(const Scene& scene) {
+    json summary;
+    summary["source"] = scene.sourcePath;
+    summary["contentHash"] = scene.contentHash;
+    summary["triangles"] = scene.triangleCount();
+    summary["emissiveTriangles"] = scene.emissiveTriangleCount();
+    summary["bounds"] = scene.bounds.empty()
+                            ? json(nullptr)
+                            : json{{"min", vec(scene.bounds.min)}, {"max", vec(scene.bounds.max)}};
+    json kinds;
+    summary["materials"] = describeMaterials(scene, &kinds);
+    summary["materialKinds"] = kinds;
+    summary["lights"] = describeLights(scene);
+    json cameras = json::array();
+    for (const Camera& c : scene.cameras) {
+        cameras.push_back({{"name", c.name}, {"yfov", c.yfov}, {"aspectRatio", c.aspectRatio},
+                           {"position", vec(glm::vec3(c.worldFromCamera[3]))}});
+    }
+    summary["cameras"] = cameras;
+    json textures = json::array();
+    for (const Texture& t : scene.textures)
+        textures.push_back({{"name", t.name}, {"width", t.width}, {"height", t.height}});
+    summary["textures"] = textures;
+    summary["warnings"] = scene.warnings;
+    return summary;
+}
+
+}  // namespace pf

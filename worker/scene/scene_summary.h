@@ -1,0 +1,27 @@
+// The human-readable summary `photonfarm info` prints (and the server can return on
+// upload): what the loader made of a file, in the photon mapper's terms.
+//   {"source", "contentHash", "triangles", "emissiveTriangles",
+//    "bounds": {"min": [x,y,z], "max": [x,y,z]},
+//    "materials": [{"name", "kind", "triangles", ...}],
+//    "materialKinds": {"diffuse": [names], "mirror": [...], "glassSolid": [...],
+//                      "glassThinWalled": [...], "emissive": [...]},
+//    "lights": {"point": n, "spot": n, "directional": n, "list": [...]},
+//    "cameras": [...], "textures": [...], "warnings": [...]}
+// Material kinds: "mirror" (metal), "glass" (with "glass": "solid (refracts, ...)" or
+// "thin-walled (...)"), else "diffuse"; emissive is listed besides the kind. Materials
+// no triangle uses (the default grey, usually) are left out.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "scene/scene.h"
+
+namespace pf {
+
+inline constexpr const char* kGlassSolidText =
+    "solid (refracts, KHR_materials_volume thickness > 0)";
+inline constexpr const char* kGlassThinText = "thin-walled (transmits without bending)";
+
+nlohmann::json describeScene(const Scene& scene);
+
+}  // namespace pf
