@@ -3,6 +3,10 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/settings_flags.h"
+#include "bvh/bvh.h"
+#include "render/render_plan.h"
+#include "render/scene_packing.h"
 #include "core/error.h"
 #include "scene/gltf_loader.h"
 #include "scene/scene_summary.h"
@@ -13,22 +17,35 @@ namespace {
 void printText(const nlohmann::json& j) {
     std::cout << "scene: " << j.value("path", "") << "\n";
     for (const auto& [key, value] : j.items()) {
-        if (key == "path" || key == "warnings") continue;
+        if (key == "path" || key == "warnings" || key == "plan") continue;
         std::cout << key << ": " << (value.is_string() ? value.get<std::string>() : value.dump()) << "\n";
     }
     const auto& warnings = j.contains("warnings") ? j["warnings"] : nlohmann::json::array();
     std::cout << "warnings: " << warnings.size() << "\n";
     for (const auto& w : warnings) std::cout << "  - " << w.get<std::string>() << "\n";
+    if (j.contains("plan")) {
+        std::cout << "plan:\n";
+        for (const auto& r : j["plan"]["reasons"]) std::cout << "  - " << r.get<std::string>() << "\n";
+    }
 }
 
 }  // namespace
 
 int infoCommand(int argc, char** argv) {
-    Args args(argc, argv, 2, {}, {"--json"});
-    if (args.positionals().size() != 1) throw SettingsError("usage: photonfarm info SCENE [--json]");
+    std::set<std::string> flags = settingBooleanFlags();
+    flags.insert("--json");
+    Args args(argc, argv, 2, settingValueFlags(), flags);
+    if (args.positionals().size() != 1)
+        throw SettingsError("usage: photonfarm info SCENE [--json] [render settings]");
+    const RenderSettings settings = settingsFrom(args);
     Scene scene = loadScene(args.positionals()[0]);
     nlohmann::json summary = describeScene(scene);
     summary["path"] = args.positionals()[0];
+    // The plan needs only the scene's features, not its BVH: pack with an identity order.
+    Bvh identity;
+    identity.triangleOrder.resize(scene.triangleCount());
+    for (uint32_t i = 0; i < identity.triangleOrder.size(); ++i) identity.triangleOrder[i] = i;
+    summary["plan"] = planRender(packScene(scene, identity).features, settings).toJson();
     if (args.flag("--json")) std::cout << summary.dump(2) << "\n";
     else printText(summary);
     return kExitOk;

@@ -1,12 +1,15 @@
 // photonfarm render SCENE -o OUT.exr|OUT.png [options]: a progressive render to files,
 // with a progress line on stderr and, with --json, a summary of timings on stdout.
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <fstream>
 #include <iostream>
 
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
+#include "cli/settings_flags.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "gl/egl_context.h"
@@ -16,50 +19,6 @@
 
 namespace pf::cli {
 namespace {
-
-// Flag -> settings key; values are parsed as JSON numbers or strings so that the
-// CLI goes through exactly the validation the service uses (RenderSettings::fromJson).
-const std::pair<const char*, const char*> kSettingFlags[] = {
-    {"--width", "width"},         {"--height", "height"},     {"--passes", "passes"},
-    {"--time-limit", "timeLimit"}, {"--seed", "seed"},        {"--camera", "camera"},
-    {"--max-depth", "maxDepth"},   {"--exposure", "exposure"}, {"--tone-curve", "toneCurve"},
-    {"--photons", "photons"},      {"--photon-map", "photonMap"}, {"--estimator", "estimator"},
-    {"--k", "k"},                  {"--radius", "radius"},     {"--alpha", "alpha"},
-    {"--final-gather", "finalGather"}, {"--caustic-map", "causticMap"},
-    {"--target-error", "targetError"}, {"--photon-bounces", "photonBounces"},
-    {"--grid-cell", "gridCell"},
-};
-
-bool isStringSetting(const std::string& key) {
-    return key == "toneCurve" || key == "photonMap" || key == "estimator" || key == "causticMap";
-}
-
-RenderSettings settingsFrom(const Args& args) {
-    nlohmann::json j = nlohmann::json::object();
-    if (auto file = args.value("--settings")) {
-        std::ifstream in(*file);
-        if (!in) throw SettingsError("cannot read settings file '" + *file + "'");
-        try {
-            j = nlohmann::json::parse(in);
-        } catch (const nlohmann::json::exception& e) {
-            throw SettingsError("settings file '" + *file + "' is not JSON: " + e.what());
-        }
-    }
-    for (const auto& [flag, key] : kSettingFlags) {
-        auto v = args.value(flag);
-        if (!v) continue;
-        if (isStringSetting(key)) {
-            j[key] = *v;
-            continue;
-        }
-        nlohmann::json parsed = nlohmann::json::parse(*v, nullptr, false);
-        if (parsed.is_discarded() || !parsed.is_number())
-            throw SettingsError("option " + std::string(flag) + " needs a number, got '" + *v + "'");
-        j[key] = parsed;
-    }
-    if (args.flag("--cone-filter")) j["coneFilter"] = true;
-    return RenderSettings::fromJson(j);
-}
 
 nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, const gl::DeviceInfo& device,
                            const RenderStats& stats, double loadSeconds, double renderSeconds,
@@ -86,6 +45,15 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
                   {"perSecond", renderSeconds > 0 ? double(stats.eyeRays + stats.shadowRays) / renderSeconds : 0}}},
         {"samplesPerSecond", renderSeconds > 0 ? pixels * stats.passes / renderSeconds : 0},
         {"nonFiniteSamples", stats.nonFiniteSamples},
+        {"photons", {{"emitted", stats.photonsEmitted}, {"stored", stats.photonsStored},
+                     {"dropped", stats.photonsDropped},
+                     {"lastPass", {{"caustic", stats.lastPhotonPass.trace.caustic},
+                                   {"global", stats.lastPhotonPass.trace.global},
+                                   {"causticRadius", stats.lastPhotonPass.causticRadius},
+                                   {"globalRadius", stats.lastPhotonPass.globalRadius},
+                                   {"causticCells", stats.lastPhotonPass.causticCells},
+                                   {"globalCells", stats.lastPhotonPass.globalCells},
+                                   {"stencilDropped", stats.lastPhotonPass.stencilDropped}}}}},
         {"gpuBytes", stats.gpuBytes},
         {"outputs", outputs},
         {"warnings", scene.warnings},
@@ -95,9 +63,11 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
 }  // namespace
 
 int renderCommand(int argc, char** argv) {
-    std::set<std::string> valued = {"-o", "--output", "--settings", "--egl-device"};
-    for (const auto& [flag, key] : kSettingFlags) valued.insert(flag);
-    Args args(argc, argv, 2, valued, {"--json", "--quiet", "--half", "--gpu-validation", "--require-gpu", "--cone-filter"});
+    std::set<std::string> valued = settingValueFlags();
+    valued.insert({"-o", "--output", "--egl-device"});
+    std::set<std::string> flags = settingBooleanFlags();
+    flags.insert({"--json", "--quiet", "--half", "--gpu-validation", "--require-gpu"});
+    Args args(argc, argv, 2, valued, flags);
     if (args.positionals().size() != 1) throw SettingsError("usage: photonfarm render SCENE -o OUT.exr|OUT.png [options]");
     std::vector<std::string> outputs = args.values("-o");
     for (auto& o : args.values("--output")) outputs.push_back(o);
@@ -124,12 +94,26 @@ int renderCommand(int argc, char** argv) {
     Renderer renderer(scene, settings);
     Progress progress(settings.passes, settings.timeLimit, !args.flag("--quiet"));
     const auto t1 = std::chrono::steady_clock::now();
+    std::string stopReason = "passes";
+    float errorEstimate = std::numeric_limits<float>::quiet_NaN();
     while (renderer.passes() < settings.passes) {
         renderer.renderPass();
         const double elapsed = seconds(t1);
         progress.update(renderer.passes(), elapsed);
-        if (settings.timeLimit > 0 && elapsed >= settings.timeLimit) break;
+        // The estimate needs both halves; checking after even passes keeps them equal.
+        if (settings.targetError > 0 && renderer.passes() >= 4 && renderer.passes() % 2 == 0) {
+            errorEstimate = renderer.errorEstimate();
+            if (errorEstimate <= settings.targetError) {
+                stopReason = "targetError";
+                break;
+            }
+        }
+        if (settings.timeLimit > 0 && elapsed >= settings.timeLimit) {
+            stopReason = "timeLimit";
+            break;
+        }
     }
+    if (renderer.passes() >= 2) errorEstimate = renderer.errorEstimate();
     const double renderSeconds = seconds(t1);
     progress.finish(renderer.passes(), renderSeconds);
 
@@ -148,8 +132,14 @@ int renderCommand(int argc, char** argv) {
     if (stats.nonFiniteSamples > 0)
         log::warn("render: dropped " + std::to_string(stats.nonFiniteSamples) + " non-finite samples");
     if (args.flag("--json"))
-        std::cout << summaryJson(scene, settings, context->info(), stats, loadSeconds, renderSeconds, outputs).dump(2)
-                  << "\n";
+    {
+        nlohmann::json summary = summaryJson(scene, settings, context->info(), stats, loadSeconds, renderSeconds, outputs);
+        summary["stopReason"] = stopReason;
+        summary["errorEstimate"] = std::isfinite(errorEstimate) ? nlohmann::json(errorEstimate) : nlohmann::json();
+        summary["variant"] = nlohmann::json::object();
+        for (const auto& [name, value] : renderer.variant()) summary["variant"][name] = value;
+        std::cout << summary.dump(2) << "\n";
+    }
     return kExitOk;
 }
 

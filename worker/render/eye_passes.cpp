@@ -28,7 +28,9 @@ EyePasses::EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& 
       m_queueBounce("render/queue_bounce.comp", variant),
       m_accumulate("render/accumulate.comp", variant),
       m_resolve("render/resolve.comp", variant),
-      m_tonemap("render/tonemap.comp", variant) {}
+      m_tonemap("render/tonemap.comp", variant),
+      m_errorEstimate("render/error_estimate.comp", variant),
+      m_errorReduce("render/error_reduce.comp", variant) {}
 
 void EyePasses::bindQueues(bool swapped) const {
     m_rays[swapped ? 1 : 0].bindStorage(BINDING_RAYS_IN);
@@ -107,6 +109,24 @@ void EyePasses::tonemap(const gl::Buffer& resolved, const gl::Buffer& display, u
     m_tonemap.set("u_exposure", exposure);
     m_tonemap.set("u_curve", curve);
     gl::dispatch("output: tonemap", m_tonemap, pixels);
+}
+
+float EyePasses::errorEstimate(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& scratch,
+                               const gl::Buffer& result, uint32_t pixels, uint32_t evenPasses,
+                               uint32_t oddPasses) {
+    evenSum.bindStorage(BINDING_ACCUMULATION);
+    oddSum.bindStorage(BINDING_ACCUMULATION_ODD);
+    scratch.bindStorage(BINDING_RESOLVED);
+    result.bindStorage(BINDING_DISPLAY);
+    m_errorEstimate.set("u_pixelCount", pixels);
+    m_errorEstimate.set("u_evenPasses", evenPasses);
+    m_errorEstimate.set("u_oddPasses", oddPasses);
+    gl::dispatch("output: error estimate", m_errorEstimate, pixels);
+    const gl::Groups g = gl::groupsFor(pixels);
+    m_errorReduce.set("u_partialCount", g.x * g.y);
+    m_errorReduce.set("u_pixelCount", pixels);
+    gl::dispatch("output: error estimate", m_errorReduce, WORKGROUP_SIZE);
+    return gpu::bitsToFloat(result.downloadOne<uint32_t>());
 }
 
 size_t EyePasses::bytes() const {

@@ -37,6 +37,10 @@ public:
                  uint32_t pixels, uint32_t passes);
     void tonemap(const gl::Buffer& resolved, const gl::Buffer& display, uint32_t pixels,
                  float exposure, uint32_t curve);
+    // The reference-free relMSE estimate from the even and odd sums (error_estimate.comp);
+    // `scratch` must hold one float per work group, `result` one uint.
+    float errorEstimate(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& scratch,
+                        const gl::Buffer& result, uint32_t pixels, uint32_t evenPasses, uint32_t oddPasses);
     size_t bytes() const;
 
 private:
@@ -48,7 +52,7 @@ private:
     uint32_t m_slotLayers;  // 1 + gather rays: radiance slots per pixel
     gl::Buffer m_rays[2], m_hits, m_shadowRays, m_estimates, m_queue, m_radiance, m_stats;
     gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueDeferred, m_shadow, m_estimate,
-        m_queueBounce, m_accumulate, m_resolve, m_tonemap;
+        m_queueBounce, m_accumulate, m_resolve, m_tonemap, m_errorEstimate, m_errorReduce;
 };
 
 }  // namespace pf

@@ -13,17 +13,12 @@ constexpr uint32_t kPhotonWave = 1u << 18;
 
 }  // namespace
 
-bool wantsCausticMap(const SceneFeatures& features, const RenderSettings& settings) {
-    if (settings.causticMap == "on") return true;
-    if (settings.causticMap == "off") return false;
-    return features.mirror || features.glass;
-}
-
-PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings, const gl::Defines& variant)
+PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings, bool causticMap,
+                       const gl::Defines& variant)
     : m_settings(settings),
       m_bounds(scene.bounds),
       m_surfaceArea(scene.surfaceArea),
-      m_useCaustic(wantsCausticMap(scene.features, settings)) {
+      m_useCaustic(causticMap) {
     const uint32_t photons = uint32_t(settings.photons);
     // A diffuse photon path stores about 1 / (1 - albedo) photons; 4 covers albedo 0.75.
     const uint32_t globalCapacity = std::max(1024u, photons * 4u);

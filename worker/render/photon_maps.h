@@ -39,7 +39,9 @@ struct PhotonPassStats {
 
 class PhotonMaps {
 public:
-    PhotonMaps(const PackedScene& scene, const RenderSettings& settings, const gl::Defines& variant);
+    // `causticMap`: whether to keep caustic photons in a map of their own (RenderPlan).
+    PhotonMaps(const PackedScene& scene, const RenderSettings& settings, bool causticMap,
+               const gl::Defines& variant);
 
     bool hasCausticMap() const { return m_useCaustic; }
     // Traces and builds the maps for pass `pass` (0-based). Scene and frame bound.
@@ -62,8 +64,5 @@ private:
     uint32_t m_pass = 0;
     PhotonPassStats m_last;
 };
-
-// Whether the scene needs a caustic map under these settings ("auto": mirrors or glass).
-bool wantsCausticMap(const SceneFeatures& features, const RenderSettings& settings);
 
 }  // namespace pf

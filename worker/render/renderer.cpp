@@ -1,12 +1,14 @@
 #include "render/renderer.h"
 
 #include <chrono>
+#include <limits>
 
 #include "bvh/bvh_builder.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "gl/gpu_types.h"
 #include "render/frame_constants.h"
+#include "render/render_plan.h"
 #include "scene/camera_selection.h"
 
 namespace pf {
@@ -47,14 +49,10 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     checkBufferLimit(m_packed.shading.size() * sizeof(gpu::GpuTriangleShading), "the triangle data");
     t0 = std::chrono::steady_clock::now();
     m_gpuScene = std::make_unique<GpuScene>(m_packed);
-    const bool photons = settings.photons > 0 && m_packed.features.lights;
-    const uint32_t gather = photons ? uint32_t(settings.finalGather) : 0u;
-    m_variant = m_packed.features.defines();
-    m_variant.emplace_back("HAS_PHOTONS", photons ? "1" : "0");
-    m_variant.emplace_back("HAS_CAUSTIC_MAP",
-                           photons && wantsCausticMap(m_packed.features, settings) ? "1" : "0");
-    m_variant.emplace_back("FINAL_GATHER", std::to_string(gather));
-    if (photons) m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_variant);
+    m_plan = planRender(m_packed.features, settings);
+    m_variant = m_plan.variant;
+    const uint32_t gather = m_plan.finalGather;
+    if (m_plan.photons) m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan.causticMap, m_variant);
     m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave / (1 + gather)), gather, m_variant);
     m_frame = gl::Buffer(sizeof(gpu::GpuFrame));
     m_evenSum = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
@@ -132,6 +130,17 @@ DisplayImage Renderer::displayImage() {
     out.height = m_settings.height;
     out.rgba8 = m_display.download<uint32_t>(pixels);
     return out;
+}
+
+float Renderer::errorEstimate() {
+    if (m_passes < 2) return std::numeric_limits<float>::quiet_NaN();
+    const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
+    gl::setProfiler(&m_profiler);
+    // The resolved and display buffers are free between outputs: scratch and result.
+    const float e = m_eye->errorEstimate(m_evenSum, m_oddSum, m_resolved, m_display, pixels,
+                                         uint32_t(m_passes + 1) / 2, uint32_t(m_passes) / 2);
+    gl::setProfiler(nullptr);
+    return e;
 }
 
 RenderStats Renderer::stats() {

@@ -14,6 +14,7 @@
 #include "render/eye_passes.h"
 #include "render/gpu_scene.h"
 #include "render/photon_maps.h"
+#include "render/render_plan.h"
 #include "render/scene_packing.h"
 #include "render_settings.h"
 #include "scene/scene.h"
@@ -48,11 +49,14 @@ public:
     Image image();                // mean of the passes so far, linear radiance
     DisplayImage displayImage();  // tone-mapped sRGB with the settings' exposure
     RenderStats stats();          // waits for the GPU
+    // Reference-free relMSE of image() from the even/odd passes; NaN before 2 passes.
+    float errorEstimate();
     const SceneFeatures& features() const { return m_packed.features; }
     const Camera& camera() const { return m_camera; }
     bool usesPhotons() const { return m_photons != nullptr; }
     // The shader variant: only what this scene and these settings need.
     const gl::Defines& variant() const { return m_variant; }
+    const RenderPlan& plan() const { return m_plan; }
 
 private:
     void uploadFrame();
@@ -62,6 +66,7 @@ private:
     Bvh m_bvh;
     PackedScene m_packed;
     std::unique_ptr<GpuScene> m_gpuScene;
+    RenderPlan m_plan;
     gl::Defines m_variant;
     std::unique_ptr<PhotonMaps> m_photons;
     std::unique_ptr<EyePasses> m_eye;

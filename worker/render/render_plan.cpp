@@ -1,0 +1,48 @@
+#include "render/render_plan.h"
+
+namespace pf {
+
+RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
+    RenderPlan p;
+    auto why = [&](const std::string& line) { p.reasons.push_back(line); };
+    why(f.lights ? "direct light: shadow rays to sampled points on lights (the scene has lights)"
+                 : "no direct light: the scene has no lights (the image is black but for emitters)");
+    p.photons = s.photons > 0 && f.lights;
+    if (!p.photons)
+        why(s.photons == 0 ? "no photons: photons = 0 asked for direct light and specular paths only"
+                           : "no photons: nothing emits them");
+    else
+        why("global photon map: " + std::to_string(s.photons) + " photons a pass, built by '" + s.photonMap +
+            "', estimated by '" + s.estimator + "'" +
+            (s.estimator == "progressive" ? " (radius shrinks with alpha " + std::to_string(s.alpha) + ")"
+                                          : ""));
+    const bool specular = f.mirror || f.glass;
+    if (p.photons) {
+        if (s.causticMap == "on") p.causticMap = true;
+        else if (s.causticMap == "auto") p.causticMap = specular;
+        why(p.causticMap ? (s.causticMap == "on" ? "caustic map: forced on by causticMap = on"
+                                                 : "caustic map: the scene has mirrors or glass")
+                         : (s.causticMap == "off" ? "no caustic map: causticMap = off"
+                                                  : "no caustic map: no mirror or glass to focus light"));
+        p.finalGather = uint32_t(s.finalGather);
+        why(p.finalGather ? "final gather: " + std::to_string(p.finalGather) + " rays per eye hit read the global map"
+                          : "no final gather: the global map is read at the eye hit");
+    }
+    why(f.mirror ? "mirror lobe compiled: the scene has metal" : "no mirror code: no metal in the scene");
+    why(f.glass ? "glass lobe compiled: the scene has transmission" : "no glass code: no transmission in the scene");
+    why(f.textures ? "texture fetch compiled: base colour textures" : "no texture code: no textures");
+    p.variant = f.defines();
+    p.variant.emplace_back("HAS_PHOTONS", p.photons ? "1" : "0");
+    p.variant.emplace_back("HAS_CAUSTIC_MAP", p.causticMap ? "1" : "0");
+    p.variant.emplace_back("FINAL_GATHER", std::to_string(p.finalGather));
+    return p;
+}
+
+nlohmann::json RenderPlan::toJson() const {
+    nlohmann::json defines = nlohmann::json::object();
+    for (const auto& [name, value] : variant) defines[name] = value;
+    return {{"photons", photons}, {"causticMap", causticMap}, {"finalGather", finalGather},
+            {"variant", defines}, {"reasons", reasons}};
+}
+
+}  // namespace pf

@@ -1,0 +1,29 @@
+// Which passes and shader variant a render uses, chosen from what the scene has and
+// what the settings ask: only what the scene can show is built or compiled (no
+// caustic map without mirrors or glass, no glass code without glass, no texture
+// fetch without textures, no photons without lights). `photonfarm info` prints it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gl/shader_library.h"
+#include "render/scene_packing.h"
+#include "render_settings.h"
+
+namespace pf {
+
+struct RenderPlan {
+    bool photons = false;      // photon tracing and the global map
+    bool causticMap = false;
+    uint32_t finalGather = 0;  // gather rays per eye hit
+    gl::Defines variant;       // the #defines every pass is compiled with
+    std::vector<std::string> reasons;  // one line per choice, for people
+    nlohmann::json toJson() const;
+};
+
+RenderPlan planRender(const SceneFeatures& features, const RenderSettings& settings);
+
+}  // namespace pf
