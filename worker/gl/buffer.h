@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "gl/gl.h"
@@ -34,8 +35,10 @@ public:
     explicit operator bool() const { return m_id != 0; }
 
     void upload(const void* data, size_t bytes, size_t offset = 0);
+    // One struct; named apart from upload() so a pointer never binds to it.
     template <typename T>
-    void upload(const T& value, size_t offset = 0) {
+    void uploadValue(const T& value, size_t offset = 0) {
+        static_assert(!std::is_pointer_v<T>, "uploadValue takes the value, not a pointer");
         upload(&value, sizeof(T), offset);
     }
     void download(void* out, size_t bytes, size_t offset = 0) const;

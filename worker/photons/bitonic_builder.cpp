@@ -14,7 +14,7 @@ void BitonicBuilder::build(const gl::Buffer& photons, uint32_t count, const gpu:
     // An exact build stores every photon, so the counts are known without a read.
     out.info = grid;
     out.info.counts = glm::uvec4(count, count, 0, 0);
-    out.grid.upload(out.info);
+    out.grid.uploadValue(out.info);
 
     m_sort.run(photons, count, out.grid, m_pairs);
     if (!m_pairs) m_pairs = gl::Buffer(0);  // count == 0: the search still binds it

@@ -16,7 +16,7 @@ void CountingBuilder::build(const gl::Buffer& photons, uint32_t count, const gpu
     // An exact build stores every photon, so the counts are known without a read.
     out.info = grid;
     out.info.counts = glm::uvec4(count, count, 0, 0);
-    out.grid.upload(out.info);
+    out.grid.uploadValue(out.info);
 
     m_count.run(photons, count, out.grid, out.cellCount, &m_ranks);
     m_scan.run(out.cellCount, out.cellStart, grid.dims.w, true);

@@ -52,7 +52,7 @@ PhotonTraceResult PhotonTracer::trace(const PhotonTraceOptions& options) {
         queue.rayCount = count;
         const gl::Groups g = gl::groupsFor(count);
         queue.rayDispatch = glm::uvec4(g.x, g.y, g.z, 0);
-        m_queue.upload(queue);
+        m_queue.uploadValue(queue);
         m_emit.set("u_firstPhoton", first);
         m_emit.set("u_waveCount", count);
         gl::dispatch("photons: emit", m_emit, count);

@@ -29,7 +29,7 @@ void StencilBuilder::build(const gl::Buffer& photons, uint32_t count, const gpu:
 
     out.info = grid;
     out.info.counts = glm::uvec4(count, 0, 0, layout.slots);
-    out.grid.upload(out.info);
+    out.grid.uploadValue(out.info);
 
     m_tally.run(photons, count, out.grid, out.cellTotal, nullptr);
     m_slots.ensure(layout);

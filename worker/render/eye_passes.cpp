@@ -63,7 +63,7 @@ void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth
     queue.rayDispatch = glm::uvec4(g.x, g.y, g.z, 0);
     queue.shadowDispatch = glm::uvec4(0, 1, 1, 0);
     queue.estimateDispatch = glm::uvec4(0, 1, 1, 0);
-    m_queue.upload(queue);
+    m_queue.uploadValue(queue);
 
     m_cameraRays.set("u_firstPixel", firstPixel);
     m_cameraRays.set("u_pathCount", count);

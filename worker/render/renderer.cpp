@@ -69,7 +69,7 @@ Renderer::~Renderer() {
 }
 
 void Renderer::uploadFrame() {
-    m_frame.upload(makeFrame(m_camera, m_settings, m_packed, uint32_t(m_passes)));
+    m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, uint32_t(m_passes)));
 }
 
 void Renderer::renderPass() {
@@ -130,6 +130,29 @@ DisplayImage Renderer::displayImage() {
     out.height = m_settings.height;
     out.rgba8 = m_display.download<uint32_t>(pixels);
     return out;
+}
+
+Checkpoint Renderer::checkpoint() {
+    const size_t n = size_t(m_settings.width) * m_settings.height * 3;
+    Checkpoint c;
+    c.width = m_settings.width;
+    c.height = m_settings.height;
+    c.passes = m_passes;
+    c.evenSum = m_evenSum.download<float>(n);
+    c.oddSum = m_oddSum.download<float>(n);
+    return c;
+}
+
+void Renderer::restore(const Checkpoint& c) {
+    const size_t n = size_t(m_settings.width) * m_settings.height * 3;
+    if (c.width != m_settings.width || c.height != m_settings.height || c.evenSum.size() != n ||
+        c.oddSum.size() != n || c.passes < 0)
+        throw SettingsError("Renderer::restore(): checkpoint of " + std::to_string(c.width) + "x" +
+                            std::to_string(c.height) + " does not fit a " + std::to_string(m_settings.width) +
+                            "x" + std::to_string(m_settings.height) + " render");
+    m_evenSum.upload(c.evenSum.data(), n * sizeof(float));
+    m_oddSum.upload(c.oddSum.data(), n * sizeof(float));
+    m_passes = c.passes;
 }
 
 float Renderer::errorEstimate() {

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bvh/bvh.h"
 #include "gl/buffer.h"
@@ -38,6 +39,14 @@ struct RenderStats {
     PhotonPassStats lastPhotonPass;
 };
 
+// The accumulation state of a render: enough to resume it elsewhere. The sums are
+// linear RGB floats per pixel (width * height * 3), even and odd passes apart.
+struct Checkpoint {
+    int width = 0, height = 0;
+    int passes = 0;
+    std::vector<float> evenSum, oddSum;
+};
+
 class Renderer {
 public:
     Renderer(const Scene& scene, const RenderSettings& settings);
@@ -49,6 +58,10 @@ public:
     Image image();                // mean of the passes so far, linear radiance
     DisplayImage displayImage();  // tone-mapped sRGB with the settings' exposure
     RenderStats stats();          // waits for the GPU
+    // Downloads the sums (one read-back); restoring continues with pass `passes`,
+    // so a resumed render draws the same random numbers it would have drawn.
+    Checkpoint checkpoint();
+    void restore(const Checkpoint& checkpoint);  // SettingsError when the size differs
     // Reference-free relMSE of image() from the even/odd passes; NaN before 2 passes.
     float errorEstimate();
     const SceneFeatures& features() const { return m_packed.features; }

@@ -64,7 +64,7 @@ TEST(PhotonTracer, FurnaceStoresTheAnalyticFlux) {
     GpuScene gpuScene(packed);
     RenderSettings settings = small(8, 8, 1, 200000);
     gl::Buffer frame = gl::Buffer(sizeof(gpu::GpuFrame));
-    frame.upload(makeFrame(selectCamera(scene, -1, 1.0f), settings, packed, 0));
+    frame.uploadValue(makeFrame(selectCamera(scene, -1, 1.0f), settings, packed, 0));
     frame.bindUniform(BINDING_FRAME);
     gpuScene.bind();
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "core/error.h"
 #include "render/renderer.h"
 #include "scene/gltf_loader.h"
 #include "support/gpu_context.h"
@@ -187,6 +188,63 @@ TEST(Renderer, EverySceneRendersWithoutNonFinitePixels) {
         EXPECT_EQ(nonFinitePixels(withPhotons.image()), 0u);
         for (float v : img.rgb) ASSERT_GE(v, 0.0f);
     }
+}
+
+}  // namespace pf
+
+namespace pf {
+
+// A render stopped at pass 3 and resumed from its checkpoint gives the image an
+// uninterrupted render gives: the passes after it use the same random numbers.
+TEST(Renderer, CheckpointResumesExactly) {
+    Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    test::gpuContext();
+    RenderSettings s;
+    s.width = 24;
+    s.height = 18;
+    s.photons = 0;
+    Renderer straight(scene, s);
+    for (int i = 0; i < 6; ++i) straight.renderPass();
+    Renderer first(scene, s);
+    for (int i = 0; i < 3; ++i) first.renderPass();
+    Checkpoint c = first.checkpoint();
+    EXPECT_EQ(c.passes, 3);
+    Renderer resumed(scene, s);
+    resumed.restore(c);
+    for (int i = 0; i < 3; ++i) resumed.renderPass();
+    EXPECT_EQ(resumed.passes(), 6);
+    EXPECT_EQ(resumed.image().rgb, straight.image().rgb);
+    Checkpoint wrong = c;
+    wrong.width = 25;
+    EXPECT_THROW(resumed.restore(wrong), SettingsError);
+}
+
+// The even/odd estimate tracks the true relMSE of a noisy render (direct light only,
+// where there is no bias) within a factor of two.
+TEST(Renderer, ErrorEstimateTracksTheTrueError) {
+    Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    test::gpuContext();
+    RenderSettings s;
+    s.width = 32;
+    s.height = 24;
+    s.photons = 0;
+    RenderSettings refSettings = s;
+    refSettings.seed = 1234;
+    Renderer ref(scene, refSettings);
+    for (int i = 0; i < 512; ++i) ref.renderPass();
+    const Image reference = ref.image();
+    Renderer r(scene, s);
+    for (int i = 0; i < 16; ++i) r.renderPass();
+    const Image img = r.image();
+    double truth = 0;
+    for (size_t i = 0; i < img.rgb.size(); ++i) {
+        const double d = img.rgb[i] - reference.rgb[i];
+        truth += d * d / (double(reference.rgb[i]) * reference.rgb[i] + 0.01);
+    }
+    truth /= img.rgb.size();
+    const double estimate = r.errorEstimate();
+    EXPECT_GT(estimate, 0.5 * truth);
+    EXPECT_LT(estimate, 2.0 * truth);
 }
 
 }  // namespace pf
