@@ -1,0 +1,178 @@
+// Numerically hard scenes (issue 3, "Hard cases"): each renders with photon maps and
+// gives finite, non-negative pixels without hanging — or, for scale, the same image.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/renderer.h"
+#include "scene/gltf_loader.h"
+#include "support/gpu_context.h"
+#include "support/scene_builder.h"
+#include "support/test_paths.h"
+
+namespace pf {
+namespace {
+
+Material diffuse(float albedo) {
+    Material m;
+    m.baseColor = glm::vec3(albedo);
+    return m;
+}
+
+RenderSettings photonSettings(int photons = 20000) {
+    RenderSettings s;
+    s.width = 24;
+    s.height = 18;
+    s.passes = 2;
+    s.photons = photons;
+    return s;
+}
+
+struct Result {
+    Image image;
+    RenderStats stats;
+};
+
+Result render(const Scene& scene, const RenderSettings& s) {
+    test::gpuContext();
+    Renderer r(scene, s);
+    for (int i = 0; i < s.passes; ++i) r.renderPass();
+    return {r.image(), r.stats()};
+}
+
+void expectFinite(const Result& r) {
+    EXPECT_EQ(r.stats.nonFiniteSamples, 0u);
+    size_t bad = 0;
+    for (float v : r.image.rgb) bad += !(std::isfinite(v) && v >= 0.0f);
+    EXPECT_EQ(bad, 0u);
+}
+
+double mean(const Image& img) {
+    double s = 0;
+    for (float v : img.rgb) s += v;
+    return s / img.rgb.size();
+}
+
+// An axis-aligned box [lo, hi] of six inward-facing quads.
+void closedBox(test::SceneBuilder& b, glm::vec3 lo, glm::vec3 hi, uint32_t m) {
+    const glm::vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                            {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+    b.quad(c[0], c[1], c[2], c[3], m).quad(c[5], c[4], c[7], c[6], m);
+    b.quad(c[4], c[0], c[3], c[7], m).quad(c[1], c[5], c[6], c[2], m);
+    b.quad(c[4], c[5], c[1], c[0], m).quad(c[3], c[2], c[6], c[7], m);
+}
+
+}  // namespace
+
+TEST(HardCases, LightInsideClosedGeometryStaysInside) {
+    test::SceneBuilder b;
+    uint32_t white = b.material(diffuse(0.7f));
+    closedBox(b, glm::vec3(-1), glm::vec3(1), white);
+    PunctualLight l;
+    l.intensity = glm::vec3(5);
+    b.light(l);
+    b.camera({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 0.6f);  // outside the box
+    Scene outside = b.build();
+    Scene inside = outside;
+    inside.cameras[0].worldFromCamera[3] = glm::vec4(0, 0, 0.9f, 1);
+    Result out = render(outside, photonSettings());
+    Result in = render(inside, photonSettings());
+    expectFinite(out);
+    expectFinite(in);
+    EXPECT_GT(out.stats.photonsStored, 0u);  // photons bounce around inside
+    // Direct light cannot get out (shadow rays), nor can photons; what a density
+    // estimate leaks is the known edge effect: a query on the outside of one wall
+    // within the radius of an edge sees photons on the inside of the next wall.
+    EXPECT_LT(mean(out.image), 0.05 * mean(in.image)) << mean(out.image) << " vs " << mean(in.image);
+}
+
+TEST(HardCases, AreaLightTouchingAWall) {
+    test::SceneBuilder b;
+    uint32_t white = b.material(diffuse(0.7f));
+    Material e;
+    e.baseColor = glm::vec3(0);
+    e.emission = glm::vec3(5);
+    uint32_t light = b.material(e);
+    b.quad({-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, white);   // floor, up
+    b.quad({-2, 0, -2}, {2, 0, -2}, {2, 2, -2}, {-2, 2, -2}, white);  // back wall
+    // The light shares its edge with the wall at z = -2 and faces down.
+    b.quad({-0.5f, 1.5f, -2}, {0.5f, 1.5f, -2}, {0.5f, 1.5f, -1}, {-0.5f, 1.5f, -1}, light);
+    b.camera({0, 1, 4}, {0, 0.8f, 0}, {0, 1, 0}, 0.8f);
+    Result r = render(b.build(), photonSettings());
+    expectFinite(r);
+    EXPECT_GT(mean(r.image), 0.0);
+}
+
+TEST(HardCases, GrazingDirectionalLight) {
+    test::SceneBuilder b;
+    uint32_t white = b.material(diffuse(0.8f));
+    b.quad({-5, 0, -5}, {-5, 0, 5}, {5, 0, 5}, {5, 0, -5}, white);
+    b.quad({-1, 0, -1}, {1, 0, -1}, {1, 1, -1}, {-1, 1, -1}, white);
+    PunctualLight l;
+    l.type = PunctualLight::Type::kDirectional;
+    l.direction = glm::normalize(glm::vec3(1, -1e-4f, 0));  // almost parallel to the floor
+    l.intensity = glm::vec3(3);
+    b.light(l);
+    b.camera({0, 3, 6}, {0, 0, 0}, {0, 1, 0}, 0.8f);
+    expectFinite(render(b.build(), photonSettings()));
+}
+
+TEST(HardCases, NoPhotonStoredGivesAFiniteImage) {
+    test::SceneBuilder b;
+    uint32_t white = b.material(diffuse(0.8f));
+    b.quad({-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, white);
+    PunctualLight l;  // a spot pointing away from the only surface
+    l.type = PunctualLight::Type::kSpot;
+    l.position = {0, 1, 0};
+    l.direction = {0, 1, 0};
+    l.outerConeAngle = 0.3f;
+    l.intensity = glm::vec3(10);
+    b.light(l);
+    b.camera({0, 2, 3}, {0, 0, 0}, {0, 1, 0}, 0.8f);
+    Result r = render(b.build(), photonSettings());
+    expectFinite(r);
+    EXPECT_EQ(r.stats.photonsStored, 0u);
+}
+
+TEST(HardCases, KLargerThanThePhotonsStored) {
+    Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    RenderSettings s = photonSettings(40);
+    s.estimator = "knn";
+    s.k = 64;
+    expectFinite(render(scene, s));
+}
+
+TEST(HardCases, CameraInsideAGlassSphere) {
+    Scene scene = loadScene(test::scenePath("glass_mirror_box.gltf"));
+    // Put the camera at the centre of the glass sphere (the 'glass' material's triangles).
+    Bounds glass;
+    for (size_t t = 0; t < scene.triangleCount(); ++t)
+        if (scene.materials[scene.materialIndex[t]].transmission > 0)
+            for (int v = 0; v < 3; ++v) glass.extend(scene.positions[3 * t + v]);
+    ASSERT_FALSE(glass.empty());
+    scene.cameras.at(0).worldFromCamera[3] = glm::vec4(glass.center(), 1.0f);
+    expectFinite(render(scene, photonSettings()));
+}
+
+// Scaling the scene by 1e-3 or 1e4 (camera too) leaves a photon-mapped image as it
+// was: radii and grid cells follow the scene's size.
+TEST(HardCases, ScaledScenesWithPhotonsGiveTheSameImage) {
+    Scene base = loadScene(test::scenePath("cornell_box.gltf"));
+    RenderSettings s = photonSettings(20000);
+    const double reference = mean(render(base, s).image);
+    ASSERT_GT(reference, 0.0);
+    for (float scale : {1e-3f, 1e4f}) {
+        SCOPED_TRACE(scale);
+        Scene scaled = base;
+        for (auto& p : scaled.positions) p *= scale;
+        scaled.bounds.min *= scale;
+        scaled.bounds.max *= scale;
+        for (auto& c : scaled.cameras)
+            c.worldFromCamera[3] = glm::vec4(glm::vec3(c.worldFromCamera[3]) * scale, 1);
+        Result r = render(scaled, s);
+        expectFinite(r);
+        EXPECT_NEAR(mean(r.image), reference, 0.02 * reference);
+    }
+}
+
+}  // namespace pf
