@@ -88,7 +88,7 @@ TEST(PhotonTracer, FurnaceStoresTheAnalyticFlux) {
 TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
     Scene scene = loadScene(test::scenePath("furnace.gltf"));
     const double expected = extras("furnace.gltf")["expectedRadiance"];
-    for (const char* estimator : {"radius", "knn"}) {
+    for (const char* estimator : {"radius", "knn", "progressive"}) {
         SCOPED_TRACE(estimator);
         RenderSettings s = small(12, 12, 4, 40000);
         s.estimator = estimator;
@@ -96,6 +96,11 @@ TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
         Image img = render(scene, s);
         EXPECT_NEAR(mean(img, 0), expected, 0.03 * expected);
     }
+    // With a final gather the eye hit reads the map one bounce later: same answer.
+    RenderSettings gather = small(8, 8, 2, 40000);
+    gather.photonBounces = 64;
+    gather.finalGather = 8;
+    EXPECT_NEAR(mean(render(scene, gather), 0), expected, 0.03 * expected);
 }
 
 // The glass sphere of caustic_ring focuses the point light behind it: a light
@@ -143,6 +148,30 @@ TEST(PhotonRender, GlassSphereCausticLiesOnTheLightAxis) {
     EXPECT_GT(atFocus, 0.02);
     EXPECT_GT(atFocus, 5 * std::max(atLitSide, 0.0)) << "focus " << pf.x << "," << pf.y << " lit side "
                                                     << pl.x << "," << pl.y;
+}
+
+// The three builders make the same maps from the same photons (stencil up to the
+// photons it drops and compensates), so the images agree.
+TEST(PhotonRender, BuildersAgreeInTheImage) {
+    Scene scene = loadScene(test::scenePath("glass_mirror_box.gltf"));
+    RenderSettings s = small(24, 24, 2, 30000);
+    s.photonMap = "counting";
+    const Image counting = render(scene, s);
+    for (const char* builder : {"bitonic", "stencil"}) {
+        SCOPED_TRACE(builder);
+        s.photonMap = builder;
+        RenderStats stats;
+        const Image other = render(scene, s, &stats);
+        double diff = 0, total = 0;
+        for (size_t i = 0; i < other.rgb.size(); ++i) {
+            diff += std::abs(other.rgb[i] - counting.rgb[i]);
+            total += counting.rgb[i];
+        }
+        // Exact builders: float summation order only. Stencil: its dropped photons'
+        // power moves onto the kept ones of the same cell.
+        const double allowed = std::string(builder) == "stencil" ? 0.05 : 1e-4;
+        EXPECT_LT(diff / total, allowed) << "stencil dropped " << stats.lastPhotonPass.stencilDropped;
+    }
 }
 
 // Colour bleeding: the white floor next to the red wall is redder than next to the
