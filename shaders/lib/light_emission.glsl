@@ -26,13 +26,10 @@ EmittedPhoton emitPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photo
     float share = 1.0 / (pSelect * photons);
     uint type = l.meta.x;
     if (type == LIGHT_TRIANGLE) {
-        GpuTriangle tri = triangles[l.meta.y];
-        vec2 b = sampleTriangleBarycentrics(u2);
-        vec3 q = (1.0 - b.x - b.y) * tri.v0.xyz + b.x * tri.v1.xyz + b.y * tri.v2.xyz;
-        vec3 c = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
-        float area = 0.5 * length(c);
+        TrianglePoint tp = sampleTrianglePoint(l.meta.y, u2);
+        vec3 q = tp.position, n = tp.normal;
+        float area = tp.area;
         if (!(area > 0.0)) return e;
-        vec3 n = c / (2.0 * area);
         float sides = 1.0;
         if (l.meta.z != 0u) {  // two-sided: pick a side, each carries half the power
             sides = 2.0;

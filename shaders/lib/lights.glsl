@@ -19,6 +19,25 @@ struct LightSample {
     bool valid;
 };
 
+// A uniformly distributed point on an emissive triangle, with its unit normal
+// (winding's front) and area; area 0 marks a degenerate triangle.
+struct TrianglePoint {
+    vec3 position;
+    vec3 normal;
+    float area;
+};
+
+TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
+    GpuTriangle tri = triangles[triangle];
+    vec2 b = sampleTriangleBarycentrics(u);
+    TrianglePoint t;
+    t.position = (1.0 - b.x - b.y) * tri.v0.xyz + b.x * tri.v1.xyz + b.y * tri.v2.xyz;
+    vec3 c = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
+    t.area = 0.5 * length(c);
+    t.normal = t.area > 0.0 ? c / (2.0 * t.area) : vec3(0.0, 0.0, 1.0);
+    return t;
+}
+
 // The first light whose inclusive cdf exceeds u (binary search).
 uint selectLight(float u, uint lightCount) {
     uint lo = 0u, hi = lightCount - 1u;
@@ -47,12 +66,9 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
     if (pSelect <= 0.0) return ls;
     uint type = l.meta.x;
     if (type == LIGHT_TRIANGLE) {
-        GpuTriangle tri = triangles[l.meta.y];
-        vec2 b = sampleTriangleBarycentrics(u2);
-        vec3 q = (1.0 - b.x - b.y) * tri.v0.xyz + b.x * tri.v1.xyz + b.y * tri.v2.xyz;
-        vec3 c = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
-        float area = 0.5 * length(c);
-        vec3 nl = c / (2.0 * area);
+        TrianglePoint tp = sampleTrianglePoint(l.meta.y, u2);
+        vec3 q = tp.position, nl = tp.normal;
+        float area = tp.area;
         vec3 d = q - p;
         float dist2 = dot(d, d);
         if (!(dist2 > 0.0) || !(area > 0.0)) return ls;

@@ -14,17 +14,11 @@
 #include "lib/rng.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/surface.glsl"
-#include "lib/bsdf.glsl"
+#include "lib/specular.glsl"
 #include "lib/ray_offset.glsl"
 #include "lib/sampling.glsl"
 #include "shared/photon_types.h"
 
-#ifndef HAS_MIRROR
-#define HAS_MIRROR 1
-#endif
-#ifndef HAS_GLASS
-#define HAS_GLASS 1
-#endif
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
@@ -86,43 +80,12 @@ void main() {
     GpuMaterial m = materials[s.material];
     Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.x, PHOTON_STREAM + 1u + ray.meta.y);
     vec3 baseColor = baseColorAt(s);
-    float lobe = rngNext(rng);
     vec3 power = ray.throughput.rgb;
-
-#if HAS_MIRROR
-    if (lobe < m.lobes.x) {
-        vec3 r = reflectDirection(d, s.shadingNormal, s.geometricNormal);
-        continuePhoton(ray, offsetRayOrigin(s.position, s.geometricNormal, sceneScale()), r,
-                       power * baseColor, ray.meta.z);
+    SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng, sceneScale());
+    if (bounce.specular) {
+        continuePhoton(ray, bounce.origin, bounce.direction, power * bounce.weight, ray.meta.z);
         return;
     }
-#endif
-#if HAS_GLASS
-    float glassLobe = (lobe - m.lobes.x) / max(1e-8, 1.0 - m.lobes.x);
-    if (glassLobe < m.lobes.y) {
-        bool thin = (m.meta.y & MATERIAL_FLAG_THIN_WALLED) != 0u;
-        float eta = thin ? 1.0 / m.lobes.z : (s.frontFace ? 1.0 / m.lobes.z : m.lobes.z);
-        vec3 n = s.shadingNormal;
-        float cosI = -dot(d, n);
-        if (cosI <= 0.0) {
-            n = s.geometricNormal;
-            cosI = -dot(d, n);
-        }
-        float cosT;
-        float reflectance = fresnelDielectric(cosI, eta, cosT);
-        if (rngNext(rng) < reflectance) {
-            vec3 r = reflectDirection(d, n, s.geometricNormal);
-            continuePhoton(ray, offsetRayOrigin(s.position, s.geometricNormal, sceneScale()), r, power,
-                           ray.meta.z);
-        } else {
-            vec3 t = thin ? d : refractDirection(d, n, eta, cosI, cosT);
-            if (dot(t, s.geometricNormal) >= 0.0) t = d;
-            continuePhoton(ray, offsetRayOrigin(s.position, -s.geometricNormal, sceneScale()), t,
-                           power * baseColor, ray.meta.z);
-        }
-        return;
-    }
-#endif
     // Diffuse: store, then survive with probability max(albedo) (Russian roulette),
     // which keeps the expected power of the continuing photon equal to power * albedo.
     storePhoton(ray, s.position);

@@ -23,15 +23,9 @@
 #include "lib/wavefront.glsl"
 #include "lib/surface.glsl"
 #include "lib/lights.glsl"
-#include "lib/bsdf.glsl"
+#include "lib/specular.glsl"
 #include "lib/ray_offset.glsl"
 
-#ifndef HAS_MIRROR
-#define HAS_MIRROR 1
-#endif
-#ifndef HAS_GLASS
-#define HAS_GLASS 1
-#endif
 #ifndef HAS_LIGHTS
 #define HAS_LIGHTS 1
 #endif
@@ -142,41 +136,11 @@ void main() {
 
     Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.z, ray.meta.y);
     vec3 baseColor = baseColorAt(s);
-    float lobe = rngNext(rng);
-
-#if HAS_MIRROR
-    if (lobe < m.lobes.x) {
-        vec3 r = reflectDirection(d, s.shadingNormal, s.geometricNormal);
-        continuePath(ray, offsetRayOrigin(s.position, s.geometricNormal, sceneScale()), r, baseColor);
+    SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng, sceneScale());
+    if (bounce.specular) {
+        continuePath(ray, bounce.origin, bounce.direction, bounce.weight);
         return;
     }
-#endif
-#if HAS_GLASS
-    float glassLobe = (lobe - m.lobes.x) / max(1e-8, 1.0 - m.lobes.x);
-    if (glassLobe < m.lobes.y) {
-        bool thin = (m.meta.y & MATERIAL_FLAG_THIN_WALLED) != 0u;
-        // Entering the solid when the ray hits the front (outward) face.
-        float eta = thin ? 1.0 / m.lobes.z : (s.frontFace ? 1.0 / m.lobes.z : m.lobes.z);
-        vec3 n = s.shadingNormal;
-        float cosI = -dot(d, n);
-        if (cosI <= 0.0) {
-            n = s.geometricNormal;
-            cosI = -dot(d, n);
-        }
-        float cosT;
-        float reflectance = fresnelDielectric(cosI, eta, cosT);
-        if (rngNext(rng) < reflectance) {
-            vec3 r = reflectDirection(d, n, s.geometricNormal);
-            continuePath(ray, offsetRayOrigin(s.position, s.geometricNormal, sceneScale()), r, vec3(1.0));
-        } else {
-            vec3 t = thin ? d : refractDirection(d, n, eta, cosI, cosT);
-            if (dot(t, s.geometricNormal) >= 0.0) t = d;  // shading normal tilted too far
-            continuePath(ray, offsetRayOrigin(s.position, -s.geometricNormal, sceneScale()), t,
-                         baseColor);
-        }
-        return;
-    }
-#endif
     // Diffuse: the path ends here, with direct light, caustics and indirect light.
     if (!gather) queueDirectLight(ray, s, baseColor, rng);
 #if HAS_PHOTONS

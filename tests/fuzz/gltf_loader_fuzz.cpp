@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     options.maxTriangles = 1'000'000;
     options.maxTexturePixels = size_t(1) << 22;
     try {
-        const pf::Scene scene = pf::loadSceneFromMemory(std::span(data, size), {}, options);
+        const pf::Scene scene =
+            pf::loadSceneFromMemory(std::span(data, size), {}, options);
         (void)pf::describeScene(scene).dump();
         (void)pf::selectCamera(scene, -1, 1.5f);
     } catch (const pf::SceneError&) {

@@ -1,1 +1,1 @@
-target_sources(photonfarm_engine PRIVATE log.cpp)
+target_sources(photonfarm_engine PRIVATE log.cpp sha256.cpp)

@@ -97,12 +97,14 @@ std::array<uint8_t, 32> Sha256::finish() {
     // Padding: one 1 bit, zeros up to 56 mod 64, then the 64-bit big-endian length.
     uint8_t padding[72] = {0x80};
     size_t padLength = (m_blockFill < 56 ? 56 : 120) - m_blockFill;
-    for (int i = 0; i < 8; ++i) padding[padLength + i] = uint8_t(bitLength >> (56 - 8 * i));
+    for (int i = 0; i < 8; ++i)
+        padding[padLength + i] = uint8_t(bitLength >> (56 - 8 * i));
     update(std::span<const uint8_t>(padding, padLength + 8));
 
     std::array<uint8_t, 32> digest;
     for (int i = 0; i < 8; ++i) {
-        for (int j = 0; j < 4; ++j) digest[4 * i + j] = uint8_t(m_state[i] >> (24 - 8 * j));
+        for (int j = 0; j < 4; ++j)
+            digest[4 * i + j] = uint8_t(m_state[i] >> (24 - 8 * j));
     }
     reset();
     return digest;

@@ -20,14 +20,12 @@ set(scene_sources
   scene.cpp
   scene_summary.cpp
   tiny_gltf_impl.cpp)
-# sha256.cpp belongs to core/ but is listed here so that core/CMakeLists.txt stays
-# its owner's; CMake drops the duplicate if it is listed there too.
-set(core_sources_for_scene ../core/sha256.cpp)
-target_sources(photonfarm_engine PRIVATE ${scene_sources} ${core_sources_for_scene})
+target_sources(photonfarm_engine PRIVATE ${scene_sources})
 target_include_directories(photonfarm_engine PRIVATE /usr/include/stb)
 # Third-party code: its warnings are not ours to fix.
 set_source_files_properties(tiny_gltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
 
+# The fuzzer builds the loader on its own: scene sources plus what they use of core/.
 list(TRANSFORM scene_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set_property(GLOBAL PROPERTY PHOTONFARM_SCENE_SOURCES ${scene_sources}
              ${CMAKE_CURRENT_SOURCE_DIR}/../core/sha256.cpp)

@@ -12,7 +12,8 @@ Camera defaultCamera(const Bounds& bounds, float imageAspect) {
     const glm::vec3 center = usable ? bounds.center() : glm::vec3(0.0f);
     float radius = usable ? 0.5f * glm::length(bounds.extent()) : 1.0f;
     if (!(radius > 0.0f)) radius = 1.0f;
-    const float aspect = std::isfinite(imageAspect) && imageAspect > 0.0f ? imageAspect : 1.0f;
+    const float aspect =
+        std::isfinite(imageAspect) && imageAspect > 0.0f ? imageAspect : 1.0f;
 
     // The sphere fits when the distance makes its angular radius the smaller half-fov.
     const float halfY = 0.5f * kDefaultYfov;
@@ -31,12 +32,14 @@ Camera defaultCamera(const Bounds& bounds, float imageAspect) {
 
 Camera selectCamera(const Scene& scene, int index, float imageAspect) {
     if (index == -1) {
-        return scene.cameras.empty() ? defaultCamera(scene.bounds, imageAspect) : scene.cameras[0];
+        return scene.cameras.empty() ? defaultCamera(scene.bounds, imageAspect)
+                                     : scene.cameras[0];
     }
     if (index < 0 || size_t(index) >= scene.cameras.size()) {
         throw SceneError("selectCamera(): camera index " + std::to_string(index) +
-                         " is out of range: the scene has " + std::to_string(scene.cameras.size()) +
-                         " camera" + (scene.cameras.size() == 1 ? "" : "s") +
+                         " is out of range: the scene has " +
+                         std::to_string(scene.cameras.size()) + " camera" +
+                         (scene.cameras.size() == 1 ? "" : "s") +
                          " (-1 picks the first, or a default)");
     }
     return scene.cameras[size_t(index)];

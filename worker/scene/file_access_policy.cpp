@@ -16,7 +16,8 @@ constexpr size_t kMaxQuotedUri = 100;
 
 // URIs can be megabytes (data:), so messages quote only their start.
 std::string quote(const std::string& uri) {
-    std::string shown = uri.size() > kMaxQuotedUri ? uri.substr(0, kMaxQuotedUri) + "..." : uri;
+    std::string shown =
+        uri.size() > kMaxQuotedUri ? uri.substr(0, kMaxQuotedUri) + "..." : uri;
     for (char& c : shown) {
         if (static_cast<unsigned char>(c) < 0x20) c = '?';
     }
@@ -24,7 +25,8 @@ std::string quote(const std::string& uri) {
 }
 
 [[noreturn]] void refuse(const std::string& uri, const std::string& why) {
-    throw SceneError("FileAccessPolicy::resolveUri(): URI " + quote(uri) + " refused: " + why);
+    throw SceneError("FileAccessPolicy::resolveUri(): URI " + quote(uri) +
+                     " refused: " + why);
 }
 
 // RFC 3986 scheme: ALPHA *( ALPHA / DIGIT / "+" / "-" / "." ) ":"
@@ -59,7 +61,8 @@ bool hasDotDotComponent(const std::string& path) {
 std::string checkRelativePath(const std::string& uri) {
     const std::string scheme = schemeOf(uri);
     if (!scheme.empty()) {
-        refuse(uri, "scheme '" + scheme + ":' is not allowed (only relative paths inside " +
+        refuse(uri, "scheme '" + scheme +
+                        ":' is not allowed (only relative paths inside " +
                         "the scene's folder and data: URIs)");
     }
     const std::string decoded = decodeUriLikeTinygltf(uri);
@@ -68,7 +71,8 @@ std::string checkRelativePath(const std::string& uri) {
     if (decoded.find('%') != std::string::npos)
         refuse(uri, "it is percent-encoded twice");
     if (!schemeOf(decoded).empty())
-        refuse(uri, "it spells a scheme ('" + schemeOf(decoded) + ":') in percent escapes");
+        refuse(uri,
+               "it spells a scheme ('" + schemeOf(decoded) + ":') in percent escapes");
     if (decoded[0] == '/' || decoded[0] == '\\')
         refuse(uri, "absolute paths are not allowed");
     if (hasDotDotComponent(decoded))
@@ -112,8 +116,8 @@ FileAccessPolicy::FileAccessPolicy(const fs::path& baseDir, size_t maxFileBytes)
 }
 
 bool FileAccessPolicy::isInsideBase(const fs::path& canonical) const {
-    auto [baseEnd, pathIt] = std::mismatch(m_base.begin(), m_base.end(), canonical.begin(),
-                                           canonical.end());
+    auto [baseEnd, pathIt] =
+        std::mismatch(m_base.begin(), m_base.end(), canonical.begin(), canonical.end());
     // A base of "/a/" iterates as "/", "a", "": the empty last element matches nothing.
     if (baseEnd != m_base.end() && !baseEnd->empty()) return false;
     return pathIt != canonical.end();  // strictly below the base, not the base itself
@@ -122,14 +126,16 @@ bool FileAccessPolicy::isInsideBase(const fs::path& canonical) const {
 fs::path FileAccessPolicy::resolveUri(const std::string& uri) const {
     if (lower(uri.substr(0, 5)) == "data:") {
         if (tinygltf::IsDataURI(uri)) return {};
-        refuse(uri, "unsupported data: URI (tinygltf decodes only base64 of "
-                    "application/octet-stream, application/gltf-buffer, image/png, "
-                    "image/jpeg, image/bmp, image/gif, text/plain)");
+        refuse(uri,
+               "unsupported data: URI (tinygltf decodes only base64 of "
+               "application/octet-stream, application/gltf-buffer, image/png, "
+               "image/jpeg, image/bmp, image/gif, text/plain)");
     }
     const std::string decoded = checkRelativePath(uri);
     if (m_base.empty()) {
-        refuse(uri, "the scene was given without a folder, so it may not reference "
-                    "external files (embed them as data: URIs or use .glb)");
+        refuse(uri,
+               "the scene was given without a folder, so it may not reference "
+               "external files (embed them as data: URIs or use .glb)");
     }
     std::error_code ec;
     fs::path canonical = fs::weakly_canonical(m_base / fs::path(decoded), ec);
@@ -153,20 +159,22 @@ fs::path FileAccessPolicy::allowedPath(const std::string& path) const {
     return canonical;
 }
 
-bool FileAccessPolicy::readAllowedFile(const std::string& path, std::vector<unsigned char>* out,
+bool FileAccessPolicy::readAllowedFile(const std::string& path,
+                                       std::vector<unsigned char>* out,
                                        std::string* error) const {
     auto fail = [&](const std::string& why) {
         if (error) *error += why;
         return false;
     };
     fs::path allowed = allowedPath(path);
-    if (allowed.empty()) return fail("access to '" + path + "' refused by the file policy");
+    if (allowed.empty())
+        return fail("access to '" + path + "' refused by the file policy");
     std::error_code ec;
     const auto size = fs::file_size(allowed, ec);
     if (ec) return fail("cannot stat '" + path + "'");
     if (size > m_maxFileBytes) {
-        return fail("'" + path + "' has " + std::to_string(size) + " bytes, over the limit of " +
-                    std::to_string(m_maxFileBytes));
+        return fail("'" + path + "' has " + std::to_string(size) +
+                    " bytes, over the limit of " + std::to_string(m_maxFileBytes));
     }
     std::ifstream in(allowed, std::ios::binary);
     out->resize(size);
@@ -184,7 +192,8 @@ void FileAccessPolicy::install(tinygltf::TinyGLTF& gltf) const {
     callbacks.ExpandFilePath = [](const std::string& path, void*) { return path; };
     callbacks.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* error,
                                  const std::string& path, void* self) {
-        return static_cast<const FileAccessPolicy*>(self)->readAllowedFile(path, out, error);
+        return static_cast<const FileAccessPolicy*>(self)->readAllowedFile(path, out,
+                                                                           error);
     };
     callbacks.WriteWholeFile = [](std::string* error, const std::string&,
                                   const std::vector<unsigned char>&, void*) {

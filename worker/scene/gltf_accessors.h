@@ -7,24 +7,25 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "scene/gltf_context.h"
 
 namespace pf::gltf {
 
 // Float VEC3 (POSITION, NORMAL).
-std::vector<glm::vec3> readVec3(const Context& ctx, int accessor, const std::string& role);
+std::vector<glm::vec3> readVec3(const Context& ctx, int accessor,
+                                const std::string& role);
 
 // TEXCOORD_n: float VEC2, or normalized unsigned byte/short VEC2.
-std::vector<glm::vec2> readTexCoords(const Context& ctx, int accessor, const std::string& role);
+std::vector<glm::vec2> readTexCoords(const Context& ctx, int accessor,
+                                     const std::string& role);
 
 // Indices: unsigned byte/short/int SCALAR, each < vertexCount.
-std::vector<uint32_t> readIndices(const Context& ctx, int accessor, const std::string& role,
-                                  size_t vertexCount);
+std::vector<uint32_t> readIndices(const Context& ctx, int accessor,
+                                  const std::string& role, size_t vertexCount);
 
 // The element count of an accessor (checked index), without reading it.
 size_t accessorCount(const Context& ctx, int accessor, const std::string& role);

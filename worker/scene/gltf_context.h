@@ -40,7 +40,8 @@ struct Context {
 
 // "mesh 'Box'" or "mesh 3": how messages name things that may be unnamed.
 inline std::string named(const char* kind, int index, const std::string& name) {
-    return std::string(kind) + (name.empty() ? " " + std::to_string(index) : " '" + name + "'");
+    return std::string(kind) +
+           (name.empty() ? " " + std::to_string(index) : " '" + name + "'");
 }
 
 }  // namespace pf::gltf

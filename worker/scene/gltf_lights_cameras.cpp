@@ -17,7 +17,9 @@ std::string number(double v) {
     return s.str();
 }
 
-bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::dvec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 void readSpotCone(Context& ctx, const tinygltf::Light& light, const std::string& who,
                   PunctualLight* out) {
@@ -25,9 +27,10 @@ void readSpotCone(Context& ctx, const tinygltf::Light& light, const std::string&
     const double halfPi = std::numbers::pi / 2;
     if (!std::isfinite(inner) || !std::isfinite(outer) || inner < 0 || outer > halfPi ||
         !(inner < outer)) {
-        ctx.warn(who + ": spot cone angles (inner " + number(inner) + ", outer " + number(outer) +
-                 ") outside 0 <= inner < outer <= pi/2, clamped");
-        outer = std::isfinite(outer) ? std::clamp(outer, 1e-4, halfPi) : std::numbers::pi / 4;
+        ctx.warn(who + ": spot cone angles (inner " + number(inner) + ", outer " +
+                 number(outer) + ") outside 0 <= inner < outer <= pi/2, clamped");
+        outer =
+            std::isfinite(outer) ? std::clamp(outer, 1e-4, halfPi) : std::numbers::pi / 4;
         inner = std::isfinite(inner) ? std::clamp(inner, 0.0, outer * 0.999) : 0.0;
     }
     out->innerConeAngle = float(inner);
@@ -59,9 +62,10 @@ void appendNodeLight(Context& ctx, int nodeIndex, const glm::dmat4& world) {
     const std::string where = named("node", nodeIndex, node.name);
     std::optional<int> index = indexMember(ext, "light");
     if (!index || size_t(*index) >= ctx.model.lights.size()) {
-        throw SceneError("GltfLoader::appendNodeLight(): " + where +
-                         ": KHR_lights_punctual light index missing or out of range (the file has " +
-                         std::to_string(ctx.model.lights.size()) + " lights)");
+        throw SceneError(
+            "GltfLoader::appendNodeLight(): " + where +
+            ": KHR_lights_punctual light index missing or out of range (the file has " +
+            std::to_string(ctx.model.lights.size()) + " lights)");
     }
     const tinygltf::Light& light = ctx.model.lights[size_t(*index)];
     const std::string who = named("light", *index, light.name);
@@ -87,7 +91,8 @@ void appendNodeLight(Context& ctx, int nodeIndex, const glm::dmat4& world) {
     }
     out.intensity = glm::vec3(color * light.intensity / double(kLumensPerWatt));
     if (light.range > 0.0)
-        ctx.warn(who + ": range " + number(light.range) + " ignored (inverse-square falloff)");
+        ctx.warn(who + ": range " + number(light.range) +
+                 " ignored (inverse-square falloff)");
 
     const glm::dvec3 position(world * glm::dvec4(0, 0, 0, 1));
     const glm::dvec3 direction = glm::dmat3(world) * glm::dvec3(0, 0, -1);
@@ -119,7 +124,8 @@ void appendNodeCamera(Context& ctx, int nodeIndex, const glm::dmat4& world) {
     }
     Camera out;
     out.name = !camera.name.empty() ? camera.name
-               : !node.name.empty() ? node.name : "camera " + std::to_string(node.camera);
+               : !node.name.empty() ? node.name
+                                    : "camera " + std::to_string(node.camera);
     const double yfov = camera.perspective.yfov;
     if (!std::isfinite(yfov) || yfov <= 0.0 || yfov >= std::numbers::pi) {
         ctx.warn(who + ": yfov " + number(yfov) + " outside (0, pi), camera skipped");

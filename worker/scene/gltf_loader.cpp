@@ -26,9 +26,11 @@ namespace {
 std::vector<uint8_t> readMainFile(const std::filesystem::path& file, size_t maxBytes) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec))
-        throw SceneError("GltfLoader::loadScene(): '" + file.string() + "' is not a readable file");
+        throw SceneError("GltfLoader::loadScene(): '" + file.string() +
+                         "' is not a readable file");
     const auto size = std::filesystem::file_size(file, ec);
-    if (ec) throw SceneError("GltfLoader::loadScene(): cannot stat '" + file.string() + "'");
+    if (ec)
+        throw SceneError("GltfLoader::loadScene(): cannot stat '" + file.string() + "'");
     if (size > maxBytes) {
         throw SceneError("GltfLoader::loadScene(): '" + file.string() + "' has " +
                          std::to_string(size) + " bytes, over the limit of " +
@@ -52,7 +54,8 @@ std::vector<std::string> lines(const std::string& text) {
 }
 
 tinygltf::Model parseModel(std::span<const uint8_t> bytes, const FileAccessPolicy& policy,
-                           const LoadOptions& options, std::vector<std::string>* warnings) {
+                           const LoadOptions& options,
+                           std::vector<std::string>* warnings) {
     const bool binary = hasGlbMagic(bytes);
     std::span<const uint8_t> container = bytes, json = bytes;
     if (binary) {
@@ -61,7 +64,8 @@ tinygltf::Model parseModel(std::span<const uint8_t> bytes, const FileAccessPolic
         json = chunks.json;
     }
     if (container.size() > std::numeric_limits<unsigned int>::max())
-        throw SceneError("GltfLoader::parseModel(): files of 4 GiB or more are not supported");
+        throw SceneError(
+            "GltfLoader::parseModel(): files of 4 GiB or more are not supported");
     preflightGltfJson(json, policy);
 
     tinygltf::TinyGLTF gltf;
@@ -72,17 +76,21 @@ tinygltf::Model parseModel(std::span<const uint8_t> bytes, const FileAccessPolic
     std::string err, warn;
     const std::string base = policy.baseDirForTinygltf();
     const bool ok =
-        binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, container.data(),
-                                           static_cast<unsigned int>(container.size()), base)
-               : gltf.LoadASCIIFromString(&model, &err, &warn,
-                                          reinterpret_cast<const char*>(json.data()),
-                                          static_cast<unsigned int>(json.size()), base);
+        binary
+            ? gltf.LoadBinaryFromMemory(&model, &err, &warn, container.data(),
+                                        static_cast<unsigned int>(container.size()), base)
+            : gltf.LoadASCIIFromString(&model, &err, &warn,
+                                       reinterpret_cast<const char*>(json.data()),
+                                       static_cast<unsigned int>(json.size()), base);
     if (!ok) {
         std::string message = err.empty() ? "unknown error" : err;
-        while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
-        throw SceneError("GltfLoader::parseModel(): tinygltf refused the file: " + message);
+        while (!message.empty() && (message.back() == '\n' || message.back() == ' '))
+            message.pop_back();
+        throw SceneError("GltfLoader::parseModel(): tinygltf refused the file: " +
+                         message);
     }
-    for (const std::string& line : lines(err + "\n" + warn)) warnings->push_back("tinygltf: " + line);
+    for (const std::string& line : lines(err + "\n" + warn))
+        warnings->push_back("tinygltf: " + line);
     return model;
 }
 
@@ -103,7 +111,8 @@ void placeNodes(gltf::Context& ctx) {
 
 bool hasLight(const Scene& scene) {
     for (const PunctualLight& light : scene.lights) {
-        if (light.intensity.x > 0 || light.intensity.y > 0 || light.intensity.z > 0) return true;
+        if (light.intensity.x > 0 || light.intensity.y > 0 || light.intensity.z > 0)
+            return true;
     }
     return scene.emissiveTriangleCount() > 0;
 }
@@ -111,8 +120,8 @@ bool hasLight(const Scene& scene) {
 Scene convertModel(const tinygltf::Model& model, const LoadOptions& options,
                    std::vector<std::string> parseWarnings) {
     if (model.asset.version.rfind("2.", 0) != 0) {
-        throw SceneError("GltfLoader::convertModel(): glTF version '" + model.asset.version +
-                         "' is not supported (only 2.x)");
+        throw SceneError("GltfLoader::convertModel(): glTF version '" +
+                         model.asset.version + "' is not supported (only 2.x)");
     }
     Scene scene;
     scene.warnings = std::move(parseWarnings);
@@ -123,8 +132,9 @@ Scene convertModel(const tinygltf::Model& model, const LoadOptions& options,
     gltf::warnAboutRepairs(ctx);
     if (scene.triangleCount() == 0) {
         throw SceneError("GltfLoader::convertModel(): scene has no triangles" +
-                         std::string(ctx.trianglesBeforeDrops ? " left after dropping invalid ones"
-                                                              : ""));
+                         std::string(ctx.trianglesBeforeDrops
+                                         ? " left after dropping invalid ones"
+                                         : ""));
     }
     if (!hasLight(scene)) ctx.warn("scene has no lights: the image will be black");
     return scene;
@@ -135,7 +145,8 @@ Scene load(std::span<const uint8_t> bytes, const std::filesystem::path& baseDir,
     try {
         if (bytes.size() > options.maxFileBytes) {
             throw SceneError("GltfLoader::load(): " + std::to_string(bytes.size()) +
-                             " bytes, over the limit of " + std::to_string(options.maxFileBytes) +
+                             " bytes, over the limit of " +
+                             std::to_string(options.maxFileBytes) +
                              " (LoadOptions::maxFileBytes)");
         }
         const FileAccessPolicy policy(baseDir, options.maxFileBytes);
@@ -160,15 +171,18 @@ Scene load(std::span<const uint8_t> bytes, const std::filesystem::path& baseDir,
 Scene loadScene(const std::filesystem::path& file, const LoadOptions& options) {
     const std::vector<uint8_t> bytes = readMainFile(file, options.maxFileBytes);
     std::error_code ec;
-    const std::filesystem::path folder = std::filesystem::absolute(file, ec).parent_path();
+    const std::filesystem::path folder =
+        std::filesystem::absolute(file, ec).parent_path();
     Scene scene = load(bytes, folder, options);
     scene.sourcePath = file.string();
-    log::info("GltfLoader: loaded " + file.string() + ": " + std::to_string(scene.triangleCount()) +
-              " triangles, " + std::to_string(scene.warnings.size()) + " warnings");
+    log::info("GltfLoader: loaded " + file.string() + ": " +
+              std::to_string(scene.triangleCount()) + " triangles, " +
+              std::to_string(scene.warnings.size()) + " warnings");
     return scene;
 }
 
-Scene loadSceneFromMemory(std::span<const uint8_t> bytes, const std::filesystem::path& baseDir,
+Scene loadSceneFromMemory(std::span<const uint8_t> bytes,
+                          const std::filesystem::path& baseDir,
                           const LoadOptions& options) {
     return load(bytes, baseDir, options);
 }

@@ -7,7 +7,8 @@
 // range is validated before it is read, external files are confined to the scene's own
 // folder (file_access_policy.h), and every failure is a pf::SceneError whose message
 // starts with the function that refused, e.g.
-//   "GltfLoader::readAccessor(): accessor 3 (POSITION): 480 bytes from offset 0 exceed ..."
+//   "GltfLoader::readAccessor(): accessor 3 (POSITION): 480 bytes from offset 0 exceed
+//   ..."
 // Nothing else escapes: tinygltf's and nlohmann's exceptions are converted too.
 #pragma once
 
@@ -33,7 +34,8 @@ Scene loadScene(const std::filesystem::path& file, const LoadOptions& options = 
 // Loads a scene held in memory (a .glb or the JSON of a .gltf). External URIs resolve
 // inside baseDir; with an empty baseDir every external URI is refused, so only .glb
 // and data: URIs load. Scene::sourcePath is left empty.
-Scene loadSceneFromMemory(std::span<const uint8_t> bytes, const std::filesystem::path& baseDir,
+Scene loadSceneFromMemory(std::span<const uint8_t> bytes,
+                          const std::filesystem::path& baseDir,
                           const LoadOptions& options = {});
 
 }  // namespace pf

@@ -34,19 +34,22 @@ glm::vec3 checkedColor(const std::vector<double>& v, const std::string& what,
 
 float checkedFactor(double v, const std::string& what, const std::string& who) {
     if (!std::isfinite(v)) {
-        throw SceneError("GltfLoader::convertMaterial(): " + who + ": " + what + " is not finite");
+        throw SceneError("GltfLoader::convertMaterial(): " + who + ": " + what +
+                         " is not finite");
     }
     return float(v);
 }
 
-void warnIgnoredTextures(Context& ctx, const tinygltf::Material& m, const std::string& who) {
+void warnIgnoredTextures(Context& ctx, const tinygltf::Material& m,
+                         const std::string& who) {
     std::string ignored;
     auto add = [&](bool present, const char* name) {
         if (present) ignored += (ignored.empty() ? "" : ", ") + std::string(name);
     };
     add(m.normalTexture.index >= 0, "normalTexture");
     add(m.occlusionTexture.index >= 0, "occlusionTexture");
-    add(m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0, "metallicRoughnessTexture");
+    add(m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0,
+        "metallicRoughnessTexture");
     if (!ignored.empty()) ctx.warn(who + ": " + ignored + " ignored (factors used)");
     if (m.emissiveTexture.index >= 0)
         ctx.warn(who + ": emissiveTexture ignored (emissiveFactor used uniformly)");
@@ -54,11 +57,13 @@ void warnIgnoredTextures(Context& ctx, const tinygltf::Material& m, const std::s
 
 void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& who,
                   Material* out) {
-    const tinygltf::Value* transmission = findExtension(m.extensions, "KHR_materials_transmission");
+    const tinygltf::Value* transmission =
+        findExtension(m.extensions, "KHR_materials_transmission");
     if (!transmission) return;
-    out->transmission = std::clamp(
-        checkedFactor(numberOr(transmission, "transmissionFactor", 0.0), "transmissionFactor", who),
-        0.0f, 1.0f);
+    out->transmission =
+        std::clamp(checkedFactor(numberOr(transmission, "transmissionFactor", 0.0),
+                                 "transmissionFactor", who),
+                   0.0f, 1.0f);
     if (hasMember(transmission, "transmissionTexture"))
         ctx.warn(who + ": transmissionTexture ignored (transmissionFactor used)");
 
@@ -71,13 +76,15 @@ void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& 
     }
     const tinygltf::Value* volume = findExtension(m.extensions, "KHR_materials_volume");
     out->thinWalled = !(numberOr(volume, "thicknessFactor", 0.0) > 0.0);
-    if (std::optional<double> d = numberMember(volume, "attenuationDistance"); d && std::isfinite(*d))
+    if (std::optional<double> d = numberMember(volume, "attenuationDistance");
+        d && std::isfinite(*d))
         ctx.warn(who + ": volume attenuation (attenuationDistance " + number(*d) +
                  ") not modelled: rendered as clear glass");
 }
 
-void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m, const std::string& who,
-                           const Material& out, float metallicFactor, float roughness) {
+void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m,
+                           const std::string& who, const Material& out,
+                           float metallicFactor, float roughness) {
     if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty())
         ctx.warn(who + ": alphaMode " + m.alphaMode + " ignored (rendered opaque)");
     if (metallicFactor != 0.0f && metallicFactor != 1.0f) {
@@ -96,7 +103,8 @@ void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m, const std:
                      ") rendered as smooth glass");
         return;
     }
-    const tinygltf::Value* specular = findExtension(m.extensions, "KHR_materials_specular");
+    const tinygltf::Value* specular =
+        findExtension(m.extensions, "KHR_materials_specular");
     const bool explicitlyLambertian = numberOr(specular, "specularFactor", 1.0) == 0.0;
     if (roughness < kMirrorRoughnessLimit && !explicitlyLambertian) {
         ctx.warn(who + ": smooth non-metal (roughness " + number(roughness) +
@@ -120,7 +128,9 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     out.baseColor = base;
     if (pbr.baseColorTexture.index >= 0) {
         out.baseColorTexture = textures.baseColorTexture(pbr.baseColorTexture.index, who);
-        if (out.baseColorTexture >= 0) ctx.baseColorTexCoord[size_t(index)] = std::max(0, pbr.baseColorTexture.texCoord);
+        if (out.baseColorTexture >= 0)
+            ctx.baseColorTexCoord[size_t(index)] =
+                std::max(0, pbr.baseColorTexture.texCoord);
         if (findExtension(pbr.baseColorTexture.extensions, "KHR_texture_transform"))
             ctx.warn(who + ": KHR_texture_transform on baseColorTexture ignored");
     }
@@ -129,12 +139,15 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     out.metallic = metallicFactor >= 0.5f ? 1.0f : 0.0f;
     convertGlass(ctx, m, who, &out);
 
-    const tinygltf::Value* strength = findExtension(m.extensions, "KHR_materials_emissive_strength");
-    const float emissiveStrength = checkedFactor(numberOr(strength, "emissiveStrength", 1.0),
-                                                 "emissiveStrength", who);
+    const tinygltf::Value* strength =
+        findExtension(m.extensions, "KHR_materials_emissive_strength");
+    const float emissiveStrength = checkedFactor(
+        numberOr(strength, "emissiveStrength", 1.0), "emissiveStrength", who);
     if (emissiveStrength < 0.0f)
-        throw SceneError("GltfLoader::convertMaterial(): " + who + ": emissiveStrength is negative");
-    out.emission = checkedColor(m.emissiveFactor, "emissiveFactor", who) * emissiveStrength;
+        throw SceneError("GltfLoader::convertMaterial(): " + who +
+                         ": emissiveStrength is negative");
+    out.emission =
+        checkedColor(m.emissiveFactor, "emissiveFactor", who) * emissiveStrength;
 
     warnUnmodelledSurface(ctx, m, who, out, metallicFactor, roughness);
     warnIgnoredTextures(ctx, m, who);

@@ -29,19 +29,23 @@ std::vector<uint32_t> triangleList(int mode, const std::vector<uint32_t>& v) {
             out.insert(out.end(), {v[i], v[i + 1 + odd], v[i + 2 - odd]});
         }
     } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
-        for (size_t i = 0; i + 2 < n; ++i) out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
+        for (size_t i = 0; i + 2 < n; ++i)
+            out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
     }
     return out;
 }
 
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 }  // namespace
 
 MeshFlattener::Primitive MeshFlattener::decodePrimitive(int meshIndex, int index) {
     const tinygltf::Mesh& mesh = m_ctx.model.meshes[size_t(meshIndex)];
     const tinygltf::Primitive& p = mesh.primitives[size_t(index)];
-    const std::string where = named("mesh", meshIndex, mesh.name) + " primitive " + std::to_string(index);
+    const std::string where =
+        named("mesh", meshIndex, mesh.name) + " primitive " + std::to_string(index);
     Primitive out;
 
     if (p.material < 0) {
@@ -73,15 +77,16 @@ MeshFlattener::Primitive MeshFlattener::decodePrimitive(int meshIndex, int index
         }
     }
     const int texCoordSet = out.material < m_ctx.baseColorTexCoord.size()
-                                ? m_ctx.baseColorTexCoord[out.material] : -1;
+                                ? m_ctx.baseColorTexCoord[out.material]
+                                : -1;
     if (texCoordSet >= 0) {
         const std::string name = "TEXCOORD_" + std::to_string(texCoordSet);
         if (int uv = attribute(p, name); uv >= 0) {
             out.uvs = readTexCoords(m_ctx, uv, name + " of " + where);
             if (out.uvs.size() != n) {
-                throw SceneError("GltfLoader::decodePrimitive(): " + where + ": " + name + " has " +
-                                 std::to_string(out.uvs.size()) + " elements, POSITION " +
-                                 std::to_string(n));
+                throw SceneError("GltfLoader::decodePrimitive(): " + where + ": " + name +
+                                 " has " + std::to_string(out.uvs.size()) +
+                                 " elements, POSITION " + std::to_string(n));
             }
         } else {
             ++m_ctx.repairs.primitivesMissingTexCoord;
@@ -114,7 +119,8 @@ const std::vector<MeshFlattener::Primitive>& MeshFlattener::decodedMesh(int mesh
             const int mode = primitives[i].mode;
             if (mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP) {
                 ++m_ctx.repairs.pointOrLinePrimitives;
-            } else if (mode < TINYGLTF_MODE_TRIANGLES || mode > TINYGLTF_MODE_TRIANGLE_FAN) {
+            } else if (mode < TINYGLTF_MODE_TRIANGLES ||
+                       mode > TINYGLTF_MODE_TRIANGLE_FAN) {
                 ++m_ctx.repairs.unknownModePrimitives;
             } else {
                 m_meshes[size_t(mesh)].push_back(decodePrimitive(mesh, int(i)));
@@ -149,7 +155,8 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
         if (mirrored) std::swap(idx[1], idx[2]);
         glm::vec3 pos[3];
         for (int k = 0; k < 3; ++k)
-            pos[k] = glm::vec3(worldFromMesh * glm::dvec4(glm::dvec3(p.positions[idx[k]]), 1.0));
+            pos[k] = glm::vec3(worldFromMesh *
+                               glm::dvec4(glm::dvec3(p.positions[idx[k]]), 1.0));
         if (!finite(pos[0]) || !finite(pos[1]) || !finite(pos[2])) {
             ++m_ctx.repairs.nonFiniteTriangles;
             continue;
@@ -159,7 +166,8 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
         const glm::dvec3 e2 = glm::dvec3(pos[2]) - glm::dvec3(pos[0]);
         const glm::dvec3 cross = glm::cross(e1, e2);
         const double area2 = glm::dot(cross, cross);
-        if (!(area2 > kMinSinSquared * glm::dot(e1, e1) * glm::dot(e2, e2)) || !std::isfinite(area2)) {
+        if (!(area2 > kMinSinSquared * glm::dot(e1, e1) * glm::dot(e2, e2)) ||
+            !std::isfinite(area2)) {
             ++m_ctx.repairs.zeroAreaTriangles;
             continue;
         }

@@ -8,9 +8,8 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "scene/gltf_context.h"
 
@@ -28,8 +27,8 @@ private:
     // mesh and reused by every instance.
     struct Primitive {
         std::vector<glm::vec3> positions;
-        std::vector<glm::vec3> normals;  // empty: the mesh has none
-        std::vector<glm::vec2> uvs;      // empty: no texture, or the set is missing
+        std::vector<glm::vec3> normals;   // empty: the mesh has none
+        std::vector<glm::vec2> uvs;       // empty: no texture, or the set is missing
         std::vector<uint32_t> triangles;  // 3 per triangle
         uint32_t material = 0;
     };

@@ -7,9 +7,8 @@
 // children can make a small file exponential).
 #pragma once
 
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "scene/gltf_context.h"
 

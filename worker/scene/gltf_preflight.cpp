@@ -1,8 +1,7 @@
 #include "scene/gltf_preflight.h"
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "core/error.h"
 #include "scene/file_access_policy.h"
@@ -23,8 +22,8 @@ nlohmann::json parseWithDepthLimit(std::span<const uint8_t> text) {
     try {
         return json::parse(text.begin(), text.end(), limitDepth);
     } catch (const json::exception& e) {
-        throw SceneError(std::string("GltfLoader::preflightGltfJson(): malformed JSON: ") +
-                         e.what());
+        throw SceneError(
+            std::string("GltfLoader::preflightGltfJson(): malformed JSON: ") + e.what());
     }
 }
 
@@ -56,7 +55,8 @@ void checkUris(const json& root, const FileAccessPolicy& policy) {
         for (const json& entry : *array) {
             if (!entry.is_object()) continue;
             auto uri = entry.find("uri");
-            if (uri != entry.end() && uri->is_string()) policy.resolveUri(uri->get<std::string>());
+            if (uri != entry.end() && uri->is_string())
+                policy.resolveUri(uri->get<std::string>());
         }
     }
 }
@@ -70,16 +70,18 @@ void checkImageBufferView(const json& root, size_t imageIndex, int viewIndex) {
     int bufferIndex = -1;
     uint64_t viewLength = 0, bufferLength = 0;
     if (!view.is_object() || !tinygltfInt(view, "buffer", &bufferIndex) ||
-        !tinygltfUnsigned(view, "byteLength", &viewLength) || !buffers || bufferIndex < 0 ||
-        size_t(bufferIndex) >= buffers->size() || !(*buffers)[size_t(bufferIndex)].is_object() ||
+        !tinygltfUnsigned(view, "byteLength", &viewLength) || !buffers ||
+        bufferIndex < 0 || size_t(bufferIndex) >= buffers->size() ||
+        !(*buffers)[size_t(bufferIndex)].is_object() ||
         !tinygltfUnsigned((*buffers)[size_t(bufferIndex)], "byteLength", &bufferLength)) {
         return;
     }
     uint64_t viewOffset = 0;
     tinygltfUnsigned(view, "byteOffset", &viewOffset);
     if (viewOffset > bufferLength || viewLength > bufferLength - viewOffset) {
-        throw SceneError("GltfLoader::preflightGltfJson(): image " + std::to_string(imageIndex) +
-                         ": bufferView " + std::to_string(viewIndex) + " (bytes " +
+        throw SceneError("GltfLoader::preflightGltfJson(): image " +
+                         std::to_string(imageIndex) + ": bufferView " +
+                         std::to_string(viewIndex) + " (bytes " +
                          std::to_string(viewOffset) + " + " + std::to_string(viewLength) +
                          ") exceeds buffer " + std::to_string(bufferIndex) + " of " +
                          std::to_string(bufferLength) + " bytes");
@@ -95,7 +97,8 @@ void preflightGltfJson(std::span<const uint8_t> text, const FileAccessPolicy& po
     if (const json* images = arrayMember(root, "images")) {
         for (size_t i = 0; i < images->size(); ++i) {
             int view = -1;
-            if ((*images)[i].is_object() && tinygltfInt((*images)[i], "bufferView", &view))
+            if ((*images)[i].is_object() &&
+                tinygltfInt((*images)[i], "bufferView", &view))
                 checkImageBufferView(root, i, view);
         }
     }

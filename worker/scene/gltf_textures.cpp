@@ -15,9 +15,12 @@ namespace {
 
 Texture::Wrap wrapMode(int glWrap) {
     switch (glWrap) {
-        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Texture::Wrap::kClamp;
-        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Texture::Wrap::kMirror;
-        default: return Texture::Wrap::kRepeat;
+        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+            return Texture::Wrap::kClamp;
+        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+            return Texture::Wrap::kMirror;
+        default:
+            return Texture::Wrap::kRepeat;
     }
 }
 
@@ -30,7 +33,8 @@ std::string imageName(const tinygltf::Image& image, int index) {
 // The decoder (gltf_images.cpp) always yields 4 channels of 8 or 16 bits.
 void decodeToLinear(const tinygltf::Image& image, int index, Texture* out) {
     const size_t bytesPerChannel = image.bits == 16 ? 2 : 1;
-    const size_t pixels = size_t(std::max(image.width, 0)) * size_t(std::max(image.height, 0));
+    const size_t pixels =
+        size_t(std::max(image.width, 0)) * size_t(std::max(image.height, 0));
     if (image.component != 4 || (image.bits != 8 && image.bits != 16) || pixels == 0 ||
         image.image.size() != pixels * 4 * bytesPerChannel) {
         fail("image " + std::to_string(index) + " ('" + imageName(image, index) +
@@ -50,7 +54,8 @@ void decodeToLinear(const tinygltf::Image& image, int index, Texture* out) {
         if (bytesPerChannel == 1) {
             out->rgba[i] = alpha ? float(src[i]) / 255.0f : kSrgb8[src[i]];
         } else {
-            const float v = float(uint32_t(src[2 * i]) | uint32_t(src[2 * i + 1]) << 8) / 65535.0f;
+            const float v =
+                float(uint32_t(src[2 * i]) | uint32_t(src[2 * i + 1]) << 8) / 65535.0f;
             out->rgba[i] = alpha ? v : srgbToLinear(v);
         }
     }
@@ -66,7 +71,8 @@ int TextureConverter::baseColorTexture(int textureIndex, const std::string& user
     const tinygltf::Model& model = m_ctx.model;
     if (textureIndex < 0 || size_t(textureIndex) >= model.textures.size()) {
         fail(user + ": baseColorTexture " + std::to_string(textureIndex) +
-             " out of range (the file has " + std::to_string(model.textures.size()) + " textures)");
+             " out of range (the file has " + std::to_string(model.textures.size()) +
+             " textures)");
     }
     const tinygltf::Texture& texture = model.textures[size_t(textureIndex)];
     if (texture.source < 0) {
@@ -89,8 +95,9 @@ int TextureConverter::baseColorTexture(int textureIndex, const std::string& user
 
     const tinygltf::Image& image = model.images[size_t(texture.source)];
     if (image.image.empty()) {
-        fail("image " + std::to_string(texture.source) + " ('" + imageName(image, texture.source) +
-             "') used by " + user + " could not be loaded (missing or unreadable file)");
+        fail("image " + std::to_string(texture.source) + " ('" +
+             imageName(image, texture.source) + "') used by " + user +
+             " could not be loaded (missing or unreadable file)");
     }
     Texture out;
     out.name = imageName(image, texture.source);

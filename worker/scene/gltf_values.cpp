@@ -28,27 +28,35 @@ double numberOr(const tinygltf::Value* object, const char* key, double fallback)
 
 std::optional<int> indexMember(const tinygltf::Value* object, const char* key) {
     std::optional<double> n = numberMember(object, key);
-    if (!n || !(*n >= 0.0) || *n > double(INT_MAX) || std::floor(*n) != *n) return std::nullopt;
+    if (!n || !(*n >= 0.0) || *n > double(INT_MAX) || std::floor(*n) != *n)
+        return std::nullopt;
     return static_cast<int>(*n);
 }
 
 nlohmann::json toJson(const tinygltf::Value& value) {
     switch (value.Type()) {
-        case tinygltf::BOOL_TYPE: return value.Get<bool>();
-        case tinygltf::INT_TYPE: return value.Get<int>();
-        case tinygltf::REAL_TYPE: return value.Get<double>();
-        case tinygltf::STRING_TYPE: return value.Get<std::string>();
+        case tinygltf::BOOL_TYPE:
+            return value.Get<bool>();
+        case tinygltf::INT_TYPE:
+            return value.Get<int>();
+        case tinygltf::REAL_TYPE:
+            return value.Get<double>();
+        case tinygltf::STRING_TYPE:
+            return value.Get<std::string>();
         case tinygltf::ARRAY_TYPE: {
             nlohmann::json array = nlohmann::json::array();
-            for (size_t i = 0; i < value.ArrayLen(); ++i) array.push_back(toJson(value.Get(int(i))));
+            for (size_t i = 0; i < value.ArrayLen(); ++i)
+                array.push_back(toJson(value.Get(int(i))));
             return array;
         }
         case tinygltf::OBJECT_TYPE: {
             nlohmann::json object = nlohmann::json::object();
-            for (const std::string& key : value.Keys()) object[key] = toJson(value.Get(key));
+            for (const std::string& key : value.Keys())
+                object[key] = toJson(value.Get(key));
             return object;
         }
-        default: return nlohmann::json::object();
+        default:
+            return nlohmann::json::object();
     }
 }
 

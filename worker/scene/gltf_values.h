@@ -2,10 +2,9 @@
 // every lookup checks the type, and numbers are converted without undefined casts.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "scene/tiny_gltf_config.h"
 

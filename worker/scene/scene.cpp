@@ -31,9 +31,11 @@ size_t Scene::emissiveTriangleCount() const {
     return count;
 }
 
-// Glass is the lobe taken when the metal lobe is not: a full metal hides its transmission.
+// Glass is the lobe taken when the metal lobe is not: a full metal hides its
+// transmission.
 bool Scene::hasGlass() const {
-    return anyUsed(*this, [](const Material& m) { return m.transmission > 0 && m.metallic < 1; });
+    return anyUsed(
+        *this, [](const Material& m) { return m.transmission > 0 && m.metallic < 1; });
 }
 
 bool Scene::hasMirror() const {

@@ -18,15 +18,20 @@ json describeMaterials(const Scene& scene, json* kinds) {
     for (uint32_t m : scene.materialIndex) {
         if (m < triangles.size()) ++triangles[m];
     }
-    *kinds = {{"diffuse", json::array()},    {"mirror", json::array()},
-              {"glassSolid", json::array()}, {"glassThinWalled", json::array()},
+    *kinds = {{"diffuse", json::array()},
+              {"mirror", json::array()},
+              {"glassSolid", json::array()},
+              {"glassThinWalled", json::array()},
               {"emissive", json::array()}};
     json list = json::array();
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         if (triangles[i] == 0) continue;
         const Material& m = scene.materials[i];
-        json entry = {{"name", m.name}, {"kind", kindOf(m)}, {"triangles", triangles[i]},
-                      {"baseColor", vec(m.baseColor)}, {"doubleSided", m.doubleSided}};
+        json entry = {{"name", m.name},
+                      {"kind", kindOf(m)},
+                      {"triangles", triangles[i]},
+                      {"baseColor", vec(m.baseColor)},
+                      {"doubleSided", m.doubleSided}};
         const std::string kind = kindOf(m);
         if (kind == "glass") {
             entry["glass"] = m.thinWalled ? kGlassThinText : kGlassSolidText;
@@ -48,15 +53,20 @@ json describeMaterials(const Scene& scene, json* kinds) {
 }
 
 json describeLights(const Scene& scene) {
-    json lights = {{"point", 0}, {"spot", 0}, {"directional", 0}, {"list", json::array()}};
+    json lights = {
+        {"point", 0}, {"spot", 0}, {"directional", 0}, {"list", json::array()}};
     for (const PunctualLight& l : scene.lights) {
         const char* type = l.type == PunctualLight::Type::kPoint  ? "point"
                            : l.type == PunctualLight::Type::kSpot ? "spot"
                                                                   : "directional";
         lights[type] = lights[type].get<int>() + 1;
-        json entry = {{"name", l.name}, {"type", type}, {"position", vec(l.position)},
-                      {"direction", vec(l.direction)}, {"intensity", vec(l.intensity)},
-                      {"units", l.type == PunctualLight::Type::kDirectional ? "W/m^2" : "W/sr"}};
+        json entry = {
+            {"name", l.name},
+            {"type", type},
+            {"position", vec(l.position)},
+            {"direction", vec(l.direction)},
+            {"intensity", vec(l.intensity)},
+            {"units", l.type == PunctualLight::Type::kDirectional ? "W/m^2" : "W/sr"}};
         if (l.type == PunctualLight::Type::kSpot) {
             entry["innerConeAngle"] = l.innerConeAngle;
             entry["outerConeAngle"] = l.outerConeAngle;
@@ -74,16 +84,18 @@ json describeScene(const Scene& scene) {
     summary["contentHash"] = scene.contentHash;
     summary["triangles"] = scene.triangleCount();
     summary["emissiveTriangles"] = scene.emissiveTriangleCount();
-    summary["bounds"] = scene.bounds.empty()
-                            ? json(nullptr)
-                            : json{{"min", vec(scene.bounds.min)}, {"max", vec(scene.bounds.max)}};
+    summary["bounds"] = scene.bounds.empty() ? json(nullptr)
+                                             : json{{"min", vec(scene.bounds.min)},
+                                                    {"max", vec(scene.bounds.max)}};
     json kinds;
     summary["materials"] = describeMaterials(scene, &kinds);
     summary["materialKinds"] = kinds;
     summary["lights"] = describeLights(scene);
     json cameras = json::array();
     for (const Camera& c : scene.cameras) {
-        cameras.push_back({{"name", c.name}, {"yfov", c.yfov}, {"aspectRatio", c.aspectRatio},
+        cameras.push_back({{"name", c.name},
+                           {"yfov", c.yfov},
+                           {"aspectRatio", c.aspectRatio},
                            {"position", vec(glm::vec3(c.worldFromCamera[3]))}});
     }
     summary["cameras"] = cameras;

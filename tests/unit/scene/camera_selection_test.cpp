@@ -1,9 +1,10 @@
+#include "scene/camera_selection.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "gltf_test_builder.h"
-#include "scene/camera_selection.h"
 #include "support/test_paths.h"
 
 namespace pf {

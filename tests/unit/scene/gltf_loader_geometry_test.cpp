@@ -28,21 +28,22 @@ TEST(GltfLoader, FlattensNestedTrsTransforms) {
     const int mesh = b.addMesh(b.addVec3(unitTriangle()));
     // child: scale 2, then a quarter turn about z; parent: translate by (10, 0, 0).
     const double s = std::sqrt(0.5);
-    const int child = b.addNode({{"mesh", mesh}, {"rotation", {0, 0, s, s}}, {"scale", {2, 2, 2}}},
-                                false);
+    const int child = b.addNode(
+        {{"mesh", mesh}, {"rotation", {0, 0, s, s}}, {"scale", {2, 2, 2}}}, false);
     b.addNode({{"translation", {10, 0, 0}}, {"children", {child}}});
     Scene scene = loadText(b.gltfEmbedded());
     ASSERT_EQ(scene.triangleCount(), 1u);
     expectNear(scene.positions[0], {10, 0, 0});
-    expectNear(scene.positions[1], {10, 2, 0});   // (1,0,0) -> scaled -> rotated to +y
-    expectNear(scene.positions[2], {8, 0, 0});    // (0,1,0) -> (0,2,0) -> (-2,0,0)
+    expectNear(scene.positions[1], {10, 2, 0});  // (1,0,0) -> scaled -> rotated to +y
+    expectNear(scene.positions[2], {8, 0, 0});   // (0,1,0) -> (0,2,0) -> (-2,0,0)
     expectNear(scene.normals[0], {0, 0, 1});
 }
 
 TEST(GltfLoader, AppliesColumnMajorMatrix) {
     GltfBuilder b;
     const int mesh = b.addMesh(b.addVec3(unitTriangle()));
-    b.addNode({{"mesh", mesh}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 1, 2, 3, 1}}});
+    b.addNode(
+        {{"mesh", mesh}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 1, 2, 3, 1}}});
     Scene scene = loadText(b.gltfEmbedded());
     expectNear(scene.positions[1], {2, 2, 3});
 }
@@ -72,8 +73,10 @@ TEST(GltfLoader, TransformsNormalsByInverseTranspose) {
 }
 
 TEST(GltfLoader, ConvertsTriangleStripsAndFans) {
-    const std::vector<glm::vec3> strip = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 2, 0}};
-    const std::vector<glm::vec3> fan = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 1, 0}};
+    const std::vector<glm::vec3> strip = {
+        {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 2, 0}};
+    const std::vector<glm::vec3> fan = {
+        {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 1, 0}};
     for (auto [mode, vertices] : {std::pair{5, strip}, std::pair{6, fan}}) {
         SCOPED_TRACE(mode);
         GltfBuilder b;
@@ -115,7 +118,8 @@ TEST(GltfLoader, DropsNanAndInfTrianglesWithOneCountedWarning) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const float inf = std::numeric_limits<float>::infinity();
     std::vector<glm::vec3> p = unitTriangle();
-    for (glm::vec3 bad : {glm::vec3(nan, 0, 0), glm::vec3(0, inf, 0), glm::vec3(0, 0, -inf)}) {
+    for (glm::vec3 bad :
+         {glm::vec3(nan, 0, 0), glm::vec3(0, inf, 0), glm::vec3(0, 0, -inf)}) {
         p.insert(p.end(), {glm::vec3(0, 0, 0), bad, glm::vec3(0, 1, 0)});
     }
     GltfBuilder b;
@@ -129,8 +133,8 @@ TEST(GltfLoader, DropsNanAndInfTrianglesWithOneCountedWarning) {
 
 TEST(GltfLoader, DropsZeroAreaTrianglesWithOneCountedWarning) {
     std::vector<glm::vec3> p = unitTriangle();
-    p.insert(p.end(), {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}});          // a point
-    p.insert(p.end(), {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}});          // collinear
+    p.insert(p.end(), {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}});               // a point
+    p.insert(p.end(), {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}});               // collinear
     p.insert(p.end(), {{0, 0, 0}, {1e-3f, 0, 0}, {2e-3f, 1e-12f, 0}});  // sliver
     GltfBuilder b;
     b.addTriangles(p);
@@ -179,7 +183,8 @@ TEST(GltfLoader, RefusesHierarchiesThatExpandExponentially) {
     GltfBuilder b;
     const int mesh = b.addMesh(b.addVec3(unitTriangle()));
     int below = b.addNode({{"mesh", mesh}}, false);
-    for (int level = 0; level < 24; ++level) below = b.addNode({{"children", {below, below}}}, false);
+    for (int level = 0; level < 24; ++level)
+        below = b.addNode({{"children", {below, below}}}, false);
     b.doc()["scenes"][0]["nodes"] = {below};
     EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "node instances");
 }
@@ -198,18 +203,23 @@ TEST(GltfLoader, ReadsNormalizedTexCoordsOfTheMaterialsSet) {
     const auto png = test::pngRgb(1, 1, {{255, 255, 255}});
     b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(png)}}};
     b.doc()["textures"] = {{{"source", 0}}};
-    const int material = b.addMaterial({{"pbrMetallicRoughness",
-                                         {{"metallicFactor", 0}, {"baseColorTexture", {{"index", 0}, {"texCoord", 1}}}}}});
+    const int material =
+        b.addMaterial({{"pbrMetallicRoughness",
+                        {{"metallicFactor", 0},
+                         {"baseColorTexture", {{"index", 0}, {"texCoord", 1}}}}}});
     // TEXCOORD_1 as normalized unsigned bytes: 0, 255, 51 -> 0, 1, 0.2.
     const std::vector<uint8_t> bytes = {0, 0, 255, 0, 51, 255, 0, 0};
     b.bin().insert(b.bin().end(), 0);  // misalign on purpose, then pad back
     while (b.bin().size() % 4) b.bin().push_back(0);
     const size_t offset = b.bin().size();
     b.bin().insert(b.bin().end(), bytes.begin(), bytes.end());
-    b.doc()["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", 6}});
+    b.doc()["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", 6}});
     b.doc()["accessors"].push_back({{"bufferView", b.doc()["bufferViews"].size() - 1},
-                                    {"componentType", test::kUnsignedByte}, {"normalized", true},
-                                    {"count", 3}, {"type", "VEC2"}});
+                                    {"componentType", test::kUnsignedByte},
+                                    {"normalized", true},
+                                    {"count", 3},
+                                    {"type", "VEC2"}});
     const size_t texCoords = b.doc()["accessors"].size() - 1;
     const int mesh = b.addMesh(b.addVec3(unitTriangle()), -1, material);
     b.doc()["meshes"][mesh]["primitives"][0]["attributes"]["TEXCOORD_1"] = texCoords;

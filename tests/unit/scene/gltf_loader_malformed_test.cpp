@@ -44,11 +44,13 @@ TEST(GltfLoader, SurvivesEveryTruncationOfAGlb) {
     ASSERT_GT(glb.size(), 1000u);
     for (size_t length = 0; length < glb.size(); ++length) {
         // An exactly sized copy, so that the address sanitizer sees any read past it.
-        const std::vector<uint8_t> prefix(glb.begin(), glb.begin() + std::ptrdiff_t(length));
+        const std::vector<uint8_t> prefix(glb.begin(),
+                                          glb.begin() + std::ptrdiff_t(length));
         EXPECT_THROW(loadBytes(prefix), SceneError) << length;
     }
-    EXPECT_SCENE_ERROR(loadBytes({glb.begin(), glb.begin() + 100}),
-                       "GltfLoader::parseGlbContainer(): invalid .glb: truncated: the header says");
+    EXPECT_SCENE_ERROR(
+        loadBytes({glb.begin(), glb.begin() + 100}),
+        "GltfLoader::parseGlbContainer(): invalid .glb: truncated: the header says");
     EXPECT_EQ(loadBytes(glb).triangleCount(), 36u);
 }
 
@@ -73,9 +75,10 @@ TEST(GltfLoader, RefusesBufferIndexOutOfRange) {
     GltfBuilder b;
     b.addTriangles(unitTriangle());
     b.doc()["bufferViews"][0]["buffer"] = 5;
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()),
-                       "accessor 0 (POSITION of mesh 0 primitive 0): bufferView 0 names buffer 5, "
-                       "out of range (1 buffers)");
+    EXPECT_SCENE_ERROR(
+        loadText(b.gltfEmbedded()),
+        "accessor 0 (POSITION of mesh 0 primitive 0): bufferView 0 names buffer 5, "
+        "out of range (1 buffers)");
 }
 
 TEST(GltfLoader, RefusesAccessorsPastTheEndOfTheirData) {
@@ -83,28 +86,33 @@ TEST(GltfLoader, RefusesAccessorsPastTheEndOfTheirData) {
     b.addTriangles(unitTriangle());
     nlohmann::json doc = b.doc();
     b.doc()["accessors"][0]["count"] = 4;
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "4 elements of 12 bytes, stride 12, from offset 0 "
-                                                   "exceed bufferView 0 of 36 bytes");
+    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()),
+                       "4 elements of 12 bytes, stride 12, from offset 0 "
+                       "exceed bufferView 0 of 36 bytes");
     b.doc() = doc;
     b.doc()["accessors"][0]["byteOffset"] = 4;
     EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "exceed bufferView 0");
     b.doc() = doc;
     b.doc()["bufferViews"][0]["byteLength"] = 4000;
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "bufferView 0 (bytes 0 + 4000) exceeds buffer 0 of 36 bytes");
+    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()),
+                       "bufferView 0 (bytes 0 + 4000) exceeds buffer 0 of 36 bytes");
     b.doc() = doc;
     b.doc()["bufferViews"][0]["byteStride"] = 4;
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "byteStride 4 is smaller than the element");
+    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()),
+                       "byteStride 4 is smaller than the element");
     b.doc() = doc;
     b.doc()["accessors"][0]["componentType"] = test::kUnsignedShort;
     EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "unsupported componentType 5123");
     b.doc() = doc;
-    b.doc()["accessors"][0]["sparse"] = {{"count", 1},
-                                         {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
-                                         {"values", {{"bufferView", 0}}}};
+    b.doc()["accessors"][0]["sparse"] = {
+        {"count", 1},
+        {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
+        {"values", {{"bufferView", 0}}}};
     EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "sparse accessors are not supported");
     b.doc() = doc;
     b.doc()["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 9;
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "accessor 9 (POSITION of mesh 0 primitive 0): index out of range");
+    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()),
+                       "accessor 9 (POSITION of mesh 0 primitive 0): index out of range");
 }
 
 TEST(GltfLoader, RefusesIndexValuesBeyondTheVertexCount) {
@@ -141,37 +149,44 @@ TEST(GltfLoader, RefusesAnEmptyScene) {
     GltfBuilder b;
     EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "scene has no triangles");
     b.addTriangles({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}});
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "scene has no triangles left after dropping");
+    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()),
+                       "scene has no triangles left after dropping");
 }
 
 TEST(GltfLoader, WarnsWhenTheSceneHasNoLights) {
     GltfBuilder b;
-    b.addTriangles(unitTriangle(), b.addMaterial({{"pbrMetallicRoughness", {{"metallicFactor", 0}}}}));
+    b.addTriangles(unitTriangle(),
+                   b.addMaterial({{"pbrMetallicRoughness", {{"metallicFactor", 0}}}}));
     Scene scene = loadText(b.gltfEmbedded());
-    EXPECT_EQ(scene.warnings, std::vector<std::string>{"scene has no lights: the image will be black"});
+    EXPECT_EQ(scene.warnings,
+              std::vector<std::string>{"scene has no lights: the image will be black"});
 }
 
 TEST(GltfLoader, RefusesCameraIndexOutOfRange) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
-    EXPECT_SCENE_ERROR(selectCamera(scene, 3, 1.0f),
-                       "selectCamera(): camera index 3 is out of range: the scene has 1 camera");
+    EXPECT_SCENE_ERROR(
+        selectCamera(scene, 3, 1.0f),
+        "selectCamera(): camera index 3 is out of range: the scene has 1 camera");
     EXPECT_SCENE_ERROR(selectCamera(scene, -2, 1.0f), "camera index -2 is out of range");
 }
 
 TEST(GltfLoader, RefusesImagesOverThePixelBudget) {
     GltfBuilder b;
     std::vector<glm::u8vec3> pixels(64 * 64, glm::u8vec3(9));
-    b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(test::pngRgb(64, 64, pixels))}}};
+    b.doc()["images"] = {
+        {{"uri", "data:image/png;base64," + test::base64(test::pngRgb(64, 64, pixels))}}};
     b.addTriangles(unitTriangle());
     LoadOptions options;
     options.maxTexturePixels = 1000;
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded(), options),
-                       "image 0 is 64x64 pixels, over what is left of the texture budget (1000 pixels)");
+    EXPECT_SCENE_ERROR(
+        loadText(b.gltfEmbedded(), options),
+        "image 0 is 64x64 pixels, over what is left of the texture budget (1000 pixels)");
 }
 
 TEST(GltfLoader, RefusesUndecodableImages) {
     GltfBuilder b;
-    b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64({1, 2, 3, 4, 5, 6, 7, 8})}}};
+    b.doc()["images"] = {
+        {{"uri", "data:image/png;base64," + test::base64({1, 2, 3, 4, 5, 6, 7, 8})}}};
     b.addTriangles(unitTriangle());
     EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "image 0 is not a PNG or JPEG");
 }
@@ -179,9 +194,11 @@ TEST(GltfLoader, RefusesUndecodableImages) {
 TEST(GltfLoader, RefusesImageBufferViewsPastTheirBuffer) {
     GltfBuilder b;
     b.addTriangles(unitTriangle());
-    b.doc()["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 8}, {"byteLength", 1 << 20}});
+    b.doc()["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", 8}, {"byteLength", 1 << 20}});
     b.doc()["images"] = {{{"bufferView", 1}, {"mimeType", "image/png"}}};
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "image 0: bufferView 1 (bytes 8 + 1048576) exceeds buffer 0");
+    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()),
+                       "image 0: bufferView 1 (bytes 8 + 1048576) exceeds buffer 0");
 }
 
 }  // namespace

@@ -25,33 +25,44 @@ Scene withMaterial(const json& material) {
 }
 
 json pbr(double metallic, double roughness, json base = {0.5, 0.5, 0.5, 1.0}) {
-    return {{"baseColorFactor", base}, {"metallicFactor", metallic}, {"roughnessFactor", roughness}};
+    return {{"baseColorFactor", base},
+            {"metallicFactor", metallic},
+            {"roughnessFactor", roughness}};
 }
 
 TEST(GltfLoader, MultipliesEmissionByEmissiveStrength) {
-    Scene scene = withMaterial({{"name", "lamp"},
-                                {"pbrMetallicRoughness", pbr(0, 1)},
-                                {"emissiveFactor", {1.0, 0.5, 0.25}},
-                                {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 8.0}}}}}});
+    Scene scene = withMaterial(
+        {{"name", "lamp"},
+         {"pbrMetallicRoughness", pbr(0, 1)},
+         {"emissiveFactor", {1.0, 0.5, 0.25}},
+         {"extensions",
+          {{"KHR_materials_emissive_strength", {{"emissiveStrength", 8.0}}}}}});
     EXPECT_EQ(scene.materials[1].emission, glm::vec3(8.0f, 4.0f, 2.0f));
     EXPECT_TRUE(scene.warnings.empty());
 }
 
 TEST(GltfLoader, MakesMetalsMirrorsAndWarnsAboutRoughOnes) {
-    Scene smooth = withMaterial({{"name", "chrome"}, {"pbrMetallicRoughness", pbr(0.9, 0.05)}});
+    Scene smooth =
+        withMaterial({{"name", "chrome"}, {"pbrMetallicRoughness", pbr(0.9, 0.05)}});
     EXPECT_EQ(smooth.materials[1].metallic, 1.0f);
     EXPECT_EQ(smooth.materials[1].baseColor, glm::vec3(0.5f));  // the reflectance
     EXPECT_TRUE(hasWarning(smooth, "metallicFactor 0.9 rounded to 1"));
-    Scene rough = withMaterial({{"name", "brushed"}, {"pbrMetallicRoughness", pbr(1, 0.6)}});
-    EXPECT_TRUE(hasWarning(rough, "material 'brushed': metal with roughness 0.6 rendered as a perfect mirror"));
+    Scene rough =
+        withMaterial({{"name", "brushed"}, {"pbrMetallicRoughness", pbr(1, 0.6)}});
+    EXPECT_TRUE(hasWarning(
+        rough,
+        "material 'brushed': metal with roughness 0.6 rendered as a perfect mirror"));
     Scene plastic = withMaterial({{"pbrMetallicRoughness", pbr(0.3, 1)}});
     EXPECT_EQ(plastic.materials[1].metallic, 0.0f);
 }
 
 TEST(GltfLoader, WarnsThatSmoothNonMetalsRenderLambertian) {
-    Scene glossy = withMaterial({{"name", "varnish"}, {"pbrMetallicRoughness", pbr(0, 0.1)}});
-    EXPECT_TRUE(hasWarning(glossy, "material 'varnish': smooth non-metal (roughness 0.1): its specular "
-                                   "coat is not modelled, rendered Lambertian"));
+    Scene glossy =
+        withMaterial({{"name", "varnish"}, {"pbrMetallicRoughness", pbr(0, 0.1)}});
+    EXPECT_TRUE(
+        hasWarning(glossy,
+                   "material 'varnish': smooth non-metal (roughness 0.1): its specular "
+                   "coat is not modelled, rendered Lambertian"));
     Scene blender = withMaterial(
         {{"pbrMetallicRoughness", pbr(0, 0.1)},
          {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
@@ -60,17 +71,20 @@ TEST(GltfLoader, WarnsThatSmoothNonMetalsRenderLambertian) {
 
 TEST(GltfLoader, DistinguishesSolidAndThinWalledGlass) {
     const json transmission = {{"transmissionFactor", 1.0}};
-    Scene thin = withMaterial({{"pbrMetallicRoughness", pbr(0, 0)},
-                               {"extensions", {{"KHR_materials_transmission", transmission}}}});
+    Scene thin =
+        withMaterial({{"pbrMetallicRoughness", pbr(0, 0)},
+                      {"extensions", {{"KHR_materials_transmission", transmission}}}});
     EXPECT_TRUE(thin.materials[1].thinWalled);
     EXPECT_EQ(thin.materials[1].ior, 1.5f);
     EXPECT_TRUE(thin.warnings.empty());
-    Scene solid = withMaterial(
-        {{"name", "water"},
-         {"pbrMetallicRoughness", pbr(0, 0)},
-         {"extensions", {{"KHR_materials_transmission", transmission},
-                         {"KHR_materials_ior", {{"ior", 1.33}}},
-                         {"KHR_materials_volume", {{"thicknessFactor", 0.5}, {"attenuationDistance", 2.0}}}}}});
+    Scene solid =
+        withMaterial({{"name", "water"},
+                      {"pbrMetallicRoughness", pbr(0, 0)},
+                      {"extensions",
+                       {{"KHR_materials_transmission", transmission},
+                        {"KHR_materials_ior", {{"ior", 1.33}}},
+                        {"KHR_materials_volume",
+                         {{"thicknessFactor", 0.5}, {"attenuationDistance", 2.0}}}}}});
     EXPECT_FALSE(solid.materials[1].thinWalled);
     EXPECT_EQ(solid.materials[1].transmission, 1.0f);
     EXPECT_NEAR(solid.materials[1].ior, 1.33f, 1e-6);
@@ -94,21 +108,29 @@ TEST(GltfLoader, WarnsAboutAlphaTextureTransformAndIgnoredTextures) {
     b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(png)}}};
     b.doc()["textures"] = {{{"source", 0}}};
     const int m = b.addMaterial(
-        {{"name", "decal"}, {"alphaMode", "BLEND"}, {"normalTexture", {{"index", 0}}},
+        {{"name", "decal"},
+         {"alphaMode", "BLEND"},
+         {"normalTexture", {{"index", 0}}},
          {"emissiveTexture", {{"index", 0}}},
-         {"pbrMetallicRoughness", {{"metallicFactor", 0}, {"baseColorTexture",
-            {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {2, 2}}}}}}}}}}});
+         {"pbrMetallicRoughness",
+          {{"metallicFactor", 0},
+           {"baseColorTexture",
+            {{"index", 0},
+             {"extensions", {{"KHR_texture_transform", {{"scale", {2, 2}}}}}}}}}}});
     b.doc()["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_clearcoat"};
     b.doc()["extensionsRequired"] = {"KHR_mesh_quantization"};
     b.addTriangles(unitTriangle(), m);
     Scene scene = loadText(b.gltfEmbedded());
     EXPECT_TRUE(hasWarning(scene, "material 'decal': alphaMode BLEND ignored"));
-    EXPECT_TRUE(hasWarning(scene, "material 'decal': KHR_texture_transform on baseColorTexture ignored"));
+    EXPECT_TRUE(hasWarning(
+        scene, "material 'decal': KHR_texture_transform on baseColorTexture ignored"));
     EXPECT_TRUE(hasWarning(scene, "material 'decal': normalTexture ignored"));
     EXPECT_TRUE(hasWarning(scene, "material 'decal': emissiveTexture ignored"));
-    EXPECT_TRUE(hasWarning(scene, "extension KHR_texture_transform is not supported and is ignored"));
+    EXPECT_TRUE(hasWarning(
+        scene, "extension KHR_texture_transform is not supported and is ignored"));
     EXPECT_TRUE(hasWarning(scene, "extension KHR_materials_clearcoat is not supported"));
-    EXPECT_TRUE(hasWarning(scene, "required extension KHR_mesh_quantization is not supported"));
+    EXPECT_TRUE(
+        hasWarning(scene, "required extension KHR_mesh_quantization is not supported"));
     EXPECT_TRUE(hasWarning(scene, "lack the TEXCOORD set"));
     EXPECT_TRUE(hasWarning(scene, "scene has no lights: the image will be black"));
 }
@@ -118,20 +140,28 @@ TEST(GltfLoader, ConvertsPunctualLightsFromPhotometricUnits) {
     b.addTriangles(unitTriangle(), b.addMaterial({{"pbrMetallicRoughness", pbr(0, 1)}}));
     b.doc()["extensionsUsed"] = {"KHR_lights_punctual"};
     b.doc()["extensions"]["KHR_lights_punctual"]["lights"] = {
-        {{"type", "point"}, {"name", "bulb"}, {"intensity", 683.0}, {"color", {1.0, 0.5, 0.25}}},
-        {{"type", "spot"}, {"intensity", 1366.0}, {"range", 10.0},
+        {{"type", "point"},
+         {"name", "bulb"},
+         {"intensity", 683.0},
+         {"color", {1.0, 0.5, 0.25}}},
+        {{"type", "spot"},
+         {"intensity", 1366.0},
+         {"range", 10.0},
          {"spot", {{"innerConeAngle", 0.2}, {"outerConeAngle", 0.5}}}},
         {{"type", "directional"}, {"intensity", 68.3}}};
     const double s = std::sqrt(0.5);
-    b.addNode({{"translation", {1, 2, 3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    b.addNode({{"translation", {1, 2, 3}},
+               {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
     // A quarter turn about x makes the local -z point down -y.
-    b.addNode({{"translation", {0, 5, 0}}, {"rotation", {-s, 0, 0, s}},
+    b.addNode({{"translation", {0, 5, 0}},
+               {"rotation", {-s, 0, 0, s}},
                {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
     b.addNode({{"extensions", {{"KHR_lights_punctual", {{"light", 2}}}}}});
     Scene scene = loadText(b.gltfEmbedded());
     ASSERT_EQ(scene.lights.size(), 3u);
     EXPECT_EQ(scene.lights[0].type, PunctualLight::Type::kPoint);
-    EXPECT_EQ(scene.lights[0].intensity, glm::vec3(1.0f, 0.5f, 0.25f));  // 683 cd -> 1 W/sr
+    EXPECT_EQ(scene.lights[0].intensity,
+              glm::vec3(1.0f, 0.5f, 0.25f));  // 683 cd -> 1 W/sr
     EXPECT_EQ(scene.lights[0].position, glm::vec3(1, 2, 3));
     EXPECT_EQ(scene.lights[1].type, PunctualLight::Type::kSpot);
     EXPECT_EQ(scene.lights[1].intensity, glm::vec3(2.0f));
@@ -155,12 +185,16 @@ TEST(GltfLoader, RefusesOutOfRangeLightIndex) {
 TEST(GltfLoader, ReadsPerspectiveCamerasWithoutScaleAndSkipsOrthographic) {
     GltfBuilder b;
     b.addTriangles(unitTriangle());
-    b.doc()["cameras"] = {{{"type", "orthographic"}, {"name", "plan"},
-                           {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}},
-                          {{"type", "perspective"}, {"name", "main"},
-                           {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}}};
+    b.doc()["cameras"] = {
+        {{"type", "orthographic"},
+         {"name", "plan"},
+         {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}},
+        {{"type", "perspective"},
+         {"name", "main"},
+         {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}}};
     b.addNode({{"camera", 0}});
-    const int camera = b.addNode({{"camera", 1}, {"scale", {3, 3, 3}}, {"translation", {0, 0, 4}}}, false);
+    const int camera = b.addNode(
+        {{"camera", 1}, {"scale", {3, 3, 3}}, {"translation", {0, 0, 4}}}, false);
     b.addNode({{"children", {camera}}, {"translation", {1, 0, 0}}});
     Scene scene = loadText(b.gltfEmbedded());
     ASSERT_EQ(scene.cameras.size(), 1u);
@@ -170,14 +204,19 @@ TEST(GltfLoader, ReadsPerspectiveCamerasWithoutScaleAndSkipsOrthographic) {
     EXPECT_EQ(c.aspectRatio, 0.0f);
     EXPECT_FALSE(c.isDefault);
     EXPECT_EQ(glm::vec3(c.worldFromCamera[3]), glm::vec3(1, 0, 4));
-    for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(glm::length(glm::vec3(c.worldFromCamera[axis])), 1.0f, 1e-6);
-    EXPECT_TRUE(hasWarning(scene, "camera 'plan' is orthographic: only perspective cameras are supported, skipped"));
+    for (int axis = 0; axis < 3; ++axis)
+        EXPECT_NEAR(glm::length(glm::vec3(c.worldFromCamera[axis])), 1.0f, 1e-6);
+    EXPECT_TRUE(hasWarning(scene,
+                           "camera 'plan' is orthographic: only perspective cameras are "
+                           "supported, skipped"));
 }
 
 TEST(GltfLoader, RefusesNonFiniteMaterialFactors) {
     GltfBuilder b;
-    b.addTriangles(unitTriangle(), b.addMaterial({{"name", "bad"}, {"emissiveFactor", {1, -1, 0}}}));
-    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "material 'bad': emissiveFactor -1 is negative");
+    b.addTriangles(unitTriangle(),
+                   b.addMaterial({{"name", "bad"}, {"emissiveFactor", {1, -1, 0}}}));
+    EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()),
+                       "material 'bad': emissiveFactor -1 is negative");
 }
 
 }  // namespace

@@ -5,9 +5,8 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
-#include <numbers>
-
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "core/error.h"
 #include "gltf_test_builder.h"
@@ -34,9 +33,10 @@ size_t trianglesWith(const Scene& scene, const std::string& material) {
 }
 
 TEST(GltfLoader, EveryCommittedSceneLoadsWithoutWarnings) {
-    for (const char* name : {"cornell_box.gltf", "cornell_box.glb", "glass_mirror_box.gltf",
-                             "caustic_ring.gltf", "furnace.gltf", "point_over_plane.gltf",
-                             "textured_plane.gltf", "thin_glass.gltf"}) {
+    for (const char* name :
+         {"cornell_box.gltf", "cornell_box.glb", "glass_mirror_box.gltf",
+          "caustic_ring.gltf", "furnace.gltf", "point_over_plane.gltf",
+          "textured_plane.gltf", "thin_glass.gltf"}) {
         SCOPED_TRACE(name);
         Scene scene = loadScene(scenePath(name));
         EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
@@ -64,7 +64,8 @@ TEST(GltfLoader, LoadsCornellBoxTriangleCountAndMaterials) {
     EXPECT_FALSE(scene.hasMirror());
     EXPECT_TRUE(scene.lights.empty());
     EXPECT_NEAR(scene.cameras[0].yfov, 0.6911f, 1e-6);
-    EXPECT_EQ(glm::vec3(scene.cameras[0].worldFromCamera[3]), glm::vec3(0.0f, 1.0f, 3.9f));
+    EXPECT_EQ(glm::vec3(scene.cameras[0].worldFromCamera[3]),
+              glm::vec3(0.0f, 1.0f, 3.9f));
     EXPECT_EQ(scene.bounds.min, glm::vec3(-1.0f, 0.0f, -1.0f));
     EXPECT_EQ(scene.bounds.max, glm::vec3(1.0f, 2.0f, 1.0f));
     // The light faces down, just below the ceiling.
@@ -86,7 +87,8 @@ TEST(GltfLoader, CornellGlbAndGltfGiveIdenticalTriangles) {
 
 TEST(GltfLoader, DecidesGlbByMagicNotExtension) {
     auto dir = test::scratchDir("magic");
-    std::filesystem::copy_file(scenePath("cornell_box.glb"), dir / "actually_binary.gltf");
+    std::filesystem::copy_file(scenePath("cornell_box.glb"),
+                               dir / "actually_binary.gltf");
     EXPECT_EQ(loadScene(dir / "actually_binary.gltf").triangleCount(), 36u);
 }
 
@@ -101,7 +103,8 @@ TEST(GltfLoader, LoadsGlassMirrorBoxAsSolidGlassAndMirror) {
     EXPECT_TRUE(scene.hasGlass());
     EXPECT_TRUE(scene.hasMirror());
     EXPECT_EQ(trianglesWith(scene, "glass"), 960u);
-    for (size_t t = 0; t < scene.triangleCount(); ++t) EXPECT_EQ(scene.hasVertexNormals[t], 1);
+    for (size_t t = 0; t < scene.triangleCount(); ++t)
+        EXPECT_EQ(scene.hasVertexNormals[t], 1);
 }
 
 TEST(GltfLoader, LoadsCausticRingWithPointLightInWattsPerSteradian) {
@@ -117,7 +120,8 @@ TEST(GltfLoader, LoadsCausticRingWithPointLightInWattsPerSteradian) {
     EXPECT_TRUE(scene.hasGlass());
     // The camera looks at the origin from (0, 2.6, 2.6).
     const glm::vec3 view = -glm::vec3(scene.cameras[0].worldFromCamera[2]);
-    EXPECT_NEAR(glm::dot(view, glm::normalize(glm::vec3(0.0f, -1.0f, -1.0f))), 1.0f, 1e-5);
+    EXPECT_NEAR(glm::dot(view, glm::normalize(glm::vec3(0.0f, -1.0f, -1.0f))), 1.0f,
+                1e-5);
 }
 
 TEST(GltfLoader, LoadsFurnaceWithInwardNormalsAndAnalyticExtras) {
@@ -136,7 +140,8 @@ TEST(GltfLoader, LoadsFurnaceWithInwardNormalsAndAnalyticExtras) {
         ASSERT_LT(glm::dot(scene.normals[i], scene.positions[i]), 0.0f) << i;
     for (size_t t = 0; t < scene.triangleCount(); ++t) {
         const glm::vec3* p = &scene.positions[3 * t];
-        ASSERT_LT(glm::dot(glm::cross(p[1] - p[0], p[2] - p[0]), p[0] + p[1] + p[2]), 0.0f);
+        ASSERT_LT(glm::dot(glm::cross(p[1] - p[0], p[2] - p[0]), p[0] + p[1] + p[2]),
+                  0.0f);
     }
     EXPECT_EQ(glm::vec3(scene.cameras[0].worldFromCamera[3]), glm::vec3(0.0f));
 }
@@ -149,7 +154,8 @@ TEST(GltfLoader, LoadsPointOverPlaneWhoseAnalyticRadianceIsOne) {
     ASSERT_EQ(scene.lights.size(), 1u);
     EXPECT_NEAR(scene.lights[0].intensity.y, candela / 683.0, 1e-4);
     EXPECT_NEAR(scene.lights[0].position.y, d, 1e-6);
-    EXPECT_NEAR(rho * scene.lights[0].intensity.y / (std::numbers::pi * d * d), 1.0, 1e-5);
+    EXPECT_NEAR(rho * scene.lights[0].intensity.y / (std::numbers::pi * d * d), 1.0,
+                1e-5);
     EXPECT_NEAR(extras.at("expectedRadiance").get<double>(), 1.0, 1e-6);
     EXPECT_EQ(scene.materials[0].baseColor, glm::vec3(float(rho)));
     // The camera, above the light, looks straight down.
@@ -192,7 +198,8 @@ TEST(GltfLoader, LoadsThinGlassAsThinWalled) {
 }
 
 TEST(GltfLoader, LoadsEveryFuzzerSeedWithoutAFolder) {
-    for (const auto& entry : std::filesystem::directory_iterator(test::sourceDir() / "tests/fuzz/corpus")) {
+    for (const auto& entry :
+         std::filesystem::directory_iterator(test::sourceDir() / "tests/fuzz/corpus")) {
         SCOPED_TRACE(entry.path().string());
         std::ifstream in(entry.path(), std::ios::binary);
         const std::vector<uint8_t> bytes{std::istreambuf_iterator<char>(in), {}};
@@ -207,7 +214,9 @@ TEST(GltfLoader, LoadsEveryFuzzerSeedWithoutAFolder) {
         EXPECT_EQ(scene.lights[0].type, PunctualLight::Type::kSpot);
         EXPECT_NEAR(scene.lights[0].direction.y, -1.0f, 1e-5);
         EXPECT_EQ(scene.lights[1].type, PunctualLight::Type::kDirectional);
-        EXPECT_EQ(scene.warnings, std::vector<std::string>{"light 'spot': range 10 ignored (inverse-square falloff)"});
+        EXPECT_EQ(scene.warnings,
+                  std::vector<std::string>{
+                      "light 'spot': range 10 ignored (inverse-square falloff)"});
     }
 }
 
@@ -216,7 +225,8 @@ TEST(GltfLoader, MissingSceneFileIsSceneError) {
         loadScene(scenePath("no_such_scene.gltf"));
         FAIL();
     } catch (const SceneError& e) {
-        EXPECT_NE(std::string(e.what()).find("GltfLoader::loadScene(): "), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("GltfLoader::loadScene(): "),
+                  std::string::npos);
         EXPECT_NE(std::string(e.what()).find("not a readable file"), std::string::npos);
     }
 }

@@ -1,6 +1,5 @@
 // The file-access policy: a scene may read only files inside its own folder.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include "gltf_test_builder.h"
@@ -45,8 +44,10 @@ TEST(GltfLoader, LoadsExternalBuffersAndImagesInsideTheFolder) {
 TEST(GltfLoader, RefusesParentDirectoryUris) {
     const fs::path dir = test::scratchDir("scene");
     EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "../../etc/passwd")),
-                       "FileAccessPolicy::resolveUri(): URI '../../etc/passwd' refused: '..' is not allowed");
-    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "a/../../x.bin")), "'..' is not allowed");
+                       "FileAccessPolicy::resolveUri(): URI '../../etc/passwd' refused: "
+                       "'..' is not allowed");
+    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "a/../../x.bin")),
+                       "'..' is not allowed");
 }
 
 TEST(GltfLoader, RefusesAbsolutePathUris) {
@@ -59,8 +60,10 @@ TEST(GltfLoader, RefusesSchemesOtherThanData) {
     const fs::path dir = test::scratchDir("scene");
     EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "file:///etc/passwd")),
                        "URI 'file:///etc/passwd' refused: scheme 'file:' is not allowed");
-    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "http://example.com/x.bin")), "scheme 'http:'");
-    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "C:/Windows/x.bin")), "scheme 'C:'");
+    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "http://example.com/x.bin")),
+                       "scheme 'http:'");
+    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "C:/Windows/x.bin")),
+                       "scheme 'C:'");
     EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "data:image/webp;base64,AAAA")),
                        "unsupported data: URI");
 }
@@ -69,10 +72,12 @@ TEST(GltfLoader, RefusesPercentEncodedEscapes) {
     const fs::path dir = test::scratchDir("scene");
     EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "%2e%2e/%2e%2e/etc/passwd")),
                        "URI '%2e%2e/%2e%2e/etc/passwd' refused: '..' is not allowed");
-    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "%2Fetc%2Fpasswd")), "absolute paths");
+    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "%2Fetc%2Fpasswd")),
+                       "absolute paths");
     EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "file%3A%2F%2F%2Fetc%2Fpasswd")),
                        "it spells a scheme ('file:') in percent escapes");
-    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "%252e%252e/x")), "percent-encoded twice");
+    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "%252e%252e/x")),
+                       "percent-encoded twice");
     EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "a%00.bin")), "NUL byte");
 }
 
@@ -87,12 +92,14 @@ TEST(GltfLoader, RefusesSymlinksLeadingOutOfTheFolder) {
     fs::create_directory_symlink(root / "outside", root / "scene" / "linkdir");
     EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(root / "scene", "link.bin")),
                        "outside the scene's folder");
-    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(root / "scene", "linkdir/secret.bin")),
-                       "outside the scene's folder");
+    EXPECT_SCENE_ERROR(
+        loadScene(sceneWithBufferUri(root / "scene", "linkdir/secret.bin")),
+        "outside the scene's folder");
     // A symlink that stays inside is fine.
     test::writeFile(root / "scene" / "real.bin", b.bin());
     fs::create_symlink("real.bin", root / "scene" / "alias.bin");
-    EXPECT_EQ(loadScene(sceneWithBufferUri(root / "scene", "alias.bin")).triangleCount(), 1u);
+    EXPECT_EQ(loadScene(sceneWithBufferUri(root / "scene", "alias.bin")).triangleCount(),
+              1u);
 }
 
 TEST(GltfLoader, RefusesExternalUrisWithoutAFolder) {
@@ -114,13 +121,15 @@ TEST(GltfLoader, RefusesAMissingImage) {
     b.doc()["textures"] = {{{"source", 0}}};
     b.doc()["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
     b.addTriangles(unitTriangle());
-    EXPECT_SCENE_ERROR(loadScene(b.writeGltf(dir, "scene")),
-                       "image 0 ('missing.png') used by material 'glow' could not be loaded");
+    EXPECT_SCENE_ERROR(
+        loadScene(b.writeGltf(dir, "scene")),
+        "image 0 ('missing.png') used by material 'glow' could not be loaded");
 }
 
 TEST(GltfLoader, RefusesAMissingBuffer) {
     const fs::path dir = test::scratchDir("scene");
-    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "nothing.bin")), "File not found");
+    EXPECT_SCENE_ERROR(loadScene(sceneWithBufferUri(dir, "nothing.bin")),
+                       "File not found");
 }
 
 TEST(GltfLoader, NeverExpandsShellSyntaxInUris) {

@@ -1,9 +1,9 @@
 #include "gltf_test_builder.h"
 
+#include <zlib.h>
+
 #include <cstring>
 #include <fstream>
-
-#include <zlib.h>
 
 namespace pf::test {
 
@@ -17,8 +17,8 @@ GltfBuilder::GltfBuilder() {
              {"bufferViews", nlohmann::json::array()},
              {"materials", nlohmann::json::array()}};
     addMaterial({{"name", "glow"},
-                 {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1.0}},
-                                           {"metallicFactor", 0.0}}},
+                 {"pbrMetallicRoughness",
+                  {{"baseColorFactor", {0.5, 0.5, 0.5, 1.0}}, {"metallicFactor", 0.0}}},
                  {"emissiveFactor", {1.0, 1.0, 1.0}}});
 }
 
@@ -27,31 +27,40 @@ int GltfBuilder::addView(const void* data, size_t bytes) {
     const size_t offset = m_bin.size();
     m_bin.resize(offset + bytes);
     std::memcpy(m_bin.data() + offset, data, bytes);
-    m_doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}});
+    m_doc["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}});
     return int(m_doc["bufferViews"].size() - 1);
 }
 
-int GltfBuilder::addAccessor(int view, int componentType, size_t count, const char* type) {
-    m_doc["accessors"].push_back(
-        {{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}});
+int GltfBuilder::addAccessor(int view, int componentType, size_t count,
+                             const char* type) {
+    m_doc["accessors"].push_back({{"bufferView", view},
+                                  {"componentType", componentType},
+                                  {"count", count},
+                                  {"type", type}});
     return int(m_doc["accessors"].size() - 1);
 }
 
 int GltfBuilder::addVec3(const std::vector<glm::vec3>& v) {
-    return addAccessor(addView(v.data(), v.size() * sizeof(glm::vec3)), kFloat, v.size(), "VEC3");
+    return addAccessor(addView(v.data(), v.size() * sizeof(glm::vec3)), kFloat, v.size(),
+                       "VEC3");
 }
 
 int GltfBuilder::addVec2(const std::vector<glm::vec2>& v) {
-    return addAccessor(addView(v.data(), v.size() * sizeof(glm::vec2)), kFloat, v.size(), "VEC2");
+    return addAccessor(addView(v.data(), v.size() * sizeof(glm::vec2)), kFloat, v.size(),
+                       "VEC2");
 }
 
 int GltfBuilder::addIndices(const std::vector<uint32_t>& values, int componentType) {
     std::vector<uint8_t> bytes;
     for (uint32_t v : values) {
-        const size_t size = componentType == kUnsignedByte ? 1 : componentType == kUnsignedShort ? 2 : 4;
+        const size_t size = componentType == kUnsignedByte    ? 1
+                            : componentType == kUnsignedShort ? 2
+                                                              : 4;
         for (size_t b = 0; b < size; ++b) bytes.push_back(uint8_t(v >> (8 * b)));
     }
-    return addAccessor(addView(bytes.data(), bytes.size()), componentType, values.size(), "SCALAR");
+    return addAccessor(addView(bytes.data(), bytes.size()), componentType, values.size(),
+                       "SCALAR");
 }
 
 int GltfBuilder::addMaterial(nlohmann::json material) {
@@ -82,8 +91,9 @@ int GltfBuilder::addTriangles(const std::vector<glm::vec3>& positions, int mater
 std::string GltfBuilder::gltfEmbedded() const {
     nlohmann::json doc = m_doc;
     if (!m_bin.empty()) {  // tinygltf refuses an empty data: URI
-        doc["buffers"] = {{{"byteLength", m_bin.size()},
-                           {"uri", "data:application/octet-stream;base64," + base64(m_bin)}}};
+        doc["buffers"] = {
+            {{"byteLength", m_bin.size()},
+             {"uri", "data:application/octet-stream;base64," + base64(m_bin)}}};
     }
     return doc.dump();
 }
@@ -133,7 +143,8 @@ Scene loadText(const std::string& gltf, const LoadOptions& options) {
 }
 
 std::string base64(const std::vector<uint8_t>& bytes) {
-    static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static const char* kAlphabet =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     for (size_t i = 0; i < bytes.size(); i += 3) {
         uint32_t v = uint32_t(bytes[i]) << 16;
@@ -147,7 +158,8 @@ std::string base64(const std::vector<uint8_t>& bytes) {
     return out;
 }
 
-std::vector<uint8_t> pngRgb(int width, int height, const std::vector<glm::u8vec3>& pixels) {
+std::vector<uint8_t> pngRgb(int width, int height,
+                            const std::vector<glm::u8vec3>& pixels) {
     std::vector<uint8_t> raw;
     for (int y = 0; y < height; ++y) {
         raw.push_back(0);

@@ -4,28 +4,28 @@
 // corrupt before it is serialised (embedded data: URI, external .bin, or .glb).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstdint>
 #include <filesystem>
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "scene/gltf_loader.h"
 
 // Runs statement, expecting a pf::SceneError whose message contains part.
-#define EXPECT_SCENE_ERROR(statement, part)                                              \
-    do {                                                                                 \
-        try {                                                                            \
-            statement;                                                                   \
-            ADD_FAILURE() << "no SceneError; expected one saying: " << (part);           \
-        } catch (const ::pf::SceneError& sceneError_) {                                  \
-            EXPECT_NE(std::string(sceneError_.what()).find(part), std::string::npos)     \
-                << sceneError_.what();                                                   \
-        }                                                                                \
+#define EXPECT_SCENE_ERROR(statement, part)                                          \
+    do {                                                                             \
+        try {                                                                        \
+            statement;                                                               \
+            ADD_FAILURE() << "no SceneError; expected one saying: " << (part);       \
+        } catch (const ::pf::SceneError& sceneError_) {                              \
+            EXPECT_NE(std::string(sceneError_.what()).find(part), std::string::npos) \
+                << sceneError_.what();                                               \
+        }                                                                            \
     } while (0)
 
 namespace pf::test {
@@ -48,7 +48,8 @@ public:
     int addIndices(const std::vector<uint32_t>& values, int componentType = kUnsignedInt);
     int addMaterial(nlohmann::json material);
     // A mesh of one primitive; indices -1 for none, material -1 for none.
-    int addMesh(int position, int indices = -1, int material = 0, int mode = 4, int normal = -1);
+    int addMesh(int position, int indices = -1, int material = 0, int mode = 4,
+                int normal = -1);
     // A node; listed in the scene when root.
     int addNode(nlohmann::json node, bool root = true);
     // Mesh of triangles (positions only, non-indexed) on a root node; returns the node.
@@ -57,7 +58,8 @@ public:
     std::string gltfEmbedded() const;  // buffer as a data: URI
     std::vector<uint8_t> glb() const;
     // Writes <dir>/<stem>.gltf with its buffer in <dir>/<stem>.bin.
-    std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::string& stem) const;
+    std::filesystem::path writeGltf(const std::filesystem::path& dir,
+                                    const std::string& stem) const;
 
 private:
     int addView(const void* data, size_t bytes);
@@ -74,7 +76,8 @@ Scene loadText(const std::string& gltf, const LoadOptions& options = {});
 Scene loadBytes(const std::vector<uint8_t>& bytes, const LoadOptions& options = {});
 std::string base64(const std::vector<uint8_t>& bytes);
 // An 8-bit RGB PNG (stored deflate), pixel(x, y) -> rgb.
-std::vector<uint8_t> pngRgb(int width, int height, const std::vector<glm::u8vec3>& pixels);
+std::vector<uint8_t> pngRgb(int width, int height,
+                            const std::vector<glm::u8vec3>& pixels);
 bool hasWarning(const Scene& scene, const std::string& part);
 void writeFile(const std::filesystem::path& path, const std::vector<uint8_t>& bytes);
 void writeFile(const std::filesystem::path& path, const std::string& text);

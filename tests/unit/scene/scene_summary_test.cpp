@@ -1,14 +1,16 @@
+#include "scene/scene_summary.h"
+
 #include <gtest/gtest.h>
 
 #include "scene/gltf_loader.h"
-#include "scene/scene_summary.h"
 #include "support/test_paths.h"
 
 namespace pf {
 namespace {
 
 TEST(SceneSummary, DescribesMaterialKindsLightsAndCameras) {
-    const nlohmann::json s = describeScene(loadScene(test::scenePath("glass_mirror_box.gltf")));
+    const nlohmann::json s =
+        describeScene(loadScene(test::scenePath("glass_mirror_box.gltf")));
     EXPECT_EQ(s["triangles"], 1932);
     EXPECT_EQ(s["emissiveTriangles"], 2);
     EXPECT_EQ(s["materialKinds"]["glassSolid"], nlohmann::json::array({"glass"}));
@@ -30,13 +32,15 @@ TEST(SceneSummary, DescribesMaterialKindsLightsAndCameras) {
 
 TEST(SceneSummary, SaysThinWalledGlassTransmitsWithoutBending) {
     const nlohmann::json s = describeScene(loadScene(test::scenePath("thin_glass.gltf")));
-    EXPECT_EQ(s["materialKinds"]["glassThinWalled"], nlohmann::json::array({"thin_glass"}));
+    EXPECT_EQ(s["materialKinds"]["glassThinWalled"],
+              nlohmann::json::array({"thin_glass"}));
     for (const auto& m : s["materials"]) {
         if (m["name"] == "thin_glass") {
             EXPECT_EQ(m["glass"], "thin-walled (transmits without bending)");
         }
     }
-    const nlohmann::json ring = describeScene(loadScene(test::scenePath("caustic_ring.gltf")));
+    const nlohmann::json ring =
+        describeScene(loadScene(test::scenePath("caustic_ring.gltf")));
     EXPECT_EQ(ring["lights"]["point"], 1);
     EXPECT_EQ(ring["lights"]["list"][0]["units"], "W/sr");
 }

@@ -1,8 +1,8 @@
+#include "core/sha256.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
-
-#include "core/sha256.h"
 
 namespace pf {
 namespace {
@@ -14,8 +14,10 @@ std::string hex(const std::string& text) {
 }
 
 TEST(Sha256, MatchesTheFipsTestVectors) {
-    EXPECT_EQ(hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-    EXPECT_EQ(hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    EXPECT_EQ(hex(""),
+              "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    EXPECT_EQ(hex("abc"),
+              "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
     EXPECT_EQ(hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
               "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
 }
@@ -24,7 +26,8 @@ TEST(Sha256, IsIndependentOfHowTheInputIsSplit) {
     Sha256 h;
     const std::string chunk(1000, 'a');
     for (int i = 0; i < 1000; ++i) h.update(chunk);
-    EXPECT_EQ(h.finishHex(), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+    EXPECT_EQ(h.finishHex(),
+              "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
     // 55, 56 and 64 bytes straddle the padding's boundaries.
     for (size_t n : {55u, 56u, 63u, 64u, 65u}) {
         const std::string text(n, 'x');
