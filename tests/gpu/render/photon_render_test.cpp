@@ -90,17 +90,17 @@ TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
     const double expected = extras("furnace.gltf")["expectedRadiance"];
     for (const char* estimator : {"radius", "knn", "progressive"}) {
         SCOPED_TRACE(estimator);
-        RenderSettings s = small(12, 12, 4, 40000);
+        RenderSettings s = small(16, 16, 8, 40000);
         s.estimator = estimator;
         s.photonBounces = 64;
         Image img = render(scene, s);
-        EXPECT_NEAR(mean(img, 0), expected, 0.03 * expected);
+        EXPECT_NEAR(mean(img, 0), expected, 0.01 * expected);
     }
     // With a final gather the eye hit reads the map one bounce later: same answer.
-    RenderSettings gather = small(8, 8, 2, 40000);
+    RenderSettings gather = small(8, 8, 4, 40000);
     gather.photonBounces = 64;
     gather.finalGather = 8;
-    EXPECT_NEAR(mean(render(scene, gather), 0), expected, 0.03 * expected);
+    EXPECT_NEAR(mean(render(scene, gather), 0), expected, 0.01 * expected);
 }
 
 // The glass sphere of caustic_ring focuses the point light behind it: a light
