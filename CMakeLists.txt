@@ -29,6 +29,14 @@ add_library(photonfarm_oiio INTERFACE)
 target_include_directories(photonfarm_oiio INTERFACE ${OIIO_INCLUDE_DIR})
 target_link_libraries(photonfarm_oiio INTERFACE ${OIIO_LIBRARY} ${OIIO_UTIL_LIBRARY})
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's cpp-httplib is a compiled library built with OpenSSL, zlib and brotli; its
+# .pc file carries the matching defines, which change class layouts.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(OpenSSL REQUIRED)
+add_library(photonfarm_httplib INTERFACE)
+target_link_libraries(photonfarm_httplib INTERFACE PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto
+                      Threads::Threads)
 
 # Warnings every target links; not -Werror, so a newer compiler cannot break a build.
 add_library(photonfarm_warnings INTERFACE)
@@ -37,6 +45,8 @@ target_compile_options(photonfarm_warnings INTERFACE -Wall -Wextra -Wno-missing-
 add_subdirectory(shaders)
 add_subdirectory(api)
 add_subdirectory(worker)
+add_subdirectory(server)
+add_subdirectory(bench)
 
 if(PHOTONFARM_BUILD_TESTS)
   enable_testing()

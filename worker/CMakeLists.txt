@@ -17,5 +17,8 @@ add_subdirectory(render)
 add_subdirectory(image)
 add_subdirectory(cli)
 
-add_executable(photonfarm main.cpp)
-target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_warnings)
+# The worker side of the render service (`photonfarm worker`).
+add_subdirectory(service)
+
+add_executable(photonfarm main.cpp cli/worker_command.cpp)
+target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_worker_service photonfarm_warnings)

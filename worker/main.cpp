@@ -27,6 +27,10 @@ const char* kUsage =
     "      --quiet                       no progress line\n"
     "      --egl-device N --require-gpu --gpu-validation\n"
     "  info SCENE [--json]               what the scene contains and what is not modelled\n"
+    "  serve --data DIR --port N         the render service (same as photonfarm-server --help)\n"
+    "  worker --server URL [--token T --name N --require-gpu --checkpoint-every S\n"
+    "         --preview-every S --cache-dir DIR --max-jobs N --egl-device N]\n"
+    "                                    render jobs leased from a server\n"
     "\n"
     "exit codes: 0 ok, 1 render failure, 2 bad usage or settings, 3 bad scene, 4 no GPU\n";
 
@@ -42,6 +46,8 @@ int main(int argc, char** argv) {
     try {
         if (command == "render") return cli::renderCommand(argc, argv);
         if (command == "info") return cli::infoCommand(argc, argv);
+        if (command == "worker") return cli::workerCommand(argc, argv);
+        if (command == "serve") return cli::serveCommand(argc, argv);
         std::fprintf(stderr, "photonfarm: unknown command '%s'\n\n%s", command.c_str(), kUsage);
         return cli::kExitUsage;
     } catch (const SettingsError& e) {

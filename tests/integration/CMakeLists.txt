@@ -1,2 +1,5 @@
 photonfarm_add_test(cli_tests LABEL integration SOURCES cli_test.cpp)
 add_dependencies(cli_tests photonfarm)
+photonfarm_add_test(service_tests LABEL integration SOURCES service_test.cpp)
+target_link_libraries(service_tests PRIVATE photonfarm_server)
+add_dependencies(service_tests photonfarm photonfarm-server)

@@ -13,5 +13,7 @@ constexpr int kExitNoDevice = 4;
 
 int renderCommand(int argc, char** argv);
 int infoCommand(int argc, char** argv);
+int workerCommand(int argc, char** argv);
+int serveCommand(int argc, char** argv);
 
 }  // namespace pf::cli

@@ -49,6 +49,10 @@ public:
     // The estimates of this pass, caustic map first (empty maps are left out).
     std::vector<MapEstimate> estimates() const;
     const PhotonPassStats& lastPass() const { return m_last; }
+    // The global map's first-pass radius r_1 (0 until the first build); a resumed
+    // render sets it so that its radii follow the interrupted render's schedule.
+    float startRadius() const { return m_r1; }
+    void setStartRadius(float r1) { m_r1 = r1; }
 
 private:
     float radiusForPass(float r1, uint32_t pass) const;

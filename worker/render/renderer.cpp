@@ -138,6 +138,7 @@ Checkpoint Renderer::checkpoint() {
     c.width = m_settings.width;
     c.height = m_settings.height;
     c.passes = m_passes;
+    c.photonRadius = m_photons ? m_photons->startRadius() : 0.0f;
     c.evenSum = m_evenSum.download<float>(n);
     c.oddSum = m_oddSum.download<float>(n);
     return c;
@@ -153,6 +154,9 @@ void Renderer::restore(const Checkpoint& c) {
     m_evenSum.upload(c.evenSum.data(), n * sizeof(float));
     m_oddSum.upload(c.oddSum.data(), n * sizeof(float));
     m_passes = c.passes;
+    // The radius schedule continues from the interrupted render's first radius, not
+    // from one measured on the photons of the pass it resumes at.
+    if (m_photons && c.photonRadius > 0) m_photons->setStartRadius(c.photonRadius);
 }
 
 float Renderer::errorEstimate() {

@@ -44,6 +44,7 @@ struct RenderStats {
 struct Checkpoint {
     int width = 0, height = 0;
     int passes = 0;
+    float photonRadius = 0;  // the photon maps' first-pass radius (0 without photons)
     std::vector<float> evenSum, oddSum;
 };
 

@@ -219,6 +219,33 @@ TEST(Renderer, CheckpointResumesExactly) {
     EXPECT_THROW(resumed.restore(wrong), SettingsError);
 }
 
+// With photons the resumed render continues the radius schedule of the interrupted
+// one; photon stores are appended in atomic order, so images agree to rounding.
+TEST(Renderer, CheckpointResumesPhotonRendersToRounding) {
+    Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    test::gpuContext();
+    RenderSettings s;
+    s.width = 24;
+    s.height = 18;
+    s.photons = 10000;
+    Renderer straight(scene, s);
+    for (int i = 0; i < 4; ++i) straight.renderPass();
+    Renderer first(scene, s);
+    for (int i = 0; i < 2; ++i) first.renderPass();
+    Checkpoint c = first.checkpoint();
+    EXPECT_GT(c.photonRadius, 0.0f);
+    Renderer resumed(scene, s);
+    resumed.restore(c);
+    for (int i = 0; i < 2; ++i) resumed.renderPass();
+    const Image a = resumed.image(), b = straight.image();
+    double diff = 0, total = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        diff += std::abs(a.rgb[i] - b.rgb[i]);
+        total += b.rgb[i];
+    }
+    EXPECT_LT(diff / total, 1e-4);
+}
+
 // The even/odd estimate tracks the true relMSE of a noisy render (direct light only,
 // where there is no bias) within a factor of two.
 TEST(Renderer, ErrorEstimateTracksTheTrueError) {

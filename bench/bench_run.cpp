@@ -1,0 +1,142 @@
+#include "bench_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/log.h"
+#include "error_metrics.h"
+#include "image/image_io.h"
+#include "render/renderer.h"
+#include "stage_rates.h"
+
+namespace pf::bench {
+namespace {
+
+const std::vector<std::string> kProgressColumns{
+    "scene", "builder", "estimator", "config", "width", "height", "photonsPerPass", "pass", "samplesPerPixel",
+    "seconds", "traceMs", "buildMs", "estimateMs", "eyeMs", "shadowMs", "otherMs", "photonsEmitted",
+    "photonsStored", "photonsDropped", "eyeRays", "shadowRays", "relMse", "rmse", "meanRatio", "errorEstimate",
+    "nonFinitePixels", "reference"};
+const std::vector<std::string> kStageColumns{"scene", "builder", "estimator", "pass", "stage",
+                                             "ms", "deltaMs", "launches"};
+const std::vector<std::string> kRateColumns{
+    "scene", "builder", "estimator", "width", "height", "pixels", "passes", "photonsPerPass",
+    "photonsEmitted", "photonsStored", "photonsDropped", "traceMs", "photonsTracedPerS", "buildMs",
+    "photonsBuiltPerS", "estimateMs", "estimateQueriesMin", "estimateQueriesMax", "queriesPerSMin",
+    "queriesPerSMax", "eyeRays", "eyeIntersectMs", "eyeRaysPerS", "shadowRays", "shadowMs", "shadowRaysPerS",
+    "passSeconds", "device", "stageClock"};
+const std::vector<std::string> kCheckColumns{"scene", "builder", "estimator", "check", "ok", "detail"};
+
+std::string configName(const RunSpec& s) { return s.builder + "/" + s.estimator; }
+
+// Records one check; returns 1 when it failed (the failures are summed).
+int check(BenchOutputs& out, const RunSpec& spec, const std::string& what, bool ok, const std::string& detail) {
+    out.checks.row({spec.scene, spec.builder, spec.estimator, what, ok ? "ok" : "FAIL", detail});
+    if (!ok) log::error("photonfarm_bench: " + spec.scene + " " + configName(spec) + ": " + what + " failed: " + detail);
+    return ok ? 0 : 1;
+}
+
+int mapsEstimated(const PhotonPassStats& p) { return (p.trace.caustic > 0 ? 1 : 0) + (p.trace.global > 0 ? 1 : 0); }
+
+void writeStages(BenchOutputs& out, const RunSpec& spec, int pass, const RenderStats& now,
+                 const std::map<std::string, gl::StageTime>& before) {
+    for (const auto& [name, t] : now.stages) {
+        const auto it = before.find(name);
+        const double previous = it == before.end() ? 0.0 : it->second.gpuMs;
+        out.stages.row({spec.scene, spec.builder, spec.estimator, cell(pass), name, cell(t.gpuMs),
+                        cell(t.gpuMs - previous), cell(t.launches)});
+    }
+}
+
+void writeRates(BenchOutputs& out, const BenchConfig& c, const RunSpec& spec, const RenderStats& s,
+                double seconds) {
+    const StageGroups g = groupStages(s.stages);
+    const StageRates r = stageRates(g, s.photonsEmitted, s.photonsStored, s.eyeRays, s.shadowRays,
+                                    mapsEstimated(s.lastPhotonPass));
+    out.rates.row({spec.scene, spec.builder, spec.estimator, cell(c.width), cell(c.height),
+                   cell(c.width * c.height), cell(s.passes), cell(c.photons), cell(s.photonsEmitted),
+                   cell(s.photonsStored), cell(s.photonsDropped), cell(g.traceMs), cell(r.photonsTracedPerS),
+                   cell(g.buildMs), cell(r.photonsBuiltPerS), cell(g.estimateMs), cell(r.queriesMin),
+                   cell(r.queriesMax), cell(r.queriesPerSMin), cell(r.queriesPerSMax), cell(s.eyeRays),
+                   cell(g.eyeIntersectMs), cell(r.eyeRaysPerS), cell(s.shadowRays), cell(g.shadowMs),
+                   cell(r.shadowRaysPerS), cell(seconds), out.device, s.stageClock});
+}
+
+std::string fmt(double v) { return cell(v); }
+
+}  // namespace
+
+BenchOutputs::BenchOutputs(const std::filesystem::path& outDir)
+    : progress(outDir / "progress.csv", kProgressColumns),
+      stages(outDir / "stages.csv", kStageColumns),
+      rates(outDir / "rates.csv", kRateColumns),
+      checks(outDir / "checks.csv", kCheckColumns),
+      imageDir(outDir / "images") {}
+
+ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const Scene& scene,
+                              const Reference& reference, BenchOutputs& out) {
+    RenderSettings settings;
+    settings.width = c.width;
+    settings.height = c.height;
+    settings.passes = c.passes;
+    settings.seed = c.seed;
+    settings.photons = c.photons;
+    settings.photonMap = spec.builder;
+    settings.estimator = spec.estimator;
+    Renderer renderer(scene, settings);
+
+    ConfigResult result;
+    const std::vector<int> checkpoints = checkpointPasses(c.passes);
+    size_t next = 0;
+    std::map<std::string, gl::StageTime> before;
+    Image image;
+    uint64_t nonFiniteTotal = 0;
+    for (int pass = 1; pass <= c.passes; ++pass) {
+        // Only the pass is timed: renderPass() ends waiting for the GPU (its profiler
+        // collects every pass), so the wall clock around it is the pass's cost.
+        const auto t0 = std::chrono::steady_clock::now();
+        renderer.renderPass();
+        result.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (next >= checkpoints.size() || pass != checkpoints[next]) continue;
+        ++next;
+        image = renderer.image();
+        const float estimate = renderer.errorEstimate();
+        const RenderStats s = renderer.stats();
+        const StageGroups g = groupStages(s.stages);
+        ImageComparison e;
+        e.nonFinite = countNonFinite(image);
+        if (reference.kind != Reference::Kind::kNone) e = compareImages(image, reference.image);
+        else e.relMse = e.rmse = e.meanRatio = std::nan("");
+        nonFiniteTotal += e.nonFinite;
+        result.finalRelMse = e.relMse;
+        out.progress.row({spec.scene, spec.builder, spec.estimator, configName(spec), cell(c.width),
+                          cell(c.height), cell(c.photons), cell(pass), cell(s.passes), cell(result.seconds),
+                          cell(g.traceMs), cell(g.buildMs), cell(g.estimateMs), cell(g.eyeMs), cell(g.shadowMs),
+                          cell(g.otherMs), cell(s.photonsEmitted), cell(s.photonsStored), cell(s.photonsDropped),
+                          cell(s.eyeRays), cell(s.shadowRays), cell(e.relMse), cell(e.rmse), cell(e.meanRatio),
+                          cell(double(estimate)), cell(e.nonFinite), reference.kindName()});
+        writeStages(out, spec, pass, s, before);
+        before = s.stages;
+        if (pass == c.passes) writeRates(out, c, spec, s, result.seconds);
+    }
+    writeExr(out.imageDir / (spec.scene + "__" + spec.builder + "_" + spec.estimator + ".exr"), image,
+             {{"settings", settings.toJson().dump()}, {"renderer", out.device}});
+
+    // The checks: no non-finite pixel anywhere; the final image near its reference.
+    result.failures += check(out, spec, "finite pixels", nonFiniteTotal == 0,
+                             std::to_string(nonFiniteTotal) + " non-finite pixels over all checkpoints");
+    if (reference.kind != Reference::Kind::kNone) {
+        const ImageComparison e = compareImages(image, reference.image);
+        const double deviation = std::abs(e.meanRatio - 1.0);
+        result.failures += check(out, spec, "mean within " + fmt(reference.maxMeanDeviation) + " of reference",
+                                 std::isfinite(deviation) && deviation <= reference.maxMeanDeviation,
+                                 "mean ratio " + fmt(e.meanRatio) + " (" + reference.source + ")");
+        result.failures += check(out, spec, "relMSE below " + fmt(reference.maxRelMse),
+                                 std::isfinite(e.relMse) && e.relMse <= reference.maxRelMse,
+                                 "relMSE " + fmt(e.relMse) + " after " + std::to_string(c.passes) + " passes");
+    }
+    return result;
+}
+
+}  // namespace pf::bench

@@ -1,0 +1,131 @@
+#include "references.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "image/image_io.h"
+#include "scene/camera_selection.h"
+
+namespace pf::bench {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Sub-pixel samples per axis for the analytic point-light image: the renderer's
+// camera rays are jittered uniformly over each pixel (a box filter).
+constexpr int kSubSamples = 8;
+
+// Check bounds per kind. Analytic answers are exact, so only noise and the photon
+// map's bias separate a correct render from them; photonfarm references are
+// themselves estimates, and the non-progressive estimators keep their bias.
+// The furnace's photon-map estimate carries a small density-estimation bias (about 1%
+// at 5000 photons a pass); the point light's direct light is exact up to pixel jitter.
+constexpr double kFurnaceMeanDeviation = 0.03, kFurnaceRelMse = 0.01;
+constexpr double kPointLightMeanDeviation = 0.01, kPointLightRelMse = 0.001;
+constexpr double kImageMeanDeviation = 0.15, kImageRelMse = 2.0;
+
+bool has(const nlohmann::json& j, const char* key) { return j.contains(key) && j[key].is_number(); }
+
+}  // namespace
+
+const char* Reference::kindName() const {
+    switch (kind) {
+        case Kind::kAnalytic: return "analytic";
+        case Kind::kImage: return "photonfarm";
+        default: return "none";
+    }
+}
+
+Image furnaceReference(double radiance, int width, int height) {
+    Image img;
+    img.width = width;
+    img.height = height;
+    img.rgb.assign(size_t(width) * height * 3, float(radiance));
+    return img;
+}
+
+// L = rho / pi * E with irradiance E = I cos(theta) / r^2 = I d / r^3 at a point of
+// the plane at distance r from a light at height d above it. Camera rays come from
+// the same camera selection the renderer uses; rays that miss the plane see black.
+Image pointOverPlaneReference(const Scene& scene, int width, int height) {
+    if (scene.lights.size() != 1 || scene.lights[0].type != PunctualLight::Type::kPoint)
+        throw std::invalid_argument("pointOverPlaneReference(): the scene needs exactly one point light");
+    const PunctualLight& light = scene.lights[0];
+    const glm::dvec3 albedo = glm::dvec3(scene.materials.at(0).baseColor);
+    const double planeY = scene.bounds.min.y;
+    const double d = double(light.position.y) - planeY;
+    const Camera camera = selectCamera(scene, -1, float(width) / float(height));
+    const double tanHalf = std::tan(0.5 * double(camera.yfov)), aspect = double(width) / height;
+    const glm::dmat4 worldFromCamera(camera.worldFromCamera);
+    const glm::dvec3 origin = glm::dvec3(worldFromCamera * glm::dvec4(0, 0, 0, 1));
+
+    Image img;
+    img.width = width;
+    img.height = height;
+    img.rgb.assign(size_t(width) * height * 3, 0.0f);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            glm::dvec3 sum(0.0);
+            for (int sy = 0; sy < kSubSamples; ++sy)
+                for (int sx = 0; sx < kSubSamples; ++sx) {
+                    const double jx = (sx + 0.5) / kSubSamples, jy = (sy + 0.5) / kSubSamples;
+                    const double nx = (x + jx) / width * 2.0 - 1.0, ny = 1.0 - (y + jy) / height * 2.0;
+                    const glm::dvec3 dirCamera = glm::normalize(glm::dvec3(nx * tanHalf * aspect, ny * tanHalf, -1.0));
+                    const glm::dvec3 dir = glm::normalize(glm::dmat3(worldFromCamera) * dirCamera);
+                    if (dir.y >= 0.0) continue;
+                    const double t = (planeY - origin.y) / dir.y;
+                    if (t <= 0.0) continue;
+                    const glm::dvec3 p = origin + t * dir;
+                    const double r = glm::length(glm::dvec3(light.position) - p);
+                    sum += albedo * glm::dvec3(light.intensity) * d / (kPi * r * r * r);
+                }
+            sum /= double(kSubSamples * kSubSamples);
+            for (int c = 0; c < 3; ++c) img.rgb[(size_t(y) * width + x) * 3 + c] = float(sum[c]);
+        }
+    return img;
+}
+
+Reference loadReference(const std::string& sceneName, const Scene& scene, int width, int height,
+                        const std::filesystem::path& referenceDir) {
+    Reference ref;
+    const nlohmann::json extras = nlohmann::json::parse(scene.extrasJson, nullptr, false);
+    if (extras.is_object() && has(extras, "expectedRadiance") && has(extras, "albedo") && has(extras, "emission")) {
+        const double radiance = extras["expectedRadiance"];
+        ref.kind = Reference::Kind::kAnalytic;
+        ref.source = "analytic furnace: e/(1-a) = " + std::to_string(radiance) + " everywhere";
+        ref.image = furnaceReference(radiance, width, height);
+        ref.maxMeanDeviation = kFurnaceMeanDeviation;
+        ref.maxRelMse = kFurnaceRelMse;
+        return ref;
+    }
+    if (extras.is_object() && has(extras, "intensityWattsPerSr") && has(extras, "height")) {
+        ref.kind = Reference::Kind::kAnalytic;
+        ref.source = "analytic point light over a Lambertian plane: rho I d / (pi r^3), " +
+                     std::to_string(kSubSamples * kSubSamples) + " samples a pixel";
+        ref.image = pointOverPlaneReference(scene, width, height);
+        ref.maxMeanDeviation = kPointLightMeanDeviation;
+        ref.maxRelMse = kPointLightRelMse;
+        return ref;
+    }
+    const std::filesystem::path file = referenceDir / (sceneName + ".exr");
+    if (!std::filesystem::exists(file)) {
+        ref.source = "no reference: " + file.string() + " does not exist (run bench/make-references)";
+        return ref;
+    }
+    Image img = readImage(file);
+    if (img.width != width || img.height != height) {
+        ref.source = "no reference: " + file.string() + " is " + std::to_string(img.width) + "x" +
+                     std::to_string(img.height) + ", the benchmark renders " + std::to_string(width) + "x" +
+                     std::to_string(height) + " (run bench/make-references with that size)";
+        return ref;
+    }
+    ref.kind = Reference::Kind::kImage;
+    ref.source = file.string();
+    ref.image = std::move(img);
+    ref.maxMeanDeviation = kImageMeanDeviation;
+    ref.maxRelMse = kImageRelMse;
+    return ref;
+}
+
+}  // namespace pf::bench

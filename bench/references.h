@@ -1,0 +1,42 @@
+// The reference each benchmark run is measured against, chosen per scene:
+//  - analytic, when the scene's glTF extras describe a case with a closed form
+//    (scenes/README.md): the furnace (radiance e / (1 - a) everywhere) and the point
+//    light over a Lambertian plane (L = rho I d / (pi r^3) at distance r from the
+//    light, box-filtered over each pixel like the renderer's jittered camera rays);
+//  - else `<referenceDir>/<scene>.exr`, a long progressive photonfarm render made by
+//    bench/make-references at the benchmark's resolution;
+//  - else none: the scene is rendered and timed, but has no error and fails no check.
+// Each kind has its own check bounds (see Reference::maxMeanDeviation/maxRelMse).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "image/image.h"
+#include "scene/scene.h"
+
+namespace pf::bench {
+
+struct Reference {
+    enum class Kind { kNone, kAnalytic, kImage };
+    Kind kind = Kind::kNone;
+    std::string source;  // the formula or the file it came from
+    Image image;
+    // Checks of the final checkpoint of every configuration (a fast wrong result
+    // fails): |mean(x)/mean(ref) - 1| and relMSE must stay below these.
+    double maxMeanDeviation = 0;
+    double maxRelMse = 0;
+
+    const char* kindName() const;
+};
+
+// Chooses and builds the reference for `sceneName` at width x height.
+// A reference file of another size is refused (kNone, with the reason in `source`).
+Reference loadReference(const std::string& sceneName, const Scene& scene, int width, int height,
+                        const std::filesystem::path& referenceDir);
+
+// The analytic images themselves (exposed for tests and the peer's check).
+Image furnaceReference(double radiance, int width, int height);
+Image pointOverPlaneReference(const Scene& scene, int width, int height);
+
+}  // namespace pf::bench

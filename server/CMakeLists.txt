@@ -1,0 +1,20 @@
+# The render service: photonfarm_server (store, state machine, handlers) and the
+# photonfarm-server executable; `photonfarm serve` links it too.
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+
+add_library(photonfarm_server STATIC
+  server.cpp serve_main.cpp router.cpp job_state_machine.cpp
+  store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp
+  handlers/api_error.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/workers.cpp
+  handlers/events.cpp handlers/health.cpp)
+target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(photonfarm_server
+  PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 nlohmann_json::nlohmann_json
+  PRIVATE photonfarm_warnings)
+
+add_executable(photonfarm-server main.cpp)
+target_link_libraries(photonfarm-server PRIVATE photonfarm_server photonfarm_warnings)
+
+# `photonfarm serve` runs this server in the CLI binary (worker/cli/serve_command.cpp).
+target_sources(photonfarm PRIVATE ${PROJECT_SOURCE_DIR}/worker/cli/serve_command.cpp)
+target_link_libraries(photonfarm PRIVATE photonfarm_server)

@@ -1,0 +1,46 @@
+// The Job schema of api/openapi.yaml, shared by the job and lease handlers.
+#pragma once
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "router.h"
+
+namespace pf::server {
+
+inline nlohmann::json jobJson(Context& ctx, const JobRecord& j) {
+    const int64_t end = j.finishedMs ? *j.finishedMs : ctx.clock.nowMs();
+    const std::string base = "/api/v1/jobs/" + j.id;
+    nlohmann::json out = {
+        {"id", j.id},
+        {"name", j.name},
+        {"scene", j.sceneId},
+        {"state", j.state},
+        {"priority", j.priority},
+        {"settings", j.settings},
+        {"passes", j.passesDone},
+        {"passesTotal", j.passesTotal},
+        {"samplesPerPixel", j.passesDone},
+        {"photonsPerPass", j.settings.value("photons", 0)},
+        {"checkpointPasses", j.checkpointPasses},
+        {"failures", j.failures},
+        {"elapsedSeconds", j.startedMs ? double(end - *j.startedMs) / 1000.0 : 0.0},
+        {"createdAt", j.createdMs},
+        {"worker", j.workerId.empty() ? nlohmann::json() : nlohmann::json(j.workerId)},
+        {"error", j.errorMessage.empty() ? nlohmann::json() : nlohmann::json(j.errorMessage)},
+        {"errorEstimate", j.errorEstimate && std::isfinite(*j.errorEstimate) ? nlohmann::json(*j.errorEstimate)
+                                                                             : nlohmann::json()},
+        {"warnings", nlohmann::json::array()},
+        {"links", {{"self", base}, {"events", base + "/events"}}},
+    };
+    if (auto scene = ctx.catalog.scene(j.sceneId)) out["warnings"] = scene->warnings;
+    if (j.hasPreview) out["links"]["preview"] = base + "/preview.png";
+    if (j.hasResult) {
+        out["links"]["resultExr"] = base + "/result.exr";
+        out["links"]["resultPng"] = base + "/result.png";
+    }
+    return out;
+}
+
+}  // namespace pf::server

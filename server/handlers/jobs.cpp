@@ -1,0 +1,128 @@
+// Jobs (api/openapi.yaml: JobCreate, Job, JobList): create with an Idempotency-Key,
+// list with a state filter and pagination, read, cancel, delete, and download the
+// latest preview and the result.
+#include <cmath>
+
+#include "core/error.h"
+#include "handlers/api_error.h"
+#include "handlers/job_json.h"
+#include "render_settings.h"
+#include "router.h"
+#include "store/ids.h"
+
+namespace pf::server {
+namespace {
+
+// RenderSettings::fromJson errors name a JSON pointer: a value outside its range is
+// 422, anything else (unknown key, wrong type) 400.
+RenderSettings readSettings(const nlohmann::json& settings) {
+    try {
+        return RenderSettings::fromJson(settings);
+    } catch (const SettingsError& e) {
+        const std::string message = e.what();
+        const size_t slash = message.find(" /");
+        const std::string pointer =
+            slash == std::string::npos ? "" : "/settings" + message.substr(slash + 1, message.find(' ', slash + 1) - slash - 1);
+        const bool range = message.find("must be in") != std::string::npos || message.find("out of range") != std::string::npos;
+        throw ApiError(range ? 422 : 400, range ? "out_of_range" : "invalid_settings", message, {{"pointer", pointer}});
+    }
+}
+
+void checkLimits(const ServerConfig& c, const RenderSettings& s) {
+    auto refuse = [](const std::string& key, const std::string& limit) {
+        throw ApiError(422, "limit_exceeded", "/settings/" + key + " exceeds this server's limit of " + limit,
+                       {{"pointer", "/settings/" + key}});
+    };
+    if (s.width > c.maxWidth) refuse("width", std::to_string(c.maxWidth));
+    if (s.height > c.maxHeight) refuse("height", std::to_string(c.maxHeight));
+    if (s.passes > c.maxPasses) refuse("passes", std::to_string(c.maxPasses));
+    if (s.photons > c.maxPhotons) refuse("photons", std::to_string(c.maxPhotons));
+    if (s.timeLimit > c.maxTimeLimit) refuse("timeLimit", std::to_string(c.maxTimeLimit));
+}
+
+void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const nlohmann::json body = parseJsonObject(req);
+    rejectUnknownFields(body, {"scene", "settings", "priority", "name"});
+    const std::string sceneId = stringField(body, "scene", "", 64);
+    if (sceneId.empty()) throw ApiError(400, "missing_field", "/scene is required", {{"pointer", "/scene"}});
+    if (!isSceneId(sceneId) || !ctx.catalog.scene(sceneId))
+        throw ApiError(422, "unknown_scene", "/scene names no uploaded scene", {{"pointer", "/scene"}});
+    const nlohmann::json settingsJson = body.contains("settings") ? body["settings"] : nlohmann::json::object();
+    const RenderSettings settings = readSettings(settingsJson);
+    checkLimits(ctx.config, settings);
+
+    NewJob job;
+    job.sceneId = sceneId;
+    job.name = stringField(body, "name", "", 200);
+    job.priority = intField(body, "priority", 0, -100, 100);
+    job.settings = settings.toJson();
+    job.passesTotal = settings.passes;
+    job.idempotencyKey = req.get_header_value("Idempotency-Key");
+    if (job.idempotencyKey.size() > 200)
+        throw ApiError(400, "invalid_header", "Idempotency-Key may be at most 200 characters");
+    auto [record, created] = ctx.jobs.create(job);
+    if (created) ctx.notifyQueue();
+    else res.set_header("Idempotent-Replayed", "true");
+    res.set_header("Location", "/api/v1/jobs/" + record.id);
+    sendJson(res, created ? 201 : 200, jobJson(ctx, record));
+}
+
+void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const std::string state = req.has_param("state") ? req.get_param_value("state") : "";
+    const auto& states = JobStateMachine::states();
+    if (!state.empty() && std::find(states.begin(), states.end(), state) == states.end())
+        throw ApiError(400, "invalid_parameter", "state must be one of queued, leased, running, done, failed, cancelled",
+                       {{"parameter", "state"}});
+    const int limit = queryInt(req, "limit", 20, 1, 100);
+    const int offset = queryInt(req, "offset", 0, 0, 1 << 30);
+    std::vector<JobRecord> jobs = ctx.jobs.list(state, limit + 1, offset);
+    nlohmann::json out = {{"jobs", nlohmann::json::array()}, {"nextOffset", nullptr}};
+    for (size_t i = 0; i < jobs.size() && int(i) < limit; ++i) out["jobs"].push_back(jobJson(ctx, jobs[i]));
+    if (int(jobs.size()) > limit) out["nextOffset"] = offset + limit;
+    sendJson(res, 200, out);
+}
+
+JobRecord findJob(Context& ctx, const httplib::Request& req) {
+    const std::string id = pathId(req, 1, isJobId, "job");
+    auto job = ctx.jobs.job(id);
+    if (!job) throw ApiError(404, "not_found", "no such job", {{"id", id}});
+    return *job;
+}
+
+void serveFile(Context& ctx, const httplib::Request& req, httplib::Response& res, std::string_view name,
+               const char* contentType) {
+    const JobRecord job = findJob(ctx, req);
+    auto bytes = ctx.files.read(ctx.files.jobFile(job.id, name));
+    if (!bytes) throw ApiError(404, "not_ready", std::string(name) + " is not available yet", {{"state", job.state}});
+    res.set_content(*bytes, contentType);
+}
+
+}  // namespace
+
+void registerJobRoutes(Router& router) {
+    Context& ctx = router.context();
+    router.add("POST", "/api/v1/jobs", Scope::kClient, [&ctx](const auto& req, auto& res) { createJob(ctx, req, res); });
+    router.add("GET", "/api/v1/jobs", Scope::kClient, [&ctx](const auto& req, auto& res) { listJobs(ctx, req, res); });
+    router.add("GET", "/api/v1/jobs/{id}", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { sendJson(res, 200, jobJson(ctx, findJob(ctx, req))); });
+    router.add("POST", "/api/v1/jobs/{id}/cancel", Scope::kClient, [&ctx](const auto& req, auto& res) {
+        const JobRecord job = findJob(ctx, req);
+        if (ctx.jobs.cancel(job.id) == JobStateMachine::CancelResult::kAlreadyFinal)
+            throw ApiError(409, "conflict", "the job is already " + job.state, {{"state", job.state}});
+        sendJson(res, 200, jobJson(ctx, *ctx.jobs.job(job.id)));
+    });
+    router.add("DELETE", "/api/v1/jobs/{id}", Scope::kClient, [&ctx](const auto& req, auto& res) {
+        const JobRecord job = findJob(ctx, req);
+        ctx.jobs.remove(job.id);
+        ctx.files.removeJob(job.id);
+        res.status = 204;
+    });
+    router.add("GET", "/api/v1/jobs/{id}/preview.png", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { serveFile(ctx, req, res, FileStore::kPreview, "image/png"); });
+    router.add("GET", "/api/v1/jobs/{id}/result.exr", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { serveFile(ctx, req, res, FileStore::kResultExr, "image/x-exr"); });
+    router.add("GET", "/api/v1/jobs/{id}/result.png", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { serveFile(ctx, req, res, FileStore::kResultPng, "image/png"); });
+}
+
+}  // namespace pf::server

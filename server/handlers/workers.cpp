@@ -1,0 +1,224 @@
+// Workers and leases (api/openapi.yaml: WorkerRegistration, Worker, LeaseRequest,
+// Lease, Heartbeat, HeartbeatReply): workers pull. A lease request long-polls and
+// answers 200 with a lease or 204; heartbeats carry progress and answer
+// {"cancel": true} once the job is cancelled; an expired lease is 410 and one that
+// moved on (done, failed, replaced) is 409. Uploads (preview, checkpoint, result) are
+// accepted only on a live lease.
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include "handlers/api_error.h"
+#include "service/checkpoint_codec.h"
+#include "router.h"
+#include "store/ids.h"
+
+namespace pf::server {
+namespace {
+
+int64_t steadyMs() {
+    using namespace std::chrono;
+    return duration_cast<milliseconds>(steady_clock::now().time_since_epoch()).count();
+}
+
+// Answers anything but kOk for a lease and returns false.
+void requireLive(LeaseStatus status) {
+    switch (status) {
+        case LeaseStatus::kOk: return;
+        case LeaseStatus::kUnknown: throw ApiError(404, "not_found", "no such lease");
+        case LeaseStatus::kExpired: throw ApiError(410, "lease_expired", "the lease expired; the job went back to the queue");
+        case LeaseStatus::kMovedOn: throw ApiError(409, "lease_ended", "the lease is no longer active");
+        case LeaseStatus::kCancelled: throw ApiError(409, "job_cancelled", "the job was cancelled");
+    }
+}
+
+void registerWorker(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const nlohmann::json body = parseJsonObject(req);
+    rejectUnknownFields(body, {"name", "eglDevice", "glRenderer", "software"});
+    WorkerRecord w;
+    w.name = stringField(body, "name", "", 200);
+    if (w.name.empty()) throw ApiError(400, "missing_field", "/name is required", {{"pointer", "/name"}});
+    w.eglDevice = stringField(body, "eglDevice", "", 500);
+    w.glRenderer = stringField(body, "glRenderer", "", 500);
+    if (body.contains("software")) {
+        if (!body["software"].is_boolean()) throw ApiError(400, "wrong_type", "/software must be a boolean");
+        w.software = body["software"].get<bool>();
+    }
+    w = ctx.catalog.addWorker(w);
+    sendJson(res, 201, {{"id", w.id}, {"name", w.name}, {"eglDevice", w.eglDevice}, {"glRenderer", w.glRenderer},
+                        {"software", w.software}});
+}
+
+nlohmann::json leaseJson(Context& ctx, const LeaseRecord& lease, const JobRecord& job) {
+    auto scene = ctx.catalog.scene(job.sceneId);
+    nlohmann::json out = {
+        {"id", lease.id},
+        {"expiresAt", lease.expiresMs},
+        {"ttlSeconds", double(ctx.config.leaseMs) / 1000.0},
+        {"job", {{"id", job.id}, {"settings", job.settings}, {"passesTotal", job.passesTotal}}},
+        {"scene", {{"id", job.sceneId}, {"format", scene ? scene->format : ""},
+                   {"url", "/api/v1/scenes/" + job.sceneId + "/file"}}},
+        {"checkpoint", nullptr},
+    };
+    if (lease.startPass > 0)
+        out["checkpoint"] = {{"url", "/api/v1/leases/" + lease.id + "/checkpoint"}, {"passes", lease.startPass}};
+    return out;
+}
+
+void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const nlohmann::json body = parseJsonObject(req);
+    rejectUnknownFields(body, {"worker", "waitSeconds"});
+    const std::string workerId = stringField(body, "worker", "", 64);
+    if (!isWorkerId(workerId) || !ctx.catalog.worker(workerId))
+        throw ApiError(422, "unknown_worker", "/worker names no registered worker; register first",
+                       {{"pointer", "/worker"}});
+    const int wait = intField(body, "waitSeconds", 0, 0, ctx.config.maxLongPollSeconds);
+    const int64_t deadline = steadyMs() + int64_t(wait) * 1000;
+    while (true) {
+        if (auto lease = ctx.jobs.leaseNext(workerId)) {
+            sendJson(res, 200, leaseJson(ctx, lease->first, lease->second));
+            return;
+        }
+        const int64_t left = deadline - steadyMs();
+        if (left <= 0 || ctx.stopping) break;
+        std::unique_lock lock(ctx.queueMutex);
+        ctx.queueChanged.wait_for(lock, std::chrono::milliseconds(std::min<int64_t>(left, 250)));
+    }
+    res.status = 204;
+}
+
+std::string leaseId(const httplib::Request& req) { return pathId(req, 1, isLeaseId, "lease"); }
+
+std::optional<double> optionalNumber(const nlohmann::json& body, const char* key) {
+    auto it = body.find(key);
+    if (it == body.end() || it->is_null()) return std::nullopt;
+    if (!it->is_number()) throw ApiError(400, "wrong_type", std::string("/") + key + " must be a number or null");
+    return it->get<double>();
+}
+
+void heartbeat(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const std::string id = leaseId(req);
+    const nlohmann::json body = parseJsonObject(req);
+    rejectUnknownFields(body, {"passes", "errorEstimate"});
+    auto lease = ctx.jobs.lease(id);
+    const int total = lease ? ctx.jobs.job(lease->jobId).value_or(JobRecord{}).passesTotal : 0;
+    const int passes = intField(body, "passes", 0, 0, std::max(total, 0));
+    const LeaseStatus status = ctx.jobs.heartbeat(id, passes, optionalNumber(body, "errorEstimate"));
+    if (status == LeaseStatus::kCancelled) {
+        sendJson(res, 200, {{"cancel", true}});
+        return;
+    }
+    if (status == LeaseStatus::kExpired) ctx.notifyQueue();
+    requireLive(status);
+    sendJson(res, 200, {{"cancel", false}, {"expiresAt", ctx.jobs.lease(id)->expiresMs}});
+}
+
+void putPreview(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const std::string id = leaseId(req);
+    if (req.body.size() < 8 || std::memcmp(req.body.data(), "\x89PNG\r\n\x1a\n", 8) != 0)
+        throw ApiError(400, "invalid_png", "the preview must be a PNG file");
+    requireLive(ctx.jobs.check(id));
+    {
+        std::lock_guard lock(ctx.previewMutex);
+        const int64_t now = steadyMs();
+        auto it = ctx.lastPreviewMs.find(id);
+        if (it != ctx.lastPreviewMs.end() && now - it->second < ctx.config.previewMinIntervalMs) {
+            const int64_t waitMs = ctx.config.previewMinIntervalMs - (now - it->second);
+            res.set_header("Retry-After", std::to_string((waitMs + 999) / 1000));
+            throw ApiError(429, "too_many_previews", "previews from one lease are limited to one per " +
+                                                         std::to_string(ctx.config.previewMinIntervalMs) + " ms",
+                           {{"retryAfterMs", waitMs}});
+        }
+        ctx.lastPreviewMs[id] = now;
+    }
+    std::string jobId;
+    requireLive(ctx.jobs.check(id, &jobId));
+    ctx.uploadBytes += req.body.size();
+    ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kPreview), req.body);
+    requireLive(ctx.jobs.recordPreview(id));
+    res.status = 204;
+}
+
+void putCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const std::string id = leaseId(req);
+    std::string jobId;
+    requireLive(ctx.jobs.check(id, &jobId));
+    const JobRecord job = *ctx.jobs.job(jobId);
+    service::CheckpointHeader header;
+    const std::string problem = service::checkCheckpoint(req.body, job.settings.value("width", 0),
+                                                job.settings.value("height", 0), job.passesTotal, &header);
+    if (!problem.empty()) throw ApiError(422, "invalid_checkpoint", problem);
+    ctx.uploadBytes += req.body.size();
+    ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kCheckpoint), req.body);
+    requireLive(ctx.jobs.recordCheckpoint(id, int(header.passes)));
+    sendJson(res, 200, {{"passes", header.passes}});
+}
+
+void getCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const std::string id = leaseId(req);
+    std::string jobId;
+    requireLive(ctx.jobs.check(id, &jobId));
+    auto bytes = ctx.files.read(ctx.files.jobFile(jobId, FileStore::kCheckpoint));
+    if (!bytes) throw ApiError(404, "not_found", "the job has no checkpoint");
+    res.set_content(*bytes, "application/octet-stream");
+}
+
+void putResult(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const std::string id = leaseId(req);
+    std::string jobId;
+    requireLive(ctx.jobs.check(id, &jobId));
+    if (!req.has_file("exr") || !req.has_file("png"))
+        throw ApiError(400, "missing_part", "the result is multipart/form-data with parts exr and png");
+    const std::string exr = req.get_file_value("exr").content, png = req.get_file_value("png").content;
+    if (exr.size() < 4 || std::memcmp(exr.data(), "\x76\x2f\x31\x01", 4) != 0)
+        throw ApiError(400, "invalid_exr", "part exr is not an OpenEXR file");
+    if (png.size() < 8 || std::memcmp(png.data(), "\x89PNG\r\n\x1a\n", 8) != 0)
+        throw ApiError(400, "invalid_png", "part png is not a PNG file");
+    const JobRecord job = *ctx.jobs.job(jobId);
+    int passes = job.passesDone;
+    std::optional<double> errorEstimate = job.errorEstimate;
+    if (req.has_file("summary")) {
+        nlohmann::json summary = nlohmann::json::parse(req.get_file_value("summary").content, nullptr, false);
+        if (!summary.is_object()) throw ApiError(400, "invalid_json", "part summary is not a JSON object");
+        passes = intField(summary, "passes", passes, 0, job.passesTotal);
+        errorEstimate = optionalNumber(summary, "errorEstimate");
+    }
+    ctx.uploadBytes += exr.size() + png.size();
+    ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kResultExr), exr);
+    ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kResultPng), png);
+    requireLive(ctx.jobs.complete(id, passes, errorEstimate));
+    {
+        std::lock_guard lock(ctx.previewMutex);
+        ctx.lastPreviewMs.erase(id);
+    }
+    res.status = 204;
+}
+
+void failLease(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const std::string id = leaseId(req);
+    const nlohmann::json body = parseJsonObject(req);
+    rejectUnknownFields(body, {"message"});
+    const std::string message = stringField(body, "message", "the worker reported a failure", 2000);
+    requireLive(ctx.jobs.fail(id, message));
+    ctx.notifyQueue();
+    res.status = 204;
+}
+
+}  // namespace
+
+void registerWorkerRoutes(Router& router) {
+    Context& ctx = router.context();
+    auto bind = [&ctx](void (*f)(Context&, const httplib::Request&, httplib::Response&)) {
+        return [&ctx, f](const httplib::Request& req, httplib::Response& res) { f(ctx, req, res); };
+    };
+    router.add("POST", "/api/v1/workers", Scope::kWorker, bind(registerWorker));
+    router.add("POST", "/api/v1/leases", Scope::kWorker, bind(requestLease));
+    router.add("POST", "/api/v1/leases/{id}/heartbeat", Scope::kWorker, bind(heartbeat));
+    router.add("PUT", "/api/v1/leases/{id}/preview", Scope::kWorker, bind(putPreview));
+    router.add("PUT", "/api/v1/leases/{id}/checkpoint", Scope::kWorker, bind(putCheckpoint));
+    router.add("GET", "/api/v1/leases/{id}/checkpoint", Scope::kWorker, bind(getCheckpoint));
+    router.add("PUT", "/api/v1/leases/{id}/result", Scope::kWorker, bind(putResult));
+    router.add("POST", "/api/v1/leases/{id}/fail", Scope::kWorker, bind(failLease));
+}
+
+}  // namespace pf::server

@@ -1,0 +1,108 @@
+#include "router.h"
+
+#include <algorithm>
+#include <regex>
+
+#include "core/log.h"
+#include "handlers/api_error.h"
+
+namespace pf::server {
+namespace {
+
+// "/api/v1/jobs/{id}/events" → "/api/v1/jobs/([^/]+)/events"
+std::string toRegex(const std::string& pathTemplate) {
+    static const std::regex param(R"(\{[A-Za-z]+\})");
+    std::string out = std::regex_replace(pathTemplate, param, "([^/]+)");
+    // A literal dot (preview.png) must not match any character.
+    std::string escaped;
+    for (char c : out) escaped += c == '.' ? std::string("\\.") : std::string(1, c);
+    return escaped;
+}
+
+// Constant time in the token's length, so a wrong token's prefix is not timed out.
+bool sameToken(const std::string& a, const std::string& b) {
+    if (a.size() != b.size()) return false;
+    unsigned char diff = 0;
+    for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+    return diff == 0;
+}
+
+bool anyOf(const std::vector<std::string>& tokens, const std::string& token) {
+    bool found = false;
+    for (const auto& t : tokens) found = sameToken(t, token) || found;
+    return found;
+}
+
+}  // namespace
+
+bool Router::authorize(const httplib::Request& req, httplib::Response& res, Scope scope) const {
+    const ServerConfig& config = m_context.config;
+    if (scope == Scope::kPublic || config.noAuth) return true;
+    const std::string header = req.get_header_value("Authorization");
+    const std::string prefix = "Bearer ";
+    if (header.compare(0, prefix.size(), prefix) != 0) {
+        res.set_header("WWW-Authenticate", "Bearer");
+        sendError(res, 401, "unauthorized", "a bearer token is required (Authorization: Bearer <token>)");
+        return false;
+    }
+    const std::string token = header.substr(prefix.size());
+    const bool client = anyOf(config.clientTokens, token), worker = anyOf(config.workerTokens, token);
+    if (!client && !worker) {
+        res.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
+        sendError(res, 401, "unauthorized", "the bearer token is not valid");
+        return false;
+    }
+    const bool allowed = scope == Scope::kAny || (scope == Scope::kClient && client) || (scope == Scope::kWorker && worker);
+    if (!allowed) {
+        sendError(res, 403, "forbidden",
+                  scope == Scope::kClient ? "this route needs a client token, not a worker token"
+                                          : "this route needs a worker token, not a client token");
+        return false;
+    }
+    return true;
+}
+
+void Router::add(const std::string& method, const std::string& pathTemplate, Scope scope, Handler handler) {
+    m_routes.push_back(method + " " + pathTemplate);
+    auto wrapped = [this, scope, handler = std::move(handler)](const httplib::Request& req, httplib::Response& res) {
+        ++m_context.requests;
+        try {
+            if (!authorize(req, res, scope)) return;
+            handler(req, res);
+        } catch (const ApiError& e) {
+            sendError(res, e.status(), e.code(), e.what(), e.details());
+        } catch (const StoreError& e) {
+            log::error("server: store: " + std::string(e.what()));
+            const bool busy = std::string(e.what()).find("locked") != std::string::npos ||
+                              std::string(e.what()).find("busy") != std::string::npos;
+            if (busy) res.set_header("Retry-After", "1");
+            sendError(res, busy ? 503 : 500, busy ? "store_busy" : "internal", busy ? "the store is busy" : "internal error");
+        } catch (const std::exception& e) {
+            log::error("server: " + req.method + " " + req.path + ": " + e.what());
+            sendError(res, 500, "internal", "internal error");
+        } catch (...) {
+            log::error("server: " + req.method + " " + req.path + ": unknown exception");
+            sendError(res, 500, "internal", "internal error");
+        }
+    };
+    const std::string pattern = toRegex(pathTemplate);
+    if (method == "GET") m_server.Get(pattern, wrapped);
+    else if (method == "POST") m_server.Post(pattern, wrapped);
+    else if (method == "PUT") m_server.Put(pattern, wrapped);
+    else if (method == "DELETE") m_server.Delete(pattern, wrapped);
+    else throw std::logic_error("Router::add(): method " + method);
+}
+
+std::vector<std::string> Router::routes() const {
+    std::vector<std::string> r = m_routes;
+    std::sort(r.begin(), r.end());
+    return r;
+}
+
+std::string pathId(const httplib::Request& req, int n, bool (*valid)(std::string_view), const char* what) {
+    const std::string id = size_t(n) < req.matches.size() ? std::string(req.matches[n]) : std::string();
+    if (!valid(id)) throw ApiError(404, "not_found", std::string("no such ") + what, {{"id", id.substr(0, 80)}});
+    return id;
+}
+
+}  // namespace pf::server

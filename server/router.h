@@ -1,0 +1,83 @@
+// Route registration with the contract's path templates. Each route is registered
+// with the path exactly as api/openapi.yaml writes it ("/api/v1/jobs/{id}"), which
+// becomes a cpp-httplib regex; the router remembers the (method, template) pairs so a
+// test can check them against the spec. Every handler is wrapped: auth by scope, then
+// any exception → the error body (500 for anything that is not an ApiError).
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <httplib.h>
+
+#include "clock.h"
+#include "job_state_machine.h"
+#include "server_config.h"
+#include "store/catalog.h"
+#include "store/file_store.h"
+
+namespace pf::server {
+
+// What the handlers share.
+struct Context {
+    const ServerConfig& config;
+    const Clock& clock;
+    JobStateMachine& jobs;
+    Catalog& catalog;
+    FileStore& files;
+    std::atomic<bool> stopping{false};
+
+    // Wakes long-polling lease requests when a job may have become available.
+    std::mutex queueMutex;
+    std::condition_variable queueChanged;
+    void notifyQueue() { queueChanged.notify_all(); }
+
+    // Preview rate limiting: last accepted preview per lease (steady clock, ms).
+    std::mutex previewMutex;
+    std::map<std::string, int64_t> lastPreviewMs;
+
+    std::atomic<uint64_t> requests{0}, uploadBytes{0};
+};
+
+enum class Scope {
+    kPublic,  // no token: health, readiness, metrics
+    kClient,  // client token
+    kWorker,  // worker token
+    kAny,     // either kind (scene downloads)
+};
+
+class Router {
+public:
+    using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
+
+    Router(httplib::Server& server, Context& context) : m_server(server), m_context(context) {}
+
+    void add(const std::string& method, const std::string& pathTemplate, Scope scope, Handler handler);
+    // "GET /api/v1/jobs/{id}", sorted.
+    std::vector<std::string> routes() const;
+    Context& context() { return m_context; }
+
+private:
+    bool authorize(const httplib::Request& req, httplib::Response& res, Scope scope) const;
+
+    httplib::Server& m_server;
+    Context& m_context;
+    std::vector<std::string> m_routes;
+};
+
+// The path parameter n (1-based) of a matched route, checked by a validator.
+std::string pathId(const httplib::Request& req, int n, bool (*valid)(std::string_view), const char* what);
+
+// One registration function per handler file (handlers/*.cpp).
+void registerSceneRoutes(Router& router);
+void registerJobRoutes(Router& router);
+void registerWorkerRoutes(Router& router);
+void registerEventRoutes(Router& router);
+void registerHealthRoutes(Router& router);
+
+}  // namespace pf::server

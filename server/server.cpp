@@ -1,0 +1,115 @@
+#include "server.h"
+
+#include <chrono>
+
+#include <httplib.h>
+
+#include "core/log.h"
+#include "handlers/api_error.h"
+#include "job_state_machine.h"
+#include "router.h"
+#include "store/catalog.h"
+#include "store/database.h"
+#include "store/file_store.h"
+
+namespace pf::server {
+
+Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(config)), m_clock(clock) {
+    std::filesystem::create_directories(m_config.dataDir);
+    m_db = std::make_unique<Database>(m_config.dataDir / "photonfarm.db");
+    m_files = std::make_unique<FileStore>(m_config.dataDir);
+    m_catalog = std::make_unique<Catalog>(*m_db, m_clock);
+    m_jobs = std::make_unique<JobStateMachine>(
+        *m_db, m_clock, JobStateMachine::Options{m_config.leaseMs, m_config.retryLimit});
+    m_context.reset(new Context{m_config, m_clock, *m_jobs, *m_catalog, *m_files});
+    m_http = std::make_unique<httplib::Server>();
+
+    // Limits are explicit (STYLE.md rule 10).
+    httplib::Server& http = *m_http;
+    http.set_payload_max_length(m_config.maxUploadBytes);
+    http.set_read_timeout(m_config.readTimeoutSeconds, 0);
+    http.set_write_timeout(m_config.writeTimeoutSeconds, 0);
+    http.set_keep_alive_max_count(100);
+    const int threads = m_config.threads;
+    http.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
+    http.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+        // Method, path and status only: never headers (tokens) or query strings.
+        log::debug("http: " + req.method + " " + req.path + " " + std::to_string(res.status));
+    });
+    http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return;
+        const int s = res.status;
+        const std::string code = s == 404 ? "not_found" : s == 413 ? "too_large" : s == 400 ? "bad_request" : "http_error";
+        const std::string message = s == 404   ? "no such route"
+                                    : s == 413 ? "the request body is too large"
+                                               : "the request was refused (HTTP " + std::to_string(s) + ")";
+        sendError(res, s, code, message);
+    });
+    http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+        sendError(res, 500, "internal", "internal error");
+    });
+
+    m_router = std::make_unique<Router>(http, *m_context);
+    registerSceneRoutes(*m_router);
+    registerJobRoutes(*m_router);
+    registerWorkerRoutes(*m_router);
+    registerEventRoutes(*m_router);
+    registerHealthRoutes(*m_router);
+}
+
+Server::~Server() { stop(); }
+
+int Server::bind() {
+    if (m_config.port == 0) m_port = m_http->bind_to_any_port(m_config.host);
+    else m_port = m_http->bind_to_port(m_config.host, m_config.port) ? m_config.port : -1;
+    if (m_port < 0) throw std::runtime_error("Server::bind(): cannot listen on " + m_config.host + ":" + std::to_string(m_config.port));
+    return m_port;
+}
+
+void Server::start() {
+    if (m_port < 0) bind();
+    m_sweeper = std::thread([this] { sweepLoop(); });
+    m_listener = std::thread([this] { m_http->listen_after_bind(); });
+    while (!m_http->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
+void Server::run() {
+    if (m_port < 0) bind();
+    m_sweeper = std::thread([this] { sweepLoop(); });
+    m_http->listen_after_bind();
+    stop();
+}
+
+void Server::stop() {
+    std::lock_guard lock(m_stopMutex);
+    m_context->stopping = true;
+    m_context->notifyQueue();
+    m_http->stop();
+    if (m_listener.joinable()) m_listener.join();
+    if (m_sweeper.joinable()) m_sweeper.join();
+}
+
+std::string Server::url() const { return "http://" + m_config.host + ":" + std::to_string(m_port); }
+
+std::vector<std::string> Server::routes() const { return m_router->routes(); }
+
+void Server::sweepLoop() {
+    using namespace std::chrono;
+    auto next = steady_clock::now();
+    while (!m_context->stopping) {
+        if (steady_clock::now() >= next) {
+            try {
+                if (int n = m_jobs->sweep(); n > 0) {
+                    log::info("server: requeued " + std::to_string(n) + " job(s) with expired leases");
+                    m_context->notifyQueue();
+                }
+            } catch (const std::exception& e) {
+                log::error(std::string("server: sweeper: ") + e.what());
+            }
+            next = steady_clock::now() + milliseconds(m_config.sweepIntervalMs);
+        }
+        std::this_thread::sleep_for(milliseconds(50));
+    }
+}
+
+}  // namespace pf::server

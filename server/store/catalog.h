@@ -1,0 +1,47 @@
+// The records that are not job state: uploaded scenes and registered workers.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "clock.h"
+#include "store/database.h"
+
+namespace pf::server {
+
+struct SceneRecord {
+    std::string id, format;  // id: hex SHA-256; format: glb | gltf
+    int64_t bytes = 0;
+    int triangles = 0, materials = 0, lights = 0, cameras = 0;
+    std::vector<std::string> warnings;
+    int64_t createdMs = 0;
+};
+
+struct WorkerRecord {
+    std::string id, name, eglDevice, glRenderer;
+    bool software = false;
+    int64_t registeredMs = 0, lastSeenMs = 0;
+    int failures = 0;
+};
+
+class Catalog {
+public:
+    Catalog(Database& db, const Clock& clock) : m_db(db), m_clock(clock) {}
+
+    // Inserts unless a scene with the id exists; returns true when it was new.
+    bool addScene(const SceneRecord& scene);
+    std::optional<SceneRecord> scene(const std::string& id);
+
+    WorkerRecord addWorker(WorkerRecord worker);
+    std::optional<WorkerRecord> worker(const std::string& id);
+    int workerCount();
+
+private:
+    Database& m_db;
+    const Clock& m_clock;
+};
+
+}  // namespace pf::server
