@@ -2,43 +2,9 @@
 
 #include <utility>
 
-#include "core/error.h"
-#include "core/log.h"
+#include "gl/shader_stage.h"
 
 namespace pf::gl {
-namespace {
-
-std::string infoLog(GLuint object, bool isProgram) {
-    GLint length = 0;
-    if (isProgram) glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
-    else glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
-    std::string log(length > 0 ? static_cast<size_t>(length) : 0, '\0');
-    if (length > 0) {
-        if (isProgram) glGetProgramInfoLog(object, length, nullptr, log.data());
-        else glGetShaderInfoLog(object, length, nullptr, log.data());
-    }
-    while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
-    return log;
-}
-
-// Compiles one stage; on failure throws with the log mapped back to source files.
-GLuint compileStage(GLenum stage, const AssembledSource& source, const std::string& pass) {
-    GLuint shader = glCreateShader(stage);
-    const char* text = source.text.c_str();
-    glShaderSource(shader, 1, &text, nullptr);
-    glCompileShader(shader);
-    GLint ok = GL_FALSE;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    const std::string log = source.rewriteLog(infoLog(shader, false));
-    if (!ok) {
-        glDeleteShader(shader);
-        throw GlError(pass, "compilation of shaders/" + source.files.at(1) + " failed:\n" + log);
-    }
-    if (!log.empty() && log != "\n") log::debug(pass + ": compiler says:\n" + log);
-    return shader;
-}
-
-}  // namespace
 
 GraphicsProgram::GraphicsProgram(std::string_view vertexPath, std::string_view fragmentPath,
                                  const Defines& defines)
@@ -54,21 +20,7 @@ GraphicsProgram::GraphicsProgram(std::string_view vertexPath, std::string_view f
         glDeleteShader(vs);
         throw;
     }
-    m_id = glCreateProgram();
-    glAttachShader(m_id, vs);
-    glAttachShader(m_id, fs);
-    glLinkProgram(m_id);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = GL_FALSE;
-    glGetProgramiv(m_id, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        // Link errors name no source string reliably; both rewrites are tried.
-        const std::string linkLog = fragment.rewriteLog(vertex.rewriteLog(infoLog(m_id, true)));
-        glDeleteProgram(m_id);
-        m_id = 0;
-        throw GlError(pass, "link failed:\n" + linkLog);
-    }
+    m_id = linkProgram({vs, fs}, {&vertex, &fragment}, pass);
     glCreateVertexArrays(1, &m_vertexArray);
 }
 
@@ -96,14 +48,8 @@ GraphicsProgram& GraphicsProgram::operator=(GraphicsProgram&& other) noexcept {
     return *this;
 }
 
-void GraphicsProgram::set(const char* name, GLuint value) const {
-    glProgramUniform1ui(m_id, glGetUniformLocation(m_id, name), value);
-}
-void GraphicsProgram::set(const char* name, GLint value) const {
-    glProgramUniform1i(m_id, glGetUniformLocation(m_id, name), value);
-}
-void GraphicsProgram::set(const char* name, float value) const {
-    glProgramUniform1f(m_id, glGetUniformLocation(m_id, name), value);
-}
+void GraphicsProgram::set(const char* name, GLuint value) const { setUniform(m_id, name, value); }
+void GraphicsProgram::set(const char* name, GLint value) const { setUniform(m_id, name, value); }
+void GraphicsProgram::set(const char* name, float value) const { setUniform(m_id, name, value); }
 
 }  // namespace pf::gl
