@@ -7,6 +7,8 @@ info:
     pulling workers, and clients follow a job's events as server-sent events.
     Every non-2xx answer has the Error body. Client routes need a client bearer token,
     worker routes a worker token: no token or an unknown one is 401, the other kind 403.
+    The server also serves the browser client (the files of web/, or --web DIR) at "/"
+    as static files; those are not API routes and are not listed here.
 servers:
   - url: http://127.0.0.1:8080
 security:
@@ -269,6 +271,16 @@ paths:
         '204': {description: Recorded}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+  /api/v1/schema/render-settings:
+    get:
+      tags: [health]
+      operationId: getRenderSettingsSchema
+      summary: The JSON Schema of RenderSettings (render_settings.schema.json), for clients that build forms from it
+      security: []
+      responses:
+        '200':
+          description: The schema
+          content: {application/schema+json: {schema: {type: object}}}
   /healthz:
     get:
       tags: [health]

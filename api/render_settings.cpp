@@ -113,6 +113,7 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.string("causticMap", s.causticMap);
     r.number("targetError", s.targetError);
     r.integer("photonBounces", s.photonBounces);
+    r.integer("causticPhotons", s.causticPhotons);
     r.number("gridCell", s.gridCell);
     r.rejectUnread();
     s.validate();
@@ -126,7 +127,8 @@ nlohmann::json RenderSettings::toJson() const {
             {"photons", photons},     {"photonMap", photonMap}, {"estimator", estimator},
             {"k", k},                 {"radius", radius},     {"alpha", alpha},
             {"finalGather", finalGather}, {"coneFilter", coneFilter}, {"causticMap", causticMap},
-            {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell}};
+            {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell},
+            {"causticPhotons", causticPhotons}};
 }
 
 void RenderSettings::validate() const {
@@ -148,6 +150,7 @@ void RenderSettings::validate() const {
     oneOf("causticMap", causticMap, {"auto", "on", "off"});
     limit("targetError", targetError, 0.0, 1.0);
     limit("photonBounces", photonBounces, 1, 64);
+    limit("causticPhotons", causticPhotons, 0, 1 << 26);
     limit("gridCell", gridCell, 0.0, 1e30);
 }
 

@@ -25,6 +25,7 @@
 // | causticMap | string  | "auto"  | auto | on | off: separate caustic map     |              |
 // | targetError| number  | 0       | stop at this estimated relMSE; 0: never   | 0 .. 1       |
 // | photonBounces | integer | 16   | bounces a photon may take                 | 1 .. 64      |
+// | causticPhotons | integer | 100000 | photons aimed at mirrors/glass a pass; 0: none | 0 .. 2^26 |
 // | gridCell   | number  | 0       | photon grid cell size; 0: chosen          | 0 .. 1e30    |
 #pragma once
 
@@ -56,6 +57,7 @@ struct RenderSettings {
     std::string causticMap = "auto";
     double targetError = 0.0;
     int photonBounces = 16;
+    int causticPhotons = 100000;
     double gridCell = 0.0;
 
     // Reads the keys present over the defaults. Unknown keys, wrong types and values

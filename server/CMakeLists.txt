@@ -12,6 +12,15 @@ target_link_libraries(photonfarm_server
   PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 nlohmann_json::nlohmann_json
   PRIVATE photonfarm_warnings)
 
+# The web client's default folder (serve_main.cpp) and the settings schema, embedded so
+# GET /api/v1/schema/render-settings needs no source tree.
+file(READ ${PROJECT_SOURCE_DIR}/api/render_settings.schema.json PF_SETTINGS_SCHEMA)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/render_settings_schema.inc
+     CONTENT "R\"pfschema(@PF_SETTINGS_SCHEMA@)pfschema\"\n" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/api/render_settings.schema.json)
+target_include_directories(photonfarm_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(photonfarm_server PRIVATE PHOTONFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(photonfarm-server main.cpp)
 target_link_libraries(photonfarm-server PRIVATE photonfarm_server photonfarm_warnings)
 

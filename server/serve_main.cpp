@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -20,6 +21,7 @@ const char* kUsage =
     "  --data DIR               data directory: SQLite store and files (PHOTONFARM_DATA_DIR, ./data)\n"
     "  --host HOST --port N     listen address (127.0.0.1:8080; PHOTONFARM_PORT); port 0: any free port\n"
     "  --port-file FILE         write the bound port to FILE once listening\n"
+    "  --web DIR                the browser client served at / (PHOTONFARM_WEB_DIR, else the source tree's web/)\n"
     "  --client-token T         a client token (repeatable; PHOTONFARM_CLIENT_TOKEN, comma-separated)\n"
     "  --worker-token T         a worker token (repeatable; PHOTONFARM_WORKER_TOKEN, comma-separated)\n"
     "  --no-auth                no tokens at all (local demos only)\n"
@@ -42,6 +44,18 @@ std::vector<std::string> tokens(const cli::Args& args, const char* flag, const c
     return out;
 }
 
+// --web, PHOTONFARM_WEB_DIR, else the web/ folder of the source tree this was built
+// from (when it exists), else none.
+std::filesystem::path webDir(const cli::Args& args) {
+    if (auto dir = args.value("--web")) return *dir;
+    if (const char* e = std::getenv("PHOTONFARM_WEB_DIR"); e && *e) return e;
+#ifdef PHOTONFARM_SOURCE_DIR
+    const std::filesystem::path source = std::filesystem::path(PHOTONFARM_SOURCE_DIR) / "web";
+    if (std::filesystem::is_directory(source)) return source;
+#endif
+    return {};
+}
+
 }  // namespace
 
 int serveMain(int argc, char** argv, int first) {
@@ -51,7 +65,7 @@ int serveMain(int argc, char** argv, int first) {
             return 0;
         }
     cli::Args args(argc, argv, first,
-                   {"--data", "--host", "--port", "--port-file", "--client-token", "--worker-token", "--threads",
+                   {"--data", "--host", "--port", "--port-file", "--web", "--client-token", "--worker-token", "--threads",
                     "--max-upload-mb", "--read-timeout", "--lease-seconds", "--retry-limit", "--sweep-interval-ms",
                     "--preview-interval-ms"},
                    {"--no-auth"});
@@ -62,6 +76,9 @@ int serveMain(int argc, char** argv, int first) {
     config.host = args.value("--host").value_or(config.host);
     const char* portEnv = std::getenv("PHOTONFARM_PORT");
     config.port = args.integer("--port", portEnv ? std::atoi(portEnv) : config.port);
+    config.webDir = webDir(args);
+    if (!config.webDir.empty() && !std::filesystem::is_directory(config.webDir))
+        throw SettingsError("photonfarm-server: --web " + config.webDir.string() + " is not a directory");
     config.clientTokens = tokens(args, "--client-token", "PHOTONFARM_CLIENT_TOKEN");
     config.workerTokens = tokens(args, "--worker-token", "PHOTONFARM_WORKER_TOKEN");
     config.noAuth = args.flag("--no-auth");
@@ -94,7 +111,8 @@ int serveMain(int argc, char** argv, int first) {
         std::ofstream(*file + ".tmp") << port << "\n";
         std::rename((*file + ".tmp").c_str(), file->c_str());
     }
-    log::info("server: listening on " + server.url() + ", data in " + config.dataDir.string());
+    log::info("server: listening on " + server.url() + ", data in " + config.dataDir.string() +
+              (config.webDir.empty() ? ", no web client" : ", web client from " + config.webDir.string()));
     std::thread waiter([&server, signals] {
         int sig = 0;
         sigwait(&signals, &sig);

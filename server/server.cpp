@@ -49,7 +49,27 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
         sendError(res, 500, "internal", "internal error");
     });
 
+    // The browser client: static files under webDir at "/" (index.html for "/"). File
+    // requests are tried before the API routes, and a path with ".." is refused.
+    if (!m_config.webDir.empty()) {
+        if (!http.set_mount_point("/", m_config.webDir.string()))
+            throw std::runtime_error("Server: cannot serve the web client from " + m_config.webDir.string());
+        http.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
+        http.set_file_request_handler([](const httplib::Request&, httplib::Response& res) {
+            res.set_header("Cache-Control", "no-cache");
+            res.set_header("X-Content-Type-Options", "nosniff");
+        });
+    }
+
     m_router = std::make_unique<Router>(http, *m_context);
+    // The settings schema (api/render_settings.schema.json, embedded at build time):
+    // the web client builds its settings form and validation messages from it.
+    m_router->add("GET", "/api/v1/schema/render-settings", Scope::kPublic, [](const auto&, auto& res) {
+        static const char* const kSchema =
+#include "render_settings_schema.inc"
+            ;
+        res.set_content(kSchema, "application/schema+json");
+    });
     registerSceneRoutes(*m_router);
     registerJobRoutes(*m_router);
     registerWorkerRoutes(*m_router);

@@ -15,6 +15,10 @@ struct ServerConfig {
     std::string host = "127.0.0.1";
     int port = 8080;  // 0: any free port (tests)
 
+    // The browser client's static files (web/), served at "/"; empty: none. Only files
+    // under this folder are reachable (cpp-httplib refuses ".." segments).
+    std::filesystem::path webDir;
+
     // Bearer tokens; a client token cannot act as a worker and the other way round.
     std::vector<std::string> clientTokens, workerTokens;
     bool noAuth = false;  // only with --no-auth: every route open, for local demos

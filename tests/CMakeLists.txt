@@ -38,3 +38,15 @@ endforeach()
 if(PHOTONFARM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The web client end to end in Debian's chromium (tests/browser/e2e.mjs, playwright-core
+# from tests/browser/package-lock.json: `npm ci --prefix tests/browser`, which
+# scripts/test runs). Skipped (77) only when that node_modules is missing.
+find_program(PHOTONFARM_NODE node)
+if(PHOTONFARM_NODE)
+  add_test(NAME Browser.EndToEnd
+           COMMAND ${PHOTONFARM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/e2e.mjs)
+  set_tests_properties(Browser.EndToEnd PROPERTIES
+    LABELS browser TIMEOUT 300 SKIP_RETURN_CODE 77
+    ENVIRONMENT "PHOTONFARM_SERVER=$<TARGET_FILE:photonfarm-server>;PHOTONFARM_BIN=$<TARGET_FILE:photonfarm>;PHOTONFARM_ARTIFACTS=${PROJECT_BINARY_DIR}/browser-artifacts")
+endif()

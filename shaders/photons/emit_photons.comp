@@ -15,6 +15,8 @@ layout(local_size_x = WORKGROUP_SIZE) in;
 uniform uint u_firstPhoton;
 uniform uint u_waveCount;
 uniform float u_photonsThisPass;  // all waves together: each photon's share of the power
+uniform uint u_targeted;          // 1: caustic photons aimed at the specular bounding sphere
+uniform vec4 u_target;            // xyz centre, w radius of that sphere
 
 // Random streams of photons are kept apart from the eye paths' (rngCreate's last
 // argument) by this offset on the bounce number.
@@ -25,12 +27,17 @@ void main() {
     uint i = globalIndex();
     if (i >= u_waveCount) return;
     uint photon = u_firstPhoton + i;
+    // Targeted photons draw from their own streams (photon indices offset by 2^31).
+    photon += u_targeted != 0u ? 0x80000000u : 0u;
     Rng rng = rngCreate(jobSeed(), passIndex(), photon, PHOTON_STREAM);
     float u = rngNext(rng);
     vec2 u2 = rngNext2(rng), u3 = rngNext2(rng);
     vec3 center = 0.5 * (frame.sceneBoundsMin.xyz + frame.sceneBoundsMax.xyz);
-    EmittedPhoton e = emitPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, center,
-                                 frame.sceneBoundsMax.w, sceneScale());
+    EmittedPhoton e = u_targeted != 0u
+                          ? emitTargetedPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, u_target.xyz,
+                                               u_target.w, frame.sceneBoundsMax.w, sceneScale())
+                          : emitPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, center,
+                                       frame.sceneBoundsMax.w, sceneScale());
     GpuRay ray;
     ray.origin = vec4(e.origin, 0.0);
     ray.direction = vec4(e.direction, 0.0);

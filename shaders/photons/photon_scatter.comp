@@ -29,6 +29,10 @@ layout(std430, binding = BINDING_GLOBAL_PHOTONS) writeonly restrict buffer Globa
 uniform uint u_causticCapacity;
 uniform uint u_globalCapacity;
 uniform uint u_storeDirect;  // 1 when a final gather will read direct photons
+// What this photon pass stores: 0 everything; 1 all but caustic photons (a targeted
+// pass makes the caustic map); 2 only caustic photons, and a path ends at its first
+// diffuse hit (the targeted pass itself).
+uniform uint u_storeMode;
 uniform uint u_maxBounces;
 
 const uint PHOTON_STREAM = 0x10000u;
@@ -51,6 +55,7 @@ void storePhoton(GpuRay ray, vec3 position) {
     bool direct = ray.meta.y == 0u;
     bool caustic = !direct && (ray.meta.z & PATH_SPECULAR_ONLY) != 0u;
     if (direct && u_storeDirect == 0u) return;
+    if (caustic ? u_storeMode == 1u : u_storeMode == 2u) return;
     GpuPhoton p;
     p.position = vec4(position, 0.0);
     p.power = vec4(ray.throughput.rgb, 0.0);
@@ -89,6 +94,7 @@ void main() {
     // Diffuse: store, then survive with probability max(albedo) (Russian roulette),
     // which keeps the expected power of the continuing photon equal to power * albedo.
     storePhoton(ray, s.position);
+    if (u_storeMode == 2u) return;  // beyond a diffuse hit no path is caustic
     float survive = min(1.0, max(baseColor.r, max(baseColor.g, baseColor.b)));
     if (!(rngNext(rng) < survive)) return;
     vec3 w = sampleCosineHemisphere(s.shadingNormal, rngNext2(rng));

@@ -17,7 +17,7 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
     {"--k", "k"},                  {"--radius", "radius"},     {"--alpha", "alpha"},
     {"--final-gather", "finalGather"}, {"--caustic-map", "causticMap"},
     {"--target-error", "targetError"}, {"--photon-bounces", "photonBounces"},
-    {"--grid-cell", "gridCell"},
+    {"--grid-cell", "gridCell"},      {"--caustic-photons", "causticPhotons"},
 };
 
 bool isStringSetting(const std::string& key) {

@@ -33,5 +33,6 @@ ComputeProgram& ComputeProgram::operator=(ComputeProgram&& other) noexcept {
 void ComputeProgram::set(const char* name, GLuint value) const { setUniform(m_id, name, value); }
 void ComputeProgram::set(const char* name, GLint value) const { setUniform(m_id, name, value); }
 void ComputeProgram::set(const char* name, float value) const { setUniform(m_id, name, value); }
+void ComputeProgram::set(const char* name, const glm::vec4& value) const { setUniform(m_id, name, value); }
 
 }  // namespace pf::gl

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "gl/gl.h"
 #include "gl/shader_library.h"
 
@@ -29,6 +31,7 @@ public:
     void set(const char* name, GLuint value) const;
     void set(const char* name, GLint value) const;
     void set(const char* name, float value) const;
+    void set(const char* name, const glm::vec4& value) const;
 
 private:
     GLuint m_id = 0;

@@ -64,5 +64,8 @@ void setUniform(GLuint program, const char* name, GLint value) {
 void setUniform(GLuint program, const char* name, float value) {
     glProgramUniform1f(program, glGetUniformLocation(program, name), value);
 }
+void setUniform(GLuint program, const char* name, const glm::vec4& value) {
+    glProgramUniform4f(program, glGetUniformLocation(program, name), value.x, value.y, value.z, value.w);
+}
 
 }  // namespace pf::gl

@@ -6,6 +6,8 @@
 #include <initializer_list>
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "gl/gl.h"
 #include "gl/shader_library.h"
 
@@ -21,5 +23,6 @@ GLuint linkProgram(std::initializer_list<GLuint> stages,
 void setUniform(GLuint program, const char* name, GLuint value);
 void setUniform(GLuint program, const char* name, GLint value);
 void setUniform(GLuint program, const char* name, float value);
+void setUniform(GLuint program, const char* name, const glm::vec4& value);
 
 }  // namespace pf::gl

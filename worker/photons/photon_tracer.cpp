@@ -37,16 +37,14 @@ void PhotonTracer::bindQueues(bool swapped) const {
     m_global.bindStorage(BINDING_GLOBAL_PHOTONS);
 }
 
-PhotonTraceResult PhotonTracer::trace(const PhotonTraceOptions& options) {
-    m_counters.clear();
-    m_scatter.set("u_causticCapacity", options.storeCaustic ? m_causticCapacity : 0u);
-    m_scatter.set("u_globalCapacity", m_globalCapacity);
-    m_scatter.set("u_storeDirect", options.storeDirect ? 1u : 0u);
-    m_scatter.set("u_maxBounces", options.maxBounces);
-    m_emit.set("u_photonsThisPass", float(options.photons));
-
-    for (uint32_t first = 0; first < options.photons; first += m_waveSize) {
-        const uint32_t count = std::min(m_waveSize, options.photons - first);
+void PhotonTracer::emitAndTrace(uint32_t photons, bool targeted, uint32_t storeMode,
+                                const PhotonTraceOptions& options) {
+    m_scatter.set("u_storeMode", storeMode);
+    m_emit.set("u_photonsThisPass", float(photons));
+    m_emit.set("u_targeted", targeted ? 1u : 0u);
+    m_emit.set("u_target", options.target);
+    for (uint32_t first = 0; first < photons; first += m_waveSize) {
+        const uint32_t count = std::min(m_waveSize, photons - first);
         bindQueues(false);
         gpu::GpuQueue queue{};
         queue.rayCount = count;
@@ -55,7 +53,7 @@ PhotonTraceResult PhotonTracer::trace(const PhotonTraceOptions& options) {
         m_queue.uploadValue(queue);
         m_emit.set("u_firstPhoton", first);
         m_emit.set("u_waveCount", count);
-        gl::dispatch("photons: emit", m_emit, count);
+        gl::dispatch(targeted ? "photons: emit caustic" : "photons: emit", m_emit, count);
         for (uint32_t bounce = 0; bounce < options.maxBounces; ++bounce) {
             bindQueues(bounce % 2 == 1);
             gl::dispatchIndirect("photons: intersect", m_intersect, m_queue,
@@ -64,10 +62,23 @@ PhotonTraceResult PhotonTracer::trace(const PhotonTraceOptions& options) {
             gl::dispatch("photons: queue", m_queueBounce, 1);
         }
     }
+}
+
+PhotonTraceResult PhotonTracer::trace(const PhotonTraceOptions& options) {
+    m_counters.clear();
+    m_scatter.set("u_causticCapacity", options.storeCaustic ? m_causticCapacity : 0u);
+    m_scatter.set("u_globalCapacity", m_globalCapacity);
+    m_scatter.set("u_storeDirect", options.storeDirect ? 1u : 0u);
+    m_scatter.set("u_maxBounces", options.maxBounces);
+    const bool targeted = options.storeCaustic && options.causticPhotons > 0;
+    // Store modes of photon_scatter.comp: 0 all, 1 all but caustic, 2 caustic only.
+    emitAndTrace(options.photons, false, targeted ? 1u : 0u, options);
+    if (targeted) emitAndTrace(options.causticPhotons, true, 2u, options);
+
     // The one read-back of the photon pass: how many photons each map holds.
     const auto c = m_counters.downloadOne<gpu::GpuPhotonCounters>();
     PhotonTraceResult r;
-    r.emitted = options.photons;
+    r.emitted = options.photons + (targeted ? options.causticPhotons : 0u);
     r.caustic = std::min(c.caustic, m_causticCapacity);
     r.global = std::min(c.global, m_globalCapacity);
     r.causticDropped = c.causticDropped;

@@ -27,6 +27,11 @@ struct PhotonTraceOptions {
     uint32_t maxBounces = 16;
     bool storeDirect = false;     // keep first-hit photons (final gather reads them)
     bool storeCaustic = true;     // false: the scene has no mirror or glass
+    // Caustic photons emitted toward `target` (xyz centre, w radius: the bounding
+    // sphere of the mirrors and glass) in a pass of their own; 0 takes the caustic
+    // map from the regular photons instead.
+    uint32_t causticPhotons = 0;
+    glm::vec4 target{0.0f};
 };
 
 class PhotonTracer {
@@ -43,6 +48,9 @@ public:
 
 private:
     void bindQueues(bool swapped) const;
+    // One emission: `photons` from the lights (aimed at options.target when targeted),
+    // storing what `storeMode` says (photon_scatter.comp).
+    void emitAndTrace(uint32_t photons, bool targeted, uint32_t storeMode, const PhotonTraceOptions& options);
 
     uint32_t m_waveSize, m_causticCapacity, m_globalCapacity;
     gl::Buffer m_rays[2], m_hits, m_queue, m_stats, m_counters, m_caustic, m_global;

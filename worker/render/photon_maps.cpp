@@ -18,11 +18,15 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
     : m_settings(settings),
       m_bounds(scene.bounds),
       m_surfaceArea(scene.surfaceArea),
+      m_specularBounds(scene.specularBounds),
       m_useCaustic(causticMap) {
     const uint32_t photons = uint32_t(settings.photons);
     // A diffuse photon path stores about 1 / (1 - albedo) photons; 4 covers albedo 0.75.
     const uint32_t globalCapacity = std::max(1024u, photons * 4u);
-    const uint32_t causticCapacity = m_useCaustic ? std::max(1024u, photons) : 0u;
+    // A targeted caustic photon stores at most once (its path ends at the first diffuse
+    // hit); untargeted, caustic photons are a fraction of the regular ones.
+    const uint32_t causticCapacity =
+        m_useCaustic ? std::max(1024u, std::max(photons, uint32_t(settings.causticPhotons))) : 0u;
     m_tracer = std::make_unique<PhotonTracer>(std::min(kPhotonWave, std::max(photons, 1u)), causticCapacity,
                                               globalCapacity, variant);
     m_builder = makePhotonMapBuilder(settings.photonMap);
@@ -42,6 +46,11 @@ void PhotonMaps::build(uint32_t pass) {
     options.maxBounces = uint32_t(m_settings.photonBounces);
     options.storeDirect = m_settings.finalGather > 0;
     options.storeCaustic = m_useCaustic;
+    if (m_useCaustic && !m_specularBounds.empty()) {
+        options.causticPhotons = uint32_t(m_settings.causticPhotons);
+        const glm::vec3 c = m_specularBounds.center();
+        options.target = glm::vec4(c, std::max(1e-30f, 0.5f * glm::length(m_specularBounds.extent())));
+    }
     m_last = {};
     m_last.trace = m_tracer->trace(options);
 

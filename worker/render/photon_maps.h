@@ -59,6 +59,7 @@ private:
 
     RenderSettings m_settings;
     Bounds m_bounds;
+    Bounds m_specularBounds;
     double m_surfaceArea;
     bool m_useCaustic;
     std::unique_ptr<PhotonTracer> m_tracer;

@@ -21,7 +21,10 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
         if (s.causticMap == "on") p.causticMap = true;
         else if (s.causticMap == "auto") p.causticMap = specular;
         why(p.causticMap ? (s.causticMap == "on" ? "caustic map: forced on by causticMap = on"
-                                                 : "caustic map: the scene has mirrors or glass")
+                                                 : "caustic map: the scene has mirrors or glass") +
+                               (s.causticPhotons > 0 ? ", from " + std::to_string(s.causticPhotons) +
+                                                           " photons a pass aimed at them"
+                                                     : ", from the regular photons")
                          : (s.causticMap == "off" ? "no caustic map: causticMap = off"
                                                   : "no caustic map: no mirror or glass to focus light"));
         p.finalGather = uint32_t(s.finalGather);

@@ -57,6 +57,8 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         s.uv01 = glm::vec4(uv[0], uv[1]);
         s.uv2 = glm::vec4(uv[2], 0, 0);
         s.meta = glm::uvec4(scene.materialIndex[t], scene.hasVertexNormals[t], 0, 0);
+        if (scene.materials[scene.materialIndex[t]].hasSpecular())
+            for (int v = 0; v < 3; ++v) out.specularBounds.extend(p[v]);
     }
     std::vector<bool> used(scene.materials.size(), false);
     for (uint32_t m : scene.materialIndex) used[m] = true;

@@ -32,6 +32,7 @@ struct PackedScene {
     SceneFeatures features;
     float sceneScale = 1.0f;  // bounding radius, the unit of ray offsets
     Bounds bounds;
+    Bounds specularBounds;    // of the mirror and glass triangles: where caustic photons aim
     double surfaceArea = 0;   // of all triangles; sets photon density and grid cells
 };
 

@@ -83,6 +83,45 @@ TEST(PhotonTracer, FurnaceStoresTheAnalyticFlux) {
     EXPECT_NEAR(stored, expected, 0.01 * expected) << r.global << " photons";
 }
 
+// Caustic photons aimed at the mirrors and glass carry the same caustic flux as the
+// few regular photons that happen to find them: aiming changes the noise, not the mean.
+TEST(PhotonTracer, TargetedCausticPhotonsCarryTheSameFlux) {
+    test::gpuContext();
+    Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
+    Bvh bvh = buildBvh(scene.positions);
+    PackedScene packed = packScene(scene, bvh);
+    ASSERT_FALSE(packed.specularBounds.empty());
+    GpuScene gpuScene(packed);
+    RenderSettings settings = small(8, 8, 1, 1);
+    gl::Buffer frame = gl::Buffer(sizeof(gpu::GpuFrame));
+    frame.uploadValue(makeFrame(selectCamera(scene, -1, 1.0f), settings, packed, 0));
+    frame.bindUniform(BINDING_FRAME);
+    gpuScene.bind();
+    PhotonTracer tracer(1 << 18, 400000, 400000, packed.features.defines());
+    auto causticFlux = [&](const PhotonTraceOptions& o, uint32_t* count) {
+        PhotonTraceResult r = tracer.trace(o);
+        EXPECT_EQ(r.causticDropped, 0u);
+        *count = r.caustic;
+        double sum = 0;
+        for (const auto& p : tracer.causticPhotons().download<gpu::GpuPhoton>(r.caustic)) sum += p.power.y;
+        return sum;
+    };
+    PhotonTraceOptions regular;
+    regular.photons = 1'000'000;
+    PhotonTraceOptions aimed;
+    aimed.photons = 1000;
+    aimed.causticPhotons = 100'000;
+    const glm::vec3 c = packed.specularBounds.center();
+    aimed.target = glm::vec4(c, 0.5f * glm::length(packed.specularBounds.extent()));
+    uint32_t regularCount = 0, aimedCount = 0;
+    const double regularFlux = causticFlux(regular, &regularCount);
+    const double aimedFlux = causticFlux(aimed, &aimedCount);
+    ASSERT_GT(regularCount, 2000u);
+    EXPECT_GT(aimedCount, regularCount / 10);  // ten times fewer photons emitted for them
+    EXPECT_NEAR(aimedFlux, regularFlux, 0.08 * regularFlux)
+        << regularCount << " regular vs " << aimedCount << " aimed caustic photons";
+}
+
 // Inside the furnace every pixel sees e / (1 - a): emission, direct light by shadow
 // rays, and all further bounces from the global photon map.
 TEST(PhotonRender, FurnaceRadianceIsAnalytic) {

@@ -1,0 +1,156 @@
+// The job list: state, progress, worker, time, and per job: watch, cancel, re-run with
+// changed settings, download EXR and PNG, copy the equivalent curl command.
+import { api, curlCommand, describeError } from './api.js';
+import { formatSeconds } from './watch.js';
+
+const TERMINAL = new Set(['done', 'failed', 'cancelled']);
+
+export class JobList {
+  constructor(tbody, { onWatch, onRerun, onError, onCurl }) {
+    this.tbody = tbody;
+    this.onWatch = onWatch;
+    this.onRerun = onRerun;
+    this.onError = onError;
+    this.onCurl = onCurl;
+    this.jobs = [];
+    this.timer = null;
+    tbody.addEventListener('click', (e) => this.click(e));
+  }
+
+  async refresh() {
+    clearTimeout(this.timer);
+    try {
+      const { jobs } = await api.listJobs();
+      this.jobs = jobs;
+      this.render();
+    } catch (e) {
+      this.onError(`Job list: ${describeError(e)}`);
+    }
+    const active = this.jobs.some((j) => !TERMINAL.has(j.state));
+    this.timer = setTimeout(() => this.refresh(), active ? 1500 : 8000);
+  }
+
+  update(job) {
+    const i = this.jobs.findIndex((j) => j.id === job.id);
+    if (i >= 0) this.jobs[i] = job;
+    else this.jobs.unshift(job);
+    this.render();
+  }
+
+  render() {
+    const rows = this.jobs.map((j) => this.row(j));
+    if (!rows.length) {
+      const tr = document.createElement('tr');
+      tr.innerHTML = '<td colspan="6" class="muted">No jobs yet: upload a scene and render it.</td>';
+      rows.push(tr);
+    }
+    // Keep the focused button focused across a re-render.
+    const focused = document.activeElement;
+    const key = focused && focused.dataset ? `${focused.dataset.action}:${focused.dataset.id}` : null;
+    this.tbody.replaceChildren(...rows);
+    if (key && this.tbody.contains(focused) === false) {
+      const again = this.tbody.querySelector(
+        `button[data-action="${focused.dataset.action}"][data-id="${focused.dataset.id}"]`,
+      );
+      if (again) again.focus();
+    }
+  }
+
+  row(j) {
+    const tr = document.createElement('tr');
+    tr.dataset.id = j.id;
+    tr.dataset.state = j.state;
+    const cell = (text, cls) => {
+      const td = document.createElement('td');
+      td.textContent = text;
+      if (cls) td.className = cls;
+      tr.append(td);
+      return td;
+    };
+    const name = cell(j.name || j.id);
+    name.title = j.id;
+    const s = j.settings || {};
+    const small = document.createElement('small');
+    small.textContent = ` ${s.width}×${s.height}`;
+    name.append(small);
+    cell(j.state, `state state-${j.state}`).dataset.field = 'state';
+    const prog = cell('');
+    const bar = document.createElement('progress');
+    bar.max = Math.max(j.passesTotal || 1, 1);
+    bar.value = j.passes || 0;
+    bar.setAttribute('aria-label', `${j.id} progress`);
+    prog.append(bar, ` ${j.passes}/${j.passesTotal}`);
+    cell(j.worker || '–');
+    cell(formatSeconds(j.elapsedSeconds));
+    const actions = cell('', 'actions');
+    const button = (action, label, aria) => {
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.dataset.action = action;
+      b.dataset.id = j.id;
+      b.textContent = label;
+      b.setAttribute('aria-label', `${aria} ${j.name || j.id}`);
+      actions.append(b);
+    };
+    button('watch', 'Watch', 'Watch');
+    if (!TERMINAL.has(j.state)) button('cancel', 'Cancel', 'Cancel');
+    button('rerun', 'Re-run…', 'Re-run with changed settings');
+    if (j.links && j.links.resultExr) {
+      button('exr', 'EXR', 'Download the EXR of');
+      button('png', 'PNG', 'Download the PNG of');
+    }
+    button('curl', 'curl', 'Copy the curl command of');
+    return tr;
+  }
+
+  async click(e) {
+    const b = e.target.closest('button[data-action]');
+    if (!b) return;
+    const job = this.jobs.find((j) => j.id === b.dataset.id);
+    if (!job) return;
+    try {
+      switch (b.dataset.action) {
+        case 'watch':
+          this.onWatch(job);
+          break;
+        case 'cancel':
+          b.disabled = true;
+          this.update(await api.cancel(job.id));
+          break;
+        case 'rerun':
+          this.onRerun(job);
+          break;
+        case 'exr':
+        case 'png':
+          await download(job, b.dataset.action);
+          break;
+        case 'curl':
+          this.onCurl(curlCommand(jobBody(job)));
+          break;
+      }
+    } catch (err) {
+      b.disabled = false;
+      this.onError(`${b.textContent} ${job.id}: ${describeError(err)}`);
+    }
+  }
+}
+
+// The request body that made the job (settings as stored, which include defaults).
+export function jobBody(job) {
+  const body = { scene: job.scene, settings: job.settings };
+  if (job.name) body.name = job.name;
+  if (job.priority) body.priority = job.priority;
+  return body;
+}
+
+async function download(job, kind) {
+  const blob = await api.file(job.id, `result.${kind}`);
+  const url = URL.createObjectURL(blob);
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = `${job.id}.${kind}`;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
+}
