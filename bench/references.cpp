@@ -16,14 +16,16 @@ constexpr double kPi = 3.14159265358979323846;
 // camera rays are jittered uniformly over each pixel (a box filter).
 constexpr int kSubSamples = 8;
 
-// Check bounds per kind. Analytic answers are exact, so only noise and the photon
-// map's bias separate a correct render from them; photonfarm references are
-// themselves estimates, and the non-progressive estimators keep their bias.
-// The furnace's photon-map estimate carries a small density-estimation bias (about 1%
-// at 5000 photons a pass); the point light's direct light is exact up to pixel jitter.
-constexpr double kFurnaceMeanDeviation = 0.03, kFurnaceRelMse = 0.01;
+// Check bounds per kind, about 3-5x the worst seen in the runs recorded in
+// bench/README.md at any checkpoint. Analytic answers are exact, so only noise and the
+// photon map's bias separate a correct render from them (the furnace's density
+// estimate is about 1% low at 5000 photons a pass; the point light's direct light is
+// exact up to pixel jitter). photonfarm references are estimates themselves, and the
+// non-progressive estimators keep their bias (up to 3% in the mean, relMSE 0.05 at one
+// pass at 96x72).
+constexpr double kFurnaceMeanDeviation = 0.02, kFurnaceRelMse = 0.01;
 constexpr double kPointLightMeanDeviation = 0.01, kPointLightRelMse = 0.001;
-constexpr double kImageMeanDeviation = 0.15, kImageRelMse = 2.0;
+constexpr double kImageMeanDeviation = 0.10, kImageRelMse = 0.25;
 
 bool has(const nlohmann::json& j, const char* key) { return j.contains(key) && j[key].is_number(); }
 
@@ -46,15 +48,17 @@ Image furnaceReference(double radiance, int width, int height) {
 }
 
 // L = rho / pi * E with irradiance E = I cos(theta) / r^2 = I d / r^3 at a point of
-// the plane at distance r from a light at height d above it. Camera rays come from
-// the same camera selection the renderer uses; rays that miss the plane see black.
-Image pointOverPlaneReference(const Scene& scene, int width, int height) {
+// the plane at distance r from a light at height d above it. I (W/sr), d and rho come
+// from the file's extras, not from the loaded scene, so that a unit error of the
+// loader (candela / 683) shows as an error of the render. Camera rays come from the
+// same camera selection the renderer uses; rays that miss the plane see black.
+Image pointOverPlaneReference(const Scene& scene, double intensityWattsPerSr, double lightHeight,
+                              double albedo, int width, int height) {
     if (scene.lights.size() != 1 || scene.lights[0].type != PunctualLight::Type::kPoint)
         throw std::invalid_argument("pointOverPlaneReference(): the scene needs exactly one point light");
-    const PunctualLight& light = scene.lights[0];
-    const glm::dvec3 albedo = glm::dvec3(scene.materials.at(0).baseColor);
     const double planeY = scene.bounds.min.y;
-    const double d = double(light.position.y) - planeY;
+    const double d = lightHeight;
+    const glm::dvec3 lightPosition(scene.lights[0].position.x, planeY + d, scene.lights[0].position.z);
     const Camera camera = selectCamera(scene, -1, float(width) / float(height));
     const double tanHalf = std::tan(0.5 * double(camera.yfov)), aspect = double(width) / height;
     const glm::dmat4 worldFromCamera(camera.worldFromCamera);
@@ -77,8 +81,8 @@ Image pointOverPlaneReference(const Scene& scene, int width, int height) {
                     const double t = (planeY - origin.y) / dir.y;
                     if (t <= 0.0) continue;
                     const glm::dvec3 p = origin + t * dir;
-                    const double r = glm::length(glm::dvec3(light.position) - p);
-                    sum += albedo * glm::dvec3(light.intensity) * d / (kPi * r * r * r);
+                    const double r = glm::length(lightPosition - p);
+                    sum += glm::dvec3(albedo * intensityWattsPerSr * d / (kPi * r * r * r));
                 }
             sum /= double(kSubSamples * kSubSamples);
             for (int c = 0; c < 3; ++c) img.rgb[(size_t(y) * width + x) * 3 + c] = float(sum[c]);
@@ -99,11 +103,12 @@ Reference loadReference(const std::string& sceneName, const Scene& scene, int wi
         ref.maxRelMse = kFurnaceRelMse;
         return ref;
     }
-    if (extras.is_object() && has(extras, "intensityWattsPerSr") && has(extras, "height")) {
+    if (extras.is_object() && has(extras, "intensityWattsPerSr") && has(extras, "height") && has(extras, "albedo")) {
         ref.kind = Reference::Kind::kAnalytic;
         ref.source = "analytic point light over a Lambertian plane: rho I d / (pi r^3), " +
                      std::to_string(kSubSamples * kSubSamples) + " samples a pixel";
-        ref.image = pointOverPlaneReference(scene, width, height);
+        ref.image = pointOverPlaneReference(scene, extras["intensityWattsPerSr"], extras["height"],
+                                            extras["albedo"], width, height);
         ref.maxMeanDeviation = kPointLightMeanDeviation;
         ref.maxRelMse = kPointLightRelMse;
         return ref;

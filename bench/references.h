@@ -2,7 +2,8 @@
 //  - analytic, when the scene's glTF extras describe a case with a closed form
 //    (scenes/README.md): the furnace (radiance e / (1 - a) everywhere) and the point
 //    light over a Lambertian plane (L = rho I d / (pi r^3) at distance r from the
-//    light, box-filtered over each pixel like the renderer's jittered camera rays);
+//    light, box-filtered over each pixel like the renderer's jittered camera rays),
+//    both from the numbers in the file's extras, not from the loaded scene;
 //  - else `<referenceDir>/<scene>.exr`, a long progressive photonfarm render made by
 //    bench/make-references at the benchmark's resolution;
 //  - else none: the scene is rendered and timed, but has no error and fails no check.
@@ -37,6 +38,9 @@ Reference loadReference(const std::string& sceneName, const Scene& scene, int wi
 
 // The analytic images themselves (exposed for tests and the peer's check).
 Image furnaceReference(double radiance, int width, int height);
-Image pointOverPlaneReference(const Scene& scene, int width, int height);
+// I in W/sr, the light's height over the plane and the plane's albedo are the file's
+// analytic parameters (scenes/README.md), the camera and light position the scene's.
+Image pointOverPlaneReference(const Scene& scene, double intensityWattsPerSr, double lightHeight,
+                              double albedo, int width, int height);
 
 }  // namespace pf::bench

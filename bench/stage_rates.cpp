@@ -15,7 +15,7 @@ StageGroups groupStages(const std::map<std::string, gl::StageTime>& stages) {
     StageGroups g;
     for (const auto& [name, t] : stages) {
         const double ms = t.gpuMs;
-        if (name == "photons: emit" || name == "photons: intersect" || name == "photons: scatter" ||
+        if (startsWith(name, "photons: emit") || name == "photons: intersect" || name == "photons: scatter" ||
             name == "photons: queue")
             g.traceMs += ms;
         else if (startsWith(name, "photons: "))

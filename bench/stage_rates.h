@@ -2,7 +2,7 @@
 // derived from them. Stage times are RenderStats::stages (GL_TIME_ELAPSED per named
 // dispatch on a GPU; on llvmpipe the wall clock between glFinish calls, see
 // gl/dispatch.h), grouped by name:
-//   trace     photons: emit | intersect | scatter | queue
+//   trace     photons: emit (and emit caustic ...) | intersect | scatter | queue
 //   build     every other "photons: " dispatch or draw (bitonic keys/local/step/gather,
 //             cell search, grid count/tally/scan/scatter, stencil init/route/collect)
 //   estimate  render: estimate caustic | estimate global (kNN or fixed radius)

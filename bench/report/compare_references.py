@@ -86,12 +86,13 @@ def main():
     p.add_argument("--command", default="bench/make-references")
     p.add_argument("--started", default="")
     p.add_argument("--settings", default="")
+    p.add_argument("--commit", default="unknown")
     a = p.parse_args()
     scenes = [s for s in a.scenes.split(",") if s]
     os.makedirs(os.path.join(a.dir, "compare"), exist_ok=True)
     out = ["# Benchmark references", "",
            f"Made by `{a.command.strip()}` (started {a.started}); regenerate with the same command.",
-           f"Settings: {a.settings}.", f"Machine: {machine()}.", "",
+           f"Settings: {a.settings}. photonfarm commit: {a.commit}.", f"Machine: {machine()}.", "",
            "- `furnace`, `point_over_plane`: analytic, computed by `photonfarm_bench` itself "
            "(bench/references.cpp); no file.",
            "- `<scene>.exr` (+ `<scene>.json`, the `photonfarm render --json` summary): long progressive "

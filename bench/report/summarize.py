@@ -138,7 +138,7 @@ def ratio_table(lines, pf, peer, peer_cannot, scenes):
                 continue
             ra = f"{fmt_time(a[0], a[2])} ({a[1]})" if a else "not reached"
             rb = f"{fmt_time(b[0], b[2])} ({b[1]})" if b else "not reached"
-            ratio = ratio_cell(a, b)
+            ratio = ratio_cell(a, b) if not note else "— (peer incomplete)"
             tag = f"{l:.3g}" + (" (lowest common)" if l not in LEVELS else "")
             lines.append(f"| {scene} | {tag} | {ra} | {rb} | {ratio} | {note} |")
 
@@ -256,7 +256,11 @@ def main(folder):
              f"load average {run.get('loadAverage', {}).get('start', float('nan')):.2f} at the start, "
              f"{run.get('loadAverage', {}).get('end', float('nan')):.2f} at the end on {run.get('cores', '?')} cores "
              "(above the core count, other work shared the machine and inflated the times).", ""]
-    refs = {s["scene"]: f"{s['reference']}: {s['referenceSource']}" for s in run["scenes"]}
+    def short(source):  # paths from the repository root, wherever it was checked out
+        i = source.find("bench/references/")
+        return source[i:] if i >= 0 else source
+
+    refs = {s["scene"]: f"{s['reference']}: {short(s['referenceSource'])}" for s in run["scenes"]}
     lines += ["## References", "", "| scene | reference |", "|---|---|"]
     lines += [f"| {s} | {refs[s]} |" for s in scenes]
     lines += ["", "## Time to reach an error: photonfarm", ""]
@@ -267,7 +271,8 @@ def main(folder):
         lines += ["", "## photonfarm's time over Mitsuba's at equal error", "",
                   "Fastest photonfarm configuration against the fastest Mitsuba integrator at each level; "
                   "below 1 photonfarm is faster. Where Mitsuba cannot render an effect of the scene its "
-                  "curve flattens at the missing energy, and the note says which.", ""]
+                  "curve flattens at the missing energy: no ratio is given, and the note says which effect. "
+                  "\"lowest common\" is the lowest error both reached.", ""]
         ratio_table(lines, pf, peer, scene_cannot, scenes)
         for scene, info in sorted(peer_info.get("scenes", {}).items()):
             u = info.get("unitCheck")
