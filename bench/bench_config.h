@@ -11,10 +11,12 @@
 // | --width, --height | 96x72 / 32x24                            | image size                       |
 // | --passes N        | 64 / 4                                   | last pass; checkpoints 1,2,4,..,N|
 // | --photons N       | 20000 / 5000                             | photons emitted per pass         |
+// | --caustic-photons N | RenderSettings' default (100000)       | photons aimed at mirrors/glass a pass (scenes with them) |
 // | --seed N          | 1                                        | render seed (references use 1000+)|
 // | --out DIR         | bench/results / bench/results-quick      | CSVs, final images, references   |
 // | --reference-dir D | bench/references                         | <scene>.exr long renders         |
 // | --scene-dir D     | scenes                                   | where <scene>.gltf files are     |
+// | --references-only | off                                      | write <out>/references and stop  |
 #pragma once
 
 #include <cstdint>
@@ -26,12 +28,14 @@ namespace pf::bench {
 
 struct BenchConfig {
     bool quick = false;
+    bool referencesOnly = false;  // only write the references (analytic ones at this size)
     std::vector<std::string> scenes;
     std::vector<std::string> builders{"bitonic", "stencil", "counting"};
     std::vector<std::string> estimators{"knn", "radius", "progressive"};
     int width = 96, height = 72;
     int passes = 64;
     int photons = 20000;
+    int causticPhotons = -1;  // -1: RenderSettings' default
     uint32_t seed = 1;
     std::filesystem::path outDir, referenceDir, sceneDir;
 };

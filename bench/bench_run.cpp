@@ -14,15 +14,16 @@ namespace pf::bench {
 namespace {
 
 const std::vector<std::string> kProgressColumns{
-    "scene", "builder", "estimator", "config", "width", "height", "photonsPerPass", "pass", "samplesPerPixel",
+    "scene", "builder", "estimator", "config", "width", "height", "photonsPerPass", "causticPhotonsPerPass",
+    "pass", "samplesPerPixel",
     "seconds", "traceMs", "buildMs", "estimateMs", "eyeMs", "shadowMs", "otherMs", "photonsEmitted",
     "photonsStored", "photonsDropped", "eyeRays", "shadowRays", "relMse", "rmse", "meanRatio", "errorEstimate",
-    "nonFinitePixels", "reference"};
+    "nonFinitePixels", "nonFiniteSamples", "reference"};
 const std::vector<std::string> kStageColumns{"scene", "builder", "estimator", "pass", "stage",
                                              "ms", "deltaMs", "launches"};
 const std::vector<std::string> kRateColumns{
     "scene", "builder", "estimator", "width", "height", "pixels", "passes", "photonsPerPass",
-    "photonsEmitted", "photonsStored", "photonsDropped", "traceMs", "photonsTracedPerS", "buildMs",
+    "causticPhotonsPerPass", "photonsEmitted", "photonsStored", "photonsDropped", "traceMs", "photonsTracedPerS", "buildMs",
     "photonsBuiltPerS", "estimateMs", "estimateQueriesMin", "estimateQueriesMax", "queriesPerSMin",
     "queriesPerSMax", "eyeRays", "eyeIntersectMs", "eyeRaysPerS", "shadowRays", "shadowMs", "shadowRaysPerS",
     "passSeconds", "device", "stageClock"};
@@ -55,7 +56,8 @@ void writeRates(BenchOutputs& out, const BenchConfig& c, const RunSpec& spec, co
     const StageRates r = stageRates(g, s.photonsEmitted, s.photonsStored, s.eyeRays, s.shadowRays,
                                     mapsEstimated(s.lastPhotonPass));
     out.rates.row({spec.scene, spec.builder, spec.estimator, cell(c.width), cell(c.height),
-                   cell(c.width * c.height), cell(s.passes), cell(c.photons), cell(s.photonsEmitted),
+                   cell(c.width * c.height), cell(s.passes), cell(c.photons), cell(c.causticPhotons),
+                   cell(s.photonsEmitted),
                    cell(s.photonsStored), cell(s.photonsDropped), cell(g.traceMs), cell(r.photonsTracedPerS),
                    cell(g.buildMs), cell(r.photonsBuiltPerS), cell(g.estimateMs), cell(r.queriesMin),
                    cell(r.queriesMax), cell(r.queriesPerSMin), cell(r.queriesPerSMax), cell(s.eyeRays),
@@ -64,6 +66,27 @@ void writeRates(BenchOutputs& out, const BenchConfig& c, const RunSpec& spec, co
 }
 
 std::string fmt(double v) { return cell(v); }
+
+// The checks that make a fast wrong result fail: no non-finite pixel at any
+// checkpoint, no non-finite sample dropped by the renderer (it replaces them, so the
+// image alone would hide them), and the final image near its reference.
+int finalChecks(BenchOutputs& out, const RunSpec& spec, const BenchConfig& c, const Image& image,
+                uint64_t nonFinitePixels, uint64_t nonFiniteSamples, const Reference& reference) {
+    int failures = check(out, spec, "finite pixels", nonFinitePixels == 0,
+                         std::to_string(nonFinitePixels) + " non-finite pixels over all checkpoints");
+    failures += check(out, spec, "no non-finite samples", nonFiniteSamples == 0,
+                      std::to_string(nonFiniteSamples) + " non-finite samples dropped by the renderer");
+    if (reference.kind == Reference::Kind::kNone) return failures;
+    const ImageComparison e = compareImages(image, reference.image);
+    const double deviation = std::abs(e.meanRatio - 1.0);
+    failures += check(out, spec, "mean within " + fmt(reference.maxMeanDeviation) + " of reference",
+                      std::isfinite(deviation) && deviation <= reference.maxMeanDeviation,
+                      "mean ratio " + fmt(e.meanRatio) + " (" + reference.source + ")");
+    failures += check(out, spec, "relMSE below " + fmt(reference.maxRelMse),
+                      std::isfinite(e.relMse) && e.relMse <= reference.maxRelMse,
+                      "relMSE " + fmt(e.relMse) + " after " + std::to_string(c.passes) + " passes");
+    return failures;
+}
 
 }  // namespace
 
@@ -82,6 +105,7 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
     settings.passes = c.passes;
     settings.seed = c.seed;
     settings.photons = c.photons;
+    settings.causticPhotons = c.causticPhotons;
     settings.photonMap = spec.builder;
     settings.estimator = spec.estimator;
     Renderer renderer(scene, settings);
@@ -111,31 +135,20 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
         nonFiniteTotal += e.nonFinite;
         result.finalRelMse = e.relMse;
         out.progress.row({spec.scene, spec.builder, spec.estimator, configName(spec), cell(c.width),
-                          cell(c.height), cell(c.photons), cell(pass), cell(s.passes), cell(result.seconds),
+                          cell(c.height), cell(c.photons), cell(c.causticPhotons), cell(pass), cell(s.passes),
+                          cell(result.seconds),
                           cell(g.traceMs), cell(g.buildMs), cell(g.estimateMs), cell(g.eyeMs), cell(g.shadowMs),
                           cell(g.otherMs), cell(s.photonsEmitted), cell(s.photonsStored), cell(s.photonsDropped),
                           cell(s.eyeRays), cell(s.shadowRays), cell(e.relMse), cell(e.rmse), cell(e.meanRatio),
-                          cell(double(estimate)), cell(e.nonFinite), reference.kindName()});
+                          cell(double(estimate)), cell(e.nonFinite), cell(s.nonFiniteSamples),
+                          reference.kindName()});
         writeStages(out, spec, pass, s, before);
         before = s.stages;
         if (pass == c.passes) writeRates(out, c, spec, s, result.seconds);
     }
     writeExr(out.imageDir / (spec.scene + "__" + spec.builder + "_" + spec.estimator + ".exr"), image,
              {{"settings", settings.toJson().dump()}, {"renderer", out.device}});
-
-    // The checks: no non-finite pixel anywhere; the final image near its reference.
-    result.failures += check(out, spec, "finite pixels", nonFiniteTotal == 0,
-                             std::to_string(nonFiniteTotal) + " non-finite pixels over all checkpoints");
-    if (reference.kind != Reference::Kind::kNone) {
-        const ImageComparison e = compareImages(image, reference.image);
-        const double deviation = std::abs(e.meanRatio - 1.0);
-        result.failures += check(out, spec, "mean within " + fmt(reference.maxMeanDeviation) + " of reference",
-                                 std::isfinite(deviation) && deviation <= reference.maxMeanDeviation,
-                                 "mean ratio " + fmt(e.meanRatio) + " (" + reference.source + ")");
-        result.failures += check(out, spec, "relMSE below " + fmt(reference.maxRelMse),
-                                 std::isfinite(e.relMse) && e.relMse <= reference.maxRelMse,
-                                 "relMSE " + fmt(e.relMse) + " after " + std::to_string(c.passes) + " passes");
-    }
+    result.failures = finalChecks(out, spec, c, image, nonFiniteTotal, renderer.stats().nonFiniteSamples, reference);
     return result;
 }
 

@@ -31,7 +31,8 @@ namespace {
 nlohmann::json configJson(const BenchConfig& c) {
     return {{"quick", c.quick},     {"scenes", c.scenes},   {"builders", c.builders},
             {"estimators", c.estimators}, {"width", c.width}, {"height", c.height},
-            {"passes", c.passes},   {"photons", c.photons}, {"seed", c.seed},
+            {"passes", c.passes},   {"photons", c.photons}, {"causticPhotons", c.causticPhotons},
+            {"seed", c.seed},
             {"checkpoints", checkpointPasses(c.passes)},
             {"referenceDir", c.referenceDir.string()}, {"sceneDir", c.sceneDir.string()}};
 }
@@ -56,6 +57,10 @@ int benchScene(const BenchConfig& c, const std::string& name, BenchOutputs& out,
                  {{"reference", ref.kindName()}, {"source", ref.source}});
     nlohmann::json runs = nlohmann::json::array();
     int failures = 0;
+    if (c.referencesOnly) {
+        sceneLog = {{"scene", name}, {"reference", ref.kindName()}, {"referenceSource", ref.source}};
+        return 0;
+    }
     for (const auto& builder : c.builders)
         for (const auto& estimator : c.estimators) {
             const RunSpec spec{name, builder, estimator};
@@ -93,7 +98,8 @@ int benchMain(int argc, char** argv) {
     out.device = context->info().renderer;
     std::cout << "photonfarm_bench: " << (c.quick ? "quick" : "full") << " run on " << out.device << ", "
               << c.width << "x" << c.height << ", " << c.passes << " passes, " << c.photons
-              << " photons a pass -> " << c.outDir.string() << std::endl;
+              << " photons a pass (+ " << c.causticPhotons << " aimed at mirrors and glass where the scene has them) -> "
+              << c.outDir.string() << std::endl;
 
     const double loadBefore = loadAverage();
     const auto t0 = std::chrono::steady_clock::now();

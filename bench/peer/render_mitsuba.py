@@ -180,7 +180,7 @@ def run_ladders(args, variant):
             notes[name] = info
             for integ in integrators_for(info):
                 d, _ = convert(scene_path(args.scene_dir, name), args.width, args.height,
-                               integrator={"type": integ, "max_depth": -1})
+                               integrator={"type": integ, "max_depth": -1}, texture_filter=args.texture_filter)
                 cannot = cannot_render(info, integ)
                 last = None
                 for spp, seconds, img in ladder(mi, d, args.max_spp, args.time_limit):
@@ -214,40 +214,73 @@ def error_estimate(even, odd):
     return float(np.mean((even - odd) ** 2 / (4.0 * (m * m + 0.01))))
 
 
+def render_halves(mi, scene, spp, seed):
+    """A long render in 1024-spp chunks alternating into two halves: (image, seconds,
+    spp, noise estimate)."""
+    chunk = min(spp, 1024)
+    halves = [None, None]
+    done = 0
+    t0 = time.perf_counter()
+    while done < spp:
+        img = render_once(mi, scene, chunk, seed + done)
+        k = (done // chunk) % 2
+        halves[k] = img if halves[k] is None else halves[k] + img
+        done += chunk
+    seconds = time.perf_counter() - t0
+    n = done // chunk
+    img = (halves[0] + (halves[1] if halves[1] is not None else 0)) / n
+    est = error_estimate(halves[0] / ((n + 1) // 2), halves[1] / (n // 2)) if halves[1] is not None else float("nan")
+    return img, seconds, done, est
+
+
+def diffuse_mask(mi, scene, width, height):
+    """1 where the camera sees a non-specular surface (or nothing) over the whole pixel
+    (its centre and four corners), 0 where it sees a mirror or glass: the pixels a
+    particle tracer renders completely. One vectorised ray cast."""
+    sensor = scene.sensors()[0]
+    offsets = np.array([(0.5, 0.5), (0.01, 0.01), (0.99, 0.01), (0.01, 0.99), (0.99, 0.99)])
+    ys, xs, k = np.meshgrid(np.arange(height), np.arange(width), np.arange(len(offsets)), indexing="ij")
+    u = ((xs + offsets[k, 0]) / width).ravel()
+    v = ((ys + offsets[k, 1]) / height).ravel()
+    n = u.size
+    ray, _ = sensor.sample_ray(mi.Float(np.zeros(n)), mi.Float(np.full(n, 0.5)), mi.Point2f(mi.Float(u), mi.Float(v)),
+                               mi.Point2f(mi.Float(np.full(n, 0.5)), mi.Float(np.full(n, 0.5))))
+    si = scene.ray_intersect(ray)
+    delta = mi.has_flag(si.bsdf().flags(), mi.BSDFFlags.Delta) & si.is_valid()
+    specular = np.array(delta, dtype=bool).reshape(height, width, len(offsets)).any(axis=2)
+    return (~specular).astype(np.float64)
+
+
 def write_references(args, variant):
-    """Long path-traced renders, in 1024-spp chunks alternating into two halves so that
-    each image carries its own noise estimate (written to <scene>.json beside it)."""
+    """Long path-traced renders with their noise estimates (<scene>.json beside each);
+    where the path tracer cannot render an effect, also a particle-traced render
+    (<scene>.ptracer.exr) and the mask of pixels it renders completely
+    (<scene>.diffuse_mask.exr), so that compare_references.py can check those pixels."""
     import mitsuba as mi
     from gltf_to_mitsuba import convert
     os.makedirs(args.write_reference, exist_ok=True)
     for name in args.scenes:
-        integ = "path"
-        d, info = convert(scene_path(args.scene_dir, name), args.width, args.height,
-                          integrator={"type": integ, "max_depth": -1})
-        scene = mi.load_dict(d)
-        chunk = min(args.spp, 1024)
-        halves = [None, None]
-        done = 0
-        t0 = time.perf_counter()
-        while done < args.spp:
-            img = render_once(mi, scene, chunk, 7000 + done)
-            k = (done // chunk) % 2
-            halves[k] = img if halves[k] is None else halves[k] + img
-            done += chunk
-        seconds = time.perf_counter() - t0
-        n = done // chunk
-        even = halves[0] / ((n + 1) // 2)
-        img = (halves[0] + (halves[1] if halves[1] is not None else 0)) / n
-        est = error_estimate(even, halves[1] / (n // 2)) if halves[1] is not None else float("nan")
-        path = os.path.join(args.write_reference, name + ".exr")
-        write_exr(path, img)
-        cannot = cannot_render(info, integ)
-        with open(os.path.join(args.write_reference, name + ".json"), "w") as f:
-            json.dump({"scene": name, "integrator": integ, "variant": variant, "mitsuba": mi.__version__,
-                       "spp": done, "seconds": seconds, "errorEstimate": est, "cannot": cannot,
-                       "warnings": info["warnings"], "width": args.width, "height": args.height}, f, indent=1)
-        print(f"  {name}: mitsuba-{integ} {done} spp in {seconds:.3g} s, error estimate {est:.3g} -> {path}"
-              + (f"  [cannot: {cannot}]" if cannot else ""), flush=True)
+        _, info = convert(scene_path(args.scene_dir, name), args.width, args.height)
+        for integ in integrators_for(info):
+            d, _ = convert(scene_path(args.scene_dir, name), args.width, args.height,
+                           integrator={"type": integ, "max_depth": -1}, texture_filter=args.texture_filter)
+            scene = mi.load_dict(d)
+            img, seconds, done, est = render_halves(mi, scene, args.spp, 7000)
+            stem = name if integ == "path" else f"{name}.{integ}"
+            path = os.path.join(args.write_reference, stem + ".exr")
+            write_exr(path, img)
+            cannot = cannot_render(info, integ)
+            with open(os.path.join(args.write_reference, stem + ".json"), "w") as f:
+                json.dump({"scene": name, "integrator": integ, "variant": variant, "mitsuba": mi.__version__,
+                           "spp": done, "seconds": seconds, "errorEstimate": est, "cannot": cannot,
+                           "warnings": info["warnings"], "width": args.width, "height": args.height,
+                           "textureFilter": args.texture_filter or "from the file"}, f, indent=1)
+            print(f"  {name}: mitsuba-{integ} {done} spp in {seconds:.3g} s, error estimate {est:.3g} -> {path}"
+                  + (f"  [cannot: {cannot}]" if cannot else ""), flush=True)
+            if integ == "ptracer":
+                mask = diffuse_mask(mi, scene, args.width, args.height)
+                write_exr(os.path.join(args.write_reference, name + ".diffuse_mask.exr"),
+                          np.repeat(mask[:, :, None], 3, axis=2))
 
 
 def main():
@@ -263,6 +296,8 @@ def main():
     p.add_argument("--variant", default="auto")
     p.add_argument("--write-reference", metavar="DIR", help="write long path-traced renders here instead")
     p.add_argument("--spp", type=int, default=16384, help="samples per pixel of --write-reference")
+    p.add_argument("--texture-filter", choices=["nearest", "bilinear"],
+                   help="override the glTF samplers' filter (diagnosis: photonfarm filters bilinearly)")
     args = p.parse_args()
     args.scenes = [s for s in args.scenes.split(",") if s]
     variant = choose_variant(args.variant)

@@ -31,6 +31,7 @@ def load_json(path):
 
 
 def compare(a, ref):
+    """relMSE, mean ratio and per-channel mean ratios (images or masked pixel arrays)."""
     d = a - ref
     rel = float(np.mean(d * d / (ref * ref + 0.01)))
     ratio = float(a.sum() / ref.sum())
@@ -136,6 +137,22 @@ def main():
             verdict += f" (Mitsuba path cannot render {mj['cannot']})"
         out.append(f"| {s} | {pf_desc} | {mi_desc} | {rel:.3g} | {noise:.2g} | {ratio:.4f} "
                    f"({ch[0]:.3f}, {ch[1]:.3f}, {ch[2]:.3f}) | {verdict} |")
+        pt_file = os.path.join(a.dir, "mitsuba", s + ".ptracer.exr")
+        mask_file = os.path.join(a.dir, "mitsuba", s + ".diffuse_mask.exr")
+        if os.path.exists(pt_file) and os.path.exists(mask_file):
+            # The particle tracer renders every pixel that sees a diffuse surface
+            # directly, caustics from point lights included: an independent check there.
+            pt = read_exr(pt_file)
+            mask = read_exr(mask_file)[..., 0] > 0.5
+            pj2 = load_json(os.path.join(a.dir, "mitsuba", s + ".ptracer.json")) or {}
+            rel_m, ratio_m, ch_m = compare(pf_img[mask], pt[mask])
+            noise_m = (pf_noise or 0.0) + pj2.get("errorEstimate", 0.0)
+            beyond_m = rel_m > 3 * noise_m or abs(ratio_m - 1) > 0.01
+            out.append(f"| {s}, the {100 * mask.mean():.0f}% of pixels that see a diffuse surface directly | "
+                       f"{pf_desc} | ptracer {pj2.get('spp', '?')} spp, {pj2.get('seconds', 0):.0f} s, noise "
+                       f"{pj2.get('errorEstimate', float('nan')):.2g} | {rel_m:.3g} | {noise_m:.2g} | {ratio_m:.4f} "
+                       f"({ch_m[0]:.3f}, {ch_m[1]:.3f}, {ch_m[2]:.3f}) | "
+                       f"{'DISAGREE beyond noise' if beyond_m else 'agree within noise'} |")
         diff = np.mean((pf_img - mi_img) / (np.abs(mi_img) + 0.1), axis=2)
         picture(os.path.join(a.dir, "compare", s + ".png"), [pf_img, mi_img, diff],
                 [f"{s}: photonfarm ref" if pf_desc != "analytic" else f"{s}: analytic", "Mitsuba path",

@@ -88,11 +88,12 @@ def best_time(curves, scene, level):
 
 
 def common_error(pf_pts, peer_pts):
-    """The lowest error both curves reach (None if they do not overlap)."""
+    """The lowest error both curves reach, raised by 5% so that configurations that
+    end within a few percent of each other (exact builders give equal images) all
+    count as reaching it (None if the curves do not overlap)."""
     if not pf_pts or not peer_pts:
         return None
-    e = max(min(e for _, e in pf_pts), min(e for _, e in peer_pts))
-    return e
+    return 1.05 * max(min(e for _, e in pf_pts), min(e for _, e in peer_pts))
 
 
 def time_table(lines, curves, label, notes):
@@ -247,11 +248,15 @@ def main(folder):
 
     c = run["config"]
     device = run["device"]["renderer"]
-    title = (f"{'quick' if c['quick'] else 'full'} run, {c['width']}×{c['height']}, {c['photons']} photons a pass, "
+    source_file = os.path.join(folder, "source.txt")
+    source = open(source_file).read().strip() if os.path.exists(source_file) else "unknown"
+    caustic = f" + {c['causticPhotons']} caustic" if c.get("causticPhotons") else ""
+    title = (f"{'quick' if c['quick'] else 'full'} run, {c['width']}×{c['height']}, {c['photons']}{caustic} photons a pass, "
              f"photonfarm on {device}" + (f"; Mitsuba {peer_info['mitsuba']} {peer_info['variant']}" if peer_info
                                          else ""))
     lines = [f"# Benchmark summary", "", title, "",
-             f"photonfarm: {c['passes']} passes, checkpoints {c['checkpoints']}, seed {c['seed']}; "
+             f"photonfarm commit {source}: {c['passes']} passes, checkpoints {c['checkpoints']}, seed {c['seed']}; "
+             f"caustic photons ({c.get('causticPhotons', '?')} a pass) are traced only in scenes with mirrors or glass; "
              f"run took {run['seconds']:.3g} s; failed checks: {run['failures']}; "
              f"load average {run.get('loadAverage', {}).get('start', float('nan')):.2f} at the start, "
              f"{run.get('loadAverage', {}).get('end', float('nan')):.2f} at the end on {run.get('cores', '?')} cores "
@@ -272,7 +277,7 @@ def main(folder):
                   "Fastest photonfarm configuration against the fastest Mitsuba integrator at each level; "
                   "below 1 photonfarm is faster. Where Mitsuba cannot render an effect of the scene its "
                   "curve flattens at the missing energy: no ratio is given, and the note says which effect. "
-                  "\"lowest common\" is the lowest error both reached.", ""]
+                  "\"lowest common\" is 1.05 × the lowest error both reached.", ""]
         ratio_table(lines, pf, peer, scene_cannot, scenes)
         for scene, info in sorted(peer_info.get("scenes", {}).items()):
             u = info.get("unitCheck")
