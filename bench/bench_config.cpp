@@ -89,7 +89,12 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
             *help = true;
             return c;
         }
-        if (i + 1 >= args.size()) throw std::invalid_argument("photonfarm_bench: " + a + " needs a value (or unknown option)");
+        static const std::vector<std::string> kValued{"--scenes", "--builders", "--estimators", "--width",
+                                                      "--height", "--passes", "--photons", "--caustic-photons",
+                                                      "--seed", "--out", "--reference-dir", "--scene-dir"};
+        if (std::find(kValued.begin(), kValued.end(), a) == kValued.end())
+            throw std::invalid_argument("photonfarm_bench: unknown option '" + a + "'");
+        if (i + 1 >= args.size()) throw std::invalid_argument("photonfarm_bench: " + a + " needs a value");
         const std::string v = args[++i];
         if (a == "--scenes") c.scenes = splitList(v);
         else if (a == "--builders") c.builders = splitList(v);

@@ -148,11 +148,14 @@ def main():
             rel_m, ratio_m, ch_m = compare(pf_img[mask], pt[mask])
             noise_m = (pf_noise or 0.0) + pj2.get("errorEstimate", 0.0)
             beyond_m = rel_m > 3 * noise_m or abs(ratio_m - 1) > 0.01
+            per_pixel = np.mean((pf_img - pt) ** 2 / (pt * pt + 0.01), axis=2)[mask]
+            worst = np.sort(per_pixel)[::-1][: max(1, per_pixel.size // 20)].sum() / max(per_pixel.sum(), 1e-30)
             out.append(f"| {s}, the {100 * mask.mean():.0f}% of pixels that see a diffuse surface directly | "
                        f"{pf_desc} | ptracer {pj2.get('spp', '?')} spp, {pj2.get('seconds', 0):.0f} s, noise "
                        f"{pj2.get('errorEstimate', float('nan')):.2g} | {rel_m:.3g} | {noise_m:.2g} | {ratio_m:.4f} "
                        f"({ch_m[0]:.3f}, {ch_m[1]:.3f}, {ch_m[2]:.3f}) | "
-                       f"{'DISAGREE beyond noise' if beyond_m else 'agree within noise'} |")
+                       f"{'DISAGREE beyond noise' if beyond_m else 'agree within noise'}; "
+                       f"{100 * worst:.0f}% of the relMSE in the worst 5% of these pixels |")
         diff = np.mean((pf_img - mi_img) / (np.abs(mi_img) + 0.1), axis=2)
         picture(os.path.join(a.dir, "compare", s + ".png"), [pf_img, mi_img, diff],
                 [f"{s}: photonfarm ref" if pf_desc != "analytic" else f"{s}: analytic", "Mitsuba path",
