@@ -194,54 +194,62 @@ TEST(Renderer, EverySceneRendersWithoutNonFinitePixels) {
 
 namespace pf {
 
+// Renders `passes` passes straight through, and again stopped after `stopAt` and
+// resumed in a fresh Renderer from its checkpoint.
+struct ResumeRun {
+    Image straight, resumed;
+    Checkpoint checkpoint;
+    int resumedPasses = 0;
+};
+
+ResumeRun renderStraightAndResumed(const Scene& scene, const RenderSettings& s, int stopAt, int passes) {
+    test::gpuContext();
+    ResumeRun run;
+    Renderer straight(scene, s);
+    for (int i = 0; i < passes; ++i) straight.renderPass();
+    run.straight = straight.image();
+    Renderer first(scene, s);
+    for (int i = 0; i < stopAt; ++i) first.renderPass();
+    run.checkpoint = first.checkpoint();
+    Renderer resumed(scene, s);
+    resumed.restore(run.checkpoint);
+    for (int i = stopAt; i < passes; ++i) resumed.renderPass();
+    run.resumed = resumed.image();
+    run.resumedPasses = resumed.passes();
+    Checkpoint wrong = run.checkpoint;
+    wrong.width += 1;
+    EXPECT_THROW(resumed.restore(wrong), SettingsError);
+    return run;
+}
+
+RenderSettings checkpointSettings(int photons) {
+    RenderSettings s;
+    s.width = 24;
+    s.height = 18;
+    s.photons = photons;
+    return s;
+}
+
 // A render stopped at pass 3 and resumed from its checkpoint gives the image an
 // uninterrupted render gives: the passes after it use the same random numbers.
 TEST(Renderer, CheckpointResumesExactly) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
-    test::gpuContext();
-    RenderSettings s;
-    s.width = 24;
-    s.height = 18;
-    s.photons = 0;
-    Renderer straight(scene, s);
-    for (int i = 0; i < 6; ++i) straight.renderPass();
-    Renderer first(scene, s);
-    for (int i = 0; i < 3; ++i) first.renderPass();
-    Checkpoint c = first.checkpoint();
-    EXPECT_EQ(c.passes, 3);
-    Renderer resumed(scene, s);
-    resumed.restore(c);
-    for (int i = 0; i < 3; ++i) resumed.renderPass();
-    EXPECT_EQ(resumed.passes(), 6);
-    EXPECT_EQ(resumed.image().rgb, straight.image().rgb);
-    Checkpoint wrong = c;
-    wrong.width = 25;
-    EXPECT_THROW(resumed.restore(wrong), SettingsError);
+    ResumeRun run = renderStraightAndResumed(scene, checkpointSettings(0), 3, 6);
+    EXPECT_EQ(run.checkpoint.passes, 3);
+    EXPECT_EQ(run.resumedPasses, 6);
+    EXPECT_EQ(run.resumed.rgb, run.straight.rgb);
 }
 
 // With photons the resumed render continues the radius schedule of the interrupted
 // one; photon stores are appended in atomic order, so images agree to rounding.
 TEST(Renderer, CheckpointResumesPhotonRendersToRounding) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
-    test::gpuContext();
-    RenderSettings s;
-    s.width = 24;
-    s.height = 18;
-    s.photons = 10000;
-    Renderer straight(scene, s);
-    for (int i = 0; i < 4; ++i) straight.renderPass();
-    Renderer first(scene, s);
-    for (int i = 0; i < 2; ++i) first.renderPass();
-    Checkpoint c = first.checkpoint();
-    EXPECT_GT(c.photonRadius, 0.0f);
-    Renderer resumed(scene, s);
-    resumed.restore(c);
-    for (int i = 0; i < 2; ++i) resumed.renderPass();
-    const Image a = resumed.image(), b = straight.image();
+    ResumeRun run = renderStraightAndResumed(scene, checkpointSettings(10000), 2, 4);
+    EXPECT_GT(run.checkpoint.photonRadius, 0.0f);
     double diff = 0, total = 0;
-    for (size_t i = 0; i < a.rgb.size(); ++i) {
-        diff += std::abs(a.rgb[i] - b.rgb[i]);
-        total += b.rgb[i];
+    for (size_t i = 0; i < run.resumed.rgb.size(); ++i) {
+        diff += std::abs(run.resumed.rgb[i] - run.straight.rgb[i]);
+        total += run.straight.rgb[i];
     }
     EXPECT_LT(diff / total, 1e-4);
 }
