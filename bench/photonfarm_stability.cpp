@@ -28,6 +28,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <thread>
@@ -152,6 +153,7 @@ struct Case {
     std::function<Image(const Scene&, const StabilityConfig&)> expected;  // analytic, or empty
     std::string sameAs;          // else: the name of the case whose image is the answer
     std::string unscaled;        // scaled scenes: the unscaled case, compared with too
+    bool leaveOutPeak = false;   // also compare without the peak (compareOutsidePeak)
     int finalGather = 0;
     std::string estimator = "progressive";
     double maxMeanDeviation = std::nan("");  // NaN: no bound (noise-dominated)
@@ -223,14 +225,16 @@ std::vector<Case> stabilityCases(const StabilityConfig& c) {
             const nlohmann::json extras = nlohmann::json::parse(s.extrasJson);
             return pointLightExact(s, extras.at("intensityWattsPerSr"), extras.at("albedo"), cf.width, cf.height);
         };
+        x.leaveOutPeak = true;
         if (height >= 1.0) x.maxMeanDeviation = 0.01;  // lower: one pixel's jitter dominates the mean
         cases.push_back(x);
     }
     return cases;
 }
 
-// The comparison without the pixels whose answer is over 10x the median answer: under
-// a light against a wall one pixel holds most of the image's mean, and a jittered
+// The comparison without the peak: where the answer's largest pixel is over 100x its
+// median (a light against a wall), the pixels above 1% of that largest one are left
+// out. Under such a light one pixel holds most of the image's mean, and a jittered
 // estimate of it needs about (pixel / distance)^2 samples, so the mean ratio there is
 // noise; the rest of the image says whether the render is right.
 struct OutsidePeak {
@@ -243,11 +247,13 @@ OutsidePeak compareOutsidePeak(const Image& image, const Image& expected) {
     for (size_t i = 0; i < expected.rgb.size(); i += 3) values.push_back(expected.rgb[i]);
     std::vector<float> sorted = values;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const float limit = 10.0f * sorted[sorted.size() / 2];
+    const float median = sorted[sorted.size() / 2];
+    const float largest = *std::max_element(values.begin(), values.end());
+    const float limit = largest > 100.0f * median ? 0.01f * largest : std::numeric_limits<float>::infinity();
     Image a, b;
     a.width = b.width = 1;
     for (size_t p = 0; p < values.size(); ++p) {
-        if (limit > 0 && values[p] > limit) continue;
+        if (values[p] > limit) continue;
         for (int c = 0; c < 3; ++c) {
             a.rgb.push_back(image.rgb[3 * p + c]);
             b.rgb.push_back(expected.rgb[3 * p + c]);
@@ -335,7 +341,8 @@ int stabilityMain(int argc, char** argv) {
         if (!expected.rgb.empty()) {
             e = compareImages(r.image, expected);
             expectedMean = imageMean(expected);
-            outside = compareOutsidePeak(r.image, expected);
+            if (k.leaveOutPeak) outside = compareOutsidePeak(r.image, expected);
+            else outside.e = e;
         } else {
             e.relMse = e.rmse = e.meanRatio = std::nan("");
             outside.e = e;

@@ -10,7 +10,8 @@
 // |---------------|-----------------------------------------------|-------------------------------|
 // | --quick       | off                                           | tiny sweep (CTest BenchSweepQuick) |
 // | --axes a,b    | photons,pixels,triangles                      | which axes                    |
-// | --max-photons | 3000000 / 8000                                | top of the photon axis        |
+// | --max-photons | 3000000 / 8000                                | top of the photon axis (bitonic, stencil and kNN stop at 1e6 below it) |
+// | --configs a,b | counting/progressive,bitonic/progressive,stencil/progressive,counting/knn | photon axis's builder/estimator pairs |
 // | --passes N    | 3 / 2                                         | passes a point; the first is not timed |
 // | --out DIR     | bench/results-sweep / bench/results-sweep-quick | sweep.csv, run.json, embree/ |
 //
@@ -46,6 +47,7 @@ struct SweepConfig {
     bool quick = false;
     std::vector<std::string> axes{"photons", "pixels", "triangles"};
     int maxPhotons = 3000000;
+    std::vector<std::string> configs;  // builder/estimator pairs of the photon axis; empty: all
     int passes = 3;
     std::filesystem::path outDir;
 };
@@ -73,9 +75,16 @@ std::vector<Point> axisPoints(const SweepConfig& c, const std::string& axis) {
                                                                       {"bitonic", "progressive"},
                                                                       {"stencil", "progressive"},
                                                                       {"counting", "knn"}};
-        for (const auto& [builder, estimator] : configs)
+        for (const auto& [builder, estimator] : configs) {
+            if (!c.configs.empty() &&
+                std::find(c.configs.begin(), c.configs.end(), builder + "/" + estimator) == c.configs.end())
+                continue;
+            // On llvmpipe a pass of 3e6 photons takes minutes with the bitonic and stencil
+            // builders (17 s at 3e5 with bitonic, load 12 on 2 cores): only counting goes there.
+            const int cap = builder == "counting" && estimator != "knn" ? c.maxPhotons : std::min(c.maxPhotons, 1000000);
             for (int n : counts)
-                if (n <= c.maxPhotons) out.push_back({axis, 2000, c.quick ? 32 : 64, c.quick ? 24 : 48, n, builder, estimator});
+                if (n <= cap) out.push_back({axis, 2000, c.quick ? 32 : 64, c.quick ? 24 : 48, n, builder, estimator});
+        }
     } else if (axis == "pixels") {
         const std::vector<int> sides = c.quick ? std::vector<int>{16, 32} : std::vector<int>{64, 128, 256, 512, 1024};
         for (int side : sides) out.push_back({axis, 2000, side, side, c.quick ? 2000 : 10000, "counting", "progressive"});
@@ -92,6 +101,7 @@ std::vector<Point> axisPoints(const SweepConfig& c, const std::string& axis) {
 
 const char* usage() {
     return "usage: photonfarm_sweep [--quick] [--axes photons,pixels,triangles] [--max-photons N]\n"
+           "         [--configs counting/progressive,bitonic/progressive,stencil/progressive,counting/knn]\n"
            "         [--passes N] [--out DIR]\n"
            "Times a pass and each stage of the generated sphere room against photons a pass,\n"
            "pixels and triangles; writes sweep.csv, run.json and embree/ (the triangle axis's\n"
@@ -129,21 +139,26 @@ SweepConfig parse(int argc, char** argv, bool* help) {
             *help = true;
             return c;
         }
-        if (a != "--axes" && a != "--max-photons" && a != "--passes" && a != "--out")
+        if (a != "--axes" && a != "--max-photons" && a != "--passes" && a != "--out" && a != "--configs")
             throw std::invalid_argument("photonfarm_sweep: unknown option '" + a + "'");
         if (i + 1 >= args.size()) throw std::invalid_argument("photonfarm_sweep: " + a + " needs a value");
         const std::string v = args[++i];
-        if (a == "--axes") {
-            c.axes.clear();
+        if (a == "--axes" || a == "--configs") {
+            std::vector<std::string>& list = a == "--axes" ? c.axes : c.configs;
+            list.clear();
             std::stringstream in(v);
             for (std::string item; std::getline(in, item, ',');)
-                if (!item.empty()) c.axes.push_back(item);
+                if (!item.empty()) list.push_back(item);
         } else if (a == "--max-photons") c.maxPhotons = number(a, v, 1, 1 << 26);
         else if (a == "--passes") c.passes = number(a, v, 2, 1000);
         else c.outDir = v;
     }
     if (c.axes.empty()) throw std::invalid_argument("photonfarm_sweep: --axes needs at least one axis");
     for (const auto& axis : c.axes) axisPoints(c, axis);  // names checked before the first render
+    for (const auto& pair : c.configs)
+        if (pair != "counting/progressive" && pair != "bitonic/progressive" && pair != "stencil/progressive" &&
+            pair != "counting/knn")
+            throw std::invalid_argument("photonfarm_sweep: --configs: unknown pair '" + pair + "'");
     return c;
 }
 

@@ -111,6 +111,8 @@ def fits(rows):
                               key=lambda r: num(r[key]))
             xs = [num(r[key]) for r in pts_rows]
             for stage, label in STAGES:
+                if stage == "bvhBuildMs" and axis != "triangles":
+                    continue  # built once, from the same triangles on the other axes
                 pts = [(num(r[key]), num(r[stage])) for r in pts_rows]
                 pts = [p for p in pts if p[1] > 0]
                 if len(pts) < 2:
