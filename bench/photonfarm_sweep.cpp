@@ -173,13 +173,14 @@ const std::vector<std::string> kColumns{
     "axis", "builder", "estimator", "photonsPerPass", "width", "height", "pixels", "triangles",
     "measuredPasses", "passMs", "traceMs", "buildMs", "estimateMs", "eyeMs", "eyeIntersectMs", "shadowMs",
     "otherMs", "bvhBuildMs", "photonsStoredPerPass", "photonsDroppedPerPass", "eyeRaysPerPass",
-    "shadowRaysPerPass", "eyeRaysPerS", "shadowRaysPerS", "nonFinitePixels", "loadAverage", "device", "stageClock"};
+    "shadowRaysPerPass", "eyeRaysPerS", "shadowRaysPerS", "bestPassMs", "bestEyeIntersectMs", "bestShadowMs",
+    "bestEyeRaysPerS", "bestShadowRaysPerS", "nonFinitePixels", "loadAverage", "device", "stageClock"};
 
 // The scene and camera of one triangle-axis point for Embree: raw float32 triangles
 // (9 per triangle, world space) and a JSON file with the camera and the light.
 void exportForEmbree(const std::filesystem::path& dir, const std::string& name, const Scene& scene,
                      const Renderer& renderer, const Point& p, double eyeRaysPerS, double shadowRaysPerS,
-                     uint64_t eyeRays, uint64_t shadowRays) {
+                     double bestEyeRaysPerS, double bestShadowRaysPerS, uint64_t eyeRays, uint64_t shadowRays) {
     std::filesystem::create_directories(dir);
     {
         std::ofstream tri(dir / (name + ".f32"), std::ios::binary);
@@ -201,7 +202,8 @@ void exportForEmbree(const std::filesystem::path& dir, const std::string& name, 
         {"light", {scene.lights.at(0).position.x, scene.lights.at(0).position.y, scene.lights.at(0).position.z}},
         {"sceneScale", glm::length(scene.bounds.extent())},
         {"photonfarm", {{"eyeRaysPerPass", eyeRays}, {"shadowRaysPerPass", shadowRays},
-                        {"eyeRaysPerS", eyeRaysPerS}, {"shadowRaysPerS", shadowRaysPerS}}}};
+                        {"eyeRaysPerS", eyeRaysPerS}, {"shadowRaysPerS", shadowRaysPerS},
+                        {"bestEyeRaysPerS", bestEyeRaysPerS}, {"bestShadowRaysPerS", bestShadowRaysPerS}}}};
     std::ofstream(dir / (name + ".json")) << j.dump(2) << "\n";
 }
 
@@ -233,16 +235,30 @@ uint64_t runPoint(const SweepConfig& c, const Point& p, const std::string& devic
     Renderer renderer(scene, s);
     renderer.renderPass();  // first use of every shader and buffer: not timed
     const RenderStats first = renderer.stats();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int pass = 1; pass < c.passes; ++pass) renderer.renderPass();
-    (void)renderer.stats();  // waits for the GPU
-    const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const RenderStats last = renderer.stats();
+    // Each timed pass on its own too: the best pass (least disturbed by other work on a
+    // shared machine) gives the ray rates compared with Embree's best repeat.
+    RenderStats previous = first;
+    double wallMs = 0, bestPassMs = 1e300, bestEyeMs = 1e300, bestShadowMs = 1e300;
+    for (int pass = 1; pass < c.passes; ++pass) {
+        const auto t0 = std::chrono::steady_clock::now();
+        renderer.renderPass();
+        const RenderStats now = renderer.stats();  // waits for the GPU
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const StageGroups d = minus(groupStages(now.stages), groupStages(previous.stages));
+        wallMs += ms;
+        bestPassMs = std::min(bestPassMs, ms);
+        bestEyeMs = std::min(bestEyeMs, d.eyeIntersectMs);
+        bestShadowMs = std::min(bestShadowMs, d.shadowMs);
+        previous = now;
+    }
+    const RenderStats& last = previous;
     const int n = c.passes - 1;
     const StageGroups g = minus(groupStages(last.stages), groupStages(first.stages));
     const double eyeRays = double(last.eyeRays - first.eyeRays) / n, shadowRays = double(last.shadowRays - first.shadowRays) / n;
     const double eyeRate = g.eyeIntersectMs > 0 ? eyeRays * n / (g.eyeIntersectMs * 1e-3) : 0.0;
     const double shadowRate = g.shadowMs > 0 ? shadowRays * n / (g.shadowMs * 1e-3) : 0.0;
+    const double bestEyeRate = bestEyeMs > 0 ? eyeRays / (bestEyeMs * 1e-3) : 0.0;
+    const double bestShadowRate = bestShadowMs > 0 ? shadowRays / (bestShadowMs * 1e-3) : 0.0;
     const uint64_t nonFinite = countNonFinite(renderer.image());
     csv.row({p.axis, p.builder, p.estimator, cell(p.photons), cell(p.width), cell(p.height), cell(p.width * p.height),
              cell(uint64_t(scene.triangleCount())), cell(n), cell(wallMs / n), cell(g.traceMs / n), cell(g.buildMs / n),
@@ -250,13 +266,14 @@ uint64_t runPoint(const SweepConfig& c, const Point& p, const std::string& devic
              cell(g.otherMs / n), cell(last.bvhBuildSeconds * 1e3),
              cell(double(last.photonsStored - first.photonsStored) / n),
              cell(double(last.photonsDropped - first.photonsDropped) / n), cell(eyeRays), cell(shadowRays),
-             cell(eyeRate), cell(shadowRate), cell(nonFinite), cell(loadAverage()), device, last.stageClock});
+             cell(eyeRate), cell(shadowRate), cell(bestPassMs), cell(bestEyeMs), cell(bestShadowMs), cell(bestEyeRate),
+             cell(bestShadowRate), cell(nonFinite), cell(loadAverage()), device, last.stageClock});
     std::cout << "  " << p.axis << " " << p.builder << "/" << p.estimator << " photons " << p.photons << ", "
               << p.width << "x" << p.height << ", " << scene.triangleCount() << " triangles: " << cell(wallMs / n)
               << " ms a pass" << (nonFinite ? "  NON-FINITE PIXELS" : "") << std::endl;
     if (p.axis == "triangles")
         exportForEmbree(c.outDir / "embree", "room_" + std::to_string(scene.triangleCount()), scene, renderer, p,
-                        eyeRate, shadowRate, uint64_t(eyeRays), uint64_t(shadowRays));
+                        eyeRate, shadowRate, bestEyeRate, bestShadowRate, uint64_t(eyeRays), uint64_t(shadowRays));
     return nonFinite;
 }
 
@@ -280,11 +297,11 @@ int sweepMain(int argc, char** argv) {
     std::cout << "photonfarm_sweep: " << (c.quick ? "quick" : "full") << " on " << device << " -> "
               << c.outDir.string() << std::endl;
     const double loadBefore = loadAverage();
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto start = std::chrono::steady_clock::now();
     uint64_t nonFinite = 0;
     for (const auto& axis : c.axes)
         for (const Point& p : axisPoints(c, axis)) nonFinite += runPoint(c, p, device, csv);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const nlohmann::json run = {{"quick", c.quick}, {"axes", c.axes}, {"maxPhotons", c.maxPhotons},
                                 {"passes", c.passes}, {"device", device}, {"seconds", seconds},
                                 {"loadAverage", {{"start", loadBefore}, {"end", loadAverage()}}},

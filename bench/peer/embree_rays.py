@@ -18,6 +18,8 @@ embreex's run() calls rtcIntersect1 / rtcOccluded1 once a ray in a loop on one
 thread, so the rays are split over one process per core (the scene built in each
 before the clock starts); the time is the slowest process's, from a common start.
 Single-ray calls, no packets or streams: a lower bound on what Embree can do.
+Embree's time is its best repeat, photonfarm's its best pass (photonfarm_sweep), so
+that other work on a shared machine disturbs the fraction as little as it can.
 Writes <sweep>/embree.csv; bench/report/growth.py puts photonfarm's rays/s beside it.
 
   embree_rays.py SWEEP_DIR [--processes N] [--repeats R]
@@ -123,7 +125,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("sweep_dir")
     ap.add_argument("--processes", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=10)
     args = ap.parse_args()
     try:
         import embreex  # noqa: F401
@@ -145,12 +147,15 @@ def main():
                "processes": args.processes, **r,
                "photonfarmEyeRaysPerPass": pf["eyeRaysPerPass"], "photonfarmShadowRaysPerPass": pf["shadowRaysPerPass"],
                "photonfarmEyeRaysPerS": pf["eyeRaysPerS"], "photonfarmShadowRaysPerS": pf["shadowRaysPerS"],
-               "eyeFraction": pf["eyeRaysPerS"] / r["primaryRaysPerS"],
-               "shadowFraction": pf["shadowRaysPerS"] / r["shadowRaysPerS"],
+               "photonfarmBestEyeRaysPerS": pf["bestEyeRaysPerS"],
+               "photonfarmBestShadowRaysPerS": pf["bestShadowRaysPerS"],
+               # Best pass over best repeat: both the least disturbed by other work.
+               "eyeFraction": pf["bestEyeRaysPerS"] / r["primaryRaysPerS"],
+               "shadowFraction": pf["bestShadowRaysPerS"] / r["shadowRaysPerS"],
                "loadAverage": os.getloadavg()[0]}
         rows.append(row)
         print(f"  {name}: Embree {r['primaryRaysPerS']:.3g} primary, {r['shadowRaysPerS']:.3g} shadow rays/s; "
-              f"photonfarm {pf['eyeRaysPerS']:.3g} / {pf['shadowRaysPerS']:.3g} "
+              f"photonfarm (best pass) {pf['bestEyeRaysPerS']:.3g} / {pf['bestShadowRaysPerS']:.3g} "
               f"({row['eyeFraction']:.3g} / {row['shadowFraction']:.3g} of Embree)")
     with open(os.path.join(args.sweep_dir, "embree.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))

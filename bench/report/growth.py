@@ -151,13 +151,15 @@ def embree_table(sweep_dir):
     if os.path.exists(os.path.join(sweep_dir, "embree.json")):
         meta = json.load(open(os.path.join(sweep_dir, "embree.json")))
     lines = [f"### photonfarm's rays/s as a fraction of Embree's (embreex {meta.get('embreex', '?')}, "
-             f"{meta.get('processes', '?')} processes, single-ray rtcIntersect1/rtcOccluded1)", "",
+             f"{meta.get('processes', '?')} processes, single-ray rtcIntersect1/rtcOccluded1; Embree's best of "
+             f"{meta.get('repeats', '?')} repeats, photonfarm's best timed pass of its 'render: intersect' and "
+             f"'render: shadow rays' stages)", "",
              "| triangles | image | camera rays: Embree / photonfarm rays/s | fraction | shadow rays: Embree / "
              "photonfarm rays/s | fraction |", "|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: num(r["triangles"])):
         lines.append(f"| {int(num(r['triangles']))} | {r['width']}×{r['height']} | {g(num(r['primaryRaysPerS']))} / "
-                     f"{g(num(r['photonfarmEyeRaysPerS']))} | **{g(num(r['eyeFraction']))}** | "
-                     f"{g(num(r['shadowRaysPerS']))} / {g(num(r['photonfarmShadowRaysPerS']))} | "
+                     f"{g(num(r['photonfarmBestEyeRaysPerS']))} | **{g(num(r['eyeFraction']))}** | "
+                     f"{g(num(r['shadowRaysPerS']))} / {g(num(r['photonfarmBestShadowRaysPerS']))} | "
                      f"**{g(num(r['shadowFraction']))}** |")
     return lines
 
@@ -227,7 +229,7 @@ def main(argv):
              f"Device: {run.get('device', '?')}; {run.get('cores', '?')} cores; {run.get('seconds', float('nan')):.0f} s; "
              f"load average {load.get('start', float('nan')):.2f} at the start, {load.get('end', float('nan')):.2f} "
              f"at the end. Times are per pass, averaged over {int(run.get('passes', 0)) - 1} pass(es) after the "
-             "first (BVH build: once a render).", "",
+             "first (BVH build: once a render)." + (" " + run["note"] if run.get("note") else ""), "",
              "| axis | configuration | stage | range | ms a pass (smallest → largest) | k, all points | k, top 3 | "
              "expected |", "|---|---|---|---|---|---|---|---|"]
     for f in fitted:
