@@ -16,6 +16,7 @@ security:
 tags:
   - name: scenes
   - name: jobs
+  - name: batches
   - name: workers
   - name: health
 paths:
@@ -85,6 +86,13 @@ paths:
       operationId: listJobs
       parameters:
         - {name: state, in: query, schema: {$ref: '#/components/schemas/JobState'}}
+        - {name: batch, in: query, description: only the jobs of this batch, schema: {type: string, pattern: '^batch_[0-9a-f]{16}$'}}
+        - name: label
+          in: query
+          description: 'key=value; repeatable, every one must match'
+          style: form
+          explode: true
+          schema: {type: array, maxItems: 32, items: {type: string, pattern: '^[A-Za-z0-9._/-]{1,63}=.*$'}}
         - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
         - {name: offset, in: query, schema: {type: integer, minimum: 0, default: 0}}
       responses:
@@ -154,6 +162,95 @@ paths:
       responses:
         '200': {description: Tone-mapped sRGB, content: {image/png: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
+  /api/v1/batches:
+    post:
+      tags: [batches]
+      operationId: createBatch
+      summary: Queue one job per frame (every camera, listed cameras, camera transforms, or animation frames)
+      parameters:
+        - name: Idempotency-Key
+          in: header
+          description: A retried request with the same key answers the batch it made (200) instead of a new one.
+          schema: {type: string, maxLength: 200}
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: '#/components/schemas/BatchCreate'}}}
+      responses:
+        '201': {description: Queued, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
+        '200': {description: Replayed by Idempotency-Key, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
+    get:
+      tags: [batches]
+      operationId: listBatches
+      parameters:
+        - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: offset, in: query, schema: {type: integer, minimum: 0, default: 0}}
+      responses:
+        '200': {description: 'Newest first (without the job lists)', content: {application/json: {schema: {$ref: '#/components/schemas/BatchList'}}}}
+        '400': {$ref: '#/components/responses/Error'}
+  /api/v1/batches/{id}:
+    get:
+      tags: [batches]
+      operationId: getBatch
+      parameters: [{$ref: '#/components/parameters/BatchId'}]
+      responses:
+        '200': {description: 'The batch; state, counts and progress derived from its jobs', content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
+        '404': {$ref: '#/components/responses/Error'}
+    delete:
+      tags: [batches]
+      operationId: deleteBatch
+      summary: Delete a batch with its jobs, events and files (running frames are cancelled on their next heartbeat)
+      parameters: [{$ref: '#/components/parameters/BatchId'}]
+      responses:
+        '204': {description: Deleted}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/batches/{id}/cancel:
+    post:
+      tags: [batches]
+      operationId: cancelBatch
+      summary: Cancel every frame not yet finished
+      parameters: [{$ref: '#/components/parameters/BatchId'}]
+      responses:
+        '200': {description: Cancelled, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
+        '404': {$ref: '#/components/responses/Error'}
+        '409': {$ref: '#/components/responses/Error'}
+  /api/v1/batches/{id}/events:
+    get:
+      tags: [batches]
+      operationId: batchEvents
+      summary: 'Server-sent events: "frame" {job, frame, state, previous} per frame state change, each followed by "progress" {state, counts, passes, passesTotal, progress}; from after Last-Event-ID, until every frame is finished'
+      parameters:
+        - {$ref: '#/components/parameters/BatchId'}
+        - {name: Last-Event-ID, in: header, schema: {type: integer, minimum: 0}}
+        - {name: lastEventId, in: query, schema: {type: integer, minimum: 0}}
+      responses:
+        '200':
+          description: 'A text/event-stream; each event is "id: N", "event: frame|progress", "data: <JSON>"'
+          content: {text/event-stream: {schema: {type: string}}}
+        '400': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/batches/{id}/results:
+    get:
+      tags: [batches]
+      operationId: getBatchResults
+      parameters: [{$ref: '#/components/parameters/BatchId'}]
+      responses:
+        '200': {description: 'Per frame: its job, state and result URLs (null until done)', content: {application/json: {schema: {$ref: '#/components/schemas/BatchResults'}}}}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/batches/{id}/results.zip:
+    get:
+      tags: [batches]
+      operationId: getBatchResultsZip
+      summary: 'Every finished frame''s EXR as frame-00000.exr ..., a stored (uncompressed) zip streamed file by file'
+      parameters: [{$ref: '#/components/parameters/BatchId'}]
+      responses:
+        '200': {description: The zip, content: {application/zip: {schema: {type: string, format: binary}}}}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/workers:
     post:
       tags: [workers]
@@ -167,6 +264,23 @@ paths:
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
+    get:
+      tags: [workers]
+      operationId: listWorkers
+      summary: Registered workers with their state (active or quarantined) and failures, newest first
+      responses:
+        '200': {description: The workers, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerList'}}}}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+  /api/v1/workers/{id}/enable:
+    post:
+      tags: [workers]
+      operationId: enableWorker
+      summary: Lift a quarantine and forget the worker's failures in a row
+      parameters: [{$ref: '#/components/parameters/WorkerId'}]
+      responses:
+        '200': {description: Enabled, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerStatus'}}}}
+        '404': {$ref: '#/components/responses/Error'}
   /api/v1/leases:
     post:
       tags: [workers]
@@ -180,6 +294,9 @@ paths:
         '200': {description: A lease, content: {application/json: {schema: {$ref: '#/components/schemas/Lease'}}}}
         '204': {description: No work}
         '400': {$ref: '#/components/responses/Error'}
+        '403':
+          description: 'The other kind of token, or code worker_quarantined: the worker failed --worker-failure-limit leases in a row and may not lease until details.until (ms since the Unix epoch; Retry-After in seconds) or a client enables it'
+          content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
         '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/heartbeat:
     post:
@@ -313,6 +430,8 @@ components:
     JobId: {name: id, in: path, required: true, schema: {type: string, pattern: '^job_[0-9a-f]{16}$'}}
     LeaseId: {name: id, in: path, required: true, schema: {type: string, pattern: '^lease_[0-9a-f]{24}$'}}
     SceneId: {name: id, in: path, required: true, schema: {type: string, pattern: '^[0-9a-f]{64}$'}}
+    BatchId: {name: id, in: path, required: true, schema: {type: string, pattern: '^batch_[0-9a-f]{16}$'}}
+    WorkerId: {name: id, in: path, required: true, schema: {type: string, pattern: '^wkr_[0-9a-f]{16}$'}}
   responses:
     Error:
       description: An error
@@ -355,6 +474,13 @@ components:
         settings: {$ref: '#/components/schemas/RenderSettings'}
         priority: {type: integer, minimum: -100, maximum: 100, default: 0}
         name: {type: string, maxLength: 200}
+        labels: {$ref: '#/components/schemas/Labels'}
+    Labels:
+      description: at most 32; keys of A-Z a-z 0-9 . _ / - (1 to 63), values at most 256 characters
+      type: object
+      maxProperties: 32
+      propertyNames: {pattern: '^[A-Za-z0-9._/-]{1,63}$'}
+      additionalProperties: {type: string, maxLength: 256}
     Job:
       type: object
       properties:
@@ -376,12 +502,122 @@ components:
         error: {type: [string, 'null']}
         errorEstimate: {type: [number, 'null'], description: reference-free relMSE from even/odd passes}
         warnings: {type: array, items: {type: string}}
+        labels: {$ref: '#/components/schemas/Labels'}
+        batch: {type: [string, 'null'], description: the batch this job is a frame of}
+        frame: {type: [integer, 'null'], description: its frame index in the batch}
         links: {type: object, additionalProperties: {type: string}}
     JobList:
       type: object
       properties:
         jobs: {type: array, items: {$ref: '#/components/schemas/Job'}}
         nextOffset: {type: [integer, 'null']}
+    BatchCreate:
+      type: object
+      additionalProperties: false
+      required: [scene, frames]
+      properties:
+        scene: {type: string, description: a scene id from POST /api/v1/scenes}
+        settings: {$ref: '#/components/schemas/RenderSettings'}
+        priority: {type: integer, minimum: -100, maximum: 100, default: 0}
+        name: {type: string, maxLength: 200}
+        labels: {$ref: '#/components/schemas/Labels'}
+        frames:
+          description: 'Exactly one kind; each frame is one job whose settings are these settings plus the frame''s override: camera, cameraTransform, or time and animation. At most --max-batch-frames (10000) frames, else 422.'
+          oneOf:
+            - type: object
+              additionalProperties: false
+              required: [cameras]
+              properties:
+                cameras:
+                  oneOf:
+                    - {const: all}
+                    - {type: array, minItems: 1, items: {type: integer, minimum: 0}, description: camera indices of the scene; repeats allowed}
+            - type: object
+              additionalProperties: false
+              required: [transforms]
+              properties:
+                transforms:
+                  type: array
+                  minItems: 1
+                  items: {type: array, minItems: 16, maxItems: 16, items: {type: number}, description: column-major camera-to-world matrix}
+            - type: object
+              additionalProperties: false
+              required: [animation]
+              properties:
+                animation:
+                  type: object
+                  additionalProperties: false
+                  required: [start, end, fps]
+                  description: frames at start, start + 1/fps, ... up to end (seconds)
+                  properties:
+                    start: {type: number}
+                    end: {type: number}
+                    fps: {type: number, exclusiveMinimum: 0}
+                    index: {type: integer, minimum: -1, default: -1, description: 'the glTF animation; -1: all'}
+    BatchState:
+      type: string
+      description: 'queued: no frame started; running: some frame live and some started or finished; done, failed, cancelled: every frame so; partial: finished, mixed'
+      enum: [queued, running, done, failed, cancelled, partial]
+    Batch:
+      type: object
+      properties:
+        id: {type: string}
+        name: {type: string}
+        scene: {type: string}
+        state: {$ref: '#/components/schemas/BatchState'}
+        priority: {type: integer}
+        labels: {$ref: '#/components/schemas/Labels'}
+        settings: {type: object, description: the settings as submitted, before each frame's override}
+        frames: {type: integer}
+        jobs: {type: array, items: {type: string}, description: job ids in frame order (not in listings)}
+        counts: {type: object, additionalProperties: {type: integer}, description: jobs by JobState}
+        passes: {type: integer}
+        passesTotal: {type: integer}
+        progress: {type: number, description: passes done / passes total, 0 to 1}
+        elapsedSeconds: {type: number}
+        createdAt: {type: integer, description: ms since the Unix epoch}
+        cancelledAt: {type: [integer, 'null']}
+        links: {type: object, additionalProperties: {type: string}}
+    BatchList:
+      type: object
+      properties:
+        batches: {type: array, items: {$ref: '#/components/schemas/Batch'}}
+        nextOffset: {type: [integer, 'null']}
+    BatchResults:
+      type: object
+      properties:
+        batch: {type: string}
+        state: {$ref: '#/components/schemas/BatchState'}
+        zip: {type: string}
+        frames:
+          type: array
+          items:
+            type: object
+            properties:
+              frame: {type: integer}
+              job: {type: string}
+              state: {$ref: '#/components/schemas/JobState'}
+              name: {type: string, description: its file name in results.zip}
+              resultExr: {type: [string, 'null']}
+              resultPng: {type: [string, 'null']}
+    WorkerStatus:
+      type: object
+      properties:
+        id: {type: string}
+        name: {type: string}
+        eglDevice: {type: string}
+        glRenderer: {type: string}
+        software: {type: boolean}
+        registeredAt: {type: integer}
+        lastSeenAt: {type: integer}
+        failures: {type: integer, description: failed or expired leases in all}
+        consecutiveFailures: {type: integer, description: failed or expired leases in a row; a finished lease resets it}
+        state: {type: string, enum: [active, quarantined]}
+        quarantinedUntil: {type: [integer, 'null'], description: ms since the Unix epoch}
+    WorkerList:
+      type: object
+      properties:
+        workers: {type: array, items: {$ref: '#/components/schemas/WorkerStatus'}}
     WorkerRegistration:
       type: object
       additionalProperties: false

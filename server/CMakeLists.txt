@@ -1,16 +1,18 @@
 # The render service: photonfarm_server (store, state machine, handlers) and the
 # photonfarm-server executable; `photonfarm serve` links it too.
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+find_package(ZLIB REQUIRED)  # crc32 for the batch results zip (store/stored_zip.cpp)
 
 add_library(photonfarm_server STATIC
   server.cpp serve_main.cpp router.cpp job_state_machine.cpp
-  store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp
-  handlers/api_error.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/workers.cpp
+  store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp store/stored_zip.cpp
+  handlers/api_error.cpp handlers/job_requests.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/batches.cpp
+  handlers/workers.cpp
   handlers/events.cpp handlers/health.cpp)
 target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_server
   PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 nlohmann_json::nlohmann_json
-  PRIVATE photonfarm_warnings)
+  PRIVATE ZLIB::ZLIB photonfarm_warnings)
 
 # The web client's default folder (serve_main.cpp) and the settings schema, embedded so
 # GET /api/v1/schema/render-settings needs no source tree.

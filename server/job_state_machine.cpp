@@ -8,7 +8,9 @@ namespace {
 const char* kJobColumns =
     "id, scene_id, name, state, priority, settings, passes_done, passes_total, checkpoint_passes, "
     "failures, error_estimate, error_message, worker_id, has_preview, has_result, created_ms, "
-    "updated_ms, started_ms, finished_ms";
+    "updated_ms, started_ms, finished_ms, batch_id, frame, labels";
+
+const char* kBatchColumns = "id, scene_id, name, priority, labels, settings, frames, cancelled_ms, created_ms";
 
 JobRecord readJob(const Statement& s) {
     JobRecord j;
@@ -31,7 +33,35 @@ JobRecord readJob(const Statement& s) {
     j.updatedMs = s.integer(16);
     if (!s.isNull(17)) j.startedMs = s.integer(17);
     if (!s.isNull(18)) j.finishedMs = s.integer(18);
+    j.batchId = s.text(19);
+    if (!s.isNull(20)) j.frame = int(s.integer(20));
+    j.labels = nlohmann::json::parse(s.text(21));
     return j;
+}
+
+BatchRecord readBatch(const Statement& s) {
+    BatchRecord b;
+    b.id = s.text(0);
+    b.sceneId = s.text(1);
+    b.name = s.text(2);
+    b.priority = int(s.integer(3));
+    b.labels = nlohmann::json::parse(s.text(4));
+    b.settings = nlohmann::json::parse(s.text(5));
+    b.frames = int(s.integer(6));
+    if (!s.isNull(7)) b.cancelledMs = s.integer(7);
+    b.createdMs = s.integer(8);
+    return b;
+}
+
+// A batch's state from its jobs' states: finished ones that all agree name it, a
+// mixed finish is partial; while any is live it is running once one has started.
+std::string batchState(const std::map<std::string, int>& counts, int total) {
+    auto n = [&](const char* state) { return counts.count(state) ? counts.at(state) : 0; };
+    const int live = n("queued") + n("leased") + n("running");
+    if (live > 0) return live == n("queued") && n("done") + n("failed") + n("cancelled") == 0 ? "queued" : "running";
+    for (const char* state : {"done", "failed", "cancelled"})
+        if (n(state) == total) return state;
+    return "partial";
 }
 
 LeaseRecord readLease(const Statement& s) {
@@ -64,6 +94,15 @@ void JobStateMachine::setState(const JobRecord& job, const std::string& state, c
     nlohmann::json data = {{"state", state}, {"previous", job.state}};
     if (extra.is_object()) data.update(extra);
     addEvent(job.id, "state", data);
+    if (!job.batchId.empty()) {
+        // The batch's own stream: this frame's change, then where the batch stands.
+        addEvent(job.batchId, "frame",
+                 {{"job", job.id}, {"frame", job.frame.value_or(0)}, {"state", state}, {"previous", job.state}});
+        const BatchSummary b = summaryLocked(job.batchId);
+        addEvent(job.batchId, "progress",
+                 {{"state", b.state}, {"counts", b.counts}, {"passes", b.passesDone}, {"passesTotal", b.passesTotal},
+                  {"progress", b.progress()}});
+    }
 }
 
 std::pair<JobRecord, bool> JobStateMachine::create(const NewJob& n) {
@@ -77,16 +116,154 @@ std::pair<JobRecord, bool> JobStateMachine::create(const NewJob& n) {
             return {*job(id), false};
         }
     }
+    const std::string id = insertJobLocked(n);
+    t.commit();
+    return {*job(id), true};
+}
+
+std::string JobStateMachine::insertJobLocked(const NewJob& n) {
     const std::string id = newJobId();
     const int64_t now = m_clock.nowMs();
     m_db.execute("INSERT INTO jobs(id, seq, scene_id, name, priority, settings, state, passes_total, "
-                 "idempotency_key, created_ms, updated_ms) "
-                 "VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?, ?, ?, ?, 'queued', ?, ?, ?, ?)",
+                 "idempotency_key, created_ms, updated_ms, batch_id, frame, labels) "
+                 "VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?, ?, ?, ?, 'queued', ?, ?, ?, ?, ?, ?, ?)",
                  {id, n.sceneId, n.name, int64_t(n.priority), n.settings.dump(), int64_t(n.passesTotal),
-                  n.idempotencyKey.empty() ? SqlValue(nullptr) : SqlValue(n.idempotencyKey), now, now});
+                  n.idempotencyKey.empty() ? SqlValue(nullptr) : SqlValue(n.idempotencyKey), now, now,
+                  n.batchId.empty() ? SqlValue(nullptr) : SqlValue(n.batchId),
+                  n.frame ? SqlValue(int64_t(*n.frame)) : SqlValue(nullptr), n.labels.dump()});
     addEvent(id, "state", {{"state", "queued"}});
+    return id;
+}
+
+std::pair<BatchRecord, bool> JobStateMachine::createBatch(const NewBatch& n) {
+    Transaction t(m_db);
+    if (!n.idempotencyKey.empty()) {
+        Statement s = m_db.prepare("SELECT id FROM batches WHERE idempotency_key = ?");
+        s.bind(1, n.idempotencyKey);
+        if (s.step()) {
+            const std::string id = s.text(0);
+            t.commit();
+            return {*batch(id), false};
+        }
+    }
+    const std::string id = newBatchId();
+    const int64_t now = m_clock.nowMs();
+    m_db.execute("INSERT INTO batches(id, seq, scene_id, name, priority, labels, settings, frames, idempotency_key, "
+                 "created_ms) VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM batches), ?, ?, ?, ?, ?, ?, ?, ?)",
+                 {id, n.sceneId, n.name, int64_t(n.priority), n.labels.dump(), n.settings.dump(),
+                  int64_t(n.frames.size()), n.idempotencyKey.empty() ? SqlValue(nullptr) : SqlValue(n.idempotencyKey),
+                  now});
+    for (size_t i = 0; i < n.frames.size(); ++i) {
+        NewJob job;
+        job.sceneId = n.sceneId;
+        job.name = n.name.empty() ? "frame " + std::to_string(i) : n.name + " frame " + std::to_string(i);
+        if (job.name.size() > 200) job.name = "frame " + std::to_string(i);
+        job.priority = n.priority;
+        job.settings = n.frames[i].first;
+        job.passesTotal = n.frames[i].second;
+        job.labels = n.labels;
+        job.batchId = id;
+        job.frame = int(i);
+        insertJobLocked(job);
+    }
+    const BatchSummary b = summaryLocked(id);
+    addEvent(id, "progress", {{"state", b.state}, {"counts", b.counts}, {"passes", 0}, {"passesTotal", b.passesTotal},
+                              {"progress", 0.0}});
     t.commit();
-    return {*job(id), true};
+    return {*batch(id), true};
+}
+
+std::optional<BatchRecord> JobStateMachine::batch(const std::string& id) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare(std::string("SELECT ") + kBatchColumns + " FROM batches WHERE id = ?");
+    s.bind(1, id);
+    if (!s.step()) return std::nullopt;
+    return readBatch(s);
+}
+
+std::vector<BatchRecord> JobStateMachine::listBatches(int limit, int offset) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare(std::string("SELECT ") + kBatchColumns + " FROM batches ORDER BY seq DESC LIMIT ? OFFSET ?");
+    s.bind(1, int64_t(limit)).bind(2, int64_t(offset));
+    std::vector<BatchRecord> out;
+    while (s.step()) out.push_back(readBatch(s));
+    return out;
+}
+
+std::vector<JobRecord> JobStateMachine::batchJobs(const std::string& batchId) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare(std::string("SELECT ") + kJobColumns + " FROM jobs WHERE batch_id = ? ORDER BY frame");
+    s.bind(1, batchId);
+    std::vector<JobRecord> out;
+    while (s.step()) out.push_back(readJob(s));
+    return out;
+}
+
+BatchSummary JobStateMachine::summary(const std::string& batchId) {
+    std::lock_guard lock(m_db.mutex());
+    return summaryLocked(batchId);
+}
+
+BatchSummary JobStateMachine::summaryLocked(const std::string& batchId) {
+    BatchSummary b;
+    for (const auto& state : states()) b.counts[state] = 0;
+    Statement s = m_db.prepare("SELECT state, COUNT(*), SUM(passes_done), SUM(passes_total), MIN(started_ms), "
+                               "MAX(finished_ms) FROM jobs WHERE batch_id = ? GROUP BY state");
+    s.bind(1, batchId);
+    int total = 0;
+    std::optional<int64_t> finished;
+    while (s.step()) {
+        const std::string state = s.text(0);
+        b.counts[state] = int(s.integer(1));
+        total += int(s.integer(1));
+        // A finished frame counts all its passes: one that stopped early on its target
+        // error or time limit is still complete.
+        b.passesDone += state == "done" ? s.integer(3) : s.integer(2);
+        b.passesTotal += s.integer(3);
+        if (!s.isNull(4) && (!b.startedMs || s.integer(4) < *b.startedMs)) b.startedMs = s.integer(4);
+        if (!s.isNull(5) && (!finished || s.integer(5) > *finished)) finished = s.integer(5);
+    }
+    b.state = batchState(b.counts, total);
+    if (b.state != "queued" && b.state != "running") b.finishedMs = finished;
+    return b;
+}
+
+bool JobStateMachine::cancelBatch(const std::string& batchId) {
+    Transaction t(m_db);
+    if (!batch(batchId)) return false;
+    std::vector<JobRecord> live;
+    {
+        Statement s = m_db.prepare(std::string("SELECT ") + kJobColumns +
+                                   " FROM jobs WHERE batch_id = ? AND state IN ('queued', 'leased', 'running') "
+                                   "ORDER BY frame");
+        s.bind(1, batchId);
+        while (s.step()) live.push_back(readJob(s));
+    }
+    m_db.execute("UPDATE batches SET cancelled_ms = ? WHERE id = ?", {m_clock.nowMs(), batchId});
+    for (const auto& j : live) {
+        m_db.execute("UPDATE leases SET state = 'cancelled' WHERE job_id = ? AND state = 'active'", {j.id});
+        setState(j, "cancelled");
+    }
+    t.commit();
+    return true;
+}
+
+std::optional<std::vector<std::string>> JobStateMachine::removeBatch(const std::string& batchId) {
+    Transaction t(m_db);
+    if (!batch(batchId)) return std::nullopt;
+    std::vector<std::string> ids;
+    {
+        Statement s = m_db.prepare("SELECT id FROM jobs WHERE batch_id = ?");
+        s.bind(1, batchId);
+        while (s.step()) ids.push_back(s.text(0));
+    }
+    m_db.execute("DELETE FROM leases WHERE job_id IN (SELECT id FROM jobs WHERE batch_id = ?)", {batchId});
+    m_db.execute("DELETE FROM events WHERE job_id IN (SELECT id FROM jobs WHERE batch_id = ?) OR job_id = ?",
+                 {batchId, batchId});
+    m_db.execute("DELETE FROM jobs WHERE batch_id = ?", {batchId});
+    m_db.execute("DELETE FROM batches WHERE id = ?", {batchId});
+    t.commit();
+    return ids;
 }
 
 std::optional<JobRecord> JobStateMachine::job(const std::string& id) {
@@ -98,10 +275,23 @@ std::optional<JobRecord> JobStateMachine::job(const std::string& id) {
 }
 
 std::vector<JobRecord> JobStateMachine::list(const std::string& state, int limit, int offset) {
+    JobFilter filter;
+    filter.state = state;
+    return list(filter, limit, offset);
+}
+
+std::vector<JobRecord> JobStateMachine::list(const JobFilter& filter, int limit, int offset) {
     std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare(std::string("SELECT ") + kJobColumns +
-                               " FROM jobs WHERE (? = '' OR state = ?) ORDER BY seq DESC LIMIT ? OFFSET ?");
-    s.bind(1, state).bind(2, state).bind(3, int64_t(limit)).bind(4, int64_t(offset));
+    // Label keys are checked (labels.h) to be plain, so the quoted JSON path is safe;
+    // it is bound as a parameter all the same.
+    std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE (? = '' OR state = ?) AND (? = '' OR batch_id = ?)";
+    for (size_t i = 0; i < filter.labels.size(); ++i) sql += " AND json_extract(labels, ?) = ?";
+    sql += " ORDER BY seq DESC LIMIT ? OFFSET ?";
+    Statement s = m_db.prepare(sql);
+    int n = 1;
+    s.bind(n++, filter.state).bind(n++, filter.state).bind(n++, filter.batchId).bind(n++, filter.batchId);
+    for (const auto& [key, value] : filter.labels) s.bind(n++, "$.\"" + key + "\"").bind(n++, value);
+    s.bind(n++, int64_t(limit)).bind(n++, int64_t(offset));
     std::vector<JobRecord> out;
     while (s.step()) out.push_back(readJob(s));
     return out;
@@ -109,12 +299,8 @@ std::vector<JobRecord> JobStateMachine::list(const std::string& state, int limit
 
 std::optional<std::pair<LeaseRecord, JobRecord>> JobStateMachine::leaseNext(const std::string& workerId) {
     Transaction t(m_db);
-    std::optional<JobRecord> next;
-    {
-        Statement s = m_db.prepare(std::string("SELECT ") + kJobColumns +
-                                   " FROM jobs WHERE state = 'queued' ORDER BY priority DESC, seq LIMIT 1");
-        if (s.step()) next = readJob(s);
-    }
+    if (quarantinedUntil(workerId)) return std::nullopt;
+    std::optional<JobRecord> next = nextQueuedLocked();
     if (!next) return std::nullopt;
     const int64_t now = m_clock.nowMs();
     LeaseRecord lease{newLeaseId(), next->id, workerId, "active", next->checkpointPasses, now, now + m_options.leaseMs};
@@ -125,6 +311,85 @@ std::optional<std::pair<LeaseRecord, JobRecord>> JobStateMachine::leaseNext(cons
     setState(*next, "leased", {{"worker", workerId}, {"lease", lease.id}, {"resumeFromPass", lease.startPass}});
     t.commit();
     return std::make_pair(lease, *job(next->id));
+}
+
+std::optional<JobRecord> JobStateMachine::nextQueuedLocked() {
+    int64_t priority = 0;
+    {
+        Statement s = m_db.prepare("SELECT priority FROM jobs WHERE state = 'queued' ORDER BY priority DESC LIMIT 1");
+        if (!s.step()) return std::nullopt;
+        priority = s.integer(0);
+    }
+    // Candidates: the oldest lone job (its group has no active lease: it is queued) and
+    // the oldest queued job of each batch at this priority, found by skipping from one
+    // batch id to the next through jobs_queue_batch.
+    struct Candidate {
+        std::string jobId;
+        int64_t active = 0, seq = 0;
+    };
+    std::optional<Candidate> best;
+    auto consider = [&best](const Candidate& c) {
+        if (!best || c.active < best->active || (c.active == best->active && c.seq < best->seq)) best = c;
+    };
+    {
+        Statement s = m_db.prepare("SELECT id, seq FROM jobs WHERE state = 'queued' AND priority = ? AND "
+                                   "batch_id IS NULL ORDER BY seq LIMIT 1");
+        s.bind(1, priority);
+        if (s.step()) consider({s.text(0), 0, s.integer(1)});
+    }
+    std::string after;  // "" sorts before every batch id
+    while (true) {
+        std::string batchId;
+        {
+            Statement s = m_db.prepare("SELECT batch_id FROM jobs WHERE state = 'queued' AND priority = ? AND "
+                                       "batch_id > ? ORDER BY batch_id LIMIT 1");
+            s.bind(1, priority).bind(2, after);
+            if (!s.step()) break;
+            batchId = s.text(0);
+        }
+        Candidate c;
+        {
+            Statement s = m_db.prepare("SELECT id, seq FROM jobs WHERE state = 'queued' AND priority = ? AND "
+                                       "batch_id = ? ORDER BY seq LIMIT 1");
+            s.bind(1, priority).bind(2, batchId);
+            s.step();
+            c.jobId = s.text(0);
+            c.seq = s.integer(1);
+        }
+        {
+            Statement s = m_db.prepare("SELECT COUNT(*) FROM jobs WHERE batch_id = ? AND state IN ('leased', 'running')");
+            s.bind(1, batchId);
+            s.step();
+            c.active = s.integer(0);
+        }
+        consider(c);
+        after = batchId;
+    }
+    if (!best) return std::nullopt;
+    return job(best->jobId);
+}
+
+std::optional<int64_t> JobStateMachine::quarantinedUntil(const std::string& workerId) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare("SELECT quarantined_until_ms FROM workers WHERE id = ?");
+    s.bind(1, workerId);
+    if (!s.step() || s.isNull(0) || s.integer(0) <= m_clock.nowMs()) return std::nullopt;
+    return s.integer(0);
+}
+
+bool JobStateMachine::enableWorker(const std::string& workerId) {
+    return m_db.execute("UPDATE workers SET quarantined_until_ms = NULL, consecutive_failures = 0 WHERE id = ?",
+                        {workerId}) > 0;
+}
+
+void JobStateMachine::leaseFailedLocked(const std::string& workerId) {
+    m_db.execute("UPDATE workers SET failures = failures + 1, consecutive_failures = consecutive_failures + 1 "
+                 "WHERE id = ?",
+                 {workerId});
+    // At the limit (and on every failure after it until a success) the worker sits out a
+    // cool-down: a broken GPU or driver must not drain the queue into failed jobs.
+    m_db.execute("UPDATE workers SET quarantined_until_ms = ? WHERE id = ? AND consecutive_failures >= ?",
+                 {m_clock.nowMs() + m_options.quarantineMs, workerId, int64_t(m_options.workerFailureLimit)});
 }
 
 std::optional<LeaseRecord> JobStateMachine::lease(const std::string& id) {
@@ -161,6 +426,7 @@ LeaseStatus JobStateMachine::check(const std::string& leaseId, std::string* jobI
 
 void JobStateMachine::expireLocked(const LeaseRecord& lease) {
     m_db.execute("UPDATE leases SET state = 'expired' WHERE id = ?", {lease.id});
+    leaseFailedLocked(lease.workerId);
     std::optional<JobRecord> j = job(lease.jobId);
     if (j && (j->state == "leased" || j->state == "running")) failLocked(j->id, "lease " + lease.id + " expired");
 }
@@ -233,6 +499,7 @@ LeaseStatus JobStateMachine::complete(const std::string& leaseId, int passes, st
         return status;
     }
     m_db.execute("UPDATE leases SET state = 'done' WHERE id = ?", {leaseId});
+    m_db.execute("UPDATE workers SET consecutive_failures = 0 WHERE id = ?", {l.workerId});
     m_db.execute("UPDATE jobs SET has_result = 1, passes_done = ?, error_estimate = ? WHERE id = ?",
                  {int64_t(passes), optionalReal(errorEstimate), l.jobId});
     setState(*job(l.jobId), "done", {{"passes", passes}});
@@ -249,7 +516,7 @@ LeaseStatus JobStateMachine::fail(const std::string& leaseId, const std::string&
         return status;
     }
     m_db.execute("UPDATE leases SET state = 'failed' WHERE id = ?", {leaseId});
-    m_db.execute("UPDATE workers SET failures = failures + 1 WHERE id = ?", {l.workerId});
+    leaseFailedLocked(l.workerId);
     failLocked(l.jobId, message);
     t.commit();
     return LeaseStatus::kOk;

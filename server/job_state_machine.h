@@ -8,6 +8,13 @@
 // Every method is one SQLite transaction that also appends the job's events, so a
 // killed server restarts with every job where it was and its event stream intact.
 // Expiry is judged against the injected Clock (STYLE.md rules 12, 13).
+//
+// A batch is a group of jobs, one per frame, created in one transaction; a frame's
+// state change also appends "frame" and "progress" events under the batch id, so a
+// batch has an event stream like a job. Leasing is fair (leaseNext): priority first,
+// then the group (a batch, or a job on its own) with the fewest active leases, then
+// age. A worker whose leases fail workerFailureLimit times in a row is quarantined
+// for quarantineMs.
 #pragma once
 
 #include <cstdint>
@@ -33,6 +40,9 @@ struct JobRecord {
     bool hasPreview = false, hasResult = false;
     int64_t createdMs = 0, updatedMs = 0;
     std::optional<int64_t> startedMs, finishedMs;
+    std::string batchId;        // empty: not part of a batch
+    std::optional<int> frame;   // its frame index in the batch
+    nlohmann::json labels = nlohmann::json::object();
     bool terminal() const { return state == "done" || state == "failed" || state == "cancelled"; }
 };
 
@@ -63,6 +73,42 @@ struct NewJob {
     nlohmann::json settings;  // already validated by RenderSettings::fromJson
     int passesTotal = 0;
     std::string idempotencyKey;  // empty: none
+    nlohmann::json labels = nlohmann::json::object();  // already validated (labels.h)
+    std::string batchId;         // set by createBatch
+    std::optional<int> frame;
+};
+
+struct BatchRecord {
+    std::string id, sceneId, name;
+    int priority = 0;
+    nlohmann::json labels = nlohmann::json::object(), settings = nlohmann::json::object();
+    int frames = 0;
+    std::optional<int64_t> cancelledMs;
+    int64_t createdMs = 0;
+};
+
+// What a batch's jobs add up to.
+struct BatchSummary {
+    std::string state;  // queued|running|done|failed|cancelled|partial
+    std::map<std::string, int> counts;  // by job state, every state present
+    int64_t passesDone = 0, passesTotal = 0;
+    std::optional<int64_t> startedMs, finishedMs;  // first job started, last one finished (when all are)
+    double progress() const { return passesTotal > 0 ? double(passesDone) / double(passesTotal) : 0.0; }
+};
+
+struct NewBatch {
+    std::string sceneId, name;
+    int priority = 0;
+    nlohmann::json labels = nlohmann::json::object();
+    nlohmann::json settings = nlohmann::json::object();  // the request's, before the frames' overrides
+    // One per frame, in frame order: validated settings (RenderSettings::toJson) and passes.
+    std::vector<std::pair<nlohmann::json, int>> frames;
+    std::string idempotencyKey;
+};
+
+struct JobFilter {
+    std::string state, batchId;                               // empty: any
+    std::vector<std::pair<std::string, std::string>> labels;  // every one must match
 };
 
 class JobStateMachine {
@@ -70,6 +116,8 @@ public:
     struct Options {
         int64_t leaseMs = 30'000;  // a lease lives this long after each heartbeat
         int retryLimit = 3;        // failures (or expiries) before a job fails
+        int workerFailureLimit = 3;       // failed leases in a row before a worker is quarantined
+        int64_t quarantineMs = 600'000;   // how long a quarantine lasts
     };
 
     JobStateMachine(Database& db, const Clock& clock, Options options);
@@ -78,9 +126,28 @@ public:
     std::pair<JobRecord, bool> create(const NewJob& job);
     std::optional<JobRecord> job(const std::string& id);
     std::vector<JobRecord> list(const std::string& state, int limit, int offset);
+    std::vector<JobRecord> list(const JobFilter& filter, int limit, int offset);
 
-    // The best queued job (highest priority, then oldest) leased to the worker.
+    // A new batch and its jobs (frame i is job i), or with an idempotency key seen
+    // before, that batch and false.
+    std::pair<BatchRecord, bool> createBatch(const NewBatch& batch);
+    std::optional<BatchRecord> batch(const std::string& id);
+    std::vector<BatchRecord> listBatches(int limit, int offset);
+    std::vector<JobRecord> batchJobs(const std::string& batchId);  // in frame order
+    BatchSummary summary(const std::string& batchId);
+    // Cancels every job of the batch still live; false when there is no such batch.
+    bool cancelBatch(const std::string& batchId);
+    // Deletes the batch, its jobs, leases and events; returns the deleted job ids.
+    std::optional<std::vector<std::string>> removeBatch(const std::string& batchId);
+
+    // The best queued job leased to the worker: highest priority; among equals the
+    // group (batch, or a lone job) with the fewest active leases; then the oldest.
+    // Nothing for a quarantined worker.
     std::optional<std::pair<LeaseRecord, JobRecord>> leaseNext(const std::string& workerId);
+    // Until when (ms) the worker is quarantined; nothing when it may lease.
+    std::optional<int64_t> quarantinedUntil(const std::string& workerId);
+    // Lifts a quarantine and forgets the failures in a row; false: no such worker.
+    bool enableWorker(const std::string& workerId);
     std::optional<LeaseRecord> lease(const std::string& id);
     // Checks a lease without changing it (for uploads); jobId is filled when kOk.
     LeaseStatus check(const std::string& leaseId, std::string* jobId = nullptr);
@@ -107,6 +174,10 @@ private:
     LeaseStatus checkLocked(const std::string& leaseId, LeaseRecord* lease);
     void expireLocked(const LeaseRecord& lease);
     void failLocked(const std::string& jobId, const std::string& message);
+    void leaseFailedLocked(const std::string& workerId);
+    std::string insertJobLocked(const NewJob& job);
+    BatchSummary summaryLocked(const std::string& batchId);
+    std::optional<JobRecord> nextQueuedLocked();
 
     Database& m_db;
     const Clock& m_clock;

@@ -76,6 +76,7 @@ std::string pathId(const httplib::Request& req, int n, bool (*valid)(std::string
 // One registration function per handler file (handlers/*.cpp).
 void registerSceneRoutes(Router& router);
 void registerJobRoutes(Router& router);
+void registerBatchRoutes(Router& router);
 void registerWorkerRoutes(Router& router);
 void registerEventRoutes(Router& router);
 void registerHealthRoutes(Router& router);

@@ -30,6 +30,9 @@ const char* kUsage =
     "  --read-timeout S         socket read timeout (10)\n"
     "  --lease-seconds S        lease lifetime after each heartbeat (30)\n"
     "  --retry-limit N          failures before a job fails (3)\n"
+    "  --worker-failure-limit N failed leases in a row before a worker is quarantined (3)\n"
+    "  --quarantine-seconds S   how long a quarantined worker may not lease (600)\n"
+    "  --max-batch-frames N     most frames (jobs) in one batch (10000)\n"
     "  --sweep-interval-ms N    how often expired leases are requeued (1000)\n"
     "  --preview-interval-ms N  fastest preview rate per lease; faster gets 429 (250)\n";
 
@@ -66,7 +69,8 @@ int serveMain(int argc, char** argv, int first) {
         }
     cli::Args args(argc, argv, first,
                    {"--data", "--host", "--port", "--port-file", "--web", "--client-token", "--worker-token", "--threads",
-                    "--max-upload-mb", "--read-timeout", "--lease-seconds", "--retry-limit", "--sweep-interval-ms",
+                    "--max-upload-mb", "--read-timeout", "--lease-seconds", "--retry-limit", "--worker-failure-limit",
+                    "--quarantine-seconds", "--max-batch-frames", "--sweep-interval-ms",
                     "--preview-interval-ms"},
                    {"--no-auth"});
     if (!args.positionals().empty()) throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
@@ -87,6 +91,12 @@ int serveMain(int argc, char** argv, int first) {
     config.readTimeoutSeconds = args.integer("--read-timeout", config.readTimeoutSeconds);
     config.leaseMs = int64_t(args.number("--lease-seconds", double(config.leaseMs) / 1000.0) * 1000.0);
     config.retryLimit = args.integer("--retry-limit", config.retryLimit);
+    config.workerFailureLimit = args.integer("--worker-failure-limit", config.workerFailureLimit);
+    config.quarantineMs = int64_t(args.number("--quarantine-seconds", double(config.quarantineMs) / 1000.0) * 1000.0);
+    config.maxBatchFrames = args.integer("--max-batch-frames", config.maxBatchFrames);
+    if (config.workerFailureLimit < 1) throw SettingsError("photonfarm-server: --worker-failure-limit must be at least 1");
+    if (config.quarantineMs < 0) throw SettingsError("photonfarm-server: --quarantine-seconds must be >= 0");
+    if (config.maxBatchFrames < 1) throw SettingsError("photonfarm-server: --max-batch-frames must be at least 1");
     config.sweepIntervalMs = args.integer("--sweep-interval-ms", config.sweepIntervalMs);
     config.previewMinIntervalMs = args.integer("--preview-interval-ms", config.previewMinIntervalMs);
     if (config.threads < 2 || config.threads > 1024) throw SettingsError("photonfarm-server: --threads must be in [2, 1024]");

@@ -20,7 +20,8 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     m_files = std::make_unique<FileStore>(m_config.dataDir);
     m_catalog = std::make_unique<Catalog>(*m_db, m_clock);
     m_jobs = std::make_unique<JobStateMachine>(
-        *m_db, m_clock, JobStateMachine::Options{m_config.leaseMs, m_config.retryLimit});
+        *m_db, m_clock, JobStateMachine::Options{m_config.leaseMs, m_config.retryLimit, m_config.workerFailureLimit,
+                                                   m_config.quarantineMs});
     m_context.reset(new Context{m_config, m_clock, *m_jobs, *m_catalog, *m_files});
     m_http = std::make_unique<httplib::Server>();
 
@@ -72,6 +73,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     });
     registerSceneRoutes(*m_router);
     registerJobRoutes(*m_router);
+    registerBatchRoutes(*m_router);
     registerWorkerRoutes(*m_router);
     registerEventRoutes(*m_router);
     registerHealthRoutes(*m_router);

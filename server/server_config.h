@@ -35,10 +35,13 @@ struct ServerConfig {
     int maxPasses = 100000;
     int maxPhotons = 1 << 22;
     double maxTimeLimit = 86400;
+    int maxBatchFrames = 10000;  // frames (jobs) one batch may have
 
     // Leasing.
     int64_t leaseMs = 30'000;
     int retryLimit = 3;
+    int workerFailureLimit = 3;       // failed leases in a row before a worker is quarantined
+    int64_t quarantineMs = 600'000;   // the quarantine's cool-down
     int sweepIntervalMs = 1000;
     int previewMinIntervalMs = 250;  // faster previews from one lease get 429
 };

@@ -31,6 +31,9 @@ const char* kUsage =
     "  worker --server URL [--token T --name N --require-gpu --checkpoint-every S\n"
     "         --preview-every S --cache-dir DIR --max-jobs N --egl-device N]\n"
     "                                    render jobs leased from a server\n"
+    "  submit SCENE --server URL [render options --priority N --name S --label k=v\n"
+    "         --cameras all|0,2 | --transforms FILE.json | --animation START:END:FPS\n"
+    "         --wait --output DIR --json]    queue a job or a batch of frames on a server\n"
     "\n"
     "exit codes: 0 ok, 1 render failure, 2 bad usage or settings, 3 bad scene, 4 no GPU\n";
 
@@ -48,6 +51,7 @@ int main(int argc, char** argv) {
         if (command == "info") return cli::infoCommand(argc, argv);
         if (command == "worker") return cli::workerCommand(argc, argv);
         if (command == "serve") return cli::serveCommand(argc, argv);
+        if (command == "submit") return cli::submitCommand(argc, argv);
         std::fprintf(stderr, "photonfarm: unknown command '%s'\n\n%s", command.c_str(), kUsage);
         return cli::kExitUsage;
     } catch (const SettingsError& e) {

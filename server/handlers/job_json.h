@@ -32,6 +32,9 @@ inline nlohmann::json jobJson(Context& ctx, const JobRecord& j) {
         {"errorEstimate", j.errorEstimate && std::isfinite(*j.errorEstimate) ? nlohmann::json(*j.errorEstimate)
                                                                              : nlohmann::json()},
         {"warnings", nlohmann::json::array()},
+        {"labels", j.labels},
+        {"batch", j.batchId.empty() ? nlohmann::json() : nlohmann::json(j.batchId)},
+        {"frame", j.frame ? nlohmann::json(*j.frame) : nlohmann::json()},
         {"links", {{"self", base}, {"events", base + "/events"}}},
     };
     if (auto scene = ctx.catalog.scene(j.sceneId)) out["warnings"] = scene->warnings;

@@ -1,10 +1,11 @@
-// Jobs (api/openapi.yaml: JobCreate, Job, JobList): create with an Idempotency-Key,
-// list with a state filter and pagination, read, cancel, delete, and download the
+// Jobs (api/openapi.yaml: JobCreate, Job, JobList): create with an Idempotency-Key and
+// labels, list filtered by state, batch and labels with pagination, read, cancel, delete, and download the
 // latest preview and the result.
 #include <cmath>
 
 #include "core/error.h"
 #include "handlers/api_error.h"
+#include "handlers/job_requests.h"
 #include "handlers/job_json.h"
 #include "render_settings.h"
 #include "router.h"
@@ -13,36 +14,9 @@
 namespace pf::server {
 namespace {
 
-// RenderSettings::fromJson errors name a JSON pointer: a value outside its range is
-// 422, anything else (unknown key, wrong type) 400.
-RenderSettings readSettings(const nlohmann::json& settings) {
-    try {
-        return RenderSettings::fromJson(settings);
-    } catch (const SettingsError& e) {
-        const std::string message = e.what();
-        const size_t slash = message.find(" /");
-        const std::string pointer =
-            slash == std::string::npos ? "" : "/settings" + message.substr(slash + 1, message.find(' ', slash + 1) - slash - 1);
-        const bool range = message.find("must be in") != std::string::npos || message.find("out of range") != std::string::npos;
-        throw ApiError(range ? 422 : 400, range ? "out_of_range" : "invalid_settings", message, {{"pointer", pointer}});
-    }
-}
-
-void checkLimits(const ServerConfig& c, const RenderSettings& s) {
-    auto refuse = [](const std::string& key, const std::string& limit) {
-        throw ApiError(422, "limit_exceeded", "/settings/" + key + " exceeds this server's limit of " + limit,
-                       {{"pointer", "/settings/" + key}});
-    };
-    if (s.width > c.maxWidth) refuse("width", std::to_string(c.maxWidth));
-    if (s.height > c.maxHeight) refuse("height", std::to_string(c.maxHeight));
-    if (s.passes > c.maxPasses) refuse("passes", std::to_string(c.maxPasses));
-    if (s.photons > c.maxPhotons) refuse("photons", std::to_string(c.maxPhotons));
-    if (s.timeLimit > c.maxTimeLimit) refuse("timeLimit", std::to_string(c.maxTimeLimit));
-}
-
 void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const nlohmann::json body = parseJsonObject(req);
-    rejectUnknownFields(body, {"scene", "settings", "priority", "name"});
+    rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels"});
     const std::string sceneId = stringField(body, "scene", "", 64);
     if (sceneId.empty()) throw ApiError(400, "missing_field", "/scene is required", {{"pointer", "/scene"}});
     if (!isSceneId(sceneId) || !ctx.catalog.scene(sceneId))
@@ -57,9 +31,8 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
     job.priority = intField(body, "priority", 0, -100, 100);
     job.settings = settings.toJson();
     job.passesTotal = settings.passes;
-    job.idempotencyKey = req.get_header_value("Idempotency-Key");
-    if (job.idempotencyKey.size() > 200)
-        throw ApiError(400, "invalid_header", "Idempotency-Key may be at most 200 characters");
+    job.labels = readLabels(body);
+    job.idempotencyKey = idempotencyKey(req);
     auto [record, created] = ctx.jobs.create(job);
     if (created) ctx.notifyQueue();
     else res.set_header("Idempotent-Replayed", "true");
@@ -68,14 +41,19 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
 }
 
 void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const std::string state = req.has_param("state") ? req.get_param_value("state") : "";
+    JobFilter filter;
+    filter.state = req.has_param("state") ? req.get_param_value("state") : "";
     const auto& states = JobStateMachine::states();
-    if (!state.empty() && std::find(states.begin(), states.end(), state) == states.end())
+    if (!filter.state.empty() && std::find(states.begin(), states.end(), filter.state) == states.end())
         throw ApiError(400, "invalid_parameter", "state must be one of queued, leased, running, done, failed, cancelled",
                        {{"parameter", "state"}});
+    filter.batchId = req.has_param("batch") ? req.get_param_value("batch") : "";
+    if (!filter.batchId.empty() && !isBatchId(filter.batchId))
+        throw ApiError(400, "invalid_parameter", "batch must be a batch id", {{"parameter", "batch"}});
+    filter.labels = labelFilters(req);
     const int limit = queryInt(req, "limit", 20, 1, 100);
     const int offset = queryInt(req, "offset", 0, 0, 1 << 30);
-    std::vector<JobRecord> jobs = ctx.jobs.list(state, limit + 1, offset);
+    std::vector<JobRecord> jobs = ctx.jobs.list(filter, limit + 1, offset);
     nlohmann::json out = {{"jobs", nlohmann::json::array()}, {"nextOffset", nullptr}};
     for (size_t i = 0; i < jobs.size() && int(i) < limit; ++i) out["jobs"].push_back(jobJson(ctx, jobs[i]));
     if (int(jobs.size()) > limit) out["nextOffset"] = offset + limit;

@@ -49,6 +49,32 @@ void registerWorker(Context& ctx, const httplib::Request& req, httplib::Response
                         {"software", w.software}});
 }
 
+nlohmann::json workerJson(Context& ctx, const WorkerRecord& w) {
+    const bool quarantined = w.quarantinedUntilMs && *w.quarantinedUntilMs > ctx.clock.nowMs();
+    return {{"id", w.id},
+            {"name", w.name},
+            {"eglDevice", w.eglDevice},
+            {"glRenderer", w.glRenderer},
+            {"software", w.software},
+            {"registeredAt", w.registeredMs},
+            {"lastSeenAt", w.lastSeenMs},
+            {"failures", w.failures},
+            {"consecutiveFailures", w.consecutiveFailures},
+            {"state", quarantined ? "quarantined" : "active"},
+            {"quarantinedUntil", quarantined ? nlohmann::json(*w.quarantinedUntilMs) : nlohmann::json()}};
+}
+
+// A quarantined worker is told so, and until when, instead of being handed a lease.
+void refuseIfQuarantined(Context& ctx, const std::string& workerId, httplib::Response& res) {
+    if (auto until = ctx.jobs.quarantinedUntil(workerId)) {
+        res.set_header("Retry-After", std::to_string(std::max<int64_t>(1, (*until - ctx.clock.nowMs() + 999) / 1000)));
+        throw ApiError(403, "worker_quarantined",
+                       "this worker failed " + std::to_string(ctx.config.workerFailureLimit) +
+                           " leases in a row and is out of rotation until its cool-down ends or a client enables it",
+                       {{"until", *until}, {"worker", workerId}});
+    }
+}
+
 nlohmann::json leaseJson(Context& ctx, const LeaseRecord& lease, const JobRecord& job) {
     auto scene = ctx.catalog.scene(job.sceneId);
     nlohmann::json out = {
@@ -73,6 +99,7 @@ void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& 
         throw ApiError(422, "unknown_worker", "/worker names no registered worker; register first",
                        {{"pointer", "/worker"}});
     const int wait = intField(body, "waitSeconds", 0, 0, ctx.config.maxLongPollSeconds);
+    refuseIfQuarantined(ctx, workerId, res);
     const int64_t deadline = steadyMs() + int64_t(wait) * 1000;
     while (true) {
         if (auto lease = ctx.jobs.leaseNext(workerId)) {
@@ -212,6 +239,17 @@ void registerWorkerRoutes(Router& router) {
         return [&ctx, f](const httplib::Request& req, httplib::Response& res) { f(ctx, req, res); };
     };
     router.add("POST", "/api/v1/workers", Scope::kWorker, bind(registerWorker));
+    router.add("GET", "/api/v1/workers", Scope::kClient, [&ctx](const auto&, auto& res) {
+        nlohmann::json out = {{"workers", nlohmann::json::array()}};
+        for (const auto& w : ctx.catalog.workers()) out["workers"].push_back(workerJson(ctx, w));
+        sendJson(res, 200, out);
+    });
+    router.add("POST", "/api/v1/workers/{id}/enable", Scope::kClient, [&ctx](const auto& req, auto& res) {
+        const std::string id = pathId(req, 1, isWorkerId, "worker");
+        if (!ctx.jobs.enableWorker(id)) throw ApiError(404, "not_found", "no such worker", {{"id", id}});
+        ctx.notifyQueue();
+        sendJson(res, 200, workerJson(ctx, *ctx.catalog.worker(id)));
+    });
     router.add("POST", "/api/v1/leases", Scope::kWorker, bind(requestLease));
     router.add("POST", "/api/v1/leases/{id}/heartbeat", Scope::kWorker, bind(heartbeat));
     router.add("PUT", "/api/v1/leases/{id}/preview", Scope::kWorker, bind(putPreview));

@@ -39,14 +39,36 @@ WorkerRecord Catalog::addWorker(WorkerRecord w) {
     return w;
 }
 
+namespace {
+
+const char* kWorkerColumns = "id, name, egl_device, gl_renderer, software, registered_ms, last_seen_ms, failures, "
+                             "consecutive_failures, quarantined_until_ms";
+
+WorkerRecord readWorker(const Statement& s) {
+    WorkerRecord w{s.text(0), s.text(1), s.text(2), s.text(3), s.integer(4) != 0,
+                   s.integer(5), s.integer(6), int(s.integer(7))};
+    w.consecutiveFailures = int(s.integer(8));
+    if (!s.isNull(9)) w.quarantinedUntilMs = s.integer(9);
+    return w;
+}
+
+}  // namespace
+
 std::optional<WorkerRecord> Catalog::worker(const std::string& id) {
     std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare("SELECT id, name, egl_device, gl_renderer, software, registered_ms, last_seen_ms, "
-                               "failures FROM workers WHERE id = ?");
+    Statement s = m_db.prepare(std::string("SELECT ") + kWorkerColumns + " FROM workers WHERE id = ?");
     s.bind(1, id);
     if (!s.step()) return std::nullopt;
-    return WorkerRecord{s.text(0), s.text(1), s.text(2), s.text(3), s.integer(4) != 0,
-                        s.integer(5), s.integer(6), int(s.integer(7))};
+    return readWorker(s);
+}
+
+std::vector<WorkerRecord> Catalog::workers() {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare(std::string("SELECT ") + kWorkerColumns +
+                               " FROM workers ORDER BY registered_ms DESC, id LIMIT 1000");
+    std::vector<WorkerRecord> out;
+    while (s.step()) out.push_back(readWorker(s));
+    return out;
 }
 
 int Catalog::workerCount() {

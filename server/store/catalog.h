@@ -25,6 +25,8 @@ struct WorkerRecord {
     bool software = false;
     int64_t registeredMs = 0, lastSeenMs = 0;
     int failures = 0;
+    int consecutiveFailures = 0;                 // failed leases in a row (a success resets it)
+    std::optional<int64_t> quarantinedUntilMs;   // set once it reached the failure limit
 };
 
 class Catalog {
@@ -38,6 +40,7 @@ public:
     WorkerRecord addWorker(WorkerRecord worker);
     std::optional<WorkerRecord> worker(const std::string& id);
     int workerCount();
+    std::vector<WorkerRecord> workers();  // by registration, newest first
 
 private:
     Database& m_db;

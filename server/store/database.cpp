@@ -67,6 +67,34 @@ const char* const kMigrations[] = {
         created_ms INTEGER NOT NULL);
     CREATE INDEX events_job ON events(job_id, id);
     )sql",
+    // 2: batches (one job per frame), job labels, fair leasing across batches, and
+    // worker quarantine after repeated failures.
+    R"sql(
+    CREATE TABLE batches (
+        id TEXT PRIMARY KEY,
+        seq INTEGER NOT NULL UNIQUE,    -- creation order, for listing
+        scene_id TEXT NOT NULL REFERENCES scenes(id),
+        name TEXT NOT NULL,
+        priority INTEGER NOT NULL,
+        labels TEXT NOT NULL,           -- JSON object of strings
+        settings TEXT NOT NULL,         -- the request's settings, before each frame's override
+        frames INTEGER NOT NULL,
+        idempotency_key TEXT UNIQUE,
+        cancelled_ms INTEGER,
+        created_ms INTEGER NOT NULL);
+    ALTER TABLE jobs ADD COLUMN batch_id TEXT;
+    ALTER TABLE jobs ADD COLUMN frame INTEGER;
+    ALTER TABLE jobs ADD COLUMN labels TEXT NOT NULL DEFAULT '{}';
+    -- leaseNext walks the batches with queued work at the top priority and takes each
+    -- one's oldest queued job (jobs_queue_batch; batch_id NULL: jobs outside a batch),
+    -- and counts a batch's active jobs (jobs_batch): O(batches · log jobs), not O(jobs).
+    -- jobs_batch also covers a batch's summary (counts, passes, times by state), so
+    -- summing a big batch reads only the index.
+    CREATE INDEX jobs_queue_batch ON jobs(state, priority, batch_id, seq);
+    CREATE INDEX jobs_batch ON jobs(batch_id, state, passes_done, passes_total, started_ms, finished_ms);
+    ALTER TABLE workers ADD COLUMN consecutive_failures INTEGER NOT NULL DEFAULT 0;
+    ALTER TABLE workers ADD COLUMN quarantined_until_ms INTEGER;
+    )sql",
 };
 
 }  // namespace

@@ -15,5 +15,6 @@ int renderCommand(int argc, char** argv);
 int infoCommand(int argc, char** argv);
 int workerCommand(int argc, char** argv);
 int serveCommand(int argc, char** argv);
+int submitCommand(int argc, char** argv);
 
 }  // namespace pf::cli

@@ -77,6 +77,23 @@ bool WorkerService::registerWithServer(ServerClient& client, const nlohmann::jso
     return false;
 }
 
+// Out of rotation after too many failed leases in a row: say so once per wait, and ask
+// again with a growing delay (1 s doubling to 30 s, never past the cool-down's end) so
+// that a client's enable is noticed soon without polling the server hot.
+void WorkerService::waitOutQuarantine(const Reply& r, int& delayMs) {
+    const nlohmann::json details = r.json()["error"].value("details", nlohmann::json::object());
+    const int64_t until = details.is_object() ? details.value("until", int64_t(0)) : 0;
+    const int64_t nowMs = std::chrono::duration_cast<std::chrono::milliseconds>(
+                              std::chrono::system_clock::now().time_since_epoch()).count();
+    const int64_t left = std::max<int64_t>(until - nowMs, 0);
+    log::warn("worker: quarantined by the server after repeated failed leases, for " + std::to_string(left / 1000) +
+              " s more (until a client enables it: POST /api/v1/workers/" + m_workerId + "/enable); waiting " +
+              std::to_string(std::min<int64_t>(delayMs, std::max<int64_t>(left, 1000)) / 1000) + " s");
+    int wait = int(std::min<int64_t>(delayMs, std::max<int64_t>(left, 1000)));
+    for (int waited = 0; waited < wait && !m_stop; waited += 50) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    delayMs = std::min(delayMs * 2, 30'000);
+}
+
 int WorkerService::run() {
     auto contextOptions = gl::EglContext::optionsFromEnvironment();
     if (m_options.eglDevice >= 0) contextOptions.device = m_options.eglDevice;
@@ -92,7 +109,7 @@ int WorkerService::run() {
                                          {"software", device.software}};
     if (!registerWithServer(client, registration)) return m_stop ? 0 : 1;
 
-    int jobs = 0, delay = 250;
+    int jobs = 0, delay = 250, quarantineDelay = 1000;
     while (!m_stop && (m_options.maxJobs == 0 || jobs < m_options.maxJobs)) {
         const Reply r = client.requestLease(m_workerId, m_options.pollSeconds);
         if (r.status == 204) {
@@ -109,6 +126,11 @@ int WorkerService::run() {
             if (!registerWithServer(client, registration)) return 1;
             continue;
         }
+        if (r.status == 403 && r.json().is_object() && r.json()["error"].value("code", "") == "worker_quarantined") {
+            waitOutQuarantine(r, quarantineDelay);
+            continue;
+        }
+        quarantineDelay = 1000;
         if (r.status == 401 || r.status == 403) {
             log::error("worker: the server refused the worker token");
             return 1;

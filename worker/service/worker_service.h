@@ -46,6 +46,7 @@ private:
     void runLease(class ServerClient& client, const nlohmann::json& lease);
     std::string sceneBytes(class ServerClient& client, const nlohmann::json& scene);
     void backoff(int& delayMs);
+    void waitOutQuarantine(const struct Reply& reply, int& delayMs);
 
     WorkerOptions m_options;
     std::string m_workerId;

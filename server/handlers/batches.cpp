@@ -1,0 +1,345 @@
+// Batches (api/openapi.yaml: BatchCreate, Batch, BatchList, BatchResults): one request
+// queues one job per frame — every camera of the scene, a list of camera indices, a
+// list of camera-to-world transforms, or the frames of a glTF animation — each with the
+// batch's settings plus that frame's override (camera | cameraTransform | time and
+// animation), validated like a job's. The batch's state, counts and progress are
+// derived from its jobs; its events stream one "frame" event per frame state change
+// and a "progress" event after each; results are a JSON listing or one stored zip of
+// every finished frame's EXR, streamed one file at a time.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "handlers/api_error.h"
+#include "handlers/job_requests.h"
+#include "router.h"
+#include "store/ids.h"
+#include "store/stored_zip.h"
+
+namespace pf::server {
+namespace {
+
+std::string framePointer(const std::string& kind, size_t i) { return "/frames/" + kind + "/" + std::to_string(i); }
+
+void refuseTooMany(Context& ctx, size_t frames) {
+    if (frames > size_t(ctx.config.maxBatchFrames))
+        throw ApiError(422, "too_many_frames",
+                       "a batch may have at most " + std::to_string(ctx.config.maxBatchFrames) + " frames",
+                       {{"pointer", "/frames"}, {"limit", ctx.config.maxBatchFrames}, {"frames", frames}});
+    if (frames == 0) throw ApiError(422, "no_frames", "the batch has no frames", {{"pointer", "/frames"}});
+}
+
+double finiteNumber(const nlohmann::json& v, const std::string& pointer) {
+    if (!v.is_number()) throw ApiError(400, "wrong_type", pointer + " must be a number", {{"pointer", pointer}});
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) throw ApiError(422, "out_of_range", pointer + " must be finite", {{"pointer", pointer}});
+    return d;
+}
+
+// Each frame's settings override: {"camera": i} | {"cameraTransform": [16]} |
+// {"time": t, "animation": index}.
+std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& frames, const SceneRecord& scene) {
+    if (!frames.is_object() || frames.size() != 1)
+        throw ApiError(400, "invalid_frames",
+                       "/frames must be exactly one of {\"cameras\": ...}, {\"transforms\": ...}, {\"animation\": ...}",
+                       {{"pointer", "/frames"}});
+    std::vector<nlohmann::json> out;
+    if (auto it = frames.find("cameras"); it != frames.end()) {
+        if (it->is_string() && *it == "all") {
+            if (scene.cameras == 0)
+                throw ApiError(422, "no_cameras", "the scene has no cameras; list transforms instead",
+                               {{"pointer", "/frames/cameras"}});
+            refuseTooMany(ctx, size_t(scene.cameras));
+            for (int i = 0; i < scene.cameras; ++i) out.push_back({{"camera", i}});
+            return out;
+        }
+        if (!it->is_array())
+            throw ApiError(400, "wrong_type", "/frames/cameras must be \"all\" or an array of camera indices",
+                           {{"pointer", "/frames/cameras"}});
+        refuseTooMany(ctx, it->size());
+        for (size_t i = 0; i < it->size(); ++i) {
+            const nlohmann::json& c = (*it)[i];
+            if (!c.is_number_integer())
+                throw ApiError(400, "wrong_type", framePointer("cameras", i) + " must be an integer",
+                               {{"pointer", framePointer("cameras", i)}});
+            const int64_t index = c.get<int64_t>();
+            if (index < 0 || index >= scene.cameras)
+                throw ApiError(422, "unknown_camera",
+                               framePointer("cameras", i) + ": the scene has " + std::to_string(scene.cameras) +
+                                   " camera(s)",
+                               {{"pointer", framePointer("cameras", i)}, {"cameras", scene.cameras}});
+            out.push_back({{"camera", index}});
+        }
+        return out;
+    }
+    if (auto it = frames.find("transforms"); it != frames.end()) {
+        if (!it->is_array())
+            throw ApiError(400, "wrong_type", "/frames/transforms must be an array of 16-number matrices",
+                           {{"pointer", "/frames/transforms"}});
+        refuseTooMany(ctx, it->size());
+        for (size_t i = 0; i < it->size(); ++i) {
+            const nlohmann::json& m = (*it)[i];
+            const std::string pointer = framePointer("transforms", i);
+            if (!m.is_array() || m.size() != 16)
+                throw ApiError(400, "wrong_type", pointer + " must be 16 numbers (column-major camera-to-world)",
+                               {{"pointer", pointer}});
+            for (size_t k = 0; k < 16; ++k) finiteNumber(m[k], pointer + "/" + std::to_string(k));
+            out.push_back({{"cameraTransform", m}});
+        }
+        return out;
+    }
+    if (auto it = frames.find("animation"); it != frames.end()) {
+        if (!it->is_object())
+            throw ApiError(400, "wrong_type", "/frames/animation must be {start, end, fps, index}",
+                           {{"pointer", "/frames/animation"}});
+        rejectUnknownFields(*it, {"start", "end", "fps", "index"});
+        for (const char* key : {"start", "end", "fps"})
+            if (!it->contains(key))
+                throw ApiError(400, "missing_field", std::string("/frames/animation/") + key + " is required",
+                               {{"pointer", std::string("/frames/animation/") + key}});
+        const double start = finiteNumber((*it)["start"], "/frames/animation/start");
+        const double end = finiteNumber((*it)["end"], "/frames/animation/end");
+        const double fps = finiteNumber((*it)["fps"], "/frames/animation/fps");
+        const int index = intField(*it, "index", -1, -1, 1 << 20);
+        if (fps <= 0 || end < start)
+            throw ApiError(422, "out_of_range", "/frames/animation needs fps > 0 and end >= start",
+                           {{"pointer", "/frames/animation"}});
+        // Frames at start, start + 1/fps, ... up to end (a hair of slack for rounding).
+        const double count = std::floor((end - start) * fps + 1e-9) + 1;
+        if (count > double(ctx.config.maxBatchFrames)) refuseTooMany(ctx, size_t(ctx.config.maxBatchFrames) + 1);
+        for (int i = 0; i < int(count); ++i) out.push_back({{"time", start + double(i) / fps}, {"animation", index}});
+        return out;
+    }
+    throw ApiError(400, "invalid_frames", "/frames must have cameras, transforms or animation", {{"pointer", "/frames"}});
+}
+
+nlohmann::json batchJson(Context& ctx, const BatchRecord& b, bool withJobs) {
+    const BatchSummary s = ctx.jobs.summary(b.id);
+    const std::string base = "/api/v1/batches/" + b.id;
+    const int64_t end = s.finishedMs ? *s.finishedMs : ctx.clock.nowMs();
+    nlohmann::json out = {
+        {"id", b.id},
+        {"name", b.name},
+        {"scene", b.sceneId},
+        {"state", s.state},
+        {"priority", b.priority},
+        {"labels", b.labels},
+        {"settings", b.settings},
+        {"frames", b.frames},
+        {"counts", s.counts},
+        {"passes", s.passesDone},
+        {"passesTotal", s.passesTotal},
+        {"progress", s.progress()},
+        {"elapsedSeconds", s.startedMs ? double(end - *s.startedMs) / 1000.0 : 0.0},
+        {"createdAt", b.createdMs},
+        {"cancelledAt", b.cancelledMs ? nlohmann::json(*b.cancelledMs) : nlohmann::json()},
+        {"links",
+         {{"self", base}, {"events", base + "/events"}, {"results", base + "/results"}, {"zip", base + "/results.zip"},
+          {"jobs", "/api/v1/jobs?batch=" + b.id}}},
+    };
+    if (withJobs) {
+        out["jobs"] = nlohmann::json::array();
+        for (const auto& j : ctx.jobs.batchJobs(b.id)) out["jobs"].push_back(j.id);
+    }
+    return out;
+}
+
+void createBatch(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const nlohmann::json body = parseJsonObject(req);
+    rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels", "frames"});
+    const std::string sceneId = stringField(body, "scene", "", 64);
+    if (sceneId.empty()) throw ApiError(400, "missing_field", "/scene is required", {{"pointer", "/scene"}});
+    std::optional<SceneRecord> scene = isSceneId(sceneId) ? ctx.catalog.scene(sceneId) : std::nullopt;
+    if (!scene) throw ApiError(422, "unknown_scene", "/scene names no uploaded scene", {{"pointer", "/scene"}});
+    if (!body.contains("frames")) throw ApiError(400, "missing_field", "/frames is required", {{"pointer", "/frames"}});
+    const nlohmann::json settings = body.contains("settings") ? body["settings"] : nlohmann::json::object();
+    if (!settings.is_object())
+        throw ApiError(400, "wrong_type", "/settings must be an object", {{"pointer", "/settings"}});
+
+    NewBatch batch;
+    batch.sceneId = sceneId;
+    batch.name = stringField(body, "name", "", 200);
+    batch.priority = intField(body, "priority", 0, -100, 100);
+    batch.labels = readLabels(body);
+    batch.settings = settings;
+    batch.idempotencyKey = idempotencyKey(req);
+    const std::vector<nlohmann::json> overrides = frameOverrides(ctx, body["frames"], *scene);
+    batch.frames.reserve(overrides.size());
+    for (const auto& o : overrides) {
+        nlohmann::json frame = settings;
+        frame.update(o);
+        const RenderSettings s = readSettings(frame);
+        if (batch.frames.empty()) checkLimits(ctx.config, s);  // the limits are on what every frame shares
+        batch.frames.emplace_back(s.toJson(), s.passes);
+    }
+    auto [record, created] = ctx.jobs.createBatch(batch);
+    if (created) ctx.notifyQueue();
+    else res.set_header("Idempotent-Replayed", "true");
+    res.set_header("Location", "/api/v1/batches/" + record.id);
+    sendJson(res, created ? 201 : 200, batchJson(ctx, record, true));
+}
+
+BatchRecord findBatch(Context& ctx, const httplib::Request& req) {
+    const std::string id = pathId(req, 1, isBatchId, "batch");
+    auto b = ctx.jobs.batch(id);
+    if (!b) throw ApiError(404, "not_found", "no such batch", {{"id", id}});
+    return *b;
+}
+
+void listBatches(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const int limit = queryInt(req, "limit", 20, 1, 100);
+    const int offset = queryInt(req, "offset", 0, 0, 1 << 30);
+    std::vector<BatchRecord> batches = ctx.jobs.listBatches(limit + 1, offset);
+    nlohmann::json out = {{"batches", nlohmann::json::array()}, {"nextOffset", nullptr}};
+    for (size_t i = 0; i < batches.size() && int(i) < limit; ++i) out["batches"].push_back(batchJson(ctx, batches[i], false));
+    if (int(batches.size()) > limit) out["nextOffset"] = offset + limit;
+    sendJson(res, 200, out);
+}
+
+int64_t lastEventId(const httplib::Request& req) {
+    std::string text = req.get_header_value("Last-Event-ID");
+    if (text.empty() && req.has_param("lastEventId")) text = req.get_param_value("lastEventId");
+    if (text.empty()) return 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (*end || v < 0) throw ApiError(400, "invalid_header", "Last-Event-ID must be a non-negative integer");
+    return v;
+}
+
+// Like a job's stream (handlers/events.cpp): stored events after Last-Event-ID, then
+// new ones, until every frame is finished and everything has been sent.
+void streamBatchEvents(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const std::string id = findBatch(ctx, req).id;
+    auto last = std::make_shared<int64_t>(lastEventId(req));
+    auto idleSince = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Accel-Buffering", "no");
+    res.set_chunked_content_provider("text/event-stream", [&ctx, id, last, idleSince](size_t, httplib::DataSink& sink) {
+        // Finished is read before the events, so the last frame's events are never missed.
+        const bool finished = !ctx.jobs.batch(id) || [&] {
+            const std::string state = ctx.jobs.summary(id).state;
+            return state != "queued" && state != "running";
+        }();
+        std::vector<EventRecord> events = ctx.jobs.eventsAfter(id, *last);
+        for (const auto& e : events) {
+            const std::string text = "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data.dump() + "\n\n";
+            if (!sink.write(text.data(), text.size())) return false;
+            *last = e.id;
+        }
+        if (events.empty()) {
+            if (finished || ctx.stopping) {
+                sink.done();
+                return true;
+            }
+            if (std::chrono::steady_clock::now() - *idleSince > std::chrono::seconds(10)) {
+                const std::string ping = ": keep-alive\n\n";
+                if (!sink.write(ping.data(), ping.size())) return false;
+                *idleSince = std::chrono::steady_clock::now();
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        } else {
+            *idleSince = std::chrono::steady_clock::now();
+        }
+        return sink.is_writable();
+    });
+}
+
+std::string frameFileName(int frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame-%05d.exr", frame);
+    return name;
+}
+
+void results(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const BatchRecord b = findBatch(ctx, req);
+    nlohmann::json frames = nlohmann::json::array();
+    for (const auto& j : ctx.jobs.batchJobs(b.id)) {
+        const std::string base = "/api/v1/jobs/" + j.id;
+        nlohmann::json f = {{"frame", j.frame.value_or(0)}, {"job", j.id},           {"state", j.state},
+                            {"name", frameFileName(j.frame.value_or(0))}, {"resultExr", nullptr}, {"resultPng", nullptr}};
+        if (j.hasResult) {
+            f["resultExr"] = base + "/result.exr";
+            f["resultPng"] = base + "/result.png";
+        }
+        frames.push_back(f);
+    }
+    sendJson(res, 200, {{"batch", b.id}, {"state", ctx.jobs.summary(b.id).state}, {"frames", frames},
+                        {"zip", "/api/v1/batches/" + b.id + "/results.zip"}});
+}
+
+// Every finished frame's EXR as frame-NNNNN.exr, streamed: one file read per chunk.
+void resultsZip(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const BatchRecord b = findBatch(ctx, req);
+    struct Frame {
+        std::filesystem::path path;
+        std::string name;
+    };
+    auto frames = std::make_shared<std::vector<Frame>>();
+    uint64_t total = 0;
+    size_t names = 0;
+    for (const auto& j : ctx.jobs.batchJobs(b.id)) {
+        if (j.state != "done" || !j.hasResult) continue;
+        Frame f{ctx.files.jobFile(j.id, FileStore::kResultExr), frameFileName(j.frame.value_or(0))};
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(f.path, ec);
+        if (ec) continue;
+        total += size;
+        names += f.name.size();
+        frames->push_back(f);
+    }
+    if (!StoredZip::fits(frames->size(), total, names))
+        throw ApiError(422, "too_large", "the results exceed what one zip (no zip64) holds; use the results listing",
+                       {{"bytes", total}, {"frames", frames->size()}});
+    res.set_header("Content-Disposition", "attachment; filename=\"" + b.id + ".zip\"");
+    auto next = std::make_shared<size_t>(0);
+    auto sinkPtr = std::make_shared<httplib::DataSink*>(nullptr);
+    auto zip = std::make_shared<StoredZip>(
+        [sinkPtr](std::string_view bytes) { return (*sinkPtr)->write(bytes.data(), bytes.size()); },
+        ctx.clock.nowMs() / 1000);
+    res.set_chunked_content_provider("application/zip", [&ctx, frames, next, sinkPtr, zip](size_t, httplib::DataSink& sink) {
+        *sinkPtr = &sink;
+        if (*next < frames->size()) {
+            const Frame& f = (*frames)[(*next)++];
+            // A frame deleted since the listing is skipped; the archive stays valid.
+            if (auto bytes = ctx.files.read(f.path))
+                if (!zip->add(f.name, *bytes)) return false;
+            return true;
+        }
+        if (!zip->finish()) return false;
+        sink.done();
+        return true;
+    });
+}
+
+}  // namespace
+
+void registerBatchRoutes(Router& router) {
+    Context& ctx = router.context();
+    router.add("POST", "/api/v1/batches", Scope::kClient, [&ctx](const auto& req, auto& res) { createBatch(ctx, req, res); });
+    router.add("GET", "/api/v1/batches", Scope::kClient, [&ctx](const auto& req, auto& res) { listBatches(ctx, req, res); });
+    router.add("GET", "/api/v1/batches/{id}", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { sendJson(res, 200, batchJson(ctx, findBatch(ctx, req), true)); });
+    router.add("GET", "/api/v1/batches/{id}/events", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { streamBatchEvents(ctx, req, res); });
+    router.add("POST", "/api/v1/batches/{id}/cancel", Scope::kClient, [&ctx](const auto& req, auto& res) {
+        const BatchRecord b = findBatch(ctx, req);
+        const std::string state = ctx.jobs.summary(b.id).state;
+        if (state != "queued" && state != "running")
+            throw ApiError(409, "conflict", "the batch is already " + state, {{"state", state}});
+        ctx.jobs.cancelBatch(b.id);
+        sendJson(res, 200, batchJson(ctx, *ctx.jobs.batch(b.id), true));
+    });
+    router.add("DELETE", "/api/v1/batches/{id}", Scope::kClient, [&ctx](const auto& req, auto& res) {
+        const BatchRecord b = findBatch(ctx, req);
+        if (auto jobs = ctx.jobs.removeBatch(b.id))
+            for (const auto& id : *jobs) ctx.files.removeJob(id);
+        res.status = 204;
+    });
+    router.add("GET", "/api/v1/batches/{id}/results", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { results(ctx, req, res); });
+    router.add("GET", "/api/v1/batches/{id}/results.zip", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { resultsZip(ctx, req, res); });
+}
+
+}  // namespace pf::server
