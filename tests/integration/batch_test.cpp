@@ -234,7 +234,9 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
     // Each frame: one done event, one lease at a time, and the worker that finished it.
     std::map<std::string, int> perWorker;
     std::map<std::string, std::string> workerNames;
-    for (const auto& w : getJson(*c, "/api/v1/workers")["workers"]) workerNames[w["id"]] = w["name"];
+    const nlohmann::json registered = getJson(*c, "/api/v1/workers");
+    for (const auto& w : registered["workers"])
+        workerNames[w["id"].get<std::string>()] = w["name"].get<std::string>();
     const nlohmann::json b = getJson(*c, "/api/v1/batches/" + batch);
     ASSERT_EQ(b["jobs"].size(), 100u);
     int leasedTwice = 0;
@@ -242,7 +244,10 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
         const std::string job = id;
         const nlohmann::json j = getJson(*c, "/api/v1/jobs/" + job);
         EXPECT_EQ(j["state"], "done");
-        ++perWorker[workerNames[j.value("worker", "")]];
+        ASSERT_TRUE(j["worker"].is_string()) << j.dump();
+        const std::string by = j["worker"].get<std::string>();
+        ASSERT_TRUE(workerNames.count(by)) << by;
+        ++perWorker[workerNames[by]];
         // The stored events, read back through the job's own stream (it has ended).
         auto r = c->Get("/api/v1/jobs/" + job + "/events");
         ASSERT_TRUE(r && r->status == 200);

@@ -302,8 +302,10 @@ int submitCommand(int argc, char** argv) {
         }
         if (batch) {
             auto listing = http->Get(self + "/results");
-            if (listing && listing->status == 200)
-                for (const auto& f : nlohmann::json::parse(listing->body)["frames"]) {
+            const nlohmann::json listed =
+                listing && listing->status == 200 ? nlohmann::json::parse(listing->body) : nlohmann::json::object();
+            if (listed.contains("frames"))
+                for (const auto& f : listed["frames"]) {
                     const int frame = f.value("frame", 0);
                     states[frame] = f.value("state", "");
                     if (states[frame] == "done") fetch(frame);
