@@ -270,6 +270,35 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
         EXPECT_EQ(done, 1) << job;
     }
     EXPECT_EQ(leasedTwice, 0) << "no job was leased while a lease on it was live";
+
+    // The batch's own stream (ended: every frame is finished): a done frame event per
+    // frame, each followed by progress, the last at 100 %; Last-Event-ID resumes.
+    auto stream = c->Get("/api/v1/batches/" + batch + "/events");
+    ASSERT_TRUE(stream && stream->status == 200);
+    std::map<int, int> doneFrames;
+    std::vector<std::string> ids;
+    nlohmann::json lastProgress;
+    {
+        std::istringstream lines(stream->body);
+        std::string line, type;
+        while (std::getline(lines, line)) {
+            if (line.rfind("id: ", 0) == 0) ids.push_back(line.substr(4));
+            if (line.rfind("event: ", 0) == 0) type = line.substr(7);
+            if (line.rfind("data: ", 0) != 0) continue;
+            const nlohmann::json data = nlohmann::json::parse(line.substr(6));
+            if (type == "frame" && data["state"] == "done") ++doneFrames[data["frame"].get<int>()];
+            if (type == "progress") lastProgress = data;
+        }
+    }
+    EXPECT_EQ(doneFrames.size(), 100u);
+    for (const auto& [frame, count] : doneFrames) EXPECT_EQ(count, 1) << "frame " << frame;
+    EXPECT_EQ(lastProgress["state"], "done");
+    EXPECT_DOUBLE_EQ(lastProgress["progress"].get<double>(), 1.0);
+    ASSERT_GE(ids.size(), 2u);
+    auto tail = c->Get("/api/v1/batches/" + batch + "/events", {{"Last-Event-ID", ids[ids.size() - 2]}});
+    ASSERT_TRUE(tail && tail->status == 200);
+    EXPECT_EQ(tail->body.find("id: " + ids[ids.size() - 2] + "\n"), std::string::npos);
+    EXPECT_NE(tail->body.find("id: " + ids.back() + "\n"), std::string::npos);
     int total = 0;
     for (const auto& [name, count] : perWorker) {
         std::printf("[ metric   ] worker %s rendered %d frame(s)\n", name.c_str(), count);
