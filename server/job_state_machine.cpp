@@ -1,5 +1,7 @@
 #include "job_state_machine.h"
 
+#include <algorithm>
+
 #include "store/ids.h"
 
 namespace pf::server {
@@ -91,6 +93,16 @@ void JobStateMachine::setState(const JobRecord& job, const std::string& state, c
     m_db.execute("UPDATE jobs SET state = ?, updated_ms = ?, finished_ms = CASE WHEN ? THEN ? ELSE finished_ms END, "
                  "started_ms = CASE WHEN ? = 'running' AND started_ms IS NULL THEN ? ELSE started_ms END WHERE id = ?",
                  {state, now, int64_t(final), now, state, now, job.id});
+    if (!job.batchId.empty()) {
+        // A done frame counts all its passes (one may stop early on its target error).
+        const int64_t before = job.state == "done" ? job.passesTotal : job.passesDone;
+        const int64_t after = state == "done" ? job.passesTotal : job.passesDone;
+        addToBatchLocked(job.batchId, job.state, -1, 0);
+        addToBatchLocked(job.batchId, state, 1, after - before);
+        m_db.execute("UPDATE batches SET started_ms = CASE WHEN ? = 'running' THEN COALESCE(started_ms, ?) ELSE started_ms END, "
+                     "finished_ms = CASE WHEN ? THEN MAX(COALESCE(finished_ms, 0), ?) ELSE finished_ms END WHERE id = ?",
+                     {state, now, int64_t(final), now, job.batchId});
+    }
     nlohmann::json data = {{"state", state}, {"previous", job.state}};
     if (extra.is_object()) data.update(extra);
     addEvent(job.id, "state", data);
@@ -165,6 +177,8 @@ std::pair<BatchRecord, bool> JobStateMachine::createBatch(const NewBatch& n) {
         job.batchId = id;
         job.frame = int(i);
         insertJobLocked(job);
+        addToBatchLocked(id, "queued", 1, 0);
+        m_db.execute("UPDATE batches SET passes_total = passes_total + ? WHERE id = ?", {int64_t(job.passesTotal), id});
     }
     const BatchSummary b = summaryLocked(id);
     addEvent(id, "progress", {{"state", b.state}, {"counts", b.counts}, {"passes", 0}, {"passesTotal", b.passesTotal},
@@ -204,7 +218,39 @@ BatchSummary JobStateMachine::summary(const std::string& batchId) {
     return summaryLocked(batchId);
 }
 
+void JobStateMachine::addToBatchLocked(const std::string& batchId, const std::string& state, int count, int64_t passes) {
+    const auto& known = states();
+    if (std::find(known.begin(), known.end(), state) == known.end()) throw StoreError("addToBatchLocked(): state " + state);
+    // The column name comes from the fixed list of states, never from a request.
+    m_db.execute("UPDATE batches SET n_" + state + " = n_" + state + " + ?, passes_done = passes_done + ? WHERE id = ?",
+                 {int64_t(count), passes, batchId});
+}
+
 BatchSummary JobStateMachine::summaryLocked(const std::string& batchId) {
+    BatchSummary b;
+    Statement s = m_db.prepare("SELECT n_queued, n_leased, n_running, n_done, n_failed, n_cancelled, passes_done, "
+                               "passes_total, started_ms, finished_ms FROM batches WHERE id = ?");
+    s.bind(1, batchId);
+    int total = 0;
+    if (s.step()) {
+        for (size_t i = 0; i < states().size(); ++i) {
+            b.counts[states()[i]] = int(s.integer(int(i)));
+            total += int(s.integer(int(i)));
+        }
+        b.passesDone = s.integer(6);
+        b.passesTotal = s.integer(7);
+        if (!s.isNull(8)) b.startedMs = s.integer(8);
+        if (!s.isNull(9)) b.finishedMs = s.integer(9);
+    } else {
+        for (const auto& state : states()) b.counts[state] = 0;
+    }
+    b.state = batchState(b.counts, total);
+    if (b.state == "queued" || b.state == "running") b.finishedMs.reset();
+    return b;
+}
+
+BatchSummary JobStateMachine::recomputedSummary(const std::string& batchId) {
+    std::lock_guard lock(m_db.mutex());
     BatchSummary b;
     for (const auto& state : states()) b.counts[state] = 0;
     Statement s = m_db.prepare("SELECT state, COUNT(*), SUM(passes_done), SUM(passes_total), MIN(started_ms), "
@@ -216,8 +262,6 @@ BatchSummary JobStateMachine::summaryLocked(const std::string& batchId) {
         const std::string state = s.text(0);
         b.counts[state] = int(s.integer(1));
         total += int(s.integer(1));
-        // A finished frame counts all its passes: one that stopped early on its target
-        // error or time limit is still complete.
         b.passesDone += state == "done" ? s.integer(3) : s.integer(2);
         b.passesTotal += s.integer(3);
         if (!s.isNull(4) && (!b.startedMs || s.integer(4) < *b.startedMs)) b.startedMs = s.integer(4);
@@ -454,6 +498,7 @@ LeaseStatus JobStateMachine::heartbeat(const std::string& leaseId, int passes, s
     m_db.execute("UPDATE workers SET last_seen_ms = ? WHERE id = ?", {now, l.workerId});
     m_db.execute("UPDATE jobs SET passes_done = ?, error_estimate = ?, updated_ms = ? WHERE id = ?",
                  {int64_t(passes), optionalReal(errorEstimate), now, l.jobId});
+    if (!j->batchId.empty()) addToBatchLocked(j->batchId, j->state, 0, int64_t(passes) - j->passesDone);
     if (j->state == "leased") setState(*j, "running", {{"worker", l.workerId}});
     nlohmann::json progress = {{"passes", passes}, {"passesTotal", j->passesTotal}, {"lease", leaseId},
                                {"startPass", l.startPass}};
@@ -500,8 +545,10 @@ LeaseStatus JobStateMachine::complete(const std::string& leaseId, int passes, st
     }
     m_db.execute("UPDATE leases SET state = 'done' WHERE id = ?", {leaseId});
     m_db.execute("UPDATE workers SET consecutive_failures = 0 WHERE id = ?", {l.workerId});
+    const JobRecord before = *job(l.jobId);
     m_db.execute("UPDATE jobs SET has_result = 1, passes_done = ?, error_estimate = ? WHERE id = ?",
                  {int64_t(passes), optionalReal(errorEstimate), l.jobId});
+    if (!before.batchId.empty()) addToBatchLocked(before.batchId, before.state, 0, int64_t(passes) - before.passesDone);
     setState(*job(l.jobId), "done", {{"passes", passes}});
     t.commit();
     return LeaseStatus::kOk;
@@ -535,7 +582,13 @@ JobStateMachine::CancelResult JobStateMachine::cancel(const std::string& jobId) 
 
 bool JobStateMachine::remove(const std::string& jobId) {
     Transaction t(m_db);
-    if (!job(jobId)) return false;
+    std::optional<JobRecord> j = job(jobId);
+    if (!j) return false;
+    if (!j->batchId.empty()) {
+        addToBatchLocked(j->batchId, j->state, -1, -(j->state == "done" ? j->passesTotal : j->passesDone));
+        m_db.execute("UPDATE batches SET passes_total = passes_total - ? WHERE id = ?",
+                     {int64_t(j->passesTotal), j->batchId});
+    }
     m_db.execute("DELETE FROM leases WHERE job_id = ?", {jobId});
     m_db.execute("DELETE FROM events WHERE job_id = ?", {jobId});
     m_db.execute("DELETE FROM jobs WHERE id = ?", {jobId});

@@ -135,6 +135,7 @@ public:
     std::vector<BatchRecord> listBatches(int limit, int offset);
     std::vector<JobRecord> batchJobs(const std::string& batchId);  // in frame order
     BatchSummary summary(const std::string& batchId);
+    BatchSummary recomputedSummary(const std::string& batchId);  // from the jobs, O(frames): for tests
     // Cancels every job of the batch still live; false when there is no such batch.
     bool cancelBatch(const std::string& batchId);
     // Deletes the batch, its jobs, leases and events; returns the deleted job ids.
@@ -177,6 +178,8 @@ private:
     void leaseFailedLocked(const std::string& workerId);
     std::string insertJobLocked(const NewJob& job);
     BatchSummary summaryLocked(const std::string& batchId);
+    // Keeps the batch's sums (batches.n_*, passes_done) in step with its jobs.
+    void addToBatchLocked(const std::string& batchId, const std::string& state, int count, int64_t passes);
     std::optional<JobRecord> nextQueuedLocked();
 
     Database& m_db;

@@ -81,17 +81,28 @@ const char* const kMigrations[] = {
         frames INTEGER NOT NULL,
         idempotency_key TEXT UNIQUE,
         cancelled_ms INTEGER,
-        created_ms INTEGER NOT NULL);
+        created_ms INTEGER NOT NULL,
+        -- Its jobs added up, kept by the state machine with every change, so a frame's
+        -- progress event costs O(1) however big the batch: jobs by state, passes done
+        -- (a done frame counts all its passes), first start, last finish.
+        n_queued INTEGER NOT NULL DEFAULT 0,
+        n_leased INTEGER NOT NULL DEFAULT 0,
+        n_running INTEGER NOT NULL DEFAULT 0,
+        n_done INTEGER NOT NULL DEFAULT 0,
+        n_failed INTEGER NOT NULL DEFAULT 0,
+        n_cancelled INTEGER NOT NULL DEFAULT 0,
+        passes_done INTEGER NOT NULL DEFAULT 0,
+        passes_total INTEGER NOT NULL DEFAULT 0,
+        started_ms INTEGER,
+        finished_ms INTEGER);
     ALTER TABLE jobs ADD COLUMN batch_id TEXT;
     ALTER TABLE jobs ADD COLUMN frame INTEGER;
     ALTER TABLE jobs ADD COLUMN labels TEXT NOT NULL DEFAULT '{}';
     -- leaseNext walks the batches with queued work at the top priority and takes each
     -- one's oldest queued job (jobs_queue_batch; batch_id NULL: jobs outside a batch),
     -- and counts a batch's active jobs (jobs_batch): O(batches · log jobs), not O(jobs).
-    -- jobs_batch also covers a batch's summary (counts, passes, times by state), so
-    -- summing a big batch reads only the index.
     CREATE INDEX jobs_queue_batch ON jobs(state, priority, batch_id, seq);
-    CREATE INDEX jobs_batch ON jobs(batch_id, state, passes_done, passes_total, started_ms, finished_ms);
+    CREATE INDEX jobs_batch ON jobs(batch_id, state, frame);
     ALTER TABLE workers ADD COLUMN consecutive_failures INTEGER NOT NULL DEFAULT 0;
     ALTER TABLE workers ADD COLUMN quarantined_until_ms INTEGER;
     )sql",

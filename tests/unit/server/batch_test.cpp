@@ -39,6 +39,17 @@ struct Farm {
     std::string worker;
 };
 
+// The sums the state machine keeps with each change equal the sums over the jobs.
+void expectKeptSumsMatchTheJobs(JobStateMachine& jobs, const std::string& batchId) {
+    const BatchSummary kept = jobs.summary(batchId), counted = jobs.recomputedSummary(batchId);
+    EXPECT_EQ(kept.state, counted.state);
+    EXPECT_EQ(kept.counts, counted.counts);
+    EXPECT_EQ(kept.passesDone, counted.passesDone);
+    EXPECT_EQ(kept.passesTotal, counted.passesTotal);
+    EXPECT_EQ(kept.startedMs, counted.startedMs);
+    EXPECT_EQ(kept.finishedMs, counted.finishedMs);
+}
+
 TEST(Batch, FramesBecomeJobsAndTheBatchAddsThemUp) {
     Farm f("batch-lifecycle");
     EXPECT_EQ(f.db.schemaVersion(), 2);
@@ -62,11 +73,23 @@ TEST(Batch, FramesBecomeJobsAndTheBatchAddsThemUp) {
     EXPECT_EQ(s.counts["running"], 1);
     EXPECT_EQ(s.counts["queued"], 2);
     EXPECT_DOUBLE_EQ(s.progress(), 2.0 / 12.0);
-    f.jobs.complete(l0->first.id, 4, std::nullopt);
+    expectKeptSumsMatchTheJobs(f.jobs, b.id);
+    f.clock.advanceMs(500);
+    f.jobs.heartbeat(l0->first.id, 3, std::nullopt);
+    // Frame 0 stops early (its target error): done counts all its passes.
+    f.jobs.complete(l0->first.id, 3, std::nullopt);
+    expectKeptSumsMatchTheJobs(f.jobs, b.id);
+    // Frame 1 fails once, goes back to the queue, resumes, is done.
+    auto l1 = f.jobs.leaseNext(f.worker);
+    f.jobs.heartbeat(l1->first.id, 1, std::nullopt);
+    f.jobs.fail(l1->first.id, "GL error");
+    expectKeptSumsMatchTheJobs(f.jobs, b.id);
     for (int i = 0; i < 2; ++i) f.jobs.complete(f.jobs.leaseNext(f.worker)->first.id, 4, std::nullopt);
     s = f.jobs.summary(b.id);
     EXPECT_EQ(s.state, "done");
     EXPECT_DOUBLE_EQ(s.progress(), 1.0);
+    EXPECT_TRUE(s.finishedMs);
+    expectKeptSumsMatchTheJobs(f.jobs, b.id);
 
     // The batch's stream: a frame event for each state change, each followed by progress.
     int frames = 0, done = 0;
@@ -78,7 +101,7 @@ TEST(Batch, FramesBecomeJobsAndTheBatchAddsThemUp) {
         }
         lastType = e.type;
     }
-    EXPECT_EQ(frames, 3 + 2 + 2) << "leased, running, done for frame 0; leased, done for the others";
+    EXPECT_EQ(frames, 3 + 5 + 2) << "frame 0 leased, running, done; frame 1 also failed back to queued once";
     EXPECT_EQ(done, 3);
     EXPECT_EQ(lastType, "progress");
 }
@@ -102,6 +125,11 @@ TEST(Batch, CancelAndMixedEndsArePartial) {
     EXPECT_EQ(s.counts.at("cancelled"), 2);
     EXPECT_EQ(s.state, "partial");
     EXPECT_TRUE(f.jobs.batch(b.id)->cancelledMs);
+    expectKeptSumsMatchTheJobs(f.jobs, b.id);
+    // Deleting one frame's job takes it out of the sums.
+    EXPECT_TRUE(f.jobs.remove(f.jobs.batchJobs(b.id)[0].id));
+    expectKeptSumsMatchTheJobs(f.jobs, b.id);
+    EXPECT_EQ(f.jobs.summary(b.id).state, "cancelled");
 
     const BatchRecord c = f.batch(2);
     EXPECT_TRUE(f.jobs.cancelBatch(c.id));

@@ -123,6 +123,12 @@ TEST(FairScheduling, LeaseQueryWithAHundredThousandQueuedJobs) {
                      "CASE WHEN i <= 20000 THEN ? WHEN i <= 69500 THEN ? WHEN i <= 119000 THEN ? ELSE NULL END, i, '{}' "
                      "FROM n",
                      {kScene, old, a, b});
+        // The batches' kept sums, as the state machine would have kept them.
+        f.db.execute("UPDATE batches SET "
+                     "n_queued = (SELECT COUNT(*) FROM jobs WHERE batch_id = batches.id AND state = 'queued'), "
+                     "n_done = (SELECT COUNT(*) FROM jobs WHERE batch_id = batches.id AND state = 'done'), "
+                     "passes_done = (SELECT COUNT(*) FROM jobs WHERE batch_id = batches.id AND state = 'done'), "
+                     "passes_total = (SELECT COUNT(*) FROM jobs WHERE batch_id = batches.id)");
         t.commit();
     }
     std::printf("[ bench    ] filled 120k jobs in %.0f ms\n",
