@@ -222,7 +222,7 @@ paths:
     get:
       tags: [batches]
       operationId: batchEvents
-      summary: 'Server-sent events: "frame" {job, frame, state, previous} per frame state change, each followed by "progress" {state, counts, passes, passesTotal, progress}; from after Last-Event-ID, until every frame is finished'
+      summary: 'Server-sent events: "frame" {job, frame, state, previous} per frame state change, each followed by "progress" {state, counts, passes, passesTotal, progress} (also sent after each pass of a frame); from after Last-Event-ID, until every frame is finished'
       parameters:
         - {$ref: '#/components/parameters/BatchId'}
         - {name: Last-Event-ID, in: header, schema: {type: integer, minimum: 0}}

@@ -110,11 +110,15 @@ void JobStateMachine::setState(const JobRecord& job, const std::string& state, c
         // The batch's own stream: this frame's change, then where the batch stands.
         addEvent(job.batchId, "frame",
                  {{"job", job.id}, {"frame", job.frame.value_or(0)}, {"state", state}, {"previous", job.state}});
-        const BatchSummary b = summaryLocked(job.batchId);
-        addEvent(job.batchId, "progress",
-                 {{"state", b.state}, {"counts", b.counts}, {"passes", b.passesDone}, {"passesTotal", b.passesTotal},
-                  {"progress", b.progress()}});
+        addBatchProgressLocked(job.batchId);
     }
+}
+
+void JobStateMachine::addBatchProgressLocked(const std::string& batchId) {
+    const BatchSummary b = summaryLocked(batchId);
+    addEvent(batchId, "progress",
+             {{"state", b.state}, {"counts", b.counts}, {"passes", b.passesDone}, {"passesTotal", b.passesTotal},
+              {"progress", b.progress()}});
 }
 
 std::pair<JobRecord, bool> JobStateMachine::create(const NewJob& n) {
@@ -500,6 +504,7 @@ LeaseStatus JobStateMachine::heartbeat(const std::string& leaseId, int passes, s
                  {int64_t(passes), optionalReal(errorEstimate), now, l.jobId});
     if (!j->batchId.empty()) addToBatchLocked(j->batchId, j->state, 0, int64_t(passes) - j->passesDone);
     if (j->state == "leased") setState(*j, "running", {{"worker", l.workerId}});
+    else if (!j->batchId.empty()) addBatchProgressLocked(j->batchId);
     nlohmann::json progress = {{"passes", passes}, {"passesTotal", j->passesTotal}, {"lease", leaseId},
                                {"startPass", l.startPass}};
     progress["errorEstimate"] = errorEstimate ? nlohmann::json(*errorEstimate) : nlohmann::json();

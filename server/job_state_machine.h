@@ -10,8 +10,8 @@
 // Expiry is judged against the injected Clock (STYLE.md rules 12, 13).
 //
 // A batch is a group of jobs, one per frame, created in one transaction; a frame's
-// state change also appends "frame" and "progress" events under the batch id, so a
-// batch has an event stream like a job. Leasing is fair (leaseNext): priority first,
+// state change also appends "frame" and "progress" events under the batch id (and
+// each pass a "progress" event), so a batch has an event stream like a job. Leasing is fair (leaseNext): priority first,
 // then the group (a batch, or a job on its own) with the fewest active leases, then
 // age. A worker whose leases fail workerFailureLimit times in a row is quarantined
 // for quarantineMs.
@@ -179,6 +179,8 @@ private:
     std::string insertJobLocked(const NewJob& job);
     BatchSummary summaryLocked(const std::string& batchId);
     // Keeps the batch's sums (batches.n_*, passes_done) in step with its jobs.
+    // A "progress" event in the batch's stream: after each frame state change and pass.
+    void addBatchProgressLocked(const std::string& batchId);
     void addToBatchLocked(const std::string& batchId, const std::string& state, int count, int64_t passes);
     std::optional<JobRecord> nextQueuedLocked();
 
