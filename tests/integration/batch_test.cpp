@@ -201,10 +201,22 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
     ASSERT_TRUE(up && up->status == 201);
     const std::string scene = nlohmann::json::parse(up->body)["id"];
     const nlohmann::json settings = {{"width", 16}, {"height", 12}, {"passes", 1}, {"photons", 500}};
-    nlohmann::json cameras = nlohmann::json::array();
-    for (int i = 0; i < 100; ++i) cameras.push_back(i % 3);
+    // A hundred camera transforms once the engine takes them (api/render_settings.*),
+    // until then the scene's three cameras over and over.
+    nlohmann::json frames;
+    std::ifstream schemaFile(test::sourceDir() / "api" / "render_settings.schema.json");
+    if (nlohmann::json::parse(schemaFile)["properties"].contains("cameraTransform")) {
+        nlohmann::json transforms = nlohmann::json::array();
+        for (int i = 0; i < 100; ++i) transforms.push_back({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.5 + 0.01 * i, 1, 3.9, 1});
+        frames = {{"transforms", transforms}};
+    } else {
+        nlohmann::json cameras = nlohmann::json::array();
+        for (int i = 0; i < 100; ++i) cameras.push_back(i % 3);
+        frames = {{"cameras", cameras}};
+    }
+    std::printf("[ metric   ] frames kind: %s\n", frames.begin().key().c_str());
     auto created = c->Post("/api/v1/batches",
-                           nlohmann::json{{"scene", scene}, {"settings", settings}, {"frames", {{"cameras", cameras}}}}.dump(),
+                           nlohmann::json{{"scene", scene}, {"settings", settings}, {"frames", frames}}.dump(),
                            "application/json");
     ASSERT_TRUE(created && created->status == 201) << (created ? created->body : "");
     const std::string batch = nlohmann::json::parse(created->body)["id"];
