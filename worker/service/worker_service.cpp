@@ -38,6 +38,14 @@ bool isHex64(const std::string& s) {
     return true;
 }
 
+// The error code of an error answer ({"error": {"code": ...}}), or "".
+std::string errorCode(const Reply& r) {
+    const nlohmann::json body = r.json();
+    if (!body.is_object() || !body.contains("error") || !body["error"].is_object()) return "";
+    auto code = body["error"].find("code");
+    return code != body["error"].end() && code->is_string() ? code->get<std::string>() : "";
+}
+
 // The lease ended on the server's side: cancelled, expired, moved on, deleted.
 struct LeaseEnded {
     std::string why;
@@ -81,8 +89,13 @@ bool WorkerService::registerWithServer(ServerClient& client, const nlohmann::jso
 // again with a growing delay (1 s doubling to 30 s, never past the cool-down's end) so
 // that a client's enable is noticed soon without polling the server hot.
 void WorkerService::waitOutQuarantine(const Reply& r, int& delayMs) {
-    const nlohmann::json details = r.json()["error"].value("details", nlohmann::json::object());
-    const int64_t until = details.is_object() ? details.value("until", int64_t(0)) : 0;
+    const nlohmann::json body = r.json();
+    const nlohmann::json details = body.is_object() && body.contains("error") && body["error"].is_object()
+                                       ? body["error"].value("details", nlohmann::json::object())
+                                       : nlohmann::json::object();
+    const int64_t until = details.is_object() && details.contains("until") && details["until"].is_number_integer()
+                              ? details["until"].get<int64_t>()
+                              : 0;
     const int64_t nowMs = std::chrono::duration_cast<std::chrono::milliseconds>(
                               std::chrono::system_clock::now().time_since_epoch()).count();
     const int64_t left = std::max<int64_t>(until - nowMs, 0);
@@ -114,10 +127,12 @@ int WorkerService::run() {
         const Reply r = client.requestLease(m_workerId, m_options.pollSeconds);
         if (r.status == 204) {
             delay = 250;
+            quarantineDelay = 1000;
             continue;
         }
         if (r.status == 200) {
             delay = 250;
+            quarantineDelay = 1000;
             runLease(client, r.json());
             ++jobs;
             continue;
@@ -126,11 +141,10 @@ int WorkerService::run() {
             if (!registerWithServer(client, registration)) return 1;
             continue;
         }
-        if (r.status == 403 && r.json().is_object() && r.json()["error"].value("code", "") == "worker_quarantined") {
+        if (r.status == 403 && errorCode(r) == "worker_quarantined") {
             waitOutQuarantine(r, quarantineDelay);
             continue;
         }
-        quarantineDelay = 1000;
         if (r.status == 401 || r.status == 403) {
             log::error("worker: the server refused the worker token");
             return 1;
