@@ -38,6 +38,14 @@ bool isHex64(const std::string& s) {
     return true;
 }
 
+// The error code of an error answer ({"error": {"code": ...}}), or "".
+std::string errorCode(const Reply& r) {
+    const nlohmann::json body = r.json();
+    if (!body.is_object() || !body.contains("error") || !body["error"].is_object()) return "";
+    auto code = body["error"].find("code");
+    return code != body["error"].end() && code->is_string() ? code->get<std::string>() : "";
+}
+
 // The lease ended on the server's side: cancelled, expired, moved on, deleted.
 struct LeaseEnded {
     std::string why;
@@ -77,6 +85,28 @@ bool WorkerService::registerWithServer(ServerClient& client, const nlohmann::jso
     return false;
 }
 
+// Out of rotation after too many failed leases in a row: say so once per wait, and ask
+// again with a growing delay (1 s doubling to 30 s, never past the cool-down's end) so
+// that a client's enable is noticed soon without polling the server hot.
+void WorkerService::waitOutQuarantine(const Reply& r, int& delayMs) {
+    const nlohmann::json body = r.json();
+    const nlohmann::json details = body.is_object() && body.contains("error") && body["error"].is_object()
+                                       ? body["error"].value("details", nlohmann::json::object())
+                                       : nlohmann::json::object();
+    const int64_t until = details.is_object() && details.contains("until") && details["until"].is_number_integer()
+                              ? details["until"].get<int64_t>()
+                              : 0;
+    const int64_t nowMs = std::chrono::duration_cast<std::chrono::milliseconds>(
+                              std::chrono::system_clock::now().time_since_epoch()).count();
+    const int64_t left = std::max<int64_t>(until - nowMs, 0);
+    log::warn("worker: quarantined by the server after repeated failed leases, for " + std::to_string(left / 1000) +
+              " s more (until a client enables it: POST /api/v1/workers/" + m_workerId + "/enable); waiting " +
+              std::to_string(std::min<int64_t>(delayMs, std::max<int64_t>(left, 1000)) / 1000) + " s");
+    int wait = int(std::min<int64_t>(delayMs, std::max<int64_t>(left, 1000)));
+    for (int waited = 0; waited < wait && !m_stop; waited += 50) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    delayMs = std::min(delayMs * 2, 30'000);
+}
+
 int WorkerService::run() {
     auto contextOptions = gl::EglContext::optionsFromEnvironment();
     if (m_options.eglDevice >= 0) contextOptions.device = m_options.eglDevice;
@@ -92,21 +122,27 @@ int WorkerService::run() {
                                          {"software", device.software}};
     if (!registerWithServer(client, registration)) return m_stop ? 0 : 1;
 
-    int jobs = 0, delay = 250;
+    int jobs = 0, delay = 250, quarantineDelay = 1000;
     while (!m_stop && (m_options.maxJobs == 0 || jobs < m_options.maxJobs)) {
         const Reply r = client.requestLease(m_workerId, m_options.pollSeconds);
         if (r.status == 204) {
             delay = 250;
+            quarantineDelay = 1000;
             continue;
         }
         if (r.status == 200) {
             delay = 250;
+            quarantineDelay = 1000;
             runLease(client, r.json());
             ++jobs;
             continue;
         }
         if (r.status == 422) {  // the server forgot us (a new data directory): register again
             if (!registerWithServer(client, registration)) return 1;
+            continue;
+        }
+        if (r.status == 403 && errorCode(r) == "worker_quarantined") {
+            waitOutQuarantine(r, quarantineDelay);
             continue;
         }
         if (r.status == 401 || r.status == 403) {
