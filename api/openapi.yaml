@@ -119,14 +119,14 @@ paths:
     get:
       tags: [jobs]
       operationId: jobEvents
-      summary: Server-sent events (state, progress, tile), from after Last-Event-ID, until the job is finished
+      summary: Server-sent events (state, progress, tile, tiles), from after Last-Event-ID, until the job is finished
       parameters:
         - {$ref: '#/components/parameters/JobId'}
         - {name: Last-Event-ID, in: header, schema: {type: integer, minimum: 0}}
         - {name: lastEventId, in: query, schema: {type: integer, minimum: 0}}
       responses:
         '200':
-          description: 'A text/event-stream; each event is "id: N", "event: state|progress|tile", "data: <Event data JSON>"'
+          description: 'A text/event-stream; each event is "id: N", "event: state|progress|tile|tiles", "data: <Event data JSON>"'
           content: {text/event-stream: {schema: {type: string}}}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
@@ -137,6 +137,25 @@ paths:
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
         '200': {description: The latest preview, content: {image/png: {schema: {type: string, format: binary}}}}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/jobs/{id}/tiles:
+    get:
+      tags: [jobs]
+      operationId: getTiles
+      summary: Every progressive tile newer than a tile version, in one TileSet body (since=0, the default, gives every tile)
+      description: >-
+        The latest version of each tile the worker has sent. A client that follows the
+        events asks for since=<the version it has> when a tiles event announces a newer
+        one, and sets its version to the reply header's version. Before the first upload
+        the reply is a header with count 0 and tileSize 0.
+      parameters:
+        - {$ref: '#/components/parameters/JobId'}
+        - {name: since, in: query, schema: {type: integer, minimum: 0, maximum: 4294967295, default: 0}}
+      responses:
+        '200':
+          description: A TileSet (see components.schemas.TileSet); header version = the job's latest tile version
+          content: {application/octet-stream: {schema: {$ref: '#/components/schemas/TileSet'}}}
+        '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/result.exr:
     get:
@@ -210,6 +229,29 @@ paths:
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
         '429': {description: Too fast; wait Retry-After seconds, content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
+  /api/v1/leases/{id}/tiles:
+    post:
+      tags: [workers]
+      operationId: postTiles
+      summary: The tiles that changed after a pass, as one TileSet; a tiles event is appended
+      description: >-
+        Checked strictly: the image size must be the job's, every record inside the image
+        with its exact size, no tile twice, padding zero, every half finite, nothing after
+        the last record; 400 otherwise, 413 for more tiles or bytes than the image holds.
+        Rate-limited with the preview interval (--preview-interval-ms) per lease.
+      security: [{workerToken: []}]
+      parameters: [{$ref: '#/components/parameters/LeaseId'}]
+      requestBody:
+        required: true
+        content: {application/octet-stream: {schema: {$ref: '#/components/schemas/TileSet'}}}
+      responses:
+        '204': {description: Stored; a tiles event is appended}
+        '400': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '409': {$ref: '#/components/responses/Error'}
+        '410': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/Error'}
+        '429': {description: 'Too fast; wait Retry-After seconds (details.retryAfterMs)', content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
   /api/v1/leases/{id}/checkpoint:
     put:
       tags: [workers]
@@ -326,7 +368,7 @@ components:
           type: object
           required: [code, message, details]
           properties:
-            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, internal]}
+            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, invalid_tiles, too_many_tiles, internal]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
     RenderSettings:
@@ -428,5 +470,16 @@ components:
       properties:
         status: {type: string}
     Event:
-      description: 'data of an SSE event: state {state, previous, ...}; progress {passes, passesTotal, errorEstimate, lease, startPass}; tile {x, y, width, height, passes, url}'
+      description: 'data of an SSE event: state {state, previous, ...}; progress {passes, passesTotal, errorEstimate, lease, startPass}; tile {x, y, width, height, passes, url} (the preview PNG); tiles {pass, version, tileSize, width, height, tiles: [[tx, ty], ...], url} (GET url for exactly these tiles and any newer)'
       type: object
+    TileSet:
+      description: >-
+        Progressive tiles, binary, little-endian (worker/service/tile_format.h).
+        Header, 32 bytes: "PFT1", u32 width, u32 height, u32 tileSize (8..512), u32 pass,
+        u32 count, u32 version (0 in an upload; the job's latest tile version in a reply),
+        u32 flags (0). Then count records: u32 tx, u32 ty (tile column and row), u32 w,
+        u32 h (tileSize, less in the last column and row), w*h*3 IEEE half floats (linear
+        RGB radiance, row-major, top row first), zero bytes to a multiple of 4. Tile
+        (tx, ty) covers pixels [tx*tileSize, tx*tileSize + w) x [ty*tileSize, ty*tileSize + h).
+      type: string
+      format: binary

@@ -4,9 +4,9 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 
 add_library(photonfarm_server STATIC
   server.cpp serve_main.cpp router.cpp job_state_machine.cpp
-  store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp
+  store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp store/tile_store.cpp
   handlers/api_error.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/workers.cpp
-  handlers/events.cpp handlers/health.cpp)
+  handlers/events.cpp handlers/health.cpp handlers/tiles.cpp)
 target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_server
   PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 nlohmann_json::nlohmann_json

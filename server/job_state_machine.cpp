@@ -224,6 +224,15 @@ LeaseStatus JobStateMachine::recordPreview(const std::string& leaseId) {
     return status;
 }
 
+LeaseStatus JobStateMachine::recordTiles(const std::string& leaseId, const nlohmann::json& event) {
+    Transaction t(m_db);
+    LeaseRecord l;
+    const LeaseStatus status = checkLocked(leaseId, &l);
+    if (status == LeaseStatus::kOk) addEvent(l.jobId, "tiles", event);
+    t.commit();
+    return status;
+}
+
 LeaseStatus JobStateMachine::complete(const std::string& leaseId, int passes, std::optional<double> errorEstimate) {
     Transaction t(m_db);
     LeaseRecord l;

@@ -87,6 +87,8 @@ public:
     LeaseStatus heartbeat(const std::string& leaseId, int passes, std::optional<double> errorEstimate);
     LeaseStatus recordCheckpoint(const std::string& leaseId, int passes);
     LeaseStatus recordPreview(const std::string& leaseId);
+    // Appends a `tiles` event (handlers/tiles.cpp stored the tiles) while the lease is live.
+    LeaseStatus recordTiles(const std::string& leaseId, const nlohmann::json& event);
     LeaseStatus complete(const std::string& leaseId, int passes, std::optional<double> errorEstimate);
     LeaseStatus fail(const std::string& leaseId, const std::string& message);
 

@@ -78,6 +78,7 @@ void registerSceneRoutes(Router& router);
 void registerJobRoutes(Router& router);
 void registerWorkerRoutes(Router& router);
 void registerEventRoutes(Router& router);
+void registerTileRoutes(Router& router);
 void registerHealthRoutes(Router& router);
 
 }  // namespace pf::server

@@ -74,6 +74,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     registerJobRoutes(*m_router);
     registerWorkerRoutes(*m_router);
     registerEventRoutes(*m_router);
+    registerTileRoutes(*m_router);
     registerHealthRoutes(*m_router);
 }
 

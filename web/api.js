@@ -69,6 +69,7 @@ async function request(method, path, { body, type, headers = {}, as = 'json' } =
   }
   if (res.status === 204) return null;
   if (as === 'blob') return res.blob();
+  if (as === 'arrayBuffer') return res.arrayBuffer();
   return res.json();
 }
 
@@ -88,6 +89,9 @@ export const api = {
   listJobs: (limit = 50) => request('GET', `/api/v1/jobs?limit=${limit}`),
   job: (id) => request('GET', `/api/v1/jobs/${encodeURIComponent(id)}`),
   cancel: (id) => request('POST', `/api/v1/jobs/${encodeURIComponent(id)}/cancel`),
+  // Every tile newer than version `since`, one binary TileSet (api/openapi.yaml).
+  tiles: (id, since) =>
+    request('GET', `/api/v1/jobs/${encodeURIComponent(id)}/tiles?since=${since}`, { as: 'arrayBuffer' }),
   file: (id, name) => request('GET', `/api/v1/jobs/${encodeURIComponent(id)}/${name}`, { as: 'blob' }),
 };
 

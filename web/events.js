@@ -62,9 +62,22 @@ export class JobEvents {
         this.onState('reconnecting', e.message);
       }
       if (this.stopped) return;
-      await new Promise((r) => setTimeout(r, delay));
+      await this.pause(delay);
       delay = Math.min(delay * 2, 8000);
     }
+  }
+
+  // Waits before a reconnect: `ms`, or less when the browser says it is back online.
+  pause(ms) {
+    return new Promise((resolve) => {
+      const done = () => {
+        clearTimeout(timer);
+        window.removeEventListener('online', done);
+        resolve();
+      };
+      const timer = setTimeout(done, ms);
+      window.addEventListener('online', done);
+    });
   }
 
   async read(body) {

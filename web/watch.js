@@ -1,27 +1,14 @@
-// The watch view of one job: its events (events.js), the preview drawn at the image's
-// real size with zoom and pan, exposure and tone curve applied here in the browser,
-// progress with passes / samples per pixel / photons / elapsed / ETA, the error plot,
-// and a toggle that shows an earlier pass instead of the current one.
+// The watch view of one job: its events (events.js), the progressive tiles drawn as
+// `tiles` events announce them (fetched with ?since=, decoded and tone-mapped off the
+// main thread by tile_worker.js) at the image's real size with zoom and pan, exposure
+// and tone curve applied in the browser to the linear tiles, progress with passes /
+// samples per pixel / photons / elapsed / ETA, the error plot, and a toggle that shows
+// an earlier pass instead of the current one.
 import { api, authHeaders, describeError } from './api.js';
 import { JobEvents } from './events.js';
 import { drawErrorPlot } from './plot.js';
 
 const TERMINAL = new Set(['done', 'failed', 'cancelled']);
-const KEEP_FRAMES = 12;
-
-// sRGB byte → sRGB byte after `stops` of exposure and a tone curve, on linear light.
-function buildLut(stops, curve) {
-  const lut = new Uint8ClampedArray(256);
-  const gain = 2 ** stops;
-  for (let i = 0; i < 256; ++i) {
-    const c = i / 255;
-    let v = (c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4) * gain;
-    if (curve === 'filmic') v = (v * (2.51 * v + 0.03)) / (v * (2.43 * v + 0.59) + 0.14);  // ACES fit
-    v = Math.min(Math.max(v, 0), 1);
-    lut[i] = Math.round(255 * (v <= 0.0031308 ? 12.92 * v : 1.055 * v ** (1 / 2.4) - 0.055));
-  }
-  return lut;
-}
 
 export function formatSeconds(s) {
   if (!Number.isFinite(s) || s < 0) return '–';
@@ -51,9 +38,14 @@ export class WatchView {
     this.plot = el.querySelector('#error-plot');
     this.job = null;
     this.stream = null;
-    this.frames = [];  // [{passes, bitmap}], oldest first
-    this.current = null;
+    this.gen = 0;            // one per watched job: replies of the tile worker for an older one are dropped
+    this.tileVersion = 0;    // the newest tile version drawn or in flight
+    this.wantVersion = 0;    // the newest one an event announced
+    this.framePasses = [];   // passes of the frames the tile worker keeps, oldest first
     this.frameCount = 0;
+    this.tileWorker = new Worker('tile_worker.js');
+    this.tileWorker.onmessage = (e) => this.onTileWorker(e.data);
+    this.tileWorker.onerror = (e) => this.onError(`Tile decoder: ${e.message}`);
     this.zoom = 1;
     this.pan = { x: 0, y: 0 };
     this.points = [];
@@ -148,10 +140,16 @@ export class WatchView {
     this.canvas.height = s.height || 1;
     this.ctx.fillStyle = '#000';
     this.ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
-    for (const f of this.frames) f.bitmap.close();
-    this.frames = [];
-    this.current = null;
+    this.gen += 1;
+    this.tileWorker.postMessage({ type: 'reset', gen: this.gen, width: this.canvas.width, height: this.canvas.height });
+    this.tileVersion = 0;
+    this.wantVersion = 0;
+    this.framePasses = [];
     this.frameCount = 0;
+    if (Number.isFinite(s.exposure)) this.exposure.value = String(s.exposure);
+    if (s.toneCurve === 'aces' || s.toneCurve === 'clamp') this.curve.value = s.toneCurve;
+    this.exposureOut.textContent = `${Number(this.exposure.value).toFixed(1)} EV`;
+    this.canvas.dataset.tileVersion = '0';
     this.canvas.dataset.frames = '0';
     this.comparePass.replaceChildren();
     this.comparePass.hidden = true;
@@ -162,12 +160,11 @@ export class WatchView {
     this.resetView();
     this.renderStats();
     drawErrorPlot(this.plot, this.points);
-    this.fetching = false;
-    this.pending = false;
-    if (job.links && job.links.preview) this.refreshPreview();
+    this.draw();            // the tone table for this job's exposure and curve
+    this.fetchTiles(true);  // a job already under way: everything so far in one request
     this.stream = new JobEvents(`/api/v1/jobs/${job.id}/events`, {
       headers: () => authHeaders(),
-      onEvent: (type, data) => this.onEvent(type, data),
+      onEvent: (type, data, id) => this.onEvent(type, data, id),
       onState: (state, detail) => this.onConnection(state, detail),
     }).start();
   }
@@ -188,10 +185,13 @@ export class WatchView {
     this.conn.textContent = text;
     this.conn.dataset.state = state;
     if (state === 'error') this.onError(`Event stream: ${detail}`);
+    if (state === 'open' && this.job) this.fetchTiles(true);  // tiles missed while away
   }
 
-  onEvent(type, data) {
+  onEvent(type, data, id) {
     if (!this.job) return;
+    // For whoever listens (the end-to-end test checks that no event is lost).
+    this.el.dispatchEvent(new CustomEvent('job-event', { detail: { id, type, job: this.job.id } }));
     if (type === 'progress') {
       this.job.passes = data.passes;
       if (data.passesTotal) this.job.passesTotal = data.passesTotal;
@@ -206,9 +206,10 @@ export class WatchView {
         drawErrorPlot(this.plot, this.points);
       }
       this.syncJob(false);
-    } else if (type === 'tile') {
-      this.job.passes = Math.max(this.job.passes || 0, data.passes || 0);
-      this.refreshPreview();
+    } else if (type === 'tiles') {
+      this.job.passes = Math.max(this.job.passes || 0, data.pass || 0);
+      this.wantVersion = Math.max(this.wantVersion, data.version || 0);
+      if (this.wantVersion > this.tileVersion) this.fetchTiles(false);
     } else if (type === 'state') {
       this.job.state = data.state;
       this.syncJob(true);
@@ -270,80 +271,69 @@ export class WatchView {
     }
   }
 
-  // Fetches preview.png (decoded off the main thread by createImageBitmap); a tile
-  // event that comes while one is in flight asks for one more fetch after it.
-  async refreshPreview() {
-    if (this.fetching) {
-      this.pending = true;
+  // Fetches every tile newer than the version drawn, one request at a time; an event
+  // that announces a newer version while one is in flight is picked up after it.
+  async fetchTiles(always) {
+    if (this.fetchingGen === this.gen) {
+      if (always) this.wantVersion = Math.max(this.wantVersion, this.tileVersion + 1);
       return;
     }
-    this.fetching = true;
     const id = this.job.id;
+    const gen = this.gen;
+    this.fetchingGen = gen;
     try {
-      do {
-        this.pending = false;
-        const blob = await api.file(id, 'preview.png');
-        const bitmap = await createImageBitmap(blob);
-        if (!this.job || this.job.id !== id) {
-          bitmap.close();
-          return;
-        }
-        this.addFrame(bitmap);
-      } while (this.pending);
+      while (always || this.wantVersion > this.tileVersion) {
+        always = false;
+        const buffer = await api.tiles(id, this.tileVersion);
+        if (gen !== this.gen) return;
+        const version = buffer.byteLength >= 32 ? new DataView(buffer).getUint32(24, true) : 0;
+        if (version <= this.tileVersion) break;
+        this.tileVersion = version;
+        this.tileWorker.postMessage({ type: 'tiles', gen, buffer }, [buffer]);
+      }
     } catch (e) {
-      this.onError(`Preview of ${id}: ${describeError(e)}`);
+      if (gen === this.gen) this.onError(`Tiles of ${id}: ${describeError(e)}`);
     } finally {
-      this.fetching = false;
+      if (this.fetchingGen === gen) this.fetchingGen = 0;
     }
   }
 
-  addFrame(bitmap) {
-    const passes = this.job.passes || 0;
-    if (bitmap.width !== this.canvas.width || bitmap.height !== this.canvas.height) {
-      this.canvas.width = bitmap.width;
-      this.canvas.height = bitmap.height;
-      this.resetView();
+  onTileWorker(m) {
+    if (m.gen !== this.gen) return;
+    if (m.type === 'error') {
+      this.onError(`Tiles of ${this.job ? this.job.id : '?'}: ${m.message}`);
+    } else if (m.type === 'tiles') {
+      for (const r of m.rects) this.ctx.putImageData(new ImageData(r.rgba, r.w, r.h), r.x, r.y);
+      if (!m.count) return;
+      this.framePasses = m.frames;
+      this.updateCompareChoices();
+      this.frameCount += 1;
+      this.canvas.dataset.tileVersion = String(m.version);
+      this.canvas.dataset.passes = String(m.pass);
+      this.canvas.dataset.frames = String(this.frameCount);
+    } else if (m.type === 'full') {
+      this.ctx.putImageData(new ImageData(m.rgba, this.canvas.width, this.canvas.height), 0, 0);
+      this.canvas.dataset.showing = m.show >= 0 ? `pass ${m.pass}` : 'current';
+      this.canvas.dataset.toned = String((Number(this.canvas.dataset.toned) || 0) + 1);
     }
-    const frame = { passes, bitmap };
-    this.current = frame;
-    this.frames.push(frame);
-    if (this.frames.length > KEEP_FRAMES) {
-      // Keep the first frame (the noisiest) and the latest ones.
-      const [old] = this.frames.splice(1, 1);
-      old.bitmap.close();
-    }
+  }
+
+  // Earlier frames: all but the newest, which is what the canvas shows live.
+  updateCompareChoices() {
+    const earlier = this.framePasses.slice(0, -1);
     const selected = this.comparePass.value;
-    this.comparePass.replaceChildren(
-      ...this.frames.slice(0, -1).map((f, i) => new Option(`pass ${f.passes} (frame ${i + 1})`, String(i))),
-    );
-    if (selected && Number(selected) < this.frames.length - 1) this.comparePass.value = selected;
-    this.compare.disabled = this.frames.length < 2;
-    this.comparePass.hidden = this.frames.length < 2;
-    this.frameCount += 1;
-    this.draw();
-    this.canvas.dataset.frames = String(this.frameCount);
-    this.canvas.dataset.passes = String(passes);
+    this.comparePass.replaceChildren(...earlier.map((p, i) => new Option(`pass ${p} (frame ${i + 1})`, String(i))));
+    if (selected && Number(selected) < earlier.length) this.comparePass.value = selected;
+    this.compare.disabled = earlier.length < 1;
+    this.comparePass.hidden = earlier.length < 1;
   }
 
+  // Repaints the whole canvas from the tile worker's memory with the current exposure,
+  // tone curve and compare choice: no request.
   draw() {
-    let frame = this.current;
-    if (this.compare.checked && this.frames.length > 1) {
-      frame = this.frames[Number(this.comparePass.value) || 0] || frame;
-    }
-    if (!frame) return;
-    this.canvas.dataset.showing = frame === this.current ? 'current' : `pass ${frame.passes}`;
-    const stops = Number(this.exposure.value);
-    const curve = this.curve.value;
-    this.ctx.drawImage(frame.bitmap, 0, 0);
-    if (stops === 0 && curve === 'none') return;
-    const image = this.ctx.getImageData(0, 0, this.canvas.width, this.canvas.height);
-    const lut = buildLut(stops, curve);
-    const d = image.data;
-    for (let i = 0; i < d.length; i += 4) {
-      d[i] = lut[d[i]];
-      d[i + 1] = lut[d[i + 1]];
-      d[i + 2] = lut[d[i + 2]];
-    }
-    this.ctx.putImageData(image, 0, 0);
+    const show = this.compare.checked && this.framePasses.length > 1 ? Number(this.comparePass.value) || 0 : -1;
+    this.tileWorker.postMessage({
+      type: 'tone', gen: this.gen, stops: Number(this.exposure.value), curve: this.curve.value, show,
+    });
   }
 }

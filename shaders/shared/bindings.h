@@ -28,6 +28,13 @@
 #define BINDING_DISPLAY 16
 #define BINDING_STATS 17
 
+// Progressive tiles (worker/render/tile_packer.cpp; the mean is read from RESOLVED).
+#define BINDING_TILE_PACKED 26      // half RGB per tile slot, as packed this time
+#define BINDING_TILE_REFERENCE 27   // the same, as last taken for sending
+#define BINDING_TILE_CHANGE 28      // float per tile
+#define BINDING_TILE_LIST 29        // (tile, output word offset) pairs to compact
+#define BINDING_TILE_OUT 30         // the compacted wire records
+
 // Photon map (shared/photon_types.h).
 #define BINDING_PHOTONS 40          // photons as traced (input of a builder)
 #define BINDING_PHOTON_GRID 41      // GpuPhotonGrid

@@ -23,7 +23,7 @@ void onSignal(int) {
 int workerCommand(int argc, char** argv) {
     Args args(argc, argv, 2,
               {"--server", "--token", "--name", "--checkpoint-every", "--preview-every", "--poll-seconds",
-               "--max-jobs", "--cache-dir", "--egl-device"},
+               "--max-jobs", "--cache-dir", "--egl-device", "--tile-size", "--tile-threshold"},
               {"--require-gpu"});
     service::WorkerOptions options;
     options.serverUrl = args.value("--server").value_or("");
@@ -41,6 +41,12 @@ int workerCommand(int argc, char** argv) {
     options.maxJobs = args.integer("--max-jobs", options.maxJobs);
     options.eglDevice = args.integer("--egl-device", options.eglDevice);
     if (auto dir = args.value("--cache-dir")) options.cacheDir = *dir;
+    options.tileSize = args.integer("--tile-size", options.tileSize);
+    options.tileThreshold = args.number("--tile-threshold", options.tileThreshold);
+    if (options.tileSize < 8 || options.tileSize > 512 || options.tileSize % 2 != 0)
+        throw SettingsError("photonfarm worker: --tile-size must be even and in [8, 512]");
+    if (!(options.tileThreshold >= 0 && options.tileThreshold <= 1))
+        throw SettingsError("photonfarm worker: --tile-threshold must be in [0, 1]");
     if (options.checkpointEverySeconds < 0) throw SettingsError("photonfarm worker: --checkpoint-every must be >= 0");
     if (options.pollSeconds < 0 || options.pollSeconds > 30)
         throw SettingsError("photonfarm worker: --poll-seconds must be in [0, 30]");

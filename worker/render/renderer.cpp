@@ -118,6 +118,14 @@ Image Renderer::image() {
     return out;
 }
 
+const gl::Buffer& Renderer::resolvedMean() {
+    const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
+    gl::setProfiler(&m_profiler);
+    m_eye->resolve(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
+    gl::setProfiler(nullptr);
+    return m_resolved;
+}
+
 DisplayImage Renderer::displayImage() {
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);

@@ -58,6 +58,9 @@ public:
 
     Image image();                // mean of the passes so far, linear radiance
     DisplayImage displayImage();  // tone-mapped sRGB with the settings' exposure
+    // The mean resolved on the device (width * height * 3 floats, what image() reads
+    // back), for GPU consumers such as the tile packer; valid until the next call.
+    const gl::Buffer& resolvedMean();
     RenderStats stats();          // waits for the GPU
     // Downloads the sums (one read-back); restoring continues with pass `passes`,
     // so a resumed render draws the same random numbers it would have drawn.

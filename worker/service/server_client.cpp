@@ -53,6 +53,10 @@ Reply ServerClient::putPreview(const std::string& leaseId, const std::string& pn
     return toReply(m_http->Put(("/api/v1/leases/" + leaseId + "/preview").c_str(), png, "image/png"));
 }
 
+Reply ServerClient::postTiles(const std::string& leaseId, const std::string& tileSet) {
+    return toReply(m_http->Post(("/api/v1/leases/" + leaseId + "/tiles").c_str(), tileSet, "application/octet-stream"));
+}
+
 Reply ServerClient::putCheckpoint(const std::string& leaseId, const std::string& bytes) {
     return toReply(
         m_http->Put(("/api/v1/leases/" + leaseId + "/checkpoint").c_str(), bytes, "application/octet-stream"));

@@ -32,6 +32,7 @@ public:
     Reply get(const std::string& path);  // scene file, checkpoint
     Reply heartbeat(const std::string& leaseId, int passes, std::optional<double> errorEstimate);
     Reply putPreview(const std::string& leaseId, const std::string& png);
+    Reply postTiles(const std::string& leaseId, const std::string& tileSet);  // tile_format.h
     Reply putCheckpoint(const std::string& leaseId, const std::string& bytes);
     Reply putResult(const std::string& leaseId, const std::string& exr, const std::string& png,
                     const nlohmann::json& summary);

@@ -16,6 +16,7 @@
 #include "scene/gltf_loader.h"
 #include "service/checkpoint_codec.h"
 #include "service/server_client.h"
+#include "service/tile_sender.h"
 
 namespace pf::service {
 namespace {
@@ -145,6 +146,12 @@ std::string WorkerService::sceneBytes(ServerClient& client, const nlohmann::json
     throw LeaseEnded{"scene download: the server is away"};
 }
 
+void WorkerService::sendTiles(TileSender& tiles, ServerClient& client, const std::string& leaseId,
+                              Renderer& renderer, bool final) {
+    const int status = tiles.afterPass(renderer, client, leaseId, renderer.passes(), final);
+    if (status == 404 || status == 409 || status == 410) throw LeaseEnded{"tiles: HTTP " + std::to_string(status)};
+}
+
 void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) {
     const std::string leaseId = lease.value("id", "");
     const std::string jobId = lease["job"].value("id", "");
@@ -168,6 +175,8 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
             }
         }
 
+        TileSender tiles(uint32_t(settings.width), uint32_t(settings.height),
+                         {uint32_t(m_options.tileSize), float(m_options.tileThreshold), m_options.previewEverySeconds});
         const auto start = Clock::now();
         auto lastCheckpoint = Clock::now();
         auto nextPreview = Clock::now();
@@ -188,6 +197,7 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
                 throw LeaseEnded{"heartbeat: HTTP " + std::to_string(hb.status)};
             heartbeatFailures = hb.status == 200 ? 0 : heartbeatFailures + 1;
             if (heartbeatFailures > 0) log::warn("worker: heartbeat failed, continuing");
+            if (hb.status == 200) sendTiles(tiles, client, leaseId, renderer, false);
             if (hb.status == 200 && Clock::now() >= nextPreview) {
                 writePng(tmp / "preview.png", renderer.displayImage());
                 const Reply p = client.putPreview(leaseId, readFile(tmp / "preview.png"));
@@ -210,6 +220,8 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
             client.putCheckpoint(leaseId, encodeCheckpoint(renderer.checkpoint()));
             throw LeaseEnded{"worker stopping"};
         }
+
+        sendTiles(tiles, client, leaseId, renderer, true);  // the final state of every tile
 
         // The result, retried while the server is away.
         const ImageMetadata metadata = {{"sceneHash", scene.contentHash},

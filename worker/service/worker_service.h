@@ -2,8 +2,9 @@
 //
 //   register (EGL device, GL renderer, software?) → long-poll for a lease → fetch the
 //   scene (cached by hash) → restore the lease's checkpoint, if any → per pass:
-//   heartbeat (progress; stop when told to cancel or the lease is gone), a preview PNG
-//   (rate-limited, backing off on 429), a checkpoint every N seconds → the result.
+//   heartbeat (progress; stop when told to cancel or the lease is gone), the tiles that
+//   changed and a preview PNG (each rate-limited, backing off on 429), a checkpoint
+//   every N seconds → every tile not yet delivered as it ends → the result.
 //
 // The server being away is normal: every call retries with exponential backoff, and
 // rendering continues while heartbeats fail, until the server answers that the lease
@@ -17,6 +18,10 @@
 
 #include <nlohmann/json.hpp>
 
+namespace pf {
+class Renderer;
+}
+
 namespace pf::service {
 
 struct WorkerOptions {
@@ -26,7 +31,9 @@ struct WorkerOptions {
     bool requireGpu = false;
     int eglDevice = -1;
     double checkpointEverySeconds = 30;  // 0: after every pass
-    double previewEverySeconds = 0.5;
+    double previewEverySeconds = 0.5;    // previews and tiles
+    int tileSize = 64;                   // progressive tiles: T×T pixels
+    double tileThreshold = 0.01;         // skip a tile that changed less (tile_change.comp)
     int pollSeconds = 10;                // long-poll wait per lease request
     int maxJobs = 0;                     // exit after this many jobs; 0: never
     std::filesystem::path cacheDir;
@@ -45,6 +52,9 @@ private:
     bool registerWithServer(class ServerClient& client, const nlohmann::json& registration);
     void runLease(class ServerClient& client, const nlohmann::json& lease);
     std::string sceneBytes(class ServerClient& client, const nlohmann::json& scene);
+    // Progressive tiles after a pass (tile_sender.h); throws when the lease ended.
+    void sendTiles(class TileSender& tiles, class ServerClient& client, const std::string& leaseId,
+                   Renderer& renderer, bool final);
     void backoff(int& delayMs);
 
     WorkerOptions m_options;

@@ -1,0 +1,68 @@
+#include "service/tile_sender.h"
+
+#include <algorithm>
+#include <thread>
+
+#include "core/log.h"
+#include "render/renderer.h"
+#include "service/server_client.h"
+#include "service/tile_format.h"
+
+namespace pf::service {
+namespace {
+
+// The wait a 429 asks for: the error's details.retryAfterMs, else Retry-After (s).
+double retryAfter(const Reply& r) {
+    const nlohmann::json j = r.json();
+    if (j.is_object() && j.contains("error") && j["error"].is_object()) {
+        const auto& d = j["error"].value("details", nlohmann::json());
+        if (d.is_object() && d.contains("retryAfterMs") && d["retryAfterMs"].is_number())
+            return std::max(0.0, d["retryAfterMs"].get<double>() / 1000.0);
+    }
+    return r.retryAfter.empty() ? 1.0 : std::max(0.0, std::atof(r.retryAfter.c_str()));
+}
+
+}  // namespace
+
+TileSender::TileSender(uint32_t width, uint32_t height, const TileOptions& options)
+    : m_options(options),
+      m_packer(width, height, options.tileSize),
+      m_mustSend(m_packer.tileCount(), 1),
+      m_next(std::chrono::steady_clock::now()) {}
+
+int TileSender::send(Renderer& renderer, ServerClient& client, const std::string& leaseId, int pass, bool final,
+                     double* retryAfterSeconds) {
+    const std::vector<float> change = m_packer.measure(renderer.resolvedMean());
+    const std::vector<uint32_t> tiles = selectTiles(change, m_mustSend, m_options.threshold, final);
+    if (tiles.empty()) return 0;
+    TileSetHeader header{m_packer.width(), m_packer.height(), m_packer.tileSize(), uint32_t(pass),
+                         uint32_t(tiles.size()), 0};
+    std::string body = encodeTileHeader(header);
+    body += m_packer.take(tiles);  // from here these tiles' reference is what is sent
+    const Reply r = client.postTiles(leaseId, body);
+    const bool delivered = r.status == 204;
+    for (uint32_t t : tiles) m_mustSend[t] = delivered ? 0 : 1;
+    if (delivered) m_tilesSent += tiles.size();
+    if (r.status == 429 && retryAfterSeconds) *retryAfterSeconds = retryAfter(r);
+    if (!delivered && r.status != 429)
+        log::warn("worker: tiles not delivered (" + (r.status ? "HTTP " + std::to_string(r.status) : "no answer") + ")");
+    return r.status;
+}
+
+int TileSender::afterPass(Renderer& renderer, ServerClient& client, const std::string& leaseId, int pass,
+                          bool final) {
+    using namespace std::chrono;
+    if (!final && steady_clock::now() < m_next) return 0;
+    double wait = m_options.everySeconds;
+    int status = send(renderer, client, leaseId, pass, final, &wait);
+    // The last tiles must arrive: wait out the rate limit a few times.
+    for (int attempt = 0; final && status == 429 && attempt < 8; ++attempt) {
+        std::this_thread::sleep_for(milliseconds(int64_t(std::min(wait, 5.0) * 1000) + 10));
+        status = send(renderer, client, leaseId, pass, final, &wait);
+    }
+    if (status == 429) wait = std::max(wait, m_options.everySeconds);
+    m_next = steady_clock::now() + milliseconds(int64_t(wait * 1000));
+    return status;
+}
+
+}  // namespace pf::service
