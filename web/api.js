@@ -80,6 +80,13 @@ export const api = {
       body: file,
       type: /\.gltf$/i.test(file.name) ? 'model/gltf+json' : 'model/gltf-binary',
     }),
+  // A .gltf with its files: multipart/form-data, one part "file" per file, the
+  // filename its path relative to the scene folder ([{file, path}]).
+  uploadSceneFiles: (parts) => {
+    const form = new FormData();
+    for (const p of parts) form.append('file', p.file, p.path);
+    return request('POST', '/api/v1/scenes', { body: form });
+  },
   createJob: (body) =>
     request('POST', '/api/v1/jobs', {
       body: JSON.stringify(body),

@@ -128,6 +128,7 @@ $('jobs-refresh').addEventListener('click', () => jobs.refresh());
 setupUpload({
   zone: document.body,
   input: $('scene-file'),
+  folderInput: $('scene-folder'),
   summary: $('scene-summary'),
   onScene: (s) => {
     scene = s;

@@ -25,6 +25,9 @@ const SERVER = process.env.PHOTONFARM_SERVER || join(repo, 'build/server/photonf
 const BIN = process.env.PHOTONFARM_BIN || join(repo, 'build/worker/photonfarm');
 const ARTIFACTS = process.env.PHOTONFARM_ARTIFACTS || join(repo, 'build', 'browser-artifacts');
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+// The server side of multipart .gltf uploads is the trust branch's; until it merges,
+// today's server refuses them and the step checks the request and the readable refusal.
+const SERVER_TAKES_MULTIPART = false; // the lead flips this when the trust branch merges
 const CLIENT = 'e2e-client-token';
 const WORKER = 'e2e-worker-token';
 const started = Date.now();
@@ -95,7 +98,7 @@ async function main() {
 
   start('worker', BIN, [
     'worker', '--server', url, '--token', WORKER, '--name', 'e2e-worker', '--cache-dir', join(tmp, 'cache'),
-    '--preview-every', '0', '--poll-seconds', '2',
+    '--preview-every', '0', '--poll-seconds', '2', '--tile-size', '16',
   ]);
 
   browser = await chromium.launch({
@@ -107,13 +110,29 @@ async function main() {
   const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 1000 } });
   const page = await context.newPage();
   const consoleErrors = [];
-  page.on('console', (m) => m.type() === 'error' && consoleErrors.push(`console: ${m.text()}`));
+  // Expected while the network is cut on purpose (the reconnect step) or while the
+  // server still refuses multipart uploads; anything else is a failure.
+  let offline = false;
+  const expected = (m) =>
+    (offline && /ERR_INTERNET_DISCONNECTED|ERR_NETWORK_CHANGED/.test(m.text())) ||
+    (!SERVER_TAKES_MULTIPART && /\/api\/v1\/scenes$/.test(m.location().url || '') && /status of 4\d\d/.test(m.text()));
+  page.on('console', (m) => m.type() === 'error' && !expected(m) && consoleErrors.push(`console: ${m.text()}`));
+  const requests = [];
+  page.on('request', (r) => requests.push(r.url()));
   page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
 
   const t0 = Date.now();
   await page.goto(url + '/');
   await page.waitForSelector('#set-width');
   log(`page and settings form ready in ${Date.now() - t0} ms`);
+  // First paint on loopback, from the Performance API (the goal is under a second).
+  const paint = await page.evaluate(() => {
+    const p = performance.getEntriesByName('first-contentful-paint')[0] || performance.getEntriesByType('paint')[0];
+    const nav = performance.getEntriesByType('navigation')[0];
+    return { fcp: p ? p.startTime : NaN, domContentLoaded: nav ? nav.domContentLoadedEventEnd : NaN };
+  });
+  console.log(`FIRST PAINT: first-contentful-paint ${paint.fcp.toFixed(0)} ms, DOMContentLoaded ${paint.domContentLoaded.toFixed(0)} ms (loopback)`);
+  check(paint.fcp > 0 && paint.fcp < 5000, `first contentful paint within 5 s (${paint.fcp.toFixed(0)} ms)`);
 
   // The token, kept in localStorage.
   await page.fill('#token', CLIENT);
@@ -165,7 +184,11 @@ async function main() {
   await waitFor('the connection to close', async () => (await page.getAttribute('#conn-state', 'data-state')) === 'closed');
   const frames = await page.evaluate(() => window.__frames);
   log(`frames drawn: ${JSON.stringify(frames)}`);
-  check(frames.length >= 2, `at least two preview updates drawn on the canvas (${frames.length})`);
+  check(frames.length >= 2, `at least two tile updates drawn on the canvas (${frames.length})`);
+  const passesDrawn = new Set(frames.map((f) => f.passes));
+  check(passesDrawn.size >= 2, `tiles of at least two passes drawn (${[...passesDrawn].join(', ')})`);
+  check(requests.some((u) => /\/tiles\?since=\d+$/.test(u)), 'tiles fetched with ?since=');
+  check(!requests.some((u) => u.endsWith('/preview.png')), 'the canvas needs no preview PNG');
   check(frames.every((f) => f.width === 64 && f.height === 48), 'canvas at the image\'s real size, 64×48');
   check(frames.every((f) => f.mean > 5 && f.lit > 0.2), 'every drawn frame is non-black');
   check(frames.some((f, i) => i > 0 && f.hash !== frames[i - 1].hash), 'the canvas pixels changed between updates');
@@ -181,13 +204,56 @@ async function main() {
     for (let i = 0; i < d.length; i += 4) s += d[i] + d[i + 1] + d[i + 2];
     return s / d.length;
   });
+  // The canvas repaints from the tile worker's memory (data-toned counts repaints).
+  const retone = async (fn) => {
+    const n = Number((await page.getAttribute('#view-canvas', 'data-toned')) || 0);
+    await fn();
+    await waitFor('the canvas to repaint', async () => Number(await page.getAttribute('#view-canvas', 'data-toned')) > n);
+  };
+  const setExposure = (v) => retone(async () => {
+    await page.fill('#exposure', v);
+    await page.dispatchEvent('#exposure', 'input');
+  });
   const before = await mean();
-  await page.fill('#exposure', '2');
-  await page.dispatchEvent('#exposure', 'input');
+  const requestsBefore = requests.length;
+  await setExposure('2');
   const after = await mean();
   check(after > before * 1.2, `exposure +2 EV brightens the canvas (${before.toFixed(1)} → ${after.toFixed(1)})`);
-  await page.fill('#exposure', '0');
-  await page.dispatchEvent('#exposure', 'input');
+  await retone(() => page.selectOption('#tone-curve', 'aces'));
+  const aces = await mean();
+  check(Math.abs(aces - after) > 1, `the ACES curve changes the pixels (${after.toFixed(1)} → ${aces.toFixed(1)})`);
+  await retone(() => page.selectOption('#tone-curve', 'clamp'));
+  await setExposure('0');
+  check(Math.abs((await mean()) - before) < 0.01, 'exposure 0 and clamp give the first pixels back');
+  check(requests.length === requestsBefore, `exposure and tone curve made no request (${requests.length - requestsBefore})`);
+
+  // Compare with an earlier pass: other pixels, then the current ones again.
+  check(!(await page.isDisabled('#compare')), 'the compare toggle is enabled after several passes');
+  await retone(() => page.check('#compare'));
+  const showing = await page.getAttribute('#view-canvas', 'data-showing');
+  const earlier = await mean();
+  check(showing.startsWith('pass ') && Math.abs(earlier - before) > 0.01, `compare shows ${showing} (${earlier.toFixed(1)} vs ${before.toFixed(1)})`);
+  await retone(() => page.uncheck('#compare'));
+  check((await page.getAttribute('#view-canvas', 'data-showing')) === 'current', 'unchecked: the current image again');
+
+  // The canvas from tiles is the result: the tone-mapped PNG to within rounding.
+  const canvasVsPng = async (job) =>
+    page.evaluate(async ({ job, token }) => {
+      const res = await fetch(`/api/v1/jobs/${job}/result.png`, { headers: { Authorization: `Bearer ${token}` } });
+      const bitmap = await createImageBitmap(await res.blob());
+      const off = new OffscreenCanvas(bitmap.width, bitmap.height);
+      const octx = off.getContext('2d');
+      octx.drawImage(bitmap, 0, 0);
+      const want = octx.getImageData(0, 0, bitmap.width, bitmap.height).data;
+      const c = document.getElementById('view-canvas');
+      const got = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      if (got.length !== want.length) return 999;
+      let worst = 0;
+      for (let i = 0; i < got.length; ++i) worst = Math.max(worst, Math.abs(got[i] - want[i]));
+      return worst;
+    }, { job, token: CLIENT });
+  const worst1 = await canvasVsPng(job1);
+  check(worst1 <= 2, `canvas (tiles, tone-mapped in the browser) equals result.png within 2/255 (worst ${worst1})`);
 
   // Downloads equal the API's result files.
   for (const kind of ['png', 'exr']) {
@@ -202,19 +268,80 @@ async function main() {
   const shotTiny = join(ARTIFACTS, 'e2e-done.png');
   await page.screenshot({ path: shotTiny, fullPage: true });
 
+  // Job 3: the event stream drops mid-job (the network goes away); the page reconnects
+  // with Last-Event-ID, receives every event exactly once and the canvas catches up.
+  await page.evaluate(() => {
+    window.__events = [];
+    document.getElementById('watch').addEventListener('job-event', (e) => window.__events.push(e.detail));
+  });
+  await page.fill('#job-name', 'e2e reconnect');
+  await page.fill('#set-passes', '40');
+  await page.click('#render');
+  const job3 = await waitFor('job 3', async () => {
+    const id = await page.getAttribute('#watch', 'data-job');
+    return id !== job1 && id;
+  });
+  await waitFor('job 3\'s first tiles', async () => Number(await page.getAttribute('#view-canvas', 'data-frames')) > 0, 60000);
+  offline = true;
+  await context.setOffline(true);
+  await waitFor('the page to notice the drop', async () => (await page.getAttribute('#conn-state', 'data-state')) === 'reconnecting', 10000);
+  const seenOffline = await page.evaluate(() => window.__events.length);
+  await new Promise((r) => setTimeout(r, 1500));
+  await context.setOffline(false);
+  offline = false;
+  await page.waitForSelector(`#job-rows tr[data-id="${job3}"][data-state=done]`, { timeout: 90000 });
+  await waitFor('job 3\'s stream to close', async () => (await page.getAttribute('#conn-state', 'data-state')) === 'closed', 20000);
+  const got = (await page.evaluate(() => window.__events)).filter((e) => e.job === job3).map((e) => Number(e.id));
+  const all = (await (await fetch(`${url}/api/v1/jobs/${job3}/events`, { headers: { Authorization: `Bearer ${CLIENT}` } })).text())
+    .split('\n').filter((l) => l.startsWith('id: ')).map((l) => Number(l.slice(4)));
+  check(got.length > seenOffline, `events kept coming after the reconnect (${seenOffline} before the drop, ${got.length} in all)`);
+  check(JSON.stringify(got) === JSON.stringify(all), `every event of job 3 received once, in order, across the drop (${all.length})`);
+  const lastVersion = Math.max(...(await (async () => {
+    const text = await (await fetch(`${url}/api/v1/jobs/${job3}/events`, { headers: { Authorization: `Bearer ${CLIENT}` } })).text();
+    return text.split('\n').filter((l) => l.startsWith('data: ') && l.includes('"tileSize"')).map((l) => JSON.parse(l.slice(6)).version);
+  })()));
+  await waitFor('the canvas to catch up', async () => Number(await page.getAttribute('#view-canvas', 'data-tile-version')) === lastVersion, 10000);
+  const worst3 = await canvasVsPng(job3);
+  check(worst3 <= 2, `after the reconnect the canvas caught up with the result (tile version ${lastVersion}, worst ${worst3}/255)`);
+
   // Job 2: long enough to be cancelled while it renders or waits.
   await page.fill('#job-name', 'e2e cancel me');
   await page.fill('#set-passes', '100000');
   await page.click('#render');
   const job2 = await waitFor('job 2', async () => {
     const id = await page.getAttribute('#watch', 'data-job');
-    return id !== job1 && id;
+    return id !== job1 && id !== job3 && id;
   });
   log(`job 2: ${job2}`);
   await page.click(`#job-rows tr[data-id="${job2}"] button[data-action=cancel]`);
   await page.waitForSelector(`#job-rows tr[data-id="${job2}"][data-state=cancelled]`, { timeout: 20000 });
   check((await apiGet(url, `/api/v1/jobs/${job2}`)).state === 'cancelled', 'job 2 cancelled (API agrees)');
   await waitFor('the cancelled job\'s stream to close', async () => (await page.getAttribute('#conn-state', 'data-state')) === 'closed', 15000);
+
+  // A .gltf with its .bin, as multipart/form-data: from the multiple-file picker and
+  // from the folder picker (filenames relative to the picked folder).
+  const folder = join(tmp, 'box');
+  mkdirSync(folder, { recursive: true });
+  for (const f of ['cornell_box.gltf', 'cornell_box.bin']) writeFileSync(join(folder, f), readFileSync(join(repo, 'scenes', f)));
+  for (const [input, files] of [['#scene-file', ['cornell_box.gltf', 'cornell_box.bin'].map((f) => join(folder, f))], ['#scene-folder', folder]]) {
+    const [upload] = await Promise.all([
+      page.waitForRequest((r) => r.url().endsWith('/api/v1/scenes') && r.method() === 'POST'),
+      page.setInputFiles(input, files),
+    ]);
+    const type = upload.headers()['content-type'] || '';
+    const body = upload.postDataBuffer().toString('latin1');
+    const names = [...body.matchAll(/name="file"; filename="([^"]+)"/g)].map((m) => m[1]).sort();
+    check(type.startsWith('multipart/form-data') && JSON.stringify(names) === JSON.stringify(['cornell_box.bin', 'cornell_box.gltf']),
+      `${input}: multipart with parts file=${names.join(', ')}`);
+    if (SERVER_TAKES_MULTIPART) {
+      await page.waitForSelector('#scene-summary dd[data-field=triangles]');
+      check(Number(await page.textContent('#scene-summary dd[data-field=triangles]')) === triangles, `${input}: the server found the same scene`);
+    } else {
+      await waitFor('the refusal message', async () => /Upload of cornell_box\.gltf with 1 other file\(s\) failed: .*\[HTTP 4\d\d/.test(await page.textContent('#messages')));
+      check(true, `${input}: today's server refuses multipart; the page says so readably`);
+      await page.evaluate(() => document.getElementById('messages').replaceChildren());
+    }
+  }
 
   // Keyboard: the viewport takes focus and zooms with "+".
   await page.focus('#viewport');
