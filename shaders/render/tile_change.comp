@@ -10,14 +10,14 @@
 #include "shared/bindings.h"
 
 layout(local_size_x = WORKGROUP_SIZE) in;
-layout(std430, binding = BINDING_TILE_PACKED) readonly buffer Packed { uint packed[]; };
+layout(std430, binding = BINDING_TILE_PACKED) readonly buffer Packed { uint current[]; };
 layout(std430, binding = BINDING_TILE_REFERENCE) readonly buffer Reference { uint reference[]; };
 layout(std430, binding = BINDING_TILE_CHANGE) writeonly buffer Change { float change[]; };
 
 shared float partial[WORKGROUP_SIZE];
 
 float currentHalf(uint base, uint j) {
-    vec2 v = unpackHalf2x16(packed[base + j / 2u]);
+    vec2 v = unpackHalf2x16(current[base + j / 2u]);
     return (j & 1u) == 0u ? v.x : v.y;
 }
 

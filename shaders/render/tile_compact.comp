@@ -9,7 +9,7 @@
 #include "shared/bindings.h"
 
 layout(local_size_x = WORKGROUP_SIZE) in;
-layout(std430, binding = BINDING_TILE_PACKED) readonly buffer Packed { uint packed[]; };
+layout(std430, binding = BINDING_TILE_PACKED) readonly buffer Packed { uint current[]; };
 layout(std430, binding = BINDING_TILE_REFERENCE) writeonly buffer Reference { uint reference[]; };
 layout(std430, binding = BINDING_TILE_LIST) readonly buffer List { uint list[]; };
 layout(std430, binding = BINDING_TILE_OUT) writeonly buffer Out { uint words[]; };
@@ -29,7 +29,7 @@ void main() {
         v = r[k];
     } else {
         uint source = t * slot + (k - 4u);
-        v = packed[source];
+        v = current[source];
         reference[source] = v;
     }
     words[first + k] = v;

@@ -10,7 +10,7 @@
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 layout(std430, binding = BINDING_RESOLVED) readonly buffer Resolved { float resolved[]; };
-layout(std430, binding = BINDING_TILE_PACKED) writeonly buffer Packed { uint packed[]; };
+layout(std430, binding = BINDING_TILE_PACKED) writeonly buffer Packed { uint current[]; };
 
 // Half j of tile r (0 past its data: the padding).
 float channel(uvec4 r, uint j) {
@@ -27,5 +27,5 @@ void main() {
     if (i >= slot * u_tileCount) return;
     uint t = i / slot, k = i % slot;
     uvec4 r = tileRect(t);
-    packed[i] = k < tileDataWords(r) ? packHalf2x16(vec2(channel(r, 2u * k), channel(r, 2u * k + 1u))) : 0u;
+    current[i] = k < tileDataWords(r) ? packHalf2x16(vec2(channel(r, 2u * k), channel(r, 2u * k + 1u))) : 0u;
 }

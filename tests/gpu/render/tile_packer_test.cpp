@@ -23,9 +23,9 @@ std::vector<float> pattern() {
     std::vector<float> rgb(size_t(kWidth) * kHeight * 3);
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = 0.05f + 3.0f * float((i * 2654435761u) % 1000) / 1000.0f;
     rgb[7] = NAN;        // becomes 0
-    rgb[100] = 1.0e6f;   // saturates to 65504
-    rgb[101] = 3.0e-6f;  // a subnormal half
-    rgb[102] = 0.0f;
+    rgb[8] = 1.0e6f;     // saturates to 65504
+    rgb[9] = 3.0e-6f;    // a subnormal half
+    rgb[10] = 0.0f;
     return rgb;
 }
 
@@ -116,7 +116,9 @@ TEST(TilePacker, PackMeasureChooseAndCompactMatchTheCpuReference) {
     }
     EXPECT_GE(double(exact), 0.99 * double(total)) << "round to nearest even, as packHalf2x16";
     EXPECT_EQ(halfsOf(first.records[0])[7], 0) << "NaN packs as 0";
-    EXPECT_EQ(service::halfToFloat(halfsOf(first.records[0])[100]), 65504.0f) << "saturated";
+    EXPECT_EQ(service::halfToFloat(halfsOf(first.records[0])[8]), 65504.0f) << "saturated";
+    EXPECT_EQ(halfsOf(first.records[0])[9], service::floatToHalf(3.0e-6f)) << "subnormal";
+    EXPECT_EQ(halfsOf(first.records[0])[9], 50) << "3e-6 * 2^24 = 50.3";
 
     // Nothing changed: every change is exactly zero, nothing chosen even at the end.
     change = packer.measure(resolved);
@@ -139,7 +141,9 @@ TEST(TilePacker, PackMeasureChooseAndCompactMatchTheCpuReference) {
     for (uint32_t t = 0; t < 15; ++t) {
         const double want = cpuChange(cpuTile(image, packer.rect(t)), cpuTile(before, packer.rect(t)));
         EXPECT_NEAR(change[t], want, 1e-4 * want + 1e-7) << "tile " << t;
-        if (t != 1 && t != 12 && t != 6) EXPECT_EQ(change[t], 0.0f) << "tile " << t;
+        if (t != 1 && t != 12 && t != 6) {
+            EXPECT_EQ(change[t], 0.0f) << "tile " << t;
+        }
     }
     EXPECT_GT(change[6], 0.0f);
     EXPECT_LT(change[6], 0.01f);
