@@ -78,12 +78,14 @@ async function main() {
   mkdirSync(ARTIFACTS, { recursive: true });
   check(existsSync(CHROMIUM), `chromium at ${CHROMIUM} (scripts/install-deps installs it)`);
 
-  // The server on a free port, with tokens (so the page's bearer token path is tested).
+  // The server on a free port, with tokens (so the page's bearer token path is tested);
+  // the reconnect step kills it and starts it again on the same port and data.
   const portFile = join(tmp, 'port');
-  start('server', SERVER, [
-    '--data', join(tmp, 'data'), '--port', '0', '--port-file', portFile, '--web', join(repo, 'web'),
+  const serverArgs = (port) => [
+    '--data', join(tmp, 'data'), '--port', String(port), '--port-file', portFile, '--web', join(repo, 'web'),
     '--client-token', CLIENT, '--worker-token', WORKER, '--preview-interval-ms', '0',
-  ]);
+  ];
+  let server = start('server', SERVER, serverArgs(0));
   const port = await waitFor('the server port file', () => existsSync(portFile) && readFileSync(portFile, 'utf8').trim());
   const url = `http://127.0.0.1:${port}`;
   await waitFor('/healthz', () => fetch(`${url}/healthz`).then((r) => r.ok, () => false));
@@ -110,11 +112,11 @@ async function main() {
   const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 1000 } });
   const page = await context.newPage();
   const consoleErrors = [];
-  // Expected while the network is cut on purpose (the reconnect step) or while the
+  // Expected while the server is down on purpose (the reconnect step) or while the
   // server still refuses multipart uploads; anything else is a failure.
   let offline = false;
   const expected = (m) =>
-    (offline && /ERR_INTERNET_DISCONNECTED|ERR_NETWORK_CHANGED/.test(m.text())) ||
+    (offline && /ERR_CONNECTION_REFUSED|ERR_CONNECTION_RESET|ERR_INCOMPLETE_CHUNKED_ENCODING|ERR_EMPTY_RESPONSE/.test(m.text())) ||
     (!SERVER_TAKES_MULTIPART && /\/api\/v1\/scenes$/.test(m.location().url || '') && /status of 4\d\d/.test(m.text()));
   page.on('console', (m) => m.type() === 'error' && !expected(m) && consoleErrors.push(`console: ${m.text()}`));
   const requests = [];
@@ -225,7 +227,9 @@ async function main() {
   await retone(() => page.selectOption('#tone-curve', 'clamp'));
   await setExposure('0');
   check(Math.abs((await mean()) - before) < 0.01, 'exposure 0 and clamp give the first pixels back');
-  check(requests.length === requestsBefore, `exposure and tone curve made no request (${requests.length - requestsBefore})`);
+  // (The job list refreshes itself meanwhile; nothing that carries pixels may be asked for.)
+  const pixelRequests = requests.slice(requestsBefore).filter((u) => /\/tiles|\.png$|\.exr$/.test(u));
+  check(pixelRequests.length === 0, `exposure and tone curve fetched no pixels (${pixelRequests.join(', ') || 'none'})`);
 
   // Compare with an earlier pass: other pixels, then the current ones again.
   check(!(await page.isDisabled('#compare')), 'the compare toggle is enabled after several passes');
@@ -268,14 +272,15 @@ async function main() {
   const shotTiny = join(ARTIFACTS, 'e2e-done.png');
   await page.screenshot({ path: shotTiny, fullPage: true });
 
-  // Job 3: the event stream drops mid-job (the network goes away); the page reconnects
-  // with Last-Event-ID, receives every event exactly once and the canvas catches up.
+  // Job 3: the event stream drops mid-job — the server is killed (-9) and started
+  // again on the same port and data; the page reconnects with Last-Event-ID, receives
+  // every event exactly once, and the canvas catches up with the tiles it missed.
   await page.evaluate(() => {
     window.__events = [];
     document.getElementById('watch').addEventListener('job-event', (e) => window.__events.push(e.detail));
   });
   await page.fill('#job-name', 'e2e reconnect');
-  await page.fill('#set-passes', '40');
+  await page.fill('#set-passes', '80');
   await page.click('#render');
   const job3 = await waitFor('job 3', async () => {
     const id = await page.getAttribute('#watch', 'data-job');
@@ -283,11 +288,14 @@ async function main() {
   });
   await waitFor('job 3\'s first tiles', async () => Number(await page.getAttribute('#view-canvas', 'data-frames')) > 0, 60000);
   offline = true;
-  await context.setOffline(true);
+  server.kill('SIGKILL');
+  await new Promise((r) => (server.exitCode !== null || server.signalCode !== null ? r() : server.on('exit', r)));
   await waitFor('the page to notice the drop', async () => (await page.getAttribute('#conn-state', 'data-state')) === 'reconnecting', 10000);
   const seenOffline = await page.evaluate(() => window.__events.length);
-  await new Promise((r) => setTimeout(r, 1500));
-  await context.setOffline(false);
+  await new Promise((r) => setTimeout(r, 1000));
+  server = start('server-again', SERVER, serverArgs(port));
+  await waitFor('the restarted server', () => fetch(`${url}/healthz`).then((r) => r.ok, () => false));
+  await waitFor('the page to reconnect', async () => (await page.getAttribute('#conn-state', 'data-state')) !== 'reconnecting', 20000);
   offline = false;
   await page.waitForSelector(`#job-rows tr[data-id="${job3}"][data-state=done]`, { timeout: 90000 });
   await waitFor('job 3\'s stream to close', async () => (await page.getAttribute('#conn-state', 'data-state')) === 'closed', 20000);
@@ -323,16 +331,24 @@ async function main() {
   const folder = join(tmp, 'box');
   mkdirSync(folder, { recursive: true });
   for (const f of ['cornell_box.gltf', 'cornell_box.bin']) writeFileSync(join(folder, f), readFileSync(join(repo, 'scenes', f)));
+  // The parts the page puts in its FormData (Playwright does not expose file bodies).
+  await page.evaluate(() => {
+    const original = window.fetch;
+    window.__formParts = [];
+    window.fetch = (input, init = {}) => {
+      if (init.body instanceof FormData) window.__formParts.push([...init.body.entries()].map(([k, v]) => `${k}=${v.name}`));
+      return original(input, init);
+    };
+  });
   for (const [input, files] of [['#scene-file', ['cornell_box.gltf', 'cornell_box.bin'].map((f) => join(folder, f))], ['#scene-folder', folder]]) {
     const [upload] = await Promise.all([
       page.waitForRequest((r) => r.url().endsWith('/api/v1/scenes') && r.method() === 'POST'),
       page.setInputFiles(input, files),
     ]);
     const type = upload.headers()['content-type'] || '';
-    const body = upload.postDataBuffer().toString('latin1');
-    const names = [...body.matchAll(/name="file"; filename="([^"]+)"/g)].map((m) => m[1]).sort();
-    check(type.startsWith('multipart/form-data') && JSON.stringify(names) === JSON.stringify(['cornell_box.bin', 'cornell_box.gltf']),
-      `${input}: multipart with parts file=${names.join(', ')}`);
+    const parts = (await page.evaluate(() => window.__formParts.pop())).sort();
+    check(type.startsWith('multipart/form-data') && JSON.stringify(parts) === JSON.stringify(['file=cornell_box.bin', 'file=cornell_box.gltf']),
+      `${input}: multipart/form-data with parts ${parts.join(', ')}`);
     if (SERVER_TAKES_MULTIPART) {
       await page.waitForSelector('#scene-summary dd[data-field=triangles]');
       check(Number(await page.textContent('#scene-summary dd[data-field=triangles]')) === triangles, `${input}: the server found the same scene`);
@@ -363,8 +379,9 @@ try {
   for (const [name, text] of Object.entries(logs)) console.error(`--- ${name} log (tail) ---\n${text.slice(-4000)}`);
 } finally {
   if (browser) await browser.close().catch(() => {});
-  for (const c of children) if (c.exitCode === null) c.kill('SIGTERM');
-  await Promise.all(children.map((c) => (c.exitCode === null ? new Promise((r) => c.on('exit', r)) : null)));
+  const running = (c) => c.exitCode === null && c.signalCode === null;
+  for (const c of children) if (running(c)) c.kill('SIGTERM');
+  await Promise.all(children.map((c) => (running(c) ? new Promise((r) => c.on('exit', r)) : null)));
   try {
     writeFileSync(join(ARTIFACTS, 'e2e-logs.txt'), Object.entries(logs).map(([n, t]) => `--- ${n}\n${t}`).join('\n'));
   } catch {

@@ -22,6 +22,8 @@ double retryAfter(const Reply& r) {
     return r.retryAfter.empty() ? 1.0 : std::max(0.0, std::atof(r.retryAfter.c_str()));
 }
 
+constexpr int kNothingToSend = -1;
+
 }  // namespace
 
 TileSender::TileSender(uint32_t width, uint32_t height, const TileOptions& options)
@@ -34,7 +36,7 @@ int TileSender::send(Renderer& renderer, ServerClient& client, const std::string
                      double* retryAfterSeconds) {
     const std::vector<float> change = m_packer.measure(renderer.resolvedMean());
     const std::vector<uint32_t> tiles = selectTiles(change, m_mustSend, m_options.threshold, final);
-    if (tiles.empty()) return 0;
+    if (tiles.empty()) return kNothingToSend;
     TileSetHeader header{m_packer.width(), m_packer.height(), m_packer.tileSize(), uint32_t(pass),
                          uint32_t(tiles.size()), 0};
     std::string body = encodeTileHeader(header);
@@ -55,14 +57,18 @@ int TileSender::afterPass(Renderer& renderer, ServerClient& client, const std::s
     if (!final && steady_clock::now() < m_next) return 0;
     double wait = m_options.everySeconds;
     int status = send(renderer, client, leaseId, pass, final, &wait);
-    // The last tiles must arrive: wait out the rate limit a few times.
-    for (int attempt = 0; final && status == 429 && attempt < 8; ++attempt) {
+    // The last tiles must arrive: wait out the rate limit, and the server being away
+    // (no answer, 5xx) with backoff, as the result upload does.
+    double backoff = 0.25;
+    for (int attempt = 0; final && (status == 429 || status == 0 || status >= 500) && attempt < 12; ++attempt) {
+        if (status != 429) wait = backoff;
+        backoff = std::min(backoff * 2, 5.0);
         std::this_thread::sleep_for(milliseconds(int64_t(std::min(wait, 5.0) * 1000) + 10));
         status = send(renderer, client, leaseId, pass, final, &wait);
     }
     if (status == 429) wait = std::max(wait, m_options.everySeconds);
     m_next = steady_clock::now() + milliseconds(int64_t(wait * 1000));
-    return status;
+    return status == kNothingToSend ? 0 : status;
 }
 
 }  // namespace pf::service

@@ -33,8 +33,8 @@ public:
     TileSender(uint32_t width, uint32_t height, const TileOptions& options);
 
     // Sends the changed tiles when due (or, with final, every tile not yet delivered
-    // as it is now, waiting out 429s a few times). Returns the HTTP status of the
-    // upload, 0 when none was made or the server did not answer.
+    // as it is now, retried through 429s and the server being away). Returns the HTTP
+    // status of the upload, 0 when none was made or the server did not answer.
     int afterPass(Renderer& renderer, ServerClient& client, const std::string& leaseId, int pass, bool final);
 
     uint64_t tilesSent() const { return m_tilesSent; }
