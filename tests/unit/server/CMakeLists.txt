@@ -1,3 +1,5 @@
 photonfarm_add_test(server_unit_tests LABEL unit
   SOURCES job_state_machine_test.cpp openapi_routes_test.cpp)
 target_link_libraries(server_unit_tests PRIVATE photonfarm_server)
+
+photonfarm_add_test(tile_format_tests LABEL unit SOURCES tile_format_test.cpp)
