@@ -1,5 +1,5 @@
 // Progressive tiles through the real server: a real worker (child process, llvmpipe)
-// sends tiles after every pass, a client follows the `tiles` events and catches up
+// sends the tiles that changed after every pass, a client follows the `tiles` events and catches up
 // with GET .../tiles?since=, and what it reassembles equals the job's result EXR to
 // half precision. Then the upload's strict checks, rate limit, refusal on a lease that
 // moved on, and deletion with the job, driven by hand through the worker API.
@@ -47,7 +47,8 @@ public:
         const std::vector<std::string> args = {std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm", "worker",
                                                "--server", url, "--token", kWorkerToken, "--name", "tiles",
                                                "--cache-dir", (dir / "cache").string(), "--poll-seconds", "1",
-                                               "--preview-every", "0", "--tile-size", "16"};
+                                               "--preview-every", "0", "--tile-size", "16",
+                                               "--tile-threshold", "0.2"};
         m_pid = fork();
         if (m_pid == 0) {
             const int fd = open(m_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -175,6 +176,7 @@ TEST(Tiles, ArriveForSeveralPassesAndAddUpToTheResultExr) {
     uint32_t have = 0, lastVersion = 0;
     std::set<uint32_t> passes;
     int tileEvents = 0;
+    size_t fewest = 6;
     followEvents(*c, job, [&](const Event& e) {
         if (e.type != "tiles") return;
         ++tileEvents;
@@ -185,6 +187,7 @@ TEST(Tiles, ArriveForSeveralPassesAndAddUpToTheResultExr) {
         EXPECT_EQ(e.data["tileSize"], 16);
         EXPECT_EQ(e.data["width"], kW);
         EXPECT_FALSE(e.data["tiles"].empty());
+        fewest = std::min(fewest, e.data["tiles"].size());
         if (version <= have) return;  // an earlier catch-up already brought it
         auto r = fetcher->Get(("/api/v1/jobs/" + job + "/tiles?since=" + std::to_string(have)).c_str());
         ASSERT_TRUE(r && r->status == 200);
@@ -195,6 +198,9 @@ TEST(Tiles, ArriveForSeveralPassesAndAddUpToTheResultExr) {
     });
     ASSERT_GE(passes.size(), 2u) << worker.log();
     EXPECT_GE(tileEvents, 2);
+    // A 0.2 threshold skips tiles once passes change little; the end sends them anyway,
+    // which the comparison with the EXR below proves.
+    EXPECT_LT(fewest, 6u) << "some upload skipped unchanged tiles";
     for (uint8_t covered : image.covered) ASSERT_TRUE(covered) << "every tile was sent at least once";
 
     // What the client assembled is the final image to half precision (one half ulp
