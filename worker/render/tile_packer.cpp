@@ -21,7 +21,7 @@ TilePacker::TilePacker(uint32_t width, uint32_t height, uint32_t tileSize)
     m_packed = gl::Buffer(slots);
     m_reference = gl::Buffer(slots);
     m_reference.clear();
-    m_change_ = gl::Buffer(size_t(m_tileCount) * sizeof(float));
+    m_changes = gl::Buffer(size_t(m_tileCount) * sizeof(float));
     m_list = gl::Buffer(size_t(m_tileCount) * 2 * sizeof(uint32_t));
     m_out = gl::Buffer(slots + size_t(m_tileCount) * 4 * sizeof(uint32_t));
 }
@@ -43,12 +43,12 @@ std::vector<float> TilePacker::measure(const gl::Buffer& resolved) {
     resolved.bindStorage(BINDING_RESOLVED);
     m_packed.bindStorage(BINDING_TILE_PACKED);
     m_reference.bindStorage(BINDING_TILE_REFERENCE);
-    m_change_.bindStorage(BINDING_TILE_CHANGE);
+    m_changes.bindStorage(BINDING_TILE_CHANGE);
     setGeometry(m_pack);
     gl::dispatch("tiles: pack", m_pack, uint64_t(m_tileCount) * m_slotWords);
     setGeometry(m_change);
     gl::dispatch("tiles: change", m_change, uint64_t(m_tileCount) * WORKGROUP_SIZE);
-    return m_change_.download<float>(m_tileCount);
+    return m_changes.download<float>(m_tileCount);
 }
 
 std::string TilePacker::take(const std::vector<uint32_t>& tiles) {

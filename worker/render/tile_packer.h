@@ -47,7 +47,7 @@ private:
 
     uint32_t m_width, m_height, m_tileSize, m_tilesX, m_tileCount, m_slotWords;
     gl::ComputeProgram m_pack, m_change, m_compact;
-    gl::Buffer m_packed, m_reference, m_change_, m_list, m_out;
+    gl::Buffer m_packed, m_reference, m_changes, m_list, m_out;
 };
 
 // The tiles to send: every tile in `mustSend` (never delivered, or taken but not
