@@ -31,7 +31,7 @@ const char* kUsage =
     "  --lease-seconds S        lease lifetime after each heartbeat (30)\n"
     "  --retry-limit N          failures before a job fails (3)\n"
     "  --sweep-interval-ms N    how often expired leases are requeued (1000)\n"
-    "  --preview-interval-ms N  fastest preview rate per lease; faster gets 429 (250)\n";
+    "  --preview-interval-ms N  fastest preview and tile upload rate per lease; faster gets 429 (250)\n";
 
 std::vector<std::string> tokens(const cli::Args& args, const char* flag, const char* env) {
     std::vector<std::string> out = args.values(flag);

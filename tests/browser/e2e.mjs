@@ -179,9 +179,12 @@ async function main() {
   // Job 1: the tiny render, watched to the end.
   await page.fill('#job-name', 'e2e tiny');
   for (const [k, v] of Object.entries({ width: 64, height: 48, passes: 4, photons: 5000 })) await page.fill(`#set-${k}`, String(v));
+  const submitted = Date.now();
   await page.click('#render');
   const job1 = await waitFor('the watch view', () => page.getAttribute('#watch', 'data-job'));
   log(`job 1: ${job1}`);
+  await waitFor('the first tiles of job 1', async () => Number(await page.getAttribute('#view-canvas', 'data-frames')) > 0, 60000, 20);
+  console.log(`FIRST TILES: on the canvas ${Date.now() - submitted} ms after Render (scheduling, scene load, shader compile, pass 1)`);
   await page.waitForSelector(`#job-rows tr[data-id="${job1}"][data-state=done]`, { timeout: 60000 });
   await waitFor('the connection to close', async () => (await page.getAttribute('#conn-state', 'data-state')) === 'closed');
   const frames = await page.evaluate(() => window.__frames);
