@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "service/tile_format.h"
 
@@ -52,6 +53,44 @@ TEST(TileFormat, EncodedSetPassesTheCheck) {
     EXPECT_LE(body.size(), fullTileSetBytes(20, 10, 16));
     EXPECT_EQ(checkTileSet(body, 20, 10, 1, nullptr, nullptr).status, 400) << "pass 2 of a 1-pass job";
     EXPECT_EQ(checkTileSet(body, 20, 11, 2, nullptr, nullptr).status, 400) << "another image size";
+}
+
+// Random corruptions of a valid set (bytes changed, cut, grown): the check never reads
+// outside the body, and whatever it accepts stays inside the image.
+TEST(TileFormat, CorruptedSetsAreRefusedOrStayInBounds) {
+    std::string valid = encodeTileHeader({33, 25, 16, 1, 3, 0});
+    for (auto [tx, ty] : {std::pair<uint32_t, uint32_t>{0, 0}, {2, 1}, {1, 1}}) {
+        const uint32_t w = std::min(16u, 33 - tx * 16), h = std::min(16u, 25 - ty * 16);
+        valid += encodeTileRecordHeader(tx, ty, w, h) + std::string(tileDataBytes(w, h), '\0');
+    }
+    ASSERT_TRUE(checkTileSet(valid, 33, 25, 4, nullptr, nullptr));
+    std::mt19937 rng(12345);
+    int accepted = 0;
+    for (int i = 0; i < 20000; ++i) {
+        std::string body = valid;
+        const int kind = int(rng() % 3);
+        if (kind == 0) {
+            for (int n = 1 + int(rng() % 4); n > 0; --n) body[rng() % body.size()] = char(rng());
+        } else if (kind == 1) {
+            body.resize(rng() % body.size());
+        } else {
+            body += std::string(1 + rng() % 8, char(rng()));
+        }
+        std::vector<TileRecord> records;
+        const TileCheck check = checkTileSet(body, 33, 25, 4, nullptr, &records);
+        if (!check) {
+            EXPECT_TRUE(check.status == 400 || check.status == 413) << check.status;
+            continue;
+        }
+        ++accepted;
+        for (const auto& r : records) {
+            EXPECT_GE(r.data.data(), body.data());
+            EXPECT_LE(r.data.data() + r.data.size(), body.data() + body.size());
+            EXPECT_LE(r.tx * 16 + r.w, 33u);
+            EXPECT_LE(r.ty * 16 + r.h, 25u);
+        }
+    }
+    EXPECT_GT(accepted, 0) << "changes to the halfs alone stay valid";
 }
 
 }  // namespace
