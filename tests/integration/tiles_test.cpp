@@ -161,10 +161,12 @@ struct Assembled {
     }
 };
 
-TEST(Tiles, ArriveForSeveralPassesAndAddUpToTheResultExr) {
-    auto dir = test::scratchDir("tiles_end_to_end");
+// Renders a 40×30 job with the server's tile interval at intervalMs, follows it as a
+// client would and checks what it assembled against the result EXR.
+void renderFollowAndCompare(const std::string& name, int intervalMs) {
+    auto dir = test::scratchDir(name);
     SystemClock clock;
-    Server server(config(dir, 0), clock);
+    Server server(config(dir, intervalMs), clock);
     server.start();
     auto c = client(server.url(), kClientToken);
     auto fetcher = client(server.url(), kClientToken);
@@ -200,7 +202,9 @@ TEST(Tiles, ArriveForSeveralPassesAndAddUpToTheResultExr) {
     EXPECT_GE(tileEvents, 2);
     // A 0.2 threshold skips tiles once passes change little; the end sends them anyway,
     // which the comparison with the EXR below proves.
-    EXPECT_LT(fewest, 6u) << "some upload skipped unchanged tiles";
+    if (intervalMs == 0) {
+        EXPECT_LT(fewest, 6u) << "some upload skipped unchanged tiles";
+    }
     for (uint8_t covered : image.covered) ASSERT_TRUE(covered) << "every tile was sent at least once";
 
     // What the client assembled is the final image to half precision (one half ulp
@@ -221,6 +225,12 @@ TEST(Tiles, ArriveForSeveralPassesAndAddUpToTheResultExr) {
     EXPECT_EQ(all.version, lastVersion);
     EXPECT_EQ(again.halfs, image.halfs);
 }
+
+TEST(Tiles, ArriveForSeveralPassesAndAddUpToTheResultExr) { renderFollowAndCompare("tiles_end_to_end", 0); }
+
+// The server refuses tiles faster than every 300 ms: the worker gets 429s, sends the
+// newest state later, and the last tiles still arrive.
+TEST(Tiles, AddUpToTheResultExrThroughRateLimiting) { renderFollowAndCompare("tiles_rate_limited", 300); }
 
 // A tile set for a 33×25 image of 16-pixel tiles, with the given tiles (the last one,
 // (2, 1), is 1×9: 27 halfs and 2 bytes of padding).
