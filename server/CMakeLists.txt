@@ -6,8 +6,9 @@ find_package(ZLIB REQUIRED)  # crc32 for the batch results zip (store/stored_zip
 add_library(photonfarm_server STATIC
   server.cpp serve_main.cpp router.cpp job_state_machine.cpp
   store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp store/stored_zip.cpp
+  store/tile_store.cpp
   handlers/api_error.cpp handlers/job_requests.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/batches.cpp
-  handlers/workers.cpp
+  handlers/workers.cpp handlers/tiles.cpp
   handlers/events.cpp handlers/health.cpp)
 target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_server

@@ -79,6 +79,7 @@ void registerJobRoutes(Router& router);
 void registerBatchRoutes(Router& router);
 void registerWorkerRoutes(Router& router);
 void registerEventRoutes(Router& router);
+void registerTileRoutes(Router& router);
 void registerHealthRoutes(Router& router);
 
 }  // namespace pf::server

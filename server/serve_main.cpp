@@ -34,7 +34,7 @@ const char* kUsage =
     "  --quarantine-seconds S   how long a quarantined worker may not lease (600)\n"
     "  --max-batch-frames N     most frames (jobs) in one batch (10000)\n"
     "  --sweep-interval-ms N    how often expired leases are requeued (1000)\n"
-    "  --preview-interval-ms N  fastest preview rate per lease; faster gets 429 (250)\n";
+    "  --preview-interval-ms N  fastest preview and tile upload rate per lease; faster gets 429 (250)\n";
 
 std::vector<std::string> tokens(const cli::Args& args, const char* flag, const char* env) {
     std::vector<std::string> out = args.values(flag);
