@@ -1,6 +1,8 @@
 #include "render_settings.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "core/error.h"
@@ -10,6 +12,44 @@ namespace {
 
 [[noreturn]] void refuse(const std::string& key, const std::string& why) {
     throw SettingsError("RenderSettings: /" + key + " " + why);
+}
+
+// A camera pose must be a rotation and translation, optionally scaled uniformly (the
+// renderer normalises ray directions, so a uniform scale changes nothing): a last row of
+// (0, 0, 0, 1) and a 3x3 part with orthogonal columns of one length and a positive
+// determinant. Empty when it is; else why not.
+std::string rigidProblem(const std::array<double, 16>& m) {
+    for (size_t i = 0; i < 16; ++i)
+        if (!std::isfinite(m[i])) return "element " + std::to_string(i) + " is not finite";
+    auto column = [&](int c) { return std::array<double, 3>{m[4 * c], m[4 * c + 1], m[4 * c + 2]}; };
+    auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    };
+    const double scale = std::max({std::abs(m[12]), std::abs(m[13]), std::abs(m[14]), 1.0});
+    if (std::abs(m[3]) > 1e-6 || std::abs(m[7]) > 1e-6 || std::abs(m[11]) > 1e-6 ||
+        std::abs(m[15] - 1.0) > 1e-6 * scale)
+        return "must have a last row of (0, 0, 0, 1) (elements 3, 7, 11, 15): a projective matrix is no camera pose";
+    const std::array<std::array<double, 3>, 3> c = {column(0), column(1), column(2)};
+    const double lengths[3] = {std::sqrt(dot(c[0], c[0])), std::sqrt(dot(c[1], c[1])), std::sqrt(dot(c[2], c[2]))};
+    const double longest = std::max({lengths[0], lengths[1], lengths[2]});
+    if (!(std::min({lengths[0], lengths[1], lengths[2]}) > 1e-9 * std::max(longest, 1e-300)) || !(longest > 1e-12))
+        return "is singular: a column of its 3x3 part has length 0";
+    constexpr double kTolerance = 1e-4;  // float-precision exports stay well inside
+    for (int i = 0; i < 3; ++i) {
+        if (std::abs(lengths[i] / longest - 1.0) > kTolerance)
+            return "scales its axes unequally (column lengths " + std::to_string(lengths[0]) + ", " +
+                   std::to_string(lengths[1]) + ", " + std::to_string(lengths[2]) +
+                   "): only a rotation, a translation and a uniform scale are allowed";
+        for (int j = i + 1; j < 3; ++j)
+            if (std::abs(dot(c[i], c[j])) / (lengths[i] * lengths[j]) > kTolerance)
+                return "is sheared (columns " + std::to_string(i) + " and " + std::to_string(j) +
+                       " are not orthogonal): only a rotation, a translation and a uniform scale are allowed";
+    }
+    const double det = c[0][0] * (c[1][1] * c[2][2] - c[2][1] * c[1][2]) -
+                       c[1][0] * (c[0][1] * c[2][2] - c[2][1] * c[0][2]) +
+                       c[2][0] * (c[0][1] * c[1][2] - c[1][1] * c[0][2]);
+    if (det < 0) return "mirrors (negative determinant): a camera pose is a rotation, not a reflection";
+    return "";
 }
 
 // Reads settings keys and remembers which were read, so leftovers are errors.
@@ -40,6 +80,32 @@ public:
         const double d = v->get<double>();
         if (!std::isfinite(d)) refuse(key, "must be finite");
         out = static_cast<T>(d);
+    }
+
+    // A number, or null / absent for "not set".
+    void optionalNumber(const char* key, std::optional<double>& out) {
+        const nlohmann::json* v = find(key);
+        if (!v || v->is_null()) return;
+        double d = 0.0;
+        number(key, d);
+        out = d;
+    }
+
+    // An array of exactly 16 finite numbers, or null / absent.
+    void matrix(const char* key, std::optional<std::array<double, 16>>& out) {
+        const nlohmann::json* v = find(key);
+        if (!v || v->is_null()) return;
+        if (!v->is_array()) refuse(key, "must be an array of 16 numbers, got " + v->dump());
+        if (v->size() != 16)
+            refuse(key, "must have 16 numbers (a column-major 4x4 matrix), got " + std::to_string(v->size()));
+        std::array<double, 16> m{};
+        for (size_t i = 0; i < 16; ++i) {
+            const nlohmann::json& e = (*v)[i];
+            if (!e.is_number())
+                refuse(std::string(key) + "/" + std::to_string(i), "must be a number, got " + e.dump());
+            m[i] = e.get<double>();
+        }
+        out = m;
     }
 
     void boolean(const char* key, bool& out) {
@@ -115,20 +181,26 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.integer("photonBounces", s.photonBounces);
     r.integer("causticPhotons", s.causticPhotons);
     r.number("gridCell", s.gridCell);
+    r.optionalNumber("time", s.time);
+    r.integer("animation", s.animation);
+    r.matrix("cameraTransform", s.cameraTransform);
     r.rejectUnread();
     s.validate();
     return s;
 }
 
 nlohmann::json RenderSettings::toJson() const {
-    return {{"width", width},         {"height", height},     {"passes", passes},
+    nlohmann::json j = {{"width", width},         {"height", height},     {"passes", passes},
             {"timeLimit", timeLimit}, {"seed", seed},         {"camera", camera},
             {"maxDepth", maxDepth},   {"exposure", exposure}, {"toneCurve", toneCurve},
             {"photons", photons},     {"photonMap", photonMap}, {"estimator", estimator},
             {"k", k},                 {"radius", radius},     {"alpha", alpha},
             {"finalGather", finalGather}, {"coneFilter", coneFilter}, {"causticMap", causticMap},
             {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell},
-            {"causticPhotons", causticPhotons}};
+            {"causticPhotons", causticPhotons}, {"animation", animation}};
+    if (time) j["time"] = *time;
+    if (cameraTransform) j["cameraTransform"] = *cameraTransform;
+    return j;
 }
 
 void RenderSettings::validate() const {
@@ -152,6 +224,15 @@ void RenderSettings::validate() const {
     limit("photonBounces", photonBounces, 1, 64);
     limit("causticPhotons", causticPhotons, 0, 1 << 26);
     limit("gridCell", gridCell, 0.0, 1e30);
+    if (time) {
+        if (!std::isfinite(*time)) refuse("time", "must be finite");
+        limit("time", *time, 0.0, 1e9);
+    }
+    limit("animation", animation, -1, 65535);
+    if (cameraTransform) {
+        const std::string problem = rigidProblem(*cameraTransform);
+        if (!problem.empty()) refuse("cameraTransform", problem);
+    }
 }
 
 }  // namespace pf

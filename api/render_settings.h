@@ -27,9 +27,19 @@
 // | photonBounces | integer | 16   | bounces a photon may take                 | 1 .. 64      |
 // | causticPhotons | integer | 100000 | photons aimed at mirrors/glass a pass; 0: none | 0 .. 2^26 |
 // | gridCell   | number  | 0       | photon grid cell size; 0: chosen          | 0 .. 1e30    |
+// | time       | number? | absent  | animation time in seconds; absent/null: the scene at rest | 0 .. 1e9 |
+// | animation  | integer | -1      | glTF animation index; -1: every animation together | -1 .. 65535 |
+// | cameraTransform | 16 numbers? | absent | camera-to-world, column-major (a glTF node matrix): replaces the camera's pose, keeps its projection | rigid, uniform scale |
+//
+// A frame of a batch is one set of settings: a `camera` index, a `cameraTransform`, or
+// a `time` (with `animation`). An `animation` index beyond the scene's is a SceneError
+// when the scene is loaded (LoadOptions::pose), not a settings error: settings do not
+// know the scene.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -59,10 +69,14 @@ struct RenderSettings {
     int photonBounces = 16;
     int causticPhotons = 100000;
     double gridCell = 0.0;
+    std::optional<double> time;                          // seconds; nullopt: at rest
+    int animation = -1;                                  // -1: all animations together
+    std::optional<std::array<double, 16>> cameraTransform;  // column-major camera-to-world
 
     // Reads the keys present over the defaults. Unknown keys, wrong types and values
     // outside the limits raise SettingsError naming the key (as a JSON pointer).
     static RenderSettings fromJson(const nlohmann::json& json);
+    // Every key; time and cameraTransform only when set (absent means unset).
     nlohmann::json toJson() const;
     // Raises SettingsError for a value outside its limit.
     void validate() const;

@@ -18,8 +18,8 @@ import os
 import sys
 
 sys.dont_write_bytecode = True  # keep scenes/ free of __pycache__
-from gltf_writer import Gltf, png_rgb, write
-from shapes import Geometry, axis_quaternion, look_at_quaternion, ring_band, unit_cube, uv_sphere
+from gltf_writer import CLAMP_TO_EDGE, Gltf, png_rgb, write
+from shapes import Geometry, tidy, axis_quaternion, look_at_quaternion, ring_band, unit_cube, uv_sphere
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CORPUS = os.path.join(HERE, "..", "tests", "fuzz", "corpus")
@@ -179,6 +179,61 @@ def thin_glass():
     return g
 
 
+ANIMATION = {  # animated_box: keyframes at 0 and DURATION s
+    "duration": 2.0,
+    "boxFrom": [-0.4, 0.3, 0.2], "boxTo": [0.4, 0.3, -0.2],          # LINEAR
+    "boxTurnDegrees": 90.0,                                          # LINEAR (slerp) about +y
+    "cameraFrom": [0.0, 1.0, 3.9], "cameraTo": [0.0, 1.0, 3.0],      # CUBICSPLINE, zero tangents
+}
+
+
+def animated_box():
+    """Frames of an animation: the Cornell room with a box that slides and turns and a
+    camera that dollies in, easing in and out."""
+    a = ANIMATION
+    g = Gltf("Cornell room with an animated box and camera")
+    children = cornell_room(g)
+    camera = next(i for i, n in enumerate(g.doc["nodes"]) if n["name"] == "camera")
+    box = g.mesh("box", [g.primitive(unit_cube(), 0)])
+    moving = g.node("moving_box", root=False, mesh=box, translation=a["boxFrom"],
+                    scale=(0.6, 0.6, 0.6))
+    children.append(moving)
+    g.node("room", children=children)
+    turn = axis_quaternion((0, 1, 0), a["boxTurnDegrees"])
+    zero = [0.0, 0.0, 0.0]
+    g.animation("frames", [
+        (moving, "translation", [0.0, a["duration"]], a["boxFrom"] + a["boxTo"], "LINEAR"),
+        (moving, "rotation", [0.0, a["duration"]], [0.0, 0.0, 0.0, 1.0] + list(turn), "LINEAR"),
+        (camera, "translation", [0.0, a["duration"]],
+         zero + a["cameraFrom"] + zero + zero + a["cameraTo"] + zero, "CUBICSPLINE"),
+    ])
+    g.doc["scenes"][0]["extras"] = a
+    return g
+
+
+NEAREST_DARK = (64, 64, 64)      # sRGB, linear 0.0512695
+NEAREST_LIGHT = (255, 255, 255)  # linear 1
+
+
+def nearest_checker():
+    """A 2x2 checker texture with NEAREST filtering on a plane seen straight down, lit
+    by a directional light of pi W/m^2 from above: the radiance is the texel's linear
+    value, four flat quadrants (bilinear filtering would blend them)."""
+    g = Gltf("A 2x2 checker, nearest filtered, under a directional light")
+    png = png_rgb(2, 2, lambda x, y: NEAREST_DARK if (x + y) % 2 == 0 else NEAREST_LIGHT)
+    texture = g.texture_png("checker2x2", "nearest_checker.png", png, wrap=CLAMP_TO_EDGE)
+    m = g.material("checker", (1.0, 1.0, 1.0), texture=texture)
+    plane = Geometry().quad((-1, 0, 1), (2, 0, 0), (0, 0, -2))
+    g.node("plane", mesh=g.mesh("plane", [g.primitive(plane, m, uvs=True)]))
+    sun = g.light({"name": "sun", "type": "directional", "intensity": tidy(683.0 * math.pi)})
+    g.node("sun", light=sun, rotation=axis_quaternion((1, 0, 0), -90.0))
+    g.node("camera", camera=g.camera("down", 0.3, 32.0 / 24.0), translation=(0.0, 3.0, 0.0),
+           rotation=axis_quaternion((1, 0, 0), -90.0))
+    g.extras({"darkLinear": 0.0512695, "lightLinear": 1.0, "irradiance": math.pi})
+    write(os.path.join(HERE, "nearest_checker.png"), png)
+    return g
+
+
 def feature_mix():
     """A fuzzer seed touching most of what the loader reads: an image in a bufferView,
     a strip and a fan, spot and directional lights, a matrix node, glass, metal."""
@@ -220,6 +275,8 @@ def main():
     write(os.path.join(HERE, "textured_plane_checker.png"), checker_png())
     textured_plane().write_gltf(HERE, "textured_plane")
     thin_glass().write_gltf(HERE, "thin_glass")
+    animated_box().write_gltf(HERE, "animated_box")
+    nearest_checker().write_gltf(HERE, "nearest_checker")
 
     # Seeds for tests/fuzz: small, self-contained (the fuzzer loads without a folder).
     cornell_box().write_glb(os.path.join(CORPUS, "cornell_box.glb"))
@@ -227,6 +284,7 @@ def main():
     textured_plane(embed=True).write_embedded_gltf(os.path.join(CORPUS, "textured_plane_embedded.gltf"))
     thin_glass().write_embedded_gltf(os.path.join(CORPUS, "thin_glass_embedded.gltf"))
     feature_mix().write_glb(os.path.join(CORPUS, "feature_mix.glb"))
+    animated_box().write_glb(os.path.join(CORPUS, "animated_box.glb"))
 
 
 if __name__ == "__main__":

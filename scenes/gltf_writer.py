@@ -17,6 +17,7 @@ ARRAY_BUFFER = 34962
 ELEMENT_ARRAY_BUFFER = 34963
 NEAREST = 9728
 REPEAT = 10497
+CLAMP_TO_EDGE = 33071
 
 
 # ---- PNG ------------------------------------------------------------------------------
@@ -95,6 +96,31 @@ class Gltf:
         self.doc["accessors"].append(accessor)
         return len(self.doc["accessors"]) - 1
 
+    def _floats(self, values, kind):
+        """A float accessor (keyframe times and values) with the min/max glTF requires."""
+        width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}[kind]
+        rows = [values[i:i + width] for i in range(0, len(values), width)]
+        data = b"".join(struct.pack("<" + "f" * width, *row) for row in rows)
+        accessor = {"bufferView": self._view(data), "componentType": FLOAT, "count": len(rows),
+                    "type": kind,
+                    "min": [tidy(min(r[i] for r in rows)) for i in range(width)],
+                    "max": [tidy(max(r[i] for r in rows)) for i in range(width)]}
+        self.doc["accessors"].append(accessor)
+        return len(self.doc["accessors"]) - 1
+
+    def animation(self, name, channels):
+        """An animation; channels are (node, path, times, flat values, interpolation)."""
+        samplers, targets = [], []
+        for node, path, times, values, interpolation in channels:
+            kind = "VEC4" if path == "rotation" else "VEC3"
+            samplers.append({"input": self._floats(tidy_list(times), "SCALAR"),
+                             "interpolation": interpolation,
+                             "output": self._floats(tidy_list(values), kind)})
+            targets.append({"sampler": len(samplers) - 1, "target": {"node": node, "path": path}})
+        self.doc.setdefault("animations", []).append(
+            {"name": name, "channels": targets, "samplers": samplers})
+        return len(self.doc["animations"]) - 1
+
     def primitive(self, geometry, material, uvs=False):
         # Keyed by identity; the cache keeps the geometry alive so no id is reused.
         key = (id(geometry), uvs)
@@ -142,12 +168,12 @@ class Gltf:
         self.doc["materials"].append(m)
         return len(self.doc["materials"]) - 1
 
-    def texture_png(self, name, uri, png, embed=False, in_buffer=False):
-        """A baseColor texture, nearest filtering, repeating; returns its index. The PNG
-        is the file uri, or embedded as a data: URI, or stored in a bufferView."""
+    def texture_png(self, name, uri, png, embed=False, in_buffer=False, wrap=REPEAT):
+        """A baseColor texture, nearest filtering, repeating (or wrap); returns its index.
+        The PNG is the file uri, or embedded as a data: URI, or stored in a bufferView."""
         if not self.doc["samplers"]:
             self.doc["samplers"].append({"magFilter": NEAREST, "minFilter": NEAREST,
-                                         "wrapS": REPEAT, "wrapT": REPEAT})
+                                         "wrapS": wrap, "wrapT": wrap})
         image = {"name": name, "uri": uri}
         if embed:
             image["uri"] = "data:image/png;base64," + base64.b64encode(png).decode("ascii")

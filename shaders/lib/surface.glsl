@@ -56,12 +56,16 @@ int wrapIndex(int i, int size, uint mode) {
     return ((i % size) + size) % size;
 }
 
-// Bilinear lookup in linear RGBA; uv (0,0) is the top-left texel's corner, as in glTF.
+// Bilinear (or, for TEXTURE_NEAREST, nearest-texel) lookup in linear RGBA; uv (0,0) is
+// the top-left texel's corner, as in glTF.
 vec4 sampleTexture(uint index, vec2 uv) {
     GpuTexture t = textures[index];
     int w = int(t.info.y), h = int(t.info.z);
     uint wrapS = t.info.w & 0xffu, wrapT = (t.info.w >> 8u) & 0xffu;
-    vec2 p = vec2(wrapCoordinate(uv.x, wrapS) * float(w), wrapCoordinate(uv.y, wrapT) * float(h)) - 0.5;
+    vec2 q = vec2(wrapCoordinate(uv.x, wrapS) * float(w), wrapCoordinate(uv.y, wrapT) * float(h));
+    if ((t.info.w & TEXTURE_NEAREST) != 0u)
+        return texel(t, wrapIndex(int(floor(q.x)), w, wrapS), wrapIndex(int(floor(q.y)), h, wrapT));
+    vec2 p = q - 0.5;
     ivec2 i0 = ivec2(floor(p));
     vec2 f = p - vec2(i0);
     int x0 = wrapIndex(i0.x, w, wrapS), x1 = wrapIndex(i0.x + 1, w, wrapS);

@@ -65,8 +65,10 @@ PF_STRUCT(GpuLight) {
 
 // A texture in the texel pool; texels are linear RGBA as two packHalf2x16 words.
 PF_STRUCT(GpuTexture) {
-    uvec4 info;  // x first texel, y width, z height, w wrap: (wrapS | wrapT << 8)
+    uvec4 info;  // x first texel, y width, z height, w: wrapS | wrapT << 8 | TEXTURE_NEAREST
 };
+
+#define TEXTURE_NEAREST 0x10000u  // glTF magFilter NEAREST: no bilinear blend
 
 #define WRAP_REPEAT 0u
 #define WRAP_CLAMP 1u

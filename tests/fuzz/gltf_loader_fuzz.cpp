@@ -27,6 +27,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             pf::loadSceneFromMemory(std::span(data, size), {}, options);
         (void)pf::describeScene(scene).dump();
         (void)pf::selectCamera(scene, -1, 1.5f);
+        // An animated scene is also posed: mid-way, and past its end (clamping).
+        if (!scene.animations.empty()) {
+            for (double t : {0.5 * scene.animations[0].end, scene.animations[0].end + 1.0}) {
+                options.pose.time = t;
+                (void)pf::loadSceneFromMemory(std::span(data, size), {}, options);
+            }
+        }
     } catch (const pf::SceneError&) {
     }
     return 0;

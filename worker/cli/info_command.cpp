@@ -6,6 +6,7 @@
 #include "cli/settings_flags.h"
 #include "bvh/bvh.h"
 #include "render/render_plan.h"
+#include "render/settings_pose.h"
 #include "render/scene_packing.h"
 #include "core/error.h"
 #include "scene/gltf_loader.h"
@@ -38,7 +39,7 @@ int infoCommand(int argc, char** argv) {
     if (args.positionals().size() != 1)
         throw SettingsError("usage: photonfarm info SCENE [--json] [render settings]");
     const RenderSettings settings = settingsFrom(args);
-    Scene scene = loadScene(args.positionals()[0]);
+    Scene scene = loadScene(args.positionals()[0], loadOptionsFor(settings));
     nlohmann::json summary = describeScene(scene);
     summary["path"] = args.positionals()[0];
     // The plan needs only the scene's features, not its BVH: pack with an identity order.

@@ -15,6 +15,7 @@
 #include "gl/egl_context.h"
 #include "image/image_io.h"
 #include "render/renderer.h"
+#include "render/settings_pose.h"
 #include "scene/gltf_loader.h"
 
 namespace pf::cli {
@@ -81,7 +82,7 @@ int renderCommand(int argc, char** argv) {
 
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [](auto a) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };
-    Scene scene = loadScene(args.positionals()[0]);
+    Scene scene = loadScene(args.positionals()[0], loadOptionsFor(settings));
     const double loadSeconds = seconds(t0);
     for (const auto& w : scene.warnings) log::warn("scene: " + w);
 

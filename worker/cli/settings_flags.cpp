@@ -1,6 +1,9 @@
 #include "cli/settings_flags.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "core/error.h"
 
@@ -18,7 +21,63 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
     {"--final-gather", "finalGather"}, {"--caustic-map", "causticMap"},
     {"--target-error", "targetError"}, {"--photon-bounces", "photonBounces"},
     {"--grid-cell", "gridCell"},      {"--caustic-photons", "causticPhotons"},
+    {"--time", "time"},               {"--animation", "animation"},
 };
+
+// Flags that compute a setting rather than name one.
+constexpr const char* kFrameFlag = "--frame";                     // time = frame / fps
+constexpr const char* kFpsFlag = "--fps";                         // default 24
+constexpr const char* kCameraTransformFlag = "--camera-transform";  // "m0 ... m15" or @FILE.json
+constexpr double kDefaultFps = 24.0;
+
+nlohmann::json numberOf(const std::string& flag, const std::string& text) {
+    nlohmann::json parsed = nlohmann::json::parse(text, nullptr, false);
+    if (parsed.is_discarded() || !parsed.is_number())
+        throw SettingsError("option " + flag + " needs a number, got '" + text + "'");
+    return parsed;
+}
+
+// --frame N --fps F: the frame's time, N / F seconds (frame 0 at time 0).
+double frameTime(const Args& args) {
+    const std::string frameText = *args.value(kFrameFlag);
+    const nlohmann::json frame = numberOf(kFrameFlag, frameText);
+    if (!frame.is_number_integer() || frame.get<int64_t>() < 0)
+        throw SettingsError("option --frame needs a whole frame number >= 0, got '" + frameText + "'");
+    double fps = kDefaultFps;
+    if (auto text = args.value(kFpsFlag)) {
+        fps = numberOf(kFpsFlag, *text).get<double>();
+        if (!std::isfinite(fps) || !(fps > 0.0) || fps > 1e6)
+            throw SettingsError("option --fps needs frames per second in (0, 1e6], got '" + *text + "'");
+    }
+    return double(frame.get<int64_t>()) / fps;
+}
+
+// "m0 m1 ... m15" (spaces or commas), or @FILE.json holding the 16 numbers as a JSON
+// array, or an object with them under "cameraTransform" or "matrix" (a glTF node).
+// RenderSettings::fromJson checks the count and the matrix.
+nlohmann::json cameraTransformOf(const std::string& text) {
+    if (!text.empty() && text[0] == '@') {
+        const std::string file = text.substr(1);
+        std::ifstream in(file);
+        if (!in) throw SettingsError("option --camera-transform: cannot read '" + file + "'");
+        nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+        if (j.is_discarded()) throw SettingsError("option --camera-transform: '" + file + "' is not JSON");
+        if (j.is_object()) {
+            for (const char* key : {"cameraTransform", "matrix"})
+                if (j.contains(key)) return j[key];
+            throw SettingsError("option --camera-transform: '" + file +
+                                "' is an object without \"cameraTransform\" or \"matrix\"");
+        }
+        return j;
+    }
+    std::string spaced = text;
+    std::replace(spaced.begin(), spaced.end(), ',', ' ');
+    std::istringstream in(spaced);
+    nlohmann::json out = nlohmann::json::array();
+    for (std::string word; in >> word;) out.push_back(numberOf("--camera-transform", word));
+    return out;
+}
+
 
 bool isStringSetting(const std::string& key) {
     return key == "toneCurve" || key == "photonMap" || key == "estimator" || key == "causticMap";
@@ -49,12 +108,19 @@ RenderSettings settingsFrom(const Args& args) {
             throw SettingsError("option " + std::string(flag) + " needs a number, got '" + *v + "'");
         j[key] = parsed;
     }
+    if (args.value(kFrameFlag)) {
+        if (args.value("--time")) throw SettingsError("give --time or --frame, not both");
+        j["time"] = frameTime(args);
+    } else if (args.value(kFpsFlag)) {
+        throw SettingsError("option --fps needs --frame");
+    }
+    if (auto text = args.value(kCameraTransformFlag)) j["cameraTransform"] = cameraTransformOf(*text);
     if (args.flag("--cone-filter")) j["coneFilter"] = true;
     return RenderSettings::fromJson(j);
 }
 
 std::set<std::string> settingValueFlags() {
-    std::set<std::string> out = {"--settings"};
+    std::set<std::string> out = {"--settings", kFrameFlag, kFpsFlag, kCameraTransformFlag};
     for (const auto& [flag, key] : kSettingFlags) out.insert(flag);
     return out;
 }

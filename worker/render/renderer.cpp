@@ -9,6 +9,7 @@
 #include "gl/gpu_types.h"
 #include "render/frame_constants.h"
 #include "render/render_plan.h"
+#include "render/settings_pose.h"
 #include "scene/camera_selection.h"
 
 namespace pf {
@@ -36,7 +37,18 @@ void checkBufferLimit(size_t bytes, const char* what) {
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_settings(settings) {
     m_settings.validate();
     const uint32_t pixels = uint32_t(settings.width) * uint32_t(settings.height);
-    m_camera = selectCamera(scene, settings.camera, float(settings.width) / float(settings.height));
+    // The scene's triangles were placed at load time: they must be in the settings' pose.
+    if (!samePose(scene.pose, scenePoseOf(settings))) {
+        auto describe = [](const ScenePose& p) {
+            return p.time ? "time " + std::to_string(*p.time) + " s of animation " + std::to_string(p.animation)
+                          : std::string("at rest");
+        };
+        throw SettingsError("Renderer: the settings ask for the scene " + describe(scenePoseOf(settings)) +
+                            ", but it was loaded " + describe(scene.pose) +
+                            " (load it with LoadOptions::pose = scenePoseOf(settings))");
+    }
+    m_camera = selectCamera(scene, settings.camera, float(settings.width) / float(settings.height),
+                            settings.cameraTransform);
 
     auto t0 = std::chrono::steady_clock::now();
     m_bvh = buildBvh(scene.positions);

@@ -18,7 +18,8 @@ void packTextures(const Scene& scene, PackedScene& out) {
     for (const Texture& t : scene.textures) {
         gpu::GpuTexture g{};
         g.info = glm::uvec4(static_cast<uint32_t>(out.texels.size()), t.width, t.height,
-                            wrapCode(t.wrapS) | (wrapCode(t.wrapT) << 8));
+                            wrapCode(t.wrapS) | (wrapCode(t.wrapT) << 8) |
+                                (t.nearest ? TEXTURE_NEAREST : 0u));
         const size_t n = size_t(t.width) * t.height;
         for (size_t i = 0; i < n; ++i) {
             const float* c = &t.rgba[4 * i];

@@ -7,6 +7,7 @@ set(scene_sources
   file_access_policy.cpp
   glb_container.cpp
   gltf_accessors.cpp
+  gltf_animation.cpp
   gltf_extensions.cpp
   gltf_images.cpp
   gltf_lights_cameras.cpp

@@ -45,4 +45,18 @@ Camera selectCamera(const Scene& scene, int index, float imageAspect) {
     return scene.cameras[size_t(index)];
 }
 
+Camera selectCamera(const Scene& scene, int index, float imageAspect,
+                    const std::optional<std::array<double, 16>>& worldFromCamera) {
+    Camera camera = selectCamera(scene, index, imageAspect);
+    if (!worldFromCamera) return camera;
+    glm::mat4 m;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) m[c][r] = float((*worldFromCamera)[size_t(4 * c + r)]);
+    // The rays use the rotation alone: a uniform scale is divided out here.
+    for (int c = 0; c < 3; ++c) m[c] = glm::vec4(glm::normalize(glm::vec3(m[c])), 0.0f);
+    camera.worldFromCamera = m;
+    camera.name += " (pose from cameraTransform)";
+    return camera;
+}
+
 }  // namespace pf

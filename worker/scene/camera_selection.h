@@ -4,6 +4,9 @@
 // bounding sphere fits the field of view in both directions.
 #pragma once
 
+#include <array>
+#include <optional>
+
 #include "scene/scene.h"
 
 namespace pf {
@@ -14,6 +17,13 @@ constexpr float kDefaultYfov = 0.8f;  // radians, about 46 degrees
 // must be < scene.cameras.size(), else SceneError naming the count. imageAspect is
 // width / height (used to fit the default camera; non-positive means 1).
 Camera selectCamera(const Scene& scene, int index, float imageAspect);
+
+// The same camera with its pose replaced by worldFromCamera (column-major, a glTF node
+// matrix; rigid with an optional uniform scale, as RenderSettings validates), keeping
+// its projection: yfov and aspect ratio, the framing camera's for a scene without
+// cameras. nullopt keeps the camera's own pose.
+Camera selectCamera(const Scene& scene, int index, float imageAspect,
+                    const std::optional<std::array<double, 16>>& worldFromCamera);
 
 // The framing camera alone (isDefault set).
 Camera defaultCamera(const Bounds& bounds, float imageAspect);

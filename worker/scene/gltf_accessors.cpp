@@ -1,5 +1,6 @@
 #include "scene/gltf_accessors.h"
 
+#include <algorithm>
 #include <cstring>
 #include <initializer_list>
 
@@ -67,7 +68,7 @@ ElementSpan spanOf(const Context& ctx, int index, const std::string& role, int t
         fail(index, role, "unsupported componentType " + std::to_string(a.componentType));
     const bool isInt = a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT;
     if (requireNormalizedInts && isInt && !a.normalized)
-        fail(index, role, "integer texture coordinates must be normalized");
+        fail(index, role, "integer components must be normalized");
 
     if (a.bufferView < 0 || size_t(a.bufferView) >= ctx.model.bufferViews.size()) {
         fail(index, role,
@@ -131,7 +132,37 @@ float loadNormalized(const uint8_t* p, int componentType) {
     return load<float>(p);
 }
 
+// glTF's normalized integers, signed ones clamped at -1 (Appendix: "Animations").
+double loadComponent(const uint8_t* p, int componentType) {
+    switch (componentType) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+            return std::max(double(load<int8_t>(p)) / 127.0, -1.0);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return double(*p) / 255.0;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+            return std::max(double(load<int16_t>(p)) / 32767.0, -1.0);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return double(load<uint16_t>(p)) / 65535.0;
+        default:
+            return double(load<float>(p));
+    }
+}
+
 }  // namespace
+
+std::vector<double> readComponents(const Context& ctx, int index, const std::string& role, int type,
+                                   std::initializer_list<int> componentTypes) {
+    ElementSpan s = spanOf(ctx, index, role, type, componentTypes, true);
+    const size_t components = size_t(tinygltf::GetNumComponentsInType(uint32_t(type)));
+    const size_t componentSize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(s.componentType)));
+    std::vector<double> out(s.count * components);
+    for (size_t i = 0; i < s.count; ++i) {
+        const uint8_t* p = s.data + i * s.stride;
+        for (size_t c = 0; c < components; ++c)
+            out[i * components + c] = loadComponent(p + c * componentSize, s.componentType);
+    }
+    return out;
+}
 
 size_t accessorCount(const Context& ctx, int index, const std::string& role) {
     return accessorAt(ctx, index, role).count;

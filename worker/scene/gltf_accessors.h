@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,12 @@ std::vector<glm::vec2> readTexCoords(const Context& ctx, int accessor,
 // Indices: unsigned byte/short/int SCALAR, each < vertexCount.
 std::vector<uint32_t> readIndices(const Context& ctx, int accessor,
                                   const std::string& role, size_t vertexCount);
+
+// Every component of a SCALAR/VEC3/VEC4 accessor (type: TINYGLTF_TYPE_*), flattened,
+// as doubles: float as is, integer types (among componentTypes) only when normalized,
+// converted as glTF says (signed: max(c / max, -1)). Animation keyframes.
+std::vector<double> readComponents(const Context& ctx, int accessor, const std::string& role, int type,
+                                   std::initializer_list<int> componentTypes);
 
 // The element count of an accessor (checked index), without reading it.
 size_t accessorCount(const Context& ctx, int accessor, const std::string& role);

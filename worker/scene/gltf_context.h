@@ -3,6 +3,8 @@
 // that are reported once each, with their count, when the conversion ends.
 #pragma once
 
+#include <glm/glm.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,9 @@ struct Context {
     uint32_t defaultMaterial = 0;  // index of the appended default material
     size_t trianglesBeforeDrops = 0;
     RepairCounts repairs;
+    // Per node: its local transform as posed by the animations, std::nullopt where
+    // unanimated (its own transform); empty for the scene at rest.
+    std::vector<std::optional<glm::dmat4>> nodePose;
 
     void warn(std::string message) { scene.warnings.push_back(std::move(message)); }
 };

@@ -36,9 +36,6 @@ void warnAboutExtensions(Context& ctx) {
         if (!isSupportedExtension(name) && !alsoRequired)
             ctx.warn("extension " + name + " is not supported and is ignored");
     }
-    if (!model.animations.empty())
-        ctx.warn(count(model.animations.size(), "animation") +
-                 " ignored (the static pose is rendered)");
     if (!model.skins.empty())
         ctx.warn(count(model.skins.size(), "skin") +
                  " ignored (meshes rendered in their bind pose)");

@@ -1,5 +1,6 @@
 #include "scene/gltf_loader.h"
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <new>
@@ -9,6 +10,7 @@
 #include "core/log.h"
 #include "core/sha256.h"
 #include "scene/file_access_policy.h"
+#include "scene/gltf_animation.h"
 #include "scene/glb_container.h"
 #include "scene/gltf_context.h"
 #include "scene/gltf_extensions.h"
@@ -109,6 +111,34 @@ void placeNodes(gltf::Context& ctx) {
     }
 }
 
+// Reads every animation (a broken one fails the load even at rest) and, when the
+// options give a time, poses the nodes before they are flattened.
+void poseScene(gltf::Context& ctx) {
+    const std::vector<gltf::Animation> animations = gltf::readAnimations(ctx);
+    for (const gltf::Animation& a : animations)
+        ctx.scene.animations.push_back({a.name, a.start, a.end, a.channelCount});
+    const ScenePose& pose = ctx.options.pose;
+    const std::string count = std::to_string(animations.size()) +
+                              (animations.size() == 1 ? " animation" : " animations");
+    if (pose.animation < -1 || (pose.animation >= 0 && size_t(pose.animation) >= animations.size())) {
+        throw SceneError("GltfLoader::poseScene(): animation " + std::to_string(pose.animation) +
+                         " is out of range: the scene has " + count + " (-1 plays them all)");
+    }
+    if (!pose.time) {
+        if (!animations.empty())
+            ctx.warn(count + " not applied: no time given, the scene is rendered at rest");
+        ctx.scene.pose = pose;
+        return;
+    }
+    if (!std::isfinite(*pose.time) || *pose.time < 0.0)
+        throw SceneError("GltfLoader::poseScene(): time " + std::to_string(*pose.time) + " must be finite and >= 0");
+    if (animations.empty())
+        ctx.warn("time " + std::to_string(*pose.time) + " s given, but the scene has no animations: rendered at rest");
+    else
+        ctx.nodePose = gltf::poseNodes(ctx, animations, pose.animation, *pose.time);
+    ctx.scene.pose = pose;
+}
+
 bool hasLight(const Scene& scene) {
     for (const PunctualLight& light : scene.lights) {
         if (light.intensity.x > 0 || light.intensity.y > 0 || light.intensity.z > 0)
@@ -128,6 +158,7 @@ Scene convertModel(const tinygltf::Model& model, const LoadOptions& options,
     gltf::Context ctx{model, options, scene};
     gltf::warnAboutExtensions(ctx);
     gltf::convertMaterials(ctx);
+    poseScene(ctx);
     placeNodes(ctx);
     gltf::warnAboutRepairs(ctx);
     if (scene.triangleCount() == 0) {

@@ -22,6 +22,7 @@
 namespace pf {
 
 struct LoadOptions {
+    ScenePose pose;  // at rest unless a time is given
     size_t maxFileBytes = size_t(1) << 30;       // main file and each external file
     size_t maxTriangles = 20'000'000;            // after instancing, before dropping
     size_t maxTexturePixels = size_t(64) << 20;  // sum over all decoded images

@@ -68,6 +68,7 @@ std::vector<int> rootNodes(const Context& ctx, int* sceneIndex) {
 
 struct Walker {
     const tinygltf::Model& model;
+    const std::vector<std::optional<glm::dmat4>>& pose;
     std::vector<bool> onPath;
     std::vector<NodeInstance> out;
 
@@ -82,7 +83,9 @@ struct Walker {
                  std::to_string(kMaxNodeInstances) + " node instances");
         }
         const tinygltf::Node& node = model.nodes[size_t(index)];
-        const glm::dmat4 world = parent * localTransform(node, index);
+        const glm::dmat4 own = localTransform(node, index);  // validates it, posed or not
+        const bool posed = size_t(index) < pose.size() && pose[size_t(index)].has_value();
+        const glm::dmat4 world = parent * (posed ? *pose[size_t(index)] : own);
         out.push_back({index, world});
         onPath[size_t(index)] = true;
         for (int child : node.children) {
@@ -136,7 +139,7 @@ glm::dmat4 localTransform(const tinygltf::Node& node, int index) {
 FlattenedNodes flattenNodes(const Context& ctx) {
     FlattenedNodes result;
     const std::vector<int> roots = rootNodes(ctx, &result.sceneIndex);
-    Walker walker{ctx.model, std::vector<bool>(ctx.model.nodes.size(), false), {}};
+    Walker walker{ctx.model, ctx.nodePose, std::vector<bool>(ctx.model.nodes.size(), false), {}};
     for (int root : roots) walker.visit(root, glm::dmat4(1.0), 0);
     result.instances = std::move(walker.out);
     return result;

@@ -1,4 +1,4 @@
-// The node hierarchy of the scene to render, flattened: each node instance with its
+// The node hierarchy of the scene to render, flattened (posed by Context::nodePose): each node instance with its
 // world transform, in glTF traversal order (depth first, parents before children,
 // roots and children in file order). The scene is the file's default scene, else
 // scene 0, else every node that is nobody's child. Guards: a node that is its own

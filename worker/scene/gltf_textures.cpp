@@ -105,6 +105,17 @@ int TextureConverter::baseColorTexture(int textureIndex, const std::string& user
     if (texture.sampler >= 0) {
         out.wrapS = wrapMode(model.samplers[size_t(texture.sampler)].wrapS);
         out.wrapT = wrapMode(model.samplers[size_t(texture.sampler)].wrapT);
+        const tinygltf::Sampler& sampler = model.samplers[size_t(texture.sampler)];
+        out.nearest = sampler.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+        const bool minNearest = sampler.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ||
+                                sampler.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST ||
+                                sampler.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR;
+        if (sampler.minFilter >= 0 && sampler.magFilter >= 0 && minNearest != out.nearest) {
+            m_ctx.warn("sampler " + std::to_string(texture.sampler) + ": minFilter " +
+                       std::to_string(sampler.minFilter) + " differs from magFilter " +
+                       std::to_string(sampler.magFilter) + "; one filter (magFilter's, " +
+                       (out.nearest ? "nearest" : "bilinear") + ") is used for both");
+        }
     }
     m_ctx.scene.textures.push_back(std::move(out));
     const int index = int(m_ctx.scene.textures.size() - 1);

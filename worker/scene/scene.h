@@ -7,6 +7,7 @@
 #include <array>
 #include <limits>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct Texture {
     enum class Wrap { kRepeat, kClamp, kMirror };
     Wrap wrapS = Wrap::kRepeat;
     Wrap wrapT = Wrap::kRepeat;
+    // glTF magFilter NEAREST: the nearest texel, not a bilinear blend. Without mipmaps
+    // one filter serves magnification and minification alike.
+    bool nearest = false;
 };
 
 struct PunctualLight {
@@ -62,6 +66,23 @@ struct Camera {
     float yfov = 0.8f;                // radians
     float aspectRatio = 0.0f;         // 0: not given, use the image's
     bool isDefault = false;           // framing camera made because the file has none
+};
+
+// The pose a scene is loaded in (LoadOptions::pose): the glTF animations evaluated at
+// `time` seconds, or the scene at rest when there is no time. animation -1 plays
+// every animation together, else only that one.
+struct ScenePose {
+    std::optional<double> time;
+    int animation = -1;
+    bool operator==(const ScenePose&) const = default;
+};
+
+// What the scene summary says of an animation.
+struct AnimationInfo {
+    std::string name;
+    double start = 0.0;  // first keyframe time, seconds
+    double end = 0.0;    // last keyframe time: the duration, as animations start at 0
+    size_t channels = 0; // every channel, modelled or not
 };
 
 struct Bounds {
@@ -92,6 +113,8 @@ struct Scene {
     std::vector<Texture> textures;
     std::vector<PunctualLight> lights;
     std::vector<Camera> cameras;  // as in the file, in glTF node traversal order
+    std::vector<AnimationInfo> animations;
+    ScenePose pose;  // what the triangles, lights and cameras were placed in
 
     std::vector<std::string> warnings;  // everything not modelled or repaired
     Bounds bounds;

@@ -99,6 +99,12 @@ json describeScene(const Scene& scene) {
                            {"position", vec(glm::vec3(c.worldFromCamera[3]))}});
     }
     summary["cameras"] = cameras;
+    json animations = json::array();
+    for (const AnimationInfo& a : scene.animations)
+        animations.push_back({{"name", a.name}, {"start", a.start}, {"duration", a.end}, {"channels", a.channels}});
+    summary["animations"] = animations;
+    summary["pose"] = {{"time", scene.pose.time ? json(*scene.pose.time) : json(nullptr)},
+                       {"animation", scene.pose.animation}};
     json textures = json::array();
     for (const Texture& t : scene.textures)
         textures.push_back({{"name", t.name}, {"width", t.width}, {"height", t.height}});

@@ -30,16 +30,20 @@ TEST(RenderSettings, DefaultsMatchTheSchema) {
     const nlohmann::json defaults = RenderSettings{}.toJson();
     const nlohmann::json all = schema();
     const nlohmann::json& properties = all["properties"];
-    ASSERT_EQ(properties.size(), defaults.size());
     for (const auto& [key, value] : defaults.items()) {
         ASSERT_TRUE(properties.contains(key)) << key << " is not in the schema";
         EXPECT_EQ(properties[key]["default"], value) << key;
     }
+    // What toJson leaves out when unset is the schema's null default.
+    for (const auto& [key, p] : properties.items())
+        if (!defaults.contains(key)) EXPECT_TRUE(p["default"].is_null()) << key << " is missing from toJson";
+    EXPECT_EQ(properties.size(), defaults.size() + 2);  // time, cameraTransform
 }
 
 TEST(RenderSettings, SchemaLimitsAreEnforced) {
     const nlohmann::json all = schema();
     for (const auto& [key, p] : all["properties"].items()) {
+        if (p.contains("minItems")) continue;  // an array: its own test below
         if (p.contains("minimum") && p["type"] != "string" && p["minimum"].get<double>() > -1e9) {
             const double below = p["minimum"].get<double>() - 1;
             EXPECT_NE(errorOf({{key, below}}), "") << key << " accepted " << below;
@@ -77,6 +81,92 @@ TEST(RenderSettings, RefusesWrongTypesAndAbsurdValues) {
     EXPECT_NE(errorOf({{"toneCurve", "filmic"}}).find("toneCurve"), std::string::npos);
     EXPECT_NE(errorOf(nlohmann::json::array()).find("must be a JSON object"), std::string::npos);
     EXPECT_EQ(errorOf({{"width", 64.0}}), "");  // a whole float is an integer
+}
+
+namespace {
+
+// glTF's convention: columns are the camera's x, y, z axes and its position.
+nlohmann::json matrix(std::initializer_list<double> values) { return nlohmann::json(std::vector<double>(values)); }
+
+nlohmann::json rotatedAboutY(double angle, double scale = 1.0) {
+    const double c = std::cos(angle) * scale, s = std::sin(angle) * scale;
+    return matrix({c, 0, -s, 0, 0, scale, 0, 0, s, 0, c, 0, 1, 2, 3, 1});
+}
+
+}  // namespace
+
+TEST(RenderSettings, FrameSettingsRoundTrip) {
+    const RenderSettings rest = RenderSettings::fromJson(nlohmann::json::object());
+    EXPECT_FALSE(rest.time.has_value());
+    EXPECT_FALSE(rest.cameraTransform.has_value());
+    EXPECT_EQ(rest.animation, -1);
+    EXPECT_FALSE(rest.toJson().contains("time"));
+    EXPECT_FALSE(RenderSettings::fromJson({{"time", nullptr}, {"cameraTransform", nullptr}}).time.has_value());
+
+    const nlohmann::json given = {{"time", 1.25}, {"animation", 2}, {"cameraTransform", rotatedAboutY(0.3, 2.0)}};
+    const RenderSettings s = RenderSettings::fromJson(given);
+    ASSERT_TRUE(s.time.has_value());
+    EXPECT_DOUBLE_EQ(*s.time, 1.25);
+    EXPECT_EQ(s.animation, 2);
+    ASSERT_TRUE(s.cameraTransform.has_value());
+    EXPECT_DOUBLE_EQ((*s.cameraTransform)[12], 1.0);
+    EXPECT_DOUBLE_EQ((*s.cameraTransform)[14], 3.0);
+    const nlohmann::json out = s.toJson();
+    EXPECT_EQ(out["time"], given["time"]);
+    EXPECT_EQ(out["cameraTransform"], given["cameraTransform"]);
+    EXPECT_EQ(RenderSettings::fromJson(out).toJson(), out);
+    EXPECT_EQ(errorOf({{"time", 0}}), "");
+}
+
+TEST(RenderSettings, RefusesBadTimes) {
+    EXPECT_NE(errorOf({{"time", -0.5}}).find("/time must be in [0"), std::string::npos);
+    EXPECT_NE(errorOf({{"time", "1s"}}).find("/time must be a number"), std::string::npos);
+    EXPECT_NE(errorOf({{"time", nlohmann::json(std::nan(""))}}).find("/time must be finite"), std::string::npos);
+    EXPECT_NE(errorOf({{"time", nlohmann::json(INFINITY)}}).find("/time must be finite"), std::string::npos);
+    EXPECT_NE(errorOf({{"time", 2e9}}).find("/time must be in"), std::string::npos);
+    RenderSettings s;
+    s.time = std::nan("");
+    EXPECT_THROW(s.validate(), SettingsError);
+}
+
+TEST(RenderSettings, RefusesBadAnimationIndices) {
+    EXPECT_NE(errorOf({{"animation", -2}}).find("/animation must be in [-1"), std::string::npos);
+    EXPECT_NE(errorOf({{"animation", 0.5}}).find("/animation must be an integer"), std::string::npos);
+    EXPECT_NE(errorOf({{"animation", "walk"}}).find("/animation must be an integer"), std::string::npos);
+    EXPECT_NE(errorOf({{"animation", 70000}}).find("/animation must be in"), std::string::npos);
+}
+
+TEST(RenderSettings, RefusesCameraTransformsThatAreNoPose) {
+    const nlohmann::json identity = matrix({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+    EXPECT_EQ(errorOf({{"cameraTransform", identity}}), "");
+    EXPECT_NE(errorOf({{"cameraTransform", "identity"}}).find("/cameraTransform must be an array of 16 numbers"),
+              std::string::npos);
+    EXPECT_NE(errorOf({{"cameraTransform", matrix({1, 0, 0, 1})}}).find("must have 16 numbers"), std::string::npos);
+    nlohmann::json seventeen = identity;
+    seventeen.push_back(0);
+    EXPECT_NE(errorOf({{"cameraTransform", seventeen}}).find("got 17"), std::string::npos);
+    nlohmann::json text = identity;
+    text[5] = "one";
+    EXPECT_NE(errorOf({{"cameraTransform", text}}).find("/cameraTransform/5 must be a number"), std::string::npos);
+    nlohmann::json nan = identity;
+    nan[12] = std::nan("");
+    EXPECT_NE(errorOf({{"cameraTransform", nan}}).find("element 12 is not finite"), std::string::npos);
+    EXPECT_NE(errorOf({{"cameraTransform", matrix({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1})}})
+                  .find("is singular"),
+              std::string::npos);
+    EXPECT_NE(errorOf({{"cameraTransform", matrix({1, 0, 0, 0, 0.5, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})}})
+                  .find("is sheared"),
+              std::string::npos);
+    EXPECT_NE(errorOf({{"cameraTransform", matrix({2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})}})
+                  .find("scales its axes unequally"),
+              std::string::npos);
+    EXPECT_NE(errorOf({{"cameraTransform", matrix({-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})}})
+                  .find("mirrors"),
+              std::string::npos);
+    EXPECT_NE(errorOf({{"cameraTransform", matrix({1, 0, 0, 0.1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})}})
+                  .find("last row of (0, 0, 0, 1)"),
+              std::string::npos);
+    EXPECT_EQ(errorOf({{"cameraTransform", rotatedAboutY(2.0, 0.25)}}), "");  // uniform scale is fine
 }
 
 }  // namespace pf

@@ -2,6 +2,7 @@ find_package(ZLIB REQUIRED)  # PNGs written by the tests
 photonfarm_add_test(scene_tests LABEL unit SOURCES
   gltf_test_builder.cpp
   camera_selection_test.cpp
+  gltf_animation_test.cpp
   gltf_loader_geometry_test.cpp
   gltf_loader_malformed_test.cpp
   gltf_loader_materials_test.cpp

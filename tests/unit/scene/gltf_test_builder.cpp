@@ -63,6 +63,28 @@ int GltfBuilder::addIndices(const std::vector<uint32_t>& values, int componentTy
                        "SCALAR");
 }
 
+int GltfBuilder::addFloats(const std::vector<float>& values, const char* type) {
+    const size_t width = std::string(type) == "SCALAR" ? 1 : std::string(type) == "VEC3" ? 3 : 4;
+    return addAccessor(addView(values.data(), values.size() * sizeof(float)), kFloat, values.size() / width, type);
+}
+
+int GltfBuilder::addRaw(const std::vector<uint8_t>& bytes, int componentType, size_t count, const char* type,
+                        bool normalized) {
+    const int accessor = addAccessor(addView(bytes.data(), bytes.size()), componentType, count, type);
+    if (normalized) m_doc["accessors"][size_t(accessor)]["normalized"] = true;
+    return accessor;
+}
+
+int GltfBuilder::addAnimation(int node, const std::string& path, const std::vector<float>& times,
+                              const std::vector<float>& values, const std::string& interpolation) {
+    const int input = addFloats(times, "SCALAR");
+    const int output = addFloats(values, path == "rotation" ? "VEC4" : path == "weights" ? "SCALAR" : "VEC3");
+    m_doc["animations"].push_back(
+        {{"samplers", {{{"input", input}, {"output", output}, {"interpolation", interpolation}}}},
+         {"channels", {{{"sampler", 0}, {"target", {{"node", node}, {"path", path}}}}}}});
+    return int(m_doc["animations"].size() - 1);
+}
+
 int GltfBuilder::addMaterial(nlohmann::json material) {
     m_doc["materials"].push_back(std::move(material));
     return int(m_doc["materials"].size() - 1);

@@ -46,6 +46,14 @@ public:
     int addVec3(const std::vector<glm::vec3>& values);
     int addVec2(const std::vector<glm::vec2>& values);
     int addIndices(const std::vector<uint32_t>& values, int componentType = kUnsignedInt);
+    // Float components of type "SCALAR", "VEC3" or "VEC4" (animation keyframes).
+    int addFloats(const std::vector<float>& values, const char* type);
+    // Raw little-endian bytes as an accessor of count elements (normalized integers).
+    int addRaw(const std::vector<uint8_t>& bytes, int componentType, size_t count, const char* type,
+               bool normalized);
+    // An animation of one sampler and one channel targeting node's path; returns its index.
+    int addAnimation(int node, const std::string& path, const std::vector<float>& times,
+                     const std::vector<float>& values, const std::string& interpolation = "LINEAR");
     int addMaterial(nlohmann::json material);
     // A mesh of one primitive; indices -1 for none, material -1 for none.
     int addMesh(int position, int indices = -1, int material = 0, int mode = 4,
