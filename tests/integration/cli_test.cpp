@@ -93,6 +93,57 @@ TEST(Cli, MissingDeviceExitsFourWithOneLine) {
     EXPECT_NE(r.out.find("EGL device 99 requested"), std::string::npos) << r.out;
 }
 
+TEST(Cli, FrameFlagsPoseTheScene) {
+    auto json = [](const CliRun& r) { return nlohmann::json::parse(r.out.substr(r.out.find("{\n"))); };
+    CliRun r = photonfarm("info " + scene("animated_box.gltf") + " --frame 12 --fps 24 --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    nlohmann::json j = json(r);
+    EXPECT_EQ(j["pose"]["time"], 0.5);
+    ASSERT_EQ(j["animations"].size(), 1u);
+    EXPECT_EQ(j["animations"][0]["name"], "frames");
+    EXPECT_EQ(j["animations"][0]["duration"], 2.0);
+    EXPECT_EQ(j["animations"][0]["channels"], 3);
+    r = photonfarm("info " + scene("animated_box.gltf") + " --frame 6 --json");  // 24 fps
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_EQ(json(r)["pose"]["time"], 0.25);
+    r = photonfarm("info " + scene("animated_box.gltf") + " --time 1.5 --animation 0 --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_EQ(json(r)["pose"]["time"], 1.5);
+
+    r = photonfarm("info " + scene("animated_box.gltf") + " --time 1 --animation 3");
+    EXPECT_EQ(r.exitCode, 3) << r.out;
+    EXPECT_NE(r.out.find("animation 3 is out of range: the scene has 1 animation"), std::string::npos) << r.out;
+    r = photonfarm("info " + scene("animated_box.gltf") + " --time -1");
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    EXPECT_NE(r.out.find("/time must be in [0"), std::string::npos) << r.out;
+    r = photonfarm("info " + scene("animated_box.gltf") + " --frame 2 --fps 0");
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    EXPECT_NE(r.out.find("--fps needs frames per second"), std::string::npos) << r.out;
+    r = photonfarm("info " + scene("animated_box.gltf") + " --frame 2 --time 1");
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    r = photonfarm("info " + scene("animated_box.gltf") + " --frame 1.5");
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    EXPECT_NE(r.out.find("whole frame number"), std::string::npos) << r.out;
+}
+
+TEST(Cli, CameraTransformFlagTakesSixteenNumbersOrAFile) {
+    const std::string pose = "\"1 0 0 0  0 1 0 0  0 0 1 0  0 1 3.9 1\"";
+    CliRun r = photonfarm("info " + scene("cornell_box.gltf") + " --camera-transform " + pose);
+    EXPECT_EQ(r.exitCode, 0) << r.out;
+    auto dir = test::scratchDir("pose");
+    std::ofstream(dir / "pose.json") << R"({"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,1,3.9,1]})";
+    r = photonfarm("info " + scene("cornell_box.gltf") + " --camera-transform @" + (dir / "pose.json").string());
+    EXPECT_EQ(r.exitCode, 0) << r.out;
+    r = photonfarm("info " + scene("cornell_box.gltf") + " --camera-transform \"1 0 0 0 0 1 0 0 0 0 1 0\"");
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    EXPECT_NE(r.out.find("/cameraTransform must have 16 numbers"), std::string::npos) << r.out;
+    r = photonfarm("info " + scene("cornell_box.gltf") + " --camera-transform \"2 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\"");
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    EXPECT_NE(r.out.find("scales its axes unequally"), std::string::npos) << r.out;
+    r = photonfarm("info " + scene("cornell_box.gltf") + " --camera-transform @" + (dir / "missing.json").string());
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+}
+
 TEST(Cli, TimeLimitStopsEarly) {
     auto dir = test::scratchDir("time");
     CliRun r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "t.exr").string() +

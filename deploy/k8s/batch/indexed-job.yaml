@@ -1,8 +1,13 @@
-# Kubernetes' own batch engine, no photonfarm server: pod i renders camera i of one scene
+# Kubernetes' own batch engine, no photonfarm server: pod i renders frame i of one scene
 # with the CLI and writes /out/frame-<i>.exr on a shared volume. Kubernetes retries a failed
 # index on its own (backoffLimitPerIndex) and the Job is Complete when every index is.
+# FRAME_MODE picks what frame i is:
+#   camera     pod i renders glTF camera i (--camera i); completions = number of cameras
+#   animation  pod i renders the animation at time i / FPS (--frame i --fps FPS, with
+#              --animation ANIMATION: -1 plays every animation); completions = frames,
+#              e.g. duration (photonfarm info SCENE lists it) x FPS + 1
 #
-# Edit: SCENE (a file on the scenes volume), completions (= number of cameras in the scene),
+# Edit: SCENE (a file on the scenes volume), FRAME_MODE (and FPS, ANIMATION), completions,
 # parallelism (= GPUs you want busy at once), and the render flags in RENDER_FLAGS.
 # The scenes volume is filled beforehand (e.g. `kubectl cp` into a pod mounting it).
 apiVersion: v1
@@ -86,6 +91,12 @@ spec:
                   fieldPath: metadata.annotations['batch.kubernetes.io/job-completion-index']
             - name: SCENE
               value: /scenes/x.glb
+            - name: FRAME_MODE
+              value: camera
+            - name: FPS
+              value: "24"
+            - name: ANIMATION
+              value: "-1"
             - name: RENDER_FLAGS
               value: "--width 1920 --height 1080 --time-limit 1800"
             - name: NVIDIA_DRIVER_CAPABILITIES
@@ -99,8 +110,13 @@ spec:
               out="/out/frame-$(JOB_COMPLETION_INDEX).exr"
               if [ -s "$out" ]; then echo "frame $(JOB_COMPLETION_INDEX) already rendered"; exit 0; fi
               tmp="/out/.frame-$(JOB_COMPLETION_INDEX).$HOSTNAME.exr"
+              case "$FRAME_MODE" in
+                camera) set -- --camera "$(JOB_COMPLETION_INDEX)" ;;
+                animation) set -- --frame "$(JOB_COMPLETION_INDEX)" --fps "$FPS" --animation "$ANIMATION" ;;
+                *) echo "FRAME_MODE must be camera or animation, not '$FRAME_MODE'" >&2; exit 2 ;;
+              esac
               # shellcheck disable=SC2086 # RENDER_FLAGS is a list of flags
-              photonfarm render "$SCENE" --camera "$(JOB_COMPLETION_INDEX)" -o "$tmp" $RENDER_FLAGS
+              photonfarm render "$SCENE" "$@" -o "$tmp" $RENDER_FLAGS
               mv -f "$tmp" "$out"
           resources:
             requests:

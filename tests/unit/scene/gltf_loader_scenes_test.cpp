@@ -36,7 +36,7 @@ TEST(GltfLoader, EveryCommittedSceneLoadsWithoutWarnings) {
     for (const char* name :
          {"cornell_box.gltf", "cornell_box.glb", "glass_mirror_box.gltf",
           "caustic_ring.gltf", "furnace.gltf", "point_over_plane.gltf",
-          "textured_plane.gltf", "thin_glass.gltf"}) {
+          "textured_plane.gltf", "thin_glass.gltf", "nearest_checker.gltf"}) {
         SCOPED_TRACE(name);
         Scene scene = loadScene(scenePath(name));
         EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
@@ -48,6 +48,28 @@ TEST(GltfLoader, EveryCommittedSceneLoadsWithoutWarnings) {
         EXPECT_EQ(scene.hasVertexNormals.size(), scene.triangleCount());
         EXPECT_EQ(scene.materials.back().name, "default grey Lambertian");
     }
+}
+
+TEST(GltfLoader, AnimatedBoxLoadsPosedWithoutWarnings) {
+    LoadOptions options;
+    options.pose.time = 1.0;
+    const Scene scene = loadScene(scenePath("animated_box.gltf"), options);
+    EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
+    ASSERT_EQ(scene.animations.size(), 1u);
+    EXPECT_EQ(scene.animations[0].name, "frames");
+    EXPECT_DOUBLE_EQ(scene.animations[0].end, 2.0);
+    EXPECT_EQ(scene.animations[0].channels, 3u);
+    EXPECT_EQ(scene.triangleCount(), 12u + 12u);  // the room and the box
+    const Scene rest = loadScene(scenePath("animated_box.gltf"));
+    ASSERT_EQ(rest.warnings.size(), 1u);
+    EXPECT_NE(rest.warnings[0].find("not applied: no time given"), std::string::npos);
+}
+
+TEST(GltfLoader, NearestCheckerIsNearestFiltered) {
+    const Scene scene = loadScene(scenePath("nearest_checker.gltf"));
+    ASSERT_EQ(scene.textures.size(), 1u);
+    EXPECT_TRUE(scene.textures[0].nearest);
+    EXPECT_EQ(scene.textures[0].wrapS, Texture::Wrap::kClamp);
 }
 
 TEST(GltfLoader, LoadsCornellBoxTriangleCountAndMaterials) {
