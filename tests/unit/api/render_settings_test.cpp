@@ -154,7 +154,7 @@ TEST(RenderSettings, RefusesCameraTransformsThatAreNoPose) {
     EXPECT_NE(errorOf({{"cameraTransform", matrix({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1})}})
                   .find("is singular"),
               std::string::npos);
-    EXPECT_NE(errorOf({{"cameraTransform", matrix({1, 0, 0, 0, 0.5, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})}})
+    EXPECT_NE(errorOf({{"cameraTransform", matrix({1, 0, 0, 0, 0.6, 0.8, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})}})
                   .find("is sheared"),
               std::string::npos);
     EXPECT_NE(errorOf({{"cameraTransform", matrix({2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})}})
