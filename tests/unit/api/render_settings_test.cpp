@@ -15,6 +15,16 @@ nlohmann::json schema() {
     return nlohmann::json::parse(in);
 }
 
+// Every property: the top-level ones and the frame settings ($defs/frame, via allOf).
+nlohmann::json allProperties() {
+    const nlohmann::json all = schema();
+    nlohmann::json properties = all["properties"];
+    EXPECT_EQ(all["allOf"][0]["$ref"], "#/$defs/frame");
+    EXPECT_EQ(all["unevaluatedProperties"], false);
+    for (const auto& [key, p] : all["$defs"]["frame"]["properties"].items()) properties[key] = p;
+    return properties;
+}
+
 std::string errorOf(const nlohmann::json& j) {
     try {
         RenderSettings::fromJson(j);
@@ -28,8 +38,7 @@ std::string errorOf(const nlohmann::json& j) {
 
 TEST(RenderSettings, DefaultsMatchTheSchema) {
     const nlohmann::json defaults = RenderSettings{}.toJson();
-    const nlohmann::json all = schema();
-    const nlohmann::json& properties = all["properties"];
+    const nlohmann::json properties = allProperties();
     for (const auto& [key, value] : defaults.items()) {
         ASSERT_TRUE(properties.contains(key)) << key << " is not in the schema";
         EXPECT_EQ(properties[key]["default"], value) << key;
@@ -41,8 +50,7 @@ TEST(RenderSettings, DefaultsMatchTheSchema) {
 }
 
 TEST(RenderSettings, SchemaLimitsAreEnforced) {
-    const nlohmann::json all = schema();
-    for (const auto& [key, p] : all["properties"].items()) {
+    for (const auto& [key, p] : allProperties().items()) {
         if (p.contains("minItems")) continue;  // an array: its own test below
         if (p.contains("minimum") && p["type"] != "string" && p["minimum"].get<double>() > -1e9) {
             const double below = p["minimum"].get<double>() - 1;
@@ -167,6 +175,20 @@ TEST(RenderSettings, RefusesCameraTransformsThatAreNoPose) {
                   .find("last row of (0, 0, 0, 1)"),
               std::string::npos);
     EXPECT_EQ(errorOf({{"cameraTransform", rotatedAboutY(2.0, 0.25)}}), "");  // uniform scale is fine
+}
+
+}  // namespace pf
+
+namespace pf {
+
+TEST(RenderSettings, SchemaDescribesTheFrameSettings) {
+    const nlohmann::json frame = schema()["$defs"]["frame"]["properties"];
+    EXPECT_EQ(frame["cameraTransform"]["minItems"], 16);
+    EXPECT_EQ(frame["cameraTransform"]["maxItems"], 16);
+    EXPECT_EQ(frame["cameraTransform"]["items"]["type"], "number");
+    EXPECT_EQ(frame["time"]["minimum"], 0);
+    EXPECT_EQ(frame["time"]["type"], nlohmann::json({"number", "null"}));
+    EXPECT_EQ(frame["animation"]["minimum"], -1);
 }
 
 }  // namespace pf
