@@ -174,8 +174,10 @@ std::vector<Animation> readAnimations(Context& ctx) {
                          ": morph targets are not modelled, ignored");
                 continue;
             } else {
-                fail(where + ": target path '" + channel.target_path +
-                     "' is not translation, rotation, scale or weights");
+                // glTF names four paths; extensions (KHR_animation_pointer) add others.
+                ctx.warn(where + " animates '" + channel.target_path +
+                         "', not translation, rotation, scale or weights: not modelled, ignored");
+                continue;
             }
             int& used = samplerPath[size_t(channel.sampler)];
             const int width = path == ChannelPath::kRotation ? 4 : 3;

@@ -1,8 +1,8 @@
 // glTF 2.0 animations: reading and validating them (every index, count, component type
 // and keyframe time checked like any other accessor), evaluating their samplers at a
 // time t per the spec's Appendix C, and the node poses that result. Node TRS channels
-// are modelled (translation, rotation, scale); morph target weights and anything else
-// are warnings. Times before the first keyframe hold the first value, after the last
+// are modelled (translation, rotation, scale); morph target weights, channels without a
+// node and paths of extensions are warnings. Times before the first keyframe hold the first value, after the last
 // the last (glTF's clamping).
 #pragma once
 

@@ -198,6 +198,16 @@ TEST(GltfAnimation, NormalizedIntegerRotationsAreDecoded) {
     EXPECT_SCENE_ERROR(at(b, 0.5), "integer components must be normalized");
 }
 
+TEST(GltfAnimation, UnknownPathsAreAWarning) {
+    GltfBuilder b;
+    const int node = animatedTriangle(b, {{"translation", {0, 0, 1}}});
+    b.addAnimation(node, "translation", {0.0f, 1.0f}, {0, 0, 0, 1, 0, 0});
+    b.doc()["animations"][0]["channels"][0]["target"]["path"] = "pointer";
+    const Scene s = at(b, 0.5);
+    EXPECT_TRUE(test::hasWarning(s, "animates 'pointer', not translation, rotation, scale or weights"));
+    expectNear(origin(s), {0, 0, 1});  // the node is not moved
+}
+
 TEST(GltfAnimation, MorphTargetWeightsAreAWarning) {
     GltfBuilder b;
     const int node = animatedTriangle(b);
@@ -220,8 +230,6 @@ TEST(GltfAnimation, MalformedAnimationsAreSceneErrors) {
          "animation 0 channel 0: sampler 3 out of range (the animation has 1 samplers)"},
         {"target node", [](GltfBuilder& b) { b.doc()["animations"][0]["channels"][0]["target"]["node"] = 42; },
          "target node 42 out of range"},
-        {"path", [](GltfBuilder& b) { b.doc()["animations"][0]["channels"][0]["target"]["path"] = "colour"; },
-         "target path 'colour' is not translation, rotation, scale or weights"},
         {"interpolation",
          [](GltfBuilder& b) { b.doc()["animations"][0]["samplers"][0]["interpolation"] = "BEZIER"; },
          "interpolation 'BEZIER' is not LINEAR, STEP or CUBICSPLINE"},
