@@ -1,6 +1,6 @@
 // Warnings for what a file uses that the loader does not model: extensions it lists
-// in extensionsUsed / extensionsRequired (one warning each, never silent), animations,
-// skins, and the repairs counted while flattening meshes.
+// in extensionsUsed / extensionsRequired (one warning each, never silent), skins, and
+// the repairs counted while flattening meshes. (Animations: gltf_animation.h.)
 #pragma once
 
 #include "scene/gltf_context.h"
