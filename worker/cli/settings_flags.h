@@ -1,6 +1,8 @@
 // The render settings as command-line flags (--width, --photon-map, ...) and
 // --settings FILE.json. Values go through RenderSettings::fromJson, so the CLI
-// validates exactly as the service does.
+// validates exactly as the service does. Two flags compute a setting: --frame N
+// (with --fps F, 24 by default) sets time = N / F, and --camera-transform takes
+// "m0 ... m15" or @FILE.json for cameraTransform.
 #pragma once
 
 #include <set>
