@@ -12,6 +12,7 @@
 #include "gl/egl_context.h"
 #include "image/image_io.h"
 #include "render/renderer.h"
+#include "render/settings_pose.h"
 #include "render_settings.h"
 #include "scene/gltf_loader.h"
 #include "service/checkpoint_codec.h"
@@ -196,7 +197,8 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
     try {
         const RenderSettings settings = RenderSettings::fromJson(lease["job"]["settings"]);
         const std::string bytes = sceneBytes(client, lease["scene"]);
-        const Scene scene = loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, {});
+        const Scene scene = loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()},
+                                                loadOptionsFor(settings));  // posed for time/animation
         Renderer renderer(scene, settings);
 
         // Resume: the sums and pass count of the checkpoint, so passes continue from there.
