@@ -303,7 +303,7 @@ paths:
       security: []
       responses:
         '200':
-          description: 'Prometheus text: photonfarm_queue_depth, photonfarm_jobs{state}, photonfarm_leases_active, photonfarm_workers_registered, photonfarm_http_requests_total, photonfarm_upload_bytes_total'
+          description: 'Prometheus text: photonfarm_queue_depth, photonfarm_jobs{state}, photonfarm_leases_active, photonfarm_workers_registered, photonfarm_http_requests_total, photonfarm_upload_bytes_total, photonfarm_lease_age_oldest_seconds, photonfarm_lease_age_mean_seconds, photonfarm_lease_heartbeat_age_oldest_seconds, photonfarm_lease_seconds, photonfarm_workers{state=busy|idle|stale}, photonfarm_worker_photons_per_second{worker,name}, photonfarm_worker_pass_seconds{worker,name}, photonfarm_pass_duration_seconds (histogram)'
           content: {text/plain: {schema: {type: string}}}
 components:
   securitySchemes:
@@ -418,6 +418,8 @@ components:
       properties:
         passes: {type: integer, minimum: 0}
         errorEstimate: {type: [number, 'null']}
+        passSeconds: {type: [number, 'null'], minimum: 0, description: 'wall time of the pass just finished (for /metrics)'}
+        photonsPerSecond: {type: [number, 'null'], minimum: 0, description: 'photons traced per second in that pass (for /metrics)'}
     HeartbeatReply:
       type: object
       properties:

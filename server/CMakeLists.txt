@@ -3,7 +3,7 @@
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 
 add_library(photonfarm_server STATIC
-  server.cpp serve_main.cpp router.cpp job_state_machine.cpp
+  server.cpp serve_main.cpp router.cpp job_state_machine.cpp farm_metrics.cpp
   store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp
   handlers/api_error.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/workers.cpp
   handlers/events.cpp handlers/health.cpp)

@@ -1,5 +1,6 @@
 #include "job_state_machine.h"
 
+#include "core/log.h"
 #include "store/ids.h"
 
 namespace pf::server {
@@ -124,6 +125,7 @@ std::optional<std::pair<LeaseRecord, JobRecord>> JobStateMachine::leaseNext(cons
     m_db.execute("UPDATE jobs SET worker_id = ? WHERE id = ?", {workerId, next->id});
     setState(*next, "leased", {{"worker", workerId}, {"lease", lease.id}, {"resumeFromPass", lease.startPass}});
     t.commit();
+    log::info("jobs", "leased", {{"job", lease.jobId}, {"lease", lease.id}, {"worker", workerId}, {"startPass", lease.startPass}});
     return std::make_pair(lease, *job(next->id));
 }
 
@@ -161,6 +163,7 @@ LeaseStatus JobStateMachine::check(const std::string& leaseId, std::string* jobI
 
 void JobStateMachine::expireLocked(const LeaseRecord& lease) {
     m_db.execute("UPDATE leases SET state = 'expired' WHERE id = ?", {lease.id});
+    log::warn("jobs", "lease expired", {{"job", lease.jobId}, {"lease", lease.id}, {"worker", lease.workerId}});
     std::optional<JobRecord> j = job(lease.jobId);
     if (j && (j->state == "leased" || j->state == "running")) failLocked(j->id, "lease " + lease.id + " expired");
 }
@@ -237,6 +240,7 @@ LeaseStatus JobStateMachine::complete(const std::string& leaseId, int passes, st
                  {int64_t(passes), optionalReal(errorEstimate), l.jobId});
     setState(*job(l.jobId), "done", {{"passes", passes}});
     t.commit();
+    log::info("jobs", "done", {{"job", l.jobId}, {"lease", leaseId}, {"worker", l.workerId}, {"passes", passes}});
     return LeaseStatus::kOk;
 }
 
@@ -252,6 +256,7 @@ LeaseStatus JobStateMachine::fail(const std::string& leaseId, const std::string&
     m_db.execute("UPDATE workers SET failures = failures + 1 WHERE id = ?", {l.workerId});
     failLocked(l.jobId, message);
     t.commit();
+    log::warn("jobs", "the worker reported a failure: " + message, {{"job", l.jobId}, {"lease", leaseId}, {"worker", l.workerId}});
     return LeaseStatus::kOk;
 }
 
@@ -305,6 +310,15 @@ std::map<std::string, int> JobStateMachine::countByState() {
     for (const auto& state : states()) out[state] = 0;
     Statement s = m_db.prepare("SELECT state, COUNT(*) FROM jobs GROUP BY state");
     while (s.step()) out[s.text(0)] = int(s.integer(1));
+    return out;
+}
+
+std::vector<LeaseRecord> JobStateMachine::activeLeaseList() {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare("SELECT id, job_id, worker_id, state, start_pass, created_ms, expires_ms "
+                               "FROM leases WHERE state = 'active'");
+    std::vector<LeaseRecord> out;
+    while (s.step()) out.push_back(readLease(s));
     return out;
 }
 

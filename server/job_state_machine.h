@@ -98,6 +98,7 @@ public:
     std::vector<EventRecord> eventsAfter(const std::string& jobId, int64_t afterId, int limit = 500);
     std::map<std::string, int> countByState();
     int activeLeases();
+    std::vector<LeaseRecord> activeLeaseList();  // for the lease-age and worker metrics
 
     static const std::vector<std::string>& states();
 

@@ -72,16 +72,16 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
         } catch (const ApiError& e) {
             sendError(res, e.status(), e.code(), e.what(), e.details());
         } catch (const StoreError& e) {
-            log::error("server: store: " + std::string(e.what()));
+            log::error("server", "store: " + std::string(e.what()), {{"method", req.method}, {"path", req.path}});
             const bool busy = std::string(e.what()).find("locked") != std::string::npos ||
                               std::string(e.what()).find("busy") != std::string::npos;
             if (busy) res.set_header("Retry-After", "1");
             sendError(res, busy ? 503 : 500, busy ? "store_busy" : "internal", busy ? "the store is busy" : "internal error");
         } catch (const std::exception& e) {
-            log::error("server: " + req.method + " " + req.path + ": " + e.what());
+            log::error("server", e.what(), {{"method", req.method}, {"path", req.path}});
             sendError(res, 500, "internal", "internal error");
         } catch (...) {
-            log::error("server: " + req.method + " " + req.path + ": unknown exception");
+            log::error("server", "unknown exception", {{"method", req.method}, {"path", req.path}});
             sendError(res, 500, "internal", "internal error");
         }
     };

@@ -16,6 +16,7 @@
 #include <httplib.h>
 
 #include "clock.h"
+#include "farm_metrics.h"
 #include "job_state_machine.h"
 #include "server_config.h"
 #include "store/catalog.h"
@@ -42,6 +43,7 @@ struct Context {
     std::map<std::string, int64_t> lastPreviewMs;
 
     std::atomic<uint64_t> requests{0}, uploadBytes{0};
+    FarmMetrics farm;  // workers seen, pass times, photon rates (handlers/health.cpp)
 };
 
 enum class Scope {

@@ -31,7 +31,8 @@ const char* kUsage =
     "  --lease-seconds S        lease lifetime after each heartbeat (30)\n"
     "  --retry-limit N          failures before a job fails (3)\n"
     "  --sweep-interval-ms N    how often expired leases are requeued (1000)\n"
-    "  --preview-interval-ms N  fastest preview rate per lease; faster gets 429 (250)\n";
+    "  --preview-interval-ms N  fastest preview rate per lease; faster gets 429 (250)\n"
+    "  --log-format text|json   log lines as text or JSON objects (PHOTONFARM_LOG_FORMAT, text)\n";
 
 std::vector<std::string> tokens(const cli::Args& args, const char* flag, const char* env) {
     std::vector<std::string> out = args.values(flag);
@@ -67,9 +68,14 @@ int serveMain(int argc, char** argv, int first) {
     cli::Args args(argc, argv, first,
                    {"--data", "--host", "--port", "--port-file", "--web", "--client-token", "--worker-token", "--threads",
                     "--max-upload-mb", "--read-timeout", "--lease-seconds", "--retry-limit", "--sweep-interval-ms",
-                    "--preview-interval-ms"},
+                    "--preview-interval-ms", "--log-format"},
                    {"--no-auth"});
     if (!args.positionals().empty()) throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
+    if (auto name = args.value("--log-format")) {
+        auto format = log::parseFormat(*name);
+        if (!format) throw SettingsError("photonfarm-server: --log-format must be text or json, not " + *name);
+        log::setFormat(*format);
+    }
     ServerConfig config;
     const char* dataEnv = std::getenv("PHOTONFARM_DATA_DIR");
     config.dataDir = args.value("--data").value_or(dataEnv ? dataEnv : "data");
@@ -94,7 +100,7 @@ int serveMain(int argc, char** argv, int first) {
     if (!config.noAuth && (config.clientTokens.empty() || config.workerTokens.empty()))
         throw SettingsError("photonfarm-server: give --client-token and --worker-token (or PHOTONFARM_CLIENT_TOKEN and "
                             "PHOTONFARM_WORKER_TOKEN), or --no-auth for a local demo");
-    if (config.noAuth) log::warn("server: --no-auth: every route is open to anyone who can reach " + config.host);
+    if (config.noAuth) log::warn("server", "--no-auth: every route is open to anyone who can reach " + config.host);
 
     // Signals are taken by a thread with sigwait, so stop() never runs in a handler.
     sigset_t signals;
@@ -111,19 +117,20 @@ int serveMain(int argc, char** argv, int first) {
         std::ofstream(*file + ".tmp") << port << "\n";
         std::rename((*file + ".tmp").c_str(), file->c_str());
     }
-    log::info("server: listening on " + server.url() + ", data in " + config.dataDir.string() +
-              (config.webDir.empty() ? ", no web client" : ", web client from " + config.webDir.string()));
+    log::info("server", "listening on " + server.url(),
+              {{"url", server.url()}, {"data", config.dataDir.string()}, {"web", config.webDir.string()},
+               {"leaseSeconds", double(config.leaseMs) / 1000.0}});
     std::thread waiter([&server, signals] {
         int sig = 0;
         sigwait(&signals, &sig);
-        log::info(std::string("server: ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ", stopping");
+        log::info("server", std::string(sig == SIGTERM ? "SIGTERM" : "SIGINT") + ", stopping");
         server.stop();
     });
     server.run();
     // run() returned: either a signal stopped it, or the listener failed; wake the waiter.
     pthread_kill(waiter.native_handle(), SIGTERM);
     waiter.join();
-    log::info("server: stopped");
+    log::info("server", "stopped");
     return 0;
 }
 

@@ -13,6 +13,25 @@
 #include "store/file_store.h"
 
 namespace pf::server {
+namespace {
+
+// One line per request: method, path and status only, never headers (tokens) or
+// query strings, with the lease or job id of the path as a field. Refusals of a
+// worker's call (409, 410) and errors are info and up; the rest is debug.
+void logRequest(const httplib::Request& req, const httplib::Response& res) {
+    const int s = res.status;
+    const log::Level level = s >= 500 ? log::Level::kWarn : (s == 409 || s == 410 || s == 401 || s == 403) ? log::Level::kInfo : log::Level::kDebug;
+    if (static_cast<int>(level) > static_cast<int>(log::level())) return;
+    log::Fields fields = {{"method", req.method}, {"path", req.path}, {"status", s}};
+    for (const auto& [prefix, key] : {std::pair{"/api/v1/leases/", "lease"}, std::pair{"/api/v1/jobs/", "job"}}) {
+        const std::string p = prefix;
+        if (req.path.compare(0, p.size(), p) == 0 && req.path.size() > p.size())
+            fields.emplace_back(key, req.path.substr(p.size(), req.path.find('/', p.size()) - p.size()));
+    }
+    log::write(level, "http", req.method + " " + req.path + " " + std::to_string(s), fields);
+}
+
+}  // namespace
 
 Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(config)), m_clock(clock) {
     std::filesystem::create_directories(m_config.dataDir);
@@ -32,10 +51,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     http.set_keep_alive_max_count(100);
     const int threads = m_config.threads;
     http.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
-    http.set_logger([](const httplib::Request& req, const httplib::Response& res) {
-        // Method, path and status only: never headers (tokens) or query strings.
-        log::debug("http: " + req.method + " " + req.path + " " + std::to_string(res.status));
-    });
+    http.set_logger([](const httplib::Request& req, const httplib::Response& res) { logRequest(req, res); });
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
         if (!res.body.empty()) return;
         const int s = res.status;
@@ -120,11 +136,11 @@ void Server::sweepLoop() {
         if (steady_clock::now() >= next) {
             try {
                 if (int n = m_jobs->sweep(); n > 0) {
-                    log::info("server: requeued " + std::to_string(n) + " job(s) with expired leases");
+                    log::info("server", "requeued job(s) with expired leases", {{"count", n}});
                     m_context->notifyQueue();
                 }
             } catch (const std::exception& e) {
-                log::error(std::string("server: sweeper: ") + e.what());
+                log::error("server", std::string("sweeper: ") + e.what());
             }
             next = steady_clock::now() + milliseconds(m_config.sweepIntervalMs);
         }

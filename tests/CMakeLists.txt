@@ -35,6 +35,9 @@ foreach(dir IN LISTS suite_dirs)
   endif()
 endforeach()
 
+# Hosts lost and found: tests/farm (label farm).
+add_subdirectory(farm)
+
 if(PHOTONFARM_FUZZ)
   add_subdirectory(fuzz)
 endif()

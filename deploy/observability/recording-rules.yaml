@@ -2,7 +2,10 @@
 # annotations; with the Prometheus Operator wrap this file's groups in a PrometheusRule).
 # Load with `rule_files: [recording-rules.yaml]`. Names follow level:metric:operation.
 # Series scraped: photonfarm_queue_depth, photonfarm_jobs{state}, photonfarm_leases_active,
-# photonfarm_workers_registered, photonfarm_http_requests_total, photonfarm_upload_bytes_total.
+# photonfarm_workers_registered, photonfarm_http_requests_total, photonfarm_upload_bytes_total,
+# photonfarm_lease_age_{oldest,mean}_seconds, photonfarm_lease_heartbeat_age_oldest_seconds,
+# photonfarm_lease_seconds, photonfarm_workers{state}, photonfarm_pass_duration_seconds (a
+# histogram), photonfarm_worker_{photons_per_second,pass_seconds}{worker,name}.
 groups:
   - name: photonfarm.recording
     interval: 30s
@@ -37,6 +40,31 @@ groups:
         expr: sum by (namespace) (rate(photonfarm_http_requests_total[5m]))
       - record: namespace:photonfarm_upload_bytes:rate5m
         expr: sum by (namespace) (rate(photonfarm_upload_bytes_total[5m]))
+      # The farm: leases, workers, passes (photonfarm_lease_*, photonfarm_workers{state},
+      # photonfarm_pass_duration_seconds, photonfarm_worker_*).
+      - record: namespace:photonfarm_lease_age_oldest_seconds:max
+        expr: max by (namespace) (photonfarm_lease_age_oldest_seconds)
+      - record: namespace:photonfarm_lease_age_mean_seconds:max
+        expr: max by (namespace) (photonfarm_lease_age_mean_seconds)
+      # Longest time since an active lease's last heartbeat; near photonfarm_lease_seconds
+      # a worker is lost and its job is about to go back to the queue.
+      - record: namespace:photonfarm_lease_heartbeat_age_oldest_seconds:max
+        expr: max by (namespace) (photonfarm_lease_heartbeat_age_oldest_seconds)
+      - record: namespace:photonfarm_lease_seconds:max
+        expr: max by (namespace) (photonfarm_lease_seconds)
+      # Workers busy (holding a lease), idle (long-polling) and stale (not heard from
+      # within the lease time).
+      - record: namespace_state:photonfarm_workers:sum
+        expr: sum by (namespace, state) (photonfarm_workers)
+      - record: namespace:photonfarm_pass_duration_seconds:p50_5m
+        expr: histogram_quantile(0.5, sum by (namespace, le) (rate(photonfarm_pass_duration_seconds_bucket[5m])))
+      - record: namespace:photonfarm_pass_duration_seconds:p95_5m
+        expr: histogram_quantile(0.95, sum by (namespace, le) (rate(photonfarm_pass_duration_seconds_bucket[5m])))
+      - record: namespace:photonfarm_pass_duration_seconds:mean5m
+        expr: sum by (namespace) (rate(photonfarm_pass_duration_seconds_sum[5m])) / sum by (namespace) (rate(photonfarm_pass_duration_seconds_count[5m]))
+      # The farm's photon throughput: the workers' last-pass rates, summed.
+      - record: namespace:photonfarm_photons_per_second:sum
+        expr: sum by (namespace) (photonfarm_worker_photons_per_second)
   - name: photonfarm.alerts
     rules:
       - alert: PhotonfarmQueueStuck
@@ -54,3 +82,11 @@ groups:
           severity: warning
         annotations:
           summary: "photonfarm jobs are failing (more than 3 a minute)"
+      - alert: PhotonfarmLeasesGoingSilent
+        expr: namespace:photonfarm_lease_heartbeat_age_oldest_seconds:max > 0.5 * namespace:photonfarm_lease_seconds:max
+        for: 10m
+        labels:
+          severity: warning
+        annotations:
+          summary: "photonfarm workers keep going silent mid-job"
+          description: "For 10m some lease in {{ $labels.namespace }} went without a heartbeat for over half the lease time: a host or its link is failing, or passes are slower than the lease allows."

@@ -1,10 +1,99 @@
 // Liveness, readiness and Prometheus metrics (api/openapi.yaml: Health). Open to all:
-// they reveal counts, never job contents.
+// they reveal counts and worker ids and names, never job contents.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <set>
+
 #include "handlers/api_error.h"
 #include "router.h"
 
 namespace pf::server {
 namespace {
+
+// A label value in the text format: backslash, quote and newline escaped.
+std::string labelValue(const std::string& v) {
+    std::string out;
+    for (char c : v) {
+        if (c == '\\' || c == '"') out += '\\';
+        if (c == '\n') {
+            out += "\\n";
+            continue;
+        }
+        out += c;
+    }
+    return out;
+}
+
+// A sample value: integers as integers, the rest with enough digits to round-trip.
+std::string number(double v) {
+    if (v == double(int64_t(v)) && std::abs(v) < 1e15) return std::to_string(int64_t(v));
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+// Leases and workers as a farm operator graphs them: how old the active leases are
+// (and how long since each was heard from: a lost host shows here before its lease
+// expires), workers busy / idle / stale by when they last called, pass times, and
+// each worker's photon rate.
+void farmMetrics(Context& ctx, std::string& out,
+                 const std::function<void(const std::string&, const std::string&, const std::string&)>& help) {
+    const int64_t now = ctx.clock.nowMs();
+    const std::vector<LeaseRecord> leases = ctx.jobs.activeLeaseList();
+    double oldest = 0, sumAge = 0, silentLongest = 0;
+    std::set<std::string> busy;
+    for (const LeaseRecord& l : leases) {
+        const double age = double(std::max<int64_t>(now - l.createdMs, 0)) / 1000.0;
+        const double silent = double(std::max<int64_t>(now - (l.expiresMs - ctx.config.leaseMs), 0)) / 1000.0;
+        oldest = std::max(oldest, age);
+        silentLongest = std::max(silentLongest, silent);
+        sumAge += age;
+        busy.insert(l.workerId);
+    }
+    help("photonfarm_lease_age_oldest_seconds", "Age of the oldest active lease (0 without leases).", "gauge");
+    out += "photonfarm_lease_age_oldest_seconds " + number(oldest) + "\n";
+    help("photonfarm_lease_age_mean_seconds", "Mean age of the active leases (0 without leases).", "gauge");
+    out += "photonfarm_lease_age_mean_seconds " + number(leases.empty() ? 0 : sumAge / double(leases.size())) + "\n";
+    help("photonfarm_lease_heartbeat_age_oldest_seconds",
+         "Longest time since an active lease's last heartbeat; near the lease time means a worker is lost.", "gauge");
+    out += "photonfarm_lease_heartbeat_age_oldest_seconds " + number(silentLongest) + "\n";
+    help("photonfarm_lease_seconds", "The lease time: a lease expires this long after its last heartbeat.", "gauge");
+    out += "photonfarm_lease_seconds " + number(double(ctx.config.leaseMs) / 1000.0) + "\n";
+
+    const std::vector<FarmMetrics::Worker> workers = ctx.farm.workers(now);
+    std::map<std::string, int> byState = {{"busy", 0}, {"idle", 0}, {"stale", 0}};
+    std::string rates, passes;
+    for (const FarmMetrics::Worker& w : workers) {
+        const bool fresh = now - w.lastSeenMs <= ctx.config.leaseMs;
+        ++byState[!fresh ? "stale" : busy.count(w.id) ? "busy" : "idle"];
+        if (!fresh) continue;  // a stale worker's last rate is not its rate now
+        auto record = ctx.catalog.worker(w.id);
+        const std::string labels =
+            "{worker=\"" + labelValue(w.id) + "\",name=\"" + labelValue(record ? record->name : "") + "\"}";
+        if (w.photonsPerSecond) rates += "photonfarm_worker_photons_per_second" + labels + " " + number(*w.photonsPerSecond) + "\n";
+        if (w.lastPassSeconds) passes += "photonfarm_worker_pass_seconds" + labels + " " + number(*w.lastPassSeconds) + "\n";
+    }
+    help("photonfarm_workers", "Workers this server has heard from in the last hour, by state: busy (holds a lease) "
+         "and idle were seen within the lease time, stale were not.", "gauge");
+    for (const auto& [state, n] : byState) out += "photonfarm_workers{state=\"" + state + "\"} " + std::to_string(n) + "\n";
+    help("photonfarm_worker_photons_per_second", "Photons traced per second in the worker's last pass.", "gauge");
+    out += rates;
+    help("photonfarm_worker_pass_seconds", "Wall time of the worker's last pass.", "gauge");
+    out += passes;
+
+    // The series' names spelt out whole: deploy/validate greps this file for them.
+    const std::string bucket = "photonfarm_pass_duration_seconds_bucket", sum = "photonfarm_pass_duration_seconds_sum",
+                      count = "photonfarm_pass_duration_seconds_count";
+    const FarmMetrics::Histogram h = ctx.farm.passSeconds();
+    help("photonfarm_pass_duration_seconds", "Wall time of one progressive pass, as reported by the workers.", "histogram");
+    for (size_t i = 0; i < FarmMetrics::kPassBuckets.size(); ++i)
+        out += bucket + "{le=\"" + number(FarmMetrics::kPassBuckets[i]) + "\"} " + std::to_string(h.cumulative[i]) + "\n";
+    out += bucket + "{le=\"+Inf\"} " + std::to_string(h.count) + "\n";
+    out += sum + " " + number(h.sum) + "\n";
+    out += count + " " + std::to_string(h.count) + "\n";
+}
 
 std::string metrics(Context& ctx) {
     std::string out;
@@ -24,6 +113,7 @@ std::string metrics(Context& ctx) {
     out += "photonfarm_http_requests_total " + std::to_string(ctx.requests.load()) + "\n";
     gauge("photonfarm_upload_bytes_total", "Bytes accepted in uploads.", "counter");
     out += "photonfarm_upload_bytes_total " + std::to_string(ctx.uploadBytes.load()) + "\n";
+    farmMetrics(ctx, out, gauge);
     return out;
 }
 

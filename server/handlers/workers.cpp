@@ -5,6 +5,7 @@
 // moved on (done, failed, replaced) is 409. Uploads (preview, checkpoint, result) are
 // accepted only on a live lease.
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <thread>
 
@@ -45,6 +46,7 @@ void registerWorker(Context& ctx, const httplib::Request& req, httplib::Response
         w.software = body["software"].get<bool>();
     }
     w = ctx.catalog.addWorker(w);
+    ctx.farm.sawWorker(w.id, ctx.clock.nowMs());
     sendJson(res, 201, {{"id", w.id}, {"name", w.name}, {"eglDevice", w.eglDevice}, {"glRenderer", w.glRenderer},
                         {"software", w.software}});
 }
@@ -75,6 +77,7 @@ void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& 
     const int wait = intField(body, "waitSeconds", 0, 0, ctx.config.maxLongPollSeconds);
     const int64_t deadline = steadyMs() + int64_t(wait) * 1000;
     while (true) {
+        ctx.farm.sawWorker(workerId, ctx.clock.nowMs());  // a long-polling worker is alive
         if (auto lease = ctx.jobs.leaseNext(workerId)) {
             sendJson(res, 200, leaseJson(ctx, lease->first, lease->second));
             return;
@@ -96,10 +99,32 @@ std::optional<double> optionalNumber(const nlohmann::json& body, const char* key
     return it->get<double>();
 }
 
+// The heartbeat's report of the worker's last pass, for /metrics: both optional,
+// finite and not negative.
+struct PassReport {
+    std::optional<double> passSeconds, photonsPerSecond;
+};
+
+PassReport passReport(const nlohmann::json& body) {
+    PassReport r{optionalNumber(body, "passSeconds"), optionalNumber(body, "photonsPerSecond")};
+    for (auto [value, key] : {std::pair{r.passSeconds, "passSeconds"}, std::pair{r.photonsPerSecond, "photonsPerSecond"}})
+        if (value && !(std::isfinite(*value) && *value >= 0))
+            throw ApiError(422, "out_of_range", std::string("/") + key + " must be a finite number >= 0",
+                           {{"pointer", std::string("/") + key}});
+    return r;
+}
+
+void recordPassReport(Context& ctx, const std::optional<LeaseRecord>& lease, const PassReport& report) {
+    if (!lease) return;
+    if (report.passSeconds) ctx.farm.recordPass(lease->workerId, *report.passSeconds, report.photonsPerSecond, ctx.clock.nowMs());
+    else ctx.farm.sawWorker(lease->workerId, ctx.clock.nowMs());
+}
+
 void heartbeat(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const std::string id = leaseId(req);
     const nlohmann::json body = parseJsonObject(req);
-    rejectUnknownFields(body, {"passes", "errorEstimate"});
+    rejectUnknownFields(body, {"passes", "errorEstimate", "passSeconds", "photonsPerSecond"});
+    const PassReport report = passReport(body);
     auto lease = ctx.jobs.lease(id);
     const int total = lease ? ctx.jobs.job(lease->jobId).value_or(JobRecord{}).passesTotal : 0;
     const int passes = intField(body, "passes", 0, 0, std::max(total, 0));
@@ -110,6 +135,7 @@ void heartbeat(Context& ctx, const httplib::Request& req, httplib::Response& res
     }
     if (status == LeaseStatus::kExpired) ctx.notifyQueue();
     requireLive(status);
+    recordPassReport(ctx, lease, report);
     sendJson(res, 200, {{"cancel", false}, {"expiresAt", ctx.jobs.lease(id)->expiresMs}});
 }
 

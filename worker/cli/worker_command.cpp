@@ -7,6 +7,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/log.h"
 #include "service/worker_service.h"
 
 namespace pf::cli {
@@ -23,8 +24,13 @@ void onSignal(int) {
 int workerCommand(int argc, char** argv) {
     Args args(argc, argv, 2,
               {"--server", "--token", "--name", "--checkpoint-every", "--preview-every", "--poll-seconds",
-               "--max-jobs", "--cache-dir", "--egl-device"},
+               "--max-jobs", "--cache-dir", "--egl-device", "--log-format"},
               {"--require-gpu"});
+    if (auto name = args.value("--log-format")) {
+        auto format = log::parseFormat(*name);
+        if (!format) throw SettingsError("photonfarm worker: --log-format must be text or json, not " + *name);
+        log::setFormat(*format);
+    }
     service::WorkerOptions options;
     options.serverUrl = args.value("--server").value_or("");
     if (options.serverUrl.empty()) throw SettingsError("usage: photonfarm worker --server URL [--token T] [--name N] "

@@ -1,5 +1,7 @@
 #include "service/server_client.h"
 
+#include <algorithm>
+
 #include <httplib.h>
 
 namespace pf::service {
@@ -14,6 +16,12 @@ Reply toReply(const httplib::Result& r) {
     return out;
 }
 
+// seconds → (seconds, microseconds) for cpp-httplib.
+std::pair<time_t, time_t> split(double seconds) {
+    const auto us = int64_t(std::max(seconds, 0.001) * 1e6);
+    return {time_t(us / 1'000'000), time_t(us % 1'000'000)};
+}
+
 }  // namespace
 
 nlohmann::json Reply::json() const {
@@ -21,41 +29,52 @@ nlohmann::json Reply::json() const {
     return j.is_discarded() ? nlohmann::json() : j;
 }
 
-ServerClient::ServerClient(const std::string& url, const std::string& token)
-    : m_http(std::make_unique<httplib::Client>(url)) {
+ServerClient::ServerClient(const std::string& url, const std::string& token, ClientTimeouts timeouts)
+    : m_http(std::make_unique<httplib::Client>(url)), m_timeouts(timeouts) {
     if (!token.empty()) m_http->set_bearer_token_auth(token.c_str());
-    m_http->set_connection_timeout(5, 0);
-    m_http->set_read_timeout(60, 0);
-    m_http->set_write_timeout(30, 0);
+    const auto [s, us] = split(m_timeouts.connectSeconds);
+    m_http->set_connection_timeout(s, us);
     m_http->set_keep_alive(true);
 }
 
 ServerClient::~ServerClient() = default;
 
+httplib::Client& ServerClient::timed(double extraSeconds) {
+    const auto [s, us] = split(m_timeouts.callSeconds + extraSeconds);
+    m_http->set_read_timeout(s, us);
+    m_http->set_write_timeout(s, us);
+    return *m_http;
+}
+
 Reply ServerClient::registerWorker(const nlohmann::json& body) {
-    return toReply(m_http->Post("/api/v1/workers", body.dump(), "application/json"));
+    return toReply(timed().Post("/api/v1/workers", body.dump(), "application/json"));
 }
 
 Reply ServerClient::requestLease(const std::string& workerId, int waitSeconds) {
     const nlohmann::json body = {{"worker", workerId}, {"waitSeconds", waitSeconds}};
-    return toReply(m_http->Post("/api/v1/leases", body.dump(), "application/json"));
+    return toReply(timed(waitSeconds).Post("/api/v1/leases", body.dump(), "application/json"));
 }
 
-Reply ServerClient::get(const std::string& path) { return toReply(m_http->Get(path.c_str())); }
+// A download's size is not known before it starts: the read deadline is per read, so
+// callSeconds bounds each stall, not the whole transfer.
+Reply ServerClient::get(const std::string& path) { return toReply(timed().Get(path.c_str())); }
 
-Reply ServerClient::heartbeat(const std::string& leaseId, int passes, std::optional<double> errorEstimate) {
+Reply ServerClient::heartbeat(const std::string& leaseId, int passes, std::optional<double> errorEstimate,
+                              std::optional<double> passSeconds, std::optional<double> photonsPerSecond) {
     nlohmann::json body = {{"passes", passes}};
     body["errorEstimate"] = errorEstimate ? nlohmann::json(*errorEstimate) : nlohmann::json();
-    return toReply(m_http->Post(("/api/v1/leases/" + leaseId + "/heartbeat").c_str(), body.dump(), "application/json"));
+    if (passSeconds) body["passSeconds"] = *passSeconds;
+    if (photonsPerSecond) body["photonsPerSecond"] = *photonsPerSecond;
+    return toReply(timed().Post(("/api/v1/leases/" + leaseId + "/heartbeat").c_str(), body.dump(), "application/json"));
 }
 
 Reply ServerClient::putPreview(const std::string& leaseId, const std::string& png) {
-    return toReply(m_http->Put(("/api/v1/leases/" + leaseId + "/preview").c_str(), png, "image/png"));
+    return toReply(timed(transferSeconds(png.size())).Put(("/api/v1/leases/" + leaseId + "/preview").c_str(), png, "image/png"));
 }
 
 Reply ServerClient::putCheckpoint(const std::string& leaseId, const std::string& bytes) {
-    return toReply(
-        m_http->Put(("/api/v1/leases/" + leaseId + "/checkpoint").c_str(), bytes, "application/octet-stream"));
+    return toReply(timed(transferSeconds(bytes.size()))
+                       .Put(("/api/v1/leases/" + leaseId + "/checkpoint").c_str(), bytes, "application/octet-stream"));
 }
 
 Reply ServerClient::putResult(const std::string& leaseId, const std::string& exr, const std::string& png,
@@ -65,12 +84,12 @@ Reply ServerClient::putResult(const std::string& leaseId, const std::string& exr
         {"png", png, "result.png", "image/png"},
         {"summary", summary.dump(), "", "application/json"},
     };
-    return toReply(m_http->Put(("/api/v1/leases/" + leaseId + "/result").c_str(), items));
+    return toReply(timed(transferSeconds(exr.size() + png.size())).Put(("/api/v1/leases/" + leaseId + "/result").c_str(), items));
 }
 
 Reply ServerClient::fail(const std::string& leaseId, const std::string& message) {
     const nlohmann::json body = {{"message", message}};
-    return toReply(m_http->Post(("/api/v1/leases/" + leaseId + "/fail").c_str(), body.dump(), "application/json"));
+    return toReply(timed().Post(("/api/v1/leases/" + leaseId + "/fail").c_str(), body.dump(), "application/json"));
 }
 
 }  // namespace pf::service

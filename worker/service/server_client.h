@@ -1,6 +1,13 @@
 // The worker's calls to the server's worker API (api/openapi.yaml, tag "workers"),
 // each one HTTP request with the worker's bearer token. A call that could not reach
 // the server has status 0; callers decide about retrying.
+//
+// Every call has a deadline, so a lost link (packets silently dropped) costs a
+// timeout, never a hang: connecting takes at most connectSeconds; a call answered at
+// once (heartbeat, fail, register) at most callSeconds to send and to answer; a long
+// poll its wait plus callSeconds; a transfer callSeconds plus its size at
+// minBytesPerSecond. The worker shortens callSeconds to a fraction of the lease time
+// while it holds a lease, so a heartbeat cannot outlast the lease it keeps alive.
 #pragma once
 
 #include <memory>
@@ -22,15 +29,26 @@ struct Reply {
     nlohmann::json json() const;  // null unless the body is JSON
 };
 
+struct ClientTimeouts {
+    double connectSeconds = 3;
+    double callSeconds = 10;
+    double minBytesPerSecond = 1e6;
+};
+
 class ServerClient {
 public:
-    ServerClient(const std::string& url, const std::string& token);
+    ServerClient(const std::string& url, const std::string& token, ClientTimeouts timeouts = {});
     ~ServerClient();
+
+    void setCallSeconds(double seconds) { m_timeouts.callSeconds = seconds; }
+    const ClientTimeouts& timeouts() const { return m_timeouts; }
 
     Reply registerWorker(const nlohmann::json& body);
     Reply requestLease(const std::string& workerId, int waitSeconds);
     Reply get(const std::string& path);  // scene file, checkpoint
-    Reply heartbeat(const std::string& leaseId, int passes, std::optional<double> errorEstimate);
+    // passSeconds and photonsPerSecond report the pass just finished, for /metrics.
+    Reply heartbeat(const std::string& leaseId, int passes, std::optional<double> errorEstimate,
+                    std::optional<double> passSeconds = {}, std::optional<double> photonsPerSecond = {});
     Reply putPreview(const std::string& leaseId, const std::string& png);
     Reply putCheckpoint(const std::string& leaseId, const std::string& bytes);
     Reply putResult(const std::string& leaseId, const std::string& exr, const std::string& png,
@@ -38,7 +56,12 @@ public:
     Reply fail(const std::string& leaseId, const std::string& message);
 
 private:
+    // Read and write deadlines for the next request: callSeconds plus extraSeconds.
+    httplib::Client& timed(double extraSeconds = 0);
+    double transferSeconds(size_t bytes) const { return double(bytes) / m_timeouts.minBytesPerSecond; }
+
     std::unique_ptr<httplib::Client> m_http;
+    ClientTimeouts m_timeouts;
 };
 
 }  // namespace pf::service

@@ -1,5 +1,6 @@
 #include "service/worker_service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -38,10 +39,16 @@ bool isHex64(const std::string& s) {
     return true;
 }
 
-// The lease ended on the server's side: cancelled, expired, moved on, deleted.
+// The lease ended on the server's side: cancelled, expired, moved on, deleted (status:
+// the HTTP status that said so, 0 when none did).
 struct LeaseEnded {
     std::string why;
+    int status = 0;
 };
+
+// A heartbeat call answered at once must not outlast the lease it keeps alive.
+double callSecondsFor(double leaseSeconds) { return std::clamp(leaseSeconds / 3.0, 0.5, 10.0); }
+
 
 }  // namespace
 
@@ -63,15 +70,14 @@ bool WorkerService::registerWithServer(ServerClient& client, const nlohmann::jso
         const Reply r = client.registerWorker(registration);
         if (r.status == 201) {
             m_workerId = r.json().value("id", "");
-            log::info("worker: registered as " + m_workerId + " with " + m_options.serverUrl);
+            log::info("worker", "registered with " + m_options.serverUrl, {{"worker", m_workerId}});
             return true;
         }
         if (r.status == 401 || r.status == 403) {
-            log::error("worker: the server refused the worker token (HTTP " + std::to_string(r.status) + ")");
+            log::error("worker", "the server refused the worker token", {{"status", r.status}});
             return false;
         }
-        log::warn("worker: cannot register (" + (r.status ? "HTTP " + std::to_string(r.status) : "no answer") +
-                  "), retrying");
+        log::warn("worker", "cannot register, retrying", {{"status", r.status}});
         backoff(delay);
     }
     return false;
@@ -83,7 +89,7 @@ int WorkerService::run() {
     contextOptions.requireHardware = m_options.requireGpu;
     auto context = gl::EglContext::create(contextOptions);  // ContextError on a software renderer with --require-gpu
     const gl::DeviceInfo& device = context->info();
-    log::info("worker: rendering on " + device.describe());
+    log::info("worker", "rendering on " + device.describe());
 
     ServerClient client(m_options.serverUrl, m_options.token);
     const nlohmann::json registration = {{"name", m_options.name},
@@ -110,11 +116,10 @@ int WorkerService::run() {
             continue;
         }
         if (r.status == 401 || r.status == 403) {
-            log::error("worker: the server refused the worker token");
+            log::error("worker", "the server refused the worker token", {{"worker", m_workerId}, {"status", r.status}});
             return 1;
         }
-        log::warn("worker: lease request failed (" + (r.status ? "HTTP " + std::to_string(r.status) : "no answer") +
-                  "), backing off");
+        log::warn("worker", "lease request failed, backing off", {{"worker", m_workerId}, {"status", r.status}});
         backoff(delay);
     }
     return 0;
@@ -145,10 +150,71 @@ std::string WorkerService::sceneBytes(ServerClient& client, const nlohmann::json
     throw LeaseEnded{"scene download: the server is away"};
 }
 
+// Heartbeats: progress (and the pass's time and photon rate, for the server's
+// metrics) out, cancellation in. A failed heartbeat is not the end: rendering goes on
+// while the server is briefly away. But once nothing has been confirmed for longer
+// than the lease, the server has surely expired it and given the job to another
+// worker, so rendering more is waste: the job pauses and the worker keeps asking until
+// the server answers — 404/409/410 end the lease (LeaseEnded), 200 means the lease
+// lived after all and rendering goes on — or gives the lease up after
+// max(30 s, 10 leases) without an answer.
+Reply WorkerService::keepLease(ServerClient& client, LeaseKeeper& keeper, const PassReport& pass) {
+    auto ended = [&](const Reply& r) {
+        if (r.status == 200 && r.json().value("cancel", false)) throw LeaseEnded{"cancelled", r.status};
+        if (r.status == 404 || r.status == 409 || r.status == 410)
+            throw LeaseEnded{"heartbeat: HTTP " + std::to_string(r.status), r.status};
+    };
+    Reply hb = client.heartbeat(keeper.leaseId, pass.passes, pass.errorEstimate, pass.seconds, pass.photonsPerSecond);
+    ended(hb);
+    if (hb.status == 200) {
+        keeper.confirmed = Clock::now();
+        return hb;
+    }
+    const double silent = secondsSince(keeper.confirmed);
+    if (silent <= keeper.leaseSeconds) {
+        log::warn("worker", "heartbeat failed, continuing",
+                  {{"job", keeper.jobId}, {"lease", keeper.leaseId}, {"status", hb.status}});
+        return hb;
+    }
+    log::warn("worker", "no heartbeat answered for longer than the lease: pausing the job until the server answers",
+              {{"job", keeper.jobId}, {"lease", keeper.leaseId}, {"silentSeconds", silent},
+               {"leaseSeconds", keeper.leaseSeconds}});
+    const double giveUp = std::max(30.0, 10.0 * keeper.leaseSeconds);
+    int delay = 250;
+    while (!m_stop) {
+        hb = client.heartbeat(keeper.leaseId, pass.passes, pass.errorEstimate);
+        ended(hb);
+        if (hb.status == 200) {
+            log::info("worker", "the server answered and still holds the lease: resuming",
+                      {{"job", keeper.jobId}, {"lease", keeper.leaseId}});
+            keeper.confirmed = Clock::now();
+            return hb;
+        }
+        if (secondsSince(keeper.confirmed) > giveUp)
+            throw LeaseEnded{"no answer from the server for " + std::to_string(int(giveUp)) + " s: lease presumed lost"};
+        backoff(delay);
+        delay = std::min(delay, 1000);  // notice the server's return within a second
+    }
+    throw LeaseEnded{"worker stopping"};
+}
+
 void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) {
     const std::string leaseId = lease.value("id", "");
     const std::string jobId = lease["job"].value("id", "");
-    log::info("worker: lease " + leaseId + " for job " + jobId);
+    LeaseKeeper keeper{leaseId, jobId, lease.value("ttlSeconds", 30.0), Clock::now()};
+    const bool resumes = lease.contains("checkpoint") && lease["checkpoint"].is_object();
+    const int startPass = resumes ? lease["checkpoint"].value("passes", 0) : 0;
+    log::info("worker", "leased a job", {{"job", jobId}, {"lease", leaseId}, {"worker", m_workerId},
+                                         {"startPass", startPass}, {"leaseSeconds", keeper.leaseSeconds}});
+    // While the lease lives, no call may block for long; the defaults come back after it.
+    const double defaultCallSeconds = client.timeouts().callSeconds;
+    client.setCallSeconds(std::min(defaultCallSeconds, callSecondsFor(keeper.leaseSeconds)));
+    struct RestoreTimeout {
+        ServerClient& c;
+        double s;
+        ~RestoreTimeout() { c.setCallSeconds(s); }
+    } restoreTimeout{client, defaultCallSeconds};
+    const log::Fields ids = {{"job", jobId}, {"lease", leaseId}};
     const std::filesystem::path tmp = m_options.cacheDir / "tmp";
     try {
         const RenderSettings settings = RenderSettings::fromJson(lease["job"]["settings"]);
@@ -157,37 +223,37 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
         Renderer renderer(scene, settings);
 
         // Resume: the sums and pass count of the checkpoint, so passes continue from there.
-        if (lease.contains("checkpoint") && lease["checkpoint"].is_object()) {
+        if (resumes) {
             const Reply r = client.get(lease["checkpoint"].value("url", ""));
             CheckpointHeader header;
             if (r.status == 200 && checkCheckpoint(r.body, settings.width, settings.height, settings.passes, &header).empty()) {
                 renderer.restore(decodeCheckpoint(r.body));
-                log::info("worker: job " + jobId + ": resuming from pass " + std::to_string(renderer.passes()));
+                log::info("worker", "resuming from pass " + std::to_string(renderer.passes()),
+                          {{"job", jobId}, {"lease", leaseId}, {"pass", renderer.passes()}});
             } else {
-                log::warn("worker: job " + jobId + ": checkpoint unavailable, starting from pass 0");
+                log::warn("worker", "checkpoint unavailable, starting from pass 0", {{"job", jobId}, {"lease", leaseId}, {"status", r.status}});
             }
         }
 
         const auto start = Clock::now();
         auto lastCheckpoint = Clock::now();
         auto nextPreview = Clock::now();
-        int heartbeatFailures = 0;
         std::optional<double> estimate;
         while (renderer.passes() < settings.passes && !m_stop) {
+            const auto passStart = Clock::now();
+            const uint64_t photonsBefore = renderer.stats().photonsEmitted;
             renderer.renderPass();
+            const uint64_t photons = renderer.stats().photonsEmitted - photonsBefore;  // waits for the pass
             const int passes = renderer.passes();
             estimate.reset();
             if (passes >= 2) {
                 const float e = renderer.errorEstimate();
                 if (std::isfinite(e)) estimate = e;
             }
-            // Heartbeat: progress out, cancellation in. Keep rendering while the server is away.
-            const Reply hb = client.heartbeat(leaseId, passes, estimate);
-            if (hb.status == 200 && hb.json().value("cancel", false)) throw LeaseEnded{"cancelled"};
-            if (hb.status == 404 || hb.status == 409 || hb.status == 410)
-                throw LeaseEnded{"heartbeat: HTTP " + std::to_string(hb.status)};
-            heartbeatFailures = hb.status == 200 ? 0 : heartbeatFailures + 1;
-            if (heartbeatFailures > 0) log::warn("worker: heartbeat failed, continuing");
+            const double passSeconds = secondsSince(passStart);
+            std::optional<double> photonRate;
+            if (renderer.usesPhotons() && passSeconds > 0) photonRate = double(photons) / passSeconds;
+            const Reply hb = keepLease(client, keeper, {passes, estimate, passSeconds, photonRate});
             if (hb.status == 200 && Clock::now() >= nextPreview) {
                 writePng(tmp / "preview.png", renderer.displayImage());
                 const Reply p = client.putPreview(leaseId, readFile(tmp / "preview.png"));
@@ -225,18 +291,19 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
         for (int attempt = 0; attempt < 12 && !m_stop; ++attempt) {
             const Reply r = client.putResult(leaseId, exr, png, summary);
             if (r.status == 204) {
-                log::info("worker: job " + jobId + " done after " + std::to_string(renderer.passes()) + " passes");
+                log::info("worker", "job done after " + std::to_string(renderer.passes()) + " passes",
+                          {{"job", jobId}, {"lease", leaseId}, {"passes", renderer.passes()}});
                 return;
             }
-            if (r.status >= 400 && r.status < 500) throw LeaseEnded{"result: HTTP " + std::to_string(r.status)};
+            if (r.status >= 400 && r.status < 500) throw LeaseEnded{"result: HTTP " + std::to_string(r.status), r.status};
             backoff(delay);
         }
-        log::error("worker: job " + jobId + ": could not upload the result");
+        log::error("worker", "could not upload the result", ids);
     } catch (const LeaseEnded& e) {
-        log::info("worker: job " + jobId + ": stopped (" + e.why + ")");
+        log::info("worker", "job stopped (" + e.why + ")", {{"job", jobId}, {"lease", leaseId}, {"status", e.status}});
     } catch (const std::exception& e) {
         // A bad scene, settings or a GL failure: the server retries it elsewhere up to its limit.
-        log::error("worker: job " + jobId + " failed: " + e.what());
+        log::error("worker", std::string("job failed: ") + e.what(), ids);
         client.fail(leaseId, std::string(e.what()).substr(0, 1900));
     }
 }

@@ -5,12 +5,15 @@
 //   heartbeat (progress; stop when told to cancel or the lease is gone), a preview PNG
 //   (rate-limited, backing off on 429), a checkpoint every N seconds → the result.
 //
-// The server being away is normal: every call retries with exponential backoff, and
-// rendering continues while heartbeats fail, until the server answers that the lease
-// ended. Render errors are reported with /fail so the job is retried elsewhere.
+// The server being away is normal: every call has a deadline and retries with
+// exponential backoff, and rendering continues while heartbeats fail — until nothing
+// has been confirmed for longer than the lease: then the job pauses until the server
+// answers whether the lease still lives (keepLease). Render errors are reported with
+// /fail so the job is retried elsewhere.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -18,6 +21,9 @@
 #include <nlohmann/json.hpp>
 
 namespace pf::service {
+
+class ServerClient;
+struct Reply;
 
 struct WorkerOptions {
     std::string serverUrl;
@@ -41,9 +47,20 @@ public:
     void stop() { m_stop = true; }
 
 private:
-    struct Lease;
+    // The lease as this worker knows it: when the server last confirmed it (steady clock).
+    struct LeaseKeeper {
+        std::string leaseId, jobId;
+        double leaseSeconds = 30;
+        std::chrono::steady_clock::time_point confirmed;
+    };
+    // What a heartbeat reports of the pass just finished.
+    struct PassReport {
+        int passes = 0;
+        std::optional<double> errorEstimate, seconds, photonsPerSecond;
+    };
     bool registerWithServer(class ServerClient& client, const nlohmann::json& registration);
     void runLease(class ServerClient& client, const nlohmann::json& lease);
+    Reply keepLease(ServerClient& client, LeaseKeeper& keeper, const PassReport& pass);
     std::string sceneBytes(class ServerClient& client, const nlohmann::json& scene);
     void backoff(int& delayMs);
 

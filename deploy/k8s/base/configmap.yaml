@@ -6,6 +6,8 @@ metadata:
 data:
   PHOTONFARM_PORT: "8080"
   PHOTONFARM_LOG: "info"
+  # One JSON object a log line (time, level, component, message, job/lease/worker ids).
+  PHOTONFARM_LOG_FORMAT: "json"
   # Workers reach the server through its Service.
   PHOTONFARM_SERVER_URL: "http://photonfarm-server:8080"
   # Seconds between worker checkpoints; SIGTERM also checkpoints after the current pass.
