@@ -49,6 +49,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     http.set_read_timeout(m_config.readTimeoutSeconds, 0);
     http.set_write_timeout(m_config.writeTimeoutSeconds, 0);
     http.set_keep_alive_max_count(100);
+    http.set_tcp_nodelay(true);  // replies go out in pieces: no 40 ms Nagle / delayed-ACK stall each
     const int threads = m_config.threads;
     http.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
     http.set_logger([](const httplib::Request& req, const httplib::Response& res) { logRequest(req, res); });

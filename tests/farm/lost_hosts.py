@@ -28,7 +28,7 @@ a condition with a deadline; namespaces, links and processes are removed on any 
 
 Environment: PHOTONFARM_SERVER, PHOTONFARM_BIN (the built binaries), PHOTONFARM_SCENE
 (a .glb), PHOTONFARM_ARTIFACTS (optional: where the logs and a summary go),
-FARM_FRAMES (30).
+FARM_FRAMES (40).
 """
 import datetime
 import ipaddress
@@ -50,8 +50,11 @@ CLIENT_TOKEN = "farm-client-" + os.urandom(6).hex()
 WORKER_TOKEN = "farm-worker-" + os.urandom(6).hex()
 LEASE_SECONDS = 3
 PORT = 8080
-FRAMES = int(os.environ.get("FARM_FRAMES", "30"))
-SETTINGS = {"width": 16, "height": 12, "passes": 8, "photons": 500}
+FRAMES = int(os.environ.get("FARM_FRAMES", "40"))
+SETTINGS = {"width": 16, "height": 12, "passes": 32, "photons": 500}
+# A worker is cut or killed only while at least this many passes of its job remain
+# (a pass takes milliseconds here: the margin keeps the job from finishing first).
+PASSES_TO_GO = 16
 PREFIX = "pff"  # every namespace and link of a run: pff<pid>...
 DEADLINE = time.monotonic() + 240  # the whole run, well inside CTest's timeout
 RFC3339 = re.compile(r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z$")
@@ -328,19 +331,28 @@ def scenario(work, net, procs, server_bin, worker_bin, scene_path):
         """An active lease of the worker on a job with a checkpoint and passes to go."""
         r = store.rows("SELECT l.id, l.job_id, j.checkpoint_passes FROM leases l JOIN jobs j ON j.id = l.job_id "
                        "WHERE l.state = 'active' AND l.worker_id = ? AND j.checkpoint_passes >= 1 "
-                       "AND j.checkpoint_passes <= j.passes_total - 4 AND j.id != ?", worker, other_than)
+                       "AND j.checkpoint_passes <= j.passes_total - ? AND j.id != ?", worker, PASSES_TO_GO, other_than)
         return r[0] if r else None
 
-    # The cut: w1's link goes down mid-job; the process keeps running.
-    cut_lease, cut_job, cut_at_pass = wait_for("w1 mid-job with a checkpoint", lambda: leased_mid_job(wid["w1"]), 60, 0.01)
-    net.cut("w1")
-    t_cut = time.time()
-    say(f"cut w1's link at checkpoint pass {cut_at_pass} of {cut_job}")
-    # The kill: w2 mid-job.
-    kill_lease, kill_job, kill_at_pass = wait_for("w2 mid-job with a checkpoint", lambda: leased_mid_job(wid["w2"], cut_job), 60, 0.01)
-    procs.kill("w2")
-    t_kill = time.time()
-    say(f"killed w2 (SIGKILL) at checkpoint pass {kill_at_pass} of {kill_job}")
+    def lease_state(lease):
+        return store.rows("SELECT state FROM leases WHERE id = ?", lease)[0][0]
+
+    # The cut: w1's link goes down mid-job; the process keeps running. Should the job
+    # still finish before the cut takes hold (a lost race, never seen), the link comes
+    # back and the next job is cut instead.
+    for attempt in range(3):
+        cut_lease, cut_job, cut_at_pass = wait_for("w1 mid-job with a checkpoint", lambda: leased_mid_job(wid["w1"]),
+                                                   60, 0.01)
+        net.cut("w1")
+        t_cut = time.time()
+        ended = wait_for("w1's cut-off lease to end", lambda: lease_state(cut_lease) != "active" and lease_state(cut_lease),
+                         LEASE_SECONDS + 30)
+        if ended == "expired":
+            break
+        say(f"w1 finished {cut_job} before its link went down ({ended}); cutting the next job")
+        net.restore("w1")
+    check(ended == "expired", f"w1's cut-off lease ended {ended}, not expired, {attempt + 1} times")
+    say(f"cut w1's link at checkpoint pass {cut_at_pass} of {cut_job}; its lease expired")
 
     def next_lease(job, after):
         r = store.rows("SELECT id, worker_id, start_pass, created_ms FROM leases WHERE job_id = ? AND id != ? "
@@ -348,10 +360,21 @@ def scenario(work, net, procs, server_bin, worker_bin, scene_path):
                        job, after, after)
         return r[0] if r else None
 
+    # The link comes back once the job has moved on to another worker.
     cut_next = wait_for("the cut-off job leased again", lambda: next_lease(cut_job, cut_lease), 60)
     net.restore("w1")
     t_restore = time.time()
     say(f"restored w1's link {t_restore - t_cut:.1f} s after the cut")
+
+    # The kill: w2 mid-job.
+    kill_lease, kill_job, kill_at_pass = wait_for("w2 mid-job with a checkpoint",
+                                                  lambda: leased_mid_job(wid["w2"], cut_job), 60, 0.01)
+    procs.kill("w2")
+    t_kill = time.time()
+    say(f"killed w2 (SIGKILL) at checkpoint pass {kill_at_pass} of {kill_job}")
+    ended = wait_for("the killed worker's lease to end", lambda: lease_state(kill_lease) != "active" and lease_state(kill_lease),
+                     LEASE_SECONDS + 30)
+    check(ended == "expired", f"the killed worker's lease ended {ended}, not expired: it finished before the kill")
     kill_next = wait_for("the killed worker's job leased again", lambda: next_lease(kill_job, kill_lease), 60)
 
     # w1's late calls on its old lease are refused, and it goes on to serve new leases.

@@ -138,7 +138,7 @@ std::string rfc3339(int64_t unixMs) {
     const int ms = int(((unixMs % 1000) + 1000) % 1000);
     std::tm tm{};
     gmtime_r(&seconds, &tm);
-    char buf[40];
+    char buf[64];
     std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
                   tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
     return buf;

@@ -32,14 +32,19 @@ nlohmann::json Reply::json() const {
 ServerClient::ServerClient(const std::string& url, const std::string& token, ClientTimeouts timeouts)
     : m_http(std::make_unique<httplib::Client>(url)), m_timeouts(timeouts) {
     if (!token.empty()) m_http->set_bearer_token_auth(token.c_str());
-    const auto [s, us] = split(m_timeouts.connectSeconds);
-    m_http->set_connection_timeout(s, us);
     m_http->set_keep_alive(true);
+    // A request is written in pieces (headers, then body): without TCP_NODELAY, Nagle's
+    // algorithm holds the body for the server's delayed ACK, some 40 ms a call.
+    m_http->set_tcp_nodelay(true);
 }
 
 ServerClient::~ServerClient() = default;
 
 httplib::Client& ServerClient::timed(double extraSeconds) {
+    // A call that must reconnect (after a failed one the socket is closed) may not
+    // spend longer connecting than it may spend waiting for its answer.
+    const auto [cs, cus] = split(std::min(m_timeouts.connectSeconds, m_timeouts.callSeconds));
+    m_http->set_connection_timeout(cs, cus);
     const auto [s, us] = split(m_timeouts.callSeconds + extraSeconds);
     m_http->set_read_timeout(s, us);
     m_http->set_write_timeout(s, us);

@@ -4,7 +4,8 @@
 //
 // Every call has a deadline, so a lost link (packets silently dropped) costs a
 // timeout, never a hang: connecting takes at most connectSeconds; a call answered at
-// once (heartbeat, fail, register) at most callSeconds to send and to answer; a long
+// once (heartbeat, fail, register) at most callSeconds to send and to answer (and
+// to connect, when that is shorter than connectSeconds); a long
 // poll its wait plus callSeconds; a transfer callSeconds plus its size at
 // minBytesPerSecond. The worker shortens callSeconds to a fraction of the lease time
 // while it holds a lease, so a heartbeat cannot outlast the lease it keeps alive.
