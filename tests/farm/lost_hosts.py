@@ -95,7 +95,13 @@ def wait_for(what, condition, timeout, interval=0.05):
 # ---------------------------------------------------------------- the network
 
 def remove_leftovers():
-    """Namespaces and links of earlier runs whose process is gone (killed by a timeout)."""
+    """Namespaces, links and work folders of earlier runs whose process is gone (killed
+    by a timeout)."""
+    tmp = tempfile.gettempdir()
+    for name in os.listdir(tmp):
+        m = re.match(r"^photonfarm-farm-(\d+)-", name)
+        if m and not os.path.exists(f"/proc/{m.group(1)}"):
+            shutil.rmtree(os.path.join(tmp, name), ignore_errors=True)
     names = run("ip", "netns", "list", ok=True).stdout.split()
     links = re.findall(r"^\d+: ([^:@]+)", run("ip", "-o", "link", "show", ok=True).stdout, re.M)
     for name in set(names) | set(links):
@@ -298,7 +304,8 @@ def scenario(work, net, procs, server_bin, worker_bin, scene_path):
                                       "--preview-interval-ms", "100", "--log-format", "json"],
                 f"{work}/server.log", env)
     api = Api(f"http://{server_ip}:{PORT}")
-    wait_for("the server's /healthz across the bridge", lambda: api.call("GET", "/healthz")[0] == 200, 20)
+    wait_for("the server's /healthz across the bridge (if the server runs, is bridged traffic filtered? "
+             "sysctl net.bridge.bridge-nf-call-iptables)", lambda: api.call("GET", "/healthz")[0] == 200, 20)
     store = Store(f"{work}/data/photonfarm.db")
 
     # Three hosts: w1 has its link cut, w2 is killed, w3 is left alone. w3 takes its log
@@ -479,7 +486,7 @@ def main():
     scene = os.environ.get("PHOTONFARM_SCENE", "scenes/cornell_box.glb")
     artifacts = os.environ.get("PHOTONFARM_ARTIFACTS")
     remove_leftovers()
-    work = tempfile.mkdtemp(prefix="photonfarm-farm-")
+    work = tempfile.mkdtemp(prefix=f"photonfarm-farm-{os.getpid()}-")
     # A SIGTERM / SIGINT (CTest's or a user's) unwinds through the cleanup too.
     def on_signal(sig, _frame):
         raise Failed(f"stopped by signal {sig}")
