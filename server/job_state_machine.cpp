@@ -125,7 +125,8 @@ std::optional<std::pair<LeaseRecord, JobRecord>> JobStateMachine::leaseNext(cons
     m_db.execute("UPDATE jobs SET worker_id = ? WHERE id = ?", {workerId, next->id});
     setState(*next, "leased", {{"worker", workerId}, {"lease", lease.id}, {"resumeFromPass", lease.startPass}});
     t.commit();
-    log::info("jobs", "leased", {{"job", lease.jobId}, {"lease", lease.id}, {"worker", workerId}, {"startPass", lease.startPass}});
+    log::info("jobs", "leased",
+              {{"job", lease.jobId}, {"lease", lease.id}, {"worker", workerId}, {"startPass", lease.startPass}});
     return std::make_pair(lease, *job(next->id));
 }
 
@@ -256,7 +257,8 @@ LeaseStatus JobStateMachine::fail(const std::string& leaseId, const std::string&
     m_db.execute("UPDATE workers SET failures = failures + 1 WHERE id = ?", {l.workerId});
     failLocked(l.jobId, message);
     t.commit();
-    log::warn("jobs", "the worker reported a failure: " + message, {{"job", l.jobId}, {"lease", leaseId}, {"worker", l.workerId}});
+    log::warn("jobs", "the worker reported a failure: " + message,
+              {{"job", l.jobId}, {"lease", leaseId}, {"worker", l.workerId}});
     return LeaseStatus::kOk;
 }
 

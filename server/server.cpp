@@ -20,7 +20,8 @@ namespace {
 // worker's call (409, 410) and errors are info and up; the rest is debug.
 void logRequest(const httplib::Request& req, const httplib::Response& res) {
     const int s = res.status;
-    const log::Level level = s >= 500 ? log::Level::kWarn : (s == 409 || s == 410 || s == 401 || s == 403) ? log::Level::kInfo : log::Level::kDebug;
+    const bool refused = s == 401 || s == 403 || s == 409 || s == 410;
+    const log::Level level = s >= 500 ? log::Level::kWarn : refused ? log::Level::kInfo : log::Level::kDebug;
     if (static_cast<int>(level) > static_cast<int>(log::level())) return;
     log::Fields fields = {{"method", req.method}, {"path", req.path}, {"status", s}};
     for (const auto& [prefix, key] : {std::pair{"/api/v1/leases/", "lease"}, std::pair{"/api/v1/jobs/", "job"}}) {

@@ -72,12 +72,15 @@ void farmMetrics(Context& ctx, std::string& out,
         auto record = ctx.catalog.worker(w.id);
         const std::string labels =
             "{worker=\"" + labelValue(w.id) + "\",name=\"" + labelValue(record ? record->name : "") + "\"}";
-        if (w.photonsPerSecond) rates += "photonfarm_worker_photons_per_second" + labels + " " + number(*w.photonsPerSecond) + "\n";
-        if (w.lastPassSeconds) passes += "photonfarm_worker_pass_seconds" + labels + " " + number(*w.lastPassSeconds) + "\n";
+        if (w.photonsPerSecond)
+            rates += "photonfarm_worker_photons_per_second" + labels + " " + number(*w.photonsPerSecond) + "\n";
+        if (w.lastPassSeconds)
+            passes += "photonfarm_worker_pass_seconds" + labels + " " + number(*w.lastPassSeconds) + "\n";
     }
     help("photonfarm_workers", "Workers this server has heard from in the last hour, by state: busy (holds a lease) "
          "and idle were seen within the lease time, stale were not.", "gauge");
-    for (const auto& [state, n] : byState) out += "photonfarm_workers{state=\"" + state + "\"} " + std::to_string(n) + "\n";
+    for (const auto& [state, n] : byState)
+        out += "photonfarm_workers{state=\"" + state + "\"} " + std::to_string(n) + "\n";
     help("photonfarm_worker_photons_per_second", "Photons traced per second in the worker's last pass.", "gauge");
     out += rates;
     help("photonfarm_worker_pass_seconds", "Wall time of the worker's last pass.", "gauge");
@@ -87,9 +90,11 @@ void farmMetrics(Context& ctx, std::string& out,
     const std::string bucket = "photonfarm_pass_duration_seconds_bucket", sum = "photonfarm_pass_duration_seconds_sum",
                       count = "photonfarm_pass_duration_seconds_count";
     const FarmMetrics::Histogram h = ctx.farm.passSeconds();
-    help("photonfarm_pass_duration_seconds", "Wall time of one progressive pass, as reported by the workers.", "histogram");
+    help("photonfarm_pass_duration_seconds", "Wall time of one progressive pass, as reported by the workers.",
+         "histogram");
     for (size_t i = 0; i < FarmMetrics::kPassBuckets.size(); ++i)
-        out += bucket + "{le=\"" + number(FarmMetrics::kPassBuckets[i]) + "\"} " + std::to_string(h.cumulative[i]) + "\n";
+        out += bucket + "{le=\"" + number(FarmMetrics::kPassBuckets[i]) + "\"} " + std::to_string(h.cumulative[i]) +
+               "\n";
     out += bucket + "{le=\"+Inf\"} " + std::to_string(h.count) + "\n";
     out += sum + " " + number(h.sum) + "\n";
     out += count + " " + std::to_string(h.count) + "\n";

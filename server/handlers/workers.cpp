@@ -107,7 +107,8 @@ struct PassReport {
 
 PassReport passReport(const nlohmann::json& body) {
     PassReport r{optionalNumber(body, "passSeconds"), optionalNumber(body, "photonsPerSecond")};
-    for (auto [value, key] : {std::pair{r.passSeconds, "passSeconds"}, std::pair{r.photonsPerSecond, "photonsPerSecond"}})
+    for (auto [value, key] :
+         {std::pair{r.passSeconds, "passSeconds"}, std::pair{r.photonsPerSecond, "photonsPerSecond"}})
         if (value && !(std::isfinite(*value) && *value >= 0))
             throw ApiError(422, "out_of_range", std::string("/") + key + " must be a finite number >= 0",
                            {{"pointer", std::string("/") + key}});
@@ -116,8 +117,9 @@ PassReport passReport(const nlohmann::json& body) {
 
 void recordPassReport(Context& ctx, const std::optional<LeaseRecord>& lease, const PassReport& report) {
     if (!lease) return;
-    if (report.passSeconds) ctx.farm.recordPass(lease->workerId, *report.passSeconds, report.photonsPerSecond, ctx.clock.nowMs());
-    else ctx.farm.sawWorker(lease->workerId, ctx.clock.nowMs());
+    const int64_t now = ctx.clock.nowMs();
+    if (report.passSeconds) ctx.farm.recordPass(lease->workerId, *report.passSeconds, report.photonsPerSecond, now);
+    else ctx.farm.sawWorker(lease->workerId, now);
 }
 
 void heartbeat(Context& ctx, const httplib::Request& req, httplib::Response& res) {

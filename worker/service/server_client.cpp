@@ -74,7 +74,8 @@ Reply ServerClient::heartbeat(const std::string& leaseId, int passes, std::optio
 }
 
 Reply ServerClient::putPreview(const std::string& leaseId, const std::string& png) {
-    return toReply(timed(transferSeconds(png.size())).Put(("/api/v1/leases/" + leaseId + "/preview").c_str(), png, "image/png"));
+    return toReply(
+        timed(transferSeconds(png.size())).Put(("/api/v1/leases/" + leaseId + "/preview").c_str(), png, "image/png"));
 }
 
 Reply ServerClient::putCheckpoint(const std::string& leaseId, const std::string& bytes) {
@@ -89,7 +90,8 @@ Reply ServerClient::putResult(const std::string& leaseId, const std::string& exr
         {"png", png, "result.png", "image/png"},
         {"summary", summary.dump(), "", "application/json"},
     };
-    return toReply(timed(transferSeconds(exr.size() + png.size())).Put(("/api/v1/leases/" + leaseId + "/result").c_str(), items));
+    return toReply(
+        timed(transferSeconds(exr.size() + png.size())).Put(("/api/v1/leases/" + leaseId + "/result").c_str(), items));
 }
 
 Reply ServerClient::fail(const std::string& leaseId, const std::string& message) {

@@ -49,7 +49,6 @@ struct LeaseEnded {
 // A heartbeat call answered at once must not outlast the lease it keeps alive.
 double callSecondsFor(double leaseSeconds) { return std::clamp(leaseSeconds / 3.0, 0.5, 10.0); }
 
-
 }  // namespace
 
 WorkerService::WorkerService(WorkerOptions options) : m_options(std::move(options)) {
@@ -191,7 +190,8 @@ Reply WorkerService::keepLease(ServerClient& client, LeaseKeeper& keeper, const 
             return hb;
         }
         if (secondsSince(keeper.confirmed) > giveUp)
-            throw LeaseEnded{"no answer from the server for " + std::to_string(int(giveUp)) + " s: lease presumed lost"};
+            throw LeaseEnded{"no answer from the server for " + std::to_string(int(giveUp)) +
+                             " s: lease presumed lost"};
         backoff(delay);
         delay = std::min(delay, 1000);  // notice the server's return within a second
     }
@@ -231,7 +231,8 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
                 log::info("worker", "resuming from pass " + std::to_string(renderer.passes()),
                           {{"job", jobId}, {"lease", leaseId}, {"pass", renderer.passes()}});
             } else {
-                log::warn("worker", "checkpoint unavailable, starting from pass 0", {{"job", jobId}, {"lease", leaseId}, {"status", r.status}});
+                log::warn("worker", "checkpoint unavailable, starting from pass 0",
+                          {{"job", jobId}, {"lease", leaseId}, {"status", r.status}});
             }
         }
 
@@ -295,7 +296,8 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
                           {{"job", jobId}, {"lease", leaseId}, {"passes", renderer.passes()}});
                 return;
             }
-            if (r.status >= 400 && r.status < 500) throw LeaseEnded{"result: HTTP " + std::to_string(r.status), r.status};
+            if (r.status >= 400 && r.status < 500)
+                throw LeaseEnded{"result: HTTP " + std::to_string(r.status), r.status};
             backoff(delay);
         }
         log::error("worker", "could not upload the result", ids);

@@ -49,7 +49,8 @@ TEST(Log, JsonLineHasTimeLevelComponentMessageAndFields) {
 
 TEST(Log, JsonEscapesQuotesBackslashesControlsAndBadUtf8) {
     const std::string nasty = std::string("say \"hi\"\\ path\nline2\ttab\r\x01\x1f\x7f end ") +
-                              "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80 bad:\xff\xc3 overlong:\xc0\xaf surrogate:\xed\xa0\x80";
+                              "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80 bad:\xff\xc3 overlong:\xc0\xaf "
+                              "surrogate:\xed\xa0\x80";
     const Record r{0, Level::kInfo, "x\"y", nasty, {{"path", nasty}, {"k\"ey\n", "v"}}};
     const nlohmann::json j = parsed(r);
     const std::string want = std::string("say \"hi\"\\ path\nline2\ttab\r\x01\x1f\x7f end ") +
