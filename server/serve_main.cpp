@@ -71,9 +71,11 @@ int serveMain(int argc, char** argv, int first) {
                     "--preview-interval-ms", "--log-format"},
                    {"--no-auth"});
     if (!args.positionals().empty()) throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
-    if (auto name = args.value("--log-format")) {
-        auto format = log::parseFormat(*name);
-        if (!format) throw SettingsError("photonfarm-server: --log-format must be text or json, not " + *name);
+    const char* formatEnv = std::getenv("PHOTONFARM_LOG_FORMAT");
+    if (auto name = args.value("--log-format").value_or(formatEnv ? formatEnv : "text"); !name.empty()) {
+        auto format = log::parseFormat(name);
+        if (!format)
+            throw SettingsError("photonfarm-server: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " + name);
         log::setFormat(*format);
     }
     ServerConfig config;

@@ -26,9 +26,11 @@ int workerCommand(int argc, char** argv) {
               {"--server", "--token", "--name", "--checkpoint-every", "--preview-every", "--poll-seconds",
                "--max-jobs", "--cache-dir", "--egl-device", "--log-format"},
               {"--require-gpu"});
-    if (auto name = args.value("--log-format")) {
-        auto format = log::parseFormat(*name);
-        if (!format) throw SettingsError("photonfarm worker: --log-format must be text or json, not " + *name);
+    const char* formatEnv = std::getenv("PHOTONFARM_LOG_FORMAT");
+    if (auto name = args.value("--log-format").value_or(formatEnv ? formatEnv : "text"); !name.empty()) {
+        auto format = log::parseFormat(name);
+        if (!format)
+            throw SettingsError("photonfarm worker: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " + name);
         log::setFormat(*format);
     }
     service::WorkerOptions options;
