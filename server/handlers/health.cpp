@@ -28,7 +28,7 @@ std::string labelValue(const std::string& v) {
 
 // A sample value: integers as integers, the rest with enough digits to round-trip.
 std::string number(double v) {
-    if (v == double(int64_t(v)) && std::abs(v) < 1e15) return std::to_string(int64_t(v));
+    if (std::abs(v) < 1e15 && v == double(int64_t(v))) return std::to_string(int64_t(v));  // NaN fails the first
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.9g", v);
     return buf;
