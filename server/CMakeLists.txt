@@ -4,7 +4,7 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 find_package(ZLIB REQUIRED)  # crc32 for the batch results zip (store/stored_zip.cpp)
 
 add_library(photonfarm_server STATIC
-  server.cpp serve_main.cpp router.cpp job_state_machine.cpp
+  server.cpp serve_main.cpp router.cpp job_state_machine.cpp farm_metrics.cpp
   store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp store/stored_zip.cpp
   store/tile_store.cpp
   handlers/api_error.cpp handlers/job_requests.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/batches.cpp

@@ -6,12 +6,15 @@
 //   changed and a preview PNG (each rate-limited, backing off on 429), a checkpoint
 //   every N seconds → every tile not yet delivered as it ends → the result.
 //
-// The server being away is normal: every call retries with exponential backoff, and
-// rendering continues while heartbeats fail, until the server answers that the lease
-// ended. Render errors are reported with /fail so the job is retried elsewhere.
+// The server being away is normal: every call has a deadline and retries with
+// exponential backoff, and rendering continues while heartbeats fail — until nothing
+// has been confirmed for longer than the lease: then the job pauses until the server
+// answers whether the lease still lives (keepLease). Render errors are reported with
+// /fail so the job is retried elsewhere.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -23,6 +26,9 @@ class Renderer;
 }
 
 namespace pf::service {
+
+class ServerClient;
+struct Reply;
 
 struct WorkerOptions {
     std::string serverUrl;
@@ -48,9 +54,20 @@ public:
     void stop() { m_stop = true; }
 
 private:
-    struct Lease;
+    // The lease as this worker knows it: when the server last confirmed it (steady clock).
+    struct LeaseKeeper {
+        std::string leaseId, jobId;
+        double leaseSeconds = 30;
+        std::chrono::steady_clock::time_point confirmed;
+    };
+    // What a heartbeat reports of the pass just finished.
+    struct PassReport {
+        int passes = 0;
+        std::optional<double> errorEstimate, seconds, photonsPerSecond;
+    };
     bool registerWithServer(class ServerClient& client, const nlohmann::json& registration);
     void runLease(class ServerClient& client, const nlohmann::json& lease);
+    Reply keepLease(ServerClient& client, LeaseKeeper& keeper, const PassReport& pass);
     std::string sceneBytes(class ServerClient& client, const nlohmann::json& scene);
     // Progressive tiles after a pass (tile_sender.h); throws when the lease ended.
     void sendTiles(class TileSender& tiles, class ServerClient& client, const std::string& leaseId,
