@@ -7,6 +7,11 @@ info:
     pulling workers, and clients follow a job's events as server-sent events.
     Every non-2xx answer has the Error body. Client routes need a client bearer token,
     worker routes a worker token: no token or an unknown one is 401, the other kind 403.
+    Each client token belongs to a named client: jobs and scenes record the client that
+    made them, and a client sees and acts on its own only (another client's job or scene
+    answers 404, exactly like a missing one). An admin token sees every client's.
+    Limits answer 429 (a client's active jobs) or 503 (the queue is full, or the server is
+    shutting down), both with Retry-After.
     The server also serves the browser client (the files of web/, or --web DIR) at "/"
     as static files; those are not API routes and are not listed here.
 servers:
@@ -23,21 +28,51 @@ paths:
     post:
       tags: [scenes]
       operationId: uploadScene
-      summary: Upload a .glb, or a .gltf whose buffers and images are data URIs
+      summary: Upload a scene, validated by the engine's loader before it is accepted
+      description: |
+        A .glb (or a .gltf whose buffers and images are data URIs) as the body; or a .gltf
+        with its files as multipart/form-data, one part named "file" per file whose
+        filename is the file's path relative to the scene folder; or a zip of the .gltf and
+        its files (one top folder allowed). A file set must hold exactly one .gltf or .glb;
+        it is repacked into one self-contained .glb (format "glb"). A URI outside the
+        upload is refused with 422 naming it. Zips are read as hostile: total inflated
+        bytes, entry count and per-entry compression ratio are limited while inflating
+        (413); "..", absolute paths, backslashes, drive letters, duplicate names,
+        symbolic links and nested archives are refused (422).
       requestBody:
         required: true
         content:
           model/gltf-binary: {schema: {type: string, format: binary}}
           model/gltf+json: {schema: {type: string, format: binary}}
           application/octet-stream: {schema: {type: string, format: binary}}
+          application/zip: {schema: {type: string, format: binary}}
+          multipart/form-data:
+            schema:
+              type: object
+              required: [file]
+              properties:
+                file: {type: array, items: {type: string, format: binary}}
       responses:
         '201': {description: Stored, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
-        '200': {description: Already stored (same content hash), content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
+        '200': {description: Already stored (same content hash, or the same file set), content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
         '413': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+    get:
+      tags: [scenes]
+      operationId: listScenes
+      summary: The scenes this client uploaded (every client's with the admin token), newest first
+      parameters:
+        - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: offset, in: query, schema: {type: integer, minimum: 0, maximum: 1073741824, default: 0}}
+      responses:
+        '200': {description: A page of scenes, content: {application/json: {schema: {$ref: '#/components/schemas/SceneList'}}}}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/scenes/{id}:
     get:
       tags: [scenes]
@@ -80,6 +115,8 @@ paths:
         '403': {$ref: '#/components/responses/Error'}
         '413': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '429': {$ref: '#/components/responses/TooMany'}
+        '503': {$ref: '#/components/responses/Unavailable'}
     get:
       tags: [jobs]
       operationId: listJobs
@@ -307,7 +344,7 @@ paths:
           content: {text/plain: {schema: {type: string}}}
 components:
   securitySchemes:
-    clientToken: {type: http, scheme: bearer, description: 'PHOTONFARM_CLIENT_TOKEN / --client-token'}
+    clientToken: {type: http, scheme: bearer, description: 'a named client''s token: --client-token NAME=TOKEN, PHOTONFARM_CLIENT_TOKENS="alice=t1,bob=t2" (PHOTONFARM_CLIENT_TOKEN: client "default"); or the admin token (--admin-token)'}
     workerToken: {type: http, scheme: bearer, description: 'PHOTONFARM_WORKER_TOKEN / --worker-token'}
   parameters:
     JobId: {name: id, in: path, required: true, schema: {type: string, pattern: '^job_[0-9a-f]{16}$'}}
@@ -316,6 +353,16 @@ components:
   responses:
     Error:
       description: An error
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+    Unavailable:
+      description: 'The server is shutting down (shutting_down) or the queue is full (queue_full): retry after Retry-After seconds'
+      headers:
+        Retry-After: {schema: {type: integer}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+    TooMany:
+      description: 'Over a limit of this client (too_many_jobs: its queued and running jobs): retry after Retry-After seconds'
+      headers:
+        Retry-After: {schema: {type: integer}}
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
   schemas:
     Error:
@@ -326,7 +373,7 @@ components:
           type: object
           required: [code, message, details]
           properties:
-            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, internal]}
+            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, internal, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, too_many_jobs, queue_full, shutting_down]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
     RenderSettings:
@@ -334,10 +381,15 @@ components:
     JobState:
       type: string
       enum: [queued, leased, running, done, failed, cancelled]
+    SceneList:
+      type: object
+      properties:
+        scenes: {type: array, items: {$ref: '#/components/schemas/Scene'}}
+        nextOffset: {type: [integer, 'null']}
     Scene:
       type: object
       properties:
-        id: {type: string, description: hex SHA-256 of the uploaded bytes}
+        id: {type: string, description: 'hex SHA-256 of the stored bytes (for a file set: of the .glb it was packed into)'}
         format: {type: string, enum: [glb, gltf]}
         bytes: {type: integer}
         triangles: {type: integer}
@@ -361,6 +413,7 @@ components:
         id: {type: string}
         name: {type: string}
         scene: {type: string}
+        owner: {type: string, description: the client that created the job}
         state: {$ref: '#/components/schemas/JobState'}
         priority: {type: integer}
         settings: {$ref: '#/components/schemas/RenderSettings'}

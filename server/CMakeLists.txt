@@ -1,15 +1,17 @@
 # The render service: photonfarm_server (store, state machine, handlers) and the
 # photonfarm-server executable; `photonfarm serve` links it too.
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
 add_library(photonfarm_server STATIC
   server.cpp serve_main.cpp router.cpp job_state_machine.cpp
   store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp
   handlers/api_error.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/workers.cpp
-  handlers/events.cpp handlers/health.cpp)
+  handlers/events.cpp handlers/health.cpp
+  connection_guard.cpp uploads/upload_files.cpp uploads/zip_reader.cpp uploads/glb_packer.cpp)
 target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_server
-  PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 nlohmann_json::nlohmann_json
+  PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 PkgConfig::LIBZIP nlohmann_json::nlohmann_json
   PRIVATE photonfarm_warnings)
 
 # The web client's default folder (serve_main.cpp) and the settings schema, embedded so

@@ -8,7 +8,7 @@ namespace {
 const char* kJobColumns =
     "id, scene_id, name, state, priority, settings, passes_done, passes_total, checkpoint_passes, "
     "failures, error_estimate, error_message, worker_id, has_preview, has_result, created_ms, "
-    "updated_ms, started_ms, finished_ms";
+    "updated_ms, started_ms, finished_ms, owner";
 
 JobRecord readJob(const Statement& s) {
     JobRecord j;
@@ -31,6 +31,7 @@ JobRecord readJob(const Statement& s) {
     j.updatedMs = s.integer(16);
     if (!s.isNull(17)) j.startedMs = s.integer(17);
     if (!s.isNull(18)) j.finishedMs = s.integer(18);
+    j.owner = s.text(19);
     return j;
 }
 
@@ -77,13 +78,25 @@ std::pair<JobRecord, bool> JobStateMachine::create(const NewJob& n) {
             return {*job(id), false};
         }
     }
+    auto count = [this](const char* sql, const std::string& owner) {
+        Statement s = m_db.prepare(sql);
+        if (!owner.empty()) s.bind(1, owner);
+        s.step();
+        return s.integer(0);
+    };
+    if (n.maxQueued > 0 && count("SELECT COUNT(*) FROM jobs WHERE state = 'queued'", "") >= n.maxQueued)
+        throw JobLimitError(true, n.maxQueued);
+    if (n.maxActiveForOwner > 0 &&
+        count("SELECT COUNT(*) FROM jobs WHERE owner = ? AND state IN ('queued', 'leased', 'running')", n.owner) >=
+            n.maxActiveForOwner)
+        throw JobLimitError(false, n.maxActiveForOwner);
     const std::string id = newJobId();
     const int64_t now = m_clock.nowMs();
     m_db.execute("INSERT INTO jobs(id, seq, scene_id, name, priority, settings, state, passes_total, "
-                 "idempotency_key, created_ms, updated_ms) "
-                 "VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?, ?, ?, ?, 'queued', ?, ?, ?, ?)",
+                 "idempotency_key, created_ms, updated_ms, owner) "
+                 "VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?, ?, ?, ?, 'queued', ?, ?, ?, ?, ?)",
                  {id, n.sceneId, n.name, int64_t(n.priority), n.settings.dump(), int64_t(n.passesTotal),
-                  n.idempotencyKey.empty() ? SqlValue(nullptr) : SqlValue(n.idempotencyKey), now, now});
+                  n.idempotencyKey.empty() ? SqlValue(nullptr) : SqlValue(n.idempotencyKey), now, now, n.owner});
     addEvent(id, "state", {{"state", "queued"}});
     t.commit();
     return {*job(id), true};
@@ -97,11 +110,12 @@ std::optional<JobRecord> JobStateMachine::job(const std::string& id) {
     return readJob(s);
 }
 
-std::vector<JobRecord> JobStateMachine::list(const std::string& state, int limit, int offset) {
+std::vector<JobRecord> JobStateMachine::list(const std::string& state, int limit, int offset, const std::string& owner) {
     std::lock_guard lock(m_db.mutex());
     Statement s = m_db.prepare(std::string("SELECT ") + kJobColumns +
-                               " FROM jobs WHERE (? = '' OR state = ?) ORDER BY seq DESC LIMIT ? OFFSET ?");
-    s.bind(1, state).bind(2, state).bind(3, int64_t(limit)).bind(4, int64_t(offset));
+                               " FROM jobs WHERE (? = '' OR state = ?) AND (? = '' OR owner = ?) "
+                               "ORDER BY seq DESC LIMIT ? OFFSET ?");
+    s.bind(1, state).bind(2, state).bind(3, owner).bind(4, owner).bind(5, int64_t(limit)).bind(6, int64_t(offset));
     std::vector<JobRecord> out;
     while (s.step()) out.push_back(readJob(s));
     return out;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ namespace pf::server {
 
 struct JobRecord {
     std::string id, sceneId, name, state;
+    std::string owner;  // the client that created it (trust)
     int priority = 0;
     nlohmann::json settings;
     int passesDone = 0, passesTotal = 0, checkpointPasses = 0, failures = 0;
@@ -63,6 +65,17 @@ struct NewJob {
     nlohmann::json settings;  // already validated by RenderSettings::fromJson
     int passesTotal = 0;
     std::string idempotencyKey;  // empty: none
+    std::string owner = "default";
+    // Checked in the creating transaction (0: no limit): JobLimitError past either.
+    int maxActiveForOwner = 0;  // queued + leased + running jobs of this owner
+    int maxQueued = 0;          // queued jobs of every owner
+};
+
+// create() refused a job over a limit of NewJob; queueFull: maxQueued, else the owner's.
+struct JobLimitError : std::runtime_error {
+    JobLimitError(bool full, int n) : std::runtime_error("job limit"), queueFull(full), limit(n) {}
+    bool queueFull;
+    int limit;
 };
 
 class JobStateMachine {
@@ -77,7 +90,8 @@ public:
     // A new queued job; with an idempotency key seen before, that job and false.
     std::pair<JobRecord, bool> create(const NewJob& job);
     std::optional<JobRecord> job(const std::string& id);
-    std::vector<JobRecord> list(const std::string& state, int limit, int offset);
+    // owner empty: every owner's jobs.
+    std::vector<JobRecord> list(const std::string& state, int limit, int offset, const std::string& owner = "");
 
     // The best queued job (highest priority, then oldest) leased to the worker.
     std::optional<std::pair<LeaseRecord, JobRecord>> leaseNext(const std::string& workerId);

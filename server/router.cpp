@@ -33,20 +33,52 @@ bool anyOf(const std::vector<std::string>& tokens, const std::string& token) {
     return found;
 }
 
+std::string bearerToken(const httplib::Request& req) {
+    const std::string header = req.get_header_value("Authorization");
+    const std::string prefix = "Bearer ";
+    return header.compare(0, prefix.size(), prefix) == 0 ? header.substr(prefix.size()) : std::string();
+}
+
+// Routes that start new work are refused while the server drains: clients and workers
+// retry them (Retry-After) against the server that replaces this one. Reads, and the
+// calls that let running leases finish, are still answered.
+bool startsWork(const std::string& method, Scope scope, const std::string& pathTemplate) {
+    if (scope == Scope::kClient) return method != "GET";
+    return method == "POST" && (pathTemplate == "/api/v1/leases" || pathTemplate == "/api/v1/workers");
+}
+
 }  // namespace
+
+Caller identify(const ServerConfig& config, const httplib::Request& req) {
+    Caller caller;
+    if (config.noAuth) {
+        caller.client = "default";
+        caller.admin = caller.worker = true;
+        return caller;
+    }
+    const std::string token = bearerToken(req);
+    if (token.empty()) return caller;
+    // Every token is compared (no early exit), so timing does not tell which matched.
+    for (const auto& c : config.clientTokens)
+        if (sameToken(c.token, token) && caller.client.empty()) caller.client = c.name;
+    if (!config.adminToken.empty() && sameToken(config.adminToken, token)) {
+        caller.client = "admin";
+        caller.admin = true;
+    }
+    caller.worker = anyOf(config.workerTokens, token);
+    return caller;
+}
 
 bool Router::authorize(const httplib::Request& req, httplib::Response& res, Scope scope) const {
     const ServerConfig& config = m_context.config;
     if (scope == Scope::kPublic || config.noAuth) return true;
-    const std::string header = req.get_header_value("Authorization");
-    const std::string prefix = "Bearer ";
-    if (header.compare(0, prefix.size(), prefix) != 0) {
+    if (bearerToken(req).empty()) {
         res.set_header("WWW-Authenticate", "Bearer");
         sendError(res, 401, "unauthorized", "a bearer token is required (Authorization: Bearer <token>)");
         return false;
     }
-    const std::string token = header.substr(prefix.size());
-    const bool client = anyOf(config.clientTokens, token), worker = anyOf(config.workerTokens, token);
+    const Caller caller = identify(config, req);
+    const bool client = !caller.client.empty(), worker = caller.worker;
     if (!client && !worker) {
         res.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
         sendError(res, 401, "unauthorized", "the bearer token is not valid");
@@ -64,10 +96,18 @@ bool Router::authorize(const httplib::Request& req, httplib::Response& res, Scop
 
 void Router::add(const std::string& method, const std::string& pathTemplate, Scope scope, Handler handler) {
     m_routes.push_back(method + " " + pathTemplate);
-    auto wrapped = [this, scope, handler = std::move(handler)](const httplib::Request& req, httplib::Response& res) {
+    const bool refusedWhileDraining = startsWork(method, scope, pathTemplate);
+    auto wrapped = [this, scope, refusedWhileDraining, handler = std::move(handler)](const httplib::Request& req,
+                                                                                    httplib::Response& res) {
         ++m_context.requests;
+        if (onRequest) onRequest(req);
         try {
             if (!authorize(req, res, scope)) return;
+            if (refusedWhileDraining && m_context.draining) {
+                res.set_header("Retry-After", "5");
+                sendError(res, 503, "shutting_down", "the server is shutting down; retry against its replacement");
+                return;
+            }
             handler(req, res);
         } catch (const ApiError& e) {
             sendError(res, e.status(), e.code(), e.what(), e.details());

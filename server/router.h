@@ -23,6 +23,16 @@
 
 namespace pf::server {
 
+// Who sent a request, from its bearer token (router.cpp): a named client, the admin
+// (a client that may act on every client's jobs), or a worker. Never holds the token.
+struct Caller {
+    std::string client;  // the client's name; empty for a worker or no valid token
+    bool admin = false, worker = false;
+    // Whether this caller may see and act on something the named client owns.
+    bool owns(const std::string& owner) const { return admin || (!client.empty() && client == owner); }
+};
+Caller identify(const ServerConfig& config, const httplib::Request& req);
+
 // What the handlers share.
 struct Context {
     const ServerConfig& config;
@@ -31,6 +41,9 @@ struct Context {
     Catalog& catalog;
     FileStore& files;
     std::atomic<bool> stopping{false};
+    // Shutting down: new work is refused with 503 and Retry-After (server.cpp).
+    std::atomic<bool> draining{false};
+    Caller caller(const httplib::Request& req) const { return identify(config, req); }
 
     // Wakes long-polling lease requests when a job may have become available.
     std::mutex queueMutex;
@@ -61,6 +74,8 @@ public:
     // "GET /api/v1/jobs/{id}", sorted.
     std::vector<std::string> routes() const;
     Context& context() { return m_context; }
+    // Called with every request that reached a route, before its token is checked.
+    std::function<void(const httplib::Request&)> onRequest;
 
 private:
     bool authorize(const httplib::Request& req, httplib::Response& res, Scope scope) const;

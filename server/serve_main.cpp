@@ -1,10 +1,12 @@
 #include "serve_main.h"
 
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -22,26 +24,82 @@ const char* kUsage =
     "  --host HOST --port N     listen address (127.0.0.1:8080; PHOTONFARM_PORT); port 0: any free port\n"
     "  --port-file FILE         write the bound port to FILE once listening\n"
     "  --web DIR                the browser client served at / (PHOTONFARM_WEB_DIR, else the source tree's web/)\n"
-    "  --client-token T         a client token (repeatable; PHOTONFARM_CLIENT_TOKEN, comma-separated)\n"
+    "  --client-token NAME=T    client NAME's token (repeatable; PHOTONFARM_CLIENT_TOKENS=\"alice=t1,bob=t2\");\n"
+    "                           a bare T is client \"default\" (also PHOTONFARM_CLIENT_TOKEN, comma-separated)\n"
+    "  --admin-token T          a client token that reads and acts on every client's jobs (PHOTONFARM_ADMIN_TOKEN)\n"
     "  --worker-token T         a worker token (repeatable; PHOTONFARM_WORKER_TOKEN, comma-separated)\n"
     "  --no-auth                no tokens at all (local demos only)\n"
-    "  --threads N              HTTP worker threads (16)\n"
+    "  --threads N              HTTP worker threads (32)\n"
     "  --max-upload-mb N        largest request body (64)\n"
     "  --read-timeout S         socket read timeout (10)\n"
+    "  --request-deadline S     a whole request must arrive within S seconds (30)\n"
+    "  --max-connections-per-peer N  open connections one address may hold; 0: off, behind an ingress (16)\n"
+    "  --max-unpacked-mb N      what a zip or multipart scene upload may unpack to (256)\n"
+    "  --max-upload-entries N   files in one zip or multipart scene upload (1000)\n"
+    "  --max-compression-ratio N  largest inflated:compressed ratio of a zip entry (200)\n"
+    "  --max-active-jobs N      queued+running jobs per client; more get 429 (1000)\n"
+    "  --max-queued-jobs N      queued jobs in all; more get 503 (100000)\n"
+    "  --drain-seconds S        after SIGTERM, refuse new work with 503 for S seconds, then stop (0)\n"
+    "  --tls-cert FILE --tls-key FILE  serve HTTPS (PEM certificate chain and key)\n"
     "  --lease-seconds S        lease lifetime after each heartbeat (30)\n"
     "  --retry-limit N          failures before a job fails (3)\n"
     "  --sweep-interval-ms N    how often expired leases are requeued (1000)\n"
     "  --preview-interval-ms N  fastest preview rate per lease; faster gets 429 (250)\n";
 
+std::vector<std::string> commaList(const char* text) {
+    std::vector<std::string> out;
+    std::stringstream s(text ? text : "");
+    std::string t;
+    while (std::getline(s, t, ','))
+        if (!t.empty()) out.push_back(t);
+    return out;
+}
+
 std::vector<std::string> tokens(const cli::Args& args, const char* flag, const char* env) {
     std::vector<std::string> out = args.values(flag);
-    if (const char* e = std::getenv(env)) {
-        std::stringstream s(e);
-        std::string t;
-        while (std::getline(s, t, ','))
-            if (!t.empty()) out.push_back(t);
-    }
+    for (auto& t : commaList(std::getenv(env))) out.push_back(t);
     return out;
+}
+
+bool validClientName(const std::string& name) {
+    if (name.empty() || name.size() > 64) return false;
+    for (char c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') return false;
+    return true;
+}
+
+// "NAME=TOKEN" names its client; a bare token (no '=') is client "default". Error
+// messages name the client or the position, never the token.
+ServerConfig::ClientToken clientToken(const std::string& text, bool named, const std::string& where) {
+    const size_t eq = text.find('=');
+    if (!named && eq == std::string::npos) return {"default", text};
+    const std::string name = eq == std::string::npos ? "" : text.substr(0, eq);
+    if (!validClientName(name) || eq + 1 >= text.size())
+        throw SettingsError("photonfarm-server: " + where + " must be NAME=TOKEN (NAME: letters, digits, - _ .)");
+    return {name, text.substr(eq + 1)};
+}
+
+std::vector<ServerConfig::ClientToken> clientTokens(const cli::Args& args) {
+    std::vector<ServerConfig::ClientToken> out;
+    for (const auto& t : args.values("--client-token")) out.push_back(clientToken(t, false, "--client-token"));
+    for (const auto& t : commaList(std::getenv("PHOTONFARM_CLIENT_TOKENS")))
+        out.push_back(clientToken(t, true, "each entry of PHOTONFARM_CLIENT_TOKENS"));
+    // The single-client form: every token in it is client "default", '=' or not.
+    for (const auto& t : commaList(std::getenv("PHOTONFARM_CLIENT_TOKEN"))) out.push_back({"default", t});
+    return out;
+}
+
+// One token, one identity: a token shared by two clients, or by a client and a worker,
+// would make ownership ambiguous.
+void checkTokensDistinct(const ServerConfig& c) {
+    std::set<std::string> seen;
+    auto add = [&seen](const std::string& token, const std::string& who) {
+        if (!seen.insert(token).second)
+            throw SettingsError("photonfarm-server: the token of " + who + " is also given to another client or worker");
+    };
+    for (const auto& t : c.clientTokens) add(t.token, "client " + t.name);
+    if (!c.adminToken.empty()) add(c.adminToken, "the admin");
+    for (size_t i = 0; i < c.workerTokens.size(); ++i) add(c.workerTokens[i], "worker token " + std::to_string(i + 1));
 }
 
 // --web, PHOTONFARM_WEB_DIR, else the web/ folder of the source tree this was built
@@ -67,7 +125,9 @@ int serveMain(int argc, char** argv, int first) {
     cli::Args args(argc, argv, first,
                    {"--data", "--host", "--port", "--port-file", "--web", "--client-token", "--worker-token", "--threads",
                     "--max-upload-mb", "--read-timeout", "--lease-seconds", "--retry-limit", "--sweep-interval-ms",
-                    "--preview-interval-ms"},
+                    "--preview-interval-ms", "--admin-token", "--request-deadline", "--max-connections-per-peer",
+                    "--max-unpacked-mb", "--max-upload-entries", "--max-compression-ratio", "--max-active-jobs", "--max-queued-jobs", "--drain-seconds", "--tls-cert",
+                    "--tls-key"},
                    {"--no-auth"});
     if (!args.positionals().empty()) throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
     ServerConfig config;
@@ -79,7 +139,9 @@ int serveMain(int argc, char** argv, int first) {
     config.webDir = webDir(args);
     if (!config.webDir.empty() && !std::filesystem::is_directory(config.webDir))
         throw SettingsError("photonfarm-server: --web " + config.webDir.string() + " is not a directory");
-    config.clientTokens = tokens(args, "--client-token", "PHOTONFARM_CLIENT_TOKEN");
+    config.clientTokens = clientTokens(args);
+    const char* adminEnv = std::getenv("PHOTONFARM_ADMIN_TOKEN");
+    config.adminToken = args.value("--admin-token").value_or(adminEnv ? adminEnv : "");
     config.workerTokens = tokens(args, "--worker-token", "PHOTONFARM_WORKER_TOKEN");
     config.noAuth = args.flag("--no-auth");
     config.threads = args.integer("--threads", config.threads);
@@ -89,6 +151,26 @@ int serveMain(int argc, char** argv, int first) {
     config.retryLimit = args.integer("--retry-limit", config.retryLimit);
     config.sweepIntervalMs = args.integer("--sweep-interval-ms", config.sweepIntervalMs);
     config.previewMinIntervalMs = args.integer("--preview-interval-ms", config.previewMinIntervalMs);
+    config.requestDeadlineSeconds = args.integer("--request-deadline", config.requestDeadlineSeconds);
+    config.maxConnectionsPerPeer = args.integer("--max-connections-per-peer", config.maxConnectionsPerPeer);
+    config.maxUnpackedBytes =
+        size_t(args.integer("--max-unpacked-mb", int(config.maxUnpackedBytes >> 20))) << 20;
+    config.maxUploadEntries = args.integer("--max-upload-entries", config.maxUploadEntries);
+    config.maxCompressionRatio = args.integer("--max-compression-ratio", config.maxCompressionRatio);
+    config.maxActiveJobsPerClient = args.integer("--max-active-jobs", config.maxActiveJobsPerClient);
+    config.maxQueuedJobs = args.integer("--max-queued-jobs", config.maxQueuedJobs);
+    config.drainSeconds = args.number("--drain-seconds", config.drainSeconds);
+    config.tlsCert = args.value("--tls-cert").value_or("");
+    config.tlsKey = args.value("--tls-key").value_or("");
+    if (config.tlsCert.empty() != config.tlsKey.empty())
+        throw SettingsError("photonfarm-server: give both --tls-cert and --tls-key, or neither");
+    if (config.maxActiveJobsPerClient < 1 || config.maxQueuedJobs < 1 || config.maxConnectionsPerPeer < 0 ||
+        config.maxUploadEntries < 1 || config.maxCompressionRatio < 1 ||
+        config.requestDeadlineSeconds < 1 || config.drainSeconds < 0)
+        throw SettingsError("photonfarm-server: --max-active-jobs, --max-queued-jobs, --max-upload-entries, "
+                            "--max-compression-ratio and --request-deadline must be positive, "
+                            "--max-connections-per-peer (0: off) and --drain-seconds not negative");
+    checkTokensDistinct(config);
     if (config.threads < 2 || config.threads > 1024) throw SettingsError("photonfarm-server: --threads must be in [2, 1024]");
     if (config.leaseMs < 500) throw SettingsError("photonfarm-server: --lease-seconds must be at least 0.5");
     if (!config.noAuth && (config.clientTokens.empty() || config.workerTokens.empty()))
@@ -113,10 +195,11 @@ int serveMain(int argc, char** argv, int first) {
     }
     log::info("server: listening on " + server.url() + ", data in " + config.dataDir.string() +
               (config.webDir.empty() ? ", no web client" : ", web client from " + config.webDir.string()));
-    std::thread waiter([&server, signals] {
+    std::thread waiter([&server, signals, drainSeconds = config.drainSeconds] {
         int sig = 0;
         sigwait(&signals, &sig);
         log::info(std::string("server: ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + ", stopping");
+        server.drain(drainSeconds);
         server.stop();
     });
     server.run();

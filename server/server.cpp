@@ -1,12 +1,15 @@
 #include "server.h"
 
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
 
 #include <httplib.h>
 
 #include "core/log.h"
 #include "handlers/api_error.h"
 #include "job_state_machine.h"
+#include "connection_guard.h"
 #include "router.h"
 #include "store/catalog.h"
 #include "store/database.h"
@@ -22,7 +25,17 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     m_jobs = std::make_unique<JobStateMachine>(
         *m_db, m_clock, JobStateMachine::Options{m_config.leaseMs, m_config.retryLimit});
     m_context.reset(new Context{m_config, m_clock, *m_jobs, *m_catalog, *m_files});
-    m_http = std::make_unique<httplib::Server>();
+    // HTTPS with a certificate and key (PEM), through the OpenSSL support Debian's
+    // cpp-httplib is built with; a plain-HTTP request to that port fails its handshake.
+    if (!m_config.tlsCert.empty()) {
+        auto tls = std::make_unique<httplib::SSLServer>(m_config.tlsCert.c_str(), m_config.tlsKey.c_str());
+        if (!tls->is_valid())
+            throw std::runtime_error("Server: cannot use the TLS certificate " + m_config.tlsCert.string() + " and key " +
+                                     m_config.tlsKey.string());
+        m_http = std::move(tls);
+    } else {
+        m_http = std::make_unique<httplib::Server>();
+    }
 
     // Limits are explicit (STYLE.md rule 10).
     httplib::Server& http = *m_http;
@@ -32,9 +45,26 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     http.set_keep_alive_max_count(100);
     const int threads = m_config.threads;
     http.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
-    http.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+    http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+        if (m_guard) m_guard->responseSent(req.remote_addr, req.remote_port);
         // Method, path and status only: never headers (tokens) or query strings.
         log::debug("http: " + req.method + " " + req.path + " " + std::to_string(res.status));
+    });
+    // A declared body over the limit is refused from its headers, before any of it is
+    // read (cpp-httplib itself would read and discard it first), and the connection is
+    // closed since the body is still on the wire.
+    const size_t maxBody = m_config.maxUploadBytes;
+    http.set_pre_routing_handler([maxBody](const httplib::Request& req, httplib::Response& res) {
+        const std::string length = req.get_header_value("Content-Length");
+        if (length.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        char* end = nullptr;
+        errno = 0;
+        const unsigned long long n = std::strtoull(length.c_str(), &end, 10);
+        if (*end == '\0' && errno == 0 && n <= maxBody) return httplib::Server::HandlerResponse::Unhandled;
+        res.set_header("Connection", "close");
+        sendError(res, 413, "too_large", "the request body may be at most " + std::to_string(maxBody) + " bytes",
+                  {{"limit", maxBody}});
+        return httplib::Server::HandlerResponse::Handled;
     });
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
         if (!res.body.empty()) return;
@@ -62,6 +92,9 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     }
 
     m_router = std::make_unique<Router>(http, *m_context);
+    m_router->onRequest = [this](const httplib::Request& req) {
+        if (m_guard) m_guard->requestArrived(req.remote_addr, req.remote_port);
+    };
     // The settings schema (api/render_settings.schema.json, embedded at build time):
     // the web client builds its settings form and validation messages from it.
     m_router->add("GET", "/api/v1/schema/render-settings", Scope::kPublic, [](const auto&, auto& res) {
@@ -83,6 +116,8 @@ int Server::bind() {
     if (m_config.port == 0) m_port = m_http->bind_to_any_port(m_config.host);
     else m_port = m_http->bind_to_port(m_config.host, m_config.port) ? m_config.port : -1;
     if (m_port < 0) throw std::runtime_error("Server::bind(): cannot listen on " + m_config.host + ":" + std::to_string(m_config.port));
+    m_guard = std::make_unique<ConnectionGuard>(m_port, std::chrono::seconds(m_config.requestDeadlineSeconds),
+                                                m_config.maxConnectionsPerPeer);
     return m_port;
 }
 
@@ -100,6 +135,15 @@ void Server::run() {
     stop();
 }
 
+void Server::drain(double seconds) {
+    m_context->draining = true;
+    m_context->notifyQueue();
+    if (seconds > 0) {
+        log::info("server: draining for " + std::to_string(seconds) + " s: new work gets 503");
+        std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    }
+}
+
 void Server::stop() {
     std::lock_guard lock(m_stopMutex);
     m_context->stopping = true;
@@ -109,7 +153,7 @@ void Server::stop() {
     if (m_sweeper.joinable()) m_sweeper.join();
 }
 
-std::string Server::url() const { return "http://" + m_config.host + ":" + std::to_string(m_port); }
+std::string Server::url() const { return (m_config.tlsCert.empty() ? "http://" : "https://") + m_config.host + ":" + std::to_string(m_port); }
 
 std::vector<std::string> Server::routes() const { return m_router->routes(); }
 

@@ -24,6 +24,7 @@ class Catalog;
 class FileStore;
 class JobStateMachine;
 class Router;
+class ConnectionGuard;
 struct Context;
 
 class Server {
@@ -38,6 +39,8 @@ public:
     // Serves on this thread until stop().
     void run();
     void stop();
+    // Refuses new work with 503 (Retry-After) for seconds, then returns; stop() follows.
+    void drain(double seconds);
 
     int port() const { return m_port; }
     std::string url() const;
@@ -56,6 +59,7 @@ private:
     std::unique_ptr<Context> m_context;
     std::unique_ptr<httplib::Server> m_http;
     std::unique_ptr<Router> m_router;
+    std::unique_ptr<ConnectionGuard> m_guard;
     std::thread m_listener, m_sweeper;
     int m_port = -1;
     std::mutex m_stopMutex;

@@ -20,14 +20,39 @@ struct ServerConfig {
     std::filesystem::path webDir;
 
     // Bearer tokens; a client token cannot act as a worker and the other way round.
-    std::vector<std::string> clientTokens, workerTokens;
-    bool noAuth = false;  // only with --no-auth: every route open, for local demos
+    // Each client token belongs to a named client that owns the jobs and scenes it
+    // creates; an admin token is a client that reads and acts on every client's jobs.
+    struct ClientToken {
+        std::string name, token;
+    };
+    std::vector<ClientToken> clientTokens;
+    std::vector<std::string> workerTokens;
+    std::string adminToken;  // empty: none
+    bool noAuth = false;     // only with --no-auth: every route open, for local demos
+
+    // Trust limits: 429 past the active jobs (queued + leased + running) of one client,
+    // 503 past the queued jobs of all; both answer Retry-After.
+    int maxActiveJobsPerClient = 1000;
+    int maxQueuedJobs = 100000;
+    // Scene uploads as a zip or a file set (multipart): what they may unpack to.
+    size_t maxUnpackedBytes = 256u << 20;
+    int maxUploadEntries = 1000;
+    int maxCompressionRatio = 200;  // per zip entry, uncompressed : compressed
+    // Slow clients: a whole request (headers and body) must arrive within this many
+    // seconds, and one peer address may hold at most this many connections at once.
+    int requestDeadlineSeconds = 30;
+    int maxConnectionsPerPeer = 16;  // 0: off (behind an ingress every peer is the ingress)
+    // Graceful shutdown: after SIGTERM, new work is refused with 503 for this long
+    // (load balancers move away) before the listener closes.
+    double drainSeconds = 0;
+    // TLS (both or neither): cpp-httplib's OpenSSL server.
+    std::filesystem::path tlsCert, tlsKey;
 
     // HTTP limits (STYLE.md rule 10).
     size_t maxUploadBytes = 64u << 20;  // any request body
     int readTimeoutSeconds = 10;
     int writeTimeoutSeconds = 10;
-    int threads = 16;
+    int threads = 32;  // more than one peer's connection cap, so one peer cannot take them all
     int maxLongPollSeconds = 30;
 
     // Job limits beyond the settings schema: 422 when exceeded.

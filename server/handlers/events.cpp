@@ -26,7 +26,8 @@ int64_t lastEventId(const httplib::Request& req) {
 
 void streamEvents(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const std::string id = pathId(req, 1, isJobId, "job");
-    if (!ctx.jobs.job(id)) throw ApiError(404, "not_found", "no such job", {{"id", id}});
+    auto job = ctx.jobs.job(id);
+    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, "not_found", "no such job", {{"id", id}});
     const int64_t after = lastEventId(req);
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");

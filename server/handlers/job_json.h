@@ -16,6 +16,7 @@ inline nlohmann::json jobJson(Context& ctx, const JobRecord& j) {
         {"id", j.id},
         {"name", j.name},
         {"scene", j.sceneId},
+        {"owner", j.owner},
         {"state", j.state},
         {"priority", j.priority},
         {"settings", j.settings},

@@ -45,7 +45,8 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
     rejectUnknownFields(body, {"scene", "settings", "priority", "name"});
     const std::string sceneId = stringField(body, "scene", "", 64);
     if (sceneId.empty()) throw ApiError(400, "missing_field", "/scene is required", {{"pointer", "/scene"}});
-    if (!isSceneId(sceneId) || !ctx.catalog.scene(sceneId))
+    const Caller caller = ctx.caller(req);
+    if (!isSceneId(sceneId) || !ctx.catalog.scene(sceneId) || !(caller.admin || ctx.catalog.sceneOwnedBy(sceneId, caller.client)))
         throw ApiError(422, "unknown_scene", "/scene names no uploaded scene", {{"pointer", "/scene"}});
     const nlohmann::json settingsJson = body.contains("settings") ? body["settings"] : nlohmann::json::object();
     const RenderSettings settings = readSettings(settingsJson);
@@ -60,7 +61,26 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
     job.idempotencyKey = req.get_header_value("Idempotency-Key");
     if (job.idempotencyKey.size() > 200)
         throw ApiError(400, "invalid_header", "Idempotency-Key may be at most 200 characters");
-    auto [record, created] = ctx.jobs.create(job);
+    // Keys are per client: another client's key never answers (or reveals) its job.
+    if (!job.idempotencyKey.empty()) job.idempotencyKey = caller.client + "\n" + job.idempotencyKey;
+    job.owner = caller.client;
+    job.maxActiveForOwner = ctx.config.maxActiveJobsPerClient;
+    job.maxQueued = ctx.config.maxQueuedJobs;
+    std::pair<JobRecord, bool> made;
+    try {
+        made = ctx.jobs.create(job);
+    } catch (const JobLimitError& e) {
+        res.set_header("Retry-After", e.queueFull ? "10" : "30");
+        if (e.queueFull)
+            throw ApiError(503, "queue_full",
+                           "the queue holds its maximum of " + std::to_string(e.limit) + " queued jobs; retry later",
+                           {{"limit", e.limit}});
+        throw ApiError(429, "too_many_jobs",
+                       "client " + caller.client + " already has " + std::to_string(e.limit) +
+                           " queued or running jobs (the limit); wait for some to finish or cancel them",
+                       {{"limit", e.limit}});
+    }
+    auto& [record, created] = made;
     if (created) ctx.notifyQueue();
     else res.set_header("Idempotent-Replayed", "true");
     res.set_header("Location", "/api/v1/jobs/" + record.id);
@@ -75,7 +95,8 @@ void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res)
                        {{"parameter", "state"}});
     const int limit = queryInt(req, "limit", 20, 1, 100);
     const int offset = queryInt(req, "offset", 0, 0, 1 << 30);
-    std::vector<JobRecord> jobs = ctx.jobs.list(state, limit + 1, offset);
+    const Caller caller = ctx.caller(req);
+    std::vector<JobRecord> jobs = ctx.jobs.list(state, limit + 1, offset, caller.admin ? "" : caller.client);
     nlohmann::json out = {{"jobs", nlohmann::json::array()}, {"nextOffset", nullptr}};
     for (size_t i = 0; i < jobs.size() && int(i) < limit; ++i) out["jobs"].push_back(jobJson(ctx, jobs[i]));
     if (int(jobs.size()) > limit) out["nextOffset"] = offset + limit;
@@ -85,7 +106,8 @@ void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res)
 JobRecord findJob(Context& ctx, const httplib::Request& req) {
     const std::string id = pathId(req, 1, isJobId, "job");
     auto job = ctx.jobs.job(id);
-    if (!job) throw ApiError(404, "not_found", "no such job", {{"id", id}});
+    // Another client's job is answered exactly like a missing one: existence does not leak.
+    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, "not_found", "no such job", {{"id", id}});
     return *job;
 }
 

@@ -32,6 +32,13 @@ void requireLive(LeaseStatus status) {
     }
 }
 
+// After writing a job's file: when the job was deleted meanwhile (between the check and
+// the write), the file just written is removed too, so a deleted job leaves nothing.
+void requireLiveAfterWrite(Context& ctx, const std::string& jobId, LeaseStatus status) {
+    if (status == LeaseStatus::kUnknown && !ctx.jobs.job(jobId)) ctx.files.removeJob(jobId);
+    requireLive(status);
+}
+
 void registerWorker(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const nlohmann::json body = parseJsonObject(req);
     rejectUnknownFields(body, {"name", "eglDevice", "glRenderer", "software"});
@@ -135,7 +142,7 @@ void putPreview(Context& ctx, const httplib::Request& req, httplib::Response& re
     requireLive(ctx.jobs.check(id, &jobId));
     ctx.uploadBytes += req.body.size();
     ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kPreview), req.body);
-    requireLive(ctx.jobs.recordPreview(id));
+    requireLiveAfterWrite(ctx, jobId, ctx.jobs.recordPreview(id));
     res.status = 204;
 }
 
@@ -150,7 +157,7 @@ void putCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response&
     if (!problem.empty()) throw ApiError(422, "invalid_checkpoint", problem);
     ctx.uploadBytes += req.body.size();
     ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kCheckpoint), req.body);
-    requireLive(ctx.jobs.recordCheckpoint(id, int(header.passes)));
+    requireLiveAfterWrite(ctx, jobId, ctx.jobs.recordCheckpoint(id, int(header.passes)));
     sendJson(res, 200, {{"passes", header.passes}});
 }
 
@@ -186,7 +193,7 @@ void putResult(Context& ctx, const httplib::Request& req, httplib::Response& res
     ctx.uploadBytes += exr.size() + png.size();
     ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kResultExr), exr);
     ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kResultPng), png);
-    requireLive(ctx.jobs.complete(id, passes, errorEstimate));
+    requireLiveAfterWrite(ctx, jobId, ctx.jobs.complete(id, passes, errorEstimate));
     {
         std::lock_guard lock(ctx.previewMutex);
         ctx.lastPreviewMs.erase(id);

@@ -11,12 +11,11 @@ bool Catalog::addScene(const SceneRecord& s) {
                          int64_t(s.cameras), nlohmann::json(s.warnings).dump(), m_clock.nowMs()}) > 0;
 }
 
-std::optional<SceneRecord> Catalog::scene(const std::string& id) {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare("SELECT id, format, bytes, triangles, materials, lights, cameras, warnings, created_ms "
-                               "FROM scenes WHERE id = ?");
-    s.bind(1, id);
-    if (!s.step()) return std::nullopt;
+namespace {
+
+const char* kSceneColumns = "id, format, bytes, triangles, materials, lights, cameras, warnings, created_ms";
+
+SceneRecord readScene(const Statement& s) {
     SceneRecord r;
     r.id = s.text(0);
     r.format = s.text(1);
@@ -28,6 +27,51 @@ std::optional<SceneRecord> Catalog::scene(const std::string& id) {
     r.warnings = nlohmann::json::parse(s.text(7)).get<std::vector<std::string>>();
     r.createdMs = s.integer(8);
     return r;
+}
+
+}  // namespace
+
+std::optional<SceneRecord> Catalog::scene(const std::string& id) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare(std::string("SELECT ") + kSceneColumns + " FROM scenes WHERE id = ?");
+    s.bind(1, id);
+    if (!s.step()) return std::nullopt;
+    return readScene(s);
+}
+
+void Catalog::addSceneOwner(const std::string& sceneId, const std::string& owner) {
+    m_db.execute("INSERT OR IGNORE INTO scene_owners(scene_id, owner, created_ms) VALUES (?, ?, ?)",
+                 {sceneId, owner, m_clock.nowMs()});
+}
+
+bool Catalog::sceneOwnedBy(const std::string& sceneId, const std::string& owner) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare("SELECT 1 FROM scene_owners WHERE scene_id = ? AND owner = ?");
+    s.bind(1, sceneId).bind(2, owner);
+    return s.step();
+}
+
+std::vector<SceneRecord> Catalog::scenes(const std::string& owner, int limit, int offset) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare(std::string("SELECT ") + kSceneColumns +
+                               " FROM scenes WHERE ? = '' OR id IN (SELECT scene_id FROM scene_owners WHERE owner = ?) "
+                               "ORDER BY created_ms DESC, id LIMIT ? OFFSET ?");
+    s.bind(1, owner).bind(2, owner).bind(3, int64_t(limit)).bind(4, int64_t(offset));
+    std::vector<SceneRecord> out;
+    while (s.step()) out.push_back(readScene(s));
+    return out;
+}
+
+std::optional<std::string> Catalog::sceneOfUpload(const std::string& uploadHash) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare("SELECT scene_id FROM scene_uploads WHERE upload_hash = ?");
+    s.bind(1, uploadHash);
+    if (!s.step()) return std::nullopt;
+    return s.text(0);
+}
+
+void Catalog::addSceneUpload(const std::string& uploadHash, const std::string& sceneId) {
+    m_db.execute("INSERT OR IGNORE INTO scene_uploads(upload_hash, scene_id) VALUES (?, ?)", {uploadHash, sceneId});
 }
 
 WorkerRecord Catalog::addWorker(WorkerRecord w) {

@@ -34,6 +34,14 @@ public:
     // Inserts unless a scene with the id exists; returns true when it was new.
     bool addScene(const SceneRecord& scene);
     std::optional<SceneRecord> scene(const std::string& id);
+    // Scenes are shared by content, but each client sees only those it uploaded.
+    void addSceneOwner(const std::string& sceneId, const std::string& owner);
+    bool sceneOwnedBy(const std::string& sceneId, const std::string& owner);
+    // Newest first; owner empty: every client's.
+    std::vector<SceneRecord> scenes(const std::string& owner, int limit, int offset);
+    // The scene a file set (canonicalUploadHash) was packed into before.
+    std::optional<std::string> sceneOfUpload(const std::string& uploadHash);
+    void addSceneUpload(const std::string& uploadHash, const std::string& sceneId);
 
     WorkerRecord addWorker(WorkerRecord worker);
     std::optional<WorkerRecord> worker(const std::string& id);

@@ -67,6 +67,23 @@ const char* const kMigrations[] = {
         created_ms INTEGER NOT NULL);
     CREATE INDEX events_job ON events(job_id, id);
     )sql",
+    // Owners and upload sets (trust): every job and every scene upload records the named
+    // client that made it (jobs made before this migration belong to client "default");
+    // a .gltf upload with its files is remembered by the hash of its canonical file list,
+    // so the same folder uploaded again answers the scene it was packed into.
+    R"sql(
+    ALTER TABLE jobs ADD COLUMN owner TEXT NOT NULL DEFAULT 'default';
+    CREATE INDEX jobs_owner ON jobs(owner, state);
+    CREATE TABLE scene_owners (
+        scene_id TEXT NOT NULL REFERENCES scenes(id),
+        owner TEXT NOT NULL,
+        created_ms INTEGER NOT NULL,
+        PRIMARY KEY (scene_id, owner));
+    INSERT INTO scene_owners(scene_id, owner, created_ms) SELECT id, 'default', created_ms FROM scenes;
+    CREATE TABLE scene_uploads (
+        upload_hash TEXT PRIMARY KEY,   -- hex SHA-256 of the sorted "path sha256" lines
+        scene_id TEXT NOT NULL REFERENCES scenes(id));
+    )sql",
 };
 
 }  // namespace

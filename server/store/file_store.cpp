@@ -14,6 +14,15 @@ namespace pf::server {
 FileStore::FileStore(std::filesystem::path root) : m_root(std::move(root)) {
     std::filesystem::create_directories(m_root / "scenes");
     std::filesystem::create_directories(m_root / "jobs");
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(m_root / "scenes", ec))
+        if (entry.path().filename().string().rfind(".unpack-", 0) == 0) std::filesystem::remove_all(entry.path(), ec);
+}
+
+std::filesystem::path FileStore::newUnpackDir() const {
+    const std::filesystem::path dir = m_root / "scenes" / (".unpack-" + newId("", 16));
+    if (!std::filesystem::create_directory(dir)) throw StoreError("FileStore::newUnpackDir(): " + dir.string() + " exists");
+    return dir;
 }
 
 std::filesystem::path FileStore::sceneFile(const std::string& sceneId, const std::string& format) const {

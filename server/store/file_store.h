@@ -1,5 +1,7 @@
 // The files beside the database in the data directory:
 //   scenes/<sha256>.glb|.gltf    uploaded scenes, by content hash
+//   scenes/.unpack-<random>/     a .gltf upload's files while the loader checks them
+//                                (removed after; leftovers of a killed server at start)
 //   jobs/<job id>/preview.png    latest preview from the worker
 //   jobs/<job id>/checkpoint.bin the latest accumulation checkpoint
 //   jobs/<job id>/result.exr|png the result
@@ -27,6 +29,8 @@ public:
     void writeAtomic(const std::filesystem::path& path, std::string_view bytes) const;
     std::optional<std::string> read(const std::filesystem::path& path) const;
     void removeJob(const std::string& jobId) const;
+    // A new empty private folder for unpacking one upload; the caller removes it.
+    std::filesystem::path newUnpackDir() const;
 
     static constexpr std::string_view kPreview = "preview.png";
     static constexpr std::string_view kCheckpoint = "checkpoint.bin";

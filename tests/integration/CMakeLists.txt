@@ -3,3 +3,14 @@ add_dependencies(cli_tests photonfarm)
 photonfarm_add_test(service_tests LABEL integration SOURCES service_test.cpp)
 target_link_libraries(service_tests PRIVATE photonfarm_server)
 add_dependencies(service_tests photonfarm photonfarm-server)
+
+# Trust and hostile input against the real server process (service_harness.h): scene
+# uploads with their files and hostile zips, clients and ownership, slow clients and
+# races, a bounded load test, and TLS.
+foreach(suite upload trust hostile load tls)
+  photonfarm_add_test(${suite}_tests LABEL integration SOURCES ${suite}_test.cpp)
+  target_link_libraries(${suite}_tests PRIVATE photonfarm_httplib nlohmann_json::nlohmann_json)
+  add_dependencies(${suite}_tests photonfarm photonfarm-server)
+endforeach()
+find_package(ZLIB REQUIRED)
+target_link_libraries(upload_tests PRIVATE ZLIB::ZLIB)

@@ -98,7 +98,7 @@ ServerConfig testConfig(const std::filesystem::path& dir) {
     ServerConfig c;
     c.dataDir = dir / "data";
     c.port = 0;
-    c.clientTokens = {kClientToken};
+    c.clientTokens = {{"default", kClientToken}};
     c.workerTokens = {kWorkerToken};
     c.leaseMs = 2000;
     c.sweepIntervalMs = 100;

@@ -1,6 +1,7 @@
 // photonfarm worker --server URL [options]: serve render jobs from a photonfarm server
 // (worker/service/worker_service.h).
 #include <csignal>
+#include <filesystem>
 #include <cstdlib>
 #include <unistd.h>
 
@@ -23,7 +24,7 @@ void onSignal(int) {
 int workerCommand(int argc, char** argv) {
     Args args(argc, argv, 2,
               {"--server", "--token", "--name", "--checkpoint-every", "--preview-every", "--poll-seconds",
-               "--max-jobs", "--cache-dir", "--egl-device"},
+               "--max-jobs", "--cache-dir", "--egl-device", "--ca-cert"},
               {"--require-gpu"});
     service::WorkerOptions options;
     options.serverUrl = args.value("--server").value_or("");
@@ -41,6 +42,12 @@ int workerCommand(int argc, char** argv) {
     options.maxJobs = args.integer("--max-jobs", options.maxJobs);
     options.eglDevice = args.integer("--egl-device", options.eglDevice);
     if (auto dir = args.value("--cache-dir")) options.cacheDir = *dir;
+    // https:// servers: their certificate is checked against --ca-cert (PEM), else the
+    // system's CA store.
+    const char* envCa = std::getenv("PHOTONFARM_CA_CERT");
+    options.caCertFile = args.value("--ca-cert").value_or(envCa ? envCa : "");
+    if (!options.caCertFile.empty() && !std::filesystem::is_regular_file(options.caCertFile))
+        throw SettingsError("photonfarm worker: --ca-cert " + options.caCertFile + " is not a file");
     if (options.checkpointEverySeconds < 0) throw SettingsError("photonfarm worker: --checkpoint-every must be >= 0");
     if (options.pollSeconds < 0 || options.pollSeconds > 30)
         throw SettingsError("photonfarm worker: --poll-seconds must be in [0, 30]");

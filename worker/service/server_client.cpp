@@ -2,6 +2,8 @@
 
 #include <httplib.h>
 
+#include <stdexcept>
+
 namespace pf::service {
 namespace {
 
@@ -21,8 +23,11 @@ nlohmann::json Reply::json() const {
     return j.is_discarded() ? nlohmann::json() : j;
 }
 
-ServerClient::ServerClient(const std::string& url, const std::string& token)
+ServerClient::ServerClient(const std::string& url, const std::string& token, const std::string& caCertFile)
     : m_http(std::make_unique<httplib::Client>(url)) {
+    if (!m_http->is_valid()) throw std::runtime_error("worker: cannot use the server URL " + url);
+    if (!caCertFile.empty()) m_http->set_ca_cert_path(caCertFile.c_str());
+    m_http->enable_server_certificate_verification(true);
     if (!token.empty()) m_http->set_bearer_token_auth(token.c_str());
     m_http->set_connection_timeout(5, 0);
     m_http->set_read_timeout(60, 0);

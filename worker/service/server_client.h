@@ -24,7 +24,9 @@ struct Reply {
 
 class ServerClient {
 public:
-    ServerClient(const std::string& url, const std::string& token);
+    // url: http:// or https:// (then the server's certificate is verified against
+    // caCertFile, or the system's CA store when it is empty).
+    ServerClient(const std::string& url, const std::string& token, const std::string& caCertFile = "");
     ~ServerClient();
 
     Reply registerWorker(const nlohmann::json& body);

@@ -85,7 +85,7 @@ int WorkerService::run() {
     const gl::DeviceInfo& device = context->info();
     log::info("worker: rendering on " + device.describe());
 
-    ServerClient client(m_options.serverUrl, m_options.token);
+    ServerClient client(m_options.serverUrl, m_options.token, m_options.caCertFile);
     const nlohmann::json registration = {{"name", m_options.name},
                                          {"eglDevice", device.platform + ":" + std::to_string(device.index)},
                                          {"glRenderer", device.renderer},

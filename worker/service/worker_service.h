@@ -22,6 +22,7 @@ namespace pf::service {
 struct WorkerOptions {
     std::string serverUrl;
     std::string token;
+    std::string caCertFile;  // PEM CA certificates for an https:// server; empty: the system's
     std::string name;
     bool requireGpu = false;
     int eglDevice = -1;

@@ -1,0 +1,178 @@
+// What the service tests beyond service_test.cpp share: a server child process on a
+// free loopback port with a scratch data directory (its stderr kept for inspection),
+// worker child processes, HTTP(S) clients with a token, and waiting.
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_paths.h"
+
+namespace pf::test {
+
+using namespace std::chrono_literals;
+inline const std::string kBin = PHOTONFARM_BINARY_DIR;
+inline const std::string kWorkerToken = "worker-secret-7f3a";
+
+inline std::string readText(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+inline bool waitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+        if (done()) return true;
+        std::this_thread::sleep_for(20ms);
+    }
+    return done();
+}
+
+// A child process with stdout and stderr in a log file; killed when it goes out of scope.
+class Child {
+public:
+    Child(const std::vector<std::string>& args, const std::filesystem::path& log,
+          const std::vector<std::string>& env = {})
+        : m_log(log) {
+        m_pid = fork();
+        if (m_pid == 0) {
+            const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            dup2(fd, 1);
+            dup2(fd, 2);
+            for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
+            std::vector<char*> argv;
+            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+            argv.push_back(nullptr);
+            execv(argv[0], argv.data());
+            _exit(127);
+        }
+    }
+    ~Child() { kill9(); }
+    void kill9() {
+        if (m_pid > 0) {
+            ::kill(m_pid, SIGKILL);
+            waitpid(m_pid, nullptr, 0);
+            m_pid = -1;
+        }
+    }
+    void signal(int sig) const { ::kill(m_pid, sig); }
+    // The exit status once it exits by itself within timeout; -1 if it did not.
+    int waitExit(std::chrono::milliseconds timeout) {
+        int status = -1;
+        const bool exited = waitFor([&] { return waitpid(m_pid, &status, WNOHANG) == m_pid; }, timeout);
+        if (!exited) return -1;
+        m_pid = -1;
+        return status;
+    }
+    int terminate() {
+        signal(SIGTERM);
+        int status = -1;
+        waitpid(m_pid, &status, 0);
+        m_pid = -1;
+        return status;
+    }
+    std::string log() const { return readText(m_log); }
+
+private:
+    pid_t m_pid = -1;
+    std::filesystem::path m_log;
+};
+
+// photonfarm-server on a free port of 127.0.0.1 with its own data directory.
+struct ServerProcess {
+    std::unique_ptr<Child> child;
+    std::string url;
+    std::filesystem::path dataDir;
+    std::string log() const { return child->log(); }
+};
+
+inline ServerProcess startServer(const std::filesystem::path& dir, std::vector<std::string> flags,
+                                 const std::vector<std::string>& env = {}, bool https = false) {
+    std::filesystem::remove(dir / "port");
+    std::vector<std::string> args = {kBin + "/server/photonfarm-server", "--data", (dir / "data").string(), "--port", "0",
+                                     "--port-file", (dir / "port").string(), "--worker-token", kWorkerToken,
+                                     "--sweep-interval-ms", "100", "--preview-interval-ms", "100"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    ServerProcess s;
+    s.child = std::make_unique<Child>(args, dir / "server.log", env);
+    s.dataDir = dir / "data";
+    EXPECT_TRUE(waitFor([&] { return std::filesystem::exists(dir / "port"); }, 20s)) << s.child->log();
+    s.url = std::string(https ? "https" : "http") + "://127.0.0.1:" + std::to_string(std::stoi(readText(dir / "port")));
+    return s;
+}
+
+inline std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem::path& dir,
+                                          const std::string& name, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {kBin + "/worker/photonfarm", "worker", "--server", url, "--token", kWorkerToken,
+                                     "--name", name, "--cache-dir", (dir / ("cache-" + name)).string(),
+                                     "--poll-seconds", "1", "--preview-every", "0.2"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Child>(args, dir / (name + ".log"));
+}
+
+inline std::unique_ptr<httplib::Client> client(const std::string& url, const std::string& token) {
+    auto c = std::make_unique<httplib::Client>(url);
+    if (!token.empty()) c->set_bearer_token_auth(token.c_str());
+    c->set_connection_timeout(5, 0);
+    c->set_read_timeout(30, 0);
+    return c;
+}
+
+inline nlohmann::json tinySettings(int passes) {
+    return {{"width", 32}, {"height", 24}, {"passes", passes}, {"photons", 2000}, {"seed", 7}};
+}
+
+inline nlohmann::json body(const httplib::Result& r) {
+    return r ? nlohmann::json::parse(r->body, nullptr, false) : nlohmann::json();
+}
+
+inline std::string uploadGlb(httplib::Client& c, const std::string& name) {
+    auto r = c.Post("/api/v1/scenes", readText(scenePath(name)), "model/gltf-binary");
+    EXPECT_TRUE(r && (r->status == 201 || r->status == 200)) << (r ? r->body : "no answer");
+    return r ? body(r).value("id", "") : "";
+}
+
+inline httplib::Result postJob(httplib::Client& c, const std::string& scene, const nlohmann::json& settings,
+                               const httplib::Headers& headers = {}) {
+    return c.Post("/api/v1/jobs", headers, nlohmann::json{{"scene", scene}, {"settings", settings}}.dump(),
+                  "application/json");
+}
+
+inline std::string submit(httplib::Client& c, const std::string& scene, const nlohmann::json& settings) {
+    auto r = postJob(c, scene, settings);
+    EXPECT_TRUE(r && r->status == 201) << (r ? r->body : "no answer");
+    return r ? body(r).value("id", "") : "";
+}
+
+inline std::string jobState(httplib::Client& c, const std::string& id) {
+    auto j = body(c.Get(("/api/v1/jobs/" + id).c_str()));
+    return j.is_object() ? j.value("state", "") : "";
+}
+
+// Status and error code of an answer, for one-line expectations.
+inline std::string statusAndCode(const httplib::Result& r) {
+    if (!r) return "no answer";
+    auto j = body(r);
+    const std::string code = j.is_object() && j.contains("error") ? j["error"].value("code", "") : "";
+    return std::to_string(r->status) + (code.empty() ? "" : " " + code);
+}
+
+}  // namespace pf::test
