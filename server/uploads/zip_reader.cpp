@@ -32,6 +32,33 @@ bool looksLikeArchive(const std::string& name, std::string_view head) {
     return false;
 }
 
+uint32_t le(std::string_view s, size_t at, int bytes) {
+    uint32_t v = 0;
+    for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | uint8_t(s[at + size_t(i)]);
+    return v;
+}
+
+// libzip refuses an archive naming an entry twice ("File already exists"); this finds the name
+// (from the central directory, bounds-checked) so the answer can say which.
+std::string duplicateEntryName(std::string_view zip) {
+    if (zip.size() < 22) return {};
+    const size_t from = zip.size() > 65557 ? zip.size() - 65557 : 0;
+    const size_t eocd = zip.rfind(std::string_view("PK\x05\x06", 4));
+    if (eocd == std::string_view::npos || eocd < from || eocd + 22 > zip.size()) return {};
+    size_t at = le(zip, eocd + 16, 4);
+    const uint32_t count = le(zip, eocd + 10, 2);
+    std::vector<std::string> names;
+    for (uint32_t i = 0; i < count && at + 46 <= zip.size() && zip.substr(at, 4) == "PK\x01\x02"; ++i) {
+        const size_t nameLength = le(zip, at + 28, 2), extra = le(zip, at + 30, 2), comment = le(zip, at + 32, 2);
+        if (at + 46 + nameLength > zip.size()) break;
+        const std::string name(zip.substr(at + 46, nameLength));
+        if (std::find(names.begin(), names.end(), name) != names.end()) return name;
+        names.push_back(name);
+        at += 46 + nameLength + extra + comment;
+    }
+    return {};
+}
+
 struct ZipCloser {
     void operator()(zip_t* z) const { zip_discard(z); }
 };
@@ -49,6 +76,12 @@ std::vector<UploadFile> readZip(std::string_view archive, const UnpackLimits& li
     std::unique_ptr<zip_t, ZipCloser> zip(zip_open_from_source(source, ZIP_RDONLY | ZIP_CHECKCONS, &error));
     if (!zip) {
         zip_source_free(source);
+        if (zip_error_code_zip(&error) == ZIP_ER_INCONS || zip_error_code_zip(&error) == ZIP_ER_EXISTS)
+            if (const std::string name = duplicateEntryName(archive); !name.empty()) {
+                zip_error_fini(&error);
+                throw ApiError(422, "invalid_path", "upload file name '" + name.substr(0, 200) + "' is given twice",
+                               {{"path", name.substr(0, 200)}});
+            }
         const std::string why = zip_error_strerror(&error);
         zip_error_fini(&error);
         invalid("not a valid zip archive: " + why);

@@ -169,9 +169,10 @@ inline std::string jobState(httplib::Client& c, const std::string& id) {
 
 // Status and error code of an answer, for one-line expectations.
 inline std::string statusAndCode(const httplib::Result& r) {
-    if (!r) return "no answer";
+    if (!r) return "no answer (" + httplib::to_string(r.error()) + ")";
     auto j = body(r);
-    const std::string code = j.is_object() && j.contains("error") ? j["error"].value("code", "") : "";
+    const bool error = r->status >= 400 && j.is_object() && j.contains("error") && j["error"].is_object();
+    const std::string code = error ? j["error"].value("code", "") : "";
     return std::to_string(r->status) + (code.empty() ? "" : " " + code);
 }
 
