@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include "core/log.h"
 #include "handlers/api_error.h"
@@ -43,6 +44,15 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     http.set_read_timeout(m_config.readTimeoutSeconds, 0);
     http.set_write_timeout(m_config.writeTimeoutSeconds, 0);
     http.set_keep_alive_max_count(100);
+    // cpp-httplib listens with a backlog of 5 (compiled into Debian's library): a burst
+    // of connections (workers racing for a lease, a load test) overflows it, and some
+    // clients see their connection drop. The listening socket is remembered here and
+    // listen() is called again after binding with a backlog for bursts.
+    http.set_socket_options([this](socket_t sock) {
+        int yes = 1;
+        setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+        m_listenSocket = sock;
+    });
     const int threads = m_config.threads;
     http.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
     http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
@@ -116,6 +126,7 @@ int Server::bind() {
     if (m_config.port == 0) m_port = m_http->bind_to_any_port(m_config.host);
     else m_port = m_http->bind_to_port(m_config.host, m_config.port) ? m_config.port : -1;
     if (m_port < 0) throw std::runtime_error("Server::bind(): cannot listen on " + m_config.host + ":" + std::to_string(m_config.port));
+    if (m_listenSocket >= 0) ::listen(m_listenSocket, 1024);
     m_guard = std::make_unique<ConnectionGuard>(m_port, std::chrono::seconds(m_config.requestDeadlineSeconds),
                                                 m_config.maxConnectionsPerPeer);
     return m_port;

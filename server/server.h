@@ -62,6 +62,7 @@ private:
     std::unique_ptr<ConnectionGuard> m_guard;
     std::thread m_listener, m_sweeper;
     int m_port = -1;
+    int m_listenSocket = -1;
     std::mutex m_stopMutex;
 };
 

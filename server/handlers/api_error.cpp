@@ -12,12 +12,14 @@ nlohmann::json errorBody(const std::string& code, const std::string& message, co
 void sendError(httplib::Response& res, int status, const std::string& code, const std::string& message,
                const nlohmann::json& details) {
     res.status = status;
-    res.set_content(errorBody(code, message, details).dump(), "application/json");
+    // Messages may quote request bytes that are not UTF-8: replaced, never a throw.
+    res.set_content(errorBody(code, message, details).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                    "application/json");
 }
 
 void sendJson(httplib::Response& res, int status, const nlohmann::json& body) {
     res.status = status;
-    res.set_content(body.dump(), "application/json");
+    res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "application/json");
 }
 
 nlohmann::json parseJsonObject(const httplib::Request& req) {

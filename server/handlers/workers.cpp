@@ -108,7 +108,11 @@ void heartbeat(Context& ctx, const httplib::Request& req, httplib::Response& res
     const nlohmann::json body = parseJsonObject(req);
     rejectUnknownFields(body, {"passes", "errorEstimate"});
     auto lease = ctx.jobs.lease(id);
-    const int total = lease ? ctx.jobs.job(lease->jobId).value_or(JobRecord{}).passesTotal : 0;
+    auto job = lease ? ctx.jobs.job(lease->jobId) : std::nullopt;
+    // A deleted job (or an unknown lease) is 404 before the body is judged against the
+    // job, so the worker stops at its next heartbeat.
+    if (!job) requireLive(LeaseStatus::kUnknown);
+    const int total = job->passesTotal;
     const int passes = intField(body, "passes", 0, 0, std::max(total, 0));
     const LeaseStatus status = ctx.jobs.heartbeat(id, passes, optionalNumber(body, "errorEstimate"));
     if (status == LeaseStatus::kCancelled) {

@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 
 #include <atomic>
+#include <latch>
 #include <mutex>
 
 #include "service_harness.h"
@@ -118,7 +119,8 @@ TEST(Hostile, ADrainingServerAnswers503WithRetryAfterThenExits) {
 
 TEST(Hostile, WorkersRacingForOneJobGetExactlyOneLease) {
     auto dir = scratchDir("hostile_race");
-    auto server = startServer(dir, {"--client-token", kToken, "--threads", "48"});
+    // Every racer connects from 127.0.0.1: the per-peer connection cap is off here.
+    auto server = startServer(dir, {"--client-token", kToken, "--threads", "48", "--max-connections-per-peer", "0"});
     auto c = client(server.url, kToken);
     const std::string scene = uploadGlb(*c, "cornell_box.glb");
     const int kWorkers = 24;
@@ -132,19 +134,22 @@ TEST(Hostile, WorkersRacingForOneJobGetExactlyOneLease) {
     for (int round = 0; round < 5; ++round) {
         const std::string job = submit(*c, scene, tinySettings(1));
         std::atomic<int> granted{0}, empty{0}, other{0};
-        std::atomic<bool> go{false};
+        std::latch ready(kWorkers + 1);
         std::vector<std::thread> threads;
         for (int i = 0; i < kWorkers; ++i)
             threads.emplace_back([&, i] {
                 auto w = client(server.url, kWorkerToken);
                 const std::string req = nlohmann::json{{"worker", workers[size_t(i)]}, {"waitSeconds", 0}}.dump();
-                while (!go) std::this_thread::yield();
+                ready.arrive_and_wait();  // all at once
                 auto r = w->Post("/api/v1/leases", req, "application/json");
                 if (r && r->status == 200) ++granted;
                 else if (r && r->status == 204) ++empty;
-                else ++other;
+                else {
+                    ++other;
+                    std::printf("[ race ] lease request: %s\n", statusAndCode(r).c_str());
+                }
             });
-        go = true;
+        ready.arrive_and_wait();
         for (auto& t : threads) t.join();
         EXPECT_EQ(granted, 1) << "round " << round;
         EXPECT_EQ(empty, kWorkers - 1);
@@ -189,11 +194,12 @@ TEST(Hostile, AHugeDeclaredBodyIsRefusedFromItsHeadersAndBadJsonIsA4xx) {
     timeval tv{5, 0};
     setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
     const auto t0 = std::chrono::steady_clock::now();
+    std::string answer;
     char buffer[4096];
-    const ssize_t n = recv(fd, buffer, sizeof buffer, 0);
+    ssize_t n;
+    while (answer.find("}}") == std::string::npos && (n = recv(fd, buffer, sizeof buffer, 0)) > 0)
+        answer.append(buffer, size_t(n));
     EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
-    ASSERT_GT(n, 0);
-    const std::string answer(buffer, size_t(n));
     EXPECT_EQ(answer.rfind("HTTP/1.1 413", 0), 0u) << answer;
     EXPECT_NE(answer.find("too_large"), std::string::npos) << answer;
     close(fd);
