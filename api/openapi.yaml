@@ -51,7 +51,7 @@ paths:
               type: object
               required: [file]
               properties:
-                file: {type: array, items: {type: string, format: binary}}
+                file: {type: array, minItems: 1, items: {type: string, format: binary}}
       responses:
         '201': {description: Stored, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '200': {description: Already stored (same content hash, or the same file set), content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
@@ -81,6 +81,9 @@ paths:
       responses:
         '200': {description: The scene, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/scenes/{id}/file:
     get:
       tags: [scenes]
@@ -95,6 +98,9 @@ paths:
             model/gltf-binary: {schema: {type: string, format: binary}}
             model/gltf+json: {schema: {type: string, format: binary}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs:
     post:
       tags: [jobs]
@@ -123,10 +129,12 @@ paths:
       parameters:
         - {name: state, in: query, schema: {$ref: '#/components/schemas/JobState'}}
         - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
-        - {name: offset, in: query, schema: {type: integer, minimum: 0, default: 0}}
+        - {name: offset, in: query, schema: {type: integer, minimum: 0, maximum: 1073741824, default: 0}}
       responses:
         '200': {description: Newest first, content: {application/json: {schema: {$ref: '#/components/schemas/JobList'}}}}
         '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}:
     get:
       tags: [jobs]
@@ -135,6 +143,9 @@ paths:
       responses:
         '200': {description: The job, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
     delete:
       tags: [jobs]
       operationId: deleteJob
@@ -143,6 +154,9 @@ paths:
       responses:
         '204': {description: Deleted}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/cancel:
     post:
       tags: [jobs]
@@ -152,6 +166,9 @@ paths:
         '200': {description: Cancelled, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/events:
     get:
       tags: [jobs]
@@ -167,6 +184,8 @@ paths:
           content: {text/event-stream: {schema: {type: string}}}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/preview.png:
     get:
       tags: [jobs]
@@ -175,6 +194,9 @@ paths:
       responses:
         '200': {description: The latest preview, content: {image/png: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/result.exr:
     get:
       tags: [jobs]
@@ -183,6 +205,9 @@ paths:
       responses:
         '200': {description: Linear float RGB, content: {image/x-exr: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/result.png:
     get:
       tags: [jobs]
@@ -191,6 +216,9 @@ paths:
       responses:
         '200': {description: Tone-mapped sRGB, content: {image/png: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/workers:
     post:
       tags: [workers]
@@ -204,6 +232,8 @@ paths:
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases:
     post:
       tags: [workers]
@@ -218,6 +248,9 @@ paths:
         '204': {description: No work}
         '400': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/heartbeat:
     post:
       tags: [workers]
@@ -232,6 +265,10 @@ paths:
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/preview:
     put:
       tags: [workers]
@@ -247,6 +284,10 @@ paths:
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
         '429': {description: Too fast; wait Retry-After seconds, content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/checkpoint:
     put:
       tags: [workers]
@@ -262,6 +303,10 @@ paths:
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
     get:
       tags: [workers]
       operationId: getCheckpoint
@@ -272,6 +317,10 @@ paths:
         '200': {description: The checkpoint, content: {application/octet-stream: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/result:
     put:
       tags: [workers]
@@ -294,6 +343,10 @@ paths:
         '400': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/fail:
     post:
       tags: [workers]
@@ -308,6 +361,11 @@ paths:
         '204': {description: Recorded}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/schema/render-settings:
     get:
       tags: [health]
@@ -445,7 +503,13 @@ components:
         glRenderer: {type: string}
         software: {type: boolean}
     Worker:
-      allOf: [{$ref: '#/components/schemas/WorkerRegistration'}, {type: object, properties: {id: {type: string}}}]
+      type: object
+      properties:
+        id: {type: string}
+        name: {type: string}
+        eglDevice: {type: string}
+        glRenderer: {type: string}
+        software: {type: boolean}
     LeaseRequest:
       type: object
       additionalProperties: false

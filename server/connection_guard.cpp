@@ -60,11 +60,31 @@ void ConnectionGuard::requestArrived(const std::string& addr, int port) {
 }
 
 void ConnectionGuard::responseSent(const std::string& addr, int port) {
+    const std::string peer = key(addr, port);
+    {
+        std::lock_guard lock(m_mutex);
+        auto it = m_connections.find(peer);
+        if (it == m_connections.end()) return;
+        it->second.inHandler = false;
+        it->second.waitingSince = std::chrono::steady_clock::now();
+        if (!it->second.closeAfterResponse) return;
+    }
+    // The connection's fd, looked up now (the scan may not have seen it yet).
+    if (DIR* dir = opendir("/proc/self/fd")) {
+        while (dirent* e = readdir(dir)) {
+            if (e->d_name[0] == '.') continue;
+            const int fd = std::atoi(e->d_name);
+            if (fd != dirfd(dir) && acceptedPeer(fd, m_port) == peer) ::shutdown(fd, SHUT_RDWR);
+        }
+        closedir(dir);
+    }
+}
+
+void ConnectionGuard::closeAfterResponse(const std::string& addr, int port) {
     std::lock_guard lock(m_mutex);
-    auto it = m_connections.find(key(addr, port));
-    if (it == m_connections.end()) return;
-    it->second.inHandler = false;
-    it->second.waitingSince = std::chrono::steady_clock::now();
+    auto [it, added] = m_connections.try_emplace(key(addr, port));
+    if (added) it->second.waitingSince = std::chrono::steady_clock::now();
+    it->second.closeAfterResponse = true;
 }
 
 void ConnectionGuard::loop() {

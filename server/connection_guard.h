@@ -35,6 +35,12 @@ public:
     void requestArrived(const std::string& addr, int port);
     void responseSent(const std::string& addr, int port);
 
+    // Shuts the connection down once its response is sent: for a request whose body
+    // cpp-httplib does not read (GET, OPTIONS... with a body), so the unread bytes are
+    // never parsed as a next request; cpp-httplib 0.11 ignores "Connection: close" set
+    // by a handler.
+    void closeAfterResponse(const std::string& addr, int port);
+
     uint64_t cutByDeadline() const { return m_cutDeadline; }
     uint64_t cutByCap() const { return m_cutCap; }
 
@@ -44,6 +50,7 @@ private:
         std::chrono::steady_clock::time_point waitingSince;
         bool inHandler = false;
         bool seen = false;  // in the latest scan
+        bool closeAfterResponse = false;
     };
     void loop();
     void scan();

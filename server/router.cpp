@@ -126,11 +126,20 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
         }
     };
     const std::string pattern = toRegex(pathTemplate);
+    m_patterns.emplace_back(method, std::regex(pattern));
     if (method == "GET") m_server.Get(pattern, wrapped);
     else if (method == "POST") m_server.Post(pattern, wrapped);
     else if (method == "PUT") m_server.Put(pattern, wrapped);
     else if (method == "DELETE") m_server.Delete(pattern, wrapped);
     else throw std::logic_error("Router::add(): method " + method);
+}
+
+std::string Router::allowedMethods(const std::string& path) const {
+    std::string out;
+    for (const auto& [method, pattern] : m_patterns)
+        if (std::regex_match(path, pattern) && out.find(method) == std::string::npos)
+            out += (out.empty() ? "" : ", ") + method;
+    return out;
 }
 
 std::vector<std::string> Router::routes() const {

@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,8 @@ public:
     void add(const std::string& method, const std::string& pathTemplate, Scope scope, Handler handler);
     // "GET /api/v1/jobs/{id}", sorted.
     std::vector<std::string> routes() const;
+    // The methods some route serves at this path ("GET, DELETE"); empty: no route.
+    std::string allowedMethods(const std::string& path) const;
     Context& context() { return m_context; }
     // Called with every request that reached a route, before its token is checked.
     std::function<void(const httplib::Request&)> onRequest;
@@ -83,6 +86,7 @@ private:
     httplib::Server& m_server;
     Context& m_context;
     std::vector<std::string> m_routes;
+    std::vector<std::pair<std::string, std::regex>> m_patterns;  // method, path regex
 };
 
 // The path parameter n (1-based) of a matched route, checked by a validator.

@@ -64,20 +64,36 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     // read (cpp-httplib itself would read and discard it first), and the connection is
     // closed since the body is still on the wire.
     const size_t maxBody = m_config.maxUploadBytes;
-    http.set_pre_routing_handler([maxBody](const httplib::Request& req, httplib::Response& res) {
+    http.set_pre_routing_handler([this, maxBody](const httplib::Request& req, httplib::Response& res) {
         const std::string length = req.get_header_value("Content-Length");
+        // cpp-httplib reads a body only for POST, PUT, PATCH, and DELETE with a length: any
+        // other request carrying one leaves it on the wire, where it would be parsed as the
+        // next request, so its connection is closed after the answer.
+        const bool readsBody = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+                               (req.method == "DELETE" && !length.empty());
+        if (!readsBody && ((!length.empty() && length != "0") || req.has_header("Transfer-Encoding")) && m_guard)
+            m_guard->closeAfterResponse(req.remote_addr, req.remote_port);
         if (length.empty()) return httplib::Server::HandlerResponse::Unhandled;
         char* end = nullptr;
         errno = 0;
         const unsigned long long n = std::strtoull(length.c_str(), &end, 10);
         if (*end == '\0' && errno == 0 && n <= maxBody) return httplib::Server::HandlerResponse::Unhandled;
-        res.set_header("Connection", "close");
+        if (m_guard) m_guard->closeAfterResponse(req.remote_addr, req.remote_port);
         sendError(res, 413, "too_large", "the request body may be at most " + std::to_string(maxBody) + " bytes",
                   {{"limit", maxBody}});
         return httplib::Server::HandlerResponse::Handled;
     });
-    http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    http.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty()) return;
+        // A route's path with a method it does not serve (cpp-httplib answers 404, or 400
+        // for methods it has no dispatch for, such as TRACE): 405 with Allow.
+        if (res.status == 404 || res.status == 400)
+            if (const std::string allow = m_router ? m_router->allowedMethods(req.path) : "";
+                !allow.empty() && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos) {
+                res.set_header("Allow", allow);
+                sendError(res, 405, "method_not_allowed", req.method.substr(0, 16) + " is not served here; allowed: " + allow);
+                return;
+            }
         const int s = res.status;
         const std::string code = s == 404 ? "not_found" : s == 413 ? "too_large" : s == 400 ? "bad_request" : "http_error";
         const std::string message = s == 404   ? "no such route"

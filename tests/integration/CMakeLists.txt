@@ -14,3 +14,9 @@ foreach(suite upload trust hostile load tls)
 endforeach()
 find_package(ZLIB REQUIRED)
 target_link_libraries(upload_tests PRIVATE ZLIB::ZLIB)
+
+# schemathesis (PyPI, pinned in the script) against the live server from api/openapi.yaml.
+add_test(NAME Schemathesis.LiveServerMatchesOpenApi
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/schemathesis/run.sh $<TARGET_FILE:photonfarm-server>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(Schemathesis.LiveServerMatchesOpenApi PROPERTIES LABELS integration TIMEOUT 300)
