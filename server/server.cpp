@@ -60,9 +60,11 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
         // Method, path and status only: never headers (tokens) or query strings.
         log::debug("http: " + req.method + " " + req.path + " " + std::to_string(res.status));
     });
-    // A declared body over the limit is refused from its headers, before any of it is
-    // read (cpp-httplib itself would read and discard it first), and the connection is
-    // closed since the body is still on the wire.
+    // A body declared far over the limit (more than 4 times) is refused from its headers,
+    // before any of it is read. A client still writing such a body may see its
+    // connection reset instead of the 413; so a body only somewhat over the limit is left
+    // to cpp-httplib, which reads and discards it and then answers 413 (through the
+    // error handler), which such a client does read.
     const size_t maxBody = m_config.maxUploadBytes;
     http.set_pre_routing_handler([this, maxBody](const httplib::Request& req, httplib::Response& res) {
         const std::string length = req.get_header_value("Content-Length");
@@ -77,8 +79,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
         char* end = nullptr;
         errno = 0;
         const unsigned long long n = std::strtoull(length.c_str(), &end, 10);
-        if (*end == '\0' && errno == 0 && n <= maxBody) return httplib::Server::HandlerResponse::Unhandled;
-        if (m_guard) m_guard->closeAfterResponse(req.remote_addr, req.remote_port);
+        if (*end == '\0' && errno == 0 && n <= maxBody * 4) return httplib::Server::HandlerResponse::Unhandled;
         sendError(res, 413, "too_large", "the request body may be at most " + std::to_string(maxBody) + " bytes",
                   {{"limit", maxBody}});
         return httplib::Server::HandlerResponse::Handled;

@@ -158,6 +158,8 @@ int Database::execute(const std::string& sql, const std::vector<SqlValue>& param
     return sqlite3_changes(m_db);
 }
 
+int Database::latestSchemaVersion() { return int(std::size(kMigrations)); }
+
 int Database::schemaVersion() {
     std::lock_guard lock(m_mutex);
     Statement s = prepare("SELECT COALESCE(MAX(version), 0) FROM migrations");

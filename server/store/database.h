@@ -60,6 +60,7 @@ public:
     // Runs sql with the parameters; returns how many rows it changed.
     int execute(const std::string& sql, const std::vector<SqlValue>& params = {});
     int schemaVersion();
+    static int latestSchemaVersion();  // how many migrations this build has
     std::string journalMode();
 
     // Serialises all use of the connection; a Transaction holds it.

@@ -35,7 +35,7 @@ struct Fixture {
 TEST(JobStateMachine, RunsQueuedLeasedRunningDone) {
     Fixture f("lifecycle");
     EXPECT_EQ(f.db.journalMode(), "wal");
-    EXPECT_EQ(f.db.schemaVersion(), 1);
+    EXPECT_EQ(f.db.schemaVersion(), Database::latestSchemaVersion());
     const JobRecord job = f.submit();
     EXPECT_EQ(job.state, "queued");
     auto lease = f.jobs.leaseNext(f.worker);
@@ -154,7 +154,7 @@ TEST(JobStateMachine, StateSurvivesReopeningTheStore) {
     JobStateMachine jobs(db, clock, {10'000, 3});
     EXPECT_EQ(jobs.job(jobId)->state, "running");
     EXPECT_EQ(jobs.heartbeat(leaseId, 3, std::nullopt), LeaseStatus::kOk) << "a live lease outlives a restart";
-    EXPECT_EQ(db.schemaVersion(), 1);
+    EXPECT_EQ(db.schemaVersion(), Database::latestSchemaVersion());
 }
 
 }  // namespace
