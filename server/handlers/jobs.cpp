@@ -90,7 +90,7 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
 void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const std::string state = req.has_param("state") ? req.get_param_value("state") : "";
     const auto& states = JobStateMachine::states();
-    if (!state.empty() && std::find(states.begin(), states.end(), state) == states.end())
+    if (req.has_param("state") && std::find(states.begin(), states.end(), state) == states.end())
         throw ApiError(400, "invalid_parameter", "state must be one of queued, leased, running, done, failed, cancelled",
                        {{"parameter", "state"}});
     const int limit = queryInt(req, "limit", 20, 1, 100);

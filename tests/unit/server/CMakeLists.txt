@@ -1,3 +1,3 @@
 photonfarm_add_test(server_unit_tests LABEL unit
-  SOURCES job_state_machine_test.cpp openapi_routes_test.cpp)
+  SOURCES job_state_machine_test.cpp openapi_routes_test.cpp trust_unit_test.cpp)
 target_link_libraries(server_unit_tests PRIVATE photonfarm_server)
