@@ -7,6 +7,11 @@ info:
     pulling workers, and clients follow a job's events as server-sent events.
     Every non-2xx answer has the Error body. Client routes need a client bearer token,
     worker routes a worker token: no token or an unknown one is 401, the other kind 403.
+    Each client token belongs to a named client: jobs and scenes record the client that
+    made them, and a client sees and acts on its own only (another client's job or scene
+    answers 404, exactly like a missing one). An admin token sees every client's.
+    Limits answer 429 (a client's active jobs) or 503 (the queue is full, or the server is
+    shutting down), both with Retry-After.
     The server also serves the browser client (the files of web/, or --web DIR) at "/"
     as static files; those are not API routes and are not listed here.
 servers:
@@ -24,21 +29,51 @@ paths:
     post:
       tags: [scenes]
       operationId: uploadScene
-      summary: Upload a .glb, or a .gltf whose buffers and images are data URIs
+      summary: Upload a scene, validated by the engine's loader before it is accepted
+      description: |
+        A .glb (or a .gltf whose buffers and images are data URIs) as the body; or a .gltf
+        with its files as multipart/form-data, one part named "file" per file whose
+        filename is the file's path relative to the scene folder; or a zip of the .gltf and
+        its files (one top folder allowed). A file set must hold exactly one .gltf or .glb;
+        it is repacked into one self-contained .glb (format "glb"). A URI outside the
+        upload is refused with 422 naming it. Zips are read as hostile: total inflated
+        bytes, entry count and per-entry compression ratio are limited while inflating
+        (413); "..", absolute paths, backslashes, drive letters, duplicate names,
+        symbolic links and nested archives are refused (422).
       requestBody:
         required: true
         content:
           model/gltf-binary: {schema: {type: string, format: binary}}
           model/gltf+json: {schema: {type: string, format: binary}}
           application/octet-stream: {schema: {type: string, format: binary}}
+          application/zip: {schema: {type: string, format: binary}}
+          multipart/form-data:
+            schema:
+              type: object
+              required: [file]
+              properties:
+                file: {type: array, minItems: 1, items: {type: string, format: binary}}
       responses:
         '201': {description: Stored, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
-        '200': {description: Already stored (same content hash), content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
+        '200': {description: Already stored (same content hash, or the same file set), content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
         '413': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+    get:
+      tags: [scenes]
+      operationId: listScenes
+      summary: The scenes this client uploaded (every client's with the admin token), newest first
+      parameters:
+        - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: offset, in: query, schema: {type: integer, minimum: 0, maximum: 1073741824, default: 0}}
+      responses:
+        '200': {description: A page of scenes, content: {application/json: {schema: {$ref: '#/components/schemas/SceneList'}}}}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/scenes/{id}:
     get:
       tags: [scenes]
@@ -47,6 +82,9 @@ paths:
       responses:
         '200': {description: The scene, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/scenes/{id}/file:
     get:
       tags: [scenes]
@@ -61,6 +99,9 @@ paths:
             model/gltf-binary: {schema: {type: string, format: binary}}
             model/gltf+json: {schema: {type: string, format: binary}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs:
     post:
       tags: [jobs]
@@ -81,6 +122,8 @@ paths:
         '403': {$ref: '#/components/responses/Error'}
         '413': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '429': {$ref: '#/components/responses/TooMany'}
+        '503': {$ref: '#/components/responses/Unavailable'}
     get:
       tags: [jobs]
       operationId: listJobs
@@ -94,10 +137,12 @@ paths:
           explode: true
           schema: {type: array, maxItems: 32, items: {type: string, pattern: '^[A-Za-z0-9._/-]{1,63}=.*$'}}
         - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
-        - {name: offset, in: query, schema: {type: integer, minimum: 0, default: 0}}
+        - {name: offset, in: query, schema: {type: integer, minimum: 0, maximum: 1073741824, default: 0}}
       responses:
         '200': {description: Newest first, content: {application/json: {schema: {$ref: '#/components/schemas/JobList'}}}}
         '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}:
     get:
       tags: [jobs]
@@ -106,6 +151,9 @@ paths:
       responses:
         '200': {description: The job, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
     delete:
       tags: [jobs]
       operationId: deleteJob
@@ -114,6 +162,9 @@ paths:
       responses:
         '204': {description: Deleted}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/cancel:
     post:
       tags: [jobs]
@@ -123,6 +174,9 @@ paths:
         '200': {description: Cancelled, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/events:
     get:
       tags: [jobs]
@@ -138,6 +192,8 @@ paths:
           content: {text/event-stream: {schema: {type: string}}}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/preview.png:
     get:
       tags: [jobs]
@@ -146,6 +202,9 @@ paths:
       responses:
         '200': {description: The latest preview, content: {image/png: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/tiles:
     get:
       tags: [jobs]
@@ -165,6 +224,8 @@ paths:
           content: {application/octet-stream: {schema: {$ref: '#/components/schemas/TileSet'}}}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/result.exr:
     get:
       tags: [jobs]
@@ -173,6 +234,9 @@ paths:
       responses:
         '200': {description: Linear float RGB, content: {image/x-exr: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/result.png:
     get:
       tags: [jobs]
@@ -181,6 +245,9 @@ paths:
       responses:
         '200': {description: Tone-mapped sRGB, content: {image/png: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/batches:
     post:
       tags: [batches]
@@ -211,6 +278,8 @@ paths:
       responses:
         '200': {description: 'Newest first (without the job lists)', content: {application/json: {schema: {$ref: '#/components/schemas/BatchList'}}}}
         '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/batches/{id}:
     get:
       tags: [batches]
@@ -219,6 +288,8 @@ paths:
       responses:
         '200': {description: 'The batch; state, counts and progress derived from its jobs', content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
     delete:
       tags: [batches]
       operationId: deleteBatch
@@ -227,6 +298,8 @@ paths:
       responses:
         '204': {description: Deleted}
         '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/batches/{id}/cancel:
     post:
       tags: [batches]
@@ -237,6 +310,8 @@ paths:
         '200': {description: Cancelled, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/batches/{id}/events:
     get:
       tags: [batches]
@@ -252,6 +327,8 @@ paths:
           content: {text/event-stream: {schema: {type: string}}}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/batches/{id}/results:
     get:
       tags: [batches]
@@ -260,6 +337,8 @@ paths:
       responses:
         '200': {description: 'Per frame: its job, state and result URLs (null until done)', content: {application/json: {schema: {$ref: '#/components/schemas/BatchResults'}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/batches/{id}/results.zip:
     get:
       tags: [batches]
@@ -270,6 +349,8 @@ paths:
         '200': {description: The zip, content: {application/zip: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/workers:
     post:
       tags: [workers]
@@ -283,6 +364,8 @@ paths:
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
     get:
       tags: [workers]
       operationId: listWorkers
@@ -300,6 +383,8 @@ paths:
       responses:
         '200': {description: Enabled, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerStatus'}}}}
         '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/leases:
     post:
       tags: [workers]
@@ -317,6 +402,9 @@ paths:
           description: 'The other kind of token, or code worker_quarantined: the worker failed --worker-failure-limit leases in a row and may not lease until details.until (ms since the Unix epoch; Retry-After in seconds) or a client enables it'
           content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
         '422': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/heartbeat:
     post:
       tags: [workers]
@@ -331,6 +419,10 @@ paths:
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/preview:
     put:
       tags: [workers]
@@ -346,6 +438,10 @@ paths:
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
         '429': {description: Too fast; wait Retry-After seconds, content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/tiles:
     post:
       tags: [workers]
@@ -369,6 +465,8 @@ paths:
         '410': {$ref: '#/components/responses/Error'}
         '413': {$ref: '#/components/responses/Error'}
         '429': {description: 'Too fast; wait Retry-After seconds (details.retryAfterMs)', content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/checkpoint:
     put:
       tags: [workers]
@@ -384,6 +482,10 @@ paths:
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
     get:
       tags: [workers]
       operationId: getCheckpoint
@@ -394,6 +496,10 @@ paths:
         '200': {description: The checkpoint, content: {application/octet-stream: {schema: {type: string, format: binary}}}}
         '404': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/result:
     put:
       tags: [workers]
@@ -416,6 +522,10 @@ paths:
         '400': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/fail:
     post:
       tags: [workers]
@@ -430,6 +540,11 @@ paths:
         '204': {description: Recorded}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
   /api/v1/schema/render-settings:
     get:
       tags: [health]
@@ -466,7 +581,7 @@ paths:
           content: {text/plain: {schema: {type: string}}}
 components:
   securitySchemes:
-    clientToken: {type: http, scheme: bearer, description: 'PHOTONFARM_CLIENT_TOKEN / --client-token'}
+    clientToken: {type: http, scheme: bearer, description: 'a named client''s token: --client-token NAME=TOKEN, PHOTONFARM_CLIENT_TOKENS="alice=t1,bob=t2" (PHOTONFARM_CLIENT_TOKEN: client "default"); or the admin token (--admin-token)'}
     workerToken: {type: http, scheme: bearer, description: 'PHOTONFARM_WORKER_TOKEN / --worker-token'}
   parameters:
     JobId: {name: id, in: path, required: true, schema: {type: string, pattern: '^job_[0-9a-f]{16}$'}}
@@ -478,6 +593,16 @@ components:
     Error:
       description: An error
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+    Unavailable:
+      description: 'The server is shutting down (shutting_down) or the queue is full (queue_full): retry after Retry-After seconds'
+      headers:
+        Retry-After: {schema: {type: integer}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+    TooMany:
+      description: 'Over a limit of this client (too_many_jobs: its queued and running jobs): retry after Retry-After seconds'
+      headers:
+        Retry-After: {schema: {type: integer}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
   schemas:
     Error:
       type: object
@@ -487,7 +612,7 @@ components:
           type: object
           required: [code, message, details]
           properties:
-            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, invalid_tiles, too_many_tiles, internal]}
+            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, internal, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, too_many_jobs, queue_full, shutting_down, invalid_tiles, too_many_tiles, worker_quarantined, unknown_batch, no_cameras, invalid_frames]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
     RenderSettings:
@@ -495,10 +620,15 @@ components:
     JobState:
       type: string
       enum: [queued, leased, running, done, failed, cancelled]
+    SceneList:
+      type: object
+      properties:
+        scenes: {type: array, items: {$ref: '#/components/schemas/Scene'}}
+        nextOffset: {type: [integer, 'null']}
     Scene:
       type: object
       properties:
-        id: {type: string, description: hex SHA-256 of the uploaded bytes}
+        id: {type: string, description: 'hex SHA-256 of the stored bytes (for a file set: of the .glb it was packed into)'}
         format: {type: string, enum: [glb, gltf]}
         bytes: {type: integer}
         triangles: {type: integer}
@@ -529,6 +659,7 @@ components:
         id: {type: string}
         name: {type: string}
         scene: {type: string}
+        owner: {type: string, description: the client that created the job}
         state: {$ref: '#/components/schemas/JobState'}
         priority: {type: integer}
         settings: {$ref: '#/components/schemas/RenderSettings'}
@@ -670,7 +801,13 @@ components:
         glRenderer: {type: string}
         software: {type: boolean}
     Worker:
-      allOf: [{$ref: '#/components/schemas/WorkerRegistration'}, {type: object, properties: {id: {type: string}}}]
+      type: object
+      properties:
+        id: {type: string}
+        name: {type: string}
+        eglDevice: {type: string}
+        glRenderer: {type: string}
+        software: {type: boolean}
     LeaseRequest:
       type: object
       additionalProperties: false

@@ -2,6 +2,7 @@
 # photonfarm-server executable; `photonfarm serve` links it too.
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 find_package(ZLIB REQUIRED)  # crc32 for the batch results zip (store/stored_zip.cpp)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # reading uploaded zips (uploads/zip_reader.cpp)
 
 add_library(photonfarm_server STATIC
   server.cpp serve_main.cpp router.cpp job_state_machine.cpp farm_metrics.cpp
@@ -9,10 +10,11 @@ add_library(photonfarm_server STATIC
   store/tile_store.cpp
   handlers/api_error.cpp handlers/job_requests.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/batches.cpp
   handlers/workers.cpp handlers/tiles.cpp
-  handlers/events.cpp handlers/health.cpp)
+  handlers/events.cpp handlers/health.cpp
+  connection_guard.cpp uploads/upload_files.cpp uploads/zip_reader.cpp uploads/glb_packer.cpp)
 target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_server
-  PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 nlohmann_json::nlohmann_json
+  PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 PkgConfig::LIBZIP nlohmann_json::nlohmann_json
   PRIVATE ZLIB::ZLIB photonfarm_warnings)
 
 # The web client's default folder (serve_main.cpp) and the settings schema, embedded so

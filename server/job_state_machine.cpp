@@ -11,9 +11,9 @@ namespace {
 const char* kJobColumns =
     "id, scene_id, name, state, priority, settings, passes_done, passes_total, checkpoint_passes, "
     "failures, error_estimate, error_message, worker_id, has_preview, has_result, created_ms, "
-    "updated_ms, started_ms, finished_ms, batch_id, frame, labels";
+    "updated_ms, started_ms, finished_ms, batch_id, frame, labels, owner";
 
-const char* kBatchColumns = "id, scene_id, name, priority, labels, settings, frames, cancelled_ms, created_ms";
+const char* kBatchColumns = "id, scene_id, name, priority, labels, settings, frames, cancelled_ms, created_ms, owner";
 
 JobRecord readJob(const Statement& s) {
     JobRecord j;
@@ -39,6 +39,7 @@ JobRecord readJob(const Statement& s) {
     j.batchId = s.text(19);
     if (!s.isNull(20)) j.frame = int(s.integer(20));
     j.labels = nlohmann::json::parse(s.text(21));
+    j.owner = s.text(22);
     return j;
 }
 
@@ -53,6 +54,7 @@ BatchRecord readBatch(const Statement& s) {
     b.frames = int(s.integer(6));
     if (!s.isNull(7)) b.cancelledMs = s.integer(7);
     b.createdMs = s.integer(8);
+    b.owner = s.text(9);
     return b;
 }
 
@@ -133,21 +135,37 @@ std::pair<JobRecord, bool> JobStateMachine::create(const NewJob& n) {
             return {*job(id), false};
         }
     }
+    checkLimitsLocked(n.owner, 1, n.maxActiveForOwner, n.maxQueued);
     const std::string id = insertJobLocked(n);
     t.commit();
     return {*job(id), true};
+}
+
+void JobStateMachine::checkLimitsLocked(const std::string& owner, int64_t adding, int maxActiveForOwner, int maxQueued) {
+    auto count = [this](const char* sql, const std::string& owner) {
+        Statement s = m_db.prepare(sql);
+        if (!owner.empty()) s.bind(1, owner);
+        s.step();
+        return s.integer(0);
+    };
+    if (maxQueued > 0 && count("SELECT COUNT(*) FROM jobs WHERE state = 'queued'", "") + adding > maxQueued)
+        throw JobLimitError(true, maxQueued);
+    if (maxActiveForOwner > 0 &&
+        count("SELECT COUNT(*) FROM jobs WHERE owner = ? AND state IN ('queued', 'leased', 'running')", owner) + adding >
+            maxActiveForOwner)
+        throw JobLimitError(false, maxActiveForOwner);
 }
 
 std::string JobStateMachine::insertJobLocked(const NewJob& n) {
     const std::string id = newJobId();
     const int64_t now = m_clock.nowMs();
     m_db.execute("INSERT INTO jobs(id, seq, scene_id, name, priority, settings, state, passes_total, "
-                 "idempotency_key, created_ms, updated_ms, batch_id, frame, labels) "
-                 "VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?, ?, ?, ?, 'queued', ?, ?, ?, ?, ?, ?, ?)",
+                 "idempotency_key, created_ms, updated_ms, batch_id, frame, labels, owner) "
+                 "VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?, ?, ?, ?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?)",
                  {id, n.sceneId, n.name, int64_t(n.priority), n.settings.dump(), int64_t(n.passesTotal),
                   n.idempotencyKey.empty() ? SqlValue(nullptr) : SqlValue(n.idempotencyKey), now, now,
                   n.batchId.empty() ? SqlValue(nullptr) : SqlValue(n.batchId),
-                  n.frame ? SqlValue(int64_t(*n.frame)) : SqlValue(nullptr), n.labels.dump()});
+                  n.frame ? SqlValue(int64_t(*n.frame)) : SqlValue(nullptr), n.labels.dump(), n.owner});
     addEvent(id, "state", {{"state", "queued"}});
     return id;
 }
@@ -163,13 +181,14 @@ std::pair<BatchRecord, bool> JobStateMachine::createBatch(const NewBatch& n) {
             return {*batch(id), false};
         }
     }
+    checkLimitsLocked(n.owner, int64_t(n.frames.size()), n.maxActiveForOwner, n.maxQueued);
     const std::string id = newBatchId();
     const int64_t now = m_clock.nowMs();
     m_db.execute("INSERT INTO batches(id, seq, scene_id, name, priority, labels, settings, frames, idempotency_key, "
-                 "created_ms) VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM batches), ?, ?, ?, ?, ?, ?, ?, ?)",
+                 "created_ms, owner) VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM batches), ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                  {id, n.sceneId, n.name, int64_t(n.priority), n.labels.dump(), n.settings.dump(),
                   int64_t(n.frames.size()), n.idempotencyKey.empty() ? SqlValue(nullptr) : SqlValue(n.idempotencyKey),
-                  now});
+                  now, n.owner});
     for (size_t i = 0; i < n.frames.size(); ++i) {
         NewJob job;
         job.sceneId = n.sceneId;
@@ -181,6 +200,7 @@ std::pair<BatchRecord, bool> JobStateMachine::createBatch(const NewBatch& n) {
         job.labels = n.labels;
         job.batchId = id;
         job.frame = int(i);
+        job.owner = n.owner;
         insertJobLocked(job);
         addToBatchLocked(id, "queued", 1, 0);
         m_db.execute("UPDATE batches SET passes_total = passes_total + ? WHERE id = ?", {int64_t(job.passesTotal), id});
@@ -200,10 +220,11 @@ std::optional<BatchRecord> JobStateMachine::batch(const std::string& id) {
     return readBatch(s);
 }
 
-std::vector<BatchRecord> JobStateMachine::listBatches(int limit, int offset) {
+std::vector<BatchRecord> JobStateMachine::listBatches(int limit, int offset, const std::string& owner) {
     std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare(std::string("SELECT ") + kBatchColumns + " FROM batches ORDER BY seq DESC LIMIT ? OFFSET ?");
-    s.bind(1, int64_t(limit)).bind(2, int64_t(offset));
+    Statement s = m_db.prepare(std::string("SELECT ") + kBatchColumns +
+                               " FROM batches WHERE (? = '' OR owner = ?) ORDER BY seq DESC LIMIT ? OFFSET ?");
+    s.bind(1, owner).bind(2, owner).bind(3, int64_t(limit)).bind(4, int64_t(offset));
     std::vector<BatchRecord> out;
     while (s.step()) out.push_back(readBatch(s));
     return out;
@@ -323,9 +344,10 @@ std::optional<JobRecord> JobStateMachine::job(const std::string& id) {
     return readJob(s);
 }
 
-std::vector<JobRecord> JobStateMachine::list(const std::string& state, int limit, int offset) {
+std::vector<JobRecord> JobStateMachine::list(const std::string& state, int limit, int offset, const std::string& owner) {
     JobFilter filter;
     filter.state = state;
+    filter.owner = owner;
     return list(filter, limit, offset);
 }
 
@@ -333,12 +355,13 @@ std::vector<JobRecord> JobStateMachine::list(const JobFilter& filter, int limit,
     std::lock_guard lock(m_db.mutex());
     // Label keys are checked (labels.h) to be plain, so the quoted JSON path is safe;
     // it is bound as a parameter all the same.
-    std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE (? = '' OR state = ?) AND (? = '' OR batch_id = ?)";
+    std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE (? = '' OR state = ?) AND (? = '' OR batch_id = ?) AND (? = '' OR owner = ?)";
     for (size_t i = 0; i < filter.labels.size(); ++i) sql += " AND json_extract(labels, ?) = ?";
     sql += " ORDER BY seq DESC LIMIT ? OFFSET ?";
     Statement s = m_db.prepare(sql);
     int n = 1;
     s.bind(n++, filter.state).bind(n++, filter.state).bind(n++, filter.batchId).bind(n++, filter.batchId);
+    s.bind(n++, filter.owner).bind(n++, filter.owner);
     for (const auto& [key, value] : filter.labels) s.bind(n++, "$.\"" + key + "\"").bind(n++, value);
     s.bind(n++, int64_t(limit)).bind(n++, int64_t(offset));
     std::vector<JobRecord> out;

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ namespace pf::server {
 
 struct JobRecord {
     std::string id, sceneId, name, state;
+    std::string owner;  // the client that created it (trust)
     int priority = 0;
     nlohmann::json settings;
     int passesDone = 0, passesTotal = 0, checkpointPasses = 0, failures = 0;
@@ -76,6 +78,17 @@ struct NewJob {
     nlohmann::json labels = nlohmann::json::object();  // already validated (labels.h)
     std::string batchId;         // set by createBatch
     std::optional<int> frame;
+    std::string owner = "default";
+    // Checked in the creating transaction (0: no limit): JobLimitError past either.
+    int maxActiveForOwner = 0;  // queued + leased + running jobs of this owner
+    int maxQueued = 0;          // queued jobs of every owner
+};
+
+// create() or createBatch() refused over a limit; queueFull: maxQueued, else the owner's.
+struct JobLimitError : std::runtime_error {
+    JobLimitError(bool full, int n) : std::runtime_error("job limit"), queueFull(full), limit(n) {}
+    bool queueFull;
+    int limit;
 };
 
 struct BatchRecord {
@@ -85,6 +98,7 @@ struct BatchRecord {
     int frames = 0;
     std::optional<int64_t> cancelledMs;
     int64_t createdMs = 0;
+    std::string owner = "default";
 };
 
 // What a batch's jobs add up to.
@@ -104,11 +118,14 @@ struct NewBatch {
     // One per frame, in frame order: validated settings (RenderSettings::toJson) and passes.
     std::vector<std::pair<nlohmann::json, int>> frames;
     std::string idempotencyKey;
+    std::string owner = "default";
+    int maxActiveForOwner = 0, maxQueued = 0;  // as NewJob's, counting every frame
 };
 
 struct JobFilter {
     std::string state, batchId;                               // empty: any
     std::vector<std::pair<std::string, std::string>> labels;  // every one must match
+    std::string owner;                                        // empty: every owner's
 };
 
 class JobStateMachine {
@@ -125,14 +142,15 @@ public:
     // A new queued job; with an idempotency key seen before, that job and false.
     std::pair<JobRecord, bool> create(const NewJob& job);
     std::optional<JobRecord> job(const std::string& id);
-    std::vector<JobRecord> list(const std::string& state, int limit, int offset);
+    // owner empty: every owner's jobs.
+    std::vector<JobRecord> list(const std::string& state, int limit, int offset, const std::string& owner = "");
     std::vector<JobRecord> list(const JobFilter& filter, int limit, int offset);
 
     // A new batch and its jobs (frame i is job i), or with an idempotency key seen
     // before, that batch and false.
     std::pair<BatchRecord, bool> createBatch(const NewBatch& batch);
     std::optional<BatchRecord> batch(const std::string& id);
-    std::vector<BatchRecord> listBatches(int limit, int offset);
+    std::vector<BatchRecord> listBatches(int limit, int offset, const std::string& owner = "");  // owner empty: all
     std::vector<JobRecord> batchJobs(const std::string& batchId);  // in frame order
     BatchSummary summary(const std::string& batchId);
     BatchSummary recomputedSummary(const std::string& batchId);  // from the jobs, O(frames): for tests
@@ -179,6 +197,8 @@ private:
     void expireLocked(const LeaseRecord& lease);
     void failLocked(const std::string& jobId, const std::string& message);
     void leaseFailedLocked(const std::string& workerId);
+    // JobLimitError when adding jobs for owner would pass either limit (0: none).
+    void checkLimitsLocked(const std::string& owner, int64_t adding, int maxActiveForOwner, int maxQueued);
     std::string insertJobLocked(const NewJob& job);
     BatchSummary summaryLocked(const std::string& batchId);
     // Keeps the batch's sums (batches.n_*, passes_done) in step with its jobs.

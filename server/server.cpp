@@ -1,12 +1,16 @@
 #include "server.h"
 
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include "core/log.h"
 #include "handlers/api_error.h"
 #include "job_state_machine.h"
+#include "connection_guard.h"
 #include "router.h"
 #include "store/catalog.h"
 #include "store/database.h"
@@ -43,7 +47,17 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
         *m_db, m_clock, JobStateMachine::Options{m_config.leaseMs, m_config.retryLimit, m_config.workerFailureLimit,
                                                    m_config.quarantineMs});
     m_context.reset(new Context{m_config, m_clock, *m_jobs, *m_catalog, *m_files});
-    m_http = std::make_unique<httplib::Server>();
+    // HTTPS with a certificate and key (PEM), through the OpenSSL support Debian's
+    // cpp-httplib is built with; a plain-HTTP request to that port fails its handshake.
+    if (!m_config.tlsCert.empty()) {
+        auto tls = std::make_unique<httplib::SSLServer>(m_config.tlsCert.c_str(), m_config.tlsKey.c_str());
+        if (!tls->is_valid())
+            throw std::runtime_error("Server: cannot use the TLS certificate " + m_config.tlsCert.string() + " and key " +
+                                     m_config.tlsKey.string());
+        m_http = std::move(tls);
+    } else {
+        m_http = std::make_unique<httplib::Server>();
+    }
 
     // Limits are explicit (STYLE.md rule 10).
     httplib::Server& http = *m_http;
@@ -52,11 +66,56 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     http.set_write_timeout(m_config.writeTimeoutSeconds, 0);
     http.set_keep_alive_max_count(100);
     http.set_tcp_nodelay(true);  // replies go out in pieces: no 40 ms Nagle / delayed-ACK stall each
+    // cpp-httplib listens with a backlog of 5 (compiled into Debian's library): a burst
+    // of connections (workers racing for a lease, a load test) overflows it, and some
+    // clients see their connection drop. The listening socket is remembered here and
+    // listen() is called again after binding with a backlog for bursts.
+    http.set_socket_options([this](socket_t sock) {
+        int yes = 1;
+        setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+        m_listenSocket = sock;
+    });
     const int threads = m_config.threads;
     http.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
-    http.set_logger([](const httplib::Request& req, const httplib::Response& res) { logRequest(req, res); });
-    http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+        if (m_guard) m_guard->responseSent(req.remote_addr, req.remote_port);
+        logRequest(req, res);  // method, path and status only: never headers (tokens) or queries
+    });
+    // A body declared far over the limit (more than 4 times) is refused from its headers,
+    // before any of it is read. A client still writing such a body may see its
+    // connection reset instead of the 413; so a body only somewhat over the limit is left
+    // to cpp-httplib, which reads and discards it and then answers 413 (through the
+    // error handler), which such a client does read.
+    const size_t maxBody = m_config.maxUploadBytes;
+    http.set_pre_routing_handler([this, maxBody](const httplib::Request& req, httplib::Response& res) {
+        const std::string length = req.get_header_value("Content-Length");
+        // cpp-httplib reads a body only for POST, PUT, PATCH, and DELETE with a length: any
+        // other request carrying one leaves it on the wire, where it would be parsed as the
+        // next request, so its connection is closed after the answer.
+        const bool readsBody = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+                               (req.method == "DELETE" && !length.empty());
+        if (!readsBody && ((!length.empty() && length != "0") || req.has_header("Transfer-Encoding")) && m_guard)
+            m_guard->closeAfterResponse(req.remote_addr, req.remote_port);
+        if (length.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        char* end = nullptr;
+        errno = 0;
+        const unsigned long long n = std::strtoull(length.c_str(), &end, 10);
+        if (*end == '\0' && errno == 0 && n <= maxBody * 4) return httplib::Server::HandlerResponse::Unhandled;
+        sendError(res, 413, "too_large", "the request body may be at most " + std::to_string(maxBody) + " bytes",
+                  {{"limit", maxBody}});
+        return httplib::Server::HandlerResponse::Handled;
+    });
+    http.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
         if (!res.body.empty()) return;
+        // A route's path with a method it does not serve (cpp-httplib answers 404, or 400
+        // for methods it has no dispatch for, such as TRACE): 405 with Allow.
+        if (res.status == 404 || res.status == 400)
+            if (const std::string allow = m_router ? m_router->allowedMethods(req.path) : "";
+                !allow.empty() && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos) {
+                res.set_header("Allow", allow);
+                sendError(res, 405, "method_not_allowed", req.method.substr(0, 16) + " is not served here; allowed: " + allow);
+                return;
+            }
         const int s = res.status;
         const std::string code = s == 404 ? "not_found" : s == 413 ? "too_large" : s == 400 ? "bad_request" : "http_error";
         const std::string message = s == 404   ? "no such route"
@@ -81,6 +140,9 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     }
 
     m_router = std::make_unique<Router>(http, *m_context);
+    m_router->onRequest = [this](const httplib::Request& req) {
+        if (m_guard) m_guard->requestArrived(req.remote_addr, req.remote_port);
+    };
     // The settings schema (api/render_settings.schema.json, embedded at build time):
     // the web client builds its settings form and validation messages from it.
     m_router->add("GET", "/api/v1/schema/render-settings", Scope::kPublic, [](const auto&, auto& res) {
@@ -104,6 +166,9 @@ int Server::bind() {
     if (m_config.port == 0) m_port = m_http->bind_to_any_port(m_config.host);
     else m_port = m_http->bind_to_port(m_config.host, m_config.port) ? m_config.port : -1;
     if (m_port < 0) throw std::runtime_error("Server::bind(): cannot listen on " + m_config.host + ":" + std::to_string(m_config.port));
+    if (m_listenSocket >= 0) ::listen(m_listenSocket, 1024);
+    m_guard = std::make_unique<ConnectionGuard>(m_port, std::chrono::seconds(m_config.requestDeadlineSeconds),
+                                                m_config.maxConnectionsPerPeer);
     return m_port;
 }
 
@@ -121,6 +186,15 @@ void Server::run() {
     stop();
 }
 
+void Server::drain(double seconds) {
+    m_context->draining = true;
+    m_context->notifyQueue();
+    if (seconds > 0) {
+        log::info("server: draining for " + std::to_string(seconds) + " s: new work gets 503");
+        std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    }
+}
+
 void Server::stop() {
     std::lock_guard lock(m_stopMutex);
     m_context->stopping = true;
@@ -130,7 +204,7 @@ void Server::stop() {
     if (m_sweeper.joinable()) m_sweeper.join();
 }
 
-std::string Server::url() const { return "http://" + m_config.host + ":" + std::to_string(m_port); }
+std::string Server::url() const { return (m_config.tlsCert.empty() ? "http://" : "https://") + m_config.host + ":" + std::to_string(m_port); }
 
 std::vector<std::string> Server::routes() const { return m_router->routes(); }
 

@@ -125,6 +125,7 @@ nlohmann::json batchJson(Context& ctx, const BatchRecord& b, bool withJobs) {
         {"state", s.state},
         {"priority", b.priority},
         {"labels", b.labels},
+        {"owner", b.owner},
         {"settings", b.settings},
         {"frames", b.frames},
         {"counts", s.counts},
@@ -150,7 +151,9 @@ void createBatch(Context& ctx, const httplib::Request& req, httplib::Response& r
     rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels", "frames"});
     const std::string sceneId = stringField(body, "scene", "", 64);
     if (sceneId.empty()) throw ApiError(400, "missing_field", "/scene is required", {{"pointer", "/scene"}});
+    const Caller caller = ctx.caller(req);
     std::optional<SceneRecord> scene = isSceneId(sceneId) ? ctx.catalog.scene(sceneId) : std::nullopt;
+    if (scene && !(caller.admin || ctx.catalog.sceneOwnedBy(sceneId, caller.client))) scene.reset();  // not theirs
     if (!scene) throw ApiError(422, "unknown_scene", "/scene names no uploaded scene", {{"pointer", "/scene"}});
     if (!body.contains("frames")) throw ApiError(400, "missing_field", "/frames is required", {{"pointer", "/frames"}});
     const nlohmann::json settings = body.contains("settings") ? body["settings"] : nlohmann::json::object();
@@ -163,7 +166,12 @@ void createBatch(Context& ctx, const httplib::Request& req, httplib::Response& r
     batch.priority = intField(body, "priority", 0, -100, 100);
     batch.labels = readLabels(body);
     batch.settings = settings;
+    // Keys are per client: another client's key never answers (or reveals) its batch.
     batch.idempotencyKey = idempotencyKey(req);
+    if (!batch.idempotencyKey.empty()) batch.idempotencyKey = caller.client + "\n" + batch.idempotencyKey;
+    batch.owner = caller.client;
+    batch.maxActiveForOwner = ctx.config.maxActiveJobsPerClient;
+    batch.maxQueued = ctx.config.maxQueuedJobs;
     const std::vector<nlohmann::json> overrides = frameOverrides(ctx, body["frames"], *scene);
     batch.frames.reserve(overrides.size());
     for (const auto& o : overrides) {
@@ -173,7 +181,13 @@ void createBatch(Context& ctx, const httplib::Request& req, httplib::Response& r
         if (batch.frames.empty()) checkLimits(ctx.config, s);  // the limits are on what every frame shares
         batch.frames.emplace_back(s.toJson(), s.passes);
     }
-    auto [record, created] = ctx.jobs.createBatch(batch);
+    std::pair<BatchRecord, bool> made;
+    try {
+        made = ctx.jobs.createBatch(batch);
+    } catch (const JobLimitError& e) {
+        throwJobLimit(res, caller, e);
+    }
+    auto& [record, created] = made;
     if (created) ctx.notifyQueue();
     else res.set_header("Idempotent-Replayed", "true");
     res.set_header("Location", "/api/v1/batches/" + record.id);
@@ -183,14 +197,16 @@ void createBatch(Context& ctx, const httplib::Request& req, httplib::Response& r
 BatchRecord findBatch(Context& ctx, const httplib::Request& req) {
     const std::string id = pathId(req, 1, isBatchId, "batch");
     auto b = ctx.jobs.batch(id);
-    if (!b) throw ApiError(404, "not_found", "no such batch", {{"id", id}});
+    // Another client's batch is answered exactly like a missing one: existence does not leak.
+    if (!b || !ctx.caller(req).owns(b->owner)) throw ApiError(404, "not_found", "no such batch", {{"id", id}});
     return *b;
 }
 
 void listBatches(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const int limit = queryInt(req, "limit", 20, 1, 100);
     const int offset = queryInt(req, "offset", 0, 0, 1 << 30);
-    std::vector<BatchRecord> batches = ctx.jobs.listBatches(limit + 1, offset);
+    const Caller caller = ctx.caller(req);
+    std::vector<BatchRecord> batches = ctx.jobs.listBatches(limit + 1, offset, caller.admin ? "" : caller.client);
     nlohmann::json out = {{"batches", nlohmann::json::array()}, {"nextOffset", nullptr}};
     for (size_t i = 0; i < batches.size() && int(i) < limit; ++i) out["batches"].push_back(batchJson(ctx, batches[i], false));
     if (int(batches.size()) > limit) out["nextOffset"] = offset + limit;

@@ -88,4 +88,16 @@ std::string idempotencyKey(const httplib::Request& req) {
     return key;
 }
 
+void throwJobLimit(httplib::Response& res, const Caller& caller, const JobLimitError& e) {
+    res.set_header("Retry-After", e.queueFull ? "10" : "30");
+    if (e.queueFull)
+        throw ApiError(503, "queue_full",
+                       "the queue holds its maximum of " + std::to_string(e.limit) + " queued jobs; retry later",
+                       {{"limit", e.limit}});
+    throw ApiError(429, "too_many_jobs",
+                   "client " + caller.client + " already has " + std::to_string(e.limit) +
+                       " queued or running jobs (the limit); wait for some to finish or cancel them",
+                   {{"limit", e.limit}});
+}
+
 }  // namespace pf::server

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render_settings.h"
+#include "router.h"
 #include "server_config.h"
 
 namespace pf::server {
@@ -28,5 +29,9 @@ bool isLabelKey(const std::string& key);
 std::vector<std::pair<std::string, std::string>> labelFilters(const httplib::Request& req);
 
 std::string idempotencyKey(const httplib::Request& req);
+
+// A job limit of the state machine (JobLimitError) as the answer: 503 with Retry-After
+// when the whole queue is full, 429 with Retry-After when the caller has too many.
+[[noreturn]] void throwJobLimit(httplib::Response& res, const Caller& caller, const JobLimitError& e);
 
 }  // namespace pf::server

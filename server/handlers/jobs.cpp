@@ -19,7 +19,8 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
     rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels"});
     const std::string sceneId = stringField(body, "scene", "", 64);
     if (sceneId.empty()) throw ApiError(400, "missing_field", "/scene is required", {{"pointer", "/scene"}});
-    if (!isSceneId(sceneId) || !ctx.catalog.scene(sceneId))
+    const Caller caller = ctx.caller(req);
+    if (!isSceneId(sceneId) || !ctx.catalog.scene(sceneId) || !(caller.admin || ctx.catalog.sceneOwnedBy(sceneId, caller.client)))
         throw ApiError(422, "unknown_scene", "/scene names no uploaded scene", {{"pointer", "/scene"}});
     const nlohmann::json settingsJson = body.contains("settings") ? body["settings"] : nlohmann::json::object();
     const RenderSettings settings = readSettings(settingsJson);
@@ -32,8 +33,19 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
     job.settings = settings.toJson();
     job.passesTotal = settings.passes;
     job.labels = readLabels(body);
+    // Keys are per client: another client's key never answers (or reveals) its job.
     job.idempotencyKey = idempotencyKey(req);
-    auto [record, created] = ctx.jobs.create(job);
+    if (!job.idempotencyKey.empty()) job.idempotencyKey = caller.client + "\n" + job.idempotencyKey;
+    job.owner = caller.client;
+    job.maxActiveForOwner = ctx.config.maxActiveJobsPerClient;
+    job.maxQueued = ctx.config.maxQueuedJobs;
+    std::pair<JobRecord, bool> made;
+    try {
+        made = ctx.jobs.create(job);
+    } catch (const JobLimitError& e) {
+        throwJobLimit(res, caller, e);
+    }
+    auto& [record, created] = made;
     if (created) ctx.notifyQueue();
     else res.set_header("Idempotent-Replayed", "true");
     res.set_header("Location", "/api/v1/jobs/" + record.id);
@@ -44,7 +56,7 @@ void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res)
     JobFilter filter;
     filter.state = req.has_param("state") ? req.get_param_value("state") : "";
     const auto& states = JobStateMachine::states();
-    if (!filter.state.empty() && std::find(states.begin(), states.end(), filter.state) == states.end())
+    if (req.has_param("state") && std::find(states.begin(), states.end(), filter.state) == states.end())
         throw ApiError(400, "invalid_parameter", "state must be one of queued, leased, running, done, failed, cancelled",
                        {{"parameter", "state"}});
     filter.batchId = req.has_param("batch") ? req.get_param_value("batch") : "";
@@ -53,6 +65,8 @@ void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res)
     filter.labels = labelFilters(req);
     const int limit = queryInt(req, "limit", 20, 1, 100);
     const int offset = queryInt(req, "offset", 0, 0, 1 << 30);
+    const Caller caller = ctx.caller(req);
+    filter.owner = caller.admin ? "" : caller.client;
     std::vector<JobRecord> jobs = ctx.jobs.list(filter, limit + 1, offset);
     nlohmann::json out = {{"jobs", nlohmann::json::array()}, {"nextOffset", nullptr}};
     for (size_t i = 0; i < jobs.size() && int(i) < limit; ++i) out["jobs"].push_back(jobJson(ctx, jobs[i]));
@@ -63,7 +77,8 @@ void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res)
 JobRecord findJob(Context& ctx, const httplib::Request& req) {
     const std::string id = pathId(req, 1, isJobId, "job");
     auto job = ctx.jobs.job(id);
-    if (!job) throw ApiError(404, "not_found", "no such job", {{"id", id}});
+    // Another client's job is answered exactly like a missing one: existence does not leak.
+    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, "not_found", "no such job", {{"id", id}});
     return *job;
 }
 

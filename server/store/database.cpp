@@ -106,6 +106,24 @@ const char* const kMigrations[] = {
     ALTER TABLE workers ADD COLUMN consecutive_failures INTEGER NOT NULL DEFAULT 0;
     ALTER TABLE workers ADD COLUMN quarantined_until_ms INTEGER;
     )sql",
+    // 3: owners and upload sets (trust): every job and every scene upload records the named
+    // client that made it (jobs made before this migration belong to client "default");
+    // a .gltf upload with its files is remembered by the hash of its canonical file list,
+    // so the same folder uploaded again answers the scene it was packed into.
+    R"sql(
+    ALTER TABLE jobs ADD COLUMN owner TEXT NOT NULL DEFAULT 'default';
+    CREATE INDEX jobs_owner ON jobs(owner, state);
+    CREATE TABLE scene_owners (
+        scene_id TEXT NOT NULL REFERENCES scenes(id),
+        owner TEXT NOT NULL,
+        created_ms INTEGER NOT NULL,
+        PRIMARY KEY (scene_id, owner));
+    INSERT INTO scene_owners(scene_id, owner, created_ms) SELECT id, 'default', created_ms FROM scenes;
+    ALTER TABLE batches ADD COLUMN owner TEXT NOT NULL DEFAULT 'default';
+    CREATE TABLE scene_uploads (
+        upload_hash TEXT PRIMARY KEY,   -- hex SHA-256 of the sorted "path sha256" lines
+        scene_id TEXT NOT NULL REFERENCES scenes(id));
+    )sql",
 };
 
 }  // namespace
@@ -179,6 +197,8 @@ int Database::execute(const std::string& sql, const std::vector<SqlValue>& param
     s.run();
     return sqlite3_changes(m_db);
 }
+
+int Database::latestSchemaVersion() { return int(std::size(kMigrations)); }
 
 int Database::schemaVersion() {
     std::lock_guard lock(m_mutex);

@@ -12,3 +12,20 @@ add_dependencies(tile_service_tests photonfarm)
 photonfarm_add_test(metrics_tests LABEL integration SOURCES metrics_test.cpp)
 target_link_libraries(metrics_tests PRIVATE photonfarm_server)
 add_dependencies(metrics_tests photonfarm)
+
+# Trust and hostile input against the real server process (service_harness.h): scene
+# uploads with their files and hostile zips, clients and ownership, slow clients and
+# races, a bounded load test, and TLS.
+foreach(suite upload trust hostile load tls)
+  photonfarm_add_test(${suite}_tests LABEL integration SOURCES ${suite}_test.cpp)
+  target_link_libraries(${suite}_tests PRIVATE photonfarm_httplib nlohmann_json::nlohmann_json)
+  add_dependencies(${suite}_tests photonfarm photonfarm-server)
+endforeach()
+find_package(ZLIB REQUIRED)
+target_link_libraries(upload_tests PRIVATE ZLIB::ZLIB)
+
+# schemathesis (PyPI, pinned in the script) against the live server from api/openapi.yaml.
+add_test(NAME Schemathesis.LiveServerMatchesOpenApi
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/schemathesis/run.sh $<TARGET_FILE:photonfarm-server>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(Schemathesis.LiveServerMatchesOpenApi PROPERTIES LABELS integration TIMEOUT 300)

@@ -1,6 +1,7 @@
 // photonfarm worker --server URL [options]: serve render jobs from a photonfarm server
 // (worker/service/worker_service.h).
 #include <csignal>
+#include <filesystem>
 #include <cstdlib>
 #include <unistd.h>
 
@@ -24,7 +25,7 @@ void onSignal(int) {
 int workerCommand(int argc, char** argv) {
     Args args(argc, argv, 2,
               {"--server", "--token", "--name", "--checkpoint-every", "--preview-every", "--poll-seconds",
-               "--max-jobs", "--cache-dir", "--egl-device", "--tile-size", "--tile-threshold", "--log-format"},
+               "--max-jobs", "--cache-dir", "--egl-device", "--tile-size", "--tile-threshold", "--log-format", "--ca-cert"},
               {"--require-gpu"});
     const char* formatEnv = std::getenv("PHOTONFARM_LOG_FORMAT");
     if (auto name = args.value("--log-format").value_or(formatEnv ? formatEnv : "text"); !name.empty()) {
@@ -55,6 +56,12 @@ int workerCommand(int argc, char** argv) {
         throw SettingsError("photonfarm worker: --tile-size must be even and in [8, 512]");
     if (!(options.tileThreshold >= 0 && options.tileThreshold <= 1))
         throw SettingsError("photonfarm worker: --tile-threshold must be in [0, 1]");
+    // https:// servers: their certificate is checked against --ca-cert (PEM), else the
+    // system's CA store.
+    const char* envCa = std::getenv("PHOTONFARM_CA_CERT");
+    options.caCertFile = args.value("--ca-cert").value_or(envCa ? envCa : "");
+    if (!options.caCertFile.empty() && !std::filesystem::is_regular_file(options.caCertFile))
+        throw SettingsError("photonfarm worker: --ca-cert " + options.caCertFile + " is not a file");
     if (options.checkpointEverySeconds < 0) throw SettingsError("photonfarm worker: --checkpoint-every must be >= 0");
     if (options.pollSeconds < 0 || options.pollSeconds > 30)
         throw SettingsError("photonfarm worker: --poll-seconds must be in [0, 30]");

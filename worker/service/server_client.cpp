@@ -4,6 +4,8 @@
 
 #include <httplib.h>
 
+#include <stdexcept>
+
 namespace pf::service {
 namespace {
 
@@ -29,8 +31,12 @@ nlohmann::json Reply::json() const {
     return j.is_discarded() ? nlohmann::json() : j;
 }
 
-ServerClient::ServerClient(const std::string& url, const std::string& token, ClientTimeouts timeouts)
+ServerClient::ServerClient(const std::string& url, const std::string& token, const std::string& caCertFile,
+                           ClientTimeouts timeouts)
     : m_http(std::make_unique<httplib::Client>(url)), m_timeouts(timeouts) {
+    if (!m_http->is_valid()) throw std::runtime_error("worker: cannot use the server URL " + url);
+    if (!caCertFile.empty()) m_http->set_ca_cert_path(caCertFile.c_str());
+    m_http->enable_server_certificate_verification(true);
     if (!token.empty()) m_http->set_bearer_token_auth(token.c_str());
     m_http->set_keep_alive(true);
     // A request is written in pieces (headers, then body): without TCP_NODELAY, Nagle's

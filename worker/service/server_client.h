@@ -38,7 +38,10 @@ struct ClientTimeouts {
 
 class ServerClient {
 public:
-    ServerClient(const std::string& url, const std::string& token, ClientTimeouts timeouts = {});
+    // url: http:// or https:// (then the server's certificate is verified against
+    // caCertFile, or the system's CA store when it is empty).
+    ServerClient(const std::string& url, const std::string& token, const std::string& caCertFile = "",
+                 ClientTimeouts timeouts = {});
     ~ServerClient();
 
     void setCallSeconds(double seconds) { m_timeouts.callSeconds = seconds; }

@@ -52,7 +52,7 @@ void expectKeptSumsMatchTheJobs(JobStateMachine& jobs, const std::string& batchI
 
 TEST(Batch, FramesBecomeJobsAndTheBatchAddsThemUp) {
     Farm f("batch-lifecycle");
-    EXPECT_EQ(f.db.schemaVersion(), 2);
+    EXPECT_GE(f.db.schemaVersion(), 2);  // batches came with migration 2
     const BatchRecord b = f.batch(3);
     EXPECT_EQ(b.frames, 3);
     const auto jobs = f.jobs.batchJobs(b.id);
