@@ -359,11 +359,16 @@ std::vector<JobRecord> JobStateMachine::list(const JobFilter& filter, int limit,
     for (size_t i = 0; i < filter.labels.size(); ++i) sql += " AND json_extract(labels, ?) = ?";
     sql += " ORDER BY seq DESC LIMIT ? OFFSET ?";
     Statement s = m_db.prepare(sql);
-    int n = 1;
-    s.bind(n++, filter.state).bind(n++, filter.state).bind(n++, filter.batchId).bind(n++, filter.batchId);
-    s.bind(n++, filter.owner).bind(n++, filter.owner);
-    for (const auto& [key, value] : filter.labels) s.bind(n++, "$.\"" + key + "\"").bind(n++, value);
-    s.bind(n++, int64_t(limit)).bind(n++, int64_t(offset));
+    int n = 0;
+    auto next = [&n] { return ++n; };  // one bind a statement: the placeholders in order
+    for (const std::string* v : {&filter.state, &filter.state, &filter.batchId, &filter.batchId, &filter.owner, &filter.owner})
+        s.bind(next(), *v);
+    for (const auto& [key, value] : filter.labels) {
+        s.bind(next(), "$.\"" + key + "\"");
+        s.bind(next(), value);
+    }
+    s.bind(next(), int64_t(limit));
+    s.bind(next(), int64_t(offset));
     std::vector<JobRecord> out;
     while (s.step()) out.push_back(readJob(s));
     return out;

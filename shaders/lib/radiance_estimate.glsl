@@ -1,8 +1,8 @@
 // Photon-map radiance estimates at a diffuse point (Jensen's density estimate, as
 // Purcell et al. 2003, §2.3 compute it from the kNN-grid):
 //   L = (albedo / π) · Σ Φ_p w_p / (π r² · norm)
-// kNN: over the k nearest accepted photons (lib/knn.glsl); r is the distance of the
-// k-th, or maxRadius when fewer than k lie within it (the whole ball of maxRadius was
+// kNN: over the k nearest accepted photons (lib/knn.glsl) but the k-th, which only
+// sets r (see knnRadianceOfFound); r is the distance of the k-th, or maxRadius when fewer than k lie within it (the whole ball of maxRadius was
 // searched, so its area is the right denominator).
 // Fixed radius: over every accepted photon within r, visiting only cells that
 // overlap the sphere, with the same budgets (KNN_MAX_EXAMINED, KNN_MAX_CELLS).
@@ -32,12 +32,22 @@ vec3 densityToRadiance(vec3 albedo, vec3 flux, float radius2, bool coneFilter) {
     return albedo * RADIANCE_INV_PI * flux * RADIANCE_INV_PI / area;
 }
 
-// The estimate over the photons a knnSearch() left in knnIndex/knnDist2.
-vec3 knnRadianceOfFound(vec3 albedo, uint count, float radius2, bool coneFilter) {
+// The estimate over the photons a knnSearch() for k left in knnIndex/knnDist2.
+// When the k-th photon set the radius it lies on the ball's boundary, and counting it
+// biases the estimate by k/(k−1): for a uniform density the k−1 inside are the
+// unbiased count, E[(k−1)/(π r_k²)] = density. So that photon is left out (the cone
+// filter already weighs it 0). With fewer than k found the radius is maxRadius and
+// every photon inside counts.
+vec3 knnRadianceOfFound(vec3 albedo, uint count, uint k, float radius2, bool coneFilter) {
     if (count == 0u || !(radius2 > 0.0) || isinf(radius2)) return vec3(0.0);
     float r = sqrt(radius2);
+    bool onBoundary = count >= 2u && count == min(k, uint(KNN_MAX_K));
     vec3 sum = vec3(0.0);
     for (uint i = 0u; i < count; ++i) {
+        if (onBoundary && knnDist2[i] == radius2) {
+            onBoundary = false;  // only one photon is the k-th
+            continue;
+        }
         float w = 1.0;
         if (coneFilter) w = max(1.0 - sqrt(knnDist2[i]) / (RADIANCE_CONE_KAPPA * r), 0.0);
         sum += gridPhotons[knnIndex[i]].power.rgb * w;
@@ -50,7 +60,7 @@ vec3 estimateRadianceKnn(vec3 x, vec3 n, vec3 albedo, uint k, float maxRadius,
     float radius2;
     bool truncated;
     uint count = knnSearch(x, n, k, maxRadius, flagMask, flagValue, radius2, truncated);
-    return knnRadianceOfFound(albedo, count, radius2, coneFilter);
+    return knnRadianceOfFound(albedo, count, k, radius2, coneFilter);
 }
 
 // Every accepted photon within `radius` of x.

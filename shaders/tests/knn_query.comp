@@ -55,7 +55,7 @@ void main() {
     bool truncated;
     uint count =
         knnSearch(x, n, u_k, maxRadius, u_flagMask, u_flagValue, radius2, truncated);
-    writeRadiance(base, knnRadianceOfFound(vec3(u_albedo), count, radius2, cone));
+    writeRadiance(base, knnRadianceOfFound(vec3(u_albedo), count, u_k, radius2, cone));
     knnSortByDistance(count);
     results[base + 0u] = count;
     results[base + 1u] = truncated ? 1u : 0u;

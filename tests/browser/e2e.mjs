@@ -27,7 +27,7 @@ const ARTIFACTS = process.env.PHOTONFARM_ARTIFACTS || join(repo, 'build', 'brows
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 // The server side of multipart .gltf uploads is the trust branch's; until it merges,
 // today's server refuses them and the step checks the request and the readable refusal.
-const SERVER_TAKES_MULTIPART = false; // the lead flips this when the trust branch merges
+const SERVER_TAKES_MULTIPART = true; // the lead flips this when the trust branch merges
 const CLIENT = 'e2e-client-token';
 const WORKER = 'e2e-worker-token';
 const started = Date.now();

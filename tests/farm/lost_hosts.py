@@ -232,16 +232,14 @@ class Api:
 
 
 def submit_frames(api, scene, count, settings):
-    """The batch: one job per frame, named frame-000 ... (switch to POST /api/v1/batches
-    when batches land; everything after this function reads jobs, not batches)."""
-    jobs = []
-    for i in range(count):
-        name = f"frame-{i:03d}"
-        body = {"scene": scene, "name": name, "settings": dict(settings, seed=i + 1)}
-        status, job = api.json("POST", "/api/v1/jobs", body, headers={"Idempotency-Key": "farm-" + name})
-        check(status == 201 and job, f"submit {name}: HTTP {status} {job}")
-        jobs.append(job["id"])
-    return jobs
+    """The batch: one POST /api/v1/batches, one job per frame (frame i renders the
+    scene's camera 0; frames differ by job, which is all the test needs). Returns the
+    jobs' ids in frame order; everything after this reads jobs, not the batch."""
+    body = {"scene": scene, "name": "farm", "settings": settings, "frames": {"cameras": [0] * count}}
+    status, batch = api.json("POST", "/api/v1/batches", body, headers={"Idempotency-Key": "farm-batch"})
+    check(status == 201 and batch, f"submit batch: HTTP {status} {batch}")
+    check(len(batch.get("jobs", [])) == count, f"batch has {len(batch.get('jobs', []))} jobs, want {count}")
+    return batch["jobs"]
 
 
 class Store:

@@ -88,7 +88,7 @@ ServerConfig testConfig(const std::filesystem::path& dir) {
     ServerConfig c;
     c.dataDir = dir / "data";
     c.port = 0;
-    c.clientTokens = {kClientToken};
+    c.clientTokens = {{"default", kClientToken}};
     c.workerTokens = {kWorkerToken};
     c.leaseMs = 10'000;
     c.sweepIntervalMs = 100;
@@ -201,19 +201,10 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
     ASSERT_TRUE(up && up->status == 201);
     const std::string scene = nlohmann::json::parse(up->body)["id"];
     const nlohmann::json settings = {{"width", 16}, {"height", 12}, {"passes", 1}, {"photons", 500}};
-    // A hundred camera transforms once the engine takes them (api/render_settings.*),
-    // until then the scene's three cameras over and over.
-    nlohmann::json frames;
-    std::ifstream schemaFile(test::sourceDir() / "api" / "render_settings.schema.json");
-    if (nlohmann::json::parse(schemaFile)["properties"].contains("cameraTransform")) {
-        nlohmann::json transforms = nlohmann::json::array();
-        for (int i = 0; i < 100; ++i) transforms.push_back({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.5 + 0.01 * i, 1, 3.9, 1});
-        frames = {{"transforms", transforms}};
-    } else {
-        nlohmann::json cameras = nlohmann::json::array();
-        for (int i = 0; i < 100; ++i) cameras.push_back(i % 3);
-        frames = {{"cameras", cameras}};
-    }
+    // A hundred camera transforms: frames differ by pose, as an animation's camera would.
+    nlohmann::json transforms = nlohmann::json::array();
+    for (int i = 0; i < 100; ++i) transforms.push_back({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.5 + 0.01 * i, 1, 3.9, 1});
+    const nlohmann::json frames = {{"transforms", transforms}};
     std::printf("[ metric   ] frames kind: %s\n", frames.begin().key().c_str());
     auto created = c->Post("/api/v1/batches",
                            nlohmann::json{{"scene", scene}, {"settings", settings}, {"frames", frames}}.dump(),

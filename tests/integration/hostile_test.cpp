@@ -170,8 +170,12 @@ TEST(Hostile, DeletingARunningJobStopsItsWorkerWithinAPassAndRemovesItsFiles) {
     const std::filesystem::path files = server.dataDir / "jobs" / job;
     ASSERT_TRUE(std::filesystem::exists(files / "checkpoint.bin"));
     ASSERT_EQ(c->Delete(("/api/v1/jobs/" + job).c_str())->status, 204);
-    EXPECT_TRUE(waitFor([&] { return worker->log().find("job " + job + ": stopped") != std::string::npos; }, 10s))
-        << worker->log();
+    auto stopped = [&] {
+        const std::string log = worker->log();  // "job stopped (why) job=<id> ..."
+        const size_t at = log.find("job stopped (");
+        return at != std::string::npos && log.find("job=" + job, at) != std::string::npos;
+    };
+    EXPECT_TRUE(waitFor(stopped, 10s)) << worker->log();
     EXPECT_NE(worker->log().find("HTTP 404"), std::string::npos) << worker->log();
     std::this_thread::sleep_for(500ms);  // any upload in flight at the delete has landed
     EXPECT_FALSE(std::filesystem::exists(files)) << "files of the deleted job are left";

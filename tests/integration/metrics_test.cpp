@@ -175,7 +175,7 @@ TEST(Metrics, LeaseAgeWorkersPassTimesAndPhotonRatesFromARealWorker) {
     ServerConfig config;
     config.dataDir = dir / "data";
     config.port = 0;
-    config.clientTokens = {kClientToken};
+    config.clientTokens = {{"default", kClientToken}};
     config.workerTokens = {kWorkerToken};
     config.leaseMs = 2000;
     config.sweepIntervalMs = 100;

@@ -76,7 +76,7 @@ ServerConfig config(const std::filesystem::path& dir, int intervalMs) {
     ServerConfig c;
     c.dataDir = dir / "data";
     c.port = 0;
-    c.clientTokens = {kClientToken};
+    c.clientTokens = {{"default", kClientToken}};
     c.workerTokens = {kWorkerToken};
     c.previewMinIntervalMs = intervalMs;
     c.threads = 8;

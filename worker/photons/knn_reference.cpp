@@ -85,12 +85,18 @@ glm::dvec3 radianceEstimate(const std::vector<gpu::GpuPhoton>& photons,
     return albedo / kPi * sum / (kPi * radius2 * norm);
 }
 
+std::vector<uint32_t> knnCountedPhotons(const KnnResult& result, uint32_t k) {
+    std::vector<uint32_t> counted = result.indices;
+    if (counted.size() >= 2 && counted.size() == std::min<uint32_t>(k, KNN_MAX_K)) counted.pop_back();
+    return counted;
+}
+
 glm::dvec3 radianceKnnReference(const std::vector<gpu::GpuPhoton>& photons,
                                 const glm::vec3& x, const glm::dvec3& albedo, uint32_t k,
                                 float maxRadius, bool coneFilter,
                                 const PhotonFilter& filter) {
     const KnnResult r = knnBruteForce(photons, x, k, maxRadius, filter);
-    return radianceEstimate(photons, r.indices, x, albedo, r.radius2, coneFilter);
+    return radianceEstimate(photons, knnCountedPhotons(r, k), x, albedo, r.radius2, coneFilter);
 }
 
 glm::dvec3 radianceRadiusReference(const std::vector<gpu::GpuPhoton>& photons,

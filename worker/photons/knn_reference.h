@@ -52,7 +52,12 @@ glm::dvec3 radianceEstimate(const std::vector<gpu::GpuPhoton>& photons,
                             const std::vector<uint32_t>& found, const glm::vec3& x,
                             const glm::dvec3& albedo, double radius2, bool coneFilter);
 
-// The same over the kNN result (r = KnnResult::radius2) and over a fixed radius.
+// The photons a kNN estimate for k counts: all found, but the k-th when k were found —
+// it only sets r (shaders/lib/radiance_estimate.glsl says why).
+std::vector<uint32_t> knnCountedPhotons(const KnnResult& result, uint32_t k);
+
+// The same over the kNN result (r = KnnResult::radius2; when k were found the k-th
+// only sets r and is not counted) and over a fixed radius.
 glm::dvec3 radianceKnnReference(const std::vector<gpu::GpuPhoton>& photons,
                                 const glm::vec3& x, const glm::dvec3& albedo, uint32_t k,
                                 float maxRadius, bool coneFilter,

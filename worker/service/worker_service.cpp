@@ -263,7 +263,7 @@ void WorkerService::runLease(ServerClient& client, const nlohmann::json& lease) 
     try {
         const RenderSettings settings = RenderSettings::fromJson(lease["job"]["settings"]);
         const std::string bytes = sceneBytes(client, lease["scene"]);
-        const Scene scene = loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()},
+        const Scene scene = loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, {},
                                                 loadOptionsFor(settings));  // posed for time/animation
         Renderer renderer(scene, settings);
 

@@ -276,7 +276,7 @@ PhotonFilter filterOf(const KnnQuery& query, const KnnOptions& options) {
         }
     }
     const glm::dvec3 expected =
-        radianceEstimate(photons, ref.indices, x, glm::dvec3(options.albedo), ref.radius2,
+        radianceEstimate(photons, knnCountedPhotons(ref, options.k), x, glm::dvec3(options.albedo), ref.radius2,
                          options.coneFilter);
     auto near = radianceNear(expected, gpu.radiance, 1e-4);
     if (!near) return fail() << near.message();

@@ -18,20 +18,12 @@ namespace {
 
 const std::string kClientToken = "client-secret", kWorkerToken = "worker-secret";
 
-// Whether the render settings schema (api/render_settings.schema.json) knows a key:
-// the engine keys of animated and transformed frames arrive with another change.
-bool settingsKnow(const std::string& key) {
-    std::ifstream in(test::sourceDir() / "api" / "render_settings.schema.json");
-    const nlohmann::json schema = nlohmann::json::parse(in);
-    return schema["properties"].contains(key);
-}
-
 struct Api {
     explicit Api(const std::string& name, int maxFrames = 10000) {
         ServerConfig c;
         c.dataDir = test::scratchDir(name) / "data";
         c.port = 0;
-        c.clientTokens = {kClientToken};
+        c.clientTokens = {{"default", kClientToken}};
         c.workerTokens = {kWorkerToken};
         c.maxBatchFrames = maxFrames;
         c.threads = 4;
@@ -153,7 +145,6 @@ TEST(BatchApi, BadFramesAreRefusedByName) {
 }
 
 TEST(BatchApi, TransformsBecomeCameraTransforms) {
-    if (!settingsKnow("cameraTransform")) GTEST_SKIP() << "RenderSettings has no cameraTransform key yet (api/render_settings.*)";
     Api api("batch-api-transforms");
     const nlohmann::json a = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 3.9, 1};
     const nlohmann::json b = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.5, 1, 3.9, 1};
@@ -167,8 +158,6 @@ TEST(BatchApi, TransformsBecomeCameraTransforms) {
 }
 
 TEST(BatchApi, AnimationFramesGetTheirTimes) {
-    if (!settingsKnow("time") || !settingsKnow("animation"))
-        GTEST_SKIP() << "RenderSettings has no time/animation keys yet (api/render_settings.*)";
     Api api("batch-api-animation");
     auto r = api.post("/api/v1/batches",
                       api.batchBody({{"animation", {{"start", 0.0}, {"end", 1.0}, {"fps", 4}, {"index", -1}}}}));
