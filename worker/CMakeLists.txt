@@ -20,5 +20,5 @@ add_subdirectory(cli)
 # The worker side of the render service (`photonfarm worker`).
 add_subdirectory(service)
 
-add_executable(photonfarm main.cpp cli/worker_command.cpp cli/submit_command.cpp)
+add_executable(photonfarm main.cpp cli/worker_command.cpp cli/submit_command.cpp cli/scene_upload.cpp)
 target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_worker_service photonfarm_warnings)

@@ -186,9 +186,46 @@ TEST(Batch, SubmitEveryCameraWaitAndDownloadEachFrame) {
     EXPECT_EQ(runSubmit(dir, "garbage", (dir / "garbage.glb").string() + " --server " + server.url()), 3)
         << readText(dir / "garbage.err");
     EXPECT_NE(readText(dir / "garbage.err").find("invalid_scene"), std::string::npos);
-    EXPECT_EQ(runSubmit(dir, "usage", scene.string() + " --server " + server.url() + " --cameras all --animation 0:1:2"), 2);
+    EXPECT_EQ(runSubmit(dir, "usage", scene.string() + " --server " + server.url() + " --cameras all --animation-frames 0:1:2"), 2);
     EXPECT_EQ(runSubmit(dir, "unknown-camera", common + " --cameras 0,7"), 2) << "422 unknown_camera";
     EXPECT_NE(readText(dir / "unknown-camera.err").find("unknown_camera"), std::string::npos);
+}
+
+// An animated .gltf with its .bin, submitted by `photonfarm submit` (multipart), as the
+// frames of its animation: each frame's job is loaded in its own pose by the worker, so
+// frames at different times differ, and the frame at t equals a CLI render at --time t.
+TEST(Batch, AnimationFramesOfAGltfWithItsFilesRenderInTheirPoses) {
+    const auto dir = test::scratchDir("batch_submit_animation");
+    SystemClock clock;
+    Server server(testConfig(dir), clock);
+    server.start();
+    auto w1 = startWorker(server.url(), dir, "w1");
+    const std::string scene = (test::sourceDir() / "scenes" / "animated_box.gltf").string();
+    const int code = runSubmit(dir, "anim", scene + " --server " + server.url() + " " + kTiny +
+                                                " --animation-frames 0:1:2 --wait --output " + (dir / "frames").string() +
+                                                " --json");
+    ASSERT_EQ(code, 0) << readText(dir / "anim.err") << w1->log();
+    const nlohmann::json out = nlohmann::json::parse(readText(dir / "anim.out"));
+    ASSERT_EQ(out["frames"].size(), 3u) << "t = 0, 0.5, 1";
+    std::vector<Image> images;
+    for (int i = 0; i < 3; ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame-%05d.exr", i);
+        EXPECT_EQ(out["frames"][i]["state"], "done");
+        images.push_back(readImage(dir / "frames" / name));
+    }
+    EXPECT_NE(images[0].rgb, images[2].rgb) << "the box moves between t = 0 and t = 1";
+
+    // Frame 1 (t = 0.5) against the CLI at --time 0.5 with the same settings and seed.
+    const std::string cli = kBin + " render " + scene + " " + kTiny + " --time 0.5 --quiet -o " +
+                            (dir / "cli.exr").string() + " > " + (dir / "cli.log").string() + " 2>&1";
+    ASSERT_EQ(std::system(cli.c_str()), 0) << readText(dir / "cli.log");
+    const Image direct = readImage(dir / "cli.exr");
+    ASSERT_EQ(direct.rgb.size(), images[1].rgb.size());
+    double worst = 0;
+    for (size_t i = 0; i < direct.rgb.size(); ++i)
+        worst = std::max(worst, double(std::abs(direct.rgb[i] - images[1].rgb[i])) / (std::abs(direct.rgb[i]) + 1e-2));
+    EXPECT_LT(worst, 1e-3) << "the service's frame at t = 0.5 is the CLI's --time 0.5";
 }
 
 TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved) {

@@ -1,6 +1,6 @@
 // photonfarm submit SCENE --server URL [options]: upload a scene to a photonfarm server
 // and queue it as one job, or as a batch of frames (--cameras, --transforms,
-// --animation); with --wait, follow the job's or batch's server-sent events
+// --animation-frames; a .gltf is sent with its files); with --wait, follow the job's or batch's server-sent events
 // (reconnecting with Last-Event-ID) and download each finished frame into --output.
 // The idempotency key is the hash of the scene id and the request body, so running the
 // same command again answers the same job or batch instead of queueing a second one.
@@ -20,6 +20,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/scene_upload.h"
 #include "cli/settings_flags.h"
 #include "core/error.h"
 #include "core/sha256.h"
@@ -35,7 +36,7 @@ const char* kUsage =
     "  --label k=v                a label (repeatable)\n"
     "  --cameras all|0,2,5        a batch: one frame per camera\n"
     "  --transforms FILE.json     a batch: one frame per camera-to-world matrix (16 numbers, column-major)\n"
-    "  --animation START:END:FPS[:INDEX]  a batch: the frames of a glTF animation\n"
+    "  --animation-frames START:END:FPS[:INDEX]  a batch: the frames of a glTF animation\n"
     "  --wait                     follow progress until every frame is finished\n"
     "  --output DIR               with --wait: download result.exr or frame-00000.exr ... into DIR\n"
     "  --json                     print one JSON summary on stdout\n"
@@ -72,8 +73,8 @@ std::unique_ptr<httplib::Client> connect(const std::string& url, const std::stri
 // The frames flag as the API's `frames` object; null: no frames flag (one job).
 nlohmann::json framesFrom(const Args& args) {
     int given = 0;
-    for (const char* f : {"--cameras", "--transforms", "--animation"}) given += args.value(f) ? 1 : 0;
-    if (given > 1) throw SettingsError("photonfarm submit: give one of --cameras, --transforms, --animation");
+    for (const char* f : {"--cameras", "--transforms", "--animation-frames"}) given += args.value(f) ? 1 : 0;
+    if (given > 1) throw SettingsError("photonfarm submit: give one of --cameras, --transforms, --animation-frames");
     if (auto v = args.value("--cameras")) {
         if (*v == "all") return {{"cameras", "all"}};
         nlohmann::json list = nlohmann::json::array();
@@ -95,7 +96,7 @@ nlohmann::json framesFrom(const Args& args) {
             throw SettingsError("photonfarm submit: --transforms " + *v + " must hold a JSON array of 16-number arrays");
         return {{"transforms", j}};
     }
-    if (auto v = args.value("--animation")) {
+    if (auto v = args.value("--animation-frames")) {
         std::vector<double> parts;
         std::stringstream s(*v);
         std::string item;
@@ -105,7 +106,7 @@ nlohmann::json framesFrom(const Args& args) {
             if (item.empty() || *end) parts.clear(), parts.resize(9);
         }
         if (parts.size() < 3 || parts.size() > 4)
-            throw SettingsError("photonfarm submit: --animation takes START:END:FPS[:INDEX], not '" + *v + "'");
+            throw SettingsError("photonfarm submit: --animation-frames takes START:END:FPS[:INDEX], not '" + *v + "'");
         nlohmann::json a = {{"start", parts[0]}, {"end", parts[1]}, {"fps", parts[2]}};
         if (parts.size() == 4) a["index"] = int(parts[3]);
         return {{"animation", a}};
@@ -198,8 +199,8 @@ int submitCommand(int argc, char** argv) {
             return kExitOk;
         }
     std::set<std::string> valued = settingValueFlags();
-    valued.insert({"--server", "--token", "--priority", "--name", "--label", "--cameras", "--transforms", "--animation",
-                   "--output"});
+    valued.insert({"--server", "--token", "--priority", "--name", "--label", "--cameras", "--transforms",
+                   "--animation-frames", "--output"});
     std::set<std::string> flags = settingBooleanFlags();
     flags.insert({"--wait", "--json"});
     const Args args(argc, argv, 2, valued, flags);
@@ -225,11 +226,12 @@ int submitCommand(int argc, char** argv) {
     const nlohmann::json frames = framesFrom(args);
     const bool batch = !frames.is_null();
     if (batch) body["frames"] = frames;
-    const std::string sceneBytes = readFile(args.positionals()[0]);
+    const SceneUpload upload = sceneUploadFor(args.positionals()[0]);  // a .gltf goes with its files
     if (output) std::filesystem::create_directories(*output);
 
     auto http = connect(url, token);
-    auto scene = http->Post("/api/v1/scenes", sceneBytes, "application/octet-stream");
+    auto scene = upload.parts.empty() ? http->Post("/api/v1/scenes", upload.glb, "application/octet-stream")
+                                      : http->Post("/api/v1/scenes", upload.parts);
     if (!scene || (scene->status != 200 && scene->status != 201)) {
         std::fprintf(stderr, "photonfarm submit: scene upload: %s\n", describe(scene).c_str());
         return scene && scene->status >= 400 && scene->status < 500 && scene->status != 401 && scene->status != 403
