@@ -1,7 +1,8 @@
 // photonfarm submit SCENE --server URL [options]: upload a scene to a photonfarm server
-// and queue it as one job, or as a batch of frames (--cameras, --transforms,
-// --animation-frames; a .gltf is sent with its files); with --wait, follow the job's or batch's server-sent events
-// (reconnecting with Last-Event-ID) and download each finished frame into --output.
+// (a .gltf with its files) and queue it as one job, or as a batch of frames (--cameras,
+// --transforms, --animation-frames); with --wait, follow the job's or batch's
+// server-sent events (reconnecting with Last-Event-ID) and download each finished frame
+// into --output.
 // The idempotency key is the hash of the scene id and the request body, so running the
 // same command again answers the same job or batch instead of queueing a second one.
 #include <chrono>
