@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "handlers/api_error.h"
+#include "handlers/event_stream.h"
 #include "handlers/job_requests.h"
 #include "router.h"
 #include "store/ids.h"
@@ -213,51 +214,14 @@ void listBatches(Context& ctx, const httplib::Request& req, httplib::Response& r
     sendJson(res, 200, out);
 }
 
-int64_t lastEventId(const httplib::Request& req) {
-    std::string text = req.get_header_value("Last-Event-ID");
-    if (text.empty() && req.has_param("lastEventId")) text = req.get_param_value("lastEventId");
-    if (text.empty()) return 0;
-    char* end = nullptr;
-    const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (*end || v < 0) throw ApiError(400, "invalid_header", "Last-Event-ID must be a non-negative integer");
-    return v;
-}
-
-// Like a job's stream (handlers/events.cpp): stored events after Last-Event-ID, then
-// new ones, until every frame is finished and everything has been sent.
+// Like a job's stream: stored events after Last-Event-ID, then new ones, until every
+// frame is finished and everything has been sent.
 void streamBatchEvents(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const std::string id = findBatch(ctx, req).id;
-    auto last = std::make_shared<int64_t>(lastEventId(req));
-    auto idleSince = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-    res.set_header("Cache-Control", "no-cache");
-    res.set_header("X-Accel-Buffering", "no");
-    res.set_chunked_content_provider("text/event-stream", [&ctx, id, last, idleSince](size_t, httplib::DataSink& sink) {
-        // Finished is read before the events, so the last frame's events are never missed.
-        const bool finished = !ctx.jobs.batch(id) || [&] {
-            const std::string state = ctx.jobs.summary(id).state;
-            return state != "queued" && state != "running";
-        }();
-        std::vector<EventRecord> events = ctx.jobs.eventsAfter(id, *last);
-        for (const auto& e : events) {
-            const std::string text = "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data.dump() + "\n\n";
-            if (!sink.write(text.data(), text.size())) return false;
-            *last = e.id;
-        }
-        if (events.empty()) {
-            if (finished || ctx.stopping) {
-                sink.done();
-                return true;
-            }
-            if (std::chrono::steady_clock::now() - *idleSince > std::chrono::seconds(10)) {
-                const std::string ping = ": keep-alive\n\n";
-                if (!sink.write(ping.data(), ping.size())) return false;
-                *idleSince = std::chrono::steady_clock::now();
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        } else {
-            *idleSince = std::chrono::steady_clock::now();
-        }
-        return sink.is_writable();
+    streamStoredEvents(ctx, res, id, lastEventId(req), [&ctx, id] {
+        if (!ctx.jobs.batch(id)) return true;
+        const std::string state = ctx.jobs.summary(id).state;
+        return state != "queued" && state != "running";
     });
 }
 
