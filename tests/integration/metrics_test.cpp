@@ -24,63 +24,32 @@
 #include <nlohmann/json.hpp>
 
 #include "server.h"
+#include "support/child_process.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
 namespace {
 
 using namespace std::chrono_literals;
+using test::readText;
+using test::waitFor;
 const std::string kClientToken = "client-secret", kWorkerToken = "worker-secret";
-
-std::string readText(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-bool waitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-        if (done()) return true;
-        std::this_thread::sleep_for(20ms);
-    }
-    return done();
-}
 
 // `photonfarm worker` as a child process, its output in a log file.
 class WorkerProcess {
 public:
-    WorkerProcess(const std::string& url, const std::filesystem::path& dir) : m_log(dir / "worker.log") {
-        const std::vector<std::string> args = {
-            std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm", "worker", "--server", url, "--token",
-            kWorkerToken, "--name", "metrics \"worker\"", "--cache-dir", (dir / "cache").string(), "--poll-seconds", "1",
-            "--log-format", "json"};
-        m_pid = fork();
-        if (m_pid == 0) {
-            const int fd = open(m_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            dup2(fd, 1);
-            dup2(fd, 2);
-            std::vector<char*> argv;
-            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-    }
+    WorkerProcess(const std::string& url, const std::filesystem::path& dir)
+        : m_child({std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm", "worker", "--server", url, "--token",
+                   kWorkerToken, "--name", "metrics \"worker\"", "--cache-dir", (dir / "cache").string(),
+                   "--poll-seconds", "1", "--log-format", "json"},
+                  dir / "worker.log") {}
     ~WorkerProcess() { stop(); }
-    void stop() {
-        if (m_pid > 0) {
-            ::kill(m_pid, SIGTERM);
-            waitpid(m_pid, nullptr, 0);
-            m_pid = -1;
-        }
-    }
-    std::string log() const { return readText(m_log); }
+    // SIGTERM: the worker leaves as it would in a farm.
+    void stop() { m_child.terminate(); }
+    std::string log() const { return m_child.log(); }
 
 private:
-    pid_t m_pid = -1;
-    std::filesystem::path m_log;
+    test::Child m_child;
 };
 
 // One sample: name, labels, value.

@@ -22,6 +22,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "support/child_process.h"
 #include "support/test_paths.h"
 
 namespace pf::test {
@@ -29,72 +30,6 @@ namespace pf::test {
 using namespace std::chrono_literals;
 inline const std::string kBin = PHOTONFARM_BINARY_DIR;
 inline const std::string kWorkerToken = "worker-secret-7f3a";
-
-inline std::string readText(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-inline bool waitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-        if (done()) return true;
-        std::this_thread::sleep_for(20ms);
-    }
-    return done();
-}
-
-// A child process with stdout and stderr in a log file; killed when it goes out of scope.
-class Child {
-public:
-    Child(const std::vector<std::string>& args, const std::filesystem::path& log,
-          const std::vector<std::string>& env = {})
-        : m_log(log) {
-        m_pid = fork();
-        if (m_pid == 0) {
-            const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            dup2(fd, 1);
-            dup2(fd, 2);
-            for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
-            std::vector<char*> argv;
-            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-    }
-    ~Child() { kill9(); }
-    void kill9() {
-        if (m_pid > 0) {
-            ::kill(m_pid, SIGKILL);
-            waitpid(m_pid, nullptr, 0);
-            m_pid = -1;
-        }
-    }
-    void signal(int sig) const { ::kill(m_pid, sig); }
-    // The exit status once it exits by itself within timeout; -1 if it did not.
-    int waitExit(std::chrono::milliseconds timeout) {
-        int status = -1;
-        const bool exited = waitFor([&] { return waitpid(m_pid, &status, WNOHANG) == m_pid; }, timeout);
-        if (!exited) return -1;
-        m_pid = -1;
-        return status;
-    }
-    int terminate() {
-        signal(SIGTERM);
-        int status = -1;
-        waitpid(m_pid, &status, 0);
-        m_pid = -1;
-        return status;
-    }
-    std::string log() const { return readText(m_log); }
-
-private:
-    pid_t m_pid = -1;
-    std::filesystem::path m_log;
-};
 
 // photonfarm-server on a free port of 127.0.0.1 with its own data directory.
 struct ServerProcess {

@@ -20,6 +20,7 @@
 
 #include "image/image_io.h"
 #include "server.h"
+#include "support/child_process.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -29,61 +30,9 @@ using namespace std::chrono_literals;
 const std::string kClientToken = "client-secret", kWorkerToken = "worker-secret";
 const std::string kBin = std::string(PHOTONFARM_BINARY_DIR);
 
-std::string readText(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-bool waitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-        if (done()) return true;
-        std::this_thread::sleep_for(20ms);
-    }
-    return done();
-}
-
-// A child process with its output in a log file; killed when it goes out of scope.
-class Child {
-public:
-    Child(const std::vector<std::string>& args, const std::filesystem::path& log) : m_log(log) {
-        m_pid = fork();
-        if (m_pid == 0) {
-            const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            dup2(fd, 1);
-            dup2(fd, 2);
-            std::vector<char*> argv;
-            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-    }
-    ~Child() { kill9(); }
-    void kill9() {
-        if (m_pid > 0) {
-            ::kill(m_pid, SIGKILL);
-            waitpid(m_pid, nullptr, 0);
-            m_pid = -1;
-        }
-    }
-    int terminate() {
-        int status = -1;
-        if (m_pid > 0) {
-            ::kill(m_pid, SIGTERM);
-            waitpid(m_pid, &status, 0);
-            m_pid = -1;
-        }
-        return status;
-    }
-    std::string log() const { return readText(m_log); }
-
-private:
-    pid_t m_pid = -1;
-    std::filesystem::path m_log;
-};
+using test::Child;
+using test::readText;
+using test::waitFor;
 
 std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem::path& dir, const std::string& name,
                                    std::vector<std::string> extra = {}) {

@@ -24,52 +24,33 @@
 #include "image/image_io.h"
 #include "server.h"
 #include "service/tile_format.h"
+#include "support/child_process.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
 namespace {
 
 using namespace std::chrono_literals;
+using test::readText;
+using test::waitFor;
 using service::getU32;
 const std::string kClientToken = "tiles-client", kWorkerToken = "tiles-worker";
-
-std::string readText(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 // The worker as a child process, killed when it goes out of scope.
 class WorkerProcess {
 public:
-    WorkerProcess(const std::string& url, const std::filesystem::path& dir) : m_log(dir / "worker.log") {
-        const std::vector<std::string> args = {std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm", "worker",
-                                               "--server", url, "--token", kWorkerToken, "--name", "tiles",
-                                               "--cache-dir", (dir / "cache").string(), "--poll-seconds", "1",
-                                               "--preview-every", "0", "--tile-size", "16",
-                                               "--tile-threshold", "0.2"};
-        m_pid = fork();
-        if (m_pid == 0) {
-            const int fd = open(m_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            dup2(fd, 1);
-            dup2(fd, 2);
-            std::vector<char*> argv;
-            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-    }
-    ~WorkerProcess() {
-        ::kill(m_pid, SIGTERM);
-        waitpid(m_pid, nullptr, 0);
-    }
-    std::string log() const { return readText(m_log); }
+    WorkerProcess(const std::string& url, const std::filesystem::path& dir)
+        : m_child({std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm", "worker", "--server", url, "--token",
+                   kWorkerToken, "--name", "tiles", "--cache-dir", (dir / "cache").string(), "--poll-seconds", "1",
+                   "--preview-every", "0", "--tile-size", "16", "--tile-threshold", "0.2"},
+                  dir / "worker.log") {}
+    ~WorkerProcess() { stop(); }
+    // SIGTERM: the worker leaves as it would in a farm.
+    void stop() { m_child.terminate(); }
+    std::string log() const { return m_child.log(); }
 
 private:
-    pid_t m_pid = -1;
-    std::filesystem::path m_log;
+    test::Child m_child;
 };
 
 ServerConfig config(const std::filesystem::path& dir, int intervalMs) {
