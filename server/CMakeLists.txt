@@ -10,7 +10,7 @@ add_library(photonfarm_server STATIC
   store/tile_store.cpp
   handlers/api_error.cpp handlers/job_requests.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/batches.cpp
   handlers/workers.cpp handlers/tiles.cpp
-  handlers/events.cpp handlers/event_stream.cpp handlers/health.cpp
+  handlers/events.cpp handlers/event_stream.cpp handlers/lease_rate_limit.cpp handlers/health.cpp
   connection_guard.cpp uploads/upload_files.cpp uploads/zip_reader.cpp uploads/glb_packer.cpp)
 target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_server

@@ -17,6 +17,7 @@
 #include <httplib.h>
 
 #include "clock.h"
+#include "handlers/lease_rate_limit.h"
 #include "farm_metrics.h"
 #include "job_state_machine.h"
 #include "server_config.h"
@@ -52,9 +53,7 @@ struct Context {
     std::condition_variable queueChanged;
     void notifyQueue() { queueChanged.notify_all(); }
 
-    // Preview rate limiting: last accepted preview per lease (steady clock, ms).
-    std::mutex previewMutex;
-    std::map<std::string, int64_t> lastPreviewMs;
+    LeaseRateLimit previewRate{"too_many_previews", "previews"};
 
     std::atomic<uint64_t> requests{0}, uploadBytes{0};
     FarmMetrics farm;  // workers seen, pass times, photon rates (handlers/health.cpp)

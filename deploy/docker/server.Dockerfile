@@ -23,7 +23,7 @@ FROM debian:12-slim
 ARG UID=10001
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libsqlite3-0 libcpp-httplib0.11 curl \
+      libsqlite3-0 libcpp-httplib0.11 libzip4 curl \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --system --gid "${UID}" photonfarm \
  && useradd --system --uid "${UID}" --gid photonfarm --home-dir /data --shell /usr/sbin/nologin photonfarm \

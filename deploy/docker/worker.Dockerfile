@@ -27,7 +27,7 @@ ARG UID=10001
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libegl1 libopengl0 libegl-mesa0 libgl1-mesa-dri \
-      libopenimageio2.4 libsqlite3-0 libcpp-httplib0.11 ca-certificates \
+      libopenimageio2.4 libsqlite3-0 libcpp-httplib0.11 libzip4 ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && mkdir -p /usr/share/glvnd/egl_vendor.d \
  && printf '{\n  "file_format_version": "1.0.0",\n  "ICD": { "library_path": "libEGL_nvidia.so.0" }\n}\n' \

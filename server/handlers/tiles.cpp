@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "handlers/api_error.h"
+#include "handlers/lease_rate_limit.h"
 #include "router.h"
 #include "service/tile_format.h"
 #include "store/ids.h"
@@ -17,17 +18,11 @@
 namespace pf::server {
 namespace {
 
-int64_t steadyMs() {
-    using namespace std::chrono;
-    return duration_cast<milliseconds>(steady_clock::now().time_since_epoch()).count();
-}
-
 // The tile state of one server: the store and the per-lease rate limit.
 struct Tiles {
     explicit Tiles(const FileStore& files) : store(files) {}
     TileStore store;
-    std::mutex rateMutex;
-    std::map<std::string, int64_t> lastUploadMs;  // per lease, steady clock
+    LeaseRateLimit rate{"too_many_tiles", "tile uploads"};
 };
 
 void requireLive(LeaseStatus status) {
@@ -50,21 +45,6 @@ Frame frameOf(const JobRecord& job) {
             uint32_t(std::max(0, job.passesTotal))};
 }
 
-void rateLimit(Context& ctx, Tiles& tiles, const std::string& leaseId, httplib::Response& res) {
-    std::lock_guard lock(tiles.rateMutex);
-    const int64_t now = steadyMs();
-    auto it = tiles.lastUploadMs.find(leaseId);
-    if (it != tiles.lastUploadMs.end() && now - it->second < ctx.config.previewMinIntervalMs) {
-        const int64_t waitMs = ctx.config.previewMinIntervalMs - (now - it->second);
-        res.set_header("Retry-After", std::to_string((waitMs + 999) / 1000));
-        throw ApiError(429, "too_many_tiles", "tile uploads from one lease are limited to one per " +
-                                                  std::to_string(ctx.config.previewMinIntervalMs) + " ms",
-                       {{"retryAfterMs", waitMs}});
-    }
-    if (tiles.lastUploadMs.size() > 4096) tiles.lastUploadMs.clear();  // leases long gone
-    tiles.lastUploadMs[leaseId] = now;
-}
-
 void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib::Response& res) {
     const std::string leaseId = pathId(req, 1, isLeaseId, "lease");
     std::string jobId;
@@ -76,7 +56,7 @@ void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib:
     std::vector<service::TileRecord> records;
     const service::TileCheck check = service::checkTileSet(req.body, frame.width, frame.height, frame.passes, &header, &records);
     if (!check) throw ApiError(check.status, check.code, check.message);
-    rateLimit(ctx, tiles, leaseId, res);
+    tiles.rate.admit(leaseId, ctx.config.previewMinIntervalMs, res);
     ctx.uploadBytes += req.body.size();
     LeaseStatus status = LeaseStatus::kOk;
     tiles.store.put(jobId, header, records, [&](uint32_t version) {

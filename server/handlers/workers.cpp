@@ -184,19 +184,7 @@ void putPreview(Context& ctx, const httplib::Request& req, httplib::Response& re
     if (req.body.size() < 8 || std::memcmp(req.body.data(), "\x89PNG\r\n\x1a\n", 8) != 0)
         throw ApiError(400, "invalid_png", "the preview must be a PNG file");
     requireLive(ctx.jobs.check(id));
-    {
-        std::lock_guard lock(ctx.previewMutex);
-        const int64_t now = steadyMs();
-        auto it = ctx.lastPreviewMs.find(id);
-        if (it != ctx.lastPreviewMs.end() && now - it->second < ctx.config.previewMinIntervalMs) {
-            const int64_t waitMs = ctx.config.previewMinIntervalMs - (now - it->second);
-            res.set_header("Retry-After", std::to_string((waitMs + 999) / 1000));
-            throw ApiError(429, "too_many_previews", "previews from one lease are limited to one per " +
-                                                         std::to_string(ctx.config.previewMinIntervalMs) + " ms",
-                           {{"retryAfterMs", waitMs}});
-        }
-        ctx.lastPreviewMs[id] = now;
-    }
+    ctx.previewRate.admit(id, ctx.config.previewMinIntervalMs, res);
     std::string jobId;
     requireLive(ctx.jobs.check(id, &jobId));
     ctx.uploadBytes += req.body.size();
@@ -253,10 +241,7 @@ void putResult(Context& ctx, const httplib::Request& req, httplib::Response& res
     ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kResultExr), exr);
     ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kResultPng), png);
     requireLiveAfterWrite(ctx, jobId, ctx.jobs.complete(id, passes, errorEstimate));
-    {
-        std::lock_guard lock(ctx.previewMutex);
-        ctx.lastPreviewMs.erase(id);
-    }
+    ctx.previewRate.forget(id);
     res.status = 204;
 }
 

@@ -1,0 +1,32 @@
+// At most one upload of a kind (previews, tiles) per lease every interval: a faster one
+// is answered 429 with Retry-After, and the worker sends its newest state later
+// instead of a backlog. Thread-safe; forgets leases that ended (forget) or, past a
+// bound, all of them (a forgotten lease at worst gets one upload early).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include <httplib.h>
+
+namespace pf::server {
+
+class LeaseRateLimit {
+public:
+    // code and what name the refusal: ("too_many_tiles", "tile uploads").
+    LeaseRateLimit(const char* code, const char* what) : m_code(code), m_what(what) {}
+
+    // Admits the upload, or throws ApiError 429 (Retry-After set on res).
+    void admit(const std::string& leaseId, int64_t intervalMs, httplib::Response& res);
+    void forget(const std::string& leaseId);
+
+private:
+    const char* m_code;
+    const char* m_what;
+    std::mutex m_mutex;
+    std::map<std::string, int64_t> m_lastMs;  // per lease, steady clock
+};
+
+}  // namespace pf::server
