@@ -612,7 +612,7 @@ components:
           type: object
           required: [code, message, details]
           properties:
-            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, internal, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, too_many_jobs, queue_full, shutting_down, invalid_tiles, too_many_tiles, worker_quarantined, unknown_batch, no_cameras, invalid_frames]}
+            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, internal, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, too_many_jobs, queue_full, shutting_down, invalid_tiles, too_many_tiles, worker_quarantined, unknown_batch, no_cameras, no_animations, unknown_animation, invalid_frames]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
     RenderSettings:
@@ -720,8 +720,8 @@ components:
                 animation:
                   type: object
                   additionalProperties: false
-                  required: [start, end, fps]
-                  description: frames at start, start + 1/fps, ... up to end (seconds)
+                  required: [fps]
+                  description: 'frames at start, start + 1/fps, ... up to end (seconds); start and end default to the span of the chosen animation (of every animation for index -1); 422 no_animations or unknown_animation when the scene has none or not that one'
                   properties:
                     start: {type: number}
                     end: {type: number}

@@ -6,6 +6,7 @@
 // derived from its jobs; its events stream one "frame" event per frame state change
 // and a "progress" event after each; results are a JSON listing or one stored zip of
 // every finished frame's EXR, streamed one file at a time.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "handlers/event_stream.h"
 #include "handlers/job_requests.h"
 #include "router.h"
+#include "scene/gltf_loader.h"
 #include "store/ids.h"
 #include "store/stored_zip.h"
 
@@ -40,6 +42,16 @@ double finiteNumber(const nlohmann::json& v, const std::string& pointer) {
 
 // Each frame's settings override: {"camera": i} | {"cameraTransform": [16]} |
 // {"time": t, "animation": index}.
+// The animations of a stored scene, read by the engine's loader (the scene was
+// validated when it was uploaded, so a failure here is the server's own: 500).
+std::vector<AnimationInfo> sceneAnimations(Context& ctx, const SceneRecord& scene) {
+    const auto bytes = ctx.files.read(ctx.files.sceneFile(scene.id, scene.format));
+    if (!bytes) throw std::runtime_error("batches: the file of scene " + scene.id + " is missing");
+    LoadOptions options;
+    options.maxFileBytes = std::max(ctx.config.maxUploadBytes, ctx.config.maxUnpackedBytes);
+    return loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes->data()), bytes->size()}, {}, options).animations;
+}
+
 std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& frames, const SceneRecord& scene) {
     if (!frames.is_object() || frames.size() != 1)
         throw ApiError(400, "invalid_frames",
@@ -95,14 +107,29 @@ std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& f
             throw ApiError(400, "wrong_type", "/frames/animation must be {start, end, fps, index}",
                            {{"pointer", "/frames/animation"}});
         rejectUnknownFields(*it, {"start", "end", "fps", "index"});
-        for (const char* key : {"start", "end", "fps"})
-            if (!it->contains(key))
-                throw ApiError(400, "missing_field", std::string("/frames/animation/") + key + " is required",
-                               {{"pointer", std::string("/frames/animation/") + key}});
-        const double start = finiteNumber((*it)["start"], "/frames/animation/start");
-        const double end = finiteNumber((*it)["end"], "/frames/animation/end");
+        if (!it->contains("fps"))
+            throw ApiError(400, "missing_field", "/frames/animation/fps is required", {{"pointer", "/frames/animation/fps"}});
         const double fps = finiteNumber((*it)["fps"], "/frames/animation/fps");
         const int index = intField(*it, "index", -1, -1, 1 << 20);
+        // The scene's own animations: the index must name one, and start/end default to
+        // the span of the one chosen (of all of them for -1).
+        const std::vector<AnimationInfo> animations = sceneAnimations(ctx, scene);
+        if (animations.empty())
+            throw ApiError(422, "no_animations", "the scene has no animations; list transforms instead",
+                           {{"pointer", "/frames/animation"}});
+        if (index >= int(animations.size()))
+            throw ApiError(422, "unknown_animation",
+                           "/frames/animation/index: the scene has " + std::to_string(animations.size()) +
+                               " animation(s)",
+                           {{"pointer", "/frames/animation/index"}, {"animations", animations.size()}});
+        double spanStart = animations[std::max(index, 0)].start, spanEnd = animations[std::max(index, 0)].end;
+        if (index < 0)
+            for (const auto& a : animations) {
+                spanStart = std::min(spanStart, a.start);
+                spanEnd = std::max(spanEnd, a.end);
+            }
+        const double start = it->contains("start") ? finiteNumber((*it)["start"], "/frames/animation/start") : spanStart;
+        const double end = it->contains("end") ? finiteNumber((*it)["end"], "/frames/animation/end") : spanEnd;
         if (fps <= 0 || end < start)
             throw ApiError(422, "out_of_range", "/frames/animation needs fps > 0 and end >= start",
                            {{"pointer", "/frames/animation"}});

@@ -159,8 +159,19 @@ TEST(BatchApi, TransformsBecomeCameraTransforms) {
 
 TEST(BatchApi, AnimationFramesGetTheirTimes) {
     Api api("batch-api-animation");
-    auto r = api.post("/api/v1/batches",
-                      api.batchBody({{"animation", {{"start", 0.0}, {"end", 1.0}, {"fps", 4}, {"index", -1}}}}));
+    // scenes/animated_box.gltf (one 2 s animation) with its .bin, as the browser sends a folder.
+    const auto dir = test::sourceDir() / "scenes";
+    auto read = [](const std::filesystem::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    auto up = api.client->Post("/api/v1/scenes",
+                               httplib::MultipartFormDataItems{{"file", read(dir / "animated_box.gltf"), "animated_box.gltf", ""},
+                                                               {"file", read(dir / "animated_box.bin"), "animated_box.bin", ""}});
+    ASSERT_TRUE(up && (up->status == 201 || up->status == 200)) << (up ? up->body : "no answer");
+    nlohmann::json body = api.batchBody({{"animation", {{"start", 0.0}, {"end", 1.0}, {"fps", 4}, {"index", -1}}}});
+    body["scene"] = Api::json(up)["id"];
+    auto r = api.post("/api/v1/batches", body);
     ASSERT_EQ(r->status, 201) << r->body;
     auto jobs = Api::json(r)["jobs"];
     ASSERT_EQ(jobs.size(), 5u) << "0, 0.25, 0.5, 0.75, 1";
@@ -169,6 +180,18 @@ TEST(BatchApi, AnimationFramesGetTheirTimes) {
         EXPECT_DOUBLE_EQ(job["settings"]["time"].get<double>(), 0.25 * i);
         EXPECT_EQ(job["settings"]["animation"], -1);
     }
+
+    // Without start and end: the animation's own span, 0 … 2 s at 2 fps.
+    body["frames"] = {{"animation", {{"fps", 2}}}};
+    r = api.post("/api/v1/batches", body);
+    ASSERT_EQ(r->status, 201) << r->body;
+    EXPECT_EQ(Api::json(r)["jobs"].size(), 5u) << "0, 0.5, 1, 1.5, 2";
+
+    // An index beyond the scene's animations, or a scene without any: 422.
+    body["frames"] = {{"animation", {{"fps", 2}, {"index", 1}}}};
+    EXPECT_EQ(Api::code(api.post("/api/v1/batches", body)), "unknown_animation");
+    body["scene"] = api.scene;  // three cameras, no animation
+    EXPECT_EQ(Api::code(api.post("/api/v1/batches", body)), "no_animations");
 }
 
 TEST(BatchApi, IdempotencyCancelDeleteResultsAndFilters) {
