@@ -48,6 +48,7 @@ PY
 common=(--checks all --exclude-checks positive_data_acceptance,missing_required_header,unsupported_method --max-examples 25 --workers 1 --phases examples,fuzzing --seed 1
         --suppress-health-check all --warnings off)
 status=0
+cd "$work"  # schemathesis keeps a .schemathesis/ cache in the working directory: the scratch one
 "$venv/bin/schemathesis" run "$source/api/openapi.yaml" --url "$url" -H "Authorization: Bearer schema-client" \
   "${common[@]}" --exclude-tag workers --exclude-path /api/v1/jobs/{id}/events || status=1
 "$venv/bin/schemathesis" run "$source/api/openapi.yaml" --url "$url" -H "Authorization: Bearer schema-worker" \
