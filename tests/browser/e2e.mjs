@@ -234,14 +234,24 @@ async function main() {
   const pixelRequests = requests.slice(requestsBefore).filter((u) => /\/tiles|\.png$|\.exr$/.test(u));
   check(pixelRequests.length === 0, `exposure and tone curve fetched no pixels (${pixelRequests.join(', ') || 'none'})`);
 
-  // Compare with an earlier pass: other pixels, then the current ones again.
+  // Compare with an earlier pass: other pixels, then the current ones again. Pixels, not
+  // the mean: two late passes of a converging image can have the same mean to 0.01.
+  const pixelHash = () => page.evaluate(() => {
+    const c = document.getElementById('view-canvas');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let hash = 2166136261;
+    for (let i = 0; i < d.length; i += 4) hash = Math.imul(hash ^ (d[i] | (d[i + 1] << 8) | (d[i + 2] << 16)), 16777619);
+    return hash >>> 0;
+  });
+  const currentPixels = await pixelHash();
   check(!(await page.isDisabled('#compare')), 'the compare toggle is enabled after several passes');
   await retone(() => page.check('#compare'));
   const showing = await page.getAttribute('#view-canvas', 'data-showing');
-  const earlier = await mean();
-  check(showing.startsWith('pass ') && Math.abs(earlier - before) > 0.01, `compare shows ${showing} (${earlier.toFixed(1)} vs ${before.toFixed(1)})`);
+  check(showing.startsWith('pass ') && (await pixelHash()) !== currentPixels,
+    `compare shows ${showing}, whose pixels differ from the current image's`);
   await retone(() => page.uncheck('#compare'));
-  check((await page.getAttribute('#view-canvas', 'data-showing')) === 'current', 'unchecked: the current image again');
+  check((await page.getAttribute('#view-canvas', 'data-showing')) === 'current' && (await pixelHash()) === currentPixels,
+    'unchecked: the current image again, pixel for pixel');
 
   // The canvas from tiles is the result: the tone-mapped PNG to within rounding.
   const canvasVsPng = async (job) =>
