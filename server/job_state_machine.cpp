@@ -124,16 +124,20 @@ void JobStateMachine::addBatchProgressLocked(const std::string& batchId) {
               {"progress", b.progress()}});
 }
 
+std::optional<std::string> JobStateMachine::idByIdempotencyKeyLocked(const char* table, const std::string& key) {
+    if (key.empty()) return std::nullopt;
+    // table is "jobs" or "batches", from this file, never from a request.
+    Statement s = m_db.prepare(std::string("SELECT id FROM ") + table + " WHERE idempotency_key = ?");
+    s.bind(1, key);
+    if (!s.step()) return std::nullopt;
+    return s.text(0);
+}
+
 std::pair<JobRecord, bool> JobStateMachine::create(const NewJob& n) {
     Transaction t(m_db);
-    if (!n.idempotencyKey.empty()) {
-        Statement s = m_db.prepare("SELECT id FROM jobs WHERE idempotency_key = ?");
-        s.bind(1, n.idempotencyKey);
-        if (s.step()) {
-            const std::string id = s.text(0);
-            t.commit();
-            return {*job(id), false};
-        }
+    if (auto id = idByIdempotencyKeyLocked("jobs", n.idempotencyKey)) {
+        t.commit();
+        return {*job(*id), false};
     }
     checkLimitsLocked(n.owner, 1, n.maxActiveForOwner, n.maxQueued);
     const std::string id = insertJobLocked(n);
@@ -172,14 +176,9 @@ std::string JobStateMachine::insertJobLocked(const NewJob& n) {
 
 std::pair<BatchRecord, bool> JobStateMachine::createBatch(const NewBatch& n) {
     Transaction t(m_db);
-    if (!n.idempotencyKey.empty()) {
-        Statement s = m_db.prepare("SELECT id FROM batches WHERE idempotency_key = ?");
-        s.bind(1, n.idempotencyKey);
-        if (s.step()) {
-            const std::string id = s.text(0);
-            t.commit();
-            return {*batch(id), false};
-        }
+    if (auto id = idByIdempotencyKeyLocked("batches", n.idempotencyKey)) {
+        t.commit();
+        return {*batch(*id), false};
     }
     checkLimitsLocked(n.owner, int64_t(n.frames.size()), n.maxActiveForOwner, n.maxQueued);
     const std::string id = newBatchId();

@@ -197,6 +197,8 @@ private:
     void expireLocked(const LeaseRecord& lease);
     void failLocked(const std::string& jobId, const std::string& message);
     void leaseFailedLocked(const std::string& workerId);
+    // The id of the job or batch (table) made with this idempotency key; none for "".
+    std::optional<std::string> idByIdempotencyKeyLocked(const char* table, const std::string& key);
     // JobLimitError when adding jobs for owner would pass either limit (0: none).
     void checkLimitsLocked(const std::string& owner, int64_t adding, int maxActiveForOwner, int maxQueued);
     std::string insertJobLocked(const NewJob& job);
