@@ -22,7 +22,11 @@ worker's late calls after the link came back were refused (409/410) and it then
 finished new leases; every log line is a JSON object with time, level, component and
 message; no token appears in any log.
 
-Needs root and `ip netns` (iproute2); exits 77 (skipped) without them. Every wait is on
+Needs root and `ip netns` (iproute2), and a kernel and sandbox that let this process make
+network namespaces, veth pairs and a bridge (a chroot or an unprivileged container may
+not: `ip netns add` fails there). A probe tries each of those first; without any of them
+the script exits 77 (skipped) and prints why. Once the probe passed, every failure is a
+failure. Every wait is on
 a condition with a deadline; namespaces, links and processes are removed on any exit
 (and leftovers of a run that was killed are removed by the next one).
 
@@ -172,6 +176,26 @@ class Network:
             run("ip", "link", "del", link, ok=True)
             run("ip", "netns", "del", ns, ok=True)
         run("ip", "link", "del", self.bridge, ok=True)
+
+
+def network_namespaces_unavailable():
+    """Why this process cannot build the test's network, or None when it can: a probe of
+    each kind of object the test makes (a namespace, a veth pair into it, a bridge, a
+    process inside it), removed again."""
+    ns, link, bridge = f"{PREFIX}{os.getpid()}probe", f"{PREFIX}{os.getpid()}pv", f"{PREFIX}{os.getpid()}pb"
+    steps = [("ip", "netns", "add", ns),
+             ("ip", "link", "add", link, "type", "veth", "peer", "name", "eth0", "netns", ns),
+             ("ip", "link", "add", bridge, "type", "bridge"),
+             ("ip", "netns", "exec", ns, "ip", "link", "set", "lo", "up")]
+    try:
+        for cmd in steps:
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+            if r.returncode != 0:
+                return f"`{' '.join(cmd[:4])}` failed: {r.stderr.strip() or r.returncode}"
+        return None
+    finally:
+        for cmd in (("ip", "link", "del", bridge), ("ip", "link", "del", link), ("ip", "netns", "del", ns)):
+            subprocess.run(cmd, capture_output=True, timeout=30)
 
 
 # ---------------------------------------------------------------- processes
@@ -478,6 +502,10 @@ def main():
         return SKIP
     if not shutil.which("ip") or subprocess.run(["ip", "netns", "list"], capture_output=True).returncode != 0:
         say("skipped: needs iproute2 with `ip netns` (scripts/install-deps)")
+        return SKIP
+    why = network_namespaces_unavailable()
+    if why:
+        say(f"skipped: cannot make network namespaces here (a chroot or unprivileged container?): {why}")
         return SKIP
     server_bin = os.environ.get("PHOTONFARM_SERVER", "build/server/photonfarm-server")
     worker_bin = os.environ.get("PHOTONFARM_BIN", "build/worker/photonfarm")
