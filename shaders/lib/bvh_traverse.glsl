@@ -1,21 +1,35 @@
-// Closest-hit and any-hit queries against the scene BVH (built on the CPU by
-// worker/bvh/bvh_builder.cpp, layout GpuBvhNode in shared/types.h).
-//   in:  TRIANGLES (GpuTriangle, BVH leaf order), BVH_NODES (GpuBvhNode, root at 0),
-//        declared here unless the including shader defines PF_BVH_BUFFERS_DECLARED
-//        and declares `triangles[]` and `bvhNodes[]` itself
+// Closest-hit and any-hit queries against the scene's 4-wide BVH (GpuWideBvhNode in
+// shared/types.h, collapsed from the binned-SAH binary BVH by worker/bvh/bvh_wide.cpp).
+//   in:  TRIANGLES (GpuTriangle, BVH leaf order, v0.w = 1 ends a leaf), BVH_NODES
+//        (GpuWideBvhNode, root at 0), declared here unless the including shader
+//        defines PF_BVH_BUFFERS_DECLARED and declares `triangles[]` and `bvhNodes[]`
 //   out: none; GpuHit.triangle is the index into triangles[] (leaf order)
-// Stack-based, nearer child first for closest hit, return at the first hit for any
-// hit. The stack holds BVH_STACK_SIZE entries; each level pushes at most one, and the
-// builder caps the depth at BVH_MAX_DEPTH < BVH_STACK_SIZE, so it cannot overflow.
+// The CPU twin, step for step, is worker/bvh/bvh_traverse_reference.cpp; tests check
+// the two agree bit for bit (tests/gpu/bvh).
+//
+// Traversal: one node fetch tests all four child boxes (structure-of-arrays, so 24
+// vec4 operations). Closest hit sorts the hit children near to far with a
+// five-comparator network of selects (no branches), pushes all but the nearest onto
+// the stack with their entry distances, and enters the nearest; an entry popped whose
+// entry distance lies beyond the closest hit so far is skipped without a fetch. Any
+// hit skips the sort and returns at the first hit. Leaves go on the same stack as
+// nodes (BVH_LEAF_BIT | first triangle), and the loop is the "while-while" of Aila
+// and Laine ("Understanding the Efficiency of Ray Traversal on GPUs", HPG 2009):
+// descend through nodes until the ray holds a leaf, then test its triangles, so rays
+// of one SIMD batch (llvmpipe's lanes, a warp) do node steps and triangle steps
+// together instead of one ray's leaf stalling the others' nodes. The stack holds
+// BVH_STACK_SIZE entries; the collapse bounds what a ray can push (bvh_wide.h), so
+// it cannot overflow.
 //
 // Node boxes are tested by slabs with the padding of Ize, "Robust BVH Ray Traversal"
 // (JCGT 2(2), 2013): the exit distance is scaled by 1 + 2*gamma so that rounding never
 // culls a box the ray touches, which would undo the watertight triangle test. Our
 // gamma is gamma(8), not the paper's gamma(3), because GLSL's 1/d may be off by 2.5
 // ulp. Axes where the direction is 0 (or below FLT_MIN) are tested as "origin inside
-// the slab" instead, so 0 * inf never makes a NaN.
+// the slab" instead, so 0 * inf never makes a NaN. The test against a popped entry
+// (entry <= tmax * padding) is the same test the box passed, with today's tmax.
 //
-// Limits: tmin >= 0; an empty BVH (no nodes bound) misses everything.
+// Limits: tmin >= 0, tmax finite; an empty BVH (no nodes bound) misses everything.
 #ifndef PF_LIB_BVH_TRAVERSE_GLSL
 #define PF_LIB_BVH_TRAVERSE_GLSL
 
@@ -27,6 +41,8 @@
 // worker/bvh/bvh_traverse_reference.cpp.
 #define BVH_SLAB_PADDING 1.0000012
 #define BVH_FLT_MAX 3.402823466e38
+// The sort key of a child the ray misses.
+#define BVH_MISS_KEY uintBitsToFloat(0x7f800000u)
 
 #ifndef PF_BVH_BUFFERS_DECLARED
 #define PF_BVH_BUFFERS_DECLARED
@@ -34,7 +50,7 @@ layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles {
     GpuTriangle triangles[];
 };
 layout(std430, binding = BINDING_BVH_NODES) readonly buffer BvhNodes {
-    GpuBvhNode bvhNodes[];
+    GpuWideBvhNode bvhNodes[];
 };
 #endif
 
@@ -56,39 +72,51 @@ BvhRay makeBvhRay(vec3 origin, vec3 direction) {
     return r;
 }
 
-// True when [tmin, tmax] of the ray overlaps the box; tEntry orders the children.
-bool hitBox(BvhRay r, vec3 lo, vec3 hi, float tmin, float tmax, out float tEntry) {
-    vec3 t0 = (lo - r.origin) * r.invDir;
-    vec3 t1 = (hi - r.origin) * r.invDir;
-    vec3 tNear = min(t0, t1);
-    vec3 tFar = max(t0, t1);
-    if (r.anyParallel) {
-        // Here t0 = lo - o and t1 = hi - o: the slab holds the whole line when the
-        // origin is inside it (boundary included), none of it otherwise.
-        vec3 flatNear = mix(vec3(BVH_FLT_MAX), vec3(-BVH_FLT_MAX),
-                            lessThanEqual(max(t0, -t1), vec3(0.0)));
-        tNear = mix(tNear, flatNear, r.parallel);
-        tFar = mix(tFar, -flatNear, r.parallel);
+// Near and far distance of one axis's four slabs; on a parallel axis (t0 = lo - o,
+// t1 = hi - o there) the whole line when the origin is inside the slab, else nothing.
+void slabs(vec4 t0, vec4 t1, bool parallel, out vec4 tNear, out vec4 tFar) {
+    tNear = min(t0, t1);
+    tFar = max(t0, t1);
+    if (parallel) {
+        tNear = mix(vec4(BVH_FLT_MAX), vec4(-BVH_FLT_MAX),
+                    lessThanEqual(max(t0, -t1), vec4(0.0)));
+        tFar = -tNear;
     }
-    tEntry = max(max(tNear.x, tNear.y), max(tNear.z, tmin));
-    float tExit = min(min(tFar.x, tFar.y), min(tFar.z, tmax)) * BVH_SLAB_PADDING;
-    return tEntry <= tExit;
 }
 
-bool hitNode(BvhRay r, GpuBvhNode n, float tmin, float tmax, out float tEntry) {
-    return hitBox(r, n.boundsMin.xyz, n.boundsMax.xyz, tmin, tmax, tEntry);
+// Entry distance of each child box the ray's [tmin, tmax] overlaps, BVH_MISS_KEY for
+// the others and for empty slots.
+vec4 hitChildren(BvhRay r, uint node, float tmin, float tmax, out uvec4 child) {
+    vec4 nx, fx, ny, fy, nz, fz;
+    slabs((bvhNodes[node].loX - r.origin.x) * r.invDir.x,
+          (bvhNodes[node].hiX - r.origin.x) * r.invDir.x, r.parallel.x, nx, fx);
+    slabs((bvhNodes[node].loY - r.origin.y) * r.invDir.y,
+          (bvhNodes[node].hiY - r.origin.y) * r.invDir.y, r.parallel.y, ny, fy);
+    slabs((bvhNodes[node].loZ - r.origin.z) * r.invDir.z,
+          (bvhNodes[node].hiZ - r.origin.z) * r.invDir.z, r.parallel.z, nz, fz);
+    child = bvhNodes[node].child;
+    vec4 tEntry = max(max(nx, ny), max(nz, vec4(tmin)));
+    vec4 tExit = min(min(fx, fy), min(fz, vec4(tmax))) * BVH_SLAB_PADDING;
+    bvec4 hit = lessThanEqual(tEntry, tExit);
+    bvec4 present = notEqual(child, uvec4(BVH_NO_CHILD));
+    return mix(vec4(BVH_MISS_KEY), tEntry, bvec4(uvec4(hit) & uvec4(present)));
 }
 
-bool hitTriangle(RayShear r, uint i, float tmin, float tmax, out TriangleHit hit) {
-    GpuTriangle tri = triangles[i];
-    return intersectTriangle(r, tri.v0.xyz, tri.v1.xyz, tri.v2.xyz, tmin, tmax, hit);
-}
-
-uint bvhOffset(GpuBvhNode n) { return floatBitsToUint(n.boundsMin.w); }
-uint bvhCount(GpuBvhNode n) { return floatBitsToUint(n.boundsMax.w); }
+// One comparator of the sorting network: (key, child) at a and b in ascending order.
+#define BVH_ORDER(a, b)                                  \
+    {                                                    \
+        bool swap = key.b < key.a;                       \
+        float ka = key.a;                                \
+        uint ca = child.a;                               \
+        key.a = swap ? key.b : ka;                       \
+        key.b = swap ? ka : key.b;                       \
+        child.a = swap ? child.b : ca;                   \
+        child.b = swap ? ca : child.b;                   \
+    }
 
 // Closest hit in [tmin, tmax]. On a miss hit.triangle = NO_HIT and hit.t = tmax.
-// Ties (equal t at a shared edge or between coplanar triangles) may report either.
+// Ties (equal t at a shared edge or between coplanar triangles) report the first
+// triangle met in the traversal order, which the CPU twin shares.
 bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHit hit) {
     hit.t = tmax;
     hit.triangle = NO_HIT;
@@ -97,84 +125,112 @@ bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHi
     if (bvhNodes.length() == 0) return false;
     BvhRay boxRay = makeBvhRay(origin, direction);
     RayShear shear = makeRayShear(origin, direction);
-    GpuBvhNode node = bvhNodes[0];
-    float tEntry;
-    if (!hitNode(boxRay, node, tmin, tmax, tEntry)) return false;
-    uint stack[BVH_STACK_SIZE];
+    uint stackRef[BVH_STACK_SIZE];
+    float stackT[BVH_STACK_SIZE];
     uint top = 0u;
-    while (true) {
-        uint offset = bvhOffset(node);
-        uint count = bvhCount(node);
-        if (count == 0u) {
-            // Interior: go into the nearer child that the ray enters, keep the other.
-            GpuBvhNode left = bvhNodes[offset];
-            GpuBvhNode right = bvhNodes[offset + 1u];
-            float tLeft, tRight;
-            bool hitLeft = hitNode(boxRay, left, tmin, hit.t, tLeft);
-            bool hitRight = hitNode(boxRay, right, tmin, hit.t, tRight);
-            if (hitLeft && hitRight) {
-                bool leftFirst = tLeft <= tRight;
-                if (top < uint(BVH_STACK_SIZE))
-                    stack[top++] = leftFirst ? offset + 1u : offset;
-                node = leftFirst ? left : right;
-                continue;
+    uint ref = 0u;
+    while (ref != BVH_NO_CHILD) {
+        // Nodes until this ray holds a leaf (or nothing is left).
+        while (ref < BVH_LEAF_BIT) {
+            uvec4 child;
+            vec4 key = hitChildren(boxRay, ref, tmin, hit.t, child);
+            BVH_ORDER(x, y)
+            BVH_ORDER(z, w)
+            BVH_ORDER(x, z)
+            BVH_ORDER(y, w)
+            BVH_ORDER(y, z)
+            // Hit children are now a prefix, nearest first: push the others far to near.
+            if (key.w != BVH_MISS_KEY) {
+                stackRef[top] = child.w;
+                stackT[top++] = key.w;
             }
-            if (hitLeft || hitRight) {
-                node = hitLeft ? left : right;
-                continue;
+            if (key.z != BVH_MISS_KEY) {
+                stackRef[top] = child.z;
+                stackT[top++] = key.z;
             }
-        } else {
-            for (uint i = offset; i < offset + count; ++i) {
-                TriangleHit th;
-                // Strictly nearer only: the first triangle found at the final t stays,
-                // and the reported t is that triangle's own t (not one clamped to hit.t).
-                if (hitTriangle(shear, i, tmin, hit.t, th) &&
-                    (th.t < hit.t || hit.triangle == NO_HIT)) {
-                    hit.t = th.t;
-                    hit.triangle = i;
-                    hit.b1 = th.b1;
-                    hit.b2 = th.b2;
+            if (key.y != BVH_MISS_KEY) {
+                stackRef[top] = child.y;
+                stackT[top++] = key.y;
+            }
+            ref = key.x != BVH_MISS_KEY ? child.x : BVH_NO_CHILD;
+            if (ref == BVH_NO_CHILD) {
+                while (top > 0u) {
+                    --top;
+                    if (stackT[top] <= hit.t * BVH_SLAB_PADDING) {
+                        ref = stackRef[top];
+                        break;
+                    }
                 }
             }
         }
-        if (top == 0u) break;
-        node = bvhNodes[stack[--top]];
+        if (ref == BVH_NO_CHILD) break;
+        // A leaf: its triangles run to the one marked last (v0.w = 1).
+        for (uint i = ref & ~BVH_LEAF_BIT;; ++i) {
+            GpuTriangle tri = triangles[i];
+            TriangleHit th;
+            // Strictly nearer only: the first triangle found at the final t stays,
+            // and the reported t is that triangle's own t (not one clamped to hit.t).
+            if (intersectTriangle(shear, tri.v0.xyz, tri.v1.xyz, tri.v2.xyz, tmin, hit.t,
+                                  th) &&
+                (th.t < hit.t || hit.triangle == NO_HIT)) {
+                hit.t = th.t;
+                hit.triangle = i;
+                hit.b1 = th.b1;
+                hit.b2 = th.b2;
+            }
+            if (tri.v0.w != 0.0) break;
+        }
+        ref = BVH_NO_CHILD;
+        while (top > 0u) {
+            --top;
+            if (stackT[top] <= hit.t * BVH_SLAB_PADDING) {
+                ref = stackRef[top];
+                break;
+            }
+        }
     }
     return hit.triangle != NO_HIT;
 }
 
 // True when anything lies in [tmin, tmax] (shadow rays); stops at the first hit.
+// Children in slot order, no sort and no entry distances: nothing narrows tmax, so
+// every entry pushed stays worth visiting.
 bool traceAny(vec3 origin, vec3 direction, float tmin, float tmax) {
     if (bvhNodes.length() == 0) return false;
     BvhRay boxRay = makeBvhRay(origin, direction);
     RayShear shear = makeRayShear(origin, direction);
-    GpuBvhNode node = bvhNodes[0];
-    float tEntry;
-    if (!hitNode(boxRay, node, tmin, tmax, tEntry)) return false;
-    uint stack[BVH_STACK_SIZE];
+    uint stackRef[BVH_STACK_SIZE];
     uint top = 0u;
-    while (true) {
-        uint offset = bvhOffset(node);
-        uint count = bvhCount(node);
-        if (count == 0u) {
-            GpuBvhNode left = bvhNodes[offset];
-            GpuBvhNode right = bvhNodes[offset + 1u];
-            bool hitLeft = hitNode(boxRay, left, tmin, tmax, tEntry);
-            bool hitRight = hitNode(boxRay, right, tmin, tmax, tEntry);
-            if (hitLeft && hitRight && top < uint(BVH_STACK_SIZE))
-                stack[top++] = offset + 1u;
-            if (hitLeft || hitRight) {
-                node = hitLeft ? left : right;
-                continue;
+    uint ref = 0u;
+    while (ref != BVH_NO_CHILD) {
+        while (ref < BVH_LEAF_BIT) {
+            uvec4 child;
+            vec4 key = hitChildren(boxRay, ref, tmin, tmax, child);
+            ref = BVH_NO_CHILD;
+            if (key.w != BVH_MISS_KEY) ref = child.w;
+            if (key.z != BVH_MISS_KEY) {
+                if (ref != BVH_NO_CHILD) stackRef[top++] = ref;
+                ref = child.z;
             }
-        } else {
-            for (uint i = offset; i < offset + count; ++i) {
-                TriangleHit th;
-                if (hitTriangle(shear, i, tmin, tmax, th)) return true;
+            if (key.y != BVH_MISS_KEY) {
+                if (ref != BVH_NO_CHILD) stackRef[top++] = ref;
+                ref = child.y;
             }
+            if (key.x != BVH_MISS_KEY) {
+                if (ref != BVH_NO_CHILD) stackRef[top++] = ref;
+                ref = child.x;
+            }
+            if (ref == BVH_NO_CHILD && top > 0u) ref = stackRef[--top];
         }
-        if (top == 0u) break;
-        node = bvhNodes[stack[--top]];
+        if (ref == BVH_NO_CHILD) break;
+        for (uint i = ref & ~BVH_LEAF_BIT;; ++i) {
+            GpuTriangle tri = triangles[i];
+            TriangleHit th;
+            if (intersectTriangle(shear, tri.v0.xyz, tri.v1.xyz, tri.v2.xyz, tmin, tmax, th))
+                return true;
+            if (tri.v0.w != 0.0) break;
+        }
+        ref = top > 0u ? stackRef[--top] : BVH_NO_CHILD;
     }
     return false;
 }

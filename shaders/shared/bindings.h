@@ -71,6 +71,13 @@
 #define BVH_STACK_SIZE 64
 #define BVH_MAX_DEPTH 60
 
+// The wide BVH (GpuWideBvhNode): children per node and the child reference codes.
+// Its traversal pushes up to BVH_WIDTH - 1 entries a node; worker/bvh/bvh_wide.cpp
+// collapses so that no ray can need more than BVH_STACK_SIZE.
+#define BVH_WIDTH 4
+#define BVH_LEAF_BIT 0x80000000u
+#define BVH_NO_CHILD 0xffffffffu
+
 #define NO_HIT 0xffffffffu
 #define NO_TEXTURE 0xffffffffu
 

@@ -17,7 +17,9 @@
 
 PF_SHARED_BEGIN
 
-// Triangle positions in world space, in BVH leaf order. w is unused (0).
+// Triangle positions in world space, in BVH leaf order. v0.w is 1 on the last
+// triangle of each BVH leaf and 0 on the others (lib/bvh_traverse.glsl stops a leaf
+// there, so a leaf reference needs no count); v1.w, v2.w unused (0).
 PF_STRUCT(GpuTriangle) {
     vec4 v0;
     vec4 v1;
@@ -40,6 +42,34 @@ PF_STRUCT(GpuTriangleShading) {
 PF_STRUCT(GpuBvhNode) {
     vec4 boundsMin;  // xyz, w = uintBitsToFloat(offset)
     vec4 boundsMax;  // xyz, w = uintBitsToFloat(count)
+};
+
+// A node of the 4-wide BVH that the GPU traverses (collapsed from the binary one by
+// worker/bvh/bvh_wide.cpp), 128 bytes: the boxes of its up to BVH_WIDTH children,
+// structure-of-arrays, and a reference per child. Why this layout:
+//  - child boxes live in the parent, so one fetch tests all four and a child is
+//    fetched only when the ray enters it;
+//  - 128 bytes, 128-aligned: one L1 line / four 32-byte sectors on NVIDIA, one
+//    contiguous request per thread, no node straddles two lines; the GPU reads the
+//    first 112 bytes (boxes and refs), `count` is for the CPU side;
+//  - structure-of-arrays (all four lo.x in one vec4, ...), so the slab test is 24
+//    vec4 operations with no shuffles on SIMD and SIMT hardware alike;
+//  - full-precision boxes, not the 8-bit quantised ones of Ylitie, Karras and Laine
+//    (2017): those halve the bytes per child but need a decode per box, and on
+//    llvmpipe (CPU SIMD across rays, memory in cache) that ALU is the bottleneck; the
+//    boxes must also stay conservative to the ulp for the watertight test.
+// child[i]: an interior child's node index, BVH_LEAF_BIT | first triangle for a leaf
+// (its triangles run to the next v0.w == 1), BVH_NO_CHILD for an empty slot (empty
+// slots come last, their boxes are zero). count[i]: a leaf's triangle count, else 0.
+PF_STRUCT(GpuWideBvhNode) {
+    vec4 loX;  // child i's box: (loX[i], loY[i], loZ[i]) .. (hiX[i], hiY[i], hiZ[i])
+    vec4 hiX;
+    vec4 loY;
+    vec4 hiY;
+    vec4 loZ;
+    vec4 hiZ;
+    uvec4 child;
+    uvec4 count;
 };
 
 // A material is a mix of lobes chosen per scattering event: metal with probability

@@ -117,6 +117,7 @@ public:
         bvh.triangleOrder.resize(m_prims.size());
         for (size_t i = 0; i < m_prims.size(); ++i)
             bvh.triangleOrder[i] = m_prims[i].index;
+        bvh.wide = collapseToWide(bvh.nodes);
         return bvh;
     }
 
@@ -289,14 +290,24 @@ Bvh buildBvh(std::span<const glm::vec3> positions, const BvhBuildOptions& option
     return Builder(positions, options).run();
 }
 
+std::vector<bool> leafEnds(const Bvh& bvh) {
+    std::vector<bool> last(bvh.triangleOrder.size(), false);
+    for (const gpu::GpuBvhNode& n : bvh.nodes) {
+        const uint32_t count = gpu::floatToBits(n.boundsMax.w);
+        if (count != 0) last[gpu::floatToBits(n.boundsMin.w) + count - 1] = true;
+    }
+    return last;
+}
+
 std::vector<gpu::GpuTriangle> reorderTriangles(std::span<const glm::vec3> positions,
                                                const Bvh& bvh) {
     PF_CHECK_EQ(positions.size(), 3 * bvh.triangleOrder.size());
     std::vector<gpu::GpuTriangle> out(bvh.triangleOrder.size());
+    const std::vector<bool> last = leafEnds(bvh);
     for (size_t slot = 0; slot < out.size(); ++slot) {
         const size_t t = 3 * size_t(bvh.triangleOrder[slot]);
-        out[slot] = {glm::vec4(positions[t], 0.0f), glm::vec4(positions[t + 1], 0.0f),
-                     glm::vec4(positions[t + 2], 0.0f)};
+        out[slot] = {glm::vec4(positions[t], last[slot] ? 1.0f : 0.0f),
+                     glm::vec4(positions[t + 1], 0.0f), glm::vec4(positions[t + 2], 0.0f)};
     }
     return out;
 }

@@ -1,7 +1,7 @@
 // The CPU BVH build: binned surface-area heuristic over triangle centroids (Wald,
 // "On fast Construction of SAH-based Bounding Volume Hierarchies", 2007), producing
-// the GPU layout of bvh.h. Used at scene load; traversed by
-// shaders/lib/bvh_traverse.glsl.
+// the binary tree of bvh.h, then collapsed into the 4-wide tree the GPU traverses
+// (bvh_wide.h). Used at scene load; traversed by shaders/lib/bvh_traverse.glsl.
 //
 // | option           | default | meaning                                               |
 // | bins             | 16      | centroid bins per axis and node (2 .. 256)            |
@@ -15,14 +15,14 @@
 // Where SAH cannot split (all centroids in one point, zero-area or unbounded boxes, no
 // bin boundary between centroids) the node is split at the median by count.
 //
-// Depth: the GLSL stack holds BVH_STACK_SIZE entries and each level pushes at most
-// one, so the depth must stay below it. When the levels left under a node would not
-// leave room for a balanced split of what it holds into maxLeafSize leaves, with one
-// level of slack, the builder stops using SAH there and splits by count median, which
-// halves the node each level; so leaves stay at most maxLeafSize and the depth at most
-// maxDepth even on inputs that make SAH peel one triangle per level (sizes 2^-i). A
-// node at the cap becomes a leaf whatever it holds; with the rule above that happens
-// only when n > maxLeafSize * 2^(maxDepth - 1), never at the default cap.
+// Depth: the binary depth stays below BVH_STACK_SIZE, which is what lets the wide
+// collapse bound the GLSL stack (bvh_wide.h, "Stack bound"). When the levels left under
+// a node would not leave room for a balanced split of what it holds into maxLeafSize
+// leaves, with one level of slack, the builder stops using SAH there and splits by count
+// median, which halves the node each level; so leaves stay at most maxLeafSize and the
+// depth at most maxDepth even on inputs that make SAH peel one triangle per level (sizes
+// 2^-i). A node at the cap becomes a leaf whatever it holds; with the rule above that
+// happens only when n > maxLeafSize * 2^(maxDepth - 1), never at the default cap.
 //
 // Robustness: degenerate triangles (zero area, all in one point, collinear) build like
 // any other; coordinates from 1e-30 to 1e30 are fine (areas and bins in double).
@@ -55,9 +55,13 @@ struct BvhBuildOptions {
 Bvh buildBvh(std::span<const glm::vec3> positions, const BvhBuildOptions& options = {});
 
 // The triangles in leaf order (slot i holds original triangle bvh.triangleOrder[i]),
-// ready to upload as the TRIANGLES buffer.
+// ready to upload as the TRIANGLES buffer: v0.w = 1 on the last triangle of each leaf
+// (leafEnds()), where the traversal stops a leaf, 0 elsewhere.
 std::vector<gpu::GpuTriangle> reorderTriangles(std::span<const glm::vec3> positions,
                                                const Bvh& bvh);
+
+// Per leaf slot: true for the last triangle of its leaf.
+std::vector<bool> leafEnds(const Bvh& bvh);
 
 // Any per-triangle array in leaf order, for the buffers that parallel TRIANGLES.
 template <typename T>

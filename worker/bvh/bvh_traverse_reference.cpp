@@ -3,14 +3,17 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <limits>
 
 #include "bvh/ray_triangle_reference.h"
+#include "core/check.h"
 
 namespace pf {
 namespace {
 
 // 1 + 10 ulp >= 1 + 2*gamma(8): BVH_SLAB_PADDING in shaders/lib/bvh_traverse.glsl.
 constexpr float kSlabPadding = 1.0000012f;
+constexpr float kMissKey = std::numeric_limits<float>::infinity();
 
 struct BoxRay {
     glm::vec3 origin;
@@ -29,61 +32,97 @@ BoxRay makeBoxRay(glm::vec3 origin, glm::vec3 direction) {
     return r;
 }
 
-bool hitBox(const BoxRay& r, const gpu::GpuBvhNode& node, float tmin, float tmax,
-            float& tEntry) {
-    float tNear = tmin, tFar = tmax;
-    for (int k = 0; k < 3; ++k) {
-        const float t0 = (node.boundsMin[k] - r.origin[k]) * r.invDir[k];
-        const float t1 = (node.boundsMax[k] - r.origin[k]) * r.invDir[k];
-        if (r.parallel[k]) {
-            // The slab holds the whole line when the origin is inside it, else none.
-            if (!(t0 <= 0.0f && t1 >= 0.0f)) return false;
-            continue;
+// The four child boxes of a wide node against [tmin, tmax], as hitChildren() in the
+// GLSL: key[i] = entry distance of child i when the ray overlaps it, else +inf.
+void hitChildren(const BoxRay& r, const gpu::GpuWideBvhNode& n, float tmin, float tmax,
+                 float key[BVH_WIDTH]) {
+    const glm::vec4* lo[3] = {&n.loX, &n.loY, &n.loZ};
+    const glm::vec4* hi[3] = {&n.hiX, &n.hiY, &n.hiZ};
+    for (int i = 0; i < BVH_WIDTH; ++i) {
+        float nearAxis[3], farAxis[3];
+        for (int k = 0; k < 3; ++k) {
+            const float t0 = ((*lo[k])[i] - r.origin[k]) * r.invDir[k];
+            const float t1 = ((*hi[k])[i] - r.origin[k]) * r.invDir[k];
+            if (r.parallel[k]) {
+                // The slab holds the whole line when the origin is inside it, else none.
+                nearAxis[k] = std::max(t0, -t1) <= 0.0f ? -FLT_MAX : FLT_MAX;
+                farAxis[k] = -nearAxis[k];
+            } else {
+                nearAxis[k] = std::min(t0, t1);
+                farAxis[k] = std::max(t0, t1);
+            }
         }
-        tNear = std::max(tNear, std::min(t0, t1));
-        tFar = std::min(tFar, std::max(t0, t1));
+        const float tEntry = std::max(std::max(nearAxis[0], nearAxis[1]),
+                                      std::max(nearAxis[2], tmin));
+        const float tExit =
+            std::min(std::min(farAxis[0], farAxis[1]), std::min(farAxis[2], tmax)) *
+            kSlabPadding;
+        key[i] = tEntry <= tExit && n.child[i] != BVH_NO_CHILD ? tEntry : kMissKey;
     }
-    tEntry = tNear;
-    return tNear <= tFar * kSlabPadding;
 }
 
-uint32_t offsetOf(const gpu::GpuBvhNode& n) { return gpu::floatToBits(n.boundsMin.w); }
-uint32_t countOf(const gpu::GpuBvhNode& n) { return gpu::floatToBits(n.boundsMax.w); }
+void compareSwap(float key[], uint32_t ref[], int i, int j) {
+    if (key[j] < key[i]) {
+        std::swap(key[i], key[j]);
+        std::swap(ref[i], ref[j]);
+    }
+}
 
-// Visits leaves in the GLSL's order (nearer child first when `ordered`); `leaf`
-// returns true to stop. tmax() is re-read at every box, as the closest hit narrows it.
+// The GLSL's loop (traceClosest / traceAny in lib/bvh_traverse.glsl) step for step:
+// a node pushes its hit children but the one it enters (nearest first when
+// `ordered`, by the same sorting network), a leaf runs to its v0.w == 1 triangle,
+// and an entry popped is skipped when its entry distance lies beyond tmax() (which
+// the closest hit narrows). `leaf(first)` tests triangles from `first` and returns
+// true to stop.
 template <typename Leaf, typename Tmax>
 void traverse(const Bvh& bvh, const BoxRay& ray, float tmin, Tmax tmax, bool ordered,
               Leaf leaf) {
-    if (bvh.nodes.empty()) return;
-    float tEntry;
-    if (!hitBox(ray, bvh.nodes[0], tmin, tmax(), tEntry)) return;
-    uint32_t stack[BVH_STACK_SIZE];
+    const auto& nodes = bvh.wide.nodes;
+    if (nodes.empty()) return;
+    uint32_t stackRef[BVH_STACK_SIZE];
+    float stackT[BVH_STACK_SIZE];
     uint32_t top = 0;
-    uint32_t node = 0;
-    while (true) {
-        const gpu::GpuBvhNode& n = bvh.nodes[node];
-        const uint32_t offset = offsetOf(n), count = countOf(n);
-        if (count == 0) {
-            float tLeft = 0, tRight = 0;
-            const bool hitLeft = hitBox(ray, bvh.nodes[offset], tmin, tmax(), tLeft);
-            const bool hitRight =
-                hitBox(ray, bvh.nodes[offset + 1], tmin, tmax(), tRight);
-            if (hitLeft && hitRight) {
-                const bool leftFirst = !ordered || tLeft <= tRight;
-                if (top < BVH_STACK_SIZE) stack[top++] = leftFirst ? offset + 1 : offset;
-                node = leftFirst ? offset : offset + 1;
-                continue;
-            }
-            if (hitLeft || hitRight) {
-                node = hitLeft ? offset : offset + 1;
-                continue;
-            }
-        } else if (leaf(offset, count)) {
-            return;
+    auto pop = [&]() -> uint32_t {
+        while (top > 0) {
+            --top;
+            if (stackT[top] <= tmax() * kSlabPadding) return stackRef[top];
         }
-        if (top == 0) break;
-        node = stack[--top];
+        return BVH_NO_CHILD;
+    };
+    auto push = [&](uint32_t ref, float t) {
+        PF_CHECK_LT(top, uint32_t(BVH_STACK_SIZE));  // the collapse guarantees it
+        stackRef[top] = ref;
+        stackT[top] = t;
+        ++top;
+    };
+    uint32_t ref = 0;
+    while (ref != BVH_NO_CHILD) {
+        while (ref < BVH_LEAF_BIT) {
+            const gpu::GpuWideBvhNode& n = nodes[ref];
+            float key[BVH_WIDTH];
+            hitChildren(ray, n, tmin, tmax(), key);
+            uint32_t child[BVH_WIDTH] = {n.child[0], n.child[1], n.child[2], n.child[3]};
+            if (ordered) {
+                compareSwap(key, child, 0, 1);
+                compareSwap(key, child, 2, 3);
+                compareSwap(key, child, 0, 2);
+                compareSwap(key, child, 1, 3);
+                compareSwap(key, child, 1, 2);
+            }
+            // Farthest pushed first; enter the first hit child (the nearest, ordered).
+            uint32_t next = BVH_NO_CHILD;
+            float nextT = 0.0f;
+            for (int i = BVH_WIDTH - 1; i >= 0; --i) {
+                if (key[i] == kMissKey) continue;
+                if (next != BVH_NO_CHILD) push(next, nextT);
+                next = child[i];
+                nextT = key[i];
+            }
+            ref = next != BVH_NO_CHILD ? next : pop();
+        }
+        if (ref == BVH_NO_CHILD) break;
+        if (leaf(ref & ~BVH_LEAF_BIT)) return;
+        ref = pop();
     }
 }
 
@@ -96,14 +135,16 @@ gpu::GpuHit traverseClosest(const Bvh& bvh, std::span<const gpu::GpuTriangle> tr
     gpu::GpuHit best{tmax, NO_HIT, 0.0f, 0.0f};
     traverse(
         bvh, makeBoxRay(origin, direction), tmin, [&] { return best.t; }, true,
-        [&](uint32_t offset, uint32_t count) {
-            for (uint32_t i = offset; i < offset + count; ++i) {
+        [&](uint32_t first) {
+            for (uint32_t i = first;; ++i) {
                 const gpu::GpuTriangle& tri = triangles[i];
                 TriangleHit h;
+                // Strictly nearer only, as in the GLSL.
                 if (intersectTriangle(shear, glm::vec3(tri.v0), glm::vec3(tri.v1),
                                       glm::vec3(tri.v2), tmin, best.t, h) &&
                     (h.t < best.t || best.triangle == NO_HIT))
                     best = {h.t, i, h.b1, h.b2};
+                if (tri.v0.w != 0.0f) break;
             }
             return false;
         });
@@ -116,13 +157,14 @@ bool traverseAny(const Bvh& bvh, std::span<const gpu::GpuTriangle> triangles,
     bool found = false;
     traverse(
         bvh, makeBoxRay(origin, direction), tmin, [&] { return tmax; }, false,
-        [&](uint32_t offset, uint32_t count) {
-            for (uint32_t i = offset; i < offset + count; ++i) {
+        [&](uint32_t first) {
+            for (uint32_t i = first;; ++i) {
                 const gpu::GpuTriangle& tri = triangles[i];
                 TriangleHit h;
                 if (intersectTriangle(shear, glm::vec3(tri.v0), glm::vec3(tri.v1),
                                       glm::vec3(tri.v2), tmin, tmax, h))
                     return found = true;
+                if (tri.v0.w != 0.0f) break;
             }
             return false;
         });

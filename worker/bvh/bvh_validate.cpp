@@ -1,5 +1,6 @@
 #include "bvh/bvh_validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -28,6 +29,8 @@ public:
         if (count == 0) {
             if (!m_bvh.nodes.empty())
                 error("empty input but ", m_bvh.nodes.size(), " nodes");
+            if (!m_bvh.wide.nodes.empty())
+                error("empty input but ", m_bvh.wide.nodes.size(), " wide nodes");
             return m_errors;
         }
         if (m_bvh.nodes.empty()) {
@@ -35,6 +38,7 @@ public:
             return m_errors;
         }
         checkTree(count);
+        checkWide(count);
         return m_errors;
     }
 
@@ -137,6 +141,106 @@ private:
             error("leafCount is ", leaves, ", Bvh says ", m_bvh.leafCount);
         if (maxLeaf != m_bvh.maxLeafSize)
             error("maxLeafSize is ", maxLeaf, ", Bvh says ", m_bvh.maxLeafSize);
+    }
+
+    // The 4-wide tree: every node reached once from the root, children packed first
+    // in their slots, child boxes around what they hold, every triangle slot in one
+    // leaf, and depth and stack need as WideBvh says.
+    void checkWide(size_t count) {
+        const auto& nodes = m_bvh.wide.nodes;
+        if (nodes.empty()) {
+            error("no wide nodes for ", count, " triangles");
+            return;
+        }
+        std::vector<int> reached(nodes.size(), 0), depthOf(nodes.size(), 0);
+        std::vector<int> slotUses(count, 0);
+        std::vector<uint32_t> stack{0};
+        depthOf[0] = 1;
+        int depth = 0;
+        while (!stack.empty() && m_errors.size() < kMaxErrors) {
+            const uint32_t w = stack.back();
+            stack.pop_back();
+            if (reached[w]++ > 0) {
+                error("wide node ", w, " reached twice");
+                continue;
+            }
+            depth = std::max(depth, depthOf[w]);
+            const gpu::GpuWideBvhNode& n = nodes[w];
+            int children = 0;
+            for (int i = 0; i < BVH_WIDTH; ++i) {
+                const uint32_t ref = n.child[i];
+                if (ref == BVH_NO_CHILD) {
+                    if (n.count[i] != 0) error("wide node ", w, " slot ", i, ": count on an empty slot");
+                    continue;
+                }
+                if (children != i) error("wide node ", w, " slot ", i, " follows an empty slot");
+                children += 1;
+                const glm::vec3 lo(n.loX[i], n.loY[i], n.loZ[i]), hi(n.hiX[i], n.hiY[i], n.hiZ[i]);
+                if (!isFinite(lo) || !isFinite(hi) || !glm::all(glm::lessThanEqual(lo, hi)))
+                    error("wide node ", w, " slot ", i, " has a non-finite or inverted box");
+                if (isWideLeaf(ref)) {
+                    checkWideLeaf(w, i, wideLeafFirst(ref), n.count[i], lo, hi, count, slotUses);
+                    continue;
+                }
+                if (n.count[i] != 0) error("wide node ", w, " slot ", i, ": count on a node");
+                if (ref == 0 || ref >= nodes.size()) {
+                    error("wide node ", w, " slot ", i, " points to ", ref, ", out of range");
+                    continue;
+                }
+                const gpu::GpuWideBvhNode& c = nodes[ref];
+                for (int k = 0; k < BVH_WIDTH; ++k) {
+                    if (c.child[k] == BVH_NO_CHILD) continue;
+                    const glm::vec3 clo(c.loX[k], c.loY[k], c.loZ[k]), chi(c.hiX[k], c.hiY[k], c.hiZ[k]);
+                    if (!inside(lo, hi, clo) || !inside(lo, hi, chi))
+                        error("wide node ", ref, " slot ", k, " pokes out of its box in node ", w);
+                }
+                depthOf[ref] = depthOf[w] + 1;
+                stack.push_back(ref);
+            }
+            if (children < (w == 0 ? 1 : 2)) error("wide node ", w, " has ", children, " children");
+        }
+        for (size_t i = 0; i < nodes.size(); ++i)
+            if (!reached[i]) error("wide node ", i, " is unreachable");
+        for (size_t slot = 0; slot < count; ++slot)
+            if (slotUses[slot] != 1) error("slot ", slot, " is in ", slotUses[slot], " wide leaves");
+        if (depth != m_bvh.wide.depth) error("wide depth is ", depth, ", WideBvh says ", m_bvh.wide.depth);
+        // need(node) = children - 1 + max need of interior children; children follow parents.
+        std::vector<int> need(nodes.size(), 0);
+        for (size_t w = nodes.size(); w-- > 0;) {
+            int children = 0, below = 0;
+            for (int i = 0; i < BVH_WIDTH; ++i) {
+                const uint32_t ref = nodes[w].child[i];
+                if (ref == BVH_NO_CHILD) continue;
+                children += 1;
+                if (!isWideLeaf(ref) && ref < nodes.size()) {
+                    if (ref <= w) error("wide node ", w, " has child ", ref, " before it");
+                    else below = std::max(below, need[ref]);
+                }
+            }
+            need[w] = std::max(0, children - 1) + below;
+        }
+        if (need[0] != m_bvh.wide.stackNeed)
+            error("wide stack need is ", need[0], ", WideBvh says ", m_bvh.wide.stackNeed);
+        if (need[0] > BVH_STACK_SIZE) error("wide stack need ", need[0], " > BVH_STACK_SIZE");
+    }
+
+    void checkWideLeaf(uint32_t w, int i, uint32_t first, uint32_t leafCount, glm::vec3 lo,
+                       glm::vec3 hi, size_t count, std::vector<int>& slotUses) {
+        if (leafCount == 0 || size_t(first) + leafCount > count) {
+            error("wide node ", w, " slot ", i, ": leaf [", first, ", +", leafCount, ") beyond ",
+                  count, " triangles");
+            return;
+        }
+        for (uint32_t slot = first; slot < first + leafCount; ++slot) {
+            slotUses[slot] += 1;
+            if (slot >= m_bvh.triangleOrder.size()) continue;
+            const size_t t = m_bvh.triangleOrder[slot];
+            if (3 * t + 2 >= m_positions.size()) continue;
+            const glm::vec3* tri = &m_positions[3 * t];
+            if (!isFinite(tri[0]) || !isFinite(tri[1]) || !isFinite(tri[2])) continue;
+            if (!inside(lo, hi, tri[0]) || !inside(lo, hi, tri[1]) || !inside(lo, hi, tri[2]))
+                error("wide node ", w, " slot ", i, " does not contain triangle ", t);
+        }
     }
 
     const Bvh& m_bvh;

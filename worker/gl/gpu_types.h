@@ -15,6 +15,8 @@ static_assert(sizeof(GpuTriangle) == 48);
 static_assert(sizeof(GpuTriangleShading) == 96);
 static_assert(offsetof(GpuTriangleShading, meta) == 80);
 static_assert(sizeof(GpuBvhNode) == 32);
+static_assert(sizeof(GpuWideBvhNode) == 128);
+static_assert(offsetof(GpuWideBvhNode, child) == 96);
 static_assert(sizeof(GpuMaterial) == 64);
 static_assert(offsetof(GpuMaterial, meta) == 48);
 static_assert(sizeof(GpuLight) == 80);

@@ -2,6 +2,8 @@
 
 #include <glm/gtc/packing.hpp>
 
+#include "bvh/bvh_builder.h"
+
 namespace pf {
 namespace {
 
@@ -40,7 +42,8 @@ gl::Defines SceneFeatures::defines() const {
 
 PackedScene packScene(const Scene& scene, const Bvh& bvh) {
     PackedScene out;
-    out.nodes = bvh.nodes;
+    out.nodes = bvh.wide.nodes;
+    const std::vector<bool> leafEnd = leafEnds(bvh);
     const size_t n = bvh.triangleOrder.size();
     out.triangles.resize(n);
     out.shading.resize(n);
@@ -49,7 +52,9 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         const glm::vec3* p = &scene.positions[3 * t];
         const glm::vec3* nrm = &scene.normals[3 * t];
         const glm::vec2* uv = &scene.uvs[3 * t];
-        out.triangles[slot] = {glm::vec4(p[0], 0), glm::vec4(p[1], 0), glm::vec4(p[2], 0)};
+        // v0.w = 1 ends a BVH leaf (GpuTriangle, lib/bvh_traverse.glsl).
+        out.triangles[slot] = {glm::vec4(p[0], leafEnd[slot] ? 1 : 0), glm::vec4(p[1], 0),
+                               glm::vec4(p[2], 0)};
         out.surfaceArea += 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
         gpu::GpuTriangleShading& s = out.shading[slot];
         s.n0 = glm::vec4(nrm[0], 0);

@@ -24,7 +24,7 @@ struct SceneFeatures {
 struct PackedScene {
     std::vector<gpu::GpuTriangle> triangles;
     std::vector<gpu::GpuTriangleShading> shading;
-    std::vector<gpu::GpuBvhNode> nodes;
+    std::vector<gpu::GpuWideBvhNode> nodes;  // the wide BVH (Bvh::wide), what the GPU traverses
     std::vector<gpu::GpuMaterial> materials;
     LightTable lights;
     std::vector<gpu::GpuTexture> textures;

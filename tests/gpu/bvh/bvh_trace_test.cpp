@@ -1,7 +1,12 @@
 // GPU traceClosest/traceAny (shaders/lib/bvh_traverse.glsl through the test shader
 // shaders/tests/bvh_query.comp) against the CPU brute force, ray by ray. The rules and
 // tolerances (hit/miss exact, t within 4 ulp, ties within 8 ulp) are explained in
-// tests/unit/bvh/hit_compare.h. Counts stay small for llvmpipe.
+// tests/unit/bvh/hit_compare.h. And against the CPU twin of the traversal
+// (bvh_traverse_reference.h), which walks the same wide BVH in the same order: there
+// the answers must be identical, same triangle, same t, b1, b2 bits and the same
+// any-hit answer. That holds where the GPU's division is correctly rounded, as on
+// llvmpipe; GLSL allows 2.5 ulp there, and a GPU that uses it may differ in the last
+// bits of t (and so, at a tie, in the triangle). Counts stay small for llvmpipe.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -9,6 +14,7 @@
 #include <cstdio>
 
 #include "bvh/bvh_builder.h"
+#include "bvh/bvh_traverse_reference.h"
 #include "bvh/ray_offset.h"
 #include "gl/buffer.h"
 #include "gl/compute_program.h"
@@ -36,6 +42,9 @@ struct GpuTrace {
     std::vector<uint32_t> any;
     int depth = 0;
     double seconds = 0;
+    // The CPU twin on the same BVH and rays.
+    std::vector<gpu::GpuHit> cpuClosest;
+    std::vector<uint32_t> cpuAny;
 };
 
 GpuTrace traceOnGpu(const Positions& mesh, const std::vector<RayQuery>& rays,
@@ -46,7 +55,7 @@ GpuTrace traceOnGpu(const Positions& mesh, const std::vector<RayQuery>& rays,
     out.depth = bvh.depth;
     out.triangles = reorderTriangles(mesh, bvh);
     gl::Buffer triangles = gl::Buffer::of(out.triangles);
-    gl::Buffer nodes = gl::Buffer::of(bvh.nodes);
+    gl::Buffer nodes = gl::Buffer::of(bvh.wide.nodes);
     gl::Buffer queries = gl::Buffer::of(rays);
     gl::Buffer results(rays.size() * sizeof(QueryResult));
     triangles.bindStorage(BINDING_TRIANGLES);
@@ -71,10 +80,35 @@ GpuTrace traceOnGpu(const Positions& mesh, const std::vector<RayQuery>& rays,
         out.closest.push_back(r.closest);
         out.any.push_back(r.anyHit);
     }
+    for (const RayQuery& r : rays) {
+        out.cpuClosest.push_back(
+            traverseClosest(bvh, out.triangles, r.origin, r.direction, r.tmin, r.tmax));
+        out.cpuAny.push_back(
+            traverseAny(bvh, out.triangles, r.origin, r.direction, r.tmin, r.tmax));
+    }
     return out;
 }
 
-// Traces on the GPU, compares with brute force, and prints the measured ulps.
+// Bit for bit: the GPU's answers are the CPU twin's.
+void expectSameAsCpuTwin(const char* name, const GpuTrace& t) {
+    size_t different = 0;
+    for (size_t i = 0; i < t.closest.size(); ++i) {
+        const gpu::GpuHit &g = t.closest[i], &c = t.cpuClosest[i];
+        const bool same = g.triangle == c.triangle &&
+                          gpu::floatToBits(g.t) == gpu::floatToBits(c.t) &&
+                          gpu::floatToBits(g.b1) == gpu::floatToBits(c.b1) &&
+                          gpu::floatToBits(g.b2) == gpu::floatToBits(c.b2) &&
+                          t.any[i] == uint32_t(t.cpuAny[i]);
+        if (!same && different++ < 5)
+            ADD_FAILURE() << name << ": ray " << i << ": GPU triangle " << g.triangle << " t "
+                          << g.t << " any " << t.any[i] << ", CPU twin triangle " << c.triangle
+                          << " t " << c.t << " any " << t.cpuAny[i];
+    }
+    EXPECT_EQ(different, 0u) << name << ": rays whose GPU answer differs from the CPU twin's";
+}
+
+// Traces on the GPU, compares with brute force and with the CPU twin, and prints the
+// measured ulps.
 test::HitReport expectGpuMatches(const char* name, const Positions& mesh,
                                  const std::vector<RayQuery>& rays,
                                  const BvhBuildOptions& options = {}) {
@@ -82,6 +116,7 @@ test::HitReport expectGpuMatches(const char* name, const Positions& mesh,
     const test::HitReport report =
         test::compareHits(rays, t.closest, t.any, t.triangles, test::kGpuHits);
     EXPECT_EQ(report.failures, 0u) << name << ": " << report.summary();
+    expectSameAsCpuTwin(name, t);
     std::printf("%-22s %6zu triangles: %s; %.0f rays/s\n", name, mesh.size() / 3,
                 report.summary().c_str(), double(rays.size()) / t.seconds);
     return report;
