@@ -7,8 +7,8 @@
 // The CPU twin, step for step, is worker/bvh/bvh_traverse_reference.cpp; tests check
 // the two agree bit for bit (tests/gpu/bvh).
 //
-// Traversal: one node fetch tests all four child boxes (structure-of-arrays, so 24
-// vec4 operations). Closest hit sorts the hit children near to far with a
+// Traversal: one 64-byte node fetch tests all four child boxes (8-bit planes decoded
+// into vec4s, then 24 vec4 slab operations). Closest hit sorts the hit children near to far with a
 // five-comparator network of selects (no branches), pushes all but the nearest onto
 // the stack with their entry distances, and enters the nearest; an entry popped whose
 // entry distance lies beyond the closest hit so far is skipped without a fetch. Any
@@ -84,17 +84,29 @@ void slabs(vec4 t0, vec4 t1, bool parallel, out vec4 tNear, out vec4 tFar) {
     }
 }
 
+// The four planes of one axis side, decoded: origin + q * 2^e (types.h, GpuWideBvhNode).
+// q * 2^e is exact, so this is one rounding whether or not it is fused, as on the CPU.
+vec4 bvhPlanes(uint q, float origin, float scale) {
+    precise vec4 p = origin + vec4((uvec4(q) >> uvec4(0u, 8u, 16u, 24u)) & uvec4(0xffu)) * scale;
+    return p;
+}
+
 // Entry distance of each child box the ray's [tmin, tmax] overlaps, BVH_MISS_KEY for
 // the others and for empty slots.
 vec4 hitChildren(BvhRay r, uint node, float tmin, float tmax, out uvec4 child) {
-    vec4 nx, fx, ny, fy, nz, fz;
-    slabs((bvhNodes[node].loX - r.origin.x) * r.invDir.x,
-          (bvhNodes[node].hiX - r.origin.x) * r.invDir.x, r.parallel.x, nx, fx);
-    slabs((bvhNodes[node].loY - r.origin.y) * r.invDir.y,
-          (bvhNodes[node].hiY - r.origin.y) * r.invDir.y, r.parallel.y, ny, fy);
-    slabs((bvhNodes[node].loZ - r.origin.z) * r.invDir.z,
-          (bvhNodes[node].hiZ - r.origin.z) * r.invDir.z, r.parallel.z, nz, fz);
+    vec4 o = bvhNodes[node].origin;
+    uvec4 qxy = bvhNodes[node].qxy;
+    uvec2 qz = bvhNodes[node].qz.xy;
     child = bvhNodes[node].child;
+    uint e = floatBitsToUint(o.w);
+    vec3 scale = uintBitsToFloat(((uvec3(e) >> uvec3(0u, 8u, 16u)) & uvec3(0xffu)) << 23u);
+    vec4 nx, fx, ny, fy, nz, fz;
+    slabs((bvhPlanes(qxy.x, o.x, scale.x) - r.origin.x) * r.invDir.x,
+          (bvhPlanes(qxy.y, o.x, scale.x) - r.origin.x) * r.invDir.x, r.parallel.x, nx, fx);
+    slabs((bvhPlanes(qxy.z, o.y, scale.y) - r.origin.y) * r.invDir.y,
+          (bvhPlanes(qxy.w, o.y, scale.y) - r.origin.y) * r.invDir.y, r.parallel.y, ny, fy);
+    slabs((bvhPlanes(qz.x, o.z, scale.z) - r.origin.z) * r.invDir.z,
+          (bvhPlanes(qz.y, o.z, scale.z) - r.origin.z) * r.invDir.z, r.parallel.z, nz, fz);
     vec4 tEntry = max(max(nx, ny), max(nz, vec4(tmin)));
     vec4 tExit = min(min(fx, fy), min(fz, vec4(tmax))) * BVH_SLAB_PADDING;
     bvec4 hit = lessThanEqual(tEntry, tExit);

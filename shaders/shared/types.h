@@ -45,31 +45,31 @@ PF_STRUCT(GpuBvhNode) {
 };
 
 // A node of the 4-wide BVH that the GPU traverses (collapsed from the binary one by
-// worker/bvh/bvh_wide.cpp), 128 bytes: the boxes of its up to BVH_WIDTH children,
-// structure-of-arrays, and a reference per child. Why this layout:
+// worker/bvh/bvh_wide.cpp), 64 bytes: the boxes of its up to BVH_WIDTH children,
+// quantised to 8 bits a plane in the node's own frame (Ylitie, Karras and Laine,
+// "Efficient Incoherent Ray Traversal on GPUs Through Compressed Wide BVHs", HPG
+// 2017), and a reference per child. Why this layout:
 //  - child boxes live in the parent, so one fetch tests all four and a child is
 //    fetched only when the ray enters it;
-//  - 128 bytes, 128-aligned: one L1 line / four 32-byte sectors on NVIDIA, one
-//    contiguous request per thread, no node straddles two lines; the GPU reads the
-//    first 112 bytes (boxes and refs), `count` is for the CPU side;
-//  - structure-of-arrays (all four lo.x in one vec4, ...), so the slab test is 24
-//    vec4 operations with no shuffles on SIMD and SIMT hardware alike;
-//  - full-precision boxes, not the 8-bit quantised ones of Ylitie, Karras and Laine
-//    (2017): those halve the bytes per child but need a decode per box, and on
-//    llvmpipe (CPU SIMD across rays, memory in cache) that ALU is the bottleneck; the
-//    boxes must also stay conservative to the ulp for the watertight test.
+//  - 64 bytes, 64-aligned: two 32-byte sectors of one L1 line on NVIDIA, one request
+//    per thread, no node across two lines, half what full-precision boxes take (and
+//    on llvmpipe, whose scattered loads go lane by lane, half the loads a node);
+//  - planes are decoded as origin + q * 2^e with q an 8-bit integer, so q * 2^e is
+//    exact and the plane is one correctly rounded add, the same on the CPU and every
+//    GPU (fused or not); the builder picks each q so that the decoded box contains the
+//    child's box (floor / ceil, then checked with that very arithmetic), so boxes stay
+//    conservative to the ulp and the watertight test is kept;
+//  - one node's four planes of an axis side sit in one uint (child i in bits 8i..8i+7)
+//    and decode into one vec4: the slab test is vec4 operations, no shuffles.
 // child[i]: an interior child's node index, BVH_LEAF_BIT | first triangle for a leaf
 // (its triangles run to the next v0.w == 1), BVH_NO_CHILD for an empty slot (empty
-// slots come last, their boxes are zero). count[i]: a leaf's triangle count, else 0.
+// slots come last, all their q are 0).
 PF_STRUCT(GpuWideBvhNode) {
-    vec4 loX;  // child i's box: (loX[i], loY[i], loZ[i]) .. (hiX[i], hiY[i], hiZ[i])
-    vec4 hiX;
-    vec4 loY;
-    vec4 hiY;
-    vec4 loZ;
-    vec4 hiZ;
+    vec4 origin;   // xyz: the node's box corner; w: uintBitsToFloat(ex | ey << 8 | ez << 16),
+                   // the biased exponents (1..254) of the per-axis scale 2^(e - 127)
+    uvec4 qxy;     // quantised planes: x lo.x, y hi.x, z lo.y, w hi.y (4 children each)
+    uvec4 qz;      // x lo.z, y hi.z, z a leaf child's triangle count (byte i, CPU side), w 0
     uvec4 child;
-    uvec4 count;
 };
 
 // A material is a mix of lobes chosen per scattering event: metal with probability

@@ -36,13 +36,12 @@ BoxRay makeBoxRay(glm::vec3 origin, glm::vec3 direction) {
 // GLSL: key[i] = entry distance of child i when the ray overlaps it, else +inf.
 void hitChildren(const BoxRay& r, const gpu::GpuWideBvhNode& n, float tmin, float tmax,
                  float key[BVH_WIDTH]) {
-    const glm::vec4* lo[3] = {&n.loX, &n.loY, &n.loZ};
-    const glm::vec4* hi[3] = {&n.hiX, &n.hiY, &n.hiZ};
     for (int i = 0; i < BVH_WIDTH; ++i) {
+        const WideChildBox box = decodeChildBox(n, i);
         float nearAxis[3], farAxis[3];
         for (int k = 0; k < 3; ++k) {
-            const float t0 = ((*lo[k])[i] - r.origin[k]) * r.invDir[k];
-            const float t1 = ((*hi[k])[i] - r.origin[k]) * r.invDir[k];
+            const float t0 = (box.lo[k] - r.origin[k]) * r.invDir[k];
+            const float t1 = (box.hi[k] - r.origin[k]) * r.invDir[k];
             if (r.parallel[k]) {
                 // The slab holds the whole line when the origin is inside it, else none.
                 nearAxis[k] = std::max(t0, -t1) <= 0.0f ? -FLT_MAX : FLT_MAX;

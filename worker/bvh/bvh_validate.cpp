@@ -144,14 +144,33 @@ private:
     }
 
     // The 4-wide tree: every node reached once from the root, children packed first
-    // in their slots, child boxes around what they hold, every triangle slot in one
-    // leaf, and depth and stack need as WideBvh says.
+    // in their slots, every decoded child box around all the triangles below it,
+    // every triangle slot in one leaf, and depth and stack need as WideBvh says.
     void checkWide(size_t count) {
         const auto& nodes = m_bvh.wide.nodes;
         if (nodes.empty()) {
             error("no wide nodes for ", count, " triangles");
             return;
         }
+        // Bounds of what lies below each node (children follow their parents).
+        std::vector<glm::vec3> belowLo(nodes.size(), glm::vec3(INFINITY)),
+            belowHi(nodes.size(), glm::vec3(-INFINITY));
+        for (size_t w = nodes.size(); w-- > 0;)
+            for (int i = 0; i < BVH_WIDTH; ++i) {
+                const uint32_t ref = nodes[w].child[i];
+                if (ref == BVH_NO_CHILD) continue;
+                glm::vec3 lo, hi;
+                if (isWideLeaf(ref)) {
+                    leafBounds(wideLeafFirst(ref), wideLeafCount(nodes[w], i), count, lo, hi);
+                } else if (ref > w && ref < nodes.size()) {
+                    lo = belowLo[ref];
+                    hi = belowHi[ref];
+                } else {
+                    continue;  // reported below
+                }
+                belowLo[w] = glm::min(belowLo[w], lo);
+                belowHi[w] = glm::max(belowHi[w], hi);
+            }
         std::vector<int> reached(nodes.size(), 0), depthOf(nodes.size(), 0);
         std::vector<int> slotUses(count, 0);
         std::vector<uint32_t> stack{0};
@@ -170,30 +189,35 @@ private:
             for (int i = 0; i < BVH_WIDTH; ++i) {
                 const uint32_t ref = n.child[i];
                 if (ref == BVH_NO_CHILD) {
-                    if (n.count[i] != 0) error("wide node ", w, " slot ", i, ": count on an empty slot");
+                    if (wideLeafCount(n, i) != 0) error("wide node ", w, " slot ", i, ": count on an empty slot");
                     continue;
                 }
                 if (children != i) error("wide node ", w, " slot ", i, " follows an empty slot");
                 children += 1;
-                const glm::vec3 lo(n.loX[i], n.loY[i], n.loZ[i]), hi(n.hiX[i], n.hiY[i], n.hiZ[i]);
-                if (!isFinite(lo) || !isFinite(hi) || !glm::all(glm::lessThanEqual(lo, hi)))
+                const WideChildBox box = decodeChildBox(n, i);
+                if (!isFinite(box.lo) || !isFinite(box.hi) || !glm::all(glm::lessThanEqual(box.lo, box.hi)))
                     error("wide node ", w, " slot ", i, " has a non-finite or inverted box");
                 if (isWideLeaf(ref)) {
-                    checkWideLeaf(w, i, wideLeafFirst(ref), n.count[i], lo, hi, count, slotUses);
+                    const uint32_t first = wideLeafFirst(ref), leafCount = wideLeafCount(n, i);
+                    if (leafCount == 0 || size_t(first) + leafCount > count) {
+                        error("wide node ", w, " slot ", i, ": leaf [", first, ", +", leafCount,
+                              ") beyond ", count, " triangles");
+                        continue;
+                    }
+                    for (uint32_t slot = first; slot < first + leafCount; ++slot) slotUses[slot] += 1;
+                    glm::vec3 lo, hi;
+                    leafBounds(first, leafCount, count, lo, hi);
+                    if (!inside(box.lo, box.hi, lo) || !inside(box.lo, box.hi, hi))
+                        error("wide node ", w, " slot ", i, ": decoded box misses its leaf's triangles");
                     continue;
                 }
-                if (n.count[i] != 0) error("wide node ", w, " slot ", i, ": count on a node");
-                if (ref == 0 || ref >= nodes.size()) {
-                    error("wide node ", w, " slot ", i, " points to ", ref, ", out of range");
+                if (wideLeafCount(n, i) != 0) error("wide node ", w, " slot ", i, ": count on a node");
+                if (ref <= w || ref >= nodes.size()) {
+                    error("wide node ", w, " slot ", i, " points to ", ref, ", out of range or before it");
                     continue;
                 }
-                const gpu::GpuWideBvhNode& c = nodes[ref];
-                for (int k = 0; k < BVH_WIDTH; ++k) {
-                    if (c.child[k] == BVH_NO_CHILD) continue;
-                    const glm::vec3 clo(c.loX[k], c.loY[k], c.loZ[k]), chi(c.hiX[k], c.hiY[k], c.hiZ[k]);
-                    if (!inside(lo, hi, clo) || !inside(lo, hi, chi))
-                        error("wide node ", ref, " slot ", k, " pokes out of its box in node ", w);
-                }
+                if (!inside(box.lo, box.hi, belowLo[ref]) || !inside(box.lo, box.hi, belowHi[ref]))
+                    error("wide node ", w, " slot ", i, ": decoded box misses what lies below it");
                 depthOf[ref] = depthOf[w] + 1;
                 stack.push_back(ref);
             }
@@ -204,42 +228,39 @@ private:
         for (size_t slot = 0; slot < count; ++slot)
             if (slotUses[slot] != 1) error("slot ", slot, " is in ", slotUses[slot], " wide leaves");
         if (depth != m_bvh.wide.depth) error("wide depth is ", depth, ", WideBvh says ", m_bvh.wide.depth);
-        // need(node) = children - 1 + max need of interior children; children follow parents.
+        // need(node) = children - 1 + max need of interior children.
         std::vector<int> need(nodes.size(), 0);
         for (size_t w = nodes.size(); w-- > 0;) {
-            int children = 0, below = 0;
+            int children = 0, deeper = 0;
             for (int i = 0; i < BVH_WIDTH; ++i) {
                 const uint32_t ref = nodes[w].child[i];
                 if (ref == BVH_NO_CHILD) continue;
                 children += 1;
-                if (!isWideLeaf(ref) && ref < nodes.size()) {
-                    if (ref <= w) error("wide node ", w, " has child ", ref, " before it");
-                    else below = std::max(below, need[ref]);
-                }
+                if (!isWideLeaf(ref) && ref > w && ref < nodes.size()) deeper = std::max(deeper, need[ref]);
             }
-            need[w] = std::max(0, children - 1) + below;
+            need[w] = std::max(0, children - 1) + deeper;
         }
         if (need[0] != m_bvh.wide.stackNeed)
             error("wide stack need is ", need[0], ", WideBvh says ", m_bvh.wide.stackNeed);
         if (need[0] > BVH_STACK_SIZE) error("wide stack need ", need[0], " > BVH_STACK_SIZE");
     }
 
-    void checkWideLeaf(uint32_t w, int i, uint32_t first, uint32_t leafCount, glm::vec3 lo,
-                       glm::vec3 hi, size_t count, std::vector<int>& slotUses) {
-        if (leafCount == 0 || size_t(first) + leafCount > count) {
-            error("wide node ", w, " slot ", i, ": leaf [", first, ", +", leafCount, ") beyond ",
-                  count, " triangles");
-            return;
-        }
-        for (uint32_t slot = first; slot < first + leafCount; ++slot) {
-            slotUses[slot] += 1;
+    // Bounds of a leaf's triangles as the builder boxed them (a point at the origin
+    // for a triangle with a non-finite vertex); empty (inverted) for a bad range.
+    void leafBounds(uint32_t first, uint32_t leafCount, size_t count, glm::vec3& lo,
+                    glm::vec3& hi) const {
+        lo = glm::vec3(INFINITY);
+        hi = glm::vec3(-INFINITY);
+        for (uint32_t slot = first; slot < first + leafCount && slot < count; ++slot) {
             if (slot >= m_bvh.triangleOrder.size()) continue;
             const size_t t = m_bvh.triangleOrder[slot];
             if (3 * t + 2 >= m_positions.size()) continue;
             const glm::vec3* tri = &m_positions[3 * t];
-            if (!isFinite(tri[0]) || !isFinite(tri[1]) || !isFinite(tri[2])) continue;
-            if (!inside(lo, hi, tri[0]) || !inside(lo, hi, tri[1]) || !inside(lo, hi, tri[2]))
-                error("wide node ", w, " slot ", i, " does not contain triangle ", t);
+            const bool finite = isFinite(tri[0]) && isFinite(tri[1]) && isFinite(tri[2]);
+            for (int v = 0; v < 3; ++v) {
+                lo = glm::min(lo, finite ? tri[v] : glm::vec3(0.0f));
+                hi = glm::max(hi, finite ? tri[v] : glm::vec3(0.0f));
+            }
         }
     }
 

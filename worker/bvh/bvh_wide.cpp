@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cfloat>
+#include <cmath>
 
 #include "core/check.h"
 
@@ -94,20 +96,58 @@ private:
         PF_CHECK_LE(c.need, budget);
     }
 
-    void setChild(gpu::GpuWideBvhNode& node, int slot, const gpu::GpuBvhNode& b) {
-        node.loX[slot] = b.boundsMin.x;
-        node.loY[slot] = b.boundsMin.y;
-        node.loZ[slot] = b.boundsMin.z;
-        node.hiX[slot] = b.boundsMax.x;
-        node.hiY[slot] = b.boundsMax.y;
-        node.hiZ[slot] = b.boundsMax.z;
+    // Quantises the boxes of `boxes[0 .. count)` into `node` (GpuWideBvhNode).
+    static void quantise(gpu::GpuWideBvhNode& node, const gpu::GpuBvhNode* const* boxes,
+                         int count) {
+        glm::vec3 lo(FLT_MAX), hi(-FLT_MAX);
+        for (int i = 0; i < count; ++i) {
+            lo = glm::min(lo, glm::vec3(boxes[i]->boundsMin));
+            hi = glm::max(hi, glm::vec3(boxes[i]->boundsMax));
+        }
+        uint32_t biased[3];
+        for (int a = 0; a < 3; ++a) {
+            const double extent = double(hi[a]) - double(lo[a]);
+            int e = extent > 0.0 ? int(std::ceil(std::log2(extent / 255.0))) : -126;
+            e = std::clamp(e, -126, 127);
+            while (e < 127 && std::ldexp(255.0, e) < extent) ++e;
+            while (e > -126 && std::ldexp(255.0, e - 1) >= extent) --e;
+            // The extent in double may be rounded: check the top plane as decoded.
+            while (e < 127 && lo[a] + 255.0f * gpu::bitsToFloat(uint32_t(e + 127) << 23) < hi[a]) ++e;
+            biased[a] = uint32_t(e + 127);
+        }
+        node.origin = glm::vec4(lo, gpu::bitsToFloat(biased[0] | biased[1] << 8 | biased[2] << 16));
+        uint32_t* planes[3][2] = {{&node.qxy.x, &node.qxy.y}, {&node.qxy.z, &node.qxy.w},
+                                  {&node.qz.x, &node.qz.y}};
+        for (int a = 0; a < 3; ++a) {
+            const float scale = gpu::bitsToFloat(biased[a] << 23);
+            auto decode = [&](int q) { return lo[a] + float(q) * scale; };
+            for (int i = 0; i < count; ++i) {
+                const float clo = boxes[i]->boundsMin[a], chi = boxes[i]->boundsMax[a];
+                int qlo = int(std::clamp(std::floor((double(clo) - lo[a]) / scale), 0.0, 255.0));
+                while (qlo > 0 && decode(qlo) > clo) --qlo;
+                int qhi = int(std::clamp(std::ceil((double(chi) - lo[a]) / scale), 0.0, 255.0));
+                while (qhi < 255 && decode(qhi) < chi) ++qhi;
+                PF_CHECK(decode(qlo) <= clo && decode(qhi) >= chi);
+                *planes[a][0] |= uint32_t(qlo) << (8 * i);
+                *planes[a][1] |= uint32_t(qhi) << (8 * i);
+            }
+        }
     }
 
     static gpu::GpuWideBvhNode emptyNode() {
         gpu::GpuWideBvhNode n{};
+        n.origin = glm::vec4(0.0f, 0.0f, 0.0f, gpu::bitsToFloat(127u | 127u << 8 | 127u << 16));
+        n.qxy = glm::uvec4(0);
+        n.qz = glm::uvec4(0);
         n.child = glm::uvec4(BVH_NO_CHILD);
-        n.count = glm::uvec4(0);
         return n;
+    }
+
+    static void setLeaf(gpu::GpuWideBvhNode& node, int slot, const gpu::GpuBvhNode& b) {
+        PF_CHECK_LT(offsetOf(b), BVH_LEAF_BIT - 1);
+        PF_CHECK_LE(countOf(b), 255u);
+        node.child[slot] = BVH_LEAF_BIT | offsetOf(b);
+        node.qz.z |= countOf(b) << (8 * slot);
     }
 
     void layout(WideBvh& out) {
@@ -120,9 +160,9 @@ private:
         if (isLeaf(m_bin[0])) {
             // A root leaf: one wide node holding it.
             gpu::GpuWideBvhNode& root = out.nodes[0];
-            setChild(root, 0, m_bin[0]);
-            root.child[0] = BVH_LEAF_BIT | offsetOf(m_bin[0]);
-            root.count[0] = countOf(m_bin[0]);
+            const gpu::GpuBvhNode* box = &m_bin[0];
+            quantise(root, &box, 1);
+            setLeaf(root, 0, m_bin[0]);
             out.depth = 1;
             out.stackNeed = 0;
             return;
@@ -140,13 +180,13 @@ private:
             std::array<Item, BVH_WIDTH> pending{};
             int pendingCount = 0;
             gpu::GpuWideBvhNode node = emptyNode();
+            const gpu::GpuBvhNode* boxes[BVH_WIDTH];
+            for (int i = 0; i < c.count; ++i) boxes[i] = &m_bin[c.children[i]];
+            quantise(node, boxes, c.count);
             for (int i = 0; i < c.count; ++i) {
                 const gpu::GpuBvhNode& b = m_bin[c.children[i]];
-                setChild(node, i, b);
                 if (isLeaf(b)) {
-                    PF_CHECK_LT(offsetOf(b), BVH_LEAF_BIT - 1);
-                    node.child[i] = BVH_LEAF_BIT | offsetOf(b);
-                    node.count[i] = countOf(b);
+                    setLeaf(node, i, b);
                 } else {
                     node.child[i] = next;
                     pending[pendingCount++] = {next, c.children[i], item.depth + 1};
@@ -165,6 +205,18 @@ private:
 };
 
 }  // namespace
+
+WideChildBox decodeChildBox(const gpu::GpuWideBvhNode& n, int slot) {
+    const uint32_t e = gpu::floatToBits(n.origin.w);
+    const uint32_t planes[3][2] = {{n.qxy.x, n.qxy.y}, {n.qxy.z, n.qxy.w}, {n.qz.x, n.qz.y}};
+    WideChildBox box;
+    for (int a = 0; a < 3; ++a) {
+        const float scale = gpu::bitsToFloat(((e >> (8 * a)) & 0xffu) << 23);
+        box.lo[a] = n.origin[a] + float((planes[a][0] >> (8 * slot)) & 0xffu) * scale;
+        box.hi[a] = n.origin[a] + float((planes[a][1] >> (8 * slot)) & 0xffu) * scale;
+    }
+    return box;
+}
 
 WideBvh collapseToWide(const std::vector<gpu::GpuBvhNode>& binary) {
     return Collapser(binary).run();

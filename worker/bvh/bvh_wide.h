@@ -19,7 +19,13 @@
 // BVH_STACK_SIZE on any input, and where that limit bites (trees near the depth cap)
 // the collapse keeps fewer children, never drops an entry at run time.
 //
-// Limits: fewer than 2^31 - 1 triangles (a leaf reference is BVH_LEAF_BIT | first).
+// Boxes: each node's child boxes are quantised to 8 bits a plane against the node's
+// box (GpuWideBvhNode): scale 2^e per axis, the least with 255 * 2^e >= the extent;
+// each plane rounded outwards and then checked, and nudged, with the decoding
+// arithmetic itself, so a decoded box always contains the child.
+//
+// Limits: fewer than 2^31 - 1 triangles (a leaf reference is BVH_LEAF_BIT | first);
+// leaves of at most 255 triangles (BvhBuildOptions::maxLeafSize <= 255).
 // A binary root that is itself a leaf gives one wide node with one child.
 #pragma once
 
@@ -39,8 +45,19 @@ struct WideBvh {
 // `binary` is Bvh::nodes (GpuBvhNode, root 0, children after their parent).
 WideBvh collapseToWide(const std::vector<gpu::GpuBvhNode>& binary);
 
-// Whether a wide child reference is a leaf, and the leaf's first triangle slot.
+// Whether a wide child reference is a leaf, the leaf's first triangle slot and count.
 inline bool isWideLeaf(uint32_t ref) { return ref != BVH_NO_CHILD && (ref & BVH_LEAF_BIT); }
 inline uint32_t wideLeafFirst(uint32_t ref) { return ref & ~BVH_LEAF_BIT; }
+inline uint32_t wideLeafCount(const gpu::GpuWideBvhNode& n, int slot) {
+    return (n.qz.z >> (8 * slot)) & 0xffu;
+}
+
+// The box of child `slot` as the traversal decodes it from the quantised planes:
+// origin + q * 2^e per plane, in float, exactly as lib/bvh_traverse.glsl does. It
+// contains the child's own box (the collapse checks it with this function).
+struct WideChildBox {
+    glm::vec3 lo, hi;
+};
+WideChildBox decodeChildBox(const gpu::GpuWideBvhNode& n, int slot);
 
 }  // namespace pf

@@ -50,7 +50,7 @@ TEST(BvhWide, CollapseKeepsTheBinaryLeavesAndFillsNodes) {
         for (const gpu::GpuWideBvhNode& n : bvh.wide.nodes)
             for (int i = 0; i < BVH_WIDTH; ++i)
                 if (isWideLeaf(n.child[i]))
-                    wideLeaves.emplace_back(wideLeafFirst(n.child[i]), n.count[i]);
+                    wideLeaves.emplace_back(wideLeafFirst(n.child[i]), wideLeafCount(n, i));
         std::sort(binaryLeaves.begin(), binaryLeaves.end());
         std::sort(wideLeaves.begin(), wideLeaves.end());
         EXPECT_EQ(binaryLeaves, wideLeaves);
@@ -93,7 +93,7 @@ TEST(BvhWide, TheLastTriangleOfEachLeafIsMarked) {
         std::vector<bool> expected(triangles.size(), false);
         for (const gpu::GpuWideBvhNode& n : bvh.wide.nodes)
             for (int i = 0; i < BVH_WIDTH; ++i)
-                if (isWideLeaf(n.child[i])) expected[wideLeafFirst(n.child[i]) + n.count[i] - 1] = true;
+                if (isWideLeaf(n.child[i])) expected[wideLeafFirst(n.child[i]) + wideLeafCount(n, i) - 1] = true;
         size_t wrong = 0;
         for (size_t i = 0; i < triangles.size(); ++i) {
             wrong += (triangles[i].v0.w == 1.0f) != expected[i];
