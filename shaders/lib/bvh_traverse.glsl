@@ -129,6 +129,51 @@ vec4 hitChildren(BvhRay r, uint node, float tmin, float tmax, out uvec4 child) {
 // Closest hit in [tmin, tmax]. On a miss hit.triangle = NO_HIT and hit.t = tmax.
 // Ties (equal t at a shared edge or between coplanar triangles) report the first
 // triangle met in the traversal order, which the CPU twin shares.
+// One node step of traceClosest: sort the hit children of `node` near to far, push
+// all but the nearest, and set `ref` to the nearest (or to what the stack gives).
+#define BVH_CLOSEST_STEP(node)                                                         \
+    {                                                                                  \
+        uvec4 child;                                                                   \
+        vec4 key = hitChildren(boxRay, node, tmin, hit.t, child);                      \
+        BVH_ORDER(x, y)                                                                \
+        BVH_ORDER(z, w)                                                                \
+        BVH_ORDER(x, z)                                                                \
+        BVH_ORDER(y, w)                                                                \
+        BVH_ORDER(y, z)                                                                \
+        /* Hit children are now a prefix, nearest first: push the others far to near. */ \
+        if (key.w != BVH_MISS_KEY) {                                                   \
+            stackRef[top] = child.w;                                                   \
+            stackT[top++] = key.w;                                                     \
+        }                                                                              \
+        if (key.z != BVH_MISS_KEY) {                                                   \
+            stackRef[top] = child.z;                                                   \
+            stackT[top++] = key.z;                                                     \
+        }                                                                              \
+        if (key.y != BVH_MISS_KEY) {                                                   \
+            stackRef[top] = child.y;                                                   \
+            stackT[top++] = key.y;                                                     \
+        }                                                                              \
+        ref = key.x != BVH_MISS_KEY ? child.x : BVH_NO_CHILD;                          \
+        if (ref == BVH_NO_CHILD) BVH_POP_CLOSEST                                       \
+    }
+
+// ref = the newest stack entry whose entry distance still lies within the closest hit
+// (the test its box passed, with today's tmax); BVH_NO_CHILD when none is left.
+#define BVH_POP_CLOSEST                                                                \
+    {                                                                                  \
+        ref = BVH_NO_CHILD;                                                            \
+        while (top > 0u) {                                                             \
+            --top;                                                                     \
+            if (stackT[top] <= hit.t * BVH_SLAB_PADDING) {                             \
+                ref = stackRef[top];                                                   \
+                break;                                                                 \
+            }                                                                          \
+        }                                                                              \
+    }
+
+// Closest hit in [tmin, tmax]. On a miss hit.triangle = NO_HIT and hit.t = tmax.
+// Ties (equal t at a shared edge or between coplanar triangles) report the first
+// triangle met in the traversal order, which the CPU twin shares.
 bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHit hit) {
     hit.t = tmax;
     hit.triangle = NO_HIT;
@@ -140,41 +185,13 @@ bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHi
     uint stackRef[BVH_STACK_SIZE];
     float stackT[BVH_STACK_SIZE];
     uint top = 0u;
-    uint ref = 0u;
+    uint ref;
+    // The root at a constant index: every ray reads it, and a uniform address is one
+    // fetch for the whole SIMD batch or warp instead of one a lane.
+    BVH_CLOSEST_STEP(0u)
     while (ref != BVH_NO_CHILD) {
         // Nodes until this ray holds a leaf (or nothing is left).
-        while (ref < BVH_LEAF_BIT) {
-            uvec4 child;
-            vec4 key = hitChildren(boxRay, ref, tmin, hit.t, child);
-            BVH_ORDER(x, y)
-            BVH_ORDER(z, w)
-            BVH_ORDER(x, z)
-            BVH_ORDER(y, w)
-            BVH_ORDER(y, z)
-            // Hit children are now a prefix, nearest first: push the others far to near.
-            if (key.w != BVH_MISS_KEY) {
-                stackRef[top] = child.w;
-                stackT[top++] = key.w;
-            }
-            if (key.z != BVH_MISS_KEY) {
-                stackRef[top] = child.z;
-                stackT[top++] = key.z;
-            }
-            if (key.y != BVH_MISS_KEY) {
-                stackRef[top] = child.y;
-                stackT[top++] = key.y;
-            }
-            ref = key.x != BVH_MISS_KEY ? child.x : BVH_NO_CHILD;
-            if (ref == BVH_NO_CHILD) {
-                while (top > 0u) {
-                    --top;
-                    if (stackT[top] <= hit.t * BVH_SLAB_PADDING) {
-                        ref = stackRef[top];
-                        break;
-                    }
-                }
-            }
-        }
+        while (ref < BVH_LEAF_BIT) BVH_CLOSEST_STEP(ref)
         if (ref == BVH_NO_CHILD) break;
         // A leaf: its triangles run to the one marked last (v0.w = 1).
         for (uint i = ref & ~BVH_LEAF_BIT;; ++i) {
@@ -192,17 +209,33 @@ bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHi
             }
             if (tri.v0.w != 0.0) break;
         }
-        ref = BVH_NO_CHILD;
-        while (top > 0u) {
-            --top;
-            if (stackT[top] <= hit.t * BVH_SLAB_PADDING) {
-                ref = stackRef[top];
-                break;
-            }
-        }
+        BVH_POP_CLOSEST
     }
     return hit.triangle != NO_HIT;
 }
+
+// One node step of traceAny: push the hit children of `node` but the first, in slot
+// order, and set `ref` to the first (or to the top of the stack).
+#define BVH_ANY_STEP(node)                                                             \
+    {                                                                                  \
+        uvec4 child;                                                                   \
+        vec4 key = hitChildren(boxRay, node, tmin, tmax, child);                       \
+        ref = BVH_NO_CHILD;                                                            \
+        if (key.w != BVH_MISS_KEY) ref = child.w;                                      \
+        if (key.z != BVH_MISS_KEY) {                                                   \
+            if (ref != BVH_NO_CHILD) stackRef[top++] = ref;                            \
+            ref = child.z;                                                             \
+        }                                                                              \
+        if (key.y != BVH_MISS_KEY) {                                                   \
+            if (ref != BVH_NO_CHILD) stackRef[top++] = ref;                            \
+            ref = child.y;                                                             \
+        }                                                                              \
+        if (key.x != BVH_MISS_KEY) {                                                   \
+            if (ref != BVH_NO_CHILD) stackRef[top++] = ref;                            \
+            ref = child.x;                                                             \
+        }                                                                              \
+        if (ref == BVH_NO_CHILD && top > 0u) ref = stackRef[--top];                    \
+    }
 
 // True when anything lies in [tmin, tmax] (shadow rays); stops at the first hit.
 // Children in slot order, no sort and no entry distances: nothing narrows tmax, so
@@ -213,27 +246,10 @@ bool traceAny(vec3 origin, vec3 direction, float tmin, float tmax) {
     RayShear shear = makeRayShear(origin, direction);
     uint stackRef[BVH_STACK_SIZE];
     uint top = 0u;
-    uint ref = 0u;
+    uint ref;
+    BVH_ANY_STEP(0u)  // the root at a constant index, as in traceClosest
     while (ref != BVH_NO_CHILD) {
-        while (ref < BVH_LEAF_BIT) {
-            uvec4 child;
-            vec4 key = hitChildren(boxRay, ref, tmin, tmax, child);
-            ref = BVH_NO_CHILD;
-            if (key.w != BVH_MISS_KEY) ref = child.w;
-            if (key.z != BVH_MISS_KEY) {
-                if (ref != BVH_NO_CHILD) stackRef[top++] = ref;
-                ref = child.z;
-            }
-            if (key.y != BVH_MISS_KEY) {
-                if (ref != BVH_NO_CHILD) stackRef[top++] = ref;
-                ref = child.y;
-            }
-            if (key.x != BVH_MISS_KEY) {
-                if (ref != BVH_NO_CHILD) stackRef[top++] = ref;
-                ref = child.x;
-            }
-            if (ref == BVH_NO_CHILD && top > 0u) ref = stackRef[--top];
-        }
+        while (ref < BVH_LEAF_BIT) BVH_ANY_STEP(ref)
         if (ref == BVH_NO_CHILD) break;
         for (uint i = ref & ~BVH_LEAF_BIT;; ++i) {
             GpuTriangle tri = triangles[i];
