@@ -22,6 +22,7 @@
 #include "support/gpu_context.h"
 #include "unit/bvh/hit_compare.h"
 #include "unit/bvh/test_meshes.h"
+#include "unit/bvh/test_trees.h"
 
 namespace pf {
 namespace {
@@ -47,10 +48,8 @@ struct GpuTrace {
     std::vector<uint32_t> cpuAny;
 };
 
-GpuTrace traceOnGpu(const Positions& mesh, const std::vector<RayQuery>& rays,
-                    const BvhBuildOptions& options = {}) {
+GpuTrace traceOnGpu(const Bvh& bvh, const Positions& mesh, const std::vector<RayQuery>& rays) {
     test::gpuContext();
-    const Bvh bvh = buildBvh(mesh, options);
     GpuTrace out;
     out.depth = bvh.depth;
     out.triangles = reorderTriangles(mesh, bvh);
@@ -87,6 +86,11 @@ GpuTrace traceOnGpu(const Positions& mesh, const std::vector<RayQuery>& rays,
             traverseAny(bvh, out.triangles, r.origin, r.direction, r.tmin, r.tmax));
     }
     return out;
+}
+
+GpuTrace traceOnGpu(const Positions& mesh, const std::vector<RayQuery>& rays,
+                    const BvhBuildOptions& options = {}) {
+    return traceOnGpu(buildBvh(mesh, options), mesh, rays);
 }
 
 // Bit for bit: the GPU's answers are the CPU twin's.
@@ -227,6 +231,20 @@ TEST(BvhGpuTrace, TreeAtTheDepthCapKeepsEveryStackEntry) {
     const test::HitReport report =
         expectGpuMatches("chain at depth cap", chain, rays, options);
     EXPECT_EQ(report.hits, rays.size());
+}
+
+TEST(BvhGpuTrace, WideTreeAtTheStackBoundMatchesTheCpuTwin) {
+    // A hand-made tree whose wide collapse needs exactly BVH_STACK_SIZE entries
+    // (tests/unit/bvh/test_trees.h): the deepest stack a ray can build, on the GPU.
+    const test::Caterpillar c = test::caterpillar(BVH_MAX_DEPTH - 2);
+    ASSERT_EQ(c.bvh.wide.stackNeed, BVH_STACK_SIZE);
+    const auto rays = test::caterpillarRays(77);
+    const GpuTrace t = traceOnGpu(c.bvh, c.positions, rays);
+    const test::HitReport report =
+        test::compareHits(rays, t.closest, t.any, t.triangles, test::kGpuHits);
+    EXPECT_EQ(report.failures, 0u) << report.summary();
+    EXPECT_GE(report.hits, 100u);
+    expectSameAsCpuTwin("caterpillar", t);
 }
 
 TEST(BvhGpuTrace, EmptySceneMissesEverything) {

@@ -15,6 +15,7 @@
 #include "bvh/bvh_validate.h"
 #include "unit/bvh/hit_compare.h"
 #include "unit/bvh/test_meshes.h"
+#include "unit/bvh/test_trees.h"
 
 namespace pf {
 namespace {
@@ -104,85 +105,18 @@ TEST(BvhWide, TheLastTriangleOfEachLeafIsMarked) {
     }
 }
 
-// A caterpillar: spine node j has a pair of leaves (a node of two) on one side and
-// the rest of the spine on the other, 58 levels, so the binary tree is at the depth
-// cap. Level j lives at scale s = 2^-j, its pair in x in [s/2, s], the rest of the
-// spine inside [0, s/2]^3, so the pair's box is the larger and the greedy collapse
-// opens it first: full nodes {pair, pair, next pair, spine two levels down} would
-// need 3 stack entries every 2 binary levels (87 here); the collapse must hold it to
-// BVH_STACK_SIZE. A ray along +x from x = -1 meets the deepest level first, so the
-// closest-hit traversal pushes on every level before it gets there.
-struct Caterpillar {
-    Bvh bvh;
-    Positions positions;
-};
-
-Caterpillar caterpillar(int levels) {
-    Caterpillar c;
-    auto& nodes = c.bvh.nodes;
-    nodes.resize(1);
-    std::vector<int> depth{1};
-    std::vector<std::pair<uint32_t, int>> leaves;  // (node, level), in slot order
-    uint32_t spine = 0;
-    for (int j = 0; j < levels; ++j) {
-        const uint32_t pair = static_cast<uint32_t>(nodes.size());  // (side, next spine)
-        nodes.resize(nodes.size() + 4);
-        depth.resize(nodes.size());
-        nodes[spine].boundsMin.w = gpu::bitsToFloat(pair);
-        nodes[spine].boundsMax.w = gpu::bitsToFloat(0u);
-        nodes[pair].boundsMin.w = gpu::bitsToFloat(pair + 2);  // side: two leaves
-        nodes[pair].boundsMax.w = gpu::bitsToFloat(0u);
-        depth[pair] = depth[pair + 1] = depth[spine] + 1;
-        depth[pair + 2] = depth[pair + 3] = depth[spine] + 2;
-        leaves.emplace_back(pair + 2, j);
-        leaves.emplace_back(pair + 3, j);
-        spine = pair + 1;
-    }
-    leaves.emplace_back(spine, levels);
-    const uint32_t n = static_cast<uint32_t>(leaves.size());
-    for (uint32_t k = 0; k < n; ++k) {
-        const float s = std::ldexp(1.0f, -leaves[k].second);
-        const glm::vec3 a(0.5f * s, 0, 0), b(s, k % 2 ? 0.5f * s : s, 0), d(0.5f * s, 0, s);
-        c.positions.insert(c.positions.end(), {a, b, d});
-        gpu::GpuBvhNode& leaf = nodes[leaves[k].first];
-        leaf.boundsMin = glm::vec4(glm::min(a, glm::min(b, d)), gpu::bitsToFloat(k));
-        leaf.boundsMax = glm::vec4(glm::max(a, glm::max(b, d)), gpu::bitsToFloat(1u));
-        c.bvh.triangleOrder.push_back(k);
-    }
-    // Interior boxes bottom-up (children follow their parents).
-    for (size_t i = nodes.size(); i-- > 0;) {
-        if (gpu::floatToBits(nodes[i].boundsMax.w) != 0) continue;
-        const uint32_t first = gpu::floatToBits(nodes[i].boundsMin.w);
-        const glm::vec3 lo = glm::min(glm::vec3(nodes[first].boundsMin), glm::vec3(nodes[first + 1].boundsMin));
-        const glm::vec3 hi = glm::max(glm::vec3(nodes[first].boundsMax), glm::vec3(nodes[first + 1].boundsMax));
-        nodes[i].boundsMin = glm::vec4(lo, nodes[i].boundsMin.w);
-        nodes[i].boundsMax = glm::vec4(hi, 0.0f);
-    }
-    c.bvh.depth = *std::max_element(depth.begin(), depth.end());
-    c.bvh.leafCount = static_cast<int>(n);
-    c.bvh.maxLeafSize = 1;
-    c.bvh.wide = collapseToWide(nodes);
-    return c;
-}
-
 TEST(BvhWide, CollapseHoldsTheStackBoundOnATreeBuiltToBreakIt) {
-    const Caterpillar c = caterpillar(BVH_MAX_DEPTH - 2);
+    const test::Caterpillar c = test::caterpillar(BVH_MAX_DEPTH - 2);
     ASSERT_EQ(c.bvh.depth, BVH_MAX_DEPTH);
     const auto errors = validateBvh(c.bvh, c.positions);
     ASSERT_TRUE(errors.empty()) << joined(errors);
     EXPECT_LE(c.bvh.wide.stackNeed, BVH_STACK_SIZE);
     std::printf("caterpillar: binary depth %d, wide depth %d, %.2f children a node, stack need %d\n",
                 c.bvh.depth, c.bvh.wide.depth, meanChildren(c.bvh.wide), c.bvh.wide.stackNeed);
-    // Rays along +x through every box (y = z = 0, the faces all boxes share), nearest
-    // triangle deepest, and random ones; the reference traversal checks each push
-    // against BVH_STACK_SIZE.
+    // Rays through every box, nearest triangle deepest, and random ones; the
+    // reference traversal checks each push against BVH_STACK_SIZE.
     const auto triangles = reorderTriangles(c.positions, c.bvh);
-    test::TestRng rng(7);
-    std::vector<RayQuery> rays;
-    for (int i = 0; i < 100; ++i)
-        rays.push_back({glm::vec3(-1.0f, 0.0f, 0.0f), std::ldexp(rng.uniform(), -int(rng.next() % 60)),
-                        glm::vec3(1, 0, 0), 3e38f});
-    for (const RayQuery& r : test::randomRays(500, 8, glm::vec3(-0.1f), glm::vec3(1.1f))) rays.push_back(r);
+    const std::vector<RayQuery> rays = test::caterpillarRays(7);
     std::vector<gpu::GpuHit> closest;
     std::vector<uint32_t> any;
     for (const RayQuery& r : rays) {
