@@ -4,22 +4,27 @@
 //        (GpuWideBvhNode, root at 0), declared here unless the including shader
 //        defines PF_BVH_BUFFERS_DECLARED and declares `triangles[]` and `bvhNodes[]`
 //   out: none; GpuHit.triangle is the index into triangles[] (leaf order)
-// The CPU twin, step for step, is worker/bvh/bvh_traverse_reference.cpp; tests check
-// the two agree bit for bit (tests/gpu/bvh).
+// The CPU twin, step for step, is worker/bvh/bvh_traverse_reference.cpp; tests check the
+// two agree bit for bit (tests/gpu/bvh) where division is correctly rounded, as on
+// llvmpipe (elsewhere t may differ in its last bits, GLSL allowing 2.5 ulp).
 //
 // Traversal: one 64-byte node fetch tests all four child boxes (8-bit planes decoded
-// into vec4s, then 24 vec4 slab operations). Closest hit sorts the hit children near to far with a
-// five-comparator network of selects (no branches), pushes all but the nearest onto
-// the stack with their entry distances, and enters the nearest; an entry popped whose
-// entry distance lies beyond the closest hit so far is skipped without a fetch. Any
-// hit skips the sort and returns at the first hit. Leaves go on the same stack as
-// nodes (BVH_LEAF_BIT | first triangle), and the loop is the "while-while" of Aila
-// and Laine ("Understanding the Efficiency of Ray Traversal on GPUs", HPG 2009):
-// descend through nodes until the ray holds a leaf, then test its triangles, so rays
-// of one SIMD batch (llvmpipe's lanes, a warp) do node steps and triangle steps
-// together instead of one ray's leaf stalling the others' nodes. The stack holds
-// BVH_STACK_SIZE entries; the collapse bounds what a ray can push (bvh_wide.h), so
-// it cannot overflow.
+// into vec4s, then 24 vec4 slab operations); the root is read at a constant index, so a
+// SIMD batch or warp fetches it once. Closest hit sorts the hit children near to far
+// with a five-comparator network of selects (no branches), pushes all but the nearest
+// onto the stack with their entry distances, and enters the nearest; an entry popped
+// whose entry distance lies beyond the closest hit so far is skipped without a fetch.
+// Any hit skips the sort and returns at the first hit. Leaves go on the same stack as
+// nodes (BVH_LEAF_BIT | first triangle), and the loop is the "while-while" of Aila and
+// Laine ("Understanding the Efficiency of Ray Traversal on GPUs", HPG 2009): descend
+// through nodes until the ray holds a leaf, then test its triangles, so rays of one SIMD
+// batch (llvmpipe's lanes, a warp) do node steps and triangle steps together instead of
+// one ray's leaf stalling the others' nodes. The stack is a plain array of
+// BVH_STACK_SIZE entries (local memory on NVIDIA); the collapse bounds what a ray can
+// push (bvh_wide.h), so it cannot overflow. Not done: 8-wide nodes (Ylitie et al.'s
+// 80-byte node; more child tests a step, a harder collapse) and a short stack with
+// restarts; a four-entry register stack in front of the array was no faster on
+// llvmpipe.
 //
 // Node boxes are tested by slabs with the padding of Ize, "Robust BVH Ray Traversal"
 // (JCGT 2(2), 2013): the exit distance is scaled by 1 + 2*gamma so that rounding never

@@ -1,7 +1,9 @@
-// The CPU twin of shaders/lib/bvh_traverse.glsl: the same stack traversal, slab test
-// with the same padding, and the watertight test of ray_triangle_reference.h. Tests
-// use it to check the builder and the traversal logic against bruteForceClosest()
-// without a GPU; the renderer does not.
+// The CPU twin of shaders/lib/bvh_traverse.glsl: the same traversal of the same wide
+// BVH (Bvh::wide, decoded boxes, sorting network, stack order, pop culling, leaves
+// ending at v0.w == 1), slab test with the same padding, and the watertight test of
+// ray_triangle_reference.h, so its answers are the GPU's bit for bit (same triangle,
+// same t). Tests use it to check the builder and the traversal logic against
+// bruteForceClosest() without a GPU, and the GPU against it; the renderer does not.
 #pragma once
 
 #include <glm/glm.hpp>
