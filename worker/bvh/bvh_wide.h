@@ -25,7 +25,9 @@
 // arithmetic itself, so a decoded box always contains the child.
 //
 // Limits: fewer than 2^31 - 1 triangles (a leaf reference is BVH_LEAF_BIT | first);
-// leaves of at most 255 triangles (BvhBuildOptions::maxLeafSize <= 255).
+// leaves of at most 255 triangles (BvhBuildOptions::maxLeafSize <= 255). A plane that
+// decodes to a subnormal (boxes within ~1e-38 of 0 on an axis) may be flushed on a GPU,
+// as the watertight test's products may (ray_triangle_reference.h, "Limits").
 // A binary root that is itself a leaf gives one wide node with one child.
 #pragma once
 
