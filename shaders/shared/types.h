@@ -17,7 +17,9 @@
 
 PF_SHARED_BEGIN
 
-// Triangle positions in world space, in BVH leaf order. w is unused (0).
+// Triangle positions in world space, in BVH leaf order. v0.w is 1 on the last
+// triangle of each BVH leaf and 0 on the others (lib/bvh_traverse.glsl stops a leaf
+// there, so a leaf reference needs no count); v1.w, v2.w unused (0).
 PF_STRUCT(GpuTriangle) {
     vec4 v0;
     vec4 v1;
@@ -40,6 +42,34 @@ PF_STRUCT(GpuTriangleShading) {
 PF_STRUCT(GpuBvhNode) {
     vec4 boundsMin;  // xyz, w = uintBitsToFloat(offset)
     vec4 boundsMax;  // xyz, w = uintBitsToFloat(count)
+};
+
+// A node of the 4-wide BVH that the GPU traverses (collapsed from the binary one by
+// worker/bvh/bvh_wide.cpp), 64 bytes: the boxes of its up to BVH_WIDTH children,
+// quantised to 8 bits a plane in the node's own frame (Ylitie, Karras and Laine,
+// "Efficient Incoherent Ray Traversal on GPUs Through Compressed Wide BVHs", HPG
+// 2017), and a reference per child. Why this layout:
+//  - child boxes live in the parent, so one fetch tests all four and a child is
+//    fetched only when the ray enters it;
+//  - 64 bytes, 64-aligned: two 32-byte sectors of one L1 line on NVIDIA, one request
+//    per thread, no node across two lines, half what full-precision boxes take (and
+//    on llvmpipe, whose scattered loads go lane by lane, half the loads a node);
+//  - planes are decoded as origin + q * 2^e with q an 8-bit integer, so q * 2^e is
+//    exact and the plane is one correctly rounded add, the same on the CPU and every
+//    GPU (fused or not); the builder picks each q so that the decoded box contains the
+//    child's box (floor / ceil, then checked with that very arithmetic), so boxes stay
+//    conservative to the ulp and the watertight test is kept;
+//  - one node's four planes of an axis side sit in one uint (child i in bits 8i..8i+7)
+//    and decode into one vec4: the slab test is vec4 operations, no shuffles.
+// child[i]: an interior child's node index, BVH_LEAF_BIT | first triangle for a leaf
+// (its triangles run to the next v0.w == 1), BVH_NO_CHILD for an empty slot (empty
+// slots come last, all their q are 0).
+PF_STRUCT(GpuWideBvhNode) {
+    vec4 origin;   // xyz: the node's box corner; w: uintBitsToFloat(ex | ey << 8 | ez << 16),
+                   // the biased exponents (1..254) of the per-axis scale 2^(e - 127)
+    uvec4 qxy;     // quantised planes: x lo.x, y hi.x, z lo.y, w hi.y (4 children each)
+    uvec4 qz;      // x lo.z, y hi.z, z a leaf child's triangle count (byte i, CPU side), w 0
+    uvec4 child;
 };
 
 // A material is a mix of lobes chosen per scattering event: metal with probability

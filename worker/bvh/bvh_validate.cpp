@@ -1,5 +1,6 @@
 #include "bvh/bvh_validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -28,6 +29,8 @@ public:
         if (count == 0) {
             if (!m_bvh.nodes.empty())
                 error("empty input but ", m_bvh.nodes.size(), " nodes");
+            if (!m_bvh.wide.nodes.empty())
+                error("empty input but ", m_bvh.wide.nodes.size(), " wide nodes");
             return m_errors;
         }
         if (m_bvh.nodes.empty()) {
@@ -35,6 +38,7 @@ public:
             return m_errors;
         }
         checkTree(count);
+        checkWide(count);
         return m_errors;
     }
 
@@ -137,6 +141,127 @@ private:
             error("leafCount is ", leaves, ", Bvh says ", m_bvh.leafCount);
         if (maxLeaf != m_bvh.maxLeafSize)
             error("maxLeafSize is ", maxLeaf, ", Bvh says ", m_bvh.maxLeafSize);
+    }
+
+    // The 4-wide tree: every node reached once from the root, children packed first
+    // in their slots, every decoded child box around all the triangles below it,
+    // every triangle slot in one leaf, and depth and stack need as WideBvh says.
+    void checkWide(size_t count) {
+        const auto& nodes = m_bvh.wide.nodes;
+        if (nodes.empty()) {
+            error("no wide nodes for ", count, " triangles");
+            return;
+        }
+        // Bounds of what lies below each node (children follow their parents).
+        std::vector<glm::vec3> belowLo(nodes.size(), glm::vec3(INFINITY)),
+            belowHi(nodes.size(), glm::vec3(-INFINITY));
+        for (size_t w = nodes.size(); w-- > 0;)
+            for (int i = 0; i < BVH_WIDTH; ++i) {
+                const uint32_t ref = nodes[w].child[i];
+                if (ref == BVH_NO_CHILD) continue;
+                glm::vec3 lo, hi;
+                if (isWideLeaf(ref)) {
+                    leafBounds(wideLeafFirst(ref), wideLeafCount(nodes[w], i), count, lo, hi);
+                } else if (ref > w && ref < nodes.size()) {
+                    lo = belowLo[ref];
+                    hi = belowHi[ref];
+                } else {
+                    continue;  // reported below
+                }
+                belowLo[w] = glm::min(belowLo[w], lo);
+                belowHi[w] = glm::max(belowHi[w], hi);
+            }
+        std::vector<int> reached(nodes.size(), 0), depthOf(nodes.size(), 0);
+        std::vector<int> slotUses(count, 0);
+        std::vector<uint32_t> stack{0};
+        depthOf[0] = 1;
+        int depth = 0;
+        while (!stack.empty() && m_errors.size() < kMaxErrors) {
+            const uint32_t w = stack.back();
+            stack.pop_back();
+            if (reached[w]++ > 0) {
+                error("wide node ", w, " reached twice");
+                continue;
+            }
+            depth = std::max(depth, depthOf[w]);
+            const gpu::GpuWideBvhNode& n = nodes[w];
+            int children = 0;
+            for (int i = 0; i < BVH_WIDTH; ++i) {
+                const uint32_t ref = n.child[i];
+                if (ref == BVH_NO_CHILD) {
+                    if (wideLeafCount(n, i) != 0) error("wide node ", w, " slot ", i, ": count on an empty slot");
+                    continue;
+                }
+                if (children != i) error("wide node ", w, " slot ", i, " follows an empty slot");
+                children += 1;
+                const WideChildBox box = decodeChildBox(n, i);
+                if (!isFinite(box.lo) || !isFinite(box.hi) || !glm::all(glm::lessThanEqual(box.lo, box.hi)))
+                    error("wide node ", w, " slot ", i, " has a non-finite or inverted box");
+                if (isWideLeaf(ref)) {
+                    const uint32_t first = wideLeafFirst(ref), leafCount = wideLeafCount(n, i);
+                    if (leafCount == 0 || size_t(first) + leafCount > count) {
+                        error("wide node ", w, " slot ", i, ": leaf [", first, ", +", leafCount,
+                              ") beyond ", count, " triangles");
+                        continue;
+                    }
+                    for (uint32_t slot = first; slot < first + leafCount; ++slot) slotUses[slot] += 1;
+                    glm::vec3 lo, hi;
+                    leafBounds(first, leafCount, count, lo, hi);
+                    if (!inside(box.lo, box.hi, lo) || !inside(box.lo, box.hi, hi))
+                        error("wide node ", w, " slot ", i, ": decoded box misses its leaf's triangles");
+                    continue;
+                }
+                if (wideLeafCount(n, i) != 0) error("wide node ", w, " slot ", i, ": count on a node");
+                if (ref <= w || ref >= nodes.size()) {
+                    error("wide node ", w, " slot ", i, " points to ", ref, ", out of range or before it");
+                    continue;
+                }
+                if (!inside(box.lo, box.hi, belowLo[ref]) || !inside(box.lo, box.hi, belowHi[ref]))
+                    error("wide node ", w, " slot ", i, ": decoded box misses what lies below it");
+                depthOf[ref] = depthOf[w] + 1;
+                stack.push_back(ref);
+            }
+            if (children < (w == 0 ? 1 : 2)) error("wide node ", w, " has ", children, " children");
+        }
+        for (size_t i = 0; i < nodes.size(); ++i)
+            if (!reached[i]) error("wide node ", i, " is unreachable");
+        for (size_t slot = 0; slot < count; ++slot)
+            if (slotUses[slot] != 1) error("slot ", slot, " is in ", slotUses[slot], " wide leaves");
+        if (depth != m_bvh.wide.depth) error("wide depth is ", depth, ", WideBvh says ", m_bvh.wide.depth);
+        // need(node) = children - 1 + max need of interior children.
+        std::vector<int> need(nodes.size(), 0);
+        for (size_t w = nodes.size(); w-- > 0;) {
+            int children = 0, deeper = 0;
+            for (int i = 0; i < BVH_WIDTH; ++i) {
+                const uint32_t ref = nodes[w].child[i];
+                if (ref == BVH_NO_CHILD) continue;
+                children += 1;
+                if (!isWideLeaf(ref) && ref > w && ref < nodes.size()) deeper = std::max(deeper, need[ref]);
+            }
+            need[w] = std::max(0, children - 1) + deeper;
+        }
+        if (need[0] != m_bvh.wide.stackNeed)
+            error("wide stack need is ", need[0], ", WideBvh says ", m_bvh.wide.stackNeed);
+        if (need[0] > BVH_STACK_SIZE) error("wide stack need ", need[0], " > BVH_STACK_SIZE");
+    }
+
+    // Bounds of a leaf's triangles as the builder boxed them (a point at the origin
+    // for a triangle with a non-finite vertex); empty (inverted) for a bad range.
+    void leafBounds(uint32_t first, uint32_t leafCount, size_t count, glm::vec3& lo,
+                    glm::vec3& hi) const {
+        lo = glm::vec3(INFINITY);
+        hi = glm::vec3(-INFINITY);
+        for (uint32_t slot = first; slot < first + leafCount && slot < count; ++slot) {
+            if (slot >= m_bvh.triangleOrder.size()) continue;
+            const size_t t = m_bvh.triangleOrder[slot];
+            if (3 * t + 2 >= m_positions.size()) continue;
+            const glm::vec3* tri = &m_positions[3 * t];
+            const bool finite = isFinite(tri[0]) && isFinite(tri[1]) && isFinite(tri[2]);
+            for (int v = 0; v < 3; ++v) {
+                lo = glm::min(lo, finite ? tri[v] : glm::vec3(0.0f));
+                hi = glm::max(hi, finite ? tri[v] : glm::vec3(0.0f));
+            }
+        }
     }
 
     const Bvh& m_bvh;
