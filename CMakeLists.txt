@@ -43,6 +43,7 @@ add_library(photonfarm_warnings INTERFACE)
 target_compile_options(photonfarm_warnings INTERFACE -Wall -Wextra -Wno-missing-field-initializers)
 
 add_subdirectory(shaders)
+add_subdirectory(common)
 add_subdirectory(api)
 add_subdirectory(worker)
 add_subdirectory(server)

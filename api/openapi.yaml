@@ -43,19 +43,19 @@ paths:
       requestBody:
         required: true
         content:
-          model/gltf-binary: {schema: {type: string, format: binary}}
-          model/gltf+json: {schema: {type: string, format: binary}}
-          application/octet-stream: {schema: {type: string, format: binary}}
-          application/zip: {schema: {type: string, format: binary}}
+          model/gltf-binary: {schema: {type: string, contentMediaType: model/gltf-binary}}
+          model/gltf+json: {schema: {type: string, contentMediaType: model/gltf+json}}
+          application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}
+          application/zip: {schema: {type: string, contentMediaType: application/zip}}
           multipart/form-data:
             schema:
               type: object
               required: [file]
               properties:
-                file: {type: array, minItems: 1, items: {type: string, format: binary}}
+                file: {type: array, minItems: 1, items: {type: string, contentMediaType: application/octet-stream}}
       responses:
         '201': {description: Stored, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
-        '200': {description: Already stored (same content hash, or the same file set), content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
+        '200': {description: 'Already stored (same content hash, or the same file set)', content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
@@ -96,8 +96,8 @@ paths:
         '200':
           description: The file
           content:
-            model/gltf-binary: {schema: {type: string, format: binary}}
-            model/gltf+json: {schema: {type: string, format: binary}}
+            model/gltf-binary: {schema: {type: string, contentMediaType: model/gltf-binary}}
+            model/gltf+json: {schema: {type: string, contentMediaType: model/gltf+json}}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -200,7 +200,7 @@ paths:
       operationId: getPreview
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
-        '200': {description: The latest preview, content: {image/png: {schema: {type: string, format: binary}}}}
+        '200': {description: The latest preview, content: {image/png: {schema: {type: string, contentMediaType: image/png}}}}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -232,7 +232,7 @@ paths:
       operationId: getResultExr
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
-        '200': {description: Linear float RGB, content: {image/x-exr: {schema: {type: string, format: binary}}}}
+        '200': {description: Linear float RGB, content: {image/x-exr: {schema: {type: string, contentMediaType: image/x-exr}}}}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -243,7 +243,7 @@ paths:
       operationId: getResultPng
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
-        '200': {description: Tone-mapped sRGB, content: {image/png: {schema: {type: string, format: binary}}}}
+        '200': {description: Tone-mapped sRGB, content: {image/png: {schema: {type: string, contentMediaType: image/png}}}}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -346,7 +346,7 @@ paths:
       summary: 'Every finished frame''s EXR as frame-00000.exr ..., a stored (uncompressed) zip streamed file by file'
       parameters: [{$ref: '#/components/parameters/BatchId'}]
       responses:
-        '200': {description: The zip, content: {application/zip: {schema: {type: string, format: binary}}}}
+        '200': {description: The zip, content: {application/zip: {schema: {type: string, contentMediaType: application/zip}}}}
         '404': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -431,7 +431,7 @@ paths:
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       requestBody:
         required: true
-        content: {image/png: {schema: {type: string, format: binary}}}
+        content: {image/png: {schema: {type: string, contentMediaType: image/png}}}
       responses:
         '204': {description: Stored; a tile event is appended}
         '400': {$ref: '#/components/responses/Error'}
@@ -475,8 +475,8 @@ paths:
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       requestBody:
         required: true
-        description: 'Little-endian: "PFCK", u32 version 1, u32 width, u32 height, u32 passes, f32 evenSum[w*h*3], f32 oddSum[w*h*3]'
-        content: {application/octet-stream: {schema: {type: string, format: binary}}}
+        description: 'Little-endian (api/checkpoint.h): "PFCK", u32 version 2, u32 width, u32 height, u32 passes, f32 photonRadius, f32 evenSum[w*h*3], f32 oddSum[w*h*3]'
+        content: {application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}}
       responses:
         '200': {description: Stored, content: {application/json: {schema: {type: object, properties: {passes: {type: integer}}}}}}
         '409': {$ref: '#/components/responses/Error'}
@@ -493,7 +493,7 @@ paths:
       security: [{workerToken: []}]
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       responses:
-        '200': {description: The checkpoint, content: {application/octet-stream: {schema: {type: string, format: binary}}}}
+        '200': {description: The checkpoint, content: {application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}}}
         '404': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
@@ -514,8 +514,8 @@ paths:
               type: object
               required: [exr, png]
               properties:
-                exr: {type: string, format: binary}
-                png: {type: string, format: binary}
+                exr: {type: string, contentMediaType: image/x-exr}
+                png: {type: string, contentMediaType: image/png}
                 summary: {type: object, properties: {passes: {type: integer}, errorEstimate: {type: [number, 'null']}}}
       responses:
         '204': {description: Stored; the job is done}
@@ -612,7 +612,7 @@ components:
           type: object
           required: [code, message, details]
           properties:
-            code: {type: string, examples: [invalid_json, unknown_field, invalid_settings, out_of_range, limit_exceeded, invalid_scene, too_large, unauthorized, forbidden, not_found, conflict, lease_expired, lease_ended, too_many_previews, internal, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, too_many_jobs, queue_full, shutting_down, invalid_tiles, too_many_tiles, worker_quarantined, unknown_batch, no_cameras, no_animations, unknown_animation, invalid_frames]}
+            code: {type: string, description: 'api/error_code.h', enum: [invalid_json, unknown_field, missing_field, wrong_type, invalid_parameter, invalid_header, invalid_settings, out_of_range, limit_exceeded, invalid_label, too_many_labels, empty_body, missing_part, bad_request, http_error, method_not_allowed, invalid_scene, unknown_scene, too_large, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, unauthorized, forbidden, not_found, conflict, not_ready, job_cancelled, lease_expired, lease_ended, unknown_worker, worker_quarantined, too_many_previews, too_many_tiles, invalid_tiles, invalid_png, invalid_exr, invalid_checkpoint, too_many_jobs, queue_full, store_busy, shutting_down, unknown_batch, no_cameras, unknown_camera, no_animations, unknown_animation, invalid_frames, no_frames, too_many_frames, internal]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
     RenderSettings:
@@ -849,7 +849,7 @@ components:
       type: object
     TileSet:
       description: >-
-        Progressive tiles, binary, little-endian (worker/service/tile_format.h).
+        Progressive tiles, binary, little-endian (api/tile_set.h).
         Header, 32 bytes: "PFT1", u32 width, u32 height, u32 tileSize (8..512), u32 pass,
         u32 count, u32 version (0 in an upload; the job's latest tile version in a reply),
         u32 flags (0). Then count records: u32 tx, u32 ty (tile column and row), u32 w,
@@ -857,4 +857,4 @@ components:
         RGB radiance, row-major, top row first), zero bytes to a multiple of 4. Tile
         (tx, ty) covers pixels [tx*tileSize, tx*tileSize + w) x [ty*tileSize, ty*tileSize + h).
       type: string
-      format: binary
+      contentMediaType: application/octet-stream

@@ -1,11 +1,11 @@
-#include "render_settings.h"
+#include "api/render_settings.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf {
 namespace {

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "render_settings.h"
+#include "api/render_settings.h"
 
 #ifndef PHOTONFARM_SOURCE_DIR
 #define PHOTONFARM_SOURCE_DIR "."

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/log.h"
+#include "common/log.h"
 #include "error_metrics.h"
 #include "image/image_io.h"
 #include "render/renderer.h"

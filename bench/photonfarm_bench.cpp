@@ -19,7 +19,7 @@
 
 #include "bench_config.h"
 #include "bench_run.h"
-#include "core/log.h"
+#include "common/log.h"
 #include "gl/egl_context.h"
 #include "image/image_io.h"
 #include "references.h"

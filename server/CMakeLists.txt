@@ -1,5 +1,7 @@
 # The render service: photonfarm_server (store, state machine, handlers) and the
-# photonfarm-server executable; `photonfarm serve` links it too.
+# photonfarm-server executable; `photonfarm serve` links it too (worker/CMakeLists.txt).
+# The server stands on common/, api/ and scene loading only (docs/architecture.md):
+# no GL header, no EGL, GL or OpenImageIO (tests/unit/layers checks the link).
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 find_package(ZLIB REQUIRED)  # crc32 for the batch results zip (store/stored_zip.cpp)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # reading uploaded zips (uploads/zip_reader.cpp)
@@ -14,7 +16,7 @@ add_library(photonfarm_server STATIC
   connection_guard.cpp uploads/upload_files.cpp uploads/zip_reader.cpp uploads/glb_packer.cpp)
 target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_server
-  PUBLIC photonfarm_engine photonfarm_httplib PkgConfig::SQLITE3 PkgConfig::LIBZIP nlohmann_json::nlohmann_json
+  PUBLIC photonfarm_common photonfarm_api photonfarm_scene photonfarm_httplib PkgConfig::SQLITE3 PkgConfig::LIBZIP nlohmann_json::nlohmann_json
   PRIVATE ZLIB::ZLIB photonfarm_warnings)
 
 # The web client's default folder (serve_main.cpp) and the settings schema, embedded so
@@ -29,6 +31,3 @@ target_compile_definitions(photonfarm_server PRIVATE PHOTONFARM_SOURCE_DIR="${PR
 add_executable(photonfarm-server main.cpp)
 target_link_libraries(photonfarm-server PRIVATE photonfarm_server photonfarm_warnings)
 
-# `photonfarm serve` runs this server in the CLI binary (worker/cli/serve_command.cpp).
-target_sources(photonfarm PRIVATE ${PROJECT_SOURCE_DIR}/worker/cli/serve_command.cpp)
-target_link_libraries(photonfarm PRIVATE photonfarm_server)

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "core/log.h"
+#include "common/log.h"
 #include "store/ids.h"
 
 namespace pf::server {
@@ -58,15 +58,19 @@ BatchRecord readBatch(const Statement& s) {
     return b;
 }
 
-// A batch's state from its jobs' states: finished ones that all agree name it, a
-// mixed finish is partial; while any is live it is running once one has started.
+// A batch's state from its jobs' counts by state name (transitions.h decides).
 std::string batchState(const std::map<std::string, int>& counts, int total) {
-    auto n = [&](const char* state) { return counts.count(state) ? counts.at(state) : 0; };
-    const int live = n("queued") + n("leased") + n("running");
-    if (live > 0) return live == n("queued") && n("done") + n("failed") + n("cancelled") == 0 ? "queued" : "running";
-    for (const char* state : {"done", "failed", "cancelled"})
-        if (n(state) == total) return state;
-    return "partial";
+    std::map<JobState, int> byState;
+    for (const auto& [name, n] : counts)
+        if (auto s = api::parseJobState(name)) byState[*s] += n;
+    return std::string(api::toString(server::batchState(byState, total)));
+}
+
+JobState stateOf(const std::string& name) { return api::parseJobState(name).value_or(JobState::kFailed); }
+
+bool isFinishedName(const std::string& name) {
+    auto s = api::parseJobState(name);
+    return s && api::isFinished(*s);
 }
 
 LeaseRecord readLease(const Statement& s) {
@@ -78,7 +82,11 @@ SqlValue optionalReal(std::optional<double> v) { return v ? SqlValue(*v) : SqlVa
 }  // namespace
 
 const std::vector<std::string>& JobStateMachine::states() {
-    static const std::vector<std::string> k = {"queued", "leased", "running", "done", "failed", "cancelled"};
+    static const std::vector<std::string> k = [] {
+        std::vector<std::string> out;
+        for (JobState s : api::kAllJobStates) out.emplace_back(api::toString(s));
+        return out;
+    }();
     return k;
 }
 
@@ -92,14 +100,14 @@ void JobStateMachine::addEvent(const std::string& jobId, const std::string& type
 
 void JobStateMachine::setState(const JobRecord& job, const std::string& state, const nlohmann::json& extra) {
     const int64_t now = m_clock.nowMs();
-    const bool final = state == "done" || state == "failed" || state == "cancelled";
+    const bool final = isFinishedName(state);
     m_db.execute("UPDATE jobs SET state = ?, updated_ms = ?, finished_ms = CASE WHEN ? THEN ? ELSE finished_ms END, "
                  "started_ms = CASE WHEN ? = 'running' AND started_ms IS NULL THEN ? ELSE started_ms END WHERE id = ?",
                  {state, now, int64_t(final), now, state, now, job.id});
     if (!job.batchId.empty()) {
         // A done frame counts all its passes (one may stop early on its target error).
-        const int64_t before = job.state == "done" ? job.passesTotal : job.passesDone;
-        const int64_t after = state == "done" ? job.passesTotal : job.passesDone;
+        const int64_t before = countedPasses(job.jobState(), job.passesDone, job.passesTotal);
+        const int64_t after = countedPasses(stateOf(state), job.passesDone, job.passesTotal);
         addToBatchLocked(job.batchId, job.state, -1, 0);
         addToBatchLocked(job.batchId, state, 1, after - before);
         m_db.execute("UPDATE batches SET started_ms = CASE WHEN ? = 'running' THEN COALESCE(started_ms, ?) ELSE started_ms END, "
@@ -384,7 +392,8 @@ std::optional<std::pair<LeaseRecord, JobRecord>> JobStateMachine::leaseNext(cons
                  "VALUES (?, ?, ?, 'active', ?, ?, ?)",
                  {lease.id, lease.jobId, workerId, int64_t(lease.startPass), now, lease.expiresMs});
     m_db.execute("UPDATE jobs SET worker_id = ? WHERE id = ?", {workerId, next->id});
-    setState(*next, "leased", {{"worker", workerId}, {"lease", lease.id}, {"resumeFromPass", lease.startPass}});
+    const JobState leased = transition(next->jobState(), JobEvent::kLease).value_or(JobState::kLeased);
+    setState(*next, std::string(api::toString(leased)), {{"worker", workerId}, {"lease", lease.id}, {"resumeFromPass", lease.startPass}});
     t.commit();
     log::info("jobs", "leased",
               {{"job", lease.jobId}, {"lease", lease.id}, {"worker", workerId}, {"startPass", lease.startPass}});
@@ -483,14 +492,9 @@ LeaseStatus JobStateMachine::checkLocked(const std::string& leaseId, LeaseRecord
     std::optional<LeaseRecord> l = lease(leaseId);
     if (!l || !job(l->jobId)) return LeaseStatus::kUnknown;
     *out = *l;
-    if (l->state == "cancelled") return LeaseStatus::kCancelled;
-    if (l->state == "expired") return LeaseStatus::kExpired;
-    if (l->state != "active") return LeaseStatus::kMovedOn;
-    if (l->expiresMs <= m_clock.nowMs()) {
-        expireLocked(*l);
-        return LeaseStatus::kExpired;
-    }
-    return LeaseStatus::kOk;
+    const LeaseVerdict verdict = judgeLease(l->state, l->expiresMs, m_clock.nowMs());
+    if (verdict.expireNow) expireLocked(*l);
+    return verdict.status;
 }
 
 LeaseStatus JobStateMachine::check(const std::string& leaseId, std::string* jobId) {
@@ -507,7 +511,8 @@ void JobStateMachine::expireLocked(const LeaseRecord& lease) {
     leaseFailedLocked(lease.workerId);
     log::warn("jobs", "lease expired", {{"job", lease.jobId}, {"lease", lease.id}, {"worker", lease.workerId}});
     std::optional<JobRecord> j = job(lease.jobId);
-    if (j && (j->state == "leased" || j->state == "running")) failLocked(j->id, "lease " + lease.id + " expired");
+    if (j && transition(j->jobState(), JobEvent::kLeaseLost, j->failures + 1, m_options.retryLimit))
+        failLocked(j->id, "lease " + lease.id + " expired");
 }
 
 void JobStateMachine::failLocked(const std::string& jobId, const std::string& message) {
@@ -516,7 +521,9 @@ void JobStateMachine::failLocked(const std::string& jobId, const std::string& me
     m_db.execute("UPDATE jobs SET failures = ?, error_message = ?, worker_id = NULL WHERE id = ?",
                  {int64_t(failures), message, jobId});
     const bool retry = failures < m_options.retryLimit;
-    setState(*j, retry ? "queued" : "failed", {{"reason", message}, {"failures", failures}});
+    const JobState next = transition(j->jobState(), JobEvent::kLeaseLost, failures, m_options.retryLimit)
+                              .value_or(retry ? JobState::kQueued : JobState::kFailed);
+    setState(*j, std::string(api::toString(next)), {{"reason", message}, {"failures", failures}});
 }
 
 LeaseStatus JobStateMachine::heartbeat(const std::string& leaseId, int passes, std::optional<double> errorEstimate) {
@@ -534,7 +541,8 @@ LeaseStatus JobStateMachine::heartbeat(const std::string& leaseId, int passes, s
     m_db.execute("UPDATE jobs SET passes_done = ?, error_estimate = ?, updated_ms = ? WHERE id = ?",
                  {int64_t(passes), optionalReal(errorEstimate), now, l.jobId});
     if (!j->batchId.empty()) addToBatchLocked(j->batchId, j->state, 0, int64_t(passes) - j->passesDone);
-    if (j->state == "leased") setState(*j, "running", {{"worker", l.workerId}});
+    if (auto next = transition(j->jobState(), JobEvent::kFirstHeartbeat))
+        setState(*j, std::string(api::toString(*next)), {{"worker", l.workerId}});
     else if (!j->batchId.empty()) addBatchProgressLocked(j->batchId);
     nlohmann::json progress = {{"passes", passes}, {"passesTotal", j->passesTotal}, {"lease", leaseId},
                                {"startPass", l.startPass}};
@@ -594,7 +602,9 @@ LeaseStatus JobStateMachine::complete(const std::string& leaseId, int passes, st
     m_db.execute("UPDATE jobs SET has_result = 1, passes_done = ?, error_estimate = ? WHERE id = ?",
                  {int64_t(passes), optionalReal(errorEstimate), l.jobId});
     if (!before.batchId.empty()) addToBatchLocked(before.batchId, before.state, 0, int64_t(passes) - before.passesDone);
-    setState(*job(l.jobId), "done", {{"passes", passes}});
+    const JobRecord after = *job(l.jobId);
+    const JobState done = transition(after.jobState(), JobEvent::kComplete).value_or(JobState::kDone);
+    setState(after, std::string(api::toString(done)), {{"passes", passes}});
     t.commit();
     log::info("jobs", "done", {{"job", l.jobId}, {"lease", leaseId}, {"worker", l.workerId}, {"passes", passes}});
     return LeaseStatus::kOk;
@@ -621,9 +631,10 @@ JobStateMachine::CancelResult JobStateMachine::cancel(const std::string& jobId) 
     Transaction t(m_db);
     std::optional<JobRecord> j = job(jobId);
     if (!j) return CancelResult::kNotFound;
-    if (j->terminal()) return CancelResult::kAlreadyFinal;
+    const std::optional<JobState> next = transition(j->jobState(), JobEvent::kCancel);
+    if (!next) return CancelResult::kAlreadyFinal;
     m_db.execute("UPDATE leases SET state = 'cancelled' WHERE job_id = ? AND state = 'active'", {jobId});
-    setState(*j, "cancelled");
+    setState(*j, std::string(api::toString(*next)));
     t.commit();
     return CancelResult::kCancelled;
 }
@@ -633,7 +644,7 @@ bool JobStateMachine::remove(const std::string& jobId) {
     std::optional<JobRecord> j = job(jobId);
     if (!j) return false;
     if (!j->batchId.empty()) {
-        addToBatchLocked(j->batchId, j->state, -1, -(j->state == "done" ? j->passesTotal : j->passesDone));
+        addToBatchLocked(j->batchId, j->state, -1, -countedPasses(j->jobState(), j->passesDone, j->passesTotal));
         m_db.execute("UPDATE batches SET passes_total = passes_total - ? WHERE id = ?",
                      {int64_t(j->passesTotal), j->batchId});
     }

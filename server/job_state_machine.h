@@ -1,9 +1,6 @@
-// The job lifecycle, and the only code that changes a job's state:
-//
-//   queued ──lease──▶ leased ──first heartbeat──▶ running ──result──▶ done
-//     ▲                 │                           │
-//     └──lease expired / failed (failures < retry limit)──┘──▶ failed (at the limit)
-//   queued | leased | running ──cancel──▶ cancelled
+// The job store's one writer of job states. Which state follows which is decided by
+// the pure functions of jobs/transitions.h (the lifecycle diagram is there); this
+// class stores it:
 //
 // Every method is one SQLite transaction that also appends the job's events, so a
 // killed server restarts with every job where it was and its event stream intact.
@@ -26,7 +23,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "clock.h"
+#include "api/states.h"
+#include "common/clock.h"
+#include "jobs/transitions.h"
 #include "store/database.h"
 
 namespace pf::server {
@@ -45,7 +44,9 @@ struct JobRecord {
     std::string batchId;        // empty: not part of a batch
     std::optional<int> frame;   // its frame index in the batch
     nlohmann::json labels = nlohmann::json::object();
-    bool terminal() const { return state == "done" || state == "failed" || state == "cancelled"; }
+    // The state as the enum (state holds its wire name, api/states.h).
+    JobState jobState() const { return api::parseJobState(state).value_or(JobState::kFailed); }
+    bool terminal() const { return api::isFinished(jobState()); }
 };
 
 struct LeaseRecord {
@@ -58,15 +59,6 @@ struct EventRecord {
     int64_t id = 0;
     std::string type;
     nlohmann::json data;
-};
-
-// How a worker's call about a lease is answered.
-enum class LeaseStatus {
-    kOk,
-    kUnknown,    // no such lease (or its job was deleted): 404
-    kExpired,    // it ran out and the job went back to the queue: 410
-    kMovedOn,    // released, done or failed: 409
-    kCancelled,  // the job was cancelled: heartbeat answers {"cancel": true}
 };
 
 struct NewJob {
@@ -188,6 +180,7 @@ public:
     int activeLeases();
     std::vector<LeaseRecord> activeLeaseList();  // for the lease-age and worker metrics
 
+    // The wire names of api::JobState, in its order.
     static const std::vector<std::string>& states();
 
 private:

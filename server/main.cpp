@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "serve_main.h"
 
 int main(int argc, char** argv) {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <regex>
 
-#include "core/log.h"
+#include "common/log.h"
 #include "handlers/api_error.h"
 
 namespace pf::server {
@@ -74,19 +74,19 @@ bool Router::authorize(const httplib::Request& req, httplib::Response& res, Scop
     if (scope == Scope::kPublic || config.noAuth) return true;
     if (bearerToken(req).empty()) {
         res.set_header("WWW-Authenticate", "Bearer");
-        sendError(res, 401, "unauthorized", "a bearer token is required (Authorization: Bearer <token>)");
+        sendError(res, 401, ErrorCode::kUnauthorized, "a bearer token is required (Authorization: Bearer <token>)");
         return false;
     }
     const Caller caller = identify(config, req);
     const bool client = !caller.client.empty(), worker = caller.worker;
     if (!client && !worker) {
         res.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
-        sendError(res, 401, "unauthorized", "the bearer token is not valid");
+        sendError(res, 401, ErrorCode::kUnauthorized, "the bearer token is not valid");
         return false;
     }
     const bool allowed = scope == Scope::kAny || (scope == Scope::kClient && client) || (scope == Scope::kWorker && worker);
     if (!allowed) {
-        sendError(res, 403, "forbidden",
+        sendError(res, 403, ErrorCode::kForbidden,
                   scope == Scope::kClient ? "this route needs a client token, not a worker token"
                                           : "this route needs a worker token, not a client token");
         return false;
@@ -105,7 +105,7 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
             if (!authorize(req, res, scope)) return;
             if (refusedWhileDraining && m_context.draining) {
                 res.set_header("Retry-After", "5");
-                sendError(res, 503, "shutting_down", "the server is shutting down; retry against its replacement");
+                sendError(res, 503, ErrorCode::kShuttingDown, "the server is shutting down; retry against its replacement");
                 return;
             }
             handler(req, res);
@@ -116,13 +116,13 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
             const bool busy = std::string(e.what()).find("locked") != std::string::npos ||
                               std::string(e.what()).find("busy") != std::string::npos;
             if (busy) res.set_header("Retry-After", "1");
-            sendError(res, busy ? 503 : 500, busy ? "store_busy" : "internal", busy ? "the store is busy" : "internal error");
+            sendError(res, busy ? 503 : 500, busy ? ErrorCode::kStoreBusy : ErrorCode::kInternal, busy ? "the store is busy" : "internal error");
         } catch (const std::exception& e) {
             log::error("server", e.what(), {{"method", req.method}, {"path", req.path}});
-            sendError(res, 500, "internal", "internal error");
+            sendError(res, 500, ErrorCode::kInternal, "internal error");
         } catch (...) {
             log::error("server", "unknown exception", {{"method", req.method}, {"path", req.path}});
-            sendError(res, 500, "internal", "internal error");
+            sendError(res, 500, ErrorCode::kInternal, "internal error");
         }
     };
     const std::string pattern = toRegex(pathTemplate);
@@ -150,7 +150,7 @@ std::vector<std::string> Router::routes() const {
 
 std::string pathId(const httplib::Request& req, int n, bool (*valid)(std::string_view), const char* what) {
     const std::string id = size_t(n) < req.matches.size() ? std::string(req.matches[n]) : std::string();
-    if (!valid(id)) throw ApiError(404, "not_found", std::string("no such ") + what, {{"id", id.substr(0, 80)}});
+    if (!valid(id)) throw ApiError(404, ErrorCode::kNotFound, std::string("no such ") + what, {{"id", id.substr(0, 80)}});
     return id;
 }
 

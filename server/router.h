@@ -16,7 +16,7 @@
 
 #include <httplib.h>
 
-#include "clock.h"
+#include "common/clock.h"
 #include "handlers/lease_rate_limit.h"
 #include "farm_metrics.h"
 #include "job_state_machine.h"
@@ -53,7 +53,7 @@ struct Context {
     std::condition_variable queueChanged;
     void notifyQueue() { queueChanged.notify_all(); }
 
-    LeaseRateLimit previewRate{"too_many_previews", "previews"};
+    LeaseRateLimit previewRate{api::ErrorCode::kTooManyPreviews, "previews"};
 
     std::atomic<uint64_t> requests{0}, uploadBytes{0};
     FarmMetrics farm;  // workers seen, pass times, photon rates (handlers/health.cpp)

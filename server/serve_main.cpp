@@ -10,9 +10,9 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/args.h"
-#include "core/error.h"
-#include "core/log.h"
+#include "common/args.h"
+#include "common/error.h"
+#include "common/log.h"
 #include "server.h"
 
 namespace pf::server {
@@ -121,11 +121,10 @@ std::filesystem::path webDir(const cli::Args& args) {
 }  // namespace
 
 int serveMain(int argc, char** argv, int first) {
-    for (int i = first; i < argc; ++i)
-        if (std::string(argv[i]) == "--help") {
-            std::fputs(kUsage, stdout);
-            return 0;
-        }
+    if (cli::wantsHelp(argc, argv, first)) {
+        std::fputs(kUsage, stdout);
+        return 0;
+    }
     cli::Args args(argc, argv, first,
                    {"--data", "--host", "--port", "--port-file", "--web", "--client-token", "--worker-token", "--threads",
                     "--max-upload-mb", "--read-timeout", "--lease-seconds", "--retry-limit", "--worker-failure-limit",

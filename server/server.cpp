@@ -7,7 +7,7 @@
 #include <httplib.h>
 #include <sys/socket.h>
 
-#include "core/log.h"
+#include "common/log.h"
 #include "handlers/api_error.h"
 #include "job_state_machine.h"
 #include "connection_guard.h"
@@ -101,7 +101,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
         errno = 0;
         const unsigned long long n = std::strtoull(length.c_str(), &end, 10);
         if (*end == '\0' && errno == 0 && n <= maxBody * 4) return httplib::Server::HandlerResponse::Unhandled;
-        sendError(res, 413, "too_large", "the request body may be at most " + std::to_string(maxBody) + " bytes",
+        sendError(res, 413, ErrorCode::kTooLarge, "the request body may be at most " + std::to_string(maxBody) + " bytes",
                   {{"limit", maxBody}});
         return httplib::Server::HandlerResponse::Handled;
     });
@@ -113,18 +113,21 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
             if (const std::string allow = m_router ? m_router->allowedMethods(req.path) : "";
                 !allow.empty() && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos) {
                 res.set_header("Allow", allow);
-                sendError(res, 405, "method_not_allowed", req.method.substr(0, 16) + " is not served here; allowed: " + allow);
+                sendError(res, 405, ErrorCode::kMethodNotAllowed, req.method.substr(0, 16) + " is not served here; allowed: " + allow);
                 return;
             }
         const int s = res.status;
-        const std::string code = s == 404 ? "not_found" : s == 413 ? "too_large" : s == 400 ? "bad_request" : "http_error";
+        const ErrorCode code = s == 404   ? ErrorCode::kNotFound
+                               : s == 413 ? ErrorCode::kTooLarge
+                               : s == 400 ? ErrorCode::kBadRequest
+                                          : ErrorCode::kHttpError;
         const std::string message = s == 404   ? "no such route"
                                     : s == 413 ? "the request body is too large"
                                                : "the request was refused (HTTP " + std::to_string(s) + ")";
         sendError(res, s, code, message);
     });
     http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
-        sendError(res, 500, "internal", "internal error");
+        sendError(res, 500, ErrorCode::kInternal, "internal error");
     });
 
     // The browser client: static files under webDir at "/" (index.html for "/"). File

@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "clock.h"
+#include "common/clock.h"
 #include "server_config.h"
 
 namespace httplib {

@@ -2,16 +2,22 @@
 #   unit        no GL context
 #   gpu         needs an EGL/OpenGL 4.5 context (llvmpipe in CI)
 #   integration whole executables (CLI) on real files
-# photonfarm_add_test(NAME LABEL label SOURCES ...) makes one GoogleTest binary and
-# registers each TEST with CTest under that label.
+# photonfarm_add_test(NAME LABEL label [LIBS lib...] SOURCES ...) makes one GoogleTest
+# binary and registers each TEST with CTest under that label. It links the engine
+# unless LIBS names what it needs instead (a test of a lower layer links only that
+# layer, so it cannot lean on the engine by accident).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
 function(photonfarm_add_test name)
-  cmake_parse_arguments(T "" "LABEL" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE photonfarm_engine photonfarm_test_support
-                        GTest::gtest GTest::gtest_main photonfarm_warnings)
+  if(T_LIBS)
+    target_link_libraries(${name} PRIVATE ${T_LIBS} photonfarm_test_support)
+  else()
+    target_link_libraries(${name} PRIVATE photonfarm_engine photonfarm_test_support photonfarm_gpu_test_support)
+  endif()
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main photonfarm_warnings)
   target_compile_definitions(${name} PRIVATE
     PHOTONFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PHOTONFARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -19,9 +25,13 @@ function(photonfarm_add_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
-add_library(photonfarm_test_support STATIC support/test_paths.cpp support/gpu_context.cpp)
+# tests/support: helpers shared by the suites. The GL-free part links common/ only; the
+# EGL context for GPU tests is its own library.
+add_library(photonfarm_test_support STATIC support/test_paths.cpp)
 target_include_directories(photonfarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(photonfarm_test_support PUBLIC photonfarm_engine GTest::gtest)
+target_link_libraries(photonfarm_test_support PUBLIC photonfarm_common GTest::gtest)
+add_library(photonfarm_gpu_test_support STATIC support/gpu_context.cpp)
+target_link_libraries(photonfarm_gpu_test_support PUBLIC photonfarm_test_support photonfarm_engine)
 target_compile_definitions(photonfarm_test_support PRIVATE
   PHOTONFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PHOTONFARM_BINARY_DIR="${PROJECT_BINARY_DIR}")

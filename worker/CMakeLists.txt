@@ -2,13 +2,12 @@
 add_library(photonfarm_engine STATIC)
 target_include_directories(photonfarm_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_engine
-  PUBLIC photonfarm_api photonfarm_shaders glm::glm nlohmann_json::nlohmann_json
+  PUBLIC photonfarm_common photonfarm_api photonfarm_scene photonfarm_shaders glm::glm nlohmann_json::nlohmann_json
          OpenGL::OpenGL OpenGL::EGL photonfarm_oiio Threads::Threads
   PRIVATE photonfarm_warnings)
 target_compile_definitions(photonfarm_engine PUBLIC GLM_FORCE_XYZW_ONLY)
 
 # Each pipeline folder lists its own sources.
-add_subdirectory(core)
 add_subdirectory(gl)
 add_subdirectory(scene)
 add_subdirectory(bvh)
@@ -22,3 +21,7 @@ add_subdirectory(service)
 
 add_executable(photonfarm main.cpp cli/worker_command.cpp cli/submit_command.cpp cli/scene_upload.cpp)
 target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_worker_service photonfarm_warnings)
+
+# `photonfarm serve` runs the render service's server in the CLI binary.
+target_sources(photonfarm PRIVATE cli/serve_command.cpp)
+target_link_libraries(photonfarm PRIVATE photonfarm_server)

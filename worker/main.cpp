@@ -5,7 +5,7 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "core/error.h"
+#include "common/error.h"
 
 namespace {
 
@@ -32,9 +32,10 @@ const char* kUsage =
     "         --preview-every S --cache-dir DIR --max-jobs N --egl-device N]\n"
     "                                    render jobs leased from a server\n"
     "  submit SCENE --server URL [render options --priority N --name S --label k=v\n"
-    "         --cameras all|0,2 | --transforms FILE.json | --animation START:END:FPS\n"
+    "         --cameras all|0,2 | --transforms FILE.json | --animation-frames START:END:FPS\n"
     "         --wait --output DIR --json]    queue a job or a batch of frames on a server\n"
     "\n"
+    "photonfarm COMMAND --help lists every option of a command.\n"
     "exit codes: 0 ok, 1 render failure, 2 bad usage or settings, 3 bad scene, 4 no GPU\n";
 
 }  // namespace

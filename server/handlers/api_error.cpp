@@ -5,11 +5,11 @@
 
 namespace pf::server {
 
-nlohmann::json errorBody(const std::string& code, const std::string& message, const nlohmann::json& details) {
-    return {{"error", {{"code", code}, {"message", message}, {"details", details}}}};
+nlohmann::json errorBody(ErrorCode code, const std::string& message, const nlohmann::json& details) {
+    return {{"error", {{"code", std::string(api::toString(code))}, {"message", message}, {"details", details}}}};
 }
 
-void sendError(httplib::Response& res, int status, const std::string& code, const std::string& message,
+void sendError(httplib::Response& res, int status, ErrorCode code, const std::string& message,
                const nlohmann::json& details) {
     res.status = status;
     // Messages may quote request bytes that are not UTF-8: replaced, never a throw.
@@ -27,9 +27,9 @@ nlohmann::json parseJsonObject(const httplib::Request& req) {
     try {
         body = nlohmann::json::parse(req.body);
     } catch (const nlohmann::json::exception& e) {
-        throw ApiError(400, "invalid_json", std::string("request body is not JSON: ") + e.what());
+        throw ApiError(400, ErrorCode::kInvalidJson, std::string("request body is not JSON: ") + e.what());
     }
-    if (!body.is_object()) throw ApiError(400, "invalid_json", "request body must be a JSON object");
+    if (!body.is_object()) throw ApiError(400, ErrorCode::kInvalidJson, "request body must be a JSON object");
     return body;
 }
 
@@ -41,17 +41,17 @@ void rejectUnknownFields(const nlohmann::json& body, std::initializer_list<const
         if (!known) unknown.push_back("/" + key);
     }
     if (!unknown.empty())
-        throw ApiError(400, "unknown_field", "unknown field(s): " + unknown.dump(), {{"fields", unknown}});
+        throw ApiError(400, ErrorCode::kUnknownField, "unknown field(s): " + unknown.dump(), {{"fields", unknown}});
 }
 
 int intField(const nlohmann::json& body, const char* key, int fallback, int lo, int hi) {
     auto it = body.find(key);
     if (it == body.end() || it->is_null()) return fallback;
     if (!it->is_number_integer())
-        throw ApiError(400, "wrong_type", std::string("/") + key + " must be an integer", {{"pointer", std::string("/") + key}});
+        throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be an integer", {{"pointer", std::string("/") + key}});
     const int64_t v = it->get<int64_t>();
     if (v < lo || v > hi)
-        throw ApiError(422, "out_of_range",
+        throw ApiError(422, ErrorCode::kOutOfRange,
                        std::string("/") + key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
                        {{"pointer", std::string("/") + key}});
     return int(v);
@@ -61,10 +61,10 @@ std::string stringField(const nlohmann::json& body, const char* key, const std::
     auto it = body.find(key);
     if (it == body.end() || it->is_null()) return fallback;
     if (!it->is_string())
-        throw ApiError(400, "wrong_type", std::string("/") + key + " must be a string", {{"pointer", std::string("/") + key}});
+        throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be a string", {{"pointer", std::string("/") + key}});
     std::string s = it->get<std::string>();
     if (s.size() > maxLength)
-        throw ApiError(422, "out_of_range", std::string("/") + key + " is longer than " + std::to_string(maxLength),
+        throw ApiError(422, ErrorCode::kOutOfRange, std::string("/") + key + " is longer than " + std::to_string(maxLength),
                        {{"pointer", std::string("/") + key}});
     return s;
 }
@@ -76,7 +76,7 @@ int queryInt(const httplib::Request& req, const char* key, int fallback, int lo,
     errno = 0;
     const long v = std::strtol(text.c_str(), &end, 10);
     if (text.empty() || *end || errno || v < lo || v > hi)
-        throw ApiError(400, "invalid_parameter",
+        throw ApiError(400, ErrorCode::kInvalidParameter,
                        std::string("query parameter ") + key + " must be an integer in [" + std::to_string(lo) + ", " +
                            std::to_string(hi) + "]",
                        {{"parameter", key}});

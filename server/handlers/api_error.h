@@ -10,24 +10,28 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "api/error_code.h"
+
 namespace pf::server {
+
+using api::ErrorCode;
 
 class ApiError : public std::runtime_error {
 public:
-    ApiError(int status, std::string code, const std::string& message, nlohmann::json details = nullptr)
-        : std::runtime_error(message), m_status(status), m_code(std::move(code)), m_details(std::move(details)) {}
+    ApiError(int status, ErrorCode code, const std::string& message, nlohmann::json details = nullptr)
+        : std::runtime_error(message), m_status(status), m_code(code), m_details(std::move(details)) {}
     int status() const { return m_status; }
-    const std::string& code() const { return m_code; }
+    ErrorCode code() const { return m_code; }
     const nlohmann::json& details() const { return m_details; }
 
 private:
     int m_status;
-    std::string m_code;
+    ErrorCode m_code;
     nlohmann::json m_details;
 };
 
-nlohmann::json errorBody(const std::string& code, const std::string& message, const nlohmann::json& details = nullptr);
-void sendError(httplib::Response& res, int status, const std::string& code, const std::string& message,
+nlohmann::json errorBody(ErrorCode code, const std::string& message, const nlohmann::json& details = nullptr);
+void sendError(httplib::Response& res, int status, ErrorCode code, const std::string& message,
                const nlohmann::json& details = nullptr);
 void sendJson(httplib::Response& res, int status, const nlohmann::json& body);
 

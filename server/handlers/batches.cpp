@@ -27,16 +27,16 @@ std::string framePointer(const std::string& kind, size_t i) { return "/frames/" 
 
 void refuseTooMany(Context& ctx, size_t frames) {
     if (frames > size_t(ctx.config.maxBatchFrames))
-        throw ApiError(422, "too_many_frames",
+        throw ApiError(422, ErrorCode::kTooManyFrames,
                        "a batch may have at most " + std::to_string(ctx.config.maxBatchFrames) + " frames",
                        {{"pointer", "/frames"}, {"limit", ctx.config.maxBatchFrames}, {"frames", frames}});
-    if (frames == 0) throw ApiError(422, "no_frames", "the batch has no frames", {{"pointer", "/frames"}});
+    if (frames == 0) throw ApiError(422, ErrorCode::kNoFrames, "the batch has no frames", {{"pointer", "/frames"}});
 }
 
 double finiteNumber(const nlohmann::json& v, const std::string& pointer) {
-    if (!v.is_number()) throw ApiError(400, "wrong_type", pointer + " must be a number", {{"pointer", pointer}});
+    if (!v.is_number()) throw ApiError(400, ErrorCode::kWrongType, pointer + " must be a number", {{"pointer", pointer}});
     const double d = v.get<double>();
-    if (!std::isfinite(d)) throw ApiError(422, "out_of_range", pointer + " must be finite", {{"pointer", pointer}});
+    if (!std::isfinite(d)) throw ApiError(422, ErrorCode::kOutOfRange, pointer + " must be finite", {{"pointer", pointer}});
     return d;
 }
 
@@ -54,31 +54,31 @@ std::vector<AnimationInfo> sceneAnimations(Context& ctx, const SceneRecord& scen
 
 std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& frames, const SceneRecord& scene) {
     if (!frames.is_object() || frames.size() != 1)
-        throw ApiError(400, "invalid_frames",
+        throw ApiError(400, ErrorCode::kInvalidFrames,
                        "/frames must be exactly one of {\"cameras\": ...}, {\"transforms\": ...}, {\"animation\": ...}",
                        {{"pointer", "/frames"}});
     std::vector<nlohmann::json> out;
     if (auto it = frames.find("cameras"); it != frames.end()) {
         if (it->is_string() && *it == "all") {
             if (scene.cameras == 0)
-                throw ApiError(422, "no_cameras", "the scene has no cameras; list transforms instead",
+                throw ApiError(422, ErrorCode::kNoCameras, "the scene has no cameras; list transforms instead",
                                {{"pointer", "/frames/cameras"}});
             refuseTooMany(ctx, size_t(scene.cameras));
             for (int i = 0; i < scene.cameras; ++i) out.push_back({{"camera", i}});
             return out;
         }
         if (!it->is_array())
-            throw ApiError(400, "wrong_type", "/frames/cameras must be \"all\" or an array of camera indices",
+            throw ApiError(400, ErrorCode::kWrongType, "/frames/cameras must be \"all\" or an array of camera indices",
                            {{"pointer", "/frames/cameras"}});
         refuseTooMany(ctx, it->size());
         for (size_t i = 0; i < it->size(); ++i) {
             const nlohmann::json& c = (*it)[i];
             if (!c.is_number_integer())
-                throw ApiError(400, "wrong_type", framePointer("cameras", i) + " must be an integer",
+                throw ApiError(400, ErrorCode::kWrongType, framePointer("cameras", i) + " must be an integer",
                                {{"pointer", framePointer("cameras", i)}});
             const int64_t index = c.get<int64_t>();
             if (index < 0 || index >= scene.cameras)
-                throw ApiError(422, "unknown_camera",
+                throw ApiError(422, ErrorCode::kUnknownCamera,
                                framePointer("cameras", i) + ": the scene has " + std::to_string(scene.cameras) +
                                    " camera(s)",
                                {{"pointer", framePointer("cameras", i)}, {"cameras", scene.cameras}});
@@ -88,14 +88,14 @@ std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& f
     }
     if (auto it = frames.find("transforms"); it != frames.end()) {
         if (!it->is_array())
-            throw ApiError(400, "wrong_type", "/frames/transforms must be an array of 16-number matrices",
+            throw ApiError(400, ErrorCode::kWrongType, "/frames/transforms must be an array of 16-number matrices",
                            {{"pointer", "/frames/transforms"}});
         refuseTooMany(ctx, it->size());
         for (size_t i = 0; i < it->size(); ++i) {
             const nlohmann::json& m = (*it)[i];
             const std::string pointer = framePointer("transforms", i);
             if (!m.is_array() || m.size() != 16)
-                throw ApiError(400, "wrong_type", pointer + " must be 16 numbers (column-major camera-to-world)",
+                throw ApiError(400, ErrorCode::kWrongType, pointer + " must be 16 numbers (column-major camera-to-world)",
                                {{"pointer", pointer}});
             for (size_t k = 0; k < 16; ++k) finiteNumber(m[k], pointer + "/" + std::to_string(k));
             out.push_back({{"cameraTransform", m}});
@@ -104,21 +104,21 @@ std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& f
     }
     if (auto it = frames.find("animation"); it != frames.end()) {
         if (!it->is_object())
-            throw ApiError(400, "wrong_type", "/frames/animation must be {start, end, fps, index}",
+            throw ApiError(400, ErrorCode::kWrongType, "/frames/animation must be {start, end, fps, index}",
                            {{"pointer", "/frames/animation"}});
         rejectUnknownFields(*it, {"start", "end", "fps", "index"});
         if (!it->contains("fps"))
-            throw ApiError(400, "missing_field", "/frames/animation/fps is required", {{"pointer", "/frames/animation/fps"}});
+            throw ApiError(400, ErrorCode::kMissingField, "/frames/animation/fps is required", {{"pointer", "/frames/animation/fps"}});
         const double fps = finiteNumber((*it)["fps"], "/frames/animation/fps");
         const int index = intField(*it, "index", -1, -1, 1 << 20);
         // The scene's own animations: the index must name one, and start/end default to
         // the span of the one chosen (of all of them for -1).
         const std::vector<AnimationInfo> animations = sceneAnimations(ctx, scene);
         if (animations.empty())
-            throw ApiError(422, "no_animations", "the scene has no animations; list transforms instead",
+            throw ApiError(422, ErrorCode::kNoAnimations, "the scene has no animations; list transforms instead",
                            {{"pointer", "/frames/animation"}});
         if (index >= int(animations.size()))
-            throw ApiError(422, "unknown_animation",
+            throw ApiError(422, ErrorCode::kUnknownAnimation,
                            "/frames/animation/index: the scene has " + std::to_string(animations.size()) +
                                " animation(s)",
                            {{"pointer", "/frames/animation/index"}, {"animations", animations.size()}});
@@ -131,7 +131,7 @@ std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& f
         const double start = it->contains("start") ? finiteNumber((*it)["start"], "/frames/animation/start") : spanStart;
         const double end = it->contains("end") ? finiteNumber((*it)["end"], "/frames/animation/end") : spanEnd;
         if (fps <= 0 || end < start)
-            throw ApiError(422, "out_of_range", "/frames/animation needs fps > 0 and end >= start",
+            throw ApiError(422, ErrorCode::kOutOfRange, "/frames/animation needs fps > 0 and end >= start",
                            {{"pointer", "/frames/animation"}});
         // Frames at start, start + 1/fps, ... up to end (a hair of slack for rounding).
         const double count = std::floor((end - start) * fps + 1e-9) + 1;
@@ -139,7 +139,7 @@ std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& f
         for (int i = 0; i < int(count); ++i) out.push_back({{"time", start + double(i) / fps}, {"animation", index}});
         return out;
     }
-    throw ApiError(400, "invalid_frames", "/frames must have cameras, transforms or animation", {{"pointer", "/frames"}});
+    throw ApiError(400, ErrorCode::kInvalidFrames, "/frames must have cameras, transforms or animation", {{"pointer", "/frames"}});
 }
 
 nlohmann::json batchJson(Context& ctx, const BatchRecord& b, bool withJobs) {
@@ -178,15 +178,15 @@ void createBatch(Context& ctx, const httplib::Request& req, httplib::Response& r
     const nlohmann::json body = parseJsonObject(req);
     rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels", "frames"});
     const std::string sceneId = stringField(body, "scene", "", 64);
-    if (sceneId.empty()) throw ApiError(400, "missing_field", "/scene is required", {{"pointer", "/scene"}});
+    if (sceneId.empty()) throw ApiError(400, ErrorCode::kMissingField, "/scene is required", {{"pointer", "/scene"}});
     const Caller caller = ctx.caller(req);
     std::optional<SceneRecord> scene = isSceneId(sceneId) ? ctx.catalog.scene(sceneId) : std::nullopt;
     if (scene && !(caller.admin || ctx.catalog.sceneOwnedBy(sceneId, caller.client))) scene.reset();  // not theirs
-    if (!scene) throw ApiError(422, "unknown_scene", "/scene names no uploaded scene", {{"pointer", "/scene"}});
-    if (!body.contains("frames")) throw ApiError(400, "missing_field", "/frames is required", {{"pointer", "/frames"}});
+    if (!scene) throw ApiError(422, ErrorCode::kUnknownScene, "/scene names no uploaded scene", {{"pointer", "/scene"}});
+    if (!body.contains("frames")) throw ApiError(400, ErrorCode::kMissingField, "/frames is required", {{"pointer", "/frames"}});
     const nlohmann::json settings = body.contains("settings") ? body["settings"] : nlohmann::json::object();
     if (!settings.is_object())
-        throw ApiError(400, "wrong_type", "/settings must be an object", {{"pointer", "/settings"}});
+        throw ApiError(400, ErrorCode::kWrongType, "/settings must be an object", {{"pointer", "/settings"}});
 
     NewBatch batch;
     batch.sceneId = sceneId;
@@ -226,7 +226,7 @@ BatchRecord findBatch(Context& ctx, const httplib::Request& req) {
     const std::string id = pathId(req, 1, isBatchId, "batch");
     auto b = ctx.jobs.batch(id);
     // Another client's batch is answered exactly like a missing one: existence does not leak.
-    if (!b || !ctx.caller(req).owns(b->owner)) throw ApiError(404, "not_found", "no such batch", {{"id", id}});
+    if (!b || !ctx.caller(req).owns(b->owner)) throw ApiError(404, ErrorCode::kNotFound, "no such batch", {{"id", id}});
     return *b;
 }
 
@@ -296,7 +296,7 @@ void resultsZip(Context& ctx, const httplib::Request& req, httplib::Response& re
         frames->push_back(f);
     }
     if (!StoredZip::fits(frames->size(), total, names))
-        throw ApiError(422, "too_large", "the results exceed what one zip (no zip64) holds; use the results listing",
+        throw ApiError(422, ErrorCode::kTooLarge, "the results exceed what one zip (no zip64) holds; use the results listing",
                        {{"bytes", total}, {"frames", frames->size()}});
     res.set_header("Content-Disposition", "attachment; filename=\"" + b.id + ".zip\"");
     auto next = std::make_shared<size_t>(0);
@@ -333,7 +333,7 @@ void registerBatchRoutes(Router& router) {
         const BatchRecord b = findBatch(ctx, req);
         const std::string state = ctx.jobs.summary(b.id).state;
         if (state != "queued" && state != "running")
-            throw ApiError(409, "conflict", "the batch is already " + state, {{"state", state}});
+            throw ApiError(409, ErrorCode::kConflict, "the batch is already " + state, {{"state", state}});
         ctx.jobs.cancelBatch(b.id);
         sendJson(res, 200, batchJson(ctx, *ctx.jobs.batch(b.id), true));
     });

@@ -15,7 +15,7 @@ int64_t lastEventId(const httplib::Request& req) {
     if (text.empty()) return 0;
     char* end = nullptr;
     const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (*end || v < 0) throw ApiError(400, "invalid_header", "Last-Event-ID must be a non-negative integer");
+    if (*end || v < 0) throw ApiError(400, ErrorCode::kInvalidHeader, "Last-Event-ID must be a non-negative integer");
     return v;
 }
 

@@ -129,7 +129,7 @@ void registerHealthRoutes(Router& router) {
     router.add("GET", "/healthz", Scope::kPublic,
                [](const auto&, auto& res) { sendJson(res, 200, {{"status", "ok"}}); });
     router.add("GET", "/readyz", Scope::kPublic, [&ctx](const auto&, auto& res) {
-        if (ctx.stopping) throw ApiError(503, "stopping", "the server is shutting down");
+        if (ctx.stopping) throw ApiError(503, ErrorCode::kShuttingDown, "the server is shutting down");
         ctx.jobs.countByState();  // the store answers
         sendJson(res, 200, {{"status", "ready"}});
     });

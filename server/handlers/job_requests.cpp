@@ -1,6 +1,6 @@
 #include "handlers/job_requests.h"
 
-#include "core/error.h"
+#include "common/error.h"
 #include "handlers/api_error.h"
 
 namespace pf::server {
@@ -16,13 +16,13 @@ RenderSettings readSettings(const nlohmann::json& settings, const std::string& p
         const std::string pointer =
             slash == std::string::npos ? "" : pointerPrefix + message.substr(slash + 1, message.find(' ', slash + 1) - slash - 1);
         const bool range = message.find("must be in") != std::string::npos || message.find("out of range") != std::string::npos;
-        throw ApiError(range ? 422 : 400, range ? "out_of_range" : "invalid_settings", message, {{"pointer", pointer}});
+        throw ApiError(range ? 422 : 400, range ? ErrorCode::kOutOfRange : ErrorCode::kInvalidSettings, message, {{"pointer", pointer}});
     }
 }
 
 void checkLimits(const ServerConfig& c, const RenderSettings& s) {
     auto refuse = [](const std::string& key, const std::string& limit) {
-        throw ApiError(422, "limit_exceeded", "/settings/" + key + " exceeds this server's limit of " + limit,
+        throw ApiError(422, ErrorCode::kLimitExceeded, "/settings/" + key + " exceeds this server's limit of " + limit,
                        {{"pointer", "/settings/" + key}});
     };
     if (s.width > c.maxWidth) refuse("width", std::to_string(c.maxWidth));
@@ -44,17 +44,17 @@ bool isLabelKey(const std::string& key) {
 nlohmann::json readLabels(const nlohmann::json& body) {
     auto it = body.find("labels");
     if (it == body.end() || it->is_null()) return nlohmann::json::object();
-    if (!it->is_object()) throw ApiError(400, "wrong_type", "/labels must be an object of strings", {{"pointer", "/labels"}});
+    if (!it->is_object()) throw ApiError(400, ErrorCode::kWrongType, "/labels must be an object of strings", {{"pointer", "/labels"}});
     if (it->size() > kMaxLabels)
-        throw ApiError(422, "too_many_labels", "at most " + std::to_string(kMaxLabels) + " labels",
+        throw ApiError(422, ErrorCode::kTooManyLabels, "at most " + std::to_string(kMaxLabels) + " labels",
                        {{"pointer", "/labels"}, {"limit", kMaxLabels}});
     for (const auto& [key, value] : it->items()) {
         const std::string pointer = "/labels/" + key.substr(0, 80);
-        if (!value.is_string()) throw ApiError(400, "wrong_type", pointer + " must be a string", {{"pointer", pointer}});
+        if (!value.is_string()) throw ApiError(400, ErrorCode::kWrongType, pointer + " must be a string", {{"pointer", pointer}});
         if (!isLabelKey(key))
-            throw ApiError(422, "invalid_label", "label keys are 1 to 63 of A-Z a-z 0-9 . _ / -", {{"pointer", pointer}});
+            throw ApiError(422, ErrorCode::kInvalidLabel, "label keys are 1 to 63 of A-Z a-z 0-9 . _ / -", {{"pointer", pointer}});
         if (value.get<std::string>().size() > kMaxLabelValue)
-            throw ApiError(422, "invalid_label", pointer + " is longer than " + std::to_string(kMaxLabelValue),
+            throw ApiError(422, ErrorCode::kInvalidLabel, pointer + " is longer than " + std::to_string(kMaxLabelValue),
                            {{"pointer", pointer}});
     }
     return *it;
@@ -76,7 +76,7 @@ std::vector<std::pair<std::string, std::string>> labelFilters(const httplib::Req
     for (const std::string& text : texts) {
         const size_t eq = text.find('=');
         if (eq == std::string::npos || !isLabelKey(text.substr(0, eq)) || out.size() >= kMaxLabels)
-            throw ApiError(400, "invalid_parameter", "label must be key=value with a valid key", {{"parameter", "label"}});
+            throw ApiError(400, ErrorCode::kInvalidParameter, "label must be key=value with a valid key", {{"parameter", "label"}});
         out.emplace_back(text.substr(0, eq), text.substr(eq + 1));
     }
     return out;
@@ -84,17 +84,17 @@ std::vector<std::pair<std::string, std::string>> labelFilters(const httplib::Req
 
 std::string idempotencyKey(const httplib::Request& req) {
     std::string key = req.get_header_value("Idempotency-Key");
-    if (key.size() > 200) throw ApiError(400, "invalid_header", "Idempotency-Key may be at most 200 characters");
+    if (key.size() > 200) throw ApiError(400, ErrorCode::kInvalidHeader, "Idempotency-Key may be at most 200 characters");
     return key;
 }
 
 void throwJobLimit(httplib::Response& res, const Caller& caller, const JobLimitError& e) {
     res.set_header("Retry-After", e.queueFull ? "10" : "30");
     if (e.queueFull)
-        throw ApiError(503, "queue_full",
+        throw ApiError(503, ErrorCode::kQueueFull,
                        "the queue holds its maximum of " + std::to_string(e.limit) + " queued jobs; retry later",
                        {{"limit", e.limit}});
-    throw ApiError(429, "too_many_jobs",
+    throw ApiError(429, ErrorCode::kTooManyJobs,
                    "client " + caller.client + " already has " + std::to_string(e.limit) +
                        " queued or running jobs (the limit); wait for some to finish or cancel them",
                    {{"limit", e.limit}});

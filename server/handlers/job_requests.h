@@ -10,7 +10,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
-#include "render_settings.h"
+#include "api/render_settings.h"
 #include "router.h"
 #include "server_config.h"
 

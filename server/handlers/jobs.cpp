@@ -3,11 +3,11 @@
 // latest preview and the result.
 #include <cmath>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "handlers/api_error.h"
 #include "handlers/job_requests.h"
 #include "handlers/job_json.h"
-#include "render_settings.h"
+#include "api/render_settings.h"
 #include "router.h"
 #include "store/ids.h"
 
@@ -18,10 +18,10 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
     const nlohmann::json body = parseJsonObject(req);
     rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels"});
     const std::string sceneId = stringField(body, "scene", "", 64);
-    if (sceneId.empty()) throw ApiError(400, "missing_field", "/scene is required", {{"pointer", "/scene"}});
+    if (sceneId.empty()) throw ApiError(400, ErrorCode::kMissingField, "/scene is required", {{"pointer", "/scene"}});
     const Caller caller = ctx.caller(req);
     if (!isSceneId(sceneId) || !ctx.catalog.scene(sceneId) || !(caller.admin || ctx.catalog.sceneOwnedBy(sceneId, caller.client)))
-        throw ApiError(422, "unknown_scene", "/scene names no uploaded scene", {{"pointer", "/scene"}});
+        throw ApiError(422, ErrorCode::kUnknownScene, "/scene names no uploaded scene", {{"pointer", "/scene"}});
     const nlohmann::json settingsJson = body.contains("settings") ? body["settings"] : nlohmann::json::object();
     const RenderSettings settings = readSettings(settingsJson);
     checkLimits(ctx.config, settings);
@@ -57,11 +57,11 @@ void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res)
     filter.state = req.has_param("state") ? req.get_param_value("state") : "";
     const auto& states = JobStateMachine::states();
     if (req.has_param("state") && std::find(states.begin(), states.end(), filter.state) == states.end())
-        throw ApiError(400, "invalid_parameter", "state must be one of queued, leased, running, done, failed, cancelled",
+        throw ApiError(400, ErrorCode::kInvalidParameter, "state must be one of queued, leased, running, done, failed, cancelled",
                        {{"parameter", "state"}});
     filter.batchId = req.has_param("batch") ? req.get_param_value("batch") : "";
     if (!filter.batchId.empty() && !isBatchId(filter.batchId))
-        throw ApiError(400, "invalid_parameter", "batch must be a batch id", {{"parameter", "batch"}});
+        throw ApiError(400, ErrorCode::kInvalidParameter, "batch must be a batch id", {{"parameter", "batch"}});
     filter.labels = labelFilters(req);
     const int limit = queryInt(req, "limit", 20, 1, 100);
     const int offset = queryInt(req, "offset", 0, 0, 1 << 30);
@@ -78,7 +78,7 @@ JobRecord findJob(Context& ctx, const httplib::Request& req) {
     const std::string id = pathId(req, 1, isJobId, "job");
     auto job = ctx.jobs.job(id);
     // Another client's job is answered exactly like a missing one: existence does not leak.
-    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, "not_found", "no such job", {{"id", id}});
+    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
     return *job;
 }
 
@@ -86,7 +86,7 @@ void serveFile(Context& ctx, const httplib::Request& req, httplib::Response& res
                const char* contentType) {
     const JobRecord job = findJob(ctx, req);
     auto bytes = ctx.files.read(ctx.files.jobFile(job.id, name));
-    if (!bytes) throw ApiError(404, "not_ready", std::string(name) + " is not available yet", {{"state", job.state}});
+    if (!bytes) throw ApiError(404, ErrorCode::kNotReady, std::string(name) + " is not available yet", {{"state", job.state}});
     res.set_content(*bytes, contentType);
 }
 
@@ -101,7 +101,7 @@ void registerJobRoutes(Router& router) {
     router.add("POST", "/api/v1/jobs/{id}/cancel", Scope::kClient, [&ctx](const auto& req, auto& res) {
         const JobRecord job = findJob(ctx, req);
         if (ctx.jobs.cancel(job.id) == JobStateMachine::CancelResult::kAlreadyFinal)
-            throw ApiError(409, "conflict", "the job is already " + job.state, {{"state", job.state}});
+            throw ApiError(409, ErrorCode::kConflict, "the job is already " + job.state, {{"state", job.state}});
         sendJson(res, 200, jobJson(ctx, *ctx.jobs.job(job.id)));
     });
     router.add("DELETE", "/api/v1/jobs/{id}", Scope::kClient, [&ctx](const auto& req, auto& res) {

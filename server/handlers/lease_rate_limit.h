@@ -11,19 +11,21 @@
 
 #include <httplib.h>
 
+#include "api/error_code.h"
+
 namespace pf::server {
 
 class LeaseRateLimit {
 public:
-    // code and what name the refusal: ("too_many_tiles", "tile uploads").
-    LeaseRateLimit(const char* code, const char* what) : m_code(code), m_what(what) {}
+    // code and what name the refusal: (kTooManyTiles, "tile uploads").
+    LeaseRateLimit(api::ErrorCode code, const char* what) : m_code(code), m_what(what) {}
 
     // Admits the upload, or throws ApiError 429 (Retry-After set on res).
     void admit(const std::string& leaseId, int64_t intervalMs, httplib::Response& res);
     void forget(const std::string& leaseId);
 
 private:
-    const char* m_code;
+    api::ErrorCode m_code;
     const char* m_what;
     std::mutex m_mutex;
     std::map<std::string, int64_t> m_lastMs;  // per lease, steady clock

@@ -14,8 +14,8 @@
 #include <algorithm>
 #include <span>
 
-#include "core/error.h"
-#include "core/sha256.h"
+#include "common/error.h"
+#include "common/sha256.h"
 #include "handlers/api_error.h"
 #include "router.h"
 #include "scene/file_access_policy.h"
@@ -55,7 +55,7 @@ Scene loadChecked(Load&& load) {
     try {
         return load();
     } catch (const SceneError& e) {
-        throw ApiError(422, "invalid_scene", e.what());
+        throw ApiError(422, ErrorCode::kInvalidScene, e.what());
     }
 }
 
@@ -101,7 +101,7 @@ void storeFileSet(Context& ctx, const std::string& owner, std::vector<UploadFile
     if (mains.size() != 1) {
         nlohmann::json found = nlohmann::json::array();
         for (const auto* m : mains) found.push_back(m->path);
-        throw ApiError(422, mains.empty() ? "no_scene_file" : "several_scene_files",
+        throw ApiError(422, mains.empty() ? ErrorCode::kNoSceneFile : ErrorCode::kSeveralSceneFiles,
                        "an upload of several files must hold exactly one .gltf or .glb; it holds " +
                            std::to_string(mains.size()),
                        {{"found", found}});
@@ -136,13 +136,13 @@ void storeFileSet(Context& ctx, const std::string& owner, std::vector<UploadFile
     });
     const Scene packed = loadChecked([&] { return loadSceneFromMemory(asBytes(glb), {}, options); });
     if (packed.triangleCount() != unpacked.triangleCount() || packed.materials.size() != unpacked.materials.size())
-        throw ApiError(500, "internal", "repacking the .gltf into a .glb changed the scene");
+        throw ApiError(500, ErrorCode::kInternal, "repacking the .gltf into a .glb changed the scene");
     storeScene(ctx, owner, glb, uploadHash, res);
 }
 
 void uploadScene(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     if (req.body.size() > ctx.config.maxUploadBytes)
-        throw ApiError(413, "too_large", "a scene may be at most " + std::to_string(ctx.config.maxUploadBytes) + " bytes");
+        throw ApiError(413, ErrorCode::kTooLarge, "a scene may be at most " + std::to_string(ctx.config.maxUploadBytes) + " bytes");
     ctx.uploadBytes += req.body.size();
     const std::string owner = ctx.caller(req).client;
     UnpackLimits limits{ctx.config.maxUnpackedBytes, ctx.config.maxUploadEntries, ctx.config.maxCompressionRatio};
@@ -151,16 +151,16 @@ void uploadScene(Context& ctx, const httplib::Request& req, httplib::Response& r
         std::vector<UploadFile> files;
         for (const auto& [name, part] : req.files) {
             if (name != "file")
-                throw ApiError(400, "unknown_field", "multipart part '" + name.substr(0, 80) + "' is not 'file'",
+                throw ApiError(400, ErrorCode::kUnknownField, "multipart part '" + name.substr(0, 80) + "' is not 'file'",
                                {{"part", name.substr(0, 80)}});
             addUploadFile(files, part.filename, part.content, limits);
         }
-        if (files.empty()) throw ApiError(400, "empty_body", "the multipart upload holds no 'file' part");
+        if (files.empty()) throw ApiError(400, ErrorCode::kEmptyBody, "the multipart upload holds no 'file' part");
         storeFileSet(ctx, owner, std::move(files), res);
     } else if (type.rfind("application/zip", 0) == 0 || type.rfind("application/x-zip-compressed", 0) == 0) {
         storeFileSet(ctx, owner, readZip(req.body, limits), res);
     } else {
-        if (req.body.empty()) throw ApiError(400, "empty_body", "the request body must be a .glb or .gltf file");
+        if (req.body.empty()) throw ApiError(400, ErrorCode::kEmptyBody, "the request body must be a .glb or .gltf file");
         storeScene(ctx, owner, req.body, "", res);
     }
 }
@@ -170,7 +170,7 @@ SceneRecord findScene(Context& ctx, const httplib::Request& req, bool workersToo
     auto scene = ctx.catalog.scene(id);
     const Caller caller = ctx.caller(req);
     const bool visible = (workersToo && caller.worker) || caller.admin || ctx.catalog.sceneOwnedBy(id, caller.client);
-    if (!scene || !visible) throw ApiError(404, "not_found", "no such scene", {{"id", id}});
+    if (!scene || !visible) throw ApiError(404, ErrorCode::kNotFound, "no such scene", {{"id", id}});
     return *scene;
 }
 
@@ -195,7 +195,7 @@ void registerSceneRoutes(Router& router) {
     router.add("GET", "/api/v1/scenes/{id}/file", Scope::kAny, [&ctx](const auto& req, auto& res) {
         const SceneRecord scene = findScene(ctx, req, true);
         auto bytes = ctx.files.read(ctx.files.sceneFile(scene.id, scene.format));
-        if (!bytes) throw ApiError(500, "internal", "the scene file is missing from the data directory");
+        if (!bytes) throw ApiError(500, ErrorCode::kInternal, "the scene file is missing from the data directory");
         res.set_content(*bytes, scene.format == "glb" ? "model/gltf-binary" : "model/gltf+json");
     });
 }

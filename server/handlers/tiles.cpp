@@ -1,6 +1,6 @@
 // Progressive tiles (api/openapi.yaml: TileSet). A worker posts the tiles that changed
 // after a pass on its live lease (404/409/410 like the preview, 429 faster than the
-// preview interval); the body is checked strictly (worker/service/tile_format.h: 400
+// preview interval); the body is checked strictly (api/tile_set.h: 400
 // for anything malformed or lying, 413 for more than the image holds), the tiles are
 // stored (store/tile_store.h) and one `tiles` event announces them. A client reads
 // every tile newer than the version it has in one request: GET .../tiles?since=V.
@@ -11,7 +11,7 @@
 #include "handlers/api_error.h"
 #include "handlers/lease_rate_limit.h"
 #include "router.h"
-#include "service/tile_format.h"
+#include "api/tile_set.h"
 #include "store/ids.h"
 #include "store/tile_store.h"
 
@@ -22,16 +22,16 @@ namespace {
 struct Tiles {
     explicit Tiles(const FileStore& files) : store(files) {}
     TileStore store;
-    LeaseRateLimit rate{"too_many_tiles", "tile uploads"};
+    LeaseRateLimit rate{api::ErrorCode::kTooManyTiles, "tile uploads"};
 };
 
 void requireLive(LeaseStatus status) {
     switch (status) {
         case LeaseStatus::kOk: return;
-        case LeaseStatus::kUnknown: throw ApiError(404, "not_found", "no such lease");
-        case LeaseStatus::kExpired: throw ApiError(410, "lease_expired", "the lease expired; the job went back to the queue");
-        case LeaseStatus::kMovedOn: throw ApiError(409, "lease_ended", "the lease is no longer active");
-        case LeaseStatus::kCancelled: throw ApiError(409, "job_cancelled", "the job was cancelled");
+        case LeaseStatus::kUnknown: throw ApiError(404, ErrorCode::kNotFound, "no such lease");
+        case LeaseStatus::kExpired: throw ApiError(410, ErrorCode::kLeaseExpired, "the lease expired; the job went back to the queue");
+        case LeaseStatus::kMovedOn: throw ApiError(409, ErrorCode::kLeaseEnded, "the lease is no longer active");
+        case LeaseStatus::kCancelled: throw ApiError(409, ErrorCode::kJobCancelled, "the job was cancelled");
     }
 }
 
@@ -50,11 +50,11 @@ void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib:
     std::string jobId;
     requireLive(ctx.jobs.check(leaseId, &jobId));
     const auto job = ctx.jobs.job(jobId);
-    if (!job) throw ApiError(404, "not_found", "no such lease");
+    if (!job) throw ApiError(404, ErrorCode::kNotFound, "no such lease");
     const Frame frame = frameOf(*job);
-    service::TileSetHeader header;
-    std::vector<service::TileRecord> records;
-    const service::TileCheck check = service::checkTileSet(req.body, frame.width, frame.height, frame.passes, &header, &records);
+    api::TileSetHeader header;
+    std::vector<api::TileRecord> records;
+    const api::TileCheck check = api::checkTileSet(req.body, frame.width, frame.height, frame.passes, &header, &records);
     if (!check) throw ApiError(check.status, check.code, check.message);
     tiles.rate.admit(leaseId, ctx.config.previewMinIntervalMs, res);
     ctx.uploadBytes += req.body.size();
@@ -81,14 +81,14 @@ void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib:
 void getTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib::Response& res) {
     const std::string id = pathId(req, 1, isJobId, "job");
     const auto job = ctx.jobs.job(id);
-    if (!job) throw ApiError(404, "not_found", "no such job", {{"id", id}});
+    if (!job) throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
     uint32_t since = 0;
     if (req.has_param("since")) {
         const std::string text = req.get_param_value("since");
         char* end = nullptr;
         const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
         if (text.empty() || *end || text[0] == '-' || v > 0xffffffffull)
-            throw ApiError(400, "invalid_parameter", "since must be a tile version (a non-negative integer)",
+            throw ApiError(400, ErrorCode::kInvalidParameter, "since must be a tile version (a non-negative integer)",
                            {{"parameter", "since"}});
         since = uint32_t(v);
     }

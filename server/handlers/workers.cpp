@@ -9,8 +9,10 @@
 #include <cstring>
 #include <thread>
 
+#include "api/checkpoint.h"
+#include "api/paths.h"
+#include "api/worker_protocol.h"
 #include "handlers/api_error.h"
-#include "service/checkpoint_codec.h"
 #include "router.h"
 #include "store/ids.h"
 
@@ -26,10 +28,10 @@ int64_t steadyMs() {
 void requireLive(LeaseStatus status) {
     switch (status) {
         case LeaseStatus::kOk: return;
-        case LeaseStatus::kUnknown: throw ApiError(404, "not_found", "no such lease");
-        case LeaseStatus::kExpired: throw ApiError(410, "lease_expired", "the lease expired; the job went back to the queue");
-        case LeaseStatus::kMovedOn: throw ApiError(409, "lease_ended", "the lease is no longer active");
-        case LeaseStatus::kCancelled: throw ApiError(409, "job_cancelled", "the job was cancelled");
+        case LeaseStatus::kUnknown: throw ApiError(404, ErrorCode::kNotFound, "no such lease");
+        case LeaseStatus::kExpired: throw ApiError(410, ErrorCode::kLeaseExpired, "the lease expired; the job went back to the queue");
+        case LeaseStatus::kMovedOn: throw ApiError(409, ErrorCode::kLeaseEnded, "the lease is no longer active");
+        case LeaseStatus::kCancelled: throw ApiError(409, ErrorCode::kJobCancelled, "the job was cancelled");
     }
 }
 
@@ -45,17 +47,16 @@ void registerWorker(Context& ctx, const httplib::Request& req, httplib::Response
     rejectUnknownFields(body, {"name", "eglDevice", "glRenderer", "software"});
     WorkerRecord w;
     w.name = stringField(body, "name", "", 200);
-    if (w.name.empty()) throw ApiError(400, "missing_field", "/name is required", {{"pointer", "/name"}});
+    if (w.name.empty()) throw ApiError(400, ErrorCode::kMissingField, "/name is required", {{"pointer", "/name"}});
     w.eglDevice = stringField(body, "eglDevice", "", 500);
     w.glRenderer = stringField(body, "glRenderer", "", 500);
     if (body.contains("software")) {
-        if (!body["software"].is_boolean()) throw ApiError(400, "wrong_type", "/software must be a boolean");
+        if (!body["software"].is_boolean()) throw ApiError(400, ErrorCode::kWrongType, "/software must be a boolean");
         w.software = body["software"].get<bool>();
     }
     w = ctx.catalog.addWorker(w);
     ctx.farm.sawWorker(w.id, ctx.clock.nowMs());
-    sendJson(res, 201, {{"id", w.id}, {"name", w.name}, {"eglDevice", w.eglDevice}, {"glRenderer", w.glRenderer},
-                        {"software", w.software}});
+    sendJson(res, 201, api::WorkerInfo{w.id, w.name, w.eglDevice, w.glRenderer, w.software}.toJson());
 }
 
 nlohmann::json workerJson(Context& ctx, const WorkerRecord& w) {
@@ -77,26 +78,22 @@ nlohmann::json workerJson(Context& ctx, const WorkerRecord& w) {
 void refuseIfQuarantined(Context& ctx, const std::string& workerId, httplib::Response& res) {
     if (auto until = ctx.jobs.quarantinedUntil(workerId)) {
         res.set_header("Retry-After", std::to_string(std::max<int64_t>(1, (*until - ctx.clock.nowMs() + 999) / 1000)));
-        throw ApiError(403, "worker_quarantined",
+        throw ApiError(403, ErrorCode::kWorkerQuarantined,
                        "this worker failed " + std::to_string(ctx.config.workerFailureLimit) +
                            " leases in a row and is out of rotation until its cool-down ends or a client enables it",
                        {{"until", *until}, {"worker", workerId}});
     }
 }
 
-nlohmann::json leaseJson(Context& ctx, const LeaseRecord& lease, const JobRecord& job) {
+api::Lease leaseFor(Context& ctx, const LeaseRecord& lease, const JobRecord& job) {
     auto scene = ctx.catalog.scene(job.sceneId);
-    nlohmann::json out = {
-        {"id", lease.id},
-        {"expiresAt", lease.expiresMs},
-        {"ttlSeconds", double(ctx.config.leaseMs) / 1000.0},
-        {"job", {{"id", job.id}, {"settings", job.settings}, {"passesTotal", job.passesTotal}}},
-        {"scene", {{"id", job.sceneId}, {"format", scene ? scene->format : ""},
-                   {"url", "/api/v1/scenes/" + job.sceneId + "/file"}}},
-        {"checkpoint", nullptr},
-    };
-    if (lease.startPass > 0)
-        out["checkpoint"] = {{"url", "/api/v1/leases/" + lease.id + "/checkpoint"}, {"passes", lease.startPass}};
+    api::Lease out;
+    out.id = lease.id;
+    out.expiresAt = lease.expiresMs;
+    out.ttlSeconds = double(ctx.config.leaseMs) / 1000.0;
+    out.job = {job.id, job.settings, job.passesTotal};
+    out.scene = {job.sceneId, scene ? scene->format : "", api::paths::sceneFile(job.sceneId)};
+    if (lease.startPass > 0) out.checkpoint = api::Lease::Checkpoint{api::paths::lease(lease.id, "checkpoint"), lease.startPass};
     return out;
 }
 
@@ -105,7 +102,7 @@ void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& 
     rejectUnknownFields(body, {"worker", "waitSeconds"});
     const std::string workerId = stringField(body, "worker", "", 64);
     if (!isWorkerId(workerId) || !ctx.catalog.worker(workerId))
-        throw ApiError(422, "unknown_worker", "/worker names no registered worker; register first",
+        throw ApiError(422, ErrorCode::kUnknownWorker, "/worker names no registered worker; register first",
                        {{"pointer", "/worker"}});
     const int wait = intField(body, "waitSeconds", 0, 0, ctx.config.maxLongPollSeconds);
     refuseIfQuarantined(ctx, workerId, res);
@@ -113,7 +110,7 @@ void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& 
     while (true) {
         ctx.farm.sawWorker(workerId, ctx.clock.nowMs());  // a long-polling worker is alive
         if (auto lease = ctx.jobs.leaseNext(workerId)) {
-            sendJson(res, 200, leaseJson(ctx, lease->first, lease->second));
+            sendJson(res, 200, leaseFor(ctx, lease->first, lease->second).toJson());
             return;
         }
         const int64_t left = deadline - steadyMs();
@@ -129,7 +126,7 @@ std::string leaseId(const httplib::Request& req) { return pathId(req, 1, isLease
 std::optional<double> optionalNumber(const nlohmann::json& body, const char* key) {
     auto it = body.find(key);
     if (it == body.end() || it->is_null()) return std::nullopt;
-    if (!it->is_number()) throw ApiError(400, "wrong_type", std::string("/") + key + " must be a number or null");
+    if (!it->is_number()) throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be a number or null");
     return it->get<double>();
 }
 
@@ -144,7 +141,7 @@ PassReport passReport(const nlohmann::json& body) {
     for (auto [value, key] :
          {std::pair{r.passSeconds, "passSeconds"}, std::pair{r.photonsPerSecond, "photonsPerSecond"}})
         if (value && !(std::isfinite(*value) && *value >= 0))
-            throw ApiError(422, "out_of_range", std::string("/") + key + " must be a finite number >= 0",
+            throw ApiError(422, ErrorCode::kOutOfRange, std::string("/") + key + " must be a finite number >= 0",
                            {{"pointer", std::string("/") + key}});
     return r;
 }
@@ -170,19 +167,19 @@ void heartbeat(Context& ctx, const httplib::Request& req, httplib::Response& res
     const int passes = intField(body, "passes", 0, 0, std::max(total, 0));
     const LeaseStatus status = ctx.jobs.heartbeat(id, passes, optionalNumber(body, "errorEstimate"));
     if (status == LeaseStatus::kCancelled) {
-        sendJson(res, 200, {{"cancel", true}});
+        sendJson(res, 200, api::HeartbeatReply{true, std::nullopt}.toJson());
         return;
     }
     if (status == LeaseStatus::kExpired) ctx.notifyQueue();
     requireLive(status);
     recordPassReport(ctx, lease, report);
-    sendJson(res, 200, {{"cancel", false}, {"expiresAt", ctx.jobs.lease(id)->expiresMs}});
+    sendJson(res, 200, api::HeartbeatReply{false, ctx.jobs.lease(id)->expiresMs}.toJson());
 }
 
 void putPreview(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const std::string id = leaseId(req);
     if (req.body.size() < 8 || std::memcmp(req.body.data(), "\x89PNG\r\n\x1a\n", 8) != 0)
-        throw ApiError(400, "invalid_png", "the preview must be a PNG file");
+        throw ApiError(400, ErrorCode::kInvalidPng, "the preview must be a PNG file");
     requireLive(ctx.jobs.check(id));
     ctx.previewRate.admit(id, ctx.config.previewMinIntervalMs, res);
     std::string jobId;
@@ -198,10 +195,10 @@ void putCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response&
     std::string jobId;
     requireLive(ctx.jobs.check(id, &jobId));
     const JobRecord job = *ctx.jobs.job(jobId);
-    service::CheckpointHeader header;
-    const std::string problem = service::checkCheckpoint(req.body, job.settings.value("width", 0),
+    api::CheckpointHeader header;
+    const std::string problem = api::checkCheckpoint(req.body, job.settings.value("width", 0),
                                                 job.settings.value("height", 0), job.passesTotal, &header);
-    if (!problem.empty()) throw ApiError(422, "invalid_checkpoint", problem);
+    if (!problem.empty()) throw ApiError(422, ErrorCode::kInvalidCheckpoint, problem);
     ctx.uploadBytes += req.body.size();
     ctx.files.writeAtomic(ctx.files.jobFile(jobId, FileStore::kCheckpoint), req.body);
     requireLiveAfterWrite(ctx, jobId, ctx.jobs.recordCheckpoint(id, int(header.passes)));
@@ -213,7 +210,7 @@ void getCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response&
     std::string jobId;
     requireLive(ctx.jobs.check(id, &jobId));
     auto bytes = ctx.files.read(ctx.files.jobFile(jobId, FileStore::kCheckpoint));
-    if (!bytes) throw ApiError(404, "not_found", "the job has no checkpoint");
+    if (!bytes) throw ApiError(404, ErrorCode::kNotFound, "the job has no checkpoint");
     res.set_content(*bytes, "application/octet-stream");
 }
 
@@ -222,18 +219,18 @@ void putResult(Context& ctx, const httplib::Request& req, httplib::Response& res
     std::string jobId;
     requireLive(ctx.jobs.check(id, &jobId));
     if (!req.has_file("exr") || !req.has_file("png"))
-        throw ApiError(400, "missing_part", "the result is multipart/form-data with parts exr and png");
+        throw ApiError(400, ErrorCode::kMissingPart, "the result is multipart/form-data with parts exr and png");
     const std::string exr = req.get_file_value("exr").content, png = req.get_file_value("png").content;
     if (exr.size() < 4 || std::memcmp(exr.data(), "\x76\x2f\x31\x01", 4) != 0)
-        throw ApiError(400, "invalid_exr", "part exr is not an OpenEXR file");
+        throw ApiError(400, ErrorCode::kInvalidExr, "part exr is not an OpenEXR file");
     if (png.size() < 8 || std::memcmp(png.data(), "\x89PNG\r\n\x1a\n", 8) != 0)
-        throw ApiError(400, "invalid_png", "part png is not a PNG file");
+        throw ApiError(400, ErrorCode::kInvalidPng, "part png is not a PNG file");
     const JobRecord job = *ctx.jobs.job(jobId);
     int passes = job.passesDone;
     std::optional<double> errorEstimate = job.errorEstimate;
     if (req.has_file("summary")) {
         nlohmann::json summary = nlohmann::json::parse(req.get_file_value("summary").content, nullptr, false);
-        if (!summary.is_object()) throw ApiError(400, "invalid_json", "part summary is not a JSON object");
+        if (!summary.is_object()) throw ApiError(400, ErrorCode::kInvalidJson, "part summary is not a JSON object");
         passes = intField(summary, "passes", passes, 0, job.passesTotal);
         errorEstimate = optionalNumber(summary, "errorEstimate");
     }
@@ -270,7 +267,7 @@ void registerWorkerRoutes(Router& router) {
     });
     router.add("POST", "/api/v1/workers/{id}/enable", Scope::kClient, [&ctx](const auto& req, auto& res) {
         const std::string id = pathId(req, 1, isWorkerId, "worker");
-        if (!ctx.jobs.enableWorker(id)) throw ApiError(404, "not_found", "no such worker", {{"id", id}});
+        if (!ctx.jobs.enableWorker(id)) throw ApiError(404, ErrorCode::kNotFound, "no such worker", {{"id", id}});
         ctx.notifyQueue();
         sendJson(res, 200, workerJson(ctx, *ctx.catalog.worker(id)));
     });

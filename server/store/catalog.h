@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "clock.h"
+#include "common/clock.h"
 #include "store/database.h"
 
 namespace pf::server {

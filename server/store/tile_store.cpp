@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "core/log.h"
+#include "common/log.h"
 #include "store/database.h"
 #include "store/ids.h"
 
@@ -38,17 +38,17 @@ void TileStore::load(const std::string& jobId, JobTiles& tiles) const {
     for (const auto& f : std::filesystem::directory_iterator(folder(jobId), ec)) {
         if (f.path().extension() != ".tile") continue;
         const auto bytes = m_files.read(f.path());
-        if (!bytes || bytes->size() < kFileHeaderBytes + service::kTileRecordHeaderBytes) continue;
-        const uint32_t version = service::getU32(*bytes, 0), pass = service::getU32(*bytes, 4);
-        tiles.tileSize = service::getU32(*bytes, 8);
-        const uint32_t tx = service::getU32(*bytes, kFileHeaderBytes), ty = service::getU32(*bytes, kFileHeaderBytes + 4);
+        if (!bytes || bytes->size() < kFileHeaderBytes + api::kTileRecordHeaderBytes) continue;
+        const uint32_t version = api::getU32(*bytes, 0), pass = api::getU32(*bytes, 4);
+        tiles.tileSize = api::getU32(*bytes, 8);
+        const uint32_t tx = api::getU32(*bytes, kFileHeaderBytes), ty = api::getU32(*bytes, kFileHeaderBytes + 4);
         tiles.tiles[{tx, ty}] = {version, pass};
         tiles.version = std::max(tiles.version, version);
     }
 }
 
-uint32_t TileStore::put(const std::string& jobId, const service::TileSetHeader& header,
-                        const std::vector<service::TileRecord>& records, const std::function<void(uint32_t)>& announce) {
+uint32_t TileStore::put(const std::string& jobId, const api::TileSetHeader& header,
+                        const std::vector<api::TileRecord>& records, const std::function<void(uint32_t)>& announce) {
     const auto tiles = job(jobId);
     std::lock_guard lock(tiles->mutex);
     if (!tiles->loaded) load(jobId, *tiles);
@@ -62,8 +62,8 @@ uint32_t TileStore::put(const std::string& jobId, const service::TileSetHeader& 
     const uint32_t version = tiles->version + 1;
     for (const auto& r : records) {
         std::string file;
-        for (uint32_t v : {version, header.pass, header.tileSize}) service::putU32(file, v);
-        file += service::encodeTileRecordHeader(r.tx, r.ty, r.w, r.h);
+        for (uint32_t v : {version, header.pass, header.tileSize}) api::putU32(file, v);
+        file += api::encodeTileRecordHeader(r.tx, r.ty, r.w, r.h);
         file.append(r.data);
         m_files.writeAtomic(dir / tileName(r.tx, r.ty), file);
         tiles->tiles[{r.tx, r.ty}] = {version, header.pass};
@@ -83,7 +83,7 @@ std::string TileStore::since(const std::string& jobId, uint32_t width, uint32_t 
     for (const auto& [key, entry] : tiles->tiles) {
         if (entry.version <= since) continue;
         const auto bytes = m_files.read(dir / tileName(key.first, key.second));
-        if (!bytes || bytes->size() < kFileHeaderBytes + service::kTileRecordHeaderBytes) {
+        if (!bytes || bytes->size() < kFileHeaderBytes + api::kTileRecordHeaderBytes) {
             log::warn("server: tile " + tileName(key.first, key.second) + " of job " + jobId + " is unreadable");
             continue;
         }
@@ -91,7 +91,7 @@ std::string TileStore::since(const std::string& jobId, uint32_t width, uint32_t 
         pass = std::max(pass, entry.pass);
         ++count;
     }
-    return service::encodeTileHeader({width, height, tiles->tileSize, pass, count, tiles->version}) + body;
+    return api::encodeTileHeader({width, height, tiles->tileSize, pass, count, tiles->version}) + body;
 }
 
 }  // namespace pf::server

@@ -1,6 +1,6 @@
 // The latest version of each progressive tile of a job, beside the database:
 //   jobs/<job id>/tiles/<tx>_<ty>.tile   u32 version  u32 pass  u32 tileSize, then the
-//                                        tile's wire record (worker/service/tile_format.h)
+//                                        tile's wire record (api/tile_set.h)
 // written atomically (FileStore::writeAtomic), so they go with the job's folder when
 // the job is deleted. A job's tile version counts its accepted uploads; the index of
 // which tile has which version is kept in memory and rebuilt from the files after a
@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "service/tile_format.h"
+#include "api/tile_set.h"
 #include "store/file_store.h"
 
 namespace pf::server {
@@ -28,8 +28,8 @@ public:
     // Stores checked records under the job's next version and calls announce(version)
     // before another upload of the job can take the next one, so announcements are in
     // version order. Returns the version.
-    uint32_t put(const std::string& jobId, const service::TileSetHeader& header,
-                 const std::vector<service::TileRecord>& records, const std::function<void(uint32_t)>& announce);
+    uint32_t put(const std::string& jobId, const api::TileSetHeader& header,
+                 const std::vector<api::TileRecord>& records, const std::function<void(uint32_t)>& announce);
     // Every tile newer than `since` as one tile set of a width × height image whose
     // header carries the job's latest version and the newest pass among the tiles.
     std::string since(const std::string& jobId, uint32_t width, uint32_t height, uint32_t since);

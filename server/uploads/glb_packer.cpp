@@ -41,7 +41,7 @@ std::string packGlb(const std::string& gltfJson,
     nlohmann::json gltf = nlohmann::json::parse(gltfJson);  // the loader already parsed it
     auto read = [&](const std::string& uri) {
         auto bytes = readUri(uri);
-        if (!bytes) throw ApiError(422, "invalid_scene", "the file of URI '" + uri + "' is not in the upload", {{"uri", uri}});
+        if (!bytes) throw ApiError(422, ErrorCode::kInvalidScene, "the file of URI '" + uri + "' is not in the upload", {{"uri", uri}});
         return std::move(*bytes);
     };
     std::string bin;

@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <span>
 
-#include "core/sha256.h"
+#include "common/sha256.h"
 #include "handlers/api_error.h"
 
 namespace pf::server {
 namespace {
 
 [[noreturn]] void refuse(const std::string& name, const std::string& why) {
-    throw ApiError(422, "invalid_path", "upload file name '" + name.substr(0, 200) + "' " + why,
+    throw ApiError(422, ErrorCode::kInvalidPath, "upload file name '" + name.substr(0, 200) + "' " + why,
                    {{"path", name.substr(0, 200)}});
 }
 
@@ -46,12 +46,12 @@ void addUploadFile(std::vector<UploadFile>& files, const std::string& name, std:
     for (const auto& f : files)
         if (f.path == path) refuse(name, "is given twice");
     if (int(files.size()) + 1 > limits.maxEntries)
-        throw ApiError(413, "too_many_files", "an upload may hold at most " + std::to_string(limits.maxEntries) + " files",
+        throw ApiError(413, ErrorCode::kTooManyFiles, "an upload may hold at most " + std::to_string(limits.maxEntries) + " files",
                        {{"limit", limits.maxEntries}});
     size_t total = bytes.size();
     for (const auto& f : files) total += f.bytes.size();
     if (total > limits.maxTotalBytes)
-        throw ApiError(413, "too_large", "the upload's files may total at most " + std::to_string(limits.maxTotalBytes) +
+        throw ApiError(413, ErrorCode::kTooLarge, "the upload's files may total at most " + std::to_string(limits.maxTotalBytes) +
                                              " bytes", {{"limit", limits.maxTotalBytes}});
     files.push_back({path, std::move(bytes)});
 }

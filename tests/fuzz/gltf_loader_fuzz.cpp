@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <span>
 
-#include "core/error.h"
-#include "core/log.h"
+#include "common/error.h"
+#include "common/log.h"
 #include "scene/camera_selection.h"
 #include "scene/gltf_loader.h"
 #include "scene/scene_summary.h"

@@ -29,3 +29,15 @@ add_test(NAME Schemathesis.LiveServerMatchesOpenApi
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/schemathesis/run.sh $<TARGET_FILE:photonfarm-server>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(Schemathesis.LiveServerMatchesOpenApi PROPERTIES LABELS integration TIMEOUT 300)
+
+# api/openapi.yaml is valid OpenAPI 3.1 (openapi-spec-validator, pinned, same venv).
+add_test(NAME OpenApi.ValidOpenApi31
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/openapi/validate.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(OpenApi.ValidOpenApi31 PROPERTIES LABELS integration TIMEOUT 300)
+
+# Every command answers --help (exit 0) and the README's option lists agree with it.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Cli.HelpMatchesReadme
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/help/check_help.py
+                 $<TARGET_FILE:photonfarm> $<TARGET_FILE:photonfarm-server> ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(Cli.HelpMatchesReadme PROPERTIES LABELS integration TIMEOUT 120)

@@ -23,6 +23,8 @@
 #include "server.h"
 #include "support/multi_camera_glb.h"
 #include "support/child_process.h"
+#include "support/http_client.h"
+#include "support/server_config.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -44,23 +46,14 @@ std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem
 }
 
 ServerConfig testConfig(const std::filesystem::path& dir) {
-    ServerConfig c;
-    c.dataDir = dir / "data";
-    c.port = 0;
-    c.clientTokens = {{"default", kClientToken}};
-    c.workerTokens = {kWorkerToken};
+    ServerConfig c = test::serverConfig(dir, kClientToken, kWorkerToken);
     c.leaseMs = 10'000;
-    c.sweepIntervalMs = 100;
-    c.maxUploadBytes = 1 << 20;
     c.threads = 12;
     return c;
 }
 
 std::unique_ptr<httplib::Client> client(const std::string& url, const std::string& token = kClientToken) {
-    auto c = std::make_unique<httplib::Client>(url);
-    c->set_bearer_token_auth(token.c_str());
-    c->set_read_timeout(30, 0);
-    return c;
+    return test::client(url, token);
 }
 
 nlohmann::json getJson(httplib::Client& c, const std::string& path) {

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/child_process.h"
+#include "support/http_client.h"
 #include "support/test_paths.h"
 
 namespace pf::test {
@@ -61,18 +62,6 @@ inline std::unique_ptr<Child> startWorker(const std::string& url, const std::fil
                                      "--poll-seconds", "1", "--preview-every", "0.2"};
     args.insert(args.end(), extra.begin(), extra.end());
     return std::make_unique<Child>(args, dir / (name + ".log"));
-}
-
-inline std::unique_ptr<httplib::Client> client(const std::string& url, const std::string& token) {
-    auto c = std::make_unique<httplib::Client>(url);
-    if (!token.empty()) c->set_bearer_token_auth(token.c_str());
-    c->set_connection_timeout(5, 0);
-    c->set_read_timeout(30, 0);
-    return c;
-}
-
-inline nlohmann::json tinySettings(int passes) {
-    return {{"width", 32}, {"height", 24}, {"passes", passes}, {"photons", 2000}, {"seed", 7}};
 }
 
 inline nlohmann::json body(const httplib::Result& r) {

@@ -21,6 +21,9 @@
 #include "image/image_io.h"
 #include "server.h"
 #include "support/child_process.h"
+#include "support/http_client.h"
+#include "support/image_compare.h"
+#include "support/server_config.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -31,6 +34,8 @@ const std::string kClientToken = "client-secret", kWorkerToken = "worker-secret"
 const std::string kBin = std::string(PHOTONFARM_BINARY_DIR);
 
 using test::Child;
+using test::relativeDifference;
+using test::tinySettings;
 using test::readText;
 using test::waitFor;
 
@@ -44,34 +49,21 @@ std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem
 }
 
 ServerConfig testConfig(const std::filesystem::path& dir) {
-    ServerConfig c;
-    c.dataDir = dir / "data";
-    c.port = 0;
-    c.clientTokens = {{"default", kClientToken}};
-    c.workerTokens = {kWorkerToken};
+    ServerConfig c = test::serverConfig(dir, kClientToken, kWorkerToken);
     c.leaseMs = 2000;
-    c.sweepIntervalMs = 100;
     c.previewMinIntervalMs = 100;
-    c.maxUploadBytes = 1 << 20;
     c.threads = 8;
     return c;
 }
 
 std::unique_ptr<httplib::Client> client(const std::string& url, const std::string& token = kClientToken) {
-    auto c = std::make_unique<httplib::Client>(url);
-    if (!token.empty()) c->set_bearer_token_auth(token.c_str());
-    c->set_read_timeout(30, 0);
-    return c;
+    return test::client(url, token);
 }
 
 std::string uploadScene(httplib::Client& c, const std::string& name) {
     auto r = c.Post("/api/v1/scenes", readText(test::scenePath(name)), "model/gltf-binary");
     EXPECT_TRUE(r && (r->status == 201 || r->status == 200)) << (r ? r->body : "no answer");
     return nlohmann::json::parse(r->body)["id"];
-}
-
-nlohmann::json tinySettings(int passes) {
-    return {{"width", 32}, {"height", 24}, {"passes", passes}, {"photons", 2000}, {"seed", 7}};
 }
 
 std::string submit(httplib::Client& c, const std::string& scene, const nlohmann::json& settings) {
@@ -140,19 +132,6 @@ Image downloadResult(httplib::Client& c, const std::filesystem::path& dir, const
     EXPECT_TRUE(r && r->status == 200);
     std::ofstream(dir / "service.exr", std::ios::binary) << (r ? r->body : "");
     return readImage(dir / "service.exr");
-}
-
-// Largest difference relative to the image's mean: 0 for identical renders.
-double relativeDifference(const Image& a, const Image& b) {
-    EXPECT_EQ(a.width, b.width);
-    EXPECT_EQ(a.height, b.height);
-    double mean = 0, worst = 0;
-    for (size_t i = 0; i < a.rgb.size() && i < b.rgb.size(); ++i) {
-        mean += a.rgb[i];
-        worst = std::max(worst, double(std::abs(a.rgb[i] - b.rgb[i])));
-    }
-    mean /= double(std::max<size_t>(a.rgb.size(), 1));
-    return worst / std::max(mean, 1e-12);
 }
 
 TEST(Service, SubmitWatchEventsAndGetTheCliImage) {

@@ -23,8 +23,9 @@
 
 #include "image/image_io.h"
 #include "server.h"
-#include "service/tile_format.h"
+#include "api/tile_set.h"
 #include "support/child_process.h"
+#include "support/http_client.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -33,7 +34,7 @@ namespace {
 using namespace std::chrono_literals;
 using test::readText;
 using test::waitFor;
-using service::getU32;
+using api::getU32;
 const std::string kClientToken = "tiles-client", kWorkerToken = "tiles-worker";
 
 // The worker as a child process, killed when it goes out of scope.
@@ -65,10 +66,7 @@ ServerConfig config(const std::filesystem::path& dir, int intervalMs) {
 }
 
 std::unique_ptr<httplib::Client> client(const std::string& url, const std::string& token) {
-    auto c = std::make_unique<httplib::Client>(url);
-    c->set_bearer_token_auth(token.c_str());
-    c->set_read_timeout(60, 0);
-    return c;
+    return test::client(url, token, 60);
 }
 
 std::string submit(httplib::Client& c, const nlohmann::json& settings) {
@@ -114,9 +112,9 @@ struct Assembled {
     Assembled(uint32_t w, uint32_t h) : width(w), height(h), halfs(size_t(w) * h * 3), covered(size_t(w) * h) {}
 
     // Applies a GET reply; returns its header.
-    service::TileSetHeader apply(const std::string& body) {
-        service::TileSetHeader h;
-        EXPECT_GE(body.size(), service::kTileHeaderBytes);
+    api::TileSetHeader apply(const std::string& body) {
+        api::TileSetHeader h;
+        EXPECT_GE(body.size(), api::kTileHeaderBytes);
         h.width = getU32(body, 4);
         h.height = getU32(body, 8);
         h.tileSize = getU32(body, 12);
@@ -125,7 +123,7 @@ struct Assembled {
         h.version = getU32(body, 24);
         EXPECT_EQ(h.width, width);
         EXPECT_EQ(h.height, height);
-        size_t at = service::kTileHeaderBytes;
+        size_t at = api::kTileHeaderBytes;
         for (uint32_t i = 0; i < h.count; ++i) {
             const uint32_t tx = getU32(body, at), ty = getU32(body, at + 4), w = getU32(body, at + 8), hh = getU32(body, at + 12);
             at += 16;
@@ -135,7 +133,7 @@ struct Assembled {
                     std::memcpy(&halfs[pixel * 3], body.data() + at + (size_t(y) * w + x) * 6, 6);
                     covered[pixel] = 1;
                 }
-            at += service::tileDataBytes(w, hh);
+            at += api::tileDataBytes(w, hh);
         }
         EXPECT_EQ(at, body.size());
         return h;
@@ -174,7 +172,7 @@ void renderFollowAndCompare(const std::string& name, int intervalMs) {
         if (version <= have) return;  // an earlier catch-up already brought it
         auto r = fetcher->Get(("/api/v1/jobs/" + job + "/tiles?since=" + std::to_string(have)).c_str());
         ASSERT_TRUE(r && r->status == 200);
-        const service::TileSetHeader h = image.apply(r->body);
+        const api::TileSetHeader h = image.apply(r->body);
         EXPECT_GE(h.version, version);
         EXPECT_GE(h.count, e.data["tiles"].size());
         have = h.version;
@@ -196,12 +194,12 @@ void renderFollowAndCompare(const std::string& name, int intervalMs) {
     const Image result = readImage(dir / "result.exr");
     ASSERT_EQ(result.rgb.size(), image.halfs.size());
     for (size_t i = 0; i < result.rgb.size(); ++i) {
-        const float want = result.rgb[i], got = service::halfToFloat(image.halfs[i]);
+        const float want = result.rgb[i], got = api::halfToFloat(image.halfs[i]);
         ASSERT_LE(std::fabs(got - want), std::fabs(want) * 0x1p-10f + 0x1p-24f) << "value " << i;
     }
     // since=0 gives the same image in one request.
     Assembled again(kW, kH);
-    const service::TileSetHeader all = again.apply(fetcher->Get(("/api/v1/jobs/" + job + "/tiles?since=0").c_str())->body);
+    const api::TileSetHeader all = again.apply(fetcher->Get(("/api/v1/jobs/" + job + "/tiles?since=0").c_str())->body);
     EXPECT_EQ(all.count, 6u);
     EXPECT_EQ(all.version, lastVersion);
     EXPECT_EQ(again.halfs, image.halfs);
@@ -216,11 +214,11 @@ TEST(Tiles, AddUpToTheResultExrThroughRateLimiting) { renderFollowAndCompare("ti
 // A tile set for a 33×25 image of 16-pixel tiles, with the given tiles (the last one,
 // (2, 1), is 1×9: 27 halfs and 2 bytes of padding).
 std::string tileSet(std::vector<std::pair<uint32_t, uint32_t>> tiles, uint16_t value = 0x3c00, uint32_t pass = 1) {
-    std::string body = service::encodeTileHeader({33, 25, 16, pass, uint32_t(tiles.size()), 0});
+    std::string body = api::encodeTileHeader({33, 25, 16, pass, uint32_t(tiles.size()), 0});
     for (auto [tx, ty] : tiles) {
         const uint32_t w = std::min(16u, 33 - tx * 16), h = std::min(16u, 25 - ty * 16);
-        body += service::encodeTileRecordHeader(tx, ty, w, h);
-        std::string data(service::tileDataBytes(w, h), '\0');
+        body += api::encodeTileRecordHeader(tx, ty, w, h);
+        std::string data(api::tileDataBytes(w, h), '\0');
         for (size_t k = 0; k < size_t(w) * h * 3; ++k) std::memcpy(&data[2 * k], &value, 2);
         body += data;
     }
@@ -272,7 +270,7 @@ TEST(Tiles, UploadsAreCheckedStrictlyRateLimitedAndGoWithTheJob) {
     std::string padded = good;
     padded.back() = 1;
     EXPECT_EQ(post(padded), 400) << "non-zero padding";
-    EXPECT_EQ(post(std::string(good) + std::string(service::fullTileSetBytes(33, 25, 16), '\0')), 413);
+    EXPECT_EQ(post(std::string(good) + std::string(api::fullTileSetBytes(33, 25, 16), '\0')), 413);
     EXPECT_EQ(post("short"), 400);
 
     // A client reads everything, or what is newer than a version.
@@ -281,7 +279,7 @@ TEST(Tiles, UploadsAreCheckedStrictlyRateLimitedAndGoWithTheJob) {
     ASSERT_EQ(first->status, 200);
     EXPECT_EQ(getU32(first->body, 20), 2u);
     EXPECT_EQ(getU32(first->body, 24), 1u);
-    EXPECT_EQ(first->body.substr(service::kTileHeaderBytes), good.substr(service::kTileHeaderBytes))
+    EXPECT_EQ(first->body.substr(api::kTileHeaderBytes), good.substr(api::kTileHeaderBytes))
         << "the records come back as sent";
     std::this_thread::sleep_for(450ms);
     ASSERT_EQ(post(tileSet({{1, 1}, {2, 1}}, 0x4000, 2)), 204);

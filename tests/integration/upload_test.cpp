@@ -9,6 +9,7 @@
 #include "image/image_io.h"
 #include "scene/gltf_loader.h"
 #include "service_harness.h"
+#include "support/image_compare.h"
 #include "zip_builder.h"
 
 namespace pf::test {
@@ -34,19 +35,6 @@ std::string zipOf(const std::vector<std::string>& names, const std::string& top)
 
 httplib::Result postZip(httplib::Client& c, const std::string& zip) {
     return c.Post("/api/v1/scenes", zip, "application/zip");
-}
-
-// Largest difference relative to the image's mean: 0 for identical renders.
-double relativeDifference(const Image& a, const Image& b) {
-    EXPECT_EQ(a.width, b.width);
-    EXPECT_EQ(a.height, b.height);
-    double mean = 0, worst = 0;
-    for (size_t i = 0; i < a.rgb.size() && i < b.rgb.size(); ++i) {
-        mean += a.rgb[i];
-        worst = std::max(worst, double(std::abs(a.rgb[i] - b.rgb[i])));
-    }
-    mean /= double(std::max<size_t>(a.rgb.size(), 1));
-    return worst / std::max(mean, 1e-12);
 }
 
 TEST(Upload, GltfFolderAsPartsOrZipIsPackedIntoOneGlbThatRendersLikeTheFolder) {

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/check.h"
+#include "common/check.h"
 
 namespace pf {
 namespace {

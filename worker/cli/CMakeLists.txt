@@ -1,1 +1,1 @@
-target_sources(photonfarm_engine PRIVATE args.cpp settings_flags.cpp progress.cpp render_command.cpp info_command.cpp)
+target_sources(photonfarm_engine PRIVATE settings_flags.cpp progress.cpp render_command.cpp info_command.cpp)

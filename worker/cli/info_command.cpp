@@ -1,14 +1,14 @@
 // photonfarm info SCENE [--json]: what the scene uses and how it will be rendered.
 #include <iostream>
 
-#include "cli/args.h"
+#include "common/args.h"
 #include "cli/commands.h"
 #include "cli/settings_flags.h"
 #include "bvh/bvh.h"
 #include "render/render_plan.h"
 #include "render/settings_pose.h"
 #include "render/scene_packing.h"
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/gltf_loader.h"
 #include "scene/scene_summary.h"
 
@@ -30,9 +30,19 @@ void printText(const nlohmann::json& j) {
     }
 }
 
+const char* kInfoUsage =
+    "usage: photonfarm info SCENE [--json] [render settings]\n"
+    "  what the scene contains (triangles, materials by kind, lights, cameras, textures,\n"
+    "  animations), every warning, and the render plan the settings give\n"
+    "  --json                     the same as one JSON object\n";
+
 }  // namespace
 
 int infoCommand(int argc, char** argv) {
+    if (wantsHelp(argc, argv, 2)) {
+        std::cout << kInfoUsage << settingsUsage();
+        return kExitOk;
+    }
     std::set<std::string> flags = settingBooleanFlags();
     flags.insert("--json");
     Args args(argc, argv, 2, settingValueFlags(), flags);

@@ -6,12 +6,13 @@
 #include <fstream>
 #include <iostream>
 
-#include "cli/args.h"
+#include "api/stop_rule.h"
+#include "common/args.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "cli/settings_flags.h"
-#include "core/error.h"
-#include "core/log.h"
+#include "common/error.h"
+#include "common/log.h"
 #include "gl/egl_context.h"
 #include "image/image_io.h"
 #include "render/renderer.h"
@@ -63,7 +64,19 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
 
 }  // namespace
 
+const char* kRenderUsage =
+    "usage: photonfarm render SCENE.gltf|SCENE.glb -o OUT.exr [-o OUT.png] [options]\n"
+    "  -o, --output FILE          an output, .exr (linear) or .png (tone-mapped); repeatable\n"
+    "  --half                     EXR as half floats\n"
+    "  --json                     print a JSON summary with per-stage GPU times\n"
+    "  --quiet                    no progress line\n"
+    "  --egl-device N --require-gpu --gpu-validation   the EGL device; refuse llvmpipe; synchronous KHR_debug\n";
+
 int renderCommand(int argc, char** argv) {
+    if (wantsHelp(argc, argv, 2)) {
+        std::cout << kRenderUsage << settingsUsage();
+        return kExitOk;
+    }
     std::set<std::string> valued = settingValueFlags();
     valued.insert({"-o", "--output", "--egl-device"});
     std::set<std::string> flags = settingBooleanFlags();
@@ -95,22 +108,21 @@ int renderCommand(int argc, char** argv) {
     Renderer renderer(scene, settings);
     Progress progress(settings.passes, settings.timeLimit, !args.flag("--quiet"));
     const auto t1 = std::chrono::steady_clock::now();
-    std::string stopReason = "passes";
+    api::StopReason stopReason = api::StopReason::kPasses;
     float errorEstimate = std::numeric_limits<float>::quiet_NaN();
     while (renderer.passes() < settings.passes) {
         renderer.renderPass();
         const double elapsed = seconds(t1);
         progress.update(renderer.passes(), elapsed);
-        // The estimate needs both halves; checking after even passes keeps them equal.
-        if (settings.targetError > 0 && renderer.passes() >= 4 && renderer.passes() % 2 == 0) {
+        // The estimate (a GPU reduction) only when the stop rule will judge it.
+        std::optional<double> estimate;
+        if (api::estimateDecides(settings, renderer.passes())) {
             errorEstimate = renderer.errorEstimate();
-            if (errorEstimate <= settings.targetError) {
-                stopReason = "targetError";
-                break;
-            }
+            if (std::isfinite(errorEstimate)) estimate = errorEstimate;
         }
-        if (settings.timeLimit > 0 && elapsed >= settings.timeLimit) {
-            stopReason = "timeLimit";
+        const api::StopReason why = api::stopAfterPass(settings, renderer.passes(), estimate, elapsed);
+        if (why != api::StopReason::kNone) {
+            stopReason = why;
             break;
         }
     }
@@ -135,7 +147,7 @@ int renderCommand(int argc, char** argv) {
     if (args.flag("--json"))
     {
         nlohmann::json summary = summaryJson(scene, settings, context->info(), stats, loadSeconds, renderSeconds, outputs);
-        summary["stopReason"] = stopReason;
+        summary["stopReason"] = std::string(api::toString(stopReason));
         summary["errorEstimate"] = std::isfinite(errorEstimate) ? nlohmann::json(errorEstimate) : nlohmann::json();
         summary["variant"] = nlohmann::json::object();
         for (const auto& [name, value] : renderer.variant()) summary["variant"][name] = value;

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf::cli {
 namespace {

@@ -8,13 +8,15 @@
 #include <filesystem>
 #include <string>
 
-#include <httplib.h>
+#include <vector>
+
+#include "api/client/server_client.h"
 
 namespace pf::cli {
 
 struct SceneUpload {
     std::string glb;                      // a .glb's bytes; empty for a .gltf
-    httplib::MultipartFormDataItems parts;  // a .gltf and its files
+    std::vector<api::FilePart> parts;     // a .gltf and its files
 };
 
 SceneUpload sceneUploadFor(const std::filesystem::path& file);

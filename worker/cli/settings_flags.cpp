@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf::cli {
 namespace {
@@ -126,5 +126,25 @@ std::set<std::string> settingValueFlags() {
 }
 
 std::set<std::string> settingBooleanFlags() { return {"--cone-filter"}; }
+
+const char* settingsUsage() {
+    return "render settings (api/render_settings.schema.json; defaults in README \"CLI\"):\n"
+           "  --width N --height N       image size (640 x 480)\n"
+           "  --passes N                 samples per pixel (16)\n"
+           "  --time-limit SECONDS       stop early after this long (0: none)\n"
+           "  --target-error E           stop at this estimated relMSE (0: never)\n"
+           "  --seed N                   random seed (1): same seed, same image\n"
+           "  --camera N                 glTF camera index (first, or a framing camera)\n"
+           "  --camera-transform \"m0 .. m15\"|@FILE.json   camera-to-world pose, column-major\n"
+           "  --time S | --frame N [--fps F]   the glTF animations at S (or N/F) seconds\n"
+           "  --animation N              which glTF animation --time plays (-1: all)\n"
+           "  --max-depth N              specular bounces per eye path (8)\n"
+           "  --exposure STOPS --tone-curve clamp|aces   PNG tone mapping\n"
+           "  --photons N --caustic-photons N --photon-bounces N   photons per pass, bounces\n"
+           "  --photon-map bitonic|stencil|counting --grid-cell SIZE   the photon map builder\n"
+           "  --estimator knn|radius|progressive --k N --radius R --alpha A --cone-filter\n"
+           "  --final-gather N --caustic-map auto|on|off\n"
+           "  --settings FILE.json       settings as JSON; flags override it\n";
+}
 
 }  // namespace pf::cli

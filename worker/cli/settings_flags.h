@@ -8,13 +8,15 @@
 #include <set>
 #include <string>
 
-#include "cli/args.h"
-#include "render_settings.h"
+#include "common/args.h"
+#include "api/render_settings.h"
 
 namespace pf::cli {
 
 std::set<std::string> settingValueFlags();    // flags that take a value, --settings too
 std::set<std::string> settingBooleanFlags();  // --cone-filter
 RenderSettings settingsFrom(const Args& args);
+// The lines of --help that list the flags above (every one of them).
+const char* settingsUsage();
 
 }  // namespace pf::cli

@@ -16,15 +16,16 @@
 #include <sstream>
 #include <thread>
 
-#include <httplib.h>
 #include <nlohmann/json.hpp>
 
-#include "cli/args.h"
+#include "api/client/server_client.h"
+#include "api/paths.h"
 #include "cli/commands.h"
 #include "cli/scene_upload.h"
 #include "cli/settings_flags.h"
-#include "core/error.h"
-#include "core/sha256.h"
+#include "common/args.h"
+#include "common/error.h"
+#include "common/sha256.h"
 
 namespace pf::cli {
 namespace {
@@ -32,7 +33,7 @@ namespace {
 const char* kUsage =
     "usage: photonfarm submit SCENE.glb|SCENE.gltf --server URL [options]\n"
     "  --token T                  client token (PHOTONFARM_CLIENT_TOKEN)\n"
-    "  --width N --passes N ...   the render settings flags of `photonfarm render`, --settings FILE.json\n"
+    "  --width N --passes N ...   the render settings flags below, --settings FILE.json\n"
     "  --priority N --name S      job or batch priority (-100..100) and name\n"
     "  --label k=v                a label (repeatable)\n"
     "  --cameras all|0,2,5        a batch: one frame per camera\n"
@@ -51,24 +52,10 @@ std::string readFile(const std::filesystem::path& path) {
     return s.str();
 }
 
-// An error answer's message, or the status.
-std::string describe(const httplib::Result& r) {
-    if (!r) return "no answer from the server (" + httplib::to_string(r.error()) + ")";
-    nlohmann::json j = nlohmann::json::parse(r->body, nullptr, false);
-    if (j.is_object() && j.contains("error") && j["error"].is_object())
-        return "HTTP " + std::to_string(r->status) + " " + j["error"].value("code", "") + ": " +
-               j["error"].value("message", "");
-    return "HTTP " + std::to_string(r->status);
-}
-
-std::unique_ptr<httplib::Client> connect(const std::string& url, const std::string& token) {
-    auto c = std::make_unique<httplib::Client>(url);
-    if (!c->is_valid()) throw SettingsError("photonfarm submit: --server " + url + " is not a usable URL");
-    if (!token.empty()) c->set_bearer_token_auth(token.c_str());
-    c->set_connection_timeout(5, 0);
-    c->set_read_timeout(60, 0);
-    c->set_write_timeout(60, 0);
-    return c;
+std::unique_ptr<api::ServerClient> connect(const std::string& url, const std::string& token) {
+    if (!api::ServerClient::usableUrl(url))
+        throw SettingsError("photonfarm submit: --server " + url + " is not a usable URL");
+    return std::make_unique<api::ServerClient>(url, token, "", api::ClientTimeouts{5, 60, 1e6});
 }
 
 // The frames flag as the API's `frames` object; null: no frames flag (one job).
@@ -125,60 +112,16 @@ nlohmann::json settingsJson(const Args& args) {
     return out;
 }
 
-struct SseEvent {
-    std::string id, type, data;
-};
-
-// Follows one event stream to its end, reconnecting with Last-Event-ID when the
-// connection drops; onEvent sees every event once. Returns when the server ends the
-// stream (the job or batch is finished) or, after repeated failures, false.
-bool follow(httplib::Client& http, const std::string& path, const std::function<void(const SseEvent&)>& onEvent) {
-    std::string lastId;
-    int failures = 0;
-    while (failures < 30) {
-        std::string buffer;
-        httplib::Headers headers;
-        if (!lastId.empty()) headers.emplace("Last-Event-ID", lastId);
-        auto r = http.Get(path, headers, [&](const char* data, size_t length) {
-            buffer.append(data, length);
-            size_t end;
-            while ((end = buffer.find("\n\n")) != std::string::npos) {
-                SseEvent e;
-                std::stringstream block(buffer.substr(0, end));
-                buffer.erase(0, end + 2);
-                std::string line;
-                while (std::getline(block, line)) {
-                    if (line.rfind("id: ", 0) == 0) e.id = line.substr(4);
-                    else if (line.rfind("event: ", 0) == 0) e.type = line.substr(7);
-                    else if (line.rfind("data: ", 0) == 0) e.data += line.substr(6);
-                }
-                if (e.type.empty()) continue;  // a keep-alive comment
-                if (!e.id.empty()) lastId = e.id;
-                onEvent(e);
-            }
-            return true;
-        });
-        if (r && r->status == 200) return true;
-        if (r && r->status >= 400 && r->status < 500) {
-            std::fprintf(stderr, "photonfarm submit: events: %s\n", describe(r).c_str());
-            return false;
-        }
-        ++failures;
-        std::this_thread::sleep_for(std::chrono::milliseconds(std::min(250 * failures, 5000)));
-    }
-    return false;
-}
-
-bool download(httplib::Client& http, const std::string& path, const std::filesystem::path& file) {
+bool download(api::ServerClient& http, const std::string& path, const std::filesystem::path& file) {
     for (int attempt = 0; attempt < 5; ++attempt) {
-        auto r = http.Get(path);
-        if (r && r->status == 200) {
+        const api::Reply r = http.get(path);
+        if (r.status == 200) {
             const std::filesystem::path tmp = file.string() + ".part";
-            std::ofstream(tmp, std::ios::binary).write(r->body.data(), std::streamsize(r->body.size()));
+            std::ofstream(tmp, std::ios::binary).write(r.body.data(), std::streamsize(r.body.size()));
             std::filesystem::rename(tmp, file);
             return true;
         }
-        if (r && r->status >= 400 && r->status < 500) break;
+        if (r.status >= 400 && r.status < 500) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(250 << attempt));
     }
     std::fprintf(stderr, "photonfarm submit: could not download %s\n", path.c_str());
@@ -194,11 +137,11 @@ std::string frameFile(int frame) {
 }  // namespace
 
 int submitCommand(int argc, char** argv) {
-    for (int i = 2; i < argc; ++i)
-        if (std::string(argv[i]) == "--help") {
-            std::fputs(kUsage, stdout);
-            return kExitOk;
-        }
+    if (wantsHelp(argc, argv, 2)) {
+        std::fputs(kUsage, stdout);
+        std::fputs(settingsUsage(), stdout);
+        return kExitOk;
+    }
     std::set<std::string> valued = settingValueFlags();
     valued.insert({"--server", "--token", "--priority", "--name", "--label", "--cameras", "--transforms",
                    "--animation-frames", "--output"});
@@ -231,36 +174,35 @@ int submitCommand(int argc, char** argv) {
     if (output) std::filesystem::create_directories(*output);
 
     auto http = connect(url, token);
-    auto scene = upload.parts.empty() ? http->Post("/api/v1/scenes", upload.glb, "application/octet-stream")
-                                      : http->Post("/api/v1/scenes", upload.parts);
-    if (!scene || (scene->status != 200 && scene->status != 201)) {
-        std::fprintf(stderr, "photonfarm submit: scene upload: %s\n", describe(scene).c_str());
-        return scene && scene->status >= 400 && scene->status < 500 && scene->status != 401 && scene->status != 403
-                   ? kExitScene
-                   : scene && (scene->status == 401 || scene->status == 403) ? kExitUsage : kExitFailure;
+    const api::Reply scene = upload.parts.empty() ? http->uploadScene(upload.glb) : http->uploadScene(upload.parts);
+    if (scene.status != 200 && scene.status != 201) {
+        std::fprintf(stderr, "photonfarm submit: scene upload: %s\n", scene.describe().c_str());
+        return scene.status >= 400 && scene.status < 500 && scene.status != 401 && scene.status != 403 ? kExitScene
+               : scene.status == 401 || scene.status == 403                                      ? kExitUsage
+                                                                                                 : kExitFailure;
     }
-    const std::string sceneId = nlohmann::json::parse(scene->body).value("id", "");
+    const std::string sceneId = nlohmann::json::parse(scene.body).value("id", "");
     body["scene"] = sceneId;
 
     Sha256 hash;
     hash.update(sceneId + "\n" + body.dump());
     const std::string key = hash.finishHex();
-    const std::string collection = batch ? "/api/v1/batches" : "/api/v1/jobs";
-    auto created = http->Post(collection, {{"Idempotency-Key", "submit-" + key}}, body.dump(), "application/json");
-    if (!created || (created->status != 200 && created->status != 201)) {
-        std::fprintf(stderr, "photonfarm submit: %s\n", describe(created).c_str());
-        return created && created->status >= 400 && created->status < 500 ? kExitUsage : kExitFailure;
+    const std::string& collection = batch ? api::paths::kBatches : api::paths::kJobs;
+    const api::Reply created = http->create(collection, body, "submit-" + key);
+    if (created.status != 200 && created.status != 201) {
+        std::fprintf(stderr, "photonfarm submit: %s\n", created.describe().c_str());
+        return created.status >= 400 && created.status < 500 ? kExitUsage : kExitFailure;
     }
-    const nlohmann::json record = nlohmann::json::parse(created->body);
+    const nlohmann::json record = nlohmann::json::parse(created.body);
     const std::string id = record.value("id", "");
-    const std::string self = collection + "/" + id;
+    const std::string self = api::paths::item(collection, id);
     // frame → job id, in frame order (a lone job is frame 0).
     std::vector<std::string> jobIds;
     if (batch) jobIds = record["jobs"].get<std::vector<std::string>>();
     else jobIds = {id};
     if (!json) {
         std::printf("%s %s%s: %zu frame(s), scene %s\n", batch ? "batch" : "job", id.c_str(),
-                    created->status == 200 ? " (already submitted)" : "", jobIds.size(), sceneId.c_str());
+                    created.status == 200 ? " (already submitted)" : "", jobIds.size(), sceneId.c_str());
         std::printf("  status  %s%s\n  events  %s%s/events\n", url.c_str(), self.c_str(), url.c_str(), self.c_str());
         if (batch) std::printf("  results %s%s/results\n  zip     %s%s/results.zip\n", url.c_str(), self.c_str(), url.c_str(), self.c_str());
         else std::printf("  result  %s%s/result.exr\n", url.c_str(), self.c_str());
@@ -275,10 +217,10 @@ int submitCommand(int argc, char** argv) {
         auto fetch = [&](int frame) {
             if (!output || files.count(frame)) return;
             const std::filesystem::path file = std::filesystem::path(*output) / (batch ? frameFile(frame) : "result.exr");
-            if (download(*downloads, "/api/v1/jobs/" + jobIds[size_t(frame)] + "/result.exr", file))
+            if (download(*downloads, api::paths::jobResultExr(jobIds[size_t(frame)]), file))
                 files[frame] = file.string();
         };
-        const bool ended = follow(*http, self + "/events", [&](const SseEvent& e) {
+        const api::Reply stream = http->follow(api::paths::events(self), [&](const api::SseEvent& e) {
             nlohmann::json data = nlohmann::json::parse(e.data, nullptr, false);
             if (!data.is_object()) return;
             if (batch && e.type == "frame") {
@@ -296,17 +238,20 @@ int submitCommand(int argc, char** argv) {
                 if (states[0] == "done") fetch(0);
             }
         });
+        if (stream.status >= 400 && stream.status < 500)
+            std::fprintf(stderr, "photonfarm submit: events: %s\n", stream.describe().c_str());
+        const bool ended = stream.status == 200;
         // The final word is the record itself (a frame finished before we connected
         // is in the stream too, but this also covers a stream that could not be read).
-        auto final = http->Get(self);
-        if (!ended || !final || final->status != 200) {
-            std::fprintf(stderr, "photonfarm submit: lost the server while waiting: %s\n", describe(final).c_str());
+        const api::Reply final = http->get(self);
+        if (!ended || final.status != 200) {
+            std::fprintf(stderr, "photonfarm submit: lost the server while waiting: %s\n", final.describe().c_str());
             return kExitFailure;
         }
         if (batch) {
-            auto listing = http->Get(self + "/results");
+            const api::Reply listing = http->get(self + "/results");
             const nlohmann::json listed =
-                listing && listing->status == 200 ? nlohmann::json::parse(listing->body) : nlohmann::json::object();
+                listing.status == 200 ? nlohmann::json::parse(listing.body) : nlohmann::json::object();
             if (listed.contains("frames"))
                 for (const auto& f : listed["frames"]) {
                     const int frame = f.value("frame", 0);
@@ -314,7 +259,7 @@ int submitCommand(int argc, char** argv) {
                     if (states[frame] == "done") fetch(frame);
                 }
         } else {
-            states[0] = nlohmann::json::parse(final->body).value("state", "");
+            states[0] = nlohmann::json::parse(final.body).value("state", "");
             if (states[0] == "done") fetch(0);
         }
         for (size_t i = 0; i < jobIds.size(); ++i)
@@ -322,7 +267,7 @@ int submitCommand(int argc, char** argv) {
     }
     if (json) {
         nlohmann::json out = {{"scene", sceneId}, {batch ? "batch" : "job", id}, {"url", url + self},
-                              {"replayed", created->status == 200}, {"frames", nlohmann::json::array()}};
+                              {"replayed", created.status == 200}, {"frames", nlohmann::json::array()}};
         for (size_t i = 0; i < jobIds.size(); ++i) {
             nlohmann::json f = {{"frame", i}, {"job", jobIds[i]}};
             if (wait) f["state"] = states[int(i)];

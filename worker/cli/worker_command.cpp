@@ -1,14 +1,15 @@
 // photonfarm worker --server URL [options]: serve render jobs from a photonfarm server
 // (worker/service/worker_service.h).
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <cstdlib>
 #include <unistd.h>
 
-#include "cli/args.h"
+#include "common/args.h"
 #include "cli/commands.h"
-#include "core/error.h"
-#include "core/log.h"
+#include "common/error.h"
+#include "common/log.h"
 #include "service/worker_service.h"
 
 namespace pf::cli {
@@ -20,9 +21,31 @@ void onSignal(int) {
     if (g_worker) g_worker->stop();  // only sets an atomic flag
 }
 
+const char* kUsage =
+    "usage: photonfarm worker --server URL [options]\n"
+    "  render jobs leased from a photonfarm server (worker/service/worker_service.h)\n"
+    "  --server URL               the server, http:// or https://\n"
+    "  --token T                  worker token (PHOTONFARM_WORKER_TOKEN)\n"
+    "  --ca-cert FILE             PEM CA certificates for an https:// server (PHOTONFARM_CA_CERT; else the system's)\n"
+    "  --name NAME                shown in GET /api/v1/workers (host:pid)\n"
+    "  --require-gpu              refuse a software renderer (llvmpipe)\n"
+    "  --egl-device N             the EGL device (PHOTONFARM_EGL_DEVICE)\n"
+    "  --checkpoint-every S       upload a checkpoint every S seconds; 0: after every pass (30)\n"
+    "  --preview-every S          previews and progressive tiles at most every S seconds (0.5)\n"
+    "  --tile-size N              progressive tiles of N x N pixels, even, 8..512 (64)\n"
+    "  --tile-threshold X         skip a tile whose mean relative change is below X, 0..1 (0.01)\n"
+    "  --poll-seconds S           long-poll wait per lease request, 0..30 (10)\n"
+    "  --max-jobs N               exit after N jobs; 0: never (0)\n"
+    "  --cache-dir DIR            scene cache and scratch files (the system's temp folder)\n"
+    "  --log-format text|json     log lines as text or JSON objects (PHOTONFARM_LOG_FORMAT, text)\n";
+
 }  // namespace
 
 int workerCommand(int argc, char** argv) {
+    if (wantsHelp(argc, argv, 2)) {
+        std::fputs(kUsage, stdout);
+        return kExitOk;
+    }
     Args args(argc, argv, 2,
               {"--server", "--token", "--name", "--checkpoint-every", "--preview-every", "--poll-seconds",
                "--max-jobs", "--cache-dir", "--egl-device", "--tile-size", "--tile-threshold", "--log-format", "--ca-cert"},

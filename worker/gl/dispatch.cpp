@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "core/check.h"
+#include "common/check.h"
 #include "gl/gl_debug.h"
 #include "shared/bindings.h"
 

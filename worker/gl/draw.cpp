@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "core/check.h"
+#include "common/check.h"
 #include "gl/dispatch.h"
 #include "gl/gl_debug.h"
 

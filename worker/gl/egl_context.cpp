@@ -7,8 +7,8 @@
 #include <cstring>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/log.h"
+#include "common/error.h"
+#include "common/log.h"
 #include "gl/gl.h"
 #include "gl/gl_debug.h"
 

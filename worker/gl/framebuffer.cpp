@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf::gl {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <sstream>
 
-#include "core/error.h"
-#include "core/log.h"
+#include "common/error.h"
+#include "common/log.h"
 #include "gl/gl.h"
 
 namespace pf::gl {

@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf::shaders {
 struct EmbeddedFile {

@@ -1,7 +1,7 @@
 #include "gl/shader_stage.h"
 
-#include "core/error.h"
-#include "core/log.h"
+#include "common/error.h"
+#include "common/log.h"
 #include "gl/gl_debug.h"
 
 namespace pf::gl {

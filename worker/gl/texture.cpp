@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "core/check.h"
+#include "common/check.h"
 
 namespace pf::gl {
 

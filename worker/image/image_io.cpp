@@ -4,7 +4,7 @@
 
 #include <unistd.h>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf {
 namespace {

@@ -1,6 +1,6 @@
 #include "photons/bitonic_builder.h"
 
-#include "core/check.h"
+#include "common/check.h"
 
 namespace pf {
 

@@ -3,8 +3,8 @@
 #include <bit>
 #include <string>
 
-#include "core/check.h"
-#include "core/error.h"
+#include "common/check.h"
+#include "common/error.h"
 #include "gl/dispatch.h"
 #include "photons/grow_buffer.h"
 #include "shared/bindings.h"

@@ -1,6 +1,6 @@
 #include "photons/counting_builder.h"
 
-#include "core/check.h"
+#include "common/check.h"
 #include "photons/grow_buffer.h"
 
 namespace pf {

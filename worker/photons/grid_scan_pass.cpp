@@ -1,6 +1,6 @@
 #include "photons/grid_scan_pass.h"
 
-#include "core/check.h"
+#include "common/check.h"
 #include "gl/dispatch.h"
 #include "photons/grow_buffer.h"
 

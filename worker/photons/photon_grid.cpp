@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/check.h"
+#include "common/check.h"
 
 namespace pf {
 

@@ -1,6 +1,6 @@
 #include "photons/photon_map_builder.h"
 
-#include "core/error.h"
+#include "common/error.h"
 #include "photons/bitonic_builder.h"
 #include "photons/counting_builder.h"
 #include "photons/grow_buffer.h"

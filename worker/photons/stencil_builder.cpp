@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "core/check.h"
-#include "core/error.h"
+#include "common/check.h"
+#include "common/error.h"
 #include "gl/draw.h"
 #include "gl/framebuffer.h"
 #include "photons/grow_buffer.h"

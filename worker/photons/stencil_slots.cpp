@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "core/check.h"
-#include "core/error.h"
+#include "common/check.h"
+#include "common/error.h"
 
 namespace pf {
 

@@ -4,7 +4,7 @@
 
 #include "gl/gpu_types.h"
 #include "render/scene_packing.h"
-#include "render_settings.h"
+#include "api/render_settings.h"
 #include "scene/scene.h"
 
 namespace pf {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/log.h"
+#include "common/log.h"
 #include "gl/dispatch.h"
 
 namespace pf {

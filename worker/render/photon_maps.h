@@ -16,7 +16,7 @@
 #include "photons/photon_map_builder.h"
 #include "photons/photon_tracer.h"
 #include "render/scene_packing.h"
-#include "render_settings.h"
+#include "api/render_settings.h"
 
 namespace pf {
 

@@ -11,7 +11,7 @@
 
 #include "gl/shader_library.h"
 #include "render/scene_packing.h"
-#include "render_settings.h"
+#include "api/render_settings.h"
 
 namespace pf {
 

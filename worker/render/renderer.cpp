@@ -4,8 +4,8 @@
 #include <limits>
 
 #include "bvh/bvh_builder.h"
-#include "core/error.h"
-#include "core/log.h"
+#include "common/error.h"
+#include "common/log.h"
 #include "gl/gpu_types.h"
 #include "render/frame_constants.h"
 #include "render/render_plan.h"

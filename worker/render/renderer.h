@@ -17,7 +17,7 @@
 #include "render/photon_maps.h"
 #include "render/render_plan.h"
 #include "render/scene_packing.h"
-#include "render_settings.h"
+#include "api/render_settings.h"
 #include "scene/scene.h"
 
 namespace pf {

@@ -3,7 +3,7 @@
 // loader call that renders with settings goes through loadOptionsFor(settings).
 #pragma once
 
-#include "render_settings.h"
+#include "api/render_settings.h"
 #include "scene/gltf_loader.h"
 
 namespace pf {

@@ -1,6 +1,6 @@
 #include "render/tile_packer.h"
 
-#include "core/error.h"
+#include "common/error.h"
 #include "gl/dispatch.h"
 #include "shared/bindings.h"
 

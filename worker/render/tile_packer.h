@@ -1,7 +1,7 @@
 // Progressive tiles on the GPU: packs the image so far (the renderer's resolved mean,
 // linear radiance) into half-float RGB tiles of T×T pixels, measures per tile how much
 // it changed since the tile was last taken for sending (both kept on the device), and
-// compacts the chosen tiles into wire records (worker/service/tile_format.h) that the
+// compacts the chosen tiles into wire records (api/tile_set.h) that the
 // host reads back in one range. The host reads only the per-tile change array and that
 // range; choosing the tiles (selectTiles) is the host's, between the two.
 //

@@ -1,3 +1,5 @@
+# Scene loading and validation: a GL-free library (photonfarm_scene) that the server
+# (upload checks) and the engine both use.
 # tinygltf is compiled here (tiny_gltf_impl.cpp) against Debian's stb, rather than
 # linked as Debian's shared library, so the fuzzer instruments its parser too.
 # The list is also published as a global property for tests/fuzz, which compiles the
@@ -21,12 +23,15 @@ set(scene_sources
   scene.cpp
   scene_summary.cpp
   tiny_gltf_impl.cpp)
-target_sources(photonfarm_engine PRIVATE ${scene_sources})
-target_include_directories(photonfarm_engine PRIVATE /usr/include/stb)
+add_library(photonfarm_scene STATIC ${scene_sources})
+target_include_directories(photonfarm_scene PUBLIC ${PROJECT_SOURCE_DIR}/worker PRIVATE /usr/include/stb)
+target_link_libraries(photonfarm_scene PUBLIC photonfarm_common glm::glm nlohmann_json::nlohmann_json
+                      PRIVATE photonfarm_warnings)
+target_compile_definitions(photonfarm_scene PUBLIC GLM_FORCE_XYZW_ONLY)
 # Third-party code: its warnings are not ours to fix.
 set_source_files_properties(tiny_gltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
 
-# The fuzzer builds the loader on its own: scene sources plus what they use of core/.
+# The fuzzer builds the loader on its own: scene sources plus what they use of common/.
 list(TRANSFORM scene_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set_property(GLOBAL PROPERTY PHOTONFARM_SCENE_SOURCES ${scene_sources}
-             ${CMAKE_CURRENT_SOURCE_DIR}/../core/sha256.cpp)
+             ${PROJECT_SOURCE_DIR}/common/sha256.cpp)

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <system_error>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/tiny_gltf_config.h"
 
 namespace pf {

@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf {
 namespace {

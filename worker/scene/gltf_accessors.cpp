@@ -4,7 +4,7 @@
 #include <cstring>
 #include <initializer_list>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf::gltf {
 namespace {

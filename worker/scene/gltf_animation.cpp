@@ -4,7 +4,7 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/gltf_accessors.h"
 
 namespace pf::gltf {

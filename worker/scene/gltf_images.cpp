@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/tiny_gltf_config.h"
 
 namespace pf {

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/gltf_values.h"
 
 namespace pf::gltf {

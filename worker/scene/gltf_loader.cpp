@@ -6,9 +6,9 @@
 #include <new>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/log.h"
-#include "core/sha256.h"
+#include "common/error.h"
+#include "common/log.h"
+#include "common/sha256.h"
 #include "scene/file_access_policy.h"
 #include "scene/gltf_animation.h"
 #include "scene/glb_container.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/gltf_textures.h"
 #include "scene/gltf_values.h"
 

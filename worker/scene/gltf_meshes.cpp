@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/gltf_accessors.h"
 
 namespace pf::gltf {

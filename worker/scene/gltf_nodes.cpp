@@ -4,7 +4,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf::gltf {
 namespace {

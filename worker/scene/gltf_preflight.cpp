@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/file_access_policy.h"
 
 namespace pf {

@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf::gltf {
 namespace {

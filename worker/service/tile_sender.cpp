@@ -3,16 +3,15 @@
 #include <algorithm>
 #include <thread>
 
-#include "core/log.h"
+#include "api/tile_set.h"
+#include "common/log.h"
 #include "render/renderer.h"
-#include "service/server_client.h"
-#include "service/tile_format.h"
 
 namespace pf::service {
 namespace {
 
 // The wait a 429 asks for: the error's details.retryAfterMs, else Retry-After (s).
-double retryAfter(const Reply& r) {
+double retryAfter(const api::Reply& r) {
     const nlohmann::json j = r.json();
     if (j.is_object() && j.contains("error") && j["error"].is_object()) {
         const auto& d = j["error"].value("details", nlohmann::json());
@@ -32,16 +31,16 @@ TileSender::TileSender(uint32_t width, uint32_t height, const TileOptions& optio
       m_mustSend(m_packer.tileCount(), 1),
       m_next(std::chrono::steady_clock::now()) {}
 
-int TileSender::send(Renderer& renderer, ServerClient& client, const std::string& leaseId, int pass, bool final,
+int TileSender::send(Renderer& renderer, api::WorkerApi& client, const std::string& leaseId, int pass, bool final,
                      double* retryAfterSeconds) {
     const std::vector<float> change = m_packer.measure(renderer.resolvedMean());
     const std::vector<uint32_t> tiles = selectTiles(change, m_mustSend, m_options.threshold, final);
     if (tiles.empty()) return kNothingToSend;
-    TileSetHeader header{m_packer.width(), m_packer.height(), m_packer.tileSize(), uint32_t(pass),
+    api::TileSetHeader header{m_packer.width(), m_packer.height(), m_packer.tileSize(), uint32_t(pass),
                          uint32_t(tiles.size()), 0};
-    std::string body = encodeTileHeader(header);
+    std::string body = api::encodeTileHeader(header);
     body += m_packer.take(tiles);  // from here these tiles' reference is what is sent
-    const Reply r = client.postTiles(leaseId, body);
+    const api::Reply r = client.postTiles(leaseId, body);
     const bool delivered = r.status == 204;
     for (uint32_t t : tiles) m_mustSend[t] = delivered ? 0 : 1;
     if (delivered) m_tilesSent += tiles.size();
@@ -51,7 +50,7 @@ int TileSender::send(Renderer& renderer, ServerClient& client, const std::string
     return r.status;
 }
 
-int TileSender::afterPass(Renderer& renderer, ServerClient& client, const std::string& leaseId, int pass,
+int TileSender::afterPass(Renderer& renderer, api::WorkerApi& client, const std::string& leaseId, int pass,
                           bool final) {
     using namespace std::chrono;
     if (!final && steady_clock::now() < m_next) return 0;

@@ -1,6 +1,6 @@
 // The worker's progressive tiles for one lease (POST /api/v1/leases/{id}/tiles): after
 // a pass, when the preview interval has passed, the tiles that changed (TilePacker on
-// the GPU) go to the server in one tile set (tile_format.h). Every tile is sent at
+// the GPU) go to the server in one tile set (api/tile_set.h). Every tile is sent at
 // least once, and again at the end of the job when it changed at all, so the tiles
 // delivered add up to the final image. A refused upload (429, the server away) puts
 // its tiles back on the must-send list and is not retried: the next pass sends the
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "api/client/server_client.h"
 #include "render/tile_packer.h"
 
 namespace pf {
@@ -19,8 +20,6 @@ class Renderer;
 }
 
 namespace pf::service {
-
-class ServerClient;
 
 struct TileOptions {
     uint32_t tileSize = 64;
@@ -35,12 +34,12 @@ public:
     // Sends the changed tiles when due (or, with final, every tile not yet delivered
     // as it is now, retried through 429s and the server being away). Returns the HTTP
     // status of the upload, 0 when none was made or the server did not answer.
-    int afterPass(Renderer& renderer, ServerClient& client, const std::string& leaseId, int pass, bool final);
+    int afterPass(Renderer& renderer, api::WorkerApi& client, const std::string& leaseId, int pass, bool final);
 
     uint64_t tilesSent() const { return m_tilesSent; }
 
 private:
-    int send(Renderer& renderer, ServerClient& client, const std::string& leaseId, int pass, bool final,
+    int send(Renderer& renderer, api::WorkerApi& client, const std::string& leaseId, int pass, bool final,
              double* retryAfterSeconds);
 
     TileOptions m_options;

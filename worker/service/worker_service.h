@@ -9,26 +9,15 @@
 // The server being away is normal: every call has a deadline and retries with
 // exponential backoff, and rendering continues while heartbeats fail — until nothing
 // has been confirmed for longer than the lease: then the job pauses until the server
-// answers whether the lease still lives (keepLease). Render errors are reported with
+// answers whether the lease still lives (LeaseKeeper). Render errors are reported with
 // /fail so the job is retried elsewhere.
 #pragma once
 
 #include <atomic>
-#include <chrono>
 #include <filesystem>
-#include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-namespace pf {
-class Renderer;
-}
-
 namespace pf::service {
-
-class ServerClient;
-struct Reply;
 
 struct WorkerOptions {
     std::string serverUrl;
@@ -46,6 +35,8 @@ struct WorkerOptions {
     std::filesystem::path cacheDir;
 };
 
+// The EGL context, the registration and the renderer around WorkerLoop
+// (worker_loop.h), which holds the loop's states, heartbeats and back-offs.
 class WorkerService {
 public:
     explicit WorkerService(WorkerOptions options);
@@ -55,29 +46,7 @@ public:
     void stop() { m_stop = true; }
 
 private:
-    // The lease as this worker knows it: when the server last confirmed it (steady clock).
-    struct LeaseKeeper {
-        std::string leaseId, jobId;
-        double leaseSeconds = 30;
-        std::chrono::steady_clock::time_point confirmed;
-    };
-    // What a heartbeat reports of the pass just finished.
-    struct PassReport {
-        int passes = 0;
-        std::optional<double> errorEstimate, seconds, photonsPerSecond;
-    };
-    bool registerWithServer(class ServerClient& client, const nlohmann::json& registration);
-    void runLease(class ServerClient& client, const nlohmann::json& lease);
-    Reply keepLease(ServerClient& client, LeaseKeeper& keeper, const PassReport& pass);
-    std::string sceneBytes(class ServerClient& client, const nlohmann::json& scene);
-    // Progressive tiles after a pass (tile_sender.h); throws when the lease ended.
-    void sendTiles(class TileSender& tiles, class ServerClient& client, const std::string& leaseId,
-                   Renderer& renderer, bool final);
-    void backoff(int& delayMs);
-    void waitOutQuarantine(const struct Reply& reply, int& delayMs);
-
     WorkerOptions m_options;
-    std::string m_workerId;
     std::atomic<bool> m_stop{false};
 };
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "gl/buffer.h"
 #include "gl/dispatch.h"
 #include "shared/bindings.h"

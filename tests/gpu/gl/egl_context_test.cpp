@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "gl/egl_context.h"
 #include "gl/gl.h"
 #include "support/gpu_context.h"

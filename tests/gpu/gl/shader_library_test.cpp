@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "gl/compute_program.h"
 #include "gl/shader_library.h"
 #include "support/gpu_context.h"

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "gl/buffer.h"
 #include "gl/gl.h"
 #include "photon_cases.h"

@@ -9,7 +9,7 @@
 #include <limits>
 #include <string>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "gl/buffer.h"
 #include "photon_cases.h"
 #include "photons/photon_grid.h"

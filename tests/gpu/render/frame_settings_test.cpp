@@ -10,7 +10,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "render/renderer.h"
 #include "render/settings_pose.h"
 #include "scene/camera_selection.h"

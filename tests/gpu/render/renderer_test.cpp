@@ -6,7 +6,7 @@
 #include <fstream>
 #include <numeric>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "render/renderer.h"
 #include "scene/gltf_loader.h"
 #include "support/gpu_context.h"

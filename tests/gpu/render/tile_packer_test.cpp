@@ -8,10 +8,10 @@
 #include <cstring>
 #include <set>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "gl/buffer.h"
 #include "render/tile_packer.h"
-#include "service/tile_format.h"
+#include "api/tile_set.h"
 #include "support/gpu_context.h"
 
 namespace pf {
@@ -35,7 +35,7 @@ std::vector<uint16_t> cpuTile(const std::vector<float>& rgb, const TileRect& r) 
     for (uint32_t y = 0; y < r.h; ++y)
         for (uint32_t x = 0; x < r.w; ++x)
             for (int c = 0; c < 3; ++c)
-                out.push_back(service::floatToHalf(rgb[3 * ((size_t(r.ty) * kTile + y) * kWidth + r.tx * kTile + x) + c]));
+                out.push_back(api::floatToHalf(rgb[3 * ((size_t(r.ty) * kTile + y) * kWidth + r.tx * kTile + x) + c]));
     return out;
 }
 
@@ -46,7 +46,7 @@ double cpuChange(const std::vector<uint16_t>& cur, const std::vector<uint16_t>& 
     for (size_t p = 0; p < pixels; ++p) {
         double difference = 0, scale = 0;
         for (int c = 0; c < 3; ++c) {
-            const double a = service::halfToFloat(cur[3 * p + c]), b = service::halfToFloat(ref[3 * p + c]);
+            const double a = api::halfToFloat(cur[3 * p + c]), b = api::halfToFloat(ref[3 * p + c]);
             difference += std::fabs(a - b);
             scale += std::max(std::fabs(a), std::fabs(b));
         }
@@ -56,20 +56,20 @@ double cpuChange(const std::vector<uint16_t>& cur, const std::vector<uint16_t>& 
 }
 
 struct Parsed {
-    service::TileSetHeader header;
-    std::vector<service::TileRecord> records;
+    api::TileSetHeader header;
+    std::vector<api::TileRecord> records;
     std::string bytes;  // owns what records view
 };
 
 Parsed parse(const TilePacker& packer, const std::string& records, uint32_t count) {
     Parsed p;
-    p.bytes = service::encodeTileHeader({kWidth, kHeight, packer.tileSize(), 3, count, 0}) + records;
-    const service::TileCheck check = service::checkTileSet(p.bytes, kWidth, kHeight, 10, &p.header, &p.records);
+    p.bytes = api::encodeTileHeader({kWidth, kHeight, packer.tileSize(), 3, count, 0}) + records;
+    const api::TileCheck check = api::checkTileSet(p.bytes, kWidth, kHeight, 10, &p.header, &p.records);
     EXPECT_TRUE(check) << check.message;
     return p;
 }
 
-std::vector<uint16_t> halfsOf(const service::TileRecord& r) {
+std::vector<uint16_t> halfsOf(const api::TileRecord& r) {
     std::vector<uint16_t> out(size_t(r.w) * r.h * 3);
     std::memcpy(out.data(), r.data.data(), out.size() * 2);
     return out;
@@ -116,8 +116,8 @@ TEST(TilePacker, PackMeasureChooseAndCompactMatchTheCpuReference) {
     }
     EXPECT_GE(double(exact), 0.99 * double(total)) << "round to nearest even, as packHalf2x16";
     EXPECT_EQ(halfsOf(first.records[0])[7], 0) << "NaN packs as 0";
-    EXPECT_EQ(service::halfToFloat(halfsOf(first.records[0])[8]), 65504.0f) << "saturated";
-    EXPECT_EQ(halfsOf(first.records[0])[9], service::floatToHalf(3.0e-6f)) << "subnormal";
+    EXPECT_EQ(api::halfToFloat(halfsOf(first.records[0])[8]), 65504.0f) << "saturated";
+    EXPECT_EQ(halfsOf(first.records[0])[9], api::floatToHalf(3.0e-6f)) << "subnormal";
     EXPECT_EQ(halfsOf(first.records[0])[9], 50) << "3e-6 * 2^24 = 50.3";
 
     // Nothing changed: every change is exactly zero, nothing chosen even at the end.

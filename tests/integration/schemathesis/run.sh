@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # schemathesis (PyPI, pinned below) against the live server from api/openapi.yaml: the
 # client and public routes with a client token, the worker routes with a worker token.
-# Installs into a venv under the build folder (PyPI only) the first time.
+# Installs into a venv under the build folder (PyPI only) the first time
+# (tests/support/python-venv.sh, which pins the version).
 #   usage: run.sh SERVER_BINARY SOURCE_DIR BUILD_DIR
 # Excluded, and why:
 #   GET /api/v1/jobs/{id}/events  an event stream that lasts until its job ends (no
@@ -23,12 +24,7 @@
 # close race its answer. The examples and fuzzing phases cover every declared operation.
 set -euo pipefail
 server=$1 source=$2 build=$3
-version=4.32.5
-venv=$build/schemathesis-venv
-if ! "$venv/bin/schemathesis" --version 2>/dev/null | grep -q "$version"; then
-  python3 -m venv "$venv"
-  "$venv/bin/pip" install --quiet --disable-pip-version-check --index-url https://pypi.org/simple "schemathesis==$version"
-fi
+venv=$(bash "$source/tests/support/python-venv.sh" "$build")
 
 work=$(mktemp -d "$build/schemathesis-run.XXXXXX")
 trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "$work"' EXIT

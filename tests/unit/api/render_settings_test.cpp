@@ -3,8 +3,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "core/error.h"
-#include "render_settings.h"
+#include "common/error.h"
+#include "api/render_settings.h"
 #include "support/test_paths.h"
 
 namespace pf {

@@ -2,7 +2,7 @@
 // laid out over rows within the largest framebuffer, or a SettingsError.
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "photons/stencil_slots.h"
 
 namespace pf {

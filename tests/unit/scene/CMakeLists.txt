@@ -8,7 +8,6 @@ photonfarm_add_test(scene_tests LABEL unit SOURCES
   gltf_loader_materials_test.cpp
   gltf_loader_scenes_test.cpp
   gltf_loader_security_test.cpp
-  scene_summary_test.cpp
-  sha256_test.cpp)
+  scene_summary_test.cpp)
 target_link_libraries(scene_tests PRIVATE ZLIB::ZLIB)
 target_include_directories(scene_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "gltf_test_builder.h"
 #include "scene/gltf_loader.h"
 #include "scene/gltf_textures.h"

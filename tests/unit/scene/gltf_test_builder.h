@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
+#include "common/error.h"
 #include "scene/gltf_loader.h"
 
 // Runs statement, expecting a pf::SceneError whose message contains part.

@@ -1,12 +1,20 @@
-#include "cli/args.h"
+#include "common/args.h"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
-#include "core/error.h"
+#include "common/error.h"
 
 namespace pf::cli {
+
+bool wantsHelp(int argc, char** argv, int first) {
+    for (int i = first; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--help" || a == "-h") return true;
+    }
+    return false;
+}
 
 Args::Args(int argc, char** argv, int first, const std::set<std::string>& valued,
            const std::set<std::string>& flags) {

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/log.h"
+#include "common/log.h"
 
 namespace pf::log {
 namespace {

@@ -11,6 +11,10 @@
 
 namespace pf::cli {
 
+// Whether argv[first..] asks for --help (or -h): the command prints its usage on
+// stdout and exits 0 before it parses anything else.
+bool wantsHelp(int argc, char** argv, int first);
+
 class Args {
 public:
     // `valued` lists options that take a value ("--width"), `flags` those that do not.

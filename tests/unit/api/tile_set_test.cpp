@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "service/tile_format.h"
+#include "api/tile_set.h"
 
-namespace pf::service {
+namespace pf::api {
 namespace {
 
 TEST(TileFormat, EveryFiniteHalfSurvivesTheRoundTrip) {
@@ -94,4 +94,4 @@ TEST(TileFormat, CorruptedSetsAreRefusedOrStayInBounds) {
 }
 
 }  // namespace
-}  // namespace pf::service
+}  // namespace pf::api

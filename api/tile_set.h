@@ -11,7 +11,7 @@
 //                      zero bytes to a multiple of 4
 //
 // Tile (tx, ty) covers pixels [tx*T, tx*T + w) × [ty*T, ty*T + h), where w and h are T
-// except in the last column and row. Header-only so the server needs no GL code.
+// except in the last column and row. Header-only; part of api/, so the server needs no engine code.
 #pragma once
 
 #include <cmath>
@@ -23,7 +23,9 @@
 #include <utility>
 #include <vector>
 
-namespace pf::service {
+#include "api/error_code.h"
+
+namespace pf::api {
 
 constexpr size_t kTileHeaderBytes = 32;
 constexpr size_t kTileRecordHeaderBytes = 16;
@@ -109,7 +111,8 @@ inline uint16_t floatToHalf(float f) {
 // image allows), error code and message. status 0: accepted.
 struct TileCheck {
     int status = 0;
-    std::string code, message;
+    ErrorCode code = ErrorCode::kInvalidTiles;
+    std::string message;
     explicit operator bool() const { return status == 0; }
 };
 
@@ -118,7 +121,7 @@ struct TileCheck {
 // no tile twice, padding zero, every half finite, nothing after the last record.
 inline TileCheck checkTileSet(std::string_view bytes, uint32_t width, uint32_t height, uint32_t maxPass,
                               TileSetHeader* header, std::vector<TileRecord>* records) {
-    auto bad = [](std::string message) { return TileCheck{400, "invalid_tiles", std::move(message)}; };
+    auto bad = [](std::string message) { return TileCheck{400, ErrorCode::kInvalidTiles, std::move(message)}; };
     if (bytes.size() < kTileHeaderBytes || bytes.substr(0, 4) != "PFT1") return bad("not a photonfarm tile set (magic PFT1)");
     TileSetHeader h;
     h.width = getU32(bytes, 4);
@@ -138,10 +141,10 @@ inline TileCheck checkTileSet(std::string_view bytes, uint32_t width, uint32_t h
     const uint32_t across = tilesAcross(width, h.tileSize), down = tilesAcross(height, h.tileSize);
     if (h.count == 0) return bad("count must be at least 1");
     if (uint64_t(h.count) > uint64_t(across) * down)
-        return {413, "too_many_tiles", "count " + std::to_string(h.count) + " exceeds the image's " +
+        return {413, ErrorCode::kTooManyTiles, "count " + std::to_string(h.count) + " exceeds the image's " +
                                            std::to_string(uint64_t(across) * down) + " tiles"};
     if (bytes.size() > fullTileSetBytes(width, height, h.tileSize))
-        return {413, "too_large", "the body is larger than every tile of the image"};
+        return {413, ErrorCode::kTooLarge, "the body is larger than every tile of the image"};
     std::set<std::pair<uint32_t, uint32_t>> seen;
     std::vector<TileRecord> out;
     size_t at = kTileHeaderBytes;
@@ -177,4 +180,4 @@ inline TileCheck checkTileSet(std::string_view bytes, uint32_t width, uint32_t h
     return {};
 }
 
-}  // namespace pf::service
+}  // namespace pf::api

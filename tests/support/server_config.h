@@ -1,0 +1,25 @@
+// The configuration of an in-process test server (server/server_config.h): a scratch
+// data directory, any free port, one client and one worker token, a fast sweeper and
+// small uploads. Each suite sets what it needs on top (lease time, threads, ...).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "server_config.h"
+
+namespace pf::test {
+
+inline server::ServerConfig serverConfig(const std::filesystem::path& dir, const std::string& clientToken,
+                                         const std::string& workerToken) {
+    server::ServerConfig c;
+    c.dataDir = dir / "data";
+    c.port = 0;
+    c.clientTokens = {{"default", clientToken}};
+    c.workerTokens = {workerToken};
+    c.sweepIntervalMs = 100;
+    c.maxUploadBytes = 1 << 20;
+    return c;
+}
+
+}  // namespace pf::test

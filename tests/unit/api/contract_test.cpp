@@ -1,0 +1,178 @@
+// api/ against api/openapi.yaml and itself: the ErrorCode, JobState and BatchState
+// enums list exactly the spec's enums; the worker protocol's bodies round-trip and
+// Lease::fromJson refuses what the spec does not allow; the checkpoint codec; the
+// stop rule shared by `photonfarm render` and the worker.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "api/checkpoint.h"
+#include "api/error_code.h"
+#include "api/paths.h"
+#include "api/states.h"
+#include "api/stop_rule.h"
+#include "api/worker_protocol.h"
+#include "support/test_paths.h"
+
+namespace pf::api {
+namespace {
+
+std::string spec() {
+    std::ifstream in(test::sourceDir() / "api" / "openapi.yaml");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The names of the first flow-style `enum: [...]` after `anchor` in the spec.
+std::set<std::string> specEnum(const std::string& anchor) {
+    const std::string text = spec();
+    const size_t at = text.find(anchor);
+    EXPECT_NE(at, std::string::npos) << anchor;
+    if (at == std::string::npos) return {};
+    std::smatch m;
+    const std::string rest = text.substr(at);
+    EXPECT_TRUE(std::regex_search(rest, m, std::regex(R"(enum: \[([^\]]*)\])"))) << anchor;
+    std::set<std::string> out;
+    std::stringstream items(m[1].str());
+    std::string item;
+    while (std::getline(items, item, ',')) {
+        item.erase(0, item.find_first_not_of(' '));
+        item.erase(item.find_last_not_of(' ') + 1);
+        out.insert(item);
+    }
+    return out;
+}
+
+TEST(Contract, ErrorCodesAreTheSpecsEnum) {
+    std::set<std::string> ours;
+    for (ErrorCode c : kAllErrorCodes) {
+        EXPECT_TRUE(ours.insert(std::string(toString(c))).second) << toString(c) << " twice";
+        EXPECT_EQ(parseErrorCode(toString(c)), c);
+    }
+    EXPECT_EQ(ours, specEnum("code: {type: string, description: 'api/error_code.h'"));
+    EXPECT_FALSE(parseErrorCode("stopping")) << "one name for shutting down: shutting_down";
+}
+
+TEST(Contract, JobAndBatchStatesAreTheSpecsEnums) {
+    std::set<std::string> jobs, batches;
+    for (JobState s : kAllJobStates) {
+        jobs.insert(std::string(toString(s)));
+        EXPECT_EQ(parseJobState(toString(s)), s);
+    }
+    for (BatchState s : kAllBatchStates) {
+        batches.insert(std::string(toString(s)));
+        EXPECT_EQ(parseBatchState(toString(s)), s);
+    }
+    EXPECT_EQ(jobs, specEnum("    JobState:"));
+    EXPECT_EQ(batches, specEnum("    BatchState:"));
+    EXPECT_FALSE(parseJobState("partial"));
+    EXPECT_TRUE(isFinished(JobState::kCancelled));
+    EXPECT_FALSE(isFinished(JobState::kRunning));
+}
+
+TEST(Contract, EveryClientPathIsInTheSpec) {
+    const std::string text = spec();
+    for (const std::string& path :
+         {paths::kScenes, paths::kJobs, paths::kBatches, paths::kWorkers, paths::kLeases, paths::scene("{id}"),
+          paths::sceneFile("{id}"), paths::job("{id}"), paths::jobResultExr("{id}"), paths::batch("{id}"),
+          paths::workerEnable("{id}"), paths::lease("{id}", "heartbeat"), paths::lease("{id}", "preview"),
+          paths::lease("{id}", "tiles"), paths::lease("{id}", "checkpoint"), paths::lease("{id}", "result"),
+          paths::lease("{id}", "fail"), paths::events(paths::job("{id}")), paths::events(paths::batch("{id}"))})
+        EXPECT_NE(text.find("\n  " + path + ":"), std::string::npos) << path;
+}
+
+Lease sampleLease() {
+    Lease l;
+    l.id = "lease_0123456789abcdef01234567";
+    l.expiresAt = 1'700'000'030'000;
+    l.ttlSeconds = 30;
+    l.job = {"job_0123456789abcdef", {{"width", 64}, {"passes", 4}}, 4};
+    l.scene = {std::string(64, 'a'), "glb", paths::sceneFile(std::string(64, 'a'))};
+    return l;
+}
+
+TEST(Contract, LeaseRoundTripsAndIsStrict) {
+    Lease l = sampleLease();
+    Lease back = Lease::fromJson(l.toJson());
+    EXPECT_EQ(back.toJson(), l.toJson());
+    EXPECT_FALSE(back.checkpoint);
+    EXPECT_TRUE(l.toJson()["checkpoint"].is_null()) << "the spec's Lease has checkpoint: null when there is none";
+
+    l.checkpoint = Lease::Checkpoint{paths::lease(l.id, "checkpoint"), 3};
+    back = Lease::fromJson(l.toJson());
+    ASSERT_TRUE(back.checkpoint);
+    EXPECT_EQ(back.checkpoint->passes, 3);
+
+    // No silent defaults: every field the worker needs must be there, typed.
+    for (const char* key : {"id", "ttlSeconds", "job", "scene", "checkpoint", "expiresAt"}) {
+        nlohmann::json j = l.toJson();
+        j.erase(key);
+        EXPECT_THROW(Lease::fromJson(j), WireError) << key;
+    }
+    nlohmann::json j = l.toJson();
+    j["ttlSeconds"] = "30";
+    EXPECT_THROW(Lease::fromJson(j), WireError);
+    j = l.toJson();
+    j["job"].erase("settings");
+    EXPECT_THROW(Lease::fromJson(j), WireError);
+    j = l.toJson();
+    j["ttlSeconds"] = 0;
+    EXPECT_THROW(Lease::fromJson(j), WireError);
+    EXPECT_THROW(Lease::fromJson(nullptr), WireError);
+}
+
+TEST(Contract, HeartbeatBodies) {
+    const nlohmann::json first = Heartbeat{3, 0.25, 1.5, 1e6}.toJson();
+    EXPECT_EQ(first, nlohmann::json({{"passes", 3}, {"errorEstimate", 0.25}, {"passSeconds", 1.5}, {"photonsPerSecond", 1e6}}));
+    const nlohmann::json bare = Heartbeat{1, std::nullopt, std::nullopt, std::nullopt}.toJson();
+    EXPECT_EQ(bare, nlohmann::json({{"passes", 1}, {"errorEstimate", nullptr}}));
+    EXPECT_EQ(HeartbeatReply{true, std::nullopt}.toJson(), nlohmann::json({{"cancel", true}}));
+    const HeartbeatReply r = HeartbeatReply::fromJson({{"cancel", false}, {"expiresAt", 5}});
+    EXPECT_FALSE(r.cancel);
+    EXPECT_EQ(r.expiresAt, 5);
+    EXPECT_THROW(HeartbeatReply::fromJson(nlohmann::json::object()), WireError);
+}
+
+TEST(Contract, CheckpointRoundTrips) {
+    const std::vector<float> even = {1, 2, 3, 4, 5, 6}, odd = {6, 5, 4, 3, 2, 1};
+    const std::string bytes = encodeCheckpoint(2, 1, 3, 0.5f, even, odd);
+    EXPECT_EQ(bytes.size(), checkpointBytes(2, 1));
+    CheckpointHeader h;
+    EXPECT_EQ(checkCheckpoint(bytes, 2, 1, 10, &h), "");
+    EXPECT_EQ(h.passes, 3u);
+    const CheckpointData d = decodeCheckpoint(bytes);
+    EXPECT_EQ(d.evenSum, even);
+    EXPECT_EQ(d.oddSum, odd);
+    EXPECT_EQ(d.photonRadius, 0.5f);
+    EXPECT_NE(checkCheckpoint(bytes, 2, 2, 10, nullptr), "") << "another image size";
+    EXPECT_NE(checkCheckpoint(bytes, 2, 1, 2, nullptr), "") << "more passes than the job has";
+    EXPECT_NE(checkCheckpoint(bytes.substr(0, bytes.size() - 1), 2, 1, 10, nullptr), "") << "cut short";
+}
+
+TEST(StopRule, PassesTargetErrorAndTimeLimit) {
+    RenderSettings s;
+    s.passes = 8;
+    EXPECT_EQ(stopAfterPass(s, 7, 0.0, 1e9), StopReason::kNone) << "no target error, no time limit";
+    EXPECT_EQ(stopAfterPass(s, 8, std::nullopt, 0), StopReason::kPasses);
+    s.targetError = 0.01;
+    EXPECT_EQ(stopAfterPass(s, 2, 0.001, 0), StopReason::kNone) << "too early to judge";
+    EXPECT_EQ(stopAfterPass(s, 5, 0.001, 0), StopReason::kNone) << "only after even passes";
+    EXPECT_EQ(stopAfterPass(s, 4, 0.001, 0), StopReason::kTargetError);
+    EXPECT_EQ(stopAfterPass(s, 4, 0.02, 0), StopReason::kNone);
+    EXPECT_EQ(stopAfterPass(s, 4, std::nullopt, 0), StopReason::kNone) << "no finite estimate";
+    EXPECT_EQ(stopAfterPass(s, 8, 0.001, 0), StopReason::kTargetError) << "the reason even on the last pass";
+    EXPECT_TRUE(estimateDecides(s, 6));
+    EXPECT_FALSE(estimateDecides(s, 3));
+    s.timeLimit = 2;
+    EXPECT_EQ(stopAfterPass(s, 3, std::nullopt, 1.9), StopReason::kNone);
+    EXPECT_EQ(stopAfterPass(s, 3, std::nullopt, 2.0), StopReason::kTimeLimit);
+    EXPECT_EQ(stopAfterPass(s, 8, std::nullopt, 2.0), StopReason::kTimeLimit);
+    EXPECT_EQ(toString(StopReason::kTargetError), "targetError");
+}
+
+}  // namespace
+}  // namespace pf::api

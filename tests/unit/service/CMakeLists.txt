@@ -1,0 +1,1 @@
+photonfarm_add_test(worker_loop_tests LABEL unit LIBS photonfarm_worker_loop SOURCES worker_loop_test.cpp)

@@ -1,1 +1,0 @@
-target_sources(photonfarm_engine PRIVATE log.cpp sha256.cpp)
