@@ -2,61 +2,12 @@
 
 #include <algorithm>
 
+#include "api/events.h"
 #include "common/log.h"
 #include "store/ids.h"
 
 namespace pf::server {
 namespace {
-
-const char* kJobColumns =
-    "id, scene_id, name, state, priority, settings, passes_done, passes_total, checkpoint_passes, "
-    "failures, error_estimate, error_message, worker_id, has_preview, has_result, created_ms, "
-    "updated_ms, started_ms, finished_ms, batch_id, frame, labels, owner";
-
-const char* kBatchColumns = "id, scene_id, name, priority, labels, settings, frames, cancelled_ms, created_ms, owner";
-
-JobRecord readJob(const Statement& s) {
-    JobRecord j;
-    j.id = s.text(0);
-    j.sceneId = s.text(1);
-    j.name = s.text(2);
-    j.state = s.text(3);
-    j.priority = int(s.integer(4));
-    j.settings = nlohmann::json::parse(s.text(5));
-    j.passesDone = int(s.integer(6));
-    j.passesTotal = int(s.integer(7));
-    j.checkpointPasses = int(s.integer(8));
-    j.failures = int(s.integer(9));
-    if (!s.isNull(10)) j.errorEstimate = s.real(10);
-    j.errorMessage = s.text(11);
-    j.workerId = s.text(12);
-    j.hasPreview = s.integer(13) != 0;
-    j.hasResult = s.integer(14) != 0;
-    j.createdMs = s.integer(15);
-    j.updatedMs = s.integer(16);
-    if (!s.isNull(17)) j.startedMs = s.integer(17);
-    if (!s.isNull(18)) j.finishedMs = s.integer(18);
-    j.batchId = s.text(19);
-    if (!s.isNull(20)) j.frame = int(s.integer(20));
-    j.labels = nlohmann::json::parse(s.text(21));
-    j.owner = s.text(22);
-    return j;
-}
-
-BatchRecord readBatch(const Statement& s) {
-    BatchRecord b;
-    b.id = s.text(0);
-    b.sceneId = s.text(1);
-    b.name = s.text(2);
-    b.priority = int(s.integer(3));
-    b.labels = nlohmann::json::parse(s.text(4));
-    b.settings = nlohmann::json::parse(s.text(5));
-    b.frames = int(s.integer(6));
-    if (!s.isNull(7)) b.cancelledMs = s.integer(7);
-    b.createdMs = s.integer(8);
-    b.owner = s.text(9);
-    return b;
-}
 
 // A batch's state from its jobs' counts by state name (transitions.h decides).
 std::string batchState(const std::map<std::string, int>& counts, int total) {
@@ -73,29 +24,18 @@ bool isFinishedName(const std::string& name) {
     return s && api::isFinished(*s);
 }
 
-LeaseRecord readLease(const Statement& s) {
-    return {s.text(0), s.text(1), s.text(2), s.text(3), int(s.integer(4)), s.integer(5), s.integer(6)};
-}
-
 SqlValue optionalReal(std::optional<double> v) { return v ? SqlValue(*v) : SqlValue(nullptr); }
 
 }  // namespace
 
-const std::vector<std::string>& JobStateMachine::states() {
-    static const std::vector<std::string> k = [] {
-        std::vector<std::string> out;
-        for (JobState s : api::kAllJobStates) out.emplace_back(api::toString(s));
-        return out;
-    }();
-    return k;
-}
+const std::vector<std::string>& JobStateMachine::states() { return stateNames(); }
 
 JobStateMachine::JobStateMachine(Database& db, const Clock& clock, Options options)
-    : m_db(db), m_clock(clock), m_options(options) {}
+    : m_db(db), m_clock(clock), m_options(options), m_repo(db), m_scheduler(db, m_repo) {}
 
-void JobStateMachine::addEvent(const std::string& jobId, const std::string& type, const nlohmann::json& data) {
+void JobStateMachine::addEvent(const std::string& jobId, api::EventType type, const nlohmann::json& data) {
     m_db.execute("INSERT INTO events(job_id, type, data, created_ms) VALUES (?, ?, ?, ?)",
-                 {jobId, type, data.dump(), m_clock.nowMs()});
+                 {jobId, std::string(api::toString(type)), data.dump(), m_clock.nowMs()});
 }
 
 void JobStateMachine::setState(const JobRecord& job, const std::string& state, const nlohmann::json& extra) {
@@ -114,36 +54,28 @@ void JobStateMachine::setState(const JobRecord& job, const std::string& state, c
                      "finished_ms = CASE WHEN ? THEN MAX(COALESCE(finished_ms, 0), ?) ELSE finished_ms END WHERE id = ?",
                      {state, now, int64_t(final), now, job.batchId});
     }
-    nlohmann::json data = {{"state", state}, {"previous", job.state}};
+    nlohmann::json data = api::StateEvent{stateOf(state), job.jobState()}.toJson();
     if (extra.is_object()) data.update(extra);
-    addEvent(job.id, "state", data);
+    addEvent(job.id, api::EventType::kState, data);
     if (!job.batchId.empty()) {
         // The batch's own stream: this frame's change, then where the batch stands.
-        addEvent(job.batchId, "frame",
-                 {{"job", job.id}, {"frame", job.frame.value_or(0)}, {"state", state}, {"previous", job.state}});
+        addEvent(job.batchId, api::EventType::kFrame,
+                 api::FrameEvent{job.id, job.frame.value_or(0), stateOf(state), job.jobState()}.toJson());
         addBatchProgressLocked(job.batchId);
     }
 }
 
 void JobStateMachine::addBatchProgressLocked(const std::string& batchId) {
     const BatchSummary b = summaryLocked(batchId);
-    addEvent(batchId, "progress",
+    addEvent(batchId, api::EventType::kProgress,
              {{"state", b.state}, {"counts", b.counts}, {"passes", b.passesDone}, {"passesTotal", b.passesTotal},
               {"progress", b.progress()}});
 }
 
-std::optional<std::string> JobStateMachine::idByIdempotencyKeyLocked(const char* table, const std::string& key) {
-    if (key.empty()) return std::nullopt;
-    // table is "jobs" or "batches", from this file, never from a request.
-    Statement s = m_db.prepare(std::string("SELECT id FROM ") + table + " WHERE idempotency_key = ?");
-    s.bind(1, key);
-    if (!s.step()) return std::nullopt;
-    return s.text(0);
-}
 
 std::pair<JobRecord, bool> JobStateMachine::create(const NewJob& n) {
     Transaction t(m_db);
-    if (auto id = idByIdempotencyKeyLocked("jobs", n.idempotencyKey)) {
+    if (auto id = m_repo.idByIdempotencyKey("jobs", n.idempotencyKey)) {
         t.commit();
         return {*job(*id), false};
     }
@@ -178,13 +110,13 @@ std::string JobStateMachine::insertJobLocked(const NewJob& n) {
                   n.idempotencyKey.empty() ? SqlValue(nullptr) : SqlValue(n.idempotencyKey), now, now,
                   n.batchId.empty() ? SqlValue(nullptr) : SqlValue(n.batchId),
                   n.frame ? SqlValue(int64_t(*n.frame)) : SqlValue(nullptr), n.labels.dump(), n.owner});
-    addEvent(id, "state", {{"state", "queued"}});
+    addEvent(id, api::EventType::kState, api::StateEvent{JobState::kQueued, std::nullopt}.toJson());
     return id;
 }
 
 std::pair<BatchRecord, bool> JobStateMachine::createBatch(const NewBatch& n) {
     Transaction t(m_db);
-    if (auto id = idByIdempotencyKeyLocked("batches", n.idempotencyKey)) {
+    if (auto id = m_repo.idByIdempotencyKey("batches", n.idempotencyKey)) {
         t.commit();
         return {*batch(*id), false};
     }
@@ -213,38 +145,14 @@ std::pair<BatchRecord, bool> JobStateMachine::createBatch(const NewBatch& n) {
         m_db.execute("UPDATE batches SET passes_total = passes_total + ? WHERE id = ?", {int64_t(job.passesTotal), id});
     }
     const BatchSummary b = summaryLocked(id);
-    addEvent(id, "progress", {{"state", b.state}, {"counts", b.counts}, {"passes", 0}, {"passesTotal", b.passesTotal},
+    addEvent(id, api::EventType::kProgress, {{"state", b.state}, {"counts", b.counts}, {"passes", 0}, {"passesTotal", b.passesTotal},
                               {"progress", 0.0}});
     t.commit();
     return {*batch(id), true};
 }
 
-std::optional<BatchRecord> JobStateMachine::batch(const std::string& id) {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare(std::string("SELECT ") + kBatchColumns + " FROM batches WHERE id = ?");
-    s.bind(1, id);
-    if (!s.step()) return std::nullopt;
-    return readBatch(s);
-}
 
-std::vector<BatchRecord> JobStateMachine::listBatches(int limit, int offset, const std::string& owner) {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare(std::string("SELECT ") + kBatchColumns +
-                               " FROM batches WHERE (? = '' OR owner = ?) ORDER BY seq DESC LIMIT ? OFFSET ?");
-    s.bind(1, owner).bind(2, owner).bind(3, int64_t(limit)).bind(4, int64_t(offset));
-    std::vector<BatchRecord> out;
-    while (s.step()) out.push_back(readBatch(s));
-    return out;
-}
 
-std::vector<JobRecord> JobStateMachine::batchJobs(const std::string& batchId) {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare(std::string("SELECT ") + kJobColumns + " FROM jobs WHERE batch_id = ? ORDER BY frame");
-    s.bind(1, batchId);
-    std::vector<JobRecord> out;
-    while (s.step()) out.push_back(readJob(s));
-    return out;
-}
 
 BatchSummary JobStateMachine::summary(const std::string& batchId) {
     std::lock_guard lock(m_db.mutex());
@@ -308,14 +216,7 @@ BatchSummary JobStateMachine::recomputedSummary(const std::string& batchId) {
 bool JobStateMachine::cancelBatch(const std::string& batchId) {
     Transaction t(m_db);
     if (!batch(batchId)) return false;
-    std::vector<JobRecord> live;
-    {
-        Statement s = m_db.prepare(std::string("SELECT ") + kJobColumns +
-                                   " FROM jobs WHERE batch_id = ? AND state IN ('queued', 'leased', 'running') "
-                                   "ORDER BY frame");
-        s.bind(1, batchId);
-        while (s.step()) live.push_back(readJob(s));
-    }
+    const std::vector<JobRecord> live = m_repo.liveBatchJobs(batchId);
     m_db.execute("UPDATE batches SET cancelled_ms = ? WHERE id = ?", {m_clock.nowMs(), batchId});
     for (const auto& j : live) {
         m_db.execute("UPDATE leases SET state = 'cancelled' WHERE job_id = ? AND state = 'active'", {j.id});
@@ -343,48 +244,13 @@ std::optional<std::vector<std::string>> JobStateMachine::removeBatch(const std::
     return ids;
 }
 
-std::optional<JobRecord> JobStateMachine::job(const std::string& id) {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare(std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?");
-    s.bind(1, id);
-    if (!s.step()) return std::nullopt;
-    return readJob(s);
-}
 
-std::vector<JobRecord> JobStateMachine::list(const std::string& state, int limit, int offset, const std::string& owner) {
-    JobFilter filter;
-    filter.state = state;
-    filter.owner = owner;
-    return list(filter, limit, offset);
-}
 
-std::vector<JobRecord> JobStateMachine::list(const JobFilter& filter, int limit, int offset) {
-    std::lock_guard lock(m_db.mutex());
-    // Label keys are checked (labels.h) to be plain, so the quoted JSON path is safe;
-    // it is bound as a parameter all the same.
-    std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE (? = '' OR state = ?) AND (? = '' OR batch_id = ?) AND (? = '' OR owner = ?)";
-    for (size_t i = 0; i < filter.labels.size(); ++i) sql += " AND json_extract(labels, ?) = ?";
-    sql += " ORDER BY seq DESC LIMIT ? OFFSET ?";
-    Statement s = m_db.prepare(sql);
-    int n = 0;
-    auto next = [&n] { return ++n; };  // one bind a statement: the placeholders in order
-    for (const std::string* v : {&filter.state, &filter.state, &filter.batchId, &filter.batchId, &filter.owner, &filter.owner})
-        s.bind(next(), *v);
-    for (const auto& [key, value] : filter.labels) {
-        s.bind(next(), "$.\"" + key + "\"");
-        s.bind(next(), value);
-    }
-    s.bind(next(), int64_t(limit));
-    s.bind(next(), int64_t(offset));
-    std::vector<JobRecord> out;
-    while (s.step()) out.push_back(readJob(s));
-    return out;
-}
 
 std::optional<std::pair<LeaseRecord, JobRecord>> JobStateMachine::leaseNext(const std::string& workerId) {
     Transaction t(m_db);
     if (quarantinedUntil(workerId)) return std::nullopt;
-    std::optional<JobRecord> next = nextQueuedLocked();
+    std::optional<JobRecord> next = m_scheduler.next();
     if (!next) return std::nullopt;
     const int64_t now = m_clock.nowMs();
     LeaseRecord lease{newLeaseId(), next->id, workerId, "active", next->checkpointPasses, now, now + m_options.leaseMs};
@@ -400,61 +266,6 @@ std::optional<std::pair<LeaseRecord, JobRecord>> JobStateMachine::leaseNext(cons
     return std::make_pair(lease, *job(next->id));
 }
 
-std::optional<JobRecord> JobStateMachine::nextQueuedLocked() {
-    int64_t priority = 0;
-    {
-        Statement s = m_db.prepare("SELECT priority FROM jobs WHERE state = 'queued' ORDER BY priority DESC LIMIT 1");
-        if (!s.step()) return std::nullopt;
-        priority = s.integer(0);
-    }
-    // Candidates: the oldest lone job (its group has no active lease: it is queued) and
-    // the oldest queued job of each batch at this priority, found by skipping from one
-    // batch id to the next through jobs_queue_batch.
-    struct Candidate {
-        std::string jobId;
-        int64_t active = 0, seq = 0;
-    };
-    std::optional<Candidate> best;
-    auto consider = [&best](const Candidate& c) {
-        if (!best || c.active < best->active || (c.active == best->active && c.seq < best->seq)) best = c;
-    };
-    {
-        Statement s = m_db.prepare("SELECT id, seq FROM jobs WHERE state = 'queued' AND priority = ? AND "
-                                   "batch_id IS NULL ORDER BY seq LIMIT 1");
-        s.bind(1, priority);
-        if (s.step()) consider({s.text(0), 0, s.integer(1)});
-    }
-    std::string after;  // "" sorts before every batch id
-    while (true) {
-        std::string batchId;
-        {
-            Statement s = m_db.prepare("SELECT batch_id FROM jobs WHERE state = 'queued' AND priority = ? AND "
-                                       "batch_id > ? ORDER BY batch_id LIMIT 1");
-            s.bind(1, priority).bind(2, after);
-            if (!s.step()) break;
-            batchId = s.text(0);
-        }
-        Candidate c;
-        {
-            Statement s = m_db.prepare("SELECT id, seq FROM jobs WHERE state = 'queued' AND priority = ? AND "
-                                       "batch_id = ? ORDER BY seq LIMIT 1");
-            s.bind(1, priority).bind(2, batchId);
-            s.step();
-            c.jobId = s.text(0);
-            c.seq = s.integer(1);
-        }
-        {
-            Statement s = m_db.prepare("SELECT COUNT(*) FROM jobs WHERE batch_id = ? AND state IN ('leased', 'running')");
-            s.bind(1, batchId);
-            s.step();
-            c.active = s.integer(0);
-        }
-        consider(c);
-        after = batchId;
-    }
-    if (!best) return std::nullopt;
-    return job(best->jobId);
-}
 
 std::optional<int64_t> JobStateMachine::quarantinedUntil(const std::string& workerId) {
     std::lock_guard lock(m_db.mutex());
@@ -479,14 +290,6 @@ void JobStateMachine::leaseFailedLocked(const std::string& workerId) {
                  {m_clock.nowMs() + m_options.quarantineMs, workerId, int64_t(m_options.workerFailureLimit)});
 }
 
-std::optional<LeaseRecord> JobStateMachine::lease(const std::string& id) {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare(
-        "SELECT id, job_id, worker_id, state, start_pass, created_ms, expires_ms FROM leases WHERE id = ?");
-    s.bind(1, id);
-    if (!s.step()) return std::nullopt;
-    return readLease(s);
-}
 
 LeaseStatus JobStateMachine::checkLocked(const std::string& leaseId, LeaseRecord* out) {
     std::optional<LeaseRecord> l = lease(leaseId);
@@ -547,7 +350,7 @@ LeaseStatus JobStateMachine::heartbeat(const std::string& leaseId, int passes, s
     nlohmann::json progress = {{"passes", passes}, {"passesTotal", j->passesTotal}, {"lease", leaseId},
                                {"startPass", l.startPass}};
     progress["errorEstimate"] = errorEstimate ? nlohmann::json(*errorEstimate) : nlohmann::json();
-    addEvent(l.jobId, "progress", progress);
+    addEvent(l.jobId, api::EventType::kProgress, progress);
     t.commit();
     return LeaseStatus::kOk;
 }
@@ -571,7 +374,7 @@ LeaseStatus JobStateMachine::recordPreview(const std::string& leaseId) {
         std::optional<JobRecord> j = job(l.jobId);
         nlohmann::json settings = j->settings;
         // The whole frame is one tile for now: the worker uploads a full preview.
-        addEvent(l.jobId, "tile",
+        addEvent(l.jobId, api::EventType::kTile,
                  {{"x", 0}, {"y", 0}, {"width", settings.value("width", 0)}, {"height", settings.value("height", 0)},
                   {"passes", j->passesDone}, {"url", "/api/v1/jobs/" + l.jobId + "/preview.png"}});
     }
@@ -583,7 +386,7 @@ LeaseStatus JobStateMachine::recordTiles(const std::string& leaseId, const nlohm
     Transaction t(m_db);
     LeaseRecord l;
     const LeaseStatus status = checkLocked(leaseId, &l);
-    if (status == LeaseStatus::kOk) addEvent(l.jobId, "tiles", event);
+    if (status == LeaseStatus::kOk) addEvent(l.jobId, api::EventType::kTiles, event);
     t.commit();
     return status;
 }
@@ -657,50 +460,14 @@ bool JobStateMachine::remove(const std::string& jobId) {
 
 int JobStateMachine::sweep() {
     Transaction t(m_db);
-    std::vector<LeaseRecord> expired;
-    {
-        Statement s = m_db.prepare("SELECT id, job_id, worker_id, state, start_pass, created_ms, expires_ms "
-                                   "FROM leases WHERE state = 'active' AND expires_ms <= ?");
-        s.bind(1, m_clock.nowMs());
-        while (s.step()) expired.push_back(readLease(s));
-    }
+    const std::vector<LeaseRecord> expired = m_repo.expiredLeases(m_clock.nowMs());
     for (const auto& l : expired) expireLocked(l);
     t.commit();
     return int(expired.size());
 }
 
-std::vector<EventRecord> JobStateMachine::eventsAfter(const std::string& jobId, int64_t afterId, int limit) {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare("SELECT id, type, data FROM events WHERE job_id = ? AND id > ? ORDER BY id LIMIT ?");
-    s.bind(1, jobId).bind(2, afterId).bind(3, int64_t(limit));
-    std::vector<EventRecord> out;
-    while (s.step()) out.push_back({s.integer(0), s.text(1), nlohmann::json::parse(s.text(2))});
-    return out;
-}
 
-std::map<std::string, int> JobStateMachine::countByState() {
-    std::lock_guard lock(m_db.mutex());
-    std::map<std::string, int> out;
-    for (const auto& state : states()) out[state] = 0;
-    Statement s = m_db.prepare("SELECT state, COUNT(*) FROM jobs GROUP BY state");
-    while (s.step()) out[s.text(0)] = int(s.integer(1));
-    return out;
-}
 
-std::vector<LeaseRecord> JobStateMachine::activeLeaseList() {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare("SELECT id, job_id, worker_id, state, start_pass, created_ms, expires_ms "
-                               "FROM leases WHERE state = 'active'");
-    std::vector<LeaseRecord> out;
-    while (s.step()) out.push_back(readLease(s));
-    return out;
-}
 
-int JobStateMachine::activeLeases() {
-    std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare("SELECT COUNT(*) FROM leases WHERE state = 'active'");
-    s.step();
-    return int(s.integer(0));
-}
 
 }  // namespace pf::server

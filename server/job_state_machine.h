@@ -1,6 +1,7 @@
-// The job store's one writer of job states. Which state follows which is decided by
-// the pure functions of jobs/transitions.h (the lifecycle diagram is there); this
-// class stores it:
+// The job store's one writer of job states, in three parts: which state follows which
+// is decided by the pure functions of jobs/transitions.h (the lifecycle diagram is
+// there); reads are jobs/job_repository.h; which job the next lease goes to is
+// jobs/scheduler.h (fair leasing). This class runs the writes:
 //
 // Every method is one SQLite transaction that also appends the job's events, so a
 // killed server restarts with every job where it was and its event stream intact.
@@ -23,102 +24,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/events.h"
 #include "api/states.h"
 #include "common/clock.h"
+#include "jobs/job_repository.h"
+#include "jobs/records.h"
+#include "jobs/scheduler.h"
 #include "jobs/transitions.h"
 #include "store/database.h"
 
 namespace pf::server {
-
-struct JobRecord {
-    std::string id, sceneId, name, state;
-    std::string owner;  // the client that created it (trust)
-    int priority = 0;
-    nlohmann::json settings;
-    int passesDone = 0, passesTotal = 0, checkpointPasses = 0, failures = 0;
-    std::optional<double> errorEstimate;
-    std::string errorMessage, workerId;
-    bool hasPreview = false, hasResult = false;
-    int64_t createdMs = 0, updatedMs = 0;
-    std::optional<int64_t> startedMs, finishedMs;
-    std::string batchId;        // empty: not part of a batch
-    std::optional<int> frame;   // its frame index in the batch
-    nlohmann::json labels = nlohmann::json::object();
-    // The state as the enum (state holds its wire name, api/states.h).
-    JobState jobState() const { return api::parseJobState(state).value_or(JobState::kFailed); }
-    bool terminal() const { return api::isFinished(jobState()); }
-};
-
-struct LeaseRecord {
-    std::string id, jobId, workerId, state;
-    int startPass = 0;
-    int64_t createdMs = 0, expiresMs = 0;
-};
-
-struct EventRecord {
-    int64_t id = 0;
-    std::string type;
-    nlohmann::json data;
-};
-
-struct NewJob {
-    std::string sceneId, name;
-    int priority = 0;
-    nlohmann::json settings;  // already validated by RenderSettings::fromJson
-    int passesTotal = 0;
-    std::string idempotencyKey;  // empty: none
-    nlohmann::json labels = nlohmann::json::object();  // already validated (labels.h)
-    std::string batchId;         // set by createBatch
-    std::optional<int> frame;
-    std::string owner = "default";
-    // Checked in the creating transaction (0: no limit): JobLimitError past either.
-    int maxActiveForOwner = 0;  // queued + leased + running jobs of this owner
-    int maxQueued = 0;          // queued jobs of every owner
-};
-
-// create() or createBatch() refused over a limit; queueFull: maxQueued, else the owner's.
-struct JobLimitError : std::runtime_error {
-    JobLimitError(bool full, int n) : std::runtime_error("job limit"), queueFull(full), limit(n) {}
-    bool queueFull;
-    int limit;
-};
-
-struct BatchRecord {
-    std::string id, sceneId, name;
-    int priority = 0;
-    nlohmann::json labels = nlohmann::json::object(), settings = nlohmann::json::object();
-    int frames = 0;
-    std::optional<int64_t> cancelledMs;
-    int64_t createdMs = 0;
-    std::string owner = "default";
-};
-
-// What a batch's jobs add up to.
-struct BatchSummary {
-    std::string state;  // queued|running|done|failed|cancelled|partial
-    std::map<std::string, int> counts;  // by job state, every state present
-    int64_t passesDone = 0, passesTotal = 0;
-    std::optional<int64_t> startedMs, finishedMs;  // first job started, last one finished (when all are)
-    double progress() const { return passesTotal > 0 ? double(passesDone) / double(passesTotal) : 0.0; }
-};
-
-struct NewBatch {
-    std::string sceneId, name;
-    int priority = 0;
-    nlohmann::json labels = nlohmann::json::object();
-    nlohmann::json settings = nlohmann::json::object();  // the request's, before the frames' overrides
-    // One per frame, in frame order: validated settings (RenderSettings::toJson) and passes.
-    std::vector<std::pair<nlohmann::json, int>> frames;
-    std::string idempotencyKey;
-    std::string owner = "default";
-    int maxActiveForOwner = 0, maxQueued = 0;  // as NewJob's, counting every frame
-};
-
-struct JobFilter {
-    std::string state, batchId;                               // empty: any
-    std::vector<std::pair<std::string, std::string>> labels;  // every one must match
-    std::string owner;                                        // empty: every owner's
-};
 
 class JobStateMachine {
 public:
@@ -133,17 +48,21 @@ public:
 
     // A new queued job; with an idempotency key seen before, that job and false.
     std::pair<JobRecord, bool> create(const NewJob& job);
-    std::optional<JobRecord> job(const std::string& id);
+    std::optional<JobRecord> job(const std::string& id) { return m_repo.job(id); }
     // owner empty: every owner's jobs.
-    std::vector<JobRecord> list(const std::string& state, int limit, int offset, const std::string& owner = "");
-    std::vector<JobRecord> list(const JobFilter& filter, int limit, int offset);
+    std::vector<JobRecord> list(const std::string& state, int limit, int offset, const std::string& owner = "") {
+        return m_repo.list(state, limit, offset, owner);
+    }
+    std::vector<JobRecord> list(const JobFilter& filter, int limit, int offset) { return m_repo.list(filter, limit, offset); }
 
     // A new batch and its jobs (frame i is job i), or with an idempotency key seen
     // before, that batch and false.
     std::pair<BatchRecord, bool> createBatch(const NewBatch& batch);
-    std::optional<BatchRecord> batch(const std::string& id);
-    std::vector<BatchRecord> listBatches(int limit, int offset, const std::string& owner = "");  // owner empty: all
-    std::vector<JobRecord> batchJobs(const std::string& batchId);  // in frame order
+    std::optional<BatchRecord> batch(const std::string& id) { return m_repo.batch(id); }
+    std::vector<BatchRecord> listBatches(int limit, int offset, const std::string& owner = "") {  // owner empty: all
+        return m_repo.listBatches(limit, offset, owner);
+    }
+    std::vector<JobRecord> batchJobs(const std::string& batchId) { return m_repo.batchJobs(batchId); }  // frame order
     BatchSummary summary(const std::string& batchId);
     BatchSummary recomputedSummary(const std::string& batchId);  // from the jobs, O(frames): for tests
     // Cancels every job of the batch still live; false when there is no such batch.
@@ -159,7 +78,7 @@ public:
     std::optional<int64_t> quarantinedUntil(const std::string& workerId);
     // Lifts a quarantine and forgets the failures in a row; false: no such worker.
     bool enableWorker(const std::string& workerId);
-    std::optional<LeaseRecord> lease(const std::string& id);
+    std::optional<LeaseRecord> lease(const std::string& id) { return m_repo.lease(id); }
     // Checks a lease without changing it (for uploads); jobId is filled when kOk.
     LeaseStatus check(const std::string& leaseId, std::string* jobId = nullptr);
     LeaseStatus heartbeat(const std::string& leaseId, int passes, std::optional<double> errorEstimate);
@@ -175,23 +94,23 @@ public:
     bool remove(const std::string& jobId);  // cancels first when it is still live
     int sweep();                            // expired leases → queued; returns how many
 
-    std::vector<EventRecord> eventsAfter(const std::string& jobId, int64_t afterId, int limit = 500);
-    std::map<std::string, int> countByState();
-    int activeLeases();
-    std::vector<LeaseRecord> activeLeaseList();  // for the lease-age and worker metrics
+    std::vector<EventRecord> eventsAfter(const std::string& jobId, int64_t afterId, int limit = 500) {
+        return m_repo.eventsAfter(jobId, afterId, limit);
+    }
+    std::map<std::string, int> countByState() { return m_repo.countByState(); }
+    int activeLeases() { return m_repo.activeLeases(); }
+    std::vector<LeaseRecord> activeLeaseList() { return m_repo.activeLeaseList(); }  // lease-age and worker metrics
 
     // The wire names of api::JobState, in its order.
     static const std::vector<std::string>& states();
 
 private:
-    void addEvent(const std::string& jobId, const std::string& type, const nlohmann::json& data);
+    void addEvent(const std::string& jobId, api::EventType type, const nlohmann::json& data);
     void setState(const JobRecord& job, const std::string& state, const nlohmann::json& extra = {});
     LeaseStatus checkLocked(const std::string& leaseId, LeaseRecord* lease);
     void expireLocked(const LeaseRecord& lease);
     void failLocked(const std::string& jobId, const std::string& message);
     void leaseFailedLocked(const std::string& workerId);
-    // The id of the job or batch (table) made with this idempotency key; none for "".
-    std::optional<std::string> idByIdempotencyKeyLocked(const char* table, const std::string& key);
     // JobLimitError when adding jobs for owner would pass either limit (0: none).
     void checkLimitsLocked(const std::string& owner, int64_t adding, int maxActiveForOwner, int maxQueued);
     std::string insertJobLocked(const NewJob& job);
@@ -200,11 +119,12 @@ private:
     // A "progress" event in the batch's stream: after each frame state change and pass.
     void addBatchProgressLocked(const std::string& batchId);
     void addToBatchLocked(const std::string& batchId, const std::string& state, int count, int64_t passes);
-    std::optional<JobRecord> nextQueuedLocked();
 
     Database& m_db;
     const Clock& m_clock;
     Options m_options;
+    JobRepository m_repo;
+    FairScheduler m_scheduler;
 };
 
 }  // namespace pf::server

@@ -1,4 +1,5 @@
-# The engine library (everything but main) and the photonfarm executable.
+# The engine library (gl, bvh, photons, render, image; scene loading is its own GL-free
+# photonfarm_scene) and the photonfarm executable.
 add_library(photonfarm_engine STATIC)
 target_include_directories(photonfarm_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_engine
@@ -19,9 +20,8 @@ add_subdirectory(cli)
 # The worker side of the render service (`photonfarm worker`).
 add_subdirectory(service)
 
-add_executable(photonfarm main.cpp cli/worker_command.cpp cli/submit_command.cpp cli/scene_upload.cpp)
-target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_worker_service photonfarm_warnings)
-
-# `photonfarm serve` runs the render service's server in the CLI binary.
-target_sources(photonfarm PRIVATE cli/serve_command.cpp)
-target_link_libraries(photonfarm PRIVATE photonfarm_server)
+# The executable: the subcommands (cli/) over the engine, the worker service and, for
+# `photonfarm serve`, the render service's server.
+add_executable(photonfarm main.cpp ${PHOTONFARM_CLI_SOURCES})
+target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_worker_service photonfarm_server
+                      photonfarm_warnings)

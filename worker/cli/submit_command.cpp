@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/client/server_client.h"
+#include "api/events.h"
 #include "api/paths.h"
 #include "cli/commands.h"
 #include "cli/scene_upload.h"
@@ -223,19 +224,22 @@ int submitCommand(int argc, char** argv) {
         const api::Reply stream = http->follow(api::paths::events(self), [&](const api::SseEvent& e) {
             nlohmann::json data = nlohmann::json::parse(e.data, nullptr, false);
             if (!data.is_object()) return;
-            if (batch && e.type == "frame") {
-                const int frame = data.value("frame", -1);
-                if (frame < 0 || frame >= int(jobIds.size())) return;
-                states[frame] = data.value("state", "");
-                if (!json) std::fprintf(stderr, "frame %d: %s\n", frame, states[frame].c_str());
-                if (states[frame] == "done") fetch(frame);
-            } else if (batch && e.type == "progress" && !json) {
+            const std::optional<api::EventType> type = api::parseEventType(e.type);
+            if (batch && type == api::EventType::kFrame) {
+                const std::optional<api::FrameEvent> f = api::FrameEvent::fromJson(data);
+                if (!f || f->frame < 0 || f->frame >= int(jobIds.size())) return;
+                states[f->frame] = std::string(api::toString(f->state));
+                if (!json) std::fprintf(stderr, "frame %d: %s\n", f->frame, states[f->frame].c_str());
+                if (f->state == api::JobState::kDone) fetch(f->frame);
+            } else if (batch && type == api::EventType::kProgress && !json) {
                 std::fprintf(stderr, "batch %s: %s, %.0f%%\n", id.c_str(), data.value("state", "").c_str(),
                              100.0 * data.value("progress", 0.0));
-            } else if (!batch && e.type == "state") {
-                states[0] = data.value("state", "");
+            } else if (!batch && type == api::EventType::kState) {
+                const std::optional<api::StateEvent> s = api::StateEvent::fromJson(data);
+                if (!s) return;
+                states[0] = std::string(api::toString(s->state));
                 if (!json) std::fprintf(stderr, "job %s: %s\n", id.c_str(), states[0].c_str());
-                if (states[0] == "done") fetch(0);
+                if (s->state == api::JobState::kDone) fetch(0);
             }
         });
         if (stream.status >= 400 && stream.status < 500)

@@ -130,7 +130,7 @@ TEST(Contract, HeartbeatBodies) {
     EXPECT_EQ(first, nlohmann::json({{"passes", 3}, {"errorEstimate", 0.25}, {"passSeconds", 1.5}, {"photonsPerSecond", 1e6}}));
     const nlohmann::json bare = Heartbeat{1, std::nullopt, std::nullopt, std::nullopt}.toJson();
     EXPECT_EQ(bare, nlohmann::json({{"passes", 1}, {"errorEstimate", nullptr}}));
-    EXPECT_EQ(HeartbeatReply{true, std::nullopt}.toJson(), nlohmann::json({{"cancel", true}}));
+    EXPECT_EQ((HeartbeatReply{true, std::nullopt}.toJson()), nlohmann::json({{"cancel", true}}));
     const HeartbeatReply r = HeartbeatReply::fromJson({{"cancel", false}, {"expiresAt", 5}});
     EXPECT_FALSE(r.cancel);
     EXPECT_EQ(r.expiresAt, 5);

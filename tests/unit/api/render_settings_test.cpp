@@ -50,7 +50,8 @@ TEST(RenderSettings, DefaultsMatchTheSchema) {
 }
 
 TEST(RenderSettings, SchemaLimitsAreEnforced) {
-    for (const auto& [key, p] : allProperties().items()) {
+    const nlohmann::json properties = allProperties();  // items() of a temporary would dangle
+    for (const auto& [key, p] : properties.items()) {
         if (p.contains("minItems")) continue;  // an array: its own test below
         if (p.contains("minimum") && p["type"] != "string" && p["minimum"].get<double>() > -1e9) {
             const double below = p["minimum"].get<double>() - 1;
