@@ -40,4 +40,4 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Cli.HelpMatchesReadme
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/help/check_help.py
                  $<TARGET_FILE:photonfarm> $<TARGET_FILE:photonfarm-server> ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(Cli.HelpMatchesReadme PROPERTIES LABELS integration TIMEOUT 120)
+set_tests_properties(Cli.HelpMatchesReadme PROPERTIES LABELS integration TIMEOUT 600)

@@ -74,18 +74,33 @@ def main():
             if extra:
                 problems.append(f"photonfarm --help names {sorted(extra)} under {current}, `photonfarm {current} --help` does not")
 
-    # The parser knows every option a help names: alone it is "needs a value", a
-    # missing SCENE/--server, or accepted — never "unknown option". serve and
-    # photonfarm-server are asked only about options that take a value (a flag alone
-    # would start a server).
+    # The parser knows every option a help names: all of a command's options are given
+    # at once, valued ones as --name=1 and flags bare (a flag given a value is refused
+    # as "takes no value" and retried bare), and the parser must not call any of them
+    # "unknown option". The values then fail the command's own checks (a value of 1
+    # for --log-format, no SCENE or --server), so nothing starts.
     for name, help_text in helps.items():
-        argv = [server] if name == "photonfarm-server" else [photonfarm, name]
-        for flag in sorted(flags(help_text)):
-            if name in ("serve", "photonfarm-server") and flag == "--no-auth":
+        argv = [server] if name in ("serve", "photonfarm-server") else [photonfarm, name]
+        if name == "serve":
+            argv = [photonfarm, "serve"]
+        remaining, bare = set(flags(help_text)), set()
+        for _ in range(len(remaining) + 2):
+            given = [f if f in bare else f + "=1" for f in sorted(remaining)]
+            if name in ("serve", "photonfarm-server", "worker"):
+                given = [g for g in given if not g.startswith("--log-format")] + ["--log-format=1"]
+            r = run(argv + given)
+            unknown = re.search(r"unknown option (--[a-z0-9-]+)", r.stderr)
+            if unknown:
+                problems.append(f"{name}: --help names {unknown.group(1)}, the parser does not know it")
+                remaining.discard(unknown.group(1))
                 continue
-            r = run(argv + [flag])
-            if "unknown option" in r.stderr:
-                problems.append(f"{name}: --help names {flag}, the parser does not know it")
+            valueless = re.search(r"option (--[a-z0-9-]+) takes no value", r.stderr)
+            if valueless and valueless.group(1) not in bare:
+                bare.add(valueless.group(1))
+                continue
+            if r.returncode == 0:
+                problems.append(f"{name}: every option at once was accepted and ran ({r.stdout[:80]!r})")
+            break
 
     for p in problems:
         print(p)
