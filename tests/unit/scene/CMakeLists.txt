@@ -1,5 +1,5 @@
 find_package(ZLIB REQUIRED)  # PNGs written by the tests
-photonfarm_add_test(scene_tests LABEL unit SOURCES
+photonfarm_add_test(scene_tests LABEL unit LIBS photonfarm_scene SOURCES
   gltf_test_builder.cpp
   camera_selection_test.cpp
   gltf_animation_test.cpp
