@@ -1,14 +1,14 @@
-# The engine library (everything but main) and the photonfarm executable.
+# The engine library (gl, bvh, photons, render, image; scene loading is its own GL-free
+# photonfarm_scene) and the photonfarm executable.
 add_library(photonfarm_engine STATIC)
 target_include_directories(photonfarm_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_engine
-  PUBLIC photonfarm_api photonfarm_shaders glm::glm nlohmann_json::nlohmann_json
+  PUBLIC photonfarm_common photonfarm_api photonfarm_scene photonfarm_shaders glm::glm nlohmann_json::nlohmann_json
          OpenGL::OpenGL OpenGL::EGL photonfarm_oiio Threads::Threads
   PRIVATE photonfarm_warnings)
 target_compile_definitions(photonfarm_engine PUBLIC GLM_FORCE_XYZW_ONLY)
 
 # Each pipeline folder lists its own sources.
-add_subdirectory(core)
 add_subdirectory(gl)
 add_subdirectory(scene)
 add_subdirectory(bvh)
@@ -20,5 +20,8 @@ add_subdirectory(cli)
 # The worker side of the render service (`photonfarm worker`).
 add_subdirectory(service)
 
-add_executable(photonfarm main.cpp cli/worker_command.cpp cli/submit_command.cpp cli/scene_upload.cpp)
-target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_worker_service photonfarm_warnings)
+# The executable: the subcommands (cli/) over the engine, the worker service and, for
+# `photonfarm serve`, the render service's server.
+add_executable(photonfarm main.cpp ${PHOTONFARM_CLI_SOURCES})
+target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_worker_service photonfarm_server
+                      photonfarm_warnings)
