@@ -1,7 +1,7 @@
 // Packs the image so far into half-float RGB tiles: one invocation per word of every
 // tile slot (two halfs, packHalf2x16: the first in the low bytes, so the words are the
 // wire format's little-endian halfs). NaN becomes 0 and values beyond the half range
-// saturate to ±65504, like floatToHalf in worker/service/tile_format.h.
+// saturate to ±65504, like floatToHalf in api/tile_set.h.
 //   in:  RESOLVED[3 * pixel + c] (linear radiance)
 //   out: TILE_PACKED[tile * slotWords + k]
 #include "lib/dispatch.glsl"

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "bvh/ray_triangle_reference.h"
-#include "core/check.h"
+#include "common/check.h"
 
 namespace pf {
 namespace {

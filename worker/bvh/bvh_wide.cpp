@@ -5,7 +5,7 @@
 #include <cfloat>
 #include <cmath>
 
-#include "core/check.h"
+#include "common/check.h"
 
 namespace pf {
 namespace {
