@@ -1,6 +1,7 @@
 #include "references.h"
 
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +27,9 @@ constexpr int kSubSamples = 8;
 constexpr double kFurnaceMeanDeviation = 0.02, kFurnaceRelMse = 0.01;
 constexpr double kPointLightMeanDeviation = 0.01, kPointLightRelMse = 0.001;
 constexpr double kImageMeanDeviation = 0.10, kImageRelMse = 0.25;
+// Independent references (Mitsuba's particle tracer over its mask): the same bounds
+// in relMSE; the mean of the masked pixels is checked more tightly.
+constexpr double kIndependentMeanDeviation = 0.05, kIndependentRelMse = 0.25;
 
 bool has(const nlohmann::json& j, const char* key) { return j.contains(key) && j[key].is_number(); }
 
@@ -35,6 +39,7 @@ const char* Reference::kindName() const {
     switch (kind) {
         case Kind::kAnalytic: return "analytic";
         case Kind::kImage: return "photonfarm";
+        case Kind::kIndependent: return "independent";
         default: return "none";
     }
 }
@@ -130,6 +135,14 @@ Reference loadReference(const std::string& sceneName, const Scene& scene, int wi
     ref.image = std::move(img);
     ref.maxMeanDeviation = kImageMeanDeviation;
     ref.maxRelMse = kImageRelMse;
+    std::ifstream sidecar(referenceDir / (sceneName + ".json"));
+    const nlohmann::json about = sidecar ? nlohmann::json::parse(sidecar, nullptr, false) : nlohmann::json();
+    if (about.is_object() && about.value("independent", false)) {
+        ref.kind = Reference::Kind::kIndependent;
+        ref.source = file.string() + " (" + about.value("method", std::string("independent renderer")) + ")";
+        ref.maxMeanDeviation = kIndependentMeanDeviation;
+        ref.maxRelMse = kIndependentRelMse;
+    }
     return ref;
 }
 

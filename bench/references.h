@@ -5,7 +5,10 @@
 //    light, box-filtered over each pixel like the renderer's jittered camera rays),
 //    both from the numbers in the file's extras, not from the loaded scene;
 //  - else `<referenceDir>/<scene>.exr`, a long progressive photonfarm render made by
-//    bench/make-references at the benchmark's resolution;
+//    bench/make-references at the benchmark's resolution, or, where its sidecar
+//    `<scene>.json` says `"independent": true`, a render by another renderer (Mitsuba
+//    3's particle tracer for point-lit caustics, bench/references/README.md) whose
+//    pixels it cannot render completely are NaN: every metric skips them (the mask);
 //  - else none: the scene is rendered and timed, but has no error and fails no check.
 // Each kind has its own check bounds (see Reference::maxMeanDeviation/maxRelMse).
 #pragma once
@@ -19,7 +22,7 @@
 namespace pf::bench {
 
 struct Reference {
-    enum class Kind { kNone, kAnalytic, kImage };
+    enum class Kind { kNone, kAnalytic, kImage, kIndependent };
     Kind kind = Kind::kNone;
     std::string source;  // the formula or the file it came from
     Image image;

@@ -3,10 +3,13 @@
 // when only mirrors and glass lie between it and the light, global otherwise — and
 // continues by Russian roulette with the albedo as survival probability; at a mirror
 // or glass hit it reflects or refracts (Fresnel chooses) and is never stored.
+// Without a caustic map (u_separateCaustic = 0) caustic photons are stored in the
+// global buffer, where the global estimate counts them like any other.
 // Continuing photons are appended to RAYS_OUT (compaction); the one-thread queue
 // pass makes them the next bounce's queue.
 //   in:  RAYS_IN, HITS, scene buffers, FrameBlock
-//   out: CAUSTIC_PHOTONS / GLOBAL_PHOTONS + PHOTON_COUNTERS, RAYS_OUT + queue.nextRayCount
+//   out: CAUSTIC_PHOTONS / GLOBAL_PHOTONS + PHOTON_COUNTERS (counts and the bounds of
+//        the stored photons), RAYS_OUT + queue.nextRayCount
 // Variant defines: HAS_MIRROR, HAS_GLASS, HAS_TEXTURES (as for the eye passes).
 #define WAVEFRONT_RAYS
 #include "lib/dispatch.glsl"
@@ -29,6 +32,9 @@ layout(std430, binding = BINDING_GLOBAL_PHOTONS) writeonly restrict buffer Globa
 uniform uint u_causticCapacity;
 uniform uint u_globalCapacity;
 uniform uint u_storeDirect;  // 1 when a final gather will read direct photons
+// 1: caustic photons go to the caustic buffer (the render has a caustic map); 0: they
+// join the global buffer, flagged CAUSTIC, so no light is lost without a caustic map.
+uniform uint u_separateCaustic;
 // What this photon pass stores: 0 everything; 1 all but caustic photons (a targeted
 // pass makes the caustic map); 2 only caustic photons, and a path ends at its first
 // diffuse hit (the targeted pass itself).
@@ -51,34 +57,89 @@ void continuePhoton(GpuRay ray, vec3 origin, vec3 direction, vec3 power, uint fl
     raysOut[slot] = next;
 }
 
-void storePhoton(GpuRay ray, vec3 position) {
+const uint STORED_NONE = 0u;
+const uint STORED_CAUSTIC = 1u;
+const uint STORED_GLOBAL = 2u;
+
+// Stores the photon where it belongs; returns which buffer took it (STORED_*).
+uint storePhoton(GpuRay ray, vec3 position) {
     bool direct = ray.meta.y == 0u;
     bool caustic = !direct && (ray.meta.z & PATH_SPECULAR_ONLY) != 0u;
-    if (direct && u_storeDirect == 0u) return;
-    if (caustic ? u_storeMode == 1u : u_storeMode == 2u) return;
+    if (direct && u_storeDirect == 0u) return STORED_NONE;
+    if (caustic ? u_storeMode == 1u : u_storeMode == 2u) return STORED_NONE;
     GpuPhoton p;
     p.position = vec4(position, 0.0);
     p.power = vec4(ray.throughput.rgb, 0.0);
     uint flags = (caustic ? PHOTON_FLAG_CAUSTIC : 0u) | (direct ? PHOTON_FLAG_DIRECT : 0u);
     p.direction = vec4(ray.direction.xyz, uintBitsToFloat(flags));
-    if (caustic) {
+    if (caustic && u_separateCaustic != 0u) {
         uint slot = atomicAdd(counters.caustic, 1u);
         if (slot < u_causticCapacity) causticPhotons[slot] = p;
         else atomicAdd(counters.causticDropped, 1u);
-    } else {
-        uint slot = atomicAdd(counters.global, 1u);
-        if (slot < u_globalCapacity) globalPhotons[slot] = p;
-        else atomicAdd(counters.globalDropped, 1u);
+        return STORED_CAUSTIC;
+    }
+    uint slot = atomicAdd(counters.global, 1u);
+    if (slot < u_globalCapacity) globalPhotons[slot] = p;
+    else atomicAdd(counters.globalDropped, 1u);
+    return STORED_GLOBAL;
+}
+
+// Float bits as a uint whose order is the floats' order (negatives flipped).
+uint photonOrderedBits(float f) {
+    uint u = floatBitsToUint(f);
+    return (u & 0x80000000u) != 0u ? ~u : (u | 0x80000000u);
+}
+
+// The work group's bounds of stored photons: caustic min xyz, caustic max xyz, global
+// min xyz, global max xyz, reduced in shared memory and merged into the counters once
+// per group, so that photons do not all contend for the same six words.
+shared uint s_bounds[12];
+
+void boundsBegin() {
+    uint t = gl_LocalInvocationIndex;
+    if (t < 12u) s_bounds[t] = (t % 6u) < 3u ? 0xffffffffu : 0u;
+    barrier();
+}
+
+void boundsAdd(uint stored, vec3 position) {
+    if (stored == STORED_NONE) return;
+    uint base = stored == STORED_CAUSTIC ? 0u : 6u;
+    for (int a = 0; a < 3; ++a) {
+        uint bits = photonOrderedBits(position[a]);
+        atomicMin(s_bounds[base + uint(a)], bits);
+        atomicMax(s_bounds[base + 3u + uint(a)], bits);
     }
 }
 
-void main() {
-    uint i = globalIndex();
-    if (i >= queue.rayCount) return;
+void boundsEnd() {
+    barrier();
+    uint t = gl_LocalInvocationIndex;
+    if (t == 0u && s_bounds[0] != 0xffffffffu) {
+        atomicMin(counters.causticMin.x, s_bounds[0]);
+        atomicMin(counters.causticMin.y, s_bounds[1]);
+        atomicMin(counters.causticMin.z, s_bounds[2]);
+        atomicMax(counters.causticMax.x, s_bounds[3]);
+        atomicMax(counters.causticMax.y, s_bounds[4]);
+        atomicMax(counters.causticMax.z, s_bounds[5]);
+    }
+    if (t == 1u && s_bounds[6] != 0xffffffffu) {
+        atomicMin(counters.globalMin.x, s_bounds[6]);
+        atomicMin(counters.globalMin.y, s_bounds[7]);
+        atomicMin(counters.globalMin.z, s_bounds[8]);
+        atomicMax(counters.globalMax.x, s_bounds[9]);
+        atomicMax(counters.globalMax.y, s_bounds[10]);
+        atomicMax(counters.globalMax.z, s_bounds[11]);
+    }
+}
+
+// Scatters photon i; returns what it stored (STORED_*) and where.
+uint scatterPhoton(uint i, out vec3 position) {
+    position = vec3(0.0);
+    if (i >= queue.rayCount) return STORED_NONE;
     GpuRay ray = raysIn[i];
     GpuHit hit = hits[i];
-    if (hit.triangle == NO_HIT) return;
-    if (!(max(ray.throughput.r, max(ray.throughput.g, ray.throughput.b)) > 0.0)) return;
+    if (hit.triangle == NO_HIT) return STORED_NONE;
+    if (!(max(ray.throughput.r, max(ray.throughput.g, ray.throughput.b)) > 0.0)) return STORED_NONE;
 
     vec3 d = ray.direction.xyz;
     Surface s = surfaceAt(hit, d);
@@ -89,16 +150,26 @@ void main() {
     SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng, sceneScale());
     if (bounce.specular) {
         continuePhoton(ray, bounce.origin, bounce.direction, power * bounce.weight, ray.meta.z);
-        return;
+        return STORED_NONE;
     }
     // Diffuse: store, then survive with probability max(albedo) (Russian roulette),
     // which keeps the expected power of the continuing photon equal to power * albedo.
-    storePhoton(ray, s.position);
-    if (u_storeMode == 2u) return;  // beyond a diffuse hit no path is caustic
+    uint stored = storePhoton(ray, s.position);
+    position = s.position;
+    if (u_storeMode == 2u) return stored;  // beyond a diffuse hit no path is caustic
     float survive = min(1.0, max(baseColor.r, max(baseColor.g, baseColor.b)));
-    if (!(rngNext(rng) < survive)) return;
+    if (!(rngNext(rng) < survive)) return stored;
     vec3 w = sampleCosineHemisphere(s.shadingNormal, rngNext2(rng));
-    if (dot(w, s.geometricNormal) <= 0.0) return;  // below the real surface: absorbed
+    if (dot(w, s.geometricNormal) <= 0.0) return stored;  // below the real surface: absorbed
     continuePhoton(ray, offsetRayOrigin(s.position, s.geometricNormal, sceneScale()), w,
                    power * baseColor / survive, 0u);
+    return stored;
+}
+
+void main() {
+    boundsBegin();
+    vec3 position;
+    uint stored = scatterPhoton(globalIndex(), position);
+    boundsAdd(stored, position);
+    boundsEnd();
 }

@@ -2,22 +2,87 @@
 // 2003, §2.3), one map per dispatch: the map bound to the photon-grid bindings is
 // the caustic or the global one (u_mapBit), each with its own k or radius.
 //   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers
-//   out: PASS_RADIANCE[slot] += weight * L_map
+//   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches
+//   in/out (u_estimator 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel],
+//        SPPM_RADII[u_radiusBase + bin] += 1 for the radius each query leaves behind
 // u_estimator: 0 = k nearest within u_radius (kNN-grid), 1 = every photon within
-// u_radius (fixed radius; progressive mode shrinks u_radius every pass).
+// u_radius (fixed radius; progressive mode shrinks u_radius every pass), 2 = stochastic
+// progressive photon mapping (Hachisuka & Jensen 2009): every photon within the
+// pixel's own radius R, whose statistics (GpuSppmPixel) are updated here, right
+// after the gather, because each (map, layer, pixel) has exactly one query a pass.
+//
+// SPPM in the image sums. The paper's pixel value after n passes is
+// tau_n / (n pi R_n^2). Its update tau' = (tau + Phi) R'^2 / R^2 gives
+// tau_n / R_n^2 = sum_i Phi_i / R_(i-1)^2, so that value is the mean over passes of
+// Phi_i / (pi R_(i-1)^2): this pass's density estimate with the pixel's radius
+// before the update. That is what this pass adds to PASS_RADIANCE, so the even/odd
+// sums, the resolve and the reference-free error estimate work unchanged; tau is
+// kept in the statistics for inspection and tests.
+// First radius: while R = 0 the pixel's radius is the distance of the k-th nearest
+// photon within u_radius (the kNN search), i.e. the local photon density; a query
+// that finds none stays unseeded and tries again next pass.
+// Budgets: a search that spends KNN_MAX_EXAMINED / KNN_MAX_CELLS or llvmpipe's loop
+// cap (lib/knn.glsl) still returns its partial estimate, and is counted.
 #define WAVEFRONT_ESTIMATES
 #define WAVEFRONT_RADIANCE
+#define WAVEFRONT_STATS
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/radiance_estimate.glsl"
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
+layout(std430, binding = BINDING_SPPM_PIXELS) restrict buffer SppmPixels { GpuSppmPixel sppmPixels[]; };
+layout(std430, binding = BINDING_SPPM_RADII) restrict buffer SppmRadii { uint sppmRadii[]; };
+
 uniform uint u_mapBit;
 uniform uint u_estimator;
 uniform uint u_k;
 uniform float u_radius;
 uniform uint u_coneFilter;
+uniform uint u_sppmBase;    // first statistics entry of this map
+uniform uint u_pixelCount;  // entries per slot layer
+uniform float u_alpha;      // SPPM: fraction of new photons kept, N' = N + alpha M
+uniform uint u_radiusBase;  // SPPM: this map's first bin in SPPM_RADII
+
+#define ESTIMATOR_KNN 0u
+#define ESTIMATOR_RADIUS 1u
+#define ESTIMATOR_SPPM 2u
+
+// One SPPM query: gathers within the pixel's radius, returns this pass's radiance
+// (before the weight) and updates the statistics in place.
+vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
+    uint entry = u_sppmBase + q.meta.w * u_pixelCount + q.meta.z;
+    GpuSppmPixel p = sppmPixels[entry];
+    float R = p.tau.w;
+    truncated = false;
+    if (!(R > 0.0)) {
+        float radius2;
+        uint found = knnSearch(q.position.xyz, q.normal.xyz, u_k, u_radius, 0u, 0u, radius2, truncated);
+        if (found == 0u) return vec3(0.0);  // nothing near yet: seed next pass
+        R = sqrt(radius2);
+    }
+    PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, R, 0u, 0u);
+    truncated = truncated || g.truncated;
+    vec3 L = radianceOfGather(vec3(1.0), g, R, false);
+    // Hachisuka & Jensen 2009, eqs. (8)-(10); Phi is the pixel's reflected flux
+    // weight * (1/pi) * sum Phi_p, in the units of tau.
+    float N = p.count.x, M = float(g.count);
+    if (g.count > 0u) {
+        float newN = N + u_alpha * M;
+        float newR = R * sqrt(newN / (N + M));
+        vec3 phi = q.weight.rgb * RADIANCE_INV_PI * g.flux;
+        p.tau = vec4((p.tau.rgb + phi) * (newR * newR) / (R * R), newR);
+        p.count = vec4(newN, p.count.y + M, p.count.z + 1.0, 0.0);
+    } else {
+        p.tau.w = R;  // seeded radius; no photons inside, nothing to update
+    }
+    sppmPixels[entry] = p;
+    // The radius the next pass gathers with, for the next grid's cell size.
+    int bin = int(floor(-4.0 * log2(p.tau.w / u_radius)));
+    atomicAdd(sppmRadii[u_radiusBase + uint(clamp(bin, 0, SPPM_RADIUS_BINS - 1))], 1u);
+    return L;
+}
 
 void main() {
     uint i = globalIndex();
@@ -25,8 +90,19 @@ void main() {
     GpuEstimateQuery q = estimateQueries[i];
     if ((q.meta.y & u_mapBit) == 0u) return;
     bool cone = u_coneFilter != 0u;
-    vec3 L = u_estimator == 0u
-                 ? estimateRadianceKnn(q.position.xyz, q.normal.xyz, vec3(1.0), u_k, u_radius, cone, 0u, 0u)
-                 : estimateRadianceRadius(q.position.xyz, q.normal.xyz, vec3(1.0), u_radius, cone, 0u, 0u);
+    bool truncated = false;
+    vec3 L;
+    if (u_estimator == ESTIMATOR_SPPM) {
+        L = estimateSppm(q, truncated);
+    } else if (u_estimator == ESTIMATOR_KNN) {
+        float radius2;
+        uint count = knnSearch(q.position.xyz, q.normal.xyz, u_k, u_radius, 0u, 0u, radius2, truncated);
+        L = knnRadianceOfFound(vec3(1.0), count, u_k, radius2, cone);
+    } else {
+        PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, u_radius, 0u, 0u);
+        truncated = g.truncated;
+        L = radianceOfGather(vec3(1.0), g, u_radius, cone);
+    }
+    if (truncated) atomicAdd(stats.truncatedSearches, 1u);
     passRadiance[q.meta.x].rgb += q.weight.rgb * L;
 }

@@ -19,7 +19,7 @@
 #define WAVEFRONT_ESTIMATES
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
-#include "lib/rng.glsl"
+#include "lib/eye_rng.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/surface.glsl"
 #include "lib/lights.glsl"
@@ -68,7 +68,7 @@ void queueEstimate(GpuRay ray, Surface s, vec3 albedo, uint maps) {
     q.position = vec4(s.position, 0.0);
     q.normal = vec4(s.shadingNormal, 0.0);
     q.weight = vec4(ray.throughput.rgb * albedo, 0.0);
-    q.meta = uvec4(ray.meta.x, maps, 0u, 0u);
+    q.meta = uvec4(ray.meta.x, maps, ray.meta.z, ray.meta.x / u_waveSize);  // slot, maps, pixel, layer
     estimateQueries[slot] = q;
 }
 
@@ -134,7 +134,8 @@ void main() {
     bool emitsHere = s.frontFace || (m.meta.y & MATERIAL_FLAG_DOUBLE_SIDED) != 0u;
     if (emitsHere && !gather) passRadiance[path].rgb += ray.throughput.rgb * m.emission.rgb;
 
-    Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.z, ray.meta.y);
+    // One stream per pixel, depth and slot layer: the gather rays of a pixel differ.
+    Rng rng = eyeVertexRng(jobSeed(), passIndex(), ray.meta.z, ray.meta.y, path / u_waveSize);
     vec3 baseColor = baseColorAt(s);
     SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng, sceneScale());
     if (bounce.specular) {

@@ -50,6 +50,13 @@
 #define BINDING_CAUSTIC_PHOTONS 49
 #define BINDING_GLOBAL_PHOTONS 50
 #define BINDING_ESTIMATE_QUERIES 51
+#define BINDING_SPPM_PIXELS 52       // GpuSppmPixel per (map, slot layer, pixel)
+#define BINDING_SPPM_RADII 53        // uint histogram of SPPM radii, SPPM_RADIUS_BINS per map
+
+// Bins of the SPPM radius histogram: bin b counts queries whose radius R, relative to
+// the seeding search's limit R_max, lies in (2^-(b+1)/4, 2^-b/4] (quarter octaves; the
+// last bin takes everything smaller). The host sizes the next pass's grid cells from it.
+#define SPPM_RADIUS_BINS 48
 
 // Largest k of a k-nearest-neighbour query (its arrays live in registers).
 #define KNN_MAX_K 64

@@ -38,15 +38,36 @@ PF_STRUCT(GpuEstimateQuery) {
     vec4 position;  // xyz, w unused
     vec4 normal;    // xyz shading normal on the side the ray came from, w unused
     vec4 weight;    // rgb path throughput x albedo (the estimate adds 1/pi and flux/area)
-    uvec4 meta;     // x radiance slot, y ESTIMATE_* bits, zw unused
+    uvec4 meta;     // x radiance slot, y ESTIMATE_* bits, z pixel, w slot layer
+                    // (0: the eye hit, j + 1: final-gather ray j)
 };
 
-// Counters of the photon tracer (one instance, BINDING_PHOTON_COUNTERS).
+// Per-pixel statistics of stochastic progressive photon mapping (Hachisuka & Jensen
+// 2009, §4), one per (map, slot layer, pixel), resident on the device for the whole
+// render. After each photon pass, with M photons found within R this pass:
+//   N' = N + alpha M,  R' = R sqrt(N' / (N + M)),  tau' = (tau + Phi) R'^2 / R^2
+// R = 0 means "not seeded yet": the first radius is the distance of the k-th nearest
+// photon (the local density), not a scene-wide value.
+PF_STRUCT(GpuSppmPixel) {
+    vec4 tau;    // rgb tau: flux gathered so far, scaled to the current radius; w radius R
+    vec4 count;  // x N (alpha-weighted photon count), y photons found in all passes,
+                 // z passes that found photons, w unused
+};
+
+// Counters of the photon tracer (one instance, BINDING_PHOTON_COUNTERS), with the
+// bounding box of each buffer's stored photons, so that a map's grid spans its photons
+// and not the scene (caustic photons gather on a small part of it). Bounds are
+// float bits made order-preserving as uints (photonOrderedBits in photon_scatter.comp;
+// the host decodes them), starting at the empty box (min 0xffffffff, max 0).
 PF_STRUCT(GpuPhotonCounters) {
     uint caustic;         // photons stored in the caustic buffer
     uint global;          // photons stored in the global buffer
     uint causticDropped;  // stores refused: caustic buffer full
     uint globalDropped;   // stores refused: global buffer full
+    uvec4 causticMin;     // xyz ordered bits, w unused
+    uvec4 causticMax;
+    uvec4 globalMin;
+    uvec4 globalMax;
 };
 
 PF_SHARED_END

@@ -126,7 +126,8 @@ PF_STRUCT(GpuStats) {
     uint nonFiniteSamples;  // samples dropped by accumulate for NaN/Inf
     uint raysTraced;        // eye rays intersected (all bounces)
     uint shadowRaysTraced;
-    uint pad0;
+    uint truncatedSearches;  // photon-map searches that spent a budget (KNN_MAX_EXAMINED,
+                             // KNN_MAX_CELLS or llvmpipe's loop limit) and stopped early
 };
 
 PF_SHARED_END

@@ -23,6 +23,7 @@ layout(std430, binding = 35) writeonly buffer O11 { GpuStats stats; };
 layout(std430, binding = 36) writeonly buffer O12 { GpuPhoton photon; };
 layout(std430, binding = 37) writeonly buffer O13 { GpuPhotonGrid grid; };
 layout(std430, binding = 38) writeonly buffer O14 { GpuEstimateQuery query; };
+layout(std430, binding = 39) writeonly buffer O15 { GpuSppmPixel sppm; };
 
 vec4 f4(uint k) { return vec4(k, k + 1u, k + 2u, k + 3u); }
 uvec4 u4(uint k) { return uvec4(k, k + 1u, k + 2u, k + 3u); }
@@ -49,5 +50,6 @@ void main() {
     photon.position = f4(0u); photon.power = f4(4u); photon.direction = f4(8u);
     grid.origin = f4(0u); grid.dims = u4(4u); grid.counts = u4(8u);
     query.position = f4(0u); query.normal = f4(4u); query.weight = f4(8u); query.meta = u4(12u);
-    stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.pad0 = 3u;
+    sppm.tau = f4(0u); sppm.count = f4(4u);
+    stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.truncatedSearches = 3u;
 }

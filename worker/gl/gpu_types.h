@@ -34,7 +34,10 @@ static_assert(sizeof(GpuStats) == 16);
 static_assert(sizeof(GpuPhoton) == 48);
 static_assert(sizeof(GpuPhotonGrid) == 48);
 static_assert(sizeof(GpuEstimateQuery) == 64);
-static_assert(sizeof(GpuPhotonCounters) == 16);
+static_assert(sizeof(GpuPhotonCounters) == 80);
+static_assert(offsetof(GpuPhotonCounters, globalMax) == 64);
+static_assert(sizeof(GpuSppmPixel) == 32);
+static_assert(offsetof(GpuSppmPixel, count) == 16);
 
 inline float bitsToFloat(uint u) {
     float f;

@@ -4,15 +4,36 @@
 #include <cstddef>
 
 #include "gl/dispatch.h"
+#include "core/log.h"
 #include "gl/gpu_types.h"
 
 namespace pf {
+namespace {
+
+// Photons one buffer may hold: 48 bytes each, 768 MiB.
+constexpr uint32_t kMaxStoredPhotons = 1u << 24;
+
+// The inverse of photonOrderedBits() in photon_scatter.comp.
+float fromOrderedBits(uint32_t u) {
+    return gpu::bitsToFloat((u & 0x80000000u) ? (u & 0x7fffffffu) : ~u);
+}
+
+Bounds decodeBounds(const glm::uvec4& lo, const glm::uvec4& hi) {
+    Bounds b;
+    if (lo.x == 0xffffffffu) return b;  // nothing stored
+    b.min = glm::vec3(fromOrderedBits(lo.x), fromOrderedBits(lo.y), fromOrderedBits(lo.z));
+    b.max = glm::vec3(fromOrderedBits(hi.x), fromOrderedBits(hi.y), fromOrderedBits(hi.z));
+    return b;
+}
+
+}  // namespace
 
 PhotonTracer::PhotonTracer(uint32_t waveSize, uint32_t causticCapacity, uint32_t globalCapacity,
                            const gl::Defines& variant)
     : m_waveSize(waveSize),
       m_causticCapacity(causticCapacity),
       m_globalCapacity(globalCapacity),
+      m_maxCapacity(0),
       m_rays{gl::Buffer(size_t(waveSize) * sizeof(gpu::GpuRay)),
              gl::Buffer(size_t(waveSize) * sizeof(gpu::GpuRay))},
       m_hits(size_t(waveSize) * sizeof(gpu::GpuHit)),
@@ -24,7 +45,17 @@ PhotonTracer::PhotonTracer(uint32_t waveSize, uint32_t causticCapacity, uint32_t
       m_emit("photons/emit_photons.comp", variant),
       m_intersect("render/intersect.comp", variant),
       m_scatter("photons/photon_scatter.comp", variant),
-      m_queueBounce("render/queue_bounce.comp", variant) {}
+      m_queueBounce("render/queue_bounce.comp", variant) {
+    setMaxCapacity(kMaxStoredPhotons);
+}
+
+void PhotonTracer::setMaxCapacity(uint32_t photons) {
+    GLint64 limit = 0;
+    glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &limit);
+    uint64_t cap = photons;
+    if (limit > 0) cap = std::min<uint64_t>(cap, uint64_t(limit) / sizeof(gpu::GpuPhoton));
+    m_maxCapacity = uint32_t(std::max<uint64_t>(cap, 1));
+}
 
 void PhotonTracer::bindQueues(bool swapped) const {
     m_rays[swapped ? 1 : 0].bindStorage(BINDING_RAYS_IN);
@@ -65,7 +96,39 @@ void PhotonTracer::emitAndTrace(uint32_t photons, bool targeted, uint32_t storeM
 }
 
 PhotonTraceResult PhotonTracer::trace(const PhotonTraceOptions& options) {
-    m_counters.clear();
+    PhotonTraceResult r;
+    for (uint32_t attempt = 0;; ++attempt) {
+        r = traceOnce(options);
+        r.retraces = attempt;
+        // What the pass wanted to store: the counters count refused stores too.
+        auto wanted = [](uint32_t stored, uint32_t dropped) { return uint64_t(stored) + dropped; };
+        auto grown = [&](uint32_t capacity, uint64_t need) {
+            return uint32_t(std::min<uint64_t>(m_maxCapacity, std::max<uint64_t>(capacity, need + need / 4 + 1024)));
+        };
+        const uint32_t global = r.globalDropped ? grown(m_globalCapacity, wanted(r.global, r.globalDropped))
+                                                : m_globalCapacity;
+        const uint32_t caustic = r.causticDropped ? grown(m_causticCapacity, wanted(r.caustic, r.causticDropped))
+                                                  : m_causticCapacity;
+        if (global == m_globalCapacity && caustic == m_causticCapacity) break;  // fits, or cannot grow
+        log::info("PhotonTracer: photon buffers grow to " + std::to_string(global) + " global, " +
+                  std::to_string(caustic) + " caustic photons; tracing the pass again");
+        if (global != m_globalCapacity) m_global = gl::Buffer(size_t(global) * sizeof(gpu::GpuPhoton));
+        if (caustic != m_causticCapacity) m_caustic = gl::Buffer(size_t(caustic) * sizeof(gpu::GpuPhoton));
+        m_globalCapacity = global;
+        m_causticCapacity = caustic;
+    }
+    if (r.globalDropped || r.causticDropped)
+        log::warn("PhotonTracer: buffers at their limit of " + std::to_string(m_maxCapacity) + " photons dropped " +
+                  std::to_string(r.globalDropped) + " global and " + std::to_string(r.causticDropped) +
+                  " caustic photons this pass (the image is darker by their share)");
+    return r;
+}
+
+PhotonTraceResult PhotonTracer::traceOnce(const PhotonTraceOptions& options) {
+    gpu::GpuPhotonCounters empty{};
+    empty.causticMin = empty.globalMin = glm::uvec4(0xffffffffu);
+    m_counters.uploadValue(empty);
+    m_scatter.set("u_separateCaustic", options.storeCaustic ? 1u : 0u);
     m_scatter.set("u_causticCapacity", options.storeCaustic ? m_causticCapacity : 0u);
     m_scatter.set("u_globalCapacity", m_globalCapacity);
     m_scatter.set("u_storeDirect", options.storeDirect ? 1u : 0u);
@@ -83,7 +146,8 @@ PhotonTraceResult PhotonTracer::trace(const PhotonTraceOptions& options) {
     r.global = std::min(c.global, m_globalCapacity);
     r.causticDropped = c.causticDropped;
     r.globalDropped = c.globalDropped;
-    if (!options.storeCaustic) r.causticDropped = 0;  // not wanted, not dropped
+    r.causticBounds = decodeBounds(c.causticMin, c.causticMax);
+    r.globalBounds = decodeBounds(c.globalMin, c.globalMax);
     return r;
 }
 

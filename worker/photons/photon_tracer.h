@@ -10,23 +10,28 @@
 #include "gl/buffer.h"
 #include "gl/compute_program.h"
 #include "gl/shader_library.h"
+#include "scene/scene.h"
 #include "shared/photon_types.h"
 
 namespace pf {
 
 struct PhotonTraceResult {
     uint32_t emitted = 0;
+    uint32_t retraces = 0;         // times the pass was traced again after a buffer grew
     uint32_t caustic = 0;          // stored (at most the capacity)
     uint32_t global = 0;
     uint32_t causticDropped = 0;   // refused because the buffer was full
     uint32_t globalDropped = 0;
+    // Boxes of the stored photons (empty when none): a map's grid spans only these.
+    Bounds causticBounds, globalBounds;
 };
 
 struct PhotonTraceOptions {
     uint32_t photons = 0;         // emitted this pass
     uint32_t maxBounces = 16;
     bool storeDirect = false;     // keep first-hit photons (final gather reads them)
-    bool storeCaustic = true;     // false: the scene has no mirror or glass
+    // false: no caustic map; caustic photons are stored in the global buffer instead.
+    bool storeCaustic = true;
     // Caustic photons emitted toward `target` (xyz centre, w radius: the bounding
     // sphere of the mirrors and glass) in a pass of their own; 0 takes the caustic
     // map from the regular photons instead.
@@ -39,7 +44,14 @@ public:
     PhotonTracer(uint32_t waveSize, uint32_t causticCapacity, uint32_t globalCapacity,
                  const gl::Defines& variant);
 
+    // Traces one pass. A buffer that overflows is grown to what the pass stored (with
+    // a margin) and the pass traced again with the same random numbers, so the map is
+    // exact; only a buffer at maxCapacity() drops photons, and the result counts them.
     PhotonTraceResult trace(const PhotonTraceOptions& options);
+    // The most photons a buffer may grow to: the GPU's storage-block limit, and at
+    // most `photons` (tests lower it to see drops reported).
+    uint32_t maxCapacity() const { return m_maxCapacity; }
+    void setMaxCapacity(uint32_t photons);
 
     const gl::Buffer& causticPhotons() const { return m_caustic; }
     const gl::Buffer& globalPhotons() const { return m_global; }
@@ -51,8 +63,9 @@ private:
     // One emission: `photons` from the lights (aimed at options.target when targeted),
     // storing what `storeMode` says (photon_scatter.comp).
     void emitAndTrace(uint32_t photons, bool targeted, uint32_t storeMode, const PhotonTraceOptions& options);
+    PhotonTraceResult traceOnce(const PhotonTraceOptions& options);
 
-    uint32_t m_waveSize, m_causticCapacity, m_globalCapacity;
+    uint32_t m_waveSize, m_causticCapacity, m_globalCapacity, m_maxCapacity;
     gl::Buffer m_rays[2], m_hits, m_queue, m_stats, m_counters, m_caustic, m_global;
     gl::ComputeProgram m_emit, m_intersect, m_scatter, m_queueBounce;
 };

@@ -50,6 +50,12 @@ void EyePasses::estimate(const MapEstimate& e) {
     m_estimate.set("u_k", e.k);
     m_estimate.set("u_radius", e.radius);
     m_estimate.set("u_coneFilter", e.coneFilter ? 1u : 0u);
+    e.sppmPixels->bindStorage(BINDING_SPPM_PIXELS);
+    e.sppmRadii->bindStorage(BINDING_SPPM_RADII);
+    m_estimate.set("u_radiusBase", e.radiusBase);
+    m_estimate.set("u_sppmBase", e.sppmBase);
+    m_estimate.set("u_pixelCount", e.pixelCount);
+    m_estimate.set("u_alpha", e.alpha);
     gl::dispatchIndirect(e.bit == ESTIMATE_CAUSTIC ? "render: estimate caustic" : "render: estimate global",
                          m_estimate, m_queue, offsetof(gpu::GpuQueue, estimateDispatch));
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "core/log.h"
 #include "gl/dispatch.h"
@@ -14,12 +16,19 @@ constexpr uint32_t kPhotonWave = 1u << 18;
 }  // namespace
 
 PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings, bool causticMap,
-                       const gl::Defines& variant)
+                       const gl::Defines& variant, uint32_t slotLayers)
     : m_settings(settings),
       m_bounds(scene.bounds),
       m_surfaceArea(scene.surfaceArea),
       m_specularBounds(scene.specularBounds),
-      m_useCaustic(causticMap) {
+      m_useCaustic(causticMap),
+      m_sppm(settings.estimator == "sppm") {
+    // Zeroed statistics: every pixel starts unseeded (R = 0).
+    m_sppmEntries = m_sppm ? uint32_t(settings.width) * uint32_t(settings.height) * slotLayers : 0u;
+    m_sppmPixels = gl::Buffer(std::max<size_t>(1, size_t(m_sppmEntries) * 2) * sizeof(gpu::GpuSppmPixel));
+    m_sppmPixels.clear();
+    m_sppmRadii = gl::Buffer(2 * SPPM_RADIUS_BINS * sizeof(uint32_t));
+    m_sppmRadii.clear();
     const uint32_t photons = uint32_t(settings.photons);
     // A diffuse photon path stores about 1 / (1 - albedo) photons; 4 covers albedo 0.75.
     const uint32_t globalCapacity = std::max(1024u, photons * 4u);
@@ -33,7 +42,8 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
 }
 
 float PhotonMaps::radiusForPass(float r1, uint32_t pass) const {
-    if (m_settings.estimator != "progressive") return r1;
+    // SPPM's scene-wide schedule only sizes the grid; its radii are per pixel.
+    if (m_settings.estimator != "progressive" && m_settings.estimator != "sppm") return r1;
     double r2 = double(r1) * r1;
     for (uint32_t i = 1; i <= pass; ++i) r2 *= (i + m_settings.alpha) / (i + 1.0);
     return float(std::sqrt(r2));
@@ -65,26 +75,59 @@ void PhotonMaps::build(uint32_t pass) {
         }
         log::debug("PhotonMaps: starting radius " + std::to_string(m_r1));
     }
+    if (m_sppm && pass > 0) readSppmRadii();
     PhotonGridOptions gridOptions;
     gridOptions.cellSize = float(m_settings.gridCell);
-    auto buildOne = [&](const gl::Buffer& photons, uint32_t count, PhotonMap& map, float radius) {
-        // Cells about one gather radius wide keep a query within a few cells.
+    const float pad = 1e-5f * std::max(1e-30f, glm::length(m_bounds.extent()));
+    auto buildOne = [&](const gl::Buffer& photons, uint32_t count, PhotonMap& map, float radius,
+                        float sppmMedian, const Bounds& stored) {
+        // Cells about one gather radius wide keep a query within a few cells; with
+        // SPPM, two median per-pixel radii (the radii differ from pixel to pixel).
         PhotonGridOptions o = gridOptions;
-        if (!(o.cellSize > 0)) o.cellSize = std::max(radius, 1e-30f);
+        if (!(o.cellSize > 0)) o.cellSize = std::max(sppmMedian > 0 ? 2.0f * sppmMedian : radius, 1e-30f);
         // Photons lie on surfaces: a volume grid of radius-sized cells would be mostly
         // empty, so the cell count follows the photon count instead.
-        o.maxCells = std::clamp<uint32_t>(2 * count, 4096u, 1u << 24);
-        gpu::GpuPhotonGrid grid = choosePhotonGrid(m_bounds, m_surfaceArea, count, o);
+        o.maxCells = std::clamp<uint32_t>((m_sppm ? 4 : 2) * count, 4096u, 1u << 24);
+        // The grid spans the stored photons only (every photon lies inside it).
+        Bounds box = stored;
+        if (box.empty()) box = m_bounds;
+        box.min -= glm::vec3(pad);
+        box.max += glm::vec3(pad);
+        gpu::GpuPhotonGrid grid = choosePhotonGrid(box, m_surfaceArea, count, o);
         m_builder->build(photons, count, grid, map);
-        return grid.dims.w;
+        return std::pair<uint32_t, float>(grid.dims.w, grid.origin.w);
     };
-    m_last.globalRadius = radiusForPass(m_r1, pass);
-    m_last.causticRadius = radiusForPass(0.5f * m_r1, pass);
-    m_last.globalCells = buildOne(m_tracer->globalPhotons(), t.global, m_global, m_last.globalRadius);
+    m_last.globalRadius = m_sppm ? m_sppmMedian[1] : radiusForPass(m_r1, pass);
+    m_last.causticRadius = m_sppm ? m_sppmMedian[0] : radiusForPass(0.5f * m_r1, pass);
+    std::tie(m_last.globalCells, m_last.globalCellSize) =
+        buildOne(m_tracer->globalPhotons(), t.global, m_global, radiusForPass(m_r1, pass), m_sppmMedian[1],
+                 t.globalBounds);
     m_last.stencilDropped = m_global.info.counts.z;
     if (m_useCaustic) {
-        m_last.causticCells = buildOne(m_tracer->causticPhotons(), t.caustic, m_caustic, m_last.causticRadius);
+        std::tie(m_last.causticCells, m_last.causticCellSize) =
+            buildOne(m_tracer->causticPhotons(), t.caustic, m_caustic, radiusForPass(0.5f * m_r1, pass),
+                     m_sppmMedian[0], t.causticBounds);
         m_last.stencilDropped += m_caustic.info.counts.z;
+    }
+}
+
+void PhotonMaps::readSppmRadii() {
+    // The one read-back SPPM adds to a pass: the previous estimates' radius histogram.
+    const auto bins = m_sppmRadii.download<uint32_t>(2 * SPPM_RADIUS_BINS);
+    m_sppmRadii.clear();
+    const float limit = 4.0f * m_r1;  // the seeding search's limit, the histogram's scale
+    for (int map = 0; map < 2; ++map) {
+        const uint32_t* h = bins.data() + map * SPPM_RADIUS_BINS;
+        uint64_t total = 0;
+        for (int b = 0; b < SPPM_RADIUS_BINS; ++b) total += h[b];
+        if (total == 0) continue;  // keep the last median (or none)
+        uint64_t below = 0;
+        int median = 0;
+        for (; median < SPPM_RADIUS_BINS - 1; ++median) {
+            below += h[median];
+            if (2 * below >= total) break;
+        }
+        m_sppmMedian[map] = limit * std::exp2(-(median + 0.5f) / 4.0f);
     }
 }
 
@@ -95,10 +138,16 @@ std::vector<MapEstimate> PhotonMaps::estimates() const {
         MapEstimate e;
         e.map = &map;
         e.bit = bit;
-        e.estimator = knn ? 0u : 1u;
+        e.estimator = m_sppm ? 2u : knn ? 0u : 1u;
         e.k = uint32_t(m_settings.k);
-        e.radius = knn ? 4.0f * m_r1 : radius;
+        e.radius = (knn || m_sppm) ? 4.0f * m_r1 : radius;
         e.coneFilter = m_settings.coneFilter;
+        e.sppmPixels = &m_sppmPixels;
+        e.sppmRadii = &m_sppmRadii;
+        e.sppmBase = bit == ESTIMATE_CAUSTIC ? 0u : m_sppmEntries;
+        e.radiusBase = bit == ESTIMATE_CAUSTIC ? 0u : uint32_t(SPPM_RADIUS_BINS);
+        e.pixelCount = uint32_t(m_settings.width) * uint32_t(m_settings.height);
+        e.alpha = float(m_settings.alpha);
         out.push_back(e);
     };
     if (m_useCaustic && m_last.trace.caustic > 0) add(m_caustic, ESTIMATE_CAUSTIC, m_last.causticRadius);

@@ -4,6 +4,20 @@
 // shrinks every pass as in probabilistic progressive photon mapping (Knaus & Zwicker
 // 2011): r_(i+1)^2 = r_i^2 (i + alpha) / (i + 1), so bias and variance both vanish.
 //
+// SPPM (the default, estimator "sppm"): each pixel has its own radius per map and slot
+// layer (GpuSppmPixel in an SSBO that stays on the device, Hachisuka & Jensen 2009),
+// seeded by its k-th nearest photon and updated by the estimate pass itself; the
+// scene-wide r_1 below then only bounds the seeding search (4 r_1) and sizes the first
+// pass's grid.
+//
+// Grids follow the photons and the radii: each map's grid spans the box of its stored
+// photons (the tracer reduces it on the GPU), not the scene, and with SPPM its cells
+// are twice the median radius the estimates left in the previous pass (a histogram the
+// estimate pass fills; one 384-byte read-back a pass), so that a typical query
+// overlaps at most 2 x 2 x 2 cells wherever the photons pile up (SmallVCM's hash grid
+// rule). Queries with much larger radii visit more cells, within KNN_MAX_CELLS; a
+// search that hits a budget is counted (RenderStats::truncatedSearches).
+//
 // Radii: the global map's starting radius r_1 holds k photons at the average surface
 // density of the first pass, r_1 = sqrt(k A / (pi N_stored)); caustics gather into
 // small bright regions, so the caustic map starts at r_1 / 2. kNN queries search
@@ -24,15 +38,25 @@ namespace pf {
 struct MapEstimate {
     const PhotonMap* map = nullptr;
     uint32_t bit = 0;          // ESTIMATE_CAUSTIC or ESTIMATE_GLOBAL
-    uint32_t estimator = 0;    // 0 kNN, 1 fixed radius
+    uint32_t estimator = 0;    // 0 kNN, 1 fixed radius, 2 SPPM (render/estimate.comp)
     uint32_t k = 0;
-    float radius = 0;          // fixed radius, or the kNN search limit
+    float radius = 0;          // fixed radius, or the kNN search limit (SPPM: of its seed)
     bool coneFilter = false;
+    // SPPM: the per-pixel statistics (GpuSppmPixel) and where this map's begin.
+    const gl::Buffer* sppmPixels = nullptr;
+    const gl::Buffer* sppmRadii = nullptr;  // radius histogram, SPPM_RADIUS_BINS per map
+    uint32_t sppmBase = 0;
+    uint32_t radiusBase = 0;
+    uint32_t pixelCount = 0;
+    float alpha = 0;
 };
 
 struct PhotonPassStats {
     PhotonTraceResult trace;
+    // The radius estimates use: PPPM's schedule, the fixed radius, kNN's search limit,
+    // or for SPPM the median per-pixel radius of the previous pass (0 before it).
     float causticRadius = 0, globalRadius = 0;
+    float causticCellSize = 0, globalCellSize = 0;
     uint32_t causticCells = 0, globalCells = 0;
     uint32_t stencilDropped = 0;  // photons the stencil builder could not route
 };
@@ -40,8 +64,9 @@ struct PhotonPassStats {
 class PhotonMaps {
 public:
     // `causticMap`: whether to keep caustic photons in a map of their own (RenderPlan).
+    // `slotLayers`: radiance slots per pixel (1 + final-gather rays), for SPPM's state.
     PhotonMaps(const PackedScene& scene, const RenderSettings& settings, bool causticMap,
-               const gl::Defines& variant);
+               const gl::Defines& variant, uint32_t slotLayers = 1);
 
     bool hasCausticMap() const { return m_useCaustic; }
     // Traces and builds the maps for pass `pass` (0-based). Scene and frame bound.
@@ -53,9 +78,15 @@ public:
     // render sets it so that its radii follow the interrupted render's schedule.
     float startRadius() const { return m_r1; }
     void setStartRadius(float r1) { m_r1 = r1; }
+    bool sppm() const { return m_sppm; }
+    // SPPM's per-pixel statistics: caustic map entries first, then the global map's,
+    // each slotLayers * pixels long (layer-major). Zero until the first estimate.
+    const gl::Buffer& sppmPixels() const { return m_sppmPixels; }
+    uint32_t sppmEntriesPerMap() const { return m_sppmEntries; }
 
 private:
     float radiusForPass(float r1, uint32_t pass) const;
+    void readSppmRadii();  // m_sppmMedian from the last estimates' histogram
 
     RenderSettings m_settings;
     Bounds m_bounds;
@@ -65,6 +96,11 @@ private:
     std::unique_ptr<PhotonTracer> m_tracer;
     std::unique_ptr<PhotonMapBuilder> m_builder;
     PhotonMap m_caustic, m_global;
+    bool m_sppm = false;
+    uint32_t m_sppmEntries = 0;  // per map: slot layers * pixels
+    gl::Buffer m_sppmPixels;     // GpuSppmPixel per (map, layer, pixel); one dummy without SPPM
+    gl::Buffer m_sppmRadii;      // SPPM_RADIUS_BINS uints per map, written by the estimates
+    float m_sppmMedian[2] = {0, 0};  // caustic, global: median radius of the last pass
     float m_r1 = 0;  // global map's first-pass radius
     uint32_t m_pass = 0;
     PhotonPassStats m_last;

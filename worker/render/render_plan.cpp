@@ -13,9 +13,24 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                            : "no photons: nothing emits them");
     else
         why("global photon map: " + std::to_string(s.photons) + " photons a pass, built by '" + s.photonMap +
-            "', estimated by '" + s.estimator + "'" +
-            (s.estimator == "progressive" ? " (radius shrinks with alpha " + std::to_string(s.alpha) + ")"
-                                          : ""));
+            "', estimated by '" + s.estimator + "'");
+    if (p.photons) {
+        p.estimator = s.estimator;
+        const std::string alpha = std::to_string(s.alpha);
+        if (s.estimator == "sppm")
+            why(std::string("estimator 'sppm'") + (s.estimator == RenderSettings{}.estimator ? " (the default)" : "") +
+                ": stochastic progressive photon mapping, a radius per pixel and map seeded by the " +
+                std::to_string(s.k) + "-th nearest photon and shrinking with alpha " + alpha +
+                "; chosen as the default because it reached the bench's errors sooner than 'progressive' on the "
+                "caustic scenes at 256x256 (bench/README.md)");
+        else if (s.estimator == "progressive")
+            why("estimator 'progressive' (PPPM): one scene-wide radius, shrinking with alpha " + alpha +
+                "; caustics stay wide until it shrinks below them ('sppm' adapts per pixel)");
+        else if (s.estimator == "knn")
+            why("estimator 'knn': the " + std::to_string(s.k) + " nearest photons each pass (biased, not consistent)");
+        else
+            why("estimator 'radius': a fixed radius each pass (biased, not consistent)");
+    }
     const bool specular = f.mirror || f.glass;
     if (p.photons) {
         if (s.causticMap == "on") p.causticMap = true;
@@ -27,6 +42,11 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                                                      : ", from the regular photons")
                          : (s.causticMap == "off" ? "no caustic map: causticMap = off"
                                                   : "no caustic map: no mirror or glass to focus light"));
+        if (!p.causticMap && specular)
+            why("caustic photons go to the global map (no caustic map)" +
+                std::string(s.finalGather > 0 ? "; with a final gather the eye hit does not read it, so "
+                                                "caustics seen directly are missing"
+                                              : ""));
         p.finalGather = uint32_t(s.finalGather);
         why(p.finalGather ? "final gather: " + std::to_string(p.finalGather) + " rays per eye hit read the global map"
                           : "no final gather: the global map is read at the eye hit");
@@ -44,7 +64,7 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
 nlohmann::json RenderPlan::toJson() const {
     nlohmann::json defines = nlohmann::json::object();
     for (const auto& [name, value] : variant) defines[name] = value;
-    return {{"photons", photons}, {"causticMap", causticMap}, {"finalGather", finalGather},
+    return {{"photons", photons}, {"causticMap", causticMap}, {"finalGather", finalGather}, {"estimator", estimator},
             {"variant", defines}, {"reasons", reasons}};
 }
 

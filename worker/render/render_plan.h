@@ -19,6 +19,7 @@ struct RenderPlan {
     bool photons = false;      // photon tracing and the global map
     bool causticMap = false;
     uint32_t finalGather = 0;  // gather rays per eye hit
+    std::string estimator;     // the photon-map estimator ("" without photons)
     gl::Defines variant;       // the #defines every pass is compiled with
     std::vector<std::string> reasons;  // one line per choice, for people
     nlohmann::json toJson() const;

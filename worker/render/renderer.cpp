@@ -64,7 +64,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     m_plan = planRender(m_packed.features, settings);
     m_variant = m_plan.variant;
     const uint32_t gather = m_plan.finalGather;
-    if (m_plan.photons) m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan.causticMap, m_variant);
+    if (m_plan.photons)
+        m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan.causticMap, m_variant, 1 + gather);
     m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave / (1 + gather)), gather, m_variant);
     m_frame = gl::Buffer(sizeof(gpu::GpuFrame));
     m_evenSum = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
@@ -115,6 +116,7 @@ void Renderer::renderPass() {
     m_stats.eyeRays += counters.raysTraced;
     m_stats.shadowRays += counters.shadowRaysTraced;
     m_stats.nonFiniteSamples += counters.nonFiniteSamples;
+    m_stats.truncatedSearches += counters.truncatedSearches;
     m_eye->stats().clear();
 }
 

@@ -29,6 +29,9 @@ struct RenderStats {
     uint64_t eyeRays = 0;
     uint64_t shadowRays = 0;
     uint64_t nonFiniteSamples = 0;
+    // Photon-map searches that spent a budget (KNN_MAX_EXAMINED, KNN_MAX_CELLS or
+    // llvmpipe's loop cap) and returned a partial estimate, all passes and maps.
+    uint64_t truncatedSearches = 0;
     double bvhBuildSeconds = 0;
     double uploadSeconds = 0;
     size_t gpuBytes = 0;
@@ -71,6 +74,7 @@ public:
     const SceneFeatures& features() const { return m_packed.features; }
     const Camera& camera() const { return m_camera; }
     bool usesPhotons() const { return m_photons != nullptr; }
+    const PhotonMaps* photonMaps() const { return m_photons.get(); }  // null without photons
     // The shader variant: only what this scene and these settings need.
     const gl::Defines& variant() const { return m_variant; }
     const RenderPlan& plan() const { return m_plan; }

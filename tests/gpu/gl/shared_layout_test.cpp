@@ -34,7 +34,8 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
                             sizeof(GpuMaterial), sizeof(GpuLight), sizeof(GpuTexture),
                             sizeof(GpuFrame), sizeof(GpuRay), sizeof(GpuHit),
                             sizeof(GpuShadowRay), sizeof(GpuQueue), sizeof(GpuStats),
-                            sizeof(GpuPhoton), sizeof(GpuPhotonGrid), sizeof(GpuEstimateQuery)};
+                            sizeof(GpuPhoton), sizeof(GpuPhotonGrid), sizeof(GpuEstimateQuery),
+                            sizeof(GpuSppmPixel)};
     for (size_t i = 0; i < std::size(sizes); ++i) {
         out.emplace_back(sizes[i]);
         out.back().bindStorage(static_cast<GLuint>(24 + i));
@@ -75,7 +76,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     expectSeq(queue.estimateDispatch, 12u);
     auto stats = readBack<GpuStats>(out[11]);
     EXPECT_EQ(stats.nonFiniteSamples, 0u); EXPECT_EQ(stats.raysTraced, 1u);
-    EXPECT_EQ(stats.shadowRaysTraced, 2u);
+    EXPECT_EQ(stats.shadowRaysTraced, 2u); EXPECT_EQ(stats.truncatedSearches, 3u);
     auto photon = readBack<GpuPhoton>(out[12]);
     expectSeq(photon.position, 0); expectSeq(photon.power, 4); expectSeq(photon.direction, 8);
     auto grid = readBack<GpuPhotonGrid>(out[13]);
@@ -83,6 +84,8 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     auto query = readBack<GpuEstimateQuery>(out[14]);
     expectSeq(query.position, 0); expectSeq(query.normal, 4); expectSeq(query.weight, 8);
     expectSeq(query.meta, 12u);
+    auto sppm = readBack<GpuSppmPixel>(out[15]);
+    expectSeq(sppm.tau, 0); expectSeq(sppm.count, 4);
 }
 
 }  // namespace pf

@@ -127,7 +127,7 @@ TEST(PhotonTracer, TargetedCausticPhotonsCarryTheSameFlux) {
 TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
     Scene scene = loadScene(test::scenePath("furnace.gltf"));
     const double expected = extras("furnace.gltf")["expectedRadiance"];
-    for (const char* estimator : {"radius", "knn", "progressive"}) {
+    for (const char* estimator : {"radius", "knn", "progressive", "sppm"}) {
         SCOPED_TRACE(estimator);
         RenderSettings s = small(16, 16, 8, 40000);
         s.estimator = estimator;
@@ -150,8 +150,10 @@ TEST(PhotonRender, GlassSphereCausticLiesOnTheLightAxis) {
     Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
     const int W = 64, H = 48;
     RenderSettings on = small(W, H, 3, 150000);
+    // The baseline without caustics is direct light alone: `causticMap = off` moves
+    // the caustic photons into the global map, it does not drop them.
     RenderSettings off = on;
-    off.causticMap = "off";
+    off.photons = 0;
     RenderStats stats;
     Image withCaustics = render(scene, on, &stats);
     EXPECT_GT(stats.lastPhotonPass.trace.caustic, 300u);
@@ -257,6 +259,103 @@ TEST(PhotonRender, ProgressiveErrorFallsWithPasses) {
     EXPECT_LT(errors[1], errors[0]);
     EXPECT_LT(errors[2], errors[1]);
     EXPECT_LT(errors[2], 0.5 * errors[0]);
+}
+
+// `causticMap = off` sends caustic photons to the global map instead of dropping them
+// (issue 11): the same photons are stored, and the glass sphere's caustic is still
+// in the image, read from the global map.
+TEST(PhotonRender, CausticMapOffKeepsTheCausticPhotons) {
+    Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
+    RenderSettings on = small(32, 24, 2, 100000);
+    on.causticPhotons = 0;  // caustics from the regular photons: both runs trace the same ones
+    RenderSettings off = on;
+    off.causticMap = "off";
+    RenderStats withMap, withoutMap;
+    const Image a = render(scene, on, &withMap);
+    const Image b = render(scene, off, &withoutMap);
+    const PhotonTraceResult& t = withMap.lastPhotonPass.trace;
+    ASSERT_GT(t.caustic, 100u);
+    EXPECT_EQ(withoutMap.lastPhotonPass.trace.caustic, 0u);
+    EXPECT_EQ(withoutMap.lastPhotonPass.trace.global, t.global + t.caustic);
+    EXPECT_EQ(withoutMap.photonsDropped, 0u);
+    EXPECT_EQ(withoutMap.photonsStored, withMap.photonsStored);
+    // The image keeps the caustic's light: the means agree to the estimators' noise.
+    EXPECT_NEAR(mean(b, 1), mean(a, 1), 0.03 * mean(a, 1));
+}
+
+// The global buffer starts at 4x the photons a pass emits; a pass that stores more than
+// it holds (a bright closed room, a final gather's direct photons) grows it and is
+// traced again with the same random numbers, so nothing is dropped (issue 11). Where
+// the buffer may
+// not grow, the drops are counted.
+TEST(PhotonTracer, FullGlobalBufferGrowsAndRetraces) {
+    test::gpuContext();
+    Scene scene = loadScene(test::scenePath("furnace.gltf"));
+    Bvh bvh = buildBvh(scene.positions);
+    PackedScene packed = packScene(scene, bvh);
+    GpuScene gpuScene(packed);
+    RenderSettings settings = small(8, 8, 1, 20000);
+    gl::Buffer frame = gl::Buffer(sizeof(gpu::GpuFrame));
+    frame.uploadValue(makeFrame(selectCamera(scene, -1, 1.0f), settings, packed, 0));
+    frame.bindUniform(BINDING_FRAME);
+    gpuScene.bind();
+    PhotonTraceOptions options;
+    options.photons = 20000;
+    options.maxBounces = 64;
+    options.storeDirect = true;
+
+    PhotonTracer roomy(1 << 16, 1024, 4'000'000, packed.features.defines());
+    const PhotonTraceResult expected = roomy.trace(options);
+    ASSERT_EQ(expected.globalDropped, 0u);
+    // Albedo 0.5: about 2 stores a photon, so a buffer of 1x the photons overflows as
+    // 4x does in a room of albedo 0.8.
+    ASSERT_GT(expected.global, options.photons + options.photons / 2);
+
+    PhotonTracer tight(1 << 16, 1024, options.photons, packed.features.defines());
+    const PhotonTraceResult grown = tight.trace(options);
+    EXPECT_EQ(grown.globalDropped, 0u);
+    EXPECT_GE(grown.retraces, 1u);
+    EXPECT_EQ(grown.global, expected.global);
+    EXPECT_GE(tight.globalCapacity(), expected.global);
+
+    PhotonTracer capped(1 << 16, 1024, options.photons, packed.features.defines());
+    capped.setMaxCapacity(options.photons);
+    const PhotonTraceResult dropped = capped.trace(options);
+    EXPECT_EQ(dropped.global, options.photons);
+    EXPECT_EQ(dropped.global + dropped.globalDropped, expected.global);
+}
+
+// SPPM's statistics and the image agree: the photon part of each pixel (the render
+// minus the same render without photons: same seed, same eye paths and light
+// samples) is the paper's tau / (n pi R^2) of that pixel's global-map statistics.
+TEST(PhotonRender, SppmStatisticsAreTheImagesPhotonPart) {
+    test::gpuContext();
+    Scene scene = loadScene(test::scenePath("furnace.gltf"));
+    RenderSettings s = small(8, 8, 6, 20000);
+    s.estimator = "sppm";
+    s.photonBounces = 64;
+    Renderer r(scene, s);
+    for (int i = 0; i < s.passes; ++i) r.renderPass();
+    const Image withPhotons = r.image();
+    RenderSettings direct = s;
+    direct.photons = 0;
+    const Image without = render(scene, direct);
+    ASSERT_NE(r.photonMaps(), nullptr);
+    const PhotonMaps& maps = *r.photonMaps();
+    ASSERT_FALSE(maps.hasCausticMap());
+    const auto state = maps.sppmPixels().download<gpu::GpuSppmPixel>(2 * maps.sppmEntriesPerMap());
+    const uint32_t global = maps.sppmEntriesPerMap();
+    double photonPart = 0;
+    for (int p = 0; p < s.width * s.height; ++p) {
+        const gpu::GpuSppmPixel& g = state[global + p];
+        ASSERT_GT(g.tau.w, 0.0f) << "pixel " << p << " never seeded";
+        const double paper = g.tau.x / (s.passes * 3.14159265358979 * double(g.tau.w) * g.tau.w);
+        const double image = withPhotons.rgb[3 * p] - without.rgb[3 * p];
+        EXPECT_NEAR(image, paper, 1e-3 * paper + 1e-5) << "pixel " << p;
+        photonPart += image;
+    }
+    EXPECT_GT(photonPart, 0.0);
+    EXPECT_EQ(r.stats().truncatedSearches, 0u);
 }
 
 }  // namespace pf

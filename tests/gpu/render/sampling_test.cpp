@@ -86,4 +86,28 @@ TEST(Sampling, TriangleBarycentricsAreUniformOverTheArea) {
               kCritical);
 }
 
+// Every eye-path vertex of a pass draws from its own stream: the final-gather rays of
+// one pixel share its pixel and depth and differ only by their slot layer, and before
+// issue 11 they drew the same numbers (and made the same choice at every glass hit).
+TEST(Sampling, GatherRaysOfAPixelDrawIndependentStreams) {
+    test::gpuContext();
+    const uint32_t layers = 65;  // the eye path and 64 gather rays, the most allowed
+    const uint32_t n = 16 * layers;
+    gl::Buffer out(n * sizeof(glm::vec4));
+    out.bindStorage(BINDING_TEST_OUT);
+    gl::ComputeProgram program("tests/eye_rng_query.comp");
+    program.set("u_layers", layers);
+    gl::dispatch("test: eye rng", program, n);
+    const auto numbers = out.download<glm::vec4>(n);
+    std::vector<std::pair<float, float>> firsts;
+    for (const auto& v : numbers) firsts.emplace_back(v.x, v.y);
+    std::sort(firsts.begin(), firsts.end());
+    EXPECT_EQ(std::adjacent_find(firsts.begin(), firsts.end()), firsts.end())
+        << "two (pixel, depth, layer) streams start alike";
+    // The first numbers of one pixel's layers at one depth are uniform, not alike.
+    double mean = 0;
+    for (uint32_t layer = 0; layer < layers; ++layer) mean += numbers[16 * layer].x;
+    EXPECT_NEAR(mean / layers, 0.5, 0.15);
+}
+
 }  // namespace pf

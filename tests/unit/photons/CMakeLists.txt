@@ -1,1 +1,1 @@
-photonfarm_add_test(photon_unit_tests LABEL unit SOURCES photon_grid_test.cpp stencil_layout_test.cpp)
+photonfarm_add_test(photon_unit_tests LABEL unit SOURCES photon_grid_test.cpp stencil_layout_test.cpp sppm_reference_test.cpp)
