@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <random>
 
@@ -197,6 +198,7 @@ TEST(SppmGpu, PointLightOverPlaneConverges) {
         for (size_t p = 0; p < centres.size(); ++p) sum[p] += glm::dvec3(L[p]);
         if (i == 4 || i == 16 || i == 64) errors.push_back(rmsError(i));
     }
+    std::printf("relative RMS error after 4, 16, 64 passes: %.4f %.4f %.4f\n", errors[0], errors[1], errors[2]);
     EXPECT_LT(errors[1], errors[0]);
     EXPECT_LT(errors[2], errors[1]);
     EXPECT_LT(errors[2], 0.05);  // 64 passes x about 2000 photons: a few percent
@@ -216,8 +218,8 @@ TEST(SppmGpu, PointLightOverPlaneConverges) {
 TEST(SppmGpu, BudgetHitsAreCounted) {
     test::gpuContext();
     const PointOverPlane scene;
-    const auto photons = scene.photons(20000, 7);
-    const test::KnnPhotonMap map(photons, test::gridOver(photons, 0.5f));  // one huge cell
+    const auto photons = scene.photons(4000, 7);
+    const test::KnnPhotonMap map(photons, test::gridOver(photons, 0.5f));  // a few huge cells
     SppmPass pass(4, {{"KNN_MAX_EXAMINED", "64"}});
     std::vector<glm::vec3> pixels(4, glm::vec3(0.5f, 0.5f, 0.0f));
     pass.run(map, pixels, 0.5f, 16, 0.4f, 0.7f);

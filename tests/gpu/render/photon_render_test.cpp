@@ -307,21 +307,23 @@ TEST(PhotonTracer, FullGlobalBufferGrowsAndRetraces) {
     PhotonTracer roomy(1 << 16, 1024, 4'000'000, packed.features.defines());
     const PhotonTraceResult expected = roomy.trace(options);
     ASSERT_EQ(expected.globalDropped, 0u);
-    // Albedo 0.5: about 2 stores a photon, so a buffer of 1x the photons overflows as
-    // 4x does in a room of albedo 0.8.
-    ASSERT_GT(expected.global, options.photons + options.photons / 2);
+    // Half the photons leave the double-sided sphere outward and are lost, the others
+    // store about 2 each (albedo 0.5): a buffer of half the photons overflows, as 4x
+    // does in a closed room of albedo 0.8.
+    const uint32_t tightCapacity = options.photons / 2;
+    ASSERT_GT(expected.global, tightCapacity + tightCapacity / 2);
 
-    PhotonTracer tight(1 << 16, 1024, options.photons, packed.features.defines());
+    PhotonTracer tight(1 << 16, 1024, tightCapacity, packed.features.defines());
     const PhotonTraceResult grown = tight.trace(options);
     EXPECT_EQ(grown.globalDropped, 0u);
     EXPECT_GE(grown.retraces, 1u);
     EXPECT_EQ(grown.global, expected.global);
     EXPECT_GE(tight.globalCapacity(), expected.global);
 
-    PhotonTracer capped(1 << 16, 1024, options.photons, packed.features.defines());
-    capped.setMaxCapacity(options.photons);
+    PhotonTracer capped(1 << 16, 1024, tightCapacity, packed.features.defines());
+    capped.setMaxCapacity(tightCapacity);
     const PhotonTraceResult dropped = capped.trace(options);
-    EXPECT_EQ(dropped.global, options.photons);
+    EXPECT_EQ(dropped.global, tightCapacity);
     EXPECT_EQ(dropped.global + dropped.globalDropped, expected.global);
 }
 

@@ -61,7 +61,8 @@ TEST(SppmReference, PixelValueIsTheMeanOfThePassEstimates) {
         sum += sppmEstimateReference(p, photons, x, glm::vec3(0, 0, 1), glm::dvec3(0.8), 32, 1.0f, 0.7);
     }
     const glm::dvec3 value = sppmRadiance(p, passes);
-    EXPECT_NEAR(value.x, sum.x / passes, 1e-9 * value.x);
+    // Exact but for the radius kept in float between passes, as on the GPU.
+    EXPECT_NEAR(value.x, sum.x / passes, 1e-6 * value.x);
     // Uniform flux density E = 1 W per unit area: L = albedo E / pi within the noise.
     EXPECT_NEAR(value.x, 0.8 / 3.14159265358979, 0.1 * 0.8 / 3.14159265358979);
     EXPECT_LT(p.radius, 0.8 * std::sqrt(32.0 / (3.14159265358979 * 3000)));  // shrank
