@@ -111,6 +111,20 @@ void PhotonMaps::build(uint32_t pass) {
     }
 }
 
+std::vector<float> PhotonMaps::downloadSppm() const {
+    return m_sppmPixels.download<float>(size_t(m_sppmEntries) * 2 * sizeof(gpu::GpuSppmPixel) / sizeof(float));
+}
+
+void PhotonMaps::uploadSppm(const std::vector<float>& floats) {
+    const size_t n = size_t(m_sppmEntries) * 2 * sizeof(gpu::GpuSppmPixel) / sizeof(float);
+    if (floats.size() != n) {
+        log::warn("PhotonMaps::uploadSppm(): " + std::to_string(floats.size()) + " floats for " + std::to_string(n) +
+                  "; every pixel reseeds its radius");
+        return;
+    }
+    m_sppmPixels.upload(floats.data(), n * sizeof(float));
+}
+
 void PhotonMaps::readSppmRadii() {
     // The one read-back SPPM adds to a pass: the previous estimates' radius histogram.
     const auto bins = m_sppmRadii.download<uint32_t>(2 * SPPM_RADIUS_BINS);

@@ -83,6 +83,9 @@ public:
     // each slotLayers * pixels long (layer-major). Zero until the first estimate.
     const gl::Buffer& sppmPixels() const { return m_sppmPixels; }
     uint32_t sppmEntriesPerMap() const { return m_sppmEntries; }
+    // The statistics as floats (checkpoints); uploadSppm() ignores a wrong size.
+    std::vector<float> downloadSppm() const;
+    void uploadSppm(const std::vector<float>& floats);
 
 private:
     float radiusForPass(float r1, uint32_t pass) const;

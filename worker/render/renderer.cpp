@@ -163,6 +163,7 @@ Checkpoint Renderer::checkpoint() {
     c.photonRadius = m_photons ? m_photons->startRadius() : 0.0f;
     c.evenSum = m_evenSum.download<float>(n);
     c.oddSum = m_oddSum.download<float>(n);
+    if (m_photons && m_photons->sppm()) c.sppmPixels = m_photons->downloadSppm();
     return c;
 }
 
@@ -179,6 +180,7 @@ void Renderer::restore(const Checkpoint& c) {
     // The radius schedule continues from the interrupted render's first radius, not
     // from one measured on the photons of the pass it resumes at.
     if (m_photons && c.photonRadius > 0) m_photons->setStartRadius(c.photonRadius);
+    if (m_photons && m_photons->sppm() && !c.sppmPixels.empty()) m_photons->uploadSppm(c.sppmPixels);
 }
 
 float Renderer::errorEstimate() {

@@ -49,6 +49,11 @@ struct Checkpoint {
     int passes = 0;
     float photonRadius = 0;  // the photon maps' first-pass radius (0 without photons)
     std::vector<float> evenSum, oddSum;
+    // SPPM's per-pixel statistics (GpuSppmPixel, 8 floats each; empty without SPPM).
+    // Restored, the radii continue where they were; without them (an older or
+    // smaller checkpoint) every pixel reseeds its radius, and the image stays
+    // consistent. worker/service/checkpoint_codec.h does not carry them yet.
+    std::vector<float> sppmPixels;
 };
 
 class Renderer {
