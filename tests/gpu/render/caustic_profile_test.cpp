@@ -3,7 +3,9 @@
 // pixel's first hit is a mirror or glass; made by bench/peer/independent_reference.py,
 // tests/refs/README.md). A profile through the caustic's peak, along the row and the
 // column, must have the reference's peak position, height and width: a radius that is
-// too large (the scene-wide PPPM start of issue 11) flattens and widens it.
+// too large flattens and widens it; so does the mirror ring's cusp, checked the same way.
+// At this size PPPM passes too (its radius is not much wider than a 64x64 pixel here);
+// the difference shows at 256x256 (bench/README.md, "256x256").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -111,6 +113,16 @@ TEST(CausticProfile, GlassSphereCausticMatchesTheParticleTracer) {
     // The caustic's light around the peak, over the reference's mask.
     const double wantSum = windowSum(ref, want, ref), gotSum = windowSum(img, want, ref);
     EXPECT_NEAR(gotSum, wantSum, 0.08 * wantSum);
+
+    // The cusp of the mirror ring's cardioid, near the image centre: the brightest
+    // point of the scene, one or two pixels wide at this size.
+    const glm::ivec2 cusp(kSize / 2, kSize * 7 / 16);
+    const Peak wantCusp = findPeak(ref, cusp), gotCusp = findPeak(img, cusp);
+    std::printf("cusp: reference (%d, %d) %.4f; render (%d, %d) %.4f\n", wantCusp.x, wantCusp.y, wantCusp.value,
+                gotCusp.x, gotCusp.y, gotCusp.value);
+    EXPECT_LE(std::abs(gotCusp.x - wantCusp.x), 1);
+    EXPECT_LE(std::abs(gotCusp.y - wantCusp.y), 1);
+    EXPECT_NEAR(gotCusp.value, wantCusp.value, 0.2 * wantCusp.value);
 }
 
 }  // namespace pf
