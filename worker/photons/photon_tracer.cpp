@@ -4,7 +4,7 @@
 #include <cstddef>
 
 #include "gl/dispatch.h"
-#include "core/log.h"
+#include "common/log.h"
 #include "gl/gpu_types.h"
 
 namespace pf {
