@@ -475,7 +475,7 @@ paths:
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       requestBody:
         required: true
-        description: 'Little-endian (api/checkpoint.h): "PFCK", u32 version 2, u32 width, u32 height, u32 passes, f32 photonRadius, f32 evenSum[w*h*3], f32 oddSum[w*h*3]'
+        description: 'Little-endian (api/checkpoint.h): "PFCK", u32 version 3, u32 width, u32 height, u32 passes, f32 photonRadius, u32 sppmLayers (0..65), f32 evenSum[w*h*3], f32 oddSum[w*h*3], f32 sppm[sppmLayers*2*w*h*8] (SPPM per-pixel statistics). Version 2 (no sppmLayers, no sppm block) is accepted too.'
         content: {application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}}
       responses:
         '200': {description: Stored, content: {application/json: {schema: {type: object, properties: {passes: {type: integer}}}}}}

@@ -51,8 +51,8 @@ struct Checkpoint {
     std::vector<float> evenSum, oddSum;
     // SPPM's per-pixel statistics (GpuSppmPixel, 8 floats each; empty without SPPM).
     // Restored, the radii continue where they were; without them (an older or
-    // smaller checkpoint) every pixel reseeds its radius, and the image stays
-    // consistent. worker/service/checkpoint_codec.h does not carry them yet.
+    // very large checkpoint) every pixel reseeds its radius, and the image stays
+    // consistent. The wire format (api/checkpoint.h, version 3) carries them.
     std::vector<float> sppmPixels;
 };
 

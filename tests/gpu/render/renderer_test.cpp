@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "render/renderer.h"
 #include "scene/gltf_loader.h"
+#include "service/checkpoint_codec.h"
 #include "support/gpu_context.h"
 #include "support/scene_builder.h"
 #include "support/test_paths.h"
@@ -252,6 +253,53 @@ TEST(Renderer, CheckpointResumesPhotonRendersToRounding) {
         total += run.straight.rgb[i];
     }
     EXPECT_LT(diff / total, 1e-4);
+}
+
+// A job resumed on another worker gets its checkpoint through the wire format: with
+// SPPM (the default) the per-pixel radii and flux travel with the sums (version 3), so
+// the resumed render agrees with the uninterrupted one to rounding. Without them
+// (a version-2 checkpoint) every pixel reseeds its radius; the image stays
+// consistent but is measurably another one, which is what shows the stats were used.
+TEST(Renderer, CheckpointResumesSppmThroughTheWire) {
+    Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    test::gpuContext();
+    RenderSettings s = checkpointSettings(10000);
+    ASSERT_EQ(s.estimator, "sppm") << "the default estimator";
+    s.passes = 4;
+    Renderer straight(scene, s);
+    for (int i = 0; i < 4; ++i) straight.renderPass();
+    const Image reference = straight.image();
+
+    Renderer first(scene, s);
+    for (int i = 0; i < 2; ++i) first.renderPass();
+    const Checkpoint local = first.checkpoint();
+    ASSERT_FALSE(local.sppmPixels.empty());
+    const std::string bytes = service::encodeCheckpoint(local);
+    api::CheckpointHeader header;
+    ASSERT_EQ(api::checkCheckpoint(bytes, s.width, s.height, s.passes, &header), "");
+    EXPECT_EQ(header.version, 3u);
+    EXPECT_EQ(header.sppmLayers, 1u) << "no final gather: the eye hit's layer only";
+    const Checkpoint wire = service::decodeCheckpoint(bytes);
+    EXPECT_EQ(wire.sppmPixels, local.sppmPixels);
+
+    auto resumeFrom = [&](const Checkpoint& c) {
+        Renderer resumed(scene, s);
+        resumed.restore(c);
+        for (int i = 2; i < 4; ++i) resumed.renderPass();
+        const Image img = resumed.image();
+        double diff = 0, total = 0;
+        for (size_t i = 0; i < img.rgb.size(); ++i) {
+            diff += std::abs(img.rgb[i] - reference.rgb[i]);
+            total += reference.rgb[i];
+        }
+        return diff / total;
+    };
+    const double withStats = resumeFrom(wire);
+    Checkpoint reseeded = wire;
+    reseeded.sppmPixels.clear();
+    const double withoutStats = resumeFrom(reseeded);
+    EXPECT_LT(withStats, 1e-4);
+    EXPECT_GT(withoutStats, 10 * std::max(withStats, 1e-6)) << "the statistics change the resumed passes";
 }
 
 // The even/odd estimate tracks the true relMSE of a noisy render (direct light only,

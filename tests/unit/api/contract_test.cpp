@@ -4,6 +4,7 @@
 // stop rule shared by `photonfarm render` and the worker.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -151,6 +152,75 @@ TEST(Contract, CheckpointRoundTrips) {
     EXPECT_NE(checkCheckpoint(bytes, 2, 2, 10, nullptr), "") << "another image size";
     EXPECT_NE(checkCheckpoint(bytes, 2, 1, 2, nullptr), "") << "more passes than the job has";
     EXPECT_NE(checkCheckpoint(bytes.substr(0, bytes.size() - 1), 2, 1, 10, nullptr), "") << "cut short";
+}
+
+// Version 3 carries SPPM's per-pixel statistics: whole slot layers of 2 maps x pixels x
+// 8 floats. The server's checks follow the header's layer count.
+TEST(Contract, CheckpointCarriesSppmStatistics) {
+    const std::vector<float> even(6, 1.0f), odd(6, 2.0f);
+    std::vector<float> sppm(sppmFloats(2, 1, 2));  // two slot layers
+    for (size_t i = 0; i < sppm.size(); ++i) sppm[i] = float(i) * 0.25f;
+    const std::string bytes = encodeCheckpoint(2, 1, 3, 0.5f, even, odd, sppm);
+    EXPECT_EQ(bytes.size(), checkpointBytes(2, 1, 2));
+    CheckpointHeader h;
+    ASSERT_EQ(checkCheckpoint(bytes, 2, 1, 10, &h), "");
+    EXPECT_EQ(h.version, 3u);
+    EXPECT_EQ(h.sppmLayers, 2u);
+    const CheckpointData d = decodeCheckpoint(bytes);
+    EXPECT_EQ(d.sppm, sppm);
+    EXPECT_EQ(d.evenSum, even);
+    EXPECT_EQ(d.oddSum, odd);
+    EXPECT_NE(checkCheckpoint(bytes.substr(0, bytes.size() - 4), 2, 1, 10, nullptr), "") << "a float short";
+    std::string tooMany = bytes;
+    const uint32_t layers = kMaxSppmLayers + 1;
+    std::memcpy(tooMany.data() + 24, &layers, 4);
+    EXPECT_NE(checkCheckpoint(tooMany, 2, 1, 10, nullptr).find("SPPM slot layers"), std::string::npos);
+
+    // Statistics that are not whole layers are left out, not sent cut.
+    sppm.pop_back();
+    const std::string partial = encodeCheckpoint(2, 1, 3, 0.5f, even, odd, sppm);
+    ASSERT_EQ(checkCheckpoint(partial, 2, 1, 10, &h), "");
+    EXPECT_EQ(h.sppmLayers, 0u);
+    EXPECT_TRUE(decodeCheckpoint(partial).sppm.empty());
+}
+
+// A checkpoint that would pass kCheckpointSppmMaxBytes with the statistics goes
+// without them (its resume reseeds the radii) rather than being refused as too large.
+TEST(Contract, LargeCheckpointLeavesSppmOut) {
+    const uint32_t w = 1200, hgt = 1000;
+    const std::vector<float> even(size_t(w) * hgt * 3), odd(size_t(w) * hgt * 3);
+    const std::vector<float> sppm(sppmFloats(w, hgt, 1));
+    ASSERT_GT(checkpointBytes(w, hgt, 1), kCheckpointSppmMaxBytes);
+    const std::string bytes = encodeCheckpoint(int(w), int(hgt), 1, 0.1f, even, odd, sppm);
+    CheckpointHeader h;
+    ASSERT_EQ(checkCheckpoint(bytes, int(w), int(hgt), 4, &h), "");
+    EXPECT_EQ(h.sppmLayers, 0u);
+    EXPECT_EQ(bytes.size(), checkpointBytes(w, hgt, 0));
+}
+
+// Checkpoints stored before version 3 (24-byte header, no statistics) still resume.
+TEST(Contract, VersionTwoCheckpointsStillDecode) {
+    const std::vector<float> even = {1, 2, 3}, odd = {4, 5, 6};
+    std::string v2 = "PFCK";
+    const uint32_t fields[4] = {2, 1, 1, 5};
+    const float radius = 0.25f;
+    v2.append(reinterpret_cast<const char*>(fields), sizeof fields);
+    v2.append(reinterpret_cast<const char*>(&radius), 4);
+    v2.append(reinterpret_cast<const char*>(even.data()), 12);
+    v2.append(reinterpret_cast<const char*>(odd.data()), 12);
+    EXPECT_EQ(v2.size(), checkpointBytes(1, 1, 0, 2));
+    CheckpointHeader h;
+    ASSERT_EQ(checkCheckpoint(v2, 1, 1, 8, &h), "");
+    EXPECT_EQ(h.version, 2u);
+    const CheckpointData d = decodeCheckpoint(v2);
+    EXPECT_EQ(d.passes, 5);
+    EXPECT_EQ(d.photonRadius, 0.25f);
+    EXPECT_EQ(d.evenSum, even);
+    EXPECT_EQ(d.oddSum, odd);
+    EXPECT_TRUE(d.sppm.empty());
+    std::string v4 = v2;
+    v4[4] = 4;
+    EXPECT_NE(checkCheckpoint(v4, 1, 1, 8, nullptr).find("not supported"), std::string::npos);
 }
 
 TEST(StopRule, PassesTargetErrorAndTimeLimit) {
