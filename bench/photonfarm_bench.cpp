@@ -75,6 +75,7 @@ int benchScene(const BenchConfig& c, const std::string& name, BenchOutputs& out,
         }
     sceneLog = {{"scene", name},       {"reference", ref.kindName()}, {"referenceSource", ref.source},
                 {"triangles", scene.triangleCount()}, {"runs", runs}};
+    if (std::isfinite(ref.noiseFloor)) sceneLog["referenceNoise"] = ref.noiseFloor;
     return failures;
 }
 

@@ -142,6 +142,8 @@ Reference loadReference(const std::string& sceneName, const Scene& scene, int wi
         ref.source = file.string() + " (" + about.value("method", std::string("independent renderer")) + ")";
         ref.maxMeanDeviation = kIndependentMeanDeviation;
         ref.maxRelMse = kIndependentRelMse;
+        if (about.contains("noiseEstimate") && about["noiseEstimate"].is_number())
+            ref.noiseFloor = about["noiseEstimate"].get<double>();
     }
     return ref;
 }

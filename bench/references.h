@@ -13,6 +13,7 @@
 // Each kind has its own check bounds (see Reference::maxMeanDeviation/maxRelMse).
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -30,6 +31,11 @@ struct Reference {
     // fails): |mean(x)/mean(ref) - 1| and relMSE must stay below these.
     double maxMeanDeviation = 0;
     double maxRelMse = 0;
+    // An independent reference's own noise: the relMSE between it and the truth,
+    // estimated from two independent halves (its sidecar's "noiseEstimate"; NaN when
+    // unknown; analytic answers have none). For independent errors a render measured
+    // against it shows about its true relMSE plus this.
+    double noiseFloor = std::nan("");
 
     const char* kindName() const;
 };

@@ -144,6 +144,36 @@ def ratio_table(lines, pf, peer, peer_cannot, scenes):
             lines.append(f"| {scene} | {tag} | {ra} | {rb} | {ratio} | {note} |")
 
 
+def less_floor(curves, floors):
+    """The curves of scenes whose reference has a known noise floor, with the floor
+    taken off each error: for independent errors the relMSE measured against a noisy
+    reference is about the true relMSE plus the reference's own, so this estimates the
+    true error (a value at or under 0 reads as the floor's size: the reference cannot
+    say more)."""
+    out = {}
+    for (scene, name), pts in curves.items():
+        f = floors.get(scene)
+        if f is None or not f > 0:
+            continue
+        out[(scene, name)] = [(t, max(e - f, 0.05 * f)) for t, e in pts]
+    return out
+
+
+def floor_table(lines, pf, peer, floors):
+    """Times to each level of the estimated true error (less_floor), photonfarm and the
+    peer side by side: what the plain tables cannot show below the reference's floor."""
+    lines.append("| scene | reference floor | configuration | " +
+                 " | ".join(f"t(true relMSE ≤ {l:g})" for l in LEVELS) + " | final, less the floor |")
+    lines.append("|---|---|---|" + "---|" * len(LEVELS) + "---|")
+    for label, curves in (("photonfarm", less_floor(pf, floors)), ("Mitsuba", less_floor(peer, floors))):
+        for (scene, name), pts in sorted(curves.items()):
+            cells = [fmt_time(*time_to(pts, l)) for l in LEVELS]
+            last = pts[-1][1]
+            final = f"{last:.3g}" if last > 0.05 * floors[scene] else f"under {0.05 * floors[scene]:.2g}"
+            lines.append(f"| {scene} | {floors[scene]:.2g} | {label} {name} | " + " | ".join(cells) +
+                         f" | {final} after {pts[-1][0]:.3g} s |")
+
+
 def rates_table(lines, rates):
     lines.append("| scene | builder | estimator | pixels | photons/pass | traced photons/s | built photons/s | "
                  "estimate queries/s | eye rays/s | shadow rays/s |")
@@ -285,7 +315,18 @@ def main(folder):
                 lines += ["", f"Unit check ({scene}): Mitsuba's centre 2×2 pixels {u['mitsubaCentre']:.5f}, the "
                           f"analytic reference's {u.get('referenceCentre', float('nan')):.5f} (both averaged over "
                           f"the pixels), the analytic value at the spot {u['expectedRadiance']}."]
-    else:
+    floors = {sc["scene"]: sc["referenceNoise"] for sc in run["scenes"]
+              if isinstance(sc.get("referenceNoise"), (int, float)) and sc["referenceNoise"] > 0}
+    if floors:
+        lines += ["", "## Time to reach an error, less the reference's noise floor", "",
+                  "An independent reference has noise of its own (its sidecar's `noiseEstimate`, from two "
+                  "independent halves). For independent errors, relMSE measured against it ≈ true relMSE + the "
+                  "reference's, so below the floor the tables above cannot tell renders apart. Here the floor "
+                  "is taken off every measurement of photonfarm and Mitsuba alike (an estimate of the true "
+                  "error; it is only as good as the floor's estimate, so levels within about 20% of the floor "
+                  "are uncertain).", ""]
+        floor_table(lines, pf, peer, floors)
+    if not peer:
         lines += ["", "## Peer", "", "Mitsuba did not run in this run (see bench/README.md: bench/run "
                   "--install-peer).", ""]
     lines += ["", "## Stage rates (final checkpoint)", "",
