@@ -18,7 +18,7 @@ const std::vector<std::string> kProgressColumns{
     "pass", "samplesPerPixel",
     "seconds", "traceMs", "buildMs", "estimateMs", "eyeMs", "shadowMs", "otherMs", "photonsEmitted",
     "photonsStored", "photonsDropped", "eyeRays", "shadowRays", "relMse", "rmse", "meanRatio", "errorEstimate",
-    "nonFinitePixels", "nonFiniteSamples", "reference"};
+    "nonFinitePixels", "nonFiniteSamples", "truncatedSearches", "reference"};
 const std::vector<std::string> kStageColumns{"scene", "builder", "estimator", "pass", "stage",
                                              "ms", "deltaMs", "launches"};
 const std::vector<std::string> kRateColumns{
@@ -141,7 +141,7 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
                           cell(g.otherMs), cell(s.photonsEmitted), cell(s.photonsStored), cell(s.photonsDropped),
                           cell(s.eyeRays), cell(s.shadowRays), cell(e.relMse), cell(e.rmse), cell(e.meanRatio),
                           cell(double(estimate)), cell(e.nonFinite), cell(s.nonFiniteSamples),
-                          reference.kindName()});
+                          cell(s.truncatedSearches), reference.kindName()});
         writeStages(out, spec, pass, s, before);
         before = s.stages;
         if (pass == c.passes) writeRates(out, c, spec, s, result.seconds);

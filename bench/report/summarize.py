@@ -299,7 +299,15 @@ def main(folder):
     lines += ["## References", "", "| scene | reference |", "|---|---|"]
     lines += [f"| {s} | {refs[s]} |" for s in scenes]
     lines += ["", "## Time to reach an error: photonfarm", ""]
-    time_table(lines, pf, "builder/estimator", {})
+    # Photon-map searches that spent a budget (KNN_MAX_EXAMINED, KNN_MAX_CELLS) keep a
+    # partial estimate: counted, never silent (issue 11).
+    truncated = {}
+    for r in progress:
+        n = num(r.get("truncatedSearches"))
+        if n > 0:
+            truncated[(r["scene"], r["config"])] = n  # rows are in pass order: the last wins
+    time_table(lines, pf, "builder/estimator",
+               {k: f"{n:.3g} searches truncated by a budget" for k, n in truncated.items()})
     if peer:
         lines += ["", f"## Time to reach an error: Mitsuba {peer_info['mitsuba']} ({peer_info['variant']})", ""]
         time_table(lines, peer, "integrator", {k: "cannot render " + v for k, v in peer_cannot.items()})

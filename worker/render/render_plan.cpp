@@ -1,5 +1,7 @@
 #include "render/render_plan.h"
 
+#include <algorithm>
+
 namespace pf {
 
 RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
@@ -51,6 +53,16 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
         why(p.finalGather ? "final gather: " + std::to_string(p.finalGather) + " rays per eye hit read the global map"
                           : "no final gather: the global map is read at the eye hit");
     }
+    // A diffuse hit ends an eye path (shade.comp); only a specular hit continues it.
+    const uint32_t maxDepth = uint32_t(std::max(1, s.maxDepth));
+    if (specular) {
+        p.eyeDepth = maxDepth;
+        why("eye paths up to " + std::to_string(maxDepth) + " bounces (maxDepth): mirrors or glass continue them");
+    } else {
+        p.eyeDepth = std::min(maxDepth, p.finalGather > 0 ? 2u : 1u);
+        why(p.eyeDepth == 1 ? "eye paths end at their first hit: no mirror or glass to continue them"
+                            : "eye paths end after the final-gather rays' hits: no mirror or glass to continue them");
+    }
     why(f.mirror ? "mirror lobe compiled: the scene has metal" : "no mirror code: no metal in the scene");
     why(f.glass ? "glass lobe compiled: the scene has transmission" : "no glass code: no transmission in the scene");
     why(f.textures ? "texture fetch compiled: base colour textures" : "no texture code: no textures");
@@ -64,7 +76,8 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
 nlohmann::json RenderPlan::toJson() const {
     nlohmann::json defines = nlohmann::json::object();
     for (const auto& [name, value] : variant) defines[name] = value;
-    return {{"photons", photons}, {"causticMap", causticMap}, {"finalGather", finalGather}, {"estimator", estimator},
+    return {{"photons", photons}, {"causticMap", causticMap}, {"finalGather", finalGather}, {"eyeDepth", eyeDepth},
+            {"estimator", estimator},
             {"variant", defines}, {"reasons", reasons}};
 }
 

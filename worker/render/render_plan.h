@@ -19,6 +19,10 @@ struct RenderPlan {
     bool photons = false;      // photon tracing and the global map
     bool causticMap = false;
     uint32_t finalGather = 0;  // gather rays per eye hit
+    // Bounce rounds of the eye wavefront: settings.maxDepth where mirrors or glass can
+    // continue a path, else 1 (2 with final gather: the gather rays' own round) —
+    // every round past them would be an empty intersect/shade/shadow/estimate round.
+    uint32_t eyeDepth = 1;
     std::string estimator;     // the photon-map estimator ("" without photons)
     gl::Defines variant;       // the #defines every pass is compiled with
     std::vector<std::string> reasons;  // one line per choice, for people

@@ -106,7 +106,7 @@ void Renderer::renderPass() {
         m_frame.bindUniform(BINDING_FRAME);
     }
     for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
-        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_settings.maxDepth, sum,
+        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, sum,
                          estimates);
     ++m_passes;
     m_profiler.collect();  // one wait per pass: the progress report needs it anyway

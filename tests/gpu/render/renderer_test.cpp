@@ -302,6 +302,29 @@ TEST(Renderer, CheckpointResumesSppmThroughTheWire) {
     EXPECT_GT(withoutStats, 10 * std::max(withStats, 1e-6)) << "the statistics change the resumed passes";
 }
 
+// The eye wavefront runs as many bounce rounds as the scene can use (RenderPlan::
+// eyeDepth): one in a diffuse room, maxDepth where a mirror or glass continues paths.
+// Counted as intersect launches per pass; that the diffuse images stay right is what
+// the reference tests of the diffuse scenes check.
+TEST(Renderer, EyeLoopIsAsDeepAsTheScene) {
+    test::gpuContext();
+    auto intersectLaunches = [](const Scene& scene, RenderSettings s) {
+        Renderer r(scene, s);
+        r.renderPass();
+        const RenderStats st = r.stats();
+        const auto it = st.stages.find("render: intersect");
+        return it == st.stages.end() ? uint64_t(0) : it->second.launches;
+    };
+    RenderSettings s = checkpointSettings(2000);
+    s.maxDepth = 6;
+    const Scene diffuse = loadScene(test::scenePath("cornell_box.gltf"));
+    const Scene glass = loadScene(test::scenePath("glass_mirror_box.gltf"));
+    EXPECT_EQ(intersectLaunches(diffuse, s), 1u);
+    EXPECT_EQ(intersectLaunches(glass, s), 6u);
+    s.finalGather = 2;
+    EXPECT_EQ(intersectLaunches(diffuse, s), 2u);
+}
+
 // The even/odd estimate tracks the true relMSE of a noisy render (direct light only,
 // where there is no bias) within a factor of two.
 TEST(Renderer, ErrorEstimateTracksTheTrueError) {

@@ -50,4 +50,29 @@ TEST(RenderPlan, CausticMapOffSendsCausticPhotonsToTheGlobalMap) {
     EXPECT_TRUE(mentions(p, "caustic photons go to the global map"));
 }
 
+// Eye paths only continue at mirrors and glass: without them the wavefront runs one
+// bounce round (two with final gather), not maxDepth rounds of empty dispatches.
+TEST(RenderPlan, EyeDepthFollowsTheScene) {
+    RenderSettings s;
+    s.maxDepth = 8;
+    EXPECT_EQ(planRender(causticScene(), s).eyeDepth, 8u);
+    SceneFeatures mirrorOnly;
+    mirrorOnly.lights = mirrorOnly.mirror = true;
+    EXPECT_EQ(planRender(mirrorOnly, s).eyeDepth, 8u);
+    SceneFeatures diffuse;
+    diffuse.lights = true;
+    const RenderPlan p = planRender(diffuse, s);
+    EXPECT_EQ(p.eyeDepth, 1u);
+    EXPECT_TRUE(mentions(p, "eye paths end at their first hit"));
+    EXPECT_EQ(p.toJson()["eyeDepth"], 1);
+    s.finalGather = 4;
+    EXPECT_EQ(planRender(diffuse, s).eyeDepth, 2u) << "the gather rays' hits are a round of their own";
+    s.maxDepth = 1;
+    EXPECT_EQ(planRender(diffuse, s).eyeDepth, 1u) << "never deeper than maxDepth";
+    s.photons = 0;
+    s.finalGather = 0;
+    s.maxDepth = 8;
+    EXPECT_EQ(planRender(diffuse, s).eyeDepth, 1u) << "direct light only";
+}
+
 }  // namespace pf
