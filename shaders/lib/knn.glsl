@@ -41,11 +41,11 @@
 
 // Photons read per query before the search gives up (and reports truncation).
 #ifndef KNN_MAX_EXAMINED
-#define KNN_MAX_EXAMINED 16384
+#define KNN_MAX_EXAMINED KNN_DEFAULT_MAX_EXAMINED
 #endif
 // Grid cells visited per query before the search gives up (and reports truncation).
 #ifndef KNN_MAX_CELLS
-#define KNN_MAX_CELLS 16384
+#define KNN_MAX_CELLS KNN_DEFAULT_MAX_CELLS
 #endif
 // Safety margin, in cells, on cell-box distances, so that a photon that float
 // rounding filed into a neighbouring cell is never culled.

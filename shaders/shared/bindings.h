@@ -60,6 +60,12 @@
 
 // Largest k of a k-nearest-neighbour query (its arrays live in registers).
 #define KNN_MAX_K 64
+// What one photon-map walk may spend before it gives up and reports truncation: grid
+// cells visited and photons read (lib/knn.glsl's KNN_MAX_CELLS and KNN_MAX_EXAMINED,
+// which a variant may lower). The host sizes SPPM's cells so that the fewest queries
+// need more (render/sppm_cell_size.h).
+#define KNN_DEFAULT_MAX_CELLS 16384
+#define KNN_DEFAULT_MAX_EXAMINED 16384
 
 // Buffers private to test shaders.
 #define BINDING_TEST_IN 24

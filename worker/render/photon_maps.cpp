@@ -7,6 +7,7 @@
 
 #include "common/log.h"
 #include "gl/dispatch.h"
+#include "render/sppm_cell_size.h"
 
 namespace pf {
 namespace {
@@ -80,11 +81,11 @@ void PhotonMaps::build(uint32_t pass) {
     gridOptions.cellSize = float(m_settings.gridCell);
     const float pad = 1e-5f * std::max(1e-30f, glm::length(m_bounds.extent()));
     auto buildOne = [&](const gl::Buffer& photons, uint32_t count, PhotonMap& map, float radius,
-                        float sppmMedian, const Bounds& stored) {
+                        float sppmCell, const Bounds& stored) {
         // Cells about one gather radius wide keep a query within a few cells; with
-        // SPPM, two median per-pixel radii (the radii differ from pixel to pixel).
+        // SPPM, the size of least work for the radii of the last pass (sppm_cell_size.h).
         PhotonGridOptions o = gridOptions;
-        if (!(o.cellSize > 0)) o.cellSize = std::max(sppmMedian > 0 ? 2.0f * sppmMedian : radius, 1e-30f);
+        if (!(o.cellSize > 0)) o.cellSize = std::max(sppmCell > 0 ? sppmCell : radius, 1e-30f);
         // Photons lie on surfaces: a volume grid of radius-sized cells would be mostly
         // empty, so the cell count follows the photon count instead.
         o.maxCells = std::clamp<uint32_t>((m_sppm ? 4 : 2) * count, 4096u, 1u << 24);
@@ -100,13 +101,13 @@ void PhotonMaps::build(uint32_t pass) {
     m_last.globalRadius = m_sppm ? m_sppmMedian[1] : radiusForPass(m_r1, pass);
     m_last.causticRadius = m_sppm ? m_sppmMedian[0] : radiusForPass(0.5f * m_r1, pass);
     std::tie(m_last.globalCells, m_last.globalCellSize) =
-        buildOne(m_tracer->globalPhotons(), t.global, m_global, radiusForPass(m_r1, pass), m_sppmMedian[1],
+        buildOne(m_tracer->globalPhotons(), t.global, m_global, radiusForPass(m_r1, pass), m_sppmCell[1],
                  t.globalBounds);
     m_last.stencilDropped = m_global.info.counts.z;
     if (m_useCaustic) {
         std::tie(m_last.causticCells, m_last.causticCellSize) =
             buildOne(m_tracer->causticPhotons(), t.caustic, m_caustic, radiusForPass(0.5f * m_r1, pass),
-                     m_sppmMedian[0], t.causticBounds);
+                     m_sppmCell[0], t.causticBounds);
         m_last.stencilDropped += m_caustic.info.counts.z;
     }
 }
@@ -131,17 +132,12 @@ void PhotonMaps::readSppmRadii() {
     m_sppmRadii.clear();
     const float limit = 4.0f * m_r1;  // the seeding search's limit, the histogram's scale
     for (int map = 0; map < 2; ++map) {
-        const uint32_t* h = bins.data() + map * SPPM_RADIUS_BINS;
-        uint64_t total = 0;
-        for (int b = 0; b < SPPM_RADIUS_BINS; ++b) total += h[b];
-        if (total == 0) continue;  // keep the last median (or none)
-        uint64_t below = 0;
-        int median = 0;
-        for (; median < SPPM_RADIUS_BINS - 1; ++median) {
-            below += h[median];
-            if (2 * below >= total) break;
-        }
-        m_sppmMedian[map] = limit * std::exp2(-(median + 0.5f) / 4.0f);
+        const SppmRadiusBins h{std::span<const uint32_t>(bins.data() + map * SPPM_RADIUS_BINS, SPPM_RADIUS_BINS),
+                               limit};
+        const float median = sppmMedianRadius(h);
+        if (!(median > 0)) continue;  // no queries: keep the last sizes (or none)
+        m_sppmMedian[map] = median;
+        m_sppmCell[map] = sppmCellSize(h, uint32_t(m_settings.k), KNN_DEFAULT_MAX_CELLS, KNN_DEFAULT_MAX_EXAMINED);
     }
 }
 

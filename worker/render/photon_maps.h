@@ -12,11 +12,12 @@
 //
 // Grids follow the photons and the radii: each map's grid spans the box of its stored
 // photons (the tracer reduces it on the GPU), not the scene, and with SPPM its cells
-// are twice the median radius the estimates left in the previous pass (a histogram the
-// estimate pass fills; one 384-byte read-back a pass), so that a typical query
-// overlaps at most 2 x 2 x 2 cells wherever the photons pile up (SmallVCM's hash grid
-// rule). Queries with much larger radii visit more cells, within KNN_MAX_CELLS; a
-// search that hits a budget is counted (RenderStats::truncatedSearches).
+// are sized from the radii the estimates left in the previous pass (a histogram the
+// estimate pass fills; one 384-byte read-back a pass): one cell size serves all the
+// queries of a map, so it is the size of least estimated work over their radii
+// (render/sppm_cell_size.h), not a median that sparse pixels would set. Every walk
+// stays within KNN_MAX_CELLS; a search that hits a budget is counted
+// (RenderStats::truncatedSearches).
 //
 // Radii: the global map's starting radius r_1 holds k photons at the average surface
 // density of the first pass, r_1 = sqrt(k A / (pi N_stored)); caustics gather into
@@ -89,7 +90,7 @@ public:
 
 private:
     float radiusForPass(float r1, uint32_t pass) const;
-    void readSppmRadii();  // m_sppmMedian from the last estimates' histogram
+    void readSppmRadii();  // m_sppmMedian, m_sppmCell from the last estimates' histogram
 
     RenderSettings m_settings;
     Bounds m_bounds;
@@ -104,6 +105,7 @@ private:
     gl::Buffer m_sppmPixels;     // GpuSppmPixel per (map, layer, pixel); one dummy without SPPM
     gl::Buffer m_sppmRadii;      // SPPM_RADIUS_BINS uints per map, written by the estimates
     float m_sppmMedian[2] = {0, 0};  // caustic, global: median radius of the last pass
+    float m_sppmCell[2] = {0, 0};    // caustic, global: the grid cell for the next pass
     float m_r1 = 0;  // global map's first-pass radius
     uint32_t m_pass = 0;
     PhotonPassStats m_last;
