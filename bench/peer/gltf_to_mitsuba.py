@@ -23,10 +23,13 @@ renderers solve the same light-transport problem:
               image aspect comes from the film, as in photonfarm; box pixel filter
               (photonfarm jitters one ray uniformly over each pixel)
 
+Thin glass is glTF's thin wall, one Fresnel interface with no bending, as photonfarm
+models it: a BSDF of our own (bench/peer/gltf_thin_wall.py, registered by convert()),
+since Mitsuba's thindielectric sums a slab's internal reflections, R' = R + T^2 R /
+(1 - R^2): 7.7% instead of 4% at normal incidence (it was the converter's model until
+issue 11, and the reason the two renderers disagreed on thin_glass).
+
 Known differences of model, reported by `convert()` in its warnings:
-  * thin glass: photonfarm treats a thin wall as one interface (Fresnel once, no
-    bending, as glTF defines it); Mitsuba's thindielectric sums the slab's internal
-    reflections, R' = R + T^2 R / (1 - R^2): 7.7% instead of 4% at normal incidence.
   * double-sided emitters emit from their front face only (Mitsuba's area light is
     one-sided); spot cones fall off linearly in angle in Mitsuba, squared-linear in
     cosine in glTF/photonfarm.
@@ -182,11 +185,10 @@ def _bsdf(m, warnings, texture_filter=None):
     mirror = {"type": "twosided", "bsdf": {"type": "conductor", "material": "none",
                                            "specular_reflectance": _rgb(m.base)}}
     if m.thin:
-        glass = {"type": "thindielectric", "int_ior": float(m.ior), "ext_ior": 1.0,
-                 "specular_transmittance": _rgb(m.base)}
-        if m.transmission > 0:
-            warnings.append(f"material '{m.name}': thin glass is one Fresnel interface in photonfarm (glTF), "
-                            "a slab with internal reflections in Mitsuba's thindielectric")
+        # glTF's thin wall, one Fresnel interface (gltf_thin_wall.py), not Mitsuba's
+        # thindielectric slab.
+        glass = {"type": "gltf_thin_wall", "eta": float(m.ior), "tint_r": float(m.base[0]),
+                 "tint_g": float(m.base[1]), "tint_b": float(m.base[2])}
     else:
         glass = {"type": "dielectric", "int_ior": float(m.ior), "ext_ior": 1.0,
                  "specular_transmittance": _rgb(m.base)}
@@ -292,6 +294,8 @@ def convert(path, width, height, spp=1, integrator=None, texture_filter=None):
     """Returns (Mitsuba scene dict, info) for the glTF at `path`; info has 'warnings',
     'triangles', 'emitters', 'lights' (punctual) and 'delta_lights_only'."""
     import mitsuba as mi
+    import gltf_thin_wall
+    gltf_thin_wall.register()
     gltf = Gltf(path)
     doc = gltf.doc
     warnings = []

@@ -31,7 +31,10 @@ def load_json(path):
 
 
 def compare(a, ref):
-    """relMSE, mean ratio and per-channel mean ratios (images or masked pixel arrays)."""
+    """relMSE, mean ratio and per-channel mean ratios (images or masked pixel arrays),
+    over the pixels both have (an independent reference is NaN where it is masked)."""
+    keep = np.isfinite(a).all(axis=-1) & np.isfinite(ref).all(axis=-1)
+    a, ref = a[keep], ref[keep]
     d = a - ref
     rel = float(np.mean(d * d / (ref * ref + 0.01)))
     ratio = float(a.sum() / ref.sum())
@@ -81,7 +84,8 @@ def picture(path, images, titles):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("--dir", required=True)
+    p.add_argument("--dir", required=True, help="bench/references: the references and their sidecars")
+    p.add_argument("--pf-dir", help="photonfarm's long renders (default: --dir, the layout before issue 11)")
     p.add_argument("--analytic", required=True)
     p.add_argument("--scenes", required=True)
     p.add_argument("--command", default="bench/make-references")
@@ -91,28 +95,34 @@ def main():
     a = p.parse_args()
     scenes = [s for s in a.scenes.split(",") if s]
     os.makedirs(os.path.join(a.dir, "compare"), exist_ok=True)
-    out = ["# Benchmark references", "",
+    pf_dir = a.pf_dir or a.dir
+    out = ["# photonfarm against the references", "",
            f"Made by `{a.command.strip()}` (started {a.started}); regenerate with the same command.",
            f"Settings: {a.settings}. photonfarm commit: {a.commit}.", f"Machine: {machine()}.", "",
            "- `furnace`, `point_over_plane`: analytic, computed by `photonfarm_bench` itself "
-           "(bench/references.cpp); no file.",
-           "- `<scene>.exr` (+ `<scene>.json`, the `photonfarm render --json` summary): long progressive "
-           "photonfarm renders (PPPM estimator, counting builder, seed different from the benchmark's). "
-           "These are what the benchmark measures against; small (float EXR at the benchmark size), committed.",
-           "- `mitsuba/<scene>.exr` (+ `.json`): long Mitsuba 3 path-traced renders of the converted scenes "
-           "(bench/peer/gltf_to_mitsuba.py); used only for this comparison; gitignored (regenerate).", "",
+           "(bench/references.cpp); compared with Mitsuba path renders (`mitsuba/`).",
+           "- every other scene: its independent reference (`<scene>.exr`, a Mitsuba render; "
+           "bench/references/README.md) against a long progressive photonfarm render "
+           f"(`{os.path.relpath(pf_dir, a.dir)}/<scene>.exr`, PPPM estimator, counting builder, a seed the "
+           "benchmark never uses; gitignored).", "",
            "Noise estimates are photonfarm's reference-free relMSE (two independent halves). "
            "\"Beyond noise\": relMSE between the two above 3x the sum of their noise estimates, or a mean ratio "
            "more than 1% from 1.", "",
-           "| scene | photonfarm reference | Mitsuba reference | relMSE between | noise (pf + Mitsuba) | "
-           "mean ratio pf/Mitsuba (r, g, b) | verdict |",
+           "| scene | photonfarm (long PPPM render, or analytic) | independent reference (Mitsuba) | relMSE between | "
+           "noise (both) | mean ratio photonfarm/reference (r, g, b) | verdict |",
            "|---|---|---|---|---|---|---|"]
     for s in scenes:
         analytic = os.path.join(a.analytic, s + ".exr")
-        pf_file = os.path.join(a.dir, s + ".exr")
-        mi_file = os.path.join(a.dir, "mitsuba", s + ".exr")
-        mj = load_json(os.path.join(a.dir, "mitsuba", s + ".json"))
-        pj = load_json(os.path.join(a.dir, s + ".json"))
+        pf_file = os.path.join(pf_dir, s + ".exr")
+        pj = load_json(os.path.join(pf_dir, s + ".json"))
+        # The scene's independent reference where it has one, else the Mitsuba path render.
+        ij = load_json(os.path.join(a.dir, s + ".json"))
+        if ij and ij.get("independent") and os.path.exists(os.path.join(a.dir, s + ".exr")):
+            mi_file, mj = os.path.join(a.dir, s + ".exr"), dict(ij)
+            mj.setdefault("errorEstimate", ij.get("noiseEstimate", float("nan")))
+        else:
+            mi_file = os.path.join(a.dir, "mitsuba", s + ".exr")
+            mj = load_json(os.path.join(a.dir, "mitsuba", s + ".json"))
         if s in ("furnace", "point_over_plane") and os.path.exists(analytic):
             pf_img, pf_desc, pf_noise = read_exr(analytic), "analytic", 0.0
         elif os.path.exists(pf_file):
@@ -128,7 +138,8 @@ def main():
             continue
         mi_img = read_exr(mi_file)
         mi_noise = mj.get("errorEstimate", float("nan")) if mj else float("nan")
-        mi_desc = f"{mj['spp']} spp, {mj['seconds']:.0f} s, noise {mi_noise:.2g}" if mj else "Mitsuba"
+        mi_desc = (f"{mj.get('renderer', 'mitsuba-path').replace('mitsuba-', '')} {mj['spp']} spp, "
+                   f"{mj['seconds']:.0f} s, noise {mi_noise:.2g}" if mj else "Mitsuba")
         rel, ratio, ch = compare(pf_img, mi_img)
         noise = (pf_noise or 0.0) + (mi_noise if mi_noise == mi_noise else 0.0)
         beyond = rel > 3 * noise or abs(ratio - 1) > 0.01
@@ -158,9 +169,9 @@ def main():
                        f"{100 * worst:.0f}% of the relMSE in the worst 5% of these pixels |")
         diff = np.mean((pf_img - mi_img) / (np.abs(mi_img) + 0.1), axis=2)
         picture(os.path.join(a.dir, "compare", s + ".png"), [pf_img, mi_img, diff],
-                [f"{s}: photonfarm ref" if pf_desc != "analytic" else f"{s}: analytic", "Mitsuba path",
+                [f"{s}: photonfarm (long PPPM)" if pf_desc != "analytic" else f"{s}: analytic", "reference",
                  "(pf - Mitsuba) / (Mitsuba + 0.1)"])
-    out += ["", "Pictures: `compare/<scene>.png` (reference, Mitsuba, relative difference). "
+    out += ["", "Pictures: `compare/<scene>.png` (photonfarm, reference, relative difference). "
             "What the disagreements mean is discussed in bench/README.md."]
     print("\n".join(out))
 
