@@ -8,6 +8,7 @@
 //   frame     {job, frame, state, previous}    a batch's frame changed state
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -35,6 +36,17 @@ inline std::optional<EventType> parseEventType(std::string_view name) {
     for (EventType t : {EventType::kState, EventType::kProgress, EventType::kTile, EventType::kTiles, EventType::kFrame})
         if (toString(t) == name) return t;
     return std::nullopt;
+}
+
+// A batch's jobs counted by state (BatchCounts in api/openapi.yaml): an object with
+// every state's wire name, zero where the map has none.
+inline nlohmann::json jobStateCounts(const std::map<JobState, int>& counts) {
+    nlohmann::json out = nlohmann::json::object();
+    for (JobState s : kAllJobStates) {
+        auto it = counts.find(s);
+        out[std::string(toString(s))] = it == counts.end() ? 0 : it->second;
+    }
+    return out;
 }
 
 // A job's state event: the new state, and the one before (absent in the first).

@@ -1,9 +1,11 @@
-// The job store's one writer of job states, in three parts: which state follows which
-// is decided by the pure functions of jobs/transitions.h (the lifecycle diagram is
-// there); reads are jobs/job_repository.h; which job the next lease goes to is
-// jobs/scheduler.h (fair leasing). This class runs the writes:
+// The job store's one writer of job states. It orchestrates three parts and holds no
+// SQL itself: which state follows which is decided by the pure functions of
+// jobs/transitions.h (the lifecycle diagram is there); every read and write of SQLite
+// is jobs/job_repository.h; which job the next lease goes to is jobs/scheduler.h (fair
+// leasing). This class opens the transactions and, in each, asks the transitions what
+// follows, has the repository store it and appends the events:
 //
-// Every method is one SQLite transaction that also appends the job's events, so a
+// Every change is one SQLite transaction that also appends the job's events, so a
 // killed server restarts with every job where it was and its event stream intact.
 // Expiry is judged against the injected Clock (STYLE.md rules 12, 13).
 //
@@ -49,9 +51,9 @@ public:
     // A new queued job; with an idempotency key seen before, that job and false.
     std::pair<JobRecord, bool> create(const NewJob& job);
     std::optional<JobRecord> job(const std::string& id) { return m_repo.job(id); }
-    // owner empty: every owner's jobs.
-    std::vector<JobRecord> list(const std::string& state, int limit, int offset, const std::string& owner = "") {
-        return m_repo.list(state, limit, offset, owner);
+    // state none: any; owner empty: every owner's jobs.
+    std::vector<JobRecord> list(std::optional<JobState> state, int limit, int offset, const std::string& owner = "") {
+        return m_repo.list({state, "", {}, owner}, limit, offset);
     }
     std::vector<JobRecord> list(const JobFilter& filter, int limit, int offset) { return m_repo.list(filter, limit, offset); }
 
@@ -63,8 +65,9 @@ public:
         return m_repo.listBatches(limit, offset, owner);
     }
     std::vector<JobRecord> batchJobs(const std::string& batchId) { return m_repo.batchJobs(batchId); }  // frame order
-    BatchSummary summary(const std::string& batchId);
-    BatchSummary recomputedSummary(const std::string& batchId);  // from the jobs, O(frames): for tests
+    BatchSummary summary(const std::string& batchId) { return m_repo.batchSummary(batchId); }
+    // From the jobs, O(frames): for tests.
+    BatchSummary recomputedSummary(const std::string& batchId) { return m_repo.recountedBatchSummary(batchId); }
     // Cancels every job of the batch still live; false when there is no such batch.
     bool cancelBatch(const std::string& batchId);
     // Deletes the batch, its jobs, leases and events; returns the deleted job ids.
@@ -75,9 +78,11 @@ public:
     // Nothing for a quarantined worker.
     std::optional<std::pair<LeaseRecord, JobRecord>> leaseNext(const std::string& workerId);
     // Until when (ms) the worker is quarantined; nothing when it may lease.
-    std::optional<int64_t> quarantinedUntil(const std::string& workerId);
+    std::optional<int64_t> quarantinedUntil(const std::string& workerId) {
+        return m_repo.quarantinedUntil(workerId, m_clock.nowMs());
+    }
     // Lifts a quarantine and forgets the failures in a row; false: no such worker.
-    bool enableWorker(const std::string& workerId);
+    bool enableWorker(const std::string& workerId) { return m_repo.enableWorker(workerId); }
     std::optional<LeaseRecord> lease(const std::string& id) { return m_repo.lease(id); }
     // Checks a lease without changing it (for uploads); jobId is filled when kOk.
     LeaseStatus check(const std::string& leaseId, std::string* jobId = nullptr);
@@ -97,16 +102,15 @@ public:
     std::vector<EventRecord> eventsAfter(const std::string& jobId, int64_t afterId, int limit = 500) {
         return m_repo.eventsAfter(jobId, afterId, limit);
     }
-    std::map<std::string, int> countByState() { return m_repo.countByState(); }
+    std::map<JobState, int> countByState() { return m_repo.countByState(); }  // every state present
     int activeLeases() { return m_repo.activeLeases(); }
     std::vector<LeaseRecord> activeLeaseList() { return m_repo.activeLeaseList(); }  // lease-age and worker metrics
 
-    // The wire names of api::JobState, in its order.
-    static const std::vector<std::string>& states();
-
 private:
     void addEvent(const std::string& jobId, api::EventType type, const nlohmann::json& data);
-    void setState(const JobRecord& job, const std::string& state, const nlohmann::json& extra = {});
+    // Moves the job to state (its batch's sums with it) and appends the state event,
+    // and for a frame the batch's frame and progress events; extra joins the state event.
+    void setState(const JobRecord& job, JobState state, const nlohmann::json& extra = {});
     LeaseStatus checkLocked(const std::string& leaseId, LeaseRecord* lease);
     void expireLocked(const LeaseRecord& lease);
     void failLocked(const std::string& jobId, const std::string& message);
@@ -114,11 +118,8 @@ private:
     // JobLimitError when adding jobs for owner would pass either limit (0: none).
     void checkLimitsLocked(const std::string& owner, int64_t adding, int maxActiveForOwner, int maxQueued);
     std::string insertJobLocked(const NewJob& job);
-    BatchSummary summaryLocked(const std::string& batchId);
-    // Keeps the batch's sums (batches.n_*, passes_done) in step with its jobs.
     // A "progress" event in the batch's stream: after each frame state change and pass.
     void addBatchProgressLocked(const std::string& batchId);
-    void addToBatchLocked(const std::string& batchId, const std::string& state, int count, int64_t passes);
 
     Database& m_db;
     const Clock& m_clock;

@@ -32,6 +32,11 @@ target_include_directories(photonfarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(photonfarm_test_support PUBLIC photonfarm_common GTest::gtest)
 add_library(photonfarm_gpu_test_support STATIC support/gpu_context.cpp)
 target_link_libraries(photonfarm_gpu_test_support PUBLIC photonfarm_test_support photonfarm_engine)
+# The BVH tests' meshes, hand-made trees and hit comparison (tests/unit/bvh, tests/gpu/bvh).
+add_library(photonfarm_bvh_test_support STATIC support/bvh/test_meshes.cpp support/bvh/test_trees.cpp
+            support/bvh/hit_compare.cpp)
+target_link_libraries(photonfarm_bvh_test_support PUBLIC photonfarm_test_support photonfarm_engine
+                      photonfarm_warnings)
 target_compile_definitions(photonfarm_test_support PRIVATE
   PHOTONFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PHOTONFARM_BINARY_DIR="${PROJECT_BINARY_DIR}")

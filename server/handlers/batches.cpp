@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "api/events.h"
 #include "handlers/api_error.h"
 #include "handlers/event_stream.h"
 #include "handlers/job_requests.h"
@@ -150,13 +151,13 @@ nlohmann::json batchJson(Context& ctx, const BatchRecord& b, bool withJobs) {
         {"id", b.id},
         {"name", b.name},
         {"scene", b.sceneId},
-        {"state", s.state},
+        {"state", std::string(api::toString(s.state))},
         {"priority", b.priority},
         {"labels", b.labels},
         {"owner", b.owner},
         {"settings", b.settings},
         {"frames", b.frames},
-        {"counts", s.counts},
+        {"counts", api::jobStateCounts(s.counts)},
         {"passes", s.passesDone},
         {"passesTotal", s.passesTotal},
         {"progress", s.progress()},
@@ -247,8 +248,8 @@ void streamBatchEvents(Context& ctx, const httplib::Request& req, httplib::Respo
     const std::string id = findBatch(ctx, req).id;
     streamStoredEvents(ctx, res, id, lastEventId(req), [&ctx, id] {
         if (!ctx.jobs.batch(id)) return true;
-        const std::string state = ctx.jobs.summary(id).state;
-        return state != "queued" && state != "running";
+        const BatchState state = ctx.jobs.summary(id).state;
+        return state != BatchState::kQueued && state != BatchState::kRunning;
     });
 }
 
@@ -263,7 +264,7 @@ void results(Context& ctx, const httplib::Request& req, httplib::Response& res) 
     nlohmann::json frames = nlohmann::json::array();
     for (const auto& j : ctx.jobs.batchJobs(b.id)) {
         const std::string base = "/api/v1/jobs/" + j.id;
-        nlohmann::json f = {{"frame", j.frame.value_or(0)}, {"job", j.id},           {"state", j.state},
+        nlohmann::json f = {{"frame", j.frame.value_or(0)}, {"job", j.id},           {"state", std::string(api::toString(j.state))},
                             {"name", frameFileName(j.frame.value_or(0))}, {"resultExr", nullptr}, {"resultPng", nullptr}};
         if (j.hasResult) {
             f["resultExr"] = base + "/result.exr";
@@ -271,7 +272,7 @@ void results(Context& ctx, const httplib::Request& req, httplib::Response& res) 
         }
         frames.push_back(f);
     }
-    sendJson(res, 200, {{"batch", b.id}, {"state", ctx.jobs.summary(b.id).state}, {"frames", frames},
+    sendJson(res, 200, {{"batch", b.id}, {"state", std::string(api::toString(ctx.jobs.summary(b.id).state))}, {"frames", frames},
                         {"zip", "/api/v1/batches/" + b.id + "/results.zip"}});
 }
 
@@ -286,7 +287,7 @@ void resultsZip(Context& ctx, const httplib::Request& req, httplib::Response& re
     uint64_t total = 0;
     size_t names = 0;
     for (const auto& j : ctx.jobs.batchJobs(b.id)) {
-        if (j.state != "done" || !j.hasResult) continue;
+        if (j.state != JobState::kDone || !j.hasResult) continue;
         Frame f{ctx.files.jobFile(j.id, FileStore::kResultExr), frameFileName(j.frame.value_or(0))};
         std::error_code ec;
         const auto size = std::filesystem::file_size(f.path, ec);
@@ -331,8 +332,9 @@ void registerBatchRoutes(Router& router) {
                [&ctx](const auto& req, auto& res) { streamBatchEvents(ctx, req, res); });
     router.add("POST", "/api/v1/batches/{id}/cancel", Scope::kClient, [&ctx](const auto& req, auto& res) {
         const BatchRecord b = findBatch(ctx, req);
-        const std::string state = ctx.jobs.summary(b.id).state;
-        if (state != "queued" && state != "running")
+        const BatchState summaryState = ctx.jobs.summary(b.id).state;
+        const std::string state(api::toString(summaryState));
+        if (summaryState != BatchState::kQueued && summaryState != BatchState::kRunning)
             throw ApiError(409, ErrorCode::kConflict, "the batch is already " + state, {{"state", state}});
         ctx.jobs.cancelBatch(b.id);
         sendJson(res, 200, batchJson(ctx, *ctx.jobs.batch(b.id), true));

@@ -6,6 +6,7 @@
 #include <functional>
 #include <set>
 
+#include "api/events.h"
 #include "handlers/api_error.h"
 #include "router.h"
 
@@ -107,9 +108,12 @@ std::string metrics(Context& ctx) {
     };
     const auto counts = ctx.jobs.countByState();
     gauge("photonfarm_queue_depth", "Jobs waiting for a worker.", "gauge");
-    out += "photonfarm_queue_depth " + std::to_string(counts.at("queued")) + "\n";
+    out += "photonfarm_queue_depth " + std::to_string(counts.at(JobState::kQueued)) + "\n";
     gauge("photonfarm_jobs", "Jobs by state.", "gauge");
-    for (const auto& [state, n] : counts) out += "photonfarm_jobs{state=\"" + state + "\"} " + std::to_string(n) + "\n";
+    // By wire name, in the name order the metric has always had.
+    const nlohmann::json byName = api::jobStateCounts(counts);
+    for (const auto& [state, n] : byName.items())
+        out += "photonfarm_jobs{state=\"" + state + "\"} " + std::to_string(n.get<int>()) + "\n";
     gauge("photonfarm_leases_active", "Leases held by workers now.", "gauge");
     out += "photonfarm_leases_active " + std::to_string(ctx.jobs.activeLeases()) + "\n";
     gauge("photonfarm_workers_registered", "Workers that have registered.", "gauge");

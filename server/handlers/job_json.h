@@ -17,7 +17,7 @@ inline nlohmann::json jobJson(Context& ctx, const JobRecord& j) {
         {"name", j.name},
         {"scene", j.sceneId},
         {"owner", j.owner},
-        {"state", j.state},
+        {"state", std::string(api::toString(j.state))},
         {"priority", j.priority},
         {"settings", j.settings},
         {"passes", j.passesDone},

@@ -54,11 +54,13 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
 
 void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     JobFilter filter;
-    filter.state = req.has_param("state") ? req.get_param_value("state") : "";
-    const auto& states = JobStateMachine::states();
-    if (req.has_param("state") && std::find(states.begin(), states.end(), filter.state) == states.end())
-        throw ApiError(400, ErrorCode::kInvalidParameter, "state must be one of queued, leased, running, done, failed, cancelled",
-                       {{"parameter", "state"}});
+    if (req.has_param("state")) {
+        filter.state = api::parseJobState(req.get_param_value("state"));
+        if (!filter.state)
+            throw ApiError(400, ErrorCode::kInvalidParameter,
+                           "state must be one of queued, leased, running, done, failed, cancelled",
+                           {{"parameter", "state"}});
+    }
     filter.batchId = req.has_param("batch") ? req.get_param_value("batch") : "";
     if (!filter.batchId.empty() && !isBatchId(filter.batchId))
         throw ApiError(400, ErrorCode::kInvalidParameter, "batch must be a batch id", {{"parameter", "batch"}});
@@ -86,7 +88,7 @@ void serveFile(Context& ctx, const httplib::Request& req, httplib::Response& res
                const char* contentType) {
     const JobRecord job = findJob(ctx, req);
     auto bytes = ctx.files.read(ctx.files.jobFile(job.id, name));
-    if (!bytes) throw ApiError(404, ErrorCode::kNotReady, std::string(name) + " is not available yet", {{"state", job.state}});
+    if (!bytes) throw ApiError(404, ErrorCode::kNotReady, std::string(name) + " is not available yet", {{"state", std::string(api::toString(job.state))}});
     res.set_content(*bytes, contentType);
 }
 
@@ -101,7 +103,8 @@ void registerJobRoutes(Router& router) {
     router.add("POST", "/api/v1/jobs/{id}/cancel", Scope::kClient, [&ctx](const auto& req, auto& res) {
         const JobRecord job = findJob(ctx, req);
         if (ctx.jobs.cancel(job.id) == JobStateMachine::CancelResult::kAlreadyFinal)
-            throw ApiError(409, ErrorCode::kConflict, "the job is already " + job.state, {{"state", job.state}});
+            throw ApiError(409, ErrorCode::kConflict, "the job is already " + std::string(api::toString(job.state)),
+                           {{"state", std::string(api::toString(job.state))}});
         sendJson(res, 200, jobJson(ctx, *ctx.jobs.job(job.id)));
     });
     router.add("DELETE", "/api/v1/jobs/{id}", Scope::kClient, [&ctx](const auto& req, auto& res) {

@@ -1,5 +1,7 @@
 // The records of the job store: jobs, batches, leases, events, and what creates them.
-// State fields hold the wire names of api/states.h (jobState() gives the enum).
+// States are enums (api::JobState, api::BatchState, LeaseState); their names are
+// spelled only where they cross a boundary: SQL in jobs/job_repository.cpp, JSON in
+// the handlers (api::toString).
 #pragma once
 
 #include <cstdint>
@@ -17,7 +19,8 @@
 namespace pf::server {
 
 struct JobRecord {
-    std::string id, sceneId, name, state;
+    std::string id, sceneId, name;
+    JobState state = JobState::kQueued;
     std::string owner;  // the client that created it (trust)
     int priority = 0;
     nlohmann::json settings;
@@ -30,13 +33,12 @@ struct JobRecord {
     std::string batchId;        // empty: not part of a batch
     std::optional<int> frame;   // its frame index in the batch
     nlohmann::json labels = nlohmann::json::object();
-    // The state as the enum (state holds its wire name, api/states.h).
-    JobState jobState() const { return api::parseJobState(state).value_or(JobState::kFailed); }
-    bool terminal() const { return api::isFinished(jobState()); }
+    bool terminal() const { return api::isFinished(state); }
 };
 
 struct LeaseRecord {
-    std::string id, jobId, workerId, state;
+    std::string id, jobId, workerId;
+    LeaseState state = LeaseState::kActive;
     int startPass = 0;
     int64_t createdMs = 0, expiresMs = 0;
 };
@@ -81,8 +83,8 @@ struct BatchRecord {
 
 // What a batch's jobs add up to.
 struct BatchSummary {
-    std::string state;  // queued|running|done|failed|cancelled|partial
-    std::map<std::string, int> counts;  // by job state, every state present
+    BatchState state = BatchState::kQueued;
+    std::map<JobState, int> counts;  // by job state, every state present
     int64_t passesDone = 0, passesTotal = 0;
     std::optional<int64_t> startedMs, finishedMs;  // first job started, last one finished (when all are)
     double progress() const { return passesTotal > 0 ? double(passesDone) / double(passesTotal) : 0.0; }
@@ -101,7 +103,8 @@ struct NewBatch {
 };
 
 struct JobFilter {
-    std::string state, batchId;                               // empty: any
+    std::optional<JobState> state;                            // none: any
+    std::string batchId;                                      // empty: any
     std::vector<std::pair<std::string, std::string>> labels;  // every one must match
     std::string owner;                                        // empty: every owner's
 };

@@ -57,18 +57,47 @@ enum class LeaseStatus {
     kCancelled,  // the job was cancelled: heartbeat answers {"cancel": true}
 };
 
-// A lease as stored: its state ("active", "done", "failed", "expired", "cancelled") and
-// expiry, judged at nowMs. expireNow: it is still marked active but ran out, so the
-// caller must expire it (and requeue or fail its job).
+// A lease's own state as stored (leases.state): active until the worker completes it
+// (done) or fails it, it runs out (expired) or its job is cancelled. Server-internal:
+// the wire knows leases only as live or gone (LeaseStatus).
+enum class LeaseState { kActive, kDone, kFailed, kExpired, kCancelled };
+
+inline constexpr LeaseState kAllLeaseStates[] = {LeaseState::kActive, LeaseState::kDone, LeaseState::kFailed,
+                                                 LeaseState::kExpired, LeaseState::kCancelled};
+
+// The names leases.state holds.
+constexpr std::string_view toString(LeaseState s) {
+    switch (s) {
+        case LeaseState::kActive: return "active";
+        case LeaseState::kDone: return "done";
+        case LeaseState::kFailed: return "failed";
+        case LeaseState::kExpired: return "expired";
+        case LeaseState::kCancelled: return "cancelled";
+    }
+    return "failed";
+}
+
+constexpr std::optional<LeaseState> parseLeaseState(std::string_view name) {
+    for (LeaseState s : kAllLeaseStates)
+        if (toString(s) == name) return s;
+    return std::nullopt;
+}
+
+// A lease judged at nowMs from its state and expiry. expireNow: it is still marked
+// active but ran out, so the caller must expire it (and requeue or fail its job).
 struct LeaseVerdict {
     LeaseStatus status = LeaseStatus::kOk;
     bool expireNow = false;
 };
 
-inline LeaseVerdict judgeLease(std::string_view leaseState, int64_t expiresMs, int64_t nowMs) {
-    if (leaseState == "cancelled") return {LeaseStatus::kCancelled, false};
-    if (leaseState == "expired") return {LeaseStatus::kExpired, false};
-    if (leaseState != "active") return {LeaseStatus::kMovedOn, false};
+constexpr LeaseVerdict judgeLease(LeaseState state, int64_t expiresMs, int64_t nowMs) {
+    switch (state) {
+        case LeaseState::kCancelled: return {LeaseStatus::kCancelled, false};
+        case LeaseState::kExpired: return {LeaseStatus::kExpired, false};
+        case LeaseState::kDone:
+        case LeaseState::kFailed: return {LeaseStatus::kMovedOn, false};
+        case LeaseState::kActive: break;
+    }
     if (expiresMs <= nowMs) return {LeaseStatus::kExpired, true};
     return {LeaseStatus::kOk, false};
 }

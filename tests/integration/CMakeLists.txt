@@ -35,6 +35,14 @@ add_test(NAME OpenApi.ValidOpenApi31
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/openapi/validate.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(OpenApi.ValidOpenApi31 PROPERTIES LABELS integration TIMEOUT 300)
 
+# A client made from api/openapi.yaml alone (spec_client.py: every path, method and
+# parameter looked up by operationId, every answer checked against its schema) drives a
+# whole job against the real server and a real worker on loopback (same venv).
+add_test(NAME OpenApi.ClientFromSpecDrivesAJob
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/openapi/client_job.sh $<TARGET_FILE:photonfarm-server>
+                 $<TARGET_FILE:photonfarm> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(OpenApi.ClientFromSpecDrivesAJob PROPERTIES LABELS integration TIMEOUT 400)
+
 # Every command answers --help (exit 0) and the README's option lists agree with it.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Cli.HelpMatchesReadme

@@ -26,6 +26,7 @@
 #include "support/http_client.h"
 #include "support/server_config.h"
 #include "support/test_paths.h"
+#include "support/worker_process.h"
 
 namespace pf::server {
 namespace {
@@ -35,30 +36,17 @@ const std::string kClientToken = "client-secret", kWorkerToken = "worker-secret"
 const std::string kBin = std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm";
 
 using test::Child;
+using test::getJson;
 using test::readText;
 using test::waitFor;
 
+// Previews every 5 s: a batch's frames are short, its progress comes from heartbeats.
 std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem::path& dir, const std::string& name) {
-    return std::make_unique<Child>(
-        std::vector<std::string>{kBin, "worker", "--server", url, "--token", kWorkerToken, "--name", name, "--cache-dir",
-                                 (dir / ("cache-" + name)).string(), "--poll-seconds", "1", "--preview-every", "5"},
-        dir / (name + ".log"));
+    return test::startWorker(url, dir, name, kWorkerToken, {"--preview-every", "5"});
 }
 
 ServerConfig testConfig(const std::filesystem::path& dir) {
-    ServerConfig c = test::serverConfig(dir, kClientToken, kWorkerToken);
-    c.leaseMs = 10'000;
-    c.threads = 12;
-    return c;
-}
-
-std::unique_ptr<httplib::Client> client(const std::string& url, const std::string& token = kClientToken) {
-    return test::client(url, token);
-}
-
-nlohmann::json getJson(httplib::Client& c, const std::string& path) {
-    auto r = c.Get(path);
-    return r && r->status == 200 ? nlohmann::json::parse(r->body) : nlohmann::json();
+    return test::serverConfig(dir, kClientToken, kWorkerToken, {.leaseMs = 10'000, .threads = 12});
 }
 
 // `photonfarm submit ...` with stdout and stderr in files; returns the exit code.
@@ -102,7 +90,7 @@ TEST(Batch, SubmitEveryCameraWaitAndDownloadEachFrame) {
     }
     EXPECT_NE(images[0].rgb, images[2].rgb) << "frames 0 and 2 look through different cameras";
 
-    auto c = client(server.url());
+    auto c = test::client(server.url(), kClientToken);
     const nlohmann::json b = getJson(*c, "/api/v1/batches/" + batch);
     EXPECT_EQ(b["state"], "done");
     EXPECT_EQ(b["counts"]["done"], 3);
@@ -185,7 +173,7 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
     SystemClock clock;
     Server server(testConfig(dir), clock);
     server.start();
-    auto c = client(server.url());
+    auto c = test::client(server.url(), kClientToken);
     auto up = c->Post("/api/v1/scenes", test::multiCameraGlb(3), "application/octet-stream");
     ASSERT_TRUE(up && up->status == 201);
     const std::string scene = nlohmann::json::parse(up->body)["id"];
@@ -315,7 +303,7 @@ TEST(Batch, AWorkerThatFailsEveryJobIsQuarantinedWaitsAndIsEnabledAgain) {
     config.retryLimit = 5;
     Server server(config, clock);
     server.start();
-    auto c = client(server.url());
+    auto c = test::client(server.url(), kClientToken);
     auto up = c->Post("/api/v1/scenes", readText(test::scenePath("cornell_box.glb")), "application/octet-stream");
     ASSERT_TRUE(up && up->status == 201);
     const std::string scene = nlohmann::json::parse(up->body)["id"];

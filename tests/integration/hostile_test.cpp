@@ -164,7 +164,7 @@ TEST(Hostile, DeletingARunningJobStopsItsWorkerWithinAPassAndRemovesItsFiles) {
     auto c = client(server.url, kToken);
     const std::string scene = uploadGlb(*c, "cornell_box.glb");
     const std::string job = submit(*c, scene, tinySettings(100000));
-    auto worker = startWorker(server.url, dir, "w", {"--checkpoint-every", "0"});
+    auto worker = startWorker(server.url, dir, "w", kWorkerToken, {"--checkpoint-every", "0"});
     ASSERT_TRUE(waitFor([&] { return body(c->Get(("/api/v1/jobs/" + job).c_str())).value("checkpointPasses", 0) >= 2; }, 60s))
         << worker->log();
     const std::filesystem::path files = server.dataDir / "jobs" / job;

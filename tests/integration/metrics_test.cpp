@@ -26,6 +26,7 @@
 #include "server.h"
 #include "support/child_process.h"
 #include "support/test_paths.h"
+#include "support/worker_process.h"
 
 namespace pf::server {
 namespace {
@@ -34,23 +35,6 @@ using namespace std::chrono_literals;
 using test::readText;
 using test::waitFor;
 const std::string kClientToken = "client-secret", kWorkerToken = "worker-secret";
-
-// `photonfarm worker` as a child process, its output in a log file.
-class WorkerProcess {
-public:
-    WorkerProcess(const std::string& url, const std::filesystem::path& dir)
-        : m_child({std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm", "worker", "--server", url, "--token",
-                   kWorkerToken, "--name", "metrics \"worker\"", "--cache-dir", (dir / "cache").string(),
-                   "--poll-seconds", "1", "--log-format", "json"},
-                  dir / "worker.log") {}
-    ~WorkerProcess() { stop(); }
-    // SIGTERM: the worker leaves as it would in a farm.
-    void stop() { m_child.terminate(); }
-    std::string log() const { return m_child.log(); }
-
-private:
-    test::Child m_child;
-};
 
 // One sample: name, labels, value.
 struct Sample {
@@ -170,7 +154,8 @@ TEST(Metrics, LeaseAgeWorkersPassTimesAndPhotonRatesFromARealWorker) {
     auto job = c.Post("/api/v1/jobs", body.dump(), "application/json");
     ASSERT_TRUE(job && job->status == 201);
     const std::string jobId = nlohmann::json::parse(job->body)["id"];
-    WorkerProcess worker(server.url(), dir);
+    test::WorkerProcess worker(server.url(), dir, "metrics \"worker\"", kWorkerToken,
+                               {"--preview-every", "0.5", "--log-format", "json"});
 
     // While it renders: busy, a lease older than a pass, passes timed, photons counted.
     std::vector<Sample> busy;

@@ -1,6 +1,7 @@
 // What the service tests beyond service_test.cpp share: a server child process on a
-// free loopback port with a scratch data directory (its stderr kept for inspection),
-// worker child processes, HTTP(S) clients with a token, and waiting.
+// free loopback port with a scratch data directory (its stderr kept for inspection)
+// and this harness's worker token. Workers, clients, uploads and jobs are
+// tests/support's (worker_process.h, http_client.h).
 #pragma once
 
 #include <fcntl.h>
@@ -25,6 +26,7 @@
 #include "support/child_process.h"
 #include "support/http_client.h"
 #include "support/test_paths.h"
+#include "support/worker_process.h"
 
 namespace pf::test {
 
@@ -53,42 +55,6 @@ inline ServerProcess startServer(const std::filesystem::path& dir, std::vector<s
     EXPECT_TRUE(waitFor([&] { return std::filesystem::exists(dir / "port"); }, 20s)) << s.child->log();
     s.url = std::string(https ? "https" : "http") + "://127.0.0.1:" + std::to_string(std::stoi(readText(dir / "port")));
     return s;
-}
-
-inline std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem::path& dir,
-                                          const std::string& name, std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {kBin + "/worker/photonfarm", "worker", "--server", url, "--token", kWorkerToken,
-                                     "--name", name, "--cache-dir", (dir / ("cache-" + name)).string(),
-                                     "--poll-seconds", "1", "--preview-every", "0.2"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return std::make_unique<Child>(args, dir / (name + ".log"));
-}
-
-inline nlohmann::json body(const httplib::Result& r) {
-    return r ? nlohmann::json::parse(r->body, nullptr, false) : nlohmann::json();
-}
-
-inline std::string uploadGlb(httplib::Client& c, const std::string& name) {
-    auto r = c.Post("/api/v1/scenes", readText(scenePath(name)), "model/gltf-binary");
-    EXPECT_TRUE(r && (r->status == 201 || r->status == 200)) << (r ? r->body : "no answer");
-    return r ? body(r).value("id", "") : "";
-}
-
-inline httplib::Result postJob(httplib::Client& c, const std::string& scene, const nlohmann::json& settings,
-                               const httplib::Headers& headers = {}) {
-    return c.Post("/api/v1/jobs", headers, nlohmann::json{{"scene", scene}, {"settings", settings}}.dump(),
-                  "application/json");
-}
-
-inline std::string submit(httplib::Client& c, const std::string& scene, const nlohmann::json& settings) {
-    auto r = postJob(c, scene, settings);
-    EXPECT_TRUE(r && r->status == 201) << (r ? r->body : "no answer");
-    return r ? body(r).value("id", "") : "";
-}
-
-inline std::string jobState(httplib::Client& c, const std::string& id) {
-    auto j = body(c.Get(("/api/v1/jobs/" + id).c_str()));
-    return j.is_object() ? j.value("state", "") : "";
 }
 
 // Status and error code of an answer, for one-line expectations.

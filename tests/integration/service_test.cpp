@@ -21,10 +21,12 @@
 #include "image/image_io.h"
 #include "server.h"
 #include "support/child_process.h"
+#include "support/event_stream.h"
 #include "support/http_client.h"
 #include "support/image_compare.h"
 #include "support/server_config.h"
 #include "support/test_paths.h"
+#include "support/worker_process.h"
 
 namespace pf::server {
 namespace {
@@ -34,87 +36,23 @@ const std::string kClientToken = "client-secret", kWorkerToken = "worker-secret"
 const std::string kBin = std::string(PHOTONFARM_BINARY_DIR);
 
 using test::Child;
-using test::relativeDifference;
-using test::tinySettings;
+using test::getJob;
+using test::jobState;
 using test::readText;
+using test::relativeDifference;
+using test::SseEvent;
+using test::submit;
+using test::tinySettings;
 using test::waitFor;
 
-std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem::path& dir, const std::string& name,
-                                   std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {kBin + "/worker/photonfarm", "worker", "--server", url, "--token", kWorkerToken,
-                                     "--name", name, "--cache-dir", (dir / ("cache-" + name)).string(),
-                                     "--poll-seconds", "1", "--preview-every", "0.2"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return std::make_unique<Child>(args, dir / (name + ".log"));
-}
-
+// Leases live 2 s here: expiry and re-leasing within a test's time.
 ServerConfig testConfig(const std::filesystem::path& dir) {
-    ServerConfig c = test::serverConfig(dir, kClientToken, kWorkerToken);
-    c.leaseMs = 2000;
-    c.previewMinIntervalMs = 100;
-    c.threads = 8;
-    return c;
+    return test::serverConfig(dir, kClientToken, kWorkerToken, {.leaseMs = 2000, .previewMinIntervalMs = 100, .threads = 8});
 }
 
-std::unique_ptr<httplib::Client> client(const std::string& url, const std::string& token = kClientToken) {
-    return test::client(url, token);
-}
-
-std::string uploadScene(httplib::Client& c, const std::string& name) {
-    auto r = c.Post("/api/v1/scenes", readText(test::scenePath(name)), "model/gltf-binary");
-    EXPECT_TRUE(r && (r->status == 201 || r->status == 200)) << (r ? r->body : "no answer");
-    return nlohmann::json::parse(r->body)["id"];
-}
-
-std::string submit(httplib::Client& c, const std::string& scene, const nlohmann::json& settings) {
-    auto r = c.Post("/api/v1/jobs", nlohmann::json{{"scene", scene}, {"settings", settings}}.dump(), "application/json");
-    EXPECT_TRUE(r && r->status == 201) << (r ? r->body : "no answer");
-    return nlohmann::json::parse(r->body)["id"];
-}
-
-nlohmann::json getJob(httplib::Client& c, const std::string& id) {
-    auto r = c.Get(("/api/v1/jobs/" + id).c_str());
-    return r && r->status == 200 ? nlohmann::json::parse(r->body) : nlohmann::json();
-}
-
-std::string jobState(httplib::Client& c, const std::string& id) {
-    nlohmann::json j = getJob(c, id);
-    return j.is_object() ? j.value("state", "") : "";
-}
-
-struct SseEvent {
-    int64_t id;
-    std::string type;
-    nlohmann::json data;
-};
-
-// Reads the job's event stream until it ends (the job finished) or stop says so.
-std::vector<SseEvent> readEvents(httplib::Client& c, const std::string& job, int64_t after = 0,
-                                 const std::function<bool(const SseEvent&)>& stop = {}) {
-    std::vector<SseEvent> events;
-    std::string buffer;
-    httplib::Headers headers;
-    if (after > 0) headers.emplace("Last-Event-ID", std::to_string(after));
-    c.Get(("/api/v1/jobs/" + job + "/events").c_str(), headers, [&](const char* data, size_t n) {
-        buffer.append(data, n);
-        size_t end;
-        while ((end = buffer.find("\n\n")) != std::string::npos) {
-            std::istringstream block(buffer.substr(0, end));
-            buffer.erase(0, end + 2);
-            SseEvent e{0, "", nullptr};
-            std::string line;
-            while (std::getline(block, line)) {
-                if (line.rfind("id: ", 0) == 0) e.id = std::stoll(line.substr(4));
-                if (line.rfind("event: ", 0) == 0) e.type = line.substr(7);
-                if (line.rfind("data: ", 0) == 0) e.data = nlohmann::json::parse(line.substr(6));
-            }
-            if (e.type.empty()) continue;  // a keep-alive comment
-            events.push_back(e);
-            if (stop && stop(events.back())) return false;
-        }
-        return true;
-    });
-    return events;
+std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem::path& dir, const std::string& name,
+                                   const std::vector<std::string>& extra = {}) {
+    return test::startWorker(url, dir, name, kWorkerToken, extra);
 }
 
 // The same settings rendered directly by `photonfarm render`.
@@ -139,13 +77,13 @@ TEST(Service, SubmitWatchEventsAndGetTheCliImage) {
     SystemClock clock;
     Server server(testConfig(dir), clock);
     server.start();
-    auto c = client(server.url());
-    const std::string scene = uploadScene(*c, "cornell_box.glb");
+    auto c = test::client(server.url(), kClientToken);
+    const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
     const nlohmann::json settings = tinySettings(6);
     const std::string job = submit(*c, scene, settings);
     auto worker = startWorker(server.url(), dir, "w1");
 
-    const auto events = readEvents(*c, job);
+    const auto events = test::readJobEvents(*c, job);
     ASSERT_FALSE(events.empty());
     EXPECT_EQ(events.back().type, "state");
     EXPECT_EQ(events.back().data["state"], "done") << worker->log();
@@ -160,7 +98,7 @@ TEST(Service, SubmitWatchEventsAndGetTheCliImage) {
     EXPECT_EQ(progress, 6);
     EXPECT_GE(tiles, 1);
     // Last-Event-ID resumes after the given event.
-    const auto tail = readEvents(*c, job, events[events.size() - 2].id);
+    const auto tail = test::readJobEvents(*c, job, events[events.size() - 2].id);
     ASSERT_EQ(tail.size(), 1u);
     EXPECT_EQ(tail[0].id, events.back().id);
 
@@ -181,8 +119,8 @@ TEST(Service, KilledWorkersJobFinishesOnAnotherFromItsCheckpoint) {
     SystemClock clock;
     Server server(testConfig(dir), clock);
     server.start();
-    auto c = client(server.url());
-    const std::string scene = uploadScene(*c, "cornell_box.glb");
+    auto c = test::client(server.url(), kClientToken);
+    const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
     // Direct light only: the engine resumes those exactly (photon-map radii are not in
     // a checkpoint yet, so a resumed photon render is close but not identical).
     nlohmann::json settings = tinySettings(40);
@@ -197,7 +135,7 @@ TEST(Service, KilledWorkersJobFinishesOnAnotherFromItsCheckpoint) {
     ASSERT_TRUE(waitFor([&] { return jobState(*c, job) == "done"; }, 90s)) << second->log();
 
     // The second lease started from the checkpoint: its first pass is not pass 1.
-    const auto events = readEvents(*c, job);
+    const auto events = test::readJobEvents(*c, job);
     std::string firstLease;
     std::optional<SseEvent> resumed;
     for (const auto& e : events) {
@@ -219,8 +157,8 @@ TEST(Service, CancelStopsTheWorkerWithinAPass) {
     SystemClock clock;
     Server server(testConfig(dir), clock);
     server.start();
-    auto c = client(server.url());
-    const std::string scene = uploadScene(*c, "cornell_box.glb");
+    auto c = test::client(server.url(), kClientToken);
+    const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
     const std::string job = submit(*c, scene, tinySettings(100000));
     auto worker = startWorker(server.url(), dir, "w");
     ASSERT_TRUE(waitFor([&] { return getJob(*c, job).value("passes", 0) >= 2; }, 60s)) << worker->log();
@@ -242,7 +180,7 @@ TEST(Service, BadInputGetsAClear4xxAndTheServerKeepsServing) {
     SystemClock clock;
     Server server(testConfig(dir), clock);
     server.start();
-    auto c = client(server.url());
+    auto c = test::client(server.url(), kClientToken);
     auto expectError = [](const httplib::Result& r, int status, const std::string& code) {
         ASSERT_TRUE(r) << "no answer";
         EXPECT_EQ(r->status, status) << r->body;
@@ -268,7 +206,7 @@ TEST(Service, BadInputGetsAClear4xxAndTheServerKeepsServing) {
     EXPECT_EQ(tooLarge->status, 413);
 
     // Jobs: non-JSON, unknown fields, wrong types, NaN, negative and absurd numbers.
-    const std::string scene = uploadScene(*c, "cornell_box.glb");
+    const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
     auto post = [&](const std::string& body) { return c->Post("/api/v1/jobs", body, "application/json"); };
     expectError(post("{not json"), 400, "invalid_json");
     expectError(post("[1,2]"), 400, "invalid_json");
@@ -287,9 +225,9 @@ TEST(Service, BadInputGetsAClear4xxAndTheServerKeepsServing) {
     expectError(c->Get("/api/v1/jobs?state=sleeping"), 400, "invalid_parameter");
 
     // Tokens: none or unknown 401, the wrong kind 403; health is open.
-    expectError(client(server.url(), "")->Get("/api/v1/jobs"), 401, "unauthorized");
-    expectError(client(server.url(), "guess")->Get("/api/v1/jobs"), 401, "unauthorized");
-    expectError(client(server.url(), kWorkerToken)->Get("/api/v1/jobs"), 403, "forbidden");
+    expectError(test::client(server.url(), "")->Get("/api/v1/jobs"), 401, "unauthorized");
+    expectError(test::client(server.url(), "guess")->Get("/api/v1/jobs"), 401, "unauthorized");
+    expectError(test::client(server.url(), kWorkerToken)->Get("/api/v1/jobs"), 403, "forbidden");
     expectError(c->Post("/api/v1/workers", R"({"name":"x"})", "application/json"), 403, "forbidden");
 
     // Idempotency: a retried submission answers the same job.
@@ -318,8 +256,8 @@ TEST(Service, WorkerApiLongPollsLimitsPreviewsAndRefusesDeadLeases) {
     config.previewMinIntervalMs = 5000;
     Server server(config, clock);
     server.start();
-    auto c = client(server.url());
-    auto w = client(server.url(), kWorkerToken);
+    auto c = test::client(server.url(), kClientToken);
+    auto w = test::client(server.url(), kWorkerToken);
     auto reg = w->Post("/api/v1/workers", R"({"name":"api","eglDevice":"device:0","glRenderer":"llvmpipe","software":true})",
                        "application/json");
     ASSERT_EQ(reg->status, 201) << reg->body;
@@ -328,7 +266,7 @@ TEST(Service, WorkerApiLongPollsLimitsPreviewsAndRefusesDeadLeases) {
     EXPECT_EQ(w->Post("/api/v1/leases", leaseBody, "application/json")->status, 204);
 
     // A long poll answers as soon as a job arrives.
-    const std::string scene = uploadScene(*c, "cornell_box.glb");
+    const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
     std::thread later([&] {
         std::this_thread::sleep_for(300ms);
         submit(*c, scene, tinySettings(4));
@@ -378,8 +316,8 @@ TEST(Service, KilledServerRestartsWithEveryJobAndFinishesThem) {
     ASSERT_TRUE(waitFor([&] { return std::filesystem::exists(dir / "port"); }, 10s)) << server->log();
     const std::string port = std::to_string(std::stoi(readText(dir / "port")));
     const std::string url = "http://127.0.0.1:" + port;
-    auto c = client(url);
-    const std::string scene = uploadScene(*c, "cornell_box.glb");
+    auto c = test::client(url, kClientToken);
+    const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
     const std::string running = submit(*c, scene, tinySettings(60));
     const std::string waiting = submit(*c, scene, tinySettings(3));
     auto worker = startWorker(url, dir, "w", {"--checkpoint-every", "0"});
@@ -390,7 +328,7 @@ TEST(Service, KilledServerRestartsWithEveryJobAndFinishesThem) {
     std::this_thread::sleep_for(300ms);
     server = startServer(port);
     ASSERT_TRUE(waitFor([&] { return std::filesystem::exists(dir / "port"); }, 10s)) << server->log();
-    c = client(url);
+    c = test::client(url, kClientToken);
     const auto jobs = nlohmann::json::parse(c->Get("/api/v1/jobs")->body)["jobs"];
     EXPECT_EQ(jobs.size(), 2u) << "every job is still there, none duplicated";
     EXPECT_TRUE(waitFor([&] { return jobState(*c, running) == "done" && jobState(*c, waiting) == "done"; }, 90s))

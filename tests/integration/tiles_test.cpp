@@ -25,8 +25,11 @@
 #include "server.h"
 #include "api/tile_set.h"
 #include "support/child_process.h"
+#include "support/event_stream.h"
 #include "support/http_client.h"
+#include "support/server_config.h"
 #include "support/test_paths.h"
+#include "support/worker_process.h"
 
 namespace pf::server {
 namespace {
@@ -37,71 +40,17 @@ using test::waitFor;
 using api::getU32;
 const std::string kClientToken = "tiles-client", kWorkerToken = "tiles-worker";
 
-// The worker as a child process, killed when it goes out of scope.
-class WorkerProcess {
-public:
-    WorkerProcess(const std::string& url, const std::filesystem::path& dir)
-        : m_child({std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm", "worker", "--server", url, "--token",
-                   kWorkerToken, "--name", "tiles", "--cache-dir", (dir / "cache").string(), "--poll-seconds", "1",
-                   "--preview-every", "0", "--tile-size", "16", "--tile-threshold", "0.2"},
-                  dir / "worker.log") {}
-    ~WorkerProcess() { stop(); }
-    // SIGTERM: the worker leaves as it would in a farm.
-    void stop() { m_child.terminate(); }
-    std::string log() const { return m_child.log(); }
-
-private:
-    test::Child m_child;
-};
-
+// The test server with its preview and tile interval (ms; 0: none).
 ServerConfig config(const std::filesystem::path& dir, int intervalMs) {
-    ServerConfig c;
-    c.dataDir = dir / "data";
-    c.port = 0;
-    c.clientTokens = {{"default", kClientToken}};
-    c.workerTokens = {kWorkerToken};
+    ServerConfig c = test::serverConfig(dir, kClientToken, kWorkerToken);
     c.previewMinIntervalMs = intervalMs;
     c.threads = 8;
     return c;
 }
 
-std::unique_ptr<httplib::Client> client(const std::string& url, const std::string& token) {
-    return test::client(url, token, 60);
-}
-
+// A job of the Cornell box with these settings.
 std::string submit(httplib::Client& c, const nlohmann::json& settings) {
-    auto scene = c.Post("/api/v1/scenes", readText(test::scenePath("cornell_box.glb")), "model/gltf-binary");
-    EXPECT_TRUE(scene && (scene->status == 201 || scene->status == 200));
-    auto r = c.Post("/api/v1/jobs", nlohmann::json{{"scene", nlohmann::json::parse(scene->body)["id"]}, {"settings", settings}}.dump(),
-                    "application/json");
-    EXPECT_TRUE(r && r->status == 201) << (r ? r->body : "no answer");
-    return nlohmann::json::parse(r->body)["id"];
-}
-
-struct Event {
-    std::string type;
-    nlohmann::json data;
-};
-
-// Follows the job's events to the end, calling onEvent for each as it arrives.
-void followEvents(httplib::Client& c, const std::string& job, const std::function<void(const Event&)>& onEvent) {
-    std::string buffer;
-    c.Get(("/api/v1/jobs/" + job + "/events").c_str(), [&](const char* data, size_t n) {
-        buffer.append(data, n);
-        size_t end;
-        while ((end = buffer.find("\n\n")) != std::string::npos) {
-            std::istringstream block(buffer.substr(0, end));
-            buffer.erase(0, end + 2);
-            Event e;
-            std::string line;
-            while (std::getline(block, line)) {
-                if (line.rfind("event: ", 0) == 0) e.type = line.substr(7);
-                if (line.rfind("data: ", 0) == 0) e.data = nlohmann::json::parse(line.substr(6));
-            }
-            if (!e.type.empty()) onEvent(e);
-        }
-        return true;
-    });
+    return test::submit(c, test::uploadGlb(c, "cornell_box.glb"), settings);
 }
 
 // A client's copy of the image: the tiles of each reply written into place.
@@ -147,18 +96,19 @@ void renderFollowAndCompare(const std::string& name, int intervalMs) {
     SystemClock clock;
     Server server(config(dir, intervalMs), clock);
     server.start();
-    auto c = client(server.url(), kClientToken);
-    auto fetcher = client(server.url(), kClientToken);
+    auto c = test::client(server.url(), kClientToken, 60);
+    auto fetcher = test::client(server.url(), kClientToken, 60);
     constexpr uint32_t kW = 40, kH = 30;  // 16-pixel tiles: 3 × 2, the last column and row partial
     const std::string job = submit(*c, {{"width", kW}, {"height", kH}, {"passes", 5}, {"photons", 2000}, {"seed", 3}});
-    WorkerProcess worker(server.url(), dir);
+    test::WorkerProcess worker(server.url(), dir, "tiles", kWorkerToken,
+                               {"--preview-every", "0", "--tile-size", "16", "--tile-threshold", "0.2"});
 
     Assembled image(kW, kH);
     uint32_t have = 0, lastVersion = 0;
     std::set<uint32_t> passes;
     int tileEvents = 0;
     size_t fewest = 6;
-    followEvents(*c, job, [&](const Event& e) {
+    auto onEvent = [&](const test::SseEvent& e) {
         if (e.type != "tiles") return;
         ++tileEvents;
         const uint32_t version = e.data["version"];
@@ -176,6 +126,10 @@ void renderFollowAndCompare(const std::string& name, int intervalMs) {
         EXPECT_GE(h.version, version);
         EXPECT_GE(h.count, e.data["tiles"].size());
         have = h.version;
+    };
+    test::readJobEvents(*c, job, 0, [&](const test::SseEvent& e) {
+        onEvent(e);
+        return false;  // to the end of the stream
     });
     ASSERT_GE(passes.size(), 2u) << worker.log();
     EXPECT_GE(tileEvents, 2);
@@ -230,8 +184,8 @@ TEST(Tiles, UploadsAreCheckedStrictlyRateLimitedAndGoWithTheJob) {
     SystemClock clock;
     Server server(config(dir, 400), clock);
     server.start();
-    auto c = client(server.url(), kClientToken);
-    auto w = client(server.url(), kWorkerToken);
+    auto c = test::client(server.url(), kClientToken, 60);
+    auto w = test::client(server.url(), kWorkerToken, 60);
     const std::string job = submit(*c, {{"width", 33}, {"height", 25}, {"passes", 4}, {"photons", 0}});
     auto reg = w->Post("/api/v1/workers", R"({"name":"hand","eglDevice":"none","glRenderer":"none","software":true})",
                        "application/json");

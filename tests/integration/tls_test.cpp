@@ -23,7 +23,7 @@ TEST(Tls, AWorkerRendersAJobOverHttpsAndPlainHttpFailsCleanly) {
     c->enable_server_certificate_verification(true);
     const std::string scene = uploadGlb(*c, "cornell_box.glb");
     const std::string job = submit(*c, scene, tinySettings(2));
-    auto worker = startWorker(server.url, dir, "w", {"--ca-cert", cert});
+    auto worker = startWorker(server.url, dir, "w", kWorkerToken, {"--ca-cert", cert});
     EXPECT_TRUE(waitFor([&] { return jobState(*c, job) == "done"; }, 60s)) << worker->log() << server.log();
     EXPECT_EQ(c->Get(("/api/v1/jobs/" + job + "/result.png").c_str())->status, 200);
 

@@ -91,7 +91,7 @@ TEST(Upload, GltfFolderAsPartsOrZipIsPackedIntoOneGlbThatRendersLikeTheFolder) {
     // A worker renders the packed scene exactly as the CLI renders the folder.
     const nlohmann::json settings = tinySettings(3);
     const std::string job = submit(*c, scene["id"], settings);
-    auto worker = startWorker(server.url, dir, "w1");
+    auto worker = startWorker(server.url, dir, "w1", kWorkerToken);
     ASSERT_TRUE(waitFor([&] { return jobState(*c, job) == "done"; }, 90s)) << worker->log() << server.log();
     auto exr = c->Get(("/api/v1/jobs/" + job + "/result.exr").c_str());
     ASSERT_EQ(exr->status, 200);

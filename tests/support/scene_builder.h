@@ -8,6 +8,13 @@
 
 namespace pf::test {
 
+// A grey Lambertian material of this albedo.
+inline Material diffuse(float albedo) {
+    Material m;
+    m.baseColor = glm::vec3(albedo);
+    return m;
+}
+
 class SceneBuilder {
 public:
     uint32_t material(const Material& m) {

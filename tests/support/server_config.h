@@ -3,6 +3,7 @@
 // small uploads. Each suite sets what it needs on top (lease time, threads, ...).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -19,6 +20,23 @@ inline server::ServerConfig serverConfig(const std::filesystem::path& dir, const
     c.workerTokens = {workerToken};
     c.sweepIntervalMs = 100;
     c.maxUploadBytes = 1 << 20;
+    return c;
+}
+
+// What the service suites tune on top: how long a lease lives, how often one lease
+// may send a preview or tiles, and the request threads.
+struct ServerTuning {
+    int64_t leaseMs = 30'000;
+    int previewMinIntervalMs = 250;
+    int threads = 32;
+};
+
+inline server::ServerConfig serverConfig(const std::filesystem::path& dir, const std::string& clientToken,
+                                         const std::string& workerToken, const ServerTuning& tuning) {
+    server::ServerConfig c = serverConfig(dir, clientToken, workerToken);
+    c.leaseMs = tuning.leaseMs;
+    c.previewMinIntervalMs = tuning.previewMinIntervalMs;
+    c.threads = tuning.threads;
     return c;
 }
 

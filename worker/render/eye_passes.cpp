@@ -26,11 +26,7 @@ EyePasses::EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& 
       m_shadow("render/shadow.comp", variant),
       m_estimate("render/estimate.comp", variant),
       m_queueBounce("render/queue_bounce.comp", variant),
-      m_accumulate("render/accumulate.comp", variant),
-      m_resolve("render/resolve.comp", variant),
-      m_tonemap("render/tonemap.comp", variant),
-      m_errorEstimate("render/error_estimate.comp", variant),
-      m_errorReduce("render/error_reduce.comp", variant) {}
+      m_accumulate("render/accumulate.comp", variant) {}
 
 void EyePasses::bindQueues(bool swapped) const {
     m_rays[swapped ? 1 : 0].bindStorage(BINDING_RAYS_IN);
@@ -95,44 +91,6 @@ void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth
     m_accumulate.set("u_slotLayers", m_slotLayers);
     m_accumulate.set("u_waveSize", m_waveSize);
     gl::dispatch("render: accumulate", m_accumulate, count);
-}
-
-void EyePasses::resolve(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& resolved,
-                        uint32_t pixels, uint32_t passes) {
-    evenSum.bindStorage(BINDING_ACCUMULATION);
-    oddSum.bindStorage(BINDING_ACCUMULATION_ODD);
-    resolved.bindStorage(BINDING_RESOLVED);
-    m_resolve.set("u_pixelCount", pixels);
-    m_resolve.set("u_passes", passes);
-    gl::dispatch("output: resolve", m_resolve, uint64_t(pixels) * 3);
-}
-
-void EyePasses::tonemap(const gl::Buffer& resolved, const gl::Buffer& display, uint32_t pixels,
-                        float exposure, uint32_t curve) {
-    resolved.bindStorage(BINDING_RESOLVED);
-    display.bindStorage(BINDING_DISPLAY);
-    m_tonemap.set("u_pixelCount", pixels);
-    m_tonemap.set("u_exposure", exposure);
-    m_tonemap.set("u_curve", curve);
-    gl::dispatch("output: tonemap", m_tonemap, pixels);
-}
-
-float EyePasses::errorEstimate(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& scratch,
-                               const gl::Buffer& result, uint32_t pixels, uint32_t evenPasses,
-                               uint32_t oddPasses) {
-    evenSum.bindStorage(BINDING_ACCUMULATION);
-    oddSum.bindStorage(BINDING_ACCUMULATION_ODD);
-    scratch.bindStorage(BINDING_RESOLVED);
-    result.bindStorage(BINDING_DISPLAY);
-    m_errorEstimate.set("u_pixelCount", pixels);
-    m_errorEstimate.set("u_evenPasses", evenPasses);
-    m_errorEstimate.set("u_oddPasses", oddPasses);
-    gl::dispatch("output: error estimate", m_errorEstimate, pixels);
-    const gl::Groups g = gl::groupsFor(pixels);
-    m_errorReduce.set("u_partialCount", g.x * g.y);
-    m_errorReduce.set("u_pixelCount", pixels);
-    gl::dispatch("output: error estimate", m_errorReduce, WORKGROUP_SIZE);
-    return gpu::bitsToFloat(result.downloadOne<uint32_t>());
 }
 
 size_t EyePasses::bytes() const {

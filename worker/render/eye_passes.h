@@ -3,7 +3,8 @@
 // → shadow rays, with the queues compacted on the GPU between bounces, and finally
 // the wave's radiance added to the image sums. The host issues a fixed sequence of
 // dispatches per bounce and never reads a count back; empty bounces cost an empty
-// indirect dispatch.
+// indirect dispatch. What is made of the sums afterwards is the output stages' (one
+// pass a class: resolve_pass.h, tonemap_pass.h, error_estimate_pass.h, tile_packer.h).
 //
 // Each method binds what its shader (shaders/render/<name>.comp) reads and writes and
 // dispatches it; the scene buffers and frame block are bound by the Renderer.
@@ -32,15 +33,6 @@ public:
     // `maps` are the photon-map estimates of this pass (none without photons).
     void traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth, const gl::Buffer& sum,
                    const std::vector<MapEstimate>& maps);
-
-    void resolve(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& resolved,
-                 uint32_t pixels, uint32_t passes);
-    void tonemap(const gl::Buffer& resolved, const gl::Buffer& display, uint32_t pixels,
-                 float exposure, uint32_t curve);
-    // The reference-free relMSE estimate from the even and odd sums (error_estimate.comp);
-    // `scratch` must hold one float per work group, `result` one uint.
-    float errorEstimate(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& scratch,
-                        const gl::Buffer& result, uint32_t pixels, uint32_t evenPasses, uint32_t oddPasses);
     size_t bytes() const;
 
 private:
@@ -52,7 +44,7 @@ private:
     uint32_t m_slotLayers;  // 1 + gather rays: radiance slots per pixel
     gl::Buffer m_rays[2], m_hits, m_shadowRays, m_estimates, m_queue, m_radiance, m_stats;
     gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueDeferred, m_shadow, m_estimate,
-        m_queueBounce, m_accumulate, m_resolve, m_tonemap, m_errorEstimate, m_errorReduce;
+        m_queueBounce, m_accumulate;
 };
 
 }  // namespace pf

@@ -67,6 +67,9 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     if (m_plan.photons)
         m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan.causticMap, m_variant, 1 + gather);
     m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave / (1 + gather)), gather, m_variant);
+    m_resolve = std::make_unique<ImageResolve>(m_variant);
+    m_toneMap = std::make_unique<ToneMap>(m_variant);
+    m_errorEstimate = std::make_unique<ErrorEstimate>(m_variant);
     m_frame = gl::Buffer(sizeof(gpu::GpuFrame));
     m_evenSum = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
     m_oddSum = gl::Buffer(size_t(pixels) * 3 * sizeof(float));
@@ -123,7 +126,7 @@ void Renderer::renderPass() {
 Image Renderer::image() {
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
-    m_eye->resolve(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
+    m_resolve->run(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
     gl::setProfiler(nullptr);
     Image out;
     out.width = m_settings.width;
@@ -135,7 +138,7 @@ Image Renderer::image() {
 const gl::Buffer& Renderer::resolvedMean() {
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
-    m_eye->resolve(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
+    m_resolve->run(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
     gl::setProfiler(nullptr);
     return m_resolved;
 }
@@ -143,9 +146,8 @@ const gl::Buffer& Renderer::resolvedMean() {
 DisplayImage Renderer::displayImage() {
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
-    m_eye->resolve(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
-    m_eye->tonemap(m_resolved, m_display, pixels, m_settings.exposure,
-                   m_settings.toneCurve == "aces" ? 1u : 0u);
+    m_resolve->run(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
+    m_toneMap->run(m_resolved, m_display, pixels, m_settings.exposure, toneCurveNamed(m_settings.toneCurve));
     gl::setProfiler(nullptr);
     DisplayImage out;
     out.width = m_settings.width;
@@ -188,7 +190,7 @@ float Renderer::errorEstimate() {
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
     // The resolved and display buffers are free between outputs: scratch and result.
-    const float e = m_eye->errorEstimate(m_evenSum, m_oddSum, m_resolved, m_display, pixels,
+    const float e = m_errorEstimate->run(m_evenSum, m_oddSum, m_resolved, m_display, pixels,
                                          uint32_t(m_passes + 1) / 2, uint32_t(m_passes) / 2);
     gl::setProfiler(nullptr);
     return e;

@@ -1,6 +1,8 @@
 // Progressive rendering of one scene on the current GL context: loads the scene onto
 // the GPU once, then each renderPass() adds one sample per pixel to the image sums.
-// The image can be resolved (linear EXR) or tone-mapped (PNG) at any pass.
+// The image can be resolved (linear EXR) or tone-mapped (PNG) at any pass: the eye
+// passes (eye_passes.h) add to the sums, the output stages (ImageResolve, ToneMap,
+// ErrorEstimate; TilePacker in the worker) read them.
 #pragma once
 
 #include <map>
@@ -12,11 +14,14 @@
 #include "gl/buffer.h"
 #include "gl/dispatch.h"
 #include "image/image.h"
+#include "render/error_estimate_pass.h"
 #include "render/eye_passes.h"
 #include "render/gpu_scene.h"
 #include "render/photon_maps.h"
 #include "render/render_plan.h"
+#include "render/resolve_pass.h"
 #include "render/scene_packing.h"
+#include "render/tonemap_pass.h"
 #include "api/render_settings.h"
 #include "scene/scene.h"
 
@@ -96,6 +101,11 @@ private:
     gl::Defines m_variant;
     std::unique_ptr<PhotonMaps> m_photons;
     std::unique_ptr<EyePasses> m_eye;
+    // The output stages, from the image sums: the mean (EXR, tiles), the display image
+    // (PNG), the error estimate.
+    std::unique_ptr<ImageResolve> m_resolve;
+    std::unique_ptr<ToneMap> m_toneMap;
+    std::unique_ptr<ErrorEstimate> m_errorEstimate;
     gl::Buffer m_frame, m_evenSum, m_oddSum, m_resolved, m_display;
     gl::GpuProfiler m_profiler;
     RenderStats m_stats;

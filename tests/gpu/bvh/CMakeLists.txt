@@ -1,6 +1,3 @@
-# Shares the meshes and the hit comparison with tests/unit/bvh.
-photonfarm_add_test(bvh_gpu_tests LABEL gpu SOURCES
-  bvh_trace_test.cpp
-  ${PROJECT_SOURCE_DIR}/tests/unit/bvh/test_meshes.cpp
-  ${PROJECT_SOURCE_DIR}/tests/unit/bvh/test_trees.cpp
-  ${PROJECT_SOURCE_DIR}/tests/unit/bvh/hit_compare.cpp)
+# Shares the meshes, trees and hit comparison with tests/unit/bvh (tests/support/bvh).
+photonfarm_add_test(bvh_gpu_tests LABEL gpu SOURCES bvh_trace_test.cpp)
+target_link_libraries(bvh_gpu_tests PRIVATE photonfarm_bvh_test_support)

@@ -1,7 +1,7 @@
 // GPU traceClosest/traceAny (shaders/lib/bvh_traverse.glsl through the test shader
 // shaders/tests/bvh_query.comp) against the CPU brute force, ray by ray. The rules and
 // tolerances (hit/miss exact, t within 4 ulp, ties within 8 ulp) are explained in
-// tests/unit/bvh/hit_compare.h. And against the CPU twin of the traversal
+// tests/support/bvh/hit_compare.h. And against the CPU twin of the traversal
 // (bvh_traverse_reference.h), which walks the same wide BVH in the same order: there
 // the answers must be identical, same triangle, same t, b1, b2 bits and the same
 // any-hit answer. That holds where the GPU's division is correctly rounded, as on
@@ -20,9 +20,9 @@
 #include "gl/compute_program.h"
 #include "gl/dispatch.h"
 #include "support/gpu_context.h"
-#include "unit/bvh/hit_compare.h"
-#include "unit/bvh/test_meshes.h"
-#include "unit/bvh/test_trees.h"
+#include "support/bvh/hit_compare.h"
+#include "support/bvh/test_meshes.h"
+#include "support/bvh/test_trees.h"
 
 namespace pf {
 namespace {
@@ -235,7 +235,7 @@ TEST(BvhGpuTrace, TreeAtTheDepthCapKeepsEveryStackEntry) {
 
 TEST(BvhGpuTrace, WideTreeAtTheStackBoundMatchesTheCpuTwin) {
     // A hand-made tree whose wide collapse needs exactly BVH_STACK_SIZE entries
-    // (tests/unit/bvh/test_trees.h): the deepest stack a ray can build, on the GPU.
+    // (tests/support/bvh/test_trees.h): the deepest stack a ray can build, on the GPU.
     const test::Caterpillar c = test::caterpillar(BVH_MAX_DEPTH - 2);
     ASSERT_EQ(c.bvh.wide.stackNeed, BVH_STACK_SIZE);
     const auto rays = test::caterpillarRays(77);

@@ -1,3 +1,8 @@
 photonfarm_add_test(photon_builder_gpu_tests LABEL gpu SOURCES
   photon_cases.cpp grid_scan_test.cpp exact_builder_test.cpp stencil_builder_test.cpp
   build_rate_test.cpp)
+# The estimates' searches on the GPU (kNN, radius, SPPM) against knn_reference and
+# sppm_reference, through knn_harness.
+photonfarm_add_test(knn_gpu_tests LABEL gpu SOURCES
+  knn_harness.cpp knn_gpu_test.cpp knn_hard_cases_test.cpp radius_gpu_test.cpp
+  knn_throughput_test.cpp sppm_gpu_test.cpp)

@@ -29,7 +29,7 @@ struct Case {
     std::function<std::vector<gpu::GpuPhoton>(const gpu::GpuPhotonGrid&)> photons;
 };
 
-gpu::GpuPhotonGrid smallGrid() { return test::gridOf({8, 5, 3}, 0.25f, {-1.0f, 0.5f, 2.0f}); }
+using test::smallGrid;
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 

@@ -14,6 +14,8 @@ namespace pf::test {
 
 // A grid of `dims` cubic cells of side `cell` from `origin`.
 gpu::GpuPhotonGrid gridOf(glm::uvec3 dims, float cell, glm::vec3 origin = glm::vec3(0));
+// The builders' small case: 8 x 5 x 3 cells of 0.25 off the origin, 120 cells.
+inline gpu::GpuPhotonGrid smallGrid() { return gridOf({8, 5, 3}, 0.25f, {-1.0f, 0.5f, 2.0f}); }
 
 // A photon at p with random power and direction and flag bits (caustic or not).
 gpu::GpuPhoton photonAt(glm::vec3 p, uint32_t seed);

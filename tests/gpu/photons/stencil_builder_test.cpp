@@ -61,7 +61,7 @@ void expectRoutedLikeReference(const std::vector<gpu::GpuPhoton>& photons, const
     EXPECT_EQ(got.grid.counts, map.info.counts);
 }
 
-gpu::GpuPhotonGrid smallGrid() { return test::gridOf({8, 5, 3}, 0.25f, {-1.0f, 0.5f, 2.0f}); }
+using test::smallGrid;
 
 TEST(StencilBuilder, RandomPhotonsOfAwkwardCounts) {
     test::gpuContext();

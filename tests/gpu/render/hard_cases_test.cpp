@@ -13,11 +13,7 @@
 namespace pf {
 namespace {
 
-Material diffuse(float albedo) {
-    Material m;
-    m.baseColor = glm::vec3(albedo);
-    return m;
-}
+using test::diffuse;
 
 RenderSettings photonSettings(int photons = 20000) {
     RenderSettings s;

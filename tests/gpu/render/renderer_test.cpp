@@ -58,11 +58,7 @@ size_t nonFinitePixels(const Image& img) {
     return bad;
 }
 
-Material diffuse(float albedo) {
-    Material m;
-    m.baseColor = glm::vec3(albedo);
-    return m;
-}
+using test::diffuse;
 
 Material emitter(float radiance) {
     Material m;

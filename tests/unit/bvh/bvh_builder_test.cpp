@@ -10,24 +10,21 @@
 #include <stdexcept>
 
 #include "bvh/bvh_validate.h"
-#include "unit/bvh/test_meshes.h"
+#include "support/bvh/test_meshes.h"
+#include "support/bvh/test_trees.h"
 
 namespace pf {
 namespace {
 
 using test::Positions;
 
-std::string joined(const std::vector<std::string>& errors) {
-    std::string s;
-    for (const std::string& e : errors) s += "\n  " + e;
-    return s;
-}
+using test::joinedErrors;
 
 // Builds and checks every invariant; returns the BVH for further checks.
 Bvh buildValid(const Positions& p, const BvhBuildOptions& options = {}) {
     Bvh bvh = buildBvh(p, options);
     const auto errors = validateBvh(bvh, p, options.maxDepth);
-    EXPECT_TRUE(errors.empty()) << joined(errors);
+    EXPECT_TRUE(errors.empty()) << joinedErrors(errors);
     EXPECT_LE(bvh.depth, options.maxDepth);
     return bvh;
 }
@@ -212,7 +209,7 @@ TEST(BvhBuilder, BuildsAMillionTrianglesInSeconds) {
         "buildBvh: 10^6 triangles in %.2f s (%.2f s of CPU), %zu nodes, depth %d\n",
         seconds, cpuSeconds, bvh.nodes.size(), bvh.depth);
     const auto errors = validateBvh(bvh, p);
-    EXPECT_TRUE(errors.empty()) << joined(errors);
+    EXPECT_TRUE(errors.empty()) << joinedErrors(errors);
     // Generous: about 1 s on one core of the CI machine; fails only on a pathology.
     EXPECT_LT(seconds, 20.0);
 }

@@ -5,8 +5,8 @@
 
 #include "bvh/bvh_builder.h"
 #include "bvh/bvh_traverse_reference.h"
-#include "unit/bvh/hit_compare.h"
-#include "unit/bvh/test_meshes.h"
+#include "support/bvh/hit_compare.h"
+#include "support/bvh/test_meshes.h"
 
 namespace pf {
 namespace {

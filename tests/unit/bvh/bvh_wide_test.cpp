@@ -13,9 +13,9 @@
 #include "bvh/bvh_builder.h"
 #include "bvh/bvh_traverse_reference.h"
 #include "bvh/bvh_validate.h"
-#include "unit/bvh/hit_compare.h"
-#include "unit/bvh/test_meshes.h"
-#include "unit/bvh/test_trees.h"
+#include "support/bvh/hit_compare.h"
+#include "support/bvh/test_meshes.h"
+#include "support/bvh/test_trees.h"
 
 namespace pf {
 namespace {
@@ -23,11 +23,7 @@ namespace {
 using test::Positions;
 using test::RayQuery;
 
-std::string joined(const std::vector<std::string>& errors) {
-    std::string s;
-    for (const std::string& e : errors) s += "\n  " + e;
-    return s;
-}
+using test::joinedErrors;
 
 double meanChildren(const WideBvh& wide) {
     size_t children = 0;
@@ -41,7 +37,7 @@ TEST(BvhWide, CollapseKeepsTheBinaryLeavesAndFillsNodes) {
         const Positions soup = test::randomSoup(count, count + 5);
         const Bvh bvh = buildBvh(soup);
         const auto errors = validateBvh(bvh, soup);
-        ASSERT_TRUE(errors.empty()) << joined(errors);
+        ASSERT_TRUE(errors.empty()) << joinedErrors(errors);
         // The same leaves as the binary tree, each once.
         std::vector<std::pair<uint32_t, uint32_t>> binaryLeaves, wideLeaves;
         for (const gpu::GpuBvhNode& n : bvh.nodes)
@@ -77,11 +73,11 @@ TEST(BvhWide, SmallTreesAndTheEmptyOne) {
     EXPECT_TRUE(isWideLeaf(bvh.wide.nodes[0].child[0]));
     EXPECT_EQ(bvh.wide.nodes[0].child[1], BVH_NO_CHILD);
     EXPECT_EQ(bvh.wide.stackNeed, 0);
-    EXPECT_TRUE(validateBvh(bvh, one).empty()) << joined(validateBvh(bvh, one));
+    EXPECT_TRUE(validateBvh(bvh, one).empty()) << joinedErrors(validateBvh(bvh, one));
     for (size_t count : {2u, 3u, 5u, 9u}) {
         const Positions p = test::randomSoup(count, count);
         const Bvh b = buildBvh(p, {.maxLeafSize = 1});
-        EXPECT_TRUE(validateBvh(b, p).empty()) << count << joined(validateBvh(b, p));
+        EXPECT_TRUE(validateBvh(b, p).empty()) << count << joinedErrors(validateBvh(b, p));
     }
 }
 
@@ -109,7 +105,7 @@ TEST(BvhWide, CollapseHoldsTheStackBoundOnATreeBuiltToBreakIt) {
     const test::Caterpillar c = test::caterpillar(BVH_MAX_DEPTH - 2);
     ASSERT_EQ(c.bvh.depth, BVH_MAX_DEPTH);
     const auto errors = validateBvh(c.bvh, c.positions);
-    ASSERT_TRUE(errors.empty()) << joined(errors);
+    ASSERT_TRUE(errors.empty()) << joinedErrors(errors);
     EXPECT_LE(c.bvh.wide.stackNeed, BVH_STACK_SIZE);
     std::printf("caterpillar: binary depth %d, wide depth %d, %.2f children a node, stack need %d\n",
                 c.bvh.depth, c.bvh.wide.depth, meanChildren(c.bvh.wide), c.bvh.wide.stackNeed);

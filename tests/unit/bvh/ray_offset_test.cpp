@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "bvh/ray_triangle_reference.h"
-#include "unit/bvh/test_meshes.h"
+#include "support/bvh/test_meshes.h"
 
 namespace pf {
 namespace {

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "bvh/ray_triangle_reference.h"
-#include "unit/bvh/test_meshes.h"
+#include "support/bvh/test_meshes.h"
 
 namespace pf {
 namespace {

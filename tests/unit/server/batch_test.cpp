@@ -63,15 +63,15 @@ TEST(Batch, FramesBecomeJobsAndTheBatchAddsThemUp) {
         EXPECT_EQ(jobs[i].settings["camera"], i);
         EXPECT_EQ(jobs[i].labels["project"], "demo");
     }
-    EXPECT_EQ(f.jobs.summary(b.id).state, "queued");
+    EXPECT_EQ(f.jobs.summary(b.id).state, BatchState::kQueued);
     EXPECT_EQ(f.jobs.summary(b.id).passesTotal, 12);
 
     auto l0 = f.jobs.leaseNext(f.worker);
     f.jobs.heartbeat(l0->first.id, 2, std::nullopt);
     BatchSummary s = f.jobs.summary(b.id);
-    EXPECT_EQ(s.state, "running");
-    EXPECT_EQ(s.counts["running"], 1);
-    EXPECT_EQ(s.counts["queued"], 2);
+    EXPECT_EQ(s.state, BatchState::kRunning);
+    EXPECT_EQ(s.counts[JobState::kRunning], 1);
+    EXPECT_EQ(s.counts[JobState::kQueued], 2);
     EXPECT_DOUBLE_EQ(s.progress(), 2.0 / 12.0);
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
     f.clock.advanceMs(500);
@@ -86,7 +86,7 @@ TEST(Batch, FramesBecomeJobsAndTheBatchAddsThemUp) {
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
     for (int i = 0; i < 2; ++i) f.jobs.complete(f.jobs.leaseNext(f.worker)->first.id, 4, std::nullopt);
     s = f.jobs.summary(b.id);
-    EXPECT_EQ(s.state, "done");
+    EXPECT_EQ(s.state, BatchState::kDone);
     EXPECT_DOUBLE_EQ(s.progress(), 1.0);
     EXPECT_TRUE(s.finishedMs);
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
@@ -111,7 +111,7 @@ TEST(Batch, IdempotencyKeyMakesOneBatch) {
     const BatchRecord a = f.batch(2, "k"), b = f.batch(2, "k");
     EXPECT_EQ(a.id, b.id);
     EXPECT_EQ(f.jobs.listBatches(10, 0).size(), 1u);
-    EXPECT_EQ(f.jobs.list("", 100, 0).size(), 2u);
+    EXPECT_EQ(f.jobs.list(std::nullopt, 100, 0).size(), 2u);
 }
 
 TEST(Batch, CancelAndMixedEndsArePartial) {
@@ -121,19 +121,19 @@ TEST(Batch, CancelAndMixedEndsArePartial) {
     f.jobs.complete(l->first.id, 4, std::nullopt);
     EXPECT_TRUE(f.jobs.cancelBatch(b.id));
     const BatchSummary s = f.jobs.summary(b.id);
-    EXPECT_EQ(s.counts.at("done"), 1);
-    EXPECT_EQ(s.counts.at("cancelled"), 2);
-    EXPECT_EQ(s.state, "partial");
+    EXPECT_EQ(s.counts.at(JobState::kDone), 1);
+    EXPECT_EQ(s.counts.at(JobState::kCancelled), 2);
+    EXPECT_EQ(s.state, BatchState::kPartial);
     EXPECT_TRUE(f.jobs.batch(b.id)->cancelledMs);
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
     // Deleting one frame's job takes it out of the sums.
     EXPECT_TRUE(f.jobs.remove(f.jobs.batchJobs(b.id)[0].id));
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
-    EXPECT_EQ(f.jobs.summary(b.id).state, "cancelled");
+    EXPECT_EQ(f.jobs.summary(b.id).state, BatchState::kCancelled);
 
     const BatchRecord c = f.batch(2);
     EXPECT_TRUE(f.jobs.cancelBatch(c.id));
-    EXPECT_EQ(f.jobs.summary(c.id).state, "cancelled");
+    EXPECT_EQ(f.jobs.summary(c.id).state, BatchState::kCancelled);
     auto removed = f.jobs.removeBatch(c.id);
     ASSERT_TRUE(removed);
     EXPECT_EQ(removed->size(), 2u);
@@ -154,9 +154,9 @@ TEST(Batch, JobsFilterByBatchLabelAndState) {
     ASSERT_EQ(f.jobs.list(byLabel, 100, 0).size(), 1u);
     EXPECT_EQ(f.jobs.list(byLabel, 100, 0)[0].name, "lone");
     byLabel.labels = {{"project", "demo"}};
-    byLabel.state = "queued";
+    byLabel.state = JobState::kQueued;
     EXPECT_EQ(f.jobs.list(byLabel, 100, 0).size(), 3u);
-    byLabel.state = "done";
+    byLabel.state = JobState::kDone;
     EXPECT_EQ(f.jobs.list(byLabel, 100, 0).size(), 0u);
 }
 

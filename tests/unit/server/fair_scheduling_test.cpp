@@ -133,7 +133,7 @@ TEST(FairScheduling, LeaseQueryWithAHundredThousandQueuedJobs) {
     }
     std::printf("[ bench    ] filled 120k jobs in %.0f ms\n",
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fillStart).count());
-    ASSERT_GE(f.jobs.countByState()["queued"], 100'000);
+    ASSERT_GE(f.jobs.countByState()[JobState::kQueued], 100'000);
     const std::string w = f.worker();
     const int leases = 200;
     const auto start = std::chrono::steady_clock::now();
@@ -143,7 +143,7 @@ TEST(FairScheduling, LeaseQueryWithAHundredThousandQueuedJobs) {
     std::printf("[ bench    ] leaseNext with 100k queued jobs (2 batches, 1000 lone jobs): %.3f ms per lease "
                 "(%d leases, one transaction each)\n",
                 ms / leases, leases);
-    EXPECT_EQ(f.jobs.countByState()["leased"], leases);
+    EXPECT_EQ(f.jobs.countByState()[JobState::kLeased], leases);
     // Lone jobs always win over a batch holding a lease (their group has none), so the
     // leases above were mostly theirs; without them every lease is a batch frame's,
     // whose state change also sums up its 49 500-job batch for the progress event.

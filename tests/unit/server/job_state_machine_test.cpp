@@ -37,16 +37,16 @@ TEST(JobStateMachine, RunsQueuedLeasedRunningDone) {
     EXPECT_EQ(f.db.journalMode(), "wal");
     EXPECT_EQ(f.db.schemaVersion(), Database::latestSchemaVersion());
     const JobRecord job = f.submit();
-    EXPECT_EQ(job.state, "queued");
+    EXPECT_EQ(job.state, JobState::kQueued);
     auto lease = f.jobs.leaseNext(f.worker);
     ASSERT_TRUE(lease);
-    EXPECT_EQ(lease->second.state, "leased");
+    EXPECT_EQ(lease->second.state, JobState::kLeased);
     EXPECT_FALSE(f.jobs.leaseNext(f.worker)) << "one job, one lease";
     EXPECT_EQ(f.jobs.heartbeat(lease->first.id, 3, 0.5), LeaseStatus::kOk);
-    EXPECT_EQ(f.jobs.job(job.id)->state, "running");
+    EXPECT_EQ(f.jobs.job(job.id)->state, JobState::kRunning);
     EXPECT_EQ(f.jobs.job(job.id)->passesDone, 3);
     EXPECT_EQ(f.jobs.complete(lease->first.id, 10, 0.1), LeaseStatus::kOk);
-    EXPECT_EQ(f.jobs.job(job.id)->state, "done");
+    EXPECT_EQ(f.jobs.job(job.id)->state, JobState::kDone);
     EXPECT_EQ(f.jobs.heartbeat(lease->first.id, 10, 0.1), LeaseStatus::kMovedOn);
     std::vector<std::string> states;
     int64_t last = 0;
@@ -69,7 +69,7 @@ TEST(JobStateMachine, ExpiredLeaseRequeuesAndResumesFromCheckpoint) {
     EXPECT_EQ(f.jobs.sweep(), 0);
     f.clock.advanceMs(2);
     EXPECT_EQ(f.jobs.sweep(), 1);
-    EXPECT_EQ(f.jobs.job(job.id)->state, "queued");
+    EXPECT_EQ(f.jobs.job(job.id)->state, JobState::kQueued);
     EXPECT_EQ(f.jobs.job(job.id)->failures, 1);
     EXPECT_EQ(f.jobs.heartbeat(first->first.id, 5, std::nullopt), LeaseStatus::kExpired);
     auto second = f.jobs.leaseNext(f.worker);
@@ -96,10 +96,10 @@ TEST(JobStateMachine, FailuresRetryUpToTheLimit) {
     const JobRecord job = f.submit();
     auto a = f.jobs.leaseNext(f.worker);
     EXPECT_EQ(f.jobs.fail(a->first.id, "GL error"), LeaseStatus::kOk);
-    EXPECT_EQ(f.jobs.job(job.id)->state, "queued");
+    EXPECT_EQ(f.jobs.job(job.id)->state, JobState::kQueued);
     auto b = f.jobs.leaseNext(f.worker);
     EXPECT_EQ(f.jobs.fail(b->first.id, "GL error again"), LeaseStatus::kOk);
-    EXPECT_EQ(f.jobs.job(job.id)->state, "failed");
+    EXPECT_EQ(f.jobs.job(job.id)->state, JobState::kFailed);
     EXPECT_EQ(f.jobs.job(job.id)->errorMessage, "GL error again");
     EXPECT_FALSE(f.jobs.leaseNext(f.worker));
 }
@@ -111,7 +111,7 @@ TEST(JobStateMachine, CancelReachesTheWorkerOnItsHeartbeat) {
     EXPECT_EQ(f.jobs.cancel(job.id), JobStateMachine::CancelResult::kCancelled);
     EXPECT_EQ(f.jobs.heartbeat(lease->first.id, 2, std::nullopt), LeaseStatus::kCancelled);
     EXPECT_EQ(f.jobs.cancel(job.id), JobStateMachine::CancelResult::kAlreadyFinal);
-    EXPECT_EQ(f.jobs.job(job.id)->state, "cancelled");
+    EXPECT_EQ(f.jobs.job(job.id)->state, JobState::kCancelled);
     EXPECT_TRUE(f.jobs.remove(job.id));
     EXPECT_EQ(f.jobs.heartbeat(lease->first.id, 3, std::nullopt), LeaseStatus::kUnknown);
 }
@@ -123,7 +123,7 @@ TEST(JobStateMachine, IdempotencyKeyMakesOneJob) {
     const JobRecord c = f.submit("key-2");
     EXPECT_EQ(a.id, b.id);
     EXPECT_NE(a.id, c.id);
-    EXPECT_EQ(f.jobs.list("", 100, 0).size(), 2u);
+    EXPECT_EQ(f.jobs.list(std::nullopt, 100, 0).size(), 2u);
 }
 
 TEST(JobStateMachine, PriorityThenAgeDecidesTheNextJob) {
@@ -152,7 +152,7 @@ TEST(JobStateMachine, StateSurvivesReopeningTheStore) {
     }
     Database db(dir / "photonfarm.db");
     JobStateMachine jobs(db, clock, {10'000, 3});
-    EXPECT_EQ(jobs.job(jobId)->state, "running");
+    EXPECT_EQ(jobs.job(jobId)->state, JobState::kRunning);
     EXPECT_EQ(jobs.heartbeat(leaseId, 3, std::nullopt), LeaseStatus::kOk) << "a live lease outlives a restart";
     EXPECT_EQ(db.schemaVersion(), Database::latestSchemaVersion());
 }

@@ -43,14 +43,21 @@ TEST(Transitions, FinishedIsFinal) {
 }
 
 TEST(Transitions, LeaseVerdicts) {
-    EXPECT_EQ(judgeLease("active", 2000, 1000).status, LeaseStatus::kOk);
-    const LeaseVerdict ranOut = judgeLease("active", 1000, 1000);
+    using L = LeaseState;
+    EXPECT_EQ(judgeLease(L::kActive, 2000, 1000).status, LeaseStatus::kOk);
+    const LeaseVerdict ranOut = judgeLease(L::kActive, 1000, 1000);
     EXPECT_EQ(ranOut.status, LeaseStatus::kExpired);
     EXPECT_TRUE(ranOut.expireNow);
-    EXPECT_EQ(judgeLease("expired", 9999, 0).status, LeaseStatus::kExpired);
-    EXPECT_FALSE(judgeLease("expired", 0, 9999).expireNow) << "expired once, not twice";
-    EXPECT_EQ(judgeLease("cancelled", 9999, 0).status, LeaseStatus::kCancelled);
-    for (const char* moved : {"done", "failed", "released"}) EXPECT_EQ(judgeLease(moved, 9999, 0).status, LeaseStatus::kMovedOn);
+    EXPECT_EQ(judgeLease(L::kExpired, 9999, 0).status, LeaseStatus::kExpired);
+    EXPECT_FALSE(judgeLease(L::kExpired, 0, 9999).expireNow) << "expired once, not twice";
+    EXPECT_EQ(judgeLease(L::kCancelled, 9999, 0).status, LeaseStatus::kCancelled);
+    for (L moved : {L::kDone, L::kFailed}) EXPECT_EQ(judgeLease(moved, 9999, 0).status, LeaseStatus::kMovedOn);
+}
+
+TEST(Transitions, LeaseStateNamesRoundTrip) {
+    for (LeaseState s : kAllLeaseStates) EXPECT_EQ(parseLeaseState(toString(s)), s) << toString(s);
+    EXPECT_FALSE(parseLeaseState("released"));
+    EXPECT_FALSE(parseLeaseState("Active"));
 }
 
 TEST(Transitions, BatchStateFromItsJobs) {

@@ -3,14 +3,12 @@
 // packing (checked by loading the result with the engine's loader).
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "handlers/api_error.h"
 #include "job_state_machine.h"
 #include "scene/gltf_loader.h"
 #include "store/catalog.h"
 #include "store/database.h"
+#include "support/child_process.h"
 #include "support/test_paths.h"
 #include "uploads/glb_packer.h"
 #include "uploads/upload_files.h"
@@ -18,12 +16,7 @@
 namespace pf::server {
 namespace {
 
-std::string readText(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using test::readText;
 
 TEST(JobOwners, ListsAndLimitsAreByOwnerAndTheQueueLimitIsGlobal) {
     const auto dir = test::scratchDir("job_owners");
@@ -53,9 +46,9 @@ TEST(JobOwners, ListsAndLimitsAreByOwnerAndTheQueueLimitIsGlobal) {
     } catch (const JobLimitError& e) {
         EXPECT_TRUE(e.queueFull);
     }
-    EXPECT_EQ(jobs.list("", 10, 0, "alice").size(), 2u);
-    EXPECT_EQ(jobs.list("", 10, 0, "bob").size(), 1u);
-    EXPECT_EQ(jobs.list("", 10, 0).size(), 3u);
+    EXPECT_EQ(jobs.list(std::nullopt, 10, 0, "alice").size(), 2u);
+    EXPECT_EQ(jobs.list(std::nullopt, 10, 0, "bob").size(), 1u);
+    EXPECT_EQ(jobs.list(std::nullopt, 10, 0).size(), 3u);
     catalog.addSceneOwner(s.id, "alice");
     EXPECT_TRUE(catalog.sceneOwnedBy(s.id, "alice"));
     EXPECT_FALSE(catalog.sceneOwnedBy(s.id, "bob"));

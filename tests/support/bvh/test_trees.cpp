@@ -1,4 +1,4 @@
-#include "unit/bvh/test_trees.h"
+#include "support/bvh/test_trees.h"
 
 #include <algorithm>
 #include <cmath>
@@ -63,6 +63,12 @@ std::vector<RayQuery> caterpillarRays(uint64_t seed) {
                         glm::vec3(1, 0, 0), 3e38f});
     for (const RayQuery& r : randomRays(500, seed + 1, glm::vec3(-0.1f), glm::vec3(1.1f))) rays.push_back(r);
     return rays;
+}
+
+std::string joinedErrors(const std::vector<std::string>& errors) {
+    std::string s;
+    for (const std::string& e : errors) s += "\n  " + e;
+    return s;
 }
 
 }  // namespace pf::test

@@ -1,4 +1,5 @@
-// Meshes and rays for the BVH tests, shared by tests/unit/bvh and tests/gpu/bvh.
+// Meshes and rays for the BVH tests, shared by tests/unit/bvh and tests/gpu/bvh
+// (library photonfarm_bvh_test_support).
 // Closed meshes share their vertices bit for bit (each vertex is computed once and
 // indexed), so a ray through a shared edge or vertex really is the watertight case.
 #pragma once

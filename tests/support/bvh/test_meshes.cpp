@@ -1,4 +1,4 @@
-#include "unit/bvh/test_meshes.h"
+#include "support/bvh/test_meshes.h"
 
 #include <cmath>
 

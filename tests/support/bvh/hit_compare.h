@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "gl/gpu_types.h"
-#include "unit/bvh/test_meshes.h"
+#include "support/bvh/test_meshes.h"
 
 namespace pf::test {
 

@@ -2,8 +2,11 @@
 // would not make, to hold the wide collapse and the traversal to their bounds.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "bvh/bvh.h"
-#include "unit/bvh/test_meshes.h"
+#include "support/bvh/test_meshes.h"
 
 namespace pf::test {
 
@@ -20,6 +23,9 @@ struct Caterpillar {
     Positions positions;  // triangle k in slot k (triangleOrder is the identity)
 };
 Caterpillar caterpillar(int levels);
+
+// validateBvh()'s errors, one an indented line, for a failure message.
+std::string joinedErrors(const std::vector<std::string>& errors);
 
 // Rays along +x from x = -1 on y = z = 0 (the faces all its boxes share), with
 // random tmin, then random rays through the box [-0.1, 1.1]^3.

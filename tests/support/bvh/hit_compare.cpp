@@ -1,4 +1,4 @@
-#include "unit/bvh/hit_compare.h"
+#include "support/bvh/hit_compare.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,38 @@
+// Binds and dispatches shaders/render/tonemap.comp: the display image (PNG previews and
+// results) from the resolved radiance: exposure in stops, a tone curve, the sRGB
+// transfer function, packed RGBA8 with alpha 255. A NaN pixel becomes black. Output
+// stage 2 of the Renderer; CPU twin: toneMapReference (output_reference.h).
+//   in:  RESOLVED, 3 floats a pixel
+//   out: DISPLAY, one packUnorm4x8 uint a pixel (R in the low byte)
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "gl/buffer.h"
+#include "gl/compute_program.h"
+#include "gl/shader_library.h"
+
+namespace pf {
+
+// The tone curve, as tonemap.comp's u_curve: clamp is exact up to 1; ACES is the
+// filmic fit of Narkowicz 2015 (the browser client's web/tile_worker.js has the same).
+enum class ToneCurve : uint32_t { kClamp = 0, kAces = 1 };
+
+// The settings' name ("clamp" | "aces", api/render_settings.h) as the curve.
+constexpr ToneCurve toneCurveNamed(std::string_view name) {
+    return name == "aces" ? ToneCurve::kAces : ToneCurve::kClamp;
+}
+
+class ToneMap {
+public:
+    explicit ToneMap(const gl::Defines& variant = {});
+
+    void run(const gl::Buffer& resolved, const gl::Buffer& display, uint32_t pixels, float exposure,
+             ToneCurve curve);
+
+private:
+    gl::ComputeProgram m_program;
+};
+
+}  // namespace pf
