@@ -2,7 +2,9 @@
 # The test command's Python tools, pinned, from PyPI into one venv under the build
 # folder (installed the first time, under a lock so that parallel tests share it):
 #   schemathesis          the live server against api/openapi.yaml
-#   openapi-spec-validator  api/openapi.yaml is valid OpenAPI 3.1
+#   openapi-spec-validator  api/openapi.yaml is valid OpenAPI 3.1; what it brings (PyYAML,
+#                           openapi-schema-validator) is also all the spec-driven client of
+#                           OpenApi.ClientFromSpecDrivesAJob needs (tests/integration/openapi)
 #   usage: python-venv.sh BUILD_DIR   (prints the venv's folder)
 set -euo pipefail
 build=$1

@@ -6,6 +6,7 @@
 #include "job_state_machine.h"
 #include "store/catalog.h"
 #include "store/database.h"
+#include "support/job_store.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -13,15 +14,9 @@ namespace {
 
 const std::string kScene(64, 'c');
 
-struct Farm {
+struct Farm : test::ScratchStore {
     explicit Farm(const std::string& name, JobStateMachine::Options options = {10'000, 3, 3, 60'000})
-        : dir(test::scratchDir(name)), db(dir / "photonfarm.db"), catalog(db, clock), jobs(db, clock, options) {
-        SceneRecord s;
-        s.id = kScene;
-        s.format = "glb";
-        catalog.addScene(s);
-        worker = catalog.addWorker({"", "w", "device:0", "llvmpipe", true}).id;
-    }
+        : ScratchStore(name, kScene), jobs(db, clock, options), worker(addWorker()) {}
     BatchRecord batch(int frames, const std::string& key = "") {
         NewBatch b;
         b.sceneId = kScene;
@@ -31,10 +26,6 @@ struct Farm {
         for (int i = 0; i < frames; ++i) b.frames.push_back({{{"passes", 4}, {"camera", i}}, 4});
         return jobs.createBatch(b).first;
     }
-    std::filesystem::path dir;
-    ManualClock clock;
-    Database db;
-    Catalog catalog;
     JobStateMachine jobs;
     std::string worker;
 };

@@ -9,6 +9,7 @@
 #include "job_state_machine.h"
 #include "store/catalog.h"
 #include "store/database.h"
+#include "support/job_store.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -16,16 +17,9 @@ namespace {
 
 const std::string kScene(64, 'b');
 
-struct Farm {
-    explicit Farm(const std::string& name) : dir(test::scratchDir(name)), db(dir / "photonfarm.db"), catalog(db, clock),
-                                             jobs(db, clock, {10'000, 3}) {
-        SceneRecord s;
-        s.id = kScene;
-        s.format = "glb";
-        s.cameras = 1;
-        catalog.addScene(s);
-    }
-    std::string worker() { return catalog.addWorker({"", "w", "device:0", "llvmpipe", true}).id; }
+struct Farm : test::ScratchStore {
+    explicit Farm(const std::string& name) : ScratchStore(name, kScene, 1), jobs(db, clock, {10'000, 3}) {}
+    std::string worker() { return addWorker(); }
     BatchRecord batch(int frames, int priority = 0) {
         NewBatch b;
         b.sceneId = kScene;
@@ -37,10 +31,6 @@ struct Farm {
     JobRecord job(int priority = 0, const std::string& name = "preview") {
         return jobs.create({kScene, name, priority, {{"passes", 1}}, 1, ""}).first;
     }
-    std::filesystem::path dir;
-    ManualClock clock;
-    Database db;
-    Catalog catalog;
     JobStateMachine jobs;
 };
 

@@ -12,22 +12,15 @@
 #include "store/catalog.h"
 #include "store/database.h"
 #include "store/ids.h"
-#include "support/test_paths.h"
+#include "support/job_store.h"
 
 namespace pf::server {
 namespace {
 
 const std::string kScene(64, 'r');
 
-struct Store {
-    explicit Store(const std::string& name)
-        : dir(test::scratchDir(name)), db(dir / "photonfarm.db"), catalog(db, clock), repo(db) {
-        SceneRecord s;
-        s.id = kScene;
-        s.format = "glb";
-        catalog.addScene(s);
-        worker = catalog.addWorker({"", "w", "device:0", "llvmpipe", true}).id;
-    }
+struct Store : test::ScratchStore {
+    explicit Store(const std::string& name) : ScratchStore(name, kScene), repo(db), worker(addWorker()) {}
     // A queued job inserted at `nowMs`, as JobStateMachine::create would.
     std::string job(const std::string& owner = "default", int priority = 0, const std::string& batchId = "",
                     std::optional<int> frame = std::nullopt, int64_t nowMs = 1000) {
@@ -62,10 +55,6 @@ struct Store {
         s.step();
         return int(s.integer(0));
     }
-    std::filesystem::path dir;
-    ManualClock clock;
-    Database db;
-    Catalog catalog;
     JobRepository repo;
     std::string worker;
     int made = 0;

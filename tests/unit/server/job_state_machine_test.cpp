@@ -4,6 +4,7 @@
 #include "job_state_machine.h"
 #include "store/catalog.h"
 #include "store/database.h"
+#include "support/job_store.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -11,23 +12,12 @@ namespace {
 
 const std::string kScene(64, 'a');
 
-struct Fixture {
+struct Fixture : test::ScratchStore {
     explicit Fixture(const std::string& name, int retryLimit = 3)
-        : dir(test::scratchDir(name)), db(dir / "photonfarm.db"), catalog(db, clock),
-          jobs(db, clock, {10'000, retryLimit}) {
-        SceneRecord s;
-        s.id = kScene;
-        s.format = "glb";
-        catalog.addScene(s);
-        worker = catalog.addWorker({"", "w", "device:0", "llvmpipe", true}).id;
-    }
+        : ScratchStore(name, kScene), jobs(db, clock, {10'000, retryLimit}), worker(addWorker()) {}
     JobRecord submit(const std::string& key = "") {
         return jobs.create({kScene, "job", 0, {{"passes", 10}}, 10, key}).first;
     }
-    std::filesystem::path dir;
-    ManualClock clock;
-    Database db;
-    Catalog catalog;
     JobStateMachine jobs;
     std::string worker;
 };
