@@ -8,6 +8,9 @@
 // States cross into SQL here and nowhere else: api::JobState as its wire name in
 // jobs.state, LeaseState in leases.state, and a job state as the batch column
 // n_<state>. A name in the file that no enum knows is a StoreError, never a default.
+// The implementation: jobs and events in job_repository.cpp, batches in
+// job_repository_batches.cpp, leases, fair leasing and workers in
+// job_repository_leases.cpp; the rows and the enums' SQL names in job_rows.*.
 #pragma once
 
 #include <cstdint>
