@@ -6,6 +6,7 @@
 #include "job_state_machine.h"
 #include "store/catalog.h"
 #include "store/database.h"
+#include "support/job_store.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -13,15 +14,9 @@ namespace {
 
 const std::string kScene(64, 'c');
 
-struct Farm {
+struct Farm : test::ScratchStore {
     explicit Farm(const std::string& name, JobStateMachine::Options options = {10'000, 3, 3, 60'000})
-        : dir(test::scratchDir(name)), db(dir / "photonfarm.db"), catalog(db, clock), jobs(db, clock, options) {
-        SceneRecord s;
-        s.id = kScene;
-        s.format = "glb";
-        catalog.addScene(s);
-        worker = catalog.addWorker({"", "w", "device:0", "llvmpipe", true}).id;
-    }
+        : ScratchStore(name, kScene), jobs(db, clock, options), worker(addWorker()) {}
     BatchRecord batch(int frames, const std::string& key = "") {
         NewBatch b;
         b.sceneId = kScene;
@@ -31,10 +26,6 @@ struct Farm {
         for (int i = 0; i < frames; ++i) b.frames.push_back({{{"passes", 4}, {"camera", i}}, 4});
         return jobs.createBatch(b).first;
     }
-    std::filesystem::path dir;
-    ManualClock clock;
-    Database db;
-    Catalog catalog;
     JobStateMachine jobs;
     std::string worker;
 };
@@ -63,15 +54,15 @@ TEST(Batch, FramesBecomeJobsAndTheBatchAddsThemUp) {
         EXPECT_EQ(jobs[i].settings["camera"], i);
         EXPECT_EQ(jobs[i].labels["project"], "demo");
     }
-    EXPECT_EQ(f.jobs.summary(b.id).state, "queued");
+    EXPECT_EQ(f.jobs.summary(b.id).state, BatchState::kQueued);
     EXPECT_EQ(f.jobs.summary(b.id).passesTotal, 12);
 
     auto l0 = f.jobs.leaseNext(f.worker);
     f.jobs.heartbeat(l0->first.id, 2, std::nullopt);
     BatchSummary s = f.jobs.summary(b.id);
-    EXPECT_EQ(s.state, "running");
-    EXPECT_EQ(s.counts["running"], 1);
-    EXPECT_EQ(s.counts["queued"], 2);
+    EXPECT_EQ(s.state, BatchState::kRunning);
+    EXPECT_EQ(s.counts[JobState::kRunning], 1);
+    EXPECT_EQ(s.counts[JobState::kQueued], 2);
     EXPECT_DOUBLE_EQ(s.progress(), 2.0 / 12.0);
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
     f.clock.advanceMs(500);
@@ -86,7 +77,7 @@ TEST(Batch, FramesBecomeJobsAndTheBatchAddsThemUp) {
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
     for (int i = 0; i < 2; ++i) f.jobs.complete(f.jobs.leaseNext(f.worker)->first.id, 4, std::nullopt);
     s = f.jobs.summary(b.id);
-    EXPECT_EQ(s.state, "done");
+    EXPECT_EQ(s.state, BatchState::kDone);
     EXPECT_DOUBLE_EQ(s.progress(), 1.0);
     EXPECT_TRUE(s.finishedMs);
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
@@ -111,7 +102,7 @@ TEST(Batch, IdempotencyKeyMakesOneBatch) {
     const BatchRecord a = f.batch(2, "k"), b = f.batch(2, "k");
     EXPECT_EQ(a.id, b.id);
     EXPECT_EQ(f.jobs.listBatches(10, 0).size(), 1u);
-    EXPECT_EQ(f.jobs.list("", 100, 0).size(), 2u);
+    EXPECT_EQ(f.jobs.list(std::nullopt, 100, 0).size(), 2u);
 }
 
 TEST(Batch, CancelAndMixedEndsArePartial) {
@@ -121,19 +112,19 @@ TEST(Batch, CancelAndMixedEndsArePartial) {
     f.jobs.complete(l->first.id, 4, std::nullopt);
     EXPECT_TRUE(f.jobs.cancelBatch(b.id));
     const BatchSummary s = f.jobs.summary(b.id);
-    EXPECT_EQ(s.counts.at("done"), 1);
-    EXPECT_EQ(s.counts.at("cancelled"), 2);
-    EXPECT_EQ(s.state, "partial");
+    EXPECT_EQ(s.counts.at(JobState::kDone), 1);
+    EXPECT_EQ(s.counts.at(JobState::kCancelled), 2);
+    EXPECT_EQ(s.state, BatchState::kPartial);
     EXPECT_TRUE(f.jobs.batch(b.id)->cancelledMs);
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
     // Deleting one frame's job takes it out of the sums.
     EXPECT_TRUE(f.jobs.remove(f.jobs.batchJobs(b.id)[0].id));
     expectKeptSumsMatchTheJobs(f.jobs, b.id);
-    EXPECT_EQ(f.jobs.summary(b.id).state, "cancelled");
+    EXPECT_EQ(f.jobs.summary(b.id).state, BatchState::kCancelled);
 
     const BatchRecord c = f.batch(2);
     EXPECT_TRUE(f.jobs.cancelBatch(c.id));
-    EXPECT_EQ(f.jobs.summary(c.id).state, "cancelled");
+    EXPECT_EQ(f.jobs.summary(c.id).state, BatchState::kCancelled);
     auto removed = f.jobs.removeBatch(c.id);
     ASSERT_TRUE(removed);
     EXPECT_EQ(removed->size(), 2u);
@@ -154,9 +145,9 @@ TEST(Batch, JobsFilterByBatchLabelAndState) {
     ASSERT_EQ(f.jobs.list(byLabel, 100, 0).size(), 1u);
     EXPECT_EQ(f.jobs.list(byLabel, 100, 0)[0].name, "lone");
     byLabel.labels = {{"project", "demo"}};
-    byLabel.state = "queued";
+    byLabel.state = JobState::kQueued;
     EXPECT_EQ(f.jobs.list(byLabel, 100, 0).size(), 3u);
-    byLabel.state = "done";
+    byLabel.state = JobState::kDone;
     EXPECT_EQ(f.jobs.list(byLabel, 100, 0).size(), 0u);
 }
 
