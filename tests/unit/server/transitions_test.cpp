@@ -15,8 +15,12 @@ TEST(Transitions, TheHappyPath) {
 
 TEST(Transitions, OnlyAQueuedJobIsLeasedAndOnlyALeasedOneStartsRunning) {
     for (JobState s : api::kAllJobStates) {
-        if (s != JobState::kQueued) EXPECT_FALSE(transition(s, JobEvent::kLease)) << api::toString(s);
-        if (s != JobState::kLeased) EXPECT_FALSE(transition(s, JobEvent::kFirstHeartbeat)) << api::toString(s);
+        if (s != JobState::kQueued) {
+            EXPECT_FALSE(transition(s, JobEvent::kLease)) << api::toString(s);
+        }
+        if (s != JobState::kLeased) {
+            EXPECT_FALSE(transition(s, JobEvent::kFirstHeartbeat)) << api::toString(s);
+        }
     }
 }
 
