@@ -214,7 +214,7 @@ void RenderSettings::validate() const {
     oneOf("toneCurve", toneCurve, {"clamp", "aces"});
     limit("photons", photons, 0, 1 << 26);
     oneOf("photonMap", photonMap, {"bitonic", "stencil", "counting"});
-    oneOf("estimator", estimator, {"sppm", "progressive", "knn", "radius"});
+    oneOf("estimator", estimator, {"auto", "sppm", "progressive", "knn", "radius"});
     limit("k", k, 1, 64);
     limit("radius", radius, 0.0, 1e30);
     limit("alpha", alpha, 0.05, 1.0);

@@ -16,7 +16,7 @@
 // | toneCurve  | string  | "clamp" | PNG tone curve: "clamp" or "aces"         |              |
 // | photons    | integer | 200000  | photons emitted per pass; 0: direct only  | 0 .. 2^26    |
 // | photonMap  | string  | "counting" | grid builder: bitonic|stencil|counting |              |
-// | estimator  | string  | "sppm"  | sppm (per-pixel radii) | progressive (PPPM) | knn | radius |  |
+// | estimator  | string  | "auto"  | auto (the plan: SPPM caustics, PPPM global) | sppm (per-pixel radii) | progressive (PPPM) | knn | radius |  |
 // | k          | integer | 32      | photons per kNN estimate                  | 1 .. 64      |
 // | radius     | number  | 0       | initial/fixed gather radius; 0: from k    | 0 .. 1e30    |
 // | alpha      | number  | 0.7     | SPPM/PPPM radius shrink (Hachisuka & Jensen 2009; Knaus & Zwicker 2011) | 0.05 .. 1 |
@@ -58,7 +58,7 @@ struct RenderSettings {
     std::string toneCurve = "clamp";
     int photons = 200000;
     std::string photonMap = "counting";
-    std::string estimator = "sppm";
+    std::string estimator = "auto";
     int k = 32;
     double radius = 0.0;
     double alpha = 0.7;

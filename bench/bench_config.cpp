@@ -50,7 +50,7 @@ void checkNames(const std::string& option, const std::vector<std::string>& names
 
 const char* benchUsage() {
     return "usage: photonfarm_bench [--quick] [--scenes a,b] [--builders bitonic,stencil,counting]\n"
-           "         [--estimators sppm,progressive,knn,radius] [--width W] [--height H] [--passes N]\n"
+           "         [--estimators auto,sppm,progressive,knn,radius] [--width W] [--height H] [--passes N]\n"
            "         [--photons N] [--caustic-photons N] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
            "         [--references-only]\n"
            "Renders each scene progressively for each builder x estimator, measures the error\n"
@@ -112,7 +112,7 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
     }
     if (c.causticPhotons < 0) c.causticPhotons = RenderSettings{}.causticPhotons;
     checkNames("--builders", c.builders, {"bitonic", "stencil", "counting"});
-    checkNames("--estimators", c.estimators, {"sppm", "progressive", "knn", "radius"});
+    checkNames("--estimators", c.estimators, {"auto", "sppm", "progressive", "knn", "radius"});
     if (c.scenes.empty()) throw std::invalid_argument("photonfarm_bench: --scenes needs at least one name");
     return c;
 }

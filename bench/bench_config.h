@@ -7,7 +7,7 @@
 // | --quick           | off                                      | tiny smoke run (CTest BenchQuick)|
 // | --scenes a,b      | all 7 / furnace,point_over_plane         | scenes/<name>.gltf               |
 // | --builders a,b    | bitonic,stencil,counting                 | RenderSettings::photonMap        |
-// | --estimators a,b  | sppm,progressive,knn,radius              | RenderSettings::estimator        |
+// | --estimators a,b  | auto,sppm,progressive,knn,radius         | RenderSettings::estimator        |
 // | --width, --height | 96x72 / 32x24                            | image size                       |
 // | --passes N        | 64 / 4                                   | last pass; checkpoints 1,2,4,..,N|
 // | --photons N       | 20000 / 5000                             | photons emitted per pass         |
@@ -31,7 +31,7 @@ struct BenchConfig {
     bool referencesOnly = false;  // only write the references (analytic ones at this size)
     std::vector<std::string> scenes;
     std::vector<std::string> builders{"bitonic", "stencil", "counting"};
-    std::vector<std::string> estimators{"sppm", "progressive", "knn", "radius"};
+    std::vector<std::string> estimators{"auto", "sppm", "progressive", "knn", "radius"};
     int width = 96, height = 72;
     int passes = 64;
     int photons = 20000;

@@ -142,7 +142,7 @@ const char* settingsUsage() {
            "  --exposure STOPS --tone-curve clamp|aces   PNG tone mapping\n"
            "  --photons N --caustic-photons N --photon-bounces N   photons per pass, bounces\n"
            "  --photon-map bitonic|stencil|counting --grid-cell SIZE   the photon map builder\n"
-           "  --estimator knn|radius|progressive --k N --radius R --alpha A --cone-filter\n"
+           "  --estimator auto|sppm|progressive|knn|radius --k N --radius R --alpha A --cone-filter\n"
            "  --final-gather N --caustic-map auto|on|off\n"
            "  --settings FILE.json       settings as JSON; flags override it\n";
 }

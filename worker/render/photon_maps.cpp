@@ -7,6 +7,7 @@
 
 #include "common/log.h"
 #include "gl/dispatch.h"
+#include "render/render_plan.h"
 #include "render/sppm_cell_size.h"
 
 namespace pf {
@@ -20,12 +21,13 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
                        const gl::Defines& variant, uint32_t slotLayers)
     : m_settings(settings),
       m_bounds(scene.bounds),
-      m_surfaceArea(scene.surfaceArea),
       m_specularBounds(scene.specularBounds),
+      m_surfaceArea(scene.surfaceArea),
       m_useCaustic(causticMap),
-      m_sppm(settings.estimator == "sppm") {
+      m_sppmMap{causticMap && mapEstimator(settings.estimator, true, scene.features.pointLit) == "sppm",
+                mapEstimator(settings.estimator, false, scene.features.pointLit) == "sppm"} {
     // Zeroed statistics: every pixel starts unseeded (R = 0).
-    m_sppmEntries = m_sppm ? uint32_t(settings.width) * uint32_t(settings.height) * slotLayers : 0u;
+    m_sppmEntries = sppm() ? uint32_t(settings.width) * uint32_t(settings.height) * slotLayers : 0u;
     m_sppmPixels = gl::Buffer(std::max<size_t>(1, size_t(m_sppmEntries) * 2) * sizeof(gpu::GpuSppmPixel));
     m_sppmPixels.clear();
     m_sppmRadii = gl::Buffer(2 * SPPM_RADIUS_BINS * sizeof(uint32_t));
@@ -44,7 +46,8 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
 
 float PhotonMaps::radiusForPass(float r1, uint32_t pass) const {
     // SPPM's scene-wide schedule only sizes the grid; its radii are per pixel.
-    if (m_settings.estimator != "progressive" && m_settings.estimator != "sppm") return r1;
+    if (m_settings.estimator != "progressive" && m_settings.estimator != "sppm" && m_settings.estimator != "auto")
+        return r1;
     double r2 = double(r1) * r1;
     for (uint32_t i = 1; i <= pass; ++i) r2 *= (i + m_settings.alpha) / (i + 1.0);
     return float(std::sqrt(r2));
@@ -76,19 +79,19 @@ void PhotonMaps::build(uint32_t pass) {
         }
         log::debug("PhotonMaps: starting radius " + std::to_string(m_r1));
     }
-    if (m_sppm && pass > 0) readSppmRadii();
+    if (sppm() && pass > 0) readSppmRadii();
     PhotonGridOptions gridOptions;
     gridOptions.cellSize = float(m_settings.gridCell);
     const float pad = 1e-5f * std::max(1e-30f, glm::length(m_bounds.extent()));
     auto buildOne = [&](const gl::Buffer& photons, uint32_t count, PhotonMap& map, float radius,
-                        float sppmCell, const Bounds& stored) {
+                        float sppmCell, const Bounds& stored, bool sppmMap) {
         // Cells about one gather radius wide keep a query within a few cells; with
         // SPPM, the size of least work for the radii of the last pass (sppm_cell_size.h).
         PhotonGridOptions o = gridOptions;
         if (!(o.cellSize > 0)) o.cellSize = std::max(sppmCell > 0 ? sppmCell : radius, 1e-30f);
         // Photons lie on surfaces: a volume grid of radius-sized cells would be mostly
         // empty, so the cell count follows the photon count instead.
-        o.maxCells = std::clamp<uint32_t>((m_sppm ? 4 : 2) * count, 4096u, 1u << 24);
+        o.maxCells = std::clamp<uint32_t>((sppmMap ? 4 : 2) * count, 4096u, 1u << 24);
         // The grid spans the stored photons only (every photon lies inside it).
         Bounds box = stored;
         if (box.empty()) box = m_bounds;
@@ -98,16 +101,16 @@ void PhotonMaps::build(uint32_t pass) {
         m_builder->build(photons, count, grid, map);
         return std::pair<uint32_t, float>(grid.dims.w, grid.origin.w);
     };
-    m_last.globalRadius = m_sppm ? m_sppmMedian[1] : radiusForPass(m_r1, pass);
-    m_last.causticRadius = m_sppm ? m_sppmMedian[0] : radiusForPass(0.5f * m_r1, pass);
+    m_last.globalRadius = m_sppmMap[1] ? m_sppmMedian[1] : radiusForPass(m_r1, pass);
+    m_last.causticRadius = m_sppmMap[0] ? m_sppmMedian[0] : radiusForPass(0.5f * m_r1, pass);
     std::tie(m_last.globalCells, m_last.globalCellSize) =
         buildOne(m_tracer->globalPhotons(), t.global, m_global, radiusForPass(m_r1, pass), m_sppmCell[1],
-                 t.globalBounds);
+                 t.globalBounds, m_sppmMap[1]);
     m_last.stencilDropped = m_global.info.counts.z;
     if (m_useCaustic) {
         std::tie(m_last.causticCells, m_last.causticCellSize) =
             buildOne(m_tracer->causticPhotons(), t.caustic, m_caustic, radiusForPass(0.5f * m_r1, pass),
-                     m_sppmCell[0], t.causticBounds);
+                     m_sppmCell[0], t.causticBounds, m_sppmMap[0]);
         m_last.stencilDropped += m_caustic.info.counts.z;
     }
 }
@@ -145,12 +148,13 @@ std::vector<MapEstimate> PhotonMaps::estimates() const {
     std::vector<MapEstimate> out;
     const bool knn = m_settings.estimator == "knn";
     auto add = [&](const PhotonMap& map, uint32_t bit, float radius) {
+        const bool sppmMap = m_sppmMap[bit == ESTIMATE_CAUSTIC ? 0 : 1];
         MapEstimate e;
         e.map = &map;
         e.bit = bit;
-        e.estimator = m_sppm ? 2u : knn ? 0u : 1u;
+        e.estimator = sppmMap ? 2u : knn ? 0u : 1u;
         e.k = uint32_t(m_settings.k);
-        e.radius = (knn || m_sppm) ? 4.0f * m_r1 : radius;
+        e.radius = (knn || sppmMap) ? 4.0f * m_r1 : radius;
         e.coneFilter = m_settings.coneFilter;
         e.sppmPixels = &m_sppmPixels;
         e.sppmRadii = &m_sppmRadii;

@@ -4,7 +4,8 @@
 // shrinks every pass as in probabilistic progressive photon mapping (Knaus & Zwicker
 // 2011): r_(i+1)^2 = r_i^2 (i + alpha) / (i + 1), so bias and variance both vanish.
 //
-// SPPM (the default, estimator "sppm"): each pixel has its own radius per map and slot
+// SPPM (estimator "sppm" for both maps; the default "auto" uses it for the caustic map
+// and PPPM for the global map, render_plan.h): each pixel has its own radius per map and slot
 // layer (GpuSppmPixel in an SSBO that stays on the device, Hachisuka & Jensen 2009),
 // seeded by its k-th nearest photon and updated by the estimate pass itself; the
 // scene-wide r_1 below then only bounds the seeding search (4 r_1) and sizes the first
@@ -79,7 +80,8 @@ public:
     // render sets it so that its radii follow the interrupted render's schedule.
     float startRadius() const { return m_r1; }
     void setStartRadius(float r1) { m_r1 = r1; }
-    bool sppm() const { return m_sppm; }
+    // Whether either map is estimated by SPPM (render_plan.h's mapEstimator).
+    bool sppm() const { return m_sppmMap[0] || m_sppmMap[1]; }
     // SPPM's per-pixel statistics: caustic map entries first, then the global map's,
     // each slotLayers * pixels long (layer-major). Zero until the first estimate.
     const gl::Buffer& sppmPixels() const { return m_sppmPixels; }
@@ -100,7 +102,7 @@ private:
     std::unique_ptr<PhotonTracer> m_tracer;
     std::unique_ptr<PhotonMapBuilder> m_builder;
     PhotonMap m_caustic, m_global;
-    bool m_sppm = false;
+    bool m_sppmMap[2] = {false, false};  // caustic, global: estimated by SPPM
     uint32_t m_sppmEntries = 0;  // per map: slot layers * pixels
     gl::Buffer m_sppmPixels;     // GpuSppmPixel per (map, layer, pixel); one dummy without SPPM
     gl::Buffer m_sppmRadii;      // SPPM_RADIUS_BINS uints per map, written by the estimates

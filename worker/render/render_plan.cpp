@@ -4,6 +4,11 @@
 
 namespace pf {
 
+std::string mapEstimator(const std::string& setting, bool causticMap, bool pointLit) {
+    if (setting == "auto") return causticMap && pointLit ? "sppm" : "progressive";
+    return setting;
+}
+
 RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
     RenderPlan p;
     auto why = [&](const std::string& line) { p.reasons.push_back(line); };
@@ -19,12 +24,20 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
     if (p.photons) {
         p.estimator = s.estimator;
         const std::string alpha = std::to_string(s.alpha);
-        if (s.estimator == "sppm")
+        if (s.estimator == "auto")
+            why(std::string("estimator 'auto'") + (s.estimator == RenderSettings{}.estimator ? " (the default)" : "") +
+                ": a point-lit scene's caustic map by SPPM (a radius per pixel seeded by the " + std::to_string(s.k) +
+                "-th nearest photon, shrinking with alpha " + alpha +
+                ": its caustics concentrate light where one scene-wide radius blurs them), every other map by PPPM "
+                "(one radius shrinking with alpha " + alpha +
+                ": as good on indirect light and area-lit caustics, and cheaper); the bench at 256x256 has 'sppm' "
+                "halving PPPM's error on point-lit caustics and 2-5% behind it on the area-lit rooms "
+                "(bench/README.md)");
+        else if (s.estimator == "sppm")
             why(std::string("estimator 'sppm'") + (s.estimator == RenderSettings{}.estimator ? " (the default)" : "") +
                 ": stochastic progressive photon mapping, a radius per pixel and map seeded by the " +
                 std::to_string(s.k) + "-th nearest photon and shrinking with alpha " + alpha +
-                "; chosen as the default because it reached the bench's errors sooner than 'progressive' on the "
-                "caustic scenes at 256x256 (bench/README.md)");
+                ", both maps");
         else if (s.estimator == "progressive")
             why("estimator 'progressive' (PPPM): one scene-wide radius, shrinking with alpha " + alpha +
                 "; caustics stay wide until it shrinks below them ('sppm' adapts per pixel)");
@@ -49,6 +62,12 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                 std::string(s.finalGather > 0 ? "; with a final gather the eye hit does not read it, so "
                                                 "caustics seen directly are missing"
                                               : ""));
+        p.causticEstimator = p.causticMap ? mapEstimator(s.estimator, true, f.pointLit) : "";
+        p.globalEstimator = mapEstimator(s.estimator, false, f.pointLit);
+        if (s.estimator == "auto" && p.causticMap)
+            why(f.pointLit ? "caustic map by SPPM: point lights emit most of the power, so caustics are sharp"
+                           : "caustic map by PPPM: area lights emit most of the power, and their extent blurs "
+                             "caustics as much as one scene-wide radius does");
         p.finalGather = uint32_t(s.finalGather);
         why(p.finalGather ? "final gather: " + std::to_string(p.finalGather) + " rays per eye hit read the global map"
                           : "no final gather: the global map is read at the eye hit");
@@ -77,7 +96,7 @@ nlohmann::json RenderPlan::toJson() const {
     nlohmann::json defines = nlohmann::json::object();
     for (const auto& [name, value] : variant) defines[name] = value;
     return {{"photons", photons}, {"causticMap", causticMap}, {"finalGather", finalGather}, {"eyeDepth", eyeDepth},
-            {"estimator", estimator},
+            {"estimator", estimator}, {"causticEstimator", causticEstimator}, {"globalEstimator", globalEstimator},
             {"variant", defines}, {"reasons", reasons}};
 }
 

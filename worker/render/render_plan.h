@@ -23,12 +23,21 @@ struct RenderPlan {
     // continue a path, else 1 (2 with final gather: the gather rays' own round) —
     // every round past them would be an empty intersect/shade/shadow/estimate round.
     uint32_t eyeDepth = 1;
-    std::string estimator;     // the photon-map estimator ("" without photons)
+    std::string estimator;     // the estimator setting ("" without photons)
+    std::string causticEstimator, globalEstimator;  // what each map uses (mapEstimator)
     gl::Defines variant;       // the #defines every pass is compiled with
     std::vector<std::string> reasons;  // one line per choice, for people
     nlohmann::json toJson() const;
 };
 
 RenderPlan planRender(const SceneFeatures& features, const RenderSettings& settings);
+
+// The estimator one photon map uses under the `estimator` setting. "auto" estimates the
+// caustic map of a point-lit scene (SceneFeatures::pointLit) by SPPM — its caustics are
+// as sharp as the optics make them, and per-pixel radii follow the light they
+// concentrate — and every other map by PPPM: an area light's caustics are blurred by its
+// extent and indirect light is smooth, where one scene-wide radius does as well and
+// cheaper (bench/README.md, 256x256). Any other value applies to both maps.
+std::string mapEstimator(const std::string& setting, bool causticMap, bool pointLit);
 
 }  // namespace pf

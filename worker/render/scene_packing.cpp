@@ -87,6 +87,10 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
     packTextures(scene, out);
     out.lights = buildLightTable(scene, bvh.triangleOrder);
     out.features.lights = !out.lights.lights.empty();
+    double punctualShare = 0;  // params.x: the light's share of the emitted power
+    for (const gpu::GpuLight& l : out.lights.lights)
+        if (l.meta.x != LIGHT_TRIANGLE) punctualShare += l.params.x;
+    out.features.pointLit = punctualShare >= 0.5;
     out.bounds = scene.bounds;
     if (!scene.bounds.empty()) out.sceneScale = std::max(1e-30f, 0.5f * glm::length(scene.bounds.extent()));
     return out;

@@ -18,6 +18,9 @@ struct SceneFeatures {
     bool glass = false;
     bool textures = false;
     bool lights = false;
+    // Punctual lights (point, spot, directional) emit at least half the power: caustics
+    // as sharp as the optics make them, where an area light's extent blurs them.
+    bool pointLit = false;
     gl::Defines defines() const;
 };
 

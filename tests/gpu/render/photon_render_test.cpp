@@ -11,6 +11,7 @@
 #include "photons/photon_tracer.h"
 #include "render/frame_constants.h"
 #include "render/gpu_scene.h"
+#include "render/render_plan.h"
 #include "render/renderer.h"
 #include "scene/camera_selection.h"
 #include "scene/gltf_loader.h"
@@ -122,12 +123,26 @@ TEST(PhotonTracer, TargetedCausticPhotonsCarryTheSameFlux) {
         << regularCount << " regular vs " << aimedCount << " aimed caustic photons";
 }
 
+// The default estimator follows the lights: the point-lit caustic ring's caustic map
+// by SPPM, the area-lit glass-and-mirror box's by PPPM (SceneFeatures::pointLit).
+TEST(PhotonRender, AutoEstimatorFollowsTheLights) {
+    for (const auto& [file, pointLit] : {std::pair{"caustic_ring.gltf", true}, {"glass_mirror_box.gltf", false}}) {
+        SCOPED_TRACE(file);
+        Scene scene = loadScene(test::scenePath(file));
+        const PackedScene packed = packScene(scene, buildBvh(scene.positions));
+        EXPECT_EQ(packed.features.pointLit, pointLit);
+        const RenderPlan plan = planRender(packed.features, RenderSettings{});
+        EXPECT_EQ(plan.causticEstimator, pointLit ? "sppm" : "progressive");
+        EXPECT_EQ(plan.globalEstimator, "progressive");
+    }
+}
+
 // Inside the furnace every pixel sees e / (1 - a): emission, direct light by shadow
 // rays, and all further bounces from the global photon map.
 TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
     Scene scene = loadScene(test::scenePath("furnace.gltf"));
     const double expected = extras("furnace.gltf")["expectedRadiance"];
-    for (const char* estimator : {"radius", "knn", "progressive", "sppm"}) {
+    for (const char* estimator : {"radius", "knn", "progressive", "sppm", "auto"}) {
         SCOPED_TRACE(estimator);
         RenderSettings s = small(16, 16, 8, 40000);
         s.estimator = estimator;
@@ -268,6 +283,7 @@ TEST(PhotonRender, CausticMapOffKeepsTheCausticPhotons) {
     Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
     RenderSettings on = small(32, 24, 2, 100000);
     on.causticPhotons = 0;  // caustics from the regular photons: both runs trace the same ones
+    on.estimator = "sppm";  // one estimator for both maps, so only where photons go differs
     RenderSettings off = on;
     off.causticMap = "off";
     RenderStats withMap, withoutMap;

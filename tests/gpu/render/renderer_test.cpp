@@ -260,7 +260,7 @@ TEST(Renderer, CheckpointResumesSppmThroughTheWire) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
     test::gpuContext();
     RenderSettings s = checkpointSettings(10000);
-    ASSERT_EQ(s.estimator, "sppm") << "the default estimator";
+    s.estimator = "sppm";  // both maps: the Cornell box has no caustic map
     s.passes = 4;
     Renderer straight(scene, s);
     for (int i = 0; i < 4; ++i) straight.renderPass();

@@ -44,8 +44,11 @@ TEST(RenderSettings, DefaultsMatchTheSchema) {
         EXPECT_EQ(properties[key]["default"], value) << key;
     }
     // What toJson leaves out when unset is the schema's null default.
-    for (const auto& [key, p] : properties.items())
-        if (!defaults.contains(key)) EXPECT_TRUE(p["default"].is_null()) << key << " is missing from toJson";
+    for (const auto& [key, p] : properties.items()) {
+        if (!defaults.contains(key)) {
+            EXPECT_TRUE(p["default"].is_null()) << key << " is missing from toJson";
+        }
+    }
     EXPECT_EQ(properties.size(), defaults.size() + 2);  // time, cameraTransform
 }
 

@@ -17,6 +17,7 @@ bool mentions(const RenderPlan& p, const std::string& text) {
 SceneFeatures causticScene() {
     SceneFeatures f;
     f.lights = true;
+    f.pointLit = true;
     f.mirror = true;
     f.glass = true;
     return f;
@@ -24,12 +25,34 @@ SceneFeatures causticScene() {
 
 }  // namespace
 
-TEST(RenderPlan, DefaultEstimatorIsSppmAndSaysWhy) {
+// The default estimates each map with what suits it: SPPM for the caustic map (light
+// concentrated into small bright shapes), PPPM for the smooth global map.
+TEST(RenderPlan, DefaultEstimatorIsChosenPerMapAndSaysWhy) {
     const RenderPlan p = planRender(causticScene(), RenderSettings{});
-    EXPECT_EQ(p.estimator, "sppm");
-    EXPECT_TRUE(mentions(p, "estimator 'sppm' (the default)"));
+    EXPECT_EQ(p.estimator, "auto");
+    EXPECT_EQ(p.causticEstimator, "sppm");
+    EXPECT_EQ(p.globalEstimator, "progressive");
+    EXPECT_TRUE(mentions(p, "estimator 'auto' (the default)"));
     EXPECT_TRUE(mentions(p, "-th nearest photon"));
-    EXPECT_EQ(p.toJson()["estimator"], "sppm");
+    EXPECT_EQ(p.toJson()["causticEstimator"], "sppm");
+    EXPECT_EQ(p.toJson()["globalEstimator"], "progressive");
+    // Without a caustic map every photon is in the global map, and so is its estimator.
+    SceneFeatures diffuse;
+    diffuse.lights = true;
+    const RenderPlan room = planRender(diffuse, RenderSettings{});
+    EXPECT_EQ(room.causticEstimator, "");
+    EXPECT_EQ(room.globalEstimator, "progressive");
+    // An area light's caustics are blurred by its extent: PPPM for them too.
+    SceneFeatures areaLit = causticScene();
+    areaLit.pointLit = false;
+    const RenderPlan box = planRender(areaLit, RenderSettings{});
+    EXPECT_EQ(box.causticEstimator, "progressive");
+    EXPECT_TRUE(mentions(box, "caustic map by PPPM: area lights"));
+    RenderSettings both;
+    both.estimator = "sppm";
+    EXPECT_EQ(planRender(causticScene(), both).globalEstimator, "sppm");
+    EXPECT_EQ(planRender(areaLit, both).causticEstimator, "sppm");
+    EXPECT_EQ(mapEstimator("knn", true, true), "knn");
 }
 
 TEST(RenderPlan, OtherEstimatorsAreNamed) {
