@@ -51,22 +51,29 @@ inline size_t checkpointBytes(uint32_t width, uint32_t height, uint32_t sppmLaye
     return kCheckpointHeaderBytes + sums + sppmFloats(width, height, sppmLayers) * sizeof(float);
 }
 
-// An empty string when bytes is a checkpoint of a width × height job with at most
-// maxPasses passes; otherwise what is wrong.
-inline std::string checkCheckpoint(std::string_view bytes, int width, int height, int maxPasses,
-                                   CheckpointHeader* header) {
-    if (bytes.size() < kCheckpointHeaderBytesV2 || bytes.substr(0, 4) != "PFCK") return "not a photonfarm checkpoint";
+// The header fields as stored (bytes must hold at least the version-2 header; the
+// version-3 field only when there are bytes for it).
+inline CheckpointHeader readCheckpointHeader(std::string_view bytes) {
     CheckpointHeader h;
     std::memcpy(&h.version, bytes.data() + 4, 4);
     std::memcpy(&h.width, bytes.data() + 8, 4);
     std::memcpy(&h.height, bytes.data() + 12, 4);
     std::memcpy(&h.passes, bytes.data() + 16, 4);
     std::memcpy(&h.photonRadius, bytes.data() + 20, 4);
+    if (h.version == 3 && bytes.size() >= kCheckpointHeaderBytes) std::memcpy(&h.sppmLayers, bytes.data() + 24, 4);
+    return h;
+}
+
+// An empty string when bytes is a checkpoint of a width × height job with at most
+// maxPasses passes; otherwise what is wrong.
+inline std::string checkCheckpoint(std::string_view bytes, int width, int height, int maxPasses,
+                                   CheckpointHeader* header) {
+    if (bytes.size() < kCheckpointHeaderBytesV2 || bytes.substr(0, 4) != "PFCK") return "not a photonfarm checkpoint";
+    const CheckpointHeader h = readCheckpointHeader(bytes);
     if (h.version != 2 && h.version != 3)
         return "checkpoint version " + std::to_string(h.version) + " is not supported (2 and 3 are)";
     if (h.version == 3) {
         if (bytes.size() < kCheckpointHeaderBytes) return "checkpoint header cut short";
-        std::memcpy(&h.sppmLayers, bytes.data() + 24, 4);
         if (h.sppmLayers > kMaxSppmLayers)
             return "checkpoint has " + std::to_string(h.sppmLayers) + " SPPM slot layers, at most " +
                    std::to_string(kMaxSppmLayers) + " are possible";
@@ -121,13 +128,7 @@ inline std::string encodeCheckpoint(int width, int height, int passes, float pho
 // Call only on bytes checkCheckpoint accepted (version 2 or 3).
 inline CheckpointData decodeCheckpoint(std::string_view bytes) {
     CheckpointData c;
-    CheckpointHeader h;
-    std::memcpy(&h.version, bytes.data() + 4, 4);
-    std::memcpy(&h.width, bytes.data() + 8, 4);
-    std::memcpy(&h.height, bytes.data() + 12, 4);
-    std::memcpy(&h.passes, bytes.data() + 16, 4);
-    std::memcpy(&h.photonRadius, bytes.data() + 20, 4);
-    if (h.version == 3) std::memcpy(&h.sppmLayers, bytes.data() + 24, 4);
+    const CheckpointHeader h = readCheckpointHeader(bytes);
     c.width = int(h.width);
     c.height = int(h.height);
     c.passes = int(h.passes);

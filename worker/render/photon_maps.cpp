@@ -7,7 +7,6 @@
 
 #include "common/log.h"
 #include "gl/dispatch.h"
-#include "render/render_plan.h"
 #include "render/sppm_cell_size.h"
 
 namespace pf {
@@ -17,15 +16,14 @@ constexpr uint32_t kPhotonWave = 1u << 18;
 
 }  // namespace
 
-PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings, bool causticMap,
+PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings, const RenderPlan& plan,
                        const gl::Defines& variant, uint32_t slotLayers)
     : m_settings(settings),
       m_bounds(scene.bounds),
       m_specularBounds(scene.specularBounds),
       m_surfaceArea(scene.surfaceArea),
-      m_useCaustic(causticMap),
-      m_sppmMap{causticMap && mapEstimator(settings.estimator, true, scene.features.pointLit) == "sppm",
-                mapEstimator(settings.estimator, false, scene.features.pointLit) == "sppm"} {
+      m_useCaustic(plan.causticMap),
+      m_sppmMap{plan.causticEstimator == "sppm", plan.globalEstimator == "sppm"} {
     // Zeroed statistics: every pixel starts unseeded (R = 0).
     m_sppmEntries = sppm() ? uint32_t(settings.width) * uint32_t(settings.height) * slotLayers : 0u;
     m_sppmPixels = gl::Buffer(std::max<size_t>(1, size_t(m_sppmEntries) * 2) * sizeof(gpu::GpuSppmPixel));
@@ -46,8 +44,7 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
 
 float PhotonMaps::radiusForPass(float r1, uint32_t pass) const {
     // SPPM's scene-wide schedule only sizes the grid; its radii are per pixel.
-    if (m_settings.estimator != "progressive" && m_settings.estimator != "sppm" && m_settings.estimator != "auto")
-        return r1;
+    if (m_settings.estimator == "knn" || m_settings.estimator == "radius") return r1;
     double r2 = double(r1) * r1;
     for (uint32_t i = 1; i <= pass; ++i) r2 *= (i + m_settings.alpha) / (i + 1.0);
     return float(std::sqrt(r2));

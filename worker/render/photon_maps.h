@@ -31,6 +31,7 @@
 #include "photons/photon_grid.h"
 #include "photons/photon_map_builder.h"
 #include "photons/photon_tracer.h"
+#include "render/render_plan.h"
 #include "render/scene_packing.h"
 #include "api/render_settings.h"
 
@@ -65,9 +66,10 @@ struct PhotonPassStats {
 
 class PhotonMaps {
 public:
-    // `causticMap`: whether to keep caustic photons in a map of their own (RenderPlan).
-    // `slotLayers`: radiance slots per pixel (1 + final-gather rays), for SPPM's state.
-    PhotonMaps(const PackedScene& scene, const RenderSettings& settings, bool causticMap,
+    // From `plan`: whether caustic photons get a map of their own, and each map's
+    // estimator. `slotLayers`: radiance slots per pixel (1 + final-gather rays), for
+    // SPPM's state.
+    PhotonMaps(const PackedScene& scene, const RenderSettings& settings, const RenderPlan& plan,
                const gl::Defines& variant, uint32_t slotLayers = 1);
 
     bool hasCausticMap() const { return m_useCaustic; }

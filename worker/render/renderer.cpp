@@ -65,7 +65,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     m_variant = m_plan.variant;
     const uint32_t gather = m_plan.finalGather;
     if (m_plan.photons)
-        m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan.causticMap, m_variant, 1 + gather);
+        m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan, m_variant, 1 + gather);
     m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave / (1 + gather)), gather, m_variant);
     m_resolve = std::make_unique<ImageResolve>(m_variant);
     m_toneMap = std::make_unique<ToneMap>(m_variant);
