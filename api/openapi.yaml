@@ -666,7 +666,7 @@ components:
         passes: {type: integer}
         passesTotal: {type: integer}
         samplesPerPixel: {type: integer}
-        photonsPerPass: {type: integer}
+        photonsPerPass: {type: [integer, 'null'], description: 'the photons setting; null for "auto", whose count grows with the passes'}
         checkpointPasses: {type: integer}
         failures: {type: integer}
         elapsedSeconds: {type: number}

@@ -108,6 +108,18 @@ public:
         out = m;
     }
 
+    // An integer, or the string "auto" for `autoValue`.
+    void integerOrAuto(const char* key, int& out, int autoValue) {
+        const nlohmann::json* v = find(key);
+        if (v && v->is_string()) {
+            if (*v != "auto") refuse(key, "must be an integer or \"auto\", got " + v->dump());
+            out = autoValue;
+            return;
+        }
+        integer(key, out);
+        if (v && out < 0) refuse(key, "must be a count of at least 0 or \"auto\", got " + v->dump());
+    }
+
     void boolean(const char* key, bool& out) {
         const nlohmann::json* v = find(key);
         if (!v) return;
@@ -168,7 +180,7 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.integer("maxDepth", s.maxDepth);
     r.number("exposure", s.exposure);
     r.string("toneCurve", s.toneCurve);
-    r.integer("photons", s.photons);
+    r.integerOrAuto("photons", s.photons, kAutoPhotons);
     r.string("photonMap", s.photonMap);
     r.string("estimator", s.estimator);
     r.integer("k", s.k);
@@ -179,7 +191,7 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.string("causticMap", s.causticMap);
     r.number("targetError", s.targetError);
     r.integer("photonBounces", s.photonBounces);
-    r.integer("causticPhotons", s.causticPhotons);
+    r.integerOrAuto("causticPhotons", s.causticPhotons, kAutoPhotons);
     r.number("gridCell", s.gridCell);
     r.optionalNumber("time", s.time);
     r.integer("animation", s.animation);
@@ -189,18 +201,32 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     return s;
 }
 
+namespace {
+
+nlohmann::json countOrAuto(int count) {
+    return count == RenderSettings::kAutoPhotons ? nlohmann::json("auto") : nlohmann::json(count);
+}
+
+}  // namespace
+
 nlohmann::json RenderSettings::toJson() const {
     nlohmann::json j = {{"width", width},         {"height", height},     {"passes", passes},
             {"timeLimit", timeLimit}, {"seed", seed},         {"camera", camera},
             {"maxDepth", maxDepth},   {"exposure", exposure}, {"toneCurve", toneCurve},
-            {"photons", photons},     {"photonMap", photonMap}, {"estimator", estimator},
+            {"photons", countOrAuto(photons)}, {"photonMap", photonMap}, {"estimator", estimator},
             {"k", k},                 {"radius", radius},     {"alpha", alpha},
             {"finalGather", finalGather}, {"coneFilter", coneFilter}, {"causticMap", causticMap},
             {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell},
-            {"causticPhotons", causticPhotons}, {"animation", animation}};
+            {"causticPhotons", countOrAuto(causticPhotons)}, {"animation", animation}};
     if (time) j["time"] = *time;
     if (cameraTransform) j["cameraTransform"] = *cameraTransform;
     return j;
+}
+
+int RenderSettings::mostPhotonsPerPass() const {
+    if (photons != kAutoPhotons) return photons;
+    const int64_t twice = 2 * int64_t(width) * height;
+    return int(std::clamp<int64_t>(twice, 4096, int64_t(1) << 22));
 }
 
 void RenderSettings::validate() const {
@@ -212,7 +238,7 @@ void RenderSettings::validate() const {
     limit("maxDepth", maxDepth, 1, 64);
     limit("exposure", exposure, -20.0f, 20.0f);
     oneOf("toneCurve", toneCurve, {"clamp", "aces"});
-    limit("photons", photons, 0, 1 << 26);
+    if (photons != kAutoPhotons) limit("photons", photons, 0, 1 << 26);
     oneOf("photonMap", photonMap, {"bitonic", "stencil", "counting"});
     oneOf("estimator", estimator, {"auto", "sppm", "progressive", "knn", "radius"});
     limit("k", k, 1, 64);
@@ -222,7 +248,7 @@ void RenderSettings::validate() const {
     oneOf("causticMap", causticMap, {"auto", "on", "off"});
     limit("targetError", targetError, 0.0, 1.0);
     limit("photonBounces", photonBounces, 1, 64);
-    limit("causticPhotons", causticPhotons, 0, 1 << 26);
+    if (causticPhotons != kAutoPhotons) limit("causticPhotons", causticPhotons, 0, 1 << 26);
     limit("gridCell", gridCell, 0.0, 1e30);
     if (time) {
         if (!std::isfinite(*time)) refuse("time", "must be finite");

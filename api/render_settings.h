@@ -14,7 +14,7 @@
 // | maxDepth   | integer | 8       | specular bounces an eye path may take     | 1 .. 64      |
 // | exposure   | number  | 0       | PNG exposure in stops                     | -20 .. 20    |
 // | toneCurve  | string  | "clamp" | PNG tone curve: "clamp" or "aces"         |              |
-// | photons    | integer | 200000  | photons emitted per pass; 0: direct only  | 0 .. 2^26    |
+// | photons    | integer or "auto" | "auto" | photons emitted per pass; 0: direct only; auto: render/photon_budget.h | 0 .. 2^26 |
 // | photonMap  | string  | "counting" | grid builder: bitonic|stencil|counting |              |
 // | estimator  | string  | "auto"  | auto (the plan: SPPM caustics, PPPM global) | sppm (per-pixel radii) | progressive (PPPM) | knn | radius |  |
 // | k          | integer | 32      | photons per kNN estimate                  | 1 .. 64      |
@@ -25,7 +25,7 @@
 // | causticMap | string  | "auto"  | auto | on | off: separate caustic map     |              |
 // | targetError| number  | 0       | stop at this estimated relMSE; 0: never   | 0 .. 1       |
 // | photonBounces | integer | 16   | bounces a photon may take                 | 1 .. 64      |
-// | causticPhotons | integer | 100000 | photons aimed at mirrors/glass a pass; 0: none | 0 .. 2^26 |
+// | causticPhotons | integer or "auto" | "auto" | photons aimed at mirrors/glass a pass; 0: none; auto: half of photons, 2^16 at least | 0 .. 2^26 |
 // | gridCell   | number  | 0       | photon grid cell size; 0: chosen          | 0 .. 1e30    |
 // | time       | number? | absent  | animation time in seconds; absent/null: the scene at rest | 0 .. 1e9 |
 // | animation  | integer | -1      | glTF animation index; -1: every animation together | -1 .. 65535 |
@@ -47,6 +47,10 @@
 namespace pf {
 
 struct RenderSettings {
+    // `photons` and `causticPhotons` hold this for "auto": counts chosen per pass by
+    // the photon budget (worker/render/photon_budget.h).
+    static constexpr int kAutoPhotons = -1;
+
     int width = 640;
     int height = 480;
     int passes = 16;
@@ -56,7 +60,7 @@ struct RenderSettings {
     int maxDepth = 8;
     float exposure = 0.0f;
     std::string toneCurve = "clamp";
-    int photons = 200000;
+    int photons = kAutoPhotons;
     std::string photonMap = "counting";
     std::string estimator = "auto";
     int k = 32;
@@ -67,7 +71,7 @@ struct RenderSettings {
     std::string causticMap = "auto";
     double targetError = 0.0;
     int photonBounces = 16;
-    int causticPhotons = 100000;
+    int causticPhotons = kAutoPhotons;
     double gridCell = 0.0;
     std::optional<double> time;                          // seconds; nullopt: at rest
     int animation = -1;                                  // -1: all animations together
@@ -80,6 +84,10 @@ struct RenderSettings {
     nlohmann::json toJson() const;
     // Raises SettingsError for a value outside its limit.
     void validate() const;
+    // The most photons a pass emits from the lights: `photons`, or for "auto" its
+    // ceiling, twice the pixels within [4096, 2^22] (worker/render/photon_budget.h).
+    // What a server's photon limit is held against.
+    int mostPhotonsPerPass() const;
 };
 
 }  // namespace pf

@@ -51,7 +51,7 @@ void checkNames(const std::string& option, const std::vector<std::string>& names
 const char* benchUsage() {
     return "usage: photonfarm_bench [--quick] [--scenes a,b] [--builders bitonic,stencil,counting]\n"
            "         [--estimators auto,sppm,progressive,knn,radius] [--width W] [--height H] [--passes N]\n"
-           "         [--photons N] [--caustic-photons N] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
+           "         [--photons N|auto] [--caustic-photons N|auto] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
            "         [--references-only]\n"
            "Renders each scene progressively for each builder x estimator, measures the error\n"
            "against the reference after passes 1, 2, 4, ..., N, and writes progress.csv,\n"
@@ -102,15 +102,15 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
         else if (a == "--width") c.width = parseInt(a, v, 1, 4096);
         else if (a == "--height") c.height = parseInt(a, v, 1, 4096);
         else if (a == "--passes") c.passes = parseInt(a, v, 1, 1000000);
-        else if (a == "--photons") c.photons = parseInt(a, v, 0, 1 << 26);
-        else if (a == "--caustic-photons") c.causticPhotons = parseInt(a, v, 0, 1 << 26);
+        else if (a == "--photons") c.photons = v == "auto" ? RenderSettings::kAutoPhotons : parseInt(a, v, 0, 1 << 26);
+        else if (a == "--caustic-photons")
+            c.causticPhotons = v == "auto" ? RenderSettings::kAutoPhotons : parseInt(a, v, 0, 1 << 26);
         else if (a == "--seed") c.seed = uint32_t(parseInt(a, v, 0, 1 << 30));
         else if (a == "--out") c.outDir = v;
         else if (a == "--reference-dir") c.referenceDir = v;
         else if (a == "--scene-dir") c.sceneDir = v;
         else throw std::invalid_argument("photonfarm_bench: unknown option '" + a + "'");
     }
-    if (c.causticPhotons < 0) c.causticPhotons = RenderSettings{}.causticPhotons;
     checkNames("--builders", c.builders, {"bitonic", "stencil", "counting"});
     checkNames("--estimators", c.estimators, {"auto", "sppm", "progressive", "knn", "radius"});
     if (c.scenes.empty()) throw std::invalid_argument("photonfarm_bench: --scenes needs at least one name");

@@ -10,8 +10,8 @@
 // | --estimators a,b  | auto,sppm,progressive,knn,radius         | RenderSettings::estimator        |
 // | --width, --height | 96x72 / 32x24                            | image size                       |
 // | --passes N        | 64 / 4                                   | last pass; checkpoints 1,2,4,..,N|
-// | --photons N       | 20000 / 5000                             | photons emitted per pass         |
-// | --caustic-photons N | RenderSettings' default (100000)       | photons aimed at mirrors/glass a pass (scenes with them) |
+// | --photons N|auto  | 20000 / 5000                             | photons emitted per pass ("auto": the engine's default, render/photon_budget.h) |
+// | --caustic-photons N|auto | 100000 (the tables' count; "auto": half of --photons) | photons aimed at mirrors/glass a pass (scenes with them) |
 // | --seed N          | 1                                        | render seed (references use 1000+)|
 // | --out DIR         | bench/results / bench/results-quick      | CSVs, final images, references   |
 // | --reference-dir D | bench/references                         | <scene>.exr long renders         |
@@ -34,8 +34,8 @@ struct BenchConfig {
     std::vector<std::string> estimators{"auto", "sppm", "progressive", "knn", "radius"};
     int width = 96, height = 72;
     int passes = 64;
-    int photons = 20000;
-    int causticPhotons = -1;  // -1: RenderSettings' default
+    int photons = 20000;            // RenderSettings::kAutoPhotons: "auto"
+    int causticPhotons = 100000;    // RenderSettings::kAutoPhotons: "auto"
     uint32_t seed = 1;
     std::filesystem::path outDir, referenceDir, sceneDir;
 };

@@ -56,8 +56,8 @@ void writeRates(BenchOutputs& out, const BenchConfig& c, const RunSpec& spec, co
     const StageRates r = stageRates(g, s.photonsEmitted, s.photonsStored, s.eyeRays, s.shadowRays,
                                     mapsEstimated(s.lastPhotonPass));
     out.rates.row({spec.scene, spec.builder, spec.estimator, cell(c.width), cell(c.height),
-                   cell(c.width * c.height), cell(s.passes), cell(c.photons), cell(c.causticPhotons),
-                   cell(s.photonsEmitted),
+                   cell(c.width * c.height), cell(s.passes), cell(int(s.lastPhotonPass.counts.photons)),
+                   cell(int(s.lastPhotonPass.counts.causticPhotons)), cell(s.photonsEmitted),
                    cell(s.photonsStored), cell(s.photonsDropped), cell(g.traceMs), cell(r.photonsTracedPerS),
                    cell(g.buildMs), cell(r.photonsBuiltPerS), cell(g.estimateMs), cell(r.queriesMin),
                    cell(r.queriesMax), cell(r.queriesPerSMin), cell(r.queriesPerSMax), cell(s.eyeRays),
@@ -135,7 +135,8 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
         nonFiniteTotal += e.nonFinite;
         result.finalRelMse = e.relMse;
         out.progress.row({spec.scene, spec.builder, spec.estimator, configName(spec), cell(c.width),
-                          cell(c.height), cell(c.photons), cell(c.causticPhotons), cell(pass), cell(s.passes),
+                          cell(c.height), cell(int(s.lastPhotonPass.counts.photons)),
+                          cell(int(s.lastPhotonPass.counts.causticPhotons)), cell(pass), cell(s.passes),
                           cell(result.seconds),
                           cell(g.traceMs), cell(g.buildMs), cell(g.estimateMs), cell(g.eyeMs), cell(g.shadowMs),
                           cell(g.otherMs), cell(s.photonsEmitted), cell(s.photonsStored), cell(s.photonsDropped),

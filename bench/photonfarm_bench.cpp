@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/render_settings.h"
 #include "bench_config.h"
 #include "bench_run.h"
 #include "common/log.h"
@@ -28,10 +29,16 @@
 namespace pf::bench {
 namespace {
 
+nlohmann::json countOrAuto(int count) {
+    return count == RenderSettings::kAutoPhotons ? nlohmann::json("auto") : nlohmann::json(count);
+}
+
+std::string countText(int count) { return countOrAuto(count).dump(); }
+
 nlohmann::json configJson(const BenchConfig& c) {
     return {{"quick", c.quick},     {"scenes", c.scenes},   {"builders", c.builders},
             {"estimators", c.estimators}, {"width", c.width}, {"height", c.height},
-            {"passes", c.passes},   {"photons", c.photons}, {"causticPhotons", c.causticPhotons},
+            {"passes", c.passes},   {"photons", countOrAuto(c.photons)}, {"causticPhotons", countOrAuto(c.causticPhotons)},
             {"seed", c.seed},
             {"checkpoints", checkpointPasses(c.passes)},
             {"referenceDir", c.referenceDir.string()}, {"sceneDir", c.sceneDir.string()}};
@@ -98,8 +105,8 @@ int benchMain(int argc, char** argv) {
     BenchOutputs out(c.outDir);
     out.device = context->info().renderer;
     std::cout << "photonfarm_bench: " << (c.quick ? "quick" : "full") << " run on " << out.device << ", "
-              << c.width << "x" << c.height << ", " << c.passes << " passes, " << c.photons
-              << " photons a pass (+ " << c.causticPhotons << " aimed at mirrors and glass where the scene has them) -> "
+              << c.width << "x" << c.height << ", " << c.passes << " passes, " << countText(c.photons)
+              << " photons a pass (+ " << countText(c.causticPhotons) << " aimed at mirrors and glass where the scene has them) -> "
               << c.outDir.string() << std::endl;
 
     const double loadBefore = loadAverage();

@@ -15,16 +15,28 @@ const LABELS = {
 
 // Quality presets: what they set; the schema still bounds every value.
 export const PRESETS = {
-  preview: { width: 160, height: 120, passes: 8, photons: 5000, k: 16 },
-  draft: { width: 320, height: 240, passes: 32, photons: 20000, k: 32 },
-  final: { width: 640, height: 480, passes: 256, photons: 200000, k: 32 },
+  preview: { width: 160, height: 120, passes: 8, photons: 'auto', k: 16 },
+  draft: { width: 320, height: 240, passes: 32, photons: 'auto', k: 32 },
+  final: { width: 640, height: 480, passes: 256, photons: 'auto', k: 32 },
 };
 // Always sent, so the job (and its curl command) says what it renders.
 const ALWAYS = ['width', 'height', 'passes', 'photons'];
 
+// A count that may also be "auto" (photons, causticPhotons): the schema's
+// type ["integer", "string"] with the pattern ^auto$.
+function countOrAuto(prop) {
+  return Array.isArray(prop.type) && prop.type.includes('integer') && prop.pattern === '^auto$';
+}
+
 export function validate(name, prop, raw) {
   const label = LABELS[name] || name;
   if (prop.type === 'boolean') return { value: Boolean(raw) };
+  if (countOrAuto(prop)) {
+    if (String(raw).trim() === 'auto') return { value: 'auto' };
+    prop = { ...prop, type: 'integer' };
+    const r = validate(name, prop, raw);
+    return r.error ? { error: `${r.error}, or auto` } : r;
+  }
   if (prop.enum) {
     return prop.enum.includes(raw) ? { value: raw } : { error: `${label} must be one of ${prop.enum.join(', ')}` };
   }
@@ -85,7 +97,11 @@ export class SettingsForm {
     } else {
       input = document.createElement('input');
       if (prop.type === 'boolean') input.type = 'checkbox';
-      else {
+      else if (countOrAuto(prop)) {
+        input.type = 'text';
+        input.inputMode = 'numeric';
+        input.placeholder = 'auto or a count';
+      } else {
         input.type = 'number';
         if (prop.minimum !== undefined) input.min = prop.minimum;
         if (prop.maximum !== undefined) input.max = prop.maximum;

@@ -254,12 +254,13 @@ export class WatchView {
     else if (passes > 0 && total > passes) eta = (elapsed / passes) * (total - passes);
     const limit = j.settings && j.settings.timeLimit;
     if (limit > 0 && !TERMINAL.has(j.state)) eta = Math.min(Number.isFinite(eta) ? eta : Infinity, limit - elapsed);
-    const photons = passes * (j.photonsPerPass || 0);
     const rows = {
       state: j.state,
       passes: `${passes} / ${total}`,
       spp: String(j.samplesPerPixel !== undefined ? Math.max(j.samplesPerPixel, passes) : passes),
-      photons: photons.toLocaleString('en-US'),
+      photons: j.photonsPerPass === null || j.photonsPerPass === undefined
+        ? 'auto (grows with the passes)'
+        : (passes * j.photonsPerPass).toLocaleString('en-US'),
       elapsed: formatSeconds(elapsed),
       eta: TERMINAL.has(j.state) ? '–' : formatSeconds(eta),
       error: j.errorEstimate ? j.errorEstimate.toExponential(2) : '–',

@@ -23,7 +23,10 @@ inline nlohmann::json jobJson(Context& ctx, const JobRecord& j) {
         {"passes", j.passesDone},
         {"passesTotal", j.passesTotal},
         {"samplesPerPixel", j.passesDone},
-        {"photonsPerPass", j.settings.value("photons", 0)},
+        // null for "auto": the count grows with the passes (worker/render/photon_budget.h).
+        {"photonsPerPass", j.settings.contains("photons") && j.settings["photons"].is_number_integer()
+                               ? j.settings["photons"]
+                               : nlohmann::json()},
         {"checkpointPasses", j.checkpointPasses},
         {"failures", j.failures},
         {"elapsedSeconds", j.startedMs ? double(end - *j.startedMs) / 1000.0 : 0.0},

@@ -28,7 +28,8 @@ void checkLimits(const ServerConfig& c, const RenderSettings& s) {
     if (s.width > c.maxWidth) refuse("width", std::to_string(c.maxWidth));
     if (s.height > c.maxHeight) refuse("height", std::to_string(c.maxHeight));
     if (s.passes > c.maxPasses) refuse("passes", std::to_string(c.maxPasses));
-    if (s.photons > c.maxPhotons) refuse("photons", std::to_string(c.maxPhotons));
+    // "auto" is held to its ceiling: the most any of its passes emits.
+    if (s.mostPhotonsPerPass() > c.maxPhotons) refuse("photons", std::to_string(c.maxPhotons));
     if (s.timeLimit > c.maxTimeLimit) refuse("timeLimit", std::to_string(c.maxTimeLimit));
 }
 

@@ -83,6 +83,9 @@ bool isStringSetting(const std::string& key) {
     return key == "toneCurve" || key == "photonMap" || key == "estimator" || key == "causticMap";
 }
 
+// Counts that also take "auto" (RenderSettings::kAutoPhotons).
+bool acceptsAuto(const std::string& key) { return key == "photons" || key == "causticPhotons"; }
+
 }  // namespace
 
 RenderSettings settingsFrom(const Args& args) {
@@ -99,7 +102,7 @@ RenderSettings settingsFrom(const Args& args) {
     for (const auto& [flag, key] : kSettingFlags) {
         auto v = args.value(flag);
         if (!v) continue;
-        if (isStringSetting(key)) {
+        if (isStringSetting(key) || (*v == "auto" && acceptsAuto(key))) {
             j[key] = *v;
             continue;
         }
@@ -140,7 +143,7 @@ const char* settingsUsage() {
            "  --animation N              which glTF animation --time plays (-1: all)\n"
            "  --max-depth N              specular bounces per eye path (8)\n"
            "  --exposure STOPS --tone-curve clamp|aces   PNG tone mapping\n"
-           "  --photons N --caustic-photons N --photon-bounces N   photons per pass, bounces\n"
+           "  --photons N|auto --caustic-photons N|auto --photon-bounces N   photons per pass (auto), bounces\n"
            "  --photon-map bitonic|stencil|counting --grid-cell SIZE   the photon map builder\n"
            "  --estimator auto|sppm|progressive|knn|radius --k N --radius R --alpha A --cone-filter\n"
            "  --final-gather N --caustic-map auto|on|off\n"

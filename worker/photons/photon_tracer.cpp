@@ -57,6 +57,19 @@ void PhotonTracer::setMaxCapacity(uint32_t photons) {
     m_maxCapacity = uint32_t(std::max<uint64_t>(cap, 1));
 }
 
+void PhotonTracer::reserve(uint32_t causticCapacity, uint32_t globalCapacity) {
+    const uint32_t caustic = std::min(causticCapacity, m_maxCapacity);
+    const uint32_t global = std::min(globalCapacity, m_maxCapacity);
+    if (caustic > m_causticCapacity) {
+        m_caustic = gl::Buffer(size_t(caustic) * sizeof(gpu::GpuPhoton));
+        m_causticCapacity = caustic;
+    }
+    if (global > m_globalCapacity) {
+        m_global = gl::Buffer(size_t(global) * sizeof(gpu::GpuPhoton));
+        m_globalCapacity = global;
+    }
+}
+
 void PhotonTracer::bindQueues(bool swapped) const {
     m_rays[swapped ? 1 : 0].bindStorage(BINDING_RAYS_IN);
     m_rays[swapped ? 0 : 1].bindStorage(BINDING_RAYS_OUT);

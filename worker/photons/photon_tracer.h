@@ -51,6 +51,9 @@ public:
     // The most photons a buffer may grow to: the GPU's storage-block limit, and at
     // most `photons` (tests lower it to see drops reported).
     uint32_t maxCapacity() const { return m_maxCapacity; }
+    // Grows the buffers to hold at least this many photons (up to maxCapacity()) before
+    // a pass that will need them; never shrinks them.
+    void reserve(uint32_t causticCapacity, uint32_t globalCapacity);
     void setMaxCapacity(uint32_t photons);
 
     const gl::Buffer& causticPhotons() const { return m_caustic; }

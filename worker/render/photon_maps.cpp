@@ -19,6 +19,7 @@ constexpr uint32_t kPhotonWave = 1u << 18;
 PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings, const RenderPlan& plan,
                        const gl::Defines& variant, uint32_t slotLayers)
     : m_settings(settings),
+      m_budget(settings, plan.causticMap && !scene.specularBounds.empty()),
       m_bounds(scene.bounds),
       m_specularBounds(scene.specularBounds),
       m_surfaceArea(scene.surfaceArea),
@@ -30,47 +31,84 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
     m_sppmPixels.clear();
     m_sppmRadii = gl::Buffer(2 * SPPM_RADIUS_BINS * sizeof(uint32_t));
     m_sppmRadii.clear();
-    const uint32_t photons = uint32_t(settings.photons);
+    m_firstCounts = m_budget.forPass(0);
+    const uint32_t photons = m_firstCounts.photons;
     // A diffuse photon path stores about 1 / (1 - albedo) photons; 4 covers albedo 0.75.
+    // Later passes with more photons ("auto") reserve ahead from what the last one stored.
     const uint32_t globalCapacity = std::max(1024u, photons * 4u);
     // A targeted caustic photon stores at most once (its path ends at the first diffuse
     // hit); untargeted, caustic photons are a fraction of the regular ones.
     const uint32_t causticCapacity =
-        m_useCaustic ? std::max(1024u, std::max(photons, uint32_t(settings.causticPhotons))) : 0u;
-    m_tracer = std::make_unique<PhotonTracer>(std::min(kPhotonWave, std::max(photons, 1u)), causticCapacity,
-                                              globalCapacity, variant);
+        m_useCaustic ? std::max(1024u, std::max(photons, m_firstCounts.causticPhotons)) : 0u;
+    const uint32_t wave = std::max(m_budget.most(uint32_t(settings.passes)).photons, 1u);
+    m_tracer = std::make_unique<PhotonTracer>(std::min(kPhotonWave, wave), causticCapacity, globalCapacity, variant);
     m_builder = makePhotonMapBuilder(settings.photonMap);
 }
 
-float PhotonMaps::radiusForPass(float r1, uint32_t pass) const {
+PassPhotons PhotonMaps::countsForPass(uint32_t pass) const {
+    PassPhotons c = m_budget.forPass(pass);
+    if (!m_budget.automatic() || !(m_globalYield > 0 || m_causticYield > 0)) return c;
+    // "auto" never asks for more than the buffers may hold: a dropped photon darkens
+    // the image, a smaller count only blurs it a little more. Both counts shrink by one
+    // factor, so that their ratio (and the caustic radius) stays.
+    const double capacity = 0.8 * m_tracer->maxCapacity();
+    double scale = 1.0;
+    if (m_globalYield > 0) scale = std::min(scale, capacity / (m_globalYield * std::max(c.photons, 1u)));
+    const uint32_t causticSource = c.causticPhotons > 0 ? c.causticPhotons : c.photons;
+    if (m_causticYield > 0) scale = std::min(scale, capacity / (m_causticYield * std::max(causticSource, 1u)));
+    c.photons = uint32_t(c.photons * scale);
+    c.causticPhotons = uint32_t(c.causticPhotons * scale);
+    return c;
+}
+
+float PhotonMaps::radiusForPass(float r1, uint32_t pass, double photons) const {
     // SPPM's scene-wide schedule only sizes the grid; its radii are per pixel.
     if (m_settings.estimator == "knn" || m_settings.estimator == "radius") return r1;
-    double r2 = double(r1) * r1;
+    double r2 = double(r1) * r1 / std::max(photons, 1e-9);
     for (uint32_t i = 1; i <= pass; ++i) r2 *= (i + m_settings.alpha) / (i + 1.0);
     return float(std::sqrt(r2));
 }
 
 void PhotonMaps::build(uint32_t pass) {
     m_pass = pass;
+    const PassPhotons counts = countsForPass(pass);
+    const bool aimed = m_useCaustic && !m_specularBounds.empty() && counts.causticPhotons > 0;
+    if (m_globalYield > 0 || m_causticYield > 0) {
+        // Room for this pass's photons at the last pass's yield, so that a growing count
+        // does not trace the pass twice (PhotonTracer::trace grows and retraces).
+        auto room = [](double yield, uint32_t photons) { return uint32_t(std::min(4e9, 1.25 * yield * photons)); };
+        m_tracer->reserve(m_useCaustic ? room(m_causticYield, aimed ? counts.causticPhotons : counts.photons) : 0u,
+                          room(m_globalYield, counts.photons));
+    }
     PhotonTraceOptions options;
-    options.photons = uint32_t(m_settings.photons);
+    options.photons = counts.photons;
     options.maxBounces = uint32_t(m_settings.photonBounces);
     options.storeDirect = m_settings.finalGather > 0;
     options.storeCaustic = m_useCaustic;
     if (m_useCaustic && !m_specularBounds.empty()) {
-        options.causticPhotons = uint32_t(m_settings.causticPhotons);
+        options.causticPhotons = counts.causticPhotons;
         const glm::vec3 c = m_specularBounds.center();
         options.target = glm::vec4(c, std::max(1e-30f, 0.5f * glm::length(m_specularBounds.extent())));
     }
     m_last = {};
+    m_last.counts = counts;
     m_last.trace = m_tracer->trace(options);
 
     const PhotonTraceResult& t = m_last.trace;
+    m_globalYield = double(t.global + t.globalDropped) / std::max(counts.photons, 1u);
+    m_causticYield = double(t.caustic + t.causticDropped) / std::max(aimed ? counts.causticPhotons : counts.photons, 1u);
+    // This pass's photons over the first pass's, per map: the radii follow the density.
+    const double globalGrowth = double(std::max(counts.photons, 1u)) / std::max(m_firstCounts.photons, 1u);
+    const double causticGrowth =
+        options.causticPhotons > 0
+            ? double(counts.causticPhotons) / std::max(m_firstCounts.causticPhotons, 1u)
+            : globalGrowth;
     if (m_r1 == 0) {
         if (m_settings.radius > 0) {
             m_r1 = float(m_settings.radius);
         } else {
-            const double stored = std::max<double>(t.global + t.caustic, 1);
+            // The radius for the first pass's count, wherever the render starts.
+            const double stored = std::max<double>(t.global + t.caustic, 1) / globalGrowth;
             m_r1 = float(std::sqrt(m_settings.k * m_surfaceArea / (3.14159265358979 * stored)));
             if (!(m_r1 > 0)) m_r1 = 1e-3f * std::max(1e-30f, glm::length(m_bounds.extent()));
         }
@@ -98,16 +136,18 @@ void PhotonMaps::build(uint32_t pass) {
         m_builder->build(photons, count, grid, map);
         return std::pair<uint32_t, float>(grid.dims.w, grid.origin.w);
     };
-    m_last.globalRadius = m_sppmMap[1] ? m_sppmMedian[1] : radiusForPass(m_r1, pass);
-    m_last.causticRadius = m_sppmMap[0] ? m_sppmMedian[0] : radiusForPass(0.5f * m_r1, pass);
+    const float globalRadius = radiusForPass(m_r1, pass, globalGrowth);
+    const float causticRadius = radiusForPass(0.5f * m_r1, pass, causticGrowth);
+    m_last.globalRadius = m_sppmMap[1] ? m_sppmMedian[1] : globalRadius;
+    m_last.causticRadius = m_sppmMap[0] ? m_sppmMedian[0] : causticRadius;
     std::tie(m_last.globalCells, m_last.globalCellSize) =
-        buildOne(m_tracer->globalPhotons(), t.global, m_global, radiusForPass(m_r1, pass), m_sppmCell[1],
-                 t.globalBounds, m_sppmMap[1]);
+        buildOne(m_tracer->globalPhotons(), t.global, m_global, globalRadius, m_sppmCell[1], t.globalBounds,
+                 m_sppmMap[1]);
     m_last.stencilDropped = m_global.info.counts.z;
     if (m_useCaustic) {
         std::tie(m_last.causticCells, m_last.causticCellSize) =
-            buildOne(m_tracer->causticPhotons(), t.caustic, m_caustic, radiusForPass(0.5f * m_r1, pass),
-                     m_sppmCell[0], t.causticBounds, m_sppmMap[0]);
+            buildOne(m_tracer->causticPhotons(), t.caustic, m_caustic, causticRadius, m_sppmCell[0],
+                     t.causticBounds, m_sppmMap[0]);
         m_last.stencilDropped += m_caustic.info.counts.z;
     }
 }

@@ -24,6 +24,9 @@
 // density of the first pass, r_1 = sqrt(k A / (pi N_stored)); caustics gather into
 // small bright regions, so the caustic map starts at r_1 / 2. kNN queries search
 // within 4 r_1 (both maps), which bounds their work in sparse regions.
+// Photon counts come from the PhotonBudget and may grow pass by pass ("auto"): a
+// map's PPPM radius then scales by sqrt(N_0 / N_pass) besides the schedule, so that
+// its estimates keep about k photons (photon_budget.h says why).
 #pragma once
 
 #include <memory>
@@ -31,6 +34,7 @@
 #include "photons/photon_grid.h"
 #include "photons/photon_map_builder.h"
 #include "photons/photon_tracer.h"
+#include "render/photon_budget.h"
 #include "render/render_plan.h"
 #include "render/scene_packing.h"
 #include "api/render_settings.h"
@@ -55,6 +59,7 @@ struct MapEstimate {
 };
 
 struct PhotonPassStats {
+    PassPhotons counts;  // what the pass emitted (the budget's counts)
     PhotonTraceResult trace;
     // The radius estimates use: PPPM's schedule, the fixed radius, kNN's search limit,
     // or for SPPM the median per-pixel radius of the previous pass (0 before it).
@@ -93,10 +98,20 @@ public:
     void uploadSppm(const std::vector<float>& floats);
 
 private:
-    float radiusForPass(float r1, uint32_t pass) const;
+    // PPPM's radius of pass `pass` for a map whose first-pass radius is r1 and whose
+    // photons this pass are `photons` times as many as in the first.
+    float radiusForPass(float r1, uint32_t pass, double photons = 1.0) const;
+    // The counts this pass traces: the budget's, within what the buffers may hold.
+    PassPhotons countsForPass(uint32_t pass) const;
     void readSppmRadii();  // m_sppmMedian, m_sppmCell from the last estimates' histogram
 
     RenderSettings m_settings;
+    PhotonBudget m_budget;
+    PassPhotons m_firstCounts;    // pass 0's counts: the radii's reference
+    // Photons the last pass stored per photon it emitted, into the global buffer (per
+    // regular photon) and the caustic one (per aimed photon, or per regular one when
+    // none are aimed): to size the buffers ahead and keep "auto" within them.
+    double m_globalYield = 0, m_causticYield = 0;
     Bounds m_bounds;
     Bounds m_specularBounds;
     double m_surfaceArea;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "render/photon_budget.h"
+
 namespace pf {
 
 std::string mapEstimator(const std::string& setting, bool causticMap, bool pointLit) {
@@ -14,13 +16,12 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
     auto why = [&](const std::string& line) { p.reasons.push_back(line); };
     why(f.lights ? "direct light: shadow rays to sampled points on lights (the scene has lights)"
                  : "no direct light: the scene has no lights (the image is black but for emitters)");
-    p.photons = s.photons > 0 && f.lights;
+    p.photons = s.photons != 0 && f.lights;
     if (!p.photons)
         why(s.photons == 0 ? "no photons: photons = 0 asked for direct light and specular paths only"
                            : "no photons: nothing emits them");
     else
-        why("global photon map: " + std::to_string(s.photons) + " photons a pass, built by '" + s.photonMap +
-            "', estimated by '" + s.estimator + "'");
+        why("global photon map, built by '" + s.photonMap + "', estimated by '" + s.estimator + "'");
     if (p.photons) {
         p.estimator = s.estimator;
         const std::string alpha = std::to_string(s.alpha);
@@ -51,12 +52,10 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
         if (s.causticMap == "on") p.causticMap = true;
         else if (s.causticMap == "auto") p.causticMap = specular;
         why(p.causticMap ? (s.causticMap == "on" ? "caustic map: forced on by causticMap = on"
-                                                 : "caustic map: the scene has mirrors or glass") +
-                               (s.causticPhotons > 0 ? ", from " + std::to_string(s.causticPhotons) +
-                                                           " photons a pass aimed at them"
-                                                     : ", from the regular photons")
+                                                 : "caustic map: the scene has mirrors or glass")
                          : (s.causticMap == "off" ? "no caustic map: causticMap = off"
                                                   : "no caustic map: no mirror or glass to focus light"));
+        why(PhotonBudget(s, p.causticMap).describe());
         if (!p.causticMap && specular)
             why("caustic photons go to the global map (no caustic map)" +
                 std::string(s.finalGather > 0 ? "; with a final gather the eye hit does not read it, so "

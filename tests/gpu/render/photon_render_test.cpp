@@ -11,6 +11,7 @@
 #include "photons/photon_tracer.h"
 #include "render/frame_constants.h"
 #include "render/gpu_scene.h"
+#include "render/photon_budget.h"
 #include "render/render_plan.h"
 #include "render/renderer.h"
 #include "scene/camera_selection.h"
@@ -155,6 +156,37 @@ TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
     gather.photonBounces = 64;
     gather.finalGather = 8;
     EXPECT_NEAR(mean(render(scene, gather), 0), expected, 0.01 * expected);
+}
+
+// photons = "auto" (the default) grows the count pass by pass and shrinks the radius
+// with it (render/photon_budget.h): the furnace's answer stays analytic, every pass
+// emits what the budget says, and the last pass's radius is the schedule's times
+// sqrt(N_0 / N_last).
+TEST(PhotonRender, AutoPhotonsGrowAndKeepTheFurnaceAnalytic) {
+    Scene scene = loadScene(test::scenePath("furnace.gltf"));
+    const double expected = extras("furnace.gltf")["expectedRadiance"];
+    test::gpuContext();
+    RenderSettings s = small(128, 128, 16, RenderSettings::kAutoPhotons);
+    s.estimator = "progressive";
+    s.photonBounces = 64;
+    const PhotonBudget budget(s, false);
+    ASSERT_GT(budget.forPass(15).photons, budget.forPass(0).photons);  // 128x128 grows: 4096 to 16384
+    Renderer r(scene, s);
+    uint64_t emitted = 0;
+    for (int pass = 0; pass < s.passes; ++pass) {
+        r.renderPass();
+        emitted += budget.forPass(uint32_t(pass)).photons;
+        EXPECT_EQ(r.stats().lastPhotonPass.counts.photons, budget.forPass(uint32_t(pass)).photons) << pass;
+    }
+    const RenderStats stats = r.stats();
+    EXPECT_EQ(stats.photonsEmitted, emitted);
+    EXPECT_EQ(stats.photonsDropped, 0u);
+    EXPECT_EQ(stats.lastPhotonPass.trace.retraces, 0u);  // buffers were reserved ahead
+    EXPECT_NEAR(mean(r.image(), 0), expected, 0.01 * expected);
+    double r2 = double(r.checkpoint().photonRadius) * r.checkpoint().photonRadius;
+    r2 *= double(budget.forPass(0).photons) / budget.forPass(15).photons;
+    for (int i = 1; i <= 15; ++i) r2 *= (i + s.alpha) / (i + 1.0);
+    EXPECT_NEAR(stats.lastPhotonPass.globalRadius, std::sqrt(r2), 1e-5 * std::sqrt(r2));
 }
 
 // The glass sphere of caustic_ring focuses the point light behind it: a light
