@@ -9,7 +9,6 @@ layout(std140, binding = BINDING_FRAME) uniform FrameBlock {
     GpuFrame frame;
 };
 
-float sceneScale() { return frame.camera.z; }
 uint imageWidth() { return frame.image.x; }
 uint imageHeight() { return frame.image.y; }
 uint passIndex() { return frame.image.z; }

@@ -17,7 +17,7 @@ struct EmittedPhoton {
 // `u` selects the light; u2, u3 place the photon. `photons` is the number emitted
 // this pass; `sceneCenter` and `sceneRadius` bound the scene for directional lights.
 EmittedPhoton emitPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photons, vec3 sceneCenter,
-                         float sceneRadius, float scale) {
+                         float sceneRadius) {
     EmittedPhoton e;
     e.valid = false;
     GpuLight l = lights[selectLight(u, lightCount)];
@@ -37,7 +37,7 @@ EmittedPhoton emitPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photo
             u3.x = fract(u3.x * 2.0);
         }
         e.direction = sampleCosineHemisphere(n, u3);
-        e.origin = offsetRayOrigin(q, n, scale);
+        e.origin = offsetRayOrigin(q, n, tp.offsetScale);
         // Flux of a Lambertian emitter: pi * area * radiance per side.
         e.power = l.radiance.rgb * (PI * area * sides * share);
         e.valid = true;
@@ -85,7 +85,7 @@ void coneToward(vec3 p, vec3 centre, float radius, out vec3 axis, out float cosM
 // surface. Photons that reach a diffuse surface first are not caustic and are dropped
 // by the scatter pass; the regular emission provides everything else.
 EmittedPhoton emitTargetedPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photons,
-                                 vec3 target, float targetRadius, float sceneRadius, float scale) {
+                                 vec3 target, float targetRadius, float sceneRadius) {
     EmittedPhoton e;
     e.valid = false;
     GpuLight l = lights[selectLight(u, lightCount)];
@@ -119,7 +119,7 @@ EmittedPhoton emitTargetedPhoton(float u, vec2 u2, vec2 u3, uint lightCount, flo
         e.direction = sampleUniformCone(axis, cosMax, u3);
         float cosLight = dot(e.direction, n);
         if (cosLight <= 0.0) return e;  // behind the emitting face: no light goes there
-        e.origin = offsetRayOrigin(tp.position, n, scale);
+        e.origin = offsetRayOrigin(tp.position, n, tp.offsetScale);
         float solidAngle = 2.0 * PI * (1.0 - cosMax);
         // Radiance * cos * area / (pdf of the direction), per side.
         e.power = l.radiance.rgb * (cosLight * tp.area * solidAngle * sides * share);

@@ -25,6 +25,7 @@ struct TrianglePoint {
     vec3 position;
     vec3 normal;
     float area;
+    float offsetScale;  // for offsetRayOrigin: the triangle's largest coordinate
 };
 
 TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
@@ -34,6 +35,7 @@ TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
     t.position = (1.0 - b.x - b.y) * tri.v0.xyz + b.x * tri.v1.xyz + b.y * tri.v2.xyz;
     vec3 c = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
     t.area = 0.5 * length(c);
+    t.offsetScale = rayOffsetScale(tri.v0.xyz, tri.v1.xyz, tri.v2.xyz);
     t.normal = t.area > 0.0 ? c / (2.0 * t.area) : vec3(0.0, 0.0, 1.0);
     return t;
 }
@@ -57,7 +59,7 @@ float spotAttenuation(GpuLight l, vec3 travel) {
     return a * a;
 }
 
-LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightCount, float scale) {
+LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightCount) {
     LightSample ls;
     ls.valid = false;
     uint index = selectLight(u, lightCount);
@@ -79,7 +81,7 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
         float cosLight = abs(cosSigned);
         // The shadow ray ends just off the light on p's side, so the light never
         // occludes itself.
-        ls.target = offsetRayOrigin(q, cosSigned > 0.0 ? nl : -nl, scale);
+        ls.target = offsetRayOrigin(q, cosSigned > 0.0 ? nl : -nl, tp.offsetScale);
         ls.direction = wi;
         ls.maxDistance = length(ls.target - offsetOrigin);
         ls.weight = l.radiance.rgb * (cosLight * area / (dist2 * pSelect));

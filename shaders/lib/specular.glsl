@@ -27,8 +27,7 @@ struct SpecularBounce {
     vec3 weight;     // multiplies the path throughput (or photon power)
 };
 
-SpecularBounce scatterSpecular(Surface s, GpuMaterial m, vec3 d, vec3 baseColor, inout Rng rng,
-                               float scale) {
+SpecularBounce scatterSpecular(Surface s, GpuMaterial m, vec3 d, vec3 baseColor, inout Rng rng) {
     SpecularBounce b;
     b.specular = false;
     float lobe = rngNext(rng);
@@ -36,7 +35,7 @@ SpecularBounce scatterSpecular(Surface s, GpuMaterial m, vec3 d, vec3 baseColor,
     if (lobe < m.lobes.x) {
         b.specular = true;
         b.direction = reflectDirection(d, s.shadingNormal, s.geometricNormal);
-        b.origin = offsetRayOrigin(s.position, s.geometricNormal, scale);
+        b.origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
         b.weight = baseColor;
         return b;
     }
@@ -58,13 +57,13 @@ SpecularBounce scatterSpecular(Surface s, GpuMaterial m, vec3 d, vec3 baseColor,
         float reflectance = fresnelDielectric(cosI, eta, cosT);
         if (rngNext(rng) < reflectance) {
             b.direction = reflectDirection(d, n, s.geometricNormal);
-            b.origin = offsetRayOrigin(s.position, s.geometricNormal, scale);
+            b.origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
             b.weight = vec3(1.0);
         } else {
             vec3 t = thin ? d : refractDirection(d, n, eta, cosI, cosT);
             if (dot(t, s.geometricNormal) >= 0.0) t = d;  // shading normal tilted too far
             b.direction = t;
-            b.origin = offsetRayOrigin(s.position, -s.geometricNormal, scale);
+            b.origin = offsetRayOrigin(s.position, -s.geometricNormal, s.offsetScale);
             b.weight = baseColor;  // glTF: transmission is tinted by the base colour
         }
         return b;

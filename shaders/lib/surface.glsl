@@ -9,6 +9,7 @@
 #include "shared/types.h"
 #include "shared/bindings.h"
 #include "lib/bvh_traverse.glsl"
+#include "lib/ray_offset.glsl"
 
 #ifndef HAS_TEXTURES
 #define HAS_TEXTURES 1
@@ -29,6 +30,7 @@ struct Surface {
     vec2 uv;
     uint material;
     float area;            // of the hit triangle
+    float offsetScale;     // for offsetRayOrigin: the triangle's largest coordinate
 };
 
 #if HAS_TEXTURES
@@ -94,6 +96,7 @@ Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
     vec3 c = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
     float len = length(c);
     s.area = 0.5 * len;
+    s.offsetScale = rayOffsetScale(tri.v0.xyz, tri.v1.xyz, tri.v2.xyz);
     vec3 ng = len > 0.0 ? c / len : vec3(0.0, 0.0, 1.0);
     s.frontFace = dot(rayDirection, ng) < 0.0;
     s.geometricNormal = s.frontFace ? ng : -ng;

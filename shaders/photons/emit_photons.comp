@@ -35,9 +35,9 @@ void main() {
     vec3 center = 0.5 * (frame.sceneBoundsMin.xyz + frame.sceneBoundsMax.xyz);
     EmittedPhoton e = u_targeted != 0u
                           ? emitTargetedPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, u_target.xyz,
-                                               u_target.w, frame.sceneBoundsMax.w, sceneScale())
+                                               u_target.w, frame.sceneBoundsMax.w)
                           : emitPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, center,
-                                       frame.sceneBoundsMax.w, sceneScale());
+                                       frame.sceneBoundsMax.w);
     GpuRay ray;
     ray.origin = vec4(e.origin, 0.0);
     ray.direction = vec4(e.direction, 0.0);

@@ -147,7 +147,7 @@ uint scatterPhoton(uint i, out vec3 position) {
     Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.x, PHOTON_STREAM + 1u + ray.meta.y);
     vec3 baseColor = baseColorAt(s);
     vec3 power = ray.throughput.rgb;
-    SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng, sceneScale());
+    SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng);
     if (bounce.specular) {
         continuePhoton(ray, bounce.origin, bounce.direction, power * bounce.weight, ray.meta.z);
         return STORED_NONE;
@@ -161,7 +161,7 @@ uint scatterPhoton(uint i, out vec3 position) {
     if (!(rngNext(rng) < survive)) return stored;
     vec3 w = sampleCosineHemisphere(s.shadingNormal, rngNext2(rng));
     if (dot(w, s.geometricNormal) <= 0.0) return stored;  // below the real surface: absorbed
-    continuePhoton(ray, offsetRayOrigin(s.position, s.geometricNormal, sceneScale()), w,
+    continuePhoton(ray, offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale), w,
                    power * baseColor / survive, 0u);
     return stored;
 }

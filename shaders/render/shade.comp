@@ -76,7 +76,7 @@ void queueEstimate(GpuRay ray, Surface s, vec3 albedo, uint maps) {
 // N cosine-distributed rays: each carries albedo / N (the cosine and 1/pi of the BRDF
 // cancel against the pdf) into its own radiance slot of the pixel.
 void spawnGatherRays(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
-    vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, sceneScale());
+    vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
     vec3 weight = ray.throughput.rgb * albedo / float(FINAL_GATHER);
     for (uint j = 0u; j < uint(FINAL_GATHER); ++j) {
         vec3 w = sampleCosineHemisphere(s.shadingNormal, rngNext2(rng));
@@ -91,10 +91,10 @@ void queueDirectLight(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
 #if HAS_LIGHTS
     uint lightCount = frame.counts.y;
     if (lightCount == 0u) return;
-    vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, sceneScale());
+    vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
     float u = rngNext(rng);
     vec2 u2 = rngNext2(rng);
-    LightSample ls = sampleLight(s.position, origin, u, u2, lightCount, sceneScale());
+    LightSample ls = sampleLight(s.position, origin, u, u2, lightCount);
     if (!ls.valid) return;
     // The light must be above both the geometric and the shading surface.
     float cosGeometric = dot(ls.direction, s.geometricNormal);
@@ -137,7 +137,7 @@ void main() {
     // One stream per pixel, depth and slot layer: the gather rays of a pixel differ.
     Rng rng = eyeVertexRng(jobSeed(), passIndex(), ray.meta.z, ray.meta.y, path / u_waveSize);
     vec3 baseColor = baseColorAt(s);
-    SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng, sceneScale());
+    SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng);
     if (bounce.specular) {
         continuePath(ray, bounce.origin, bounce.direction, bounce.weight);
         return;

@@ -107,7 +107,7 @@ PF_STRUCT(GpuTexture) {
 // Per-pass constants (uniform block BINDING_FRAME).
 PF_STRUCT(GpuFrame) {
     mat4 worldFromCamera;  // camera looks down -z, y up (glTF convention)
-    vec4 camera;           // x tan(yfov/2), y aspect (w/h), z scene scale, w unused
+    vec4 camera;           // x tan(yfov/2), y aspect (w/h), z and w unused
     uvec4 image;           // x width, y height, z pass index, w seed
     uvec4 counts;          // x triangles, y lights, z max depth, w BVH nodes
     vec4 sceneBoundsMin;   // xyz, w unused

@@ -2,6 +2,7 @@
 // `precise` p + k * n.
 #include "bvh/ray_offset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -25,8 +26,13 @@ float offsetCoordinate(float p, float n, float scale) {
 
 }  // namespace
 
-glm::vec3 offsetRayOrigin(glm::vec3 p, glm::vec3 n, float sceneScale) {
-    const float scale = sceneScale > 0.0f ? sceneScale : 1.0f;
+float rayOffsetScale(glm::vec3 v0, glm::vec3 v1, glm::vec3 v2) {
+    const glm::vec3 m = glm::max(glm::max(glm::abs(v0), glm::abs(v1)), glm::abs(v2));
+    return std::max(m.x, std::max(m.y, m.z));
+}
+
+glm::vec3 offsetRayOrigin(glm::vec3 p, glm::vec3 n, float offsetScale) {
+    const float scale = offsetScale > 0.0f ? offsetScale : 1.0f;
     return {offsetCoordinate(p.x, n.x, scale), offsetCoordinate(p.y, n.y, scale),
             offsetCoordinate(p.z, n.z, scale)};
 }

@@ -33,7 +33,7 @@ struct PackedScene {
     std::vector<gpu::GpuTexture> textures;
     std::vector<glm::uvec2> texels;  // linear RGBA as two packHalf2x16 words
     SceneFeatures features;
-    float sceneScale = 1.0f;  // bounding radius, the unit of ray offsets
+    float sceneScale = 1.0f;  // bounding radius: the disk directional photons start from
     Bounds bounds;
     Bounds specularBounds;    // of the mirror and glass triangles: where caustic photons aim
     double surfaceArea = 0;   // of all triangles; sets photon density and grid cells

@@ -21,6 +21,7 @@ set(scene_sources
   gltf_textures.cpp
   gltf_values.cpp
   scene.cpp
+  scene_origin.cpp
   scene_summary.cpp
   tiny_gltf_impl.cpp)
 add_library(photonfarm_scene STATIC ${scene_sources})

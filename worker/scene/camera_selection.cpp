@@ -49,9 +49,13 @@ Camera selectCamera(const Scene& scene, int index, float imageAspect,
                     const std::optional<std::array<double, 16>>& worldFromCamera) {
     Camera camera = selectCamera(scene, index, imageAspect);
     if (!worldFromCamera) return camera;
-    glm::mat4 m;
+    // The transform is in the file's coordinates: its translation is moved into the
+    // render frame in double, before float32 would round it at survey coordinates.
+    glm::dmat4 file;
     for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r) m[c][r] = float((*worldFromCamera)[size_t(4 * c + r)]);
+        for (int r = 0; r < 4; ++r) file[c][r] = (*worldFromCamera)[size_t(4 * c + r)];
+    file[3] -= glm::dvec4(scene.origin, 0.0);
+    glm::mat4 m(file);
     // The rays use the rotation alone: a uniform scale is divided out here.
     for (int c = 0; c < 3; ++c) m[c] = glm::vec4(glm::normalize(glm::vec3(m[c])), 0.0f);
     camera.worldFromCamera = m;

@@ -19,7 +19,8 @@ constexpr float kDefaultYfov = 0.8f;  // radians, about 46 degrees
 Camera selectCamera(const Scene& scene, int index, float imageAspect);
 
 // The same camera with its pose replaced by worldFromCamera (column-major, a glTF node
-// matrix; rigid with an optional uniform scale, as RenderSettings validates), keeping
+// matrix in the file's coordinates, converted by Scene::origin; rigid with an optional
+// uniform scale, as RenderSettings validates), keeping
 // its projection: yfov and aspect ratio, the framing camera's for a scene without
 // cameras. nullopt keeps the camera's own pose.
 Camera selectCamera(const Scene& scene, int index, float imageAspect,

@@ -1,6 +1,7 @@
 #include "scene/gltf_loader.h"
 
 #include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 #include <fstream>
 #include <limits>
 #include <new>
@@ -21,6 +22,7 @@
 #include "scene/gltf_nodes.h"
 #include "scene/gltf_preflight.h"
 #include "scene/gltf_values.h"
+#include "scene/scene_origin.h"
 
 namespace pf {
 namespace {
@@ -96,19 +98,51 @@ tinygltf::Model parseModel(std::span<const uint8_t> bytes, const FileAccessPolic
     return model;
 }
 
+// Where the camera that will render stands, in the file's coordinates: the options'
+// camera transform, else that camera (the first for -1), else none.
+std::optional<glm::dvec3> viewpointPosition(const Viewpoint& viewpoint, const std::vector<glm::dvec3>& cameras) {
+    if (viewpoint.worldFromCamera) {
+        const auto& m = *viewpoint.worldFromCamera;
+        return glm::dvec3(m[12], m[13], m[14]);
+    }
+    const int index = viewpoint.camera == -1 ? 0 : viewpoint.camera;
+    if (index < 0 || size_t(index) >= cameras.size()) return std::nullopt;
+    return cameras[size_t(index)];
+}
+
+// The flattened hierarchy into the Scene, re-centred (scene_origin.h): cameras first,
+// as the one that renders decides the origin, then every mesh instance measured, then
+// meshes and lights placed relative to the origin. Transforms stay double until then.
 void placeNodes(gltf::Context& ctx) {
     const gltf::FlattenedNodes nodes = gltf::flattenNodes(ctx);
     if (nodes.sceneIndex >= 0) {
         const tinygltf::Value& extras = ctx.model.scenes[size_t(nodes.sceneIndex)].extras;
         ctx.scene.extrasJson = gltf::toJson(extras).dump();
     }
+    std::vector<glm::dvec3> cameraPositions;  // per Scene::cameras entry, file coordinates
+    for (const gltf::NodeInstance& instance : nodes.instances) {
+        const size_t before = ctx.scene.cameras.size();
+        gltf::appendNodeCamera(ctx, instance.node, instance.worldFromNode);
+        if (ctx.scene.cameras.size() > before) cameraPositions.push_back(glm::dvec3(instance.worldFromNode[3]));
+    }
     gltf::MeshFlattener meshes(ctx);
+    GeometryMeasure measure;
+    for (const gltf::NodeInstance& instance : nodes.instances) {
+        const int mesh = ctx.model.nodes[size_t(instance.node)].mesh;
+        if (mesh >= 0) meshes.measureInstance(mesh, instance.worldFromNode, &measure);
+    }
+    Scene& scene = ctx.scene;
+    scene.origin = chooseSceneOrigin(measure, viewpointPosition(ctx.options.viewpoint, cameraPositions));
+    for (size_t i = 0; i < scene.cameras.size(); ++i)
+        scene.cameras[i].worldFromCamera[3] = glm::vec4(glm::vec3(cameraPositions[i] - scene.origin), 1.0f);
+    const glm::dmat4 worldFromFile = glm::translate(glm::dmat4(1.0), -scene.origin);
     for (const gltf::NodeInstance& instance : nodes.instances) {
         const tinygltf::Node& node = ctx.model.nodes[size_t(instance.node)];
         if (node.mesh >= 0) meshes.appendInstance(node.mesh, instance.worldFromNode);
-        gltf::appendNodeLight(ctx, instance.node, instance.worldFromNode);
-        gltf::appendNodeCamera(ctx, instance.node, instance.worldFromNode);
+        gltf::appendNodeLight(ctx, instance.node, worldFromFile * instance.worldFromNode);
     }
+    if (const std::string far = farGeometryWarning(scene.bounds, measure.typicalEdge()); !far.empty())
+        ctx.warn(far);
 }
 
 // Reads every animation (a broken one fails the load even at rest) and, when the

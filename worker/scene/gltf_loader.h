@@ -18,11 +18,15 @@
 #include <span>
 
 #include "scene/scene.h"
+#include "scene/scene_origin.h"
 
 namespace pf {
 
 struct LoadOptions {
     ScenePose pose;  // at rest unless a time is given
+    // The camera that will render: the scene is re-centred near it (scene_origin.h).
+    // Any other camera still renders right, with the precision of its distance to it.
+    Viewpoint viewpoint;
     size_t maxFileBytes = size_t(1) << 30;       // main file and each external file
     size_t maxTriangles = 20'000'000;            // after instancing, before dropping
     size_t maxTexturePixels = size_t(64) << 20;  // sum over all decoded images

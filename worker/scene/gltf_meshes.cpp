@@ -131,14 +131,30 @@ const std::vector<MeshFlattener::Primitive>& MeshFlattener::decodedMesh(int mesh
     return m_meshes[size_t(mesh)];
 }
 
+void MeshFlattener::countTriangles(const Primitive& p, size_t* counter) const {
+    *counter += p.triangles.size() / 3;
+    if (*counter > m_ctx.options.maxTriangles) {
+        throw SceneError("GltfLoader::appendInstance(): the scene has more than " +
+                         std::to_string(m_ctx.options.maxTriangles) +
+                         " triangles (LoadOptions::maxTriangles)");
+    }
+}
+
+void MeshFlattener::measureInstance(int mesh, const glm::dmat4& worldFromMesh, GeometryMeasure* measure) {
+    for (const Primitive& p : decodedMesh(mesh)) {
+        countTriangles(p, &m_measured);
+        for (size_t t = 0; t + 2 < p.triangles.size(); t += 3) {
+            glm::dvec3 v[3];
+            for (int k = 0; k < 3; ++k)
+                v[k] = glm::dvec3(worldFromMesh * glm::dvec4(glm::dvec3(p.positions[p.triangles[t + k]]), 1.0));
+            measure->addTriangle(v[0], v[1], v[2]);
+        }
+    }
+}
+
 void MeshFlattener::appendInstance(int mesh, const glm::dmat4& worldFromMesh) {
     for (const Primitive& p : decodedMesh(mesh)) {
-        m_ctx.trianglesBeforeDrops += p.triangles.size() / 3;
-        if (m_ctx.trianglesBeforeDrops > m_ctx.options.maxTriangles) {
-            throw SceneError("GltfLoader::appendInstance(): the scene has more than " +
-                             std::to_string(m_ctx.options.maxTriangles) +
-                             " triangles (LoadOptions::maxTriangles)");
-        }
+        countTriangles(p, &m_ctx.trianglesBeforeDrops);
         appendPrimitive(p, worldFromMesh);
     }
 }
@@ -153,10 +169,13 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
     for (size_t t = 0; t + 2 < p.triangles.size(); t += 3) {
         uint32_t idx[3] = {p.triangles[t], p.triangles[t + 1], p.triangles[t + 2]};
         if (mirrored) std::swap(idx[1], idx[2]);
+        // In the file's coordinates in double, then to float relative to the origin.
+        glm::dvec3 inFile[3];
         glm::vec3 pos[3];
-        for (int k = 0; k < 3; ++k)
-            pos[k] = glm::vec3(worldFromMesh *
-                               glm::dvec4(glm::dvec3(p.positions[idx[k]]), 1.0));
+        for (int k = 0; k < 3; ++k) {
+            inFile[k] = glm::dvec3(worldFromMesh * glm::dvec4(glm::dvec3(p.positions[idx[k]]), 1.0));
+            pos[k] = glm::vec3(inFile[k] - scene.origin);
+        }
         if (!finite(pos[0]) || !finite(pos[1]) || !finite(pos[2])) {
             ++m_ctx.repairs.nonFiniteTriangles;
             continue;
@@ -187,6 +206,7 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
             scene.normals.push_back(n);
             scene.uvs.push_back(p.uvs.empty() ? glm::vec2(0.0f) : p.uvs[idx[k]]);
             scene.bounds.extend(pos[k]);
+            scene.fileBounds.extend(inFile[k]);
         }
         scene.materialIndex.push_back(p.material);
         scene.hasVertexNormals.push_back(hasNormals ? 1 : 0);

@@ -5,6 +5,8 @@
 // geometric normal stays on the same side of the surface. Triangles with a NaN/Inf
 // vertex or zero area are dropped, invalid vertex normals replaced by the geometric
 // normal; each kind is counted in Context::repairs and reported once at the end.
+// Transforms are in the file's coordinates, in double; the stored floats are relative
+// to Scene::origin, which measureInstance's pass over every instance helps choose.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "scene/gltf_context.h"
+#include "scene/scene_origin.h"
 
 namespace pf::gltf {
 
@@ -20,6 +23,9 @@ namespace pf::gltf {
 class MeshFlattener {
 public:
     explicit MeshFlattener(Context& ctx) : m_ctx(ctx) {}
+    // The instance's triangles into `measure`, in the file's coordinates; counts them
+    // against the triangle budget, so the pass before the origin is known is bounded too.
+    void measureInstance(int mesh, const glm::dmat4& worldFromMesh, GeometryMeasure* measure);
     void appendInstance(int mesh, const glm::dmat4& worldFromMesh);
 
 private:
@@ -36,7 +42,10 @@ private:
     Primitive decodePrimitive(int mesh, int index);
     void appendPrimitive(const Primitive& p, const glm::dmat4& worldFromMesh);
 
+    void countTriangles(const Primitive& p, size_t* counter) const;
+
     Context& m_ctx;
+    size_t m_measured = 0;  // triangles seen by measureInstance
     std::vector<std::vector<Primitive>> m_meshes;
     std::vector<bool> m_decoded;
 };

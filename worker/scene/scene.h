@@ -2,6 +2,10 @@
 // shading data, materials reduced to what the photon mapper models exactly, lights in
 // radiometric units, cameras, and the warnings for everything that was not modelled.
 // Produced by loadScene() (gltf_loader.h); consumed by the BVH build and GPU upload.
+// "World" is the render frame: the file's coordinates less Scene::origin, which the
+// loader chooses near the camera (scene_origin.h) so that float32 keeps its precision
+// for a scene placed far from the file's origin. What users read (`info`, camera
+// transforms they pass) is in the file's coordinates.
 #pragma once
 
 #include <array>
@@ -97,6 +101,18 @@ struct Bounds {
     glm::vec3 extent() const { return max - min; }
 };
 
+// Bounds in the file's coordinates, in double: what `info` reports, exact however far
+// from the origin the file places the scene.
+struct FileBounds {
+    glm::dvec3 min{std::numeric_limits<double>::infinity()};
+    glm::dvec3 max{-std::numeric_limits<double>::infinity()};
+    void extend(const glm::dvec3& p) {
+        min = glm::min(min, p);
+        max = glm::max(max, p);
+    }
+    bool empty() const { return min.x > max.x; }
+};
+
 struct Scene {
     std::string sourcePath;
     std::string contentHash;  // hex SHA-256 of the main file's bytes
@@ -117,7 +133,10 @@ struct Scene {
     ScenePose pose;  // what the triangles, lights and cameras were placed in
 
     std::vector<std::string> warnings;  // everything not modelled or repaired
-    Bounds bounds;
+    Bounds bounds;  // render frame
+    // The file's coordinates of the render frame's origin: file = origin + world.
+    glm::dvec3 origin{0.0};
+    FileBounds fileBounds;  // of the same triangles; empty for scenes made in code
     // The rendered glTF scene object's "extras" as JSON text ("{}" when none); test
     // scenes keep their analytic parameters there (scenes/README.md).
     std::string extrasJson = "{}";
@@ -127,6 +146,7 @@ struct Scene {
     bool hasGlass() const;
     bool hasMirror() const;
     bool hasTextures() const { return !textures.empty(); }
+    glm::dvec3 inFile(const glm::vec3& world) const { return origin + glm::dvec3(world); }
 };
 
 }  // namespace pf

@@ -6,6 +6,16 @@ namespace {
 using nlohmann::json;
 
 json vec(const glm::vec3& v) { return json::array({v.x, v.y, v.z}); }
+json vec(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
+
+// The bounds users read: the file's, exact in double; a scene made in code has only
+// the render frame's.
+json describeBounds(const Scene& scene) {
+    if (!scene.fileBounds.empty())
+        return {{"min", vec(scene.fileBounds.min)}, {"max", vec(scene.fileBounds.max)}};
+    if (scene.bounds.empty()) return nullptr;
+    return {{"min", vec(scene.inFile(scene.bounds.min))}, {"max", vec(scene.inFile(scene.bounds.max))}};
+}
 
 const char* kindOf(const Material& m) {
     if (m.metallic > 0) return "mirror";
@@ -63,7 +73,7 @@ json describeLights(const Scene& scene) {
         json entry = {
             {"name", l.name},
             {"type", type},
-            {"position", vec(l.position)},
+            {"position", vec(scene.inFile(l.position))},
             {"direction", vec(l.direction)},
             {"intensity", vec(l.intensity)},
             {"units", l.type == PunctualLight::Type::kDirectional ? "W/m^2" : "W/sr"}};
@@ -84,9 +94,8 @@ json describeScene(const Scene& scene) {
     summary["contentHash"] = scene.contentHash;
     summary["triangles"] = scene.triangleCount();
     summary["emissiveTriangles"] = scene.emissiveTriangleCount();
-    summary["bounds"] = scene.bounds.empty() ? json(nullptr)
-                                             : json{{"min", vec(scene.bounds.min)},
-                                                    {"max", vec(scene.bounds.max)}};
+    summary["bounds"] = describeBounds(scene);
+    summary["renderOrigin"] = vec(scene.origin);
     json kinds;
     summary["materials"] = describeMaterials(scene, &kinds);
     summary["materialKinds"] = kinds;
@@ -96,7 +105,7 @@ json describeScene(const Scene& scene) {
         cameras.push_back({{"name", c.name},
                            {"yfov", c.yfov},
                            {"aspectRatio", c.aspectRatio},
-                           {"position", vec(glm::vec3(c.worldFromCamera[3]))}});
+                           {"position", vec(scene.inFile(glm::vec3(c.worldFromCamera[3])))}});
     }
     summary["cameras"] = cameras;
     json animations = json::array();

@@ -1,7 +1,7 @@
 // The human-readable summary `photonfarm info` prints (and the server can return on
 // upload): what the loader made of a file, in the photon mapper's terms.
 //   {"source", "contentHash", "triangles", "emissiveTriangles",
-//    "bounds": {"min": [x,y,z], "max": [x,y,z]},
+//    "bounds": {"min": [x,y,z], "max": [x,y,z]}, "renderOrigin": [x,y,z],
 //    "materials": [{"name", "kind", "triangles", ...}],
 //    "materialKinds": {"diffuse": [names], "mirror": [...], "glassSolid": [...],
 //                      "glassThinWalled": [...], "emissive": [...]},
@@ -9,7 +9,9 @@
 //    "cameras": [...], "textures": [...], "warnings": [...]}
 // Material kinds: "mirror" (metal), "glass" (with "glass": "solid (refracts, ...)" or
 // "thin-walled (...)"), else "diffuse"; emissive is listed besides the kind. Materials
-// no triangle uses (the default grey, usually) are left out.
+// no triangle uses (the default grey, usually) are left out. Positions and bounds are
+// in the file's coordinates; renderOrigin is where the renderer's float frame is
+// centred (scene_origin.h).
 #pragma once
 
 #include <nlohmann/json.hpp>

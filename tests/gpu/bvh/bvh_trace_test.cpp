@@ -262,7 +262,7 @@ TEST(BvhGpuTrace, RayOffsetMatchesTheCppTwinBitForBit) {
     test::TestRng rng(75);
     std::vector<glm::vec4> queries;
     std::vector<glm::vec3> expected;
-    for (float scale : {1e-3f, 1.0f, 1e4f}) {
+    for (float scale : {1e-3f, 1.0f, 1e4f, 1e5f, 1e7f}) {  // up to survey coordinates (issue 20)
         for (int i = 0; i < 1000; ++i) {
             const float radius = scale * (i % 2 ? 1e-3f : 1.0f);
             const glm::vec3 p = radius * rng.uniform() * rng.unitVector();

@@ -62,16 +62,18 @@ TEST(BvhRayOffset, NextRayNeverHitsTheSurfaceItLeaves) {
     struct Case {
         float size;
         glm::vec3 where;
-        float sceneScale;
     };
-    const Case cases[] = {{1.0f, glm::vec3(0), 1.0f},
-                          {1e-3f, glm::vec3(0), 1e-3f},
-                          {1e4f, glm::vec3(0), 1e4f},
-                          {1e-2f, glm::vec3(3, -2, 1), 5.0f},
-                          {1e-3f, glm::vec3(9e3f, 1e3f, -5e3f), 1e4f}};
+    // Triangles at the origin, off it, and at the survey coordinates of issue 20 (a
+    // scene not re-centred, where only the ulp branch is left).
+    const Case cases[] = {{1.0f, glm::vec3(0)},
+                          {1e-3f, glm::vec3(0)},
+                          {1e4f, glm::vec3(0)},
+                          {1e-2f, glm::vec3(3, -2, 1)},
+                          {1e-3f, glm::vec3(9e3f, 1e3f, -5e3f)},
+                          {1.0f, glm::vec3(1e5f, 5e4f, -1e5f)},
+                          {1.0f, glm::vec3(1e7f, 5e6f, -1e7f)}};
     for (const Case& c : cases) {
-        SCOPED_TRACE(::testing::Message()
-                     << "size " << c.size << " scene " << c.sceneScale);
+        SCOPED_TRACE(::testing::Message() << "size " << c.size << " at " << c.where.x);
         size_t selfHits = 0;
         for (int i = 0; i < 20000; ++i) {
             const glm::vec3 a = c.where + c.size * rng.inBox(glm::vec3(-1), glm::vec3(1));
@@ -84,7 +86,7 @@ TEST(BvhRayOffset, NextRayNeverHitsTheSurfaceItLeaves) {
             if (u + v > 1.0f) u = 1.0f - u, v = 1.0f - v;
             const glm::vec3 p = (1.0f - u - v) * a + u * b + v * e;
             const float side = (i % 2) ? 1.0f : -1.0f;  // reflection or transmission
-            const glm::vec3 origin = offsetRayOrigin(p, side * n, c.sceneScale);
+            const glm::vec3 origin = offsetRayOrigin(p, side * n, rayOffsetScale(a, b, e));
             glm::vec3 d = rng.unitVector();
             if (glm::dot(d, side * n) < 0.0f) d = -d;
             TriangleHit h;
@@ -93,6 +95,30 @@ TEST(BvhRayOffset, NextRayNeverHitsTheSurfaceItLeaves) {
         }
         EXPECT_EQ(selfHits, 0u);
     }
+}
+
+// Issue 20: two rooms 1e5 apart, re-centred at the camera in one. Scaled by the scene's
+// bounding radius (5e4), the fixed offset near the origin was 0.76 units, a third of
+// the room; scaled by the triangle's own coordinates it stays as small as in a room
+// alone, wherever the rest of the scene lies.
+TEST(BvhRayOffset, StaysSmallNearTheOriginWhereverTheRestOfTheSceneLies) {
+    test::TestRng rng(54);
+    size_t tooFar = 0;
+    for (int i = 0; i < 20000; ++i) {
+        // A wall of a 2-unit room in front of the camera at the origin.
+        const glm::vec3 a(-1, -1, -3), b(1, -1, -3), e(1, 1, -3);
+        float u = rng.uniform(), v = rng.uniform();
+        if (u + v > 1.0f) u = 1.0f - u, v = 1.0f - v;
+        const glm::vec3 p = (1.0f - u - v) * a + u * b + v * e;
+        const glm::vec3 q = offsetRayOrigin(p, rng.unitVector(), rayOffsetScale(a, b, e));
+        tooFar += glm::length(glm::dvec3(q) - glm::dvec3(p)) > 1e-4;  // 1/20000 of the room
+    }
+    EXPECT_EQ(tooFar, 0u);
+}
+
+TEST(BvhRayOffset, ScaleIsTheTrianglesLargestCoordinate) {
+    EXPECT_EQ(rayOffsetScale({0.5f, -2.0f, 0.0f}, {1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, -3.5f}), 3.5f);
+    EXPECT_EQ(rayOffsetScale({1e5f, 5e4f, -1e5f}, {1e5f, 5e4f, -1e5f - 2.0f}, {1e5f, 5e4f, -1e5f}), 1e5f + 2.0f);
 }
 
 }  // namespace

@@ -136,7 +136,7 @@ TEST(GltfLoader, LoadsCausticRingWithPointLightInWattsPerSteradian) {
     const PunctualLight& light = scene.lights[0];
     EXPECT_EQ(light.type, PunctualLight::Type::kPoint);
     EXPECT_NEAR(light.intensity.x, 13660.0f / 683.0f, 1e-4);
-    EXPECT_NEAR(glm::distance(light.position, glm::vec3(0.0f, 1.2f, 3.0f)), 0.0f, 1e-6);
+    EXPECT_NEAR(glm::distance(scene.inFile(light.position), glm::dvec3(0.0, 1.2, 3.0)), 0.0, 1e-6);
     EXPECT_EQ(scene.emissiveTriangleCount(), 0u);
     EXPECT_TRUE(scene.hasMirror());
     EXPECT_TRUE(scene.hasGlass());
