@@ -19,7 +19,7 @@ import sys
 
 sys.dont_write_bytecode = True  # keep scenes/ free of __pycache__
 from gltf_writer import CLAMP_TO_EDGE, Gltf, png_rgb, write
-from shapes import Geometry, tidy, axis_quaternion, look_at_quaternion, ring_band, unit_cube, uv_sphere
+from shapes import Geometry, tidy, tidy_list, axis_quaternion, look_at_quaternion, ring_band, unit_cube, uv_sphere
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CORPUS = os.path.join(HERE, "..", "tests", "fuzz", "corpus")
@@ -67,6 +67,32 @@ def cornell_box():
     children.append(g.node("short_box", root=False, mesh=box, translation=(0.35, 0.3, 0.35),
                            rotation=axis_quaternion((0, 1, 0), -17.0), scale=(0.6, 0.6, 0.6)))
     g.node("cornell_box", children=children)
+    return g
+
+
+def far_cornell_box(t):
+    """The Cornell box, camera included, under one root node that places it at survey
+    coordinates (t, t/2, -t), as CAD, BIM and GIS exports do (issue 20)."""
+    g = cornell_box()
+    roots = g.doc["scenes"][0]["nodes"]
+    g.doc["scenes"][0]["nodes"] = []
+    g.node("survey_offset", translation=(t, t / 2, -t), children=roots)
+    g.doc["scenes"][0]["extras"] = {"translation": tidy_list((t, t / 2, -t))}
+    return g
+
+
+FAR_ROOM_OFFSET = (-1.0e5, 0.0, 0.0)
+
+
+def two_rooms_far():
+    """The Cornell box with the camera in it, and a second, unlit copy of its walls and
+    boxes 1e5 m away along -x (outside the view): a scene whose extent float32 cannot
+    resolve at the camera, however it is centred."""
+    g = cornell_box()
+    near = g.doc["nodes"][g.doc["scenes"][0]["nodes"][1]]["children"]
+    far = [i for i in near if g.doc["nodes"][i]["name"] != "ceiling_light"]
+    g.node("far_room", translation=FAR_ROOM_OFFSET, children=far)
+    g.doc["scenes"][0]["extras"] = {"farRoomOffset": tidy_list(FAR_ROOM_OFFSET)}
     return g
 
 
@@ -277,6 +303,9 @@ def main():
     thin_glass().write_gltf(HERE, "thin_glass")
     animated_box().write_gltf(HERE, "animated_box")
     nearest_checker().write_gltf(HERE, "nearest_checker")
+    for name, t in (("1e3", 1.0e3), ("1e5", 1.0e5), ("1e7", 1.0e7)):
+        far_cornell_box(t).write_gltf(HERE, "cornell_box_at_" + name, bin_stem="cornell_box")
+    two_rooms_far().write_gltf(HERE, "two_rooms_far", bin_stem="cornell_box")
 
     # Seeds for tests/fuzz: small, self-contained (the fuzzer loads without a folder).
     cornell_box().write_glb(os.path.join(CORPUS, "cornell_box.glb"))

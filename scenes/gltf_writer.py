@@ -237,10 +237,13 @@ class Gltf:
         data = bytes(self.bin)
         return data + b"\0" * (-len(data) % 4)
 
-    def write_gltf(self, folder, stem):
+    def write_gltf(self, folder, stem, bin_stem=None):
+        """<stem>.gltf and its buffer <stem>.bin; with bin_stem, the buffer of another
+        scene written from the same geometry (<bin_stem>.bin, byte for byte the same)."""
         data = self._bin()
-        doc = self._document({"uri": stem + ".bin", "byteLength": len(data)})
-        write(os.path.join(folder, stem + ".bin"), data)
+        doc = self._document({"uri": (bin_stem or stem) + ".bin", "byteLength": len(data)})
+        if bin_stem is None:
+            write(os.path.join(folder, stem + ".bin"), data)
         write(os.path.join(folder, stem + ".gltf"), dumps(doc))
 
     def write_embedded_gltf(self, path):

@@ -36,7 +36,8 @@ TEST(GltfLoader, EveryCommittedSceneLoadsWithoutWarnings) {
     for (const char* name :
          {"cornell_box.gltf", "cornell_box.glb", "glass_mirror_box.gltf",
           "caustic_ring.gltf", "furnace.gltf", "point_over_plane.gltf",
-          "textured_plane.gltf", "thin_glass.gltf", "nearest_checker.gltf"}) {
+          "textured_plane.gltf", "thin_glass.gltf", "nearest_checker.gltf",
+          "cornell_box_at_1e3.gltf", "cornell_box_at_1e5.gltf", "cornell_box_at_1e7.gltf"}) {
         SCOPED_TRACE(name);
         Scene scene = loadScene(scenePath(name));
         EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
