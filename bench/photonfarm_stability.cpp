@@ -2,6 +2,11 @@
 // the unscaled or the analytic answer, one row each in stability.csv:
 //  - scaled scenes: the furnace x 1e-3 and x 1e4 against e/(1-a) = 2, and the Cornell
 //    box x 1e-3 and x 1e4 against the unscaled render (same seed, same photons);
+//  - translated scenes (issue 20): scenes/cornell_box_at_1e3, _1e5, _1e7 (the box,
+//    camera included, at survey coordinates (t, t/2, -t)) against the untranslated
+//    render, same seed: float noise only, relMSE < 1e-3 and the mean within 0.5 %; and
+//    scenes/two_rooms_far (a second room 1e5 away) against the room alone, at the same
+//    fixed radius (the far room's area would widen the automatic one);
 //  - photon clusters: a closed Lambertian sphere lit only by a spot of 0.06 rad at its
 //    centre, aimed behind the camera. Every photon's first hit falls in one small spot
 //    (stored there when a final gather needs direct photons: the whole direct map in a
@@ -156,7 +161,9 @@ struct Case {
     bool leaveOutPeak = false;   // also compare without the peak (compareOutsidePeak)
     int finalGather = 0;
     std::string estimator = "progressive";
+    double radius = 0;                       // 0: automatic
     double maxMeanDeviation = std::nan("");  // NaN: no bound (noise-dominated)
+    double maxRelMse = std::nan("");         // NaN: no bound
 };
 
 std::vector<Case> stabilityCases(const StabilityConfig& c) {
@@ -182,6 +189,28 @@ std::vector<Case> stabilityCases(const StabilityConfig& c) {
         x.sameAs = x.unscaled = "cornell_box x1";
         x.maxMeanDeviation = 0.02;
         cases.push_back(x);
+    }
+    // Translated scenes: the loader re-centres them near the camera (scene_origin.h).
+    for (const char* t : {"1e3", "1e5", "1e7"}) {
+        Case x{"translated scene", std::string("cornell_box at ") + t, "cornell_box x1 (same seed)"};
+        x.scene = [file, t] { return file(std::string("cornell_box_at_") + t); };
+        x.sameAs = "cornell_box x1";
+        x.maxMeanDeviation = 0.005;
+        x.maxRelMse = 1e-3;
+        cases.push_back(x);
+    }
+    {
+        Case x{"translated scene", "cornell_box alone, radius 0.05", "itself"};
+        x.scene = [file] { return file("cornell_box"); };
+        x.radius = 0.05;
+        cases.push_back(x);
+        Case y{"translated scene", "two rooms 1e5 apart, radius 0.05", "cornell_box alone (same seed, radius)"};
+        y.scene = [file] { return file("two_rooms_far"); };
+        y.sameAs = x.name;
+        y.radius = 0.05;
+        y.maxMeanDeviation = 0.005;
+        y.maxRelMse = 1e-3;
+        cases.push_back(y);
     }
     // Photon clusters: the narrow spot in an integrating sphere.
     const float albedo = 0.5f;
@@ -270,11 +299,11 @@ const std::vector<std::string> kColumns{"group", "case", "estimator", "finalGath
                                         "photonsPerPass", "reference", "expectedMean", "mean", "meanRatio",
                                         "relMse", "rmse", "peakPixelsLeftOut", "meanRatioOutsidePeak", "relMseOutsidePeak",
                                         "unscaled", "meanRatioToUnscaled", "relMseToUnscaled", "nonFinitePixels", "nonFiniteSamples", "photonsStored",
-                                        "seconds", "maxMeanDeviation", "ok"};
+                                        "seconds", "maxMeanDeviation", "maxRelMse", "ok"};
 
 const char* usage() {
     return "usage: photonfarm_stability [--quick] [--out DIR] [--scene-dir DIR]\n"
-           "Renders the hard cases (scaled scenes, photon clusters, grazing light, a light\n"
+           "Renders the hard cases (scaled and translated scenes, photon clusters, grazing light, a light\n"
            "against a wall) and writes their error against the unscaled or analytic answer\n"
            "to stability.csv in --out. Exit 1 on a non-finite pixel or a missed bound.\n";
 }
@@ -328,6 +357,7 @@ int stabilityMain(int argc, char** argv) {
         s.photons = c.photons;
         s.estimator = k.estimator;
         s.finalGather = k.finalGather;
+        s.radius = k.radius;
         s.seed = 1;
         const Rendered r = render(scene, s);
         images[k.name] = r.image;
@@ -352,12 +382,13 @@ int stabilityMain(int argc, char** argv) {
         if (!k.unscaled.empty()) toUnscaled = compareImages(r.image, images.at(k.unscaled));
         bool ok = e.nonFinite == 0 && r.stats.nonFiniteSamples == 0;
         if (std::isfinite(k.maxMeanDeviation)) ok = ok && std::abs(e.meanRatio - 1.0) <= k.maxMeanDeviation;
+        if (std::isfinite(k.maxRelMse)) ok = ok && e.relMse <= k.maxRelMse;
         failures += ok ? 0 : 1;
         csv.row({k.group, k.name, k.estimator, cell(k.finalGather), cell(c.width), cell(c.height), cell(c.passes),
                  cell(c.photons), k.reference, cell(expectedMean), cell(imageMean(r.image)), cell(e.meanRatio),
                  cell(e.relMse), cell(e.rmse), cell(outside.excluded), cell(outside.e.meanRatio),
                  cell(outside.e.relMse), k.unscaled, cell(toUnscaled.meanRatio), cell(toUnscaled.relMse), cell(e.nonFinite), cell(r.stats.nonFiniteSamples),
-                 cell(r.stats.photonsStored), cell(r.seconds), cell(k.maxMeanDeviation), ok ? "ok" : "FAIL"});
+                 cell(r.stats.photonsStored), cell(r.seconds), cell(k.maxMeanDeviation), cell(k.maxRelMse), ok ? "ok" : "FAIL"});
         std::string file = k.name;
         for (char& ch : file)
             if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-') ch = '_';

@@ -38,15 +38,16 @@ def main(argv):
              f"{run.get('photons')} photons a pass, counting builder; {g(run.get('seconds'))} s; load average "
              f"{g(load.get('start'))} → {g(load.get('end'))}.", "",
              "| group | case | compared with | expected mean | mean ratio | relMSE | outside the peak: pixels left out, "
-             "mean ratio, relMSE | against unscaled: mean ratio, relMSE | non-finite | bound on abs(mean ratio − 1) | ok |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "mean ratio, relMSE | against unscaled: mean ratio, relMSE | non-finite | bound on abs(mean ratio − 1) | "
+             "bound on relMSE | ok |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         bound = g(r["maxMeanDeviation"])
         lines.append(f"| {r['group']} | {r['case']} | {r['reference']} | {g(r['expectedMean'])} | "
                      f"{g(r['meanRatio'])} | {g(r['relMse'])} | {int(float(r['peakPixelsLeftOut']))}, "
                      f"{g(r['meanRatioOutsidePeak'])}, {g(r['relMseOutsidePeak'])} | "
                      f"{g(r['meanRatioToUnscaled']) + ', ' + g(r['relMseToUnscaled']) if r['unscaled'] else ''} | {int(float(r['nonFinitePixels']))} px, "
-                     f"{int(float(r['nonFiniteSamples']))} samples | {bound} | {r['ok']} |")
+                     f"{int(float(r['nonFiniteSamples']))} samples | {bound} | {g(r.get('maxRelMse', ''))} | {r['ok']} |")
     out = "\n".join(lines) + "\n"
     with open(os.path.join(d, "stability.md"), "w") as f:
         f.write(out)
