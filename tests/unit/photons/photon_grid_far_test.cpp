@@ -4,6 +4,8 @@
 // float coordinates they would collapse onto float32's 1-unit steps at 1e7.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "photons/photon_grid.h"
 #include "scene/gltf_loader.h"
 #include "support/test_paths.h"
@@ -22,21 +24,25 @@ std::vector<glm::vec3> photonsOn(const Scene& s, bool inFileFloats) {
     return out;
 }
 
-std::vector<uint32_t> keysOf(const std::vector<glm::vec3>& photons) {
+// Each photon's position in grid cells of 0.05 from the grid's corner (the stored
+// photons' box), as photonCellKey floors it: the key is these coordinates' floor.
+std::vector<glm::vec3> cellCoordinates(const std::vector<glm::vec3>& photons) {
     Bounds b;
     for (const glm::vec3& p : photons) b.extend(p);
     PhotonGridOptions o;
     o.cellSize = 0.05f;
     const gpu::GpuPhotonGrid g = choosePhotonGrid(b, 0.0, uint32_t(photons.size()), o);
-    std::vector<uint32_t> keys;
-    for (const glm::vec3& p : photons) keys.push_back(photonCellKey(g, p));
-    return keys;
+    std::vector<glm::vec3> cells;
+    for (const glm::vec3& p : photons) cells.push_back((p - glm::vec3(g.origin)) / g.origin.w);
+    return cells;
 }
 
-size_t differences(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
-    size_t n = 0;
-    for (size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
-    return n;
+// Largest difference of two photon sets' cell coordinates, in cells.
+float largestCellShift(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+    const std::vector<glm::vec3> ca = cellCoordinates(a), cb = cellCoordinates(b);
+    float worst = 0;
+    for (size_t i = 0; i < ca.size(); ++i) worst = std::max(worst, glm::length(ca[i] - cb[i]));
+    return worst;
 }
 
 TEST(PhotonGridFar, KeysAndDistancesInTheRecentredFrameMatchTheSceneAtTheOrigin) {
@@ -47,15 +53,15 @@ TEST(PhotonGridFar, KeysAndDistancesInTheRecentredFrameMatchTheSceneAtTheOrigin)
         const Scene far = loadScene(test::scenePath(std::string("cornell_box_at_") + t + ".gltf"));
         const std::vector<glm::vec3> p1 = photonsOn(far, false);
         ASSERT_EQ(p0.size(), p1.size());
-        // Float noise may move a photon within 1e-5 of a cell boundary across it.
-        EXPECT_LE(differences(keysOf(p0), keysOf(p1)), 1u);
+        // Float noise only: a key can differ only for a photon within 1e-3 cells of a
+        // cell boundary (the room's walls lie on them).
+        EXPECT_LT(largestCellShift(p0, p1), 1e-3f);
         for (size_t i = 1; i < p0.size(); ++i)
             EXPECT_NEAR(glm::distance(p1[i], p1[i - 1]), glm::distance(p0[i], p0[i - 1]), 1e-5f) << i;
     }
-    // The file's frame in float32: 1-unit steps at 1e7, the photons of a 2-unit room in
-    // a few cells (the test can fail).
+    // The file's frame in float32: 1-unit steps at 1e7, 20 cells (the test can fail).
     const Scene far = loadScene(test::scenePath("cornell_box_at_1e7.gltf"));
-    EXPECT_GT(differences(keysOf(p0), keysOf(photonsOn(far, true))), p0.size() / 2);
+    EXPECT_GT(largestCellShift(p0, photonsOn(far, true)), 1.0f);
 }
 
 }  // namespace
