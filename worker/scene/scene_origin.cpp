@@ -70,7 +70,7 @@ std::string farGeometryWarning(const Bounds& worldBounds, double typicalEdge) {
     if (step * kMinStepsPerEdge <= typicalEdge) return {};
     return "the scene reaches " + number(double(farthest)) +
            " units from its render origin (near the camera): float32 resolves " + number(step) +
-           " units there, more than 1/" + number(kMinStepsPerEdge) + " of a typical triangle edge (" +
+           " units there, more than 1/" + std::to_string(int(kMinStepsPerEdge)) + " of a typical triangle edge (" +
            number(typicalEdge) + "); geometry that far from the camera may crack and leak light "
            "(ray offsets there are 256 steps); the part near the camera keeps full precision";
 }

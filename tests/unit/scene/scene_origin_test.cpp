@@ -113,7 +113,9 @@ TEST(SceneOrigin, CameraTransformsAreInTheFilesCoordinates) {
 TEST(SceneOrigin, WarnsWhenTheExtentExceedsWhatFloatResolvesAtTheCamera) {
     const Scene two = loadScene(scenePath("two_rooms_far.gltf"));
     ASSERT_EQ(two.warnings.size(), 1u);
-    EXPECT_NE(two.warnings[0].find("float32 resolves 0.00781 units there"), std::string::npos) << two.warnings[0];
+    EXPECT_NE(two.warnings[0].find("float32 resolves 0.00781 units there, more than 1/1024 of a typical triangle edge (1)"),
+              std::string::npos)
+        << two.warnings[0];
     EXPECT_TRUE(loadScene(scenePath("cornell_box_at_1e7.gltf")).warnings.empty());
     // The rule itself: far enough that a typical edge holds fewer than 1024 steps.
     Bounds b;
