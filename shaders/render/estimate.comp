@@ -2,7 +2,8 @@
 // 2003, §2.3), one map per dispatch: the map bound to the photon-grid bindings is
 // the caustic or the global one (u_mapBit), each with its own k or radius.
 //   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers
-//   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches
+//   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches,
+//        STATS.causticEstimatesLit (caustic-map queries with light: render/photon_budget.h)
 //   in/out (u_estimator 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel],
 //        SPPM_RADII[u_radiusBase + bin] += 1 for the radius each query leaves behind
 // u_estimator: 0 = k nearest within u_radius (kNN-grid), 1 = every photon within
@@ -104,5 +105,6 @@ void main() {
         L = radianceOfGather(vec3(1.0), g, u_radius, cone);
     }
     if (truncated) atomicAdd(stats.truncatedSearches, 1u);
+    if (u_mapBit == ESTIMATE_CAUSTIC && any(greaterThan(L, vec3(0.0)))) atomicAdd(stats.causticEstimatesLit, 1u);
     passRadiance[q.meta.x].rgb += q.weight.rgb * L;
 }

@@ -158,6 +158,9 @@ PF_STRUCT(GpuStats) {
     uint shadowRaysTraced;
     uint truncatedSearches;  // photon-map searches that spent a budget (KNN_MAX_EXAMINED,
                              // KNN_MAX_CELLS or llvmpipe's loop limit) and stopped early
+    uint causticEstimatesLit;  // caustic-map estimates that found light: none in a pass,
+                               // and "auto" aims only a probe of caustic photons next
+    uint reserved0, reserved1, reserved2;  // to 32 bytes, the host's 16-byte alignment
 };
 
 PF_SHARED_END

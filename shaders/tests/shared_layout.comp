@@ -51,5 +51,5 @@ void main() {
     grid.origin = f4(0u); grid.dims = u4(4u); grid.counts = u4(8u);
     query.position = f4(0u); query.normal = f4(4u); query.weight = f4(8u); query.meta = u4(12u);
     sppm.tau = f4(0u); sppm.count = f4(4u);
-    stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.truncatedSearches = 3u;
+    stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.truncatedSearches = 3u; stats.causticEstimatesLit = 4u;
 }

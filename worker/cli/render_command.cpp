@@ -51,6 +51,7 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
                      {"dropped", stats.photonsDropped},
                      {"estimator", settings.estimator},
                      {"truncatedSearches", stats.truncatedSearches},
+                     {"causticEstimatesLit", stats.causticEstimatesLit},
                      {"lastPass", {{"emitted", stats.lastPhotonPass.counts.photons},
                                    {"emittedCaustic", stats.lastPhotonPass.counts.causticPhotons},
                                    {"caustic", stats.lastPhotonPass.trace.caustic},

@@ -32,7 +32,7 @@ static_assert(sizeof(GpuShadowRay) == 64);
 static_assert(sizeof(GpuQueue) == 64);
 static_assert(offsetof(GpuQueue, estimateDispatch) == 48);
 static_assert(offsetof(GpuQueue, rayDispatch) == 16);
-static_assert(sizeof(GpuStats) == 16);
+static_assert(sizeof(GpuStats) == 32);
 static_assert(sizeof(GpuPhoton) == 48);
 static_assert(sizeof(GpuPhotonGrid) == 48);
 static_assert(sizeof(GpuEstimateQuery) == 64);

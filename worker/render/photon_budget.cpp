@@ -14,6 +14,8 @@ constexpr uint32_t kLeastAuto = 4096;
 constexpr uint32_t kMostAuto = 1u << 22;
 // The fewest aimed caustic photons "auto" traces a pass (see photon_budget.h).
 constexpr uint32_t kLeastAutoCaustic = 1u << 16;
+// Aimed caustic photons are divided by this while no estimate sees their caustic.
+constexpr uint32_t kCausticProbe = 16;
 
 uint32_t granular(double photons) {
     const double clamped = std::clamp(photons, double(kGranule), double(kMostAuto));
@@ -51,11 +53,16 @@ uint32_t PhotonBudget::photonsForPass(uint32_t pass) const {
     return std::min(m_ceiling, granular(m_first * std::sqrt(double(pass) + 1.0)));
 }
 
-PassPhotons PhotonBudget::forPass(uint32_t pass) const {
+PassPhotons PhotonBudget::forPass(uint32_t pass, bool causticSeen) const {
     PassPhotons p;
     p.photons = photonsForPass(pass);
     if (!m_causticMap) return p;
-    p.causticPhotons = m_autoCaustic ? std::max(kLeastAutoCaustic, p.photons / 2) : m_causticPhotons;
+    if (!m_autoCaustic) {
+        p.causticPhotons = m_causticPhotons;
+        return p;
+    }
+    p.causticPhotons = std::max(kLeastAutoCaustic, p.photons / 2);
+    if (!causticSeen) p.causticPhotons = std::max(kGranule, p.causticPhotons / kCausticProbe);
     return p;
 }
 
@@ -66,7 +73,8 @@ PassPhotons PhotonBudget::most(uint32_t passes) const {
 std::string PhotonBudget::describe() const {
     std::string caustic;
     if (m_causticMap)
-        caustic = m_autoCaustic ? "; caustic photons auto: half as many, 65536 at least, aimed at the mirrors and glass"
+        caustic = m_autoCaustic ? "; caustic photons auto: half as many, 65536 at least, aimed at the mirrors and glass "
+                                  "(a sixteenth while the camera sees no caustic)"
                   : m_causticPhotons > 0 ? "; " + std::to_string(m_causticPhotons) + " caustic photons a pass aimed at the mirrors and glass"
                                          : "; caustic photons from the regular ones";
     if (!m_autoPhotons) return std::to_string(m_photons) + " photons a pass" + caustic;

@@ -25,6 +25,12 @@
 // against Mitsuba's particle tracer) fails after 192 passes with half of "auto"
 // (4 096 at most) and passes after 24 with 65 536 — in 2.5 s, where the old fixed
 // 200 000 + 100 000 took 9.2 s (2-core VM, llvmpipe).
+// Only what can be seen is traced: after a pass in which no caustic-map estimate found
+// any light (the estimate pass counts them, GpuStats::causticEstimatesLit) — the camera
+// sees no caustic, directly or through mirrors and glass — "auto" aims a probe of a
+// sixteenth as many the next pass, and the full count again once a probe is seen.
+// The mean does not change (every photon carries its share of the light's power); a
+// caustic nobody sees just costs less.
 #pragma once
 
 #include <cstdint>
@@ -44,8 +50,9 @@ public:
     // Pixels from settings.width x settings.height; `causticMap`: the plan has one.
     PhotonBudget(const RenderSettings& settings, bool causticMap);
 
-    // The counts of pass `pass` (0-based).
-    PassPhotons forPass(uint32_t pass) const;
+    // The counts of pass `pass` (0-based); `causticSeen`: whether the last pass's
+    // caustic estimates found light (auto caustic photons drop to a probe if not).
+    PassPhotons forPass(uint32_t pass, bool causticSeen = true) const;
     // The counts of the last pass a render of `passes` passes traces: the most it needs.
     PassPhotons most(uint32_t passes) const;
     bool automatic() const { return m_autoPhotons; }

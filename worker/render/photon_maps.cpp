@@ -46,7 +46,7 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
 }
 
 PassPhotons PhotonMaps::countsForPass(uint32_t pass) const {
-    PassPhotons c = m_budget.forPass(pass);
+    PassPhotons c = m_budget.forPass(pass, m_causticSeen);
     if (!m_budget.automatic() || !(m_globalYield > 0 || m_causticYield > 0)) return c;
     // "auto" never asks for more than the buffers may hold: a dropped photon darkens
     // the image, a smaller count only blurs it a little more. Both counts shrink by one

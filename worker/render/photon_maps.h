@@ -83,6 +83,9 @@ public:
     // The estimates of this pass, caustic map first (empty maps are left out).
     std::vector<MapEstimate> estimates() const;
     const PhotonPassStats& lastPass() const { return m_last; }
+    // Whether the last pass's caustic estimates found light (GpuStats::
+    // causticEstimatesLit): "auto" aims only a probe of caustic photons while not.
+    void setCausticSeen(bool seen) { m_causticSeen = seen; }
     // The global map's first-pass radius r_1 (0 until the first build); a resumed
     // render sets it so that its radii follow the interrupted render's schedule.
     float startRadius() const { return m_r1; }
@@ -108,6 +111,7 @@ private:
     RenderSettings m_settings;
     PhotonBudget m_budget;
     PassPhotons m_firstCounts;    // pass 0's counts: the radii's reference
+    bool m_causticSeen = true;
     // Photons the last pass stored per photon it emitted, into the global buffer (per
     // regular photon) and the caustic one (per aimed photon, or per regular one when
     // none are aimed): to size the buffers ahead and keep "auto" within them.

@@ -120,6 +120,8 @@ void Renderer::renderPass() {
     m_stats.shadowRays += counters.shadowRaysTraced;
     m_stats.nonFiniteSamples += counters.nonFiniteSamples;
     m_stats.truncatedSearches += counters.truncatedSearches;
+    m_stats.causticEstimatesLit += counters.causticEstimatesLit;
+    if (m_photons) m_photons->setCausticSeen(counters.causticEstimatesLit > 0);
     m_eye->stats().clear();
 }
 

@@ -37,6 +37,8 @@ struct RenderStats {
     // Photon-map searches that spent a budget (KNN_MAX_EXAMINED, KNN_MAX_CELLS or
     // llvmpipe's loop cap) and returned a partial estimate, all passes and maps.
     uint64_t truncatedSearches = 0;
+    // Caustic-map estimates that found light, all passes (render/photon_budget.h).
+    uint64_t causticEstimatesLit = 0;
     double bvhBuildSeconds = 0;
     double uploadSeconds = 0;
     size_t gpuBytes = 0;

@@ -77,6 +77,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     auto stats = readBack<GpuStats>(out[11]);
     EXPECT_EQ(stats.nonFiniteSamples, 0u); EXPECT_EQ(stats.raysTraced, 1u);
     EXPECT_EQ(stats.shadowRaysTraced, 2u); EXPECT_EQ(stats.truncatedSearches, 3u);
+    EXPECT_EQ(stats.causticEstimatesLit, 4u);
     auto photon = readBack<GpuPhoton>(out[12]);
     expectSeq(photon.position, 0); expectSeq(photon.power, 4); expectSeq(photon.direction, 8);
     auto grid = readBack<GpuPhotonGrid>(out[13]);

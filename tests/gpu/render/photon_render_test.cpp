@@ -189,6 +189,42 @@ TEST(PhotonRender, AutoPhotonsGrowAndKeepTheFurnaceAnalytic) {
     EXPECT_NEAR(stats.lastPhotonPass.globalRadius, std::sqrt(r2), 1e-5 * std::sqrt(r2));
 }
 
+// "auto" aims caustic photons only at caustics someone sees (render/photon_budget.h):
+// from the scene's camera every pass aims the full count; from a camera over a corner
+// of the floor that no caustic reaches, the passes after the first aim a sixteenth.
+TEST(PhotonRender, AutoAimsOnlyAProbeAtCausticsNobodySees) {
+    Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
+    test::gpuContext();
+    RenderSettings s = small(48, 36, 4, RenderSettings::kAutoPhotons);
+    const PhotonBudget budget(s, true);
+    auto aimed = [&](const RenderSettings& settings, uint64_t* lit) {
+        Renderer r(scene, settings);
+        std::vector<uint32_t> counts;
+        for (int pass = 0; pass < settings.passes; ++pass) {
+            r.renderPass();
+            counts.push_back(r.stats().lastPhotonPass.counts.causticPhotons);
+        }
+        *lit = r.stats().causticEstimatesLit;
+        return counts;
+    };
+    uint64_t lit = 0;
+    const std::vector<uint32_t> seen = aimed(s, &lit);
+    EXPECT_GT(lit, 0u);
+    for (int pass = 0; pass < s.passes; ++pass) EXPECT_EQ(seen[pass], budget.forPass(pass).causticPhotons) << pass;
+
+    // Looking straight down at the floor's (+x, -z) corner, far from the sphere's
+    // caustic (-x) and the ring's (inside it); camera-to-world, column-major.
+    RenderSettings corner = s;
+    corner.cameraTransform = std::array<double, 16>{1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 1.6, 0.6, -1.6, 1};
+    const std::vector<uint32_t> unseen = aimed(corner, &lit);
+    EXPECT_EQ(lit, 0u);
+    EXPECT_EQ(unseen[0], budget.forPass(0).causticPhotons);
+    for (int pass = 1; pass < s.passes; ++pass) {
+        EXPECT_EQ(unseen[pass], budget.forPass(pass, false).causticPhotons) << pass;
+        EXPECT_EQ(unseen[pass] * 16, budget.forPass(pass).causticPhotons) << pass;
+    }
+}
+
 // The glass sphere of caustic_ring focuses the point light behind it: a light
 // tracer's answer is the line from the light through the sphere's centre meeting the
 // floor. The caustic map's contribution there is far above its contribution at the

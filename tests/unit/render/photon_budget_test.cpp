@@ -98,6 +98,15 @@ TEST(PhotonBudget, CausticPhotonsFollowOnlyWhereTheyHaveAMap) {
     EXPECT_EQ(PhotonBudget(s, true).forPass(5).causticPhotons, 0u);
 }
 
+TEST(PhotonBudget, UnseenCausticsGetAProbe) {
+    RenderSettings s = sized(256, 256);
+    const PhotonBudget b(s, true);
+    EXPECT_EQ(b.forPass(7, false).photons, b.forPass(7).photons);  // the global map is not touched
+    EXPECT_EQ(b.forPass(7, false).causticPhotons * 16, b.forPass(7).causticPhotons);
+    s.causticPhotons = 5000;  // an explicit count is traced whatever is seen
+    EXPECT_EQ(PhotonBudget(s, true).forPass(7, false).causticPhotons, 5000u);
+}
+
 TEST(PhotonBudget, DescribesItselfForThePlan) {
     EXPECT_NE(PhotonBudget(sized(256, 256), true).describe().find("16384 in the first pass"), std::string::npos);
     RenderSettings s = sized(64, 64);
