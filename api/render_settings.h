@@ -25,7 +25,7 @@
 // | causticMap | string  | "auto"  | auto | on | off: separate caustic map     |              |
 // | targetError| number  | 0       | stop at this estimated relMSE; 0: never   | 0 .. 1       |
 // | photonBounces | integer | 16   | bounces a photon may take                 | 1 .. 64      |
-// | causticPhotons | integer or "auto" | "auto" | photons aimed at mirrors/glass a pass; 0: none; auto: half of photons, 2^16 at least | 0 .. 2^26 |
+// | causticPhotons | integer or "auto" | "auto" | photons aimed at mirrors/glass a pass; 0: none; auto: half of photons, 100000 at least | 0 .. 2^26 |
 // | gridCell   | number  | 0       | photon grid cell size; 0: chosen          | 0 .. 1e30    |
 // | time       | number? | absent  | animation time in seconds; absent/null: the scene at rest | 0 .. 1e9 |
 // | animation  | integer | -1      | glTF animation index; -1: every animation together | -1 .. 65535 |

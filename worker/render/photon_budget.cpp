@@ -13,7 +13,7 @@ constexpr uint32_t kLeastAuto = 4096;
 // Emitted photons a pass at most (stored ones are 2-4 times as many).
 constexpr uint32_t kMostAuto = 1u << 22;
 // The fewest aimed caustic photons "auto" traces a pass (see photon_budget.h).
-constexpr uint32_t kLeastAutoCaustic = 1u << 16;
+constexpr uint32_t kLeastAutoCaustic = 100000;
 // Aimed caustic photons are divided by this while no estimate sees their caustic.
 constexpr uint32_t kCausticProbe = 16;
 
@@ -73,7 +73,7 @@ PassPhotons PhotonBudget::most(uint32_t passes) const {
 std::string PhotonBudget::describe() const {
     std::string caustic;
     if (m_causticMap)
-        caustic = m_autoCaustic ? "; caustic photons auto: half as many, 65536 at least, aimed at the mirrors and glass "
+        caustic = m_autoCaustic ? "; caustic photons auto: half as many, 100000 at least, aimed at the mirrors and glass "
                                   "(a sixteenth while the camera sees no caustic)"
                   : m_causticPhotons > 0 ? "; " + std::to_string(m_causticPhotons) + " caustic photons a pass aimed at the mirrors and glass"
                                          : "; caustic photons from the regular ones";

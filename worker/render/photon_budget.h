@@ -14,17 +14,19 @@
 // radii follow the count (PhotonMaps: r^2 scales by N_0 / N_pass on top of the
 // progressive schedule), so each pass's variance stays where it was while its bias
 // falls faster than the schedule alone would take it.
-// The counts depend on the settings, the image size and the pass only — never on
-// measured times — so one seed gives one image on every machine of a farm, and a
-// resumed render traces what the uninterrupted one would have.
-// causticPhotons "auto" is half of the pass's photons, and 65 536 at least, where the
+// The counts depend on the settings, the image size, the pass and what the last pass
+// saw (the caustic probe below) — never on measured times — so one seed gives one
+// image on every machine of a farm, and a resumed render traces what the uninterrupted
+// one would have (but for the probe, which a resumed render starts without).
+// causticPhotons "auto" is half of the pass's photons, and 100 000 at least, where the
 // plan has a caustic map (else 0). The floor is there because a caustic is as sharp as
 // the photons that drew it: its error is the bias, which the eye-side balance above
 // does not weigh. At 64x64 the caustic profile test (tests/gpu/render/
 // caustic_profile_test.cpp: the glass sphere's caustic and the mirror ring's cusp
 // against Mitsuba's particle tracer) fails after 192 passes with half of "auto"
-// (4 096 at most) and passes after 24 with 65 536 — in 2.5 s, where the old fixed
-// 200 000 + 100 000 took 9.2 s (2-core VM, llvmpipe).
+// (4 096 at most) and passes after 24 with 65 536 or 100 000; at 256x256 the ring
+// reaches relMSE 1.30e-3 in 64 passes with 100 000 against 1.52e-3 with 65 536, in
+// less time (bench/README.md, "Photon budget").
 // Only what can be seen is traced: after a pass in which no caustic-map estimate found
 // any light (the estimate pass counts them, GpuStats::causticEstimatesLit) — the camera
 // sees no caustic, directly or through mirrors and glass — "auto" aims a probe of a

@@ -57,7 +57,7 @@ TEST(PhotonBudget, AutoStartsAtAQuarterOfThePixelsAndGrowsAsTheSquareRootOfThePa
     for (uint32_t pass = 1; pass < 200; ++pass) {
         EXPECT_GE(b.forPass(pass).photons, b.forPass(pass - 1).photons) << pass;
         EXPECT_EQ(b.forPass(pass).photons % 256u, 0u) << pass;
-        EXPECT_EQ(b.forPass(pass).causticPhotons, std::max(65536u, b.forPass(pass).photons / 2)) << pass;
+        EXPECT_EQ(b.forPass(pass).causticPhotons, std::max(100000u, b.forPass(pass).photons / 2)) << pass;
     }
     EXPECT_EQ(b.most(64).photons, b.forPass(63).photons);
 }
@@ -91,8 +91,8 @@ TEST(PhotonBudget, CausticPhotonsFollowOnlyWhereTheyHaveAMap) {
     RenderSettings s = sized(128, 128);
     s.photons = 300000;  // explicit photons, causticPhotons still auto: half of them
     EXPECT_EQ(PhotonBudget(s, true).forPass(5).causticPhotons, 150000u);
-    s.photons = 10000;  // but never fewer than 65536 (photon_budget.h says why)
-    EXPECT_EQ(PhotonBudget(s, true).forPass(5).causticPhotons, 65536u);
+    s.photons = 10000;  // but never fewer than 100000 (photon_budget.h says why)
+    EXPECT_EQ(PhotonBudget(s, true).forPass(5).causticPhotons, 100000u);
     EXPECT_EQ(PhotonBudget(s, false).forPass(5).causticPhotons, 0u);
     s.causticPhotons = 0;  // caustics from the regular photons
     EXPECT_EQ(PhotonBudget(s, true).forPass(5).causticPhotons, 0u);
