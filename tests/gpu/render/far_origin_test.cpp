@@ -9,6 +9,7 @@
 #include "render/settings_pose.h"
 #include "scene/gltf_loader.h"
 #include "support/gpu_context.h"
+#include "support/render_image.h"
 #include "support/test_paths.h"
 
 namespace pf {
@@ -22,13 +23,6 @@ RenderSettings small() {
     s.photons = 8000;
     s.seed = 7;
     return s;
-}
-
-Image render(const Scene& scene, const RenderSettings& s) {
-    test::gpuContext();
-    Renderer r(scene, s);
-    for (int i = 0; i < s.passes; ++i) r.renderPass();
-    return r.image();
 }
 
 double mean(const Image& img) {
@@ -51,12 +45,12 @@ double relMse(const Image& x, const Image& ref) {
 // 128x128 (issue 20) and the 0.11 the box had at 1e5 before it was re-centred.
 TEST(FarOrigin, TranslatedCornellBoxRendersAsTheUntranslated) {
     const RenderSettings s = small();
-    const Image base = render(loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s)), s);
+    const Image base = test::renderImage(loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s)), s);
     ASSERT_GT(mean(base), 0.0);
     for (const char* t : {"1e3", "1e5", "1e7"}) {
         SCOPED_TRACE(t);
         const Scene far = loadScene(test::scenePath(std::string("cornell_box_at_") + t + ".gltf"), loadOptionsFor(s));
-        const Image img = render(far, s);
+        const Image img = test::renderImage(far, s);
         EXPECT_LT(relMse(img, base), 1e-3);
         EXPECT_NEAR(mean(img) / mean(base), 1.0, 0.005);
     }
@@ -67,13 +61,13 @@ TEST(FarOrigin, TranslatedCornellBoxRendersAsTheUntranslated) {
 TEST(FarOrigin, CameraTransformInTheFilesCoordinatesRendersTheCamerasView) {
     RenderSettings s = small();
     const std::string file = test::scenePath("cornell_box_at_1e5.gltf");
-    const Image own = render(loadScene(file, loadOptionsFor(s)), s);
+    const Image own = test::renderImage(loadScene(file, loadOptionsFor(s)), s);
     s.cameraTransform = std::array<double, 16>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 1e5, 5e4 + 1, -1e5 + 3.9, 1};
-    const Image posed = render(loadScene(file, loadOptionsFor(s)), s);
+    const Image posed = test::renderImage(loadScene(file, loadOptionsFor(s)), s);
     EXPECT_LT(relMse(posed, own), 1e-3);
     // A pose one step to the left is another image (the test can fail).
     s.cameraTransform->at(12) -= 0.4;
-    EXPECT_GT(relMse(render(loadScene(file, loadOptionsFor(s)), s), own), 1e-2);
+    EXPECT_GT(relMse(test::renderImage(loadScene(file, loadOptionsFor(s)), s), own), 1e-2);
 }
 
 // Two rooms 1e5 apart, the camera in one: the near room renders as the room alone (the
@@ -82,11 +76,11 @@ TEST(FarOrigin, CameraTransformInTheFilesCoordinatesRendersTheCamerasView) {
 TEST(FarOrigin, NearRoomOfTwoFarApartRoomsRendersAsTheRoomAlone) {
     RenderSettings s = small();
     s.radius = 0.05;
-    const Image alone = render(loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s)), s);
+    const Image alone = test::renderImage(loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s)), s);
     const Scene two = loadScene(test::scenePath("two_rooms_far.gltf"), loadOptionsFor(s));
     ASSERT_EQ(two.warnings.size(), 1u);
     EXPECT_NE(two.warnings[0].find("float32 resolves"), std::string::npos);
-    const Image img = render(two, s);
+    const Image img = test::renderImage(two, s);
     EXPECT_LT(relMse(img, alone), 1e-3);
     EXPECT_NEAR(mean(img) / mean(alone), 1.0, 0.005);
 }

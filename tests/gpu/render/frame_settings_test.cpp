@@ -16,6 +16,7 @@
 #include "scene/camera_selection.h"
 #include "scene/gltf_loader.h"
 #include "support/gpu_context.h"
+#include "support/render_image.h"
 #include "support/scene_builder.h"
 #include "support/test_paths.h"
 
@@ -29,14 +30,6 @@ RenderSettings small() {
     s.passes = 2;
     s.photons = 0;
     return s;
-}
-
-Image render(const Scene& scene, const RenderSettings& s) {
-    test::gpuContext();
-    Renderer r(scene, s);
-    for (int i = 0; i < s.passes; ++i) r.renderPass();
-    EXPECT_EQ(r.stats().nonFiniteSamples, 0u);
-    return r.image();
 }
 
 struct Difference {
@@ -105,15 +98,15 @@ TEST(FrameSettings, CameraTransformOfCameraZeroRendersCameraZero) {
     const Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
     RenderSettings s = small();
     s.camera = 0;
-    const Image camera0 = render(scene, s);
+    const Image camera0 = test::renderImage(scene, s);
     s.cameraTransform = columnMajor(scene.cameras[0].worldFromCamera);
-    expectSameImage(camera0, render(scene, s));
+    expectSameImage(camera0, test::renderImage(scene, s));
 
     // A pose elsewhere is another image (the test can fail): one step to the left.
     glm::mat4 moved = scene.cameras[0].worldFromCamera;
     moved[3] += glm::vec4(-0.4f, 0.0f, 0.0f, 0.0f);
     s.cameraTransform = columnMajor(moved);
-    expectDifferentImage(camera0, render(scene, s));
+    expectDifferentImage(camera0, test::renderImage(scene, s));
 }
 
 TEST(FrameSettings, CameraTransformKeepsTheFramingProjectionWithoutCameras) {
@@ -127,11 +120,11 @@ TEST(FrameSettings, CameraTransformKeepsTheFramingProjectionWithoutCameras) {
     b.quad({-0.3f, -0.3f, 0.5f}, {-0.3f, 0.3f, 0.5f}, {0.3f, 0.3f, 0.5f}, {0.3f, -0.3f, 0.5f}, light);
     const Scene scene = b.build();
     RenderSettings s = small();
-    const Image framing = render(scene, s);
+    const Image framing = test::renderImage(scene, s);
     const Camera fallback = selectCamera(scene, -1, float(s.width) / float(s.height));
     ASSERT_TRUE(fallback.isDefault);
     s.cameraTransform = columnMajor(fallback.worldFromCamera);
-    expectSameImage(framing, render(scene, s));
+    expectSameImage(framing, test::renderImage(scene, s));
 }
 
 TEST(FrameSettings, AnimatedSceneAtTimeTRendersAsTheStaticPose) {
@@ -163,13 +156,13 @@ TEST(FrameSettings, AnimatedSceneAtTimeTRendersAsTheStaticPose) {
     const Scene stillLife = loadJson(posed);
     EXPECT_TRUE(stillLife.warnings.empty()) << stillLife.warnings.front();
     ASSERT_EQ(animated.triangleCount(), stillLife.triangleCount());
-    const Image moving = render(animated, settings);
+    const Image moving = test::renderImage(animated, settings);
     RenderSettings rest = small();
-    expectSameImage(render(stillLife, rest), moving);
+    expectSameImage(test::renderImage(stillLife, rest), moving);
 
     // At rest the box and camera are elsewhere: another image (the test can fail).
     const Scene atRest = loadJson(doc);
-    expectDifferentImage(render(atRest, rest), moving);
+    expectDifferentImage(test::renderImage(atRest, rest), moving);
 }
 
 TEST(FrameSettings, RendererRefusesASceneLoadedInAnotherPose) {
@@ -205,7 +198,7 @@ TEST(FrameSettings, NearestMagFilterGivesFlatTexels) {
     const Scene nearest = loadJson(doc);
     ASSERT_EQ(nearest.textures.size(), 1u);
     EXPECT_TRUE(nearest.textures[0].nearest);
-    const Image flat = render(nearest, small());
+    const Image flat = test::renderImage(nearest, small());
     EXPECT_GT(flatFraction(flat, dark, light), 0.98);
     // Both texels show, in four quadrants.
     EXPECT_NEAR(flat.at(4, 4, 1), flat.at(27, 19, 1), 2e-3);
@@ -218,7 +211,7 @@ TEST(FrameSettings, NearestMagFilterGivesFlatTexels) {
     linear["samplers"][0]["minFilter"] = 9729;
     const Scene bilinear = loadJson(linear);
     EXPECT_FALSE(bilinear.textures[0].nearest);
-    EXPECT_LT(flatFraction(render(bilinear, small()), dark, light), 0.5);
+    EXPECT_LT(flatFraction(test::renderImage(bilinear, small()), dark, light), 0.5);
 }
 
 }  // namespace

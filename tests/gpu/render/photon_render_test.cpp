@@ -17,6 +17,7 @@
 #include "scene/camera_selection.h"
 #include "scene/gltf_loader.h"
 #include "support/gpu_context.h"
+#include "support/render_image.h"
 #include "support/test_paths.h"
 
 namespace pf {
@@ -29,15 +30,6 @@ RenderSettings small(int w, int h, int passes, int photons) {
     s.passes = passes;
     s.photons = photons;
     return s;
-}
-
-Image render(const Scene& scene, const RenderSettings& s, RenderStats* stats = nullptr) {
-    test::gpuContext();
-    Renderer r(scene, s);
-    for (int i = 0; i < s.passes; ++i) r.renderPass();
-    if (stats) *stats = r.stats();
-    EXPECT_EQ(r.stats().nonFiniteSamples, 0u);
-    return r.image();
 }
 
 double mean(const Image& img, int c) {
@@ -148,14 +140,14 @@ TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
         RenderSettings s = small(16, 16, 8, 40000);
         s.estimator = estimator;
         s.photonBounces = 64;
-        Image img = render(scene, s);
+        Image img = test::renderImage(scene, s);
         EXPECT_NEAR(mean(img, 0), expected, 0.01 * expected);
     }
     // With a final gather the eye hit reads the map one bounce later: same answer.
     RenderSettings gather = small(8, 8, 4, 40000);
     gather.photonBounces = 64;
     gather.finalGather = 8;
-    EXPECT_NEAR(mean(render(scene, gather), 0), expected, 0.01 * expected);
+    EXPECT_NEAR(mean(test::renderImage(scene, gather), 0), expected, 0.01 * expected);
 }
 
 // photons = "auto" (the default) grows the count pass by pass and shrinks the radius
@@ -238,9 +230,9 @@ TEST(PhotonRender, GlassSphereCausticLiesOnTheLightAxis) {
     RenderSettings off = on;
     off.photons = 0;
     RenderStats stats;
-    Image withCaustics = render(scene, on, &stats);
+    Image withCaustics = test::renderImage(scene, on, &stats);
     EXPECT_GT(stats.lastPhotonPass.trace.caustic, 300u);
-    Image without = render(scene, off);
+    Image without = test::renderImage(scene, off);
 
     const glm::vec3 light(0.0f, 1.2f, 3.0f), centre(-1.1f, 0.301f, 0.3f);
     const glm::vec3 d = centre - light;
@@ -281,12 +273,12 @@ TEST(PhotonRender, BuildersAgreeInTheImage) {
     Scene scene = loadScene(test::scenePath("glass_mirror_box.gltf"));
     RenderSettings s = small(24, 24, 2, 30000);
     s.photonMap = "counting";
-    const Image counting = render(scene, s);
+    const Image counting = test::renderImage(scene, s);
     for (const char* builder : {"bitonic", "stencil"}) {
         SCOPED_TRACE(builder);
         s.photonMap = builder;
         RenderStats stats;
-        const Image other = render(scene, s, &stats);
+        const Image other = test::renderImage(scene, s, &stats);
         double diff = 0, total = 0;
         for (size_t i = 0; i < other.rgb.size(); ++i) {
             diff += std::abs(other.rgb[i] - counting.rgb[i]);
@@ -303,7 +295,7 @@ TEST(PhotonRender, BuildersAgreeInTheImage) {
 // green one — only indirect light (the global map) can do that.
 TEST(PhotonRender, CornellBoxShowsColourBleeding) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
-    Image gi = render(scene, small(48, 36, 3, 60000));
+    Image gi = test::renderImage(scene, small(48, 36, 3, 60000));
     auto redness = [&](int x0, int x1) {
         double r = 0, g = 0;
         for (int y = 30; y < 35; ++y)
@@ -325,7 +317,7 @@ TEST(PhotonRender, ProgressiveErrorFallsWithPasses) {
     RenderSettings refSettings = s;
     refSettings.seed = 99;
     refSettings.passes = 256;
-    Image reference = render(scene, refSettings);
+    Image reference = test::renderImage(scene, refSettings);
     Renderer r(scene, s);
     auto relMse = [&](const Image& img) {
         double sum = 0;
@@ -356,8 +348,8 @@ TEST(PhotonRender, CausticMapOffKeepsTheCausticPhotons) {
     RenderSettings off = on;
     off.causticMap = "off";
     RenderStats withMap, withoutMap;
-    const Image a = render(scene, on, &withMap);
-    const Image b = render(scene, off, &withoutMap);
+    const Image a = test::renderImage(scene, on, &withMap);
+    const Image b = test::renderImage(scene, off, &withoutMap);
     const PhotonTraceResult& t = withMap.lastPhotonPass.trace;
     ASSERT_GT(t.caustic, 100u);
     EXPECT_EQ(withoutMap.lastPhotonPass.trace.caustic, 0u);
@@ -426,7 +418,7 @@ TEST(PhotonRender, SppmStatisticsAreTheImagesPhotonPart) {
     const Image withPhotons = r.image();
     RenderSettings direct = s;
     direct.photons = 0;
-    const Image without = render(scene, direct);
+    const Image without = test::renderImage(scene, direct);
     ASSERT_NE(r.photonMaps(), nullptr);
     const PhotonMaps& maps = *r.photonMaps();
     ASSERT_FALSE(maps.hasCausticMap());
