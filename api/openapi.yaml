@@ -10,6 +10,13 @@ info:
     Each client token belongs to a named client: jobs and scenes record the client that
     made them, and a client sees and acts on its own only (another client's job or scene
     answers 404, exactly like a missing one). An admin token sees every client's.
+    Each worker token belongs to a named worker group (--worker-token NAME=TOKEN): a
+    worker reaches only the leases of its group's workers and, while its group holds a
+    live lease on one of a scene's jobs, that scene's file; another group's lease or
+    scene answers 404 exactly like a missing one, another group's worker id in a lease
+    request 422 unknown_worker. The admin revokes a group (POST
+    /api/v1/worker-tokens/{name}/revoke): its tokens answer 401 from then on (also after
+    a restart) and its workers' leases go back to the queue at once.
     Limits answer 429 (a client's active jobs) or 503 (the queue is full, or the server is
     shutting down), both with Retry-After.
     The server also serves the browser client (the files of web/, or --web DIR) at "/"
@@ -89,7 +96,7 @@ paths:
     get:
       tags: [scenes]
       operationId: getSceneFile
-      summary: The uploaded bytes (client or worker token)
+      summary: The uploaded bytes (the owner, the admin, or a worker whose group holds a live lease on a job of the scene)
       security: [{clientToken: []}, {workerToken: []}]
       parameters: [{$ref: '#/components/parameters/SceneId'}]
       responses:
@@ -385,6 +392,32 @@ paths:
         '404': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
+  /api/v1/worker-tokens:
+    get:
+      tags: [workers]
+      operationId: listWorkerGroups
+      summary: The worker groups of the configured worker tokens, with how many tokens each holds and how many are revoked (never a token)
+      security: [{adminToken: []}]
+      responses:
+        '200': {description: The groups, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerGroupList'}}}}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+  /api/v1/worker-tokens/{name}/revoke:
+    post:
+      tags: [workers]
+      operationId: revokeWorkerGroup
+      summary: Revoke every token the group holds now; its workers' leases are requeued at once, without counting a failure
+      description: >-
+        The group's tokens answer 401 from this call on; the revocation is stored by each
+        token's SHA-256, so a restart with the same flags keeps them revoked and a new token
+        for the group works. Revoking again is harmless (requeuedJobs 0).
+      security: [{adminToken: []}]
+      parameters: [{name: name, in: path, required: true, schema: {type: string, pattern: '^[A-Za-z0-9._-]{1,64}$'}}]
+      responses:
+        '200': {description: Revoked, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerGroupRevocation'}}}}
+        '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
   /api/v1/leases:
     post:
       tags: [workers]
@@ -582,7 +615,8 @@ paths:
 components:
   securitySchemes:
     clientToken: {type: http, scheme: bearer, description: 'a named client''s token: --client-token NAME=TOKEN, PHOTONFARM_CLIENT_TOKENS="alice=t1,bob=t2" (PHOTONFARM_CLIENT_TOKEN: client "default"); or the admin token (--admin-token)'}
-    workerToken: {type: http, scheme: bearer, description: 'PHOTONFARM_WORKER_TOKEN / --worker-token'}
+    workerToken: {type: http, scheme: bearer, description: 'a worker group''s token: --worker-token NAME=TOKEN, PHOTONFARM_WORKER_TOKENS="gpu=t1,cpu=t2" (a bare token, and PHOTONFARM_WORKER_TOKEN: group "default")'}
+    adminToken: {type: http, scheme: bearer, description: 'the admin token (--admin-token, PHOTONFARM_ADMIN_TOKEN)'}
   parameters:
     JobId: {name: id, in: path, required: true, schema: {type: string, pattern: '^job_[0-9a-f]{16}$'}}
     LeaseId: {name: id, in: path, required: true, schema: {type: string, pattern: '^lease_[0-9a-f]{24}$'}}
@@ -787,10 +821,29 @@ components:
         consecutiveFailures: {type: integer, description: failed or expired leases in a row; a finished lease resets it}
         state: {type: string, enum: [active, quarantined]}
         quarantinedUntil: {type: [integer, 'null'], description: ms since the Unix epoch}
+        group: {type: string, description: the group of the worker token that registered it}
     WorkerList:
       type: object
       properties:
         workers: {type: array, items: {$ref: '#/components/schemas/WorkerStatus'}}
+    WorkerGroup:
+      type: object
+      required: [name, tokens, revokedTokens]
+      properties:
+        name: {type: string}
+        tokens: {type: integer, description: tokens configured for the group}
+        revokedTokens: {type: integer, description: of those, how many are revoked}
+    WorkerGroupList:
+      type: object
+      required: [groups]
+      properties:
+        groups: {type: array, items: {$ref: '#/components/schemas/WorkerGroup'}}
+    WorkerGroupRevocation:
+      type: object
+      required: [group, requeuedJobs]
+      properties:
+        group: {$ref: '#/components/schemas/WorkerGroup'}
+        requeuedJobs: {type: integer, description: jobs whose lease the group's workers held, now queued again}
     WorkerRegistration:
       type: object
       additionalProperties: false

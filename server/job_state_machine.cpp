@@ -288,6 +288,26 @@ LeaseStatus JobStateMachine::fail(const std::string& leaseId, const std::string&
     return LeaseStatus::kOk;
 }
 
+int JobStateMachine::revokeWorkerGroup(const std::string& group, const std::vector<std::string>& fingerprints) {
+    Transaction t(m_db);
+    const int64_t now = m_clock.nowMs();
+    for (const auto& f : fingerprints) m_repo.addTokenRevocation(f, group, now);
+    const std::vector<LeaseRecord> leases = m_repo.activeGroupLeases(group);
+    for (const auto& l : leases) {
+        m_repo.setLeaseState(l.id, LeaseState::kRevoked);
+        const std::optional<JobRecord> j = job(l.jobId);
+        const std::optional<JobState> next = j ? transition(j->state, JobEvent::kWorkerRevoked) : std::nullopt;
+        if (!next) continue;  // an active lease's job is leased or running: never taken
+        m_repo.setJobWorker(j->id, "");
+        setState(*j, *next, {{"reason", "the worker's token was revoked"}, {"lease", l.id}, {"worker", l.workerId}});
+    }
+    t.commit();
+    for (const auto& l : leases)
+        log::warn("jobs", "requeued: the worker's token was revoked",
+                  {{"job", l.jobId}, {"lease", l.id}, {"worker", l.workerId}, {"group", group}});
+    return int(leases.size());
+}
+
 JobStateMachine::CancelResult JobStateMachine::cancel(const std::string& jobId) {
     Transaction t(m_db);
     std::optional<JobRecord> j = job(jobId);

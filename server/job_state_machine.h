@@ -94,6 +94,18 @@ public:
     LeaseStatus complete(const std::string& leaseId, int passes, std::optional<double> errorEstimate);
     LeaseStatus fail(const std::string& leaseId, const std::string& message);
 
+    // Worker groups (server/worker_tokens.h). Revoking a group stores its tokens'
+    // fingerprints and, in the same transaction, ends every active lease of its workers
+    // (lease state revoked) and puts the jobs back in the queue without counting a
+    // failure; returns how many were requeued. Calling it again requeues what a lease
+    // request racing the revocation took meanwhile.
+    int revokeWorkerGroup(const std::string& group, const std::vector<std::string>& fingerprints);
+    std::vector<std::string> revokedTokenFingerprints() { return m_repo.revokedTokenFingerprints(); }
+    // Whether a worker of the group holds a live lease on a job of the scene now.
+    bool groupLeasesScene(const std::string& group, const std::string& sceneId) {
+        return m_repo.groupLeasesScene(group, sceneId, m_clock.nowMs());
+    }
+
     enum class CancelResult { kCancelled, kNotFound, kAlreadyFinal };
     CancelResult cancel(const std::string& jobId);
     bool remove(const std::string& jobId);  // cancels first when it is still live

@@ -19,20 +19,6 @@ std::string toRegex(const std::string& pathTemplate) {
     return escaped;
 }
 
-// Constant time in the token's length, so a wrong token's prefix is not timed out.
-bool sameToken(const std::string& a, const std::string& b) {
-    if (a.size() != b.size()) return false;
-    unsigned char diff = 0;
-    for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
-    return diff == 0;
-}
-
-bool anyOf(const std::vector<std::string>& tokens, const std::string& token) {
-    bool found = false;
-    for (const auto& t : tokens) found = sameToken(t, token) || found;
-    return found;
-}
-
 std::string bearerToken(const httplib::Request& req) {
     const std::string header = req.get_header_value("Authorization");
     const std::string prefix = "Bearer ";
@@ -49,11 +35,11 @@ bool startsWork(const std::string& method, Scope scope, const std::string& pathT
 
 }  // namespace
 
-Caller identify(const ServerConfig& config, const httplib::Request& req) {
+Caller identify(const ServerConfig& config, const WorkerTokens& workerTokens, const httplib::Request& req) {
     Caller caller;
     if (config.noAuth) {
         caller.client = "default";
-        caller.admin = caller.worker = true;
+        caller.admin = caller.worker = caller.everyGroup = true;
         return caller;
     }
     const std::string token = bearerToken(req);
@@ -65,7 +51,11 @@ Caller identify(const ServerConfig& config, const httplib::Request& req) {
         caller.client = "admin";
         caller.admin = true;
     }
-    caller.worker = anyOf(config.workerTokens, token);
+    if (auto match = workerTokens.match(token)) {
+        caller.worker = !match->revoked;
+        caller.revokedWorker = match->revoked;
+        caller.workerGroup = match->group;
+    }
     return caller;
 }
 
@@ -77,18 +67,21 @@ bool Router::authorize(const httplib::Request& req, httplib::Response& res, Scop
         sendError(res, 401, ErrorCode::kUnauthorized, "a bearer token is required (Authorization: Bearer <token>)");
         return false;
     }
-    const Caller caller = identify(config, req);
+    const Caller caller = m_context.caller(req);
     const bool client = !caller.client.empty(), worker = caller.worker;
     if (!client && !worker) {
         res.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
-        sendError(res, 401, ErrorCode::kUnauthorized, "the bearer token is not valid");
+        sendError(res, 401, ErrorCode::kUnauthorized,
+                  caller.revokedWorker ? "the worker token was revoked" : "the bearer token is not valid");
         return false;
     }
-    const bool allowed = scope == Scope::kAny || (scope == Scope::kClient && client) || (scope == Scope::kWorker && worker);
+    const bool allowed = scope == Scope::kAny || (scope == Scope::kClient && client) ||
+                         (scope == Scope::kWorker && worker) || (scope == Scope::kAdmin && caller.admin);
     if (!allowed) {
         sendError(res, 403, ErrorCode::kForbidden,
-                  scope == Scope::kClient ? "this route needs a client token, not a worker token"
-                                          : "this route needs a worker token, not a client token");
+                  scope == Scope::kClient   ? "this route needs a client token, not a worker token"
+                  : scope == Scope::kWorker ? "this route needs a worker token, not a client token"
+                                            : "this route needs the admin token");
         return false;
     }
     return true;

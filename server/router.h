@@ -23,18 +23,25 @@
 #include "server_config.h"
 #include "store/catalog.h"
 #include "store/file_store.h"
+#include "worker_tokens.h"
 
 namespace pf::server {
 
 // Who sent a request, from its bearer token (router.cpp): a named client, the admin
-// (a client that may act on every client's jobs), or a worker. Never holds the token.
+// (a client that may act on every client's jobs), or a worker of a named group. Never
+// holds the token.
 struct Caller {
     std::string client;  // the client's name; empty for a worker or no valid token
     bool admin = false, worker = false;
+    std::string workerGroup;      // a worker's group (worker_tokens.h); empty otherwise
+    bool everyGroup = false;      // --no-auth: a worker caller acts for every group
+    bool revokedWorker = false;   // a worker token that was revoked (then worker is false)
     // Whether this caller may see and act on something the named client owns.
     bool owns(const std::string& owner) const { return admin || (!client.empty() && client == owner); }
+    // Whether this caller is a worker of the group (that registered a worker, say).
+    bool inGroup(const std::string& group) const { return worker && (everyGroup || group == workerGroup); }
 };
-Caller identify(const ServerConfig& config, const httplib::Request& req);
+Caller identify(const ServerConfig& config, const WorkerTokens& workerTokens, const httplib::Request& req);
 
 // What the handlers share.
 struct Context {
@@ -43,10 +50,11 @@ struct Context {
     JobStateMachine& jobs;
     Catalog& catalog;
     FileStore& files;
+    WorkerTokens& workerTokens;
     std::atomic<bool> stopping{false};
     // Shutting down: new work is refused with 503 and Retry-After (server.cpp).
     std::atomic<bool> draining{false};
-    Caller caller(const httplib::Request& req) const { return identify(config, req); }
+    Caller caller(const httplib::Request& req) const { return identify(config, workerTokens, req); }
 
     // Wakes long-polling lease requests when a job may have become available.
     std::mutex queueMutex;
@@ -64,6 +72,7 @@ enum class Scope {
     kClient,  // client token
     kWorker,  // worker token
     kAny,     // either kind (scene downloads)
+    kAdmin,   // the admin token (worker groups)
 };
 
 class Router {
@@ -98,6 +107,7 @@ void registerSceneRoutes(Router& router);
 void registerJobRoutes(Router& router);
 void registerBatchRoutes(Router& router);
 void registerWorkerRoutes(Router& router);
+void registerWorkerTokenRoutes(Router& router);
 void registerEventRoutes(Router& router);
 void registerTileRoutes(Router& router);
 void registerHealthRoutes(Router& router);

@@ -27,7 +27,10 @@ const char* kUsage =
     "  --client-token NAME=T    client NAME's token (repeatable; PHOTONFARM_CLIENT_TOKENS=\"alice=t1,bob=t2\");\n"
     "                           a bare T is client \"default\" (also PHOTONFARM_CLIENT_TOKEN, comma-separated)\n"
     "  --admin-token T          a client token that reads and acts on every client's jobs (PHOTONFARM_ADMIN_TOKEN)\n"
-    "  --worker-token T         a worker token (repeatable; PHOTONFARM_WORKER_TOKEN, comma-separated)\n"
+    "  --worker-token NAME=T    worker group NAME's token (repeatable; PHOTONFARM_WORKER_TOKENS=\"gpu=t1,cpu=t2\");\n"
+    "                           a bare T is group \"default\" (also PHOTONFARM_WORKER_TOKEN, comma-separated);\n"
+    "                           a group's workers reach only their own leases; the admin revokes a group with\n"
+    "                           POST /api/v1/worker-tokens/NAME/revoke\n"
     "  --no-auth                no tokens at all (local demos only)\n"
     "  --threads N              HTTP worker threads (32)\n"
     "  --max-upload-mb N        largest request body (64)\n"
@@ -59,37 +62,34 @@ std::vector<std::string> commaList(const char* text) {
     return out;
 }
 
-std::vector<std::string> tokens(const cli::Args& args, const char* flag, const char* env) {
-    std::vector<std::string> out = args.values(flag);
-    for (auto& t : commaList(std::getenv(env))) out.push_back(t);
-    return out;
-}
-
-bool validClientName(const std::string& name) {
+bool validTokenName(const std::string& name) {
     if (name.empty() || name.size() > 64) return false;
     for (char c : name)
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') return false;
     return true;
 }
 
-// "NAME=TOKEN" names its client; a bare token (no '=') is client "default". Error
-// messages name the client or the position, never the token.
-ServerConfig::ClientToken clientToken(const std::string& text, bool named, const std::string& where) {
+// "NAME=TOKEN" names its client (or worker group); a bare token (no '=') is "default".
+// Error messages name the client or the position, never the token.
+ServerConfig::NamedToken namedToken(const std::string& text, bool named, const std::string& where) {
     const size_t eq = text.find('=');
     if (!named && eq == std::string::npos) return {"default", text};
     const std::string name = eq == std::string::npos ? "" : text.substr(0, eq);
-    if (!validClientName(name) || eq + 1 >= text.size())
+    if (!validTokenName(name) || eq + 1 >= text.size())
         throw SettingsError("photonfarm-server: " + where + " must be NAME=TOKEN (NAME: letters, digits, - _ .)");
     return {name, text.substr(eq + 1)};
 }
 
-std::vector<ServerConfig::ClientToken> clientTokens(const cli::Args& args) {
-    std::vector<ServerConfig::ClientToken> out;
-    for (const auto& t : args.values("--client-token")) out.push_back(clientToken(t, false, "--client-token"));
-    for (const auto& t : commaList(std::getenv("PHOTONFARM_CLIENT_TOKENS")))
-        out.push_back(clientToken(t, true, "each entry of PHOTONFARM_CLIENT_TOKENS"));
-    // The single-client form: every token in it is client "default", '=' or not.
-    for (const auto& t : commaList(std::getenv("PHOTONFARM_CLIENT_TOKEN"))) out.push_back({"default", t});
+// The flag (NAME=T or a bare T), the named list variable and the single-name variable
+// (every token in it is "default", '=' or not): PHOTONFARM_CLIENT_TOKENS and
+// PHOTONFARM_CLIENT_TOKEN for --client-token, the same with WORKER for --worker-token.
+std::vector<ServerConfig::NamedToken> namedTokens(const cli::Args& args, const char* flag, const char* namedEnv,
+                                                  const char* singleEnv) {
+    std::vector<ServerConfig::NamedToken> out;
+    for (const auto& t : args.values(flag)) out.push_back(namedToken(t, false, flag));
+    for (const auto& t : commaList(std::getenv(namedEnv)))
+        out.push_back(namedToken(t, true, std::string("each entry of ") + namedEnv));
+    for (const auto& t : commaList(std::getenv(singleEnv))) out.push_back({"default", t});
     return out;
 }
 
@@ -103,7 +103,7 @@ void checkTokensDistinct(const ServerConfig& c) {
     };
     for (const auto& t : c.clientTokens) add(t.token, "client " + t.name);
     if (!c.adminToken.empty()) add(c.adminToken, "the admin");
-    for (size_t i = 0; i < c.workerTokens.size(); ++i) add(c.workerTokens[i], "worker token " + std::to_string(i + 1));
+    for (const auto& t : c.workerTokens) add(t.token, "worker group " + t.name);
 }
 
 // --web, PHOTONFARM_WEB_DIR, else the web/ folder of the source tree this was built
@@ -150,10 +150,10 @@ int serveMain(int argc, char** argv, int first) {
     config.webDir = webDir(args);
     if (!config.webDir.empty() && !std::filesystem::is_directory(config.webDir))
         throw SettingsError("photonfarm-server: --web " + config.webDir.string() + " is not a directory");
-    config.clientTokens = clientTokens(args);
+    config.clientTokens = namedTokens(args, "--client-token", "PHOTONFARM_CLIENT_TOKENS", "PHOTONFARM_CLIENT_TOKEN");
     const char* adminEnv = std::getenv("PHOTONFARM_ADMIN_TOKEN");
     config.adminToken = args.value("--admin-token").value_or(adminEnv ? adminEnv : "");
-    config.workerTokens = tokens(args, "--worker-token", "PHOTONFARM_WORKER_TOKEN");
+    config.workerTokens = namedTokens(args, "--worker-token", "PHOTONFARM_WORKER_TOKENS", "PHOTONFARM_WORKER_TOKEN");
     config.noAuth = args.flag("--no-auth");
     config.threads = args.integer("--threads", config.threads);
     config.maxUploadBytes = size_t(args.integer("--max-upload-mb", int(config.maxUploadBytes >> 20))) << 20;

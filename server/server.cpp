@@ -15,6 +15,7 @@
 #include "store/catalog.h"
 #include "store/database.h"
 #include "store/file_store.h"
+#include "worker_tokens.h"
 
 namespace pf::server {
 namespace {
@@ -46,7 +47,9 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     m_jobs = std::make_unique<JobStateMachine>(
         *m_db, m_clock, JobStateMachine::Options{m_config.leaseMs, m_config.retryLimit, m_config.workerFailureLimit,
                                                    m_config.quarantineMs});
-    m_context.reset(new Context{m_config, m_clock, *m_jobs, *m_catalog, *m_files});
+    m_workerTokens = std::make_unique<WorkerTokens>(m_config.workerTokens);
+    m_workerTokens->markRevoked(m_jobs->revokedTokenFingerprints());  // revoked before a restart stay revoked
+    m_context.reset(new Context{m_config, m_clock, *m_jobs, *m_catalog, *m_files, *m_workerTokens});
     // HTTPS with a certificate and key (PEM), through the OpenSSL support Debian's
     // cpp-httplib is built with; a plain-HTTP request to that port fails its handshake.
     if (!m_config.tlsCert.empty()) {
@@ -158,6 +161,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     registerJobRoutes(*m_router);
     registerBatchRoutes(*m_router);
     registerWorkerRoutes(*m_router);
+    registerWorkerTokenRoutes(*m_router);
     registerEventRoutes(*m_router);
     registerTileRoutes(*m_router);
     registerHealthRoutes(*m_router);

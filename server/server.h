@@ -25,6 +25,7 @@ class FileStore;
 class JobStateMachine;
 class Router;
 class ConnectionGuard;
+class WorkerTokens;
 struct Context;
 
 class Server {
@@ -56,6 +57,7 @@ private:
     std::unique_ptr<FileStore> m_files;
     std::unique_ptr<Catalog> m_catalog;
     std::unique_ptr<JobStateMachine> m_jobs;
+    std::unique_ptr<WorkerTokens> m_workerTokens;
     std::unique_ptr<Context> m_context;
     std::unique_ptr<httplib::Server> m_http;
     std::unique_ptr<Router> m_router;

@@ -22,11 +22,16 @@ struct ServerConfig {
     // Bearer tokens; a client token cannot act as a worker and the other way round.
     // Each client token belongs to a named client that owns the jobs and scenes it
     // creates; an admin token is a client that reads and acts on every client's jobs.
-    struct ClientToken {
+    // Each worker token belongs to a named worker group: the workers registered with
+    // it, which reach only their own leases and those leases' scenes; the admin may
+    // revoke a group's tokens (worker_tokens.h).
+    struct NamedToken {
         std::string name, token;
     };
+    using ClientToken = NamedToken;
+    using WorkerToken = NamedToken;
     std::vector<ClientToken> clientTokens;
-    std::vector<std::string> workerTokens;
+    std::vector<WorkerToken> workerTokens;
     std::string adminToken;  // empty: none
     bool noAuth = false;     // only with --no-auth: every route open, for local demos
 

@@ -17,6 +17,7 @@
 #include "common/error.h"
 #include "common/sha256.h"
 #include "handlers/api_error.h"
+#include "handlers/worker_scope.h"
 #include "router.h"
 #include "scene/file_access_policy.h"
 #include "scene/gltf_loader.h"
@@ -169,7 +170,9 @@ SceneRecord findScene(Context& ctx, const httplib::Request& req, bool workersToo
     const std::string id = pathId(req, 1, isSceneId, "scene");
     auto scene = ctx.catalog.scene(id);
     const Caller caller = ctx.caller(req);
-    const bool visible = (workersToo && caller.worker) || caller.admin || ctx.catalog.sceneOwnedBy(id, caller.client);
+    // A worker sees a scene only while its group holds a lease on one of its jobs.
+    const bool visible = (workersToo && workerMayFetchScene(ctx, caller, id)) || caller.admin ||
+                         ctx.catalog.sceneOwnedBy(id, caller.client);
     if (!scene || !visible) throw ApiError(404, ErrorCode::kNotFound, "no such scene", {{"id", id}});
     return *scene;
 }

@@ -10,6 +10,7 @@
 
 #include "handlers/api_error.h"
 #include "handlers/lease_rate_limit.h"
+#include "handlers/worker_scope.h"
 #include "router.h"
 #include "api/tile_set.h"
 #include "store/ids.h"
@@ -46,7 +47,7 @@ Frame frameOf(const JobRecord& job) {
 }
 
 void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib::Response& res) {
-    const std::string leaseId = pathId(req, 1, isLeaseId, "lease");
+    const std::string leaseId = heldLeaseId(ctx, req);
     std::string jobId;
     requireLive(ctx.jobs.check(leaseId, &jobId));
     const auto job = ctx.jobs.job(jobId);
@@ -81,7 +82,7 @@ void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib:
 void getTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib::Response& res) {
     const std::string id = pathId(req, 1, isJobId, "job");
     const auto job = ctx.jobs.job(id);
-    if (!job) throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
+    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
     uint32_t since = 0;
     if (req.has_param("since")) {
         const std::string text = req.get_param_value("since");

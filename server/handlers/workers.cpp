@@ -13,6 +13,7 @@
 #include "api/paths.h"
 #include "api/worker_protocol.h"
 #include "handlers/api_error.h"
+#include "handlers/worker_scope.h"
 #include "router.h"
 #include "store/ids.h"
 
@@ -47,6 +48,8 @@ void registerWorker(Context& ctx, const httplib::Request& req, httplib::Response
     rejectUnknownFields(body, {"name", "eglDevice", "glRenderer", "software"});
     WorkerRecord w;
     w.name = stringField(body, "name", "", 200);
+    const Caller caller = ctx.caller(req);
+    w.group = caller.everyGroup ? "default" : caller.workerGroup;
     if (w.name.empty()) throw ApiError(400, ErrorCode::kMissingField, "/name is required", {{"pointer", "/name"}});
     w.eglDevice = stringField(body, "eglDevice", "", 500);
     w.glRenderer = stringField(body, "glRenderer", "", 500);
@@ -71,7 +74,8 @@ nlohmann::json workerJson(Context& ctx, const WorkerRecord& w) {
             {"failures", w.failures},
             {"consecutiveFailures", w.consecutiveFailures},
             {"state", quarantined ? "quarantined" : "active"},
-            {"quarantinedUntil", quarantined ? nlohmann::json(*w.quarantinedUntilMs) : nlohmann::json()}};
+            {"quarantinedUntil", quarantined ? nlohmann::json(*w.quarantinedUntilMs) : nlohmann::json()},
+            {"group", w.group}};
 }
 
 // A quarantined worker is told so, and until when, instead of being handed a lease.
@@ -101,7 +105,8 @@ void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& 
     const nlohmann::json body = parseJsonObject(req);
     rejectUnknownFields(body, {"worker", "waitSeconds"});
     const std::string workerId = stringField(body, "worker", "", 64);
-    if (!isWorkerId(workerId) || !ctx.catalog.worker(workerId))
+    const Caller caller = ctx.caller(req);
+    if (!isWorkerId(workerId) || !groupWorker(ctx, caller, workerId))
         throw ApiError(422, ErrorCode::kUnknownWorker, "/worker names no registered worker; register first",
                        {{"pointer", "/worker"}});
     const int wait = intField(body, "waitSeconds", 0, 0, ctx.config.maxLongPollSeconds);
@@ -110,6 +115,12 @@ void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& 
     while (true) {
         ctx.farm.sawWorker(workerId, ctx.clock.nowMs());  // a long-polling worker is alive
         if (auto lease = ctx.jobs.leaseNext(workerId)) {
+            // The group was revoked while this request waited: its revocation may have
+            // run before this lease was made, so requeue again.
+            if (!caller.everyGroup && !ctx.caller(req).worker) {
+                ctx.jobs.revokeWorkerGroup(caller.workerGroup, {});
+                throw ApiError(401, ErrorCode::kUnauthorized, "the worker token was revoked");
+            }
             sendJson(res, 200, leaseFor(ctx, lease->first, lease->second).toJson());
             return;
         }
@@ -120,8 +131,6 @@ void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& 
     }
     res.status = 204;
 }
-
-std::string leaseId(const httplib::Request& req) { return pathId(req, 1, isLeaseId, "lease"); }
 
 std::optional<double> optionalNumber(const nlohmann::json& body, const char* key) {
     auto it = body.find(key);
@@ -154,7 +163,7 @@ void recordPassReport(Context& ctx, const std::optional<LeaseRecord>& lease, con
 }
 
 void heartbeat(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const std::string id = leaseId(req);
+    const std::string id = heldLeaseId(ctx, req);
     const nlohmann::json body = parseJsonObject(req);
     rejectUnknownFields(body, {"passes", "errorEstimate", "passSeconds", "photonsPerSecond"});
     const PassReport report = passReport(body);
@@ -177,7 +186,7 @@ void heartbeat(Context& ctx, const httplib::Request& req, httplib::Response& res
 }
 
 void putPreview(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const std::string id = leaseId(req);
+    const std::string id = heldLeaseId(ctx, req);
     if (req.body.size() < 8 || std::memcmp(req.body.data(), "\x89PNG\r\n\x1a\n", 8) != 0)
         throw ApiError(400, ErrorCode::kInvalidPng, "the preview must be a PNG file");
     requireLive(ctx.jobs.check(id));
@@ -191,7 +200,7 @@ void putPreview(Context& ctx, const httplib::Request& req, httplib::Response& re
 }
 
 void putCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const std::string id = leaseId(req);
+    const std::string id = heldLeaseId(ctx, req);
     std::string jobId;
     requireLive(ctx.jobs.check(id, &jobId));
     const JobRecord job = *ctx.jobs.job(jobId);
@@ -206,7 +215,7 @@ void putCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response&
 }
 
 void getCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const std::string id = leaseId(req);
+    const std::string id = heldLeaseId(ctx, req);
     std::string jobId;
     requireLive(ctx.jobs.check(id, &jobId));
     auto bytes = ctx.files.read(ctx.files.jobFile(jobId, FileStore::kCheckpoint));
@@ -215,7 +224,7 @@ void getCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response&
 }
 
 void putResult(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const std::string id = leaseId(req);
+    const std::string id = heldLeaseId(ctx, req);
     std::string jobId;
     requireLive(ctx.jobs.check(id, &jobId));
     if (!req.has_file("exr") || !req.has_file("png"))
@@ -243,7 +252,7 @@ void putResult(Context& ctx, const httplib::Request& req, httplib::Response& res
 }
 
 void failLease(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const std::string id = leaseId(req);
+    const std::string id = heldLeaseId(ctx, req);
     const nlohmann::json body = parseJsonObject(req);
     rejectUnknownFields(body, {"message"});
     const std::string message = stringField(body, "message", "the worker reported a failure", 2000);

@@ -121,6 +121,15 @@ public:
     // Lifts a quarantine and the failures in a row; false: no such worker.
     bool enableWorker(const std::string& workerId);
 
+    // ---- Worker groups (the scope of worker tokens; the rest is server/worker_tokens.h) ----
+    // The active leases held by workers of the group.
+    std::vector<LeaseRecord> activeGroupLeases(const std::string& group);
+    // Whether a worker of the group holds an active lease, unexpired at nowMs, on a job of the scene.
+    bool groupLeasesScene(const std::string& group, const std::string& sceneId, int64_t nowMs);
+    // Remembers a revoked token by its fingerprint (hex SHA-256); the same one again is a no-op.
+    void addTokenRevocation(const std::string& fingerprint, const std::string& group, int64_t nowMs);
+    std::vector<std::string> revokedTokenFingerprints();
+
 private:
     Database& m_db;
 };

@@ -139,4 +139,39 @@ bool JobRepository::enableWorker(const std::string& workerId) {
                         {workerId}) > 0;
 }
 
+// ---- Worker groups ----
+
+std::vector<LeaseRecord> JobRepository::activeGroupLeases(const std::string& group) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare(std::string("SELECT ") + kLeaseColumns +
+                               " FROM leases WHERE state = 'active' AND "
+                               "worker_id IN (SELECT id FROM workers WHERE token_group = ?)");
+    s.bind(1, group);
+    std::vector<LeaseRecord> out;
+    while (s.step()) out.push_back(readLease(s));
+    return out;
+}
+
+bool JobRepository::groupLeasesScene(const std::string& group, const std::string& sceneId, int64_t nowMs) {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare("SELECT 1 FROM leases l JOIN jobs j ON j.id = l.job_id JOIN workers w ON w.id = l.worker_id "
+                               "WHERE l.state = 'active' AND l.expires_ms > ? AND j.scene_id = ? AND w.token_group = ? "
+                               "LIMIT 1");
+    s.bind(1, nowMs).bind(2, sceneId).bind(3, group);
+    return s.step();
+}
+
+void JobRepository::addTokenRevocation(const std::string& fingerprint, const std::string& group, int64_t nowMs) {
+    m_db.execute("INSERT OR IGNORE INTO revoked_worker_tokens(fingerprint, token_group, revoked_ms) VALUES (?, ?, ?)",
+                 {fingerprint, group, nowMs});
+}
+
+std::vector<std::string> JobRepository::revokedTokenFingerprints() {
+    std::lock_guard lock(m_db.mutex());
+    Statement s = m_db.prepare("SELECT fingerprint FROM revoked_worker_tokens");
+    std::vector<std::string> out;
+    while (s.step()) out.push_back(s.text(0));
+    return out;
+}
+
 }  // namespace pf::server

@@ -6,6 +6,7 @@
 //     ▲                 │                           │
 //     └──lease lost (failed or expired), failures < retry limit──┘──▶ failed (at the limit)
 //   queued | leased | running ──cancel──▶ cancelled
+//   leased | running ──worker revoked──▶ queued (no failure counted: the job did nothing wrong)
 #pragma once
 
 #include <cstdint>
@@ -22,7 +23,7 @@ using api::BatchState;
 using api::JobState;
 
 // What happens to a job.
-enum class JobEvent { kLease, kFirstHeartbeat, kComplete, kLeaseLost, kCancel };
+enum class JobEvent { kLease, kFirstHeartbeat, kComplete, kLeaseLost, kWorkerRevoked, kCancel };
 
 // The state a job in `from` moves to on `event`; nullopt when the event does not apply
 // to that state. failures: the job's failures counting this one (kLeaseLost only).
@@ -41,6 +42,9 @@ constexpr std::optional<JobState> transition(JobState from, JobEvent event, int 
         case JobEvent::kLeaseLost:
             if (live) return failures < retryLimit ? JobState::kQueued : JobState::kFailed;
             return std::nullopt;
+        case JobEvent::kWorkerRevoked:
+            if (live) return JobState::kQueued;
+            return std::nullopt;
         case JobEvent::kCancel:
             if (!api::isFinished(from)) return JobState::kCancelled;
             return std::nullopt;
@@ -58,12 +62,13 @@ enum class LeaseStatus {
 };
 
 // A lease's own state as stored (leases.state): active until the worker completes it
-// (done) or fails it, it runs out (expired) or its job is cancelled. Server-internal:
+// (done) or fails it, it runs out (expired), its job is cancelled or its worker's token
+// is revoked (revoked). Server-internal:
 // the wire knows leases only as live or gone (LeaseStatus).
-enum class LeaseState { kActive, kDone, kFailed, kExpired, kCancelled };
+enum class LeaseState { kActive, kDone, kFailed, kExpired, kCancelled, kRevoked };
 
-inline constexpr LeaseState kAllLeaseStates[] = {LeaseState::kActive, LeaseState::kDone, LeaseState::kFailed,
-                                                 LeaseState::kExpired, LeaseState::kCancelled};
+inline constexpr LeaseState kAllLeaseStates[] = {LeaseState::kActive,  LeaseState::kDone,      LeaseState::kFailed,
+                                                 LeaseState::kExpired, LeaseState::kCancelled, LeaseState::kRevoked};
 
 // The names leases.state holds.
 constexpr std::string_view toString(LeaseState s) {
@@ -73,6 +78,7 @@ constexpr std::string_view toString(LeaseState s) {
         case LeaseState::kFailed: return "failed";
         case LeaseState::kExpired: return "expired";
         case LeaseState::kCancelled: return "cancelled";
+        case LeaseState::kRevoked: return "revoked";
     }
     return "failed";
 }
@@ -95,7 +101,8 @@ constexpr LeaseVerdict judgeLease(LeaseState state, int64_t expiresMs, int64_t n
         case LeaseState::kCancelled: return {LeaseStatus::kCancelled, false};
         case LeaseState::kExpired: return {LeaseStatus::kExpired, false};
         case LeaseState::kDone:
-        case LeaseState::kFailed: return {LeaseStatus::kMovedOn, false};
+        case LeaseState::kFailed:
+        case LeaseState::kRevoked: return {LeaseStatus::kMovedOn, false};
         case LeaseState::kActive: break;
     }
     if (expiresMs <= nowMs) return {LeaseStatus::kExpired, true};

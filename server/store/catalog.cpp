@@ -77,22 +77,23 @@ void Catalog::addSceneUpload(const std::string& uploadHash, const std::string& s
 WorkerRecord Catalog::addWorker(WorkerRecord w) {
     w.id = newWorkerId();
     w.registeredMs = w.lastSeenMs = m_clock.nowMs();
-    m_db.execute("INSERT INTO workers(id, name, egl_device, gl_renderer, software, registered_ms, last_seen_ms) "
-                 "VALUES (?, ?, ?, ?, ?, ?, ?)",
-                 {w.id, w.name, w.eglDevice, w.glRenderer, int64_t(w.software), w.registeredMs, w.lastSeenMs});
+    m_db.execute("INSERT INTO workers(id, name, egl_device, gl_renderer, software, registered_ms, last_seen_ms, "
+                 "token_group) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                 {w.id, w.name, w.eglDevice, w.glRenderer, int64_t(w.software), w.registeredMs, w.lastSeenMs, w.group});
     return w;
 }
 
 namespace {
 
 const char* kWorkerColumns = "id, name, egl_device, gl_renderer, software, registered_ms, last_seen_ms, failures, "
-                             "consecutive_failures, quarantined_until_ms";
+                             "consecutive_failures, quarantined_until_ms, token_group";
 
 WorkerRecord readWorker(const Statement& s) {
     WorkerRecord w{s.text(0), s.text(1), s.text(2), s.text(3), s.integer(4) != 0,
                    s.integer(5), s.integer(6), int(s.integer(7))};
     w.consecutiveFailures = int(s.integer(8));
     if (!s.isNull(9)) w.quarantinedUntilMs = s.integer(9);
+    w.group = s.text(10);
     return w;
 }
 

@@ -27,6 +27,7 @@ struct WorkerRecord {
     int failures = 0;
     int consecutiveFailures = 0;                 // failed leases in a row (a success resets it)
     std::optional<int64_t> quarantinedUntilMs;   // set once it reached the failure limit
+    std::string group = "default";               // the group of the worker token that registered it
 };
 
 class Catalog {

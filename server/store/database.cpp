@@ -124,6 +124,17 @@ const char* const kMigrations[] = {
         upload_hash TEXT PRIMARY KEY,   -- hex SHA-256 of the sorted "path sha256" lines
         scene_id TEXT NOT NULL REFERENCES scenes(id));
     )sql",
+    // 4: worker groups (worker token scope): every worker records the group of the token
+    // that registered it (workers before this migration: group "default", the bare
+    // token's), and revoked worker tokens are remembered by their SHA-256, never the
+    // token itself, so a restart with the same flags keeps them revoked.
+    R"sql(
+    ALTER TABLE workers ADD COLUMN token_group TEXT NOT NULL DEFAULT 'default';
+    CREATE TABLE revoked_worker_tokens (
+        fingerprint TEXT PRIMARY KEY,   -- hex SHA-256 of the token
+        token_group TEXT NOT NULL,
+        revoked_ms INTEGER NOT NULL);
+    )sql",
 };
 
 }  // namespace

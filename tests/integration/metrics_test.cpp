@@ -129,7 +129,7 @@ TEST(Metrics, LeaseAgeWorkersPassTimesAndPhotonRatesFromARealWorker) {
     config.dataDir = dir / "data";
     config.port = 0;
     config.clientTokens = {{"default", kClientToken}};
-    config.workerTokens = {kWorkerToken};
+    config.workerTokens = {{"default", kWorkerToken}};
     config.leaseMs = 2000;
     config.sweepIntervalMs = 100;
     config.threads = 8;

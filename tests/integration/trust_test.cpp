@@ -69,9 +69,10 @@ TEST(Trust, AClientSeesAndActsOnItsOwnJobsAndScenesOnly) {
     EXPECT_EQ(body(admin->Get("/api/v1/scenes"))["scenes"].size(), 1u);
     EXPECT_EQ(statusAndCode(alice->Delete(base.c_str())), "204");
     EXPECT_EQ(statusAndCode(admin->Get(base.c_str())), "404 not_found");
-    // A worker token reads scene files (any owner's) but no client route.
+    // A worker token reads no client route, and no scene file without a lease on it
+    // (worker_scope_test.cpp: with one).
     auto worker = client(server.url, kWorkerToken);
-    EXPECT_EQ(worker->Get(("/api/v1/scenes/" + scene + "/file").c_str())->status, 200);
+    EXPECT_EQ(statusAndCode(worker->Get(("/api/v1/scenes/" + scene + "/file").c_str())), "404 not_found");
     EXPECT_EQ(statusAndCode(worker->Get("/api/v1/jobs")), "403 forbidden");
 }
 

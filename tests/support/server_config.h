@@ -17,7 +17,7 @@ inline server::ServerConfig serverConfig(const std::filesystem::path& dir, const
     c.dataDir = dir / "data";
     c.port = 0;
     c.clientTokens = {{"default", clientToken}};
-    c.workerTokens = {workerToken};
+    c.workerTokens = {{"default", workerToken}};
     c.sweepIntervalMs = 100;
     c.maxUploadBytes = 1 << 20;
     return c;

@@ -24,7 +24,7 @@ struct Api {
         c.dataDir = test::scratchDir(name) / "data";
         c.port = 0;
         c.clientTokens = {{"default", kClientToken}};
-        c.workerTokens = {kWorkerToken};
+        c.workerTokens = {{"default", kWorkerToken}};
         c.maxBatchFrames = maxFrames;
         c.threads = 4;
         c.workerFailureLimit = 3;

@@ -33,6 +33,14 @@ TEST(Transitions, ALostLeaseRequeuesUntilTheRetryLimit) {
         EXPECT_FALSE(transition(s, JobEvent::kLeaseLost, 1, 3)) << api::toString(s) << " holds no lease";
 }
 
+TEST(Transitions, ARevokedWorkersJobIsRequeuedWithoutAFailure) {
+    // Even at the retry limit: the operator revoked the worker, the job did nothing wrong.
+    EXPECT_EQ(transition(JobState::kRunning, JobEvent::kWorkerRevoked, 3, 3), JobState::kQueued);
+    EXPECT_EQ(transition(JobState::kLeased, JobEvent::kWorkerRevoked, 9, 1), JobState::kQueued);
+    for (JobState s : {JobState::kQueued, JobState::kDone, JobState::kFailed, JobState::kCancelled})
+        EXPECT_FALSE(transition(s, JobEvent::kWorkerRevoked)) << api::toString(s) << " holds no lease";
+}
+
 TEST(Transitions, CancelEndsAnyLiveJobAndNoFinishedOne) {
     for (JobState s : api::kAllJobStates)
         EXPECT_EQ(transition(s, JobEvent::kCancel).has_value(), !api::isFinished(s)) << api::toString(s);
@@ -42,7 +50,7 @@ TEST(Transitions, CancelEndsAnyLiveJobAndNoFinishedOne) {
 TEST(Transitions, FinishedIsFinal) {
     for (JobState s : {JobState::kDone, JobState::kFailed, JobState::kCancelled})
         for (JobEvent e : {JobEvent::kLease, JobEvent::kFirstHeartbeat, JobEvent::kComplete, JobEvent::kLeaseLost,
-                           JobEvent::kCancel})
+                           JobEvent::kWorkerRevoked, JobEvent::kCancel})
             EXPECT_FALSE(transition(s, e, 0, 3)) << api::toString(s);
 }
 
@@ -55,7 +63,7 @@ TEST(Transitions, LeaseVerdicts) {
     EXPECT_EQ(judgeLease(L::kExpired, 9999, 0).status, LeaseStatus::kExpired);
     EXPECT_FALSE(judgeLease(L::kExpired, 0, 9999).expireNow) << "expired once, not twice";
     EXPECT_EQ(judgeLease(L::kCancelled, 9999, 0).status, LeaseStatus::kCancelled);
-    for (L moved : {L::kDone, L::kFailed}) EXPECT_EQ(judgeLease(moved, 9999, 0).status, LeaseStatus::kMovedOn);
+    for (L moved : {L::kDone, L::kFailed, L::kRevoked}) EXPECT_EQ(judgeLease(moved, 9999, 0).status, LeaseStatus::kMovedOn);
 }
 
 TEST(Transitions, LeaseStateNamesRoundTrip) {

@@ -1,0 +1,28 @@
+#include "handlers/worker_scope.h"
+
+#include "handlers/api_error.h"
+#include "store/ids.h"
+
+namespace pf::server {
+
+std::string heldLeaseId(Context& ctx, const httplib::Request& req) {
+    const std::string id = pathId(req, 1, isLeaseId, "lease");
+    const std::optional<LeaseRecord> lease = ctx.jobs.lease(id);
+    if (!lease || !groupWorker(ctx, ctx.caller(req), lease->workerId))
+        throw ApiError(404, ErrorCode::kNotFound, "no such lease");
+    return id;
+}
+
+bool groupWorker(Context& ctx, const Caller& caller, const std::string& workerId) {
+    if (!caller.worker) return false;
+    if (caller.everyGroup) return true;
+    const std::optional<WorkerRecord> worker = ctx.catalog.worker(workerId);
+    return worker && caller.inGroup(worker->group);
+}
+
+bool workerMayFetchScene(Context& ctx, const Caller& caller, const std::string& sceneId) {
+    if (!caller.worker) return false;
+    return caller.everyGroup || ctx.jobs.groupLeasesScene(caller.workerGroup, sceneId);
+}
+
+}  // namespace pf::server
