@@ -9,7 +9,7 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # reading uploaded zi
 add_library(photonfarm_server STATIC
   server.cpp serve_main.cpp router.cpp job_state_machine.cpp jobs/job_rows.cpp jobs/job_repository.cpp jobs/job_repository_batches.cpp
   jobs/job_repository_leases.cpp jobs/scheduler.cpp farm_metrics.cpp worker_tokens.cpp
-  store/database.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp store/stored_zip.cpp
+  store/database.cpp store/busy_retry.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp store/stored_zip.cpp
   store/tile_store.cpp
   handlers/api_error.cpp handlers/job_requests.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/batches.cpp
   handlers/workers.cpp handlers/worker_scope.cpp handlers/worker_tokens.cpp handlers/tiles.cpp

@@ -106,8 +106,8 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
             sendError(res, e.status(), e.code(), e.what(), e.details());
         } catch (const StoreError& e) {
             log::error("server", "store: " + std::string(e.what()), {{"method", req.method}, {"path", req.path}});
-            const bool busy = std::string(e.what()).find("locked") != std::string::npos ||
-                              std::string(e.what()).find("busy") != std::string::npos;
+            // Busy by SQLite's result code, after store/busy_retry.h waited it out.
+            const bool busy = e.busy();
             if (busy) res.set_header("Retry-After", "1");
             sendError(res, busy ? 503 : 500, busy ? ErrorCode::kStoreBusy : ErrorCode::kInternal, busy ? "the store is busy" : "internal error");
         } catch (const std::exception& e) {

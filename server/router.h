@@ -47,6 +47,7 @@ Caller identify(const ServerConfig& config, const WorkerTokens& workerTokens, co
 struct Context {
     const ServerConfig& config;
     const Clock& clock;
+    const Database& db;  // for its busy-retry counts (/metrics); the store's use goes through jobs and catalog
     JobStateMachine& jobs;
     Catalog& catalog;
     FileStore& files;

@@ -1,5 +1,6 @@
 #include "server.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -41,7 +42,8 @@ void logRequest(const httplib::Request& req, const httplib::Response& res) {
 
 Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(config)), m_clock(clock) {
     std::filesystem::create_directories(m_config.dataDir);
-    m_db = std::make_unique<Database>(m_config.dataDir / "photonfarm.db");
+    m_db = std::make_unique<Database>(m_config.dataDir / "photonfarm.db",
+                                      BusyRetry::Policy{std::min(50, m_config.storeBusyWaitMs), m_config.storeBusyWaitMs});
     m_files = std::make_unique<FileStore>(m_config.dataDir);
     m_catalog = std::make_unique<Catalog>(*m_db, m_clock);
     m_jobs = std::make_unique<JobStateMachine>(
@@ -49,7 +51,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
                                                    m_config.quarantineMs});
     m_workerTokens = std::make_unique<WorkerTokens>(m_config.workerTokens);
     m_workerTokens->markRevoked(m_jobs->revokedTokenFingerprints());  // revoked before a restart stay revoked
-    m_context.reset(new Context{m_config, m_clock, *m_jobs, *m_catalog, *m_files, *m_workerTokens});
+    m_context.reset(new Context{m_config, m_clock, *m_db, *m_jobs, *m_catalog, *m_files, *m_workerTokens});
     // HTTPS with a certificate and key (PEM), through the OpenSSL support Debian's
     // cpp-httplib is built with; a plain-HTTP request to that port fails its handshake.
     if (!m_config.tlsCert.empty()) {

@@ -73,6 +73,9 @@ struct ServerConfig {
     int workerFailureLimit = 3;       // failed leases in a row before a worker is quarantined
     int64_t quarantineMs = 600'000;   // the quarantine's cool-down
     int sweepIntervalMs = 1000;
+    // A busy store (another connection holds SQLite's lock): how long one statement is
+    // retried before the request gets 503 store_busy (store/busy_retry.h).
+    int storeBusyWaitMs = 5000;
     int previewMinIntervalMs = 250;  // faster previews from one lease get 429
 };
 

@@ -122,6 +122,15 @@ std::string metrics(Context& ctx) {
     out += "photonfarm_http_requests_total " + std::to_string(ctx.requests.load()) + "\n";
     gauge("photonfarm_upload_bytes_total", "Bytes accepted in uploads.", "counter");
     out += "photonfarm_upload_bytes_total " + std::to_string(ctx.uploadBytes.load()) + "\n";
+    const BusyRetry::Stats busy = ctx.db.busyStats();
+    gauge("photonfarm_store_busy_retries_total",
+          "Store statements run again because another connection held SQLite's lock.", "counter");
+    out += "photonfarm_store_busy_retries_total " + std::to_string(busy.retries) + "\n";
+    gauge("photonfarm_store_busy_wait_seconds_total", "Time spent backing off a busy store.", "counter");
+    out += "photonfarm_store_busy_wait_seconds_total " + number(busy.waitedSeconds) + "\n";
+    gauge("photonfarm_store_busy_exhausted_total",
+          "Store statements given up on after every retry (the request got 503 store_busy).", "counter");
+    out += "photonfarm_store_busy_exhausted_total " + std::to_string(busy.exhausted) + "\n";
     farmMetrics(ctx, out, gauge);
     return out;
 }

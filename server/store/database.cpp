@@ -139,9 +139,16 @@ const char* const kMigrations[] = {
 
 }  // namespace
 
-Statement::Statement(sqlite3* db, const std::string& sql) : m_db(db), m_sql(sql) {
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &m_stmt, nullptr) != SQLITE_OK)
-        throw StoreError("Statement: prepare failed: " + std::string(sqlite3_errmsg(db)) + " in: " + sql);
+Statement::Statement(sqlite3* db, BusyRetry& retry, const std::string& sql) : m_db(db), m_retry(retry), m_sql(sql) {
+    // Preparing reads the schema, which a busy store can refuse too.
+    const int rc = m_retry.run([&] {
+        sqlite3_finalize(m_stmt);
+        m_stmt = nullptr;
+        return sqlite3_prepare_v2(db, sql.c_str(), -1, &m_stmt, nullptr);
+    });
+    if (rc != SQLITE_OK)
+        throw StoreError("Statement: prepare failed: " + std::string(sqlite3_errmsg(db)) + " in: " + sql,
+                         sqlite3_extended_errcode(db));
 }
 
 Statement::~Statement() { sqlite3_finalize(m_stmt); }
@@ -155,15 +162,23 @@ Statement& Statement::bind(int index, const SqlValue& value) {
         const auto& s = std::get<std::string>(value);
         rc = sqlite3_bind_text(m_stmt, index, s.data(), int(s.size()), SQLITE_TRANSIENT);
     }
-    if (rc != SQLITE_OK) throw StoreError("Statement: bind failed: " + std::string(sqlite3_errmsg(m_db)));
+    if (rc != SQLITE_OK) throw StoreError("Statement: bind failed: " + std::string(sqlite3_errmsg(m_db)), rc);
     return *this;
 }
 
 bool Statement::step() {
-    const int rc = sqlite3_step(m_stmt);
-    if (rc == SQLITE_ROW) return true;
+    // Busy before the first row: the statement did nothing yet, so it is reset and run again.
+    const int rc = m_gaveRows ? sqlite3_step(m_stmt) : m_retry.run([this] {
+        const int r = sqlite3_step(m_stmt);
+        if (BusyRetry::isBusy(r)) sqlite3_reset(m_stmt);
+        return r;
+    });
+    if (rc == SQLITE_ROW) {
+        m_gaveRows = true;
+        return true;
+    }
     if (rc == SQLITE_DONE) return false;
-    throw StoreError("Statement: " + std::string(sqlite3_errmsg(m_db)) + " in: " + m_sql);
+    throw StoreError("Statement: " + std::string(sqlite3_errmsg(m_db)) + " in: " + m_sql, sqlite3_extended_errcode(m_db));
 }
 
 bool Statement::isNull(int c) const { return sqlite3_column_type(m_stmt, c) == SQLITE_NULL; }
@@ -174,14 +189,15 @@ std::string Statement::text(int c) const {
     return p ? std::string(p, size_t(sqlite3_column_bytes(m_stmt, c))) : std::string();
 }
 
-Database::Database(const std::filesystem::path& file, int busyTimeoutMs) {
+Database::Database(const std::filesystem::path& file, BusyRetry::Policy busy) : m_busy(busy) {
     const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX;
     if (sqlite3_open_v2(file.c_str(), &m_db, flags, nullptr) != SQLITE_OK) {
         std::string why = m_db ? sqlite3_errmsg(m_db) : "out of memory";
         sqlite3_close(m_db);
         throw StoreError("Database: cannot open " + file.string() + ": " + why);
     }
-    sqlite3_busy_timeout(m_db, busyTimeoutMs);
+    sqlite3_extended_result_codes(m_db, 1);
+    sqlite3_busy_timeout(m_db, busy.sqliteTimeoutMs);
     exec("PRAGMA journal_mode=WAL");
     // NORMAL in WAL mode: a committed transaction survives a killed process (the WAL
     // is in the OS cache); only a power loss may drop the last ones.
@@ -193,12 +209,17 @@ Database::Database(const std::filesystem::path& file, int busyTimeoutMs) {
 Database::~Database() { sqlite3_close(m_db); }
 
 void Database::exec(const std::string& sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(m_db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-        std::string why = err ? err : "unknown error";
+    // BEGIN IMMEDIATE and COMMIT are where a second writer is met: either did nothing
+    // when busy, so it is run again.
+    std::string why;
+    const int rc = m_busy.run([&] {
+        char* err = nullptr;
+        const int r = sqlite3_exec(m_db, sql.c_str(), nullptr, nullptr, &err);
+        why = err ? err : "unknown error";
         sqlite3_free(err);
-        throw StoreError("Database::exec(): " + why);
-    }
+        return r;
+    });
+    if (rc != SQLITE_OK) throw StoreError("Database::exec(): " + why + " in: " + sql.substr(0, 80), sqlite3_extended_errcode(m_db));
 }
 
 int Database::execute(const std::string& sql, const std::vector<SqlValue>& params) {

@@ -1,7 +1,8 @@
 // SQLite behind a small RAII layer: one connection in WAL mode with a busy timeout,
 // prepared statements with positional binding, transactions as scope guards, and a
-// versioned schema applied by migrations (migrations.cpp). Failures raise StoreError
-// with SQLite's message and the statement that failed.
+// versioned schema applied by migrations (the list in database.cpp). Failures raise
+// StoreError with SQLite's message, its result code and the statement that failed; a
+// busy or locked answer is retried first (store/busy_retry.h).
 #pragma once
 
 #include <sqlite3.h>
@@ -15,18 +16,26 @@
 #include <variant>
 #include <vector>
 
+#include "store/busy_retry.h"
+
 namespace pf::server {
 
 class StoreError : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    explicit StoreError(const std::string& what, int sqliteCode = 0) : std::runtime_error(what), m_code(sqliteCode) {}
+    int sqliteCode() const { return m_code; }  // SQLite's extended result code; 0: not from SQLite
+    // Another connection held the lock past every retry: try again later (503).
+    bool busy() const { return BusyRetry::isBusy(m_code); }
+
+private:
+    int m_code;
 };
 
 using SqlValue = std::variant<std::nullptr_t, int64_t, double, std::string>;
 
 class Statement {
 public:
-    Statement(sqlite3* db, const std::string& sql);
+    Statement(sqlite3* db, BusyRetry& retry, const std::string& sql);
     ~Statement();
     Statement(const Statement&) = delete;
     Statement& operator=(const Statement&) = delete;
@@ -42,20 +51,22 @@ public:
 
 private:
     sqlite3* m_db;
+    BusyRetry& m_retry;
     sqlite3_stmt* m_stmt = nullptr;
     std::string m_sql;
+    bool m_gaveRows = false;  // a busy answer after a row cannot be retried
 };
 
 class Database {
 public:
     // Opens (creating) the file, sets WAL, synchronous=NORMAL, foreign keys and the busy
     // timeout, then applies any migration the file has not seen.
-    explicit Database(const std::filesystem::path& file, int busyTimeoutMs = 5000);
+    explicit Database(const std::filesystem::path& file, BusyRetry::Policy busy = {});
     ~Database();
     Database(const Database&) = delete;
     Database& operator=(const Database&) = delete;
 
-    Statement prepare(const std::string& sql) { return Statement(m_db, sql); }
+    Statement prepare(const std::string& sql) { return Statement(m_db, m_busy, sql); }
     void exec(const std::string& sql);
     // Runs sql with the parameters; returns how many rows it changed.
     int execute(const std::string& sql, const std::vector<SqlValue>& params = {});
@@ -65,9 +76,11 @@ public:
 
     // Serialises all use of the connection; a Transaction holds it.
     std::recursive_mutex& mutex() { return m_mutex; }
+    BusyRetry::Stats busyStats() const { return m_busy.stats(); }
 
 private:
     void migrate();
+    BusyRetry m_busy;
     sqlite3* m_db = nullptr;
     std::recursive_mutex m_mutex;
 };

@@ -1,0 +1,141 @@
+// A busy store (issue 16, store/busy_retry.h) on a real SQLite file: a second
+// connection, as an operator's sqlite3 shell or a backup would, holds the write lock.
+// Held briefly, a lease and a heartbeat wait and then happen exactly once with every
+// event; held past the bound, the call fails as busy (by SQLite's result code) and
+// changes nothing, and the retries are counted.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <chrono>
+#include <thread>
+
+#include "job_state_machine.h"
+#include "store/catalog.h"
+#include "store/database.h"
+#include "support/test_paths.h"
+
+namespace pf::server {
+namespace {
+
+using namespace std::chrono;
+const std::string kScene(64, 'c');
+
+// A second connection to the same file holding the write lock (BEGIN IMMEDIATE) until
+// release() or its destructor.
+class LockHolder {
+public:
+    explicit LockHolder(const std::filesystem::path& file) {
+        EXPECT_EQ(sqlite3_open(file.c_str(), &m_db), SQLITE_OK);
+        EXPECT_EQ(sqlite3_exec(m_db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+    }
+    ~LockHolder() {
+        if (m_thread.joinable()) m_thread.join();
+        release();
+        sqlite3_close(m_db);
+    }
+    void release() {
+        if (m_held.exchange(false)) sqlite3_exec(m_db, "COMMIT", nullptr, nullptr, nullptr);
+    }
+    void releaseAfter(milliseconds delay) {
+        m_thread = std::thread([this, delay] {
+            std::this_thread::sleep_for(delay);
+            release();
+        });
+    }
+
+private:
+    sqlite3* m_db = nullptr;
+    std::atomic<bool> m_held{true};
+    std::thread m_thread;
+};
+
+struct Store {
+    explicit Store(const std::string& name, int maxWaitMs)
+        : dir(test::scratchDir(name)), db(dir / "photonfarm.db", {10, maxWaitMs}), catalog(db, clock),
+          jobs(db, clock, {10'000, 3}) {
+        SceneRecord s;
+        s.id = kScene;
+        s.format = "glb";
+        catalog.addScene(s);
+        worker = catalog.addWorker({"", "w"}).id;
+    }
+    int count(const std::string& sql) {
+        Statement s = db.prepare(sql);
+        s.step();
+        return int(s.integer(0));
+    }
+    std::filesystem::path dir;
+    ManualClock clock;
+    Database db;
+    Catalog catalog;
+    JobStateMachine jobs;
+    std::string worker;
+};
+
+double secondsSince(steady_clock::time_point t) { return duration<double>(steady_clock::now() - t).count(); }
+
+TEST(BusyStore, ALockHeldBrieflyDelaysALeaseAndAHeartbeatButEachHappensOnce) {
+    Store st("busy_brief", 5000);
+    const std::string job = st.jobs.create({kScene, "j", 0, {}, 4, ""}).first.id;
+    {
+        LockHolder other(st.dir / "photonfarm.db");
+        other.releaseAfter(400ms);
+        const auto start = steady_clock::now();
+        auto lease = st.jobs.leaseNext(st.worker);
+        ASSERT_TRUE(lease);
+        EXPECT_GE(secondsSince(start), 0.35) << "it waited for the other connection";
+    }
+    const uint64_t retries = st.db.busyStats().retries;
+    EXPECT_GT(retries, 0u);
+    EXPECT_GT(st.db.busyStats().waitedSeconds, 0.2);
+    EXPECT_EQ(st.db.busyStats().exhausted, 0u);
+    EXPECT_FALSE(st.jobs.leaseNext(st.worker)) << "one job, one lease";
+    EXPECT_EQ(st.count("SELECT COUNT(*) FROM leases"), 1);
+    const std::string lease = st.jobs.activeLeaseList().at(0).id;
+    {
+        LockHolder other(st.dir / "photonfarm.db");
+        other.releaseAfter(300ms);
+        EXPECT_EQ(st.jobs.heartbeat(lease, 2, 0.5), LeaseStatus::kOk);
+    }
+    EXPECT_GT(st.db.busyStats().retries, retries);
+    // queued, leased, running and one progress event: none lost, none twice.
+    std::vector<std::string> types;
+    for (const auto& e : st.jobs.eventsAfter(job, 0)) types.push_back(e.type);
+    EXPECT_EQ(types, (std::vector<std::string>{"state", "state", "state", "progress"}));
+    EXPECT_EQ(st.jobs.job(job)->passesDone, 2);
+}
+
+TEST(BusyStore, ALockHeldPastTheBoundIsABusyErrorThatChangesNothing) {
+    Store st("busy_long", 300);
+    const std::string job = st.jobs.create({kScene, "j", 0, {}, 4, ""}).first.id;
+    {
+        LockHolder other(st.dir / "photonfarm.db");
+        const auto start = steady_clock::now();
+        try {
+            st.jobs.leaseNext(st.worker);
+            ADD_FAILURE() << "leased through a held lock";
+        } catch (const StoreError& e) {
+            EXPECT_TRUE(e.busy()) << e.what() << " (code " << e.sqliteCode() << ")";
+            EXPECT_EQ(e.sqliteCode() & 0xff, SQLITE_BUSY);
+        }
+        EXPECT_GE(secondsSince(start), 0.29);
+        EXPECT_LT(secondsSince(start), 3.0) << "the wait is bounded";
+        EXPECT_EQ(st.db.busyStats().exhausted, 1u);
+    }
+    EXPECT_EQ(st.jobs.job(job)->state, JobState::kQueued);
+    EXPECT_EQ(st.count("SELECT COUNT(*) FROM leases"), 0);
+    EXPECT_EQ(st.jobs.eventsAfter(job, 0).size(), 1u) << "only the queued event";
+    ASSERT_TRUE(st.jobs.leaseNext(st.worker)) << "the store works again once the lock is gone";
+    EXPECT_EQ(st.count("SELECT COUNT(*) FROM leases"), 1);
+    // Another error is not busy.
+    try {
+        st.db.execute("INSERT INTO no_such_table VALUES (1)");
+        ADD_FAILURE();
+    } catch (const StoreError& e) {
+        EXPECT_FALSE(e.busy()) << e.what();
+        EXPECT_EQ(e.sqliteCode(), SQLITE_ERROR);
+    }
+}
+
+}  // namespace
+}  // namespace pf::server
