@@ -59,6 +59,7 @@ namespace pf::api {
     X(kTooManyJobs, "too_many_jobs")                 \
     X(kQueueFull, "queue_full")                      \
     X(kStoreBusy, "store_busy")                      \
+    X(kInsufficientStorage, "insufficient_storage")  \
     X(kShuttingDown, "shutting_down")                \
     X(kUnknownBatch, "unknown_batch")                \
     X(kNoCameras, "no_cameras")                      \

@@ -17,8 +17,11 @@ info:
     request 422 unknown_worker. The admin revokes a group (POST
     /api/v1/worker-tokens/{name}/revoke): its tokens answer 401 from then on (also after
     a restart) and its workers' leases go back to the queue at once.
-    Limits answer 429 (a client's active jobs) or 503 (the queue is full, or the server is
-    shutting down), both with Retry-After.
+    Limits answer 429 (a client's active jobs) or 503 (the queue is full, the server is
+    shutting down, or store_busy: another connection held the SQLite lock past the
+    retries), all with Retry-After. A data directory that cannot be written (full,
+    failing, read-only) answers writes with 507 insufficient_storage and Retry-After;
+    the request changed nothing and reads are still served.
     The server also serves the browser client (the files of web/, or --web DIR) at "/"
     as static files; those are not API routes and are not listed here.
 servers:
@@ -61,6 +64,7 @@ paths:
               properties:
                 file: {type: array, minItems: 1, items: {type: string, contentMediaType: application/octet-stream}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Stored, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '200': {description: 'Already stored (same content hash, or the same file set)', content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '400': {$ref: '#/components/responses/Error'}
@@ -122,6 +126,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/JobCreate'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Queued, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '200': {description: Replayed by Idempotency-Key, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '400': {$ref: '#/components/responses/Error'}
@@ -167,6 +172,7 @@ paths:
       summary: Delete a job, its events and files (a running job is cancelled on the worker's next heartbeat)
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Deleted}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
@@ -178,6 +184,7 @@ paths:
       operationId: cancelJob
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Cancelled, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -269,6 +276,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/BatchCreate'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Queued, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
         '200': {description: Replayed by Idempotency-Key, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
         '400': {$ref: '#/components/responses/Error'}
@@ -303,6 +311,7 @@ paths:
       summary: Delete a batch with its jobs, events and files (running frames are cancelled on their next heartbeat)
       parameters: [{$ref: '#/components/parameters/BatchId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Deleted}
         '404': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -314,6 +323,7 @@ paths:
       summary: Cancel every frame not yet finished
       parameters: [{$ref: '#/components/parameters/BatchId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Cancelled, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -367,6 +377,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/WorkerRegistration'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Registered, content: {application/json: {schema: {$ref: '#/components/schemas/Worker'}}}}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -388,6 +399,7 @@ paths:
       summary: Lift a quarantine and forget the worker's failures in a row
       parameters: [{$ref: '#/components/parameters/WorkerId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Enabled, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerStatus'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -414,6 +426,7 @@ paths:
       security: [{adminToken: []}]
       parameters: [{name: name, in: path, required: true, schema: {type: string, pattern: '^[A-Za-z0-9._-]{1,64}$'}}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Revoked, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerGroupRevocation'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -428,6 +441,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/LeaseRequest'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: A lease, content: {application/json: {schema: {$ref: '#/components/schemas/Lease'}}}}
         '204': {description: No work}
         '400': {$ref: '#/components/responses/Error'}
@@ -448,6 +462,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/Heartbeat'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: 'Extended; cancel: true when the job was cancelled', content: {application/json: {schema: {$ref: '#/components/schemas/HeartbeatReply'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -466,6 +481,7 @@ paths:
         required: true
         content: {image/png: {schema: {type: string, contentMediaType: image/png}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Stored; a tile event is appended}
         '400': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -491,6 +507,7 @@ paths:
         required: true
         content: {application/octet-stream: {schema: {$ref: '#/components/schemas/TileSet'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Stored; a tiles event is appended}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
@@ -511,6 +528,7 @@ paths:
         description: 'Little-endian (api/checkpoint.h): "PFCK", u32 version 3, u32 width, u32 height, u32 passes, f32 photonRadius, u32 sppmLayers (0..65), f32 evenSum[w*h*3], f32 oddSum[w*h*3], f32 sppm[sppmLayers*2*w*h*8] (SPPM per-pixel statistics). Version 2 (no sppmLayers, no sppm block) is accepted too.'
         content: {application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Stored, content: {application/json: {schema: {type: object, properties: {passes: {type: integer}}}}}}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
@@ -551,6 +569,7 @@ paths:
                 png: {type: string, contentMediaType: image/png}
                 summary: {type: object, properties: {passes: {type: integer}, errorEstimate: {type: [number, 'null']}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Stored; the job is done}
         '400': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -570,6 +589,7 @@ paths:
         required: true
         content: {application/json: {schema: {type: object, additionalProperties: false, properties: {message: {type: string, maxLength: 2000}}}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Recorded}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
@@ -632,6 +652,11 @@ components:
       headers:
         Retry-After: {schema: {type: integer}}
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+    InsufficientStorage:
+      description: 'The data directory cannot be written now (insufficient_storage: full, failing or read-only). The request changed nothing (no half-written result, checkpoint, tile or scene is visible; transactions roll back); reads are still served; the same request succeeds once the disk takes writes again: retry after Retry-After seconds'
+      headers:
+        Retry-After: {schema: {type: integer}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     TooMany:
       description: 'Over a limit of this client (too_many_jobs: its queued and running jobs): retry after Retry-After seconds'
       headers:
@@ -646,7 +671,7 @@ components:
           type: object
           required: [code, message, details]
           properties:
-            code: {type: string, description: 'api/error_code.h', enum: [invalid_json, unknown_field, missing_field, wrong_type, invalid_parameter, invalid_header, invalid_settings, out_of_range, limit_exceeded, invalid_label, too_many_labels, empty_body, missing_part, bad_request, http_error, method_not_allowed, invalid_scene, unknown_scene, too_large, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, unauthorized, forbidden, not_found, conflict, not_ready, job_cancelled, lease_expired, lease_ended, unknown_worker, worker_quarantined, too_many_previews, too_many_tiles, invalid_tiles, invalid_png, invalid_exr, invalid_checkpoint, too_many_jobs, queue_full, store_busy, shutting_down, unknown_batch, no_cameras, unknown_camera, no_animations, unknown_animation, invalid_frames, no_frames, too_many_frames, internal]}
+            code: {type: string, description: 'api/error_code.h', enum: [invalid_json, unknown_field, missing_field, wrong_type, invalid_parameter, invalid_header, invalid_settings, out_of_range, limit_exceeded, invalid_label, too_many_labels, empty_body, missing_part, bad_request, http_error, method_not_allowed, invalid_scene, unknown_scene, too_large, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, unauthorized, forbidden, not_found, conflict, not_ready, job_cancelled, lease_expired, lease_ended, unknown_worker, worker_quarantined, too_many_previews, too_many_tiles, invalid_tiles, invalid_png, invalid_exr, invalid_checkpoint, too_many_jobs, queue_full, store_busy, insufficient_storage, shutting_down, unknown_batch, no_cameras, unknown_camera, no_animations, unknown_animation, invalid_frames, no_frames, too_many_frames, internal]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
     RenderSettings:

@@ -106,6 +106,17 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
             sendError(res, e.status(), e.code(), e.what(), e.details());
         } catch (const StoreError& e) {
             log::error("server", "store: " + std::string(e.what()), {{"method", req.method}, {"path", req.path}});
+            if (e.unwritable()) {
+                // A full, failing or read-only data directory: this request changed
+                // nothing; reads are still served and the same request succeeds once
+                // the disk takes writes again.
+                res.set_header("Retry-After", "10");
+                sendError(res, 507, ErrorCode::kInsufficientStorage,
+                          "the data directory cannot be written now (full, failing or read-only); nothing was changed, "
+                          "retry later",
+                          {{"sqliteCode", e.sqliteCode()}, {"errno", e.errnoValue()}});
+                return;
+            }
             // Busy by SQLite's result code, after store/busy_retry.h waited it out.
             const bool busy = e.busy();
             if (busy) res.set_header("Retry-After", "1");

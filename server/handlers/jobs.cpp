@@ -87,7 +87,10 @@ JobRecord findJob(Context& ctx, const httplib::Request& req) {
 void serveFile(Context& ctx, const httplib::Request& req, httplib::Response& res, std::string_view name,
                const char* contentType) {
     const JobRecord job = findJob(ctx, req);
-    auto bytes = ctx.files.read(ctx.files.jobFile(job.id, name));
+    // A result is the job's once the store recorded it (the job is done): files written
+    // for an upload the store then refused (a full disk) stay invisible.
+    const bool result = name == FileStore::kResultExr || name == FileStore::kResultPng;
+    auto bytes = result && !job.hasResult ? std::nullopt : ctx.files.read(ctx.files.jobFile(job.id, name));
     if (!bytes) throw ApiError(404, ErrorCode::kNotReady, std::string(name) + " is not available yet", {{"state", std::string(api::toString(job.state))}});
     res.set_content(*bytes, contentType);
 }

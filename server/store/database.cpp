@@ -1,6 +1,14 @@
 #include "store/database.h"
 
+#include <cerrno>
+
 namespace pf::server {
+
+bool StoreError::unwritable() const {
+    const int primary = m_code & 0xff;
+    return primary == SQLITE_FULL || primary == SQLITE_IOERR || primary == SQLITE_READONLY || m_errno == ENOSPC ||
+           m_errno == EDQUOT || m_errno == EIO || m_errno == EROFS;
+}
 namespace {
 
 // Schema migrations, in order; the migrations table records which ran. Append only:

@@ -20,15 +20,24 @@
 
 namespace pf::server {
 
+// A failure of the store: SQLite's (with its extended result code) or of a file of the
+// data directory (with errno).
 class StoreError : public std::runtime_error {
 public:
-    explicit StoreError(const std::string& what, int sqliteCode = 0) : std::runtime_error(what), m_code(sqliteCode) {}
-    int sqliteCode() const { return m_code; }  // SQLite's extended result code; 0: not from SQLite
+    explicit StoreError(const std::string& what, int sqliteCode = 0, int errnoValue = 0)
+        : std::runtime_error(what), m_code(sqliteCode), m_errno(errnoValue) {}
+    int sqliteCode() const { return m_code; }  // 0: not from SQLite
+    int errnoValue() const { return m_errno; }  // 0: not from a system call
     // Another connection held the lock past every retry: try again later (503).
     bool busy() const { return BusyRetry::isBusy(m_code); }
+    // The data directory cannot be written now: full (SQLITE_FULL, ENOSPC, EDQUOT), an
+    // I/O error (SQLITE_IOERR, EIO) or read-only (SQLITE_READONLY, EROFS). Nothing was
+    // changed (transactions roll back, files are replaced whole or not at all), and the
+    // same request succeeds once the disk is writable again (507, server/router.cpp).
+    bool unwritable() const;
 
 private:
-    int m_code;
+    int m_code, m_errno;
 };
 
 using SqlValue = std::variant<std::nullptr_t, int64_t, double, std::string>;

@@ -60,6 +60,8 @@ uint32_t TileStore::put(const std::string& jobId, const api::TileSetHeader& head
     }
     tiles->tileSize = header.tileSize;
     const uint32_t version = tiles->version + 1;
+    // Each tile is written whole or not at all; when the disk refuses one, those written
+    // before it keep this version (no later upload reuses it) and nothing is announced.
     for (const auto& r : records) {
         std::string file;
         for (uint32_t v : {version, header.pass, header.tileSize}) api::putU32(file, v);
@@ -67,8 +69,8 @@ uint32_t TileStore::put(const std::string& jobId, const api::TileSetHeader& head
         file.append(r.data);
         m_files.writeAtomic(dir / tileName(r.tx, r.ty), file);
         tiles->tiles[{r.tx, r.ty}] = {version, header.pass};
+        tiles->version = version;
     }
-    tiles->version = version;
     announce(version);
     return version;
 }

@@ -12,6 +12,10 @@ add_dependencies(tile_service_tests photonfarm)
 # Worker tokens scoped to their group's leases, and revocation (in-process server).
 photonfarm_add_test(worker_scope_tests LABEL integration SOURCES worker_scope_test.cpp)
 target_link_libraries(worker_scope_tests PRIVATE photonfarm_server)
+# The store at its edges: busy (a second SQLite connection) and full (a filled tmpfs;
+# skipped without root to mount it).
+photonfarm_add_test(store_faults_tests LABEL integration SOURCES store_faults_test.cpp)
+target_link_libraries(store_faults_tests PRIVATE photonfarm_server)
 photonfarm_add_test(metrics_tests LABEL integration SOURCES metrics_test.cpp)
 target_link_libraries(metrics_tests PRIVATE photonfarm_server)
 add_dependencies(metrics_tests photonfarm)

@@ -7,11 +7,11 @@
 #include <sqlite3.h>
 
 #include <chrono>
-#include <thread>
 
 #include "job_state_machine.h"
 #include "store/catalog.h"
 #include "store/database.h"
+#include "support/sqlite_lock_holder.h"
 #include "support/test_paths.h"
 
 namespace pf::server {
@@ -19,35 +19,6 @@ namespace {
 
 using namespace std::chrono;
 const std::string kScene(64, 'c');
-
-// A second connection to the same file holding the write lock (BEGIN IMMEDIATE) until
-// release() or its destructor.
-class LockHolder {
-public:
-    explicit LockHolder(const std::filesystem::path& file) {
-        EXPECT_EQ(sqlite3_open(file.c_str(), &m_db), SQLITE_OK);
-        EXPECT_EQ(sqlite3_exec(m_db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
-    }
-    ~LockHolder() {
-        if (m_thread.joinable()) m_thread.join();
-        release();
-        sqlite3_close(m_db);
-    }
-    void release() {
-        if (m_held.exchange(false)) sqlite3_exec(m_db, "COMMIT", nullptr, nullptr, nullptr);
-    }
-    void releaseAfter(milliseconds delay) {
-        m_thread = std::thread([this, delay] {
-            std::this_thread::sleep_for(delay);
-            release();
-        });
-    }
-
-private:
-    sqlite3* m_db = nullptr;
-    std::atomic<bool> m_held{true};
-    std::thread m_thread;
-};
 
 struct Store {
     explicit Store(const std::string& name, int maxWaitMs)
@@ -78,7 +49,7 @@ TEST(BusyStore, ALockHeldBrieflyDelaysALeaseAndAHeartbeatButEachHappensOnce) {
     Store st("busy_brief", 5000);
     const std::string job = st.jobs.create({kScene, "j", 0, {}, 4, ""}).first.id;
     {
-        LockHolder other(st.dir / "photonfarm.db");
+        test::SqliteLockHolder other(st.dir / "photonfarm.db");
         other.releaseAfter(400ms);
         const auto start = steady_clock::now();
         auto lease = st.jobs.leaseNext(st.worker);
@@ -93,7 +64,7 @@ TEST(BusyStore, ALockHeldBrieflyDelaysALeaseAndAHeartbeatButEachHappensOnce) {
     EXPECT_EQ(st.count("SELECT COUNT(*) FROM leases"), 1);
     const std::string lease = st.jobs.activeLeaseList().at(0).id;
     {
-        LockHolder other(st.dir / "photonfarm.db");
+        test::SqliteLockHolder other(st.dir / "photonfarm.db");
         other.releaseAfter(300ms);
         EXPECT_EQ(st.jobs.heartbeat(lease, 2, 0.5), LeaseStatus::kOk);
     }
@@ -109,7 +80,7 @@ TEST(BusyStore, ALockHeldPastTheBoundIsABusyErrorThatChangesNothing) {
     Store st("busy_long", 300);
     const std::string job = st.jobs.create({kScene, "j", 0, {}, 4, ""}).first.id;
     {
-        LockHolder other(st.dir / "photonfarm.db");
+        test::SqliteLockHolder other(st.dir / "photonfarm.db");
         const auto start = steady_clock::now();
         try {
             st.jobs.leaseNext(st.worker);
