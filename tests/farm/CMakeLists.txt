@@ -7,3 +7,11 @@ add_test(NAME Farm.LostHosts COMMAND ${PHOTONFARM_PYTHON3} ${CMAKE_CURRENT_SOURC
 set_tests_properties(Farm.LostHosts PROPERTIES
   LABELS farm TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "PHOTONFARM_SERVER=$<TARGET_FILE:photonfarm-server>;PHOTONFARM_BIN=$<TARGET_FILE:photonfarm>;PHOTONFARM_SCENE=${PROJECT_SOURCE_DIR}/scenes/cornell_box.glb;PHOTONFARM_ARTIFACTS=${PROJECT_BINARY_DIR}/farm-artifacts")
+
+# Faults at scale (fault_run_test.cpp): workers and the server killed, workers stopped
+# past the lease, a busy store and (with root, on a tmpfs) a full disk, injected at
+# random while small jobs run; every job done once and equal to the CLI's render. The
+# quick run (12 faults) is part of the suite; tests/farm/fault-run is the long one.
+photonfarm_add_test(fault_run_tests LABEL integration SOURCES fault_run_test.cpp)
+target_link_libraries(fault_run_tests PRIVATE photonfarm_server)
+add_dependencies(fault_run_tests photonfarm photonfarm-server)

@@ -7,13 +7,7 @@
 // takes the same requests again by itself once space returns.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <sys/mount.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 
 #include <httplib.h>
 #include <nlohmann/json.hpp>
@@ -24,6 +18,7 @@
 #include "server.h"
 #include "support/http_client.h"
 #include "support/server_config.h"
+#include "support/small_disk.h"
 #include "support/sqlite_lock_holder.h"
 #include "support/test_paths.h"
 
@@ -85,42 +80,6 @@ TEST(StoreFaults, ABusyStoreDelaysOrRefusesWith503AndTheRetryMakesOneJob) {
     EXPECT_EQ(test::body(c->Get("/api/v1/jobs"))["jobs"].size(), 2u);
 }
 
-// A tmpfs of some megabytes at a folder for one test, unmounted at its end; mounted is
-// false (and why says why) where this process may not mount one.
-struct SmallDisk {
-    SmallDisk(std::filesystem::path at, int megabytes) : dir(std::move(at)) {
-        std::filesystem::create_directories(dir);
-        if (geteuid() != 0) {
-            why = "needs root (this test runs as uid " + std::to_string(geteuid()) + ")";
-            return;
-        }
-        const std::string size = "size=" + std::to_string(megabytes) + "m";
-        if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, size.c_str()) != 0) {
-            why = std::string("failed: ") + std::strerror(errno);
-            return;
-        }
-        mounted = true;
-    }
-    ~SmallDisk() {
-        if (mounted) ::umount2(dir.c_str(), MNT_DETACH);
-    }
-    // Writes a filler file until the disk refuses even one byte.
-    void fill() {
-        const int fd = ::open((dir / "filler").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        ASSERT_GE(fd, 0);
-        const std::string chunk(1 << 16, 'x');
-        for (size_t size : {size_t(1) << 16, size_t(4096), size_t(1)})
-            while (::write(fd, chunk.data(), size) == ssize_t(size)) {}
-        EXPECT_EQ(errno, ENOSPC);
-        ::close(fd);
-    }
-    void makeRoom() { std::filesystem::remove(dir / "filler"); }
-
-    std::filesystem::path dir;
-    bool mounted = false;
-    std::string why;
-};
-
 const nlohmann::json kSettings = {{"width", 33}, {"height", 25}, {"passes", 4}, {"photons", 0}};
 
 std::string checkpoint(int passes) {
@@ -156,7 +115,7 @@ int temporaryFiles(const std::filesystem::path& folder) {
 
 TEST(StoreFaults, AFullDiskAnswers507KeepsJobsWholeServesReadsAndRecovers) {
     const auto dir = test::scratchDir("store_full_disk");
-    SmallDisk disk(dir / "disk", 16);
+    test::SmallDisk disk(dir / "disk", 16);
     if (!disk.mounted) GTEST_SKIP() << "a full disk is a filled 16 MB tmpfs, and mounting one " << disk.why;
     ServerConfig config = test::serverConfig(dir, kClient, kWorker);
     config.dataDir = disk.dir / "data";
@@ -180,7 +139,7 @@ TEST(StoreFaults, AFullDiskAnswers507KeepsJobsWholeServesReadsAndRecovers) {
     ASSERT_EQ(statusAndCode(w->Post(base + "/tiles", tileSet(1), "application/octet-stream")), "204");
     const std::string tilesBefore = c->Get("/api/v1/jobs/" + job + "/tiles?since=0")->body;
 
-    disk.fill();
+    ASSERT_TRUE(disk.fill());
     // Each write that needs new room is refused with 507, the error body and Retry-After.
     auto refused = [&](const httplib::Result& r, const std::string& what) {
         EXPECT_EQ(statusAndCode(r), "507 insufficient_storage") << what << ": " << (r ? r->body : "");

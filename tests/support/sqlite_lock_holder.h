@@ -18,6 +18,7 @@ class SqliteLockHolder {
 public:
     explicit SqliteLockHolder(const std::filesystem::path& file) {
         EXPECT_EQ(sqlite3_open(file.c_str(), &m_db), SQLITE_OK);
+        sqlite3_busy_timeout(m_db, 10'000);  // the server may hold the lock for a moment
         EXPECT_EQ(sqlite3_exec(m_db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
     }
     ~SqliteLockHolder() {
