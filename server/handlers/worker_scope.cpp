@@ -15,9 +15,8 @@ std::string heldLeaseId(Context& ctx, const httplib::Request& req) {
 
 bool groupWorker(Context& ctx, const Caller& caller, const std::string& workerId) {
     if (!caller.worker) return false;
-    if (caller.everyGroup) return true;
     const std::optional<WorkerRecord> worker = ctx.catalog.worker(workerId);
-    return worker && caller.inGroup(worker->group);
+    return worker && caller.inGroup(worker->group);  // inGroup: any group under --no-auth
 }
 
 bool workerMayFetchScene(Context& ctx, const Caller& caller, const std::string& sceneId) {
