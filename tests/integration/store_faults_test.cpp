@@ -4,9 +4,13 @@
 // job. A full disk (a small tmpfs as the data directory, filled during a job: mounting
 // needs root, so the test is skipped without it) answers writes with 507 and
 // Retry-After, never shows half a checkpoint, tile or result, keeps serving reads, and
-// takes the same requests again by itself once space returns.
+// takes the same requests again by itself once space returns; a read-only remount is
+// refused the same way (EROFS) and keeps the last whole file.
 #include <gtest/gtest.h>
 
+#include <sys/mount.h>
+
+#include <cerrno>
 #include <chrono>
 
 #include <httplib.h>
@@ -16,6 +20,7 @@
 #include "api/tile_set.h"
 #include "job_state_machine.h"
 #include "server.h"
+#include "store/file_store.h"
 #include "support/http_client.h"
 #include "support/server_config.h"
 #include "support/small_disk.h"
@@ -191,6 +196,34 @@ TEST(StoreFaults, AFullDiskAnswers507KeepsJobsWholeServesReadsAndRecovers) {
     for (const auto& e : server.jobs().eventsAfter(job, 0))
         if (e.type == "state") states.push_back(e.data.value("state", ""));
     EXPECT_EQ(states, (std::vector<std::string>{"queued", "leased", "running", "done"}));
+}
+
+TEST(StoreFaults, AReadOnlyDataDirectoryIsUnwritableAndKeepsTheLastFile) {
+    const auto dir = test::scratchDir("store_read_only");
+    test::SmallDisk disk(dir / "disk", 4);
+    if (!disk.mounted) GTEST_SKIP() << "a read-only data directory is a tmpfs remounted read-only, and mounting one " << disk.why;
+    FileStore files(disk.dir / "data");
+    const auto checkpoint = files.jobFile("job_0123456789abcdef", FileStore::kCheckpoint);
+    files.writeAtomic(checkpoint, "first");
+    ASSERT_EQ(::mount("tmpfs", disk.dir.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr), 0) << std::strerror(errno);
+    try {
+        files.writeAtomic(checkpoint, "second");
+        ADD_FAILURE() << "wrote to a read-only disk";
+    } catch (const StoreError& e) {
+        EXPECT_EQ(e.errnoValue(), EROFS) << e.what();
+        EXPECT_TRUE(e.unwritable()) << e.what();
+    }
+    EXPECT_EQ(files.read(checkpoint), "first");
+    ASSERT_EQ(::mount("tmpfs", disk.dir.c_str(), "tmpfs", MS_REMOUNT, nullptr), 0) << std::strerror(errno);
+    files.writeAtomic(checkpoint, "second");
+    EXPECT_EQ(files.read(checkpoint), "second") << "writable again: the same write succeeds";
+    // Another failure is no full disk: a folder where a file is.
+    try {
+        files.writeAtomic(checkpoint / "below", "x");
+        ADD_FAILURE();
+    } catch (const StoreError& e) {
+        EXPECT_FALSE(e.unwritable()) << e.what();
+    }
 }
 
 }  // namespace
