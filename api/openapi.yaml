@@ -630,7 +630,7 @@ paths:
       security: []
       responses:
         '200':
-          description: 'Prometheus text: photonfarm_queue_depth, photonfarm_jobs{state}, photonfarm_leases_active, photonfarm_workers_registered, photonfarm_http_requests_total, photonfarm_upload_bytes_total, photonfarm_store_busy_retries_total, photonfarm_store_busy_wait_seconds_total, photonfarm_store_busy_exhausted_total, photonfarm_lease_age_oldest_seconds, photonfarm_lease_age_mean_seconds, photonfarm_lease_heartbeat_age_oldest_seconds, photonfarm_lease_seconds, photonfarm_workers{state=busy|idle|stale}, photonfarm_worker_photons_per_second{worker,name}, photonfarm_worker_pass_seconds{worker,name}, photonfarm_pass_duration_seconds (histogram)'
+          description: 'Prometheus text: photonfarm_queue_depth, photonfarm_jobs{state}, photonfarm_leases_active, photonfarm_workers_registered, photonfarm_http_requests_total, photonfarm_upload_bytes_total, photonfarm_store_busy_retries_total, photonfarm_store_busy_wait_seconds_total, photonfarm_store_busy_exhausted_total, photonfarm_store_unwritable_total, photonfarm_lease_age_oldest_seconds, photonfarm_lease_age_mean_seconds, photonfarm_lease_heartbeat_age_oldest_seconds, photonfarm_lease_seconds, photonfarm_workers{state=busy|idle|stale}, photonfarm_worker_photons_per_second{worker,name}, photonfarm_worker_pass_seconds{worker,name}, photonfarm_pass_duration_seconds (histogram)'
           content: {text/plain: {schema: {type: string}}}
 components:
   securitySchemes:

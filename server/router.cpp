@@ -110,6 +110,7 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
                 // A full, failing or read-only data directory: this request changed
                 // nothing; reads are still served and the same request succeeds once
                 // the disk takes writes again.
+                ++m_context.unwritableAnswers;
                 res.set_header("Retry-After", "10");
                 sendError(res, 507, ErrorCode::kInsufficientStorage,
                           "the data directory cannot be written now (full, failing or read-only); nothing was changed, "

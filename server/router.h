@@ -65,6 +65,7 @@ struct Context {
     LeaseRateLimit previewRate{api::ErrorCode::kTooManyPreviews, "previews"};
 
     std::atomic<uint64_t> requests{0}, uploadBytes{0};
+    std::atomic<uint64_t> unwritableAnswers{0};  // 507s: the data directory refused a write
     FarmMetrics farm;  // workers seen, pass times, photon rates (handlers/health.cpp)
 };
 

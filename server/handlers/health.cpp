@@ -131,6 +131,9 @@ std::string metrics(Context& ctx) {
     gauge("photonfarm_store_busy_exhausted_total",
           "Store statements given up on after every retry (the request got 503 store_busy).", "counter");
     out += "photonfarm_store_busy_exhausted_total " + std::to_string(busy.exhausted) + "\n";
+    gauge("photonfarm_store_unwritable_total",
+          "Requests answered 507: the data directory was full, failing or read-only.", "counter");
+    out += "photonfarm_store_unwritable_total " + std::to_string(ctx.unwritableAnswers.load()) + "\n";
     farmMetrics(ctx, out, gauge);
     return out;
 }

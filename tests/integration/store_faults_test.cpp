@@ -177,6 +177,7 @@ TEST(StoreFaults, AFullDiskAnswers507KeepsJobsWholeServesReadsAndRecovers) {
     EXPECT_EQ(statusAndCode(c->Get("/api/v1/jobs")), "200");
     EXPECT_EQ(statusAndCode(c->Get("/api/v1/scenes/" + scene + "/file")), "200");
     EXPECT_EQ(statusAndCode(c->Get("/readyz")), "200");
+    EXPECT_GE(metric(*c, "photonfarm_store_unwritable_total"), 5);
 
     // Space returns: the same requests succeed, with nothing restarted.
     disk.makeRoom();
