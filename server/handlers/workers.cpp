@@ -3,7 +3,8 @@
 // answers 200 with a lease or 204; heartbeats carry progress and answer
 // {"cancel": true} once the job is cancelled; an expired lease is 410 and one that
 // moved on (done, failed, replaced) is 409. Uploads (preview, checkpoint, result) are
-// accepted only on a live lease.
+// accepted only on a live lease. A worker token reaches only its group's workers and
+// leases (handlers/worker_scope.h): another group's lease is 404 like a missing one.
 #include <chrono>
 #include <cmath>
 #include <cstring>
