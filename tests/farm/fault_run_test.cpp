@@ -5,7 +5,7 @@
 //   server-kill   SIGKILL of the server (started again on the same directory and port)
 //   worker-stop   SIGSTOP of a worker for longer than the lease, then SIGCONT
 //   busy-store    a second SQLite connection holds the write lock for 1.5 s
-//   full-disk     the data directory (a 128 MB tmpfs, with root only) filled for 1 s
+//   full-disk     the data directory (a tmpfs, with root only) full for 1 s
 // (Cut links need network namespaces: Farm.LostHosts does those.) Each fault's
 // recovery is timed: from the fault until the job it hit (a worker's) or the farm (the
 // rest) makes progress again. At the end, from the server's own SQLite file: every job
@@ -67,7 +67,7 @@ nlohmann::json jobSettings(int seed) {
 
 class Farm {
 public:
-    Farm(const std::filesystem::path& dir, int workers) : m_dir(dir), m_disk(dir / "disk", 128), m_workers(workers) {
+    Farm(const std::filesystem::path& dir, int workers) : m_dir(dir), m_disk(dir / "disk", 2048), m_workers(workers) {
         m_data = (m_disk.mounted ? m_disk.dir : dir) / "data";
         startServer("0");
         m_port = std::to_string(std::stoi(readText(m_dir / "port")));

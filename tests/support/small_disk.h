@@ -1,13 +1,15 @@
-// A tmpfs of a few megabytes at a folder, for tests of a full data directory (the
-// store tests and the fault run): mounted for the object's life; mounted is false, and
+// A tmpfs at a folder, for tests of a full data directory (the store tests and the
+// fault run): mounted for the object's life, filled and emptied by resizing it (only
+// what it holds takes memory); mounted is false, and
 // why says why, where this process may not mount one (not root, or a sandbox without
 // CAP_SYS_ADMIN), and the caller skips what needs it.
 #pragma once
 
-#include <fcntl.h>
 #include <sys/mount.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -22,8 +24,8 @@ struct SmallDisk {
             why = "needs root (this runs as uid " + std::to_string(geteuid()) + ")";
             return;
         }
-        const std::string size = "size=" + std::to_string(megabytes) + "m";
-        if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, size.c_str()) != 0) {
+        m_size = "size=" + std::to_string(megabytes) + "m";
+        if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, m_size.c_str()) != 0) {
             why = std::string("failed: ") + std::strerror(errno);
             return;
         }
@@ -35,25 +37,29 @@ struct SmallDisk {
     SmallDisk(const SmallDisk&) = delete;
     SmallDisk& operator=(const SmallDisk&) = delete;
 
-    // Writes a filler file until the disk refuses even one byte; true when it did.
+    // Full at once: the tmpfs is shrunk to what it holds now (remounted with that size),
+    // so the next page any write needs is refused (ENOSPC); true when it is full.
     bool fill() {
-        const int fd = ::open((dir / "filler").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd < 0) return false;
-        const std::string chunk(1 << 16, 'x');
-        for (size_t size : {size_t(1) << 16, size_t(4096), size_t(1)})
-            while (::write(fd, chunk.data(), size) == ssize_t(size)) {}
-        const bool full = errno == ENOSPC;
-        ::close(fd);
-        return full;
+        for (int attempt = 0; attempt < 50; ++attempt) {  // a write between reading and remounting
+            struct statvfs v {};
+            if (::statvfs(dir.c_str(), &v) != 0) return false;
+            const unsigned long long used = (v.f_blocks - v.f_bfree) * v.f_frsize;
+            const std::string size = "size=" + std::to_string(std::max<unsigned long long>(used, v.f_frsize));
+            if (::mount("tmpfs", dir.c_str(), "tmpfs", MS_REMOUNT, size.c_str()) == 0 && ::statvfs(dir.c_str(), &v) == 0 &&
+                v.f_bavail == 0)
+                return true;
+        }
+        return false;
     }
-    void makeRoom() {
-        std::error_code ec;
-        std::filesystem::remove(dir / "filler", ec);
-    }
+    // Room again: the size it was mounted with.
+    void makeRoom() { ::mount("tmpfs", dir.c_str(), "tmpfs", MS_REMOUNT, m_size.c_str()); }
 
     std::filesystem::path dir;
     bool mounted = false;
     std::string why;
+
+private:
+    std::string m_size;
 };
 
 }  // namespace pf::test
