@@ -10,8 +10,18 @@ info:
     Each client token belongs to a named client: jobs and scenes record the client that
     made them, and a client sees and acts on its own only (another client's job or scene
     answers 404, exactly like a missing one). An admin token sees every client's.
-    Limits answer 429 (a client's active jobs) or 503 (the queue is full, or the server is
-    shutting down), both with Retry-After.
+    Each worker token belongs to a named worker group (--worker-token NAME=TOKEN): a
+    worker reaches only the leases of its group's workers and, while its group holds a
+    live lease on one of a scene's jobs, that scene's file; another group's lease or
+    scene answers 404 exactly like a missing one, another group's worker id in a lease
+    request 422 unknown_worker. The admin revokes a group (POST
+    /api/v1/worker-tokens/{name}/revoke): its tokens answer 401 from then on (also after
+    a restart) and its workers' leases go back to the queue at once.
+    Limits answer 429 (a client's active jobs) or 503 (the queue is full, the server is
+    shutting down, or store_busy: another connection held the SQLite lock past the
+    retries), all with Retry-After. A data directory that cannot be written (full,
+    failing, read-only) answers writes with 507 insufficient_storage and Retry-After;
+    the request changed nothing and reads are still served.
     The server also serves the browser client (the files of web/, or --web DIR) at "/"
     as static files; those are not API routes and are not listed here.
 servers:
@@ -54,6 +64,7 @@ paths:
               properties:
                 file: {type: array, minItems: 1, items: {type: string, contentMediaType: application/octet-stream}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Stored, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '200': {description: 'Already stored (same content hash, or the same file set)', content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
         '400': {$ref: '#/components/responses/Error'}
@@ -89,7 +100,7 @@ paths:
     get:
       tags: [scenes]
       operationId: getSceneFile
-      summary: The uploaded bytes (client or worker token)
+      summary: The uploaded bytes (the owner, the admin, or a worker whose group holds a live lease on a job of the scene)
       security: [{clientToken: []}, {workerToken: []}]
       parameters: [{$ref: '#/components/parameters/SceneId'}]
       responses:
@@ -115,6 +126,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/JobCreate'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Queued, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '200': {description: Replayed by Idempotency-Key, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '400': {$ref: '#/components/responses/Error'}
@@ -160,6 +172,7 @@ paths:
       summary: Delete a job, its events and files (a running job is cancelled on the worker's next heartbeat)
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Deleted}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
@@ -171,6 +184,7 @@ paths:
       operationId: cancelJob
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Cancelled, content: {application/json: {schema: {$ref: '#/components/schemas/Job'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -262,6 +276,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/BatchCreate'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Queued, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
         '200': {description: Replayed by Idempotency-Key, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
         '400': {$ref: '#/components/responses/Error'}
@@ -296,6 +311,7 @@ paths:
       summary: Delete a batch with its jobs, events and files (running frames are cancelled on their next heartbeat)
       parameters: [{$ref: '#/components/parameters/BatchId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Deleted}
         '404': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -307,6 +323,7 @@ paths:
       summary: Cancel every frame not yet finished
       parameters: [{$ref: '#/components/parameters/BatchId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Cancelled, content: {application/json: {schema: {$ref: '#/components/schemas/Batch'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -360,6 +377,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/WorkerRegistration'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Registered, content: {application/json: {schema: {$ref: '#/components/schemas/Worker'}}}}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -381,7 +399,35 @@ paths:
       summary: Lift a quarantine and forget the worker's failures in a row
       parameters: [{$ref: '#/components/parameters/WorkerId'}]
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Enabled, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerStatus'}}}}
+        '404': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+  /api/v1/worker-tokens:
+    get:
+      tags: [workers]
+      operationId: listWorkerGroups
+      summary: The worker groups of the configured worker tokens, with how many tokens each holds and how many are revoked (never a token)
+      security: [{adminToken: []}]
+      responses:
+        '200': {description: The groups, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerGroupList'}}}}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+  /api/v1/worker-tokens/{name}/revoke:
+    post:
+      tags: [workers]
+      operationId: revokeWorkerGroup
+      summary: Revoke every token the group holds now; its workers' leases are requeued at once, without counting a failure
+      description: >-
+        The group's tokens answer 401 from this call on; the revocation is stored by each
+        token's SHA-256, so a restart with the same flags keeps them revoked and a new token
+        for the group works. Revoking again is harmless (requeuedJobs 0).
+      security: [{adminToken: []}]
+      parameters: [{name: name, in: path, required: true, schema: {type: string, pattern: '^[A-Za-z0-9._-]{1,64}$'}}]
+      responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
+        '200': {description: Revoked, content: {application/json: {schema: {$ref: '#/components/schemas/WorkerGroupRevocation'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
@@ -395,6 +441,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/LeaseRequest'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: A lease, content: {application/json: {schema: {$ref: '#/components/schemas/Lease'}}}}
         '204': {description: No work}
         '400': {$ref: '#/components/responses/Error'}
@@ -415,6 +462,7 @@ paths:
         required: true
         content: {application/json: {schema: {$ref: '#/components/schemas/Heartbeat'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: 'Extended; cancel: true when the job was cancelled', content: {application/json: {schema: {$ref: '#/components/schemas/HeartbeatReply'}}}}
         '404': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -433,6 +481,7 @@ paths:
         required: true
         content: {image/png: {schema: {type: string, contentMediaType: image/png}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Stored; a tile event is appended}
         '400': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -458,6 +507,7 @@ paths:
         required: true
         content: {application/octet-stream: {schema: {$ref: '#/components/schemas/TileSet'}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Stored; a tiles event is appended}
         '400': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
@@ -478,6 +528,7 @@ paths:
         description: 'Little-endian (api/checkpoint.h): "PFCK", u32 version 3, u32 width, u32 height, u32 passes, f32 photonRadius, u32 sppmLayers (0..65), f32 evenSum[w*h*3], f32 oddSum[w*h*3], f32 sppm[sppmLayers*2*w*h*8] (SPPM per-pixel statistics). Version 2 (no sppmLayers, no sppm block) is accepted too.'
         content: {application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '200': {description: Stored, content: {application/json: {schema: {type: object, properties: {passes: {type: integer}}}}}}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
@@ -518,6 +569,7 @@ paths:
                 png: {type: string, contentMediaType: image/png}
                 summary: {type: object, properties: {passes: {type: integer}, errorEstimate: {type: [number, 'null']}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Stored; the job is done}
         '400': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
@@ -537,6 +589,7 @@ paths:
         required: true
         content: {application/json: {schema: {type: object, additionalProperties: false, properties: {message: {type: string, maxLength: 2000}}}}}
       responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Recorded}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
@@ -577,12 +630,13 @@ paths:
       security: []
       responses:
         '200':
-          description: 'Prometheus text: photonfarm_queue_depth, photonfarm_jobs{state}, photonfarm_leases_active, photonfarm_workers_registered, photonfarm_http_requests_total, photonfarm_upload_bytes_total, photonfarm_lease_age_oldest_seconds, photonfarm_lease_age_mean_seconds, photonfarm_lease_heartbeat_age_oldest_seconds, photonfarm_lease_seconds, photonfarm_workers{state=busy|idle|stale}, photonfarm_worker_photons_per_second{worker,name}, photonfarm_worker_pass_seconds{worker,name}, photonfarm_pass_duration_seconds (histogram)'
+          description: 'Prometheus text: photonfarm_queue_depth, photonfarm_jobs{state}, photonfarm_leases_active, photonfarm_workers_registered, photonfarm_http_requests_total, photonfarm_upload_bytes_total, photonfarm_store_busy_retries_total, photonfarm_store_busy_wait_seconds_total, photonfarm_store_busy_exhausted_total, photonfarm_store_unwritable_total, photonfarm_lease_age_oldest_seconds, photonfarm_lease_age_mean_seconds, photonfarm_lease_heartbeat_age_oldest_seconds, photonfarm_lease_seconds, photonfarm_workers{state=busy|idle|stale}, photonfarm_worker_photons_per_second{worker,name}, photonfarm_worker_pass_seconds{worker,name}, photonfarm_pass_duration_seconds (histogram)'
           content: {text/plain: {schema: {type: string}}}
 components:
   securitySchemes:
     clientToken: {type: http, scheme: bearer, description: 'a named client''s token: --client-token NAME=TOKEN, PHOTONFARM_CLIENT_TOKENS="alice=t1,bob=t2" (PHOTONFARM_CLIENT_TOKEN: client "default"); or the admin token (--admin-token)'}
-    workerToken: {type: http, scheme: bearer, description: 'PHOTONFARM_WORKER_TOKEN / --worker-token'}
+    workerToken: {type: http, scheme: bearer, description: 'a worker group''s token: --worker-token NAME=TOKEN, PHOTONFARM_WORKER_TOKENS="gpu=t1,cpu=t2" (a bare token, and PHOTONFARM_WORKER_TOKEN: group "default")'}
+    adminToken: {type: http, scheme: bearer, description: 'the admin token (--admin-token, PHOTONFARM_ADMIN_TOKEN)'}
   parameters:
     JobId: {name: id, in: path, required: true, schema: {type: string, pattern: '^job_[0-9a-f]{16}$'}}
     LeaseId: {name: id, in: path, required: true, schema: {type: string, pattern: '^lease_[0-9a-f]{24}$'}}
@@ -595,6 +649,11 @@ components:
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     Unavailable:
       description: 'The server is shutting down (shutting_down) or the queue is full (queue_full): retry after Retry-After seconds'
+      headers:
+        Retry-After: {schema: {type: integer}}
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+    InsufficientStorage:
+      description: 'The data directory cannot be written now (insufficient_storage: full, failing or read-only). The request changed nothing (no half-written result, checkpoint, tile or scene is visible; transactions roll back); reads are still served; the same request succeeds once the disk takes writes again: retry after Retry-After seconds'
       headers:
         Retry-After: {schema: {type: integer}}
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
@@ -612,7 +671,7 @@ components:
           type: object
           required: [code, message, details]
           properties:
-            code: {type: string, description: 'api/error_code.h', enum: [invalid_json, unknown_field, missing_field, wrong_type, invalid_parameter, invalid_header, invalid_settings, out_of_range, limit_exceeded, invalid_label, too_many_labels, empty_body, missing_part, bad_request, http_error, method_not_allowed, invalid_scene, unknown_scene, too_large, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, unauthorized, forbidden, not_found, conflict, not_ready, job_cancelled, lease_expired, lease_ended, unknown_worker, worker_quarantined, too_many_previews, too_many_tiles, invalid_tiles, invalid_png, invalid_exr, invalid_checkpoint, too_many_jobs, queue_full, store_busy, shutting_down, unknown_batch, no_cameras, unknown_camera, no_animations, unknown_animation, invalid_frames, no_frames, too_many_frames, internal]}
+            code: {type: string, description: 'api/error_code.h', enum: [invalid_json, unknown_field, missing_field, wrong_type, invalid_parameter, invalid_header, invalid_settings, out_of_range, limit_exceeded, invalid_label, too_many_labels, empty_body, missing_part, bad_request, http_error, method_not_allowed, invalid_scene, unknown_scene, too_large, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, unauthorized, forbidden, not_found, conflict, not_ready, job_cancelled, lease_expired, lease_ended, unknown_worker, worker_quarantined, too_many_previews, too_many_tiles, invalid_tiles, invalid_png, invalid_exr, invalid_checkpoint, too_many_jobs, queue_full, store_busy, insufficient_storage, shutting_down, unknown_batch, no_cameras, unknown_camera, no_animations, unknown_animation, invalid_frames, no_frames, too_many_frames, internal]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
     RenderSettings:
@@ -787,10 +846,29 @@ components:
         consecutiveFailures: {type: integer, description: failed or expired leases in a row; a finished lease resets it}
         state: {type: string, enum: [active, quarantined]}
         quarantinedUntil: {type: [integer, 'null'], description: ms since the Unix epoch}
+        group: {type: string, description: the group of the worker token that registered it}
     WorkerList:
       type: object
       properties:
         workers: {type: array, items: {$ref: '#/components/schemas/WorkerStatus'}}
+    WorkerGroup:
+      type: object
+      required: [name, tokens, revokedTokens]
+      properties:
+        name: {type: string}
+        tokens: {type: integer, description: tokens configured for the group}
+        revokedTokens: {type: integer, description: of those, how many are revoked}
+    WorkerGroupList:
+      type: object
+      required: [groups]
+      properties:
+        groups: {type: array, items: {$ref: '#/components/schemas/WorkerGroup'}}
+    WorkerGroupRevocation:
+      type: object
+      required: [group, requeuedJobs]
+      properties:
+        group: {$ref: '#/components/schemas/WorkerGroup'}
+        requeuedJobs: {type: integer, description: jobs whose lease the group's workers held, now queued again}
     WorkerRegistration:
       type: object
       additionalProperties: false
