@@ -39,6 +39,23 @@ public:
     }
 };
 
+// The wall clock's reading at construction, carried on by a steady clock: Unix
+// milliseconds (stored in SQLite, readable after a restart) that never jump when the
+// system clock is set back or forward while the process runs, so that a jump neither
+// expires every lease at once nor keeps a dead worker's lease alive. The server's
+// clock. After a restart it starts again from the wall clock of that moment.
+class SteadyWallClock final : public Clock {
+public:
+    SteadyWallClock(const Clock& wall, const Clock& steady)
+        : m_steady(steady), m_offset(wall.nowMs() - steady.nowMs()) {}
+    int64_t nowMs() const override { return m_offset + m_steady.nowMs(); }
+    void sleepMs(int64_t ms) const override { m_steady.sleepMs(ms); }
+
+private:
+    const Clock& m_steady;
+    const int64_t m_offset;
+};
+
 class ManualClock final : public Clock {
 public:
     explicit ManualClock(int64_t startMs = 1'700'000'000'000) : m_now(startMs) {}

@@ -203,7 +203,10 @@ int serveMain(int argc, char** argv, int first) {
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);
     std::signal(SIGPIPE, SIG_IGN);
 
-    SystemClock clock;
+    // Leases and deadlines must not jump with the system clock (common/clock.h).
+    const SystemClock wall;
+    const SteadyClock steady;
+    const SteadyWallClock clock(wall, steady);
     Server server(config, clock);
     const int port = server.bind();
     if (auto file = args.value("--port-file")) {
