@@ -22,18 +22,10 @@ uint32_t granular(double photons) {
     return uint32_t(std::lround(clamped / kGranule)) * kGranule;
 }
 
+// "auto"'s first pass: a quarter of the pixels.
+uint32_t firstAutoCount(uint32_t pixels) { return granular(std::max<double>(kLeastAuto, pixels / 4.0)); }
+
 }  // namespace
-
-uint32_t PhotonBudget::firstAutoCount(uint32_t pixels) {
-    return granular(std::max<double>(kLeastAuto, pixels / 4.0));
-}
-
-uint32_t PhotonBudget::ceilingAutoCount(uint32_t pixels) {
-    // RenderSettings::mostPhotonsPerPass() says the same to servers' limits.
-    // (to the granule below, so that a pass never exceeds it).
-    const uint32_t twice = uint32_t(std::clamp<uint64_t>(2ull * pixels, kLeastAuto, kMostAuto));
-    return std::max(firstAutoCount(pixels), twice / kGranule * kGranule);
-}
 
 PhotonBudget::PhotonBudget(const RenderSettings& s, bool causticMap)
     : m_autoPhotons(s.photons == RenderSettings::kAutoPhotons),
@@ -44,7 +36,8 @@ PhotonBudget::PhotonBudget(const RenderSettings& s, bool causticMap)
     if (m_autoPhotons) {
         const uint32_t pixels = uint32_t(s.width) * uint32_t(s.height);
         m_first = firstAutoCount(pixels);
-        m_ceiling = ceilingAutoCount(pixels);
+        // The ceiling servers hold "auto" to, to the granule below: no pass exceeds it.
+        m_ceiling = std::max(m_first, uint32_t(s.mostPhotonsPerPass()) / kGranule * kGranule);
     }
 }
 

@@ -23,10 +23,11 @@
 // the photons that drew it: its error is the bias, which the eye-side balance above
 // does not weigh. At 64x64 the caustic profile test (tests/gpu/render/
 // caustic_profile_test.cpp: the glass sphere's caustic and the mirror ring's cusp
-// against Mitsuba's particle tracer) fails after 192 passes with half of "auto"
-// (4 096 at most) and passes after 24 with 65 536 or 100 000; at 256x256 the ring
-// reaches relMSE 1.30e-3 in 64 passes with 100 000 against 1.52e-3 with 65 536, in
-// less time (bench/README.md, "Photon budget").
+// against Mitsuba's particle tracer) fails with half of "auto" (4 096 at most), even
+// after 192 passes, and passes after its 24 with 100 000; at 256x256 the ring reaches
+// relMSE 1.30e-3 in 64 passes with 100 000 against 1.52e-3 with 65 536, in less time
+// (photonfarm_bench --scenes caustic_ring --width 256 --height 256 --passes 64
+// --caustic-photons 100000, and 65536; bench/README.md, "Photon budget").
 // Only what can be seen is traced: after a pass in which no caustic-map estimate found
 // any light (the estimate pass counts them, GpuStats::causticEstimatesLit) — the camera
 // sees no caustic, directly or through mirrors and glass — "auto" aims a probe of a
@@ -60,10 +61,6 @@ public:
     bool automatic() const { return m_autoPhotons; }
     // One line for the render plan.
     std::string describe() const;
-
-    // "auto": the first pass's count and the ceiling, in photons, for `pixels`.
-    static uint32_t firstAutoCount(uint32_t pixels);
-    static uint32_t ceilingAutoCount(uint32_t pixels);
 
 private:
     uint32_t photonsForPass(uint32_t pass) const;

@@ -14,6 +14,10 @@ namespace {
 
 constexpr uint32_t kPhotonWave = 1u << 18;
 
+// The photons the caustic map's come from: the aimed ones, or the regular ones where
+// none are aimed (the budget aims some only with a caustic map and mirrors or glass).
+uint32_t causticSource(const PassPhotons& c) { return std::max(c.causticPhotons > 0 ? c.causticPhotons : c.photons, 1u); }
+
 }  // namespace
 
 PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings, const RenderPlan& plan,
@@ -54,8 +58,7 @@ PassPhotons PhotonMaps::countsForPass(uint32_t pass) const {
     const double capacity = 0.8 * m_tracer->maxCapacity();
     double scale = 1.0;
     if (m_globalYield > 0) scale = std::min(scale, capacity / (m_globalYield * std::max(c.photons, 1u)));
-    const uint32_t causticSource = c.causticPhotons > 0 ? c.causticPhotons : c.photons;
-    if (m_causticYield > 0) scale = std::min(scale, capacity / (m_causticYield * std::max(causticSource, 1u)));
+    if (m_causticYield > 0) scale = std::min(scale, capacity / (m_causticYield * causticSource(c)));
     c.photons = uint32_t(c.photons * scale);
     c.causticPhotons = uint32_t(c.causticPhotons * scale);
     return c;
@@ -72,12 +75,11 @@ float PhotonMaps::radiusForPass(float r1, uint32_t pass, double photons) const {
 void PhotonMaps::build(uint32_t pass) {
     m_pass = pass;
     const PassPhotons counts = countsForPass(pass);
-    const bool aimed = m_useCaustic && !m_specularBounds.empty() && counts.causticPhotons > 0;
     if (m_globalYield > 0 || m_causticYield > 0) {
         // Room for this pass's photons at the last pass's yield, so that a growing count
         // does not trace the pass twice (PhotonTracer::trace grows and retraces).
         auto room = [](double yield, uint32_t photons) { return uint32_t(std::min(4e9, 1.25 * yield * photons)); };
-        m_tracer->reserve(m_useCaustic ? room(m_causticYield, aimed ? counts.causticPhotons : counts.photons) : 0u,
+        m_tracer->reserve(m_useCaustic ? room(m_causticYield, causticSource(counts)) : 0u,
                           room(m_globalYield, counts.photons));
     }
     PhotonTraceOptions options;
@@ -85,8 +87,8 @@ void PhotonMaps::build(uint32_t pass) {
     options.maxBounces = uint32_t(m_settings.photonBounces);
     options.storeDirect = m_settings.finalGather > 0;
     options.storeCaustic = m_useCaustic;
-    if (m_useCaustic && !m_specularBounds.empty()) {
-        options.causticPhotons = counts.causticPhotons;
+    options.causticPhotons = counts.causticPhotons;  // 0 without a caustic map or mirrors and glass
+    if (counts.causticPhotons > 0) {
         const glm::vec3 c = m_specularBounds.center();
         options.target = glm::vec4(c, std::max(1e-30f, 0.5f * glm::length(m_specularBounds.extent())));
     }
@@ -96,13 +98,10 @@ void PhotonMaps::build(uint32_t pass) {
 
     const PhotonTraceResult& t = m_last.trace;
     m_globalYield = double(t.global + t.globalDropped) / std::max(counts.photons, 1u);
-    m_causticYield = double(t.caustic + t.causticDropped) / std::max(aimed ? counts.causticPhotons : counts.photons, 1u);
+    m_causticYield = double(t.caustic + t.causticDropped) / causticSource(counts);
     // This pass's photons over the first pass's, per map: the radii follow the density.
     const double globalGrowth = double(std::max(counts.photons, 1u)) / std::max(m_firstCounts.photons, 1u);
-    const double causticGrowth =
-        options.causticPhotons > 0
-            ? double(counts.causticPhotons) / std::max(m_firstCounts.causticPhotons, 1u)
-            : globalGrowth;
+    const double causticGrowth = double(causticSource(counts)) / causticSource(m_firstCounts);
     if (m_r1 == 0) {
         if (m_settings.radius > 0) {
             m_r1 = float(m_settings.radius);

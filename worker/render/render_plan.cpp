@@ -55,7 +55,7 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                                                  : "caustic map: the scene has mirrors or glass")
                          : (s.causticMap == "off" ? "no caustic map: causticMap = off"
                                                   : "no caustic map: no mirror or glass to focus light"));
-        why(PhotonBudget(s, p.causticMap).describe());
+        why(PhotonBudget(s, p.causticMap && specular).describe());  // aimed only at mirrors and glass
         if (!p.causticMap && specular)
             why("caustic photons go to the global map (no caustic map)" +
                 std::string(s.finalGather > 0 ? "; with a final gather the eye hit does not read it, so "
