@@ -1,9 +1,9 @@
 // Closest-hit and any-hit queries against the scene's 4-wide BVH (GpuWideBvhNode in
 // shared/types.h, collapsed from the binned-SAH binary BVH by worker/bvh/bvh_wide.cpp).
 //   in:  TRIANGLES (GpuTriangle, BVH leaf order, v0.w = 1 ends a leaf), BVH_NODES
-//        (GpuWideBvhNode, root at 0), declared here unless the including shader
-//        defines PF_BVH_BUFFERS_DECLARED and declares `triangles[]` and `bvhNodes[]`
-//   out: none; GpuHit.triangle is the index into triangles[] (leaf order)
+//        (GpuWideBvhNode, root at 0), read through lib/scene_buffers.glsl (which
+//        splits each into storage blocks where one would be too small)
+//   out: none; GpuHit.triangle is the index into the triangles (leaf order)
 // The CPU twin, step for step, is worker/bvh/bvh_traverse_reference.cpp; tests check the
 // two agree bit for bit (tests/gpu/bvh) where division is correctly rounded, as on
 // llvmpipe (elsewhere t may differ in its last bits, GLSL allowing 2.5 ulp).
@@ -41,6 +41,7 @@
 #include "shared/types.h"
 #include "shared/bindings.h"
 #include "lib/ray_triangle.glsl"
+#include "lib/scene_buffers.glsl"
 
 // 1 + 10 ulp >= 1 + 2*gamma(8); the CPU twin is kSlabPadding in
 // worker/bvh/bvh_traverse_reference.cpp.
@@ -48,16 +49,6 @@
 #define BVH_FLT_MAX 3.402823466e38
 // The sort key of a child the ray misses.
 #define BVH_MISS_KEY uintBitsToFloat(0x7f800000u)
-
-#ifndef PF_BVH_BUFFERS_DECLARED
-#define PF_BVH_BUFFERS_DECLARED
-layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles {
-    GpuTriangle triangles[];
-};
-layout(std430, binding = BINDING_BVH_NODES) readonly buffer BvhNodes {
-    GpuWideBvhNode bvhNodes[];
-};
-#endif
 
 // Per-ray constants of the box test.
 struct BvhRay {
@@ -99,10 +90,11 @@ vec4 bvhPlanes(uint q, float origin, float scale) {
 // Entry distance of each child box the ray's [tmin, tmax] overlaps, BVH_MISS_KEY for
 // the others and for empty slots.
 vec4 hitChildren(BvhRay r, uint node, float tmin, float tmax, out uvec4 child) {
-    vec4 o = bvhNodes[node].origin;
-    uvec4 qxy = bvhNodes[node].qxy;
-    uvec2 qz = bvhNodes[node].qz.xy;
-    child = bvhNodes[node].child;
+    GpuWideBvhNode n = bvhNodeAt(node);
+    vec4 o = n.origin;
+    uvec4 qxy = n.qxy;
+    uvec2 qz = n.qz.xy;
+    child = n.child;
     uint e = floatBitsToUint(o.w);
     vec3 scale = uintBitsToFloat(((uvec3(e) >> uvec3(0u, 8u, 16u)) & uvec3(0xffu)) << 23u);
     vec4 nx, fx, ny, fy, nz, fz;
@@ -200,7 +192,7 @@ bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHi
         if (ref == BVH_NO_CHILD) break;
         // A leaf: its triangles run to the one marked last (v0.w = 1).
         for (uint i = ref & ~BVH_LEAF_BIT;; ++i) {
-            GpuTriangle tri = triangles[i];
+            GpuTriangle tri = triangleAt(i);
             TriangleHit th;
             // Strictly nearer only: the first triangle found at the final t stays,
             // and the reported t is that triangle's own t (not one clamped to hit.t).
@@ -257,7 +249,7 @@ bool traceAny(vec3 origin, vec3 direction, float tmin, float tmax) {
         while (ref < BVH_LEAF_BIT) BVH_ANY_STEP(ref)
         if (ref == BVH_NO_CHILD) break;
         for (uint i = ref & ~BVH_LEAF_BIT;; ++i) {
-            GpuTriangle tri = triangles[i];
+            GpuTriangle tri = triangleAt(i);
             TriangleHit th;
             if (intersectTriangle(shear, tri.v0.xyz, tri.v1.xyz, tri.v2.xyz, tmin, tmax, th))
                 return true;

@@ -29,7 +29,7 @@ struct TrianglePoint {
 };
 
 TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
-    GpuTriangle tri = triangles[triangle];
+    GpuTriangle tri = triangleAt(triangle);
     vec2 b = sampleTriangleBarycentrics(u);
     TrianglePoint t;
     t.position = (1.0 - b.x - b.y) * tri.v0.xyz + b.x * tri.v1.xyz + b.y * tri.v2.xyz;

@@ -9,13 +9,14 @@
 #include "shared/types.h"
 #include "shared/bindings.h"
 #include "lib/bvh_traverse.glsl"
+#include "lib/scene_shading_buffers.glsl"
+#include "lib/octahedral.glsl"
 #include "lib/ray_offset.glsl"
 
 #ifndef HAS_TEXTURES
 #define HAS_TEXTURES 1
 #endif
 
-layout(std430, binding = BINDING_SHADING) readonly buffer Shading { GpuTriangleShading shading[]; };
 layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { GpuMaterial materials[]; };
 #if HAS_TEXTURES
 layout(std430, binding = BINDING_TEXTURES) readonly buffer Textures { GpuTexture textures[]; };
@@ -87,8 +88,9 @@ vec3 baseColorAt(Surface s) {
 }
 
 Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
-    GpuTriangle tri = triangles[hit.triangle];
-    GpuTriangleShading sh = shading[hit.triangle];
+    GpuTriangle tri = triangleAt(hit.triangle);
+    uvec4 corners = shadingAt(hit.triangle).meta;
+    GpuVertex c0 = vertexAt(corners.x), c1 = vertexAt(corners.y), c2 = vertexAt(corners.z);
     float b0 = 1.0 - hit.b1 - hit.b2;
     Surface s;
     // From barycentrics, not origin + t * direction: exact to the triangle's plane.
@@ -100,12 +102,13 @@ Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
     vec3 ng = len > 0.0 ? c / len : vec3(0.0, 0.0, 1.0);
     s.frontFace = dot(rayDirection, ng) < 0.0;
     s.geometricNormal = s.frontFace ? ng : -ng;
-    vec3 ns = b0 * sh.n0.xyz + hit.b1 * sh.n1.xyz + hit.b2 * sh.n2.xyz;
+    vec3 ns = b0 * octahedralDecode(c0.normal) + hit.b1 * octahedralDecode(c1.normal) +
+              hit.b2 * octahedralDecode(c2.normal);
     float nsLen = length(ns);
     ns = nsLen > 1e-8 ? ns / nsLen : s.geometricNormal;
     s.shadingNormal = dot(ns, s.geometricNormal) < 0.0 ? -ns : ns;
-    s.uv = b0 * sh.uv01.xy + hit.b1 * sh.uv01.zw + hit.b2 * sh.uv2.xy;
-    s.material = sh.meta.x;
+    s.uv = b0 * c0.uv + hit.b1 * c1.uv + hit.b2 * c2.uv;
+    s.material = corners.w;
     return s;
 }
 

@@ -12,7 +12,7 @@
 layout(local_size_x = WORKGROUP_SIZE) in;
 layout(std430, binding = BINDING_ACCUMULATION) restrict buffer Sum { float sum[]; };
 
-uniform uint u_firstPixel;
+uniform uint u_firstPixel;  // in the bound range: the wave's first pixel less its band's
 uniform uint u_pathCount;
 uniform uint u_slotLayers;  // 1 + final-gather rays: slots of one pixel, u_waveSize apart
 uniform uint u_waveSize;

@@ -4,7 +4,8 @@
 //   relMSE ~ mean over pixels and channels of (E - O)^2 / (4 (M^2 + 0.01)),
 // the same relative MSE the benchmarks measure against a reference. It measures
 // variance only: the bias of a photon map shows in neither E nor O alone.
-// Step 1 of 2: one partial sum per work group (shared-memory tree).
+// Step 1 of 2: one partial sum per work group (shared-memory tree), a band of the
+// image at a time (the band's ranges of the sums bound; render/image_bands.h).
 //   in:  ACCUMULATION (even sum), ACCUMULATION_ODD (odd sum)
 //   out: RESOLVED[group] (the partial sums; the buffer is reused as scratch)
 #include "lib/dispatch.glsl"
@@ -18,6 +19,7 @@ layout(std430, binding = BINDING_RESOLVED) writeonly buffer Partials { float par
 uniform uint u_pixelCount;
 uniform uint u_evenPasses;
 uniform uint u_oddPasses;
+uniform uint u_firstPartial;  // this band's first partial (render/image_bands.h)
 
 shared float s_sum[WORKGROUP_SIZE];
 
@@ -40,5 +42,5 @@ void main() {
         barrier();
     }
     if (gl_LocalInvocationIndex == 0u)
-        partials[gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x] = s_sum[0];
+        partials[u_firstPartial + gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x] = s_sum[0];
 }

@@ -4,7 +4,7 @@
 //   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers
 //   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches,
 //        STATS.causticEstimatesLit (caustic-map queries with light: render/photon_budget.h)
-//   in/out (u_estimator 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel],
+//   in/out (u_estimator 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel - u_firstPixel],
 //        SPPM_RADII[u_radiusBase + bin] += 1 for the radius each query leaves behind
 // u_estimator: 0 = k nearest within u_radius (kNN-grid), 1 = every photon within
 // u_radius (fixed radius; progressive mode shrinks u_radius every pass), 2 = stochastic
@@ -41,8 +41,11 @@ uniform uint u_estimator;
 uniform uint u_k;
 uniform float u_radius;
 uniform uint u_coneFilter;
-uniform uint u_sppmBase;    // first statistics entry of this map
-uniform uint u_pixelCount;  // entries per slot layer
+// SPPM_PIXELS is bound at the wave's band (render/image_bands.h): entries
+// [map][layer][pixel - u_firstPixel] of the band's u_pixelCount pixels.
+uniform uint u_sppmBase;    // first statistics entry of this map in the band
+uniform uint u_pixelCount;  // entries per slot layer: the band's pixels
+uniform uint u_firstPixel;  // the band's first pixel
 uniform float u_alpha;      // SPPM: fraction of new photons kept, N' = N + alpha M
 uniform uint u_radiusBase;  // SPPM: this map's first bin in SPPM_RADII
 
@@ -53,7 +56,7 @@ uniform uint u_radiusBase;  // SPPM: this map's first bin in SPPM_RADII
 // One SPPM query: gathers within the pixel's radius, returns this pass's radiance
 // (before the weight) and updates the statistics in place.
 vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
-    uint entry = u_sppmBase + q.meta.w * u_pixelCount + q.meta.z;
+    uint entry = u_sppmBase + q.meta.w * u_pixelCount + (q.meta.z - u_firstPixel);
     GpuSppmPixel p = sppmPixels[entry];
     float R = p.tau.w;
     truncated = false;

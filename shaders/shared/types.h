@@ -26,14 +26,22 @@ PF_STRUCT(GpuTriangle) {
     vec4 v2;
 };
 
-// Per-triangle shading data, same order as GpuTriangle.
+// Per-triangle shading data, same order as GpuTriangle, 16 bytes: the triangle's
+// corners as indices into the vertex array (GpuVertex), so that corners with the same
+// normal and uv are stored once (worker/render/scene_packing.cpp). Positions stay in
+// GpuTriangle, per triangle: the traversal's inner loop reads one 48-byte record
+// instead of an index and three dependent vertex fetches.
 PF_STRUCT(GpuTriangleShading) {
-    vec4 n0;    // xyz: vertex normals (world space, unit); w unused
-    vec4 n1;
-    vec4 n2;
-    vec4 uv01;  // xy: uv of v0, zw: uv of v1
-    vec4 uv2;   // xy: uv of v2, zw unused
-    uvec4 meta; // x: material index; y: 1 when the mesh had normals; zw unused
+    uvec4 meta;  // xyz: GpuVertex index of v0, v1, v2; w: material index
+};
+
+// Shading data of one vertex, 16 bytes, shared by the triangle corners that index it.
+// Room for what is still to come: `tangent` is reserved for an octahedral tangent
+// (with the bitangent's sign), and a second uv set would go in a parallel array.
+PF_STRUCT(GpuVertex) {
+    uint normal;   // unit normal, octahedral in two snorm16 (lib/octahedral.glsl)
+    uint tangent;  // reserved, 0
+    vec2 uv;       // TEXCOORD_0, float: exact, whatever range the uvs span
 };
 
 // A BVH node, 32 bytes. Interior nodes (count == 0) have their two children at

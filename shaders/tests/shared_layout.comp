@@ -24,14 +24,15 @@ layout(std430, binding = 36) writeonly buffer O12 { GpuPhoton photon; };
 layout(std430, binding = 37) writeonly buffer O13 { GpuPhotonGrid grid; };
 layout(std430, binding = 38) writeonly buffer O14 { GpuEstimateQuery query; };
 layout(std430, binding = 39) writeonly buffer O15 { GpuSppmPixel sppm; };
+layout(std430, binding = 40) writeonly buffer O16 { GpuVertex vertex; };
 
 vec4 f4(uint k) { return vec4(k, k + 1u, k + 2u, k + 3u); }
 uvec4 u4(uint k) { return uvec4(k, k + 1u, k + 2u, k + 3u); }
 
 void main() {
     triangle.v0 = f4(0u); triangle.v1 = f4(4u); triangle.v2 = f4(8u);
-    shading.n0 = f4(0u); shading.n1 = f4(4u); shading.n2 = f4(8u);
-    shading.uv01 = f4(12u); shading.uv2 = f4(16u); shading.meta = u4(20u);
+    shading.meta = u4(0u);
+    vertex.normal = 0u; vertex.tangent = 1u; vertex.uv = vec2(2.0, 3.0);
     node.boundsMin = f4(0u); node.boundsMax = f4(4u);
     material.baseColor = f4(0u); material.emission = f4(4u); material.lobes = f4(8u);
     material.meta = u4(12u);

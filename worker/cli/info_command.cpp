@@ -4,7 +4,11 @@
 #include "common/args.h"
 #include "cli/commands.h"
 #include "cli/settings_flags.h"
+#include <cmath>
+
 #include "bvh/bvh.h"
+#include "bvh/bvh_builder.h"
+#include "gl/gpu_types.h"
 #include "render/render_plan.h"
 #include "render/settings_pose.h"
 #include "render/scene_packing.h"
@@ -52,11 +56,18 @@ int infoCommand(int argc, char** argv) {
     Scene scene = loadScene(args.positionals()[0], loadOptionsFor(settings));
     nlohmann::json summary = describeScene(scene);
     summary["path"] = args.positionals()[0];
-    // The plan needs only the scene's features, not its BVH: pack with an identity order.
-    Bvh identity;
-    identity.triangleOrder.resize(scene.triangleCount());
-    for (uint32_t i = 0; i < identity.triangleOrder.size(); ++i) identity.triangleOrder[i] = i;
-    summary["plan"] = planRender(packScene(scene, identity).features, settings).toJson();
+    // The scene as the renderer packs it, BVH included: the plan reads its features, and
+    // the device bytes are measured, not estimated.
+    const Bvh bvh = buildBvh(scene.positions);
+    const PackedScene packed = packScene(scene, bvh);
+    summary["plan"] = planRender(packed.features, settings).toJson();
+    summary["deviceBytesPerTriangle"] = std::round(deviceBytesPerTriangle(packed) * 10) / 10;
+    summary["deviceSceneBytes"] = {
+        {"triangles", packed.triangles.size() * sizeof(gpu::GpuTriangle)},
+        {"shading", packed.shading.size() * sizeof(gpu::GpuTriangleShading)},
+        {"vertices", packed.vertices.size() * sizeof(gpu::GpuVertex)},
+        {"bvhNodes", packed.nodes.size() * sizeof(gpu::GpuWideBvhNode)},
+        {"textures", packed.texels.size() * sizeof(glm::uvec2)}};
     if (args.flag("--json")) std::cout << summary.dump(2) << "\n";
     else printText(summary);
     return kExitOk;

@@ -63,6 +63,7 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
                                    {"stencilDropped", stats.lastPhotonPass.stencilDropped},
                                    {"retraces", stats.lastPhotonPass.trace.retraces}}}}},
         {"gpuBytes", stats.gpuBytes},
+        {"deviceBytesPerTriangle", stats.deviceBytesPerTriangle},
         {"outputs", outputs},
         {"warnings", scene.warnings},
     };

@@ -54,6 +54,10 @@ void Buffer::bindStorage(GLuint binding) const {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, m_id);
 }
 
+void Buffer::bindStorageRange(GLuint binding, size_t offset, size_t bytes) const {
+    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, binding, m_id, GLintptr(offset), GLsizeiptr(bytes));
+}
+
 void Buffer::bindUniform(GLuint binding) const {
     glBindBufferBase(GL_UNIFORM_BUFFER, binding, m_id);
 }

@@ -57,6 +57,9 @@ public:
     void clear();  // every byte to zero
 
     void bindStorage(GLuint binding) const;
+    // Bytes [offset, offset + bytes) as the storage block at `binding`; offset must be
+    // a multiple of GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT.
+    void bindStorageRange(GLuint binding, size_t offset, size_t bytes) const;
     void bindUniform(GLuint binding) const;
 
 private:

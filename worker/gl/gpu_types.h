@@ -12,8 +12,9 @@
 namespace pf::gpu {
 
 static_assert(sizeof(GpuTriangle) == 48);
-static_assert(sizeof(GpuTriangleShading) == 96);
-static_assert(offsetof(GpuTriangleShading, meta) == 80);
+static_assert(sizeof(GpuTriangleShading) == 16);
+static_assert(sizeof(GpuVertex) == 16);
+static_assert(offsetof(GpuVertex, uv) == 8);
 static_assert(sizeof(GpuBvhNode) == 32);
 static_assert(sizeof(GpuWideBvhNode) == 64);
 static_assert(offsetof(GpuWideBvhNode, child) == 48);

@@ -8,6 +8,8 @@
 //   step 2 (error_reduce.comp):   one group sums them into `result`, read back
 #pragma once
 
+#include "render/image_bands.h"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -24,8 +26,12 @@ public:
     // The bytes `scratch` must hold for `pixels`: one float per work group. `result`
     // must hold one uint. 0 when either pass count is 0.
     static size_t scratchBytes(uint32_t pixels);
+    static size_t scratchBytes(const ImageBands& bands);
     float run(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& scratch,
               const gl::Buffer& result, uint32_t pixels, uint32_t evenPasses, uint32_t oddPasses);
+    // The same, step 1 a band at a time (render/image_bands.h).
+    float run(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& scratch,
+              const gl::Buffer& result, const ImageBands& bands, uint32_t evenPasses, uint32_t oddPasses);
 
 private:
     gl::ComputeProgram m_partials, m_reduce;

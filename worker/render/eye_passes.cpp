@@ -1,14 +1,17 @@
 #include "render/eye_passes.h"
 
+#include <algorithm>
 #include <cstddef>
 
+#include "common/check.h"
 #include "gl/dispatch.h"
 #include "gl/gpu_types.h"
 
 namespace pf {
 
-EyePasses::EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& variant)
+EyePasses::EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& variant, const ImageBands& bands)
     : m_waveSize(waveSize),
+      m_bands(bands),
       m_slotLayers(1 + gatherRays),
       // A bounce holds at most one continuing ray per pixel, or its gather rays.
       m_rays{gl::Buffer(size_t(waveSize) * m_slotLayers * sizeof(gpu::GpuRay)),
@@ -39,18 +42,25 @@ void EyePasses::bindQueues(bool swapped) const {
     m_stats.bindStorage(BINDING_STATS);
 }
 
-void EyePasses::estimate(const MapEstimate& e) {
+void EyePasses::estimate(const MapEstimate& e, uint32_t band) {
     e.map->bind();
     m_estimate.set("u_mapBit", e.bit);
     m_estimate.set("u_estimator", e.estimator);
     m_estimate.set("u_k", e.k);
     m_estimate.set("u_radius", e.radius);
     m_estimate.set("u_coneFilter", e.coneFilter ? 1u : 0u);
-    e.sppmPixels->bindStorage(BINDING_SPPM_PIXELS);
+    // The band's statistics: [map][layer][pixel] of its pixels (image_bands.h).
+    const uint32_t n = m_bands.size(band);
+    const size_t entryBytes = 2 * size_t(m_slotLayers) * sizeof(gpu::GpuSppmPixel);
+    if (e.sppmPixels->size() >= size_t(m_bands.pixels()) * entryBytes && n > 0)
+        e.sppmPixels->bindStorageRange(BINDING_SPPM_PIXELS, m_bands.first(band) * entryBytes, n * entryBytes);
+    else
+        e.sppmPixels->bindStorage(BINDING_SPPM_PIXELS);  // no SPPM: a placeholder
     e.sppmRadii->bindStorage(BINDING_SPPM_RADII);
     m_estimate.set("u_radiusBase", e.radiusBase);
-    m_estimate.set("u_sppmBase", e.sppmBase);
-    m_estimate.set("u_pixelCount", e.pixelCount);
+    m_estimate.set("u_sppmBase", e.sppmMap * m_slotLayers * n);
+    m_estimate.set("u_pixelCount", n);
+    m_estimate.set("u_firstPixel", m_bands.first(band));
     m_estimate.set("u_alpha", e.alpha);
     gl::dispatchIndirect(e.bit == ESTIMATE_CAUSTIC ? "render: estimate caustic" : "render: estimate global",
                          m_estimate, m_queue, offsetof(gpu::GpuQueue, estimateDispatch));
@@ -58,6 +68,8 @@ void EyePasses::estimate(const MapEstimate& e) {
 
 void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth, const gl::Buffer& sum,
                           const std::vector<MapEstimate>& maps) {
+    const uint32_t band = m_bands.bandOf(firstPixel);
+    PF_CHECK(count == 0 || m_bands.bandOf(firstPixel + count - 1) == band);
     bindQueues(false);
     gpu::GpuQueue queue{};
     queue.rayCount = count;
@@ -81,12 +93,14 @@ void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth
         gl::dispatch("render: queue", m_queueDeferred, 1);
         gl::dispatchIndirect("render: shadow rays", m_shadow, m_queue,
                              offsetof(gpu::GpuQueue, shadowDispatch));
-        for (const MapEstimate& e : maps) estimate(e);
+        for (const MapEstimate& e : maps) estimate(e, band);
         gl::dispatch("render: queue", m_queueBounce, 1);
     }
 
-    sum.bindStorage(BINDING_ACCUMULATION);
-    m_accumulate.set("u_firstPixel", firstPixel);
+    // The band's range of the sum; the shader's pixel indices are the band's own.
+    sum.bindStorageRange(BINDING_ACCUMULATION, size_t(m_bands.first(band)) * 3 * sizeof(float),
+                         std::max<size_t>(size_t(m_bands.size(band)) * 3 * sizeof(float), 16));
+    m_accumulate.set("u_firstPixel", firstPixel - m_bands.first(band));
     m_accumulate.set("u_pathCount", count);
     m_accumulate.set("u_slotLayers", m_slotLayers);
     m_accumulate.set("u_waveSize", m_waveSize);

@@ -15,6 +15,7 @@
 #include "gl/buffer.h"
 #include "gl/compute_program.h"
 #include "gl/shader_library.h"
+#include "render/image_bands.h"
 #include "render/photon_maps.h"
 
 namespace pf {
@@ -22,8 +23,9 @@ namespace pf {
 class EyePasses {
 public:
     // `waveSize`: pixels traced at once; buffers are sized for it and for
-    // `gatherRays` final-gather rays per pixel.
-    EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& variant);
+    // `gatherRays` final-gather rays per pixel. `bands`: how the image's buffers are
+    // split (image_bands.h); no wave may cross a band.
+    EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& variant, const ImageBands& bands);
 
     uint32_t waveSize() const { return m_waveSize; }
     gl::Buffer& stats() { return m_stats; }
@@ -38,9 +40,10 @@ public:
 private:
     void bindQueues(bool swapped) const;
 
-    void estimate(const MapEstimate& e);
+    void estimate(const MapEstimate& e, uint32_t band);
 
     uint32_t m_waveSize;
+    ImageBands m_bands;
     uint32_t m_slotLayers;  // 1 + gather rays: radiance slots per pixel
     gl::Buffer m_rays[2], m_hits, m_shadowRays, m_estimates, m_queue, m_radiance, m_stats;
     gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueDeferred, m_shadow, m_estimate,

@@ -21,7 +21,7 @@ uint32_t causticSource(const PassPhotons& c) { return std::max(c.causticPhotons 
 }  // namespace
 
 PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings, const RenderPlan& plan,
-                       const gl::Defines& variant, uint32_t slotLayers)
+                       const gl::Defines& variant, uint32_t slotLayers, const ImageBands& bands)
     : m_settings(settings),
       m_budget(settings, plan.causticMap && !scene.specularBounds.empty()),
       m_bounds(scene.bounds),
@@ -29,6 +29,9 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
       m_surfaceArea(scene.surfaceArea),
       m_useCaustic(plan.causticMap),
       m_sppmMap{plan.causticEstimator == "sppm", plan.globalEstimator == "sppm"} {
+    const uint32_t pixels = uint32_t(settings.width) * uint32_t(settings.height);
+    m_bands = bands.pixels() == pixels ? bands : ImageBands(pixels, pixels);
+    m_slotLayers = slotLayers;
     // Zeroed statistics: every pixel starts unseeded (R = 0).
     m_sppmEntries = sppm() ? uint32_t(settings.width) * uint32_t(settings.height) * slotLayers : 0u;
     m_sppmPixels = gl::Buffer(std::max<size_t>(1, size_t(m_sppmEntries) * 2) * sizeof(gpu::GpuSppmPixel));
@@ -151,8 +154,24 @@ void PhotonMaps::build(uint32_t pass) {
     }
 }
 
+// Where entry (map, layer, pixel) of the plain order lies in the band-by-band layout.
+size_t PhotonMaps::bandedEntry(size_t plain) const {
+    const size_t pixels = m_bands.pixels();
+    const size_t pixel = plain % pixels, layer = (plain / pixels) % m_slotLayers, map = plain / (pixels * m_slotLayers);
+    const uint32_t b = m_bands.bandOf(uint32_t(pixel));
+    const size_t first = m_bands.first(b), n = m_bands.size(b);
+    return first * 2 * m_slotLayers + (map * m_slotLayers + layer) * n + (pixel - first);
+}
+
 std::vector<float> PhotonMaps::downloadSppm() const {
-    return m_sppmPixels.download<float>(size_t(m_sppmEntries) * 2 * sizeof(gpu::GpuSppmPixel) / sizeof(float));
+    constexpr size_t k = sizeof(gpu::GpuSppmPixel) / sizeof(float);
+    const size_t entries = size_t(m_sppmEntries) * 2;
+    std::vector<float> banded = m_sppmPixels.download<float>(entries * k);
+    if (m_bands.count() <= 1) return banded;
+    std::vector<float> plain(banded.size());
+    for (size_t e = 0; e < entries; ++e)
+        std::copy_n(&banded[bandedEntry(e) * k], k, &plain[e * k]);
+    return plain;
 }
 
 void PhotonMaps::uploadSppm(const std::vector<float>& floats) {
@@ -162,7 +181,14 @@ void PhotonMaps::uploadSppm(const std::vector<float>& floats) {
                   "; every pixel reseeds its radius");
         return;
     }
-    m_sppmPixels.upload(floats.data(), n * sizeof(float));
+    if (m_bands.count() <= 1) {
+        m_sppmPixels.upload(floats.data(), n * sizeof(float));
+        return;
+    }
+    constexpr size_t k = sizeof(gpu::GpuSppmPixel) / sizeof(float);
+    std::vector<float> banded(n);
+    for (size_t e = 0; e < n / k; ++e) std::copy_n(&floats[e * k], k, &banded[bandedEntry(e) * k]);
+    m_sppmPixels.upload(banded.data(), n * sizeof(float));
 }
 
 void PhotonMaps::readSppmRadii() {
@@ -194,9 +220,8 @@ std::vector<MapEstimate> PhotonMaps::estimates() const {
         e.coneFilter = m_settings.coneFilter;
         e.sppmPixels = &m_sppmPixels;
         e.sppmRadii = &m_sppmRadii;
-        e.sppmBase = bit == ESTIMATE_CAUSTIC ? 0u : m_sppmEntries;
+        e.sppmMap = bit == ESTIMATE_CAUSTIC ? 0u : 1u;
         e.radiusBase = bit == ESTIMATE_CAUSTIC ? 0u : uint32_t(SPPM_RADIUS_BINS);
-        e.pixelCount = uint32_t(m_settings.width) * uint32_t(m_settings.height);
         e.alpha = float(m_settings.alpha);
         out.push_back(e);
     };

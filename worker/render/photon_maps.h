@@ -34,6 +34,7 @@
 #include "photons/photon_grid.h"
 #include "photons/photon_map_builder.h"
 #include "photons/photon_tracer.h"
+#include "render/image_bands.h"
 #include "render/photon_budget.h"
 #include "render/render_plan.h"
 #include "render/scene_packing.h"
@@ -49,12 +50,12 @@ struct MapEstimate {
     uint32_t k = 0;
     float radius = 0;          // fixed radius, or the kNN search limit (SPPM: of its seed)
     bool coneFilter = false;
-    // SPPM: the per-pixel statistics (GpuSppmPixel) and where this map's begin.
+    // SPPM: the per-pixel statistics (GpuSppmPixel, band by band: image_bands.h) and
+    // which of the two maps' halves of each band this map's are.
     const gl::Buffer* sppmPixels = nullptr;
     const gl::Buffer* sppmRadii = nullptr;  // radius histogram, SPPM_RADIUS_BINS per map
-    uint32_t sppmBase = 0;
+    uint32_t sppmMap = 0;                   // 0 caustic, 1 global
     uint32_t radiusBase = 0;
-    uint32_t pixelCount = 0;
     float alpha = 0;
 };
 
@@ -74,8 +75,10 @@ public:
     // From `plan`: whether caustic photons get a map of their own, and each map's
     // estimator. `slotLayers`: radiance slots per pixel (1 + final-gather rays), for
     // SPPM's state.
+    // `bands`: how the image's per-pixel buffers are split (image_bands.h); SPPM's
+    // statistics are laid out band by band.
     PhotonMaps(const PackedScene& scene, const RenderSettings& settings, const RenderPlan& plan,
-               const gl::Defines& variant, uint32_t slotLayers = 1);
+               const gl::Defines& variant, uint32_t slotLayers = 1, const ImageBands& bands = {});
 
     bool hasCausticMap() const { return m_useCaustic; }
     // Traces and builds the maps for pass `pass` (0-based). Scene and frame bound.
@@ -96,7 +99,8 @@ public:
     // each slotLayers * pixels long (layer-major). Zero until the first estimate.
     const gl::Buffer& sppmPixels() const { return m_sppmPixels; }
     uint32_t sppmEntriesPerMap() const { return m_sppmEntries; }
-    // The statistics as floats (checkpoints); uploadSppm() ignores a wrong size.
+    // The statistics as floats (checkpoints), in the plain [map][layer][pixel] order
+    // whatever the bands; uploadSppm() ignores a wrong size.
     std::vector<float> downloadSppm() const;
     void uploadSppm(const std::vector<float>& floats);
 
@@ -107,6 +111,8 @@ private:
     // The counts this pass traces: the budget's, within what the buffers may hold.
     PassPhotons countsForPass(uint32_t pass) const;
     void readSppmRadii();  // m_sppmMedian, m_sppmCell from the last estimates' histogram
+    // Where entry (map, layer, pixel) of the plain order lies in the banded layout.
+    size_t bandedEntry(size_t plain) const;
 
     RenderSettings m_settings;
     PhotonBudget m_budget;
@@ -124,6 +130,8 @@ private:
     std::unique_ptr<PhotonMapBuilder> m_builder;
     PhotonMap m_caustic, m_global;
     bool m_sppmMap[2] = {false, false};  // caustic, global: estimated by SPPM
+    ImageBands m_bands;
+    uint32_t m_slotLayers = 1;
     uint32_t m_sppmEntries = 0;  // per map: slot layers * pixels
     gl::Buffer m_sppmPixels;     // GpuSppmPixel per (map, layer, pixel); one dummy without SPPM
     gl::Buffer m_sppmRadii;      // SPPM_RADIUS_BINS uints per map, written by the estimates

@@ -1,5 +1,6 @@
 #include "render/renderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 
@@ -8,6 +9,9 @@
 #include "common/log.h"
 #include "gl/gpu_types.h"
 #include "render/frame_constants.h"
+#include "render/device_memory.h"
+#include "render/image_bands.h"
+#include "render/scene_layout.h"
 #include "render/render_plan.h"
 #include "render/settings_pose.h"
 #include "scene/camera_selection.h"
@@ -23,13 +27,15 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void checkBufferLimit(size_t bytes, const char* what) {
-    GLint64 limit = 0;
-    glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &limit);
-    if (limit > 0 && bytes > static_cast<size_t>(limit))
-        throw SettingsError(std::string("Renderer: ") + what + " needs " + std::to_string(bytes >> 20) +
-                            " MiB in one storage buffer, this GPU allows " +
-                            std::to_string(limit >> 20) + " MiB; lower the resolution");
+// A split scene binds chunks up to BINDING_SCENE_CHUNK_END - 1.
+void checkChunkBindings(const SceneBlockLayout& layout) {
+    if (layout.defines().empty()) return;
+    GLint bindings = 0;
+    glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &bindings);
+    if (bindings < BINDING_SCENE_CHUNK_END)
+        throw SettingsError("Renderer: the scene needs more than one storage block for its triangles, and this GPU has " +
+                            std::to_string(bindings) + " storage-buffer bindings, fewer than the " +
+                            std::to_string(BINDING_SCENE_CHUNK_END) + " the split uses; simplify the scene's meshes");
 }
 
 }  // namespace
@@ -57,16 +63,48 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     log::debug("Renderer: BVH of " + std::to_string(m_bvh.nodes.size()) + " nodes, depth " +
                std::to_string(m_bvh.depth) + " in " + std::to_string(m_stats.bvhBuildSeconds) + " s");
 
-    checkBufferLimit(size_t(pixels) * 3 * sizeof(float), "the image sum");
-    checkBufferLimit(m_packed.shading.size() * sizeof(gpu::GpuTriangleShading), "the triangle data");
-    t0 = std::chrono::steady_clock::now();
-    m_gpuScene = std::make_unique<GpuScene>(m_packed);
+    // No one storage block limits the scene or the image: the scene's arrays are split
+    // into blocks (scene_layout.h), the image's buffers processed in bands and the eye
+    // wave sized to fit a block (image_bands.h).
+    const size_t block = storageBlockBytes(), align = storageOffsetAlignment();
+    const SceneBlockLayout layout = layoutSceneBlocks(m_packed, block, align);
+    checkChunkBindings(layout);
     m_plan = planRender(m_packed.features, settings);
     m_variant = m_plan.variant;
+    for (const auto& d : layout.defines()) m_variant.push_back(d);
     const uint32_t gather = m_plan.finalGather;
+    const size_t slotLayers = 1 + gather;
+    const bool sppm = m_plan.photons && (m_plan.causticEstimator == "sppm" || m_plan.globalEstimator == "sppm");
+    const size_t pixelBytes = std::max<size_t>(3 * sizeof(float), sppm ? 2 * slotLayers * sizeof(gpu::GpuSppmPixel) : 0);
+    const size_t pathBytes = slotLayers * std::max({sizeof(gpu::GpuRay), sizeof(gpu::GpuShadowRay),
+                                                    sizeof(gpu::GpuEstimateQuery), sizeof(gpu::GpuHit)});
+    const ImageSplit split = splitImage(pixels, std::min(pixels, kMaxWave / uint32_t(slotLayers)), pathBytes,
+                                        pixelBytes, block, align);
+    m_bands = split.bands;
+    if (m_bands.count() > 1 || layout.defines().size() > 0)
+        log::info("Renderer: storage blocks of " + std::to_string(block >> 20) + " MiB: image in " +
+                  std::to_string(m_bands.count()) + " bands of " + std::to_string(m_bands.size(0)) +
+                  " pixels, eye wave " + std::to_string(split.wave) + ", scene chunks " +
+                  std::to_string(layout.triangles.chunks) + "/" + std::to_string(layout.nodes.chunks) + "/" +
+                  std::to_string(layout.shading.chunks) + "/" + std::to_string(layout.vertices.chunks) +
+                  " (triangles/nodes/shading/vertices)");
+    // Refused before anything is uploaded when the device cannot hold it all.
+    SceneCounts counts;
+    counts.triangles = m_packed.triangles.size();
+    counts.vertices = m_packed.vertices.size();
+    counts.bvhNodes = m_packed.nodes.size();
+    counts.texels = m_packed.texels.size();
+    counts.sppm = sppm;
+    counts.photons = m_plan.photons;
+    std::string budgetSource;
+    const size_t budget = deviceMemoryBudget(&budgetSource);
+    m_memory = planDeviceMemory(counts, settings);
+    checkDeviceMemory(m_memory, budget, budgetSource);
+    t0 = std::chrono::steady_clock::now();
+    m_gpuScene = std::make_unique<GpuScene>(m_packed, layout);
     if (m_plan.photons)
-        m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan, m_variant, 1 + gather);
-    m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave / (1 + gather)), gather, m_variant);
+        m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan, m_variant, 1 + gather, m_bands);
+    m_eye = std::make_unique<EyePasses>(split.wave, gather, m_variant, m_bands);
     m_resolve = std::make_unique<ImageResolve>(m_variant);
     m_toneMap = std::make_unique<ToneMap>(m_variant);
     m_errorEstimate = std::make_unique<ErrorEstimate>(m_variant);
@@ -78,6 +116,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     gl::finish();
     m_stats.uploadSeconds = secondsSince(t0);
     m_stats.gpuBytes = m_gpuScene->bytes() + m_eye->bytes() + m_evenSum.size() * 3 + m_display.size();
+    m_stats.deviceBytesPerTriangle = deviceBytesPerTriangle(m_packed);
 }
 
 Renderer::~Renderer() {
@@ -128,7 +167,7 @@ void Renderer::renderPass() {
 Image Renderer::image() {
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
-    m_resolve->run(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
+    m_resolve->run(m_evenSum, m_oddSum, m_resolved, m_bands, m_passes);
     gl::setProfiler(nullptr);
     Image out;
     out.width = m_settings.width;
@@ -138,9 +177,8 @@ Image Renderer::image() {
 }
 
 const gl::Buffer& Renderer::resolvedMean() {
-    const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
-    m_resolve->run(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
+    m_resolve->run(m_evenSum, m_oddSum, m_resolved, m_bands, m_passes);
     gl::setProfiler(nullptr);
     return m_resolved;
 }
@@ -148,8 +186,8 @@ const gl::Buffer& Renderer::resolvedMean() {
 DisplayImage Renderer::displayImage() {
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
-    m_resolve->run(m_evenSum, m_oddSum, m_resolved, pixels, m_passes);
-    m_toneMap->run(m_resolved, m_display, pixels, m_settings.exposure, toneCurveNamed(m_settings.toneCurve));
+    m_resolve->run(m_evenSum, m_oddSum, m_resolved, m_bands, m_passes);
+    m_toneMap->run(m_resolved, m_display, m_bands, m_settings.exposure, toneCurveNamed(m_settings.toneCurve));
     gl::setProfiler(nullptr);
     DisplayImage out;
     out.width = m_settings.width;
@@ -189,10 +227,9 @@ void Renderer::restore(const Checkpoint& c) {
 
 float Renderer::errorEstimate() {
     if (m_passes < 2) return std::numeric_limits<float>::quiet_NaN();
-    const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
     // The resolved and display buffers are free between outputs: scratch and result.
-    const float e = m_errorEstimate->run(m_evenSum, m_oddSum, m_resolved, m_display, pixels,
+    const float e = m_errorEstimate->run(m_evenSum, m_oddSum, m_resolved, m_display, m_bands,
                                          uint32_t(m_passes + 1) / 2, uint32_t(m_passes) / 2);
     gl::setProfiler(nullptr);
     return e;

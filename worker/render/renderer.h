@@ -14,6 +14,8 @@
 #include "gl/buffer.h"
 #include "gl/dispatch.h"
 #include "image/image.h"
+#include "render/device_memory.h"
+#include "render/image_bands.h"
 #include "render/error_estimate_pass.h"
 #include "render/eye_passes.h"
 #include "render/gpu_scene.h"
@@ -42,6 +44,7 @@ struct RenderStats {
     double bvhBuildSeconds = 0;
     double uploadSeconds = 0;
     size_t gpuBytes = 0;
+    double deviceBytesPerTriangle = 0;  // triangles, shading, vertices, BVH nodes (scene_packing.h)
     // Photon mapping (zero when the render uses no photons).
     uint64_t photonsEmitted = 0;
     uint64_t photonsStored = 0;     // caustic + global, all passes
@@ -90,6 +93,11 @@ public:
     // The shader variant: only what this scene and these settings need.
     const gl::Defines& variant() const { return m_variant; }
     const RenderPlan& plan() const { return m_plan; }
+    // How the scene's arrays and the image are split into storage blocks.
+    const SceneBlockLayout& sceneLayout() const { return m_gpuScene->layout(); }
+    const ImageBands& imageBands() const { return m_bands; }
+    // The device memory the render was planned to need (device_memory.h).
+    const DeviceMemoryPlan& memoryPlan() const { return m_memory; }
 
 private:
     void uploadFrame();
@@ -109,6 +117,8 @@ private:
     std::unique_ptr<ToneMap> m_toneMap;
     std::unique_ptr<ErrorEstimate> m_errorEstimate;
     gl::Buffer m_frame, m_evenSum, m_oddSum, m_resolved, m_display;
+    ImageBands m_bands;  // how passes over the image split it (image_bands.h)
+    DeviceMemoryPlan m_memory;
     gl::GpuProfiler m_profiler;
     RenderStats m_stats;
     int m_passes = 0;

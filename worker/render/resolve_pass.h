@@ -5,6 +5,8 @@
 //   out: RESOLVED, 3 floats a pixel; all zero before the first pass
 #pragma once
 
+#include "render/image_bands.h"
+
 #include <cstdint>
 
 #include "gl/buffer.h"
@@ -19,6 +21,9 @@ public:
 
     void run(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& resolved, uint32_t pixels,
              uint32_t passes);
+    // The same, a band at a time (render/image_bands.h).
+    void run(const gl::Buffer& evenSum, const gl::Buffer& oddSum, const gl::Buffer& resolved,
+             const ImageBands& bands, uint32_t passes);
 
 private:
     gl::ComputeProgram m_program;

@@ -1,8 +1,11 @@
 #include "render/scene_packing.h"
 
+#include <cstring>
+
 #include <glm/gtc/packing.hpp>
 
 #include "bvh/bvh_builder.h"
+#include "render/octahedral.h"
 
 namespace pf {
 namespace {
@@ -31,7 +34,50 @@ void packTextures(const Scene& scene, PackedScene& out) {
     }
 }
 
+// Corners with the same packed normal and uv share one GpuVertex: an open-addressing
+// table of vertex indices keyed by the vertex's 12 meaningful bytes. Positions are not
+// part of the key (GpuTriangle keeps them), so even corners at different places merge.
+class VertexTable {
+public:
+    explicit VertexTable(size_t corners) {
+        size_t slots = 16;
+        while (slots < 2 * corners) slots *= 2;
+        m_slots.assign(slots, kEmpty);
+    }
+    uint32_t add(const gpu::GpuVertex& v, std::vector<gpu::GpuVertex>& vertices) {
+        uint32_t ux, uy;
+        std::memcpy(&ux, &v.uv.x, 4);
+        std::memcpy(&uy, &v.uv.y, 4);
+        uint64_t h = (uint64_t(v.normal) * 0x9e3779b97f4a7c15ull) ^ (uint64_t(ux) * 0xc2b2ae3d27d4eb4full) ^
+                     (uint64_t(uy) * 0x165667b19e3779f9ull);
+        h ^= h >> 29;
+        const size_t mask = m_slots.size() - 1;
+        for (size_t i = h & mask;; i = (i + 1) & mask) {
+            const uint32_t s = m_slots[i];
+            if (s == kEmpty) {
+                m_slots[i] = uint32_t(vertices.size());
+                vertices.push_back(v);
+                return m_slots[i];
+            }
+            const gpu::GpuVertex& o = vertices[s];
+            if (o.normal == v.normal && std::memcmp(&o.uv, &v.uv, sizeof(v.uv)) == 0) return s;
+        }
+    }
+
+private:
+    static constexpr uint32_t kEmpty = 0xffffffffu;
+    std::vector<uint32_t> m_slots;
+};
+
 }  // namespace
+
+double deviceBytesPerTriangle(const PackedScene& p) {
+    if (p.triangles.empty()) return 0;
+    const size_t bytes = p.triangles.size() * sizeof(gpu::GpuTriangle) +
+                         p.shading.size() * sizeof(gpu::GpuTriangleShading) +
+                         p.vertices.size() * sizeof(gpu::GpuVertex) + p.nodes.size() * sizeof(gpu::GpuWideBvhNode);
+    return double(bytes) / double(p.triangles.size());
+}
 
 gl::Defines SceneFeatures::defines() const {
     return {{"HAS_MIRROR", mirror ? "1" : "0"},
@@ -47,6 +93,7 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
     const size_t n = bvh.triangleOrder.size();
     out.triangles.resize(n);
     out.shading.resize(n);
+    VertexTable table(3 * n);
     for (size_t slot = 0; slot < n; ++slot) {
         const size_t t = bvh.triangleOrder[slot];
         const glm::vec3* p = &scene.positions[3 * t];
@@ -56,13 +103,15 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         out.triangles[slot] = {glm::vec4(p[0], leafEnd[slot] ? 1 : 0), glm::vec4(p[1], 0),
                                glm::vec4(p[2], 0)};
         out.surfaceArea += 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
-        gpu::GpuTriangleShading& s = out.shading[slot];
-        s.n0 = glm::vec4(nrm[0], 0);
-        s.n1 = glm::vec4(nrm[1], 0);
-        s.n2 = glm::vec4(nrm[2], 0);
-        s.uv01 = glm::vec4(uv[0], uv[1]);
-        s.uv2 = glm::vec4(uv[2], 0, 0);
-        s.meta = glm::uvec4(scene.materialIndex[t], scene.hasVertexNormals[t], 0, 0);
+        glm::uvec4 corners(0, 0, 0, scene.materialIndex[t]);
+        for (int v = 0; v < 3; ++v) {
+            gpu::GpuVertex vertex{};
+            vertex.normal = octahedralEncode(nrm[v]);
+            vertex.tangent = 0;
+            vertex.uv = uv[v];
+            corners[v] = table.add(vertex, out.vertices);
+        }
+        out.shading[slot].meta = corners;
         if (scene.materials[scene.materialIndex[t]].hasSpecular())
             for (int v = 0; v < 3; ++v) out.specularBounds.extend(p[v]);
     }

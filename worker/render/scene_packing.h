@@ -26,7 +26,8 @@ struct SceneFeatures {
 
 struct PackedScene {
     std::vector<gpu::GpuTriangle> triangles;
-    std::vector<gpu::GpuTriangleShading> shading;
+    std::vector<gpu::GpuTriangleShading> shading;  // corner vertex indices, material
+    std::vector<gpu::GpuVertex> vertices;          // distinct (normal, uv) corners
     std::vector<gpu::GpuWideBvhNode> nodes;  // the wide BVH (Bvh::wide), what the GPU traverses
     std::vector<gpu::GpuMaterial> materials;
     LightTable lights;
@@ -40,5 +41,9 @@ struct PackedScene {
 };
 
 PackedScene packScene(const Scene& scene, const Bvh& bvh);
+
+// Device bytes of the scene's per-triangle arrays (triangles, shading, vertices, BVH
+// nodes) per triangle: what `photonfarm info` reports; 0 without triangles.
+double deviceBytesPerTriangle(const PackedScene& packed);
 
 }  // namespace pf

@@ -6,6 +6,8 @@
 //   out: DISPLAY, one packUnorm4x8 uint a pixel (R in the low byte)
 #pragma once
 
+#include "render/image_bands.h"
+
 #include <cstdint>
 #include <string_view>
 
@@ -29,6 +31,9 @@ public:
     explicit ToneMap(const gl::Defines& variant = {});
 
     void run(const gl::Buffer& resolved, const gl::Buffer& display, uint32_t pixels, float exposure,
+             ToneCurve curve);
+    // The same, a band at a time (render/image_bands.h).
+    void run(const gl::Buffer& resolved, const gl::Buffer& display, const ImageBands& bands, float exposure,
              ToneCurve curve);
 
 private:

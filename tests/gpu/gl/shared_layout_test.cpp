@@ -35,7 +35,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
                             sizeof(GpuFrame), sizeof(GpuRay), sizeof(GpuHit),
                             sizeof(GpuShadowRay), sizeof(GpuQueue), sizeof(GpuStats),
                             sizeof(GpuPhoton), sizeof(GpuPhotonGrid), sizeof(GpuEstimateQuery),
-                            sizeof(GpuSppmPixel)};
+                            sizeof(GpuSppmPixel), sizeof(GpuVertex)};
     for (size_t i = 0; i < std::size(sizes); ++i) {
         out.emplace_back(sizes[i]);
         out.back().bindStorage(static_cast<GLuint>(24 + i));
@@ -46,8 +46,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     auto tri = readBack<GpuTriangle>(out[0]);
     expectSeq(tri.v0, 0); expectSeq(tri.v1, 4); expectSeq(tri.v2, 8);
     auto sh = readBack<GpuTriangleShading>(out[1]);
-    expectSeq(sh.n0, 0); expectSeq(sh.n1, 4); expectSeq(sh.n2, 8);
-    expectSeq(sh.uv01, 12); expectSeq(sh.uv2, 16); expectSeq(sh.meta, 20u);
+    expectSeq(sh.meta, 0u);
     auto node = readBack<GpuBvhNode>(out[2]);
     expectSeq(node.boundsMin, 0); expectSeq(node.boundsMax, 4);
     auto mat = readBack<GpuMaterial>(out[3]);
@@ -87,6 +86,9 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     expectSeq(query.meta, 12u);
     auto sppm = readBack<GpuSppmPixel>(out[15]);
     expectSeq(sppm.tau, 0); expectSeq(sppm.count, 4);
+    auto vertex = readBack<GpuVertex>(out[16]);
+    EXPECT_EQ(vertex.normal, 0u); EXPECT_EQ(vertex.tangent, 1u);
+    EXPECT_EQ(vertex.uv, vec2(2.0f, 3.0f));
 }
 
 }  // namespace pf

@@ -1,0 +1,140 @@
+// How the scene's arrays and the image are split into storage blocks
+// (render/scene_layout.h, render/image_bands.h) and how compactly the scene is packed
+// (render/scene_packing.h, render/octahedral.h). Pure CPU; the GPU side of the split is
+// tests/gpu/render/split_render_test.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bvh/bvh_builder.h"
+#include "common/error.h"
+#include "render/device_memory.h"
+#include "render/image_bands.h"
+#include "render/octahedral.h"
+#include "render/scene_layout.h"
+#include "render/scene_packing.h"
+#include "support/scene_builder.h"
+
+namespace pf {
+namespace {
+
+TEST(SceneLayout, AnArrayThatFitsOneBlockIsNotSplit) {
+    const ChunkedArray a = chunkArray("the triangle positions", 1000, 48, 48000, 16);
+    EXPECT_EQ(a.chunks, 1u);
+}
+
+TEST(SceneLayout, ALargerArrayIsSplitIntoPowerOfTwoChunksWithinTheBlock) {
+    // 1000 triangles of 48 bytes, 16 KiB blocks: 256 a chunk (12 KiB), 4 chunks.
+    const ChunkedArray a = chunkArray("the triangle positions", 1000, 48, 16384, 16);
+    EXPECT_EQ(a.shift, 8u);
+    EXPECT_EQ(a.chunks, 4u);
+    EXPECT_LE(a.chunkBytes(), 16384u);
+    EXPECT_GE(size_t(a.chunks) << a.shift, a.count);
+}
+
+TEST(SceneLayout, TooManyChunksAreRefusedNamingTheArrayAndTheNumbers) {
+    try {
+        chunkArray("the triangle positions", 10'000'000, 48, size_t(32) << 20, 16);
+        FAIL() << "no refusal";
+    } catch (const SettingsError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("the triangle positions"), std::string::npos) << m;
+        EXPECT_NE(m.find("458 MiB"), std::string::npos) << m;  // 4.8e8 bytes
+        EXPECT_NE(m.find("32 MiB"), std::string::npos) << m;
+        EXPECT_EQ(m.find("resolution"), std::string::npos) << m;  // not the image's knob
+    }
+}
+
+TEST(ImageBands, AnImageThatFitsIsOneBandAndKeepsItsWave) {
+    const ImageSplit s = splitImage(640 * 480, 1u << 20, 64, 12, size_t(128) << 20, 16);
+    EXPECT_EQ(s.bands.count(), 1u);
+    EXPECT_EQ(s.wave, 1u << 20);
+}
+
+TEST(ImageBands, A4kImageOnTheGuaranteedBlockIsBandedInWholeAlignedWaves) {
+    const uint32_t pixels = 4096 * 4096;
+    const ImageSplit s = splitImage(pixels, 1u << 20, 64, 12, size_t(128) << 20, 256);
+    EXPECT_EQ(s.bands.count(), 2u);  // 192 MiB of sums in blocks of 128 MiB
+    uint32_t covered = 0;
+    for (uint32_t b = 0; b < s.bands.count(); ++b) {
+        EXPECT_EQ(s.bands.first(b), covered);
+        EXPECT_LE(size_t(s.bands.size(b)) * 12, size_t(128) << 20);
+        EXPECT_EQ(size_t(s.bands.first(b)) * 12 % 256, 0u);
+        if (b + 1 < s.bands.count()) EXPECT_EQ(s.bands.size(b) % s.wave, 0u);
+        covered += s.bands.size(b);
+    }
+    EXPECT_EQ(covered, pixels);
+}
+
+TEST(ImageBands, TheWaveShrinksUntilItsBuffersFitABlock) {
+    const ImageSplit s = splitImage(100, 1u << 20, 64, 12, 4096, 16);
+    EXPECT_EQ(s.wave, 64u);  // 4096 / 64 bytes a path
+    EXPECT_EQ(s.bands.count(), 1u);
+}
+
+TEST(Octahedral, EveryDirectionRoundTripsWithinThreeHundredthsOfAMilliradian) {
+    double worst = 0;
+    for (int i = 0; i < 20000; ++i) {
+        // A Fibonacci sphere, and the axes and their neighbours.
+        const double z = 1 - (i + 0.5) / 10000.0;
+        const double r = std::sqrt(std::max(0.0, 1 - z * z)), phi = i * 2.399963229728653;
+        const glm::vec3 n = glm::normalize(glm::vec3(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z)));
+        const glm::vec3 d = octahedralDecode(octahedralEncode(n));
+        worst = std::max(worst, std::acos(std::min(1.0, double(glm::dot(d, n)))));
+    }
+    for (glm::vec3 n : {glm::vec3(1, 0, 0), glm::vec3(0, -1, 0), glm::vec3(0, 0, -1), glm::vec3(0, 0, 1)}) {
+        const glm::vec3 d = octahedralDecode(octahedralEncode(n));
+        EXPECT_GT(glm::dot(d, n), 0.9999999f);
+    }
+    EXPECT_LT(worst, 3e-5);
+    EXPECT_EQ(octahedralDecode(octahedralEncode(glm::vec3(0))), glm::vec3(0, 0, 1));
+}
+
+TEST(ScenePacking, CornersWithTheSameNormalAndUvShareOneVertex) {
+    // A flat quad grid: every corner has the same normal and uv, so one vertex serves all.
+    test::SceneBuilder b;
+    const uint32_t m = b.material(test::diffuse(0.5f));
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 10; ++x)
+            b.quad({x, y, 0}, {x + 1, y, 0}, {x + 1, y + 1, 0}, {x, y + 1, 0}, m);
+    const Scene scene = b.build();
+    const Bvh bvh = buildBvh(scene.positions);
+    const PackedScene p = packScene(scene, bvh);
+    ASSERT_EQ(p.shading.size(), 200u);
+    EXPECT_EQ(p.vertices.size(), 1u);
+    for (size_t slot = 0; slot < p.shading.size(); ++slot) {
+        EXPECT_EQ(p.shading[slot].meta.w, m);
+        const glm::vec3 n = octahedralDecode(p.vertices[p.shading[slot].meta.x].normal);
+        EXPECT_GT(n.z, 0.99999f);
+    }
+    // 48 (positions) + 16 (corner indices) + nodes + one vertex shared by all.
+    const double bytes = deviceBytesPerTriangle(p);
+    EXPECT_GT(bytes, 64.0);
+    EXPECT_LT(bytes, 96.0);
+    EXPECT_NEAR(bytes, 64.0 + (16.0 + 64.0 * p.nodes.size()) / 200.0, 1e-9);
+}
+
+TEST(DeviceMemory, ARenderTooBigForTheBudgetIsRefusedNamingTheLargestPartAndItsKnob) {
+    RenderSettings s;
+    s.width = 4096;
+    s.height = 4096;
+    s.photons = 100000;
+    const DeviceMemoryPlan plan = planDeviceMemory(sceneCountsFromTriangles(2'000'000, 0, false, true), s);
+    // 2e6 triangles: 64 bytes each, 1.5 vertices of 16 and half a node of 64 a triangle.
+    EXPECT_EQ(plan.parts[0].bytes, size_t(2'000'000) * (64 + 24 + 32) + 64);
+    EXPECT_NO_THROW(checkDeviceMemory(plan, plan.total(), "allowed"));
+    EXPECT_NO_THROW(checkDeviceMemory(plan, 0, "unknown"));
+    try {
+        checkDeviceMemory(plan, size_t(512) << 20, "allowed by the test");
+        FAIL() << "no refusal";
+    } catch (const SettingsError& e) {
+        const std::string m = e.what();
+        // The image buffers (640 MiB at 4096^2) are the largest part, then the scene.
+        EXPECT_NE(m.find("the image buffers 640 MiB (a smaller --width/--height)"), std::string::npos) << m;
+        EXPECT_NE(m.find("the scene's triangles and BVH 229 MiB (fewer triangles"), std::string::npos) << m;
+        EXPECT_NE(m.find("more than the 512 MiB allowed by the test"), std::string::npos) << m;
+    }
+}
+
+}  // namespace
+}  // namespace pf
