@@ -1,8 +1,8 @@
 // Closest-hit and any-hit queries against the scene's 4-wide BVH (GpuWideBvhNode in
 // shared/types.h, collapsed from the binned-SAH binary BVH by worker/bvh/bvh_wide.cpp).
 //   in:  TRIANGLES (GpuTriangle, BVH leaf order, v0.w = 1 ends a leaf), BVH_NODES
-//        (GpuWideBvhNode, root at 0), read through lib/scene_buffers.glsl (which
-//        splits each into storage blocks where one would be too small)
+//        (GpuWideBvhNode, root at 0), read through lib/scene_buffers.glsl (a storage
+//        block each, or a buffer texture where one block is too small)
 //   out: none; GpuHit.triangle is the index into the triangles (leaf order)
 // The CPU twin, step for step, is worker/bvh/bvh_traverse_reference.cpp; tests check the
 // two agree bit for bit (tests/gpu/bvh) where division is correctly rounded, as on
@@ -176,7 +176,7 @@ bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHi
     hit.triangle = NO_HIT;
     hit.b1 = 0.0;
     hit.b2 = 0.0;
-    if (bvhNodes.length() == 0) return false;
+    if (bvhEmpty()) return false;
     BvhRay boxRay = makeBvhRay(origin, direction);
     RayShear shear = makeRayShear(origin, direction);
     uint stackRef[BVH_STACK_SIZE];
@@ -238,7 +238,7 @@ bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHi
 // Children in slot order, no sort and no entry distances: nothing narrows tmax, so
 // every entry pushed stays worth visiting.
 bool traceAny(vec3 origin, vec3 direction, float tmin, float tmax) {
-    if (bvhNodes.length() == 0) return false;
+    if (bvhEmpty()) return false;
     BvhRay boxRay = makeBvhRay(origin, direction);
     RayShear shear = makeRayShear(origin, direction);
     uint stackRef[BVH_STACK_SIZE];

@@ -16,15 +16,13 @@
 #define BINDING_TEXELS 6
 #define BINDING_VERTICES 7
 
-// The scene's large arrays may be split into up to PF_MAX_SCENE_CHUNKS storage blocks
-// (render/scene_layout.h, lib/scene_buffers.glsl): chunk 0 is bound at the binding
-// above, chunk k > 0 at the array's CHUNK base + k - 1.
-#define PF_MAX_SCENE_CHUNKS 6
-#define BINDING_TRIANGLES_CHUNK 56
-#define BINDING_BVH_NODES_CHUNK 61
-#define BINDING_SHADING_CHUNK 66
-#define BINDING_VERTICES_CHUNK 71
-#define BINDING_SCENE_CHUNK_END 76  // one past the last chunk binding
+// Texture units of the scene's large arrays where one storage block is too small for
+// them (render/scene_layout.h, lib/scene_buffers.glsl): read as usamplerBuffer. Units
+// 0..3 are the photon stencil builder's (shared/photon_build.h).
+#define TEXUNIT_TRIANGLES 8
+#define TEXUNIT_BVH_NODES 9
+#define TEXUNIT_SHADING 10
+#define TEXUNIT_VERTICES 11
 
 // Eye-path wavefront buffers.
 #define BINDING_RAYS_IN 8

@@ -9,7 +9,7 @@
 layout(local_size_x = 1) in;
 
 layout(std430, binding = 24) writeonly buffer O0 { GpuTriangle triangle; };
-layout(std430, binding = 25) writeonly buffer O1 { GpuTriangleShading shading; };
+layout(std430, binding = 25) writeonly buffer O1 { GpuTriangleShading shading; GpuVertex vertex; };
 layout(std430, binding = 26) writeonly buffer O2 { GpuBvhNode node; };
 layout(std430, binding = 27) writeonly buffer O3 { GpuMaterial material; };
 layout(std430, binding = 28) writeonly buffer O4 { GpuLight light; };
@@ -24,7 +24,6 @@ layout(std430, binding = 36) writeonly buffer O12 { GpuPhoton photon; };
 layout(std430, binding = 37) writeonly buffer O13 { GpuPhotonGrid grid; };
 layout(std430, binding = 38) writeonly buffer O14 { GpuEstimateQuery query; };
 layout(std430, binding = 39) writeonly buffer O15 { GpuSppmPixel sppm; };
-layout(std430, binding = 40) writeonly buffer O16 { GpuVertex vertex; };
 
 vec4 f4(uint k) { return vec4(k, k + 1u, k + 2u, k + 3u); }
 uvec4 u4(uint k) { return uvec4(k, k + 1u, k + 2u, k + 3u); }

@@ -1,21 +1,11 @@
 #include "render/gpu_scene.h"
 
-#include <algorithm>
-
 namespace pf {
 namespace {
 
-// Chunk 0 at `first`, chunk k > 0 at chunkBase + k - 1 (lib/scene_buffers.glsl).
-void bindChunks(const gl::Buffer& buffer, const ChunkedArray& a, GLuint first, GLuint chunkBase) {
-    if (a.chunks <= 1) {
-        buffer.bindStorage(first);
-        return;
-    }
-    for (uint32_t k = 0; k < a.chunks; ++k) {
-        const size_t offset = size_t(k) * a.chunkBytes();
-        const size_t size = std::min(a.chunkBytes(), a.bytes() - offset);
-        buffer.bindStorageRange(k == 0 ? first : chunkBase + k - 1, offset, size);
-    }
+void bindArray(const gl::Buffer& buffer, const gl::BufferTexture& texels, GLuint binding, GLuint unit) {
+    if (texels) texels.bindUnit(unit);
+    else buffer.bindStorage(binding);
 }
 
 }  // namespace
@@ -32,16 +22,21 @@ GpuScene::GpuScene(const PackedScene& packed, const SceneBlockLayout& layout)
       m_texels(gl::Buffer::of(packed.texels)),
       m_triangleCount(static_cast<uint32_t>(packed.triangles.size())),
       m_lightCount(static_cast<uint32_t>(packed.lights.lights.size())),
-      m_nodeCount(static_cast<uint32_t>(packed.nodes.size())) {}
+      m_nodeCount(static_cast<uint32_t>(packed.nodes.size())) {
+    if (layout.triangles.texels) m_triangleTexels = gl::BufferTexture(m_triangles);
+    if (layout.nodes.texels) m_nodeTexels = gl::BufferTexture(m_nodes);
+    if (layout.shading.texels) m_shadingTexels = gl::BufferTexture(m_shading);
+    if (layout.vertices.texels) m_vertexTexels = gl::BufferTexture(m_vertices);
+}
 
 GpuScene::GpuScene(const PackedScene& packed)
-    : GpuScene(packed, layoutSceneBlocks(packed, storageBlockBytes(), storageOffsetAlignment())) {}
+    : GpuScene(packed, layoutSceneBlocks(packed, storageBlockBytes(), bufferTextureTexels())) {}
 
 void GpuScene::bind() const {
-    bindChunks(m_triangles, m_layout.triangles, BINDING_TRIANGLES, BINDING_TRIANGLES_CHUNK);
-    bindChunks(m_shading, m_layout.shading, BINDING_SHADING, BINDING_SHADING_CHUNK);
-    bindChunks(m_vertices, m_layout.vertices, BINDING_VERTICES, BINDING_VERTICES_CHUNK);
-    bindChunks(m_nodes, m_layout.nodes, BINDING_BVH_NODES, BINDING_BVH_NODES_CHUNK);
+    bindArray(m_triangles, m_triangleTexels, BINDING_TRIANGLES, TEXUNIT_TRIANGLES);
+    bindArray(m_shading, m_shadingTexels, BINDING_SHADING, TEXUNIT_SHADING);
+    bindArray(m_vertices, m_vertexTexels, BINDING_VERTICES, TEXUNIT_VERTICES);
+    bindArray(m_nodes, m_nodeTexels, BINDING_BVH_NODES, TEXUNIT_BVH_NODES);
     m_materials.bindStorage(BINDING_MATERIALS);
     m_lights.bindStorage(BINDING_LIGHTS);
     m_textures.bindStorage(BINDING_TEXTURES);

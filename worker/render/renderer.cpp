@@ -27,17 +27,6 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// A split scene binds chunks up to BINDING_SCENE_CHUNK_END - 1.
-void checkChunkBindings(const SceneBlockLayout& layout) {
-    if (layout.defines().empty()) return;
-    GLint bindings = 0;
-    glGetIntegerv(GL_MAX_SHADER_STORAGE_BUFFER_BINDINGS, &bindings);
-    if (bindings < BINDING_SCENE_CHUNK_END)
-        throw SettingsError("Renderer: the scene needs more than one storage block for its triangles, and this GPU has " +
-                            std::to_string(bindings) + " storage-buffer bindings, fewer than the " +
-                            std::to_string(BINDING_SCENE_CHUNK_END) + " the split uses; simplify the scene's meshes");
-}
-
 }  // namespace
 
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_settings(settings) {
@@ -63,12 +52,11 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     log::debug("Renderer: BVH of " + std::to_string(m_bvh.nodes.size()) + " nodes, depth " +
                std::to_string(m_bvh.depth) + " in " + std::to_string(m_stats.bvhBuildSeconds) + " s");
 
-    // No one storage block limits the scene or the image: the scene's arrays are split
-    // into blocks (scene_layout.h), the image's buffers processed in bands and the eye
-    // wave sized to fit a block (image_bands.h).
+    // No one storage block limits the scene or the image: the scene's arrays that do
+    // not fit one are buffer textures (scene_layout.h), the image's buffers processed
+    // in bands and the eye wave sized to fit a block (image_bands.h).
     const size_t block = storageBlockBytes(), align = storageOffsetAlignment();
-    const SceneBlockLayout layout = layoutSceneBlocks(m_packed, block, align);
-    checkChunkBindings(layout);
+    const SceneBlockLayout layout = layoutSceneBlocks(m_packed, block, bufferTextureTexels());
     m_plan = planRender(m_packed.features, settings);
     m_variant = m_plan.variant;
     for (const auto& d : layout.defines()) m_variant.push_back(d);
@@ -81,13 +69,14 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     const ImageSplit split = splitImage(pixels, std::min(pixels, kMaxWave / uint32_t(slotLayers)), pathBytes,
                                         pixelBytes, block, align);
     m_bands = split.bands;
-    if (m_bands.count() > 1 || layout.defines().size() > 0)
-        log::info("Renderer: storage blocks of " + std::to_string(block >> 20) + " MiB: image in " +
+    if (m_bands.count() > 1 || !layout.defines().empty()) {
+        std::string texels;
+        for (const auto& [name, value] : layout.defines()) texels += " " + name;
+        log::info("Renderer: storage blocks of " + std::to_string(block >> 10) + " KiB: the image in " +
                   std::to_string(m_bands.count()) + " bands of " + std::to_string(m_bands.size(0)) +
-                  " pixels, eye wave " + std::to_string(split.wave) + ", scene chunks " +
-                  std::to_string(layout.triangles.chunks) + "/" + std::to_string(layout.nodes.chunks) + "/" +
-                  std::to_string(layout.shading.chunks) + "/" + std::to_string(layout.vertices.chunks) +
-                  " (triangles/nodes/shading/vertices)");
+                  " pixels, eye wave " + std::to_string(split.wave) + "; as buffer textures:" +
+                  (texels.empty() ? " none" : texels));
+    }
     // Refused before anything is uploaded when the device cannot hold it all.
     SceneCounts counts;
     counts.triangles = m_packed.triangles.size();

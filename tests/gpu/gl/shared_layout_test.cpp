@@ -35,9 +35,10 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
                             sizeof(GpuFrame), sizeof(GpuRay), sizeof(GpuHit),
                             sizeof(GpuShadowRay), sizeof(GpuQueue), sizeof(GpuStats),
                             sizeof(GpuPhoton), sizeof(GpuPhotonGrid), sizeof(GpuEstimateQuery),
-                            sizeof(GpuSppmPixel), sizeof(GpuVertex)};
+                            sizeof(GpuSppmPixel)};
     for (size_t i = 0; i < std::size(sizes); ++i) {
-        out.emplace_back(sizes[i]);
+        // GpuVertex shares the block of GpuTriangleShading (a shader has 16 blocks).
+        out.emplace_back(sizes[i] + (i == 1 ? sizeof(GpuVertex) : 0));
         out.back().bindStorage(static_cast<GLuint>(24 + i));
     }
     gl::ComputeProgram program("tests/shared_layout.comp");
@@ -86,7 +87,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     expectSeq(query.meta, 12u);
     auto sppm = readBack<GpuSppmPixel>(out[15]);
     expectSeq(sppm.tau, 0); expectSeq(sppm.count, 4);
-    auto vertex = readBack<GpuVertex>(out[16]);
+    auto vertex = out[1].downloadOne<GpuVertex>(sizeof(GpuTriangleShading));
     EXPECT_EQ(vertex.normal, 0u); EXPECT_EQ(vertex.tangent, 1u);
     EXPECT_EQ(vertex.uv, vec2(2.0f, 3.0f));
 }

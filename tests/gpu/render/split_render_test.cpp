@@ -1,13 +1,17 @@
 // No single storage block limits the scene or the image (render/scene_layout.h,
 // render/image_bands.h): with the block limit lowered (PHOTONFARM_MAX_BLOCK_BYTES) so
-// far that a small scene's triangles, BVH nodes and shading data are split into
-// several blocks and a small image into many bands, the render is the same, bit for
-// bit, as with the scene and image in one block each. The split only changes where
-// each value is read and written, never what is computed.
+// far that a small scene's triangles, BVH nodes, shading and vertices no longer fit
+// one block (and are read as buffer textures) and a small image is processed in many
+// bands, the render is the same as with everything in storage blocks and one band:
+// the split changes only where each value is read and written, never what is
+// computed. The same to rounding, not bit for bit: photons are stored in the order
+// threads reach an atomic counter, so two renders of one scene may already sum a
+// pixel's photons in another order (an unsplit render differs from itself as much).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <memory>
 
 #include "common/error.h"
@@ -47,6 +51,15 @@ Result render(const Scene& scene, const RenderSettings& s) {
     return out;
 }
 
+// Values that differ by more than rounding (1e-4 relative; photon sums in another
+// order), or in size.
+size_t differingValues(const std::vector<float>& a, const std::vector<float>& b) {
+    if (a.size() != b.size()) return std::max(a.size(), b.size());
+    size_t n = 0;
+    for (size_t i = 0; i < a.size(); ++i) n += !(std::abs(a[i] - b[i]) <= 1e-4f * std::max(std::abs(b[i]), 1e-3f));
+    return n;
+}
+
 RenderSettings settings() {
     RenderSettings s;
     s.width = 64;
@@ -59,30 +72,29 @@ RenderSettings settings() {
 }  // namespace
 
 // The caustic ring: 1986 triangles, glass and metal under a point light, so SPPM's
-// per-pixel statistics are split with the sums. 24 KiB blocks hold 512 triangles.
-TEST(SplitRender, SceneAndImageSplitIntoManyBlocksRenderTheSameBitForBit) {
+// per-pixel statistics are banded with the sums. 4 KiB blocks hold 85 triangles.
+TEST(SplitRender, SceneAndImageSplitIntoManyBlocksRenderTheSame) {
     test::gpuContext();
     const Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
     const RenderSettings s = settings();
     const Result whole = render(scene, s);
     EXPECT_EQ(whole.bands, 1u);
-    EXPECT_EQ(whole.layout.triangles.chunks, 1u);
+    EXPECT_TRUE(whole.layout.defines().empty());
     Result split;
     {
-        BlockLimit limit(24 * 1024);
+        BlockLimit limit(4096);
         split = render(scene, s);
     }
-    EXPECT_EQ(split.layout.triangles.chunks, 4u);
-    EXPECT_GE(split.layout.shading.chunks, 2u);
-    EXPECT_GE(split.layout.nodes.chunks, 2u);
-    EXPECT_GE(split.bands, 4u);
+    EXPECT_TRUE(split.layout.triangles.texels);
+    EXPECT_TRUE(split.layout.nodes.texels);
+    EXPECT_TRUE(split.layout.shading.texels);
+    EXPECT_TRUE(split.layout.vertices.texels);
+    EXPECT_GE(split.bands, 8u);
     ASSERT_EQ(split.image.rgb.size(), whole.image.rgb.size());
-    size_t differing = 0;
-    for (size_t i = 0; i < whole.image.rgb.size(); ++i) differing += split.image.rgb[i] != whole.image.rgb[i];
-    EXPECT_EQ(differing, 0u);
+    EXPECT_EQ(differingValues(split.image.rgb, whole.image.rgb), 0u);
     // The checkpoint's SPPM statistics are in the plain order whatever the bands.
     EXPECT_FALSE(whole.checkpoint.sppmPixels.empty());
-    EXPECT_EQ(split.checkpoint.sppmPixels, whole.checkpoint.sppmPixels);
+    EXPECT_EQ(differingValues(split.checkpoint.sppmPixels, whole.checkpoint.sppmPixels), 0u);
     // The error estimate sums its partials in another order: equal to rounding.
     EXPECT_NEAR(split.error, whole.error, 1e-5 * std::abs(whole.error));
 }
@@ -95,13 +107,13 @@ TEST(SplitRender, ACheckpointResumesTheSameAcrossDifferentSplits) {
     RenderSettings s = settings();
     s.passes = 1;
     auto firstPass = [&](bool banded) {
-        std::unique_ptr<BlockLimit> limit = banded ? std::make_unique<BlockLimit>(24 * 1024) : nullptr;
+        std::unique_ptr<BlockLimit> limit = banded ? std::make_unique<BlockLimit>(4096) : nullptr;
         Renderer r(scene, s);
         r.renderPass();
         return r.checkpoint();
     };
     auto resume = [&](const Checkpoint& c, bool banded) {
-        std::unique_ptr<BlockLimit> limit = banded ? std::make_unique<BlockLimit>(24 * 1024) : nullptr;
+        std::unique_ptr<BlockLimit> limit = banded ? std::make_unique<BlockLimit>(4096) : nullptr;
         Renderer r(scene, s);
         r.restore(c);
         r.renderPass();
@@ -109,8 +121,28 @@ TEST(SplitRender, ACheckpointResumesTheSameAcrossDifferentSplits) {
     };
     const Checkpoint whole = firstPass(false), banded = firstPass(true);
     const std::vector<float> reference = resume(whole, false);
-    EXPECT_EQ(resume(banded, false), reference);
-    EXPECT_EQ(resume(whole, true), reference);
+    EXPECT_EQ(differingValues(resume(banded, false), reference), 0u);
+    EXPECT_EQ(differingValues(resume(whole, true), reference), 0u);
+}
+
+// A scene too big for a block and for a buffer texture is refused at load, naming
+// the array and the numbers (PHOTONFARM_MAX_TEXEL_BUFFER lowers the texture limit).
+TEST(SplitRender, ASceneTooBigForTheDeviceIsRefusedNamingTheArray) {
+    test::gpuContext();
+    const Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
+    BlockLimit limit(4096);
+    setenv("PHOTONFARM_MAX_TEXEL_BUFFER", "1024", 1);
+    try {
+        Renderer r(scene, settings());
+        unsetenv("PHOTONFARM_MAX_TEXEL_BUFFER");
+        FAIL() << "no refusal";
+    } catch (const SettingsError& e) {
+        unsetenv("PHOTONFARM_MAX_TEXEL_BUFFER");
+        const std::string m = e.what();
+        EXPECT_NE(m.find("the triangle positions need 0.09 MiB (1986 elements)"), std::string::npos) << m;
+        EXPECT_NE(m.find("simplify or decimate"), std::string::npos) << m;
+        EXPECT_EQ(m.find("resolution"), std::string::npos) << m;
+    }
 }
 
 TEST(SplitRender, ABlockLimitBelowOneKibibyteIsRefused) {
@@ -142,6 +174,55 @@ TEST(SplitRender, ARenderBeyondTheConfiguredDeviceMemoryIsRefusedAtLoad) {
     setenv("PHOTONFARM_DEVICE_MEMORY_MB", "64", 1);
     EXPECT_NO_THROW(Renderer(scene, s));
     unsetenv("PHOTONFARM_DEVICE_MEMORY_MB");
+}
+
+// The checks of issue 17 at full size, too slow for every CI run on llvmpipe (minutes):
+// run with PHOTONFARM_SCALE_CHECKS=1, and PHOTONFARM_SCALE_SCENE=FILE.glb for a heavy
+// scene (scenes/heavy_spheres.py writes one), e.g.
+//   PHOTONFARM_SCALE_CHECKS=1 build/tests/gpu/render/render_gpu_tests --gtest_filter='SplitRender.Full*'
+TEST(SplitRender, FullSizeCornellBoxAt4096x4096RendersFinite) {
+    if (!std::getenv("PHOTONFARM_SCALE_CHECKS")) GTEST_SKIP() << "set PHOTONFARM_SCALE_CHECKS=1";
+    test::gpuContext();
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    RenderSettings s;
+    s.width = 4096;
+    s.height = 4096;
+    s.passes = 1;
+    Renderer r(scene, s);
+    r.renderPass();
+    const Image img = r.image();
+    ASSERT_EQ(img.rgb.size(), size_t(4096) * 4096 * 3);
+    size_t bad = 0;
+    double sum = 0;
+    for (float v : img.rgb) {
+        bad += !std::isfinite(v);
+        sum += v;
+    }
+    EXPECT_EQ(bad, 0u);
+    EXPECT_GT(sum, 0.0);
+    std::cout << "bands " << r.imageBands().count() << ", gpuBytes " << r.stats().gpuBytes << "\n";
+}
+
+TEST(SplitRender, FullSizeHeavySceneRendersFinite) {
+    const char* path = std::getenv("PHOTONFARM_SCALE_SCENE");
+    if (!std::getenv("PHOTONFARM_SCALE_CHECKS") || !path) GTEST_SKIP() << "set PHOTONFARM_SCALE_CHECKS=1 and PHOTONFARM_SCALE_SCENE";
+    test::gpuContext();
+    const Scene scene = loadScene(path);
+    RenderSettings s;
+    s.width = 1920;
+    s.height = 1080;
+    s.passes = 1;
+    Renderer r(scene, s);
+    r.renderPass();
+    const Image img = r.image();
+    size_t bad = 0;
+    for (float v : img.rgb) bad += !std::isfinite(v);
+    EXPECT_EQ(bad, 0u);
+    const RenderStats st = r.stats();
+    std::cout << scene.triangleCount() << " triangles, " << st.deviceBytesPerTriangle << " device bytes a triangle, BVH "
+              << st.bvhBuildSeconds << " s, texels:";
+    for (const auto& [name, value] : r.sceneLayout().defines()) std::cout << " " << name;
+    std::cout << "\n";
 }
 
 }  // namespace pf

@@ -18,29 +18,26 @@
 namespace pf {
 namespace {
 
-TEST(SceneLayout, AnArrayThatFitsOneBlockIsNotSplit) {
-    const ChunkedArray a = chunkArray("the triangle positions", 1000, 48, 48000, 16);
-    EXPECT_EQ(a.chunks, 1u);
+TEST(SceneLayout, AnArrayThatFitsOneBlockIsAStorageBlock) {
+    const ArrayPlacement a = placeArray("the triangle positions", 1000, 48, 48000, 1u << 27);
+    EXPECT_FALSE(a.texels);
 }
 
-TEST(SceneLayout, ALargerArrayIsSplitIntoPowerOfTwoChunksWithinTheBlock) {
-    // 1000 triangles of 48 bytes, 16 KiB blocks: 256 a chunk (12 KiB), 4 chunks.
-    const ChunkedArray a = chunkArray("the triangle positions", 1000, 48, 16384, 16);
-    EXPECT_EQ(a.shift, 8u);
-    EXPECT_EQ(a.chunks, 4u);
-    EXPECT_LE(a.chunkBytes(), 16384u);
-    EXPECT_GE(size_t(a.chunks) << a.shift, a.count);
+TEST(SceneLayout, ALargerArrayIsABufferTexture) {
+    // 10 million triangles: 458 MiB of positions, more than the guaranteed 128 MiB block.
+    const ArrayPlacement a = placeArray("the triangle positions", 10'000'000, 48, size_t(128) << 20, 1u << 27);
+    EXPECT_TRUE(a.texels);
 }
 
-TEST(SceneLayout, TooManyChunksAreRefusedNamingTheArrayAndTheNumbers) {
+TEST(SceneLayout, AnArrayTooBigForBothIsRefusedNamingTheArrayAndTheNumbers) {
     try {
-        chunkArray("the triangle positions", 10'000'000, 48, size_t(32) << 20, 16);
+        placeArray("the triangle positions", 10'000'000, 48, size_t(32) << 20, size_t(1) << 24);
         FAIL() << "no refusal";
     } catch (const SettingsError& e) {
         const std::string m = e.what();
-        EXPECT_NE(m.find("the triangle positions"), std::string::npos) << m;
-        EXPECT_NE(m.find("458 MiB"), std::string::npos) << m;  // 4.8e8 bytes
-        EXPECT_NE(m.find("32 MiB"), std::string::npos) << m;
+        EXPECT_NE(m.find("the triangle positions need 458 MiB (10000000 elements)"), std::string::npos) << m;
+        EXPECT_NE(m.find("storage block (32 MiB)"), std::string::npos) << m;
+        EXPECT_NE(m.find("buffer texture (256 MiB)"), std::string::npos) << m;
         EXPECT_EQ(m.find("resolution"), std::string::npos) << m;  // not the image's knob
     }
 }
@@ -60,7 +57,9 @@ TEST(ImageBands, A4kImageOnTheGuaranteedBlockIsBandedInWholeAlignedWaves) {
         EXPECT_EQ(s.bands.first(b), covered);
         EXPECT_LE(size_t(s.bands.size(b)) * 12, size_t(128) << 20);
         EXPECT_EQ(size_t(s.bands.first(b)) * 12 % 256, 0u);
-        if (b + 1 < s.bands.count()) EXPECT_EQ(s.bands.size(b) % s.wave, 0u);
+        if (b + 1 < s.bands.count()) {
+            EXPECT_EQ(s.bands.size(b) % s.wave, 0u);
+        }
         covered += s.bands.size(b);
     }
     EXPECT_EQ(covered, pixels);
@@ -72,21 +71,23 @@ TEST(ImageBands, TheWaveShrinksUntilItsBuffersFitABlock) {
     EXPECT_EQ(s.bands.count(), 1u);
 }
 
-TEST(Octahedral, EveryDirectionRoundTripsWithinThreeHundredthsOfAMilliradian) {
+TEST(Octahedral, EveryDirectionRoundTripsWithinTwoTenthsOfAMilliradian) {
     double worst = 0;
     for (int i = 0; i < 20000; ++i) {
         // A Fibonacci sphere, and the axes and their neighbours.
         const double z = 1 - (i + 0.5) / 10000.0;
         const double r = std::sqrt(std::max(0.0, 1 - z * z)), phi = i * 2.399963229728653;
         const glm::vec3 n = glm::normalize(glm::vec3(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z)));
-        const glm::vec3 d = octahedralDecode(octahedralEncode(n));
-        worst = std::max(worst, std::acos(std::min(1.0, double(glm::dot(d, n)))));
+        const glm::dvec3 d(octahedralDecode(octahedralEncode(n))), e(n);
+        // The angle from the cross product, in double: acos of a float dot near 1 would
+        // measure float's rounding (3e-4 rad an ulp), not the encoding.
+        worst = std::max(worst, std::atan2(glm::length(glm::cross(d, e)), glm::dot(d, e)));
     }
     for (glm::vec3 n : {glm::vec3(1, 0, 0), glm::vec3(0, -1, 0), glm::vec3(0, 0, -1), glm::vec3(0, 0, 1)}) {
         const glm::vec3 d = octahedralDecode(octahedralEncode(n));
         EXPECT_GT(glm::dot(d, n), 0.9999999f);
     }
-    EXPECT_LT(worst, 3e-5);
+    EXPECT_LT(worst, 2e-4);  // measured 1.24e-4 rad (0.007 degrees) on these 20000
     EXPECT_EQ(octahedralDecode(octahedralEncode(glm::vec3(0))), glm::vec3(0, 0, 1));
 }
 
@@ -129,9 +130,11 @@ TEST(DeviceMemory, ARenderTooBigForTheBudgetIsRefusedNamingTheLargestPartAndItsK
         FAIL() << "no refusal";
     } catch (const SettingsError& e) {
         const std::string m = e.what();
-        // The image buffers (640 MiB at 4096^2) are the largest part, then the scene.
+        // The image buffers (640 MiB at 4096^2) are the largest part, then the eye
+        // wavefront's 2^20 paths of 288 bytes.
         EXPECT_NE(m.find("the image buffers 640 MiB (a smaller --width/--height)"), std::string::npos) << m;
-        EXPECT_NE(m.find("the scene's triangles and BVH 229 MiB (fewer triangles"), std::string::npos) << m;
+        EXPECT_NE(m.find("the eye wavefront 288 MiB"), std::string::npos) << m;
+        EXPECT_EQ(m.find("the scene's triangles and BVH"), std::string::npos) << m;  // 229 MiB, third
         EXPECT_NE(m.find("more than the 512 MiB allowed by the test"), std::string::npos) << m;
     }
 }
