@@ -11,6 +11,8 @@
 // | --quick       | off                                           | tiny sweep (CTest BenchSweepQuick) |
 // | --axes a,b    | photons,pixels,triangles                      | which axes                    |
 // | --max-photons | 3000000 / 8000                                | top of the photon axis (bitonic, stencil and kNN stop at 1e6 below it) |
+// | --max-side    | 4096                                          | top of the pixel axis (a square's side) |
+// | --max-triangles | 10000000                                    | top of the triangle axis      |
 // | --configs a,b | counting/progressive,bitonic/progressive,stencil/progressive,counting/knn | photon axis's builder/estimator pairs |
 // | --passes N    | 3 / 2                                         | passes a point; the first is not timed |
 // | --out DIR     | bench/results-sweep / bench/results-sweep-quick | sweep.csv, run.json, embree/ |
@@ -47,6 +49,8 @@ struct SweepConfig {
     bool quick = false;
     std::vector<std::string> axes{"photons", "pixels", "triangles"};
     int maxPhotons = 3000000;
+    int maxSide = 4096;
+    size_t maxTriangles = 10000000;
     std::vector<std::string> configs;  // builder/estimator pairs of the photon axis; empty: all
     int passes = 3;
     std::filesystem::path outDir;
@@ -86,13 +90,18 @@ std::vector<Point> axisPoints(const SweepConfig& c, const std::string& axis) {
                 if (n <= cap) out.push_back({axis, 2000, c.quick ? 32 : 64, c.quick ? 24 : 48, n, builder, estimator});
         }
     } else if (axis == "pixels") {
-        const std::vector<int> sides = c.quick ? std::vector<int>{16, 32} : std::vector<int>{64, 128, 256, 512, 1024};
-        for (int side : sides) out.push_back({axis, 2000, side, side, c.quick ? 2000 : 10000, "counting", "progressive"});
+        // To 4096^2 (issue 17): past 2048^2 the image's buffers are processed in bands
+        // on a device with 128 MiB storage blocks (render/image_bands.h).
+        const std::vector<int> sides =
+            c.quick ? std::vector<int>{16, 32} : std::vector<int>{64, 128, 256, 512, 1024, 2048, 4096};
+        for (int side : sides)
+            if (side <= c.maxSide) out.push_back({axis, 2000, side, side, c.quick ? 2000 : 10000, "counting", "progressive"});
     } else if (axis == "triangles") {
         const std::vector<size_t> counts =
-            c.quick ? std::vector<size_t>{100, 1000} : std::vector<size_t>{100, 1000, 10000, 100000, 1000000};
+            c.quick ? std::vector<size_t>{100, 1000}
+                    : std::vector<size_t>{100, 1000, 10000, 100000, 1000000, 3000000, 10000000};
         for (size_t t : counts)
-            out.push_back({axis, t, c.quick ? 32 : 256, c.quick ? 24 : 192, c.quick ? 2000 : 20000, "counting", "progressive"});
+            if (t <= c.maxTriangles) out.push_back({axis, t, c.quick ? 32 : 256, c.quick ? 24 : 192, c.quick ? 2000 : 20000, "counting", "progressive"});
     } else {
         throw std::invalid_argument("photonfarm_sweep: --axes: unknown axis '" + axis + "'");
     }
@@ -101,6 +110,7 @@ std::vector<Point> axisPoints(const SweepConfig& c, const std::string& axis) {
 
 const char* usage() {
     return "usage: photonfarm_sweep [--quick] [--axes photons,pixels,triangles] [--max-photons N]\n"
+           "         [--max-side N] [--max-triangles N]\n"
            "         [--configs counting/progressive,bitonic/progressive,stencil/progressive,counting/knn]\n"
            "         [--passes N] [--out DIR]\n"
            "Times a pass and each stage of the generated sphere room against photons a pass,\n"
@@ -139,7 +149,8 @@ SweepConfig parse(int argc, char** argv, bool* help) {
             *help = true;
             return c;
         }
-        if (a != "--axes" && a != "--max-photons" && a != "--passes" && a != "--out" && a != "--configs")
+        if (a != "--axes" && a != "--max-photons" && a != "--max-side" && a != "--max-triangles" && a != "--passes" &&
+            a != "--out" && a != "--configs")
             throw std::invalid_argument("photonfarm_sweep: unknown option '" + a + "'");
         if (i + 1 >= args.size()) throw std::invalid_argument("photonfarm_sweep: " + a + " needs a value");
         const std::string v = args[++i];
@@ -150,6 +161,8 @@ SweepConfig parse(int argc, char** argv, bool* help) {
             for (std::string item; std::getline(in, item, ',');)
                 if (!item.empty()) list.push_back(item);
         } else if (a == "--max-photons") c.maxPhotons = number(a, v, 1, 1 << 26);
+        else if (a == "--max-side") c.maxSide = number(a, v, 16, 16384);
+        else if (a == "--max-triangles") c.maxTriangles = size_t(number(a, v, 100, 100000000));
         else if (a == "--passes") c.passes = number(a, v, 2, 1000);
         else c.outDir = v;
     }

@@ -49,6 +49,7 @@ const char* kUsage =
     "  --worker-failure-limit N failed leases in a row before a worker is quarantined (3)\n"
     "  --quarantine-seconds S   how long a quarantined worker may not lease (600)\n"
     "  --max-batch-frames N     most frames (jobs) in one batch (10000)\n"
+    "  --device-memory-mb N     the smallest worker's device memory: jobs that need more get 422 (0: off)\n"
     "  --sweep-interval-ms N    how often expired leases are requeued (1000)\n"
     "  --preview-interval-ms N  fastest preview and tile upload rate per lease; faster gets 429 (250)\n"
     "  --log-format text|json   log lines as text or JSON objects (PHOTONFARM_LOG_FORMAT, text)\n";
@@ -128,7 +129,7 @@ int serveMain(int argc, char** argv, int first) {
     cli::Args args(argc, argv, first,
                    {"--data", "--host", "--port", "--port-file", "--web", "--client-token", "--worker-token", "--threads",
                     "--max-upload-mb", "--read-timeout", "--lease-seconds", "--retry-limit", "--worker-failure-limit",
-                    "--quarantine-seconds", "--max-batch-frames", "--sweep-interval-ms",
+                    "--quarantine-seconds", "--max-batch-frames", "--device-memory-mb", "--sweep-interval-ms",
                     "--preview-interval-ms", "--log-format", "--admin-token", "--request-deadline",
                     "--max-connections-per-peer", "--max-unpacked-mb", "--max-upload-entries", "--max-compression-ratio",
                     "--max-active-jobs", "--max-queued-jobs", "--drain-seconds", "--tls-cert", "--tls-key"},
@@ -163,6 +164,9 @@ int serveMain(int argc, char** argv, int first) {
     config.workerFailureLimit = args.integer("--worker-failure-limit", config.workerFailureLimit);
     config.quarantineMs = int64_t(args.number("--quarantine-seconds", double(config.quarantineMs) / 1000.0) * 1000.0);
     config.maxBatchFrames = args.integer("--max-batch-frames", config.maxBatchFrames);
+    const int deviceMemoryMb = args.integer("--device-memory-mb", 0);
+    if (deviceMemoryMb < 0) throw SettingsError("photonfarm-server: --device-memory-mb must be 0 (off) or more");
+    config.deviceMemoryBytes = size_t(deviceMemoryMb) << 20;
     if (config.workerFailureLimit < 1) throw SettingsError("photonfarm-server: --worker-failure-limit must be at least 1");
     if (config.quarantineMs < 0) throw SettingsError("photonfarm-server: --quarantine-seconds must be >= 0");
     if (config.maxBatchFrames < 1) throw SettingsError("photonfarm-server: --max-batch-frames must be at least 1");

@@ -66,6 +66,9 @@ struct ServerConfig {
     int maxPhotons = 1 << 22;
     double maxTimeLimit = 86400;
     int maxBatchFrames = 10000;  // frames (jobs) one batch may have
+    // The device memory of the smallest worker (--device-memory-mb): a job whose plan
+    // (api/device_memory.h) needs more is refused with 422. 0: not checked.
+    size_t deviceMemoryBytes = 0;
 
     // Leasing.
     int64_t leaseMs = 30'000;

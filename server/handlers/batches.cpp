@@ -207,7 +207,10 @@ void createBatch(Context& ctx, const httplib::Request& req, httplib::Response& r
         nlohmann::json frame = settings;
         frame.update(o);
         const RenderSettings s = readSettings(frame);
-        if (batch.frames.empty()) checkLimits(ctx.config, s);  // the limits are on what every frame shares
+        if (batch.frames.empty()) {  // the limits are on what every frame shares
+            checkLimits(ctx.config, s);
+            checkDeviceMemory(ctx.config, *scene, s);
+        }
         batch.frames.emplace_back(s.toJson(), s.passes);
     }
     std::pair<BatchRecord, bool> made;

@@ -1,5 +1,6 @@
 #include "handlers/job_requests.h"
 
+#include "api/device_memory.h"
 #include "common/error.h"
 #include "handlers/api_error.h"
 
@@ -31,6 +32,21 @@ void checkLimits(const ServerConfig& c, const RenderSettings& s) {
     // "auto" is held to its ceiling: the most any of its passes emits.
     if (s.mostPhotonsPerPass() > c.maxPhotons) refuse("photons", std::to_string(c.maxPhotons));
     if (s.timeLimit > c.maxTimeLimit) refuse("timeLimit", std::to_string(c.maxTimeLimit));
+}
+
+void checkDeviceMemory(const ServerConfig& c, const SceneRecord& scene, const RenderSettings& s) {
+    if (c.deviceMemoryBytes == 0) return;
+    // Without the scene's materials the server cannot tell whether "auto" estimates a
+    // map by SPPM (a point-lit scene with mirrors or glass): it assumes so where the
+    // scene has lights, so that it never passes a job a worker must refuse.
+    const bool photons = s.photons != 0 && scene.lights > 0;
+    const bool sppm = photons && (s.estimator == "sppm" || s.estimator == "auto");
+    const DeviceMemoryPlan plan = planDeviceMemory(sceneCountsFromTriangles(size_t(scene.triangles), 0, sppm, photons), s);
+    try {
+        pf::checkDeviceMemory(plan, c.deviceMemoryBytes, "this server's workers have (--device-memory-mb)");
+    } catch (const SettingsError& e) {
+        throw ApiError(422, ErrorCode::kLimitExceeded, e.what(), {{"pointer", "/settings"}});
+    }
 }
 
 bool isLabelKey(const std::string& key) {

@@ -13,12 +13,17 @@
 #include "api/render_settings.h"
 #include "router.h"
 #include "server_config.h"
+#include "store/catalog.h"
 
 namespace pf::server {
 
 // pointerPrefix names where the settings sit in the request ("/settings").
 RenderSettings readSettings(const nlohmann::json& settings, const std::string& pointerPrefix = "/settings");
 void checkLimits(const ServerConfig& config, const RenderSettings& settings);
+
+// 422 when the job's device memory (api/device_memory.h, from the scene record's
+// counts and the settings) exceeds --device-memory-mb: no worker could render it.
+void checkDeviceMemory(const ServerConfig& config, const SceneRecord& scene, const RenderSettings& settings);
 
 // Labels: at most kMaxLabels string → string pairs; keys 1..63 of [A-Za-z0-9._/-],
 // values at most 256 characters. 400 for wrong types, 422 for broken limits.

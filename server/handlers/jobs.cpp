@@ -25,6 +25,7 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
     const nlohmann::json settingsJson = body.contains("settings") ? body["settings"] : nlohmann::json::object();
     const RenderSettings settings = readSettings(settingsJson);
     checkLimits(ctx.config, settings);
+    checkDeviceMemory(ctx.config, *ctx.catalog.scene(sceneId), settings);
 
     NewJob job;
     job.sceneId = sceneId;

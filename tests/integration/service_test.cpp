@@ -175,6 +175,33 @@ TEST(Service, CancelStopsTheWorkerWithinAPass) {
     EXPECT_EQ(c->Get(("/api/v1/jobs/" + job).c_str())->status, 404);
 }
 
+// A job that needs more device memory than the workers have (--device-memory-mb) is
+// refused at submission, from the scene record's counts and the settings, naming the
+// part and the setting that shrinks it; a smaller one on the same scene is queued.
+TEST(Service, AJobTooBigForTheWorkersDeviceMemoryIsRefusedWith422) {
+    auto dir = test::scratchDir("service_device_memory");
+    SystemClock clock;
+    ServerConfig config = testConfig(dir);
+    config.deviceMemoryBytes = size_t(256) << 20;
+    Server server(config, clock);
+    server.start();
+    auto c = test::client(server.url(), kClientToken);
+    const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
+    auto r = c->Post("/api/v1/jobs", R"({"scene":")" + scene + R"(","settings":{"width":4096,"height":4096,"photons":100000,"estimator":"progressive"}})",
+                     "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 422) << r->body;
+    const auto body = nlohmann::json::parse(r->body);
+    EXPECT_EQ(body["error"]["code"], "limit_exceeded");
+    const std::string message = body["error"]["message"];
+    EXPECT_NE(message.find("the image buffers 640 MiB (a smaller --width/--height)"), std::string::npos) << message;
+    EXPECT_NE(message.find("more than the 256 MiB this server's workers have"), std::string::npos) << message;
+    auto small = c->Post("/api/v1/jobs", R"({"scene":")" + scene + R"(","settings":{"width":64,"height":48,"photons":10000}})",
+                         "application/json");
+    ASSERT_TRUE(small);
+    EXPECT_EQ(small->status, 201) << small->body;
+}
+
 TEST(Service, BadInputGetsAClear4xxAndTheServerKeepsServing) {
     auto dir = test::scratchDir("service_bad_input");
     SystemClock clock;

@@ -1,10 +1,16 @@
 #include "bvh/bvh_builder.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "common/check.h"
 
@@ -72,6 +78,25 @@ struct Binning {
     }
 };
 
+// What one thread writes while it builds (the top of the tree, or one subtree): its
+// nodes, numbered as the serial build would number them from the subtree's root (0),
+// its scratch bins, and its share of the statistics.
+struct Scratch {
+    std::vector<gpu::GpuBvhNode> nodes;
+    std::vector<Bin> bins;  // 3 axes x bins, reused by every node
+    std::vector<double> rightArea;
+    std::vector<uint32_t> rightCount;
+    int leafCount = 0, maxLeafSize = 0, depth = 0;
+    explicit Scratch(int binCount)
+        : bins(size_t(3) * binCount), rightArea(binCount), rightCount(binCount) {}
+};
+
+// A subtree left for the parallel phase: `node` in the top's numbering.
+struct Deferred {
+    Task task;
+    std::unique_ptr<Scratch> scratch;
+};
+
 class Builder {
 public:
     Builder(std::span<const glm::vec3> positions, const BvhBuildOptions& options)
@@ -88,32 +113,58 @@ public:
             p.lo = finite ? glm::min(a, glm::min(b, c)) : glm::vec3(0.0f);
             p.hi = finite ? glm::max(a, glm::max(b, c)) : glm::vec3(0.0f);
         }
-        m_bins.resize(size_t(3) * options.bins);
-        m_rightArea.resize(options.bins);
-        m_rightCount.resize(options.bins);
     }
 
-    Bvh run() {
+    // Parallel and serial builds give the same tree, node for node: subtrees below
+    // `cutoff` triangles are built by worker threads, each on its own range of the
+    // primitive array and into its own node array, numbered as the serial build would
+    // number them; the assembly replays the serial build's allocation order.
+    Bvh run(unsigned threads) {
         Bvh bvh;
         bvh.maxLeafSize = 0;
         if (m_prims.empty()) return bvh;
-        m_nodes.reserve(2 * m_prims.size());
-        m_nodes.emplace_back();
-        std::vector<Task> tasks;
-        tasks.reserve(size_t(2) * m_options.maxDepth + 2);
-        tasks.push_back({0, 0, static_cast<uint32_t>(m_prims.size()), 1});
-        while (!tasks.empty()) {
-            const Task task = tasks.back();
-            tasks.pop_back();
-            const uint32_t mid = buildNode(task, bvh);
-            if (mid == 0) continue;  // leaf
-            const uint32_t child = static_cast<uint32_t>(m_nodes.size());
-            m_nodes.resize(m_nodes.size() + 2);
-            m_nodes[task.node].boundsMin.w = gpu::bitsToFloat(child);
-            tasks.push_back({child + 1, mid, task.end, task.depth + 1});
-            tasks.push_back({child, task.begin, mid, task.depth + 1});
+        const size_t n = m_prims.size();
+        const size_t cutoff = threads > 1 && n >= 65536 ? std::max<size_t>(4096, n / (8 * threads)) : SIZE_MAX;
+        Scratch top(m_options.bins);
+        std::vector<Deferred> deferred;
+        std::vector<int32_t> deferredAt;  // per top node: index into deferred, or -1
+        buildTree({0, 0, static_cast<uint32_t>(n), 1}, top, cutoff, &deferred, &deferredAt);
+        if (!deferred.empty()) {
+            // Largest first, so no thread is left with a big one at the end.
+            std::vector<size_t> order(deferred.size());
+            for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+            std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+                return deferred[a].task.end - deferred[a].task.begin > deferred[b].task.end - deferred[b].task.begin;
+            });
+            std::atomic<size_t> next{0};
+            std::exception_ptr failure;
+            std::mutex failureLock;
+            auto work = [&] {
+                for (size_t k; (k = next.fetch_add(1)) < order.size();) {
+                    try {
+                        Deferred& d = deferred[order[k]];
+                        d.scratch = std::make_unique<Scratch>(m_options.bins);
+                        Task local = d.task;
+                        local.node = 0;
+                        buildTree(local, *d.scratch, SIZE_MAX, nullptr, nullptr);
+                    } catch (...) {
+                        std::lock_guard<std::mutex> lock(failureLock);
+                        failure = std::current_exception();
+                    }
+                }
+            };
+            std::vector<std::thread> pool;
+            for (unsigned t = 1; t < std::min<size_t>(threads, deferred.size()); ++t) pool.emplace_back(work);
+            work();
+            for (std::thread& t : pool) t.join();
+            if (failure) std::rethrow_exception(failure);
         }
-        bvh.nodes = std::move(m_nodes);
+        bvh.nodes = assemble(top, deferred, deferredAt);
+        for (const Scratch* sc : scratches(top, deferred)) {
+            bvh.leafCount += sc->leafCount;
+            bvh.maxLeafSize = std::max(bvh.maxLeafSize, sc->maxLeafSize);
+            bvh.depth = std::max(bvh.depth, sc->depth);
+        }
         bvh.triangleOrder.resize(m_prims.size());
         for (size_t i = 0; i < m_prims.size(); ++i)
             bvh.triangleOrder[i] = m_prims[i].index;
@@ -122,9 +173,77 @@ public:
     }
 
 private:
+    // The serial build of the subtree at root.node of sc.nodes (which it creates):
+    // children in pairs at the end of sc.nodes, left subtree first. With `deferred`, a
+    // node of fewer than `cutoff` triangles is left for the parallel phase.
+    void buildTree(const Task& root, Scratch& sc, size_t cutoff, std::vector<Deferred>* deferred,
+                   std::vector<int32_t>* deferredAt) {
+        sc.nodes.reserve(deferred ? 1024 : 2 * size_t(root.end - root.begin));
+        sc.nodes.emplace_back();
+        if (deferredAt) deferredAt->push_back(-1);
+        std::vector<Task> tasks;
+        tasks.reserve(size_t(2) * m_options.maxDepth + 2);
+        tasks.push_back(root);
+        while (!tasks.empty()) {
+            const Task task = tasks.back();
+            tasks.pop_back();
+            if (deferred && task.end - task.begin < cutoff) {
+                (*deferredAt)[task.node] = int32_t(deferred->size());
+                deferred->push_back({task, nullptr});
+                continue;
+            }
+            const uint32_t mid = buildNode(task, sc);
+            if (mid == 0) continue;  // leaf
+            const uint32_t child = static_cast<uint32_t>(sc.nodes.size());
+            sc.nodes.resize(sc.nodes.size() + 2);
+            if (deferredAt) deferredAt->resize(sc.nodes.size(), -1);
+            sc.nodes[task.node].boundsMin.w = gpu::bitsToFloat(child);
+            tasks.push_back({child + 1, mid, task.end, task.depth + 1});
+            tasks.push_back({child, task.begin, mid, task.depth + 1});
+        }
+    }
+
+    static std::vector<const Scratch*> scratches(const Scratch& top, const std::vector<Deferred>& deferred) {
+        std::vector<const Scratch*> all{&top};
+        for (const Deferred& d : deferred) all.push_back(d.scratch.get());
+        return all;
+    }
+
+    // The nodes in the serial build's numbering: replays its loop (pop a node; an
+    // interior one gets the next pair for its children, left popped first) over the
+    // top tree and the subtrees the threads built.
+    static std::vector<gpu::GpuBvhNode> assemble(const Scratch& top, const std::vector<Deferred>& deferred,
+                                                 const std::vector<int32_t>& deferredAt) {
+        size_t total = top.nodes.size();
+        for (const Deferred& d : deferred) total += d.scratch->nodes.size() - 1;
+        std::vector<gpu::GpuBvhNode> out(total);
+        struct Ref {
+            const Scratch* source;
+            uint32_t index, dst;
+        };
+        std::vector<Ref> stack{{&top, 0, 0}};
+        uint32_t size = 1;
+        while (!stack.empty()) {
+            Ref r = stack.back();
+            stack.pop_back();
+            if (r.source == &top && deferredAt[r.index] >= 0) r = {deferred[deferredAt[r.index]].scratch.get(), 0, r.dst};
+            gpu::GpuBvhNode node = r.source->nodes[r.index];
+            if (gpu::floatToBits(node.boundsMax.w) == 0) {  // interior: children at child, child + 1
+                const uint32_t child = gpu::floatToBits(node.boundsMin.w);
+                node.boundsMin.w = gpu::bitsToFloat(size);
+                stack.push_back({r.source, child + 1, size + 1});
+                stack.push_back({r.source, child, size});
+                size += 2;
+            }
+            out[r.dst] = node;
+        }
+        PF_CHECK(size == total);
+        return out;
+    }
+
     // Writes the node's bounds and, for a leaf, its range; returns the split point of
     // [begin, end) for an interior node, 0 for a leaf.
-    uint32_t buildNode(const Task& task, Bvh& bvh) {
+    uint32_t buildNode(const Task& task, Scratch& sc) {
         Box bounds, centroids;
         for (uint32_t i = task.begin; i < task.end; ++i) {
             const PrimRef& p = m_prims[i];
@@ -132,14 +251,14 @@ private:
             const glm::vec3 c = p.centroid();
             centroids.grow(Box{c, c});
         }
-        gpu::GpuBvhNode& node = m_nodes[task.node];
+        gpu::GpuBvhNode& node = sc.nodes[task.node];
         node.boundsMin = glm::vec4(bounds.lo, 0.0f);
         node.boundsMax = glm::vec4(bounds.hi, 0.0f);
 
         const uint32_t count = task.end - task.begin;
         const uint32_t maxLeaf = static_cast<uint32_t>(m_options.maxLeafSize);
         const int levelsLeft = m_options.maxDepth - task.depth + 1;  // this one included
-        if (count <= 1 || levelsLeft <= 1) return makeLeaf(task, bvh);
+        if (count <= 1 || levelsLeft <= 1) return makeLeaf(task, sc);
 
         // Keep SAH only while a balanced split into maxLeafSize leaves would still fit
         // under this node with a level to spare (see bvh_builder.h, "Depth").
@@ -149,23 +268,23 @@ private:
         const bool forceMedian = count > maxLeaf && leavesNeeded > room;
 
         Split split;
-        if (!forceMedian && findSahSplit(task, bounds, centroids, split)) {
+        if (!forceMedian && findSahSplit(task, bounds, centroids, split, sc)) {
             const double leafCost = double(m_options.intersectionCost) * count;
-            if (count <= maxLeaf && leafCost <= split.cost) return makeLeaf(task, bvh);
+            if (count <= maxLeaf && leafCost <= split.cost) return makeLeaf(task, sc);
             return partitionBySplit(task, centroids, split);
         }
-        if (count <= maxLeaf && !forceMedian) return makeLeaf(task, bvh);
+        if (count <= maxLeaf && !forceMedian) return makeLeaf(task, sc);
         return partitionByMedian(task, centroids);
     }
 
-    uint32_t makeLeaf(const Task& task, Bvh& bvh) {
+    uint32_t makeLeaf(const Task& task, Scratch& sc) {
         PF_CHECK_LE(task.depth, m_options.maxDepth);
         const uint32_t count = task.end - task.begin;
-        m_nodes[task.node].boundsMin.w = gpu::bitsToFloat(task.begin);
-        m_nodes[task.node].boundsMax.w = gpu::bitsToFloat(count);
-        bvh.leafCount += 1;
-        bvh.maxLeafSize = std::max(bvh.maxLeafSize, static_cast<int>(count));
-        bvh.depth = std::max(bvh.depth, task.depth);
+        sc.nodes[task.node].boundsMin.w = gpu::bitsToFloat(task.begin);
+        sc.nodes[task.node].boundsMax.w = gpu::bitsToFloat(count);
+        sc.leafCount += 1;
+        sc.maxLeafSize = std::max(sc.maxLeafSize, static_cast<int>(count));
+        sc.depth = std::max(sc.depth, task.depth);
         return 0;
     }
 
@@ -177,7 +296,7 @@ private:
     // The cheapest binned SAH split; false when no axis has a usable centroid extent
     // or the node's area gives SAH nothing to weigh (zero or unbounded).
     bool findSahSplit(const Task& task, const Box& bounds, const Box& centroids,
-                      Split& best) {
+                      Split& best, Scratch& sc) {
         const double area = bounds.halfArea();
         if (!(area > 0.0) || !std::isfinite(area)) return false;
         const int bins = m_options.bins;
@@ -190,13 +309,13 @@ private:
         }
         if (!usable[0] && !usable[1] && !usable[2]) return false;
 
-        std::fill(m_bins.begin(), m_bins.end(), Bin{});
+        std::fill(sc.bins.begin(), sc.bins.end(), Bin{});
         for (uint32_t i = task.begin; i < task.end; ++i) {
             const PrimRef& p = m_prims[i];
             const glm::vec3 c = p.centroid();
             for (int axis = 0; axis < 3; ++axis) {
                 if (!usable[axis]) continue;
-                Bin& bin = m_bins[size_t(axis) * bins + binOf[axis].of(c[axis])];
+                Bin& bin = sc.bins[size_t(axis) * bins + binOf[axis].of(c[axis])];
                 bin.box.grow(Box{p.lo, p.hi});
                 bin.count += 1;
             }
@@ -206,25 +325,25 @@ private:
         best.axis = -1;
         for (int axis = 0; axis < 3; ++axis) {
             if (!usable[axis]) continue;
-            const Bin* axisBins = &m_bins[size_t(axis) * bins];
+            const Bin* axisBins = &sc.bins[size_t(axis) * bins];
             // Sweep from the right: area and count of bins [s, bins).
             Box right;
             uint32_t rightCount = 0;
             for (int s = bins - 1; s >= 1; --s) {
                 right.grow(axisBins[s].box);
                 rightCount += axisBins[s].count;
-                m_rightArea[s] = right.halfArea();
-                m_rightCount[s] = rightCount;
+                sc.rightArea[s] = right.halfArea();
+                sc.rightCount[s] = rightCount;
             }
             Box left;
             uint32_t leftCount = 0;
             for (int s = 1; s < bins; ++s) {
                 left.grow(axisBins[s - 1].box);
                 leftCount += axisBins[s - 1].count;
-                if (leftCount == 0 || m_rightCount[s] == 0) continue;
+                if (leftCount == 0 || sc.rightCount[s] == 0) continue;
                 const double cost = ct + ci *
                                              (left.halfArea() * leftCount +
-                                              m_rightArea[s] * m_rightCount[s]) /
+                                              sc.rightArea[s] * sc.rightCount[s]) /
                                              area;
                 if (best.axis < 0 || cost < best.cost) best = {axis, s, cost};
             }
@@ -261,10 +380,6 @@ private:
 
     BvhBuildOptions m_options;
     std::vector<PrimRef> m_prims;
-    std::vector<gpu::GpuBvhNode> m_nodes;
-    std::vector<Bin> m_bins;  // 3 axes x bins, reused by every node
-    std::vector<double> m_rightArea;
-    std::vector<uint32_t> m_rightCount;
 };
 
 void checkOptions(size_t positionCount, const BvhBuildOptions& o) {
@@ -281,13 +396,16 @@ void checkOptions(size_t positionCount, const BvhBuildOptions& o) {
         fail("costs must be finite");
     if (o.maxDepth < 2 || o.maxDepth > BVH_MAX_DEPTH)
         fail("maxDepth must be in [2, BVH_MAX_DEPTH]");
+    if (o.threads < 0 || o.threads > 1024) fail("threads must be in [0, 1024]");
 }
 
 }  // namespace
 
 Bvh buildBvh(std::span<const glm::vec3> positions, const BvhBuildOptions& options) {
     checkOptions(positions.size(), options);
-    return Builder(positions, options).run();
+    const unsigned threads = options.threads > 0 ? unsigned(options.threads)
+                                                 : std::max(1u, std::thread::hardware_concurrency());
+    return Builder(positions, options).run(threads);
 }
 
 std::vector<bool> leafEnds(const Bvh& bvh) {

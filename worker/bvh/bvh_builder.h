@@ -9,6 +9,7 @@
 // | traversalCost    | 1       | SAH cost of visiting a node                           |
 // | intersectionCost | 1       | SAH cost of one triangle test                         |
 // | maxDepth         | BVH_MAX_DEPTH | depth cap, root = 1 (2 .. BVH_MAX_DEPTH)        |
+// | threads          | 0       | build threads; 0: one a hardware thread               |
 //
 // Splits: the cheapest binned SAH split over the three axes; a node of at most
 // maxLeafSize triangles becomes a leaf when that is cheaper, one triangle always.
@@ -32,6 +33,13 @@
 //
 // Cost: O(n log n), one index array partitioned in place, no allocation per node;
 // about a second per million triangles on one core (tests/unit/bvh).
+//
+// Threads: the top of the tree is built serially until nodes hold fewer than
+// n / (8 threads) triangles (at least 4096); those subtrees are built by a pool of
+// threads, each on its own range of the index array and into its own nodes, and the
+// nodes are then numbered as the serial build numbers them. So the tree is the same,
+// node for node, for any thread count (tests/unit/bvh checks it). Below 65536
+// triangles the build is serial.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -48,6 +56,7 @@ struct BvhBuildOptions {
     float traversalCost = 1.0f;
     float intersectionCost = 1.0f;
     int maxDepth = BVH_MAX_DEPTH;
+    int threads = 0;
 };
 
 // `positions` holds three vertices per triangle. Throws std::invalid_argument when its

@@ -1,94 +1,12 @@
 #include "render/device_memory.h"
 
-#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
 #include "common/error.h"
 #include "gl/gl.h"
-#include "gl/gpu_types.h"
 
 namespace pf {
-namespace {
-
-constexpr uint32_t kMaxWavePaths = 1u << 20;  // renderer.cpp's kMaxWave
-
-std::string mib(size_t bytes) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.0f MiB", double(bytes) / double(1 << 20));
-    return buf;
-}
-
-}  // namespace
-
-SceneCounts sceneCountsFromTriangles(size_t triangles, size_t texels, bool sppm, bool photons) {
-    // Measured on the scenes in scenes/ and generated meshes: a smooth mesh has about
-    // one distinct (normal, uv) corner per two triangles, a flat one up to three; the
-    // wide BVH has about one node per two triangles. The upper ends keep the estimate
-    // from passing a job that the worker then refuses.
-    SceneCounts c;
-    c.triangles = triangles;
-    c.vertices = triangles * 3 / 2;
-    c.bvhNodes = triangles / 2 + 1;
-    c.texels = texels;
-    c.sppm = sppm;
-    c.photons = photons;
-    return c;
-}
-
-size_t DeviceMemoryPlan::total() const {
-    size_t t = 0;
-    for (const DeviceMemoryPart& p : parts) t += p.bytes;
-    return t;
-}
-
-nlohmann::json DeviceMemoryPlan::toJson() const {
-    nlohmann::json parts_ = nlohmann::json::object();
-    for (const DeviceMemoryPart& p : parts) parts_[p.what] = p.bytes;
-    return {{"totalBytes", total()}, {"parts", parts_}};
-}
-
-DeviceMemoryPlan planDeviceMemory(const SceneCounts& c, const RenderSettings& s) {
-    DeviceMemoryPlan plan;
-    const size_t pixels = size_t(s.width) * size_t(s.height);
-    const size_t layers = 1 + size_t(s.finalGather);
-    plan.parts.push_back({"the scene's triangles and BVH",
-                          c.triangles * (sizeof(gpu::GpuTriangle) + sizeof(gpu::GpuTriangleShading)) +
-                              c.vertices * sizeof(gpu::GpuVertex) + c.bvhNodes * sizeof(gpu::GpuWideBvhNode),
-                          "fewer triangles (simplify or decimate the meshes)"});
-    if (c.texels > 0)
-        plan.parts.push_back({"the textures", c.texels * sizeof(uint32_t) * 2, "smaller textures"});
-    // Even and odd sums and the resolved mean (3 floats a pixel each), the display word.
-    plan.parts.push_back({"the image buffers", pixels * (3 * 3 * sizeof(float) + sizeof(uint32_t)),
-                          "a smaller --width/--height"});
-    if (c.sppm)
-        plan.parts.push_back({"SPPM's per-pixel statistics", pixels * layers * 2 * sizeof(gpu::GpuSppmPixel),
-                              "a smaller image, fewer --final-gather rays, or --estimator ppm"});
-    const size_t wave = std::min(pixels, size_t(kMaxWavePaths / layers)) * layers;
-    plan.parts.push_back({"the eye wavefront",
-                          wave * (2 * sizeof(gpu::GpuRay) + sizeof(gpu::GpuHit) + sizeof(gpu::GpuShadowRay) +
-                                  sizeof(gpu::GpuEstimateQuery) + 4 * sizeof(float)),
-                          "fewer --final-gather rays"});
-    if (c.photons && s.mostPhotonsPerPass() > 0) {
-        // PhotonMaps: the global buffer holds 4 stored photons an emitted one, the caustic
-        // one as many as emitted; each map's grid copy holds as many again.
-        const size_t photons = size_t(s.mostPhotonsPerPass());
-        plan.parts.push_back({"the photon maps", 2 * 5 * photons * sizeof(gpu::GpuPhoton), "fewer --photons"});
-    }
-    return plan;
-}
-
-void checkDeviceMemory(const DeviceMemoryPlan& plan, size_t budget, const std::string& source) {
-    const size_t total = plan.total();
-    if (budget == 0 || total <= budget) return;
-    std::vector<DeviceMemoryPart> parts = plan.parts;
-    std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.bytes > b.bytes; });
-    std::string message = "the render needs " + mib(total) + " of device memory, " + mib(total - budget) +
-                          " more than the " + mib(budget) + " " + source + "; the largest parts: ";
-    for (size_t i = 0; i < std::min<size_t>(2, parts.size()); ++i)
-        message += (i ? "; " : "") + parts[i].what + " " + mib(parts[i].bytes) + " (" + parts[i].knob + ")";
-    throw SettingsError(message);
-}
 
 size_t deviceMemoryBudget(std::string* source) {
     if (const char* mb = std::getenv("PHOTONFARM_DEVICE_MEMORY_MB")) {

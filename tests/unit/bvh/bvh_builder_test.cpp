@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <limits>
 #include <stdexcept>
@@ -193,6 +194,31 @@ TEST(BvhBuilder, ReorderedTrianglesFollowTheLeafOrder) {
         EXPECT_EQ(glm::vec3(triangles[slot].v0), p[3 * t]);
         EXPECT_EQ(glm::vec3(triangles[slot].v2), p[3 * t + 2]);
         EXPECT_EQ(triangles[slot].v1.w, 0.0f);
+    }
+}
+
+// The threaded build gives the serial build's tree node for node, whatever the thread
+// count: same nodes (bit for bit), same triangle order, same statistics.
+TEST(BvhBuilder, ThreadedBuildIsTheSerialTreeNodeForNode) {
+    for (size_t count : {65536u, 200000u}) {
+        const Positions p = test::randomSoup(count, count + 3, 10.0f, 0.1f);
+        const Bvh serial = buildValid(p, {.threads = 1});
+        for (int threads : {2, 3, 8}) {
+            SCOPED_TRACE(::testing::Message() << count << " triangles, " << threads << " threads");
+            const Bvh threaded = buildValid(p, {.threads = threads});
+            ASSERT_EQ(threaded.nodes.size(), serial.nodes.size());
+            EXPECT_EQ(std::memcmp(threaded.nodes.data(), serial.nodes.data(),
+                                  serial.nodes.size() * sizeof(serial.nodes[0])),
+                      0);
+            EXPECT_EQ(threaded.triangleOrder, serial.triangleOrder);
+            EXPECT_EQ(threaded.leafCount, serial.leafCount);
+            EXPECT_EQ(threaded.depth, serial.depth);
+            EXPECT_EQ(threaded.maxLeafSize, serial.maxLeafSize);
+            ASSERT_EQ(threaded.wide.nodes.size(), serial.wide.nodes.size());
+            EXPECT_EQ(std::memcmp(threaded.wide.nodes.data(), serial.wide.nodes.data(),
+                                  serial.wide.nodes.size() * sizeof(serial.wide.nodes[0])),
+                      0);
+        }
     }
 }
 
