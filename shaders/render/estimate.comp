@@ -4,9 +4,9 @@
 //   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers
 //   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches,
 //        STATS.causticEstimatesLit (caustic-map queries with light: render/photon_budget.h)
-//   in/out (u_estimator 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel],
+//   in/out (ESTIMATOR 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel],
 //        SPPM_RADII[u_radiusBase + bin] += 1 for the radius each query leaves behind
-// u_estimator: 0 = k nearest within u_radius (kNN-grid), 1 = every photon within
+// ESTIMATOR: 0 = k nearest within u_radius (kNN-grid), 1 = every photon within
 // u_radius (fixed radius; progressive mode shrinks u_radius every pass), 2 = stochastic
 // progressive photon mapping (Hachisuka & Jensen 2009): every photon within the
 // pixel's own radius R, whose statistics (GpuSppmPixel) are updated here, right
@@ -37,7 +37,6 @@ layout(std430, binding = BINDING_SPPM_PIXELS) restrict buffer SppmPixels { GpuSp
 layout(std430, binding = BINDING_SPPM_RADII) restrict buffer SppmRadii { uint sppmRadii[]; };
 
 uniform uint u_mapBit;
-uniform uint u_estimator;
 uniform uint u_k;
 uniform float u_radius;
 uniform uint u_coneFilter;
@@ -49,6 +48,12 @@ uniform uint u_radiusBase;  // SPPM: this map's first bin in SPPM_RADII
 #define ESTIMATOR_KNN 0u
 #define ESTIMATOR_RADIUS 1u
 #define ESTIMATOR_SPPM 2u
+// One program per estimator (EyePasses compiles the ones a render uses): a program
+// holds only its own search, so the fixed-radius gather carries no kNN heap (64-entry
+// private arrays, which a GPU keeps in local memory for every path of the program).
+#ifndef ESTIMATOR
+#error "estimate.comp needs ESTIMATOR (ESTIMATOR_KNN, ESTIMATOR_RADIUS or ESTIMATOR_SPPM)"
+#endif
 
 // One SPPM query: gathers within the pixel's radius, returns this pass's radiance
 // (before the weight) and updates the statistics in place.
@@ -93,9 +98,9 @@ void main() {
     bool cone = u_coneFilter != 0u;
     bool truncated = false;
     vec3 L;
-    if (u_estimator == ESTIMATOR_SPPM) {
+    if (ESTIMATOR == ESTIMATOR_SPPM) {
         L = estimateSppm(q, truncated);
-    } else if (u_estimator == ESTIMATOR_KNN) {
+    } else if (ESTIMATOR == ESTIMATOR_KNN) {
         float radius2;
         uint count = knnSearch(q.position.xyz, q.normal.xyz, u_k, u_radius, 0u, 0u, radius2, truncated);
         L = knnRadianceOfFound(vec3(1.0), count, u_k, radius2, cone);

@@ -1,6 +1,8 @@
 #include "render/eye_passes.h"
 
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 
 #include "gl/dispatch.h"
 #include "gl/gpu_types.h"
@@ -19,12 +21,12 @@ EyePasses::EyePasses(uint32_t waveSize, uint32_t gatherRays, const gl::Defines& 
       m_queue(sizeof(gpu::GpuQueue)),
       m_radiance(size_t(waveSize) * m_slotLayers * sizeof(glm::vec4)),
       m_stats(sizeof(gpu::GpuStats)),
+      m_variant(variant),
       m_cameraRays("render/camera_rays.comp", variant),
       m_intersect("render/intersect.comp", variant),
       m_shade("render/shade.comp", variant),
       m_queueDeferred("render/queue_deferred.comp", variant),
       m_shadow("render/shadow.comp", variant),
-      m_estimate("render/estimate.comp", variant),
       m_queueBounce("render/queue_bounce.comp", variant),
       m_accumulate("render/accumulate.comp", variant) {}
 
@@ -39,21 +41,33 @@ void EyePasses::bindQueues(bool swapped) const {
     m_stats.bindStorage(BINDING_STATS);
 }
 
+gl::ComputeProgram& EyePasses::estimateProgram(uint32_t estimator) {
+    if (estimator >= m_estimators.size())
+        throw std::logic_error("EyePasses: no estimator " + std::to_string(estimator));
+    gl::ComputeProgram& program = m_estimators[estimator];
+    if (!program) {
+        gl::Defines defines = m_variant;
+        defines.emplace_back("ESTIMATOR", std::to_string(estimator) + "u");
+        program = gl::ComputeProgram("render/estimate.comp", defines);
+    }
+    return program;
+}
+
 void EyePasses::estimate(const MapEstimate& e) {
     e.map->bind();
-    m_estimate.set("u_mapBit", e.bit);
-    m_estimate.set("u_estimator", e.estimator);
-    m_estimate.set("u_k", e.k);
-    m_estimate.set("u_radius", e.radius);
-    m_estimate.set("u_coneFilter", e.coneFilter ? 1u : 0u);
+    gl::ComputeProgram& program = estimateProgram(e.estimator);
+    program.set("u_mapBit", e.bit);
+    program.set("u_k", e.k);
+    program.set("u_radius", e.radius);
+    program.set("u_coneFilter", e.coneFilter ? 1u : 0u);
     e.sppmPixels->bindStorage(BINDING_SPPM_PIXELS);
     e.sppmRadii->bindStorage(BINDING_SPPM_RADII);
-    m_estimate.set("u_radiusBase", e.radiusBase);
-    m_estimate.set("u_sppmBase", e.sppmBase);
-    m_estimate.set("u_pixelCount", e.pixelCount);
-    m_estimate.set("u_alpha", e.alpha);
+    program.set("u_radiusBase", e.radiusBase);
+    program.set("u_sppmBase", e.sppmBase);
+    program.set("u_pixelCount", e.pixelCount);
+    program.set("u_alpha", e.alpha);
     gl::dispatchIndirect(e.bit == ESTIMATE_CAUSTIC ? "render: estimate caustic" : "render: estimate global",
-                         m_estimate, m_queue, offsetof(gpu::GpuQueue, estimateDispatch));
+                         program, m_queue, offsetof(gpu::GpuQueue, estimateDispatch));
 }
 
 void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth, const gl::Buffer& sum,

@@ -10,6 +10,8 @@
 // dispatches it; the scene buffers and frame block are bound by the Renderer.
 #pragma once
 
+#include <array>
+
 #include <vector>
 
 #include "gl/buffer.h"
@@ -39,12 +41,16 @@ private:
     void bindQueues(bool swapped) const;
 
     void estimate(const MapEstimate& e);
+    // The estimate program of one estimator (MapEstimate::estimator), compiled on first use.
+    gl::ComputeProgram& estimateProgram(uint32_t estimator);
 
     uint32_t m_waveSize;
     uint32_t m_slotLayers;  // 1 + gather rays: radiance slots per pixel
     gl::Buffer m_rays[2], m_hits, m_shadowRays, m_estimates, m_queue, m_radiance, m_stats;
-    gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueDeferred, m_shadow, m_estimate,
-        m_queueBounce, m_accumulate;
+    gl::Defines m_variant;
+    gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueDeferred, m_shadow, m_queueBounce,
+        m_accumulate;
+    std::array<gl::ComputeProgram, 3> m_estimators;  // by MapEstimate::estimator
 };
 
 }  // namespace pf

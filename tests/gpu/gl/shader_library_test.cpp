@@ -36,13 +36,22 @@ TEST(ShaderLibrary, RewritesDriverLogsToFileAndLine) {
     EXPECT_EQ(s.rewriteLog("1(12) : error C0000: x\n"), "shaders/render/shade.comp:12 : error C0000: x\n");
 }
 
-// Every compute shader in the library compiles with its default variant, so a
-// syntax error in any pass fails here, naming the file.
+// Every compute shader in the library compiles with its default variant (the
+// estimate with each of its estimators, which it needs named), so a syntax error in
+// any pass fails here, naming the file.
 TEST(ShaderLibrary, EveryComputeShaderCompiles) {
     test::gpuContext();
     for (const auto& path : gl::embeddedShaderPaths()) {
         if (path.size() < 5 || path.substr(path.size() - 5) != ".comp") continue;
         SCOPED_TRACE(path);
+        if (path == "render/estimate.comp") {
+            for (const char* estimator : {"0u", "1u", "2u"}) {
+                SCOPED_TRACE(estimator);
+                EXPECT_NO_THROW(gl::ComputeProgram program(path, {{"ESTIMATOR", estimator}}));
+            }
+            EXPECT_THROW(gl::ComputeProgram program(path), GlError);  // the #error names the define
+            continue;
+        }
         EXPECT_NO_THROW(gl::ComputeProgram program(path));
     }
 }

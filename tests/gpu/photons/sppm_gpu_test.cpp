@@ -53,6 +53,11 @@ struct PointOverPlane {
     }
 };
 
+gl::Defines withSppm(gl::Defines defines) {
+    defines.emplace_back("ESTIMATOR", "2u");  // ESTIMATOR_SPPM
+    return defines;
+}
+
 // Runs estimate.comp in SPPM mode over `queries` (one per pixel) against `map`,
 // updating `state` (GpuSppmPixel per pixel); returns this pass's radiance per pixel
 // and adds the budget hits to *truncated.
@@ -60,7 +65,7 @@ class SppmPass {
 public:
     explicit SppmPass(uint32_t pixels, const gl::Defines& defines = {})
         : m_pixels(pixels),
-          m_program("render/estimate.comp", defines),
+          m_program("render/estimate.comp", withSppm(defines)),
           m_state(pixels * sizeof(gpu::GpuSppmPixel)),
           m_queue(sizeof(gpu::GpuQueue)),
           m_radiance(pixels * sizeof(glm::vec4)),
@@ -94,7 +99,6 @@ public:
         m_radii.bindStorage(BINDING_SPPM_RADII);
         m_program.set("u_radiusBase", 0u);
         m_program.set("u_mapBit", ESTIMATE_GLOBAL);
-        m_program.set("u_estimator", 2u);
         m_program.set("u_k", k);
         m_program.set("u_radius", maxRadius);
         m_program.set("u_coneFilter", 0u);
