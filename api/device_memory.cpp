@@ -60,11 +60,13 @@ DeviceMemoryPlan planDeviceMemory(const SceneCounts& c, const RenderSettings& s)
                           "a smaller --width/--height"});
     if (c.sppm)
         plan.parts.push_back({"SPPM's per-pixel statistics", pixels * layers * 2 * kSppmPixel,
-                              "a smaller image, fewer --final-gather rays, or --estimator ppm"});
+                              "a smaller image, fewer --final-gather rays, or --estimator progressive"});
     const size_t wave = std::min(pixels, kMaxWavePaths / layers) * layers;
-    plan.parts.push_back({"the eye wavefront",
-                          wave * kEyePath,
-                          "fewer --final-gather rays"});
+    // The wave is as many paths as pixels, at most kMaxWavePaths, times the gather layers.
+    plan.parts.push_back({"the eye wavefront", wave * kEyePath,
+                          s.finalGather > 0 ? "fewer --final-gather rays"
+                          : pixels < kMaxWavePaths ? "a smaller --width/--height"
+                                                   : "none: at most 2^20 paths a wave"});
     if (c.photons && s.mostPhotonsPerPass() > 0) {
         // PhotonMaps: the global buffer holds 4 stored photons an emitted one, the caustic
         // one as many as emitted; each map's grid copy holds as many again.

@@ -20,6 +20,8 @@
 // Each point is a fresh Renderer; its first pass (first use of every shader) is left
 // out, the others are averaged. Nothing is checked here beyond finite pixels: the
 // error of these configurations is what photonfarm_bench measures.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -187,7 +189,17 @@ const std::vector<std::string> kColumns{
     "measuredPasses", "passMs", "traceMs", "buildMs", "estimateMs", "eyeMs", "eyeIntersectMs", "shadowMs",
     "otherMs", "bvhBuildMs", "photonsStoredPerPass", "photonsDroppedPerPass", "eyeRaysPerPass",
     "shadowRaysPerPass", "eyeRaysPerS", "shadowRaysPerS", "bestPassMs", "bestEyeIntersectMs", "bestShadowMs",
-    "bestEyeRaysPerS", "bestShadowRaysPerS", "nonFinitePixels", "loadAverage", "device", "stageClock"};
+    "bestEyeRaysPerS", "bestShadowRaysPerS", "nonFinitePixels", "loadAverage", "device", "stageClock",
+    "deviceBytesPerTriangle", "plannedDeviceMB", "maxRssMB"};
+
+// The process's peak resident memory so far (getrusage): host copies of the scene and,
+// on llvmpipe, the device buffers too. A peak, not the point's own: the axes run from
+// small to large, so it is the largest point's so far.
+double maxRssMB() {
+    struct rusage u {};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / 1024.0;  // KiB on Linux
+}
 
 // The scene and camera of one triangle-axis point for Embree: raw float32 triangles
 // (9 per triangle, world space) and a JSON file with the camera and the light.
@@ -280,7 +292,9 @@ uint64_t runPoint(const SweepConfig& c, const Point& p, const std::string& devic
              cell(double(last.photonsStored - first.photonsStored) / n),
              cell(double(last.photonsDropped - first.photonsDropped) / n), cell(eyeRays), cell(shadowRays),
              cell(eyeRate), cell(shadowRate), cell(bestPassMs), cell(bestEyeMs), cell(bestShadowMs), cell(bestEyeRate),
-             cell(bestShadowRate), cell(nonFinite), cell(loadAverage()), device, last.stageClock});
+             cell(bestShadowRate), cell(nonFinite), cell(loadAverage()), device, last.stageClock,
+             cell(last.deviceBytesPerTriangle), cell(double(last.plannedDeviceBytes) / double(1 << 20)),
+             cell(maxRssMB())});
     std::cout << "  " << p.axis << " " << p.builder << "/" << p.estimator << " photons " << p.photons << ", "
               << p.width << "x" << p.height << ", " << scene.triangleCount() << " triangles: " << cell(wallMs / n)
               << " ms a pass" << (nonFinite ? "  NON-FINITE PIXELS" : "") << std::endl;

@@ -7,6 +7,9 @@ for byte (no timestamps, no dict-order or float-printing surprises, PNGs stored 
 uncompressed deflate blocks so zlib's version does not matter).
 
 Usage: python3 scenes/generate.py        (from anywhere)
+       python3 scenes/generate.py --heavy OUT.glb [--triangles N] [--spheres S] [--materials M]
+           the heavy scene (issue 17), not kept in scenes/: N triangles (2 000 000) of
+           S instances (64) of one sphere mesh in M materials (16), heavy_spheres.py
 
 Conventions: metres, +Y up, cameras look down their local -Z. Materials always state
 metallicFactor (glTF's default is 1, a metal) and roughnessFactor. Analytic
@@ -317,4 +320,8 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) > 1 and sys.argv[1] == "--heavy":
+        import heavy_spheres
+        heavy_spheres.main(sys.argv[2:], spheres=64, materials=16)
+    else:
+        main()

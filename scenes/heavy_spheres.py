@@ -4,7 +4,8 @@ floor under an area light, as one .glb with indexed triangles and normals. The s
 mesh is written once and placed by N nodes (glTF instancing), as exporters do for
 repeated objects; photonfarm's loader flattens the instances into N copies.
 
-Usage: python3 scenes/heavy_spheres.py OUT.glb [--triangles 2000000] [--spheres 8]
+Usage: python3 scenes/heavy_spheres.py OUT.glb [--triangles 2000000] [--spheres 8] [--materials 4]
+(or python3 scenes/generate.py --heavy OUT.glb ..., which uses 64 spheres and 16 materials)
 Python 3 standard library only; deterministic. Not part of scenes/ (too big to keep):
 tests and the bench generate it where they need it.
 """
@@ -38,12 +39,21 @@ def sphere(segments, rings):
     return pos, nrm, idx
 
 
-def main():
+def colour(k, n):
+    """n distinct saturated colours around the hue circle, deterministic."""
+    h = 6.0 * k / n
+    x = 1 - abs(h % 2 - 1)
+    r, g, b = [(1, x, 0), (x, 1, 0), (0, 1, x), (0, x, 1), (x, 0, 1), (1, 0, x)][int(h) % 6]
+    return tuple(round(0.15 + 0.65 * c, 4) for c in (r, g, b))
+
+
+def main(argv=None, spheres=8, materials=4):
     ap = argparse.ArgumentParser()
     ap.add_argument("out")
     ap.add_argument("--triangles", type=int, default=2_000_000)
-    ap.add_argument("--spheres", type=int, default=8)
-    a = ap.parse_args()
+    ap.add_argument("--spheres", type=int, default=spheres, help="instances of the one sphere mesh")
+    ap.add_argument("--materials", type=int, default=materials, help="sphere materials (one mesh each, same accessors)")
+    a = ap.parse_args(argv)
     per = a.triangles / a.spheres
     rings = max(4, int(math.sqrt(per / 4)))
     segments = max(8, int(per / (2 * rings)))
@@ -76,7 +86,7 @@ def main():
             "NORMAL": add(n, "VEC3", len(n) // 3, 34962)},
             "indices": add(i, "SCALAR", len(i), 34963), "material": material}]}
 
-    colours = [(0.8, 0.2, 0.2), (0.2, 0.7, 0.2), (0.2, 0.3, 0.8), (0.8, 0.8, 0.2)]
+    colours = [colour(k, max(1, a.materials)) for k in range(max(1, a.materials))]
     materials = [{"name": "floor", "pbrMetallicRoughness": {"baseColorFactor": [0.7, 0.7, 0.7, 1],
                                                            "metallicFactor": 0, "roughnessFactor": 1}},
                  {"name": "light", "emissiveFactor": [1, 1, 1],

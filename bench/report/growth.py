@@ -5,6 +5,7 @@ Reads sweep.csv (and embree.csv, run.json, embree.json) in a sweep folder and wr
   growth.md                 per axis x configuration x stage: the exponent k of
                             time ~ x^k fitted on a log-log scale over all points and over
                             the top three, beside the expected exponent; the Embree table
+                            and, on the triangle axis, the memory columns' exponents
   growth.csv                the same fits, one row each
   plots/growth_<axis>.png/.svg  time per pass and per stage against the axis (log-log),
                             the fitted exponent in the legend
@@ -125,6 +126,27 @@ def fits(rows):
     return out
 
 
+MEMORY = [("plannedDeviceMB", "device memory planned (MiB)"), ("maxRssMB", "peak resident, process (MiB)"),
+          ("deviceBytesPerTriangle", "device bytes a triangle")]
+
+
+def memory_table(rows):
+    """The memory columns against triangles (sweeps before issue 17 have none)."""
+    mine = sorted((r for r in rows if r["axis"] == "triangles" and r.get("plannedDeviceMB")),
+                  key=lambda r: num(r["triangles"]))
+    if len(mine) < 2:
+        return []
+    lines = ["Memory against triangles (expected k = 1 for the totals, 0 a triangle):", "",
+             "| quantity | range | smallest → largest | k, all points | k, top 3 |", "|---|---|---|---|---|"]
+    for col, label in MEMORY:
+        pts = [(num(r["triangles"]), num(r[col])) for r in mine if num(r[col]) > 0]
+        if len(pts) < 2:
+            continue
+        lines.append(f"| {label} | {g(pts[0][0])} – {g(pts[-1][0])} | {g(pts[0][1])} → {g(pts[-1][1])} | "
+                     f"{fmt(fit(pts))} | {fmt(fit(pts[-3:]))} |")
+    return lines
+
+
 def fmt(v, digits=2):
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "—"
@@ -236,7 +258,7 @@ def main(argv):
         lines.append(f"| {f['axis']} | {f['builder']}/{f['estimator']} | {f['label']} | {g(f['xMin'])} – "
                      f"{g(f['xMax'])} | {g(f['msMin'])} → {g(f['msMax'])} | {fmt(f['fitAll'])} | "
                      f"{fmt(f['fitTop3'])}{flag(f)} | {fmt(f['expected'])} ({f['expectedWhy']}) |")
-    lines += [""] + embree_table(sweep_dir) + [""]
+    lines += [""] + memory_table(rows) + [""] + embree_table(sweep_dir) + [""]
     with open(os.path.join(sweep_dir, "growth.md"), "w") as f:
         f.write("\n".join(lines))
     print("\n".join(lines))

@@ -20,8 +20,10 @@ struct CliRun {
     std::string out;  // stdout and stderr together
 };
 
-CliRun photonfarm(const std::string& args) {
-    const std::string cmd = std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm " + args + " 2>&1";
+// `env`: assignments before the command ("NAME=value "), for settings only the
+// environment carries.
+CliRun photonfarm(const std::string& args, const std::string& env = "") {
+    const std::string cmd = env + std::string(PHOTONFARM_BINARY_DIR) + "/worker/photonfarm " + args + " 2>&1";
     CliRun r;
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return r;
@@ -59,6 +61,47 @@ TEST(Cli, InfoDescribesTheScene) {
     CliRun r = photonfarm("info " + scene("glass_mirror_box.gltf") + " --json");
     ASSERT_EQ(r.exitCode, 0) << r.out;
     EXPECT_NE(r.out.find("solid"), std::string::npos) << r.out;
+}
+
+// The device bytes info reports are the packed arrays' sizes, the memory plan's scene
+// part is their sum, and render --json reports the same plan's total for the same settings.
+TEST(Cli, InfoAndRenderReportTheDeviceBytesAndTheMemoryPlan) {
+    CliRun r = photonfarm("info " + scene("cornell_box.gltf") + " --width 64 --height 48 --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    const auto info = nlohmann::json::parse(r.out.substr(r.out.find("{\n")));
+    const auto& bytes = info["deviceSceneBytes"];
+    const double sceneBytes = bytes["triangles"].get<double>() + bytes["shading"].get<double>() +
+                              bytes["vertices"].get<double>() + bytes["bvhNodes"].get<double>();
+    const double triangles = info["triangles"].get<double>();
+    ASSERT_GT(triangles, 0);
+    EXPECT_NEAR(info["deviceBytesPerTriangle"].get<double>(), sceneBytes / triangles, 0.05);
+    EXPECT_EQ(bytes["triangles"].get<double>(), 48 * triangles);
+    EXPECT_EQ(info["deviceMemory"]["parts"]["the scene's triangles and BVH"].get<double>(), sceneBytes);
+    double total = 0;
+    for (const auto& [part, n] : info["deviceMemory"]["parts"].items()) total += n.get<double>();
+    EXPECT_EQ(info["deviceMemory"]["totalBytes"].get<double>(), total);
+
+    auto dir = test::scratchDir("plan");
+    r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "a.exr").string() +
+                   " --width 64 --height 48 --passes 1 --json --quiet");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    const auto render = nlohmann::json::parse(r.out.substr(r.out.find("{\n")));
+    EXPECT_EQ(render["plannedDeviceBytes"], info["deviceMemory"]["totalBytes"]);
+    EXPECT_NEAR(render["deviceBytesPerTriangle"].get<double>(), info["deviceBytesPerTriangle"].get<double>(), 0.05);
+}
+
+// A render the device cannot hold is refused before upload, naming the part, its size
+// and the setting that shrinks it (PHOTONFARM_DEVICE_MEMORY_MB: the budget llvmpipe's
+// host memory would otherwise set).
+TEST(Cli, ARenderTooBigForTheDeviceIsRefusedUpFront) {
+    auto dir = test::scratchDir("too_big");
+    CliRun r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + (dir / "a.exr").string() +
+                              " --width 4096 --height 4096 --photons 10000 --estimator progressive --passes 1",
+                          "PHOTONFARM_DEVICE_MEMORY_MB=256 ");
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    EXPECT_NE(r.out.find("the image buffers 640 MiB (a smaller --width/--height)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("more than the 256 MiB PHOTONFARM_DEVICE_MEMORY_MB allows"), std::string::npos) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "a.exr"));
 }
 
 TEST(Cli, BadUsageExitsTwoWithAMessage) {

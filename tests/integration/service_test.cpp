@@ -187,8 +187,8 @@ TEST(Service, AJobTooBigForTheWorkersDeviceMemoryIsRefusedWith422) {
     server.start();
     auto c = test::client(server.url(), kClientToken);
     const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
-    auto r = c->Post("/api/v1/jobs", R"({"scene":")" + scene + R"(","settings":{"width":4096,"height":4096,"photons":100000,"estimator":"progressive"}})",
-                     "application/json");
+    const std::string big = R"(","settings":{"width":4096,"height":4096,"photons":100000,"estimator":"progressive"}})";
+    auto r = c->Post("/api/v1/jobs", R"({"scene":")" + scene + big, "application/json");
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 422) << r->body;
     const auto body = nlohmann::json::parse(r->body);
@@ -196,8 +196,8 @@ TEST(Service, AJobTooBigForTheWorkersDeviceMemoryIsRefusedWith422) {
     const std::string message = body["error"]["message"];
     EXPECT_NE(message.find("the image buffers 640 MiB (a smaller --width/--height)"), std::string::npos) << message;
     EXPECT_NE(message.find("more than the 256 MiB this server's workers have"), std::string::npos) << message;
-    auto small = c->Post("/api/v1/jobs", R"({"scene":")" + scene + R"(","settings":{"width":64,"height":48,"photons":10000}})",
-                         "application/json");
+    const std::string tiny = R"(","settings":{"width":64,"height":48,"photons":10000}})";
+    auto small = c->Post("/api/v1/jobs", R"({"scene":")" + scene + tiny, "application/json");
     ASSERT_TRUE(small);
     EXPECT_EQ(small->status, 201) << small->body;
 }

@@ -1,14 +1,16 @@
 // photonfarm info SCENE [--json]: what the scene uses and how it will be rendered.
 #include <iostream>
 
+#include <cmath>
+
 #include "common/args.h"
 #include "cli/commands.h"
 #include "cli/settings_flags.h"
-#include <cmath>
-
+#include "api/device_memory.h"
 #include "bvh/bvh.h"
 #include "bvh/bvh_builder.h"
 #include "gl/gpu_types.h"
+#include "render/device_memory.h"
 #include "render/render_plan.h"
 #include "render/settings_pose.h"
 #include "render/scene_packing.h"
@@ -60,8 +62,15 @@ int infoCommand(int argc, char** argv) {
     // the device bytes are measured, not estimated.
     const Bvh bvh = buildBvh(scene.positions);
     const PackedScene packed = packScene(scene, bvh);
-    summary["plan"] = planRender(packed.features, settings).toJson();
-    summary["deviceBytesPerTriangle"] = std::round(deviceBytesPerTriangle(packed) * 10) / 10;
+    const RenderPlan plan = planRender(packed.features, settings);
+    summary["plan"] = plan.toJson();
+    // What the render would need on the device (no GL here: the budget is the renderer's).
+    summary["deviceMemory"] = planDeviceMemory(sceneCountsOf(packed, plan), settings).toJson();
+    const double bytesPerTriangle = deviceBytesPerTriangle(packed);
+    summary["deviceBytesPerTriangle"] = std::round(bytesPerTriangle * 10) / 10;
+    // Instanced meshes are flattened into copies: what the copies cost on the device.
+    summary["instancing"]["copiedTrianglesDeviceBytes"] =
+        size_t(std::llround(double(scene.instancing.copiedTriangles) * bytesPerTriangle));
     summary["deviceSceneBytes"] = {
         {"triangles", packed.triangles.size() * sizeof(gpu::GpuTriangle)},
         {"shading", packed.shading.size() * sizeof(gpu::GpuTriangleShading)},

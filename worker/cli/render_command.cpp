@@ -64,6 +64,7 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
                                    {"retraces", stats.lastPhotonPass.trace.retraces}}}}},
         {"gpuBytes", stats.gpuBytes},
         {"deviceBytesPerTriangle", stats.deviceBytesPerTriangle},
+        {"plannedDeviceBytes", stats.plannedDeviceBytes},
         {"outputs", outputs},
         {"warnings", scene.warnings},
     };

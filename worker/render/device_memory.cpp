@@ -2,11 +2,47 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <string_view>
 
 #include "common/error.h"
 #include "gl/gl.h"
 
 namespace pf {
+
+namespace {
+
+// /proc/meminfo's MemAvailable in bytes; 0 where it cannot be read.
+size_t hostMemoryAvailable() {
+    std::ifstream in("/proc/meminfo");
+    std::string key;
+    size_t kib = 0;
+    std::string unit;
+    while (in >> key >> kib >> unit)
+        if (key == "MemAvailable:") return kib << 10;
+    return 0;
+}
+
+// A software rasteriser keeps its buffers in host memory: its "device memory" is that.
+bool isSoftwareRenderer() {
+    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    if (!renderer) return false;
+    const std::string_view r(renderer);
+    return r.find("llvmpipe") != r.npos || r.find("softpipe") != r.npos;
+}
+
+}  // namespace
+
+SceneCounts sceneCountsOf(const PackedScene& packed, const RenderPlan& plan) {
+    SceneCounts c;
+    c.triangles = packed.triangles.size();
+    c.vertices = packed.vertices.size();
+    c.bvhNodes = packed.nodes.size();
+    c.texels = packed.texels.size();
+    c.photons = plan.photons;
+    c.sppm = plan.photons && (plan.causticEstimator == "sppm" || plan.globalEstimator == "sppm");
+    return c;
+}
 
 size_t deviceMemoryBudget(std::string* source) {
     if (const char* mb = std::getenv("PHOTONFARM_DEVICE_MEMORY_MB")) {
@@ -35,6 +71,10 @@ size_t deviceMemoryBudget(std::string* source) {
         glGetIntegerv(0x87FB, kib);  // VBO_FREE_MEMORY_ATI: [0] is the total free
         if (source) *source = "free on the GPU (GL_ATI_meminfo)";
         return size_t(kib[0]) << 10;
+    }
+    if (isSoftwareRenderer()) {
+        if (source) *source = "available on the host, where the software renderer keeps its buffers (MemAvailable)";
+        return hostMemoryAvailable();
     }
     return 0;
 }

@@ -8,6 +8,8 @@
 
 #include "api/device_memory.h"
 #include "gl/gpu_types.h"
+#include "render/render_plan.h"
+#include "render/scene_packing.h"
 
 namespace pf {
 
@@ -20,9 +22,13 @@ static_assert(device_bytes::kPhoton == sizeof(gpu::GpuPhoton));
 static_assert(device_bytes::kEyePath == 2 * sizeof(gpu::GpuRay) + sizeof(gpu::GpuHit) + sizeof(gpu::GpuShadowRay) +
                                             sizeof(gpu::GpuEstimateQuery) + 4 * sizeof(float));
 
+// The exact counts of a packed scene under a plan (SPPM where either map uses it).
+SceneCounts sceneCountsOf(const PackedScene& packed, const RenderPlan& plan);
+
 // PHOTONFARM_DEVICE_MEMORY_MB when set, else the free memory the device reports
-// (GL_NVX_gpu_memory_info, GL_ATI_meminfo), else 0 (unknown: llvmpipe). Needs a GL
-// context; `source` says which, for messages.
+// (GL_NVX_gpu_memory_info, GL_ATI_meminfo), else for a software renderer (llvmpipe,
+// softpipe: buffers in host memory) the host's MemAvailable, else 0 (unknown, no
+// check). Needs a GL context; `source` says which, for messages.
 size_t deviceMemoryBudget(std::string* source);
 
 }  // namespace pf

@@ -78,16 +78,9 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
                   (texels.empty() ? " none" : texels));
     }
     // Refused before anything is uploaded when the device cannot hold it all.
-    SceneCounts counts;
-    counts.triangles = m_packed.triangles.size();
-    counts.vertices = m_packed.vertices.size();
-    counts.bvhNodes = m_packed.nodes.size();
-    counts.texels = m_packed.texels.size();
-    counts.sppm = sppm;
-    counts.photons = m_plan.photons;
     std::string budgetSource;
     const size_t budget = deviceMemoryBudget(&budgetSource);
-    m_memory = planDeviceMemory(counts, settings);
+    m_memory = planDeviceMemory(sceneCountsOf(m_packed, m_plan), settings);
     checkDeviceMemory(m_memory, budget, budgetSource);
     t0 = std::chrono::steady_clock::now();
     m_gpuScene = std::make_unique<GpuScene>(m_packed, layout);
@@ -106,6 +99,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     m_stats.uploadSeconds = secondsSince(t0);
     m_stats.gpuBytes = m_gpuScene->bytes() + m_eye->bytes() + m_evenSum.size() * 3 + m_display.size();
     m_stats.deviceBytesPerTriangle = deviceBytesPerTriangle(m_packed);
+    m_stats.plannedDeviceBytes = m_memory.total();
 }
 
 Renderer::~Renderer() {

@@ -45,6 +45,7 @@ struct RenderStats {
     double uploadSeconds = 0;
     size_t gpuBytes = 0;
     double deviceBytesPerTriangle = 0;  // triangles, shading, vertices, BVH nodes (scene_packing.h)
+    size_t plannedDeviceBytes = 0;      // what the memory plan said the render needs (device_memory.h)
     // Photon mapping (zero when the render uses no photons).
     uint64_t photonsEmitted = 0;
     uint64_t photonsStored = 0;     // caustic + global, all passes

@@ -136,9 +136,15 @@ void placeNodes(gltf::Context& ctx) {
     for (size_t i = 0; i < scene.cameras.size(); ++i)
         scene.cameras[i].worldFromCamera[3] = glm::vec4(glm::vec3(cameraPositions[i] - scene.origin), 1.0f);
     const glm::dmat4 worldFromFile = glm::translate(glm::dmat4(1.0), -scene.origin);
+    std::vector<size_t> instancesOfMesh(ctx.model.meshes.size(), 0);
     for (const gltf::NodeInstance& instance : nodes.instances) {
         const tinygltf::Node& node = ctx.model.nodes[size_t(instance.node)];
-        if (node.mesh >= 0) meshes.appendInstance(node.mesh, instance.worldFromNode);
+        if (node.mesh >= 0) {
+            const size_t before = scene.triangleCount();
+            meshes.appendInstance(node.mesh, instance.worldFromNode);
+            if (++instancesOfMesh[size_t(node.mesh)] == 2) ++scene.instancing.meshesUnderSeveralNodes;
+            if (instancesOfMesh[size_t(node.mesh)] > 1) scene.instancing.copiedTriangles += scene.triangleCount() - before;
+        }
         gltf::appendNodeLight(ctx, instance.node, worldFromFile * instance.worldFromNode);
     }
     if (const std::string far = farGeometryWarning(scene.bounds, measure.typicalEdge()); !far.empty())

@@ -140,6 +140,13 @@ struct Scene {
     // The rendered glTF scene object's "extras" as JSON text ("{}" when none); test
     // scenes keep their analytic parameters there (scenes/README.md).
     std::string extrasJson = "{}";
+    // glTF instancing, flattened: a mesh under several nodes is copied once a node.
+    // What the copies cost is reported (photonfarm info), as the traversal has no
+    // second BVH level that could instance them.
+    struct Instancing {
+        size_t meshesUnderSeveralNodes = 0;
+        size_t copiedTriangles = 0;  // triangles of every instance after a mesh's first
+    } instancing;
 
     size_t triangleCount() const { return materialIndex.size(); }
     size_t emissiveTriangleCount() const;

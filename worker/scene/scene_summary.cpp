@@ -94,6 +94,8 @@ json describeScene(const Scene& scene) {
     summary["contentHash"] = scene.contentHash;
     summary["triangles"] = scene.triangleCount();
     summary["emissiveTriangles"] = scene.emissiveTriangleCount();
+    summary["instancing"] = {{"meshesUnderSeveralNodes", scene.instancing.meshesUnderSeveralNodes},
+                             {"copiedTriangles", scene.instancing.copiedTriangles}};
     summary["bounds"] = describeBounds(scene);
     summary["renderOrigin"] = vec(scene.origin);
     json kinds;

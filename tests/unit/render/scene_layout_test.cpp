@@ -133,10 +133,29 @@ TEST(DeviceMemory, ARenderTooBigForTheBudgetIsRefusedNamingTheLargestPartAndItsK
         // The image buffers (640 MiB at 4096^2) are the largest part, then the eye
         // wavefront's 2^20 paths of 288 bytes.
         EXPECT_NE(m.find("the image buffers 640 MiB (a smaller --width/--height)"), std::string::npos) << m;
-        EXPECT_NE(m.find("the eye wavefront 288 MiB"), std::string::npos) << m;
+        EXPECT_NE(m.find("the eye wavefront 288 MiB (none: at most 2^20 paths a wave)"), std::string::npos) << m;
         EXPECT_EQ(m.find("the scene's triangles and BVH"), std::string::npos) << m;  // 229 MiB, third
         EXPECT_NE(m.find("more than the 512 MiB allowed by the test"), std::string::npos) << m;
     }
+}
+
+// The wavefront's knob is the one that shrinks it: the image below 2^20 pixels, the
+// gather rays where there are any, none for a full wave without them.
+TEST(DeviceMemory, TheEyeWavefrontNamesTheSettingThatShrinksIt) {
+    auto knobOf = [](const RenderSettings& s) {
+        for (const DeviceMemoryPart& p : planDeviceMemory(sceneCountsFromTriangles(100, 0, false, true), s).parts)
+            if (p.what == "the eye wavefront") return p.knob;
+        return std::string("no wavefront part");
+    };
+    RenderSettings s;
+    s.width = 640;
+    s.height = 480;
+    EXPECT_EQ(knobOf(s), "a smaller --width/--height");
+    s.finalGather = 4;
+    EXPECT_EQ(knobOf(s), "fewer --final-gather rays");
+    s.finalGather = 0;
+    s.width = s.height = 2048;
+    EXPECT_EQ(knobOf(s), "none: at most 2^20 paths a wave");
 }
 
 }  // namespace

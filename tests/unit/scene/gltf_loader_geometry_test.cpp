@@ -171,6 +171,22 @@ TEST(GltfLoader, UsesAllRootNodesWhenThereIsNoScene) {
     EXPECT_EQ(loadText(b.gltfEmbedded()).triangleCount(), 2u);
 }
 
+// A mesh under several nodes is flattened into one copy a node; the copies after the
+// first are counted, so that info can say what flattening costs.
+TEST(GltfLoader, CountsTheTrianglesThatInstancingCopies) {
+    GltfBuilder b;
+    std::vector<glm::vec3> two = unitTriangle();
+    for (const glm::vec3& p : unitTriangle()) two.push_back(p + glm::vec3(0, 0, 1));
+    const int shared = b.addMesh(b.addVec3(two));         // 2 triangles, under 3 nodes
+    const int single = b.addMesh(b.addVec3(unitTriangle()));  // under 1 node
+    for (int i = 0; i < 3; ++i) b.addNode({{"mesh", shared}, {"translation", {3.0 * i, 0, 0}}});
+    b.addNode({{"mesh", single}, {"translation", {0, 5, 0}}});
+    const Scene scene = loadText(b.gltfEmbedded());
+    EXPECT_EQ(scene.triangleCount(), 7u);
+    EXPECT_EQ(scene.instancing.meshesUnderSeveralNodes, 1u);
+    EXPECT_EQ(scene.instancing.copiedTriangles, 4u);
+}
+
 TEST(GltfLoader, RefusesNodeCycles) {
     GltfBuilder b;
     b.addTriangles(unitTriangle());
