@@ -31,8 +31,8 @@ Bounds decodeBounds(const glm::uvec4& lo, const glm::uvec4& hi) {
 PhotonTracer::PhotonTracer(uint32_t waveSize, uint32_t causticCapacity, uint32_t globalCapacity,
                            const gl::Defines& variant)
     : m_waveSize(waveSize),
-      m_causticCapacity(causticCapacity),
-      m_globalCapacity(globalCapacity),
+      m_causticCapacity(0),
+      m_globalCapacity(0),
       m_maxCapacity(0),
       m_rays{gl::Buffer(size_t(waveSize) * sizeof(gpu::GpuRay)),
              gl::Buffer(size_t(waveSize) * sizeof(gpu::GpuRay))},
@@ -40,13 +40,17 @@ PhotonTracer::PhotonTracer(uint32_t waveSize, uint32_t causticCapacity, uint32_t
       m_queue(sizeof(gpu::GpuQueue)),
       m_stats(sizeof(gpu::GpuStats)),
       m_counters(sizeof(gpu::GpuPhotonCounters)),
-      m_caustic(size_t(causticCapacity) * sizeof(gpu::GpuPhoton)),
-      m_global(size_t(globalCapacity) * sizeof(gpu::GpuPhoton)),
+      m_caustic(0),
+      m_global(0),
       m_emit("photons/emit_photons.comp", variant),
       m_intersect("render/intersect.comp", variant),
       m_scatter("photons/photon_scatter.comp", variant),
       m_queueBounce("render/queue_bounce.comp", variant) {
+    // Allocated within the cap, as every later growth is: 4 stored photons an emitted
+    // one at 40 million photons would be a 7.7 GB buffer, which no storage block binds
+    // and Mesa refuses outright (GL_OUT_OF_MEMORY above 4 GiB).
     setMaxCapacity(kMaxStoredPhotons);
+    reserve(causticCapacity, globalCapacity);
 }
 
 void PhotonTracer::setMaxCapacity(uint32_t photons) {
