@@ -525,7 +525,7 @@ paths:
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       requestBody:
         required: true
-        description: 'Little-endian (api/checkpoint.h): "PFCK", u32 version 3, u32 width, u32 height, u32 passes, f32 photonRadius, u32 sppmLayers (0..65), f32 evenSum[w*h*3], f32 oddSum[w*h*3], f32 sppm[sppmLayers*2*w*h*8] (SPPM per-pixel statistics). Version 2 (no sppmLayers, no sppm block) is accepted too.'
+        description: 'Little-endian (api/checkpoint.h): "PFCK", u32 version 4, u32 width, u32 height, u32 passes, f32 photonRadius, u32 sppmLayers (0..65), f32 photonWorkPerPhoton (the eye-sample schedule''s measure, finite and >= 0), f32 evenSum[w*h*3], f32 oddSum[w*h*3], f32 sppm[sppmLayers*2*w*h*8] (SPPM per-pixel statistics). Versions 3 (no photonWorkPerPhoton) and 2 (no sppmLayers, no sppm block either) are accepted too.'
         content: {application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}}
       responses:
         '507': {$ref: '#/components/responses/InsufficientStorage'}

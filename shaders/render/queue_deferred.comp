@@ -12,4 +12,5 @@ void main() {
     queue.shadowDispatch = groupsFor(queue.shadowCount);
     queue.estimateDispatch = groupsFor(queue.estimateCount);
     atomicAdd(stats.shadowRaysTraced, queue.shadowCount);
+    atomicAdd(stats.estimateQueries, queue.estimateCount);
 }

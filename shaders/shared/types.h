@@ -160,7 +160,8 @@ PF_STRUCT(GpuStats) {
                              // KNN_MAX_CELLS or llvmpipe's loop limit) and stopped early
     uint causticEstimatesLit;  // caustic-map estimates that found light: none in a pass,
                                // and "auto" aims only a probe of caustic photons next
-    uint reserved0, reserved1, reserved2;  // to 32 bytes, the host's 16-byte alignment
+    uint estimateQueries;  // photon-map estimate queries shade made (each map reads all)
+    uint reserved1, reserved2;  // to 32 bytes, the host's 16-byte alignment
 };
 
 PF_SHARED_END

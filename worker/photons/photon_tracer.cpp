@@ -141,6 +141,7 @@ PhotonTraceResult PhotonTracer::traceOnce(const PhotonTraceOptions& options) {
     gpu::GpuPhotonCounters empty{};
     empty.causticMin = empty.globalMin = glm::uvec4(0xffffffffu);
     m_counters.uploadValue(empty);
+    m_stats.clear();
     m_scatter.set("u_separateCaustic", options.storeCaustic ? 1u : 0u);
     m_scatter.set("u_causticCapacity", options.storeCaustic ? m_causticCapacity : 0u);
     m_scatter.set("u_globalCapacity", m_globalCapacity);
@@ -151,9 +152,11 @@ PhotonTraceResult PhotonTracer::traceOnce(const PhotonTraceOptions& options) {
     emitAndTrace(options.photons, false, targeted ? 1u : 0u, options);
     if (targeted) emitAndTrace(options.causticPhotons, true, 2u, options);
 
-    // The one read-back of the photon pass: how many photons each map holds.
+    // The read-backs of the photon pass (one wait): how many photons each map holds,
+    // and how many rays the pass traced (the eye-sample schedule weighs that work).
     const auto c = m_counters.downloadOne<gpu::GpuPhotonCounters>();
     PhotonTraceResult r;
+    r.rays = m_stats.downloadOne<gpu::GpuStats>().raysTraced;
     r.emitted = options.photons + (targeted ? options.causticPhotons : 0u);
     r.caustic = std::min(c.caustic, m_causticCapacity);
     r.global = std::min(c.global, m_globalCapacity);

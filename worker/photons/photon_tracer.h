@@ -17,6 +17,7 @@ namespace pf {
 
 struct PhotonTraceResult {
     uint32_t emitted = 0;
+    uint64_t rays = 0;             // photon rays intersected, all bounces (the work traced)
     uint32_t retraces = 0;         // times the pass was traced again after a buffer grew
     uint32_t caustic = 0;          // stored (at most the capacity)
     uint32_t global = 0;

@@ -56,11 +56,13 @@ double errorEstimateReference(const std::vector<float>& evenSum, const std::vect
     PF_CHECK_EQ(evenSum.size(), oddSum.size());
     const size_t pixels = evenSum.size() / 3;
     if (evenPasses == 0 || oddPasses == 0 || pixels == 0) return 0.0;
+    const double n = double(evenPasses) + oddPasses;
+    const double halfShare = double(evenPasses) * oddPasses / (n * n);  // 1/4 for equal halves
     double sum = 0.0;
     for (size_t i = 0; i < evenSum.size(); ++i) {
         const double e = double(evenSum[i]) / evenPasses, o = double(oddSum[i]) / oddPasses;
         const double m = (double(evenSum[i]) + oddSum[i]) / (evenPasses + oddPasses);
-        sum += (e - o) * (e - o) / (4.0 * (m * m + 0.01));
+        sum += (e - o) * (e - o) * halfShare / (m * m + 0.01);
     }
     return sum / (3.0 * double(pixels));
 }

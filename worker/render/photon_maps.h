@@ -80,6 +80,12 @@ public:
     bool hasCausticMap() const { return m_useCaustic; }
     // Traces and builds the maps for pass `pass` (0-based). Scene and frame bound.
     void build(uint32_t pass);
+    // Photons pass `pass` emits as the budget plans it (caustic photons as if seen):
+    // what the eye-sample schedule (eye_sample_schedule.h) scales its work by.
+    uint64_t plannedEmitted(uint32_t pass) const {
+        const PassPhotons c = m_budget.forPass(pass);
+        return uint64_t(c.photons) + c.causticPhotons;
+    }
     // The estimates of this pass, caustic map first (empty maps are left out).
     std::vector<MapEstimate> estimates() const;
     const PhotonPassStats& lastPass() const { return m_last; }

@@ -1,7 +1,9 @@
 #include "render/renderer.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <limits>
+#include <string_view>
 
 #include "bvh/bvh_builder.h"
 #include "common/error.h"
@@ -66,6 +68,11 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     const uint32_t gather = m_plan.finalGather;
     if (m_plan.photons)
         m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan, m_variant, 1 + gather);
+    // SPPM updates its per-pixel statistics once per map: one eye sample per map.
+    // PHOTONFARM_ONE_SAMPLE_PER_MAP=1 turns the schedule off, for the bench's A/B.
+    const char* oneSample = std::getenv("PHOTONFARM_ONE_SAMPLE_PER_MAP");
+    const bool forced = oneSample && std::string_view(oneSample) == "1";
+    m_schedule = EyeSampleSchedule(!m_photons || m_photons->sppm() || forced);
     m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave / (1 + gather)), gather, m_variant);
     m_resolve = std::make_unique<ImageResolve>(m_variant);
     m_toneMap = std::make_unique<ToneMap>(m_variant);
@@ -84,34 +91,63 @@ Renderer::~Renderer() {
     if (gl::profiler() == &m_profiler) gl::setProfiler(nullptr);
 }
 
-void Renderer::uploadFrame() {
-    m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, uint32_t(m_passes)));
+void Renderer::uploadFrame(uint32_t passIndex) {
+    m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, passIndex));
+}
+
+void Renderer::buildPhotonPass(uint32_t photonPass) {
+    // Photons are seeded by the photon pass's first eye pass: with one sample a map,
+    // by the pass itself, as before the schedule; a rebuilt map draws what it drew.
+    uploadFrame(uint32_t(m_schedule.firstEyePass(photonPass)));
+    m_frame.bindUniform(BINDING_FRAME);
+    m_photons->build(photonPass);
+    const PhotonPassStats& p = m_photons->lastPass();
+    m_stats.photonsEmitted += p.trace.emitted;
+    m_stats.photonsStored += p.trace.caustic + p.trace.global;
+    m_stats.photonsDropped += p.trace.causticDropped + p.trace.globalDropped + p.stencilDropped;
+    m_stats.lastPhotonPass = p;
+    m_photonPass = int(photonPass);
+    m_rebuildMap = false;
+    m_gpuScene->bind();
+}
+
+void Renderer::measureFirstPass(PassWork work) {
+    const PhotonPassStats& p = m_photons->lastPass();
+    work.photonsEmitted = p.trace.emitted;
+    work.photonRays = p.trace.rays;
+    work.photonsStored = uint64_t(p.trace.caustic) + p.trace.global;
+    work.k = uint32_t(m_settings.k);
+    m_schedule.setPhotonWorkPerPhoton(photonWorkPerPhoton(work));
 }
 
 void Renderer::renderPass() {
     gl::setProfiler(&m_profiler);
-    uploadFrame();
-    m_frame.bindUniform(BINDING_FRAME);
     m_gpuScene->bind();
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
-    const gl::Buffer& sum = m_passes % 2 == 0 ? m_evenSum : m_oddSum;
     std::vector<MapEstimate> estimates;
+    bool odd = m_passes % 2 == 1;
     if (m_photons) {
-        // Each pass traces fresh photons with its own seed (progressive, consistent).
-        m_photons->build(uint32_t(m_passes));
+        // Fresh photons with their own seed for every photon pass (progressive,
+        // consistent); each pass's maps serve the schedule's eye samples.
+        if (m_photonPass < 0 || m_samplesOnMap >= m_schedule.samplesOf(uint32_t(m_photonPass))) {
+            const uint32_t p = m_nextPhotonPass++;
+            if (p == m_schedule.photonPasses()) m_schedule.addPhotonPass(m_photons->plannedEmitted(p));
+            buildPhotonPass(p);
+            m_samplesOnMap = 0;
+        } else if (m_rebuildMap) {
+            buildPhotonPass(uint32_t(m_photonPass));  // restored mid-map: the same map again
+        }
         estimates = m_photons->estimates();
-        const PhotonPassStats& p = m_photons->lastPass();
-        m_stats.photonsEmitted += p.trace.emitted;
-        m_stats.photonsStored += p.trace.caustic + p.trace.global;
-        m_stats.photonsDropped += p.trace.causticDropped + p.trace.globalDropped + p.stencilDropped;
-        m_stats.lastPhotonPass = p;
-        m_gpuScene->bind();
-        m_frame.bindUniform(BINDING_FRAME);
+        odd = m_photonPass % 2 == 1;  // the halves of the error estimate share no map
     }
+    uploadFrame(uint32_t(m_passes));
+    m_frame.bindUniform(BINDING_FRAME);
+    const gl::Buffer& sum = odd ? m_oddSum : m_evenSum;
     for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
         m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, sum,
                          estimates);
     ++m_passes;
+    ++m_samplesOnMap;
     m_profiler.collect();  // one wait per pass: the progress report needs it anyway
     gl::setProfiler(nullptr);
     // Counters are 32-bit on the GPU; fold them into 64-bit totals every pass.
@@ -121,7 +157,17 @@ void Renderer::renderPass() {
     m_stats.nonFiniteSamples += counters.nonFiniteSamples;
     m_stats.truncatedSearches += counters.truncatedSearches;
     m_stats.causticEstimatesLit += counters.causticEstimatesLit;
-    if (m_photons) m_photons->setCausticSeen(counters.causticEstimatesLit > 0);
+    if (m_photons) {
+        m_photons->setCausticSeen(counters.causticEstimatesLit > 0);
+        if (m_photonPass == 0 && m_samplesOnMap == 1 && !m_schedule.fixedOne() &&
+            !(m_schedule.photonWorkPerPhoton() > 0)) {
+            PassWork eye;
+            eye.eyeRays = counters.raysTraced;
+            eye.shadowRays = counters.shadowRaysTraced;
+            eye.estimateQueries = uint64_t(counters.estimateQueries) * estimates.size();
+            measureFirstPass(eye);
+        }
+    }
     m_eye->stats().clear();
 }
 
@@ -165,6 +211,7 @@ Checkpoint Renderer::checkpoint() {
     c.height = m_settings.height;
     c.passes = m_passes;
     c.photonRadius = m_photons ? m_photons->startRadius() : 0.0f;
+    c.photonWorkPerPhoton = float(m_schedule.photonWorkPerPhoton());
     c.evenSum = m_evenSum.download<float>(n);
     c.oddSum = m_oddSum.download<float>(n);
     if (m_photons && m_photons->sppm()) c.sppmPixels = m_photons->downloadSppm();
@@ -185,15 +232,39 @@ void Renderer::restore(const Checkpoint& c) {
     // from one measured on the photons of the pass it resumes at.
     if (m_photons && c.photonRadius > 0) m_photons->setStartRadius(c.photonRadius);
     if (m_photons && m_photons->sppm() && !c.sppmPixels.empty()) m_photons->uploadSppm(c.sppmPixels);
+    // The schedule of the interrupted render, up to the photon pass that pass
+    // `passes` belongs to; mid-map, that map is rebuilt (same seed) by the next pass.
+    if (m_photons) {
+        m_schedule = EyeSampleSchedule(m_schedule.fixedOne());
+        m_schedule.setPhotonWorkPerPhoton(c.photonWorkPerPhoton > 0 ? c.photonWorkPerPhoton : 0.0);
+        uint32_t p = 0;
+        for (;; ++p) {
+            if (p == m_schedule.photonPasses()) m_schedule.addPhotonPass(m_photons->plannedEmitted(p));
+            if (uint64_t(m_passes) < m_schedule.firstEyePass(p) + m_schedule.samplesOf(p)) break;
+        }
+        const uint64_t into = uint64_t(m_passes) - m_schedule.firstEyePass(p);
+        if (into == 0) {
+            m_photonPass = -1;  // the next pass starts photon pass p
+            m_nextPhotonPass = p;
+        } else {
+            m_photonPass = int(p);
+            m_samplesOnMap = uint32_t(into);
+            m_nextPhotonPass = p + 1;
+            m_rebuildMap = true;  // the maps held are another pass's (or none): rebuild p
+        }
+    }
 }
 
 float Renderer::errorEstimate() {
-    if (m_passes < 2) return std::numeric_limits<float>::quiet_NaN();
+    // The halves' sample counts: by pass parity, or by photon pass with maps.
+    const uint64_t even = m_photons ? m_schedule.samplesInHalf(uint64_t(m_passes), false) : uint64_t(m_passes + 1) / 2;
+    const uint64_t odd = uint64_t(m_passes) - even;
+    if (even == 0 || odd == 0) return std::numeric_limits<float>::quiet_NaN();
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
     // The resolved and display buffers are free between outputs: scratch and result.
-    const float e = m_errorEstimate->run(m_evenSum, m_oddSum, m_resolved, m_display, pixels,
-                                         uint32_t(m_passes + 1) / 2, uint32_t(m_passes) / 2);
+    const float e = m_errorEstimate->run(m_evenSum, m_oddSum, m_resolved, m_display, pixels, uint32_t(even),
+                                         uint32_t(odd));
     gl::setProfiler(nullptr);
     return e;
 }
@@ -202,6 +273,9 @@ RenderStats Renderer::stats() {
     m_profiler.collect();
     RenderStats s = m_stats;
     s.passes = m_passes;
+    s.photonPasses = m_photonPass + 1;
+    s.eyeSamplesPerMap = m_photonPass >= 0 ? m_schedule.samplesOf(uint32_t(m_photonPass)) : 0;
+    s.photonWorkPerPhoton = m_schedule.photonWorkPerPhoton();
     s.stages = m_profiler.stages();
     s.stageClock = m_profiler.clock();
     return s;

@@ -16,6 +16,7 @@
 #include "image/image.h"
 #include "render/error_estimate_pass.h"
 #include "render/eye_passes.h"
+#include "render/eye_sample_schedule.h"
 #include "render/gpu_scene.h"
 #include "render/photon_maps.h"
 #include "render/render_plan.h"
@@ -47,6 +48,10 @@ struct RenderStats {
     uint64_t photonsStored = 0;     // caustic + global, all passes
     uint64_t photonsDropped = 0;    // full buffers and stencil overflow, all passes
     PhotonPassStats lastPhotonPass;
+    // Photon maps built, and eye samples the current one serves (eye_sample_schedule.h).
+    uint32_t photonPasses = 0;
+    uint32_t eyeSamplesPerMap = 0;
+    double photonWorkPerPhoton = 0;  // the schedule's measure (0 before the first pass)
 };
 
 // The accumulation state of a render: enough to resume it elsewhere. The sums are
@@ -55,6 +60,10 @@ struct Checkpoint {
     int width = 0, height = 0;
     int passes = 0;
     float photonRadius = 0;  // the photon maps' first-pass radius (0 without photons)
+    // The eye-sample schedule's measure of the first pass (eye_sample_schedule.h), so a
+    // resumed render keeps each map for as many samples as the uninterrupted one;
+    // 0: unknown (a version-3 checkpoint), every map then serves one sample.
+    float photonWorkPerPhoton = 0;
     std::vector<float> evenSum, oddSum;
     // SPPM's per-pixel statistics (GpuSppmPixel, 8 floats each; empty without SPPM).
     // Restored, the radii continue where they were; without them (an older or
@@ -92,7 +101,12 @@ public:
     const RenderPlan& plan() const { return m_plan; }
 
 private:
-    void uploadFrame();
+    void uploadFrame(uint32_t passIndex);
+    // Traces and builds the maps of photon pass p, seeded by its first eye pass.
+    void buildPhotonPass(uint32_t photonPass);
+    // The schedule's measure from photon pass 0 and its eye sample (`eyeSide`: the eye
+    // counts; the photon counts are the maps' last pass).
+    void measureFirstPass(PassWork eyeSide);
 
     RenderSettings m_settings;
     Camera m_camera;
@@ -112,6 +126,14 @@ private:
     gl::GpuProfiler m_profiler;
     RenderStats m_stats;
     int m_passes = 0;
+    // Photon work reused: each photon pass's maps serve m_schedule.samplesOf(p) eye
+    // passes. m_photonPass is the pass whose maps are built (-1: none yet, or a
+    // restore left the maps to be rebuilt); m_samplesOnMap the eye passes they served.
+    EyeSampleSchedule m_schedule;
+    int m_photonPass = -1;
+    uint32_t m_samplesOnMap = 0;
+    uint32_t m_nextPhotonPass = 0;
+    bool m_rebuildMap = false;
 };
 
 }  // namespace pf

@@ -13,14 +13,23 @@
 namespace pf::service {
 
 inline std::string encodeCheckpoint(const Checkpoint& c) {
-    return api::encodeCheckpoint(c.width, c.height, c.passes, c.photonRadius, c.evenSum, c.oddSum, c.sppmPixels);
+    return api::encodeCheckpoint(c.width, c.height, c.passes, c.photonRadius, c.evenSum, c.oddSum, c.sppmPixels,
+                                 c.photonWorkPerPhoton);
 }
 
 // Call only on bytes api::checkCheckpoint accepted.
 inline Checkpoint decodeCheckpoint(std::string_view bytes) {
     api::CheckpointData d = api::decodeCheckpoint(bytes);
-    return Checkpoint{d.width,          d.height,          d.passes, d.photonRadius,
-                      std::move(d.evenSum), std::move(d.oddSum), std::move(d.sppm)};
+    Checkpoint c;
+    c.width = d.width;
+    c.height = d.height;
+    c.passes = d.passes;
+    c.photonRadius = d.photonRadius;
+    c.photonWorkPerPhoton = d.photonWorkPerPhoton;
+    c.evenSum = std::move(d.evenSum);
+    c.oddSum = std::move(d.oddSum);
+    c.sppmPixels = std::move(d.sppm);
+    return c;
 }
 
 }  // namespace pf::service

@@ -181,6 +181,33 @@ TEST(PhotonRender, AutoPhotonsGrowAndKeepTheFurnaceAnalytic) {
     EXPECT_NEAR(stats.lastPhotonPass.globalRadius, std::sqrt(r2), 1e-5 * std::sqrt(r2));
 }
 
+// A small image with many photons: tracing a map costs far more than an eye sample, so
+// each map serves several (render/eye_sample_schedule.h); the furnace stays analytic,
+// and every photon pass emits its full count once, however many samples read it.
+TEST(PhotonRender, PhotonHeavyMapsServeSeveralEyeSamplesAndStayAnalytic) {
+    Scene scene = loadScene(test::scenePath("furnace.gltf"));
+    const double expected = extras("furnace.gltf")["expectedRadiance"];
+    test::gpuContext();
+    RenderSettings s = small(16, 16, 12, 40000);
+    s.estimator = "progressive";
+    s.photonBounces = 64;
+    Renderer r(scene, s);
+    for (int pass = 0; pass < s.passes; ++pass) r.renderPass();
+    const RenderStats stats = r.stats();
+    EXPECT_GT(stats.eyeSamplesPerMap, 1u);
+    EXPECT_LT(stats.photonPasses, uint32_t(s.passes));
+    EXPECT_EQ(stats.photonsEmitted, uint64_t(stats.photonPasses) * 40000u);
+    EXPECT_NEAR(mean(r.image(), 0), expected, 0.01 * expected);
+    EXPECT_TRUE(std::isfinite(r.errorEstimate()));
+
+    // SPPM counts each map once per pixel: one sample a map, whatever the work.
+    s.estimator = "sppm";
+    Renderer sppm(scene, s);
+    for (int pass = 0; pass < 4; ++pass) sppm.renderPass();
+    EXPECT_EQ(sppm.stats().photonPasses, 4u);
+    EXPECT_EQ(sppm.stats().eyeSamplesPerMap, 1u);
+}
+
 // "auto" aims caustic photons only at caustics someone sees (render/photon_budget.h):
 // from the scene's camera every pass aims the full count; from a camera over a corner
 // of the floor that no caustic reaches, the passes after the first aim a sixteenth.

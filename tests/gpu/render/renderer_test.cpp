@@ -251,6 +251,33 @@ TEST(Renderer, CheckpointResumesPhotonRendersToRounding) {
     EXPECT_LT(diff / total, 1e-4);
 }
 
+// Where photon work dominates (a small image, many photons) each map serves several
+// eye samples (render/eye_sample_schedule.h). A render stopped inside a map rebuilds
+// that map with its own seed and serves the rest of its samples, as the uninterrupted
+// render does; the checkpoint carries the measure the schedule was made from.
+TEST(Renderer, CheckpointResumesInsideAPhotonMapToRounding) {
+    Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    RenderSettings s = checkpointSettings(10000);
+    s.estimator = "progressive";
+    s.passes = 8;
+    test::gpuContext();
+    Renderer probe(scene, s);
+    for (int i = 0; i < 3; ++i) probe.renderPass();
+    const RenderStats stats = probe.stats();
+    ASSERT_GE(stats.eyeSamplesPerMap, 3u) << "the test needs a map of several samples";
+    ASSERT_EQ(stats.photonPasses, 2u) << "pass 0 measures, passes 1.. share map 1";
+    EXPECT_GT(stats.photonWorkPerPhoton, 0.0);
+
+    ResumeRun run = renderStraightAndResumed(scene, s, 2, 6);  // pass 2 lies inside map 1
+    EXPECT_FLOAT_EQ(run.checkpoint.photonWorkPerPhoton, float(stats.photonWorkPerPhoton));
+    double diff = 0, total = 0;
+    for (size_t i = 0; i < run.resumed.rgb.size(); ++i) {
+        diff += std::abs(run.resumed.rgb[i] - run.straight.rgb[i]);
+        total += run.straight.rgb[i];
+    }
+    EXPECT_LT(diff / total, 1e-4);
+}
+
 // A job resumed on another worker gets its checkpoint through the wire format: with
 // SPPM (the default) the per-pixel radii and flux travel with the sums (version 3), so
 // the resumed render agrees with the uninterrupted one to rounding. Without them
@@ -273,7 +300,7 @@ TEST(Renderer, CheckpointResumesSppmThroughTheWire) {
     const std::string bytes = service::encodeCheckpoint(local);
     api::CheckpointHeader header;
     ASSERT_EQ(api::checkCheckpoint(bytes, s.width, s.height, s.passes, &header), "");
-    EXPECT_EQ(header.version, 3u);
+    EXPECT_EQ(header.version, api::kCheckpointVersion);
     EXPECT_EQ(header.sppmLayers, 1u) << "no final gather: the eye hit's layer only";
     const Checkpoint wire = service::decodeCheckpoint(bytes);
     EXPECT_EQ(wire.sppmPixels, local.sppmPixels);

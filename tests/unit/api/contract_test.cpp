@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -164,7 +165,7 @@ TEST(Contract, CheckpointCarriesSppmStatistics) {
     EXPECT_EQ(bytes.size(), checkpointBytes(2, 1, 2));
     CheckpointHeader h;
     ASSERT_EQ(checkCheckpoint(bytes, 2, 1, 10, &h), "");
-    EXPECT_EQ(h.version, 3u);
+    EXPECT_EQ(h.version, kCheckpointVersion);
     EXPECT_EQ(h.sppmLayers, 2u);
     const CheckpointData d = decodeCheckpoint(bytes);
     EXPECT_EQ(d.sppm, sppm);
@@ -218,9 +219,34 @@ TEST(Contract, VersionTwoCheckpointsStillDecode) {
     EXPECT_EQ(d.evenSum, even);
     EXPECT_EQ(d.oddSum, odd);
     EXPECT_TRUE(d.sppm.empty());
-    std::string v4 = v2;
-    v4[4] = 4;
-    EXPECT_NE(checkCheckpoint(v4, 1, 1, 8, nullptr).find("not supported"), std::string::npos);
+    std::string v5 = v2;
+    v5[4] = 5;
+    EXPECT_NE(checkCheckpoint(v5, 1, 1, 8, nullptr).find("not supported"), std::string::npos);
+}
+
+// Version 4 carries the eye-sample schedule's measure; version 3 (28-byte header)
+// still resumes, without it (every later photon map then serves one eye sample).
+TEST(Contract, CheckpointsCarryThePhotonWorkAndVersionThreeStillDecodes) {
+    const std::vector<float> even = {1, 2, 3}, odd = {4, 5, 6};
+    const std::string v4 = encodeCheckpoint(1, 1, 3, 0.5f, even, odd, {}, 2.5e-5f);
+    CheckpointHeader h;
+    ASSERT_EQ(checkCheckpoint(v4, 1, 1, 8, &h), "");
+    EXPECT_EQ(h.version, 4u);
+    EXPECT_EQ(decodeCheckpoint(v4).photonWorkPerPhoton, 2.5e-5f);
+    EXPECT_EQ(decodeCheckpoint(v4).oddSum, odd);
+
+    std::string v3 = v4.substr(0, kCheckpointHeaderBytesV3) + v4.substr(kCheckpointHeaderBytes);
+    v3[4] = 3;
+    ASSERT_EQ(checkCheckpoint(v3, 1, 1, 8, &h), "");
+    const CheckpointData d = decodeCheckpoint(v3);
+    EXPECT_EQ(d.photonWorkPerPhoton, 0.0f);
+    EXPECT_EQ(d.evenSum, even);
+    EXPECT_EQ(d.oddSum, odd);
+
+    for (float bad : {-1.0f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+        const std::string b = encodeCheckpoint(1, 1, 3, 0.5f, even, odd, {}, bad);
+        EXPECT_NE(checkCheckpoint(b, 1, 1, 8, nullptr).find("photon work"), std::string::npos) << bad;
+    }
 }
 
 TEST(StopRule, PassesTargetErrorAndTimeLimit) {
