@@ -193,6 +193,7 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.integer("photonBounces", s.photonBounces);
     r.integerOrAuto("causticPhotons", s.causticPhotons, kAutoPhotons);
     r.number("gridCell", s.gridCell);
+    r.integerOrAuto("eyeSamplesPerMap", s.eyeSamplesPerMap, kAutoPhotons);
     r.optionalNumber("time", s.time);
     r.integer("animation", s.animation);
     r.matrix("cameraTransform", s.cameraTransform);
@@ -217,7 +218,8 @@ nlohmann::json RenderSettings::toJson() const {
             {"k", k},                 {"radius", radius},     {"alpha", alpha},
             {"finalGather", finalGather}, {"coneFilter", coneFilter}, {"causticMap", causticMap},
             {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell},
-            {"causticPhotons", countOrAuto(causticPhotons)}, {"animation", animation}};
+            {"causticPhotons", countOrAuto(causticPhotons)}, {"animation", animation},
+            {"eyeSamplesPerMap", countOrAuto(eyeSamplesPerMap)}};
     if (time) j["time"] = *time;
     if (cameraTransform) j["cameraTransform"] = *cameraTransform;
     return j;
@@ -250,6 +252,7 @@ void RenderSettings::validate() const {
     limit("photonBounces", photonBounces, 1, 64);
     if (causticPhotons != kAutoPhotons) limit("causticPhotons", causticPhotons, 0, 1 << 26);
     limit("gridCell", gridCell, 0.0, 1e30);
+    if (eyeSamplesPerMap != kAutoPhotons) limit("eyeSamplesPerMap", eyeSamplesPerMap, 1, 16);
     if (time) {
         if (!std::isfinite(*time)) refuse("time", "must be finite");
         limit("time", *time, 0.0, 1e9);

@@ -27,6 +27,7 @@
 // | photonBounces | integer | 16   | bounces a photon may take                 | 1 .. 64      |
 // | causticPhotons | integer or "auto" | "auto" | photons aimed at mirrors/glass a pass; 0: none; auto: half of photons, 100000 at least | 0 .. 2^26 |
 // | gridCell   | number  | 0       | photon grid cell size; 0: chosen          | 0 .. 1e30    |
+// | eyeSamplesPerMap | integer or "auto" | "auto" | eye samples per pixel each photon map serves; auto: render/eye_sample_schedule.h; SPPM maps take 1 | 1 .. 16 |
 // | time       | number? | absent  | animation time in seconds; absent/null: the scene at rest | 0 .. 1e9 |
 // | animation  | integer | -1      | glTF animation index; -1: every animation together | -1 .. 65535 |
 // | cameraTransform | 16 numbers? | absent | camera-to-world, column-major (a glTF node matrix): replaces the camera's pose, keeps its projection | rigid, uniform scale |
@@ -73,6 +74,7 @@ struct RenderSettings {
     int photonBounces = 16;
     int causticPhotons = kAutoPhotons;
     double gridCell = 0.0;
+    int eyeSamplesPerMap = kAutoPhotons;  // kAutoPhotons: "auto", from the counted work
     std::optional<double> time;                          // seconds; nullopt: at rest
     int animation = -1;                                  // -1: all animations together
     std::optional<std::array<double, 16>> cameraTransform;  // column-major camera-to-world

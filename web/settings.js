@@ -11,6 +11,7 @@ const LABELS = {
   estimator: 'Estimator', maxDepth: 'Max depth', exposure: 'PNG exposure (stops)', toneCurve: 'PNG tone curve',
   seed: 'Seed', radius: 'Radius', alpha: 'Alpha', finalGather: 'Final-gather rays', coneFilter: 'Cone filter',
   causticMap: 'Caustic map', photonBounces: 'Photon bounces', gridCell: 'Grid cell',
+  eyeSamplesPerMap: 'Eye samples per photon map',
 };
 
 // Quality presets: what they set; the schema still bounds every value.

@@ -22,6 +22,7 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
     {"--target-error", "targetError"}, {"--photon-bounces", "photonBounces"},
     {"--grid-cell", "gridCell"},      {"--caustic-photons", "causticPhotons"},
     {"--time", "time"},               {"--animation", "animation"},
+    {"--eye-samples-per-map", "eyeSamplesPerMap"},
 };
 
 // Flags that compute a setting rather than name one.
@@ -84,7 +85,7 @@ bool isStringSetting(const std::string& key) {
 }
 
 // Counts that also take "auto" (RenderSettings::kAutoPhotons).
-bool acceptsAuto(const std::string& key) { return key == "photons" || key == "causticPhotons"; }
+bool acceptsAuto(const std::string& key) { return key == "photons" || key == "causticPhotons" || key == "eyeSamplesPerMap"; }
 
 }  // namespace
 
@@ -144,6 +145,7 @@ const char* settingsUsage() {
            "  --max-depth N              specular bounces per eye path (8)\n"
            "  --exposure STOPS --tone-curve clamp|aces   PNG tone mapping\n"
            "  --photons N|auto --caustic-photons N|auto --photon-bounces N   photons per pass (auto), bounces\n"
+           "  --eye-samples-per-map N|auto   eye samples each photon map serves (auto)\n"
            "  --photon-map bitonic|stencil|counting --grid-cell SIZE   the photon map builder\n"
            "  --estimator auto|sppm|progressive|knn|radius --k N --radius R --alpha A --cone-filter\n"
            "  --final-gather N --caustic-map auto|on|off\n"

@@ -24,7 +24,7 @@ uint32_t eyeSamplesPerMap(double workPerPhoton, uint64_t photons) {
 void EyeSampleSchedule::addPhotonPass(uint64_t photons) {
     // The first pass measures the work; it serves one sample.
     const bool measuring = m_samples.empty();
-    m_samples.push_back(m_fixedOne || measuring ? 1u : eyeSamplesPerMap(m_workPerPhoton, photons));
+    m_samples.push_back(m_fixed > 0 ? m_fixed : measuring ? 1u : eyeSamplesPerMap(m_workPerPhoton, photons));
 }
 
 uint64_t EyeSampleSchedule::firstEyePass(uint32_t photonPass) const {

@@ -67,13 +67,14 @@ uint32_t eyeSamplesPerMap(double photonWorkPerPhoton, uint64_t photons);
 
 class EyeSampleSchedule {
 public:
-    // fixedOne: every map serves one sample (SPPM, or no photons).
-    explicit EyeSampleSchedule(bool fixedOne = true) : m_fixedOne(fixedOne) {}
+    // fixed: every map serves that many samples (the setting eyeSamplesPerMap; 1 for
+    // SPPM or no photons); 0: from the measure, the first map one.
+    explicit EyeSampleSchedule(uint32_t fixed = 1) : m_fixed(fixed) {}
 
     // Known after the first photon pass (or from a checkpoint); until then M = 1.
     void setPhotonWorkPerPhoton(double w) { m_workPerPhoton = w; }
     double photonWorkPerPhoton() const { return m_workPerPhoton; }
-    bool fixedOne() const { return m_fixedOne; }
+    uint32_t fixed() const { return m_fixed; }
 
     // Appends photon pass p's sample count, given how many photons it emits; call for
     // p = 0, 1, ... as the render reaches them (the counts come from PhotonBudget).
@@ -86,7 +87,7 @@ public:
     uint64_t samplesInHalf(uint64_t eyePasses, bool odd) const;
 
 private:
-    bool m_fixedOne;
+    uint32_t m_fixed;
     double m_workPerPhoton = 0;
     std::vector<uint32_t> m_samples;  // per photon pass
 };

@@ -1,9 +1,7 @@
 #include "render/renderer.h"
 
 #include <chrono>
-#include <cstdlib>
 #include <limits>
-#include <string_view>
 
 #include "bvh/bvh_builder.h"
 #include "common/error.h"
@@ -69,10 +67,15 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     if (m_plan.photons)
         m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan, m_variant, 1 + gather);
     // SPPM updates its per-pixel statistics once per map: one eye sample per map.
-    // PHOTONFARM_ONE_SAMPLE_PER_MAP=1 turns the schedule off, for the bench's A/B.
-    const char* oneSample = std::getenv("PHOTONFARM_ONE_SAMPLE_PER_MAP");
-    const bool forced = oneSample && std::string_view(oneSample) == "1";
-    m_schedule = EyeSampleSchedule(!m_photons || m_photons->sppm() || forced);
+    if (!m_photons || m_photons->sppm()) {
+        if (settings.eyeSamplesPerMap > 1)
+            log::warn("Renderer: eyeSamplesPerMap " + std::to_string(settings.eyeSamplesPerMap) +
+                      " ignored: an SPPM map serves one eye sample (it counts each map once per pixel)");
+        m_schedule = EyeSampleSchedule(1);
+    } else {
+        m_schedule = EyeSampleSchedule(settings.eyeSamplesPerMap == RenderSettings::kAutoPhotons
+                                           ? 0u : uint32_t(settings.eyeSamplesPerMap));
+    }
     m_eye = std::make_unique<EyePasses>(std::min(pixels, kMaxWave / (1 + gather)), gather, m_variant);
     m_resolve = std::make_unique<ImageResolve>(m_variant);
     m_toneMap = std::make_unique<ToneMap>(m_variant);
@@ -159,7 +162,7 @@ void Renderer::renderPass() {
     m_stats.causticEstimatesLit += counters.causticEstimatesLit;
     if (m_photons) {
         m_photons->setCausticSeen(counters.causticEstimatesLit > 0);
-        if (m_photonPass == 0 && m_samplesOnMap == 1 && !m_schedule.fixedOne() &&
+        if (m_photonPass == 0 && m_samplesOnMap == 1 && m_schedule.fixed() == 0 &&
             !(m_schedule.photonWorkPerPhoton() > 0)) {
             PassWork eye;
             eye.eyeRays = counters.raysTraced;
@@ -235,7 +238,7 @@ void Renderer::restore(const Checkpoint& c) {
     // The schedule of the interrupted render, up to the photon pass that pass
     // `passes` belongs to; mid-map, that map is rebuilt (same seed) by the next pass.
     if (m_photons) {
-        m_schedule = EyeSampleSchedule(m_schedule.fixedOne());
+        m_schedule = EyeSampleSchedule(m_schedule.fixed());
         m_schedule.setPhotonWorkPerPhoton(c.photonWorkPerPhoton > 0 ? c.photonWorkPerPhoton : 0.0);
         uint32_t p = 0;
         for (;; ++p) {

@@ -200,8 +200,20 @@ TEST(PhotonRender, PhotonHeavyMapsServeSeveralEyeSamplesAndStayAnalytic) {
     EXPECT_NEAR(mean(r.image(), 0), expected, 0.01 * expected);
     EXPECT_TRUE(std::isfinite(r.errorEstimate()));
 
-    // SPPM counts each map once per pixel: one sample a map, whatever the work.
+    // A count set by hand holds from the first map on; "auto" above chose its own.
+    RenderSettings three = s;
+    three.eyeSamplesPerMap = 3;
+    three.passes = 7;
+    Renderer fixed(scene, three);
+    for (int pass = 0; pass < three.passes; ++pass) fixed.renderPass();
+    EXPECT_EQ(fixed.stats().photonPasses, 3u);  // passes 0-2, 3-5, 6
+    EXPECT_EQ(fixed.stats().photonsEmitted, 3u * 40000u);
+    EXPECT_NEAR(mean(fixed.image(), 0), expected, 0.01 * expected);
+
+    // SPPM counts each map once per pixel: one sample a map, whatever the work or the
+    // setting.
     s.estimator = "sppm";
+    s.eyeSamplesPerMap = 4;
     Renderer sppm(scene, s);
     for (int pass = 0; pass < 4; ++pass) sppm.renderPass();
     EXPECT_EQ(sppm.stats().photonPasses, 4u);

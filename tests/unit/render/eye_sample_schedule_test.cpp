@@ -41,9 +41,9 @@ TEST(EyeSampleSchedule, SamplesPerMapIsTheRoundedSquareRootOfTheWorkRatio) {
 }
 
 // The first photon pass measures and serves one sample; later ones follow the measure
-// and their photon count; SPPM (fixedOne) keeps one a map throughout.
+// and their photon count; a fixed count (the setting, or 1 for SPPM) holds throughout.
 TEST(EyeSampleSchedule, FirstPassMeasuresLaterPassesFollowTheirPhotons) {
-    EyeSampleSchedule s(false);
+    EyeSampleSchedule s(0);
     s.setPhotonWorkPerPhoton(1e-3);
     s.addPhotonPass(9000);
     s.addPhotonPass(9000);
@@ -57,17 +57,22 @@ TEST(EyeSampleSchedule, FirstPassMeasuresLaterPassesFollowTheirPhotons) {
     EXPECT_EQ(s.firstEyePass(2), 4u);
     EXPECT_EQ(s.firstEyePass(3), 8u);
 
-    EyeSampleSchedule sppm(true);
+    EyeSampleSchedule sppm(1);
     sppm.setPhotonWorkPerPhoton(1e-3);
     for (int p = 0; p < 4; ++p) sppm.addPhotonPass(1000000);
     for (uint32_t p = 0; p < 4; ++p) EXPECT_EQ(sppm.samplesOf(p), 1u);
     EXPECT_EQ(sppm.firstEyePass(4), 4u);
+
+    EyeSampleSchedule four(4);  // eyeSamplesPerMap 4: the first map too, whatever the measure
+    for (int p = 0; p < 3; ++p) four.addPhotonPass(10);
+    for (uint32_t p = 0; p < 3; ++p) EXPECT_EQ(four.samplesOf(p), 4u);
+    EXPECT_EQ(four.firstEyePass(2), 8u);
 }
 
 // The error estimate's halves split by photon pass: eye passes 0 | 1 2 3 | 4 5 6 7 are
 // maps 0 (even), 1 (odd), 2 (even); a count that ends inside a map takes part of it.
 TEST(EyeSampleSchedule, HalvesSplitByPhotonPassParity) {
-    EyeSampleSchedule s(false);
+    EyeSampleSchedule s(0);
     s.setPhotonWorkPerPhoton(1e-3);
     s.addPhotonPass(9000);
     s.addPhotonPass(9000);
