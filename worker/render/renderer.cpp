@@ -151,6 +151,7 @@ void Renderer::renderPass() {
                          estimates);
     ++m_passes;
     ++m_samplesOnMap;
+    ++(odd ? m_oddSamples : m_evenSamples);
     m_profiler.collect();  // one wait per pass: the progress report needs it anyway
     gl::setProfiler(nullptr);
     // Counters are 32-bit on the GPU; fold them into 64-bit totals every pass.
@@ -231,6 +232,7 @@ void Renderer::restore(const Checkpoint& c) {
     m_evenSum.upload(c.evenSum.data(), n * sizeof(float));
     m_oddSum.upload(c.oddSum.data(), n * sizeof(float));
     m_passes = c.passes;
+    m_evenSamples = uint64_t(m_passes + 1) / 2;  // by pass parity without photons
     // The radius schedule continues from the interrupted render's first radius, not
     // from one measured on the photons of the pass it resumes at.
     if (m_photons && c.photonRadius > 0) m_photons->setStartRadius(c.photonRadius);
@@ -255,13 +257,13 @@ void Renderer::restore(const Checkpoint& c) {
             m_nextPhotonPass = p + 1;
             m_rebuildMap = true;  // the maps held are another pass's (or none): rebuild p
         }
+        m_evenSamples = m_schedule.samplesInHalf(uint64_t(m_passes), false);  // by photon pass
     }
+    m_oddSamples = uint64_t(m_passes) - m_evenSamples;
 }
 
 float Renderer::errorEstimate() {
-    // The halves' sample counts: by pass parity, or by photon pass with maps.
-    const uint64_t even = m_photons ? m_schedule.samplesInHalf(uint64_t(m_passes), false) : uint64_t(m_passes + 1) / 2;
-    const uint64_t odd = uint64_t(m_passes) - even;
+    const uint64_t even = m_evenSamples, odd = m_oddSamples;
     if (even == 0 || odd == 0) return std::numeric_limits<float>::quiet_NaN();
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);

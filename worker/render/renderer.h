@@ -134,6 +134,8 @@ private:
     uint32_t m_samplesOnMap = 0;
     uint32_t m_nextPhotonPass = 0;
     bool m_rebuildMap = false;
+    // Eye samples in each half of the image sum (the error estimate's weights).
+    uint64_t m_evenSamples = 0, m_oddSamples = 0;
 };
 
 }  // namespace pf
