@@ -99,6 +99,8 @@ public:
     // The statistics as floats (checkpoints); uploadSppm() ignores a wrong size.
     std::vector<float> downloadSppm() const;
     void uploadSppm(const std::vector<float>& floats);
+    // Every pixel unseeded again (a new camera sees other points: Renderer::setCamera).
+    void resetSppm() { m_sppmPixels.clear(); }
 
 private:
     // PPPM's radius of pass `pass` for a map whose first-pass radius is r1 and whose

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "bvh/bvh_builder.h"
+#include "bvh/bvh_traverse_reference.h"
 #include "common/error.h"
 #include "common/log.h"
 #include "gl/gpu_types.h"
@@ -84,21 +85,53 @@ Renderer::~Renderer() {
     if (gl::profiler() == &m_profiler) gl::setProfiler(nullptr);
 }
 
-void Renderer::uploadFrame() {
-    m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, uint32_t(m_passes)));
+// The frame's pass seeds the random streams: the photon pass's for tracing, the eye
+// pass's for the eye paths (the two differ only after setCamera()).
+void Renderer::uploadFrame(uint32_t pass) {
+    m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, pass));
+}
+
+void Renderer::setCamera(const Camera& camera) {
+    m_camera = camera;
+    m_evenSum.clear();
+    m_oddSum.clear();
+    m_passes = 0;
+    if (m_photons && m_photons->sppm()) m_photons->resetSppm();
+    m_reuseMaps = m_photons && m_photonPasses > 0;
+}
+
+std::optional<glm::vec3> Renderer::pick(double x, double y) const {
+    if (!(x >= 0 && y >= 0 && x < m_settings.width && y < m_settings.height)) return std::nullopt;
+    // camera_rays.comp's ray through the pixel's centre instead of a jittered point.
+    const float tanHalf = std::tan(0.5f * m_camera.yfov), aspect = float(m_settings.width) / float(m_settings.height);
+    const float ndcX = float(2.0 * x / m_settings.width - 1.0), ndcY = float(1.0 - 2.0 * y / m_settings.height);
+    const glm::vec3 dirCamera = glm::normalize(glm::vec3(ndcX * tanHalf * aspect, ndcY * tanHalf, -1.0f));
+    const glm::vec3 origin(m_camera.worldFromCamera[3]);
+    const glm::vec3 direction = glm::normalize(glm::vec3(m_camera.worldFromCamera * glm::vec4(dirCamera, 0.0f)));
+    const gpu::GpuHit hit = traverseClosest(m_bvh, m_packed.triangles, origin, direction, 0.0f,
+                                            std::numeric_limits<float>::infinity());
+    if (hit.triangle == NO_HIT) return std::nullopt;
+    return origin + hit.t * direction;
 }
 
 void Renderer::renderPass() {
     gl::setProfiler(&m_profiler);
-    uploadFrame();
+    const bool tracePhotons = m_photons && !m_reuseMaps;
+    const uint32_t photonPass = uint32_t(m_photonPasses);
+    uploadFrame(tracePhotons ? photonPass : uint32_t(m_passes));
     m_frame.bindUniform(BINDING_FRAME);
     m_gpuScene->bind();
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     const gl::Buffer& sum = m_passes % 2 == 0 ? m_evenSum : m_oddSum;
     std::vector<MapEstimate> estimates;
-    if (m_photons) {
+    if (m_photons && !tracePhotons) {
+        // The first pass after setCamera(): the maps on the GPU serve the new view.
+        m_reuseMaps = false;
+        estimates = m_photons->estimates();
+    } else if (m_photons) {
         // Each pass traces fresh photons with its own seed (progressive, consistent).
-        m_photons->build(uint32_t(m_passes));
+        m_photons->build(photonPass);
+        ++m_photonPasses;
         estimates = m_photons->estimates();
         const PhotonPassStats& p = m_photons->lastPass();
         m_stats.photonsEmitted += p.trace.emitted;
@@ -108,6 +141,7 @@ void Renderer::renderPass() {
         m_gpuScene->bind();
         m_frame.bindUniform(BINDING_FRAME);
     }
+    if (tracePhotons && photonPass != uint32_t(m_passes)) uploadFrame(uint32_t(m_passes));
     for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
         m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, sum,
                          estimates);
@@ -181,6 +215,7 @@ void Renderer::restore(const Checkpoint& c) {
     m_evenSum.upload(c.evenSum.data(), n * sizeof(float));
     m_oddSum.upload(c.oddSum.data(), n * sizeof(float));
     m_passes = c.passes;
+    m_photonPasses = c.passes;
     // The radius schedule continues from the interrupted render's first radius, not
     // from one measured on the photons of the pass it resumes at.
     if (m_photons && c.photonRadius > 0) m_photons->setStartRadius(c.photonRadius);

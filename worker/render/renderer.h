@@ -7,6 +7,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,7 +70,24 @@ public:
     ~Renderer();
 
     void renderPass();
+    // Eye passes accumulated for the current camera (the image's sample count).
     int passes() const { return m_passes; }
+    // Photon passes traced since the renderer was made, whatever the camera did.
+    int photonPasses() const { return m_photonPasses; }
+
+    // Interactive preview (issue 15): looks from `camera` at the scene already on the
+    // GPU. Restarts the eye accumulation only: the even/odd sums, the eye pass count and
+    // SPPM's per-pixel statistics (camera-dependent: each pixel's radius and flux belong
+    // to the surface point it sees). The BVH, the scene buffers, the shaders and the
+    // photon maps stay: the next pass estimates from the maps already built, tracing no
+    // photon (a fast first frame), and the passes after it trace on with the photon pass
+    // count they had, so PPPM's radius keeps shrinking across moves. A checkpoint holds
+    // one camera's sums; the camera is the settings' again only if set so.
+    void setCamera(const Camera& camera);
+    // The surface point under pixel (x, y) of the current camera (the ray through the
+    // pixel's centre, on the CPU over the same BVH), in the render frame; none on a
+    // miss or outside the image.
+    std::optional<glm::vec3> pick(double x, double y) const;
 
     Image image();                // mean of the passes so far, linear radiance
     DisplayImage displayImage();  // tone-mapped sRGB with the settings' exposure
@@ -92,7 +110,7 @@ public:
     const RenderPlan& plan() const { return m_plan; }
 
 private:
-    void uploadFrame();
+    void uploadFrame(uint32_t pass);
 
     RenderSettings m_settings;
     Camera m_camera;
@@ -112,6 +130,8 @@ private:
     gl::GpuProfiler m_profiler;
     RenderStats m_stats;
     int m_passes = 0;
+    int m_photonPasses = 0;
+    bool m_reuseMaps = false;  // setCamera(): the next pass estimates from the maps it has
 };
 
 }  // namespace pf

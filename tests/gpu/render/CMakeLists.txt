@@ -2,3 +2,5 @@ photonfarm_add_test(render_gpu_tests LABEL gpu SOURCES renderer_test.cpp frame_s
 photonfarm_add_test(tile_gpu_tests LABEL gpu SOURCES tile_packer_test.cpp)
 # The output stages, each pass against its CPU twin (render/output_reference.h).
 photonfarm_add_test(output_gpu_tests LABEL gpu SOURCES output_passes_test.cpp)
+# Issue 15: the interactive camera (Renderer::setCamera, pick).
+photonfarm_add_test(interactive_gpu_tests LABEL gpu SOURCES interactive_camera_test.cpp)

@@ -1,0 +1,216 @@
+// Issue 15: a camera change restarts only the eye accumulation (Renderer::setCamera).
+// A moved render converges to a fresh render at the new camera, within the noise two
+// seeds differ by; the move traces no photon (the first pass after it estimates from
+// the maps on the GPU) and the photon passes carry on where they were; SPPM's
+// per-pixel statistics start again; the pick ray finds what a brute-force search does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "bvh/ray_triangle_reference.h"
+#include "render/renderer.h"
+#include "render/settings_pose.h"
+#include "scene/camera_selection.h"
+#include "scene/gltf_loader.h"
+#include "support/gpu_context.h"
+#include "support/test_paths.h"
+
+namespace pf {
+namespace {
+
+RenderSettings small(const std::string& estimator) {
+    RenderSettings s;
+    s.width = 40;
+    s.height = 30;
+    s.passes = 12;
+    s.photons = 4000;
+    s.estimator = estimator;
+    return s;
+}
+
+// The scene's own camera turned 12 degrees about the vertical through the box's centre
+// and pulled back a little: the view a user reaches with one drag. File coordinates.
+std::array<double, 16> movedCamera(const Scene& scene) {
+    const Camera c = selectCamera(scene, -1, 4.0f / 3.0f);
+    const glm::dvec3 center = glm::dvec3(scene.bounds.center()) + scene.origin;
+    glm::dmat4 m(c.worldFromCamera);
+    m[3] = glm::dvec4(scene.inFile(glm::vec3(c.worldFromCamera[3])), 1.0);
+    const double a = 12.0 * 3.14159265358979 / 180.0;
+    glm::dmat4 turn(1.0);
+    turn[0] = glm::dvec4(std::cos(a), 0, -std::sin(a), 0);
+    turn[2] = glm::dvec4(std::sin(a), 0, std::cos(a), 0);
+    glm::dmat4 toCenter(1.0), back(1.0);
+    toCenter[3] = glm::dvec4(-center, 1.0);
+    back[3] = glm::dvec4(center, 1.0);
+    m = back * turn * toCenter * m;
+    m[3] += 0.05 * m[2];  // along the camera's +z: back
+    std::array<double, 16> out{};
+    for (int col = 0; col < 4; ++col)
+        for (int row = 0; row < 4; ++row) out[size_t(4 * col + row)] = m[col][row];
+    return out;
+}
+
+// Mean absolute difference of 4x4 block means over the reference's mean: the photon
+// maps' low-frequency noise stays in it, per-pixel eye noise mostly averages out.
+double blockDifference(const Image& a, const Image& b) {
+    double diff = 0, sum = 0;
+    for (int by = 0; by + 4 <= a.height; by += 4)
+        for (int bx = 0; bx + 4 <= a.width; bx += 4)
+            for (int c = 0; c < 3; ++c) {
+                double ma = 0, mb = 0;
+                for (int y = by; y < by + 4; ++y)
+                    for (int x = bx; x < bx + 4; ++x) {
+                        ma += a.rgb[size_t(3 * (y * a.width + x) + c)];
+                        mb += b.rgb[size_t(3 * (y * b.width + x) + c)];
+                    }
+                diff += std::abs(ma - mb);
+                sum += mb;
+            }
+    return diff / std::max(sum, 1e-12);
+}
+
+Image render(Renderer& r, int passes) {
+    for (int i = 0; i < passes; ++i) r.renderPass();
+    EXPECT_EQ(r.stats().nonFiniteSamples, 0u);
+    return r.image();
+}
+
+// A fresh render at `transform`: its own load, re-centred at that camera as a batch
+// frame's would be.
+Image freshRender(RenderSettings s, const std::array<double, 16>& transform, uint32_t seed) {
+    s.cameraTransform = transform;
+    s.seed = seed;
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
+    Renderer r(scene, s);
+    return render(r, s.passes);
+}
+
+class CameraMove : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CameraMove, ConvergesToAFreshRenderAtTheNewCamera) {
+    test::gpuContext();
+    const RenderSettings s = small(GetParam());
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
+    const std::array<double, 16> moved = movedCamera(scene);
+
+    Renderer r(scene, s);
+    const Image before = render(r, 4);
+    r.setCamera(selectCamera(scene, s.camera, 4.0f / 3.0f, moved));
+    EXPECT_EQ(r.passes(), 0);
+    const Image after = render(r, s.passes);
+
+    const Image fresh = freshRender(s, moved, 1), otherSeed = freshRender(s, moved, 2);
+    const double noise = blockDifference(otherSeed, fresh);
+    const double moveError = blockDifference(after, fresh);
+    const double unmoved = blockDifference(before, fresh);
+    EXPECT_LT(moveError, 2.0 * noise + 0.01) << "noise between seeds " << noise;
+    // The test can fail: the view before the move is far from the moved one.
+    EXPECT_GT(unmoved, 4.0 * (2.0 * noise + 0.01)) << "noise between seeds " << noise;
+}
+
+// Moved away and back, the render converges to a plain render of the first view.
+TEST_P(CameraMove, MovedAndMovedBackConvergesToAPlainRender) {
+    test::gpuContext();
+    const RenderSettings s = small(GetParam());
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
+    Renderer r(scene, s);
+    render(r, 3);
+    r.setCamera(selectCamera(scene, s.camera, 4.0f / 3.0f, movedCamera(scene)));
+    render(r, 2);
+    r.setCamera(selectCamera(scene, s.camera, 4.0f / 3.0f));
+    const Image back = render(r, s.passes);
+
+    Renderer plain(scene, s), other(scene, [&] { RenderSettings o = s; o.seed = 2; return o; }());
+    const Image reference = render(plain, s.passes), otherSeed = render(other, s.passes);
+    const double noise = blockDifference(otherSeed, reference);
+    EXPECT_LT(blockDifference(back, reference), 2.0 * noise + 0.01) << "noise between seeds " << noise;
+}
+
+INSTANTIATE_TEST_SUITE_P(Estimators, CameraMove, ::testing::Values("progressive", "sppm", "auto"));
+
+// The photon statistics of a camera-only change: the first pass after it emits no
+// photon, and the passes after it trace exactly one pass's photons each, continuing
+// the photon pass count (and PPPM's shrinking radius) instead of starting over.
+TEST(CameraMove, TracesNoPhotonsForACameraChange) {
+    test::gpuContext();
+    const RenderSettings s = small("progressive");
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
+    Renderer r(scene, s);
+    for (int i = 0; i < 3; ++i) r.renderPass();
+    const RenderStats before = r.stats();
+    ASSERT_EQ(r.photonPasses(), 3);
+    ASSERT_EQ(before.photonsEmitted, 3u * uint64_t(s.photons));
+    const float radiusBefore = before.lastPhotonPass.globalRadius;
+
+    r.setCamera(selectCamera(scene, s.camera, 4.0f / 3.0f, movedCamera(scene)));
+    r.renderPass();
+    const RenderStats first = r.stats();
+    EXPECT_EQ(first.photonsEmitted, before.photonsEmitted) << "the move re-traced photons";
+    EXPECT_EQ(r.photonPasses(), 3);
+    EXPECT_EQ(r.passes(), 1);
+    EXPECT_GT(first.eyeRays, before.eyeRays);
+
+    r.renderPass();
+    const RenderStats second = r.stats();
+    EXPECT_EQ(second.photonsEmitted, 4u * uint64_t(s.photons));
+    EXPECT_EQ(r.photonPasses(), 4);
+    EXPECT_EQ(r.passes(), 2);
+    EXPECT_LT(second.lastPhotonPass.globalRadius, radiusBefore) << "the radius schedule started over";
+}
+
+// SPPM's statistics belong to the points the pixels saw: a move clears them.
+TEST(CameraMove, ResetsSppmStatistics) {
+    test::gpuContext();
+    const RenderSettings s = small("sppm");
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
+    Renderer r(scene, s);
+    for (int i = 0; i < 2; ++i) r.renderPass();
+    ASSERT_TRUE(r.photonMaps() && r.photonMaps()->sppm());
+    auto seeded = [&] {
+        size_t n = 0;
+        const std::vector<float> f = r.photonMaps()->downloadSppm();
+        for (size_t i = 3; i < f.size(); i += sizeof(gpu::GpuSppmPixel) / sizeof(float)) n += f[i] > 0;  // tau.w = R
+        return n;
+    };
+    ASSERT_GT(seeded(), 0u);
+    r.setCamera(selectCamera(scene, s.camera, 4.0f / 3.0f, movedCamera(scene)));
+    EXPECT_EQ(seeded(), 0u);
+    EXPECT_EQ(r.checkpoint().evenSum, std::vector<float>(size_t(s.width) * s.height * 3, 0.0f));
+}
+
+// The pick ray hits what a brute-force search over every triangle hits, at the pixel's
+// centre; a pixel outside the image picks nothing.
+TEST(CameraMove, PickFindsTheSurfaceUnderThePixel) {
+    test::gpuContext();
+    const RenderSettings s = small("progressive");
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
+    Renderer r(scene, s);
+    const Camera& c = r.camera();
+    int hits = 0;
+    for (auto [x, y] : {std::pair{20.0, 15.0}, std::pair{3.5, 27.25}, std::pair{36.0, 2.0}}) {
+        const auto hit = r.pick(x, y);
+        const float tanHalf = std::tan(0.5f * c.yfov);
+        const glm::vec3 dc = glm::normalize(glm::vec3(float(2 * x / s.width - 1) * tanHalf * 4.0f / 3.0f,
+                                                      float(1 - 2 * y / s.height) * tanHalf, -1.0f));
+        const glm::vec3 o(c.worldFromCamera[3]), d = glm::normalize(glm::vec3(c.worldFromCamera * glm::vec4(dc, 0)));
+        float best = std::numeric_limits<float>::infinity();
+        const RayShear shear = makeRayShear(o, d);
+        for (size_t t = 0; t + 2 < scene.positions.size(); t += 3) {
+            TriangleHit h;
+            if (intersectTriangle(shear, scene.positions[t], scene.positions[t + 1], scene.positions[t + 2], 0.0f,
+                                  best, h))
+                best = h.t;
+        }
+        ASSERT_TRUE(std::isfinite(best));  // the box is closed towards the camera's view
+        ASSERT_TRUE(hit.has_value());
+        EXPECT_NEAR(glm::length(*hit - o), best, 1e-4f * best);
+        ++hits;
+    }
+    EXPECT_EQ(hits, 3);
+    EXPECT_FALSE(r.pick(-1, 3).has_value());
+    EXPECT_FALSE(r.pick(3, s.height).has_value());
+}
+
+}  // namespace
+}  // namespace pf
