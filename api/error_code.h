@@ -69,6 +69,7 @@ namespace pf::api {
     X(kInvalidFrames, "invalid_frames")              \
     X(kNoFrames, "no_frames")                        \
     X(kTooManyFrames, "too_many_frames")             \
+    X(kSceneFixed, "scene_fixed")                    \
     X(kInternal, "internal")
 
 enum class ErrorCode {

@@ -3,8 +3,11 @@
 // the same format) and tests. Little-endian throughout:
 //
 //   header, 32 bytes:  "PFT1"  u32 width  u32 height  u32 tileSize  u32 pass  u32 count
-//                      u32 version (0 in an upload; the server's tile version in a reply)
-//                      u32 flags (0)
+//                      u32 version (0 in an upload; the server's tile version in a reply;
+//                                   an interactive job's frame number in a frame reply)
+//                      u32 view (the camera version an interactive job's frame was
+//                                rendered at, so a client never mixes two views; 0 in
+//                                every other tile set)
 //   count records:     u32 tx  u32 ty  u32 w  u32 h       (tile column and row, size)
 //                      f16 rgb[w * h * 3]                 (linear radiance, row-major,
 //                                                          top row first)
@@ -33,6 +36,7 @@ constexpr uint32_t kMinTileSize = 8, kMaxTileSize = 512;
 
 struct TileSetHeader {
     uint32_t width = 0, height = 0, tileSize = 0, pass = 0, count = 0, version = 0;
+    uint32_t view = 0;
 };
 
 struct TileRecord {
@@ -61,7 +65,7 @@ inline uint32_t getU32(std::string_view bytes, size_t at) {
 
 inline std::string encodeTileHeader(const TileSetHeader& h) {
     std::string out = "PFT1";
-    for (uint32_t v : {h.width, h.height, h.tileSize, h.pass, h.count, h.version, 0u}) putU32(out, v);
+    for (uint32_t v : {h.width, h.height, h.tileSize, h.pass, h.count, h.version, h.view}) putU32(out, v);
     return out;
 }
 
@@ -119,8 +123,9 @@ struct TileCheck {
 // Checks bytes strictly against a width × height image with at most maxPass passes:
 // magic, flags, tile size, count, every record inside the image with its exact size,
 // no tile twice, padding zero, every half finite, nothing after the last record.
+// frame: an interactive job's frame, whose view may be any camera version.
 inline TileCheck checkTileSet(std::string_view bytes, uint32_t width, uint32_t height, uint32_t maxPass,
-                              TileSetHeader* header, std::vector<TileRecord>* records) {
+                              TileSetHeader* header, std::vector<TileRecord>* records, bool frame = false) {
     auto bad = [](std::string message) { return TileCheck{400, ErrorCode::kInvalidTiles, std::move(message)}; };
     if (bytes.size() < kTileHeaderBytes || bytes.substr(0, 4) != "PFT1") return bad("not a photonfarm tile set (magic PFT1)");
     TileSetHeader h;
@@ -130,7 +135,8 @@ inline TileCheck checkTileSet(std::string_view bytes, uint32_t width, uint32_t h
     h.pass = getU32(bytes, 16);
     h.count = getU32(bytes, 20);
     h.version = getU32(bytes, 24);
-    if (getU32(bytes, 28) != 0) return bad("flags must be 0");
+    h.view = getU32(bytes, 28);
+    if (h.view != 0 && !frame) return bad("view must be 0 outside an interactive job's frame");
     if (h.version != 0) return bad("version must be 0 in an upload (the server assigns it)");
     if (h.width != width || h.height != height)
         return bad("the tile set is " + std::to_string(h.width) + "x" + std::to_string(h.height) + ", the job is " +

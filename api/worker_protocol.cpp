@@ -69,6 +69,7 @@ nlohmann::json Lease::toJson() const {
         {"checkpoint", nullptr},
     };
     if (checkpoint) out["checkpoint"] = {{"url", checkpoint->url}, {"passes", checkpoint->passes}};
+    if (interactive) out["interactive"] = interactive->toJson();
     return out;
 }
 
@@ -90,7 +91,39 @@ Lease Lease::fromJson(const nlohmann::json& j) {
     if (!checkpoint.is_null())
         l.checkpoint = Checkpoint{text(checkpoint, "url", "/checkpoint"),
                                   int(integer(checkpoint, "passes", "/checkpoint"))};
+    if (j.contains("interactive")) l.interactive = InteractiveCamera::fromJson(j["interactive"]);
     return l;
+}
+
+nlohmann::json InteractiveCamera::toJson() const {
+    nlohmann::json out = {{"version", version}, {"cameraTransform", nullptr}, {"yfov", nullptr},
+                          {"picks", nlohmann::json::array()}};
+    if (cameraTransform) out["cameraTransform"] = *cameraTransform;
+    if (yfov) out["yfov"] = *yfov;
+    for (const Pick& p : picks) out["picks"].push_back({{"id", p.id}, {"x", p.x}, {"y", p.y}});
+    return out;
+}
+
+InteractiveCamera InteractiveCamera::fromJson(const nlohmann::json& j) {
+    if (!j.is_object()) throw WireError("api: /interactive must be an object");
+    InteractiveCamera c;
+    c.version = int(integer(j, "version", "/interactive"));
+    const nlohmann::json& t = field(j, "cameraTransform", "/interactive");
+    if (!t.is_null()) {
+        if (!t.is_array() || t.size() != 16) throw WireError("api: /interactive/cameraTransform must be 16 numbers");
+        std::array<double, 16> m{};
+        for (size_t i = 0; i < 16; ++i) {
+            if (!t[i].is_number()) throw WireError("api: /interactive/cameraTransform must be 16 numbers");
+            m[i] = t[i].get<double>();
+        }
+        c.cameraTransform = m;
+    }
+    const nlohmann::json& yfov = field(j, "yfov", "/interactive");
+    if (!yfov.is_null()) c.yfov = number(j, "yfov", "/interactive");
+    for (const auto& p : field(j, "picks", "/interactive"))
+        c.picks.push_back({uint64_t(integer(p, "id", "/interactive/picks")), number(p, "x", "/interactive/picks"),
+                           number(p, "y", "/interactive/picks")});
+    return c;
 }
 
 nlohmann::json Heartbeat::toJson() const {

@@ -4,9 +4,11 @@
 // mistyped field is a WireError naming its JSON pointer, never a silent default.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -40,6 +42,23 @@ struct LeaseRequest {
     nlohmann::json toJson() const;
 };
 
+// An interactive job's camera (issue 15): a pose in the file's coordinates (16 numbers,
+// column-major, like RenderSettings::cameraTransform) and a vertical field of view in
+// radians; either may be absent, keeping the settings' camera's. version counts the
+// moves (0: never moved). The worker's camera poll also carries pending picks.
+struct InteractiveCamera {
+    int version = 0;
+    std::optional<std::array<double, 16>> cameraTransform;
+    std::optional<double> yfov;
+    struct Pick {
+        uint64_t id = 0;
+        double x = 0, y = 0;  // pixel coordinates of the view, top-left origin
+    };
+    std::vector<Pick> picks;
+    nlohmann::json toJson() const;
+    static InteractiveCamera fromJson(const nlohmann::json& j);
+};
+
 struct Lease {
     struct Job {
         std::string id;
@@ -59,6 +78,8 @@ struct Lease {
     Job job;
     Scene scene;
     std::optional<Checkpoint> checkpoint;  // resume from it when present
+    // Present for an interactive job: the newest camera, where a worker taking over starts.
+    std::optional<InteractiveCamera> interactive;
 
     nlohmann::json toJson() const;
     static Lease fromJson(const nlohmann::json& j);

@@ -8,12 +8,12 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # reading uploaded zi
 
 add_library(photonfarm_server STATIC
   server.cpp serve_main.cpp router.cpp job_state_machine.cpp jobs/job_rows.cpp jobs/job_repository.cpp jobs/job_repository_batches.cpp
-  jobs/job_repository_leases.cpp jobs/scheduler.cpp farm_metrics.cpp worker_tokens.cpp
+  jobs/job_repository_leases.cpp jobs/scheduler.cpp farm_metrics.cpp worker_tokens.cpp interactive_hub.cpp
   store/database.cpp store/busy_retry.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp store/stored_zip.cpp
   store/tile_store.cpp
   handlers/api_error.cpp handlers/job_requests.cpp handlers/scenes.cpp handlers/jobs.cpp handlers/batches.cpp
   handlers/workers.cpp handlers/worker_scope.cpp handlers/worker_tokens.cpp handlers/tiles.cpp
-  handlers/events.cpp handlers/event_stream.cpp handlers/lease_rate_limit.cpp handlers/health.cpp
+  handlers/events.cpp handlers/event_stream.cpp handlers/interactive.cpp handlers/lease_rate_limit.cpp handlers/health.cpp
   connection_guard.cpp uploads/upload_files.cpp uploads/zip_reader.cpp uploads/glb_packer.cpp)
 target_include_directories(photonfarm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_server

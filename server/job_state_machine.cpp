@@ -308,6 +308,15 @@ int JobStateMachine::revokeWorkerGroup(const std::string& group, const std::vect
     return int(leases.size());
 }
 
+std::optional<int> JobStateMachine::setCamera(const std::string& jobId, const nlohmann::json& camera) {
+    Transaction t(m_db);
+    std::optional<JobRecord> j = job(jobId);
+    if (!j || j->terminal()) return std::nullopt;
+    const int version = m_repo.setCamera(jobId, camera, m_clock.nowMs());
+    t.commit();
+    return version;
+}
+
 JobStateMachine::CancelResult JobStateMachine::cancel(const std::string& jobId) {
     Transaction t(m_db);
     std::optional<JobRecord> j = job(jobId);

@@ -106,6 +106,10 @@ public:
         return m_repo.groupLeasesScene(group, sceneId, m_clock.nowMs());
     }
 
+    // An interactive job's newest camera (handlers/interactive.cpp): its version, or
+    // none when the job is finished (or gone).
+    std::optional<int> setCamera(const std::string& jobId, const nlohmann::json& camera);
+
     enum class CancelResult { kCancelled, kNotFound, kAlreadyFinal };
     CancelResult cancel(const std::string& jobId);
     bool remove(const std::string& jobId);  // cancels first when it is still live

@@ -19,6 +19,7 @@
 #include "common/clock.h"
 #include "handlers/lease_rate_limit.h"
 #include "farm_metrics.h"
+#include "interactive_hub.h"
 #include "job_state_machine.h"
 #include "server_config.h"
 #include "store/catalog.h"
@@ -67,6 +68,7 @@ struct Context {
     std::atomic<uint64_t> requests{0}, uploadBytes{0};
     std::atomic<uint64_t> unwritableAnswers{0};  // 507s: the data directory refused a write
     FarmMetrics farm;  // workers seen, pass times, photon rates (handlers/health.cpp)
+    InteractiveHub interactive;  // interactive jobs' frames, picks and clients (issue 15)
 };
 
 enum class Scope {
@@ -112,6 +114,7 @@ void registerWorkerRoutes(Router& router);
 void registerWorkerTokenRoutes(Router& router);
 void registerEventRoutes(Router& router);
 void registerTileRoutes(Router& router);
+void registerInteractiveRoutes(Router& router);
 void registerHealthRoutes(Router& router);
 
 }  // namespace pf::server

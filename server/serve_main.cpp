@@ -51,6 +51,8 @@ const char* kUsage =
     "  --max-batch-frames N     most frames (jobs) in one batch (10000)\n"
     "  --sweep-interval-ms N    how often expired leases are requeued (1000)\n"
     "  --preview-interval-ms N  fastest preview and tile upload rate per lease; faster gets 429 (250)\n"
+    "  --interactive-idle-seconds S  an interactive job ends after S seconds without a camera move,\n"
+    "                           or min(S, 15) without any request of its client (300)\n"
     "  --log-format text|json   log lines as text or JSON objects (PHOTONFARM_LOG_FORMAT, text)\n";
 
 std::vector<std::string> commaList(const char* text) {
@@ -131,7 +133,8 @@ int serveMain(int argc, char** argv, int first) {
                     "--quarantine-seconds", "--max-batch-frames", "--sweep-interval-ms",
                     "--preview-interval-ms", "--log-format", "--admin-token", "--request-deadline",
                     "--max-connections-per-peer", "--max-unpacked-mb", "--max-upload-entries", "--max-compression-ratio",
-                    "--max-active-jobs", "--max-queued-jobs", "--drain-seconds", "--tls-cert", "--tls-key"},
+                    "--max-active-jobs", "--max-queued-jobs", "--drain-seconds", "--tls-cert", "--tls-key",
+                    "--interactive-idle-seconds"},
                    {"--no-auth"});
     if (!args.positionals().empty()) throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
     const char* formatEnv = std::getenv("PHOTONFARM_LOG_FORMAT");
@@ -168,6 +171,8 @@ int serveMain(int argc, char** argv, int first) {
     if (config.maxBatchFrames < 1) throw SettingsError("photonfarm-server: --max-batch-frames must be at least 1");
     config.sweepIntervalMs = args.integer("--sweep-interval-ms", config.sweepIntervalMs);
     config.previewMinIntervalMs = args.integer("--preview-interval-ms", config.previewMinIntervalMs);
+    config.interactiveIdleMs =
+        int64_t(1000 * args.number("--interactive-idle-seconds", double(config.interactiveIdleMs) / 1000.0));
     config.requestDeadlineSeconds = args.integer("--request-deadline", config.requestDeadlineSeconds);
     config.maxConnectionsPerPeer = args.integer("--max-connections-per-peer", config.maxConnectionsPerPeer);
     config.maxUnpackedBytes =

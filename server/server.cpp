@@ -166,6 +166,7 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     registerWorkerTokenRoutes(*m_router);
     registerEventRoutes(*m_router);
     registerTileRoutes(*m_router);
+    registerInteractiveRoutes(*m_router);
     registerHealthRoutes(*m_router);
 }
 
@@ -226,6 +227,14 @@ void Server::sweepLoop() {
                 if (int n = m_jobs->sweep(); n > 0) {
                     log::info("server", "requeued job(s) with expired leases", {{"count", n}});
                     m_context->notifyQueue();
+                }
+                // Interactive jobs whose client left or stopped steering free their worker.
+                const int64_t now = m_context->clock.nowMs();
+                for (const std::string& id : m_context->interactive.idleJobs(now, m_config.interactiveDisconnectMs(),
+                                                                              m_config.interactiveIdleMs)) {
+                    m_jobs->cancel(id);
+                    m_context->interactive.forget(id);
+                    log::info("server", "interactive job ended: its client is idle or gone", {{"job", id}});
                 }
             } catch (const std::exception& e) {
                 log::error("server", std::string("sweeper: ") + e.what());

@@ -2,6 +2,7 @@
 // set directly by tests. Limits are explicit here, not cpp-httplib's defaults.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -77,6 +78,11 @@ struct ServerConfig {
     // retried before the request gets 503 store_busy (store/busy_retry.h).
     int storeBusyWaitMs = 5000;
     int previewMinIntervalMs = 250;  // faster previews from one lease get 429
+    // Interactive jobs (issue 15) end after this long without a camera move or pick, or
+    // min(this, 15 s) without any request of their client (its frame poll stopped: the
+    // tab closed); then they are cancelled and their worker is free.
+    int64_t interactiveIdleMs = 300'000;
+    int64_t interactiveDisconnectMs() const { return std::min<int64_t>(interactiveIdleMs, 15'000); }
 };
 
 }  // namespace pf::server

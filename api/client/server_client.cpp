@@ -118,6 +118,19 @@ Reply ServerClient::postTiles(const std::string& leaseId, const std::string& til
     return toReply(m_http->Post(paths::lease(leaseId, "tiles"), tileSet, "application/octet-stream"));
 }
 
+Reply ServerClient::getCamera(const std::string& leaseId, int afterVersion, int waitSeconds) {
+    return toReply(timed(waitSeconds).Get(paths::lease(leaseId, "camera") + "?after=" + std::to_string(afterVersion) +
+                                          "&wait=" + std::to_string(waitSeconds)));
+}
+
+Reply ServerClient::postFrame(const std::string& leaseId, const std::string& tileSet) {
+    return toReply(timed(transferSeconds(tileSet.size())).Post(paths::lease(leaseId, "frame"), tileSet, "application/octet-stream"));
+}
+
+Reply ServerClient::postPick(const std::string& leaseId, const nlohmann::json& answer) {
+    return toReply(timed().Post(paths::lease(leaseId, "pick"), answer.dump(), kJson));
+}
+
 Reply ServerClient::putCheckpoint(const std::string& leaseId, const std::string& bytes) {
     return toReply(timed(transferSeconds(bytes.size()))
                        .Put(paths::lease(leaseId, "checkpoint"), bytes, "application/octet-stream"));

@@ -78,6 +78,12 @@ public:
     virtual Reply putResult(const std::string& leaseId, const std::string& exr, const std::string& png,
                             const nlohmann::json& summary) = 0;
     virtual Reply fail(const std::string& leaseId, const std::string& message) = 0;
+    // Interactive jobs (issue 15): the camera poll (200 InteractiveCamera or 204 after
+    // waitSeconds), a frame after each pass (a TileSet of every tile, view = camera
+    // version) and the answer to a pick ({"id", "hit"}).
+    virtual Reply getCamera(const std::string& leaseId, int afterVersion, int waitSeconds) = 0;
+    virtual Reply postFrame(const std::string& leaseId, const std::string& tileSet) = 0;
+    virtual Reply postPick(const std::string& leaseId, const nlohmann::json& answer) = 0;
 };
 
 class ServerClient final : public WorkerApi {
@@ -104,6 +110,9 @@ public:
     Reply putResult(const std::string& leaseId, const std::string& exr, const std::string& png,
                     const nlohmann::json& summary) override;
     Reply fail(const std::string& leaseId, const std::string& message) override;
+    Reply getCamera(const std::string& leaseId, int afterVersion, int waitSeconds) override;
+    Reply postFrame(const std::string& leaseId, const std::string& tileSet) override;
+    Reply postPick(const std::string& leaseId, const nlohmann::json& answer) override;
 
     // Clients.
     Reply uploadScene(const std::string& glb);                  // a .glb's bytes

@@ -41,6 +41,15 @@ inline nlohmann::json jobJson(Context& ctx, const JobRecord& j) {
         {"frame", j.frame ? nlohmann::json(*j.frame) : nlohmann::json()},
         {"links", {{"self", base}, {"events", base + "/events"}}},
     };
+    out["interactive"] = j.interactive;
+    if (j.interactive) {
+        nlohmann::json camera = j.camera.is_object() ? j.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
+        camera["version"] = j.cameraVersion;
+        camera["picks"] = nlohmann::json::array();
+        out["camera"] = camera;
+        out["links"]["camera"] = base + "/camera";
+        out["links"]["frame"] = base + "/frame";
+    }
     if (auto scene = ctx.catalog.scene(j.sceneId)) out["warnings"] = scene->warnings;
     if (j.hasPreview) out["links"]["preview"] = base + "/preview.png";
     if (j.hasResult) {

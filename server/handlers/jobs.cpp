@@ -16,7 +16,7 @@ namespace {
 
 void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const nlohmann::json body = parseJsonObject(req);
-    rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels"});
+    rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels", "interactive"});
     const std::string sceneId = stringField(body, "scene", "", 64);
     if (sceneId.empty()) throw ApiError(400, ErrorCode::kMissingField, "/scene is required", {{"pointer", "/scene"}});
     const Caller caller = ctx.caller(req);
@@ -33,6 +33,11 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
     job.settings = settings.toJson();
     job.passesTotal = settings.passes;
     job.labels = readLabels(body);
+    if (body.contains("interactive")) {
+        if (!body["interactive"].is_boolean())
+            throw ApiError(400, ErrorCode::kWrongType, "/interactive must be a boolean", {{"pointer", "/interactive"}});
+        job.interactive = body["interactive"].get<bool>();
+    }
     // Keys are per client: another client's key never answers (or reveals) its job.
     job.idempotencyKey = idempotencyKey(req);
     if (!job.idempotencyKey.empty()) job.idempotencyKey = caller.client + "\n" + job.idempotencyKey;
@@ -46,6 +51,7 @@ void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res
         throwJobLimit(res, caller, e);
     }
     auto& [record, created] = made;
+    if (created && record.interactive) ctx.interactive.touch(record.id, ctx.clock.nowMs(), true);
     if (created) ctx.notifyQueue();
     else res.set_header("Idempotent-Replayed", "true");
     res.set_header("Location", "/api/v1/jobs/" + record.id);

@@ -99,6 +99,13 @@ api::Lease leaseFor(Context& ctx, const LeaseRecord& lease, const JobRecord& job
     out.job = {job.id, job.settings, job.passesTotal};
     out.scene = {job.sceneId, scene ? scene->format : "", api::paths::sceneFile(job.sceneId)};
     if (lease.startPass > 0) out.checkpoint = api::Lease::Checkpoint{api::paths::lease(lease.id, "checkpoint"), lease.startPass};
+    if (job.interactive) {
+        // The newest camera: a worker taking over a dead one's lease starts from it.
+        nlohmann::json camera = job.camera.is_object() ? job.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
+        camera["version"] = job.cameraVersion;
+        camera["picks"] = nlohmann::json::array();
+        out.interactive = api::InteractiveCamera::fromJson(camera);
+    }
     return out;
 }
 
@@ -205,6 +212,7 @@ void putCheckpoint(Context& ctx, const httplib::Request& req, httplib::Response&
     std::string jobId;
     requireLive(ctx.jobs.check(id, &jobId));
     const JobRecord job = *ctx.jobs.job(jobId);
+    if (job.interactive) throw ApiError(409, ErrorCode::kConflict, "interactive jobs are not checkpointed");
     api::CheckpointHeader header;
     const std::string problem = api::checkCheckpoint(req.body, job.settings.value("width", 0),
                                                 job.settings.value("height", 0), job.passesTotal, &header);

@@ -97,11 +97,19 @@ int JobRepository::countLive(const std::string& owner) {
 
 void JobRepository::insertJob(const std::string& id, const NewJob& n, int64_t nowMs) {
     m_db.execute("INSERT INTO jobs(id, seq, scene_id, name, priority, settings, state, passes_total, "
-                 "idempotency_key, created_ms, updated_ms, batch_id, frame, labels, owner) "
-                 "VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                 "idempotency_key, created_ms, updated_ms, batch_id, frame, labels, owner, interactive) "
+                 "VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                  {id, n.sceneId, n.name, int64_t(n.priority), n.settings.dump(), sqlName(JobState::kQueued),
                   int64_t(n.passesTotal), optionalText(n.idempotencyKey), nowMs, nowMs, optionalText(n.batchId),
-                  n.frame ? SqlValue(int64_t(*n.frame)) : SqlValue(nullptr), n.labels.dump(), n.owner});
+                  n.frame ? SqlValue(int64_t(*n.frame)) : SqlValue(nullptr), n.labels.dump(), n.owner,
+                  int64_t(n.interactive)});
+}
+
+int JobRepository::setCamera(const std::string& jobId, const nlohmann::json& camera, int64_t nowMs) {
+    m_db.execute("UPDATE jobs SET camera = ?, camera_version = camera_version + 1, updated_ms = ? WHERE id = ?",
+                 {camera.dump(), nowMs, jobId});
+    auto j = job(jobId);
+    return j ? j->cameraVersion : 0;
 }
 
 void JobRepository::setJobState(const std::string& jobId, JobState state, int64_t nowMs) {

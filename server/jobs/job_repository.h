@@ -51,6 +51,9 @@ public:
     // A pass report: passes done, the error estimate (none: NULL) and updated_ms.
     void recordProgress(const std::string& jobId, int passes, std::optional<double> errorEstimate, int64_t nowMs);
     void recordCheckpoint(const std::string& jobId, int passes);
+    // An interactive job's newest camera (the older one is overwritten: coalesced);
+    // returns its version, one more than before.
+    int setCamera(const std::string& jobId, const nlohmann::json& camera, int64_t nowMs);
     void markPreview(const std::string& jobId);
     // The result is stored: has_result, and the final passes and error estimate.
     void recordResult(const std::string& jobId, int passes, std::optional<double> errorEstimate);

@@ -5,7 +5,7 @@ namespace pf::server::sql {
 const char* const kJobColumns =
     "id, scene_id, name, state, priority, settings, passes_done, passes_total, checkpoint_passes, "
     "failures, error_estimate, error_message, worker_id, has_preview, has_result, created_ms, "
-    "updated_ms, started_ms, finished_ms, batch_id, frame, labels, owner";
+    "updated_ms, started_ms, finished_ms, batch_id, frame, labels, owner, interactive, camera, camera_version";
 
 const char* const kBatchColumns = "id, scene_id, name, priority, labels, settings, frames, cancelled_ms, created_ms, owner";
 
@@ -44,6 +44,9 @@ JobRecord readJob(const Statement& s) {
     if (!s.isNull(20)) j.frame = int(s.integer(20));
     j.labels = nlohmann::json::parse(s.text(21));
     j.owner = s.text(22);
+    j.interactive = s.integer(23) != 0;
+    if (!s.isNull(24)) j.camera = nlohmann::json::parse(s.text(24));
+    j.cameraVersion = int(s.integer(25));
     return j;
 }
 

@@ -33,6 +33,12 @@ struct JobRecord {
     std::string batchId;        // empty: not part of a batch
     std::optional<int> frame;   // its frame index in the batch
     nlohmann::json labels = nlohmann::json::object();
+    // Interactive preview (issue 15; handlers/interactive.cpp): the client steers the
+    // camera; the newest camera (CameraUpdate JSON, null until the first move) and how
+    // many moves made it, so a worker taking over starts from the last one.
+    bool interactive = false;
+    nlohmann::json camera;
+    int cameraVersion = 0;
     bool terminal() const { return api::isFinished(state); }
 };
 
@@ -59,6 +65,7 @@ struct NewJob {
     std::string batchId;         // set by createBatch
     std::optional<int> frame;
     std::string owner = "default";
+    bool interactive = false;
     // Checked in the creating transaction (0: no limit): JobLimitError past either.
     int maxActiveForOwner = 0;  // queued + leased + running jobs of this owner
     int maxQueued = 0;          // queued jobs of every owner

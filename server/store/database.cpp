@@ -143,6 +143,14 @@ const char* const kMigrations[] = {
         token_group TEXT NOT NULL,
         revoked_ms INTEGER NOT NULL);
     )sql",
+    // 5: interactive jobs (issue 15): the client steers the camera; the newest camera
+    // is kept (each move overwrites it) with its version, so a worker that takes over
+    // a dead one's lease starts from the last camera.
+    R"sql(
+    ALTER TABLE jobs ADD COLUMN interactive INTEGER NOT NULL DEFAULT 0;
+    ALTER TABLE jobs ADD COLUMN camera TEXT;              -- CameraUpdate JSON; NULL: the settings' camera
+    ALTER TABLE jobs ADD COLUMN camera_version INTEGER NOT NULL DEFAULT 0;
+    )sql",
 };
 
 }  // namespace

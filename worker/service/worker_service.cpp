@@ -17,6 +17,7 @@
 #include "render/settings_pose.h"
 #include "scene/gltf_loader.h"
 #include "service/checkpoint_codec.h"
+#include "service/interactive_lease.h"
 #include "service/tile_sender.h"
 #include "service/worker_loop.h"
 
@@ -62,6 +63,10 @@ void RenderLease::run(const api::Lease& lease, LeaseKeeper& keeper) {
     const std::string bytes = sceneBytes(m_api, m_clock, m_stop, m_options.cacheDir, lease.scene);
     const Scene scene = loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, {},
                                             loadOptionsFor(settings));  // posed for time/animation
+    if (lease.interactive) {
+        runInteractiveLease(lease, scene, settings, m_api, m_clock, m_stop, keeper, {m_options.tileSize});
+        return;
+    }
     Renderer renderer(scene, settings);
 
     // Resume: the sums and pass count of the checkpoint, so passes continue from there.
