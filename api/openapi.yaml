@@ -32,6 +32,7 @@ tags:
   - name: scenes
   - name: jobs
   - name: batches
+  - name: interactive
   - name: workers
   - name: health
 paths:
@@ -240,6 +241,74 @@ paths:
         '404': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
+  /api/v1/jobs/{id}/camera:
+    put:
+      tags: [interactive]
+      operationId: moveCamera
+      summary: Move an interactive job's camera; the newest camera wins (faster updates coalesce)
+      description: >-
+        Stored in the job (so a worker that takes over a dead one's lease starts from it)
+        and handed to the worker at its next pass, which restarts the eye accumulation only:
+        the scene, BVH and photon maps stay on the GPU. Only the camera moves: a body that
+        names the scene or settings (scene, settings, width, height, time, animation,
+        camera) is 422 scene_fixed. The pose is validated as settings.cameraTransform is.
+      parameters: [{$ref: '#/components/parameters/JobId'}]
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: '#/components/schemas/CameraUpdate'}}}
+      responses:
+        '507': {$ref: '#/components/responses/InsufficientStorage'}
+        '200': {description: 'The camera and its version (frames rendered from it carry that version as their view)', content: {application/json: {schema: {$ref: '#/components/schemas/InteractiveCamera'}}}}
+        '409': {description: 'The job is not interactive, or it is finished', content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
+        '422': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/jobs/{id}/frame:
+    get:
+      tags: [interactive]
+      operationId: getFrame
+      summary: Long-poll an interactive job's newest frame after the frame number `after`
+      description: >-
+        The stream of an interactive job: every tile of the image after the worker's latest
+        pass, one TileSet whose header version is the frame number (ask for after=<it>
+        next) and whose view is the camera version it was rendered at, so a client never
+        mixes two views. The first frame after a move is coarse (one sample per pixel,
+        estimated from the photon maps already on the GPU) and refines pass by pass. A
+        client that stops polling (min(--interactive-idle-seconds, 15) s) or stops moving
+        the camera (--interactive-idle-seconds) ends the job: it is cancelled and its
+        worker is free. Frames live in the server's memory only.
+      parameters:
+        - {$ref: '#/components/parameters/JobId'}
+        - {name: after, in: query, schema: {type: integer, minimum: 0, default: 0}}
+        - {name: wait, in: query, description: seconds to wait for a newer frame, schema: {type: integer, minimum: 0, maximum: 30, default: 10}}
+      responses:
+        '200': {description: A TileSet of every tile, content: {application/octet-stream: {schema: {$ref: '#/components/schemas/TileSet'}}}}
+        '204': {description: No newer frame within wait}
+        '409': {description: 'The job is not interactive, or it is finished', content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/jobs/{id}/pick:
+    post:
+      tags: [interactive]
+      operationId: pick
+      summary: The surface point under a pixel of the interactive job's current view (for an orbit target)
+      description: The worker casts the ray through the pixel's centre over its BVH; the answer waits up to 5 s for it, else 503 not_ready with Retry-After.
+      parameters: [{$ref: '#/components/parameters/JobId'}]
+      requestBody:
+        required: true
+        content: {application/json: {schema: {type: object, additionalProperties: false, required: [x, y], properties: {x: {type: number}, y: {type: number}}}}}
+      responses:
+        '200': {description: 'hit: the point in the file''s coordinates, null when the pixel sees nothing', content: {application/json: {schema: {type: object, properties: {hit: {type: [array, 'null'], items: {type: number}, minItems: 3, maxItems: 3}}}}}}
+        '409': {$ref: '#/components/responses/Error'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
   /api/v1/jobs/{id}/result.exr:
     get:
       tags: [jobs]
@@ -517,10 +586,86 @@ paths:
         '429': {description: 'Too fast; wait Retry-After seconds (details.retryAfterMs)', content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}}
         '401': {$ref: '#/components/responses/Error'}
         '403': {$ref: '#/components/responses/Error'}
+  /api/v1/leases/{id}/camera:
+    get:
+      tags: [workers]
+      operationId: workerCamera
+      summary: 'Interactive lease: long-poll the newest camera after version `after`, with the picks waiting for an answer'
+      security: [{workerToken: []}]
+      parameters:
+        - {$ref: '#/components/parameters/LeaseId'}
+        - {name: after, in: query, schema: {type: integer, minimum: 0, default: 0}}
+        - {name: wait, in: query, schema: {type: integer, minimum: 0, maximum: 30, default: 0}}
+      responses:
+        '200': {description: A newer camera or pending picks, content: {application/json: {schema: {$ref: '#/components/schemas/InteractiveCamera'}}}}
+        '204': {description: Nothing newer within wait}
+        '409': {$ref: '#/components/responses/Error'}
+        '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/leases/{id}/frame:
+    post:
+      tags: [workers]
+      operationId: postFrame
+      summary: 'Interactive lease: every tile after a pass, one TileSet whose view is the camera version it was rendered at'
+      security: [{workerToken: []}]
+      parameters: [{$ref: '#/components/parameters/LeaseId'}]
+      requestBody:
+        required: true
+        content: {application/octet-stream: {schema: {$ref: '#/components/schemas/TileSet'}}}
+      responses:
+        '204': {description: The job's newest frame now}
+        '409': {$ref: '#/components/responses/Error'}
+        '410': {$ref: '#/components/responses/Error'}
+        '413': {$ref: '#/components/responses/Error'}
+        '422': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/leases/{id}/pick:
+    post:
+      tags: [workers]
+      operationId: answerPick
+      summary: 'Interactive lease: the hit point of a pending pick (file coordinates), or null'
+      security: [{workerToken: []}]
+      parameters: [{$ref: '#/components/parameters/LeaseId'}]
+      requestBody:
+        required: true
+        content: {application/json: {schema: {type: object, additionalProperties: false, required: [id], properties: {id: {type: integer, minimum: 0}, hit: {type: [array, 'null'], items: {type: number}, minItems: 3, maxItems: 3}}}}}
+      responses:
+        '204': {description: Answered}
+        '409': {$ref: '#/components/responses/Error'}
+        '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
+  /api/v1/leases/{id}/view:
+    put:
+      tags: [workers]
+      operationId: putView
+      summary: 'Interactive lease: where the view starts (the job''s view field), for the client''s orbit controls'
+      security: [{workerToken: []}]
+      parameters: [{$ref: '#/components/parameters/LeaseId'}]
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: '#/components/schemas/InteractiveView'}}}
+      responses:
+        '204': {description: Stored}
+        '409': {$ref: '#/components/responses/Error'}
+        '410': {$ref: '#/components/responses/Error'}
+        '400': {$ref: '#/components/responses/Error'}
+        '401': {$ref: '#/components/responses/Error'}
+        '403': {$ref: '#/components/responses/Error'}
+        '404': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/checkpoint:
     put:
       tags: [workers]
       operationId: putCheckpoint
+      description: 'An interactive job''s lease is refused with 409: interactive jobs are not checkpointed.'
       security: [{workerToken: []}]
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       requestBody:
@@ -671,7 +816,7 @@ components:
           type: object
           required: [code, message, details]
           properties:
-            code: {type: string, description: 'api/error_code.h', enum: [invalid_json, unknown_field, missing_field, wrong_type, invalid_parameter, invalid_header, invalid_settings, out_of_range, limit_exceeded, invalid_label, too_many_labels, empty_body, missing_part, bad_request, http_error, method_not_allowed, invalid_scene, unknown_scene, too_large, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, unauthorized, forbidden, not_found, conflict, not_ready, job_cancelled, lease_expired, lease_ended, unknown_worker, worker_quarantined, too_many_previews, too_many_tiles, invalid_tiles, invalid_png, invalid_exr, invalid_checkpoint, too_many_jobs, queue_full, store_busy, insufficient_storage, shutting_down, unknown_batch, no_cameras, unknown_camera, no_animations, unknown_animation, invalid_frames, no_frames, too_many_frames, internal]}
+            code: {type: string, description: 'api/error_code.h', enum: [invalid_json, unknown_field, missing_field, wrong_type, invalid_parameter, invalid_header, invalid_settings, out_of_range, limit_exceeded, invalid_label, too_many_labels, empty_body, missing_part, bad_request, http_error, method_not_allowed, invalid_scene, unknown_scene, too_large, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, unauthorized, forbidden, not_found, conflict, not_ready, job_cancelled, lease_expired, lease_ended, unknown_worker, worker_quarantined, too_many_previews, too_many_tiles, invalid_tiles, invalid_png, invalid_exr, invalid_checkpoint, too_many_jobs, queue_full, store_busy, insufficient_storage, shutting_down, unknown_batch, no_cameras, unknown_camera, no_animations, unknown_animation, invalid_frames, no_frames, too_many_frames, scene_fixed, internal]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
     RenderSettings:
@@ -706,6 +851,41 @@ components:
         priority: {type: integer, minimum: -100, maximum: 100, default: 0}
         name: {type: string, maxLength: 200}
         labels: {$ref: '#/components/schemas/Labels'}
+        interactive:
+          type: boolean
+          default: false
+          description: >-
+            An interactive preview (PUT .../camera moves it, GET .../frame streams it): a
+            worker leases it like any job and holds it while the client is connected,
+            keeping the scene, BVH and photon maps on the GPU; settings.passes is the
+            passes per view, after which the worker waits for the next move. It never
+            completes: it ends when the client cancels or deletes it, or after
+            --interactive-idle-seconds without a move (min of that and 15 s without any
+            request: the stream closed). It counts against the client's active jobs, and
+            only its client sees or steers it. Interactive jobs are not checkpointed: a
+            worker that takes over a dead one's lease renders afresh from the newest camera.
+    CameraUpdate:
+      type: object
+      additionalProperties: false
+      properties:
+        cameraTransform: {type: [array, 'null'], items: {type: number}, minItems: 16, maxItems: 16, description: 'camera-to-world in the file''s coordinates, column-major (like settings.cameraTransform); null: the settings'' camera pose'}
+        yfov: {type: [number, 'null'], exclusiveMinimum: 0.001, exclusiveMaximum: 3.1, description: 'vertical field of view, radians; null: the camera''s own'}
+    InteractiveCamera:
+      type: object
+      properties:
+        version: {type: integer, description: 'how many moves made this camera (0: the settings'' camera)'}
+        cameraTransform: {type: [array, 'null'], items: {type: number}}
+        yfov: {type: [number, 'null']}
+        picks: {type: array, description: 'worker poll only: picks waiting for an answer', items: {type: object, properties: {id: {type: integer}, x: {type: number}, y: {type: number}}}}
+    InteractiveView:
+      type: object
+      additionalProperties: false
+      required: [cameraTransform, yfov, boundsMin, boundsMax]
+      properties:
+        cameraTransform: {type: array, items: {type: number}, minItems: 16, maxItems: 16, description: 'the settings'' camera-to-world, file coordinates, column-major'}
+        yfov: {type: number, description: radians}
+        boundsMin: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: the scene's bounds in file coordinates}
+        boundsMax: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
     Labels:
       description: at most 32; keys of A-Z a-z 0-9 . _ / - (1 to 63), values at most 256 characters
       type: object
@@ -737,6 +917,11 @@ components:
         labels: {$ref: '#/components/schemas/Labels'}
         batch: {type: [string, 'null'], description: the batch this job is a frame of}
         frame: {type: [integer, 'null'], description: its frame index in the batch}
+        interactive: {type: boolean}
+        camera: {$ref: '#/components/schemas/InteractiveCamera', description: interactive jobs only}
+        view:
+          description: 'interactive jobs only: where the worker''s view starts, null until a worker leased it'
+          oneOf: [{type: 'null'}, {$ref: '#/components/schemas/InteractiveView'}]
         links: {type: object, additionalProperties: {type: string}}
     JobList:
       type: object
@@ -905,6 +1090,7 @@ components:
           oneOf:
             - type: 'null'
             - {type: object, properties: {url: {type: string}, passes: {type: integer}}}
+        interactive: {$ref: '#/components/schemas/InteractiveCamera', description: 'interactive jobs only: the newest camera, where a worker starts (never a checkpoint)'}
     Heartbeat:
       type: object
       additionalProperties: false
@@ -930,7 +1116,8 @@ components:
         Progressive tiles, binary, little-endian (api/tile_set.h).
         Header, 32 bytes: "PFT1", u32 width, u32 height, u32 tileSize (8..512), u32 pass,
         u32 count, u32 version (0 in an upload; the job's latest tile version in a reply),
-        u32 flags (0). Then count records: u32 tx, u32 ty (tile column and row), u32 w,
+        u32 view (the camera version an interactive job's frame was rendered at; 0 in every
+        other tile set). Then count records: u32 tx, u32 ty (tile column and row), u32 w,
         u32 h (tileSize, less in the last column and row), w*h*3 IEEE half floats (linear
         RGB radiance, row-major, top row first), zero bytes to a multiple of 4. Tile
         (tx, ty) covers pixels [tx*tileSize, tx*tileSize + w) x [ty*tileSize, ty*tileSize + h).

@@ -22,7 +22,7 @@ inline std::string batch(const std::string& id) { return kBatches + "/" + id; }
 inline std::string worker(const std::string& id) { return kWorkers + "/" + id; }
 inline std::string workerEnable(const std::string& id) { return worker(id) + "/enable"; }
 inline std::string lease(const std::string& id) { return kLeases + "/" + id; }
-// what: heartbeat | preview | tiles | checkpoint | result | fail | camera | frame | pick
+// what: heartbeat | preview | tiles | checkpoint | result | fail | camera | frame | pick | view
 inline std::string lease(const std::string& id, std::string_view what) { return lease(id) + "/" + std::string(what); }
 // A job's or a batch's record, given its collection (kJobs or kBatches).
 inline std::string item(const std::string& collection, const std::string& id) { return collection + "/" + id; }

@@ -132,6 +132,17 @@ std::vector<std::string> InteractiveHub::idleJobs(int64_t nowMs, int64_t disconn
     return out;
 }
 
+void InteractiveHub::setView(const std::string& jobId, nlohmann::json view) {
+    std::lock_guard lock(m_mutex);
+    m_jobs[jobId].view = std::move(view);
+}
+
+nlohmann::json InteractiveHub::view(const std::string& jobId) {
+    std::lock_guard lock(m_mutex);
+    auto it = m_jobs.find(jobId);
+    return it == m_jobs.end() ? nlohmann::json() : it->second.view;
+}
+
 void InteractiveHub::forget(const std::string& jobId) {
     {
         std::lock_guard lock(m_mutex);

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace pf::server {
 
 class InteractiveHub {
@@ -67,6 +69,11 @@ public:
     std::vector<std::string> idleJobs(int64_t nowMs, int64_t disconnectMs, int64_t idleMs);
     void forget(const std::string& jobId);
 
+    // Where the worker's view starts (InteractiveView: its camera in file coordinates
+    // and the scene's bounds), for the client's orbit; null until a worker said.
+    void setView(const std::string& jobId, nlohmann::json view);
+    nlohmann::json view(const std::string& jobId);
+
 private:
     struct Job {
         std::optional<Frame> frame;
@@ -74,6 +81,7 @@ private:
         std::vector<Pick> pending;
         std::map<uint64_t, Hit> answers;
         int64_t seenMs = 0, movedMs = 0;
+        nlohmann::json view;
     };
     std::mutex m_mutex;
     std::condition_variable m_changed;

@@ -4,6 +4,7 @@ import { api, curlCommand, describeError, setToken, token, tokenSaved } from './
 import { JobList, jobBody } from './jobs.js';
 import { SettingsForm } from './settings.js';
 import { setupUpload } from './upload.js';
+import { InteractiveView } from './interactive.js';
 import { WatchView } from './watch.js';
 
 const $ = (id) => document.getElementById(id);
@@ -63,6 +64,14 @@ const watch = new WatchView($('watch'), {
   onJobChanged: (job) => jobs.update(job),
 });
 
+const live = new InteractiveView($('live'), {
+  onError: showError,
+  onRenderJob: (job) => {
+    jobs.update(job);
+    jobs.refresh();
+  },
+});
+
 const jobs = new JobList($('job-rows'), {
   onWatch: (job) => {
     watch.watch(job);
@@ -85,6 +94,7 @@ async function setupForm() {
     const schema = await api.schema();
     form = new SettingsForm($('settings'), schema);
     $('render').disabled = !scene;
+    $('explore').disabled = !scene;
   } catch (e) {
     $('settings').textContent = '';
     showError(`Settings schema: ${describeError(e)}`);
@@ -125,6 +135,20 @@ $('form-curl').addEventListener('click', () => {
 
 $('jobs-refresh').addEventListener('click', () => jobs.refresh());
 
+$('explore').addEventListener('click', async () => {
+  if (!form || !scene) return;
+  const r = requestBody();
+  if (r.errors) {
+    $('form-state').textContent = `Fix ${r.errors.length} setting(s): ${r.errors.join('; ')}`;
+    return;
+  }
+  try {
+    await live.open(scene.id, r.body.settings);
+  } catch (err) {
+    showError(`Interactive preview: ${describeError(err)}`);
+  }
+});
+
 setupUpload({
   zone: document.body,
   input: $('scene-file'),
@@ -133,6 +157,7 @@ setupUpload({
   onScene: (s) => {
     scene = s;
     $('render').disabled = !form;
+    $('explore').disabled = !form;
   },
   onError: showError,
 });
@@ -142,4 +167,4 @@ setupForm();
 if (tokenSaved()) jobs.refresh();
 else $('token').focus();
 // For tests and the console: the view's state.
-window.photonfarm = { watch, jobs, jobBody };
+window.photonfarm = { watch, jobs, jobBody, live };

@@ -131,6 +131,10 @@ Reply ServerClient::postPick(const std::string& leaseId, const nlohmann::json& a
     return toReply(timed().Post(paths::lease(leaseId, "pick"), answer.dump(), kJson));
 }
 
+Reply ServerClient::putView(const std::string& leaseId, const nlohmann::json& view) {
+    return toReply(timed().Put(paths::lease(leaseId, "view"), view.dump(), kJson));
+}
+
 Reply ServerClient::putCheckpoint(const std::string& leaseId, const std::string& bytes) {
     return toReply(timed(transferSeconds(bytes.size()))
                        .Put(paths::lease(leaseId, "checkpoint"), bytes, "application/octet-stream"));

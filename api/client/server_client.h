@@ -84,6 +84,8 @@ public:
     virtual Reply getCamera(const std::string& leaseId, int afterVersion, int waitSeconds) = 0;
     virtual Reply postFrame(const std::string& leaseId, const std::string& tileSet) = 0;
     virtual Reply postPick(const std::string& leaseId, const nlohmann::json& answer) = 0;
+    // Where the view starts (InteractiveView), for the client's orbit controls.
+    virtual Reply putView(const std::string& leaseId, const nlohmann::json& view) = 0;
 };
 
 class ServerClient final : public WorkerApi {
@@ -113,6 +115,7 @@ public:
     Reply getCamera(const std::string& leaseId, int afterVersion, int waitSeconds) override;
     Reply postFrame(const std::string& leaseId, const std::string& tileSet) override;
     Reply postPick(const std::string& leaseId, const nlohmann::json& answer) override;
+    Reply putView(const std::string& leaseId, const nlohmann::json& view) override;
 
     // Clients.
     Reply uploadScene(const std::string& glb);                  // a .glb's bytes

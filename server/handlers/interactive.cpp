@@ -7,6 +7,7 @@
 // answers picks. Only the camera moves: a request to change the scene or the settings
 // is 422 scene_fixed. Another client's job is 404 like a missing one (findJob).
 #include <chrono>
+#include <cmath>
 
 #include "api/tile_set.h"
 #include "api/worker_protocol.h"
@@ -195,6 +196,27 @@ void answerPick(Context& ctx, const httplib::Request& req, httplib::Response& re
     res.status = 204;
 }
 
+// PUT /leases/{id}/view: InteractiveView, where the worker's camera starts.
+void putView(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+    const JobRecord job = leaseJob(ctx, req);
+    const nlohmann::json body = parseJsonObject(req);
+    rejectUnknownFields(body, {"cameraTransform", "yfov", "boundsMin", "boundsMax"});
+    auto numbers = [&](const char* key, size_t n) {
+        const auto it = body.find(key);
+        if (it == body.end() || !it->is_array() || it->size() != n)
+            throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be " + std::to_string(n) + " numbers");
+        for (const auto& v : *it)
+            if (!v.is_number() || !std::isfinite(v.get<double>()))
+                throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be finite numbers");
+    };
+    numbers("cameraTransform", 16);
+    numbers("boundsMin", 3);
+    numbers("boundsMax", 3);
+    if (!body.contains("yfov") || !body["yfov"].is_number()) throw ApiError(400, ErrorCode::kWrongType, "/yfov must be a number");
+    ctx.interactive.setView(job.id, body);
+    res.status = 204;
+}
+
 }  // namespace
 
 void registerInteractiveRoutes(Router& router) {
@@ -208,6 +230,7 @@ void registerInteractiveRoutes(Router& router) {
     router.add("GET", "/api/v1/leases/{id}/camera", Scope::kWorker, bind(workerCamera));
     router.add("POST", "/api/v1/leases/{id}/frame", Scope::kWorker, bind(postFrame));
     router.add("POST", "/api/v1/leases/{id}/pick", Scope::kWorker, bind(answerPick));
+    router.add("PUT", "/api/v1/leases/{id}/view", Scope::kWorker, bind(putView));
 }
 
 }  // namespace pf::server

@@ -47,6 +47,7 @@ inline nlohmann::json jobJson(Context& ctx, const JobRecord& j) {
         camera["version"] = j.cameraVersion;
         camera["picks"] = nlohmann::json::array();
         out["camera"] = camera;
+        out["view"] = ctx.interactive.view(j.id);
         out["links"]["camera"] = base + "/camera";
         out["links"]["frame"] = base + "/frame";
     }

@@ -40,6 +40,20 @@ void runInteractiveLease(const api::Lease& lease, const Scene& scene, const Rend
         renderer.setCamera(cameraFor(scene, settings, *lease.interactive));
         view = lease.interactive->version;
     }
+    {
+        // Where the view starts, in the file's coordinates, for the client's orbit.
+        glm::dmat4 m(renderer.camera().worldFromCamera);
+        m[3] = glm::dvec4(scene.inFile(glm::vec3(renderer.camera().worldFromCamera[3])), 1.0);
+        nlohmann::json pose = nlohmann::json::array();
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) pose.push_back(m[c][r]);
+        const glm::dvec3 lo = scene.inFile(scene.bounds.min), hi = scene.inFile(scene.bounds.max);
+        throwIfLeaseEnded(api.putView(leaseId, {{"cameraTransform", pose},
+                                                {"yfov", renderer.camera().yfov},
+                                                {"boundsMin", {lo.x, lo.y, lo.z}},
+                                                {"boundsMax", {hi.x, hi.y, hi.z}}}),
+                          "view");
+    }
     TilePacker packer(uint32_t(settings.width), uint32_t(settings.height), uint32_t(options.tileSize));
     std::vector<uint32_t> everyTile(packer.tileCount());
     std::iota(everyTile.begin(), everyTile.end(), 0u);

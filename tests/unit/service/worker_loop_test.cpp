@@ -74,6 +74,7 @@ public:
     api::Reply getCamera(const std::string&, int, int) override { return reply(204); }
     api::Reply postFrame(const std::string&, const std::string&) override { return reply(204); }
     api::Reply postPick(const std::string&, const nlohmann::json&) override { return reply(204); }
+    api::Reply putView(const std::string&, const nlohmann::json&) override { return reply(204); }
 
 private:
     api::Reply next(std::deque<api::Reply>& q, api::Reply fallback) {
