@@ -16,6 +16,11 @@ target_link_libraries(worker_scope_tests PRIVATE photonfarm_server)
 # skipped without root to mount it).
 photonfarm_add_test(store_faults_tests LABEL integration SOURCES store_faults_test.cpp)
 target_link_libraries(store_faults_tests PRIVATE photonfarm_server)
+# Interactive jobs (issue 15): a real worker steered through the real server, and the
+# worker API by hand (in-process server).
+photonfarm_add_test(interactive_tests LABEL integration SOURCES interactive_test.cpp)
+target_link_libraries(interactive_tests PRIVATE photonfarm_server)
+add_dependencies(interactive_tests photonfarm)
 photonfarm_add_test(metrics_tests LABEL integration SOURCES metrics_test.cpp)
 target_link_libraries(metrics_tests PRIVATE photonfarm_server)
 add_dependencies(metrics_tests photonfarm)
