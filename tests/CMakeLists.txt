@@ -67,4 +67,10 @@ if(PHOTONFARM_NODE)
   set_tests_properties(Browser.EndToEnd PROPERTIES
     LABELS browser TIMEOUT 300 SKIP_RETURN_CODE 77
     ENVIRONMENT "PHOTONFARM_SERVER=$<TARGET_FILE:photonfarm-server>;PHOTONFARM_BIN=$<TARGET_FILE:photonfarm>;PHOTONFARM_ARTIFACTS=${PROJECT_BINARY_DIR}/browser-artifacts")
+  # The interactive preview (issue 15): drags, latency from move to changed pixels.
+  add_test(NAME Browser.Interactive
+           COMMAND ${PHOTONFARM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/interactive.mjs)
+  set_tests_properties(Browser.Interactive PROPERTIES
+    LABELS browser TIMEOUT 300 SKIP_RETURN_CODE 77
+    ENVIRONMENT "PHOTONFARM_SERVER=$<TARGET_FILE:photonfarm-server>;PHOTONFARM_BIN=$<TARGET_FILE:photonfarm>;PHOTONFARM_ARTIFACTS=${PROJECT_BINARY_DIR}/browser-artifacts")
 endif()

@@ -1,0 +1,233 @@
+// The interactive preview (issue 15) in Debian's chromium, driven by playwright-core,
+// against the real photonfarm-server and a real worker (llvmpipe without a GPU), at
+// 320x240. Drags the canvas (orbit), right-drags (pan) and turns the wheel (dolly),
+// checks that the canvas pixels change after each move, and prints the latency from
+// the move (the first pointer or wheel event) to the first changed canvas pixels,
+// median and p95 — printed, not asserted (timings on a shared machine). Then the pick
+// target, "render this view", the camera as JSON, and the end of the job.
+// Registered with CTest as Browser.Interactive (tests/CMakeLists.txt).
+//
+//   PHOTONFARM_SERVER=build/server/photonfarm-server PHOTONFARM_BIN=build/worker/photonfarm \
+//     node tests/browser/interactive.mjs
+//
+// Exit 77 (CTest: skipped) only when tests/browser/node_modules is missing.
+import { spawn } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const repo = resolve(here, '..', '..');
+if (!existsSync(join(here, 'node_modules', 'playwright-core'))) {
+  console.log('SKIP: tests/browser/node_modules is missing (run: npm ci --prefix tests/browser)');
+  process.exit(77);
+}
+const { chromium } = await import('playwright-core');
+
+const SERVER = process.env.PHOTONFARM_SERVER || join(repo, 'build/server/photonfarm-server');
+const BIN = process.env.PHOTONFARM_BIN || join(repo, 'build/worker/photonfarm');
+const ARTIFACTS = process.env.PHOTONFARM_ARTIFACTS || join(repo, 'build', 'browser-artifacts');
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+const MOVES = Number(process.env.PHOTONFARM_MOVES || 10);
+const CLIENT = 'live-client-token';
+const WORKER = 'live-worker-token';
+const started = Date.now();
+const tmp = mkdtempSync(join(tmpdir(), 'photonfarm-live-'));
+const children = [];
+const logs = {};
+let browser = null;
+let failed = false;
+
+function log(msg) {
+  console.log(`[${((Date.now() - started) / 1000).toFixed(1)}s] ${msg}`);
+}
+
+function check(cond, msg) {
+  if (!cond) throw new Error(`check failed: ${msg}`);
+  log(`ok: ${msg}`);
+}
+
+function start(name, cmd, args) {
+  const child = spawn(cmd, args, { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env } });
+  logs[name] = '';
+  const keep = (d) => (logs[name] = (logs[name] + d).slice(-20000));
+  child.stdout.on('data', keep);
+  child.stderr.on('data', keep);
+  child.on('exit', (code, sig) => keep(`\n[${name} exited: ${code ?? sig}]\n`));
+  children.push(child);
+  return child;
+}
+
+async function waitFor(what, fn, timeoutMs = 30000, everyMs = 50) {
+  const end = Date.now() + timeoutMs;
+  for (;;) {
+    const v = await fn();
+    if (v) return v;
+    if (Date.now() > end) throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}`);
+    await new Promise((r) => setTimeout(r, everyMs));
+  }
+}
+
+function percentile(sorted, p) {
+  return sorted[Math.min(sorted.length - 1, Math.ceil((p / 100) * sorted.length) - 1)];
+}
+
+async function main() {
+  mkdirSync(ARTIFACTS, { recursive: true });
+  check(existsSync(CHROMIUM), `chromium at ${CHROMIUM}`);
+  const portFile = join(tmp, 'port');
+  start('server', SERVER, [
+    '--data', join(tmp, 'data'), '--port', '0', '--port-file', portFile, '--web', join(repo, 'web'),
+    '--client-token', CLIENT, '--worker-token', WORKER, '--interactive-idle-seconds', '120',
+  ]);
+  const port = await waitFor('the server port file', () => existsSync(portFile) && readFileSync(portFile, 'utf8').trim());
+  const url = `http://127.0.0.1:${port}`;
+  await waitFor('/healthz', () => fetch(`${url}/healthz`).then((r) => r.ok, () => false));
+  start('worker', BIN, [
+    'worker', '--server', url, '--token', WORKER, '--name', 'live-worker', '--cache-dir', join(tmp, 'cache'),
+    '--poll-seconds', '1', '--tile-size', '32',
+  ]);
+
+  browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+      '--disable-sync', '--no-first-run'],
+  });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
+  await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: url });
+  const page = await context.newPage();
+  const consoleErrors = [];
+  page.on('console', (m) => m.type() === 'error' && consoleErrors.push(`console: ${m.text()}`));
+  page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
+
+  await page.goto(url + '/');
+  await page.waitForSelector('#set-width');
+  await page.fill('#token', CLIENT);
+  await page.click('#token-form button[type=submit]');
+  await page.setInputFiles('#scene-file', join(repo, 'scenes', 'cornell_box.glb'));
+  await page.waitForSelector('#scene-summary dd[data-field=triangles]');
+  for (const [k, v] of Object.entries({ width: 320, height: 240, passes: 4, photons: 20000 }))
+    await page.fill(`#set-${k}`, String(v));
+  await page.click('#explore');
+  await waitFor('the worker\'s view and the first frame', () =>
+    page.evaluate(() => window.photonfarm.live.log.length > 0 && /drag to orbit/.test(document.getElementById('live-state').textContent)),
+  120000);
+  const job = await page.evaluate(() => window.photonfarm.live.job.id);
+  log(`interactive job ${job}`);
+
+  // A view has converged when its last pass is drawn and no frame came for 300 ms.
+  const converged = (view) => waitFor(`view ${view} at its 4 passes`, () => page.evaluate((v) => {
+    const l = window.photonfarm.live.log;
+    const last = l[l.length - 1];
+    return last && last.view >= v && last.pass >= 4 && performance.now() - last.at > 300;
+  }, view), 60000);
+  await converged(0);
+
+  // Watches the canvas: the time of the first input event on it and of the first
+  // animation frame whose pixels differ from what was shown before the move.
+  const arm = () => page.evaluate(() => {
+    const canvas = document.getElementById('live-canvas');
+    const hashOf = () => {
+      const d = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
+      let h = 2166136261;
+      for (let i = 0; i < d.length; i += 4) h = Math.imul(h ^ (d[i] | (d[i + 1] << 8) | (d[i + 2] << 16)), 16777619);
+      return h >>> 0;
+    };
+    const lat = { moveAt: null, changedAt: null, base: hashOf() };
+    window.__lat = lat;
+    const first = (e) => { if (lat.moveAt === null) lat.moveAt = e.timeStamp; };
+    for (const type of ['pointermove', 'wheel']) canvas.addEventListener(type, first, { capture: true, once: true });
+    const tick = () => {
+      if (lat.moveAt !== null && hashOf() !== lat.base) {
+        lat.changedAt = performance.now();
+        return;
+      }
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+
+  const box = await page.locator('#live-canvas').boundingBox();
+  const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
+  const latencies = [];
+  let view = 0;
+  for (let i = 0; i < MOVES; ++i) {
+    await arm();
+    const kind = ['orbit', 'pan', 'dolly'][i % 3];
+    if (kind === 'dolly') {
+      await page.mouse.move(cx, cy);
+      await arm();
+      await page.mouse.wheel(0, i % 2 ? 120 : -120);
+    } else {
+      await page.mouse.move(cx, cy);
+      await arm();  // the hover move above is not the move measured
+      await page.mouse.down({ button: kind === 'pan' ? 'right' : 'left' });
+      await page.mouse.move(cx + (i % 2 ? -24 : 24), cy + 6, { steps: 4 });
+      await page.mouse.up({ button: kind === 'pan' ? 'right' : 'left' });
+    }
+    const lat = await waitFor(`changed pixels after move ${i + 1} (${kind})`, () =>
+      page.evaluate(() => (window.__lat.changedAt !== null ? window.__lat : null)), 30000, 10);
+    latencies.push(lat.changedAt - lat.moveAt);
+    const newest = await page.evaluate(() => window.photonfarm.live.version);
+    check(newest > view, `move ${i + 1} (${kind}): camera version ${newest}, pixels changed after ${(lat.changedAt - lat.moveAt).toFixed(0)} ms`);
+    view = newest;
+    await converged(view);
+  }
+  const sorted = [...latencies].sort((a, b) => a - b);
+  const median = percentile(sorted, 50), p95 = percentile(sorted, 95);
+  console.log(`INTERACTIVE LATENCY: move to changed canvas pixels over ${MOVES} moves at 320x240: ` +
+    `median ${median.toFixed(0)} ms, p95 ${p95.toFixed(0)} ms (all: ${latencies.map((l) => l.toFixed(0)).join(', ')})`);
+  writeFileSync(join(ARTIFACTS, 'interactive-latency.json'), JSON.stringify({ moves: MOVES, median, p95, latencies }));
+
+  // Frames never mix views: the log's views never go back.
+  const drawn = await page.evaluate(() => window.photonfarm.live.log);
+  check(drawn.every((f, i) => i === 0 || f.view >= drawn[i - 1].view), `${drawn.length} frames drawn, views in order`);
+
+  // Double-click: the target becomes the surface point the worker's pick ray hits.
+  const before = await page.evaluate(() => window.photonfarm.live.controls.target.slice());
+  const picked = page.waitForResponse((r) => r.url().endsWith(`/jobs/${job}/pick`));
+  await page.mouse.dblclick(cx + 30, cy + 20);
+  const pickReply = await (await picked).json();
+  check(Array.isArray(pickReply.hit) && pickReply.hit.length === 3, `pick hit ${JSON.stringify(pickReply.hit)}`);
+  const after = await page.evaluate(() => window.photonfarm.live.controls.target.slice());
+  check(after.every((v, k) => Math.abs(v - pickReply.hit[k]) < 1e-9) && after.some((v, k) => v !== before[k]),
+    'the orbit target is the picked point');
+
+  // The camera as JSON and as a batch job's camera transform.
+  await page.click('#live-copy');
+  const copied = JSON.parse(await page.inputValue('#live-json'));
+  check(Array.isArray(copied.cameraTransform) && copied.cameraTransform.length === 16, 'camera copied as JSON');
+  const created = page.waitForResponse((r) => r.url().endsWith('/api/v1/jobs') && r.request().method() === 'POST');
+  await page.click('#live-render');
+  const batchJob = await (await created).json();
+  check(JSON.stringify(batchJob.settings.cameraTransform) === JSON.stringify(copied.cameraTransform) && !batchJob.interactive,
+    `"render this view" queued ${batchJob.id} with the current camera transform`);
+
+  await page.click('#live-end');
+  const ended = await waitFor('the job to end', async () => {
+    const r = await fetch(`${url}/api/v1/jobs/${job}`, { headers: { Authorization: `Bearer ${CLIENT}` } });
+    const j = await r.json();
+    return j.state === 'cancelled' && j;
+  });
+  check(ended.state === 'cancelled', 'End cancels the interactive job');
+  await page.screenshot({ path: join(ARTIFACTS, 'interactive.png'), fullPage: true });
+  check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? `: ${consoleErrors.join(' | ')}` : ''}`);
+}
+
+try {
+  await main();
+} catch (e) {
+  failed = true;
+  console.error(`FAILED: ${e.stack || e}`);
+  for (const [name, text] of Object.entries(logs)) console.error(`--- ${name} log (tail) ---\n${text.slice(-4000)}`);
+} finally {
+  if (browser) await browser.close().catch(() => {});
+  const running = (c) => c.exitCode === null && c.signalCode === null;
+  for (const c of children) if (running(c)) c.kill('SIGTERM');
+  await Promise.all(children.map((c) => (running(c) ? new Promise((r) => c.on('exit', r)) : null)));
+  rmSync(tmp, { recursive: true, force: true });
+  log(failed ? 'Browser.Interactive: FAILED' : 'Browser.Interactive: passed');
+  process.exit(failed ? 1 : 0);
+}
