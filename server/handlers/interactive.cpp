@@ -91,7 +91,7 @@ void putCamera(Context& ctx, const httplib::Request& req, httplib::Response& res
     }
     requireLiveJob(job);
     const std::optional<int> version = ctx.jobs.setCamera(job.id, camera);
-    if (!version) requireLiveJob(*ctx.jobs.job(job.id));
+    if (!version) throw ApiError(409, ErrorCode::kConflict, "the interactive job ended");
     ctx.interactive.touch(job.id, ctx.clock.nowMs(), true);
     ctx.interactive.cameraChanged(job.id);
     camera["version"] = *version;

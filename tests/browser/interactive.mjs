@@ -118,10 +118,12 @@ async function main() {
   log(`interactive job ${job}`);
 
   // A view has converged when its last pass is drawn and no frame came for 300 ms.
+  // (And every camera the page moved to is acknowledged: nothing in flight.)
   const converged = (view) => waitFor(`view ${view} at its 4 passes`, () => page.evaluate((v) => {
-    const l = window.photonfarm.live.log;
-    const last = l[l.length - 1];
-    return last && last.view >= v && last.pass >= 4 && performance.now() - last.at > 300;
+    const live = window.photonfarm.live;
+    const last = live.log[live.log.length - 1];
+    return !live.sending && !live.dirty && last && last.view >= v && last.view === live.version &&
+      last.pass >= 4 && performance.now() - last.at > 300;
   }, view), 60000);
   await converged(0);
 
@@ -170,10 +172,10 @@ async function main() {
     const lat = await waitFor(`changed pixels after move ${i + 1} (${kind})`, () =>
       page.evaluate(() => (window.__lat.changedAt !== null ? window.__lat : null)), 30000, 10);
     latencies.push(lat.changedAt - lat.moveAt);
+    await converged(view + 1);
     const newest = await page.evaluate(() => window.photonfarm.live.version);
     check(newest > view, `move ${i + 1} (${kind}): camera version ${newest}, pixels changed after ${(lat.changedAt - lat.moveAt).toFixed(0)} ms`);
     view = newest;
-    await converged(view);
   }
   const sorted = [...latencies].sort((a, b) => a - b);
   const median = percentile(sorted, 50), p95 = percentile(sorted, 95);

@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "bvh/bvh_builder.h"
