@@ -109,8 +109,7 @@ std::optional<glm::vec3> Renderer::pick(double x, double y) const {
     const glm::vec3 dirCamera = glm::normalize(glm::vec3(ndcX * tanHalf * aspect, ndcY * tanHalf, -1.0f));
     const glm::vec3 origin(m_camera.worldFromCamera[3]);
     const glm::vec3 direction = glm::normalize(glm::vec3(m_camera.worldFromCamera * glm::vec4(dirCamera, 0.0f)));
-    const gpu::GpuHit hit = traverseClosest(m_bvh, m_packed.triangles, origin, direction, 0.0f,
-                                            std::numeric_limits<float>::infinity());
+    const gpu::GpuHit hit = traverseClosest(m_bvh, m_packed.triangles, origin, direction, 0.0f, 1e30f);
     if (hit.triangle == NO_HIT) return std::nullopt;
     return origin + hit.t * direction;
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "bvh/ray_triangle_reference.h"
@@ -104,6 +105,8 @@ TEST_P(CameraMove, ConvergesToAFreshRenderAtTheNewCamera) {
     const double noise = blockDifference(otherSeed, fresh);
     const double moveError = blockDifference(after, fresh);
     const double unmoved = blockDifference(before, fresh);
+    std::printf("%s: moved vs fresh %.4f, two seeds %.4f, the unmoved view %.4f\n", GetParam(), moveError, noise,
+                unmoved);
     EXPECT_LT(moveError, 2.0 * noise + 0.01) << "noise between seeds " << noise;
     // The test can fail: the view before the move is far from the moved one.
     EXPECT_GT(unmoved, 2.0 * (2.0 * noise + 0.01)) << "noise between seeds " << noise;
@@ -124,7 +127,9 @@ TEST_P(CameraMove, MovedAndMovedBackConvergesToAPlainRender) {
     Renderer plain(scene, s), other(scene, [&] { RenderSettings o = s; o.seed = 2; return o; }());
     const Image reference = render(plain, s.passes), otherSeed = render(other, s.passes);
     const double noise = blockDifference(otherSeed, reference);
-    EXPECT_LT(blockDifference(back, reference), 2.0 * noise + 0.01) << "noise between seeds " << noise;
+    const double backError = blockDifference(back, reference);
+    std::printf("%s: moved back vs plain %.4f, two seeds %.4f\n", GetParam(), backError, noise);
+    EXPECT_LT(backError, 2.0 * noise + 0.01) << "noise between seeds " << noise;
 }
 
 INSTANTIATE_TEST_SUITE_P(Estimators, CameraMove, ::testing::Values("progressive", "sppm", "auto"));
@@ -194,7 +199,7 @@ TEST(CameraMove, PickFindsTheSurfaceUnderThePixel) {
         const glm::vec3 dc = glm::normalize(glm::vec3(float(2 * x / s.width - 1) * tanHalf * 4.0f / 3.0f,
                                                       float(1 - 2 * y / s.height) * tanHalf, -1.0f));
         const glm::vec3 o(c.worldFromCamera[3]), d = glm::normalize(glm::vec3(c.worldFromCamera * glm::vec4(dc, 0)));
-        float best = std::numeric_limits<float>::infinity();
+        float best = 1e30f;  // the GPU's "no limit" (an infinite tmax would scale into NaN)
         const RayShear shear = makeRayShear(o, d);
         for (size_t t = 0; t + 2 < scene.positions.size(); t += 3) {
             TriangleHit h;
@@ -202,7 +207,7 @@ TEST(CameraMove, PickFindsTheSurfaceUnderThePixel) {
                                   best, h))
                 best = h.t;
         }
-        ASSERT_TRUE(std::isfinite(best));  // the box is closed towards the camera's view
+        ASSERT_LT(best, 1e30f);  // the box is closed towards the camera's view
         ASSERT_TRUE(hit.has_value());
         EXPECT_NEAR(glm::length(*hit - o), best, 1e-4f * best);
         ++hits;
