@@ -1,5 +1,6 @@
 #include "render/renderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -112,6 +113,42 @@ std::optional<glm::vec3> Renderer::pick(double x, double y) const {
     const gpu::GpuHit hit = traverseClosest(m_bvh, m_packed.triangles, origin, direction, 0.0f, 1e30f);
     if (hit.triangle == NO_HIT) return std::nullopt;
     return origin + hit.t * direction;
+}
+
+Image Renderer::preview(int factor) {
+    if (factor < 1) throw SettingsError("Renderer::preview(): factor must be at least 1");
+    if (m_photons && m_photonPasses == 0)
+        throw SettingsError("Renderer::preview(): no photon maps yet (render a pass first)");
+    RenderSettings coarse = m_settings;
+    coarse.width = std::max(1, m_settings.width / factor);
+    coarse.height = std::max(1, m_settings.height / factor);
+    const uint32_t pixels = uint32_t(coarse.width) * uint32_t(coarse.height);
+    gl::setProfiler(&m_profiler);
+    // The small image's frame: the same camera, pixel i of the coarse grid. The even
+    // sum is free (setCamera cleared it; cleared again below) and holds the samples.
+    m_frame.uploadValue(makeFrame(m_camera, coarse, m_packed, uint32_t(m_passes)));
+    m_frame.bindUniform(BINDING_FRAME);
+    m_gpuScene->bind();
+    const std::vector<MapEstimate> estimates = m_photons ? m_photons->estimates() : std::vector<MapEstimate>{};
+    m_evenSum.clear();
+    for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
+        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, m_evenSum, estimates);
+    const std::vector<float> small = m_evenSum.download<float>(size_t(pixels) * 3);
+    m_evenSum.clear();
+    if (m_photons && m_photons->sppm()) m_photons->resetSppm();  // the coarse queries seeded radii
+    m_eye->stats().clear();
+    gl::setProfiler(nullptr);
+    Image out;
+    out.width = m_settings.width;
+    out.height = m_settings.height;
+    out.rgb.resize(size_t(out.width) * out.height * 3);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            const size_t from = 3 * (size_t(std::min(y / factor, coarse.height - 1)) * coarse.width +
+                                     size_t(std::min(x / factor, coarse.width - 1)));
+            std::copy_n(small.begin() + long(from), 3, out.rgb.begin() + long(3 * (size_t(y) * out.width + x)));
+        }
+    return out;
 }
 
 void Renderer::renderPass() {

@@ -84,6 +84,12 @@ public:
     // count they had, so PPPM's radius keeps shrinking across moves. A checkpoint holds
     // one camera's sums; the camera is the settings' again only if set so.
     void setCamera(const Camera& camera);
+    // The coarse first frame after a move: one sample per pixel at 1/factor of the
+    // resolution each way, estimated from the photon maps on the GPU (none traced),
+    // each sample filling its factor x factor block of the full-size image. Not part of
+    // the accumulation: the sums and SPPM's statistics are as setCamera() left them.
+    // Needs photon maps when the render uses photons (a pass first); SettingsError else.
+    Image preview(int factor);
     // The surface point under pixel (x, y) of the current camera (the ray through the
     // pixel's centre, on the CPU over the same BVH), in the render frame; none on a
     // miss or outside the image.

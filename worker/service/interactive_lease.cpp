@@ -1,5 +1,6 @@
 #include "service/interactive_lease.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -25,6 +26,32 @@ Camera cameraFor(const Scene& scene, const RenderSettings& settings, const api::
                                  c.cameraTransform ? c.cameraTransform : settings.cameraTransform);
     if (c.yfov) camera.yfov = float(*c.yfov);
     return camera;
+}
+
+// Every tile of a full-size image as one tile set (api/tile_set.h), on the CPU: the
+// coarse frame is small work next to its pass.
+std::string tileSetOf(const Image& image, uint32_t tileSize, uint32_t pass, uint32_t view) {
+    const uint32_t w = uint32_t(image.width), h = uint32_t(image.height);
+    const uint32_t across = api::tilesAcross(w, tileSize), down = api::tilesAcross(h, tileSize);
+    std::string out = api::encodeTileHeader({w, h, tileSize, pass, across * down, 0, view});
+    for (uint32_t ty = 0; ty < down; ++ty)
+        for (uint32_t tx = 0; tx < across; ++tx) {
+            const uint32_t tw = std::min(tileSize, w - tx * tileSize), th = std::min(tileSize, h - ty * tileSize);
+            out += api::encodeTileRecordHeader(tx, ty, tw, th);
+            const size_t start = out.size();
+            out.resize(start + api::tileDataBytes(tw, th), '\0');
+            auto* halfs = reinterpret_cast<unsigned char*>(out.data() + start);
+            size_t k = 0;
+            for (uint32_t y = 0; y < th; ++y)
+                for (uint32_t x = 0; x < tw; ++x)
+                    for (int c = 0; c < 3; ++c, ++k) {
+                        const float v = image.rgb[3 * (size_t(ty * tileSize + y) * w + tx * tileSize + x) + size_t(c)];
+                        const uint16_t half = api::floatToHalf(std::isfinite(v) ? v : 0.0f);
+                        halfs[2 * k] = uint8_t(half & 0xff);
+                        halfs[2 * k + 1] = uint8_t(half >> 8);
+                    }
+        }
+    return out;
 }
 
 }  // namespace
@@ -68,9 +95,11 @@ void runInteractiveLease(const api::Lease& lease, const Scene& scene, const Rend
         throwIfLeaseEnded(r, "camera");
         if (r.status == 200) {
             const api::InteractiveCamera c = api::InteractiveCamera::fromJson(r.json());
+            bool moved = false;
             if (c.version > view) {
                 renderer.setCamera(cameraFor(scene, settings, c));
                 view = c.version;
+                moved = true;
             }
             for (const auto& p : c.picks) {
                 const auto hit = renderer.pick(p.x, p.y);
@@ -80,6 +109,17 @@ void runInteractiveLease(const api::Lease& lease, const Scene& scene, const Rend
                     answer["hit"] = {file.x, file.y, file.z};
                 }
                 throwIfLeaseEnded(api.postPick(leaseId, answer), "pick");
+            }
+            // The coarse frame at once, then the camera again: a drag streams these.
+            if (moved && (!renderer.usesPhotons() || renderer.photonPasses() > 0)) {
+                const Image coarse = renderer.preview(options.previewFactor);
+                throwIfLeaseEnded(api.postFrame(leaseId, tileSetOf(coarse, uint32_t(options.tileSize), 0, uint32_t(view))),
+                                  "frame");
+                if (clock.nowMs() - lastBeat >= heartbeatMs) {
+                    keeper.keep({renderer.passes(), std::nullopt, std::nullopt, std::nullopt});
+                    lastBeat = clock.nowMs();
+                }
+                continue;
             }
         } else if (r.status != 204 && !refining) {
             waitUnlessStopped(clock, stop, 200);  // the server is away: do not spin

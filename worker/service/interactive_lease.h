@@ -5,9 +5,11 @@
 // restart the eye accumulation only (Renderer::setCamera: no photon re-trace, no
 // upload, no shader build); answer pending picks with the CPU pick ray; render one
 // pass; post the whole image as one frame whose tile set carries the camera version
-// (its view field); heartbeat. The first frame after a move is coarse by its one
-// sample per pixel and its photon-free pass (the resident maps serve it), and refines
-// pass by pass up to the settings' passes, where the worker idles on the camera poll.
+// (its view field); heartbeat. The first frame after a move is coarse: one sample per
+// 4x4 block (Renderer::preview, from the resident maps, pass 0 in its tile set), and
+// the camera is polled again before a full pass starts, so a drag streams coarse
+// frames; then the view refines pass by pass up to the settings' passes, where the
+// worker idles on the camera poll.
 // Never checkpointed: a worker taking over a dead one's lease starts afresh from the
 // lease's camera, the newest the client sent. Ends when the server says the lease is
 // over (the client cancelled, went idle or away) or the worker stops.
@@ -26,6 +28,7 @@ namespace pf::service {
 
 struct InteractiveOptions {
     int tileSize = 64;
+    int previewFactor = 4;  // the coarse first frame: 1/4 of the resolution each way
 };
 
 // Throws LeaseEnded when the lease is over (always: an interactive job has no result).

@@ -13,6 +13,7 @@
 #include "render/renderer.h"
 #include "render/settings_pose.h"
 #include "scene/camera_selection.h"
+#include "common/error.h"
 #include "scene/gltf_loader.h"
 #include "support/gpu_context.h"
 #include "support/test_paths.h"
@@ -182,6 +183,44 @@ TEST(CameraMove, ResetsSppmStatistics) {
     r.setCamera(selectCamera(scene, s.camera, 4.0f / 3.0f, movedCamera(scene)));
     EXPECT_EQ(seeded(), 0u);
     EXPECT_EQ(r.checkpoint().evenSum, std::vector<float>(size_t(s.width) * s.height * 3, 0.0f));
+}
+
+// The coarse first frame: at factor 1 it is exactly the first pass after the move
+// (same maps, same random numbers); at factor 4 every 4x4 block is one sample, about as
+// bright as the full image; it traces no photon and leaves the accumulation untouched.
+TEST(CameraMove, PreviewIsACoarseFirstPassOutsideTheAccumulation) {
+    test::gpuContext();
+    for (const char* estimator : {"progressive", "sppm"}) {
+        SCOPED_TRACE(estimator);
+        const RenderSettings s = small(estimator);
+        const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
+        const Camera moved = selectCamera(scene, s.camera, 4.0f / 3.0f, movedCamera(scene));
+        Renderer a(scene, s), b(scene, s);
+        render(a, 2);
+        render(b, 2);
+        EXPECT_THROW(Renderer(scene, s).preview(4), SettingsError);  // no maps yet
+        a.setCamera(moved);
+        b.setCamera(moved);
+        const uint64_t photons = a.stats().photonsEmitted;
+        const Image exact = a.preview(1);
+        const Image coarse = a.preview(4);
+        EXPECT_EQ(a.stats().photonsEmitted, photons);
+        EXPECT_EQ(a.passes(), 0);
+        const Image first = render(a, 1), without = render(b, 1);
+        EXPECT_EQ(exact.rgb, first.rgb) << "factor 1 is the first pass itself";
+        EXPECT_EQ(first.rgb, without.rgb) << "the previews left the accumulation as it was";
+        double sumCoarse = 0, sumFirst = 0;
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    const size_t i = size_t(3 * (y * s.width + x) + c);
+                    const size_t corner = size_t(3 * ((y / 4 * 4) * s.width + x / 4 * 4) + c);
+                    EXPECT_EQ(coarse.rgb[i], coarse.rgb[corner]);
+                    sumCoarse += coarse.rgb[i];
+                    sumFirst += first.rgb[i];
+                }
+        EXPECT_NEAR(sumCoarse / sumFirst, 1.0, 0.25);
+    }
 }
 
 // The pick ray hits what a brute-force search over every triangle hits, at the pixel's
