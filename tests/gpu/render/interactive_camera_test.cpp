@@ -5,6 +5,7 @@
 // per-pixel statistics start again; the pick ray finds what a brute-force search does.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -108,9 +109,10 @@ TEST_P(CameraMove, ConvergesToAFreshRenderAtTheNewCamera) {
     const double unmoved = blockDifference(before, fresh);
     std::printf("%s: moved vs fresh %.4f, two seeds %.4f, the unmoved view %.4f\n", GetParam(), moveError, noise,
                 unmoved);
-    EXPECT_LT(moveError, 2.0 * noise + 0.01) << "noise between seeds " << noise;
+    // The same seed: the eye paths are the fresh render's, the photon maps other passes'.
+    EXPECT_LT(moveError, noise) << "noise between seeds " << noise;
     // The test can fail: the view before the move is far from the moved one.
-    EXPECT_GT(unmoved, 2.0 * (2.0 * noise + 0.01)) << "noise between seeds " << noise;
+    EXPECT_GT(unmoved, 2.0 * noise) << "noise between seeds " << noise;
 }
 
 // Moved away and back, the render converges to a plain render of the first view.
@@ -130,7 +132,7 @@ TEST_P(CameraMove, MovedAndMovedBackConvergesToAPlainRender) {
     const double noise = blockDifference(otherSeed, reference);
     const double backError = blockDifference(back, reference);
     std::printf("%s: moved back vs plain %.4f, two seeds %.4f\n", GetParam(), backError, noise);
-    EXPECT_LT(backError, 2.0 * noise + 0.01) << "noise between seeds " << noise;
+    EXPECT_LT(backError, noise) << "noise between seeds " << noise;
 }
 
 INSTANTIATE_TEST_SUITE_P(Estimators, CameraMove, ::testing::Values("progressive", "sppm", "auto"));
@@ -195,18 +197,22 @@ TEST(CameraMove, PreviewIsACoarseFirstPassOutsideTheAccumulation) {
         const RenderSettings s = small(estimator);
         const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
         const Camera moved = selectCamera(scene, s.camera, 4.0f / 3.0f, movedCamera(scene));
-        Renderer a(scene, s), b(scene, s);
+        Renderer a(scene, s);
+        EXPECT_THROW(a.preview(4), SettingsError);  // no maps yet
         render(a, 2);
-        render(b, 2);
-        EXPECT_THROW(Renderer(scene, s).preview(4), SettingsError);  // no maps yet
         a.setCamera(moved);
-        b.setCamera(moved);
         const uint64_t photons = a.stats().photonsEmitted;
         const Image exact = a.preview(1);
         const Image coarse = a.preview(4);
         EXPECT_EQ(a.stats().photonsEmitted, photons);
         EXPECT_EQ(a.passes(), 0);
-        const Image first = render(a, 1), without = render(b, 1);
+        const Image first = render(a, 1);
+        // The same move again without previews: the same maps serve it (none was built
+        // since), the same random numbers. (Two renderers would differ in the order
+        // their photons were stored, which the GPU's atomics leave open.)
+        a.setCamera(moved);
+        const Image without = render(a, 1);
+        EXPECT_EQ(a.stats().photonsEmitted, photons);
         EXPECT_EQ(exact.rgb, first.rgb) << "factor 1 is the first pass itself";
         EXPECT_EQ(first.rgb, without.rgb) << "the previews left the accumulation as it was";
         double sumCoarse = 0, sumFirst = 0;
@@ -216,8 +222,10 @@ TEST(CameraMove, PreviewIsACoarseFirstPassOutsideTheAccumulation) {
                     const size_t i = size_t(3 * (y * s.width + x) + c);
                     const size_t corner = size_t(3 * ((y / 4 * 4) * s.width + x / 4 * 4) + c);
                     EXPECT_EQ(coarse.rgb[i], coarse.rgb[corner]);
-                    sumCoarse += coarse.rgb[i];
-                    sumFirst += first.rgb[i];
+                    // Clamped as a display clamps: 70 coarse samples may miss the small
+                    // emitter whose few pixels dominate an unclamped mean.
+                    sumCoarse += std::min(coarse.rgb[i], 1.0f);
+                    sumFirst += std::min(first.rgb[i], 1.0f);
                 }
         EXPECT_NEAR(sumCoarse / sumFirst, 1.0, 0.25);
     }
@@ -231,14 +239,17 @@ TEST(CameraMove, PickFindsTheSurfaceUnderThePixel) {
     const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
     Renderer r(scene, s);
     const Camera& c = r.camera();
-    int hits = 0;
-    for (auto [x, y] : {std::pair{20.0, 15.0}, std::pair{3.5, 27.25}, std::pair{36.0, 2.0}}) {
+    int hits = 0, misses = 0;
+    // The middle sees the box; the corners see past it, into nothing.
+    for (auto [x, y] : {std::pair{20.0, 15.0}, std::pair{14.25, 11.5}, std::pair{27.0, 19.75}, std::pair{0.5, 29.5},
+                        std::pair{39.5, 0.5}}) {
+        SCOPED_TRACE(std::to_string(x) + ", " + std::to_string(y));
         const auto hit = r.pick(x, y);
         const float tanHalf = std::tan(0.5f * c.yfov);
         const glm::vec3 dc = glm::normalize(glm::vec3(float(2 * x / s.width - 1) * tanHalf * 4.0f / 3.0f,
                                                       float(1 - 2 * y / s.height) * tanHalf, -1.0f));
         const glm::vec3 o(c.worldFromCamera[3]), d = glm::normalize(glm::vec3(c.worldFromCamera * glm::vec4(dc, 0)));
-        float best = 1e30f;  // the GPU's "no limit" (an infinite tmax would scale into NaN)
+        float best = 1e30f;  // the GPU's "no limit"
         const RayShear shear = makeRayShear(o, d);
         for (size_t t = 0; t + 2 < scene.positions.size(); t += 3) {
             TriangleHit h;
@@ -246,12 +257,17 @@ TEST(CameraMove, PickFindsTheSurfaceUnderThePixel) {
                                   best, h))
                 best = h.t;
         }
-        ASSERT_LT(best, 1e30f);  // the box is closed towards the camera's view
-        ASSERT_TRUE(hit.has_value());
+        ASSERT_EQ(hit.has_value(), best < 1e30f);
+        if (!hit) {
+            ++misses;
+            continue;
+        }
         EXPECT_NEAR(glm::length(*hit - o), best, 1e-4f * best);
+        EXPECT_NEAR(glm::dot(glm::normalize(*hit - o), d), 1.0f, 1e-5f) << "on the pixel's ray";
         ++hits;
     }
     EXPECT_EQ(hits, 3);
+    EXPECT_EQ(misses, 2);
     EXPECT_FALSE(r.pick(-1, 3).has_value());
     EXPECT_FALSE(r.pick(3, s.height).has_value());
 }
