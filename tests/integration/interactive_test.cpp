@@ -124,7 +124,9 @@ TEST(Interactive, MovesReachTheWorkerAndAnotherWorkerTakesOverFromTheLastCamera)
     // Frames of a view come in pass order, and never an older view after a newer one.
     for (size_t i = 1; i < seen.size(); ++i) {
         EXPECT_GE(seen[i].first, seen[i - 1].first);
-        if (seen[i].first == seen[i - 1].first) EXPECT_GT(seen[i].second, seen[i - 1].second);
+        if (seen[i].first == seen[i - 1].first) {
+            EXPECT_GT(seen[i].second, seen[i - 1].second);
+        }
     }
 
     // The worker dies; its lease expires and a second worker starts from camera 2.
