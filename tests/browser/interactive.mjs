@@ -126,6 +126,21 @@ async function main() {
       last.pass >= 4 && performance.now() - last.at > 300;
   }, view), 60000);
   await converged(0);
+  // The canvas shows the box: lit pixels, not a black or blank canvas.
+  const brightness = () => page.evaluate(() => {
+    const c = document.getElementById('live-canvas');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let sum = 0, lit = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const v = d[i] + d[i + 1] + d[i + 2];
+      sum += v;
+      if (v > 24) lit += 1;
+    }
+    return { mean: sum / (3 * c.width * c.height), lit: (4 * lit) / d.length };
+  });
+  const lit0 = await brightness();
+  await page.locator('#live-canvas').screenshot({ path: join(ARTIFACTS, 'interactive-start.png') });
+  check(lit0.mean > 5 && lit0.lit > 0.2, `the first view is lit (mean ${lit0.mean.toFixed(1)}, ${(100 * lit0.lit).toFixed(0)}% lit)`);
 
   // Watches the canvas: the time of the first input event on it and of the first
   // animation frame whose pixels differ from what was shown before the move.
@@ -166,7 +181,7 @@ async function main() {
       await page.mouse.move(cx, cy);
       await arm();  // the hover move above is not the move measured
       await page.mouse.down({ button: kind === 'pan' ? 'right' : 'left' });
-      await page.mouse.move(cx + (i % 2 ? -24 : 24), cy + 6, { steps: 4 });
+      await page.mouse.move(cx + (i % 2 ? -12 : 12), cy + 3, { steps: 4 });
       await page.mouse.up({ button: kind === 'pan' ? 'right' : 'left' });
     }
     const lat = await waitFor(`changed pixels after move ${i + 1} (${kind})`, () =>
@@ -177,6 +192,9 @@ async function main() {
     check(newest > view, `move ${i + 1} (${kind}): camera version ${newest}, pixels changed after ${(lat.changedAt - lat.moveAt).toFixed(0)} ms`);
     view = newest;
   }
+  await page.locator('#live-canvas').screenshot({ path: join(ARTIFACTS, 'interactive-moved.png') });
+  const moved = await brightness();
+  log(`after the moves: mean ${moved.mean.toFixed(1)}, ${(100 * moved.lit).toFixed(0)}% lit`);
   const sorted = [...latencies].sort((a, b) => a - b);
   const median = percentile(sorted, 50), p95 = percentile(sorted, 95);
   console.log(`INTERACTIVE LATENCY: move to changed canvas pixels over ${MOVES} moves at 320x240: ` +
