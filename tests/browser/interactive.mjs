@@ -1,8 +1,9 @@
 // The interactive preview (issue 15) in Debian's chromium, driven by playwright-core,
 // against the real photonfarm-server and a real worker (llvmpipe without a GPU), at
-// 320x240. Drags the canvas (orbit), right-drags (pan) and turns the wheel (dolly),
-// checks that the canvas pixels change after each move, and prints the latency from
-// the move (the first pointer or wheel event) to the first changed canvas pixels,
+// 320x240. Drags the canvas (orbit), right-drags (pan), turns the wheel (dolly) and
+// presses arrow keys (pan, shift: orbit), checks that the canvas pixels change after
+// each move, and prints the latency from the move (the first pointer, wheel or key
+// event) to the first changed canvas pixels,
 // median and p95 — printed, not asserted (timings on a shared machine). Then the pick
 // target, "render this view", the camera as JSON, and the end of the job.
 // Registered with CTest as Browser.Interactive (tests/CMakeLists.txt).
@@ -155,7 +156,7 @@ async function main() {
     const lat = { moveAt: null, changedAt: null, base: hashOf() };
     window.__lat = lat;
     const first = (e) => { if (lat.moveAt === null) lat.moveAt = e.timeStamp; };
-    for (const type of ['pointermove', 'wheel']) canvas.addEventListener(type, first, { capture: true, once: true });
+    for (const type of ['pointermove', 'wheel', 'keydown']) canvas.addEventListener(type, first, { capture: true, once: true });
     const tick = () => {
       if (lat.moveAt !== null && hashOf() !== lat.base) {
         lat.changedAt = performance.now();
@@ -172,8 +173,12 @@ async function main() {
   let view = 0;
   for (let i = 0; i < MOVES; ++i) {
     await arm();
-    const kind = ['orbit', 'pan', 'dolly'][i % 3];
-    if (kind === 'dolly') {
+    const kind = ['orbit', 'pan', 'dolly', 'keys'][i % 4];
+    if (kind === 'keys') {
+      await page.focus('#live-canvas');
+      await arm();
+      await page.keyboard.press(Math.floor(i / 4) % 2 ? 'ArrowLeft' : 'Shift+ArrowRight');  // pan, or orbit
+    } else if (kind === 'dolly') {
       await page.mouse.move(cx, cy);
       await arm();
       await page.mouse.wheel(0, i % 2 ? 120 : -120);

@@ -1,15 +1,17 @@
 // Issue 15: interactive jobs through the real server on loopback (SQLite store, HTTP).
 // With a real worker (child process, llvmpipe): the frames of a moved camera carry its
-// version and refine pass by pass; a killed worker's job is taken over by another from
-// the last camera. Driven by hand through the worker API: camera updates coalesce to
+// version and refine pass by pass; moved back, the job converges to its first view's
+// image; a killed worker's job is taken over by another from the last camera. Driven by hand through the worker API: camera updates coalesce to
 // the newest, frames carry their view, picks go to the worker and back, a change of
 // scene or settings is refused, interactive leases are not checkpointed, other clients
 // cannot see or steer the job, it counts against the client's limit, and an idle
 // client's job ends and frees its worker.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <future>
 #include <thread>
 
@@ -76,6 +78,47 @@ std::optional<Frame> nextFrame(httplib::Client& c, const std::string& job, uint3
     return f;
 }
 
+// A frame's pixels (linear RGB, row-major), decoded from its tile records.
+std::vector<float> pixelsOf(const Frame& f, uint32_t width, uint32_t height) {
+    std::vector<float> rgb(size_t(width) * height * 3, -1.0f);
+    api::TileSetHeader header;
+    std::vector<api::TileRecord> records;
+    std::string upload = f.body;
+    upload.replace(24, 4, 4, '\0');  // as the worker posted it: the server numbers the frames
+    const api::TileCheck check = api::checkTileSet(upload, width, height, 1u << 20, &header, &records, true);
+    EXPECT_TRUE(check) << check.message;
+    for (const api::TileRecord& r : records)
+        for (uint32_t y = 0; y < r.h; ++y)
+            for (uint32_t x = 0; x < r.w; ++x)
+                for (uint32_t c = 0; c < 3; ++c) {
+                    const size_t k = 3 * (size_t(y) * r.w + x) + c;
+                    const auto* p = reinterpret_cast<const unsigned char*>(r.data.data() + 2 * k);
+                    const size_t at = 3 * (size_t(r.ty * header.tileSize + y) * width + r.tx * header.tileSize + x) + c;
+                    rgb[at] = api::halfToFloat(uint16_t(p[0] | p[1] << 8));
+                }
+    return rgb;
+}
+
+// Mean absolute difference of 4x4 block means over the reference's mean (as
+// tests/gpu/render/interactive_camera_test.cpp measures): per-pixel eye noise mostly
+// averages out, a view that looks elsewhere does not.
+double blockDifference(const std::vector<float>& a, const std::vector<float>& reference, int width, int height) {
+    double diff = 0, sum = 0;
+    for (int by = 0; by + 4 <= height; by += 4)
+        for (int bx = 0; bx + 4 <= width; bx += 4)
+            for (int c = 0; c < 3; ++c) {
+                double ma = 0, mr = 0;
+                for (int y = by; y < by + 4; ++y)
+                    for (int x = bx; x < bx + 4; ++x) {
+                        ma += a[size_t(3 * (y * width + x) + c)];
+                        mr += reference[size_t(3 * (y * width + x) + c)];
+                    }
+                diff += std::abs(ma - mr);
+                sum += mr;
+            }
+    return diff / std::max(sum, 1e-12);
+}
+
 // Frames until one of `view` at pass `pass` (the view refined to its passes).
 std::optional<Frame> frameAt(httplib::Client& c, const std::string& job, uint32_t& after, uint32_t view, uint32_t pass,
                              std::vector<std::pair<uint32_t, uint32_t>>* seen = nullptr) {
@@ -129,17 +172,32 @@ TEST(Interactive, MovesReachTheWorkerAndAnotherWorkerTakesOverFromTheLastCamera)
         }
     }
 
-    // The worker dies; its lease expires and a second worker starts from camera 2.
+    // Moved back to where the worker's view started (its pose as the job reports it),
+    // the same job converges to the image of a plain render of that view: the first
+    // view's, before any move. Only the photon maps differ (later photon passes), so it
+    // is far nearer that image than the moved view is.
+    auto back = putCamera(*c, job, {{"cameraTransform", view["cameraTransform"]}, {"yfov", view["yfov"]}});
+    ASSERT_TRUE(back && back->status == 200);
+    EXPECT_EQ(test::body(back)["version"], 2);
+    auto movedBack = frameAt(*c, job, after, 2, 3);
+    ASSERT_TRUE(movedBack) << worker->log();
+    const std::vector<float> plain = pixelsOf(*still, 48, 36);
+    const double backError = blockDifference(pixelsOf(*movedBack, 48, 36), plain, 48, 36);
+    const double movedError = blockDifference(pixelsOf(*refined, 48, 36), plain, 48, 36);
+    std::printf("moved back vs the plain first view %.4f, the moved view vs it %.4f\n", backError, movedError);
+    EXPECT_LT(backError, 0.5 * movedError);
+
+    // The worker dies; its lease expires and a second worker starts from camera 3.
     auto again = putCamera(*c, job, {{"cameraTransform", movedPose(view, -0.15)}, {"yfov", 0.6}});
     ASSERT_TRUE(again && again->status == 200);
-    ASSERT_TRUE(frameAt(*c, job, after, 2, 3)) << worker->log();
+    ASSERT_TRUE(frameAt(*c, job, after, 3, 3)) << worker->log();
     worker->kill9();
     auto second = test::startWorker(server.url(), dir, "second", kWorker, {"--tile-size", "16"});
-    auto taken = frameAt(*c, job, after, 2, 3);
+    auto taken = frameAt(*c, job, after, 3, 3);
     ASSERT_TRUE(taken) << second->log();
     const nlohmann::json j = test::getJob(*c, job);
     EXPECT_EQ(j["state"], "running");
-    EXPECT_EQ(j["camera"]["version"], 2);
+    EXPECT_EQ(j["camera"]["version"], 3);
     EXPECT_GE(j["failures"].get<int>(), 1) << "the first lease expired";
 
     // Cancelled, the job frees the worker for the next job.
@@ -228,7 +286,13 @@ TEST(Interactive, CamerasCoalescePicksRoundTripAndOnlyTheCameraMoves) {
         return test::body(c->Post(("/api/v1/jobs/" + job + "/pick").c_str(), R"({"x": 24, "y": 18})", "application/json"));
     });
     nlohmann::json asked;
-    ASSERT_TRUE(waitFor([&] { return !(asked = test::body(w.camera(4)))["picks"].empty(); }, 5s));
+    // (204 until the client's pick has reached the server.)
+    ASSERT_TRUE(waitFor([&] {
+        auto r = w.camera(4);
+        if (!r || r->status != 200) return false;
+        asked = test::body(r);
+        return !asked["picks"].empty();
+    }, 5s));
     EXPECT_EQ(asked["picks"][0]["x"], 24.0);
     auto answered = w.http->Post(("/api/v1/leases/" + w.lease + "/pick").c_str(),
                                  nlohmann::json{{"id", asked["picks"][0]["id"]}, {"hit", {0.5, 1.0, -0.25}}}.dump(),
