@@ -3,9 +3,11 @@
 // 320x240. Drags the canvas (orbit), right-drags (pan), turns the wheel (dolly) and
 // presses arrow keys (pan, shift: orbit), checks that the canvas pixels change after
 // each move, and prints the latency from the move (the first pointer, wheel or key
-// event) to the first changed canvas pixels,
-// median and p95 — printed, not asserted (timings on a shared machine). Then the pick
-// target, "render this view", the camera as JSON, and the end of the job.
+// event) to the first canvas frame of the new view with changed pixels, median and
+// p95, for PHOTONFARM_MOVES moves from rest (each view has its passes first) and
+// PHOTONFARM_BUSY_MOVES moves made while the view refines (right after its first full
+// pass) — printed, not asserted (timings on a shared machine). Then the pick target,
+// "render this view", the camera as JSON, and the end of the job.
 // Registered with CTest as Browser.Interactive (tests/CMakeLists.txt).
 //
 //   PHOTONFARM_SERVER=build/server/photonfarm-server PHOTONFARM_BIN=build/worker/photonfarm \
@@ -31,6 +33,7 @@ const BIN = process.env.PHOTONFARM_BIN || join(repo, 'build/worker/photonfarm');
 const ARTIFACTS = process.env.PHOTONFARM_ARTIFACTS || join(repo, 'build', 'browser-artifacts');
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const MOVES = Number(process.env.PHOTONFARM_MOVES || 10);
+const BUSY_MOVES = Number(process.env.PHOTONFARM_BUSY_MOVES || 6);
 const CLIENT = 'live-client-token';
 const WORKER = 'live-worker-token';
 const started = Date.now();
@@ -144,7 +147,8 @@ async function main() {
   check(lit0.mean > 5 && lit0.lit > 0.2, `the first view is lit (mean ${lit0.mean.toFixed(1)}, ${(100 * lit0.lit).toFixed(0)}% lit)`);
 
   // Watches the canvas: the time of the first input event on it and of the first
-  // animation frame whose pixels differ from what was shown before the move.
+  // animation frame that shows a newer view with pixels that differ from what was shown
+  // before the move.
   const arm = () => page.evaluate(() => {
     const canvas = document.getElementById('live-canvas');
     const hashOf = () => {
@@ -153,12 +157,15 @@ async function main() {
       for (let i = 0; i < d.length; i += 4) h = Math.imul(h ^ (d[i] | (d[i + 1] << 8) | (d[i + 2] << 16)), 16777619);
       return h >>> 0;
     };
-    const lat = { moveAt: null, changedAt: null, base: hashOf() };
+    // Changed pixels of a newer view than the one shown: a refinement of the old view
+    // changes pixels too, and does not count.
+    const live = window.photonfarm.live;
+    const lat = { moveAt: null, changedAt: null, base: hashOf(), view: live.drawnView };
     window.__lat = lat;
     const first = (e) => { if (lat.moveAt === null) lat.moveAt = e.timeStamp; };
     for (const type of ['pointermove', 'wheel', 'keydown']) canvas.addEventListener(type, first, { capture: true, once: true });
     const tick = () => {
-      if (lat.moveAt !== null && hashOf() !== lat.base) {
+      if (lat.moveAt !== null && live.drawnView > lat.view && hashOf() !== lat.base) {
         lat.changedAt = performance.now();
         return;
       }
@@ -169,42 +176,83 @@ async function main() {
 
   const box = await page.locator('#live-canvas').boundingBox();
   const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
-  const latencies = [];
-  let view = 0;
-  for (let i = 0; i < MOVES; ++i) {
-    await arm();
+  // One move of kind orbit, pan, dolly or keys (by i); resolves to the latency from its
+  // first input event to the first animation frame with changed canvas pixels.
+  const move = async (i) => {
     const kind = ['orbit', 'pan', 'dolly', 'keys'][i % 4];
+    // Every other round of four goes back the other way: the camera stays on the box.
+    const sign = Math.floor(i / 4) % 2 ? -1 : 1;
     if (kind === 'keys') {
       await page.focus('#live-canvas');
       await arm();
-      await page.keyboard.press(Math.floor(i / 4) % 2 ? 'ArrowLeft' : 'Shift+ArrowRight');  // pan, or orbit
+      await page.keyboard.press(sign > 0 ? 'Shift+ArrowRight' : 'ArrowLeft');  // orbit, or pan
     } else if (kind === 'dolly') {
       await page.mouse.move(cx, cy);
       await arm();
-      await page.mouse.wheel(0, i % 2 ? 120 : -120);
+      await page.mouse.wheel(0, -120 * sign);
     } else {
       await page.mouse.move(cx, cy);
       await arm();  // the hover move above is not the move measured
       await page.mouse.down({ button: kind === 'pan' ? 'right' : 'left' });
-      await page.mouse.move(cx + (i % 2 ? -12 : 12), cy + 3, { steps: 4 });
+      await page.mouse.move(cx + 12 * sign, cy + 3 * sign, { steps: 4 });
       await page.mouse.up({ button: kind === 'pan' ? 'right' : 'left' });
     }
     const lat = await waitFor(`changed pixels after move ${i + 1} (${kind})`, () =>
       page.evaluate(() => (window.__lat.changedAt !== null ? window.__lat : null)), 30000, 10);
-    latencies.push(lat.changedAt - lat.moveAt);
+    return { kind, ms: lat.changedAt - lat.moveAt };
+  };
+  const summary = (ms) => {
+    const sorted = [...ms].sort((a, b) => a - b);
+    return { median: percentile(sorted, 50), p95: percentile(sorted, 95) };
+  };
+
+  // Moves from rest: each view has its passes before the next move.
+  const latencies = [];
+  let view = 0;
+  for (let i = 0; i < MOVES; ++i) {
+    const { kind, ms } = await move(i);
+    latencies.push(ms);
     await converged(view + 1);
     const newest = await page.evaluate(() => window.photonfarm.live.version);
-    check(newest > view, `move ${i + 1} (${kind}): camera version ${newest}, pixels changed after ${(lat.changedAt - lat.moveAt).toFixed(0)} ms`);
+    check(newest > view, `move ${i + 1} (${kind}): camera version ${newest}, pixels changed after ${ms.toFixed(0)} ms`);
     view = newest;
   }
-  await page.locator('#live-canvas').screenshot({ path: join(ARTIFACTS, 'interactive-moved.png') });
-  const moved = await brightness();
-  log(`after the moves: mean ${moved.mean.toFixed(1)}, ${(100 * moved.lit).toFixed(0)}% lit`);
-  const sorted = [...latencies].sort((a, b) => a - b);
-  const median = percentile(sorted, 50), p95 = percentile(sorted, 95);
+  const { median, p95 } = summary(latencies);
   console.log(`INTERACTIVE LATENCY: move to changed canvas pixels over ${MOVES} moves at 320x240: ` +
     `median ${median.toFixed(0)} ms, p95 ${p95.toFixed(0)} ms (all: ${latencies.map((l) => l.toFixed(0)).join(', ')})`);
-  writeFileSync(join(ARTIFACTS, 'interactive-latency.json'), JSON.stringify({ moves: MOVES, median, p95, latencies }));
+
+  // Moves while the view refines: each as soon as the current view's first full pass
+  // is drawn, with its other passes to come (the worker is in its second pass, which
+  // ends before the move is served), so no view converges in between.
+  const busy = [], passMs = [];
+  for (let i = 0; i < BUSY_MOVES; ++i) {
+    const current = await waitFor('every camera acknowledged', () => page.evaluate(() => {
+      const live = window.photonfarm.live;
+      return !live.sending && !live.dirty && live.version;
+    }), 30000, 5);
+    const firstPass = await waitFor(`view ${current}'s first full pass`, () => page.evaluate((v) => {
+      const log = window.photonfarm.live.log;
+      return log.find((f) => f.view === v && f.pass === 1);
+    }, current), 60000, 2);
+    const { kind, ms } = await move(MOVES + i);
+    busy.push(ms);
+    // The pass it waited for: from the view's first full frame to its second, if any.
+    const second = await page.evaluate((v) => window.photonfarm.live.log.find((f) => f.view === v && f.pass === 2), current);
+    if (second) passMs.push(second.at - firstPass.at);
+    log(`move ${MOVES + i + 1} (${kind}) while view ${current} refines: pixels changed after ${ms.toFixed(0)} ms`);
+  }
+  await converged(await page.evaluate(() => window.photonfarm.live.version));
+  const busyStats = summary(busy);
+  if (BUSY_MOVES > 0)
+    console.log(`INTERACTIVE LATENCY (moves while refining): over ${BUSY_MOVES} moves at 320x240: ` +
+      `median ${busyStats.median.toFixed(0)} ms, p95 ${busyStats.p95.toFixed(0)} ms ` +
+      `(all: ${busy.map((l) => l.toFixed(0)).join(', ')}; full passes took ${passMs.map((l) => l.toFixed(0)).join(', ')} ms)`);
+  writeFileSync(join(ARTIFACTS, 'interactive-latency.json'),
+    JSON.stringify({ moves: MOVES, median, p95, latencies, busyMoves: BUSY_MOVES, busy, busyStats, passMs }));
+  await page.locator('#live-canvas').screenshot({ path: join(ARTIFACTS, 'interactive-moved.png') });
+  const moved = await brightness();
+  // The moves go back and forth about the box: the last view still sees it lit.
+  check(moved.mean > 5 && moved.lit > 0.2, `the view after the moves is lit (mean ${moved.mean.toFixed(1)}, ${(100 * moved.lit).toFixed(0)}% lit)`);
 
   // Frames never mix views: the log's views never go back.
   const drawn = await page.evaluate(() => window.photonfarm.live.log);
