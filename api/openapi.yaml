@@ -274,8 +274,10 @@ paths:
         The stream of an interactive job: every tile of the image after the worker's latest
         pass, one TileSet whose header version is the frame number (ask for after=<it>
         next) and whose view is the camera version it was rendered at, so a client never
-        mixes two views. The first frame after a move is coarse (one sample per pixel,
-        estimated from the photon maps already on the GPU) and refines pass by pass. A
+        mixes two views. The first frame after a move is coarse (pass 0: one sample per
+        4x4 block, estimated from the photon maps already on the GPU, none traced) and the
+        frames after it refine pass by pass (pass 1, 2, ...; a move made while a pass runs
+        is served when that pass ends). A
         client that stops polling (min(--interactive-idle-seconds, 15) s) or stops moving
         the camera (--interactive-idle-seconds) ends the job: it is cancelled and its
         worker is free. Frames live in the server's memory only.
@@ -882,7 +884,7 @@ components:
       additionalProperties: false
       required: [cameraTransform, yfov, boundsMin, boundsMax]
       properties:
-        cameraTransform: {type: array, items: {type: number}, minItems: 16, maxItems: 16, description: 'the settings'' camera-to-world, file coordinates, column-major'}
+        cameraTransform: {type: array, items: {type: number}, minItems: 16, maxItems: 16, description: 'the worker''s starting camera-to-world (the settings'' camera; the newest camera when it took over a dead worker''s lease), file coordinates, column-major'}
         yfov: {type: number, description: radians}
         boundsMin: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: the scene's bounds in file coordinates}
         boundsMax: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
@@ -1117,7 +1119,8 @@ components:
         Header, 32 bytes: "PFT1", u32 width, u32 height, u32 tileSize (8..512), u32 pass,
         u32 count, u32 version (0 in an upload; the job's latest tile version in a reply),
         u32 view (the camera version an interactive job's frame was rendered at; 0 in every
-        other tile set). Then count records: u32 tx, u32 ty (tile column and row), u32 w,
+        other tile set). In an interactive frame, version is the frame number and pass 0
+        marks the coarse frame after a move. Then count records: u32 tx, u32 ty (tile column and row), u32 w,
         u32 h (tileSize, less in the last column and row), w*h*3 IEEE half floats (linear
         RGB radiance, row-major, top row first), zero bytes to a multiple of 4. Tile
         (tx, ty) covers pixels [tx*tileSize, tx*tileSize + w) x [ty*tileSize, ty*tileSize + h).

@@ -5,7 +5,7 @@
 // the newest, frames carry their view, picks go to the worker and back, a change of
 // scene or settings is refused, interactive leases are not checkpointed, other clients
 // cannot see or steer the job, it counts against the client's limit, and an idle
-// client's job ends and frees its worker.
+// client's job ends and frees its worker (also while it still polls frames).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -344,7 +344,15 @@ TEST(Interactive, CountsAgainstTheClientsLimitAndEndsWhenItsClientIsIdle) {
     auto hb = w.http->Post(("/api/v1/leases/" + w.lease + "/heartbeat").c_str(), R"({"passes": 1})", "application/json");
     EXPECT_EQ(test::body(hb).value("cancel", false), true);
     // The limit is free again.
-    EXPECT_EQ(test::statusAndCode(createInteractive(*c, scene)), "201");
+    auto next = createInteractive(*c, scene);
+    ASSERT_EQ(test::statusAndCode(next), "201");
+    // A client that keeps polling its frames but never moves is idle too: polled far
+    // more often than the timeout, the job still ends for want of a move.
+    const std::string polled = test::body(next)["id"];
+    EXPECT_TRUE(waitFor([&] {
+        c->Get(("/api/v1/jobs/" + polled + "/frame?wait=0").c_str());
+        return test::jobState(*c, polled) == "cancelled";
+    }, 10s));
 }
 
 }  // namespace
