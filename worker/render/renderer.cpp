@@ -1,9 +1,12 @@
 #include "render/renderer.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "bvh/bvh_builder.h"
+#include "bvh/bvh_traverse_reference.h"
 #include "common/error.h"
 #include "common/log.h"
 #include "gl/gpu_types.h"
@@ -94,6 +97,8 @@ Renderer::~Renderer() {
     if (gl::profiler() == &m_profiler) gl::setProfiler(nullptr);
 }
 
+// The frame's pass seeds the random streams: a photon pass's first eye pass for its
+// photons, the eye pass for the eye paths.
 void Renderer::uploadFrame(uint32_t passIndex) {
     m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, passIndex));
 }
@@ -123,6 +128,65 @@ void Renderer::measureFirstPass(PassWork work) {
     m_schedule.setPhotonWorkPerPhoton(photonWorkPerPhoton(work));
 }
 
+void Renderer::setCamera(const Camera& camera) {
+    m_camera = camera;
+    m_evenSum.clear();
+    m_oddSum.clear();
+    m_passes = 0;
+    m_evenSamples = m_oddSamples = 0;
+    if (m_photons && m_photons->sppm()) m_photons->resetSppm();
+    m_reuseMap = m_photons && m_photonPass >= 0 && !m_rebuildMap;
+}
+
+std::optional<glm::vec3> Renderer::pick(double x, double y) const {
+    if (!(x >= 0 && y >= 0 && x < m_settings.width && y < m_settings.height)) return std::nullopt;
+    // camera_rays.comp's ray through the pixel's centre instead of a jittered point.
+    const float tanHalf = std::tan(0.5f * m_camera.yfov), aspect = float(m_settings.width) / float(m_settings.height);
+    const float ndcX = float(2.0 * x / m_settings.width - 1.0), ndcY = float(1.0 - 2.0 * y / m_settings.height);
+    const glm::vec3 dirCamera = glm::normalize(glm::vec3(ndcX * tanHalf * aspect, ndcY * tanHalf, -1.0f));
+    const glm::vec3 origin(m_camera.worldFromCamera[3]);
+    const glm::vec3 direction = glm::normalize(glm::vec3(m_camera.worldFromCamera * glm::vec4(dirCamera, 0.0f)));
+    const gpu::GpuHit hit = traverseClosest(m_bvh, m_packed.triangles, origin, direction, 0.0f, 1e30f);
+    if (hit.triangle == NO_HIT) return std::nullopt;
+    return origin + hit.t * direction;
+}
+
+Image Renderer::preview(int factor) {
+    if (factor < 1) throw SettingsError("Renderer::preview(): factor must be at least 1");
+    if (m_photons && (m_photonPass < 0 || m_rebuildMap))
+        throw SettingsError("Renderer::preview(): no photon maps yet (render a pass first)");
+    RenderSettings coarse = m_settings;
+    coarse.width = std::max(1, m_settings.width / factor);
+    coarse.height = std::max(1, m_settings.height / factor);
+    const uint32_t pixels = uint32_t(coarse.width) * uint32_t(coarse.height);
+    gl::setProfiler(&m_profiler);
+    // The small image's frame: the same camera, pixel i of the coarse grid. The even
+    // sum is free (setCamera cleared it; cleared again below) and holds the samples.
+    m_frame.uploadValue(makeFrame(m_camera, coarse, m_packed, uint32_t(m_passes)));
+    m_frame.bindUniform(BINDING_FRAME);
+    m_gpuScene->bind();
+    const std::vector<MapEstimate> estimates = m_photons ? m_photons->estimates() : std::vector<MapEstimate>{};
+    m_evenSum.clear();
+    for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
+        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, m_evenSum, estimates);
+    const std::vector<float> small = m_evenSum.download<float>(size_t(pixels) * 3);
+    m_evenSum.clear();
+    if (m_photons && m_photons->sppm()) m_photons->resetSppm();  // the coarse queries seeded radii
+    m_eye->stats().clear();
+    gl::setProfiler(nullptr);
+    Image out;
+    out.width = m_settings.width;
+    out.height = m_settings.height;
+    out.rgb.resize(size_t(out.width) * out.height * 3);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            const size_t from = 3 * (size_t(std::min(y / factor, coarse.height - 1)) * coarse.width +
+                                     size_t(std::min(x / factor, coarse.width - 1)));
+            std::copy_n(small.begin() + long(from), 3, out.rgb.begin() + long(3 * (size_t(y) * out.width + x)));
+        }
+    return out;
+}
+
 void Renderer::renderPass() {
     gl::setProfiler(&m_profiler);
     m_gpuScene->bind();
@@ -131,8 +195,10 @@ void Renderer::renderPass() {
     bool odd = m_passes % 2 == 1;
     if (m_photons) {
         // Fresh photons with their own seed for every photon pass (progressive,
-        // consistent); each pass's maps serve the schedule's eye samples.
-        if (m_photonPass < 0 || m_samplesOnMap >= m_schedule.samplesOf(uint32_t(m_photonPass))) {
+        // consistent); each pass's maps serve the schedule's eye samples, and the first
+        // pass after setCamera() the maps on the GPU, spent or not.
+        const bool spent = m_photonPass < 0 || m_samplesOnMap >= m_schedule.samplesOf(uint32_t(m_photonPass));
+        if (spent && !m_reuseMap) {
             const uint32_t p = m_nextPhotonPass++;
             if (p == m_schedule.photonPasses()) m_schedule.addPhotonPass(m_photons->plannedEmitted(p));
             buildPhotonPass(p);
@@ -140,6 +206,7 @@ void Renderer::renderPass() {
         } else if (m_rebuildMap) {
             buildPhotonPass(uint32_t(m_photonPass));  // restored mid-map: the same map again
         }
+        m_reuseMap = false;
         estimates = m_photons->estimates();
         odd = m_photonPass % 2 == 1;  // the halves of the error estimate share no map
     }
@@ -278,7 +345,7 @@ RenderStats Renderer::stats() {
     m_profiler.collect();
     RenderStats s = m_stats;
     s.passes = m_passes;
-    s.photonPasses = m_photonPass + 1;
+    s.photonPasses = m_nextPhotonPass;
     s.eyeSamplesPerMap = m_photonPass >= 0 ? m_schedule.samplesOf(uint32_t(m_photonPass)) : 0;
     s.photonWorkPerPhoton = m_schedule.photonWorkPerPhoton();
     s.stages = m_profiler.stages();

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,7 +79,32 @@ public:
     ~Renderer();
 
     void renderPass();
+    // Eye passes accumulated for the current camera (the image's sample count).
     int passes() const { return m_passes; }
+    // Photon passes of the render (maps traced; one rebuilt after a restore counts
+    // once), whatever the camera did. Each serves one or more eye passes.
+    int photonPasses() const { return int(m_nextPhotonPass); }
+
+    // Interactive preview (issue 15): looks from `camera` at the scene already on the
+    // GPU. Restarts the eye accumulation only: the even/odd sums, the eye pass count and
+    // SPPM's per-pixel statistics (camera-dependent: each pixel's radius and flux belong
+    // to the surface point it sees). The BVH, the scene buffers, the shaders and the
+    // photon maps stay: the next pass estimates from the maps already built, tracing no
+    // photon (a fast first frame), and the passes after it follow the eye-sample
+    // schedule on with the photon pass count they had, so PPPM's radius keeps shrinking
+    // across moves. A checkpoint holds
+    // one camera's sums; the camera is the settings' again only if set so.
+    void setCamera(const Camera& camera);
+    // The coarse first frame after a move: one sample per pixel at 1/factor of the
+    // resolution each way, estimated from the photon maps on the GPU (none traced),
+    // each sample filling its factor x factor block of the full-size image. Not part of
+    // the accumulation: the sums and SPPM's statistics are as setCamera() left them.
+    // Needs photon maps when the render uses photons (a pass first); SettingsError else.
+    Image preview(int factor);
+    // The surface point under pixel (x, y) of the current camera (the ray through the
+    // pixel's centre, on the CPU over the same BVH), in the render frame; none on a
+    // miss or outside the image.
+    std::optional<glm::vec3> pick(double x, double y) const;
 
     Image image();                // mean of the passes so far, linear radiance
     DisplayImage displayImage();  // tone-mapped sRGB with the settings' exposure
@@ -136,6 +162,8 @@ private:
     bool m_rebuildMap = false;
     // Eye samples in each half of the image sum (the error estimate's weights).
     uint64_t m_evenSamples = 0, m_oddSamples = 0;
+    // setCamera(): the next pass estimates from the maps it has, even a spent one.
+    bool m_reuseMap = false;
 };
 
 }  // namespace pf
