@@ -1,0 +1,89 @@
+"""The test scene, built with bpy the way an artist would: a box of diffuse walls lit by
+two emissive panels and a small point light, a glass sphere, a metal sphere and a cube
+that moves over frames 1 to 3, seen by one camera. Small on purpose (tests/blender)."""
+
+import math
+
+import bpy
+
+FRAME_START, FRAME_END, FPS = 1, 3, 24
+
+
+def material(name, color, metallic=0.0, roughness=0.5, transmission=0.0, ior=1.5,
+             emission=None, strength=0.0):
+    m = bpy.data.materials.new(name)
+    m.use_nodes = True
+    bsdf = m.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*color, 1.0)
+    bsdf.inputs["Metallic"].default_value = metallic
+    bsdf.inputs["Roughness"].default_value = roughness
+    bsdf.inputs["Transmission Weight"].default_value = transmission
+    bsdf.inputs["IOR"].default_value = ior
+    if emission is not None:
+        bsdf.inputs["Emission Color"].default_value = (*emission, 1.0)
+        bsdf.inputs["Emission Strength"].default_value = strength
+    return m
+
+
+def add(obj, mat):
+    obj.data.materials.append(mat)
+    return obj
+
+
+def plane(name, location, rotation, size, mat):
+    bpy.ops.mesh.primitive_plane_add(size=size, location=location, rotation=rotation)
+    obj = bpy.context.active_object
+    obj.name = name
+    return add(obj, mat)
+
+
+def build():
+    """Replaces the open file's contents with the test scene; returns the scene."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    white = material("white", (0.75, 0.75, 0.75), roughness=0.9)
+    red = material("red", (0.7, 0.1, 0.1), roughness=0.9)
+    green = material("green", (0.1, 0.6, 0.15), roughness=0.9)
+    glass = material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5)
+    metal = material("gold", (1.0, 0.78, 0.34), metallic=1.0, roughness=0.05)
+    panel = material("panel", (1.0, 1.0, 1.0), emission=(1.0, 0.9, 0.8), strength=6.0)
+    blue = material("blue", (0.2, 0.3, 0.8), roughness=0.6)
+
+    # The box (Blender is Z up): floor, ceiling, back, left (red) and right (green).
+    plane("floor", (0, 0, 0), (0, 0, 0), 4, white)
+    plane("ceiling", (0, 0, 4), (math.pi, 0, 0), 4, white)
+    plane("back", (0, 2, 2), (math.pi / 2, 0, 0), 4, white)
+    plane("left", (-2, 0, 2), (0, math.pi / 2, 0), 4, red)
+    plane("right", (2, 0, 2), (0, -math.pi / 2, 0), 4, green)
+    # Two emissive panels just under the ceiling, facing down.
+    plane("panel.left", (-0.8, 0.3, 3.98), (math.pi, 0, 0), 0.8, panel)
+    plane("panel.right", (0.8, 0.3, 3.98), (math.pi, 0, 0), 0.8, panel)
+
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.6, location=(-0.8, 0.4, 0.6), segments=24, ring_count=12)
+    add(bpy.context.active_object, glass).name = "glass.sphere"
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.5, location=(0.9, 0.8, 0.5), segments=24, ring_count=12)
+    add(bpy.context.active_object, metal).name = "gold.sphere"
+
+    # The animated object: a cube sliding across the floor, keyed on every frame.
+    bpy.ops.mesh.primitive_cube_add(size=0.5, location=(0.0, -0.6, 0.25))
+    cube = add(bpy.context.active_object, blue)
+    cube.name = "moving.cube"
+    scene.frame_start, scene.frame_end = FRAME_START, FRAME_END
+    scene.render.fps, scene.render.fps_base = FPS, 1.0
+    for frame, x in ((FRAME_START, -0.6), (FRAME_END, 0.6)):
+        cube.location.x = x
+        cube.keyframe_insert("location", frame=frame)
+
+    bpy.ops.object.light_add(type="POINT", location=(0.0, -1.0, 3.0))
+    bpy.context.active_object.data.energy = 20.0  # watts; the exporter writes candela
+
+    bpy.ops.object.camera_add(location=(0.0, -7.0, 2.0), rotation=(math.pi / 2, 0.0, 0.0))
+    camera = bpy.context.active_object
+    camera.data.lens_unit = "FOV"
+    camera.data.angle = math.radians(50)
+    scene.camera = camera
+
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    scene.render.resolution_percentage = 100
+    scene.frame_set(FRAME_START)
+    return scene
