@@ -2,7 +2,9 @@
 (io_scene_gltf2): one .glb with cameras, punctual lights in the exporter's default
 "Standard" (physical, photometric) unit mode, which photonfarm divides by 683 lm/W like
 Blender's importer, emission strength (KHR_materials_emissive_strength), modifiers
-applied, animations, only what renders. Then glass is made solid (glb.make_glass_solid).
+applied, animations, only what renders. Then glass is made solid (glb.make_glass_solid)
+and the triangles put in one order (glb.sort_triangles), so that the same scene gives
+the same bytes in every Blender session.
 Runs on Blender's main thread: the exporter uses bpy."""
 
 import os
@@ -57,7 +59,7 @@ def export_scene(scene, path):
     notes = blender_warnings(scene)
     for name in glb.make_glass_solid(document):
         notes.append(f"material {name!r}: transmission exported as solid glass (KHR_materials_volume)")
-    data = glb.join(document, binary)
+    data = glb.join(document, glb.sort_triangles(document, binary))
     with open(path, "wb") as f:
         f.write(data)
     return data, document, notes

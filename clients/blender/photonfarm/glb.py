@@ -4,6 +4,8 @@ the JSON chunk, the camera's index, whether it animates, and glass made solid.""
 import json
 import struct
 
+import numpy as np
+
 GLB_MAGIC, JSON_CHUNK, BIN_CHUNK = 0x46546C67, 0x4E4F534A, 0x004E4942
 
 
@@ -42,6 +44,50 @@ def join(document, binary):
         binary = binary + b"\0" * (-len(binary) % 4)
         chunks += struct.pack("<2I", len(binary), BIN_CHUNK) + binary
     return struct.pack("<3I", GLB_MAGIC, 2, 12 + len(chunks)) + chunks
+
+
+INDEX_TYPES = {5121: np.uint8, 5123: np.uint16, 5125: np.uint32}
+
+
+def sort_triangles(document, binary):
+    """Blender's exporter writes a mesh's triangles in an order that can change from one
+    Blender session to the next (the same triangles, the same vertices), so an unchanged
+    scene would hash differently and be uploaded again. Each indexed triangle list is put
+    in one order: every triangle rotated to start at its lowest index (its winding kept),
+    then the triangles sorted. Triangle order means nothing to the renderer. Returns the
+    new BIN chunk."""
+    if binary is None:
+        return None
+    out = bytearray(binary)
+    views = document.get("bufferViews", [])
+    accessors = document.get("accessors", [])
+    users = {}
+    for accessor in accessors:
+        users[accessor.get("bufferView")] = users.get(accessor.get("bufferView"), 0) + 1
+    done = set()
+    for mesh in document.get("meshes", []):
+        for primitive in mesh.get("primitives", []):
+            index = primitive.get("indices")
+            if index is None or index in done or primitive.get("mode", 4) != 4:
+                continue
+            accessor = accessors[index]
+            view_index = accessor.get("bufferView")
+            dtype = INDEX_TYPES.get(accessor.get("componentType"))
+            if view_index is None or dtype is None or users.get(view_index) != 1 or "sparse" in accessor:
+                continue
+            view = views[view_index]
+            if view.get("buffer", 0) != 0 or view.get("byteStride") or accessor["count"] % 3:
+                continue
+            start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
+            count = accessor["count"]
+            triangles = np.frombuffer(out, dtype, count, start).reshape(-1, 3).copy()
+            rows = np.arange(len(triangles))[:, None]
+            turn = (np.argmin(triangles, axis=1)[:, None] + np.arange(3)[None, :]) % 3
+            triangles = triangles[rows, turn]
+            triangles = triangles[np.lexsort(triangles.T[::-1])]
+            out[start:start + triangles.nbytes] = triangles.tobytes()
+            done.add(index)
+    return bytes(out)
 
 
 def make_glass_solid(document):

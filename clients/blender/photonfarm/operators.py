@@ -4,6 +4,7 @@ scene's warnings, cancel, open the browser client. Submit exports on the main th
 
 import os
 import tempfile
+import urllib.parse
 
 import bpy
 
@@ -44,6 +45,15 @@ def plan(scene, document, animation):
                         "name": f"{name} frames {frames[0]}-{frames[-1]}", "labels": labels}}
 
 
+def check_online_access(url):
+    """Blender's "Allow Online Access" (Preferences > System) governs what extensions may
+    reach; a server on this machine is not online."""
+    host = urllib.parse.urlsplit(url).hostname or ""
+    if not bpy.app.online_access and host not in ("127.0.0.1", "localhost", "::1"):
+        raise api_client.FarmError("unreachable", f"Blender's Allow Online Access is off, so the add-on may not "
+                                                  f"reach {host}: turn it on in Preferences > System > Network")
+
+
 class PHOTONFARM_OT_submit(bpy.types.Operator):
     bl_idname = "photonfarm.submit"
     bl_label = "Submit to photonfarm"
@@ -61,6 +71,7 @@ class PHOTONFARM_OT_submit(bpy.types.Operator):
         prefs = preferences.get(context)
         try:
             client = api_client.Client(prefs.server_url, preferences.token(prefs))
+            check_online_access(client.url)
             out = output_dir(scene.name)
             data, document, notes = export.export_scene(scene, os.path.join(out, "scene.glb"))
             what = plan(scene, document, self.animation)

@@ -67,8 +67,8 @@ class Submission:
 
     # ---- The thread ----
 
-    def _post(self, kind, **data):
-        self.messages.put((kind, data))
+    def _post(self, what, /, **data):
+        self.messages.put((what, data))
 
     def _run(self):
         try:
@@ -91,11 +91,19 @@ class Submission:
         uploaded = scene is None
         if uploaded:
             scene = self.client.upload_scene(self.glb)
-        self._post("scene", scene=scene, uploaded=uploaded, bytes=len(self.glb) if uploaded else 0)
+        self._post("scene", scene=scene, warnings=self.relevant_warnings(scene),
+                   bytes=len(self.glb) if uploaded else 0)
         return scene
 
+    def relevant_warnings(self, scene):
+        """The scene's warnings that hold for this request. The server loads a scene at rest,
+        so an animated one warns that its animations are not applied; a request that gives
+        each frame its time (worker/scene/gltf_loader.cpp's "no time given") applies them."""
+        timed = self.plan["kind"] == "batch" or "time" in self.plan["request"].get("settings", {})
+        return [w for w in scene.get("warnings") or [] if not (timed and "no time given" in w)]
+
     def _accepted(self, scene):
-        warnings = scene.get("warnings") or []
+        warnings = self.relevant_warnings(scene)
         if not warnings or not self.confirm_warnings or scene["id"] in self.accepted_scenes:
             return not self._stop.is_set()
         self._post("confirm", warnings=warnings)

@@ -85,7 +85,7 @@ def tick():
 
 def _apply(status, kind, data):
     if kind == "scene":
-        status.warnings = list(data["scene"].get("warnings") or [])
+        status.warnings = data["warnings"]
         status.uploaded = data["bytes"]
     elif kind == "confirm":
         status.phase = "confirm"

@@ -1,0 +1,352 @@
+"""Blender.AddonSubmitsAndWatches: the add-on, installed from its zip into Blender as a
+Python module (bpy), submits a scene built in Blender (test_scene.py: glass, a metal,
+emissive panels, an animated cube) to a real photonfarm-server and `photonfarm worker`
+on loopback, and the results come back into bpy.data.images:
+
+  1. the current frame as a job: done, its EXR an image of the render size with a sane
+     mean, the preview image painted from the tiles equal to it within half floats;
+  2. the same scene again: nothing uploaded (the server's upload byte counter stays);
+  3. the frame range as a batch: every frame back as one image sequence, each frame equal
+     to `photonfarm render` of the exported file at that frame's time within noise, and
+     the cube's frames different from each other;
+  4. errors a person can act on: a wrong token, a server that is not there, a scene the
+     server refuses (its message shown), and a job cancelled from Blender.
+
+bpy.app.timers do not fire in a Python-module Blender (no event loop), so the test calls
+the add-on's timer callback (watch.tick) itself, as Blender's loop would.
+
+usage: submit_test.py SERVER_BINARY PHOTONFARM_BINARY ADDON_ZIP WORK_DIR"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import urllib.request
+
+CLIENT, WORKER = "blender-client", "blender-worker"
+PASSES, PHOTONS = 4, 20000
+TIMEOUT = 300  # seconds per submission on llvmpipe, with a shared machine's margin
+
+
+def expect(condition, message):
+    if not condition:
+        raise AssertionError(message)
+
+
+def wait_for(what, predicate, seconds=60, step=0.2):
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(step)
+    raise AssertionError(f"timed out after {seconds} s waiting for {what}")
+
+
+def start(args, log_path):
+    return subprocess.Popen(args, stdout=open(log_path, "wb"), stderr=subprocess.STDOUT, start_new_session=True)
+
+
+def stop(process):
+    if process.poll() is None:
+        os.killpg(process.pid, signal.SIGTERM)  # its own session: only what it started
+        try:
+            process.wait(20)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+
+
+def uploaded_bytes(url):
+    text = urllib.request.urlopen(url + "/metrics", timeout=10).read().decode()
+    for line in text.splitlines():
+        if line.startswith("photonfarm_upload_bytes_total"):
+            return float(line.split()[-1])
+    raise AssertionError("no photonfarm_upload_bytes_total in /metrics")
+
+
+class Blender:
+    """The add-on inside bpy: install, configure, submit, pump its timer."""
+
+    def __init__(self, zip_path):
+        import bpy
+        self.bpy = bpy
+        bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
+        self.package = next(name for name in bpy.context.preferences.addons.keys() if name.endswith("photonfarm"))
+        self.addon = sys.modules[self.package]
+        print(f"add-on installed as {self.package}")
+
+    def configure(self, url, token):
+        prefs = self.bpy.context.preferences.addons[self.package].preferences
+        prefs.server_url, prefs.token = url, token
+
+    def submit(self, animation=False, accept=True):
+        """Submits and pumps the timer until the submission is over; returns its Status."""
+        result = self.bpy.ops.photonfarm.submit(animation=animation)
+        expect(result == {"FINISHED"}, f"photonfarm.submit answered {result}")
+        return self.pump(accept)
+
+    def pump(self, accept=True, until=None):
+        watch = self.addon.watch
+        deadline = time.monotonic() + TIMEOUT
+        while time.monotonic() < deadline:
+            interval = watch.tick()
+            status = watch.current
+            if until and until(status):
+                return status
+            if status.phase == "confirm" and accept is True:
+                print("scene warnings, accepted:", status.warnings)
+                expect(status.line().startswith(f"the scene has {len(status.warnings)} warning"), status.line())
+                expect(self.bpy.ops.photonfarm.accept_warnings() == {"FINISHED"}, "accept_warnings")
+            if interval is None:
+                return status
+            time.sleep(interval)
+        raise AssertionError(f"the submission did not end in {TIMEOUT} s: {watch.current.line()}")
+
+
+def image_pixels(bpy, image):
+    import numpy as np
+    width, height = image.size
+    pixels = np.empty(width * height * 4, dtype=np.float32)
+    image.pixels.foreach_get(pixels)
+    return pixels.reshape(height, width, 4)[..., :3]
+
+
+def load_exr(bpy, path):
+    import numpy as np
+    image = bpy.data.images.load(path, check_existing=False)
+    try:
+        return np.array(image_pixels(bpy, image)), tuple(image.size)
+    finally:
+        bpy.data.images.remove(image)
+
+
+def relative_difference(a, b):
+    return float(abs(a - b).mean() / max(1e-6, float(b.mean())))
+
+
+class Paused:
+    """The worker stopped (SIGSTOP) while a submission uploads and queues, so that the
+    server's upload byte counter (scenes, and the worker's tiles and results) counts the
+    scene alone."""
+
+    def __init__(self, worker):
+        self.worker = worker
+
+    def __enter__(self):
+        os.killpg(self.worker.pid, signal.SIGSTOP)
+
+    def __exit__(self, *_):
+        os.killpg(self.worker.pid, signal.SIGCONT)
+
+
+def submit_counting_upload(blender, url, worker):
+    """Submits, and measures the bytes the server accepted until the job is queued."""
+    with Paused(worker):
+        before = uploaded_bytes(url)
+        expect(blender.bpy.ops.photonfarm.submit() == {"FINISHED"}, "photonfarm.submit")
+        blender.pump(until=lambda s: s.link is not None or not s.active)
+        counted = uploaded_bytes(url) - before
+    return blender.pump(), counted
+
+
+def check_job(blender, url, worker):
+    bpy = blender.bpy
+    status, counted = submit_counting_upload(blender, url, worker)
+    expect(status.phase == "finished" and status.state == "done", f"the job ended {status.line()} {status.messages}")
+    expect(status.uploaded > 0, "the first submission uploads the scene")
+    expect(counted == status.uploaded == os.path.getsize(status.scene_path), f"the server counted {counted} bytes")
+    expect(status.passes == PASSES and status.passes_total == PASSES, f"progress {status.passes}/{status.passes_total}")
+    expect(status.link and status.link.endswith("#job=" + status.submission.id), f"browser link {status.link}")
+    expect(len(status.images) == 1, f"images {status.images}")
+    image = bpy.data.images[status.images[0]]
+    expect(tuple(image.size) == (64, 48), f"the image is {tuple(image.size)}")
+    result = image_pixels(bpy, image)
+    mean = float(result.mean())
+    expect(0.01 < mean < 50 and bool((result >= 0).all()), f"the image's mean {mean}")
+    preview = image_pixels(bpy, bpy.data.images[blender.addon.watch.PREVIEW_IMAGE])
+    expect(relative_difference(preview, result) < 2e-3, "the preview (tiles) adds up to the EXR")
+    print(f"job {status.submission.id}: {status.line()}, mean {mean:.4f}, uploaded {status.uploaded} bytes")
+
+    # The unchanged scene again: the server has it, so nothing is uploaded.
+    again, counted = submit_counting_upload(blender, url, worker)
+    expect(again.phase == "finished" and again.state == "done", f"the second job ended {again.line()}")
+    expect(again.uploaded == 0 and counted == 0, f"the second submission uploaded {counted} bytes")
+    expect(again.submission.scene_id == status.submission.scene_id, "the same export, the same hash")
+    print(f"second job {again.submission.id}: uploaded nothing, scene {again.submission.scene_id[:12]}")
+    return status.submission.scene_id
+
+
+FRESH_SESSION = """
+import hashlib, os, sys, zipfile
+sys.path[:0] = [sys.argv[1], sys.argv[2]]
+zipfile.ZipFile(sys.argv[3]).extractall(sys.argv[2])
+import test_scene
+from photonfarm import export
+data, _, _ = export.export_scene(test_scene.build(), os.path.join(sys.argv[2], "scene.glb"))
+print("scene", hashlib.sha256(data).hexdigest(), flush=True)
+os._exit(0)
+"""
+
+
+def check_fresh_session(zip_path, work, scene_id):
+    """Another Blender session that builds the same scene exports the same bytes (the
+    exporter's triangle order alone varies between sessions; the add-on fixes it), so
+    reopening Blender and submitting again uploads nothing either."""
+    folder = os.path.join(work, "fresh-session")
+    run = subprocess.run([sys.executable, "-c", FRESH_SESSION, os.path.dirname(os.path.abspath(__file__)), folder,
+                          zip_path], capture_output=True, text=True, timeout=TIMEOUT)
+    hashes = [line.split()[1] for line in run.stdout.splitlines() if line.startswith("scene ")]
+    expect(hashes == [scene_id], f"a fresh session exported {hashes}, this one {scene_id}: {run.stderr[-2000:]}")
+    print("a fresh Blender session exports the same scene to the same bytes")
+
+
+def check_batch(blender, photonfarm, work):
+    bpy = blender.bpy
+    status = blender.submit(animation=True)
+    expect(status.phase == "finished" and status.state == "done", f"the batch ended {status.line()} {status.messages}")
+    frames = status.submission.plan["frames"]
+    expect(frames == [1, 2, 3] and sorted(status.frames_done) == frames, f"frames {status.frames_done}")
+    sequence = bpy.data.images[status.images[0]]
+    expect(len(status.images) == 1 and sequence.source == "SEQUENCE", "the frames are one image sequence")
+    renders = []
+    for frame in frames:
+        path = status.submission.frame_path(frame)
+        got, size = load_exr(bpy, path)
+        expect(size == (64, 48), f"frame {frame} is {size}")
+        # The same file, settings and frame time through `photonfarm render`.
+        settings = dict(status.settings, time=frame / 24.0, animation=-1)
+        settings_path = os.path.join(work, f"settings-{frame}.json")
+        with open(settings_path, "w") as f:
+            json.dump(settings, f)
+        reference = os.path.join(work, f"reference-{frame}.exr")
+        subprocess.run([photonfarm, "render", status.scene_path, "--settings", settings_path, "-o", reference,
+                        "--quiet"], check=True, timeout=TIMEOUT)
+        want, _ = load_exr(bpy, reference)
+        difference = relative_difference(got, want)
+        print(f"frame {frame}: mean {got.mean():.4f}, `photonfarm render` {want.mean():.4f}, "
+              f"mean relative difference {difference:.5f}")
+        expect(difference < 0.02, f"frame {frame} differs from `photonfarm render` by {difference}")
+        renders.append(got)
+    moved = relative_difference(renders[0], renders[-1])
+    expect(moved > 0.01, f"the cube's first and last frames differ by only {moved}")
+    print(f"batch {status.submission.id}: {status.line()}; first and last frames differ by {moved:.4f}")
+
+
+def check_errors(blender, url, port_file_of_nothing):
+    from_addon = blender.addon
+    scene = blender.bpy.context.scene
+    blender.configure(url, "not-the-token")
+    status = blender.submit()
+    expect(status.phase == "error" and "client token" in status.messages[-1], f"wrong token: {status.messages}")
+    print("wrong token:", status.messages[-1])
+
+    blender.configure("http://127.0.0.1:" + port_file_of_nothing, CLIENT)
+    status = blender.submit()
+    expect(status.phase == "error" and "unreachable" in status.messages[-1], f"no server: {status.messages}")
+    print("no server:", status.messages[-1])
+
+    # A scene the server refuses, through the add-on's own submission path.
+    blender.configure(url, CLIENT)
+    client = from_addon.api_client.Client(url, CLIENT)
+    plan = {"kind": "job", "frames": [1], "width": 8, "height": 8, "request": {"settings": {}}}
+    broken = b"glTF" + (2).to_bytes(4, "little") + (28).to_bytes(4, "little") + b"\x08\0\0\0JSON{\"x\":1}"
+    refused = from_addon.submission.Submission(client, broken, plan, "/nonexistent", "frame", True, set())
+    from_addon.watch.start(from_addon.watch.Status(refused, []))
+    status = blender.pump()
+    expect(status.phase == "error" and "refused the scene" in status.messages[-1], f"refused: {status.messages}")
+    print("refused scene:", status.messages[-1])
+
+    # Cancelled from Blender while it renders.
+    scene.photonfarm.passes_from_samples = False
+    scene.photonfarm.passes = 100000
+    expect(blender.bpy.ops.photonfarm.submit() == {"FINISHED"}, "submit")
+    blender.pump(until=lambda s: s.passes >= 1)
+    expect(blender.bpy.ops.photonfarm.cancel() == {"FINISHED"}, "cancel")
+    status = blender.pump()
+    expect(status.phase == "finished" and status.state == "cancelled", f"cancelled: {status.line()}")
+    expect(any("cancelled" in m for m in status.messages), f"cancel messages {status.messages}")
+    print("cancelled:", status.line())
+    scene.photonfarm.passes_from_samples = True
+
+
+def check_warnings(blender):
+    """A scene the renderer will not carry whole: Blender's coat becomes
+    KHR_materials_clearcoat, which photonfarm ignores and says so. The add-on shows the
+    server's warning and waits; declined, nothing is queued; accepted, it renders, and the
+    same scene is not asked about again."""
+    bpy = blender.bpy
+    bpy.data.materials["blue"].node_tree.nodes["Principled BSDF"].inputs["Coat Weight"].default_value = 0.5
+    expect(bpy.ops.photonfarm.submit() == {"FINISHED"}, "submit")
+    status = blender.pump(accept=False, until=lambda s: s.phase == "confirm" or not s.active)
+    expect(status.phase == "confirm", f"no confirmation asked: {status.line()}")
+    expect(any("clearcoat" in w for w in status.warnings), f"the server's warnings {status.warnings}")
+    print("warnings shown:", status.warnings)
+    expect(bpy.ops.photonfarm.cancel() == {"FINISHED"}, "cancel (decline)")
+    status = blender.pump(accept=False)
+    expect(status.phase == "finished" and status.state == "discarded" and status.link is None,
+           f"declined: {status.line()}")
+    status = blender.submit(accept=True)
+    expect(status.state == "done", f"accepted: {status.line()} {status.messages}")
+    expect(bpy.ops.photonfarm.submit() == {"FINISHED"}, "submit")
+    status = blender.pump(accept=False, until=lambda s: s.phase == "confirm")
+    expect(status.phase == "finished" and status.state == "done", f"asked again: {status.line()}")
+    print("accepted warnings are not asked about again for the same scene")
+
+
+def main():
+    server_bin, photonfarm_bin, zip_path, work = sys.argv[1:5]
+    os.makedirs(work, exist_ok=True)
+    port_file = os.path.join(work, "port")
+    server = start([server_bin, "--data", os.path.join(work, "data"), "--port", "0", "--port-file", port_file,
+                    "--client-token", CLIENT, "--worker-token", WORKER, "--lease-seconds", "30"],
+                   os.path.join(work, "server.log"))
+    worker = None
+    try:
+        wait_for("the server's port", lambda: os.path.exists(port_file) and open(port_file).read().strip(), 30)
+        url = "http://127.0.0.1:" + open(port_file).read().strip()
+        worker = start([photonfarm_bin, "worker", "--server", url, "--token", WORKER, "--name", "blender-worker",
+                        "--cache-dir", os.path.join(work, "cache"), "--poll-seconds", "1"],
+                       os.path.join(work, "worker.log"))
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import test_scene
+        scene = test_scene.build()
+        scene.eevee.taa_render_samples = PASSES  # passes follow the engine's samples
+        blender = Blender(zip_path)
+        blender.configure(url, CLIENT)
+        scene.photonfarm.photons_auto = False
+        scene.photonfarm.photons = PHOTONS
+        scene_id = check_job(blender, url, worker)
+        check_fresh_session(zip_path, work, scene_id)
+        check_batch(blender, photonfarm_bin, work)
+        check_errors(blender, url, "9")  # port 9 (discard): nothing listens on loopback
+        check_warnings(blender)
+        print("PASS")
+    except BaseException:
+        for name in ("server.log", "worker.log"):
+            path = os.path.join(work, name)
+            if os.path.exists(path):
+                print(f"---- {name} (tail) ----", file=sys.stderr)
+                print(open(path, errors="replace").read()[-4000:], file=sys.stderr)
+        raise
+    finally:
+        if worker:
+            stop(worker)
+        stop(server)
+
+
+if __name__ == "__main__":
+    # bpy's module build can crash in its own teardown after the glTF exporter ran (seen
+    # with bpy 4.2.23): leave without it, with the test's own exit status.
+    code = 0
+    try:
+        main()
+    except BaseException:
+        import traceback
+        traceback.print_exc()
+        code = 1
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
