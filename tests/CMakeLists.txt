@@ -53,6 +53,9 @@ endforeach()
 # Hosts lost and found: tests/farm (label farm).
 add_subdirectory(farm)
 
+# The Blender add-on in bpy: tests/blender (labels integration, blender).
+add_subdirectory(blender)
+
 if(PHOTONFARM_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -55,6 +55,7 @@ function setupToken() {
     setToken($('token').value.trim());
     state();
     jobs.refresh();
+    watchLinkedJob();
   });
 }
 
@@ -137,9 +138,23 @@ setupUpload({
   onError: showError,
 });
 
+// A link to one job, /#job=job_0123456789abcdef (the Blender add-on's "Open in
+// Browser"), opens it in the watch view once a token is saved.
+async function watchLinkedJob() {
+  const id = new URLSearchParams(location.hash.slice(1)).get('job');
+  if (!id || !tokenSaved()) return;
+  try {
+    watch.watch(await api.job(id));
+  } catch (err) {
+    showError(`Job ${id}: ${describeError(err)}`);
+  }
+}
+
 setupToken();
 setupForm();
 if (tokenSaved()) jobs.refresh();
 else $('token').focus();
+watchLinkedJob();
+window.addEventListener('hashchange', watchLinkedJob);
 // For tests and the console: the view's state.
 window.photonfarm = { watch, jobs, jobBody };
