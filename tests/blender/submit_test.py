@@ -26,6 +26,7 @@ import time
 import urllib.request
 
 CLIENT, WORKER = "blender-client", "blender-worker"
+SOURCE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 PASSES, PHOTONS = 4, 20000
 TIMEOUT = 300  # seconds per submission on llvmpipe, with a shared machine's margin
 
@@ -176,36 +177,51 @@ def check_job(blender, url, worker):
     expect(again.uploaded == 0 and counted == 0, f"the second submission uploaded {counted} bytes")
     expect(again.submission.scene_id == status.submission.scene_id, "the same export, the same hash")
     print(f"second job {again.submission.id}: uploaded nothing, scene {again.submission.scene_id[:12]}")
-    return status.submission.scene_id
 
 
 FRESH_SESSION = """
-import hashlib, os, sys, zipfile
-sys.path[:0] = [sys.argv[1], sys.argv[2]]
-zipfile.ZipFile(sys.argv[3]).extractall(sys.argv[2])
-import test_scene
-from photonfarm import export
-data, _, _ = export.export_scene(test_scene.build(), os.path.join(sys.argv[2], "scene.glb"))
-print("scene", hashlib.sha256(data).hexdigest(), flush=True)
-os._exit(0)
+import os, runpy, sys
+sys.path.insert(0, sys.argv[1])
+import bpy, test_scene
+scene = test_scene.build()
+bpy.ops.extensions.package_install_files(filepath=sys.argv[2], repo="user_default", enable_on_install=True)
+scene.eevee.taa_render_samples = int(sys.argv[5])
+scene.photonfarm.photons_auto, scene.photonfarm.photons = False, int(sys.argv[6])
+sys.argv = ["blender", "--", "--server", sys.argv[3], "--token", sys.argv[4]]
+try:
+    runpy.run_path(os.environ["SUBMIT_HEADLESS"], run_name="__main__")
+    code = 0
+except SystemExit as e:
+    code = e.code if isinstance(e.code, int) else 2
+sys.stdout.flush()
+os._exit(code)
 """
 
 
-def check_fresh_session(zip_path, work, scene_id):
-    """Another Blender session that builds the same scene exports the same bytes (the
-    exporter's triangle order alone varies between sessions; the add-on fixes it), so
-    reopening Blender and submitting again uploads nothing either."""
-    folder = os.path.join(work, "fresh-session")
-    run = subprocess.run([sys.executable, "-c", FRESH_SESSION, os.path.dirname(os.path.abspath(__file__)), folder,
-                          zip_path], capture_output=True, text=True, timeout=TIMEOUT)
-    hashes = [line.split()[1] for line in run.stdout.splitlines() if line.startswith("scene ")]
-    expect(hashes == [scene_id], f"a fresh session exported {hashes}, this one {scene_id}: {run.stderr[-2000:]}")
-    print("a fresh Blender session exports the same scene to the same bytes")
+def check_fresh_session(zip_path, work, url):
+    """Blender opened again, the add-on installed afresh (new user folders), the same
+    scene built, and submitted the way the README says for a headless Blender
+    (clients/blender/submit_headless.py): the job is done and nothing is uploaded — the
+    exporter's triangle order alone varies between sessions, and the add-on fixes it."""
+    user = os.path.join(work, "fresh-user")
+    env = dict(os.environ, SUBMIT_HEADLESS=os.path.join(SOURCE, "clients", "blender", "submit_headless.py"),
+               BLENDER_USER_RESOURCES=user, BLENDER_USER_CONFIG=os.path.join(user, "config"),
+               BLENDER_USER_SCRIPTS=os.path.join(user, "scripts"),
+               BLENDER_USER_EXTENSIONS=os.path.join(user, "extensions"),
+               BLENDER_USER_DATAFILES=os.path.join(user, "datafiles"))
+    run = subprocess.run([sys.executable, "-c", FRESH_SESSION, os.path.dirname(os.path.abspath(__file__)), zip_path,
+                          url, CLIENT, str(PASSES), str(PHOTONS)],
+                         capture_output=True, text=True, timeout=TIMEOUT, env=env, cwd=work)
+    lines = [line for line in run.stdout.splitlines() if line.startswith("photonfarm: ")]
+    expect(run.returncode == 0, f"submit_headless.py exited {run.returncode}: {lines} {run.stderr[-3000:]}")
+    expect("photonfarm: the server has this scene already: nothing uploaded" in lines, f"uploaded: {lines}")
+    expect(any(line.startswith("photonfarm: frame 1 ") for line in lines), f"no frame: {lines}")
+    print("a fresh Blender session, headless: " + "; ".join(line[12:] for line in lines[-3:]))
 
 
 def check_batch(blender, photonfarm, work):
     bpy = blender.bpy
-    status = blender.submit(animation=True)
+    status = blender.addon.headless.run(animation=True, accept_warnings=True)
     expect(status.phase == "finished" and status.state == "done", f"the batch ended {status.line()} {status.messages}")
     frames = status.submission.plan["frames"]
     expect(frames == [1, 2, 3] and sorted(status.frames_done) == frames, f"frames {status.frames_done}")
@@ -318,8 +334,8 @@ def main():
         blender.configure(url, CLIENT)
         scene.photonfarm.photons_auto = False
         scene.photonfarm.photons = PHOTONS
-        scene_id = check_job(blender, url, worker)
-        check_fresh_session(zip_path, work, scene_id)
+        check_job(blender, url, worker)
+        check_fresh_session(zip_path, work, url)
         check_batch(blender, photonfarm_bin, work)
         check_errors(blender, url, "9")  # port 9 (discard): nothing listens on loopback
         check_warnings(blender)

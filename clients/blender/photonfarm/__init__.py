@@ -16,7 +16,7 @@ bl_info = {
 
 import bpy  # noqa: E402
 
-from . import operators, panel, preferences, properties, watch  # noqa: E402
+from . import headless, operators, panel, preferences, properties, watch  # noqa: E402, F401
 
 _CLASSES = (preferences.PhotonfarmPreferences, properties.PhotonfarmSceneSettings,
             *operators.CLASSES, panel.PHOTONFARM_PT_render)

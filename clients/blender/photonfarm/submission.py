@@ -216,7 +216,7 @@ class Submission:
             elif name == "progress":
                 self._post("progress", passes=data.get("passes", 0), passes_total=data.get("passesTotal", 0),
                            error_estimate=None, eta=pace.eta(data),
-                           counts=data.get("counts", {}))
+                           counts=data.get("counts", {}), state=data.get("state"))
                 job = running[0]
                 if job:  # the live frame's tiles
                     canvas = canvases.setdefault(job, tile_set.new_canvas(self.plan["width"], self.plan["height"]))

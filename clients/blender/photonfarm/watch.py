@@ -87,6 +87,8 @@ def _apply(status, kind, data):
     if kind == "scene":
         status.warnings = data["warnings"]
         status.uploaded = data["bytes"]
+        status.messages.append(f"uploaded the scene ({data['bytes']} bytes)" if data["bytes"]
+                               else "the server has this scene already: nothing uploaded")
     elif kind == "confirm":
         status.phase = "confirm"
     elif kind == "queued":
@@ -99,6 +101,7 @@ def _apply(status, kind, data):
         status.passes, status.passes_total = data["passes"], data["passes_total"]
         status.error_estimate, status.eta = data["error_estimate"], data["eta"]
         status.counts = data.get("counts", status.counts)
+        status.state = data.get("state") or status.state  # a batch's progress carries its state
     elif kind == "preview":
         _show_preview(data["pixels"])
     elif kind == "frame":
