@@ -107,6 +107,60 @@ class Blender:
         raise AssertionError(f"the submission did not end in {TIMEOUT} s: {watch.current.line()}")
 
 
+class LayoutProbe:
+    """Blender's UILayout exists only while Blender draws a window, which a Python-module
+    Blender never does. This stands in for it while the add-on's panel and status bar
+    draw, and checks that every property, operator and icon they name exists in bpy
+    (a misspelt one would fail only in front of an artist). Keeps the labels drawn."""
+
+    def __init__(self, bpy):
+        self.bpy, self.labels, self.operators = bpy, [], []
+        self.icons = set(bpy.types.UILayout.bl_rna.functions["label"].parameters["icon"].enum_items.keys())
+
+    def _icon(self, icon):
+        expect(icon in self.icons, f"no icon {icon!r}")
+
+    def box(self):
+        return self
+
+    def row(self, align=False):
+        return self
+
+    def column(self, align=False):
+        return self
+
+    def label(self, text="", icon="NONE"):
+        self._icon(icon)
+        self.labels.append(text)
+
+    def prop(self, data, name, **options):
+        expect(name in data.bl_rna.properties.keys(), f"{type(data).__name__} has no property {name!r}")
+
+    def operator(self, idname, text="", icon="NONE"):
+        self._icon(icon)
+        module, name = idname.split(".")
+        properties = getattr(getattr(self.bpy.ops, module), name).get_rna_type().properties.keys()
+        self.operators.append(idname)
+
+        class Properties:
+            def __setattr__(self, key, value):
+                expect(key in properties, f"{idname} has no property {key!r}")
+
+        return Properties()
+
+
+def draw_panel(blender):
+    """The Render properties panel and the status bar as they draw now: (labels, operators)."""
+    bpy = blender.bpy
+    panel_class = bpy.types.PHOTONFARM_PT_render
+    probe = LayoutProbe(bpy)
+    panel = type("Drawn", (), {"layout": probe, "draw_status": panel_class.draw_status})()
+    panel_class.draw(panel, bpy.context)
+    bar = type("Bar", (), {"layout": probe})()
+    blender.addon.watch.draw_status_bar(bar, bpy.context)
+    return probe.labels, probe.operators
+
+
 def image_pixels(bpy, image):
     import numpy as np
     width, height = image.size
@@ -170,6 +224,9 @@ def check_job(blender, url, worker):
     preview = image_pixels(bpy, bpy.data.images[blender.addon.watch.PREVIEW_IMAGE])
     expect(relative_difference(preview, result) < 2e-3, "the preview (tiles) adds up to the EXR")
     print(f"job {status.submission.id}: {status.line()}, mean {mean:.4f}, uploaded {status.uploaded} bytes")
+    labels, operators = draw_panel(blender)
+    expect(status.line() in labels and "photonfarm.open_browser" in operators, f"the panel: {labels} {operators}")
+    expect(any("solid glass" in text for text in labels), f"the panel lists the add-on's notes: {labels}")
 
     # The unchanged scene again: the server has it, so nothing is uploaded.
     again, counted = submit_counting_upload(blender, url, worker)
@@ -300,6 +357,9 @@ def check_warnings(blender):
     expect(status.phase == "confirm", f"no confirmation asked: {status.line()}")
     expect(any("clearcoat" in w for w in status.warnings), f"the server's warnings {status.warnings}")
     print("warnings shown:", status.warnings)
+    labels, operators = draw_panel(blender)
+    expect(status.warnings[0] in labels and "photonfarm.accept_warnings" in operators, f"the panel: {labels}")
+    expect("photonfarm: " + status.line() in labels, f"the status bar: {labels}")
     expect(bpy.ops.photonfarm.cancel() == {"FINISHED"}, "cancel (decline)")
     status = blender.pump(accept=False)
     expect(status.phase == "finished" and status.state == "discarded" and status.link is None,
