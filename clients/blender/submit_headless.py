@@ -5,7 +5,7 @@ add-on installed (README.md):
         --server http://127.0.0.1:8080 [--token T] [--animation] [--accept-warnings]
 
 The token may come from $PHOTONFARM_CLIENT_TOKEN instead. The frames land in
-//photonfarm/<scene>/frame_####.exr beside the .blend. Exit status 0 when every frame
+//photonfarm/<scene>/<job or batch id>/frame_####.exr beside the .blend. Exit status 0 when every frame
 is done, 1 otherwise, 2 for bad arguments or a missing add-on."""
 
 import argparse

@@ -284,6 +284,8 @@ def check_batch(blender, photonfarm, work):
     expect(frames == [1, 2, 3] and sorted(status.frames_done) == frames, f"frames {status.frames_done}")
     sequence = bpy.data.images[status.images[0]]
     expect(len(status.images) == 1 and sequence.source == "SEQUENCE", "the frames are one image sequence")
+    folder = os.path.dirname(status.submission.frame_path(frames[0]))
+    expect(os.path.dirname(bpy.path.abspath(sequence.filepath)) == folder, f"the sequence reads {sequence.filepath}")
     renders = []
     for frame in frames:
         path = status.submission.frame_path(frame)

@@ -75,6 +75,9 @@ class PHOTONFARM_OT_submit(bpy.types.Operator):
             out = output_dir(scene.name)
             data, document, notes = export.export_scene(scene, os.path.join(out, "scene.glb"))
             what = plan(scene, document, self.animation)
+            if scene.camera and "camera" not in what["request"]["settings"]:
+                notes.append(f"the scene camera {scene.camera.name!r} was not exported (disabled in renders?): "
+                             "photonfarm takes the file's first camera or frames the scene itself")
         except (api_client.FarmError, ValueError, RuntimeError) as e:
             self.report({"ERROR"}, str(e))
             return {"CANCELLED"}

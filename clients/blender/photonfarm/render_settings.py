@@ -30,7 +30,7 @@ def settings(scene, camera_index):
         "passes": blender_samples(scene) if own.passes_from_samples else own.passes,
         "seed": own.seed,
         "maxDepth": own.max_depth,
-        "exposure": scene.view_settings.exposure,
+        "exposure": min(20.0, max(-20.0, scene.view_settings.exposure)),  # the schema's range
         "photons": "auto" if own.photons_auto else own.photons,
         "estimator": own.estimator,
         "targetError": own.target_error,

@@ -22,7 +22,8 @@ FINISHED_BATCH = ("done", "failed", "cancelled", "partial")
 class Submission:
     """plan: {"kind": "job"|"batch", "request": the JobCreate/BatchCreate body without its
     scene, "frames": Blender frame numbers in frame order, "width", "height"};
-    out_dir: where the EXRs go, named <stem>_<frame:04d>.exr (an image sequence)."""
+    out_dir: where the EXRs go, as <job or batch id>/<stem>_<frame:04d>.exr (an image
+    sequence of its own for each submission)."""
 
     def __init__(self, client, glb, plan, out_dir, stem, confirm_warnings, accepted_scenes):
         self.client, self.glb, self.plan = client, glb, plan
@@ -63,7 +64,8 @@ class Submission:
                 return
 
     def frame_path(self, frame):
-        return os.path.join(self.out_dir, f"{self.stem}_{frame:04d}.exr")
+        """Known once queued (the id names the folder)."""
+        return os.path.join(self.out_dir, self.id, f"{self.stem}_{frame:04d}.exr")
 
     # ---- The thread ----
 
@@ -74,7 +76,7 @@ class Submission:
         try:
             scene = self._scene()
             if not self._accepted(scene):
-                self._post("finished", state="discarded", message="not submitted: the scene's warnings were declined")
+                self._post("finished", state="discarded", message="not submitted: cancelled before it was queued")
                 return
             queued = self._queue(scene["id"])
             if self.plan["kind"] == "job":
@@ -193,8 +195,8 @@ class Submission:
             if job["state"] == "failed":
                 self._post("note", message=f"frame {frame} failed: {job.get('error') or 'no reason given'}")
             return
-        os.makedirs(self.out_dir, exist_ok=True)
         path = self.frame_path(frame)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
         with open(path + ".part", "wb") as f:
             f.write(self.client.result_exr(job_id))
         os.replace(path + ".part", path)

@@ -63,7 +63,7 @@ def start(status):
     current = status
     status.submission.start()
     if not bpy.app.timers.is_registered(tick):
-        bpy.app.timers.register(tick, first_interval=0.1)
+        bpy.app.timers.register(tick, first_interval=0.1, persistent=True)  # on across File > Open
 
 
 def tick():
