@@ -311,7 +311,6 @@ def check_batch(blender, photonfarm, work):
 
 
 def check_errors(blender, url, port_file_of_nothing):
-    from_addon = blender.addon
     scene = blender.bpy.context.scene
     blender.configure(url, "not-the-token")
     status = blender.submit()
@@ -323,15 +322,17 @@ def check_errors(blender, url, port_file_of_nothing):
     expect(status.phase == "error" and "unreachable" in status.messages[-1], f"no server: {status.messages}")
     print("no server:", status.messages[-1])
 
-    # A scene the server refuses, through the add-on's own submission path.
+    # A scene the server refuses: every mesh disabled in renders, so the export (which
+    # takes only what renders) has no triangles.
     blender.configure(url, CLIENT)
-    client = from_addon.api_client.Client(url, CLIENT)
-    plan = {"kind": "job", "frames": [1], "width": 8, "height": 8, "request": {"settings": {}}}
-    broken = b"glTF" + (2).to_bytes(4, "little") + (28).to_bytes(4, "little") + b"\x08\0\0\0JSON{\"x\":1}"
-    refused = from_addon.submission.Submission(client, broken, plan, "/nonexistent", "frame", True, set())
-    from_addon.watch.start(from_addon.watch.Status(refused, []))
-    status = blender.pump()
-    expect(status.phase == "error" and "refused the scene" in status.messages[-1], f"refused: {status.messages}")
+    meshes = [obj for obj in scene.objects if obj.type == "MESH"]
+    for obj in meshes:
+        obj.hide_render = True
+    status = blender.submit()
+    for obj in meshes:
+        obj.hide_render = False
+    expect(status.phase == "error" and "refused the scene" in status.messages[-1]
+           and "no triangles" in status.messages[-1], f"refused: {status.messages}")
     print("refused scene:", status.messages[-1])
 
     # Cancelled from Blender while it renders.
