@@ -19,7 +19,7 @@ skip() { echo "SKIP: $*" >&2; exit 77; }
 
 python=$(command -v python3.11 || command -v python3 || true)
 [[ -n $python ]] || skip "no python3 to run bpy $bpy (it needs CPython 3.11)"
-version=$("$python" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+version=$("$python" -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null || echo unknown)
 [[ $version == 3.11 ]] || skip "bpy $bpy is built for CPython 3.11 only; $python is $version"
 "$python" -c 'import venv, ensurepip' 2>/dev/null || skip "$python has no venv module (apt install python3-venv)"
 

@@ -50,13 +50,19 @@ def export_scene(scene, path):
     """Writes the scene's .glb to path; returns (its bytes, the glTF document, notes)."""
     os.makedirs(os.path.dirname(path), exist_ok=True)
     raw_path = path + ".exported.glb"
-    result = bpy.ops.export_scene.gltf(filepath=raw_path, **EXPORT_OPTIONS)
+    # Options a later exporter renamed or dropped are left out (and said), not fatal.
+    known = bpy.ops.export_scene.gltf.get_rna_type().properties.keys()
+    options = {k: v for k, v in EXPORT_OPTIONS.items() if k in known}
+    missing = sorted(set(EXPORT_OPTIONS) - set(options))
+    result = bpy.ops.export_scene.gltf(filepath=raw_path, **options)
     if "FINISHED" not in result:
         raise RuntimeError(f"Blender's glTF exporter did not finish ({result})")
     with open(raw_path, "rb") as f:
         document, binary = glb.split(f.read())
     os.remove(raw_path)
     notes = blender_warnings(scene)
+    if missing:
+        notes.append("this Blender's glTF exporter lacks the options " + ", ".join(missing) + " (its defaults used)")
     for name in glb.make_glass_solid(document):
         notes.append(f"material {name!r}: transmission exported as solid glass (KHR_materials_volume)")
     data = glb.join(document, glb.sort_triangles(document, binary))
