@@ -375,6 +375,18 @@ def check_warnings(blender):
     print("accepted warnings are not asked about again for the same scene")
 
 
+def check_token_not_saved(blender, work):
+    """The token is an add-on preference: a .blend saved now (uncompressed) holds the
+    scene's photonfarm settings but not the token."""
+    path = os.path.join(work, "shot.blend")
+    expect(blender.bpy.ops.wm.save_as_mainfile(filepath=path, compress=False) == {"FINISHED"}, "save the .blend")
+    with open(path, "rb") as f:
+        data = f.read()
+    expect(CLIENT.encode() not in data, "the client token is in the saved .blend")
+    expect(b"photonfarm" in data, "the scene's photonfarm settings are saved with it")
+    print(f"the saved .blend ({len(data)} bytes) holds the scene's settings, not the token")
+
+
 def main():
     server_bin, photonfarm_bin, zip_path, work = sys.argv[1:5]
     os.makedirs(work, exist_ok=True)
@@ -387,7 +399,8 @@ def main():
         wait_for("the server's port", lambda: os.path.exists(port_file) and open(port_file).read().strip(), 30)
         url = "http://127.0.0.1:" + open(port_file).read().strip()
         worker = start([photonfarm_bin, "worker", "--server", url, "--token", WORKER, "--name", "blender-worker",
-                        "--cache-dir", os.path.join(work, "cache"), "--poll-seconds", "1"],
+                        "--cache-dir", os.path.join(work, "cache"), "--poll-seconds", "1",
+                        "--tile-size", "24"],  # 3 x 2 tiles of 64 x 48, the last column cut
                        os.path.join(work, "worker.log"))
         sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
         import test_scene
@@ -402,6 +415,7 @@ def main():
         check_batch(blender, photonfarm_bin, work)
         check_errors(blender, url, "9")  # port 9 (discard): nothing listens on loopback
         check_warnings(blender)
+        check_token_not_saved(blender, work)
         print("PASS")
     except BaseException:
         for name in ("server.log", "worker.log"):
