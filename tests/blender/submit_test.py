@@ -72,8 +72,14 @@ class Blender:
     """The add-on inside bpy: install, configure, submit, pump its timer."""
 
     def __init__(self, zip_path):
+        import addon_utils
         import bpy
         self.bpy = bpy
+        # Blender's own extension validator (what `blender --command extension validate` runs).
+        validator = next(os.path.join(p, "bl_pkg", "cli", "blender_ext.py") for p in addon_utils.paths()
+                         if os.path.exists(os.path.join(p, "bl_pkg", "cli", "blender_ext.py")))
+        checked = subprocess.run([sys.executable, validator, "validate", zip_path], capture_output=True, text=True)
+        expect(checked.returncode == 0 and "Success" in checked.stdout, f"the zip: {checked.stdout} {checked.stderr}")
         bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
         self.package = next(name for name in bpy.context.preferences.addons.keys() if name.endswith("photonfarm"))
         self.addon = sys.modules[self.package]
