@@ -35,6 +35,7 @@ class Submission:
         self.messages = queue.Queue()
         self.id = None  # the job or batch, once queued
         self._go, self._stop = threading.Event(), threading.Event()
+        self._queued = threading.Lock()  # one of cancel() and _queue() asks the server to cancel
         self._thread = threading.Thread(target=self._run, name="photonfarm submission", daemon=True)
 
     # ---- Called from the main thread ----
@@ -51,9 +52,11 @@ class Submission:
     def cancel(self):
         """Before queueing: stop here. After: ask the server (its own short thread, so the
         UI does not wait); the event stream then says cancelled."""
-        self._stop.set()
-        self._go.set()
-        if self.id:
+        with self._queued:
+            self._stop.set()
+            self._go.set()
+            queued = self.id is not None
+        if queued:
             threading.Thread(target=self._cancel_on_server, daemon=True).start()
 
     def drain(self):
@@ -80,7 +83,7 @@ class Submission:
                 return
             queued = self._queue(scene["id"])
             if self.plan["kind"] == "job":
-                self._watch_job(queued["id"], self.plan["frames"][0], True)
+                self._watch_job(queued["id"], self.plan["frames"][0])
             else:
                 self._watch_batch(queued)
         except api_client.FarmError as e:
@@ -119,10 +122,12 @@ class Submission:
             queued = self.client.create_job(body, key)
         else:
             queued = self.client.create_batch(body, key)
-        self.id = queued["id"]
         jobs = [queued["id"]] if self.plan["kind"] == "job" else queued.get("jobs", [])
         self._post("queued", id=queued["id"], jobs=jobs, link=self.client.browser_link(jobs[0]) if jobs else None)
-        if self._stop.is_set():  # cancelled while the request was on its way
+        with self._queued:
+            self.id = queued["id"]
+            stopped = self._stop.is_set()
+        if stopped:  # cancelled while the request was on its way
             self._cancel_on_server()
         return queued
 
@@ -160,7 +165,7 @@ class Submission:
             failures += 1
             time.sleep(min(8.0, 0.5 * 2 ** failures))
 
-    def _watch_job(self, job_id, frame, with_tiles):
+    def _watch_job(self, job_id, frame):
         canvas = tile_set.new_canvas(self.plan["width"], self.plan["height"])
         pace = _Pace()
         version = [0]
@@ -170,7 +175,7 @@ class Submission:
             if name == "progress":
                 self._post("progress", passes=data.get("passes", 0), passes_total=data.get("passesTotal", 0),
                            error_estimate=data.get("errorEstimate"), eta=pace.eta(data))
-            elif name == "tiles" and with_tiles:
+            elif name == "tiles":
                 self._paint(job_id, canvas, version)
             elif name == "state":
                 state[0] = data.get("state")
