@@ -37,8 +37,15 @@ install() {
 }
 if ! install 2>/dev/null; then
   echo "bpy-venv: downloading bpy $bpy and what it needs into $wheels (once)" >&2
-  if ! log=$("$python" -m pip download --disable-pip-version-check --quiet --only-binary=:all: --no-deps \
+  # The venv's own pip (ensurepip): Debian's python3 has no pip without python3-pip.
+  if ! log=$("$venv/bin/python" -m pip download --disable-pip-version-check --quiet --only-binary=:all: --no-deps \
                --index-url https://pypi.org/simple --dest "$wheels" "bpy==$bpy" "${deps[@]}" 2>&1); then
+    # Offline, pip says "no matching distribution" too: a network failure is an error, not a skip.
+    if grep -qiE "NewConnectionError|ConnectTimeout|ProxyError|Max retries exceeded|name resolution|Network is unreachable" <<<"$log"; then
+      echo "$log" >&2
+      echo "bpy-venv: could not download bpy $bpy from PyPI (no network?); the Blender test needs it once" >&2
+      exit 1
+    fi
     if grep -qiE "no matching distribution|could not find a version" <<<"$log"; then
       skip "PyPI has no bpy $bpy wheel for this platform ($(uname -sm), Python $version)"
     fi
