@@ -4,7 +4,8 @@ emissive panels, an animated cube) to a real photonfarm-server and `photonfarm w
 on loopback, and the results come back into bpy.data.images:
 
   1. the current frame as a job: done, its EXR an image of the render size with a sane
-     mean, the preview image painted from the tiles equal to it within half floats;
+     mean, equal to `photonfarm render` of the exported file at the frame's time within
+     noise, the preview image painted from the tiles equal to it within half floats;
   2. the same scene again: nothing uploaded (the server's upload byte counter stays);
   3. the frame range as a batch: every frame back as one image sequence, each frame equal
      to `photonfarm render` of the exported file at that frame's time within noise, and
@@ -213,7 +214,24 @@ def submit_counting_upload(blender, url, worker):
     return blender.pump(), counted
 
 
-def check_job(blender, url, worker):
+def compare_with_render(bpy, photonfarm, work, status, got, frame, extra):
+    """The same exported file, settings and frame time through `photonfarm render`: the
+    frame that came back into Blender equals it within noise."""
+    settings = dict(status.settings, time=frame / 24.0, **extra)
+    settings_path = os.path.join(work, f"settings-{status.submission.id}-{frame}.json")
+    with open(settings_path, "w") as f:
+        json.dump(settings, f)
+    reference = os.path.join(work, f"reference-{status.submission.id}-{frame}.exr")
+    subprocess.run([photonfarm, "render", status.scene_path, "--settings", settings_path, "-o", reference,
+                    "--quiet"], check=True, timeout=TIMEOUT)
+    want, _ = load_exr(bpy, reference)
+    difference = relative_difference(got, want)
+    print(f"{status.submission.id} frame {frame}: mean {got.mean():.4f}, `photonfarm render` {want.mean():.4f}, "
+          f"mean relative difference {difference:.5f}")
+    expect(difference < 0.02, f"frame {frame} differs from `photonfarm render` by {difference}")
+
+
+def check_job(blender, url, worker, photonfarm, work):
     bpy = blender.bpy
     status, counted = submit_counting_upload(blender, url, worker)
     expect(status.phase == "finished" and status.state == "done", f"the job ended {status.line()} {status.messages}")
@@ -229,6 +247,8 @@ def check_job(blender, url, worker):
     expect(0.01 < mean < 50 and bool((result >= 0).all()), f"the image's mean {mean}")
     preview = image_pixels(bpy, bpy.data.images[blender.addon.watch.PREVIEW_IMAGE])
     expect(relative_difference(preview, result) < 2e-3, "the preview (tiles) adds up to the EXR")
+    expect(status.settings.get("time") == 1 / 24.0, f"the current frame's time {status.settings.get('time')}")
+    compare_with_render(bpy, photonfarm, work, status, result, 1, {})
     print(f"job {status.submission.id}: {status.line()}, mean {mean:.4f}, uploaded {status.uploaded} bytes")
     labels, operators = draw_panel(blender)
     expect(status.line() in labels and "photonfarm.open_browser" in operators, f"the panel: {labels} {operators}")
@@ -297,19 +317,7 @@ def check_batch(blender, photonfarm, work):
         path = status.submission.frame_path(frame)
         got, size = load_exr(bpy, path)
         expect(size == (64, 48), f"frame {frame} is {size}")
-        # The same file, settings and frame time through `photonfarm render`.
-        settings = dict(status.settings, time=frame / 24.0, animation=-1)
-        settings_path = os.path.join(work, f"settings-{frame}.json")
-        with open(settings_path, "w") as f:
-            json.dump(settings, f)
-        reference = os.path.join(work, f"reference-{frame}.exr")
-        subprocess.run([photonfarm, "render", status.scene_path, "--settings", settings_path, "-o", reference,
-                        "--quiet"], check=True, timeout=TIMEOUT)
-        want, _ = load_exr(bpy, reference)
-        difference = relative_difference(got, want)
-        print(f"frame {frame}: mean {got.mean():.4f}, `photonfarm render` {want.mean():.4f}, "
-              f"mean relative difference {difference:.5f}")
-        expect(difference < 0.02, f"frame {frame} differs from `photonfarm render` by {difference}")
+        compare_with_render(bpy, photonfarm, work, status, got, frame, dict(animation=-1))
         renders.append(got)
     moved = relative_difference(renders[0], renders[-1])
     expect(moved > 0.01, f"the cube's first and last frames differ by only {moved}")
@@ -416,7 +424,7 @@ def main():
         blender.configure(url, CLIENT)
         scene.photonfarm.photons_auto = False
         scene.photonfarm.photons = PHOTONS
-        check_job(blender, url, worker)
+        check_job(blender, url, worker, photonfarm_bin, work)
         check_fresh_session(zip_path, work, url)
         check_batch(blender, photonfarm_bin, work)
         check_errors(blender, url, "9")  # port 9 (discard): nothing listens on loopback

@@ -372,6 +372,20 @@ async function main() {
     }
   }
 
+  // A link to one job, /#job=ID (the Blender add-on's "Open in Browser"), opens that job
+  // in the watch view of a page of its own (the token is in localStorage), its canvas
+  // painted from the job's tiles; a new hash switches to the job it names.
+  const linked = await context.newPage();
+  linked.on('pageerror', (e) => consoleErrors.push(`linked page error: ${e.message}`));
+  await linked.goto(`${url}/#job=${job1}`);
+  await waitFor('the linked job in the watch view', async () => (await linked.getAttribute('#watch', 'data-job')) === job1);
+  await waitFor('the linked job\'s tiles', async () => Number(await linked.getAttribute('#view-canvas', 'data-frames')) > 0, 20000);
+  check((await linked.textContent('#job-stats [data-stat=passes]')).trim() === '4 / 4', `/#job=${job1} opens job 1, done`);
+  await linked.evaluate((id) => { location.hash = `job=${id}`; }, job3);
+  await waitFor('the hash\'s job', async () => (await linked.getAttribute('#watch', 'data-job')) === job3);
+  check(true, `a new hash (#job=${job3}) watches job 3`);
+  await linked.close();
+
   // Keyboard: the viewport takes focus and zooms with "+".
   await page.focus('#viewport');
   await page.keyboard.press('+');
