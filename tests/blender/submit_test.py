@@ -11,7 +11,8 @@ on loopback, and the results come back into bpy.data.images:
      to `photonfarm render` of the exported file at that frame's time within noise, and
      the cube's frames different from each other;
   4. errors a person can act on: a wrong token, a server that is not there, a scene the
-     server refuses (its message shown), and a job cancelled from Blender.
+     server refuses (its message shown), a job cancelled from Blender and one cancelled
+     through the API while Blender watches.
 
 bpy.app.timers do not fire in a Python-module Blender (no event loop), so the test calls
 the add-on's timer callback (watch.tick) itself, as Blender's loop would.
@@ -359,6 +360,18 @@ def check_errors(blender, url, port_file_of_nothing):
     expect(status.phase == "finished" and status.state == "cancelled", f"cancelled: {status.line()}")
     expect(any("cancelled" in m for m in status.messages), f"cancel messages {status.messages}")
     print("cancelled:", status.line())
+
+    # Cancelled elsewhere (the browser client, the API) while Blender watches: said too.
+    expect(blender.bpy.ops.photonfarm.submit() == {"FINISHED"}, "submit")
+    status = blender.pump(until=lambda s: s.passes >= 1)
+    request = urllib.request.Request(f"{url}/api/v1/jobs/{status.submission.id}/cancel", data=b"{}", method="POST",
+                                     headers={"Authorization": "Bearer " + CLIENT,
+                                              "Content-Type": "application/json"})
+    urllib.request.urlopen(request, timeout=10).read()
+    status = blender.pump()
+    expect(status.phase == "finished" and status.state == "cancelled", f"cancelled elsewhere: {status.line()}")
+    expect("the render was cancelled" in status.messages, f"cancelled elsewhere: {status.messages}")
+    print("cancelled through the API:", status.line(), status.messages[-1])
     scene.photonfarm.passes_from_samples = True
 
 
