@@ -29,6 +29,7 @@ CORPUS = os.path.join(HERE, "..", "tests", "fuzz", "corpus")
 WHITE = (0.73, 0.73, 0.73)
 RED = (0.63, 0.065, 0.05)
 GREEN = (0.14, 0.45, 0.091)
+GOLD = (1.0, 0.766, 0.336)  # glTF sample models' gold baseColor (linear)
 CEILING_LIGHT_Y = 1.98  # 2 cm below the ceiling, so the two never touch
 
 
@@ -40,7 +41,7 @@ def cornell_room(g, light_strength=15.0):
     red = g.material("red", RED, lambertian=True)
     green = g.material("green", GREEN, lambertian=True)
     light = g.material("light", (0.78, 0.78, 0.78), emission=(1.0, 1.0, 1.0),
-                       strength=light_strength)
+                       strength=light_strength, lambertian=True)
     shell = Geometry()
     shell.quad((-1, 0, 1), (2, 0, 0), (0, 0, -2))   # floor, facing +y
     shell.quad((-1, 2, -1), (2, 0, 0), (0, 0, 2))   # ceiling, facing -y
@@ -113,9 +114,28 @@ def glass_mirror_box():
     return g
 
 
+def rough_materials():
+    """The Cornell room with glTF's metallic-roughness materials: a rough gold sphere
+    (metallic 1, roughness 0.35) and a red plastic sphere (roughness 0.3, glTF's
+    default dielectric layer: ior 1.5, no KHR_materials_specular)."""
+    g = Gltf("Cornell box with a rough gold sphere and a red plastic sphere")
+    children = cornell_room(g)
+    gold = g.material("rough_gold", GOLD, metallic=1.0, roughness=0.35)
+    plastic = g.material("red_plastic", (0.8, 0.05, 0.05), roughness=0.3)
+    sphere = uv_sphere()
+    gold_mesh = g.mesh("gold_sphere", [g.primitive(sphere, gold)])
+    plastic_mesh = g.mesh("plastic_sphere", [g.primitive(sphere, plastic)])
+    children.append(g.node("gold_sphere", root=False, mesh=gold_mesh,
+                           translation=(-0.45, 0.401, -0.25), scale=(0.4, 0.4, 0.4)))
+    children.append(g.node("plastic_sphere", root=False, mesh=plastic_mesh,
+                           translation=(0.45, 0.401, 0.3), scale=(0.4, 0.4, 0.4)))
+    g.node("rough_materials", children=children)
+    return g
+
+
 def caustic_ring():
     g = Gltf("Point light, white plane, glass sphere and a mirror ring (cardioid caustic)")
-    white = g.material("white_plane", (0.8, 0.8, 0.8))
+    white = g.material("white_plane", (0.8, 0.8, 0.8), lambertian=True)
     glass = g.material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5,
                        thickness=1.0)
     metal = g.material("ring_metal", (0.95, 0.93, 0.88), metallic=1.0, roughness=0.0)
@@ -138,7 +158,7 @@ def furnace():
     e = emission_factor * strength
     g = Gltf("Furnace: closed diffuse emitting sphere seen from inside; L = e / (1 - a)")
     m = g.material("furnace_wall", (albedo,) * 3, emission=(emission_factor,) * 3,
-                   strength=strength, double_sided=True)
+                   strength=strength, double_sided=True, lambertian=True)
     g.node("sphere", mesh=g.mesh("sphere", [g.primitive(uv_sphere(inward=True), m)]))
     g.node("camera", camera=g.camera("centre", 1.2))
     g.extras({"albedo": albedo, "emission": e, "expectedRadiance": e / (1.0 - albedo)})
@@ -150,7 +170,7 @@ def point_over_plane():
     watts_per_sr = math.pi * height * height / albedo   # makes the expected radiance 1
     candela = watts_per_sr * 683.0
     g = Gltf("Point light of I cd at height d over a Lambertian plane of albedo rho")
-    m = g.material("plane", (albedo,) * 3)
+    m = g.material("plane", (albedo,) * 3, lambertian=True)
     plane = Geometry().quad((-10, 0, 10), (20, 0, 0), (0, 0, -20))
     g.node("plane", mesh=g.mesh("plane", [g.primitive(plane, m)]))
     g.node("point_light", light=g.point_light("point", candela), translation=(0.0, height, 0.0))
@@ -173,8 +193,9 @@ def checker_png():
 def textured_plane(embed=False):
     g = Gltf("A checker-textured quad under an area light")
     texture = g.texture_png("checker", "textured_plane_checker.png", checker_png(), embed)
-    m = g.material("checker", (1.0, 1.0, 1.0), texture=texture)
-    light = g.material("light", (0.78, 0.78, 0.78), emission=(1.0, 1.0, 1.0), strength=10.0)
+    m = g.material("checker", (1.0, 1.0, 1.0), texture=texture, lambertian=True)
+    light = g.material("light", (0.78, 0.78, 0.78), emission=(1.0, 1.0, 1.0), strength=10.0,
+                       lambertian=True)
     plane = Geometry().quad((-1, 0, 1), (2, 0, 0), (0, 0, -2), uv_scale=2.0)
     lamp = Geometry().quad((-0.3, 1.5, -0.3), (0.6, 0, 0), (0, 0, 0.6))
     g.node("plane", mesh=g.mesh("plane", [g.primitive(plane, m, uvs=True)]))
@@ -187,11 +208,12 @@ def textured_plane(embed=False):
 
 def thin_glass():
     g = Gltf("A thin-walled glass pane in front of a blue wall")
-    white = g.material("floor", (0.73, 0.73, 0.73))
-    blue = g.material("blue_wall", (0.15, 0.25, 0.7))
+    white = g.material("floor", (0.73, 0.73, 0.73), lambertian=True)
+    blue = g.material("blue_wall", (0.15, 0.25, 0.7), lambertian=True)
     pane = g.material("thin_glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5,
                       double_sided=True)
-    light = g.material("light", (0.78, 0.78, 0.78), emission=(1.0, 1.0, 1.0), strength=8.0)
+    light = g.material("light", (0.78, 0.78, 0.78), emission=(1.0, 1.0, 1.0), strength=8.0,
+                       lambertian=True)
     floor = Geometry().quad((-2, 0, 2), (4, 0, 0), (0, 0, -4))
     wall = Geometry().quad((-2, 0, -1), (4, 0, 0), (0, 2.5, 0))
     glass = Geometry().quad((-0.5, 0.1, 0.0), (1.0, 0, 0), (0, 1.2, 0))
@@ -248,7 +270,7 @@ def nearest_checker():
     g = Gltf("A 2x2 checker, nearest filtered, under a directional light")
     png = png_rgb(2, 2, lambda x, y: NEAREST_DARK if (x + y) % 2 == 0 else NEAREST_LIGHT)
     texture = g.texture_png("checker2x2", "nearest_checker.png", png, wrap=CLAMP_TO_EDGE)
-    m = g.material("checker", (1.0, 1.0, 1.0), texture=texture)
+    m = g.material("checker", (1.0, 1.0, 1.0), texture=texture, lambertian=True)
     plane = Geometry().quad((-1, 0, 1), (2, 0, 0), (0, 0, -2))
     g.node("plane", mesh=g.mesh("plane", [g.primitive(plane, m, uvs=True)]))
     sun = g.light({"name": "sun", "type": "directional", "intensity": tidy(683.0 * math.pi)})
@@ -295,6 +317,7 @@ def main():
     cornell_box().write_gltf(HERE, "cornell_box")
     cornell_box().write_glb(os.path.join(HERE, "cornell_box.glb"))
     glass_mirror_box().write_gltf(HERE, "glass_mirror_box")
+    rough_materials().write_gltf(HERE, "rough_materials")
     caustic_ring().write_gltf(HERE, "caustic_ring")
     furnace().write_gltf(HERE, "furnace")
     point_over_plane().write_gltf(HERE, "point_over_plane")

@@ -53,6 +53,9 @@
 
 uint knnIndex[KNN_MAX_K];
 float knnDist2[KNN_MAX_K];
+// With PHOTON_FLUX_WEIGHT defined (render/estimate.comp with HAS_MICROFACET), each
+// photon's flux is multiplied by photonFluxWeight(direction) — a glossy query's BRDF —
+// in the gather and in knnRadianceOfFound.
 vec3 photonGatherFlux;      // gather: sum of Φ_p
 vec3 photonGatherConeFlux;  // gather: sum of Φ_p max(1 - d_p / coneRadius, 0)
 
@@ -198,6 +201,9 @@ bool walkVisitCell(inout ShellWalk w, uint key) {
         }
         if (w.gatherAll) {
             vec3 flux = gridPhotons[i].power.rgb;
+#ifdef PHOTON_FLUX_WEIGHT
+            flux *= photonFluxWeight(gridPhotons[i].direction.xyz);
+#endif
             photonGatherFlux += flux;
             photonGatherConeFlux += flux * max(1.0 - sqrt(d2) / w.coneRadius, 0.0);
             w.count++;

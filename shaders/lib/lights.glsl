@@ -8,6 +8,7 @@
 #include "lib/sampling.glsl"
 #include "lib/ray_offset.glsl"
 #include "lib/bvh_traverse.glsl"
+#include "lib/frame.glsl"
 
 layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { GpuLight lights[]; };
 
@@ -16,6 +17,7 @@ struct LightSample {
     vec3 target;         // end of the shadow ray
     float maxDistance;   // shadow-ray tmax
     vec3 weight;         // incident radiance * cos(light) / pdf (solid-angle measure), no BSDF
+    float pdf;           // solid-angle pdf of the sample (for MIS); 0 for delta lights
     bool valid;
 };
 
@@ -62,6 +64,7 @@ float spotAttenuation(GpuLight l, vec3 travel) {
 LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightCount) {
     LightSample ls;
     ls.valid = false;
+    ls.pdf = 0.0;
     uint index = selectLight(u, lightCount);
     GpuLight l = lights[index];
     float pSelect = l.params.x;
@@ -85,6 +88,7 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
         ls.direction = wi;
         ls.maxDistance = length(ls.target - offsetOrigin);
         ls.weight = l.radiance.rgb * (cosLight * area / (dist2 * pSelect));
+        ls.pdf = pSelect * dist2 / max(1e-30, cosLight * area);
         ls.valid = cosLight > 0.0;
         return ls;
     }
@@ -107,6 +111,17 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
     ls.weight = l.radiance.rgb * (falloff / (dist2 * pSelect));
     ls.valid = falloff > 0.0;
     return ls;
+}
+
+// The solid-angle pdf with which sampleLight picks a point of an emissive triangle
+// seen at distance `dist` under cosine `cosLight` (its selection probability is its
+// share of LightTable::totalPower, sides x pi x area x luminance(emission); the area
+// cancels). 0 when there is no power to share.
+float triangleLightPdf(vec3 emission, bool doubleSided, float dist, float cosLight) {
+    float totalPower = frame.camera.z;
+    if (!(totalPower > 0.0) || !(cosLight > 0.0)) return 0.0;
+    float luminance = dot(emission, vec3(0.2126, 0.7152, 0.0722));
+    return (doubleSided ? 2.0 : 1.0) * PI * luminance * dist * dist / (cosLight * totalPower);
 }
 
 #endif

@@ -50,7 +50,11 @@ vec3 knnRadianceOfFound(vec3 albedo, uint count, uint k, float radius2, bool con
         }
         float w = 1.0;
         if (coneFilter) w = max(1.0 - sqrt(knnDist2[i]) / (RADIANCE_CONE_KAPPA * r), 0.0);
-        sum += gridPhotons[knnIndex[i]].power.rgb * w;
+        vec3 weight = vec3(w);
+#ifdef PHOTON_FLUX_WEIGHT
+        weight *= photonFluxWeight(gridPhotons[knnIndex[i]].direction.xyz);
+#endif
+        sum += gridPhotons[knnIndex[i]].power.rgb * weight;
     }
     return densityToRadiance(albedo, sum, radius2, coneFilter);
 }

@@ -4,7 +4,11 @@
 // `metallic`, else glass with probability `transmission`, else diffuse. For a
 // mirror or glass lobe it returns the continued ray; glass picks reflection or
 // refraction by its Fresnel reflectance (refracting solids bend, thin walls do not).
-// Variant defines: HAS_MIRROR, HAS_GLASS (compile the lobe only when the scene has it).
+// With HAS_MICROFACET, a material of roughness >= MATERIAL_SMOOTH_ROUGHNESS returns
+// its opaque part as the GGX BRDF (glossy: lib/gltf_brdf.glsl), and a smooth
+// dielectric layer reflects as a mirror with its Schlick reflectance.
+// Variant defines: HAS_MIRROR, HAS_GLASS, HAS_MICROFACET (compile the lobe only when
+// the scene has it).
 #ifndef PF_LIB_SPECULAR_GLSL
 #define PF_LIB_SPECULAR_GLSL
 
@@ -20,17 +24,96 @@
 #define HAS_GLASS 1
 #endif
 
+#ifndef HAS_MICROFACET
+#define HAS_MICROFACET 1
+#endif
+#if HAS_MICROFACET
+#include "lib/gltf_brdf.glsl"
+#endif
+
 struct SpecularBounce {
-    bool specular;   // false: the diffuse lobe was chosen, nothing else is set
+    bool specular;   // false: a non-delta lobe was chosen, only `glossy` (and brdf) set
+    bool glossy;     // !specular: the GGX BRDF `brdf` (HAS_MICROFACET), else Lambertian
     vec3 origin;     // offset off the surface on the side the ray leaves to
     vec3 direction;
     vec3 weight;     // multiplies the path throughput (or photon power)
+#if HAS_MICROFACET
+    Brdf brdf;
+#endif
 };
+
+#if HAS_MICROFACET
+bool materialRough(GpuMaterial m) { return m.lobes.w >= MATERIAL_SMOOTH_ROUGHNESS; }
+
+// The opaque BRDF of a rough material: the conductor's weight among the opaque lobes.
+Brdf materialBrdf(GpuMaterial m, vec3 baseColor) {
+    Brdf b;
+    float dielectric = (1.0 - m.lobes.x) * (1.0 - m.lobes.y);
+    b.baseColor = baseColor;
+    b.metallic = m.lobes.x / max(1e-8, m.lobes.x + dielectric);
+    b.alpha = m.lobes.w * m.lobes.w;
+    b.f0 = m.layer.rgb;
+    b.specular = m.layer.w;
+    return b;
+}
+#endif
+
+// Whether the material has a non-delta part, where photons are stored (whatever lobe
+// the photon then takes, so that the stored density is the whole incident flux).
+bool materialHasNonDelta(GpuMaterial m) {
+#if HAS_MICROFACET
+    if (materialRough(m)) return (1.0 - m.lobes.x) * m.lobes.y < 1.0;
+#endif
+    return (1.0 - m.lobes.x) * (1.0 - m.lobes.y) > 0.0;
+}
+
+#if HAS_GLASS
+void glassBounce(Surface s, GpuMaterial m, vec3 d, vec3 baseColor, inout Rng rng, inout SpecularBounce b) {
+    b.specular = true;
+    bool thin = (m.meta.y & MATERIAL_FLAG_THIN_WALLED) != 0u;
+    // Entering the solid when the ray hits the front (outward) face.
+    float eta = thin ? 1.0 / m.lobes.z : (s.frontFace ? 1.0 / m.lobes.z : m.lobes.z);
+    vec3 n = s.shadingNormal;
+    float cosI = -dot(d, n);
+    if (cosI <= 0.0) {
+        n = s.geometricNormal;
+        cosI = -dot(d, n);
+    }
+    float cosT;
+    float reflectance = fresnelDielectric(cosI, eta, cosT);
+    if (rngNext(rng) < reflectance) {
+        b.direction = reflectDirection(d, n, s.geometricNormal);
+        b.origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
+        b.weight = vec3(1.0);
+    } else {
+        vec3 t = thin ? d : refractDirection(d, n, eta, cosI, cosT);
+        if (dot(t, s.geometricNormal) >= 0.0) t = d;  // shading normal tilted too far
+        b.direction = t;
+        b.origin = offsetRayOrigin(s.position, -s.geometricNormal, s.offsetScale);
+        b.weight = baseColor;  // glTF: transmission is tinted by the base colour
+    }
+}
+#endif
 
 SpecularBounce scatterSpecular(Surface s, GpuMaterial m, vec3 d, vec3 baseColor, inout Rng rng) {
     SpecularBounce b;
     b.specular = false;
+    b.glossy = false;
     float lobe = rngNext(rng);
+#if HAS_MICROFACET
+    if (materialRough(m)) {
+        // Glass with probability (1 - metallic) transmission, else the opaque GGX BRDF.
+#if HAS_GLASS
+        if (lobe < (1.0 - m.lobes.x) * m.lobes.y) {
+            glassBounce(s, m, d, baseColor, rng, b);
+            return b;
+        }
+#endif
+        b.glossy = true;
+        b.brdf = materialBrdf(m, baseColor);
+        return b;
+    }
+#endif
 #if HAS_MIRROR
     if (lobe < m.lobes.x) {
         b.specular = true;
@@ -43,30 +126,23 @@ SpecularBounce scatterSpecular(Surface s, GpuMaterial m, vec3 d, vec3 baseColor,
 #if HAS_GLASS
     float glassLobe = (lobe - m.lobes.x) / max(1e-8, 1.0 - m.lobes.x);
     if (glassLobe < m.lobes.y) {
-        b.specular = true;
-        bool thin = (m.meta.y & MATERIAL_FLAG_THIN_WALLED) != 0u;
-        // Entering the solid when the ray hits the front (outward) face.
-        float eta = thin ? 1.0 / m.lobes.z : (s.frontFace ? 1.0 / m.lobes.z : m.lobes.z);
-        vec3 n = s.shadingNormal;
-        float cosI = -dot(d, n);
-        if (cosI <= 0.0) {
-            n = s.geometricNormal;
-            cosI = -dot(d, n);
-        }
-        float cosT;
-        float reflectance = fresnelDielectric(cosI, eta, cosT);
-        if (rngNext(rng) < reflectance) {
-            b.direction = reflectDirection(d, n, s.geometricNormal);
-            b.origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
-            b.weight = vec3(1.0);
-        } else {
-            vec3 t = thin ? d : refractDirection(d, n, eta, cosI, cosT);
-            if (dot(t, s.geometricNormal) >= 0.0) t = d;  // shading normal tilted too far
-            b.direction = t;
-            b.origin = offsetRayOrigin(s.position, -s.geometricNormal, s.offsetScale);
-            b.weight = baseColor;  // glTF: transmission is tinted by the base colour
-        }
+        glassBounce(s, m, d, baseColor, rng, b);
         return b;
+    }
+#endif
+#if HAS_MICROFACET && HAS_MIRROR
+    // A smooth dielectric layer: a mirror of reflectance specular Fr(cos) over the
+    // Lambertian base, which takes what the layer does not reflect.
+    if (m.layer.w > 0.0) {
+        vec3 fr = schlickFresnel(m.layer.rgb, abs(dot(d, s.shadingNormal)));
+        float p = m.layer.w * brdfMax(fr);
+        if (rngNext(rng) < p) {
+            b.specular = true;
+            b.direction = reflectDirection(d, s.shadingNormal, s.geometricNormal);
+            b.origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
+            b.weight = fr / brdfMax(fr);
+            return b;
+        }
     }
 #endif
     return b;

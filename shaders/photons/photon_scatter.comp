@@ -1,5 +1,5 @@
 // One bounce of every live photon (Purcell et al. 2003, §2.1; Jensen 2001, ch. 5):
-// at a diffuse hit the photon is stored — tagged DIRECT at its first hit, CAUSTIC
+// at a hit with a non-delta part (diffuse or glossy: pbrt-v4's SPPM) the photon is stored — tagged DIRECT at its first hit, CAUSTIC
 // when only mirrors and glass lie between it and the light, global otherwise — and
 // continues by Russian roulette with the albedo as survival probability; at a mirror
 // or glass hit it reflects or refracts (Fresnel chooses) and is never stored.
@@ -10,7 +10,10 @@
 //   in:  RAYS_IN, HITS, scene buffers, FrameBlock
 //   out: CAUSTIC_PHOTONS / GLOBAL_PHOTONS + PHOTON_COUNTERS (counts and the bounds of
 //        the stored photons), RAYS_OUT + queue.nextRayCount
-// Variant defines: HAS_MIRROR, HAS_GLASS, HAS_TEXTURES (as for the eye passes).
+// At a glossy (GGX) hit it continues by sampling the BRDF, with Russian roulette on
+// the sample's weight.
+// Variant defines: HAS_MIRROR, HAS_GLASS, HAS_TEXTURES, HAS_MICROFACET (as for the
+// eye passes).
 #define WAVEFRONT_RAYS
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
@@ -147,22 +150,41 @@ uint scatterPhoton(uint i, out vec3 position) {
     Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.x, PHOTON_STREAM + 1u + ray.meta.y);
     vec3 baseColor = baseColorAt(s);
     vec3 power = ray.throughput.rgb;
+    // Stored wherever the surface has a non-delta part, before a lobe is chosen, so
+    // the map holds the whole incident flux (the eye weighs its own lobe choice).
+    uint stored = STORED_NONE;
+    if (materialHasNonDelta(m)) {
+        stored = storePhoton(ray, s.position);
+        position = s.position;
+    }
     SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng);
     if (bounce.specular) {
         continuePhoton(ray, bounce.origin, bounce.direction, power * bounce.weight, ray.meta.z);
-        return STORED_NONE;
+        return stored;
     }
-    // Diffuse: store, then survive with probability max(albedo) (Russian roulette),
-    // which keeps the expected power of the continuing photon equal to power * albedo.
-    uint stored = storePhoton(ray, s.position);
-    position = s.position;
     if (u_storeMode == 2u) return stored;  // beyond a diffuse hit no path is caustic
+    vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
+#if HAS_MICROFACET
+    if (bounce.glossy) {
+        // Glossy: a BRDF sample, then Russian roulette on its weight.
+        ShadingFrame frame = shadingFrame(s.shadingNormal);
+        BrdfSample bs = brdfSample(bounce.brdf, toLocal(frame, -d), vec3(rngNext(rng), rngNext2(rng)));
+        if (!bs.valid) return stored;
+        vec3 wi = toWorld(frame, bs.wi);
+        if (dot(wi, s.geometricNormal) <= 0.0) return stored;
+        float surviveGlossy = min(1.0, brdfMax(bs.weight));
+        if (!(rngNext(rng) < surviveGlossy)) return stored;
+        continuePhoton(ray, origin, wi, power * bs.weight / surviveGlossy, 0u);
+        return stored;
+    }
+#endif
+    // Diffuse: survive with probability max(albedo) (Russian roulette), which keeps
+    // the expected power of the continuing photon equal to power * albedo.
     float survive = min(1.0, max(baseColor.r, max(baseColor.g, baseColor.b)));
     if (!(rngNext(rng) < survive)) return stored;
     vec3 w = sampleCosineHemisphere(s.shadingNormal, rngNext2(rng));
     if (dot(w, s.geometricNormal) <= 0.0) return stored;  // below the real surface: absorbed
-    continuePhoton(ray, offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale), w,
-                   power * baseColor / survive, 0u);
+    continuePhoton(ray, origin, w, power * baseColor / survive, 0u);
     return stored;
 }
 

@@ -1,4 +1,4 @@
-// Photon-map radiance estimates for the diffuse hits shade queued (Purcell et al.
+// Photon-map radiance estimates for the diffuse and glossy hits shade queued (Purcell et al.
 // 2003, §2.3), one map per dispatch: the map bound to the photon-grid bindings is
 // the caustic or the global one (u_mapBit), each with its own k or radius.
 //   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers
@@ -29,6 +29,25 @@
 #define WAVEFRONT_STATS
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
+
+#ifndef HAS_MICROFACET
+#define HAS_MICROFACET 1
+#endif
+#if HAS_MICROFACET
+// Glossy queries (ESTIMATE_BSDF): each photon counts pi f(wo, wi_p), the BRDF for its
+// own incoming direction (pbrt-v4's SPPM), against the 1/pi the estimate applies to
+// a Lambertian query's albedo. Set per query by estimateBrdfBegin.
+#include "lib/gltf_brdf.glsl"
+bool estimateGlossy = false;
+Brdf estimateBrdf;
+ShadingFrame estimateFrame;
+vec3 estimateWo;
+vec3 photonFluxWeight(vec3 photonDirection) {
+    if (!estimateGlossy) return vec3(1.0);
+    return PI * brdfEval(estimateBrdf, estimateWo, toLocal(estimateFrame, -photonDirection));
+}
+#define PHOTON_FLUX_WEIGHT
+#endif
 #include "lib/radiance_estimate.glsl"
 
 layout(local_size_x = WORKGROUP_SIZE) in;
@@ -90,6 +109,18 @@ void main() {
     if (i >= queue.estimateCount) return;
     GpuEstimateQuery q = estimateQueries[i];
     if ((q.meta.y & u_mapBit) == 0u) return;
+#if HAS_MICROFACET
+    estimateGlossy = (q.meta.y & ESTIMATE_BSDF) != 0u;
+    if (estimateGlossy) {
+        estimateBrdf.baseColor = q.brdfBase.rgb;
+        estimateBrdf.metallic = q.brdfBase.w;
+        estimateBrdf.alpha = q.outgoing.w * q.outgoing.w;
+        estimateBrdf.f0 = q.brdfLayer.rgb;
+        estimateBrdf.specular = q.brdfLayer.w;
+        estimateFrame = shadingFrame(q.normal.xyz);
+        estimateWo = toLocal(estimateFrame, q.outgoing.xyz);
+    }
+#endif
     bool cone = u_coneFilter != 0u;
     bool truncated = false;
     vec3 L;

@@ -11,8 +11,10 @@
 // With photon maps (HAS_PHOTONS), a diffuse hit also queues a photon-map estimate
 // (caustic map when HAS_CAUSTIC_MAP, global map), or with FINAL_GATHER = N > 0 spawns
 // N gather rays whose diffuse hits read the global map (Purcell et al. 2003, §2.4).
+// A glossy hit (HAS_MICROFACET, shadeGlossy) ends the path too, with MIS direct
+// light and BRDF-weighted photon estimates.
 // Variant defines (only what a scene uses is compiled): HAS_MIRROR, HAS_GLASS,
-// HAS_TEXTURES, HAS_LIGHTS, HAS_PHOTONS, HAS_CAUSTIC_MAP, FINAL_GATHER.
+// HAS_TEXTURES, HAS_LIGHTS, HAS_PHOTONS, HAS_CAUSTIC_MAP, FINAL_GATHER, HAS_MICROFACET.
 #define WAVEFRONT_RAYS
 #define WAVEFRONT_SHADOW
 #define WAVEFRONT_RADIANCE
@@ -43,17 +45,22 @@ uniform uint u_waveSize;  // radiance slots per gather layer
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
-void appendRay(GpuRay ray, vec3 origin, vec3 direction, vec3 throughput, uint radianceSlot, uint flags) {
+void appendRayPdf(GpuRay ray, vec3 origin, vec3 direction, vec3 throughput, uint radianceSlot, uint flags,
+                  float bsdfPdf) {
     uint depth = ray.meta.y + 1u;
     if (depth >= maxDepth()) return;
     if (!(max(throughput.r, max(throughput.g, throughput.b)) > 0.0)) return;
     uint slot = atomicAdd(queue.nextRayCount, 1u);
     GpuRay next;
     next.origin = vec4(origin, 0.0);
-    next.direction = vec4(direction, 0.0);
+    next.direction = vec4(direction, bsdfPdf);
     next.throughput = vec4(throughput, 0.0);
     next.meta = uvec4(radianceSlot, depth, ray.meta.z, flags);
     raysOut[slot] = next;
+}
+
+void appendRay(GpuRay ray, vec3 origin, vec3 direction, vec3 throughput, uint radianceSlot, uint flags) {
+    appendRayPdf(ray, origin, direction, throughput, radianceSlot, flags, 0.0);
 }
 
 void continuePath(GpuRay ray, vec3 origin, vec3 direction, vec3 weight) {
@@ -87,6 +94,19 @@ void spawnGatherRays(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
 #endif
 #endif
 
+void queueShadowRay(GpuRay ray, vec3 origin, LightSample ls, vec3 contribution) {
+    if (!(max(contribution.r, max(contribution.g, contribution.b)) > 0.0)) return;
+    uint slot = atomicAdd(queue.shadowCount, 1u);
+    GpuShadowRay sr;
+    vec3 d = ls.target - origin;
+    float len = length(d);
+    sr.origin = vec4(origin, ls.maxDistance >= 1e29 ? 1e30 : len);
+    sr.direction = vec4(ls.maxDistance >= 1e29 ? ls.direction : d / len, 0.0);
+    sr.contribution = vec4(contribution, 0.0);
+    sr.meta = uvec4(ray.meta.x, 0u, 0u, 0u);
+    shadowRays[slot] = sr;
+}
+
 void queueDirectLight(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
 #if HAS_LIGHTS
     uint lightCount = frame.counts.y;
@@ -100,19 +120,83 @@ void queueDirectLight(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
     float cosGeometric = dot(ls.direction, s.geometricNormal);
     float cosShading = dot(ls.direction, s.shadingNormal);
     if (cosGeometric <= 0.0 || cosShading <= 0.0) return;
-    vec3 contribution = ray.throughput.rgb * albedo * INV_PI * cosShading * ls.weight;
-    if (!(max(contribution.r, max(contribution.g, contribution.b)) > 0.0)) return;
-    uint slot = atomicAdd(queue.shadowCount, 1u);
-    GpuShadowRay sr;
-    vec3 d = ls.target - origin;
-    float len = length(d);
-    sr.origin = vec4(origin, ls.maxDistance >= 1e29 ? 1e30 : len);
-    sr.direction = vec4(ls.maxDistance >= 1e29 ? ls.direction : d / len, 0.0);
-    sr.contribution = vec4(contribution, 0.0);
-    sr.meta = uvec4(ray.meta.x, 0u, 0u, 0u);
-    shadowRays[slot] = sr;
+    queueShadowRay(ray, origin, ls, ray.throughput.rgb * albedo * INV_PI * cosShading * ls.weight);
 #endif
 }
+
+#if HAS_MICROFACET
+float powerHeuristic(float a, float b) {
+    float a2 = a * a, b2 = b * b;
+    return a2 + b2 > 0.0 ? a2 / (a2 + b2) : 0.0;
+}
+
+// The MIS weight of emission that a RAY_FLAG_EMISSION ray met: its BSDF pdf against
+// the pdf with which light sampling would have picked the same point.
+float emissionMisWeight(GpuRay ray, GpuHit hit, Surface s, GpuMaterial m) {
+    float cosLight = abs(dot(ray.direction.xyz, s.geometricNormal));
+    bool doubleSided = (m.meta.y & MATERIAL_FLAG_DOUBLE_SIDED) != 0u;
+    float lightPdf = triangleLightPdf(m.emission.rgb, doubleSided, hit.t, cosLight);
+    return powerHeuristic(ray.direction.w, lightPdf);
+}
+
+// A glossy hit (the GGX BRDF b) ends the eye path as a diffuse one does, with
+//  - direct light by light sampling and BSDF sampling, combined by the power
+//    heuristic (Veach 1997): a shadow ray, and a RAY_FLAG_EMISSION ray that only
+//    collects the emission it meets;
+//  - the photon maps' estimates with the BRDF evaluated for each photon (ESTIMATE_BSDF),
+//    or, with FINAL_GATHER, BRDF-sampled gather rays for the global map.
+void shadeGlossy(GpuRay ray, Surface s, vec3 d, Brdf b, bool gather, inout Rng rng) {
+    ShadingFrame sf = shadingFrame(s.shadingNormal);
+    vec3 wo = toLocal(sf, -d);
+    if (wo.z <= 0.0) return;  // seen from below its shading normal: no reflection
+    vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
+#if HAS_LIGHTS
+    if (!gather && frame.counts.y > 0u) {
+        float u = rngNext(rng);
+        vec2 u2 = rngNext2(rng);
+        LightSample ls = sampleLight(s.position, origin, u, u2, frame.counts.y);
+        if (ls.valid && dot(ls.direction, s.geometricNormal) > 0.0) {
+            vec3 wi = toLocal(sf, ls.direction);
+            float misLight = ls.pdf > 0.0 ? powerHeuristic(ls.pdf, brdfPdf(b, wo, wi)) : 1.0;
+            queueShadowRay(ray, origin, ls, ray.throughput.rgb * brdfEval(b, wo, wi) * wi.z * ls.weight * misLight);
+        }
+        BrdfSample bs = brdfSample(b, wo, vec3(rngNext(rng), rngNext2(rng)));
+        vec3 wi = toWorld(sf, bs.wi);
+        if (bs.valid && dot(wi, s.geometricNormal) > 0.0)
+            appendRayPdf(ray, origin, wi, ray.throughput.rgb * bs.weight, ray.meta.x, RAY_FLAG_EMISSION, bs.pdf);
+    }
+#endif
+#if HAS_PHOTONS
+    uint maps = HAS_CAUSTIC_MAP != 0 ? ESTIMATE_CAUSTIC : 0u;
+#if FINAL_GATHER > 0
+    if (gather) {
+        maps |= ESTIMATE_GLOBAL;
+    } else {
+        for (uint j = 0u; j < uint(FINAL_GATHER); ++j) {
+            BrdfSample g = brdfSample(b, wo, vec3(rngNext(rng), rngNext2(rng)));
+            vec3 w = toWorld(sf, g.wi);
+            if (!g.valid || dot(w, s.geometricNormal) <= 0.0) continue;
+            appendRay(ray, origin, w, ray.throughput.rgb * g.weight / float(FINAL_GATHER),
+                      ray.meta.x + (j + 1u) * u_waveSize, RAY_FLAG_GATHER);
+        }
+    }
+#else
+    maps |= ESTIMATE_GLOBAL;
+#endif
+    if (maps == 0u) return;
+    uint slot = atomicAdd(queue.estimateCount, 1u);
+    GpuEstimateQuery q;
+    q.position = vec4(s.position, 0.0);
+    q.normal = vec4(s.shadingNormal, 0.0);
+    q.weight = vec4(ray.throughput.rgb, 0.0);
+    q.meta = uvec4(ray.meta.x, maps | ESTIMATE_BSDF, ray.meta.z, ray.meta.x / u_waveSize);
+    q.outgoing = vec4(-d, sqrt(b.alpha));
+    q.brdfBase = vec4(b.baseColor, b.metallic);
+    q.brdfLayer = vec4(b.f0, b.specular);
+    estimateQueries[slot] = q;
+#endif
+}
+#endif
 
 void main() {
     uint i = globalIndex();
@@ -132,6 +216,13 @@ void main() {
     // caustic map already count.
     bool gather = (ray.meta.w & RAY_FLAG_GATHER) != 0u;
     bool emitsHere = s.frontFace || (m.meta.y & MATERIAL_FLAG_DOUBLE_SIDED) != 0u;
+#if HAS_MICROFACET
+    if ((ray.meta.w & RAY_FLAG_EMISSION) != 0u) {
+        if (emitsHere && any(greaterThan(m.emission.rgb, vec3(0.0))))
+            passRadiance[path].rgb += ray.throughput.rgb * m.emission.rgb * emissionMisWeight(ray, hit, s, m);
+        return;  // an emission ray ends at its hit
+    }
+#endif
     if (emitsHere && !gather) passRadiance[path].rgb += ray.throughput.rgb * m.emission.rgb;
 
     // One stream per pixel, depth and slot layer: the gather rays of a pixel differ.
@@ -142,6 +233,12 @@ void main() {
         continuePath(ray, bounce.origin, bounce.direction, bounce.weight);
         return;
     }
+#if HAS_MICROFACET
+    if (bounce.glossy) {
+        shadeGlossy(ray, s, d, bounce.brdf, gather, rng);
+        return;
+    }
+#endif
     // Diffuse: the path ends here, with direct light, caustics and indirect light.
     if (!gather) queueDirectLight(ray, s, baseColor, rng);
 #if HAS_PHOTONS

@@ -34,12 +34,17 @@ PF_STRUCT(GpuPhotonGrid) {
 // estimate pass of each map adds weight * L_map to the radiance slot).
 #define ESTIMATE_CAUSTIC 1u  // query the caustic map
 #define ESTIMATE_GLOBAL 2u   // query the global map
+#define ESTIMATE_BSDF 4u     // glossy: weigh each photon by the BRDF (outgoing, brdf*)
 PF_STRUCT(GpuEstimateQuery) {
     vec4 position;  // xyz, w unused
     vec4 normal;    // xyz shading normal on the side the ray came from, w unused
-    vec4 weight;    // rgb path throughput x albedo (the estimate adds 1/pi and flux/area)
+    vec4 weight;    // rgb path throughput x albedo (the estimate adds 1/pi and flux/area);
+                    // with ESTIMATE_BSDF the throughput alone (each photon adds pi f)
     uvec4 meta;     // x radiance slot, y ESTIMATE_* bits, z pixel, w slot layer
                     // (0: the eye hit, j + 1: final-gather ray j)
+    vec4 outgoing;  // ESTIMATE_BSDF: xyz unit direction to the eye, w roughness
+    vec4 brdfBase;  // ESTIMATE_BSDF: rgb baseColor, w metallic (of the opaque BRDF)
+    vec4 brdfLayer; // ESTIMATE_BSDF: rgb dielectric F0, w specular weight
 };
 
 // Per-pixel statistics of stochastic progressive photon mapping (Hachisuka & Jensen

@@ -72,15 +72,24 @@ PF_STRUCT(GpuWideBvhNode) {
     uvec4 child;
 };
 
-// A material is a mix of lobes chosen per scattering event: metal with probability
-// `metallic` (reflectance = baseColor), else transmission with probability
-// `transmission` (tinted by baseColor), else Lambertian diffuse (albedo = baseColor).
+// A material (glTF's metallic-roughness BRDF, docs/materials.md): glass is chosen per
+// scattering event with probability (1 - metallic) transmission (tinted by baseColor);
+// the rest is the opaque BRDF mix(dielectric, conductor, metallic'), where the
+// conductor is GGX with Schlick Fresnel to baseColor and the dielectric a GGX
+// specular layer (F0 = layer.rgb, weight layer.w) over Lambertian albedo baseColor.
+// Roughness below MATERIAL_SMOOTH_ROUGHNESS is followed as a perfect mirror.
 PF_STRUCT(GpuMaterial) {
     vec4 baseColor;  // rgb linear; a unused
     vec4 emission;   // rgb radiance in W/(m^2 sr) (emissiveFactor x strength)
-    vec4 lobes;      // x metallic, y transmission, z ior, w unused
+    vec4 lobes;      // x metallic, y transmission, z ior, w roughness (glTF; alpha = w^2)
     uvec4 meta;      // x baseColor texture (NO_TEXTURE for none), y MATERIAL_FLAG_*, zw unused
+    vec4 layer;      // rgb dielectric F0 (((ior-1)/(ior+1))^2 x specularColor, <= 1),
+                     // w specular weight (KHR_materials_specular; 0: Lambertian)
 };
+
+// Roughness below which specular lobes are treated as perfect mirrors (Material::
+// kSmoothRoughness on the host; both must agree).
+#define MATERIAL_SMOOTH_ROUGHNESS 0.1
 
 // One light of any kind, all in one table so that one cdf selects by power.
 PF_STRUCT(GpuLight) {
@@ -107,7 +116,8 @@ PF_STRUCT(GpuTexture) {
 // Per-pass constants (uniform block BINDING_FRAME).
 PF_STRUCT(GpuFrame) {
     mat4 worldFromCamera;  // camera looks down -z, y up (glTF convention)
-    vec4 camera;           // x tan(yfov/2), y aspect (w/h), z and w unused
+    vec4 camera;           // x tan(yfov/2), y aspect (w/h), z the light table's total
+                           // power (LightTable::totalPower, for MIS light pdfs), w unused
     uvec4 image;           // x width, y height, z pass index, w seed
     uvec4 counts;          // x triangles, y lights, z max depth, w BVH nodes
     vec4 sceneBoundsMin;   // xyz, w unused
@@ -123,6 +133,9 @@ PF_STRUCT(GpuRay) {
 };
 
 #define RAY_FLAG_GATHER 1u  // a final-gather ray: ends at the first diffuse hit
+// A BSDF-sampled ray from a glossy hit that only collects the emission it meets,
+// MIS-weighted against light sampling (direction.w = its BSDF pdf, solid angle).
+#define RAY_FLAG_EMISSION 2u
 
 // The closest hit of GpuRay i; triangle == NO_HIT when the ray escaped.
 PF_STRUCT(GpuHit) {

@@ -34,7 +34,7 @@ void main() {
     shading.uv01 = f4(12u); shading.uv2 = f4(16u); shading.meta = u4(20u);
     node.boundsMin = f4(0u); node.boundsMax = f4(4u);
     material.baseColor = f4(0u); material.emission = f4(4u); material.lobes = f4(8u);
-    material.meta = u4(12u);
+    material.meta = u4(12u); material.layer = f4(16u);
     light.position = f4(0u); light.direction = f4(4u); light.radiance = f4(8u);
     light.params = f4(12u); light.meta = u4(16u);
     texture.info = u4(0u);
@@ -50,6 +50,7 @@ void main() {
     photon.position = f4(0u); photon.power = f4(4u); photon.direction = f4(8u);
     grid.origin = f4(0u); grid.dims = u4(4u); grid.counts = u4(8u);
     query.position = f4(0u); query.normal = f4(4u); query.weight = f4(8u); query.meta = u4(12u);
+    query.outgoing = f4(16u); query.brdfBase = f4(20u); query.brdfLayer = f4(24u);
     sppm.tau = f4(0u); sppm.count = f4(4u);
     stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.truncatedSearches = 3u; stats.causticEstimatesLit = 4u;
 }

@@ -8,8 +8,8 @@ gpu::GpuFrame makeFrame(const Camera& camera, const RenderSettings& settings, co
                         uint32_t pass) {
     gpu::GpuFrame f{};
     f.worldFromCamera = camera.worldFromCamera;
-    f.camera = glm::vec4(std::tan(0.5f * camera.yfov), float(settings.width) / float(settings.height), 0.0f,
-                         0.0f);
+    f.camera = glm::vec4(std::tan(0.5f * camera.yfov), float(settings.width) / float(settings.height),
+                         float(scene.lights.totalPower), 0.0f);
     f.image = glm::uvec4(settings.width, settings.height, pass, settings.seed);
     f.counts = glm::uvec4(scene.triangles.size(), scene.lights.lights.size(), settings.maxDepth,
                           scene.nodes.size());

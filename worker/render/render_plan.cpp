@@ -77,13 +77,23 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
         p.eyeDepth = maxDepth;
         why("eye paths up to " + std::to_string(maxDepth) + " bounces (maxDepth): mirrors or glass continue them");
     } else {
-        p.eyeDepth = std::min(maxDepth, p.finalGather > 0 ? 2u : 1u);
+        // A glossy hit's emission ray (MIS) is one round more, as gather rays are.
+        const bool secondRound = p.finalGather > 0 || (f.microfacet && f.lights);
+        p.eyeDepth = std::min(maxDepth, secondRound ? 2u : 1u);
         why(p.eyeDepth == 1 ? "eye paths end at their first hit: no mirror or glass to continue them"
-                            : "eye paths end after the final-gather rays' hits: no mirror or glass to continue them");
+                            : p.finalGather > 0
+                                ? "eye paths end after the final-gather rays' hits: no mirror or glass to continue them"
+                                : "eye paths end after the BRDF-sampled emission rays of glossy hits: no mirror or "
+                                  "glass to continue them");
     }
     why(f.mirror ? "mirror lobe compiled: the scene has metal" : "no mirror code: no metal in the scene");
     why(f.glass ? "glass lobe compiled: the scene has transmission" : "no glass code: no transmission in the scene");
     why(f.textures ? "texture fetch compiled: base colour textures" : "no texture code: no textures");
+    why(f.microfacet ? "microfacet code compiled: GGX metals or dielectric specular layers (glTF BRDF); glossy hits "
+                       "take direct light by light and BRDF sampling with MIS and photon estimates that evaluate "
+                       "the BRDF per photon; roughness below " + std::to_string(Material::kSmoothRoughness).substr(0, 4) +
+                       " is followed as a mirror"
+                     : "no microfacet code: no rough metal and no dielectric specular layer");
     p.variant = f.defines();
     p.variant.emplace_back("HAS_PHOTONS", p.photons ? "1" : "0");
     p.variant.emplace_back("HAS_CAUSTIC_MAP", p.causticMap ? "1" : "0");

@@ -37,7 +37,8 @@ gl::Defines SceneFeatures::defines() const {
     return {{"HAS_MIRROR", mirror ? "1" : "0"},
             {"HAS_GLASS", glass ? "1" : "0"},
             {"HAS_TEXTURES", textures ? "1" : "0"},
-            {"HAS_LIGHTS", lights ? "1" : "0"}};
+            {"HAS_LIGHTS", lights ? "1" : "0"},
+            {"HAS_MICROFACET", microfacet ? "1" : "0"}};
 }
 
 PackedScene packScene(const Scene& scene, const Bvh& bvh) {
@@ -73,16 +74,21 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         gpu::GpuMaterial g{};
         g.baseColor = glm::vec4(m.baseColor, 1);
         g.emission = glm::vec4(m.emission, 0);
-        g.lobes = glm::vec4(m.metallic, m.transmission, m.ior, 0);
+        g.lobes = glm::vec4(m.metallic, m.transmission, m.ior, m.roughness);
+        const float r = (m.ior - 1.0f) / (m.ior + 1.0f);
+        g.layer = glm::vec4(glm::min(glm::vec3(r * r) * m.specularColor, glm::vec3(1.0f)), m.specular);
         g.meta = glm::uvec4(m.baseColorTexture < 0 ? NO_TEXTURE : uint32_t(m.baseColorTexture),
                             (m.thinWalled ? MATERIAL_FLAG_THIN_WALLED : 0u) |
                                 (m.doubleSided ? MATERIAL_FLAG_DOUBLE_SIDED : 0u),
                             0, 0);
         out.materials.push_back(g);
         if (!used[i]) continue;
-        out.features.mirror |= m.metallic > 0;
+        // A perfect mirror: a smooth metal, or a smooth dielectric layer's reflection.
+        const bool layer = m.metallic < 1 && m.transmission < 1 && m.specular > 0;
+        out.features.mirror |= (m.metallic > 0 || layer) && !m.rough();
         out.features.glass |= m.metallic < 1 && m.transmission > 0;
         out.features.textures |= m.baseColorTexture >= 0;
+        out.features.microfacet |= m.hasMicrofacet();
     }
     packTextures(scene, out);
     out.lights = buildLightTable(scene, bvh.triangleOrder);

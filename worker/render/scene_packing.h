@@ -18,6 +18,9 @@ struct SceneFeatures {
     bool glass = false;
     bool textures = false;
     bool lights = false;
+    // A GGX lobe or a dielectric specular layer (Material::hasMicrofacet): the BRDF of
+    // lib/gltf_brdf.glsl, glossy photon estimates and MIS direct light are compiled.
+    bool microfacet = false;
     // Punctual lights (point, spot, directional) emit at least half the power: caustics
     // as sharp as the optics make them, where an area light's extent blurs them.
     bool pointLit = false;

@@ -67,13 +67,6 @@ void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& 
     if (hasMember(transmission, "transmissionTexture"))
         ctx.warn(who + ": transmissionTexture ignored (transmissionFactor used)");
 
-    const tinygltf::Value* ior = findExtension(m.extensions, "KHR_materials_ior");
-    const double iorValue = numberOr(ior, "ior", 1.5);
-    if (std::isfinite(iorValue) && iorValue >= 1.0) {
-        out->ior = float(iorValue);
-    } else {
-        ctx.warn(who + ": ior " + number(iorValue) + " is not >= 1, using 1.5");
-    }
     const tinygltf::Value* volume = findExtension(m.extensions, "KHR_materials_volume");
     out->thinWalled = !(numberOr(volume, "thicknessFactor", 0.0) > 0.0);
     if (std::optional<double> d = numberMember(volume, "attenuationDistance");
@@ -82,34 +75,52 @@ void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& 
                  ") not modelled: rendered as clear glass");
 }
 
-void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m,
-                           const std::string& who, const Material& out,
-                           float metallicFactor, float roughness) {
-    if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty())
-        ctx.warn(who + ": alphaMode " + m.alphaMode + " ignored (rendered opaque)");
-    if (metallicFactor != 0.0f && metallicFactor != 1.0f) {
-        ctx.warn(who + ": metallicFactor " + number(metallicFactor) + " rounded to " +
-                 number(out.metallic) + " (a surface is metal or not)");
-    }
-    if (out.metallic > 0.0f) {
-        if (roughness > kMirrorRoughnessLimit)
-            ctx.warn(who + ": metal with roughness " + number(roughness) +
-                     " rendered as a perfect mirror");
-        return;
-    }
-    if (out.transmission > 0.0f) {
-        if (roughness > kMirrorRoughnessLimit)
-            ctx.warn(who + ": rough transmission (roughness " + number(roughness) +
-                     ") rendered as smooth glass");
-        return;
+// KHR_materials_ior (for the layer's F0 and for glass) and KHR_materials_specular.
+void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::string& who,
+                       float roughness, Material* out) {
+    const tinygltf::Value* ior = findExtension(m.extensions, "KHR_materials_ior");
+    const double iorValue = numberOr(ior, "ior", 1.5);
+    if (std::isfinite(iorValue) && iorValue >= 1.0) {
+        out->ior = float(iorValue);
+    } else {
+        ctx.warn(who + ": ior " + number(iorValue) + " is not >= 1, using 1.5");
     }
     const tinygltf::Value* specular =
         findExtension(m.extensions, "KHR_materials_specular");
-    const bool explicitlyLambertian = numberOr(specular, "specularFactor", 1.0) == 0.0;
-    if (roughness < kMirrorRoughnessLimit && !explicitlyLambertian) {
-        ctx.warn(who + ": smooth non-metal (roughness " + number(roughness) +
-                 "): its specular coat is not modelled, rendered Lambertian");
+    out->specular = std::clamp(
+        checkedFactor(numberOr(specular, "specularFactor", 1.0), "specularFactor", who),
+        0.0f, 1.0f);
+    if (specular && specular->Has("specularColorFactor") &&
+        specular->Get("specularColorFactor").IsArray()) {
+        const tinygltf::Value& c = specular->Get("specularColorFactor");
+        std::vector<double> v;
+        for (size_t i = 0; i < c.ArrayLen(); ++i)
+            v.push_back(c.Get(int(i)).IsNumber() ? c.Get(int(i)).GetNumberAsDouble() : -1.0);
+        out->specularColor = checkedColor(v, "specularColorFactor", who);
     }
+    if (hasMember(specular, "specularTexture") || hasMember(specular, "specularColorTexture"))
+        ctx.warn(who + ": specularTexture / specularColorTexture ignored (factors used)");
+    // glTF's default roughness 1 with no word on the layer: Lambertian, said aloud.
+    if (!specular && roughness >= 1.0f && out->metallic < 1.0f && out->transmission < 1.0f &&
+        out->specular > 0.0f) {
+        out->specular = 0.0f;
+        ctx.warn(who + ": dielectric at roughness 1: its specular layer is not modelled, "
+                       "rendered Lambertian (KHR_materials_specular specularFactor 0 says so)");
+    }
+}
+
+void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m,
+                           const std::string& who, const Material& out) {
+    if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty())
+        ctx.warn(who + ": alphaMode " + m.alphaMode + " ignored (rendered opaque)");
+    const bool smoothLobe = out.metallic > 0 || (out.transmission < 1 && out.specular > 0);
+    if (smoothLobe && out.roughness > 0 && !out.rough())
+        ctx.warn(who + ": roughness " + number(out.roughness) + " below " +
+                 number(Material::kSmoothRoughness) +
+                 ": its specular lobe is rendered as a perfect mirror");
+    if (out.transmission > 0.0f && out.metallic < 1.0f && out.roughness > 0)
+        ctx.warn(who + ": rough transmission (roughness " + number(out.roughness) +
+                 ") rendered as smooth glass");
 }
 
 Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
@@ -136,8 +147,10 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     }
     const float metallicFactor = checkedFactor(pbr.metallicFactor, "metallicFactor", who);
     const float roughness = checkedFactor(pbr.roughnessFactor, "roughnessFactor", who);
-    out.metallic = metallicFactor >= 0.5f ? 1.0f : 0.0f;
+    out.metallic = std::clamp(metallicFactor, 0.0f, 1.0f);
+    out.roughness = std::clamp(roughness, 0.0f, 1.0f);
     convertGlass(ctx, m, who, &out);
+    convertDielectric(ctx, m, who, out.roughness, &out);
 
     const tinygltf::Value* strength =
         findExtension(m.extensions, "KHR_materials_emissive_strength");
@@ -149,7 +162,7 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     out.emission =
         checkedColor(m.emissiveFactor, "emissiveFactor", who) * emissiveStrength;
 
-    warnUnmodelledSurface(ctx, m, who, out, metallicFactor, roughness);
+    warnUnmodelledSurface(ctx, m, who, out);
     warnIgnoredTextures(ctx, m, who);
     return out;
 }

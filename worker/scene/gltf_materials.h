@@ -1,22 +1,26 @@
-// glTF materials to the photon mapper's model (scene.h, Material):
-//   metallic >= 0.5           perfect mirror / metal, reflectance baseColor
+// glTF materials to the photon mapper's model (scene.h, Material; docs/materials.md):
+//   metallicFactor            continuous weight of the GGX conductor (Schlick Fresnel
+//                              to baseColor); below Material::kSmoothRoughness a
+//                              perfect mirror of reflectance baseColor
 //   KHR_materials_transmission smooth dielectric with KHR_materials_ior (default 1.5);
 //                              solid (refracts) when KHR_materials_volume has
 //                              thicknessFactor > 0, else glTF's thin wall
-//   otherwise                  Lambertian, albedo baseColor (x its texture)
+//   otherwise                  GGX specular layer (F0 from KHR_materials_ior and
+//                              KHR_materials_specular) over Lambertian albedo baseColor
+//                              (x its texture); specularFactor 0 is plain Lambertian
 //   emission                   emissiveFactor x KHR_materials_emissive_strength
-// Everything else is reported as a warning naming the material: alpha, rough metal
-// (rendered as a mirror), smooth non-metals (their specular coat is not modelled),
-// textures other than baseColor, KHR_texture_transform, volume attenuation.
+// Everything else is reported as a warning naming the material: alpha, smooth lobes
+// rendered as mirrors, rough transmission, a roughness-1 dielectric with no word on its
+// layer (rendered Lambertian), textures other than baseColor, KHR_texture_transform,
+// volume attenuation.
 // A default grey Lambertian material is appended last, for primitives without one
-// (glTF's own default is a rough white metal, which we could only show as a mirror).
+// (glTF's own default is a rough white metal).
 #pragma once
 
 #include "scene/gltf_context.h"
 
 namespace pf::gltf {
 
-constexpr float kMirrorRoughnessLimit = 0.2f;  // rougher metals are warned about
 constexpr float kDefaultGrey = 0.8f;
 
 // Fills ctx.scene.materials, ctx.baseColorTexCoord, ctx.defaultMaterial and textures.

@@ -19,22 +19,35 @@
 
 namespace pf {
 
-// Material: a stochastic mix of lobes (see GpuMaterial in shaders/shared/types.h).
-// metal with probability `metallic`, else glass with probability `transmission`,
-// else Lambertian diffuse with albedo baseColor (times the texture, when present).
+// Material: glTF's metallic-roughness BRDF (see GpuMaterial in shaders/shared/types.h
+// and docs/materials.md): metal with weight `metallic`, else glass with probability
+// `transmission`, else the dielectric — a GGX specular layer of weight `specular`
+// over a Lambertian base of albedo baseColor (times the texture, when present).
+// specular = 0 is the plain Lambertian surface.
 struct Material {
     std::string name;
     glm::vec3 baseColor{0.8f};   // linear
     int baseColorTexture = -1;   // index into Scene::textures, -1 for none
-    float metallic = 0.0f;       // probability of the mirror/metal lobe, 0 or 1 in practice
+    float metallic = 0.0f;       // weight of the metal lobe (continuous, glTF's mix)
     float transmission = 0.0f;   // probability of the glass lobe among non-metal events
-    float ior = 1.5f;
+    float ior = 1.5f;            // glass, and the dielectric layer's F0 ((ior-1)/(ior+1))^2
+    float roughness = 0.0f;      // glTF roughness; GGX alpha = roughness^2
+    float specular = 0.0f;       // dielectric layer weight (KHR_materials_specular); 0: Lambertian
+    glm::vec3 specularColor{1.0f};  // KHR_materials_specular specularColorFactor (scales F0)
     bool thinWalled = true;      // glTF: transmission without KHR_materials_volume is thin
     bool doubleSided = false;
     glm::vec3 emission{0.0f};    // radiance W/(m^2 sr): emissiveFactor x emissive_strength
 
     bool isEmissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
     bool hasSpecular() const { return metallic > 0 || transmission > 0; }
+    // Lobes below kSmoothRoughness are followed as perfect specular ones (docs/materials.md).
+    static constexpr float kSmoothRoughness = 0.1f;
+    bool rough() const { return roughness >= kSmoothRoughness; }
+    // Has a GGX lobe or a specular layer: the scene needs the microfacet code.
+    bool hasMicrofacet() const {
+        const bool dielectricLayer = metallic < 1 && transmission < 1 && specular > 0;
+        return dielectricLayer || (metallic > 0 && rough());
+    }
 };
 
 // A decoded texture in linear RGBA float (baseColor textures are sRGB-decoded on load).

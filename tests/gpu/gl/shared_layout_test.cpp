@@ -52,7 +52,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     expectSeq(node.boundsMin, 0); expectSeq(node.boundsMax, 4);
     auto mat = readBack<GpuMaterial>(out[3]);
     expectSeq(mat.baseColor, 0); expectSeq(mat.emission, 4); expectSeq(mat.lobes, 8);
-    expectSeq(mat.meta, 12u);
+    expectSeq(mat.meta, 12u); expectSeq(mat.layer, 16);
     auto light = readBack<GpuLight>(out[4]);
     expectSeq(light.position, 0); expectSeq(light.direction, 4); expectSeq(light.radiance, 8);
     expectSeq(light.params, 12); expectSeq(light.meta, 16u);
@@ -84,7 +84,8 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     expectSeq(grid.origin, 0); expectSeq(grid.dims, 4u); expectSeq(grid.counts, 8u);
     auto query = readBack<GpuEstimateQuery>(out[14]);
     expectSeq(query.position, 0); expectSeq(query.normal, 4); expectSeq(query.weight, 8);
-    expectSeq(query.meta, 12u);
+    expectSeq(query.meta, 12u); expectSeq(query.outgoing, 16); expectSeq(query.brdfBase, 20);
+    expectSeq(query.brdfLayer, 24);
     auto sppm = readBack<GpuSppmPixel>(out[15]);
     expectSeq(sppm.tau, 0); expectSeq(sppm.count, 4);
 }
