@@ -8,13 +8,19 @@ renderers solve the same light-transport problem:
   diffuse     Lambertian, baseColorFactor (x the sRGB-decoded baseColorTexture with
               the glTF sampler's filter and wrap), lit from both sides like
               photonfarm's shading (Mitsuba's `twosided`)
-  mirror      metallicFactor >= 0.5: perfect mirror of reflectance baseColor
-              (`conductor` with material "none", two-sided)
+  mirror      metallic below roughness 0.1 (SMOOTH_ROUGHNESS): perfect mirror of
+              reflectance baseColor (`conductor` with material "none", two-sided)
+  rough       roughness >= 0.1 with metal or a dielectric specular layer: glTF's BRDF
+              (`gltf_pbr`, bench/peer/gltf_pbr.py: Mitsuba's GGX with the spec's
+              Fresnel and layering); native=True (`--native`) uses Mitsuba's
+              `roughconductor` / `principled` instead, neighbours of that model
   glass       KHR_materials_transmission: smooth dielectric of KHR_materials_ior;
               with KHR_materials_volume thickness > 0 a refracting solid
               (`dielectric`), else glTF's thin wall (`thindielectric`, see below)
-  mixtures    metal with probability metallic, else glass with probability
-              transmission, else diffuse: nested `blendbsdf`, exactly photonfarm's mix
+  mixtures    metal with probability metallic (continuous), else glass with
+              probability transmission, else diffuse: nested `blendbsdf`, exactly
+              photonfarm's mix; rough: glass with (1 - metallic) transmission, else the
+              opaque glTF BRDF
   emission    emissiveFactor x KHR_materials_emissive_strength is radiance in
               W/(m^2 sr): an `area` emitter, on the front (winding) side
   lights      KHR_lights_punctual candela (point, spot) and lux (directional) divided
@@ -49,7 +55,7 @@ import sys
 import numpy as np
 
 PHOTOMETRIC = 683.0  # lm/W: glTF candela and lux to W/sr and W/m^2 (DESIGN.md)
-MIRROR_ROUGHNESS_LIMIT = 0.05
+SMOOTH_ROUGHNESS = 0.1  # Material::kSmoothRoughness: smoother lobes are perfect mirrors
 
 _COMPONENTS = {5120: ("b", 1), 5121: ("B", 1), 5122: ("h", 2), 5123: ("H", 2), 5125: ("I", 4), 5126: ("f", 4)}
 _WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
@@ -132,12 +138,16 @@ class Material:
         pbr = m.get("pbrMetallicRoughness", {})
         self.name = m.get("name", "")
         self.base = [min(1.0, c) for c in pbr.get("baseColorFactor", [1, 1, 1, 1])[:3]]
-        self.metallic = 1.0 if pbr.get("metallicFactor", 1.0) >= 0.5 else 0.0
-        self.roughness = pbr.get("roughnessFactor", 1.0)
+        self.metallic = min(1.0, max(0.0, pbr.get("metallicFactor", 1.0)))
+        self.roughness = min(1.0, max(0.0, pbr.get("roughnessFactor", 1.0)))
         tr = _ext(m, "KHR_materials_transmission")
         self.transmission = min(1.0, max(0.0, tr.get("transmissionFactor", 0.0))) if tr else 0.0
         ior = _ext(m, "KHR_materials_ior")
         self.ior = ior.get("ior", 1.5) if ior else 1.5
+        # The dielectric layer as photonfarm's loader reads it (gltf_materials.cpp).
+        spec = _ext(m, "KHR_materials_specular")
+        self.specular = min(1.0, max(0.0, spec.get("specularFactor", 1.0))) if spec else 1.0
+        self.specular_color = list(spec.get("specularColorFactor", [1, 1, 1])) if spec else [1, 1, 1]
         vol = _ext(m, "KHR_materials_volume")
         self.thin = not (vol and vol.get("thicknessFactor", 0.0) > 0.0)
         strength = (_ext(m, "KHR_materials_emissive_strength") or {}).get("emissiveStrength", 1.0)
@@ -163,6 +173,7 @@ def default_material():
     m = Material.__new__(Material)
     m.name, m.base, m.metallic, m.roughness = "default", [0.8, 0.8, 0.8], 0.0, 1.0
     m.transmission, m.ior, m.thin, m.emission, m.double_sided = 0.0, 1.5, True, [0, 0, 0], False
+    m.specular, m.specular_color = 0.0, [1, 1, 1]
     m.texture, m.texcoord = None, 0
     return m
 
@@ -171,7 +182,7 @@ def _rgb(v):
     return {"type": "rgb", "value": [float(x) for x in v]}
 
 
-def _bsdf(m, warnings, texture_filter=None):
+def _bsdf(m, warnings, texture_filter=None, native=False):
     """Photonfarm's stochastic lobe mix as Mitsuba BSDFs."""
     if m.texture:
         filename, filt, wrap = m.texture
@@ -192,6 +203,22 @@ def _bsdf(m, warnings, texture_filter=None):
     else:
         glass = {"type": "dielectric", "int_ior": float(m.ior), "ext_ior": 1.0,
                  "specular_transmittance": _rgb(m.base)}
+    layer = m.metallic < 1.0 and m.transmission < 1.0 and m.specular > 0.0
+    if m.roughness >= SMOOTH_ROUGHNESS and (m.metallic > 0.0 or layer):
+        # The opaque glTF BRDF; glass (smooth, as photonfarm renders it) chosen with
+        # probability (1 - metallic) transmission, as shaders/lib/specular.glsl does.
+        opaque = _gltf_brdf(m, warnings, native, texture=m.texture is not None)
+        p_glass = (1.0 - m.metallic) * m.transmission
+        if m.transmission > 0.0:
+            warnings.append(f"material '{m.name}': rough transmission converted as smooth glass (as photonfarm)")
+        if p_glass >= 1.0:
+            return glass
+        if p_glass > 0.0:
+            return {"type": "blendbsdf", "weight": float(p_glass), "bsdf_0": opaque, "bsdf_1": glass}
+        return opaque
+    if layer:
+        warnings.append(f"material '{m.name}': smooth dielectric layer (roughness {m.roughness}) not converted: "
+                        "Lambertian")
     nonmetal = diffuse
     if m.transmission >= 1.0:
         nonmetal = glass
@@ -199,7 +226,36 @@ def _bsdf(m, warnings, texture_filter=None):
         nonmetal = {"type": "blendbsdf", "weight": float(m.transmission), "bsdf_0": diffuse, "bsdf_1": glass}
     if m.metallic >= 1.0:
         return mirror
+    if m.metallic > 0.0:
+        return {"type": "blendbsdf", "weight": float(m.metallic), "bsdf_0": nonmetal, "bsdf_1": mirror}
     return nonmetal
+
+
+def _gltf_brdf(m, warnings, native, texture):
+    """The opaque part of a rough glTF material: `gltf_pbr` (gltf_pbr.py, the exact
+    model), or with native=True Mitsuba's neighbours of it: `roughconductor` for a
+    metal (constant F = baseColor, separable G), `principled` otherwise (Disney
+    diffuse: retro-reflection at grazing)."""
+    opaque_dielectric = (1.0 - m.metallic) * (1.0 - m.transmission)
+    metallic = m.metallic / max(1e-8, m.metallic + opaque_dielectric)
+    alpha = m.roughness * m.roughness
+    if texture:
+        warnings.append(f"material '{m.name}': baseColorTexture on a rough material not converted (factor used)")
+    r = (m.ior - 1.0) / (m.ior + 1.0)
+    f0 = [min(1.0, r * r * c) for c in m.specular_color]
+    if native:
+        if metallic >= 1.0:
+            warnings.append(f"material '{m.name}': roughconductor: Fresnel constant (no Schlick rise), separable G")
+            return {"type": "twosided", "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": alpha,
+                                                 "material": "none", "specular_reflectance": _rgb(m.base)}}
+        warnings.append(f"material '{m.name}': principled: Disney diffuse, not Lambertian")
+        return {"type": "twosided", "bsdf": {"type": "principled", "base_color": _rgb(m.base),
+                                             "metallic": float(metallic), "roughness": float(m.roughness),
+                                             "specular": float(m.specular * r * r / 0.08)}}
+    return {"type": "twosided", "bsdf": {"type": "gltf_pbr", "base_r": float(m.base[0]), "base_g": float(m.base[1]),
+                                         "base_b": float(m.base[2]), "metallic": float(metallic), "alpha": alpha,
+                                         "f0_r": f0[0], "f0_g": f0[1], "f0_b": f0[2],
+                                         "specular": float(m.specular)}}
 
 
 def _triangles(gltf, prim, world, material):
@@ -290,12 +346,14 @@ def _camera(cam, world, width, height, spp):
     }
 
 
-def convert(path, width, height, spp=1, integrator=None, texture_filter=None):
+def convert(path, width, height, spp=1, integrator=None, texture_filter=None, native=False):
     """Returns (Mitsuba scene dict, info) for the glTF at `path`; info has 'warnings',
     'triangles', 'emitters', 'lights' (punctual) and 'delta_lights_only'."""
     import mitsuba as mi
     import gltf_thin_wall
     gltf_thin_wall.register()
+    import gltf_pbr
+    gltf_pbr.register()
     gltf = Gltf(path)
     doc = gltf.doc
     warnings = []
@@ -323,7 +381,7 @@ def convert(path, width, height, spp=1, integrator=None, texture_filter=None):
                     # the winding's side: face normals keep the two the same.
                     normals = None
                 scene[f"mesh_{node_index}_{k}"] = _mesh(mi, f"mesh_{node_index}_{k}", pw, normals, uvs, faces,
-                                                        _bsdf(m, warnings, texture_filter), emitter)
+                                                        _bsdf(m, warnings, texture_filter, native), emitter)
                 triangles += len(faces)
         light_ref = _ext(node, "KHR_lights_punctual")
         if light_ref is not None:

@@ -77,7 +77,7 @@ void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& 
 
 // KHR_materials_ior (for the layer's F0 and for glass) and KHR_materials_specular.
 void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::string& who,
-                       float roughness, Material* out) {
+                       Material* out) {
     const tinygltf::Value* ior = findExtension(m.extensions, "KHR_materials_ior");
     const double iorValue = numberOr(ior, "ior", 1.5);
     if (std::isfinite(iorValue) && iorValue >= 1.0) {
@@ -100,13 +100,6 @@ void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::str
     }
     if (hasMember(specular, "specularTexture") || hasMember(specular, "specularColorTexture"))
         ctx.warn(who + ": specularTexture / specularColorTexture ignored (factors used)");
-    // glTF's default roughness 1 with no word on the layer: Lambertian, said aloud.
-    if (!specular && roughness >= 1.0f && out->metallic < 1.0f && out->transmission < 1.0f &&
-        out->specular > 0.0f) {
-        out->specular = 0.0f;
-        ctx.warn(who + ": dielectric at roughness 1: its specular layer is not modelled, "
-                       "rendered Lambertian (KHR_materials_specular specularFactor 0 says so)");
-    }
 }
 
 void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m,
@@ -150,7 +143,7 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     out.metallic = std::clamp(metallicFactor, 0.0f, 1.0f);
     out.roughness = std::clamp(roughness, 0.0f, 1.0f);
     convertGlass(ctx, m, who, &out);
-    convertDielectric(ctx, m, who, out.roughness, &out);
+    convertDielectric(ctx, m, who, &out);
 
     const tinygltf::Value* strength =
         findExtension(m.extensions, "KHR_materials_emissive_strength");

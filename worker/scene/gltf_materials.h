@@ -10,8 +10,7 @@
 //                              (x its texture); specularFactor 0 is plain Lambertian
 //   emission                   emissiveFactor x KHR_materials_emissive_strength
 // Everything else is reported as a warning naming the material: alpha, smooth lobes
-// rendered as mirrors, rough transmission, a roughness-1 dielectric with no word on its
-// layer (rendered Lambertian), textures other than baseColor, KHR_texture_transform,
+// rendered as mirrors, rough transmission, textures other than baseColor, KHR_texture_transform,
 // volume attenuation.
 // A default grey Lambertian material is appended last, for primitives without one
 // (glTF's own default is a rough white metal).

@@ -17,9 +17,11 @@ json describeBounds(const Scene& scene) {
     return {{"min", vec(scene.inFile(scene.bounds.min))}, {"max", vec(scene.inFile(scene.bounds.max))}};
 }
 
+// "glossy": a GGX lobe (rough metal) or a dielectric specular layer (docs/materials.md).
 const char* kindOf(const Material& m) {
-    if (m.metallic > 0) return "mirror";
-    if (m.transmission > 0) return "glass";
+    if (m.metallic > 0 && !m.rough()) return "mirror";
+    if (m.transmission > 0 && (m.metallic < 1)) return "glass";
+    if (m.hasMicrofacet()) return "glossy";
     return "diffuse";
 }
 
@@ -30,6 +32,7 @@ json describeMaterials(const Scene& scene, json* kinds) {
     }
     *kinds = {{"diffuse", json::array()},
               {"mirror", json::array()},
+              {"glossy", json::array()},
               {"glassSolid", json::array()},
               {"glassThinWalled", json::array()},
               {"emissive", json::array()}};
@@ -41,7 +44,10 @@ json describeMaterials(const Scene& scene, json* kinds) {
                       {"kind", kindOf(m)},
                       {"triangles", triangles[i]},
                       {"baseColor", vec(m.baseColor)},
-                      {"doubleSided", m.doubleSided}};
+                      {"doubleSided", m.doubleSided},
+                      {"metallic", m.metallic},
+                      {"roughness", m.roughness},
+                      {"specular", m.specular}};
         const std::string kind = kindOf(m);
         if (kind == "glass") {
             entry["glass"] = m.thinWalled ? kGlassThinText : kGlassSolidText;

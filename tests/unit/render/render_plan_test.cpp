@@ -99,3 +99,24 @@ TEST(RenderPlan, EyeDepthFollowsTheScene) {
 }
 
 }  // namespace pf
+
+namespace pf {
+
+// A scene with a GGX lobe compiles the microfacet code and gives its glossy hits'
+// emission rays a round of their own; one without it compiles none of it.
+TEST(RenderPlan, CompilesMicrofacetCodeOnlyForScenesThatHaveIt) {
+    SceneFeatures plain;
+    plain.lights = true;
+    const RenderPlan without = planRender(plain, RenderSettings{});
+    EXPECT_EQ(without.toJson()["variant"]["HAS_MICROFACET"], "0");
+    EXPECT_EQ(without.eyeDepth, 1u);
+    EXPECT_TRUE(mentions(without, "no microfacet code"));
+    SceneFeatures glossy = plain;
+    glossy.microfacet = true;
+    const RenderPlan with = planRender(glossy, RenderSettings{});
+    EXPECT_EQ(with.toJson()["variant"]["HAS_MICROFACET"], "1");
+    EXPECT_EQ(with.eyeDepth, 2u);
+    EXPECT_TRUE(mentions(with, "microfacet code compiled"));
+}
+
+}  // namespace pf

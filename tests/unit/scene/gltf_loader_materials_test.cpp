@@ -41,32 +41,55 @@ TEST(GltfLoader, MultipliesEmissionByEmissiveStrength) {
     EXPECT_TRUE(scene.warnings.empty());
 }
 
-TEST(GltfLoader, MakesMetalsMirrorsAndWarnsAboutRoughOnes) {
-    Scene smooth =
-        withMaterial({{"name", "chrome"}, {"pbrMetallicRoughness", pbr(0.9, 0.05)}});
-    EXPECT_EQ(smooth.materials[1].metallic, 1.0f);
-    EXPECT_EQ(smooth.materials[1].baseColor, glm::vec3(0.5f));  // the reflectance
-    EXPECT_TRUE(hasWarning(smooth, "metallicFactor 0.9 rounded to 1"));
-    Scene rough =
-        withMaterial({{"name", "brushed"}, {"pbrMetallicRoughness", pbr(1, 0.6)}});
-    EXPECT_TRUE(hasWarning(
-        rough,
-        "material 'brushed': metal with roughness 0.6 rendered as a perfect mirror"));
-    Scene plastic = withMaterial({{"pbrMetallicRoughness", pbr(0.3, 1)}});
-    EXPECT_EQ(plastic.materials[1].metallic, 0.0f);
+TEST(GltfLoader, ReadsTheMetallicRoughnessModel) {
+    // metallic is a continuous weight now; roughness is kept for GGX.
+    Scene brushed =
+        withMaterial({{"name", "brushed"}, {"pbrMetallicRoughness", pbr(0.9, 0.6)}});
+    const Material& metal = brushed.materials[1];
+    EXPECT_EQ(metal.metallic, 0.9f);
+    EXPECT_EQ(metal.roughness, 0.6f);
+    EXPECT_EQ(metal.baseColor, glm::vec3(0.5f));  // the conductor's F0
+    EXPECT_TRUE(metal.rough());
+    EXPECT_TRUE(metal.hasMicrofacet());
+    EXPECT_TRUE(brushed.warnings.empty()) << brushed.warnings.front();
+    // A smooth metal is a perfect mirror, said aloud when it was not quite smooth.
+    Scene chrome =
+        withMaterial({{"name", "chrome"}, {"pbrMetallicRoughness", pbr(1, 0.05)}});
+    EXPECT_FALSE(chrome.materials[1].rough());
+    EXPECT_TRUE(hasWarning(chrome, "material 'chrome': roughness 0.05 below 0.1: its "
+                                   "specular lobe is rendered as a perfect mirror"));
+    Scene mirror = withMaterial({{"pbrMetallicRoughness", pbr(1, 0)}});
+    EXPECT_FALSE(mirror.materials[1].hasMicrofacet());
+    EXPECT_TRUE(mirror.warnings.empty());
 }
 
-TEST(GltfLoader, WarnsThatSmoothNonMetalsRenderLambertian) {
-    Scene glossy =
-        withMaterial({{"name", "varnish"}, {"pbrMetallicRoughness", pbr(0, 0.1)}});
-    EXPECT_TRUE(
-        hasWarning(glossy,
-                   "material 'varnish': smooth non-metal (roughness 0.1): its specular "
-                   "coat is not modelled, rendered Lambertian"));
+TEST(GltfLoader, GivesDielectricsTheirSpecularLayer) {
+    // glTF's default dielectric: a GGX layer with F0 0.04 (ior 1.5) over Lambertian.
+    Scene plastic =
+        withMaterial({{"name", "plastic"}, {"pbrMetallicRoughness", pbr(0, 0.3)}});
+    EXPECT_EQ(plastic.materials[1].specular, 1.0f);
+    EXPECT_EQ(plastic.materials[1].ior, 1.5f);
+    EXPECT_TRUE(plastic.materials[1].hasMicrofacet());
+    EXPECT_TRUE(plastic.warnings.empty());
+    Scene coated = withMaterial(
+        {{"pbrMetallicRoughness", pbr(0, 0.5)},
+         {"extensions",
+          {{"KHR_materials_ior", {{"ior", 2.0}}},
+           {"KHR_materials_specular",
+            {{"specularFactor", 0.5}, {"specularColorFactor", {1.0, 0.5, 0.25}}}}}}});
+    EXPECT_EQ(coated.materials[1].ior, 2.0f);
+    EXPECT_EQ(coated.materials[1].specular, 0.5f);
+    EXPECT_EQ(coated.materials[1].specularColor, glm::vec3(1.0f, 0.5f, 0.25f));
+    // specularFactor 0 (what Blender writes for a purely diffuse surface): Lambertian.
     Scene blender = withMaterial(
         {{"pbrMetallicRoughness", pbr(0, 0.1)},
          {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
+    EXPECT_FALSE(blender.materials[1].hasMicrofacet());
     EXPECT_TRUE(blender.warnings.empty());
+    // A smooth layer reflects as a mirror, with a warning below the threshold.
+    Scene varnish =
+        withMaterial({{"name", "varnish"}, {"pbrMetallicRoughness", pbr(0, 0.05)}});
+    EXPECT_TRUE(hasWarning(varnish, "material 'varnish': roughness 0.05 below 0.1"));
 }
 
 TEST(GltfLoader, DistinguishesSolidAndThinWalledGlass) {
