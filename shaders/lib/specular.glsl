@@ -58,6 +58,21 @@ Brdf materialBrdf(GpuMaterial m, vec3 baseColor) {
 }
 #endif
 
+#ifndef HAS_VOLUME
+#define HAS_VOLUME 1
+#endif
+
+// Beer-Lambert transmittance of the segment a ray ran inside a solid glass before
+// reaching its back face at distance t (KHR_materials_volume). One medium at a time:
+// a segment inside the glass that ends on another object is not attenuated.
+vec3 volumeTransmittance(Surface s, GpuMaterial m, float t) {
+#if HAS_VOLUME
+    bool solid = (m.meta.y & MATERIAL_FLAG_THIN_WALLED) == 0u && m.lobes.y > 0.0;
+    if (solid && !s.frontFace) return exp(-m.volume.rgb * t);
+#endif
+    return vec3(1.0);
+}
+
 // Whether the material has a non-delta part, where photons are stored (whatever lobe
 // the photon then takes, so that the stored density is the whole incident flux).
 bool materialHasNonDelta(GpuMaterial m) {

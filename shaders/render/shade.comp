@@ -209,6 +209,7 @@ void main() {
     Surface s = surfaceAt(hit, d);
     GpuMaterial m = materials[s.material];
     uint path = ray.meta.x;
+    ray.throughput.rgb *= volumeTransmittance(s, m, hit.t);
 
     // Rays in this queue come from the camera or a specular bounce, which next-event
     // estimation cannot reach, so emission they hit is always counted.

@@ -85,6 +85,7 @@ PF_STRUCT(GpuMaterial) {
     uvec4 meta;      // x baseColor texture (NO_TEXTURE for none), y MATERIAL_FLAG_*, zw unused
     vec4 layer;      // rgb dielectric F0 (((ior-1)/(ior+1))^2 x specularColor, <= 1),
                      // w specular weight (KHR_materials_specular; 0: Lambertian)
+    vec4 volume;     // rgb Beer-Lambert sigma (1/m) inside a solid glass, w unused
 };
 
 // Roughness below which specular lobes are treated as perfect mirrors (Material::

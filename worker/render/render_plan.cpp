@@ -94,6 +94,8 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                        "the BRDF per photon; roughness below " + std::to_string(Material::kSmoothRoughness).substr(0, 4) +
                        " is followed as a mirror"
                      : "no microfacet code: no rough metal and no dielectric specular layer");
+    why(f.volume ? "volume attenuation compiled: Beer-Lambert inside solid glass (KHR_materials_volume)"
+                 : "no volume code: no attenuating glass");
     p.variant = f.defines();
     p.variant.emplace_back("HAS_PHOTONS", p.photons ? "1" : "0");
     p.variant.emplace_back("HAS_CAUSTIC_MAP", p.causticMap ? "1" : "0");

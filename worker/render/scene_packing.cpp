@@ -38,7 +38,8 @@ gl::Defines SceneFeatures::defines() const {
             {"HAS_GLASS", glass ? "1" : "0"},
             {"HAS_TEXTURES", textures ? "1" : "0"},
             {"HAS_LIGHTS", lights ? "1" : "0"},
-            {"HAS_MICROFACET", microfacet ? "1" : "0"}};
+            {"HAS_MICROFACET", microfacet ? "1" : "0"},
+            {"HAS_VOLUME", volume ? "1" : "0"}};
 }
 
 PackedScene packScene(const Scene& scene, const Bvh& bvh) {
@@ -76,6 +77,7 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         g.emission = glm::vec4(m.emission, 0);
         g.lobes = glm::vec4(m.metallic, m.transmission, m.ior, m.roughness);
         const float r = (m.ior - 1.0f) / (m.ior + 1.0f);
+        g.volume = glm::vec4(m.attenuation, 0);
         g.layer = glm::vec4(glm::min(glm::vec3(r * r) * m.specularColor, glm::vec3(1.0f)), m.specular);
         g.meta = glm::uvec4(m.baseColorTexture < 0 ? NO_TEXTURE : uint32_t(m.baseColorTexture),
                             (m.thinWalled ? MATERIAL_FLAG_THIN_WALLED : 0u) |
@@ -89,6 +91,8 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         out.features.glass |= m.metallic < 1 && m.transmission > 0;
         out.features.textures |= m.baseColorTexture >= 0;
         out.features.microfacet |= m.hasMicrofacet();
+        out.features.volume |= !m.thinWalled && m.transmission > 0 && m.metallic < 1 &&
+                               glm::any(glm::greaterThan(m.attenuation, glm::vec3(0.0f)));
     }
     packTextures(scene, out);
     out.lights = buildLightTable(scene, bvh.triangleOrder);

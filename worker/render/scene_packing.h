@@ -21,6 +21,8 @@ struct SceneFeatures {
     // A GGX lobe or a dielectric specular layer (Material::hasMicrofacet): the BRDF of
     // lib/gltf_brdf.glsl, glossy photon estimates and MIS direct light are compiled.
     bool microfacet = false;
+    // A solid glass with KHR_materials_volume attenuation (Beer-Lambert inside it).
+    bool volume = false;
     // Punctual lights (point, spot, directional) emit at least half the power: caustics
     // as sharp as the optics make them, where an area light's extent blurs them.
     bool pointLit = false;

@@ -69,10 +69,27 @@ void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& 
 
     const tinygltf::Value* volume = findExtension(m.extensions, "KHR_materials_volume");
     out->thinWalled = !(numberOr(volume, "thicknessFactor", 0.0) > 0.0);
-    if (std::optional<double> d = numberMember(volume, "attenuationDistance");
-        d && std::isfinite(*d))
-        ctx.warn(who + ": volume attenuation (attenuationDistance " + number(*d) +
-                 ") not modelled: rendered as clear glass");
+    // Beer-Lambert inside a solid: sigma = -ln(attenuationColor) / attenuationDistance.
+    const std::optional<double> d = numberMember(volume, "attenuationDistance");
+    if (volume && volume->Has("attenuationColor") && volume->Get("attenuationColor").IsArray() &&
+        !(d && std::isfinite(*d) && *d > 0.0))
+        ctx.warn(who + ": attenuationColor without a finite attenuationDistance: no attenuation");
+    if (d && std::isfinite(*d) && *d > 0.0) {
+        glm::vec3 color(1.0f);
+        if (volume->Has("attenuationColor") && volume->Get("attenuationColor").IsArray()) {
+            const tinygltf::Value& c = volume->Get("attenuationColor");
+            std::vector<double> v;
+            for (size_t i = 0; i < c.ArrayLen(); ++i)
+                v.push_back(c.Get(int(i)).IsNumber() ? c.Get(int(i)).GetNumberAsDouble() : -1.0);
+            color = glm::min(checkedColor(v, "attenuationColor", who), glm::vec3(1.0f));
+        }
+        if (out->thinWalled) {
+            ctx.warn(who + ": volume attenuation on a thin wall (thicknessFactor 0) not modelled");
+        } else {
+            for (int c = 0; c < 3; ++c)
+                out->attenuation[c] = color[c] > 0.0f ? float(-std::log(double(color[c])) / *d) : 1e30f;
+        }
+    }
 }
 
 // KHR_materials_ior (for the layer's F0 and for glass) and KHR_materials_specular.

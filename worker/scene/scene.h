@@ -34,6 +34,9 @@ struct Material {
     float roughness = 0.0f;      // glTF roughness; GGX alpha = roughness^2
     float specular = 0.0f;       // dielectric layer weight (KHR_materials_specular); 0: Lambertian
     glm::vec3 specularColor{1.0f};  // KHR_materials_specular specularColorFactor (scales F0)
+    // KHR_materials_volume Beer-Lambert coefficient sigma in 1/m inside a solid (not thin)
+    // glass: -ln(attenuationColor) / attenuationDistance; 0 is clear.
+    glm::vec3 attenuation{0.0f};
     bool thinWalled = true;      // glTF: transmission without KHR_materials_volume is thin
     bool doubleSided = false;
     glm::vec3 emission{0.0f};    // radiance W/(m^2 sr): emissiveFactor x emissive_strength

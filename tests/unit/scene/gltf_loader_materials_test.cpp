@@ -107,11 +107,18 @@ TEST(GltfLoader, DistinguishesSolidAndThinWalledGlass) {
                        {{"KHR_materials_transmission", transmission},
                         {"KHR_materials_ior", {{"ior", 1.33}}},
                         {"KHR_materials_volume",
-                         {{"thicknessFactor", 0.5}, {"attenuationDistance", 2.0}}}}}});
+                         {{"thicknessFactor", 0.5},
+                          {"attenuationDistance", 2.0},
+                          {"attenuationColor", {0.5, 0.25, 1.0}}}}}}});
     EXPECT_FALSE(solid.materials[1].thinWalled);
     EXPECT_EQ(solid.materials[1].transmission, 1.0f);
     EXPECT_NEAR(solid.materials[1].ior, 1.33f, 1e-6);
-    EXPECT_TRUE(hasWarning(solid, "material 'water': volume attenuation"));
+    // Beer-Lambert: what is left after attenuationDistance is attenuationColor.
+    const glm::vec3 sigma = solid.materials[1].attenuation;
+    EXPECT_NEAR(std::exp(-sigma.x * 2.0), 0.5, 1e-6);
+    EXPECT_NEAR(std::exp(-sigma.y * 2.0), 0.25, 1e-6);
+    EXPECT_EQ(sigma.z, 0.0f);
+    EXPECT_TRUE(solid.warnings.empty()) << solid.warnings.front();
 }
 
 TEST(GltfLoader, GivesPrimitivesWithoutMaterialAGreyLambertian) {
