@@ -7,8 +7,8 @@ that the independent reference solves photonfarm's problem (docs/materials.md):
   dielectric = (1 - specular max(Fr)) baseColor / pi + specular Fr GGX
   GGX        = D(h) G2(wi, wo) / (4 |cos wi| |cos wo|),  G2 height-correlated Smith
 
-D and Smith's G1 are Mitsuba's own (mi.MicrofacetDistribution, GGX, alpha =
-roughness^2); G2 = 1 / (1 + Lambda_i + Lambda_o) with Lambda = 1/G1 - 1. Sampling is
+D is Mitsuba's own (mi.MicrofacetDistribution, GGX, alpha = roughness^2);
+G2 = 1 / (1 + Lambda_i + Lambda_o) with Smith's Lambda written out. Sampling is
 Mitsuba's visible-normal sampling mixed with a cosine lobe. Mitsuba's `roughconductor`
 (F = specular_reflectance, separable G) and `principled` (Disney diffuse) are each a
 neighbour of this model, not it; gltf_to_mitsuba.convert(native=True) uses them.
@@ -41,13 +41,19 @@ def _plugin_class():
         def _distribution(self):
             return mi.MicrofacetDistribution(mi.MicrofacetType.GGX, self.alpha, True)
 
+        def _lambda(self, w):
+            # Smith's Lambda for GGX (Heitz 2014, eq. 72), the G1 = 1 / (1 + Lambda) that
+            # mi.MicrofacetDistribution.smith_g1 evaluates, written out so a direction at
+            # the horizon gives a large Lambda instead of a division by zero.
+            cos2 = dr.maximum(mi.Frame3f.cos_theta_2(w), 1e-12)
+            tan2 = dr.maximum(1.0 - cos2, 0.0) / cos2
+            return 0.5 * (dr.sqrt(1.0 + self.alpha * self.alpha * tan2) - 1.0)
+
         def _value(self, wi, wo):
             d = self._distribution()
             h = dr.normalize(wi + wo)
             cos_i, cos_o = mi.Frame3f.cos_theta(wi), mi.Frame3f.cos_theta(wo)
-            lam_i = 1.0 / d.smith_g1(wi, h) - 1.0
-            lam_o = 1.0 / d.smith_g1(wo, h) - 1.0
-            g2 = 1.0 / (1.0 + lam_i + lam_o)
+            g2 = 1.0 / (1.0 + self._lambda(wi) + self._lambda(wo))
             ggx = d.eval(h) * g2 / (4.0 * cos_i * cos_o)
             w = 1.0 - dr.clip(dr.dot(wi, h), 0.0, 1.0)
             w5 = w * w * w * w * w

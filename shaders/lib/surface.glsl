@@ -62,6 +62,7 @@ int wrapIndex(int i, int size, uint mode) {
 // the top-left texel's corner, as in glTF.
 vec4 sampleTexture(uint index, vec2 uv) {
     GpuTexture t = textures[index];
+    uv = vec2(dot(t.uvRow0.xy, uv) + t.uvRow0.z, dot(t.uvRow1.xy, uv) + t.uvRow1.z);
     int w = int(t.info.y), h = int(t.info.z);
     uint wrapS = t.info.w & 0xffu, wrapT = (t.info.w >> 8u) & 0xffu;
     vec2 q = vec2(wrapCoordinate(uv.x, wrapS) * float(w), wrapCoordinate(uv.y, wrapT) * float(h));
@@ -84,6 +85,19 @@ vec3 baseColorAt(Surface s) {
     if (m.meta.x != NO_TEXTURE) c *= sampleTexture(m.meta.x, s.uv).rgb;
 #endif
     return c;
+}
+
+// The material at the hit: its factors times the metallicRoughness texture there.
+GpuMaterial materialAt(Surface s) {
+    GpuMaterial m = materials[s.material];
+#if HAS_TEXTURES
+    if (m.meta.z != NO_TEXTURE) {
+        vec4 mr = sampleTexture(m.meta.z, s.uv);
+        m.lobes.x *= mr.b;
+        m.lobes.w *= mr.g;
+    }
+#endif
+    return m;
 }
 
 Surface surfaceAt(GpuHit hit, vec3 rayDirection) {

@@ -146,7 +146,7 @@ uint scatterPhoton(uint i, out vec3 position) {
 
     vec3 d = ray.direction.xyz;
     Surface s = surfaceAt(hit, d);
-    GpuMaterial m = materials[s.material];
+    GpuMaterial m = materialAt(s);
     ray.throughput.rgb *= volumeTransmittance(s, m, hit.t);
     Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.x, PHOTON_STREAM + 1u + ray.meta.y);
     vec3 baseColor = baseColorAt(s);

@@ -207,7 +207,7 @@ void main() {
 
     vec3 d = ray.direction.xyz;
     Surface s = surfaceAt(hit, d);
-    GpuMaterial m = materials[s.material];
+    GpuMaterial m = materialAt(s);
     uint path = ray.meta.x;
     ray.throughput.rgb *= volumeTransmittance(s, m, hit.t);
 

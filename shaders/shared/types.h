@@ -82,7 +82,8 @@ PF_STRUCT(GpuMaterial) {
     vec4 baseColor;  // rgb linear; a unused
     vec4 emission;   // rgb radiance in W/(m^2 sr) (emissiveFactor x strength)
     vec4 lobes;      // x metallic, y transmission, z ior, w roughness (glTF; alpha = w^2)
-    uvec4 meta;      // x baseColor texture (NO_TEXTURE for none), y MATERIAL_FLAG_*, zw unused
+    uvec4 meta;      // x baseColor texture (NO_TEXTURE for none), y MATERIAL_FLAG_*,
+                     // z metallicRoughness texture (B metallic, G roughness; NO_TEXTURE), w unused
     vec4 layer;      // rgb dielectric F0 (((ior-1)/(ior+1))^2 x specularColor, <= 1),
                      // w specular weight (KHR_materials_specular; 0: Lambertian)
     vec4 volume;     // rgb Beer-Lambert sigma (1/m) inside a solid glass, w unused
@@ -105,7 +106,9 @@ PF_STRUCT(GpuLight) {
 
 // A texture in the texel pool; texels are linear RGBA as two packHalf2x16 words.
 PF_STRUCT(GpuTexture) {
-    uvec4 info;  // x first texel, y width, z height, w: wrapS | wrapT << 8 | TEXTURE_NEAREST
+    uvec4 info;   // x first texel, y width, z height, w: wrapS | wrapT << 8 | TEXTURE_NEAREST
+    vec4 uvRow0;  // KHR_texture_transform: u' = dot(uvRow0.xy, uv) + uvRow0.z
+    vec4 uvRow1;  //                        v' = dot(uvRow1.xy, uv) + uvRow1.z
 };
 
 #define TEXTURE_NEAREST 0x10000u  // glTF magFilter NEAREST: no bilinear blend

@@ -37,7 +37,7 @@ void main() {
     material.meta = u4(12u); material.layer = f4(16u); material.volume = f4(20u);
     light.position = f4(0u); light.direction = f4(4u); light.radiance = f4(8u);
     light.params = f4(12u); light.meta = u4(16u);
-    texture.info = u4(0u);
+    texture.info = u4(0u); texture.uvRow0 = f4(4u); texture.uvRow1 = f4(8u);
     frame.worldFromCamera = mat4(f4(0u), f4(4u), f4(8u), f4(12u));
     frame.camera = f4(16u); frame.image = u4(20u); frame.counts = u4(24u);
     frame.sceneBoundsMin = f4(28u); frame.sceneBoundsMax = f4(32u);

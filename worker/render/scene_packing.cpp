@@ -22,6 +22,9 @@ void packTextures(const Scene& scene, PackedScene& out) {
         g.info = glm::uvec4(static_cast<uint32_t>(out.texels.size()), t.width, t.height,
                             wrapCode(t.wrapS) | (wrapCode(t.wrapT) << 8) |
                                 (t.nearest ? TEXTURE_NEAREST : 0u));
+        const glm::mat3& m = t.uvTransform;  // column-major: m[column][row]
+        g.uvRow0 = glm::vec4(m[0][0], m[1][0], m[2][0], 0);
+        g.uvRow1 = glm::vec4(m[0][1], m[1][1], m[2][1], 0);
         const size_t n = size_t(t.width) * t.height;
         for (size_t i = 0; i < n; ++i) {
             const float* c = &t.rgba[4 * i];
@@ -65,7 +68,9 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         s.uv01 = glm::vec4(uv[0], uv[1]);
         s.uv2 = glm::vec4(uv[2], 0, 0);
         s.meta = glm::uvec4(scene.materialIndex[t], scene.hasVertexNormals[t], 0, 0);
-        if (scene.materials[scene.materialIndex[t]].hasSpecular())
+        // Caustic photons are aimed at what reflects or refracts them perfectly.
+        const Material& mat = scene.materials[scene.materialIndex[t]];
+        if (mat.transmission > 0 || (mat.metallic > 0 && mat.maybeSmooth()))
             for (int v = 0; v < 3; ++v) out.specularBounds.extend(p[v]);
     }
     std::vector<bool> used(scene.materials.size(), false);
@@ -82,14 +87,14 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         g.meta = glm::uvec4(m.baseColorTexture < 0 ? NO_TEXTURE : uint32_t(m.baseColorTexture),
                             (m.thinWalled ? MATERIAL_FLAG_THIN_WALLED : 0u) |
                                 (m.doubleSided ? MATERIAL_FLAG_DOUBLE_SIDED : 0u),
-                            0, 0);
+                            m.metallicRoughnessTexture < 0 ? NO_TEXTURE : uint32_t(m.metallicRoughnessTexture), 0);
         out.materials.push_back(g);
         if (!used[i]) continue;
         // A perfect mirror: a smooth metal, or a smooth dielectric layer's reflection.
         const bool layer = m.metallic < 1 && m.transmission < 1 && m.specular > 0;
-        out.features.mirror |= (m.metallic > 0 || layer) && !m.rough();
+        out.features.mirror |= (m.metallic > 0 || layer) && m.maybeSmooth();
         out.features.glass |= m.metallic < 1 && m.transmission > 0;
-        out.features.textures |= m.baseColorTexture >= 0;
+        out.features.textures |= m.baseColorTexture >= 0 || m.metallicRoughnessTexture >= 0;
         out.features.microfacet |= m.hasMicrofacet();
         out.features.volume |= !m.thinWalled && m.transmission > 0 && m.metallic < 1 &&
                                glm::any(glm::greaterThan(m.attenuation, glm::vec3(0.0f)));

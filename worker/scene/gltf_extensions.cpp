@@ -9,7 +9,8 @@ namespace {
 
 constexpr std::array<std::string_view, 6> kSupported = {
     "KHR_lights_punctual",    "KHR_materials_emissive_strength", "KHR_materials_ior",
-    "KHR_materials_specular", "KHR_materials_transmission",      "KHR_materials_volume"};
+    "KHR_materials_specular", "KHR_materials_transmission",      "KHR_materials_volume",
+    "KHR_texture_transform"};
 
 // "1 primitive" / "3 primitives".
 std::string count(size_t n, const char* noun) {

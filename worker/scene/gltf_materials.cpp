@@ -47,10 +47,10 @@ void warnIgnoredTextures(Context& ctx, const tinygltf::Material& m,
         if (present) ignored += (ignored.empty() ? "" : ", ") + std::string(name);
     };
     add(m.normalTexture.index >= 0, "normalTexture");
-    add(m.occlusionTexture.index >= 0, "occlusionTexture");
-    add(m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0,
-        "metallicRoughnessTexture");
     if (!ignored.empty()) ctx.warn(who + ": " + ignored + " ignored (factors used)");
+    if (m.occlusionTexture.index >= 0)
+        ctx.warn(who + ": occlusionTexture ignored: a global-illumination renderer computes "
+                       "occlusion itself");
     if (m.emissiveTexture.index >= 0)
         ctx.warn(who + ": emissiveTexture ignored (emissiveFactor used uniformly)");
 }
@@ -148,12 +148,24 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     }
     out.baseColor = base;
     if (pbr.baseColorTexture.index >= 0) {
-        out.baseColorTexture = textures.baseColorTexture(pbr.baseColorTexture.index, who);
+        out.baseColorTexture =
+            textures.baseColorTexture(pbr.baseColorTexture.index, who, pbr.baseColorTexture.extensions);
         if (out.baseColorTexture >= 0)
             ctx.baseColorTexCoord[size_t(index)] =
                 std::max(0, pbr.baseColorTexture.texCoord);
-        if (findExtension(pbr.baseColorTexture.extensions, "KHR_texture_transform"))
-            ctx.warn(who + ": KHR_texture_transform on baseColorTexture ignored");
+    }
+    if (pbr.metallicRoughnessTexture.index >= 0) {
+        const tinygltf::TextureInfo& t = pbr.metallicRoughnessTexture;
+        out.metallicRoughnessTexture = textures.linearTexture(t.index, who, t.extensions);
+        // One uv set a material (the mesh carries one): baseColor's when both have one.
+        int& set = ctx.baseColorTexCoord[size_t(index)];
+        if (out.metallicRoughnessTexture >= 0) {
+            if (set < 0) set = std::max(0, t.texCoord);
+            else if (set != std::max(0, t.texCoord))
+                ctx.warn(who + ": metallicRoughnessTexture texCoord " + std::to_string(t.texCoord) +
+                         " differs from baseColorTexture's " + std::to_string(set) + ": set " +
+                         std::to_string(set) + " used for both");
+        }
     }
     const float metallicFactor = checkedFactor(pbr.metallicFactor, "metallicFactor", who);
     const float roughness = checkedFactor(pbr.roughnessFactor, "roughnessFactor", who);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "scene/gltf_values.h"
 
 namespace pf::gltf {
 namespace {
@@ -31,7 +32,7 @@ std::string imageName(const tinygltf::Image& image, int index) {
 }
 
 // The decoder (gltf_images.cpp) always yields 4 channels of 8 or 16 bits.
-void decodeToLinear(const tinygltf::Image& image, int index, Texture* out) {
+void decodeToLinear(const tinygltf::Image& image, int index, bool srgb, Texture* out) {
     const size_t bytesPerChannel = image.bits == 16 ? 2 : 1;
     const size_t pixels =
         size_t(std::max(image.width, 0)) * size_t(std::max(image.height, 0));
@@ -50,7 +51,7 @@ void decodeToLinear(const tinygltf::Image& image, int index, Texture* out) {
     out->rgba.resize(pixels * 4);
     const unsigned char* src = image.image.data();
     for (size_t i = 0; i < pixels * 4; ++i) {
-        const bool alpha = i % 4 == 3;
+        const bool alpha = i % 4 == 3 || !srgb;
         if (bytesPerChannel == 1) {
             out->rgba[i] = alpha ? float(src[i]) / 255.0f : kSrgb8[src[i]];
         } else {
@@ -67,10 +68,35 @@ float srgbToLinear(float c) {
     return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-int TextureConverter::baseColorTexture(int textureIndex, const std::string& user) {
+// KHR_texture_transform as a matrix: translation * rotation * scale (the extension's
+// own GLSL); texCoord overrides are not read (a material has one uv set).
+static glm::mat3 uvTransformOf(Context& ctx, const tinygltf::ExtensionMap& info, const std::string& user) {
+    const tinygltf::Value* t = findExtension(info, "KHR_texture_transform");
+    if (!t) return glm::mat3(1.0f);
+    auto pair = [&](const char* key, glm::vec2 fallback) {
+        if (!t->Has(key) || !t->Get(key).IsArray() || t->Get(key).ArrayLen() < 2) return fallback;
+        const tinygltf::Value& v = t->Get(key);
+        glm::vec2 r(float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()));
+        if (!std::isfinite(r.x) || !std::isfinite(r.y)) fail(user + ": KHR_texture_transform " + key + " is not finite");
+        return r;
+    };
+    const glm::vec2 offset = pair("offset", glm::vec2(0.0f)), scale = pair("scale", glm::vec2(1.0f));
+    const float rotation = float(numberOr(t, "rotation", 0.0));
+    if (!std::isfinite(rotation)) fail(user + ": KHR_texture_transform rotation is not finite");
+    if (hasMember(t, "texCoord"))
+        ctx.warn(user + ": KHR_texture_transform texCoord ignored (the material's uv set is used)");
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    const glm::mat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+    const glm::mat3 rotate(c, s, 0, -s, c, 0, 0, 0, 1);
+    const glm::mat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+    return translation * rotate * scaling;
+}
+
+int TextureConverter::convert(int textureIndex, const std::string& user, bool srgb,
+                              const tinygltf::ExtensionMap& info) {
     const tinygltf::Model& model = m_ctx.model;
     if (textureIndex < 0 || size_t(textureIndex) >= model.textures.size()) {
-        fail(user + ": baseColorTexture " + std::to_string(textureIndex) +
+        fail(user + ": texture " + std::to_string(textureIndex) +
              " out of range (the file has " + std::to_string(model.textures.size()) +
              " textures)");
     }
@@ -90,8 +116,10 @@ int TextureConverter::baseColorTexture(int textureIndex, const std::string& user
              std::to_string(texture.sampler) + ", out of range (the file has " +
              std::to_string(model.samplers.size()) + " samplers)");
     }
-    const auto key = std::make_pair(texture.source, texture.sampler);
-    if (auto it = m_converted.find(key); it != m_converted.end()) return it->second;
+    const glm::mat3 uvTransform = uvTransformOf(m_ctx, info, user);
+    const bool transformed = uvTransform != glm::mat3(1.0f);
+    const auto key = std::make_tuple(texture.source, texture.sampler, srgb);
+    if (auto it = m_converted.find(key); !transformed && it != m_converted.end()) return it->second;
 
     const tinygltf::Image& image = model.images[size_t(texture.source)];
     if (image.image.empty()) {
@@ -101,7 +129,8 @@ int TextureConverter::baseColorTexture(int textureIndex, const std::string& user
     }
     Texture out;
     out.name = imageName(image, texture.source);
-    decodeToLinear(image, texture.source, &out);
+    decodeToLinear(image, texture.source, srgb, &out);
+    out.uvTransform = uvTransform;
     if (texture.sampler >= 0) {
         out.wrapS = wrapMode(model.samplers[size_t(texture.sampler)].wrapS);
         out.wrapT = wrapMode(model.samplers[size_t(texture.sampler)].wrapT);
@@ -119,7 +148,7 @@ int TextureConverter::baseColorTexture(int textureIndex, const std::string& user
     }
     m_ctx.scene.textures.push_back(std::move(out));
     const int index = int(m_ctx.scene.textures.size() - 1);
-    m_converted[key] = index;
+    if (!transformed) m_converted[key] = index;
     return index;
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <map>
+#include <tuple>
 #include <string>
 #include <utility>
 
@@ -22,11 +23,19 @@ public:
     explicit TextureConverter(Context& ctx) : m_ctx(ctx) {}
     // Scene texture index for glTF texture `texture` used as baseColor by `user`
     // (a material's name, for messages); -1 when the texture has no image we decode.
-    int baseColorTexture(int texture, const std::string& user);
+    // `info` is the textureInfo's extensions, for KHR_texture_transform.
+    int baseColorTexture(int texture, const std::string& user, const tinygltf::ExtensionMap& info = {}) {
+        return convert(texture, user, true, info);
+    }
+    // The same for data textures (metallicRoughnessTexture): texels kept linear.
+    int linearTexture(int texture, const std::string& user, const tinygltf::ExtensionMap& info = {}) {
+        return convert(texture, user, false, info);
+    }
 
 private:
+    int convert(int texture, const std::string& user, bool srgb, const tinygltf::ExtensionMap& info);
     Context& m_ctx;
-    std::map<std::pair<int, int>, int> m_converted;  // (image, sampler) -> Scene index
+    std::map<std::tuple<int, int, bool>, int> m_converted;  // (image, sampler, sRGB) -> Scene index
 };
 
 // sRGB transfer function to linear (IEC 61966-2-1).

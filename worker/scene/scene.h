@@ -28,6 +28,8 @@ struct Material {
     std::string name;
     glm::vec3 baseColor{0.8f};   // linear
     int baseColorTexture = -1;   // index into Scene::textures, -1 for none
+    // glTF metallicRoughnessTexture (linear): B scales metallic, G roughness; -1 for none.
+    int metallicRoughnessTexture = -1;
     float metallic = 0.0f;       // weight of the metal lobe (continuous, glTF's mix)
     float transmission = 0.0f;   // probability of the glass lobe among non-metal events
     float ior = 1.5f;            // glass, and the dielectric layer's F0 ((ior-1)/(ior+1))^2
@@ -46,6 +48,8 @@ struct Material {
     // Lobes below kSmoothRoughness are followed as perfect specular ones (docs/materials.md).
     static constexpr float kSmoothRoughness = 0.1f;
     bool rough() const { return roughness >= kSmoothRoughness; }
+    // Some texel may be smooth where the factor is rough (the texture scales it).
+    bool maybeSmooth() const { return !rough() || metallicRoughnessTexture >= 0; }
     // Has a GGX lobe or a specular layer: the scene needs the microfacet code.
     bool hasMicrofacet() const {
         const bool dielectricLayer = metallic < 1 && transmission < 1 && specular > 0;
@@ -65,6 +69,9 @@ struct Texture {
     // glTF magFilter NEAREST: the nearest texel, not a bilinear blend. Without mipmaps
     // one filter serves magnification and minification alike.
     bool nearest = false;
+    // KHR_texture_transform of the textureInfo that uses it: uv' = (uvTransform * (uv, 1)).xy,
+    // offset * rotation * scale; identity without the extension.
+    glm::mat3 uvTransform{1.0f};
 };
 
 struct PunctualLight {

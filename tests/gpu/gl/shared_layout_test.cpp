@@ -56,7 +56,8 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     auto light = readBack<GpuLight>(out[4]);
     expectSeq(light.position, 0); expectSeq(light.direction, 4); expectSeq(light.radiance, 8);
     expectSeq(light.params, 12); expectSeq(light.meta, 16u);
-    expectSeq(readBack<GpuTexture>(out[5]).info, 0u);
+    auto tex = readBack<GpuTexture>(out[5]);
+    expectSeq(tex.info, 0u); expectSeq(tex.uvRow0, 4); expectSeq(tex.uvRow1, 8);
     auto frame = readBack<GpuFrame>(out[6]);
     for (int c = 0; c < 4; ++c) expectSeq(frame.worldFromCamera[c], 4.0f * c);
     expectSeq(frame.camera, 16); expectSeq(frame.image, 20u); expectSeq(frame.counts, 24u);

@@ -152,12 +152,13 @@ TEST(GltfLoader, WarnsAboutAlphaTextureTransformAndIgnoredTextures) {
     b.addTriangles(unitTriangle(), m);
     Scene scene = loadText(b.gltfEmbedded());
     EXPECT_TRUE(hasWarning(scene, "material 'decal': alphaMode BLEND ignored"));
-    EXPECT_TRUE(hasWarning(
-        scene, "material 'decal': KHR_texture_transform on baseColorTexture ignored"));
+    // KHR_texture_transform is applied: scale 2 doubles the uv.
+    ASSERT_GE(scene.materials[size_t(m)].baseColorTexture, 0);
+    const glm::mat3& uv = scene.textures[size_t(scene.materials[size_t(m)].baseColorTexture)].uvTransform;
+    EXPECT_EQ(uv * glm::vec3(0.25f, 0.5f, 1.0f), glm::vec3(0.5f, 1.0f, 1.0f));
     EXPECT_TRUE(hasWarning(scene, "material 'decal': normalTexture ignored"));
     EXPECT_TRUE(hasWarning(scene, "material 'decal': emissiveTexture ignored"));
-    EXPECT_TRUE(hasWarning(
-        scene, "extension KHR_texture_transform is not supported and is ignored"));
+    EXPECT_FALSE(hasWarning(scene, "extension KHR_texture_transform is not supported"));
     EXPECT_TRUE(hasWarning(scene, "extension KHR_materials_clearcoat is not supported"));
     EXPECT_TRUE(
         hasWarning(scene, "required extension KHR_mesh_quantization is not supported"));
