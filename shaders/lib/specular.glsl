@@ -16,6 +16,9 @@
 #include "lib/ray_offset.glsl"
 #include "lib/rng.glsl"
 #include "lib/surface.glsl"
+// Included once at its first #include, even inside a disabled #if: so what the
+// HAS_MICROFACET block below includes and other code needs comes first.
+#include "lib/sampling.glsl"
 
 #ifndef HAS_MIRROR
 #define HAS_MIRROR 1

@@ -71,12 +71,12 @@ void continuePath(GpuRay ray, vec3 origin, vec3 direction, vec3 weight) {
 void queueEstimate(GpuRay ray, Surface s, vec3 albedo, uint maps) {
     if (maps == 0u) return;
     uint slot = atomicAdd(queue.estimateCount, 1u);
-    GpuEstimateQuery q;
-    q.position = vec4(s.position, 0.0);
-    q.normal = vec4(s.shadingNormal, 0.0);
-    q.weight = vec4(ray.throughput.rgb * albedo, 0.0);
-    q.meta = uvec4(ray.meta.x, maps, ray.meta.z, ray.meta.x / u_waveSize);  // slot, maps, pixel, layer
-    estimateQueries[slot] = q;
+    // Field by field: a Lambertian query leaves the glossy fields (outgoing, brdf*)
+    // unwritten, so it costs what it did before they existed.
+    estimateQueries[slot].position = vec4(s.position, 0.0);
+    estimateQueries[slot].normal = vec4(s.shadingNormal, 0.0);
+    estimateQueries[slot].weight = vec4(ray.throughput.rgb * albedo, 0.0);
+    estimateQueries[slot].meta = uvec4(ray.meta.x, maps, ray.meta.z, ray.meta.x / u_waveSize);  // slot, maps, pixel, layer
 }
 
 #if FINAL_GATHER > 0

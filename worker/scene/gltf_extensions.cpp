@@ -7,7 +7,7 @@
 namespace pf::gltf {
 namespace {
 
-constexpr std::array<std::string_view, 6> kSupported = {
+constexpr std::array<std::string_view, 7> kSupported = {
     "KHR_lights_punctual",    "KHR_materials_emissive_strength", "KHR_materials_ior",
     "KHR_materials_specular", "KHR_materials_transmission",      "KHR_materials_volume",
     "KHR_texture_transform"};
