@@ -182,6 +182,62 @@ def point_over_plane():
     return g
 
 
+RIPPLES = 8        # normal-map ripples across the tile
+RIPPLE_SLOPE = 0.5  # their largest slope dh/du (27 degrees of tilt)
+CARD_CELLS = 4     # the alpha card's checker: CARD_CELLS x CARD_CELLS cells, every other cut out
+
+
+def ripple_normal_png():
+    """Tangent-space normals of h(u) = a sin(2 pi k u): n ~ (-h'(u), 0, 1), 64 x 8."""
+    def pixel(x, y):
+        slope = RIPPLE_SLOPE * math.cos(2 * math.pi * RIPPLES * (x + 0.5) / 64)
+        n = (-slope, 0.0, 1.0)
+        length = math.sqrt(sum(c * c for c in n))
+        return tuple(int(round((c / length * 0.5 + 0.5) * 255)) for c in n)
+    return png_rgb(64, 8, pixel)
+
+
+def card_png():
+    """RGBA checker: opaque light grey cells and fully transparent ones."""
+    def pixel(x, y):
+        solid = (x * CARD_CELLS // 32 + y * CARD_CELLS // 32) % 2 == 0
+        return (230, 230, 230, 255 if solid else 0)
+    return png_rgb(32, 32, pixel, alpha=True)
+
+
+def mapped_materials():
+    """The Cornell room with what issue 13 added beyond the BRDF: a rough glass sphere
+    (transmission 1, roughness 0.2, KHR_materials_volume), a white floor tile with a
+    rippled normalTexture (no TANGENT: the loader generates them) and an alphaMode MASK
+    card with a checker of cut-out cells casting a checkered shadow."""
+    g = Gltf("Cornell box with rough glass, a normal-mapped tile and an alpha-masked card")
+    children = cornell_room(g)
+    glass = g.material("rough_glass", (1.0, 1.0, 1.0), roughness=0.2, transmission=1.0, ior=1.5,
+                       thickness=1.0)
+    ripples = g.texture_png("ripples", "mapped_materials_ripples.png", ripple_normal_png())
+    tile = g.material("rippled_tile", WHITE, lambertian=True)
+    g.doc["materials"][tile]["normalTexture"] = {"index": ripples, "scale": 1.0}
+    checker = g.texture_png("card", "mapped_materials_card.png", card_png())
+    card = g.material("checker_card", (1.0, 1.0, 1.0), texture=checker, lambertian=True,
+                      double_sided=True)
+    g.doc["materials"][card]["alphaMode"] = "MASK"
+    g.doc["materials"][card]["alphaCutoff"] = 0.5
+    sphere = uv_sphere()
+    children.append(g.node("glass_sphere", root=False, mesh=g.mesh("glass_sphere", [g.primitive(sphere, glass)]),
+                           translation=(-0.45, 0.401, -0.25), scale=(0.4, 0.4, 0.4)))
+    tile_geometry = Geometry().quad((0.0, 0.002, 0.9), (0.9, 0, 0), (0, 0, -0.9))
+    children.append(g.node("rippled_tile", root=False,
+                           mesh=g.mesh("rippled_tile", [g.primitive(tile_geometry, tile, uvs=True)])))
+    card_geometry = Geometry().quad((0.15, 0.3, 0.45), (0.6, 0, 0), (0, 0.6, 0))
+    children.append(g.node("checker_card", root=False,
+                           mesh=g.mesh("checker_card", [g.primitive(card_geometry, card, uvs=True)])))
+    g.node("mapped_materials", children=children)
+    g.extras({"ripples": RIPPLES, "rippleSlope": RIPPLE_SLOPE, "cardCells": CARD_CELLS})
+    write(os.path.join(HERE, "mapped_materials_ripples.png"), ripple_normal_png())
+    write(os.path.join(HERE, "mapped_materials_card.png"), card_png())
+    return g
+
+
 CHECKER_DARK = (128, 64, 32)     # texel (0, 0): sRGB, decodes to about (0.216, 0.051, 0.014)
 CHECKER_LIGHT = (230, 230, 230)
 
@@ -318,6 +374,7 @@ def main():
     cornell_box().write_glb(os.path.join(HERE, "cornell_box.glb"))
     glass_mirror_box().write_gltf(HERE, "glass_mirror_box")
     rough_materials().write_gltf(HERE, "rough_materials")
+    mapped_materials().write_gltf(HERE, "mapped_materials")
     caustic_ring().write_gltf(HERE, "caustic_ring")
     furnace().write_gltf(HERE, "furnace")
     point_over_plane().write_gltf(HERE, "point_over_plane")

@@ -22,8 +22,9 @@ CLAMP_TO_EDGE = 33071
 
 # ---- PNG ------------------------------------------------------------------------------
 
-def png_rgb(width, height, pixel):
-    """An 8-bit RGB PNG; pixel(x, y) -> (r, g, b). Deflate in stored blocks."""
+def png_rgb(width, height, pixel, alpha=False):
+    """An 8-bit RGB PNG; pixel(x, y) -> (r, g, b), or (r, g, b, a) with alpha=True (RGBA).
+    Deflate in stored blocks."""
     raw = bytearray()
     for y in range(height):
         raw.append(0)  # filter: none
@@ -40,7 +41,7 @@ def png_rgb(width, height, pixel):
         return (struct.pack(">I", len(data)) + kind + data +
                 struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
 
-    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    header = struct.pack(">IIBBBBB", width, height, 8, 6 if alpha else 2, 0, 0, 0)
     return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", bytes(stream)) +
             chunk(b"IEND", b""))
 

@@ -14,7 +14,8 @@ renderers solve the same light-transport problem:
               (`gltf_pbr`, bench/peer/gltf_pbr.py: Mitsuba's GGX with the spec's
               Fresnel and layering); native=True (`--native`) uses Mitsuba's
               `roughconductor` / `principled` instead, neighbours of that model
-  glass       KHR_materials_transmission: smooth dielectric of KHR_materials_ior;
+  glass       KHR_materials_transmission: dielectric of KHR_materials_ior (GGX
+              `roughdielectric` when solid and roughness >= 0.1);
               with KHR_materials_volume thickness > 0 a refracting solid
               (`dielectric`), else glTF's thin wall (`thindielectric`, see below)
   mixtures    metal with probability metallic (continuous), else glass with
@@ -153,6 +154,11 @@ class Material:
         strength = (_ext(m, "KHR_materials_emissive_strength") or {}).get("emissiveStrength", 1.0)
         self.emission = [c * strength for c in m.get("emissiveFactor", [0, 0, 0])]
         self.double_sided = m.get("doubleSided", False)
+        # Not converted (photonfarm renders them; Mitsuba would need a normalmap and a
+        # mask BSDF around this one): said in the warnings.
+        self.unconverted = [k for k in ("normalTexture", "emissiveTexture") if k in m]
+        if m.get("alphaMode", "OPAQUE") != "OPAQUE":
+            self.unconverted.append("alphaMode " + m["alphaMode"])
         self.texture = None  # (filename, filter, wrap), texCoord index
         self.texcoord = 0
         tex = pbr.get("baseColorTexture")
@@ -184,6 +190,8 @@ def _rgb(v):
 
 def _bsdf(m, warnings, texture_filter=None, native=False):
     """Photonfarm's stochastic lobe mix as Mitsuba BSDFs."""
+    for what in getattr(m, "unconverted", []):
+        warnings.append(f"material '{m.name}': {what} not converted")
     if m.texture:
         filename, filt, wrap = m.texture
         reflectance = {"type": "bitmap", "filename": filename, "filter_type": texture_filter or filt,
@@ -200,17 +208,23 @@ def _bsdf(m, warnings, texture_filter=None, native=False):
         # thindielectric slab.
         glass = {"type": "gltf_thin_wall", "eta": float(m.ior), "tint_r": float(m.base[0]),
                  "tint_g": float(m.base[1]), "tint_b": float(m.base[2])}
+    elif m.roughness >= SMOOTH_ROUGHNESS:
+        # Rough solid glass, as photonfarm's lib/rough_dielectric.glsl (Walter et al. 2007,
+        # GGX); Mitsuba's Smith G is separable where photonfarm's is height-correlated.
+        glass = {"type": "roughdielectric", "distribution": "ggx", "alpha": m.roughness * m.roughness,
+                 "int_ior": float(m.ior), "ext_ior": 1.0, "specular_transmittance": _rgb(m.base)}
     else:
         glass = {"type": "dielectric", "int_ior": float(m.ior), "ext_ior": 1.0,
                  "specular_transmittance": _rgb(m.base)}
     layer = m.metallic < 1.0 and m.transmission < 1.0 and m.specular > 0.0
     if m.roughness >= SMOOTH_ROUGHNESS and (m.metallic > 0.0 or layer):
-        # The opaque glTF BRDF; glass (smooth, as photonfarm renders it) chosen with
-        # probability (1 - metallic) transmission, as shaders/lib/specular.glsl does.
+        # The opaque glTF BRDF; glass (rough when solid, smooth on a thin wall, as
+        # photonfarm renders it) chosen with probability (1 - metallic) transmission, as
+        # shaders/lib/specular.glsl does.
         opaque = _gltf_brdf(m, warnings, native, texture=m.texture is not None)
         p_glass = (1.0 - m.metallic) * m.transmission
-        if m.transmission > 0.0:
-            warnings.append(f"material '{m.name}': rough transmission converted as smooth glass (as photonfarm)")
+        if m.transmission > 0.0 and m.thin:
+            warnings.append(f"material '{m.name}': rough thin-walled transmission converted as smooth (as photonfarm)")
         if p_glass >= 1.0:
             return glass
         if p_glass > 0.0:

@@ -49,6 +49,12 @@
 // The sort key of a child the ray misses.
 #define BVH_MISS_KEY uintBitsToFloat(0x7f800000u)
 
+// A hit the traversal keeps: every one, unless the shader defined a filter before
+// including this file (lib/alpha_mask.glsl: glTF alphaMode cut-outs).
+#ifndef BVH_HIT_FILTER
+#define BVH_HIT_FILTER(i, th) true
+#endif
+
 #ifndef PF_BVH_BUFFERS_DECLARED
 #define PF_BVH_BUFFERS_DECLARED
 layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles {
@@ -206,7 +212,7 @@ bool traceClosest(vec3 origin, vec3 direction, float tmin, float tmax, out GpuHi
             // and the reported t is that triangle's own t (not one clamped to hit.t).
             if (intersectTriangle(shear, tri.v0.xyz, tri.v1.xyz, tri.v2.xyz, tmin, hit.t,
                                   th) &&
-                (th.t < hit.t || hit.triangle == NO_HIT)) {
+                (th.t < hit.t || hit.triangle == NO_HIT) && BVH_HIT_FILTER(i, th)) {
                 hit.t = th.t;
                 hit.triangle = i;
                 hit.b1 = th.b1;
@@ -259,7 +265,8 @@ bool traceAny(vec3 origin, vec3 direction, float tmin, float tmax) {
         for (uint i = ref & ~BVH_LEAF_BIT;; ++i) {
             GpuTriangle tri = triangles[i];
             TriangleHit th;
-            if (intersectTriangle(shear, tri.v0.xyz, tri.v1.xyz, tri.v2.xyz, tmin, tmax, th))
+            if (intersectTriangle(shear, tri.v0.xyz, tri.v1.xyz, tri.v2.xyz, tmin, tmax, th) &&
+                BVH_HIT_FILTER(i, th))
                 return true;
             if (tri.v0.w != 0.0) break;
         }

@@ -39,7 +39,7 @@ EmittedPhoton emitPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photo
         e.direction = sampleCosineHemisphere(n, u3);
         e.origin = offsetRayOrigin(q, n, tp.offsetScale);
         // Flux of a Lambertian emitter: pi * area * radiance per side.
-        e.power = l.radiance.rgb * (PI * area * sides * share);
+        e.power = l.radiance.rgb * tp.emission * (PI * area * sides * share);
         e.valid = true;
         return e;
     }
@@ -122,7 +122,7 @@ EmittedPhoton emitTargetedPhoton(float u, vec2 u2, vec2 u3, uint lightCount, flo
         e.origin = offsetRayOrigin(tp.position, n, tp.offsetScale);
         float solidAngle = 2.0 * PI * (1.0 - cosMax);
         // Radiance * cos * area / (pdf of the direction), per side.
-        e.power = l.radiance.rgb * (cosLight * tp.area * solidAngle * sides * share);
+        e.power = l.radiance.rgb * tp.emission * (cosLight * tp.area * solidAngle * sides * share);
         e.valid = true;
         return e;
     }

@@ -9,6 +9,13 @@
 #include "lib/ray_offset.glsl"
 #include "lib/bvh_traverse.glsl"
 #include "lib/frame.glsl"
+#include "lib/material_textures.glsl"
+
+// Variant define: HAS_EMISSIVE_TEXTURE (0/1) compiles the emissiveTexture lookup at
+// sampled light points only for scenes with an emissive texture.
+#ifndef HAS_EMISSIVE_TEXTURE
+#define HAS_EMISSIVE_TEXTURE 1
+#endif
 
 layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { GpuLight lights[]; };
 
@@ -28,7 +35,20 @@ struct TrianglePoint {
     vec3 normal;
     float area;
     float offsetScale;  // for offsetRayOrigin: the triangle's largest coordinate
+    vec3 emission;      // the emissive texture there (1 without one): the light table
+                        // selects by emissiveFactor, each sample carries the texel
 };
+
+// The emissive texture of `triangle`'s material at barycentrics b (1 without one).
+vec3 emissiveTexel(uint triangle, vec2 b) {
+#if HAS_EMISSIVE_TEXTURE && HAS_TEXTURES
+    GpuTriangleShading sh = shading[triangle];
+    uint tex = MATERIAL_EMISSIVE_TEXTURE(materials[sh.meta.x].meta);
+    if (tex != NO_TEXTURE)
+        return sampleTexture(tex, (1.0 - b.x - b.y) * sh.uv01.xy + b.x * sh.uv01.zw + b.y * sh.uv2.xy).rgb;
+#endif
+    return vec3(1.0);
+}
 
 TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
     GpuTriangle tri = triangles[triangle];
@@ -39,6 +59,7 @@ TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
     t.area = 0.5 * length(c);
     t.offsetScale = rayOffsetScale(tri.v0.xyz, tri.v1.xyz, tri.v2.xyz);
     t.normal = t.area > 0.0 ? c / (2.0 * t.area) : vec3(0.0, 0.0, 1.0);
+    t.emission = emissiveTexel(triangle, b);
     return t;
 }
 
@@ -87,7 +108,7 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
         ls.target = offsetRayOrigin(q, cosSigned > 0.0 ? nl : -nl, tp.offsetScale);
         ls.direction = wi;
         ls.maxDistance = length(ls.target - offsetOrigin);
-        ls.weight = l.radiance.rgb * (cosLight * area / (dist2 * pSelect));
+        ls.weight = l.radiance.rgb * tp.emission * (cosLight * area / (dist2 * pSelect));
         ls.pdf = pSelect * dist2 / max(1e-30, cosLight * area);
         ls.valid = cosLight > 0.0;
         return ls;

@@ -32,6 +32,7 @@
 #endif
 #if HAS_MICROFACET
 #include "lib/gltf_brdf.glsl"
+#include "lib/rough_dielectric.glsl"
 #endif
 
 struct SpecularBounce {
@@ -97,6 +98,24 @@ void glassBounce(Surface s, GpuMaterial m, vec3 d, vec3 baseColor, inout Rng rng
         n = s.geometricNormal;
         cosI = -dot(d, n);
     }
+#if HAS_MICROFACET
+    // Rough solid glass (Walter et al. 2007): reflection or refraction sampled by the
+    // visible microfacet normals and followed like a specular bounce (it stores no
+    // photons and does not end eye paths), with weight G2 / G1 (lib/rough_dielectric.glsl).
+    if (!thin && materialRough(m)) {
+        ShadingFrame frame = shadingFrame(n);
+        RoughDielectricSample r = roughDielectricSample(toLocal(frame, -d), eta, m.lobes.w * m.lobes.w,
+                                                        vec3(rngNext(rng), rngNext2(rng)));
+        vec3 wi = toWorld(frame, r.wi);
+        float side = dot(wi, s.geometricNormal);
+        b.direction = r.valid ? wi : d;
+        b.origin = offsetRayOrigin(s.position, side > 0.0 ? s.geometricNormal : -s.geometricNormal, s.offsetScale);
+        // Below the real surface for a reflection (above for a refraction): absorbed.
+        bool through = r.valid && (r.reflected ? side > 0.0 : side < 0.0);
+        b.weight = through ? (r.reflected ? vec3(r.weight) : baseColor * r.weight) : vec3(0.0);
+        return;
+    }
+#endif
     float cosT;
     float reflectance = fresnelDielectric(cosI, eta, cosT);
     if (rngNext(rng) < reflectance) {

@@ -2,7 +2,8 @@
 // parameters there. Reads the scene's shading, material and texture buffers.
 //
 // Variant defines: HAS_TEXTURES (0/1) compiles the texture fetch only for scenes that
-// have textures.
+// have textures, HAS_NORMAL_MAP (0/1) the normal-texture perturbation of the shading
+// normal only for scenes with a normal texture.
 #ifndef PF_LIB_SURFACE_GLSL
 #define PF_LIB_SURFACE_GLSL
 
@@ -10,16 +11,10 @@
 #include "shared/bindings.h"
 #include "lib/bvh_traverse.glsl"
 #include "lib/ray_offset.glsl"
+#include "lib/material_textures.glsl"
 
-#ifndef HAS_TEXTURES
-#define HAS_TEXTURES 1
-#endif
-
-layout(std430, binding = BINDING_SHADING) readonly buffer Shading { GpuTriangleShading shading[]; };
-layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { GpuMaterial materials[]; };
-#if HAS_TEXTURES
-layout(std430, binding = BINDING_TEXTURES) readonly buffer Textures { GpuTexture textures[]; };
-layout(std430, binding = BINDING_TEXELS) readonly buffer Texels { uvec2 texels[]; };
+#ifndef HAS_NORMAL_MAP
+#define HAS_NORMAL_MAP 1
 #endif
 
 struct Surface {
@@ -33,51 +28,6 @@ struct Surface {
     float offsetScale;     // for offsetRayOrigin: the triangle's largest coordinate
 };
 
-#if HAS_TEXTURES
-float wrapCoordinate(float x, uint mode) {
-    if (mode == WRAP_CLAMP) return clamp(x, 0.0, 1.0);
-    if (mode == WRAP_MIRROR) {
-        float m = mod(x, 2.0);
-        return m > 1.0 ? 2.0 - m : m;
-    }
-    return x - floor(x);
-}
-
-vec4 texel(GpuTexture t, int x, int y) {
-    uvec2 w = texels[t.info.x + uint(y) * t.info.y + uint(x)];
-    return vec4(unpackHalf2x16(w.x), unpackHalf2x16(w.y));
-}
-
-int wrapIndex(int i, int size, uint mode) {
-    if (mode == WRAP_CLAMP) return clamp(i, 0, size - 1);
-    if (mode == WRAP_MIRROR) {
-        int period = 2 * size;
-        int m = ((i % period) + period) % period;
-        return m < size ? m : period - 1 - m;
-    }
-    return ((i % size) + size) % size;
-}
-
-// Bilinear (or, for TEXTURE_NEAREST, nearest-texel) lookup in linear RGBA; uv (0,0) is
-// the top-left texel's corner, as in glTF.
-vec4 sampleTexture(uint index, vec2 uv) {
-    GpuTexture t = textures[index];
-    uv = vec2(dot(t.uvRow0.xy, uv) + t.uvRow0.z, dot(t.uvRow1.xy, uv) + t.uvRow1.z);
-    int w = int(t.info.y), h = int(t.info.z);
-    uint wrapS = t.info.w & 0xffu, wrapT = (t.info.w >> 8u) & 0xffu;
-    vec2 q = vec2(wrapCoordinate(uv.x, wrapS) * float(w), wrapCoordinate(uv.y, wrapT) * float(h));
-    if ((t.info.w & TEXTURE_NEAREST) != 0u)
-        return texel(t, wrapIndex(int(floor(q.x)), w, wrapS), wrapIndex(int(floor(q.y)), h, wrapT));
-    vec2 p = q - 0.5;
-    ivec2 i0 = ivec2(floor(p));
-    vec2 f = p - vec2(i0);
-    int x0 = wrapIndex(i0.x, w, wrapS), x1 = wrapIndex(i0.x + 1, w, wrapS);
-    int y0 = wrapIndex(i0.y, h, wrapT), y1 = wrapIndex(i0.y + 1, h, wrapT);
-    return mix(mix(texel(t, x0, y0), texel(t, x1, y0), f.x),
-               mix(texel(t, x0, y1), texel(t, x1, y1), f.x), f.y);
-}
-#endif
-
 vec3 baseColorAt(Surface s) {
     GpuMaterial m = materials[s.material];
     vec3 c = m.baseColor.rgb;
@@ -85,6 +35,16 @@ vec3 baseColorAt(Surface s) {
     if (m.meta.x != NO_TEXTURE) c *= sampleTexture(m.meta.x, s.uv).rgb;
 #endif
     return c;
+}
+
+// The emitted radiance at the hit: emissiveFactor x strength times the emissive texture.
+vec3 emissionAt(Surface s, GpuMaterial m) {
+    vec3 e = m.emission.rgb;
+#if HAS_TEXTURES
+    uint tex = MATERIAL_EMISSIVE_TEXTURE(m.meta);
+    if (tex != NO_TEXTURE && any(greaterThan(e, vec3(0.0)))) e *= sampleTexture(tex, s.uv).rgb;
+#endif
+    return e;
 }
 
 // The material at the hit: its factors times the metallicRoughness texture there.
@@ -99,6 +59,36 @@ GpuMaterial materialAt(Surface s) {
 #endif
     return m;
 }
+
+#if HAS_TEXTURES && HAS_NORMAL_MAP
+// A vertex tangent packed by the host (scene_packing.cpp's packedTangent): octahedral
+// coordinates in two snorm16 held in n.w's bits.
+vec3 tangentOf(float bits) {
+    vec2 p = unpackSnorm2x16(floatBitsToUint(bits));
+    vec3 t = vec3(p, 1.0 - abs(p.x) - abs(p.y));
+    if (t.z < 0.0) t.xy = (1.0 - abs(t.yx)) * vec2(p.x >= 0.0 ? 1.0 : -1.0, p.y >= 0.0 ? 1.0 : -1.0);
+    return normalize(t);
+}
+
+// The normal texture's normal at the hit (glTF): n = T x + B y + N z, (x, y, z) the
+// texel mapped to [-1, 1] with x, y times the texture's scale, T the interpolated
+// vertex tangent made orthogonal to the interpolated normal N, B = w cross(N, T).
+vec3 normalMapped(GpuTriangleShading sh, float b0, float b1, float b2, vec3 n, vec2 uv, GpuMaterial m) {
+    vec3 t = b0 * tangentOf(sh.n0.w) + b1 * tangentOf(sh.n1.w) + b2 * tangentOf(sh.n2.w);
+    t -= n * dot(n, t);
+    float tLen = length(t);
+    if (!(tLen > 1e-8)) return n;
+    t /= tLen;
+    // A triangle's vertices share a handedness but across a seam; the majority decides.
+    float w = bitCount(sh.meta.z & 7u) >= 2 ? -1.0 : 1.0;
+    vec3 b = w * cross(n, t);
+    vec3 tn = sampleTexture(m.meta.w, uv).xyz * 2.0 - 1.0;
+    tn.xy *= m.baseColor.a;
+    vec3 p = tn.x * t + tn.y * b + tn.z * n;
+    float pLen = length(p);
+    return pLen > 1e-8 ? p / pLen : n;
+}
+#endif
 
 Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
     GpuTriangle tri = triangles[hit.triangle];
@@ -117,9 +107,15 @@ Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
     vec3 ns = b0 * sh.n0.xyz + hit.b1 * sh.n1.xyz + hit.b2 * sh.n2.xyz;
     float nsLen = length(ns);
     ns = nsLen > 1e-8 ? ns / nsLen : s.geometricNormal;
-    s.shadingNormal = dot(ns, s.geometricNormal) < 0.0 ? -ns : ns;
+    // The interpolated normal's side decides the flip, before any normal map tilts it.
+    float side = dot(ns, s.geometricNormal) < 0.0 ? -1.0 : 1.0;
     s.uv = b0 * sh.uv01.xy + hit.b1 * sh.uv01.zw + hit.b2 * sh.uv2.xy;
     s.material = sh.meta.x;
+#if HAS_TEXTURES && HAS_NORMAL_MAP
+    GpuMaterial m = materials[s.material];
+    if (m.meta.w != NO_TEXTURE) ns = normalMapped(sh, b0, hit.b1, hit.b2, ns, s.uv, m);
+#endif
+    s.shadingNormal = side * ns;
     return s;
 }
 

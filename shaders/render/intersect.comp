@@ -4,6 +4,13 @@
 #define WAVEFRONT_RAYS
 #include "lib/dispatch.glsl"
 #include "lib/wavefront.glsl"
+#ifndef HAS_ALPHA_MASK
+#define HAS_ALPHA_MASK 1
+#endif
+// The alpha test before the traversal: it defines the traversal's hit filter.
+#if HAS_ALPHA_MASK
+#include "lib/alpha_mask.glsl"
+#endif
 #include "lib/bvh_traverse.glsl"
 
 layout(local_size_x = WORKGROUP_SIZE) in;

@@ -220,11 +220,11 @@ void main() {
 #if HAS_MICROFACET
     if ((ray.meta.w & RAY_FLAG_EMISSION) != 0u) {
         if (emitsHere && any(greaterThan(m.emission.rgb, vec3(0.0))))
-            passRadiance[path].rgb += ray.throughput.rgb * m.emission.rgb * emissionMisWeight(ray, hit, s, m);
+            passRadiance[path].rgb += ray.throughput.rgb * emissionAt(s, m) * emissionMisWeight(ray, hit, s, m);
         return;  // an emission ray ends at its hit
     }
 #endif
-    if (emitsHere && !gather) passRadiance[path].rgb += ray.throughput.rgb * m.emission.rgb;
+    if (emitsHere && !gather) passRadiance[path].rgb += ray.throughput.rgb * emissionAt(s, m);
 
     // One stream per pixel, depth and slot layer: the gather rays of a pixel differ.
     Rng rng = eyeVertexRng(jobSeed(), passIndex(), ray.meta.z, ray.meta.y, path / u_waveSize);

@@ -9,6 +9,10 @@
 // Material lobes; a material is a stochastic mix of them (see GpuMaterial).
 #define MATERIAL_FLAG_THIN_WALLED 1u   // transmission without refraction (glTF thin wall)
 #define MATERIAL_FLAG_DOUBLE_SIDED 2u  // emits from both faces
+#define MATERIAL_FLAG_ALPHA_MASK 4u    // glTF alphaMode MASK: there where alpha >= cutoff
+#define MATERIAL_FLAG_ALPHA_BLEND 8u   // glTF alphaMode BLEND: there with probability alpha
+// The emissive texture of a material's meta.y (NO_TEXTURE for none).
+#define MATERIAL_EMISSIVE_TEXTURE(meta) ((meta).y >= 0x10000u ? ((meta).y >> 16u) - 1u : NO_TEXTURE)
 
 #define LIGHT_TRIANGLE 0u
 #define LIGHT_POINT 1u
@@ -28,12 +32,13 @@ PF_STRUCT(GpuTriangle) {
 
 // Per-triangle shading data, same order as GpuTriangle.
 PF_STRUCT(GpuTriangleShading) {
-    vec4 n0;    // xyz: vertex normals (world space, unit); w unused
-    vec4 n1;
+    vec4 n0;    // xyz: vertex normals (world space, unit); w: the vertex tangent,
+    vec4 n1;    // octahedral, as uintBitsToFloat(packSnorm2x16) (0 without a normal map)
     vec4 n2;
     vec4 uv01;  // xy: uv of v0, zw: uv of v1
     vec4 uv2;   // xy: uv of v2, zw unused
-    uvec4 meta; // x: material index; y: 1 when the mesh had normals; zw unused
+    uvec4 meta; // x: material index; y: 1 when the mesh had normals; z: bit k set when
+                // vertex k's tangent handedness is -1; w unused
 };
 
 // A BVH node, 32 bytes. Interior nodes (count == 0) have their two children at
@@ -79,14 +84,17 @@ PF_STRUCT(GpuWideBvhNode) {
 // specular layer (F0 = layer.rgb, weight layer.w) over Lambertian albedo baseColor.
 // Roughness below MATERIAL_SMOOTH_ROUGHNESS is followed as a perfect mirror.
 PF_STRUCT(GpuMaterial) {
-    vec4 baseColor;  // rgb linear; a unused
-    vec4 emission;   // rgb radiance in W/(m^2 sr) (emissiveFactor x strength)
+    vec4 baseColor;  // rgb linear; a the normal texture's scale
+    vec4 emission;   // rgb radiance in W/(m^2 sr) (emissiveFactor x strength), w alphaCutoff
     vec4 lobes;      // x metallic, y transmission, z ior, w roughness (glTF; alpha = w^2)
-    uvec4 meta;      // x baseColor texture (NO_TEXTURE for none), y MATERIAL_FLAG_*,
-                     // z metallicRoughness texture (B metallic, G roughness; NO_TEXTURE), w unused
+    uvec4 meta;      // x baseColor texture (NO_TEXTURE for none), y MATERIAL_FLAG_* in bits
+                     // 0-15, the emissive texture + 1 in bits 16-31 (0: none; MATERIAL_EMISSIVE_TEXTURE),
+                     // z metallicRoughness texture (B metallic, G roughness; NO_TEXTURE),
+                     // w normal texture (tangent space, linear; NO_TEXTURE)
     vec4 layer;      // rgb dielectric F0 (((ior-1)/(ior+1))^2 x specularColor, <= 1),
                      // w specular weight (KHR_materials_specular; 0: Lambertian)
-    vec4 volume;     // rgb Beer-Lambert sigma (1/m) inside a solid glass, w unused
+    vec4 volume;     // rgb Beer-Lambert sigma (1/m) inside a solid glass, w alpha
+                     // (baseColorFactor.a; MATERIAL_FLAG_ALPHA_*)
 };
 
 // Roughness below which specular lobes are treated as perfect mirrors (Material::

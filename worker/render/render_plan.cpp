@@ -88,7 +88,16 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
     }
     why(f.mirror ? "mirror lobe compiled: the scene has metal" : "no mirror code: no metal in the scene");
     why(f.glass ? "glass lobe compiled: the scene has transmission" : "no glass code: no transmission in the scene");
-    why(f.textures ? "texture fetch compiled: base colour textures" : "no texture code: no textures");
+    why(f.textures ? "texture fetch compiled: base colour, metallic-roughness or normal textures"
+                   : "no texture code: no textures");
+    why(f.normalMap ? "normal mapping compiled: shading normals from normal textures in each vertex's tangent frame"
+                    : "no normal-map code: no normal textures");
+    why(f.alphaMask ? "alpha test compiled: camera, shadow and photon rays pass through alphaMode MASK cut-outs and, "
+                      "with probability 1 - alpha, BLEND surfaces (stochastic transparency)"
+                    : "no alpha test: every surface is opaque");
+    why(f.emissiveTexture ? "emissive textures compiled: lights are chosen by emissiveFactor, each sampled point and "
+                            "photon carries its texel"
+                          : "no emissive-texture code: emitters are uniform");
     why(f.microfacet ? "microfacet code compiled: GGX metals or dielectric specular layers (glTF BRDF); glossy hits "
                        "take direct light by light and BRDF sampling with MIS and photon estimates that evaluate "
                        "the BRDF per photon; roughness below " + std::to_string(Material::kSmoothRoughness).substr(0, 4) +

@@ -1,5 +1,7 @@
 #include "render/scene_packing.h"
 
+#include <cmath>
+
 #include <glm/gtc/packing.hpp>
 
 #include "bvh/bvh_builder.h"
@@ -34,6 +36,15 @@ void packTextures(const Scene& scene, PackedScene& out) {
     }
 }
 
+// A unit vector as octahedral coordinates in two snorm16 (Cigolle et al. 2014), the
+// bits of GpuTriangleShading's n.w: lib/surface.glsl's tangentOf decodes it.
+float packedTangent(glm::vec3 t) {
+    glm::vec2 p = glm::vec2(t.x, t.y) / (std::abs(t.x) + std::abs(t.y) + std::abs(t.z));
+    if (t.z < 0.0f)
+        p = (1.0f - glm::abs(glm::vec2(p.y, p.x))) * glm::vec2(p.x >= 0.0f ? 1.0f : -1.0f, p.y >= 0.0f ? 1.0f : -1.0f);
+    return glm::uintBitsToFloat(glm::packSnorm2x16(p));
+}
+
 }  // namespace
 
 gl::Defines SceneFeatures::defines() const {
@@ -42,7 +53,10 @@ gl::Defines SceneFeatures::defines() const {
             {"HAS_TEXTURES", textures ? "1" : "0"},
             {"HAS_LIGHTS", lights ? "1" : "0"},
             {"HAS_MICROFACET", microfacet ? "1" : "0"},
-            {"HAS_VOLUME", volume ? "1" : "0"}};
+            {"HAS_VOLUME", volume ? "1" : "0"},
+            {"HAS_NORMAL_MAP", normalMap ? "1" : "0"},
+            {"HAS_ALPHA_MASK", alphaMask ? "1" : "0"},
+            {"HAS_EMISSIVE_TEXTURE", emissiveTexture ? "1" : "0"}};
 }
 
 PackedScene packScene(const Scene& scene, const Bvh& bvh) {
@@ -67,7 +81,15 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         s.n2 = glm::vec4(nrm[2], 0);
         s.uv01 = glm::vec4(uv[0], uv[1]);
         s.uv2 = glm::vec4(uv[2], 0, 0);
-        s.meta = glm::uvec4(scene.materialIndex[t], scene.hasVertexNormals[t], 0, 0);
+        uint32_t handedness = 0;  // bit k: vertex k's bitangent is -cross(n, t)
+        if (!scene.tangents.empty() && glm::length(glm::vec3(scene.tangents[3 * t])) > 0.0f) {
+            const glm::vec4* tan = &scene.tangents[3 * t];
+            s.n0.w = packedTangent(tan[0]);
+            s.n1.w = packedTangent(tan[1]);
+            s.n2.w = packedTangent(tan[2]);
+            for (uint32_t v = 0; v < 3; ++v) handedness |= tan[v].w < 0.0f ? 1u << v : 0u;
+        }
+        s.meta = glm::uvec4(scene.materialIndex[t], scene.hasVertexNormals[t], handedness, 0);
         // Caustic photons are aimed at what reflects or refracts them perfectly.
         const Material& mat = scene.materials[scene.materialIndex[t]];
         if (mat.transmission > 0 || (mat.metallic > 0 && mat.maybeSmooth()))
@@ -78,23 +100,31 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         const Material& m = scene.materials[i];
         gpu::GpuMaterial g{};
-        g.baseColor = glm::vec4(m.baseColor, 1);
-        g.emission = glm::vec4(m.emission, 0);
+        g.baseColor = glm::vec4(m.baseColor, m.normalScale);
+        g.emission = glm::vec4(m.emission, m.alphaCutoff);
         g.lobes = glm::vec4(m.metallic, m.transmission, m.ior, m.roughness);
         const float r = (m.ior - 1.0f) / (m.ior + 1.0f);
-        g.volume = glm::vec4(m.attenuation, 0);
+        g.volume = glm::vec4(m.attenuation, m.alpha);
         g.layer = glm::vec4(glm::min(glm::vec3(r * r) * m.specularColor, glm::vec3(1.0f)), m.specular);
         g.meta = glm::uvec4(m.baseColorTexture < 0 ? NO_TEXTURE : uint32_t(m.baseColorTexture),
                             (m.thinWalled ? MATERIAL_FLAG_THIN_WALLED : 0u) |
-                                (m.doubleSided ? MATERIAL_FLAG_DOUBLE_SIDED : 0u),
-                            m.metallicRoughnessTexture < 0 ? NO_TEXTURE : uint32_t(m.metallicRoughnessTexture), 0);
+                                (m.doubleSided ? MATERIAL_FLAG_DOUBLE_SIDED : 0u) |
+                                (m.alphaMode == Material::AlphaMode::kMask ? MATERIAL_FLAG_ALPHA_MASK : 0u) |
+                                (m.alphaMode == Material::AlphaMode::kBlend ? MATERIAL_FLAG_ALPHA_BLEND : 0u) |
+                                (m.emissiveTexture < 0 ? 0u : uint32_t(m.emissiveTexture + 1) << 16),
+                            m.metallicRoughnessTexture < 0 ? NO_TEXTURE : uint32_t(m.metallicRoughnessTexture),
+                            m.normalTexture < 0 ? NO_TEXTURE : uint32_t(m.normalTexture));
         out.materials.push_back(g);
         if (!used[i]) continue;
         // A perfect mirror: a smooth metal, or a smooth dielectric layer's reflection.
         const bool layer = m.metallic < 1 && m.transmission < 1 && m.specular > 0;
         out.features.mirror |= (m.metallic > 0 || layer) && m.maybeSmooth();
         out.features.glass |= m.metallic < 1 && m.transmission > 0;
-        out.features.textures |= m.baseColorTexture >= 0 || m.metallicRoughnessTexture >= 0;
+        out.features.textures |= m.baseColorTexture >= 0 || m.metallicRoughnessTexture >= 0 ||
+                                 m.normalTexture >= 0 || m.emissiveTexture >= 0;
+        out.features.emissiveTexture |= m.emissiveTexture >= 0;
+        out.features.normalMap |= m.normalTexture >= 0;
+        out.features.alphaMask |= m.alphaTested();
         out.features.microfacet |= m.hasMicrofacet();
         out.features.volume |= !m.thinWalled && m.transmission > 0 && m.metallic < 1 &&
                                glm::any(glm::greaterThan(m.attenuation, glm::vec3(0.0f)));

@@ -23,6 +23,12 @@ struct SceneFeatures {
     bool microfacet = false;
     // A solid glass with KHR_materials_volume attenuation (Beer-Lambert inside it).
     bool volume = false;
+    // A material with a normalTexture: shading normals perturbed in the tangent frame.
+    bool normalMap = false;
+    // A material with alphaMode MASK or BLEND: every ray's traversal tests alpha.
+    bool alphaMask = false;
+    // An emitter with an emissiveTexture: light samples and photons read the texel.
+    bool emissiveTexture = false;
     // Punctual lights (point, spot, directional) emit at least half the power: caustics
     // as sharp as the optics make them, where an area light's extent blurs them.
     bool pointLit = false;

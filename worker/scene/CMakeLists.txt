@@ -18,6 +18,7 @@ set(scene_sources
   gltf_meshes.cpp
   gltf_nodes.cpp
   gltf_preflight.cpp
+  gltf_tangents.cpp
   gltf_textures.cpp
   gltf_values.cpp
   scene.cpp

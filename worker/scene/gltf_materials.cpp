@@ -42,17 +42,9 @@ float checkedFactor(double v, const std::string& what, const std::string& who) {
 
 void warnIgnoredTextures(Context& ctx, const tinygltf::Material& m,
                          const std::string& who) {
-    std::string ignored;
-    auto add = [&](bool present, const char* name) {
-        if (present) ignored += (ignored.empty() ? "" : ", ") + std::string(name);
-    };
-    add(m.normalTexture.index >= 0, "normalTexture");
-    if (!ignored.empty()) ctx.warn(who + ": " + ignored + " ignored (factors used)");
     if (m.occlusionTexture.index >= 0)
         ctx.warn(who + ": occlusionTexture ignored: a global-illumination renderer computes "
                        "occlusion itself");
-    if (m.emissiveTexture.index >= 0)
-        ctx.warn(who + ": emissiveTexture ignored (emissiveFactor used uniformly)");
 }
 
 void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& who,
@@ -121,16 +113,43 @@ void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::str
 
 void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m,
                            const std::string& who, const Material& out) {
-    if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty())
-        ctx.warn(who + ": alphaMode " + m.alphaMode + " ignored (rendered opaque)");
+    if (out.alphaTested() && out.isEmissive())
+        ctx.warn(who + ": alphaMode " + m.alphaMode + " on an emitter: light sampling and photon emission "
+                 "treat it as opaque (its cut-outs still let rays through)");
     const bool smoothLobe = out.metallic > 0 || (out.transmission < 1 && out.specular > 0);
     if (smoothLobe && out.roughness > 0 && !out.rough())
         ctx.warn(who + ": roughness " + number(out.roughness) + " below " +
                  number(Material::kSmoothRoughness) +
                  ": its specular lobe is rendered as a perfect mirror");
-    if (out.transmission > 0.0f && out.metallic < 1.0f && out.roughness > 0)
-        ctx.warn(who + ": rough transmission (roughness " + number(out.roughness) +
-                 ") rendered as smooth glass");
+    if (out.transmission > 0.0f && out.metallic < 1.0f && out.roughness > 0 && (!out.rough() || out.thinWalled))
+        ctx.warn(who + ": rough transmission (roughness " + number(out.roughness) + ") rendered as smooth glass" +
+                 (out.rough() ? std::string(" (a thin wall: no KHR_materials_volume thickness)")
+                              : " (below " + number(Material::kSmoothRoughness) + ")"));
+}
+
+// glTF alphaMode, alphaCutoff and baseColorFactor's alpha.
+void convertAlpha(Context& ctx, const tinygltf::Material& m, const std::string& who, Material* out) {
+    const std::vector<double>& factor = m.pbrMetallicRoughness.baseColorFactor;
+    if (factor.size() >= 4)
+        out->alpha = std::clamp(checkedFactor(factor[3], "baseColorFactor alpha", who), 0.0f, 1.0f);
+    if (m.alphaMode == "MASK") {
+        out->alphaMode = Material::AlphaMode::kMask;
+        out->alphaCutoff = checkedFactor(m.alphaCutoff, "alphaCutoff", who);
+    } else if (m.alphaMode == "BLEND") {
+        out->alphaMode = Material::AlphaMode::kBlend;
+    } else if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty()) {
+        ctx.warn(who + ": alphaMode '" + m.alphaMode + "' unknown: rendered opaque");
+    }
+}
+
+// One uv set a material (the mesh carries one): the first texture's, with a warning
+// for a later texture that names another.
+void useTexCoord(Context& ctx, int material, int texCoord, const char* what, const std::string& who) {
+    int& set = ctx.baseColorTexCoord[size_t(material)];
+    if (set < 0) set = std::max(0, texCoord);
+    else if (set != std::max(0, texCoord))
+        ctx.warn(who + ": " + what + " texCoord " + std::to_string(texCoord) + " differs from the material's " +
+                 "first texture's " + std::to_string(set) + ": set " + std::to_string(set) + " used for both");
 }
 
 Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
@@ -147,6 +166,7 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
         base = glm::min(base, glm::vec3(1.0f));
     }
     out.baseColor = base;
+    convertAlpha(ctx, m, who, &out);
     if (pbr.baseColorTexture.index >= 0) {
         out.baseColorTexture =
             textures.baseColorTexture(pbr.baseColorTexture.index, who, pbr.baseColorTexture.extensions);
@@ -158,14 +178,14 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
         const tinygltf::TextureInfo& t = pbr.metallicRoughnessTexture;
         out.metallicRoughnessTexture = textures.linearTexture(t.index, who, t.extensions);
         // One uv set a material (the mesh carries one): baseColor's when both have one.
-        int& set = ctx.baseColorTexCoord[size_t(index)];
-        if (out.metallicRoughnessTexture >= 0) {
-            if (set < 0) set = std::max(0, t.texCoord);
-            else if (set != std::max(0, t.texCoord))
-                ctx.warn(who + ": metallicRoughnessTexture texCoord " + std::to_string(t.texCoord) +
-                         " differs from baseColorTexture's " + std::to_string(set) + ": set " +
-                         std::to_string(set) + " used for both");
-        }
+        if (out.metallicRoughnessTexture >= 0)
+            useTexCoord(ctx, index, t.texCoord, "metallicRoughnessTexture", who);
+    }
+    if (m.normalTexture.index >= 0) {
+        const tinygltf::NormalTextureInfo& t = m.normalTexture;
+        out.normalTexture = textures.linearTexture(t.index, who, t.extensions);
+        out.normalScale = checkedFactor(t.scale, "normalTexture scale", who);
+        if (out.normalTexture >= 0) useTexCoord(ctx, index, t.texCoord, "normalTexture", who);
     }
     const float metallicFactor = checkedFactor(pbr.metallicFactor, "metallicFactor", who);
     const float roughness = checkedFactor(pbr.roughnessFactor, "roughnessFactor", who);
@@ -183,6 +203,11 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
                          ": emissiveStrength is negative");
     out.emission =
         checkedColor(m.emissiveFactor, "emissiveFactor", who) * emissiveStrength;
+    if (m.emissiveTexture.index >= 0 && out.isEmissive()) {
+        const tinygltf::TextureInfo& t = m.emissiveTexture;
+        out.emissiveTexture = textures.baseColorTexture(t.index, who, t.extensions);  // sRGB, as baseColor
+        if (out.emissiveTexture >= 0) useTexCoord(ctx, index, t.texCoord, "emissiveTexture", who);
+    }
 
     warnUnmodelledSurface(ctx, m, who, out);
     warnIgnoredTextures(ctx, m, who);

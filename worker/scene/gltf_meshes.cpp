@@ -4,6 +4,7 @@
 
 #include "common/error.h"
 #include "scene/gltf_accessors.h"
+#include "scene/gltf_tangents.h"
 
 namespace pf::gltf {
 namespace {
@@ -37,6 +38,19 @@ std::vector<uint32_t> triangleList(int mode, const std::vector<uint32_t>& v) {
 
 bool finite(const glm::vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// A mesh-space tangent (xyz, handedness w) in world space: xyz by the linear part of
+// the transform (tangents lie in the surface), the bitangent w cross(n, t) by it too,
+// and the handedness again from the world-space frame, so that a mirroring transform
+// keeps the bitangent where the mesh had it. worldNormal is the vertex's unit normal.
+glm::vec4 worldTangent(glm::vec4 tangent, glm::dvec3 meshNormal, const glm::dmat3& linear,
+                       glm::vec3 worldNormal) {
+    const glm::dvec3 t(tangent);
+    const glm::dvec3 bitangent = linear * (double(tangent.w) * glm::cross(meshNormal, t));
+    const glm::vec3 world = gltf::orthogonalTangent(worldNormal, glm::vec3(linear * t));
+    const bool flipped = glm::dot(glm::cross(glm::dvec3(worldNormal), glm::dvec3(world)), bitangent) < 0.0;
+    return glm::vec4(world, flipped ? -1.0f : 1.0f);
 }
 
 }  // namespace
@@ -100,6 +114,24 @@ MeshFlattener::Primitive MeshFlattener::decodePrimitive(int meshIndex, int index
         for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
     }
     out.triangles = triangleList(p.mode, order);
+    const bool normalMapped = out.material < m_ctx.scene.materials.size() &&
+                              m_ctx.scene.materials[out.material].normalTexture >= 0;
+    if (normalMapped) {
+        if (int tangent = attribute(p, "TANGENT"); tangent >= 0) {
+            const std::vector<double> c = readComponents(m_ctx, tangent, "TANGENT of " + where,
+                                                         TINYGLTF_TYPE_VEC4, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+            if (c.size() != 4 * n) {
+                throw SceneError("GltfLoader::decodePrimitive(): " + where + ": TANGENT has " +
+                                 std::to_string(c.size() / 4) + " elements, POSITION " + std::to_string(n));
+            }
+            out.tangents.resize(n);
+            for (size_t i = 0; i < n; ++i)
+                out.tangents[i] = glm::vec4(float(c[4 * i]), float(c[4 * i + 1]), float(c[4 * i + 2]),
+                                            c[4 * i + 3] < 0.0 ? -1.0f : 1.0f);
+        } else {
+            out.tangents = generateTangents(out.positions, out.normals, out.uvs, out.triangles);
+        }
+    }
     return out;
 }
 
@@ -165,6 +197,10 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
     const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(linear));
     const bool mirrored = glm::determinant(linear) < 0.0;
     const bool hasNormals = !p.normals.empty();
+    // Tangents for every triangle once any has them, zero where no normal map reads them.
+    const bool hasTangents = !p.tangents.empty();
+    if (hasTangents && scene.tangents.size() < scene.normals.size())
+        scene.tangents.resize(scene.normals.size(), glm::vec4(0.0f));
 
     for (size_t t = 0; t + 2 < p.triangles.size(); t += 3) {
         uint32_t idx[3] = {p.triangles[t], p.triangles[t + 1], p.triangles[t + 2]};
@@ -191,6 +227,11 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
             continue;
         }
         const glm::vec3 geometric(cross / std::sqrt(area2));
+        // The mesh's face normal (in its own winding), for tangent frames where it has
+        // no vertex normals.
+        const glm::dvec3 meshFace =
+            glm::cross(glm::dvec3(p.positions[p.triangles[t + 1]] - p.positions[p.triangles[t]]),
+                       glm::dvec3(p.positions[p.triangles[t + 2]] - p.positions[p.triangles[t]]));
         for (int k = 0; k < 3; ++k) {
             glm::vec3 n = geometric;
             if (hasNormals) {
@@ -205,6 +246,13 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
             scene.positions.push_back(pos[k]);
             scene.normals.push_back(n);
             scene.uvs.push_back(p.uvs.empty() ? glm::vec2(0.0f) : p.uvs[idx[k]]);
+            if (hasTangents) {
+                scene.tangents.push_back(worldTangent(p.tangents[idx[k]],
+                                                      hasNormals ? glm::dvec3(p.normals[idx[k]]) : meshFace,
+                                                      linear, n));
+            } else if (!scene.tangents.empty()) {
+                scene.tangents.emplace_back(0.0f);
+            }
             scene.bounds.extend(pos[k]);
             scene.fileBounds.extend(inFile[k]);
         }

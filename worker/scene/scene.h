@@ -30,6 +30,11 @@ struct Material {
     int baseColorTexture = -1;   // index into Scene::textures, -1 for none
     // glTF metallicRoughnessTexture (linear): B scales metallic, G roughness; -1 for none.
     int metallicRoughnessTexture = -1;
+    // glTF normalTexture (linear, tangent space): the shading normal is
+    // normalize(T x' + B y' + N z') with (x', y', z') = (2 texel - 1) x (scale, scale, 1);
+    // -1 for none. Its triangles carry Scene::tangents.
+    int normalTexture = -1;
+    float normalScale = 1.0f;
     float metallic = 0.0f;       // weight of the metal lobe (continuous, glTF's mix)
     float transmission = 0.0f;   // probability of the glass lobe among non-metal events
     float ior = 1.5f;            // glass, and the dielectric layer's F0 ((ior-1)/(ior+1))^2
@@ -41,8 +46,18 @@ struct Material {
     glm::vec3 attenuation{0.0f};
     bool thinWalled = true;      // glTF: transmission without KHR_materials_volume is thin
     bool doubleSided = false;
+    // glTF alphaMode: the surface exists where alpha = baseColorFactor.a x the baseColor
+    // texture's alpha is at least alphaCutoff (MASK), with probability alpha (BLEND,
+    // stochastic transparency), everywhere (OPAQUE). Every ray honours it (lib/alpha_mask.glsl).
+    enum class AlphaMode { kOpaque, kMask, kBlend };
+    AlphaMode alphaMode = AlphaMode::kOpaque;
+    float alpha = 1.0f;          // baseColorFactor.a
+    float alphaCutoff = 0.5f;    // MASK only
     glm::vec3 emission{0.0f};    // radiance W/(m^2 sr): emissiveFactor x emissive_strength
+    // glTF emissiveTexture (sRGB decoded), multiplying emission; -1 for none.
+    int emissiveTexture = -1;
 
+    bool alphaTested() const { return alphaMode != AlphaMode::kOpaque; }
     bool isEmissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
     bool hasSpecular() const { return metallic > 0 || transmission > 0; }
     // Lobes below kSmoothRoughness are followed as perfect specular ones (docs/materials.md).
@@ -50,10 +65,12 @@ struct Material {
     bool rough() const { return roughness >= kSmoothRoughness; }
     // Some texel may be smooth where the factor is rough (the texture scales it).
     bool maybeSmooth() const { return !rough() || metallicRoughnessTexture >= 0; }
-    // Has a GGX lobe or a specular layer: the scene needs the microfacet code.
+    // Has a GGX lobe, a specular layer or rough solid glass: the scene needs the
+    // microfacet code.
     bool hasMicrofacet() const {
         const bool dielectricLayer = metallic < 1 && transmission < 1 && specular > 0;
-        return dielectricLayer || (metallic > 0 && rough());
+        const bool roughGlass = metallic < 1 && transmission > 0 && !thinWalled && rough();
+        return dielectricLayer || (metallic > 0 && rough()) || roughGlass;
     }
 };
 
@@ -145,6 +162,11 @@ struct Scene {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;  // unit; geometric normal when the mesh had none
     std::vector<glm::vec2> uvs;      // the set the material's baseColor texture uses
+    // Empty, or one per vertex like normals: xyz the unit tangent (the direction of +u),
+    // w the handedness, the bitangent being w cross(normal, tangent) (glTF TANGENT, in
+    // world space; generated where the file has none: gltf_tangents.h). Zero on
+    // triangles whose material has no normal texture.
+    std::vector<glm::vec4> tangents;
     std::vector<uint32_t> materialIndex;
     std::vector<uint8_t> hasVertexNormals;  // per triangle
 

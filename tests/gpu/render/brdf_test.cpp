@@ -1,7 +1,7 @@
 // The glTF BRDF of lib/gltf_brdf.glsl and its GGX routines (lib/microfacet.glsl),
 // run on the GPU through tests/brdf_query.comp:
 //  - chi-square tests of each sampling routine against its own pdf, as Mitsuba 3's
-//    chi2 tests do them: samples binned over (cos theta, phi), each cell's expected
+//    chi2 tests do them: samples binned over (theta, phi), each cell's expected
 //    count the pdf integrated over it (a sub-grid of pdf evaluations), cells below 5
 //    expected pooled, directions the routine rejects as one more cell;
 //  - analytic identities: D is normalised over projected microfacet area, the
@@ -30,8 +30,11 @@ namespace pf {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kCos = 16, kPhi = 32;  // histogram cells over the hemisphere
-constexpr int kSub = 8;              // pdf evaluations per cell and axis
+// Cells uniform in theta (not cos theta): a lobe of alpha 0.1 is a few degrees wide,
+// which cells uniform in cos theta put into one sliver at the pole.
+constexpr int kTheta = 16, kPhi = 32;        // histogram cells over the hemisphere
+constexpr int kSubTheta = 64, kSubPhi = 8;   // pdf evaluations per cell and axis: fine in
+                                             // theta, for near-mirror lobes at the pole
 constexpr uint32_t kSamples = 400000;
 
 struct BrdfCase {
@@ -68,18 +71,25 @@ glm::vec3 direction(double cosTheta, double phi) {
     return glm::vec3(float(s * std::cos(phi)), float(s * std::sin(phi)), float(cosTheta));
 }
 
-// The sub-grid of directions at which a cell's pdf is integrated (midpoint rule).
-std::vector<glm::vec4> quadratureDirections() {
-    std::vector<glm::vec4> dirs;
-    for (int a = 0; a < kCos * kSub; ++a)
-        for (int b = 0; b < kPhi * kSub; ++b)
-            dirs.emplace_back(direction((a + 0.5) / (kCos * kSub), 2 * kPi * (b + 0.5) / (kPhi * kSub)), 0.0f);
+// The sub-grid of directions at which a cell's pdf is integrated (midpoint rule), w
+// each point's solid angle sin(theta) dtheta dphi.
+const std::vector<glm::vec4>& quadratureDirections() {
+    static const std::vector<glm::vec4> dirs = [] {
+        std::vector<glm::vec4> d;
+        const double dTheta = 0.5 * kPi / (kTheta * kSubTheta), dPhi = 2 * kPi / (kPhi * kSubPhi);
+        for (int a = 0; a < kTheta * kSubTheta; ++a)
+            for (int b = 0; b < kPhi * kSubPhi; ++b) {
+                const double theta = (a + 0.5) * dTheta;
+                d.emplace_back(direction(std::cos(theta), (b + 0.5) * dPhi), float(std::sin(theta) * dTheta * dPhi));
+            }
+        return d;
+    }();
     return dirs;
 }
-constexpr double kQuadratureMeasure = (1.0 / (kCos * kSub)) * (2 * kPi / (kPhi * kSub));
 
 int cellOf(glm::vec3 d) {
-    const int a = std::clamp(int(d.z * kCos), 0, kCos - 1);
+    const double theta = std::acos(std::clamp(double(d.z), 0.0, 1.0));
+    const int a = std::clamp(int(theta / (0.5 * kPi) * kTheta), 0, kTheta - 1);
     double phi = std::atan2(double(d.y), double(d.x));
     if (phi < 0) phi += 2 * kPi;
     const int b = std::clamp(int(phi / (2 * kPi) * kPhi), 0, kPhi - 1);
@@ -101,17 +111,19 @@ struct Chi2 {
 // samples: directions (w = 1 when the routine accepted it); pdfAt: the density
 // evaluated at quadratureDirections().
 Chi2 chiSquare(const std::vector<glm::vec4>& samples, const std::vector<double>& pdfAt) {
-    std::vector<double> observed(kCos * kPhi, 0.0), expected(kCos * kPhi, 0.0);
+    std::vector<double> observed(kTheta * kPhi, 0.0), expected(kTheta * kPhi, 0.0);
     double rejected = 0;
     for (const glm::vec4& s : samples) {
         if (s.w > 0.5) observed[cellOf(glm::vec3(s))] += 1;
         else rejected += 1;
     }
     double integral = 0;
-    for (int a = 0; a < kCos * kSub; ++a)
-        for (int b = 0; b < kPhi * kSub; ++b) {
-            const double mass = pdfAt[size_t(a) * kPhi * kSub + b] * kQuadratureMeasure;
-            expected[(a / kSub) * kPhi + b / kSub] += mass * samples.size();
+    const std::vector<glm::vec4>& dirs = quadratureDirections();
+    for (int a = 0; a < kTheta * kSubTheta; ++a)
+        for (int b = 0; b < kPhi * kSubPhi; ++b) {
+            const size_t i = size_t(a) * kPhi * kSubPhi + b;
+            const double mass = pdfAt[i] * dirs[i].w;
+            expected[(a / kSubTheta) * kPhi + b / kSubPhi] += mass * samples.size();
             integral += mass;
         }
     observed.push_back(rejected);
@@ -152,7 +164,7 @@ const std::vector<BrdfCase>& cases() {
 }  // namespace
 
 TEST(Brdf, SampledDirectionsFollowThePdf) {
-    const std::vector<glm::vec4> dirs = quadratureDirections();
+    const std::vector<glm::vec4>& dirs = quadratureDirections();
     for (const BrdfCase& c : cases()) {
         SCOPED_TRACE(c.name);
         const auto samples = run(c, 0, kSamples);
@@ -173,7 +185,7 @@ TEST(Brdf, SampledDirectionsFollowThePdf) {
 }
 
 TEST(Brdf, VisibleNormalsFollowTheirPdf) {
-    const std::vector<glm::vec4> dirs = quadratureDirections();
+    const std::vector<glm::vec4>& dirs = quadratureDirections();
     for (const BrdfCase& c : cases()) {
         SCOPED_TRACE(c.name);
         const auto samples = run(c, 2, kSamples);
@@ -184,7 +196,7 @@ TEST(Brdf, VisibleNormalsFollowTheirPdf) {
         double dNorm = 0;
         for (size_t i = 0; i < dirs.size(); ++i) {
             pdf[i] = evals[2 * i].x;
-            dNorm += evals[2 * i].y * dirs[i].z * kQuadratureMeasure;  // integral of D(m) cos(theta_m)
+            dNorm += evals[2 * i].y * dirs[i].z * dirs[i].w;  // integral of D(m) cos(theta_m)
         }
         const Chi2 r = chiSquare(m, pdf);
         EXPECT_GT(r.p, 1e-3) << r.cells << " cells";
@@ -200,7 +212,7 @@ TEST(Brdf, ChiSquareRejectsAWrongPdf) {
     const auto samples = run(c, 0, kSamples);
     std::vector<glm::vec4> wi(kSamples);
     for (uint32_t i = 0; i < kSamples; ++i) wi[i] = samples[2 * i];
-    const std::vector<glm::vec4> dirs = quadratureDirections();
+    const std::vector<glm::vec4>& dirs = quadratureDirections();
     std::vector<double> cosine(dirs.size());
     for (size_t i = 0; i < dirs.size(); ++i) cosine[i] = dirs[i].z / kPi;
     EXPECT_LT(chiSquare(wi, cosine).p, 1e-6);
@@ -215,11 +227,12 @@ std::pair<glm::dvec3, glm::dvec3> albedo(const BrdfCase& c) {
     for (uint32_t i = 0; i < kSamples; ++i)
         if (samples[2 * i].w > 0.5) mc += glm::dvec3(glm::vec3(samples[2 * i + 1]));
     mc /= double(kSamples);
-    const std::vector<glm::vec4> dirs = quadratureDirections();
+    const std::vector<glm::vec4>& dirs = quadratureDirections();
     const auto evals = run(c, 1, uint32_t(dirs.size()), dirs);
     glm::dvec3 quad(0.0);
-    for (size_t i = 0; i < dirs.size(); ++i) quad += glm::dvec3(glm::vec3(evals[2 * i])) * double(dirs[i].z);
-    return {mc, quad * kQuadratureMeasure};
+    for (size_t i = 0; i < dirs.size(); ++i)
+        quad += glm::dvec3(glm::vec3(evals[2 * i])) * double(dirs[i].z) * double(dirs[i].w);
+    return {mc, quad};
 }
 
 }  // namespace
@@ -231,17 +244,22 @@ TEST(Brdf, WhiteFurnacePerLobe) {
     // normals, specular_reflectance 1, material "none") gives the albedos below
     // (bench/peer: mi.load_dict, 2^22 samples of bsdf.sample): a reference that is not
     // this code.
+    // Mitsuba's G is separable, G1(wo) G1(wi), which equals the height-correlated
+    // 1 / (1 + Lambda(wo) + Lambda(wi)) at normal incidence (Lambda(wo) = 0) and is
+    // below it elsewhere: at grazing its albedo is a lower bound only.
     struct Conductor {
         float alpha, cosO, mitsuba;
+        bool exact;
     };
-    for (const Conductor& k : {Conductor{0.01f, 1.0f, 1.0f}, Conductor{0.25f, 1.0f, 0.9157f},
-                               Conductor{1.0f, 1.0f, 0.3069f}, Conductor{1.0f, 0.3f, 0.4719f}}) {
+    for (const Conductor& k : {Conductor{0.01f, 1.0f, 1.0f, true}, Conductor{0.25f, 1.0f, 0.9157f, true},
+                               Conductor{1.0f, 1.0f, 0.3069f, true}, Conductor{1.0f, 0.3f, 0.4719f, false}}) {
         const BrdfCase c{"conductor", {1, 1, 1, 1}, noLayer, k.alpha, k.cosO};
         auto [mc, quad] = albedo(c);
         SCOPED_TRACE("alpha " + std::to_string(k.alpha) + " cos " + std::to_string(k.cosO));
         EXPECT_NEAR(mc.x, quad.x, 0.01);
         EXPECT_LE(mc.x, 1.0 + 3e-3);
-        EXPECT_NEAR(mc.x, k.mitsuba, 0.01);
+        if (k.exact) EXPECT_NEAR(mc.x, k.mitsuba, 0.01);
+        else EXPECT_GT(mc.x, k.mitsuba + 0.02);
     }
     // Lambertian dielectric (specular 0): albedo baseColor exactly.
     {

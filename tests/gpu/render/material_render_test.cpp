@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "support/render_image.h"
 #include "support/scene_builder.h"
@@ -71,7 +73,269 @@ Scene wallBehindGlass(glm::vec3 sigma) {
     return b.build();
 }
 
+// Normal maps: a Lambertian plane y = 0 (albedo 0.8) under a point light at height
+// h = 1, seen straight down from y = 3 with +x to the right and -z up the image, its
+// normal texture one texel (tangent-space normal `tn`) and every vertex's tangent
+// `tangent` (xyz, handedness w). The light's direction from (x, 0, z) is (-x, h, -z),
+// so the shading normal n gives radiance rho/pi I n.(-x, h, -z) / r^3: against the
+// flat plane the ratio n.(-x, h, -z) / h, linear in x and z.
+constexpr float kLightHeight = 1.0f;
+constexpr float kCameraHeight = 3.0f;
+constexpr float kPlaneFov = 0.8f;
+
+Scene normalMappedPlane(std::optional<glm::vec3> tn, glm::vec4 tangent) {
+    test::SceneBuilder b;
+    Material plane = test::diffuse(0.8f);
+    if (tn) plane.normalTexture = 0;
+    b.quad({-10, 0, 10}, {10, 0, 10}, {10, 0, -10}, {-10, 0, -10}, b.material(plane));
+    PunctualLight bulb;
+    bulb.position = glm::vec3(0, kLightHeight, 0);
+    bulb.intensity = glm::vec3(1.0f);
+    b.light(bulb);
+    b.camera({0, kCameraHeight, 0}, {0, 0, 0}, {0, 0, -1}, kPlaneFov);
+    Scene scene = b.build();
+    if (tn) {
+        Texture t;
+        t.width = t.height = 1;
+        const glm::vec3 encoded = 0.5f * glm::normalize(*tn) + 0.5f;
+        t.rgba = {encoded.x, encoded.y, encoded.z, 1.0f};
+        t.nearest = true;
+        scene.textures.push_back(t);
+        scene.tangents.assign(scene.positions.size(), tangent);
+    }
+    return scene;
+}
+
+// The plane point pixel (x, y)'s centre sees.
+glm::vec2 planePoint(const Image& img, int x, int y) {
+    const float t = kCameraHeight * std::tan(0.5f * kPlaneFov);
+    return {t * ((x + 0.5f) / img.width * 2 - 1), -t * (1 - (y + 0.5f) / img.height * 2)};  // (world x, world z)
+}
+
+// Every pixel's ratio to the flat plane against n.(-x, h, -z) / h, n the unit normal,
+// at the pixel's centre: a pixel averages jittered samples over its square, where the
+// ratio varies by its gradient |(n.x, n.z)| / h, so any average lies within half the
+// pixel's diagonal times that of the centre's value.
+void expectTilt(const Image& tilted, const Image& flat, glm::vec3 n, const char* what) {
+    n = glm::normalize(n);
+    const float pixel = 2 * kCameraHeight * std::tan(0.5f * kPlaneFov) / flat.width;
+    const double tolerance = std::hypot(n.x, n.z) / kLightHeight * pixel * std::sqrt(0.5) + 0.002;
+    double worst = 0;
+    int worstX = 0, worstY = 0;
+    for (int y = 0; y < flat.height; ++y)
+        for (int x = 0; x < flat.width; ++x) {
+            const glm::vec2 p = planePoint(flat, x, y);
+            const double expected = (-p.x * n.x + kLightHeight * n.y - p.y * n.z) / kLightHeight;
+            const double error = std::abs(tilted.at(x, y, 1) / flat.at(x, y, 1) - expected);
+            if (error > worst) {
+                worst = error;
+                worstX = x;
+                worstY = y;
+            }
+        }
+    EXPECT_LT(worst, tolerance) << what << ": worst at pixel (" << worstX << ", " << worstY << ")";
+}
+
+// The column (or row) of the brightest pixel of the middle row (column).
+int brightestColumn(const Image& img) {
+    int best = 0;
+    for (int x = 1; x < img.width; ++x)
+        if (img.at(x, img.height / 2, 1) > img.at(best, img.height / 2, 1)) best = x;
+    return best;
+}
+
+RenderSettings planeSettings() {
+    RenderSettings s;
+    s.width = 48;
+    s.height = 48;
+    s.passes = 4;
+    s.photons = 0;  // direct light only: one plane has no indirect light
+    return s;
+}
+
+// Alpha: a 2 x 2 m card at y = 1 over a white floor (albedo 0.8), a point light at
+// y = 2 above it. The card's texture is two NEAREST texels along u (= x): alpha 1 for
+// x < 0, 0.2 for x > 0. A shadow ray from the floor point (x, 0, z) crosses the card
+// at x / 2, so the floor is shadowed for x < 0 and, where the card's alpha fails the
+// test, lit as if there were no card.
+enum class Card { kNone, kMask, kBlend };
+
+Scene cardOverFloor(Card card, float cutoff, glm::vec3 eye) {
+    test::SceneBuilder b;
+    b.quad({-10, 0, 10}, {10, 0, 10}, {10, 0, -10}, {-10, 0, -10}, b.material(test::diffuse(0.8f)));
+    if (card != Card::kNone) {
+        Material m = test::diffuse(0.5f);
+        m.baseColorTexture = 0;
+        m.alphaMode = card == Card::kMask ? Material::AlphaMode::kMask : Material::AlphaMode::kBlend;
+        m.alphaCutoff = cutoff;
+        b.quad({-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}, b.material(m));
+    }
+    PunctualLight bulb;
+    bulb.position = glm::vec3(0, 2, 0);
+    bulb.intensity = glm::vec3(1.0f);
+    b.light(bulb);
+    b.camera(eye, {eye.x, 0, eye.z}, {0, 0, -1}, kPlaneFov);
+    Scene scene = b.build();
+    if (card != Card::kNone) {
+        for (size_t v = 6; v < 12; ++v)  // the card's uv: u = (x + 1) / 2, v = (z + 1) / 2
+            scene.uvs[v] = 0.5f * (glm::vec2(scene.positions[v].x, scene.positions[v].z) + 1.0f);
+        Texture t;
+        t.width = 2;
+        t.height = 1;
+        t.rgba = {1, 1, 1, 1, 1, 1, 1, 0.2f};
+        t.nearest = true;
+        t.wrapS = t.wrapT = Texture::Wrap::kClamp;
+        scene.textures.push_back(t);
+    }
+    return scene;
+}
+
+// Mean over the pixels whose centre's ray meets the plane `depth` below the camera at
+// x beyond one pixel on `side` (+1 or -1) of x = 0, of the ratio with `reference`.
+double meanRatio(const Image& img, const Image& reference, int side) {
+    double sum = 0;
+    int count = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const float ndc = (x + 0.5f) / img.width * 2 - 1;
+            if (side * ndc <= 2.0f / img.width) continue;
+            sum += img.at(x, y, 1) / reference.at(x, y, 1);
+            ++count;
+        }
+    return sum / count;
+}
+
+// The largest |ratio - 1| on that side.
+double worstRatio(const Image& img, const Image& reference, int side) {
+    double worst = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const float ndc = (x + 0.5f) / img.width * 2 - 1;
+            if (side * ndc > 2.0f / img.width)
+                worst = std::max(worst, std::abs(double(img.at(x, y, 1) / reference.at(x, y, 1)) - 1.0));
+        }
+    return worst;
+}
+
+// Emissive textures: a 1 m square emitter (emissiveFactor 2) facing down at y = 1 over
+// a white floor; its texture along u = x + 1/2 is `texels` (linear, NEAREST).
+Scene panelOverFloor(std::vector<float> texels, glm::vec3 eye, glm::vec3 target) {
+    test::SceneBuilder b;
+    b.quad({-10, 0, 10}, {10, 0, 10}, {10, 0, -10}, {-10, 0, -10}, b.material(test::diffuse(0.8f)));
+    Material panel = test::diffuse(0.0f);
+    panel.emission = glm::vec3(2.0f);
+    if (!texels.empty()) panel.emissiveTexture = 0;
+    b.quad({-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}, b.material(panel));
+    b.camera(eye, target, {0, 0, -1}, kPlaneFov);
+    Scene scene = b.build();
+    if (!texels.empty()) {
+        for (size_t v = 6; v < 12; ++v) scene.uvs[v] = glm::vec2(scene.positions[v].x + 0.5f, 0.5f);
+        Texture t;
+        t.width = int(texels.size());
+        t.height = 1;
+        for (float c : texels) t.rgba.insert(t.rgba.end(), {c, c, c, 1.0f});
+        t.nearest = true;
+        t.wrapS = t.wrapT = Texture::Wrap::kClamp;
+        scene.textures.push_back(t);
+    }
+    return scene;
+}
+
 }  // namespace
+
+// The texel scales what the camera sees of the emitter, what light sampling brings
+// to the floor and what its photons carry: a texel of 0.25 renders the floor, direct
+// and indirect, at exactly 0.25 of the untextured emitter's (the same random numbers).
+TEST(EmissiveTextureRender, TheTexelScalesEveryPathFromTheEmitter) {
+    RenderSettings s = planeSettings();
+    s.width = s.height = 24;
+    s.photons = 20000;
+    const glm::vec3 eye(0, 0.5f, 0), down(0, 0, 0);
+    const Image plain = test::renderImage(panelOverFloor({}, eye, down), s);
+    const Image quarter = test::renderImage(panelOverFloor({0.25f}, eye, down), s);
+    double worst = 0;
+    for (size_t i = 0; i < plain.rgb.size(); ++i)
+        worst = std::max(worst, std::abs(double(quarter.rgb[i]) / plain.rgb[i] - 0.25));
+    EXPECT_LT(worst, 1e-3);
+    // Seen directly (looking up from below): 2 x 0.25 where u < 1/2 (x < 0, the
+    // image's right: the camera looks up with -z up the image), 2 x 1 where u > 1/2.
+    const Image seen = test::renderImage(panelOverFloor({0.25f, 1.0f}, eye, glm::vec3(0, 1, 0)), planeSettings());
+    for (int x = 0; x < seen.width; ++x) {
+        const float ndc = (x + 0.5f) / seen.width * 2 - 1;
+        if (std::abs(ndc) < 2.0f / seen.width) continue;
+        EXPECT_NEAR(seen.at(x, seen.height / 2, 1), ndc > 0 ? 0.5f : 2.0f, 1e-4f) << "column " << x;
+    }
+}
+
+// alphaMode MASK on shadow rays: below the card (camera between card and floor), the
+// floor is black where the card is opaque and lit as without the card where alpha
+// 0.2 is below alphaCutoff 0.5; with cutoff 0.1 the whole card casts its shadow.
+TEST(AlphaRender, MaskedCardCastsTheShadowOfItsOpaqueTexelsOnly) {
+    RenderSettings s = planeSettings();
+    const glm::vec3 below(0, 0.9f, 0);
+    const Image open = test::renderImage(cardOverFloor(Card::kNone, 0, below), s);
+    const Image masked = test::renderImage(cardOverFloor(Card::kMask, 0.5f, below), s);
+    EXPECT_LT(worstRatio(masked, open, +1), 1e-3) << "cut-out: lit as without the card";
+    EXPECT_LT(meanRatio(masked, open, -1), 1e-6) << "opaque: shadowed";
+    const Image solid = test::renderImage(cardOverFloor(Card::kMask, 0.1f, below), s);
+    EXPECT_LT(meanRatio(solid, open, +1), 1e-6) << "alpha 0.2 >= cutoff 0.1: opaque";
+}
+
+// MASK on camera rays: seen from above, the floor shows through the cut-out half of
+// the card as it does without the card; the opaque half shows the card.
+TEST(AlphaRender, CameraRaysSeeThroughTheCutOut) {
+    RenderSettings s = planeSettings();
+    const glm::vec3 above(0, kCameraHeight, 0);
+    const Image open = test::renderImage(cardOverFloor(Card::kNone, 0, above), s);
+    const Image masked = test::renderImage(cardOverFloor(Card::kMask, 0.5f, above), s);
+    EXPECT_LT(worstRatio(masked, open, +1), 1e-3);
+    EXPECT_GT(meanRatio(masked, open, -1), 1.5) << "the card (0.5/pi at 1 m) outshines the floor (0.8/pi/4 at 2 m)";
+}
+
+// BLEND is stochastic transparency: through alpha 0.2 a shadow ray passes with
+// probability 0.8, so the floor there averages 0.8 of its unshadowed radiance.
+TEST(AlphaRender, BlendLetsOneMinusAlphaThrough) {
+    RenderSettings s = planeSettings();
+    s.passes = 16;
+    const glm::vec3 below(0, 0.9f, 0);
+    const Image open = test::renderImage(cardOverFloor(Card::kNone, 0, below), s);
+    const Image blend = test::renderImage(cardOverFloor(Card::kBlend, 0.5f, below), s);
+    EXPECT_NEAR(meanRatio(blend, open, +1), 0.8, 0.02);
+    EXPECT_LT(meanRatio(blend, open, -1), 1e-6) << "alpha 1: opaque";
+}
+
+// A known tilt moves the highlight the known way: tilted by theta towards +T (+x),
+// the irradiance I (h cos - x sin) / r^3 peaks at x* = h (3 cos - sqrt(9 cos^2 + 8 sin^2))
+// / (4 sin) < 0, and every pixel is (h cos - x sin) / h of the flat plane's.
+TEST(NormalMapRender, ATiltTowardsTheTangentMovesTheHighlightTheKnownWay) {
+    const RenderSettings s = planeSettings();
+    const float theta = 0.5f, c = std::cos(theta), sn = std::sin(theta);
+    const Image flat = test::renderImage(normalMappedPlane(std::nullopt, {}), s);
+    const Image tilted = test::renderImage(normalMappedPlane(glm::vec3(sn, 0, c), {1, 0, 0, 1}), s);
+    expectTilt(tilted, flat, glm::vec3(sn, c, 0), "tilted towards +x");
+    const float peak = kLightHeight * (3 * c - std::sqrt(9 * c * c + 8 * sn * sn)) / (4 * sn);
+    const float pixel = 2 * kCameraHeight * std::tan(0.5f * kPlaneFov) / s.width;
+    EXPECT_NEAR(planePoint(flat, brightestColumn(flat), 0).x, 0.0f, pixel);
+    EXPECT_NEAR(planePoint(tilted, brightestColumn(tilted), 0).x, peak, 1.01f * pixel);
+    EXPECT_LT(peak, -3 * pixel);  // a shift the test can see
+    // The same texel with the tangent along -x tilts the other way.
+    const Image mirrored = test::renderImage(normalMappedPlane(glm::vec3(sn, 0, c), {-1, 0, 0, 1}), s);
+    expectTilt(mirrored, flat, glm::vec3(-sn, c, 0), "tangent along -x");
+}
+
+// The texel's y runs along the bitangent w cross(N, T): cross(+y, +x) = -z for w = +1
+// (the image's up), +z for w = -1; the texture's scale shrinks the tilt.
+TEST(NormalMapRender, TheBitangentFollowsTheHandednessAndTheScaleTheTilt) {
+    const RenderSettings s = planeSettings();
+    const float theta = 0.5f, c = std::cos(theta), sn = std::sin(theta);
+    const Image flat = test::renderImage(normalMappedPlane(std::nullopt, {}), s);
+    const glm::vec3 tn(0, sn, c);
+    expectTilt(test::renderImage(normalMappedPlane(tn, {1, 0, 0, 1}), s), flat, glm::vec3(0, c, -sn), "w = +1");
+    expectTilt(test::renderImage(normalMappedPlane(tn, {1, 0, 0, -1}), s), flat, glm::vec3(0, c, sn), "w = -1");
+    Scene halved = normalMappedPlane(tn, {1, 0, 0, 1});
+    halved.materials[0].normalScale = 0.5f;
+    expectTilt(test::renderImage(halved, s), flat, glm::vec3(0, c, -0.5f * sn), "scale 0.5");
+}
 
 // Beer-Lambert (KHR_materials_volume): through a slab of thickness d the light is
 // exp(-sigma d) of what clear glass lets through, less for the internal reflections,

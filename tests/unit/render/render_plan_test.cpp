@@ -120,3 +120,45 @@ TEST(RenderPlan, CompilesMicrofacetCodeOnlyForScenesThatHaveIt) {
 }
 
 }  // namespace pf
+
+namespace pf {
+
+// Normal maps are compiled only for scenes with a normal texture, and the plan says so.
+TEST(RenderPlan, CompilesNormalMappingOnlyForScenesThatHaveIt) {
+    SceneFeatures plain;
+    plain.lights = true;
+    plain.textures = true;
+    const RenderPlan without = planRender(plain, RenderSettings{});
+    EXPECT_EQ(without.toJson()["variant"]["HAS_NORMAL_MAP"], "0");
+    EXPECT_TRUE(mentions(without, "no normal-map code"));
+    SceneFeatures bumpy = plain;
+    bumpy.normalMap = true;
+    const RenderPlan with = planRender(bumpy, RenderSettings{});
+    EXPECT_EQ(with.toJson()["variant"]["HAS_NORMAL_MAP"], "1");
+    EXPECT_TRUE(mentions(with, "normal mapping compiled"));
+}
+
+}  // namespace pf
+
+namespace pf {
+
+// The traversal's alpha test only for scenes with MASK or BLEND materials.
+TEST(RenderPlan, CompilesTheAlphaTestOnlyForScenesThatHaveIt) {
+    SceneFeatures plain;
+    plain.lights = true;
+    const RenderPlan without = planRender(plain, RenderSettings{});
+    EXPECT_EQ(without.toJson()["variant"]["HAS_ALPHA_MASK"], "0");
+    EXPECT_TRUE(mentions(without, "no alpha test"));
+    SceneFeatures cut = plain;
+    cut.alphaMask = true;
+    const RenderPlan with = planRender(cut, RenderSettings{});
+    EXPECT_EQ(with.toJson()["variant"]["HAS_ALPHA_MASK"], "1");
+    EXPECT_TRUE(mentions(with, "alpha test compiled"));
+    EXPECT_EQ(with.toJson()["variant"]["HAS_EMISSIVE_TEXTURE"], "0");
+    SceneFeatures screen = plain;
+    screen.emissiveTexture = true;
+    EXPECT_EQ(planRender(screen, RenderSettings{}).toJson()["variant"]["HAS_EMISSIVE_TEXTURE"], "1");
+    EXPECT_TRUE(mentions(planRender(screen, RenderSettings{}), "emissive textures compiled"));
+}
+
+}  // namespace pf

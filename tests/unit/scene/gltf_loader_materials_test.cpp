@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "gltf_test_builder.h"
 
@@ -151,19 +152,122 @@ TEST(GltfLoader, WarnsAboutAlphaTextureTransformAndIgnoredTextures) {
     b.doc()["extensionsRequired"] = {"KHR_mesh_quantization"};
     b.addTriangles(unitTriangle(), m);
     Scene scene = loadText(b.gltfEmbedded());
-    EXPECT_TRUE(hasWarning(scene, "material 'decal': alphaMode BLEND ignored"));
+    EXPECT_FALSE(hasWarning(scene, "alphaMode"));
+    EXPECT_EQ(scene.materials[size_t(m)].alphaMode, Material::AlphaMode::kBlend);
     // KHR_texture_transform is applied: scale 2 doubles the uv.
     ASSERT_GE(scene.materials[size_t(m)].baseColorTexture, 0);
     const glm::mat3& uv = scene.textures[size_t(scene.materials[size_t(m)].baseColorTexture)].uvTransform;
     EXPECT_EQ(uv * glm::vec3(0.25f, 0.5f, 1.0f), glm::vec3(0.5f, 1.0f, 1.0f));
-    EXPECT_TRUE(hasWarning(scene, "material 'decal': normalTexture ignored"));
-    EXPECT_TRUE(hasWarning(scene, "material 'decal': emissiveTexture ignored"));
+    EXPECT_FALSE(hasWarning(scene, "normalTexture ignored"));
+    EXPECT_GE(scene.materials[size_t(m)].normalTexture, 0);
+    EXPECT_FALSE(hasWarning(scene, "emissiveTexture"));  // emissiveFactor 0: nothing to texture
+    EXPECT_EQ(scene.materials[size_t(m)].emissiveTexture, -1);
     EXPECT_FALSE(hasWarning(scene, "extension KHR_texture_transform is not supported"));
     EXPECT_TRUE(hasWarning(scene, "extension KHR_materials_clearcoat is not supported"));
     EXPECT_TRUE(
         hasWarning(scene, "required extension KHR_mesh_quantization is not supported"));
     EXPECT_TRUE(hasWarning(scene, "lack the TEXCOORD set"));
     EXPECT_TRUE(hasWarning(scene, "scene has no lights: the image will be black"));
+}
+
+TEST(GltfLoader, ReadsEmissiveTexturesAsSrgb) {
+    GltfBuilder b;
+    const auto png = test::pngRgb(1, 1, {{128, 64, 32}});
+    b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(png)}}};
+    b.doc()["textures"] = {{{"source", 0}}};
+    const int m = b.addMaterial({{"name", "screen"},
+                                 {"emissiveFactor", {1.0, 1.0, 1.0}},
+                                 {"emissiveTexture", {{"index", 0}}},
+                                 {"pbrMetallicRoughness", pbr(0, 1)}});
+    b.addTriangles(unitTriangle(), m);
+    Scene scene = loadText(b.gltfEmbedded());
+    const Material& screen = scene.materials[size_t(m)];
+    ASSERT_GE(screen.emissiveTexture, 0);
+    EXPECT_NEAR(scene.textures[size_t(screen.emissiveTexture)].rgba[0], 0.2158605f, 1e-6f);
+    EXPECT_FALSE(hasWarning(scene, "emissiveTexture"));
+}
+
+TEST(GltfLoader, ReadsAlphaModeCutoffAndAlpha) {
+    Scene masked = withMaterial({{"name", "leaf"},
+                                 {"alphaMode", "MASK"},
+                                 {"alphaCutoff", 0.3},
+                                 {"pbrMetallicRoughness", pbr(0, 1, {1.0, 1.0, 1.0, 0.6})}});
+    const Material& leaf = masked.materials[1];
+    EXPECT_EQ(leaf.alphaMode, Material::AlphaMode::kMask);
+    EXPECT_EQ(leaf.alphaCutoff, 0.3f);
+    EXPECT_EQ(leaf.alpha, 0.6f);
+    EXPECT_TRUE(masked.warnings.empty()) << masked.warnings.front();
+    Scene defaults = withMaterial({{"alphaMode", "MASK"}, {"pbrMetallicRoughness", pbr(0, 1)}});
+    EXPECT_EQ(defaults.materials[1].alphaCutoff, 0.5f);  // glTF's default
+    Scene opaque = withMaterial({{"pbrMetallicRoughness", pbr(0, 1, {1.0, 1.0, 1.0, 0.6})}});
+    EXPECT_FALSE(opaque.materials[1].alphaTested());  // OPAQUE ignores alpha, as glTF says
+    Scene lamp = withMaterial({{"name", "lamp"}, {"alphaMode", "BLEND"}, {"emissiveFactor", {1, 1, 1}},
+                               {"pbrMetallicRoughness", pbr(0, 1)}});
+    EXPECT_TRUE(hasWarning(lamp, "material 'lamp': alphaMode BLEND on an emitter"));
+}
+
+// A unit quad in z = 0 (counter-clockwise from +z, no normals) with a normal texture of
+// scale 0.5; u runs along +x and v along -y, so the image's up is +y. `tangent` (xyzw)
+// becomes its TANGENT attribute when given; `node` places it.
+Scene normalMappedQuad(std::optional<glm::vec4> tangent, json node = json::object()) {
+    GltfBuilder b;
+    const auto png = test::pngRgb(1, 1, {{128, 128, 255}});
+    b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(png)}}};
+    b.doc()["textures"] = {{{"source", 0}}};
+    const int m = b.addMaterial({{"name", "bumps"},
+                                 {"normalTexture", {{"index", 0}, {"scale", 0.5}}},
+                                 {"pbrMetallicRoughness", pbr(0, 1)}});
+    const int mesh = b.addMesh(b.addVec3({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}),
+                               b.addIndices({0, 1, 2, 0, 2, 3}), m);
+    json& attributes = b.doc()["meshes"][size_t(mesh)]["primitives"][0]["attributes"];
+    attributes["TEXCOORD_0"] = b.addVec2({{0, 1}, {1, 1}, {1, 0}, {0, 0}});
+    if (tangent) {
+        std::vector<float> t;
+        for (int i = 0; i < 4; ++i) t.insert(t.end(), {tangent->x, tangent->y, tangent->z, tangent->w});
+        attributes["TANGENT"] = b.addFloats(t, "VEC4");
+    }
+    node["mesh"] = mesh;
+    b.addNode(node);
+    b.addTriangles({{0, 0, 1}, {1, 0, 1}, {0, 1, 1}});  // the emissive one keeps it lit
+    return loadText(b.gltfEmbedded());
+}
+
+// The tangent frames of the quad's six vertices (the first two triangles).
+void expectTangents(const Scene& scene, glm::vec4 expected) {
+    ASSERT_GE(scene.tangents.size(), 6u);
+    for (size_t v = 0; v < 6; ++v) {
+        EXPECT_NEAR(glm::distance(glm::vec3(scene.tangents[v]), glm::vec3(expected)), 0.0f, 1e-6f) << "vertex " << v;
+        EXPECT_EQ(scene.tangents[v].w, expected.w) << "vertex " << v;
+    }
+}
+
+TEST(GltfLoader, ReadsNormalTexturesWithTheirScale) {
+    Scene scene = normalMappedQuad(std::nullopt);
+    const Material& bumps = scene.materials[1];
+    ASSERT_GE(bumps.normalTexture, 0);
+    EXPECT_EQ(bumps.normalScale, 0.5f);
+    EXPECT_EQ(scene.textures[size_t(bumps.normalTexture)].rgba[0], 128.0f / 255.0f);  // linear, not sRGB
+    EXPECT_FALSE(hasWarning(scene, "normalTexture")) << scene.warnings.front();
+    // The emissive triangle without a normal map has a zero tangent.
+    ASSERT_EQ(scene.tangents.size(), scene.normals.size());
+    EXPECT_EQ(scene.tangents.back(), glm::vec4(0.0f));
+}
+
+TEST(GltfLoader, GeneratesTangentsAlongPlusUWhereTheFileHasNone) {
+    // +u is +x; the bitangent w cross(n, t) = cross(+z, +x) = +y is the image's up: w = +1.
+    expectTangents(normalMappedQuad(std::nullopt), glm::vec4(1, 0, 0, 1));
+}
+
+TEST(GltfLoader, KeepsTheFilesTangents) {
+    expectTangents(normalMappedQuad(glm::vec4(0, 1, 0, -1)), glm::vec4(0, 1, 0, -1));
+}
+
+TEST(GltfLoader, MirroringTransformsKeepTheBitangentOnTheImagesUp) {
+    // Mirrored in x: +u runs along -x, the image's up stays +y, and the normal stays +z
+    // (the winding is swapped), so cross(n, t) = cross(+z, -x) = -y needs w = -1.
+    const json mirror = {{"scale", {-1, 1, 1}}};
+    expectTangents(normalMappedQuad(std::nullopt, mirror), glm::vec4(-1, 0, 0, -1));
+    expectTangents(normalMappedQuad(glm::vec4(1, 0, 0, 1), mirror), glm::vec4(-1, 0, 0, -1));
 }
 
 TEST(GltfLoader, ConvertsPunctualLightsFromPhotometricUnits) {

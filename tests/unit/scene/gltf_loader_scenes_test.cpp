@@ -37,6 +37,7 @@ TEST(GltfLoader, EveryCommittedSceneLoadsWithoutWarnings) {
          {"cornell_box.gltf", "cornell_box.glb", "glass_mirror_box.gltf",
           "caustic_ring.gltf", "furnace.gltf", "point_over_plane.gltf",
           "textured_plane.gltf", "thin_glass.gltf", "nearest_checker.gltf",
+          "rough_materials.gltf", "mapped_materials.gltf",
           "cornell_box_at_1e3.gltf", "cornell_box_at_1e5.gltf", "cornell_box_at_1e7.gltf"}) {
         SCOPED_TRACE(name);
         Scene scene = loadScene(scenePath(name));
@@ -113,6 +114,32 @@ TEST(GltfLoader, DecidesGlbByMagicNotExtension) {
     std::filesystem::copy_file(scenePath("cornell_box.glb"),
                                dir / "actually_binary.gltf");
     EXPECT_EQ(loadScene(dir / "actually_binary.gltf").triangleCount(), 36u);
+}
+
+TEST(GltfLoader, LoadsMappedMaterialsWithRoughGlassNormalMapAndAlphaMask) {
+    Scene scene = loadScene(scenePath("mapped_materials.gltf"));
+    EXPECT_EQ(scene.triangleCount(), 12u + 960u + 2u + 2u);
+    const Material& glass = materialNamed(scene, "rough_glass");
+    EXPECT_EQ(glass.roughness, 0.2f);
+    EXPECT_FALSE(glass.thinWalled);
+    EXPECT_TRUE(glass.hasMicrofacet());
+    const Material& tile = materialNamed(scene, "rippled_tile");
+    ASSERT_GE(tile.normalTexture, 0);
+    EXPECT_EQ(tile.normalScale, 1.0f);
+    const Material& card = materialNamed(scene, "checker_card");
+    EXPECT_EQ(card.alphaMode, Material::AlphaMode::kMask);
+    EXPECT_EQ(card.alphaCutoff, 0.5f);
+    ASSERT_GE(card.baseColorTexture, 0);
+    const Texture& checker = scene.textures[size_t(card.baseColorTexture)];
+    EXPECT_EQ(checker.rgba[3], 1.0f);                       // texel (0, 0): opaque
+    EXPECT_EQ(checker.rgba[4 * (32 / 4) + 3], 0.0f);        // the next cell: cut out
+    // The tile's tangents, generated (no TANGENT): +u runs along +x on the floor.
+    ASSERT_EQ(scene.tangents.size(), scene.normals.size());
+    for (size_t t = 0; t < scene.triangleCount(); ++t) {
+        if (scene.materials[scene.materialIndex[t]].name != "rippled_tile") continue;
+        EXPECT_NEAR(scene.tangents[3 * t].x, 1.0f, 1e-6f);
+        EXPECT_EQ(scene.tangents[3 * t].w, 1.0f);
+    }
 }
 
 TEST(GltfLoader, LoadsGlassMirrorBoxAsSolidGlassAndMirror) {

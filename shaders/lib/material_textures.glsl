@@ -1,0 +1,69 @@
+// The scene's per-triangle shading data, materials and textures, and the texture
+// lookup (wrap modes, NEAREST or bilinear, KHR_texture_transform). Needs no BVH, so
+// the traversal's alpha test (lib/alpha_mask.glsl) can read it too.
+//
+// Variant defines: HAS_TEXTURES (0/1) compiles the texture fetch only for scenes that
+// have textures.
+#ifndef PF_LIB_MATERIAL_TEXTURES_GLSL
+#define PF_LIB_MATERIAL_TEXTURES_GLSL
+
+#include "shared/types.h"
+#include "shared/bindings.h"
+
+#ifndef HAS_TEXTURES
+#define HAS_TEXTURES 1
+#endif
+
+layout(std430, binding = BINDING_SHADING) readonly buffer Shading { GpuTriangleShading shading[]; };
+layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { GpuMaterial materials[]; };
+#if HAS_TEXTURES
+layout(std430, binding = BINDING_TEXTURES) readonly buffer Textures { GpuTexture textures[]; };
+layout(std430, binding = BINDING_TEXELS) readonly buffer Texels { uvec2 texels[]; };
+#endif
+
+#if HAS_TEXTURES
+float wrapCoordinate(float x, uint mode) {
+    if (mode == WRAP_CLAMP) return clamp(x, 0.0, 1.0);
+    if (mode == WRAP_MIRROR) {
+        float m = mod(x, 2.0);
+        return m > 1.0 ? 2.0 - m : m;
+    }
+    return x - floor(x);
+}
+
+vec4 texel(GpuTexture t, int x, int y) {
+    uvec2 w = texels[t.info.x + uint(y) * t.info.y + uint(x)];
+    return vec4(unpackHalf2x16(w.x), unpackHalf2x16(w.y));
+}
+
+int wrapIndex(int i, int size, uint mode) {
+    if (mode == WRAP_CLAMP) return clamp(i, 0, size - 1);
+    if (mode == WRAP_MIRROR) {
+        int period = 2 * size;
+        int m = ((i % period) + period) % period;
+        return m < size ? m : period - 1 - m;
+    }
+    return ((i % size) + size) % size;
+}
+
+// Bilinear (or, for TEXTURE_NEAREST, nearest-texel) lookup in linear RGBA; uv (0,0) is
+// the top-left texel's corner, as in glTF.
+vec4 sampleTexture(uint index, vec2 uv) {
+    GpuTexture t = textures[index];
+    uv = vec2(dot(t.uvRow0.xy, uv) + t.uvRow0.z, dot(t.uvRow1.xy, uv) + t.uvRow1.z);
+    int w = int(t.info.y), h = int(t.info.z);
+    uint wrapS = t.info.w & 0xffu, wrapT = (t.info.w >> 8u) & 0xffu;
+    vec2 q = vec2(wrapCoordinate(uv.x, wrapS) * float(w), wrapCoordinate(uv.y, wrapT) * float(h));
+    if ((t.info.w & TEXTURE_NEAREST) != 0u)
+        return texel(t, wrapIndex(int(floor(q.x)), w, wrapS), wrapIndex(int(floor(q.y)), h, wrapT));
+    vec2 p = q - 0.5;
+    ivec2 i0 = ivec2(floor(p));
+    vec2 f = p - vec2(i0);
+    int x0 = wrapIndex(i0.x, w, wrapS), x1 = wrapIndex(i0.x + 1, w, wrapS);
+    int y0 = wrapIndex(i0.y, h, wrapT), y1 = wrapIndex(i0.y + 1, h, wrapT);
+    return mix(mix(texel(t, x0, y0), texel(t, x1, y0), f.x),
+               mix(texel(t, x0, y1), texel(t, x1, y1), f.x), f.y);
+}
+#endif
+
+#endif

@@ -1,0 +1,230 @@
+// The rough dielectric of lib/rough_dielectric.glsl (Walter et al. 2007), run on the
+// GPU through tests/rough_dielectric_query.comp:
+//  - a chi-square test of its sampling against its pdf over the whole sphere
+//    (reflection above, refraction below), as Mitsuba 3's chi2 tests do it: cells over
+//    (theta, phi), each cell's expected count the pdf integrated over it, cells below 5
+//    expected pooled; the accepted samples against the normalised pdf, and the pdf's
+//    mass against the share accepted;
+//  - energy: the mean sample weight (the directional albedo) equals a quadrature of
+//    f |cos| over the sphere, never exceeds 1 (no multiple-scattering compensation:
+//    rough glass loses what bounces between microfacets, as the rough metal does), is
+//    1 for a nearly smooth surface, and splits between reflection and refraction by
+//    the Fresnel reflectance.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "gl/buffer.h"
+#include "gl/dispatch.h"
+#include "shared/bindings.h"
+#include "support/gpu_context.h"
+
+namespace pf {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Cells uniform in theta (not cos theta), so that a lobe near a pole spans several:
+// a refracted lobe is narrower than the microfacet normals' spread by 1 - n1/n2.
+constexpr int kTheta = 32, kPhi = 32;  // histogram cells over the sphere
+constexpr int kSubTheta = 32, kSubPhi = 8;  // pdf evaluations per cell and axis: fine in theta,
+                                            // where the refraction's support ends sharply
+constexpr uint32_t kSamples = 400000;
+
+struct GlassCase {
+    std::string name;
+    float eta;  // n on wo's side / n on the other
+    float alpha;
+    float cosO;
+};
+
+glm::vec3 outgoing(float cosO) { return {std::sqrt(std::max(0.0f, 1 - cosO * cosO)), 0.0f, cosO}; }
+
+std::vector<glm::vec4> run(const GlassCase& c, uint32_t mode, uint32_t count, const std::vector<glm::vec4>& in = {}) {
+    test::gpuContext();
+    gl::Buffer input = in.empty() ? gl::Buffer(16) : gl::Buffer::of(in);
+    input.bindStorage(BINDING_TEST_IN);
+    gl::Buffer out(size_t(count) * 2 * sizeof(glm::vec4));
+    out.bindStorage(BINDING_TEST_OUT);
+    gl::ComputeProgram program("tests/rough_dielectric_query.comp");
+    program.set("u_count", count);
+    program.set("u_mode", mode);
+    program.set("u_seed", 3u);
+    program.set("u_wo", glm::vec4(outgoing(c.cosO), 0.0f));
+    program.set("u_eta", c.eta);
+    program.set("u_alpha", c.alpha);
+    gl::dispatch("test: rough dielectric", program, count);
+    return out.download<glm::vec4>(size_t(count) * 2);
+}
+
+glm::vec3 direction(double cosTheta, double phi) {
+    const double s = std::sqrt(std::max(0.0, 1 - cosTheta * cosTheta));
+    return glm::vec3(float(s * std::cos(phi)), float(s * std::sin(phi)), float(cosTheta));
+}
+
+// The midpoint sub-grid over the sphere at which the pdf and f are integrated, and
+// each point's solid angle sin(theta) dtheta dphi.
+std::vector<glm::vec4> quadratureDirections() {
+    std::vector<glm::vec4> dirs;
+    for (int a = 0; a < kTheta * kSubTheta; ++a)
+        for (int b = 0; b < kPhi * kSubPhi; ++b) {
+            const double theta = kPi * (a + 0.5) / (kTheta * kSubTheta);
+            dirs.emplace_back(direction(std::cos(theta), 2 * kPi * (b + 0.5) / (kPhi * kSubPhi)),
+                              float(std::sin(theta) * (kPi / (kTheta * kSubTheta)) * (2 * kPi / (kPhi * kSubPhi))));
+        }
+    return dirs;
+}
+
+int cellOf(glm::vec3 d) {
+    const double theta = std::acos(std::clamp(double(d.z), -1.0, 1.0));
+    const int a = std::clamp(int(theta / kPi * kTheta), 0, kTheta - 1);
+    double phi = std::atan2(double(d.y), double(d.x));
+    if (phi < 0) phi += 2 * kPi;
+    return a * kPhi + std::clamp(int(phi / (2 * kPi) * kPhi), 0, kPhi - 1);
+}
+
+// Upper tail of the chi-square distribution (Wilson-Hilferty).
+double chiSquarePValue(double x, double dof) {
+    const double z = (std::cbrt(x / dof) - (1 - 2 / (9 * dof))) / std::sqrt(2 / (9 * dof));
+    return 0.5 * std::erfc(z / std::sqrt(2.0));
+}
+
+struct Evaluated {
+    std::vector<double> pdf;  // the pdf times each quadrature point's solid angle
+    double albedo = 0;  // quadrature of f |cos|
+};
+
+Evaluated evaluate(const GlassCase& c) {
+    const std::vector<glm::vec4> dirs = quadratureDirections();
+    const std::vector<glm::vec4> out = run(c, 1, uint32_t(dirs.size()), dirs);
+    Evaluated e;
+    for (size_t i = 0; i < dirs.size(); ++i) {
+        e.pdf.push_back(out[2 * i].y * dirs[i].w);  // probability mass of the point
+        e.albedo += out[2 * i].x * std::abs(dirs[i].z) * dirs[i].w;
+    }
+    return e;
+}
+
+const GlassCase kCases[] = {
+    {"entering_rough0.5", 1 / 1.5f, 0.25f, 0.6f},
+    {"entering_rough0.6_grazing", 1 / 1.5f, 0.36f, 0.3f},
+    {"leaving_rough0.4", 1.5f, 0.16f, 0.9f},
+    {"leaving_rough0.6_beyond_critical", 1.5f, 0.36f, 0.5f},
+    {"entering_rough0.8", 1 / 1.5f, 0.64f, 0.7f},
+};
+
+// Roughness 1 (alpha 1) puts a finite density right at the edge of the refraction's
+// support (microfacets seen edge-on), narrower than the quadrature resolves: its
+// chi-square is not meaningful, its albedo is.
+const GlassCase kRoughest{"entering_rough1", 1 / 1.5f, 1.0f, 0.7f};
+
+}  // namespace
+
+TEST(RoughDielectric, SamplesMatchThePdfOverTheSphere) {
+    for (const GlassCase& c : kCases) {
+        const std::vector<glm::vec4> out = run(c, 0, kSamples);
+        const Evaluated e = evaluate(c);
+        std::vector<double> observed(kTheta * kPhi, 0.0), expected(kTheta * kPhi, 0.0);
+        double rejected = 0, integral = 0;
+        for (uint32_t i = 0; i < kSamples; ++i) {
+            if (out[2 * i].w > 0.5) observed[cellOf(glm::vec3(out[2 * i]))] += 1;
+            else rejected += 1;
+        }
+        for (int a = 0; a < kTheta * kSubTheta; ++a)
+            for (int b = 0; b < kPhi * kSubPhi; ++b) {
+                const double mass = e.pdf[size_t(a) * kPhi * kSubPhi + b];
+                expected[(a / kSubTheta) * kPhi + b / kSubPhi] += mass * kSamples;
+                integral += mass;
+            }
+        // The accepted samples' distribution against the pdf normalised over the sphere:
+        // the pdf's mass (the share accepted) is checked on its own below, as the midpoint
+        // quadrature misses a few tenths of a per cent at the refraction's support edge.
+        for (double& e : expected) e *= (kSamples - rejected) / (integral * kSamples);
+        double chi2 = 0, poolO = 0, poolE = 0;
+        int cells = 0;
+        for (size_t i = 0; i < observed.size(); ++i) {
+            if (expected[i] < 5) {
+                poolO += observed[i];
+                poolE += expected[i];
+                continue;
+            }
+            chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+            ++cells;
+        }
+        if (poolE >= 5) {
+            chi2 += (poolO - poolE) * (poolO - poolE) / poolE;
+            ++cells;
+        } else {
+            chi2 += poolO > 20 ? 1e6 : 0;
+        }
+        const double p = chiSquarePValue(chi2, std::max(1, cells - 1));
+        EXPECT_GT(p, 0.01 / std::size(kCases)) << c.name << ": chi2 " << chi2 << " over " << cells << " cells";
+        // The pdf's mass is the share of samples accepted (the rest left on the wrong side).
+        EXPECT_NEAR(integral, 1 - rejected / kSamples, 0.01) << c.name << ": the pdf integrates to " << integral
+                                                            << ", " << rejected << " samples rejected";
+        EXPECT_GT(cells, 50) << c.name;
+    }
+}
+
+// Reflection or refraction by the Fresnel reflectance at the sampled normal: nearly
+// smooth (roughness 0.1) at 53 degrees, the share of reflections is the smooth
+// Fresnel reflectance there, about 0.065 entering glass and 1 beyond the critical
+// angle leaving it.
+double smoothFresnel(double cosI, double eta) {
+    const double sin2T = eta * eta * (1 - cosI * cosI);
+    if (sin2T >= 1) return 1;
+    const double cosT = std::sqrt(1 - sin2T);
+    const double rs = (eta * cosI - cosT) / (eta * cosI + cosT), rp = (cosI - eta * cosT) / (cosI + eta * cosT);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+TEST(RoughDielectric, ReflectsByTheFresnelReflectance) {
+    for (const GlassCase& c : {GlassCase{"entering", 1 / 1.5f, 0.01f, 0.6f}, GlassCase{"leaving", 1.5f, 0.01f, 0.6f}}) {
+        const std::vector<glm::vec4> out = run(c, 0, kSamples);
+        size_t reflected = 0, valid = 0;
+        for (uint32_t i = 0; i < kSamples; ++i) {
+            if (out[2 * i].w < 0.5) continue;
+            ++valid;
+            reflected += out[2 * i + 1].z > 0.5 ? 1 : 0;
+        }
+        const double expected = smoothFresnel(c.cosO, c.eta);
+        EXPECT_NEAR(double(reflected) / valid, expected, 0.003 + 0.01 * expected) << c.name;
+    }
+}
+
+TEST(RoughDielectric, AlbedoFromWeightsMatchesTheQuadratureAndStaysBelowOne) {
+    std::vector<GlassCase> cases(std::begin(kCases), std::end(kCases));
+    cases.push_back(kRoughest);
+    for (const GlassCase& c : cases) {
+        const std::vector<glm::vec4> out = run(c, 0, kSamples);
+        double mean = 0;
+        for (uint32_t i = 0; i < kSamples; ++i) {
+            if (out[2 * i].w < 0.5) continue;
+            mean += out[2 * i + 1].x;
+            EXPECT_LE(out[2 * i + 1].x, 1.0f + 1e-5f) << c.name;  // G2 / G1 <= 1
+        }
+        mean /= kSamples;
+        const double quadrature = evaluate(c).albedo;
+        EXPECT_NEAR(mean, quadrature, 0.01 + 0.01 * quadrature) << c.name;
+        EXPECT_LE(mean, 1.0) << c.name;
+        if (c.alpha < 0.2f) EXPECT_GT(mean, 0.9) << c.name << ": at roughness 0.4 single scattering loses little";
+    }
+    // Nearly smooth (roughness 0.1): nothing is lost, and the reflected share is the
+    // smooth Fresnel reflectance at normal incidence ((1.5 - 1) / (1.5 + 1))^2 = 0.04.
+    const GlassCase smooth{"entering_rough0.1", 1 / 1.5f, 0.01f, 1.0f};
+    const std::vector<glm::vec4> out = run(smooth, 0, kSamples);
+    double mean = 0, reflected = 0;
+    for (uint32_t i = 0; i < kSamples; ++i) {
+        if (out[2 * i].w < 0.5) continue;
+        mean += out[2 * i + 1].x;
+        if (out[2 * i + 1].z > 0.5) reflected += out[2 * i + 1].x;
+    }
+    EXPECT_GT(mean / kSamples, 0.995);
+    EXPECT_NEAR(reflected / kSamples, 0.04, 0.003);
+}
+
+}  // namespace pf
