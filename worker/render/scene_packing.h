@@ -18,6 +18,17 @@ struct SceneFeatures {
     bool glass = false;
     bool textures = false;
     bool lights = false;
+    // A GGX lobe or a dielectric specular layer (Material::hasMicrofacet): the BRDF of
+    // lib/gltf_brdf.glsl, glossy photon estimates and MIS direct light are compiled.
+    bool microfacet = false;
+    // A solid glass with KHR_materials_volume attenuation (Beer-Lambert inside it).
+    bool volume = false;
+    // A material with a normalTexture: shading normals perturbed in the tangent frame.
+    bool normalMap = false;
+    // A material with alphaMode MASK or BLEND: every ray's traversal tests alpha.
+    bool alphaMask = false;
+    // An emitter with an emissiveTexture: light samples and photons read the texel.
+    bool emissiveTexture = false;
     // Punctual lights (point, spot, directional) emit at least half the power: caustics
     // as sharp as the optics make them, where an area light's extent blurs them.
     bool pointLit = false;

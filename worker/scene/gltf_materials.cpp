@@ -42,17 +42,9 @@ float checkedFactor(double v, const std::string& what, const std::string& who) {
 
 void warnIgnoredTextures(Context& ctx, const tinygltf::Material& m,
                          const std::string& who) {
-    std::string ignored;
-    auto add = [&](bool present, const char* name) {
-        if (present) ignored += (ignored.empty() ? "" : ", ") + std::string(name);
-    };
-    add(m.normalTexture.index >= 0, "normalTexture");
-    add(m.occlusionTexture.index >= 0, "occlusionTexture");
-    add(m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0,
-        "metallicRoughnessTexture");
-    if (!ignored.empty()) ctx.warn(who + ": " + ignored + " ignored (factors used)");
-    if (m.emissiveTexture.index >= 0)
-        ctx.warn(who + ": emissiveTexture ignored (emissiveFactor used uniformly)");
+    if (m.occlusionTexture.index >= 0)
+        ctx.warn(who + ": occlusionTexture ignored: a global-illumination renderer computes "
+                       "occlusion itself");
 }
 
 void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& who,
@@ -67,6 +59,34 @@ void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& 
     if (hasMember(transmission, "transmissionTexture"))
         ctx.warn(who + ": transmissionTexture ignored (transmissionFactor used)");
 
+    const tinygltf::Value* volume = findExtension(m.extensions, "KHR_materials_volume");
+    out->thinWalled = !(numberOr(volume, "thicknessFactor", 0.0) > 0.0);
+    // Beer-Lambert inside a solid: sigma = -ln(attenuationColor) / attenuationDistance.
+    const std::optional<double> d = numberMember(volume, "attenuationDistance");
+    if (volume && volume->Has("attenuationColor") && volume->Get("attenuationColor").IsArray() &&
+        !(d && std::isfinite(*d) && *d > 0.0))
+        ctx.warn(who + ": attenuationColor without a finite attenuationDistance: no attenuation");
+    if (d && std::isfinite(*d) && *d > 0.0) {
+        glm::vec3 color(1.0f);
+        if (volume->Has("attenuationColor") && volume->Get("attenuationColor").IsArray()) {
+            const tinygltf::Value& c = volume->Get("attenuationColor");
+            std::vector<double> v;
+            for (size_t i = 0; i < c.ArrayLen(); ++i)
+                v.push_back(c.Get(int(i)).IsNumber() ? c.Get(int(i)).GetNumberAsDouble() : -1.0);
+            color = glm::min(checkedColor(v, "attenuationColor", who), glm::vec3(1.0f));
+        }
+        if (out->thinWalled) {
+            ctx.warn(who + ": volume attenuation on a thin wall (thicknessFactor 0) not modelled");
+        } else {
+            for (int c = 0; c < 3; ++c)
+                out->attenuation[c] = color[c] > 0.0f ? float(-std::log(double(color[c])) / *d) : 1e30f;
+        }
+    }
+}
+
+// KHR_materials_ior (for the layer's F0 and for glass) and KHR_materials_specular.
+void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::string& who,
+                       Material* out) {
     const tinygltf::Value* ior = findExtension(m.extensions, "KHR_materials_ior");
     const double iorValue = numberOr(ior, "ior", 1.5);
     if (std::isfinite(iorValue) && iorValue >= 1.0) {
@@ -74,42 +94,62 @@ void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& 
     } else {
         ctx.warn(who + ": ior " + number(iorValue) + " is not >= 1, using 1.5");
     }
-    const tinygltf::Value* volume = findExtension(m.extensions, "KHR_materials_volume");
-    out->thinWalled = !(numberOr(volume, "thicknessFactor", 0.0) > 0.0);
-    if (std::optional<double> d = numberMember(volume, "attenuationDistance");
-        d && std::isfinite(*d))
-        ctx.warn(who + ": volume attenuation (attenuationDistance " + number(*d) +
-                 ") not modelled: rendered as clear glass");
+    const tinygltf::Value* specular =
+        findExtension(m.extensions, "KHR_materials_specular");
+    out->specular = std::clamp(
+        checkedFactor(numberOr(specular, "specularFactor", 1.0), "specularFactor", who),
+        0.0f, 1.0f);
+    if (specular && specular->Has("specularColorFactor") &&
+        specular->Get("specularColorFactor").IsArray()) {
+        const tinygltf::Value& c = specular->Get("specularColorFactor");
+        std::vector<double> v;
+        for (size_t i = 0; i < c.ArrayLen(); ++i)
+            v.push_back(c.Get(int(i)).IsNumber() ? c.Get(int(i)).GetNumberAsDouble() : -1.0);
+        out->specularColor = checkedColor(v, "specularColorFactor", who);
+    }
+    if (hasMember(specular, "specularTexture") || hasMember(specular, "specularColorTexture"))
+        ctx.warn(who + ": specularTexture / specularColorTexture ignored (factors used)");
 }
 
 void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m,
-                           const std::string& who, const Material& out,
-                           float metallicFactor, float roughness) {
-    if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty())
-        ctx.warn(who + ": alphaMode " + m.alphaMode + " ignored (rendered opaque)");
-    if (metallicFactor != 0.0f && metallicFactor != 1.0f) {
-        ctx.warn(who + ": metallicFactor " + number(metallicFactor) + " rounded to " +
-                 number(out.metallic) + " (a surface is metal or not)");
+                           const std::string& who, const Material& out) {
+    if (out.alphaTested() && out.isEmissive())
+        ctx.warn(who + ": alphaMode " + m.alphaMode + " on an emitter: light sampling and photon emission "
+                 "treat it as opaque (its cut-outs still let rays through)");
+    const bool smoothLobe = out.metallic > 0 || (out.transmission < 1 && out.specular > 0);
+    if (smoothLobe && out.roughness > 0 && !out.rough())
+        ctx.warn(who + ": roughness " + number(out.roughness) + " below " +
+                 number(Material::kSmoothRoughness) +
+                 ": its specular lobe is rendered as a perfect mirror");
+    if (out.transmission > 0.0f && out.metallic < 1.0f && out.roughness > 0 && (!out.rough() || out.thinWalled))
+        ctx.warn(who + ": rough transmission (roughness " + number(out.roughness) + ") rendered as smooth glass" +
+                 (out.rough() ? std::string(" (a thin wall: no KHR_materials_volume thickness)")
+                              : " (below " + number(Material::kSmoothRoughness) + ")"));
+}
+
+// glTF alphaMode, alphaCutoff and baseColorFactor's alpha.
+void convertAlpha(Context& ctx, const tinygltf::Material& m, const std::string& who, Material* out) {
+    const std::vector<double>& factor = m.pbrMetallicRoughness.baseColorFactor;
+    if (factor.size() >= 4)
+        out->alpha = std::clamp(checkedFactor(factor[3], "baseColorFactor alpha", who), 0.0f, 1.0f);
+    if (m.alphaMode == "MASK") {
+        out->alphaMode = Material::AlphaMode::kMask;
+        out->alphaCutoff = checkedFactor(m.alphaCutoff, "alphaCutoff", who);
+    } else if (m.alphaMode == "BLEND") {
+        out->alphaMode = Material::AlphaMode::kBlend;
+    } else if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty()) {
+        ctx.warn(who + ": alphaMode '" + m.alphaMode + "' unknown: rendered opaque");
     }
-    if (out.metallic > 0.0f) {
-        if (roughness > kMirrorRoughnessLimit)
-            ctx.warn(who + ": metal with roughness " + number(roughness) +
-                     " rendered as a perfect mirror");
-        return;
-    }
-    if (out.transmission > 0.0f) {
-        if (roughness > kMirrorRoughnessLimit)
-            ctx.warn(who + ": rough transmission (roughness " + number(roughness) +
-                     ") rendered as smooth glass");
-        return;
-    }
-    const tinygltf::Value* specular =
-        findExtension(m.extensions, "KHR_materials_specular");
-    const bool explicitlyLambertian = numberOr(specular, "specularFactor", 1.0) == 0.0;
-    if (roughness < kMirrorRoughnessLimit && !explicitlyLambertian) {
-        ctx.warn(who + ": smooth non-metal (roughness " + number(roughness) +
-                 "): its specular coat is not modelled, rendered Lambertian");
-    }
+}
+
+// One uv set a material (the mesh carries one): the first texture's, with a warning
+// for a later texture that names another.
+void useTexCoord(Context& ctx, int material, int texCoord, const char* what, const std::string& who) {
+    int& set = ctx.baseColorTexCoord[size_t(material)];
+    if (set < 0) set = std::max(0, texCoord);
+    else if (set != std::max(0, texCoord))
+        ctx.warn(who + ": " + what + " texCoord " + std::to_string(texCoord) + " differs from the material's " +
+                 "first texture's " + std::to_string(set) + ": set " + std::to_string(set) + " used for both");
 }
 
 Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
@@ -126,18 +166,33 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
         base = glm::min(base, glm::vec3(1.0f));
     }
     out.baseColor = base;
+    convertAlpha(ctx, m, who, &out);
     if (pbr.baseColorTexture.index >= 0) {
-        out.baseColorTexture = textures.baseColorTexture(pbr.baseColorTexture.index, who);
+        out.baseColorTexture =
+            textures.baseColorTexture(pbr.baseColorTexture.index, who, pbr.baseColorTexture.extensions);
         if (out.baseColorTexture >= 0)
             ctx.baseColorTexCoord[size_t(index)] =
                 std::max(0, pbr.baseColorTexture.texCoord);
-        if (findExtension(pbr.baseColorTexture.extensions, "KHR_texture_transform"))
-            ctx.warn(who + ": KHR_texture_transform on baseColorTexture ignored");
+    }
+    if (pbr.metallicRoughnessTexture.index >= 0) {
+        const tinygltf::TextureInfo& t = pbr.metallicRoughnessTexture;
+        out.metallicRoughnessTexture = textures.linearTexture(t.index, who, t.extensions);
+        // One uv set a material (the mesh carries one): baseColor's when both have one.
+        if (out.metallicRoughnessTexture >= 0)
+            useTexCoord(ctx, index, t.texCoord, "metallicRoughnessTexture", who);
+    }
+    if (m.normalTexture.index >= 0) {
+        const tinygltf::NormalTextureInfo& t = m.normalTexture;
+        out.normalTexture = textures.linearTexture(t.index, who, t.extensions);
+        out.normalScale = checkedFactor(t.scale, "normalTexture scale", who);
+        if (out.normalTexture >= 0) useTexCoord(ctx, index, t.texCoord, "normalTexture", who);
     }
     const float metallicFactor = checkedFactor(pbr.metallicFactor, "metallicFactor", who);
     const float roughness = checkedFactor(pbr.roughnessFactor, "roughnessFactor", who);
-    out.metallic = metallicFactor >= 0.5f ? 1.0f : 0.0f;
+    out.metallic = std::clamp(metallicFactor, 0.0f, 1.0f);
+    out.roughness = std::clamp(roughness, 0.0f, 1.0f);
     convertGlass(ctx, m, who, &out);
+    convertDielectric(ctx, m, who, &out);
 
     const tinygltf::Value* strength =
         findExtension(m.extensions, "KHR_materials_emissive_strength");
@@ -148,8 +203,13 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
                          ": emissiveStrength is negative");
     out.emission =
         checkedColor(m.emissiveFactor, "emissiveFactor", who) * emissiveStrength;
+    if (m.emissiveTexture.index >= 0 && out.isEmissive()) {
+        const tinygltf::TextureInfo& t = m.emissiveTexture;
+        out.emissiveTexture = textures.baseColorTexture(t.index, who, t.extensions);  // sRGB, as baseColor
+        if (out.emissiveTexture >= 0) useTexCoord(ctx, index, t.texCoord, "emissiveTexture", who);
+    }
 
-    warnUnmodelledSurface(ctx, m, who, out, metallicFactor, roughness);
+    warnUnmodelledSurface(ctx, m, who, out);
     warnIgnoredTextures(ctx, m, who);
     return out;
 }
