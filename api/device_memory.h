@@ -31,7 +31,7 @@ constexpr size_t kSppmPixel = 32;        // GpuSppmPixel
 constexpr size_t kPhoton = 48;           // GpuPhoton
 // An eye path's wavefront: two ray queues (GpuRay), a GpuHit, a GpuShadowRay, a
 // GpuEstimateQuery and its radiance (vec4).
-constexpr size_t kEyePath = 2 * 64 + 16 + 64 + 64 + 16;
+constexpr size_t kEyePath = 2 * 64 + 16 + 64 + 112 + 16;
 constexpr size_t kMaxWavePaths = size_t(1) << 20;  // render/renderer.cpp's kMaxWave
 }  // namespace device_bytes
 

@@ -4,6 +4,7 @@ import { api, curlCommand, describeError, setToken, token, tokenSaved } from './
 import { JobList, jobBody } from './jobs.js';
 import { SettingsForm } from './settings.js';
 import { setupUpload } from './upload.js';
+import { InteractiveView } from './interactive.js';
 import { WatchView } from './watch.js';
 
 const $ = (id) => document.getElementById(id);
@@ -55,12 +56,21 @@ function setupToken() {
     setToken($('token').value.trim());
     state();
     jobs.refresh();
+    watchLinkedJob();
   });
 }
 
 const watch = new WatchView($('watch'), {
   onError: showError,
   onJobChanged: (job) => jobs.update(job),
+});
+
+const live = new InteractiveView($('live'), {
+  onError: showError,
+  onRenderJob: (job) => {
+    jobs.update(job);
+    jobs.refresh();
+  },
 });
 
 const jobs = new JobList($('job-rows'), {
@@ -85,6 +95,7 @@ async function setupForm() {
     const schema = await api.schema();
     form = new SettingsForm($('settings'), schema);
     $('render').disabled = !scene;
+    $('explore').disabled = !scene;
   } catch (e) {
     $('settings').textContent = '';
     showError(`Settings schema: ${describeError(e)}`);
@@ -125,6 +136,20 @@ $('form-curl').addEventListener('click', () => {
 
 $('jobs-refresh').addEventListener('click', () => jobs.refresh());
 
+$('explore').addEventListener('click', async () => {
+  if (!form || !scene) return;
+  const r = requestBody();
+  if (r.errors) {
+    $('form-state').textContent = `Fix ${r.errors.length} setting(s): ${r.errors.join('; ')}`;
+    return;
+  }
+  try {
+    await live.open(scene.id, r.body.settings);
+  } catch (err) {
+    showError(`Interactive preview: ${describeError(err)}`);
+  }
+});
+
 setupUpload({
   zone: document.body,
   input: $('scene-file'),
@@ -133,13 +158,28 @@ setupUpload({
   onScene: (s) => {
     scene = s;
     $('render').disabled = !form;
+    $('explore').disabled = !form;
   },
   onError: showError,
 });
+
+// A link to one job, /#job=job_0123456789abcdef (the Blender add-on's "Open in
+// Browser"), opens it in the watch view once a token is saved.
+async function watchLinkedJob() {
+  const id = new URLSearchParams(location.hash.slice(1)).get('job');
+  if (!id || !tokenSaved()) return;
+  try {
+    watch.watch(await api.job(id));
+  } catch (err) {
+    showError(`Job ${id}: ${describeError(err)}`);
+  }
+}
 
 setupToken();
 setupForm();
 if (tokenSaved()) jobs.refresh();
 else $('token').focus();
+watchLinkedJob();
+window.addEventListener('hashchange', watchLinkedJob);
 // For tests and the console: the view's state.
-window.photonfarm = { watch, jobs, jobBody };
+window.photonfarm = { watch, jobs, jobBody, live };

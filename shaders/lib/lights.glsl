@@ -8,6 +8,14 @@
 #include "lib/sampling.glsl"
 #include "lib/ray_offset.glsl"
 #include "lib/bvh_traverse.glsl"
+#include "lib/frame.glsl"
+#include "lib/material_textures.glsl"
+
+// Variant define: HAS_EMISSIVE_TEXTURE (0/1) compiles the emissiveTexture lookup at
+// sampled light points only for scenes with an emissive texture.
+#ifndef HAS_EMISSIVE_TEXTURE
+#define HAS_EMISSIVE_TEXTURE 1
+#endif
 
 layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { GpuLight lights[]; };
 
@@ -16,6 +24,7 @@ struct LightSample {
     vec3 target;         // end of the shadow ray
     float maxDistance;   // shadow-ray tmax
     vec3 weight;         // incident radiance * cos(light) / pdf (solid-angle measure), no BSDF
+    float pdf;           // solid-angle pdf of the sample (for MIS); 0 for delta lights
     bool valid;
 };
 
@@ -26,7 +35,18 @@ struct TrianglePoint {
     vec3 normal;
     float area;
     float offsetScale;  // for offsetRayOrigin: the triangle's largest coordinate
+    vec3 emission;      // the emissive texture there (1 without one): the light table
+                        // selects by emissiveFactor, each sample carries the texel
 };
+
+// The emissive texture of `triangle`'s material at barycentrics b (1 without one).
+vec3 emissiveTexel(uint triangle, vec2 b) {
+#if HAS_EMISSIVE_TEXTURE && HAS_TEXTURES
+    uint tex = MATERIAL_EMISSIVE_TEXTURE(materials[materialOf(triangle)].meta);
+    if (tex != NO_TEXTURE) return sampleTexture(tex, uvAt(triangle, b.x, b.y)).rgb;
+#endif
+    return vec3(1.0);
+}
 
 TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
     GpuTriangle tri = triangleAt(triangle);
@@ -37,6 +57,7 @@ TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
     t.area = 0.5 * length(c);
     t.offsetScale = rayOffsetScale(tri.v0.xyz, tri.v1.xyz, tri.v2.xyz);
     t.normal = t.area > 0.0 ? c / (2.0 * t.area) : vec3(0.0, 0.0, 1.0);
+    t.emission = emissiveTexel(triangle, b);
     return t;
 }
 
@@ -62,6 +83,7 @@ float spotAttenuation(GpuLight l, vec3 travel) {
 LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightCount) {
     LightSample ls;
     ls.valid = false;
+    ls.pdf = 0.0;
     uint index = selectLight(u, lightCount);
     GpuLight l = lights[index];
     float pSelect = l.params.x;
@@ -84,7 +106,8 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
         ls.target = offsetRayOrigin(q, cosSigned > 0.0 ? nl : -nl, tp.offsetScale);
         ls.direction = wi;
         ls.maxDistance = length(ls.target - offsetOrigin);
-        ls.weight = l.radiance.rgb * (cosLight * area / (dist2 * pSelect));
+        ls.weight = l.radiance.rgb * tp.emission * (cosLight * area / (dist2 * pSelect));
+        ls.pdf = pSelect * dist2 / max(1e-30, cosLight * area);
         ls.valid = cosLight > 0.0;
         return ls;
     }
@@ -107,6 +130,17 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
     ls.weight = l.radiance.rgb * (falloff / (dist2 * pSelect));
     ls.valid = falloff > 0.0;
     return ls;
+}
+
+// The solid-angle pdf with which sampleLight picks a point of an emissive triangle
+// seen at distance `dist` under cosine `cosLight` (its selection probability is its
+// share of LightTable::totalPower, sides x pi x area x luminance(emission); the area
+// cancels). 0 when there is no power to share.
+float triangleLightPdf(vec3 emission, bool doubleSided, float dist, float cosLight) {
+    float totalPower = frame.camera.z;
+    if (!(totalPower > 0.0) || !(cosLight > 0.0)) return 0.0;
+    float luminance = dot(emission, vec3(0.2126, 0.7152, 0.0722));
+    return (doubleSided ? 2.0 : 1.0) * PI * luminance * dist * dist / (cosLight * totalPower);
 }
 
 #endif

@@ -2,7 +2,8 @@
 // parameters there. Reads the scene's shading, material and texture buffers.
 //
 // Variant defines: HAS_TEXTURES (0/1) compiles the texture fetch only for scenes that
-// have textures.
+// have textures, HAS_NORMAL_MAP (0/1) the normal-texture perturbation of the shading
+// normal only for scenes with a normal texture.
 #ifndef PF_LIB_SURFACE_GLSL
 #define PF_LIB_SURFACE_GLSL
 
@@ -12,15 +13,10 @@
 #include "lib/scene_shading_buffers.glsl"
 #include "lib/octahedral.glsl"
 #include "lib/ray_offset.glsl"
+#include "lib/material_textures.glsl"
 
-#ifndef HAS_TEXTURES
-#define HAS_TEXTURES 1
-#endif
-
-layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { GpuMaterial materials[]; };
-#if HAS_TEXTURES
-layout(std430, binding = BINDING_TEXTURES) readonly buffer Textures { GpuTexture textures[]; };
-layout(std430, binding = BINDING_TEXELS) readonly buffer Texels { uvec2 texels[]; };
+#ifndef HAS_NORMAL_MAP
+#define HAS_NORMAL_MAP 1
 #endif
 
 struct Surface {
@@ -34,50 +30,6 @@ struct Surface {
     float offsetScale;     // for offsetRayOrigin: the triangle's largest coordinate
 };
 
-#if HAS_TEXTURES
-float wrapCoordinate(float x, uint mode) {
-    if (mode == WRAP_CLAMP) return clamp(x, 0.0, 1.0);
-    if (mode == WRAP_MIRROR) {
-        float m = mod(x, 2.0);
-        return m > 1.0 ? 2.0 - m : m;
-    }
-    return x - floor(x);
-}
-
-vec4 texel(GpuTexture t, int x, int y) {
-    uvec2 w = texels[t.info.x + uint(y) * t.info.y + uint(x)];
-    return vec4(unpackHalf2x16(w.x), unpackHalf2x16(w.y));
-}
-
-int wrapIndex(int i, int size, uint mode) {
-    if (mode == WRAP_CLAMP) return clamp(i, 0, size - 1);
-    if (mode == WRAP_MIRROR) {
-        int period = 2 * size;
-        int m = ((i % period) + period) % period;
-        return m < size ? m : period - 1 - m;
-    }
-    return ((i % size) + size) % size;
-}
-
-// Bilinear (or, for TEXTURE_NEAREST, nearest-texel) lookup in linear RGBA; uv (0,0) is
-// the top-left texel's corner, as in glTF.
-vec4 sampleTexture(uint index, vec2 uv) {
-    GpuTexture t = textures[index];
-    int w = int(t.info.y), h = int(t.info.z);
-    uint wrapS = t.info.w & 0xffu, wrapT = (t.info.w >> 8u) & 0xffu;
-    vec2 q = vec2(wrapCoordinate(uv.x, wrapS) * float(w), wrapCoordinate(uv.y, wrapT) * float(h));
-    if ((t.info.w & TEXTURE_NEAREST) != 0u)
-        return texel(t, wrapIndex(int(floor(q.x)), w, wrapS), wrapIndex(int(floor(q.y)), h, wrapT));
-    vec2 p = q - 0.5;
-    ivec2 i0 = ivec2(floor(p));
-    vec2 f = p - vec2(i0);
-    int x0 = wrapIndex(i0.x, w, wrapS), x1 = wrapIndex(i0.x + 1, w, wrapS);
-    int y0 = wrapIndex(i0.y, h, wrapT), y1 = wrapIndex(i0.y + 1, h, wrapT);
-    return mix(mix(texel(t, x0, y0), texel(t, x1, y0), f.x),
-               mix(texel(t, x0, y1), texel(t, x1, y1), f.x), f.y);
-}
-#endif
-
 vec3 baseColorAt(Surface s) {
     GpuMaterial m = materials[s.material];
     vec3 c = m.baseColor.rgb;
@@ -86,6 +38,52 @@ vec3 baseColorAt(Surface s) {
 #endif
     return c;
 }
+
+// The emitted radiance at the hit: emissiveFactor x strength times the emissive texture.
+vec3 emissionAt(Surface s, GpuMaterial m) {
+    vec3 e = m.emission.rgb;
+#if HAS_TEXTURES
+    uint tex = MATERIAL_EMISSIVE_TEXTURE(m.meta);
+    if (tex != NO_TEXTURE && any(greaterThan(e, vec3(0.0)))) e *= sampleTexture(tex, s.uv).rgb;
+#endif
+    return e;
+}
+
+// The material at the hit: its factors times the metallicRoughness texture there.
+GpuMaterial materialAt(Surface s) {
+    GpuMaterial m = materials[s.material];
+#if HAS_TEXTURES
+    if (m.meta.z != NO_TEXTURE) {
+        vec4 mr = sampleTexture(m.meta.z, s.uv);
+        m.lobes.x *= mr.b;
+        m.lobes.w *= mr.g;
+    }
+#endif
+    return m;
+}
+
+#if HAS_TEXTURES && HAS_NORMAL_MAP
+// The normal texture's normal at the hit (glTF): n = T x + B y + N z, (x, y, z) the
+// texel mapped to [-1, 1] with x, y times the texture's scale, T the interpolated
+// vertex tangent (octahedral in GpuVertex, scene_packing.cpp) made orthogonal to the
+// interpolated normal N, B = w cross(N, T) with w from the corners' handedness bits.
+vec3 normalMapped(uvec4 corners, GpuVertex c0, GpuVertex c1, GpuVertex c2, float b0, float b1, float b2, vec3 n,
+                  vec2 uv, GpuMaterial m) {
+    vec3 t = b0 * octahedralDecode(c0.tangent) + b1 * octahedralDecode(c1.tangent) + b2 * octahedralDecode(c2.tangent);
+    t -= n * dot(n, t);
+    float tLen = length(t);
+    if (!(tLen > 1e-8)) return n;
+    t /= tLen;
+    // A triangle's vertices share a handedness but across a seam; the majority decides.
+    float w = bitCount(SHADING_HANDEDNESS(corners)) >= 2 ? -1.0 : 1.0;
+    vec3 b = w * cross(n, t);
+    vec3 tn = sampleTexture(m.meta.w, uv).xyz * 2.0 - 1.0;
+    tn.xy *= m.baseColor.a;
+    vec3 p = tn.x * t + tn.y * b + tn.z * n;
+    float pLen = length(p);
+    return pLen > 1e-8 ? p / pLen : n;
+}
+#endif
 
 Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
     GpuTriangle tri = triangleAt(hit.triangle);
@@ -106,9 +104,15 @@ Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
               hit.b2 * octahedralDecode(c2.normal);
     float nsLen = length(ns);
     ns = nsLen > 1e-8 ? ns / nsLen : s.geometricNormal;
-    s.shadingNormal = dot(ns, s.geometricNormal) < 0.0 ? -ns : ns;
+    // The interpolated normal's side decides the flip, before any normal map tilts it.
+    float side = dot(ns, s.geometricNormal) < 0.0 ? -1.0 : 1.0;
     s.uv = b0 * c0.uv + hit.b1 * c1.uv + hit.b2 * c2.uv;
-    s.material = corners.w;
+    s.material = SHADING_MATERIAL(corners);
+#if HAS_TEXTURES && HAS_NORMAL_MAP
+    GpuMaterial m = materials[s.material];
+    if (m.meta.w != NO_TEXTURE) ns = normalMapped(corners, c0, c1, c2, b0, hit.b1, hit.b2, ns, s.uv, m);
+#endif
+    s.shadingNormal = side * ns;
     return s;
 }
 

@@ -34,10 +34,10 @@ void main() {
     vertex.normal = 0u; vertex.tangent = 1u; vertex.uv = vec2(2.0, 3.0);
     node.boundsMin = f4(0u); node.boundsMax = f4(4u);
     material.baseColor = f4(0u); material.emission = f4(4u); material.lobes = f4(8u);
-    material.meta = u4(12u);
+    material.meta = u4(12u); material.layer = f4(16u); material.volume = f4(20u);
     light.position = f4(0u); light.direction = f4(4u); light.radiance = f4(8u);
     light.params = f4(12u); light.meta = u4(16u);
-    texture.info = u4(0u);
+    texture.info = u4(0u); texture.uvRow0 = f4(4u); texture.uvRow1 = f4(8u);
     frame.worldFromCamera = mat4(f4(0u), f4(4u), f4(8u), f4(12u));
     frame.camera = f4(16u); frame.image = u4(20u); frame.counts = u4(24u);
     frame.sceneBoundsMin = f4(28u); frame.sceneBoundsMax = f4(32u);
@@ -50,6 +50,7 @@ void main() {
     photon.position = f4(0u); photon.power = f4(4u); photon.direction = f4(8u);
     grid.origin = f4(0u); grid.dims = u4(4u); grid.counts = u4(8u);
     query.position = f4(0u); query.normal = f4(4u); query.weight = f4(8u); query.meta = u4(12u);
+    query.outgoing = f4(16u); query.brdfBase = f4(20u); query.brdfLayer = f4(24u);
     sppm.tau = f4(0u); sppm.count = f4(4u);
     stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.truncatedSearches = 3u; stats.causticEstimatesLit = 4u;
 }

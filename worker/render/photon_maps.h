@@ -83,6 +83,12 @@ public:
     bool hasCausticMap() const { return m_useCaustic; }
     // Traces and builds the maps for pass `pass` (0-based). Scene and frame bound.
     void build(uint32_t pass);
+    // Photons pass `pass` emits as the budget plans it (caustic photons as if seen):
+    // what the eye-sample schedule (eye_sample_schedule.h) scales its work by.
+    uint64_t plannedEmitted(uint32_t pass) const {
+        const PassPhotons c = m_budget.forPass(pass);
+        return uint64_t(c.photons) + c.causticPhotons;
+    }
     // The estimates of this pass, caustic map first (empty maps are left out).
     std::vector<MapEstimate> estimates() const;
     const PhotonPassStats& lastPass() const { return m_last; }
@@ -103,6 +109,8 @@ public:
     // whatever the bands; uploadSppm() ignores a wrong size.
     std::vector<float> downloadSppm() const;
     void uploadSppm(const std::vector<float>& floats);
+    // Every pixel unseeded again (a new camera sees other points: Renderer::setCamera).
+    void resetSppm() { m_sppmPixels.clear(); }
 
 private:
     // PPPM's radius of pass `pass` for a map whose first-pass radius is r1 and whose

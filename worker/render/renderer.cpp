@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "bvh/bvh_builder.h"
+#include "bvh/bvh_traverse_reference.h"
 #include "common/error.h"
 #include "common/log.h"
 #include "gl/gpu_types.h"
@@ -86,6 +88,16 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     m_gpuScene = std::make_unique<GpuScene>(m_packed, layout);
     if (m_plan.photons)
         m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan, m_variant, 1 + gather, m_bands);
+    // SPPM updates its per-pixel statistics once per map: one eye sample per map.
+    if (!m_photons || m_photons->sppm()) {
+        if (settings.eyeSamplesPerMap > 1)
+            log::warn("Renderer: eyeSamplesPerMap " + std::to_string(settings.eyeSamplesPerMap) +
+                      " ignored: an SPPM map serves one eye sample (it counts each map once per pixel)");
+        m_schedule = EyeSampleSchedule(1);
+    } else {
+        m_schedule = EyeSampleSchedule(settings.eyeSamplesPerMap == RenderSettings::kAutoPhotons
+                                           ? 0u : uint32_t(settings.eyeSamplesPerMap));
+    }
     m_eye = std::make_unique<EyePasses>(split.wave, gather, m_variant, m_bands);
     m_resolve = std::make_unique<ImageResolve>(m_variant);
     m_toneMap = std::make_unique<ToneMap>(m_variant);
@@ -106,34 +118,128 @@ Renderer::~Renderer() {
     if (gl::profiler() == &m_profiler) gl::setProfiler(nullptr);
 }
 
-void Renderer::uploadFrame() {
-    m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, uint32_t(m_passes)));
+// The frame's pass seeds the random streams: a photon pass's first eye pass for its
+// photons, the eye pass for the eye paths.
+void Renderer::uploadFrame(uint32_t passIndex) {
+    m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, passIndex));
+}
+
+void Renderer::buildPhotonPass(uint32_t photonPass) {
+    // Photons are seeded by the photon pass's first eye pass: with one sample a map,
+    // by the pass itself, as before the schedule; a rebuilt map draws what it drew.
+    uploadFrame(uint32_t(m_schedule.firstEyePass(photonPass)));
+    m_frame.bindUniform(BINDING_FRAME);
+    m_photons->build(photonPass);
+    const PhotonPassStats& p = m_photons->lastPass();
+    m_stats.photonsEmitted += p.trace.emitted;
+    m_stats.photonsStored += p.trace.caustic + p.trace.global;
+    m_stats.photonsDropped += p.trace.causticDropped + p.trace.globalDropped + p.stencilDropped;
+    m_stats.lastPhotonPass = p;
+    m_photonPass = int(photonPass);
+    m_rebuildMap = false;
+    m_gpuScene->bind();
+}
+
+void Renderer::measureFirstPass(PassWork work) {
+    const PhotonPassStats& p = m_photons->lastPass();
+    work.photonsEmitted = p.trace.emitted;
+    work.photonRays = p.trace.rays;
+    work.photonsStored = uint64_t(p.trace.caustic) + p.trace.global;
+    work.k = uint32_t(m_settings.k);
+    m_schedule.setPhotonWorkPerPhoton(photonWorkPerPhoton(work));
+}
+
+void Renderer::setCamera(const Camera& camera) {
+    m_camera = camera;
+    m_evenSum.clear();
+    m_oddSum.clear();
+    m_passes = 0;
+    m_evenSamples = m_oddSamples = 0;
+    if (m_photons && m_photons->sppm()) m_photons->resetSppm();
+    m_reuseMap = m_photons && m_photonPass >= 0 && !m_rebuildMap;
+}
+
+std::optional<glm::vec3> Renderer::pick(double x, double y) const {
+    if (!(x >= 0 && y >= 0 && x < m_settings.width && y < m_settings.height)) return std::nullopt;
+    // camera_rays.comp's ray through the pixel's centre instead of a jittered point.
+    const float tanHalf = std::tan(0.5f * m_camera.yfov), aspect = float(m_settings.width) / float(m_settings.height);
+    const float ndcX = float(2.0 * x / m_settings.width - 1.0), ndcY = float(1.0 - 2.0 * y / m_settings.height);
+    const glm::vec3 dirCamera = glm::normalize(glm::vec3(ndcX * tanHalf * aspect, ndcY * tanHalf, -1.0f));
+    const glm::vec3 origin(m_camera.worldFromCamera[3]);
+    const glm::vec3 direction = glm::normalize(glm::vec3(m_camera.worldFromCamera * glm::vec4(dirCamera, 0.0f)));
+    const gpu::GpuHit hit = traverseClosest(m_bvh, m_packed.triangles, origin, direction, 0.0f, 1e30f);
+    if (hit.triangle == NO_HIT) return std::nullopt;
+    return origin + hit.t * direction;
+}
+
+Image Renderer::preview(int factor) {
+    if (factor < 1) throw SettingsError("Renderer::preview(): factor must be at least 1");
+    if (m_photons && (m_photonPass < 0 || m_rebuildMap))
+        throw SettingsError("Renderer::preview(): no photon maps yet (render a pass first)");
+    RenderSettings coarse = m_settings;
+    coarse.width = std::max(1, m_settings.width / factor);
+    coarse.height = std::max(1, m_settings.height / factor);
+    const uint32_t pixels = uint32_t(coarse.width) * uint32_t(coarse.height);
+    gl::setProfiler(&m_profiler);
+    // The small image's frame: the same camera, pixel i of the coarse grid. The even
+    // sum is free (setCamera cleared it; cleared again below) and holds the samples.
+    m_frame.uploadValue(makeFrame(m_camera, coarse, m_packed, uint32_t(m_passes)));
+    m_frame.bindUniform(BINDING_FRAME);
+    m_gpuScene->bind();
+    const std::vector<MapEstimate> estimates = m_photons ? m_photons->estimates() : std::vector<MapEstimate>{};
+    m_evenSum.clear();
+    for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
+        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, m_evenSum, estimates);
+    const std::vector<float> small = m_evenSum.download<float>(size_t(pixels) * 3);
+    m_evenSum.clear();
+    if (m_photons && m_photons->sppm()) m_photons->resetSppm();  // the coarse queries seeded radii
+    m_eye->stats().clear();
+    gl::setProfiler(nullptr);
+    Image out;
+    out.width = m_settings.width;
+    out.height = m_settings.height;
+    out.rgb.resize(size_t(out.width) * out.height * 3);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            const size_t from = 3 * (size_t(std::min(y / factor, coarse.height - 1)) * coarse.width +
+                                     size_t(std::min(x / factor, coarse.width - 1)));
+            std::copy_n(small.begin() + long(from), 3, out.rgb.begin() + long(3 * (size_t(y) * out.width + x)));
+        }
+    return out;
 }
 
 void Renderer::renderPass() {
     gl::setProfiler(&m_profiler);
-    uploadFrame();
-    m_frame.bindUniform(BINDING_FRAME);
     m_gpuScene->bind();
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
-    const gl::Buffer& sum = m_passes % 2 == 0 ? m_evenSum : m_oddSum;
     std::vector<MapEstimate> estimates;
+    bool odd = m_passes % 2 == 1;
     if (m_photons) {
-        // Each pass traces fresh photons with its own seed (progressive, consistent).
-        m_photons->build(uint32_t(m_passes));
+        // Fresh photons with their own seed for every photon pass (progressive,
+        // consistent); each pass's maps serve the schedule's eye samples, and the first
+        // pass after setCamera() the maps on the GPU, spent or not.
+        const bool spent = m_photonPass < 0 || m_samplesOnMap >= m_schedule.samplesOf(uint32_t(m_photonPass));
+        if (spent && !m_reuseMap) {
+            const uint32_t p = m_nextPhotonPass++;
+            if (p == m_schedule.photonPasses()) m_schedule.addPhotonPass(m_photons->plannedEmitted(p));
+            buildPhotonPass(p);
+            m_samplesOnMap = 0;
+        } else if (m_rebuildMap) {
+            buildPhotonPass(uint32_t(m_photonPass));  // restored mid-map: the same map again
+        }
+        m_reuseMap = false;
         estimates = m_photons->estimates();
-        const PhotonPassStats& p = m_photons->lastPass();
-        m_stats.photonsEmitted += p.trace.emitted;
-        m_stats.photonsStored += p.trace.caustic + p.trace.global;
-        m_stats.photonsDropped += p.trace.causticDropped + p.trace.globalDropped + p.stencilDropped;
-        m_stats.lastPhotonPass = p;
-        m_gpuScene->bind();
-        m_frame.bindUniform(BINDING_FRAME);
+        odd = m_photonPass % 2 == 1;  // the halves of the error estimate share no map
     }
+    uploadFrame(uint32_t(m_passes));
+    m_frame.bindUniform(BINDING_FRAME);
+    const gl::Buffer& sum = odd ? m_oddSum : m_evenSum;
     for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
         m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, sum,
                          estimates);
     ++m_passes;
+    ++m_samplesOnMap;
+    ++(odd ? m_oddSamples : m_evenSamples);
     m_profiler.collect();  // one wait per pass: the progress report needs it anyway
     gl::setProfiler(nullptr);
     // Counters are 32-bit on the GPU; fold them into 64-bit totals every pass.
@@ -143,7 +249,17 @@ void Renderer::renderPass() {
     m_stats.nonFiniteSamples += counters.nonFiniteSamples;
     m_stats.truncatedSearches += counters.truncatedSearches;
     m_stats.causticEstimatesLit += counters.causticEstimatesLit;
-    if (m_photons) m_photons->setCausticSeen(counters.causticEstimatesLit > 0);
+    if (m_photons) {
+        m_photons->setCausticSeen(counters.causticEstimatesLit > 0);
+        if (m_photonPass == 0 && m_samplesOnMap == 1 && m_schedule.fixed() == 0 &&
+            !(m_schedule.photonWorkPerPhoton() > 0)) {
+            PassWork eye;
+            eye.eyeRays = counters.raysTraced;
+            eye.shadowRays = counters.shadowRaysTraced;
+            eye.estimateQueries = uint64_t(counters.estimateQueries) * estimates.size();
+            measureFirstPass(eye);
+        }
+    }
     m_eye->stats().clear();
 }
 
@@ -186,6 +302,7 @@ Checkpoint Renderer::checkpoint() {
     c.height = m_settings.height;
     c.passes = m_passes;
     c.photonRadius = m_photons ? m_photons->startRadius() : 0.0f;
+    c.photonWorkPerPhoton = float(m_schedule.photonWorkPerPhoton());
     c.evenSum = m_evenSum.download<float>(n);
     c.oddSum = m_oddSum.download<float>(n);
     if (m_photons && m_photons->sppm()) c.sppmPixels = m_photons->downloadSppm();
@@ -202,18 +319,43 @@ void Renderer::restore(const Checkpoint& c) {
     m_evenSum.upload(c.evenSum.data(), n * sizeof(float));
     m_oddSum.upload(c.oddSum.data(), n * sizeof(float));
     m_passes = c.passes;
+    m_evenSamples = uint64_t(m_passes + 1) / 2;  // by pass parity without photons
     // The radius schedule continues from the interrupted render's first radius, not
     // from one measured on the photons of the pass it resumes at.
     if (m_photons && c.photonRadius > 0) m_photons->setStartRadius(c.photonRadius);
     if (m_photons && m_photons->sppm() && !c.sppmPixels.empty()) m_photons->uploadSppm(c.sppmPixels);
+    // The schedule of the interrupted render, up to the photon pass that pass
+    // `passes` belongs to; mid-map, that map is rebuilt (same seed) by the next pass.
+    if (m_photons) {
+        m_schedule = EyeSampleSchedule(m_schedule.fixed());
+        m_schedule.setPhotonWorkPerPhoton(c.photonWorkPerPhoton > 0 ? c.photonWorkPerPhoton : 0.0);
+        uint32_t p = 0;
+        for (;; ++p) {
+            if (p == m_schedule.photonPasses()) m_schedule.addPhotonPass(m_photons->plannedEmitted(p));
+            if (uint64_t(m_passes) < m_schedule.firstEyePass(p) + m_schedule.samplesOf(p)) break;
+        }
+        const uint64_t into = uint64_t(m_passes) - m_schedule.firstEyePass(p);
+        if (into == 0) {
+            m_photonPass = -1;  // the next pass starts photon pass p
+            m_nextPhotonPass = p;
+        } else {
+            m_photonPass = int(p);
+            m_samplesOnMap = uint32_t(into);
+            m_nextPhotonPass = p + 1;
+            m_rebuildMap = true;  // the maps held are another pass's (or none): rebuild p
+        }
+        m_evenSamples = m_schedule.samplesInHalf(uint64_t(m_passes), false);  // by photon pass
+    }
+    m_oddSamples = uint64_t(m_passes) - m_evenSamples;
 }
 
 float Renderer::errorEstimate() {
-    if (m_passes < 2) return std::numeric_limits<float>::quiet_NaN();
+    const uint64_t even = m_evenSamples, odd = m_oddSamples;
+    if (even == 0 || odd == 0) return std::numeric_limits<float>::quiet_NaN();
     gl::setProfiler(&m_profiler);
     // The resolved and display buffers are free between outputs: scratch and result.
-    const float e = m_errorEstimate->run(m_evenSum, m_oddSum, m_resolved, m_display, m_bands,
-                                         uint32_t(m_passes + 1) / 2, uint32_t(m_passes) / 2);
+    const float e = m_errorEstimate->run(m_evenSum, m_oddSum, m_resolved, m_display, m_bands, uint32_t(even),
+                                         uint32_t(odd));
     gl::setProfiler(nullptr);
     return e;
 }
@@ -222,6 +364,9 @@ RenderStats Renderer::stats() {
     m_profiler.collect();
     RenderStats s = m_stats;
     s.passes = m_passes;
+    s.photonPasses = m_nextPhotonPass;
+    s.eyeSamplesPerMap = m_photonPass >= 0 ? m_schedule.samplesOf(uint32_t(m_photonPass)) : 0;
+    s.photonWorkPerPhoton = m_schedule.photonWorkPerPhoton();
     s.stages = m_profiler.stages();
     s.stageClock = m_profiler.clock();
     return s;

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "render/image_bands.h"
 #include "render/error_estimate_pass.h"
 #include "render/eye_passes.h"
+#include "render/eye_sample_schedule.h"
 #include "render/gpu_scene.h"
 #include "render/photon_maps.h"
 #include "render/render_plan.h"
@@ -51,6 +53,10 @@ struct RenderStats {
     uint64_t photonsStored = 0;     // caustic + global, all passes
     uint64_t photonsDropped = 0;    // full buffers and stencil overflow, all passes
     PhotonPassStats lastPhotonPass;
+    // Photon maps built, and eye samples the current one serves (eye_sample_schedule.h).
+    uint32_t photonPasses = 0;
+    uint32_t eyeSamplesPerMap = 0;
+    double photonWorkPerPhoton = 0;  // the schedule's measure (0 before the first pass)
 };
 
 // The accumulation state of a render: enough to resume it elsewhere. The sums are
@@ -59,6 +65,10 @@ struct Checkpoint {
     int width = 0, height = 0;
     int passes = 0;
     float photonRadius = 0;  // the photon maps' first-pass radius (0 without photons)
+    // The eye-sample schedule's measure of the first pass (eye_sample_schedule.h), so a
+    // resumed render keeps each map for as many samples as the uninterrupted one;
+    // 0: unknown (a version-3 checkpoint), every map then serves one sample.
+    float photonWorkPerPhoton = 0;
     std::vector<float> evenSum, oddSum;
     // SPPM's per-pixel statistics (GpuSppmPixel, 8 floats each; empty without SPPM).
     // Restored, the radii continue where they were; without them (an older or
@@ -73,7 +83,32 @@ public:
     ~Renderer();
 
     void renderPass();
+    // Eye passes accumulated for the current camera (the image's sample count).
     int passes() const { return m_passes; }
+    // Photon passes of the render (maps traced; one rebuilt after a restore counts
+    // once), whatever the camera did. Each serves one or more eye passes.
+    int photonPasses() const { return int(m_nextPhotonPass); }
+
+    // Interactive preview (issue 15): looks from `camera` at the scene already on the
+    // GPU. Restarts the eye accumulation only: the even/odd sums, the eye pass count and
+    // SPPM's per-pixel statistics (camera-dependent: each pixel's radius and flux belong
+    // to the surface point it sees). The BVH, the scene buffers, the shaders and the
+    // photon maps stay: the next pass estimates from the maps already built, tracing no
+    // photon (a fast first frame), and the passes after it follow the eye-sample
+    // schedule on with the photon pass count they had, so PPPM's radius keeps shrinking
+    // across moves. A checkpoint holds
+    // one camera's sums; the camera is the settings' again only if set so.
+    void setCamera(const Camera& camera);
+    // The coarse first frame after a move: one sample per pixel at 1/factor of the
+    // resolution each way, estimated from the photon maps on the GPU (none traced),
+    // each sample filling its factor x factor block of the full-size image. Not part of
+    // the accumulation: the sums and SPPM's statistics are as setCamera() left them.
+    // Needs photon maps when the render uses photons (a pass first); SettingsError else.
+    Image preview(int factor);
+    // The surface point under pixel (x, y) of the current camera (the ray through the
+    // pixel's centre, on the CPU over the same BVH), in the render frame; none on a
+    // miss or outside the image.
+    std::optional<glm::vec3> pick(double x, double y) const;
 
     Image image();                // mean of the passes so far, linear radiance
     DisplayImage displayImage();  // tone-mapped sRGB with the settings' exposure
@@ -101,7 +136,12 @@ public:
     const DeviceMemoryPlan& memoryPlan() const { return m_memory; }
 
 private:
-    void uploadFrame();
+    void uploadFrame(uint32_t passIndex);
+    // Traces and builds the maps of photon pass p, seeded by its first eye pass.
+    void buildPhotonPass(uint32_t photonPass);
+    // The schedule's measure from photon pass 0 and its eye sample (`eyeSide`: the eye
+    // counts; the photon counts are the maps' last pass).
+    void measureFirstPass(PassWork eyeSide);
 
     RenderSettings m_settings;
     Camera m_camera;
@@ -123,6 +163,18 @@ private:
     gl::GpuProfiler m_profiler;
     RenderStats m_stats;
     int m_passes = 0;
+    // Photon work reused: each photon pass's maps serve m_schedule.samplesOf(p) eye
+    // passes. m_photonPass is the pass whose maps are built (-1: none yet, or a
+    // restore left the maps to be rebuilt); m_samplesOnMap the eye passes they served.
+    EyeSampleSchedule m_schedule;
+    int m_photonPass = -1;
+    uint32_t m_samplesOnMap = 0;
+    uint32_t m_nextPhotonPass = 0;
+    bool m_rebuildMap = false;
+    // Eye samples in each half of the image sum (the error estimate's weights).
+    uint64_t m_evenSamples = 0, m_oddSamples = 0;
+    // setCamera(): the next pass estimates from the maps it has, even a spent one.
+    bool m_reuseMap = false;
 };
 
 }  // namespace pf

@@ -1,10 +1,12 @@
 #include "render/scene_packing.h"
 
+#include <cmath>
 #include <cstring>
 
 #include <glm/gtc/packing.hpp>
 
 #include "bvh/bvh_builder.h"
+#include "common/check.h"
 #include "render/octahedral.h"
 
 namespace pf {
@@ -25,6 +27,9 @@ void packTextures(const Scene& scene, PackedScene& out) {
         g.info = glm::uvec4(static_cast<uint32_t>(out.texels.size()), t.width, t.height,
                             wrapCode(t.wrapS) | (wrapCode(t.wrapT) << 8) |
                                 (t.nearest ? TEXTURE_NEAREST : 0u));
+        const glm::mat3& m = t.uvTransform;  // column-major: m[column][row]
+        g.uvRow0 = glm::vec4(m[0][0], m[1][0], m[2][0], 0);
+        g.uvRow1 = glm::vec4(m[0][1], m[1][1], m[2][1], 0);
         const size_t n = size_t(t.width) * t.height;
         for (size_t i = 0; i < n; ++i) {
             const float* c = &t.rgba[4 * i];
@@ -34,8 +39,8 @@ void packTextures(const Scene& scene, PackedScene& out) {
     }
 }
 
-// Corners with the same packed normal and uv share one GpuVertex: an open-addressing
-// table of vertex indices keyed by the vertex's 12 meaningful bytes. Positions are not
+// Corners with the same packed normal, tangent and uv share one GpuVertex: an open-addressing
+// table of vertex indices keyed by the vertex's 16 bytes. Positions are not
 // part of the key (GpuTriangle keeps them), so even corners at different places merge.
 class VertexTable {
 public:
@@ -49,7 +54,7 @@ public:
         std::memcpy(&ux, &v.uv.x, 4);
         std::memcpy(&uy, &v.uv.y, 4);
         uint64_t h = (uint64_t(v.normal) * 0x9e3779b97f4a7c15ull) ^ (uint64_t(ux) * 0xc2b2ae3d27d4eb4full) ^
-                     (uint64_t(uy) * 0x165667b19e3779f9ull);
+                     (uint64_t(uy) * 0x165667b19e3779f9ull) ^ (uint64_t(v.tangent) * 0x27d4eb2f165667c5ull);
         h ^= h >> 29;
         const size_t mask = m_slots.size() - 1;
         for (size_t i = h & mask;; i = (i + 1) & mask) {
@@ -60,7 +65,8 @@ public:
                 return m_slots[i];
             }
             const gpu::GpuVertex& o = vertices[s];
-            if (o.normal == v.normal && std::memcmp(&o.uv, &v.uv, sizeof(v.uv)) == 0) return s;
+            if (o.normal == v.normal && o.tangent == v.tangent && std::memcmp(&o.uv, &v.uv, sizeof(v.uv)) == 0)
+                return s;
         }
     }
 
@@ -83,7 +89,12 @@ gl::Defines SceneFeatures::defines() const {
     return {{"HAS_MIRROR", mirror ? "1" : "0"},
             {"HAS_GLASS", glass ? "1" : "0"},
             {"HAS_TEXTURES", textures ? "1" : "0"},
-            {"HAS_LIGHTS", lights ? "1" : "0"}};
+            {"HAS_LIGHTS", lights ? "1" : "0"},
+            {"HAS_MICROFACET", microfacet ? "1" : "0"},
+            {"HAS_VOLUME", volume ? "1" : "0"},
+            {"HAS_NORMAL_MAP", normalMap ? "1" : "0"},
+            {"HAS_ALPHA_MASK", alphaMask ? "1" : "0"},
+            {"HAS_EMISSIVE_TEXTURE", emissiveTexture ? "1" : "0"}};
 }
 
 PackedScene packScene(const Scene& scene, const Bvh& bvh) {
@@ -103,16 +114,24 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         out.triangles[slot] = {glm::vec4(p[0], leafEnd[slot] ? 1 : 0), glm::vec4(p[1], 0),
                                glm::vec4(p[2], 0)};
         out.surfaceArea += 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
-        glm::uvec4 corners(0, 0, 0, scene.materialIndex[t]);
+        // The normal map's tangents (none: 0, and the shader never reads them).
+        const bool tangents = !scene.tangents.empty() && glm::length(glm::vec3(scene.tangents[3 * t])) > 0.0f;
+        uint32_t handedness = 0;  // bit k: corner k's bitangent is -cross(n, t)
+        glm::uvec4 corners(0, 0, 0, 0);
         for (int v = 0; v < 3; ++v) {
             gpu::GpuVertex vertex{};
             vertex.normal = octahedralEncode(nrm[v]);
-            vertex.tangent = 0;
+            vertex.tangent = tangents ? octahedralEncode(glm::vec3(scene.tangents[3 * t + v])) : 0u;
             vertex.uv = uv[v];
             corners[v] = table.add(vertex, out.vertices);
+            if (tangents && scene.tangents[3 * t + v].w < 0.0f) handedness |= 1u << v;
         }
+        PF_CHECK(scene.materialIndex[t] < (1u << SHADING_HANDEDNESS_SHIFT));  // 29 bits
+        corners.w = scene.materialIndex[t] | (handedness << SHADING_HANDEDNESS_SHIFT);
         out.shading[slot].meta = corners;
-        if (scene.materials[scene.materialIndex[t]].hasSpecular())
+        // Caustic photons are aimed at what reflects or refracts them perfectly.
+        const Material& mat = scene.materials[scene.materialIndex[t]];
+        if (mat.transmission > 0 || (mat.metallic > 0 && mat.maybeSmooth()))
             for (int v = 0; v < 3; ++v) out.specularBounds.extend(p[v]);
     }
     std::vector<bool> used(scene.materials.size(), false);
@@ -120,18 +139,34 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         const Material& m = scene.materials[i];
         gpu::GpuMaterial g{};
-        g.baseColor = glm::vec4(m.baseColor, 1);
-        g.emission = glm::vec4(m.emission, 0);
-        g.lobes = glm::vec4(m.metallic, m.transmission, m.ior, 0);
+        g.baseColor = glm::vec4(m.baseColor, m.normalScale);
+        g.emission = glm::vec4(m.emission, m.alphaCutoff);
+        g.lobes = glm::vec4(m.metallic, m.transmission, m.ior, m.roughness);
+        const float r = (m.ior - 1.0f) / (m.ior + 1.0f);
+        g.volume = glm::vec4(m.attenuation, m.alpha);
+        g.layer = glm::vec4(glm::min(glm::vec3(r * r) * m.specularColor, glm::vec3(1.0f)), m.specular);
         g.meta = glm::uvec4(m.baseColorTexture < 0 ? NO_TEXTURE : uint32_t(m.baseColorTexture),
                             (m.thinWalled ? MATERIAL_FLAG_THIN_WALLED : 0u) |
-                                (m.doubleSided ? MATERIAL_FLAG_DOUBLE_SIDED : 0u),
-                            0, 0);
+                                (m.doubleSided ? MATERIAL_FLAG_DOUBLE_SIDED : 0u) |
+                                (m.alphaMode == Material::AlphaMode::kMask ? MATERIAL_FLAG_ALPHA_MASK : 0u) |
+                                (m.alphaMode == Material::AlphaMode::kBlend ? MATERIAL_FLAG_ALPHA_BLEND : 0u) |
+                                (m.emissiveTexture < 0 ? 0u : uint32_t(m.emissiveTexture + 1) << 16),
+                            m.metallicRoughnessTexture < 0 ? NO_TEXTURE : uint32_t(m.metallicRoughnessTexture),
+                            m.normalTexture < 0 ? NO_TEXTURE : uint32_t(m.normalTexture));
         out.materials.push_back(g);
         if (!used[i]) continue;
-        out.features.mirror |= m.metallic > 0;
+        // A perfect mirror: a smooth metal, or a smooth dielectric layer's reflection.
+        const bool layer = m.metallic < 1 && m.transmission < 1 && m.specular > 0;
+        out.features.mirror |= (m.metallic > 0 || layer) && m.maybeSmooth();
         out.features.glass |= m.metallic < 1 && m.transmission > 0;
-        out.features.textures |= m.baseColorTexture >= 0;
+        out.features.textures |= m.baseColorTexture >= 0 || m.metallicRoughnessTexture >= 0 ||
+                                 m.normalTexture >= 0 || m.emissiveTexture >= 0;
+        out.features.emissiveTexture |= m.emissiveTexture >= 0;
+        out.features.normalMap |= m.normalTexture >= 0;
+        out.features.alphaMask |= m.alphaTested();
+        out.features.microfacet |= m.hasMicrofacet();
+        out.features.volume |= !m.thinWalled && m.transmission > 0 && m.metallic < 1 &&
+                               glm::any(glm::greaterThan(m.attenuation, glm::vec3(0.0f)));
     }
     packTextures(scene, out);
     out.lights = buildLightTable(scene, bvh.triangleOrder);

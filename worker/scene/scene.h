@@ -19,22 +19,59 @@
 
 namespace pf {
 
-// Material: a stochastic mix of lobes (see GpuMaterial in shaders/shared/types.h).
-// metal with probability `metallic`, else glass with probability `transmission`,
-// else Lambertian diffuse with albedo baseColor (times the texture, when present).
+// Material: glTF's metallic-roughness BRDF (see GpuMaterial in shaders/shared/types.h
+// and docs/materials.md): metal with weight `metallic`, else glass with probability
+// `transmission`, else the dielectric — a GGX specular layer of weight `specular`
+// over a Lambertian base of albedo baseColor (times the texture, when present).
+// specular = 0 is the plain Lambertian surface.
 struct Material {
     std::string name;
     glm::vec3 baseColor{0.8f};   // linear
     int baseColorTexture = -1;   // index into Scene::textures, -1 for none
-    float metallic = 0.0f;       // probability of the mirror/metal lobe, 0 or 1 in practice
+    // glTF metallicRoughnessTexture (linear): B scales metallic, G roughness; -1 for none.
+    int metallicRoughnessTexture = -1;
+    // glTF normalTexture (linear, tangent space): the shading normal is
+    // normalize(T x' + B y' + N z') with (x', y', z') = (2 texel - 1) x (scale, scale, 1);
+    // -1 for none. Its triangles carry Scene::tangents.
+    int normalTexture = -1;
+    float normalScale = 1.0f;
+    float metallic = 0.0f;       // weight of the metal lobe (continuous, glTF's mix)
     float transmission = 0.0f;   // probability of the glass lobe among non-metal events
-    float ior = 1.5f;
+    float ior = 1.5f;            // glass, and the dielectric layer's F0 ((ior-1)/(ior+1))^2
+    float roughness = 0.0f;      // glTF roughness; GGX alpha = roughness^2
+    float specular = 0.0f;       // dielectric layer weight (KHR_materials_specular); 0: Lambertian
+    glm::vec3 specularColor{1.0f};  // KHR_materials_specular specularColorFactor (scales F0)
+    // KHR_materials_volume Beer-Lambert coefficient sigma in 1/m inside a solid (not thin)
+    // glass: -ln(attenuationColor) / attenuationDistance; 0 is clear.
+    glm::vec3 attenuation{0.0f};
     bool thinWalled = true;      // glTF: transmission without KHR_materials_volume is thin
     bool doubleSided = false;
+    // glTF alphaMode: the surface exists where alpha = baseColorFactor.a x the baseColor
+    // texture's alpha is at least alphaCutoff (MASK), with probability alpha (BLEND,
+    // stochastic transparency), everywhere (OPAQUE). Every ray honours it (lib/alpha_mask.glsl).
+    enum class AlphaMode { kOpaque, kMask, kBlend };
+    AlphaMode alphaMode = AlphaMode::kOpaque;
+    float alpha = 1.0f;          // baseColorFactor.a
+    float alphaCutoff = 0.5f;    // MASK only
     glm::vec3 emission{0.0f};    // radiance W/(m^2 sr): emissiveFactor x emissive_strength
+    // glTF emissiveTexture (sRGB decoded), multiplying emission; -1 for none.
+    int emissiveTexture = -1;
 
+    bool alphaTested() const { return alphaMode != AlphaMode::kOpaque; }
     bool isEmissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
     bool hasSpecular() const { return metallic > 0 || transmission > 0; }
+    // Lobes below kSmoothRoughness are followed as perfect specular ones (docs/materials.md).
+    static constexpr float kSmoothRoughness = 0.1f;
+    bool rough() const { return roughness >= kSmoothRoughness; }
+    // Some texel may be smooth where the factor is rough (the texture scales it).
+    bool maybeSmooth() const { return !rough() || metallicRoughnessTexture >= 0; }
+    // Has a GGX lobe, a specular layer or rough solid glass: the scene needs the
+    // microfacet code.
+    bool hasMicrofacet() const {
+        const bool dielectricLayer = metallic < 1 && transmission < 1 && specular > 0;
+        const bool roughGlass = metallic < 1 && transmission > 0 && !thinWalled && rough();
+        return dielectricLayer || (metallic > 0 && rough()) || roughGlass;
+    }
 };
 
 // A decoded texture in linear RGBA float (baseColor textures are sRGB-decoded on load).
@@ -49,6 +86,9 @@ struct Texture {
     // glTF magFilter NEAREST: the nearest texel, not a bilinear blend. Without mipmaps
     // one filter serves magnification and minification alike.
     bool nearest = false;
+    // KHR_texture_transform of the textureInfo that uses it: uv' = (uvTransform * (uv, 1)).xy,
+    // offset * rotation * scale; identity without the extension.
+    glm::mat3 uvTransform{1.0f};
 };
 
 struct PunctualLight {
@@ -122,6 +162,11 @@ struct Scene {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;  // unit; geometric normal when the mesh had none
     std::vector<glm::vec2> uvs;      // the set the material's baseColor texture uses
+    // Empty, or one per vertex like normals: xyz the unit tangent (the direction of +u),
+    // w the handedness, the bitangent being w cross(normal, tangent) (glTF TANGENT, in
+    // world space; generated where the file has none: gltf_tangents.h). Zero on
+    // triangles whose material has no normal texture.
+    std::vector<glm::vec4> tangents;
     std::vector<uint32_t> materialIndex;
     std::vector<uint8_t> hasVertexNormals;  // per triangle
 
