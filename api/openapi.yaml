@@ -1100,7 +1100,7 @@ components:
         passes: {type: integer, minimum: 0}
         errorEstimate: {type: [number, 'null']}
         passSeconds: {type: [number, 'null'], minimum: 0, description: 'wall time of the pass just finished (for /metrics)'}
-        photonsPerSecond: {type: [number, 'null'], minimum: 0, description: 'photons traced per second in that pass (for /metrics)'}
+        photonsPerSecond: {type: [number, 'null'], minimum: 0, description: 'photons traced per second in that pass (for /metrics); absent for a pass that reused an earlier photon map'}
     HeartbeatReply:
       type: object
       properties:

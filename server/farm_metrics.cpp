@@ -18,7 +18,9 @@ void FarmMetrics::recordPass(const std::string& workerId, double passSeconds, st
     w.id = workerId;
     w.lastSeenMs = std::max(w.lastSeenMs, nowMs);
     w.lastPassSeconds = passSeconds;
-    w.photonsPerSecond = photonsPerSecond;
+    // A pass that read an earlier photon map (several eye samples a map) reports no
+    // rate: the gauge keeps the last photon pass's.
+    if (photonsPerSecond) w.photonsPerSecond = photonsPerSecond;
     for (size_t i = 0; i < kPassBuckets.size(); ++i)
         if (passSeconds <= kPassBuckets[i]) ++m_passes.cumulative[i];
     ++m_passes.count;

@@ -271,7 +271,7 @@ scene = test_scene.build()
 bpy.ops.extensions.package_install_files(filepath=sys.argv[2], repo="user_default", enable_on_install=True)
 scene.eevee.taa_render_samples = int(sys.argv[5])
 scene.photonfarm.photons_auto, scene.photonfarm.photons = False, int(sys.argv[6])
-sys.argv = ["blender", "--", "--server", sys.argv[3], "--token", sys.argv[4]]
+sys.argv = ["blender", "--", "--server", sys.argv[3], "--token", sys.argv[4], "--accept-warnings"]
 try:
     runpy.run_path(os.environ["SUBMIT_HEADLESS"], run_name="__main__")
     code = 0

@@ -130,6 +130,12 @@ TEST(WorkerScope, AWorkerReachesOnlyItsGroupsLeasesAndTheirScenes) {
         {"POST", "tiles", tileSet(), "application/octet-stream", 204},
         {"PUT", "checkpoint", checkpoint(), "application/octet-stream", 200},
         {"GET", "checkpoint", "", "", 200},
+        // The interactive routes: this lease's job is not interactive, so its holder would
+        // get 409 (tests/integration/interactive_test.cpp calls them as the holder).
+        {"GET", "camera", "", "", 0},
+        {"POST", "frame", tileSet(), "application/octet-stream", 0},
+        {"POST", "pick", R"({"id":1,"hit":null})", "application/json", 0},
+        {"PUT", "view", "{}", "application/json", 0},
         {"POST", "fail", R"({"message":"not mine"})", "application/json", 0},
         {"PUT", "result", "", "", 204},
     };

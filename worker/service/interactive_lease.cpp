@@ -135,7 +135,7 @@ void runInteractiveLease(const api::Lease& lease, const Scene& scene, const Rend
             throwIfLeaseEnded(api.postFrame(leaseId, api::encodeTileHeader(header) + packer.take(everyTile)), "frame");
             const double passSeconds = double(clock.nowMs() - passStart) / 1000.0;
             std::optional<double> photonRate;
-            if (renderer.usesPhotons() && passSeconds > 0)
+            if (renderer.usesPhotons() && stats.photonsEmitted > photonsBefore && passSeconds > 0)
                 photonRate = double(stats.photonsEmitted - photonsBefore) / passSeconds;
             keeper.keep({renderer.passes(), std::nullopt, passSeconds, photonRate});
             lastBeat = clock.nowMs();

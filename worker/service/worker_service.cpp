@@ -102,7 +102,8 @@ void RenderLease::run(const api::Lease& lease, LeaseKeeper& keeper) {
         }
         const double passSeconds = secondsSince(passStart);
         std::optional<double> photonRate;
-        if (renderer.usesPhotons() && passSeconds > 0) photonRate = double(photons) / passSeconds;
+        // Only a pass that traced a photon map has a rate (the others reuse one).
+        if (renderer.usesPhotons() && photons > 0 && passSeconds > 0) photonRate = double(photons) / passSeconds;
         const api::Reply hb = keeper.keep({passes, estimate, passSeconds, photonRate});
         if (hb.status == 200) sendTiles(tiles, leaseId, renderer, false);
         if (hb.status == 200 && m_clock.nowMs() >= nextPreview) {
