@@ -155,6 +155,7 @@ void Renderer::setCamera(const Camera& camera) {
     m_oddSum.clear();
     m_passes = 0;
     m_evenSamples = m_oddSamples = 0;
+    m_needsCamera = false;
     if (m_photons && m_photons->sppm()) m_photons->resetSppm();
     m_reuseMap = m_photons && m_photonPass >= 0 && !m_rebuildMap;
 }
@@ -208,7 +209,11 @@ Image Renderer::preview(int factor) {
     return out;
 }
 
-void Renderer::renderPass() {
+void Renderer::renderPass() { renderPassUnless({}, 1); }
+
+bool Renderer::renderPassUnless(const std::function<bool()>& interrupted, uint32_t checks) {
+    if (m_needsCamera)
+        throw SettingsError("Renderer::renderPass(): the last pass was interrupted; setCamera() first");
     gl::setProfiler(&m_profiler);
     m_gpuScene->bind();
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
@@ -234,9 +239,22 @@ void Renderer::renderPass() {
     uploadFrame(uint32_t(m_passes));
     m_frame.bindUniform(BINDING_FRAME);
     const gl::Buffer& sum = odd ? m_oddSum : m_evenSum;
-    for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
-        m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, sum,
-                         estimates);
+    // Parts of a wave stay inside it (and so inside its band of the image).
+    const uint32_t wave = m_eye->waveSize();
+    const uint32_t part = interrupted && checks > 1 ? std::max(1u, (std::min(wave, pixels) + checks - 1) / checks) : wave;
+    for (uint32_t first = 0; first < pixels;) {
+        const uint32_t waveEnd = std::min(pixels, (first / wave + 1) * wave);
+        const uint32_t count = std::min(part, waveEnd - first);
+        m_eye->traceWave(first, count, m_plan.eyeDepth, sum, estimates);
+        first += count;
+        if (first < pixels && interrupted && interrupted()) {
+            m_profiler.collect();
+            gl::setProfiler(nullptr);
+            m_eye->stats().clear();
+            m_needsCamera = true;
+            return false;
+        }
+    }
     ++m_passes;
     ++m_samplesOnMap;
     ++(odd ? m_oddSamples : m_evenSamples);
@@ -261,6 +279,7 @@ void Renderer::renderPass() {
         }
     }
     m_eye->stats().clear();
+    return true;
 }
 
 Image Renderer::image() {

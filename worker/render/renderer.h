@@ -5,6 +5,7 @@
 // ErrorEstimate; TilePacker in the worker) read them.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -83,6 +84,13 @@ public:
     ~Renderer();
 
     void renderPass();
+    // renderPass() that asks `interrupted` between parts of the image (each eye wave in
+    // `checks` parts; an interactive view checks for a newer camera) and, when it answers true, leaves
+    // the pass unfinished and returns false: the pass counts nothing, the photon map it
+    // read serves on, and the sums hold a part of a sample, so setCamera() must come
+    // next (renderPass() refuses until it has). On a GPU the check runs as the parts are
+    // queued, which is what stops the rest from being queued.
+    bool renderPassUnless(const std::function<bool()>& interrupted, uint32_t checks);
     // Eye passes accumulated for the current camera (the image's sample count).
     int passes() const { return m_passes; }
     // Photon passes of the render (maps traced; one rebuilt after a restore counts
@@ -175,6 +183,7 @@ private:
     uint64_t m_evenSamples = 0, m_oddSamples = 0;
     // setCamera(): the next pass estimates from the maps it has, even a spent one.
     bool m_reuseMap = false;
+    bool m_needsCamera = false;  // a pass was left unfinished: setCamera() next
 };
 
 }  // namespace pf

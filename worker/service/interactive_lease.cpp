@@ -127,7 +127,12 @@ void runInteractiveLease(const api::Lease& lease, const Scene& scene, const Rend
         if (renderer.passes() < settings.passes) {
             const int64_t passStart = clock.nowMs();
             const uint64_t photonsBefore = renderer.stats().photonsEmitted;
-            renderer.renderPass();
+            // A newer camera stops the pass (the loop's next poll applies it).
+            const auto newerCamera = [&] {
+                const api::Reply c = api.getCamera(leaseId, view, 0);
+                return c.status == 200 && api::InteractiveCamera::fromJson(c.json()).version > view;
+            };
+            if (!renderer.renderPassUnless(newerCamera, uint32_t(std::max(1, options.cameraChecksPerPass)))) continue;
             const RenderStats stats = renderer.stats();
             packer.measure(renderer.resolvedMean());
             const api::TileSetHeader header{packer.width(), packer.height(), packer.tileSize(),

@@ -29,6 +29,9 @@ namespace pf::service {
 struct InteractiveOptions {
     int tileSize = 64;
     int previewFactor = 4;  // the coarse first frame: 1/4 of the resolution each way
+    // A pass checks this often for a newer camera and, when one came, stops there: a
+    // move made while a pass renders waits a part of it, not the whole.
+    int cameraChecksPerPass = 8;
 };
 
 // Throws LeaseEnded when the lease is over (always: an interactive job has no result).

@@ -168,6 +168,33 @@ TEST(CameraMove, TracesNoPhotonsForACameraChange) {
     EXPECT_LT(second.lastPhotonPass.globalRadius, radiusBefore) << "the radius schedule started over";
 }
 
+// A pass interrupted by a newer camera counts nothing and leaves the maps as they were:
+// after the move the next pass is the pass an uninterrupted move gives (same map, same
+// random numbers), and nothing renders until the camera is set.
+TEST(CameraMove, AnInterruptedPassCountsNothingAndTheMoveRendersAsWithout) {
+    test::gpuContext();
+    const RenderSettings s = small("progressive");
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s));
+    const Camera moved = selectCamera(scene, s.camera, 4.0f / 3.0f, movedCamera(scene));
+    Renderer r(scene, s);
+    render(r, 2);
+    int asked = 0;
+    EXPECT_TRUE(r.renderPassUnless([&] { ++asked; return false; }, 4));
+    EXPECT_EQ(asked, 3) << "between the four parts";
+    EXPECT_EQ(r.passes(), 3);
+    const uint64_t photons = r.stats().photonsEmitted;
+    r.setCamera(moved);
+    EXPECT_FALSE(r.renderPassUnless([] { return true; }, 4));
+    EXPECT_EQ(r.passes(), 0);
+    EXPECT_THROW(r.renderPass(), SettingsError);
+    r.setCamera(moved);
+    const Image afterInterrupt = render(r, 1);
+    r.setCamera(moved);
+    const Image uninterrupted = render(r, 1);
+    EXPECT_EQ(afterInterrupt.rgb, uninterrupted.rgb);
+    EXPECT_EQ(r.stats().photonsEmitted, photons) << "the interrupted pass and the moves traced no photon";
+}
+
 // SPPM's statistics belong to the points the pixels saw: a move clears them.
 TEST(CameraMove, ResetsSppmStatistics) {
     test::gpuContext();
