@@ -11,7 +11,7 @@ set_tests_properties(Farm.LostHosts PROPERTIES
 # Faults at scale (fault_run_test.cpp): workers and the server killed, workers stopped
 # past the lease, a busy store and (with root, on a tmpfs) a full disk, injected at
 # random while small jobs run; every job done once and equal to the CLI's render. The
-# quick run (12 faults) is part of the suite; tests/farm/fault-run is the long one.
+# quick run (12 faults) is part of the suite; fault-run beside this file is the long one.
 photonfarm_add_test(fault_run_tests LABEL integration SOURCES fault_run_test.cpp)
 target_link_libraries(fault_run_tests PRIVATE photonfarm_server)
 add_dependencies(fault_run_tests photonfarm photonfarm-server)

@@ -14,7 +14,7 @@
 // settings. The numbers are printed and written to build/farm-artifacts/fault-run.json.
 //
 // FAULT_RUN_FAULTS (12), FAULT_RUN_WORKERS (2), FAULT_RUN_SEED (1) size it: the suite
-// runs the quick default; tests/farm/fault-run runs the long one (1000 faults).
+// runs the quick default; the fault-run script beside this file runs the long one (1000 faults).
 #include <gtest/gtest.h>
 
 #include <signal.h>
