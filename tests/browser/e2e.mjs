@@ -176,9 +176,12 @@ async function main() {
     }).observe(canvas, { attributes: true, attributeFilter: ['data-frames'] });
   });
 
-  // Job 1: the tiny render, watched to the end.
+  // Job 1: the tiny render, watched to the end. Enough passes that the job outlives the
+  // browser's first tile fetch on a fast, idle machine too (4 passes once finished before
+  // the second fetch, so only the final frame was drawn).
+  const PASSES1 = 32;
   await page.fill('#job-name', 'e2e tiny');
-  for (const [k, v] of Object.entries({ width: 64, height: 48, passes: 4, photons: 5000 })) await page.fill(`#set-${k}`, String(v));
+  for (const [k, v] of Object.entries({ width: 64, height: 48, passes: PASSES1, photons: 20000 })) await page.fill(`#set-${k}`, String(v));
   const submitted = Date.now();
   await page.click('#render');
   const job1 = await waitFor('the watch view', () => page.getAttribute('#watch', 'data-job'));
@@ -198,8 +201,8 @@ async function main() {
   check(frames.every((f) => f.mean > 5 && f.lit > 0.2), 'every drawn frame is non-black');
   check(frames.some((f, i) => i > 0 && f.hash !== frames[i - 1].hash), 'the canvas pixels changed between updates');
   const stats = await page.textContent('#job-stats [data-stat=passes]');
-  check(stats.trim() === '4 / 4', `progress shows passes 4 / 4 (${stats})`);
-  check(Number(await page.getAttribute('#job-progress', 'value')) === 4, 'progress bar full');
+  check(stats.trim() === `${PASSES1} / ${PASSES1}`, `progress shows passes ${PASSES1} / ${PASSES1} (${stats})`);
+  check(Number(await page.getAttribute('#job-progress', 'value')) === PASSES1, 'progress bar full');
 
   // Exposure is applied in the browser: +2 EV brightens the canvas.
   const mean = () => page.evaluate(() => {
@@ -380,7 +383,7 @@ async function main() {
   await linked.goto(`${url}/#job=${job1}`);
   await waitFor('the linked job in the watch view', async () => (await linked.getAttribute('#watch', 'data-job')) === job1);
   await waitFor('the linked job\'s tiles', async () => Number(await linked.getAttribute('#view-canvas', 'data-frames')) > 0, 20000);
-  check((await linked.textContent('#job-stats [data-stat=passes]')).trim() === '4 / 4', `/#job=${job1} opens job 1, done`);
+  check((await linked.textContent('#job-stats [data-stat=passes]')).trim() === `${PASSES1} / ${PASSES1}`, `/#job=${job1} opens job 1, done`);
   await linked.evaluate((id) => { location.hash = `job=${id}`; }, job3);
   await waitFor('the hash\'s job', async () => (await linked.getAttribute('#watch', 'data-job')) === job3);
   check(true, `a new hash (#job=${job3}) watches job 3`);
