@@ -62,8 +62,22 @@ struct Task {
 
 struct Split {
     int axis = -1;
-    int bin = 0;  // left holds centroid bins [0, bin)
+    int bin = 0;         // binned: left holds centroid bins [0, bin); exact: left holds `bin` triangles
+    bool exact = false;  // an exact sweep over the sorted centroids of a small node
     double cost = 0.0;
+};
+
+// Nodes of at most this many triangles weigh every split between their sorted
+// centroids instead of binning: fewer candidates than the bins, no bins to clear, and
+// the best split rather than the best bin boundary. Most nodes of a tree are this small.
+constexpr uint32_t kExactSahMax = 16;
+
+// The order of the exact sweep: centroid along the axis, then the original index, so
+// that it does not depend on the order the range happens to be in.
+struct SortKey {
+    float c;
+    uint32_t index;
+    bool operator<(const SortKey& o) const { return c < o.c || (c == o.c && index < o.index); }
 };
 
 // Bin index of a centroid coordinate; the same function bins and partitions, so that
@@ -88,7 +102,9 @@ struct Scratch {
     std::vector<uint32_t> rightCount;
     int leafCount = 0, maxLeafSize = 0, depth = 0;
     explicit Scratch(int binCount)
-        : bins(size_t(3) * binCount), rightArea(binCount), rightCount(binCount) {}
+        : bins(size_t(3) * binCount),
+          rightArea(std::max<size_t>(binCount, kExactSahMax)),
+          rightCount(binCount) {}
 };
 
 // A subtree left for the parallel phase: `node` in the top's numbering.
@@ -299,6 +315,7 @@ private:
                       Split& best, Scratch& sc) {
         const double area = bounds.halfArea();
         if (!(area > 0.0) || !std::isfinite(area)) return false;
+        if (task.end - task.begin <= kExactSahMax) return exactSahSplit(task, area, best, sc);
         const int bins = m_options.bins;
         bool usable[3];
         Binning binOf[3];
@@ -345,7 +362,41 @@ private:
                                              (left.halfArea() * leftCount +
                                               sc.rightArea[s] * sc.rightCount[s]) /
                                              area;
-                if (best.axis < 0 || cost < best.cost) best = {axis, s, cost};
+                if (best.axis < 0 || cost < best.cost) best = {axis, s, false, cost};
+            }
+        }
+        return best.axis >= 0;
+    }
+
+    // Every split of the node's triangles sorted along each axis (SortKey), weighed by
+    // SAH; false only when none has triangles on both sides (a single triangle).
+    bool exactSahSplit(const Task& task, double area, Split& best, Scratch& sc) const {
+        const uint32_t n = task.end - task.begin;
+        if (n < 2) return false;
+        const double ct = m_options.traversalCost, ci = m_options.intersectionCost;
+        const PrimRef* prims = m_prims.data() + task.begin;
+        best.axis = -1;
+        for (int axis = 0; axis < 3; ++axis) {
+            uint32_t order[kExactSahMax];
+            SortKey keys[kExactSahMax];
+            for (uint32_t i = 0; i < n; ++i) {
+                order[i] = i;
+                keys[i] = {prims[i].centroid()[axis], prims[i].index};
+            }
+            std::sort(order, order + n, [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
+            Box right;
+            for (uint32_t s = n - 1; s >= 1; --s) {
+                right.grow(Box{prims[order[s]].lo, prims[order[s]].hi});
+                sc.rightArea[s] = right.halfArea();
+            }
+            Box left;
+            for (uint32_t s = 1; s < n; ++s) {
+                left.grow(Box{prims[order[s - 1]].lo, prims[order[s - 1]].hi});
+                const double cost = ct + ci * (left.halfArea() * s + sc.rightArea[s] * (n - s)) / area;
+                // Of equal costs the most even split (identical triangles halve, not peel).
+                const bool evener = std::abs(2 * int(s) - int(n)) < std::abs(2 * best.bin - int(n));
+                if (best.axis < 0 || cost < best.cost || (cost == best.cost && evener))
+                    best = {axis, int(s), true, cost};
             }
         }
         return best.axis >= 0;
@@ -353,6 +404,14 @@ private:
 
     uint32_t partitionBySplit(const Task& task, const Box& centroids,
                               const Split& split) {
+        if (split.exact) {
+            const int axis = split.axis;
+            std::sort(m_prims.begin() + task.begin, m_prims.begin() + task.end,
+                      [axis](const PrimRef& a, const PrimRef& b) {
+                          return SortKey{a.centroid()[axis], a.index} < SortKey{b.centroid()[axis], b.index};
+                      });
+            return task.begin + uint32_t(split.bin);
+        }
         const Binning binOf = binning(centroids, split.axis);
         const int axis = split.axis;
         auto* first = m_prims.data() + task.begin;

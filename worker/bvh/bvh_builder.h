@@ -11,8 +11,11 @@
 // | maxDepth         | BVH_MAX_DEPTH | depth cap, root = 1 (2 .. BVH_MAX_DEPTH)        |
 // | threads          | 0       | build threads; 0: one a hardware thread               |
 //
-// Splits: the cheapest binned SAH split over the three axes; a node of at most
-// maxLeafSize triangles becomes a leaf when that is cheaper, one triangle always.
+// Splits: the cheapest binned SAH split over the three axes; a node of at most 16
+// triangles weighs instead every split of its centroids sorted on each axis (exact SAH,
+// equal costs broken towards the even split), which is cheaper than binning at that
+// size and as good or better. A node of at most maxLeafSize triangles becomes a leaf
+// when that is cheaper, one triangle always.
 // Where SAH cannot split (all centroids in one point, zero-area or unbounded boxes, no
 // bin boundary between centroids) the node is split at the median by count.
 //

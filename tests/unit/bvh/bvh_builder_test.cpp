@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <ctime>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "bvh/bvh_validate.h"
 #include "support/bvh/test_meshes.h"
@@ -52,6 +54,62 @@ TEST(BvhBuilder, RandomSoupsAreValidForEveryOption) {
             const Bvh bvh = buildValid(test::randomSoup(count, count * 7 + 1), o);
             EXPECT_LE(bvh.maxLeafSize, o.maxLeafSize);
             EXPECT_EQ(bvh.nodes.size(), size_t(2 * bvh.leafCount - 1));
+        }
+}
+
+// Triangles under a node of the binary tree.
+uint32_t trianglesUnder(const Bvh& bvh, uint32_t node) {
+    const gpu::GpuBvhNode& n = bvh.nodes[node];
+    const uint32_t count = gpu::floatToBits(n.boundsMax.w);
+    if (count != 0) return count;
+    const uint32_t child = gpu::floatToBits(n.boundsMin.w);
+    return trianglesUnder(bvh, child) + trianglesUnder(bvh, child + 1);
+}
+
+double halfArea(glm::vec3 lo, glm::vec3 hi) {
+    const glm::dvec3 e = glm::dvec3(hi) - glm::dvec3(lo);
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+}
+
+// A node of at most 16 triangles weighs every split of its centroids sorted on each
+// axis (bvh_builder.cpp, kExactSahMax): the root's split costs what the cheapest of
+// those costs, found here by brute force.
+TEST(BvhBuilder, SmallNodesTakeTheCheapestSplitOfTheSortedCentroids) {
+    for (size_t count : {2u, 3u, 7u, 12u, 16u})
+        for (uint64_t seed = 1; seed <= 20; ++seed) {
+            SCOPED_TRACE(::testing::Message() << count << " triangles, seed " << seed);
+            const Positions p = test::randomSoup(count, seed * 101 + count);
+            const Bvh bvh = buildValid(p, {.maxLeafSize = 1});
+            ASSERT_EQ(gpu::floatToBits(bvh.nodes[0].boundsMax.w), 0u);  // interior: one a leaf
+            const uint32_t child = gpu::floatToBits(bvh.nodes[0].boundsMin.w);
+            const double rootArea = halfArea(glm::vec3(bvh.nodes[0].boundsMin), glm::vec3(bvh.nodes[0].boundsMax));
+            auto sideCost = [&](uint32_t node) {
+                const gpu::GpuBvhNode& n = bvh.nodes[node];
+                return halfArea(glm::vec3(n.boundsMin), glm::vec3(n.boundsMax)) * trianglesUnder(bvh, node);
+            };
+            const double built = (sideCost(child) + sideCost(child + 1)) / rootArea;
+            double cheapest = INFINITY;
+            for (int axis = 0; axis < 3; ++axis) {
+                std::vector<uint32_t> order(count);
+                for (uint32_t i = 0; i < count; ++i) order[i] = i;
+                auto centroid = [&](uint32_t t) {
+                    glm::vec3 lo = glm::min(p[3 * t], glm::min(p[3 * t + 1], p[3 * t + 2]));
+                    glm::vec3 hi = glm::max(p[3 * t], glm::max(p[3 * t + 1], p[3 * t + 2]));
+                    return (0.5f * lo + 0.5f * hi)[axis];
+                };
+                std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return centroid(a) < centroid(b); });
+                for (size_t s = 1; s < count; ++s) {
+                    glm::vec3 llo(INFINITY), lhi(-INFINITY), rlo(INFINITY), rhi(-INFINITY);
+                    for (size_t k = 0; k < count; ++k)
+                        for (int v = 0; v < 3; ++v) {
+                            const glm::vec3 q = p[3 * order[k] + v];
+                            if (k < s) llo = glm::min(llo, q), lhi = glm::max(lhi, q);
+                            else rlo = glm::min(rlo, q), rhi = glm::max(rhi, q);
+                        }
+                    cheapest = std::min(cheapest, (halfArea(llo, lhi) * s + halfArea(rlo, rhi) * (count - s)) / rootArea);
+                }
+            }
+            EXPECT_NEAR(built, cheapest, 1e-9 * cheapest);
         }
 }
 
