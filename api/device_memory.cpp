@@ -69,9 +69,11 @@ DeviceMemoryPlan planDeviceMemory(const SceneCounts& c, const RenderSettings& s)
                                                    : "none: at most 2^20 paths a wave"});
     if (c.photons && s.mostPhotonsPerPass() > 0) {
         // PhotonMaps: the global buffer holds 4 stored photons an emitted one, the caustic
-        // one as many as emitted; each map's grid copy holds as many again.
+        // one as many as emitted, each at most kMaxStoredPhotons; each map's grid copy
+        // holds as many again.
         const size_t photons = size_t(s.mostPhotonsPerPass());
-        plan.parts.push_back({"the photon maps", 2 * 5 * photons * kPhoton, "fewer --photons"});
+        const size_t stored = std::min<size_t>(photons, kMaxStoredPhotons) + std::min<size_t>(4 * photons, kMaxStoredPhotons);
+        plan.parts.push_back({"the photon maps", 2 * stored * kPhoton, "fewer --photons"});
     }
     return plan;
 }

@@ -29,6 +29,9 @@ constexpr size_t kBvhNode = 64;          // GpuWideBvhNode
 constexpr size_t kTexel = 8;             // two packHalf2x16 words
 constexpr size_t kSppmPixel = 32;        // GpuSppmPixel
 constexpr size_t kPhoton = 48;           // GpuPhoton
+// Most photons one map's buffer stores (worker/photons/photon_tracer.cpp allocates
+// within it; a device whose storage blocks are smaller caps it lower still).
+constexpr uint32_t kMaxStoredPhotons = 1u << 24;
 // An eye path's wavefront: two ray queues (GpuRay), a GpuHit, a GpuShadowRay, a
 // GpuEstimateQuery and its radiance (vec4).
 constexpr size_t kEyePath = 2 * 64 + 16 + 64 + 112 + 16;

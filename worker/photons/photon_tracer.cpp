@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "api/device_memory.h"
 #include "gl/dispatch.h"
 #include "common/log.h"
 #include "gl/gpu_types.h"
@@ -10,8 +11,8 @@
 namespace pf {
 namespace {
 
-// Photons one buffer may hold: 48 bytes each, 768 MiB.
-constexpr uint32_t kMaxStoredPhotons = 1u << 24;
+// Photons one buffer may hold: 48 bytes each, 768 MiB (the memory plan counts it too).
+using device_bytes::kMaxStoredPhotons;
 
 // The inverse of photonOrderedBits() in photon_scatter.comp.
 float fromOrderedBits(uint32_t u) {

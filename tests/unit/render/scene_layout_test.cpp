@@ -158,5 +158,25 @@ TEST(DeviceMemory, TheEyeWavefrontNamesTheSettingThatShrinksIt) {
     EXPECT_EQ(knobOf(s), "none: at most 2^20 paths a wave");
 }
 
+// Each map's buffer stores at most kMaxStoredPhotons (photon_tracer.cpp allocates
+// within it), so the plan of a huge photon count is that cap, not 5 photons an emitted
+// one: below it the plan grows with the photons, above it not at all.
+TEST(DeviceMemory, ThePhotonMapsStopGrowingAtTheStoredPhotonCap) {
+    auto photonBytes = [](int photons) {
+        RenderSettings s;
+        s.photons = photons;
+        for (const DeviceMemoryPart& p : planDeviceMemory(sceneCountsFromTriangles(100, 0, false, true), s).parts)
+            if (p.what == "the photon maps") return p.bytes;
+        return size_t(0);
+    };
+    using device_bytes::kMaxStoredPhotons;
+    using device_bytes::kPhoton;
+    EXPECT_EQ(photonBytes(1'000'000), size_t(2) * 5 * 1'000'000 * kPhoton);
+    // Above 2^22 emitted the global map is full; above 2^24 the caustic one too.
+    EXPECT_EQ(photonBytes(8'000'000), size_t(2) * (8'000'000 + kMaxStoredPhotons) * kPhoton);
+    EXPECT_EQ(photonBytes(40'000'000), size_t(2) * 2 * kMaxStoredPhotons * kPhoton);
+    EXPECT_EQ(photonBytes(100'000'000), photonBytes(40'000'000));
+}
+
 }  // namespace
 }  // namespace pf
