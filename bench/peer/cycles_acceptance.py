@@ -64,6 +64,18 @@ def image(name, pixels, non_color, out_dir):
     return img
 
 
+def set_thickness(mat, thickness):
+    """The glTF Material Output group Blender's exporter reads KHR_materials_volume's
+    thickness from (its add-on makes the same group from its Add menu): a solid glass
+    sphere, not a thin wall."""
+    from io_scene_gltf2.blender.com.gltf2_blender_material_helpers import create_settings_group, get_gltf_node_name
+    name = get_gltf_node_name()
+    group = bpy.data.node_groups.get(name) or create_settings_group(name)
+    node = mat.node_tree.nodes.new("ShaderNodeGroup")
+    node.node_tree = group
+    node.inputs["Thickness"].default_value = thickness
+
+
 def checker_material(out_dir):
     n, cells = 256, 8
     y, x = np.mgrid[0:n, 0:n]
@@ -123,6 +135,7 @@ def build(out_dir, size):
     gold = material("rough gold", (1.0, 0.78, 0.34), metallic=1.0, roughness=0.35)
     plastic = material("red plastic", (0.7, 0.06, 0.05), roughness=0.3)
     glass = material("rough glass", (1.0, 1.0, 1.0), roughness=0.15, transmission=1.0, ior=1.5)
+    set_thickness(glass, 1.2)
 
     # A room, Z up, open towards the camera (no front wall), lit only by the panels.
     plane("floor", (0, 0, 0), (0, 0, 0), 4, checker_material(out_dir))

@@ -7,66 +7,16 @@
 //
 // Exit 77 (CTest: skipped) only when tests/browser/node_modules is missing
 // (`npm ci --prefix tests/browser` installs it); anything else that goes wrong fails.
-import { spawn } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
 
-const here = dirname(fileURLToPath(import.meta.url));
-const repo = resolve(here, '..', '..');
-if (!existsSync(join(here, 'node_modules', 'playwright-core'))) {
-  console.log('SKIP: tests/browser/node_modules is missing (run: npm ci --prefix tests/browser)');
-  process.exit(77);
-}
-const { chromium } = await import('playwright-core');
+import { ARTIFACTS, BIN, SERVER, check, launchChromium, log, logs, repo, run, start, tmp, waitFor } from './harness.mjs';
 
-const SERVER = process.env.PHOTONFARM_SERVER || join(repo, 'build/server/photonfarm-server');
-const BIN = process.env.PHOTONFARM_BIN || join(repo, 'build/worker/photonfarm');
-const ARTIFACTS = process.env.PHOTONFARM_ARTIFACTS || join(repo, 'build', 'browser-artifacts');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 // The server side of multipart .gltf uploads is the trust branch's; until it merges,
 // today's server refuses them and the step checks the request and the readable refusal.
 const SERVER_TAKES_MULTIPART = true; // the lead flips this when the trust branch merges
 const CLIENT = 'e2e-client-token';
 const WORKER = 'e2e-worker-token';
-const started = Date.now();
-
-const tmp = mkdtempSync(join(tmpdir(), 'photonfarm-e2e-'));
-const children = [];
-const logs = {};
-let browser = null;
-let failed = false;
-
-function log(msg) {
-  console.log(`[${((Date.now() - started) / 1000).toFixed(1)}s] ${msg}`);
-}
-
-function check(cond, msg) {
-  if (!cond) throw new Error(`check failed: ${msg}`);
-  log(`ok: ${msg}`);
-}
-
-function start(name, cmd, args) {
-  const child = spawn(cmd, args, { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env } });
-  logs[name] = '';
-  const keep = (d) => (logs[name] = (logs[name] + d).slice(-20000));
-  child.stdout.on('data', keep);
-  child.stderr.on('data', keep);
-  child.on('exit', (code, sig) => keep(`\n[${name} exited: ${code ?? sig}]\n`));
-  children.push(child);
-  return child;
-}
-
-async function waitFor(what, fn, timeoutMs = 30000, everyMs = 100) {
-  const end = Date.now() + timeoutMs;
-  for (;;) {
-    const v = await fn();
-    if (v) return v;
-    if (Date.now() > end) throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, everyMs));
-  }
-}
 
 async function apiGet(url, path, as = 'json') {
   const res = await fetch(url + path, { headers: { Authorization: `Bearer ${CLIENT}` } });
@@ -76,7 +26,6 @@ async function apiGet(url, path, as = 'json') {
 
 async function main() {
   mkdirSync(ARTIFACTS, { recursive: true });
-  check(existsSync(CHROMIUM), `chromium at ${CHROMIUM} (scripts/install-deps installs it)`);
 
   // The server on a free port, with tokens (so the page's bearer token path is tested);
   // the reconnect step kills it and starts it again on the same port and data.
@@ -103,12 +52,7 @@ async function main() {
     '--preview-every', '0', '--poll-seconds', '2', '--tile-size', '16',
   ]);
 
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-      '--disable-sync', '--no-first-run'],
-  });
+  const browser = await launchChromium();
   const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 1000 } });
   const page = await context.newPage();
   const consoleErrors = [];
@@ -401,23 +345,5 @@ async function main() {
   check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? `: ${consoleErrors.join(' | ')}` : ''}`);
 }
 
-try {
-  await main();
-} catch (e) {
-  failed = true;
-  console.error(`FAILED: ${e.stack || e}`);
-  for (const [name, text] of Object.entries(logs)) console.error(`--- ${name} log (tail) ---\n${text.slice(-4000)}`);
-} finally {
-  if (browser) await browser.close().catch(() => {});
-  const running = (c) => c.exitCode === null && c.signalCode === null;
-  for (const c of children) if (running(c)) c.kill('SIGTERM');
-  await Promise.all(children.map((c) => (running(c) ? new Promise((r) => c.on('exit', r)) : null)));
-  try {
-    writeFileSync(join(ARTIFACTS, 'e2e-logs.txt'), Object.entries(logs).map(([n, t]) => `--- ${n}\n${t}`).join('\n'));
-  } catch {
-    // the artifacts folder may not exist if the start failed
-  }
-  rmSync(tmp, { recursive: true, force: true });
-  log(failed ? 'Browser.EndToEnd: FAILED' : 'Browser.EndToEnd: passed');
-  process.exit(failed ? 1 : 0);
-}
+await run('Browser.EndToEnd', main, () =>
+  writeFileSync(join(ARTIFACTS, 'e2e-logs.txt'), Object.entries(logs).map(([n, t]) => `--- ${n}\n${t}`).join('\n')));

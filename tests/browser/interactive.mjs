@@ -14,64 +14,15 @@
 //     node tests/browser/interactive.mjs
 //
 // Exit 77 (CTest: skipped) only when tests/browser/node_modules is missing.
-import { spawn } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
 
-const here = dirname(fileURLToPath(import.meta.url));
-const repo = resolve(here, '..', '..');
-if (!existsSync(join(here, 'node_modules', 'playwright-core'))) {
-  console.log('SKIP: tests/browser/node_modules is missing (run: npm ci --prefix tests/browser)');
-  process.exit(77);
-}
-const { chromium } = await import('playwright-core');
+import { ARTIFACTS, BIN, SERVER, check, launchChromium, log, repo, run, start, tmp, waitFor } from './harness.mjs';
 
-const SERVER = process.env.PHOTONFARM_SERVER || join(repo, 'build/server/photonfarm-server');
-const BIN = process.env.PHOTONFARM_BIN || join(repo, 'build/worker/photonfarm');
-const ARTIFACTS = process.env.PHOTONFARM_ARTIFACTS || join(repo, 'build', 'browser-artifacts');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const MOVES = Number(process.env.PHOTONFARM_MOVES || 10);
 const BUSY_MOVES = Number(process.env.PHOTONFARM_BUSY_MOVES || 6);
 const CLIENT = 'live-client-token';
 const WORKER = 'live-worker-token';
-const started = Date.now();
-const tmp = mkdtempSync(join(tmpdir(), 'photonfarm-live-'));
-const children = [];
-const logs = {};
-let browser = null;
-let failed = false;
-
-function log(msg) {
-  console.log(`[${((Date.now() - started) / 1000).toFixed(1)}s] ${msg}`);
-}
-
-function check(cond, msg) {
-  if (!cond) throw new Error(`check failed: ${msg}`);
-  log(`ok: ${msg}`);
-}
-
-function start(name, cmd, args) {
-  const child = spawn(cmd, args, { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env } });
-  logs[name] = '';
-  const keep = (d) => (logs[name] = (logs[name] + d).slice(-20000));
-  child.stdout.on('data', keep);
-  child.stderr.on('data', keep);
-  child.on('exit', (code, sig) => keep(`\n[${name} exited: ${code ?? sig}]\n`));
-  children.push(child);
-  return child;
-}
-
-async function waitFor(what, fn, timeoutMs = 30000, everyMs = 50) {
-  const end = Date.now() + timeoutMs;
-  for (;;) {
-    const v = await fn();
-    if (v) return v;
-    if (Date.now() > end) throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, everyMs));
-  }
-}
 
 function percentile(sorted, p) {
   return sorted[Math.min(sorted.length - 1, Math.ceil((p / 100) * sorted.length) - 1)];
@@ -79,7 +30,6 @@ function percentile(sorted, p) {
 
 async function main() {
   mkdirSync(ARTIFACTS, { recursive: true });
-  check(existsSync(CHROMIUM), `chromium at ${CHROMIUM}`);
   const portFile = join(tmp, 'port');
   start('server', SERVER, [
     '--data', join(tmp, 'data'), '--port', '0', '--port-file', portFile, '--web', join(repo, 'web'),
@@ -93,12 +43,7 @@ async function main() {
     '--poll-seconds', '1', '--tile-size', '32',
   ]);
 
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-      '--disable-sync', '--no-first-run'],
-  });
+  const browser = await launchChromium();
   const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
   await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: url });
   const page = await context.newPage();
@@ -289,18 +234,4 @@ async function main() {
   check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? `: ${consoleErrors.join(' | ')}` : ''}`);
 }
 
-try {
-  await main();
-} catch (e) {
-  failed = true;
-  console.error(`FAILED: ${e.stack || e}`);
-  for (const [name, text] of Object.entries(logs)) console.error(`--- ${name} log (tail) ---\n${text.slice(-4000)}`);
-} finally {
-  if (browser) await browser.close().catch(() => {});
-  const running = (c) => c.exitCode === null && c.signalCode === null;
-  for (const c of children) if (running(c)) c.kill('SIGTERM');
-  await Promise.all(children.map((c) => (running(c) ? new Promise((r) => c.on('exit', r)) : null)));
-  rmSync(tmp, { recursive: true, force: true });
-  log(failed ? 'Browser.Interactive: FAILED' : 'Browser.Interactive: passed');
-  process.exit(failed ? 1 : 0);
-}
+await run('Browser.Interactive', main);
