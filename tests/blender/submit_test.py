@@ -27,6 +27,10 @@ import sys
 import time
 import urllib.request
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import local_service  # noqa: E402
+from local_service import start, stop  # noqa: E402
+
 CLIENT, WORKER = "blender-client", "blender-worker"
 SOURCE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 PASSES, PHOTONS = 4, 20000
@@ -39,27 +43,7 @@ def expect(condition, message):
 
 
 def wait_for(what, predicate, seconds=60, step=0.2):
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(step)
-    raise AssertionError(f"timed out after {seconds} s waiting for {what}")
-
-
-def start(args, log_path):
-    return subprocess.Popen(args, stdout=open(log_path, "wb"), stderr=subprocess.STDOUT, start_new_session=True)
-
-
-def stop(process):
-    if process.poll() is None:
-        os.killpg(process.pid, signal.SIGTERM)  # its own session: only what it started
-        try:
-            process.wait(20)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
+    return local_service.wait_for(what, predicate, seconds, step, AssertionError)
 
 
 def uploaded_bytes(url):
@@ -445,11 +429,7 @@ def main():
         check_token_not_saved(blender, work)
         print("PASS")
     except BaseException:
-        for name in ("server.log", "worker.log"):
-            path = os.path.join(work, name)
-            if os.path.exists(path):
-                print(f"---- {name} (tail) ----", file=sys.stderr)
-                print(open(path, errors="replace").read()[-4000:], file=sys.stderr)
+        local_service.print_log_tails(work)
         raise
     finally:
         if worker:

@@ -8,13 +8,13 @@ usage: client_job.py SERVER_BINARY PHOTONFARM_BINARY SOURCE_DIR WORK_DIR
 """
 
 import os
-import signal
 import struct
-import subprocess
 import sys
-import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path[:0] = [here, os.path.join(here, "..", "..", "support")]
+import local_service  # noqa: E402
+from local_service import start, stop  # noqa: E402
 from spec_client import SpecClient, SpecError  # noqa: E402
 
 CLIENT, WORKER = "spec-client", "spec-worker"
@@ -28,28 +28,7 @@ def expect(condition, message):
 
 
 def wait_for(what, predicate, seconds=TIMEOUT, step=0.2):
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(step)
-    raise SpecError(f"timed out after {seconds} s waiting for {what}")
-
-
-def start(args, log_path):
-    log = open(log_path, "wb")
-    return subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-
-
-def stop(process):
-    if process.poll() is None:
-        os.killpg(process.pid, signal.SIGTERM)  # its own session: only what it started
-        try:
-            process.wait(20)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
+    return local_service.wait_for(what, predicate, seconds, step, SpecError)
 
 
 def drive(api, scene_bytes):
@@ -145,11 +124,7 @@ def main():
         with open(os.path.join(source, "scenes", "cornell_box.glb"), "rb") as f:
             drive(api, f.read())
     except BaseException:
-        for name in ("server.log", "worker.log"):
-            path = os.path.join(work, name)
-            if os.path.exists(path):
-                print(f"---- {name} (tail) ----", file=sys.stderr)
-                print(open(path, errors="replace").read()[-4000:], file=sys.stderr)
+        local_service.print_log_tails(work)
         raise
     finally:
         if worker:
