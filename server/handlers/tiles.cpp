@@ -26,16 +26,6 @@ struct Tiles {
     LeaseRateLimit rate{api::ErrorCode::kTooManyTiles, "tile uploads"};
 };
 
-void requireLive(LeaseStatus status) {
-    switch (status) {
-        case LeaseStatus::kOk: return;
-        case LeaseStatus::kUnknown: throw ApiError(404, ErrorCode::kNotFound, "no such lease");
-        case LeaseStatus::kExpired: throw ApiError(410, ErrorCode::kLeaseExpired, "the lease expired; the job went back to the queue");
-        case LeaseStatus::kMovedOn: throw ApiError(409, ErrorCode::kLeaseEnded, "the lease is no longer active");
-        case LeaseStatus::kCancelled: throw ApiError(409, ErrorCode::kJobCancelled, "the job was cancelled");
-    }
-}
-
 // The job's image size and pass limit, from its settings.
 struct Frame {
     uint32_t width = 0, height = 0, passes = 0;

@@ -13,6 +13,16 @@ std::string heldLeaseId(Context& ctx, const httplib::Request& req) {
     return id;
 }
 
+void requireLive(LeaseStatus status) {
+    switch (status) {
+        case LeaseStatus::kOk: return;
+        case LeaseStatus::kUnknown: throw ApiError(404, ErrorCode::kNotFound, "no such lease");
+        case LeaseStatus::kExpired: throw ApiError(410, ErrorCode::kLeaseExpired, "the lease expired; the job went back to the queue");
+        case LeaseStatus::kMovedOn: throw ApiError(409, ErrorCode::kLeaseEnded, "the lease is no longer active");
+        case LeaseStatus::kCancelled: throw ApiError(409, ErrorCode::kJobCancelled, "the job was cancelled");
+    }
+}
+
 bool groupWorker(Context& ctx, const Caller& caller, const std::string& workerId) {
     if (!caller.worker) return false;
     const std::optional<WorkerRecord> worker = ctx.catalog.worker(workerId);

@@ -9,6 +9,7 @@
 
 #include <httplib.h>
 
+#include "jobs/transitions.h"
 #include "router.h"
 
 namespace pf::server {
@@ -16,6 +17,9 @@ namespace pf::server {
 // The path's lease id when a worker of the caller's group holds (or held) that lease;
 // 404 "no such lease" otherwise. Whether it is still live is the caller's next check.
 std::string heldLeaseId(Context& ctx, const httplib::Request& req);
+// Returns for kOk; otherwise throws what the worker is told: 404 no such lease, 410
+// expired (the job went back to the queue), 409 moved on or cancelled.
+void requireLive(LeaseStatus status);
 // Whether the worker id names a worker the caller's group registered.
 bool groupWorker(Context& ctx, const Caller& caller, const std::string& workerId);
 // Whether a worker caller may download the scene: a worker of its group holds a live

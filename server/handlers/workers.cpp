@@ -26,17 +26,6 @@ int64_t steadyMs() {
     return duration_cast<milliseconds>(steady_clock::now().time_since_epoch()).count();
 }
 
-// Answers anything but kOk for a lease and returns false.
-void requireLive(LeaseStatus status) {
-    switch (status) {
-        case LeaseStatus::kOk: return;
-        case LeaseStatus::kUnknown: throw ApiError(404, ErrorCode::kNotFound, "no such lease");
-        case LeaseStatus::kExpired: throw ApiError(410, ErrorCode::kLeaseExpired, "the lease expired; the job went back to the queue");
-        case LeaseStatus::kMovedOn: throw ApiError(409, ErrorCode::kLeaseEnded, "the lease is no longer active");
-        case LeaseStatus::kCancelled: throw ApiError(409, ErrorCode::kJobCancelled, "the job was cancelled");
-    }
-}
-
 // After writing a job's file: when the job was deleted meanwhile (between the check and
 // the write), the file just written is removed too, so a deleted job leaves nothing.
 void requireLiveAfterWrite(Context& ctx, const std::string& jobId, LeaseStatus status) {
