@@ -9,19 +9,8 @@
 #ifndef PF_LIB_ALPHA_MASK_GLSL
 #define PF_LIB_ALPHA_MASK_GLSL
 
-#include "lib/material_textures.glsl"
+#include "lib/alpha.glsl"
 #include "lib/rng.glsl"
-
-// The material's alpha at barycentrics (b1, b2) of triangle `triangle`.
-float alphaAt(uint triangle, GpuMaterial m, float b1, float b2) {
-    float alpha = m.volume.w;
-#if HAS_TEXTURES
-    if (m.meta.x != NO_TEXTURE) {
-        alpha *= sampleTexture(m.meta.x, uvAt(triangle, b1, b2)).a;
-    }
-#endif
-    return alpha;
-}
 
 // Whether the ray (origin, direction) meets triangle `triangle` at (b1, b2). BLEND's
 // coin is a hash of the ray and the triangle: rays that differ (every pass jitters

@@ -16,6 +16,14 @@
 #ifndef HAS_EMISSIVE_TEXTURE
 #define HAS_EMISSIVE_TEXTURE 1
 #endif
+// HAS_ALPHA_MASK (0/1): a sampled point of an alpha-tested emitter carries its
+// coverage (lib/alpha.glsl), so cut-outs emit nothing and BLEND emits alpha of it.
+#ifndef HAS_ALPHA_MASK
+#define HAS_ALPHA_MASK 1
+#endif
+#if HAS_ALPHA_MASK
+#include "lib/alpha.glsl"
+#endif
 
 layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { GpuLight lights[]; };
 
@@ -35,8 +43,9 @@ struct TrianglePoint {
     vec3 normal;
     float area;
     float offsetScale;  // for offsetRayOrigin: the triangle's largest coordinate
-    vec3 emission;      // the emissive texture there (1 without one): the light table
-                        // selects by emissiveFactor, each sample carries the texel
+    vec3 emission;      // the emissive texture there (1 without one) times the alpha
+                        // coverage: the light table selects by emissiveFactor, each
+                        // sample carries the rest
 };
 
 // The emissive texture of `triangle`'s material at barycentrics b (1 without one).
@@ -58,6 +67,9 @@ TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
     t.offsetScale = rayOffsetScale(tri.v0.xyz, tri.v1.xyz, tri.v2.xyz);
     t.normal = t.area > 0.0 ? c / (2.0 * t.area) : vec3(0.0, 0.0, 1.0);
     t.emission = emissiveTexel(triangle, b);
+#if HAS_ALPHA_MASK
+    t.emission *= alphaCoverage(triangle, b.x, b.y);
+#endif
     return t;
 }
 

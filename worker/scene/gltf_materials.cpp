@@ -111,11 +111,7 @@ void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::str
         ctx.warn(who + ": specularTexture / specularColorTexture ignored (factors used)");
 }
 
-void warnUnmodelledSurface(Context& ctx, const tinygltf::Material& m,
-                           const std::string& who, const Material& out) {
-    if (out.alphaTested() && out.isEmissive())
-        ctx.warn(who + ": alphaMode " + m.alphaMode + " on an emitter: light sampling and photon emission "
-                 "treat it as opaque (its cut-outs still let rays through)");
+void warnUnmodelledSurface(Context& ctx, const std::string& who, const Material& out) {
     const bool smoothLobe = out.metallic > 0 || (out.transmission < 1 && out.specular > 0);
     if (smoothLobe && out.roughness > 0 && !out.rough())
         ctx.warn(who + ": roughness " + number(out.roughness) + " below " +
@@ -209,7 +205,7 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
         if (out.emissiveTexture >= 0) useTexCoord(ctx, index, t.texCoord, "emissiveTexture", who);
     }
 
-    warnUnmodelledSurface(ctx, m, who, out);
+    warnUnmodelledSurface(ctx, who, out);
     warnIgnoredTextures(ctx, m, who);
     return out;
 }

@@ -241,7 +241,62 @@ Scene panelOverFloor(std::vector<float> texels, glm::vec3 eye, glm::vec3 target)
     return scene;
 }
 
+// The same panel with an alpha-tested baseColor texture instead of an emissive one:
+// its alpha along u is `alphas` (NEAREST), times baseColorFactor.a = `alpha`.
+Scene alphaPanelOverFloor(Material::AlphaMode mode, std::vector<float> alphas, float alpha, glm::vec3 eye,
+                          glm::vec3 target) {
+    test::SceneBuilder b;
+    b.quad({-10, 0, 10}, {10, 0, 10}, {10, 0, -10}, {-10, 0, -10}, b.material(test::diffuse(0.8f)));
+    Material panel = test::diffuse(0.0f);
+    panel.emission = glm::vec3(2.0f);
+    panel.alphaMode = mode;
+    panel.alpha = alpha;
+    panel.alphaCutoff = 0.5f;
+    panel.baseColorTexture = 0;
+    b.quad({-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}, b.material(panel));
+    b.camera(eye, target, {0, 0, -1}, kPlaneFov);
+    Scene scene = b.build();
+    for (size_t v = 6; v < 12; ++v) scene.uvs[v] = glm::vec2(scene.positions[v].x + 0.5f, 0.5f);
+    Texture t;
+    t.width = int(alphas.size());
+    t.height = 1;
+    for (float a : alphas) t.rgba.insert(t.rgba.end(), {0.0f, 0.0f, 0.0f, a});
+    t.nearest = true;
+    t.wrapS = t.wrapT = Texture::Wrap::kClamp;
+    scene.textures.push_back(t);
+    return scene;
+}
+
 }  // namespace
+
+// An alpha-tested emitter emits where it exists: light samples and photons on a MASK
+// cut-out carry nothing, on BLEND alpha of the emission. So the floor under a panel
+// whose left half is cut out renders as under a panel whose left half has an emissive
+// texel of 0, and under a BLEND panel of alpha 0.25 as under an emissive texel of 0.25:
+// direct light and photons alike, with the same random numbers.
+TEST(AlphaRender, AnEmitterEmitsOnlyWhereItExists) {
+    RenderSettings s = planeSettings();
+    s.width = s.height = 24;
+    s.photons = 20000;
+    const glm::vec3 eye(0, 0.5f, 0), down(0, 0, 0);
+    auto expectSame = [](const Image& got, const Image& want, const char* what) {
+        double worst = 0, sum = 0;
+        for (size_t i = 0; i < want.rgb.size(); ++i) {
+            worst = std::max(worst, std::abs(double(got.rgb[i]) - want.rgb[i]) / want.rgb[i]);
+            sum += got.rgb[i];
+        }
+        EXPECT_GT(sum, 0.0) << what;
+        EXPECT_LT(worst, 2e-3) << what;
+    };
+    const Image plain = test::renderImage(panelOverFloor({}, eye, down), s);
+    const Image halfTexel = test::renderImage(panelOverFloor({0.0f, 1.0f}, eye, down), s);
+    const Image halfMask = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kMask, {0.0f, 1.0f}, 1.0f, eye, down), s);
+    expectSame(halfMask, halfTexel, "MASK: the cut-out half emits nothing");
+    EXPECT_LT(meanOf(halfMask), 0.75 * meanOf(plain)) << "the half panel is darker than the whole";
+    const Image quarterTexel = test::renderImage(panelOverFloor({0.25f}, eye, down), s);
+    const Image quarterBlend = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kBlend, {1.0f}, 0.25f, eye, down), s);
+    expectSame(quarterBlend, quarterTexel, "BLEND alpha 0.25 emits a quarter");
+}
 
 // The texel scales what the camera sees of the emitter, what light sampling brings
 // to the floor and what its photons carry: a texel of 0.25 renders the floor, direct

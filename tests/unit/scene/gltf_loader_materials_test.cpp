@@ -203,7 +203,8 @@ TEST(GltfLoader, ReadsAlphaModeCutoffAndAlpha) {
     EXPECT_FALSE(opaque.materials[1].alphaTested());  // OPAQUE ignores alpha, as glTF says
     Scene lamp = withMaterial({{"name", "lamp"}, {"alphaMode", "BLEND"}, {"emissiveFactor", {1, 1, 1}},
                                {"pbrMetallicRoughness", pbr(0, 1)}});
-    EXPECT_TRUE(hasWarning(lamp, "material 'lamp': alphaMode BLEND on an emitter"));
+    EXPECT_EQ(lamp.materials[1].alphaMode, Material::AlphaMode::kBlend);
+    EXPECT_TRUE(lamp.warnings.empty()) << lamp.warnings.front();  // alpha on emitters is modelled
 }
 
 // A unit quad in z = 0 (counter-clockwise from +z, no normals) with a normal texture of

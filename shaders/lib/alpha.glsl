@@ -1,0 +1,31 @@
+// A surface's glTF alpha: alpha = baseColorFactor.a x the baseColor texture's alpha.
+// MASK keeps the surface where alpha >= alphaCutoff, BLEND keeps it with probability
+// alpha (lib/alpha_mask.glsl tests rays against it); alphaCoverage is what a light
+// sample or an emitted photon on an emitter carries: the expected presence, 1 or 0
+// for MASK, alpha for BLEND, 1 for OPAQUE.
+#ifndef PF_LIB_ALPHA_GLSL
+#define PF_LIB_ALPHA_GLSL
+
+#include "lib/material_textures.glsl"
+
+// The material's alpha at barycentrics (b1, b2) of triangle `triangle`.
+float alphaAt(uint triangle, GpuMaterial m, float b1, float b2) {
+    float alpha = m.volume.w;
+#if HAS_TEXTURES
+    if (m.meta.x != NO_TEXTURE) {
+        alpha *= sampleTexture(m.meta.x, uvAt(triangle, b1, b2)).a;
+    }
+#endif
+    return alpha;
+}
+
+float alphaCoverage(uint triangle, float b1, float b2) {
+    GpuMaterial m = materials[materialOf(triangle)];
+    uint mode = m.meta.y & (MATERIAL_FLAG_ALPHA_MASK | MATERIAL_FLAG_ALPHA_BLEND);
+    if (mode == 0u) return 1.0;
+    float alpha = alphaAt(triangle, m, b1, b2);
+    if (mode == MATERIAL_FLAG_ALPHA_MASK) return alpha >= m.emission.w ? 1.0 : 0.0;
+    return clamp(alpha, 0.0, 1.0);
+}
+
+#endif
