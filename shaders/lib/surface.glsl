@@ -49,7 +49,8 @@ vec3 emissionAt(Surface s, GpuMaterial m) {
     return e;
 }
 
-// The material at the hit: its factors times the metallicRoughness texture there.
+// The material at the hit: its factors times the textures there (metallicRoughness;
+// transmission, specular and specularColor, KHR_materials_transmission / _specular).
 GpuMaterial materialAt(Surface s) {
     GpuMaterial m = materials[s.material];
 #if HAS_TEXTURES
@@ -58,6 +59,9 @@ GpuMaterial materialAt(Surface s) {
         m.lobes.x *= mr.b;
         m.lobes.w *= mr.g;
     }
+    if (m.textures.x != NO_TEXTURE) m.lobes.y *= sampleTexture(m.textures.x, s.uv).r;
+    if (m.textures.y != NO_TEXTURE) m.layer.w *= sampleTexture(m.textures.y, s.uv).a;
+    if (m.textures.z != NO_TEXTURE) m.layer.rgb *= sampleTexture(m.textures.z, s.uv).rgb;
 #endif
     return m;
 }

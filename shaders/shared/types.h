@@ -105,6 +105,9 @@ PF_STRUCT(GpuMaterial) {
                      // w specular weight (KHR_materials_specular; 0: Lambertian)
     vec4 volume;     // rgb Beer-Lambert sigma (1/m) inside a solid glass, w alpha
                      // (baseColorFactor.a; MATERIAL_FLAG_ALPHA_*)
+    uvec4 textures;  // x transmissionTexture (R scales lobes.y), y specularTexture (A scales
+                     // layer.w), z specularColorTexture (RGB, sRGB decoded, scales layer.rgb),
+                     // w 0; NO_TEXTURE for none
 };
 
 // Roughness below which specular lobes are treated as perfect mirrors (Material::

@@ -35,6 +35,7 @@ void main() {
     node.boundsMin = f4(0u); node.boundsMax = f4(4u);
     material.baseColor = f4(0u); material.emission = f4(4u); material.lobes = f4(8u);
     material.meta = u4(12u); material.layer = f4(16u); material.volume = f4(20u);
+    material.textures = u4(24u);
     light.position = f4(0u); light.direction = f4(4u); light.radiance = f4(8u);
     light.params = f4(12u); light.meta = u4(16u);
     texture.info = u4(0u); texture.uvRow0 = f4(4u); texture.uvRow1 = f4(8u);

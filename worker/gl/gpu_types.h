@@ -18,7 +18,7 @@ static_assert(offsetof(GpuVertex, uv) == 8);
 static_assert(sizeof(GpuBvhNode) == 32);
 static_assert(sizeof(GpuWideBvhNode) == 64);
 static_assert(offsetof(GpuWideBvhNode, child) == 48);
-static_assert(sizeof(GpuMaterial) == 96);
+static_assert(sizeof(GpuMaterial) == 112);
 static_assert(offsetof(GpuMaterial, layer) == 64);
 static_assert(offsetof(GpuMaterial, meta) == 48);
 static_assert(sizeof(GpuLight) == 80);

@@ -153,6 +153,9 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
                                 (m.emissiveTexture < 0 ? 0u : uint32_t(m.emissiveTexture + 1) << 16),
                             m.metallicRoughnessTexture < 0 ? NO_TEXTURE : uint32_t(m.metallicRoughnessTexture),
                             m.normalTexture < 0 ? NO_TEXTURE : uint32_t(m.normalTexture));
+        auto texture = [](int t) { return t < 0 ? NO_TEXTURE : uint32_t(t); };
+        g.textures = glm::uvec4(texture(m.transmissionTexture), texture(m.specularTexture),
+                                texture(m.specularColorTexture), 0u);
         out.materials.push_back(g);
         if (!used[i]) continue;
         // A perfect mirror: a smooth metal, or a smooth dielectric layer's reflection.
@@ -160,7 +163,8 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         out.features.mirror |= (m.metallic > 0 || layer) && m.maybeSmooth();
         out.features.glass |= m.metallic < 1 && m.transmission > 0;
         out.features.textures |= m.baseColorTexture >= 0 || m.metallicRoughnessTexture >= 0 ||
-                                 m.normalTexture >= 0 || m.emissiveTexture >= 0;
+                                 m.normalTexture >= 0 || m.emissiveTexture >= 0 || m.transmissionTexture >= 0 ||
+                                 m.specularTexture >= 0 || m.specularColorTexture >= 0;
         out.features.emissiveTexture |= m.emissiveTexture >= 0;
         out.features.normalMap |= m.normalTexture >= 0;
         out.features.alphaMask |= m.alphaTested();

@@ -56,8 +56,6 @@ void convertGlass(Context& ctx, const tinygltf::Material& m, const std::string& 
         std::clamp(checkedFactor(numberOr(transmission, "transmissionFactor", 0.0),
                                  "transmissionFactor", who),
                    0.0f, 1.0f);
-    if (hasMember(transmission, "transmissionTexture"))
-        ctx.warn(who + ": transmissionTexture ignored (transmissionFactor used)");
 
     const tinygltf::Value* volume = findExtension(m.extensions, "KHR_materials_volume");
     out->thinWalled = !(numberOr(volume, "thicknessFactor", 0.0) > 0.0);
@@ -107,8 +105,6 @@ void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::str
             v.push_back(c.Get(int(i)).IsNumber() ? c.Get(int(i)).GetNumberAsDouble() : -1.0);
         out->specularColor = checkedColor(v, "specularColorFactor", who);
     }
-    if (hasMember(specular, "specularTexture") || hasMember(specular, "specularColorTexture"))
-        ctx.warn(who + ": specularTexture / specularColorTexture ignored (factors used)");
 }
 
 void warnUnmodelledSurface(Context& ctx, const std::string& who, const Material& out) {
@@ -146,6 +142,27 @@ void useTexCoord(Context& ctx, int material, int texCoord, const char* what, con
     else if (set != std::max(0, texCoord))
         ctx.warn(who + ": " + what + " texCoord " + std::to_string(texCoord) + " differs from the material's " +
                  "first texture's " + std::to_string(set) + ": set " + std::to_string(set) + " used for both");
+}
+
+// A textureInfo inside a material extension (KHR_materials_transmission's
+// transmissionTexture, KHR_materials_specular's two): its index, texCoord and
+// KHR_texture_transform, as for the core textures; -1 when absent.
+int extensionTexture(Context& ctx, TextureConverter& textures, int material, const tinygltf::Value* extension,
+                     const char* key, bool srgb, const std::string& who) {
+    if (!hasMember(extension, key)) return -1;
+    const tinygltf::Value& info = extension->Get(key);
+    const std::optional<int> texture = indexMember(&info, "index");
+    if (!texture) {
+        ctx.warn(who + ": " + key + " without a valid index ignored");
+        return -1;
+    }
+    tinygltf::ExtensionMap extensions;
+    if (info.Has("extensions") && info.Get("extensions").IsObject())
+        for (const std::string& name : info.Get("extensions").Keys()) extensions[name] = info.Get("extensions").Get(name);
+    const int t = srgb ? textures.baseColorTexture(*texture, who, extensions)
+                       : textures.linearTexture(*texture, who, extensions);
+    if (t >= 0) useTexCoord(ctx, material, indexMember(&info, "texCoord").value_or(0), key, who);
+    return t;
 }
 
 Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
@@ -189,6 +206,14 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     out.roughness = std::clamp(roughness, 0.0f, 1.0f);
     convertGlass(ctx, m, who, &out);
     convertDielectric(ctx, m, who, &out);
+    const tinygltf::Value* transmission = findExtension(m.extensions, "KHR_materials_transmission");
+    if (out.transmission > 0.0f)
+        out.transmissionTexture = extensionTexture(ctx, textures, index, transmission, "transmissionTexture", false, who);
+    const tinygltf::Value* specular = findExtension(m.extensions, "KHR_materials_specular");
+    if (out.specular > 0.0f) {
+        out.specularTexture = extensionTexture(ctx, textures, index, specular, "specularTexture", false, who);
+        out.specularColorTexture = extensionTexture(ctx, textures, index, specular, "specularColorTexture", true, who);
+    }
 
     const tinygltf::Value* strength =
         findExtension(m.extensions, "KHR_materials_emissive_strength");

@@ -56,6 +56,12 @@ struct Material {
     glm::vec3 emission{0.0f};    // radiance W/(m^2 sr): emissiveFactor x emissive_strength
     // glTF emissiveTexture (sRGB decoded), multiplying emission; -1 for none.
     int emissiveTexture = -1;
+    // KHR_materials_transmission's transmissionTexture (linear, R scales transmission) and
+    // KHR_materials_specular's specularTexture (linear, A scales specular) and
+    // specularColorTexture (sRGB decoded, RGB scales specularColor); -1 for none.
+    int transmissionTexture = -1;
+    int specularTexture = -1;
+    int specularColorTexture = -1;
 
     bool alphaTested() const { return alphaMode != AlphaMode::kOpaque; }
     bool isEmissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }

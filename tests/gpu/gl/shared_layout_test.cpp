@@ -53,6 +53,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     auto mat = readBack<GpuMaterial>(out[3]);
     expectSeq(mat.baseColor, 0); expectSeq(mat.emission, 4); expectSeq(mat.lobes, 8);
     expectSeq(mat.meta, 12u); expectSeq(mat.layer, 16); expectSeq(mat.volume, 20);
+    expectSeq(mat.textures, 24u);
     auto light = readBack<GpuLight>(out[4]);
     expectSeq(light.position, 0); expectSeq(light.direction, 4); expectSeq(light.radiance, 8);
     expectSeq(light.params, 12); expectSeq(light.meta, 16u);

@@ -267,7 +267,70 @@ Scene alphaPanelOverFloor(Material::AlphaMode mode, std::vector<float> alphas, f
     return scene;
 }
 
+// A 2 x 2 m card at y = 1 over the white floor under a point light at y = 2, seen from
+// above (camera at y = 3): `card`'s textures, if any, are one-texel (uniform) ones made
+// from `texels` (linear rgba), in the order of its texture indices.
+Scene texturedCardOverFloor(Material card, std::vector<glm::vec4> texels) {
+    test::SceneBuilder b;
+    b.quad({-10, 0, 10}, {10, 0, 10}, {10, 0, -10}, {-10, 0, -10}, b.material(test::diffuse(0.8f)));
+    b.quad({-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1}, b.material(card));
+    PunctualLight bulb;
+    bulb.position = glm::vec3(0.3f, 2, 0.2f);
+    bulb.intensity = glm::vec3(1.0f);
+    b.light(bulb);
+    b.camera({0, kCameraHeight, 0}, {0, 0, 0}, {0, 0, -1}, kPlaneFov);
+    Scene scene = b.build();
+    for (size_t v = 6; v < 12; ++v) scene.uvs[v] = 0.5f * (glm::vec2(scene.positions[v].x, scene.positions[v].z) + 1.0f);
+    for (glm::vec4 t : texels) {
+        Texture tex;
+        tex.width = tex.height = 1;
+        tex.rgba = {t.x, t.y, t.z, t.w};
+        tex.nearest = true;
+        scene.textures.push_back(tex);
+    }
+    return scene;
+}
+
 }  // namespace
+
+// KHR_materials_transmission's transmissionTexture (R) and KHR_materials_specular's
+// specularTexture (A) and specularColorTexture (RGB) scale their factors at the hit: a
+// uniform texture renders what the product factor renders, to the last random number,
+// camera and shadow rays and photons alike.
+TEST(TextureRender, TransmissionAndSpecularTexturesScaleTheirFactors) {
+    RenderSettings s = planeSettings();
+    s.width = s.height = 32;
+    s.photons = 20000;
+    auto expectSame = [](const Image& got, const Image& want, const char* what) {
+        double worst = 0;
+        for (size_t i = 0; i < want.rgb.size(); ++i)
+            worst = std::max(worst, std::abs(double(got.rgb[i]) - want.rgb[i]) / std::max(1e-6, double(want.rgb[i])));
+        EXPECT_LT(worst, 1e-4) << what;
+    };
+    Material glass = test::diffuse(0.9f);
+    glass.transmission = 0.5f;  // thin wall: half the events pass, half reflect diffusely
+    const Image factor = test::renderImage(texturedCardOverFloor(glass, {}), s);
+    glass.transmission = 1.0f;
+    glass.transmissionTexture = 0;
+    const Image textured = test::renderImage(texturedCardOverFloor(glass, {{0.5f, 0.9f, 0.1f, 0.3f}}), s);
+    expectSame(textured, factor, "transmissionTexture R 0.5 x factor 1 = factor 0.5");
+    glass.transmissionTexture = -1;
+    const Image clear = test::renderImage(texturedCardOverFloor(glass, {}), s);
+    EXPECT_GT(std::abs(meanOf(clear) - meanOf(factor)), 0.01 * meanOf(factor)) << "the factor shows";
+
+    Material plastic = test::diffuse(0.5f);
+    plastic.roughness = 0.4f;
+    plastic.specular = 0.5f;
+    plastic.specularColor = glm::vec3(0.5f, 0.25f, 1.0f);
+    const Image layer = test::renderImage(texturedCardOverFloor(plastic, {}), s);
+    plastic.specular = 1.0f;
+    plastic.specularColor = glm::vec3(1.0f);
+    plastic.specularTexture = 0;
+    plastic.specularColorTexture = 1;
+    const Image texturedLayer =
+        test::renderImage(texturedCardOverFloor(plastic, {{0.2f, 0.3f, 0.4f, 0.5f}, {0.5f, 0.25f, 1.0f, 1.0f}}), s);
+    expectSame(texturedLayer, layer, "specular A 0.5 and specularColor (0.5, 0.25, 1) textures = those factors");
+}
 
 // An alpha-tested emitter emits where it exists: light samples and photons on a MASK
 // cut-out carry nothing, on BLEND alpha of the emission. So the floor under a panel

@@ -187,6 +187,42 @@ TEST(GltfLoader, ReadsEmissiveTexturesAsSrgb) {
     EXPECT_FALSE(hasWarning(scene, "emissiveTexture"));
 }
 
+// The textures inside KHR_materials_transmission and KHR_materials_specular: the
+// transmission and specular ones linear, specularColor sRGB, each with its transform.
+TEST(GltfLoader, ReadsTransmissionAndSpecularTextures) {
+    GltfBuilder b;
+    const auto png = test::pngRgb(1, 1, {{128, 64, 32}});
+    b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(png)}}};
+    b.doc()["textures"] = {{{"source", 0}}};
+    const int m = b.addMaterial(
+        {{"name", "frosted"},
+         {"pbrMetallicRoughness", pbr(0, 0.5)},
+         {"extensions",
+          {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}, {"transmissionTexture", {{"index", 0}}}}},
+           {"KHR_materials_specular",
+            {{"specularTexture", {{"index", 0}}},
+             {"specularColorTexture",
+              {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {2, 2}}}}}}}}}}}}});
+    b.doc()["extensionsUsed"] = {"KHR_materials_transmission", "KHR_materials_specular", "KHR_texture_transform"};
+    b.addTriangles(unitTriangle(), m);
+    Scene scene = loadText(b.gltfEmbedded());
+    const Material& frosted = scene.materials[size_t(m)];
+    ASSERT_GE(frosted.transmissionTexture, 0);
+    ASSERT_GE(frosted.specularTexture, 0);
+    ASSERT_GE(frosted.specularColorTexture, 0);
+    EXPECT_NEAR(scene.textures[size_t(frosted.transmissionTexture)].rgba[0], 128.0f / 255.0f, 1e-6f);  // linear
+    EXPECT_EQ(frosted.specularTexture, frosted.transmissionTexture);  // the same linear image, converted once
+    EXPECT_NEAR(scene.textures[size_t(frosted.specularColorTexture)].rgba[0], 0.2158605f, 1e-6f);  // sRGB
+    const glm::mat3& uv = scene.textures[size_t(frosted.specularColorTexture)].uvTransform;
+    EXPECT_EQ(uv * glm::vec3(0.25f, 0.5f, 1.0f), glm::vec3(0.5f, 1.0f, 1.0f));
+    EXPECT_FALSE(hasWarning(scene, "ignored")) << scene.warnings.front();
+    // Without a transmission or specular factor there is nothing for them to scale.
+    Scene none = withMaterial({{"pbrMetallicRoughness", pbr(0, 0.5)},
+                               {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.0},
+                                                                           {"specularTexture", {{"index", 7}}}}}}}});
+    EXPECT_EQ(none.materials[1].specularTexture, -1);
+}
+
 TEST(GltfLoader, ReadsAlphaModeCutoffAndAlpha) {
     Scene masked = withMaterial({{"name", "leaf"},
                                  {"alphaMode", "MASK"},
