@@ -32,20 +32,16 @@ import bpy
 import numpy as np
 
 
-def material(name, color, metallic=0.0, roughness=0.5, transmission=0.0, ior=1.5,
-             emission=None, strength=0.0):
-    m = bpy.data.materials.new(name)
-    m.use_nodes = True
-    bsdf = m.node_tree.nodes["Principled BSDF"]
-    bsdf.distribution = "GGX"  # single scattering, as photonfarm
-    bsdf.inputs["Base Color"].default_value = (*color, 1.0)
-    bsdf.inputs["Metallic"].default_value = metallic
-    bsdf.inputs["Roughness"].default_value = roughness
-    bsdf.inputs["Transmission Weight"].default_value = transmission
-    bsdf.inputs["IOR"].default_value = ior
-    if emission is not None:
-        bsdf.inputs["Emission Color"].default_value = (*emission, 1.0)
-        bsdf.inputs["Emission Strength"].default_value = strength
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "blender"))
+import test_scene  # noqa: E402  (the add-on test's Principled BSDF helper)
+
+
+def material(*args, **kwargs):
+    """A Principled BSDF material (tests/blender/test_scene.py) with single-scattering
+    GGX, as photonfarm models it."""
+    m = test_scene.material(*args, **kwargs)
+    m.node_tree.nodes["Principled BSDF"].distribution = "GGX"
     return m
 
 

@@ -217,14 +217,14 @@ double worstRatio(const Image& img, const Image& reference, int side) {
     return worst;
 }
 
-// Emissive textures: a 1 m square emitter (emissiveFactor 2) facing down at y = 1 over
-// a white floor; its texture along u = x + 1/2 is `texels` (linear, NEAREST).
-Scene panelOverFloor(std::vector<float> texels, glm::vec3 eye, glm::vec3 target) {
+// A 1 m square emitter (emissiveFactor 2) facing down at y = 1 over a white floor: its
+// texture along u = x + 1/2 is `texels` (linear rgba, NEAREST) when given, used as
+// `panel` says (emissiveTexture, or baseColorTexture for its alpha).
+Scene panelOverFloor(Material panel, std::vector<glm::vec4> texels, glm::vec3 eye, glm::vec3 target) {
     test::SceneBuilder b;
     b.quad({-10, 0, 10}, {10, 0, 10}, {10, 0, -10}, {-10, 0, -10}, b.material(test::diffuse(0.8f)));
-    Material panel = test::diffuse(0.0f);
+    panel.baseColor = glm::vec3(0.0f);
     panel.emission = glm::vec3(2.0f);
-    if (!texels.empty()) panel.emissiveTexture = 0;
     b.quad({-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}, b.material(panel));
     b.camera(eye, target, {0, 0, -1}, kPlaneFov);
     Scene scene = b.build();
@@ -233,7 +233,7 @@ Scene panelOverFloor(std::vector<float> texels, glm::vec3 eye, glm::vec3 target)
         Texture t;
         t.width = int(texels.size());
         t.height = 1;
-        for (float c : texels) t.rgba.insert(t.rgba.end(), {c, c, c, 1.0f});
+        for (glm::vec4 c : texels) t.rgba.insert(t.rgba.end(), {c.x, c.y, c.z, c.w});
         t.nearest = true;
         t.wrapS = t.wrapT = Texture::Wrap::kClamp;
         scene.textures.push_back(t);
@@ -241,30 +241,26 @@ Scene panelOverFloor(std::vector<float> texels, glm::vec3 eye, glm::vec3 target)
     return scene;
 }
 
-// The same panel with an alpha-tested baseColor texture instead of an emissive one:
-// its alpha along u is `alphas` (NEAREST), times baseColorFactor.a = `alpha`.
+// The emissive panel, its emissive texture of grey `texels` (none when empty).
+Scene emissivePanelOverFloor(std::vector<float> texels, glm::vec3 eye, glm::vec3 target) {
+    Material panel;
+    std::vector<glm::vec4> rgba;
+    for (float c : texels) rgba.emplace_back(c, c, c, 1.0f);
+    if (!rgba.empty()) panel.emissiveTexture = 0;
+    return panelOverFloor(panel, rgba, eye, target);
+}
+
+// The panel alpha-tested (`mode`, cutoff 0.5), its alpha `alphas` along u times `alpha`.
 Scene alphaPanelOverFloor(Material::AlphaMode mode, std::vector<float> alphas, float alpha, glm::vec3 eye,
                           glm::vec3 target) {
-    test::SceneBuilder b;
-    b.quad({-10, 0, 10}, {10, 0, 10}, {10, 0, -10}, {-10, 0, -10}, b.material(test::diffuse(0.8f)));
-    Material panel = test::diffuse(0.0f);
-    panel.emission = glm::vec3(2.0f);
+    Material panel;
     panel.alphaMode = mode;
     panel.alpha = alpha;
     panel.alphaCutoff = 0.5f;
     panel.baseColorTexture = 0;
-    b.quad({-0.5f, 1, -0.5f}, {0.5f, 1, -0.5f}, {0.5f, 1, 0.5f}, {-0.5f, 1, 0.5f}, b.material(panel));
-    b.camera(eye, target, {0, 0, -1}, kPlaneFov);
-    Scene scene = b.build();
-    for (size_t v = 6; v < 12; ++v) scene.uvs[v] = glm::vec2(scene.positions[v].x + 0.5f, 0.5f);
-    Texture t;
-    t.width = int(alphas.size());
-    t.height = 1;
-    for (float a : alphas) t.rgba.insert(t.rgba.end(), {0.0f, 0.0f, 0.0f, a});
-    t.nearest = true;
-    t.wrapS = t.wrapT = Texture::Wrap::kClamp;
-    scene.textures.push_back(t);
-    return scene;
+    std::vector<glm::vec4> rgba;
+    for (float a : alphas) rgba.emplace_back(0.0f, 0.0f, 0.0f, a);
+    return panelOverFloor(panel, rgba, eye, target);
 }
 
 // A 2 x 2 m card at y = 1 over the white floor under a point light at y = 2, seen from
@@ -351,12 +347,12 @@ TEST(AlphaRender, AnEmitterEmitsOnlyWhereItExists) {
         EXPECT_GT(sum, 0.0) << what;
         EXPECT_LT(worst, 2e-3) << what;
     };
-    const Image plain = test::renderImage(panelOverFloor({}, eye, down), s);
-    const Image halfTexel = test::renderImage(panelOverFloor({0.0f, 1.0f}, eye, down), s);
+    const Image plain = test::renderImage(emissivePanelOverFloor({}, eye, down), s);
+    const Image halfTexel = test::renderImage(emissivePanelOverFloor({0.0f, 1.0f}, eye, down), s);
     const Image halfMask = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kMask, {0.0f, 1.0f}, 1.0f, eye, down), s);
     expectSame(halfMask, halfTexel, "MASK: the cut-out half emits nothing");
     EXPECT_LT(meanOf(halfMask), 0.75 * meanOf(plain)) << "the half panel is darker than the whole";
-    const Image quarterTexel = test::renderImage(panelOverFloor({0.25f}, eye, down), s);
+    const Image quarterTexel = test::renderImage(emissivePanelOverFloor({0.25f}, eye, down), s);
     const Image quarterBlend = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kBlend, {1.0f}, 0.25f, eye, down), s);
     expectSame(quarterBlend, quarterTexel, "BLEND alpha 0.25 emits a quarter");
 }
@@ -369,15 +365,15 @@ TEST(EmissiveTextureRender, TheTexelScalesEveryPathFromTheEmitter) {
     s.width = s.height = 24;
     s.photons = 20000;
     const glm::vec3 eye(0, 0.5f, 0), down(0, 0, 0);
-    const Image plain = test::renderImage(panelOverFloor({}, eye, down), s);
-    const Image quarter = test::renderImage(panelOverFloor({0.25f}, eye, down), s);
+    const Image plain = test::renderImage(emissivePanelOverFloor({}, eye, down), s);
+    const Image quarter = test::renderImage(emissivePanelOverFloor({0.25f}, eye, down), s);
     double worst = 0;
     for (size_t i = 0; i < plain.rgb.size(); ++i)
         worst = std::max(worst, std::abs(double(quarter.rgb[i]) / plain.rgb[i] - 0.25));
     EXPECT_LT(worst, 1e-3);
     // Seen directly (looking up from below): 2 x 0.25 where u < 1/2 (x < 0, the
     // image's right: the camera looks up with -z up the image), 2 x 1 where u > 1/2.
-    const Image seen = test::renderImage(panelOverFloor({0.25f, 1.0f}, eye, glm::vec3(0, 1, 0)), planeSettings());
+    const Image seen = test::renderImage(emissivePanelOverFloor({0.25f, 1.0f}, eye, glm::vec3(0, 1, 0)), planeSettings());
     for (int x = 0; x < seen.width; ++x) {
         const float ndc = (x + 0.5f) / seen.width * 2 - 1;
         if (std::abs(ndc) < 2.0f / seen.width) continue;
