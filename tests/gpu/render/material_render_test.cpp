@@ -263,6 +263,17 @@ Scene alphaPanelOverFloor(Material::AlphaMode mode, std::vector<float> alphas, f
     return panelOverFloor(panel, rgba, eye, target);
 }
 
+// Every pixel of `got` within `tolerance` (relative) of `want`, and not all black.
+void expectSameImage(const Image& got, const Image& want, double tolerance, const char* what) {
+    double worst = 0, sum = 0;
+    for (size_t i = 0; i < want.rgb.size(); ++i) {
+        worst = std::max(worst, std::abs(double(got.rgb[i]) - want.rgb[i]) / std::max(1e-6, double(want.rgb[i])));
+        sum += got.rgb[i];
+    }
+    EXPECT_GT(sum, 0.0) << what;
+    EXPECT_LT(worst, tolerance) << what;
+}
+
 // A 2 x 2 m card at y = 1 over the white floor under a point light at y = 2, seen from
 // above (camera at y = 3): `card`'s textures, if any, are one-texel (uniform) ones made
 // from `texels` (linear rgba), in the order of its texture indices.
@@ -297,19 +308,13 @@ TEST(TextureRender, TransmissionAndSpecularTexturesScaleTheirFactors) {
     RenderSettings s = planeSettings();
     s.width = s.height = 32;
     s.photons = 20000;
-    auto expectSame = [](const Image& got, const Image& want, const char* what) {
-        double worst = 0;
-        for (size_t i = 0; i < want.rgb.size(); ++i)
-            worst = std::max(worst, std::abs(double(got.rgb[i]) - want.rgb[i]) / std::max(1e-6, double(want.rgb[i])));
-        EXPECT_LT(worst, 1e-4) << what;
-    };
     Material glass = test::diffuse(0.9f);
     glass.transmission = 0.5f;  // thin wall: half the events pass, half reflect diffusely
     const Image factor = test::renderImage(texturedCardOverFloor(glass, {}), s);
     glass.transmission = 1.0f;
     glass.transmissionTexture = 0;
     const Image textured = test::renderImage(texturedCardOverFloor(glass, {{0.5f, 0.9f, 0.1f, 0.3f}}), s);
-    expectSame(textured, factor, "transmissionTexture R 0.5 x factor 1 = factor 0.5");
+    expectSameImage(textured, factor, 1e-4, "transmissionTexture R 0.5 x factor 1 = factor 0.5");
     glass.transmissionTexture = -1;
     const Image clear = test::renderImage(texturedCardOverFloor(glass, {}), s);
     EXPECT_GT(std::abs(meanOf(clear) - meanOf(factor)), 0.01 * meanOf(factor)) << "the factor shows";
@@ -325,7 +330,7 @@ TEST(TextureRender, TransmissionAndSpecularTexturesScaleTheirFactors) {
     plastic.specularColorTexture = 1;
     const Image texturedLayer =
         test::renderImage(texturedCardOverFloor(plastic, {{0.2f, 0.3f, 0.4f, 0.5f}, {0.5f, 0.25f, 1.0f, 1.0f}}), s);
-    expectSame(texturedLayer, layer, "specular A 0.5 and specularColor (0.5, 0.25, 1) textures = those factors");
+    expectSameImage(texturedLayer, layer, 1e-4, "specular A 0.5 and specularColor (0.5, 0.25, 1) textures = those factors");
 }
 
 // An alpha-tested emitter emits where it exists: light samples and photons on a MASK
@@ -338,23 +343,14 @@ TEST(AlphaRender, AnEmitterEmitsOnlyWhereItExists) {
     s.width = s.height = 24;
     s.photons = 20000;
     const glm::vec3 eye(0, 0.5f, 0), down(0, 0, 0);
-    auto expectSame = [](const Image& got, const Image& want, const char* what) {
-        double worst = 0, sum = 0;
-        for (size_t i = 0; i < want.rgb.size(); ++i) {
-            worst = std::max(worst, std::abs(double(got.rgb[i]) - want.rgb[i]) / want.rgb[i]);
-            sum += got.rgb[i];
-        }
-        EXPECT_GT(sum, 0.0) << what;
-        EXPECT_LT(worst, 2e-3) << what;
-    };
     const Image plain = test::renderImage(emissivePanelOverFloor({}, eye, down), s);
     const Image halfTexel = test::renderImage(emissivePanelOverFloor({0.0f, 1.0f}, eye, down), s);
     const Image halfMask = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kMask, {0.0f, 1.0f}, 1.0f, eye, down), s);
-    expectSame(halfMask, halfTexel, "MASK: the cut-out half emits nothing");
+    expectSameImage(halfMask, halfTexel, 2e-3, "MASK: the cut-out half emits nothing");
     EXPECT_LT(meanOf(halfMask), 0.75 * meanOf(plain)) << "the half panel is darker than the whole";
     const Image quarterTexel = test::renderImage(emissivePanelOverFloor({0.25f}, eye, down), s);
     const Image quarterBlend = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kBlend, {1.0f}, 0.25f, eye, down), s);
-    expectSame(quarterBlend, quarterTexel, "BLEND alpha 0.25 emits a quarter");
+    expectSameImage(quarterBlend, quarterTexel, 2e-3, "BLEND alpha 0.25 emits a quarter");
 }
 
 // The texel scales what the camera sees of the emitter, what light sampling brings
