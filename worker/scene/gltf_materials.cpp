@@ -161,7 +161,7 @@ int extensionTexture(Context& ctx, TextureConverter& textures, int material, con
         for (const std::string& name : info.Get("extensions").Keys()) extensions[name] = info.Get("extensions").Get(name);
     const int t = srgb ? textures.baseColorTexture(*texture, who, extensions)
                        : textures.linearTexture(*texture, who, extensions);
-    if (t >= 0) useTexCoord(ctx, material, indexMember(&info, "texCoord").value_or(0), key, who);
+    if (t >= 0) useTexCoord(ctx, material, texCoordOf(extensions, indexMember(&info, "texCoord").value_or(0)), key, who);
     return t;
 }
 
@@ -185,20 +185,21 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
             textures.baseColorTexture(pbr.baseColorTexture.index, who, pbr.baseColorTexture.extensions);
         if (out.baseColorTexture >= 0)
             ctx.baseColorTexCoord[size_t(index)] =
-                std::max(0, pbr.baseColorTexture.texCoord);
+                texCoordOf(pbr.baseColorTexture.extensions, pbr.baseColorTexture.texCoord);
     }
     if (pbr.metallicRoughnessTexture.index >= 0) {
         const tinygltf::TextureInfo& t = pbr.metallicRoughnessTexture;
         out.metallicRoughnessTexture = textures.linearTexture(t.index, who, t.extensions);
         // One uv set a material (the mesh carries one): baseColor's when both have one.
         if (out.metallicRoughnessTexture >= 0)
-            useTexCoord(ctx, index, t.texCoord, "metallicRoughnessTexture", who);
+            useTexCoord(ctx, index, texCoordOf(t.extensions, t.texCoord), "metallicRoughnessTexture", who);
     }
     if (m.normalTexture.index >= 0) {
         const tinygltf::NormalTextureInfo& t = m.normalTexture;
         out.normalTexture = textures.linearTexture(t.index, who, t.extensions);
         out.normalScale = checkedFactor(t.scale, "normalTexture scale", who);
-        if (out.normalTexture >= 0) useTexCoord(ctx, index, t.texCoord, "normalTexture", who);
+        if (out.normalTexture >= 0)
+            useTexCoord(ctx, index, texCoordOf(t.extensions, t.texCoord), "normalTexture", who);
     }
     const float metallicFactor = checkedFactor(pbr.metallicFactor, "metallicFactor", who);
     const float roughness = checkedFactor(pbr.roughnessFactor, "roughnessFactor", who);
@@ -227,7 +228,8 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     if (m.emissiveTexture.index >= 0 && out.isEmissive()) {
         const tinygltf::TextureInfo& t = m.emissiveTexture;
         out.emissiveTexture = textures.baseColorTexture(t.index, who, t.extensions);  // sRGB, as baseColor
-        if (out.emissiveTexture >= 0) useTexCoord(ctx, index, t.texCoord, "emissiveTexture", who);
+        if (out.emissiveTexture >= 0)
+            useTexCoord(ctx, index, texCoordOf(t.extensions, t.texCoord), "emissiveTexture", who);
     }
 
     warnUnmodelledSurface(ctx, who, out);

@@ -1,6 +1,7 @@
 #include "scene/gltf_textures.h"
 
 #include <algorithm>
+#include <optional>
 #include <array>
 #include <cmath>
 
@@ -69,8 +70,8 @@ float srgbToLinear(float c) {
 }
 
 // KHR_texture_transform as a matrix: translation * rotation * scale (the extension's
-// own GLSL); texCoord overrides are not read (a material has one uv set).
-static glm::mat3 uvTransformOf(Context& ctx, const tinygltf::ExtensionMap& info, const std::string& user) {
+// own GLSL); its texCoord override is texCoordOf()'s.
+static glm::mat3 uvTransformOf(const tinygltf::ExtensionMap& info, const std::string& user) {
     const tinygltf::Value* t = findExtension(info, "KHR_texture_transform");
     if (!t) return glm::mat3(1.0f);
     auto pair = [&](const char* key, glm::vec2 fallback) {
@@ -83,13 +84,16 @@ static glm::mat3 uvTransformOf(Context& ctx, const tinygltf::ExtensionMap& info,
     const glm::vec2 offset = pair("offset", glm::vec2(0.0f)), scale = pair("scale", glm::vec2(1.0f));
     const float rotation = float(numberOr(t, "rotation", 0.0));
     if (!std::isfinite(rotation)) fail(user + ": KHR_texture_transform rotation is not finite");
-    if (hasMember(t, "texCoord"))
-        ctx.warn(user + ": KHR_texture_transform texCoord ignored (the material's uv set is used)");
     const float c = std::cos(rotation), s = std::sin(rotation);
     const glm::mat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
     const glm::mat3 rotate(c, s, 0, -s, c, 0, 0, 0, 1);
     const glm::mat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
     return translation * rotate * scaling;
+}
+
+int texCoordOf(const tinygltf::ExtensionMap& info, int texCoord) {
+    const std::optional<int> override = indexMember(findExtension(info, "KHR_texture_transform"), "texCoord");
+    return std::max(0, override.value_or(texCoord));
 }
 
 int TextureConverter::convert(int textureIndex, const std::string& user, bool srgb,
@@ -116,7 +120,7 @@ int TextureConverter::convert(int textureIndex, const std::string& user, bool sr
              std::to_string(texture.sampler) + ", out of range (the file has " +
              std::to_string(model.samplers.size()) + " samplers)");
     }
-    const glm::mat3 uvTransform = uvTransformOf(m_ctx, info, user);
+    const glm::mat3 uvTransform = uvTransformOf(info, user);
     const bool transformed = uvTransform != glm::mat3(1.0f);
     const auto key = std::make_tuple(texture.source, texture.sampler, srgb);
     if (auto it = m_converted.find(key); !transformed && it != m_converted.end()) return it->second;

@@ -38,6 +38,10 @@ private:
     std::map<std::tuple<int, int, bool>, int> m_converted;  // (image, sampler, sRGB) -> Scene index
 };
 
+// The uv set a textureInfo reads: KHR_texture_transform's texCoord when it has one
+// (the extension overrides), else the textureInfo's `texCoord` (negative: 0).
+int texCoordOf(const tinygltf::ExtensionMap& info, int texCoord);
+
 // sRGB transfer function to linear (IEC 61966-2-1).
 float srgbToLinear(float encoded);
 

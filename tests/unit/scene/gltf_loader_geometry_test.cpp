@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "gltf_test_builder.h"
 
@@ -214,7 +215,9 @@ TEST(GltfLoader, EnforcesTheTriangleLimit) {
     EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded(), options), "more than 4 triangles");
 }
 
-TEST(GltfLoader, ReadsNormalizedTexCoordsOfTheMaterialsSet) {
+// The material's set is TEXCOORD_1: named by the textureInfo's texCoord, or by
+// KHR_texture_transform's texCoord, which overrides it.
+void readsNormalizedTexCoordsOfSetOne(const nlohmann::json& baseColorTexture) {
     GltfBuilder b;
     const auto png = test::pngRgb(1, 1, {{255, 255, 255}});
     b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(png)}}};
@@ -222,7 +225,7 @@ TEST(GltfLoader, ReadsNormalizedTexCoordsOfTheMaterialsSet) {
     const int material =
         b.addMaterial({{"pbrMetallicRoughness",
                         {{"metallicFactor", 0},
-                         {"baseColorTexture", {{"index", 0}, {"texCoord", 1}}}}}});
+                         {"baseColorTexture", baseColorTexture}}}});
     // TEXCOORD_1 as normalized unsigned bytes: 0, 255, 51 -> 0, 1, 0.2.
     const std::vector<uint8_t> bytes = {0, 0, 255, 0, 51, 255, 0, 0};
     b.bin().insert(b.bin().end(), 0);  // misalign on purpose, then pad back
@@ -247,6 +250,13 @@ TEST(GltfLoader, ReadsNormalizedTexCoordsOfTheMaterialsSet) {
     EXPECT_EQ(scene.uvs[1], glm::vec2(1, 0));
     EXPECT_NEAR(scene.uvs[2].x, 0.2f, 1e-6);
     EXPECT_EQ(scene.uvs[2].y, 1.0f);
+    for (const std::string& w : scene.warnings) EXPECT_EQ(w.find("texCoord"), std::string::npos) << w;
+}
+
+TEST(GltfLoader, ReadsNormalizedTexCoordsOfTheMaterialsSet) {
+    readsNormalizedTexCoordsOfSetOne({{"index", 0}, {"texCoord", 1}});
+    readsNormalizedTexCoordsOfSetOne(
+        {{"index", 0}, {"texCoord", 0}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 1}}}}}});
 }
 
 }  // namespace
