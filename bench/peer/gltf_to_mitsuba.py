@@ -224,7 +224,8 @@ def _bsdf(m, warnings, texture_filter=None, native=False):
         opaque = _gltf_brdf(m, warnings, native, texture=m.texture is not None)
         p_glass = (1.0 - m.metallic) * m.transmission
         if m.transmission > 0.0 and m.thin:
-            warnings.append(f"material '{m.name}': rough thin-walled transmission converted as smooth (as photonfarm)")
+            warnings.append(f"material '{m.name}': rough thin-walled transmission converted as smooth "
+                            "(Mitsuba has no rough thin wall; photonfarm's is rough)")
         if p_glass >= 1.0:
             return glass
         if p_glass > 0.0:

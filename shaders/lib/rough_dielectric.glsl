@@ -100,4 +100,54 @@ RoughDielectricSample roughDielectricSample(vec3 wo, float eta, float alpha, vec
     return s;
 }
 
+// The thin wall's f and the density of roughThinWallSample's wi: the reflection's, on
+// the far side at the mirrored direction, weighted by F or 1 - F at the half vector.
+float roughThinWallEval(vec3 wo, vec3 wi, float eta, float alpha) {
+    vec3 r = vec3(wi.xy, abs(wi.z));
+    if (wo.z <= 0.0 || r.z <= 0.0) return 0.0;
+    vec3 h = normalize(wo + r);
+    float cosT;
+    float F = fresnelDielectric(dot(wo, h), eta, cosT);
+    return (wi.z > 0.0 ? F : 1.0 - F) * ggxD(h, alpha) * ggxG2(wo, r, alpha) / (4.0 * wo.z * r.z);
+}
+
+float roughThinWallPdf(vec3 wo, vec3 wi, float eta, float alpha) {
+    vec3 r = vec3(wi.xy, abs(wi.z));
+    if (wo.z <= 0.0 || r.z <= 0.0) return 0.0;
+    vec3 h = normalize(wo + r);
+    float cosT;
+    float F = fresnelDielectric(dot(wo, h), eta, cosT);
+    return (wi.z > 0.0 ? F : 1.0 - F) * ggxReflectionPdf(wo, r, alpha);
+}
+
+// A rough thin wall (glTF's thin-walled transmission with roughness, no volume): the
+// GGX reflection r about a visible normal h, kept with probability F(wo.h) (one
+// interface, as the smooth thin wall), else mirrored through the wall's plane, (r.x,
+// r.y, -r.z): the specification's thin BTDF is the BRDF with the far side's direction
+// flipped, so light keeps its direction on average and spreads as the reflection does
+// (a smooth wall lets it through unbent). The weight is G2(wo, r) / G1(wo) either way.
+RoughDielectricSample roughThinWallSample(vec3 wo, float eta, float alpha, vec3 u) {
+    RoughDielectricSample s;
+    s.valid = false;
+    s.reflected = false;
+    s.weight = 0.0;
+    s.pdf = 0.0;
+    s.wi = vec3(0.0, 0.0, 1.0);
+    if (wo.z <= 0.0) return s;
+    vec3 h = sampleGgxVisibleNormal(wo, alpha, u.yz);
+    float oh = dot(wo, h);
+    if (!(oh > 0.0)) return s;
+    vec3 r = 2.0 * oh * h - wo;
+    if (r.z <= 0.0) return s;
+    float cosT;
+    float F = fresnelDielectric(oh, eta, cosT);
+    s.reflected = u.x < F;
+    s.wi = s.reflected ? r : vec3(r.xy, -r.z);
+    s.pdf = ggxReflectionPdf(wo, r, alpha) * (s.reflected ? F : 1.0 - F);
+    if (!(s.pdf > 0.0)) return s;
+    s.weight = ggxG2(wo, r, alpha) / ggxG1(wo, alpha);
+    s.valid = true;
+    return s;
+}
+
 #endif

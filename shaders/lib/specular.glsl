@@ -99,13 +99,16 @@ void glassBounce(Surface s, GpuMaterial m, vec3 d, vec3 baseColor, inout Rng rng
         cosI = -dot(d, n);
     }
 #if HAS_MICROFACET
-    // Rough solid glass (Walter et al. 2007): reflection or refraction sampled by the
-    // visible microfacet normals and followed like a specular bounce (it stores no
-    // photons and does not end eye paths), with weight G2 / G1 (lib/rough_dielectric.glsl).
-    if (!thin && materialRough(m)) {
+    // Rough glass: a solid's reflection or refraction (Walter et al. 2007), or a thin
+    // wall's reflection or mirrored reflection, sampled by the visible microfacet
+    // normals and followed like a specular bounce (it stores no photons and does not
+    // end eye paths), with weight G2 / G1 (lib/rough_dielectric.glsl).
+    if (materialRough(m)) {
         ShadingFrame frame = shadingFrame(n);
-        RoughDielectricSample r = roughDielectricSample(toLocal(frame, -d), eta, m.lobes.w * m.lobes.w,
-                                                        vec3(rngNext(rng), rngNext2(rng)));
+        vec3 u = vec3(rngNext(rng), rngNext2(rng));
+        float alpha = m.lobes.w * m.lobes.w;
+        RoughDielectricSample r = thin ? roughThinWallSample(toLocal(frame, -d), eta, alpha, u)
+                                       : roughDielectricSample(toLocal(frame, -d), eta, alpha, u);
         vec3 wi = toWorld(frame, r.wi);
         float side = dot(wi, s.geometricNormal);
         b.direction = r.valid ? wi : d;

@@ -5,6 +5,7 @@
 //             (weight, pdf, reflected, 0)
 //   u_mode 1: TEST_OUT[2i] = (roughDielectricEval(wo, wi), roughDielectricPdf(wo, wi), 0, 0),
 //             wi = TEST_IN[i].xyz, TEST_OUT[2i+1] = 0
+//   u_mode 2, 3: the same for the thin wall (roughThinWallSample, roughThinWallEval / Pdf)
 #include "lib/dispatch.glsl"
 #include "lib/rng.glsl"
 #include "lib/rough_dielectric.glsl"
@@ -25,13 +26,18 @@ void main() {
     if (i >= u_count) return;
     vec3 wo = u_wo.xyz;
     Rng rng = rngCreate(u_seed, 0u, i, 7u);
-    if (u_mode == 0u) {
-        RoughDielectricSample s = roughDielectricSample(wo, u_eta, u_alpha, vec3(rngNext(rng), rngNext2(rng)));
+    if (u_mode == 0u || u_mode == 2u) {
+        vec3 u = vec3(rngNext(rng), rngNext2(rng));
+        RoughDielectricSample s = u_mode == 0u ? roughDielectricSample(wo, u_eta, u_alpha, u)
+                                               : roughThinWallSample(wo, u_eta, u_alpha, u);
         outputs[2u * i] = vec4(s.wi, s.valid ? 1.0 : 0.0);
         outputs[2u * i + 1u] = vec4(s.weight, s.pdf, s.reflected ? 1.0 : 0.0, 0.0);
     } else {
         vec3 wi = inputs[i].xyz;
-        outputs[2u * i] = vec4(roughDielectricEval(wo, wi, u_eta, u_alpha), roughDielectricPdf(wo, wi, u_eta, u_alpha), 0.0, 0.0);
+        bool thin = u_mode == 3u;
+        float f = thin ? roughThinWallEval(wo, wi, u_eta, u_alpha) : roughDielectricEval(wo, wi, u_eta, u_alpha);
+        float pdf = thin ? roughThinWallPdf(wo, wi, u_eta, u_alpha) : roughDielectricPdf(wo, wi, u_eta, u_alpha);
+        outputs[2u * i] = vec4(f, pdf, 0.0, 0.0);
         outputs[2u * i + 1u] = vec4(0.0);
     }
 }

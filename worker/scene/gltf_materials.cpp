@@ -113,10 +113,9 @@ void warnUnmodelledSurface(Context& ctx, const std::string& who, const Material&
         ctx.warn(who + ": roughness " + number(out.roughness) + " below " +
                  number(Material::kSmoothRoughness) +
                  ": its specular lobe is rendered as a perfect mirror");
-    if (out.transmission > 0.0f && out.metallic < 1.0f && out.roughness > 0 && (!out.rough() || out.thinWalled))
+    if (out.transmission > 0.0f && out.metallic < 1.0f && out.roughness > 0 && !out.rough())
         ctx.warn(who + ": rough transmission (roughness " + number(out.roughness) + ") rendered as smooth glass" +
-                 (out.rough() ? std::string(" (a thin wall: no KHR_materials_volume thickness)")
-                              : " (below " + number(Material::kSmoothRoughness) + ")"));
+                 " (below " + number(Material::kSmoothRoughness) + ")");
 }
 
 // glTF alphaMode, alphaCutoff and baseColorFactor's alpha.

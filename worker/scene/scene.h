@@ -75,7 +75,7 @@ struct Material {
     // microfacet code.
     bool hasMicrofacet() const {
         const bool dielectricLayer = metallic < 1 && transmission < 1 && specular > 0;
-        const bool roughGlass = metallic < 1 && transmission > 0 && !thinWalled && rough();
+        const bool roughGlass = metallic < 1 && transmission > 0 && rough();
         return dielectricLayer || (metallic > 0 && rough()) || roughGlass;
     }
 };

@@ -40,6 +40,7 @@ struct GlassCase {
     float eta;  // n on wo's side / n on the other
     float alpha;
     float cosO;
+    bool thin = false;  // the thin wall (roughThinWallSample) instead of the solid's interface
 };
 
 glm::vec3 outgoing(float cosO) { return {std::sqrt(std::max(0.0f, 1 - cosO * cosO)), 0.0f, cosO}; }
@@ -52,7 +53,7 @@ std::vector<glm::vec4> run(const GlassCase& c, uint32_t mode, uint32_t count, co
     out.bindStorage(BINDING_TEST_OUT);
     gl::ComputeProgram program("tests/rough_dielectric_query.comp");
     program.set("u_count", count);
-    program.set("u_mode", mode);
+    program.set("u_mode", mode + (c.thin ? 2u : 0u));
     program.set("u_seed", 3u);
     program.set("u_wo", glm::vec4(outgoing(c.cosO), 0.0f));
     program.set("u_eta", c.eta);
@@ -121,11 +122,19 @@ const GlassCase kCases[] = {
 // support (microfacets seen edge-on), narrower than the quadrature resolves: its
 // chi-square is not meaningful, its albedo is.
 const GlassCase kRoughest{"entering_rough1", 1 / 1.5f, 1.0f, 0.7f};
+// Thin walls: the reflection lobe and its mirror image below.
+const GlassCase kThinCases[] = {
+    {"thin_rough0.5", 1 / 1.5f, 0.25f, 0.6f, true},
+    {"thin_rough0.3_steep", 1 / 1.5f, 0.09f, 0.9f, true},
+    {"thin_rough0.7_grazing", 1 / 1.5f, 0.49f, 0.3f, true},
+};
 
 }  // namespace
 
 TEST(RoughDielectric, SamplesMatchThePdfOverTheSphere) {
-    for (const GlassCase& c : kCases) {
+    std::vector<GlassCase> cases(std::begin(kCases), std::end(kCases));
+    cases.insert(cases.end(), std::begin(kThinCases), std::end(kThinCases));
+    for (const GlassCase& c : cases) {
         const std::vector<glm::vec4> out = run(c, 0, kSamples);
         const Evaluated e = evaluate(c);
         std::vector<double> observed(kTheta * kPhi, 0.0), expected(kTheta * kPhi, 0.0);
@@ -162,7 +171,7 @@ TEST(RoughDielectric, SamplesMatchThePdfOverTheSphere) {
             chi2 += poolO > 20 ? 1e6 : 0;
         }
         const double p = chiSquarePValue(chi2, std::max(1, cells - 1));
-        EXPECT_GT(p, 0.01 / std::size(kCases)) << c.name << ": chi2 " << chi2 << " over " << cells << " cells";
+        EXPECT_GT(p, 0.01 / cases.size()) << c.name << ": chi2 " << chi2 << " over " << cells << " cells";
         // The pdf's mass is the share of samples accepted (the rest left on the wrong side).
         EXPECT_NEAR(integral, 1 - rejected / kSamples, 0.01) << c.name << ": the pdf integrates to " << integral
                                                             << ", " << rejected << " samples rejected";
@@ -198,6 +207,7 @@ TEST(RoughDielectric, ReflectsByTheFresnelReflectance) {
 
 TEST(RoughDielectric, AlbedoFromWeightsMatchesTheQuadratureAndStaysBelowOne) {
     std::vector<GlassCase> cases(std::begin(kCases), std::end(kCases));
+    cases.insert(cases.end(), std::begin(kThinCases), std::end(kThinCases));
     cases.push_back(kRoughest);
     for (const GlassCase& c : cases) {
         const std::vector<glm::vec4> out = run(c, 0, kSamples);
@@ -211,7 +221,9 @@ TEST(RoughDielectric, AlbedoFromWeightsMatchesTheQuadratureAndStaysBelowOne) {
         const double quadrature = evaluate(c).albedo;
         EXPECT_NEAR(mean, quadrature, 0.01 + 0.01 * quadrature) << c.name;
         EXPECT_LE(mean, 1.0) << c.name;
-        if (c.alpha < 0.2f) EXPECT_GT(mean, 0.9) << c.name << ": at roughness 0.4 single scattering loses little";
+        if (c.alpha < 0.2f) {
+            EXPECT_GT(mean, 0.9) << c.name << ": at roughness 0.4 single scattering loses little";
+        }
     }
     // Nearly smooth (roughness 0.1): nothing is lost, and the reflected share is the
     // smooth Fresnel reflectance at normal incidence ((1.5 - 1) / (1.5 + 1))^2 = 0.04.
@@ -225,6 +237,41 @@ TEST(RoughDielectric, AlbedoFromWeightsMatchesTheQuadratureAndStaysBelowOne) {
     }
     EXPECT_GT(mean / kSamples, 0.995);
     EXPECT_NEAR(reflected / kSamples, 0.04, 0.003);
+}
+
+// A rough thin wall lets light on in its direction, spread as the reflection spreads:
+// the transmitted share is 1 - F, nearly the smooth wall's at roughness 0.15, and the
+// mean transmitted direction is the incoming ray's own, d = -wo (a smooth wall does not
+// bend it); rougher, the lobe around d widens.
+TEST(RoughDielectric, ThinWallPassesLightOnUnbentAndSpreadsItByItsRoughness) {
+    const float cosO = 0.8f;
+    const glm::vec3 d = -outgoing(cosO);
+    double spread[2];
+    for (int k = 0; k < 2; ++k) {
+        const GlassCase c{k == 0 ? "thin_rough0.15" : "thin_rough0.5", 1 / 1.5f, k == 0 ? 0.0225f : 0.25f, cosO, true};
+        const std::vector<glm::vec4> out = run(c, 0, kSamples);
+        glm::dvec3 mean(0);
+        double transmitted = 0, cosSum = 0;
+        for (uint32_t i = 0; i < kSamples; ++i) {
+            if (out[2 * i].w < 0.5 || out[2 * i + 1].z > 0.5) continue;
+            const glm::vec3 wi(out[2 * i]);
+            EXPECT_LT(wi.z, 0.0f);
+            const double w = out[2 * i + 1].x;
+            mean += w * glm::dvec3(wi);
+            transmitted += w;
+            cosSum += w * glm::dot(wi, d);
+        }
+        const glm::dvec3 axis = glm::normalize(mean);
+        // Centred on d; the rougher lobe's mean leans a little, as GGX reflection's
+        // off-specular peak does.
+        EXPECT_GT(glm::dot(axis, glm::dvec3(d)), k == 0 ? 0.9995 : 0.99) << c.name;
+        spread[k] = cosSum / transmitted;
+        if (k == 0) {
+            EXPECT_NEAR(transmitted / kSamples, 1 - smoothFresnel(cosO, 1 / 1.5), 0.01) << c.name;
+        }
+    }
+    EXPECT_GT(spread[0], 0.98) << "roughness 0.15: nearly unbent";
+    EXPECT_LT(spread[1], spread[0] - 0.05) << "roughness 0.5 spreads it";
 }
 
 }  // namespace pf
