@@ -255,12 +255,13 @@ def main():
     pf_s = time.time() - t0
     if run.returncode != 0:
         sys.exit(f"photonfarm render failed ({run.returncode}):\n{run.stderr}")
-    warnings = [l for l in run.stderr.splitlines() if "warn" in l]
-    result = compare(read_exr(mine_exr), read_exr(cycles_exr))
+    warnings = [l for l in run.stderr.splitlines() if "[warn]" in l]
+    mine, cycles = read_exr(mine_exr), read_exr(cycles_exr)
+    result = compare(mine, cycles)
     result.update({"size": args.size, "passes": args.passes, "cycles_samples": args.cycles_samples,
                    "cycles_seconds": cycles_s, "photonfarm_seconds": pf_s, "photonfarm_warnings": warnings,
                    "cycles_noise_note": "Cycles' own noise is part of relMSE_4x4; see the worst blocks"})
-    side_by_side(read_exr(mine_exr), read_exr(cycles_exr), os.path.join(out, "side_by_side.png"))
+    side_by_side(mine, cycles, os.path.join(out, "side_by_side.png"))
     with open(os.path.join(out, "acceptance.json"), "w") as f:
         json.dump(result, f, indent=2)
     print(json.dumps(result, indent=2))

@@ -72,13 +72,13 @@ struct RoughDielectricSample {
     bool valid;     // false: the sample left the surface on the wrong side (weight 0)
 };
 
+// What a sampler returns before it has a direction: invalid, weight 0.
+RoughDielectricSample noRoughSample() {
+    return RoughDielectricSample(vec3(0.0, 0.0, 1.0), 0.0, 0.0, false, false);
+}
+
 RoughDielectricSample roughDielectricSample(vec3 wo, float eta, float alpha, vec3 u) {
-    RoughDielectricSample s;
-    s.valid = false;
-    s.reflected = false;
-    s.weight = 0.0;
-    s.pdf = 0.0;
-    s.wi = vec3(0.0, 0.0, 1.0);
+    RoughDielectricSample s = noRoughSample();
     if (wo.z <= 0.0) return s;
     vec3 h = sampleGgxVisibleNormal(wo, alpha, u.yz);
     float oh = dot(wo, h);
@@ -102,22 +102,27 @@ RoughDielectricSample roughDielectricSample(vec3 wo, float eta, float alpha, vec
 
 // The thin wall's f and the density of roughThinWallSample's wi: the reflection's, on
 // the far side at the mirrored direction, weighted by F or 1 - F at the half vector.
-float roughThinWallEval(vec3 wo, vec3 wi, float eta, float alpha) {
-    vec3 r = vec3(wi.xy, abs(wi.z));
+// thinWallSide gives that weight (0 where wi has no reflection pair), r and h.
+float thinWallSide(vec3 wo, vec3 wi, float eta, out vec3 r, out vec3 h) {
+    r = vec3(wi.xy, abs(wi.z));
+    h = vec3(0.0, 0.0, 1.0);
     if (wo.z <= 0.0 || r.z <= 0.0) return 0.0;
-    vec3 h = normalize(wo + r);
+    h = normalize(wo + r);
     float cosT;
     float F = fresnelDielectric(dot(wo, h), eta, cosT);
-    return (wi.z > 0.0 ? F : 1.0 - F) * ggxD(h, alpha) * ggxG2(wo, r, alpha) / (4.0 * wo.z * r.z);
+    return wi.z > 0.0 ? F : 1.0 - F;
+}
+
+float roughThinWallEval(vec3 wo, vec3 wi, float eta, float alpha) {
+    vec3 r, h;
+    float side = thinWallSide(wo, wi, eta, r, h);
+    return side > 0.0 ? side * ggxD(h, alpha) * ggxG2(wo, r, alpha) / (4.0 * wo.z * r.z) : 0.0;
 }
 
 float roughThinWallPdf(vec3 wo, vec3 wi, float eta, float alpha) {
-    vec3 r = vec3(wi.xy, abs(wi.z));
-    if (wo.z <= 0.0 || r.z <= 0.0) return 0.0;
-    vec3 h = normalize(wo + r);
-    float cosT;
-    float F = fresnelDielectric(dot(wo, h), eta, cosT);
-    return (wi.z > 0.0 ? F : 1.0 - F) * ggxReflectionPdf(wo, r, alpha);
+    vec3 r, h;
+    float side = thinWallSide(wo, wi, eta, r, h);
+    return side > 0.0 ? side * ggxReflectionPdf(wo, r, alpha) : 0.0;
 }
 
 // A rough thin wall (glTF's thin-walled transmission with roughness, no volume): the
@@ -127,12 +132,7 @@ float roughThinWallPdf(vec3 wo, vec3 wi, float eta, float alpha) {
 // flipped, so light keeps its direction on average and spreads as the reflection does
 // (a smooth wall lets it through unbent). The weight is G2(wo, r) / G1(wo) either way.
 RoughDielectricSample roughThinWallSample(vec3 wo, float eta, float alpha, vec3 u) {
-    RoughDielectricSample s;
-    s.valid = false;
-    s.reflected = false;
-    s.weight = 0.0;
-    s.pdf = 0.0;
-    s.wi = vec3(0.0, 0.0, 1.0);
+    RoughDielectricSample s = noRoughSample();
     if (wo.z <= 0.0) return s;
     vec3 h = sampleGgxVisibleNormal(wo, alpha, u.yz);
     float oh = dot(wo, h);

@@ -29,7 +29,6 @@ import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 import local_service  # noqa: E402
-from local_service import start, stop  # noqa: E402
 
 CLIENT, WORKER = "blender-client", "blender-worker"
 SOURCE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -400,19 +399,9 @@ def check_token_not_saved(blender, work):
 
 def main():
     server_bin, photonfarm_bin, zip_path, work = sys.argv[1:5]
-    os.makedirs(work, exist_ok=True)
-    port_file = os.path.join(work, "port")
-    server = start([server_bin, "--data", os.path.join(work, "data"), "--port", "0", "--port-file", port_file,
-                    "--client-token", CLIENT, "--worker-token", WORKER, "--lease-seconds", "30"],
-                   os.path.join(work, "server.log"))
-    worker = None
-    try:
-        wait_for("the server's port", lambda: os.path.exists(port_file) and open(port_file).read().strip(), 30)
-        url = "http://127.0.0.1:" + open(port_file).read().strip()
-        worker = start([photonfarm_bin, "worker", "--server", url, "--token", WORKER, "--name", "blender-worker",
-                        "--cache-dir", os.path.join(work, "cache"), "--poll-seconds", "1",
-                        "--tile-size", "24"],  # 3 x 2 tiles of 64 x 48, the last column cut
-                       os.path.join(work, "worker.log"))
+    # 3 x 2 tiles of 64 x 48, the last column cut
+    with local_service.running_service(server_bin, photonfarm_bin, work, CLIENT, WORKER, "blender-worker",
+                                       worker_args=("--tile-size", "24")) as (url, worker):
         sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
         import test_scene
         scene = test_scene.build()
@@ -428,14 +417,6 @@ def main():
         check_warnings(blender)
         check_token_not_saved(blender, work)
         print("PASS")
-    except BaseException:
-        local_service.print_log_tails(work)
-        raise
-    finally:
-        if worker:
-            stop(worker)
-        stop(server)
-
 
 if __name__ == "__main__":
     # bpy's module build can crash in its own teardown after the glTF exporter ran (seen

@@ -18,4 +18,11 @@ inline Image renderImage(const Scene& scene, const RenderSettings& settings, Ren
     return r.image();
 }
 
+// The mean of every channel of every pixel.
+inline double meanOf(const Image& img) {
+    double s = 0;
+    for (float v : img.rgb) s += v;
+    return img.rgb.empty() ? 0.0 : s / img.rgb.size();
+}
+
 }  // namespace pf::test

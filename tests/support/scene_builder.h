@@ -27,6 +27,19 @@ public:
         triangle(a, c, d, material);
         return *this;
     }
+    // The six faces of the axis-aligned box [lo, hi], facing in (a closed room) or out
+    // (a solid).
+    enum class Facing { kInward, kOutward };
+    SceneBuilder& box(glm::vec3 lo, glm::vec3 hi, uint32_t material, Facing facing) {
+        const glm::vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                                {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+        const int faces[6][4] = {{0, 1, 2, 3}, {5, 4, 7, 6}, {4, 0, 3, 7}, {1, 5, 6, 2}, {4, 5, 1, 0}, {3, 2, 6, 7}};
+        for (const auto& f : faces) {
+            if (facing == Facing::kInward) quad(c[f[0]], c[f[1]], c[f[2]], c[f[3]], material);
+            else quad(c[f[0]], c[f[3]], c[f[2]], c[f[1]], material);
+        }
+        return *this;
+    }
     SceneBuilder& triangle(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t material) {
         const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
         for (glm::vec3 p : {a, b, c}) {

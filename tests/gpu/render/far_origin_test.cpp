@@ -25,12 +25,6 @@ RenderSettings small() {
     return s;
 }
 
-double mean(const Image& img) {
-    double s = 0;
-    for (float v : img.rgb) s += v;
-    return s / double(img.rgb.size());
-}
-
 // bench/error_metrics.h's relMSE: mean((x - ref)^2 / (ref^2 + 0.01)).
 double relMse(const Image& x, const Image& ref) {
     double sum = 0;
@@ -46,13 +40,13 @@ double relMse(const Image& x, const Image& ref) {
 TEST(FarOrigin, TranslatedCornellBoxRendersAsTheUntranslated) {
     const RenderSettings s = small();
     const Image base = test::renderImage(loadScene(test::scenePath("cornell_box.gltf"), loadOptionsFor(s)), s);
-    ASSERT_GT(mean(base), 0.0);
+    ASSERT_GT(test::meanOf(base), 0.0);
     for (const char* t : {"1e3", "1e5", "1e7"}) {
         SCOPED_TRACE(t);
         const Scene far = loadScene(test::scenePath(std::string("cornell_box_at_") + t + ".gltf"), loadOptionsFor(s));
         const Image img = test::renderImage(far, s);
         EXPECT_LT(relMse(img, base), 1e-3);
-        EXPECT_NEAR(mean(img) / mean(base), 1.0, 0.005);
+        EXPECT_NEAR(test::meanOf(img) / test::meanOf(base), 1.0, 0.005);
     }
 }
 
@@ -82,7 +76,7 @@ TEST(FarOrigin, NearRoomOfTwoFarApartRoomsRendersAsTheRoomAlone) {
     EXPECT_NE(two.warnings[0].find("float32 resolves"), std::string::npos);
     const Image img = test::renderImage(two, s);
     EXPECT_LT(relMse(img, alone), 1e-3);
-    EXPECT_NEAR(mean(img) / mean(alone), 1.0, 0.005);
+    EXPECT_NEAR(test::meanOf(img) / test::meanOf(alone), 1.0, 0.005);
 }
 
 }  // namespace

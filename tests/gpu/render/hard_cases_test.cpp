@@ -7,6 +7,7 @@
 #include "render/renderer.h"
 #include "scene/gltf_loader.h"
 #include "support/gpu_context.h"
+#include "support/render_image.h"
 #include "support/scene_builder.h"
 #include "support/test_paths.h"
 
@@ -43,27 +44,12 @@ void expectFinite(const Result& r) {
     EXPECT_EQ(bad, 0u);
 }
 
-double mean(const Image& img) {
-    double s = 0;
-    for (float v : img.rgb) s += v;
-    return s / img.rgb.size();
-}
-
-// An axis-aligned box [lo, hi] of six inward-facing quads.
-void closedBox(test::SceneBuilder& b, glm::vec3 lo, glm::vec3 hi, uint32_t m) {
-    const glm::vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
-                            {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
-    b.quad(c[0], c[1], c[2], c[3], m).quad(c[5], c[4], c[7], c[6], m);
-    b.quad(c[4], c[0], c[3], c[7], m).quad(c[1], c[5], c[6], c[2], m);
-    b.quad(c[4], c[5], c[1], c[0], m).quad(c[3], c[2], c[6], c[7], m);
-}
-
 }  // namespace
 
 TEST(HardCases, LightInsideClosedGeometryStaysInside) {
     test::SceneBuilder b;
     uint32_t white = b.material(diffuse(0.7f));
-    closedBox(b, glm::vec3(-1), glm::vec3(1), white);
+    b.box(glm::vec3(-1), glm::vec3(1), white, test::SceneBuilder::Facing::kInward);
     PunctualLight l;
     l.intensity = glm::vec3(5);
     b.light(l);
@@ -79,7 +65,7 @@ TEST(HardCases, LightInsideClosedGeometryStaysInside) {
     // Direct light cannot get out (shadow rays), nor can photons; what a density
     // estimate leaks is the known edge effect: a query on the outside of one wall
     // within the radius of an edge sees photons on the inside of the next wall.
-    EXPECT_LT(mean(out.image), 0.05 * mean(in.image)) << mean(out.image) << " vs " << mean(in.image);
+    EXPECT_LT(test::meanOf(out.image), 0.05 * test::meanOf(in.image)) << test::meanOf(out.image) << " vs " << test::meanOf(in.image);
 }
 
 TEST(HardCases, AreaLightTouchingAWall) {
@@ -96,7 +82,7 @@ TEST(HardCases, AreaLightTouchingAWall) {
     b.camera({0, 1, 4}, {0, 0.8f, 0}, {0, 1, 0}, 0.8f);
     Result r = render(b.build(), photonSettings());
     expectFinite(r);
-    EXPECT_GT(mean(r.image), 0.0);
+    EXPECT_GT(test::meanOf(r.image), 0.0);
 }
 
 TEST(HardCases, GrazingDirectionalLight) {
@@ -155,7 +141,7 @@ TEST(HardCases, CameraInsideAGlassSphere) {
 TEST(HardCases, ScaledScenesWithPhotonsGiveTheSameImage) {
     Scene base = loadScene(test::scenePath("cornell_box.gltf"));
     RenderSettings s = photonSettings(20000);
-    const double reference = mean(render(base, s).image);
+    const double reference = test::meanOf(render(base, s).image);
     ASSERT_GT(reference, 0.0);
     for (float scale : {1e-3f, 1e4f}) {
         SCOPED_TRACE(scale);
@@ -167,7 +153,7 @@ TEST(HardCases, ScaledScenesWithPhotonsGiveTheSameImage) {
             c.worldFromCamera[3] = glm::vec4(glm::vec3(c.worldFromCamera[3]) * scale, 1);
         Result r = render(scaled, s);
         expectFinite(r);
-        EXPECT_NEAR(mean(r.image), reference, 0.02 * reference);
+        EXPECT_NEAR(test::meanOf(r.image), reference, 0.02 * reference);
     }
 }
 

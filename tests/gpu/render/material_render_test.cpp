@@ -19,20 +19,7 @@
 namespace pf {
 namespace {
 
-// An axis-aligned box [lo, hi] of six inward-facing quads.
-void closedBox(test::SceneBuilder& b, glm::vec3 lo, glm::vec3 hi, uint32_t m) {
-    const glm::vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
-                            {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
-    b.quad(c[0], c[1], c[2], c[3], m).quad(c[5], c[4], c[7], c[6], m);
-    b.quad(c[4], c[0], c[3], c[7], m).quad(c[1], c[5], c[6], c[2], m);
-    b.quad(c[4], c[5], c[1], c[0], m).quad(c[3], c[2], c[6], c[7], m);
-}
-
-double meanOf(const Image& img) {
-    double s = 0;
-    for (float v : img.rgb) s += v;
-    return s / img.rgb.size();
-}
+using test::meanOf;
 
 Scene glowingGlossyCube(float emission) {
     test::SceneBuilder b;
@@ -41,18 +28,9 @@ Scene glowingGlossyCube(float emission) {
     wall.metallic = 1.0f;
     wall.roughness = 1.0f;
     wall.emission = glm::vec3(emission);
-    closedBox(b, glm::vec3(-1), glm::vec3(1), b.material(wall));
+    b.box(glm::vec3(-1), glm::vec3(1), b.material(wall), test::SceneBuilder::Facing::kInward);
     b.camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 0.05f);  // the -z wall, nearly head-on
     return b.build();
-}
-
-// An axis-aligned box [lo, hi] of six outward-facing quads (a solid).
-void solidBox(test::SceneBuilder& b, glm::vec3 lo, glm::vec3 hi, uint32_t m) {
-    const glm::vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
-                            {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
-    b.quad(c[0], c[3], c[2], c[1], m).quad(c[5], c[6], c[7], c[4], m);
-    b.quad(c[4], c[7], c[3], c[0], m).quad(c[1], c[2], c[6], c[5], m);
-    b.quad(c[4], c[0], c[1], c[5], m).quad(c[3], c[7], c[6], c[2], m);
 }
 
 // A glowing wall seen through a glass block 1 m thick, head-on.
@@ -68,7 +46,7 @@ Scene wallBehindGlass(glm::vec3 sigma) {
     glass.ior = 1.5f;
     glass.thinWalled = false;
     glass.attenuation = sigma;
-    solidBox(b, {-1, -1, -1.5f}, {1, 1, -0.5f}, b.material(glass));
+    b.box({-1, -1, -1.5f}, {1, 1, -0.5f}, b.material(glass), test::SceneBuilder::Facing::kOutward);
     b.camera({0, 0, 1}, {0, 0, -1}, {0, 1, 0}, 0.05f);
     return b.build();
 }

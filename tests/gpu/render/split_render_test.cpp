@@ -24,10 +24,22 @@ namespace pf {
 namespace {
 
 // Sets PHOTONFARM_MAX_BLOCK_BYTES for one scope.
-class BlockLimit {
+// An environment variable set for a scope (unset at its end, also when a test throws).
+class ScopedEnv {
 public:
-    explicit BlockLimit(size_t bytes) { setenv("PHOTONFARM_MAX_BLOCK_BYTES", std::to_string(bytes).c_str(), 1); }
-    ~BlockLimit() { unsetenv("PHOTONFARM_MAX_BLOCK_BYTES"); }
+    ScopedEnv(const char* name, const std::string& value) : m_name(name) { setenv(name, value.c_str(), 1); }
+    ~ScopedEnv() { unsetenv(m_name); }
+    ScopedEnv(const ScopedEnv&) = delete;
+    ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+private:
+    const char* m_name;
+};
+
+// The storage-block limit the renderer plans with (PHOTONFARM_MAX_BLOCK_BYTES).
+class BlockLimit : public ScopedEnv {
+public:
+    explicit BlockLimit(size_t bytes) : ScopedEnv("PHOTONFARM_MAX_BLOCK_BYTES", std::to_string(bytes)) {}
 };
 
 struct Result {
@@ -131,13 +143,11 @@ TEST(SplitRender, ASceneTooBigForTheDeviceIsRefusedNamingTheArray) {
     test::gpuContext();
     const Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
     BlockLimit limit(4096);
-    setenv("PHOTONFARM_MAX_TEXEL_BUFFER", "1024", 1);
+    ScopedEnv texels("PHOTONFARM_MAX_TEXEL_BUFFER", "1024");
     try {
         Renderer r(scene, settings());
-        unsetenv("PHOTONFARM_MAX_TEXEL_BUFFER");
         FAIL() << "no refusal";
     } catch (const SettingsError& e) {
-        unsetenv("PHOTONFARM_MAX_TEXEL_BUFFER");
         const std::string m = e.what();
         EXPECT_NE(m.find("the triangle positions need 0.09 MiB (1986 elements)"), std::string::npos) << m;
         EXPECT_NE(m.find("simplify or decimate"), std::string::npos) << m;
@@ -159,21 +169,20 @@ TEST(SplitRender, ARenderBeyondTheConfiguredDeviceMemoryIsRefusedAtLoad) {
     const Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
     RenderSettings s = settings();
     s.photons = 200000;
-    setenv("PHOTONFARM_DEVICE_MEMORY_MB", "16", 1);
-    try {
-        Renderer r(scene, s);
-        unsetenv("PHOTONFARM_DEVICE_MEMORY_MB");
-        FAIL() << "no refusal";
-    } catch (const SettingsError& e) {
-        unsetenv("PHOTONFARM_DEVICE_MEMORY_MB");
-        const std::string m = e.what();
-        EXPECT_NE(m.find("the photon maps 92 MiB (fewer --photons)"), std::string::npos) << m;
-        EXPECT_NE(m.find("16 MiB PHOTONFARM_DEVICE_MEMORY_MB allows"), std::string::npos) << m;
+    {
+        ScopedEnv budget("PHOTONFARM_DEVICE_MEMORY_MB", "16");
+        try {
+            Renderer r(scene, s);
+            FAIL() << "no refusal";
+        } catch (const SettingsError& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find("the photon maps 92 MiB (fewer --photons)"), std::string::npos) << m;
+            EXPECT_NE(m.find("16 MiB PHOTONFARM_DEVICE_MEMORY_MB allows"), std::string::npos) << m;
+        }
     }
     s.photons = 20000;
-    setenv("PHOTONFARM_DEVICE_MEMORY_MB", "64", 1);
+    ScopedEnv budget("PHOTONFARM_DEVICE_MEMORY_MB", "64");
     EXPECT_NO_THROW(Renderer(scene, s));
-    unsetenv("PHOTONFARM_DEVICE_MEMORY_MB");
 }
 
 // The checks of issue 17 at full size, too slow for every CI run on llvmpipe (minutes):

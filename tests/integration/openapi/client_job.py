@@ -14,7 +14,6 @@ import sys
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path[:0] = [here, os.path.join(here, "..", "..", "support")]
 import local_service  # noqa: E402
-from local_service import start, stop  # noqa: E402
 from spec_client import SpecClient, SpecError  # noqa: E402
 
 CLIENT, WORKER = "spec-client", "spec-worker"
@@ -107,30 +106,12 @@ def drive(api, scene_bytes):
 
 def main():
     server_bin, photonfarm_bin, source, work = sys.argv[1:5]
-    os.makedirs(work, exist_ok=True)
-    port_file = os.path.join(work, "port")
-    server = start([server_bin, "--data", os.path.join(work, "data"), "--port", "0", "--port-file", port_file,
-                    "--client-token", CLIENT, "--worker-token", WORKER, "--lease-seconds", "30"],
-                   os.path.join(work, "server.log"))
-    worker = None
-    try:
-        wait_for("the server's port", lambda: os.path.exists(port_file) and open(port_file).read().strip(), 30)
-        url = "http://127.0.0.1:" + open(port_file).read().strip()
-        worker = start([photonfarm_bin, "worker", "--server", url, "--token", WORKER, "--name", "spec-worker",
-                        "--cache-dir", os.path.join(work, "cache"), "--poll-seconds", "1"],
-                       os.path.join(work, "worker.log"))
+    with local_service.running_service(server_bin, photonfarm_bin, work, CLIENT, WORKER, "spec-worker",
+                                       error=SpecError) as (url, _):
         api = SpecClient(os.path.join(source, "api", "openapi.yaml"), url,
                          {"clientToken": CLIENT, "workerToken": WORKER})
         with open(os.path.join(source, "scenes", "cornell_box.glb"), "rb") as f:
             drive(api, f.read())
-    except BaseException:
-        local_service.print_log_tails(work)
-        raise
-    finally:
-        if worker:
-            stop(worker)
-        stop(server)
-
 
 if __name__ == "__main__":
     main()
