@@ -13,7 +13,7 @@ float alphaAt(uint triangle, GpuMaterial m, float b1, float b2) {
     float alpha = m.volume.w;
 #if HAS_TEXTURES
     if (m.meta.x != NO_TEXTURE) {
-        alpha *= sampleTexture(m.meta.x, uvAt(triangle, b1, b2)).a;
+        alpha *= sampleTexture(m.meta.x, texCoordsAt(triangle, b1, b2)).a;
     }
 #endif
     return alpha;

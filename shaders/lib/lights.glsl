@@ -52,7 +52,7 @@ struct TrianglePoint {
 vec3 emissiveTexel(uint triangle, vec2 b) {
 #if HAS_EMISSIVE_TEXTURE && HAS_TEXTURES
     uint tex = MATERIAL_EMISSIVE_TEXTURE(materials[materialOf(triangle)].meta);
-    if (tex != NO_TEXTURE) return sampleTexture(tex, uvAt(triangle, b.x, b.y)).rgb;
+    if (tex != NO_TEXTURE) return sampleTexture(tex, texCoordsAt(triangle, b.x, b.y)).rgb;
 #endif
     return vec3(1.0);
 }

@@ -3,7 +3,8 @@
 // the traversal's alpha test (lib/alpha_mask.glsl) can read it too.
 //
 // Variant defines: HAS_TEXTURES (0/1) compiles the texture fetch only for scenes that
-// have textures.
+// have textures, HAS_SECOND_UV_SET (0/1) the second uv set's fetch only for scenes
+// with a material whose textures read two.
 #ifndef PF_LIB_MATERIAL_TEXTURES_GLSL
 #define PF_LIB_MATERIAL_TEXTURES_GLSL
 
@@ -12,6 +13,9 @@
 
 #ifndef HAS_TEXTURES
 #define HAS_TEXTURES 1
+#endif
+#ifndef HAS_SECOND_UV_SET
+#define HAS_SECOND_UV_SET 1
 #endif
 
 #include "lib/scene_shading_buffers.glsl"
@@ -23,11 +27,28 @@ layout(std430, binding = BINDING_TEXTURES) readonly buffer Textures { GpuTexture
 layout(std430, binding = BINDING_TEXELS) readonly buffer Texels { uvec2 texels[]; };
 #endif
 
-// The material of `triangle`, and its uv at barycentrics (b1, b2).
+// The material of `triangle`.
 uint materialOf(uint triangle) { return SHADING_MATERIAL(shadingAt(triangle).meta); }
-vec2 uvAt(uint triangle, float b1, float b2) {
+
+// A point's texture coordinates, what sampleTexture reads: xy the material's first uv
+// set (`uv`, interpolated at barycentrics (b1, b2) of the triangle whose shading record
+// is `corners`), zw its second — each corner's next GpuVertex record holds it
+// (MATERIAL_FLAG_SECOND_UV_SET) — or the first again where it has none.
+vec4 withSecondUvSet(vec2 uv, uvec4 corners, float b1, float b2) {
+    vec4 t = vec4(uv, uv);
+#if HAS_TEXTURES && HAS_SECOND_UV_SET
+    if ((materials[SHADING_MATERIAL(corners)].meta.y & MATERIAL_FLAG_SECOND_UV_SET) != 0u)
+        t.zw = (1.0 - b1 - b2) * vertexAt(corners.x + 1u).uv + b1 * vertexAt(corners.y + 1u).uv +
+               b2 * vertexAt(corners.z + 1u).uv;
+#endif
+    return t;
+}
+
+// The texture coordinates of `triangle` at barycentrics (b1, b2).
+vec4 texCoordsAt(uint triangle, float b1, float b2) {
     uvec4 c = shadingAt(triangle).meta;
-    return (1.0 - b1 - b2) * vertexAt(c.x).uv + b1 * vertexAt(c.y).uv + b2 * vertexAt(c.z).uv;
+    vec2 uv = (1.0 - b1 - b2) * vertexAt(c.x).uv + b1 * vertexAt(c.y).uv + b2 * vertexAt(c.z).uv;
+    return withSecondUvSet(uv, c, b1, b2);
 }
 
 #if HAS_TEXTURES
@@ -55,10 +76,12 @@ int wrapIndex(int i, int size, uint mode) {
     return ((i % size) + size) % size;
 }
 
-// Bilinear (or, for TEXTURE_NEAREST, nearest-texel) lookup in linear RGBA; uv (0,0) is
-// the top-left texel's corner, as in glTF.
-vec4 sampleTexture(uint index, vec2 uv) {
+// Bilinear (or, for TEXTURE_NEAREST, nearest-texel) lookup in linear RGBA at the uv set
+// the texture reads of `texCoords` (withSecondUvSet); uv (0,0) is the top-left texel's
+// corner, as in glTF.
+vec4 sampleTexture(uint index, vec4 texCoords) {
     GpuTexture t = textures[index];
+    vec2 uv = (t.info.w & TEXTURE_SECOND_UV_SET) != 0u ? texCoords.zw : texCoords.xy;
     uv = vec2(dot(t.uvRow0.xy, uv) + t.uvRow0.z, dot(t.uvRow1.xy, uv) + t.uvRow1.z);
     int w = int(t.info.y), h = int(t.info.z);
     uint wrapS = t.info.w & 0xffu, wrapT = (t.info.w >> 8u) & 0xffu;

@@ -24,7 +24,7 @@ struct Surface {
     vec3 geometricNormal;  // unit, on the side the ray came from
     vec3 shadingNormal;    // unit, same side as geometricNormal
     bool frontFace;        // the ray hit the side the winding calls front
-    vec2 uv;
+    vec4 texCoords;        // uv sets 0 (xy) and 1 (zw): withSecondUvSet
     uint material;
     float area;            // of the hit triangle
     float offsetScale;     // for offsetRayOrigin: the triangle's largest coordinate
@@ -34,7 +34,7 @@ vec3 baseColorAt(Surface s) {
     GpuMaterial m = materials[s.material];
     vec3 c = m.baseColor.rgb;
 #if HAS_TEXTURES
-    if (m.meta.x != NO_TEXTURE) c *= sampleTexture(m.meta.x, s.uv).rgb;
+    if (m.meta.x != NO_TEXTURE) c *= sampleTexture(m.meta.x, s.texCoords).rgb;
 #endif
     return c;
 }
@@ -44,7 +44,7 @@ vec3 emissionAt(Surface s, GpuMaterial m) {
     vec3 e = m.emission.rgb;
 #if HAS_TEXTURES
     uint tex = MATERIAL_EMISSIVE_TEXTURE(m.meta);
-    if (tex != NO_TEXTURE && any(greaterThan(e, vec3(0.0)))) e *= sampleTexture(tex, s.uv).rgb;
+    if (tex != NO_TEXTURE && any(greaterThan(e, vec3(0.0)))) e *= sampleTexture(tex, s.texCoords).rgb;
 #endif
     return e;
 }
@@ -55,13 +55,13 @@ GpuMaterial materialAt(Surface s) {
     GpuMaterial m = materials[s.material];
 #if HAS_TEXTURES
     if (m.meta.z != NO_TEXTURE) {
-        vec4 mr = sampleTexture(m.meta.z, s.uv);
+        vec4 mr = sampleTexture(m.meta.z, s.texCoords);
         m.lobes.x *= mr.b;
         m.lobes.w *= mr.g;
     }
-    if (m.textures.x != NO_TEXTURE) m.lobes.y *= sampleTexture(m.textures.x, s.uv).r;
-    if (m.textures.y != NO_TEXTURE) m.layer.w *= sampleTexture(m.textures.y, s.uv).a;
-    if (m.textures.z != NO_TEXTURE) m.layer.rgb *= sampleTexture(m.textures.z, s.uv).rgb;
+    if (m.textures.x != NO_TEXTURE) m.lobes.y *= sampleTexture(m.textures.x, s.texCoords).r;
+    if (m.textures.y != NO_TEXTURE) m.layer.w *= sampleTexture(m.textures.y, s.texCoords).a;
+    if (m.textures.z != NO_TEXTURE) m.layer.rgb *= sampleTexture(m.textures.z, s.texCoords).rgb;
 #endif
     return m;
 }
@@ -72,7 +72,7 @@ GpuMaterial materialAt(Surface s) {
 // vertex tangent (octahedral in GpuVertex, scene_packing.cpp) made orthogonal to the
 // interpolated normal N, B = w cross(N, T) with w from the corners' handedness bits.
 vec3 normalMapped(uvec4 corners, GpuVertex c0, GpuVertex c1, GpuVertex c2, float b0, float b1, float b2, vec3 n,
-                  vec2 uv, GpuMaterial m) {
+                  vec4 texCoords, GpuMaterial m) {
     vec3 t = b0 * octahedralDecode(c0.tangent) + b1 * octahedralDecode(c1.tangent) + b2 * octahedralDecode(c2.tangent);
     t -= n * dot(n, t);
     float tLen = length(t);
@@ -81,7 +81,7 @@ vec3 normalMapped(uvec4 corners, GpuVertex c0, GpuVertex c1, GpuVertex c2, float
     // A triangle's vertices share a handedness but across a seam; the majority decides.
     float w = bitCount(SHADING_HANDEDNESS(corners)) >= 2 ? -1.0 : 1.0;
     vec3 b = w * cross(n, t);
-    vec3 tn = sampleTexture(m.meta.w, uv).xyz * 2.0 - 1.0;
+    vec3 tn = sampleTexture(m.meta.w, texCoords).xyz * 2.0 - 1.0;
     tn.xy *= m.baseColor.a;
     vec3 p = tn.x * t + tn.y * b + tn.z * n;
     float pLen = length(p);
@@ -110,11 +110,11 @@ Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
     ns = nsLen > 1e-8 ? ns / nsLen : s.geometricNormal;
     // The interpolated normal's side decides the flip, before any normal map tilts it.
     float side = dot(ns, s.geometricNormal) < 0.0 ? -1.0 : 1.0;
-    s.uv = b0 * c0.uv + hit.b1 * c1.uv + hit.b2 * c2.uv;
+    s.texCoords = withSecondUvSet(b0 * c0.uv + hit.b1 * c1.uv + hit.b2 * c2.uv, corners, hit.b1, hit.b2);
     s.material = SHADING_MATERIAL(corners);
 #if HAS_TEXTURES && HAS_NORMAL_MAP
     GpuMaterial m = materials[s.material];
-    if (m.meta.w != NO_TEXTURE) ns = normalMapped(corners, c0, c1, c2, b0, hit.b1, hit.b2, ns, s.uv, m);
+    if (m.meta.w != NO_TEXTURE) ns = normalMapped(corners, c0, c1, c2, b0, hit.b1, hit.b2, ns, s.texCoords, m);
 #endif
     s.shadingNormal = side * ns;
     return s;

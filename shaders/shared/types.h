@@ -11,6 +11,7 @@
 #define MATERIAL_FLAG_DOUBLE_SIDED 2u  // emits from both faces
 #define MATERIAL_FLAG_ALPHA_MASK 4u    // glTF alphaMode MASK: there where alpha >= cutoff
 #define MATERIAL_FLAG_ALPHA_BLEND 8u   // glTF alphaMode BLEND: there with probability alpha
+#define MATERIAL_FLAG_SECOND_UV_SET 16u  // corners are GpuVertex pairs: the second holds uv set 1
 // The emissive texture of a material's meta.y (NO_TEXTURE for none).
 #define MATERIAL_EMISSIVE_TEXTURE(meta) ((meta).y >= 0x10000u ? ((meta).y >> 16u) - 1u : NO_TEXTURE)
 
@@ -43,12 +44,15 @@ PF_STRUCT(GpuTriangleShading) {
 #define SHADING_HANDEDNESS(meta) ((meta).w >> 29u)
 #define SHADING_HANDEDNESS_SHIFT 29u
 
-// Shading data of one vertex, 16 bytes, shared by the triangle corners that index it
-// (a second uv set would go in a parallel array).
+// Shading data of one vertex, 16 bytes, shared by the triangle corners that index it.
+// A corner of a material with MATERIAL_FLAG_SECOND_UV_SET indexes two consecutive
+// records: the second's uv is the material's second uv set (its other words 0), so
+// only such corners pay for it and no binding is added.
 PF_STRUCT(GpuVertex) {
     uint normal;   // unit normal, octahedral in two snorm16 (lib/octahedral.glsl)
     uint tangent;  // the normal map's tangent, octahedral the same way; 0 without one
-    vec2 uv;       // TEXCOORD_0, float: exact, whatever range the uvs span
+    vec2 uv;       // the material's first uv set (Scene::uvs), float: exact, whatever
+                   // range the uvs span
 };
 
 // A BVH node, 32 bytes. Interior nodes (count == 0) have their two children at
@@ -127,12 +131,14 @@ PF_STRUCT(GpuLight) {
 
 // A texture in the texel pool; texels are linear RGBA as two packHalf2x16 words.
 PF_STRUCT(GpuTexture) {
-    uvec4 info;   // x first texel, y width, z height, w: wrapS | wrapT << 8 | TEXTURE_NEAREST
+    uvec4 info;   // x first texel, y width, z height, w: wrapS | wrapT << 8 | TEXTURE_NEAREST |
+                  // TEXTURE_SECOND_UV_SET
     vec4 uvRow0;  // KHR_texture_transform: u' = dot(uvRow0.xy, uv) + uvRow0.z
     vec4 uvRow1;  //                        v' = dot(uvRow1.xy, uv) + uvRow1.z
 };
 
 #define TEXTURE_NEAREST 0x10000u  // glTF magFilter NEAREST: no bilinear blend
+#define TEXTURE_SECOND_UV_SET 0x20000u  // reads its material's second uv set
 
 #define WRAP_REPEAT 0u
 #define WRAP_CLAMP 1u

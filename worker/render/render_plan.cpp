@@ -98,6 +98,10 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
     why(f.emissiveTexture ? "emissive textures compiled: lights are chosen by emissiveFactor, each sampled point and "
                             "photon carries its texel"
                           : "no emissive-texture code: emitters are uniform");
+    if (f.textures)
+        why(f.secondUvSet ? "second uv set compiled: a material's textures read two TEXCOORD sets, its corners "
+                            "carry both"
+                          : "one uv set: each material's textures read one TEXCOORD set");
     why(f.microfacet ? "microfacet code compiled: GGX metals or dielectric specular layers (glTF BRDF); glossy hits "
                        "take direct light by light and BRDF sampling with MIS and photon estimates that evaluate "
                        "the BRDF per photon; roughness below " + std::to_string(Material::kSmoothRoughness).substr(0, 4) +

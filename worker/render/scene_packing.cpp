@@ -1,5 +1,6 @@
 #include "render/scene_packing.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -26,7 +27,7 @@ void packTextures(const Scene& scene, PackedScene& out) {
         gpu::GpuTexture g{};
         g.info = glm::uvec4(static_cast<uint32_t>(out.texels.size()), t.width, t.height,
                             wrapCode(t.wrapS) | (wrapCode(t.wrapT) << 8) |
-                                (t.nearest ? TEXTURE_NEAREST : 0u));
+                                (t.nearest ? TEXTURE_NEAREST : 0u) | (t.secondUvSet ? TEXTURE_SECOND_UV_SET : 0u));
         const glm::mat3& m = t.uvTransform;  // column-major: m[column][row]
         g.uvRow0 = glm::vec4(m[0][0], m[1][0], m[2][0], 0);
         g.uvRow1 = glm::vec4(m[0][1], m[1][1], m[2][1], 0);
@@ -40,40 +41,51 @@ void packTextures(const Scene& scene, PackedScene& out) {
 }
 
 // Corners with the same packed normal, tangent and uv share one GpuVertex: an open-addressing
-// table of vertex indices keyed by the vertex's 16 bytes. Positions are not
-// part of the key (GpuTriangle keeps them), so even corners at different places merge.
+// table of vertex indices keyed by the records' bytes. Positions are not part of the
+// key (GpuTriangle keeps them), so even corners at different places merge. A corner
+// of a material with a second uv set is two consecutive records (the second's uv is
+// that set's: GpuVertex in shared/types.h), kept in a table of its own for pairs.
 class VertexTable {
 public:
-    explicit VertexTable(size_t corners) {
+    VertexTable(size_t corners, size_t recordsPerCorner) : m_records(recordsPerCorner) {
         size_t slots = 16;
         while (slots < 2 * corners) slots *= 2;
         m_slots.assign(slots, kEmpty);
     }
-    uint32_t add(const gpu::GpuVertex& v, std::vector<gpu::GpuVertex>& vertices) {
-        uint32_t ux, uy;
-        std::memcpy(&ux, &v.uv.x, 4);
-        std::memcpy(&uy, &v.uv.y, 4);
-        uint64_t h = (uint64_t(v.normal) * 0x9e3779b97f4a7c15ull) ^ (uint64_t(ux) * 0xc2b2ae3d27d4eb4full) ^
-                     (uint64_t(uy) * 0x165667b19e3779f9ull) ^ (uint64_t(v.tangent) * 0x27d4eb2f165667c5ull);
+    // The index of the first of `m_records` records equal to `v`, appended when new.
+    uint32_t add(const gpu::GpuVertex* v, std::vector<gpu::GpuVertex>& vertices) {
+        static_assert(sizeof(gpu::GpuVertex) == 16);
+        const size_t words = 4 * m_records;
+        uint32_t w[8];
+        std::memcpy(w, v, 4 * words);
+        uint64_t h = 0x27d4eb2f165667c5ull;
+        for (size_t i = 0; i < words; ++i) h = (h ^ w[i]) * 0x9e3779b97f4a7c15ull;
         h ^= h >> 29;
         const size_t mask = m_slots.size() - 1;
         for (size_t i = h & mask;; i = (i + 1) & mask) {
             const uint32_t s = m_slots[i];
             if (s == kEmpty) {
                 m_slots[i] = uint32_t(vertices.size());
-                vertices.push_back(v);
+                vertices.insert(vertices.end(), v, v + m_records);
                 return m_slots[i];
             }
-            const gpu::GpuVertex& o = vertices[s];
-            if (o.normal == v.normal && o.tangent == v.tangent && std::memcmp(&o.uv, &v.uv, sizeof(v.uv)) == 0)
-                return s;
+            if (std::memcmp(&vertices[s], v, 4 * words) == 0) return s;
         }
     }
 
 private:
     static constexpr uint32_t kEmpty = 0xffffffffu;
+    size_t m_records;
     std::vector<uint32_t> m_slots;
 };
+
+// A material reads the second uv set when one of its textures does.
+bool readsSecondUvSet(const Scene& scene, const Material& m) {
+    for (int t : {m.baseColorTexture, m.metallicRoughnessTexture, m.normalTexture, m.emissiveTexture,
+                  m.transmissionTexture, m.specularTexture, m.specularColorTexture})
+        if (t >= 0 && scene.textures[size_t(t)].secondUvSet) return true;
+    return false;
+}
 
 }  // namespace
 
@@ -94,7 +106,8 @@ gl::Defines SceneFeatures::defines() const {
             {"HAS_VOLUME", volume ? "1" : "0"},
             {"HAS_NORMAL_MAP", normalMap ? "1" : "0"},
             {"HAS_ALPHA_MASK", alphaMask ? "1" : "0"},
-            {"HAS_EMISSIVE_TEXTURE", emissiveTexture ? "1" : "0"}};
+            {"HAS_EMISSIVE_TEXTURE", emissiveTexture ? "1" : "0"},
+            {"HAS_SECOND_UV_SET", secondUvSet ? "1" : "0"}};
 }
 
 PackedScene packScene(const Scene& scene, const Bvh& bvh) {
@@ -104,7 +117,11 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
     const size_t n = bvh.triangleOrder.size();
     out.triangles.resize(n);
     out.shading.resize(n);
-    VertexTable table(3 * n);
+    std::vector<bool> secondUvSet(scene.materials.size());
+    for (size_t i = 0; i < scene.materials.size(); ++i) secondUvSet[i] = readsSecondUvSet(scene, scene.materials[i]);
+    PF_CHECK(scene.uvs1.empty() || scene.uvs1.size() == scene.uvs.size());
+    const bool anySecondUvSet = std::find(secondUvSet.begin(), secondUvSet.end(), true) != secondUvSet.end();
+    VertexTable singles(3 * n, 1), pairs(anySecondUvSet ? 3 * n : 0, 2);
     for (size_t slot = 0; slot < n; ++slot) {
         const size_t t = bvh.triangleOrder[slot];
         const glm::vec3* p = &scene.positions[3 * t];
@@ -123,7 +140,14 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
             vertex.normal = octahedralEncode(nrm[v]);
             vertex.tangent = tangents ? octahedralEncode(glm::vec3(scene.tangents[3 * t + v])) : 0u;
             vertex.uv = uv[v];
-            corners[v] = table.add(vertex, out.vertices);
+            if (secondUvSet[scene.materialIndex[t]]) {
+                // (no primitive had the set: zero, as a missing TEXCOORD is)
+                const glm::vec2 uv1 = scene.uvs1.empty() ? glm::vec2(0.0f) : scene.uvs1[3 * t + v];
+                const gpu::GpuVertex pair[2] = {vertex, {0u, 0u, uv1}};
+                corners[v] = pairs.add(pair, out.vertices);
+            } else {
+                corners[v] = singles.add(&vertex, out.vertices);
+            }
             if (tangents && scene.tangents[3 * t + v].w < 0.0f) handedness |= 1u << v;
         }
         PF_CHECK(scene.materialIndex[t] < (1u << SHADING_HANDEDNESS_SHIFT));  // 29 bits
@@ -150,6 +174,7 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
                                 (m.doubleSided ? MATERIAL_FLAG_DOUBLE_SIDED : 0u) |
                                 (m.alphaMode == Material::AlphaMode::kMask ? MATERIAL_FLAG_ALPHA_MASK : 0u) |
                                 (m.alphaMode == Material::AlphaMode::kBlend ? MATERIAL_FLAG_ALPHA_BLEND : 0u) |
+                                (secondUvSet[i] ? MATERIAL_FLAG_SECOND_UV_SET : 0u) |
                                 (m.emissiveTexture < 0 ? 0u : uint32_t(m.emissiveTexture + 1) << 16),
                             m.metallicRoughnessTexture < 0 ? NO_TEXTURE : uint32_t(m.metallicRoughnessTexture),
                             m.normalTexture < 0 ? NO_TEXTURE : uint32_t(m.normalTexture));
@@ -166,6 +191,7 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
                                  m.normalTexture >= 0 || m.emissiveTexture >= 0 || m.transmissionTexture >= 0 ||
                                  m.specularTexture >= 0 || m.specularColorTexture >= 0;
         out.features.emissiveTexture |= m.emissiveTexture >= 0;
+        out.features.secondUvSet |= secondUvSet[i];
         out.features.normalMap |= m.normalTexture >= 0;
         out.features.alphaMask |= m.alphaTested();
         out.features.microfacet |= m.hasMicrofacet();

@@ -29,6 +29,8 @@ struct SceneFeatures {
     bool alphaMask = false;
     // An emitter with an emissiveTexture: light samples and photons read the texel.
     bool emissiveTexture = false;
+    // A material whose textures read two uv sets: corners carry the second (GpuVertex).
+    bool secondUvSet = false;
     // Punctual lights (point, spot, directional) emit at least half the power: caustics
     // as sharp as the optics make them, where an area light's extent blurs them.
     bool pointLit = false;
@@ -38,7 +40,7 @@ struct SceneFeatures {
 struct PackedScene {
     std::vector<gpu::GpuTriangle> triangles;
     std::vector<gpu::GpuTriangleShading> shading;  // corner vertex indices, material
-    std::vector<gpu::GpuVertex> vertices;          // distinct (normal, uv) corners
+    std::vector<gpu::GpuVertex> vertices;          // distinct (normal, tangent, uv[, uv1]) corners
     std::vector<gpu::GpuWideBvhNode> nodes;  // the wide BVH (Bvh::wide), what the GPU traverses
     std::vector<gpu::GpuMaterial> materials;
     LightTable lights;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,8 +32,10 @@ struct Context {
     const LoadOptions& options;
     Scene& scene;
 
-    // Per glTF material: the TEXCOORD set its baseColor texture reads, -1 for none.
-    std::vector<int> baseColorTexCoord;
+    // Per glTF material: the TEXCOORD sets its textures read, in the order its first
+    // textures name them (baseColor first), -1 for none. Slot 0 becomes Scene::uvs,
+    // slot 1 Scene::uvs1; a texture reading slot 1 has Texture::secondUvSet.
+    std::vector<std::array<int, 2>> uvSets;
     uint32_t defaultMaterial = 0;  // index of the appended default material
     size_t trianglesBeforeDrops = 0;
     RepairCounts repairs;

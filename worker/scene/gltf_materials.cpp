@@ -1,6 +1,7 @@
 #include "scene/gltf_materials.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -133,14 +134,35 @@ void convertAlpha(Context& ctx, const tinygltf::Material& m, const std::string& 
     }
 }
 
-// One uv set a material (the mesh carries one): the first texture's, with a warning
-// for a later texture that names another.
-void useTexCoord(Context& ctx, int material, int texCoord, const char* what, const std::string& who) {
-    int& set = ctx.baseColorTexCoord[size_t(material)];
-    if (set < 0) set = std::max(0, texCoord);
-    else if (set != std::max(0, texCoord))
-        ctx.warn(who + ": " + what + " texCoord " + std::to_string(texCoord) + " differs from the material's " +
-                 "first texture's " + std::to_string(set) + ": set " + std::to_string(set) + " used for both");
+// The scene texture of one of `material`'s textureInfos (`what`): glTF texture
+// `texture` read through TEXCOORD_`set`, decoded as sRGB colour or linear data. A
+// material's textures read at most two sets (ctx.uvSets: the first named is slot 0,
+// the second slot 1); a third set is read as slot 0's, with a warning. -1 when the
+// texture has no image we decode.
+int materialTexture(Context& ctx, TextureConverter& textures, int material, int texture, int set,
+                    const tinygltf::ExtensionMap& extensions, bool srgb, const char* what, const std::string& who) {
+    std::array<int, 2>& sets = ctx.uvSets[size_t(material)];
+    int slot = set == sets[0] || sets[0] < 0 ? 0 : set == sets[1] || sets[1] < 0 ? 1 : -1;
+    if (slot < 0) {
+        ctx.warn(who + ": " + what + " reads TEXCOORD_" + std::to_string(set) + ", a third uv set (the material's " +
+                 "other textures read TEXCOORD_" + std::to_string(sets[0]) + " and TEXCOORD_" +
+                 std::to_string(sets[1]) + "; a material carries two): TEXCOORD_" + std::to_string(sets[0]) +
+                 " used");
+        slot = 0;
+    }
+    const bool second = slot == 1;
+    const int t = srgb ? textures.baseColorTexture(texture, who, extensions, second)
+                       : textures.linearTexture(texture, who, extensions, second);
+    if (t >= 0 && sets[size_t(slot)] < 0) sets[size_t(slot)] = set;
+    return t;
+}
+
+// The same for a tinygltf textureInfo (its texCoord and KHR_texture_transform's override).
+template <class Info>
+int materialTexture(Context& ctx, TextureConverter& textures, int material, const Info& info, bool srgb,
+                    const char* what, const std::string& who) {
+    return materialTexture(ctx, textures, material, info.index, texCoordOf(info.extensions, info.texCoord),
+                           info.extensions, srgb, what, who);
 }
 
 // A textureInfo inside a material extension (KHR_materials_transmission's
@@ -158,10 +180,9 @@ int extensionTexture(Context& ctx, TextureConverter& textures, int material, con
     tinygltf::ExtensionMap extensions;
     if (info.Has("extensions") && info.Get("extensions").IsObject())
         for (const std::string& name : info.Get("extensions").Keys()) extensions[name] = info.Get("extensions").Get(name);
-    const int t = srgb ? textures.baseColorTexture(*texture, who, extensions)
-                       : textures.linearTexture(*texture, who, extensions);
-    if (t >= 0) useTexCoord(ctx, material, texCoordOf(extensions, indexMember(&info, "texCoord").value_or(0)), key, who);
-    return t;
+    return materialTexture(ctx, textures, material, *texture,
+                           texCoordOf(extensions, indexMember(&info, "texCoord").value_or(0)), extensions, srgb, key,
+                           who);
 }
 
 Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
@@ -179,26 +200,15 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     }
     out.baseColor = base;
     convertAlpha(ctx, m, who, &out);
-    if (pbr.baseColorTexture.index >= 0) {
-        out.baseColorTexture =
-            textures.baseColorTexture(pbr.baseColorTexture.index, who, pbr.baseColorTexture.extensions);
-        if (out.baseColorTexture >= 0)
-            ctx.baseColorTexCoord[size_t(index)] =
-                texCoordOf(pbr.baseColorTexture.extensions, pbr.baseColorTexture.texCoord);
-    }
-    if (pbr.metallicRoughnessTexture.index >= 0) {
-        const tinygltf::TextureInfo& t = pbr.metallicRoughnessTexture;
-        out.metallicRoughnessTexture = textures.linearTexture(t.index, who, t.extensions);
-        // One uv set a material (the mesh carries one): baseColor's when both have one.
-        if (out.metallicRoughnessTexture >= 0)
-            useTexCoord(ctx, index, texCoordOf(t.extensions, t.texCoord), "metallicRoughnessTexture", who);
-    }
+    // baseColor first: its set is slot 0 (Scene::uvs) whenever it has a texture.
+    if (pbr.baseColorTexture.index >= 0)
+        out.baseColorTexture = materialTexture(ctx, textures, index, pbr.baseColorTexture, true, "baseColorTexture", who);
+    if (pbr.metallicRoughnessTexture.index >= 0)
+        out.metallicRoughnessTexture = materialTexture(ctx, textures, index, pbr.metallicRoughnessTexture, false,
+                                                       "metallicRoughnessTexture", who);
     if (m.normalTexture.index >= 0) {
-        const tinygltf::NormalTextureInfo& t = m.normalTexture;
-        out.normalTexture = textures.linearTexture(t.index, who, t.extensions);
-        out.normalScale = checkedFactor(t.scale, "normalTexture scale", who);
-        if (out.normalTexture >= 0)
-            useTexCoord(ctx, index, texCoordOf(t.extensions, t.texCoord), "normalTexture", who);
+        out.normalTexture = materialTexture(ctx, textures, index, m.normalTexture, false, "normalTexture", who);
+        out.normalScale = checkedFactor(m.normalTexture.scale, "normalTexture scale", who);
     }
     const float metallicFactor = checkedFactor(pbr.metallicFactor, "metallicFactor", who);
     const float roughness = checkedFactor(pbr.roughnessFactor, "roughnessFactor", who);
@@ -225,10 +235,7 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     out.emission =
         checkedColor(m.emissiveFactor, "emissiveFactor", who) * emissiveStrength;
     if (m.emissiveTexture.index >= 0 && out.isEmissive()) {
-        const tinygltf::TextureInfo& t = m.emissiveTexture;
-        out.emissiveTexture = textures.baseColorTexture(t.index, who, t.extensions);  // sRGB, as baseColor
-        if (out.emissiveTexture >= 0)
-            useTexCoord(ctx, index, texCoordOf(t.extensions, t.texCoord), "emissiveTexture", who);
+        out.emissiveTexture = materialTexture(ctx, textures, index, m.emissiveTexture, true, "emissiveTexture", who);
     }
 
     warnUnmodelledSurface(ctx, who, out);
@@ -241,7 +248,7 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
 void convertMaterials(Context& ctx) {
     TextureConverter textures(ctx);
     const size_t count = ctx.model.materials.size();
-    ctx.baseColorTexCoord.assign(count + 1, -1);
+    ctx.uvSets.assign(count + 1, {-1, -1});
     ctx.scene.materials.clear();
     for (size_t i = 0; i < count; ++i)
         ctx.scene.materials.push_back(convertMaterial(ctx, textures, int(i)));

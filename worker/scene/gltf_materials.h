@@ -22,7 +22,7 @@ namespace pf::gltf {
 
 constexpr float kDefaultGrey = 0.8f;
 
-// Fills ctx.scene.materials, ctx.baseColorTexCoord, ctx.defaultMaterial and textures.
+// Fills ctx.scene.materials, ctx.uvSets, ctx.defaultMaterial and textures.
 void convertMaterials(Context& ctx);
 
 }  // namespace pf::gltf

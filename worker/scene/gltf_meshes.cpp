@@ -1,5 +1,6 @@
 #include "scene/gltf_meshes.h"
 
+#include <array>
 #include <cmath>
 
 #include "common/error.h"
@@ -90,17 +91,18 @@ MeshFlattener::Primitive MeshFlattener::decodePrimitive(int meshIndex, int index
                              std::to_string(n));
         }
     }
-    const int texCoordSet = out.material < m_ctx.baseColorTexCoord.size()
-                                ? m_ctx.baseColorTexCoord[out.material]
-                                : -1;
-    if (texCoordSet >= 0) {
-        const std::string name = "TEXCOORD_" + std::to_string(texCoordSet);
+    // The uv sets the material's textures read (gltf_context.h: uvSets).
+    const std::array<int, 2> sets =
+        out.material < m_ctx.uvSets.size() ? m_ctx.uvSets[out.material] : std::array<int, 2>{-1, -1};
+    std::vector<glm::vec2>* slots[2] = {&out.uvs, &out.uvs1};
+    for (size_t slot = 0; slot < 2; ++slot) {
+        if (sets[slot] < 0) continue;
+        const std::string name = "TEXCOORD_" + std::to_string(sets[slot]);
         if (int uv = attribute(p, name); uv >= 0) {
-            out.uvs = readTexCoords(m_ctx, uv, name + " of " + where);
-            if (out.uvs.size() != n) {
-                throw SceneError("GltfLoader::decodePrimitive(): " + where + ": " + name +
-                                 " has " + std::to_string(out.uvs.size()) +
-                                 " elements, POSITION " + std::to_string(n));
+            *slots[slot] = readTexCoords(m_ctx, uv, name + " of " + where);
+            if (slots[slot]->size() != n) {
+                throw SceneError("GltfLoader::decodePrimitive(): " + where + ": " + name + " has " +
+                                 std::to_string(slots[slot]->size()) + " elements, POSITION " + std::to_string(n));
             }
         } else {
             ++m_ctx.repairs.primitivesMissingTexCoord;
@@ -129,7 +131,11 @@ MeshFlattener::Primitive MeshFlattener::decodePrimitive(int meshIndex, int index
                 out.tangents[i] = glm::vec4(float(c[4 * i]), float(c[4 * i + 1]), float(c[4 * i + 2]),
                                             c[4 * i + 3] < 0.0 ? -1.0f : 1.0f);
         } else {
-            out.tangents = generateTangents(out.positions, out.normals, out.uvs, out.triangles);
+            // From the uvs the normal texture reads.
+            const Texture& normalTexture =
+                m_ctx.scene.textures[size_t(m_ctx.scene.materials[out.material].normalTexture)];
+            out.tangents = generateTangents(out.positions, out.normals,
+                                            normalTexture.secondUvSet ? out.uvs1 : out.uvs, out.triangles);
         }
     }
     return out;
@@ -201,6 +207,8 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
     const bool hasTangents = !p.tangents.empty();
     if (hasTangents && scene.tangents.size() < scene.normals.size())
         scene.tangents.resize(scene.normals.size(), glm::vec4(0.0f));
+    // A second uv set likewise, zero where no texture reads one.
+    if (!p.uvs1.empty() && scene.uvs1.size() < scene.normals.size()) scene.uvs1.resize(scene.normals.size());
 
     for (size_t t = 0; t + 2 < p.triangles.size(); t += 3) {
         uint32_t idx[3] = {p.triangles[t], p.triangles[t + 1], p.triangles[t + 2]};
@@ -246,6 +254,11 @@ void MeshFlattener::appendPrimitive(const Primitive& p, const glm::dmat4& worldF
             scene.positions.push_back(pos[k]);
             scene.normals.push_back(n);
             scene.uvs.push_back(p.uvs.empty() ? glm::vec2(0.0f) : p.uvs[idx[k]]);
+            if (!p.uvs1.empty()) {
+                scene.uvs1.push_back(p.uvs1[idx[k]]);
+            } else if (!scene.uvs1.empty()) {
+                scene.uvs1.emplace_back(0.0f);
+            }
             if (hasTangents) {
                 scene.tangents.push_back(worldTangent(p.tangents[idx[k]],
                                                       hasNormals ? glm::dvec3(p.normals[idx[k]]) : meshFace,

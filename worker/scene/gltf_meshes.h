@@ -35,6 +35,7 @@ private:
         std::vector<glm::vec3> positions;
         std::vector<glm::vec3> normals;   // empty: the mesh has none
         std::vector<glm::vec2> uvs;       // empty: no texture, or the set is missing
+        std::vector<glm::vec2> uvs1;      // the material's second set; empty as uvs
         std::vector<glm::vec4> tangents;  // empty: no normal texture (else TANGENT or generated)
         std::vector<uint32_t> triangles;  // 3 per triangle
         uint32_t material = 0;

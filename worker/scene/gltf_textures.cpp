@@ -97,7 +97,7 @@ int texCoordOf(const tinygltf::ExtensionMap& info, int texCoord) {
 }
 
 int TextureConverter::convert(int textureIndex, const std::string& user, bool srgb,
-                              const tinygltf::ExtensionMap& info) {
+                              const tinygltf::ExtensionMap& info, bool secondUvSet) {
     const tinygltf::Model& model = m_ctx.model;
     if (textureIndex < 0 || size_t(textureIndex) >= model.textures.size()) {
         fail(user + ": texture " + std::to_string(textureIndex) +
@@ -122,7 +122,7 @@ int TextureConverter::convert(int textureIndex, const std::string& user, bool sr
     }
     const glm::mat3 uvTransform = uvTransformOf(info, user);
     const bool transformed = uvTransform != glm::mat3(1.0f);
-    const auto key = std::make_tuple(texture.source, texture.sampler, srgb);
+    const auto key = std::make_tuple(texture.source, texture.sampler, srgb, secondUvSet);
     if (auto it = m_converted.find(key); !transformed && it != m_converted.end()) return it->second;
 
     const tinygltf::Image& image = model.images[size_t(texture.source)];
@@ -135,6 +135,7 @@ int TextureConverter::convert(int textureIndex, const std::string& user, bool sr
     out.name = imageName(image, texture.source);
     decodeToLinear(image, texture.source, srgb, &out);
     out.uvTransform = uvTransform;
+    out.secondUvSet = secondUvSet;
     if (texture.sampler >= 0) {
         out.wrapS = wrapMode(model.samplers[size_t(texture.sampler)].wrapS);
         out.wrapT = wrapMode(model.samplers[size_t(texture.sampler)].wrapT);

@@ -23,19 +23,24 @@ public:
     explicit TextureConverter(Context& ctx) : m_ctx(ctx) {}
     // Scene texture index for glTF texture `texture` used as baseColor by `user`
     // (a material's name, for messages); -1 when the texture has no image we decode.
-    // `info` is the textureInfo's extensions, for KHR_texture_transform.
-    int baseColorTexture(int texture, const std::string& user, const tinygltf::ExtensionMap& info = {}) {
-        return convert(texture, user, true, info);
+    // `info` is the textureInfo's extensions, for KHR_texture_transform; `secondUvSet`
+    // says the texture reads its material's second uv set (Texture::secondUvSet).
+    int baseColorTexture(int texture, const std::string& user, const tinygltf::ExtensionMap& info = {},
+                         bool secondUvSet = false) {
+        return convert(texture, user, true, info, secondUvSet);
     }
     // The same for data textures (metallicRoughnessTexture): texels kept linear.
-    int linearTexture(int texture, const std::string& user, const tinygltf::ExtensionMap& info = {}) {
-        return convert(texture, user, false, info);
+    int linearTexture(int texture, const std::string& user, const tinygltf::ExtensionMap& info = {},
+                      bool secondUvSet = false) {
+        return convert(texture, user, false, info, secondUvSet);
     }
 
 private:
-    int convert(int texture, const std::string& user, bool srgb, const tinygltf::ExtensionMap& info);
+    int convert(int texture, const std::string& user, bool srgb, const tinygltf::ExtensionMap& info,
+                bool secondUvSet);
     Context& m_ctx;
-    std::map<std::tuple<int, int, bool>, int> m_converted;  // (image, sampler, sRGB) -> Scene index
+    // (image, sampler, sRGB, second uv set) -> Scene index
+    std::map<std::tuple<int, int, bool, bool>, int> m_converted;
 };
 
 // The uv set a textureInfo reads: KHR_texture_transform's texCoord when it has one

@@ -95,6 +95,8 @@ struct Texture {
     // KHR_texture_transform of the textureInfo that uses it: uv' = (uvTransform * (uv, 1)).xy,
     // offset * rotation * scale; identity without the extension.
     glm::mat3 uvTransform{1.0f};
+    // Read through Scene::uvs1, its material's second uv set, instead of Scene::uvs.
+    bool secondUvSet = false;
 };
 
 struct PunctualLight {
@@ -167,7 +169,10 @@ struct Scene {
     // same indices into normals and uvs; materialIndex[i] indexes materials.
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;  // unit; geometric normal when the mesh had none
-    std::vector<glm::vec2> uvs;      // the set the material's baseColor texture uses
+    std::vector<glm::vec2> uvs;      // the uv set the material's first texture reads (baseColor's)
+    // Empty, or one per vertex like normals: the set a material's other textures read
+    // where they name a second one (Texture::secondUvSet); zero elsewhere.
+    std::vector<glm::vec2> uvs1;
     // Empty, or one per vertex like normals: xyz the unit tangent (the direction of +u),
     // w the handedness, the bitangent being w cross(normal, tangent) (glTF TANGENT, in
     // world space; generated where the file has none: gltf_tangents.h). Zero on

@@ -241,6 +241,46 @@ Scene alphaPanelOverFloor(Material::AlphaMode mode, std::vector<float> alphas, f
     return panelOverFloor(panel, rgba, eye, target);
 }
 
+// A texture of linear grey `values`, `width` x `height`, row 0 at the top, NEAREST,
+// clamped: each texel a block of uv space.
+Texture greyTexture(int width, int height, std::vector<float> values, bool alpha, bool secondUvSet) {
+    Texture t;
+    t.width = width;
+    t.height = height;
+    for (float v : values) t.rgba.insert(t.rgba.end(), {alpha ? 0.0f : v, alpha ? 0.0f : v, alpha ? 0.0f : v, alpha ? v : 1.0f});
+    t.nearest = true;
+    t.wrapS = t.wrapT = Texture::Wrap::kClamp;
+    t.secondUvSet = secondUvSet;
+    return t;
+}
+
+// The emissive panel cut out (MASK) where x < 0 and emitting 0.25 where z < 0, 1
+// elsewhere, written three ways: `kOneSet` with uv = (x + 1/2, z + 1/2) and a 2 x 1
+// alpha and a 1 x 2 emissive texture; `kAlphaOnFirst` with uv = (x + 1/2, 0) for the
+// alpha texture and a second set uv1 = (z + 1/2, 0) for a 2 x 1 emissive one;
+// `kAlphaOnSecond` the other way round.
+enum class UvSets { kOneSet, kAlphaOnFirst, kAlphaOnSecond };
+Scene twoTexturedPanelOverFloor(UvSets sets, glm::vec3 eye, glm::vec3 target) {
+    Material panel;
+    panel.alphaMode = Material::AlphaMode::kMask;
+    panel.alphaCutoff = 0.5f;
+    panel.baseColorTexture = 0;
+    panel.emissiveTexture = 1;
+    Scene scene = panelOverFloor(panel, {}, eye, target);
+    const bool one = sets == UvSets::kOneSet, alphaSecond = sets == UvSets::kAlphaOnSecond;
+    scene.textures = {greyTexture(2, 1, {0, 1}, true, alphaSecond),
+                      one ? greyTexture(1, 2, {0.25f, 1}, false, false)
+                          : greyTexture(2, 1, {0.25f, 1}, false, sets == UvSets::kAlphaOnFirst)};
+    if (!one) scene.uvs1.assign(scene.uvs.size(), glm::vec2(0.0f));
+    for (size_t v = 6; v < 12; ++v) {
+        const float u = scene.positions[v].x + 0.5f, w = scene.positions[v].z + 0.5f;
+        if (one) scene.uvs[v] = glm::vec2(u, w);
+        else if (alphaSecond) scene.uvs[v] = glm::vec2(w, 0), scene.uvs1[v] = glm::vec2(u, 0);
+        else scene.uvs[v] = glm::vec2(u, 0), scene.uvs1[v] = glm::vec2(w, 0);
+    }
+    return scene;
+}
+
 // Every pixel of `got` within `tolerance` (relative) of `want`, and not all black.
 void expectSameImage(const Image& got, const Image& want, double tolerance, const char* what) {
     double worst = 0, sum = 0;
@@ -329,6 +369,30 @@ TEST(AlphaRender, AnEmitterEmitsOnlyWhereItExists) {
     const Image quarterTexel = test::renderImage(emissivePanelOverFloor({0.25f}, eye, down), s);
     const Image quarterBlend = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kBlend, {1.0f}, 0.25f, eye, down), s);
     expectSameImage(quarterBlend, quarterTexel, 2e-3, "BLEND alpha 0.25 emits a quarter");
+}
+
+// A material's textures read two uv sets: the panel cut out along x by one texture
+// and shaded along z by another renders the same with the two coordinates in one set
+// (2D textures) as in two sets either way round — floor (light samples, photons, the
+// alpha test of shadow and photon rays) and panel seen directly (camera rays) alike,
+// with the same random numbers. Read through the first set, the emissive texture
+// would follow x, and the panel's lit half would be all 1.
+TEST(SecondUvSetRender, EachTextureReadsItsOwnSet) {
+    RenderSettings s = planeSettings();
+    s.width = s.height = 24;
+    s.photons = 20000;
+    const glm::vec3 eye(0, 0.5f, 0);
+    for (glm::vec3 target : {glm::vec3(0, 0, 0), glm::vec3(0, 1, 0)}) {
+        const char* view = target.y > 0 ? "panel seen from below" : "floor under the panel";
+        const Image oneSet = test::renderImage(twoTexturedPanelOverFloor(UvSets::kOneSet, eye, target), s);
+        const Image alphaFirst = test::renderImage(twoTexturedPanelOverFloor(UvSets::kAlphaOnFirst, eye, target), s);
+        const Image alphaSecond = test::renderImage(twoTexturedPanelOverFloor(UvSets::kAlphaOnSecond, eye, target), s);
+        expectSameImage(alphaFirst, oneSet, 1e-4, view);
+        expectSameImage(alphaSecond, oneSet, 1e-4, view);
+        Scene wrong = twoTexturedPanelOverFloor(UvSets::kAlphaOnFirst, eye, target);
+        wrong.textures[1].secondUvSet = false;
+        EXPECT_GT(meanOf(test::renderImage(wrong, s)), 1.2 * meanOf(oneSet)) << view << ": the second set is read";
+    }
 }
 
 // The texel scales what the camera sees of the emitter, what light sampling brings

@@ -115,6 +115,47 @@ TEST(ScenePacking, CornersWithTheSameNormalAndUvShareOneVertex) {
     EXPECT_NEAR(bytes, 64.0 + (16.0 + 64.0 * p.nodes.size()) / 200.0, 1e-9);
 }
 
+// A material whose textures read a second uv set: each corner indexes a pair of records,
+// the second's uv that set's; equal pairs merge, and a one-set material's corners next
+// to it stay single records.
+TEST(ScenePacking, ASecondUvSetIsTheNextRecordOfEachCorner) {
+    test::SceneBuilder b;
+    Material two = test::diffuse(0.5f);
+    two.baseColorTexture = 0;
+    two.emissiveTexture = 1;
+    two.emission = glm::vec3(1.0f);
+    Material one = test::diffuse(0.5f);
+    one.baseColorTexture = 0;
+    const uint32_t m2 = b.material(two), m1 = b.material(one);
+    b.quad({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, m2);
+    b.quad({2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {2, 1, 0}, m1);
+    Scene scene = b.build();
+    scene.textures.resize(2);
+    for (Texture& t : scene.textures) t.width = t.height = 1, t.rgba = {1, 1, 1, 1};
+    scene.textures[1].secondUvSet = true;
+    scene.uvs1.assign(scene.uvs.size(), glm::vec2(0.0f));
+    for (size_t v = 0; v < 6; ++v) scene.uvs1[v] = glm::vec2(scene.positions[v].y, 7.0f);  // (0 or 1, 7)
+    const Bvh bvh = buildBvh(scene.positions);
+    const PackedScene p = packScene(scene, bvh);
+    EXPECT_TRUE(p.features.secondUvSet);
+    EXPECT_NE(p.materials[m2].meta.y & MATERIAL_FLAG_SECOND_UV_SET, 0u);
+    EXPECT_EQ(p.materials[m1].meta.y & MATERIAL_FLAG_SECOND_UV_SET, 0u);
+    EXPECT_NE(p.textures[1].info.w & TEXTURE_SECOND_UV_SET, 0u);
+    EXPECT_EQ(p.textures[0].info.w & TEXTURE_SECOND_UV_SET, 0u);
+    // Two distinct pairs (uv1.x 0 or 1, normal and uv the same) and one single record.
+    EXPECT_EQ(p.vertices.size(), 5u);
+    for (size_t slot = 0; slot < p.shading.size(); ++slot) {
+        const glm::uvec4 c = p.shading[slot].meta;
+        if (SHADING_MATERIAL(c) != m2) continue;
+        const size_t t = bvh.triangleOrder[slot];
+        for (int v = 0; v < 3; ++v) {
+            ASSERT_LT(c[v] + 1, p.vertices.size());
+            EXPECT_EQ(p.vertices[c[v] + 1].uv, scene.uvs1[3 * t + size_t(v)]) << "slot " << slot << " corner " << v;
+            EXPECT_EQ(p.vertices[c[v]].uv, scene.uvs[3 * t + size_t(v)]);
+        }
+    }
+}
+
 TEST(DeviceMemory, ARenderTooBigForTheBudgetIsRefusedNamingTheLargestPartAndItsKnob) {
     RenderSettings s;
     s.width = 4096;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 
 #include "gltf_test_builder.h"
@@ -257,6 +258,76 @@ TEST(GltfLoader, ReadsNormalizedTexCoordsOfTheMaterialsSet) {
     readsNormalizedTexCoordsOfSetOne({{"index", 0}, {"texCoord", 1}});
     readsNormalizedTexCoordsOfSetOne(
         {{"index", 0}, {"texCoord", 0}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 1}}}}}});
+}
+
+// A unit triangle whose material reads TEXCOORD_0 for its baseColor and the set
+// `sets` names for each other texture it lists (each the file's one texture, through
+// the textureInfo's `texCoord`). TEXCOORD_1 has u along y and v along x, the other way
+// round from TEXCOORD_0.
+Scene loadUvSets(const std::map<std::string, int>& sets) {
+    GltfBuilder b;
+    const auto png = test::pngRgb(1, 1, {{255, 255, 255}});
+    b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(png)}}};
+    b.doc()["textures"] = {{{"source", 0}}};
+    nlohmann::json material = {{"pbrMetallicRoughness", {{"metallicFactor", 0}, {"baseColorTexture", {{"index", 0}}}}},
+                               {"emissiveFactor", {1, 1, 1}}};
+    for (const auto& [key, set] : sets) {
+        nlohmann::json& info =
+            key == "metallicRoughnessTexture" ? material["pbrMetallicRoughness"][key] : material[key];
+        info = {{"index", 0}, {"texCoord", set}};
+    }
+    const int m = b.addMaterial(material);
+    const int mesh = b.addMesh(b.addVec3(unitTriangle()), -1, m);
+    auto& attributes = b.doc()["meshes"][mesh]["primitives"][0]["attributes"];
+    attributes["NORMAL"] = b.addVec3({{0, 0, 1}, {0, 0, 1}, {0, 0, 1}});
+    attributes["TEXCOORD_0"] = b.addVec2({{0, 0}, {1, 0}, {0, 1}});
+    attributes["TEXCOORD_1"] = b.addVec2({{0, 0}, {0, 1}, {1, 0}});
+    attributes["TEXCOORD_2"] = b.addVec2({{0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f}});
+    b.addNode({{"mesh", mesh}});
+    return loadText(b.gltfEmbedded());
+}
+
+TEST(GltfLoader, AMaterialsTexturesReadTwoUvSets) {
+    const Scene scene = loadUvSets({{"emissiveTexture", 1}, {"normalTexture", 1}});
+    ASSERT_EQ(scene.triangleCount(), 1u);
+    const Material& m = scene.materials[scene.materialIndex[0]];
+    ASSERT_GE(m.baseColorTexture, 0);
+    ASSERT_GE(m.emissiveTexture, 0);
+    ASSERT_GE(m.normalTexture, 0);
+    EXPECT_FALSE(scene.textures[size_t(m.baseColorTexture)].secondUvSet);
+    EXPECT_TRUE(scene.textures[size_t(m.emissiveTexture)].secondUvSet);
+    EXPECT_TRUE(scene.textures[size_t(m.normalTexture)].secondUvSet);
+    ASSERT_EQ(scene.uvs1.size(), scene.uvs.size());
+    EXPECT_EQ(scene.uvs[1], glm::vec2(1, 0));
+    EXPECT_EQ(scene.uvs1[1], glm::vec2(0, 1));
+    EXPECT_EQ(scene.uvs1[2], glm::vec2(1, 0));
+    // The generated tangent is the direction of +u of the set the normal texture
+    // reads: TEXCOORD_1's u runs along y.
+    ASSERT_EQ(scene.tangents.size(), scene.uvs.size());
+    EXPECT_NEAR(scene.tangents[0].y, 1.0f, 1e-5f);
+    EXPECT_NEAR(scene.tangents[0].x, 0.0f, 1e-5f);
+    for (const std::string& w : scene.warnings) EXPECT_EQ(w.find("TEXCOORD"), std::string::npos) << w;
+}
+
+TEST(GltfLoader, AThirdUvSetInOneMaterialIsReadAsTheFirstWithAWarning) {
+    // metallicRoughness (read before the emissive texture) takes slot 1 with TEXCOORD_1.
+    const Scene scene = loadUvSets({{"metallicRoughnessTexture", 1}, {"emissiveTexture", 2}});
+    const Material& m = scene.materials[scene.materialIndex[0]];
+    ASSERT_GE(m.emissiveTexture, 0);
+    EXPECT_TRUE(scene.textures[size_t(m.metallicRoughnessTexture)].secondUvSet);
+    EXPECT_FALSE(scene.textures[size_t(m.emissiveTexture)].secondUvSet);
+    bool warned = false;
+    for (const std::string& w : scene.warnings)
+        warned |= w.find("emissiveTexture reads TEXCOORD_2, a third uv set") != std::string::npos &&
+                  w.find("TEXCOORD_0 used") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+TEST(GltfLoader, OneUvSetAMaterialKeepsNoSecondArray) {
+    const Scene scene = loadUvSets({{"emissiveTexture", 0}});
+    EXPECT_TRUE(scene.uvs1.empty());
+    const Material& m = scene.materials[scene.materialIndex[0]];
+    EXPECT_EQ(m.emissiveTexture, m.baseColorTexture) << "one texture, both sRGB, one set: converted once";
 }
 
 }  // namespace
