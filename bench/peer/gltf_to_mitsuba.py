@@ -154,25 +154,41 @@ class Material:
         strength = (_ext(m, "KHR_materials_emissive_strength") or {}).get("emissiveStrength", 1.0)
         self.emission = [c * strength for c in m.get("emissiveFactor", [0, 0, 0])]
         self.double_sided = m.get("doubleSided", False)
-        # Not converted (photonfarm renders them; Mitsuba would need a normalmap and a
-        # mask BSDF around this one): said in the warnings.
-        self.unconverted = [k for k in ("normalTexture", "emissiveTexture") if k in m]
-        if m.get("alphaMode", "OPAQUE") != "OPAQUE":
-            self.unconverted.append("alphaMode " + m["alphaMode"])
-        self.texture = None  # (filename, filter, wrap), texCoord index
-        self.texcoord = 0
-        tex = pbr.get("baseColorTexture")
-        if tex is not None:
-            t = gltf.doc["textures"][tex["index"]]
-            img = gltf.doc["images"][t["source"]]
-            sampler = gltf.doc.get("samplers", [{}])[t["sampler"]] if "sampler" in t else {}
-            nearest = sampler.get("magFilter") == 9728
-            wrap = {33071: "clamp", 33648: "mirror"}.get(sampler.get("wrapS", 10497), "repeat")
-            self.texture = (os.path.join(gltf.folder, img["uri"]), "nearest" if nearest else "bilinear", wrap)
-            self.texcoord = tex.get("texCoord", 0)
+        # Not converted (photonfarm renders it): said in the warnings.
+        self.unconverted = [k for k in ("emissiveTexture",) if k in m]
+        self.texture = _texture(gltf, pbr.get("baseColorTexture"))  # (filename, filter, wrap) or None
+        self.texcoord = pbr.get("baseColorTexture", {}).get("texCoord", 0)
+        # normalTexture: Mitsuba's normalmap BSDF around this one (its frame's s along
+        # dp/du, t = n x s: glTF's tangent frame where the tangent follows +u).
+        self.normal_texture = _texture(gltf, m.get("normalTexture"))
+        self.normal_scale = m.get("normalTexture", {}).get("scale", 1.0)
+        self.normal_texcoord = m.get("normalTexture", {}).get("texCoord", 0)
+        # alphaMode: Mitsuba's mask BSDF; alpha = baseColorFactor.a x the texture's alpha.
+        self.alpha_mode = m.get("alphaMode", "OPAQUE")
+        self.alpha_cutoff = m.get("alphaCutoff", 0.5)
+        self.alpha = pbr.get("baseColorFactor", [1, 1, 1, 1])[3] if len(pbr.get("baseColorFactor", [])) > 3 else 1.0
+        if self.alpha_mode not in ("OPAQUE", "MASK", "BLEND"):
+            self.alpha_mode = "OPAQUE"
+        if self.texture and self.normal_texture and self.texcoord != self.normal_texcoord:
+            self.unconverted.append("normalTexture's texCoord (the baseColorTexture's is used)")
+
+    def uses_uvs(self):
+        return self.texture is not None or self.normal_texture is not None
 
     def emissive(self):
         return max(self.emission) > 0
+
+
+def _texture(gltf, info):
+    """(filename, filter, wrap) of a textureInfo, or None."""
+    if info is None:
+        return None
+    t = gltf.doc["textures"][info["index"]]
+    img = gltf.doc["images"][t["source"]]
+    sampler = gltf.doc.get("samplers", [{}])[t["sampler"]] if "sampler" in t else {}
+    nearest = sampler.get("magFilter") == 9728
+    wrap = {33071: "clamp", 33648: "mirror"}.get(sampler.get("wrapS", 10497), "repeat")
+    return (os.path.join(gltf.folder, img["uri"]), "nearest" if nearest else "bilinear", wrap)
 
 
 def default_material():
@@ -180,8 +196,46 @@ def default_material():
     m.name, m.base, m.metallic, m.roughness = "default", [0.8, 0.8, 0.8], 0.0, 1.0
     m.transmission, m.ior, m.thin, m.emission, m.double_sided = 0.0, 1.5, True, [0, 0, 0], False
     m.specular, m.specular_color = 0.0, [1, 1, 1]
-    m.texture, m.texcoord = None, 0
+    m.texture, m.texcoord, m.normal_texture, m.normal_texcoord = None, 0, None, 0
+    m.alpha_mode, m.alpha = "OPAQUE", 1.0
+    m.unconverted = []
     return m
+
+
+def _image(mi, filename):
+    """The image's texels as floats in [0, 1], rows from the top (H, W, C)."""
+    return np.array(mi.Bitmap(filename).convert(component_format=mi.Struct.Type.Float32, srgb_gamma=False))
+
+
+def _normal_map(mi, m, bsdf):
+    """`bsdf` under m's normal texture (its scale baked into the texels)."""
+    filename, filt, wrap = m.normal_texture
+    tex = {"type": "bitmap", "filter_type": filt, "wrap_mode": wrap, "raw": True}
+    if abs(m.normal_scale - 1.0) > 1e-9:
+        n = _image(mi, filename)[:, :, :3] * 2.0 - 1.0
+        n[:, :, :2] *= m.normal_scale
+        tex["data"] = mi.TensorXf(((n + 1.0) * 0.5).astype(np.float32))
+    else:
+        tex["filename"] = filename
+    return {"type": "normalmap", "normalmap": tex, "bsdf": bsdf}
+
+
+def _alpha_mask(mi, m, bsdf):
+    """`bsdf` under Mitsuba's mask (null with probability 1 - opacity): MASK's opacity
+    is alpha >= alphaCutoff, 0 or 1 per texel, so a nearest lookup of the thresholded
+    texels cuts where photonfarm's threshold of the filtered alpha does; BLEND's is alpha."""
+    if m.texture is None:
+        opacity = {"type": "rgb", "value": float(m.alpha)} if m.alpha_mode == "BLEND" else \
+            {"type": "rgb", "value": 1.0 if m.alpha >= m.alpha_cutoff else 0.0}
+        return {"type": "mask", "opacity": opacity, "bsdf": bsdf}
+    filename, filt, wrap = m.texture
+    img = _image(mi, filename)
+    a = (img[:, :, 3] if img.shape[2] == 4 else np.ones(img.shape[:2])) * m.alpha
+    if m.alpha_mode == "MASK":
+        a, filt = (a >= m.alpha_cutoff).astype(np.float64), "nearest"
+    data = mi.TensorXf(a[:, :, None].astype(np.float32))
+    return {"type": "mask", "bsdf": bsdf,
+            "opacity": {"type": "bitmap", "data": data, "filter_type": filt, "wrap_mode": wrap, "raw": True}}
 
 
 def _rgb(v):
@@ -189,9 +243,21 @@ def _rgb(v):
 
 
 def _bsdf(m, warnings, texture_filter=None, native=False):
-    """Photonfarm's stochastic lobe mix as Mitsuba BSDFs."""
-    for what in getattr(m, "unconverted", []):
+    """Photonfarm's material as Mitsuba BSDFs: the surface (_surface), under a normal
+    map and an alpha mask where the material has them."""
+    import mitsuba as mi
+    for what in m.unconverted:
         warnings.append(f"material '{m.name}': {what} not converted")
+    bsdf = _surface(m, warnings, texture_filter, native)
+    if m.normal_texture is not None:
+        bsdf = _normal_map(mi, m, bsdf)
+    if m.alpha_mode != "OPAQUE":
+        bsdf = _alpha_mask(mi, m, bsdf)
+    return bsdf
+
+
+def _surface(m, warnings, texture_filter=None, native=False):
+    """Photonfarm's stochastic lobe mix as Mitsuba BSDFs."""
     if m.texture:
         filename, filt, wrap = m.texture
         reflectance = {"type": "bitmap", "filename": filename, "filter_type": texture_filter or filt,
@@ -290,8 +356,8 @@ def _triangles(gltf, prim, world, material):
         nw = (np.linalg.inv(world[:3, :3]).T @ n.T).T
         normals = nw / np.maximum(np.linalg.norm(nw, axis=1, keepdims=True), 1e-30)
     uvs = None
-    key = f"TEXCOORD_{material.texcoord}"
-    if material.texture and key in attrs:
+    key = f"TEXCOORD_{material.texcoord if material.texture else material.normal_texcoord}"
+    if material.uses_uvs() and key in attrs:
         uvs = gltf.accessor(attrs[key])
     return pw, normals, uvs, faces
 
@@ -412,7 +478,9 @@ def convert(path, width, height, spp=1, integrator=None, texture_filter=None, na
     scene["sensor"] = camera
     info = {"warnings": sorted(set(warnings)), "triangles": triangles, "emitters": emitters, "lights": lights,
             "delta_lights_only": emitters == 0 and lights > 0,
-            "has_specular": any(m.metallic > 0 or m.transmission > 0 for m in materials)}
+            "has_specular": any(m.metallic > 0 or m.transmission > 0 for m in materials),
+            # Mitsuba's path integrator's shadow rays stop at a mask; volpath's pass it.
+            "has_mask": any(m.alpha_mode != "OPAQUE" for m in materials)}
     return scene, info
 
 

@@ -107,6 +107,12 @@ def integrators_for(info):
     return out
 
 
+def mitsuba_integrator(info, integ):
+    """The plugin for `integ`: 'path' is Mitsuba's volpath where the scene has an alpha
+    mask (path's shadow rays stop at a mask's null side, volpath's pass it)."""
+    return {"type": "volpath" if integ == "path" and info.get("has_mask") else integ, "max_depth": -1}
+
+
 def render_once(mi, scene, spp, seed):
     img = mi.render(scene, spp=spp, seed=seed)
     return np.array(img, dtype=np.float64)  # forces evaluation
@@ -180,7 +186,7 @@ def run_ladders(args, variant):
             notes[name] = info
             for integ in integrators_for(info):
                 d, _ = convert(scene_path(args.scene_dir, name), args.width, args.height,
-                               integrator={"type": integ, "max_depth": -1}, texture_filter=args.texture_filter)
+                               integrator=mitsuba_integrator(info, integ), texture_filter=args.texture_filter)
                 cannot = cannot_render(info, integ)
                 last = None
                 for spp, seconds, img in ladder(mi, d, args.max_spp, args.time_limit):
@@ -263,7 +269,7 @@ def write_references(args, variant):
         _, info = convert(scene_path(args.scene_dir, name), args.width, args.height)
         for integ in integrators_for(info):
             d, _ = convert(scene_path(args.scene_dir, name), args.width, args.height,
-                           integrator={"type": integ, "max_depth": -1}, texture_filter=args.texture_filter)
+                           integrator=mitsuba_integrator(info, integ), texture_filter=args.texture_filter)
             scene = mi.load_dict(d)
             img, seconds, done, est = render_halves(mi, scene, args.spp, 7000)
             stem = name if integ == "path" else f"{name}.{integ}"
