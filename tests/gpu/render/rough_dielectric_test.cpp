@@ -239,6 +239,61 @@ TEST(RoughDielectric, AlbedoFromWeightsMatchesTheQuadratureAndStaysBelowOne) {
     EXPECT_NEAR(reflected / kSamples, 0.04, 0.003);
 }
 
+// Against an independent implementation: Mitsuba 3's roughdielectric (GGX, visible
+// normals), sampled 2^22 times a case by bench/peer/rough_dielectric_moments.py
+// (Mitsuba 3.9.1, llvm_ad_rgb; its refraction weight's radiance 1/eta^2 taken out).
+// Each case's share of the weight refracted (T) and reflected (R), and the weighted
+// mean x and z of each way's directions, agree: a lobe of the right energy but the
+// wrong shape or centre (a wrong refraction Jacobian, a half-vector on the wrong side)
+// moves them by far more. Mitsuba's Smith G is separable where ours is height-
+// correlated; at these roughnesses that moves no figure by 1e-3.
+struct MitsubaMoments {
+    float eta, cosO, alpha, t, r, tx, tz, rx, rz;
+};
+const MitsubaMoments kMitsubaMoments[] = {
+    {0.66667f, 1.00000f, 0.04000f, 0.95987f, 0.03996f, 0.00003f, -0.99941f, -0.00056f, 0.98442f},
+    {0.66667f, 1.00000f, 0.16000f, 0.95797f, 0.03893f, 0.00010f, -0.99448f, -0.00124f, 0.88850f},
+    {0.66667f, 0.70000f, 0.04000f, 0.94827f, 0.05125f, -0.47754f, -0.87755f, -0.70847f, 0.68848f},
+    {0.66667f, 0.70000f, 0.16000f, 0.94099f, 0.05028f, -0.49130f, -0.86175f, -0.65138f, 0.63938f},
+    {0.66667f, 0.50000f, 0.04000f, 0.90981f, 0.08903f, -0.58065f, -0.81250f, -0.86145f, 0.48994f},
+    {0.66667f, 0.50000f, 0.16000f, 0.90228f, 0.07866f, -0.60734f, -0.78064f, -0.80271f, 0.48063f},
+    {1.50000f, 1.00000f, 0.04000f, 0.95778f, 0.04053f, -0.00004f, -0.99885f, -0.00055f, 0.97298f},
+    {1.50000f, 1.00000f, 0.16000f, 0.92603f, 0.04503f, -0.00009f, -0.99020f, -0.00177f, 0.79510f},
+    {1.50000f, 0.70000f, 0.04000f, 0.05302f, 0.94211f, -0.94816f, -0.25361f, -0.71653f, 0.68722f},
+    {1.50000f, 0.70000f, 0.16000f, 0.25686f, 0.67499f, -0.89788f, -0.37060f, -0.73359f, 0.60925f},
+    {1.50000f, 0.50000f, 0.04000f, 0.00407f, 0.99056f, -0.91559f, -0.29159f, -0.85501f, 0.50333f},
+    {1.50000f, 0.50000f, 0.16000f, 0.05162f, 0.85930f, -0.90432f, -0.32380f, -0.79057f, 0.52974f},
+};
+
+TEST(RoughDielectric, LobesMatchMitsubasRoughDielectric) {
+    for (const MitsubaMoments& m : kMitsubaMoments) {
+        const GlassCase c{"mitsuba", m.eta, m.alpha, m.cosO};
+        const std::vector<glm::vec4> out = run(c, 0, kSamples);
+        double sum[2] = {}, x[2] = {}, z[2] = {};
+        for (uint32_t i = 0; i < kSamples; ++i) {
+            if (out[2 * i].w < 0.5) continue;
+            const int way = out[2 * i + 1].z > 0.5 ? 1 : 0;  // 0 refracted, 1 reflected
+            const double w = out[2 * i + 1].x;
+            sum[way] += w;
+            x[way] += w * out[2 * i].x;
+            z[way] += w * out[2 * i].z;
+        }
+        const std::string name = "eta " + std::to_string(m.eta) + " cos " + std::to_string(m.cosO) + " alpha " +
+                                 std::to_string(m.alpha);
+        EXPECT_NEAR(sum[0] / kSamples, m.t, 2.5e-3) << name << ": refracted share";
+        EXPECT_NEAR(sum[1] / kSamples, m.r, 2.5e-3) << name << ": reflected share";
+        // The mean direction of a way that carries a few per cent is noise at 400 000.
+        if (m.t > 0.2f) {
+            EXPECT_NEAR(x[0] / sum[0], m.tx, 2e-3) << name << ": refracted mean x";
+            EXPECT_NEAR(z[0] / sum[0], m.tz, 2e-3) << name << ": refracted mean z";
+        }
+        if (m.r > 0.2f) {
+            EXPECT_NEAR(x[1] / sum[1], m.rx, 2e-3) << name << ": reflected mean x";
+            EXPECT_NEAR(z[1] / sum[1], m.rz, 2e-3) << name << ": reflected mean z";
+        }
+    }
+}
+
 // A rough thin wall lets light on in its direction, spread as the reflection spreads:
 // the transmitted share is 1 - F, nearly the smooth wall's at roughness 0.15, and the
 // mean transmitted direction is the incoming ray's own, d = -wo (a smooth wall does not
