@@ -197,6 +197,7 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.optionalNumber("time", s.time);
     r.integer("animation", s.animation);
     r.matrix("cameraTransform", s.cameraTransform);
+    r.optionalNumber("yfov", s.yfov);
     r.rejectUnread();
     s.validate();
     return s;
@@ -222,6 +223,7 @@ nlohmann::json RenderSettings::toJson() const {
             {"eyeSamplesPerMap", countOrAuto(eyeSamplesPerMap)}};
     if (time) j["time"] = *time;
     if (cameraTransform) j["cameraTransform"] = *cameraTransform;
+    if (yfov) j["yfov"] = *yfov;
     return j;
 }
 
@@ -261,6 +263,10 @@ void RenderSettings::validate() const {
     if (cameraTransform) {
         const std::string problem = rigidProblem(*cameraTransform);
         if (!problem.empty()) refuse("cameraTransform", problem);
+    }
+    if (yfov) {
+        if (!std::isfinite(*yfov)) refuse("yfov", "must be finite");
+        limit("yfov", *yfov, 0.001, 3.1);
     }
 }
 

@@ -31,6 +31,7 @@
 // | time       | number? | absent  | animation time in seconds; absent/null: the scene at rest | 0 .. 1e9 |
 // | animation  | integer | -1      | glTF animation index; -1: every animation together | -1 .. 65535 |
 // | cameraTransform | 16 numbers? | absent | camera-to-world, column-major (a glTF node matrix): replaces the camera's pose, keeps its projection | rigid, uniform scale |
+// | yfov       | number? | absent  | vertical field of view, radians: replaces the camera's (a zoomed interactive view); absent: the camera's own | 0.001 .. 3.1 |
 //
 // A frame of a batch is one set of settings: a `camera` index, a `cameraTransform`, or
 // a `time` (with `animation`). An `animation` index beyond the scene's is a SceneError
@@ -78,11 +79,12 @@ struct RenderSettings {
     std::optional<double> time;                          // seconds; nullopt: at rest
     int animation = -1;                                  // -1: all animations together
     std::optional<std::array<double, 16>> cameraTransform;  // column-major camera-to-world
+    std::optional<double> yfov;                             // radians; nullopt: the camera's own
 
     // Reads the keys present over the defaults. Unknown keys, wrong types and values
     // outside the limits raise SettingsError naming the key (as a JSON pointer).
     static RenderSettings fromJson(const nlohmann::json& json);
-    // Every key; time and cameraTransform only when set (absent means unset).
+    // Every key; time, cameraTransform and yfov only when set (absent means unset).
     nlohmann::json toJson() const;
     // Raises SettingsError for a value outside its limit.
     void validate() const;

@@ -126,7 +126,6 @@ export class InteractiveView {
       const job = await call('GET', `/api/v1/jobs/${this.job.id}`);
       if (job.view) {
         this.controls.fromCamera(job.view.cameraTransform, job.view.boundsMin, job.view.boundsMax, job.view.yfov);
-        this.startYfov = job.view.yfov;
         break;
       }
       if (['failed', 'cancelled', 'done'].includes(job.state)) throw new Error(`the interactive job is ${job.state}`);
@@ -203,10 +202,13 @@ export class InteractiveView {
     }
   }
 
-  // The current camera as a batch job's settings (its pose; a batch job keeps the
-  // camera's own field of view, so a zoom is not carried over).
+  // The view as render settings (a batch job's, or copied): the pose and the field of
+  // view the zoom left it at.
   cameraJson() {
-    return { cameraTransform: this.controls.matrix().map((v) => Math.round(v * 1e9) / 1e9) };
+    return {
+      cameraTransform: this.controls.matrix().map((v) => Math.round(v * 1e9) / 1e9),
+      yfov: Math.round(this.controls.yfov * 1e9) / 1e9,
+    };
   }
 
   async copyCamera() {
@@ -225,9 +227,7 @@ export class InteractiveView {
     try {
       const settings = { ...this.settings, ...this.cameraJson() };
       const job = await api.createJob({ scene: this.job.scene, settings, name: 'view from the interactive preview' });
-      if (this.startYfov && Math.abs(this.controls.yfov - this.startYfov) > 1e-6)
-        this.say(`queued ${job.id} (with the camera's own field of view: a batch job has no zoom)`);
-      else this.say(`queued ${job.id}`);
+      this.say(`queued ${job.id}`);
       this.onRenderJob(job);
     } catch (e) {
       this.onError(`Render this view: ${describeError(e)}`);

@@ -213,15 +213,20 @@ async function main() {
   check(after.every((v, k) => Math.abs(v - pickReply.hit[k]) < 1e-9) && after.some((v, k) => v !== before[k]),
     'the orbit target is the picked point');
 
-  // The camera as JSON and as a batch job's camera transform.
+  // The camera as JSON and as a batch job's camera transform and field of view, zoomed
+  // in first ('[' narrows the field of view) so the batch must carry the zoom.
+  const yfovBefore = await page.evaluate(() => window.photonfarm.live.controls.yfov);
+  await page.keyboard.press(']');
   await page.click('#live-copy');
   const copied = JSON.parse(await page.inputValue('#live-json'));
   check(Array.isArray(copied.cameraTransform) && copied.cameraTransform.length === 16, 'camera copied as JSON');
+  check(Math.abs(copied.yfov - 0.9 * yfovBefore) < 1e-6, `the copied field of view is the zoomed one (${copied.yfov})`);
   const created = page.waitForResponse((r) => r.url().endsWith('/api/v1/jobs') && r.request().method() === 'POST');
   await page.click('#live-render');
   const batchJob = await (await created).json();
-  check(JSON.stringify(batchJob.settings.cameraTransform) === JSON.stringify(copied.cameraTransform) && !batchJob.interactive,
-    `"render this view" queued ${batchJob.id} with the current camera transform`);
+  check(JSON.stringify(batchJob.settings.cameraTransform) === JSON.stringify(copied.cameraTransform) &&
+    batchJob.settings.yfov === copied.yfov && !batchJob.interactive,
+    `"render this view" queued ${batchJob.id} with the current camera transform and field of view`);
 
   await page.click('#live-end');
   const ended = await waitFor('the job to end', async () => {

@@ -22,7 +22,7 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
     {"--target-error", "targetError"}, {"--photon-bounces", "photonBounces"},
     {"--grid-cell", "gridCell"},      {"--caustic-photons", "causticPhotons"},
     {"--time", "time"},               {"--animation", "animation"},
-    {"--eye-samples-per-map", "eyeSamplesPerMap"},
+    {"--eye-samples-per-map", "eyeSamplesPerMap"}, {"--yfov", "yfov"},
 };
 
 // Flags that compute a setting rather than name one.
@@ -140,6 +140,7 @@ const char* settingsUsage() {
            "  --seed N                   random seed (1): same seed, same image\n"
            "  --camera N                 glTF camera index (first, or a framing camera)\n"
            "  --camera-transform \"m0 .. m15\"|@FILE.json   camera-to-world pose, column-major\n"
+           "  --yfov RADIANS             vertical field of view (the camera's own)\n"
            "  --time S | --frame N [--fps F]   the glTF animations at S (or N/F) seconds\n"
            "  --animation N              which glTF animation --time plays (-1: all)\n"
            "  --max-depth N              specular bounces per eye path (8)\n"

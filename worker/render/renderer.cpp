@@ -46,6 +46,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     }
     m_camera = selectCamera(scene, settings.camera, float(settings.width) / float(settings.height),
                             settings.cameraTransform);
+    if (settings.yfov) m_camera.yfov = float(*settings.yfov);
 
     auto t0 = std::chrono::steady_clock::now();
     m_bvh = buildBvh(scene.positions);

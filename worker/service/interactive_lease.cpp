@@ -20,11 +20,12 @@ void throwIfLeaseEnded(const api::Reply& r, const char* what) {
 
 // The client's camera in the scene as loaded: its pose (file coordinates; none: the
 // settings' own) moved into the render frame of the load, which stays put (re-centring
-// would mean a new upload), and its field of view.
+// would mean a new upload), and its field of view (none: the settings' own).
 Camera cameraFor(const Scene& scene, const RenderSettings& settings, const api::InteractiveCamera& c) {
     Camera camera = selectCamera(scene, settings.camera, float(settings.width) / float(settings.height),
                                  c.cameraTransform ? c.cameraTransform : settings.cameraTransform);
     if (c.yfov) camera.yfov = float(*c.yfov);
+    else if (settings.yfov) camera.yfov = float(*settings.yfov);
     return camera;
 }
 

@@ -1,5 +1,5 @@
 // The settings that make a batch frame, rendered: a cameraTransform equal to camera 0's
-// pose renders camera 0's image, and an animated scene at time t renders as the same
+// pose renders camera 0's image, a yfov renders as a camera with that field of view, and an animated scene at time t renders as the same
 // scene with its nodes placed statically at the pose the glTF spec gives for t
 // (computed here analytically, not by the loader). Also: NEAREST texture filtering
 // gives flat texels where bilinear filtering blends them.
@@ -107,6 +107,24 @@ TEST(FrameSettings, CameraTransformOfCameraZeroRendersCameraZero) {
     moved[3] += glm::vec4(-0.4f, 0.0f, 0.0f, 0.0f);
     s.cameraTransform = columnMajor(moved);
     expectDifferentImage(camera0, test::renderImage(scene, s));
+}
+
+// yfov replaces the camera's field of view (an interactive view's zoom): the scene
+// rendered with yfov = Y is the scene whose camera 0 has yfov Y, and not the scene at
+// its own field of view.
+TEST(FrameSettings, YfovRendersAsTheCameraWithThatFieldOfView) {
+    const Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
+    RenderSettings s = small();
+    s.camera = 0;
+    const Image own = test::renderImage(scene, s);
+    const double zoomed = 0.8 * scene.cameras[0].yfov;
+    Scene narrower = scene;
+    narrower.cameras[0].yfov = float(zoomed);
+    const Image want = test::renderImage(narrower, s);
+    s.yfov = zoomed;
+    const Image got = test::renderImage(scene, s);
+    expectSameImage(want, got);
+    expectDifferentImage(own, got);
 }
 
 TEST(FrameSettings, CameraTransformKeepsTheFramingProjectionWithoutCameras) {

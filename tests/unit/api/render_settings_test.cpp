@@ -49,7 +49,7 @@ TEST(RenderSettings, DefaultsMatchTheSchema) {
             EXPECT_TRUE(p["default"].is_null()) << key << " is missing from toJson";
         }
     }
-    EXPECT_EQ(properties.size(), defaults.size() + 2);  // time, cameraTransform
+    EXPECT_EQ(properties.size(), defaults.size() + 3);  // time, cameraTransform, yfov
 }
 
 TEST(RenderSettings, SchemaLimitsAreEnforced) {
@@ -193,6 +193,22 @@ TEST(RenderSettings, SchemaDescribesTheFrameSettings) {
     EXPECT_EQ(frame["time"]["minimum"], 0);
     EXPECT_EQ(frame["time"]["type"], nlohmann::json({"number", "null"}));
     EXPECT_EQ(frame["animation"]["minimum"], -1);
+    EXPECT_EQ(frame["yfov"]["type"], nlohmann::json({"number", "null"}));
+}
+
+// yfov replaces the camera's field of view (an interactive view's zoom, sent by its
+// "Render this view"): read, written back, absent by default, finite and in range.
+TEST(RenderSettings, YfovIsOptionalAndInRange) {
+    EXPECT_FALSE(RenderSettings{}.yfov);
+    EXPECT_FALSE(RenderSettings{}.toJson().contains("yfov"));
+    const RenderSettings s = RenderSettings::fromJson({{"yfov", 0.5}});
+    ASSERT_TRUE(s.yfov);
+    EXPECT_DOUBLE_EQ(*s.yfov, 0.5);
+    EXPECT_EQ(RenderSettings::fromJson(s.toJson()).toJson(), s.toJson());
+    EXPECT_FALSE(RenderSettings::fromJson({{"yfov", nullptr}}).yfov);
+    EXPECT_NE(errorOf({{"yfov", 0.0}}).find("yfov"), std::string::npos);
+    EXPECT_NE(errorOf({{"yfov", 3.2}}).find("yfov"), std::string::npos);
+    EXPECT_NE(errorOf({{"yfov", "wide"}}).find("yfov"), std::string::npos);
 }
 
 }  // namespace pf
