@@ -157,7 +157,9 @@ TEST(WorkerScope, AWorkerReachesOnlyItsGroupsLeasesAndTheirScenes) {
     std::set<std::string> tested;
     for (const auto& r : routes) tested.insert(r.method + " /api/v1/leases/{id}/" + r.suffix);
     for (const auto& route : server.routes()) {
-        if (route.find("/api/v1/leases/{id}") != std::string::npos) EXPECT_TRUE(tested.count(route)) << route << " untested";
+        if (route.find("/api/v1/leases/{id}") != std::string::npos) {
+            EXPECT_TRUE(tested.count(route)) << route << " untested";
+        }
     }
 }
 
