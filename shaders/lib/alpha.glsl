@@ -8,22 +8,22 @@
 
 #include "lib/material_textures.glsl"
 
-// The material's alpha at barycentrics (b1, b2) of triangle `triangle`.
-float alphaAt(uint triangle, GpuMaterial m, float b1, float b2) {
+// The alpha of material `m` at barycentrics (b1, b2) of the triangle whose shading
+// record is `corners`.
+float alphaAt(uvec4 corners, GpuMaterial m, float b1, float b2) {
     float alpha = m.volume.w;
 #if HAS_TEXTURES
     if (m.meta.x != NO_TEXTURE) {
-        alpha *= sampleTexture(m.meta.x, texCoordsAt(triangle, b1, b2)).a;
+        alpha *= sampleTexture(m.meta.x, texCoordsAt(corners, m, b1, b2)).a;
     }
 #endif
     return alpha;
 }
 
-float alphaCoverage(uint triangle, float b1, float b2) {
-    GpuMaterial m = materials[materialOf(triangle)];
+float alphaCoverage(uvec4 corners, GpuMaterial m, float b1, float b2) {
     uint mode = m.meta.y & (MATERIAL_FLAG_ALPHA_MASK | MATERIAL_FLAG_ALPHA_BLEND);
     if (mode == 0u) return 1.0;
-    float alpha = alphaAt(triangle, m, b1, b2);
+    float alpha = alphaAt(corners, m, b1, b2);
     if (mode == MATERIAL_FLAG_ALPHA_MASK) return alpha >= m.emission.w ? 1.0 : 0.0;
     return clamp(alpha, 0.0, 1.0);
 }

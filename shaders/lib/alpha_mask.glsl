@@ -17,10 +17,11 @@
 // the camera rays, so every later ray differs too) toss independent coins, and a ray
 // asked twice about one triangle (the closest and any-hit queries) gets one answer.
 bool alphaMaskPasses(uint triangle, float b1, float b2, vec3 origin, vec3 direction) {
-    GpuMaterial m = materials[materialOf(triangle)];
+    uvec4 corners = shadingAt(triangle).meta;
+    GpuMaterial m = materials[SHADING_MATERIAL(corners)];
     uint mode = m.meta.y & (MATERIAL_FLAG_ALPHA_MASK | MATERIAL_FLAG_ALPHA_BLEND);
     if (mode == 0u) return true;
-    float alpha = alphaAt(triangle, m, b1, b2);
+    float alpha = alphaAt(corners, m, b1, b2);
     if (mode == MATERIAL_FLAG_ALPHA_MASK) return alpha >= m.emission.w;
     uvec3 o = floatBitsToUint(origin), d = floatBitsToUint(direction);
     uint h = pcgHash(triangle ^ pcgHash(o.x ^ pcgHash(o.y ^ pcgHash(o.z ^ pcgHash(d.x ^ pcgHash(d.y ^ pcgHash(d.z)))))));

@@ -48,11 +48,12 @@ struct TrianglePoint {
                         // sample carries the rest
 };
 
-// The emissive texture of `triangle`'s material at barycentrics b (1 without one).
-vec3 emissiveTexel(uint triangle, vec2 b) {
+// The emissive texture of material `m` at barycentrics b of the triangle whose shading
+// record is `corners` (1 without one).
+vec3 emissiveTexel(uvec4 corners, GpuMaterial m, vec2 b) {
 #if HAS_EMISSIVE_TEXTURE && HAS_TEXTURES
-    uint tex = MATERIAL_EMISSIVE_TEXTURE(materials[materialOf(triangle)].meta);
-    if (tex != NO_TEXTURE) return sampleTexture(tex, texCoordsAt(triangle, b.x, b.y)).rgb;
+    uint tex = MATERIAL_EMISSIVE_TEXTURE(m.meta);
+    if (tex != NO_TEXTURE) return sampleTexture(tex, texCoordsAt(corners, m, b.x, b.y)).rgb;
 #endif
     return vec3(1.0);
 }
@@ -66,9 +67,12 @@ TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
     t.area = 0.5 * length(c);
     t.offsetScale = rayOffsetScale(tri.v0.xyz, tri.v1.xyz, tri.v2.xyz);
     t.normal = t.area > 0.0 ? c / (2.0 * t.area) : vec3(0.0, 0.0, 1.0);
-    t.emission = emissiveTexel(triangle, b);
+    // One read of the triangle's shading record and material for both.
+    uvec4 corners = shadingAt(triangle).meta;
+    GpuMaterial m = materials[SHADING_MATERIAL(corners)];
+    t.emission = emissiveTexel(corners, m, b);
 #if HAS_ALPHA_MASK
-    t.emission *= alphaCoverage(triangle, b.x, b.y);
+    t.emission *= alphaCoverage(corners, m, b.x, b.y);
 #endif
     return t;
 }

@@ -27,28 +27,25 @@ layout(std430, binding = BINDING_TEXTURES) readonly buffer Textures { GpuTexture
 layout(std430, binding = BINDING_TEXELS) readonly buffer Texels { uvec2 texels[]; };
 #endif
 
-// The material of `triangle`.
-uint materialOf(uint triangle) { return SHADING_MATERIAL(shadingAt(triangle).meta); }
-
 // A point's texture coordinates, what sampleTexture reads: xy the material's first uv
 // set (`uv`, interpolated at barycentrics (b1, b2) of the triangle whose shading record
-// is `corners`), zw its second — each corner's next GpuVertex record holds it
-// (MATERIAL_FLAG_SECOND_UV_SET) — or the first again where it has none.
-vec4 withSecondUvSet(vec2 uv, uvec4 corners, float b1, float b2) {
+// is `corners` and material `m`), zw its second — each corner's next GpuVertex record
+// holds it (MATERIAL_FLAG_SECOND_UV_SET) — or the first again where it has none.
+vec4 withSecondUvSet(vec2 uv, uvec4 corners, GpuMaterial m, float b1, float b2) {
     vec4 t = vec4(uv, uv);
 #if HAS_TEXTURES && HAS_SECOND_UV_SET
-    if ((materials[SHADING_MATERIAL(corners)].meta.y & MATERIAL_FLAG_SECOND_UV_SET) != 0u)
+    if ((m.meta.y & MATERIAL_FLAG_SECOND_UV_SET) != 0u)
         t.zw = (1.0 - b1 - b2) * vertexAt(corners.x + 1u).uv + b1 * vertexAt(corners.y + 1u).uv +
                b2 * vertexAt(corners.z + 1u).uv;
 #endif
     return t;
 }
 
-// The texture coordinates of `triangle` at barycentrics (b1, b2).
-vec4 texCoordsAt(uint triangle, float b1, float b2) {
-    uvec4 c = shadingAt(triangle).meta;
-    vec2 uv = (1.0 - b1 - b2) * vertexAt(c.x).uv + b1 * vertexAt(c.y).uv + b2 * vertexAt(c.z).uv;
-    return withSecondUvSet(uv, c, b1, b2);
+// The texture coordinates at barycentrics (b1, b2) of the triangle whose shading record
+// is `corners` and material `m`.
+vec4 texCoordsAt(uvec4 corners, GpuMaterial m, float b1, float b2) {
+    vec2 uv = (1.0 - b1 - b2) * vertexAt(corners.x).uv + b1 * vertexAt(corners.y).uv + b2 * vertexAt(corners.z).uv;
+    return withSecondUvSet(uv, corners, m, b1, b2);
 }
 
 #if HAS_TEXTURES

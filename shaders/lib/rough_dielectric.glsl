@@ -77,12 +77,22 @@ RoughDielectricSample noRoughSample() {
     return RoughDielectricSample(vec3(0.0, 0.0, 1.0), 0.0, 0.0, false, false);
 }
 
+// The samplers' first step: a visible microfacet normal h for wo (u.yz) and wo.h;
+// false where wo is below the surface or h does not face it.
+bool visibleFacet(vec3 wo, float alpha, vec3 u, out vec3 h, out float oh) {
+    h = vec3(0.0, 0.0, 1.0);
+    oh = 0.0;
+    if (wo.z <= 0.0) return false;
+    h = sampleGgxVisibleNormal(wo, alpha, u.yz);
+    oh = dot(wo, h);
+    return oh > 0.0;
+}
+
 RoughDielectricSample roughDielectricSample(vec3 wo, float eta, float alpha, vec3 u) {
     RoughDielectricSample s = noRoughSample();
-    if (wo.z <= 0.0) return s;
-    vec3 h = sampleGgxVisibleNormal(wo, alpha, u.yz);
-    float oh = dot(wo, h);
-    if (!(oh > 0.0)) return s;
+    vec3 h;
+    float oh;
+    if (!visibleFacet(wo, alpha, u, h, oh)) return s;
     float cosT;
     float F = fresnelDielectric(oh, eta, cosT);
     s.reflected = u.x < F;
@@ -133,10 +143,9 @@ float roughThinWallPdf(vec3 wo, vec3 wi, float eta, float alpha) {
 // (a smooth wall lets it through unbent). The weight is G2(wo, r) / G1(wo) either way.
 RoughDielectricSample roughThinWallSample(vec3 wo, float eta, float alpha, vec3 u) {
     RoughDielectricSample s = noRoughSample();
-    if (wo.z <= 0.0) return s;
-    vec3 h = sampleGgxVisibleNormal(wo, alpha, u.yz);
-    float oh = dot(wo, h);
-    if (!(oh > 0.0)) return s;
+    vec3 h;
+    float oh;
+    if (!visibleFacet(wo, alpha, u, h, oh)) return s;
     vec3 r = 2.0 * oh * h - wo;
     if (r.z <= 0.0) return s;
     float cosT;

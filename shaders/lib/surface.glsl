@@ -110,10 +110,10 @@ Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
     ns = nsLen > 1e-8 ? ns / nsLen : s.geometricNormal;
     // The interpolated normal's side decides the flip, before any normal map tilts it.
     float side = dot(ns, s.geometricNormal) < 0.0 ? -1.0 : 1.0;
-    s.texCoords = withSecondUvSet(b0 * c0.uv + hit.b1 * c1.uv + hit.b2 * c2.uv, corners, hit.b1, hit.b2);
     s.material = SHADING_MATERIAL(corners);
-#if HAS_TEXTURES && HAS_NORMAL_MAP
     GpuMaterial m = materials[s.material];
+    s.texCoords = withSecondUvSet(b0 * c0.uv + hit.b1 * c1.uv + hit.b2 * c2.uv, corners, m, hit.b1, hit.b2);
+#if HAS_TEXTURES && HAS_NORMAL_MAP
     if (m.meta.w != NO_TEXTURE) ns = normalMapped(corners, c0, c1, c2, b0, hit.b1, hit.b2, ns, s.texCoords, m);
 #endif
     s.shadingNormal = side * ns;

@@ -25,13 +25,16 @@ uint32_t wrapCode(Texture::Wrap w) {
 void packTextures(const Scene& scene, PackedScene& out) {
     for (const Texture& t : scene.textures) {
         gpu::GpuTexture g{};
-        g.info = glm::uvec4(static_cast<uint32_t>(out.texels.size()), t.width, t.height,
+        // A second use of one image reads the first use's texels (Texture::texelsOf).
+        const bool shared = t.texelsOf >= 0 && size_t(t.texelsOf) < out.textures.size();
+        const uint32_t first = shared ? out.textures[size_t(t.texelsOf)].info.x : uint32_t(out.texels.size());
+        g.info = glm::uvec4(first, t.width, t.height,
                             wrapCode(t.wrapS) | (wrapCode(t.wrapT) << 8) |
                                 (t.nearest ? TEXTURE_NEAREST : 0u) | (t.secondUvSet ? TEXTURE_SECOND_UV_SET : 0u));
         const glm::mat3& m = t.uvTransform;  // column-major: m[column][row]
         g.uvRow0 = glm::vec4(m[0][0], m[1][0], m[2][0], 0);
         g.uvRow1 = glm::vec4(m[0][1], m[1][1], m[2][1], 0);
-        const size_t n = size_t(t.width) * t.height;
+        const size_t n = shared ? 0 : size_t(t.width) * t.height;
         for (size_t i = 0; i < n; ++i) {
             const float* c = &t.rgba[4 * i];
             out.texels.emplace_back(glm::packHalf2x16({c[0], c[1]}), glm::packHalf2x16({c[2], c[3]}));

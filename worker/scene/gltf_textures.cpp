@@ -133,7 +133,17 @@ int TextureConverter::convert(int textureIndex, const std::string& user, bool sr
     }
     Texture out;
     out.name = imageName(image, texture.source);
-    decodeToLinear(image, texture.source, srgb, &out);
+    // An image decoded before in the same colour space is copied, not decoded again.
+    if (auto it = m_decoded.find({texture.source, srgb}); it != m_decoded.end()) {
+        const Texture& first = m_ctx.scene.textures[size_t(it->second)];
+        out.width = first.width;
+        out.height = first.height;
+        out.rgba = first.rgba;
+        out.texelsOf = it->second;
+    } else {
+        decodeToLinear(image, texture.source, srgb, &out);
+        m_decoded[{texture.source, srgb}] = int(m_ctx.scene.textures.size());
+    }
     out.uvTransform = uvTransform;
     out.secondUvSet = secondUvSet;
     if (texture.sampler >= 0) {

@@ -41,6 +41,8 @@ private:
     Context& m_ctx;
     // (image, sampler, sRGB, second uv set) -> Scene index
     std::map<std::tuple<int, int, bool, bool>, int> m_converted;
+    // (image, sRGB) -> the Scene index that decoded it first (Texture::texelsOf)
+    std::map<std::pair<int, bool>, int> m_decoded;
 };
 
 // The uv set a textureInfo reads: KHR_texture_transform's texCoord when it has one

@@ -97,6 +97,9 @@ struct Texture {
     glm::mat3 uvTransform{1.0f};
     // Read through Scene::uvs1, its material's second uv set, instead of Scene::uvs.
     bool secondUvSet = false;
+    // An earlier Scene texture with the same texels (one image used under another
+    // KHR_texture_transform or uv set): the device keeps them once; -1: its own.
+    int texelsOf = -1;
 };
 
 struct PunctualLight {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -281,6 +282,15 @@ Scene twoTexturedPanelOverFloor(UvSets sets, glm::vec3 eye, glm::vec3 target) {
     return scene;
 }
 
+// The panel tests' settings: 24 x 24, 4 passes of 20 000 photons (the floor's indirect
+// light counts, so photons and light samples are both checked).
+RenderSettings panelSettings() {
+    RenderSettings s = planeSettings();
+    s.width = s.height = 24;
+    s.photons = 20000;
+    return s;
+}
+
 // Every pixel of `got` within `tolerance` (relative) of `want`, and not all black.
 void expectSameImage(const Image& got, const Image& want, double tolerance, const char* what) {
     double worst = 0, sum = 0;
@@ -357,9 +367,7 @@ TEST(TextureRender, TransmissionAndSpecularTexturesScaleTheirFactors) {
 // texel of 0, and under a BLEND panel of alpha 0.25 as under an emissive texel of 0.25:
 // direct light and photons alike, with the same random numbers.
 TEST(AlphaRender, AnEmitterEmitsOnlyWhereItExists) {
-    RenderSettings s = planeSettings();
-    s.width = s.height = 24;
-    s.photons = 20000;
+    const RenderSettings s = panelSettings();
     const glm::vec3 eye(0, 0.5f, 0), down(0, 0, 0);
     const Image plain = test::renderImage(emissivePanelOverFloor({}, eye, down), s);
     const Image halfTexel = test::renderImage(emissivePanelOverFloor({0.0f, 1.0f}, eye, down), s);
@@ -378,9 +386,7 @@ TEST(AlphaRender, AnEmitterEmitsOnlyWhereItExists) {
 // with the same random numbers. Read through the first set, the emissive texture
 // would follow x, and the panel's lit half would be all 1.
 TEST(SecondUvSetRender, EachTextureReadsItsOwnSet) {
-    RenderSettings s = planeSettings();
-    s.width = s.height = 24;
-    s.photons = 20000;
+    const RenderSettings s = panelSettings();
     const glm::vec3 eye(0, 0.5f, 0);
     for (glm::vec3 target : {glm::vec3(0, 0, 0), glm::vec3(0, 1, 0)}) {
         const char* view = target.y > 0 ? "panel seen from below" : "floor under the panel";
@@ -399,9 +405,7 @@ TEST(SecondUvSetRender, EachTextureReadsItsOwnSet) {
 // to the floor and what its photons carry: a texel of 0.25 renders the floor, direct
 // and indirect, at exactly 0.25 of the untextured emitter's (the same random numbers).
 TEST(EmissiveTextureRender, TheTexelScalesEveryPathFromTheEmitter) {
-    RenderSettings s = planeSettings();
-    s.width = s.height = 24;
-    s.photons = 20000;
+    const RenderSettings s = panelSettings();
     const glm::vec3 eye(0, 0.5f, 0), down(0, 0, 0);
     const Image plain = test::renderImage(emissivePanelOverFloor({}, eye, down), s);
     const Image quarter = test::renderImage(emissivePanelOverFloor({0.25f}, eye, down), s);
@@ -513,6 +517,50 @@ TEST(VolumeRender, SolidGlassAttenuatesByBeerLambert) {
         EXPECT_NEAR(sums[1][c] / sums[0][c], expected, 0.015) << "channel " << c;
     }
     EXPECT_GT(sums[0][0] / clear.rgb.size() * 3, 0.85);  // clear glass passes (1 - R)^2 / (1 - R^2)
+}
+
+// Rough glass against an independent renderer in a closed box whose inner walls glow
+// with radiance 1 and reflect nothing: lossless glass shows 1 everywhere, so what the
+// image falls short of 1 is what the single-scattering GGX dielectric loses over every
+// bounce through and inside the sphere. Mitsuba 3's roughdielectric, same setup
+// (bench/peer/rough_glass_furnace.py: 3.9.1, 4096 spp, its analytic sphere against our
+// 48 x 24 facets): 1, 0.99427 and 0.91559 at roughness 0, 0.2 and 0.4.
+TEST(RoughGlassRender, ASphereInAGlowingBoxLosesWhatMitsubasLoses) {
+    RenderSettings s;
+    s.width = s.height = 16;
+    s.passes = 64;
+    s.photons = 0;
+    s.maxDepth = 64;
+    const struct {
+        float roughness, mitsuba, tolerance;
+    } cases[] = {{0.0f, 1.0f, 1e-3f}, {0.2f, 0.99427f, 6e-4f}, {0.4f, 0.91559f, 6e-3f}};
+    for (const auto& c : cases) {
+        test::SceneBuilder b;
+        Material glow = test::diffuse(0.0f);
+        glow.emission = glm::vec3(1.0f);
+        b.box(glm::vec3(-3), glm::vec3(3), b.material(glow), test::SceneBuilder::Facing::kInward);
+        Material glass;
+        glass.baseColor = glm::vec3(1.0f);  // untinted
+        glass.thinWalled = false;           // a solid sphere (KHR_materials_volume)
+        glass.transmission = 1.0f;
+        glass.ior = 1.5f;
+        glass.roughness = c.roughness;
+        const uint32_t g = b.material(glass);
+        const int nu = 48, nv = 24;
+        auto at = [&](int i, int j) {
+            const float theta = std::numbers::pi_v<float> * float(j) / nv, phi = 2.0f * std::numbers::pi_v<float> * float(i) / nu;
+            return glm::vec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+        };
+        for (int j = 0; j < nv; ++j)
+            for (int i = 0; i < nu; ++i) {  // wound outwards
+                if (j > 0) b.triangle(at(i, j), at(i + 1, j), at(i + 1, j + 1), g);
+                if (j < nv - 1) b.triangle(at(i, j), at(i + 1, j + 1), at(i, j + 1), g);
+            }
+        b.camera({0, 0, 2.5f}, {0, 0, 0}, {0, 1, 0}, 0.6f);
+        const double mean = meanOf(test::renderImage(b.build(), s));
+        std::printf("roughness %.1f: mean %.5f (Mitsuba %.5f)\n", c.roughness, mean, c.mitsuba);
+        EXPECT_NEAR(mean, c.mitsuba, c.tolerance) << "roughness " << c.roughness;
+    }
 }
 
 TEST(GlossyRender, DirectLightByMisMatchesTheClosedForm) {

@@ -156,6 +156,27 @@ TEST(ScenePacking, ASecondUvSetIsTheNextRecordOfEachCorner) {
     }
 }
 
+// A texture that shares another's texels (Texture::texelsOf) points at them: the
+// device holds one copy.
+TEST(ScenePacking, TexturesThatShareTexelsPointAtOneCopy) {
+    test::SceneBuilder b;
+    Material m = test::diffuse(0.5f);
+    m.baseColorTexture = 1;
+    b.quad({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, b.material(m));
+    Scene scene = b.build();
+    scene.textures.resize(3);
+    for (Texture& t : scene.textures) t.width = 2, t.height = 1, t.rgba = {1, 1, 1, 1, 0, 0, 0, 1};
+    scene.textures[0].rgba = {0.5f, 0.5f, 0.5f, 1, 0.5f, 0.5f, 0.5f, 1};  // its own image
+    scene.textures[2].texelsOf = 1;
+    scene.textures[2].uvTransform = glm::mat3(2.0f);
+    const PackedScene p = packScene(scene, buildBvh(scene.positions));
+    ASSERT_EQ(p.textures.size(), 3u);
+    EXPECT_EQ(p.texels.size(), 4u);  // textures 0 and 1, two texels each
+    EXPECT_EQ(p.textures[1].info.x, 2u);
+    EXPECT_EQ(p.textures[2].info.x, p.textures[1].info.x);
+    EXPECT_EQ(p.textures[2].uvRow0.x, 2.0f);
+}
+
 TEST(DeviceMemory, ARenderTooBigForTheBudgetIsRefusedNamingTheLargestPartAndItsKnob) {
     RenderSettings s;
     s.width = 4096;

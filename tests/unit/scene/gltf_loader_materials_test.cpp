@@ -223,6 +223,38 @@ TEST(GltfLoader, ReadsTransmissionAndSpecularTextures) {
     EXPECT_EQ(none.materials[1].specularTexture, -1);
 }
 
+// One image under two transforms is two textures but one decode: the second copies
+// the first's texels and says so (Texture::texelsOf), so the device keeps them once;
+// in the other colour space it is decoded anew.
+TEST(GltfLoader, AnImageUsedTwiceIsDecodedOnce) {
+    GltfBuilder b;
+    const auto png = test::pngRgb(1, 1, {{128, 64, 32}});
+    b.doc()["images"] = {{{"uri", "data:image/png;base64," + test::base64(png)}}};
+    b.doc()["textures"] = {{{"source", 0}}};
+    const nlohmann::json scaled = {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {2, 2}}}}}}};
+    const int m = b.addMaterial(
+        {{"pbrMetallicRoughness", {{"metallicFactor", 0}, {"baseColorTexture", {{"index", 0}}},
+                                   {"metallicRoughnessTexture", {{"index", 0}}}}},
+         {"emissiveFactor", {1, 1, 1}},
+         {"emissiveTexture", scaled}});
+    b.doc()["extensionsUsed"] = {"KHR_texture_transform"};
+    b.addTriangles(unitTriangle(), m);
+    Scene scene = loadText(b.gltfEmbedded());
+    const Material& mat = scene.materials[size_t(m)];
+    ASSERT_GE(mat.baseColorTexture, 0);
+    ASSERT_GE(mat.emissiveTexture, 0);
+    ASSERT_NE(mat.emissiveTexture, mat.baseColorTexture);  // another transform: another texture
+    const Texture& base = scene.textures[size_t(mat.baseColorTexture)];
+    const Texture& emissive = scene.textures[size_t(mat.emissiveTexture)];
+    EXPECT_EQ(base.texelsOf, -1);
+    EXPECT_EQ(emissive.texelsOf, mat.baseColorTexture);
+    EXPECT_EQ(emissive.rgba, base.rgba);
+    EXPECT_EQ(emissive.uvTransform * glm::vec3(0.25f, 0.5f, 1.0f), glm::vec3(0.5f, 1.0f, 1.0f));
+    // metallicRoughness reads the image linear: decoded again, its own texels.
+    EXPECT_EQ(scene.textures[size_t(mat.metallicRoughnessTexture)].texelsOf, -1);
+    EXPECT_NEAR(scene.textures[size_t(mat.metallicRoughnessTexture)].rgba[0], 128.0f / 255.0f, 1e-6f);
+}
+
 TEST(GltfLoader, ReadsAlphaModeCutoffAndAlpha) {
     Scene masked = withMaterial({{"name", "leaf"},
                                  {"alphaMode", "MASK"},
