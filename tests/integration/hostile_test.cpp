@@ -177,8 +177,10 @@ TEST(Hostile, DeletingARunningJobStopsItsWorkerWithinAPassAndRemovesItsFiles) {
     };
     EXPECT_TRUE(waitFor(stopped, 10s)) << worker->log();
     EXPECT_NE(worker->log().find("HTTP 404"), std::string::npos) << worker->log();
-    std::this_thread::sleep_for(500ms);  // any upload in flight at the delete has landed
-    EXPECT_FALSE(std::filesystem::exists(files)) << "files of the deleted job are left";
+    // An upload in flight at the delete lands, sees the job gone and removes its file
+    // (handlers/workers.cpp, requireLiveAfterWrite): on a loaded machine its fsync can
+    // take longer than any fixed pause, so wait for the folder to go.
+    EXPECT_TRUE(waitFor([&] { return !std::filesystem::exists(files); }, 10s)) << "files of the deleted job are left";
     EXPECT_EQ(statusAndCode(c->Get(("/api/v1/jobs/" + job).c_str())), "404 not_found");
     // The worker is free: it takes the next job and finishes it.
     const std::string next = submit(*c, scene, tinySettings(2));
