@@ -1,26 +1,25 @@
-// The scene's large arrays, read through one function each: triangleAt, bvhNodeAt
+// The scene's traversal arrays, read through one function each: triangleAt, bvhNodeAt
 // (and bvhEmpty) here, shadingAt and vertexAt in lib/scene_shading_buffers.glsl.
-// An array is a storage block when it fits one (GL_MAX_SHADER_STORAGE_BLOCK_SIZE:
-// 128 MiB where OpenGL guarantees no more, as on llvmpipe; 2 GiB and up on discrete
-// GPUs) and else a buffer texture over the same bytes, read with texelFetch
-// (PF_<ARRAY>_TEXELS = 1, set by render/scene_layout.h at run time): a buffer texture
-// is limited in texels, GL_MAX_TEXTURE_BUFFER_SIZE (2^27 on llvmpipe and NVIDIA: 2 GiB
-// of 16-byte texels), and takes a texture unit, not one of the 16 storage blocks a
-// compute shader may have (which the wavefront passes nearly use up). The values are
-// the same bits either way (RGBA32UI, uintBitsToFloat), so the traversal gives the
-// same hits.
-//   in: TRIANGLES, BVH_NODES (storage blocks) or TEXUNIT_TRIANGLES, TEXUNIT_BVH_NODES
+// Every one is a buffer texture over the array's bytes (usamplerBuffer, RGBA32UI
+// texels, uintBitsToFloat), read with texelFetch, never a storage block:
+//  - it is the fast path for reads whose address differs from lane to lane, which is
+//    every read of a traversal. On llvmpipe (Mesa 22.3) a storage-block load at a
+//    divergent address is a loop over the lanes, a buffer-texture fetch one gather:
+//    the traversal ran 3.5-4.6x faster the day it moved (bench/README.md, "Scene
+//    arrays as buffer textures"). On GPUs it is the read-only texture path that GPU
+//    ray tracers used for nodes and triangles (Aila and Laine 2009).
+//  - a buffer texture holds GL_MAX_TEXTURE_BUFFER_SIZE texels (2^27 on llvmpipe and
+//    NVIDIA: 2 GiB), where OpenGL guarantees a storage block only 128 MiB, and it takes
+//    a texture unit, not one of the 16 storage blocks a compute shader may declare
+//    (which the wavefront passes nearly use up).
+//   in: TEXUNIT_TRIANGLES (GpuTriangle: 3 texels), TEXUNIT_BVH_NODES (GpuWideBvhNode:
+//       4 texels), bound by worker/render/gpu_scene.cpp
 #ifndef PF_LIB_SCENE_BUFFERS_GLSL
 #define PF_LIB_SCENE_BUFFERS_GLSL
 
 #include "shared/types.h"
 #include "shared/bindings.h"
 
-// triangle positions (GpuTriangle: 3 texels)
-#ifndef PF_TRIANGLE_TEXELS
-#define PF_TRIANGLE_TEXELS 0
-#endif
-#if PF_TRIANGLE_TEXELS
 layout(binding = TEXUNIT_TRIANGLES) uniform usamplerBuffer trianglesTexels;
 GpuTriangle triangleAt(uint i) {
     int k = int(3u * i);
@@ -30,16 +29,7 @@ GpuTriangle triangleAt(uint i) {
     t.v2 = uintBitsToFloat(texelFetch(trianglesTexels, k + 2));
     return t;
 }
-#else
-layout(std430, binding = BINDING_TRIANGLES) readonly buffer Triangles { GpuTriangle triangles[]; };
-GpuTriangle triangleAt(uint i) { return triangles[i]; }
-#endif
 
-// wide BVH nodes (GpuWideBvhNode: 4 texels)
-#ifndef PF_BVH_NODE_TEXELS
-#define PF_BVH_NODE_TEXELS 0
-#endif
-#if PF_BVH_NODE_TEXELS
 layout(binding = TEXUNIT_BVH_NODES) uniform usamplerBuffer bvhNodesTexels;
 GpuWideBvhNode bvhNodeAt(uint i) {
     int k = int(4u * i);
@@ -50,18 +40,9 @@ GpuWideBvhNode bvhNodeAt(uint i) {
     n.child = texelFetch(bvhNodesTexels, k + 3);
     return n;
 }
-#else
-layout(std430, binding = BINDING_BVH_NODES) readonly buffer BvhNodes { GpuWideBvhNode bvhNodes[]; };
-GpuWideBvhNode bvhNodeAt(uint i) { return bvhNodes[i]; }
-#endif
 
-// Whether the scene has a BVH at all (an empty scene binds none).
-bool bvhEmpty() {
-#if PF_BVH_NODE_TEXELS
-    return textureSize(bvhNodesTexels) == 0;
-#else
-    return bvhNodes.length() == 0;
-#endif
-}
+// Whether the scene has a BVH at all: an empty scene's node buffer is its 16-byte
+// minimum (gl::Buffer), one texel, less than a node.
+bool bvhEmpty() { return textureSize(bvhNodesTexels) < 4; }
 
 #endif

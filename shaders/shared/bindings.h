@@ -6,23 +6,25 @@
 // Uniform blocks.
 #define BINDING_FRAME 0
 
-// Scene storage buffers (read-only in every pass).
-#define BINDING_TRIANGLES 0
-#define BINDING_SHADING 1
-#define BINDING_BVH_NODES 2
+// Scene storage buffers (read-only in every pass). Bindings 0-2 and 7 are free: the
+// per-triangle arrays are buffer textures (below).
 #define BINDING_MATERIALS 3
 #define BINDING_LIGHTS 4
 #define BINDING_TEXTURES 5
 #define BINDING_TEXELS 6
-#define BINDING_VERTICES 7
 
-// Texture units of the scene's large arrays where one storage block is too small for
-// them (render/scene_layout.h, lib/scene_buffers.glsl): read as usamplerBuffer. Units
-// 0..3 are the photon stencil builder's (shared/photon_build.h).
+// Texture units of the scene's per-triangle arrays, read as usamplerBuffer
+// (lib/scene_buffers.glsl says why). Units 0..3 are the photon stencil builder's
+// (shared/photon_build.h).
 #define TEXUNIT_TRIANGLES 8
 #define TEXUNIT_BVH_NODES 9
 #define TEXUNIT_SHADING 10
 #define TEXUNIT_VERTICES 11
+
+// Texture units of a photon map as the estimate reads it (lib/photon_grid.glsl).
+#define TEXUNIT_CELL_START 12     // R32UI, uint per cell
+#define TEXUNIT_CELL_COUNT 13     // R32UI, uint per cell
+#define TEXUNIT_GRID_PHOTONS 14   // RGBA32UI, GpuPhoton in 3 texels
 
 // Eye-path wavefront buffers.
 #define BINDING_RAYS_IN 8
@@ -47,9 +49,9 @@
 // Photon map (shared/photon_types.h).
 #define BINDING_PHOTONS 40          // photons as traced (input of a builder)
 #define BINDING_PHOTON_GRID 41      // GpuPhotonGrid
-#define BINDING_CELL_START 42       // uint per cell
-#define BINDING_CELL_COUNT 43       // uint per cell
-#define BINDING_GRID_PHOTONS 44     // photons in cell order (output of a builder)
+#define BINDING_CELL_START 42       // uint per cell (builders; the estimate reads a texture)
+#define BINDING_CELL_COUNT 43       // uint per cell (the same)
+#define BINDING_GRID_PHOTONS 44     // photons in cell order (output of a builder; the same)
 #define BINDING_BUILD_SCRATCH0 45   // builder-private
 #define BINDING_BUILD_SCRATCH1 46
 #define BINDING_BUILD_SCRATCH2 47

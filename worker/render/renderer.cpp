@@ -55,14 +55,13 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     log::debug("Renderer: BVH of " + std::to_string(m_bvh.nodes.size()) + " nodes, depth " +
                std::to_string(m_bvh.depth) + " in " + std::to_string(m_stats.bvhBuildSeconds) + " s");
 
-    // No one storage block limits the scene or the image: the scene's arrays that do
-    // not fit one are buffer textures (scene_layout.h), the image's buffers processed
-    // in bands and the eye wave sized to fit a block (image_bands.h).
+    // No one storage block limits the scene or the image: the scene's per-triangle
+    // arrays are buffer textures (scene_layout.h), the image's buffers processed in
+    // bands and the eye wave sized to fit a block (image_bands.h).
     const size_t block = storageBlockBytes(), align = storageOffsetAlignment();
-    const SceneBlockLayout layout = layoutSceneBlocks(m_packed, block, bufferTextureTexels());
+    checkSceneFitsTexels(m_packed, bufferTextureTexels());
     m_plan = planRender(m_packed.features, settings);
     m_variant = m_plan.variant;
-    for (const auto& d : layout.defines()) m_variant.push_back(d);
     const uint32_t gather = m_plan.finalGather;
     const size_t slotLayers = 1 + gather;
     const bool sppm = m_plan.photons && (m_plan.causticEstimator == "sppm" || m_plan.globalEstimator == "sppm");
@@ -72,21 +71,17 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     const ImageSplit split = splitImage(pixels, std::min(pixels, kMaxWave / uint32_t(slotLayers)), pathBytes,
                                         pixelBytes, block, align);
     m_bands = split.bands;
-    if (m_bands.count() > 1 || !layout.defines().empty()) {
-        std::string texels;
-        for (const auto& [name, value] : layout.defines()) texels += " " + name;
+    if (m_bands.count() > 1)
         log::info("Renderer: storage blocks of " + std::to_string(block >> 10) + " KiB: the image in " +
                   std::to_string(m_bands.count()) + " bands of " + std::to_string(m_bands.size(0)) +
-                  " pixels, eye wave " + std::to_string(split.wave) + "; as buffer textures:" +
-                  (texels.empty() ? " none" : texels));
-    }
+                  " pixels, eye wave " + std::to_string(split.wave));
     // Refused before anything is uploaded when the device cannot hold it all.
     std::string budgetSource;
     const size_t budget = deviceMemoryBudget(&budgetSource);
     m_memory = planDeviceMemory(sceneCountsOf(m_packed, m_plan), settings);
     checkDeviceMemory(m_memory, budget, budgetSource);
     t0 = std::chrono::steady_clock::now();
-    m_gpuScene = std::make_unique<GpuScene>(m_packed, layout);
+    m_gpuScene = std::make_unique<GpuScene>(m_packed);
     if (m_plan.photons)
         m_photons = std::make_unique<PhotonMaps>(m_packed, settings, m_plan, m_variant, 1 + gather, m_bands);
     // SPPM updates its per-pixel statistics once per map: one eye sample per map.

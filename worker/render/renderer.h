@@ -137,8 +137,7 @@ public:
     // The shader variant: only what this scene and these settings need.
     const gl::Defines& variant() const { return m_variant; }
     const RenderPlan& plan() const { return m_plan; }
-    // How the scene's arrays and the image are split into storage blocks.
-    const SceneBlockLayout& sceneLayout() const { return m_gpuScene->layout(); }
+    // How the image is split into storage blocks.
     const ImageBands& imageBands() const { return m_bands; }
     // The device memory the render was planned to need (device_memory.h).
     const DeviceMemoryPlan& memoryPlan() const { return m_memory; }

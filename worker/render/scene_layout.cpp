@@ -19,10 +19,6 @@ std::string mib(size_t bytes) {
     return buf;
 }
 
-void addDefines(gl::Defines& out, const ArrayPlacement& a, const char* key) {
-    if (a.texels) out.emplace_back(std::string("PF_") + key + "_TEXELS", "1");
-}
-
 size_t envCap(const char* name, size_t value, size_t least) {
     const char* cap = std::getenv(name);
     if (!cap) return value;
@@ -35,43 +31,21 @@ size_t envCap(const char* name, size_t value, size_t least) {
 
 }  // namespace
 
-ArrayPlacement placeArray(std::string what, size_t count, size_t elementBytes, size_t blockBytes,
-                          size_t maxTexels) {
-    ArrayPlacement a;
-    a.what = std::move(what);
-    a.count = count;
-    a.elementBytes = elementBytes;
-    if (a.bytes() <= blockBytes) return a;
-    a.texels = true;
-    const size_t texels = a.bytes() / 16;
-    if (texels > maxTexels)
-        throw SettingsError(a.what + " need " + mib(a.bytes()) + " (" + std::to_string(count) +
-                            " elements), more than one storage block (" + mib(blockBytes) +
-                            ") or one buffer texture (" + mib(maxTexels * 16) +
-                            ") of this device holds; simplify or decimate the scene's meshes, or use a GPU whose "
-                            "limits are larger");
-    return a;
+void checkArrayFitsTexels(const std::string& what, size_t count, size_t elementBytes, size_t maxTexels) {
+    const size_t bytes = count * elementBytes;
+    if (bytes / 16 <= maxTexels) return;
+    throw SettingsError(what + " need " + mib(bytes) + " (" + std::to_string(count) +
+                        " elements), more than one buffer texture (" + mib(maxTexels * 16) +
+                        ") of this device holds; simplify or decimate the scene's meshes, or use a GPU whose "
+                        "limits are larger");
 }
 
-gl::Defines SceneBlockLayout::defines() const {
-    gl::Defines d;
-    addDefines(d, triangles, "TRIANGLE");
-    addDefines(d, nodes, "BVH_NODE");
-    addDefines(d, shading, "SHADING");
-    addDefines(d, vertices, "VERTEX");
-    return d;
-}
-
-SceneBlockLayout layoutSceneBlocks(const PackedScene& p, size_t blockBytes, size_t maxTexels) {
-    SceneBlockLayout l;
-    l.triangles = placeArray("the triangle positions", p.triangles.size(), sizeof(gpu::GpuTriangle), blockBytes,
-                             maxTexels);
-    l.nodes = placeArray("the BVH nodes", p.nodes.size(), sizeof(gpu::GpuWideBvhNode), blockBytes, maxTexels);
-    l.shading = placeArray("the triangles' vertex indices", p.shading.size(), sizeof(gpu::GpuTriangleShading),
-                           blockBytes, maxTexels);
-    l.vertices = placeArray("the vertex normals and uvs", p.vertices.size(), sizeof(gpu::GpuVertex), blockBytes,
-                            maxTexels);
-    return l;
+void checkSceneFitsTexels(const PackedScene& p, size_t maxTexels) {
+    checkArrayFitsTexels("the triangle positions", p.triangles.size(), sizeof(gpu::GpuTriangle), maxTexels);
+    checkArrayFitsTexels("the BVH nodes", p.nodes.size(), sizeof(gpu::GpuWideBvhNode), maxTexels);
+    checkArrayFitsTexels("the triangles' vertex indices", p.shading.size(), sizeof(gpu::GpuTriangleShading),
+                         maxTexels);
+    checkArrayFitsTexels("the vertex normals and uvs", p.vertices.size(), sizeof(gpu::GpuVertex), maxTexels);
 }
 
 size_t storageBlockBytes() {

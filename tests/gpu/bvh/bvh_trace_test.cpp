@@ -17,6 +17,7 @@
 #include "bvh/bvh_traverse_reference.h"
 #include "bvh/ray_offset.h"
 #include "gl/buffer.h"
+#include "gl/buffer_texture.h"
 #include "gl/compute_program.h"
 #include "gl/dispatch.h"
 #include "support/gpu_context.h"
@@ -57,8 +58,10 @@ GpuTrace traceOnGpu(const Bvh& bvh, const Positions& mesh, const std::vector<Ray
     gl::Buffer nodes = gl::Buffer::of(bvh.wide.nodes);
     gl::Buffer queries = gl::Buffer::of(rays);
     gl::Buffer results(rays.size() * sizeof(QueryResult));
-    triangles.bindStorage(BINDING_TRIANGLES);
-    nodes.bindStorage(BINDING_BVH_NODES);
+    // Read as the renderer reads them (lib/scene_buffers.glsl, render/gpu_scene.cpp).
+    gl::BufferTexture triangleTexels(triangles), nodeTexels(nodes);
+    triangleTexels.bindUnit(TEXUNIT_TRIANGLES);
+    nodeTexels.bindUnit(TEXUNIT_BVH_NODES);
     queries.bindStorage(BINDING_TEST_IN);
     results.bindStorage(BINDING_TEST_OUT);
     static gl::ComputeProgram program = [] {

@@ -1,10 +1,9 @@
-// No single storage block limits the scene or the image (render/scene_layout.h,
-// render/image_bands.h): with the block limit lowered (PHOTONFARM_MAX_BLOCK_BYTES) so
-// far that a small scene's triangles, BVH nodes, shading and vertices no longer fit
-// one block (and are read as buffer textures) and a small image is processed in many
-// bands, the render is the same as with everything in storage blocks and one band:
-// the split changes only where each value is read and written, never what is
-// computed. The same to rounding, not bit for bit: photons are stored in the order
+// No single storage block limits the image (render/image_bands.h): with the block
+// limit lowered (PHOTONFARM_MAX_BLOCK_BYTES) so far that a small image is processed in
+// many bands, the render is the same as in one band: the split changes only where each
+// value is read and written, never what is computed. (The scene's per-triangle arrays
+// are buffer textures whatever their size, render/scene_layout.h; the refusal of an
+// array too big for one is tested here.) The same to rounding, not bit for bit: photons are stored in the order
 // threads reach an atomic counter, so two renders of one scene may already sum a
 // pixel's photons in another order (an unsplit render differs from itself as much).
 #include <gtest/gtest.h>
@@ -45,7 +44,6 @@ public:
 struct Result {
     Image image;
     Checkpoint checkpoint;
-    SceneBlockLayout layout;
     uint32_t bands = 0;
     float error = 0;
 };
@@ -56,7 +54,6 @@ Result render(const Scene& scene, const RenderSettings& s) {
     Result out;
     out.image = r.image();
     out.checkpoint = r.checkpoint();
-    out.layout = r.sceneLayout();
     out.bands = r.imageBands().count();
     out.error = r.errorEstimate();
     EXPECT_EQ(r.stats().nonFiniteSamples, 0u);
@@ -83,24 +80,19 @@ RenderSettings settings() {
 
 }  // namespace
 
-// The caustic ring: 1986 triangles, glass and metal under a point light, so SPPM's
-// per-pixel statistics are banded with the sums. 4 KiB blocks hold 85 triangles.
-TEST(SplitRender, SceneAndImageSplitIntoManyBlocksRenderTheSame) {
+// The caustic ring: glass and metal under a point light, so SPPM's per-pixel
+// statistics are banded with the sums.
+TEST(SplitRender, AnImageSplitIntoManyBandsRendersTheSame) {
     test::gpuContext();
     const Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
     const RenderSettings s = settings();
     const Result whole = render(scene, s);
     EXPECT_EQ(whole.bands, 1u);
-    EXPECT_TRUE(whole.layout.defines().empty());
     Result split;
     {
         BlockLimit limit(4096);
         split = render(scene, s);
     }
-    EXPECT_TRUE(split.layout.triangles.texels);
-    EXPECT_TRUE(split.layout.nodes.texels);
-    EXPECT_TRUE(split.layout.shading.texels);
-    EXPECT_TRUE(split.layout.vertices.texels);
     EXPECT_GE(split.bands, 8u);
     ASSERT_EQ(split.image.rgb.size(), whole.image.rgb.size());
     EXPECT_EQ(differingValues(split.image.rgb, whole.image.rgb), 0u);
@@ -137,12 +129,11 @@ TEST(SplitRender, ACheckpointResumesTheSameAcrossDifferentSplits) {
     EXPECT_EQ(differingValues(resume(whole, true), reference), 0u);
 }
 
-// A scene too big for a block and for a buffer texture is refused at load, naming
-// the array and the numbers (PHOTONFARM_MAX_TEXEL_BUFFER lowers the texture limit).
+// A scene too big for a buffer texture is refused at load, naming the array and the
+// numbers (PHOTONFARM_MAX_TEXEL_BUFFER lowers the texture limit).
 TEST(SplitRender, ASceneTooBigForTheDeviceIsRefusedNamingTheArray) {
     test::gpuContext();
     const Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
-    BlockLimit limit(4096);
     ScopedEnv texels("PHOTONFARM_MAX_TEXEL_BUFFER", "1024");
     try {
         Renderer r(scene, settings());
@@ -229,9 +220,7 @@ TEST(SplitRender, FullSizeHeavySceneRendersFinite) {
     EXPECT_EQ(bad, 0u);
     const RenderStats st = r.stats();
     std::cout << scene.triangleCount() << " triangles, " << st.deviceBytesPerTriangle << " device bytes a triangle, BVH "
-              << st.bvhBuildSeconds << " s, texels:";
-    for (const auto& [name, value] : r.sceneLayout().defines()) std::cout << " " << name;
-    std::cout << "\n";
+              << st.bvhBuildSeconds << " s\n";
 }
 
 }  // namespace pf

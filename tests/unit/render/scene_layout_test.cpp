@@ -1,5 +1,5 @@
-// How the scene's arrays and the image are split into storage blocks
-// (render/scene_layout.h, render/image_bands.h) and how compactly the scene is packed
+// Whether the scene's arrays fit buffer textures and how the image is split into
+// storage blocks (render/scene_layout.h, render/image_bands.h) and how compactly the scene is packed
 // (render/scene_packing.h, render/octahedral.h). Pure CPU; the GPU side of the split is
 // tests/gpu/render/split_render_test.cpp.
 #include <gtest/gtest.h>
@@ -18,25 +18,20 @@
 namespace pf {
 namespace {
 
-TEST(SceneLayout, AnArrayThatFitsOneBlockIsAStorageBlock) {
-    const ArrayPlacement a = placeArray("the triangle positions", 1000, 48, 48000, 1u << 27);
-    EXPECT_FALSE(a.texels);
+TEST(SceneLayout, AnArrayThatFitsOneBufferTextureIsTaken) {
+    // 10 million triangles: 458 MiB of positions, more than the guaranteed 128 MiB
+    // storage block, within the 2 GiB buffer texture.
+    EXPECT_NO_THROW(checkArrayFitsTexels("the triangle positions", 10'000'000, 48, 1u << 27));
+    EXPECT_NO_THROW(checkArrayFitsTexels("the triangle positions", 1u << 24, 16, 1u << 24));  // exactly full
 }
 
-TEST(SceneLayout, ALargerArrayIsABufferTexture) {
-    // 10 million triangles: 458 MiB of positions, more than the guaranteed 128 MiB block.
-    const ArrayPlacement a = placeArray("the triangle positions", 10'000'000, 48, size_t(128) << 20, 1u << 27);
-    EXPECT_TRUE(a.texels);
-}
-
-TEST(SceneLayout, AnArrayTooBigForBothIsRefusedNamingTheArrayAndTheNumbers) {
+TEST(SceneLayout, AnArrayTooBigForABufferTextureIsRefusedNamingTheArrayAndTheNumbers) {
     try {
-        placeArray("the triangle positions", 10'000'000, 48, size_t(32) << 20, size_t(1) << 24);
+        checkArrayFitsTexels("the triangle positions", 10'000'000, 48, size_t(1) << 24);
         FAIL() << "no refusal";
     } catch (const SettingsError& e) {
         const std::string m = e.what();
         EXPECT_NE(m.find("the triangle positions need 458 MiB (10000000 elements)"), std::string::npos) << m;
-        EXPECT_NE(m.find("storage block (32 MiB)"), std::string::npos) << m;
         EXPECT_NE(m.find("buffer texture (256 MiB)"), std::string::npos) << m;
         EXPECT_EQ(m.find("resolution"), std::string::npos) << m;  // not the image's knob
     }
