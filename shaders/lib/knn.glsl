@@ -16,9 +16,10 @@
 // The same walk, with the heap replaced by a running sum, is the fixed-radius
 // gather (lib/radiance_estimate.glsl): photonShellWalk(..., gatherAll = true, ...).
 //
-// Reads: the photon grid buffers of lib/photon_grid.glsl (BINDING_PHOTON_GRID,
-// BINDING_CELL_START, BINDING_CELL_COUNT, BINDING_GRID_PHOTONS), which it includes.
-// Writes: the private arrays knnIndex/knnDist2 (indices into gridPhotons[] and
+// Reads: the photon grid of lib/photon_grid.glsl (BINDING_PHOTON_GRID and the
+// TEXUNIT_CELL_START, TEXUNIT_CELL_COUNT, TEXUNIT_GRID_PHOTONS textures), which it
+// includes.
+// Writes: the private arrays knnIndex/knnDist2 (photon indices of lib/photon_grid.glsl and
 // squared distances, a max-heap until knnSortByDistance() sorts them) and, for the
 // gather, photonGatherFlux/photonGatherConeFlux.
 // Photon filter: a photon is accepted when (flags & flagMask) == flagValue and, for
@@ -188,21 +189,20 @@ bool walkWithin(ShellWalk w, float d2) {
 
 // Reads the photons of one cell; false once a budget is spent (truncated).
 bool walkVisitCell(inout ShellWalk w, uint key) {
-    uint begin = cellStart[key];
-    uint count = cellCount[key];
+    uint begin = cellStartOf(key);
+    uint count = cellCountOf(key);
     if (count == 0u) return true;
     uint take = min(count, uint(KNN_MAX_EXAMINED) - w.examined);
     w.examined += take;
     for (uint i = begin; i < begin + take; ++i) {
-        float d2 = photonDistance2(gridPhotons[i].position.xyz, w.x);
-        if (!walkWithin(w, d2) ||
-            !photonAccepted(gridPhotons[i].direction, w.n, w.flagMask, w.flagValue)) {
-            continue;
-        }
+        float d2 = photonDistance2(gridPhotonPosition(i), w.x);
+        if (!walkWithin(w, d2)) continue;
+        vec4 direction = gridPhotonDirection(i);
+        if (!photonAccepted(direction, w.n, w.flagMask, w.flagValue)) continue;
         if (w.gatherAll) {
-            vec3 flux = gridPhotons[i].power.rgb;
+            vec3 flux = gridPhotonPower(i);
 #ifdef PHOTON_FLUX_WEIGHT
-            flux *= photonFluxWeight(gridPhotons[i].direction.xyz);
+            flux *= photonFluxWeight(direction.xyz);
 #endif
             photonGatherFlux += flux;
             photonGatherConeFlux += flux * max(1.0 - sqrt(d2) / w.coneRadius, 0.0);

@@ -52,9 +52,9 @@ vec3 knnRadianceOfFound(vec3 albedo, uint count, uint k, float radius2, bool con
         if (coneFilter) w = max(1.0 - sqrt(knnDist2[i]) / (RADIANCE_CONE_KAPPA * r), 0.0);
         vec3 weight = vec3(w);
 #ifdef PHOTON_FLUX_WEIGHT
-        weight *= photonFluxWeight(gridPhotons[knnIndex[i]].direction.xyz);
+        weight *= photonFluxWeight(gridPhotonDirection(knnIndex[i]).xyz);
 #endif
-        sum += gridPhotons[knnIndex[i]].power.rgb * weight;
+        sum += gridPhotonPower(knnIndex[i]) * weight;
     }
     return densityToRadiance(albedo, sum, radius2, coneFilter);
 }

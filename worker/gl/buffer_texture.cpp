@@ -4,9 +4,9 @@
 
 namespace pf::gl {
 
-BufferTexture::BufferTexture(const Buffer& buffer) {
+BufferTexture::BufferTexture(const Buffer& buffer, GLenum format) {
     glCreateTextures(GL_TEXTURE_BUFFER, 1, &m_id);
-    glTextureBuffer(m_id, GL_RGBA32UI, buffer.id());
+    glTextureBuffer(m_id, format, buffer.id());
 }
 
 BufferTexture::~BufferTexture() {

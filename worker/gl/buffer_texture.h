@@ -14,8 +14,9 @@ namespace pf::gl {
 class BufferTexture {
 public:
     BufferTexture() = default;
-    // RGBA32UI texels: the buffer's bytes in 16-byte groups.
-    explicit BufferTexture(const Buffer& buffer);
+    // RGBA32UI texels by default: the buffer's bytes in 16-byte groups (GL_R32UI:
+    // one 32-bit word each).
+    explicit BufferTexture(const Buffer& buffer, GLenum format = GL_RGBA32UI);
     ~BufferTexture();
     BufferTexture(BufferTexture&& other) noexcept;
     BufferTexture& operator=(BufferTexture&& other) noexcept;
@@ -23,6 +24,7 @@ public:
     BufferTexture& operator=(const BufferTexture&) = delete;
 
     explicit operator bool() const { return m_id != 0; }
+    GLuint id() const { return m_id; }
     void bindUnit(GLuint unit) const;
 
     // GL_MAX_TEXTURE_BUFFER_SIZE: the most texels one buffer texture may have.

@@ -21,8 +21,9 @@ void launch(std::string_view name, const ComputeProgram& program, auto&& issue) 
     glUseProgram(program.id());
     issue();
     if (t_profiler) t_profiler->end();
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT |
-                    GL_UNIFORM_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    // Texture fetch too: buffer textures read what storage writes left (the photon map).
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT | GL_UNIFORM_BARRIER_BIT |
+                    GL_BUFFER_UPDATE_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT);
     glPopDebugGroup();
     throwPendingError(pass);
 }

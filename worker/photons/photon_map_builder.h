@@ -21,9 +21,19 @@
 #include <vector>
 
 #include "gl/buffer.h"
+#include "gl/buffer_texture.h"
 #include "shared/photon_types.h"
 
 namespace pf {
+
+// Buffer textures over a photon map's cell ranges and photons, and the buffers they
+// were made over.
+struct PhotonMapTexels {
+    gl::BufferTexture cellStart, cellCount, photons;  // R32UI, R32UI, RGBA32UI (3 a photon)
+    GLuint over[3] = {0, 0, 0};
+    // Remade where a buffer is not the one its texture was made over; then bound.
+    void bind(const gl::Buffer& cellStartBuffer, const gl::Buffer& cellCountBuffer, const gl::Buffer& photonBuffer);
+};
 
 struct PhotonMap {
     gl::Buffer grid;                   // one GpuPhotonGrid, counts filled by the build
@@ -33,7 +43,15 @@ struct PhotonMap {
     // cell). Empty for exact builders, where it would equal cellCount.
     gl::Buffer cellTotal;
     gpu::GpuPhotonGrid info{};         // host copy of `grid`
-    void bind() const;                 // grid, cellStart, cellCount, photons to their BINDING_*
+    // For the estimate (lib/photon_grid.glsl): `grid` to BINDING_PHOTON_GRID, and
+    // cellStart, cellCount and photons as buffer textures to their TEXUNIT_* (the
+    // estimate's reads differ from lane to lane; lib/scene_buffers.glsl says why that
+    // is a texture's job).
+    void bind() const;
+
+private:
+    // Made over the buffers the last bind() saw, again when a build regrew one.
+    mutable PhotonMapTexels m_texels;
 };
 
 class PhotonMapBuilder {

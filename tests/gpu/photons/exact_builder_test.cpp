@@ -159,12 +159,28 @@ TEST(PhotonMapBuilders, BindUsesTheMapBindings) {
     gl::Buffer input = gl::Buffer::of(photons);
     PhotonMap map;
     builder->build(input, 10, grid, map);
+    // The buffer a texture unit's buffer texture reads.
+    auto bufferAtUnit = [](GLuint unit) {
+        glActiveTexture(GL_TEXTURE0 + unit);
+        GLint texture = 0, buffer = 0;
+        glGetIntegerv(GL_TEXTURE_BINDING_BUFFER, &texture);
+        if (texture) glGetTextureLevelParameteriv(GLuint(texture), 0, GL_TEXTURE_BUFFER_DATA_STORE_BINDING, &buffer);
+        glActiveTexture(GL_TEXTURE0);
+        return GLuint(buffer);
+    };
     map.bind();
     GLint bound = 0;
-    glGetIntegeri_v(GL_SHADER_STORAGE_BUFFER_BINDING, BINDING_GRID_PHOTONS, &bound);
-    EXPECT_EQ(GLuint(bound), map.photons.id());
     glGetIntegeri_v(GL_SHADER_STORAGE_BUFFER_BINDING, BINDING_PHOTON_GRID, &bound);
     EXPECT_EQ(GLuint(bound), map.grid.id());
+    EXPECT_EQ(bufferAtUnit(TEXUNIT_GRID_PHOTONS), map.photons.id());
+    EXPECT_EQ(bufferAtUnit(TEXUNIT_CELL_START), map.cellStart.id());
+    EXPECT_EQ(bufferAtUnit(TEXUNIT_CELL_COUNT), map.cellCount.id());
+    // A build that regrows the photons' buffer is read through a texture over the new one.
+    const std::vector<gpu::GpuPhoton> more = test::randomPhotons(5000, grid, 2);
+    gl::Buffer moreInput = gl::Buffer::of(more);
+    builder->build(moreInput, 5000, grid, map);
+    map.bind();
+    EXPECT_EQ(bufferAtUnit(TEXUNIT_GRID_PHOTONS), map.photons.id());
 }
 
 }  // namespace

@@ -78,9 +78,7 @@ KnnPhotonMap::KnnPhotonMap(const std::vector<gpu::GpuPhoton>& photons,
 
 void KnnPhotonMap::bind() const {
     m_gridBuffer.bindStorage(BINDING_PHOTON_GRID);
-    m_cellStart.bindStorage(BINDING_CELL_START);
-    m_cellCount.bindStorage(BINDING_CELL_COUNT);
-    m_photons.bindStorage(BINDING_GRID_PHOTONS);
+    m_texels.bind(m_cellStart, m_cellCount, m_photons);
 }
 
 gpu::GpuPhotonGrid gridOver(const std::vector<gpu::GpuPhoton>& photons, float cellSize) {

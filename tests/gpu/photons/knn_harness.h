@@ -18,6 +18,7 @@
 #include "gl/buffer.h"
 #include "gl/shader_library.h"
 #include "photons/knn_reference.h"
+#include "photons/photon_map_builder.h"
 #include "photons/photon_grid.h"
 
 namespace pf::test {
@@ -36,6 +37,7 @@ private:
     gpu::GpuPhotonGrid m_grid;
     PhotonGridReference m_reference;
     gl::Buffer m_gridBuffer, m_cellStart, m_cellCount, m_photons;
+    mutable PhotonMapTexels m_texels;  // read as the renderer's maps are (PhotonMap::bind)
 };
 
 // A grid of cubic cells of `cellSize` over the photons' bounds.
