@@ -18,7 +18,7 @@
 // asked twice about one triangle (the closest and any-hit queries) gets one answer.
 bool alphaMaskPasses(uint triangle, float b1, float b2, vec3 origin, vec3 direction) {
     uvec4 corners = shadingAt(triangle).meta;
-    GpuMaterial m = materials[SHADING_MATERIAL(corners)];
+    GpuMaterial m = materialAt(SHADING_MATERIAL(corners));
     uint mode = m.meta.y & (MATERIAL_FLAG_ALPHA_MASK | MATERIAL_FLAG_ALPHA_BLEND);
     if (mode == 0u) return true;
     float alpha = alphaAt(corners, m, b1, b2);

@@ -20,7 +20,7 @@ EmittedPhoton emitPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photo
                          float sceneRadius) {
     EmittedPhoton e;
     e.valid = false;
-    GpuLight l = lights[selectLight(u, lightCount)];
+    GpuLight l = lightAt(selectLight(u, lightCount));
     float pSelect = l.params.x;
     if (pSelect <= 0.0) return e;
     float share = 1.0 / (pSelect * photons);
@@ -88,7 +88,7 @@ EmittedPhoton emitTargetedPhoton(float u, vec2 u2, vec2 u3, uint lightCount, flo
                                  vec3 target, float targetRadius, float sceneRadius) {
     EmittedPhoton e;
     e.valid = false;
-    GpuLight l = lights[selectLight(u, lightCount)];
+    GpuLight l = lightAt(selectLight(u, lightCount));
     float pSelect = l.params.x;
     if (pSelect <= 0.0) return e;
     float share = 1.0 / (pSelect * photons);

@@ -25,7 +25,20 @@
 #include "lib/alpha.glsl"
 #endif
 
-layout(std430, binding = BINDING_LIGHTS) readonly buffer Lights { GpuLight lights[]; };
+// The light table, a buffer texture like the scene's other arrays (lib/scene_buffers.glsl).
+layout(binding = TEXUNIT_LIGHTS) uniform usamplerBuffer lightTexels;  // 5 a light
+GpuLight lightAt(uint i) {
+    int k = int(5u * i);
+    GpuLight l;
+    l.position = uintBitsToFloat(texelFetch(lightTexels, k + 0));
+    l.direction = uintBitsToFloat(texelFetch(lightTexels, k + 1));
+    l.radiance = uintBitsToFloat(texelFetch(lightTexels, k + 2));
+    l.params = uintBitsToFloat(texelFetch(lightTexels, k + 3));
+    l.meta = texelFetch(lightTexels, k + 4);
+    return l;
+}
+// Light i's inclusive cdf (params.y), the one word the light selection reads.
+float lightCdfAt(uint i) { return uintBitsToFloat(texelFetch(lightTexels, int(5u * i + 3u)).y); }
 
 struct LightSample {
     vec3 direction;      // unit, from the shading point to the light
@@ -69,7 +82,7 @@ TrianglePoint sampleTrianglePoint(uint triangle, vec2 u) {
     t.normal = t.area > 0.0 ? c / (2.0 * t.area) : vec3(0.0, 0.0, 1.0);
     // One read of the triangle's shading record and material for both.
     uvec4 corners = shadingAt(triangle).meta;
-    GpuMaterial m = materials[SHADING_MATERIAL(corners)];
+    GpuMaterial m = materialAt(SHADING_MATERIAL(corners));
     t.emission = emissiveTexel(corners, m, b);
 #if HAS_ALPHA_MASK
     t.emission *= alphaCoverage(corners, m, b.x, b.y);
@@ -82,7 +95,7 @@ uint selectLight(float u, uint lightCount) {
     uint lo = 0u, hi = lightCount - 1u;
     while (lo < hi) {
         uint mid = (lo + hi) >> 1u;
-        if (u < lights[mid].params.y) hi = mid;
+        if (u < lightCdfAt(mid)) hi = mid;
         else lo = mid + 1u;
     }
     return lo;
@@ -101,7 +114,7 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
     ls.valid = false;
     ls.pdf = 0.0;
     uint index = selectLight(u, lightCount);
-    GpuLight l = lights[index];
+    GpuLight l = lightAt(index);
     float pSelect = l.params.x;
     if (pSelect <= 0.0) return ls;
     uint type = l.meta.x;

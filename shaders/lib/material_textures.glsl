@@ -21,10 +21,33 @@
 #include "lib/scene_shading_buffers.glsl"
 #include "lib/octahedral.glsl"
 
-layout(std430, binding = BINDING_MATERIALS) readonly buffer Materials { GpuMaterial materials[]; };
+// Buffer textures, as the per-triangle arrays (lib/scene_buffers.glsl says why): each
+// hit reads its own material, texture records and texels.
+layout(binding = TEXUNIT_MATERIALS) uniform usamplerBuffer materialTexels;  // 7 a material
+GpuMaterial materialAt(uint i) {
+    int k = int(7u * i);
+    GpuMaterial m;
+    m.baseColor = uintBitsToFloat(texelFetch(materialTexels, k + 0));
+    m.emission = uintBitsToFloat(texelFetch(materialTexels, k + 1));
+    m.lobes = uintBitsToFloat(texelFetch(materialTexels, k + 2));
+    m.meta = texelFetch(materialTexels, k + 3);
+    m.layer = uintBitsToFloat(texelFetch(materialTexels, k + 4));
+    m.volume = uintBitsToFloat(texelFetch(materialTexels, k + 5));
+    m.textures = texelFetch(materialTexels, k + 6);
+    return m;
+}
 #if HAS_TEXTURES
-layout(std430, binding = BINDING_TEXTURES) readonly buffer Textures { GpuTexture textures[]; };
-layout(std430, binding = BINDING_TEXELS) readonly buffer Texels { uvec2 texels[]; };
+layout(binding = TEXUNIT_TEXTURES) uniform usamplerBuffer textureTexels;  // 3 a texture
+GpuTexture textureAt(uint i) {
+    int k = int(3u * i);
+    GpuTexture t;
+    t.info = texelFetch(textureTexels, k + 0);
+    t.uvRow0 = uintBitsToFloat(texelFetch(textureTexels, k + 1));
+    t.uvRow1 = uintBitsToFloat(texelFetch(textureTexels, k + 2));
+    return t;
+}
+// The texel pool, RG32UI: one texel of a texture (two packHalf2x16 words) a texel.
+layout(binding = TEXUNIT_TEXELS) uniform usamplerBuffer texelPool;
 #endif
 
 // A point's texture coordinates, what sampleTexture reads: xy the material's first uv
@@ -59,7 +82,7 @@ float wrapCoordinate(float x, uint mode) {
 }
 
 vec4 texel(GpuTexture t, int x, int y) {
-    uvec2 w = texels[t.info.x + uint(y) * t.info.y + uint(x)];
+    uvec2 w = texelFetch(texelPool, int(t.info.x + uint(y) * t.info.y + uint(x))).xy;
     return vec4(unpackHalf2x16(w.x), unpackHalf2x16(w.y));
 }
 
@@ -77,7 +100,7 @@ int wrapIndex(int i, int size, uint mode) {
 // the texture reads of `texCoords` (withSecondUvSet); uv (0,0) is the top-left texel's
 // corner, as in glTF.
 vec4 sampleTexture(uint index, vec4 texCoords) {
-    GpuTexture t = textures[index];
+    GpuTexture t = textureAt(index);
     vec2 uv = (t.info.w & TEXTURE_SECOND_UV_SET) != 0u ? texCoords.zw : texCoords.xy;
     uv = vec2(dot(t.uvRow0.xy, uv) + t.uvRow0.z, dot(t.uvRow1.xy, uv) + t.uvRow1.z);
     int w = int(t.info.y), h = int(t.info.z);

@@ -31,7 +31,7 @@ struct Surface {
 };
 
 vec3 baseColorAt(Surface s) {
-    GpuMaterial m = materials[s.material];
+    GpuMaterial m = materialAt(s.material);
     vec3 c = m.baseColor.rgb;
 #if HAS_TEXTURES
     if (m.meta.x != NO_TEXTURE) c *= sampleTexture(m.meta.x, s.texCoords).rgb;
@@ -52,7 +52,7 @@ vec3 emissionAt(Surface s, GpuMaterial m) {
 // The material at the hit: its factors times the textures there (metallicRoughness;
 // transmission, specular and specularColor, KHR_materials_transmission / _specular).
 GpuMaterial materialAt(Surface s) {
-    GpuMaterial m = materials[s.material];
+    GpuMaterial m = materialAt(s.material);
 #if HAS_TEXTURES
     if (m.meta.z != NO_TEXTURE) {
         vec4 mr = sampleTexture(m.meta.z, s.texCoords);
@@ -111,7 +111,7 @@ Surface surfaceAt(GpuHit hit, vec3 rayDirection) {
     // The interpolated normal's side decides the flip, before any normal map tilts it.
     float side = dot(ns, s.geometricNormal) < 0.0 ? -1.0 : 1.0;
     s.material = SHADING_MATERIAL(corners);
-    GpuMaterial m = materials[s.material];
+    GpuMaterial m = materialAt(s.material);
     s.texCoords = withSecondUvSet(b0 * c0.uv + hit.b1 * c1.uv + hit.b2 * c2.uv, corners, m, hit.b1, hit.b2);
 #if HAS_TEXTURES && HAS_NORMAL_MAP
     if (m.meta.w != NO_TEXTURE) ns = normalMapped(corners, c0, c1, c2, b0, hit.b1, hit.b2, ns, s.texCoords, m);

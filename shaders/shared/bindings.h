@@ -6,20 +6,18 @@
 // Uniform blocks.
 #define BINDING_FRAME 0
 
-// Scene storage buffers (read-only in every pass). Bindings 0-2 and 7 are free: the
-// per-triangle arrays are buffer textures (below).
-#define BINDING_MATERIALS 3
-#define BINDING_LIGHTS 4
-#define BINDING_TEXTURES 5
-#define BINDING_TEXELS 6
+// Storage bindings 0-7 are free: the scene's arrays are buffer textures (below).
 
-// Texture units of the scene's per-triangle arrays, read as usamplerBuffer
-// (lib/scene_buffers.glsl says why). Units 0..3 are the photon stencil builder's
-// (shared/photon_build.h).
+// Texture units of the scene's arrays, read as usamplerBuffer (lib/scene_buffers.glsl
+// says why). Units 0..3 are the photon stencil builder's (shared/photon_build.h).
 #define TEXUNIT_TRIANGLES 8
 #define TEXUNIT_BVH_NODES 9
 #define TEXUNIT_SHADING 10
 #define TEXUNIT_VERTICES 11
+#define TEXUNIT_MATERIALS 15      // RGBA32UI, GpuMaterial in 7 texels
+#define TEXUNIT_LIGHTS 16         // RGBA32UI, GpuLight in 5 texels
+#define TEXUNIT_TEXTURES 17       // RGBA32UI, GpuTexture in 3 texels
+#define TEXUNIT_TEXELS 18         // RG32UI, the texel pool (two packHalf2x16 words each)
 
 // Texture units of a photon map as the estimate reads it (lib/photon_grid.glsl).
 #define TEXUNIT_CELL_START 12     // R32UI, uint per cell

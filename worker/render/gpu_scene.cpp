@@ -18,6 +18,10 @@ GpuScene::GpuScene(const PackedScene& packed)
     m_nodeTexels = gl::BufferTexture(m_nodes);
     m_shadingTexels = gl::BufferTexture(m_shading);
     m_vertexTexels = gl::BufferTexture(m_vertices);
+    m_materialTexels = gl::BufferTexture(m_materials);
+    m_lightTexels = gl::BufferTexture(m_lights);
+    m_textureTexels = gl::BufferTexture(m_textures);
+    m_texelPool = gl::BufferTexture(m_texels, GL_RG32UI);
 }
 
 void GpuScene::bind() const {
@@ -25,10 +29,10 @@ void GpuScene::bind() const {
     m_shadingTexels.bindUnit(TEXUNIT_SHADING);
     m_vertexTexels.bindUnit(TEXUNIT_VERTICES);
     m_nodeTexels.bindUnit(TEXUNIT_BVH_NODES);
-    m_materials.bindStorage(BINDING_MATERIALS);
-    m_lights.bindStorage(BINDING_LIGHTS);
-    m_textures.bindStorage(BINDING_TEXTURES);
-    m_texels.bindStorage(BINDING_TEXELS);
+    m_materialTexels.bindUnit(TEXUNIT_MATERIALS);
+    m_lightTexels.bindUnit(TEXUNIT_LIGHTS);
+    m_textureTexels.bindUnit(TEXUNIT_TEXTURES);
+    m_texelPool.bindUnit(TEXUNIT_TEXELS);
 }
 
 size_t GpuScene::bytes() const {

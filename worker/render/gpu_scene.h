@@ -1,7 +1,6 @@
-// The scene resident on the GPU: PackedScene's arrays in buffers, bound to the binding
-// points and texture units of shaders/shared/bindings.h before every pass that reads
-// them: the per-triangle arrays as buffer textures (render/scene_layout.h says why),
-// materials, lights and texture texels as storage blocks.
+// The scene resident on the GPU: PackedScene's arrays in buffers, each read as a
+// buffer texture (render/scene_layout.h says why) bound to its texture unit of
+// shaders/shared/bindings.h before every pass that reads it.
 #pragma once
 
 #include "gl/buffer.h"
@@ -25,8 +24,9 @@ public:
 
 private:
     gl::Buffer m_triangles, m_shading, m_vertices, m_nodes, m_materials, m_lights, m_textures, m_texels;
-    // Over m_triangles, m_nodes, m_shading, m_vertices.
-    gl::BufferTexture m_triangleTexels, m_nodeTexels, m_shadingTexels, m_vertexTexels;
+    // Over the buffers of the same names.
+    gl::BufferTexture m_triangleTexels, m_nodeTexels, m_shadingTexels, m_vertexTexels, m_materialTexels,
+        m_lightTexels, m_textureTexels, m_texelPool;
     uint32_t m_triangleCount = 0, m_lightCount = 0, m_nodeCount = 0;
 };
 

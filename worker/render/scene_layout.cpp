@@ -31,11 +31,12 @@ size_t envCap(const char* name, size_t value, size_t least) {
 
 }  // namespace
 
-void checkArrayFitsTexels(const std::string& what, size_t count, size_t elementBytes, size_t maxTexels) {
+void checkArrayFitsTexels(const std::string& what, size_t count, size_t elementBytes, size_t maxTexels,
+                          size_t texelBytes) {
     const size_t bytes = count * elementBytes;
-    if (bytes / 16 <= maxTexels) return;
+    if (bytes / texelBytes <= maxTexels) return;
     throw SettingsError(what + " need " + mib(bytes) + " (" + std::to_string(count) +
-                        " elements), more than one buffer texture (" + mib(maxTexels * 16) +
+                        " elements), more than one buffer texture (" + mib(maxTexels * texelBytes) +
                         ") of this device holds; simplify or decimate the scene's meshes, or use a GPU whose "
                         "limits are larger");
 }
@@ -46,6 +47,10 @@ void checkSceneFitsTexels(const PackedScene& p, size_t maxTexels) {
     checkArrayFitsTexels("the triangles' vertex indices", p.shading.size(), sizeof(gpu::GpuTriangleShading),
                          maxTexels);
     checkArrayFitsTexels("the vertex normals and uvs", p.vertices.size(), sizeof(gpu::GpuVertex), maxTexels);
+    checkArrayFitsTexels("the materials", p.materials.size(), sizeof(gpu::GpuMaterial), maxTexels);
+    checkArrayFitsTexels("the lights", p.lights.lights.size(), sizeof(gpu::GpuLight), maxTexels);
+    checkArrayFitsTexels("the textures", p.textures.size(), sizeof(gpu::GpuTexture), maxTexels);
+    checkArrayFitsTexels("the textures' texels", p.texels.size(), 8, maxTexels, 8);
 }
 
 size_t storageBlockBytes() {

@@ -1,6 +1,7 @@
-// How the scene's per-triangle arrays (triangles, BVH nodes, shading, vertices) live on
-// the device: each one a buffer texture over its bytes (usamplerBuffer, RGBA32UI
-// texels; lib/scene_buffers.glsl), whatever its size. Why a buffer texture, and not a
+// How the scene's arrays (triangles, BVH nodes, shading, vertices, materials, lights,
+// texture records and the texel pool) live on the device: each one a buffer texture
+// over its bytes (usamplerBuffer, RGBA32UI texels, the pool RG32UI;
+// lib/scene_buffers.glsl), whatever its size. Why a buffer texture, and not a
 // storage block, several blocks bound as ranges, or bindless handles:
 //  - the traversal reads these arrays at addresses that differ from lane to lane, and
 //    there a texel fetch is the fast path: on llvmpipe one gather where a storage load
@@ -26,10 +27,11 @@ namespace pf {
 struct PackedScene;
 
 // Throws SettingsError naming the array, its size and the limit when `count` elements
-// of `elementBytes` (a multiple of 16) are more than `maxTexels` texels of 16 bytes.
-void checkArrayFitsTexels(const std::string& what, size_t count, size_t elementBytes, size_t maxTexels);
+// of `elementBytes` (a multiple of `texelBytes`) are more than `maxTexels` texels.
+void checkArrayFitsTexels(const std::string& what, size_t count, size_t elementBytes, size_t maxTexels,
+                          size_t texelBytes = 16);
 
-// The same for each of the scene's per-triangle arrays.
+// The same for each of the scene's arrays.
 void checkSceneFitsTexels(const PackedScene& packed, size_t maxTexels);
 
 // The most bytes one storage block may hold: GL_MAX_SHADER_STORAGE_BLOCK_SIZE, or less

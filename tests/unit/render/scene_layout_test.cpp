@@ -37,6 +37,19 @@ TEST(SceneLayout, AnArrayTooBigForABufferTextureIsRefusedNamingTheArrayAndTheNum
     }
 }
 
+TEST(SceneLayout, TheTexelPoolCountsEightByteTexels) {
+    // RG32UI: 2^27 texels hold 1 GiB of texture texels, 128 Mi of them.
+    EXPECT_NO_THROW(checkArrayFitsTexels("the textures' texels", size_t(1) << 27, 8, size_t(1) << 27, 8));
+    try {
+        checkArrayFitsTexels("the textures' texels", (size_t(1) << 27) + 1, 8, size_t(1) << 27, 8);
+        FAIL() << "no refusal";
+    } catch (const SettingsError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("the textures' texels need 1024 MiB (134217729 elements)"), std::string::npos) << m;
+        EXPECT_NE(m.find("buffer texture (1024 MiB)"), std::string::npos) << m;
+    }
+}
+
 TEST(ImageBands, AnImageThatFitsIsOneBandAndKeepsItsWave) {
     const ImageSplit s = splitImage(640 * 480, 1u << 20, 64, 12, size_t(128) << 20, 16);
     EXPECT_EQ(s.bands.count(), 1u);
