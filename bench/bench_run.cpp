@@ -108,6 +108,17 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
     settings.causticPhotons = c.causticPhotons;
     settings.photonMap = spec.builder;
     settings.estimator = spec.estimator;
+    // llvmpipe compiles a program's machine code at its first dispatch, not at link
+    // (Mesa's disk cache keeps it for later processes), so a cold first pass would
+    // time the compiler. One untimed pass of a throwaway renderer with the same
+    // settings compiles every program the timed one runs; Mitsuba's peer warms up
+    // the same way (bench/peer/render_mitsuba.py).
+    {
+        RenderSettings warmUp = settings;
+        warmUp.passes = 1;
+        Renderer warm(scene, warmUp);
+        warm.renderPass();
+    }
     Renderer renderer(scene, settings);
 
     ConfigResult result;

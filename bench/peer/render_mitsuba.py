@@ -5,8 +5,9 @@ photonfarm_bench, written as peer.csv beside photonfarm's progress.csv.
 Progressive like photonfarm: the ladder 1, 2, 4, ... spp is built by rendering
 increments (1, 1, 2, 4, ... 64, then 64 at a time) with fresh seeds and averaging, so
 the time at each rung is the cumulative render time. Kernels are compiled before
-timing starts (a warm-up render of each increment's size), as photonfarm's shaders are
-compiled in its Renderer's constructor, which its timings leave out too.
+timing starts (a warm-up render of each increment's size), as photonfarm_bench compiles
+its shaders in an untimed warm-up pass (llvmpipe compiles at the first dispatch), which
+its timings leave out too.
 
 Integrators: `path` (unidirectional path tracer, next-event estimation) on every scene;
 `ptracer` (particle tracer, light paths connected to the camera) where the path tracer

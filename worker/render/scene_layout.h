@@ -5,9 +5,10 @@
 // storage block, several blocks bound as ranges, or bindless handles:
 //  - the traversal reads these arrays at addresses that differ from lane to lane, and
 //    there a texel fetch is the fast path: on llvmpipe one gather where a storage load
-//    is a loop over the lanes (3.5-4.6x faster traversal, bench/README.md "Scene arrays
-//    as buffer textures"); on GPUs the read-only texture cache, the path GPU ray tracers
-//    used for nodes (Aila and Laine 2009);
+//    is a loop over the lanes (2.8-4.1x faster traversal, bench/README.md "Scene arrays
+//    as buffer textures"); on GPUs the read-only texture path, which GPU ray tracers
+//    used for nodes (Aila and Laine 2009) and which shares the L1 with plain loads
+//    since Volta (not measured on a GPU: none was lent);
 //  - one storage block may hold only GL_MAX_SHADER_STORAGE_BLOCK_SIZE bytes (128 MiB
 //    where OpenGL guarantees no more, as on llvmpipe); GL_MAX_TEXTURE_BUFFER_SIZE is
 //    2^27 texels on llvmpipe and NVIDIA: one texture holds 2 GiB, 44 million
