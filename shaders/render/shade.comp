@@ -73,8 +73,8 @@ void queueEstimate(GpuRay ray, Surface s, vec3 albedo, uint maps) {
     uint slot = atomicAdd(queue.estimateCount, 1u);
     // Field by field: a Lambertian query leaves the glossy fields (outgoing, brdf*)
     // unwritten, so it costs what it did before they existed.
-    estimateQueries[slot].position = vec4(s.position, 0.0);
-    estimateQueries[slot].normal = vec4(s.shadingNormal, 0.0);
+    estimateQueries[slot].position = vec4(s.position, s.offsetScale);
+    estimateQueries[slot].normal = vec4(s.shadingNormal, uintBitsToFloat(octahedralEncode(s.geometricNormal)));
     estimateQueries[slot].weight = vec4(ray.throughput.rgb * albedo, 0.0);
     estimateQueries[slot].meta = uvec4(ray.meta.x, maps, ray.meta.z, ray.meta.x / u_waveSize);  // slot, maps, pixel, layer
 }
@@ -186,8 +186,8 @@ void shadeGlossy(GpuRay ray, Surface s, vec3 d, Brdf b, bool gather, inout Rng r
     if (maps == 0u) return;
     uint slot = atomicAdd(queue.estimateCount, 1u);
     GpuEstimateQuery q;
-    q.position = vec4(s.position, 0.0);
-    q.normal = vec4(s.shadingNormal, 0.0);
+    q.position = vec4(s.position, s.offsetScale);
+    q.normal = vec4(s.shadingNormal, uintBitsToFloat(octahedralEncode(s.geometricNormal)));
     q.weight = vec4(ray.throughput.rgb, 0.0);
     q.meta = uvec4(ray.meta.x, maps | ESTIMATE_BSDF, ray.meta.z, ray.meta.x / u_waveSize);
     q.outgoing = vec4(-d, sqrt(b.alpha));

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "image/image_io.h"
 #include "render/renderer.h"
 #include "scene/gltf_loader.h"
 #include "support/gpu_context.h"
@@ -66,6 +67,39 @@ TEST(HardCases, LightInsideClosedGeometryStaysInside) {
     // estimate leaks is the known edge effect: a query on the outside of one wall
     // within the radius of an edge sees photons on the inside of the next wall.
     EXPECT_LT(test::meanOf(out.image), 0.05 * test::meanOf(in.image)) << test::meanOf(out.image) << " vs " << test::meanOf(in.image);
+}
+
+// The Cornell box's light hangs just under the ceiling. The ceiling above it gets
+// almost no light; seen through the gap along the panel's far edge it is a dark strip
+// in Mitsuba's path-traced reference (bench/references/256/cornell_box.exr, 4096 spp).
+// A density estimate there used to gather the lit ceiling beyond the panel's edge
+// (11x the reference at 8 passes); the gather radius now stops under the panel
+// (lib/gather_radius.glsl), and the strip is as dark as the reference (0.99x).
+TEST(HardCases, TheCeilingAboveTheCornellBoxLightIsAsDarkAsMitsubas) {
+    test::gpuContext();
+    const Image ref = readImage(test::sourceDir() / "bench" / "references" / "256" / "cornell_box.exr");
+    ASSERT_EQ(ref.width, 256);
+    RenderSettings s;  // defaults, at the reference's size
+    s.width = s.height = 256;
+    s.passes = 8;
+    const Result r = render(loadScene(test::scenePath("cornell_box.gltf")), s);
+    expectFinite(r);
+    // The strip: the rows just above the panel, where the reference is below 0.03.
+    double want = 0, got = 0;
+    int pixels = 0;
+    auto grey = [](const Image& im, int x, int y) {
+        return (double(im.at(x, y, 0)) + im.at(x, y, 1) + im.at(x, y, 2)) / 3;
+    };
+    for (int y = 25; y < 36; ++y)
+        for (int x = 95; x < 150; ++x)
+            if (grey(ref, x, y) < 0.03) {
+                want += grey(ref, x, y);
+                got += grey(r.image, x, y);
+                ++pixels;
+            }
+    ASSERT_GE(pixels, 30);
+    EXPECT_NEAR(got / want, 1.0, 0.5) << pixels << " strip pixels: render " << got / pixels << ", reference "
+                                      << want / pixels;
 }
 
 TEST(HardCases, AreaLightTouchingAWall) {
