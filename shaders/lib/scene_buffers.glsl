@@ -5,7 +5,7 @@
 //  - it is the fast path for reads whose address differs from lane to lane, which is
 //    every read of a traversal. On llvmpipe (Mesa 22.3) a storage-block load at a
 //    divergent address is a loop over the lanes, a buffer-texture fetch one gather:
-//    the traversal ran 2.8-4.1x faster the day it moved (bench/README.md, "Scene
+//    the traversal ran 2.5-4.3x faster the day it moved (bench/README.md, "Scene
 //    arrays as buffer textures"). On GPUs it is the read-only texture path that GPU
 //    ray tracers used for nodes and triangles (Aila and Laine 2009); since Volta it
 //    shares the L1 with plain loads, so expect it no slower there (not measured: no

@@ -5,7 +5,7 @@
 // storage block, several blocks bound as ranges, or bindless handles:
 //  - the traversal reads these arrays at addresses that differ from lane to lane, and
 //    there a texel fetch is the fast path: on llvmpipe one gather where a storage load
-//    is a loop over the lanes (2.8-4.1x faster traversal, bench/README.md "Scene arrays
+//    is a loop over the lanes (2.5-4.3x faster traversal, bench/README.md "Scene arrays
 //    as buffer textures"); on GPUs the read-only texture path, which GPU ray tracers
 //    used for nodes (Aila and Laine 2009) and which shares the L1 with plain loads
 //    since Volta (not measured on a GPU: none was lent);
