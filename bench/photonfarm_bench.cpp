@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -35,13 +36,21 @@ nlohmann::json countOrAuto(int count) {
 
 std::string countText(int count) { return countOrAuto(count).dump(); }
 
+// A folder as run.json records it: relative to the source tree when inside it, so that
+// a run kept in bench/last-run names no machine's paths.
+std::string recordedPath(const std::filesystem::path& p) {
+    const std::filesystem::path rel =
+        std::filesystem::weakly_canonical(p).lexically_relative(std::filesystem::weakly_canonical(PHOTONFARM_SOURCE_DIR));
+    return !rel.empty() && *rel.begin() != ".." ? rel.string() : p.string();
+}
+
 nlohmann::json configJson(const BenchConfig& c) {
     return {{"quick", c.quick},     {"scenes", c.scenes},   {"builders", c.builders},
             {"estimators", c.estimators}, {"width", c.width}, {"height", c.height},
             {"passes", c.passes},   {"photons", countOrAuto(c.photons)}, {"causticPhotons", countOrAuto(c.causticPhotons)},
             {"seed", c.seed},
             {"checkpoints", checkpointPasses(c.passes)},
-            {"referenceDir", c.referenceDir.string()}, {"sceneDir", c.sceneDir.string()}};
+            {"referenceDir", recordedPath(c.referenceDir)}, {"sceneDir", recordedPath(c.sceneDir)}};
 }
 
 // The machine's 1-minute load average (Linux), recorded with the timings: on a shared

@@ -9,11 +9,12 @@
 // in: the Cornell box's ceiling above its light read 10x the reference along the
 // panel's edge, 39% of the image's relMSE at 64 passes (bench/README.md, "Gathers
 // stop under covers"). A disc of radius h stays under the cover. The cost is one short
-// closest-hit ray a query. Where nothing lies within the radius the estimate is
-// unchanged, and once the progressive radius shrinks below h the cover stops
-// mattering, so the estimate converges as before. Covers seen at a slant (a wall
-// leaning over the point) count only where the normal meets them; a cover beside the
-// normal is not looked for.
+// closest-hit ray a query (render/shade.comp traces it once, as far as the widest such
+// radius of the pass; each map's estimate takes the smaller of the two). Where nothing
+// lies within the radius the estimate is unchanged, and once the progressive radius
+// shrinks below h the cover stops mattering, so the estimate converges as before.
+// Covers seen at a slant (a wall leaning over the point) count only where the normal
+// meets them; a cover beside the normal is not looked for.
 #ifndef PF_LIB_GATHER_RADIUS_GLSL
 #define PF_LIB_GATHER_RADIUS_GLSL
 

@@ -1,15 +1,15 @@
 // Photon-map radiance estimates for the diffuse and glossy hits shade queued (Purcell et al.
 // 2003, §2.3), one map per dispatch: the map bound to the photon-grid bindings is
 // the caustic or the global one (u_mapBit), each with its own k or radius.
-//   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers, the scene's
-//        BVH (the gather radius stops under covers: lib/gather_radius.glsl)
+//   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers
 //   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches,
 //        STATS.causticEstimatesLit (caustic-map queries with light: render/photon_budget.h)
 //   in/out (ESTIMATOR 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel - u_firstPixel],
 //        SPPM_RADII[u_radiusBase + bin] += 1 for the radius each query leaves behind
 // ESTIMATOR: 0 = k nearest within u_radius (kNN-grid), 1 = every photon within
 // u_radius (fixed radius; progressive mode shrinks u_radius every pass), both radii
-// stopped under covers (lib/gather_radius.glsl), 2 = stochastic
+// stopped under covers (the query's position.w, which shade traced with
+// lib/gather_radius.glsl), 2 = stochastic
 // progressive photon mapping (Hachisuka & Jensen 2009): every photon within the
 // pixel's own radius R, whose statistics (GpuSppmPixel) are updated here, right
 // after the gather, because each (map, layer, pixel) has exactly one query a pass.
@@ -51,18 +51,6 @@ vec3 photonFluxWeight(vec3 photonDirection) {
 #define PHOTON_FLUX_WEIGHT
 #endif
 #include "lib/radiance_estimate.glsl"
-
-// The gather radius stops under covers (lib/gather_radius.glsl). The includes are
-// outside the #if: the include loader takes each file once, whatever the branch.
-#include "lib/octahedral.glsl"
-#include "lib/ray_offset.glsl"
-#ifndef HAS_ALPHA_MASK
-#define HAS_ALPHA_MASK 1
-#endif
-#if HAS_ALPHA_MASK
-#include "lib/alpha_mask.glsl"
-#endif
-#include "lib/gather_radius.glsl"
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
@@ -126,12 +114,6 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     return L;
 }
 
-// The query's gather radius: its geometric normal and offset scale travel in the w
-// of its normal and position (shade.comp).
-float queryGatherRadius(GpuEstimateQuery q, float radius) {
-    return gatherRadius(q.position.xyz, octahedralDecode(floatBitsToUint(q.normal.w)), q.position.w, radius);
-}
-
 void main() {
     uint i = globalIndex();
     if (i >= queue.estimateCount) return;
@@ -156,11 +138,11 @@ void main() {
         L = estimateSppm(q, truncated);
     } else if (ESTIMATOR == ESTIMATOR_KNN) {
         float radius2;
-        uint count = knnSearch(q.position.xyz, q.normal.xyz, u_k, queryGatherRadius(q, u_radius), 0u, 0u, radius2,
+        uint count = knnSearch(q.position.xyz, q.normal.xyz, u_k, min(u_radius, q.position.w), 0u, 0u, radius2,
                                truncated);
         L = knnRadianceOfFound(vec3(1.0), count, u_k, radius2, cone);
     } else {
-        float radius = queryGatherRadius(q, u_radius);
+        float radius = min(u_radius, q.position.w);
         PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, radius, 0u, 0u);
         truncated = g.truncated;
         L = radianceOfGather(vec3(1.0), g, radius, cone);

@@ -23,10 +23,23 @@
 #include "lib/frame.glsl"
 #include "lib/eye_rng.glsl"
 #include "lib/wavefront.glsl"
+#ifndef HAS_ALPHA_MASK
+#define HAS_ALPHA_MASK 1
+#endif
+// A photon-map query's cover test (queryCoverDistance) honours cut-outs like every ray,
+// so the alpha test that filters the traversal comes before lib/surface.glsl includes
+// it; what the test needs stands outside the #if (the include loader takes each file
+// once, whatever the branch).
+#include "lib/material_textures.glsl"
+#include "lib/rng.glsl"
+#if HAS_ALPHA_MASK
+#include "lib/alpha_mask.glsl"
+#endif
 #include "lib/surface.glsl"
 #include "lib/lights.glsl"
 #include "lib/specular.glsl"
 #include "lib/ray_offset.glsl"
+#include "lib/gather_radius.glsl"
 
 #ifndef HAS_LIGHTS
 #define HAS_LIGHTS 1
@@ -42,6 +55,9 @@
 #endif
 
 uniform uint u_waveSize;  // radiance slots per gather layer
+// The largest radius a kNN or fixed-radius estimate of this pass gathers within (0
+// when every map is SPPM's): how far the query's cover is looked for.
+uniform float u_coverRadius;
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
@@ -68,13 +84,21 @@ void continuePath(GpuRay ray, vec3 origin, vec3 direction, vec3 weight) {
 }
 
 #if HAS_PHOTONS
+// How far the query's gather disc may reach: the distance to a cover straight above
+// it, or u_coverRadius where there is none (lib/gather_radius.glsl). Traced here, once
+// a query, for every map the query reads.
+float queryCoverDistance(Surface s) {
+    return u_coverRadius > 0.0 ? gatherRadius(s.position, s.geometricNormal, s.offsetScale, u_coverRadius)
+                               : u_coverRadius;
+}
+
 void queueEstimate(GpuRay ray, Surface s, vec3 albedo, uint maps) {
     if (maps == 0u) return;
     uint slot = atomicAdd(queue.estimateCount, 1u);
     // Field by field: a Lambertian query leaves the glossy fields (outgoing, brdf*)
     // unwritten, so it costs what it did before they existed.
-    estimateQueries[slot].position = vec4(s.position, s.offsetScale);
-    estimateQueries[slot].normal = vec4(s.shadingNormal, uintBitsToFloat(octahedralEncode(s.geometricNormal)));
+    estimateQueries[slot].position = vec4(s.position, queryCoverDistance(s));
+    estimateQueries[slot].normal = vec4(s.shadingNormal, 0.0);
     estimateQueries[slot].weight = vec4(ray.throughput.rgb * albedo, 0.0);
     estimateQueries[slot].meta = uvec4(ray.meta.x, maps, ray.meta.z, ray.meta.x / u_waveSize);  // slot, maps, pixel, layer
 }
@@ -186,8 +210,8 @@ void shadeGlossy(GpuRay ray, Surface s, vec3 d, Brdf b, bool gather, inout Rng r
     if (maps == 0u) return;
     uint slot = atomicAdd(queue.estimateCount, 1u);
     GpuEstimateQuery q;
-    q.position = vec4(s.position, s.offsetScale);
-    q.normal = vec4(s.shadingNormal, uintBitsToFloat(octahedralEncode(s.geometricNormal)));
+    q.position = vec4(s.position, queryCoverDistance(s));
+    q.normal = vec4(s.shadingNormal, 0.0);
     q.weight = vec4(ray.throughput.rgb, 0.0);
     q.meta = uvec4(ray.meta.x, maps | ESTIMATE_BSDF, ray.meta.z, ray.meta.x / u_waveSize);
     q.outgoing = vec4(-d, sqrt(b.alpha));

@@ -36,9 +36,10 @@ PF_STRUCT(GpuPhotonGrid) {
 #define ESTIMATE_GLOBAL 2u   // query the global map
 #define ESTIMATE_BSDF 4u     // glossy: weigh each photon by the BRDF (outgoing, brdf*)
 PF_STRUCT(GpuEstimateQuery) {
-    vec4 position;  // xyz, w rayOffsetScale of its triangle (lib/ray_offset.glsl)
-    vec4 normal;    // xyz shading normal on the side the ray came from, w the geometric
-                    // normal on that side, octahedral (uintBitsToFloat; lib/octahedral.glsl)
+    vec4 position;  // xyz, w how far a kNN or fixed-radius gather may reach: the distance
+                    // to a cover straight above (lib/gather_radius.glsl), at most the
+                    // pass's largest such radius
+    vec4 normal;    // xyz shading normal on the side the ray came from, w unused
     vec4 weight;    // rgb path throughput x albedo (the estimate adds 1/pi and flux/area);
                     // with ESTIMATE_BSDF the throughput alone (each photon adds pi f)
     uvec4 meta;     // x radiance slot, y ESTIMATE_* bits, z pixel, w slot layer

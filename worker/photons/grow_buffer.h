@@ -9,8 +9,11 @@
 namespace pf {
 
 // Makes `buffer` hold at least `bytes`; its contents are lost (zeroed) when it grows.
-inline void growBuffer(gl::Buffer& buffer, size_t bytes) {
-    if (!buffer || buffer.size() < bytes) buffer = gl::Buffer(bytes);
+// True when it did (a new buffer: views made over the old one must be remade).
+inline bool growBuffer(gl::Buffer& buffer, size_t bytes) {
+    if (buffer && buffer.size() >= bytes) return false;
+    buffer = gl::Buffer(bytes);
+    return true;
 }
 
 }  // namespace pf

@@ -10,42 +10,26 @@
 
 namespace pf {
 
-namespace {
-
-void refresh(gl::BufferTexture& texture, GLuint& over, const gl::Buffer& buffer, GLenum format) {
-    if (!texture || over != buffer.id()) {
-        texture = gl::BufferTexture(buffer, format);
-        over = buffer.id();
-    }
-}
-
-}  // namespace
-
-void PhotonMapTexels::bind(const gl::Buffer& cellStartBuffer, const gl::Buffer& cellCountBuffer,
-                           const gl::Buffer& photonBuffer) {
-    refresh(cellStart, over[0], cellStartBuffer, GL_R32UI);
-    refresh(cellCount, over[1], cellCountBuffer, GL_R32UI);
-    refresh(photons, over[2], photonBuffer, GL_RGBA32UI);
-    cellStart.bindUnit(TEXUNIT_CELL_START);
-    cellCount.bindUnit(TEXUNIT_CELL_COUNT);
-    photons.bindUnit(TEXUNIT_GRID_PHOTONS);
-}
-
 void PhotonMap::bind() const {
     grid.bindStorage(BINDING_PHOTON_GRID);
-    m_texels.bind(cellStart, cellCount, photons);
+    cellStartTexels.bindUnit(TEXUNIT_CELL_START);
+    cellCountTexels.bindUnit(TEXUNIT_CELL_COUNT);
+    photonTexels.bindUnit(TEXUNIT_GRID_PHOTONS);
 }
 
 void preparePhotonMap(PhotonMap& out, const gpu::GpuPhotonGrid& grid, uint64_t photonSlots) {
     const size_t cells = grid.dims.w;
     growBuffer(out.grid, sizeof(gpu::GpuPhotonGrid));
-    growBuffer(out.cellStart, cells * sizeof(uint32_t));
-    growBuffer(out.cellCount, cells * sizeof(uint32_t));
-    growBuffer(out.photons, photonSlots * sizeof(gpu::GpuPhoton));
     // Read as buffer textures (bind()): GL_MAX_TEXTURE_BUFFER_SIZE, 2^27 texels on
     // llvmpipe and NVIDIA, is 44 million photons a map, more than any budget plans.
     PF_CHECK_LE(photonSlots * (sizeof(gpu::GpuPhoton) / 16), gl::BufferTexture::maxTexels());
     PF_CHECK_LE(uint64_t(cells), gl::BufferTexture::maxTexels());
+    if (growBuffer(out.cellStart, cells * sizeof(uint32_t)) || !out.cellStartTexels)
+        out.cellStartTexels = gl::BufferTexture(out.cellStart, GL_R32UI);
+    if (growBuffer(out.cellCount, cells * sizeof(uint32_t)) || !out.cellCountTexels)
+        out.cellCountTexels = gl::BufferTexture(out.cellCount, GL_R32UI);
+    if (growBuffer(out.photons, photonSlots * sizeof(gpu::GpuPhoton)) || !out.photonTexels)
+        out.photonTexels = gl::BufferTexture(out.photons, GL_RGBA32UI);
 }
 
 std::vector<std::string> photonMapBuilderNames() { return {"bitonic", "stencil", "counting"}; }

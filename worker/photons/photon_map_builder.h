@@ -26,15 +26,6 @@
 
 namespace pf {
 
-// Buffer textures over a photon map's cell ranges and photons, and the buffers they
-// were made over.
-struct PhotonMapTexels {
-    gl::BufferTexture cellStart, cellCount, photons;  // R32UI, R32UI, RGBA32UI (3 a photon)
-    GLuint over[3] = {0, 0, 0};
-    // Remade where a buffer is not the one its texture was made over; then bound.
-    void bind(const gl::Buffer& cellStartBuffer, const gl::Buffer& cellCountBuffer, const gl::Buffer& photonBuffer);
-};
-
 struct PhotonMap {
     gl::Buffer grid;                   // one GpuPhotonGrid, counts filled by the build
     gl::Buffer cellStart, cellCount;   // uint per cell
@@ -43,15 +34,13 @@ struct PhotonMap {
     // cell). Empty for exact builders, where it would equal cellCount.
     gl::Buffer cellTotal;
     gpu::GpuPhotonGrid info{};         // host copy of `grid`
-    // For the estimate (lib/photon_grid.glsl): `grid` to BINDING_PHOTON_GRID, and
-    // cellStart, cellCount and photons as buffer textures to their TEXUNIT_* (the
-    // estimate's reads differ from lane to lane; lib/scene_buffers.glsl says why that
-    // is a texture's job).
+    // The estimate reads cellStart, cellCount and photons through these (its reads
+    // differ from lane to lane; lib/scene_buffers.glsl says why that is a texture's
+    // job): R32UI, R32UI, RGBA32UI (3 a photon), made by preparePhotonMap.
+    gl::BufferTexture cellStartTexels, cellCountTexels, photonTexels;
+    // For the estimate (lib/photon_grid.glsl): `grid` to BINDING_PHOTON_GRID, the
+    // textures to their TEXUNIT_*.
     void bind() const;
-
-private:
-    // Made over the buffers the last bind() saw, again when a build regrew one.
-    mutable PhotonMapTexels m_texels;
 };
 
 class PhotonMapBuilder {
@@ -67,6 +56,8 @@ public:
 };
 
 // Sizes `out`'s buffers for `grid`'s cells and `photonSlots` photons (growing only).
+// Sizes `out`'s buffers for `grid` and `photonSlots` (growing only) and makes its
+// textures over them where a buffer is new.
 void preparePhotonMap(PhotonMap& out, const gpu::GpuPhotonGrid& grid, uint64_t photonSlots);
 
 // The builder names makePhotonMapBuilder() accepts.

@@ -98,6 +98,12 @@ void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth
     m_cameraRays.set("u_slotLayers", m_slotLayers);
     m_cameraRays.set("u_waveSize", m_waveSize);
     m_shade.set("u_waveSize", m_waveSize);
+    // Shade traces each query's cover once, as far as the widest gather that stops
+    // under covers (SPPM's per-pixel radii do not).
+    float coverRadius = 0.0f;
+    for (const MapEstimate& e : maps)
+        if (e.estimator != kEstimatorSppm) coverRadius = std::max(coverRadius, e.radius);
+    m_shade.set("u_coverRadius", coverRadius);
     gl::dispatch("render: camera rays", m_cameraRays, count);
 
     for (uint32_t depth = 0; depth < maxDepth; ++depth) {

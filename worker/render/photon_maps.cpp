@@ -214,7 +214,7 @@ std::vector<MapEstimate> PhotonMaps::estimates() const {
         MapEstimate e;
         e.map = &map;
         e.bit = bit;
-        e.estimator = sppmMap ? 2u : knn ? 0u : 1u;
+        e.estimator = sppmMap ? kEstimatorSppm : knn ? kEstimatorKnn : kEstimatorRadius;
         e.k = uint32_t(m_settings.k);
         e.radius = (knn || sppmMap) ? 4.0f * m_r1 : radius;
         e.coneFilter = m_settings.coneFilter;

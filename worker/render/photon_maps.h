@@ -43,10 +43,13 @@
 namespace pf {
 
 // What a pass's estimate pass needs of one map.
+// MapEstimate::estimator: the ESTIMATOR of render/estimate.comp.
+inline constexpr uint32_t kEstimatorKnn = 0, kEstimatorRadius = 1, kEstimatorSppm = 2;
+
 struct MapEstimate {
     const PhotonMap* map = nullptr;
     uint32_t bit = 0;          // ESTIMATE_CAUSTIC or ESTIMATE_GLOBAL
-    uint32_t estimator = 0;    // 0 kNN, 1 fixed radius, 2 SPPM (render/estimate.comp)
+    uint32_t estimator = 0;    // kEstimatorKnn, kEstimatorRadius or kEstimatorSppm
     uint32_t k = 0;
     float radius = 0;          // fixed radius, or the kNN search limit (SPPM: of its seed)
     bool coneFilter = false;

@@ -55,9 +55,9 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     log::debug("Renderer: BVH of " + std::to_string(m_bvh.nodes.size()) + " nodes, depth " +
                std::to_string(m_bvh.depth) + " in " + std::to_string(m_stats.bvhBuildSeconds) + " s");
 
-    // No one storage block limits the scene or the image: the scene's per-triangle
-    // arrays are buffer textures (scene_layout.h), the image's buffers processed in
-    // bands and the eye wave sized to fit a block (image_bands.h).
+    // No one storage block limits the scene or the image: the scene's arrays are
+    // buffer textures (scene_layout.h), the image's buffers processed in bands and the
+    // eye wave sized to fit a block (image_bands.h).
     const size_t block = storageBlockBytes(), align = storageOffsetAlignment();
     checkSceneFitsTexels(m_packed, bufferTextureTexels());
     m_plan = planRender(m_packed.features, settings);

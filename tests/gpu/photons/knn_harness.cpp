@@ -74,11 +74,16 @@ KnnPhotonMap::KnnPhotonMap(const std::vector<gpu::GpuPhoton>& photons,
     m_cellStart = gl::Buffer::of(m_reference.cellStart);
     m_cellCount = gl::Buffer::of(m_reference.cellCount);
     m_photons = gl::Buffer::of(m_reference.photons);
+    m_cellStartTexels = gl::BufferTexture(m_cellStart, GL_R32UI);
+    m_cellCountTexels = gl::BufferTexture(m_cellCount, GL_R32UI);
+    m_photonTexels = gl::BufferTexture(m_photons, GL_RGBA32UI);
 }
 
 void KnnPhotonMap::bind() const {
     m_gridBuffer.bindStorage(BINDING_PHOTON_GRID);
-    m_texels.bind(m_cellStart, m_cellCount, m_photons);
+    m_cellStartTexels.bindUnit(TEXUNIT_CELL_START);
+    m_cellCountTexels.bindUnit(TEXUNIT_CELL_COUNT);
+    m_photonTexels.bindUnit(TEXUNIT_GRID_PHOTONS);
 }
 
 gpu::GpuPhotonGrid gridOver(const std::vector<gpu::GpuPhoton>& photons, float cellSize) {

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "gl/buffer.h"
+#include "gl/buffer_texture.h"
 #include "gl/shader_library.h"
 #include "photons/knn_reference.h"
-#include "photons/photon_map_builder.h"
 #include "photons/photon_grid.h"
 
 namespace pf::test {
@@ -37,7 +37,8 @@ private:
     gpu::GpuPhotonGrid m_grid;
     PhotonGridReference m_reference;
     gl::Buffer m_gridBuffer, m_cellStart, m_cellCount, m_photons;
-    mutable PhotonMapTexels m_texels;  // read as the renderer's maps are (PhotonMap::bind)
+    // Read as the renderer's maps are (PhotonMap::bind).
+    gl::BufferTexture m_cellStartTexels, m_cellCountTexels, m_photonTexels;
 };
 
 // A grid of cubic cells of `cellSize` over the photons' bounds.
