@@ -10,9 +10,9 @@
 // Every message carries the view's generation `gen` (one per watched job), echoed back.
 // Messages in:  {type: 'reset', width, height}
 //               {type: 'tiles', buffer}                  (an ArrayBuffer, transferred)
-//               {type: 'tone', stops, curve, show}       (show: -1 current, else a frame)
+//               {type: 'tone', stops, curve, show, request} (show: -1 current, else a frame)
 // Messages out: {type: 'tiles', version, pass, count, frames, rects: [{x, y, w, h, rgba}]}
-//               {type: 'full', show, rgba}  {type: 'error', message}
+//               {type: 'full', show, request, rgba}  {type: 'error', message}
 'use strict';
 
 const MEMORY_FOR_FRAMES = 256 * 1024 * 1024;
@@ -137,7 +137,9 @@ self.onmessage = (e) => {
       show = m.show >= 0 && m.show < frames.length - 1 ? m.show : -1;
       const rgba = paint(show >= 0 ? frames[show].halfs : image, 0, 0, width, height);
       const pass = show >= 0 ? frames[show].pass : null;
-      self.postMessage({ type: 'full', gen: m.gen, show, pass, rgba }, [rgba.buffer]);
+      // request: which of the page's repaint requests this is, so it can tell the
+      // newest from one still in flight.
+      self.postMessage({ type: 'full', gen: m.gen, show, pass, request: m.request, rgba }, [rgba.buffer]);
     }
   } catch (err) {
     self.postMessage({ type: 'error', gen: m.gen, message: String(err && err.message ? err.message : err) });

@@ -315,7 +315,7 @@ export class WatchView {
     } else if (m.type === 'full') {
       this.ctx.putImageData(new ImageData(m.rgba, this.canvas.width, this.canvas.height), 0, 0);
       this.canvas.dataset.showing = m.show >= 0 ? `pass ${m.pass}` : 'current';
-      this.canvas.dataset.toned = String((Number(this.canvas.dataset.toned) || 0) + 1);
+      this.canvas.dataset.repainted = String(m.request);  // the request on the canvas
     }
   }
 
@@ -333,8 +333,12 @@ export class WatchView {
   // tone curve and compare choice: no request.
   draw() {
     const show = this.compare.checked && this.framePasses.length > 1 ? Number(this.comparePass.value) || 0 : -1;
+    // Numbered, so that the newest repaint can be told from older ones still in flight
+    // (data-requested and data-repainted on the canvas).
+    const request = (Number(this.canvas.dataset.requested) || 0) + 1;
+    this.canvas.dataset.requested = String(request);
     this.tileWorker.postMessage({
-      type: 'tone', gen: this.gen, stops: Number(this.exposure.value), curve: this.curve.value, show,
+      type: 'tone', gen: this.gen, stops: Number(this.exposure.value), curve: this.curve.value, show, request,
     });
   }
 }

@@ -156,11 +156,18 @@ async function main() {
     for (let i = 0; i < d.length; i += 4) s += d[i] + d[i + 1] + d[i + 2];
     return s / d.length;
   });
-  // The canvas repaints from the tile worker's memory (data-toned counts repaints).
+  // The canvas repaints from the tile worker's memory; its repaint requests are
+  // numbered (data-requested) and the one on the canvas named (data-repainted), so an
+  // earlier repaint still in flight (the exposure field sends more than one) is not
+  // taken for the newest.
   const retone = async (fn) => {
-    const n = Number((await page.getAttribute('#view-canvas', 'data-toned')) || 0);
+    const attr = async (name) => Number((await page.getAttribute('#view-canvas', name)) || 0);
+    const n = await attr('data-requested');
     await fn();
-    await waitFor('the canvas to repaint', async () => Number(await page.getAttribute('#view-canvas', 'data-toned')) > n);
+    await waitFor('the canvas to repaint with the newest settings', async () => {
+      const requested = await attr('data-requested');
+      return requested > n && (await attr('data-repainted')) === requested;
+    });
   };
   const setExposure = (v) => retone(async () => {
     await page.fill('#exposure', v);
