@@ -54,16 +54,11 @@ paths:
       requestBody:
         required: true
         content:
-          model/gltf-binary: {schema: {type: string, contentMediaType: model/gltf-binary}}
-          model/gltf+json: {schema: {type: string, contentMediaType: model/gltf+json}}
-          application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}
-          application/zip: {schema: {type: string, contentMediaType: application/zip}}
-          multipart/form-data:
-            schema:
-              type: object
-              required: [file]
-              properties:
-                file: {type: array, minItems: 1, items: {type: string, contentMediaType: application/octet-stream}}
+          model/gltf-binary: {schema: {type: string, format: binary, contentMediaType: model/gltf-binary}}
+          model/gltf+json: {schema: {$ref: '#/components/schemas/GltfDocument'}}
+          application/octet-stream: {schema: {type: string, format: binary, contentMediaType: application/octet-stream}}
+          application/zip: {schema: {type: string, format: binary, contentMediaType: application/zip}}
+          multipart/form-data: {schema: {$ref: '#/components/schemas/SceneUpload'}}
       responses:
         '507': {$ref: '#/components/responses/InsufficientStorage'}
         '201': {description: Stored, content: {application/json: {schema: {$ref: '#/components/schemas/Scene'}}}}
@@ -108,8 +103,8 @@ paths:
         '200':
           description: The file
           content:
-            model/gltf-binary: {schema: {type: string, contentMediaType: model/gltf-binary}}
-            model/gltf+json: {schema: {type: string, contentMediaType: model/gltf+json}}
+            model/gltf-binary: {schema: {type: string, format: binary, contentMediaType: model/gltf-binary}}
+            model/gltf+json: {schema: {$ref: '#/components/schemas/GltfDocument'}}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -215,7 +210,7 @@ paths:
       operationId: getPreview
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
-        '200': {description: The latest preview, content: {image/png: {schema: {type: string, contentMediaType: image/png}}}}
+        '200': {description: The latest preview, content: {image/png: {schema: {type: string, format: binary, contentMediaType: image/png}}}}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -302,9 +297,9 @@ paths:
       parameters: [{$ref: '#/components/parameters/JobId'}]
       requestBody:
         required: true
-        content: {application/json: {schema: {type: object, additionalProperties: false, required: [x, y], properties: {x: {type: number}, y: {type: number}}}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/PickRequest'}}}
       responses:
-        '200': {description: 'hit: the point in the file''s coordinates, null when the pixel sees nothing', content: {application/json: {schema: {type: object, properties: {hit: {type: [array, 'null'], items: {type: number}, minItems: 3, maxItems: 3}}}}}}
+        '200': {description: 'hit: the point in the file''s coordinates, null when the pixel sees nothing', content: {application/json: {schema: {$ref: '#/components/schemas/PickResult'}}}}
         '409': {$ref: '#/components/responses/Error'}
         '503': {$ref: '#/components/responses/Unavailable'}
         '400': {$ref: '#/components/responses/Error'}
@@ -317,7 +312,7 @@ paths:
       operationId: getResultExr
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
-        '200': {description: Linear float RGB, content: {image/x-exr: {schema: {type: string, contentMediaType: image/x-exr}}}}
+        '200': {description: Linear float RGB, content: {image/x-exr: {schema: {type: string, format: binary, contentMediaType: image/x-exr}}}}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -328,7 +323,7 @@ paths:
       operationId: getResultPng
       parameters: [{$ref: '#/components/parameters/JobId'}]
       responses:
-        '200': {description: Tone-mapped sRGB, content: {image/png: {schema: {type: string, contentMediaType: image/png}}}}
+        '200': {description: Tone-mapped sRGB, content: {image/png: {schema: {type: string, format: binary, contentMediaType: image/png}}}}
         '404': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -434,7 +429,7 @@ paths:
       summary: 'Every finished frame''s EXR as frame-00000.exr ..., a stored (uncompressed) zip streamed file by file'
       parameters: [{$ref: '#/components/parameters/BatchId'}]
       responses:
-        '200': {description: The zip, content: {application/zip: {schema: {type: string, contentMediaType: application/zip}}}}
+        '200': {description: The zip, content: {application/zip: {schema: {type: string, format: binary, contentMediaType: application/zip}}}}
         '404': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
@@ -517,11 +512,10 @@ paths:
         '204': {description: No work}
         '400': {$ref: '#/components/responses/Error'}
         '403':
-          description: 'The other kind of token, or code worker_quarantined: the worker failed --worker-failure-limit leases in a row and may not lease until details.until (ms since the Unix epoch; Retry-After in seconds) or a client enables it'
+          description: 'code forbidden: a client token (the other kind); or code worker_quarantined: the worker failed --worker-failure-limit leases in a row and may not lease until details.until (ms since the Unix epoch; Retry-After in seconds) or a client enables it'
           content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
         '422': {$ref: '#/components/responses/Error'}
         '401': {$ref: '#/components/responses/Error'}
-        '403': {$ref: '#/components/responses/Error'}
         '404': {$ref: '#/components/responses/Error'}
   /api/v1/leases/{id}/heartbeat:
     post:
@@ -550,7 +544,7 @@ paths:
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       requestBody:
         required: true
-        content: {image/png: {schema: {type: string, contentMediaType: image/png}}}
+        content: {image/png: {schema: {type: string, format: binary, contentMediaType: image/png}}}
       responses:
         '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Stored; a tile event is appended}
@@ -636,7 +630,7 @@ paths:
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       requestBody:
         required: true
-        content: {application/json: {schema: {type: object, additionalProperties: false, required: [id], properties: {id: {type: integer, minimum: 0}, hit: {type: [array, 'null'], items: {type: number}, minItems: 3, maxItems: 3}}}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/PickAnswer'}}}
       responses:
         '204': {description: Answered}
         '409': {$ref: '#/components/responses/Error'}
@@ -673,10 +667,10 @@ paths:
       requestBody:
         required: true
         description: 'Little-endian (api/checkpoint.h): "PFCK", u32 version 4, u32 width, u32 height, u32 passes, f32 photonRadius, u32 sppmLayers (0..65), f32 photonWorkPerPhoton (the eye-sample schedule''s measure, finite and >= 0), f32 evenSum[w*h*3], f32 oddSum[w*h*3], f32 sppm[sppmLayers*2*w*h*8] (SPPM per-pixel statistics). Versions 3 (no photonWorkPerPhoton) and 2 (no sppmLayers, no sppm block either) are accepted too.'
-        content: {application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}}
+        content: {application/octet-stream: {schema: {type: string, format: binary, contentMediaType: application/octet-stream}}}
       responses:
         '507': {$ref: '#/components/responses/InsufficientStorage'}
-        '200': {description: Stored, content: {application/json: {schema: {type: object, properties: {passes: {type: integer}}}}}}
+        '200': {description: Stored, content: {application/json: {schema: {$ref: '#/components/schemas/CheckpointStored'}}}}
         '409': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
         '422': {$ref: '#/components/responses/Error'}
@@ -691,7 +685,7 @@ paths:
       security: [{workerToken: []}]
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       responses:
-        '200': {description: The checkpoint, content: {application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}}}
+        '200': {description: The checkpoint, content: {application/octet-stream: {schema: {type: string, format: binary, contentMediaType: application/octet-stream}}}}
         '404': {$ref: '#/components/responses/Error'}
         '410': {$ref: '#/components/responses/Error'}
         '400': {$ref: '#/components/responses/Error'}
@@ -707,14 +701,7 @@ paths:
       requestBody:
         required: true
         content:
-          multipart/form-data:
-            schema:
-              type: object
-              required: [exr, png]
-              properties:
-                exr: {type: string, contentMediaType: image/x-exr}
-                png: {type: string, contentMediaType: image/png}
-                summary: {type: object, properties: {passes: {type: integer}, errorEstimate: {type: [number, 'null']}}}
+          multipart/form-data: {schema: {$ref: '#/components/schemas/ResultUpload'}}
       responses:
         '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Stored; the job is done}
@@ -734,7 +721,7 @@ paths:
       parameters: [{$ref: '#/components/parameters/LeaseId'}]
       requestBody:
         required: true
-        content: {application/json: {schema: {type: object, additionalProperties: false, properties: {message: {type: string, maxLength: 2000}}}}}
+        content: {application/json: {schema: {$ref: '#/components/schemas/LeaseFailure'}}}
       responses:
         '507': {$ref: '#/components/responses/InsufficientStorage'}
         '204': {description: Recorded}
@@ -754,7 +741,7 @@ paths:
       responses:
         '200':
           description: The schema
-          content: {application/schema+json: {schema: {type: object}}}
+          content: {application/schema+json: {schema: {$ref: '#/components/schemas/SettingsSchemaDocument'}}}
   /healthz:
     get:
       tags: [health]
@@ -821,8 +808,6 @@ components:
             code: {type: string, description: 'api/error_code.h', enum: [invalid_json, unknown_field, missing_field, wrong_type, invalid_parameter, invalid_header, invalid_settings, out_of_range, limit_exceeded, invalid_label, too_many_labels, empty_body, missing_part, bad_request, http_error, method_not_allowed, invalid_scene, unknown_scene, too_large, invalid_path, invalid_zip, too_many_files, compression_ratio, symlink, nested_archive, no_scene_file, several_scene_files, unauthorized, forbidden, not_found, conflict, not_ready, job_cancelled, lease_expired, lease_ended, unknown_worker, worker_quarantined, too_many_previews, too_many_tiles, invalid_tiles, invalid_png, invalid_exr, invalid_checkpoint, too_many_jobs, queue_full, store_busy, insufficient_storage, shutting_down, unknown_batch, no_cameras, unknown_camera, no_animations, unknown_animation, invalid_frames, no_frames, too_many_frames, scene_fixed, internal]}
             message: {type: string}
             details: {description: 'null, or an object such as {"pointer": "/settings/width"} or {"fields": [...]}'}
-    RenderSettings:
-      $ref: 'render_settings.schema.json'
     JobState:
       type: string
       enum: [queued, leased, running, done, failed, cancelled]
@@ -1125,4 +1110,231 @@ components:
         RGB radiance, row-major, top row first), zero bytes to a multiple of 4. Tile
         (tx, ty) covers pixels [tx*tileSize, tx*tileSize + w) x [ty*tileSize, ty*tileSize + h).
       type: string
+      format: binary
       contentMediaType: application/octet-stream
+    GltfDocument:
+      description: 'a glTF 2.0 JSON document (.gltf) whose buffers and images are data URIs'
+      type: object
+      required: [asset]
+      properties:
+        asset: {type: object, required: [version], properties: {version: {type: string}}}
+    SceneUpload:
+      description: 'a .gltf and its files: one part named "file" per file, its filename the file''s path relative to the scene folder'
+      type: object
+      required: [file]
+      properties:
+        file: {type: array, minItems: 1, items: {type: string, format: binary, contentMediaType: application/octet-stream}}
+    ResultUpload:
+      type: object
+      required: [exr, png]
+      properties:
+        exr: {type: string, format: binary, contentMediaType: image/x-exr}
+        png: {type: string, format: binary, contentMediaType: image/png}
+        summary: {type: object, properties: {passes: {type: integer}, errorEstimate: {type: [number, 'null']}}}
+    PickRequest:
+      type: object
+      additionalProperties: false
+      required: [x, y]
+      properties:
+        x: {type: number, description: 'image x in pixels, from the left edge'}
+        y: {type: number, description: 'image y in pixels, from the top edge'}
+    PickResult:
+      type: object
+      properties:
+        hit: {type: [array, 'null'], items: {type: number}, minItems: 3, maxItems: 3}
+    PickAnswer:
+      type: object
+      additionalProperties: false
+      required: [id]
+      properties:
+        id: {type: integer, minimum: 0}
+        hit: {type: [array, 'null'], items: {type: number}, minItems: 3, maxItems: 3}
+    CheckpointStored:
+      type: object
+      properties:
+        passes: {type: integer, description: the passes the stored checkpoint holds}
+    LeaseFailure:
+      type: object
+      additionalProperties: false
+      properties:
+        message: {type: string, maxLength: 2000}
+    SettingsSchemaDocument:
+      description: 'api/render_settings.schema.json as served: a JSON Schema (draft 2020-12) document whose title is RenderSettings; components.schemas.RenderSettings is the same schema'
+      type: object
+      required: [title, type, properties]
+      properties:
+        $schema: {type: string}
+        $id: {type: string}
+        title: {type: string}
+        description: {type: string}
+        type: {type: string}
+        properties: {type: object, additionalProperties: {type: object}}
+    # ---- Generated from api/render_settings.schema.json by scripts/sync-openapi-settings: do not edit ----
+    RenderSettings:
+      title: RenderSettings
+      description: "Settings of one render. Unknown keys are refused. Mirrors the table in api/render_settings.h. The frame settings (time, animation, cameraTransform: which frame of a batch this render is) are grouped in $defs/frame, applied through allOf, so forms that build one field per top-level property leave them to batches (api/openapi.yaml's copy, made by scripts/sync-openapi-settings, lists them with the others)."
+      type: object
+      additionalProperties: false
+      properties:
+        width:
+          type: integer
+          minimum: 1
+          maximum: 16384
+          default: 640
+          description: "image width in pixels"
+        height:
+          type: integer
+          minimum: 1
+          maximum: 16384
+          default: 480
+          description: "image height in pixels"
+        passes:
+          type: integer
+          minimum: 1
+          maximum: 1000000
+          default: 16
+          description: "progressive passes, one sample per pixel each"
+        timeLimit:
+          type: number
+          minimum: 0
+          maximum: 604800
+          default: 0
+          description: "stop after this many seconds; 0 means no limit"
+        seed:
+          type: integer
+          minimum: 0
+          maximum: 4294967295
+          default: 1
+          description: "random seed; the same seed gives the same image"
+        camera:
+          type: integer
+          minimum: -1
+          maximum: 65535
+          default: -1
+          description: "glTF camera index; -1 takes the first camera or a framing default"
+        maxDepth:
+          type: integer
+          minimum: 1
+          maximum: 64
+          default: 8
+          description: "specular bounces an eye path may take"
+        exposure:
+          type: number
+          minimum: -20
+          maximum: 20
+          default: 0
+          description: "PNG exposure in stops"
+        toneCurve:
+          type: string
+          enum: [clamp, aces]
+          default: clamp
+          description: "PNG tone curve"
+        photons:
+          type: [integer, string]
+          minimum: 0
+          maximum: 67108864
+          pattern: "^auto$"
+          default: auto
+          description: "photons emitted per pass; 0 renders direct light and specular paths only; \"auto\" grows the count with the passes, from a quarter of the pixel count (bias shrinks faster while the first images come fast)"
+        photonMap:
+          type: string
+          enum: [bitonic, stencil, counting]
+          default: counting
+          description: "photon grid builder: the paper's bitonic sort, its stencil routing, or an exact counting sort"
+        estimator:
+          type: string
+          enum: [auto, sppm, progressive, knn, radius]
+          default: auto
+          description: "radiance estimate: auto (the plan's choice per map: sppm for a point-lit scene's caustic map, progressive for the rest), sppm (stochastic progressive photon mapping: per-pixel radii seeded from the k nearest photons, shrinking with alpha), progressive (PPPM: one scene-wide radius that shrinks every pass), k nearest photons, or a fixed radius"
+        k:
+          type: integer
+          minimum: 1
+          maximum: 64
+          default: 32
+          description: "photons per k-nearest-neighbour estimate (also sets the automatic radius)"
+        radius:
+          type: number
+          minimum: 0
+          maximum: 1.0e+30
+          default: 0
+          description: "initial (progressive) or fixed gather radius in scene units; 0 chooses it from k and the photon density"
+        alpha:
+          type: number
+          minimum: 0.05
+          maximum: 1
+          default: 0.7
+          description: "PPPM shrink: r_(i+1)^2 = r_i^2 (i + alpha) / (i + 1)"
+        finalGather:
+          type: integer
+          minimum: 0
+          maximum: 64
+          default: 0
+          description: "final-gather rays per eye hit; 0 reads the global map directly"
+        coneFilter:
+          type: boolean
+          default: false
+          description: "weight photons by a cone filter in the density estimate"
+        causticMap:
+          type: string
+          enum: [auto, "on", "off"]
+          default: auto
+          description: "separate caustic map: auto builds it only when the scene has mirrors or glass"
+        targetError:
+          type: number
+          minimum: 0
+          maximum: 1
+          default: 0
+          description: "stop when the reference-free relMSE estimate falls below this; 0 never stops early"
+        photonBounces:
+          type: integer
+          minimum: 1
+          maximum: 64
+          default: 16
+          description: "bounces a photon may take before it is dropped"
+        gridCell:
+          type: number
+          minimum: 0
+          maximum: 1.0e+30
+          default: 0
+          description: "photon grid cell size in scene units; 0 chooses it from the photon count"
+        eyeSamplesPerMap:
+          type: [integer, string]
+          minimum: 1
+          maximum: 16
+          pattern: "^auto$"
+          default: auto
+          description: "eye samples per pixel each photon map serves before the next is traced; \"auto\": from the first pass's counted photon and eye work, 1 where photons are cheap (render/eye_sample_schedule.h); maps estimated by SPPM always serve 1"
+        causticPhotons:
+          type: [integer, string]
+          minimum: 0
+          maximum: 67108864
+          pattern: "^auto$"
+          default: auto
+          description: "photons a pass emitted toward the bounding sphere of the mirrors and glass, for the caustic map only; 0 takes caustics from the regular photons; \"auto\": half of the pass's photons, 100000 at least"
+        time:
+          type: [number, "null"]
+          minimum: 0
+          maximum: 1000000000.0
+          default: null
+          description: "animation time in seconds at which the glTF animations are evaluated (clamped to each animation's keyframes); absent or null renders the scene at rest, with no animation applied"
+        animation:
+          type: integer
+          minimum: -1
+          maximum: 65535
+          default: -1
+          description: "glTF animation index evaluated at time; -1 plays every animation in the file together. An index beyond the scene's animations is a scene error"
+        cameraTransform:
+          type: [array, "null"]
+          items:
+            type: number
+          minItems: 16
+          maxItems: 16
+          default: null
+          description: "camera-to-world matrix, 16 numbers in column-major order like a glTF node matrix (the camera looks down -z, +y up); a rotation and translation with an optional uniform scale. Replaces the selected camera's pose and keeps its projection (the framing camera's when the scene has none); absent or null keeps the camera's own pose"
+        yfov:
+          type: [number, "null"]
+          minimum: 0.001
+          maximum: 3.1
+          default: null
+          description: "vertical field of view in radians, replacing the selected camera's (what an interactive view zoomed to); absent or null keeps the camera's own. The image's aspect ratio stays width / height"
+    # ---- End of the generated copy of api/render_settings.schema.json ----

@@ -1,6 +1,7 @@
 // Interactive jobs (issue 15; api/openapi.yaml: CameraUpdate, InteractiveCamera, the
-// frame and pick routes). The client moves the camera (PUT .../camera: stored in the
-// job row, the older camera overwritten, so updates that come faster than a pass
+// frame and pick routes, PickRequest, PickResult, PickAnswer). The client moves the
+// camera (PUT .../camera: stored in the job row, the older camera overwritten, so
+// updates that come faster than a pass
 // coalesce to the newest), long-polls the newest frame (GET .../frame?after=N) and asks
 // what is under a pixel (POST .../pick, answered by the worker). The worker long-polls
 // the camera (GET /leases/{id}/camera?after=V), posts a frame after every pass and

@@ -1,6 +1,7 @@
 // Workers and leases (api/openapi.yaml: WorkerRegistration, Worker, LeaseRequest,
-// Lease, Heartbeat, HeartbeatReply): workers pull. A lease request long-polls and
-// answers 200 with a lease or 204; heartbeats carry progress and answer
+// Lease, Heartbeat, HeartbeatReply, CheckpointStored, ResultUpload, LeaseFailure):
+// workers pull. A lease request long-polls and answers 200 with a lease or 204;
+// heartbeats carry progress and answer
 // {"cancel": true} once the job is cancelled; an expired lease is 410 and one that
 // moved on (done, failed, replaced) is 409. Uploads (preview, checkpoint, result) are
 // accepted only on a live lease. A worker token reaches only its group's workers and

@@ -42,7 +42,9 @@ add_test(NAME Schemathesis.LiveServerMatchesOpenApi
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(Schemathesis.LiveServerMatchesOpenApi PROPERTIES LABELS integration TIMEOUT 300)
 
-# api/openapi.yaml is valid OpenAPI 3.1 (openapi-spec-validator, pinned, same venv).
+# api/openapi.yaml is one self-contained, strictly valid OpenAPI 3.1 document
+# (openapi/validate_spec.py: duplicate YAML keys refused, openapi-spec-validator pinned in
+# the same venv, local $refs only, binary bodies, operation ids, tags, typed 2xx answers).
 add_test(NAME OpenApi.ValidOpenApi31
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/openapi/validate.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(OpenApi.ValidOpenApi31 PROPERTIES LABELS integration TIMEOUT 300)

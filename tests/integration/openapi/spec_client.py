@@ -23,8 +23,9 @@ import urllib.error
 import urllib.parse
 import urllib.request
 
-import yaml
 from openapi_schema_validator import OAS31Validator
+
+import strict_yaml
 
 METHODS = ("get", "put", "post", "delete", "options", "head", "patch", "trace")
 
@@ -48,8 +49,8 @@ class Response:
 
 
 class _Documents:
-    """The spec and the files it $refs (render_settings.schema.json), with every $ref
-    inlined, so a schema handed to the validator is self-contained."""
+    """The spec (and any file it $refs: none now), with every $ref inlined, so a schema
+    handed to the validator is self-contained."""
 
     def __init__(self, spec_path):
         self.root = os.path.abspath(spec_path)
@@ -58,7 +59,7 @@ class _Documents:
     def load(self, path):
         if path not in self.cache:
             with open(path, encoding="utf-8") as f:
-                self.cache[path] = yaml.safe_load(f) if path.endswith((".yaml", ".yml")) else json.load(f)
+                self.cache[path] = strict_yaml.loads(f.read()) if path.endswith((".yaml", ".yml")) else json.load(f)
         return self.cache[path]
 
     def resolve(self, node, path=None, seen=()):

@@ -48,10 +48,17 @@ TEST(OpenApi, DocumentedAndRegisteredRoutesAreTheSameSet) {
     for (const auto& r : registeredSet) EXPECT_TRUE(documented.count(r)) << "registered, not documented: " << r;
 }
 
-TEST(OpenApi, SettingsReferenceTheSchemaFile) {
+// The spec carries the settings schema (scripts/sync-openapi-settings copies
+// api/render_settings.schema.json, the source the server embeds, into it) instead of a
+// file $ref, which client generators do not resolve. That the copy is current is
+// OpenApi.SettingsCopyIsCurrent's and OpenApi.ValidOpenApi31's to check.
+TEST(OpenApi, SettingsSchemaIsCarriedNotReferenced) {
     std::ifstream in(test::sourceDir() / "api" / "openapi.yaml");
     const std::string text((std::istreambuf_iterator<char>(in)), {});
-    EXPECT_NE(text.find("$ref: 'render_settings.schema.json'"), std::string::npos);
+    EXPECT_EQ(text.find("render_settings.schema.json'"), std::string::npos) << "a $ref to the file";
+    EXPECT_NE(text.find("    # ---- Generated from api/render_settings.schema.json by scripts/sync-openapi-settings"),
+              std::string::npos);
+    EXPECT_NE(text.find("\n    RenderSettings:\n"), std::string::npos);
     EXPECT_NE(text.find("openapi: 3.1"), std::string::npos);
 }
 
