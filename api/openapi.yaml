@@ -24,6 +24,20 @@ info:
     the request changed nothing and reads are still served.
     The server also serves the browser client (the files of web/, or --web DIR) at "/"
     as static files; those are not API routes and are not listed here.
+    Generated clients: this document is self-contained (every $ref local; RenderSettings
+    is a copy of api/render_settings.schema.json) and every binary body or part is
+    type: string, format: binary. openapi-python-client (0.29.1, driven end to end in CI
+    by OpenApi.GeneratedPythonClientDrivesAJobAndABatch) knows no media types but JSON,
+    text/* and application/octet-stream, so in its client a .glb is uploaded as an
+    application/octet-stream File (the server reads it the same) and a zip is not
+    offered; the image/png, image/x-exr, application/zip and model/gltf-binary answers
+    are left untyped (read Response.content; with raise_on_unexpected_status their 200
+    raises), unless its config's content_type_overrides maps them to
+    application/octet-stream; getSceneFile parses every 200 as the .gltf JSON one, so a
+    .glb's file is fetched raw; PUT /api/v1/leases/{id}/preview (image/png only) is not
+    generated. 0.29.1 also leaves Unset unimported in uploadScene, whose required body
+    has several media types (the generator's issue 1451): add it to that module's
+    types import. docs/architecture.md, "Generated clients", has the details.
 servers:
   - url: http://127.0.0.1:8080
 security:
@@ -97,6 +111,10 @@ paths:
       tags: [scenes]
       operationId: getSceneFile
       summary: The uploaded bytes (the owner, the admin, or a worker whose group holds a live lease on a job of the scene)
+      description: >-
+        A .glb scene's file is model/gltf-binary, a .gltf scene's (format gltf) model/gltf+json.
+        A generator that knows only JSON answers (openapi-python-client) parses either as the
+        JSON one: fetch a .glb's file as raw bytes.
       security: [{clientToken: []}, {workerToken: []}]
       parameters: [{$ref: '#/components/parameters/SceneId'}]
       responses:

@@ -57,6 +57,15 @@ add_test(NAME OpenApi.ClientFromSpecDrivesAJob
                  $<TARGET_FILE:photonfarm> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(OpenApi.ClientFromSpecDrivesAJob PROPERTIES LABELS integration TIMEOUT 400)
 
+# A client generated from api/openapi.yaml by openapi-python-client (PyPI, pinned in
+# tests/support/openapi-client-venv.sh, a venv of its own) drives a job and a batch against
+# the real server and a real worker on loopback with the generated code only: uploads,
+# typed bodies and errors, the EXR and the batch's zip (generated_client_job.py).
+add_test(NAME OpenApi.GeneratedPythonClientDrivesAJobAndABatch
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/openapi/generated_client.sh $<TARGET_FILE:photonfarm-server>
+                 $<TARGET_FILE:photonfarm> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(OpenApi.GeneratedPythonClientDrivesAJobAndABatch PROPERTIES LABELS integration TIMEOUT 500)
+
 # Every command answers --help (exit 0) and the README's option lists agree with it.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Cli.HelpMatchesReadme

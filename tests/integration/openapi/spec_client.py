@@ -1,11 +1,10 @@
 """A photonfarm client made from api/openapi.yaml alone, at run time.
 
-Why a dynamic client and not a generated one (openapi-python-client and the like): a
-generator is one more pinned PyPI tool with its own dependency tree (httpx, attrs,
-jinja2, ruff) to install on a clean CI machine, and it writes code that must be kept
-out of the repository or regenerated; what it would prove -- that the spec alone is
-enough to drive the service -- a client that reads the spec when it runs proves the
-same, and it cannot drift from the spec because it holds nothing else. Every path,
+Beside the generated client of OpenApi.GeneratedPythonClientDrivesAJobAndABatch
+(generated_client_job.py: openapi-python-client's code, which proves a generator can
+read the spec), this one checks the server against the spec: it cannot drift from the
+spec because it holds nothing else, and it validates what a generated client does not
+(every request and answer against its schema, headers, the event stream). Every path,
 method, parameter (and where it goes: path, query or header), request content type,
 security scheme and response is looked up by operationId in the spec; nothing about
 the API is spelled here. Requests are checked against the spec before they are sent
