@@ -1297,6 +1297,11 @@ components:
           enum: [auto, "on", "off"]
           default: auto
           description: "separate caustic map: auto builds it only when the scene has mirrors or glass"
+        emissionGuide:
+          type: string
+          enum: [auto, "off"]
+          default: auto
+          description: "auto: punctual and directional lights learn, pass by pass, where their photons reach what the camera sees and emit most of them there (the image is the same, with less noise); off: uniformly"
         targetError:
           type: number
           minimum: 0

@@ -51,7 +51,7 @@ void checkNames(const std::string& option, const std::vector<std::string>& names
 const char* benchUsage() {
     return "usage: photonfarm_bench [--quick] [--scenes a,b] [--builders bitonic,stencil,counting]\n"
            "         [--estimators auto,sppm,progressive,knn,radius] [--width W] [--height H] [--passes N]\n"
-           "         [--photons N|auto] [--caustic-photons N|auto] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
+           "         [--photons N|auto] [--caustic-photons N|auto] [--emission-guide auto|off] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
            "         [--references-only]\n"
            "Renders each scene progressively for each builder x estimator, measures the error\n"
            "against the reference after passes 1, 2, 4, ..., N, and writes progress.csv,\n"
@@ -90,7 +90,7 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
             return c;
         }
         static const std::vector<std::string> kValued{"--scenes", "--builders", "--estimators", "--width",
-                                                      "--height", "--passes", "--photons", "--caustic-photons",
+                                                      "--height", "--passes", "--photons", "--caustic-photons", "--emission-guide",
                                                       "--seed", "--out", "--reference-dir", "--scene-dir"};
         if (std::find(kValued.begin(), kValued.end(), a) == kValued.end())
             throw std::invalid_argument("photonfarm_bench: unknown option '" + a + "'");
@@ -105,7 +105,11 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
         else if (a == "--photons") c.photons = v == "auto" ? RenderSettings::kAutoPhotons : parseInt(a, v, 0, 1 << 26);
         else if (a == "--caustic-photons")
             c.causticPhotons = v == "auto" ? RenderSettings::kAutoPhotons : parseInt(a, v, 0, 1 << 26);
-        else if (a == "--seed") c.seed = uint32_t(parseInt(a, v, 0, 1 << 30));
+        else if (a == "--emission-guide") {
+            if (v != "auto" && v != "off")
+                throw std::invalid_argument("photonfarm_bench: --emission-guide takes auto or off, not '" + v + "'");
+            c.emissionGuide = v;
+        } else if (a == "--seed") c.seed = uint32_t(parseInt(a, v, 0, 1 << 30));
         else if (a == "--out") c.outDir = v;
         else if (a == "--reference-dir") c.referenceDir = v;
         else if (a == "--scene-dir") c.sceneDir = v;

@@ -12,6 +12,7 @@
 // | --passes N        | 64 / 4                                   | last pass; checkpoints 1,2,4,..,N|
 // | --photons N|auto  | 20000 / 5000                             | photons emitted per pass ("auto": the engine's default, render/photon_budget.h) |
 // | --caustic-photons N|auto | 100000 (the tables' count; "auto": half of --photons) | photons aimed at mirrors/glass a pass (scenes with them) |
+// | --emission-guide auto|off | auto                          | RenderSettings::emissionGuide (photons/emission_guide.h) |
 // | --seed N          | 1                                        | render seed (references use 1000+)|
 // | --out DIR         | bench/results / bench/results-quick      | CSVs, final images, references   |
 // | --reference-dir D | bench/references                         | <scene>.exr long renders         |
@@ -36,6 +37,7 @@ struct BenchConfig {
     int passes = 64;
     int photons = 20000;            // RenderSettings::kAutoPhotons: "auto"
     int causticPhotons = 100000;    // RenderSettings::kAutoPhotons: "auto"
+    std::string emissionGuide = "auto";
     uint32_t seed = 1;
     std::filesystem::path outDir, referenceDir, sceneDir;
 };

@@ -106,6 +106,7 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
     settings.seed = c.seed;
     settings.photons = c.photons;
     settings.causticPhotons = c.causticPhotons;
+    settings.emissionGuide = c.emissionGuide;
     settings.photonMap = spec.builder;
     settings.estimator = spec.estimator;
     // llvmpipe compiles a program's machine code at its first dispatch, not at link

@@ -156,6 +156,50 @@ def caustic_ring():
     return g
 
 
+SUN_DIRECTION = (-1.0, -0.75, 0.15)  # the way sunlight travels, into the window
+
+
+def sun_room():
+    """The classic photon-mapping interior (issue 32): a closed room of zero-thickness
+    walls (x in [-2, 2], y in [0, 2.6], z in [-2.5, 2.5]) lit only by a directional sun
+    through a 1 x 1 m window in the +x wall, a solid glass sphere standing in the beam
+    (its caustic falls on the floor behind it) and a block; the camera stands inside.
+    Nearly every pixel sees only light that came through the window, and a photon
+    emitted over the scene's bounding disc enters it with a probability of a few
+    percent: the rest light the outside of the walls."""
+    g = Gltf("Sun through a window into a closed room, glass sphere in the beam")
+    walls = g.material("room_walls", (0.7, 0.7, 0.7), lambertian=True)
+    floor_m = g.material("room_floor", (0.6, 0.55, 0.5), lambertian=True)
+    block_m = g.material("block", (0.45, 0.55, 0.7), lambertian=True)
+    glass = g.material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5,
+                       thickness=1.0)
+    shell = Geometry()
+    shell.quad((-2, 2.6, -2.5), (4, 0, 0), (0, 0, 5))     # ceiling, facing -y
+    shell.quad((-2, 0, -2.5), (4, 0, 0), (0, 2.6, 0))     # back wall, facing +z
+    shell.quad((2, 0, 2.5), (-4, 0, 0), (0, 2.6, 0))      # front wall, facing -z
+    shell.quad((-2, 0, 2.5), (0, 0, -5), (0, 2.6, 0))     # left wall, facing +x
+    # The +x wall, facing -x, around the window (z in [-0.5, 0.5], y in [1.1, 2.1]).
+    shell.quad((2, 0, -2.5), (0, 0, 5), (0, 1.1, 0))
+    shell.quad((2, 2.1, -2.5), (0, 0, 5), (0, 0.5, 0))
+    shell.quad((2, 1.1, -2.5), (0, 0, 2), (0, 1, 0))
+    shell.quad((2, 1.1, 0.5), (0, 0, 2), (0, 1, 0))
+    floor = Geometry().quad((-2, 0, 2.5), (4, 0, 0), (0, 0, -5))  # facing +y
+    g.node("room", mesh=g.mesh("room", [g.primitive(shell, walls), g.primitive(floor, floor_m)]))
+    g.node("block", mesh=g.mesh("block", [g.primitive(unit_cube(), block_m)]),
+           translation=(-1.0, 0.35, -1.2), scale=(0.7, 0.7, 0.7))
+    g.node("glass_sphere", mesh=g.mesh("glass_sphere", [g.primitive(uv_sphere(), glass)]),
+           translation=(0.3, 0.301, 0.25), scale=(0.3, 0.3, 0.3))
+    # 2732 lx / 683 lm/W = 4 W/m^2 of sunlight; the light shines down its local -Z.
+    g.node("sun", light=g.light({"name": "sun", "type": "directional", "intensity": 2732.0}),
+           rotation=look_at_quaternion((0.0, 0.0, 0.0), SUN_DIRECTION))
+    eye = (-1.7, 1.4, 2.2)
+    g.node("camera", camera=g.camera("inside", 1.0), translation=eye,
+           rotation=look_at_quaternion(eye, (0.2, 0.4, -0.2)))
+    g.extras({"sunIrradiance": 4.0, "windowX": 2.0, "windowYMin": 1.1, "windowYMax": 2.1,
+              "windowZMin": -0.5, "windowZMax": 0.5})
+    return g
+
+
 def furnace():
     albedo, emission_factor, strength = 0.5, 0.5, 2.0
     e = emission_factor * strength
@@ -379,6 +423,7 @@ def main():
     rough_materials().write_gltf(HERE, "rough_materials")
     mapped_materials().write_gltf(HERE, "mapped_materials")
     caustic_ring().write_gltf(HERE, "caustic_ring")
+    sun_room().write_gltf(HERE, "sun_room")
     furnace().write_gltf(HERE, "furnace")
     point_over_plane().write_gltf(HERE, "point_over_plane")
     write(os.path.join(HERE, "textured_plane_checker.png"), checker_png())

@@ -1,14 +1,23 @@
 // Photon emission for one wave (Purcell et al. 2003, §2.1): photon u_firstPhoton + i
 // leaves a light chosen by power, as a ray in the wavefront queue whose throughput
 // is the photon's flux.
-//   in:  LIGHTS, TRIANGLES, FrameBlock (seed, pass)
-//   out: RAYS_IN[i]; meta = (photon index, bounces 0, PATH_SPECULAR_ONLY, 0)
+// A guided light (GpuLight.meta.w != 0, with HAS_EMISSION_GUIDE) places its photon
+// by its emission guide instead of uniformly (lib/emission_guide.glsl), and the flux is
+// divided by the guide's density, so every photon still carries its share on average.
+//   in:  LIGHTS, TRIANGLES, FrameBlock (seed, pass), GUIDE_TABLE
+//   out: RAYS_IN[i]; meta = (photon index, bounces 0, PATH_SPECULAR_ONLY, photon tag)
 #define WAVEFRONT_RAYS
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
 #include "lib/rng.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/light_emission.glsl"
+#ifndef HAS_EMISSION_GUIDE
+#define HAS_EMISSION_GUIDE 0
+#endif
+#if HAS_EMISSION_GUIDE
+#include "lib/emission_guide.glsl"
+#endif
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
@@ -17,6 +26,7 @@ uniform uint u_waveCount;
 uniform float u_photonsThisPass;  // all waves together: each photon's share of the power
 uniform uint u_targeted;          // 1: caustic photons aimed at the specular bounding sphere
 uniform vec4 u_target;            // xyz centre, w radius of that sphere
+uniform uint u_guidedLights;      // guides of regular photons; aimed ones follow them
 
 // Random streams of photons are kept apart from the eye paths' (rngCreate's last
 // argument) by this offset on the bounce number.
@@ -32,6 +42,20 @@ void main() {
     Rng rng = rngCreate(jobSeed(), passIndex(), photon, PHOTON_STREAM);
     float u = rngNext(rng);
     vec2 u2 = rngNext2(rng), u3 = rngNext2(rng);
+    // The guide warps the numbers that place the photon (u2: a point light's or a spot's
+    // direction, the point on a sun's disc); its own number is drawn after the others,
+    // so unguided lights draw exactly what they drew without guides.
+    uint tag = 0u;
+    float density = 1.0;
+#if HAS_EMISSION_GUIDE
+    GpuLight chosen = lightAt(selectLight(u, frame.counts.y));
+    if (chosen.meta.w != 0u && chosen.meta.x != LIGHT_TRIANGLE) {
+        uint guide = chosen.meta.w - 1u + (u_targeted != 0u ? u_guidedLights : 0u);
+        uint cell;
+        density = guideWarp(guide, rngNext(rng), u2, cell);
+        tag = ((guide + 1u) << PHOTON_TAG_CELL_BITS) | cell;
+    }
+#endif
     vec3 center = 0.5 * (frame.sceneBoundsMin.xyz + frame.sceneBoundsMax.xyz);
     EmittedPhoton e = u_targeted != 0u
                           ? emitTargetedPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, u_target.xyz,
@@ -42,7 +66,7 @@ void main() {
     ray.origin = vec4(e.origin, 0.0);
     ray.direction = vec4(e.direction, 0.0);
     // An invalid sample (degenerate light) carries no power and is dropped by scatter.
-    ray.throughput = vec4(e.valid ? e.power : vec3(0.0), 0.0);
-    ray.meta = uvec4(photon, 0u, PATH_SPECULAR_ONLY, 0u);
+    ray.throughput = vec4(e.valid && density > 0.0 ? e.power / density : vec3(0.0), 0.0);
+    ray.meta = uvec4(photon, 0u, PATH_SPECULAR_ONLY, tag);
     raysIn[i] = ray;
 }

@@ -24,6 +24,7 @@
 #include "lib/ray_offset.glsl"
 #include "lib/sampling.glsl"
 #include "shared/photon_types.h"
+#include "lib/view_occupancy.glsl"
 
 
 layout(local_size_x = WORKGROUP_SIZE) in;
@@ -56,7 +57,7 @@ void continuePhoton(GpuRay ray, vec3 origin, vec3 direction, vec3 power, uint fl
     next.origin = vec4(origin, 0.0);
     next.direction = vec4(direction, 0.0);
     next.throughput = vec4(power, 0.0);
-    next.meta = uvec4(ray.meta.x, bounces, flags, 0u);
+    next.meta = uvec4(ray.meta.x, bounces, flags, ray.meta.w);  // w: the photon's tag
     raysOut[slot] = next;
 }
 
@@ -65,14 +66,17 @@ const uint STORED_CAUSTIC = 1u;
 const uint STORED_GLOBAL = 2u;
 
 // Stores the photon where it belongs; returns which buffer took it (STORED_*).
-uint storePhoton(GpuRay ray, vec3 position) {
+// `side`: the surface's geometric normal on the side the photon came from.
+uint storePhoton(GpuRay ray, vec3 position, vec3 side) {
     bool direct = ray.meta.y == 0u;
     bool caustic = !direct && (ray.meta.z & PATH_SPECULAR_ONLY) != 0u;
     if (direct && u_storeDirect == 0u) return STORED_NONE;
     if (caustic ? u_storeMode == 1u : u_storeMode == 2u) return STORED_NONE;
     GpuPhoton p;
-    p.position = vec4(position, 0.0);
-    p.power = vec4(ray.throughput.rgb, 0.0);
+    // The w words, for the emission guide's usefulness pass (photon_usefulness.comp):
+    // the side the photon landed on, and its tag (which guide cell emitted it).
+    p.position = vec4(position, uintBitsToFloat(PHOTON_WORD_MARK | normalSideBits(side)));
+    p.power = vec4(ray.throughput.rgb, uintBitsToFloat(PHOTON_WORD_MARK | (ray.meta.w & PHOTON_TAG_MASK)));
     uint flags = (caustic ? PHOTON_FLAG_CAUSTIC : 0u) | (direct ? PHOTON_FLAG_DIRECT : 0u);
     p.direction = vec4(ray.direction.xyz, uintBitsToFloat(flags));
     if (caustic && u_separateCaustic != 0u) {
@@ -155,7 +159,7 @@ uint scatterPhoton(uint i, out vec3 position) {
     // the map holds the whole incident flux (the eye weighs its own lobe choice).
     uint stored = STORED_NONE;
     if (materialHasNonDelta(m)) {
-        stored = storePhoton(ray, s.position);
+        stored = storePhoton(ray, s.position, s.geometricNormal);
         position = s.position;
     }
     SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng);

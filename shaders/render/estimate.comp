@@ -2,7 +2,8 @@
 // 2003, §2.3), one map per dispatch: the map bound to the photon-grid bindings is
 // the caustic or the global one (u_mapBit), each with its own k or radius.
 //   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers
-//   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches,
+//   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches, VIEW_OCCUPANCY
+//        (HAS_VIEW_OCCUPANCY: the query's side bits in its voxel),
 //        STATS.causticEstimatesLit (caustic-map queries with light: render/photon_budget.h)
 //   in/out (ESTIMATOR 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel - u_firstPixel],
 //        SPPM_RADII[u_radiusBase + bin] += 1 for the radius each query leaves behind
@@ -30,6 +31,8 @@
 #define WAVEFRONT_RADIANCE
 #define WAVEFRONT_STATS
 #include "lib/dispatch.glsl"
+#include "lib/frame.glsl"
+#include "lib/rng.glsl"
 #include "lib/wavefront.glsl"
 
 #ifndef HAS_MICROFACET
@@ -52,6 +55,15 @@ vec3 photonFluxWeight(vec3 photonDirection) {
 #endif
 #include "lib/radiance_estimate.glsl"
 
+#ifndef HAS_VIEW_OCCUPANCY
+#define HAS_VIEW_OCCUPANCY 0
+#endif
+#if HAS_VIEW_OCCUPANCY
+// Where the eye reads the maps, for the emission guides (worker/photons/emission_guide.h).
+#include "lib/view_occupancy.glsl"
+layout(std430, binding = BINDING_VIEW_OCCUPANCY) restrict buffer Occupancy { uint occupancy[]; };
+#endif
+
 layout(local_size_x = WORKGROUP_SIZE) in;
 
 layout(std430, binding = BINDING_SPPM_PIXELS) restrict buffer SppmPixels { GpuSppmPixel sppmPixels[]; };
@@ -68,6 +80,12 @@ uniform uint u_pixelCount;  // entries per slot layer: the band's pixels
 uniform uint u_firstPixel;  // the band's first pixel
 uniform float u_alpha;      // SPPM: fraction of new photons kept, N' = N + alpha M
 uniform uint u_radiusBase;  // SPPM: this map's first bin in SPPM_RADII
+uniform float u_radiusCap;  // SPPM: the largest radius a pixel gathers with (photon_maps.h)
+
+// SPPM's seeding back-off (estimateSppm).
+#define SPPM_SEED_FREE_TRIES 2u
+#define SPPM_SEED_MOST_BACKOFF 4u
+const uint SPPM_SEED_STREAM = 0x20000u;
 
 #define ESTIMATOR_KNN 0u
 #define ESTIMATOR_RADIUS 1u
@@ -86,12 +104,39 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     GpuSppmPixel p = sppmPixels[entry];
     float R = p.tau.w;
     truncated = false;
+    float seedWeight = 1.0;
     if (!(R > 0.0)) {
+        // Seeding back-off: most pixels of a point-lit scene never see a caustic, and
+        // each would pay a seeding search of the caustic map every pass. After
+        // SPPM_SEED_FREE_TRIES searches that found nothing (count.w), a pixel searches
+        // with probability 2^-(f - SPPM_SEED_FREE_TRIES + 1) (at least 2^-SPPM_SEED_MOST_BACKOFF)
+        // and a pass that does weighs its estimate by the inverse: Russian roulette, so
+        // the expected image is the same and a dark pixel costs a sixteenth.
+        uint failures = uint(p.count.w);
+        if (failures >= SPPM_SEED_FREE_TRIES) {
+            uint backoff = min(failures - SPPM_SEED_FREE_TRIES + 1u, SPPM_SEED_MOST_BACKOFF);
+            float keep = 1.0 / float(1u << backoff);
+            Rng rng = rngCreate(jobSeed(), passIndex(), q.meta.z, SPPM_SEED_STREAM + u_sppmBase + q.meta.w);
+            if (!(rngNext(rng) < keep)) return vec3(0.0);
+            seedWeight = 1.0 / keep;
+        }
         float radius2;
-        uint found = knnSearch(q.position.xyz, q.normal.xyz, u_k, u_radius, 0u, 0u, radius2, truncated);
-        if (found == 0u) return vec3(0.0);  // nothing near yet: seed next pass
+        // A query farther from the map's box than the search reaches finds nothing.
+        vec3 lo = photonGrid.origin.xyz, hi = lo + vec3(photonGrid.dims.xyz) * photonGrid.origin.w;
+        vec3 outside = max(max(lo - q.position.xyz, q.position.xyz - hi), vec3(0.0));
+        float seedLimit = min(u_radius, u_radiusCap);
+        uint found = dot(outside, outside) > seedLimit * seedLimit
+                         ? 0u
+                         : knnSearch(q.position.xyz, q.normal.xyz, u_k, seedLimit, 0u, 0u, radius2, truncated);
+        if (found == 0u) {  // nothing near yet: seed next pass
+            p.count.w = float(failures + 1u);
+            sppmPixels[entry] = p;
+            return vec3(0.0);
+        }
         R = sqrt(radius2);
     }
+    // The cap follows PPPM's schedule, so a capped pixel's radius still shrinks to 0.
+    R = min(R, u_radiusCap);
     PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, R, 0u, 0u);
     truncated = truncated || g.truncated;
     vec3 L = radianceOfGather(vec3(1.0), g, R, false);
@@ -111,7 +156,7 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     // The radius the next pass gathers with, for the next grid's cell size.
     int bin = int(floor(-4.0 * log2(p.tau.w / u_radius)));
     atomicAdd(sppmRadii[u_radiusBase + uint(clamp(bin, 0, SPPM_RADIUS_BINS - 1))], 1u);
-    return L;
+    return L * seedWeight;
 }
 
 void main() {
@@ -119,6 +164,12 @@ void main() {
     if (i >= queue.estimateCount) return;
     GpuEstimateQuery q = estimateQueries[i];
     if ((q.meta.y & u_mapBit) == 0u) return;
+#if HAS_VIEW_OCCUPANCY
+    {  // most queries find their voxel's side already marked: read before the atomic
+        uint voxel = occupancyVoxel(q.position.xyz), side = normalSideBits(q.normal.xyz);
+        if ((occupancy[voxel] & side) != side) atomicOr(occupancy[voxel], side);
+    }
+#endif
 #if HAS_MICROFACET
     estimateGlossy = (q.meta.y & ESTIMATE_BSDF) != 0u;
     if (estimateGlossy) {

@@ -62,6 +62,13 @@
 #define BINDING_SPPM_PIXELS 52       // GpuSppmPixel per (map, slot layer, pixel)
 #define BINDING_SPPM_RADII 53        // uint histogram of SPPM radii, SPPM_RADIUS_BINS per map
 
+// Photons where the camera looks (worker/photons/emission_guide.h, shared/emission_guide.h).
+#define BINDING_GUIDE_TABLE 54       // vec2 (cdf, density) per guide cell
+#define BINDING_GUIDE_COUNTS 55      // uint useful stores per guide cell, this pass
+#define BINDING_GUIDE_LEARNED 56     // float usefulness per guide cell, all passes
+#define BINDING_VIEW_OCCUPANCY 57    // uint side bits per voxel that eye queries read
+#define BINDING_GUIDE_STATS 58       // uint counters (GUIDE_STAT_*)
+
 // Bins of the SPPM radius histogram: bin b counts queries whose radius R, relative to
 // the seeding search's limit R_max, lies in (2^-(b+1)/4, 2^-b/4] (quarter octaves; the
 // last bin takes everything smaller). The host sizes the next pass's grid cells from it.

@@ -12,8 +12,10 @@ PF_SHARED_BEGIN
 
 // A stored photon, 48 bytes.
 PF_STRUCT(GpuPhoton) {
-    vec4 position;   // xyz world position, w unused
-    vec4 power;      // rgb flux in W, w unused
+    vec4 position;   // xyz world position, w = uintBitsToFloat(PHOTON_WORD_MARK | side
+                     // bits of the surface it landed on: lib/view_occupancy.glsl)
+    vec4 power;      // rgb flux in W, w = uintBitsToFloat(PHOTON_WORD_MARK | its tag:
+                     // the emission guide cell that emitted it, shared/emission_guide.h)
     vec4 direction;  // xyz unit direction the photon travelled (into the surface),
                      // w = uintBitsToFloat(PHOTON_FLAG_* bits)
 };
@@ -58,7 +60,8 @@ PF_STRUCT(GpuEstimateQuery) {
 PF_STRUCT(GpuSppmPixel) {
     vec4 tau;    // rgb tau: flux gathered so far, scaled to the current radius; w radius R
     vec4 count;  // x N (alpha-weighted photon count), y photons found in all passes,
-                 // z passes that found photons, w unused
+                 // z passes that found photons, w seeding searches that found nothing
+                 // (while R = 0; render/estimate.comp backs off after a few)
 };
 
 // Counters of the photon tracer (one instance, BINDING_PHOTON_COUNTERS), with the

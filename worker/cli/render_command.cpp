@@ -22,6 +22,30 @@
 namespace pf::cli {
 namespace {
 
+// Of the photon pass before the last: the share of its emitted photons stored where
+// eye paths read each map (photons/emission_guide.h), and per guided light the useful
+// stores of its regular and its aimed photons.
+nlohmann::json usefulnessJson(const PhotonPassStats& p) {
+    const PhotonUsefulness& u = p.usefulness;
+    if (!u.measured) return nullptr;
+    auto share = [](uint32_t n, uint32_t of) { return of > 0 ? double(n) / of : 0.0; };
+    const uint32_t aimed = p.usefulnessOf.causticPhotons;
+    nlohmann::json lights = nlohmann::json::array();
+    const size_t guided = u.guideUseful.size() / 2;
+    for (size_t g = 0; g < guided; ++g)
+        lights.push_back({{"guidedLight", g}, {"usefulStored", u.guideUseful[g]},
+                          {"usefulStoredAimed", u.guideUseful[guided + g]}});
+    return {{"emitted", p.usefulnessOf.photons},
+            {"emittedCaustic", aimed},
+            {"globalStored", u.globalStored},
+            {"globalUseful", u.globalUseful},
+            {"causticStored", u.causticStored},
+            {"causticUseful", u.causticUseful},
+            {"globalUsefulPerEmitted", share(u.globalUseful, p.usefulnessOf.photons)},
+            {"causticUsefulPerEmitted", share(u.causticUseful, aimed > 0 ? aimed : p.usefulnessOf.photons)},
+            {"guidedLights", lights}};
+}
+
 nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, const gl::DeviceInfo& device,
                            const RenderStats& stats, double loadSeconds, double renderSeconds,
                            const std::vector<std::string>& outputs) {
@@ -64,7 +88,8 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
                                    {"causticCells", stats.lastPhotonPass.causticCells},
                                    {"globalCells", stats.lastPhotonPass.globalCells},
                                    {"stencilDropped", stats.lastPhotonPass.stencilDropped},
-                                   {"retraces", stats.lastPhotonPass.trace.retraces}}}}},
+                                   {"retraces", stats.lastPhotonPass.trace.retraces},
+                                   {"usefulness", usefulnessJson(stats.lastPhotonPass)}}}}},
         {"gpuBytes", stats.gpuBytes},
         {"deviceBytesPerTriangle", stats.deviceBytesPerTriangle},
         {"plannedDeviceBytes", stats.plannedDeviceBytes},

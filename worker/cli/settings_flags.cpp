@@ -19,6 +19,7 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
     {"--photons", "photons"},      {"--photon-map", "photonMap"}, {"--estimator", "estimator"},
     {"--k", "k"},                  {"--radius", "radius"},     {"--alpha", "alpha"},
     {"--final-gather", "finalGather"}, {"--caustic-map", "causticMap"},
+    {"--emission-guide", "emissionGuide"},
     {"--target-error", "targetError"}, {"--photon-bounces", "photonBounces"},
     {"--grid-cell", "gridCell"},      {"--caustic-photons", "causticPhotons"},
     {"--time", "time"},               {"--animation", "animation"},
@@ -81,7 +82,8 @@ nlohmann::json cameraTransformOf(const std::string& text) {
 
 
 bool isStringSetting(const std::string& key) {
-    return key == "toneCurve" || key == "photonMap" || key == "estimator" || key == "causticMap";
+    return key == "toneCurve" || key == "photonMap" || key == "estimator" || key == "causticMap" ||
+           key == "emissionGuide";
 }
 
 // Counts that also take "auto" (RenderSettings::kAutoPhotons).
@@ -150,6 +152,7 @@ const char* settingsUsage() {
            "  --photon-map bitonic|stencil|counting --grid-cell SIZE   the photon map builder\n"
            "  --estimator auto|sppm|progressive|knn|radius --k N --radius R --alpha A --cone-filter\n"
            "  --final-gather N --caustic-map auto|on|off\n"
+           "  --emission-guide auto|off  punctual and directional lights emit where the eye reads (auto)\n"
            "  --settings FILE.json       settings as JSON; flags override it\n";
 }
 

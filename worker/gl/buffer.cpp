@@ -50,6 +50,12 @@ void Buffer::clear() {
     glClearNamedBufferData(m_id, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
 }
 
+void Buffer::clearRange(size_t offset, size_t bytes) {
+    const GLuint zero = 0;
+    glClearNamedBufferSubData(m_id, GL_R32UI, GLintptr(offset), GLsizeiptr(bytes), GL_RED_INTEGER, GL_UNSIGNED_INT,
+                              &zero);
+}
+
 void Buffer::bindStorage(GLuint binding) const {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, m_id);
 }

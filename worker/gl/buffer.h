@@ -55,6 +55,8 @@ public:
         return value;
     }
     void clear();  // every byte to zero
+    // Bytes [offset, offset + bytes) to zero; both multiples of 4.
+    void clearRange(size_t offset, size_t bytes);
 
     void bindStorage(GLuint binding) const;
     // Bytes [offset, offset + bytes) as the storage block at `binding`; offset must be

@@ -38,6 +38,9 @@ struct PhotonTraceOptions {
     // map from the regular photons instead.
     uint32_t causticPhotons = 0;
     glm::vec4 target{0.0f};
+    // Lights with an emission guide (its table bound: EmissionGuide::bindForEmission);
+    // aimed photons use the guides after the regular ones' (shared/emission_guide.h).
+    uint32_t guidedLights = 0;
 };
 
 class PhotonTracer {

@@ -2,6 +2,8 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include "shared/emission_guide.h"
+
 namespace pf {
 namespace {
 
@@ -61,6 +63,7 @@ LightTable buildLightTable(const Scene& scene, const std::vector<uint32_t>& tria
                 break;
         }
         if (!(w > 0)) continue;
+        if (table.guidedLights < EMISSION_GUIDE_MAX_LIGHTS) l.meta.w = ++table.guidedLights;
         table.lights.push_back(l);
         power.push_back(w);
     }

@@ -13,6 +13,9 @@ namespace pf {
 struct LightTable {
     std::vector<gpu::GpuLight> lights;
     double totalPower = 0;  // W (luminance-weighted), the normaliser of the cdf
+    // Punctual and directional lights with an emission guide (photons/emission_guide.h):
+    // the first EMISSION_GUIDE_MAX_LIGHTS of them, GpuLight.meta.w = ordinal + 1.
+    uint32_t guidedLights = 0;
 };
 
 // Emitted power used for selection (luminance-weighted watts).

@@ -50,6 +50,7 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
     const uint32_t wave = std::max(m_budget.most(uint32_t(settings.passes)).photons, 1u);
     m_tracer = std::make_unique<PhotonTracer>(std::min(kPhotonWave, wave), causticCapacity, globalCapacity, variant);
     m_builder = makePhotonMapBuilder(settings.photonMap);
+    m_guide = std::make_unique<EmissionGuide>(plan.emissionGuide ? scene.lights.guidedLights : 0u, variant);
 }
 
 PassPhotons PhotonMaps::countsForPass(uint32_t pass) const {
@@ -77,6 +78,15 @@ float PhotonMaps::radiusForPass(float r1, uint32_t pass, double photons) const {
 
 void PhotonMaps::build(uint32_t pass) {
     m_pass = pass;
+    // What the eye passes of the last pass read teaches the guides where to send these
+    // (before reserve(), which may replace the buffers that hold the last pass).
+    PassPhotons usefulnessOf;
+    if (m_traced) {
+        const PhotonTraceResult& last = m_last.trace;
+        m_guide->learn(m_tracer->globalPhotons(), last.global, m_tracer->causticPhotons(),
+                       m_useCaustic ? last.caustic : 0u);
+        usefulnessOf = m_last.counts;
+    }
     const PassPhotons counts = countsForPass(pass);
     if (m_globalYield > 0 || m_causticYield > 0) {
         // Room for this pass's photons at the last pass's yield, so that a growing count
@@ -85,7 +95,9 @@ void PhotonMaps::build(uint32_t pass) {
         m_tracer->reserve(m_useCaustic ? room(m_causticYield, causticSource(counts)) : 0u,
                           room(m_globalYield, counts.photons));
     }
+    m_guide->bindForEmission();
     PhotonTraceOptions options;
+    options.guidedLights = m_guide->guidedLights();
     options.photons = counts.photons;
     options.maxBounces = uint32_t(m_settings.photonBounces);
     options.storeDirect = m_settings.finalGather > 0;
@@ -98,6 +110,11 @@ void PhotonMaps::build(uint32_t pass) {
     m_last = {};
     m_last.counts = counts;
     m_last.trace = m_tracer->trace(options);
+    m_traced = true;
+    if (usefulnessOf.photons > 0) {  // the GPU caught up in trace(): no extra wait
+        m_last.usefulness = m_guide->usefulness();
+        m_last.usefulnessOf = usefulnessOf;
+    }
 
     const PhotonTraceResult& t = m_last.trace;
     m_globalYield = double(t.global + t.globalDropped) / std::max(counts.photons, 1u);
@@ -138,8 +155,12 @@ void PhotonMaps::build(uint32_t pass) {
         m_builder->build(photons, count, grid, map);
         return std::pair<uint32_t, float>(grid.dims.w, grid.origin.w);
     };
+    // The radii keep their schedule under guides: the photons a guide moves into the
+    // view add to the photons of each estimate (less noise), at the schedule's bias.
     const float globalRadius = radiusForPass(m_r1, pass, globalGrowth);
     const float causticRadius = radiusForPass(0.5f * m_r1, pass, causticGrowth);
+    m_last.globalPppmRadius = globalRadius;
+    m_last.causticPppmRadius = causticRadius;
     m_last.globalRadius = m_sppmMap[1] ? m_sppmMedian[1] : globalRadius;
     m_last.causticRadius = m_sppmMap[0] ? m_sppmMedian[0] : causticRadius;
     std::tie(m_last.globalCells, m_last.globalCellSize) =
@@ -223,6 +244,7 @@ std::vector<MapEstimate> PhotonMaps::estimates() const {
         e.sppmMap = bit == ESTIMATE_CAUSTIC ? 0u : 1u;
         e.radiusBase = bit == ESTIMATE_CAUSTIC ? 0u : uint32_t(SPPM_RADIUS_BINS);
         e.alpha = float(m_settings.alpha);
+        e.radiusCap = bit == ESTIMATE_CAUSTIC ? m_last.causticPppmRadius : m_last.globalPppmRadius;
         out.push_back(e);
     };
     if (m_useCaustic && m_last.trace.caustic > 0) add(m_caustic, ESTIMATE_CAUSTIC, m_last.causticRadius);

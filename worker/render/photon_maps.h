@@ -31,6 +31,7 @@
 
 #include <memory>
 
+#include "photons/emission_guide.h"
 #include "photons/photon_grid.h"
 #include "photons/photon_map_builder.h"
 #include "photons/photon_tracer.h"
@@ -52,6 +53,11 @@ struct MapEstimate {
     uint32_t estimator = 0;    // kEstimatorKnn, kEstimatorRadius or kEstimatorSppm
     uint32_t k = 0;
     float radius = 0;          // fixed radius, or the kNN search limit (SPPM: of its seed)
+    // SPPM: the largest radius a pixel gathers with, the map's PPPM radius this pass
+    // (0: none). Where a pixel's k-th nearest photon lies farther, the map is sparse
+    // there and a scene-wide radius serves as well: a caustic map's spray of Fresnel
+    // reflections would otherwise be gathered over the seeding limit every pass.
+    float radiusCap = 0;
     bool coneFilter = false;
     // SPPM: the per-pixel statistics (GpuSppmPixel, band by band: image_bands.h) and
     // which of the two maps' halves of each band this map's are.
@@ -69,8 +75,14 @@ struct PhotonPassStats {
     // or for SPPM the median per-pixel radius of the previous pass (0 before it).
     float causticRadius = 0, globalRadius = 0;
     float causticCellSize = 0, globalCellSize = 0;
+    // PPPM's schedule this pass, whatever the estimator (SPPM's radius cap).
+    float causticPppmRadius = 0, globalPppmRadius = 0;
     uint32_t causticCells = 0, globalCells = 0;
     uint32_t stencilDropped = 0;  // photons the stencil builder could not route
+    // Of the photon pass before this one (learned from as this one began): which of its
+    // stored photons eye paths read (photons/emission_guide.h), and what it emitted.
+    PhotonUsefulness usefulness;
+    PassPhotons usefulnessOf;
 };
 
 class PhotonMaps {
@@ -98,6 +110,10 @@ public:
     // Whether the last pass's caustic estimates found light (GpuStats::
     // causticEstimatesLit): "auto" aims only a probe of caustic photons while not.
     void setCausticSeen(bool seen) { m_causticSeen = seen; }
+    // The view occupancy the estimates mark, bound for the eye passes (emission_guide.h).
+    void bindViewOccupancy() const { m_guide->bindForEstimates(); }
+    // The camera moved: the guides weigh what they learned of the old view down.
+    void viewChanged() { m_guide->viewChanged(); }
     // The global map's first-pass radius r_1 (0 until the first build); a resumed
     // render sets it so that its radii follow the interrupted render's schedule.
     float startRadius() const { return m_r1; }
@@ -138,6 +154,8 @@ private:
     double m_surfaceArea;
     bool m_useCaustic;
     std::unique_ptr<PhotonTracer> m_tracer;
+    std::unique_ptr<EmissionGuide> m_guide;
+    bool m_traced = false;  // the tracer's buffers hold a pass the guide has not learned from
     std::unique_ptr<PhotonMapBuilder> m_builder;
     PhotonMap m_caustic, m_global;
     bool m_sppmMap[2] = {false, false};  // caustic, global: estimated by SPPM

@@ -67,6 +67,14 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
             why(f.pointLit ? "caustic map by SPPM: point lights emit most of the power, so caustics are sharp"
                            : "caustic map by PPPM: area lights emit most of the power, and their extent blurs "
                              "caustics as much as one scene-wide radius does");
+        p.emissionGuide = f.guidedLights && s.emissionGuide == "auto";
+        why(p.emissionGuide
+                ? "emission guides: punctual and directional lights learn, pass by pass, which directions (a sun: "
+                  "which points of its emission disc) send photons where the camera reads the maps, and emit 90% of "
+                  "their photons by what they learned (flux divided by the density, so the image is the same, with "
+                  "less noise)"
+                : s.emissionGuide == "off" ? "no emission guide: emissionGuide = off, every light emits uniformly"
+                                           : "no emission guide: only area lights, which emit uniformly");
         p.finalGather = uint32_t(s.finalGather);
         why(p.finalGather ? "final gather: " + std::to_string(p.finalGather) + " rays per eye hit read the global map"
                           : "no final gather: the global map is read at the eye hit");
@@ -113,6 +121,8 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
     p.variant.emplace_back("HAS_PHOTONS", p.photons ? "1" : "0");
     p.variant.emplace_back("HAS_CAUSTIC_MAP", p.causticMap ? "1" : "0");
     p.variant.emplace_back("FINAL_GATHER", std::to_string(p.finalGather));
+    p.variant.emplace_back("HAS_VIEW_OCCUPANCY", p.photons ? "1" : "0");
+    p.variant.emplace_back("HAS_EMISSION_GUIDE", p.emissionGuide ? "1" : "0");
     return p;
 }
 
@@ -120,6 +130,7 @@ nlohmann::json RenderPlan::toJson() const {
     nlohmann::json defines = nlohmann::json::object();
     for (const auto& [name, value] : variant) defines[name] = value;
     return {{"photons", photons}, {"causticMap", causticMap}, {"finalGather", finalGather}, {"eyeDepth", eyeDepth},
+            {"emissionGuide", emissionGuide},
             {"estimator", estimator}, {"causticEstimator", causticEstimator}, {"globalEstimator", globalEstimator},
             {"variant", defines}, {"reasons", reasons}};
 }

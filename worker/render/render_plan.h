@@ -19,6 +19,9 @@ struct RenderPlan {
     bool photons = false;      // photon tracing and the global map
     bool causticMap = false;
     uint32_t finalGather = 0;  // gather rays per eye hit
+    // Punctual and directional lights emit by emission guides that learn where the eye
+    // reads the maps (photons/emission_guide.h); usefulness is measured with photons.
+    bool emissionGuide = false;
     // Bounce rounds of the eye wavefront: settings.maxDepth where mirrors or glass can
     // continue a path, else 1 (2 with final gather: the gather rays' own round) —
     // every round past them would be an empty intersect/shade/shadow/estimate round.

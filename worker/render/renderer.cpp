@@ -153,6 +153,7 @@ void Renderer::setCamera(const Camera& camera) {
     m_evenSamples = m_oddSamples = 0;
     m_needsCamera = false;
     if (m_photons && m_photons->sppm()) m_photons->resetSppm();
+    if (m_photons) m_photons->viewChanged();
     m_reuseMap = m_photons && m_photonPass >= 0 && !m_rebuildMap;
 }
 
@@ -184,6 +185,7 @@ Image Renderer::preview(int factor) {
     m_frame.bindUniform(BINDING_FRAME);
     m_gpuScene->bind();
     const std::vector<MapEstimate> estimates = m_photons ? m_photons->estimates() : std::vector<MapEstimate>{};
+    if (m_photons) m_photons->bindViewOccupancy();
     m_evenSum.clear();
     for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
         m_eye->traceWave(first, std::min(m_eye->waveSize(), pixels - first), m_plan.eyeDepth, m_evenSum, estimates);
@@ -230,6 +232,7 @@ bool Renderer::renderPassUnless(const std::function<bool()>& interrupted, uint32
         }
         m_reuseMap = false;
         estimates = m_photons->estimates();
+        m_photons->bindViewOccupancy();
         odd = m_photonPass % 2 == 1;  // the halves of the error estimate share no map
     }
     uploadFrame(uint32_t(m_passes));

@@ -208,6 +208,7 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
     for (const gpu::GpuLight& l : out.lights.lights)
         if (l.meta.x != LIGHT_TRIANGLE) punctualShare += l.params.x;
     out.features.pointLit = punctualShare >= 0.5;
+    out.features.guidedLights = out.lights.guidedLights > 0;
     out.bounds = scene.bounds;
     if (!scene.bounds.empty()) out.sceneScale = std::max(1e-30f, 0.5f * glm::length(scene.bounds.extent()));
     return out;

@@ -34,6 +34,9 @@ struct SceneFeatures {
     // Punctual lights (point, spot, directional) emit at least half the power: caustics
     // as sharp as the optics make them, where an area light's extent blurs them.
     bool pointLit = false;
+    // Punctual or directional lights: their photons can be emitted by an emission guide
+    // (photons/emission_guide.h).
+    bool guidedLights = false;
     gl::Defines defines() const;
 };
 
