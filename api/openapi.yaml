@@ -1299,9 +1299,9 @@ components:
           description: "separate caustic map: auto builds it only when the scene has mirrors or glass"
         emissionGuide:
           type: string
-          enum: [auto, "off"]
+          enum: [auto, all, "off"]
           default: auto
-          description: "auto: punctual and directional lights learn, pass by pass, where their photons reach what the camera sees and emit most of them there (the image is the same, with less noise); off: uniformly"
+          description: "auto: directional lights (suns) learn, pass by pass, where their photons reach what the camera sees and emit most of them there (the image is the same, with less noise); all: point and spot lights too; off: every light emits uniformly"
         targetError:
           type: number
           minimum: 0

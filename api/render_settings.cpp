@@ -252,7 +252,7 @@ void RenderSettings::validate() const {
     limit("alpha", alpha, 0.05, 1.0);
     limit("finalGather", finalGather, 0, 64);
     oneOf("causticMap", causticMap, {"auto", "on", "off"});
-    oneOf("emissionGuide", emissionGuide, {"auto", "off"});
+    oneOf("emissionGuide", emissionGuide, {"auto", "all", "off"});
     limit("targetError", targetError, 0.0, 1.0);
     limit("photonBounces", photonBounces, 1, 64);
     if (causticPhotons != kAutoPhotons) limit("causticPhotons", causticPhotons, 0, 1 << 26);

@@ -23,7 +23,7 @@
 // | finalGather| integer | 0       | gather rays per eye hit; 0: map directly  | 0 .. 64      |
 // | coneFilter | boolean | false   | cone-filter the density estimate          |              |
 // | causticMap | string  | "auto"  | auto | on | off: separate caustic map     |              |
-// | emissionGuide | string | "auto" | auto: punctual and directional lights emit where the eye reads the maps (photons/emission_guide.h); off: uniformly | |
+// | emissionGuide | string | "auto" | auto: directional lights emit where the eye reads the maps (photons/emission_guide.h); all: point and spot lights too; off: uniformly | |
 // | targetError| number  | 0       | stop at this estimated relMSE; 0: never   | 0 .. 1       |
 // | photonBounces | integer | 16   | bounces a photon may take                 | 1 .. 64      |
 // | causticPhotons | integer or "auto" | "auto" | photons aimed at mirrors/glass a pass; 0: none; auto: half of photons, 100000 at least | 0 .. 2^26 |

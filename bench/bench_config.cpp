@@ -51,7 +51,7 @@ void checkNames(const std::string& option, const std::vector<std::string>& names
 const char* benchUsage() {
     return "usage: photonfarm_bench [--quick] [--scenes a,b] [--builders bitonic,stencil,counting]\n"
            "         [--estimators auto,sppm,progressive,knn,radius] [--width W] [--height H] [--passes N]\n"
-           "         [--photons N|auto] [--caustic-photons N|auto] [--emission-guide auto|off] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
+           "         [--photons N|auto] [--caustic-photons N|auto] [--emission-guide auto|all|off] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
            "         [--references-only]\n"
            "Renders each scene progressively for each builder x estimator, measures the error\n"
            "against the reference after passes 1, 2, 4, ..., N, and writes progress.csv,\n"
@@ -106,8 +106,8 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
         else if (a == "--caustic-photons")
             c.causticPhotons = v == "auto" ? RenderSettings::kAutoPhotons : parseInt(a, v, 0, 1 << 26);
         else if (a == "--emission-guide") {
-            if (v != "auto" && v != "off")
-                throw std::invalid_argument("photonfarm_bench: --emission-guide takes auto or off, not '" + v + "'");
+            if (v != "auto" && v != "all" && v != "off")
+                throw std::invalid_argument("photonfarm_bench: --emission-guide takes auto, all or off, not '" + v + "'");
             c.emissionGuide = v;
         } else if (a == "--seed") c.seed = uint32_t(parseInt(a, v, 0, 1 << 30));
         else if (a == "--out") c.outDir = v;

@@ -12,7 +12,7 @@
 // | --passes N        | 64 / 4                                   | last pass; checkpoints 1,2,4,..,N|
 // | --photons N|auto  | 20000 / 5000                             | photons emitted per pass ("auto": the engine's default, render/photon_budget.h) |
 // | --caustic-photons N|auto | 100000 (the tables' count; "auto": half of --photons) | photons aimed at mirrors/glass a pass (scenes with them) |
-// | --emission-guide auto|off | auto                          | RenderSettings::emissionGuide (photons/emission_guide.h) |
+// | --emission-guide auto|all|off | auto                          | RenderSettings::emissionGuide (photons/emission_guide.h) |
 // | --seed N          | 1                                        | render seed (references use 1000+)|
 // | --out DIR         | bench/results / bench/results-quick      | CSVs, final images, references   |
 // | --reference-dir D | bench/references                         | <scene>.exr long renders         |

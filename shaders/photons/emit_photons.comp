@@ -27,6 +27,7 @@ uniform float u_photonsThisPass;  // all waves together: each photon's share of 
 uniform uint u_targeted;          // 1: caustic photons aimed at the specular bounding sphere
 uniform vec4 u_target;            // xyz centre, w radius of that sphere
 uniform uint u_guidedLights;      // guides of regular photons; aimed ones follow them
+uniform uint u_guidePointLights;  // 1: point and spot lights use their guides too (emissionGuide = all)
 
 // Random streams of photons are kept apart from the eye paths' (rngCreate's last
 // argument) by this offset on the bounce number.
@@ -49,7 +50,8 @@ void main() {
     float density = 1.0;
 #if HAS_EMISSION_GUIDE
     GpuLight chosen = lightAt(selectLight(u, frame.counts.y));
-    if (chosen.meta.w != 0u && chosen.meta.x != LIGHT_TRIANGLE) {
+    bool guided = chosen.meta.x == LIGHT_DIRECTIONAL || (u_guidePointLights != 0u && chosen.meta.x != LIGHT_TRIANGLE);
+    if (chosen.meta.w != 0u && guided) {
         uint guide = chosen.meta.w - 1u + (u_targeted != 0u ? u_guidedLights : 0u);
         uint cell;
         density = guideWarp(guide, rngNext(rng), u2, cell);

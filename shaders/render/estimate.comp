@@ -80,7 +80,7 @@ uniform uint u_pixelCount;  // entries per slot layer: the band's pixels
 uniform uint u_firstPixel;  // the band's first pixel
 uniform float u_alpha;      // SPPM: fraction of new photons kept, N' = N + alpha M
 uniform uint u_radiusBase;  // SPPM: this map's first bin in SPPM_RADII
-uniform float u_radiusCap;  // SPPM: the largest radius a pixel gathers with (photon_maps.h)
+uniform float u_radiusCap;  // SPPM: the largest radius a pixel gathers with (photon_maps.h); 0: none
 
 // SPPM's seeding back-off (estimateSppm).
 #define SPPM_SEED_FREE_TRIES 2u
@@ -105,6 +105,7 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     float R = p.tau.w;
     truncated = false;
     float seedWeight = 1.0;
+    float radiusCap = u_radiusCap > 0.0 ? u_radiusCap : 3.0e38;
     if (!(R > 0.0)) {
         // Seeding back-off: most pixels of a point-lit scene never see a caustic, and
         // each would pay a seeding search of the caustic map every pass. After
@@ -124,7 +125,7 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
         // A query farther from the map's box than the search reaches finds nothing.
         vec3 lo = photonGrid.origin.xyz, hi = lo + vec3(photonGrid.dims.xyz) * photonGrid.origin.w;
         vec3 outside = max(max(lo - q.position.xyz, q.position.xyz - hi), vec3(0.0));
-        float seedLimit = min(u_radius, u_radiusCap);
+        float seedLimit = min(u_radius, radiusCap);
         uint found = dot(outside, outside) > seedLimit * seedLimit
                          ? 0u
                          : knnSearch(q.position.xyz, q.normal.xyz, u_k, seedLimit, 0u, 0u, radius2, truncated);
@@ -136,7 +137,7 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
         R = sqrt(radius2);
     }
     // The cap follows PPPM's schedule, so a capped pixel's radius still shrinks to 0.
-    R = min(R, u_radiusCap);
+    R = min(R, radiusCap);
     PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, R, 0u, 0u);
     truncated = truncated || g.truncated;
     vec3 L = radianceOfGather(vec3(1.0), g, R, false);

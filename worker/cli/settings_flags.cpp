@@ -152,7 +152,7 @@ const char* settingsUsage() {
            "  --photon-map bitonic|stencil|counting --grid-cell SIZE   the photon map builder\n"
            "  --estimator auto|sppm|progressive|knn|radius --k N --radius R --alpha A --cone-filter\n"
            "  --final-gather N --caustic-map auto|on|off\n"
-           "  --emission-guide auto|off  punctual and directional lights emit where the eye reads (auto)\n"
+           "  --emission-guide auto|all|off  suns (all: point and spot lights too) emit where the eye reads (auto)\n"
            "  --settings FILE.json       settings as JSON; flags override it\n";
 }
 

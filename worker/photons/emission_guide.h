@@ -7,8 +7,8 @@
 // random numbers that place its photon (the direction of a point or spot light, the
 // point on a sun's emission disc), learned from which of its photons were stored where
 // eye paths read the maps. It is the visibility-driven photon tracing of Hachisuka and
-// Jensen (2011) without the Markov chain: a learned distribution of emission, with a
-// tenth of the density kept uniform so that every path stays possible, and every
+// Jensen (2011) without the Markov chain: a learned distribution of emission, with 30 %
+// of the density kept uniform so that every path stays possible, and every
 // photon's flux divided by the density it was drawn with, so that the image does not
 // change — only where its photons go, and with that its noise.
 //
@@ -24,6 +24,12 @@
 //     does not favour cells because they were sampled more) and writes the next pass's
 //     cdf and densities.
 // Counts are integers and the sums run in a fixed order, so one seed gives one image.
+// By default (emissionGuide = auto) only directional lights use their guides: a sun's
+// photons start on a disc over the whole scene, where the waste is largest (sun room,
+// 256x256: 1 % of the emitted photons stored where the eye reads, 39 % guided). Point
+// and spot lights use them with emissionGuide = all: on caustic_ring (a point light
+// inside the view) the guide stored 4-5x the photons at no lower error for the time,
+// and at 24x18 its weighted photons (up to 1/0.3) made fireflies an SPPM caustic shows.
 // Area lights (emissive triangles) emit unguided: their photons' position and
 // direction are four numbers, and the lights usually stand where the camera looks.
 // What a resumed render does not carry: the checkpoint holds no guide, so the render

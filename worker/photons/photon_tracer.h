@@ -41,6 +41,7 @@ struct PhotonTraceOptions {
     // Lights with an emission guide (its table bound: EmissionGuide::bindForEmission);
     // aimed photons use the guides after the regular ones' (shared/emission_guide.h).
     uint32_t guidedLights = 0;
+    bool guidePointLights = false;  // point and spot lights too, not only directional ones
 };
 
 class PhotonTracer {

@@ -76,7 +76,7 @@ void EyePasses::estimate(const MapEstimate& e, uint32_t band) {
     program.set("u_pixelCount", n);
     program.set("u_firstPixel", m_bands.first(band));
     program.set("u_alpha", e.alpha);
-    program.set("u_radiusCap", e.radiusCap > 0 ? e.radiusCap : 3.0e38f);
+    program.set("u_radiusCap", e.radiusCap);
     gl::dispatchIndirect(e.bit == ESTIMATE_CAUSTIC ? "render: estimate caustic" : "render: estimate global",
                          program, m_queue, offsetof(gpu::GpuQueue, estimateDispatch));
 }

@@ -98,6 +98,7 @@ void PhotonMaps::build(uint32_t pass) {
     m_guide->bindForEmission();
     PhotonTraceOptions options;
     options.guidedLights = m_guide->guidedLights();
+    options.guidePointLights = m_settings.emissionGuide == "all";
     options.photons = counts.photons;
     options.maxBounces = uint32_t(m_settings.photonBounces);
     options.storeDirect = m_settings.finalGather > 0;

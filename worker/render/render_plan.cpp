@@ -67,14 +67,16 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
             why(f.pointLit ? "caustic map by SPPM: point lights emit most of the power, so caustics are sharp"
                            : "caustic map by PPPM: area lights emit most of the power, and their extent blurs "
                              "caustics as much as one scene-wide radius does");
-        p.emissionGuide = f.guidedLights && s.emissionGuide == "auto";
+        p.emissionGuide = s.emissionGuide != "off" && (s.emissionGuide == "all" ? f.guidedLights : f.directionalLights);
         why(p.emissionGuide
-                ? "emission guides: punctual and directional lights learn, pass by pass, which directions (a sun: "
-                  "which points of its emission disc) send photons where the camera reads the maps, and emit 90% of "
-                  "their photons by what they learned (flux divided by the density, so the image is the same, with "
-                  "less noise)"
+                ? std::string(s.emissionGuide == "all" ? "emission guides (emissionGuide = all): punctual and directional lights"
+                                                       : "emission guides: directional lights (suns)") +
+                      " learn, pass by pass, which directions (a sun: which points of its emission disc) send photons "
+                      "where the camera reads the maps, and emit 70% of their photons by what they learned (flux "
+                      "divided by the density, so the image is the same, with less noise)"
                 : s.emissionGuide == "off" ? "no emission guide: emissionGuide = off, every light emits uniformly"
-                                           : "no emission guide: only area lights, which emit uniformly");
+                                           : "no emission guide: no directional light (point, spot and area lights "
+                                             "emit uniformly; emissionGuide = all guides point and spot lights too)");
         p.finalGather = uint32_t(s.finalGather);
         why(p.finalGather ? "final gather: " + std::to_string(p.finalGather) + " rays per eye hit read the global map"
                           : "no final gather: the global map is read at the eye hit");

@@ -37,6 +37,7 @@ struct SceneFeatures {
     // Punctual or directional lights: their photons can be emitted by an emission guide
     // (photons/emission_guide.h).
     bool guidedLights = false;
+    bool directionalLights = false;  // of those, directional ones (guided by default)
     gl::Defines defines() const;
 };
 
