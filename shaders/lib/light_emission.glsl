@@ -14,13 +14,12 @@ struct EmittedPhoton {
     bool valid;
 };
 
-// `u` selects the light; u2, u3 place the photon. `photons` is the number emitted
-// this pass; `sceneCenter` and `sceneRadius` bound the scene for directional lights.
-EmittedPhoton emitPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photons, vec3 sceneCenter,
-                         float sceneRadius) {
+// `l` is the light chosen by power (selectLight); u2, u3 place the photon. `photons` is
+// the number emitted this pass; `sceneCenter` and `sceneRadius` bound the scene for
+// directional lights.
+EmittedPhoton emitPhoton(GpuLight l, vec2 u2, vec2 u3, float photons, vec3 sceneCenter, float sceneRadius) {
     EmittedPhoton e;
     e.valid = false;
-    GpuLight l = lightAt(selectLight(u, lightCount));
     float pSelect = l.params.x;
     if (pSelect <= 0.0) return e;
     float share = 1.0 / (pSelect * photons);
@@ -84,11 +83,10 @@ void coneToward(vec3 p, vec3 centre, float radius, out vec3 axis, out float cosM
 // (1 / pdf), so the caustic map is unbiased wherever the sphere holds every specular
 // surface. Photons that reach a diffuse surface first are not caustic and are dropped
 // by the scatter pass; the regular emission provides everything else.
-EmittedPhoton emitTargetedPhoton(float u, vec2 u2, vec2 u3, uint lightCount, float photons,
-                                 vec3 target, float targetRadius, float sceneRadius) {
+EmittedPhoton emitTargetedPhoton(GpuLight l, vec2 u2, vec2 u3, float photons, vec3 target, float targetRadius,
+                                 float sceneRadius) {
     EmittedPhoton e;
     e.valid = false;
-    GpuLight l = lightAt(selectLight(u, lightCount));
     float pSelect = l.params.x;
     if (pSelect <= 0.0) return e;
     float share = 1.0 / (pSelect * photons);

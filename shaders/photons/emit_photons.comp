@@ -26,8 +26,9 @@ uniform uint u_waveCount;
 uniform float u_photonsThisPass;  // all waves together: each photon's share of the power
 uniform uint u_targeted;          // 1: caustic photons aimed at the specular bounding sphere
 uniform vec4 u_target;            // xyz centre, w radius of that sphere
-uniform uint u_guidedLights;      // guides of regular photons; aimed ones follow them
-uniform uint u_guidePointLights;  // 1: point and spot lights use their guides too (emissionGuide = all)
+// Lights whose ordinal (GpuLight.meta.w) is at most this use their guides: the suns, or
+// every punctual light (emissionGuide = all); aimed photons' guides follow the regular ones.
+uniform uint u_guidedLights;
 
 // Random streams of photons are kept apart from the eye paths' (rngCreate's last
 // argument) by this offset on the bounce number.
@@ -46,13 +47,12 @@ void main() {
     // The guide warps the numbers that place the photon (u2: a point light's or a spot's
     // direction, the point on a sun's disc); its own number is drawn after the others,
     // so unguided lights draw exactly what they drew without guides.
+    GpuLight light = lightAt(selectLight(u, frame.counts.y));
     uint tag = 0u;
     float density = 1.0;
 #if HAS_EMISSION_GUIDE
-    GpuLight chosen = lightAt(selectLight(u, frame.counts.y));
-    bool guided = chosen.meta.x == LIGHT_DIRECTIONAL || (u_guidePointLights != 0u && chosen.meta.x != LIGHT_TRIANGLE);
-    if (chosen.meta.w != 0u && guided) {
-        uint guide = chosen.meta.w - 1u + (u_targeted != 0u ? u_guidedLights : 0u);
+    if (light.meta.w != 0u && light.meta.w <= u_guidedLights) {
+        uint guide = light.meta.w - 1u + (u_targeted != 0u ? u_guidedLights : 0u);
         uint cell;
         density = guideWarp(guide, rngNext(rng), u2, cell);
         tag = ((guide + 1u) << PHOTON_TAG_CELL_BITS) | cell;
@@ -60,9 +60,9 @@ void main() {
 #endif
     vec3 center = 0.5 * (frame.sceneBoundsMin.xyz + frame.sceneBoundsMax.xyz);
     EmittedPhoton e = u_targeted != 0u
-                          ? emitTargetedPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, u_target.xyz,
+                          ? emitTargetedPhoton(light, u2, u3, u_photonsThisPass, u_target.xyz,
                                                u_target.w, frame.sceneBoundsMax.w)
-                          : emitPhoton(u, u2, u3, frame.counts.y, u_photonsThisPass, center,
+                          : emitPhoton(light, u2, u3, u_photonsThisPass, center,
                                        frame.sceneBoundsMax.w);
     GpuRay ray;
     ray.origin = vec4(e.origin, 0.0);

@@ -4,7 +4,7 @@
 // guide emitted: what the guide learns from (emission_guide_learn.comp).
 //   in:  PHOTONS[0 .. u_count) (the tracer's caustic or global buffer), VIEW_OCCUPANCY
 //   out: GUIDE_COUNTS[guide * CELLS + cell] += 1 per useful guided photon,
-//        GUIDE_STATS (GUIDE_STAT_*_STORED / _USEFUL of map u_map; per guide)
+//        GUIDE_STATS (GUIDE_STAT_*_USEFUL of map u_map; per guide)
 #include "lib/dispatch.glsl"
 #include "lib/view_occupancy.glsl"
 #include "shared/photon_types.h"
@@ -20,20 +20,16 @@ uniform uint u_count;
 uniform uint u_map;     // 0 global, 1 caustic
 uniform uint u_guides;  // guides in GUIDE_COUNTS
 
-shared uint s_stored, s_useful;
+shared uint s_useful;
 
 void main() {
-    if (gl_LocalInvocationIndex == 0u) {
-        s_stored = 0u;
-        s_useful = 0u;
-    }
+    if (gl_LocalInvocationIndex == 0u) s_useful = 0u;
     barrier();
     uint i = globalIndex();
     if (i < u_count) {
         GpuPhoton p = photons[i];
         uint side = floatBitsToUint(p.position.w) & 63u;
         bool useful = (occupancy[occupancyVoxel(p.position.xyz)] & side) != 0u;
-        atomicAdd(s_stored, 1u);
         if (useful) atomicAdd(s_useful, 1u);
         uint tag = floatBitsToUint(p.power.w) & PHOTON_TAG_MASK;
         uint guide = tag >> PHOTON_TAG_CELL_BITS;
@@ -44,9 +40,6 @@ void main() {
         }
     }
     barrier();
-    if (gl_LocalInvocationIndex == 0u) {
-        uint base = u_map == 0u ? uint(GUIDE_STAT_GLOBAL_STORED) : uint(GUIDE_STAT_CAUSTIC_STORED);
-        if (s_stored > 0u) atomicAdd(guideStats[base], s_stored);
-        if (s_useful > 0u) atomicAdd(guideStats[base + 1u], s_useful);
-    }
+    if (gl_LocalInvocationIndex == 0u && s_useful > 0u)
+        atomicAdd(guideStats[u_map == 0u ? uint(GUIDE_STAT_GLOBAL_USEFUL) : uint(GUIDE_STAT_CAUSTIC_USEFUL)], s_useful);
 }

@@ -122,13 +122,10 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
             seedWeight = 1.0 / keep;
         }
         float radius2;
-        // A query farther from the map's box than the search reaches finds nothing.
-        vec3 lo = photonGrid.origin.xyz, hi = lo + vec3(photonGrid.dims.xyz) * photonGrid.origin.w;
-        vec3 outside = max(max(lo - q.position.xyz, q.position.xyz - hi), vec3(0.0));
-        float seedLimit = min(u_radius, radiusCap);
-        uint found = dot(outside, outside) > seedLimit * seedLimit
-                         ? 0u
-                         : knnSearch(q.position.xyz, q.normal.xyz, u_k, seedLimit, 0u, 0u, radius2, truncated);
+        // (A query farther from the grid's box than the limit ends at once: the walk
+        // starts from the box's distance, lib/knn.glsl.)
+        uint found = knnSearch(q.position.xyz, q.normal.xyz, u_k, min(u_radius, radiusCap), 0u, 0u, radius2,
+                               truncated);
         if (found == 0u) {  // nothing near yet: seed next pass
             p.count.w = float(failures + 1u);
             sppmPixels[entry] = p;

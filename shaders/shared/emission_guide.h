@@ -28,14 +28,12 @@
 #define VIEW_OCCUPANCY_RES 64
 #define VIEW_OCCUPANCY_VOXELS (VIEW_OCCUPANCY_RES * VIEW_OCCUPANCY_RES * VIEW_OCCUPANCY_RES)
 
-// BINDING_GUIDE_STATS: these counters of the last learned pass, then per guide g the
-// useful stores (GUIDE_STAT_PER_GUIDE + g) and, after all guides, the useful stores of
-// every pass so far (GUIDE_STAT_PER_GUIDE + guides + g).
-#define GUIDE_STAT_GLOBAL_STORED 0
-#define GUIDE_STAT_GLOBAL_USEFUL 1
-#define GUIDE_STAT_CAUSTIC_STORED 2
-#define GUIDE_STAT_CAUSTIC_USEFUL 3
-#define GUIDE_STAT_PER_GUIDE 4
+// BINDING_GUIDE_STATS: the useful stores of the last learned pass per map, then per
+// guide g (GUIDE_STAT_PER_GUIDE + g) and, after all guides, the useful stores of every
+// pass so far (GUIDE_STAT_PER_GUIDE + guides + g). Stored counts are the tracer's.
+#define GUIDE_STAT_GLOBAL_USEFUL 0
+#define GUIDE_STAT_CAUSTIC_USEFUL 1
+#define GUIDE_STAT_PER_GUIDE 2
 
 // The share of a learned guide's density that stays uniform over the square, so that
 // every photon path keeps a positive density (the image does not change, only its noise).

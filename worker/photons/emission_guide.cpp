@@ -11,17 +11,6 @@ namespace {
 
 constexpr size_t kCells = EMISSION_GUIDE_CELLS;
 
-// Every guide uniform: cdf (c + 1) / cells, density 1.
-std::vector<float> uniformTable(uint32_t guides) {
-    std::vector<float> t(std::max<size_t>(1, guides) * kCells * 2);
-    for (size_t g = 0; g < std::max<size_t>(1, guides); ++g)
-        for (size_t c = 0; c < kCells; ++c) {
-            t[2 * (g * kCells + c)] = c + 1 == kCells ? 1.0f : float(c + 1) / float(kCells);
-            t[2 * (g * kCells + c) + 1] = 1.0f;
-        }
-    return t;
-}
-
 size_t statWords(uint32_t guides) { return GUIDE_STAT_PER_GUIDE + 2 * size_t(guides); }
 
 }  // namespace
@@ -31,8 +20,8 @@ EmissionGuide::EmissionGuide(uint32_t guidedLights, const gl::Defines& variant)
       m_usefulness("photons/photon_usefulness.comp", variant),
       m_learn("photons/emission_guide_learn.comp", variant) {
     const size_t cells = std::max<size_t>(1, guides()) * kCells;
-    const std::vector<float> table = uniformTable(guides());
-    m_table = gl::Buffer(table.size() * sizeof(float), table.data());
+    m_table = gl::Buffer(cells * 2 * sizeof(float));
+    m_table.clear();
     m_counts = gl::Buffer(cells * sizeof(uint32_t));
     m_counts.clear();
     m_learnedUse = gl::Buffer(cells * sizeof(float));
@@ -41,6 +30,19 @@ EmissionGuide::EmissionGuide(uint32_t guidedLights, const gl::Defines& variant)
     m_occupancy.clear();
     m_stats = gl::Buffer(statWords(guides()) * sizeof(uint32_t));
     m_stats.clear();
+    learnGuides();  // nothing learned yet: the learn pass writes every guide uniform
+}
+
+void EmissionGuide::learnGuides() {
+    if (guides() == 0) return;
+    m_table.bindStorage(BINDING_GUIDE_TABLE);
+    m_counts.bindStorage(BINDING_GUIDE_COUNTS);
+    m_learnedUse.bindStorage(BINDING_GUIDE_LEARNED);
+    m_stats.bindStorage(BINDING_GUIDE_STATS);
+    m_learn.set("u_guides", guides());
+    m_learn.set("u_keep", m_keep);
+    gl::dispatch("photons: learn emission", m_learn, uint64_t(guides()) * WORKGROUP_SIZE);
+    m_keep = 1.0f;
 }
 
 void EmissionGuide::bindForEmission() const { m_table.bindStorage(BINDING_GUIDE_TABLE); }
@@ -64,14 +66,7 @@ void EmissionGuide::learn(const gl::Buffer& global, uint32_t globalCount, const 
     };
     count(global, globalCount, 0u);
     count(caustic, causticCount, 1u);
-    if (guides() > 0) {
-        m_table.bindStorage(BINDING_GUIDE_TABLE);
-        m_learnedUse.bindStorage(BINDING_GUIDE_LEARNED);
-        m_learn.set("u_guides", guides());
-        m_learn.set("u_keep", m_keep);
-        gl::dispatch("photons: learn emission", m_learn, uint64_t(guides()) * WORKGROUP_SIZE);
-        m_keep = 1.0f;
-    }
+    learnGuides();
     m_occupancy.clear();
     m_learned = true;
 }
@@ -81,9 +76,7 @@ PhotonUsefulness EmissionGuide::usefulness() const {
     if (!m_learned) return u;
     const std::vector<uint32_t> w = m_stats.download<uint32_t>(statWords(guides()));
     u.measured = true;
-    u.globalStored = w[GUIDE_STAT_GLOBAL_STORED];
     u.globalUseful = w[GUIDE_STAT_GLOBAL_USEFUL];
-    u.causticStored = w[GUIDE_STAT_CAUSTIC_STORED];
     u.causticUseful = w[GUIDE_STAT_CAUSTIC_USEFUL];
     u.guideUseful.assign(w.begin() + GUIDE_STAT_PER_GUIDE, w.begin() + GUIDE_STAT_PER_GUIDE + guides());
     return u;

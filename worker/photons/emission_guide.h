@@ -45,8 +45,9 @@
 
 namespace pf {
 
-// What the usefulness pass found of one photon pass: stored photons, and those stored
-// where eye paths read the maps; per guide its useful stores.
+// What the usefulness pass found of one photon pass: the photons stored where eye paths
+// read the maps, per map and per guide; the stored counts are the tracer's
+// (PhotonTraceResult), which the caller fills in.
 struct PhotonUsefulness {
     uint32_t globalStored = 0, globalUseful = 0;
     uint32_t causticStored = 0, causticUseful = 0;
@@ -76,6 +77,9 @@ public:
     void viewChanged() { m_keep = 0.25f; }
 
 private:
+    // The learn pass over every guide (emission_guide_learn.comp).
+    void learnGuides();
+
     uint32_t m_lights;
     float m_keep = 1.0f;
     bool m_learned = false;

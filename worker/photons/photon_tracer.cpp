@@ -93,7 +93,6 @@ void PhotonTracer::emitAndTrace(uint32_t photons, bool targeted, uint32_t storeM
     m_emit.set("u_targeted", targeted ? 1u : 0u);
     m_emit.set("u_target", options.target);
     m_emit.set("u_guidedLights", options.guidedLights);
-    m_emit.set("u_guidePointLights", options.guidePointLights ? 1u : 0u);
     for (uint32_t first = 0; first < photons; first += m_waveSize) {
         const uint32_t count = std::min(m_waveSize, photons - first);
         bindQueues(false);

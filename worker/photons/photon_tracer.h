@@ -38,10 +38,10 @@ struct PhotonTraceOptions {
     // map from the regular photons instead.
     uint32_t causticPhotons = 0;
     glm::vec4 target{0.0f};
-    // Lights with an emission guide (its table bound: EmissionGuide::bindForEmission);
-    // aimed photons use the guides after the regular ones' (shared/emission_guide.h).
+    // Lights that use their emission guides, the first ordinals of GpuLight.meta.w (the
+    // table bound: EmissionGuide::bindForEmission); aimed photons use the guides after
+    // the regular ones' (shared/emission_guide.h).
     uint32_t guidedLights = 0;
-    bool guidePointLights = false;  // point and spot lights too, not only directional ones
 };
 
 class PhotonTracer {

@@ -63,10 +63,18 @@ LightTable buildLightTable(const Scene& scene, const std::vector<uint32_t>& tria
                 break;
         }
         if (!(w > 0)) continue;
-        if (table.guidedLights < EMISSION_GUIDE_MAX_LIGHTS) l.meta.w = ++table.guidedLights;
         table.lights.push_back(l);
         power.push_back(w);
     }
+    // Guide ordinals: directional lights first, so that "the first n guided lights" is
+    // the suns alone (emissionGuide auto) or every punctual light (all).
+    for (const bool directional : {true, false})
+        for (gpu::GpuLight& l : table.lights)
+            if (l.meta.x != LIGHT_TRIANGLE && (l.meta.x == LIGHT_DIRECTIONAL) == directional &&
+                table.guidedLights < EMISSION_GUIDE_MAX_LIGHTS) {
+                l.meta.w = ++table.guidedLights;
+                if (directional) ++table.directionalLights;
+            }
     for (double w : power) table.totalPower += w;
     double cdf = 0;
     for (size_t i = 0; i < table.lights.size(); ++i) {

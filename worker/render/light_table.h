@@ -14,8 +14,9 @@ struct LightTable {
     std::vector<gpu::GpuLight> lights;
     double totalPower = 0;  // W (luminance-weighted), the normaliser of the cdf
     // Punctual and directional lights with an emission guide (photons/emission_guide.h):
-    // the first EMISSION_GUIDE_MAX_LIGHTS of them, GpuLight.meta.w = ordinal + 1.
-    uint32_t guidedLights = 0;
+    // the first EMISSION_GUIDE_MAX_LIGHTS of them, GpuLight.meta.w = ordinal + 1, the
+    // directional ones first (the first directionalLights ordinals).
+    uint32_t guidedLights = 0, directionalLights = 0;
 };
 
 // Emitted power used for selection (luminance-weighted watts).

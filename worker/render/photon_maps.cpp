@@ -50,7 +50,11 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
     const uint32_t wave = std::max(m_budget.most(uint32_t(settings.passes)).photons, 1u);
     m_tracer = std::make_unique<PhotonTracer>(std::min(kPhotonWave, wave), causticCapacity, globalCapacity, variant);
     m_builder = makePhotonMapBuilder(settings.photonMap);
-    m_guide = std::make_unique<EmissionGuide>(plan.emissionGuide ? scene.lights.guidedLights : 0u, variant);
+    m_guide = std::make_unique<EmissionGuide>(
+        plan.emissionGuide
+            ? guidedLightCount(settings.emissionGuide, scene.lights.guidedLights, scene.lights.directionalLights)
+            : 0u,
+        variant);
 }
 
 PassPhotons PhotonMaps::countsForPass(uint32_t pass) const {
@@ -81,10 +85,11 @@ void PhotonMaps::build(uint32_t pass) {
     // What the eye passes of the last pass read teaches the guides where to send these
     // (before reserve(), which may replace the buffers that hold the last pass).
     PassPhotons usefulnessOf;
+    uint32_t learnedGlobal = 0, learnedCaustic = 0;
     if (m_traced) {
-        const PhotonTraceResult& last = m_last.trace;
-        m_guide->learn(m_tracer->globalPhotons(), last.global, m_tracer->causticPhotons(),
-                       m_useCaustic ? last.caustic : 0u);
+        learnedGlobal = m_last.trace.global;
+        learnedCaustic = m_useCaustic ? m_last.trace.caustic : 0u;
+        m_guide->learn(m_tracer->globalPhotons(), learnedGlobal, m_tracer->causticPhotons(), learnedCaustic);
         usefulnessOf = m_last.counts;
     }
     const PassPhotons counts = countsForPass(pass);
@@ -98,7 +103,6 @@ void PhotonMaps::build(uint32_t pass) {
     m_guide->bindForEmission();
     PhotonTraceOptions options;
     options.guidedLights = m_guide->guidedLights();
-    options.guidePointLights = m_settings.emissionGuide == "all";
     options.photons = counts.photons;
     options.maxBounces = uint32_t(m_settings.photonBounces);
     options.storeDirect = m_settings.finalGather > 0;
@@ -114,6 +118,8 @@ void PhotonMaps::build(uint32_t pass) {
     m_traced = true;
     if (usefulnessOf.photons > 0) {  // the GPU caught up in trace(): no extra wait
         m_last.usefulness = m_guide->usefulness();
+        m_last.usefulness.globalStored = learnedGlobal;
+        m_last.usefulness.causticStored = learnedCaustic;
         m_last.usefulnessOf = usefulnessOf;
     }
 

@@ -1,14 +1,20 @@
 #include "render/render_plan.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "render/photon_budget.h"
+#include "shared/emission_guide.h"
 
 namespace pf {
 
 std::string mapEstimator(const std::string& setting, bool causticMap, bool pointLit) {
     if (setting == "auto") return causticMap && pointLit ? "sppm" : "progressive";
     return setting;
+}
+
+uint32_t guidedLightCount(const std::string& setting, uint32_t punctual, uint32_t directional) {
+    return setting == "all" ? punctual : setting == "auto" ? directional : 0u;
 }
 
 RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
@@ -67,13 +73,15 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
             why(f.pointLit ? "caustic map by SPPM: point lights emit most of the power, so caustics are sharp"
                            : "caustic map by PPPM: area lights emit most of the power, and their extent blurs "
                              "caustics as much as one scene-wide radius does");
-        p.emissionGuide = s.emissionGuide != "off" && (s.emissionGuide == "all" ? f.guidedLights : f.directionalLights);
+        p.emissionGuide = guidedLightCount(s.emissionGuide, f.guidedLights, f.directionalLights) > 0;
         why(p.emissionGuide
                 ? std::string(s.emissionGuide == "all" ? "emission guides (emissionGuide = all): punctual and directional lights"
                                                        : "emission guides: directional lights (suns)") +
                       " learn, pass by pass, which directions (a sun: which points of its emission disc) send photons "
-                      "where the camera reads the maps, and emit 70% of their photons by what they learned (flux "
-                      "divided by the density, so the image is the same, with less noise)"
+                      "where the camera reads the maps, and emit " +
+                      std::to_string(int(std::lround(100 * (1 - EMISSION_GUIDE_UNIFORM)))) +
+                      "% of their photons by what they learned (flux divided by the density, so the image is the "
+                      "same, with less noise)"
                 : s.emissionGuide == "off" ? "no emission guide: emissionGuide = off, every light emits uniformly"
                                            : "no emission guide: no directional light (point, spot and area lights "
                                              "emit uniformly; emissionGuide = all guides point and spot lights too)");

@@ -43,4 +43,9 @@ RenderPlan planRender(const SceneFeatures& features, const RenderSettings& setti
 // cheaper (bench/README.md, 256x256). Any other value applies to both maps.
 std::string mapEstimator(const std::string& setting, bool causticMap, bool pointLit);
 
+// How many lights use their emission guides under the `emissionGuide` setting
+// (photons/emission_guide.h), of `punctual` guided lights whose first `directional` are
+// suns (LightTable's ordinals): the suns ("auto"), all of them ("all") or none ("off").
+uint32_t guidedLightCount(const std::string& setting, uint32_t punctual, uint32_t directional);
+
 }  // namespace pf

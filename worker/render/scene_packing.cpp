@@ -209,8 +209,7 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         if (l.meta.x != LIGHT_TRIANGLE) punctualShare += l.params.x;
     out.features.pointLit = punctualShare >= 0.5;
     out.features.guidedLights = out.lights.guidedLights > 0;
-    for (const gpu::GpuLight& l : out.lights.lights)
-        out.features.directionalLights |= l.meta.x == LIGHT_DIRECTIONAL && l.meta.w != 0;
+    out.features.directionalLights = out.lights.directionalLights > 0;
     out.bounds = scene.bounds;
     if (!scene.bounds.empty()) out.sceneScale = std::max(1e-30f, 0.5f * glm::length(scene.bounds.extent()));
     return out;

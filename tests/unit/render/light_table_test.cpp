@@ -70,4 +70,25 @@ TEST(LightTable, SpotConeIsStoredAsCosines) {
     EXPECT_FLOAT_EQ(t.lights[0].params.w, std::cos(0.2f));
 }
 
+// Emission-guide ordinals (GpuLight.meta.w): suns first, whatever the file's order, so
+// that emissionGuide "auto" guides the first directionalLights ordinals and "all" every
+// punctual light; area lights have none.
+TEST(LightTable, SunsTakeTheFirstGuideOrdinals) {
+    Scene s;
+    PunctualLight point, sun;
+    point.type = PunctualLight::Type::kPoint;
+    point.intensity = glm::vec3(1);
+    sun.type = PunctualLight::Type::kDirectional;
+    sun.intensity = glm::vec3(1);
+    sun.direction = glm::vec3(0, -1, 0);
+    s.lights = {point, sun, point};
+    const LightTable t = buildLightTable(s, {});
+    ASSERT_EQ(t.lights.size(), 3u);
+    EXPECT_EQ(t.guidedLights, 3u);
+    EXPECT_EQ(t.directionalLights, 1u);
+    EXPECT_EQ(t.lights[1].meta.w, 1u) << "the sun";
+    EXPECT_EQ(t.lights[0].meta.w, 2u);
+    EXPECT_EQ(t.lights[2].meta.w, 3u);
+}
+
 }  // namespace pf
