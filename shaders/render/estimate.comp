@@ -3,7 +3,7 @@
 // the caustic or the global one (u_mapBit), each with its own k or radius.
 //   in:  ESTIMATE_QUERIES[0 .. queue.estimateCount), photon grid buffers
 //   out: PASS_RADIANCE[slot] += weight * L_map, STATS.truncatedSearches, VIEW_OCCUPANCY
-//        (HAS_VIEW_OCCUPANCY: the query's side bits in its voxel),
+//        (HAS_VIEW_OCCUPANCY and u_markView: the query's side bits in its voxel),
 //        STATS.causticEstimatesLit (caustic-map queries with light: render/photon_budget.h)
 //   in/out (ESTIMATOR 2): SPPM_PIXELS[u_sppmBase + layer * u_pixelCount + pixel - u_firstPixel],
 //        SPPM_RADII[u_radiusBase + bin] += 1 for the radius each query leaves behind
@@ -81,6 +81,7 @@ uniform uint u_firstPixel;  // the band's first pixel
 uniform float u_alpha;      // SPPM: fraction of new photons kept, N' = N + alpha M
 uniform uint u_radiusBase;  // SPPM: this map's first bin in SPPM_RADII
 uniform float u_radiusCap;  // SPPM: the largest radius a pixel gathers with (photon_maps.h); 0: none
+uniform uint u_markView;    // 1: this pass marks the view occupancy (HAS_VIEW_OCCUPANCY)
 
 // SPPM's seeding back-off (estimateSppm).
 #define SPPM_SEED_FREE_TRIES 2u
@@ -163,7 +164,7 @@ void main() {
     GpuEstimateQuery q = estimateQueries[i];
     if ((q.meta.y & u_mapBit) == 0u) return;
 #if HAS_VIEW_OCCUPANCY
-    {  // most queries find their voxel's side already marked: read before the atomic
+    if (u_markView != 0u) {  // most queries find their side marked: read before the atomic
         uint voxel = occupancyVoxel(q.position.xyz), side = normalSideBits(q.normal.xyz);
         if ((occupancy[voxel] & side) != side) atomicOr(occupancy[voxel], side);
     }

@@ -12,7 +12,8 @@
 // photon's flux divided by the density it was drawn with, so that the image does not
 // change — only where its photons go, and with that its noise.
 //
-// Per photon pass, all on the GPU:
+// Per photon pass (every eighth where no guide learns: then it is only the statistic
+// `render --json` reports, render/photon_maps.cpp), all on the GPU:
 //  1. the estimate pass marks the view occupancy: a 64^3 voxel grid over the scene
 //     whose words hold the sides (six axis directions) of the surfaces queries stood on;
 //  2. before the next pass traces, the usefulness pass reads the last pass's stored

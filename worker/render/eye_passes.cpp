@@ -77,6 +77,7 @@ void EyePasses::estimate(const MapEstimate& e, uint32_t band) {
     program.set("u_firstPixel", m_bands.first(band));
     program.set("u_alpha", e.alpha);
     program.set("u_radiusCap", e.radiusCap);
+    program.set("u_markView", e.markView ? 1u : 0u);
     gl::dispatchIndirect(e.bit == ESTIMATE_CAUSTIC ? "render: estimate caustic" : "render: estimate global",
                          program, m_queue, offsetof(gpu::GpuQueue, estimateDispatch));
 }

@@ -13,6 +13,10 @@ namespace pf {
 namespace {
 
 constexpr uint32_t kPhotonWave = 1u << 18;
+// Without a guide to teach, usefulness is only a statistic: the eye marks the view and
+// the stored photons are counted every this many photon passes (on the Cornell box at
+// 256x256 counting every pass cost 2% of the GPU time).
+constexpr uint32_t kUnguidedUsefulnessEvery = 8;
 
 // The photons the caustic map's come from: the aimed ones, or the regular ones where
 // none are aimed (the budget aims some only with a caustic map and mirrors or glass).
@@ -84,14 +88,15 @@ void PhotonMaps::build(uint32_t pass) {
     m_pass = pass;
     // What the eye passes of the last pass read teaches the guides where to send these
     // (before reserve(), which may replace the buffers that hold the last pass).
-    PassPhotons usefulnessOf;
-    uint32_t learnedGlobal = 0, learnedCaustic = 0;
-    if (m_traced) {
-        learnedGlobal = m_last.trace.global;
-        learnedCaustic = m_useCaustic ? m_last.trace.caustic : 0u;
-        m_guide->learn(m_tracer->globalPhotons(), learnedGlobal, m_tracer->causticPhotons(), learnedCaustic);
-        usefulnessOf = m_last.counts;
+    const bool learning = m_traced && m_viewMarked;
+    if (learning) {
+        m_usefulness.globalStored = m_last.trace.global;
+        m_usefulness.causticStored = m_useCaustic ? m_last.trace.caustic : 0u;
+        m_guide->learn(m_tracer->globalPhotons(), m_usefulness.globalStored, m_tracer->causticPhotons(),
+                       m_usefulness.causticStored);
+        m_usefulnessOf = m_last.counts;
     }
+    m_viewMarked = m_guide->guides() > 0 || pass % kUnguidedUsefulnessEvery == 0;
     const PassPhotons counts = countsForPass(pass);
     if (m_globalYield > 0 || m_causticYield > 0) {
         // Room for this pass's photons at the last pass's yield, so that a growing count
@@ -116,12 +121,15 @@ void PhotonMaps::build(uint32_t pass) {
     m_last.counts = counts;
     m_last.trace = m_tracer->trace(options);
     m_traced = true;
-    if (usefulnessOf.photons > 0) {  // the GPU caught up in trace(): no extra wait
-        m_last.usefulness = m_guide->usefulness();
-        m_last.usefulness.globalStored = learnedGlobal;
-        m_last.usefulness.causticStored = learnedCaustic;
-        m_last.usefulnessOf = usefulnessOf;
+    if (learning) {  // the GPU caught up in trace(): no extra wait
+        const PhotonUsefulness counted = m_guide->usefulness();
+        m_usefulness.globalUseful = counted.globalUseful;
+        m_usefulness.causticUseful = counted.causticUseful;
+        m_usefulness.guideUseful = counted.guideUseful;
+        m_usefulness.measured = true;
     }
+    m_last.usefulness = m_usefulness;
+    m_last.usefulnessOf = m_usefulnessOf;
 
     const PhotonTraceResult& t = m_last.trace;
     m_globalYield = double(t.global + t.globalDropped) / std::max(counts.photons, 1u);
@@ -252,6 +260,7 @@ std::vector<MapEstimate> PhotonMaps::estimates() const {
         e.radiusBase = bit == ESTIMATE_CAUSTIC ? 0u : uint32_t(SPPM_RADIUS_BINS);
         e.alpha = float(m_settings.alpha);
         e.radiusCap = bit == ESTIMATE_CAUSTIC ? m_last.causticPppmRadius : m_last.globalPppmRadius;
+        e.markView = m_viewMarked;
         out.push_back(e);
     };
     if (m_useCaustic && m_last.trace.caustic > 0) add(m_caustic, ESTIMATE_CAUSTIC, m_last.causticRadius);

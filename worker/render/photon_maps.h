@@ -58,6 +58,8 @@ struct MapEstimate {
     // there and a scene-wide radius serves as well: a caustic map's spray of Fresnel
     // reflections would otherwise be gathered over the seeding limit every pass.
     float radiusCap = 0;
+    // Mark the view occupancy (photons/emission_guide.h) this pass.
+    bool markView = false;
     bool coneFilter = false;
     // SPPM: the per-pixel statistics (GpuSppmPixel, band by band: image_bands.h) and
     // which of the two maps' halves of each band this map's are.
@@ -79,8 +81,9 @@ struct PhotonPassStats {
     float causticPppmRadius = 0, globalPppmRadius = 0;
     uint32_t causticCells = 0, globalCells = 0;
     uint32_t stencilDropped = 0;  // photons the stencil builder could not route
-    // Of the photon pass before this one (learned from as this one began): which of its
-    // stored photons eye paths read (photons/emission_guide.h), and what it emitted.
+    // Of the last photon pass counted before this one (every pass with a guide, every
+    // eighth without): which of its stored photons eye paths read
+    // (photons/emission_guide.h), and what it emitted.
     PhotonUsefulness usefulness;
     PassPhotons usefulnessOf;
 };
@@ -155,7 +158,10 @@ private:
     bool m_useCaustic;
     std::unique_ptr<PhotonTracer> m_tracer;
     std::unique_ptr<EmissionGuide> m_guide;
-    bool m_traced = false;  // the tracer's buffers hold a pass the guide has not learned from
+    bool m_traced = false;      // the tracer's buffers hold a pass the guide has not learned from
+    bool m_viewMarked = false;  // this pass's estimates mark the view, so the next build counts it
+    PhotonUsefulness m_usefulness;  // the last count, and the counts of the pass it counted
+    PassPhotons m_usefulnessOf;
     std::unique_ptr<PhotonMapBuilder> m_builder;
     PhotonMap m_caustic, m_global;
     bool m_sppmMap[2] = {false, false};  // caustic, global: estimated by SPPM
