@@ -27,10 +27,11 @@
 // Counts are integers and the sums run in a fixed order, so one seed gives one image.
 // By default (emissionGuide = auto) only directional lights use their guides: a sun's
 // photons start on a disc over the whole scene, where the waste is largest (sun room,
-// 256x256: 1 % of the emitted photons stored where the eye reads, 39 % guided). Point
-// and spot lights use them with emissionGuide = all: on caustic_ring (a point light
-// inside the view) the guide stored 4-5x the photons at no lower error for the time,
-// and at 24x18 its weighted photons (up to 1/0.3) made fireflies an SPPM caustic shows.
+// 256x256, 16 passes: 0.9 % of the emitted photons stored where the eye reads, 30 %
+// guided; the relMSE at 128 passes 5.9e-4 -> 1.8e-4: bench/README.md). Point and spot
+// lights use them with emissionGuide = all: on caustic_ring (a point light inside the
+// view) at 256x256 the guided render reached at equal time about the error of the
+// unguided one, and at 24x18 its weighted photons (up to 1/0.3) made fireflies.
 // Area lights (emissive triangles) emit unguided: their photons' position and
 // direction are four numbers, and the lights usually stand where the camera looks.
 // What a resumed render does not carry: the checkpoint holds no guide, so the render
