@@ -70,14 +70,21 @@ public:
           m_queue(sizeof(gpu::GpuQueue)),
           m_radiance(pixels * sizeof(glm::vec4)),
           m_stats(sizeof(gpu::GpuStats)),
-          m_radii(SPPM_RADIUS_BINS * sizeof(uint32_t)) {
+          m_radii(SPPM_RADIUS_BINS * sizeof(uint32_t)),
+          m_frame(sizeof(gpu::GpuFrame)) {
         m_state.clear();
         m_stats.clear();
         m_radii.clear();
     }
 
+    // `radiusCap`: MapEstimate::radiusCap (0: none). Each run is the next pass (the
+    // frame's pass index, which seeds the seeding back-off's random numbers).
     std::vector<glm::vec3> run(const test::KnnPhotonMap& map, const std::vector<glm::vec3>& positions,
-                               float albedo, uint32_t k, float maxRadius, float alpha) {
+                               float albedo, uint32_t k, float maxRadius, float alpha, float radiusCap = 0.0f) {
+        gpu::GpuFrame frame{};
+        frame.image = glm::uvec4(m_pixels, 1u, m_pass++, 1u);
+        m_frame.uploadValue(frame);
+        m_frame.bindUniform(BINDING_FRAME);
         std::vector<gpu::GpuEstimateQuery> queries(m_pixels);
         for (uint32_t i = 0; i < m_pixels; ++i) {
             queries[i].position = glm::vec4(positions[i], 0.0f);
@@ -105,6 +112,7 @@ public:
         m_program.set("u_sppmBase", 0u);
         m_program.set("u_pixelCount", m_pixels);
         m_program.set("u_alpha", alpha);
+        m_program.set("u_radiusCap", radiusCap);
         gl::dispatch("test: sppm estimate", m_program, m_pixels);
         std::vector<glm::vec3> out;
         for (const glm::vec4& v : m_radiance.download<glm::vec4>(m_pixels)) out.emplace_back(v);
@@ -116,8 +124,9 @@ public:
 
 private:
     uint32_t m_pixels;
+    uint32_t m_pass = 0;
     gl::ComputeProgram m_program;
-    gl::Buffer m_state, m_queue, m_radiance, m_stats, m_radii;
+    gl::Buffer m_state, m_queue, m_radiance, m_stats, m_radii, m_frame;
 };
 
 std::vector<glm::vec3> jitteredPixels(int side, float lo, float hi, std::mt19937& rng) {
@@ -216,6 +225,49 @@ TEST(SppmGpu, PointLightOverPlaneConverges) {
     const double below = albedo * scene.intensity / (kPi * scene.height * scene.height);
     EXPECT_NEAR(scene.radiance(glm::vec2(0.5f), albedo), below, 1e-12);
     EXPECT_EQ(pass.truncated(), 0u);
+}
+
+// Sparse photons: a pixel's k-th nearest lies far, and without a cap it would gather
+// over that distance every pass. With the cap (the map's PPPM radius, photon_maps.h)
+// no pixel's radius exceeds it.
+TEST(SppmGpu, TheRadiusCapBoundsSparsePixels) {
+    test::gpuContext();
+    const PointOverPlane scene;
+    const auto photons = scene.photons(300, 11);
+    const test::KnnPhotonMap map(photons, test::gridOver(photons, 0.05f));
+    std::mt19937 rng(3);
+    const auto pixels = jitteredPixels(6, 0.3f, 0.7f, rng);
+    const float cap = 0.05f;
+    SppmPass capped(36), free(36);
+    capped.run(map, pixels, 0.6f, 32, 0.4f, 0.7f, cap);
+    free.run(map, pixels, 0.6f, 32, 0.4f, 0.7f);
+    float largestFree = 0;
+    for (const auto& p : free.state()) largestFree = std::max(largestFree, p.tau.w);
+    EXPECT_GT(largestFree, 2 * cap) << "the test needs pixels whose k-th photon lies beyond the cap";
+    for (const auto& p : capped.state()) EXPECT_LE(p.tau.w, cap * (1 + 1e-6f));
+}
+
+// Pixels with no photon within reach: two seeding searches, then fewer and fewer
+// (probability 1/2, 1/4, ... 1/16 a pass), each counted in count.w; none finds light.
+TEST(SppmGpu, SeedingBacksOffWhereNoPhotonIsNear) {
+    test::gpuContext();
+    const PointOverPlane scene;
+    const int pixels = 64, passes = 8;
+    SppmPass pass(pixels);
+    const std::vector<glm::vec3> far(pixels, glm::vec3(4.0f, 4.0f, 0.0f));
+    for (int i = 0; i < passes; ++i) {
+        const auto photons = scene.photons(2000, 200 + i);
+        const test::KnnPhotonMap map(photons, test::gridOver(photons, 0.05f));
+        for (const glm::vec3& L : pass.run(map, far, 0.6f, 16, 0.4f, 0.7f)) EXPECT_EQ(L, glm::vec3(0.0f));
+    }
+    double searches = 0;
+    for (const auto& p : pass.state()) {
+        EXPECT_EQ(p.tau.w, 0.0f) << "never seeded";
+        EXPECT_GE(p.count.w, 2.0f) << "the first two passes always search";
+        EXPECT_LT(p.count.w, float(passes));
+        searches += p.count.w;
+    }
+    EXPECT_LT(searches / pixels, 5.0) << "without the back-off every pass searches (" << passes << ")";
 }
 
 // A search that spends its budget is counted, never silently biased.
