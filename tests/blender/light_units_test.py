@@ -92,12 +92,39 @@ class Punctual(unittest.TestCase):
     def test_spot_cones(self):
         got = lights.punctual(Light("SPOT", 25.0, spot_size=math.radians(60), spot_blend=0.2))
         self.assertAlmostEqual(got["spot"]["outerConeAngle"], 0.5235987755982988)
-        self.assertAlmostEqual(got["spot"]["innerConeAngle"], 0.41887902047863906)
+        # cos(inner) = cos 30 deg + 0.75 x (1 - cos 30 deg) x 0.2 = 0.886121593
+        self.assertAlmostEqual(math.cos(got["spot"]["innerConeAngle"]), 0.8861215932167728)
         sharp = lights.punctual(Light("SPOT", 25.0, spot_size=math.radians(60), spot_blend=0.0))
-        self.assertAlmostEqual(sharp["spot"]["innerConeAngle"], sharp["spot"]["outerConeAngle"])
+        self.assertAlmostEqual(sharp["spot"]["innerConeAngle"], 0.999 * sharp["spot"]["outerConeAngle"])
+        self.assertLess(sharp["spot"]["innerConeAngle"], sharp["spot"]["outerConeAngle"])
         wide = lights.punctual(Light("SPOT", 25.0, spot_size=math.pi, spot_blend=1.0))
         self.assertAlmostEqual(wide["spot"]["outerConeAngle"], math.pi / 2)
-        self.assertEqual(wide["spot"]["innerConeAngle"], 0.0)
+        self.assertAlmostEqual(math.cos(wide["spot"]["innerConeAngle"]), 0.75)
+
+    def test_the_cone_carries_the_light_of_cycles_blend(self):
+        # Power through the cone, a sum over cos(angle) (the solid angle is 2 pi d cos):
+        # Cycles' smoothstep over (1 - cos(outer)) x blend, against glTF's t^2 between
+        # the cones written. The exporter's inner cone (outer x (1 - blend)) is 12 % short
+        # for a 50-degree spot of blend 0.15.
+        def power(falloff, cos_outer, steps=200000):
+            dc = (1.0 - cos_outer) / steps
+            return sum(falloff(cos_outer + (i + 0.5) * dc) for i in range(steps)) * dc
+
+        def smoothstep(x):
+            x = min(max(x, 0.0), 1.0)
+            return x * x * (3 - 2 * x)
+
+        for size, blend in ((50, 0.15), (50, 0.5), (90, 0.3), (20, 0.05)):
+            inner, outer = lights.spot_cones(math.radians(size), blend)
+            co, ci = math.cos(outer), math.cos(inner)
+            width = (1 - co) * blend
+            cycles = power(lambda c: smoothstep((c - co) / width), co)
+            gltf = power(lambda c: min(max((c - co) / (ci - co), 0.0), 1.0) ** 2, co)
+            self.assertAlmostEqual(gltf / cycles, 1.0, delta=1e-4, msg=f"{size} deg, blend {blend}")
+        co, ci = math.cos(math.radians(25)), math.cos(math.radians(25 * 0.85))
+        exporter = power(lambda c: min(max((c - co) / (ci - co), 0.0), 1.0) ** 2, co)
+        cycles = power(lambda c: smoothstep((c - co) / ((1 - co) * 0.15)), co)
+        self.assertAlmostEqual(exporter / cycles, 0.883, delta=0.002)
 
 
 class Correct(unittest.TestCase):

@@ -1,7 +1,8 @@
 """Blender.AddonSubmitsAndWatches: the add-on, installed from its zip into Blender as a
 Python module (bpy), submits a scene built in Blender (test_scene.py: glass, a metal,
-emissive panels, an animated cube) to a real photonfarm-server and `photonfarm worker`
-on loopback, and the results come back into bpy.data.images:
+emissive panels, an animated cube), saved to a .blend by a Blender session of its own
+and opened, to a real photonfarm-server and `photonfarm worker` on loopback, and the
+results come back into bpy.data.images:
 
   1. the current frame as a job: done, its EXR an image of the render size with a sane
      mean, equal to `photonfarm render` of the exported file at the frame's time within
@@ -31,7 +32,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import local_service  # noqa: E402
 
 CLIENT, WORKER = "blender-client", "blender-worker"
-SOURCE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
 PASSES, PHOTONS = 4, 20000
 TIMEOUT = 300  # seconds per submission on llvmpipe, with a shared machine's margin
 
@@ -248,9 +250,9 @@ def check_job(blender, url, worker, photonfarm, work):
 
 FRESH_SESSION = """
 import os, runpy, sys
-sys.path.insert(0, sys.argv[1])
-import bpy, test_scene
-scene = test_scene.build()
+import bpy
+bpy.ops.wm.open_mainfile(filepath=sys.argv[1])
+scene = bpy.context.scene
 bpy.ops.extensions.package_install_files(filepath=sys.argv[2], repo="user_default", enable_on_install=True)
 scene.eevee.taa_render_samples = int(sys.argv[5])
 scene.photonfarm.photons_auto, scene.photonfarm.photons = False, int(sys.argv[6])
@@ -265,9 +267,9 @@ os._exit(code)
 """
 
 
-def check_fresh_session(zip_path, work, url):
+def check_fresh_session(zip_path, work, url, blend):
     """Blender opened again, the add-on installed afresh (new user folders), the same
-    scene built, and submitted the way the README says for a headless Blender
+    .blend opened, and submitted the way the README says for a headless Blender
     (clients/blender/submit_headless.py): the job is done and nothing is uploaded — the
     exporter's triangle order alone varies between sessions, and the add-on fixes it."""
     user = os.path.join(work, "fresh-user")
@@ -276,7 +278,7 @@ def check_fresh_session(zip_path, work, url):
                BLENDER_USER_SCRIPTS=os.path.join(user, "scripts"),
                BLENDER_USER_EXTENSIONS=os.path.join(user, "extensions"),
                BLENDER_USER_DATAFILES=os.path.join(user, "datafiles"))
-    run = subprocess.run([sys.executable, "-c", FRESH_SESSION, os.path.dirname(os.path.abspath(__file__)), zip_path,
+    run = subprocess.run([sys.executable, "-c", FRESH_SESSION, blend, zip_path,
                           url, CLIENT, str(PASSES), str(PHOTONS)],
                          capture_output=True, text=True, timeout=TIMEOUT, env=env, cwd=work)
     lines = [line for line in run.stdout.splitlines() if line.startswith("photonfarm: ")]
@@ -397,21 +399,37 @@ def check_token_not_saved(blender, work):
     print(f"the saved .blend ({len(data)} bytes) holds the scene's settings, not the token")
 
 
+def saved_blend(work, what):
+    """A .blend of test_scene.py's scene `what` (shot, lights), built and saved by a
+    Blender session of its own (this bpy), as artists' files arrive."""
+    path = os.path.join(work, what + ".blend")
+    run = subprocess.run([sys.executable, os.path.join(HERE, "test_scene.py"), what, path],
+                         capture_output=True, text=True, timeout=TIMEOUT)
+    expect(run.returncode == 0 and os.path.exists(path), f"saving {path}: {run.stdout[-1000:]} {run.stderr[-2000:]}")
+    return path
+
+
+def open_blend(bpy, path):
+    expect(bpy.ops.wm.open_mainfile(filepath=path) == {"FINISHED"}, f"open {path}")
+    return bpy.context.scene
+
+
 def main():
     server_bin, photonfarm_bin, zip_path, work = sys.argv[1:5]
+    os.makedirs(work, exist_ok=True)
+    blend = saved_blend(work, "shot")
     # 3 x 2 tiles of 64 x 48, the last column cut
     with local_service.running_service(server_bin, photonfarm_bin, work, CLIENT, WORKER, "blender-worker",
                                        worker_args=("--tile-size", "24")) as (url, worker):
-        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-        import test_scene
-        scene = test_scene.build()
-        scene.eevee.taa_render_samples = PASSES  # passes follow the engine's samples
+        import bpy  # noqa: F401  (before addon_utils, which bpy puts on the path)
         blender = Blender(zip_path)
+        scene = open_blend(blender.bpy, blend)
+        scene.eevee.taa_render_samples = PASSES  # passes follow the engine's samples
         blender.configure(url, CLIENT)
         scene.photonfarm.photons_auto = False
         scene.photonfarm.photons = PHOTONS
         check_job(blender, url, worker, photonfarm_bin, work)
-        check_fresh_session(zip_path, work, url)
+        check_fresh_session(zip_path, work, url, blend)
         check_batch(blender, photonfarm_bin, work)
         check_errors(blender, url, "9")  # port 9 (discard): nothing listens on loopback
         check_warnings(blender)

@@ -87,3 +87,78 @@ def build():
     scene.render.resolution_percentage = 100
     scene.frame_set(FRAME_START)
     return scene
+
+
+# The lights scene (Blender.LightsMatchCycles): a grey Lambertian floor seen from above,
+# lit by a sun, a point and a spot light, each with a node tree (Blender 4.2 and 5.0 make
+# one on use_nodes; from 5.1 every light has one) that the exporter misreads: the sun's
+# Emission Strength 1 (the exporter writes Strength x 683 lx, not energy x Strength), the
+# point's Emission Strength and Color, the spot's Light Falloff (Quadratic) into the
+# Emission Strength. Point and spot have radius 0 and no camera visibility, so that only
+# the floor is seen; Cycles renders it, with a black world.
+LIGHTS = {  # name: (type, energy, colour, location, rotation)
+    "sun": ("SUN", 2.0, (1.0, 0.95, 0.9), (0.0, 0.0, 5.0), (math.radians(30), 0.0, math.radians(20))),
+    "point": ("POINT", 60.0, (0.9, 0.95, 1.0), (0.6, 0.3, 2.5), (0.0, 0.0, 0.0)),
+    "spot": ("SPOT", 80.0, (1.0, 1.0, 1.0), (-0.3, -0.2, 3.0), (math.radians(8), 0.0, 0.0)),
+}
+
+
+def emission_node(light):
+    light.use_nodes = True  # a node tree where the Blender has none yet (4.2, 5.0)
+    return next(n for n in light.node_tree.nodes if n.bl_idname == "ShaderNodeEmission")
+
+
+def build_lights(samples=16):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    floor = material("floor", (0.8, 0.8, 0.8), roughness=1.0)
+    floor.node_tree.nodes["Principled BSDF"].inputs["Specular IOR Level"].default_value = 0.0  # Lambertian
+    plane("floor", (0, 0, 0), (0, 0, 0), 12, floor)
+    for name, (kind, energy, color, location, rotation) in LIGHTS.items():
+        bpy.ops.object.light_add(type=kind, location=location, rotation=rotation)
+        obj = bpy.context.active_object
+        obj.name = obj.data.name = name
+        light = obj.data
+        light.energy, light.color = energy, color
+        if kind != "SUN":
+            light.shadow_soft_size = 0.0
+            obj.visible_camera = False
+        emission = emission_node(light)
+        if kind == "POINT":
+            emission.inputs["Strength"].default_value = 1.5
+            emission.inputs["Color"].default_value = (1.0, 0.8, 0.6, 1.0)
+        elif kind == "SPOT":
+            light.spot_size, light.spot_blend = math.radians(50), 0.15
+            emission.inputs["Color"].default_value = (0.7, 0.85, 1.0, 1.0)
+            falloff = light.node_tree.nodes.new("ShaderNodeLightFalloff")
+            falloff.inputs["Strength"].default_value = 2.0
+            light.node_tree.links.new(falloff.outputs["Quadratic"], emission.inputs["Strength"])
+    bpy.ops.object.camera_add(location=(0.0, 0.0, 6.0), rotation=(0.0, 0.0, 0.0))
+    camera = bpy.context.active_object
+    camera.data.lens_unit = "FOV"
+    camera.data.angle = math.radians(50)
+    scene.camera = camera
+    world = bpy.data.worlds.new("black")
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
+    scene.world = world
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = samples  # photonfarm's passes follow them
+    scene.cycles.use_adaptive_sampling = False
+    scene.cycles.use_denoising = False
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    scene.render.resolution_percentage = 100
+    return scene
+
+
+if __name__ == "__main__":
+    # A .blend saved by a Blender session of its own, as artists' files arrive:
+    #   python test_scene.py shot|lights OUT.blend
+    import sys
+    what, out = sys.argv[1:3]
+    (build if what == "shot" else build_lights)()
+    result = bpy.ops.wm.save_as_mainfile(filepath=out)
+    sys.stdout.flush()
+    import os
+    os._exit(0 if result == {"FINISHED"} else 1)

@@ -20,7 +20,7 @@ units (punctual() below, the exporter's own rules for each lighting mode):
 photonfarm's loader divides lux and candela by 683 (worker/scene/gltf_lights_cameras.h),
 so a SPEC light loads as W/m^2 and W/sr: Cycles' irradiance and intensity. A spot is
 specified "as if it were a point" (Cycles emits P / 4 pi W/sr inside the cone); its cone
-is spot_size / 2, its inner cone spot_size / 2 x (1 - blend), as the exporter writes.
+is spot_size / 2, as the exporter writes, but not its inner cone (spot_cones()).
 glTF's colour stays within [0, 1]: a brighter colour moves its scale into the intensity."""
 
 import math
@@ -88,10 +88,27 @@ def punctual(light, mode="SPEC"):
         value *= brightest
     out = {"type": GLTF_TYPES[light.type], "color": color, "intensity": value}
     if light.type == "SPOT":
-        outer = min(max(light.spot_size, 0.0), math.pi) / 2.0
-        blend = min(max(light.spot_blend, 0.0), 1.0)
-        out["spot"] = {"innerConeAngle": outer - outer * blend, "outerConeAngle": outer}
+        inner, outer = spot_cones(light.spot_size, light.spot_blend)
+        out["spot"] = {"innerConeAngle": inner, "outerConeAngle": outer}
     return out
+
+
+def spot_cones(spot_size, spot_blend):
+    """(innerConeAngle, outerConeAngle) of a Blender spot (its full angle, its blend).
+
+    Cycles fades a spot with a smoothstep in cos(angle) over the width
+    w = (1 - cos(size / 2)) x blend inside the cone's edge; glTF (and photonfarm) with
+    t^2, t linear in cos from the outer to the inner cone. The exporter's inner cone,
+    size / 2 x (1 - blend), loses light: 12 % of a 50-degree spot of blend 0.15 (measured
+    with Cycles, Blender.LightsMatchCycles). A smoothstep over w carries w / 2 of the
+    light a hard edge would, and t^2 over w' carries w' / 3, losing w / 2 and 2 w' / 3:
+    so the inner cone's cos is cos(outer) + 0.75 w, and the spot the same light.
+    glTF wants inner < outer; a blend of 0 gives 0.999 x outer."""
+    outer = min(max(spot_size, 0.0), math.pi) / 2.0
+    blend = min(max(spot_blend, 0.0), 1.0)
+    cos_outer = math.cos(outer)
+    cos_inner = cos_outer + 0.75 * (1.0 - cos_outer) * blend
+    return min(math.acos(cos_inner), 0.999 * outer), outer
 
 
 def correct(document, lights, mode="SPEC"):
