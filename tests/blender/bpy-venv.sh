@@ -8,9 +8,10 @@
 #   4.2 LTS and 5.0: CPython 3.11 (Debian 12's python3);
 #   5.1 and later:   CPython 3.13, which Debian 12 does not package. It is taken from
 #                    $PHOTONFARM_PYTHON3_13, else python3.13 on PATH, else a pyenv
-#                    build of 3.13 on this machine. No registry this project reaches
-#                    has one that installs offline (PyPI ships no interpreters; npm's
-#                    portable-python downloads its build from GitHub when installed).
+#                    build of 3.13 on this machine. None of the package registries this
+#                    project reaches brings one to Debian 12: PyPI ships no interpreters,
+#                    npm's portable-python downloads its build from GitHub when it
+#                    installs, and Debian 13's python3.13 is built for a newer glibc.
 # Where the Python or the wheel is missing this prints why and exits 77, which CTest
 # counts as a skip.
 #   usage: bpy-venv.sh BUILD_DIR VERSION   (prints the venv's folder)
@@ -64,15 +65,15 @@ find_python() {  # a CPython of version $want that runs, or nothing
     for p in "$root"/versions/3.13*/bin/python3.13; do [[ -x $p ]] && candidates+=("$p"); done
   fi
   for p in "${candidates[@]}"; do
-    [[ -n $p && -x $p && $(minor "$p") == "$want" ]] && { echo "$p"; return; }
+    [[ -n $p && -x $p && $(minor "$p") == "$want" ]] && { echo "$p"; return 0; }
   done
+  return 0
 }
 python=$(find_python)
 if [[ -z $python ]]; then
   [[ $want == 3.11 ]] && skip "bpy $bpy is built for CPython 3.11 only, and this machine has none"
-  skip "bpy $bpy is built for CPython 3.13 only: none on this machine (Debian 12 packages 3.11; no" \
-       "registry this project reaches ships a 3.13 interpreter that installs offline); set" \
-       "PHOTONFARM_PYTHON3_13 to one to run it"
+  skip "bpy $bpy is built for CPython 3.13 only, and this machine has none (Debian 12 packages 3.11;" \
+       "PyPI ships no interpreters); set PHOTONFARM_PYTHON3_13 to a CPython 3.13 to run it"
 fi
 "$python" -c 'import venv, ensurepip' 2>/dev/null || skip "$python has no venv module (apt install python3-venv)"
 
