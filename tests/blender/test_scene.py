@@ -104,7 +104,8 @@ LIGHTS = {  # name: (type, energy, colour, location, rotation)
 
 
 def emission_node(light):
-    light.use_nodes = True  # a node tree where the Blender has none yet (4.2, 5.0)
+    if light.node_tree is None:
+        light.use_nodes = True  # a node tree where the Blender makes none itself (4.2, 5.0)
     return next(n for n in light.node_tree.nodes if n.bl_idname == "ShaderNodeEmission")
 
 

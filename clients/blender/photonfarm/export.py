@@ -10,6 +10,7 @@ the same scene gives the same bytes in every Blender session.
 Runs on Blender's main thread: the exporter uses bpy."""
 
 import os
+import warnings
 
 import bpy
 
@@ -70,7 +71,10 @@ def light_nodes(light):
     beyond a constant emission or None). Cycles uses the tree where use_nodes is on
     (Blender 4.2-5.0; from 5.1 every light has one); EEVEE ignores it."""
     tree = light.node_tree
-    if tree is None or not getattr(light, "use_nodes", True):
+    with warnings.catch_warnings():  # Blender 5 calls use_nodes deprecated, and keeps it True
+        warnings.simplefilter("ignore", DeprecationWarning)
+        uses_nodes = getattr(light, "use_nodes", True)
+    if tree is None or not uses_nodes:
         return None, None
     outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputLight"]
     output = next((n for n in outputs if n.is_active_output), outputs[0] if outputs else None)
