@@ -1,6 +1,10 @@
-"""The test scene, built with bpy the way an artist would: a box of diffuse walls lit by
-two emissive panels and a small point light, a glass sphere, a metal sphere and a cube
-that moves over frames 1 to 3, seen by one camera. Small on purpose (tests/blender)."""
+"""The test scenes, built with bpy the way an artist would. build(), the shot: a box of
+diffuse walls lit by two emissive panels and a small point light, a glass sphere, a
+metal sphere and a cube that moves over frames 1 to 3, seen by one camera.
+build_lights(): a floor under a sun, a point and a spot light with node trees
+(Blender.LightsMatchCycles). Small on purpose (tests/blender). Run as a script, it saves
+either to a .blend from a Blender session of its own:
+    python test_scene.py shot|lights OUT.blend"""
 
 import math
 
