@@ -927,7 +927,19 @@ components:
         view:
           description: 'interactive jobs only: where the worker''s view starts, null until a worker leased it'
           oneOf: [{type: 'null'}, {$ref: '#/components/schemas/InteractiveView'}]
-        links: {type: object, additionalProperties: {type: string}}
+        links: {$ref: '#/components/schemas/JobLinks'}
+    JobLinks:
+      type: object
+      additionalProperties: false
+      required: [self, events]
+      properties:
+        self: {type: string}
+        events: {type: string}
+        camera: {type: string, description: interactive jobs only}
+        frame: {type: string, description: interactive jobs only}
+        preview: {type: string, description: once a worker uploaded a preview}
+        resultExr: {type: string, description: once done}
+        resultPng: {type: string, description: once done}
     JobList:
       type: object
       properties:
@@ -943,39 +955,41 @@ components:
         priority: {type: integer, minimum: -100, maximum: 100, default: 0}
         name: {type: string, maxLength: 200}
         labels: {$ref: '#/components/schemas/Labels'}
-        frames:
-          description: 'Exactly one kind; each frame is one job whose settings are these settings plus the frame''s override: camera, cameraTransform, or time and animation. At most --max-batch-frames (10000) frames, else 422.'
-          oneOf:
-            - type: object
-              additionalProperties: false
-              required: [cameras]
-              properties:
-                cameras:
-                  oneOf:
-                    - {const: all}
-                    - {type: array, minItems: 1, items: {type: integer, minimum: 0}, description: camera indices of the scene; repeats allowed}
-            - type: object
-              additionalProperties: false
-              required: [transforms]
-              properties:
-                transforms:
-                  type: array
-                  minItems: 1
-                  items: {type: array, minItems: 16, maxItems: 16, items: {type: number}, description: column-major camera-to-world matrix}
-            - type: object
-              additionalProperties: false
-              required: [animation]
-              properties:
-                animation:
-                  type: object
-                  additionalProperties: false
-                  required: [fps]
-                  description: 'frames at start, start + 1/fps, ... up to end (seconds); start and end default to the span of the chosen animation (of every animation for index -1); 422 no_animations or unknown_animation when the scene has none or not that one'
-                  properties:
-                    start: {type: number}
-                    end: {type: number}
-                    fps: {type: number, exclusiveMinimum: 0}
-                    index: {type: integer, minimum: -1, default: -1, description: 'the glTF animation; -1: all'}
+        frames: {$ref: '#/components/schemas/FrameSpec'}
+    FrameSpec:
+      description: 'Exactly one kind; each frame is one job whose settings are these settings plus the frame''s override: camera, cameraTransform, or time and animation. At most --max-batch-frames (10000) frames, else 422.'
+      oneOf:
+        - type: object
+          additionalProperties: false
+          required: [cameras]
+          properties:
+            cameras:
+              oneOf:
+                - {const: all}
+                - {type: array, minItems: 1, items: {type: integer, minimum: 0}, description: camera indices of the scene; repeats allowed}
+        - type: object
+          additionalProperties: false
+          required: [transforms]
+          properties:
+            transforms:
+              type: array
+              minItems: 1
+              items: {type: array, minItems: 16, maxItems: 16, items: {type: number}, description: column-major camera-to-world matrix}
+        - type: object
+          additionalProperties: false
+          required: [animation]
+          properties:
+            animation: {$ref: '#/components/schemas/FrameAnimation'}
+    FrameAnimation:
+      type: object
+      additionalProperties: false
+      required: [fps]
+      description: 'frames at start, start + 1/fps, ... up to end (seconds); start and end default to the span of the chosen animation (of every animation for index -1); 422 no_animations or unknown_animation when the scene has none or not that one'
+      properties:
+        start: {type: number}
+        end: {type: number}
+        fps: {type: number, exclusiveMinimum: 0}
+        index: {type: integer, minimum: -1, default: -1, description: 'the glTF animation; -1: all'}
     BatchState:
       type: string
       description: 'queued: no frame started; running: some frame live and some started or finished; done, failed, cancelled: every frame so; partial: finished, mixed'
@@ -989,6 +1003,7 @@ components:
         state: {$ref: '#/components/schemas/BatchState'}
         priority: {type: integer}
         labels: {$ref: '#/components/schemas/Labels'}
+        owner: {type: string, description: the client that created the batch}
         settings: {type: object, description: the settings as submitted, before each frame's override}
         frames: {type: integer}
         jobs: {type: array, items: {type: string}, description: job ids in frame order (not in listings)}
@@ -999,7 +1014,17 @@ components:
         elapsedSeconds: {type: number}
         createdAt: {type: integer, description: ms since the Unix epoch}
         cancelledAt: {type: [integer, 'null']}
-        links: {type: object, additionalProperties: {type: string}}
+        links: {$ref: '#/components/schemas/BatchLinks'}
+    BatchLinks:
+      type: object
+      additionalProperties: false
+      required: [self, events, results, zip, jobs]
+      properties:
+        self: {type: string}
+        events: {type: string}
+        results: {type: string}
+        zip: {type: string}
+        jobs: {type: string, description: the listing of the batch's jobs}
     BatchList:
       type: object
       properties:
@@ -1011,17 +1036,16 @@ components:
         batch: {type: string}
         state: {$ref: '#/components/schemas/BatchState'}
         zip: {type: string}
-        frames:
-          type: array
-          items:
-            type: object
-            properties:
-              frame: {type: integer}
-              job: {type: string}
-              state: {$ref: '#/components/schemas/JobState'}
-              name: {type: string, description: its file name in results.zip}
-              resultExr: {type: [string, 'null']}
-              resultPng: {type: [string, 'null']}
+        frames: {type: array, items: {$ref: '#/components/schemas/BatchResultFrame'}}
+    BatchResultFrame:
+      type: object
+      properties:
+        frame: {type: integer}
+        job: {type: string}
+        state: {$ref: '#/components/schemas/JobState'}
+        name: {type: string, description: its file name in results.zip}
+        resultExr: {type: [string, 'null']}
+        resultPng: {type: [string, 'null']}
     WorkerStatus:
       type: object
       properties:

@@ -13,6 +13,8 @@
 #include <thread>
 
 #include "api/events.h"
+#include "api/job_contract.h"
+#include "api/paths.h"
 #include "handlers/api_error.h"
 #include "handlers/event_stream.h"
 #include "handlers/job_requests.h"
@@ -24,21 +26,12 @@
 namespace pf::server {
 namespace {
 
-std::string framePointer(const std::string& kind, size_t i) { return "/frames/" + kind + "/" + std::to_string(i); }
-
 void refuseTooMany(Context& ctx, size_t frames) {
     if (frames > size_t(ctx.config.maxBatchFrames))
         throw ApiError(422, ErrorCode::kTooManyFrames,
                        "a batch may have at most " + std::to_string(ctx.config.maxBatchFrames) + " frames",
                        {{"pointer", "/frames"}, {"limit", ctx.config.maxBatchFrames}, {"frames", frames}});
     if (frames == 0) throw ApiError(422, ErrorCode::kNoFrames, "the batch has no frames", {{"pointer", "/frames"}});
-}
-
-double finiteNumber(const nlohmann::json& v, const std::string& pointer) {
-    if (!v.is_number()) throw ApiError(400, ErrorCode::kWrongType, pointer + " must be a number", {{"pointer", pointer}});
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) throw ApiError(422, ErrorCode::kOutOfRange, pointer + " must be finite", {{"pointer", pointer}});
-    return d;
 }
 
 // Each frame's settings override: {"camera": i} | {"cameraTransform": [16]} |
@@ -53,14 +46,12 @@ std::vector<AnimationInfo> sceneAnimations(Context& ctx, const SceneRecord& scen
     return loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes->data()), bytes->size()}, {}, options).animations;
 }
 
-std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& frames, const SceneRecord& scene) {
-    if (!frames.is_object() || frames.size() != 1)
-        throw ApiError(400, ErrorCode::kInvalidFrames,
-                       "/frames must be exactly one of {\"cameras\": ...}, {\"transforms\": ...}, {\"animation\": ...}",
-                       {{"pointer", "/frames"}});
+// Each frame's settings override of a FrameSpec already read (api/job_contract.h), as
+// the scene allows: {"camera": i} | {"cameraTransform": [16]} | {"time": t, "animation": index}.
+std::vector<nlohmann::json> frameOverrides(Context& ctx, const api::FrameSpec& frames, const SceneRecord& scene) {
     std::vector<nlohmann::json> out;
-    if (auto it = frames.find("cameras"); it != frames.end()) {
-        if (it->is_string() && *it == "all") {
+    if (frames.cameras) {
+        if (frames.cameras->all) {
             if (scene.cameras == 0)
                 throw ApiError(422, ErrorCode::kNoCameras, "the scene has no cameras; list transforms instead",
                                {{"pointer", "/frames/cameras"}});
@@ -68,162 +59,99 @@ std::vector<nlohmann::json> frameOverrides(Context& ctx, const nlohmann::json& f
             for (int i = 0; i < scene.cameras; ++i) out.push_back({{"camera", i}});
             return out;
         }
-        if (!it->is_array())
-            throw ApiError(400, ErrorCode::kWrongType, "/frames/cameras must be \"all\" or an array of camera indices",
-                           {{"pointer", "/frames/cameras"}});
-        refuseTooMany(ctx, it->size());
-        for (size_t i = 0; i < it->size(); ++i) {
-            const nlohmann::json& c = (*it)[i];
-            if (!c.is_number_integer())
-                throw ApiError(400, ErrorCode::kWrongType, framePointer("cameras", i) + " must be an integer",
-                               {{"pointer", framePointer("cameras", i)}});
-            const int64_t index = c.get<int64_t>();
-            if (index < 0 || index >= scene.cameras)
+        const std::vector<int64_t>& indices = frames.cameras->indices;
+        refuseTooMany(ctx, indices.size());
+        for (size_t i = 0; i < indices.size(); ++i) {
+            const std::string pointer = "/frames/cameras/" + std::to_string(i);
+            if (indices[i] < 0 || indices[i] >= scene.cameras)
                 throw ApiError(422, ErrorCode::kUnknownCamera,
-                               framePointer("cameras", i) + ": the scene has " + std::to_string(scene.cameras) +
-                                   " camera(s)",
-                               {{"pointer", framePointer("cameras", i)}, {"cameras", scene.cameras}});
-            out.push_back({{"camera", index}});
+                               pointer + ": the scene has " + std::to_string(scene.cameras) + " camera(s)",
+                               {{"pointer", pointer}, {"cameras", scene.cameras}});
+            out.push_back({{"camera", indices[i]}});
         }
         return out;
     }
-    if (auto it = frames.find("transforms"); it != frames.end()) {
-        if (!it->is_array())
-            throw ApiError(400, ErrorCode::kWrongType, "/frames/transforms must be an array of 16-number matrices",
-                           {{"pointer", "/frames/transforms"}});
-        refuseTooMany(ctx, it->size());
-        for (size_t i = 0; i < it->size(); ++i) {
-            const nlohmann::json& m = (*it)[i];
-            const std::string pointer = framePointer("transforms", i);
-            if (!m.is_array() || m.size() != 16)
-                throw ApiError(400, ErrorCode::kWrongType, pointer + " must be 16 numbers (column-major camera-to-world)",
-                               {{"pointer", pointer}});
-            for (size_t k = 0; k < 16; ++k) finiteNumber(m[k], pointer + "/" + std::to_string(k));
-            out.push_back({{"cameraTransform", m}});
+    if (frames.transforms) {
+        refuseTooMany(ctx, frames.transforms->size());
+        for (const api::FrameSpec::Transform& m : *frames.transforms) out.push_back({{"cameraTransform", m}});
+        return out;
+    }
+    const api::FrameSpec::Animation& a = *frames.animation;
+    const int index = a.indexOrAll();
+    // The scene's own animations: the index must name one, and start/end default to
+    // the span of the one chosen (of all of them for -1).
+    const std::vector<AnimationInfo> animations = sceneAnimations(ctx, scene);
+    if (animations.empty())
+        throw ApiError(422, ErrorCode::kNoAnimations, "the scene has no animations; list transforms instead",
+                       {{"pointer", "/frames/animation"}});
+    if (index >= int(animations.size()))
+        throw ApiError(422, ErrorCode::kUnknownAnimation,
+                       "/frames/animation/index: the scene has " + std::to_string(animations.size()) + " animation(s)",
+                       {{"pointer", "/frames/animation/index"}, {"animations", animations.size()}});
+    double spanStart = animations[std::max(index, 0)].start, spanEnd = animations[std::max(index, 0)].end;
+    if (index < 0)
+        for (const auto& anim : animations) {
+            spanStart = std::min(spanStart, anim.start);
+            spanEnd = std::max(spanEnd, anim.end);
         }
-        return out;
-    }
-    if (auto it = frames.find("animation"); it != frames.end()) {
-        if (!it->is_object())
-            throw ApiError(400, ErrorCode::kWrongType, "/frames/animation must be {start, end, fps, index}",
-                           {{"pointer", "/frames/animation"}});
-        rejectUnknownFields(*it, {"start", "end", "fps", "index"});
-        if (!it->contains("fps"))
-            throw ApiError(400, ErrorCode::kMissingField, "/frames/animation/fps is required", {{"pointer", "/frames/animation/fps"}});
-        const double fps = finiteNumber((*it)["fps"], "/frames/animation/fps");
-        const int index = intField(*it, "index", -1, -1, 1 << 20);
-        // The scene's own animations: the index must name one, and start/end default to
-        // the span of the one chosen (of all of them for -1).
-        const std::vector<AnimationInfo> animations = sceneAnimations(ctx, scene);
-        if (animations.empty())
-            throw ApiError(422, ErrorCode::kNoAnimations, "the scene has no animations; list transforms instead",
-                           {{"pointer", "/frames/animation"}});
-        if (index >= int(animations.size()))
-            throw ApiError(422, ErrorCode::kUnknownAnimation,
-                           "/frames/animation/index: the scene has " + std::to_string(animations.size()) +
-                               " animation(s)",
-                           {{"pointer", "/frames/animation/index"}, {"animations", animations.size()}});
-        double spanStart = animations[std::max(index, 0)].start, spanEnd = animations[std::max(index, 0)].end;
-        if (index < 0)
-            for (const auto& a : animations) {
-                spanStart = std::min(spanStart, a.start);
-                spanEnd = std::max(spanEnd, a.end);
-            }
-        const double start = it->contains("start") ? finiteNumber((*it)["start"], "/frames/animation/start") : spanStart;
-        const double end = it->contains("end") ? finiteNumber((*it)["end"], "/frames/animation/end") : spanEnd;
-        if (fps <= 0 || end < start)
-            throw ApiError(422, ErrorCode::kOutOfRange, "/frames/animation needs fps > 0 and end >= start",
-                           {{"pointer", "/frames/animation"}});
-        // Frames at start, start + 1/fps, ... up to end (a hair of slack for rounding).
-        const double count = std::floor((end - start) * fps + 1e-9) + 1;
-        if (count > double(ctx.config.maxBatchFrames)) refuseTooMany(ctx, size_t(ctx.config.maxBatchFrames) + 1);
-        for (int i = 0; i < int(count); ++i) out.push_back({{"time", start + double(i) / fps}, {"animation", index}});
-        return out;
-    }
-    throw ApiError(400, ErrorCode::kInvalidFrames, "/frames must have cameras, transforms or animation", {{"pointer", "/frames"}});
+    const double start = a.start.value_or(spanStart), end = a.end.value_or(spanEnd), fps = a.fps;
+    if (fps <= 0 || end < start)
+        throw ApiError(422, ErrorCode::kOutOfRange, "/frames/animation needs fps > 0 and end >= start",
+                       {{"pointer", "/frames/animation"}});
+    // Frames at start, start + 1/fps, ... up to end (a hair of slack for rounding).
+    const double count = std::floor((end - start) * fps + 1e-9) + 1;
+    if (count > double(ctx.config.maxBatchFrames)) refuseTooMany(ctx, size_t(ctx.config.maxBatchFrames) + 1);
+    for (int i = 0; i < int(count); ++i) out.push_back({{"time", start + double(i) / fps}, {"animation", index}});
+    return out;
 }
 
-nlohmann::json batchJson(Context& ctx, const BatchRecord& b, bool withJobs) {
+api::Batch batchView(Context& ctx, const BatchRecord& b, bool withJobs) {
     const BatchSummary s = ctx.jobs.summary(b.id);
-    const std::string base = "/api/v1/batches/" + b.id;
     const int64_t end = s.finishedMs ? *s.finishedMs : ctx.clock.nowMs();
-    nlohmann::json out = {
-        {"id", b.id},
-        {"name", b.name},
-        {"scene", b.sceneId},
-        {"state", std::string(api::toString(s.state))},
-        {"priority", b.priority},
-        {"labels", b.labels},
-        {"owner", b.owner},
-        {"settings", b.settings},
-        {"frames", b.frames},
-        {"counts", api::jobStateCounts(s.counts)},
-        {"passes", s.passesDone},
-        {"passesTotal", s.passesTotal},
-        {"progress", s.progress()},
-        {"elapsedSeconds", s.startedMs ? double(end - *s.startedMs) / 1000.0 : 0.0},
-        {"createdAt", b.createdMs},
-        {"cancelledAt", b.cancelledMs ? nlohmann::json(*b.cancelledMs) : nlohmann::json()},
-        {"links",
-         {{"self", base}, {"events", base + "/events"}, {"results", base + "/results"}, {"zip", base + "/results.zip"},
-          {"jobs", "/api/v1/jobs?batch=" + b.id}}},
-    };
+    api::Batch out;
+    out.id = b.id;
+    out.name = b.name;
+    out.scene = b.sceneId;
+    out.state = s.state;
+    out.priority = b.priority;
+    out.labels = b.labels.get<api::Labels>();
+    out.owner = b.owner;
+    out.settings = b.settings;
+    out.frames = b.frames;
+    out.counts = s.counts;
+    out.passes = s.passesDone;
+    out.passesTotal = s.passesTotal;
+    out.progress = s.progress();
+    out.elapsedSeconds = s.startedMs ? double(end - *s.startedMs) / 1000.0 : 0.0;
+    out.createdAt = b.createdMs;
+    out.cancelledAt = b.cancelledMs;
+    out.links = api::BatchLinks::of(b.id);
     if (withJobs) {
-        out["jobs"] = nlohmann::json::array();
-        for (const auto& j : ctx.jobs.batchJobs(b.id)) out["jobs"].push_back(j.id);
+        out.jobs.emplace();
+        for (const auto& j : ctx.jobs.batchJobs(b.id)) out.jobs->push_back(j.id);
     }
     return out;
 }
 
 void createBatch(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const nlohmann::json body = parseJsonObject(req);
-    rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels", "frames"});
-    const std::string sceneId = stringField(body, "scene", "", 64);
-    if (sceneId.empty()) throw ApiError(400, ErrorCode::kMissingField, "/scene is required", {{"pointer", "/scene"}});
-    const Caller caller = ctx.caller(req);
-    std::optional<SceneRecord> scene = isSceneId(sceneId) ? ctx.catalog.scene(sceneId) : std::nullopt;
-    if (scene && !(caller.admin || ctx.catalog.sceneOwnedBy(sceneId, caller.client))) scene.reset();  // not theirs
-    if (!scene) throw ApiError(422, ErrorCode::kUnknownScene, "/scene names no uploaded scene", {{"pointer", "/scene"}});
-    if (!body.contains("frames")) throw ApiError(400, ErrorCode::kMissingField, "/frames is required", {{"pointer", "/frames"}});
-    const nlohmann::json settings = body.contains("settings") ? body["settings"] : nlohmann::json::object();
-    if (!settings.is_object())
-        throw ApiError(400, ErrorCode::kWrongType, "/settings must be an object", {{"pointer", "/settings"}});
-
-    NewBatch batch;
-    batch.sceneId = sceneId;
-    batch.name = stringField(body, "name", "", 200);
-    batch.priority = intField(body, "priority", 0, -100, 100);
-    batch.labels = readLabels(body);
-    batch.settings = settings;
-    // Keys are per client: another client's key never answers (or reveals) its batch.
-    batch.idempotencyKey = idempotencyKey(req);
-    if (!batch.idempotencyKey.empty()) batch.idempotencyKey = caller.client + "\n" + batch.idempotencyKey;
-    batch.owner = caller.client;
-    batch.maxActiveForOwner = ctx.config.maxActiveJobsPerClient;
-    batch.maxQueued = ctx.config.maxQueuedJobs;
-    const std::vector<nlohmann::json> overrides = frameOverrides(ctx, body["frames"], *scene);
+    const api::BatchCreate body = readCreateBody<api::BatchCreate>(req);
+    const Admission admission = admit(ctx, req, body);
+    NewBatch batch = admission.record<NewBatch>(body);
+    batch.settings = body.settings;
+    const std::vector<nlohmann::json> overrides = frameOverrides(ctx, body.frames, admission.scene);
     batch.frames.reserve(overrides.size());
     for (const auto& o : overrides) {
-        nlohmann::json frame = settings;
+        nlohmann::json frame = body.settings;
         frame.update(o);
         const RenderSettings s = readSettings(frame);
         if (batch.frames.empty()) {  // the limits are on what every frame shares
             checkLimits(ctx.config, s);
-            checkDeviceMemory(ctx.config, *scene, s);
+            checkDeviceMemory(ctx.config, admission.scene, s);
         }
         batch.frames.emplace_back(s.toJson(), s.passes);
     }
-    std::pair<BatchRecord, bool> made;
-    try {
-        made = ctx.jobs.createBatch(batch);
-    } catch (const JobLimitError& e) {
-        throwJobLimit(res, caller, e);
-    }
-    auto& [record, created] = made;
-    if (created) ctx.notifyQueue();
-    else res.set_header("Idempotent-Replayed", "true");
-    res.set_header("Location", "/api/v1/batches/" + record.id);
-    sendJson(res, created ? 201 : 200, batchJson(ctx, record, true));
+    const auto [record, created] = createWithinLimits(res, admission, [&] { return ctx.jobs.createBatch(batch); });
+    sendCreated(ctx, res, created, api::paths::batch(record.id), batchView(ctx, record, true).toJson());
 }
 
 BatchRecord findBatch(Context& ctx, const httplib::Request& req) {
@@ -240,7 +168,7 @@ void listBatches(Context& ctx, const httplib::Request& req, httplib::Response& r
     const Caller caller = ctx.caller(req);
     std::vector<BatchRecord> batches = ctx.jobs.listBatches(limit + 1, offset, caller.admin ? "" : caller.client);
     nlohmann::json out = {{"batches", nlohmann::json::array()}, {"nextOffset", nullptr}};
-    for (size_t i = 0; i < batches.size() && int(i) < limit; ++i) out["batches"].push_back(batchJson(ctx, batches[i], false));
+    for (size_t i = 0; i < batches.size() && int(i) < limit; ++i) out["batches"].push_back(batchView(ctx, batches[i], false).toJson());
     if (int(batches.size()) > limit) out["nextOffset"] = offset + limit;
     sendJson(res, 200, out);
 }
@@ -264,19 +192,23 @@ std::string frameFileName(int frame) {
 
 void results(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const BatchRecord b = findBatch(ctx, req);
-    nlohmann::json frames = nlohmann::json::array();
+    api::BatchResults out;
+    out.batch = b.id;
+    out.state = ctx.jobs.summary(b.id).state;
+    out.zip = api::BatchLinks::of(b.id).zip;
     for (const auto& j : ctx.jobs.batchJobs(b.id)) {
-        const std::string base = "/api/v1/jobs/" + j.id;
-        nlohmann::json f = {{"frame", j.frame.value_or(0)}, {"job", j.id},           {"state", std::string(api::toString(j.state))},
-                            {"name", frameFileName(j.frame.value_or(0))}, {"resultExr", nullptr}, {"resultPng", nullptr}};
+        api::BatchResultFrame f;
+        f.frame = j.frame.value_or(0);
+        f.job = j.id;
+        f.state = j.state;
+        f.name = frameFileName(f.frame);
         if (j.hasResult) {
-            f["resultExr"] = base + "/result.exr";
-            f["resultPng"] = base + "/result.png";
+            f.resultExr = api::paths::jobResultExr(j.id);
+            f.resultPng = api::paths::job(j.id) + "/result.png";
         }
-        frames.push_back(f);
+        out.frames.push_back(f);
     }
-    sendJson(res, 200, {{"batch", b.id}, {"state", std::string(api::toString(ctx.jobs.summary(b.id).state))}, {"frames", frames},
-                        {"zip", "/api/v1/batches/" + b.id + "/results.zip"}});
+    sendJson(res, 200, out.toJson());
 }
 
 // Every finished frame's EXR as frame-NNNNN.exr, streamed: one file read per chunk.
@@ -330,7 +262,7 @@ void registerBatchRoutes(Router& router) {
     router.add("POST", "/api/v1/batches", Scope::kClient, [&ctx](const auto& req, auto& res) { createBatch(ctx, req, res); });
     router.add("GET", "/api/v1/batches", Scope::kClient, [&ctx](const auto& req, auto& res) { listBatches(ctx, req, res); });
     router.add("GET", "/api/v1/batches/{id}", Scope::kClient,
-               [&ctx](const auto& req, auto& res) { sendJson(res, 200, batchJson(ctx, findBatch(ctx, req), true)); });
+               [&ctx](const auto& req, auto& res) { sendJson(res, 200, batchView(ctx, findBatch(ctx, req), true).toJson()); });
     router.add("GET", "/api/v1/batches/{id}/events", Scope::kClient,
                [&ctx](const auto& req, auto& res) { streamBatchEvents(ctx, req, res); });
     router.add("POST", "/api/v1/batches/{id}/cancel", Scope::kClient, [&ctx](const auto& req, auto& res) {
@@ -340,7 +272,7 @@ void registerBatchRoutes(Router& router) {
         if (summaryState != BatchState::kQueued && summaryState != BatchState::kRunning)
             throw ApiError(409, ErrorCode::kConflict, "the batch is already " + state, {{"state", state}});
         ctx.jobs.cancelBatch(b.id);
-        sendJson(res, 200, batchJson(ctx, *ctx.jobs.batch(b.id), true));
+        sendJson(res, 200, batchView(ctx, *ctx.jobs.batch(b.id), true).toJson());
     });
     router.add("DELETE", "/api/v1/batches/{id}", Scope::kClient, [&ctx](const auto& req, auto& res) {
         const BatchRecord b = findBatch(ctx, req);

@@ -3,6 +3,7 @@
 #include "api/device_memory.h"
 #include "common/error.h"
 #include "handlers/api_error.h"
+#include "store/ids.h"
 
 namespace pf::server {
 
@@ -49,34 +50,6 @@ void checkDeviceMemory(const ServerConfig& c, const SceneRecord& scene, const Re
     }
 }
 
-bool isLabelKey(const std::string& key) {
-    if (key.empty() || key.size() > kMaxLabelKey) return false;
-    for (char c : key)
-        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
-              c == '/' || c == '-'))
-            return false;
-    return true;
-}
-
-nlohmann::json readLabels(const nlohmann::json& body) {
-    auto it = body.find("labels");
-    if (it == body.end() || it->is_null()) return nlohmann::json::object();
-    if (!it->is_object()) throw ApiError(400, ErrorCode::kWrongType, "/labels must be an object of strings", {{"pointer", "/labels"}});
-    if (it->size() > kMaxLabels)
-        throw ApiError(422, ErrorCode::kTooManyLabels, "at most " + std::to_string(kMaxLabels) + " labels",
-                       {{"pointer", "/labels"}, {"limit", kMaxLabels}});
-    for (const auto& [key, value] : it->items()) {
-        const std::string pointer = "/labels/" + key.substr(0, 80);
-        if (!value.is_string()) throw ApiError(400, ErrorCode::kWrongType, pointer + " must be a string", {{"pointer", pointer}});
-        if (!isLabelKey(key))
-            throw ApiError(422, ErrorCode::kInvalidLabel, "label keys are 1 to 63 of A-Z a-z 0-9 . _ / -", {{"pointer", pointer}});
-        if (value.get<std::string>().size() > kMaxLabelValue)
-            throw ApiError(422, ErrorCode::kInvalidLabel, pointer + " is longer than " + std::to_string(kMaxLabelValue),
-                           {{"pointer", pointer}});
-    }
-    return *it;
-}
-
 std::vector<std::pair<std::string, std::string>> labelFilters(const httplib::Request& req) {
     // Read from the raw query: cpp-httplib's parser keeps only the text after the last
     // '=' of a parameter, and ?label=k=v has two.
@@ -92,11 +65,29 @@ std::vector<std::pair<std::string, std::string>> labelFilters(const httplib::Req
     }
     for (const std::string& text : texts) {
         const size_t eq = text.find('=');
-        if (eq == std::string::npos || !isLabelKey(text.substr(0, eq)) || out.size() >= kMaxLabels)
+        if (eq == std::string::npos || !api::isLabelKey(text.substr(0, eq)) || out.size() >= api::kMaxLabels)
             throw ApiError(400, ErrorCode::kInvalidParameter, "label must be key=value with a valid key", {{"parameter", "label"}});
         out.emplace_back(text.substr(0, eq), text.substr(eq + 1));
     }
     return out;
+}
+
+Admission admit(Context& ctx, const httplib::Request& req, const api::CreateCommon& body) {
+    Admission a{ctx.caller(req), {}, idempotencyKey(req), ctx.config.maxActiveJobsPerClient, ctx.config.maxQueuedJobs};
+    std::optional<SceneRecord> scene = isSceneId(body.scene) ? ctx.catalog.scene(body.scene) : std::nullopt;
+    if (scene && !(a.caller.admin || ctx.catalog.sceneOwnedBy(body.scene, a.caller.client))) scene.reset();  // not theirs
+    if (!scene) throw ApiError(422, ErrorCode::kUnknownScene, "/scene names no uploaded scene", {{"pointer", "/scene"}});
+    a.scene = *scene;
+    // Keys are per client: another client's key never answers (or reveals) its job or batch.
+    if (!a.idempotencyKey.empty()) a.idempotencyKey = a.caller.client + "\n" + a.idempotencyKey;
+    return a;
+}
+
+void sendCreated(Context& ctx, httplib::Response& res, bool created, const std::string& self, const nlohmann::json& view) {
+    if (created) ctx.notifyQueue();
+    else res.set_header("Idempotent-Replayed", "true");
+    res.set_header("Location", self);
+    sendJson(res, created ? 201 : 200, view);
 }
 
 std::string idempotencyKey(const httplib::Request& req) {

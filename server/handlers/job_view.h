@@ -1,61 +1,56 @@
-// The Job schema of api/openapi.yaml, shared by the job and lease handlers.
+// A job record as the Job of api/openapi.yaml (api::Job), shared by the job handlers.
 #pragma once
 
 #include <cmath>
 
-#include <nlohmann/json.hpp>
-
+#include "api/job_contract.h"
 #include "router.h"
 
 namespace pf::server {
 
-inline nlohmann::json jobJson(Context& ctx, const JobRecord& j) {
+inline api::Job jobView(Context& ctx, const JobRecord& j) {
     const int64_t end = j.finishedMs ? *j.finishedMs : ctx.clock.nowMs();
-    const std::string base = "/api/v1/jobs/" + j.id;
-    nlohmann::json out = {
-        {"id", j.id},
-        {"name", j.name},
-        {"scene", j.sceneId},
-        {"owner", j.owner},
-        {"state", std::string(api::toString(j.state))},
-        {"priority", j.priority},
-        {"settings", j.settings},
-        {"passes", j.passesDone},
-        {"passesTotal", j.passesTotal},
-        {"samplesPerPixel", j.passesDone},
-        // null for "auto": the count grows with the passes (worker/render/photon_budget.h).
-        {"photonsPerPass", j.settings.contains("photons") && j.settings["photons"].is_number_integer()
-                               ? j.settings["photons"]
-                               : nlohmann::json()},
-        {"checkpointPasses", j.checkpointPasses},
-        {"failures", j.failures},
-        {"elapsedSeconds", j.startedMs ? double(end - *j.startedMs) / 1000.0 : 0.0},
-        {"createdAt", j.createdMs},
-        {"worker", j.workerId.empty() ? nlohmann::json() : nlohmann::json(j.workerId)},
-        {"error", j.errorMessage.empty() ? nlohmann::json() : nlohmann::json(j.errorMessage)},
-        {"errorEstimate", j.errorEstimate && std::isfinite(*j.errorEstimate) ? nlohmann::json(*j.errorEstimate)
-                                                                             : nlohmann::json()},
-        {"warnings", nlohmann::json::array()},
-        {"labels", j.labels},
-        {"batch", j.batchId.empty() ? nlohmann::json() : nlohmann::json(j.batchId)},
-        {"frame", j.frame ? nlohmann::json(*j.frame) : nlohmann::json()},
-        {"links", {{"self", base}, {"events", base + "/events"}}},
-    };
-    out["interactive"] = j.interactive;
+    api::Job out;
+    out.id = j.id;
+    out.name = j.name;
+    out.scene = j.sceneId;
+    out.owner = j.owner;
+    out.state = j.state;
+    out.priority = j.priority;
+    out.settings = j.settings;
+    out.passes = j.passesDone;
+    out.passesTotal = j.passesTotal;
+    out.samplesPerPixel = j.passesDone;
+    // null for "auto": the count grows with the passes (worker/render/photon_budget.h).
+    if (j.settings.contains("photons") && j.settings["photons"].is_number_integer())
+        out.photonsPerPass = j.settings["photons"].get<int64_t>();
+    out.checkpointPasses = j.checkpointPasses;
+    out.failures = j.failures;
+    out.elapsedSeconds = j.startedMs ? double(end - *j.startedMs) / 1000.0 : 0.0;
+    out.createdAt = j.createdMs;
+    if (!j.workerId.empty()) out.worker = j.workerId;
+    if (!j.errorMessage.empty()) out.error = j.errorMessage;
+    if (j.errorEstimate && std::isfinite(*j.errorEstimate)) out.errorEstimate = *j.errorEstimate;
+    if (auto scene = ctx.catalog.scene(j.sceneId)) out.warnings = scene->warnings;
+    out.labels = j.labels.get<api::Labels>();
+    if (!j.batchId.empty()) out.batch = j.batchId;
+    out.frame = j.frame;
+    out.interactive = j.interactive;
+    out.links = api::JobLinks::of(j.id);
     if (j.interactive) {
+        // The stored camera is a CameraUpdate (null before the first move).
         nlohmann::json camera = j.camera.is_object() ? j.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
         camera["version"] = j.cameraVersion;
         camera["picks"] = nlohmann::json::array();
-        out["camera"] = camera;
-        out["view"] = ctx.interactive.view(j.id);
-        out["links"]["camera"] = base + "/camera";
-        out["links"]["frame"] = base + "/frame";
+        out.camera = api::InteractiveCamera::fromJson(camera);
+        out.view = ctx.interactive.view(j.id);
+        out.links.camera = out.links.self + "/camera";
+        out.links.frame = out.links.self + "/frame";
     }
-    if (auto scene = ctx.catalog.scene(j.sceneId)) out["warnings"] = scene->warnings;
-    if (j.hasPreview) out["links"]["preview"] = base + "/preview.png";
+    if (j.hasPreview) out.links.preview = out.links.self + "/preview.png";
     if (j.hasResult) {
-        out["links"]["resultExr"] = base + "/result.exr";
-        out["links"]["resultPng"] = base + "/result.png";
+        out.links.resultExr = out.links.self + "/result.exr";
+        out.links.resultPng = out.links.self + "/result.png";
     }
     return out;
 }

@@ -1,12 +1,14 @@
-// Jobs (api/openapi.yaml: JobCreate, Job, JobList): create with an Idempotency-Key and
-// labels, list filtered by state, batch and labels with pagination, read, cancel, delete, and download the
-// latest preview and the result.
+// Jobs (api/openapi.yaml: JobCreate, Job, JobList; api/job_contract.h): create through
+// the admission path jobs and batches share (handlers/job_requests.h), list filtered by
+// state, batch and labels with pagination, read, cancel, delete, and download the latest
+// preview and the result.
 #include <cmath>
 
 #include "common/error.h"
 #include "handlers/api_error.h"
 #include "handlers/job_requests.h"
-#include "handlers/job_json.h"
+#include "handlers/job_view.h"
+#include "api/paths.h"
 #include "api/render_settings.h"
 #include "router.h"
 #include "store/ids.h"
@@ -15,48 +17,19 @@ namespace pf::server {
 namespace {
 
 void createJob(Context& ctx, const httplib::Request& req, httplib::Response& res) {
-    const nlohmann::json body = parseJsonObject(req);
-    rejectUnknownFields(body, {"scene", "settings", "priority", "name", "labels", "interactive"});
-    const std::string sceneId = stringField(body, "scene", "", 64);
-    if (sceneId.empty()) throw ApiError(400, ErrorCode::kMissingField, "/scene is required", {{"pointer", "/scene"}});
-    const Caller caller = ctx.caller(req);
-    if (!isSceneId(sceneId) || !ctx.catalog.scene(sceneId) || !(caller.admin || ctx.catalog.sceneOwnedBy(sceneId, caller.client)))
-        throw ApiError(422, ErrorCode::kUnknownScene, "/scene names no uploaded scene", {{"pointer", "/scene"}});
-    const nlohmann::json settingsJson = body.contains("settings") ? body["settings"] : nlohmann::json::object();
-    const RenderSettings settings = readSettings(settingsJson);
+    const api::JobCreate body = readCreateBody<api::JobCreate>(req);
+    const Admission admission = admit(ctx, req, body);
+    const RenderSettings settings = readSettings(body.settings);
     checkLimits(ctx.config, settings);
-    checkDeviceMemory(ctx.config, *ctx.catalog.scene(sceneId), settings);
+    checkDeviceMemory(ctx.config, admission.scene, settings);
 
-    NewJob job;
-    job.sceneId = sceneId;
-    job.name = stringField(body, "name", "", 200);
-    job.priority = intField(body, "priority", 0, -100, 100);
+    NewJob job = admission.record<NewJob>(body);
     job.settings = settings.toJson();
     job.passesTotal = settings.passes;
-    job.labels = readLabels(body);
-    if (body.contains("interactive")) {
-        if (!body["interactive"].is_boolean())
-            throw ApiError(400, ErrorCode::kWrongType, "/interactive must be a boolean", {{"pointer", "/interactive"}});
-        job.interactive = body["interactive"].get<bool>();
-    }
-    // Keys are per client: another client's key never answers (or reveals) its job.
-    job.idempotencyKey = idempotencyKey(req);
-    if (!job.idempotencyKey.empty()) job.idempotencyKey = caller.client + "\n" + job.idempotencyKey;
-    job.owner = caller.client;
-    job.maxActiveForOwner = ctx.config.maxActiveJobsPerClient;
-    job.maxQueued = ctx.config.maxQueuedJobs;
-    std::pair<JobRecord, bool> made;
-    try {
-        made = ctx.jobs.create(job);
-    } catch (const JobLimitError& e) {
-        throwJobLimit(res, caller, e);
-    }
-    auto& [record, created] = made;
+    job.interactive = body.interactive.value_or(false);
+    const auto [record, created] = createWithinLimits(res, admission, [&] { return ctx.jobs.create(job); });
     if (created && record.interactive) ctx.interactive.touch(record.id, ctx.clock.nowMs(), true);
-    if (created) ctx.notifyQueue();
-    else res.set_header("Idempotent-Replayed", "true");
-    res.set_header("Location", "/api/v1/jobs/" + record.id);
-    sendJson(res, created ? 201 : 200, jobJson(ctx, record));
+    sendCreated(ctx, res, created, api::paths::job(record.id), jobView(ctx, record).toJson());
 }
 
 void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res) {
@@ -78,7 +51,7 @@ void listJobs(Context& ctx, const httplib::Request& req, httplib::Response& res)
     filter.owner = caller.admin ? "" : caller.client;
     std::vector<JobRecord> jobs = ctx.jobs.list(filter, limit + 1, offset);
     nlohmann::json out = {{"jobs", nlohmann::json::array()}, {"nextOffset", nullptr}};
-    for (size_t i = 0; i < jobs.size() && int(i) < limit; ++i) out["jobs"].push_back(jobJson(ctx, jobs[i]));
+    for (size_t i = 0; i < jobs.size() && int(i) < limit; ++i) out["jobs"].push_back(jobView(ctx, jobs[i]).toJson());
     if (int(jobs.size()) > limit) out["nextOffset"] = offset + limit;
     sendJson(res, 200, out);
 }
@@ -109,13 +82,13 @@ void registerJobRoutes(Router& router) {
     router.add("POST", "/api/v1/jobs", Scope::kClient, [&ctx](const auto& req, auto& res) { createJob(ctx, req, res); });
     router.add("GET", "/api/v1/jobs", Scope::kClient, [&ctx](const auto& req, auto& res) { listJobs(ctx, req, res); });
     router.add("GET", "/api/v1/jobs/{id}", Scope::kClient,
-               [&ctx](const auto& req, auto& res) { sendJson(res, 200, jobJson(ctx, findJob(ctx, req))); });
+               [&ctx](const auto& req, auto& res) { sendJson(res, 200, jobView(ctx, findJob(ctx, req)).toJson()); });
     router.add("POST", "/api/v1/jobs/{id}/cancel", Scope::kClient, [&ctx](const auto& req, auto& res) {
         const JobRecord job = findJob(ctx, req);
         if (ctx.jobs.cancel(job.id) == JobStateMachine::CancelResult::kAlreadyFinal)
             throw ApiError(409, ErrorCode::kConflict, "the job is already " + std::string(api::toString(job.state)),
                            {{"state", std::string(api::toString(job.state))}});
-        sendJson(res, 200, jobJson(ctx, *ctx.jobs.job(job.id)));
+        sendJson(res, 200, jobView(ctx, *ctx.jobs.job(job.id)).toJson());
     });
     router.add("DELETE", "/api/v1/jobs/{id}", Scope::kClient, [&ctx](const auto& req, auto& res) {
         const JobRecord job = findJob(ctx, req);

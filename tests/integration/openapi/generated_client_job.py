@@ -211,7 +211,7 @@ def drive(package, ops, m, t, url, source):
     expect(isinstance(job.settings, m.RenderSettings) and job.settings.width == 32, f"its settings {job.settings}")
     replay = ops["create_job"].sync_detailed(client=api, body=request, idempotency_key="generated-job")
     expect(typed(replay, 200, m.Job, "createJob (replayed)").id == job.id, "the replay answers the same job")
-    frames = m.BatchCreateFramesType0(cameras=[0, 0])
+    frames = m.FrameSpecType0(cameras=[0, 0])
     batch = typed(ops["create_batch"].sync_detailed(client=api, body=m.BatchCreate(
         scene=scene.id, settings=settings, frames=frames, name="generated batch", labels=labels)),
         201, m.Batch, "createBatch")
@@ -235,7 +235,8 @@ def drive(package, ops, m, t, url, source):
     wait_for("the batch to be done", batch_done)
     done = typed(ops["get_job"].sync_detailed(job.id, client=api), 200, m.Job, "getJob")
     expect(done.passes == 2 and done.worker == workers[0].id, f"done: {done.to_dict()}")
-    expect("resultExr" in done.links.additional_properties, f"links {done.links.to_dict()}")
+    expect(isinstance(done.links, m.JobLinks) and done.links.result_exr == f"/api/v1/jobs/{job.id}/result.exr",
+           f"links {done.links.to_dict()}")
     jobs = typed(ops["list_jobs"].sync_detailed(client=api, state=m.JobState.DONE, label=["suite=generated"]),
                  200, m.JobList, "listJobs").jobs
     expect({job.id, *batch.jobs} == {j.id for j in jobs}, f"listJobs: {[j.id for j in jobs]}")

@@ -1,5 +1,6 @@
 // api/ against api/openapi.yaml and itself: the ErrorCode, JobState and BatchState
-// enums list exactly the spec's enums; the worker protocol's bodies round-trip and
+// enums list exactly the spec's enums, and the job and batch types of
+// api/job_contract.h exactly the properties of their schemas; the worker protocol's bodies round-trip and
 // Lease::fromJson refuses what the spec does not allow; the checkpoint codec; the
 // stop rule shared by `photonfarm render` and the worker.
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 
 #include "api/checkpoint.h"
 #include "api/error_code.h"
+#include "api/job_contract.h"
 #include "api/paths.h"
 #include "api/states.h"
 #include "api/stop_rule.h"
@@ -47,6 +49,62 @@ std::set<std::string> specEnum(const std::string& anchor) {
         out.insert(item);
     }
     return out;
+}
+
+// The property names of components/schemas/NAME: the keys under its shallowest
+// `properties:` blocks (every alternative of a oneOf; nested objects are schemas of
+// their own). The spec writes schemas in block style, four spaces in.
+std::set<std::string> specProperties(const std::string& name) {
+    std::stringstream text(spec());
+    std::string line;
+    bool inSchemas = false, inSchema = false;
+    std::vector<std::string> block;
+    while (std::getline(text, line)) {
+        if (line == "  schemas:") inSchemas = true;
+        else if (inSchemas && line == "    " + name + ":") inSchema = true;
+        else if (inSchema && line.find_first_not_of(' ') <= 4) break;
+        else if (inSchema) block.push_back(line);
+    }
+    EXPECT_TRUE(inSchema) << name << " is not in components/schemas";
+    size_t shallowest = std::string::npos;
+    for (const std::string& l : block)
+        if (l.find_first_not_of(' ') < shallowest && l.substr(l.find_first_not_of(' ')) == "properties:")
+            shallowest = l.find_first_not_of(' ');
+    std::set<std::string> out;
+    const std::regex key("^ {" + std::to_string(shallowest + 2) + "}([A-Za-z]+):");
+    bool under = false;
+    for (const std::string& l : block) {
+        const size_t indent = l.find_first_not_of(' ');
+        if (indent == shallowest) under = l.substr(indent) == "properties:";
+        else if (indent < shallowest) under = false;
+        std::smatch m;
+        if (under && std::regex_search(l, m, key)) out.insert(m[1].str());
+    }
+    return out;
+}
+
+template <class T>
+std::set<std::string> fieldsOf() {
+    std::set<std::string> out;
+    for (std::string_view f : T::kFields) EXPECT_TRUE(out.insert(std::string(f)).second) << f << " twice";
+    return out;
+}
+
+TEST(Contract, JobAndBatchTypesHaveTheSpecsFields) {
+    EXPECT_EQ(fieldsOf<JobCreate>(), specProperties("JobCreate"));
+    EXPECT_EQ(fieldsOf<BatchCreate>(), specProperties("BatchCreate"));
+    EXPECT_EQ(fieldsOf<FrameSpec>(), specProperties("FrameSpec"));
+    EXPECT_EQ(fieldsOf<FrameSpec::Animation>(), specProperties("FrameAnimation"));
+    EXPECT_EQ(fieldsOf<Job>(), specProperties("Job"));
+    EXPECT_EQ(fieldsOf<JobLinks>(), specProperties("JobLinks"));
+    EXPECT_EQ(fieldsOf<Batch>(), specProperties("Batch"));
+    EXPECT_EQ(fieldsOf<BatchLinks>(), specProperties("BatchLinks"));
+    EXPECT_EQ(fieldsOf<BatchResults>(), specProperties("BatchResults"));
+    EXPECT_EQ(fieldsOf<BatchResultFrame>(), specProperties("BatchResultFrame"));
+    // The reader itself: a schema's nested object is not its own property.
+    EXPECT_EQ(specProperties("JobLinks").count("self"), 1u);
+    EXPECT_EQ(specProperties("Job").count("self"), 0u);
+    EXPECT_EQ(specProperties("InteractiveCamera"), (std::set<std::string>{"version", "cameraTransform", "yfov", "picks"}));
 }
 
 TEST(Contract, ErrorCodesAreTheSpecsEnum) {
