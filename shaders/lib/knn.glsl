@@ -10,6 +10,13 @@
 //     visited per query. Then `truncated` is set and the result is approximate
 //     (the photons already found are kept). This bounds the work of every query,
 //     even when one cell holds all photons or the grid is empty and huge.
+// The gather does not spend its budget on one crowded cell: a cell holding more than
+// an eighth of what the budget has left (KNN_GATHER_CELL_SHARE) is read at a stride m,
+// from a random offset in [0, m), and each photon read counts m times, in the flux and
+// in the count. Every photon is read with probability 1/m, so the sum stays unbiased
+// (more noise, only where a cell is that crowded: a focus seen by a pixel whose SPPM
+// radius was set elsewhere, through glass). The offset hashes photonGatherSeed, which
+// the caller sets per query and pass, with the cell.
 // Inside a shell, cells whose box is farther than the current bound are skipped, so
 // the walk only touches cells that overlap the search sphere.
 //
@@ -48,6 +55,10 @@
 #ifndef KNN_MAX_CELLS
 #define KNN_MAX_CELLS KNN_DEFAULT_MAX_CELLS
 #endif
+// A gather reads a cell whole while it holds at most 1/KNN_GATHER_CELL_SHARE of the
+// photons its budget has left (and at least KNN_GATHER_LEAST_READ); beyond, at a stride.
+#define KNN_GATHER_CELL_SHARE 8u
+#define KNN_GATHER_LEAST_READ 64u
 // Safety margin, in cells, on cell-box distances, so that a photon that float
 // rounding filed into a neighbouring cell is never culled.
 #define KNN_CELL_SLACK 1e-3
@@ -57,6 +68,7 @@ float knnDist2[KNN_MAX_K];
 // With PHOTON_FLUX_WEIGHT defined (render/estimate.comp with HAS_MICROFACET), each
 // photon's flux is multiplied by photonFluxWeight(direction) — a glossy query's BRDF —
 // in the gather and in knnRadianceOfFound.
+uint photonGatherSeed = 0u;  // gather: per query and pass (subsampled cells' offsets)
 vec3 photonGatherFlux;      // gather: sum of Φ_p
 vec3 photonGatherConeFlux;  // gather: sum of Φ_p max(1 - d_p / coneRadius, 0)
 
@@ -187,31 +199,49 @@ bool walkWithin(ShellWalk w, float d2) {
     return (!w.gatherAll && w.count == w.k) ? d2 < knnDist2[0] : d2 <= w.maxR2;
 }
 
+// An integer hash (the "lowbias32" finaliser): the offset of a subsampled cell.
+uint knnHash(uint x) {
+    x ^= x >> 16; x *= 0x7feb352du;
+    x ^= x >> 15; x *= 0x846ca68bu;
+    return x ^ (x >> 16);
+}
+
 // Reads the photons of one cell; false once a budget is spent (truncated).
 bool walkVisitCell(inout ShellWalk w, uint key) {
     uint begin = cellStartOf(key);
     uint count = cellCountOf(key);
     if (count == 0u) return true;
-    uint take = min(count, uint(KNN_MAX_EXAMINED) - w.examined);
+    uint left = uint(KNN_MAX_EXAMINED) - w.examined;
+    uint stride = 1u, offset = 0u;
+    if (w.gatherAll) {
+        uint room = max(left / KNN_GATHER_CELL_SHARE, KNN_GATHER_LEAST_READ);
+        if (count > room) {
+            stride = (count + room - 1u) / room;
+            offset = knnHash(photonGatherSeed ^ (key * 0x9e3779b9u)) % stride;
+        }
+    }
+    uint reads = (count - offset + stride - 1u) / stride;
+    uint take = min(reads, left);
     w.examined += take;
-    for (uint i = begin; i < begin + take; ++i) {
+    for (uint j = 0u; j < take; ++j) {
+        uint i = begin + offset + j * stride;
         float d2 = photonDistance2(gridPhotonPosition(i), w.x);
         if (!walkWithin(w, d2)) continue;
         vec4 direction = gridPhotonDirection(i);
         if (!photonAccepted(direction, w.n, w.flagMask, w.flagValue)) continue;
         if (w.gatherAll) {
-            vec3 flux = gridPhotonPower(i);
+            vec3 flux = gridPhotonPower(i) * float(stride);
 #ifdef PHOTON_FLUX_WEIGHT
             flux *= photonFluxWeight(direction.xyz);
 #endif
             photonGatherFlux += flux;
             photonGatherConeFlux += flux * max(1.0 - sqrt(d2) / w.coneRadius, 0.0);
-            w.count++;
+            w.count += stride;
         } else {
             knnPush(w.count, w.k, i, d2);
         }
     }
-    if (take < count) w.truncated = true;
+    if (take < reads) w.truncated = true;
     return !w.truncated;
 }
 

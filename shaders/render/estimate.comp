@@ -136,6 +136,7 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     }
     // The cap follows PPPM's schedule, so a capped pixel's radius still shrinks to 0.
     R = min(R, radiusCap);
+    photonGatherSeed = knnHash(jobSeed() ^ knnHash(passIndex() ^ knnHash(q.meta.z ^ (u_sppmBase << 1))));
     PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, R, 0u, 0u);
     truncated = truncated || g.truncated;
     vec3 L = radianceOfGather(vec3(1.0), g, R, false);
@@ -193,6 +194,7 @@ void main() {
         L = knnRadianceOfFound(vec3(1.0), count, u_k, radius2, cone);
     } else {
         float radius = min(u_radius, q.position.w);
+        photonGatherSeed = knnHash(jobSeed() ^ knnHash(passIndex() ^ knnHash(i ^ (u_mapBit << 28))));
         PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, radius, 0u, 0u);
         truncated = g.truncated;
         L = radianceOfGather(vec3(1.0), g, radius, cone);

@@ -64,7 +64,11 @@ TEST(KnnRadiusGpu, EmptyMapsAndQueriesOutsideFindNothing) {
     EXPECT_EQ(r[3].count, 0u);
 }
 
-TEST(KnnRadiusGpu, DenseCellTruncatesWithinTheBudget) {
+// One cell holding 100 000 photons, each query's disc thousands: the gather reads the
+// cell at a stride (lib/knn.glsl, KNN_GATHER_CELL_SHARE) and weighs each photon read by
+// it, within the budget and never truncated, and the counts and fluxes it reports are
+// the brute force's within sampling noise (about 1/sqrt(reads) = 3 %).
+TEST(KnnRadiusGpu, CrowdedCellIsReadAtAStrideWithinTheBudget) {
     const auto photons = uniformPhotons(100000, glm::vec3(0.3f), glm::vec3(0.45f), 50);
     gpu::GpuPhotonGrid g{};
     g.origin = glm::vec4(0, 0, 0, 0.25f);
@@ -72,10 +76,31 @@ TEST(KnnRadiusGpu, DenseCellTruncatesWithinTheBudget) {
     KnnPhotonMap map(photons, g);
     const auto queries = uniformQueries(16, glm::vec3(0.3f), glm::vec3(0.45f), 0.1f, 51);
     const auto r = runRadiusQueries(map, queries, {});
-    for (const auto& q : r) {
-        EXPECT_TRUE(q.truncated);
-        EXPECT_LE(q.count, 16384u);  // KNN_MAX_EXAMINED
+    double countRatio = 0, fluxRatio = 0;
+    for (size_t q = 0; q < r.size(); ++q) {
+        EXPECT_FALSE(r[q].truncated) << "query " << q;
+        const auto found = radiusBruteForce(map.photons(), glm::vec3(queries[q].position), queries[q].position.w, {});
+        ASSERT_GT(found.size(), 16384u) << "the disc alone holds more than the budget";
+        double flux = 0;
+        for (uint32_t i : found) flux += map.photons()[i].power.x;
+        EXPECT_NEAR(r[q].count / double(found.size()), 1.0, 0.15) << "query " << q;
+        EXPECT_NEAR(r[q].flux.x / flux, 1.0, 0.15) << "query " << q;
+        countRatio += r[q].count / double(found.size()) / r.size();
+        fluxRatio += r[q].flux.x / flux / r.size();
     }
+    EXPECT_NEAR(countRatio, 1.0, 0.04);
+    EXPECT_NEAR(fluxRatio, 1.0, 0.04);
+}
+
+// Below the share nothing is subsampled: a cell of 2 000 photons is read whole and the
+// gather equals the brute force exactly (the tests above hold such cells too).
+TEST(KnnRadiusGpu, CellsWithinTheShareAreReadWhole) {
+    const auto photons = uniformPhotons(2000, glm::vec3(0.3f), glm::vec3(0.45f), 52);
+    gpu::GpuPhotonGrid g{};
+    g.origin = glm::vec4(0, 0, 0, 0.25f);
+    g.dims = glm::uvec4(4, 4, 4, 64);
+    KnnPhotonMap map(photons, g);
+    expectRadiusMatches(map, uniformQueries(16, glm::vec3(0.3f), glm::vec3(0.45f), 0.1f, 53), {});
 }
 
 }  // namespace pf::test
