@@ -39,6 +39,12 @@ public:
     }
 };
 
+// The process's steady clock, for what has no clock of its own to be given (a default).
+inline const Clock& steadyClock() {
+    static const SteadyClock clock;
+    return clock;
+}
+
 // The wall clock's reading at construction, carried on by a steady clock: Unix
 // milliseconds (stored in SQLite, readable after a restart) that never jump when the
 // system clock is set back or forward while the process runs, so that a jump neither

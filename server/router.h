@@ -63,7 +63,7 @@ struct Context {
     std::condition_variable queueChanged;
     void notifyQueue() { queueChanged.notify_all(); }
 
-    LeaseRateLimit previewRate{api::ErrorCode::kTooManyPreviews, "previews"};
+    LeaseRateLimit previewRate{clock, api::ErrorCode::kTooManyPreviews, "previews"};
 
     std::atomic<uint64_t> requests{0}, uploadBytes{0};
     std::atomic<uint64_t> unwritableAnswers{0};  // 507s: the data directory refused a write

@@ -9,6 +9,7 @@
 #include <httplib.h>
 
 #include "api/paths.h"
+#include "common/backoff.h"
 
 namespace pf::api {
 namespace {
@@ -176,11 +177,11 @@ Reply ServerClient::create(const std::string& collection, const nlohmann::json& 
 }
 
 Reply ServerClient::follow(const std::string& path, const std::function<void(const SseEvent&)>& onEvent,
-                           int maxFailures) {
+                           const Clock& clock, int maxFailures) {
     std::string lastId;
     Reply last;
-    int failures = 0;
-    while (failures < maxFailures) {
+    Backoff backoff(clock, {250, 5000, 1.0, 250});
+    while (backoff.waits() < maxFailures) {
         std::string buffer;
         httplib::Headers headers;
         if (!lastId.empty()) headers.emplace("Last-Event-ID", lastId);
@@ -205,8 +206,7 @@ Reply ServerClient::follow(const std::string& path, const std::function<void(con
         });
         last = toReply(r);
         if (last.status == 200 || (last.status >= 400 && last.status < 500)) return last;
-        ++failures;
-        std::this_thread::sleep_for(std::chrono::milliseconds(std::min(250 * failures, 5000)));
+        backoff.wait();
     }
     return last;
 }

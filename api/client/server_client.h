@@ -23,6 +23,7 @@
 
 #include "api/error_code.h"
 #include "api/worker_protocol.h"
+#include "common/clock.h"
 
 namespace httplib {
 class Client;
@@ -128,8 +129,10 @@ public:
     // Follows one event stream to its end, reconnecting with Last-Event-ID when the
     // connection drops; onEvent sees every event once. Returns when the server ends
     // the stream (the job or batch is finished) with its final reply; after
-    // maxFailures dropped connections in a row, or a 4xx, that reply.
-    Reply follow(const std::string& path, const std::function<void(const SseEvent&)>& onEvent, int maxFailures = 30);
+    // maxFailures dropped connections in a row, or a 4xx, that reply. Reconnects wait
+    // 250 ms more each time, up to 5 s (common/backoff.h), on clock.
+    Reply follow(const std::string& path, const std::function<void(const SseEvent&)>& onEvent,
+                 const Clock& clock = steadyClock(), int maxFailures = 30);
 
 private:
     // Read and write deadlines for the next request: callSeconds plus extraSeconds.

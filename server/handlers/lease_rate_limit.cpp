@@ -1,14 +1,11 @@
 #include "handlers/lease_rate_limit.h"
 
-#include <chrono>
-
 #include "handlers/api_error.h"
 
 namespace pf::server {
 
 void LeaseRateLimit::admit(const std::string& leaseId, int64_t intervalMs, httplib::Response& res) {
-    using namespace std::chrono;
-    const int64_t now = duration_cast<milliseconds>(steady_clock::now().time_since_epoch()).count();
+    const int64_t now = m_clock.nowMs();
     std::lock_guard lock(m_mutex);
     auto it = m_lastMs.find(leaseId);
     if (it != m_lastMs.end() && now - it->second < intervalMs) {

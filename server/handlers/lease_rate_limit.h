@@ -12,23 +12,26 @@
 #include <httplib.h>
 
 #include "api/error_code.h"
+#include "common/clock.h"
 
 namespace pf::server {
 
 class LeaseRateLimit {
 public:
     // code and what name the refusal: (kTooManyTiles, "tile uploads").
-    LeaseRateLimit(api::ErrorCode code, const char* what) : m_code(code), m_what(what) {}
+    // clock: the server's (tests move a ManualClock past the interval).
+    LeaseRateLimit(const Clock& clock, api::ErrorCode code, const char* what) : m_clock(clock), m_code(code), m_what(what) {}
 
     // Admits the upload, or throws ApiError 429 (Retry-After set on res).
     void admit(const std::string& leaseId, int64_t intervalMs, httplib::Response& res);
     void forget(const std::string& leaseId);
 
 private:
+    const Clock& m_clock;
     api::ErrorCode m_code;
     const char* m_what;
     std::mutex m_mutex;
-    std::map<std::string, int64_t> m_lastMs;  // per lease, steady clock
+    std::map<std::string, int64_t> m_lastMs;  // per lease, on m_clock
 };
 
 }  // namespace pf::server

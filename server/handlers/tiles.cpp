@@ -21,9 +21,9 @@ namespace {
 
 // The tile state of one server: the store and the per-lease rate limit.
 struct Tiles {
-    explicit Tiles(const FileStore& files) : store(files) {}
+    Tiles(const FileStore& files, const Clock& clock) : store(files), rate(clock, api::ErrorCode::kTooManyTiles, "tile uploads") {}
     TileStore store;
-    LeaseRateLimit rate{api::ErrorCode::kTooManyTiles, "tile uploads"};
+    LeaseRateLimit rate;
 };
 
 // The job's image size and pass limit, from its settings.
@@ -92,7 +92,7 @@ void getTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib::
 
 void registerTileRoutes(Router& router) {
     Context& ctx = router.context();
-    auto tiles = std::make_shared<Tiles>(ctx.files);
+    auto tiles = std::make_shared<Tiles>(ctx.files, ctx.clock);
     router.add("POST", "/api/v1/leases/{id}/tiles", Scope::kWorker,
                [&ctx, tiles](const auto& req, auto& res) { postTiles(ctx, *tiles, req, res); });
     router.add("GET", "/api/v1/jobs/{id}/tiles", Scope::kClient,

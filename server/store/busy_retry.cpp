@@ -2,9 +2,7 @@
 
 #include <sqlite3.h>
 
-#include <algorithm>
-#include <chrono>
-#include <thread>
+#include "common/backoff.h"
 
 namespace pf::server {
 
@@ -14,23 +12,20 @@ bool BusyRetry::isBusy(int code) {
 }
 
 int BusyRetry::run(const std::function<int()>& attempt) {
-    using namespace std::chrono;
-    const auto start = steady_clock::now();
-    int delayMs = 5;
+    const int64_t start = m_clock.nowMs();
+    Backoff backoff(m_clock, {5, 250});
     while (true) {
         const int rc = attempt();
         if (!isBusy(rc)) return rc;
-        const auto waited = duration_cast<milliseconds>(steady_clock::now() - start).count();
+        const int64_t waited = m_clock.nowMs() - start;
         if (waited >= m_policy.maxWaitMs) {
             ++m_exhausted;
             return rc;
         }
-        const int sleepMs = int(std::min<int64_t>(delayMs, m_policy.maxWaitMs - waited));
-        const auto before = steady_clock::now();
-        std::this_thread::sleep_for(milliseconds(sleepMs));
-        m_waitedUs += uint64_t(duration_cast<microseconds>(steady_clock::now() - before).count());
+        const int64_t before = m_clock.nowMs();
+        backoff.wait(m_policy.maxWaitMs - waited);
+        m_waitedUs += uint64_t(std::max<int64_t>(0, m_clock.nowMs() - before) * 1000);
         ++m_retries;
-        delayMs = std::min(delayMs * 2, 250);
     }
 }
 

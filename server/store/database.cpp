@@ -205,7 +205,7 @@ std::string Statement::text(int c) const {
     return p ? std::string(p, size_t(sqlite3_column_bytes(m_stmt, c))) : std::string();
 }
 
-Database::Database(const std::filesystem::path& file, BusyRetry::Policy busy) : m_busy(busy) {
+Database::Database(const std::filesystem::path& file, BusyRetry::Policy busy, const Clock& clock) : m_busy(busy, clock) {
     const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX;
     if (sqlite3_open_v2(file.c_str(), &m_db, flags, nullptr) != SQLITE_OK) {
         std::string why = m_db ? sqlite3_errmsg(m_db) : "out of memory";

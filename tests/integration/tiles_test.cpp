@@ -181,7 +181,7 @@ std::string tileSet(std::vector<std::pair<uint32_t, uint32_t>> tiles, uint16_t v
 
 TEST(Tiles, UploadsAreCheckedStrictlyRateLimitedAndGoWithTheJob) {
     auto dir = test::scratchDir("tiles_api");
-    SystemClock clock;
+    ManualClock clock;  // the rate limit's interval passes by hand, not by sleeping
     Server server(config(dir, 400), clock);
     server.start();
     auto c = test::client(server.url(), kClientToken, 60);
@@ -235,7 +235,7 @@ TEST(Tiles, UploadsAreCheckedStrictlyRateLimitedAndGoWithTheJob) {
     EXPECT_EQ(getU32(first->body, 24), 1u);
     EXPECT_EQ(first->body.substr(api::kTileHeaderBytes), good.substr(api::kTileHeaderBytes))
         << "the records come back as sent";
-    std::this_thread::sleep_for(450ms);
+    clock.advanceMs(450);
     ASSERT_EQ(post(tileSet({{1, 1}, {2, 1}}, 0x4000, 2)), 204);
     auto newer = get("?since=1");
     EXPECT_EQ(getU32(newer->body, 16), 2u) << "pass";
@@ -259,7 +259,7 @@ TEST(Tiles, UploadsAreCheckedStrictlyRateLimitedAndGoWithTheJob) {
 
     // A lease that moved on is refused; the tiles go with the job.
     ASSERT_EQ(c->Post(("/api/v1/jobs/" + job + "/cancel").c_str(), "", "application/json")->status, 200);
-    std::this_thread::sleep_for(450ms);
+    clock.advanceMs(450);
     EXPECT_EQ(post(good), 409);
     const auto folder = dir / "data" / "jobs" / job / "tiles";
     EXPECT_TRUE(std::filesystem::exists(folder / "2_1.tile"));

@@ -1,9 +1,9 @@
 #include "service/tile_sender.h"
 
 #include <algorithm>
-#include <thread>
 
 #include "api/tile_set.h"
+#include "common/backoff.h"
 #include "common/log.h"
 #include "render/renderer.h"
 
@@ -25,11 +25,12 @@ constexpr int kNothingToSend = -1;
 
 }  // namespace
 
-TileSender::TileSender(uint32_t width, uint32_t height, const TileOptions& options)
+TileSender::TileSender(uint32_t width, uint32_t height, const TileOptions& options, const Clock& clock)
     : m_options(options),
+      m_clock(clock),
       m_packer(width, height, options.tileSize),
       m_mustSend(m_packer.tileCount(), 1),
-      m_next(std::chrono::steady_clock::now()) {}
+      m_nextMs(clock.nowMs()) {}
 
 int TileSender::send(Renderer& renderer, api::WorkerApi& client, const std::string& leaseId, int pass, bool final,
                      double* retryAfterSeconds) {
@@ -52,21 +53,21 @@ int TileSender::send(Renderer& renderer, api::WorkerApi& client, const std::stri
 
 int TileSender::afterPass(Renderer& renderer, api::WorkerApi& client, const std::string& leaseId, int pass,
                           bool final) {
-    using namespace std::chrono;
-    if (!final && steady_clock::now() < m_next) return 0;
+    if (!final && m_clock.nowMs() < m_nextMs) return 0;
     double wait = m_options.everySeconds;
     int status = send(renderer, client, leaseId, pass, final, &wait);
     // The last tiles must arrive: wait out the rate limit, and the server being away
-    // (no answer, 5xx) with backoff, as the result upload does.
-    double backoff = 0.25;
+    // (no answer, 5xx) with the back-off doubling from 250 ms to 5 s, as the result
+    // upload does; a 429 waits what it asks for (at most 5 s).
+    Backoff backoff(m_clock, {250, 5000});
     for (int attempt = 0; final && (status == 429 || status == 0 || status >= 500) && attempt < 12; ++attempt) {
-        if (status != 429) wait = backoff;
-        backoff = std::min(backoff * 2, 5.0);
-        std::this_thread::sleep_for(milliseconds(int64_t(std::min(wait, 5.0) * 1000) + 10));
+        if (status != 429) wait = double(backoff.nextMs()) / 1000.0;
+        backoff.grow();
+        m_clock.sleepMs(int64_t(std::min(wait, 5.0) * 1000) + 10);
         status = send(renderer, client, leaseId, pass, final, &wait);
     }
     if (status == 429) wait = std::max(wait, m_options.everySeconds);
-    m_next = steady_clock::now() + milliseconds(int64_t(wait * 1000));
+    m_nextMs = m_clock.nowMs() + int64_t(wait * 1000);
     return status == kNothingToSend ? 0 : status;
 }
 

@@ -7,12 +7,12 @@
 // newest state of those tiles, never a backlog.
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "api/client/server_client.h"
+#include "common/clock.h"
 #include "render/tile_packer.h"
 
 namespace pf {
@@ -29,7 +29,8 @@ struct TileOptions {
 
 class TileSender {
 public:
-    TileSender(uint32_t width, uint32_t height, const TileOptions& options);
+    // clock: the preview interval and the waits for the last tiles (common/backoff.h).
+    TileSender(uint32_t width, uint32_t height, const TileOptions& options, const Clock& clock);
 
     // Sends the changed tiles when due (or, with final, every tile not yet delivered
     // as it is now, retried through 429s and the server being away). Returns the HTTP
@@ -43,9 +44,10 @@ private:
              double* retryAfterSeconds);
 
     TileOptions m_options;
+    const Clock& m_clock;
     TilePacker m_packer;
     std::vector<uint8_t> m_mustSend;  // 1: never delivered, or taken but not delivered
-    std::chrono::steady_clock::time_point m_next;
+    int64_t m_nextMs;  // the next pass that may send, on m_clock
     uint64_t m_tilesSent = 0;
 };
 

@@ -85,7 +85,8 @@ void RenderLease::run(const api::Lease& lease, LeaseKeeper& keeper) {
     }
 
     TileSender tiles(uint32_t(settings.width), uint32_t(settings.height),
-                     {uint32_t(m_options.tileSize), float(m_options.tileThreshold), m_options.previewEverySeconds});
+                     {uint32_t(m_options.tileSize), float(m_options.tileThreshold), m_options.previewEverySeconds},
+                     m_clock);
     const int64_t start = m_clock.nowMs();
     int64_t lastCheckpoint = start, nextPreview = start;
     std::optional<double> estimate;

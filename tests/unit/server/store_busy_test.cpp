@@ -10,6 +10,7 @@
 
 #include "job_state_machine.h"
 #include "store/catalog.h"
+#include "store/busy_retry.h"
 #include "store/database.h"
 #include "support/sqlite_lock_holder.h"
 #include "support/test_paths.h"
@@ -44,6 +45,28 @@ struct Store {
 };
 
 double secondsSince(steady_clock::time_point t) { return duration<double>(steady_clock::now() - t).count(); }
+
+// The back-off alone, on a manual clock: 5 ms doubling, the last wait cut to the bound,
+// then busy; a busy answer that clears is run again until it does.
+TEST(BusyStore, TheBackOffRunsOnTheClockItIsGivenAndStopsAtTheBound) {
+    ManualClock clock(0);
+    BusyRetry retry({10, 300}, clock);
+    std::vector<int64_t> at;
+    EXPECT_EQ(retry.run([&] {
+        at.push_back(clock.nowMs());
+        return SQLITE_BUSY;
+    }), SQLITE_BUSY);
+    EXPECT_EQ(at, (std::vector<int64_t>{0, 5, 15, 35, 75, 155, 300}));
+    EXPECT_EQ(retry.stats().retries, 6u);
+    EXPECT_EQ(retry.stats().exhausted, 1u);
+    EXPECT_DOUBLE_EQ(retry.stats().waitedSeconds, 0.3);
+
+    int left = 2;
+    EXPECT_EQ(retry.run([&] { return left-- > 0 ? SQLITE_LOCKED : SQLITE_DONE; }), SQLITE_DONE);
+    EXPECT_EQ(retry.stats().retries, 8u);
+    EXPECT_EQ(retry.stats().exhausted, 1u);
+    EXPECT_EQ(clock.nowMs(), 315) << "5 and 10 ms more";
+}
 
 TEST(BusyStore, ALockHeldBrieflyDelaysALeaseAndAHeartbeatButEachHappensOnce) {
     Store st("busy_brief", 5000);
