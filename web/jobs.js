@@ -1,6 +1,7 @@
 // The job list: state, progress, worker, time, and per job: watch, cancel, re-run with
 // changed settings, download EXR and PNG, copy the equivalent curl command.
 import { api, curlCommand, describeError } from './api.js';
+import { Job, JobCreate, JobLinks } from './contract.js';
 import { formatSeconds } from './watch.js';
 
 const TERMINAL = new Set(['done', 'failed', 'cancelled']);
@@ -26,12 +27,12 @@ export class JobList {
     } catch (e) {
       this.onError(`Job list: ${describeError(e)}`);
     }
-    const active = this.jobs.some((j) => !TERMINAL.has(j.state));
+    const active = this.jobs.some((j) => !TERMINAL.has(j[Job.state]));
     this.timer = setTimeout(() => this.refresh(), active ? 1500 : 8000);
   }
 
   update(job) {
-    const i = this.jobs.findIndex((j) => j.id === job.id);
+    const i = this.jobs.findIndex((j) => j[Job.id] === job[Job.id]);
     if (i >= 0) this.jobs[i] = job;
     else this.jobs.unshift(job);
     this.render();
@@ -58,8 +59,8 @@ export class JobList {
 
   row(j) {
     const tr = document.createElement('tr');
-    tr.dataset.id = j.id;
-    tr.dataset.state = j.state;
+    tr.dataset.id = j[Job.id];
+    tr.dataset.state = j[Job.state];
     const cell = (text, cls) => {
       const td = document.createElement('td');
       td.textContent = text;
@@ -67,35 +68,35 @@ export class JobList {
       tr.append(td);
       return td;
     };
-    const name = cell(j.name || j.id);
-    name.title = j.id;
-    const s = j.settings || {};
+    const name = cell(j[Job.name] || j[Job.id]);
+    name.title = j[Job.id];
+    const s = j[Job.settings] || {};
     const small = document.createElement('small');
     small.textContent = ` ${s.width}×${s.height}`;
     name.append(small);
-    cell(j.state, `state state-${j.state}`).dataset.field = 'state';
+    cell(j[Job.state], `state state-${j[Job.state]}`).dataset.field = 'state';
     const prog = cell('');
     const bar = document.createElement('progress');
-    bar.max = Math.max(j.passesTotal || 1, 1);
-    bar.value = j.passes || 0;
-    bar.setAttribute('aria-label', `${j.id} progress`);
-    prog.append(bar, ` ${j.passes}/${j.passesTotal}`);
-    cell(j.worker || '–');
-    cell(formatSeconds(j.elapsedSeconds));
+    bar.max = Math.max(j[Job.passesTotal] || 1, 1);
+    bar.value = j[Job.passes] || 0;
+    bar.setAttribute('aria-label', `${j[Job.id]} progress`);
+    prog.append(bar, ` ${j[Job.passes]}/${j[Job.passesTotal]}`);
+    cell(j[Job.worker] || '–');
+    cell(formatSeconds(j[Job.elapsedSeconds]));
     const actions = cell('', 'actions');
     const button = (action, label, aria) => {
       const b = document.createElement('button');
       b.type = 'button';
       b.dataset.action = action;
-      b.dataset.id = j.id;
+      b.dataset.id = j[Job.id];
       b.textContent = label;
-      b.setAttribute('aria-label', `${aria} ${j.name || j.id}`);
+      b.setAttribute('aria-label', `${aria} ${j[Job.name] || j[Job.id]}`);
       actions.append(b);
     };
     button('watch', 'Watch', 'Watch');
-    if (!TERMINAL.has(j.state)) button('cancel', 'Cancel', 'Cancel');
+    if (!TERMINAL.has(j[Job.state])) button('cancel', 'Cancel', 'Cancel');
     button('rerun', 'Re-run…', 'Re-run with changed settings');
-    if (j.links && j.links.resultExr) {
+    if (j[Job.links] && j[Job.links][JobLinks.resultExr]) {
       button('exr', 'EXR', 'Download the EXR of');
       button('png', 'PNG', 'Download the PNG of');
     }
@@ -106,7 +107,7 @@ export class JobList {
   async click(e) {
     const b = e.target.closest('button[data-action]');
     if (!b) return;
-    const job = this.jobs.find((j) => j.id === b.dataset.id);
+    const job = this.jobs.find((j) => j[Job.id] === b.dataset.id);
     if (!job) return;
     try {
       switch (b.dataset.action) {
@@ -115,7 +116,7 @@ export class JobList {
           break;
         case 'cancel':
           b.disabled = true;
-          this.update(await api.cancel(job.id));
+          this.update(await api.cancel(job[Job.id]));
           break;
         case 'rerun':
           this.onRerun(job);
@@ -130,25 +131,25 @@ export class JobList {
       }
     } catch (err) {
       b.disabled = false;
-      this.onError(`${b.textContent} ${job.id}: ${describeError(err)}`);
+      this.onError(`${b.textContent} ${job[Job.id]}: ${describeError(err)}`);
     }
   }
 }
 
 // The request body that made the job (settings as stored, which include defaults).
 export function jobBody(job) {
-  const body = { scene: job.scene, settings: job.settings };
-  if (job.name) body.name = job.name;
-  if (job.priority) body.priority = job.priority;
+  const body = { [JobCreate.scene]: job[Job.scene], [JobCreate.settings]: job[Job.settings] };
+  if (job[Job.name]) body[JobCreate.name] = job[Job.name];
+  if (job[Job.priority]) body[JobCreate.priority] = job[Job.priority];
   return body;
 }
 
 async function download(job, kind) {
-  const blob = await api.file(job.id, `result.${kind}`);
+  const blob = await api.file(job[Job.id], `result.${kind}`);
   const url = URL.createObjectURL(blob);
   const a = document.createElement('a');
   a.href = url;
-  a.download = `${job.id}.${kind}`;
+  a.download = `${job[Job.id]}.${kind}`;
   document.body.append(a);
   a.click();
   a.remove();

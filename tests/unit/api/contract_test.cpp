@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -105,6 +106,32 @@ TEST(Contract, JobAndBatchTypesHaveTheSpecsFields) {
     EXPECT_EQ(specProperties("JobLinks").count("self"), 1u);
     EXPECT_EQ(specProperties("Job").count("self"), 0u);
     EXPECT_EQ(specProperties("InteractiveCamera"), (std::set<std::string>{"version", "cameraTransform", "yfov", "picks"}));
+}
+
+// The objects of web/contract.js, the browser client's one module of field names:
+// schema → the wire names it maps its keys to (each key its own name).
+std::map<std::string, std::set<std::string>> webNames() {
+    std::ifstream in(test::sourceDir() / "web" / "contract.js");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string js = text.str();
+    std::map<std::string, std::set<std::string>> out;
+    const std::regex object(R"(export const (\w+) = Object\.freeze\(\{([^}]*)\}\))"), entry(R"((\w+): '(\w+)')");
+    for (auto o = std::sregex_iterator(js.begin(), js.end(), object); o != std::sregex_iterator(); ++o) {
+        const std::string body = (*o)[2].str();
+        std::set<std::string>& names = out[(*o)[1].str()];
+        for (auto e = std::sregex_iterator(body.begin(), body.end(), entry); e != std::sregex_iterator(); ++e) {
+            EXPECT_EQ((*e)[1].str(), (*e)[2].str()) << (*o)[1].str() << ": a key is its wire name";
+            names.insert((*e)[2].str());
+        }
+    }
+    return out;
+}
+
+TEST(Contract, WebNamesAreTheSpecsFields) {
+    const auto names = webNames();
+    EXPECT_EQ(names.size(), 3u) << "JobCreate, Job, JobLinks";
+    for (const auto& [schema, fields] : names) EXPECT_EQ(fields, specProperties(schema)) << "web/contract.js: " << schema;
 }
 
 TEST(Contract, ErrorCodesAreTheSpecsEnum) {
