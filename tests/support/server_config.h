@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "server_config.h"
+#include "server/server_config.h"
 
 namespace pf::test {
 
