@@ -1326,6 +1326,11 @@ components:
           enum: [auto, all, "off"]
           default: auto
           description: "auto: directional lights (suns) learn, pass by pass, where their photons reach what the camera sees and emit most of them there (the image is the same, with less noise); all: point and spot lights too; off: every light emits uniformly"
+        cameraConnections:
+          type: string
+          enum: [auto, "off", only]
+          default: auto
+          description: "auto: caustic photons that land on a diffuse surface the camera sees are also connected to the camera (a light tracer's sharp caustics), weighted against the caustic map by multiple importance sampling; off: the caustic map alone; only: the connections alone where they reach (the map keeps caustics seen through mirrors and glass)"
         targetError:
           type: number
           minimum: 0

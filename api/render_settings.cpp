@@ -190,6 +190,7 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.boolean("coneFilter", s.coneFilter);
     r.string("causticMap", s.causticMap);
     r.string("emissionGuide", s.emissionGuide);
+    r.string("cameraConnections", s.cameraConnections);
     r.number("targetError", s.targetError);
     r.integer("photonBounces", s.photonBounces);
     r.integerOrAuto("causticPhotons", s.causticPhotons, kAutoPhotons);
@@ -219,7 +220,7 @@ nlohmann::json RenderSettings::toJson() const {
             {"photons", countOrAuto(photons)}, {"photonMap", photonMap}, {"estimator", estimator},
             {"k", k},                 {"radius", radius},     {"alpha", alpha},
             {"finalGather", finalGather}, {"coneFilter", coneFilter}, {"causticMap", causticMap},
-            {"emissionGuide", emissionGuide},
+            {"emissionGuide", emissionGuide}, {"cameraConnections", cameraConnections},
             {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell},
             {"causticPhotons", countOrAuto(causticPhotons)}, {"animation", animation},
             {"eyeSamplesPerMap", countOrAuto(eyeSamplesPerMap)}};
@@ -253,6 +254,7 @@ void RenderSettings::validate() const {
     limit("finalGather", finalGather, 0, 64);
     oneOf("causticMap", causticMap, {"auto", "on", "off"});
     oneOf("emissionGuide", emissionGuide, {"auto", "all", "off"});
+    oneOf("cameraConnections", cameraConnections, {"auto", "off", "only"});
     limit("targetError", targetError, 0.0, 1.0);
     limit("photonBounces", photonBounces, 1, 64);
     if (causticPhotons != kAutoPhotons) limit("causticPhotons", causticPhotons, 0, 1 << 26);

@@ -24,6 +24,7 @@
 // | coneFilter | boolean | false   | cone-filter the density estimate          |              |
 // | causticMap | string  | "auto"  | auto | on | off: separate caustic map     |              |
 // | emissionGuide | string | "auto" | auto: directional lights emit where the eye reads the maps (photons/emission_guide.h); all: point and spot lights too; off: uniformly | |
+// | cameraConnections | string | "auto" | auto: caustic photons on diffuse surfaces also connect to the camera, weighted against the caustic map (lib/camera_connection.glsl); off: the map alone; only: the connections alone where they reach | |
 // | targetError| number  | 0       | stop at this estimated relMSE; 0: never   | 0 .. 1       |
 // | photonBounces | integer | 16   | bounces a photon may take                 | 1 .. 64      |
 // | causticPhotons | integer or "auto" | "auto" | photons aimed at mirrors/glass a pass; 0: none; auto: half of photons, 100000 at least | 0 .. 2^26 |
@@ -73,6 +74,7 @@ struct RenderSettings {
     bool coneFilter = false;
     std::string causticMap = "auto";
     std::string emissionGuide = "auto";
+    std::string cameraConnections = "auto";
     double targetError = 0.0;
     int photonBounces = 16;
     int causticPhotons = kAutoPhotons;

@@ -13,6 +13,7 @@
 // | --photons N|auto  | 20000 / 5000                             | photons emitted per pass ("auto": the engine's default, render/photon_budget.h) |
 // | --caustic-photons N|auto | 100000 (the tables' count; "auto": half of --photons) | photons aimed at mirrors/glass a pass (scenes with them) |
 // | --emission-guide auto|all|off | auto                          | RenderSettings::emissionGuide (photons/emission_guide.h) |
+// | --camera-connections auto|off|only | auto                     | RenderSettings::cameraConnections (lib/camera_connection.glsl) |
 // | --seed N          | 1                                        | render seed (references use 1000+)|
 // | --out DIR         | bench/results / bench/results-quick      | CSVs, final images, references   |
 // | --reference-dir D | bench/references                         | <scene>.exr long renders         |
@@ -38,6 +39,7 @@ struct BenchConfig {
     int photons = 20000;            // RenderSettings::kAutoPhotons: "auto"
     int causticPhotons = 100000;    // RenderSettings::kAutoPhotons: "auto"
     std::string emissionGuide = "auto";
+    std::string cameraConnections = "auto";
     uint32_t seed = 1;
     std::filesystem::path outDir, referenceDir, sceneDir;
 };

@@ -107,6 +107,7 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
     settings.photons = c.photons;
     settings.causticPhotons = c.causticPhotons;
     settings.emissionGuide = c.emissionGuide;
+    settings.cameraConnections = c.cameraConnections;
     settings.photonMap = spec.builder;
     settings.estimator = spec.estimator;
     // llvmpipe compiles a program's machine code at its first dispatch, not at link

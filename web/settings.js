@@ -10,7 +10,7 @@ const LABELS = {
   targetError: 'Target error', photons: 'Photons per pass', k: 'k (photons per estimate)', photonMap: 'Photon grid builder',
   estimator: 'Estimator', maxDepth: 'Max depth', exposure: 'PNG exposure (stops)', toneCurve: 'PNG tone curve',
   seed: 'Seed', radius: 'Radius', alpha: 'Alpha', finalGather: 'Final-gather rays', coneFilter: 'Cone filter',
-  causticMap: 'Caustic map', emissionGuide: 'Emission guide', photonBounces: 'Photon bounces', gridCell: 'Grid cell',
+  causticMap: 'Caustic map', emissionGuide: 'Emission guide', cameraConnections: 'Camera connections', photonBounces: 'Photon bounces', gridCell: 'Grid cell',
   eyeSamplesPerMap: 'Eye samples per photon map',
 };
 

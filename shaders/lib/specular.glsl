@@ -79,6 +79,16 @@ vec3 volumeTransmittance(Surface s, GpuMaterial m, float t) {
 
 // Whether the material has a non-delta part, where photons are stored (whatever lobe
 // the photon then takes, so that the stored density is the whole incident flux).
+// Nothing but the Lambertian base: no mirror, glass, rough or layered lobe. Only such a
+// hit's photons connect to the camera, and only such an eye hit shares its caustic with
+// those connections (lib/camera_connection.glsl), so both sides ask the same question.
+bool materialLambertian(GpuMaterial m) {
+#if HAS_MICROFACET
+    if (materialRough(m)) return false;
+#endif
+    return m.lobes.x == 0.0 && m.lobes.y == 0.0 && m.layer.w == 0.0;
+}
+
 bool materialHasNonDelta(GpuMaterial m) {
 #if HAS_MICROFACET
     if (materialRough(m)) return (1.0 - m.lobes.x) * m.lobes.y < 1.0;

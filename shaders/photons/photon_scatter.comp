@@ -9,7 +9,9 @@
 // pass makes them the next bounce's queue.
 //   in:  RAYS_IN, HITS, scene buffers, FrameBlock
 //   out: CAUSTIC_PHOTONS / GLOBAL_PHOTONS + PHOTON_COUNTERS (counts and the bounds of
-//        the stored photons), RAYS_OUT + queue.nextRayCount
+//        the stored photons), RAYS_OUT + queue.nextRayCount, and with
+//        u_lightVertices != 0 LIGHT_VERTICES: each caustic photon stored on a
+//        Lambertian surface, for its connection to the camera (camera_connect.comp)
 // At a glossy (GGX) hit it continues by sampling the BRDF, with Russian roulette on
 // the sample's weight.
 // Variant defines: HAS_MIRROR, HAS_GLASS, HAS_TEXTURES, HAS_MICROFACET (as for the
@@ -32,6 +34,10 @@ layout(local_size_x = WORKGROUP_SIZE) in;
 layout(std430, binding = BINDING_PHOTON_COUNTERS) restrict coherent buffer Counters { GpuPhotonCounters counters; };
 layout(std430, binding = BINDING_CAUSTIC_PHOTONS) writeonly restrict buffer Caustic { GpuPhoton causticPhotons[]; };
 layout(std430, binding = BINDING_GLOBAL_PHOTONS) writeonly restrict buffer Global { GpuPhoton globalPhotons[]; };
+layout(std430, binding = BINDING_LIGHT_VERTICES) restrict buffer LightVertices {
+    GpuLightVertexCount lightVertexCount;
+    GpuLightVertex lightVertices[];
+};
 
 uniform uint u_causticCapacity;
 uniform uint u_globalCapacity;
@@ -44,6 +50,7 @@ uniform uint u_separateCaustic;
 // diffuse hit (the targeted pass itself).
 uniform uint u_storeMode;
 uniform uint u_maxBounces;
+uniform uint u_lightVertices;  // capacity of LIGHT_VERTICES; 0: no camera connections
 
 const uint PHOTON_STREAM = 0x10000u;
 const uint PATH_SPECULAR_ONLY = 1u;
@@ -89,6 +96,21 @@ uint storePhoton(GpuRay ray, vec3 position, vec3 side) {
     if (slot < u_globalCapacity) globalPhotons[slot] = p;
     else atomicAdd(counters.globalDropped, 1u);
     return STORED_GLOBAL;
+}
+
+// Keeps a caustic photon on a Lambertian surface for its connection to the camera.
+void recordLightVertex(GpuRay ray, Surface s, vec3 baseColor) {
+    uint slot = atomicAdd(lightVertexCount.count, 1u);
+    if (slot >= u_lightVertices) {
+        atomicAdd(lightVertexCount.dropped, 1u);
+        return;
+    }
+    GpuLightVertex v;
+    v.position = vec4(s.position, 0.0);
+    v.origin = vec4(offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale), 0.0);
+    v.normal = vec4(s.shadingNormal, 0.0);
+    v.value = vec4(ray.throughput.rgb * baseColor * (1.0 / PI), 0.0);
+    lightVertices[slot] = v;
 }
 
 // Float bits as a uint whose order is the floats' order (negatives flipped).
@@ -161,6 +183,8 @@ uint scatterPhoton(uint i, out vec3 position) {
     if (materialHasNonDelta(m)) {
         stored = storePhoton(ray, s.position, s.geometricNormal);
         position = s.position;
+        if (stored == STORED_CAUSTIC && u_lightVertices != 0u && materialLambertian(m))
+            recordLightVertex(ray, s, baseColor);
     }
     SpecularBounce bounce = scatterSpecular(s, m, d, baseColor, rng);
     if (bounce.specular) {

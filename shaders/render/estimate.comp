@@ -54,6 +54,7 @@ vec3 photonFluxWeight(vec3 photonDirection) {
 #define PHOTON_FLUX_WEIGHT
 #endif
 #include "lib/radiance_estimate.glsl"
+#include "lib/camera_connection.glsl"
 
 #ifndef HAS_VIEW_OCCUPANCY
 #define HAS_VIEW_OCCUPANCY 0
@@ -82,6 +83,11 @@ uniform float u_alpha;      // SPPM: fraction of new photons kept, N' = N + alph
 uniform uint u_radiusBase;  // SPPM: this map's first bin in SPPM_RADII
 uniform float u_radiusCap;  // SPPM: the largest radius a pixel gathers with (photon_maps.h); 0: none
 uniform uint u_markView;    // 1: this pass marks the view occupancy (HAS_VIEW_OCCUPANCY)
+// Camera connections (photons/camera_connect.comp) of the caustic map's light paths:
+// 0 none; 1 a first-hit (ESTIMATE_PRIMARY) caustic merge takes its balance-heuristic
+// weight against them, and none while the pixel seeds its radius; 2 they carry that
+// caustic alone and the merge is skipped (cameraConnections = only).
+uniform uint u_cameraConnections;
 
 // SPPM's seeding back-off (estimateSppm).
 #define SPPM_SEED_FREE_TRIES 2u
@@ -106,6 +112,11 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     float R = p.tau.w;
     truncated = false;
     float seedWeight = 1.0;
+    // Shared with the camera connections: the merge's weight, from the radius the
+    // connection pass read (this one before the update; 0 while seeding: the connection
+    // took the whole path).
+    bool shareable = u_cameraConnections == 1u && u_mapBit == ESTIMATE_CAUSTIC && (q.meta.y & ESTIMATE_PRIMARY) != 0u;
+    float shareWeight = shareable && !(R > 0.0) ? 0.0 : 1.0;
     float radiusCap = u_radiusCap > 0.0 ? u_radiusCap : 3.0e38;
     if (!(R > 0.0)) {
         // Seeding back-off: most pixels of a point-lit scene never see a caustic, and
@@ -136,6 +147,11 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     }
     // The cap follows PPPM's schedule, so a capped pixel's radius still shrinks to 0.
     R = min(R, radiusCap);
+    if (shareable && shareWeight > 0.0) {
+        float density = cameraView(q.position.xyz, q.normal.xyz).density;
+        R = min(R, sharedMergeRadius(density));
+        shareWeight = mergeWeight(R, density);
+    }
     photonGatherSeed = knnHash(jobSeed() ^ knnHash(passIndex() ^ knnHash(q.meta.z ^ (u_sppmBase << 1))));
     PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, R, 0u, 0u);
     truncated = truncated || g.truncated;
@@ -156,7 +172,7 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     // The radius the next pass gathers with, for the next grid's cell size.
     int bin = int(floor(-4.0 * log2(p.tau.w / u_radius)));
     atomicAdd(sppmRadii[u_radiusBase + uint(clamp(bin, 0, SPPM_RADIUS_BINS - 1))], 1u);
-    return L * seedWeight;
+    return L * (seedWeight * shareWeight);
 }
 
 void main() {
@@ -182,6 +198,8 @@ void main() {
         estimateWo = toLocal(estimateFrame, q.outgoing.xyz);
     }
 #endif
+    // The connections carry this caustic alone: nothing to merge.
+    if (u_cameraConnections == 2u && u_mapBit == ESTIMATE_CAUSTIC && (q.meta.y & ESTIMATE_PRIMARY) != 0u) return;
     bool cone = u_coneFilter != 0u;
     bool truncated = false;
     vec3 L;

@@ -274,6 +274,8 @@ void main() {
 #else
     maps |= ESTIMATE_GLOBAL;
 #endif
+    // The camera's own hit on a Lambertian surface: camera connections reach its caustic too.
+    if (ray.meta.y == 0u && !gather && materialLambertian(m)) maps |= ESTIMATE_PRIMARY;
     queueEstimate(ray, s, baseColor, maps);
 #endif
 }

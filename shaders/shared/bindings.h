@@ -68,6 +68,9 @@
 #define BINDING_GUIDE_LEARNED 56     // float usefulness per guide cell, all passes
 #define BINDING_VIEW_OCCUPANCY 57    // uint side bits per voxel that eye queries read
 #define BINDING_GUIDE_STATS 58       // uint counters (GUIDE_STAT_*)
+#define BINDING_LIGHT_VERTICES 59    // GpuLightVertexCount, then GpuLightVertex[]
+#define BINDING_CAMERA_SPLAT 60      // uint CAMERA_SPLAT_WORDS a pixel (lib/camera_connection.glsl)
+#define CAMERA_SPLAT_WORDS 6u        // a pixel's fixed-point sums: (low, high) for r, g, b
 
 // Bins of the SPPM radius histogram: bin b counts queries whose radius R, relative to
 // the seeding search's limit R_max, lies in (2^-(b+1)/4, 2^-b/4] (quarter octaves; the

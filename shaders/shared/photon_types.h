@@ -37,6 +37,10 @@ PF_STRUCT(GpuPhotonGrid) {
 #define ESTIMATE_CAUSTIC 1u  // query the caustic map
 #define ESTIMATE_GLOBAL 2u   // query the global map
 #define ESTIMATE_BSDF 4u     // glossy: weigh each photon by the BRDF (outgoing, brdf*)
+// The eye's first hit, on a Lambertian surface: a caustic there is also reached by
+// connecting the caustic photons to the camera (photons/camera_connect.comp), and the
+// merge takes its weight (lib/camera_connection.glsl).
+#define ESTIMATE_PRIMARY 8u
 PF_STRUCT(GpuEstimateQuery) {
     vec4 position;  // xyz, w how far a kNN or fixed-radius gather may reach: the distance
                     // to a cover straight above (lib/gather_radius.glsl), at most the
@@ -62,6 +66,23 @@ PF_STRUCT(GpuSppmPixel) {
     vec4 count;  // x N (alpha-weighted photon count), y photons found in all passes,
                  // z passes that found photons, w seeding searches that found nothing
                  // (while R = 0; render/estimate.comp backs off after a few)
+};
+
+// A caustic photon on a Lambertian surface, kept for its connection to the camera
+// (photons/camera_connect.comp projects it with the pass's camera), 64 bytes.
+PF_STRUCT(GpuLightVertex) {
+    vec4 position;  // xyz where the photon landed, w unused
+    vec4 origin;    // xyz the shadow ray's start (offset off the surface), w unused
+    vec4 normal;    // xyz shading normal on the side the photon came from, w unused
+    vec4 value;     // rgb flux x albedo / pi (what p_eye turns into the pixel's value),
+                    // w unused
+};
+// The light-vertex buffer's header before its GpuLightVertex array.
+PF_STRUCT(GpuLightVertexCount) {
+    uint count;    // vertices recorded (may exceed the capacity)
+    uint dropped;  // refused: the buffer was full
+    uint pad0;
+    uint pad1;
 };
 
 // Counters of the photon tracer (one instance, BINDING_PHOTON_COUNTERS), with the

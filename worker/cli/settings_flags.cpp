@@ -19,7 +19,7 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
     {"--photons", "photons"},      {"--photon-map", "photonMap"}, {"--estimator", "estimator"},
     {"--k", "k"},                  {"--radius", "radius"},     {"--alpha", "alpha"},
     {"--final-gather", "finalGather"}, {"--caustic-map", "causticMap"},
-    {"--emission-guide", "emissionGuide"},
+    {"--emission-guide", "emissionGuide"}, {"--camera-connections", "cameraConnections"},
     {"--target-error", "targetError"}, {"--photon-bounces", "photonBounces"},
     {"--grid-cell", "gridCell"},      {"--caustic-photons", "causticPhotons"},
     {"--time", "time"},               {"--animation", "animation"},
@@ -83,7 +83,7 @@ nlohmann::json cameraTransformOf(const std::string& text) {
 
 bool isStringSetting(const std::string& key) {
     return key == "toneCurve" || key == "photonMap" || key == "estimator" || key == "causticMap" ||
-           key == "emissionGuide";
+           key == "emissionGuide" || key == "cameraConnections";
 }
 
 // Counts that also take "auto" (RenderSettings::kAutoPhotons).
@@ -153,6 +153,7 @@ const char* settingsUsage() {
            "  --estimator auto|sppm|progressive|knn|radius --k N --radius R --alpha A --cone-filter\n"
            "  --final-gather N --caustic-map auto|on|off\n"
            "  --emission-guide auto|all|off  suns (all: point and spot lights too) emit where the eye reads (auto)\n"
+           "  --camera-connections auto|off|only  caustic photons also connect to the camera, weighted (auto)\n"
            "  --settings FILE.json       settings as JSON; flags override it\n";
 }
 

@@ -43,6 +43,7 @@ PhotonTracer::PhotonTracer(uint32_t waveSize, uint32_t causticCapacity, uint32_t
       m_counters(sizeof(gpu::GpuPhotonCounters)),
       m_caustic(0),
       m_global(0),
+      m_lightVertices(sizeof(gpu::GpuLightVertexCount)),
       m_emit("photons/emit_photons.comp", variant),
       m_intersect("render/intersect.comp", variant),
       m_scatter("photons/photon_scatter.comp", variant),
@@ -68,11 +69,18 @@ void PhotonTracer::reserve(uint32_t causticCapacity, uint32_t globalCapacity) {
     if (caustic > m_causticCapacity) {
         m_caustic = gl::Buffer(size_t(caustic) * sizeof(gpu::GpuPhoton));
         m_causticCapacity = caustic;
+        allocateLightVertices();
     }
     if (global > m_globalCapacity) {
         m_global = gl::Buffer(size_t(global) * sizeof(gpu::GpuPhoton));
         m_globalCapacity = global;
     }
+}
+
+// One light vertex per caustic photon at most: the buffer follows the caustic capacity.
+void PhotonTracer::allocateLightVertices() {
+    m_lightVertices =
+        gl::Buffer(sizeof(gpu::GpuLightVertexCount) + size_t(m_causticCapacity) * sizeof(gpu::GpuLightVertex));
 }
 
 void PhotonTracer::bindQueues(bool swapped) const {
@@ -84,6 +92,7 @@ void PhotonTracer::bindQueues(bool swapped) const {
     m_counters.bindStorage(BINDING_PHOTON_COUNTERS);
     m_caustic.bindStorage(BINDING_CAUSTIC_PHOTONS);
     m_global.bindStorage(BINDING_GLOBAL_PHOTONS);
+    m_lightVertices.bindStorage(BINDING_LIGHT_VERTICES);
 }
 
 void PhotonTracer::emitAndTrace(uint32_t photons, bool targeted, uint32_t storeMode,
@@ -132,9 +141,11 @@ PhotonTraceResult PhotonTracer::trace(const PhotonTraceOptions& options) {
         log::info("PhotonTracer: photon buffers grow to " + std::to_string(global) + " global, " +
                   std::to_string(caustic) + " caustic photons; tracing the pass again");
         if (global != m_globalCapacity) m_global = gl::Buffer(size_t(global) * sizeof(gpu::GpuPhoton));
-        if (caustic != m_causticCapacity) m_caustic = gl::Buffer(size_t(caustic) * sizeof(gpu::GpuPhoton));
+        const bool causticGrew = caustic != m_causticCapacity;
+        if (causticGrew) m_caustic = gl::Buffer(size_t(caustic) * sizeof(gpu::GpuPhoton));
         m_globalCapacity = global;
         m_causticCapacity = caustic;
+        if (causticGrew) allocateLightVertices();
     }
     if (r.globalDropped || r.causticDropped)
         log::warn("PhotonTracer: buffers at their limit of " + std::to_string(m_maxCapacity) + " photons dropped " +
@@ -153,6 +164,8 @@ PhotonTraceResult PhotonTracer::traceOnce(const PhotonTraceOptions& options) {
     m_scatter.set("u_globalCapacity", m_globalCapacity);
     m_scatter.set("u_storeDirect", options.storeDirect ? 1u : 0u);
     m_scatter.set("u_maxBounces", options.maxBounces);
+    m_lightVertices.uploadValue(gpu::GpuLightVertexCount{});
+    m_scatter.set("u_lightVertices", options.lightVertices && options.storeCaustic ? m_causticCapacity : 0u);
     const bool targeted = options.storeCaustic && options.causticPhotons > 0;
     // Store modes of photon_scatter.comp: 0 all, 1 all but caustic, 2 caustic only.
     emitAndTrace(options.photons, false, targeted ? 1u : 0u, options);

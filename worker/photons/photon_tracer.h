@@ -42,6 +42,9 @@ struct PhotonTraceOptions {
     // table bound: EmissionGuide::bindForEmission); aimed photons use the guides after
     // the regular ones' (shared/emission_guide.h).
     uint32_t guidedLights = 0;
+    // Keep each caustic photon stored on a Lambertian surface as a light vertex for its
+    // connection to the camera (lightVertices(); photons/camera_connect.comp).
+    bool lightVertices = false;
 };
 
 class PhotonTracer {
@@ -63,6 +66,8 @@ public:
 
     const gl::Buffer& causticPhotons() const { return m_caustic; }
     const gl::Buffer& globalPhotons() const { return m_global; }
+    // GpuLightVertexCount, then up to causticCapacity() GpuLightVertex of the last pass.
+    const gl::Buffer& lightVertices() const { return m_lightVertices; }
     uint32_t causticCapacity() const { return m_causticCapacity; }
     uint32_t globalCapacity() const { return m_globalCapacity; }
 
@@ -74,7 +79,8 @@ private:
     PhotonTraceResult traceOnce(const PhotonTraceOptions& options);
 
     uint32_t m_waveSize, m_causticCapacity, m_globalCapacity, m_maxCapacity;
-    gl::Buffer m_rays[2], m_hits, m_queue, m_stats, m_counters, m_caustic, m_global;
+    gl::Buffer m_rays[2], m_hits, m_queue, m_stats, m_counters, m_caustic, m_global, m_lightVertices;
+    void allocateLightVertices();
     gl::ComputeProgram m_emit, m_intersect, m_scatter, m_queueBounce;
 };
 

@@ -78,6 +78,7 @@ void EyePasses::estimate(const MapEstimate& e, uint32_t band) {
     program.set("u_alpha", e.alpha);
     program.set("u_radiusCap", e.radiusCap);
     program.set("u_markView", e.markView ? 1u : 0u);
+    program.set("u_cameraConnections", e.cameraConnections);
     gl::dispatchIndirect(e.bit == ESTIMATE_CAUSTIC ? "render: estimate caustic" : "render: estimate global",
                          program, m_queue, offsetof(gpu::GpuQueue, estimateDispatch));
 }
@@ -126,6 +127,13 @@ void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth
     m_accumulate.set("u_pathCount", count);
     m_accumulate.set("u_slotLayers", m_slotLayers);
     m_accumulate.set("u_waveSize", m_waveSize);
+    m_accumulate.set("u_cameraSplat", m_cameraSplat ? 1u : 0u);
+    const size_t splatBytes = CAMERA_SPLAT_WORDS * sizeof(uint32_t);
+    if (m_cameraSplat)  // the band's range, as for the sum
+        m_cameraSplat->bindStorageRange(BINDING_CAMERA_SPLAT, size_t(m_bands.first(band)) * splatBytes,
+                                        std::max<size_t>(size_t(m_bands.size(band)) * splatBytes, 16));
+    else
+        m_stats.bindStorage(BINDING_CAMERA_SPLAT);  // a placeholder, unread
     gl::dispatch("render: accumulate", m_accumulate, count);
 }
 

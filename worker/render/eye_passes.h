@@ -38,6 +38,9 @@ public:
     void traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth, const gl::Buffer& sum,
                    const std::vector<MapEstimate>& maps);
     size_t bytes() const;
+    // The pass's camera connections (PhotonMaps::cameraSplat), added to each pixel by
+    // accumulate; null: none.
+    void setCameraSplat(const gl::Buffer* splat) { m_cameraSplat = splat; }
 
 private:
     void bindQueues(bool swapped) const;
@@ -54,6 +57,7 @@ private:
     gl::ComputeProgram m_cameraRays, m_intersect, m_shade, m_queueDeferred, m_shadow, m_queueBounce,
         m_accumulate;
     std::array<gl::ComputeProgram, 3> m_estimators;  // by MapEstimate::estimator
+    const gl::Buffer* m_cameraSplat = nullptr;
 };
 
 }  // namespace pf

@@ -42,6 +42,11 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
     m_sppmPixels.clear();
     m_sppmRadii = gl::Buffer(2 * SPPM_RADIUS_BINS * sizeof(uint32_t));
     m_sppmRadii.clear();
+    m_cameraConnections = plan.cameraConnections;
+    if (m_cameraConnections != kCameraConnectionsOff) {
+        m_cameraSplat = gl::Buffer(size_t(pixels) * CAMERA_SPLAT_WORDS * sizeof(uint32_t));
+        m_cameraConnect = gl::ComputeProgram("photons/camera_connect.comp", variant);
+    }
     m_firstCounts = m_budget.forPass(0);
     const uint32_t photons = m_firstCounts.photons;
     // A diffuse photon path stores about 1 / (1 - albedo) photons; 4 covers albedo 0.75.
@@ -113,6 +118,7 @@ void PhotonMaps::build(uint32_t pass) {
     options.storeDirect = m_settings.finalGather > 0;
     options.storeCaustic = m_useCaustic;
     options.causticPhotons = counts.causticPhotons;  // 0 without a caustic map or mirrors and glass
+    options.lightVertices = m_cameraConnections != kCameraConnectionsOff;
     if (counts.causticPhotons > 0) {
         const glm::vec3 c = m_specularBounds.center();
         options.target = glm::vec4(c, std::max(1e-30f, 0.5f * glm::length(m_specularBounds.extent())));
@@ -190,6 +196,30 @@ void PhotonMaps::build(uint32_t pass) {
     }
 }
 
+void PhotonMaps::connectToCamera() {
+    if (m_cameraConnections == kCameraConnectionsOff) return;
+    m_cameraSplat.clear();
+    const uint32_t vertices = std::min(m_last.trace.caustic, m_tracer->causticCapacity());
+    if (vertices == 0) return;
+    m_tracer->lightVertices().bindStorage(BINDING_LIGHT_VERTICES);
+    m_cameraConnect.set("u_count", vertices);
+    m_cameraConnect.set("u_weighting", m_cameraConnections == kCameraConnectionsWeighted ? 1u : 0u);
+    m_cameraConnect.set("u_radiusCap", m_last.causticPppmRadius);
+    // A band at a time, as the estimates bind the statistics (eye_passes.cpp): each
+    // band's caustic entries of layer 0 come first in its range.
+    const size_t entryBytes = 2 * size_t(m_slotLayers) * sizeof(gpu::GpuSppmPixel);
+    const size_t splatBytes = CAMERA_SPLAT_WORDS * sizeof(uint32_t);
+    for (uint32_t b = 0; b < m_bands.count(); ++b) {
+        const uint32_t first = m_bands.first(b), n = m_bands.size(b);
+        if (n == 0) continue;
+        m_sppmPixels.bindStorageRange(BINDING_SPPM_PIXELS, first * entryBytes, n * entryBytes);
+        m_cameraSplat.bindStorageRange(BINDING_CAMERA_SPLAT, first * splatBytes, n * splatBytes);
+        m_cameraConnect.set("u_firstPixel", first);
+        m_cameraConnect.set("u_bandPixels", n);
+        gl::dispatch("photons: connect to camera", m_cameraConnect, vertices);
+    }
+}
+
 // Where entry (map, layer, pixel) of the plain order lies in the band-by-band layout.
 size_t PhotonMaps::bandedEntry(size_t plain) const {
     const size_t pixels = m_bands.pixels();
@@ -261,6 +291,7 @@ std::vector<MapEstimate> PhotonMaps::estimates() const {
         e.alpha = float(m_settings.alpha);
         e.radiusCap = bit == ESTIMATE_CAUSTIC ? m_last.causticPppmRadius : m_last.globalPppmRadius;
         e.markView = m_viewMarked;
+        e.cameraConnections = bit == ESTIMATE_CAUSTIC ? m_cameraConnections : 0u;
         out.push_back(e);
     };
     if (m_useCaustic && m_last.trace.caustic > 0) add(m_caustic, ESTIMATE_CAUSTIC, m_last.causticRadius);

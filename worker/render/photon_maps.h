@@ -61,6 +61,9 @@ struct MapEstimate {
     // Mark the view occupancy (photons/emission_guide.h) this pass.
     bool markView = false;
     bool coneFilter = false;
+    // The caustic map's first-hit merges share their paths with the camera connections
+    // (RenderPlan::cameraConnections; 0 for the global map and without them).
+    uint32_t cameraConnections = 0;
     // SPPM: the per-pixel statistics (GpuSppmPixel, band by band: image_bands.h) and
     // which of the two maps' halves of each band this map's are.
     const gl::Buffer* sppmPixels = nullptr;
@@ -133,6 +136,13 @@ public:
     void uploadSppm(const std::vector<float>& floats);
     // Every pixel unseeded again (a new camera sees other points: Renderer::setCamera).
     void resetSppm() { m_sppmPixels.clear(); }
+    // Connects this pass's caustic light vertices to the camera of the bound frame block
+    // (photons/camera_connect.comp) into cameraSplat(), cleared first; the scene must be
+    // bound. Each eye pass calls it before its estimates update the SPPM radii it reads.
+    void connectToCamera();
+    // The pixels' camera connections of this pass, for accumulate (null without them).
+    const gl::Buffer* cameraSplat() const { return m_cameraConnections ? &m_cameraSplat : nullptr; }
+    uint32_t cameraConnections() const { return m_cameraConnections; }
 
 private:
     // PPPM's radius of pass `pass` for a map whose first-pass radius is r1 and whose
@@ -172,6 +182,9 @@ private:
     gl::Buffer m_sppmRadii;      // SPPM_RADIUS_BINS uints per map, written by the estimates
     float m_sppmMedian[2] = {0, 0};  // caustic, global: median radius of the last pass
     float m_sppmCell[2] = {0, 0};    // caustic, global: the grid cell for the next pass
+    uint32_t m_cameraConnections = 0;  // RenderPlan::cameraConnections, off where bands split the image
+    gl::Buffer m_cameraSplat;           // CAMERA_SPLAT_WORDS uints a pixel
+    gl::ComputeProgram m_cameraConnect;
     float m_r1 = 0;  // global map's first-pass radius
     uint32_t m_pass = 0;
     PhotonPassStats m_last;

@@ -85,6 +85,20 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                 : s.emissionGuide == "off" ? "no emission guide: emissionGuide = off, every light emits uniformly"
                                            : "no emission guide: no directional light (point, spot and area lights "
                                              "emit uniformly; emissionGuide = all guides point and spot lights too)");
+        if (s.cameraConnections != "off" && p.causticEstimator == "sppm")
+            p.cameraConnections = s.cameraConnections == "only" ? kCameraConnectionsOnly : kCameraConnectionsWeighted;
+        why(p.cameraConnections == kCameraConnectionsWeighted
+                ? std::string("camera connections: caustic photons on diffuse surfaces are also connected to the "
+                              "camera, as a light tracer does (sharp caustics), weighted against the caustic map's "
+                              "merge at the eye's first hit by the balance heuristic; caustics seen in mirrors and "
+                              "through glass come from the map")
+            : p.cameraConnections == kCameraConnectionsOnly
+                ? std::string("camera connections only (cameraConnections = only): caustics the camera sees directly "
+                              "come from connecting caustic photons to it, those in mirrors and glass from the map")
+            : s.cameraConnections == "off" ? std::string("no camera connections: cameraConnections = off")
+            : p.causticMap ? std::string("no camera connections: they weigh against SPPM's per-pixel radii, and the "
+                                         "caustic map is estimated by " + p.causticEstimator)
+                           : std::string("no camera connections: no caustic map"));
         p.finalGather = uint32_t(s.finalGather);
         why(p.finalGather ? "final gather: " + std::to_string(p.finalGather) + " rays per eye hit read the global map"
                           : "no final gather: the global map is read at the eye hit");
@@ -141,6 +155,9 @@ nlohmann::json RenderPlan::toJson() const {
     for (const auto& [name, value] : variant) defines[name] = value;
     return {{"photons", photons}, {"causticMap", causticMap}, {"finalGather", finalGather}, {"eyeDepth", eyeDepth},
             {"emissionGuide", emissionGuide},
+            {"cameraConnections", cameraConnections == kCameraConnectionsWeighted ? "weighted"
+                                  : cameraConnections == kCameraConnectionsOnly   ? "only"
+                                                                                   : "off"},
             {"estimator", estimator}, {"causticEstimator", causticEstimator}, {"globalEstimator", globalEstimator},
             {"variant", defines}, {"reasons", reasons}};
 }

@@ -22,6 +22,11 @@ struct RenderPlan {
     // Punctual and directional lights emit by emission guides that learn where the eye
     // reads the maps (photons/emission_guide.h); usefulness is measured with photons.
     bool emissionGuide = false;
+    // Caustic photons on Lambertian surfaces connect to the camera (photons/
+    // camera_connect.comp): kCameraConnectionsOff, ...Weighted (MIS with the caustic
+    // map's first-hit merge) or ...Only. Needs the caustic map estimated by SPPM (the
+    // weights use each pixel's radius).
+    uint32_t cameraConnections = 0;
     // Bounce rounds of the eye wavefront: settings.maxDepth where mirrors or glass can
     // continue a path, else 1 (2 with final gather: the gather rays' own round) —
     // every round past them would be an empty intersect/shade/shadow/estimate round.
@@ -32,6 +37,8 @@ struct RenderPlan {
     std::vector<std::string> reasons;  // one line per choice, for people
     nlohmann::json toJson() const;
 };
+
+constexpr uint32_t kCameraConnectionsOff = 0, kCameraConnectionsWeighted = 1, kCameraConnectionsOnly = 2;
 
 RenderPlan planRender(const SceneFeatures& features, const RenderSettings& settings);
 

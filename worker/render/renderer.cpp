@@ -184,7 +184,10 @@ Image Renderer::preview(int factor) {
     m_frame.uploadValue(makeFrame(m_camera, coarse, m_packed, uint32_t(m_passes)));
     m_frame.bindUniform(BINDING_FRAME);
     m_gpuScene->bind();
-    const std::vector<MapEstimate> estimates = m_photons ? m_photons->estimates() : std::vector<MapEstimate>{};
+    std::vector<MapEstimate> estimates = m_photons ? m_photons->estimates() : std::vector<MapEstimate>{};
+    // The coarse pixels have no connections: the maps carry every caustic.
+    for (MapEstimate& e : estimates) e.cameraConnections = 0;
+    m_eye->setCameraSplat(nullptr);
     if (m_photons) m_photons->bindViewOccupancy();
     m_evenSum.clear();
     for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
@@ -237,6 +240,8 @@ bool Renderer::renderPassUnless(const std::function<bool()>& interrupted, uint32
     }
     uploadFrame(uint32_t(m_passes));
     m_frame.bindUniform(BINDING_FRAME);
+    if (m_photons) m_photons->connectToCamera();  // this pass's camera, the radii before its estimates
+    m_eye->setCameraSplat(m_photons ? m_photons->cameraSplat() : nullptr);
     const gl::Buffer& sum = odd ? m_oddSum : m_evenSum;
     // Parts of a wave stay inside it (and so inside its band of the image).
     const uint32_t wave = m_eye->waveSize();
