@@ -31,7 +31,8 @@
 // gather, photonGatherFlux/photonGatherConeFlux.
 // Photon filter: a photon is accepted when (flags & flagMask) == flagValue and, for
 // a non-zero normal n, it arrived from n's side: dot(direction, n) < 0 (stops light
-// leaking through thin walls).
+// leaking through thin walls), and it does not lie more than KNN_SURFACE_SLAB x
+// maxRadius behind the query's tangent plane (photonOnQuerySurface, shared/bindings.h).
 // Ties: of photons at exactly the k-th distance, the walk keeps those it met first.
 // llvmpipe's loop limit: Mesa's llvmpipe ends every loop of a shader once the loops of
 // one batch of 8 invocations have run 65535 iterations in all (gallivm's
@@ -83,6 +84,15 @@ float photonDistance2(vec3 p, vec3 x) {
 bool photonAccepted(vec4 direction, vec3 n, uint flagMask, uint flagValue) {
     if ((floatBitsToUint(direction.w) & flagMask) != flagValue) return false;
     return all(equal(n, vec3(0.0))) || dot(direction.xyz, n) < 0.0;
+}
+
+// Not behind the query's surface (see "Photon filter"): a photon more than `slab`
+// behind its tangent plane lies on another surface (the floor beneath a table top).
+// hasNormal false: the query takes every photon.
+bool photonOnQuerySurface(vec3 p, vec3 x, vec3 n, bool hasNormal, float slab) {
+    if (!hasNormal) return true;
+    precise float off = dot(p - x, n);
+    return off >= -slab;
 }
 
 // Squared distance, in cells, from `rel` (grid coordinates) to the box [lo, hi].
@@ -184,6 +194,8 @@ struct ShellWalk {
     uint flagMask;
     uint flagValue;
     bool gatherAll;
+    bool hasNormal;   // n != 0: the photon filters apply
+    float slab;       // KNN_SURFACE_SLAB x maxRadius
     uint count;
     uint examined;
     uint cells;
@@ -229,6 +241,7 @@ bool walkVisitCell(inout ShellWalk w, uint key) {
         if (!walkWithin(w, d2)) continue;
         vec4 direction = gridPhotonDirection(i);
         if (!photonAccepted(direction, w.n, w.flagMask, w.flagValue)) continue;
+        if (!photonOnQuerySurface(gridPhotonPosition(i), w.x, w.n, w.hasNormal, w.slab)) continue;
         if (w.gatherAll) {
             vec3 flux = gridPhotonPower(i) * float(stride);
 #ifdef PHOTON_FLUX_WEIGHT
@@ -291,8 +304,8 @@ uint photonShellWalk(vec3 x, vec3 n, uint k, float maxRadius, uint flagMask,
     k = min(k, uint(KNN_MAX_K));
     bool nothing = (!gatherAll && k == 0u) || !(maxRadius > 0.0) || any(isnan(x));
     if (nothing || g.dims.w == 0u) return 0u;
-    ShellWalk w = ShellWalk(x, n, k, maxRadius * maxRadius, coneRadius, flagMask,
-                            flagValue, gatherAll, 0u, 0u, 0u, false);
+    ShellWalk w = ShellWalk(x, n, k, maxRadius * maxRadius, coneRadius, flagMask, flagValue, gatherAll,
+                            !all(equal(n, vec3(0.0))), KNN_SURFACE_SLAB * maxRadius, 0u, 0u, 0u, false);
     float cell2 = g.origin.w * g.origin.w;
     ivec3 dims = ivec3(g.dims.xyz);
     vec3 rel = (x - g.origin.xyz) / g.origin.w;

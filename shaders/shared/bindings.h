@@ -85,6 +85,13 @@
 // need more (render/sppm_cell_size.h).
 #define KNN_DEFAULT_MAX_CELLS 16384
 #define KNN_DEFAULT_MAX_EXAMINED 16384
+// A query with a normal takes no photon that lies more than KNN_SURFACE_SLAB x the
+// search radius behind its tangent plane: the floor beneath a table top or a sheet
+// (lib/knn.glsl's photonOnQuerySurface). Photons in front of it still count: at an
+// inner corner the wall's fill the part of the query's disc the corner cuts off (a
+// test that also refused other sides' photons in front made the Cornell box darker
+// by 0.2 % and its relMSE 5 % worse at 16 passes).
+#define KNN_SURFACE_SLAB 0.5
 
 // Buffers private to test shaders.
 #define BINDING_TEST_IN 24

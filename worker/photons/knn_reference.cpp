@@ -31,6 +31,17 @@ bool photonAccepted(const gpu::GpuPhoton& photon, const PhotonFilter& filter) {
     return glm::dot(glm::vec3(photon.direction), filter.normal) < 0.0f;
 }
 
+bool photonOnQuerySurface(const gpu::GpuPhoton& photon, const glm::vec3& x, float maxRadius,
+                          const PhotonFilter& filter) {
+    if (filter.normal == glm::vec3(0.0f)) return true;
+    const glm::vec3 d = glm::vec3(photon.position) - x;
+    // The shader's dot without fused multiply-adds ("precise"), rounded as it rounds.
+    const float off = float(double(float(double(float(double(d.x) * filter.normal.x)) +
+                                         float(double(d.y) * filter.normal.y))) +
+                            float(double(d.z) * filter.normal.z));
+    return off >= -float(KNN_SURFACE_SLAB) * maxRadius;
+}
+
 KnnResult knnBruteForce(const std::vector<gpu::GpuPhoton>& photons, const glm::vec3& x,
                         uint32_t k, float maxRadius, const PhotonFilter& filter) {
     KnnResult r;
@@ -42,7 +53,8 @@ KnnResult knnBruteForce(const std::vector<gpu::GpuPhoton>& photons, const glm::v
     std::vector<std::pair<float, uint32_t>> near;
     for (uint32_t i = 0; i < photons.size(); ++i) {
         const float d2 = photonDistance2(glm::vec3(photons[i].position), x);
-        if (d2 <= maxR2 && photonAccepted(photons[i], filter)) near.emplace_back(d2, i);
+        if (d2 <= maxR2 && photonAccepted(photons[i], filter) && photonOnQuerySurface(photons[i], x, maxRadius, filter))
+            near.emplace_back(d2, i);
     }
     const size_t n = std::min<size_t>(k, near.size());
     std::partial_sort(near.begin(), near.begin() + n, near.end());
@@ -61,8 +73,8 @@ std::vector<uint32_t> radiusBruteForce(const std::vector<gpu::GpuPhoton>& photon
     if (!(radius > 0)) return found;
     const float r2 = radius * radius;
     for (uint32_t i = 0; i < photons.size(); ++i) {
-        if (photonDistance2(glm::vec3(photons[i].position), x) <= r2 &&
-            photonAccepted(photons[i], filter)) {
+        if (photonDistance2(glm::vec3(photons[i].position), x) <= r2 && photonAccepted(photons[i], filter) &&
+            photonOnQuerySurface(photons[i], x, radius, filter)) {
             found.push_back(i);
         }
     }

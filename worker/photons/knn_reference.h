@@ -26,6 +26,11 @@ struct PhotonFilter {
 // Squared distance exactly as lib/knn.glsl computes it.
 float photonDistance2(const glm::vec3& p, const glm::vec3& x);
 bool photonAccepted(const gpu::GpuPhoton& photon, const PhotonFilter& filter);
+// Whether a query at x with filter.normal searching within maxRadius takes the photon:
+// not more than KNN_SURFACE_SLAB x maxRadius behind its tangent plane (lib/knn.glsl's
+// photonOnQuerySurface).
+bool photonOnQuerySurface(const gpu::GpuPhoton& photon, const glm::vec3& x, float maxRadius,
+                          const PhotonFilter& filter);
 
 struct KnnResult {
     std::vector<uint32_t> indices;  // nearest first; ties by index

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "knn_harness.h"
 #include "shared/bindings.h"
+#include "photons/knn_reference.h"
 
 namespace pf::test {
 
@@ -101,6 +103,42 @@ TEST(KnnRadiusGpu, CellsWithinTheShareAreReadWhole) {
     g.dims = glm::uvec4(4, 4, 4, 64);
     KnnPhotonMap map(photons, g);
     expectRadiusMatches(map, uniformQueries(16, glm::vec3(0.3f), glm::vec3(0.45f), 0.1f, 53), {});
+}
+
+}  // namespace pf::test
+
+namespace pf::test {
+
+// A table top (z = 0.08, up) over a floor (z = 0, up): the floor's photons lie within
+// the top's query spheres and arrive from above, so the direction test alone takes
+// them; lying more than KNN_SURFACE_SLAB x the radius behind the top's plane, they stay
+// out (on the GPU as in the brute force), and the top gathers its own light only.
+TEST(KnnRadiusGpu, ATableTopDoesNotGatherTheFloorBeneathIt) {
+    std::mt19937 rng(61);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<gpu::GpuPhoton> photons;
+    auto add = [&](glm::vec3 p) {
+        gpu::GpuPhoton ph{};
+        ph.position = glm::vec4(p, 0.0f);
+        ph.power = glm::vec4(1.0f);
+        ph.direction = glm::vec4(glm::normalize(glm::vec3(0.3f, 0.2f, -1.0f)), 0.0f);
+        photons.push_back(ph);
+    };
+    constexpr float kTop = 0.08f;
+    for (int i = 0; i < 4000; ++i) add({u(rng), u(rng), 0.0f});
+    for (int i = 0; i < 4000; ++i) add({u(rng), u(rng), kTop});
+    KnnPhotonMap map(photons, gridOver(photons, 0.05f));
+    std::vector<KnnQuery> queries;
+    for (int i = 0; i < 16; ++i)
+        queries.push_back({glm::vec4(0.2f + 0.04f * i, 0.3f + 0.03f * i, kTop, 0.1f), glm::vec4(0, 0, 1, 0)});
+    const auto r = expectRadiusMatches(map, queries, {});
+    for (size_t q = 0; q < queries.size(); ++q) {
+        size_t top = 0;
+        for (const auto& p : photons)
+            top += p.position.z == kTop && photonDistance2(glm::vec3(p.position), glm::vec3(queries[q].position)) <=
+                                               queries[q].position.w * queries[q].position.w;
+        EXPECT_EQ(r[q].count, top) << "query " << q << ": the floor's photons stay out";
+    }
 }
 
 }  // namespace pf::test
