@@ -30,6 +30,7 @@ SceneCounts sceneCountsFromTriangles(size_t triangles, size_t texels, bool sppm,
     c.texels = texels;
     c.sppm = sppm;
     c.photons = photons;
+    c.cameraConnections = sppm && photons;  // planDeviceMemory also asks the setting
     return c;
 }
 
@@ -74,6 +75,13 @@ DeviceMemoryPlan planDeviceMemory(const SceneCounts& c, const RenderSettings& s)
         const size_t photons = size_t(s.mostPhotonsPerPass());
         const size_t stored = std::min<size_t>(photons, kMaxStoredPhotons) + std::min<size_t>(4 * photons, kMaxStoredPhotons);
         plan.parts.push_back({"the photon maps", 2 * stored * kPhoton, "fewer --photons"});
+    }
+    if (c.photons && c.cameraConnections && s.cameraConnections != "off") {
+        // A light vertex per caustic photon the caustic buffer holds (as many as the maps'
+        // part counts for it), and the pixels' splat.
+        const size_t caustic = std::min<size_t>(size_t(std::max(s.mostPhotonsPerPass(), 0)), kMaxStoredPhotons);
+        plan.parts.push_back({"the camera connections", caustic * kLightVertex + pixels * kCameraSplat,
+                              "--camera-connections off, fewer --caustic-photons or a smaller image"});
     }
     return plan;
 }

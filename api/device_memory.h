@@ -29,6 +29,8 @@ constexpr size_t kBvhNode = 64;          // GpuWideBvhNode
 constexpr size_t kTexel = 8;             // two packHalf2x16 words
 constexpr size_t kSppmPixel = 32;        // GpuSppmPixel
 constexpr size_t kPhoton = 48;           // GpuPhoton
+constexpr size_t kLightVertex = 64;      // GpuLightVertex (camera connections)
+constexpr size_t kCameraSplat = 24;      // CAMERA_SPLAT_WORDS uints a pixel
 // Most photons one map's buffer stores (worker/photons/photon_tracer.cpp allocates
 // within it; a device whose storage blocks are smaller caps it lower still).
 constexpr uint32_t kMaxStoredPhotons = 1u << 24;
@@ -48,6 +50,10 @@ struct SceneCounts {
     size_t texels = 0;
     bool sppm = false;      // either photon map estimated by SPPM (render_plan.h)
     bool photons = true;    // the plan traces photons (false: no lights or photons 0)
+    // Caustic photons connect to the camera (RenderPlan::cameraConnections; without the
+    // plan, as from the server's scene record: wherever SPPM may estimate the caustics
+    // and the setting allows, the larger answer).
+    bool cameraConnections = false;
 };
 SceneCounts sceneCountsFromTriangles(size_t triangles, size_t texels, bool sppm, bool photons);
 

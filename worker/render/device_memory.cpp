@@ -41,6 +41,7 @@ SceneCounts sceneCountsOf(const PackedScene& packed, const RenderPlan& plan) {
     c.texels = packed.texels.size();
     c.photons = plan.photons;
     c.sppm = plan.photons && (plan.causticEstimator == "sppm" || plan.globalEstimator == "sppm");
+    c.cameraConnections = plan.cameraConnections != kCameraConnectionsOff;
     return c;
 }
 

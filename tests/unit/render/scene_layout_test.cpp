@@ -249,4 +249,23 @@ TEST(DeviceMemory, ThePhotonMapsStopGrowingAtTheStoredPhotonCap) {
 }
 
 }  // namespace
+// Camera connections cost a light vertex per caustic photon and a splat a pixel: planned
+// where SPPM may estimate the caustics, not with cameraConnections = off.
+TEST(DeviceMemory, CameraConnectionsArePlannedWhereTheyMayRun) {
+    auto connectionBytes = [](bool sppm, const std::string& setting) {
+        RenderSettings s;
+        s.width = 1000;
+        s.height = 1000;
+        s.photons = 1'000'000;
+        s.cameraConnections = setting;
+        for (const DeviceMemoryPart& p : planDeviceMemory(sceneCountsFromTriangles(100, 0, sppm, true), s).parts)
+            if (p.what == "the camera connections") return p.bytes;
+        return size_t(0);
+    };
+    EXPECT_EQ(connectionBytes(true, "auto"),
+              size_t(1'000'000) * device_bytes::kLightVertex + size_t(1'000'000) * device_bytes::kCameraSplat);
+    EXPECT_EQ(connectionBytes(true, "off"), 0u);
+    EXPECT_EQ(connectionBytes(false, "auto"), 0u);
+}
+
 }  // namespace pf
