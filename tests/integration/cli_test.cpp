@@ -63,6 +63,82 @@ TEST(Cli, InfoDescribesTheScene) {
     EXPECT_NE(r.out.find("solid"), std::string::npos) << r.out;
 }
 
+// info says which lights emit through what (issue 32): a line per light, in the text
+// and under plan.lightEmission in the JSON, following the settings.
+TEST(Cli, InfoSaysHowEachLightEmits) {
+    auto json = [](const CliRun& r) { return nlohmann::json::parse(r.out.substr(r.out.find("{\n"))); };
+    auto has = [](const CliRun& r, const std::string& text) { return r.out.find(text) != std::string::npos; };
+    // The sun room: one directional light, guided by default, its caustic photons aimed
+    // at the glass sphere by a guide of their own.
+    CliRun r = photonfarm("info " + scene("sun_room.gltf"));
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_TRUE(has(r, "light emission:\n  - directional 'sun' (4 W/m^2, ")) << r.out;
+    EXPECT_TRUE(has(r, "W through the scene, 100% of the photons): emission guide over its emission disc")) << r.out;
+    EXPECT_TRUE(has(r, "emissionGuide auto: 70% of its photons where eye paths read the maps")) << r.out;
+    EXPECT_TRUE(has(r, "caustic photons aimed at the bounding sphere of the mirrors and glass")) << r.out;
+    EXPECT_TRUE(has(r, "by their own emission guide")) << r.out;
+    r = photonfarm("info " + scene("sun_room.gltf") + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    const nlohmann::json info = json(r);
+    nlohmann::json lights = info["plan"]["lightEmission"];
+    ASSERT_EQ(lights.size(), 1u) << lights.dump(2);
+    EXPECT_EQ(lights[0]["type"], "directional");
+    EXPECT_EQ(lights[0]["name"], "sun");
+    EXPECT_EQ(lights[0]["guided"], true);
+    EXPECT_EQ(lights[0]["causticPhotons"], "aimed");
+    EXPECT_EQ(lights[0]["photonShare"], 1.0);
+    // E pi R^2 with R the scene's bounding radius (the light table's selection power).
+    const nlohmann::json& bounds = info["bounds"];
+    double r2 = 0;
+    for (int a = 0; a < 3; ++a) {
+        const double e = bounds["max"][a].get<double>() - bounds["min"][a].get<double>();
+        r2 += 0.25 * e * e;
+    }
+    EXPECT_NEAR(lights[0]["power"].get<double>(), 4.0 * 3.14159265 * r2, 1e-3 * lights[0]["power"].get<double>());
+    r = photonfarm("info " + scene("sun_room.gltf") + " --emission-guide off --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    lights = json(r)["plan"]["lightEmission"];
+    EXPECT_EQ(lights[0]["guided"], false);
+    EXPECT_EQ(lights[0]["emission"].get<std::string>().rfind("uniform over its emission disc", 0), 0u) << lights;
+    EXPECT_TRUE(lights[0]["caustic"].get<std::string>().find("guide") == std::string::npos) << lights;
+    r = photonfarm("info " + scene("sun_room.gltf") + " --photons 0 --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    lights = json(r)["plan"]["lightEmission"];
+    EXPECT_EQ(lights[0]["causticPhotons"], "none");
+    EXPECT_EQ(lights[0]["emission"], "no photons (photons = 0): it lights by shadow rays alone");
+
+    // The caustic ring: a point light, uniform by default (emissionGuide auto guides suns
+    // only), guided with "all"; caustic photons from the regular ones with causticPhotons 0,
+    // into the global map without a caustic map.
+    r = photonfarm("info " + scene("caustic_ring.gltf"));
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_TRUE(has(r, "  - point 'point' (20 W/sr, 251.3 W, 100% of the photons): uniform over the sphere of "
+                       "directions (emissionGuide auto guides suns only; 'all' guides it too); caustic photons aimed "
+                       "at the bounding sphere of the mirrors and glass (radius ")) << r.out;
+    r = photonfarm("info " + scene("caustic_ring.gltf") + " --emission-guide all --caustic-photons 0 --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    lights = json(r)["plan"]["lightEmission"];
+    ASSERT_EQ(lights.size(), 1u) << lights.dump(2);
+    EXPECT_EQ(lights[0]["type"], "point");
+    EXPECT_EQ(lights[0]["guided"], true);
+    EXPECT_EQ(lights[0]["emission"].get<std::string>().rfind("emission guide over the sphere of directions, "
+                                                            "emissionGuide all", 0), 0u) << lights;
+    EXPECT_EQ(lights[0]["causticPhotons"], "regular");
+    r = photonfarm("info " + scene("caustic_ring.gltf") + " --caustic-map off --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_EQ(json(r)["plan"]["lightEmission"][0]["causticPhotons"], "global");
+
+    // An area light: its material's triangles, cosine-weighted and unguided.
+    r = photonfarm("info " + scene("cornell_box.gltf") + " --emission-guide all --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    lights = json(r)["plan"]["lightEmission"];
+    ASSERT_EQ(lights.size(), 1u) << lights.dump(2);
+    EXPECT_EQ(lights[0]["type"], "emissive");
+    EXPECT_EQ(lights[0]["guided"], false);
+    EXPECT_EQ(lights[0]["causticPhotons"], "none");
+    EXPECT_NE(lights[0]["strength"].get<std::string>().find("2 triangles"), std::string::npos) << lights;
+}
+
 // The device bytes info reports are the packed arrays' sizes, the memory plan's scene
 // part is their sum, and render --json reports the same plan's total for the same settings.
 TEST(Cli, InfoAndRenderReportTheDeviceBytesAndTheMemoryPlan) {

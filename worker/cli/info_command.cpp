@@ -33,13 +33,17 @@ void printText(const nlohmann::json& j) {
     if (j.contains("plan")) {
         std::cout << "plan:\n";
         for (const auto& r : j["plan"]["reasons"]) std::cout << "  - " << r.get<std::string>() << "\n";
+        std::cout << "light emission:\n";
+        for (const auto& l : j["plan"]["lightEmission"]) std::cout << "  - " << l["text"].get<std::string>() << "\n";
     }
 }
 
 const char* kInfoUsage =
     "usage: photonfarm info SCENE [--json] [render settings]\n"
     "  what the scene contains (triangles, materials by kind, lights, cameras, textures,\n"
-    "  animations), every warning, and the render plan the settings give\n"
+    "  animations), every warning, the render plan the settings give, and how each light\n"
+    "  emits its photons under them (uniformly or by its emission guide, over what, and\n"
+    "  where its caustic photons go)\n"
     "  --json                     the same as one JSON object\n";
 
 }  // namespace
@@ -64,6 +68,10 @@ int infoCommand(int argc, char** argv) {
     const PackedScene packed = packScene(scene, bvh);
     const RenderPlan plan = planRender(packed.features, settings);
     summary["plan"] = plan.toJson();
+    // Which lights emit their photons through what (issue 32), a line per light.
+    summary["plan"]["lightEmission"] = nlohmann::json::array();
+    for (const LightEmission& e : planLightEmission(scene, packed, plan, settings))
+        summary["plan"]["lightEmission"].push_back(e.toJson());
     // What the render would need on the device (no GL here: the budget is the renderer's).
     summary["deviceMemory"] = planDeviceMemory(sceneCountsOf(packed, plan), settings).toJson();
     const double bytesPerTriangle = deviceBytesPerTriangle(packed);

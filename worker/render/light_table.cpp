@@ -35,9 +35,11 @@ LightTable buildLightTable(const Scene& scene, const std::vector<uint32_t>& tria
         l.radiance = glm::vec4(m.emission, 0.0f);
         l.meta = glm::uvec4(LIGHT_TRIANGLE, slot, m.doubleSided ? 1u : 0u, 0u);
         table.lights.push_back(l);
+        table.source.push_back(scene.materialIndex[t]);
         power.push_back(w);
     }
-    for (const PunctualLight& pl : scene.lights) {
+    for (uint32_t index = 0; index < scene.lights.size(); ++index) {
+        const PunctualLight& pl = scene.lights[index];
         gpu::GpuLight l{};
         l.position = glm::vec4(pl.position, 1.0f);
         l.direction = glm::vec4(glm::normalize(pl.direction), 0.0f);
@@ -64,6 +66,7 @@ LightTable buildLightTable(const Scene& scene, const std::vector<uint32_t>& tria
         }
         if (!(w > 0)) continue;
         table.lights.push_back(l);
+        table.source.push_back(index);
         power.push_back(w);
     }
     // Guide ordinals: directional lights first, so that "the first n guided lights" is

@@ -17,6 +17,10 @@ struct LightTable {
     // the first EMISSION_GUIDE_MAX_LIGHTS of them, GpuLight.meta.w = ordinal + 1, the
     // directional ones first (the first directionalLights ordinals).
     uint32_t guidedLights = 0, directionalLights = 0;
+    // Per entry of `lights`, what it came from: an emissive triangle's material (an index
+    // of Scene::materials) or a punctual light's index in Scene::lights (what
+    // `photonfarm info` names; lights of zero power have no entry).
+    std::vector<uint32_t> source;
 };
 
 // Emitted power used for selection (luminance-weighted watts).

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
 
 #include "render/photon_budget.h"
 #include "shared/emission_guide.h"
@@ -148,6 +150,143 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
     p.variant.emplace_back("HAS_VIEW_OCCUPANCY", p.photons ? "1" : "0");
     p.variant.emplace_back("HAS_EMISSION_GUIDE", p.emissionGuide ? "1" : "0");
     return p;
+}
+
+namespace {
+
+std::string number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.4g", v);
+    return text;
+}
+
+std::string colour(const glm::vec3& c, const std::string& unit) {
+    if (c.x == c.y && c.y == c.z) return number(c.x) + " " + unit;
+    return "(" + number(c.x) + ", " + number(c.y) + ", " + number(c.z) + ") " + unit;
+}
+
+std::string percent(double share) {
+    return share > 0 && share < 0.001 ? "<0.1%" : number(std::round(1000 * share) / 10) + "%";
+}
+
+const char* typeName(PunctualLight::Type t) {
+    return t == PunctualLight::Type::kPoint ? "point" : t == PunctualLight::Type::kSpot ? "spot" : "directional";
+}
+
+}  // namespace
+
+std::string LightEmission::line() const {
+    std::string out = type + " '" + name + "' (" + strength;
+    if (power > 0) out += ", " + number(power) + " W" + (type == "directional" ? " through the scene" : "");
+    if (photonShare > 0) out += ", " + percent(photonShare) + " of the photons";
+    out += "): " + emission;
+    if (!caustic.empty()) out += "; " + caustic;
+    return out;
+}
+
+nlohmann::json LightEmission::toJson() const {
+    return {{"type", type},         {"name", name},         {"strength", strength},
+            {"power", power},       {"photonShare", photonShare}, {"guided", guided},
+            {"emission", emission}, {"causticPhotons", causticPhotons}, {"caustic", caustic},
+            {"text", line()}};
+}
+
+std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedScene& packed, const RenderPlan& plan,
+                                             const RenderSettings& s) {
+    const LightTable& table = packed.lights;
+    // What PhotonMaps does with the plan: the guided ordinals, and caustic photons aimed
+    // only with a caustic map, mirrors or glass and a caustic count above 0.
+    const uint32_t guided =
+        plan.emissionGuide ? guidedLightCount(s.emissionGuide, table.guidedLights, table.directionalLights) : 0u;
+    const bool specular = !packed.specularBounds.empty();
+    const bool aimed =
+        plan.photons && plan.causticMap && specular && PhotonBudget(s, true).forPass(0).causticPhotons > 0;
+    const std::string sphere =
+        specular ? "the bounding sphere of the mirrors and glass (radius " +
+                       number(0.5 * glm::length(packed.specularBounds.extent())) + ")"
+                 : "";
+    auto causticOf = [&](LightEmission& e, const std::string& aimedHow) {
+        if (!plan.photons || !specular || !(e.power > 0)) e.causticPhotons = "none";
+        else if (!plan.causticMap) {
+            e.causticPhotons = "global";
+            e.caustic = "its photons through mirrors and glass are stored in the global map (no caustic map)";
+        } else if (aimed) {
+            e.causticPhotons = "aimed";
+            e.caustic = "caustic photons aimed at " + sphere + aimedHow + (e.guided ? ", by their own emission guide" : "");
+        } else {
+            e.causticPhotons = "regular";
+            e.caustic = "caustic photons: those of its photons that reach a mirror or glass first (causticPhotons = 0)";
+        }
+    };
+    std::vector<LightEmission> out;
+    for (uint32_t i = 0; i < scene.lights.size(); ++i) {
+        const PunctualLight& l = scene.lights[i];
+        LightEmission e;
+        e.type = typeName(l.type);
+        e.name = l.name;
+        e.strength = colour(l.intensity, l.type == PunctualLight::Type::kDirectional ? "W/m^2" : "W/sr");
+        const gpu::GpuLight* entry = nullptr;
+        for (size_t k = 0; k < table.lights.size() && k < table.source.size(); ++k)
+            if (table.lights[k].meta.x != LIGHT_TRIANGLE && table.source[k] == i) entry = &table.lights[k];
+        if (!entry) {
+            e.emission = "no photons: it emits no power";
+            e.causticPhotons = "none";
+            out.push_back(e);
+            continue;
+        }
+        e.photonShare = plan.photons ? entry->params.x : 0.0f;
+        e.power = double(entry->params.x) * table.totalPower;
+        e.guided = plan.photons && entry->meta.w != 0 && entry->meta.w <= guided;
+        std::string over;
+        switch (l.type) {
+            case PunctualLight::Type::kPoint: over = "the sphere of directions"; break;
+            case PunctualLight::Type::kSpot:
+                over = "its cone (outer half-angle " + number(l.outerConeAngle * 180.0 / 3.14159265358979) +
+                       " degrees; flux weighted by the falloff)";
+                break;
+            case PunctualLight::Type::kDirectional:
+                over = "its emission disc (radius " + number(packed.sceneScale) + ", the scene's, upstream of it)";
+                break;
+        }
+        if (!plan.photons) e.emission = "no photons (photons = 0): it lights by shadow rays alone";
+        else if (e.guided)
+            e.emission = "emission guide over " + over + ", emissionGuide " + s.emissionGuide + ": " +
+                         std::to_string(int(std::lround(100 * (1 - EMISSION_GUIDE_UNIFORM)))) +
+                         "% of its photons where eye paths read the maps, learned pass by pass, the rest uniform";
+        else
+            e.emission = "uniform over " + over +
+                         (s.emissionGuide == "off" ? " (emissionGuide off)"
+                          : entry->meta.w == 0
+                              ? " (past the first " + std::to_string(EMISSION_GUIDE_MAX_LIGHTS) + " guided lights)"
+                          : s.emissionGuide == "auto" ? " (emissionGuide auto guides suns only; 'all' guides it too)"
+                                                      : "");
+        causticOf(e, l.type == PunctualLight::Type::kDirectional ? " over a disc of that radius" : "");
+        out.push_back(e);
+    }
+    // Area lights: the emissive triangles of each material together.
+    std::map<uint32_t, std::pair<uint32_t, double>> materials;  // triangles, selection probability
+    for (size_t k = 0; k < table.lights.size() && k < table.source.size(); ++k)
+        if (table.lights[k].meta.x == LIGHT_TRIANGLE) {
+            auto& [triangles, share] = materials[table.source[k]];
+            ++triangles;
+            share += table.lights[k].params.x;
+        }
+    for (const auto& [material, counted] : materials) {
+        const Material& m = scene.materials[material];
+        LightEmission e;
+        e.type = "emissive";
+        e.name = m.name;
+        e.strength = "emission " + colour(m.emission, "W/m^2/sr") + ", " + std::to_string(counted.first) +
+                     (counted.first == 1 ? " triangle" : " triangles") + (m.doubleSided ? ", two-sided" : "");
+        e.photonShare = plan.photons ? counted.second : 0.0;
+        e.power = counted.second * table.totalPower;
+        e.emission = plan.photons ? "cosine-weighted from points uniform over its triangles' area (area lights emit "
+                                    "unguided)"
+                                  : "no photons (photons = 0): it lights by shadow rays alone";
+        causticOf(e, " from each sampled point");
+        out.push_back(e);
+    }
+    return out;
 }
 
 nlohmann::json RenderPlan::toJson() const {

@@ -55,4 +55,31 @@ std::string mapEstimator(const std::string& setting, bool causticMap, bool point
 // suns (LightTable's ordinals): the suns ("auto"), all of them ("all") or none ("off").
 uint32_t guidedLightCount(const std::string& setting, uint32_t punctual, uint32_t directional);
 
+// How one light emits its photons under a plan (issue 32: `photonfarm info` says which
+// lights emit through what): over what its photons leave it (a point light's sphere of
+// directions, a spot's cone, a sun's emission disc, an area light's triangles),
+// uniformly or by its emission guide, and where its caustic photons go.
+struct LightEmission {
+    std::string type;        // "point", "spot", "directional" or "emissive" (a material's triangles)
+    std::string name;        // the light's, or the emissive material's
+    std::string strength;    // intensity (W/sr, W/m^2) or emission, as loaded (glTF's cd and lux / 683)
+    double power = 0;        // luminance-weighted W the light table selects by (a sun's: through the scene)
+    double photonShare = 0;  // of the emitted photons (its selection probability; 0 without photons)
+    bool guided = false;     // its photons (regular and aimed) by its emission guides
+    std::string emission;    // how its photons leave it
+    // "aimed" (at the mirrors' and glass' bounding sphere), "regular" (caustic photons are
+    // its regular photons that reach a mirror or glass first), "global" (no caustic map:
+    // they are stored in the global map), "none" (no mirror or glass, or no photons).
+    std::string causticPhotons;
+    std::string caustic;     // the same for people ("" with "none")
+    std::string line() const;  // one line: type 'name' (strength, power, share): emission; caustic
+    nlohmann::json toJson() const;
+};
+
+// One entry per punctual light of the scene (in its order, zero-power ones included),
+// then one per emissive material, as the renderer would emit them under `plan` and
+// `settings` (the light table's guide ordinals, the photon budget, the specular bounds).
+std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedScene& packed, const RenderPlan& plan,
+                                             const RenderSettings& settings);
+
 }  // namespace pf

@@ -47,6 +47,8 @@ TEST(LightTable, SelectsInProportionToPower) {
     EXPECT_EQ(t.lights[0].meta.y, 0u);
     EXPECT_EQ(t.lights[1].meta.y, 2u);
     EXPECT_EQ(t.lights[2].meta.x, LIGHT_POINT);
+    // Each entry names what it came from: the triangles' material, the light's index.
+    EXPECT_EQ(t.source, (std::vector<uint32_t>{1, 1, 0}));
 }
 
 TEST(LightTable, DarkLightsAreLeftOut) {
@@ -54,6 +56,19 @@ TEST(LightTable, DarkLightsAreLeftOut) {
     s.lights[0].intensity = glm::vec3(0);
     s.materials[1].emission = glm::vec3(0);
     EXPECT_TRUE(buildLightTable(s, {0, 1, 2}).lights.empty());
+}
+
+// A dark light has no entry, and the lights after it are still named by their index.
+TEST(LightTable, EntriesNameTheirSceneLight) {
+    Scene s = twoTrianglesAndAPointLight();
+    s.materials[1].emission = glm::vec3(0);
+    s.lights[0].intensity = glm::vec3(0);
+    PunctualLight bright;
+    bright.intensity = glm::vec3(1);
+    s.lights.push_back(bright);
+    const LightTable t = buildLightTable(s, {0, 1, 2});
+    ASSERT_EQ(t.lights.size(), 1u);
+    EXPECT_EQ(t.source, (std::vector<uint32_t>{1}));
 }
 
 TEST(LightTable, SpotConeIsStoredAsCosines) {
