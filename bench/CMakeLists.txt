@@ -32,9 +32,14 @@ if(PHOTONFARM_BUILD_TESTS)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/growth.py
                      ${CMAKE_BINARY_DIR}/bench-sweep-quick --no-plots)
     set_tests_properties(BenchGrowthReportQuick PROPERTIES DEPENDS BenchSweepQuick)
+    # progress.csv's usefulness and caustic-estimate columns on the sun room (issue 32).
+    add_test(NAME BenchUsefulnessColumns
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_usefulness.py
+                     $<TARGET_FILE:photonfarm_bench> ${CMAKE_BINARY_DIR}/bench-usefulness)
   endif()
   set_tests_properties(BenchQuick BenchSweepQuick BenchStabilityQuick PROPERTIES LABELS bench TIMEOUT 600)
   if(Python3_Interpreter_FOUND)
     set_tests_properties(BenchGrowthReportQuick PROPERTIES LABELS bench TIMEOUT 60)
+    set_tests_properties(BenchUsefulnessColumns PROPERTIES LABELS bench TIMEOUT 300)
   endif()
 endif()

@@ -8,6 +8,7 @@
 #include "error_metrics.h"
 #include "image/image_io.h"
 #include "render/renderer.h"
+#include "render/usefulness_shares.h"
 #include "stage_rates.h"
 
 namespace pf::bench {
@@ -18,7 +19,8 @@ const std::vector<std::string> kProgressColumns{
     "pass", "samplesPerPixel",
     "seconds", "traceMs", "buildMs", "estimateMs", "eyeMs", "shadowMs", "otherMs", "photonsEmitted",
     "photonsStored", "photonsDropped", "eyeRays", "shadowRays", "relMse", "rmse", "meanRatio", "errorEstimate",
-    "nonFinitePixels", "nonFiniteSamples", "truncatedSearches", "reference"};
+    "nonFinitePixels", "nonFiniteSamples", "truncatedSearches", "globalUsefulPerEmitted",
+    "causticUsefulPerEmitted", "causticEstimateMs", "causticEstimateShare", "reference"};
 const std::vector<std::string> kStageColumns{"scene", "builder", "estimator", "pass", "stage",
                                              "ms", "deltaMs", "launches"};
 const std::vector<std::string> kRateColumns{
@@ -141,6 +143,11 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
         const float estimate = renderer.errorEstimate();
         const RenderStats s = renderer.stats();
         const StageGroups g = groupStages(s.stages);
+        // The last counted photon pass's usefulness (NaN before one was counted, and
+        // without photons), and the caustic estimate's share of the passes' GPU time.
+        UsefulShares useful{std::nan(""), std::nan("")};
+        if (s.lastPhotonPass.usefulness.measured) useful = usefulShares(s.lastPhotonPass);
+        const double causticShare = g.passMs() > 0 ? g.causticEstimateMs / g.passMs() : std::nan("");
         ImageComparison e;
         e.nonFinite = countNonFinite(image);
         if (reference.kind != Reference::Kind::kNone) e = compareImages(image, reference.image);
@@ -155,7 +162,8 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
                           cell(g.otherMs), cell(s.photonsEmitted), cell(s.photonsStored), cell(s.photonsDropped),
                           cell(s.eyeRays), cell(s.shadowRays), cell(e.relMse), cell(e.rmse), cell(e.meanRatio),
                           cell(double(estimate)), cell(e.nonFinite), cell(s.nonFiniteSamples),
-                          cell(s.truncatedSearches), reference.kindName()});
+                          cell(s.truncatedSearches), cell(useful.global), cell(useful.caustic),
+                          cell(g.causticEstimateMs), cell(causticShare), reference.kindName()});
         writeStages(out, spec, pass, s, before);
         before = s.stages;
         if (pass == c.passes) writeRates(out, c, spec, s, result.seconds);

@@ -20,8 +20,10 @@ StageGroups groupStages(const std::map<std::string, gl::StageTime>& stages) {
             g.traceMs += ms;
         else if (startsWith(name, "photons: "))
             g.buildMs += ms;
-        else if (startsWith(name, "render: estimate"))
+        else if (startsWith(name, "render: estimate")) {
             g.estimateMs += ms;
+            if (name == "render: estimate caustic") g.causticEstimateMs += ms;
+        }
         else if (name == "render: shadow rays")
             g.shadowMs += ms;
         else if (startsWith(name, "render: ")) {

@@ -5,7 +5,8 @@
 //   trace     photons: emit (and emit caustic ...) | intersect | scatter | queue
 //   build     every other "photons: " dispatch or draw (bitonic keys/local/step/gather,
 //             cell search, grid count/tally/scan/scatter, stencil init/route/collect)
-//   estimate  render: estimate caustic | estimate global (kNN or fixed radius)
+//   estimate  render: estimate caustic | estimate global (kNN or fixed radius); the
+//             caustic one is also causticEstimateMs
 //   shadow    render: shadow rays
 //   eye       every other "render: " dispatch (camera rays, intersect, shade, queue,
 //             accumulate)
@@ -23,6 +24,7 @@ namespace pf::bench {
 struct StageGroups {
     double traceMs = 0, buildMs = 0, estimateMs = 0, shadowMs = 0, eyeMs = 0, outputMs = 0, otherMs = 0;
     double eyeIntersectMs = 0;  // "render: intersect" alone: the eye rays' traversal
+    double causticEstimateMs = 0;  // "render: estimate caustic" alone (part of estimateMs)
     double passMs() const { return traceMs + buildMs + estimateMs + shadowMs + eyeMs + otherMs; }
 };
 

@@ -17,6 +17,7 @@
 #include "image/image_io.h"
 #include "render/renderer.h"
 #include "render/settings_pose.h"
+#include "render/usefulness_shares.h"
 #include "scene/gltf_loader.h"
 
 namespace pf::cli {
@@ -28,7 +29,7 @@ namespace {
 nlohmann::json usefulnessJson(const PhotonPassStats& p) {
     const PhotonUsefulness& u = p.usefulness;
     if (!u.measured) return nullptr;
-    auto share = [](uint32_t n, uint32_t of) { return of > 0 ? double(n) / of : 0.0; };
+    const UsefulShares shares = usefulShares(p);
     const uint32_t aimed = p.usefulnessOf.causticPhotons;
     nlohmann::json lights = nlohmann::json::array();
     const size_t guided = u.guideUseful.size() / 2;
@@ -41,8 +42,8 @@ nlohmann::json usefulnessJson(const PhotonPassStats& p) {
             {"globalUseful", u.globalUseful},
             {"causticStored", u.causticStored},
             {"causticUseful", u.causticUseful},
-            {"globalUsefulPerEmitted", share(u.globalUseful, p.usefulnessOf.photons)},
-            {"causticUsefulPerEmitted", share(u.causticUseful, aimed > 0 ? aimed : p.usefulnessOf.photons)},
+            {"globalUsefulPerEmitted", shares.global},
+            {"causticUsefulPerEmitted", shares.caustic},
             {"guidedLights", lights}};
 }
 
