@@ -156,6 +156,39 @@ def caustic_ring():
     return g
 
 
+def spot_table():
+    """A glass sphere and a small mirror ring on a table top lit by a spot light (issue 27's
+    second caustic scene): the table top is one zero-thickness quad floating 0.75 m over
+    the floor, so the floor in its shadow must stay dark (no light through the top), the
+    sphere focuses a sharp caustic on the top, the ring draws its cardioid there, and the
+    spot's blend gives the floor a soft-edged pool; a back wall closes the view."""
+    g = Gltf("Spot light over a table top with a glass sphere and a mirror ring")
+    floor_m = g.material("floor", (0.55, 0.55, 0.55), lambertian=True)
+    wall_m = g.material("wall", (0.7, 0.68, 0.64), lambertian=True)
+    top_m = g.material("table_top", (0.75, 0.6, 0.45), lambertian=True)
+    glass = g.material("glass", (1.0, 1.0, 1.0), roughness=0.0, transmission=1.0, ior=1.5,
+                       thickness=1.0)
+    metal = g.material("ring_metal", (0.95, 0.93, 0.88), metallic=1.0, roughness=0.0)
+    floor = Geometry().quad((-3, 0, 3), (6, 0, 0), (0, 0, -6))        # facing +y
+    wall = Geometry().quad((-3, 0, -1.5), (6, 0, 0), (0, 3, 0))       # facing +z
+    top = Geometry().quad((-0.8, 0.75, 0.5), (1.6, 0, 0), (0, 0, -1.0))  # facing +y
+    g.node("room", mesh=g.mesh("room", [g.primitive(floor, floor_m), g.primitive(wall, wall_m)]))
+    g.node("table_top", mesh=g.mesh("table_top", [g.primitive(top, top_m)]))
+    g.node("glass_sphere", mesh=g.mesh("glass_sphere", [g.primitive(uv_sphere(), glass)]),
+           translation=(-0.3, 0.951, 0.05), scale=(0.2, 0.2, 0.2))
+    g.node("ring", mesh=g.mesh("ring", [g.primitive(ring_band(inner=0.22, thickness=0.01, height=0.1), metal)]),
+           translation=(0.35, 0.751, 0.0))
+    # 6830 cd / 683 lm/W = 10 W/sr; glTF spots shine down their local -Z.
+    spot = (0.7, 2.2, -0.9)
+    g.node("spot_light", light=g.light({"name": "spot", "type": "spot", "intensity": 6830.0,
+                                         "spot": {"innerConeAngle": 0.5, "outerConeAngle": 0.52}}),
+           translation=spot, rotation=look_at_quaternion(spot, (0.0, 0.75, 0.0)))
+    eye = (0.2, 1.9, 2.6)
+    g.node("camera", camera=g.camera("view", 0.75), translation=eye,
+           rotation=look_at_quaternion(eye, (0.0, 0.55, 0.0)))
+    return g
+
+
 SUN_DIRECTION = (-1.0, -0.75, 0.15)  # the way sunlight travels, into the window
 
 
@@ -424,6 +457,7 @@ def main():
     mapped_materials().write_gltf(HERE, "mapped_materials")
     caustic_ring().write_gltf(HERE, "caustic_ring")
     sun_room().write_gltf(HERE, "sun_room")
+    spot_table().write_gltf(HERE, "spot_table")
     furnace().write_gltf(HERE, "furnace")
     point_over_plane().write_gltf(HERE, "point_over_plane")
     write(os.path.join(HERE, "textured_plane_checker.png"), checker_png())
