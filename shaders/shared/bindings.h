@@ -88,9 +88,13 @@
 // A query with a normal takes no photon that lies more than KNN_SURFACE_SLAB x the
 // search radius behind its tangent plane: the floor beneath a table top or a sheet
 // (lib/knn.glsl's photonOnQuerySurface). Photons in front of it still count: at an
-// inner corner the wall's fill the part of the query's disc the corner cuts off (a
-// test that also refused other sides' photons in front made the Cornell box darker
-// by 0.2 % and its relMSE 5 % worse at 16 passes).
+// inner corner the wall's fill the part of the query's disc the corner cuts off. A
+// test that also refused another surface's photons where the query lies behind that
+// surface (the sunlit outside of a thin wall; tried with side bits and with 12-bit
+// octahedral normals in position.w) made the Cornell box 0.2 % darker and its relMSE
+// 5 % worse at 16 passes: at the blocks' convex edges the neighbouring face's photons
+// had filled the part of the disc beyond the edge, and without them the disc's area
+// is too large. It needs the disc's area on the surface (boundary bias) first.
 #define KNN_SURFACE_SLAB 0.5
 
 // Buffers private to test shaders.
