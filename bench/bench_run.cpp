@@ -20,7 +20,8 @@ const std::vector<std::string> kProgressColumns{
     "seconds", "traceMs", "buildMs", "estimateMs", "eyeMs", "shadowMs", "otherMs", "photonsEmitted",
     "photonsStored", "photonsDropped", "eyeRays", "shadowRays", "relMse", "rmse", "meanRatio", "errorEstimate",
     "nonFinitePixels", "nonFiniteSamples", "truncatedSearches", "globalUsefulPerEmitted",
-    "causticUsefulPerEmitted", "causticEstimateMs", "causticEstimateShare", "reference"};
+    "causticUsefulPerEmitted", "causticEstimateMs", "causticEstimateShare", "relMseBlocks4", "relMseBlocks16",
+    "reference"};
 const std::vector<std::string> kStageColumns{"scene", "builder", "estimator", "pass", "stage",
                                              "ms", "deltaMs", "launches"};
 const std::vector<std::string> kRateColumns{
@@ -151,7 +152,7 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
         ImageComparison e;
         e.nonFinite = countNonFinite(image);
         if (reference.kind != Reference::Kind::kNone) e = compareImages(image, reference.image);
-        else e.relMse = e.rmse = e.meanRatio = std::nan("");
+        else e.relMse = e.rmse = e.meanRatio = e.relMseBlocks4 = e.relMseBlocks16 = std::nan("");
         nonFiniteTotal += e.nonFinite;
         result.finalRelMse = e.relMse;
         out.progress.row({spec.scene, spec.builder, spec.estimator, configName(spec), cell(c.width),
@@ -163,7 +164,8 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
                           cell(s.eyeRays), cell(s.shadowRays), cell(e.relMse), cell(e.rmse), cell(e.meanRatio),
                           cell(double(estimate)), cell(e.nonFinite), cell(s.nonFiniteSamples),
                           cell(s.truncatedSearches), cell(useful.global), cell(useful.caustic),
-                          cell(g.causticEstimateMs), cell(causticShare), reference.kindName()});
+                          cell(g.causticEstimateMs), cell(causticShare), cell(e.relMseBlocks4),
+                          cell(e.relMseBlocks16), reference.kindName()});
         writeStages(out, spec, pass, s, before);
         before = s.stages;
         if (pass == c.passes) writeRates(out, c, spec, s, result.seconds);

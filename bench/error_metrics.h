@@ -5,6 +5,11 @@
 // and the ratio of the image's mean to the reference's mean, which catches a biased
 // (too dark, too bright) result long before relMSE notices it. Non-finite pixels
 // are counted, left out of the sums, and make a run fail.
+// Blotches (issue 27, item 5): the same relMSE between the two images' means over
+// blocks of 4x4 and 16x16 pixels (over the pixels finite in both; blocks with none are
+// left out). Grain averages away in a block, low-frequency error (a density estimate's
+// blotches, a wrong shade of a whole wall) does not: where relMseBlocks16 stays while
+// relMse falls, what is left is blotches.
 #pragma once
 
 #include <cstdint>
@@ -18,7 +23,13 @@ struct ImageComparison {
     double rmse = 0;
     double meanRatio = 1;      // mean(x) / mean(ref) over finite values
     uint64_t nonFinite = 0;    // pixels with a NaN or Inf channel
+    double relMseBlocks4 = 0;  // relMSE of the 4x4-block means
+    double relMseBlocks16 = 0; // relMSE of the 16x16-block means
 };
+
+// relMSE between the means of `block` x `block` pixel blocks (NaN when no block has a
+// pixel finite in both).
+double blockRelMse(const Image& image, const Image& reference, int block);
 
 // Raises std::invalid_argument when the two images differ in size.
 ImageComparison compareImages(const Image& image, const Image& reference);
