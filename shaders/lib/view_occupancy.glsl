@@ -9,7 +9,18 @@
 #include "lib/frame.glsl"
 #include "shared/emission_guide.h"
 
-#include "lib/normal_sides.glsl"
+// The side bits of a unit normal: +x, -x, +y, -y, +z, -z for each component beyond 0.3.
+uint normalSideBits(vec3 n) {
+    const float t = 0.3;
+    uint b = 0u;
+    if (n.x > t) b |= 1u;
+    if (n.x < -t) b |= 2u;
+    if (n.y > t) b |= 4u;
+    if (n.y < -t) b |= 8u;
+    if (n.z > t) b |= 16u;
+    if (n.z < -t) b |= 32u;
+    return b;
+}
 
 uint occupancyVoxel(vec3 p) {
     vec3 lo = frame.sceneBoundsMin.xyz, extent = max(frame.sceneBoundsMax.xyz - lo, vec3(0.0));

@@ -152,7 +152,6 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
         R = min(R, sharedMergeRadius(density));
         shareWeight = mergeWeight(R, density);
     }
-    photonGatherSeed = knnHash(jobSeed() ^ knnHash(passIndex() ^ knnHash(q.meta.z ^ (u_sppmBase << 1))));
     PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, R, 0u, 0u);
     truncated = truncated || g.truncated;
     vec3 L = radianceOfGather(vec3(1.0), g, R, false);
@@ -200,6 +199,9 @@ void main() {
 #endif
     // The connections carry this caustic alone: nothing to merge.
     if (u_cameraConnections == 2u && u_mapBit == ESTIMATE_CAUSTIC && (q.meta.y & ESTIMATE_PRIMARY) != 0u) return;
+    // A crowded cell's stride offsets (lib/knn.glsl): per pixel, slot layer, map and pass,
+    // never the query's place in the queue, whose order the atomics of shade decide.
+    photonGatherSeed = knnHash(jobSeed() ^ knnHash(passIndex() ^ knnHash(q.meta.z ^ (q.meta.w << 24) ^ (u_mapBit << 30))));
     bool cone = u_coneFilter != 0u;
     bool truncated = false;
     vec3 L;
@@ -212,7 +214,6 @@ void main() {
         L = knnRadianceOfFound(vec3(1.0), count, u_k, radius2, cone);
     } else {
         float radius = min(u_radius, q.position.w);
-        photonGatherSeed = knnHash(jobSeed() ^ knnHash(passIndex() ^ knnHash(i ^ (u_mapBit << 28))));
         PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, radius, 0u, 0u);
         truncated = g.truncated;
         L = radianceOfGather(vec3(1.0), g, radius, cone);

@@ -115,14 +115,4 @@ def main():
 
 
 if __name__ == "__main__":
-    # As submit_test.py: bpy's module build can crash in its own teardown.
-    code = 0
-    try:
-        main()
-    except BaseException:
-        import traceback
-        traceback.print_exc()
-        code = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
+    submit_test.exit_after(main)

@@ -436,12 +436,12 @@ def main():
         check_token_not_saved(blender, work)
         print("PASS")
 
-if __name__ == "__main__":
-    # bpy's module build can crash in its own teardown after the glTF exporter ran (seen
-    # with bpy 4.2.23): leave without it, with the test's own exit status.
+def exit_after(run):
+    """Runs a bpy test's main and leaves with its status, skipping bpy's teardown: the
+    module build can crash in it after the glTF exporter ran (seen with bpy 4.2.23)."""
     code = 0
     try:
-        main()
+        run()
     except BaseException:
         import traceback
         traceback.print_exc()
@@ -449,3 +449,7 @@ if __name__ == "__main__":
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(code)
+
+
+if __name__ == "__main__":
+    exit_after(main)

@@ -34,12 +34,9 @@ bool photonAccepted(const gpu::GpuPhoton& photon, const PhotonFilter& filter) {
 bool photonOnQuerySurface(const gpu::GpuPhoton& photon, const glm::vec3& x, float maxRadius,
                           const PhotonFilter& filter) {
     if (filter.normal == glm::vec3(0.0f)) return true;
-    const glm::vec3 d = glm::vec3(photon.position) - x;
-    // The shader's dot without fused multiply-adds ("precise"), rounded as it rounds.
-    const float off = float(double(float(double(float(double(d.x) * filter.normal.x)) +
-                                         float(double(d.y) * filter.normal.y))) +
-                            float(double(d.z) * filter.normal.z));
-    return off >= -float(KNN_SURFACE_SLAB) * maxRadius;
+    // A photon exactly on the slab's face may fall either way on the GPU (its dot's
+    // rounding is the driver's); random test photons never lie there.
+    return glm::dot(glm::vec3(photon.position) - x, filter.normal) >= -float(KNN_SURFACE_SLAB) * maxRadius;
 }
 
 KnnResult knnBruteForce(const std::vector<gpu::GpuPhoton>& photons, const glm::vec3& x,

@@ -66,7 +66,9 @@ TEST(EmissionGuide, SunThroughAWindowStoresWhereTheCameraLooksWithTheSameMean) {
     EXPECT_GT(double(guided.usefulness.causticUseful) / guided.usefulnessOf.causticPhotons,
               double(uniform.usefulness.causticUseful) / uniform.usefulnessOf.causticPhotons);
     // At this size each mean spreads by about 1.5 % over seeds (seeds 1-4: guided over
-    // uniform 1.031, 1.003, 0.981, 0.984), so 4 % is the noise's, not a bias's, margin.
+    // uniform 1.031, 1.003, 0.981, 0.984; `photonfarm render scenes/sun_room.gltf --width 48
+    // --height 48 --passes 24 --seed N`, with and without --emission-guide off, image means),
+    // so 4 % is the noise's, not a bias's, margin.
     EXPECT_NEAR(guided.mean / uniform.mean, 1.0, 0.04);
     EXPECT_EQ(guided.stats.nonFiniteSamples, 0u);
 }
