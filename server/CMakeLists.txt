@@ -7,7 +7,7 @@ find_package(ZLIB REQUIRED)  # crc32 for the batch results zip (store/stored_zip
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # reading uploaded zips (uploads/zip_reader.cpp)
 
 add_library(photonfarm_server STATIC
-  server.cpp serve_main.cpp router.cpp job_state_machine.cpp jobs/job_rows.cpp jobs/job_repository.cpp jobs/job_repository_batches.cpp
+  server.cpp http_policy.cpp serve_main.cpp router.cpp job_state_machine.cpp jobs/job_rows.cpp jobs/job_repository.cpp jobs/job_repository_batches.cpp
   jobs/job_repository_leases.cpp jobs/scheduler.cpp farm_metrics.cpp worker_tokens.cpp interactive_hub.cpp
   store/database.cpp store/busy_retry.cpp store/file_store.cpp store/ids.cpp store/catalog.cpp store/stored_zip.cpp
   store/tile_store.cpp

@@ -6,8 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <string>
 #include <thread>
 
 #include "common/args.h"
@@ -17,44 +19,6 @@
 
 namespace pf::server {
 namespace {
-
-const char* kUsage =
-    "usage: photonfarm-server [options]   (also: photonfarm serve [options])\n"
-    "  --data DIR               data directory: SQLite store and files (PHOTONFARM_DATA_DIR, ./data)\n"
-    "  --host HOST --port N     listen address (127.0.0.1:8080; PHOTONFARM_PORT); port 0: any free port\n"
-    "  --port-file FILE         write the bound port to FILE once listening\n"
-    "  --web DIR                the browser client served at / (PHOTONFARM_WEB_DIR, else the source tree's web/)\n"
-    "  --client-token NAME=T    client NAME's token (repeatable; PHOTONFARM_CLIENT_TOKENS=\"alice=t1,bob=t2\");\n"
-    "                           a bare T is client \"default\" (also PHOTONFARM_CLIENT_TOKEN, comma-separated)\n"
-    "  --admin-token T          a client token that reads and acts on every client's jobs (PHOTONFARM_ADMIN_TOKEN)\n"
-    "  --worker-token NAME=T    worker group NAME's token (repeatable; PHOTONFARM_WORKER_TOKENS=\"gpu=t1,cpu=t2\");\n"
-    "                           a bare T is group \"default\" (also PHOTONFARM_WORKER_TOKEN, comma-separated);\n"
-    "                           a group's workers reach only their own leases; the admin revokes a group with\n"
-    "                           POST /api/v1/worker-tokens/NAME/revoke\n"
-    "  --no-auth                no tokens at all (local demos only)\n"
-    "  --threads N              HTTP worker threads (32)\n"
-    "  --max-upload-mb N        largest request body (64)\n"
-    "  --read-timeout S         socket read timeout (10)\n"
-    "  --request-deadline S     a whole request must arrive within S seconds (30)\n"
-    "  --max-connections-per-peer N  open connections one address may hold; 0: off, behind an ingress (16)\n"
-    "  --max-unpacked-mb N      what a zip or multipart scene upload may unpack to (256)\n"
-    "  --max-upload-entries N   files in one zip or multipart scene upload (1000)\n"
-    "  --max-compression-ratio N  largest inflated:compressed ratio of a zip entry (200)\n"
-    "  --max-active-jobs N      queued+running jobs per client, batch frames too; more get 429 (20000)\n"
-    "  --max-queued-jobs N      queued jobs in all; more get 503 (100000)\n"
-    "  --drain-seconds S        after SIGTERM, refuse new work with 503 for S seconds, then stop (0)\n"
-    "  --tls-cert FILE --tls-key FILE  serve HTTPS (PEM certificate chain and key)\n"
-    "  --lease-seconds S        lease lifetime after each heartbeat (30)\n"
-    "  --retry-limit N          failures before a job fails (3)\n"
-    "  --worker-failure-limit N failed leases in a row before a worker is quarantined (3)\n"
-    "  --quarantine-seconds S   how long a quarantined worker may not lease (600)\n"
-    "  --max-batch-frames N     most frames (jobs) in one batch (10000)\n"
-    "  --device-memory-mb N     the smallest worker's device memory: jobs that need more get 422 (0: off)\n"
-    "  --sweep-interval-ms N    how often expired leases are requeued (1000)\n"
-    "  --preview-interval-ms N  fastest preview and tile upload rate per lease; faster gets 429 (250)\n"
-    "  --interactive-idle-seconds S  an interactive job ends after S seconds without a camera move,\n"
-    "                           or min(S, 15) without any request of its client (300)\n"
-    "  --log-format text|json   log lines as text or JSON objects (PHOTONFARM_LOG_FORMAT, text)\n";
 
 std::vector<std::string> commaList(const char* text) {
     std::vector<std::string> out;
@@ -121,73 +85,166 @@ std::filesystem::path webDir(const cli::Args& args) {
     return {};
 }
 
-}  // namespace
+// Readers of one option into the config: a member as an integer, as megabytes, as
+// seconds kept in milliseconds, as a number, as a path.
+template <auto kMember>
+void integer(const cli::Args& args, const char* flag, ServerConfig& c) {
+    c.*kMember = args.integer(flag, c.*kMember);
+}
+template <auto kMember>
+void megabytes(const cli::Args& args, const char* flag, ServerConfig& c) {
+    c.*kMember = size_t(args.integer(flag, int(c.*kMember >> 20))) << 20;
+}
+template <auto kMember>
+void secondsAsMs(const cli::Args& args, const char* flag, ServerConfig& c) {
+    c.*kMember = int64_t(args.number(flag, double(c.*kMember) / 1000.0) * 1000.0);
+}
+template <auto kMember>
+void number(const cli::Args& args, const char* flag, ServerConfig& c) {
+    c.*kMember = args.number(flag, c.*kMember);
+}
+template <auto kMember>
+void path(const cli::Args& args, const char* flag, ServerConfig& c) {
+    if (auto v = args.value(flag)) c.*kMember = *v;
+}
+std::string envOr(const char* name, const std::string& fallback) {
+    const char* e = std::getenv(name);
+    return e ? e : fallback;
+}
 
-int serveMain(int argc, char** argv, int first) {
-    if (cli::wantsHelp(argc, argv, first)) {
-        std::fputs(kUsage, stdout);
-        return 0;
+// One row per option, in --help's order: its name, the value it takes (nullptr: none),
+// what --help says of it (a '\n' continues on the next line, indented), and how it is
+// read into the config (nullptr: serveMain reads it itself: --log-format before
+// anything is logged, --port-file once the port is bound). The usage text and the
+// parser's option sets are both made from this table.
+struct ServeOption {
+    const char* flag;
+    const char* value;
+    const char* help;
+    void (*read)(const cli::Args& args, const char* flag, ServerConfig& c);
+};
+
+const ServeOption kOptions[] = {
+    {"--data", "DIR", "data directory: SQLite store and files (PHOTONFARM_DATA_DIR, ./data)",
+     [](const cli::Args& a, const char* f, ServerConfig& c) {
+         c.dataDir = a.value(f).value_or(envOr("PHOTONFARM_DATA_DIR", "data"));
+     }},
+    {"--host", "HOST", "listen address (127.0.0.1)",
+     [](const cli::Args& a, const char* f, ServerConfig& c) { c.host = a.value(f).value_or(c.host); }},
+    {"--port", "N", "listen port (8080; PHOTONFARM_PORT); 0: any free port",
+     [](const cli::Args& a, const char* f, ServerConfig& c) {
+         const char* env = std::getenv("PHOTONFARM_PORT");
+         c.port = a.integer(f, env ? std::atoi(env) : c.port);
+     }},
+    {"--port-file", "FILE", "write the bound port to FILE once listening", nullptr},
+    {"--web", "DIR", "the browser client served at / (PHOTONFARM_WEB_DIR, else the source tree's web/)",
+     [](const cli::Args& a, const char*, ServerConfig& c) { c.webDir = webDir(a); }},
+    {"--client-token", "NAME=T",
+     "client NAME's token (repeatable; PHOTONFARM_CLIENT_TOKENS=\"alice=t1,bob=t2\");\n"
+     "a bare T is client \"default\" (also PHOTONFARM_CLIENT_TOKEN, comma-separated)",
+     [](const cli::Args& a, const char* f, ServerConfig& c) {
+         c.clientTokens = namedTokens(a, f, "PHOTONFARM_CLIENT_TOKENS", "PHOTONFARM_CLIENT_TOKEN");
+     }},
+    {"--admin-token", "T", "a client token that reads and acts on every client's jobs (PHOTONFARM_ADMIN_TOKEN)",
+     [](const cli::Args& a, const char* f, ServerConfig& c) {
+         c.adminToken = a.value(f).value_or(envOr("PHOTONFARM_ADMIN_TOKEN", ""));
+     }},
+    {"--worker-token", "NAME=T",
+     "worker group NAME's token (repeatable; PHOTONFARM_WORKER_TOKENS=\"gpu=t1,cpu=t2\");\n"
+     "a bare T is group \"default\" (also PHOTONFARM_WORKER_TOKEN, comma-separated);\n"
+     "a group's workers reach only their own leases; the admin revokes a group with\n"
+     "POST /api/v1/worker-tokens/NAME/revoke",
+     [](const cli::Args& a, const char* f, ServerConfig& c) {
+         c.workerTokens = namedTokens(a, f, "PHOTONFARM_WORKER_TOKENS", "PHOTONFARM_WORKER_TOKEN");
+     }},
+    {"--no-auth", nullptr, "no tokens at all (local demos only)",
+     [](const cli::Args& a, const char* f, ServerConfig& c) { c.noAuth = a.flag(f); }},
+    {"--threads", "N", "HTTP worker threads (32)", integer<&ServerConfig::threads>},
+    {"--max-upload-mb", "N", "largest request body (64)", megabytes<&ServerConfig::maxUploadBytes>},
+    {"--read-timeout", "S", "socket read timeout (10)", integer<&ServerConfig::readTimeoutSeconds>},
+    {"--request-deadline", "S", "a whole request must arrive within S seconds (30)",
+     integer<&ServerConfig::requestDeadlineSeconds>},
+    {"--max-connections-per-peer", "N", "open connections one address may hold; 0: off, behind an ingress (16)",
+     integer<&ServerConfig::maxConnectionsPerPeer>},
+    {"--max-unpacked-mb", "N", "what a zip or multipart scene upload may unpack to (256)",
+     megabytes<&ServerConfig::maxUnpackedBytes>},
+    {"--max-upload-entries", "N", "files in one zip or multipart scene upload (1000)",
+     integer<&ServerConfig::maxUploadEntries>},
+    {"--max-compression-ratio", "N", "largest inflated:compressed ratio of a zip entry (200)",
+     integer<&ServerConfig::maxCompressionRatio>},
+    {"--max-active-jobs", "N", "queued+running jobs per client, batch frames too; more get 429 (20000)",
+     integer<&ServerConfig::maxActiveJobsPerClient>},
+    {"--max-queued-jobs", "N", "queued jobs in all; more get 503 (100000)", integer<&ServerConfig::maxQueuedJobs>},
+    {"--drain-seconds", "S", "after SIGTERM, refuse new work with 503 for S seconds, then stop (0)",
+     number<&ServerConfig::drainSeconds>},
+    {"--tls-cert", "FILE", "serve HTTPS: the PEM certificate chain (with --tls-key)", path<&ServerConfig::tlsCert>},
+    {"--tls-key", "FILE", "the PEM key of --tls-cert", path<&ServerConfig::tlsKey>},
+    {"--lease-seconds", "S", "lease lifetime after each heartbeat (30)", secondsAsMs<&ServerConfig::leaseMs>},
+    {"--retry-limit", "N", "failures before a job fails (3)", integer<&ServerConfig::retryLimit>},
+    {"--worker-failure-limit", "N", "failed leases in a row before a worker is quarantined (3)",
+     integer<&ServerConfig::workerFailureLimit>},
+    {"--quarantine-seconds", "S", "how long a quarantined worker may not lease (600)",
+     secondsAsMs<&ServerConfig::quarantineMs>},
+    {"--max-batch-frames", "N", "most frames (jobs) in one batch (10000)", integer<&ServerConfig::maxBatchFrames>},
+    {"--device-memory-mb", "N", "the smallest worker's device memory: jobs that need more get 422 (0: off)",
+     [](const cli::Args& a, const char* f, ServerConfig& c) {
+         const int mb = a.integer(f, 0);
+         if (mb < 0) throw SettingsError("photonfarm-server: --device-memory-mb must be 0 (off) or more");
+         c.deviceMemoryBytes = size_t(mb) << 20;
+     }},
+    {"--sweep-interval-ms", "N", "how often expired leases are requeued (1000)",
+     integer<&ServerConfig::sweepIntervalMs>},
+    {"--preview-interval-ms", "N", "fastest preview and tile upload rate per lease; faster gets 429 (250)",
+     integer<&ServerConfig::previewMinIntervalMs>},
+    {"--interactive-idle-seconds", "S",
+     "an interactive job ends after S seconds without a camera move,\n"
+     "or min(S, 15) without any request of its client (300)",
+     secondsAsMs<&ServerConfig::interactiveIdleMs>},
+    {"--log-format", "text|json", "log lines as text or JSON objects (PHOTONFARM_LOG_FORMAT, text)", nullptr},
+};
+
+// --help: "  --flag VALUE" in 24 columns (longer ones take two spaces), then the help;
+// its continuation lines are indented under it.
+std::string usage() {
+    std::string out = "usage: photonfarm-server [options]   (also: photonfarm serve [options])\n";
+    constexpr size_t kWidth = 24;
+    const std::string indent(2 + kWidth + 1, ' ');
+    for (const ServeOption& o : kOptions) {
+        std::string label = std::string(o.flag) + (o.value ? std::string(" ") + o.value : "");
+        label += label.size() <= kWidth ? std::string(kWidth + 1 - label.size(), ' ') : "  ";
+        std::string help = o.help;
+        for (size_t at = help.find('\n'); at != std::string::npos; at = help.find('\n', at + 1))
+            help.insert(at + 1, indent);
+        out += "  " + label + help + "\n";
     }
-    cli::Args args(argc, argv, first,
-                   {"--data", "--host", "--port", "--port-file", "--web", "--client-token", "--worker-token", "--threads",
-                    "--max-upload-mb", "--read-timeout", "--lease-seconds", "--retry-limit", "--worker-failure-limit",
-                    "--quarantine-seconds", "--max-batch-frames", "--device-memory-mb", "--sweep-interval-ms",
-                    "--preview-interval-ms", "--log-format", "--admin-token", "--request-deadline",
-                    "--max-connections-per-peer", "--max-unpacked-mb", "--max-upload-entries", "--max-compression-ratio",
-                    "--max-active-jobs", "--max-queued-jobs", "--drain-seconds", "--tls-cert", "--tls-key",
-                    "--interactive-idle-seconds"},
-                   {"--no-auth"});
+    return out;
+}
+
+cli::Args parseOptions(int argc, char** argv, int first) {
+    std::set<std::string> valued, flags;
+    for (const ServeOption& o : kOptions) (o.value ? valued : flags).insert(o.flag);
+    cli::Args args(argc, argv, first, valued, flags);
     if (!args.positionals().empty()) throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
-    const char* formatEnv = std::getenv("PHOTONFARM_LOG_FORMAT");
-    if (auto name = args.value("--log-format").value_or(formatEnv ? formatEnv : "text"); !name.empty()) {
-        auto format = log::parseFormat(name);
-        if (!format)
-            throw SettingsError("photonfarm-server: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " + name);
-        log::setFormat(*format);
-    }
-    ServerConfig config;
-    const char* dataEnv = std::getenv("PHOTONFARM_DATA_DIR");
-    config.dataDir = args.value("--data").value_or(dataEnv ? dataEnv : "data");
-    config.host = args.value("--host").value_or(config.host);
-    const char* portEnv = std::getenv("PHOTONFARM_PORT");
-    config.port = args.integer("--port", portEnv ? std::atoi(portEnv) : config.port);
-    config.webDir = webDir(args);
+    return args;
+}
+
+// --log-format, else PHOTONFARM_LOG_FORMAT, else text: set before anything is logged.
+void setLogFormat(const cli::Args& args) {
+    const std::string name = args.value("--log-format").value_or(envOr("PHOTONFARM_LOG_FORMAT", "text"));
+    if (name.empty()) return;
+    auto format = log::parseFormat(name);
+    if (!format)
+        throw SettingsError("photonfarm-server: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " + name);
+    log::setFormat(*format);
+}
+
+// What the options' values may be together; each refusal names its option.
+void checkConfig(const ServerConfig& config) {
     if (!config.webDir.empty() && !std::filesystem::is_directory(config.webDir))
         throw SettingsError("photonfarm-server: --web " + config.webDir.string() + " is not a directory");
-    config.clientTokens = namedTokens(args, "--client-token", "PHOTONFARM_CLIENT_TOKENS", "PHOTONFARM_CLIENT_TOKEN");
-    const char* adminEnv = std::getenv("PHOTONFARM_ADMIN_TOKEN");
-    config.adminToken = args.value("--admin-token").value_or(adminEnv ? adminEnv : "");
-    config.workerTokens = namedTokens(args, "--worker-token", "PHOTONFARM_WORKER_TOKENS", "PHOTONFARM_WORKER_TOKEN");
-    config.noAuth = args.flag("--no-auth");
-    config.threads = args.integer("--threads", config.threads);
-    config.maxUploadBytes = size_t(args.integer("--max-upload-mb", int(config.maxUploadBytes >> 20))) << 20;
-    config.readTimeoutSeconds = args.integer("--read-timeout", config.readTimeoutSeconds);
-    config.leaseMs = int64_t(args.number("--lease-seconds", double(config.leaseMs) / 1000.0) * 1000.0);
-    config.retryLimit = args.integer("--retry-limit", config.retryLimit);
-    config.workerFailureLimit = args.integer("--worker-failure-limit", config.workerFailureLimit);
-    config.quarantineMs = int64_t(args.number("--quarantine-seconds", double(config.quarantineMs) / 1000.0) * 1000.0);
-    config.maxBatchFrames = args.integer("--max-batch-frames", config.maxBatchFrames);
-    const int deviceMemoryMb = args.integer("--device-memory-mb", 0);
-    if (deviceMemoryMb < 0) throw SettingsError("photonfarm-server: --device-memory-mb must be 0 (off) or more");
-    config.deviceMemoryBytes = size_t(deviceMemoryMb) << 20;
     if (config.workerFailureLimit < 1) throw SettingsError("photonfarm-server: --worker-failure-limit must be at least 1");
     if (config.quarantineMs < 0) throw SettingsError("photonfarm-server: --quarantine-seconds must be >= 0");
     if (config.maxBatchFrames < 1) throw SettingsError("photonfarm-server: --max-batch-frames must be at least 1");
-    config.sweepIntervalMs = args.integer("--sweep-interval-ms", config.sweepIntervalMs);
-    config.previewMinIntervalMs = args.integer("--preview-interval-ms", config.previewMinIntervalMs);
-    config.interactiveIdleMs =
-        int64_t(1000 * args.number("--interactive-idle-seconds", double(config.interactiveIdleMs) / 1000.0));
-    config.requestDeadlineSeconds = args.integer("--request-deadline", config.requestDeadlineSeconds);
-    config.maxConnectionsPerPeer = args.integer("--max-connections-per-peer", config.maxConnectionsPerPeer);
-    config.maxUnpackedBytes =
-        size_t(args.integer("--max-unpacked-mb", int(config.maxUnpackedBytes >> 20))) << 20;
-    config.maxUploadEntries = args.integer("--max-upload-entries", config.maxUploadEntries);
-    config.maxCompressionRatio = args.integer("--max-compression-ratio", config.maxCompressionRatio);
-    config.maxActiveJobsPerClient = args.integer("--max-active-jobs", config.maxActiveJobsPerClient);
-    config.maxQueuedJobs = args.integer("--max-queued-jobs", config.maxQueuedJobs);
-    config.drainSeconds = args.number("--drain-seconds", config.drainSeconds);
-    config.tlsCert = args.value("--tls-cert").value_or("");
-    config.tlsKey = args.value("--tls-key").value_or("");
     if (config.tlsCert.empty() != config.tlsKey.empty())
         throw SettingsError("photonfarm-server: give both --tls-cert and --tls-key, or neither");
     if (config.maxActiveJobsPerClient < 1 || config.maxQueuedJobs < 1 || config.maxConnectionsPerPeer < 0 ||
@@ -202,8 +259,19 @@ int serveMain(int argc, char** argv, int first) {
     if (!config.noAuth && (config.clientTokens.empty() || config.workerTokens.empty()))
         throw SettingsError("photonfarm-server: give --client-token and --worker-token (or PHOTONFARM_CLIENT_TOKEN and "
                             "PHOTONFARM_WORKER_TOKEN), or --no-auth for a local demo");
-    if (config.noAuth) log::warn("server", "--no-auth: every route is open to anyone who can reach " + config.host);
+}
 
+ServerConfig configFrom(const cli::Args& args) {
+    ServerConfig config;
+    for (const ServeOption& o : kOptions)
+        if (o.read) o.read(args, o.flag, config);
+    checkConfig(config);
+    return config;
+}
+
+// Serves until SIGTERM or SIGINT (then drains for config.drainSeconds), writing the
+// bound port to portFile first when one is given.
+int serveUntilSignalled(const ServerConfig& config, const std::optional<std::string>& portFile) {
     // Signals are taken by a thread with sigwait, so stop() never runs in a handler.
     sigset_t signals;
     sigemptyset(&signals);
@@ -218,9 +286,9 @@ int serveMain(int argc, char** argv, int first) {
     const SteadyWallClock clock(wall, steady);
     Server server(config, clock);
     const int port = server.bind();
-    if (auto file = args.value("--port-file")) {
-        std::ofstream(*file + ".tmp") << port << "\n";
-        std::rename((*file + ".tmp").c_str(), file->c_str());
+    if (portFile) {
+        std::ofstream(*portFile + ".tmp") << port << "\n";
+        std::rename((*portFile + ".tmp").c_str(), portFile->c_str());
     }
     log::info("server", "listening on " + server.url(),
               {{"url", server.url()}, {"data", config.dataDir.string()}, {"web", config.webDir.string()},
@@ -238,6 +306,20 @@ int serveMain(int argc, char** argv, int first) {
     waiter.join();
     log::info("server", "stopped");
     return 0;
+}
+
+}  // namespace
+
+int serveMain(int argc, char** argv, int first) {
+    if (cli::wantsHelp(argc, argv, first)) {
+        std::fputs(usage().c_str(), stdout);
+        return 0;
+    }
+    const cli::Args args = parseOptions(argc, argv, first);
+    setLogFormat(args);
+    const ServerConfig config = configFrom(args);
+    if (config.noAuth) log::warn("server", "--no-auth: every route is open to anyone who can reach " + config.host);
+    return serveUntilSignalled(config, args.value("--port-file"));
 }
 
 }  // namespace pf::server

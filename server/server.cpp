@@ -1,15 +1,14 @@
 #include "server.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
-#include <cstdlib>
 
 #include <httplib.h>
 #include <sys/socket.h>
 
 #include "common/log.h"
 #include "handlers/api_error.h"
+#include "http_policy.h"
 #include "job_state_machine.h"
 #include "connection_guard.h"
 #include "router.h"
@@ -19,28 +18,23 @@
 #include "worker_tokens.h"
 
 namespace pf::server {
-namespace {
-
-// One line per request: method, path and status only, never headers (tokens) or
-// query strings, with the lease or job id of the path as a field. Refusals of a
-// worker's call (409, 410) and errors are info and up; the rest is debug.
-void logRequest(const httplib::Request& req, const httplib::Response& res) {
-    const int s = res.status;
-    const bool refused = s == 401 || s == 403 || s == 409 || s == 410;
-    const log::Level level = s >= 500 ? log::Level::kWarn : refused ? log::Level::kInfo : log::Level::kDebug;
-    if (static_cast<int>(level) > static_cast<int>(log::level())) return;
-    log::Fields fields = {{"method", req.method}, {"path", req.path}, {"status", s}};
-    for (const auto& [prefix, key] : {std::pair{"/api/v1/leases/", "lease"}, std::pair{"/api/v1/jobs/", "job"}}) {
-        const std::string p = prefix;
-        if (req.path.compare(0, p.size(), p) == 0 && req.path.size() > p.size())
-            fields.emplace_back(key, req.path.substr(p.size(), req.path.find('/', p.size()) - p.size()));
-    }
-    log::write(level, "http", req.method + " " + req.path + " " + std::to_string(s), fields);
-}
-
-}  // namespace
 
 Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(config)), m_clock(clock) {
+    openStore();
+    m_http = makeHttpServer(m_config);
+    applyLimits(*m_http, m_config);
+    applyPolicy();
+    if (!m_config.webDir.empty()) mountWebClient(*m_http, m_config.webDir);
+    m_router = std::make_unique<Router>(*m_http, *m_context);
+    m_router->onRequest = [this](const httplib::Request& req) {
+        if (m_guard) m_guard->requestArrived(req.remote_addr, req.remote_port);
+    };
+    registerRoutes(*m_router);
+}
+
+// The data directory's SQLite store and files, the job state machine on them, the
+// worker groups' tokens, and the Context every handler reads.
+void Server::openStore() {
     std::filesystem::create_directories(m_config.dataDir);
     m_db = std::make_unique<Database>(m_config.dataDir / "photonfarm.db",
                                       BusyRetry::Policy{std::min(50, m_config.storeBusyWaitMs), m_config.storeBusyWaitMs});
@@ -52,25 +46,13 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
     m_workerTokens = std::make_unique<WorkerTokens>(m_config.workerTokens);
     m_workerTokens->markRevoked(m_jobs->revokedTokenFingerprints());  // revoked before a restart stay revoked
     m_context.reset(new Context{m_config, m_clock, *m_db, *m_jobs, *m_catalog, *m_files, *m_workerTokens});
-    // HTTPS with a certificate and key (PEM), through the OpenSSL support Debian's
-    // cpp-httplib is built with; a plain-HTTP request to that port fails its handshake.
-    if (!m_config.tlsCert.empty()) {
-        auto tls = std::make_unique<httplib::SSLServer>(m_config.tlsCert.c_str(), m_config.tlsKey.c_str());
-        if (!tls->is_valid())
-            throw std::runtime_error("Server: cannot use the TLS certificate " + m_config.tlsCert.string() + " and key " +
-                                     m_config.tlsKey.string());
-        m_http = std::move(tls);
-    } else {
-        m_http = std::make_unique<httplib::Server>();
-    }
+}
 
-    // Limits are explicit (STYLE.md rule 10).
+// The HTTP policy (http_policy.h) on this server's connection guard and router, which
+// exist only once bound and built: the listening socket, the log line, body refusal
+// before routing, cpp-httplib's refusals and a handler's exception.
+void Server::applyPolicy() {
     httplib::Server& http = *m_http;
-    http.set_payload_max_length(m_config.maxUploadBytes);
-    http.set_read_timeout(m_config.readTimeoutSeconds, 0);
-    http.set_write_timeout(m_config.writeTimeoutSeconds, 0);
-    http.set_keep_alive_max_count(100);
-    http.set_tcp_nodelay(true);  // replies go out in pieces: no 40 ms Nagle / delayed-ACK stall each
     // cpp-httplib listens with a backlog of 5 (compiled into Debian's library): a burst
     // of connections (workers racing for a lease, a load test) overflows it, and some
     // clients see their connection drop. The listening socket is remembered here and
@@ -80,94 +62,38 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
         setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
         m_listenSocket = sock;
     });
-    const int threads = m_config.threads;
-    http.new_task_queue = [threads] { return new httplib::ThreadPool(size_t(threads)); };
     http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
         if (m_guard) m_guard->responseSent(req.remote_addr, req.remote_port);
-        logRequest(req, res);  // method, path and status only: never headers (tokens) or queries
+        logRequest(req, res);
     });
-    // A body declared far over the limit (more than 4 times) is refused from its headers,
-    // before any of it is read. A client still writing such a body may see its
-    // connection reset instead of the 413; so a body only somewhat over the limit is left
-    // to cpp-httplib, which reads and discards it and then answers 413 (through the
-    // error handler), which such a client does read.
-    const size_t maxBody = m_config.maxUploadBytes;
-    http.set_pre_routing_handler([this, maxBody](const httplib::Request& req, httplib::Response& res) {
-        const std::string length = req.get_header_value("Content-Length");
-        // cpp-httplib reads a body only for POST, PUT, PATCH, and DELETE with a length: any
-        // other request carrying one leaves it on the wire, where it would be parsed as the
-        // next request, so its connection is closed after the answer.
-        const bool readsBody = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
-                               (req.method == "DELETE" && !length.empty());
-        if (!readsBody && ((!length.empty() && length != "0") || req.has_header("Transfer-Encoding")) && m_guard)
-            m_guard->closeAfterResponse(req.remote_addr, req.remote_port);
-        if (length.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        char* end = nullptr;
-        errno = 0;
-        const unsigned long long n = std::strtoull(length.c_str(), &end, 10);
-        if (*end == '\0' && errno == 0 && n <= maxBody * 4) return httplib::Server::HandlerResponse::Unhandled;
-        sendError(res, 413, ErrorCode::kTooLarge, "the request body may be at most " + std::to_string(maxBody) + " bytes",
-                  {{"limit", maxBody}});
-        return httplib::Server::HandlerResponse::Handled;
+    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+        return refuseBody(req, res, m_config.maxUploadBytes, m_guard.get());
     });
-    http.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
-        if (!res.body.empty()) return;
-        // A route's path with a method it does not serve (cpp-httplib answers 404, or 400
-        // for methods it has no dispatch for, such as TRACE): 405 with Allow.
-        if (res.status == 404 || res.status == 400)
-            if (const std::string allow = m_router ? m_router->allowedMethods(req.path) : "";
-                !allow.empty() && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos) {
-                res.set_header("Allow", allow);
-                sendError(res, 405, ErrorCode::kMethodNotAllowed, req.method.substr(0, 16) + " is not served here; allowed: " + allow);
-                return;
-            }
-        const int s = res.status;
-        const ErrorCode code = s == 404   ? ErrorCode::kNotFound
-                               : s == 413 ? ErrorCode::kTooLarge
-                               : s == 400 ? ErrorCode::kBadRequest
-                                          : ErrorCode::kHttpError;
-        const std::string message = s == 404   ? "no such route"
-                                    : s == 413 ? "the request body is too large"
-                                               : "the request was refused (HTTP " + std::to_string(s) + ")";
-        sendError(res, s, code, message);
-    });
+    http.set_error_handler(
+        [this](const httplib::Request& req, httplib::Response& res) { answerHttpError(req, res, m_router.get()); });
     http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
         sendError(res, 500, ErrorCode::kInternal, "internal error");
     });
+}
 
-    // The browser client: static files under webDir at "/" (index.html for "/"). File
-    // requests are tried before the API routes, and a path with ".." is refused.
-    if (!m_config.webDir.empty()) {
-        if (!http.set_mount_point("/", m_config.webDir.string()))
-            throw std::runtime_error("Server: cannot serve the web client from " + m_config.webDir.string());
-        http.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
-        http.set_file_request_handler([](const httplib::Request&, httplib::Response& res) {
-            res.set_header("Cache-Control", "no-cache");
-            res.set_header("X-Content-Type-Options", "nosniff");
-        });
-    }
-
-    m_router = std::make_unique<Router>(http, *m_context);
-    m_router->onRequest = [this](const httplib::Request& req) {
-        if (m_guard) m_guard->requestArrived(req.remote_addr, req.remote_port);
-    };
+void Server::registerRoutes(Router& router) {
     // The settings schema (api/render_settings.schema.json, embedded at build time):
     // the web client builds its settings form and validation messages from it.
-    m_router->add("GET", "/api/v1/schema/render-settings", Scope::kPublic, [](const auto&, auto& res) {
+    router.add("GET", "/api/v1/schema/render-settings", Scope::kPublic, [](const auto&, auto& res) {
         static const char* const kSchema =
 #include "render_settings_schema.inc"
             ;
         res.set_content(kSchema, "application/schema+json");
     });
-    registerSceneRoutes(*m_router);
-    registerJobRoutes(*m_router);
-    registerBatchRoutes(*m_router);
-    registerWorkerRoutes(*m_router);
-    registerWorkerTokenRoutes(*m_router);
-    registerEventRoutes(*m_router);
-    registerTileRoutes(*m_router);
-    registerInteractiveRoutes(*m_router);
-    registerHealthRoutes(*m_router);
+    registerSceneRoutes(router);
+    registerJobRoutes(router);
+    registerBatchRoutes(router);
+    registerWorkerRoutes(router);
+    registerWorkerTokenRoutes(router);
+    registerEventRoutes(router);
+    registerTileRoutes(router);
+    registerInteractiveRoutes(router);
+    registerHealthRoutes(router);
 }
 
 Server::~Server() { stop(); }

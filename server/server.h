@@ -49,6 +49,9 @@ public:
     JobStateMachine& jobs() { return *m_jobs; }
 
 private:
+    void openStore();
+    void applyPolicy();
+    static void registerRoutes(Router& router);
     void sweepLoop();
 
     ServerConfig m_config;
