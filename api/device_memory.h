@@ -36,7 +36,7 @@ constexpr size_t kCameraSplat = 24;      // CAMERA_SPLAT_WORDS uints a pixel
 constexpr uint32_t kMaxStoredPhotons = 1u << 24;
 // An eye path's wavefront: two ray queues (GpuRay), a GpuHit, a GpuShadowRay, a
 // GpuEstimateQuery and its radiance (vec4).
-constexpr size_t kEyePath = 2 * 64 + 16 + 64 + 112 + 16;
+constexpr size_t kEyePath = 2 * 64 + 16 + 64 + 144 + 16;
 constexpr size_t kMaxWavePaths = size_t(1) << 20;  // render/renderer.cpp's kMaxWave
 }  // namespace device_bytes
 

@@ -20,6 +20,8 @@
 
 #include "lib/bvh_traverse.glsl"
 #include "lib/ray_offset.glsl"
+#include "lib/gather_walls.glsl"
+#include "lib/scene_buffers.glsl"
 
 // p: the query point; ng: the unit geometric normal on the side the query looks from;
 // offsetScale: rayOffsetScale of p's triangle (lib/ray_offset.glsl).
@@ -27,6 +29,71 @@ float gatherRadius(vec3 p, vec3 ng, float offsetScale, float radius) {
     if (!(radius > 0.0) || isinf(radius)) return radius;
     GpuHit h;
     return traceClosest(offsetRayOrigin(p, ng, offsetScale), ng, 0.0, radius, h) ? h.t : radius;
+}
+
+// One ray of findGatherWalls along unit w (in the tangent plane): the wall it meets, as
+// vec4(m, d) of lib/gather_walls.glsl, or d = 0 where it meets none.
+vec4 gatherWallAlong(vec3 p, vec3 origin, vec3 ng, vec3 w, float reach, float margin) {
+    GpuHit h;
+    if (!traceClosest(origin, w, 0.0, reach, h)) return vec4(0.0);
+    GpuTriangle tri = triangleAt(h.triangle);
+    vec3 c = cross(tri.v1.xyz - tri.v0.xyz, tri.v2.xyz - tri.v0.xyz);
+    float len = length(c);
+    if (!(len > 0.0)) return vec4(0.0);
+    vec3 m = c / len;
+    if (dot(m, w) < 0.0) m = -m;  // from the query toward the wall
+    if (abs(dot(m, ng)) > GATHER_WALL_PARALLEL) return vec4(0.0);
+    float d = dot(origin + h.t * w - p, m) - margin;
+    return vec4(m, d > 0.0 ? d : 1e-30);  // d <= 0: the query touches the wall
+}
+
+// Keeps wall `f` (d > 0) among the `count` walls, unless one of them is the same plane.
+void keepGatherWall(vec4 f, inout vec4 walls[GATHER_WALLS], inout uint count) {
+    if (!(f.w > 0.0) || count >= uint(GATHER_WALLS)) return;
+    for (uint i = 0u; i < count; ++i)
+        if (dot(walls[i].xyz, f.xyz) > 0.9999 && abs(walls[i].w - f.w) <= 1e-4 * max(walls[i].w, f.w)) return;
+    walls[count++] = f;
+}
+
+// The walls (lib/gather_walls.glsl) within `radius` of p along its tangent plane: the
+// planes of the surfaces that rays along the plane meet there and that stand across it
+// (a surface nearly parallel to it is the query's own curved surface or a cover, which
+// gatherRadius handles). GATHER_WALLS rays at right angles, turned by `angle`, reach
+// radius / cos(π / GATHER_WALLS): the one nearest a wall's normal meets any plane
+// nearer than `radius`, unless another wall stands in its way — at an inner corner
+// the nearer wall of the two. So two more rays run along each wall found, both ways:
+// in a corner of walls at right angles they meet the other wall square on (a small
+// room, whose floor, ceiling and walls all lie within the radius of a query on a wall,
+// needs them all: tests/gpu/render/hard_cases_test.cpp, LightOutsideAClosedRoom...).
+// Packed for GpuEstimateQuery: normals octahedral, distance 0 where there is no wall.
+void findGatherWalls(vec3 p, vec3 ng, float offsetScale, float radius, float angle, out uvec4 normals,
+                     out vec4 distances) {
+    normals = uvec4(0u);
+    distances = vec4(0.0);
+    if (!(radius > 0.0) || isinf(radius)) return;
+    vec3 origin = offsetRayOrigin(p, ng, offsetScale);
+    vec3 t, b;
+    orthonormalBasis(ng, t, b);
+    float reach = radius / cos(PI / float(GATHER_WALLS));
+    float margin = GATHER_WALL_MARGIN * radius;
+    vec4 walls[GATHER_WALLS];
+    uint count = 0u;
+    for (int i = 0; i < GATHER_WALLS; ++i) {
+        float phi = angle + float(i) * (2.0 * PI / float(GATHER_WALLS));
+        keepGatherWall(gatherWallAlong(p, origin, ng, cos(phi) * t + sin(phi) * b, reach, margin), walls, count);
+    }
+    uint found = count;
+    for (uint i = 0u; i < found; ++i) {
+        vec3 along = cross(ng, walls[i].xyz);
+        float len = length(along);
+        if (!(len > 1e-6)) continue;
+        keepGatherWall(gatherWallAlong(p, origin, ng, along / len, reach, margin), walls, count);
+        keepGatherWall(gatherWallAlong(p, origin, ng, -along / len, reach, margin), walls, count);
+    }
+    for (uint i = 0u; i < count; ++i) {
+        normals[i] = octahedralEncode(walls[i].xyz);
+        distances[i] = walls[i].w;
+    }
 }
 
 #endif

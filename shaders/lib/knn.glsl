@@ -32,7 +32,8 @@
 // Photon filter: a photon is accepted when (flags & flagMask) == flagValue and, for
 // a non-zero normal n, it arrived from n's side: dot(direction, n) < 0 (stops light
 // leaking through thin walls), and it does not lie more than KNN_SURFACE_SLAB x
-// maxRadius behind the query's tangent plane (photonOnQuerySurface, shared/bindings.h).
+// maxRadius behind the query's tangent plane (photonOnQuerySurface, shared/bindings.h),
+// nor at or beyond a wall the caller loaded (lib/gather_walls.glsl; none by default).
 // Ties: of photons at exactly the k-th distance, the walk keeps those it met first.
 // llvmpipe's loop limit: Mesa's llvmpipe ends every loop of a shader once the loops of
 // one batch of 8 invocations have run 65535 iterations in all (gallivm's
@@ -47,6 +48,7 @@
 #define PF_LIB_KNN_GLSL
 
 #include "lib/photon_grid.glsl"
+#include "lib/gather_walls.glsl"
 
 // Photons read per query before the search gives up (and reports truncation).
 #ifndef KNN_MAX_EXAMINED
@@ -241,7 +243,9 @@ bool walkVisitCell(inout ShellWalk w, uint key) {
         if (!walkWithin(w, d2)) continue;
         vec4 direction = gridPhotonDirection(i);
         if (!photonAccepted(direction, w.n, w.flagMask, w.flagValue)) continue;
-        if (!photonOnQuerySurface(gridPhotonPosition(i), w.x, w.n, w.hasNormal, w.slab)) continue;
+        vec3 position = gridPhotonPosition(i);
+        if (!photonOnQuerySurface(position, w.x, w.n, w.hasNormal, w.slab)) continue;
+        if (!photonBeforeWalls(position, w.x)) continue;
         if (w.gatherAll) {
             vec3 flux = gridPhotonPower(i) * float(stride);
 #ifdef PHOTON_FLUX_WEIGHT

@@ -34,6 +34,8 @@
 #include "lib/frame.glsl"
 #include "lib/rng.glsl"
 #include "lib/wavefront.glsl"
+// Before the variant blocks below: the loader includes a file once, where it first appears.
+#include "lib/gather_walls.glsl"
 
 #ifndef HAS_MICROFACET
 #define HAS_MICROFACET 1
@@ -154,14 +156,17 @@ vec3 estimateSppm(GpuEstimateQuery q, out bool truncated) {
     }
     PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, R, 0u, 0u);
     truncated = truncated || g.truncated;
-    vec3 L = radianceOfGather(vec3(1.0), g, R, false);
+    // Walls cut the disc (lib/gather_walls.glsl): the photons found are those of its
+    // part f before them, so this pass's flux and count stand for f of the disc's.
+    float f = gatherWallsDiscFraction(q.normal.xyz, R);
+    vec3 L = radianceOfGather(vec3(1.0), g, R, false) / f;
     // Hachisuka & Jensen 2009, eqs. (8)-(10); Phi is the pixel's reflected flux
     // weight * (1/pi) * sum Phi_p, in the units of tau.
-    float N = p.count.x, M = float(g.count);
+    float N = p.count.x, M = float(g.count) / f;
     if (g.count > 0u) {
         float newN = N + u_alpha * M;
         float newR = R * sqrt(newN / (N + M));
-        vec3 phi = q.weight.rgb * RADIANCE_INV_PI * g.flux;
+        vec3 phi = q.weight.rgb * RADIANCE_INV_PI * g.flux / f;
         p.tau = vec4((p.tau.rgb + phi) * (newR * newR) / (R * R), newR);
         p.count = vec4(newN, p.count.y + M, p.count.z + 1.0, 0.0);
     } else {
@@ -204,6 +209,7 @@ void main() {
     photonGatherSeed = knnHash(jobSeed() ^ knnHash(passIndex() ^ knnHash(q.meta.z ^ (q.meta.w << 24) ^ (u_mapBit << 30))));
     bool cone = u_coneFilter != 0u;
     bool truncated = false;
+    loadGatherWalls(q.wallNormals, q.wallDistances);
     vec3 L;
     if (ESTIMATOR == ESTIMATOR_SPPM) {
         L = estimateSppm(q, truncated);
@@ -211,12 +217,14 @@ void main() {
         float radius2;
         uint count = knnSearch(q.position.xyz, q.normal.xyz, u_k, min(u_radius, q.position.w), 0u, 0u, radius2,
                                truncated);
-        L = knnRadianceOfFound(vec3(1.0), count, u_k, radius2, cone);
+        // (The cone filter's norm is the whole disc's: near a wall it is approximate.)
+        L = knnRadianceOfFound(vec3(1.0), count, u_k, radius2, cone) /
+            gatherWallsDiscFraction(q.normal.xyz, sqrt(radius2));
     } else {
         float radius = min(u_radius, q.position.w);
         PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, radius, 0u, 0u);
         truncated = g.truncated;
-        L = radianceOfGather(vec3(1.0), g, radius, cone);
+        L = radianceOfGather(vec3(1.0), g, radius, cone) / gatherWallsDiscFraction(q.normal.xyz, radius);
     }
     if (truncated) atomicAdd(stats.truncatedSearches, 1u);
     if (u_mapBit == ESTIMATE_CAUSTIC && any(greaterThan(L, vec3(0.0)))) atomicAdd(stats.causticEstimatesLit, 1u);

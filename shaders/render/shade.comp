@@ -58,6 +58,11 @@ uniform uint u_waveSize;  // radiance slots per gather layer
 // The largest radius a kNN or fixed-radius estimate of this pass gathers within (0
 // when every map is SPPM's): how far the query's cover is looked for.
 uniform float u_coverRadius;
+// The largest radius any estimate of this pass gathers within (SPPM's cap included):
+// how far walls beside the query are looked for (lib/gather_walls.glsl); 0: none.
+uniform float u_wallRadius;
+// The walls' rays turn by a random angle per pixel, slot layer and pass.
+const uint WALL_ANGLE_STREAM = 0x30000u;
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
@@ -92,9 +97,21 @@ float queryCoverDistance(Surface s) {
                                : u_coverRadius;
 }
 
+// The walls beside the query, into its wall fields.
+void queryWalls(GpuRay ray, Surface s, uint slot) {
+    uvec4 normals;
+    vec4 distances;
+    Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.z, WALL_ANGLE_STREAM + ray.meta.x / u_waveSize);
+    findGatherWalls(s.position, s.geometricNormal, s.offsetScale, u_wallRadius, 2.0 * PI * rngNext(rng), normals,
+                    distances);
+    estimateQueries[slot].wallNormals = normals;
+    estimateQueries[slot].wallDistances = distances;
+}
+
 void queueEstimate(GpuRay ray, Surface s, vec3 albedo, uint maps) {
     if (maps == 0u) return;
     uint slot = atomicAdd(queue.estimateCount, 1u);
+    queryWalls(ray, s, slot);
     // Field by field: a Lambertian query leaves the glossy fields (outgoing, brdf*)
     // unwritten, so it costs what it did before they existed.
     estimateQueries[slot].position = vec4(s.position, queryCoverDistance(s));
@@ -217,7 +234,10 @@ void shadeGlossy(GpuRay ray, Surface s, vec3 d, Brdf b, bool gather, inout Rng r
     q.outgoing = vec4(-d, sqrt(b.alpha));
     q.brdfBase = vec4(b.baseColor, b.metallic);
     q.brdfLayer = vec4(b.f0, b.specular);
+    q.wallNormals = uvec4(0u);
+    q.wallDistances = vec4(0.0);
     estimateQueries[slot] = q;
+    queryWalls(ray, s, slot);
 #endif
 }
 #endif

@@ -87,15 +87,28 @@
 #define KNN_DEFAULT_MAX_EXAMINED 16384
 // A query with a normal takes no photon that lies more than KNN_SURFACE_SLAB x the
 // search radius behind its tangent plane: the floor beneath a table top or a sheet
-// (lib/knn.glsl's photonOnQuerySurface). Photons in front of it still count: at an
-// inner corner the wall's fill the part of the query's disc the corner cuts off. A
+// (lib/knn.glsl's photonOnQuerySurface). Photons in front of it still count, but for
+// those at or beyond a wall beside the query (GATHER_WALLS below: inner corners and thin
+// walls, with the disc's area cut to match). A
 // test that also refused another surface's photons where the query lies behind that
 // surface (the sunlit outside of a thin wall; tried with side bits and with 12-bit
 // octahedral normals in position.w) made the Cornell box 0.2 % darker and its relMSE
 // 5 % worse at 16 passes: at the blocks' convex edges the neighbouring face's photons
 // had filled the part of the disc beyond the edge, and without them the disc's area
-// is too large. It needs the disc's area on the surface (boundary bias) first.
+// is too large. (Convex edges are where the walls below find nothing.)
 #define KNN_SURFACE_SLAB 0.5
+// Walls beside a query (lib/gather_walls.glsl): shade traces GATHER_WALLS short rays
+// along the query's tangent plane, as far as the pass's widest gather radius, and a
+// surface they meet that stands across the plane (|cos| to the query's normal below
+// GATHER_WALL_PARALLEL) becomes a wall: no photon at or beyond its plane counts, and
+// the estimate divides by the part of its disc before the walls (exact: the disc
+// clipped by half-planes), never less than GATHER_WALL_LEAST_FRACTION of it. A
+// wall's plane sits GATHER_WALL_MARGIN x that radius nearer the query than the surface
+// met, so that the wall's own photons lie beyond it.
+#define GATHER_WALLS 4
+#define GATHER_WALL_PARALLEL 0.9
+#define GATHER_WALL_LEAST_FRACTION 0.02
+#define GATHER_WALL_MARGIN 1e-3
 
 // Buffers private to test shaders.
 #define BINDING_TEST_IN 24

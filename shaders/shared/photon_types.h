@@ -53,6 +53,9 @@ PF_STRUCT(GpuEstimateQuery) {
     vec4 outgoing;  // ESTIMATE_BSDF: xyz unit direction to the eye, w roughness
     vec4 brdfBase;  // ESTIMATE_BSDF: rgb baseColor, w metallic (of the opaque BRDF)
     vec4 brdfLayer; // ESTIMATE_BSDF: rgb dielectric F0, w specular weight
+    uvec4 wallNormals;  // walls beside the query (lib/gather_walls.glsl): octahedral
+                        // unit normals from the query toward each wall's plane
+    vec4 wallDistances; // the distance to each wall's plane; 0: no wall
 };
 
 // Per-pixel statistics of stochastic progressive photon mapping (Hachisuka & Jensen

@@ -52,6 +52,7 @@ void main() {
     grid.origin = f4(0u); grid.dims = u4(4u); grid.counts = u4(8u);
     query.position = f4(0u); query.normal = f4(4u); query.weight = f4(8u); query.meta = u4(12u);
     query.outgoing = f4(16u); query.brdfBase = f4(20u); query.brdfLayer = f4(24u);
+    query.wallNormals = u4(28u); query.wallDistances = f4(32u);
     sppm.tau = f4(0u); sppm.count = f4(4u);
     stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.truncatedSearches = 3u; stats.causticEstimatesLit = 4u;
 }

@@ -107,6 +107,12 @@ void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth
     for (const MapEstimate& e : maps)
         if (e.estimator != kEstimatorSppm) coverRadius = std::max(coverRadius, e.radius);
     m_shade.set("u_coverRadius", coverRadius);
+    // ... and the walls beside it as far as the widest gather of any map (SPPM: its cap,
+    // else its seed's limit), lib/gather_walls.glsl.
+    float wallRadius = 0.0f;
+    for (const MapEstimate& e : maps)
+        wallRadius = std::max(wallRadius, e.estimator == kEstimatorSppm && e.radiusCap > 0 ? e.radiusCap : e.radius);
+    m_shade.set("u_wallRadius", wallRadius);
     gl::dispatch("render: camera rays", m_cameraRays, count);
 
     for (uint32_t depth = 0; depth < maxDepth; ++depth) {

@@ -87,7 +87,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     auto query = readBack<GpuEstimateQuery>(out[14]);
     expectSeq(query.position, 0); expectSeq(query.normal, 4); expectSeq(query.weight, 8);
     expectSeq(query.meta, 12u); expectSeq(query.outgoing, 16); expectSeq(query.brdfBase, 20);
-    expectSeq(query.brdfLayer, 24);
+    expectSeq(query.brdfLayer, 24); expectSeq(query.wallNormals, 28u); expectSeq(query.wallDistances, 32);
     auto sppm = readBack<GpuSppmPixel>(out[15]);
     expectSeq(sppm.tau, 0); expectSeq(sppm.count, 4);
     auto vertex = out[1].downloadOne<GpuVertex>(sizeof(GpuTriangleShading));

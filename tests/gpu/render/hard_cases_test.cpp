@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "image/image_io.h"
 #include "render/renderer.h"
@@ -67,6 +68,37 @@ TEST(HardCases, LightInsideClosedGeometryStaysInside) {
     // estimate leaks is the known edge effect: a query on the outside of one wall
     // within the radius of an edge sees photons on the inside of the next wall.
     EXPECT_LT(test::meanOf(out.image), 0.05 * test::meanOf(in.image)) << test::meanOf(out.image) << " vs " << test::meanOf(in.image);
+}
+
+// A closed room of zero-thickness walls, its floor continued outside by the ground, lit
+// from outside: no light reaches the inside, so every pixel seen from inside is black.
+// A density estimate on the floor by a wall used to gather the photons on the wall's
+// sunlit outside and on the ground beyond it (the same plane as the floor): the light
+// through thin walls and the bright line along inner corners. The walls beside each
+// query (lib/gather_walls.glsl) leave them out.
+TEST(HardCases, LightOutsideAClosedRoomDoesNotLeakIn) {
+    test::SceneBuilder b;
+    uint32_t white = b.material(diffuse(0.7f));
+    b.box(glm::vec3(-1, 0, -1), glm::vec3(1, 2, 1), white, test::SceneBuilder::Facing::kInward);
+    // The ground around the room, in the floor's plane, facing up.
+    b.quad({-4, 0, 1}, {-4, 0, 4}, {4, 0, 4}, {4, 0, 1}, white);
+    b.quad({-4, 0, -4}, {-4, 0, -1}, {4, 0, -1}, {4, 0, -4}, white);
+    b.quad({-4, 0, -1}, {-4, 0, 1}, {-1, 0, 1}, {-1, 0, -1}, white);
+    b.quad({1, 0, -1}, {1, 0, 1}, {4, 0, 1}, {4, 0, -1}, white);
+    PunctualLight l;
+    l.position = {0.5f, 4, 3};  // above the ground in front of the wall z = 1
+    l.intensity = glm::vec3(40);
+    b.light(l);
+    b.camera({0.3f, 1.0f, -0.6f}, {0.6f, 0.1f, 1}, {0, 1, 0}, 1.2f);  // inside, toward z = 1's foot
+    Result r = render(b.build(), photonSettings(40000));
+    expectFinite(r);
+    EXPECT_GT(r.stats.photonsStored, 500u);
+    size_t lit = 0;
+    std::ostringstream where;
+    for (size_t i = 0; i < r.image.rgb.size(); ++i)
+        if (r.image.rgb[i] > 0.0f && lit++ < 8)
+            where << " (" << i / 3 % r.image.width << ", " << i / 3 / r.image.width << ") " << r.image.rgb[i];
+    EXPECT_EQ(lit, 0u) << "mean " << test::meanOf(r.image) << "; lit:" << where.str();
 }
 
 // The Cornell box's light hangs just under the ceiling. The ceiling above it gets
