@@ -82,14 +82,6 @@ private:
     std::vector<uint32_t> m_slots;
 };
 
-// A material reads the second uv set when one of its textures does.
-bool readsSecondUvSet(const Scene& scene, const Material& m) {
-    for (int t : {m.baseColorTexture, m.metallicRoughnessTexture, m.normalTexture, m.emissiveTexture,
-                  m.transmissionTexture, m.specularTexture, m.specularColorTexture})
-        if (t >= 0 && scene.textures[size_t(t)].secondUvSet) return true;
-    return false;
-}
-
 }  // namespace
 
 double deviceBytesPerTriangle(const PackedScene& p) {
@@ -98,19 +90,6 @@ double deviceBytesPerTriangle(const PackedScene& p) {
                          p.shading.size() * sizeof(gpu::GpuTriangleShading) +
                          p.vertices.size() * sizeof(gpu::GpuVertex) + p.nodes.size() * sizeof(gpu::GpuWideBvhNode);
     return double(bytes) / double(p.triangles.size());
-}
-
-gl::Defines SceneFeatures::defines() const {
-    return {{"HAS_MIRROR", mirror ? "1" : "0"},
-            {"HAS_GLASS", glass ? "1" : "0"},
-            {"HAS_TEXTURES", textures ? "1" : "0"},
-            {"HAS_LIGHTS", lights ? "1" : "0"},
-            {"HAS_MICROFACET", microfacet ? "1" : "0"},
-            {"HAS_VOLUME", volume ? "1" : "0"},
-            {"HAS_NORMAL_MAP", normalMap ? "1" : "0"},
-            {"HAS_ALPHA_MASK", alphaMask ? "1" : "0"},
-            {"HAS_EMISSIVE_TEXTURE", emissiveTexture ? "1" : "0"},
-            {"HAS_SECOND_UV_SET", secondUvSet ? "1" : "0"}};
 }
 
 PackedScene packScene(const Scene& scene, const Bvh& bvh) {
@@ -161,8 +140,6 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         if (mat.transmission > 0 || (mat.metallic > 0 && mat.maybeSmooth()))
             for (int v = 0; v < 3; ++v) out.specularBounds.extend(p[v]);
     }
-    std::vector<bool> used(scene.materials.size(), false);
-    for (uint32_t m : scene.materialIndex) used[m] = true;
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         const Material& m = scene.materials[i];
         gpu::GpuMaterial g{};
@@ -185,31 +162,10 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         g.textures = glm::uvec4(texture(m.transmissionTexture), texture(m.specularTexture),
                                 texture(m.specularColorTexture), 0u);
         out.materials.push_back(g);
-        if (!used[i]) continue;
-        // A perfect mirror: a smooth metal, or a smooth dielectric layer's reflection.
-        const bool layer = m.metallic < 1 && m.transmission < 1 && m.specular > 0;
-        out.features.mirror |= (m.metallic > 0 || layer) && m.maybeSmooth();
-        out.features.glass |= m.metallic < 1 && m.transmission > 0;
-        out.features.textures |= m.baseColorTexture >= 0 || m.metallicRoughnessTexture >= 0 ||
-                                 m.normalTexture >= 0 || m.emissiveTexture >= 0 || m.transmissionTexture >= 0 ||
-                                 m.specularTexture >= 0 || m.specularColorTexture >= 0;
-        out.features.emissiveTexture |= m.emissiveTexture >= 0;
-        out.features.secondUvSet |= secondUvSet[i];
-        out.features.normalMap |= m.normalTexture >= 0;
-        out.features.alphaMask |= m.alphaTested();
-        out.features.microfacet |= m.hasMicrofacet();
-        out.features.volume |= !m.thinWalled && m.transmission > 0 && m.metallic < 1 &&
-                               glm::any(glm::greaterThan(m.attenuation, glm::vec3(0.0f)));
     }
     packTextures(scene, out);
     out.lights = buildLightTable(scene, bvh.triangleOrder);
-    out.features.lights = !out.lights.lights.empty();
-    double punctualShare = 0;  // params.x: the light's share of the emitted power
-    for (const gpu::GpuLight& l : out.lights.lights)
-        if (l.meta.x != LIGHT_TRIANGLE) punctualShare += l.params.x;
-    out.features.pointLit = punctualShare >= 0.5;
-    out.features.guidedLights = out.lights.guidedLights > 0;
-    out.features.directionalLights = out.lights.directionalLights > 0;
+    out.features = featuresOf(scene, out.lights);
     out.bounds = scene.bounds;
     if (!scene.bounds.empty()) out.sceneScale = std::max(1e-30f, 0.5f * glm::length(scene.bounds.extent()));
     return out;

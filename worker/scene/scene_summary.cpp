@@ -1,5 +1,7 @@
 #include "scene/scene_summary.h"
 
+#include "scene/material_lobes.h"
+
 namespace pf {
 namespace {
 
@@ -15,14 +17,6 @@ json describeBounds(const Scene& scene) {
         return {{"min", vec(scene.fileBounds.min)}, {"max", vec(scene.fileBounds.max)}};
     if (scene.bounds.empty()) return nullptr;
     return {{"min", vec(scene.inFile(scene.bounds.min))}, {"max", vec(scene.inFile(scene.bounds.max))}};
-}
-
-// "glossy": a GGX lobe (rough metal) or a dielectric specular layer (docs/materials.md).
-const char* kindOf(const Material& m) {
-    if (m.metallic > 0 && !m.rough()) return "mirror";
-    if (m.transmission > 0 && (m.metallic < 1)) return "glass";
-    if (m.hasMicrofacet()) return "glossy";
-    return "diffuse";
 }
 
 json describeMaterials(const Scene& scene, json* kinds) {
@@ -41,14 +35,14 @@ json describeMaterials(const Scene& scene, json* kinds) {
         if (triangles[i] == 0) continue;
         const Material& m = scene.materials[i];
         json entry = {{"name", m.name},
-                      {"kind", kindOf(m)},
+                      {"kind", kindOf(lobesOf(m))},
                       {"triangles", triangles[i]},
                       {"baseColor", vec(m.baseColor)},
                       {"doubleSided", m.doubleSided},
                       {"metallic", m.metallic},
                       {"roughness", m.roughness},
                       {"specular", m.specular}};
-        const std::string kind = kindOf(m);
+        const std::string kind = kindOf(lobesOf(m));
         if (kind == "glass") {
             entry["glass"] = m.thinWalled ? kGlassThinText : kGlassSolidText;
             entry["ior"] = m.ior;

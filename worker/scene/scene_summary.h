@@ -3,12 +3,15 @@
 //   {"source", "contentHash", "triangles", "emissiveTriangles",
 //    "bounds": {"min": [x,y,z], "max": [x,y,z]}, "renderOrigin": [x,y,z],
 //    "materials": [{"name", "kind", "triangles", ...}],
-//    "materialKinds": {"diffuse": [names], "mirror": [...], "glassSolid": [...],
-//                      "glassThinWalled": [...], "emissive": [...]},
+//    "materialKinds": {"diffuse": [names], "mirror": [...], "glossy": [...],
+//                      "glassSolid": [...], "glassThinWalled": [...], "emissive": [...]},
 //    "lights": {"point": n, "spot": n, "directional": n, "list": [...]},
 //    "cameras": [...], "textures": [...], "warnings": [...]}
-// Material kinds: "mirror" (metal), "glass" (with "glass": "solid (refracts, ...)" or
-// "thin-walled (...)"), else "diffuse"; emissive is listed besides the kind. Materials
+// Material kinds, from the lobes the renderer compiles for the material
+// (scene/material_lobes.h, kindOf): "glass" (with "glass": "solid (refracts, ...)" or
+// "thin-walled (...)"), "mirror" (a perfect reflection: a smooth metal, or a smooth
+// specular layer over a diffuse base), "glossy" (GGX alone), else "diffuse"; emissive
+// is listed besides the kind. Materials
 // no triangle uses (the default grey, usually) are left out. Positions and bounds are
 // in the file's coordinates; renderOrigin is where the renderer's float frame is
 // centred (scene_origin.h).
