@@ -17,6 +17,7 @@ set(scene_sources
   gltf_materials.cpp
   gltf_meshes.cpp
   gltf_nodes.cpp
+  gltf_portals.cpp
   gltf_preflight.cpp
   gltf_tangents.cpp
   gltf_textures.cpp

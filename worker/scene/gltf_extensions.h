@@ -7,7 +7,8 @@
 
 namespace pf::gltf {
 
-// True for the extensions the loader reads (KHR_materials_*, KHR_lights_punctual).
+// True for the extensions the loader reads (KHR_materials_*, KHR_lights_punctual,
+// PHOTONFARM_light_portals).
 bool isSupportedExtension(const std::string& name);
 
 void warnAboutExtensions(Context& ctx);

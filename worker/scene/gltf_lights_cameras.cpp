@@ -103,6 +103,7 @@ void appendNodeLight(Context& ctx, int nodeIndex, const glm::dmat4& world) {
     }
     out.position = glm::vec3(position);
     out.direction = glm::vec3(direction / length);
+    out.gltfLight = *index;
     ctx.scene.lights.push_back(out);
 }
 

@@ -20,6 +20,7 @@
 #include "scene/gltf_materials.h"
 #include "scene/gltf_meshes.h"
 #include "scene/gltf_nodes.h"
+#include "scene/gltf_portals.h"
 #include "scene/gltf_preflight.h"
 #include "scene/gltf_values.h"
 #include "scene/scene_origin.h"
@@ -127,9 +128,14 @@ void placeNodes(gltf::Context& ctx) {
     }
     gltf::MeshFlattener meshes(ctx);
     GeometryMeasure measure;
-    for (const gltf::NodeInstance& instance : nodes.instances) {
+    // A portal's mesh marks an opening (gltf_portals.h): it is not geometry.
+    gltf::PortalReader portals(ctx);
+    std::vector<std::optional<int>> portalOf(nodes.instances.size());
+    for (size_t i = 0; i < nodes.instances.size(); ++i) {
+        const gltf::NodeInstance& instance = nodes.instances[i];
+        portalOf[i] = portals.nodePortal(ctx, instance.node);
         const int mesh = ctx.model.nodes[size_t(instance.node)].mesh;
-        if (mesh >= 0) meshes.measureInstance(mesh, instance.worldFromNode, &measure);
+        if (mesh >= 0 && !portalOf[i]) meshes.measureInstance(mesh, instance.worldFromNode, &measure);
     }
     Scene& scene = ctx.scene;
     scene.origin = chooseSceneOrigin(measure, viewpointPosition(ctx.options.viewpoint, cameraPositions));
@@ -137,9 +143,12 @@ void placeNodes(gltf::Context& ctx) {
         scene.cameras[i].worldFromCamera[3] = glm::vec4(glm::vec3(cameraPositions[i] - scene.origin), 1.0f);
     const glm::dmat4 worldFromFile = glm::translate(glm::dmat4(1.0), -scene.origin);
     std::vector<size_t> instancesOfMesh(ctx.model.meshes.size(), 0);
-    for (const gltf::NodeInstance& instance : nodes.instances) {
+    for (size_t i = 0; i < nodes.instances.size(); ++i) {
+        const gltf::NodeInstance& instance = nodes.instances[i];
         const tinygltf::Node& node = ctx.model.nodes[size_t(instance.node)];
-        if (node.mesh >= 0) {
+        if (portalOf[i]) {
+            portals.appendNode(ctx, instance.node, *portalOf[i], worldFromFile * instance.worldFromNode);
+        } else if (node.mesh >= 0) {
             const size_t before = scene.triangleCount();
             meshes.appendInstance(node.mesh, instance.worldFromNode);
             if (++instancesOfMesh[size_t(node.mesh)] == 2) ++scene.instancing.meshesUnderSeveralNodes;
@@ -147,6 +156,7 @@ void placeNodes(gltf::Context& ctx) {
         }
         gltf::appendNodeLight(ctx, instance.node, worldFromFile * instance.worldFromNode);
     }
+    portals.resolveLights(ctx);
     if (const std::string far = farGeometryWarning(scene.bounds, measure.typicalEdge()); !far.empty())
         ctx.warn(far);
 }

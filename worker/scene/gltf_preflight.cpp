@@ -88,12 +88,36 @@ void checkImageBufferView(const json& root, size_t imageIndex, int viewIndex) {
     }
 }
 
+// PHOTONFARM_light_portals (scene/gltf_portals.h): tinygltf drops an empty array, so a
+// portal's "lights": [] would read as no list at all (every directional light); refuse
+// it here, where the JSON still says what was written.
+void checkPortalLightLists(const json& root) {
+    const auto extensions = root.find("extensions");
+    if (extensions == root.end() || !extensions->is_object()) return;
+    const auto portals = extensions->find("PHOTONFARM_light_portals");
+    if (portals == extensions->end() || !portals->is_object()) return;
+    const json* list = arrayMember(*portals, "portals");
+    if (!list) return;
+    for (size_t i = 0; i < list->size(); ++i) {
+        const json& portal = (*list)[i];
+        if (!portal.is_object()) continue;
+        const auto lights = portal.find("lights");
+        if (lights != portal.end() && lights->is_array() && lights->empty()) {
+            throw SceneError("GltfLoader::preflightGltfJson(): PHOTONFARM_light_portals: portals[" +
+                             std::to_string(i) +
+                             "].lights is empty: a portal passes at least one light (leave 'lights' out "
+                             "for every directional light)");
+        }
+    }
+}
+
 }  // namespace
 
 void preflightGltfJson(std::span<const uint8_t> text, const FileAccessPolicy& policy) {
     const json root = parseWithDepthLimit(text);
     if (!root.is_object()) return;  // tinygltf refuses it with its own message
     checkUris(root, policy);
+    checkPortalLightLists(root);
     if (const json* images = arrayMember(root, "images")) {
         for (size_t i = 0; i < images->size(); ++i) {
             int view = -1;

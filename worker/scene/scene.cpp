@@ -1,5 +1,7 @@
 #include "scene/scene.h"
 
+#include <algorithm>
+
 namespace pf {
 namespace {
 
@@ -36,6 +38,10 @@ size_t Scene::emissiveTriangleCount() const {
 bool Scene::hasGlass() const {
     return anyUsed(
         *this, [](const Material& m) { return m.transmission > 0 && m.metallic < 1; });
+}
+
+bool LightPortal::passes(uint32_t light) const {
+    return !lights || std::find(lights->begin(), lights->end(), light) != lights->end();
 }
 
 bool Scene::hasMirror() const {

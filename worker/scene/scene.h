@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <limits>
 #include <cstdint>
 #include <optional>
@@ -65,7 +66,6 @@ struct Material {
 
     bool alphaTested() const { return alphaMode != AlphaMode::kOpaque; }
     bool isEmissive() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
-    bool hasSpecular() const { return metallic > 0 || transmission > 0; }
     // Lobes below kSmoothRoughness are followed as perfect specular ones (docs/materials.md).
     static constexpr float kSmoothRoughness = 0.1f;
     bool rough() const { return roughness >= kSmoothRoughness; }
@@ -113,6 +113,27 @@ struct PunctualLight {
     glm::vec3 intensity{0.0f};
     float innerConeAngle = 0.0f;       // radians, spot only
     float outerConeAngle = 0.785398f;  // radians, spot only (glTF default pi/4)
+    int gltfLight = -1;  // its KHR_lights_punctual index; -1 for lights made in code
+};
+
+// An opening through which distant (directional) lights shine into what the camera
+// sees (PHOTONFARM_light_portals, docs/light_portals.md): a parallelogram, corner +
+// s edgeU + t edgeV for s, t in [0, 1], in the render frame. Not geometry: nothing
+// hits it. A directional light with portals emits its photons only along the lines
+// that cross them (render/light_table.h), so the file promises that light reaching
+// the camera's part of the scene passes through one.
+struct LightPortal {
+    std::string name;
+    glm::vec3 corner{0.0f}, edgeU{0.0f}, edgeV{0.0f};
+    // Scene::lights entries (directional) that shine through it; nullopt: every
+    // directional light of the scene.
+    std::optional<std::vector<uint32_t>> lights;
+    float area() const { return glm::length(glm::cross(edgeU, edgeV)); }
+    // The area it shows a light travelling along unit `direction`.
+    float projectedArea(const glm::vec3& direction) const {
+        return std::abs(glm::dot(glm::cross(edgeU, edgeV), direction));
+    }
+    bool passes(uint32_t light) const;
 };
 
 struct Camera {
@@ -187,6 +208,7 @@ struct Scene {
     std::vector<Material> materials;  // never empty after load: a default is appended
     std::vector<Texture> textures;
     std::vector<PunctualLight> lights;
+    std::vector<LightPortal> portals;  // in node traversal order
     std::vector<Camera> cameras;  // as in the file, in glTF node traversal order
     std::vector<AnimationInfo> animations;
     ScenePose pose;  // what the triangles, lights and cameras were placed in
@@ -211,7 +233,6 @@ struct Scene {
     size_t emissiveTriangleCount() const;
     bool hasGlass() const;
     bool hasMirror() const;
-    bool hasTextures() const { return !textures.empty(); }
     glm::dvec3 inFile(const glm::vec3& world) const { return origin + glm::dvec3(world); }
 };
 

@@ -83,6 +83,19 @@ json describeLights(const Scene& scene) {
         }
         lights["list"].push_back(entry);
     }
+    // PHOTONFARM_light_portals: each opening, and the lights (Scene::lights names) it passes.
+    lights["portals"] = json::array();
+    for (const LightPortal& p : scene.portals) {
+        json names = json::array();
+        for (uint32_t i = 0; i < scene.lights.size(); ++i)
+            if (scene.lights[i].type == PunctualLight::Type::kDirectional && p.passes(i))
+                names.push_back(scene.lights[i].name);
+        lights["portals"].push_back({{"name", p.name},
+                                     {"corner", vec(scene.inFile(p.corner))},
+                                     {"edges", {vec(p.edgeU), vec(p.edgeV)}},
+                                     {"area", p.area()},
+                                     {"lights", names}});
+    }
     return lights;
 }
 

@@ -5,7 +5,8 @@
 //    "materials": [{"name", "kind", "triangles", ...}],
 //    "materialKinds": {"diffuse": [names], "mirror": [...], "glossy": [...],
 //                      "glassSolid": [...], "glassThinWalled": [...], "emissive": [...]},
-//    "lights": {"point": n, "spot": n, "directional": n, "list": [...]},
+//    "lights": {"point": n, "spot": n, "directional": n, "list": [...],
+//               "portals": [{"name", "corner", "edges", "area", "lights"}]},
 //    "cameras": [...], "textures": [...], "warnings": [...]}
 // Material kinds, from the lobes the renderer compiles for the material
 // (scene/material_lobes.h, kindOf): "glass" (with "glass": "solid (refracts, ...)" or
