@@ -14,6 +14,61 @@ struct EmittedPhoton {
     bool valid;
 };
 
+// Light portals (PHOTONFARM_light_portals; render/light_table.h): GpuLightPortal records,
+// each directional light's together (GpuLight.meta.y the first, meta.z the count).
+layout(binding = TEXUNIT_LIGHT_PORTALS) uniform usamplerBuffer portalTexels;  // 3 a portal
+GpuLightPortal portalAt(uint i) {
+    int k = int(3u * i);
+    GpuLightPortal p;
+    p.corner = uintBitsToFloat(texelFetch(portalTexels, k + 0));
+    p.edgeU = uintBitsToFloat(texelFetch(portalTexels, k + 1));
+    p.edgeV = uintBitsToFloat(texelFetch(portalTexels, k + 2));
+    return p;
+}
+
+// Whether the line q + t d (any t) crosses the portal's parallelogram.
+bool lineCrossesPortal(vec3 q, vec3 d, GpuLightPortal p) {
+    vec3 n = cross(p.edgeU.xyz, p.edgeV.xyz);
+    float nn = dot(n, n), dn = dot(d, n);
+    if (!(abs(dn) > 1e-12 * sqrt(nn))) return false;
+    vec3 x = q + d * (dot(p.corner.xyz - q, n) / dn) - p.corner.xyz;
+    float s = dot(cross(x, p.edgeV.xyz), n) / nn, t = dot(cross(p.edgeU.xyz, x), n) / nn;
+    return s >= 0.0 && s <= 1.0 && t >= 0.0 && t <= 1.0;
+}
+
+// A directional light's photon through its portals: u2.x picks a portal by projected
+// area (the portals' cdf) and, rescaled within that portal's interval, places the point
+// with u2.y, so the unit square maps onto the portals uniformly by projected area (what
+// an emission guide warps, lib/emission_guide.glsl, is then a density over the
+// openings). The photon starts from that point moved back along the light's direction
+// onto the plane of the scene's emission disc, 2 R upstream of the centre, and is traced
+// like any other, so what stands outside the opening still shadows it. Its flux is the
+// irradiance times the portals' projected area (GpuLight.params.z) over the photons;
+// a line that crosses several of the light's portals could have been drawn through
+// each, so it carries that share divided by how many it crosses.
+EmittedPhoton emitThroughPortals(GpuLight l, vec2 u2, float share, vec3 sceneCenter, float sceneRadius) {
+    uint first = l.meta.y, count = l.meta.z, k = 0u;
+    float lo = 0.0, hi = portalAt(first).corner.w;
+    while (k + 1u < count && u2.x >= hi) {
+        ++k;
+        lo = hi;
+        hi = portalAt(first + k).corner.w;
+    }
+    GpuLightPortal p = portalAt(first + k);
+    float s = clamp((u2.x - lo) / max(hi - lo, 1e-30), 0.0, 1.0);
+    vec3 d = l.direction.xyz;
+    vec3 q = p.corner.xyz + s * p.edgeU.xyz + u2.y * p.edgeV.xyz;
+    uint crossings = 1u;
+    for (uint j = 0u; j < count; ++j)
+        if (j != k && lineCrossesPortal(q, d, portalAt(first + j))) ++crossings;
+    EmittedPhoton e;
+    e.origin = q - d * (dot(q - sceneCenter, d) + 2.0 * sceneRadius);
+    e.direction = d;
+    e.power = l.radiance.rgb * (l.params.z * share / float(crossings));
+    e.valid = true;
+    return e;
+}
+
 // `l` is the light chosen by power (selectLight); u2, u3 place the photon. `photons` is
 // the number emitted this pass; `sceneCenter` and `sceneRadius` bound the scene for
 // directional lights.
@@ -43,8 +98,10 @@ EmittedPhoton emitPhoton(GpuLight l, vec2 u2, vec2 u3, float photons, vec3 scene
         return e;
     }
     if (type == LIGHT_DIRECTIONAL) {
+        vec3 d = l.direction.xyz;
+        if (l.meta.z != 0u) return emitThroughPortals(l, u2, share, sceneCenter, sceneRadius);
         // A disk of the scene's bounding radius, upstream of the scene.
-        vec3 d = l.direction.xyz, t, bt;
+        vec3 t, bt;
         orthonormalBasis(d, t, bt);
         float r = sceneRadius * sqrt(u2.x), phi = 2.0 * PI * u2.y;
         e.origin = sceneCenter - d * (2.0 * sceneRadius) +

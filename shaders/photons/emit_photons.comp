@@ -4,6 +4,15 @@
 // A guided light (GpuLight.meta.w != 0, with HAS_EMISSION_GUIDE) places its photon
 // by its emission guide instead of uniformly (lib/emission_guide.glsl), and the flux is
 // divided by the guide's density, so every photon still carries its share on average.
+// A sun with light portals (lib/light_emission.glsl, emitThroughPortals) keeps its guide,
+// which then learns over the portals instead of the scene's disc: the same two numbers
+// place the photon, now on the openings. The portals take the photons off the outside
+// of the walls — all of them, where the guide alone keeps its uniform 30 % over the
+// whole disc (mostly outside) and must first learn where the window is — and the guide
+// is left to favour the parts of the opening whose light reaches what the camera sees
+// (it stays near uniform where all of it does). Aimed caustic photons are not sent
+// through the portals: they leave a disc around the mirrors' and glass' bounding
+// sphere, already small, and are traced from outside like the others.
 //   in:  LIGHTS, TRIANGLES, FrameBlock (seed, pass), GUIDE_TABLE
 //   out: RAYS_IN[i]; meta = (photon index, bounces 0, PATH_SPECULAR_ONLY, photon tag)
 #define WAVEFRONT_RAYS

@@ -18,6 +18,7 @@
 #define TEXUNIT_LIGHTS 16         // RGBA32UI, GpuLight in 5 texels
 #define TEXUNIT_TEXTURES 17       // RGBA32UI, GpuTexture in 3 texels
 #define TEXUNIT_TEXELS 18         // RG32UI, the texel pool (two packHalf2x16 words each)
+#define TEXUNIT_LIGHT_PORTALS 19  // RGBA32UI, GpuLightPortal in 3 texels (photon emission)
 
 // Texture units of a photon map as the estimate reads it (lib/photon_grid.glsl).
 #define TEXUNIT_CELL_START 12     // R32UI, uint per cell

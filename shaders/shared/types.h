@@ -124,9 +124,22 @@ PF_STRUCT(GpuLight) {
     vec4 direction;  // spot/directional: unit direction in which light travels
     vec4 radiance;   // triangle: radiance W/(m^2 sr); point/spot: intensity W/sr;
                      // directional: irradiance W/m^2
-    vec4 params;     // x selection probability, y cdf (inclusive), z spot cos(outer),
-                     // w spot cos(inner)
-    uvec4 meta;      // x LIGHT_*, y triangle index (LIGHT_TRIANGLE), z two-sided, w unused
+    vec4 params;     // x selection probability, y cdf (inclusive), z spot cos(outer) or
+                     // a directional light's portals' projected area, w spot cos(inner)
+    uvec4 meta;      // x LIGHT_*, y triangle index (LIGHT_TRIANGLE) or first portal
+                     // (directional), z two-sided (LIGHT_TRIANGLE) or portal count
+                     // (directional), w its emission guide ordinal + 1 (0: unguided)
+};
+// A directional light with portals (render/light_table.h) has params.z = the portals'
+// projected area along its direction (its power is irradiance x that), meta.y its first
+// GpuLightPortal and meta.z how many; meta.z = 0: it emits over the scene's disc.
+
+// One portal as one directional light sees it (PHOTONFARM_light_portals): the
+// parallelogram corner + s edgeU + t edgeV, and its share of the light's portals.
+PF_STRUCT(GpuLightPortal) {
+    vec4 corner;  // xyz a corner; w the inclusive cdf over the light's portals by projected area
+    vec4 edgeU;   // xyz the first edge; w its projected area along the light's direction
+    vec4 edgeV;   // xyz the second edge; w unused
 };
 
 // A texture in the texel pool; texels are linear RGBA as two packHalf2x16 words.

@@ -13,7 +13,7 @@ layout(std430, binding = 25) writeonly buffer O1 { GpuTriangleShading shading; G
 layout(std430, binding = 26) writeonly buffer O2 { GpuBvhNode node; };
 layout(std430, binding = 27) writeonly buffer O3 { GpuMaterial material; };
 layout(std430, binding = 28) writeonly buffer O4 { GpuLight light; };
-layout(std430, binding = 29) writeonly buffer O5 { GpuTexture texture; };
+layout(std430, binding = 29) writeonly buffer O5 { GpuTexture texture; GpuLightPortal portal; };
 layout(std430, binding = 30) writeonly buffer O6 { GpuFrame frame; };
 layout(std430, binding = 31) writeonly buffer O7 { GpuRay ray; };
 layout(std430, binding = 32) writeonly buffer O8 { GpuHit hit; };
@@ -39,6 +39,7 @@ void main() {
     light.position = f4(0u); light.direction = f4(4u); light.radiance = f4(8u);
     light.params = f4(12u); light.meta = u4(16u);
     texture.info = u4(0u); texture.uvRow0 = f4(4u); texture.uvRow1 = f4(8u);
+    portal.corner = f4(0u); portal.edgeU = f4(4u); portal.edgeV = f4(8u);
     frame.worldFromCamera = mat4(f4(0u), f4(4u), f4(8u), f4(12u));
     frame.camera = f4(16u); frame.image = u4(20u); frame.counts = u4(24u);
     frame.sceneBoundsMin = f4(28u); frame.sceneBoundsMax = f4(32u);

@@ -23,6 +23,8 @@ static_assert(offsetof(GpuMaterial, layer) == 64);
 static_assert(offsetof(GpuMaterial, meta) == 48);
 static_assert(sizeof(GpuLight) == 80);
 static_assert(offsetof(GpuLight, meta) == 64);
+static_assert(sizeof(GpuLightPortal) == 48);
+static_assert(offsetof(GpuLightPortal, edgeV) == 32);
 static_assert(sizeof(GpuTexture) == 48);
 static_assert(sizeof(GpuFrame) == 144);
 static_assert(offsetof(GpuFrame, camera) == 64);

@@ -9,6 +9,7 @@ GpuScene::GpuScene(const PackedScene& packed)
       m_nodes(gl::Buffer::of(packed.nodes)),
       m_materials(gl::Buffer::of(packed.materials)),
       m_lights(gl::Buffer::of(packed.lights.lights)),
+      m_portals(gl::Buffer::of(packed.lights.portals)),
       m_textures(gl::Buffer::of(packed.textures)),
       m_texels(gl::Buffer::of(packed.texels)),
       m_triangleCount(static_cast<uint32_t>(packed.triangles.size())),
@@ -20,6 +21,7 @@ GpuScene::GpuScene(const PackedScene& packed)
     m_vertexTexels = gl::BufferTexture(m_vertices);
     m_materialTexels = gl::BufferTexture(m_materials);
     m_lightTexels = gl::BufferTexture(m_lights);
+    m_portalTexels = gl::BufferTexture(m_portals);
     m_textureTexels = gl::BufferTexture(m_textures);
     m_texelPool = gl::BufferTexture(m_texels, GL_RG32UI);
 }
@@ -31,13 +33,14 @@ void GpuScene::bind() const {
     m_nodeTexels.bindUnit(TEXUNIT_BVH_NODES);
     m_materialTexels.bindUnit(TEXUNIT_MATERIALS);
     m_lightTexels.bindUnit(TEXUNIT_LIGHTS);
+    m_portalTexels.bindUnit(TEXUNIT_LIGHT_PORTALS);
     m_textureTexels.bindUnit(TEXUNIT_TEXTURES);
     m_texelPool.bindUnit(TEXUNIT_TEXELS);
 }
 
 size_t GpuScene::bytes() const {
     return m_triangles.size() + m_shading.size() + m_vertices.size() + m_nodes.size() + m_materials.size() +
-           m_lights.size() + m_textures.size() + m_texels.size();
+           m_lights.size() + m_portals.size() + m_textures.size() + m_texels.size();
 }
 
 }  // namespace pf

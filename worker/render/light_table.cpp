@@ -11,6 +11,30 @@ double luminance(const glm::vec3& c) {
     return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
 }
 
+// The portals that light `index` (directional, travelling along `direction`) shines
+// through, appended to table.portals with their cdf by projected area; returns that
+// area, 0 (and nothing appended) where it has none or they are all edge-on to it.
+double appendPortals(const Scene& scene, uint32_t index, const glm::vec3& direction, LightTable& table) {
+    const size_t first = table.portals.size();
+    double total = 0;
+    for (const LightPortal& p : scene.portals) {
+        const double area = p.projectedArea(direction);
+        if (!p.passes(index) || !(area > 0)) continue;
+        gpu::GpuLightPortal g{};
+        g.corner = glm::vec4(p.corner, 0.0f);
+        g.edgeU = glm::vec4(p.edgeU, float(area));
+        g.edgeV = glm::vec4(p.edgeV, 0.0f);
+        table.portals.push_back(g);
+        total += area;
+    }
+    double cdf = 0;
+    for (size_t i = first; i < table.portals.size(); ++i) {
+        cdf += table.portals[i].edgeU.w;
+        table.portals[i].corner.w = i + 1 == table.portals.size() ? 1.0f : float(cdf / total);
+    }
+    return total;
+}
+
 }  // namespace
 
 double emittedPower(const Material& material, float area) {
@@ -59,10 +83,20 @@ LightTable buildLightTable(const Scene& scene, const std::vector<uint32_t>& tria
                 w *= 2.0 * glm::pi<double>() * (1.0 - std::cos(half));
                 break;
             }
-            case PunctualLight::Type::kDirectional:
+            case PunctualLight::Type::kDirectional: {
                 l.meta.x = LIGHT_DIRECTIONAL;
-                w *= glm::pi<double>() * radius * radius;  // power through the scene
+                const uint32_t first = uint32_t(table.portals.size());
+                const double through = w > 0 ? appendPortals(scene, index, glm::vec3(l.direction), table) : 0.0;
+                if (through > 0) {  // power through its portals
+                    l.meta.y = first;
+                    l.meta.z = uint32_t(table.portals.size()) - first;
+                    l.params.z = float(through);
+                    w *= through;
+                } else {
+                    w *= glm::pi<double>() * radius * radius;  // power through the scene
+                }
                 break;
+            }
         }
         if (!(w > 0)) continue;
         table.lights.push_back(l);

@@ -1,6 +1,15 @@
-// The light table for next-event estimation and (later) photon emission: every
-// emissive triangle and punctual light as a GpuLight, with a selection probability
-// proportional to its emitted power and the inclusive cdf the GPU searches.
+// The light table for next-event estimation and photon emission: every emissive
+// triangle and punctual light as a GpuLight, with a selection probability proportional
+// to its emitted power and the inclusive cdf the GPU searches.
+// A directional light emits its photons over a disc of the scene's bounding radius,
+// upstream of the scene, and its power is its irradiance times the disc's area. Where
+// the scene marks light portals (Scene::portals, PHOTONFARM_light_portals) that it
+// passes, it emits only along the lines that cross them: a point uniform by projected
+// area on one of its portals (picked by projected area), moved back along the light's
+// direction onto the plane of that disc, so the photon is traced from outside like any
+// other and what stands outside the window still casts its shadow. Its power is then
+// its irradiance times the portals' projected area (the power that crosses them), which
+// is also what the light is selected by, for photons and shadow rays alike.
 #pragma once
 
 #include <vector>
@@ -21,6 +30,9 @@ struct LightTable {
     // of Scene::materials) or a punctual light's index in Scene::lights (what
     // `photonfarm info` names; lights of zero power have no entry).
     std::vector<uint32_t> source;
+    // GpuLightPortal records, each directional light's portals together (GpuLight.meta.y
+    // the first, meta.z the count), as that light sees them.
+    std::vector<gpu::GpuLightPortal> portals;
 };
 
 // Emitted power used for selection (luminance-weighted watts).

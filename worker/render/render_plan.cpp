@@ -173,11 +173,38 @@ const char* typeName(PunctualLight::Type t) {
     return t == PunctualLight::Type::kPoint ? "point" : t == PunctualLight::Type::kSpot ? "spot" : "directional";
 }
 
+// "its light portals 'window' (1 m^2, 0.5 m^2 across its direction), from upstream of the
+// scene": what light_table.cpp gave the sun `index`; their names into `names`.
+std::string portalsOf(const Scene& scene, uint32_t index, const PunctualLight& l, std::vector<std::string>* names) {
+    double area = 0, projected = 0;
+    std::string list;
+    for (const LightPortal& p : scene.portals) {
+        if (!p.passes(index) || !(p.projectedArea(l.direction) > 0)) continue;
+        list += (list.empty() ? "'" : ", '") + p.name + "'";
+        names->push_back(p.name);
+        area += p.area();
+        projected += p.projectedArea(l.direction);
+    }
+    return std::string(names->size() == 1 ? "its light portal " : "its light portals ") + list + " (" + number(area) +
+           " m^2, " + number(projected) +
+           " m^2 across its direction; photons start upstream of the scene and are traced through them" +
+           (names->size() > 1 ? ", each portal by its projected area)" : ")");
+}
+
+// Why a sun of a scene with portals still emits over the disc.
+std::string unusedPortals(const Scene& scene, uint32_t index) {
+    for (const LightPortal& p : scene.portals)
+        if (p.passes(index)) return " (its light portals are edge-on to it)";
+    return " (no light portal lists it)";
+}
+
 }  // namespace
 
 std::string LightEmission::line() const {
     std::string out = type + " '" + name + "' (" + strength;
-    if (power > 0) out += ", " + number(power) + " W" + (type == "directional" ? " through the scene" : "");
+    if (power > 0)
+        out += ", " + number(power) + " W" +
+               (type != "directional" ? "" : portals.empty() ? " through the scene" : " through its portals");
     if (photonShare > 0) out += ", " + percent(photonShare) + " of the photons";
     out += "): " + emission;
     if (!caustic.empty()) out += "; " + caustic;
@@ -187,8 +214,8 @@ std::string LightEmission::line() const {
 nlohmann::json LightEmission::toJson() const {
     return {{"type", type},         {"name", name},         {"strength", strength},
             {"power", power},       {"photonShare", photonShare}, {"guided", guided},
-            {"emission", emission}, {"causticPhotons", causticPhotons}, {"caustic", caustic},
-            {"text", line()}};
+            {"emission", emission}, {"portals", portals}, {"causticPhotons", causticPhotons},
+            {"caustic", caustic},   {"text", line()}};
 }
 
 std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedScene& packed, const RenderPlan& plan,
@@ -245,7 +272,10 @@ std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedSce
                        " degrees; flux weighted by the falloff)";
                 break;
             case PunctualLight::Type::kDirectional:
-                over = "its emission disc (radius " + number(packed.sceneScale) + ", the scene's, upstream of it)";
+                over = entry->meta.z > 0 ? portalsOf(scene, i, l, &e.portals)
+                                         : "its emission disc (radius " + number(packed.sceneScale) +
+                                               ", the scene's, upstream of it)" +
+                                               (scene.portals.empty() ? "" : unusedPortals(scene, i));
                 break;
         }
         if (!plan.photons) e.emission = "no photons (photons = 0): it lights by shadow rays alone";

@@ -57,7 +57,8 @@ uint32_t guidedLightCount(const std::string& setting, uint32_t punctual, uint32_
 
 // How one light emits its photons under a plan (issue 32: `photonfarm info` says which
 // lights emit through what): over what its photons leave it (a point light's sphere of
-// directions, a spot's cone, a sun's emission disc, an area light's triangles),
+// directions, a spot's cone, a sun's emission disc or its light portals, an area
+// light's triangles),
 // uniformly or by its emission guide, and where its caustic photons go.
 struct LightEmission {
     std::string type;        // "point", "spot", "directional" or "emissive" (a material's triangles)
@@ -67,6 +68,9 @@ struct LightEmission {
     double photonShare = 0;  // of the emitted photons (its selection probability; 0 without photons)
     bool guided = false;     // its photons (regular and aimed) by its emission guides
     std::string emission;    // how its photons leave it
+    // A directional light's light portals (Scene::portals) it emits through, by name;
+    // empty: over the scene's emission disc.
+    std::vector<std::string> portals;
     // "aimed" (at the mirrors' and glass' bounding sphere), "regular" (caustic photons are
     // its regular photons that reach a mirror or glass first), "global" (no caustic map:
     // they are stored in the global map), "none" (no mirror or glass, or no photons).

@@ -49,6 +49,7 @@ void checkSceneFitsTexels(const PackedScene& p, size_t maxTexels) {
     checkArrayFitsTexels("the vertex normals and uvs", p.vertices.size(), sizeof(gpu::GpuVertex), maxTexels);
     checkArrayFitsTexels("the materials", p.materials.size(), sizeof(gpu::GpuMaterial), maxTexels);
     checkArrayFitsTexels("the lights", p.lights.lights.size(), sizeof(gpu::GpuLight), maxTexels);
+    checkArrayFitsTexels("the light portals", p.lights.portals.size(), sizeof(gpu::GpuLightPortal), maxTexels);
     checkArrayFitsTexels("the textures", p.textures.size(), sizeof(gpu::GpuTexture), maxTexels);
     checkArrayFitsTexels("the textures' texels", p.texels.size(), 8, maxTexels, 8);
 }

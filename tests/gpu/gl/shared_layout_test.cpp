@@ -37,8 +37,9 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
                             sizeof(GpuPhoton), sizeof(GpuPhotonGrid), sizeof(GpuEstimateQuery),
                             sizeof(GpuSppmPixel)};
     for (size_t i = 0; i < std::size(sizes); ++i) {
-        // GpuVertex shares the block of GpuTriangleShading (a shader has 16 blocks).
-        out.emplace_back(sizes[i] + (i == 1 ? sizeof(GpuVertex) : 0));
+        // GpuVertex shares the block of GpuTriangleShading, GpuLightPortal that of
+        // GpuTexture (a shader has 16 blocks).
+        out.emplace_back(sizes[i] + (i == 1 ? sizeof(GpuVertex) : i == 5 ? sizeof(GpuLightPortal) : 0));
         out.back().bindStorage(static_cast<GLuint>(24 + i));
     }
     gl::ComputeProgram program("tests/shared_layout.comp");
@@ -93,6 +94,8 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     auto vertex = out[1].downloadOne<GpuVertex>(sizeof(GpuTriangleShading));
     EXPECT_EQ(vertex.normal, 0u); EXPECT_EQ(vertex.tangent, 1u);
     EXPECT_EQ(vertex.uv, vec2(2.0f, 3.0f));
+    auto portal = out[5].downloadOne<GpuLightPortal>(sizeof(GpuTexture));
+    expectSeq(portal.corner, 0); expectSeq(portal.edgeU, 4); expectSeq(portal.edgeV, 8);
 }
 
 }  // namespace pf
