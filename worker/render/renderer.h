@@ -139,8 +139,6 @@ public:
     const RenderPlan& plan() const { return m_plan; }
     // How the image is split into storage blocks.
     const ImageBands& imageBands() const { return m_bands; }
-    // The device memory the render was planned to need (device_memory.h).
-    const DeviceMemoryPlan& memoryPlan() const { return m_memory; }
 
 private:
     void uploadFrame(uint32_t passIndex);
