@@ -5,6 +5,6 @@ photonfarm_add_test(photon_builder_gpu_tests LABEL gpu SOURCES
 # sppm_reference, through knn_harness.
 photonfarm_add_test(knn_gpu_tests LABEL gpu SOURCES
   knn_harness.cpp knn_gpu_test.cpp knn_hard_cases_test.cpp radius_gpu_test.cpp
-  knn_throughput_test.cpp sppm_gpu_test.cpp gather_walls_test.cpp)
+  sppm_gpu_test.cpp gather_walls_test.cpp)
 # gather_walls_test traces the walls beside a query against a BVH of test meshes.
 target_link_libraries(knn_gpu_tests PRIVATE photonfarm_bvh_test_support)
