@@ -192,15 +192,18 @@ def spot_table():
 SUN_DIRECTION = (-1.0, -0.75, 0.15)  # the way sunlight travels, into the window
 
 
-def sun_room():
+def sun_room(portal=False):
     """The classic photon-mapping interior (issue 32): a closed room of zero-thickness
     walls (x in [-2, 2], y in [0, 2.6], z in [-2.5, 2.5]) lit only by a directional sun
     through a 1 x 1 m window in the +x wall, a solid glass sphere standing in the beam
     (its caustic falls on the floor behind it) and a block; the camera stands inside.
     Nearly every pixel sees only light that came through the window, and a photon
     emitted over the scene's bounding disc enters it with a probability of a few
-    percent: the rest light the outside of the walls."""
-    g = Gltf("Sun through a window into a closed room, glass sphere in the beam")
+    percent: the rest light the outside of the walls.
+    portal=True marks the window as a PHOTONFARM_light_portals portal for the sun
+    (docs/light_portals.md): the same scene, its photons all through the window."""
+    g = Gltf("Sun through a window into a closed room, glass sphere in the beam" +
+             (", the window a light portal" if portal else ""))
     walls = g.material("room_walls", (0.7, 0.7, 0.7), lambertian=True)
     floor_m = g.material("room_floor", (0.6, 0.55, 0.5), lambertian=True)
     block_m = g.material("block", (0.45, 0.55, 0.7), lambertian=True)
@@ -225,6 +228,12 @@ def sun_room():
     # 2732 lx / 683 lm/W = 4 W/m^2 of sunlight; the light shines down its local -Z.
     g.node("sun", light=g.light({"name": "sun", "type": "directional", "intensity": 2732.0}),
            rotation=look_at_quaternion((0.0, 0.0, 0.0), SUN_DIRECTION))
+    if portal:
+        # The window's quad (it marks the opening and is not rendered), light 0 the sun.
+        window = Geometry().quad((2, 1.1, -0.5), (0, 0, 1), (0, 1, 0))
+        g.node("window_portal", mesh=g.mesh("window_portal", [g.primitive(window, walls)]),
+               extensions={"PHOTONFARM_light_portals": {"portal": 0}})
+        g.root_extensions["PHOTONFARM_light_portals"] = {"portals": [{"name": "window", "lights": [0]}]}
     eye = (-1.7, 1.4, 2.2)
     g.node("camera", camera=g.camera("inside", 1.0), translation=eye,
            rotation=look_at_quaternion(eye, (0.2, 0.4, -0.2)))
@@ -457,6 +466,7 @@ def main():
     mapped_materials().write_gltf(HERE, "mapped_materials")
     caustic_ring().write_gltf(HERE, "caustic_ring")
     sun_room().write_gltf(HERE, "sun_room")
+    sun_room(portal=True).write_gltf(HERE, "sun_room_portal")
     spot_table().write_gltf(HERE, "spot_table")
     furnace().write_gltf(HERE, "furnace")
     point_over_plane().write_gltf(HERE, "point_over_plane")

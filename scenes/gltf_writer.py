@@ -62,6 +62,7 @@ class Gltf:
             "accessors": [], "bufferViews": [], "buffers": [],
         }
         self.lights = []
+        self.root_extensions = {}  # name -> object, beside KHR_lights_punctual's
         self.geometry_cache = {}
 
     def use(self, extension):
@@ -206,13 +207,17 @@ class Gltf:
                 "mode": mode}
 
     def node(self, name, root=True, mesh=None, camera=None, light=None, translation=None,
-             rotation=None, scale=None, children=None):
+             rotation=None, scale=None, children=None, extensions=None):
         n = {"name": name}
         for key, value in (("mesh", mesh), ("camera", camera)):
             if value is not None:
                 n[key] = value
         if light is not None:
             n["extensions"] = {"KHR_lights_punctual": {"light": light}}
+        if extensions:
+            n.setdefault("extensions", {}).update(extensions)
+            for name_ in extensions:
+                self.use(name_)
         for key, value in (("translation", translation), ("rotation", rotation), ("scale", scale)):
             if value is not None:
                 n[key] = tidy_list(value)
@@ -232,6 +237,8 @@ class Gltf:
         doc["buffers"] = [buffer]
         if self.lights:
             doc["extensions"] = {"KHR_lights_punctual": {"lights": self.lights}}
+        if self.root_extensions:
+            doc.setdefault("extensions", {}).update(self.root_extensions)
         return doc
 
     def _bin(self):

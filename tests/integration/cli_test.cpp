@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -137,6 +138,40 @@ TEST(Cli, InfoSaysHowEachLightEmits) {
     EXPECT_EQ(lights[0]["guided"], false);
     EXPECT_EQ(lights[0]["causticPhotons"], "none");
     EXPECT_NE(lights[0]["strength"].get<std::string>().find("2 triangles"), std::string::npos) << lights;
+}
+
+// info says which lights emit through which light portals (issue 32; PHOTONFARM_light_
+// portals, docs/light_portals.md): the sun room with its window marked as the sun's
+// portal emits through it, with the power that crosses it (E x area x cos).
+TEST(Cli, InfoSaysWhichPortalsASunEmitsThrough) {
+    auto json = [](const CliRun& r) { return nlohmann::json::parse(r.out.substr(r.out.find("{\n"))); };
+    CliRun r = photonfarm("info " + scene("sun_room_portal.gltf"));
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_NE(r.out.find("  - directional 'sun' (4 W/m^2, 3.177 W through its portals, 100% of the photons): "
+                         "emission guide over its light portal 'window' (1 m^2, 0.7943 m^2 across its direction; "
+                         "photons start upstream of the scene and are traced through them)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("warnings: 0"), std::string::npos) << r.out;
+    r = photonfarm("info " + scene("sun_room_portal.gltf") + " --emission-guide off --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    const nlohmann::json info = json(r);
+    const nlohmann::json& portals = info["lights"]["portals"];
+    ASSERT_EQ(portals.size(), 1u) << portals.dump(2);
+    EXPECT_EQ(portals[0]["name"], "window");
+    EXPECT_EQ(portals[0]["lights"], nlohmann::json::array({"sun"}));
+    EXPECT_NEAR(portals[0]["area"].get<double>(), 1.0, 1e-5);
+    const nlohmann::json& sun = info["plan"]["lightEmission"][0];
+    EXPECT_EQ(sun["portals"], nlohmann::json::array({"window"}));
+    EXPECT_EQ(sun["emission"].get<std::string>().rfind("uniform over its light portal 'window'", 0), 0u) << sun;
+    // The window faces +x: the power through it is E x 1 m^2 x |direction.x|.
+    const double dx = info["lights"]["list"][0]["direction"][0].get<double>();
+    EXPECT_NEAR(sun["power"].get<double>(), 4.0 * std::abs(dx), 1e-4) << sun;
+    // The room without the portal: the same sun over its emission disc.
+    r = photonfarm("info " + scene("sun_room.gltf") + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_EQ(json(r)["plan"]["lightEmission"][0]["portals"], nlohmann::json::array());
+    EXPECT_EQ(json(r)["lights"]["portals"], nlohmann::json::array());
 }
 
 // The device bytes info reports are the packed arrays' sizes, the memory plan's scene

@@ -37,7 +37,7 @@ TEST(GltfLoader, EveryCommittedSceneLoadsWithoutWarnings) {
          {"cornell_box.gltf", "cornell_box.glb", "glass_mirror_box.gltf",
           "caustic_ring.gltf", "furnace.gltf", "point_over_plane.gltf",
           "textured_plane.gltf", "thin_glass.gltf", "nearest_checker.gltf",
-          "rough_materials.gltf", "mapped_materials.gltf",
+          "rough_materials.gltf", "mapped_materials.gltf", "sun_room.gltf", "sun_room_portal.gltf",
           "cornell_box_at_1e3.gltf", "cornell_box_at_1e5.gltf", "cornell_box_at_1e7.gltf"}) {
         SCOPED_TRACE(name);
         Scene scene = loadScene(scenePath(name));
