@@ -1,5 +1,6 @@
 # The Blender add-on (clients/blender).
 #   Blender.LightUnits: its light conversion (lights.py) without Blender.
+#   Blender.LightPortals: its light portals (portals.py) without Blender.
 #   Blender.AddonSubmitsAndWatches, Blender.LightsMatchCycles: the add-on inside Blender
 #   as a Python module (bpy from PyPI, pinned in bpy-venv.sh, its wheels cached outside
 #   the build folder) against the real server and worker on loopback, once for each bpy
@@ -10,6 +11,12 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Blender.LightUnits COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/light_units_test.py)
 set_tests_properties(Blender.LightUnits PROPERTIES LABELS "unit;blender")
+# Blender.LightPortals: Cycles' light portals as PHOTONFARM_light_portals (portals.py),
+# without Blender: the corners, and a portal added to the sun room loads in `photonfarm
+# info` as the generated sun_room_portal.gltf does.
+add_test(NAME Blender.LightPortals COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/portals_test.py
+         $<TARGET_FILE:photonfarm> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Blender.LightPortals PROPERTIES LABELS "integration;blender")
 
 set(BPY_VERSIONS 4.2.23 5.0.1 5.2.6)  # the same list as bpy-venv.sh's
 foreach(version IN LISTS BPY_VERSIONS)

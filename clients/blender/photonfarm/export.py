@@ -5,8 +5,10 @@ Blender's importer, emission strength (KHR_materials_emissive_strength), modifie
 applied, animations, only what renders. Then each light's colour and intensity are set
 from Blender's own data as Cycles renders it (lights.py: the exporter reads a light node
 tree's Strength instead of the light's energy), glass is made solid
-(glb.make_glass_solid) and the triangles put in one order (glb.sort_triangles), so that
-the same scene gives the same bytes in every Blender session.
+(glb.make_glass_solid), Cycles' light portals (area lights with Portal ticked, which the
+exporter skips) are added as PHOTONFARM_light_portals quads (portals.py) and the
+triangles put in one order (glb.sort_triangles), so that the same scene gives the same
+bytes in every Blender session.
 Runs on Blender's main thread: the exporter uses bpy."""
 
 import os
@@ -14,7 +16,7 @@ import warnings
 
 import bpy
 
-from . import glb, lights
+from . import glb, lights, portals
 
 EXPORT_OPTIONS = dict(
     export_format="GLB",
@@ -35,7 +37,7 @@ def blender_warnings(scene):
     """What the exporter drops without a word, said before submitting."""
     notes = []
     for obj in scene.objects:
-        if obj.type == "LIGHT" and obj.data.type == "AREA" and not obj.hide_render:
+        if obj.type == "LIGHT" and obj.data.type == "AREA" and not obj.hide_render and not is_portal(obj.data):
             notes.append(f"area light {obj.name!r}: glTF has no area lights (the exporter skips it); "
                          "use an emissive plane")
     world = scene.world
@@ -47,6 +49,25 @@ def blender_warnings(scene):
             if strength > 0 and max(color[:3]) > 0:
                 notes.append("the world's background light is not exported (glTF has no environment)")
     return notes
+
+
+def is_portal(light):
+    """Whether a bpy area light is a Cycles light portal (Light.cycles.is_portal)."""
+    return light.type == "AREA" and bool(getattr(getattr(light, "cycles", None), "is_portal", False))
+
+
+def light_portals(scene):
+    """The scene's rendered Cycles portals as portals.Portal, in object-name order."""
+    out = []
+    for obj in sorted(scene.objects, key=lambda o: o.name):
+        if obj.type != "LIGHT" or obj.hide_render or not is_portal(obj.data):
+            continue
+        light = obj.data
+        matrix = [list(row) for row in obj.matrix_world]
+        out.append(portals.Portal(obj.name, portals.area_light_corners(light.shape, light.size,
+                                                                       getattr(light, "size_y", light.size),
+                                                                       matrix)))
+    return out
 
 
 def _linked(socket):
@@ -176,6 +197,11 @@ def export_scene(scene, path):
         notes.append("this Blender's glTF exporter lacks the options " + ", ".join(missing) + " (its defaults used)")
     for name in glb.make_glass_solid(document):
         notes.append(f"material {name!r}: transmission exported as solid glass (KHR_materials_volume)")
+    quads = light_portals(scene)
+    binary = portals.add_portals(document, binary, quads)
+    for portal in quads:
+        notes.append(f"light portal {portal.name!r}: exported as a PHOTONFARM_light_portals window; the suns' "
+                     "photons enter through the portals alone (docs/light_portals.md)")
     data = glb.join(document, glb.sort_triangles(document, binary))
     with open(path, "wb") as f:
         f.write(data)
