@@ -58,7 +58,8 @@ inline size_t sppmFloats(uint32_t width, uint32_t height, uint32_t sppmLayers) {
     return size_t(sppmLayers) * kSppmMaps * width * height * kSppmFloatsPerEntry;
 }
 
-inline size_t checkpointBytes(uint32_t width, uint32_t height, uint32_t sppmLayers = 0, uint32_t version = kCheckpointVersion) {
+inline size_t checkpointBytes(uint32_t width, uint32_t height, uint32_t sppmLayers = 0,
+                              uint32_t version = kCheckpointVersion) {
     const size_t sums = size_t(width) * height * 3 * sizeof(float) * 2;
     if (version == 2) return kCheckpointHeaderBytesV2 + sums;
     return checkpointHeaderBytes(version) + sums + sppmFloats(width, height, sppmLayers) * sizeof(float);

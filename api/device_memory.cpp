@@ -73,7 +73,8 @@ DeviceMemoryPlan planDeviceMemory(const SceneCounts& c, const RenderSettings& s)
         // one as many as emitted, each at most kMaxStoredPhotons; each map's grid copy
         // holds as many again.
         const size_t photons = size_t(s.mostPhotonsPerPass());
-        const size_t stored = std::min<size_t>(photons, kMaxStoredPhotons) + std::min<size_t>(4 * photons, kMaxStoredPhotons);
+        const size_t stored =
+            std::min<size_t>(photons, kMaxStoredPhotons) + std::min<size_t>(4 * photons, kMaxStoredPhotons);
         plan.parts.push_back({"the photon maps", 2 * stored * kPhoton, "fewer --photons"});
     }
     if (c.photons && c.cameraConnections && s.cameraConnections != "off") {

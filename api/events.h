@@ -33,7 +33,8 @@ constexpr std::string_view toString(EventType t) {
 }
 
 inline std::optional<EventType> parseEventType(std::string_view name) {
-    for (EventType t : {EventType::kState, EventType::kProgress, EventType::kTile, EventType::kTiles, EventType::kFrame})
+    for (EventType t :
+         {EventType::kState, EventType::kProgress, EventType::kTile, EventType::kTiles, EventType::kFrame})
         if (toString(t) == name) return t;
     return std::nullopt;
 }
@@ -64,7 +65,8 @@ struct StateEvent {
         auto state = parseJobState(data["state"].get<std::string>());
         if (!state) return std::nullopt;
         StateEvent e{*state, std::nullopt};
-        if (data.contains("previous") && data["previous"].is_string()) e.previous = parseJobState(data["previous"].get<std::string>());
+        if (data.contains("previous") && data["previous"].is_string())
+            e.previous = parseJobState(data["previous"].get<std::string>());
         return e;
     }
 };

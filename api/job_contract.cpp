@@ -125,7 +125,8 @@ std::vector<std::string> strings(const Json& j, const std::string& pointer) {
     std::vector<std::string> out;
     for (size_t i = 0; i < j.size(); ++i) {
         if (!j[i].is_string())
-            fail(ErrorCode::kWrongType, pointer + "/" + std::to_string(i), pointer + "/" + std::to_string(i) + " must be a string");
+            fail(ErrorCode::kWrongType, pointer + "/" + std::to_string(i),
+                 pointer + "/" + std::to_string(i) + " must be a string");
         out.push_back(j[i].get<std::string>());
     }
     return out;
@@ -226,7 +227,8 @@ FrameSpec FrameSpec::fromJson(const nlohmann::json& j, const std::string& at) {
         if (it->is_string() && *it == "all") {
             c.all = true;
         } else {
-            if (!it->is_array()) fail(ErrorCode::kWrongType, pointer, pointer + " must be \"all\" or an array of camera indices");
+            if (!it->is_array())
+                fail(ErrorCode::kWrongType, pointer, pointer + " must be \"all\" or an array of camera indices");
             for (size_t i = 0; i < it->size(); ++i) {
                 const std::string p = pointer + "/" + std::to_string(i);
                 if (!(*it)[i].is_number_integer()) fail(ErrorCode::kWrongType, p, p + " must be an integer");
@@ -464,7 +466,8 @@ Batch Batch::fromJson(const nlohmann::json& j) {
     for (const auto& [name, n] : counts.items()) {
         const std::string pointer = "/counts/" + name;
         const std::optional<JobState> s = parseJobState(name);
-        if (!s) fail(ErrorCode::kUnknownField, pointer, "unknown field(s): [\"" + pointer + "\"]", {{"fields", {pointer}}});
+        if (!s)
+            fail(ErrorCode::kUnknownField, pointer, "unknown field(s): [\"" + pointer + "\"]", {{"fields", {pointer}}});
         if (!n.is_number_integer()) fail(ErrorCode::kWrongType, pointer, pointer + " must be an integer");
         o.counts[*s] = n.get<int>();
     }
@@ -511,7 +514,8 @@ BatchResults BatchResults::fromJson(const nlohmann::json& j) {
     o.zip = f.requiredText("zip");
     const Json& list = f.required("frames");
     if (!list.is_array()) fail(ErrorCode::kWrongType, "/frames", "/frames must be an array");
-    for (size_t i = 0; i < list.size(); ++i) o.frames.push_back(BatchResultFrame::fromJson(list[i], "/frames/" + std::to_string(i)));
+    for (size_t i = 0; i < list.size(); ++i)
+        o.frames.push_back(BatchResultFrame::fromJson(list[i], "/frames/" + std::to_string(i)));
     return o;
 }
 

@@ -116,7 +116,8 @@ struct BatchCreate : CreateCommon {
 // Job.links (JobLinks): where a client goes next; the optional ones only when there is
 // something there.
 struct JobLinks {
-    static constexpr std::string_view kFields[] = {"self", "events", "camera", "frame", "preview", "resultExr", "resultPng"};
+    static constexpr std::string_view kFields[] = {"self",    "events",    "camera",   "frame",
+                                                   "preview", "resultExr", "resultPng"};
     std::string self, events;
     std::optional<std::string> camera, frame;           // interactive jobs
     std::optional<std::string> preview;                 // once a preview was uploaded

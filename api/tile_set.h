@@ -50,7 +50,8 @@ inline size_t tileRecordBytes(uint32_t w, uint32_t h) { return kTileRecordHeader
 // The largest valid tile set of an image: every tile once.
 inline size_t fullTileSetBytes(uint32_t width, uint32_t height, uint32_t tileSize) {
     const size_t tiles = size_t(tilesAcross(width, tileSize)) * tilesAcross(height, tileSize);
-    return kTileHeaderBytes + tiles * kTileRecordHeaderBytes + ((size_t(width) * height * 6 + 3 * tiles + 3) & ~size_t(3));
+    return kTileHeaderBytes + tiles * kTileRecordHeaderBytes +
+           ((size_t(width) * height * 6 + 3 * tiles + 3) & ~size_t(3));
 }
 
 inline void putU32(std::string& out, uint32_t v) {
@@ -127,7 +128,8 @@ struct TileCheck {
 inline TileCheck checkTileSet(std::string_view bytes, uint32_t width, uint32_t height, uint32_t maxPass,
                               TileSetHeader* header, std::vector<TileRecord>* records, bool frame = false) {
     auto bad = [](std::string message) { return TileCheck{400, ErrorCode::kInvalidTiles, std::move(message)}; };
-    if (bytes.size() < kTileHeaderBytes || bytes.substr(0, 4) != "PFT1") return bad("not a photonfarm tile set (magic PFT1)");
+    if (bytes.size() < kTileHeaderBytes || bytes.substr(0, 4) != "PFT1")
+        return bad("not a photonfarm tile set (magic PFT1)");
     TileSetHeader h;
     h.width = getU32(bytes, 4);
     h.height = getU32(bytes, 8);
@@ -143,7 +145,8 @@ inline TileCheck checkTileSet(std::string_view bytes, uint32_t width, uint32_t h
                    std::to_string(width) + "x" + std::to_string(height));
     if (h.tileSize < kMinTileSize || h.tileSize > kMaxTileSize)
         return bad("tileSize must be " + std::to_string(kMinTileSize) + ".." + std::to_string(kMaxTileSize));
-    if (h.pass > maxPass) return bad("pass " + std::to_string(h.pass) + " is beyond the job's " + std::to_string(maxPass));
+    if (h.pass > maxPass)
+        return bad("pass " + std::to_string(h.pass) + " is beyond the job's " + std::to_string(maxPass));
     const uint32_t across = tilesAcross(width, h.tileSize), down = tilesAcross(height, h.tileSize);
     if (h.count == 0) return bad("count must be at least 1");
     if (uint64_t(h.count) > uint64_t(across) * down)

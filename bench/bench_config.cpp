@@ -51,7 +51,8 @@ void checkNames(const std::string& option, const std::vector<std::string>& names
 const char* benchUsage() {
     return "usage: photonfarm_bench [--quick] [--scenes a,b] [--builders bitonic,stencil,counting]\n"
            "         [--estimators auto,sppm,progressive,knn,radius] [--width W] [--height H] [--passes N]\n"
-           "         [--photons N|auto] [--caustic-photons N|auto] [--emission-guide auto|all|off] [--camera-connections auto|off|only] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
+           "         [--photons N|auto] [--caustic-photons N|auto] [--emission-guide auto|all|off] "
+           "[--camera-connections auto|off|only] [--seed N] [--out DIR] [--reference-dir DIR] [--scene-dir DIR]\n"
            "         [--references-only]\n"
            "Renders each scene progressively for each builder x estimator, measures the error\n"
            "against the reference after passes 1, 2, 4, ..., N, and writes progress.csv,\n"
@@ -89,9 +90,10 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
             *help = true;
             return c;
         }
-        static const std::vector<std::string> kValued{"--scenes", "--builders", "--estimators", "--width",
-                                                      "--height", "--passes", "--photons", "--caustic-photons", "--emission-guide", "--camera-connections",
-                                                      "--seed", "--out", "--reference-dir", "--scene-dir"};
+        static const std::vector<std::string> kValued{
+            "--scenes", "--builders", "--estimators",      "--width",          "--height",
+            "--passes", "--photons",  "--caustic-photons", "--emission-guide", "--camera-connections",
+            "--seed",   "--out",      "--reference-dir",   "--scene-dir"};
         if (std::find(kValued.begin(), kValued.end(), a) == kValued.end())
             throw std::invalid_argument("photonfarm_bench: unknown option '" + a + "'");
         if (i + 1 >= args.size()) throw std::invalid_argument("photonfarm_bench: " + a + " needs a value");
@@ -107,11 +109,13 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
             c.causticPhotons = v == "auto" ? RenderSettings::kAutoPhotons : parseInt(a, v, 0, 1 << 26);
         else if (a == "--emission-guide") {
             if (v != "auto" && v != "all" && v != "off")
-                throw std::invalid_argument("photonfarm_bench: --emission-guide takes auto, all or off, not '" + v + "'");
+                throw std::invalid_argument("photonfarm_bench: --emission-guide takes auto, all or off, not '" + v +
+                                            "'");
             c.emissionGuide = v;
         } else if (a == "--camera-connections") {
             if (v != "auto" && v != "off" && v != "only")
-                throw std::invalid_argument("photonfarm_bench: --camera-connections takes auto, off or only, not '" + v + "'");
+                throw std::invalid_argument("photonfarm_bench: --camera-connections takes auto, off or only, not '" +
+                                            v + "'");
             c.cameraConnections = v;
         } else if (a == "--seed") c.seed = uint32_t(parseInt(a, v, 0, 1 << 30));
         else if (a == "--out") c.outDir = v;

@@ -26,8 +26,8 @@ const std::vector<std::string> kStageColumns{"scene", "builder", "estimator", "p
                                              "ms", "deltaMs", "launches"};
 const std::vector<std::string> kRateColumns{
     "scene", "builder", "estimator", "width", "height", "pixels", "passes", "photonsPerPass",
-    "causticPhotonsPerPass", "photonsEmitted", "photonsStored", "photonsDropped", "traceMs", "photonsTracedPerS", "buildMs",
-    "photonsBuiltPerS", "estimateMs", "estimateQueriesMin", "estimateQueriesMax", "queriesPerSMin",
+    "causticPhotonsPerPass", "photonsEmitted", "photonsStored", "photonsDropped", "traceMs", "photonsTracedPerS",
+    "buildMs", "photonsBuiltPerS", "estimateMs", "estimateQueriesMin", "estimateQueriesMax", "queriesPerSMin",
     "queriesPerSMax", "eyeRays", "eyeIntersectMs", "eyeRaysPerS", "shadowRays", "shadowMs", "shadowRaysPerS",
     "passSeconds", "device", "stageClock"};
 const std::vector<std::string> kCheckColumns{"scene", "builder", "estimator", "check", "ok", "detail"};
@@ -37,7 +37,8 @@ std::string configName(const RunSpec& s) { return s.builder + "/" + s.estimator;
 // Records one check; returns 1 when it failed (the failures are summed).
 int check(BenchOutputs& out, const RunSpec& spec, const std::string& what, bool ok, const std::string& detail) {
     out.checks.row({spec.scene, spec.builder, spec.estimator, what, ok ? "ok" : "FAIL", detail});
-    if (!ok) log::error("photonfarm_bench: " + spec.scene + " " + configName(spec) + ": " + what + " failed: " + detail);
+    if (!ok)
+        log::error("photonfarm_bench: " + spec.scene + " " + configName(spec) + ": " + what + " failed: " + detail);
     return ok ? 0 : 1;
 }
 

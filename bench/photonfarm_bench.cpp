@@ -39,18 +39,25 @@ std::string countText(int count) { return countOrAuto(count).dump(); }
 // A folder as run.json records it: relative to the source tree when inside it, so that
 // a run kept in bench/last-run names no machine's paths.
 std::string recordedPath(const std::filesystem::path& p) {
-    const std::filesystem::path rel =
-        std::filesystem::weakly_canonical(p).lexically_relative(std::filesystem::weakly_canonical(PHOTONFARM_SOURCE_DIR));
+    const std::filesystem::path rel = std::filesystem::weakly_canonical(p).lexically_relative(
+        std::filesystem::weakly_canonical(PHOTONFARM_SOURCE_DIR));
     return !rel.empty() && *rel.begin() != ".." ? rel.string() : p.string();
 }
 
 nlohmann::json configJson(const BenchConfig& c) {
-    return {{"quick", c.quick},     {"scenes", c.scenes},   {"builders", c.builders},
-            {"estimators", c.estimators}, {"width", c.width}, {"height", c.height},
-            {"passes", c.passes},   {"photons", countOrAuto(c.photons)}, {"causticPhotons", countOrAuto(c.causticPhotons)},
+    return {{"quick", c.quick},
+            {"scenes", c.scenes},
+            {"builders", c.builders},
+            {"estimators", c.estimators},
+            {"width", c.width},
+            {"height", c.height},
+            {"passes", c.passes},
+            {"photons", countOrAuto(c.photons)},
+            {"causticPhotons", countOrAuto(c.causticPhotons)},
             {"seed", c.seed},
             {"checkpoints", checkpointPasses(c.passes)},
-            {"referenceDir", recordedPath(c.referenceDir)}, {"sceneDir", recordedPath(c.sceneDir)}};
+            {"referenceDir", recordedPath(c.referenceDir)},
+            {"sceneDir", recordedPath(c.sceneDir)}};
 }
 
 // The machine's 1-minute load average (Linux), recorded with the timings: on a shared
@@ -113,9 +120,9 @@ int benchMain(int argc, char** argv) {
     auto context = gl::EglContext::create(gl::EglContext::optionsFromEnvironment());
     BenchOutputs out(c.outDir);
     out.device = context->info().renderer;
-    std::cout << "photonfarm_bench: " << (c.quick ? "quick" : "full") << " run on " << out.device << ", "
-              << c.width << "x" << c.height << ", " << c.passes << " passes, " << countText(c.photons)
-              << " photons a pass (+ " << countText(c.causticPhotons) << " aimed at mirrors and glass where the scene has them) -> "
+    std::cout << "photonfarm_bench: " << (c.quick ? "quick" : "full") << " run on " << out.device << ", " << c.width
+              << "x" << c.height << ", " << c.passes << " passes, " << countText(c.photons) << " photons a pass (+ "
+              << countText(c.causticPhotons) << " aimed at mirrors and glass where the scene has them) -> "
               << c.outDir.string() << std::endl;
 
     const double loadBefore = loadAverage();

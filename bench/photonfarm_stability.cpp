@@ -142,8 +142,10 @@ Image pointLightExact(const Scene& scene, double intensity, double albedo, int w
             // Axis-aligned footprint: corners share x or z (within rounding).
             const bool xAligned = std::abs(a.x - c.x) < 1e-9 * (1 + std::abs(a.x));
             const bool zAligned = std::abs(a.z - c.z) < 1e-9 * (1 + std::abs(a.z));
-            if (!xAligned && !zAligned) throw std::runtime_error("pointLightExact(): the camera does not look straight down");
-            const double x1 = std::min(a.x, b.x), x2 = std::max(a.x, b.x), z1 = std::min(a.z, b.z), z2 = std::max(a.z, b.z);
+            if (!xAligned && !zAligned)
+                throw std::runtime_error("pointLightExact(): the camera does not look straight down");
+            const double x1 = std::min(a.x, b.x), x2 = std::max(a.x, b.x), z1 = std::min(a.z, b.z),
+                         z2 = std::max(a.z, b.z);
             const double omega = F(x2, z2) - F(x1, z2) - F(x2, z1) + F(x1, z1);
             const double v = albedo * intensity * omega / (kPi * (x2 - x1) * (z2 - z1));
             for (int ch = 0; ch < 3; ++ch) img.rgb[(size_t(y) * width + x) * 3 + ch] = float(v);
@@ -295,11 +297,33 @@ OutsidePeak compareOutsidePeak(const Image& image, const Image& expected) {
     return o;
 }
 
-const std::vector<std::string> kColumns{"group", "case", "estimator", "finalGather", "width", "height", "passes",
-                                        "photonsPerPass", "reference", "expectedMean", "mean", "meanRatio",
-                                        "relMse", "rmse", "peakPixelsLeftOut", "meanRatioOutsidePeak", "relMseOutsidePeak",
-                                        "unscaled", "meanRatioToUnscaled", "relMseToUnscaled", "nonFinitePixels", "nonFiniteSamples", "photonsStored",
-                                        "seconds", "maxMeanDeviation", "maxRelMse", "ok"};
+const std::vector<std::string> kColumns{"group",
+                                        "case",
+                                        "estimator",
+                                        "finalGather",
+                                        "width",
+                                        "height",
+                                        "passes",
+                                        "photonsPerPass",
+                                        "reference",
+                                        "expectedMean",
+                                        "mean",
+                                        "meanRatio",
+                                        "relMse",
+                                        "rmse",
+                                        "peakPixelsLeftOut",
+                                        "meanRatioOutsidePeak",
+                                        "relMseOutsidePeak",
+                                        "unscaled",
+                                        "meanRatioToUnscaled",
+                                        "relMseToUnscaled",
+                                        "nonFinitePixels",
+                                        "nonFiniteSamples",
+                                        "photonsStored",
+                                        "seconds",
+                                        "maxMeanDeviation",
+                                        "maxRelMse",
+                                        "ok"};
 
 const char* usage() {
     return "usage: photonfarm_stability [--quick] [--out DIR] [--scene-dir DIR]\n"
@@ -384,11 +408,33 @@ int stabilityMain(int argc, char** argv) {
         if (std::isfinite(k.maxMeanDeviation)) ok = ok && std::abs(e.meanRatio - 1.0) <= k.maxMeanDeviation;
         if (std::isfinite(k.maxRelMse)) ok = ok && e.relMse <= k.maxRelMse;
         failures += ok ? 0 : 1;
-        csv.row({k.group, k.name, k.estimator, cell(k.finalGather), cell(c.width), cell(c.height), cell(c.passes),
-                 cell(c.photons), k.reference, cell(expectedMean), cell(imageMean(r.image)), cell(e.meanRatio),
-                 cell(e.relMse), cell(e.rmse), cell(outside.excluded), cell(outside.e.meanRatio),
-                 cell(outside.e.relMse), k.unscaled, cell(toUnscaled.meanRatio), cell(toUnscaled.relMse), cell(e.nonFinite), cell(r.stats.nonFiniteSamples),
-                 cell(r.stats.photonsStored), cell(r.seconds), cell(k.maxMeanDeviation), cell(k.maxRelMse), ok ? "ok" : "FAIL"});
+        csv.row({k.group,
+                 k.name,
+                 k.estimator,
+                 cell(k.finalGather),
+                 cell(c.width),
+                 cell(c.height),
+                 cell(c.passes),
+                 cell(c.photons),
+                 k.reference,
+                 cell(expectedMean),
+                 cell(imageMean(r.image)),
+                 cell(e.meanRatio),
+                 cell(e.relMse),
+                 cell(e.rmse),
+                 cell(outside.excluded),
+                 cell(outside.e.meanRatio),
+                 cell(outside.e.relMse),
+                 k.unscaled,
+                 cell(toUnscaled.meanRatio),
+                 cell(toUnscaled.relMse),
+                 cell(e.nonFinite),
+                 cell(r.stats.nonFiniteSamples),
+                 cell(r.stats.photonsStored),
+                 cell(r.seconds),
+                 cell(k.maxMeanDeviation),
+                 cell(k.maxRelMse),
+                 ok ? "ok" : "FAIL"});
         std::string file = k.name;
         for (char& ch : file)
             if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-') ch = '_';

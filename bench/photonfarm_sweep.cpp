@@ -87,7 +87,8 @@ std::vector<Point> axisPoints(const SweepConfig& c, const std::string& axis) {
                 continue;
             // On llvmpipe a pass of 3e6 photons takes minutes with the bitonic and stencil
             // builders (17 s at 3e5 with bitonic, load 12 on 2 cores): only counting goes there.
-            const int cap = builder == "counting" && estimator != "knn" ? c.maxPhotons : std::min(c.maxPhotons, 1000000);
+            const int cap =
+                builder == "counting" && estimator != "knn" ? c.maxPhotons : std::min(c.maxPhotons, 1000000);
             for (int n : counts)
                 if (n <= cap) out.push_back({axis, 2000, c.quick ? 32 : 64, c.quick ? 24 : 48, n, builder, estimator});
         }
@@ -97,13 +98,16 @@ std::vector<Point> axisPoints(const SweepConfig& c, const std::string& axis) {
         const std::vector<int> sides =
             c.quick ? std::vector<int>{16, 32} : std::vector<int>{64, 128, 256, 512, 1024, 2048, 4096};
         for (int side : sides)
-            if (side <= c.maxSide) out.push_back({axis, 2000, side, side, c.quick ? 2000 : 10000, "counting", "progressive"});
+            if (side <= c.maxSide)
+                out.push_back({axis, 2000, side, side, c.quick ? 2000 : 10000, "counting", "progressive"});
     } else if (axis == "triangles") {
         const std::vector<size_t> counts =
             c.quick ? std::vector<size_t>{100, 1000}
                     : std::vector<size_t>{100, 1000, 10000, 100000, 1000000, 3000000, 10000000};
         for (size_t t : counts)
-            if (t <= c.maxTriangles) out.push_back({axis, t, c.quick ? 32 : 256, c.quick ? 24 : 192, c.quick ? 2000 : 20000, "counting", "progressive"});
+            if (t <= c.maxTriangles)
+                out.push_back({axis, t, c.quick ? 32 : 256, c.quick ? 24 : 192, c.quick ? 2000 : 20000, "counting",
+                               "progressive"});
     } else {
         throw std::invalid_argument("photonfarm_sweep: --axes: unknown axis '" + axis + "'");
     }
@@ -279,7 +283,8 @@ uint64_t runPoint(const SweepConfig& c, const Point& p, const std::string& devic
     const RenderStats& last = previous;
     const int n = c.passes - 1;
     const StageGroups g = minus(groupStages(last.stages), groupStages(first.stages));
-    const double eyeRays = double(last.eyeRays - first.eyeRays) / n, shadowRays = double(last.shadowRays - first.shadowRays) / n;
+    const double eyeRays = double(last.eyeRays - first.eyeRays) / n,
+                 shadowRays = double(last.shadowRays - first.shadowRays) / n;
     const double eyeRate = g.eyeIntersectMs > 0 ? eyeRays * n / (g.eyeIntersectMs * 1e-3) : 0.0;
     const double shadowRate = g.shadowMs > 0 ? shadowRays * n / (g.shadowMs * 1e-3) : 0.0;
     const double bestEyeRate = bestEyeMs > 0 ? eyeRays / (bestEyeMs * 1e-3) : 0.0;

@@ -59,7 +59,8 @@ std::pair<JobRecord, bool> JobStateMachine::create(const NewJob& n) {
     return {*job(id), true};
 }
 
-void JobStateMachine::checkLimitsLocked(const std::string& owner, int64_t adding, int maxActiveForOwner, int maxQueued) {
+void JobStateMachine::checkLimitsLocked(const std::string& owner, int64_t adding, int maxActiveForOwner,
+                                        int maxQueued) {
     if (maxQueued > 0 && m_repo.countQueued() + adding > maxQueued) throw JobLimitError(true, maxQueued);
     if (maxActiveForOwner > 0 && m_repo.countLive(owner) + adding > maxActiveForOwner)
         throw JobLimitError(false, maxActiveForOwner);
@@ -233,8 +234,12 @@ LeaseStatus JobStateMachine::recordPreview(const std::string& leaseId) {
         const JobRecord j = *job(l.jobId);
         // The whole frame is one tile for now: the worker uploads a full preview.
         addEvent(l.jobId, api::EventType::kTile,
-                 {{"x", 0}, {"y", 0}, {"width", j.settings.value("width", 0)}, {"height", j.settings.value("height", 0)},
-                  {"passes", j.passesDone}, {"url", "/api/v1/jobs/" + l.jobId + "/preview.png"}});
+                 {{"x", 0},
+                  {"y", 0},
+                  {"width", j.settings.value("width", 0)},
+                  {"height", j.settings.value("height", 0)},
+                  {"passes", j.passesDone},
+                  {"url", "/api/v1/jobs/" + l.jobId + "/preview.png"}});
     }
     t.commit();
     return status;
@@ -264,7 +269,8 @@ LeaseStatus JobStateMachine::complete(const std::string& leaseId, int passes, st
     m_repo.setLeaseState(leaseId, LeaseState::kDone);
     m_repo.recordWorkerSuccess(l.workerId);
     m_repo.recordResult(l.jobId, passes, errorEstimate);
-    if (!before.batchId.empty()) m_repo.addToBatch(before.batchId, before.state, 0, int64_t(passes) - before.passesDone);
+    if (!before.batchId.empty())
+        m_repo.addToBatch(before.batchId, before.state, 0, int64_t(passes) - before.passesDone);
     setState(*job(l.jobId), *done, {{"passes", passes}});
     t.commit();
     log::info("jobs", "done", {{"job", l.jobId}, {"lease", leaseId}, {"worker", l.workerId}, {"passes", passes}});

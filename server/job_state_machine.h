@@ -11,7 +11,8 @@
 //
 // A batch is a group of jobs, one per frame, created in one transaction; a frame's
 // state change also appends "frame" and "progress" events under the batch id (and
-// each pass a "progress" event), so a batch has an event stream like a job. Leasing is fair (leaseNext): priority first,
+// each pass a "progress" event), so a batch has an event stream like a job. Leasing is
+// fair (leaseNext): priority first,
 // then the group (a batch, or a job on its own) with the fewest active leases, then
 // age. A worker whose leases fail workerFailureLimit times in a row is quarantined
 // for quarantineMs.
@@ -55,7 +56,9 @@ public:
     std::vector<JobRecord> list(std::optional<JobState> state, int limit, int offset, const std::string& owner = "") {
         return m_repo.list({state, "", {}, owner}, limit, offset);
     }
-    std::vector<JobRecord> list(const JobFilter& filter, int limit, int offset) { return m_repo.list(filter, limit, offset); }
+    std::vector<JobRecord> list(const JobFilter& filter, int limit, int offset) {
+        return m_repo.list(filter, limit, offset);
+    }
 
     // A new batch and its jobs (frame i is job i), or with an idempotency key seen
     // before, that batch and false.

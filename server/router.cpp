@@ -98,7 +98,8 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
             if (!authorize(req, res, scope)) return;
             if (refusedWhileDraining && m_context.draining) {
                 res.set_header("Retry-After", "5");
-                sendError(res, 503, ErrorCode::kShuttingDown, "the server is shutting down; retry against its replacement");
+                sendError(res, 503, ErrorCode::kShuttingDown,
+                          "the server is shutting down; retry against its replacement");
                 return;
             }
             handler(req, res);
@@ -121,7 +122,8 @@ void Router::add(const std::string& method, const std::string& pathTemplate, Sco
             // Busy by SQLite's result code, after store/busy_retry.h waited it out.
             const bool busy = e.busy();
             if (busy) res.set_header("Retry-After", "1");
-            sendError(res, busy ? 503 : 500, busy ? ErrorCode::kStoreBusy : ErrorCode::kInternal, busy ? "the store is busy" : "internal error");
+            sendError(res, busy ? 503 : 500, busy ? ErrorCode::kStoreBusy : ErrorCode::kInternal,
+                      busy ? "the store is busy" : "internal error");
         } catch (const std::exception& e) {
             log::error("server", e.what(), {{"method", req.method}, {"path", req.path}});
             sendError(res, 500, ErrorCode::kInternal, "internal error");
@@ -155,7 +157,8 @@ std::vector<std::string> Router::routes() const {
 
 std::string pathId(const httplib::Request& req, int n, bool (*valid)(std::string_view), const char* what) {
     const std::string id = size_t(n) < req.matches.size() ? std::string(req.matches[n]) : std::string();
-    if (!valid(id)) throw ApiError(404, ErrorCode::kNotFound, std::string("no such ") + what, {{"id", id.substr(0, 80)}});
+    if (!valid(id))
+        throw ApiError(404, ErrorCode::kNotFound, std::string("no such ") + what, {{"id", id.substr(0, 80)}});
     return id;
 }
 

@@ -66,7 +66,8 @@ void checkTokensDistinct(const ServerConfig& c) {
     std::set<std::string> seen;
     auto add = [&seen](const std::string& token, const std::string& who) {
         if (!seen.insert(token).second)
-            throw SettingsError("photonfarm-server: the token of " + who + " is also given to another client or worker");
+            throw SettingsError("photonfarm-server: the token of " + who +
+                                " is also given to another client or worker");
     };
     for (const auto& t : c.clientTokens) add(t.token, "client " + t.name);
     if (!c.adminToken.empty()) add(c.adminToken, "the admin");
@@ -224,7 +225,8 @@ cli::Args parseOptions(int argc, char** argv, int first) {
     std::set<std::string> valued, flags;
     for (const ServeOption& o : kOptions) (o.value ? valued : flags).insert(o.flag);
     cli::Args args(argc, argv, first, valued, flags);
-    if (!args.positionals().empty()) throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
+    if (!args.positionals().empty())
+        throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
     return args;
 }
 
@@ -234,7 +236,8 @@ void setLogFormat(const cli::Args& args) {
     if (name.empty()) return;
     auto format = log::parseFormat(name);
     if (!format)
-        throw SettingsError("photonfarm-server: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " + name);
+        throw SettingsError("photonfarm-server: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " +
+                            name);
     log::setFormat(*format);
 }
 
@@ -242,7 +245,8 @@ void setLogFormat(const cli::Args& args) {
 void checkConfig(const ServerConfig& config) {
     if (!config.webDir.empty() && !std::filesystem::is_directory(config.webDir))
         throw SettingsError("photonfarm-server: --web " + config.webDir.string() + " is not a directory");
-    if (config.workerFailureLimit < 1) throw SettingsError("photonfarm-server: --worker-failure-limit must be at least 1");
+    if (config.workerFailureLimit < 1)
+        throw SettingsError("photonfarm-server: --worker-failure-limit must be at least 1");
     if (config.quarantineMs < 0) throw SettingsError("photonfarm-server: --quarantine-seconds must be >= 0");
     if (config.maxBatchFrames < 1) throw SettingsError("photonfarm-server: --max-batch-frames must be at least 1");
     if (config.tlsCert.empty() != config.tlsKey.empty())
@@ -254,7 +258,8 @@ void checkConfig(const ServerConfig& config) {
                             "--max-compression-ratio and --request-deadline must be positive, "
                             "--max-connections-per-peer (0: off) and --drain-seconds not negative");
     checkTokensDistinct(config);
-    if (config.threads < 2 || config.threads > 1024) throw SettingsError("photonfarm-server: --threads must be in [2, 1024]");
+    if (config.threads < 2 || config.threads > 1024)
+        throw SettingsError("photonfarm-server: --threads must be in [2, 1024]");
     if (config.leaseMs < 500) throw SettingsError("photonfarm-server: --lease-seconds must be at least 0.5");
     if (!config.noAuth && (config.clientTokens.empty() || config.workerTokens.empty()))
         throw SettingsError("photonfarm-server: give --client-token and --worker-token (or PHOTONFARM_CLIENT_TOKEN and "

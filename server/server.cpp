@@ -36,8 +36,9 @@ Server::Server(ServerConfig config, const Clock& clock) : m_config(std::move(con
 // worker groups' tokens, and the Context every handler reads.
 void Server::openStore() {
     std::filesystem::create_directories(m_config.dataDir);
-    m_db = std::make_unique<Database>(m_config.dataDir / "photonfarm.db",
-                                      BusyRetry::Policy{std::min(50, m_config.storeBusyWaitMs), m_config.storeBusyWaitMs});
+    m_db =
+        std::make_unique<Database>(m_config.dataDir / "photonfarm.db",
+                                   BusyRetry::Policy{std::min(50, m_config.storeBusyWaitMs), m_config.storeBusyWaitMs});
     m_files = std::make_unique<FileStore>(m_config.dataDir);
     m_catalog = std::make_unique<Catalog>(*m_db, m_clock);
     m_jobs = std::make_unique<JobStateMachine>(
@@ -101,7 +102,9 @@ Server::~Server() { stop(); }
 int Server::bind() {
     if (m_config.port == 0) m_port = m_http->bind_to_any_port(m_config.host);
     else m_port = m_http->bind_to_port(m_config.host, m_config.port) ? m_config.port : -1;
-    if (m_port < 0) throw std::runtime_error("Server::bind(): cannot listen on " + m_config.host + ":" + std::to_string(m_config.port));
+    if (m_port < 0)
+        throw std::runtime_error("Server::bind(): cannot listen on " + m_config.host + ":" +
+                                 std::to_string(m_config.port));
     if (m_listenSocket >= 0) ::listen(m_listenSocket, 1024);
     m_guard = std::make_unique<ConnectionGuard>(m_port, std::chrono::seconds(m_config.requestDeadlineSeconds),
                                                 m_config.maxConnectionsPerPeer);
@@ -140,7 +143,9 @@ void Server::stop() {
     if (m_sweeper.joinable()) m_sweeper.join();
 }
 
-std::string Server::url() const { return (m_config.tlsCert.empty() ? "http://" : "https://") + m_config.host + ":" + std::to_string(m_port); }
+std::string Server::url() const {
+    return (m_config.tlsCert.empty() ? "http://" : "https://") + m_config.host + ":" + std::to_string(m_port);
+}
 
 std::vector<std::string> Server::routes() const { return m_router->routes(); }
 

@@ -125,7 +125,8 @@ Reply ServerClient::getCamera(const std::string& leaseId, int afterVersion, int 
 }
 
 Reply ServerClient::postFrame(const std::string& leaseId, const std::string& tileSet) {
-    return toReply(timed(transferSeconds(tileSet.size())).Post(paths::lease(leaseId, "frame"), tileSet, "application/octet-stream"));
+    return toReply(timed(transferSeconds(tileSet.size()))
+                       .Post(paths::lease(leaseId, "frame"), tileSet, "application/octet-stream"));
 }
 
 Reply ServerClient::postPick(const std::string& leaseId, const nlohmann::json& answer) {
@@ -170,7 +171,8 @@ Reply ServerClient::uploadScene(const std::vector<FilePart>& files) {
     return toReply(timed(transferSeconds(bytes)).Post(paths::kScenes, items));
 }
 
-Reply ServerClient::create(const std::string& collection, const nlohmann::json& body, const std::string& idempotencyKey) {
+Reply ServerClient::create(const std::string& collection, const nlohmann::json& body,
+                           const std::string& idempotencyKey) {
     httplib::Headers headers;
     if (!idempotencyKey.empty()) headers.emplace("Idempotency-Key", idempotencyKey);
     return toReply(timed().Post(collection, headers, body.dump(), kJson));

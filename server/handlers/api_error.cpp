@@ -48,7 +48,8 @@ int intField(const nlohmann::json& body, const char* key, int fallback, int lo, 
     auto it = body.find(key);
     if (it == body.end() || it->is_null()) return fallback;
     if (!it->is_number_integer())
-        throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be an integer", {{"pointer", std::string("/") + key}});
+        throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be an integer",
+                       {{"pointer", std::string("/") + key}});
     const int64_t v = it->get<int64_t>();
     if (v < lo || v > hi)
         throw ApiError(422, ErrorCode::kOutOfRange,
@@ -61,10 +62,12 @@ std::string stringField(const nlohmann::json& body, const char* key, const std::
     auto it = body.find(key);
     if (it == body.end() || it->is_null()) return fallback;
     if (!it->is_string())
-        throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be a string", {{"pointer", std::string("/") + key}});
+        throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be a string",
+                       {{"pointer", std::string("/") + key}});
     std::string s = it->get<std::string>();
     if (s.size() > maxLength)
-        throw ApiError(422, ErrorCode::kOutOfRange, std::string("/") + key + " is longer than " + std::to_string(maxLength),
+        throw ApiError(422, ErrorCode::kOutOfRange,
+                       std::string("/") + key + " is longer than " + std::to_string(maxLength),
                        {{"pointer", std::string("/") + key}});
     return s;
 }

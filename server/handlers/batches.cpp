@@ -43,7 +43,8 @@ std::vector<AnimationInfo> sceneAnimations(Context& ctx, const SceneRecord& scen
     if (!bytes) throw std::runtime_error("batches: the file of scene " + scene.id + " is missing");
     LoadOptions options;
     options.maxFileBytes = std::max(ctx.config.maxUploadBytes, ctx.config.maxUnpackedBytes);
-    return loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes->data()), bytes->size()}, {}, options).animations;
+    return loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes->data()), bytes->size()}, {}, options)
+        .animations;
 }
 
 // Each frame's settings override of a FrameSpec already read (api/job_contract.h), as
@@ -168,7 +169,8 @@ void listBatches(Context& ctx, const httplib::Request& req, httplib::Response& r
     const Caller caller = ctx.caller(req);
     std::vector<BatchRecord> batches = ctx.jobs.listBatches(limit + 1, offset, caller.admin ? "" : caller.client);
     nlohmann::json out = {{"batches", nlohmann::json::array()}, {"nextOffset", nullptr}};
-    for (size_t i = 0; i < batches.size() && int(i) < limit; ++i) out["batches"].push_back(batchView(ctx, batches[i], false).toJson());
+    for (size_t i = 0; i < batches.size() && int(i) < limit; ++i)
+        out["batches"].push_back(batchView(ctx, batches[i], false).toJson());
     if (int(batches.size()) > limit) out["nextOffset"] = offset + limit;
     sendJson(res, 200, out);
 }
@@ -232,7 +234,8 @@ void resultsZip(Context& ctx, const httplib::Request& req, httplib::Response& re
         frames->push_back(f);
     }
     if (!StoredZip::fits(frames->size(), total, names))
-        throw ApiError(422, ErrorCode::kTooLarge, "the results exceed what one zip (no zip64) holds; use the results listing",
+        throw ApiError(422, ErrorCode::kTooLarge,
+                       "the results exceed what one zip (no zip64) holds; use the results listing",
                        {{"bytes", total}, {"frames", frames->size()}});
     res.set_header("Content-Disposition", "attachment; filename=\"" + b.id + ".zip\"");
     auto next = std::make_shared<size_t>(0);
@@ -240,29 +243,33 @@ void resultsZip(Context& ctx, const httplib::Request& req, httplib::Response& re
     auto zip = std::make_shared<StoredZip>(
         [sinkPtr](std::string_view bytes) { return (*sinkPtr)->write(bytes.data(), bytes.size()); },
         ctx.clock.nowMs() / 1000);
-    res.set_chunked_content_provider("application/zip", [&ctx, frames, next, sinkPtr, zip](size_t, httplib::DataSink& sink) {
-        *sinkPtr = &sink;
-        if (*next < frames->size()) {
-            const Frame& f = (*frames)[(*next)++];
-            // A frame deleted since the listing is skipped; the archive stays valid.
-            if (auto bytes = ctx.files.read(f.path))
-                if (!zip->add(f.name, *bytes)) return false;
+    res.set_chunked_content_provider(
+        "application/zip", [&ctx, frames, next, sinkPtr, zip](size_t, httplib::DataSink& sink) {
+            *sinkPtr = &sink;
+            if (*next < frames->size()) {
+                const Frame& f = (*frames)[(*next)++];
+                // A frame deleted since the listing is skipped; the archive stays valid.
+                if (auto bytes = ctx.files.read(f.path))
+                    if (!zip->add(f.name, *bytes)) return false;
+                return true;
+            }
+            if (!zip->finish()) return false;
+            sink.done();
             return true;
-        }
-        if (!zip->finish()) return false;
-        sink.done();
-        return true;
-    });
+        });
 }
 
 }  // namespace
 
 void registerBatchRoutes(Router& router) {
     Context& ctx = router.context();
-    router.add("POST", "/api/v1/batches", Scope::kClient, [&ctx](const auto& req, auto& res) { createBatch(ctx, req, res); });
-    router.add("GET", "/api/v1/batches", Scope::kClient, [&ctx](const auto& req, auto& res) { listBatches(ctx, req, res); });
-    router.add("GET", "/api/v1/batches/{id}", Scope::kClient,
-               [&ctx](const auto& req, auto& res) { sendJson(res, 200, batchView(ctx, findBatch(ctx, req), true).toJson()); });
+    router.add("POST", "/api/v1/batches", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { createBatch(ctx, req, res); });
+    router.add("GET", "/api/v1/batches", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { listBatches(ctx, req, res); });
+    router.add("GET", "/api/v1/batches/{id}", Scope::kClient, [&ctx](const auto& req, auto& res) {
+        sendJson(res, 200, batchView(ctx, findBatch(ctx, req), true).toJson());
+    });
     router.add("GET", "/api/v1/batches/{id}/events", Scope::kClient,
                [&ctx](const auto& req, auto& res) { streamBatchEvents(ctx, req, res); });
     router.add("POST", "/api/v1/batches/{id}/cancel", Scope::kClient, [&ctx](const auto& req, auto& res) {

@@ -11,7 +11,8 @@ namespace {
 void streamEvents(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const std::string id = pathId(req, 1, isJobId, "job");
     auto job = ctx.jobs.job(id);
-    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
+    if (!job || !ctx.caller(req).owns(job->owner))
+        throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
     streamStoredEvents(ctx, res, id, lastEventId(req), [&ctx, id] {
         auto job = ctx.jobs.job(id);
         return !job || job->terminal();

@@ -82,7 +82,8 @@ void farmMetrics(Context& ctx, std::string& out,
          "and idle were seen within the lease time, stale were not.", "gauge");
     for (const auto& [state, n] : byState)
         out += "photonfarm_workers{state=\"" + state + "\"} " + std::to_string(n) + "\n";
-    help("photonfarm_worker_photons_per_second", "Photons traced per second in the worker's last pass that traced photons.", "gauge");
+    help("photonfarm_worker_photons_per_second",
+         "Photons traced per second in the worker's last pass that traced photons.", "gauge");
     out += rates;
     help("photonfarm_worker_pass_seconds", "Wall time of the worker's last pass.", "gauge");
     out += passes;

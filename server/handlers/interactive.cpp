@@ -28,7 +28,8 @@ constexpr int kPickWaitMs = 5000;  // a double-click waits this long for the wor
 JobRecord interactiveJob(Context& ctx, const httplib::Request& req) {
     const std::string id = pathId(req, 1, isJobId, "job");
     auto job = ctx.jobs.job(id);
-    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
+    if (!job || !ctx.caller(req).owns(job->owner))
+        throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
     if (!job->interactive)
         throw ApiError(409, ErrorCode::kConflict, "the job is not interactive (create it with \"interactive\": true)");
     return *job;
@@ -77,7 +78,9 @@ void putCamera(Context& ctx, const httplib::Request& req, httplib::Response& res
     if (body.contains("yfov") && !body["yfov"].is_null()) {
         if (!body["yfov"].is_number()) throw ApiError(400, ErrorCode::kWrongType, "/yfov must be a number (radians)");
         const double yfov = body["yfov"].get<double>();
-        if (!(yfov > 0.001 && yfov < 3.1)) throw ApiError(422, ErrorCode::kOutOfRange, "/yfov must be in (0.001, 3.1) radians", {{"pointer", "/yfov"}});
+        if (!(yfov > 0.001 && yfov < 3.1))
+            throw ApiError(422, ErrorCode::kOutOfRange, "/yfov must be in (0.001, 3.1) radians",
+                           {{"pointer", "/yfov"}});
         camera["yfov"] = yfov;
     }
     requireLiveJob(job);
@@ -94,7 +97,8 @@ void putCamera(Context& ctx, const httplib::Request& req, httplib::Response& res
 void getFrame(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const JobRecord job = interactiveJob(ctx, req);
     requireLiveJob(job);
-    const int64_t after = req.has_param("after") ? std::max<int64_t>(0, std::atoll(req.get_param_value("after").c_str())) : 0;
+    const int64_t after =
+        req.has_param("after") ? std::max<int64_t>(0, std::atoll(req.get_param_value("after").c_str())) : 0;
     ctx.interactive.touch(job.id, ctx.clock.nowMs(), false);
     auto frame = ctx.interactive.waitFrame(job.id, uint64_t(after), deadlineAfter(req, ctx, 10), ctx.stopping);
     ctx.interactive.touch(job.id, ctx.clock.nowMs(), false);
@@ -118,7 +122,8 @@ void pick(Context& ctx, const httplib::Request& req, httplib::Response& res) {
                            {{"pointer", std::string("/") + k}});
     ctx.interactive.touch(job.id, ctx.clock.nowMs(), true);
     const uint64_t id = ctx.interactive.addPick(job.id, body["x"].get<double>(), body["y"].get<double>());
-    auto hit = ctx.interactive.waitPick(job.id, id, Clock::now() + std::chrono::milliseconds(kPickWaitMs), ctx.stopping);
+    auto hit =
+        ctx.interactive.waitPick(job.id, id, Clock::now() + std::chrono::milliseconds(kPickWaitMs), ctx.stopping);
     if (!hit) {
         res.set_header("Retry-After", "1");
         throw ApiError(503, ErrorCode::kNotReady, "no worker answered the pick in time (is the job leased?)");
@@ -137,7 +142,8 @@ void workerCamera(Context& ctx, const httplib::Request& req, httplib::Response& 
         const uint64_t seen = ctx.interactive.changes(job.id);
         const auto picks = ctx.interactive.pendingPicks(job.id);
         if (job.cameraVersion > after || !picks.empty()) {
-            nlohmann::json out = job.camera.is_object() ? job.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
+            nlohmann::json out =
+                job.camera.is_object() ? job.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
             out["version"] = job.cameraVersion;
             out["picks"] = nlohmann::json::array();
             for (const auto& p : picks) out["picks"].push_back({{"id", p.id}, {"x", p.x}, {"y", p.y}});
@@ -155,10 +161,9 @@ void workerCamera(Context& ctx, const httplib::Request& req, httplib::Response& 
 void postFrame(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     const JobRecord job = leaseJob(ctx, req);
     api::TileSetHeader header;
-    const api::TileCheck check =
-        api::checkTileSet(req.body, uint32_t(std::max(0, job.settings.value("width", 0))),
-                          uint32_t(std::max(0, job.settings.value("height", 0))), uint32_t(std::max(0, job.passesTotal)),
-                          &header, nullptr, true);
+    const api::TileCheck check = api::checkTileSet(req.body, uint32_t(std::max(0, job.settings.value("width", 0))),
+                                                   uint32_t(std::max(0, job.settings.value("height", 0))),
+                                                   uint32_t(std::max(0, job.passesTotal)), &header, nullptr, true);
     if (!check) throw ApiError(check.status, check.code, check.message);
     if (int64_t(header.view) > job.cameraVersion)
         throw ApiError(422, ErrorCode::kInvalidTiles, "the frame's view is newer than the job's camera",
@@ -195,7 +200,8 @@ void putView(Context& ctx, const httplib::Request& req, httplib::Response& res) 
     auto numbers = [&](const char* key, size_t n) {
         const auto it = body.find(key);
         if (it == body.end() || !it->is_array() || it->size() != n)
-            throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be " + std::to_string(n) + " numbers");
+            throw ApiError(400, ErrorCode::kWrongType,
+                           std::string("/") + key + " must be " + std::to_string(n) + " numbers");
         for (const auto& v : *it)
             if (!v.is_number() || !std::isfinite(v.get<double>()))
                 throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be finite numbers");
@@ -203,7 +209,8 @@ void putView(Context& ctx, const httplib::Request& req, httplib::Response& res) 
     numbers("cameraTransform", 16);
     numbers("boundsMin", 3);
     numbers("boundsMax", 3);
-    if (!body.contains("yfov") || !body["yfov"].is_number()) throw ApiError(400, ErrorCode::kWrongType, "/yfov must be a number");
+    if (!body.contains("yfov") || !body["yfov"].is_number())
+        throw ApiError(400, ErrorCode::kWrongType, "/yfov must be a number");
     ctx.interactive.setView(job.id, body);
     res.status = 204;
 }

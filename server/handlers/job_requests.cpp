@@ -16,9 +16,13 @@ RenderSettings readSettings(const nlohmann::json& settings, const std::string& p
         const std::string message = e.what();
         const size_t slash = message.find(" /");
         const std::string pointer =
-            slash == std::string::npos ? "" : pointerPrefix + message.substr(slash + 1, message.find(' ', slash + 1) - slash - 1);
-        const bool range = message.find("must be in") != std::string::npos || message.find("out of range") != std::string::npos;
-        throw ApiError(range ? 422 : 400, range ? ErrorCode::kOutOfRange : ErrorCode::kInvalidSettings, message, {{"pointer", pointer}});
+            slash == std::string::npos
+                ? ""
+                : pointerPrefix + message.substr(slash + 1, message.find(' ', slash + 1) - slash - 1);
+        const bool range =
+            message.find("must be in") != std::string::npos || message.find("out of range") != std::string::npos;
+        throw ApiError(range ? 422 : 400, range ? ErrorCode::kOutOfRange : ErrorCode::kInvalidSettings, message,
+                       {{"pointer", pointer}});
     }
 }
 
@@ -42,7 +46,8 @@ void checkDeviceMemory(const ServerConfig& c, const SceneRecord& scene, const Re
     // scene has lights, so that it never passes a job a worker must refuse.
     const bool photons = s.photons != 0 && scene.lights > 0;
     const bool sppm = photons && (s.estimator == "sppm" || s.estimator == "auto");
-    const DeviceMemoryPlan plan = planDeviceMemory(sceneCountsFromTriangles(size_t(scene.triangles), 0, sppm, photons), s);
+    const DeviceMemoryPlan plan =
+        planDeviceMemory(sceneCountsFromTriangles(size_t(scene.triangles), 0, sppm, photons), s);
     try {
         pf::checkDeviceMemory(plan, c.deviceMemoryBytes, "this server's workers have (--device-memory-mb)");
     } catch (const SettingsError& e) {
@@ -66,7 +71,8 @@ std::vector<std::pair<std::string, std::string>> labelFilters(const httplib::Req
     for (const std::string& text : texts) {
         const size_t eq = text.find('=');
         if (eq == std::string::npos || !api::isLabelKey(text.substr(0, eq)) || out.size() >= api::kMaxLabels)
-            throw ApiError(400, ErrorCode::kInvalidParameter, "label must be key=value with a valid key", {{"parameter", "label"}});
+            throw ApiError(400, ErrorCode::kInvalidParameter, "label must be key=value with a valid key",
+                           {{"parameter", "label"}});
         out.emplace_back(text.substr(0, eq), text.substr(eq + 1));
     }
     return out;
@@ -75,15 +81,18 @@ std::vector<std::pair<std::string, std::string>> labelFilters(const httplib::Req
 Admission admit(Context& ctx, const httplib::Request& req, const api::CreateCommon& body) {
     Admission a{ctx.caller(req), {}, idempotencyKey(req), ctx.config.maxActiveJobsPerClient, ctx.config.maxQueuedJobs};
     std::optional<SceneRecord> scene = isSceneId(body.scene) ? ctx.catalog.scene(body.scene) : std::nullopt;
-    if (scene && !(a.caller.admin || ctx.catalog.sceneOwnedBy(body.scene, a.caller.client))) scene.reset();  // not theirs
-    if (!scene) throw ApiError(422, ErrorCode::kUnknownScene, "/scene names no uploaded scene", {{"pointer", "/scene"}});
+    if (scene && !(a.caller.admin || ctx.catalog.sceneOwnedBy(body.scene, a.caller.client)))
+        scene.reset();  // not theirs
+    if (!scene)
+        throw ApiError(422, ErrorCode::kUnknownScene, "/scene names no uploaded scene", {{"pointer", "/scene"}});
     a.scene = *scene;
     // Keys are per client: another client's key never answers (or reveals) its job or batch.
     if (!a.idempotencyKey.empty()) a.idempotencyKey = a.caller.client + "\n" + a.idempotencyKey;
     return a;
 }
 
-void sendCreated(Context& ctx, httplib::Response& res, bool created, const std::string& self, const nlohmann::json& view) {
+void sendCreated(Context& ctx, httplib::Response& res, bool created, const std::string& self,
+                 const nlohmann::json& view) {
     if (created) ctx.notifyQueue();
     else res.set_header("Idempotent-Replayed", "true");
     res.set_header("Location", self);
@@ -92,7 +101,8 @@ void sendCreated(Context& ctx, httplib::Response& res, bool created, const std::
 
 std::string idempotencyKey(const httplib::Request& req) {
     std::string key = req.get_header_value("Idempotency-Key");
-    if (key.size() > 200) throw ApiError(400, ErrorCode::kInvalidHeader, "Idempotency-Key may be at most 200 characters");
+    if (key.size() > 200)
+        throw ApiError(400, ErrorCode::kInvalidHeader, "Idempotency-Key may be at most 200 characters");
     return key;
 }
 

@@ -88,7 +88,8 @@ auto createWithinLimits(httplib::Response& res, const Admission& a, Create&& cre
 
 // The answer to a create: 201 (and the queue woken) for a new record, 200 with
 // Idempotent-Replayed for a replayed key; Location is self.
-void sendCreated(Context& ctx, httplib::Response& res, bool created, const std::string& self, const nlohmann::json& view);
+void sendCreated(Context& ctx, httplib::Response& res, bool created, const std::string& self,
+                 const nlohmann::json& view);
 
 std::string idempotencyKey(const httplib::Request& req);
 

@@ -39,7 +39,8 @@ inline api::Job jobView(Context& ctx, const JobRecord& j) {
     out.links = api::JobLinks::of(j.id);
     if (j.interactive) {
         // The stored camera is a CameraUpdate (null before the first move).
-        nlohmann::json camera = j.camera.is_object() ? j.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
+        nlohmann::json camera =
+            j.camera.is_object() ? j.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
         camera["version"] = j.cameraVersion;
         camera["picks"] = nlohmann::json::array();
         out.camera = api::InteractiveCamera::fromJson(camera);

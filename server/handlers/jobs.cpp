@@ -60,7 +60,8 @@ JobRecord findJob(Context& ctx, const httplib::Request& req) {
     const std::string id = pathId(req, 1, isJobId, "job");
     auto job = ctx.jobs.job(id);
     // Another client's job is answered exactly like a missing one: existence does not leak.
-    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
+    if (!job || !ctx.caller(req).owns(job->owner))
+        throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
     return *job;
 }
 
@@ -71,7 +72,9 @@ void serveFile(Context& ctx, const httplib::Request& req, httplib::Response& res
     // for an upload the store then refused (a full disk) stay invisible.
     const bool result = name == FileStore::kResultExr || name == FileStore::kResultPng;
     auto bytes = result && !job.hasResult ? std::nullopt : ctx.files.read(ctx.files.jobFile(job.id, name));
-    if (!bytes) throw ApiError(404, ErrorCode::kNotReady, std::string(name) + " is not available yet", {{"state", std::string(api::toString(job.state))}});
+    if (!bytes)
+        throw ApiError(404, ErrorCode::kNotReady, std::string(name) + " is not available yet",
+                       {{"state", std::string(api::toString(job.state))}});
     res.set_content(*bytes, contentType);
 }
 
@@ -79,7 +82,8 @@ void serveFile(Context& ctx, const httplib::Request& req, httplib::Response& res
 
 void registerJobRoutes(Router& router) {
     Context& ctx = router.context();
-    router.add("POST", "/api/v1/jobs", Scope::kClient, [&ctx](const auto& req, auto& res) { createJob(ctx, req, res); });
+    router.add("POST", "/api/v1/jobs", Scope::kClient,
+               [&ctx](const auto& req, auto& res) { createJob(ctx, req, res); });
     router.add("GET", "/api/v1/jobs", Scope::kClient, [&ctx](const auto& req, auto& res) { listJobs(ctx, req, res); });
     router.add("GET", "/api/v1/jobs/{id}", Scope::kClient,
                [&ctx](const auto& req, auto& res) { sendJson(res, 200, jobView(ctx, findJob(ctx, req)).toJson()); });

@@ -20,7 +20,8 @@ class LeaseRateLimit {
 public:
     // code and what name the refusal: (kTooManyTiles, "tile uploads").
     // clock: the server's (tests move a ManualClock past the interval).
-    LeaseRateLimit(const Clock& clock, api::ErrorCode code, const char* what) : m_clock(clock), m_code(code), m_what(what) {}
+    LeaseRateLimit(const Clock& clock, api::ErrorCode code, const char* what)
+        : m_clock(clock), m_code(code), m_what(what) {}
 
     // Admits the upload, or throws ApiError 429 (Retry-After set on res).
     void admit(const std::string& leaseId, int64_t intervalMs, httplib::Response& res);

@@ -67,7 +67,8 @@ void storeScene(Context& ctx, const std::string& owner, const std::string& bytes
     const std::string id = sha256Hex(asBytes(bytes));
     if (!ctx.catalog.scene(id)) {
         // An empty base directory: every external URI is refused, only data: URIs load.
-        const Scene scene = loadChecked([&] { return loadSceneFromMemory(asBytes(bytes), {}, loadOptions(ctx.config)); });
+        const Scene scene =
+            loadChecked([&] { return loadSceneFromMemory(asBytes(bytes), {}, loadOptions(ctx.config)); });
         SceneRecord record;
         record.id = id;
         record.format = bytes.compare(0, 4, "glTF") == 0 ? "glb" : "gltf";
@@ -143,7 +144,8 @@ void storeFileSet(Context& ctx, const std::string& owner, std::vector<UploadFile
 
 void uploadScene(Context& ctx, const httplib::Request& req, httplib::Response& res) {
     if (req.body.size() > ctx.config.maxUploadBytes)
-        throw ApiError(413, ErrorCode::kTooLarge, "a scene may be at most " + std::to_string(ctx.config.maxUploadBytes) + " bytes");
+        throw ApiError(413, ErrorCode::kTooLarge,
+                       "a scene may be at most " + std::to_string(ctx.config.maxUploadBytes) + " bytes");
     ctx.uploadBytes += req.body.size();
     const std::string owner = ctx.caller(req).client;
     UnpackLimits limits{ctx.config.maxUnpackedBytes, ctx.config.maxUploadEntries, ctx.config.maxCompressionRatio};
@@ -152,7 +154,8 @@ void uploadScene(Context& ctx, const httplib::Request& req, httplib::Response& r
         std::vector<UploadFile> files;
         for (const auto& [name, part] : req.files) {
             if (name != "file")
-                throw ApiError(400, ErrorCode::kUnknownField, "multipart part '" + name.substr(0, 80) + "' is not 'file'",
+                throw ApiError(400, ErrorCode::kUnknownField,
+                               "multipart part '" + name.substr(0, 80) + "' is not 'file'",
                                {{"part", name.substr(0, 80)}});
             addUploadFile(files, part.filename, part.content, limits);
         }
@@ -161,7 +164,8 @@ void uploadScene(Context& ctx, const httplib::Request& req, httplib::Response& r
     } else if (type.rfind("application/zip", 0) == 0 || type.rfind("application/x-zip-compressed", 0) == 0) {
         storeFileSet(ctx, owner, readZip(req.body, limits), res);
     } else {
-        if (req.body.empty()) throw ApiError(400, ErrorCode::kEmptyBody, "the request body must be a .glb or .gltf file");
+        if (req.body.empty())
+            throw ApiError(400, ErrorCode::kEmptyBody, "the request body must be a .glb or .gltf file");
         storeScene(ctx, owner, req.body, "", res);
     }
 }

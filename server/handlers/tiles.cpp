@@ -21,7 +21,8 @@ namespace {
 
 // The tile state of one server: the store and the per-lease rate limit.
 struct Tiles {
-    Tiles(const FileStore& files, const Clock& clock) : store(files), rate(clock, api::ErrorCode::kTooManyTiles, "tile uploads") {}
+    Tiles(const FileStore& files, const Clock& clock)
+        : store(files), rate(clock, api::ErrorCode::kTooManyTiles, "tile uploads") {}
     TileStore store;
     LeaseRateLimit rate;
 };
@@ -32,8 +33,8 @@ struct Frame {
 };
 
 Frame frameOf(const JobRecord& job) {
-    return {uint32_t(std::max(0, job.settings.value("width", 0))), uint32_t(std::max(0, job.settings.value("height", 0))),
-            uint32_t(std::max(0, job.passesTotal))};
+    return {uint32_t(std::max(0, job.settings.value("width", 0))),
+            uint32_t(std::max(0, job.settings.value("height", 0))), uint32_t(std::max(0, job.passesTotal))};
 }
 
 void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib::Response& res) {
@@ -45,7 +46,8 @@ void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib:
     const Frame frame = frameOf(*job);
     api::TileSetHeader header;
     std::vector<api::TileRecord> records;
-    const api::TileCheck check = api::checkTileSet(req.body, frame.width, frame.height, frame.passes, &header, &records);
+    const api::TileCheck check =
+        api::checkTileSet(req.body, frame.width, frame.height, frame.passes, &header, &records);
     if (!check) throw ApiError(check.status, check.code, check.message);
     tiles.rate.admit(leaseId, ctx.config.previewMinIntervalMs, res);
     ctx.uploadBytes += req.body.size();
@@ -53,13 +55,14 @@ void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib:
     tiles.store.put(jobId, header, records, [&](uint32_t version) {
         nlohmann::json list = nlohmann::json::array();
         for (const auto& r : records) list.push_back({r.tx, r.ty});
-        status = ctx.jobs.recordTiles(leaseId, {{"pass", header.pass},
-                                                {"version", version},
-                                                {"tileSize", header.tileSize},
-                                                {"width", frame.width},
-                                                {"height", frame.height},
-                                                {"tiles", list},
-                                                {"url", "/api/v1/jobs/" + jobId + "/tiles?since=" + std::to_string(version - 1)}});
+        status = ctx.jobs.recordTiles(
+            leaseId, {{"pass", header.pass},
+                      {"version", version},
+                      {"tileSize", header.tileSize},
+                      {"width", frame.width},
+                      {"height", frame.height},
+                      {"tiles", list},
+                      {"url", "/api/v1/jobs/" + jobId + "/tiles?since=" + std::to_string(version - 1)}});
     });
     if (status == LeaseStatus::kUnknown) {  // the job was deleted meanwhile: its tiles go too
         ctx.files.removeJob(jobId);
@@ -72,7 +75,8 @@ void postTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib:
 void getTiles(Context& ctx, Tiles& tiles, const httplib::Request& req, httplib::Response& res) {
     const std::string id = pathId(req, 1, isJobId, "job");
     const auto job = ctx.jobs.job(id);
-    if (!job || !ctx.caller(req).owns(job->owner)) throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
+    if (!job || !ctx.caller(req).owns(job->owner))
+        throw ApiError(404, ErrorCode::kNotFound, "no such job", {{"id", id}});
     uint32_t since = 0;
     if (req.has_param("since")) {
         const std::string text = req.get_param_value("since");

@@ -88,10 +88,12 @@ api::Lease leaseFor(Context& ctx, const LeaseRecord& lease, const JobRecord& job
     out.ttlSeconds = double(ctx.config.leaseMs) / 1000.0;
     out.job = {job.id, job.settings, job.passesTotal};
     out.scene = {job.sceneId, scene ? scene->format : "", api::paths::sceneFile(job.sceneId)};
-    if (lease.startPass > 0) out.checkpoint = api::Lease::Checkpoint{api::paths::lease(lease.id, "checkpoint"), lease.startPass};
+    if (lease.startPass > 0)
+        out.checkpoint = api::Lease::Checkpoint{api::paths::lease(lease.id, "checkpoint"), lease.startPass};
     if (job.interactive) {
         // The newest camera: a worker taking over a dead one's lease starts from it.
-        nlohmann::json camera = job.camera.is_object() ? job.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
+        nlohmann::json camera =
+            job.camera.is_object() ? job.camera : nlohmann::json{{"cameraTransform", nullptr}, {"yfov", nullptr}};
         camera["version"] = job.cameraVersion;
         camera["picks"] = nlohmann::json::array();
         out.interactive = api::InteractiveCamera::fromJson(camera);
@@ -133,7 +135,8 @@ void requestLease(Context& ctx, const httplib::Request& req, httplib::Response& 
 std::optional<double> optionalNumber(const nlohmann::json& body, const char* key) {
     auto it = body.find(key);
     if (it == body.end() || it->is_null()) return std::nullopt;
-    if (!it->is_number()) throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be a number or null");
+    if (!it->is_number())
+        throw ApiError(400, ErrorCode::kWrongType, std::string("/") + key + " must be a number or null");
     return it->get<double>();
 }
 

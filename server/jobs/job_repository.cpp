@@ -89,7 +89,8 @@ int JobRepository::countQueued() {
 
 int JobRepository::countLive(const std::string& owner) {
     std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare("SELECT COUNT(*) FROM jobs WHERE owner = ? AND state IN ('queued', 'leased', 'running')");
+    Statement s =
+        m_db.prepare("SELECT COUNT(*) FROM jobs WHERE owner = ? AND state IN ('queued', 'leased', 'running')");
     s.bind(1, owner);
     s.step();
     return int(s.integer(0));

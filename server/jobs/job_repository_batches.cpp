@@ -28,10 +28,11 @@ std::vector<BatchRecord> JobRepository::listBatches(int limit, int offset, const
 }
 
 void JobRepository::insertBatch(const std::string& id, const NewBatch& n, int64_t nowMs) {
-    m_db.execute("INSERT INTO batches(id, seq, scene_id, name, priority, labels, settings, frames, idempotency_key, "
-                 "created_ms, owner) VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM batches), ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                 {id, n.sceneId, n.name, int64_t(n.priority), n.labels.dump(), n.settings.dump(),
-                  int64_t(n.frames.size()), optionalText(n.idempotencyKey), nowMs, n.owner});
+    m_db.execute(
+        "INSERT INTO batches(id, seq, scene_id, name, priority, labels, settings, frames, idempotency_key, "
+        "created_ms, owner) VALUES (?, (SELECT COALESCE(MAX(seq), 0) + 1 FROM batches), ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        {id, n.sceneId, n.name, int64_t(n.priority), n.labels.dump(), n.settings.dump(), int64_t(n.frames.size()),
+         optionalText(n.idempotencyKey), nowMs, n.owner});
 }
 
 void JobRepository::addToBatch(const std::string& batchId, JobState state, int count, int64_t passes) {

@@ -154,9 +154,10 @@ std::vector<LeaseRecord> JobRepository::activeGroupLeases(const std::string& gro
 
 bool JobRepository::groupLeasesScene(const std::string& group, const std::string& sceneId, int64_t nowMs) {
     std::lock_guard lock(m_db.mutex());
-    Statement s = m_db.prepare("SELECT 1 FROM leases l JOIN jobs j ON j.id = l.job_id JOIN workers w ON w.id = l.worker_id "
-                               "WHERE l.state = 'active' AND l.expires_ms > ? AND j.scene_id = ? AND w.token_group = ? "
-                               "LIMIT 1");
+    Statement s = m_db.prepare(
+        "SELECT 1 FROM leases l JOIN jobs j ON j.id = l.job_id JOIN workers w ON w.id = l.worker_id "
+        "WHERE l.state = 'active' AND l.expires_ms > ? AND j.scene_id = ? AND w.token_group = ? "
+        "LIMIT 1");
     s.bind(1, nowMs).bind(2, sceneId).bind(3, group);
     return s.step();
 }

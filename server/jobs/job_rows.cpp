@@ -7,7 +7,8 @@ const char* const kJobColumns =
     "failures, error_estimate, error_message, worker_id, has_preview, has_result, created_ms, "
     "updated_ms, started_ms, finished_ms, batch_id, frame, labels, owner, interactive, camera, camera_version";
 
-const char* const kBatchColumns = "id, scene_id, name, priority, labels, settings, frames, cancelled_ms, created_ms, owner";
+const char* const kBatchColumns =
+    "id, scene_id, name, priority, labels, settings, frames, cancelled_ms, created_ms, owner";
 
 JobState jobStateFromSql(const std::string& name) {
     if (auto s = api::parseJobState(name)) return *s;

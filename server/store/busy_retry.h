@@ -3,7 +3,8 @@
 // the same directory by mistake) holds the lock for longer than the connection's own
 // short busy timeout. The statement, BEGIN or COMMIT that got it has changed nothing, so
 // it is run again after a back-off (5 ms doubling to 250 ms, common/backoff.h, on the
-// Clock& it is given) until it succeeds or maxWaitMs have passed; then the caller sees a StoreError whose busy() is true, which
+// Clock& it is given) until it succeeds or maxWaitMs have passed; then the caller sees a
+// StoreError whose busy() is true, which
 // the routes answer with 503 store_busy and Retry-After. Nothing is retried above one
 // statement: a transaction that fails is rolled back whole, so a wait delays an answer
 // but never makes a second lease or loses an event. What the waits cost is counted for

@@ -194,7 +194,8 @@ bool Statement::step() {
         return true;
     }
     if (rc == SQLITE_DONE) return false;
-    throw StoreError("Statement: " + std::string(sqlite3_errmsg(m_db)) + " in: " + m_sql, sqlite3_extended_errcode(m_db));
+    throw StoreError("Statement: " + std::string(sqlite3_errmsg(m_db)) + " in: " + m_sql,
+                     sqlite3_extended_errcode(m_db));
 }
 
 bool Statement::isNull(int c) const { return sqlite3_column_type(m_stmt, c) == SQLITE_NULL; }
@@ -205,7 +206,8 @@ std::string Statement::text(int c) const {
     return p ? std::string(p, size_t(sqlite3_column_bytes(m_stmt, c))) : std::string();
 }
 
-Database::Database(const std::filesystem::path& file, BusyRetry::Policy busy, const Clock& clock) : m_busy(busy, clock) {
+Database::Database(const std::filesystem::path& file, BusyRetry::Policy busy, const Clock& clock)
+    : m_busy(busy, clock) {
     const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX;
     if (sqlite3_open_v2(file.c_str(), &m_db, flags, nullptr) != SQLITE_OK) {
         std::string why = m_db ? sqlite3_errmsg(m_db) : "out of memory";
@@ -235,7 +237,8 @@ void Database::exec(const std::string& sql) {
         sqlite3_free(err);
         return r;
     });
-    if (rc != SQLITE_OK) throw StoreError("Database::exec(): " + why + " in: " + sql.substr(0, 80), sqlite3_extended_errcode(m_db));
+    if (rc != SQLITE_OK)
+        throw StoreError("Database::exec(): " + why + " in: " + sql.substr(0, 80), sqlite3_extended_errcode(m_db));
 }
 
 int Database::execute(const std::string& sql, const std::vector<SqlValue>& params) {

@@ -71,7 +71,8 @@ public:
     // Opens (creating) the file, sets WAL, synchronous=NORMAL, foreign keys and the busy
     // timeout, then applies any migration the file has not seen.
     // clock: what a busy statement's back-off waits on (busy_retry.h).
-    explicit Database(const std::filesystem::path& file, BusyRetry::Policy busy = {}, const Clock& clock = steadyClock());
+    explicit Database(const std::filesystem::path& file, BusyRetry::Policy busy = {},
+                      const Clock& clock = steadyClock());
     ~Database();
     Database(const Database&) = delete;
     Database& operator=(const Database&) = delete;

@@ -41,7 +41,9 @@ std::string packGlb(const std::string& gltfJson,
     nlohmann::json gltf = nlohmann::json::parse(gltfJson);  // the loader already parsed it
     auto read = [&](const std::string& uri) {
         auto bytes = readUri(uri);
-        if (!bytes) throw ApiError(422, ErrorCode::kInvalidScene, "the file of URI '" + uri + "' is not in the upload", {{"uri", uri}});
+        if (!bytes)
+            throw ApiError(422, ErrorCode::kInvalidScene, "the file of URI '" + uri + "' is not in the upload",
+                           {{"uri", uri}});
         return std::move(*bytes);
     };
     std::string bin;
@@ -69,7 +71,8 @@ std::string packGlb(const std::string& gltfJson,
             const int old = v.value("buffer", -1);
             if (old < 0 || old >= int(newIndex.size())) continue;  // the loader refused such files already
             v["buffer"] = newIndex[size_t(old)];
-            if (newIndex[size_t(old)] == 0) v["byteOffset"] = v.value("byteOffset", uint64_t(0)) + binOffset[size_t(old)];
+            if (newIndex[size_t(old)] == 0)
+                v["byteOffset"] = v.value("byteOffset", uint64_t(0)) + binOffset[size_t(old)];
         }
     if (gltf.contains("images"))
         for (auto& image : gltf["images"]) {

@@ -23,6 +23,7 @@ namespace pf::server {
 
 // readUri returns the bytes of an external (non data:) URI as the loader resolved it,
 // or nullopt (then ApiError 422 naming the URI).
-std::string packGlb(const std::string& gltfJson, const std::function<std::optional<std::string>(const std::string&)>& readUri);
+std::string packGlb(const std::string& gltfJson,
+                    const std::function<std::optional<std::string>(const std::string&)>& readUri);
 
 }  // namespace pf::server

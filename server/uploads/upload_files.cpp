@@ -46,13 +46,15 @@ void addUploadFile(std::vector<UploadFile>& files, const std::string& name, std:
     for (const auto& f : files)
         if (f.path == path) refuse(name, "is given twice");
     if (int(files.size()) + 1 > limits.maxEntries)
-        throw ApiError(413, ErrorCode::kTooManyFiles, "an upload may hold at most " + std::to_string(limits.maxEntries) + " files",
+        throw ApiError(413, ErrorCode::kTooManyFiles,
+                       "an upload may hold at most " + std::to_string(limits.maxEntries) + " files",
                        {{"limit", limits.maxEntries}});
     size_t total = bytes.size();
     for (const auto& f : files) total += f.bytes.size();
     if (total > limits.maxTotalBytes)
-        throw ApiError(413, ErrorCode::kTooLarge, "the upload's files may total at most " + std::to_string(limits.maxTotalBytes) +
-                                             " bytes", {{"limit", limits.maxTotalBytes}});
+        throw ApiError(413, ErrorCode::kTooLarge,
+                       "the upload's files may total at most " + std::to_string(limits.maxTotalBytes) + " bytes",
+                       {{"limit", limits.maxTotalBytes}});
     files.push_back({path, std::move(bytes)});
 }
 

@@ -12,7 +12,8 @@ namespace pf::server {
 namespace {
 
 [[noreturn]] void invalid(const std::string& message, const std::string& entry = "") {
-    throw ApiError(422, ErrorCode::kInvalidZip, message, entry.empty() ? nlohmann::json() : nlohmann::json{{"entry", entry}});
+    throw ApiError(422, ErrorCode::kInvalidZip, message,
+                   entry.empty() ? nlohmann::json() : nlohmann::json{{"entry", entry}});
 }
 
 bool endsWith(std::string name, std::string_view suffix) {
@@ -79,7 +80,8 @@ std::vector<UploadFile> readZip(std::string_view archive, const UnpackLimits& li
         if (zip_error_code_zip(&error) == ZIP_ER_INCONS || zip_error_code_zip(&error) == ZIP_ER_EXISTS)
             if (const std::string name = duplicateEntryName(archive); !name.empty()) {
                 zip_error_fini(&error);
-                throw ApiError(422, ErrorCode::kInvalidPath, "upload file name '" + name.substr(0, 200) + "' is given twice",
+                throw ApiError(422, ErrorCode::kInvalidPath,
+                               "upload file name '" + name.substr(0, 200) + "' is given twice",
                                {{"path", name.substr(0, 200)}});
             }
         const std::string why = zip_error_strerror(&error);
@@ -90,8 +92,9 @@ std::vector<UploadFile> readZip(std::string_view archive, const UnpackLimits& li
 
     const zip_int64_t entries = zip_get_num_entries(zip.get(), 0);
     if (entries > limits.maxEntries)
-        throw ApiError(413, ErrorCode::kTooManyFiles, "the zip holds " + std::to_string(entries) + " entries; at most " +
-                                                  std::to_string(limits.maxEntries) + " are accepted",
+        throw ApiError(413, ErrorCode::kTooManyFiles,
+                       "the zip holds " + std::to_string(entries) + " entries; at most " +
+                           std::to_string(limits.maxEntries) + " are accepted",
                        {{"limit", limits.maxEntries}});
     std::vector<UploadFile> files;
     size_t total = 0;
@@ -110,13 +113,13 @@ std::vector<UploadFile> readZip(std::string_view archive, const UnpackLimits& li
         zip_uint32_t attributes = 0;
         if (zip_file_get_external_attributes(zip.get(), zip_uint64_t(i), 0, &opsys, &attributes) == 0 &&
             opsys == ZIP_OPSYS_UNIX && ((attributes >> 16) & S_IFMT) == S_IFLNK)
-            throw ApiError(422, ErrorCode::kSymlink, "zip entry '" + name + "' is a symbolic link; links are not accepted",
-                           {{"entry", name}});
+            throw ApiError(422, ErrorCode::kSymlink,
+                           "zip entry '" + name + "' is a symbolic link; links are not accepted", {{"entry", name}});
         if ((st.valid & ZIP_STAT_ENCRYPTION_METHOD) && st.encryption_method != ZIP_EM_NONE)
             invalid("zip entry '" + name + "' is encrypted", name);
         if (looksLikeArchive(name, {}))
-            throw ApiError(422, ErrorCode::kNestedArchive, "zip entry '" + name + "' is an archive; archives inside are not opened",
-                           {{"entry", name}});
+            throw ApiError(422, ErrorCode::kNestedArchive,
+                           "zip entry '" + name + "' is an archive; archives inside are not opened", {{"entry", name}});
 
         std::unique_ptr<zip_file_t, FileCloser> file(zip_fopen_index(zip.get(), zip_uint64_t(i), 0));
         if (!file) invalid("zip entry '" + name + "' cannot be opened: " + zip_strerror(zip.get()), name);
@@ -132,8 +135,9 @@ std::vector<UploadFile> readZip(std::string_view archive, const UnpackLimits& li
             bytes.append(buffer, size_t(n));
             total += size_t(n);
             if (total > limits.maxTotalBytes)
-                throw ApiError(413, ErrorCode::kTooLarge, "the zip inflates to more than " + std::to_string(limits.maxTotalBytes) +
-                                                     " bytes (stopped at entry '" + name + "')",
+                throw ApiError(413, ErrorCode::kTooLarge,
+                               "the zip inflates to more than " + std::to_string(limits.maxTotalBytes) +
+                                   " bytes (stopped at entry '" + name + "')",
                                {{"entry", name}, {"limit", limits.maxTotalBytes}});
             if (bytes.size() > ratioLimit)
                 throw ApiError(413, ErrorCode::kCompressionRatio, "zip entry '" + name + "' inflates to more than " +
@@ -142,8 +146,8 @@ std::vector<UploadFile> readZip(std::string_view archive, const UnpackLimits& li
                                {{"entry", name}, {"limit", limits.maxCompressionRatio}});
         }
         if (looksLikeArchive(name, bytes))
-            throw ApiError(422, ErrorCode::kNestedArchive, "zip entry '" + name + "' is an archive; archives inside are not opened",
-                           {{"entry", name}});
+            throw ApiError(422, ErrorCode::kNestedArchive,
+                           "zip entry '" + name + "' is an archive; archives inside are not opened", {{"entry", name}});
         addUploadFile(files, name, std::move(bytes), limits);
     }
     if (files.empty()) invalid("the zip holds no files");

@@ -96,7 +96,8 @@ public:
             std::vector<std::string>{kBin + "/worker/photonfarm", "worker", "--server", m_url, "--token", kWorker,
                                      "--name", name, "--cache-dir", (m_dir / ("cache-" + name)).string(),
                                      "--poll-seconds", "1", "--preview-every", "0.5", "--checkpoint-every", "0"},
-            m_dir / (name + "-" + std::to_string(++m_workerStarts) + ".log"), std::vector<std::string>{"LP_NUM_THREADS=1"});
+            m_dir / (name + "-" + std::to_string(++m_workerStarts) + ".log"),
+            std::vector<std::string>{"LP_NUM_THREADS=1"});
     }
     Child& worker(int i) { return *m_worker.at(i); }
     void stopAll() {
@@ -205,7 +206,8 @@ void topUp(httplib::Client& c, const std::string& scene, int& submitted, int wor
         if (at != std::string::npos) live += std::stoi(m->body.substr(at + key.size()));
     }
     while (live < 2 * workers) {
-        auto r = postJob(c, scene, jobSettings(1 + submitted % kSeeds), {{"Idempotency-Key", "job-" + std::to_string(submitted)}});
+        auto r = postJob(c, scene, jobSettings(1 + submitted % kSeeds),
+                         {{"Idempotency-Key", "job-" + std::to_string(submitted)}});
         if (!r || (r->status != 201 && r->status != 200)) return;  // the next round sends the same key
         ++submitted;
         ++live;
@@ -234,7 +236,8 @@ TEST(FaultRun, EveryJobIsDoneOnceAndEqualsTheCliRender) {
     if (farm.disk().mounted) kinds.push_back("full-disk");
     std::printf("fault run: %d faults over %d workers, seed %u, kinds:", faults, workers, seed);
     for (const auto& k : kinds) std::printf(" %s", k.c_str());
-    std::printf("%s\n", farm.disk().mounted ? "" : ("; full-disk left out: mounting a tmpfs " + farm.disk().why).c_str());
+    std::printf("%s\n",
+                farm.disk().mounted ? "" : ("; full-disk left out: mounting a tmpfs " + farm.disk().why).c_str());
 
     std::mt19937 rng(seed);
     int submitted = 0;
@@ -340,7 +343,8 @@ TEST(FaultRun, EveryJobIsDoneOnceAndEqualsTheCliRender) {
         if (accepted[j[0]] > 1 || doneEvents[j[0]] > 1) ++twice;
         if (accepted[j[0]] != 1 || doneEvents[j[0]] != 1) continue;
         const auto file = farm.data() / "jobs" / j[0] / "result.exr";
-        if (!std::filesystem::exists(file) || relativeDifference(readImage(file), cli[std::stoi(j[2])]) >= 1e-4) ++differing;
+        if (!std::filesystem::exists(file) || relativeDifference(readImage(file), cli[std::stoi(j[2])]) >= 1e-4)
+            ++differing;
     }
     const int lost = submitted - int(jobs.size()) + notDone;
 
@@ -364,7 +368,8 @@ TEST(FaultRun, EveryJobIsDoneOnceAndEqualsTheCliRender) {
         summary["recoverySeconds"][kind] = v;
     }
     std::filesystem::create_directories(std::filesystem::path(PHOTONFARM_BINARY_DIR) / "farm-artifacts");
-    std::ofstream(std::filesystem::path(PHOTONFARM_BINARY_DIR) / "farm-artifacts" / "fault-run.json") << summary.dump(1);
+    std::ofstream(std::filesystem::path(PHOTONFARM_BINARY_DIR) / "farm-artifacts" / "fault-run.json")
+        << summary.dump(1);
     EXPECT_EQ(lost, 0);
     EXPECT_EQ(twice, 0);
     EXPECT_EQ(differing, 0);

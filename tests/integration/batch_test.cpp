@@ -102,10 +102,11 @@ TEST(Batch, SubmitEveryCameraWaitAndDownloadEachFrame) {
     auto zip = c->Get("/api/v1/batches/" + batch + "/results.zip");
     ASSERT_TRUE(zip && zip->status == 200);
     std::ofstream(dir / "results.zip", std::ios::binary).write(zip->body.data(), std::streamsize(zip->body.size()));
-    const std::string check = "python3 -c \"import zipfile,sys; z=zipfile.ZipFile(sys.argv[1]); assert z.testzip() is None; "
-                              "assert z.namelist()==['frame-00000.exr','frame-00001.exr','frame-00002.exr'], z.namelist(); "
-                              "assert z.read('frame-00001.exr')==open(sys.argv[2],'rb').read()\" " +
-                              (dir / "results.zip").string() + " " + (dir / "frames" / "frame-00001.exr").string();
+    const std::string check =
+        "python3 -c \"import zipfile,sys; z=zipfile.ZipFile(sys.argv[1]); assert z.testzip() is None; "
+        "assert z.namelist()==['frame-00000.exr','frame-00001.exr','frame-00002.exr'], z.namelist(); "
+        "assert z.read('frame-00001.exr')==open(sys.argv[2],'rb').read()\" " +
+        (dir / "results.zip").string() + " " + (dir / "frames" / "frame-00001.exr").string();
     EXPECT_EQ(std::system(check.c_str()), 0);
 
     // The same command again queues nothing new: the idempotency key is the request's.
@@ -126,7 +127,9 @@ TEST(Batch, SubmitEveryCameraWaitAndDownloadEachFrame) {
     EXPECT_EQ(runSubmit(dir, "garbage", (dir / "garbage.glb").string() + " --server " + server.url()), 3)
         << readText(dir / "garbage.err");
     EXPECT_NE(readText(dir / "garbage.err").find("invalid_scene"), std::string::npos);
-    EXPECT_EQ(runSubmit(dir, "usage", scene.string() + " --server " + server.url() + " --cameras all --animation-frames 0:1:2"), 2);
+    EXPECT_EQ(runSubmit(dir, "usage",
+                        scene.string() + " --server " + server.url() + " --cameras all --animation-frames 0:1:2"),
+              2);
     EXPECT_EQ(runSubmit(dir, "unknown-camera", common + " --cameras 0,7"), 2) << "422 unknown_camera";
     EXPECT_NE(readText(dir / "unknown-camera.err").find("unknown_camera"), std::string::npos);
 }
@@ -141,9 +144,10 @@ TEST(Batch, AnimationFramesOfAGltfWithItsFilesRenderInTheirPoses) {
     server.start();
     auto w1 = startWorker(server.url(), dir, "w1");
     const std::string scene = (test::sourceDir() / "scenes" / "animated_box.gltf").string();
-    const int code = runSubmit(dir, "anim", scene + " --server " + server.url() + " " + kTiny +
-                                                " --animation-frames 0:1:2 --wait --output " + (dir / "frames").string() +
-                                                " --json");
+    const int code =
+        runSubmit(dir, "anim",
+                  scene + " --server " + server.url() + " " + kTiny + " --animation-frames 0:1:2 --wait --output " +
+                      (dir / "frames").string() + " --json");
     ASSERT_EQ(code, 0) << readText(dir / "anim.err") << w1->log();
     const nlohmann::json out = nlohmann::json::parse(readText(dir / "anim.out"));
     ASSERT_EQ(out["frames"].size(), 3u) << "t = 0, 0.5, 1";
@@ -180,7 +184,8 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
     const nlohmann::json settings = {{"width", 16}, {"height", 12}, {"passes", 1}, {"photons", 500}};
     // A hundred camera transforms: frames differ by pose, as an animation's camera would.
     nlohmann::json transforms = nlohmann::json::array();
-    for (int i = 0; i < 100; ++i) transforms.push_back({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.5 + 0.01 * i, 1, 3.9, 1});
+    for (int i = 0; i < 100; ++i)
+        transforms.push_back({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.5 + 0.01 * i, 1, 3.9, 1});
     const nlohmann::json frames = {{"transforms", transforms}};
     std::printf("[ metric   ] frames kind: %s\n", frames.begin().key().c_str());
     auto created = c->Post("/api/v1/batches",
@@ -192,8 +197,9 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
     for (int i = 0; i < 3; ++i) workers.push_back(startWorker(server.url(), dir, "w" + std::to_string(i)));
     // A preview job of the same priority, submitted after the whole batch.
     std::this_thread::sleep_for(300ms);
-    auto preview = c->Post("/api/v1/jobs", nlohmann::json{{"scene", scene}, {"settings", settings}, {"name", "preview"}}.dump(),
-                           "application/json");
+    auto preview =
+        c->Post("/api/v1/jobs", nlohmann::json{{"scene", scene}, {"settings", settings}, {"name", "preview"}}.dump(),
+                "application/json");
     ASSERT_TRUE(preview && preview->status == 201);
     const std::string previewId = nlohmann::json::parse(preview->body)["id"];
 
@@ -290,7 +296,8 @@ TEST(Batch, HundredFramesOverThreeWorkersEachRenderedOnceAndAPreviewIsNotStarved
     int doneLines = 0;
     for (const auto& w : workers) {
         const std::string log = w->log();
-        for (size_t at = log.find(" done after "); at != std::string::npos; at = log.find(" done after ", at + 1)) ++doneLines;
+        for (size_t at = log.find(" done after "); at != std::string::npos; at = log.find(" done after ", at + 1))
+            ++doneLines;
     }
     EXPECT_EQ(doneLines, 101);
 }

@@ -79,7 +79,8 @@ TEST(Hostile, SlowLorisConnectionsAreCutAndANormalClientIsAnsweredMeanwhile) {
     while (std::chrono::steady_clock::now() < until) {
         const auto t0 = std::chrono::steady_clock::now();
         auto r = c->Get("/api/v1/jobs");
-        worst = std::max(worst, std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0));
+        worst = std::max(worst,
+                         std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0));
         ASSERT_TRUE(r) << "no answer while slow clients hang";
         EXPECT_EQ(r->status, 200);
         ++answered;
@@ -126,8 +127,9 @@ TEST(Hostile, WorkersRacingForOneJobGetExactlyOneLease) {
     const int kWorkers = 24;
     std::vector<std::string> workers;
     for (int i = 0; i < kWorkers; ++i) {
-        auto r = client(server.url, kWorkerToken)->Post("/api/v1/workers", nlohmann::json{{"name", "racer" + std::to_string(i)}}.dump(),
-                                                    "application/json");
+        auto r = client(server.url, kWorkerToken)
+                     ->Post("/api/v1/workers", nlohmann::json{{"name", "racer" + std::to_string(i)}}.dump(),
+                            "application/json");
         ASSERT_EQ(r->status, 201) << r->body;
         workers.push_back(body(r)["id"]);
     }
@@ -165,7 +167,8 @@ TEST(Hostile, DeletingARunningJobStopsItsWorkerWithinAPassAndRemovesItsFiles) {
     const std::string scene = uploadGlb(*c, "cornell_box.glb");
     const std::string job = submit(*c, scene, tinySettings(100000));
     auto worker = startWorker(server.url, dir, "w", kWorkerToken, {"--checkpoint-every", "0"});
-    ASSERT_TRUE(waitFor([&] { return body(c->Get(("/api/v1/jobs/" + job).c_str())).value("checkpointPasses", 0) >= 2; }, 60s))
+    ASSERT_TRUE(
+        waitFor([&] { return body(c->Get(("/api/v1/jobs/" + job).c_str())).value("checkpointPasses", 0) >= 2; }, 60s))
         << worker->log();
     const std::filesystem::path files = server.dataDir / "jobs" / job;
     ASSERT_TRUE(std::filesystem::exists(files / "checkpoint.bin"));
@@ -212,7 +215,9 @@ TEST(Hostile, AHugeDeclaredBodyIsRefusedFromItsHeadersAndBadJsonIsA4xx) {
 
     auto c = client(server.url, kToken);
     const std::string scene = uploadGlb(*c, "cornell_box.glb");
-    auto post = [&](const std::string& json) { return statusAndCode(c->Post("/api/v1/jobs", json, "application/json")); };
+    auto post = [&](const std::string& json) {
+        return statusAndCode(c->Post("/api/v1/jobs", json, "application/json"));
+    };
     const std::string s = R"({"scene":")" + scene + R"(",)";
     EXPECT_EQ(post(std::string(200000, '[') + std::string(200000, ']')), "400 invalid_json");
     EXPECT_EQ(post(""), "400 invalid_json");

@@ -1,7 +1,8 @@
 // Issue 15: interactive jobs through the real server on loopback (SQLite store, HTTP).
 // With a real worker (child process, llvmpipe): the frames of a moved camera carry its
 // version and refine pass by pass; moved back, the job converges to its first view's
-// image; a killed worker's job is taken over by another from the last camera. Driven by hand through the worker API: camera updates coalesce to
+// image; a killed worker's job is taken over by another from the last camera. Driven by
+// hand through the worker API: camera updates coalesce to
 // the newest, frames carry their view, picks go to the worker and back, a change of
 // scene or settings is refused, interactive leases are not checkpointed, other clients
 // cannot see or steer the job, it counts against the client's limit, and an idle
@@ -216,7 +217,8 @@ struct HandWorker {
         id = test::body(r).value("id", "");
     }
     bool take() {
-        auto r = http->Post("/api/v1/leases", nlohmann::json{{"worker", id}, {"waitSeconds", 5}}.dump(), "application/json");
+        auto r =
+            http->Post("/api/v1/leases", nlohmann::json{{"worker", id}, {"waitSeconds", 5}}.dump(), "application/json");
         if (!r || r->status != 200) return false;
         leaseJson = test::body(r);
         lease = leaseJson["id"];
@@ -227,7 +229,8 @@ struct HandWorker {
                           std::to_string(wait)).c_str());
     }
     httplib::Result frame(uint32_t view, uint32_t pass) {
-        std::string body = api::encodeTileHeader({48, 36, 48, pass, 1, 0, view}) + api::encodeTileRecordHeader(0, 0, 48, 36);
+        std::string body =
+            api::encodeTileHeader({48, 36, 48, pass, 1, 0, view}) + api::encodeTileRecordHeader(0, 0, 48, 36);
         body += std::string(api::tileDataBytes(48, 36), '\0');
         return http->Post(("/api/v1/leases/" + lease + "/frame").c_str(), body, "application/octet-stream");
     }
@@ -283,7 +286,8 @@ TEST(Interactive, CamerasCoalescePicksRoundTripAndOnlyTheCameraMoves) {
 
     // A pick goes to the worker and its answer back to the client.
     auto picking = std::async(std::launch::async, [&] {
-        return test::body(c->Post(("/api/v1/jobs/" + job + "/pick").c_str(), R"({"x": 24, "y": 18})", "application/json"));
+        return test::body(
+            c->Post(("/api/v1/jobs/" + job + "/pick").c_str(), R"({"x": 24, "y": 18})", "application/json"));
     });
     nlohmann::json asked;
     // (204 until the client's pick has reached the server.)
@@ -306,7 +310,8 @@ TEST(Interactive, CamerasCoalescePicksRoundTripAndOnlyTheCameraMoves) {
     EXPECT_EQ(test::statusAndCode(putCamera(*c, job, {{"cameraTransform", {1, 2, 3}}})).substr(0, 1), "4");
     EXPECT_EQ(test::statusAndCode(putCamera(*c, job, {{"yfov", 7}})), "422 out_of_range");
     // Not checkpointed.
-    auto checkpoint = w.http->Put(("/api/v1/leases/" + w.lease + "/checkpoint").c_str(), "PFCK", "application/octet-stream");
+    auto checkpoint =
+        w.http->Put(("/api/v1/leases/" + w.lease + "/checkpoint").c_str(), "PFCK", "application/octet-stream");
     EXPECT_EQ(test::statusAndCode(checkpoint), "409 conflict");
     // Other clients can neither see nor steer it.
     EXPECT_EQ(test::statusAndCode(other->Get(("/api/v1/jobs/" + job).c_str())), "404 not_found");
@@ -341,7 +346,8 @@ TEST(Interactive, CountsAgainstTheClientsLimitAndEndsWhenItsClientIsIdle) {
     EXPECT_EQ(test::jobState(*c, job), "leased");
     // Then it goes quiet: the job is cancelled and the worker's heartbeat says so.
     EXPECT_TRUE(waitFor([&] { return test::jobState(*c, job) == "cancelled"; }, 10s));
-    auto hb = w.http->Post(("/api/v1/leases/" + w.lease + "/heartbeat").c_str(), R"({"passes": 1})", "application/json");
+    auto hb =
+        w.http->Post(("/api/v1/leases/" + w.lease + "/heartbeat").c_str(), R"({"passes": 1})", "application/json");
     EXPECT_EQ(test::body(hb).value("cancel", false), true);
     // The limit is free again.
     auto next = createInteractive(*c, scene);

@@ -71,19 +71,20 @@ TEST(Load, HundredsOfSubmissionsAndDozensOfEventStreamsWithoutAnError) {
             std::string buffer;
             bool first = true;
             const auto t0 = std::chrono::steady_clock::now();
-            auto r = sse->Get(("/api/v1/jobs/" + followed[size_t(i)] + "/events").c_str(), [&](const char* d, size_t n) {
-                if (first) {
-                    latencies.add("events first byte", std::chrono::steady_clock::now() - t0);
-                    ++connected;
-                    first = false;
-                }
-                buffer.append(d, n);
-                if (buffer.find("\"state\":\"cancelled\"") != std::string::npos) {
-                    latencies.add("events cancel seen", std::chrono::steady_clock::now() - cancelSent[size_t(i)]);
-                    ++sawCancel;
-                }
-                return true;
-            });
+            auto r =
+                sse->Get(("/api/v1/jobs/" + followed[size_t(i)] + "/events").c_str(), [&](const char* d, size_t n) {
+                    if (first) {
+                        latencies.add("events first byte", std::chrono::steady_clock::now() - t0);
+                        ++connected;
+                        first = false;
+                    }
+                    buffer.append(d, n);
+                    if (buffer.find("\"state\":\"cancelled\"") != std::string::npos) {
+                        latencies.add("events cancel seen", std::chrono::steady_clock::now() - cancelSent[size_t(i)]);
+                        ++sawCancel;
+                    }
+                    return true;
+                });
             if (!r || r->status != 200) ++errors;
         });
     ASSERT_TRUE(waitFor([&] { return connected == kStreams; }, 20s)) << connected;
@@ -96,7 +97,8 @@ TEST(Load, HundredsOfSubmissionsAndDozensOfEventStreamsWithoutAnError) {
         submitters.emplace_back([&, t] {
             auto http = client(server.url, kToken);
             for (int i = 0; i < kPerThread; ++i) {
-                const httplib::Headers key = {{"Idempotency-Key", "load-" + std::to_string(t) + "-" + std::to_string(i)}};
+                const httplib::Headers key = {
+                    {"Idempotency-Key", "load-" + std::to_string(t) + "-" + std::to_string(i)}};
                 auto r = timed("POST /jobs", [&] { return postJob(*http, scene, tinySettings(4), key); }, 201);
                 const std::string id = r ? body(r).value("id", "") : "";
                 timed("GET /jobs/{id}", [&] { return http->Get(("/api/v1/jobs/" + id).c_str()); }, 200);
@@ -108,9 +110,12 @@ TEST(Load, HundredsOfSubmissionsAndDozensOfEventStreamsWithoutAnError) {
 
     for (int i = 0; i < kStreams; ++i) {
         cancelSent[size_t(i)] = std::chrono::steady_clock::now();
-        timed("POST /jobs/{id}/cancel",
-              [&] { return c->Post(("/api/v1/jobs/" + followed[size_t(i)] + "/cancel").c_str(), "", "application/json"); },
-              200);
+        timed(
+            "POST /jobs/{id}/cancel",
+            [&] {
+                return c->Post(("/api/v1/jobs/" + followed[size_t(i)] + "/cancel").c_str(), "", "application/json");
+            },
+            200);
     }
     for (auto& t : streams) t.join();
     latencies.print();

@@ -45,9 +45,19 @@ struct ServerProcess {
 inline ServerProcess startServer(const std::filesystem::path& dir, std::vector<std::string> flags,
                                  const std::vector<std::string>& env = {}, bool https = false) {
     std::filesystem::remove(dir / "port");
-    std::vector<std::string> args = {kBin + "/server/photonfarm-server", "--data", (dir / "data").string(), "--port", "0",
-                                     "--port-file", (dir / "port").string(), "--worker-token", kWorkerToken,
-                                     "--sweep-interval-ms", "100", "--preview-interval-ms", "100"};
+    std::vector<std::string> args = {kBin + "/server/photonfarm-server",
+                                     "--data",
+                                     (dir / "data").string(),
+                                     "--port",
+                                     "0",
+                                     "--port-file",
+                                     (dir / "port").string(),
+                                     "--worker-token",
+                                     kWorkerToken,
+                                     "--sweep-interval-ms",
+                                     "100",
+                                     "--preview-interval-ms",
+                                     "100"};
     args.insert(args.end(), flags.begin(), flags.end());
     ServerProcess s;
     s.child = std::make_unique<Child>(args, dir / "server.log", env);

@@ -47,7 +47,8 @@ using test::waitFor;
 
 // Leases live 2 s here: expiry and re-leasing within a test's time.
 ServerConfig testConfig(const std::filesystem::path& dir) {
-    return test::serverConfig(dir, kClientToken, kWorkerToken, {.leaseMs = 2000, .previewMinIntervalMs = 100, .threads = 8});
+    return test::serverConfig(dir, kClientToken, kWorkerToken,
+                              {.leaseMs = 2000, .previewMinIntervalMs = 100, .threads = 8});
 }
 
 std::unique_ptr<Child> startWorker(const std::string& url, const std::filesystem::path& dir, const std::string& name,
@@ -285,8 +286,9 @@ TEST(Service, WorkerApiLongPollsLimitsPreviewsAndRefusesDeadLeases) {
     server.start();
     auto c = test::client(server.url(), kClientToken);
     auto w = test::client(server.url(), kWorkerToken);
-    auto reg = w->Post("/api/v1/workers", R"({"name":"api","eglDevice":"device:0","glRenderer":"llvmpipe","software":true})",
-                       "application/json");
+    auto reg =
+        w->Post("/api/v1/workers", R"({"name":"api","eglDevice":"device:0","glRenderer":"llvmpipe","software":true})",
+                "application/json");
     ASSERT_EQ(reg->status, 201) << reg->body;
     const std::string worker = nlohmann::json::parse(reg->body)["id"];
     const std::string leaseBody = nlohmann::json{{"worker", worker}, {"waitSeconds", 0}}.dump();
@@ -308,7 +310,9 @@ TEST(Service, WorkerApiLongPollsLimitsPreviewsAndRefusesDeadLeases) {
     EXPECT_TRUE(lease["checkpoint"].is_null());
     const std::string base = "/api/v1/leases/" + std::string(lease["id"]);
 
-    EXPECT_EQ(w->Post((base + "/heartbeat").c_str(), R"({"passes":1,"errorEstimate":null})", "application/json")->status, 200);
+    EXPECT_EQ(
+        w->Post((base + "/heartbeat").c_str(), R"({"passes":1,"errorEstimate":null})", "application/json")->status,
+        200);
     const std::string png = readText(test::sourceDir() / "scenes" / "textured_plane_checker.png");
     EXPECT_EQ(w->Put((base + "/preview").c_str(), png, "image/png")->status, 204);
     auto fast = w->Put((base + "/preview").c_str(), png, "image/png");
@@ -317,7 +321,8 @@ TEST(Service, WorkerApiLongPollsLimitsPreviewsAndRefusesDeadLeases) {
     EXPECT_EQ(w->Put((base + "/preview").c_str(), "not a png", "image/png")->status, 400);
     EXPECT_EQ(w->Put((base + "/checkpoint").c_str(), "PFCK short", "application/octet-stream")->status, 422);
     EXPECT_EQ(w->Post((base + "/heartbeat").c_str(), R"({"passes":1,"extra":1})", "application/json")->status, 400);
-    EXPECT_EQ(w->Post("/api/v1/leases/lease_000000000000000000000000/heartbeat", "{}", "application/json")->status, 404);
+    EXPECT_EQ(w->Post("/api/v1/leases/lease_000000000000000000000000/heartbeat", "{}", "application/json")->status,
+              404);
 
     // Silence past the lease's expiry: 410, and the job is queued again for the next lease.
     std::this_thread::sleep_for(std::chrono::milliseconds(config.leaseMs + 300));

@@ -79,7 +79,8 @@ TEST(StoreFaults, ABusyStoreDelaysOrRefusesWith503AndTheRetryMakesOneJob) {
         test::SqliteLockHolder other(file);
         other.releaseAfter(150ms);
         const auto start = steady_clock::now();
-        EXPECT_EQ(statusAndCode(test::postJob(*c, scene, test::tinySettings(1), {{"Idempotency-Key", "busy-2"}})), "201");
+        EXPECT_EQ(statusAndCode(test::postJob(*c, scene, test::tinySettings(1), {{"Idempotency-Key", "busy-2"}})),
+                  "201");
         EXPECT_GE(duration<double>(steady_clock::now() - start).count(), 0.1);
     }
     EXPECT_EQ(test::body(c->Get("/api/v1/jobs"))["jobs"].size(), 2u);
@@ -105,8 +106,9 @@ const std::string kPng = std::string("\x89PNG\r\n\x1a\n", 8) + std::string(20000
 const std::string kExr = std::string("\x76\x2f\x31\x01", 4) + std::string(40000, 'e');
 
 httplib::Result putResult(httplib::Client& w, const std::string& lease) {
-    return w.Put("/api/v1/leases/" + lease + "/result",
-                 httplib::MultipartFormDataItems{{"exr", kExr, "r.exr", "image/x-exr"}, {"png", kPng, "r.png", "image/png"}});
+    return w.Put(
+        "/api/v1/leases/" + lease + "/result",
+        httplib::MultipartFormDataItems{{"exr", kExr, "r.exr", "image/x-exr"}, {"png", kPng, "r.png", "image/png"}});
 }
 
 // Files of the job's folder (recursively) whose names show a write that did not finish.
@@ -135,8 +137,9 @@ TEST(StoreFaults, AFullDiskAnswers507KeepsJobsWholeServesReadsAndRecovers) {
     const std::string scene = test::uploadGlb(*c, "cornell_box.glb");
     const std::string job = test::submit(*c, scene, kSettings);
     auto reg = w->Post("/api/v1/workers", R"({"name":"full-disk"})", "application/json");
-    auto leased = w->Post("/api/v1/leases", nlohmann::json{{"worker", test::body(reg)["id"]}, {"waitSeconds", 2}}.dump(),
-                          "application/json");
+    auto leased =
+        w->Post("/api/v1/leases", nlohmann::json{{"worker", test::body(reg)["id"]}, {"waitSeconds", 2}}.dump(),
+                "application/json");
     ASSERT_EQ(statusAndCode(leased), "200");
     const std::string lease = test::body(leased)["id"], base = "/api/v1/leases/" + lease;
     ASSERT_EQ(statusAndCode(w->Post(base + "/heartbeat", R"({"passes":1})", "application/json")), "200");
@@ -202,7 +205,8 @@ TEST(StoreFaults, AFullDiskAnswers507KeepsJobsWholeServesReadsAndRecovers) {
 TEST(StoreFaults, AReadOnlyDataDirectoryIsUnwritableAndKeepsTheLastFile) {
     const auto dir = test::scratchDir("store_read_only");
     test::SmallDisk disk(dir / "disk", 4);
-    if (!disk.mounted) GTEST_SKIP() << "a read-only data directory is a tmpfs remounted read-only, and mounting one " << disk.why;
+    if (!disk.mounted)
+        GTEST_SKIP() << "a read-only data directory is a tmpfs remounted read-only, and mounting one " << disk.why;
     FileStore files(disk.dir / "data");
     const auto checkpoint = files.jobFile("job_0123456789abcdef", FileStore::kCheckpoint);
     files.writeAtomic(checkpoint, "first");

@@ -74,7 +74,8 @@ struct Assembled {
         EXPECT_EQ(h.height, height);
         size_t at = api::kTileHeaderBytes;
         for (uint32_t i = 0; i < h.count; ++i) {
-            const uint32_t tx = getU32(body, at), ty = getU32(body, at + 4), w = getU32(body, at + 8), hh = getU32(body, at + 12);
+            const uint32_t tx = getU32(body, at), ty = getU32(body, at + 4), w = getU32(body, at + 8),
+                           hh = getU32(body, at + 12);
             at += 16;
             for (uint32_t y = 0; y < hh; ++y)
                 for (uint32_t x = 0; x < w; ++x) {
@@ -190,11 +191,14 @@ TEST(Tiles, UploadsAreCheckedStrictlyRateLimitedAndGoWithTheJob) {
     auto reg = w->Post("/api/v1/workers", R"({"name":"hand","eglDevice":"none","glRenderer":"none","software":true})",
                        "application/json");
     ASSERT_EQ(reg->status, 201);
-    auto leased = w->Post("/api/v1/leases", nlohmann::json{{"worker", nlohmann::json::parse(reg->body)["id"]}, {"waitSeconds", 2}}.dump(),
+    auto leased = w->Post("/api/v1/leases",
+                          nlohmann::json{{"worker", nlohmann::json::parse(reg->body)["id"]}, {"waitSeconds", 2}}.dump(),
                           "application/json");
     ASSERT_EQ(leased->status, 200);
     const std::string tiles = "/api/v1/leases/" + std::string(nlohmann::json::parse(leased->body)["id"]) + "/tiles";
-    auto post = [&](const std::string& body) { return w->Post(tiles.c_str(), body, "application/octet-stream")->status; };
+    auto post = [&](const std::string& body) {
+        return w->Post(tiles.c_str(), body, "application/octet-stream")->status;
+    };
 
     const std::string good = tileSet({{0, 0}, {2, 1}});
     ASSERT_EQ(post(good), 204);
@@ -252,7 +256,8 @@ TEST(Tiles, UploadsAreCheckedStrictlyRateLimitedAndGoWithTheJob) {
     int events = 0;
     auto stream = c->Get(("/api/v1/jobs/" + job + "/events").c_str(), [&](const char* data, size_t n) {
         const std::string text(data, n);
-        for (size_t at = text.find("event: tiles"); at != std::string::npos; at = text.find("event: tiles", at + 1)) ++events;
+        for (size_t at = text.find("event: tiles"); at != std::string::npos; at = text.find("event: tiles", at + 1))
+            ++events;
         return events < 2;
     });
     EXPECT_EQ(events, 2);

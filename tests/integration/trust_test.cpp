@@ -36,7 +36,8 @@ TEST(Trust, AClientSeesAndActsOnItsOwnJobsAndScenesOnly) {
     EXPECT_EQ(statusAndCode(bob->Get((base + "/result.exr").c_str())), "404 not_found");
     EXPECT_EQ(statusAndCode(bob->Post((base + "/cancel").c_str(), "", "application/json")), "404 not_found");
     EXPECT_EQ(statusAndCode(bob->Delete(base.c_str())), "404 not_found");
-    const nlohmann::json hidden = body(bob->Get(base.c_str())), missing = body(bob->Get("/api/v1/jobs/job_0000000000000000"));
+    const nlohmann::json hidden = body(bob->Get(base.c_str())),
+                         missing = body(bob->Get("/api/v1/jobs/job_0000000000000000"));
     EXPECT_EQ(hidden["error"]["message"], missing["error"]["message"]);
     EXPECT_TRUE(body(bob->Get("/api/v1/jobs"))["jobs"].empty());
     EXPECT_EQ(statusAndCode(bob->Get(("/api/v1/scenes/" + scene).c_str())), "404 not_found");

@@ -181,7 +181,8 @@ TEST(Upload, HostileZipsGetAClear4xxWhileInflatingAndTheServerKeepsServing) {
     std::string truncated = inner.substr(0, inner.size() - 30);
     EXPECT_EQ(timed(truncated), "422 invalid_zip");
     // Multipart file names follow the same rules.
-    httplib::MultipartFormDataItems traversal = {{"file", gltf, "scene.gltf", ""}, {"file", bin, "../cornell_box.bin", ""}};
+    httplib::MultipartFormDataItems traversal = {{"file", gltf, "scene.gltf", ""},
+                                                 {"file", bin, "../cornell_box.bin", ""}};
     EXPECT_EQ(statusAndCode(c->Post("/api/v1/scenes", traversal)), "422 invalid_path");
 
     // Still serving, nothing left behind, and a good zip is accepted.

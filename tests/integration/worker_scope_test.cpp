@@ -28,8 +28,9 @@ ServerConfig config(const std::filesystem::path& dir, std::vector<ServerConfig::
     ServerConfig c = test::serverConfig(dir, kAlice, kCpu);
     c.clientTokens = {{"alice", kAlice}};
     c.adminToken = kAdmin;
-    c.workerTokens = workers.empty() ? std::vector<ServerConfig::WorkerToken>{{"gpu", kGpu}, {"gpu", kGpuSpare}, {"cpu", kCpu}}
-                                     : workers;
+    c.workerTokens = workers.empty()
+                         ? std::vector<ServerConfig::WorkerToken>{{"gpu", kGpu}, {"gpu", kGpuSpare}, {"cpu", kCpu}}
+                         : workers;
     c.leaseMs = 60'000;  // nothing expires by itself here: a requeue is the revocation's
     c.previewMinIntervalMs = 0;
     c.threads = 8;
@@ -50,7 +51,8 @@ std::string registerWorker(httplib::Client& w, const std::string& name) {
 }
 
 httplib::Result requestLease(httplib::Client& w, const std::string& workerId) {
-    return w.Post("/api/v1/leases", nlohmann::json{{"worker", workerId}, {"waitSeconds", 2}}.dump(), "application/json");
+    return w.Post("/api/v1/leases", nlohmann::json{{"worker", workerId}, {"waitSeconds", 2}}.dump(),
+                  "application/json");
 }
 
 // The job's settings: 33 x 25, four passes, no photons (nothing renders here).
@@ -80,8 +82,9 @@ httplib::Result call(httplib::Client& c, const LeaseRoute& r, const std::string&
     const std::string path = "/api/v1/leases/" + lease + "/" + r.suffix;
     if (r.method == "GET") return c.Get(path);
     if (r.method == "PUT" && r.suffix == "result") {
-        httplib::MultipartFormDataItems parts = {{"exr", std::string("\x76\x2f\x31\x01", 4) + "exr", "r.exr", "image/x-exr"},
-                                                 {"png", kPng, "r.png", "image/png"}};
+        httplib::MultipartFormDataItems parts = {
+            {"exr", std::string("\x76\x2f\x31\x01", 4) + "exr", "r.exr", "image/x-exr"},
+            {"png", kPng, "r.png", "image/png"}};
         return c.Put(path, parts);
     }
     if (r.method == "PUT") return c.Put(path, r.body, r.type);
@@ -146,7 +149,8 @@ TEST(WorkerScope, AWorkerReachesOnlyItsGroupsLeasesAndTheirScenes) {
         EXPECT_EQ(statusAndCode(refused), "404 not_found") << what;
         EXPECT_EQ(test::body(refused), test::body(call(*cpu, r, noLease))) << what << ": as for no lease at all";
         if (r.holderStatus) {
-            EXPECT_EQ(statusAndCode(call(r.suffix == "tiles" ? *gpuSpare : *gpu, r, lease)), std::to_string(r.holderStatus))
+            EXPECT_EQ(statusAndCode(call(r.suffix == "tiles" ? *gpuSpare : *gpu, r, lease)),
+                      std::to_string(r.holderStatus))
                 << what;
         }
     }
@@ -180,8 +184,9 @@ TEST(WorkerScope, RevokingAGroupRequeuesItsLeasesAtOnceAndOutlivesARestart) {
         ASSERT_EQ(statusAndCode(gpuLease), "200");
         ASSERT_EQ(test::body(gpuLease)["job"]["id"], gpuJob);
         const std::string lease = test::body(gpuLease)["id"];
-        ASSERT_EQ(statusAndCode(gpu->Post("/api/v1/leases/" + lease + "/heartbeat", R"({"passes":2})", "application/json")),
-                  "200");
+        ASSERT_EQ(
+            statusAndCode(gpu->Post("/api/v1/leases/" + lease + "/heartbeat", R"({"passes":2})", "application/json")),
+            "200");
         ASSERT_EQ(statusAndCode(requestLease(*cpu, cpuWorker)), "200");
         EXPECT_EQ(test::jobState(*alice, gpuJob), "running");
 

@@ -45,8 +45,8 @@ struct SmallDisk {
             if (::statvfs(dir.c_str(), &v) != 0) return false;
             const unsigned long long used = (v.f_blocks - v.f_bfree) * v.f_frsize;
             const std::string size = "size=" + std::to_string(std::max<unsigned long long>(used, v.f_frsize));
-            if (::mount("tmpfs", dir.c_str(), "tmpfs", MS_REMOUNT, size.c_str()) == 0 && ::statvfs(dir.c_str(), &v) == 0 &&
-                v.f_bavail == 0)
+            if (::mount("tmpfs", dir.c_str(), "tmpfs", MS_REMOUNT, size.c_str()) == 0 &&
+                ::statvfs(dir.c_str(), &v) == 0 && v.f_bavail == 0)
                 return true;
         }
         return false;

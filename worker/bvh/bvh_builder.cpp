@@ -242,7 +242,8 @@ private:
         while (!stack.empty()) {
             Ref r = stack.back();
             stack.pop_back();
-            if (r.source == &top && deferredAt[r.index] >= 0) r = {deferred[deferredAt[r.index]].scratch.get(), 0, r.dst};
+            if (r.source == &top && deferredAt[r.index] >= 0)
+                r = {deferred[deferredAt[r.index]].scratch.get(), 0, r.dst};
             gpu::GpuBvhNode node = r.source->nodes[r.index];
             if (gpu::floatToBits(node.boundsMax.w) == 0) {  // interior: children at child, child + 1
                 const uint32_t child = gpu::floatToBits(node.boundsMin.w);

@@ -119,7 +119,8 @@ int renderCommand(int argc, char** argv) {
     std::set<std::string> flags = settingBooleanFlags();
     flags.insert({"--json", "--quiet", "--half", "--gpu-validation", "--require-gpu"});
     Args args(argc, argv, 2, valued, flags);
-    if (args.positionals().size() != 1) throw SettingsError("usage: photonfarm render SCENE -o OUT.exr|OUT.png [options]");
+    if (args.positionals().size() != 1)
+        throw SettingsError("usage: photonfarm render SCENE -o OUT.exr|OUT.png [options]");
     std::vector<std::string> outputs = args.values("-o");
     for (auto& o : args.values("--output")) outputs.push_back(o);
     if (outputs.empty()) throw SettingsError("photonfarm render: give an output with -o OUT.exr or -o OUT.png");
@@ -183,7 +184,8 @@ int renderCommand(int argc, char** argv) {
         log::warn("render: dropped " + std::to_string(stats.nonFiniteSamples) + " non-finite samples");
     if (args.flag("--json"))
     {
-        nlohmann::json summary = summaryJson(scene, settings, context->info(), stats, loadSeconds, renderSeconds, outputs);
+        nlohmann::json summary =
+            summaryJson(scene, settings, context->info(), stats, loadSeconds, renderSeconds, outputs);
         summary["stopReason"] = std::string(api::toString(stopReason));
         summary["errorEstimate"] = std::isfinite(errorEstimate) ? nlohmann::json(errorEstimate) : nlohmann::json();
         summary["variant"] = nlohmann::json::object();

@@ -87,7 +87,9 @@ bool isStringSetting(const std::string& key) {
 }
 
 // Counts that also take "auto" (RenderSettings::kAutoPhotons).
-bool acceptsAuto(const std::string& key) { return key == "photons" || key == "causticPhotons" || key == "eyeSamplesPerMap"; }
+bool acceptsAuto(const std::string& key) {
+    return key == "photons" || key == "causticPhotons" || key == "eyeSamplesPerMap";
+}
 
 }  // namespace
 

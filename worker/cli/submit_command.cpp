@@ -125,7 +125,8 @@ std::optional<api::FrameSpec> framesFrom(const Args& args) {
         nlohmann::json j = nlohmann::json::parse(readFile(*v), nullptr, false);
         if (j.is_object() && j.contains("transforms")) j = j["transforms"];
         if (!j.is_array())
-            throw SettingsError("photonfarm submit: --transforms " + *v + " must hold a JSON array of 16-number arrays");
+            throw SettingsError("photonfarm submit: --transforms " + *v +
+                                " must hold a JSON array of 16-number arrays");
         try {
             return api::FrameSpec::fromJson({{"transforms", j}});
         } catch (const api::ContractError& e) {
@@ -282,7 +283,8 @@ Outcome watch(const SubmitRequest& request, const Submission& s, api::ServerClie
     auto downloads = connect(request.url, request.token);
     auto fetch = [&](int frame) {
         if (!request.output || out.files.count(frame)) return;
-        const std::filesystem::path file = std::filesystem::path(*request.output) / (batch ? frameFile(frame) : "result.exr");
+        const std::filesystem::path file =
+            std::filesystem::path(*request.output) / (batch ? frameFile(frame) : "result.exr");
         if (download(*downloads, api::paths::jobResultExr(s.jobIds[size_t(frame)]), file, clock))
             out.files[frame] = file.string();
     };
@@ -297,7 +299,8 @@ Outcome watch(const SubmitRequest& request, const Submission& s, api::ServerClie
         if (batch && type == api::EventType::kFrame) {
             const std::optional<api::FrameEvent> f = api::FrameEvent::fromJson(data);
             if (!f || f->frame < 0 || f->frame >= int(s.jobIds.size())) return;
-            if (!request.json) std::fprintf(stderr, "frame %d: %s\n", f->frame, std::string(api::toString(f->state)).c_str());
+            if (!request.json)
+                std::fprintf(stderr, "frame %d: %s\n", f->frame, std::string(api::toString(f->state)).c_str());
             seen(f->frame, f->state);
         } else if (batch && type == api::EventType::kProgress && !request.json) {
             std::fprintf(stderr, "batch %s: %s, %.0f%%\n", s.id.c_str(), data.value("state", "").c_str(),
@@ -305,7 +308,8 @@ Outcome watch(const SubmitRequest& request, const Submission& s, api::ServerClie
         } else if (!batch && type == api::EventType::kState) {
             const std::optional<api::StateEvent> st = api::StateEvent::fromJson(data);
             if (!st) return;
-            if (!request.json) std::fprintf(stderr, "job %s: %s\n", s.id.c_str(), std::string(api::toString(st->state)).c_str());
+            if (!request.json)
+                std::fprintf(stderr, "job %s: %s\n", s.id.c_str(), std::string(api::toString(st->state)).c_str());
             seen(0, st->state);
         }
     }, clock);
@@ -320,14 +324,16 @@ Outcome watch(const SubmitRequest& request, const Submission& s, api::ServerClie
     if (batch) {
         const api::Reply listing = http.get(s.self + "/results");
         if (listing.status == 200)
-            for (const api::BatchResultFrame& f : api::BatchResults::fromJson(nlohmann::json::parse(listing.body)).frames)
+            for (const api::BatchResultFrame& f :
+                 api::BatchResults::fromJson(nlohmann::json::parse(listing.body)).frames)
                 seen(f.frame, f.state);
     } else {
         seen(0, api::Job::fromJson(nlohmann::json::parse(final.body)).state);
     }
     for (size_t i = 0; i < s.jobIds.size(); ++i) {
         auto state = out.states.find(int(i));
-        if (state == out.states.end() || state->second != api::JobState::kDone || (request.output && !out.files.count(int(i))))
+        if (state == out.states.end() || state->second != api::JobState::kDone ||
+            (request.output && !out.files.count(int(i))))
             out.code = kExitFailure;
     }
     return out;
@@ -335,8 +341,11 @@ Outcome watch(const SubmitRequest& request, const Submission& s, api::ServerClie
 
 void report(const SubmitRequest& request, const Submission& s, const std::optional<Outcome>& outcome) {
     if (request.json) {
-        nlohmann::json out = {{"scene", s.sceneId}, {request.batch() ? "batch" : "job", s.id}, {"url", request.url + s.self},
-                              {"replayed", s.replayed}, {"frames", nlohmann::json::array()}};
+        nlohmann::json out = {{"scene", s.sceneId},
+                              {request.batch() ? "batch" : "job", s.id},
+                              {"url", request.url + s.self},
+                              {"replayed", s.replayed},
+                              {"frames", nlohmann::json::array()}};
         for (size_t i = 0; i < s.jobIds.size(); ++i) {
             nlohmann::json f = {{"frame", i}, {"job", s.jobIds[i]}};
             if (outcome) {

@@ -47,14 +47,15 @@ int workerCommand(int argc, char** argv) {
         return kExitOk;
     }
     Args args(argc, argv, 2,
-              {"--server", "--token", "--name", "--checkpoint-every", "--preview-every", "--poll-seconds",
-               "--max-jobs", "--cache-dir", "--egl-device", "--tile-size", "--tile-threshold", "--log-format", "--ca-cert"},
+              {"--server", "--token", "--name", "--checkpoint-every", "--preview-every", "--poll-seconds", "--max-jobs",
+               "--cache-dir", "--egl-device", "--tile-size", "--tile-threshold", "--log-format", "--ca-cert"},
               {"--require-gpu"});
     const char* formatEnv = std::getenv("PHOTONFARM_LOG_FORMAT");
     if (auto name = args.value("--log-format").value_or(formatEnv ? formatEnv : "text"); !name.empty()) {
         auto format = log::parseFormat(name);
         if (!format)
-            throw SettingsError("photonfarm worker: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " + name);
+            throw SettingsError("photonfarm worker: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " +
+                                name);
         log::setFormat(*format);
     }
     service::WorkerOptions options;

@@ -50,7 +50,8 @@ size_t deviceMemoryBudget(std::string* source) {
         char* end = nullptr;
         const unsigned long long v = std::strtoull(mb, &end, 10);
         if (end == mb || *end != '\0' || v == 0)
-            throw SettingsError(std::string("PHOTONFARM_DEVICE_MEMORY_MB=") + mb + ": expected a positive number of MiB");
+            throw SettingsError(std::string("PHOTONFARM_DEVICE_MEMORY_MB=") + mb +
+                                ": expected a positive number of MiB");
         if (source) *source = "PHOTONFARM_DEVICE_MEMORY_MB allows";
         return size_t(v) << 20;
     }
@@ -58,7 +59,8 @@ size_t deviceMemoryBudget(std::string* source) {
         GLint n = 0;
         glGetIntegerv(GL_NUM_EXTENSIONS, &n);
         for (GLint i = 0; i < n; ++i)
-            if (std::strcmp(reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, GLuint(i))), name) == 0) return true;
+            if (std::strcmp(reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, GLuint(i))), name) == 0)
+                return true;
         return false;
     };
     if (has("GL_NVX_gpu_memory_info")) {

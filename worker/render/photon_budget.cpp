@@ -66,10 +66,12 @@ PassPhotons PhotonBudget::most(uint32_t passes) const {
 std::string PhotonBudget::describe() const {
     std::string caustic;
     if (m_causticMap)
-        caustic = m_autoCaustic ? "; caustic photons auto: half as many, 100000 at least, aimed at the mirrors and glass "
-                                  "(a sixteenth while the camera sees no caustic)"
-                  : m_causticPhotons > 0 ? "; " + std::to_string(m_causticPhotons) + " caustic photons a pass aimed at the mirrors and glass"
-                                         : "; caustic photons from the regular ones";
+        caustic =
+            m_autoCaustic ? "; caustic photons auto: half as many, 100000 at least, aimed at the mirrors and glass "
+                            "(a sixteenth while the camera sees no caustic)"
+            : m_causticPhotons > 0
+                ? "; " + std::to_string(m_causticPhotons) + " caustic photons a pass aimed at the mirrors and glass"
+                : "; caustic photons from the regular ones";
     if (!m_autoPhotons) return std::to_string(m_photons) + " photons a pass" + caustic;
     return "photons auto: " + std::to_string(m_first) + " in the first pass (a quarter of the pixels), growing as "
            "sqrt(pass + 1) to at most " + std::to_string(m_ceiling) + " (twice the pixels): the bias shrinks "

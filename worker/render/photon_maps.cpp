@@ -20,7 +20,9 @@ constexpr uint32_t kUnguidedUsefulnessEvery = 8;
 
 // The photons the caustic map's come from: the aimed ones, or the regular ones where
 // none are aimed (the budget aims some only with a caustic map and mirrors or glass).
-uint32_t causticSource(const PassPhotons& c) { return std::max(c.causticPhotons > 0 ? c.causticPhotons : c.photons, 1u); }
+uint32_t causticSource(const PassPhotons& c) {
+    return std::max(c.causticPhotons > 0 ? c.causticPhotons : c.photons, 1u);
+}
 
 }  // namespace
 

@@ -77,16 +77,17 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                              "caustics as much as one scene-wide radius does");
         p.emissionGuide = guidedLightCount(s.emissionGuide, f.guidedLights, f.directionalLights) > 0;
         why(p.emissionGuide
-                ? std::string(s.emissionGuide == "all" ? "emission guides (emissionGuide = all): punctual and directional lights"
-                                                       : "emission guides: directional lights (suns)") +
+                ? std::string(s.emissionGuide == "all"
+                                  ? "emission guides (emissionGuide = all): punctual and directional lights"
+                                  : "emission guides: directional lights (suns)") +
                       " learn, pass by pass, which directions (a sun: which points of its emission disc) send photons "
                       "where the camera reads the maps, and emit " +
                       std::to_string(int(std::lround(100 * (1 - EMISSION_GUIDE_UNIFORM)))) +
                       "% of their photons by what they learned (flux divided by the density, so the image is the "
                       "same, with less noise)"
-                : s.emissionGuide == "off" ? "no emission guide: emissionGuide = off, every light emits uniformly"
-                                           : "no emission guide: no directional light (point, spot and area lights "
-                                             "emit uniformly; emissionGuide = all guides point and spot lights too)");
+            : s.emissionGuide == "off" ? "no emission guide: emissionGuide = off, every light emits uniformly"
+                                       : "no emission guide: no directional light (point, spot and area lights "
+                                         "emit uniformly; emissionGuide = all guides point and spot lights too)");
         if (s.cameraConnections != "off" && p.causticEstimator == "sppm")
             p.cameraConnections = s.cameraConnections == "only" ? kCameraConnectionsOnly : kCameraConnectionsWeighted;
         why(p.cameraConnections == kCameraConnectionsWeighted
@@ -138,8 +139,8 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                           : "one uv set: each material's textures read one TEXCOORD set");
     why(f.microfacet ? "microfacet code compiled: GGX metals or dielectric specular layers (glTF BRDF); glossy hits "
                        "take direct light by light and BRDF sampling with MIS and photon estimates that evaluate "
-                       "the BRDF per photon; roughness below " + std::to_string(Material::kSmoothRoughness).substr(0, 4) +
-                       " is followed as a mirror"
+                       "the BRDF per photon; roughness below " +
+                           std::to_string(Material::kSmoothRoughness).substr(0, 4) + " is followed as a mirror"
                      : "no microfacet code: no rough metal and no dielectric specular layer");
     why(f.volume ? "volume attenuation compiled: Beer-Lambert inside solid glass (KHR_materials_volume)"
                  : "no volume code: no attenuating glass");
@@ -239,7 +240,8 @@ std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedSce
             e.caustic = "its photons through mirrors and glass are stored in the global map (no caustic map)";
         } else if (aimed) {
             e.causticPhotons = "aimed";
-            e.caustic = "caustic photons aimed at " + sphere + aimedHow + (e.guided ? ", by their own emission guide" : "");
+            e.caustic =
+                "caustic photons aimed at " + sphere + aimedHow + (e.guided ? ", by their own emission guide" : "");
         } else {
             e.causticPhotons = "regular";
             e.caustic = "caustic photons: those of its photons that reach a mirror or glass first (causticPhotons = 0)";

@@ -65,7 +65,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     const uint32_t gather = m_plan.finalGather;
     const size_t slotLayers = 1 + gather;
     const bool sppm = m_plan.photons && (m_plan.causticEstimator == "sppm" || m_plan.globalEstimator == "sppm");
-    const size_t pixelBytes = std::max<size_t>(3 * sizeof(float), sppm ? 2 * slotLayers * sizeof(gpu::GpuSppmPixel) : 0);
+    const size_t pixelBytes =
+        std::max<size_t>(3 * sizeof(float), sppm ? 2 * slotLayers * sizeof(gpu::GpuSppmPixel) : 0);
     const size_t pathBytes = slotLayers * std::max({sizeof(gpu::GpuRay), sizeof(gpu::GpuShadowRay),
                                                     sizeof(gpu::GpuEstimateQuery), sizeof(gpu::GpuHit)});
     const ImageSplit split = splitImage(pixels, std::min(pixels, kMaxWave / uint32_t(slotLayers)), pathBytes,
@@ -245,7 +246,8 @@ bool Renderer::renderPassUnless(const std::function<bool()>& interrupted, uint32
     const gl::Buffer& sum = odd ? m_oddSum : m_evenSum;
     // Parts of a wave stay inside it (and so inside its band of the image).
     const uint32_t wave = m_eye->waveSize();
-    const uint32_t part = interrupted && checks > 1 ? std::max(1u, (std::min(wave, pixels) + checks - 1) / checks) : wave;
+    const uint32_t part =
+        interrupted && checks > 1 ? std::max(1u, (std::min(wave, pixels) + checks - 1) / checks) : wave;
     for (uint32_t first = 0; first < pixels;) {
         const uint32_t waveEnd = std::min(pixels, (first / wave + 1) * wave);
         const uint32_t count = std::min(part, waveEnd - first);

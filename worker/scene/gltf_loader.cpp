@@ -152,7 +152,8 @@ void placeNodes(gltf::Context& ctx) {
             const size_t before = scene.triangleCount();
             meshes.appendInstance(node.mesh, instance.worldFromNode);
             if (++instancesOfMesh[size_t(node.mesh)] == 2) ++scene.instancing.meshesUnderSeveralNodes;
-            if (instancesOfMesh[size_t(node.mesh)] > 1) scene.instancing.copiedTriangles += scene.triangleCount() - before;
+            if (instancesOfMesh[size_t(node.mesh)] > 1)
+                scene.instancing.copiedTriangles += scene.triangleCount() - before;
         }
         gltf::appendNodeLight(ctx, instance.node, worldFromFile * instance.worldFromNode);
     }

@@ -179,7 +179,8 @@ int extensionTexture(Context& ctx, TextureConverter& textures, int material, con
     }
     tinygltf::ExtensionMap extensions;
     if (info.Has("extensions") && info.Get("extensions").IsObject())
-        for (const std::string& name : info.Get("extensions").Keys()) extensions[name] = info.Get("extensions").Get(name);
+        for (const std::string& name : info.Get("extensions").Keys())
+            extensions[name] = info.Get("extensions").Get(name);
     return materialTexture(ctx, textures, material, *texture,
                            texCoordOf(extensions, indexMember(&info, "texCoord").value_or(0)), extensions, srgb, key,
                            who);
@@ -202,7 +203,8 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     convertAlpha(ctx, m, who, &out);
     // baseColor first: its set is slot 0 (Scene::uvs) whenever it has a texture.
     if (pbr.baseColorTexture.index >= 0)
-        out.baseColorTexture = materialTexture(ctx, textures, index, pbr.baseColorTexture, true, "baseColorTexture", who);
+        out.baseColorTexture =
+            materialTexture(ctx, textures, index, pbr.baseColorTexture, true, "baseColorTexture", who);
     if (pbr.metallicRoughnessTexture.index >= 0)
         out.metallicRoughnessTexture = materialTexture(ctx, textures, index, pbr.metallicRoughnessTexture, false,
                                                        "metallicRoughnessTexture", who);
@@ -218,7 +220,8 @@ Material convertMaterial(Context& ctx, TextureConverter& textures, int index) {
     convertDielectric(ctx, m, who, &out);
     const tinygltf::Value* transmission = findExtension(m.extensions, "KHR_materials_transmission");
     if (out.transmission > 0.0f)
-        out.transmissionTexture = extensionTexture(ctx, textures, index, transmission, "transmissionTexture", false, who);
+        out.transmissionTexture =
+            extensionTexture(ctx, textures, index, transmission, "transmissionTexture", false, who);
     const tinygltf::Value* specular = findExtension(m.extensions, "KHR_materials_specular");
     if (out.specular > 0.0f) {
         out.specularTexture = extensionTexture(ctx, textures, index, specular, "specularTexture", false, who);

@@ -77,7 +77,8 @@ std::optional<int> PortalReader::nodePortal(const Context& ctx, int nodeIndex) c
         fail("nodePortal", where + ": 'portal' is missing or not a portal index (the root extension lists " +
                                std::to_string(portals.size()) + " portals)");
     }
-    if (node.mesh < 0) fail("nodePortal", where + " shows " + portalName(portals, *portal) + " but has no mesh (its quad)");
+    if (node.mesh < 0)
+        fail("nodePortal", where + " shows " + portalName(portals, *portal) + " but has no mesh (its quad)");
     return portal;
 }
 
@@ -90,7 +91,8 @@ void PortalReader::appendNode(Context& ctx, int nodeIndex, int portal, const glm
     const std::string notQuad = where + ": its mesh must be one triangle primitive of two triangles whose corners "
                                         "form a planar parallelogram (a rectangle, or one sheared by the node's "
                                         "transform)";
-    if (mesh.primitives.size() != 1 || mesh.primitives[0].mode != TINYGLTF_MODE_TRIANGLES) fail("appendNodePortal", notQuad);
+    if (mesh.primitives.size() != 1 || mesh.primitives[0].mode != TINYGLTF_MODE_TRIANGLES)
+        fail("appendNodePortal", notQuad);
     const tinygltf::Primitive& p = mesh.primitives[0];
     const auto position = p.attributes.find("POSITION");
     if (position == p.attributes.end()) fail("appendNodePortal", notQuad + "; it has no POSITION");
@@ -99,7 +101,8 @@ void PortalReader::appendNode(Context& ctx, int nodeIndex, int portal, const glm
     if (p.indices >= 0) order = readIndices(ctx, p.indices, "indices of " + where, vertices.size());
     else
         for (uint32_t i = 0; i < vertices.size(); ++i) order.push_back(i);
-    if (order.size() != 6) fail("appendNodePortal", notQuad + "; it has " + std::to_string(order.size() / 3) + " triangles");
+    if (order.size() != 6)
+        fail("appendNodePortal", notQuad + "; it has " + std::to_string(order.size() / 3) + " triangles");
     // The corners in the render frame, in double; the two triangles' shared edge is the
     // diagonal, whose midpoint a parallelogram's other diagonal shares.
     std::array<glm::dvec3, 6> c;
@@ -160,7 +163,8 @@ void PortalReader::resolveLights(Context& ctx) const {
         return l.type == PunctualLight::Type::kDirectional;
     });
     if (!scene.portals.empty() && !anyDirectional)
-        ctx.warn(std::string(kLightPortalsExtension) + ": the scene has no directional light: its portals pass nothing");
+        ctx.warn(std::string(kLightPortalsExtension) +
+                 ": the scene has no directional light: its portals pass nothing");
 }
 
 }  // namespace pf::gltf

@@ -78,7 +78,8 @@ static glm::mat3 uvTransformOf(const tinygltf::ExtensionMap& info, const std::st
         if (!t->Has(key) || !t->Get(key).IsArray() || t->Get(key).ArrayLen() < 2) return fallback;
         const tinygltf::Value& v = t->Get(key);
         glm::vec2 r(float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()));
-        if (!std::isfinite(r.x) || !std::isfinite(r.y)) fail(user + ": KHR_texture_transform " + key + " is not finite");
+        if (!std::isfinite(r.x) || !std::isfinite(r.y))
+            fail(user + ": KHR_texture_transform " + key + " is not finite");
         return r;
     };
     const glm::vec2 offset = pair("offset", glm::vec2(0.0f)), scale = pair("scale", glm::vec2(1.0f));

@@ -114,8 +114,8 @@ void runInteractiveLease(const api::Lease& lease, const Scene& scene, const Rend
             // The coarse frame at once, then the camera again: a drag streams these.
             if (moved && (!renderer.usesPhotons() || renderer.photonPasses() > 0)) {
                 const Image coarse = renderer.preview(options.previewFactor);
-                throwIfLeaseEnded(api.postFrame(leaseId, tileSetOf(coarse, uint32_t(options.tileSize), 0, uint32_t(view))),
-                                  "frame");
+                throwIfLeaseEnded(
+                    api.postFrame(leaseId, tileSetOf(coarse, uint32_t(options.tileSize), 0, uint32_t(view))), "frame");
                 if (clock.nowMs() - lastBeat >= heartbeatMs) {
                     keeper.keep({renderer.passes(), std::nullopt, std::nullopt, std::nullopt});
                     lastBeat = clock.nowMs();

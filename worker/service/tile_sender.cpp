@@ -47,7 +47,8 @@ int TileSender::send(Renderer& renderer, api::WorkerApi& client, const std::stri
     if (delivered) m_tilesSent += tiles.size();
     if (r.status == 429 && retryAfterSeconds) *retryAfterSeconds = retryAfter(r);
     if (!delivered && r.status != 429)
-        log::warn("worker: tiles not delivered (" + (r.status ? "HTTP " + std::to_string(r.status) : "no answer") + ")");
+        log::warn("worker: tiles not delivered (" + (r.status ? "HTTP " + std::to_string(r.status) : "no answer") +
+                  ")");
     return r.status;
 }
 

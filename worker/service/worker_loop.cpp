@@ -121,7 +121,8 @@ api::Reply LeaseKeeper::keep(const api::Heartbeat& pass) {
     }
     const double silent = secondsSinceConfirmed();
     if (silent <= m_leaseSeconds) {
-        log::warn("worker", "heartbeat failed, continuing", {{"job", m_jobId}, {"lease", m_leaseId}, {"status", hb.status}});
+        log::warn("worker", "heartbeat failed, continuing",
+                  {{"job", m_jobId}, {"lease", m_leaseId}, {"status", hb.status}});
         return hb;
     }
     log::warn("worker", "no heartbeat answered for longer than the lease: pausing the job until the server answers",
@@ -139,7 +140,8 @@ api::Reply LeaseKeeper::keep(const api::Heartbeat& pass) {
             return hb;
         }
         if (secondsSinceConfirmed() > giveUp)
-            throw LeaseEnded("no answer from the server for " + std::to_string(int(giveUp)) + " s: lease presumed lost");
+            throw LeaseEnded("no answer from the server for " + std::to_string(int(giveUp)) +
+                             " s: lease presumed lost");
         backoff(m_clock, m_stop, delay);
         delay = std::min(delay, 1000);  // notice the server's return within a second
     }
@@ -237,7 +239,8 @@ int WorkerLoop::run(const api::WorkerRegistration& registration, LeaseRunner& ru
             }
             case WorkerState::kBackingOff:
                 m_state = WorkerState::kBackingOff;
-                log::warn("worker", "lease request failed, backing off", {{"worker", m_workerId}, {"status", r.status}});
+                log::warn("worker", "lease request failed, backing off",
+                          {{"worker", m_workerId}, {"status", r.status}});
                 waitUnlessStopped(m_steady, m_stop, t.waitMs);
                 m_state = WorkerState::kPolling;
                 break;

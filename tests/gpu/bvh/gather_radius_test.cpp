@@ -69,11 +69,12 @@ TEST(GatherRadius, StopsAtACoverCloserThanTheRadius) {
 }
 
 TEST(GatherRadius, KeepsTheRadiusWhereNothingIsAboveOrTheCoverIsFarther) {
-    const std::vector<float> r = gatherRadii(floorUnderACover(), {
-                                                                     floorQuery(0.5f, 0.2f, 0.3f),    // open floor
-                                                                     floorQuery(0.02f, 0.0f, 0.3f),   // beside the cover's edge
-                                                                     floorQuery(-0.5f, 0.2f, 0.04f),  // radius under the height
-                                                                 });
+    const std::vector<float> r =
+        gatherRadii(floorUnderACover(), {
+                                            floorQuery(0.5f, 0.2f, 0.3f),    // open floor
+                                            floorQuery(0.02f, 0.0f, 0.3f),   // beside the cover's edge
+                                            floorQuery(-0.5f, 0.2f, 0.04f),  // radius under the height
+                                        });
     EXPECT_EQ(r[0], 0.3f);
     EXPECT_EQ(r[1], 0.3f);  // the cover is 0.02 away sideways, not above: not looked for
     EXPECT_EQ(r[2], 0.04f);

@@ -77,9 +77,11 @@ std::vector<gpu::GpuPhoton> roomPhotons(float wallX, float wallZ) {
         for (int j = 0; j * kSpacing < 0.6f; ++j) {
             const float y = (float(j) + 0.5f) * kSpacing, s = at(i);
             if (wallX < 1 && s < wallZ)
-                photons.push_back(test::makePhoton({wallX, y, s}, glm::vec3(3), glm::normalize(glm::vec3(1, -1, 0)), 0));
+                photons.push_back(
+                    test::makePhoton({wallX, y, s}, glm::vec3(3), glm::normalize(glm::vec3(1, -1, 0)), 0));
             if (wallZ < 1 && s < wallX)
-                photons.push_back(test::makePhoton({s, y, wallZ}, glm::vec3(3), glm::normalize(glm::vec3(0, -1, 1)), 0));
+                photons.push_back(
+                    test::makePhoton({s, y, wallZ}, glm::vec3(3), glm::normalize(glm::vec3(0, -1, 1)), 0));
         }
     return photons;
 }
@@ -176,7 +178,8 @@ TEST(GatherWalls, AnInnerCornersTwoWallsAreBothFoundAndTheDiscCutByBoth) {
     std::vector<WallQuery> queries;
     // (0.28, -0.1): 0.02 from one wall, 0.35 from the other, whose rays the near wall
     // mostly stops: the rays along the near wall find it.
-    for (glm::vec2 p : {glm::vec2(0.15f, 0.1f), glm::vec2(0.25f, 0.2f), glm::vec2(0.0f, 0.15f), glm::vec2(0.28f, -0.1f)})
+    for (glm::vec2 p :
+         {glm::vec2(0.15f, 0.1f), glm::vec2(0.25f, 0.2f), glm::vec2(0.0f, 0.15f), glm::vec2(0.28f, -0.1f)})
         for (float angle : {0.3f, 1.0f, 2.5f, 5.5f}) queries.push_back(floorQuery(p.x, p.y, kRadius, angle));
     const std::vector<WallResult> with = runWallQueries(scene, photons, queries, true);
     const std::vector<WallResult> without = runWallQueries(scene, photons, queries, false);

@@ -173,7 +173,8 @@ TEST(SppmGpu, StatisticsMatchTheCpuReference) {
     EXPECT_EQ(std::accumulate(radii.begin(), radii.end(), 0u), 6u * side * side);
     const auto state = pass.state();
     std::vector<uint32_t> lastPass(SPPM_RADIUS_BINS, 0);
-    for (const auto& p : state) lastPass[std::min<int>(int(std::floor(-4 * std::log2(p.tau.w / 0.3f))), SPPM_RADIUS_BINS - 1)]++;
+    for (const auto& p : state)
+        lastPass[std::min<int>(int(std::floor(-4 * std::log2(p.tau.w / 0.3f))), SPPM_RADIUS_BINS - 1)]++;
     for (int b = 0; b < SPPM_RADIUS_BINS; ++b) EXPECT_GE(radii[b], lastPass[b]) << "bin " << b;
 }
 

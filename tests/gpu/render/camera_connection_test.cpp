@@ -75,7 +75,8 @@ Comparison render(const std::string& connections, int passes) {
     for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x) {
             // The pixel's centre ray to the ceiling (camera_rays.comp's mapping).
-            const glm::vec3 dc((2.0f * (x + 0.5f) / s.width - 1.0f) * t * aspect, (1.0f - 2.0f * (y + 0.5f) / s.height) * t, -1);
+            const glm::vec3 dc((2.0f * (x + 0.5f) / s.width - 1.0f) * t * aspect,
+                               (1.0f - 2.0f * (y + 0.5f) / s.height) * t, -1);
             const glm::vec3 d = glm::normalize(glm::vec3(cam.worldFromCamera * glm::vec4(dc, 0.0f)));
             const glm::vec3 p = eye + d * ((kCeiling - eye.y) / d.y);
             const double want = analytic(p), got = img.at(x, y, 1);

@@ -96,7 +96,8 @@ TEST(CausticProfile, GlassSphereCausticMatchesTheParticleTracer) {
     const glm::vec3 focus = light + d * (light.y / -d.y);
     const Camera cam = selectCamera(scene, -1, 1.0f);
     // focus is in the file's coordinates; the camera in the render frame (Scene::origin).
-    const glm::vec4 pc = glm::inverse(cam.worldFromCamera) * glm::vec4(glm::vec3(glm::dvec3(focus) - scene.origin), 1.0f);
+    const glm::vec4 pc =
+        glm::inverse(cam.worldFromCamera) * glm::vec4(glm::vec3(glm::dvec3(focus) - scene.origin), 1.0f);
     const float t = std::tan(0.5f * cam.yfov);
     const glm::ivec2 pf(int((pc.x / (-pc.z * t) + 1) / 2 * kSize), int((1 - pc.y / (-pc.z * t)) / 2 * kSize));
 

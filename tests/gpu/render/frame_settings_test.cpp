@@ -1,5 +1,6 @@
 // The settings that make a batch frame, rendered: a cameraTransform equal to camera 0's
-// pose renders camera 0's image, a yfov renders as a camera with that field of view, and an animated scene at time t renders as the same
+// pose renders camera 0's image, a yfov renders as a camera with that field of view, and
+// an animated scene at time t renders as the same
 // scene with its nodes placed statically at the pose the glTF spec gives for t
 // (computed here analytically, not by the loader). Also: NEAREST texture filtering
 // gives flat texels where bilinear filtering blends them.

@@ -67,7 +67,8 @@ TEST(HardCases, LightInsideClosedGeometryStaysInside) {
     // Direct light cannot get out (shadow rays), nor can photons; what a density
     // estimate leaks is the known edge effect: a query on the outside of one wall
     // within the radius of an edge sees photons on the inside of the next wall.
-    EXPECT_LT(test::meanOf(out.image), 0.05 * test::meanOf(in.image)) << test::meanOf(out.image) << " vs " << test::meanOf(in.image);
+    EXPECT_LT(test::meanOf(out.image), 0.05 * test::meanOf(in.image))
+        << test::meanOf(out.image) << " vs " << test::meanOf(in.image);
 }
 
 // A closed room of zero-thickness walls, its floor continued outside by the ground, lit

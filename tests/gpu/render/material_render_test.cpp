@@ -248,7 +248,8 @@ Texture greyTexture(int width, int height, std::vector<float> values, bool alpha
     Texture t;
     t.width = width;
     t.height = height;
-    for (float v : values) t.rgba.insert(t.rgba.end(), {alpha ? 0.0f : v, alpha ? 0.0f : v, alpha ? 0.0f : v, alpha ? v : 1.0f});
+    for (float v : values)
+        t.rgba.insert(t.rgba.end(), {alpha ? 0.0f : v, alpha ? 0.0f : v, alpha ? 0.0f : v, alpha ? v : 1.0f});
     t.nearest = true;
     t.wrapS = t.wrapT = Texture::Wrap::kClamp;
     t.secondUvSet = secondUvSet;
@@ -315,7 +316,8 @@ Scene texturedCardOverFloor(Material card, std::vector<glm::vec4> texels) {
     b.light(bulb);
     b.camera({0, kCameraHeight, 0}, {0, 0, 0}, {0, 0, -1}, kPlaneFov);
     Scene scene = b.build();
-    for (size_t v = 6; v < 12; ++v) scene.uvs[v] = 0.5f * (glm::vec2(scene.positions[v].x, scene.positions[v].z) + 1.0f);
+    for (size_t v = 6; v < 12; ++v)
+        scene.uvs[v] = 0.5f * (glm::vec2(scene.positions[v].x, scene.positions[v].z) + 1.0f);
     for (glm::vec4 t : texels) {
         Texture tex;
         tex.width = tex.height = 1;
@@ -358,7 +360,8 @@ TEST(TextureRender, TransmissionAndSpecularTexturesScaleTheirFactors) {
     plastic.specularColorTexture = 1;
     const Image texturedLayer =
         test::renderImage(texturedCardOverFloor(plastic, {{0.2f, 0.3f, 0.4f, 0.5f}, {0.5f, 0.25f, 1.0f, 1.0f}}), s);
-    expectSameImage(texturedLayer, layer, 1e-4, "specular A 0.5 and specularColor (0.5, 0.25, 1) textures = those factors");
+    expectSameImage(texturedLayer, layer, 1e-4,
+                    "specular A 0.5 and specularColor (0.5, 0.25, 1) textures = those factors");
 }
 
 // An alpha-tested emitter emits where it exists: light samples and photons on a MASK
@@ -371,11 +374,13 @@ TEST(AlphaRender, AnEmitterEmitsOnlyWhereItExists) {
     const glm::vec3 eye(0, 0.5f, 0), down(0, 0, 0);
     const Image plain = test::renderImage(emissivePanelOverFloor({}, eye, down), s);
     const Image halfTexel = test::renderImage(emissivePanelOverFloor({0.0f, 1.0f}, eye, down), s);
-    const Image halfMask = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kMask, {0.0f, 1.0f}, 1.0f, eye, down), s);
+    const Image halfMask =
+        test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kMask, {0.0f, 1.0f}, 1.0f, eye, down), s);
     expectSameImage(halfMask, halfTexel, 2e-3, "MASK: the cut-out half emits nothing");
     EXPECT_LT(meanOf(halfMask), 0.75 * meanOf(plain)) << "the half panel is darker than the whole";
     const Image quarterTexel = test::renderImage(emissivePanelOverFloor({0.25f}, eye, down), s);
-    const Image quarterBlend = test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kBlend, {1.0f}, 0.25f, eye, down), s);
+    const Image quarterBlend =
+        test::renderImage(alphaPanelOverFloor(Material::AlphaMode::kBlend, {1.0f}, 0.25f, eye, down), s);
     expectSameImage(quarterBlend, quarterTexel, 2e-3, "BLEND alpha 0.25 emits a quarter");
 }
 
@@ -415,7 +420,8 @@ TEST(EmissiveTextureRender, TheTexelScalesEveryPathFromTheEmitter) {
     EXPECT_LT(worst, 1e-3);
     // Seen directly (looking up from below): 2 x 0.25 where u < 1/2 (x < 0, the
     // image's right: the camera looks up with -z up the image), 2 x 1 where u > 1/2.
-    const Image seen = test::renderImage(emissivePanelOverFloor({0.25f, 1.0f}, eye, glm::vec3(0, 1, 0)), planeSettings());
+    const Image seen =
+        test::renderImage(emissivePanelOverFloor({0.25f, 1.0f}, eye, glm::vec3(0, 1, 0)), planeSettings());
     for (int x = 0; x < seen.width; ++x) {
         const float ndc = (x + 0.5f) / seen.width * 2 - 1;
         if (std::abs(ndc) < 2.0f / seen.width) continue;
@@ -548,7 +554,8 @@ TEST(RoughGlassRender, ASphereInAGlowingBoxLosesWhatMitsubasLoses) {
         const uint32_t g = b.material(glass);
         const int nu = 48, nv = 24;
         auto at = [&](int i, int j) {
-            const float theta = std::numbers::pi_v<float> * float(j) / nv, phi = 2.0f * std::numbers::pi_v<float> * float(i) / nu;
+            const float theta = std::numbers::pi_v<float> * float(j) / nv,
+                        phi = 2.0f * std::numbers::pi_v<float> * float(i) / nu;
             return glm::vec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
         };
         for (int j = 0; j < nv; ++j)

@@ -281,7 +281,8 @@ TEST(PhotonRender, GlassSphereCausticLiesOnTheLightAxis) {
     const Camera cam = selectCamera(scene, -1, float(W) / H);
     auto pixelOf = [&](glm::vec3 p) {
         // p is in the file's coordinates; the camera in the render frame (Scene::origin).
-        const glm::vec4 pc = glm::inverse(cam.worldFromCamera) * glm::vec4(glm::vec3(glm::dvec3(p) - scene.origin), 1.0f);
+        const glm::vec4 pc =
+            glm::inverse(cam.worldFromCamera) * glm::vec4(glm::vec3(glm::dvec3(p) - scene.origin), 1.0f);
         const float t = std::tan(0.5f * cam.yfov);
         const float nx = pc.x / (-pc.z * t * (float(W) / H)), ny = pc.y / (-pc.z * t);
         return glm::ivec2(int((nx + 1) / 2 * W), int((1 - ny) / 2 * H));

@@ -205,7 +205,8 @@ TEST(SplitRender, FullSizeCornellBoxAt4096x4096RendersFinite) {
 
 TEST(SplitRender, FullSizeHeavySceneRendersFinite) {
     const char* path = std::getenv("PHOTONFARM_SCALE_SCENE");
-    if (!std::getenv("PHOTONFARM_SCALE_CHECKS") || !path) GTEST_SKIP() << "set PHOTONFARM_SCALE_CHECKS=1 and PHOTONFARM_SCALE_SCENE";
+    if (!std::getenv("PHOTONFARM_SCALE_CHECKS") || !path)
+        GTEST_SKIP() << "set PHOTONFARM_SCALE_CHECKS=1 and PHOTONFARM_SCALE_SCENE";
     test::gpuContext();
     const Scene scene = loadScene(path);
     RenderSettings s;
@@ -219,8 +220,8 @@ TEST(SplitRender, FullSizeHeavySceneRendersFinite) {
     for (float v : img.rgb) bad += !std::isfinite(v);
     EXPECT_EQ(bad, 0u);
     const RenderStats st = r.stats();
-    std::cout << scene.triangleCount() << " triangles, " << st.deviceBytesPerTriangle << " device bytes a triangle, BVH "
-              << st.bvhBuildSeconds << " s\n";
+    std::cout << scene.triangleCount() << " triangles, " << st.deviceBytesPerTriangle
+              << " device bytes a triangle, BVH " << st.bvhBuildSeconds << " s\n";
 }
 
 }  // namespace pf

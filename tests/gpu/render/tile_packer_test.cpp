@@ -131,7 +131,8 @@ TEST(TilePacker, PackMeasureChooseAndCompactMatchTheCpuReference) {
         const TileRect r = packer.rect(t);
         for (uint32_t y = 0; y < r.h; ++y)
             for (uint32_t x = 0; x < r.w; ++x)
-                for (int c = 0; c < 3; ++c) image[3 * ((size_t(r.ty) * kTile + y) * kWidth + r.tx * kTile + x) + c] *= f;
+                for (int c = 0; c < 3; ++c)
+                    image[3 * ((size_t(r.ty) * kTile + y) * kWidth + r.tx * kTile + x) + c] *= f;
     };
     scaleTile(1, 1.5f);
     scaleTile(12, 0.5f);

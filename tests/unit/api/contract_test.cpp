@@ -105,7 +105,8 @@ TEST(Contract, JobAndBatchTypesHaveTheSpecsFields) {
     // The reader itself: a schema's nested object is not its own property.
     EXPECT_EQ(specProperties("JobLinks").count("self"), 1u);
     EXPECT_EQ(specProperties("Job").count("self"), 0u);
-    EXPECT_EQ(specProperties("InteractiveCamera"), (std::set<std::string>{"version", "cameraTransform", "yfov", "picks"}));
+    EXPECT_EQ(specProperties("InteractiveCamera"),
+              (std::set<std::string>{"version", "cameraTransform", "yfov", "picks"}));
 }
 
 // The objects of web/contract.js, the browser client's one module of field names:
@@ -131,7 +132,8 @@ std::map<std::string, std::set<std::string>> webNames() {
 TEST(Contract, WebNamesAreTheSpecsFields) {
     const auto names = webNames();
     EXPECT_EQ(names.size(), 3u) << "JobCreate, Job, JobLinks";
-    for (const auto& [schema, fields] : names) EXPECT_EQ(fields, specProperties(schema)) << "web/contract.js: " << schema;
+    for (const auto& [schema, fields] : names)
+        EXPECT_EQ(fields, specProperties(schema)) << "web/contract.js: " << schema;
 }
 
 TEST(Contract, ErrorCodesAreTheSpecsEnum) {
@@ -214,7 +216,8 @@ TEST(Contract, LeaseRoundTripsAndIsStrict) {
 
 TEST(Contract, HeartbeatBodies) {
     const nlohmann::json first = Heartbeat{3, 0.25, 1.5, 1e6}.toJson();
-    EXPECT_EQ(first, nlohmann::json({{"passes", 3}, {"errorEstimate", 0.25}, {"passSeconds", 1.5}, {"photonsPerSecond", 1e6}}));
+    EXPECT_EQ(first, nlohmann::json(
+                         {{"passes", 3}, {"errorEstimate", 0.25}, {"passSeconds", 1.5}, {"photonsPerSecond", 1e6}}));
     const nlohmann::json bare = Heartbeat{1, std::nullopt, std::nullopt, std::nullopt}.toJson();
     EXPECT_EQ(bare, nlohmann::json({{"passes", 1}, {"errorEstimate", nullptr}}));
     EXPECT_EQ((HeartbeatReply{true, std::nullopt}.toJson()), nlohmann::json({{"cancel", true}}));

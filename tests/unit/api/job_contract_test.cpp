@@ -225,8 +225,11 @@ TEST(JobContract, CreateBodiesAreRefusedByPointer) {
         return refusal([&] { BatchCreate::fromJson({{"scene", scene}, {"frames", f}}); });
     };
     EXPECT_EQ(refusal([&] { BatchCreate::fromJson({{"scene", scene}}); }), "missing_field /frames");
-    EXPECT_EQ(refusal([&] { BatchCreate::fromJson({{"scene", scene}, {"frames", {{"cameras", "all"}}}, {"interactive", true}}); }),
-              "unknown_field ") << "interactive is a job's alone";
+    EXPECT_EQ(refusal([&] {
+                  BatchCreate::fromJson({{"scene", scene}, {"frames", {{"cameras", "all"}}}, {"interactive", true}});
+              }),
+              "unknown_field ")
+        << "interactive is a job's alone";
     EXPECT_EQ(frames({{"cameras", "all"}, {"transforms", {}}}), "invalid_frames /frames");
     EXPECT_EQ(frames({{"lights", 1}}), "invalid_frames /frames");
     EXPECT_EQ(frames({{"cameras", "some"}}), "wrong_type /frames/cameras");

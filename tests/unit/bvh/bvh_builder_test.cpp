@@ -97,7 +97,8 @@ TEST(BvhBuilder, SmallNodesTakeTheCheapestSplitOfTheSortedCentroids) {
                     glm::vec3 hi = glm::max(p[3 * t], glm::max(p[3 * t + 1], p[3 * t + 2]));
                     return (0.5f * lo + 0.5f * hi)[axis];
                 };
-                std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return centroid(a) < centroid(b); });
+                std::sort(order.begin(), order.end(),
+                          [&](uint32_t a, uint32_t b) { return centroid(a) < centroid(b); });
                 for (size_t s = 1; s < count; ++s) {
                     glm::vec3 llo(INFINITY), lhi(-INFINITY), rlo(INFINITY), rhi(-INFINITY);
                     for (size_t k = 0; k < count; ++k)
@@ -106,7 +107,8 @@ TEST(BvhBuilder, SmallNodesTakeTheCheapestSplitOfTheSortedCentroids) {
                             if (k < s) llo = glm::min(llo, q), lhi = glm::max(lhi, q);
                             else rlo = glm::min(rlo, q), rhi = glm::max(rhi, q);
                         }
-                    cheapest = std::min(cheapest, (halfArea(llo, lhi) * s + halfArea(rlo, rhi) * (count - s)) / rootArea);
+                    cheapest =
+                        std::min(cheapest, (halfArea(llo, lhi) * s + halfArea(rlo, rhi) * (count - s)) / rootArea);
                 }
             }
             EXPECT_NEAR(built, cheapest, 1e-9 * cheapest);

@@ -9,3 +9,6 @@ if(CMAKE_GENERATOR MATCHES "Ninja")
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers --build ${PROJECT_BINARY_DIR})
   set_tests_properties(Layers.ServerHasNoGl PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+# The column limit .clang-format states holds for every tracked C++ line (scripts/check-columns).
+add_test(NAME Format.LinesFitTheColumnLimit COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-columns)
+set_tests_properties(Format.LinesFitTheColumnLimit PROPERTIES LABELS unit TIMEOUT 60)

@@ -107,7 +107,8 @@ TEST(GltfAnimation, CubicSplineMatchesTheHermiteFormula) {
         const int node = animatedTriangle(b);
         b.addAnimation(node, "translation", {0.0f, 2.0f},
                        {9, 9, 9, 0, 0, 0, 1.5f, 0, 0, -3, 0, 0, 4, 0, 0, 9, 9, 9}, "CUBICSPLINE");
-        for (double t : {0.5, 1.3}) expectNear(origin(at(b, t)), {float(hermite(t / 2, 0, 2 * 1.5, 4, 2 * -3.0)), 0, 0});
+        for (double t : {0.5, 1.3})
+            expectNear(origin(at(b, t)), {float(hermite(t / 2, 0, 2 * 1.5, 4, 2 * -3.0)), 0, 0});
     }
 }
 

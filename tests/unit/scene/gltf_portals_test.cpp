@@ -165,7 +165,8 @@ TEST(GltfPortals, AMeshThatIsNotAPlanarParallelogramIsRefused) {
         EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), "it has 1 triangles");
     }
     {  // two triangles that share no edge
-        GltfBuilder b = withMesh({{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {5, 5, 0}, {6, 5, 0}, {6, 6, 0}}, {0, 1, 2, 3, 4, 5});
+        GltfBuilder b =
+            withMesh({{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {5, 5, 0}, {6, 5, 0}, {6, 6, 0}}, {0, 1, 2, 3, 4, 5});
         EXPECT_SCENE_ERROR(loadText(b.gltfEmbedded()), notQuad);
     }
     {  // lines, not triangles

@@ -68,7 +68,8 @@ TEST(SceneOrigin, LightsAndAnimationFollowTheScene) {
     const Scene farBox = test::loadTranslated("animated_box.gltf", offset, posed);
     EXPECT_LT(largestDisplacement(farBox, box, offset), 1e-5);
     const glm::dvec3 eye = farBox.inFile(glm::vec3(farBox.cameras.at(0).worldFromCamera[3]));
-    EXPECT_LT(glm::length(eye - offset - glm::dvec3(box.inFile(glm::vec3(box.cameras.at(0).worldFromCamera[3])))), 1e-5);
+    EXPECT_LT(glm::length(eye - offset - glm::dvec3(box.inFile(glm::vec3(box.cameras.at(0).worldFromCamera[3])))),
+              1e-5);
 }
 
 TEST(SceneOrigin, InfoReportsTheFilesCoordinates) {
@@ -113,8 +114,9 @@ TEST(SceneOrigin, CameraTransformsAreInTheFilesCoordinates) {
 TEST(SceneOrigin, WarnsWhenTheExtentExceedsWhatFloatResolvesAtTheCamera) {
     const Scene two = loadScene(scenePath("two_rooms_far.gltf"));
     ASSERT_EQ(two.warnings.size(), 1u);
-    EXPECT_NE(two.warnings[0].find("float32 resolves 0.00781 units there, more than 1/1024 of a typical triangle edge (1)"),
-              std::string::npos)
+    EXPECT_NE(
+        two.warnings[0].find("float32 resolves 0.00781 units there, more than 1/1024 of a typical triangle edge (1)"),
+        std::string::npos)
         << two.warnings[0];
     EXPECT_TRUE(loadScene(scenePath("cornell_box_at_1e7.gltf")).warnings.empty());
     // The rule itself: far enough that a typical edge holds fewer than 1024 steps.

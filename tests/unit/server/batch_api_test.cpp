@@ -165,9 +165,9 @@ TEST(BatchApi, AnimationFramesGetTheirTimes) {
         std::ifstream in(p, std::ios::binary);
         return std::string(std::istreambuf_iterator<char>(in), {});
     };
-    auto up = api.client->Post("/api/v1/scenes",
-                               httplib::MultipartFormDataItems{{"file", read(dir / "animated_box.gltf"), "animated_box.gltf", ""},
-                                                               {"file", read(dir / "animated_box.bin"), "animated_box.bin", ""}});
+    auto up = api.client->Post("/api/v1/scenes", httplib::MultipartFormDataItems{
+                                                     {"file", read(dir / "animated_box.gltf"), "animated_box.gltf", ""},
+                                                     {"file", read(dir / "animated_box.bin"), "animated_box.bin", ""}});
     ASSERT_TRUE(up && (up->status == 201 || up->status == 200)) << (up ? up->body : "no answer");
     nlohmann::json body = api.batchBody({{"animation", {{"start", 0.0}, {"end", 1.0}, {"fps", 4}, {"index", -1}}}});
     body["scene"] = Api::json(up)["id"];
@@ -205,12 +205,14 @@ TEST(BatchApi, IdempotencyCancelDeleteResultsAndFilters) {
     EXPECT_EQ(Api::json(b)["id"], id);
 
     // A lone job with labels; filters by batch, label and state.
-    auto job = api.post("/api/v1/jobs", {{"scene", api.scene}, {"settings", {{"passes", 1}}}, {"labels", {{"shot", "020"}}}});
+    auto job =
+        api.post("/api/v1/jobs", {{"scene", api.scene}, {"settings", {{"passes", 1}}}, {"labels", {{"shot", "020"}}}});
     ASSERT_EQ(job->status, 201) << job->body;
     EXPECT_EQ(Api::json(job)["labels"]["shot"], "020");
     EXPECT_EQ(Api::json(api.client->Get("/api/v1/jobs?batch=" + id))["jobs"].size(), 3u);
     EXPECT_EQ(Api::json(api.client->Get("/api/v1/jobs?label=shot=020"))["jobs"].size(), 1u);
-    EXPECT_EQ(Api::json(api.client->Get("/api/v1/jobs?label=shot=010&label=project=demo&state=queued"))["jobs"].size(), 3u);
+    EXPECT_EQ(Api::json(api.client->Get("/api/v1/jobs?label=shot=010&label=project=demo&state=queued"))["jobs"].size(),
+              3u);
     EXPECT_EQ(Api::json(api.client->Get("/api/v1/jobs?label=shot=010&state=done"))["jobs"].size(), 0u);
     EXPECT_EQ(api.client->Get("/api/v1/jobs?label=noequals")->status, 400);
     EXPECT_EQ(api.client->Get("/api/v1/jobs?batch=nope")->status, 400);
@@ -220,7 +222,8 @@ TEST(BatchApi, IdempotencyCancelDeleteResultsAndFilters) {
     for (int i = 0; i < 33; ++i) many["k" + std::to_string(i)] = "v";
     EXPECT_EQ(api.post("/api/v1/jobs", {{"scene", api.scene}, {"labels", many}})->status, 422);
     EXPECT_EQ(api.post("/api/v1/jobs", {{"scene", api.scene}, {"labels", {{"bad key", "v"}}}})->status, 422);
-    EXPECT_EQ(api.post("/api/v1/jobs", {{"scene", api.scene}, {"labels", {{"k", std::string(257, 'x')}}}})->status, 422);
+    EXPECT_EQ(api.post("/api/v1/jobs", {{"scene", api.scene}, {"labels", {{"k", std::string(257, 'x')}}}})->status,
+              422);
     EXPECT_EQ(api.post("/api/v1/jobs", {{"scene", api.scene}, {"labels", {{"k", 1}}}})->status, 400);
     EXPECT_EQ(api.post("/api/v1/jobs", {{"scene", api.scene}, {"labels", "k=v"}})->status, 400);
 

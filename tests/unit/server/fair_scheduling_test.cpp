@@ -105,14 +105,15 @@ TEST(FairScheduling, LeaseQueryWithAHundredThousandQueuedJobs) {
     const auto fillStart = std::chrono::steady_clock::now();
     {
         Transaction t(f.db);
-        f.db.execute("WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < 120000) "
-                     "INSERT INTO jobs(id, seq, scene_id, name, priority, settings, state, passes_total, created_ms, "
-                     "updated_ms, batch_id, frame, labels) "
-                     "SELECT printf('job_%016x', i + 1000), i + 1000, ?, 'bulk', 0, '{\"passes\":1}', "
-                     "CASE WHEN i <= 20000 THEN 'done' ELSE 'queued' END, 1, i, i, "
-                     "CASE WHEN i <= 20000 THEN ? WHEN i <= 69500 THEN ? WHEN i <= 119000 THEN ? ELSE NULL END, i, '{}' "
-                     "FROM n",
-                     {kScene, old, a, b});
+        f.db.execute(
+            "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < 120000) "
+            "INSERT INTO jobs(id, seq, scene_id, name, priority, settings, state, passes_total, created_ms, "
+            "updated_ms, batch_id, frame, labels) "
+            "SELECT printf('job_%016x', i + 1000), i + 1000, ?, 'bulk', 0, '{\"passes\":1}', "
+            "CASE WHEN i <= 20000 THEN 'done' ELSE 'queued' END, 1, i, i, "
+            "CASE WHEN i <= 20000 THEN ? WHEN i <= 69500 THEN ? WHEN i <= 119000 THEN ? ELSE NULL END, i, '{}' "
+            "FROM n",
+            {kScene, old, a, b});
         // The batches' kept sums, as the state machine would have kept them.
         f.db.execute("UPDATE batches SET "
                      "n_queued = (SELECT COUNT(*) FROM jobs WHERE batch_id = batches.id AND state = 'queued'), "
@@ -140,8 +141,10 @@ TEST(FairScheduling, LeaseQueryWithAHundredThousandQueuedJobs) {
     f.db.execute("UPDATE jobs SET state = 'cancelled' WHERE batch_id IS NULL AND state = 'queued'");
     const auto batchStart = std::chrono::steady_clock::now();
     for (int i = 0; i < 50; ++i) ASSERT_TRUE(f.jobs.leaseNext(w)->second.batchId.size());
-    const double batchMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - batchStart).count();
-    std::printf("[ bench    ] leaseNext of a frame of a 49 500-job batch: %.3f ms per lease (50 leases)\n", batchMs / 50);
+    const double batchMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - batchStart).count();
+    std::printf("[ bench    ] leaseNext of a frame of a 49 500-job batch: %.3f ms per lease (50 leases)\n",
+                batchMs / 50);
 }
 
 }  // namespace

@@ -63,7 +63,8 @@ TEST(Transitions, LeaseVerdicts) {
     EXPECT_EQ(judgeLease(L::kExpired, 9999, 0).status, LeaseStatus::kExpired);
     EXPECT_FALSE(judgeLease(L::kExpired, 0, 9999).expireNow) << "expired once, not twice";
     EXPECT_EQ(judgeLease(L::kCancelled, 9999, 0).status, LeaseStatus::kCancelled);
-    for (L moved : {L::kDone, L::kFailed, L::kRevoked}) EXPECT_EQ(judgeLease(moved, 9999, 0).status, LeaseStatus::kMovedOn);
+    for (L moved : {L::kDone, L::kFailed, L::kRevoked})
+        EXPECT_EQ(judgeLease(moved, 9999, 0).status, LeaseStatus::kMovedOn);
 }
 
 TEST(Transitions, LeaseStateNamesRoundTrip) {

@@ -83,7 +83,8 @@ TEST(GlbPacker, AFolderSceneBecomesOneGlbWithTheSameSceneAndImageBytes) {
         return readText(dir / uri);
     });
     ASSERT_EQ(glb.substr(0, 4), "glTF");
-    const Scene packed = loadSceneFromMemory(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(glb.data()), glb.size()), {});
+    const Scene packed =
+        loadSceneFromMemory(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(glb.data()), glb.size()), {});
     const Scene folder = loadScene(dir / "textured_plane.gltf");
     EXPECT_EQ(packed.triangleCount(), folder.triangleCount());
     EXPECT_EQ(packed.materials.size(), folder.materials.size());

@@ -153,13 +153,15 @@ TEST(WorkerLoopTransitions, QuarantineWaitsGrowButNeverPastItsEnd) {
     }
     EXPECT_EQ(waits, (std::vector<int64_t>{1000, 2000, 4000, 8000, 16000, 30000, 30000}));
     LoopDelays fresh;
-    EXPECT_EQ(next(WorkerState::kPolling, errorReply(403, "worker_quarantined", {{"until", now + 300}}), fresh, now).waitMs,
-              1000)
+    EXPECT_EQ(
+        next(WorkerState::kPolling, errorReply(403, "worker_quarantined", {{"until", now + 300}}), fresh, now).waitMs,
+        1000)
         << "at least a second, even when the cool-down ends sooner";
     LoopDelays late;
     late.quarantineMs = 30'000;
-    EXPECT_EQ(next(WorkerState::kPolling, errorReply(403, "worker_quarantined", {{"until", now + 5000}}), late, now).waitMs,
-              5000)
+    EXPECT_EQ(
+        next(WorkerState::kPolling, errorReply(403, "worker_quarantined", {{"until", now + 5000}}), late, now).waitMs,
+        5000)
         << "no longer than the cool-down";
 }
 
