@@ -80,8 +80,8 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                 ? std::string(s.emissionGuide == "all"
                                   ? "emission guides (emissionGuide = all): punctual and directional lights"
                                   : "emission guides: directional lights (suns)") +
-                      " learn, pass by pass, which directions (a sun: which points of its emission disc) send photons "
-                      "where the camera reads the maps, and emit " +
+                      " learn, pass by pass, which directions (a sun: which points of its emission disc or its "
+                      "light portals) send photons where the camera reads the maps, and emit " +
                       std::to_string(int(std::lround(100 * (1 - EMISSION_GUIDE_UNIFORM)))) +
                       "% of their photons by what they learned (flux divided by the density, so the image is the "
                       "same, with less noise)"
