@@ -47,6 +47,7 @@ add_subdirectory(common)
 add_subdirectory(api)
 add_subdirectory(worker)
 add_subdirectory(server)
+add_subdirectory(cmd)
 add_subdirectory(bench)
 
 if(PHOTONFARM_BUILD_TESTS)

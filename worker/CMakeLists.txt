@@ -1,5 +1,6 @@
 # The engine library (gl, bvh, photons, render, image; scene loading is its own GL-free
-# photonfarm_scene) and the photonfarm executable.
+# photonfarm_scene), the subcommands (cli/) and the worker service; the photonfarm
+# executable is cmd/'s.
 add_library(photonfarm_engine STATIC)
 target_include_directories(photonfarm_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(photonfarm_engine
@@ -19,9 +20,3 @@ add_subdirectory(cli)
 
 # The worker side of the render service (`photonfarm worker`).
 add_subdirectory(service)
-
-# The executable: the subcommands (cli/) over the engine, the worker service and, for
-# `photonfarm serve`, the render service's server.
-add_executable(photonfarm main.cpp ${PHOTONFARM_CLI_SOURCES})
-target_link_libraries(photonfarm PRIVATE photonfarm_engine photonfarm_worker_service photonfarm_server
-                      photonfarm_warnings)

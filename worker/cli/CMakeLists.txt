@@ -1,6 +1,7 @@
-# The photonfarm subcommands: part of the executable (worker/CMakeLists.txt), not of
-# the engine library, which they stand on.
-set(PHOTONFARM_CLI_SOURCES
-  cli/settings_flags.cpp cli/progress.cpp cli/render_command.cpp cli/info_command.cpp
-  cli/worker_command.cpp cli/submit_command.cpp cli/scene_upload.cpp cli/serve_command.cpp
-  PARENT_SCOPE)
+# The photonfarm subcommands of the worker side (render, info, worker, submit): a
+# library over the engine and the worker service, which the executable (cmd/) links
+# with the server for `photonfarm serve`.
+add_library(photonfarm_cli STATIC
+  settings_flags.cpp progress.cpp render_command.cpp info_command.cpp worker_command.cpp submit_command.cpp
+  scene_upload.cpp)
+target_link_libraries(photonfarm_cli PUBLIC photonfarm_engine photonfarm_worker_service PRIVATE photonfarm_warnings)

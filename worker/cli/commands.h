@@ -1,4 +1,5 @@
-// The photonfarm subcommands. Each returns the process exit code:
+// The photonfarm subcommands of the worker side (`photonfarm serve` is the server's
+// serveMain, dispatched by cmd/photonfarm.cpp). Each returns the process exit code:
 //   0 success, 1 render or GPU failure, 2 bad usage or settings, 3 bad scene,
 //   4 no usable GPU/EGL device.
 #pragma once
@@ -14,7 +15,6 @@ constexpr int kExitNoDevice = 4;
 int renderCommand(int argc, char** argv);
 int infoCommand(int argc, char** argv);
 int workerCommand(int argc, char** argv);
-int serveCommand(int argc, char** argv);
 int submitCommand(int argc, char** argv);
 
 }  // namespace pf::cli

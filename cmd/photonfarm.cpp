@@ -1,4 +1,8 @@
 // photonfarm: the command-line front end. See README.md "CLI" for every option.
+// The one place the two sides of the service meet: render, info, worker and submit are
+// the worker side's subcommands (worker/cli/), serve is the server's own entry point
+// (server/serve_main.h, as photonfarm-server runs it), so that nothing under worker/
+// includes the server (scripts/check-layers).
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -6,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "common/error.h"
+#include "server/serve_main.h"
 
 namespace {
 
@@ -51,7 +56,7 @@ int main(int argc, char** argv) {
         if (command == "render") return cli::renderCommand(argc, argv);
         if (command == "info") return cli::infoCommand(argc, argv);
         if (command == "worker") return cli::workerCommand(argc, argv);
-        if (command == "serve") return cli::serveCommand(argc, argv);
+        if (command == "serve") return server::serveMain(argc, argv, 2);
         if (command == "submit") return cli::submitCommand(argc, argv);
         std::fprintf(stderr, "photonfarm: unknown command '%s'\n\n%s", command.c_str(), kUsage);
         return cli::kExitUsage;
