@@ -61,34 +61,47 @@ void keepGatherWall(vec4 f, inout vec4 walls[GATHER_WALLS], inout uint count) {
 // gatherRadius handles). GATHER_WALLS rays at right angles, turned by `angle`, reach
 // radius / cos(π / GATHER_WALLS): the one nearest a wall's normal meets any plane
 // nearer than `radius`, unless another wall stands in its way — at an inner corner
-// the nearer wall of the two. So two more rays run along each wall found, both ways:
+// the nearer wall of the two. So two more rays run along each wall found that cuts the
+// disc, both ways:
 // in a corner of walls at right angles they meet the other wall square on (a small
 // room, whose floor, ceiling and walls all lie within the radius of a query on a wall,
 // needs them all: tests/gpu/render/hard_cases_test.cpp, LightOutsideAClosedRoom...).
+// The rays run GATHER_WALL_LIFT x the radius (or the cover distance, where it is less)
+// above the plane, so that a wall standing a hair above the floor (a ring set 1 mm over
+// its plane, a wall modelled with a gap) is still met.
 // Packed for GpuEstimateQuery: normals octahedral, distance 0 where there is no wall.
-void findGatherWalls(vec3 p, vec3 ng, float offsetScale, float radius, float angle, out uvec4 normals,
+void findGatherWalls(vec3 p, vec3 ng, float offsetScale, float radius, float cover, float angle, out uvec4 normals,
                      out vec4 distances) {
     normals = uvec4(0u);
     distances = vec4(0.0);
     if (!(radius > 0.0) || isinf(radius)) return;
-    vec3 origin = offsetRayOrigin(p, ng, offsetScale);
+    vec3 origin = offsetRayOrigin(p, ng, offsetScale) + ng * (GATHER_WALL_LIFT * min(radius, cover));
     vec3 t, b;
     orthonormalBasis(ng, t, b);
     float reach = radius / cos(PI / float(GATHER_WALLS));
     float margin = GATHER_WALL_MARGIN * radius;
     vec4 walls[GATHER_WALLS];
     uint count = 0u;
-    for (int i = 0; i < GATHER_WALLS; ++i) {
-        float phi = angle + float(i) * (2.0 * PI / float(GATHER_WALLS));
-        keepGatherWall(gatherWallAlong(p, origin, ng, cos(phi) * t + sin(phi) * b, reach, margin), walls, count);
-    }
-    uint found = count;
-    for (uint i = 0u; i < found; ++i) {
-        vec3 along = cross(ng, walls[i].xyz);
-        float len = length(along);
-        if (!(len > 1e-6)) continue;
-        keepGatherWall(gatherWallAlong(p, origin, ng, along / len, reach, margin), walls, count);
-        keepGatherWall(gatherWallAlong(p, origin, ng, -along / len, reach, margin), walls, count);
+    // One loop, so that the traversal is compiled once: rays 0 .. GATHER_WALLS - 1 turn
+    // about the normal, then two run along each wall the first ones found.
+    uint found = 0u;
+    for (uint k = 0u; k < uint(3 * GATHER_WALLS); ++k) {
+        vec3 w;
+        if (k < uint(GATHER_WALLS)) {
+            float phi = angle + float(k) * (2.0 * PI / float(GATHER_WALLS));
+            w = cos(phi) * t + sin(phi) * b;
+        } else {
+            if (k == uint(GATHER_WALLS)) found = count;
+            uint i = (k - uint(GATHER_WALLS)) / 2u;
+            if (i >= found) break;
+            vec3 along = cross(ng, walls[i].xyz);
+            float len = length(along);  // |m's part in the plane|
+            // Only a wall that cuts the disc (in-plane distance d / len under the radius)
+            // can stand in the way of another that does.
+            if (!(len > 1e-6) || !(walls[i].w < radius * len)) continue;
+            w = ((k & 1u) == 0u ? along : -along) / len;
+        }
+        keepGatherWall(gatherWallAlong(p, origin, ng, w, reach, margin), walls, count);
     }
     for (uint i = 0u; i < count; ++i) {
         normals[i] = octahedralEncode(walls[i].xyz);

@@ -97,13 +97,13 @@ float queryCoverDistance(Surface s) {
                                : u_coverRadius;
 }
 
-// The walls beside the query, into its wall fields.
-void queryWalls(GpuRay ray, Surface s, uint slot) {
+// The walls beside the query, into its wall fields (cover: its cover distance).
+void queryWalls(GpuRay ray, Surface s, uint slot, float cover) {
     uvec4 normals;
     vec4 distances;
     Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.z, WALL_ANGLE_STREAM + ray.meta.x / u_waveSize);
-    findGatherWalls(s.position, s.geometricNormal, s.offsetScale, u_wallRadius, 2.0 * PI * rngNext(rng), normals,
-                    distances);
+    findGatherWalls(s.position, s.geometricNormal, s.offsetScale, u_wallRadius, cover, 2.0 * PI * rngNext(rng),
+                    normals, distances);
     estimateQueries[slot].wallNormals = normals;
     estimateQueries[slot].wallDistances = distances;
 }
@@ -111,10 +111,11 @@ void queryWalls(GpuRay ray, Surface s, uint slot) {
 void queueEstimate(GpuRay ray, Surface s, vec3 albedo, uint maps) {
     if (maps == 0u) return;
     uint slot = atomicAdd(queue.estimateCount, 1u);
-    queryWalls(ray, s, slot);
+    float cover = queryCoverDistance(s);
+    queryWalls(ray, s, slot, cover);
     // Field by field: a Lambertian query leaves the glossy fields (outgoing, brdf*)
     // unwritten, so it costs what it did before they existed.
-    estimateQueries[slot].position = vec4(s.position, queryCoverDistance(s));
+    estimateQueries[slot].position = vec4(s.position, cover);
     estimateQueries[slot].normal = vec4(s.shadingNormal, 0.0);
     estimateQueries[slot].weight = vec4(ray.throughput.rgb * albedo, 0.0);
     estimateQueries[slot].meta = uvec4(ray.meta.x, maps, ray.meta.z, ray.meta.x / u_waveSize);  // slot, maps, pixel, layer
@@ -237,7 +238,7 @@ void shadeGlossy(GpuRay ray, Surface s, vec3 d, Brdf b, bool gather, inout Rng r
     q.wallNormals = uvec4(0u);
     q.wallDistances = vec4(0.0);
     estimateQueries[slot] = q;
-    queryWalls(ray, s, slot);
+    queryWalls(ray, s, slot, q.position.w);
 #endif
 }
 #endif

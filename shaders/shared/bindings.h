@@ -110,6 +110,8 @@
 #define GATHER_WALL_PARALLEL 0.9
 #define GATHER_WALL_LEAST_FRACTION 0.02
 #define GATHER_WALL_MARGIN 1e-3
+// The rays run this x the radius above the query's plane (lib/gather_radius.glsl).
+#define GATHER_WALL_LIFT 0.1
 
 // Buffers private to test shaders.
 #define BINDING_TEST_IN 24

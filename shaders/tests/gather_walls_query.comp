@@ -17,7 +17,7 @@
 struct WallQuery {
     vec4 position;  // xyz, w offset scale
     vec4 normal;    // xyz unit geometric normal, w the gather radius
-    vec4 options;   // x the rays' angle, y how far walls are looked for
+    vec4 options;   // x the rays' angle, y how far walls are looked for, z the cover distance
 };
 
 layout(local_size_x = WORKGROUP_SIZE) in;
@@ -33,7 +33,8 @@ void main() {
     uvec4 normals = uvec4(0u);
     vec4 distances = vec4(0.0);
     if (u_findWalls != 0u)
-        findGatherWalls(q.position.xyz, q.normal.xyz, q.position.w, q.options.y, q.options.x, normals, distances);
+        findGatherWalls(q.position.xyz, q.normal.xyz, q.position.w, q.options.y, q.options.z, q.options.x, normals,
+                        distances);
     loadGatherWalls(normals, distances);
     float radius = q.normal.w;
     PhotonGather g = gatherPhotons(q.position.xyz, q.normal.xyz, radius, 0u, 0u);

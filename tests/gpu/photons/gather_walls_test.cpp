@@ -34,7 +34,7 @@ constexpr float kFloorDensity = 1.0f / (kSpacing * kSpacing);  // flux per unit 
 struct WallQuery {
     glm::vec4 position;  // xyz, w offset scale
     glm::vec4 normal;    // xyz unit geometric normal, w the gather radius
-    glm::vec4 options;   // x the rays' angle, y how far walls are looked for
+    glm::vec4 options;   // x the rays' angle, y how far walls are looked for, z the cover distance
 };
 
 struct WallResult {
@@ -50,9 +50,10 @@ struct WallResult {
 Positions floorSquare() {
     return {{-1, 0, -1}, {1, 0, 1}, {1, 0, -1}, {-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}};
 }
-// The plane x = at, z in [-1, 1], y in [-0.5, 1]: a thin wall through the floor.
-Positions wallAtX(float at) {
-    return {{at, -0.5f, -1}, {at, 1, -1}, {at, 1, 1}, {at, -0.5f, -1}, {at, 1, 1}, {at, -0.5f, 1}};
+// The plane x = at, z in [-1, 1], y in [bottom, 1]: a thin wall through the floor (or,
+// from bottom > 0, standing a gap above it).
+Positions wallAtX(float at, float bottom = -0.5f) {
+    return {{at, bottom, -1}, {at, 1, -1}, {at, 1, 1}, {at, bottom, -1}, {at, 1, 1}, {at, bottom, 1}};
 }
 Positions wallAtZ(float at) {
     return {{-1, -0.5f, at}, {1, -0.5f, at}, {1, 1, at}, {-1, -0.5f, at}, {1, 1, at}, {-1, 1, at}};
@@ -124,7 +125,7 @@ std::vector<WallResult> runWallQueries(const Positions& scene, const std::vector
 
 WallQuery floorQuery(float x, float z, float radius, float angle) {
     const float scale = rayOffsetScale({-1, 0, -1}, {1, 0, 1}, {1, 0, -1});
-    return {glm::vec4(x, 0, z, scale), glm::vec4(0, 1, 0, radius), glm::vec4(angle, radius, 0, 0)};
+    return {glm::vec4(x, 0, z, scale), glm::vec4(0, 1, 0, radius), glm::vec4(angle, radius, 1e30f, 0)};
 }
 
 // The part of the disc of radius r about (x, z) with x' < wallX and z' < wallZ, counted
@@ -169,6 +170,30 @@ TEST(GatherWalls, AThinWallIsFoundAndItsPhotonsAndThoseBeyondItAreLeftOut) {
         EXPECT_EQ(without[q].fraction, 1.0f);
         EXPECT_GT(without[q].density(kRadius), 1.5f * kFloorDensity);
     }
+}
+
+// The rays run GATHER_WALL_LIFT x the radius above the plane: a wall set 0.01 above
+// the floor (caustic_ring's ring stands 1 mm above its plane) is a wall; one standing
+// higher than that is a cover the disc passes under.
+TEST(GatherWalls, AWallAGapAboveTheFloorIsAWallUpToTheLift) {
+    const std::vector<gpu::GpuPhoton> photons = roomPhotons(kWallX, 2.0f);
+    const std::vector<WallQuery> queries = {floorQuery(0.1f, 0.0f, kRadius, 0.0f),
+                                            floorQuery(0.1f, 0.0f, kRadius, 2.0f)};
+    for (const WallResult& w :
+         runWallQueries(test::concat(floorSquare(), wallAtX(kWallX, 0.01f)), photons, queries, true)) {
+        EXPECT_EQ(w.walls, 1u);
+        EXPECT_NEAR(w.density(kRadius), kFloorDensity, 0.03f * kFloorDensity);
+    }
+    const float above = 2.0f * GATHER_WALL_LIFT * kRadius;
+    for (const WallResult& w :
+         runWallQueries(test::concat(floorSquare(), wallAtX(kWallX, above)), photons, queries, true))
+        EXPECT_EQ(w.walls, 0u);
+    // Under a cover 0.02 above, the rays run GATHER_WALL_LIFT x 0.02 up: under a wall 0.015 up.
+    std::vector<WallQuery> covered = queries;
+    for (WallQuery& q : covered) q.options.z = 0.02f;
+    for (const WallResult& w :
+         runWallQueries(test::concat(floorSquare(), wallAtX(kWallX, 0.015f)), photons, covered, true))
+        EXPECT_EQ(w.walls, 0u);
 }
 
 TEST(GatherWalls, AnInnerCornersTwoWallsAreBothFoundAndTheDiscCutByBoth) {

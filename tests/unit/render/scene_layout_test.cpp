@@ -201,9 +201,9 @@ TEST(DeviceMemory, ARenderTooBigForTheBudgetIsRefusedNamingTheLargestPartAndItsK
     } catch (const SettingsError& e) {
         const std::string m = e.what();
         // The image buffers (640 MiB at 4096^2) are the largest part, then the eye
-        // wavefront's 2^20 paths of 336 bytes.
+        // wavefront's 2^20 paths of 368 bytes.
         EXPECT_NE(m.find("the image buffers 640 MiB (a smaller --width/--height)"), std::string::npos) << m;
-        EXPECT_NE(m.find("the eye wavefront 336 MiB (none: at most 2^20 paths a wave)"), std::string::npos) << m;
+        EXPECT_NE(m.find("the eye wavefront 368 MiB (none: at most 2^20 paths a wave)"), std::string::npos) << m;
         EXPECT_EQ(m.find("the scene's triangles and BVH"), std::string::npos) << m;  // 229 MiB, third
         EXPECT_NE(m.find("more than the 512 MiB allowed by the test"), std::string::npos) << m;
     }
