@@ -21,6 +21,7 @@
 #include "gl/compute_program.h"
 #include "gl/dispatch.h"
 #include "support/gpu_context.h"
+#include "support/bvh/gpu_bvh.h"
 #include "support/bvh/hit_compare.h"
 #include "support/bvh/test_meshes.h"
 #include "support/bvh/test_trees.h"
@@ -53,15 +54,10 @@ GpuTrace traceOnGpu(const Bvh& bvh, const Positions& mesh, const std::vector<Ray
     test::gpuContext();
     GpuTrace out;
     out.depth = bvh.depth;
-    out.triangles = reorderTriangles(mesh, bvh);
-    gl::Buffer triangles = gl::Buffer::of(out.triangles);
-    gl::Buffer nodes = gl::Buffer::of(bvh.wide.nodes);
+    const test::BoundBvh bound(mesh, bvh);
+    out.triangles = bound.triangles;
     gl::Buffer queries = gl::Buffer::of(rays);
     gl::Buffer results(rays.size() * sizeof(QueryResult));
-    // Read as the renderer reads them (lib/scene_buffers.glsl, render/gpu_scene.cpp).
-    gl::BufferTexture triangleTexels(triangles), nodeTexels(nodes);
-    triangleTexels.bindUnit(TEXUNIT_TRIANGLES);
-    nodeTexels.bindUnit(TEXUNIT_BVH_NODES);
     queries.bindStorage(BINDING_TEST_IN);
     results.bindStorage(BINDING_TEST_OUT);
     static gl::ComputeProgram program = [] {

@@ -14,7 +14,7 @@
 #include "gl/compute_program.h"
 #include "gl/dispatch.h"
 #include "shared/bindings.h"
-#include "support/bvh/test_meshes.h"
+#include "support/bvh/gpu_bvh.h"
 #include "support/gpu_context.h"
 
 namespace pf {
@@ -34,12 +34,7 @@ Positions squareAt(float x0, float x1, float z0, float z1, float y) {
 
 std::vector<float> gatherRadii(const Positions& scene, const std::vector<Query>& queries) {
     test::gpuContext();
-    const Bvh bvh = buildBvh(scene);
-    gl::Buffer triangles = gl::Buffer::of(reorderTriangles(scene, bvh));
-    gl::Buffer nodes = gl::Buffer::of(bvh.wide.nodes);
-    gl::BufferTexture triangleTexels(triangles), nodeTexels(nodes);
-    triangleTexels.bindUnit(TEXUNIT_TRIANGLES);
-    nodeTexels.bindUnit(TEXUNIT_BVH_NODES);
+    const test::BoundBvh bvh(scene, buildBvh(scene));
     gl::Buffer in = gl::Buffer::of(queries);
     gl::Buffer out(queries.size() * sizeof(float));
     in.bindStorage(BINDING_TEST_IN);

@@ -19,7 +19,7 @@
 #include "gl/dispatch.h"
 #include "knn_harness.h"
 #include "shared/bindings.h"
-#include "support/bvh/test_meshes.h"
+#include "support/bvh/gpu_bvh.h"
 #include "support/gpu_context.h"
 
 namespace pf {
@@ -90,12 +90,7 @@ std::vector<gpu::GpuPhoton> roomPhotons(float wallX, float wallZ) {
 std::vector<WallResult> runWallQueries(const Positions& scene, const std::vector<gpu::GpuPhoton>& photons,
                                        const std::vector<WallQuery>& queries, bool findWalls) {
     test::gpuContext();
-    const Bvh bvh = buildBvh(scene);
-    gl::Buffer triangles = gl::Buffer::of(reorderTriangles(scene, bvh));
-    gl::Buffer nodes = gl::Buffer::of(bvh.wide.nodes);
-    gl::BufferTexture triangleTexels(triangles), nodeTexels(nodes);
-    triangleTexels.bindUnit(TEXUNIT_TRIANGLES);
-    nodeTexels.bindUnit(TEXUNIT_BVH_NODES);
+    const test::BoundBvh bvh(scene, buildBvh(scene));
     test::KnnPhotonMap map(photons, test::gridOver(photons, 0.05f));
     map.bind();
     gl::Buffer in = gl::Buffer::of(queries);
