@@ -45,6 +45,7 @@ target_compile_options(photonfarm_warnings INTERFACE -Wall -Wextra -Wno-missing-
 add_subdirectory(shaders)
 add_subdirectory(common)
 add_subdirectory(api)
+add_subdirectory(scene)
 add_subdirectory(worker)
 add_subdirectory(server)
 add_subdirectory(cmd)

@@ -11,7 +11,6 @@ target_compile_definitions(photonfarm_engine PUBLIC GLM_FORCE_XYZW_ONLY)
 
 # Each pipeline folder lists its own sources.
 add_subdirectory(gl)
-add_subdirectory(scene)
 add_subdirectory(bvh)
 add_subdirectory(photons)
 add_subdirectory(render)

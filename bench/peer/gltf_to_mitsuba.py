@@ -1,5 +1,5 @@
 """The project's glTF scenes as Mitsuba 3 scene dictionaries, modelled as photonfarm
-models them (DESIGN.md, "Scene"; worker/scene/gltf_materials.cpp), so that the two
+models them (DESIGN.md, "Scene"; scene/gltf_materials.cpp), so that the two
 renderers solve the same light-transport problem:
 
   geometry    every mesh primitive (triangles) flattened to world space through the

@@ -17,7 +17,7 @@ units (punctual() below, the exporter's own rules for each lighting mode):
     COMPAT ("Unitless"):             sun W/m^2; point, spot W / 4 pi
     RAW:                             the strength as it is
 
-photonfarm's loader divides lux and candela by 683 (worker/scene/gltf_lights_cameras.h),
+photonfarm's loader divides lux and candela by 683 (scene/gltf_lights_cameras.h),
 so a SPEC light loads as W/m^2 and W/sr: Cycles' irradiance and intensity. A spot is
 specified "as if it were a point" (Cycles emits P / 4 pi W/sr inside the cone); its cone
 is spot_size / 2, as the exporter writes, but not its inner cone (spot_cones()).

@@ -103,7 +103,7 @@ class Submission:
     def relevant_warnings(self, scene):
         """The scene's warnings that hold for this request. The server loads a scene at rest,
         so an animated one warns that its animations are not applied; a request that gives
-        each frame its time (worker/scene/gltf_loader.cpp's "no time given") applies them."""
+        each frame its time (scene/gltf_loader.cpp's "no time given") applies them."""
         timed = self.plan["kind"] == "batch" or "time" in self.plan["request"].get("settings", {})
         return [w for w in scene.get("warnings") or [] if not (timed and "no time given" in w)]
 

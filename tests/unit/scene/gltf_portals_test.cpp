@@ -1,4 +1,4 @@
-// PHOTONFARM_light_portals in the loader (worker/scene/gltf_portals.h): a node's quad
+// PHOTONFARM_light_portals in the loader (scene/gltf_portals.h): a node's quad
 // becomes a LightPortal (not geometry), its light list the Scene::lights it passes, and
 // malformed extensions are refused with a message that says what is wrong.
 #include <gtest/gtest.h>

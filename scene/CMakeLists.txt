@@ -1,5 +1,5 @@
 # Scene loading and validation: a GL-free library (photonfarm_scene) that the server
-# (upload checks) and the engine both use.
+# (upload checks) and the engine both use, so it lives beside them, not inside worker/.
 # tinygltf is compiled here (tiny_gltf_impl.cpp) against Debian's stb, rather than
 # linked as Debian's shared library, so the fuzzer instruments its parser too.
 # The list is also published as a global property for tests/fuzz, which compiles the
@@ -27,7 +27,7 @@ set(scene_sources
   scene_summary.cpp
   tiny_gltf_impl.cpp)
 add_library(photonfarm_scene STATIC ${scene_sources})
-target_include_directories(photonfarm_scene PUBLIC ${PROJECT_SOURCE_DIR}/worker PRIVATE /usr/include/stb)
+target_include_directories(photonfarm_scene PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE /usr/include/stb)
 target_link_libraries(photonfarm_scene PUBLIC photonfarm_common glm::glm nlohmann_json::nlohmann_json
                       PRIVATE photonfarm_warnings)
 target_compile_definitions(photonfarm_scene PUBLIC GLM_FORCE_XYZW_ONLY)
