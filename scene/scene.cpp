@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "scene/material_lobes.h"
+
 namespace pf {
 namespace {
 
@@ -33,19 +35,20 @@ size_t Scene::emissiveTriangleCount() const {
     return count;
 }
 
-// Glass is the lobe taken when the metal lobe is not: a full metal hides its
-// transmission.
+// By the lobes the renderer compiles (material_lobes.h): glass is the lobe taken when
+// the metal lobe is not (a full metal hides its transmission).
 bool Scene::hasGlass() const {
-    return anyUsed(
-        *this, [](const Material& m) { return m.transmission > 0 && m.metallic < 1; });
+    return anyUsed(*this, [](const Material& m) { return lobesOf(m).glass; });
 }
 
 bool LightPortal::passes(uint32_t light) const {
     return !lights || std::find(lights->begin(), lights->end(), light) != lights->end();
 }
 
+// A perfect reflection somewhere: a smooth metal or smooth specular layer (a rough
+// metal is glossy, not a mirror).
 bool Scene::hasMirror() const {
-    return anyUsed(*this, [](const Material& m) { return m.metallic > 0; });
+    return anyUsed(*this, [](const Material& m) { return lobesOf(m).mirror; });
 }
 
 }  // namespace pf

@@ -231,6 +231,8 @@ struct Scene {
 
     size_t triangleCount() const { return materialIndex.size(); }
     size_t emissiveTriangleCount() const;
+    // Whether a used material has a glass or a mirror lobe (MaterialLobes, the rule the
+    // renderer's shader variant follows).
     bool hasGlass() const;
     bool hasMirror() const;
     glm::dvec3 inFile(const glm::vec3& world) const { return origin + glm::dvec3(world); }

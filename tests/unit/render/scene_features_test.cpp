@@ -65,6 +65,8 @@ TEST(SceneFeatures, InfosKindAndTheCompiledLobesComeFromOneRule) {
         EXPECT_EQ(f.mirror, c.mirror);
         EXPECT_EQ(f.glass, c.glass);
         EXPECT_EQ(f.microfacet, c.microfacet);
+        EXPECT_EQ(scene.hasMirror(), c.mirror);  // the Scene's own question, the same rule
+        EXPECT_EQ(scene.hasGlass(), c.glass);
         const nlohmann::json summary = describeScene(scene);
         ASSERT_EQ(summary["materials"].size(), 1u);
         EXPECT_EQ(summary["materials"][0]["kind"].get<std::string>(), c.kind);
