@@ -43,7 +43,7 @@ ServerConfig::NamedToken namedToken(const std::string& text, bool named, const s
     if (!named && eq == std::string::npos) return {"default", text};
     const std::string name = eq == std::string::npos ? "" : text.substr(0, eq);
     if (!validTokenName(name) || eq + 1 >= text.size())
-        throw SettingsError("photonfarm-server: " + where + " must be NAME=TOKEN (NAME: letters, digits, - _ .)");
+        throw SettingsError(where + " must be NAME=TOKEN (NAME: letters, digits, - _ .)");
     return {name, text.substr(eq + 1)};
 }
 
@@ -66,7 +66,7 @@ void checkTokensDistinct(const ServerConfig& c) {
     std::set<std::string> seen;
     auto add = [&seen](const std::string& token, const std::string& who) {
         if (!seen.insert(token).second)
-            throw SettingsError("photonfarm-server: the token of " + who +
+            throw SettingsError("the token of " + who +
                                 " is also given to another client or worker");
     };
     for (const auto& t : c.clientTokens) add(t.token, "client " + t.name);
@@ -190,7 +190,7 @@ const ServeOption kOptions[] = {
     {"--device-memory-mb", "N", "the smallest worker's device memory: jobs that need more get 422 (0: off)",
      [](const cli::Args& a, const char* f, ServerConfig& c) {
          const int mb = a.integer(f, 0);
-         if (mb < 0) throw SettingsError("photonfarm-server: --device-memory-mb must be 0 (off) or more");
+         if (mb < 0) throw SettingsError("--device-memory-mb must be 0 (off) or more");
          c.deviceMemoryBytes = size_t(mb) << 20;
      }},
     {"--sweep-interval-ms", "N", "how often expired leases are requeued (1000)",
@@ -226,7 +226,7 @@ cli::Args parseOptions(int argc, char** argv, int first) {
     for (const ServeOption& o : kOptions) (o.value ? valued : flags).insert(o.flag);
     cli::Args args(argc, argv, first, valued, flags);
     if (!args.positionals().empty())
-        throw SettingsError("photonfarm-server: unexpected argument " + args.positionals()[0]);
+        throw SettingsError("unexpected argument " + args.positionals()[0]);
     return args;
 }
 
@@ -236,7 +236,7 @@ void setLogFormat(const cli::Args& args) {
     if (name.empty()) return;
     auto format = log::parseFormat(name);
     if (!format)
-        throw SettingsError("photonfarm-server: --log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " +
+        throw SettingsError("--log-format / PHOTONFARM_LOG_FORMAT must be text or json, not " +
                             name);
     log::setFormat(*format);
 }
@@ -244,25 +244,25 @@ void setLogFormat(const cli::Args& args) {
 // What the options' values may be together; each refusal names its option.
 void checkConfig(const ServerConfig& config) {
     if (!config.webDir.empty() && !std::filesystem::is_directory(config.webDir))
-        throw SettingsError("photonfarm-server: --web " + config.webDir.string() + " is not a directory");
+        throw SettingsError("--web " + config.webDir.string() + " is not a directory");
     if (config.workerFailureLimit < 1)
-        throw SettingsError("photonfarm-server: --worker-failure-limit must be at least 1");
-    if (config.quarantineMs < 0) throw SettingsError("photonfarm-server: --quarantine-seconds must be >= 0");
-    if (config.maxBatchFrames < 1) throw SettingsError("photonfarm-server: --max-batch-frames must be at least 1");
+        throw SettingsError("--worker-failure-limit must be at least 1");
+    if (config.quarantineMs < 0) throw SettingsError("--quarantine-seconds must be >= 0");
+    if (config.maxBatchFrames < 1) throw SettingsError("--max-batch-frames must be at least 1");
     if (config.tlsCert.empty() != config.tlsKey.empty())
-        throw SettingsError("photonfarm-server: give both --tls-cert and --tls-key, or neither");
+        throw SettingsError("give both --tls-cert and --tls-key, or neither");
     if (config.maxActiveJobsPerClient < 1 || config.maxQueuedJobs < 1 || config.maxConnectionsPerPeer < 0 ||
         config.maxUploadEntries < 1 || config.maxCompressionRatio < 1 ||
         config.requestDeadlineSeconds < 1 || config.drainSeconds < 0)
-        throw SettingsError("photonfarm-server: --max-active-jobs, --max-queued-jobs, --max-upload-entries, "
+        throw SettingsError("--max-active-jobs, --max-queued-jobs, --max-upload-entries, "
                             "--max-compression-ratio and --request-deadline must be positive, "
                             "--max-connections-per-peer (0: off) and --drain-seconds not negative");
     checkTokensDistinct(config);
     if (config.threads < 2 || config.threads > 1024)
-        throw SettingsError("photonfarm-server: --threads must be in [2, 1024]");
-    if (config.leaseMs < 500) throw SettingsError("photonfarm-server: --lease-seconds must be at least 0.5");
+        throw SettingsError("--threads must be in [2, 1024]");
+    if (config.leaseMs < 500) throw SettingsError("--lease-seconds must be at least 0.5");
     if (!config.noAuth && (config.clientTokens.empty() || config.workerTokens.empty()))
-        throw SettingsError("photonfarm-server: give --client-token and --worker-token (or PHOTONFARM_CLIENT_TOKEN and "
+        throw SettingsError("give --client-token and --worker-token (or PHOTONFARM_CLIENT_TOKEN and "
                             "PHOTONFARM_WORKER_TOKEN), or --no-auth for a local demo");
 }
 

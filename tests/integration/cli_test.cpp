@@ -231,6 +231,28 @@ TEST(Cli, BadUsageExitsTwoWithAMessage) {
     EXPECT_EQ(r.exitCode, 2);
 }
 
+// A refused server setting names the program once: photonfarm-server's main and
+// `photonfarm serve` put their own name before the message (it printed
+// "photonfarm-server: photonfarm-server: ..." before).
+TEST(Cli, ARefusedServerSettingNamesTheProgramOnce) {
+    // (Without tokens from the environment, which would let it start.)
+    const std::string noTokens = "env -u PHOTONFARM_CLIENT_TOKEN -u PHOTONFARM_WORKER_TOKEN ";
+    const std::string server = noTokens + PHOTONFARM_BINARY_DIR + "/server/photonfarm-server --port 0 2>&1";
+    CliRun r;
+    FILE* p = popen(server.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+    const int status = pclose(p);
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << r.out;
+    EXPECT_EQ(r.out.rfind("photonfarm-server: give --client-token", 0), 0u) << r.out;
+    EXPECT_EQ(r.out.find("photonfarm-server: photonfarm-server"), std::string::npos) << r.out;
+    r = photonfarm("serve --port 0", noTokens);
+    EXPECT_EQ(r.exitCode, 2) << r.out;
+    EXPECT_EQ(r.out.rfind("photonfarm: give --client-token", 0), 0u) << r.out;
+}
+
 TEST(Cli, BadSceneExitsThreeWithAMessage) {
     auto dir = test::scratchDir("bad");
     std::ofstream(dir / "garbage.glb") << "glTF this is not a real file";
