@@ -3,19 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 #include "common/error.h"
+#include "common/format.h"
 #include "scene/gltf_values.h"
 
 namespace pf::gltf {
 namespace {
-
-std::string number(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
 
 bool finite(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -27,8 +21,8 @@ void readSpotCone(Context& ctx, const tinygltf::Light& light, const std::string&
     const double halfPi = std::numbers::pi / 2;
     if (!std::isfinite(inner) || !std::isfinite(outer) || inner < 0 || outer > halfPi ||
         !(inner < outer)) {
-        ctx.warn(who + ": spot cone angles (inner " + number(inner) + ", outer " +
-                 number(outer) + ") outside 0 <= inner < outer <= pi/2, clamped");
+        ctx.warn(who + ": spot cone angles (inner " + formatNumber(inner) + ", outer " +
+                 formatNumber(outer) + ") outside 0 <= inner < outer <= pi/2, clamped");
         outer =
             std::isfinite(outer) ? std::clamp(outer, 1e-4, halfPi) : std::numbers::pi / 4;
         inner = std::isfinite(inner) ? std::clamp(inner, 0.0, outer * 0.999) : 0.0;
@@ -91,7 +85,7 @@ void appendNodeLight(Context& ctx, int nodeIndex, const glm::dmat4& world) {
     }
     out.intensity = glm::vec3(color * light.intensity / double(kLumensPerWatt));
     if (light.range > 0.0)
-        ctx.warn(who + ": range " + number(light.range) +
+        ctx.warn(who + ": range " + formatNumber(light.range) +
                  " ignored (inverse-square falloff)");
 
     const glm::dvec3 position(world * glm::dvec4(0, 0, 0, 1));
@@ -129,7 +123,7 @@ void appendNodeCamera(Context& ctx, int nodeIndex, const glm::dmat4& world) {
                                     : "camera " + std::to_string(node.camera);
     const double yfov = camera.perspective.yfov;
     if (!std::isfinite(yfov) || yfov <= 0.0 || yfov >= std::numbers::pi) {
-        ctx.warn(who + ": yfov " + number(yfov) + " outside (0, pi), camera skipped");
+        ctx.warn(who + ": yfov " + formatNumber(yfov) + " outside (0, pi), camera skipped");
         return;
     }
     out.yfov = float(yfov);

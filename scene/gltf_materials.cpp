@@ -3,20 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <sstream>
 
 #include "common/error.h"
+#include "common/format.h"
 #include "scene/gltf_textures.h"
 #include "scene/gltf_values.h"
 
 namespace pf::gltf {
 namespace {
-
-std::string number(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
 
 glm::vec3 checkedColor(const std::vector<double>& v, const std::string& what,
                        const std::string& who) {
@@ -27,7 +21,7 @@ glm::vec3 checkedColor(const std::vector<double>& v, const std::string& what,
     for (size_t i = 0; i < 3; ++i) {
         if (!std::isfinite(v[i]) || v[i] < 0.0) {
             throw SceneError("GltfLoader::convertMaterial(): " + who + ": " + what + " " +
-                             number(v[i]) + " is negative or not finite");
+                             formatNumber(v[i]) + " is negative or not finite");
         }
     }
     return glm::vec3(float(v[0]), float(v[1]), float(v[2]));
@@ -91,7 +85,7 @@ void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::str
     if (std::isfinite(iorValue) && iorValue >= 1.0) {
         out->ior = float(iorValue);
     } else {
-        ctx.warn(who + ": ior " + number(iorValue) + " is not >= 1, using 1.5");
+        ctx.warn(who + ": ior " + formatNumber(iorValue) + " is not >= 1, using 1.5");
     }
     const tinygltf::Value* specular =
         findExtension(m.extensions, "KHR_materials_specular");
@@ -111,12 +105,12 @@ void convertDielectric(Context& ctx, const tinygltf::Material& m, const std::str
 void warnUnmodelledSurface(Context& ctx, const std::string& who, const Material& out) {
     const bool smoothLobe = out.metallic > 0 || (out.transmission < 1 && out.specular > 0);
     if (smoothLobe && out.roughness > 0 && !out.rough())
-        ctx.warn(who + ": roughness " + number(out.roughness) + " below " +
-                 number(Material::kSmoothRoughness) +
+        ctx.warn(who + ": roughness " + formatNumber(out.roughness) + " below " +
+                 formatNumber(Material::kSmoothRoughness) +
                  ": its specular lobe is rendered as a perfect mirror");
     if (out.transmission > 0.0f && out.metallic < 1.0f && out.roughness > 0 && !out.rough())
-        ctx.warn(who + ": rough transmission (roughness " + number(out.roughness) + ") rendered as smooth glass" +
-                 " (below " + number(Material::kSmoothRoughness) + ")");
+        ctx.warn(who + ": rough transmission (roughness " + formatNumber(out.roughness) + ") rendered as smooth glass" +
+                 " (below " + formatNumber(Material::kSmoothRoughness) + ")");
 }
 
 // glTF alphaMode, alphaCutoff and baseColorFactor's alpha.

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+
+#include "common/format.h"
 
 namespace pf {
 namespace {
@@ -16,12 +17,7 @@ constexpr double kMinStepsPerEdge = 1024.0;
 
 bool finite(const glm::dvec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
-std::string number(double v) {
-    std::ostringstream s;
-    s.precision(3);
-    s << v;
-    return s.str();
-}
+std::string number(double v) { return formatNumber(v, 3); }
 
 }  // namespace
 

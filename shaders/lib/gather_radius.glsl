@@ -21,6 +21,7 @@
 #include "lib/bvh_traverse.glsl"
 #include "lib/ray_offset.glsl"
 #include "lib/gather_walls.glsl"
+#include "lib/octahedral.glsl"
 #include "lib/scene_buffers.glsl"
 
 // p: the query point; ng: the unit geometric normal on the side the query looks from;

@@ -32,13 +32,6 @@
 vec4 gatherWalls[GATHER_WALLS];
 uint gatherWallCount = 0u;
 
-// The octahedral encoding lib/octahedral.glsl decodes (two snorm16).
-uint octahedralEncode(vec3 n) {
-    n /= abs(n.x) + abs(n.y) + abs(n.z);
-    vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * mix(vec2(-1.0), vec2(1.0), greaterThanEqual(n.xy, vec2(0.0)));
-    return packSnorm2x16(e);
-}
-
 // The walls of a query, as shade stored them (GpuEstimateQuery.wallNormals, wallDistances).
 void loadGatherWalls(uvec4 normals, vec4 distances) {
     gatherWallCount = 0u;

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 
+#include "common/format.h"
 #include "render/photon_budget.h"
 #include "shared/emission_guide.h"
 
@@ -155,11 +155,7 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
 
 namespace {
 
-std::string number(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.4g", v);
-    return text;
-}
+std::string number(double v) { return formatNumber(v, 4); }
 
 std::string colour(const glm::vec3& c, const std::string& unit) {
     if (c.x == c.y && c.y == c.z) return number(c.x) + " " + unit;
