@@ -2,6 +2,9 @@
 // programs. A program is `#version 450 core`, the variant's #defines, then the main
 // file with its `#include "dir/file"` lines expanded (each file once), with
 // `#line 1 N` before every chunk so that a driver's "N:41" maps back to a file.
+// "Once" is where the file first appears, preprocessor or not: a file first included
+// inside an `#if` that is false is gone for every later include too, so a shader
+// includes what it needs outside its variant blocks (render/estimate.comp does).
 // PHOTONFARM_SHADER_DIR=<dir> reads sources from disk instead, for shader work
 // without rebuilding.
 #pragma once
