@@ -77,7 +77,7 @@ DeviceMemoryPlan planDeviceMemory(const SceneCounts& c, const RenderSettings& s)
             std::min<size_t>(photons, kMaxStoredPhotons) + std::min<size_t>(4 * photons, kMaxStoredPhotons);
         plan.parts.push_back({"the photon maps", 2 * stored * kPhoton, "fewer --photons"});
     }
-    if (c.photons && c.cameraConnections && s.cameraConnections != "off") {
+    if (c.photons && c.cameraConnections && s.cameraConnections != CameraConnectionsMode::kOff) {
         // A light vertex per caustic photon the caustic buffer holds (as many as the maps'
         // part counts for it), and the pixels' splat.
         const size_t caustic = std::min<size_t>(size_t(std::max(s.mostPhotonsPerPass(), 0)), kMaxStoredPhotons);

@@ -127,11 +127,14 @@ public:
         out = v->get<bool>();
     }
 
-    void string(const char* key, std::string& out) {
-        const nlohmann::json* v = find(key);
+    // A string naming one of E's values (api/setting_enums.h), read under E's key.
+    template <class E>
+    void choice(E& out) {
+        const std::string key(SettingEnum<E>::kKey);
+        const nlohmann::json* v = find(key.c_str());
         if (!v) return;
         if (!v->is_string()) refuse(key, "must be a string, got " + v->dump());
-        out = v->get<std::string>();
+        out = settingNamed<E>(v->get<std::string>());
     }
 
     void rejectUnread() const {
@@ -157,15 +160,6 @@ void limit(const char* key, T value, T lo, T hi) {
                         std::to_string(value));
 }
 
-void oneOf(const char* key, const std::string& value, std::initializer_list<const char*> allowed) {
-    std::string list;
-    for (const char* a : allowed) {
-        if (value == a) return;
-        list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
-    }
-    refuse(key, "must be one of " + list + ", got \"" + value + "\"");
-}
-
 }  // namespace
 
 RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
@@ -179,18 +173,18 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.integer("camera", s.camera);
     r.integer("maxDepth", s.maxDepth);
     r.number("exposure", s.exposure);
-    r.string("toneCurve", s.toneCurve);
+    r.choice(s.toneCurve);
     r.integerOrAuto("photons", s.photons, kAutoPhotons);
-    r.string("photonMap", s.photonMap);
-    r.string("estimator", s.estimator);
+    r.choice(s.photonMap);
+    r.choice(s.estimator);
     r.integer("k", s.k);
     r.number("radius", s.radius);
     r.number("alpha", s.alpha);
     r.integer("finalGather", s.finalGather);
     r.boolean("coneFilter", s.coneFilter);
-    r.string("causticMap", s.causticMap);
-    r.string("emissionGuide", s.emissionGuide);
-    r.string("cameraConnections", s.cameraConnections);
+    r.choice(s.causticMap);
+    r.choice(s.emissionGuide);
+    r.choice(s.cameraConnections);
     r.number("targetError", s.targetError);
     r.integer("photonBounces", s.photonBounces);
     r.integerOrAuto("causticPhotons", s.causticPhotons, kAutoPhotons);
@@ -211,16 +205,21 @@ nlohmann::json countOrAuto(int count) {
     return count == RenderSettings::kAutoPhotons ? nlohmann::json("auto") : nlohmann::json(count);
 }
 
+template <class E>
+nlohmann::json nameOf(E value) {
+    return std::string(toString(value));
+}
+
 }  // namespace
 
 nlohmann::json RenderSettings::toJson() const {
     nlohmann::json j = {{"width", width},         {"height", height},     {"passes", passes},
             {"timeLimit", timeLimit}, {"seed", seed},         {"camera", camera},
-            {"maxDepth", maxDepth},   {"exposure", exposure}, {"toneCurve", toneCurve},
-            {"photons", countOrAuto(photons)}, {"photonMap", photonMap}, {"estimator", estimator},
+            {"maxDepth", maxDepth},   {"exposure", exposure}, {"toneCurve", nameOf(toneCurve)},
+            {"photons", countOrAuto(photons)}, {"photonMap", nameOf(photonMap)}, {"estimator", nameOf(estimator)},
             {"k", k},                 {"radius", radius},     {"alpha", alpha},
-            {"finalGather", finalGather}, {"coneFilter", coneFilter}, {"causticMap", causticMap},
-            {"emissionGuide", emissionGuide}, {"cameraConnections", cameraConnections},
+            {"finalGather", finalGather}, {"coneFilter", coneFilter}, {"causticMap", nameOf(causticMap)},
+            {"emissionGuide", nameOf(emissionGuide)}, {"cameraConnections", nameOf(cameraConnections)},
             {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell},
             {"causticPhotons", countOrAuto(causticPhotons)}, {"animation", animation},
             {"eyeSamplesPerMap", countOrAuto(eyeSamplesPerMap)}};
@@ -244,17 +243,11 @@ void RenderSettings::validate() const {
     limit("camera", camera, -1, 65535);
     limit("maxDepth", maxDepth, 1, 64);
     limit("exposure", exposure, -20.0f, 20.0f);
-    oneOf("toneCurve", toneCurve, {"clamp", "aces"});
     if (photons != kAutoPhotons) limit("photons", photons, 0, 1 << 26);
-    oneOf("photonMap", photonMap, {"bitonic", "stencil", "counting"});
-    oneOf("estimator", estimator, {"auto", "sppm", "progressive", "knn", "radius"});
     limit("k", k, 1, 64);
     limit("radius", radius, 0.0, 1e30);
     limit("alpha", alpha, 0.05, 1.0);
     limit("finalGather", finalGather, 0, 64);
-    oneOf("causticMap", causticMap, {"auto", "on", "off"});
-    oneOf("emissionGuide", emissionGuide, {"auto", "all", "off"});
-    oneOf("cameraConnections", cameraConnections, {"auto", "off", "only"});
     limit("targetError", targetError, 0.0, 1.0);
     limit("photonBounces", photonBounces, 1, 64);
     if (causticPhotons != kAutoPhotons) limit("causticPhotons", causticPhotons, 0, 1 << 26);

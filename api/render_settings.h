@@ -1,7 +1,8 @@
 // Render settings: the one set of knobs the CLI, the worker and (later) the server
 // read, validated in one place. The JSON form is described by
 // api/render_settings.schema.json; tests/unit/api/render_settings_test.cpp fails when
-// this table and the schema drift apart.
+// this table and the schema drift apart. The string choices are enums, their names in
+// api/setting_enums.h.
 //
 // | key        | type    | default | meaning                                   | limit        |
 // |------------|---------|---------|-------------------------------------------|--------------|
@@ -48,6 +49,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/setting_enums.h"
+
 namespace pf {
 
 struct RenderSettings {
@@ -63,18 +66,18 @@ struct RenderSettings {
     int camera = -1;
     int maxDepth = 8;
     float exposure = 0.0f;
-    std::string toneCurve = "clamp";
+    ToneCurve toneCurve = ToneCurve::kClamp;
     int photons = kAutoPhotons;
-    std::string photonMap = "counting";
-    std::string estimator = "auto";
+    PhotonMapBuilderKind photonMap = PhotonMapBuilderKind::kCounting;
+    Estimator estimator = Estimator::kAuto;
     int k = 32;
     double radius = 0.0;
     double alpha = 0.7;
     int finalGather = 0;
     bool coneFilter = false;
-    std::string causticMap = "auto";
-    std::string emissionGuide = "auto";
-    std::string cameraConnections = "auto";
+    CausticMapMode causticMap = CausticMapMode::kAuto;
+    EmissionGuideMode emissionGuide = EmissionGuideMode::kAuto;
+    CameraConnectionsMode cameraConnections = CameraConnectionsMode::kAuto;
     double targetError = 0.0;
     int photonBounces = 16;
     int causticPhotons = kAutoPhotons;

@@ -108,23 +108,25 @@ BenchConfig parseBenchConfig(int argc, char** argv, bool* help) {
         else if (a == "--caustic-photons")
             c.causticPhotons = v == "auto" ? RenderSettings::kAutoPhotons : parseInt(a, v, 0, 1 << 26);
         else if (a == "--emission-guide") {
-            if (v != "auto" && v != "all" && v != "off")
+            const auto mode = parseSetting<EmissionGuideMode>(v);
+            if (!mode)
                 throw std::invalid_argument("photonfarm_bench: --emission-guide takes auto, all or off, not '" + v +
                                             "'");
-            c.emissionGuide = v;
+            c.emissionGuide = *mode;
         } else if (a == "--camera-connections") {
-            if (v != "auto" && v != "off" && v != "only")
+            const auto mode = parseSetting<CameraConnectionsMode>(v);
+            if (!mode)
                 throw std::invalid_argument("photonfarm_bench: --camera-connections takes auto, off or only, not '" +
                                             v + "'");
-            c.cameraConnections = v;
+            c.cameraConnections = *mode;
         } else if (a == "--seed") c.seed = uint32_t(parseInt(a, v, 0, 1 << 30));
         else if (a == "--out") c.outDir = v;
         else if (a == "--reference-dir") c.referenceDir = v;
         else if (a == "--scene-dir") c.sceneDir = v;
         else throw std::invalid_argument("photonfarm_bench: unknown option '" + a + "'");
     }
-    checkNames("--builders", c.builders, {"bitonic", "stencil", "counting"});
-    checkNames("--estimators", c.estimators, {"auto", "sppm", "progressive", "knn", "radius"});
+    checkNames("--builders", c.builders, settingNames<PhotonMapBuilderKind>());
+    checkNames("--estimators", c.estimators, settingNames<Estimator>());
     if (c.scenes.empty()) throw std::invalid_argument("photonfarm_bench: --scenes needs at least one name");
     return c;
 }

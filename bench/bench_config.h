@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "api/setting_enums.h"
+
 namespace pf::bench {
 
 struct BenchConfig {
@@ -38,8 +40,8 @@ struct BenchConfig {
     int passes = 64;
     int photons = 20000;            // RenderSettings::kAutoPhotons: "auto"
     int causticPhotons = 100000;    // RenderSettings::kAutoPhotons: "auto"
-    std::string emissionGuide = "auto";
-    std::string cameraConnections = "auto";
+    EmissionGuideMode emissionGuide = EmissionGuideMode::kAuto;
+    CameraConnectionsMode cameraConnections = CameraConnectionsMode::kAuto;
     uint32_t seed = 1;
     std::filesystem::path outDir, referenceDir, sceneDir;
 };

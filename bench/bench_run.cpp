@@ -112,8 +112,8 @@ ConfigResult runConfiguration(const BenchConfig& c, const RunSpec& spec, const S
     settings.causticPhotons = c.causticPhotons;
     settings.emissionGuide = c.emissionGuide;
     settings.cameraConnections = c.cameraConnections;
-    settings.photonMap = spec.builder;
-    settings.estimator = spec.estimator;
+    settings.photonMap = settingNamed<PhotonMapBuilderKind>(spec.builder);
+    settings.estimator = settingNamed<Estimator>(spec.estimator);
     // llvmpipe compiles a program's machine code at its first dispatch, not at link
     // (Mesa's disk cache keeps it for later processes), so a cold first pass would
     // time the compiler. One untimed pass of a throwaway renderer with the same

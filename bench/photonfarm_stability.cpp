@@ -379,7 +379,7 @@ int stabilityMain(int argc, char** argv) {
         s.height = c.height;
         s.passes = c.passes;
         s.photons = c.photons;
-        s.estimator = k.estimator;
+        s.estimator = settingNamed<Estimator>(k.estimator);
         s.finalGather = k.finalGather;
         s.radius = k.radius;
         s.seed = 1;

@@ -88,7 +88,10 @@ std::vector<Point> axisPoints(const SweepConfig& c, const std::string& axis) {
             // On llvmpipe a pass of 3e6 photons takes minutes with the bitonic and stencil
             // builders (17 s at 3e5 with bitonic, load 12 on 2 cores): only counting goes there.
             const int cap =
-                builder == "counting" && estimator != "knn" ? c.maxPhotons : std::min(c.maxPhotons, 1000000);
+                settingNamed<PhotonMapBuilderKind>(builder) == PhotonMapBuilderKind::kCounting &&
+                        settingNamed<Estimator>(estimator) != Estimator::kKnn
+                    ? c.maxPhotons
+                    : std::min(c.maxPhotons, 1000000);
             for (int n : counts)
                 if (n <= cap) out.push_back({axis, 2000, c.quick ? 32 : 64, c.quick ? 24 : 48, n, builder, estimator});
         }
@@ -258,8 +261,8 @@ uint64_t runPoint(const SweepConfig& c, const Point& p, const std::string& devic
     s.passes = c.passes;
     s.photons = p.photons;
     s.causticPhotons = 0;  // the room has no mirror or glass
-    s.photonMap = p.builder;
-    s.estimator = p.estimator;
+    s.photonMap = settingNamed<PhotonMapBuilderKind>(p.builder);
+    s.estimator = settingNamed<Estimator>(p.estimator);
     s.seed = 1;
     Renderer renderer(scene, s);
     renderer.renderPass();  // first use of every shader and buffer: not timed

@@ -45,7 +45,7 @@ void checkDeviceMemory(const ServerConfig& c, const SceneRecord& scene, const Re
     // map by SPPM (a point-lit scene with mirrors or glass): it assumes so where the
     // scene has lights, so that it never passes a job a worker must refuse.
     const bool photons = s.photons != 0 && scene.lights > 0;
-    const bool sppm = photons && (s.estimator == "sppm" || s.estimator == "auto");
+    const bool sppm = photons && (s.estimator == Estimator::kSppm || s.estimator == Estimator::kAuto);
     const DeviceMemoryPlan plan =
         planDeviceMemory(sceneCountsFromTriangles(size_t(scene.triangles), 0, sppm, photons), s);
     try {

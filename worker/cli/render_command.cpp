@@ -77,7 +77,7 @@ nlohmann::json summaryJson(const Scene& scene, const RenderSettings& settings, c
                      {"photonPasses", stats.photonPasses},
                      {"eyeSamplesPerMap", stats.eyeSamplesPerMap},
                      {"photonWorkPerPhoton", stats.photonWorkPerPhoton},
-                     {"estimator", settings.estimator},
+                     {"estimator", std::string(toString(settings.estimator))},
                      {"truncatedSearches", stats.truncatedSearches},
                      {"causticEstimatesLit", stats.causticEstimatesLit},
                      {"lastPass", {{"emitted", stats.lastPhotonPass.counts.photons},

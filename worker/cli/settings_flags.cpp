@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "common/error.h"
@@ -81,9 +82,9 @@ nlohmann::json cameraTransformOf(const std::string& text) {
 }
 
 
+// Settings that name a choice (api/setting_enums.h): their values go as strings.
 bool isStringSetting(const std::string& key) {
-    return key == "toneCurve" || key == "photonMap" || key == "estimator" || key == "causticMap" ||
-           key == "emissionGuide" || key == "cameraConnections";
+    return std::find(std::begin(kSettingEnumKeys), std::end(kSettingEnumKeys), key) != std::end(kSettingEnumKeys);
 }
 
 // Counts that also take "auto" (RenderSettings::kAutoPhotons).

@@ -32,12 +32,21 @@ void preparePhotonMap(PhotonMap& out, const gpu::GpuPhotonGrid& grid, uint64_t p
         out.photonTexels = gl::BufferTexture(out.photons, GL_RGBA32UI);
 }
 
-std::vector<std::string> photonMapBuilderNames() { return {"bitonic", "stencil", "counting"}; }
+std::vector<std::string> photonMapBuilderNames() { return settingNames<PhotonMapBuilderKind>(); }
+
+std::unique_ptr<PhotonMapBuilder> makePhotonMapBuilder(PhotonMapBuilderKind kind) {
+    switch (kind) {
+        case PhotonMapBuilderKind::kBitonic: return std::make_unique<BitonicBuilder>();
+        case PhotonMapBuilderKind::kStencil: return std::make_unique<StencilBuilder>();
+        case PhotonMapBuilderKind::kCounting: return std::make_unique<CountingBuilder>();
+    }
+    PF_CHECK(false);
+    return nullptr;
+}
 
 std::unique_ptr<PhotonMapBuilder> makePhotonMapBuilder(const std::string& name) {
-    if (name == "bitonic") return std::make_unique<BitonicBuilder>();
-    if (name == "stencil") return std::make_unique<StencilBuilder>();
-    if (name == "counting") return std::make_unique<CountingBuilder>();
+    if (std::optional<PhotonMapBuilderKind> kind = parseSetting<PhotonMapBuilderKind>(name))
+        return makePhotonMapBuilder(*kind);
     std::string valid;
     for (const std::string& n : photonMapBuilderNames()) valid += (valid.empty() ? "'" : ", '") + n + "'";
     throw SettingsError("makePhotonMapBuilder(): unknown photon map builder '" + name +

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "api/setting_enums.h"
 #include "gl/buffer.h"
 #include "gl/buffer_texture.h"
 #include "shared/photon_types.h"
@@ -60,9 +61,10 @@ public:
 // textures over them where a buffer is new.
 void preparePhotonMap(PhotonMap& out, const gpu::GpuPhotonGrid& grid, uint64_t photonSlots);
 
-// The builder names makePhotonMapBuilder() accepts.
+// The builder names makePhotonMapBuilder() accepts (the photonMap setting's).
 std::vector<std::string> photonMapBuilderNames();
 
+std::unique_ptr<PhotonMapBuilder> makePhotonMapBuilder(PhotonMapBuilderKind kind);
 // "bitonic" | "stencil" | "counting"; anything else raises SettingsError naming them.
 std::unique_ptr<PhotonMapBuilder> makePhotonMapBuilder(const std::string& name);
 

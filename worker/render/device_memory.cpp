@@ -40,7 +40,7 @@ SceneCounts sceneCountsOf(const PackedScene& packed, const RenderPlan& plan) {
     c.bvhNodes = packed.nodes.size();
     c.texels = packed.texels.size();
     c.photons = plan.photons;
-    c.sppm = plan.photons && (plan.causticEstimator == "sppm" || plan.globalEstimator == "sppm");
+    c.sppm = plan.photons && (plan.causticEstimator == Estimator::kSppm || plan.globalEstimator == Estimator::kSppm);
     c.cameraConnections = plan.cameraConnections != kCameraConnectionsOff;
     return c;
 }

@@ -34,7 +34,7 @@ PhotonMaps::PhotonMaps(const PackedScene& scene, const RenderSettings& settings,
       m_specularBounds(scene.specularBounds),
       m_surfaceArea(scene.surfaceArea),
       m_useCaustic(plan.causticMap),
-      m_sppmMap{plan.causticEstimator == "sppm", plan.globalEstimator == "sppm"} {
+      m_sppmMap{plan.causticEstimator == Estimator::kSppm, plan.globalEstimator == Estimator::kSppm} {
     const uint32_t pixels = uint32_t(settings.width) * uint32_t(settings.height);
     m_bands = bands.pixels() == pixels ? bands : ImageBands(pixels, pixels);
     m_slotLayers = slotLayers;
@@ -85,7 +85,7 @@ PassPhotons PhotonMaps::countsForPass(uint32_t pass) const {
 
 float PhotonMaps::radiusForPass(float r1, uint32_t pass, double photons) const {
     // SPPM's scene-wide schedule only sizes the grid; its radii are per pixel.
-    if (m_settings.estimator == "knn" || m_settings.estimator == "radius") return r1;
+    if (m_settings.estimator == Estimator::kKnn || m_settings.estimator == Estimator::kRadius) return r1;
     double r2 = double(r1) * r1 / std::max(photons, 1e-9);
     for (uint32_t i = 1; i <= pass; ++i) r2 *= (i + m_settings.alpha) / (i + 1.0);
     return float(std::sqrt(r2));
@@ -276,7 +276,7 @@ void PhotonMaps::readSppmRadii() {
 
 std::vector<MapEstimate> PhotonMaps::estimates() const {
     std::vector<MapEstimate> out;
-    const bool knn = m_settings.estimator == "knn";
+    const bool knn = m_settings.estimator == Estimator::kKnn;
     auto add = [&](const PhotonMap& map, uint32_t bit, float radius) {
         const bool sppmMap = m_sppmMap[bit == ESTIMATE_CAUSTIC ? 0 : 1];
         MapEstimate e;

@@ -10,13 +10,15 @@
 
 namespace pf {
 
-std::string mapEstimator(const std::string& setting, bool causticMap, bool pointLit) {
-    if (setting == "auto") return causticMap && pointLit ? "sppm" : "progressive";
+Estimator mapEstimator(Estimator setting, bool causticMap, bool pointLit) {
+    if (setting == Estimator::kAuto) return causticMap && pointLit ? Estimator::kSppm : Estimator::kProgressive;
     return setting;
 }
 
-uint32_t guidedLightCount(const std::string& setting, uint32_t punctual, uint32_t directional) {
-    return setting == "all" ? punctual : setting == "auto" ? directional : 0u;
+uint32_t guidedLightCount(EmissionGuideMode setting, uint32_t punctual, uint32_t directional) {
+    return setting == EmissionGuideMode::kAll    ? punctual
+           : setting == EmissionGuideMode::kAuto ? directional
+                                                 : 0u;
 }
 
 RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
@@ -29,11 +31,12 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
         why(s.photons == 0 ? "no photons: photons = 0 asked for direct light and specular paths only"
                            : "no photons: nothing emits them");
     else
-        why("global photon map, built by '" + s.photonMap + "', estimated by '" + s.estimator + "'");
+        why("global photon map, built by '" + std::string(toString(s.photonMap)) + "', estimated by '" +
+            std::string(toString(s.estimator)) + "'");
     if (p.photons) {
         p.estimator = s.estimator;
         const std::string alpha = std::to_string(s.alpha);
-        if (s.estimator == "auto")
+        if (s.estimator == Estimator::kAuto)
             why(std::string("estimator 'auto'") + (s.estimator == RenderSettings{}.estimator ? " (the default)" : "") +
                 ": a point-lit scene's caustic map by SPPM (a radius per pixel seeded by the " + std::to_string(s.k) +
                 "-th nearest photon, shrinking with alpha " + alpha +
@@ -42,26 +45,26 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                 ": as good on indirect light and area-lit caustics, and cheaper); the bench at 256x256 has 'sppm' "
                 "halving PPPM's error on point-lit caustics and 2-5% behind it on the area-lit rooms "
                 "(bench/README.md)");
-        else if (s.estimator == "sppm")
+        else if (s.estimator == Estimator::kSppm)
             why(std::string("estimator 'sppm'") + (s.estimator == RenderSettings{}.estimator ? " (the default)" : "") +
                 ": stochastic progressive photon mapping, a radius per pixel and map seeded by the " +
                 std::to_string(s.k) + "-th nearest photon and shrinking with alpha " + alpha +
                 ", both maps");
-        else if (s.estimator == "progressive")
+        else if (s.estimator == Estimator::kProgressive)
             why("estimator 'progressive' (PPPM): one scene-wide radius, shrinking with alpha " + alpha +
                 "; caustics stay wide until it shrinks below them ('sppm' adapts per pixel)");
-        else if (s.estimator == "knn")
+        else if (s.estimator == Estimator::kKnn)
             why("estimator 'knn': the " + std::to_string(s.k) + " nearest photons each pass (biased, not consistent)");
         else
             why("estimator 'radius': a fixed radius each pass (biased, not consistent)");
     }
     const bool specular = f.mirror || f.glass;
     if (p.photons) {
-        if (s.causticMap == "on") p.causticMap = true;
-        else if (s.causticMap == "auto") p.causticMap = specular;
-        why(p.causticMap ? (s.causticMap == "on" ? "caustic map: forced on by causticMap = on"
+        if (s.causticMap == CausticMapMode::kOn) p.causticMap = true;
+        else if (s.causticMap == CausticMapMode::kAuto) p.causticMap = specular;
+        why(p.causticMap ? (s.causticMap == CausticMapMode::kOn ? "caustic map: forced on by causticMap = on"
                                                  : "caustic map: the scene has mirrors or glass")
-                         : (s.causticMap == "off" ? "no caustic map: causticMap = off"
+                         : (s.causticMap == CausticMapMode::kOff ? "no caustic map: causticMap = off"
                                                   : "no caustic map: no mirror or glass to focus light"));
         why(PhotonBudget(s, p.causticMap && specular).describe());  // aimed only at mirrors and glass
         if (!p.causticMap && specular)
@@ -69,15 +72,15 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                 std::string(s.finalGather > 0 ? "; with a final gather the eye hit does not read it, so "
                                                 "caustics seen directly are missing"
                                               : ""));
-        p.causticEstimator = p.causticMap ? mapEstimator(s.estimator, true, f.pointLit) : "";
+        if (p.causticMap) p.causticEstimator = mapEstimator(s.estimator, true, f.pointLit);
         p.globalEstimator = mapEstimator(s.estimator, false, f.pointLit);
-        if (s.estimator == "auto" && p.causticMap)
+        if (s.estimator == Estimator::kAuto && p.causticMap)
             why(f.pointLit ? "caustic map by SPPM: point lights emit most of the power, so caustics are sharp"
                            : "caustic map by PPPM: area lights emit most of the power, and their extent blurs "
                              "caustics as much as one scene-wide radius does");
         p.emissionGuide = guidedLightCount(s.emissionGuide, f.guidedLights, f.directionalLights) > 0;
         why(p.emissionGuide
-                ? std::string(s.emissionGuide == "all"
+                ? std::string(s.emissionGuide == EmissionGuideMode::kAll
                                   ? "emission guides (emissionGuide = all): punctual and directional lights"
                                   : "emission guides: directional lights (suns)") +
                       " learn, pass by pass, which directions (a sun: which points of its emission disc or its "
@@ -85,11 +88,13 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
                       std::to_string(int(std::lround(100 * (1 - EMISSION_GUIDE_UNIFORM)))) +
                       "% of their photons by what they learned (flux divided by the density, so the image is the "
                       "same, with less noise)"
-            : s.emissionGuide == "off" ? "no emission guide: emissionGuide = off, every light emits uniformly"
-                                       : "no emission guide: no directional light (point, spot and area lights "
-                                         "emit uniformly; emissionGuide = all guides point and spot lights too)");
-        if (s.cameraConnections != "off" && p.causticEstimator == "sppm")
-            p.cameraConnections = s.cameraConnections == "only" ? kCameraConnectionsOnly : kCameraConnectionsWeighted;
+            : s.emissionGuide == EmissionGuideMode::kOff
+                ? "no emission guide: emissionGuide = off, every light emits uniformly"
+                : "no emission guide: no directional light (point, spot and area lights emit uniformly; "
+                  "emissionGuide = all guides point and spot lights too)");
+        if (s.cameraConnections != CameraConnectionsMode::kOff && p.causticEstimator == Estimator::kSppm)
+            p.cameraConnections = s.cameraConnections == CameraConnectionsMode::kOnly ? kCameraConnectionsOnly
+                                                                                     : kCameraConnectionsWeighted;
         why(p.cameraConnections == kCameraConnectionsWeighted
                 ? std::string("camera connections: caustic photons on diffuse surfaces are also connected to the "
                               "camera, as a light tracer does (sharp caustics), weighted against the caustic map's "
@@ -98,9 +103,10 @@ RenderPlan planRender(const SceneFeatures& f, const RenderSettings& s) {
             : p.cameraConnections == kCameraConnectionsOnly
                 ? std::string("camera connections only (cameraConnections = only): caustics the camera sees directly "
                               "come from connecting caustic photons to it, those in mirrors and glass from the map")
-            : s.cameraConnections == "off" ? std::string("no camera connections: cameraConnections = off")
+            : s.cameraConnections == CameraConnectionsMode::kOff
+                ? std::string("no camera connections: cameraConnections = off")
             : p.causticMap ? std::string("no camera connections: they weigh against SPPM's per-pixel radii, and the "
-                                         "caustic map is estimated by " + p.causticEstimator)
+                                         "caustic map is estimated by " + std::string(toString(*p.causticEstimator)))
                            : std::string("no camera connections: no caustic map"));
         p.finalGather = uint32_t(s.finalGather);
         why(p.finalGather ? "final gather: " + std::to_string(p.finalGather) + " rays per eye hit read the global map"
@@ -278,16 +284,18 @@ std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedSce
         }
         if (!plan.photons) e.emission = "no photons (photons = 0): it lights by shadow rays alone";
         else if (e.guided)
-            e.emission = "emission guide over " + over + ", emissionGuide " + s.emissionGuide + ": " +
+            e.emission = "emission guide over " + over + ", emissionGuide " +
+                         std::string(toString(s.emissionGuide)) + ": " +
                          std::to_string(int(std::lround(100 * (1 - EMISSION_GUIDE_UNIFORM)))) +
                          "% of its photons where eye paths read the maps, learned pass by pass, the rest uniform";
         else
             e.emission = "uniform over " + over +
-                         (s.emissionGuide == "off" ? " (emissionGuide off)"
+                         (s.emissionGuide == EmissionGuideMode::kOff ? " (emissionGuide off)"
                           : entry->meta.w == 0
                               ? " (past the first " + std::to_string(EMISSION_GUIDE_MAX_LIGHTS) + " guided lights)"
-                          : s.emissionGuide == "auto" ? " (emissionGuide auto guides suns only; 'all' guides it too)"
-                                                      : "");
+                          : s.emissionGuide == EmissionGuideMode::kAuto
+                              ? " (emissionGuide auto guides suns only; 'all' guides it too)"
+                              : "");
         causticOf(e, l.type == PunctualLight::Type::kDirectional ? " over a disc of that radius" : "");
         out.push_back(e);
     }
@@ -317,6 +325,13 @@ std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedSce
     return out;
 }
 
+namespace {
+
+// An estimator's name, "" for none.
+std::string nameOr(const std::optional<Estimator>& e) { return e ? std::string(toString(*e)) : std::string(); }
+
+}  // namespace
+
 nlohmann::json RenderPlan::toJson() const {
     nlohmann::json defines = nlohmann::json::object();
     for (const auto& [name, value] : variant) defines[name] = value;
@@ -325,7 +340,8 @@ nlohmann::json RenderPlan::toJson() const {
             {"cameraConnections", cameraConnections == kCameraConnectionsWeighted ? "weighted"
                                   : cameraConnections == kCameraConnectionsOnly   ? "only"
                                                                                    : "off"},
-            {"estimator", estimator}, {"causticEstimator", causticEstimator}, {"globalEstimator", globalEstimator},
+            {"estimator", nameOr(estimator)}, {"causticEstimator", nameOr(causticEstimator)},
+            {"globalEstimator", nameOr(globalEstimator)},
             {"variant", defines}, {"reasons", reasons}};
 }
 

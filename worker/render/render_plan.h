@@ -4,6 +4,7 @@
 // fetch without textures, no photons without lights). `photonfarm info` prints it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,9 @@ struct RenderPlan {
     // continue a path, else 1 (2 with final gather: the gather rays' own round) —
     // every round past them would be an empty intersect/shade/shadow/estimate round.
     uint32_t eyeDepth = 1;
-    std::string estimator;     // the estimator setting ("" without photons)
-    std::string causticEstimator, globalEstimator;  // what each map uses (mapEstimator)
+    std::optional<Estimator> estimator;  // the estimator setting (none without photons)
+    // What each map uses (mapEstimator), never kAuto; none without the map.
+    std::optional<Estimator> causticEstimator, globalEstimator;
     gl::Defines variant;       // the #defines every pass is compiled with
     std::vector<std::string> reasons;  // one line per choice, for people
     nlohmann::json toJson() const;
@@ -42,18 +44,18 @@ constexpr uint32_t kCameraConnectionsOff = 0, kCameraConnectionsWeighted = 1, kC
 
 RenderPlan planRender(const SceneFeatures& features, const RenderSettings& settings);
 
-// The estimator one photon map uses under the `estimator` setting. "auto" estimates the
+// The estimator one photon map uses under the `estimator` setting. kAuto estimates the
 // caustic map of a point-lit scene (SceneFeatures::pointLit) by SPPM — its caustics are
 // as sharp as the optics make them, and per-pixel radii follow the light they
 // concentrate — and every other map by PPPM: an area light's caustics are blurred by its
 // extent and indirect light is smooth, where one scene-wide radius does as well and
 // cheaper (bench/README.md, 256x256). Any other value applies to both maps.
-std::string mapEstimator(const std::string& setting, bool causticMap, bool pointLit);
+Estimator mapEstimator(Estimator setting, bool causticMap, bool pointLit);
 
 // How many lights use their emission guides under the `emissionGuide` setting
 // (photons/emission_guide.h), of `punctual` guided lights whose first `directional` are
-// suns (LightTable's ordinals): the suns ("auto"), all of them ("all") or none ("off").
-uint32_t guidedLightCount(const std::string& setting, uint32_t punctual, uint32_t directional);
+// suns (LightTable's ordinals): the suns (kAuto), all of them (kAll) or none (kOff).
+uint32_t guidedLightCount(EmissionGuideMode setting, uint32_t punctual, uint32_t directional);
 
 // How one light emits its photons under a plan (issue 32: `photonfarm info` says which
 // lights emit through what): over what its photons leave it (a point light's sphere of

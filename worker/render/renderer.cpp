@@ -64,7 +64,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     m_variant = m_plan.variant;
     const uint32_t gather = m_plan.finalGather;
     const size_t slotLayers = 1 + gather;
-    const bool sppm = m_plan.photons && (m_plan.causticEstimator == "sppm" || m_plan.globalEstimator == "sppm");
+    const bool sppm = m_plan.photons && (m_plan.causticEstimator == Estimator::kSppm ||
+                                         m_plan.globalEstimator == Estimator::kSppm);
     const size_t pixelBytes =
         std::max<size_t>(3 * sizeof(float), sppm ? 2 * slotLayers * sizeof(gpu::GpuSppmPixel) : 0);
     const size_t pathBytes = slotLayers * std::max({sizeof(gpu::GpuRay), sizeof(gpu::GpuShadowRay),
@@ -311,7 +312,7 @@ DisplayImage Renderer::displayImage() {
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     gl::setProfiler(&m_profiler);
     m_resolve->run(m_evenSum, m_oddSum, m_resolved, m_bands, m_passes);
-    m_toneMap->run(m_resolved, m_display, m_bands, m_settings.exposure, toneCurveNamed(m_settings.toneCurve));
+    m_toneMap->run(m_resolved, m_display, m_bands, m_settings.exposure, m_settings.toneCurve);
     gl::setProfiler(nullptr);
     DisplayImage out;
     out.width = m_settings.width;

@@ -9,23 +9,16 @@
 #include "render/image_bands.h"
 
 #include <cstdint>
-#include <string_view>
 
+#include "api/setting_enums.h"
 #include "gl/buffer.h"
 #include "gl/compute_program.h"
 #include "gl/shader_library.h"
 
 namespace pf {
 
-// The tone curve, as tonemap.comp's u_curve: clamp is exact up to 1; ACES is the
-// filmic fit of Narkowicz 2015 (the browser client's web/tile_worker.js has the same).
-enum class ToneCurve : uint32_t { kClamp = 0, kAces = 1 };
-
-// The settings' name ("clamp" | "aces", api/render_settings.h) as the curve.
-constexpr ToneCurve toneCurveNamed(std::string_view name) {
-    return name == "aces" ? ToneCurve::kAces : ToneCurve::kClamp;
-}
-
+// The tone curve is the setting's ToneCurve (api/setting_enums.h): its values are
+// tonemap.comp's u_curve.
 class ToneMap {
 public:
     explicit ToneMap(const gl::Defines& variant = {});

@@ -63,7 +63,7 @@ Comparison render(const std::string& connections, int passes) {
     s.height = 24;
     s.passes = passes;
     s.photonBounces = 2;
-    s.cameraConnections = connections;
+    s.cameraConnections = settingNamed<CameraConnectionsMode>(connections);
     Renderer r(scene, s);
     for (int i = 0; i < passes; ++i) r.renderPass();
     const Image img = r.image();

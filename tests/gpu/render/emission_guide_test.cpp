@@ -22,7 +22,7 @@ struct GuidedRender {
 
 GuidedRender renderWith(const Scene& scene, RenderSettings s, const std::string& guide, int passes) {
     test::gpuContext();
-    s.emissionGuide = guide;
+    s.emissionGuide = settingNamed<EmissionGuideMode>(guide);
     s.passes = passes;
     Renderer r(scene, s);
     for (int i = 0; i < passes; ++i) r.renderPass();
@@ -117,13 +117,13 @@ TEST(EmissionGuide, OnlySunsAreGuidedByDefault) {
     const Scene point = loadScene(test::scenePath("caustic_ring.gltf"));
     EXPECT_FALSE(Renderer(point, small()).plan().emissionGuide);
     RenderSettings all = small();
-    all.emissionGuide = "all";
+    all.emissionGuide = EmissionGuideMode::kAll;
     EXPECT_TRUE(Renderer(point, all).plan().emissionGuide);
     const Scene sun = loadScene(test::scenePath("sun_room.gltf"));
     Renderer guided(sun, small());
     EXPECT_TRUE(guided.plan().emissionGuide);
     RenderSettings off = small();
-    off.emissionGuide = "off";
+    off.emissionGuide = EmissionGuideMode::kOff;
     Renderer unguided(sun, off);
     EXPECT_FALSE(unguided.plan().emissionGuide);
 }

@@ -186,7 +186,7 @@ TEST(HardCases, NoPhotonStoredGivesAFiniteImage) {
 TEST(HardCases, KLargerThanThePhotonsStored) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
     RenderSettings s = photonSettings(40);
-    s.estimator = "knn";
+    s.estimator = Estimator::kKnn;
     s.k = 64;
     expectFinite(render(scene, s));
 }

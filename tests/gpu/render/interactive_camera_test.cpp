@@ -28,7 +28,7 @@ RenderSettings small(const std::string& estimator) {
     s.height = 30;
     s.passes = 12;
     s.photons = 4000;
-    s.estimator = estimator;
+    s.estimator = settingNamed<Estimator>(estimator);
     return s;
 }
 

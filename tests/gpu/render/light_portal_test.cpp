@@ -159,7 +159,7 @@ TEST(LightPortals, ImageKeepsItsMeanAndStoresWhereTheCameraLooks) {
         s.width = s.height = 32;
         s.passes = 32;
         s.photons = 32768;  // the disc's ~2 % through the window: enough for a 1 % mean
-        s.emissionGuide = guide;
+        s.emissionGuide = settingNamed<EmissionGuideMode>(guide);
         Renderer r(scene, s);
         for (int i = 0; i < s.passes; ++i) r.renderPass();
         const Image img = r.image();

@@ -123,8 +123,9 @@ TEST(ToneMap, KnownValues) {
     toneMap.run(upload(resolved), display, 3, 0.0f, ToneCurve::kAces);
     got = display.download<uint32_t>(3);
     EXPECT_NEAR(double(channel(got[0], 1)), 231.7, 0.8);
-    EXPECT_EQ(toneCurveNamed("aces"), ToneCurve::kAces);
-    EXPECT_EQ(toneCurveNamed("clamp"), ToneCurve::kClamp);
+    // The settings' curves are the shader's u_curve values.
+    EXPECT_EQ(uint32_t(settingNamed<ToneCurve>("clamp")), 0u);
+    EXPECT_EQ(uint32_t(settingNamed<ToneCurve>("aces")), 1u);
 }
 
 TEST(ErrorEstimate, MatchesTheCpuAndTheValuesWorkedOut) {

@@ -125,8 +125,8 @@ TEST(PhotonRender, AutoEstimatorFollowsTheLights) {
         const PackedScene packed = packScene(scene, buildBvh(scene.positions));
         EXPECT_EQ(packed.features.pointLit, pointLit);
         const RenderPlan plan = planRender(packed.features, RenderSettings{});
-        EXPECT_EQ(plan.causticEstimator, pointLit ? "sppm" : "progressive");
-        EXPECT_EQ(plan.globalEstimator, "progressive");
+        EXPECT_EQ(plan.causticEstimator, pointLit ? Estimator::kSppm : Estimator::kProgressive);
+        EXPECT_EQ(plan.globalEstimator, Estimator::kProgressive);
     }
 }
 
@@ -138,7 +138,7 @@ TEST(PhotonRender, FurnaceRadianceIsAnalytic) {
     for (const char* estimator : {"radius", "knn", "progressive", "sppm", "auto"}) {
         SCOPED_TRACE(estimator);
         RenderSettings s = small(16, 16, 8, 40000);
-        s.estimator = estimator;
+        s.estimator = settingNamed<Estimator>(estimator);
         s.photonBounces = 64;
         Image img = test::renderImage(scene, s);
         EXPECT_NEAR(mean(img, 0), expected, 0.01 * expected);
@@ -159,7 +159,7 @@ TEST(PhotonRender, AutoPhotonsGrowAndKeepTheFurnaceAnalytic) {
     const double expected = extras("furnace.gltf")["expectedRadiance"];
     test::gpuContext();
     RenderSettings s = small(128, 128, 16, RenderSettings::kAutoPhotons);
-    s.estimator = "progressive";
+    s.estimator = Estimator::kProgressive;
     s.photonBounces = 64;
     const PhotonBudget budget(s, false);
     ASSERT_GT(budget.forPass(15).photons, budget.forPass(0).photons);  // 128x128 grows: 4096 to 16384
@@ -189,7 +189,7 @@ TEST(PhotonRender, PhotonHeavyMapsServeSeveralEyeSamplesAndStayAnalytic) {
     const double expected = extras("furnace.gltf")["expectedRadiance"];
     test::gpuContext();
     RenderSettings s = small(16, 16, 12, 40000);
-    s.estimator = "progressive";
+    s.estimator = Estimator::kProgressive;
     s.photonBounces = 64;
     Renderer r(scene, s);
     for (int pass = 0; pass < s.passes; ++pass) r.renderPass();
@@ -212,7 +212,7 @@ TEST(PhotonRender, PhotonHeavyMapsServeSeveralEyeSamplesAndStayAnalytic) {
 
     // SPPM counts each map once per pixel: one sample a map, whatever the work or the
     // setting.
-    s.estimator = "sppm";
+    s.estimator = Estimator::kSppm;
     s.eyeSamplesPerMap = 4;
     Renderer sppm(scene, s);
     for (int pass = 0; pass < 4; ++pass) sppm.renderPass();
@@ -312,11 +312,11 @@ TEST(PhotonRender, GlassSphereCausticLiesOnTheLightAxis) {
 TEST(PhotonRender, BuildersAgreeInTheImage) {
     Scene scene = loadScene(test::scenePath("glass_mirror_box.gltf"));
     RenderSettings s = small(24, 24, 2, 30000);
-    s.photonMap = "counting";
+    s.photonMap = PhotonMapBuilderKind::kCounting;
     const Image counting = test::renderImage(scene, s);
     for (const char* builder : {"bitonic", "stencil"}) {
         SCOPED_TRACE(builder);
-        s.photonMap = builder;
+        s.photonMap = settingNamed<PhotonMapBuilderKind>(builder);
         RenderStats stats;
         const Image other = test::renderImage(scene, s, &stats);
         double diff = 0, total = 0;
@@ -326,7 +326,7 @@ TEST(PhotonRender, BuildersAgreeInTheImage) {
         }
         // Exact builders: float summation order only. Stencil: its dropped photons'
         // power moves onto the kept ones of the same cell.
-        const double allowed = std::string(builder) == "stencil" ? 0.05 : 1e-4;
+        const double allowed = s.photonMap == PhotonMapBuilderKind::kStencil ? 0.05 : 1e-4;
         EXPECT_LT(diff / total, allowed) << "stencil dropped " << stats.lastPhotonPass.stencilDropped;
     }
 }
@@ -384,9 +384,9 @@ TEST(PhotonRender, CausticMapOffKeepsTheCausticPhotons) {
     Scene scene = loadScene(test::scenePath("caustic_ring.gltf"));
     RenderSettings on = small(32, 24, 2, 100000);
     on.causticPhotons = 0;  // caustics from the regular photons: both runs trace the same ones
-    on.estimator = "sppm";  // one estimator for both maps, so only where photons go differs
+    on.estimator = Estimator::kSppm;  // one estimator for both maps, so only where photons go differs
     RenderSettings off = on;
-    off.causticMap = "off";
+    off.causticMap = CausticMapMode::kOff;
     RenderStats withMap, withoutMap;
     const Image a = test::renderImage(scene, on, &withMap);
     const Image b = test::renderImage(scene, off, &withoutMap);
@@ -451,7 +451,7 @@ TEST(PhotonRender, SppmStatisticsAreTheImagesPhotonPart) {
     test::gpuContext();
     Scene scene = loadScene(test::scenePath("furnace.gltf"));
     RenderSettings s = small(8, 8, 6, 20000);
-    s.estimator = "sppm";
+    s.estimator = Estimator::kSppm;
     s.photonBounces = 64;
     Renderer r(scene, s);
     for (int i = 0; i < s.passes; ++i) r.renderPass();

@@ -258,7 +258,7 @@ TEST(Renderer, CheckpointResumesPhotonRendersToRounding) {
 TEST(Renderer, CheckpointResumesInsideAPhotonMapToRounding) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
     RenderSettings s = checkpointSettings(10000);
-    s.estimator = "progressive";
+    s.estimator = Estimator::kProgressive;
     s.passes = 8;
     test::gpuContext();
     Renderer probe(scene, s);
@@ -287,7 +287,7 @@ TEST(Renderer, CheckpointResumesSppmThroughTheWire) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
     test::gpuContext();
     RenderSettings s = checkpointSettings(10000);
-    s.estimator = "sppm";  // both maps: the Cornell box has no caustic map
+    s.estimator = Estimator::kSppm;  // both maps: the Cornell box has no caustic map
     s.passes = 4;
     Renderer straight(scene, s);
     for (int i = 0; i < 4; ++i) straight.renderPass();

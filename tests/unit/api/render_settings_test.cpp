@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "api/render_settings.h"
@@ -75,7 +78,7 @@ TEST(RenderSettings, ReadsGivenKeysOverDefaults) {
     EXPECT_EQ(s.width, 32);
     EXPECT_EQ(s.height, 480);
     EXPECT_EQ(s.passes, 3);
-    EXPECT_EQ(s.toneCurve, "aces");
+    EXPECT_EQ(s.toneCurve, ToneCurve::kAces);
     EXPECT_DOUBLE_EQ(s.timeLimit, 1.5);
     EXPECT_EQ(RenderSettings::fromJson(s.toJson()).toJson(), s.toJson());
 }
@@ -93,6 +96,68 @@ TEST(RenderSettings, RefusesWrongTypesAndAbsurdValues) {
     EXPECT_NE(errorOf({{"toneCurve", "filmic"}}).find("toneCurve"), std::string::npos);
     EXPECT_NE(errorOf(nlohmann::json::array()).find("must be a JSON object"), std::string::npos);
     EXPECT_EQ(errorOf({{"width", 64.0}}), "");  // a whole float is an integer
+}
+
+namespace {
+
+// The schema's enum list of E's key beside E's table: the same names, in the same order,
+// each parsing back to its value, and the default in the table.
+template <class E>
+void expectEnumIsTheSchemas(const nlohmann::json& properties) {
+    const std::string key(SettingEnum<E>::kKey);
+    SCOPED_TRACE(key);
+    ASSERT_TRUE(properties.contains(key));
+    EXPECT_EQ(properties[key]["type"], "string");
+    EXPECT_EQ(properties[key]["enum"].get<std::vector<std::string>>(), settingNames<E>());
+    for (const SettingName<E>& n : SettingEnum<E>::kNames) {
+        EXPECT_EQ(toString(n.value), n.name);
+        EXPECT_EQ(parseSetting<E>(n.name), n.value);
+        EXPECT_EQ(RenderSettings::fromJson({{key, std::string(n.name)}}).toJson()[key], std::string(n.name));
+    }
+    EXPECT_FALSE(parseSetting<E>("")) << "no empty name";
+}
+
+}  // namespace
+
+// Each string choice is an enum whose spellings are written once (api/setting_enums.h):
+// they are the schema's, and every enum of the schema has its table.
+TEST(RenderSettings, ChoicesAreTheSchemasEnums) {
+    const nlohmann::json properties = allProperties();
+    expectEnumIsTheSchemas<ToneCurve>(properties);
+    expectEnumIsTheSchemas<PhotonMapBuilderKind>(properties);
+    expectEnumIsTheSchemas<Estimator>(properties);
+    expectEnumIsTheSchemas<CausticMapMode>(properties);
+    expectEnumIsTheSchemas<EmissionGuideMode>(properties);
+    expectEnumIsTheSchemas<CameraConnectionsMode>(properties);
+    std::set<std::string> schemaEnums, ours;
+    for (const auto& [key, p] : properties.items())
+        if (p.contains("enum")) schemaEnums.insert(key);
+    for (std::string_view key : kSettingEnumKeys) EXPECT_TRUE(ours.insert(std::string(key)).second) << key;
+    EXPECT_EQ(ours, schemaEnums);
+}
+
+// A name outside the list is refused naming the key and every accepted name.
+TEST(RenderSettings, RefusesUnknownChoicesNamingTheAcceptedOnes) {
+    EXPECT_EQ(errorOf({{"toneCurve", "filmic"}}),
+              "RenderSettings: /toneCurve must be one of \"clamp\", \"aces\", got \"filmic\"");
+    EXPECT_EQ(errorOf({{"photonMap", "kdtree"}}),
+              "RenderSettings: /photonMap must be one of \"bitonic\", \"stencil\", \"counting\", got \"kdtree\"");
+    EXPECT_EQ(errorOf({{"estimator", "fast"}}),
+              "RenderSettings: /estimator must be one of \"auto\", \"sppm\", \"progressive\", \"knn\", "
+              "\"radius\", got \"fast\"");
+    EXPECT_EQ(errorOf({{"causticMap", "yes"}}),
+              "RenderSettings: /causticMap must be one of \"auto\", \"on\", \"off\", got \"yes\"");
+    EXPECT_EQ(errorOf({{"emissionGuide", "On"}}),
+              "RenderSettings: /emissionGuide must be one of \"auto\", \"all\", \"off\", got \"On\"");
+    EXPECT_EQ(errorOf({{"cameraConnections", ""}}),
+              "RenderSettings: /cameraConnections must be one of \"auto\", \"off\", \"only\", got \"\"");
+    EXPECT_EQ(errorOf({{"estimator", 3}}), "RenderSettings: /estimator must be a string, got 3");
+    try {
+        settingNamed<Estimator>("fast");
+        ADD_FAILURE() << "settingNamed accepted 'fast'";
+    } catch (const SettingsError& e) {
+        EXPECT_EQ(std::string(e.what()), errorOf({{"estimator", "fast"}})) << "one message, from the CLI's parse too";
+    }
 }
 
 namespace {

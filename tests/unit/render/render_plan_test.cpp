@@ -29,9 +29,9 @@ SceneFeatures causticScene() {
 // concentrated into small bright shapes), PPPM for the smooth global map.
 TEST(RenderPlan, DefaultEstimatorIsChosenPerMapAndSaysWhy) {
     const RenderPlan p = planRender(causticScene(), RenderSettings{});
-    EXPECT_EQ(p.estimator, "auto");
-    EXPECT_EQ(p.causticEstimator, "sppm");
-    EXPECT_EQ(p.globalEstimator, "progressive");
+    EXPECT_EQ(p.estimator, Estimator::kAuto);
+    EXPECT_EQ(p.causticEstimator, Estimator::kSppm);
+    EXPECT_EQ(p.globalEstimator, Estimator::kProgressive);
     EXPECT_TRUE(mentions(p, "estimator 'auto' (the default)"));
     EXPECT_TRUE(mentions(p, "-th nearest photon"));
     EXPECT_EQ(p.toJson()["causticEstimator"], "sppm");
@@ -40,34 +40,36 @@ TEST(RenderPlan, DefaultEstimatorIsChosenPerMapAndSaysWhy) {
     SceneFeatures diffuse;
     diffuse.lights = true;
     const RenderPlan room = planRender(diffuse, RenderSettings{});
-    EXPECT_EQ(room.causticEstimator, "");
-    EXPECT_EQ(room.globalEstimator, "progressive");
+    EXPECT_FALSE(room.causticEstimator);
+    EXPECT_EQ(room.toJson()["causticEstimator"], "");
+    EXPECT_EQ(room.globalEstimator, Estimator::kProgressive);
     // An area light's caustics are blurred by its extent: PPPM for them too.
     SceneFeatures areaLit = causticScene();
     areaLit.pointLit = false;
     const RenderPlan box = planRender(areaLit, RenderSettings{});
-    EXPECT_EQ(box.causticEstimator, "progressive");
+    EXPECT_EQ(box.causticEstimator, Estimator::kProgressive);
     EXPECT_TRUE(mentions(box, "caustic map by PPPM: area lights"));
     RenderSettings both;
-    both.estimator = "sppm";
-    EXPECT_EQ(planRender(causticScene(), both).globalEstimator, "sppm");
-    EXPECT_EQ(planRender(areaLit, both).causticEstimator, "sppm");
-    EXPECT_EQ(mapEstimator("knn", true, true), "knn");
+    both.estimator = Estimator::kSppm;
+    EXPECT_EQ(planRender(causticScene(), both).globalEstimator, Estimator::kSppm);
+    EXPECT_EQ(planRender(areaLit, both).causticEstimator, Estimator::kSppm);
+    EXPECT_EQ(mapEstimator(Estimator::kKnn, true, true), Estimator::kKnn);
 }
 
 TEST(RenderPlan, OtherEstimatorsAreNamed) {
     RenderSettings s;
-    s.estimator = "progressive";
+    s.estimator = Estimator::kProgressive;
     EXPECT_TRUE(mentions(planRender(causticScene(), s), "one scene-wide radius"));
-    s.estimator = "knn";
+    s.estimator = Estimator::kKnn;
     EXPECT_TRUE(mentions(planRender(causticScene(), s), "estimator 'knn'"));
     s.photons = 0;
-    EXPECT_EQ(planRender(causticScene(), s).estimator, "");  // no photons, no estimator
+    EXPECT_FALSE(planRender(causticScene(), s).estimator);  // no photons, no estimator
+    EXPECT_EQ(planRender(causticScene(), s).toJson()["estimator"], "");
 }
 
 TEST(RenderPlan, CausticMapOffSendsCausticPhotonsToTheGlobalMap) {
     RenderSettings s;
-    s.causticMap = "off";
+    s.causticMap = CausticMapMode::kOff;
     const RenderPlan p = planRender(causticScene(), s);
     EXPECT_FALSE(p.causticMap);
     EXPECT_TRUE(mentions(p, "caustic photons go to the global map"));

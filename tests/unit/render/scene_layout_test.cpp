@@ -252,7 +252,7 @@ TEST(DeviceMemory, ThePhotonMapsStopGrowingAtTheStoredPhotonCap) {
 // Camera connections cost a light vertex per caustic photon and a splat a pixel: planned
 // where SPPM may estimate the caustics, not with cameraConnections = off.
 TEST(DeviceMemory, CameraConnectionsArePlannedWhereTheyMayRun) {
-    auto connectionBytes = [](bool sppm, const std::string& setting) {
+    auto connectionBytes = [](bool sppm, CameraConnectionsMode setting) {
         RenderSettings s;
         s.width = 1000;
         s.height = 1000;
@@ -262,10 +262,10 @@ TEST(DeviceMemory, CameraConnectionsArePlannedWhereTheyMayRun) {
             if (p.what == "the camera connections") return p.bytes;
         return size_t(0);
     };
-    EXPECT_EQ(connectionBytes(true, "auto"),
+    EXPECT_EQ(connectionBytes(true, CameraConnectionsMode::kAuto),
               size_t(1'000'000) * device_bytes::kLightVertex + size_t(1'000'000) * device_bytes::kCameraSplat);
-    EXPECT_EQ(connectionBytes(true, "off"), 0u);
-    EXPECT_EQ(connectionBytes(false, "auto"), 0u);
+    EXPECT_EQ(connectionBytes(true, CameraConnectionsMode::kOff), 0u);
+    EXPECT_EQ(connectionBytes(false, CameraConnectionsMode::kAuto), 0u);
 }
 
 }  // namespace pf
