@@ -116,6 +116,25 @@ struct PunctualLight {
     int gltfLight = -1;  // its KHR_lights_punctual index; -1 for lights made in code
 };
 
+// Light from infinity (PHOTONFARM_lights_environment, docs/environment_light.md, or
+// --environment): radiance color x strength x the image's texel in each direction, a
+// constant color where there is no image. The image is equirectangular, its top row
+// straight up (+y, glTF's up), its middle column towards +x; `rotation` turns the
+// environment about +y, as Blender's Mapping node's Z rotation does (the texel seen in
+// direction w is the one the unrotated image shows at R_y(rotation) w). The loader
+// fills the description; the image's file is read outside the scene library, by the
+// engine's side (image/environment_image.h), into `rgb` before the scene is rendered.
+struct EnvironmentLight {
+    glm::vec3 color{1.0f};  // W/(m^2 sr), linear; multiplies the image's texels
+    float strength = 1.0f;
+    float rotation = 0.0f;  // radians about +y
+    std::string image;      // the image file (resolved against the glTF's folder); empty: constant
+    uint32_t width = 0, height = 0;
+    std::vector<float> rgb;  // width x height linear RGB texels, row by row from the top
+    bool hasImage() const { return !image.empty(); }
+    glm::vec3 radiance() const { return color * strength; }
+};
+
 // An opening through which distant (directional) lights shine into what the camera
 // sees (PHOTONFARM_light_portals, docs/light_portals.md): a parallelogram, corner +
 // s edgeU + t edgeV for s, t in [0, 1], in the render frame. Not geometry: nothing
@@ -209,6 +228,7 @@ struct Scene {
     std::vector<Texture> textures;
     std::vector<PunctualLight> lights;
     std::vector<LightPortal> portals;  // in node traversal order
+    std::optional<EnvironmentLight> environment;
     std::vector<Camera> cameras;  // as in the file, in glTF node traversal order
     std::vector<AnimationInfo> animations;
     ScenePose pose;  // what the triangles, lights and cameras were placed in

@@ -69,6 +69,29 @@ EmittedPhoton emitThroughPortals(GpuLight l, vec2 u2, float share, vec3 sceneCen
     return e;
 }
 
+// An environment's photon: a direction w toward the sky drawn by the environment's
+// distribution (uDirection, lib/environment_light.glsl), and a point uniform on the disc
+// of `radius` about `centre` perpendicular to it, moved `upstream` back toward the sky;
+// the photon travels along -w. The light crossing that disc from w is L(w) pi radius^2
+// per unit solid angle, so its flux is that over the direction's pdf, times its share.
+// The disc covers the sphere (centre, radius): the scene's bounding sphere, or for aimed
+// caustic photons that of the mirrors and glass.
+EmittedPhoton emitFromEnvironment(GpuLight l, vec2 uDirection, vec2 uDisc, float share, vec3 centre, float radius,
+                                  float upstream) {
+    EmittedPhoton e;
+    float pdf;
+    vec3 w = sampleEnvironment(l, uDirection, pdf);
+    e.valid = pdf > 0.0;
+    if (!e.valid) return e;
+    vec3 d = -w, t, bt;
+    orthonormalBasis(d, t, bt);
+    float r = radius * sqrt(uDisc.x), phi = 2.0 * PI * uDisc.y;
+    e.origin = centre - d * upstream + r * (cos(phi) * t + sin(phi) * bt);
+    e.direction = d;
+    e.power = environmentRadiance(l, w) * (PI * radius * radius * share / pdf);
+    return e;
+}
+
 // `l` is the light chosen by power (selectLight); u2, u3 place the photon. `photons` is
 // the number emitted this pass; `sceneCenter` and `sceneRadius` bound the scene for
 // directional lights.
@@ -97,6 +120,8 @@ EmittedPhoton emitPhoton(GpuLight l, vec2 u2, vec2 u3, float photons, vec3 scene
         e.valid = true;
         return e;
     }
+    if (type == LIGHT_ENVIRONMENT)
+        return emitFromEnvironment(l, u3, u2, share, sceneCenter, sceneRadius, 2.0 * sceneRadius);
     if (type == LIGHT_DIRECTIONAL) {
         vec3 d = l.direction.xyz;
         if (l.meta.z != 0u) return emitThroughPortals(l, u2, share, sceneCenter, sceneRadius);
@@ -148,6 +173,8 @@ EmittedPhoton emitTargetedPhoton(GpuLight l, vec2 u2, vec2 u3, float photons, ve
     if (pSelect <= 0.0) return e;
     float share = 1.0 / (pSelect * photons);
     uint type = l.meta.x;
+    if (type == LIGHT_ENVIRONMENT)
+        return emitFromEnvironment(l, u3, u2, share, target, targetRadius, targetRadius + 2.0 * sceneRadius);
     if (type == LIGHT_DIRECTIONAL) {
         vec3 d = l.direction.xyz, t, bt;
         orthonormalBasis(d, t, bt);

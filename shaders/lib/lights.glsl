@@ -10,6 +10,7 @@
 #include "lib/bvh_traverse.glsl"
 #include "lib/frame.glsl"
 #include "lib/material_textures.glsl"
+#include "lib/environment_light.glsl"
 
 // Variant define: HAS_EMISSIVE_TEXTURE (0/1) compiles the emissiveTexture lookup at
 // sampled light points only for scenes with an emissive texture.
@@ -109,7 +110,11 @@ float spotAttenuation(GpuLight l, vec3 travel) {
     return a * a;
 }
 
-LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightCount) {
+// `cosineNormal` (unit, or 0): a constant environment is sampled by the cosine about it
+// where it is given (a Lambertian hit, which no BSDF-sampled ray weighs against), and
+// uniformly over the sphere where it is 0 (a glossy hit, whose MIS weight on escaping
+// rays, environmentEscape, must use the same pdf).
+LightSample sampleLight(vec3 p, vec3 cosineNormal, vec3 offsetOrigin, float u, vec2 u2, uint lightCount) {
     LightSample ls;
     ls.valid = false;
     ls.pdf = 0.0;
@@ -138,6 +143,21 @@ LightSample sampleLight(vec3 p, vec3 offsetOrigin, float u, vec2 u2, uint lightC
         ls.weight = l.radiance.rgb * tp.emission * (cosLight * area / (dist2 * pSelect));
         ls.pdf = pSelect * dist2 / max(1e-30, cosLight * area);
         ls.valid = cosLight > 0.0;
+        return ls;
+    }
+    if (type == LIGHT_ENVIRONMENT) {
+        float pdf;
+        if (environmentWidth(l) == 0u && dot(cosineNormal, cosineNormal) > 0.0) {
+            ls.direction = sampleCosineHemisphere(cosineNormal, u2);
+            pdf = max(dot(ls.direction, cosineNormal), 0.0) * INV_PI;
+        } else {
+            ls.direction = sampleEnvironment(l, u2, pdf);
+        }
+        ls.maxDistance = 1e30;
+        ls.target = p + ls.direction * 1e30;
+        ls.pdf = pSelect * pdf;
+        ls.weight = pdf > 0.0 ? environmentRadiance(l, ls.direction) / ls.pdf : vec3(0.0);
+        ls.valid = pdf > 0.0;
         return ls;
     }
     if (type == LIGHT_DIRECTIONAL) {
@@ -170,6 +190,22 @@ float triangleLightPdf(vec3 emission, bool doubleSided, float dist, float cosLig
     if (!(totalPower > 0.0) || !(cosLight > 0.0)) return 0.0;
     float luminance = dot(emission, vec3(0.2126, 0.7152, 0.0722));
     return (doubleSided ? 2.0 : 1.0) * PI * luminance * dist * dist / (cosLight * totalPower);
+}
+
+// What a ray escaping the scene along w sees: the environment's radiance (0 without
+// one). bsdfPdf > 0 marks a BSDF-sampled ray that next-event estimation could also have
+// drawn (RAY_FLAG_EMISSION): its radiance is weighted by the power heuristic against
+// the environment's share of the light selection times its pdf, as sampleLight's is.
+vec3 environmentEscape(vec3 w, float bsdfPdf) {
+    uint index = uint(frame.camera.w);
+    if (index == 0u) return vec3(0.0);
+    GpuLight l = lightAt(index - 1u);
+    vec3 radiance = environmentRadiance(l, w);
+    if (bsdfPdf > 0.0) {
+        float lightPdf = l.params.x * environmentPdf(l, w);
+        radiance *= bsdfPdf * bsdfPdf / (bsdfPdf * bsdfPdf + lightPdf * lightPdf);
+    }
+    return radiance;
 }
 
 #endif

@@ -156,7 +156,7 @@ void queueDirectLight(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
     vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
     float u = rngNext(rng);
     vec2 u2 = rngNext2(rng);
-    LightSample ls = sampleLight(s.position, origin, u, u2, lightCount);
+    LightSample ls = sampleLight(s.position, s.shadingNormal, origin, u, u2, lightCount);
     if (!ls.valid) return;
     // The light must be above both the geometric and the shading surface.
     float cosGeometric = dot(ls.direction, s.geometricNormal);
@@ -196,7 +196,7 @@ void shadeGlossy(GpuRay ray, Surface s, vec3 d, Brdf b, bool gather, inout Rng r
     if (!gather && frame.counts.y > 0u) {
         float u = rngNext(rng);
         vec2 u2 = rngNext2(rng);
-        LightSample ls = sampleLight(s.position, origin, u, u2, frame.counts.y);
+        LightSample ls = sampleLight(s.position, vec3(0.0), origin, u, u2, frame.counts.y);
         if (ls.valid && dot(ls.direction, s.geometricNormal) > 0.0) {
             vec3 wi = toLocal(sf, ls.direction);
             float misLight = ls.pdf > 0.0 ? powerHeuristic(ls.pdf, brdfPdf(b, wo, wi)) : 1.0;
@@ -248,7 +248,16 @@ void main() {
     if (i >= queue.rayCount) return;
     GpuRay ray = raysIn[i];
     GpuHit hit = hits[i];
-    if (hit.triangle == NO_HIT) return;  // no environment light: the path ends
+    if (hit.triangle == NO_HIT) {  // escaped: the environment light (lib/lights.glsl), if any
+#if HAS_LIGHTS
+        // Gather rays leave it to next-event estimation, as they do emitters.
+        bool bsdfSampled = (ray.meta.w & RAY_FLAG_EMISSION) != 0u;
+        if ((ray.meta.w & RAY_FLAG_GATHER) == 0u)
+            passRadiance[ray.meta.x].rgb +=
+                ray.throughput.rgb * environmentEscape(ray.direction.xyz, bsdfSampled ? ray.direction.w : 0.0);
+#endif
+        return;
+    }
 
     vec3 d = ray.direction.xyz;
     Surface s = surfaceAt(hit, d);

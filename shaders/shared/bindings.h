@@ -19,6 +19,8 @@
 #define TEXUNIT_TEXTURES 17       // RGBA32UI, GpuTexture in 3 texels
 #define TEXUNIT_TEXELS 18         // RG32UI, the texel pool (two packHalf2x16 words each)
 #define TEXUNIT_LIGHT_PORTALS 19  // RGBA32UI, GpuLightPortal in 3 texels (photon emission)
+#define TEXUNIT_ENVIRONMENT 20    // RGBA32F, the environment image's texels (rgb, a unused)
+#define TEXUNIT_ENVIRONMENT_CDF 21  // R32F, its marginal cdf, then each row's (render/environment_map.h)
 
 // Texture units of a photon map as the estimate reads it (lib/photon_grid.glsl).
 #define TEXUNIT_CELL_START 12     // R32UI, uint per cell

@@ -19,6 +19,7 @@
 #define LIGHT_POINT 1u
 #define LIGHT_SPOT 2u
 #define LIGHT_DIRECTIONAL 3u
+#define LIGHT_ENVIRONMENT 4u  // radiance from infinity (lib/environment_light.glsl)
 
 PF_SHARED_BEGIN
 
@@ -133,6 +134,10 @@ PF_STRUCT(GpuLight) {
 // A directional light with portals (render/light_table.h) has params.z = the portals'
 // projected area along its direction (its power is irradiance x that), meta.y its first
 // GpuLightPortal and meta.z how many; meta.z = 0: it emits over the scene's disc.
+// The environment (LIGHT_ENVIRONMENT, at most one, GpuFrame.camera.w its index + 1):
+// radiance.rgb its colour x strength (a constant environment's radiance, an image's
+// scale), direction.xy cos and sin of its rotation about +y, meta.y, meta.z the
+// image's width and height (0: constant; render/environment_map.h has its tables).
 
 // One portal as one directional light sees it (PHOTONFARM_light_portals): the
 // parallelogram corner + s edgeU + t edgeV, and its share of the light's portals.
@@ -161,7 +166,8 @@ PF_STRUCT(GpuTexture) {
 PF_STRUCT(GpuFrame) {
     mat4 worldFromCamera;  // camera looks down -z, y up (glTF convention)
     vec4 camera;           // x tan(yfov/2), y aspect (w/h), z the light table's total
-                           // power (LightTable::totalPower, for MIS light pdfs), w unused
+                           // power (LightTable::totalPower, for MIS light pdfs), w the
+                           // environment light's index + 1 (0: none)
     uvec4 image;           // x width, y height, z pass index, w seed
     uvec4 counts;          // x triangles, y lights, z max depth, w BVH nodes
     vec4 sceneBoundsMin;   // xyz, w unused

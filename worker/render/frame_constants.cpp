@@ -9,7 +9,7 @@ gpu::GpuFrame makeFrame(const Camera& camera, const RenderSettings& settings, co
     gpu::GpuFrame f{};
     f.worldFromCamera = camera.worldFromCamera;
     f.camera = glm::vec4(std::tan(0.5f * camera.yfov), float(settings.width) / float(settings.height),
-                         float(scene.lights.totalPower), 0.0f);
+                         float(scene.lights.totalPower), float(scene.lights.environment + 1));
     f.image = glm::uvec4(settings.width, settings.height, pass, settings.seed);
     f.counts = glm::uvec4(scene.triangles.size(), scene.lights.lights.size(), settings.maxDepth,
                           scene.nodes.size());

@@ -12,6 +12,8 @@ GpuScene::GpuScene(const PackedScene& packed)
       m_portals(gl::Buffer::of(packed.lights.portals)),
       m_textures(gl::Buffer::of(packed.textures)),
       m_texels(gl::Buffer::of(packed.texels)),
+      m_environment(gl::Buffer::of(packed.lights.environmentMap.texels)),
+      m_environmentCdf(gl::Buffer::of(packed.lights.environmentMap.cdf)),
       m_triangleCount(static_cast<uint32_t>(packed.triangles.size())),
       m_lightCount(static_cast<uint32_t>(packed.lights.lights.size())),
       m_nodeCount(static_cast<uint32_t>(packed.nodes.size())) {
@@ -24,6 +26,8 @@ GpuScene::GpuScene(const PackedScene& packed)
     m_portalTexels = gl::BufferTexture(m_portals);
     m_textureTexels = gl::BufferTexture(m_textures);
     m_texelPool = gl::BufferTexture(m_texels, GL_RG32UI);
+    m_environmentTexels = gl::BufferTexture(m_environment, GL_RGBA32F);
+    m_environmentCdfTexels = gl::BufferTexture(m_environmentCdf, GL_R32F);
 }
 
 void GpuScene::bind() const {
@@ -36,11 +40,14 @@ void GpuScene::bind() const {
     m_portalTexels.bindUnit(TEXUNIT_LIGHT_PORTALS);
     m_textureTexels.bindUnit(TEXUNIT_TEXTURES);
     m_texelPool.bindUnit(TEXUNIT_TEXELS);
+    m_environmentTexels.bindUnit(TEXUNIT_ENVIRONMENT);
+    m_environmentCdfTexels.bindUnit(TEXUNIT_ENVIRONMENT_CDF);
 }
 
 size_t GpuScene::bytes() const {
     return m_triangles.size() + m_shading.size() + m_vertices.size() + m_nodes.size() + m_materials.size() +
-           m_lights.size() + m_portals.size() + m_textures.size() + m_texels.size();
+           m_lights.size() + m_portals.size() + m_textures.size() + m_texels.size() + m_environment.size() +
+           m_environmentCdf.size();
 }
 
 }  // namespace pf

@@ -24,9 +24,10 @@ public:
 
 private:
     gl::Buffer m_triangles, m_shading, m_vertices, m_nodes, m_materials, m_lights, m_portals, m_textures, m_texels;
+    gl::Buffer m_environment, m_environmentCdf;  // the environment image's texels and cdfs
     // Over the buffers of the same names.
     gl::BufferTexture m_triangleTexels, m_nodeTexels, m_shadingTexels, m_vertexTexels, m_materialTexels,
-        m_lightTexels, m_portalTexels, m_textureTexels, m_texelPool;
+        m_lightTexels, m_portalTexels, m_textureTexels, m_texelPool, m_environmentTexels, m_environmentCdfTexels;
     uint32_t m_triangleCount = 0, m_lightCount = 0, m_nodeCount = 0;
 };
 

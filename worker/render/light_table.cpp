@@ -1,5 +1,7 @@
 #include "render/light_table.h"
 
+#include <cmath>
+
 #include <glm/gtc/constants.hpp>
 
 #include "shared/emission_guide.h"
@@ -103,11 +105,28 @@ LightTable buildLightTable(const Scene& scene, const std::vector<uint32_t>& tria
         table.source.push_back(index);
         power.push_back(w);
     }
+    if (scene.environment) {
+        const EnvironmentLight& env = *scene.environment;
+        table.environmentMap = buildEnvironmentMap(env);
+        gpu::GpuLight l{};
+        l.direction = glm::vec4(std::cos(env.rotation), std::sin(env.rotation), 0.0f, 0.0f);
+        l.radiance = glm::vec4(env.radiance(), 0.0f);
+        l.meta = glm::uvec4(LIGHT_ENVIRONMENT, table.environmentMap.width, table.environmentMap.height, 0u);
+        const double w = luminance(env.radiance()) * table.environmentMap.luminanceIntegral * glm::pi<double>() *
+                         radius * radius;
+        if (w > 0) {
+            table.environment = int(table.lights.size());
+            table.lights.push_back(l);
+            table.source.push_back(0);
+            power.push_back(w);
+        }
+    }
     // Guide ordinals: directional lights first, so that "the first n guided lights" is
     // the suns alone (emissionGuide auto) or every punctual light (all).
     for (const bool directional : {true, false})
         for (gpu::GpuLight& l : table.lights)
-            if (l.meta.x != LIGHT_TRIANGLE && (l.meta.x == LIGHT_DIRECTIONAL) == directional &&
+            if (l.meta.x != LIGHT_TRIANGLE && l.meta.x != LIGHT_ENVIRONMENT &&
+                (l.meta.x == LIGHT_DIRECTIONAL) == directional &&
                 table.guidedLights < EMISSION_GUIDE_MAX_LIGHTS) {
                 l.meta.w = ++table.guidedLights;
                 if (directional) ++table.directionalLights;

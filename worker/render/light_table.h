@@ -10,11 +10,16 @@
 // other and what stands outside the window still casts its shadow. Its power is then
 // its irradiance times the portals' projected area (the power that crosses them), which
 // is also what the light is selected by, for photons and shadow rays alike.
+// The environment (Scene::environment) is one more entry, the last: it emits its photons
+// over a disc of the scene's bounding radius perpendicular to a direction its
+// distribution draws (render/environment_map.h), so its power is pi R^2 times its
+// radiance's integral over the sphere (luminance-weighted).
 #pragma once
 
 #include <vector>
 
 #include "gl/gpu_types.h"
+#include "render/environment_map.h"
 #include "scene/scene.h"
 
 namespace pf {
@@ -33,6 +38,10 @@ struct LightTable {
     // GpuLightPortal records, each directional light's portals together (GpuLight.meta.y
     // the first, meta.z the count), as that light sees them.
     std::vector<gpu::GpuLightPortal> portals;
+    // The environment's entry in `lights` (-1: none, or it emits no power) and its
+    // image's tables (empty for a constant environment or none).
+    int environment = -1;
+    EnvironmentMap environmentMap;
 };
 
 // Emitted power used for selection (luminance-weighted watts).

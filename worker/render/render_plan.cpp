@@ -258,7 +258,9 @@ std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedSce
         e.strength = colour(l.intensity, l.type == PunctualLight::Type::kDirectional ? "W/m^2" : "W/sr");
         const gpu::GpuLight* entry = nullptr;
         for (size_t k = 0; k < table.lights.size() && k < table.source.size(); ++k)
-            if (table.lights[k].meta.x != LIGHT_TRIANGLE && table.source[k] == i) entry = &table.lights[k];
+            if (table.lights[k].meta.x != LIGHT_TRIANGLE && table.lights[k].meta.x != LIGHT_ENVIRONMENT &&
+                table.source[k] == i)
+                entry = &table.lights[k];
         if (!entry) {
             e.emission = "no photons: it emits no power";
             e.causticPhotons = "none";
@@ -320,6 +322,27 @@ std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedSce
                                     "unguided)"
                                   : "no photons (photons = 0): it lights by shadow rays alone";
         causticOf(e, " from each sampled point");
+        out.push_back(e);
+    }
+    if (scene.environment) {
+        const EnvironmentLight& env = *scene.environment;
+        LightEmission e;
+        e.type = "environment";
+        e.name = env.hasImage() ? env.image : "constant";
+        e.strength = (env.hasImage() ? std::to_string(env.width) + "x" + std::to_string(env.height) +
+                                           " equirectangular image x " + colour(env.radiance(), "(colour x strength)")
+                                     : "radiance " + colour(env.radiance(), "W/m^2/sr")) +
+                     ", rotated " + number(env.rotation * 180.0 / 3.14159265358979) + " degrees about +y";
+        const bool emits = table.environment >= 0;
+        e.photonShare = plan.photons && emits ? table.lights[table.environment].params.x : 0.0f;
+        e.power = emits ? double(table.lights[table.environment].params.x) * table.totalPower : 0.0;
+        const std::string by =
+            env.hasImage() ? "directions by its image's luminance x sin(theta)" : "uniform directions";
+        e.emission = !emits         ? "no photons: it emits no power"
+                     : plan.photons ? by + ", each from a disc of the scene's bounding radius (" +
+                                          number(packed.sceneScale) + ") across it (unguided)"
+                                    : "no photons (photons = 0): it lights by shadow rays alone";
+        causticOf(e, " from a disc of that radius across each sampled direction");
         out.push_back(e);
     }
     return out;

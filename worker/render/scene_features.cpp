@@ -34,7 +34,7 @@ SceneFeatures featuresOf(const Scene& scene, const LightTable& lights) {
     f.lights = !lights.lights.empty();
     double punctualShare = 0;  // params.x: the light's share of the emitted power
     for (const gpu::GpuLight& l : lights.lights)
-        if (l.meta.x != LIGHT_TRIANGLE) punctualShare += l.params.x;
+        if (l.meta.x != LIGHT_TRIANGLE && l.meta.x != LIGHT_ENVIRONMENT) punctualShare += l.params.x;
     f.pointLit = punctualShare >= 0.5;
     f.guidedLights = lights.guidedLights > 0;
     f.directionalLights = lights.directionalLights > 0;

@@ -52,6 +52,8 @@ void checkSceneFitsTexels(const PackedScene& p, size_t maxTexels) {
     checkArrayFitsTexels("the light portals", p.lights.portals.size(), sizeof(gpu::GpuLightPortal), maxTexels);
     checkArrayFitsTexels("the textures", p.textures.size(), sizeof(gpu::GpuTexture), maxTexels);
     checkArrayFitsTexels("the textures' texels", p.texels.size(), 8, maxTexels, 8);
+    checkArrayFitsTexels("the environment image's texels", p.lights.environmentMap.texels.size(), 16, maxTexels);
+    checkArrayFitsTexels("the environment image's distribution", p.lights.environmentMap.cdf.size(), 4, maxTexels, 4);
 }
 
 size_t storageBlockBytes() {

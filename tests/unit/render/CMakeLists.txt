@@ -1,2 +1,2 @@
-photonfarm_add_test(render_unit_tests LABEL unit SOURCES light_table_test.cpp photon_budget_test.cpp eye_sample_schedule_test.cpp render_plan_test.cpp sppm_cell_size_test.cpp scene_layout_test.cpp
+photonfarm_add_test(render_unit_tests LABEL unit SOURCES light_table_test.cpp environment_map_test.cpp photon_budget_test.cpp eye_sample_schedule_test.cpp render_plan_test.cpp sppm_cell_size_test.cpp scene_layout_test.cpp
   scene_features_test.cpp)
