@@ -10,6 +10,10 @@
 #include <cmath>
 
 #include "bvh/bvh_builder.h"
+#include "gl/buffer_texture.h"
+#include "gl/compute_program.h"
+#include "gl/dispatch.h"
+#include "render/environment_map.h"
 #include "photons/photon_tracer.h"
 #include "render/frame_constants.h"
 #include "render/gpu_scene.h"
@@ -72,6 +76,43 @@ Scene openBox(float albedo) {
     Scene scene = b.build();
     scene.environment = constantSky(kSky);
     return scene;
+}
+
+// A w x h image, black but for one texel (i, j) of radiance `bright`.
+EnvironmentLight oneBrightTexel(uint32_t w, uint32_t h, uint32_t i, uint32_t j, float bright, float rotation) {
+    EnvironmentLight e;
+    e.image = "one_texel.hdr";
+    e.width = w;
+    e.height = h;
+    e.rotation = rotation;
+    e.rgb.assign(3 * size_t(w) * h, 0.0f);
+    for (int c = 0; c < 3; ++c) e.rgb[3 * (size_t(j) * w + i) + c] = bright;
+    return e;
+}
+
+// A varied 16 x 8 image: a gradient with a bright spot and a black row.
+EnvironmentLight variedImage(float rotation) {
+    EnvironmentLight e;
+    e.image = "varied.hdr";
+    e.width = 16;
+    e.height = 8;
+    e.rotation = rotation;
+    for (uint32_t j = 0; j < 8; ++j)
+        for (uint32_t i = 0; i < 16; ++i) {
+            const float v = j == 6 ? 0.0f : (i == 5 && j == 2 ? 30.0f : 0.1f + 0.05f * float(i + j));
+            e.rgb.insert(e.rgb.end(), {v, 0.5f * v, v});
+        }
+    return e;
+}
+
+// A floor with a cube on it, seen from above at an angle.
+Scene floorAndCube() {
+    test::SceneBuilder b;
+    const uint32_t grey = b.material(test::diffuse(0.6f));
+    b.quad({-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, grey);
+    b.box({-0.6f, 0, -0.6f}, {0.6f, 1.2f, 0.6f}, grey, test::SceneBuilder::Facing::kOutward);
+    b.camera({0.5f, 4.5f, 4.0f}, {0, 0.3f, 0}, {0, 1, 0}, 0.9f);
+    return b.build();
 }
 
 }  // namespace
@@ -145,6 +186,98 @@ TEST(EnvironmentLight, FirstHitPhotonFluxIsPiLTimesTheArea) {
         const double expected = 3.14159265358979 * kSky[c] * area;
         EXPECT_NEAR(direct[c], expected, 0.01 * expected) << "channel " << c;
     }
+}
+
+// The GLSL sampler draws by the pdf it reports, which is the C++ tables' (chi-square over
+// the texels against the C++ cell probabilities), and its pdf and radiance at a
+// direction are the C++ twin's.
+TEST(EnvironmentLight, GpuSamplerMatchesItsPdfAndTheCpuTables) {
+    test::gpuContext();
+    const float rotation = 0.6f;
+    const EnvironmentLight image = variedImage(rotation);
+    const EnvironmentMap map = buildEnvironmentMap(image);
+    const gl::Buffer texels = gl::Buffer::of(map.texels), cdf = gl::Buffer::of(map.cdf);
+    const gl::BufferTexture texelUnit(texels, GL_RGBA32F), cdfUnit(cdf, GL_R32F);
+    texelUnit.bindUnit(TEXUNIT_ENVIRONMENT);
+    cdfUnit.bindUnit(TEXUNIT_ENVIRONMENT_CDF);
+    const uint32_t n = 200000;
+    gl::Buffer out(2 * n * sizeof(glm::vec4));
+    out.bindStorage(BINDING_TEST_OUT);
+    gl::ComputeProgram program("tests/environment_query.comp");
+    program.set("u_count", n);
+    program.set("u_width", map.width);
+    program.set("u_height", map.height);
+    program.set("u_rotation", glm::vec4(std::cos(rotation), std::sin(rotation), 0, 0));
+    gl::dispatch("test: environment sampler", program, n);
+    const auto result = out.download<glm::vec4>(2 * n);
+    std::vector<double> counts(16 * 8, 0.0);
+    int pdfMismatches = 0, radianceMismatches = 0;
+    for (uint32_t k = 0; k < n; ++k) {
+        const glm::vec3 w(result[2 * k]);
+        const float pdf = result[2 * k].w;
+        ASSERT_GT(pdf, 0.0f);
+        ASSERT_NEAR(glm::length(w), 1.0f, 1e-4f);
+        const double cpuPdf = environmentPdf(map, w);
+        // Float round trips at texel borders and near the poles: a few land in the next texel.
+        if (std::abs(result[2 * k + 1].w - cpuPdf) > 2e-3 * cpuPdf || std::abs(pdf - cpuPdf) > 2e-2 * cpuPdf)
+            ++pdfMismatches;
+        const glm::vec2 uv = environmentUv(rotation, w);
+        const int i = std::min(int(uv.x * 16), 15), j = std::min(int(uv.y * 8), 7);
+        counts[j * 16 + i] += 1;
+        if (std::abs(result[2 * k + 1].x - image.rgb[3 * (j * 16 + i)]) > 1e-4f + 1e-3f * image.rgb[3 * (j * 16 + i)])
+            ++radianceMismatches;
+    }
+    EXPECT_LT(pdfMismatches, int(n / 1000));
+    EXPECT_LT(radianceMismatches, int(n / 1000));
+    double chi2 = 0;
+    for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 16; ++i) {
+            // The cell's probability: its cdf masses (render/environment_map.h).
+            const size_t row = 9 + size_t(j) * 17;
+            const double p = double(map.cdf[j + 1] - map.cdf[j]) * double(map.cdf[row + i + 1] - map.cdf[row + i]);
+            if (p == 0) {
+                EXPECT_EQ(counts[j * 16 + i], 0.0);
+                continue;
+            }
+            chi2 += (counts[j * 16 + i] - n * p) * (counts[j * 16 + i] - n * p) / (n * p);
+        }
+    EXPECT_LT(chi2, 157.0);  // 0.1 % critical value for 111 degrees of freedom
+}
+
+// An environment black but for one small bright texel lights the scene as a sun would
+// from the texel's direction with irradiance L x its solid angle: the same image (mean
+// and 8 x 8 blocks) within noise, direct light, shadows and photons' indirect light.
+// (On llvmpipe: means 0.1335 and 0.1338, blocks within 0.7 %.)
+TEST(EnvironmentLight, OneBrightTexelIsTheEquivalentSun) {
+    const uint32_t w = 64, h = 32, i = 41, j = 9;
+    const float rotation = 0.5f, bright = 200.0f;
+    const double pi = 3.14159265358979;
+    const double solidAngle = 2 * pi * (std::cos(pi * j / h) - std::cos(pi * (j + 1) / h)) / w;
+    const glm::vec3 toTexel = environmentDirection(rotation, {(i + 0.5f) / w, (j + 0.5f) / h});
+    ASSERT_GT(toTexel.y, 0.5f);  // high in the sky
+    Scene sky = floorAndCube();
+    sky.environment = oneBrightTexel(w, h, i, j, bright, rotation);
+    Scene sun = floorAndCube();
+    PunctualLight l;
+    l.type = PunctualLight::Type::kDirectional;
+    l.name = "sun";
+    l.direction = -toTexel;
+    l.intensity = glm::vec3(float(bright * solidAngle));
+    sun.lights.push_back(l);
+    RenderSettings s = small(32, 32, 32, 20000);
+    const Image a = test::renderImage(sky, s), b = test::renderImage(sun, s);
+    const double ma = channelMean(a, 1), mb = channelMean(b, 1);
+    EXPECT_NEAR(ma, mb, 0.01 * mb);
+    for (int by = 0; by < 4; ++by)
+        for (int bx = 0; bx < 4; ++bx) {
+            double sa = 0, sb = 0;
+            for (int y = 8 * by; y < 8 * by + 8; ++y)
+                for (int x = 8 * bx; x < 8 * bx + 8; ++x) {
+                    sa += a.rgb[3 * (y * 32 + x) + 1];
+                    sb += b.rgb[3 * (y * 32 + x) + 1];
+                }
+            EXPECT_NEAR(sa, sb, 0.03 * sb + 0.005 * 64 * mb) << "block " << bx << ", " << by;
+        }
 }
 
 }  // namespace pf
