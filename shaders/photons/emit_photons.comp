@@ -21,6 +21,7 @@
 #include "lib/rng.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/light_emission.glsl"
+#include "lib/photon_sequence.glsl"
 #ifndef HAS_EMISSION_GUIDE
 #define HAS_EMISSION_GUIDE 0
 #endif
@@ -52,10 +53,13 @@ void main() {
     photon += u_targeted != 0u ? 0x80000000u : 0u;
     Rng rng = rngCreate(jobSeed(), passIndex(), photon, PHOTON_STREAM);
     float u = rngNext(rng);
-    vec2 u2 = rngNext2(rng), u3 = rngNext2(rng);
+    // The numbers that place the photon are the pass's stratified ones (photon index
+    // within the pass and kind: lib/photon_sequence.glsl).
+    uint sequence = sequenceSeed(jobSeed(), passIndex(), u_targeted, 0u);
+    vec2 u2 = sequencePair(u_firstPhoton + i, sequence, PHOTON_SEQUENCE_POSITION);
+    vec2 u3 = sequencePair(u_firstPhoton + i, sequence, PHOTON_SEQUENCE_DIRECTION);
     // The guide warps the numbers that place the photon (u2: a point light's or a spot's
-    // direction, the point on a sun's disc); its own number is drawn after the others,
-    // so unguided lights draw exactly what they drew without guides.
+    // direction, the point on a sun's disc), keeping them stratified.
     GpuLight light = lightAt(selectLight(u, frame.counts.y));
     uint tag = 0u;
     float density = 1.0;
@@ -63,7 +67,7 @@ void main() {
     if (light.meta.w != 0u && light.meta.w <= u_guidedLights) {
         uint guide = light.meta.w - 1u + (u_targeted != 0u ? u_guidedLights : 0u);
         uint cell;
-        density = guideWarp(guide, rngNext(rng), u2, cell);
+        density = guideWarp(guide, u2, cell);
         tag = ((guide + 1u) << PHOTON_TAG_CELL_BITS) | cell;
     }
 #endif

@@ -20,6 +20,7 @@
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
 #include "lib/rng.glsl"
+#include "lib/photon_sequence.glsl"
 #include "lib/wavefront.glsl"
 #include "lib/surface.glsl"
 #include "lib/specular.glsl"
@@ -208,10 +209,15 @@ uint scatterPhoton(uint i, out vec3 position) {
     }
 #endif
     // Diffuse: survive with probability max(albedo) (Russian roulette), which keeps
-    // the expected power of the continuing photon equal to power * albedo.
+    // the expected power of the continuing photon equal to power * albedo. The first
+    // bounces take the pass's stratified numbers (lib/photon_sequence.glsl), the
+    // survival's remainder the direction's first.
     float survive = min(1.0, max(baseColor.r, max(baseColor.g, baseColor.b)));
-    if (!(rngNext(rng) < survive)) return stored;
-    vec3 w = sampleCosineHemisphere(s.shadingNormal, rngNext2(rng));
+    vec2 u = ray.meta.y < PHOTON_SEQUENCE_BOUNCES ? photonBounceNumbers(jobSeed(), passIndex(), ray.meta.x, ray.meta.y)
+                                                  : rngNext2(rng);
+    if (!(u.x < survive)) return stored;
+    u.x = min(u.x / survive, 1.0 - 1.0 / 16777216.0);
+    vec3 w = sampleCosineHemisphere(s.shadingNormal, u);
     if (dot(w, s.geometricNormal) <= 0.0) return stored;  // below the real surface: absorbed
     continuePhoton(ray, origin, w, power * baseColor / survive, 0u);
     return stored;
