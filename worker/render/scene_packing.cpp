@@ -9,6 +9,7 @@
 #include "bvh/bvh_builder.h"
 #include "common/check.h"
 #include "render/octahedral.h"
+#include "scene/material_lobes.h"
 
 namespace pf {
 namespace {
@@ -135,9 +136,11 @@ PackedScene packScene(const Scene& scene, const Bvh& bvh) {
         PF_CHECK(scene.materialIndex[t] < (1u << SHADING_HANDEDNESS_SHIFT));  // 29 bits
         corners.w = scene.materialIndex[t] | (handedness << SHADING_HANDEDNESS_SHIFT);
         out.shading[slot].meta = corners;
-        // Caustic photons are aimed at what reflects or refracts them perfectly.
-        const Material& mat = scene.materials[scene.materialIndex[t]];
-        if (mat.transmission > 0 || (mat.metallic > 0 && mat.maybeSmooth()))
+        // Caustic photons are aimed at what reflects or refracts them perfectly: the
+        // mirror and glass lobes, by the rule the shader variant and the plan's caustic
+        // map read (a smooth plastic's layer is a mirror; a full metal hides transmission).
+        const MaterialLobes lobes = lobesOf(scene.materials[scene.materialIndex[t]]);
+        if (lobes.mirror || lobes.glass)
             for (int v = 0; v < 3; ++v) out.specularBounds.extend(p[v]);
     }
     for (size_t i = 0; i < scene.materials.size(); ++i) {

@@ -46,6 +46,7 @@ std::vector<Case> cases() {
         {"rough metal with a roughness texture", texturedRoughMetal, "mirror", true, false, true},
         {"smooth glass", with(0, 1, 0, 1), "glass", false, true, false},
         {"rough glass", with(0, 1, 0.6f, 1), "glass", false, true, true},
+        {"rough metal with transmission", with(1, 1, 0.6f, 0), "glossy", false, false, true},
     };
 }
 
@@ -65,6 +66,9 @@ TEST(SceneFeatures, InfosKindAndTheCompiledLobesComeFromOneRule) {
         EXPECT_EQ(f.mirror, c.mirror);
         EXPECT_EQ(f.glass, c.glass);
         EXPECT_EQ(f.microfacet, c.microfacet);
+        // Caustic photons are aimed at the mirrors and glass of that rule (the old aim
+        // rule skipped the smooth plastic and aimed at the rough metal's transmission).
+        EXPECT_EQ(!packed.specularBounds.empty(), c.mirror || c.glass);
         EXPECT_EQ(scene.hasMirror(), c.mirror);  // the Scene's own question, the same rule
         EXPECT_EQ(scene.hasGlass(), c.glass);
         const nlohmann::json summary = describeScene(scene);
