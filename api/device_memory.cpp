@@ -56,6 +56,9 @@ DeviceMemoryPlan planDeviceMemory(const SceneCounts& c, const RenderSettings& s)
                           "fewer triangles (simplify or decimate the meshes)"});
     if (c.texels > 0)
         plan.parts.push_back({"the textures", c.texels * kTexel, "smaller textures"});
+    if (c.environmentBytes > 0)
+        plan.parts.push_back({"the environment image and its distribution", c.environmentBytes,
+                              "a smaller environment image"});
     // Even and odd sums and the resolved mean (3 floats a pixel each), the display word.
     plan.parts.push_back({"the image buffers", pixels * (3 * 3 * sizeof(float) + sizeof(uint32_t)),
                           "a smaller --width/--height"});

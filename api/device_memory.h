@@ -48,6 +48,7 @@ struct SceneCounts {
     size_t vertices = 0;    // distinct (normal, uv) corners
     size_t bvhNodes = 0;
     size_t texels = 0;
+    size_t environmentBytes = 0;  // the environment image's texels and distribution
     bool sppm = false;      // either photon map estimated by SPPM (render_plan.h)
     bool photons = true;    // the plan traces photons (false: no lights or photons 0)
     // Caustic photons connect to the camera (RenderPlan::cameraConnections; without the

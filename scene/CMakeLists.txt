@@ -10,6 +10,7 @@ set(scene_sources
   glb_container.cpp
   gltf_accessors.cpp
   gltf_animation.cpp
+  gltf_environment.cpp
   gltf_extensions.cpp
   gltf_images.cpp
   gltf_lights_cameras.cpp

@@ -7,10 +7,10 @@
 namespace pf::gltf {
 namespace {
 
-constexpr std::array<std::string_view, 8> kSupported = {
+constexpr std::array<std::string_view, 9> kSupported = {
     "KHR_lights_punctual",    "KHR_materials_emissive_strength", "KHR_materials_ior",
     "KHR_materials_specular", "KHR_materials_transmission",      "KHR_materials_volume",
-    "KHR_texture_transform",  "PHOTONFARM_light_portals"};
+    "KHR_texture_transform",  "PHOTONFARM_light_portals",        "PHOTONFARM_lights_environment"};
 
 // "1 primitive" / "3 primitives".
 std::string count(size_t n, const char* noun) {

@@ -21,6 +21,7 @@
 #include "scene/gltf_meshes.h"
 #include "scene/gltf_nodes.h"
 #include "scene/gltf_portals.h"
+#include "scene/gltf_environment.h"
 #include "scene/gltf_preflight.h"
 #include "scene/gltf_values.h"
 #include "scene/scene_origin.h"
@@ -195,10 +196,12 @@ bool hasLight(const Scene& scene) {
         if (light.intensity.x > 0 || light.intensity.y > 0 || light.intensity.z > 0)
             return true;
     }
+    if (scene.environment && scene.environment->strength > 0 && glm::length(scene.environment->color) > 0)
+        return true;
     return scene.emissiveTriangleCount() > 0;
 }
 
-Scene convertModel(const tinygltf::Model& model, const LoadOptions& options,
+Scene convertModel(const tinygltf::Model& model, const LoadOptions& options, const FileAccessPolicy& policy,
                    std::vector<std::string> parseWarnings) {
     if (model.asset.version.rfind("2.", 0) != 0) {
         throw SceneError("GltfLoader::convertModel(): glTF version '" +
@@ -211,6 +214,7 @@ Scene convertModel(const tinygltf::Model& model, const LoadOptions& options,
     gltf::convertMaterials(ctx);
     poseScene(ctx);
     placeNodes(ctx);
+    gltf::readEnvironment(ctx, policy);
     gltf::warnAboutRepairs(ctx);
     if (scene.triangleCount() == 0) {
         throw SceneError("GltfLoader::convertModel(): scene has no triangles" +
@@ -234,7 +238,7 @@ Scene load(std::span<const uint8_t> bytes, const std::filesystem::path& baseDir,
         const FileAccessPolicy policy(baseDir, options.maxFileBytes);
         std::vector<std::string> warnings;
         const tinygltf::Model model = parseModel(bytes, policy, options, &warnings);
-        Scene scene = convertModel(model, options, std::move(warnings));
+        Scene scene = convertModel(model, options, policy, std::move(warnings));
         scene.contentHash = sha256Hex(bytes);
         for (const std::string& w : scene.warnings) log::debug("GltfLoader: " + w);
         return scene;

@@ -96,6 +96,16 @@ json describeLights(const Scene& scene) {
                                      {"area", p.area()},
                                      {"lights", names}});
     }
+    // PHOTONFARM_lights_environment (or --environment): null without one.
+    lights["environment"] = nullptr;
+    if (const auto& e = scene.environment) {
+        lights["environment"] = {{"color", vec(e->color)},
+                                 {"strength", e->strength},
+                                 {"rotationDegrees", e->rotation * 180.0 / 3.14159265358979},
+                                 {"image", e->image},
+                                 {"units", "W/m^2/sr"}};
+        if (e->hasImage() && e->width > 0) lights["environment"]["size"] = {e->width, e->height};
+    }
     return lights;
 }
 

@@ -10,6 +10,7 @@
 #include "bvh/bvh.h"
 #include "bvh/bvh_builder.h"
 #include "gl/gpu_types.h"
+#include "image/environment_image.h"
 #include "render/device_memory.h"
 #include "render/render_plan.h"
 #include "render/settings_pose.h"
@@ -60,6 +61,7 @@ int infoCommand(int argc, char** argv) {
         throw SettingsError("usage: photonfarm info SCENE [--json] [render settings]");
     const RenderSettings settings = settingsFrom(args);
     Scene scene = loadScene(args.positionals()[0], loadOptionsFor(settings));
+    readEnvironmentImage(scene);  // the environment light's image, where the scene names one
     nlohmann::json summary = describeScene(scene);
     summary["path"] = args.positionals()[0];
     // The scene as the renderer packs it, BVH included: the plan reads its features, and

@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "common/log.h"
 #include "gl/egl_context.h"
+#include "image/environment_image.h"
 #include "image/image_io.h"
 #include "render/renderer.h"
 #include "render/settings_pose.h"
@@ -134,6 +135,7 @@ int renderCommand(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [](auto a) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };
     Scene scene = loadScene(args.positionals()[0], loadOptionsFor(settings));
+    readEnvironmentImage(scene);  // the environment light's image, where the scene names one
     const double loadSeconds = seconds(t0);
     for (const auto& w : scene.warnings) log::warn("scene: " + w);
 

@@ -39,6 +39,7 @@ SceneCounts sceneCountsOf(const PackedScene& packed, const RenderPlan& plan) {
     c.vertices = packed.vertices.size();
     c.bvhNodes = packed.nodes.size();
     c.texels = packed.texels.size();
+    c.environmentBytes = packed.lights.environmentMap.bytes();
     c.photons = plan.photons;
     c.sppm = plan.photons && (plan.causticEstimator == Estimator::kSppm || plan.globalEstimator == Estimator::kSppm);
     c.cameraConnections = plan.cameraConnections != kCameraConnectionsOff;

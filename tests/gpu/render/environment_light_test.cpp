@@ -8,20 +8,27 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+
+#include <OpenImageIO/imageio.h>
 
 #include "bvh/bvh_builder.h"
 #include "gl/buffer_texture.h"
 #include "gl/compute_program.h"
 #include "gl/dispatch.h"
+#include "image/environment_image.h"
+#include "image/image_io.h"
 #include "render/environment_map.h"
 #include "photons/photon_tracer.h"
 #include "render/frame_constants.h"
 #include "render/gpu_scene.h"
 #include "render/renderer.h"
 #include "scene/camera_selection.h"
+#include "scene/gltf_loader.h"
 #include "support/gpu_context.h"
 #include "support/render_image.h"
 #include "support/scene_builder.h"
+#include "support/test_paths.h"
 
 namespace pf {
 namespace {
@@ -278,6 +285,113 @@ TEST(EnvironmentLight, OneBrightTexelIsTheEquivalentSun) {
                 }
             EXPECT_NEAR(sa, sb, 0.03 * sb + 0.005 * 64 * mb) << "block " << bx << ", " << by;
         }
+}
+
+// The image file through OpenImageIO (image/environment_image.h): a Radiance .hdr and
+// an EXR read as linear RGB, bad texels repaired with a warning, and what cannot be used
+// refused with a message naming the file.
+TEST(EnvironmentImage, ReadsHdrAndExrAndRepairsBadTexels) {
+    const auto dir = test::scratchDir("environment_image");
+    {
+        auto out = OIIO::ImageOutput::create((dir / "sky.hdr").string());
+        ASSERT_TRUE(out);
+        const OIIO::ImageSpec spec(4, 2, 3, OIIO::TypeDesc::FLOAT);
+        std::vector<float> px(4 * 2 * 3, 0.25f);
+        px[3 * 5 + 1] = 3.0f;
+        ASSERT_TRUE(out->open((dir / "sky.hdr").string(), spec));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
+        out->close();
+    }
+    Scene hdr = cubeUnderSky(0.5f, {0, 0, 3}, {0, 0, 0}, 0.8f);
+    hdr.environment->image = (dir / "sky.hdr").string();
+    readEnvironmentImage(hdr);
+    ASSERT_EQ(hdr.environment->width, 4u);
+    ASSERT_EQ(hdr.environment->height, 2u);
+    EXPECT_NEAR(hdr.environment->rgb[0], 0.25f, 0.01f);  // RGBE keeps about 1 %
+    EXPECT_NEAR(hdr.environment->rgb[3 * 5 + 1], 3.0f, 0.03f);
+    EXPECT_TRUE(hdr.warnings.empty());
+
+    Image bad;
+    bad.width = 3;
+    bad.height = 1;
+    bad.rgb = {1, 2, 3, std::nanf(""), -1, 0.5f, INFINITY, 1, 1};
+    writeExr(dir / "bad.exr", bad);
+    Scene exr = cubeUnderSky(0.5f, {0, 0, 3}, {0, 0, 0}, 0.8f);
+    exr.environment->image = (dir / "bad.exr").string();
+    readEnvironmentImage(exr);
+    EXPECT_EQ(exr.environment->rgb, std::vector<float>({1, 2, 3, 0, 0, 0.5f, 0, 1, 1}));
+    ASSERT_EQ(exr.warnings.size(), 2u);
+    EXPECT_NE(exr.warnings[0].find("3 NaN, infinite or negative texel values set to 0"), std::string::npos);
+    EXPECT_NE(exr.warnings[1].find("is 3 x 1, not 2:1"), std::string::npos);
+}
+
+TEST(EnvironmentImage, RefusesMissingEmptyAndHugeImages) {
+    const auto dir = test::scratchDir("environment_image");
+    auto refusal = [&](const std::string& file) {
+        Scene s = cubeUnderSky(0.5f, {0, 0, 3}, {0, 0, 0}, 0.8f);
+        s.environment->image = (dir / file).string();
+        try {
+            readEnvironmentImage(s);
+        } catch (const SceneError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(refusal("missing.hdr").find("the environment image '" + (dir / "missing.hdr").string() +
+                                          "' cannot be read"),
+              std::string::npos);
+    // A Radiance header saying 0 x 0, and one saying 40000 x 20000 with no pixels
+    // behind it: refused from the header, before anything is read.
+    std::ofstream(dir / "empty.hdr") << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 0 +X 0\n";
+    std::ofstream(dir / "huge.hdr") << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 20000 +X 40000\n";
+    const std::string empty = refusal("empty.hdr"), huge = refusal("huge.hdr");
+    EXPECT_TRUE(empty.find("is empty") != std::string::npos || empty.find("cannot be read") != std::string::npos)
+        << empty;
+    EXPECT_NE(huge.find("has 40000 x 20000 texels, more than the"), std::string::npos) << huge;
+}
+
+// A glTF naming an .exr beside it, loaded and read as the CLI does, renders as the
+// analytic case: a convex cube of albedo a under a uniform image L x strength is a L x
+// strength, and the sky behind it L x strength.
+TEST(EnvironmentImage, GltfWithAnImageBesideItRendersTheAnalyticCube) {
+    const auto dir = test::scratchDir("environment_gltf");
+    {
+        auto out = OIIO::ImageOutput::create((dir / "grey.exr").string());
+        const OIIO::ImageSpec spec(8, 4, 3, OIIO::TypeDesc::FLOAT);
+        const std::vector<float> px(8 * 4 * 3, 0.5f);
+        ASSERT_TRUE(out->open((dir / "grey.exr").string(), spec));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
+        out->close();
+    }
+    // The cube of cubeUnderSky as a glTF, the camera close to its +z face.
+    nlohmann::json doc = {
+        {"asset", {{"version", "2.0"}}},
+        {"extensionsUsed", {"PHOTONFARM_lights_environment"}},
+        {"extensions", {{"PHOTONFARM_lights_environment", {{"uri", "grey.exr"}, {"strength", 3.0}, {"rotation", 1.0}}}}},
+        {"scene", 0},
+        {"scenes", {{{"nodes", {0, 1}}}}},
+        {"nodes", {{{"mesh", 0}}, {{"camera", 0}, {"translation", {0.1, 0.05, 1.2}}}}},
+        {"cameras", {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.01}, {"aspectRatio", 1.0}}}}}},
+        {"materials", {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"metallicFactor", 0.0}}}}}}};
+    // Two triangles of the +z face, large enough to fill the view (a box's face is all
+    // a camera this close sees; the face alone is convex too).
+    const std::vector<float> positions = {-2, -2, 0.5f, 2, -2, 0.5f, 2, 2, 0.5f, -2, -2, 0.5f, 2, 2, 0.5f, -2, 2, 0.5f};
+    std::ofstream(dir / "face.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(positions.data()), std::streamsize(positions.size() * sizeof(float)));
+    doc["buffers"] = {{{"uri", "face.bin"}, {"byteLength", positions.size() * sizeof(float)}}};
+    doc["bufferViews"] = {{{"buffer", 0}, {"byteLength", positions.size() * sizeof(float)}}};
+    doc["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", 6}, {"type", "VEC3"},
+                         {"min", {-2, -2, 0.5}}, {"max", {2, 2, 0.5}}}};
+    nlohmann::json mesh;
+    mesh["primitives"] = nlohmann::json::array({{{"attributes", {{"POSITION", 0}}}, {"material", 0}}});
+    doc["meshes"] = nlohmann::json::array({mesh});
+    std::ofstream(dir / "face.gltf") << doc.dump();
+    Scene scene = loadScene(dir / "face.gltf");
+    readEnvironmentImage(scene);
+    ASSERT_TRUE(scene.environment && scene.environment->width == 8);
+    // The image's sampler is about uniform here: 1.3 / sqrt(samples) of noise, 0.7 %.
+    const Image img = test::renderImage(scene, small(32, 32, 32, 0));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(channelMean(img, c), 0.5 * 1.5, 0.025 * 0.75) << "channel " << c;
 }
 
 }  // namespace pf

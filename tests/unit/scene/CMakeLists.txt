@@ -9,6 +9,7 @@ photonfarm_add_test(scene_tests LABEL unit LIBS photonfarm_scene SOURCES
   gltf_loader_scenes_test.cpp
   gltf_loader_security_test.cpp
   gltf_portals_test.cpp
+  gltf_environment_test.cpp
   scene_origin_test.cpp
   scene_summary_test.cpp)
 target_link_libraries(scene_tests PRIVATE ZLIB::ZLIB)
