@@ -1363,6 +1363,23 @@ components:
           pattern: "^auto$"
           default: auto
           description: "photons a pass emitted toward the bounding sphere of the mirrors and glass, for the caustic map only; 0 takes caustics from the regular photons; \"auto\": half of the pass's photons, 100000 at least"
+        environment:
+          type: string
+          maxLength: 4096
+          default: ""
+          description: "environment light (docs/environment_light.md): empty keeps the scene's own (its PHOTONFARM_lights_environment extension) or none; \"r,g,b\" is a constant radiance in W/(m^2 sr) (three finite numbers >= 0); anything else is an equirectangular image file (.hdr, .exr) on the machine that renders (photonfarm render; farm workers accept colours only). Replaces the scene's environment"
+        environmentStrength:
+          type: number
+          minimum: 0
+          maximum: 1000000
+          default: 1
+          description: "multiplies the environment's strength (the scene's, or the one 'environment' gives)"
+        environmentRotation:
+          type: number
+          minimum: -3600
+          maximum: 3600
+          default: 0
+          description: "degrees about +y added to the environment's rotation, as Blender's Mapping node's Z rotation"
         time:
           type: [number, "null"]
           minimum: 0

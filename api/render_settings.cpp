@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <set>
 
@@ -128,6 +129,12 @@ public:
     }
 
     // A string naming one of E's values (api/setting_enums.h), read under E's key.
+    void text(const char* key, std::string& out) {
+        const nlohmann::json* v = find(key);
+        if (!v) return;
+        if (!v->is_string()) refuse(key, "must be a string, got " + v->dump());
+        out = v->get<std::string>();
+    }
     template <class E>
     void choice(E& out) {
         const std::string key(SettingEnum<E>::kKey);
@@ -194,6 +201,9 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.integer("animation", s.animation);
     r.matrix("cameraTransform", s.cameraTransform);
     r.optionalNumber("yfov", s.yfov);
+    r.text("environment", s.environment);
+    r.number("environmentStrength", s.environmentStrength);
+    r.number("environmentRotation", s.environmentRotation);
     r.rejectUnread();
     s.validate();
     return s;
@@ -222,11 +232,36 @@ nlohmann::json RenderSettings::toJson() const {
             {"emissionGuide", nameOf(emissionGuide)}, {"cameraConnections", nameOf(cameraConnections)},
             {"targetError", targetError}, {"photonBounces", photonBounces}, {"gridCell", gridCell},
             {"causticPhotons", countOrAuto(causticPhotons)}, {"animation", animation},
-            {"eyeSamplesPerMap", countOrAuto(eyeSamplesPerMap)}};
+            {"eyeSamplesPerMap", countOrAuto(eyeSamplesPerMap)},
+            {"environment", environment}, {"environmentStrength", environmentStrength},
+            {"environmentRotation", environmentRotation}};
     if (time) j["time"] = *time;
     if (cameraTransform) j["cameraTransform"] = *cameraTransform;
     if (yfov) j["yfov"] = *yfov;
     return j;
+}
+
+std::optional<std::array<double, 3>> RenderSettings::environmentColour() const {
+    // A colour is digits, signs, points, exponents, spaces and commas; a file name with
+    // a comma and a letter in it is a file.
+    if (environment.find(',') == std::string::npos ||
+        environment.find_first_not_of("0123456789+-.eE, ") != std::string::npos)
+        return std::nullopt;
+    std::array<double, 3> c{};
+    size_t start = 0, n = 0;
+    for (size_t end = 0; end <= environment.size(); ++end) {
+        if (end < environment.size() && environment[end] != ',') continue;
+        const std::string part = environment.substr(start, end - start);
+        char* stop = nullptr;
+        const double v = std::strtod(part.c_str(), &stop);
+        const bool blank = part.find_first_not_of(' ') == std::string::npos;
+        if (n >= 3 || blank || *stop != '\0' || !std::isfinite(v) || v < 0)
+            refuse("environment", "a colour must be three finite numbers >= 0, r,g,b; got \"" + environment + "\"");
+        c[n++] = v;
+        start = end + 1;
+    }
+    if (n != 3) refuse("environment", "a colour must be three finite numbers >= 0, r,g,b; got \"" + environment + "\"");
+    return c;
 }
 
 int RenderSettings::mostPhotonsPerPass() const {
@@ -258,6 +293,10 @@ void RenderSettings::validate() const {
         limit("time", *time, 0.0, 1e9);
     }
     limit("animation", animation, -1, 65535);
+    if (environment.size() > 4096) refuse("environment", "must be at most 4096 characters");
+    (void)environmentColour();  // refuses a malformed colour
+    limit("environmentStrength", environmentStrength, 0.0, 1e6);
+    limit("environmentRotation", environmentRotation, -3600.0, 3600.0);
     if (cameraTransform) {
         const std::string problem = rigidProblem(*cameraTransform);
         if (!problem.empty()) refuse("cameraTransform", problem);

@@ -35,6 +35,9 @@
 // | animation  | integer | -1      | glTF animation index; -1: every animation together | -1 .. 65535 |
 // | cameraTransform | 16 numbers? | absent | camera-to-world, column-major (a glTF node matrix): replaces the camera's pose, keeps its projection | rigid, uniform scale |
 // | yfov       | number? | absent  | vertical field of view, radians: replaces the camera's (a zoomed interactive view); absent: the camera's own | 0.001 .. 3.1 |
+// | environment | string | ""      | environment light: "" the scene's own (PHOTONFARM_lights_environment) or none; "r,g,b" a constant radiance, W/(m^2 sr); else an equirectangular image file (.hdr, .exr) where the render runs (photonfarm render; farm workers take colours only) | 4096 characters |
+// | environmentStrength | number | 1 | multiplies the environment's strength (the scene's or environment's) | 0 .. 1e6 |
+// | environmentRotation | number | 0 | degrees about +y added to the environment's rotation (docs/environment_light.md) | -3600 .. 3600 |
 //
 // A frame of a batch is one set of settings: a `camera` index, a `cameraTransform`, or
 // a `time` (with `animation`). An `animation` index beyond the scene's is a SceneError
@@ -87,6 +90,11 @@ struct RenderSettings {
     int animation = -1;                                  // -1: all animations together
     std::optional<std::array<double, 16>> cameraTransform;  // column-major camera-to-world
     std::optional<double> yfov;                             // radians; nullopt: the camera's own
+    // The environment light (docs/environment_light.md), over the scene's: applied by
+    // the worker's side (worker/image/environment_image.h applyEnvironmentSettings).
+    std::string environment;           // "": the scene's; "r,g,b": a colour; else an image file
+    double environmentStrength = 1.0;  // times the environment's strength
+    double environmentRotation = 0.0;  // degrees about +y, added to its rotation
 
     // Reads the keys present over the defaults. Unknown keys, wrong types and values
     // outside the limits raise SettingsError naming the key (as a JSON pointer).
@@ -99,6 +107,10 @@ struct RenderSettings {
     // ceiling, twice the pixels within [4096, 2^22] (worker/render/photon_budget.h).
     // What a server's photon limit is held against.
     int mostPhotonsPerPass() const;
+    // `environment` as a constant colour ("r,g,b": three finite numbers >= 0), nullopt
+    // where it names a file (or is empty). A malformed colour ("1,2", "1,-1,0") is a
+    // SettingsError from validate().
+    std::optional<std::array<double, 3>> environmentColour() const;
 };
 
 }  // namespace pf

@@ -61,7 +61,7 @@ int infoCommand(int argc, char** argv) {
         throw SettingsError("usage: photonfarm info SCENE [--json] [render settings]");
     const RenderSettings settings = settingsFrom(args);
     Scene scene = loadScene(args.positionals()[0], loadOptionsFor(settings));
-    readEnvironmentImage(scene);  // the environment light's image, where the scene names one
+    applyEnvironmentSettings(scene, settings, EnvironmentFiles::kAllowed);  // and its image, if any
     nlohmann::json summary = describeScene(scene);
     summary["path"] = args.positionals()[0];
     // The scene as the renderer packs it, BVH included: the plan reads its features, and

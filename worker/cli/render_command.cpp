@@ -135,7 +135,7 @@ int renderCommand(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [](auto a) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };
     Scene scene = loadScene(args.positionals()[0], loadOptionsFor(settings));
-    readEnvironmentImage(scene);  // the environment light's image, where the scene names one
+    applyEnvironmentSettings(scene, settings, EnvironmentFiles::kAllowed);  // and its image, if any
     const double loadSeconds = seconds(t0);
     for (const auto& w : scene.warnings) log::warn("scene: " + w);
 

@@ -25,6 +25,8 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
     {"--grid-cell", "gridCell"},      {"--caustic-photons", "causticPhotons"},
     {"--time", "time"},               {"--animation", "animation"},
     {"--eye-samples-per-map", "eyeSamplesPerMap"}, {"--yfov", "yfov"},
+    {"--environment", "environment"}, {"--environment-strength", "environmentStrength"},
+    {"--environment-rotation", "environmentRotation"},
 };
 
 // Flags that compute a setting rather than name one.
@@ -84,7 +86,8 @@ nlohmann::json cameraTransformOf(const std::string& text) {
 
 // Settings that name a choice (api/setting_enums.h): their values go as strings.
 bool isStringSetting(const std::string& key) {
-    return std::find(std::begin(kSettingEnumKeys), std::end(kSettingEnumKeys), key) != std::end(kSettingEnumKeys);
+    return key == "environment" ||  // a file or "r,g,b", not a choice
+           std::find(std::begin(kSettingEnumKeys), std::end(kSettingEnumKeys), key) != std::end(kSettingEnumKeys);
 }
 
 // Counts that also take "auto" (RenderSettings::kAutoPhotons).
@@ -157,6 +160,9 @@ const char* settingsUsage() {
            "  --final-gather N --caustic-map auto|on|off\n"
            "  --emission-guide auto|all|off  suns (all: point and spot lights too) emit where the eye reads (auto)\n"
            "  --camera-connections auto|off|only  caustic photons also connect to the camera, weighted (auto)\n"
+           "  --environment FILE|r,g,b [--environment-strength S] [--environment-rotation DEG]\n"
+           "                             environment light: an equirectangular .hdr/.exr or a radiance\n"
+           "                             (the scene's own, if any); strength multiplies, rotation about +y adds\n"
            "  --settings FILE.json       settings as JSON; flags override it\n";
 }
 

@@ -59,4 +59,30 @@ void readEnvironmentImage(Scene& scene) {
     if (!lit) scene.warnings.push_back(name + " is black: it lights nothing");
 }
 
+void applyEnvironmentSettings(Scene& scene, const RenderSettings& settings, EnvironmentFiles files) {
+    if (!settings.environment.empty()) {
+        EnvironmentLight env;
+        if (const auto colour = settings.environmentColour()) {
+            env.color = glm::vec3(float((*colour)[0]), float((*colour)[1]), float((*colour)[2]));
+        } else {
+            if (files == EnvironmentFiles::kRefused)
+                throw SettingsError("RenderSettings: /environment: an image file ('" + settings.environment +
+                                    "') is read where the render runs, and a farm worker has only the uploaded "
+                                    "scene: give a colour r,g,b, or render with photonfarm render");
+            env.image = settings.environment;
+        }
+        scene.environment = env;
+    }
+    const bool adjusted = settings.environmentStrength != 1.0 || settings.environmentRotation != 0.0;
+    if (scene.environment) {
+        scene.environment->strength *= float(settings.environmentStrength);
+        scene.environment->rotation += float(settings.environmentRotation * 3.14159265358979 / 180.0);
+    } else if (adjusted) {
+        scene.warnings.push_back(
+            "environmentStrength or environmentRotation given, but there is no environment light (give "
+            "--environment, or a scene with PHOTONFARM_lights_environment): ignored");
+    }
+    readEnvironmentImage(scene);
+}
+
 }  // namespace pf

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 
+#include "api/render_settings.h"
 #include "scene/scene.h"
 
 namespace pf {
@@ -22,5 +23,16 @@ inline constexpr size_t kMaxEnvironmentTexels = size_t(16384) * 8192;
 // Fills scene.environment's texels from its image file; nothing without an image, or
 // where they are already there (a scene made in code).
 void readEnvironmentImage(Scene& scene);
+
+// Where an image file may come from: any path (photonfarm render and info, the user's
+// own files), or none (a farm worker, which has only the uploaded scene).
+enum class EnvironmentFiles { kAllowed, kRefused };
+
+// The render settings' environment over the scene's, then its image read: `environment`
+// replaces the scene's (a colour "r,g,b", or an image file, relative to the working
+// folder), environmentStrength multiplies its strength and environmentRotation (degrees)
+// is added to its rotation. Strength or rotation with no environment at all is a
+// warning in Scene::warnings; an image file where files are refused is a SettingsError.
+void applyEnvironmentSettings(Scene& scene, const RenderSettings& settings, EnvironmentFiles files);
 
 }  // namespace pf

@@ -1,3 +1,4 @@
+#include "image/environment_image.h"
 #include "service/worker_service.h"
 
 #include <algorithm>
@@ -61,8 +62,9 @@ void RenderLease::run(const api::Lease& lease, LeaseKeeper& keeper) {
     const std::filesystem::path tmp = m_options.cacheDir / "tmp";
     const RenderSettings settings = RenderSettings::fromJson(lease.job.settings);
     const std::string bytes = sceneBytes(m_api, m_clock, m_stop, m_options.cacheDir, lease.scene);
-    const Scene scene = loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, {},
-                                            loadOptionsFor(settings));  // posed for time/animation
+    Scene scene = loadSceneFromMemory({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, {},
+                                      loadOptionsFor(settings));  // posed for time/animation
+    applyEnvironmentSettings(scene, settings, EnvironmentFiles::kRefused);  // a colour only
     if (lease.interactive) {
         runInteractiveLease(lease, scene, settings, m_api, m_clock, m_stop, keeper, {m_options.tileSize});
         return;

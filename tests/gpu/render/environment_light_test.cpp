@@ -394,4 +394,49 @@ TEST(EnvironmentImage, GltfWithAnImageBesideItRendersTheAnalyticCube) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(channelMean(img, c), 0.5 * 1.5, 0.025 * 0.75) << "channel " << c;
 }
 
+// The render settings' environment (--environment, --environment-strength,
+// --environment-rotation) over the scene's: a colour replaces it, strength multiplies,
+// rotation (degrees) adds; a farm worker takes no file; with no environment at all the
+// strength is a warning.
+TEST(EnvironmentImage, SettingsReplaceScaleAndTurnTheEnvironment) {
+    Scene scene = cubeUnderSky(0.5f, {0, 0, 3}, {0, 0, 6}, 0.8f);  // looking away: the sky
+    scene.environment->rotation = 0.25f;
+    RenderSettings s = small(8, 8, 1, 0);
+    s.environment = "0.5,1,2";
+    s.environmentStrength = 2.0;
+    s.environmentRotation = 90.0;
+    applyEnvironmentSettings(scene, s, EnvironmentFiles::kRefused);
+    ASSERT_TRUE(scene.environment.has_value());
+    EXPECT_EQ(scene.environment->radiance(), glm::vec3(1.0f, 2.0f, 4.0f));
+    EXPECT_NEAR(scene.environment->rotation, 3.14159265f / 2, 1e-6f);  // replaced, then turned
+    const Image sky = test::renderImage(scene, s);
+    EXPECT_NEAR(channelMean(sky, 2), 4.0, 1e-4);
+    // The scene's own, scaled and turned.
+    Scene own = cubeUnderSky(0.5f, {0, 0, 3}, {0, 0, 6}, 0.8f);
+    own.environment->rotation = 0.25f;
+    RenderSettings scaled = small(8, 8, 1, 0);
+    scaled.environmentStrength = 3.0;
+    scaled.environmentRotation = -90.0;
+    applyEnvironmentSettings(own, scaled, EnvironmentFiles::kAllowed);
+    EXPECT_EQ(own.environment->radiance(), 3.0f * kSky);
+    EXPECT_NEAR(own.environment->rotation, 0.25f - 3.14159265f / 2, 1e-6f);
+    // A file on a farm worker: refused, saying what to do.
+    RenderSettings file = small(8, 8, 1, 0);
+    file.environment = "sky.hdr";
+    try {
+        applyEnvironmentSettings(own, file, EnvironmentFiles::kRefused);
+        ADD_FAILURE() << "no SettingsError";
+    } catch (const SettingsError& e) {
+        EXPECT_NE(std::string(e.what()).find("give a colour r,g,b"), std::string::npos) << e.what();
+    }
+    // Strength for a scene without an environment: a warning, nothing else.
+    test::SceneBuilder b;
+    b.box(glm::vec3(-0.5f), glm::vec3(0.5f), b.material(test::diffuse(0.5f)), test::SceneBuilder::Facing::kOutward);
+    Scene dark = b.build();
+    applyEnvironmentSettings(dark, scaled, EnvironmentFiles::kAllowed);
+    EXPECT_FALSE(dark.environment.has_value());
+    ASSERT_EQ(dark.warnings.size(), 1u);
+    EXPECT_NE(dark.warnings[0].find("there is no environment light"), std::string::npos);
+}
+
 }  // namespace pf

@@ -83,6 +83,25 @@ TEST(RenderSettings, ReadsGivenKeysOverDefaults) {
     EXPECT_EQ(RenderSettings::fromJson(s.toJson()).toJson(), s.toJson());
 }
 
+// environment is a colour "r,g,b" (three finite numbers >= 0) or a file; what looks
+// like a colour and is not one is refused, naming the key.
+TEST(RenderSettings, EnvironmentIsAColourOrAFile) {
+    const auto colour = RenderSettings::fromJson({{"environment", "1,0.5,2e-1"}}).environmentColour();
+    ASSERT_TRUE(colour.has_value());
+    EXPECT_EQ(*colour, (std::array<double, 3>{1.0, 0.5, 0.2}));
+    EXPECT_FALSE(RenderSettings::fromJson({{"environment", "skies/noon,2.hdr"}}).environmentColour());
+    EXPECT_FALSE(RenderSettings::fromJson({{"environment", "sky.exr"}}).environmentColour());
+    EXPECT_FALSE(RenderSettings{}.environmentColour());
+    for (const char* bad : {"1,2", "1,-1,0", "1,,1", "1,2,3,4", "1e999,0,0"})
+        EXPECT_NE(errorOf({{"environment", bad}}).find("/environment a colour must be three finite numbers"),
+                  std::string::npos)
+            << bad;
+    EXPECT_NE(errorOf({{"environment", 3}}).find("/environment must be a string"), std::string::npos);
+    const RenderSettings s = RenderSettings::fromJson(
+        {{"environment", "0.1,0.2,0.3"}, {"environmentStrength", 2.5}, {"environmentRotation", -90}});
+    EXPECT_EQ(RenderSettings::fromJson(s.toJson()).toJson(), s.toJson());
+}
+
 TEST(RenderSettings, RefusesUnknownKeysByName) {
     EXPECT_NE(errorOf({{"widht", 32}}).find("/widht is not a render setting"), std::string::npos);
 }
