@@ -112,12 +112,17 @@ EnvironmentLight variedImage(float rotation) {
     return e;
 }
 
-// A floor with a cube on it, seen from above at an angle.
-Scene floorAndCube() {
+// A floor with a cube on it, seen from above at an angle; the cube of rough metal
+// where `glossyCube` (its direct light by MIS of light and BRDF sampling).
+Scene floorAndCube(bool glossyCube = false) {
     test::SceneBuilder b;
     const uint32_t grey = b.material(test::diffuse(0.6f));
+    Material metal = test::diffuse(0.9f);
+    metal.metallic = 1.0f;
+    metal.roughness = 0.45f;
     b.quad({-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, grey);
-    b.box({-0.6f, 0, -0.6f}, {0.6f, 1.2f, 0.6f}, grey, test::SceneBuilder::Facing::kOutward);
+    b.box({-0.6f, 0, -0.6f}, {0.6f, 1.2f, 0.6f}, glossyCube ? b.material(metal) : grey,
+          test::SceneBuilder::Facing::kOutward);
     b.camera({0.5f, 4.5f, 4.0f}, {0, 0.3f, 0}, {0, 1, 0}, 0.9f);
     return b.build();
 }
@@ -154,6 +159,25 @@ TEST(EnvironmentLight, WhiteFurnaceIsTheSkyEverywhere) {
     // the photons carried what they should, not that the box is lit directly).
     s.photons = 0;
     EXPECT_LT(channelMean(test::renderImage(scene, s), 0), 0.9 * kSky[0]);
+}
+
+// A rough metal of reflectance 1 under a constant sky, seen along its normal, has
+// radiance L times its directional albedo there: Mitsuba 3's roughconductor gives
+// 0.9157 at GGX alpha 0.25 (tests/gpu/render/brdf_test.cpp). Its direct light is MIS
+// of the sky's samples and the BRDF's rays that escape (lib/lights.glsl
+// environmentEscape): an unweighted escape would count it twice (about 1.8 L), none
+// would lose the BRDF's share.
+TEST(EnvironmentLight, RoughMetalUnderTheSkyIsItsAlbedoByMis) {
+    test::SceneBuilder b;
+    Material metal = test::diffuse(1.0f);
+    metal.metallic = 1.0f;
+    metal.roughness = 0.5f;  // alpha 0.25
+    b.quad({-2, -2, 0}, {2, -2, 0}, {2, 2, 0}, {-2, 2, 0}, b.material(metal));
+    b.camera({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 0.1f);
+    Scene scene = b.build();
+    scene.environment = constantSky(glm::vec3(2.0f));
+    const Image img = test::renderImage(scene, small(16, 16, 64, 0));
+    EXPECT_NEAR(channelMean(img, 0), 2.0 * 0.9157, 0.015 * 2.0 * 0.9157);
 }
 
 // Photons from the sky: the flux of their first hits on a closed convex object is the
@@ -255,16 +279,21 @@ TEST(EnvironmentLight, GpuSamplerMatchesItsPdfAndTheCpuTables) {
 // from the texel's direction with irradiance L x its solid angle: the same image (mean
 // and 8 x 8 blocks) within noise, direct light, shadows and photons' indirect light.
 // (On llvmpipe: means 0.1335 and 0.1338, blocks within 0.7 %.)
+// With the cube of rough metal, its direct light weighs light sampling against the
+// BRDF's rays that escape to the texel (lib/lights.glsl environmentEscape): the sun's is
+// a delta, light sampling alone; the same image says the weights sum to one.
 TEST(EnvironmentLight, OneBrightTexelIsTheEquivalentSun) {
+  for (const bool glossy : {false, true}) {
+    SCOPED_TRACE(glossy ? "rough metal cube" : "diffuse cube");
     const uint32_t w = 64, h = 32, i = 41, j = 9;
     const float rotation = 0.5f, bright = 200.0f;
     const double pi = 3.14159265358979;
     const double solidAngle = 2 * pi * (std::cos(pi * j / h) - std::cos(pi * (j + 1) / h)) / w;
     const glm::vec3 toTexel = environmentDirection(rotation, {(i + 0.5f) / w, (j + 0.5f) / h});
     ASSERT_GT(toTexel.y, 0.5f);  // high in the sky
-    Scene sky = floorAndCube();
+    Scene sky = floorAndCube(glossy);
     sky.environment = oneBrightTexel(w, h, i, j, bright, rotation);
-    Scene sun = floorAndCube();
+    Scene sun = floorAndCube(glossy);
     PunctualLight l;
     l.type = PunctualLight::Type::kDirectional;
     l.name = "sun";
@@ -285,6 +314,7 @@ TEST(EnvironmentLight, OneBrightTexelIsTheEquivalentSun) {
                 }
             EXPECT_NEAR(sa, sb, 0.03 * sb + 0.005 * 64 * mb) << "block " << bx << ", " << by;
         }
+  }
 }
 
 // The image file through OpenImageIO (image/environment_image.h): a Radiance .hdr and
