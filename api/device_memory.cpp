@@ -87,6 +87,12 @@ DeviceMemoryPlan planDeviceMemory(const SceneCounts& c, const RenderSettings& s)
         plan.parts.push_back({"the camera connections", caustic * kLightVertex + pixels * kCameraSplat,
                               "--camera-connections off, fewer --caustic-photons or a smaller image"});
     }
+    if (!s.renderPasses.empty()) {
+        // render/first_hit_passes.h: a pixel's sums, and each triangle's node for objectIndex.
+        const size_t nodes = s.wants(RenderPass::kObjectIndex) ? c.triangles * kTriangleNode : 0;
+        plan.parts.push_back({"the render passes", pixels * kFirstHitPixel + nodes,
+                              "fewer --render-passes or a smaller image"});
+    }
     return plan;
 }
 

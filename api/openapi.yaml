@@ -1363,6 +1363,14 @@ components:
           pattern: "^auto$"
           default: auto
           description: "photons a pass emitted toward the bounding sphere of the mirrors and glass, for the caustic map only; 0 takes caustics from the regular photons; \"auto\": half of the pass's photons, 100000 at least"
+        renderPasses:
+          type: array
+          items:
+            type: string
+            enum: [depth, normal, position, albedo, objectIndex, materialIndex]
+          uniqueItems: true
+          default: []
+          description: "extra passes written beside the image in one multilayer EXR with Blender's channel names (docs/render_passes.md), each read at the eye ray's first hit and computed only when listed: depth (camera-space z, Depth.Z), normal and position (world space, Normal.XYZ, Position.XYZ), albedo (the base colour, Denoising Albedo.RGB), objectIndex and materialIndex (the glTF node and material, IndexOB.X, IndexMA.X); empty: the image alone, as before"
         environment:
           type: string
           maxLength: 4096

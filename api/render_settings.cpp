@@ -144,6 +144,29 @@ public:
         out = settingNamed<E>(v->get<std::string>());
     }
 
+    // An array of E's names (api/setting_enums.h), each at most once, read under E's key.
+    template <class E>
+    void choices(std::vector<E>& out) {
+        const std::string key(SettingEnum<E>::kKey);
+        const nlohmann::json* v = find(key.c_str());
+        if (!v) return;
+        if (!v->is_array()) refuse(key, "must be an array of names, got " + v->dump());
+        out.clear();
+        for (size_t i = 0; i < v->size(); ++i) {
+            const nlohmann::json& e = (*v)[i];
+            const std::string at = key + "/" + std::to_string(i);
+            if (!e.is_string()) refuse(at, "must be a string, got " + e.dump());
+            const std::optional<E> value = parseSetting<E>(e.get<std::string>());
+            if (!value) {
+                std::string list;
+                for (const std::string& n : settingNames<E>()) list += (list.empty() ? "\"" : ", \"") + n + "\"";
+                refuse(at, "must be one of " + list + ", got " + e.dump());
+            }
+            if (std::find(out.begin(), out.end(), *value) != out.end()) refuse(at, "repeats " + e.dump());
+            out.push_back(*value);
+        }
+    }
+
     void rejectUnread() const {
         for (const auto& [key, value] : m_json.items())
             if (!m_read.count(key)) refuse(key, "is not a render setting");
@@ -201,6 +224,7 @@ RenderSettings RenderSettings::fromJson(const nlohmann::json& json) {
     r.integer("animation", s.animation);
     r.matrix("cameraTransform", s.cameraTransform);
     r.optionalNumber("yfov", s.yfov);
+    r.choices(s.renderPasses);
     r.text("environment", s.environment);
     r.number("environmentStrength", s.environmentStrength);
     r.number("environmentRotation", s.environmentRotation);
@@ -238,6 +262,8 @@ nlohmann::json RenderSettings::toJson() const {
     if (time) j["time"] = *time;
     if (cameraTransform) j["cameraTransform"] = *cameraTransform;
     if (yfov) j["yfov"] = *yfov;
+    j["renderPasses"] = nlohmann::json::array();
+    for (RenderPass p : renderPasses) j["renderPasses"].push_back(nameOf(p));
     return j;
 }
 
@@ -262,6 +288,10 @@ std::optional<std::array<double, 3>> RenderSettings::environmentColour() const {
     }
     if (n != 3) refuse("environment", "a colour must be three finite numbers >= 0, r,g,b; got \"" + environment + "\"");
     return c;
+}
+
+bool RenderSettings::wants(RenderPass pass) const {
+    return std::find(renderPasses.begin(), renderPasses.end(), pass) != renderPasses.end();
 }
 
 int RenderSettings::mostPhotonsPerPass() const {

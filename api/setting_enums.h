@@ -34,6 +34,10 @@ enum class CausticMapMode { kAuto, kOn, kOff };
 enum class EmissionGuideMode { kAuto, kAll, kOff };
 // cameraConnections: caustic photons also connected to the camera (lib/camera_connection.glsl).
 enum class CameraConnectionsMode { kAuto, kOff, kOnly };
+// renderPasses: the extra passes written beside the image (docs/render_passes.md), each
+// read at the eye ray's first hit (render/first_hit_passes.h). A list, not one choice:
+// its key is not among kSettingEnumKeys (the CLI's one-word flags).
+enum class RenderPass { kDepth, kNormal, kPosition, kAlbedo, kObjectIndex, kMaterialIndex };
 
 template <class E>
 struct SettingName {
@@ -91,7 +95,16 @@ struct SettingEnum<CameraConnectionsMode> {
                                                                     {CameraConnectionsMode::kOnly, "only"}};
 };
 
-// The keys of the settings above (the CLI passes their values as strings).
+template <>
+struct SettingEnum<RenderPass> {
+    static constexpr std::string_view kKey = "renderPasses";
+    static constexpr SettingName<RenderPass> kNames[] = {
+        {RenderPass::kDepth, "depth"},   {RenderPass::kNormal, "normal"},
+        {RenderPass::kPosition, "position"}, {RenderPass::kAlbedo, "albedo"},
+        {RenderPass::kObjectIndex, "objectIndex"}, {RenderPass::kMaterialIndex, "materialIndex"}};
+};
+
+// The keys of the one-name settings above (the CLI passes their values as strings).
 inline constexpr std::string_view kSettingEnumKeys[] = {
     SettingEnum<ToneCurve>::kKey,      SettingEnum<PhotonMapBuilderKind>::kKey,
     SettingEnum<Estimator>::kKey,      SettingEnum<CausticMapMode>::kKey,

@@ -152,6 +152,7 @@ void placeNodes(gltf::Context& ctx) {
         } else if (node.mesh >= 0) {
             const size_t before = scene.triangleCount();
             meshes.appendInstance(node.mesh, instance.worldFromNode);
+            scene.nodeIndex.resize(scene.triangleCount(), uint32_t(instance.node));
             if (++instancesOfMesh[size_t(node.mesh)] == 2) ++scene.instancing.meshesUnderSeveralNodes;
             if (instancesOfMesh[size_t(node.mesh)] > 1)
                 scene.instancing.copiedTriangles += scene.triangleCount() - before;

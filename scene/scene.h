@@ -222,6 +222,9 @@ struct Scene {
     // triangles whose material has no normal texture.
     std::vector<glm::vec4> tangents;
     std::vector<uint32_t> materialIndex;
+    // The glTF node each triangle came from (the object index pass, IndexOB); empty for
+    // scenes made in code.
+    std::vector<uint32_t> nodeIndex;
     std::vector<uint8_t> hasVertexNormals;  // per triangle
 
     std::vector<Material> materials;  // never empty after load: a default is appended

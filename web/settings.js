@@ -78,8 +78,9 @@ export class SettingsForm {
     moreGrid.className = 'grid';
     more.append(moreGrid);
     for (const name of MAIN) if (this.props[name]) main.append(this.field(name, this.props[name]));
+    // A list setting (renderPasses) has no field yet: the form leaves it to its default.
     for (const [name, prop] of Object.entries(this.props))
-      if (!MAIN.includes(name)) moreGrid.append(this.field(name, prop));
+      if (!MAIN.includes(name) && prop.type !== 'array') moreGrid.append(this.field(name, prop));
     container.append(main, more);
     this.applyPreset('draft');
   }

@@ -75,6 +75,10 @@
 #define BINDING_CAMERA_SPLAT 60      // uint CAMERA_SPLAT_WORDS a pixel (lib/camera_connection.glsl)
 #define CAMERA_SPLAT_WORDS 6u        // a pixel's fixed-point sums: (low, high) for r, g, b
 
+// Render passes at the eye ray's first hit (render/first_hit_passes.comp, only when asked).
+#define BINDING_FIRST_HIT_PIXELS 61  // GpuFirstHitPixel per pixel of the band
+#define BINDING_TRIANGLE_NODES 62    // uint glTF node per triangle slot (objectIndex only)
+
 // Bins of the SPPM radius histogram: bin b counts queries whose radius R, relative to
 // the seeding search's limit R_max, lies in (2^-(b+1)/4, 2^-b/4] (quarter octaves; the
 // last bin takes everything smaller). The host sizes the next pass's grid cells from it.

@@ -187,6 +187,17 @@ PF_STRUCT(GpuRay) {
 // MIS-weighted against light sampling (direction.w = its BSDF pdf, solid angle).
 #define RAY_FLAG_EMISSION 2u
 
+// The render passes' sums of one pixel over the passes (render/first_hit_passes.comp):
+// the averaged ones over the samples whose camera ray hit, the indices those of the
+// sample nearest the pixel's centre.
+PF_STRUCT(GpuFirstHitPixel) {
+    vec4 normalDepth;   // xyz world shading normal (facing the ray), w camera-space depth
+    vec4 positionHits;  // xyz world position, w samples that hit
+    vec4 albedo;        // rgb base colour, w samples seen (hit or not)
+    vec4 index;         // x squared distance of the kept sample to the pixel centre (pixels),
+                        // y its glTF node, z its material (-1: no hit), w unused
+};
+
 // The closest hit of GpuRay i; triangle == NO_HIT when the ray escaped.
 PF_STRUCT(GpuHit) {
     float t;

@@ -33,6 +33,9 @@ const std::pair<const char*, const char*> kSettingFlags[] = {
 constexpr const char* kFrameFlag = "--frame";                     // time = frame / fps
 constexpr const char* kFpsFlag = "--fps";                         // default 24
 constexpr const char* kCameraTransformFlag = "--camera-transform";  // "m0 ... m15" or @FILE.json
+// renderPasses as "depth,normal,...": the kebab of its key like every flag (--passes is
+// the pass count), and Blender's word for them ("Render Passes").
+constexpr const char* kRenderPassesFlag = "--render-passes";
 constexpr double kDefaultFps = 24.0;
 
 nlohmann::json numberOf(const std::string& flag, const std::string& text) {
@@ -127,12 +130,18 @@ RenderSettings settingsFrom(const Args& args) {
         throw SettingsError("option --fps needs --frame");
     }
     if (auto text = args.value(kCameraTransformFlag)) j["cameraTransform"] = cameraTransformOf(*text);
+    if (auto text = args.value(kRenderPassesFlag)) {
+        j["renderPasses"] = nlohmann::json::array();
+        std::istringstream in(*text);
+        for (std::string name; std::getline(in, name, ',');)
+            if (!name.empty()) j["renderPasses"].push_back(name);
+    }
     if (args.flag("--cone-filter")) j["coneFilter"] = true;
     return RenderSettings::fromJson(j);
 }
 
 std::set<std::string> settingValueFlags() {
-    std::set<std::string> out = {"--settings", kFrameFlag, kFpsFlag, kCameraTransformFlag};
+    std::set<std::string> out = {"--settings", kFrameFlag, kFpsFlag, kCameraTransformFlag, kRenderPassesFlag};
     for (const auto& [flag, key] : kSettingFlags) out.insert(flag);
     return out;
 }
@@ -160,6 +169,7 @@ const char* settingsUsage() {
            "  --final-gather N --caustic-map auto|on|off\n"
            "  --emission-guide auto|all|off  suns (all: point and spot lights too) emit where the eye reads (auto)\n"
            "  --camera-connections auto|off|only  caustic photons also connect to the camera, weighted (auto)\n"
+           "  --render-passes depth,normal,position,albedo,objectIndex,materialIndex   EXR passes beside the image\n"
            "  --environment FILE|r,g,b [--environment-strength S] [--environment-rotation DEG]\n"
            "                             environment light: an equirectangular .hdr/.exr or a radiance\n"
            "                             (the scene's own, if any); strength multiplies, rotation about +y adds\n"

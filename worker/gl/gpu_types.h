@@ -27,6 +27,8 @@ static_assert(sizeof(GpuLightPortal) == 48);
 static_assert(offsetof(GpuLightPortal, edgeV) == 32);
 static_assert(sizeof(GpuTexture) == 48);
 static_assert(sizeof(GpuFrame) == 144);
+static_assert(sizeof(GpuFirstHitPixel) == 64);
+static_assert(offsetof(GpuFirstHitPixel, index) == 48);
 static_assert(offsetof(GpuFrame, camera) == 64);
 static_assert(offsetof(GpuFrame, sceneBoundsMax) == 128);
 static_assert(sizeof(GpuRay) == 64);

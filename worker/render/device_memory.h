@@ -21,6 +21,7 @@ static_assert(device_bytes::kSppmPixel == sizeof(gpu::GpuSppmPixel));
 static_assert(device_bytes::kPhoton == sizeof(gpu::GpuPhoton));
 static_assert(device_bytes::kLightVertex == sizeof(gpu::GpuLightVertex));
 static_assert(device_bytes::kCameraSplat == CAMERA_SPLAT_WORDS * sizeof(uint32_t));
+static_assert(device_bytes::kFirstHitPixel == sizeof(gpu::GpuFirstHitPixel));
 static_assert(device_bytes::kEyePath == 2 * sizeof(gpu::GpuRay) + sizeof(gpu::GpuHit) + sizeof(gpu::GpuShadowRay) +
                                             sizeof(gpu::GpuEstimateQuery) + 4 * sizeof(float));
 

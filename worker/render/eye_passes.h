@@ -17,6 +17,7 @@
 #include "gl/buffer.h"
 #include "gl/compute_program.h"
 #include "gl/shader_library.h"
+#include "render/first_hit_passes.h"
 #include "render/image_bands.h"
 #include "render/photon_maps.h"
 
@@ -41,6 +42,9 @@ public:
     // The pass's camera connections (PhotonMaps::cameraSplat), added to each pixel by
     // accumulate; null: none.
     void setCameraSplat(const gl::Buffer* splat) { m_cameraSplat = splat; }
+    // The render passes (first_hit_passes.h), fed each wave's camera rays after their first
+    // intersect; null: none (the default, and the preview).
+    void setFirstHitPasses(FirstHitPasses* passes) { m_firstHit = passes; }
 
 private:
     void bindQueues(bool swapped) const;
@@ -58,6 +62,7 @@ private:
         m_accumulate;
     std::array<gl::ComputeProgram, 3> m_estimators;  // by MapEstimate::estimator
     const gl::Buffer* m_cameraSplat = nullptr;
+    FirstHitPasses* m_firstHit = nullptr;
 };
 
 }  // namespace pf

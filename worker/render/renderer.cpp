@@ -67,7 +67,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     const bool sppm = m_plan.photons && (m_plan.causticEstimator == Estimator::kSppm ||
                                          m_plan.globalEstimator == Estimator::kSppm);
     const size_t pixelBytes =
-        std::max<size_t>(3 * sizeof(float), sppm ? 2 * slotLayers * sizeof(gpu::GpuSppmPixel) : 0);
+        std::max<size_t>({3 * sizeof(float), sppm ? 2 * slotLayers * sizeof(gpu::GpuSppmPixel) : 0,
+                          settings.renderPasses.empty() ? 0 : sizeof(gpu::GpuFirstHitPixel)});
     const size_t pathBytes = slotLayers * std::max({sizeof(gpu::GpuRay), sizeof(gpu::GpuShadowRay),
                                                     sizeof(gpu::GpuEstimateQuery), sizeof(gpu::GpuHit)});
     const ImageSplit split = splitImage(pixels, std::min(pixels, kMaxWave / uint32_t(slotLayers)), pathBytes,
@@ -97,6 +98,15 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
                                            ? 0u : uint32_t(settings.eyeSamplesPerMap));
     }
     m_eye = std::make_unique<EyePasses>(split.wave, gather, m_variant, m_bands);
+    if (!settings.renderPasses.empty()) {
+        // Each triangle slot's glTF node, in the BVH's order (objectIndex reads it); a
+        // scene made in code has none (kNoNode).
+        std::vector<uint32_t> nodes;
+        const bool known = scene.nodeIndex.size() == scene.triangleCount();
+        if (settings.wants(RenderPass::kObjectIndex))
+            for (size_t t : m_bvh.triangleOrder) nodes.push_back(known ? scene.nodeIndex[t] : FirstHitPasses::kNoNode);
+        m_firstHit = std::make_unique<FirstHitPasses>(settings.renderPasses, nodes, m_variant, m_bands);
+    }
     m_resolve = std::make_unique<ImageResolve>(m_variant);
     m_toneMap = std::make_unique<ToneMap>(m_variant);
     m_errorEstimate = std::make_unique<ErrorEstimate>(m_variant);
@@ -107,7 +117,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings) : m_setti
     m_display = gl::Buffer(size_t(pixels) * sizeof(uint32_t));
     gl::finish();
     m_stats.uploadSeconds = secondsSince(t0);
-    m_stats.gpuBytes = m_gpuScene->bytes() + m_eye->bytes() + m_evenSum.size() * 3 + m_display.size();
+    m_stats.gpuBytes = m_gpuScene->bytes() + m_eye->bytes() + m_evenSum.size() * 3 + m_display.size() +
+                       (m_firstHit ? m_firstHit->bytes() : 0);
     m_stats.deviceBytesPerTriangle = deviceBytesPerTriangle(m_packed);
     m_stats.plannedDeviceBytes = m_memory.total();
 }
@@ -154,6 +165,7 @@ void Renderer::setCamera(const Camera& camera) {
     m_passes = 0;
     m_evenSamples = m_oddSamples = 0;
     m_needsCamera = false;
+    if (m_firstHit) m_firstHit->clear();
     if (m_photons && m_photons->sppm()) m_photons->resetSppm();
     if (m_photons) m_photons->viewChanged();
     m_reuseMap = m_photons && m_photonPass >= 0 && !m_rebuildMap;
@@ -190,6 +202,7 @@ Image Renderer::preview(int factor) {
     // The coarse pixels have no connections: the maps carry every caustic.
     for (MapEstimate& e : estimates) e.cameraConnections = 0;
     m_eye->setCameraSplat(nullptr);
+    m_eye->setFirstHitPasses(nullptr);  // the coarse samples are not the image's
     if (m_photons) m_photons->bindViewOccupancy();
     m_evenSum.clear();
     for (uint32_t first = 0; first < pixels; first += m_eye->waveSize())
@@ -244,6 +257,7 @@ bool Renderer::renderPassUnless(const std::function<bool()>& interrupted, uint32
     m_frame.bindUniform(BINDING_FRAME);
     if (m_photons) m_photons->connectToCamera();  // this pass's camera, the radii before its estimates
     m_eye->setCameraSplat(m_photons ? m_photons->cameraSplat() : nullptr);
+    m_eye->setFirstHitPasses(m_firstHit.get());
     const gl::Buffer& sum = odd ? m_oddSum : m_evenSum;
     // Parts of a wave stay inside it (and so inside its band of the image).
     const uint32_t wave = m_eye->waveSize();
@@ -298,6 +312,7 @@ Image Renderer::image() {
     out.width = m_settings.width;
     out.height = m_settings.height;
     out.rgb = m_resolved.download<float>(size_t(pixels) * 3);
+    if (m_firstHit) out.layers = m_firstHit->read(out.width, out.height);
     return out;
 }
 
@@ -345,6 +360,7 @@ void Renderer::restore(const Checkpoint& c) {
     m_evenSum.upload(c.evenSum.data(), n * sizeof(float));
     m_oddSum.upload(c.oddSum.data(), n * sizeof(float));
     m_passes = c.passes;
+    if (m_firstHit) m_firstHit->clear();  // not in a checkpoint: the passes restart here
     m_evenSamples = uint64_t(m_passes + 1) / 2;  // by pass parity without photons
     // The radius schedule continues from the interrupted render's first radius, not
     // from one measured on the photons of the pass it resumes at.

@@ -21,6 +21,7 @@
 #include "render/error_estimate_pass.h"
 #include "render/eye_passes.h"
 #include "render/eye_sample_schedule.h"
+#include "render/first_hit_passes.h"
 #include "render/gpu_scene.h"
 #include "render/photon_maps.h"
 #include "render/render_plan.h"
@@ -118,7 +119,9 @@ public:
     // miss or outside the image.
     std::optional<glm::vec3> pick(double x, double y) const;
 
-    Image image();                // mean of the passes so far, linear radiance
+    // Mean of the passes so far, linear radiance, with the render passes asked for as
+    // its layers (RenderSettings::renderPasses, first_hit_passes.h).
+    Image image();
     DisplayImage displayImage();  // tone-mapped sRGB with the settings' exposure
     // The mean resolved on the device (width * height * 3 floats, what image() reads
     // back), for GPU consumers such as the tile packer; valid until the next call.
@@ -157,6 +160,7 @@ private:
     gl::Defines m_variant;
     std::unique_ptr<PhotonMaps> m_photons;
     std::unique_ptr<EyePasses> m_eye;
+    std::unique_ptr<FirstHitPasses> m_firstHit;  // the render passes asked for; null: none
     // The output stages, from the image sums: the mean (EXR, tiles), the display image
     // (PNG), the error estimate.
     std::unique_ptr<ImageResolve> m_resolve;

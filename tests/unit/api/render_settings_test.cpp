@@ -295,4 +295,28 @@ TEST(RenderSettings, YfovIsOptionalAndInRange) {
     EXPECT_NE(errorOf({{"yfov", "wide"}}).find("yfov"), std::string::npos);
 }
 
+// renderPasses is a list of the schema's names, each at most once, [] by default; an
+// unknown name or a repeat is refused naming its place in the list.
+TEST(RenderSettings, RenderPassesAreTheSchemasNamesEachOnce) {
+    const nlohmann::json p = allProperties()["renderPasses"];
+    EXPECT_EQ(p["type"], "array");
+    EXPECT_EQ(p["uniqueItems"], true);
+    EXPECT_EQ(p["items"]["enum"].get<std::vector<std::string>>(), settingNames<RenderPass>());
+    EXPECT_TRUE(RenderSettings{}.renderPasses.empty());
+    const RenderSettings s = RenderSettings::fromJson({{"renderPasses", {"normal", "depth", "objectIndex"}}});
+    EXPECT_EQ(s.renderPasses, (std::vector<RenderPass>{RenderPass::kNormal, RenderPass::kDepth,
+                                                       RenderPass::kObjectIndex}));
+    EXPECT_TRUE(s.wants(RenderPass::kDepth));
+    EXPECT_FALSE(s.wants(RenderPass::kAlbedo));
+    EXPECT_EQ(s.toJson()["renderPasses"], nlohmann::json({"normal", "depth", "objectIndex"}));
+    EXPECT_EQ(RenderSettings::fromJson(s.toJson()).toJson(), s.toJson());
+    EXPECT_EQ(errorOf({{"renderPasses", {"depth", "z"}}}),
+              "RenderSettings: /renderPasses/1 must be one of \"depth\", \"normal\", \"position\", \"albedo\", "
+              "\"objectIndex\", \"materialIndex\", got \"z\"");
+    EXPECT_EQ(errorOf({{"renderPasses", {"depth", "depth"}}}), "RenderSettings: /renderPasses/1 repeats \"depth\"");
+    EXPECT_EQ(errorOf({{"renderPasses", "depth"}}),
+              "RenderSettings: /renderPasses must be an array of names, got \"depth\"");
+    EXPECT_EQ(errorOf({{"renderPasses", {3}}}), "RenderSettings: /renderPasses/0 must be a string, got 3");
+}
+
 }  // namespace pf

@@ -189,6 +189,22 @@ TEST(GltfLoader, CountsTheTrianglesThatInstancingCopies) {
     EXPECT_EQ(scene.instancing.copiedTriangles, 4u);
 }
 
+// Scene::nodeIndex names each triangle's glTF node (the objectIndex render pass), the
+// copies of an instanced mesh each their own node.
+TEST(GltfLoader, EachTriangleKnowsItsNode) {
+    GltfBuilder b;
+    std::vector<glm::vec3> two = unitTriangle();
+    for (const glm::vec3& p : unitTriangle()) two.push_back(p + glm::vec3(0, 0, 1));
+    const int shared = b.addMesh(b.addVec3(two));
+    const int single = b.addMesh(b.addVec3(unitTriangle()));
+    std::vector<uint32_t> nodes;
+    for (int i = 0; i < 2; ++i)
+        nodes.push_back(uint32_t(b.addNode({{"mesh", shared}, {"translation", {3.0 * i, 0, 0}}})));
+    nodes.push_back(uint32_t(b.addNode({{"mesh", single}, {"translation", {0, 5, 0}}})));
+    const Scene scene = loadText(b.gltfEmbedded());
+    EXPECT_EQ(scene.nodeIndex, (std::vector<uint32_t>{nodes[0], nodes[0], nodes[1], nodes[1], nodes[2]}));
+}
+
 TEST(GltfLoader, RefusesNodeCycles) {
     GltfBuilder b;
     b.addTriangles(unitTriangle());
