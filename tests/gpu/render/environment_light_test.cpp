@@ -219,6 +219,53 @@ TEST(EnvironmentLight, FirstHitPhotonFluxIsPiLTimesTheArea) {
     }
 }
 
+// The sky's caustics: photons aimed at the mirrors' bounding sphere (emitted across a
+// disc of its radius, lib/light_emission.glsl emitFromEnvironment) carry the same caustic
+// flux as the few regular photons that happen to reach the mirror first (on llvmpipe
+// 0.7382 from 15390 aimed, 0.7331 from 2261 regular ones).
+TEST(EnvironmentLight, AimedCausticPhotonsCarryTheSameFluxAsRegularOnes) {
+    test::gpuContext();
+    test::SceneBuilder b;
+    Material mirror = test::diffuse(0.9f);
+    mirror.metallic = 1.0f;
+    mirror.roughness = 0.0f;
+    b.quad({-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, b.material(test::diffuse(0.6f)));
+    b.box({-0.3f, 0.4f, -0.3f}, {0.3f, 1.0f, 0.3f}, b.material(mirror), test::SceneBuilder::Facing::kOutward);
+    b.camera({0, 4, 4}, {0, 0, 0}, {0, 1, 0}, 0.9f);
+    Scene scene = b.build();
+    scene.environment = constantSky(kSky);
+    const PackedScene packed = packScene(scene, buildBvh(scene.positions));
+    ASSERT_FALSE(packed.specularBounds.empty());
+    GpuScene gpuScene(packed);
+    gl::Buffer frame(sizeof(gpu::GpuFrame));
+    frame.uploadValue(makeFrame(selectCamera(scene, -1, 1.0f), small(8, 8, 1, 1), packed, 0));
+    frame.bindUniform(BINDING_FRAME);
+    gpuScene.bind();
+    PhotonTracer tracer(1 << 18, 400000, 4000000, packed.features.defines());
+    auto causticFlux = [&](const PhotonTraceOptions& o, uint32_t* count) {
+        const PhotonTraceResult r = tracer.trace(o);
+        EXPECT_EQ(r.causticDropped, 0u);
+        *count = r.caustic;
+        double sum = 0;
+        for (const auto& p : tracer.causticPhotons().download<gpu::GpuPhoton>(r.caustic)) sum += p.power.y;
+        return sum;
+    };
+    PhotonTraceOptions regular;
+    regular.photons = 1'000'000;
+    PhotonTraceOptions aimed;
+    aimed.photons = 1000;
+    aimed.causticPhotons = 100'000;
+    aimed.target = glm::vec4(packed.specularBounds.center(), 0.5f * glm::length(packed.specularBounds.extent()));
+    uint32_t regularCount = 0, aimedCount = 0;
+    const double regularFlux = causticFlux(regular, &regularCount);
+    const double aimedFlux = causticFlux(aimed, &aimedCount);
+    ASSERT_GT(regularCount, 2000u);
+    EXPECT_GT(aimedCount, regularCount / 10);
+    EXPECT_GT(regularFlux, 0.0);
+    EXPECT_NEAR(aimedFlux, regularFlux, 0.07 * regularFlux)  // 2261 regular ones: 2 % of noise
+        << regularCount << " regular vs " << aimedCount << " aimed caustic photons";
+}
+
 // The GLSL sampler draws by the pdf it reports, which is the C++ tables' (chi-square over
 // the texels against the C++ cell probabilities), and its pdf and radiance at a
 // direction are the C++ twin's.
