@@ -440,16 +440,19 @@ TEST(EnvironmentImage, GltfWithAnImageBesideItRendersTheAnalyticCube) {
         ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
         out->close();
     }
-    // The cube of cubeUnderSky as a glTF, the camera close to its +z face.
+    // A face of albedo 0.5 as a glTF, the camera close to it.
+    const nlohmann::json environment = {{"uri", "grey.exr"}, {"strength", 3.0}, {"rotation", 1.0}};
+    const nlohmann::json perspective = {{"yfov", 0.5}, {"znear", 0.01}, {"aspectRatio", 1.0}};
+    const nlohmann::json grey = {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"metallicFactor", 0.0}};
     nlohmann::json doc = {
         {"asset", {{"version", "2.0"}}},
         {"extensionsUsed", {"PHOTONFARM_lights_environment"}},
-        {"extensions", {{"PHOTONFARM_lights_environment", {{"uri", "grey.exr"}, {"strength", 3.0}, {"rotation", 1.0}}}}},
+        {"extensions", {{"PHOTONFARM_lights_environment", environment}}},
         {"scene", 0},
         {"scenes", {{{"nodes", {0, 1}}}}},
         {"nodes", {{{"mesh", 0}}, {{"camera", 0}, {"translation", {0.1, 0.05, 1.2}}}}},
-        {"cameras", {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.01}, {"aspectRatio", 1.0}}}}}},
-        {"materials", {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"metallicFactor", 0.0}}}}}}};
+        {"cameras", {{{"type", "perspective"}, {"perspective", perspective}}}},
+        {"materials", {{{"pbrMetallicRoughness", grey}}}}};
     // Two triangles of the +z face, large enough to fill the view (a box's face is all
     // a camera this close sees; the face alone is convex too).
     const std::vector<float> positions = {-2, -2, 0.5f, 2, -2, 0.5f, 2, 2, 0.5f, -2, -2, 0.5f, 2, 2, 0.5f, -2, 2, 0.5f};
