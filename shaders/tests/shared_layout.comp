@@ -23,7 +23,8 @@ layout(std430, binding = 35) writeonly buffer O11 { GpuStats stats; };
 layout(std430, binding = 36) writeonly buffer O12 { GpuPhoton photon; };
 layout(std430, binding = 37) writeonly buffer O13 { GpuPhotonGrid grid; };
 layout(std430, binding = 38) writeonly buffer O14 { GpuEstimateQuery query; };
-layout(std430, binding = 39) writeonly buffer O15 { GpuSppmPixel sppm; };
+// GpuFirstHitPixel shares the block of GpuSppmPixel (a shader has 16 blocks).
+layout(std430, binding = 39) writeonly buffer O15 { GpuSppmPixel sppm; GpuFirstHitPixel firstHit; };
 
 vec4 f4(uint k) { return vec4(k, k + 1u, k + 2u, k + 3u); }
 uvec4 u4(uint k) { return uvec4(k, k + 1u, k + 2u, k + 3u); }
@@ -55,5 +56,6 @@ void main() {
     query.outgoing = f4(16u); query.brdfBase = f4(20u); query.brdfLayer = f4(24u);
     query.wallNormals = u4(28u); query.wallDistances = f4(32u);
     sppm.tau = f4(0u); sppm.count = f4(4u);
+    firstHit.normalDepth = f4(0u); firstHit.positionHits = f4(4u); firstHit.albedo = f4(8u); firstHit.index = f4(12u);
     stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.truncatedSearches = 3u; stats.causticEstimatesLit = 4u;
 }

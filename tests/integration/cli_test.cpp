@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -229,6 +230,27 @@ TEST(Cli, BadUsageExitsTwoWithAMessage) {
     EXPECT_NE(r.out.find(".exr or .png"), std::string::npos) << r.out;
     r = photonfarm("frobnicate");
     EXPECT_EQ(r.exitCode, 2);
+}
+
+// --render-passes writes Blender's multilayer EXR (docs/render_passes.md); an unknown
+// pass, or passes with no EXR to hold them, exit 2 naming why; a PNG beside is warned.
+TEST(Cli, RenderPassesGoIntoTheExr) {
+    auto dir = test::scratchDir("passes");
+    const std::string exr = (dir / "p.exr").string(), png = (dir / "p.png").string();
+    CliRun r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + exr + " -o " + png +
+                          " --width 16 --height 12 --passes 1 --quiet --render-passes depth,objectIndex");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_NE(r.out.find("'" + png + "' holds the image alone"), std::string::npos) << r.out;
+    std::set<std::string> names;
+    for (const auto& [name, plane] : readChannels(exr, nullptr, nullptr)) names.insert(name);
+    EXPECT_EQ(names, (std::set<std::string>{"ViewLayer.Combined.R", "ViewLayer.Combined.G", "ViewLayer.Combined.B",
+                                            "ViewLayer.Combined.A", "ViewLayer.Depth.Z", "ViewLayer.IndexOB.X"}));
+    r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + png + " --render-passes depth");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.out.find("--render-passes needs an .exr output"), std::string::npos) << r.out;
+    r = photonfarm("render " + scene("cornell_box.gltf") + " -o " + exr + " --render-passes depth,mist");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.out.find("/renderPasses/1 must be one of"), std::string::npos) << r.out;
 }
 
 // A refused server setting names the program once: photonfarm-server's main and

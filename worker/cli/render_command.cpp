@@ -1,5 +1,6 @@
 // photonfarm render SCENE -o OUT.exr|OUT.png [options]: a progressive render to files,
 // with a progress line on stderr and, with --json, a summary of timings on stdout.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -131,6 +132,16 @@ int renderCommand(int argc, char** argv) {
             throw SettingsError("photonfarm render: output '" + o + "' must end in .exr or .png");
     }
     const RenderSettings settings = settingsFrom(args);
+    // The render passes go into the EXR (docs/render_passes.md); a PNG holds the image alone.
+    if (!settings.renderPasses.empty()) {
+        const auto isExr = [](const std::string& o) { return std::filesystem::path(o).extension() == ".exr"; };
+        if (std::none_of(outputs.begin(), outputs.end(), isExr))
+            throw SettingsError("photonfarm render: --render-passes needs an .exr output (a PNG holds the image "
+                                "alone)");
+        for (const auto& o : outputs)
+            if (!isExr(o)) log::warn("photonfarm render: '" + o + "' holds the image alone; the render passes go to "
+                                     "the EXR");
+    }
 
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [](auto a) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };

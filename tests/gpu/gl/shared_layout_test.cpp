@@ -38,8 +38,11 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
                             sizeof(GpuSppmPixel)};
     for (size_t i = 0; i < std::size(sizes); ++i) {
         // GpuVertex shares the block of GpuTriangleShading, GpuLightPortal that of
-        // GpuTexture (a shader has 16 blocks).
-        out.emplace_back(sizes[i] + (i == 1 ? sizeof(GpuVertex) : i == 5 ? sizeof(GpuLightPortal) : 0));
+        // GpuTexture, GpuFirstHitPixel that of GpuSppmPixel (a shader has 16 blocks).
+        out.emplace_back(sizes[i] + (i == 1    ? sizeof(GpuVertex)
+                                     : i == 5  ? sizeof(GpuLightPortal)
+                                     : i == 15 ? sizeof(GpuFirstHitPixel)
+                                               : 0));
         out.back().bindStorage(static_cast<GLuint>(24 + i));
     }
     gl::ComputeProgram program("tests/shared_layout.comp");
@@ -96,6 +99,9 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     EXPECT_EQ(vertex.uv, vec2(2.0f, 3.0f));
     auto portal = out[5].downloadOne<GpuLightPortal>(sizeof(GpuTexture));
     expectSeq(portal.corner, 0); expectSeq(portal.edgeU, 4); expectSeq(portal.edgeV, 8);
+    auto firstHit = out[15].downloadOne<GpuFirstHitPixel>(sizeof(GpuSppmPixel));
+    expectSeq(firstHit.normalDepth, 0); expectSeq(firstHit.positionHits, 4); expectSeq(firstHit.albedo, 8);
+    expectSeq(firstHit.index, 12);
 }
 
 }  // namespace pf
