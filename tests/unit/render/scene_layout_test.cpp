@@ -268,4 +268,35 @@ TEST(DeviceMemory, CameraConnectionsArePlannedWhereTheyMayRun) {
     EXPECT_EQ(connectionBytes(false, CameraConnectionsMode::kAuto), 0u);
 }
 
+// The render passes are planned only when asked: 64 bytes a pixel, and each triangle's
+// node (4 bytes) for objectIndex; a request too big for the budget names them and their knob.
+TEST(DeviceMemory, RenderPassesArePlannedOnlyWhenAsked) {
+    auto passBytes = [](std::vector<RenderPass> passes) {
+        RenderSettings s;
+        s.width = 1000;
+        s.height = 1000;
+        s.renderPasses = std::move(passes);
+        for (const DeviceMemoryPart& p : planDeviceMemory(sceneCountsFromTriangles(100, 0, false, true), s).parts)
+            if (p.what == "the render passes") return p.bytes;
+        return size_t(0);
+    };
+    EXPECT_EQ(passBytes({}), 0u);
+    EXPECT_EQ(passBytes({RenderPass::kDepth}), size_t(1'000'000) * device_bytes::kFirstHitPixel);
+    EXPECT_EQ(passBytes({RenderPass::kDepth, RenderPass::kObjectIndex}),
+              size_t(1'000'000) * device_bytes::kFirstHitPixel + 100 * device_bytes::kTriangleNode);
+    RenderSettings s;
+    s.width = s.height = 16384;
+    s.photons = 0;
+    s.renderPasses = {RenderPass::kNormal};
+    try {
+        checkDeviceMemory(planDeviceMemory(sceneCountsFromTriangles(100, 0, false, false), s), size_t(8) << 30,
+                          "allowed by the test");
+        FAIL() << "no refusal";
+    } catch (const SettingsError& e) {
+        const std::string m = e.what();  // 16 GiB of passes at 16384^2, the image buffers' 10 GiB next
+        EXPECT_NE(m.find("the render passes 16384 MiB (fewer --render-passes or a smaller image)"), std::string::npos)
+            << m;
+    }
+}
+
 }  // namespace pf
