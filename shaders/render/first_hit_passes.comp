@@ -3,9 +3,12 @@
 // a wave (depth 0), when RAYS_IN holds the camera rays and HITS their closest hits, and
 // only when the settings list a pass (RenderSettings::renderPasses); a default render
 // neither compiles nor runs it. Each pass is its own variant define, so a render that
-// asks for depth alone reads no surface.
-//   in:  RAYS_IN[0 .. u_pathCount), HITS (the same), FrameBlock (camera), the scene's
-//        triangles, shading, vertices and materials; TRIANGLE_NODES (PASS_OBJECT_INDEX)
+// asks for depth alone reads no surface. With PASS_ALBEDO it also runs after the later
+// intersects (u_depth > 0): the albedo follows mirrors and glass, as Cycles' Denoising
+// Albedo does, to the first surface that is not purely specular, times the path's
+// throughput there (a tinted mirror tints it).
+//   in:  RAYS_IN[0 .. queue.rayCount), HITS (the same), FrameBlock (camera, pass), the
+//        scene's triangles, shading, vertices and materials; TRIANGLE_NODES (PASS_OBJECT_INDEX)
 //   out: FIRST_HIT_PIXELS[pixel - u_bandFirst] (GpuFirstHitPixel): the sums of
 //        normal, depth, position and albedo over the samples that hit, the samples seen,
 //        and the node and material of the sample nearest the pixel's centre
@@ -13,9 +16,9 @@
 // one pixel: plain read-modify-write, no atomics. The nearest sample's sub-pixel place
 // is recovered from its direction (the inverse of camera_rays.comp's projection), so
 // this pass does not depend on how the camera jitter is drawn.
-// Limits: the albedo is the first hit's base colour, also on a mirror or glass (Cycles
-// follows those to the first non-specular surface); an escaped ray adds to the samples
-// seen only (its depth, normal, position and albedo are not averaged in).
+// Limits: a sample whose specular chain escapes or ends at maxDepth adds no albedo; an
+// escaped camera ray adds to the samples seen only (its depth, normal, position and
+// albedo are not averaged in).
 #define WAVEFRONT_RAYS
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
@@ -51,7 +54,8 @@ layout(std430, binding = BINDING_TRIANGLE_NODES) readonly buffer TriangleNodes {
 
 #define NO_NODE 0xffffffffu  // a triangle of a scene made in code
 
-uniform uint u_pathCount;
+uniform uint u_depth;      // the bounce whose rays RAYS_IN holds (0: the camera rays)
+uniform uint u_waveSize;   // radiance slots per layer: slot >= it is a gather ray
 uniform uint u_bandFirst;  // the band's first pixel: FIRST_HIT_PIXELS holds the band alone
 
 // Squared distance, in pixels, from the pixel's centre to where `direction` crosses it.
@@ -65,14 +69,43 @@ float distanceToCentre(vec3 direction, uint x, uint y) {
     return dot(off, off);
 }
 
+// Purely specular: a smooth material without a diffuse part (its metal and its glass
+// lobes cover it all); the albedo is read past it.
+bool purelySpecular(GpuMaterial m) {
+    float metallic = m.lobes.x, transmission = m.lobes.y;
+    return m.lobes.w < MATERIAL_SMOOTH_ROUGHNESS && metallic + (1.0 - metallic) * transmission >= 1.0 - 1e-6;
+}
+
+#if PASS_ALBEDO
+// The albedo at `s` unless it is purely specular; index.w marks the pass whose sample
+// has its albedo, so each sample adds one.
+void addAlbedo(inout GpuFirstHitPixel p, GpuRay ray, Surface s) {
+    float stamp = float(passIndex() + 1u);
+    if (p.index.w == stamp || purelySpecular(materialAt(s))) return;
+    p.albedo.rgb += ray.throughput.rgb * baseColorAt(s);
+    p.index.w = stamp;
+}
+#endif
+
 void main() {
     uint i = globalIndex();
-    if (i >= u_pathCount) return;
+    if (i >= queue.rayCount) return;
     GpuRay ray = raysIn[i];
     GpuHit hit = hits[i];
     uint pixel = ray.meta.z;
-    uint x = pixel % imageWidth(), y = pixel / imageWidth();
     GpuFirstHitPixel p = pixels[pixel - u_bandFirst];
+    if (u_depth > 0u) {
+#if PASS_ALBEDO
+        // Only the eye path's own continuation through a mirror or glass (no gather or
+        // emission-only ray), and only until its sample has its albedo.
+        if (ray.meta.w != 0u || ray.meta.x >= u_waveSize || hit.triangle == NO_HIT) return;
+        if (p.index.w == float(passIndex() + 1u)) return;
+        addAlbedo(p, ray, surfaceAt(hit, ray.direction.xyz));
+        pixels[pixel - u_bandFirst] = p;
+#endif
+        return;
+    }
+    uint x = pixel % imageWidth(), y = pixel / imageWidth();
     bool hitSomething = hit.triangle != NO_HIT;
     p.albedo.w += 1.0;
 
@@ -92,7 +125,7 @@ void main() {
         p.positionHits.xyz += s.position;
 #endif
 #if PASS_ALBEDO
-        p.albedo.rgb += baseColorAt(s);
+        addAlbedo(p, ray, s);
 #endif
 #endif
     }
@@ -101,7 +134,7 @@ void main() {
     // Blender does not average index passes: keep the sample nearest the centre.
     float d2 = distanceToCentre(ray.direction.xyz, x, y);
     if (p.albedo.w == 1.0 || d2 < p.index.x) {
-        p.index = vec4(d2, -1.0, -1.0, 0.0);
+        p.index.xyz = vec3(d2, -1.0, -1.0);
         if (hitSomething) {
 #if PASS_OBJECT_INDEX
             uint node = triangleNodes[hit.triangle];

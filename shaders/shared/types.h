@@ -195,7 +195,8 @@ PF_STRUCT(GpuFirstHitPixel) {
     vec4 positionHits;  // xyz world position, w samples that hit
     vec4 albedo;        // rgb base colour, w samples seen (hit or not)
     vec4 index;         // x squared distance of the kept sample to the pixel centre (pixels),
-                        // y its glTF node, z its material (-1: no hit), w unused
+                        // y its glTF node, z its material (-1: no hit), w the pass + 1 whose
+                        // sample has its albedo (render/first_hit_passes.comp)
 };
 
 // The closest hit of GpuRay i; triangle == NO_HIT when the ray escaped.

@@ -118,7 +118,7 @@ void EyePasses::traceWave(uint32_t firstPixel, uint32_t count, uint32_t maxDepth
     for (uint32_t depth = 0; depth < maxDepth; ++depth) {
         bindQueues(depth % 2 == 1);
         gl::dispatchIndirect("render: intersect", m_intersect, m_queue, offsetof(gpu::GpuQueue, rayDispatch));
-        if (depth == 0 && m_firstHit) m_firstHit->add(firstPixel, count);  // the camera rays and their hits
+        if (m_firstHit) m_firstHit->add(firstPixel, depth, m_waveSize, m_queue);  // the rays and their hits
         gl::dispatchIndirect("render: shade", m_shade, m_queue, offsetof(gpu::GpuQueue, rayDispatch));
         gl::dispatch("render: queue", m_queueDeferred, 1);
         gl::dispatchIndirect("render: shadow rays", m_shadow, m_queue,

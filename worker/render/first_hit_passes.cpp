@@ -1,6 +1,7 @@
 #include "render/first_hit_passes.h"
 
 #include <algorithm>
+#include <cstddef>
 
 #include "common/check.h"
 #include "gl/dispatch.h"
@@ -53,19 +54,22 @@ FirstHitPasses::FirstHitPasses(const std::vector<RenderPass>& passes, const std:
     m_program = gl::ComputeProgram("render/first_hit_passes.comp", defines);
     if (std::find(passes.begin(), passes.end(), RenderPass::kObjectIndex) != passes.end())
         m_triangleNodes = gl::Buffer::of(triangleNodes.empty() ? std::vector<uint32_t>{kNoNode} : triangleNodes);
+    m_albedo = std::find(passes.begin(), passes.end(), RenderPass::kAlbedo) != passes.end();
     m_pixels.clear();
 }
 
-void FirstHitPasses::add(uint32_t firstPixel, uint32_t count) {
-    if (count == 0) return;
+void FirstHitPasses::add(uint32_t firstPixel, uint32_t depth, uint32_t waveSize, const gl::Buffer& queue) {
+    if (depth > 0 && !m_albedo) return;
     const uint32_t band = m_bands.bandOf(firstPixel);
     const size_t pixelBytes = sizeof(gpu::GpuFirstHitPixel);
     m_pixels.bindStorageRange(BINDING_FIRST_HIT_PIXELS, size_t(m_bands.first(band)) * pixelBytes,
                               size_t(m_bands.size(band)) * pixelBytes);
     if (m_triangleNodes) m_triangleNodes.bindStorage(BINDING_TRIANGLE_NODES);
-    m_program.set("u_pathCount", count);
+    m_program.set("u_depth", depth);
+    m_program.set("u_waveSize", waveSize);
     m_program.set("u_bandFirst", m_bands.first(band));
-    gl::dispatch("render: first-hit passes", m_program, count);
+    const char* name = depth == 0 ? "render: first-hit passes" : "render: albedo through mirrors and glass";
+    gl::dispatchIndirect(name, m_program, queue, offsetof(gpu::GpuQueue, rayDispatch));
 }
 
 std::vector<ImageLayer> FirstHitPasses::read(int width, int height) const {

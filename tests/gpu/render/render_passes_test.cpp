@@ -146,6 +146,33 @@ TEST(RenderPasses, AlbedoIsTheBaseColourOfADiffuseWall) {
         }
 }
 
+// Cycles' Denoising Albedo looks through mirrors: a white mirror (metal, F = 1 at every
+// angle) that fills the view shows a wall behind the camera, and the albedo is the wall's
+// base colour, while the normal and depth stay the mirror's (the first hit).
+TEST(RenderPasses, AlbedoFollowsAMirrorToTheWallItShows) {
+    const glm::vec3 wallColour(0.3f, 0.6f, 0.2f);
+    test::SceneBuilder b;
+    Material mirror, wall;
+    mirror.baseColor = glm::vec3(1.0f);
+    mirror.metallic = 1.0f;
+    mirror.roughness = 0.0f;
+    wall.baseColor = wallColour;
+    const uint32_t m = b.material(mirror), w = b.material(wall);
+    b.quad({-20, -20, -2}, {20, -20, -2}, {20, 20, -2}, {-20, 20, -2}, m);  // facing +z
+    b.quad({-40, -40, 3}, {-40, 40, 3}, {40, 40, 3}, {40, -40, 3}, w);      // facing -z
+    b.camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, kYfov);
+    const Image img = renderWith(b.build(), settingsWith({RenderPass::kAlbedo, RenderPass::kNormal,
+                                                          RenderPass::kDepth}));
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) {
+            SCOPED_TRACE(testing::Message() << x << ", " << y);
+            for (int c = 0; c < 3; ++c)
+                EXPECT_NEAR(img.layer("Denoising Albedo")->at(kWidth, x, y, c), wallColour[c], 1e-5f);
+            EXPECT_NEAR(img.layer("Normal")->at(kWidth, x, y, 2), 1.0f, 1e-5f);
+            EXPECT_NEAR(img.layer("Depth")->at(kWidth, x, y, 0), 2.0f, 1e-5f);
+        }
+}
+
 // One multilayer EXR with Blender's channel names, read back by OpenImageIO with the
 // values the renderer gave; half floats hold the indices exactly.
 TEST(RenderPasses, ExrCarriesBlendersChannelNamesAndTheValues) {
@@ -174,8 +201,8 @@ TEST(RenderPasses, ExrCarriesBlendersChannelNamesAndTheValues) {
             EXPECT_EQ(channels.at("ViewLayer.IndexOB.X")[p], img.layer("IndexOB")->values[p]);
             EXPECT_EQ(channels.at("ViewLayer.IndexMA.X")[p], img.layer("IndexMA")->values[p]);
             EXPECT_NEAR(channels.at("ViewLayer.Normal.Z")[p], img.layer("Normal")->values[3 * p + 2], tolerance);
-            EXPECT_NEAR(channels.at("ViewLayer.Denoising Albedo.B")[p], img.layer("Denoising Albedo")->values[3 * p + 2],
-                        tolerance);
+            EXPECT_NEAR(channels.at("ViewLayer.Denoising Albedo.B")[p],
+                        img.layer("Denoising Albedo")->values[3 * p + 2], tolerance);
         }
         const int x = 2, y = kHeight - 1;  // a pixel of the near plane
         EXPECT_NEAR(channels.at("ViewLayer.Depth.Z")[size_t(y) * kWidth + x], 2.0f, 2.0f * tolerance + 1e-5f);
