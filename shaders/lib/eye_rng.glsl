@@ -4,7 +4,9 @@
 // the layer left out they drew the same numbers and made the same choices (issue 11).
 //   stream = depth + layer * EYE_RNG_LAYER_STRIDE
 // with depth < maxDepth <= 64 < stride and layer <= 64 gather rays + 1, so every
-// stream stays below camera_rays' 0xffff and the photon streams (0x10000 and up).
+// stream stays below the photon streams (0x10000 and up). The eye path's own jitter,
+// light and BSDF samples come from its pixel's set over passes instead
+// (lib/pixel_sequence.glsl); these streams serve the rest.
 #ifndef PF_LIB_EYE_RNG_GLSL
 #define PF_LIB_EYE_RNG_GLSL
 

@@ -14,5 +14,9 @@ uint imageHeight() { return frame.image.y; }
 uint passIndex() { return frame.image.z; }
 uint jobSeed() { return frame.image.w; }
 uint maxDepth() { return frame.counts.z; }
+// The pixels' stratified sets (lib/pixel_sequence.glsl): the sample's index in its half
+// of the error estimate, and the half.
+uint sequenceSample() { return frame.sequence.x; }
+uint sequenceHalf() { return frame.sequence.y; }
 
 #endif

@@ -7,7 +7,7 @@
 #define WAVEFRONT_RADIANCE
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
-#include "lib/rng.glsl"
+#include "lib/pixel_sequence.glsl"
 #include "lib/wavefront.glsl"
 
 layout(local_size_x = WORKGROUP_SIZE) in;
@@ -23,8 +23,8 @@ void main() {
     uint pixel = u_firstPixel + path;
     uint x = pixel % imageWidth(), y = pixel / imageWidth();
 
-    Rng rng = rngCreate(jobSeed(), passIndex(), pixel, 0xffffu);
-    vec2 jitter = rngNext2(rng);
+    // The pixel's own jitter over passes (lib/pixel_sequence.glsl): its samples cover it evenly.
+    vec2 jitter = pixelSequencePair(jobSeed(), sequenceHalf(), sequenceSample(), pixel, PIXEL_SEQUENCE_CAMERA, 0u);
     vec2 ndc = vec2((float(x) + jitter.x) / float(imageWidth()) * 2.0 - 1.0,
                     1.0 - (float(y) + jitter.y) / float(imageHeight()) * 2.0);
     float tanHalf = frame.camera.x, aspect = frame.camera.y;

@@ -22,6 +22,7 @@
 #include "lib/dispatch.glsl"
 #include "lib/frame.glsl"
 #include "lib/eye_rng.glsl"
+#include "lib/pixel_sequence.glsl"
 #include "lib/wavefront.glsl"
 #ifndef HAS_ALPHA_MASK
 #define HAS_ALPHA_MASK 1
@@ -101,9 +102,17 @@ float queryCoverDistance(Surface s) {
 void queryWalls(GpuRay ray, Surface s, uint slot, float cover) {
     uvec4 normals;
     vec4 distances;
-    Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.z, WALL_ANGLE_STREAM + ray.meta.x / u_waveSize);
-    findGatherWalls(s.position, s.geometricNormal, s.offsetScale, u_wallRadius, cover, 2.0 * PI * rngNext(rng),
-                    normals, distances);
+    // The rays' angle: the pixel's own over passes for the eye path, random for gather rays.
+    float angle;
+    if (ray.meta.x < u_waveSize) {
+        uint pixel = ray.meta.z;
+        angle = pixelSequencePair(jobSeed(), sequenceHalf(), sequenceSample(), pixel, PIXEL_SEQUENCE_CAMERA, 1u).x;
+    } else {
+        Rng rng = rngCreate(jobSeed(), passIndex(), ray.meta.z, WALL_ANGLE_STREAM + ray.meta.x / u_waveSize);
+        angle = rngNext(rng);
+    }
+    findGatherWalls(s.position, s.geometricNormal, s.offsetScale, u_wallRadius, cover, 2.0 * PI * angle, normals,
+                    distances);
     estimateQueries[slot].wallNormals = normals;
     estimateQueries[slot].wallDistances = distances;
 }
@@ -149,14 +158,23 @@ void queueShadowRay(GpuRay ray, vec3 origin, LightSample ls, vec3 contribution) 
     shadowRays[slot] = sr;
 }
 
-void queueDirectLight(GpuRay ray, Surface s, vec3 albedo, inout Rng rng) {
+// The light and BSDF samples of a vertex: the eye path's own (slot layer 0) from its
+// pixel's set over passes (lib/pixel_sequence.glsl), a gather ray's from its stream.
+VertexNumbers vertexNumbers(GpuRay ray, inout Rng rng) {
+    if (ray.meta.x < u_waveSize)
+        return pixelVertexNumbers(jobSeed(), sequenceHalf(), sequenceSample(), ray.meta.z, ray.meta.y);
+    float pick = rngNext(rng);
+    vec2 point = rngNext2(rng);
+    return VertexNumbers(pick, point, vec3(rngNext(rng), rngNext2(rng)));
+}
+
+void queueDirectLight(GpuRay ray, Surface s, vec3 albedo, VertexNumbers numbers) {
 #if HAS_LIGHTS
     uint lightCount = frame.counts.y;
     if (lightCount == 0u) return;
     vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
-    float u = rngNext(rng);
-    vec2 u2 = rngNext2(rng);
-    LightSample ls = sampleLight(s.position, s.shadingNormal, origin, u, u2, lightCount);
+    LightSample ls = sampleLight(s.position, s.shadingNormal, origin, numbers.lightPick, numbers.lightPoint,
+                                 lightCount);
     if (!ls.valid) return;
     // The light must be above both the geometric and the shading surface.
     float cosGeometric = dot(ls.direction, s.geometricNormal);
@@ -187,22 +205,21 @@ float emissionMisWeight(GpuRay ray, GpuHit hit, Surface s, GpuMaterial m) {
 //    collects the emission it meets;
 //  - the photon maps' estimates with the BRDF evaluated for each photon (ESTIMATE_BSDF),
 //    or, with FINAL_GATHER, BRDF-sampled gather rays for the global map.
-void shadeGlossy(GpuRay ray, Surface s, vec3 d, Brdf b, bool gather, inout Rng rng) {
+void shadeGlossy(GpuRay ray, Surface s, vec3 d, Brdf b, bool gather, VertexNumbers numbers, inout Rng rng) {
     ShadingFrame sf = shadingFrame(s.shadingNormal);
     vec3 wo = toLocal(sf, -d);
     if (wo.z <= 0.0) return;  // seen from below its shading normal: no reflection
     vec3 origin = offsetRayOrigin(s.position, s.geometricNormal, s.offsetScale);
 #if HAS_LIGHTS
     if (!gather && frame.counts.y > 0u) {
-        float u = rngNext(rng);
-        vec2 u2 = rngNext2(rng);
-        LightSample ls = sampleLight(s.position, vec3(0.0), origin, u, u2, frame.counts.y);
+        LightSample ls = sampleLight(s.position, vec3(0.0), origin, numbers.lightPick, numbers.lightPoint,
+                                     frame.counts.y);
         if (ls.valid && dot(ls.direction, s.geometricNormal) > 0.0) {
             vec3 wi = toLocal(sf, ls.direction);
             float misLight = ls.pdf > 0.0 ? powerHeuristic(ls.pdf, brdfPdf(b, wo, wi)) : 1.0;
             queueShadowRay(ray, origin, ls, ray.throughput.rgb * brdfEval(b, wo, wi) * wi.z * ls.weight * misLight);
         }
-        BrdfSample bs = brdfSample(b, wo, vec3(rngNext(rng), rngNext2(rng)));
+        BrdfSample bs = brdfSample(b, wo, numbers.bsdf);
         vec3 wi = toWorld(sf, bs.wi);
         if (bs.valid && dot(wi, s.geometricNormal) > 0.0)
             appendRayPdf(ray, origin, wi, ray.throughput.rgb * bs.weight, ray.meta.x, RAY_FLAG_EMISSION, bs.pdf);
@@ -288,14 +305,15 @@ void main() {
         continuePath(ray, bounce.origin, bounce.direction, bounce.weight);
         return;
     }
+    VertexNumbers numbers = vertexNumbers(ray, rng);
 #if HAS_MICROFACET
     if (bounce.glossy) {
-        shadeGlossy(ray, s, d, bounce.brdf, gather, rng);
+        shadeGlossy(ray, s, d, bounce.brdf, gather, numbers, rng);
         return;
     }
 #endif
     // Diffuse: the path ends here, with direct light, caustics and indirect light.
-    if (!gather) queueDirectLight(ray, s, baseColor, rng);
+    if (!gather) queueDirectLight(ray, s, baseColor, numbers);
 #if HAS_PHOTONS
     uint maps = HAS_CAUSTIC_MAP != 0 ? ESTIMATE_CAUSTIC : 0u;
 #if FINAL_GATHER > 0

@@ -128,15 +128,22 @@ Renderer::~Renderer() {
 }
 
 // The frame's pass seeds the random streams: a photon pass's first eye pass for its
-// photons, the eye pass for the eye paths.
-void Renderer::uploadFrame(uint32_t passIndex) {
-    m_frame.uploadValue(makeFrame(m_camera, m_settings, m_packed, passIndex));
+// photons, the eye pass for the eye paths. The pixels' stratified sets run one per half
+// of the error estimate (`odd`), indexed by the samples that half holds so far, so the
+// two halves are independent replicates and their difference still measures the error
+// (lib/pixel_sequence.glsl).
+void Renderer::uploadFrame(uint32_t passIndex, bool odd) { m_frame.uploadValue(frameOf(m_settings, passIndex, odd)); }
+
+gpu::GpuFrame Renderer::frameOf(const RenderSettings& settings, uint32_t passIndex, bool odd) const {
+    gpu::GpuFrame frame = makeFrame(m_camera, settings, m_packed, passIndex);
+    frame.sequence = glm::uvec4(uint32_t(odd ? m_oddSamples : m_evenSamples), odd ? 1u : 0u, 0u, 0u);
+    return frame;
 }
 
 void Renderer::buildPhotonPass(uint32_t photonPass) {
     // Photons are seeded by the photon pass's first eye pass: with one sample a map,
     // by the pass itself, as before the schedule; a rebuilt map draws what it drew.
-    uploadFrame(uint32_t(m_schedule.firstEyePass(photonPass)));
+    uploadFrame(uint32_t(m_schedule.firstEyePass(photonPass)), false);
     m_frame.bindUniform(BINDING_FRAME);
     m_photons->build(photonPass);
     const PhotonPassStats& p = m_photons->lastPass();
@@ -193,9 +200,11 @@ Image Renderer::preview(int factor) {
     coarse.height = std::max(1, m_settings.height / factor);
     const uint32_t pixels = uint32_t(coarse.width) * uint32_t(coarse.height);
     gl::setProfiler(&m_profiler);
-    // The small image's frame: the same camera, pixel i of the coarse grid. The even
-    // sum is free (setCamera cleared it; cleared again below) and holds the samples.
-    m_frame.uploadValue(makeFrame(m_camera, coarse, m_packed, uint32_t(m_passes)));
+    // The small image's frame: the same camera, pixel i of the coarse grid, the numbers
+    // the next pass draws (its half: the maps' photon pass, as renderPass takes it). The
+    // even sum is free (setCamera cleared it; cleared again below) and holds the samples.
+    const bool odd = m_photons ? m_photonPass % 2 == 1 : m_passes % 2 == 1;
+    m_frame.uploadValue(frameOf(coarse, uint32_t(m_passes), odd));
     m_frame.bindUniform(BINDING_FRAME);
     m_gpuScene->bind();
     std::vector<MapEstimate> estimates = m_photons ? m_photons->estimates() : std::vector<MapEstimate>{};
@@ -253,7 +262,7 @@ bool Renderer::renderPassUnless(const std::function<bool()>& interrupted, uint32
         m_photons->bindViewOccupancy();
         odd = m_photonPass % 2 == 1;  // the halves of the error estimate share no map
     }
-    uploadFrame(uint32_t(m_passes));
+    uploadFrame(uint32_t(m_passes), odd);
     m_frame.bindUniform(BINDING_FRAME);
     if (m_photons) m_photons->connectToCamera();  // this pass's camera, the radii before its estimates
     m_eye->setCameraSplat(m_photons ? m_photons->cameraSplat() : nullptr);

@@ -144,7 +144,9 @@ public:
     const ImageBands& imageBands() const { return m_bands; }
 
 private:
-    void uploadFrame(uint32_t passIndex);
+    void uploadFrame(uint32_t passIndex, bool odd);
+    // The frame block for a pass of `settings`' image (`odd`: its half of the error estimate).
+    gpu::GpuFrame frameOf(const RenderSettings& settings, uint32_t passIndex, bool odd) const;
     // Traces and builds the maps of photon pass p, seeded by its first eye pass.
     void buildPhotonPass(uint32_t photonPass);
     // The schedule's measure from photon pass 0 and its eye sample (`eyeSide`: the eye

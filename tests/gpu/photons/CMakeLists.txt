@@ -8,5 +8,5 @@ photonfarm_add_test(knn_gpu_tests LABEL gpu SOURCES
   sppm_gpu_test.cpp gather_walls_test.cpp)
 # gather_walls_test traces the walls beside a query against a BVH of test meshes.
 target_link_libraries(knn_gpu_tests PRIVATE photonfarm_bvh_test_support)
-# The photon paths' stratified numbers (lib/photon_sequence.glsl): nets and uniformity.
-photonfarm_add_test(photon_sequence_gpu_tests LABEL gpu SOURCES photon_sequence_test.cpp)
+# The stratified numbers of photon and eye paths (lib/sobol.glsl): nets, uniformity, independence.
+photonfarm_add_test(sequence_gpu_tests LABEL gpu SOURCES sequence_test.cpp)

@@ -84,8 +84,12 @@ TEST(EmissionGuide, PointLitCausticsKeepTheirMean) {
               double(uniform.usefulness.causticUseful) / uniform.usefulnessOf.causticPhotons);
 }
 
-// One seed, one image: the guides learn from integer counts summed in a fixed order
-// (photon stores land in atomic order, so the maps' sums agree to rounding).
+// One seed, one image: the guides learn from integer counts summed in a fixed order.
+// Photon stores land in atomic order, so the maps' sums agree to rounding, and a gather
+// that reads a crowded cell at a stride (lib/knn.glsl) reads other photons of it: two
+// renders differ by up to a few 1e-4 of the image (1.1e-4 and 2.0e-4 seen). Photons
+// placed otherwise differ by far more: at 24x24 and 5 passes, seeds 1 and 2 by 0.44,
+// the guide on and off (seed 1) by 0.31.
 TEST(EmissionGuide, SameSeedSameImage) {
     const Scene scene = loadScene(test::scenePath("sun_room.gltf"));
     test::gpuContext();
@@ -104,7 +108,7 @@ TEST(EmissionGuide, SameSeedSameImage) {
         diff += std::abs(a[i] - b[i]);
         total += a[i];
     }
-    EXPECT_LT(diff / total, 1e-4);
+    EXPECT_LT(diff / total, 1e-3);
 }
 
 // Area lights emit unguided, and by default point lights too: the plan says so and

@@ -107,14 +107,16 @@ TEST(HardCases, LightOutsideAClosedRoomDoesNotLeakIn) {
 // in Mitsuba's path-traced reference (bench/references/256/cornell_box.exr, 4096 spp).
 // A density estimate there used to gather the lit ceiling beyond the panel's edge
 // (11x the reference at 8 passes); the gather radius now stops under the panel
-// (lib/gather_radius.glsl), and the strip is as dark as the reference (0.99x).
+// (lib/gather_radius.glsl), and the strip is as dark as the reference. Its 44 dim
+// pixels are noisy: at 8 passes seeds 1-3 gave 0.49x-1.45x of the reference, at 16
+// passes seeds 1-4 0.72x-1.27x, hence 16 passes.
 TEST(HardCases, TheCeilingAboveTheCornellBoxLightIsAsDarkAsMitsubas) {
     test::gpuContext();
     const Image ref = readImage(test::sourceDir() / "bench" / "references" / "256" / "cornell_box.exr");
     ASSERT_EQ(ref.width, 256);
     RenderSettings s;  // defaults, at the reference's size
     s.width = s.height = 256;
-    s.passes = 8;
+    s.passes = 16;
     const Result r = render(loadScene(test::scenePath("cornell_box.gltf")), s);
     expectFinite(r);
     // The strip: the rows just above the panel, where the reference is below 0.03.

@@ -132,6 +132,31 @@ TEST(Renderer, SquareEmitterAboveDiffusePointMatchesViewFactor) {
     EXPECT_NEAR(st.mean, expected, 4 * st.stdError + 0.005 * expected) << "stderr " << st.stdError;
 }
 
+// A pixel's light samples over passes are stratified (lib/pixel_sequence.glsl): under
+// the square emitter above, each pixel's error after 16 passes is far below the 1/16 of
+// its one-pass error that independent samples give (the squared error of a stratified
+// two-dimensional integral of a smooth integrand falls faster than 1/passes).
+TEST(Renderer, APixelsLightSamplesOverPassesAreStratified) {
+    const float L = 1.0f, rho = 0.5f, a = 1.0f, h = 1.0f;
+    test::SceneBuilder b;
+    uint32_t white = b.material(diffuse(rho));
+    uint32_t light = b.material(emitter(L));
+    b.quad({-20, -20, 0}, {20, -20, 0}, {20, 20, 0}, {-20, 20, 0}, white);
+    b.quad({-a, -a, h}, {-a, a, h}, {a, a, h}, {a, -a, h}, light);
+    b.camera({0, 0, 0.5f * h}, {0, 0, 0}, {0, 1, 0}, 0.002f);
+    const Scene scene = b.build();
+    const double X = a / h, s = X / std::sqrt(1 + X * X);
+    const double expected = rho * L * (4 / kPi) * s * std::atan(s);
+    auto squaredError = [&](const Image& img) {
+        double e = 0;
+        const size_t n = size_t(img.width) * img.height;
+        for (size_t i = 0; i < n; ++i) e += (img.rgb[3 * i] - expected) * (img.rgb[3 * i] - expected);
+        return e / n;
+    };
+    const double one = squaredError(render(scene, 16, 16, 1)), sixteen = squaredError(render(scene, 16, 16, 16));
+    EXPECT_LT(sixteen, one / 32) << "one pass " << one << ", sixteen " << sixteen;
+}
+
 TEST(Renderer, SameSeedSameImageOtherSeedOtherImage) {
     Scene scene = loadScene(test::scenePath("cornell_box.gltf"));
     Image a = render(scene, 24, 18, 2, 7);

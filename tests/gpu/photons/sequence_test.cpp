@@ -1,5 +1,6 @@
-// The stratified numbers of photon paths (shaders/lib/photon_sequence.glsl), drawn on
-// the GPU through tests/photon_sequence_query.comp: a pass's points are a (t,m,2)-net
+// The stratified numbers of photon paths (shaders/lib/photon_sequence.glsl) and of eye
+// paths over passes (lib/pixel_sequence.glsl), both lib/sobol.glsl's, drawn on the GPU
+// through tests/sequence_query.comp: a pass's points are a (t,m,2)-net
 // in every aligned block of 2^m indices, t = 0 for the point on the light and 2 (at
 // m = 12) for the other pairs, as Sobol's dimensions 2-3 and 4-5 are unscrambled (what
 // makes a pass's photons cover a light and their bounces evenly); and one photon's
@@ -27,13 +28,17 @@ struct SetQuery {
     uint32_t seed = 1, pass = 0, kind = 0, set = 0, pair = 0;
 };
 
-// Points first .. first + count - 1 of one pass's set (byIndex), or point `first` of
-// the sets of passes pass .. pass + count - 1.
-std::vector<glm::vec2> draw(SetQuery q, uint32_t first, uint32_t count, bool byIndex) {
+// How the shader walks: one photon over passes, photons of one pass, a pixel over passes,
+// pixels in one pass.
+enum class Walk : uint32_t { kPhotonOverPasses = 0, kPhotonsOfAPass = 1, kPixelOverPasses = 2, kPixelsOfAPass = 3 };
+
+// `count` points from `first` along the walk (over a pixel's passes: q.kind is the
+// pixel and `first` the first pass; over pixels: `first` is the first pixel).
+std::vector<glm::vec2> drawWalk(SetQuery q, uint32_t first, uint32_t count, Walk walk) {
     test::gpuContext();
     gl::Buffer out(count * sizeof(glm::vec4));
     out.bindStorage(BINDING_TEST_OUT);
-    gl::ComputeProgram program("tests/photon_sequence_query.comp");
+    gl::ComputeProgram program("tests/sequence_query.comp");
     program.set("u_count", count);
     program.set("u_first", first);
     program.set("u_seed", q.seed);
@@ -41,11 +46,17 @@ std::vector<glm::vec2> draw(SetQuery q, uint32_t first, uint32_t count, bool byI
     program.set("u_kind", q.kind);
     program.set("u_set", q.set);
     program.set("u_pair", q.pair);
-    program.set("u_byIndex", byIndex ? 1u : 0u);
-    gl::dispatch("test: photon sequence", program, count);
+    program.set("u_byIndex", uint32_t(walk));
+    gl::dispatch("test: sequence", program, count);
     std::vector<glm::vec2> points;
     for (const glm::vec4& p : out.download<glm::vec4>(count)) points.emplace_back(p.x, p.y);
     return points;
+}
+
+// Points first .. first + count - 1 of one pass's set (byIndex), or point `first` of
+// the sets of passes pass .. pass + count - 1.
+std::vector<glm::vec2> draw(SetQuery q, uint32_t first, uint32_t count, bool byIndex) {
+    return drawWalk(q, first, count, byIndex ? Walk::kPhotonsOfAPass : Walk::kPhotonOverPasses);
 }
 
 // How many of the (t,m,2)-net's elementary rectangles (2^-k by 2^-(m-t-k), every k)
@@ -135,6 +146,31 @@ TEST(PhotonSequence, APhotonsSetsAreUncorrelated) {
             EXPECT_LT(std::abs(correlation(position, caustic, ca, cb)), limit) << ca << " " << cb;
         }
     EXPECT_LT(std::abs(correlation(position, position, 0, 1)), limit);
+}
+
+TEST(PixelSequence, APixelsSamplesOverItsFirstPassesAreANet) {
+    // A pixel's jitter over its first 2^10 passes, and its first vertex's light point,
+    // for two pixels: one point in each elementary rectangle.
+    for (uint32_t pixel : {0u, 40017u})
+        for (uint32_t set : {0u, 1u})
+            EXPECT_EQ(netDefects(drawWalk(SetQuery{1, 0, pixel, set, 0}, 0, 1u << 10, Walk::kPixelOverPasses), 10, 0), 0)
+                << "pixel " << pixel << " set " << set;
+}
+
+TEST(PixelSequence, NeighbouringPixelsDrawIndependentPoints) {
+    // Pass 5's jitter of 40 000 consecutive pixels: uniform over the square, and each
+    // pixel's uncorrelated with the next one's (no pattern across the image).
+    const uint32_t n = 40000;
+    const auto points = drawWalk(SetQuery{1, 5, 0, 0, 0}, 0, n, Walk::kPixelsOfAPass);
+    EXPECT_LT(chiSquare(points, 14), 262.0);
+    for (int c = 0; c < 2; ++c) {
+        double s = 0, ss = 0, sn = 0;
+        for (uint32_t i = 0; i + 1 < n; ++i) {
+            s += points[i][c], ss += points[i][c] * points[i][c], sn += points[i][c] * points[i + 1][c];
+        }
+        const double m = s / (n - 1), var = ss / (n - 1) - m * m;
+        EXPECT_LT(std::abs((sn / (n - 1) - m * m) / var), 4.0 / std::sqrt(double(n))) << "coordinate " << c;
+    }
 }
 
 }  // namespace pf
