@@ -31,7 +31,7 @@ constexpr size_t kSppmPixel = 32;        // GpuSppmPixel
 constexpr size_t kPhoton = 48;           // GpuPhoton
 constexpr size_t kLightVertex = 64;      // GpuLightVertex (camera connections)
 constexpr size_t kCameraSplat = 24;      // CAMERA_SPLAT_WORDS uints a pixel
-constexpr size_t kFirstHitPixel = 64;    // GpuFirstHitPixel (the render passes)
+constexpr size_t kFirstHitPixel = 80;    // GpuFirstHitPixel (the render passes)
 constexpr size_t kTriangleNode = 4;      // a triangle's glTF node (the objectIndex pass)
 // Most photons one map's buffer stores (worker/photons/photon_tracer.cpp allocates
 // within it; a device whose storage blocks are smaller caps it lower still).

@@ -1367,10 +1367,10 @@ components:
           type: array
           items:
             type: string
-            enum: [depth, normal, position, albedo, objectIndex, materialIndex]
+            enum: [depth, normal, position, albedo, denoisingNormal, objectIndex, materialIndex]
           uniqueItems: true
           default: []
-          description: "extra passes written beside the image in one multilayer EXR with Blender's channel names (docs/render_passes.md), each read at the eye ray's first hit and computed only when listed: depth (camera-space z, Depth.Z), normal and position (world space, Normal.XYZ, Position.XYZ), albedo (the base colour, Denoising Albedo.RGB), objectIndex and materialIndex (the glTF node and material, IndexOB.X, IndexMA.X); empty: the image alone, as before"
+          description: "extra passes written beside the image in one multilayer EXR with Blender's channel names (docs/render_passes.md), each read at the eye ray's first hit and computed only when listed: depth (camera-space z, Depth.Z), normal and position (world space, Normal.XYZ, Position.XYZ), albedo (the base colour where the path leaves mirrors and glass, Denoising Albedo.RGB), denoisingNormal (the shading normal there, Denoising Normal.XYZ), objectIndex and materialIndex (the glTF node and material, IndexOB.X, IndexMA.X); empty: the image alone, as before"
         environment:
           type: string
           maxLength: 4096

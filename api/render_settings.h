@@ -35,7 +35,7 @@
 // | animation  | integer | -1      | glTF animation index; -1: every animation together | -1 .. 65535 |
 // | cameraTransform | 16 numbers? | absent | camera-to-world, column-major (a glTF node matrix): replaces the camera's pose, keeps its projection | rigid, uniform scale |
 // | yfov       | number? | absent  | vertical field of view, radians: replaces the camera's (a zoomed interactive view); absent: the camera's own | 0.001 .. 3.1 |
-// | renderPasses | array of strings | [] | extra EXR passes at the first hit: depth, normal, position, albedo, objectIndex, materialIndex (docs/render_passes.md); []: the image alone | each once |
+// | renderPasses | array of strings | [] | extra EXR passes at the first hit: depth, normal, position, albedo, denoisingNormal, objectIndex, materialIndex (docs/render_passes.md); []: the image alone | each once |
 // | environment | string | ""      | environment light: "" the scene's own (PHOTONFARM_lights_environment) or none; "r,g,b" a constant radiance, W/(m^2 sr); else an equirectangular image file (.hdr, .exr) where the render runs (photonfarm render; farm workers take colours only) | 4096 characters |
 // | environmentStrength | number | 1 | multiplies the environment's strength (the scene's or environment's) | 0 .. 1e6 |
 // | environmentRotation | number | 0 | degrees about +y added to the environment's rotation (docs/environment_light.md) | -3600 .. 3600 |

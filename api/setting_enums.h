@@ -37,7 +37,7 @@ enum class CameraConnectionsMode { kAuto, kOff, kOnly };
 // renderPasses: the extra passes written beside the image (docs/render_passes.md), each
 // read at the eye ray's first hit (render/first_hit_passes.h). A list, not one choice:
 // its key is not among kSettingEnumKeys (the CLI's one-word flags).
-enum class RenderPass { kDepth, kNormal, kPosition, kAlbedo, kObjectIndex, kMaterialIndex };
+enum class RenderPass { kDepth, kNormal, kPosition, kAlbedo, kDenoisingNormal, kObjectIndex, kMaterialIndex };
 
 template <class E>
 struct SettingName {
@@ -101,6 +101,7 @@ struct SettingEnum<RenderPass> {
     static constexpr SettingName<RenderPass> kNames[] = {
         {RenderPass::kDepth, "depth"},   {RenderPass::kNormal, "normal"},
         {RenderPass::kPosition, "position"}, {RenderPass::kAlbedo, "albedo"},
+        {RenderPass::kDenoisingNormal, "denoisingNormal"},
         {RenderPass::kObjectIndex, "objectIndex"}, {RenderPass::kMaterialIndex, "materialIndex"}};
 };
 

@@ -6,7 +6,8 @@
 // asks for depth alone reads no surface. With PASS_ALBEDO it also runs after the later
 // intersects (u_depth > 0): the albedo follows mirrors and glass, as Cycles' Denoising
 // Albedo does, to the first surface that is not purely specular, times the path's
-// throughput there (a tinted mirror tints it).
+// throughput there (a tinted mirror tints it); PASS_DENOISING_NORMAL takes the shading
+// normal there.
 //   in:  RAYS_IN[0 .. queue.rayCount), HITS (the same), FrameBlock (camera, pass), the
 //        scene's triangles, shading, vertices and materials; TRIANGLE_NODES (PASS_OBJECT_INDEX)
 //   out: FIRST_HIT_PIXELS[pixel - u_bandFirst] (GpuFirstHitPixel): the sums of
@@ -37,13 +38,18 @@
 #ifndef PASS_ALBEDO
 #define PASS_ALBEDO 0
 #endif
+#ifndef PASS_DENOISING_NORMAL
+#define PASS_DENOISING_NORMAL 0
+#endif
 #ifndef PASS_OBJECT_INDEX
 #define PASS_OBJECT_INDEX 0
 #endif
 #ifndef PASS_MATERIAL_INDEX
 #define PASS_MATERIAL_INDEX 0
 #endif
-#define NEEDS_SURFACE (PASS_NORMAL || PASS_POSITION || PASS_ALBEDO)
+// The passes read where the path leaves mirrors and glass (Cycles' denoising data).
+#define PAST_SPECULAR (PASS_ALBEDO || PASS_DENOISING_NORMAL)
+#define NEEDS_SURFACE (PASS_NORMAL || PASS_POSITION || PAST_SPECULAR)
 
 layout(local_size_x = WORKGROUP_SIZE) in;
 
@@ -76,13 +82,18 @@ bool purelySpecular(GpuMaterial m) {
     return m.lobes.w < MATERIAL_SMOOTH_ROUGHNESS && metallic + (1.0 - metallic) * transmission >= 1.0 - 1e-6;
 }
 
-#if PASS_ALBEDO
-// The albedo at `s` unless it is purely specular; index.w marks the pass whose sample
-// has its albedo, so each sample adds one.
-void addAlbedo(inout GpuFirstHitPixel p, GpuRay ray, Surface s) {
+#if PAST_SPECULAR
+// The albedo and denoising normal at `s` unless it is purely specular; index.w marks the
+// pass whose sample has them, so each sample adds one.
+void addPastSpecular(inout GpuFirstHitPixel p, GpuRay ray, Surface s) {
     float stamp = float(passIndex() + 1u);
     if (p.index.w == stamp || purelySpecular(materialAt(s))) return;
+#if PASS_ALBEDO
     p.albedo.rgb += ray.throughput.rgb * baseColorAt(s);
+#endif
+#if PASS_DENOISING_NORMAL
+    p.denoisingNormal.xyz += s.shadingNormal;
+#endif
     p.index.w = stamp;
 }
 #endif
@@ -95,12 +106,12 @@ void main() {
     uint pixel = ray.meta.z;
     GpuFirstHitPixel p = pixels[pixel - u_bandFirst];
     if (u_depth > 0u) {
-#if PASS_ALBEDO
+#if PAST_SPECULAR
         // Only the eye path's own continuation through a mirror or glass (no gather or
         // emission-only ray), and only until its sample has its albedo.
         if (ray.meta.w != 0u || ray.meta.x >= u_waveSize || hit.triangle == NO_HIT) return;
         if (p.index.w == float(passIndex() + 1u)) return;
-        addAlbedo(p, ray, surfaceAt(hit, ray.direction.xyz));
+        addPastSpecular(p, ray, surfaceAt(hit, ray.direction.xyz));
         pixels[pixel - u_bandFirst] = p;
 #endif
         return;
@@ -124,8 +135,8 @@ void main() {
 #if PASS_POSITION
         p.positionHits.xyz += s.position;
 #endif
-#if PASS_ALBEDO
-        addAlbedo(p, ray, s);
+#if PAST_SPECULAR
+        addPastSpecular(p, ray, s);
 #endif
 #endif
     }

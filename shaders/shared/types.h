@@ -172,8 +172,6 @@ PF_STRUCT(GpuFrame) {
     uvec4 counts;          // x triangles, y lights, z max depth, w BVH nodes
     vec4 sceneBoundsMin;   // xyz, w unused
     vec4 sceneBoundsMax;   // xyz, w = bounding radius
-    uvec4 sequence;        // x the eye sample's index within its half of the error
-                           // estimate, y that half (0 even, 1 odd): lib/pixel_sequence.glsl
 };
 
 // An eye ray in the wavefront queue.
@@ -199,6 +197,7 @@ PF_STRUCT(GpuFirstHitPixel) {
     vec4 index;         // x squared distance of the kept sample to the pixel centre (pixels),
                         // y its glTF node, z its material (-1: no hit), w the pass + 1 whose
                         // sample has its albedo (render/first_hit_passes.comp)
+    vec4 denoisingNormal;  // xyz the shading normal where the albedo is read, w unused
 };
 
 // The closest hit of GpuRay i; triangle == NO_HIT when the ray escaped.

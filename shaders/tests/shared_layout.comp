@@ -57,5 +57,6 @@ void main() {
     query.wallNormals = u4(28u); query.wallDistances = f4(32u);
     sppm.tau = f4(0u); sppm.count = f4(4u);
     firstHit.normalDepth = f4(0u); firstHit.positionHits = f4(4u); firstHit.albedo = f4(8u); firstHit.index = f4(12u);
+    firstHit.denoisingNormal = f4(16u);
     stats.nonFiniteSamples = 0u; stats.raysTraced = 1u; stats.shadowRaysTraced = 2u; stats.truncatedSearches = 3u; stats.causticEstimatesLit = 4u;
 }

@@ -169,7 +169,7 @@ const char* settingsUsage() {
            "  --final-gather N --caustic-map auto|on|off\n"
            "  --emission-guide auto|all|off  suns (all: point and spot lights too) emit where the eye reads (auto)\n"
            "  --camera-connections auto|off|only  caustic photons also connect to the camera, weighted (auto)\n"
-           "  --render-passes depth,normal,position,albedo,objectIndex,materialIndex   EXR passes beside the image\n"
+           "  --render-passes depth,normal,position,albedo,denoisingNormal,objectIndex,materialIndex   EXR passes\n"
            "  --environment FILE|r,g,b [--environment-strength S] [--environment-rotation DEG]\n"
            "                             environment light: an equirectangular .hdr/.exr or a radiance\n"
            "                             (the scene's own, if any); strength multiplies, rotation about +y adds\n"

@@ -19,6 +19,7 @@ const char* defineOf(RenderPass pass) {
         case RenderPass::kNormal: return "PASS_NORMAL";
         case RenderPass::kPosition: return "PASS_POSITION";
         case RenderPass::kAlbedo: return "PASS_ALBEDO";
+        case RenderPass::kDenoisingNormal: return "PASS_DENOISING_NORMAL";
         case RenderPass::kObjectIndex: return "PASS_OBJECT_INDEX";
         case RenderPass::kMaterialIndex: return "PASS_MATERIAL_INDEX";
     }
@@ -39,6 +40,7 @@ ImageLayer FirstHitPasses::layerOf(RenderPass pass) {
         case RenderPass::kNormal: return {"Normal", {"X", "Y", "Z"}, {}};
         case RenderPass::kPosition: return {"Position", {"X", "Y", "Z"}, {}};
         case RenderPass::kAlbedo: return {"Denoising Albedo", {"R", "G", "B"}, {}};
+        case RenderPass::kDenoisingNormal: return {"Denoising Normal", {"X", "Y", "Z"}, {}};
         case RenderPass::kObjectIndex: return {"IndexOB", {"X"}, {}};
         case RenderPass::kMaterialIndex: return {"IndexMA", {"X"}, {}};
     }
@@ -54,12 +56,13 @@ FirstHitPasses::FirstHitPasses(const std::vector<RenderPass>& passes, const std:
     m_program = gl::ComputeProgram("render/first_hit_passes.comp", defines);
     if (std::find(passes.begin(), passes.end(), RenderPass::kObjectIndex) != passes.end())
         m_triangleNodes = gl::Buffer::of(triangleNodes.empty() ? std::vector<uint32_t>{kNoNode} : triangleNodes);
-    m_albedo = std::find(passes.begin(), passes.end(), RenderPass::kAlbedo) != passes.end();
+    auto asked = [&](RenderPass p) { return std::find(passes.begin(), passes.end(), p) != passes.end(); };
+    m_pastSpecular = asked(RenderPass::kAlbedo) || asked(RenderPass::kDenoisingNormal);
     m_pixels.clear();
 }
 
 void FirstHitPasses::add(uint32_t firstPixel, uint32_t depth, uint32_t waveSize, const gl::Buffer& queue) {
-    if (depth > 0 && !m_albedo) return;
+    if (depth > 0 && !m_pastSpecular) return;
     const uint32_t band = m_bands.bandOf(firstPixel);
     const size_t pixelBytes = sizeof(gpu::GpuFirstHitPixel);
     m_pixels.bindStorageRange(BINDING_FIRST_HIT_PIXELS, size_t(m_bands.first(band)) * pixelBytes,
@@ -96,6 +99,9 @@ std::vector<ImageLayer> FirstHitPasses::read(int width, int height) const {
                     break;
                 case RenderPass::kAlbedo:
                     for (int c = 0; c < 3; ++c) layer.values.push_back(s.albedo[c] * perSample);
+                    break;
+                case RenderPass::kDenoisingNormal:
+                    for (int c = 0; c < 3; ++c) layer.values.push_back(s.denoisingNormal[c] * perSample);
                     break;
                 case RenderPass::kObjectIndex: layer.values.push_back(seen > 0 ? s.index.y : -1.0f); break;
                 case RenderPass::kMaterialIndex: layer.values.push_back(seen > 0 ? s.index.z : -1.0f); break;

@@ -1,8 +1,8 @@
 // Binds and dispatches shaders/render/first_hit_passes.comp: the render passes a
-// compositor reads (docs/render_passes.md) — depth, normal, position, albedo, object and
-// material index — from each camera ray's first hit, summed per pixel on the device over
+// compositor reads (docs/render_passes.md) — depth, normal, position, albedo, denoising
+// normal, object and material index — from each camera ray's first hit, summed per pixel on the device over
 // the passes and read back, divided, only with the image (Renderer::image); the albedo
-// follows mirrors and glass to the first other surface. Made only
+// and the denoising normal follow mirrors and glass to the first other surface. Made only
 // when RenderSettings::renderPasses lists one; each listed pass is a variant define of
 // the shader, so what is not asked is not compiled.
 //   in:  the eye wave's RAYS_IN and HITS after its first intersect (EyePasses binds
@@ -34,8 +34,8 @@ public:
 
     // After the intersect of bounce `depth` of the wave from `firstPixel` (one band):
     // at depth 0 adds its camera rays to the sums; deeper, the albedo of the paths that
-    // went through a mirror or glass (only with albedo asked: otherwise nothing is
-    // dispatched). `queue`: the wave's GpuQueue (its ray count and dispatch arguments);
+    // went through a mirror or glass (only with albedo or denoisingNormal asked:
+    // otherwise nothing is dispatched). `queue`: the wave's GpuQueue (its ray count and dispatch arguments);
     // `waveSize`: its radiance slots per layer.
     void add(uint32_t firstPixel, uint32_t depth, uint32_t waveSize, const gl::Buffer& queue);
     void clear() { m_pixels.clear(); }
@@ -50,7 +50,7 @@ public:
 
 private:
     std::vector<RenderPass> m_passes;
-    bool m_albedo = false;  // albedo asked: also dispatched after the deeper intersects
+    bool m_pastSpecular = false;  // albedo or denoisingNormal: also after the deeper intersects
     ImageBands m_bands;
     gl::Buffer m_pixels, m_triangleNodes;
     gl::ComputeProgram m_program;

@@ -101,7 +101,7 @@ TEST(SharedLayout, GlslAndCppAgreeOnEveryMember) {
     expectSeq(portal.corner, 0); expectSeq(portal.edgeU, 4); expectSeq(portal.edgeV, 8);
     auto firstHit = out[15].downloadOne<GpuFirstHitPixel>(sizeof(GpuSppmPixel));
     expectSeq(firstHit.normalDepth, 0); expectSeq(firstHit.positionHits, 4); expectSeq(firstHit.albedo, 8);
-    expectSeq(firstHit.index, 12);
+    expectSeq(firstHit.index, 12); expectSeq(firstHit.denoisingNormal, 16);
 }
 
 }  // namespace pf

@@ -23,8 +23,10 @@ constexpr int kWidth = 16, kHeight = 8;
 constexpr float kYfov = 1.0f;
 const glm::vec3 kLeftColour(0.2f, 0.5f, 0.8f), kRightColour(0.9f, 0.3f, 0.1f);
 
-const std::vector<RenderPass> kAllPasses = {RenderPass::kDepth,  RenderPass::kNormal,      RenderPass::kPosition,
-                                            RenderPass::kAlbedo, RenderPass::kObjectIndex, RenderPass::kMaterialIndex};
+const std::vector<RenderPass> kAllPasses = {RenderPass::kDepth,           RenderPass::kNormal,
+                                            RenderPass::kPosition,        RenderPass::kAlbedo,
+                                            RenderPass::kDenoisingNormal, RenderPass::kObjectIndex,
+                                            RenderPass::kMaterialIndex};
 
 Scene twoPlanes() {
     test::SceneBuilder b;
@@ -146,9 +148,10 @@ TEST(RenderPasses, AlbedoIsTheBaseColourOfADiffuseWall) {
         }
 }
 
-// Cycles' Denoising Albedo looks through mirrors: a white mirror (metal, F = 1 at every
-// angle) that fills the view shows a wall behind the camera, and the albedo is the wall's
-// base colour, while the normal and depth stay the mirror's (the first hit).
+// Cycles' Denoising Albedo and Normal look through mirrors: a white mirror (metal, F = 1
+// at every angle) that fills the view shows a wall behind the camera, and the albedo is
+// the wall's base colour, the denoising normal the wall's (facing the ray, -z), while the
+// normal and depth stay the mirror's (the first hit).
 TEST(RenderPasses, AlbedoFollowsAMirrorToTheWallItShows) {
     const glm::vec3 wallColour(0.3f, 0.6f, 0.2f);
     test::SceneBuilder b;
@@ -162,13 +165,14 @@ TEST(RenderPasses, AlbedoFollowsAMirrorToTheWallItShows) {
     b.quad({-40, -40, 3}, {-40, 40, 3}, {40, 40, 3}, {40, -40, 3}, w);      // facing -z
     b.camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, kYfov);
     const Image img = renderWith(b.build(), settingsWith({RenderPass::kAlbedo, RenderPass::kNormal,
-                                                          RenderPass::kDepth}));
+                                                          RenderPass::kDepth, RenderPass::kDenoisingNormal}));
     for (int y = 0; y < kHeight; ++y)
         for (int x = 0; x < kWidth; ++x) {
             SCOPED_TRACE(testing::Message() << x << ", " << y);
             for (int c = 0; c < 3; ++c)
                 EXPECT_NEAR(img.layer("Denoising Albedo")->at(kWidth, x, y, c), wallColour[c], 1e-5f);
             EXPECT_NEAR(img.layer("Normal")->at(kWidth, x, y, 2), 1.0f, 1e-5f);
+            EXPECT_NEAR(img.layer("Denoising Normal")->at(kWidth, x, y, 2), -1.0f, 1e-5f);
             EXPECT_NEAR(img.layer("Depth")->at(kWidth, x, y, 0), 2.0f, 1e-5f);
         }
 }
@@ -191,6 +195,7 @@ TEST(RenderPasses, ExrCarriesBlendersChannelNamesAndTheValues) {
             "ViewLayer.Depth.Z", "ViewLayer.Normal.X", "ViewLayer.Normal.Y", "ViewLayer.Normal.Z",
             "ViewLayer.Position.X", "ViewLayer.Position.Y", "ViewLayer.Position.Z",
             "ViewLayer.Denoising Albedo.R", "ViewLayer.Denoising Albedo.G", "ViewLayer.Denoising Albedo.B",
+            "ViewLayer.Denoising Normal.X", "ViewLayer.Denoising Normal.Y", "ViewLayer.Denoising Normal.Z",
             "ViewLayer.IndexOB.X", "ViewLayer.IndexMA.X"};
         EXPECT_EQ(names, expected);
         const float tolerance = type == ExrPixelType::kHalf ? 1e-3f : 0.0f;

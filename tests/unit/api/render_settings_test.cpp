@@ -312,7 +312,7 @@ TEST(RenderSettings, RenderPassesAreTheSchemasNamesEachOnce) {
     EXPECT_EQ(RenderSettings::fromJson(s.toJson()).toJson(), s.toJson());
     EXPECT_EQ(errorOf({{"renderPasses", {"depth", "z"}}}),
               "RenderSettings: /renderPasses/1 must be one of \"depth\", \"normal\", \"position\", \"albedo\", "
-              "\"objectIndex\", \"materialIndex\", got \"z\"");
+              "\"denoisingNormal\", \"objectIndex\", \"materialIndex\", got \"z\"");
     EXPECT_EQ(errorOf({{"renderPasses", {"depth", "depth"}}}), "RenderSettings: /renderPasses/1 repeats \"depth\"");
     EXPECT_EQ(errorOf({{"renderPasses", "depth"}}),
               "RenderSettings: /renderPasses must be an array of names, got \"depth\"");

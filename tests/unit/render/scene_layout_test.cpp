@@ -268,7 +268,7 @@ TEST(DeviceMemory, CameraConnectionsArePlannedWhereTheyMayRun) {
     EXPECT_EQ(connectionBytes(false, CameraConnectionsMode::kAuto), 0u);
 }
 
-// The render passes are planned only when asked: 64 bytes a pixel, and each triangle's
+// The render passes are planned only when asked: 80 bytes a pixel, and each triangle's
 // node (4 bytes) for objectIndex; a request too big for the budget names them and their knob.
 TEST(DeviceMemory, RenderPassesArePlannedOnlyWhenAsked) {
     auto passBytes = [](std::vector<RenderPass> passes) {
@@ -293,8 +293,8 @@ TEST(DeviceMemory, RenderPassesArePlannedOnlyWhenAsked) {
                           "allowed by the test");
         FAIL() << "no refusal";
     } catch (const SettingsError& e) {
-        const std::string m = e.what();  // 16 GiB of passes at 16384^2, the image buffers' 10 GiB next
-        EXPECT_NE(m.find("the render passes 16384 MiB (fewer --render-passes or a smaller image)"), std::string::npos)
+        const std::string m = e.what();  // 20 GiB of passes at 16384^2, the image buffers' 10 GiB next
+        EXPECT_NE(m.find("the render passes 20480 MiB (fewer --render-passes or a smaller image)"), std::string::npos)
             << m;
     }
 }
