@@ -172,6 +172,8 @@ PF_STRUCT(GpuFrame) {
     uvec4 counts;          // x triangles, y lights, z max depth, w BVH nodes
     vec4 sceneBoundsMin;   // xyz, w unused
     vec4 sceneBoundsMax;   // xyz, w = bounding radius
+    uvec4 sequence;        // x the eye sample's index within its half of the error
+                           // estimate, y that half (0 even, 1 odd): lib/pixel_sequence.glsl
 };
 
 // An eye ray in the wavefront queue.
