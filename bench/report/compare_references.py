@@ -19,7 +19,18 @@ import numpy as np
 
 
 def read_exr(path):
-    import mitsuba as mi
+    """RGB as float64, through mitsuba's Bitmap where the peer's Python has it, else
+    OpenImageIO's Python module (Debian: python3-openimageio)."""
+    try:
+        import mitsuba as mi
+    except ImportError:
+        import OpenImageIO as oiio
+        image = oiio.ImageInput.open(path)
+        if image is None:
+            raise SystemExit(f"cannot read {path}: {oiio.geterror()}")
+        pixels = np.asarray(image.read_image("float"), dtype=np.float64)[..., :3]
+        image.close()
+        return pixels
     if not mi.variant():
         mi.set_variant("scalar_rgb")
     return np.array(mi.Bitmap(path).convert(mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32, False),

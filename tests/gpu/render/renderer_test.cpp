@@ -114,7 +114,15 @@ TEST(Renderer, PointOverPlaneSceneMatchesItsExtras) {
 // A square emitter of half-side a at height h over a diffuse point: the reflected
 // radiance is rho L F, with F the view factor of the square,
 // F = (4/pi) X/sqrt(1+X^2) atan(X/sqrt(1+X^2)), X = a/h. Tests area-light sampling.
-TEST(Renderer, SquareEmitterAboveDiffusePointMatchesViewFactor) {
+// A square emitter of radiance 1 (half-side 1) one unit above a diffuse floor of albedo
+// 0.5, and a camera looking straight down at the point under its centre with a tiny
+// field of view: every pixel sees the radiance the view factor gives, `expected`.
+struct SquareEmitterOverPoint {
+    Scene scene;
+    double expected = 0;
+};
+
+SquareEmitterOverPoint squareEmitterOverPoint() {
     const float L = 1.0f, rho = 0.5f, a = 1.0f, h = 1.0f;
     test::SceneBuilder b;
     uint32_t white = b.material(diffuse(rho));
@@ -123,9 +131,14 @@ TEST(Renderer, SquareEmitterAboveDiffusePointMatchesViewFactor) {
     // Facing down (-z): counter-clockwise seen from below.
     b.quad({-a, -a, h}, {-a, a, h}, {a, a, h}, {a, -a, h}, light);
     b.camera({0, 0, 0.5f * h}, {0, 0, 0}, {0, 1, 0}, 0.002f);
-    Image img = render(b.build(), 16, 16, 32);
     const double X = a / h, s = X / std::sqrt(1 + X * X);
-    const double expected = rho * L * (4 / kPi) * s * std::atan(s);
+    return {b.build(), rho * L * (4 / kPi) * s * std::atan(s)};
+}
+
+TEST(Renderer, SquareEmitterAboveDiffusePointMatchesViewFactor) {
+    const SquareEmitterOverPoint c = squareEmitterOverPoint();
+    const double expected = c.expected;
+    Image img = render(c.scene, 16, 16, 32);
     Stats st = channelStats(img, 0);
     // Pixels are independent estimates: 4 standard errors, plus 0.5% for the tiny
     // spread of the view factor over the visible spot.
@@ -137,16 +150,9 @@ TEST(Renderer, SquareEmitterAboveDiffusePointMatchesViewFactor) {
 // its one-pass error that independent samples give (the squared error of a stratified
 // two-dimensional integral of a smooth integrand falls faster than 1/passes).
 TEST(Renderer, APixelsLightSamplesOverPassesAreStratified) {
-    const float L = 1.0f, rho = 0.5f, a = 1.0f, h = 1.0f;
-    test::SceneBuilder b;
-    uint32_t white = b.material(diffuse(rho));
-    uint32_t light = b.material(emitter(L));
-    b.quad({-20, -20, 0}, {20, -20, 0}, {20, 20, 0}, {-20, 20, 0}, white);
-    b.quad({-a, -a, h}, {-a, a, h}, {a, a, h}, {a, -a, h}, light);
-    b.camera({0, 0, 0.5f * h}, {0, 0, 0}, {0, 1, 0}, 0.002f);
-    const Scene scene = b.build();
-    const double X = a / h, s = X / std::sqrt(1 + X * X);
-    const double expected = rho * L * (4 / kPi) * s * std::atan(s);
+    const SquareEmitterOverPoint c = squareEmitterOverPoint();
+    const Scene& scene = c.scene;
+    const double expected = c.expected;
     auto squaredError = [&](const Image& img) {
         double e = 0;
         const size_t n = size_t(img.width) * img.height;
