@@ -41,6 +41,13 @@ export function validate(name, prop, raw) {
   if (prop.enum) {
     return prop.enum.includes(raw) ? { value: raw } : { error: `${label} must be one of ${prop.enum.join(', ')}` };
   }
+  // A free text setting (environment: a colour or a file name); empty is its default.
+  if (prop.type === 'string') {
+    const text = String(raw ?? '');
+    if (prop.maxLength !== undefined && text.length > prop.maxLength)
+      return { error: `${label} must be at most ${prop.maxLength} characters` };
+    return { value: text };
+  }
   if (raw === '' || raw === null || raw === undefined) return { error: `${label} is required` };
   const value = Number(raw);
   const range = `between ${prop.minimum} and ${prop.maximum}`;
@@ -99,7 +106,10 @@ export class SettingsForm {
     } else {
       input = document.createElement('input');
       if (prop.type === 'boolean') input.type = 'checkbox';
-      else if (countOrAuto(prop)) {
+      else if (prop.type === 'string') {
+        input.type = 'text';
+        if (prop.maxLength !== undefined) input.maxLength = prop.maxLength;
+      } else if (countOrAuto(prop)) {
         input.type = 'text';
         input.inputMode = 'numeric';
         input.placeholder = 'auto or a count';

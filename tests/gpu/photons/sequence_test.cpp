@@ -152,9 +152,10 @@ TEST(PixelSequence, APixelsSamplesOverItsFirstPassesAreANet) {
     // A pixel's jitter over its first 2^10 passes, and its first vertex's light point,
     // for two pixels: one point in each elementary rectangle.
     for (uint32_t pixel : {0u, 40017u})
-        for (uint32_t set : {0u, 1u})
-            EXPECT_EQ(netDefects(drawWalk(SetQuery{1, 0, pixel, set, 0}, 0, 1u << 10, Walk::kPixelOverPasses), 10, 0), 0)
-                << "pixel " << pixel << " set " << set;
+        for (uint32_t set : {0u, 1u}) {
+            const auto points = drawWalk(SetQuery{1, 0, pixel, set, 0}, 0, 1u << 10, Walk::kPixelOverPasses);
+            EXPECT_EQ(netDefects(points, 10, 0), 0) << "pixel " << pixel << " set " << set;
+        }
 }
 
 TEST(PixelSequence, NeighbouringPixelsDrawIndependentPoints) {
