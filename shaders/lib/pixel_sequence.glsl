@@ -41,8 +41,8 @@ struct VertexNumbers {
 
 VertexNumbers pixelVertexNumbers(uint seed, uint part, uint sampleIndex, uint pixel, uint depth) {
     uint set = pixelSequenceSeed(seed, part, pixel, PIXEL_SEQUENCE_VERTEX + depth);
-    vec2 a = sequencePair(sampleIndex, set, 0u), b = sequencePair(sampleIndex, set, 1u);
-    vec2 c = sequencePair(sampleIndex, set, 2u);
+    uint i = sequenceIndex(sampleIndex, set);
+    vec2 a = sequencePairAt(i, set, 0u), b = sequencePairAt(i, set, 1u), c = sequencePairAt(i, set, 2u);
     return VertexNumbers(b.x, a, vec3(b.y, c));
 }
 

@@ -34,8 +34,6 @@ const uint SOBOL_MATRICES[160] = uint[](
     0xe0800000u, 0x70400000u, 0xa8600000u, 0x14300000u, 0x9ec80000u, 0xdf240000u, 0xb6d60000u, 0x8bbb0000u,
     0x48008000u, 0x64004000u, 0x36006000u, 0xcb003000u, 0x2880c800u, 0x54402400u, 0xfe605600u, 0xef30fb00u,
     0x7e48e080u, 0xaf647040u, 0x1eb6a860u, 0x9f8b1430u, 0xd6c81ec8u, 0xbb249f24u, 0x80d6d6d6u, 0x40bbbbbbu);
-#define SEQUENCE_DIMENSIONS 6u
-
 uint sobolDimension(uint index, uint dimension) {
     if (dimension == 0u) return bitfieldReverse(index);
     uint base = (dimension - 1u) * 32u, x = 0u;
@@ -58,17 +56,22 @@ uint owenScramble(uint x, uint seed) {
     return bitfieldReverse(x);
 }
 
-// Dimensions 2 pair and 2 pair + 1 of point `index` of the set `seed`. The index is
-// shuffled first (an Owen scramble of its bits), so that a pass's photons take a random
-// part of the sequence in which every aligned block of 2^m is still a net; each
-// dimension has its own scramble.
-vec2 sequencePair(uint index, uint seed, uint pair) {
-    uint i = owenScramble(index, seed);
+// Point `index` of the set `seed` is point sequenceIndex(index, seed) of the Sobol'
+// sequence: the index is shuffled (an Owen scramble of its bits), so that a pass's
+// photons take a random part of the sequence in which every aligned block of 2^m is
+// still a net. Several pairs of one point share the shuffle: sequencePairAt.
+uint sequenceIndex(uint index, uint seed) { return owenScramble(index, seed); }
+
+// Dimensions 2 pair and 2 pair + 1 of the set `seed`'s point whose shuffled index is
+// `i`; each dimension has its own scramble.
+vec2 sequencePairAt(uint i, uint seed, uint pair) {
     uint a = 2u * pair;
     uint x = owenScramble(sobolDimension(i, a), pcgHash(seed ^ (0xa511e9b3u + a)));
     uint y = owenScramble(sobolDimension(i, a + 1u), pcgHash(seed ^ (0xa511e9b3u + a + 1u)));
     // 24 bits, as rngNext: 1.0 is never returned.
     return vec2(float(x >> 8u), float(y >> 8u)) * (1.0 / 16777216.0);
 }
+
+vec2 sequencePair(uint index, uint seed, uint pair) { return sequencePairAt(sequenceIndex(index, seed), seed, pair); }
 
 #endif

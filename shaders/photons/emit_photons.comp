@@ -56,8 +56,9 @@ void main() {
     // The numbers that place the photon are the pass's stratified ones (photon index
     // within the pass and kind: lib/photon_sequence.glsl).
     uint sequence = sequenceSeed(jobSeed(), passIndex(), u_targeted, 0u);
-    vec2 u2 = sequencePair(u_firstPhoton + i, sequence, PHOTON_SEQUENCE_POSITION);
-    vec2 u3 = sequencePair(u_firstPhoton + i, sequence, PHOTON_SEQUENCE_DIRECTION);
+    uint point = sequenceIndex(u_firstPhoton + i, sequence);
+    vec2 u2 = sequencePairAt(point, sequence, PHOTON_SEQUENCE_POSITION);
+    vec2 u3 = sequencePairAt(point, sequence, PHOTON_SEQUENCE_DIRECTION);
     // The guide warps the numbers that place the photon (u2: a point light's or a spot's
     // direction, the point on a sun's disc), keeping them stratified.
     GpuLight light = lightAt(selectLight(u, frame.counts.y));

@@ -76,7 +76,7 @@ void applyEnvironmentSettings(Scene& scene, const RenderSettings& settings, Envi
     const bool adjusted = settings.environmentStrength != 1.0 || settings.environmentRotation != 0.0;
     if (scene.environment) {
         scene.environment->strength *= float(settings.environmentStrength);
-        scene.environment->rotation += float(settings.environmentRotation * 3.14159265358979 / 180.0);
+        scene.environment->rotation += float(glm::radians(settings.environmentRotation));
     } else if (adjusted) {
         scene.warnings.push_back(
             "environmentStrength or environmentRotation given, but there is no environment light (give "

@@ -12,9 +12,6 @@ namespace {
 
 constexpr double kPi = glm::pi<double>();
 
-double luminance(float r, float g, float b) {
-    return 0.2126 * r + 0.7152 * g + 0.0722 * b;
-}
 
 // Appends the normalised inclusive cdf of `weights` (n + 1 values); uniform when they sum to 0.
 void appendCdf(const std::vector<double>& weights, std::vector<float>& cdf) {
@@ -80,7 +77,7 @@ EnvironmentMap buildEnvironmentMap(const EnvironmentLight& environment) {
             const float* c = &environment.rgb[3 * (size_t(j) * w + i)];
             for (int k = 0; k < 3; ++k) PF_CHECK(std::isfinite(c[k]) && c[k] >= 0.0f);
             map.texels[size_t(j) * w + i] = glm::vec4(c[0], c[1], c[2], 0.0f);
-            const double lum = luminance(c[0], c[1], c[2]);
+            const double lum = luminance(glm::vec3(c[0], c[1], c[2]));
             row[i] = lum * sinTheta;
             rowWeight += row[i];
             map.luminanceIntegral += lum * texelSolidAngle;
@@ -134,5 +131,7 @@ glm::vec3 sampleEnvironment(const EnvironmentMap& map, const glm::vec2& u, doubl
     *pdf = sinTheta > 0 ? cellPdfUv(map, {i, j}) / (2.0 * kPi * kPi * sinTheta) : 0.0;
     return environmentDirection(map.rotation, uv);
 }
+
+double luminance(const glm::vec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
 
 }  // namespace pf

@@ -39,6 +39,10 @@ glm::vec2 environmentUv(float rotation, const glm::vec3& w);
 glm::vec3 environmentDirection(float rotation, const glm::vec2& uv);
 // The solid-angle pdf with which sampleEnvironment draws w.
 double environmentPdf(const EnvironmentMap& map, const glm::vec3& w);
+
+// Rec. 709 luminance of linear RGB: what the environment's and the lights' sampling
+// weights are proportional to.
+double luminance(const glm::vec3& c);
 // A direction drawn with the numbers u, and its pdf (0: none).
 glm::vec3 sampleEnvironment(const EnvironmentMap& map, const glm::vec2& u, double* pdf);
 

@@ -9,10 +9,6 @@
 namespace pf {
 namespace {
 
-double luminance(const glm::vec3& c) {
-    return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
-}
-
 // The portals that light `index` (directional, travelling along `direction`) shines
 // through, appended to table.portals with their cdf by projected area; returns that
 // area, 0 (and nothing appended) where it has none or they are all edge-on to it.

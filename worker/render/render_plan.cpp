@@ -274,7 +274,7 @@ std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedSce
         switch (l.type) {
             case PunctualLight::Type::kPoint: over = "the sphere of directions"; break;
             case PunctualLight::Type::kSpot:
-                over = "its cone (outer half-angle " + number(l.outerConeAngle * 180.0 / 3.14159265358979) +
+                over = "its cone (outer half-angle " + number(glm::degrees(double(l.outerConeAngle))) +
                        " degrees; flux weighted by the falloff)";
                 break;
             case PunctualLight::Type::kDirectional:
@@ -332,7 +332,7 @@ std::vector<LightEmission> planLightEmission(const Scene& scene, const PackedSce
         e.strength = (env.hasImage() ? std::to_string(env.width) + "x" + std::to_string(env.height) +
                                            " equirectangular image x " + colour(env.radiance(), "(colour x strength)")
                                      : "radiance " + colour(env.radiance(), "W/m^2/sr")) +
-                     ", rotated " + number(env.rotation * 180.0 / 3.14159265358979) + " degrees about +y";
+                     ", rotated " + number(glm::degrees(double(env.rotation))) + " degrees about +y";
         const bool emits = table.environment >= 0;
         e.photonShare = plan.photons && emits ? table.lights[table.environment].params.x : 0.0f;
         e.power = emits ? double(table.lights[table.environment].params.x) * table.totalPower : 0.0;

@@ -134,6 +134,12 @@ Renderer::~Renderer() {
 // (lib/pixel_sequence.glsl).
 void Renderer::uploadFrame(uint32_t passIndex, bool odd) { m_frame.uploadValue(frameOf(m_settings, passIndex, odd)); }
 
+bool Renderer::oddHalf() const {
+    // With photons the halves of the error estimate share no map: a map's samples go to
+    // its photon pass's half.
+    return m_photons ? m_photonPass % 2 == 1 : m_passes % 2 == 1;
+}
+
 gpu::GpuFrame Renderer::frameOf(const RenderSettings& settings, uint32_t passIndex, bool odd) const {
     gpu::GpuFrame frame = makeFrame(m_camera, settings, m_packed, passIndex);
     frame.sequence = glm::uvec4(uint32_t(odd ? m_oddSamples : m_evenSamples), odd ? 1u : 0u, 0u, 0u);
@@ -203,8 +209,7 @@ Image Renderer::preview(int factor) {
     // The small image's frame: the same camera, pixel i of the coarse grid, the numbers
     // the next pass draws (its half: the maps' photon pass, as renderPass takes it). The
     // even sum is free (setCamera cleared it; cleared again below) and holds the samples.
-    const bool odd = m_photons ? m_photonPass % 2 == 1 : m_passes % 2 == 1;
-    m_frame.uploadValue(frameOf(coarse, uint32_t(m_passes), odd));
+    m_frame.uploadValue(frameOf(coarse, uint32_t(m_passes), oddHalf()));
     m_frame.bindUniform(BINDING_FRAME);
     m_gpuScene->bind();
     std::vector<MapEstimate> estimates = m_photons ? m_photons->estimates() : std::vector<MapEstimate>{};
@@ -243,7 +248,6 @@ bool Renderer::renderPassUnless(const std::function<bool()>& interrupted, uint32
     m_gpuScene->bind();
     const uint32_t pixels = uint32_t(m_settings.width) * uint32_t(m_settings.height);
     std::vector<MapEstimate> estimates;
-    bool odd = m_passes % 2 == 1;
     if (m_photons) {
         // Fresh photons with their own seed for every photon pass (progressive,
         // consistent); each pass's maps serve the schedule's eye samples, and the first
@@ -260,8 +264,8 @@ bool Renderer::renderPassUnless(const std::function<bool()>& interrupted, uint32
         m_reuseMap = false;
         estimates = m_photons->estimates();
         m_photons->bindViewOccupancy();
-        odd = m_photonPass % 2 == 1;  // the halves of the error estimate share no map
     }
+    const bool odd = oddHalf();
     uploadFrame(uint32_t(m_passes), odd);
     m_frame.bindUniform(BINDING_FRAME);
     if (m_photons) m_photons->connectToCamera();  // this pass's camera, the radii before its estimates

@@ -145,6 +145,8 @@ public:
 
 private:
     void uploadFrame(uint32_t passIndex, bool odd);
+    // The half of the error estimate the next pass's samples go to (true: the odd sum).
+    bool oddHalf() const;
     // The frame block for a pass of `settings`' image (`odd`: its half of the error estimate).
     gpu::GpuFrame frameOf(const RenderSettings& settings, uint32_t passIndex, bool odd) const;
     // Traces and builds the maps of photon pass p, seeded by its first eye pass.

@@ -165,8 +165,8 @@ TEST(EnvironmentLight, WhiteFurnaceIsTheSkyEverywhere) {
 // radiance L times its directional albedo there: Mitsuba 3's roughconductor gives
 // 0.9157 at GGX alpha 0.25 (tests/gpu/render/brdf_test.cpp). Its direct light is MIS
 // of the sky's samples and the BRDF's rays that escape (lib/lights.glsl
-// environmentEscape): an unweighted escape would count it twice (about 1.8 L), none
-// would lose the BRDF's share.
+// environmentEscape): an unweighted escape would count the BRDF's share twice, none
+// would lose it.
 TEST(EnvironmentLight, RoughMetalUnderTheSkyIsItsAlbedoByMis) {
     test::SceneBuilder b;
     Material metal = test::diffuse(1.0f);

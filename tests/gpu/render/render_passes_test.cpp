@@ -133,6 +133,8 @@ TEST(RenderPasses, IndexPassesNameTheNodeAndMaterialSeen) {
     Scene noNodes = twoPlanes();
     noNodes.nodeIndex.clear();
     const Image none = renderWith(noNodes, settingsWith({RenderPass::kObjectIndex}));
+    ASSERT_TRUE(none.layer("IndexOB"));
+    ASSERT_EQ(none.layer("IndexOB")->values.size(), size_t(kWidth) * kHeight);
     for (float v : none.layer("IndexOB")->values) EXPECT_EQ(v, -1.0f);
 }
 
